@@ -1,0 +1,59 @@
+# The rlgdemod C core: a static library in double (rlgdemod) and in float (rlgdemod_f32), and their
+# tests. Builds on its own:  cmake -S csrc -B build && cmake --build build && ctest --test-dir build
+cmake_minimum_required(VERSION 3.15)
+project(rlgdemod_core C)
+
+option(RLGD_BUILD_TESTS "Build the C tests" ON)
+option(RLGD_PYTHON "Build the shared libraries the Python package loads" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+
+set(RLGD_SOURCES
+  rlgd_status.c rlgd_sizes.c rlgd_fir.c rlgd_bandpass.c rlgd_kalman.c rlgd_pipeline.c)
+set(RLGD_HEADERS
+  rlgdemod.h rlgd_types.h rlgd_fir.h rlgd_bandpass.h rlgd_kalman.h rlgd_pipeline.h)
+
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  # -fno-math-errno lets sqrt and friends vectorise; no -ffast-math: results stay IEEE.
+  set(RLGD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+  set(RLGD_OPT -O3 -fno-math-errno)
+endif()
+
+function(rlgd_add_core name type scalar_define)
+  add_library(${name} ${type} ${RLGD_SOURCES})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${RLGD_WARNINGS} $<$<CONFIG:Release>:${RLGD_OPT}>)
+  if(scalar_define)
+    target_compile_definitions(${name} PUBLIC ${scalar_define})
+  endif()
+  if(NOT WIN32)
+    target_link_libraries(${name} PUBLIC m)
+  endif()
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+rlgd_add_core(rlgdemod STATIC "")
+rlgd_add_core(rlgdemod_f32 STATIC RLGD_USE_FLOAT)
+
+if(RLGD_PYTHON)
+  # Shared libraries for ctypes: the package's compiled core, double and float.
+  rlgd_add_core(rlgdemod_core SHARED "")
+  rlgd_add_core(rlgdemod_core_f32 SHARED RLGD_USE_FLOAT)
+endif()
+
+if(RLGD_BUILD_TESTS)
+  enable_testing()
+  foreach(t fir bandpass kalman pipeline)
+    foreach(variant "" "_f32")
+      add_executable(test_${t}${variant} tests/test_${t}.c)
+      target_link_libraries(test_${t}${variant} PRIVATE rlgdemod${variant})
+      target_compile_options(test_${t}${variant} PRIVATE ${RLGD_WARNINGS})
+      add_test(NAME ${t}${variant} COMMAND test_${t}${variant})
+    endforeach()
+  endforeach()
+endif()

@@ -1,0 +1,83 @@
+#include "rlgd_fir.h"
+
+#include <math.h>
+
+rlgd_status rlgd_fir_init(rlgd_fir *fir, const double *taps, int num_taps)
+{
+    int j;
+    if (fir == 0 || taps == 0) return RLGD_ERR_NULL;
+    if (num_taps > RLGD_FIR_MAX_TAPS) return RLGD_ERR_CAPACITY;
+    if (num_taps < 3 || num_taps % 2 == 0) return RLGD_ERR_RANGE;
+    for (j = 0; j < num_taps; ++j) {
+        if (!isfinite(taps[j])) return RLGD_ERR_RANGE;
+        fir->taps[j] = (rlgd_real)taps[num_taps - 1 - j];
+    }
+    fir->num_taps = num_taps;
+    fir->delay = (num_taps - 1) / 2;
+    rlgd_fir_reset(fir);
+    return RLGD_OK;
+}
+
+void rlgd_fir_reset(rlgd_fir *fir)
+{
+    fir->pos = 0;
+    fir->started = 0;
+    fir->base = 0;
+}
+
+/* Moves the integer origin to x, shifting the stored history by the same whole number of pulses. */
+static void rebase(rlgd_fir *fir, rlgd_count x)
+{
+    const rlgd_real shift = (rlgd_real)(x - fir->base);
+    int j;
+    for (j = 0; j < 2 * fir->num_taps; ++j) fir->hist[j] -= shift;
+    fir->base = x;
+}
+
+rlgd_real rlgd_fir_step(rlgd_fir *fir, rlgd_count x)
+{
+    const int n = fir->num_taps;
+    const rlgd_real *w;
+    rlgd_real centre, acc0 = 0, acc1 = 0, acc2 = 0, acc3 = 0, v;
+    int j;
+
+    if (!fir->started) {
+        fir->base = x;
+        for (j = 0; j < 2 * n; ++j) fir->hist[j] = 0;
+        fir->started = 1;
+    } else if (x - fir->base > RLGD_REBASE_LIMIT || fir->base - x > RLGD_REBASE_LIMIT) {
+        rebase(fir, x);
+    }
+    v = (rlgd_real)(x - fir->base);
+    fir->hist[fir->pos] = v;
+    fir->hist[fir->pos + n] = v;
+    w = &fir->hist[fir->pos + 1]; /* the window, oldest first */
+    centre = w[fir->delay];
+    /* Four accumulators so the compiler can vectorise without reassociating. */
+    for (j = 0; j + 3 < n; j += 4) {
+        acc0 += fir->taps[j] * (w[j] - centre);
+        acc1 += fir->taps[j + 1] * (w[j + 1] - centre);
+        acc2 += fir->taps[j + 2] * (w[j + 2] - centre);
+        acc3 += fir->taps[j + 3] * (w[j + 3] - centre);
+    }
+    for (; j < n; ++j) acc0 += fir->taps[j] * (w[j] - centre);
+    fir->pos = (fir->pos + 1 == n) ? 0 : fir->pos + 1;
+    return (acc0 + acc1) + (acc2 + acc3);
+}
+
+rlgd_real rlgd_fir_centre_minus_newest(const rlgd_fir *fir)
+{
+    /* After a step, the newest sample sits at hist[pos - 1 + n] and the window starts at hist[pos]. */
+    const int n = fir->num_taps;
+    const rlgd_real *w = &fir->hist[fir->pos == 0 ? n : fir->pos];
+    return w[fir->delay] - w[n - 1];
+}
+
+void rlgd_fir_process(rlgd_fir *fir, const rlgd_count *x, double *out, int64_t n)
+{
+    int64_t i;
+    for (i = 0; i < n; ++i) {
+        const rlgd_real low = rlgd_fir_step(fir, x[i]);
+        out[i] = (double)x[i] + (double)rlgd_fir_centre_minus_newest(fir) + (double)low;
+    }
+}

@@ -1,0 +1,48 @@
+/* rlgd_kalman.h: the seed paper's Kalman dither stripper (Wang et al. 2023, eqs. 6-14).
+ *
+ * State X = [w1, w2, theta_k, theta_k-1]: the two stripping gains on the dither reference y(k),
+ * y(k-1), and the low-frequency angle now and one sample ago. Transition (eq. 10)
+ *     Phi = [[1,0,0,0],[0,1,0,0],[0,0,2,-1],[0,0,1,0]]
+ * (gains are random walks; theta_k = 2 theta_k-1 - theta_k-2 + noise, i.e. the low-frequency angular
+ * acceleration is a random walk), Q = diag(q1^2, q2^2, q3^2, 0), P0 = diag(p_gain, p_gain, p3, p4),
+ * measurement Z(k) = w1 y(k) + w2 y(k-1) + theta_k + v, var(v) = r.
+ * Dither estimate d(k) = w1 y(k) + w2 y(k-1) with the updated gains; stripped angle Z(k) - d(k).
+ *
+ * The angle states are held relative to the newest count (re-origined every sample by the exact
+ * integer increment), so they stay a few hundred pulses in size at any counter value.
+ */
+#ifndef RLGD_KALMAN_H
+#define RLGD_KALMAN_H
+
+#include "rlgd_types.h"
+
+typedef struct {
+    double q1;      /* per-sample random-walk std of w1, dimensionless (> 0) */
+    double q2;      /* per-sample random-walk std of w2, dimensionless (> 0) */
+    double q3;      /* per-sample random-walk std of the angle's second difference, pulses (> 0) */
+    double r;       /* measurement noise variance, pulses^2 (> 0) */
+    double p_gain;  /* initial variance of w1 and w2 (the paper: 1), dimensionless (> 0) */
+    double p3;      /* initial variance of theta_k, pulses^2 (> 0) */
+    double p4;      /* initial variance of theta_k-1, pulses^2 (> 0) */
+} rlgd_kalman_config;
+
+/* The defaults rlgdemod documents and tunes (docs/method.md says why). */
+extern const rlgd_kalman_config rlgd_kalman_default_config;
+
+typedef struct {
+    rlgd_kalman_config config;
+    double qq[3];          /* q1^2, q2^2, q3^2 in the build's type, cached */
+    rlgd_real x[4];        /* w1, w2, theta_k - Z(k), theta_k-1 - Z(k) */
+    rlgd_real P[4][4];     /* state covariance, kept symmetric */
+} rlgd_kalman;
+
+rlgd_status rlgd_kalman_init(rlgd_kalman *kf, const rlgd_kalman_config *config);
+
+/* Back to the initial state: gains 0, angle at the next count, covariance P0. */
+void rlgd_kalman_reset(rlgd_kalman *kf);
+
+/* One predict + update. y0 = y(k), y1 = y(k-1), pulses; dz = Z(k) - Z(k-1), pulses (0 on the first
+ * sample). Returns the dither estimate d(k), pulses. */
+rlgd_real rlgd_kalman_step(rlgd_kalman *kf, rlgd_real y0, rlgd_real y1, rlgd_real dz);
+
+#endif /* RLGD_KALMAN_H */

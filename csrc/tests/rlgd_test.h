@@ -1,0 +1,81 @@
+/* rlgd_test.h: a minimal check harness for the C tests (no framework to install). */
+#ifndef RLGD_TEST_H
+#define RLGD_TEST_H
+
+#include <math.h>
+#include <stdio.h>
+
+#include "rlgdemod.h"
+
+static int rlgd_test_failed = 0;
+static int rlgd_test_passed = 0;
+
+#define CHECK(cond)                                                                   \
+    do {                                                                              \
+        if (cond) {                                                                   \
+            ++rlgd_test_passed;                                                       \
+        } else {                                                                      \
+            ++rlgd_test_failed;                                                       \
+            printf("FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond);                    \
+        }                                                                             \
+    } while (0)
+
+#define CHECK_NEAR(a, b, tol)                                                         \
+    do {                                                                              \
+        const double a_ = (double)(a), b_ = (double)(b);                              \
+        if (fabs(a_ - b_) <= (tol)) {                                                 \
+            ++rlgd_test_passed;                                                       \
+        } else {                                                                      \
+            ++rlgd_test_failed;                                                       \
+            printf("FAIL %s:%d: %s = %.12g, %s = %.12g, tolerance %g\n", __FILE__,    \
+                   __LINE__, #a, a_, #b, b_, (double)(tol));                          \
+        }                                                                             \
+    } while (0)
+
+static int rlgd_test_report(const char *name)
+{
+    printf("%s (%s): %d passed, %d failed\n", name,
+           sizeof(rlgd_real) == 4 ? "float" : "double", rlgd_test_passed, rlgd_test_failed);
+    return rlgd_test_failed ? 1 : 0;
+}
+
+/* Tolerances per build: a float carries about 7 digits. */
+#ifdef RLGD_USE_FLOAT
+#define TOL_PULSES 2e-2
+#else
+#define TOL_PULSES 1e-8
+#endif
+
+/* A deterministic pseudo-random sequence (no rand(): reproducible everywhere). */
+static unsigned long long rlgd_test_lcg = 88172645463325252ULL;
+static inline double rlgd_test_uniform(void)
+{
+    rlgd_test_lcg = rlgd_test_lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(rlgd_test_lcg >> 11) / 9007199254740992.0;
+}
+
+/* A symmetric low-pass (Hamming-windowed sinc) with unit DC gain: any linear-phase taps will do. */
+static inline void rlgd_test_lowpass(double *h, int n, double cutoff_ratio)
+{
+    const double pi = 3.14159265358979323846;
+    double sum = 0;
+    int i;
+    for (i = 0; i < n; ++i) {
+        const double m = i - (n - 1) / 2.0;
+        const double sinc = m == 0 ? 2 * cutoff_ratio : sin(2 * pi * cutoff_ratio * m) / (pi * m);
+        h[i] = sinc * (0.54 - 0.46 * cos(2 * pi * i / (n - 1)));
+        sum += h[i];
+    }
+    for (i = 0; i < n; ++i) h[i] /= sum;
+}
+
+/* A 4th-order Butterworth band-pass around 343 Hz at 4 kHz (scipy.signal.butter(4, [338, 348],
+ * "bandpass", fs=4000, output="sos")): the default dither reference. */
+static const double rlgd_test_sos[4][6] = {
+    {3.728051643262291e-09, 7.456103286524582e-09, 3.728051643262291e-09, 1.0, -1.7012139171160323, 0.9855201802536642},
+    {1.0, 2.0, 1.0, 1.0, -1.7074618044427625, 0.9856640523757234},
+    {1.0, -2.0, 1.0, 1.0, -1.7040002676706623, 0.9939344981836797},
+    {1.0, -2.0, 1.0, 1.0, -1.7189723872188347, 0.9940795619759806},
+};
+
+#endif /* RLGD_TEST_H */
