@@ -1,0 +1,757 @@
+"""Quality metrics of a demodulated ring laser gyro record.
+
+:func:`evaluate` judges a :class:`~rlgdemod._result.DemodResult` (or anything with the same
+attributes) in two ways:
+
+* **Against the time-aligned FIR** (the seed paper's own yardstick, no truth needed). The FIR output
+  ``fir[k]`` is the low-passed angle of sample ``k - delay``, so ``fir[k + delay]`` is the exact
+  low-passed angle of sample ``k``: the *aligned FIR*. The stripping error is
+  ``stripped[k] - fir[k + D]``; the D-sample cumulative increment error (the paper's 10 ms increment
+  at 4 kHz) is ``(stripped[k] - stripped[k - D]) - (fir[k + D] - fir[k])``; the zero-lag error is
+  ``zero_lag[k] - fir[k + D]``.
+* **Against a known truth** (simulation or turntable): RMS and max-abs error of ``zero_lag``,
+  ``stripped`` and the (delayed) ``fir``; the drift of the zero-lag error; the measured lag of
+  ``zero_lag`` and ``fir``; the residual dither at the dither frequency (needs the raw ``counts``).
+
+and, with or without truth, the overlapping Allan deviation of the output rate with the angle random
+walk read off at tau = 1 s.
+
+:func:`format_table` prints the result as a plain text table; :func:`oadev` is the Allan deviation on
+its own. Everything is pure NumPy; all angles are in pulses unless a name says otherwise.
+
+Units. Angles: pulses and arcsec (``pulse_arcsec`` arcsec per pulse, 0.466 for the seed's gyro).
+Rates: deg/h, which is numerically the same as arcsec/s. Angle random walk: deg/sqrt(h). Every key of
+the returned dict ends in its unit (``_pulses``, ``_arcsec``, ``_samples``, ``_ms``, ``_s``, ``_hz``,
+``_db``, ``_deg_per_h``, ``_deg_per_sqrt_h``); keys without a unit suffix are counts, names or notes.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from rlgdemod.errors import InputError
+
+__all__ = ["evaluate", "format_table", "oadev", "default_settle_s", "MIN_EVAL_SAMPLES"]
+
+#: Samples that must remain for the FIR comparison after settling and the ``2 * delay`` samples it
+#: loses (``delay`` at each end of the increment error).
+MIN_EVAL_SAMPLES = 64
+
+#: Shortest default settling span, s.
+MIN_SETTLE_S = 0.25
+
+#: Default half-width of the lag search when ``2 * delay`` is smaller, samples.
+DEFAULT_MAX_LAG_SAMPLES = 100
+
+#: Length of one spectrum segment for the residual dither, s (1 Hz resolution).
+SPECTRUM_SEGMENT_S = 1.0
+
+#: Half-width of the band searched around a given dither frequency, Hz (the dither loop's range).
+DITHER_SEARCH_HZ = 10.0
+
+#: Lowest frequency of the search for the dither peak when no frequency is given, Hz.
+DITHER_MIN_HZ = 20.0
+
+#: Window of the drift metric at each end of the settled record, s.
+DRIFT_WINDOW_S = 1.0
+
+#: The tau at which the angle random walk is read off, s.
+ARW_TAU_S = 1.0
+
+#: Points per decade of the log-spaced Allan deviation taus.
+OADEV_POINTS_PER_DECADE = 10
+
+_CHUNK_SAMPLES = 1 << 18  # working-set bound of the Allan deviation, samples
+_FFT_BATCH_VALUES = 1 << 22  # working-set bound of the spectrum, complex values
+
+
+def default_settle_s(fs: float, delay: int) -> float:
+    """Default settling span: ``max(0.25 s, 4 * delay / fs)``.
+
+    The FIR needs ``2 * delay`` samples to fill its delay line; the Kalman stripper's gains need a
+    few tenths of a second to converge from their initial covariance. The span is skipped at the
+    start of every metric.
+
+    Parameters
+    ----------
+    fs : float
+        Sample rate, Hz.
+    delay : int
+        FIR group delay, samples.
+
+    Returns
+    -------
+    float
+        Settling span, s.
+
+    Examples
+    --------
+    >>> default_settle_s(4000.0, 40)
+    0.25
+    >>> default_settle_s(1000.0, 100)
+    0.4
+    """
+    return max(MIN_SETTLE_S, 4.0 * delay / fs)
+
+
+# --------------------------------------------------------------------------------------------------
+# validation
+
+
+def _check_finite(name: str, a: np.ndarray) -> None:
+    """Raise InputError naming the first non-finite sample (and axis) of ``a``."""
+    bad = ~np.isfinite(a)
+    if not bad.any():
+        return
+    if a.ndim == 1:
+        i = int(np.flatnonzero(bad)[0])
+        raise InputError(f"{name} has a non-finite value ({a[i]}) at sample {i}")
+    rows = bad.reshape(a.shape[0], -1).any(axis=1)
+    i = int(np.flatnonzero(rows)[0])
+    j = int(np.flatnonzero(bad.reshape(a.shape[0], -1)[i])[0])
+    raise InputError(f"{name} has a non-finite value ({a.reshape(a.shape[0], -1)[i, j]}) "
+                     f"at sample {i}, axis {j}")
+
+
+def _as_angles(name: str, a: Any, shape: tuple | None = None) -> np.ndarray:
+    try:
+        arr = np.asarray(a, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"{name} is not numeric: {exc}") from None
+    if arr.ndim not in (1, 2):
+        raise InputError(f"{name} must be 1-D (samples,) or 2-D (samples, axes), got shape {arr.shape}")
+    if shape is not None and arr.shape != shape:
+        if arr.shape[0] != shape[0]:
+            raise InputError(f"{name} has {arr.shape[0]} samples, the output has {shape[0]}")
+        raise InputError(f"{name} has shape {arr.shape}, the output has shape {shape}")
+    _check_finite(name, arr)
+    return arr
+
+
+def _per_axis(value: Any, n_axes: int, name: str) -> list:
+    """Broadcast a scalar or a per-axis sequence to a list of ``n_axes`` values."""
+    if value is None or np.ndim(value) == 0:
+        return [value] * n_axes
+    values = list(value)
+    if len(values) != n_axes:
+        raise InputError(f"{name} has {len(values)} values for {n_axes} axes")
+    return values
+
+
+def _settings_dither_hz(settings: Any, axis: int) -> float | None:
+    if isinstance(settings, dict):
+        entry = settings
+    elif isinstance(settings, (list, tuple)) and axis < len(settings) and isinstance(settings[axis], dict):
+        entry = settings[axis]
+    else:
+        return None
+    value = entry.get("dither_hz")
+    if value is None:
+        return None
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        return None
+    return value if math.isfinite(value) and value > 0 else None
+
+
+# --------------------------------------------------------------------------------------------------
+# the building blocks
+
+
+def _f(x: float) -> float | None:
+    """A JSON-safe float: None for NaN or infinity."""
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def _err_stats(e: np.ndarray, prefix: str, stat: str, pulse_arcsec: float) -> dict:
+    """``{prefix}_{stat}_pulses`` etc.: std or rms, and max abs, in pulses and arcsec."""
+    if stat == "std":
+        spread = float(np.std(e))
+    else:
+        spread = float(np.sqrt(np.mean(e * e)))
+    peak = float(np.max(np.abs(e)))
+    return {
+        f"{prefix}_{stat}_pulses": spread,
+        f"{prefix}_{stat}_arcsec": spread * pulse_arcsec,
+        f"{prefix}_max_abs_pulses": peak,
+        f"{prefix}_max_abs_arcsec": peak * pulse_arcsec,
+    }
+
+
+def _measure_lag(x: np.ndarray, truth: np.ndarray, start: int, max_lag: int) -> tuple[float | None, str | None]:
+    """Shift ``s`` in ``-max_lag..max_lag`` minimising ``mean((x[k] - truth[k - s])**2)``.
+
+    Positive means ``x`` is late. The same samples of ``x`` are used for every shift. The integer
+    minimum is refined by a parabola through the mean square at the minimum and its two neighbours
+    (for a delayed copy of a smooth signal the mean square is quadratic in the shift, the RMS is
+    not). Returns ``(lag, None)`` or ``(None, reason)``.
+    """
+    n = x.size
+    k0, k1 = max(start, max_lag), n - max_lag
+    if k1 - k0 < 2 * max_lag + 1:
+        return None, (f"record too short for the lag search over +-{max_lag} samples: need "
+                      f"{max(start, max_lag) + 3 * max_lag + 1} samples, have {n}")
+    xw = x[k0:k1]
+    buf = np.empty_like(xw)
+    shifts = np.arange(-max_lag, max_lag + 1)
+    mse = np.empty(shifts.size)
+    for i, s in enumerate(shifts):
+        np.subtract(xw, truth[k0 - s:k1 - s], out=buf)
+        mse[i] = np.dot(buf, buf) / buf.size
+    lo, hi = float(mse.min()), float(mse.max())
+    if not hi - lo > lo:
+        return None, ("lag undefined: the truth moves less, within +-%d samples, than the output's "
+                      "RMS error (a static record?)" % max_lag)
+    i = int(np.argmin(mse))
+    if i == 0 or i == shifts.size - 1:
+        return None, f"lag undefined: the best shift is at the edge of the +-{max_lag} sample search"
+    y0, y1, y2 = mse[i - 1], mse[i], mse[i + 1]
+    curvature = y0 - 2.0 * y1 + y2
+    frac = 0.5 * (y0 - y2) / curvature if curvature > 0 else 0.0
+    return float(shifts[i] + frac), None
+
+
+def _periodic_hann(length: int) -> np.ndarray:
+    return 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(length) / length)
+
+
+def _amplitude_spectrum(x: np.ndarray, fs: float, seg_len: int) -> tuple[np.ndarray, np.ndarray]:
+    """Segment-averaged Hann amplitude spectrum: a steady sinusoid of amplitude A peaks at A.
+
+    Non-overlapping segments of ``seg_len`` samples, each linearly detrended, Hann windowed and
+    zero-padded 4x (scalloping below 0.1 dB); the power is averaged over segments. Memory stays
+    bounded by processing the segments in batches.
+    """
+    n_seg = x.size // seg_len
+    nfft = 1 << int(math.ceil(math.log2(4 * seg_len)))
+    window = _periodic_hann(seg_len)
+    t = np.arange(seg_len) - 0.5 * (seg_len - 1)
+    tt = float(t @ t) if seg_len > 1 else 1.0
+    power = np.zeros(nfft // 2 + 1)
+    batch = max(1, _FFT_BATCH_VALUES // nfft)
+    for b0 in range(0, n_seg, batch):
+        b1 = min(b0 + batch, n_seg)
+        seg = x[b0 * seg_len:b1 * seg_len].reshape(b1 - b0, seg_len)
+        seg = seg - seg.mean(axis=1, keepdims=True)
+        seg -= np.outer(seg @ t / tt, t)
+        spec = np.fft.rfft(seg * window, nfft, axis=1)
+        power += (spec.real ** 2 + spec.imag ** 2).sum(axis=0)
+    amp = np.sqrt(power / n_seg) * 2.0 / window.sum()
+    return np.fft.rfftfreq(nfft, 1.0 / fs), amp
+
+
+def _oadev_m_grid(n_angles: int, m_extra: int | None) -> np.ndarray:
+    m_max = (n_angles - 1) // 2
+    if m_max < 1:
+        return np.zeros(0, dtype=np.int64)
+    exps = np.arange(0.0, math.log10(m_max) + 1e-9, 1.0 / OADEV_POINTS_PER_DECADE)
+    m = np.unique(np.floor(10.0 ** exps).astype(np.int64))
+    if m_extra is not None and 1 <= m_extra <= m_max:
+        m = np.unique(np.append(m, m_extra))
+    return m[m <= m_max]
+
+
+def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
+          m: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Overlapping Allan deviation of the rate of an angle record.
+
+    The rate is ``diff(angle) * fs``; its running sum is the angle itself, so the overlapping Allan
+    variance at ``tau = m / fs`` is computed from the angle samples directly::
+
+        sigma^2(tau) = sum_k (theta[k + 2m] - 2 theta[k + m] + theta[k])^2 / (2 tau^2 (N - 2m))
+
+    in chunks of 2**18 samples, so memory stays bounded for long records.
+
+    Parameters
+    ----------
+    angle_pulses : array_like, shape (N,)
+        Angle samples, pulses.
+    fs : float
+        Sample rate, Hz.
+    pulse_arcsec : float, optional
+        Angle of one pulse, arcsec (default 0.466).
+    m : array_like of int, optional
+        Averaging factors (tau = m / fs), each in ``1 .. (N - 1) // 2``. Default: 10 per decade,
+        log-spaced, up to ``(N - 1) // 2``.
+
+    Returns
+    -------
+    tau_s : ndarray
+        Averaging times, s.
+    sigma_deg_per_h : ndarray
+        Allan deviation of the rate, deg/h (numerically equal to arcsec/s).
+
+    Examples
+    --------
+    A constant rate has zero Allan deviation; a rate that alternates +-r has sigma(1/fs) = r*sqrt(2):
+
+    >>> import numpy as np
+    >>> tau, sig = oadev(np.arange(1000) * 3.0, 100.0, pulse_arcsec=1.0, m=[1, 10])
+    >>> tau.tolist(), sig.tolist()
+    ([0.01, 0.1], [0.0, 0.0])
+    >>> angle = np.cumsum(np.resize([1.0, -1.0], 1001)) / 100.0  # rate +-1 pulse/s at 100 Hz
+    >>> tau, sig = oadev(angle, 100.0, pulse_arcsec=1.0, m=[1])
+    >>> round(float(sig[0]), 6)  # +-1 arcsec/s = +-1 deg/h
+    1.414214
+    """
+    theta = np.asarray(angle_pulses, dtype=np.float64)
+    if theta.ndim != 1:
+        raise InputError(f"oadev needs a 1-D angle record, got shape {theta.shape}")
+    n = theta.size
+    theta = (theta - theta[0]) * pulse_arcsec if n else theta
+    ms = _oadev_m_grid(n, None) if m is None else np.asarray(m, dtype=np.int64).ravel()
+    if ms.size and (ms.min() < 1 or 2 * ms.max() > n - 1):
+        raise InputError(f"oadev: m must be in 1..{(n - 1) // 2} for {n} angle samples, got "
+                         f"{ms.min()}..{ms.max()}")
+    sigma = np.empty(ms.size)
+    for i, mi in enumerate(ms):
+        mi = int(mi)
+        count = n - 2 * mi
+        total = 0.0
+        for c0 in range(0, count, _CHUNK_SAMPLES):
+            c1 = min(c0 + _CHUNK_SAMPLES, count)
+            d = theta[c0 + 2 * mi:c1 + 2 * mi] - 2.0 * theta[c0 + mi:c1 + mi] + theta[c0:c1]
+            total += float(d @ d)
+        tau = mi / fs
+        sigma[i] = math.sqrt(total / (2.0 * tau * tau * count))
+    return ms / fs, sigma
+
+
+# --------------------------------------------------------------------------------------------------
+# one axis
+
+
+def _vs_fir(zl, fir, st, d, s0, fs, pa, notes) -> dict:
+    n = zl.size
+    stop = n - d
+    aligned = fir[s0 + d:n]
+    out = {"n_samples": int(stop - s0)}
+    out.update(_err_stats(st[s0:stop] - aligned, "strip_err", "std", pa))
+    k0 = s0 + d
+    inc = (st[k0:stop] - st[k0 - d:stop - d]) - (fir[k0 + d:n] - fir[k0:stop])
+    out["increment_window_samples"] = int(d)
+    out["increment_window_ms"] = 1000.0 * d / fs
+    out["increment_n_samples"] = int(inc.size)
+    out.update(_err_stats(inc, "increment_err", "std", pa))
+    out.update(_err_stats(zl[s0:stop] - aligned, "zero_lag_err", "std", pa))
+    if d == 0:
+        notes.append("FIR delay 0: the increment error is zero by construction")
+    return out
+
+
+def _vs_truth(zl, fir, st, truth, d, s0, fs, pa, max_lag, notes) -> dict:
+    n = zl.size
+    out: dict[str, Any] = {"n_samples": int(n - s0)}
+    e_zl = zl[s0:] - truth[s0:]
+    out.update(_err_stats(e_zl, "zero_lag_err", "rms", pa))
+    out.update(_err_stats(st[s0:] - truth[s0:], "stripped_err", "rms", pa))
+    out.update(_err_stats(fir[s0:] - truth[s0:], "fir_err", "rms", pa))
+
+    w = min(int(round(DRIFT_WINDOW_S * fs)), e_zl.size // 2)
+    drift = float(np.mean(e_zl[-w:]) - np.mean(e_zl[:w]))
+    out["drift_window_s"] = w / fs
+    out["zero_lag_drift_pulses"] = drift
+    out["zero_lag_drift_arcsec"] = drift * pa
+    if w < round(DRIFT_WINDOW_S * fs):
+        notes.append(f"drift over windows of {w / fs:.3g} s, not {DRIFT_WINDOW_S:g} s: settled "
+                     f"record of only {e_zl.size / fs:.3g} s")
+
+    out["lag_search_samples"] = int(max_lag)
+    for name, x in (("zero_lag", zl), ("fir", fir)):
+        lag, why = _measure_lag(x, truth, s0, max_lag)
+        out[f"{name}_lag_samples"] = lag
+        out[f"{name}_lag_ms"] = None if lag is None else 1000.0 * lag / fs
+        if why is not None:
+            notes.append(f"{name} lag: {why}")
+    return out
+
+
+def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes) -> dict:
+    n = zl.size
+    if truth is not None:
+        ref, stop, reference = truth[s0:], n, "truth"
+        errs = {"zero_lag": zl[s0:] - ref, "stripped": st[s0:] - ref, "fir": fir[s0:] - ref}
+    else:
+        ref, stop, reference = fir[s0 + d:n], n - d, "aligned_fir"
+        errs = {"zero_lag": zl[s0:stop] - ref, "stripped": st[s0:stop] - ref}
+    raw = counts[s0:stop] - ref
+    seg_len = min(raw.size, int(round(SPECTRUM_SEGMENT_S * fs)))
+    freqs, a_raw = _amplitude_spectrum(raw, fs, seg_len)
+    if dither_hz is None:
+        band = (freqs >= DITHER_MIN_HZ) & (freqs <= 0.98 * fs / 2)
+        source = "spectral_peak"
+    else:
+        band = np.abs(freqs - dither_hz) <= max(DITHER_SEARCH_HZ, 2.0 * fs / seg_len)
+    out: dict[str, Any] = {"reference": reference, "nominal_dither_hz": dither_hz,
+                           "dither_hz_source": source, "spectrum_resolution_hz": fs / seg_len}
+    if not band.any():
+        notes.append(f"residual dither: no spectrum bins near {dither_hz} Hz (fs {fs:g} Hz)")
+        return out
+    idx = np.flatnonzero(band)
+    i = int(idx[np.argmax(a_raw[idx])])
+    out["dither_peak_hz"] = float(freqs[i])
+    out["raw_dither_amplitude_pulses"] = float(a_raw[i])
+    out["raw_dither_amplitude_arcsec"] = float(a_raw[i]) * pa
+    for name, e in errs.items():
+        a = float(_amplitude_spectrum(e, fs, seg_len)[1][i])
+        out[f"{name}_residual_amplitude_pulses"] = a
+        out[f"{name}_residual_amplitude_arcsec"] = a * pa
+        db = 20.0 * math.log10(a / a_raw[i]) if a > 0 and a_raw[i] > 0 else float("nan")
+        out[f"{name}_residual_dither_db"] = _f(db)
+        if not math.isfinite(db):
+            notes.append(f"{name} residual dither: undefined (amplitude {a:g} pulses, raw "
+                         f"{float(a_raw[i]):g} pulses at {float(freqs[i]):.2f} Hz)")
+    return out
+
+
+def _allan(zl, fir, truth, s0, fs, pa, notes) -> dict:
+    m1 = int(round(ARW_TAU_S * fs))
+    signals = {"zero_lag": zl[s0:], "fir": fir[s0:]}
+    if truth is not None:
+        signals["zero_lag_err"] = zl[s0:] - truth[s0:]
+    n = signals["zero_lag"].size
+    ms = _oadev_m_grid(n, m1)
+    out: dict[str, Any] = {"tau_s": (ms / fs).tolist()}
+    have_arw = m1 in set(ms.tolist())
+    for name, x in signals.items():
+        _, sig = oadev(x, fs, pulse_arcsec=pa, m=ms)
+        out[f"{name}_oadev_deg_per_h"] = [float(v) for v in sig]
+        if have_arw:
+            s1 = float(sig[int(np.flatnonzero(ms == m1)[0])])
+            out[f"{name}_arw_deg_per_sqrt_h"] = s1 * math.sqrt(m1 / fs / 3600.0)
+        else:
+            out[f"{name}_arw_deg_per_sqrt_h"] = None
+    out["arw_tau_s"] = m1 / fs if have_arw else None
+    if not have_arw:
+        notes.append(f"ARW: needs at least {2 * m1 + 2} settled samples for tau = {ARW_TAU_S:g} s, "
+                     f"have {n}")
+    elif n / fs < 10 * ARW_TAU_S:
+        notes.append(f"ARW read from only {n / fs:.3g} s of settled record: few averages at "
+                     f"tau = {ARW_TAU_S:g} s")
+    return out
+
+
+# --------------------------------------------------------------------------------------------------
+# the public entry points
+
+
+def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts: Any = None,
+             pulse_arcsec: float = 0.466, settle_s: float | None = None,
+             dither_hz: float | list | None = None, max_lag_samples: int | None = None) -> dict:
+    """Quality metrics of a demodulated record, with units in every key.
+
+    Parameters
+    ----------
+    output : DemodResult or object
+        Anything with ``zero_lag``, ``fir``, ``stripped`` (pulses, shape ``(n,)`` or
+        ``(n, axes)``), ``delay`` (samples) and ``fs`` (Hz; may be absent if ``fs`` is given);
+        ``method`` and ``settings`` (a list with one dict per axis) are used when present.
+    truth : array_like, optional
+        True angle, pulses, same shape as the output. Enables the ``vs_truth`` group and the
+        Allan deviation of the zero-lag error.
+    fs : float, optional
+        Sample rate, Hz, when ``output`` has none. If both are given they must agree.
+    counts : array_like, optional
+        The raw counter angle (the demodulator's input), pulses, same shape. Enables the residual
+        dither (``dither`` group): against ``truth`` if given, else against the aligned FIR.
+    pulse_arcsec : float, optional
+        Angle of one pulse, arcsec (default 0.466).
+    settle_s : float, optional
+        Span skipped at the start of every metric, s; default :func:`default_settle_s`,
+        ``max(0.25 s, 4 * delay / fs)`` (the FIR's delay line fills and the stripper converges).
+    dither_hz : float or sequence of float, optional
+        Dither frequency per axis, Hz. Default: ``output.settings[axis]["dither_hz"]``, else the
+        strongest spectral peak above 20 Hz of the raw dither. The amplitude is read at the
+        strongest peak within +-10 Hz of the given frequency.
+    max_lag_samples : int, optional
+        Half-width of the lag search, samples; default ``max(100, 2 * delay)``.
+
+    Returns
+    -------
+    dict
+        JSON-serialisable (floats, ints, strings, lists, None; never NaN). Top level:
+        ``method``, ``n_axes``, ``n_samples``, ``duration_s``, ``fs_hz``, ``arcsec_per_pulse``,
+        ``fir_delay_samples``, ``fir_delay_ms``, ``settle_samples``, ``settle_s`` and ``axes``: a
+        list with one dict per axis (one entry for a 1-D output), each holding ``axis`` (index),
+        ``notes`` (list of str: what was omitted and why) and the groups:
+
+        ``vs_fir`` (always), over samples ``settle .. n - delay``:
+            ``n_samples``; ``strip_err_std_pulses|arcsec``, ``strip_err_max_abs_pulses|arcsec``
+            (``stripped[k] - fir[k + D]``); ``increment_window_samples|ms`` (= D),
+            ``increment_n_samples``, ``increment_err_std_pulses|arcsec``,
+            ``increment_err_max_abs_pulses|arcsec``
+            (``(stripped[k] - stripped[k-D]) - (fir[k+D] - fir[k])``, k from ``settle + D``);
+            ``zero_lag_err_std_pulses|arcsec``, ``zero_lag_err_max_abs_pulses|arcsec``
+            (``zero_lag[k] - fir[k + D]``).
+        ``vs_truth`` (with ``truth``), over samples ``settle .. n``:
+            ``n_samples``; ``{zero_lag,stripped,fir}_err_rms_pulses|arcsec`` and
+            ``..._err_max_abs_pulses|arcsec`` (the fir as output, i.e. delayed);
+            ``drift_window_s``, ``zero_lag_drift_pulses|arcsec`` (mean zero-lag error over the
+            last window minus over the first; 1 s windows, or half the settled record if shorter);
+            ``lag_search_samples``, ``zero_lag_lag_samples|ms``, ``fir_lag_samples|ms``: the shift
+            (positive = late) minimising the mean square of ``x[k] - truth[k - shift]``, refined by
+            a parabola; None, with a note, when the truth moves less within the search range than
+            the output's RMS error (static record) or the minimum is at the edge. A periodic truth
+            with a period inside the search range makes the lag ambiguous: use some motion that
+            is not periodic, e.g. a ramp plus a sine.
+        ``dither`` (with ``counts``):
+            ``reference`` ("truth" or "aligned_fir"), ``nominal_dither_hz`` (the centre of the
+            search, None when searched over the whole spectrum), ``dither_hz_source``
+            ("argument", "settings", "spectral_peak"), ``spectrum_resolution_hz``,
+            ``dither_peak_hz``, ``raw_dither_amplitude_pulses|arcsec`` (of counts - reference),
+            ``{zero_lag,stripped[,fir]}_residual_amplitude_pulses|arcsec`` and
+            ``..._residual_dither_db`` = 20 log10(A_err / A_raw) at the peak (negative: below the
+            raw dither). Amplitude spectra: 1 s Hann segments, averaged. A residual at the noise
+            floor reads as the floor (an upper bound).
+        ``allan`` (always):
+            ``tau_s`` (list, log-spaced, 10 per decade, plus exactly 1 s);
+            ``zero_lag_oadev_deg_per_h``, ``fir_oadev_deg_per_h`` and, with ``truth``,
+            ``zero_lag_err_oadev_deg_per_h`` (lists: overlapping Allan deviation of the rate,
+            deg/h = arcsec/s); ``..._arw_deg_per_sqrt_h`` = sigma(1 s) * sqrt(1 s in h)
+            = sigma(1 s) / 60; ``arw_tau_s``. None when the settled record is under ~2 s.
+
+    Raises
+    ------
+    InputError
+        Missing attributes, shapes that do not match (the message gives both), non-finite
+        values (the message names the array, first sample and axis), or a record shorter than
+        ``settle + 2 * delay + 64`` samples (the message says how many are needed).
+
+    Examples
+    --------
+    A perfect zero-lag output and an FIR exactly ``delay`` samples late, on a ramp:
+
+    >>> import numpy as np
+    >>> from rlgdemod._result import DemodResult
+    >>> fs, d = 4000.0, 40
+    >>> k = np.arange(8000)
+    >>> truth = 0.5 * k  # 2000 pulses/s
+    >>> out = DemodResult(zero_lag=truth.copy(), fir=0.5 * (k - d), stripped=truth + 0.25,
+    ...                   gains=np.zeros((k.size, 2)), fs=fs, delay=d)
+    >>> m = evaluate(out, truth)
+    >>> m["settle_s"], m["fir_delay_ms"]
+    (0.25, 10.0)
+    >>> ax = m["axes"][0]
+    >>> ax["vs_fir"]["strip_err_max_abs_pulses"], ax["vs_fir"]["increment_err_max_abs_pulses"]
+    (0.25, 0.0)
+    >>> round(ax["vs_truth"]["fir_lag_samples"], 6), round(ax["vs_truth"]["zero_lag_lag_samples"], 6)
+    (40.0, 0.0)
+    >>> print(format_table(m).splitlines()[0])
+    rlgdemod evaluate: method kalman, 1 axis, 8000 samples = 2 s at 4000 Hz
+    """
+    for attr in ("zero_lag", "fir", "stripped", "delay"):
+        if not hasattr(output, attr):
+            raise InputError(f"output has no attribute '{attr}' (expected a DemodResult)")
+    zl = _as_angles("zero_lag", output.zero_lag)
+    shape = zl.shape
+    fir = _as_angles("fir", output.fir, shape)
+    st = _as_angles("stripped", output.stripped, shape)
+    tr = None if truth is None else _as_angles("truth", truth, shape)
+    ct = None if counts is None else _as_angles("counts", counts, shape)
+
+    own_fs = getattr(output, "fs", None)
+    if fs is None:
+        fs = own_fs
+    elif own_fs is not None and not math.isclose(float(fs), float(own_fs), rel_tol=1e-9):
+        raise InputError(f"fs = {fs} Hz given, but the output says {own_fs} Hz")
+    if fs is None:
+        raise InputError("no sample rate: the output has no fs; pass fs (Hz)")
+    fs = float(fs)
+    if not (math.isfinite(fs) and fs > 0):
+        raise InputError(f"fs must be a positive number of Hz, got {fs}")
+    delay = output.delay
+    if isinstance(delay, (float, np.floating)) and float(delay).is_integer():
+        delay = int(delay)
+    if not isinstance(delay, (int, np.integer)) or isinstance(delay, bool) or delay < 0:
+        raise InputError(f"delay must be a non-negative whole number of samples, got {delay!r}")
+    delay = int(delay)
+    pa = float(pulse_arcsec)
+    if not (math.isfinite(pa) and pa > 0):
+        raise InputError(f"pulse_arcsec must be a positive number of arcsec, got {pulse_arcsec}")
+
+    if settle_s is None:
+        settle_s = default_settle_s(fs, delay)
+    settle_s = float(settle_s)
+    if not (math.isfinite(settle_s) and settle_s >= 0):
+        raise InputError(f"settle_s must be >= 0 s, got {settle_s}")
+    s0 = int(math.ceil(settle_s * fs - 1e-9))
+    n = shape[0]
+    need = s0 + 2 * delay + MIN_EVAL_SAMPLES
+    if n < need:
+        raise InputError(f"record too short for the metrics: {n} samples, need at least {need} "
+                         f"(settling {s0} + 2 x FIR delay {delay} + {MIN_EVAL_SAMPLES}); a shorter "
+                         f"settle_s lowers the need")
+    if max_lag_samples is None:
+        max_lag = max(DEFAULT_MAX_LAG_SAMPLES, 2 * delay)
+    else:
+        max_lag = int(max_lag_samples)
+        if max_lag < 1:
+            raise InputError(f"max_lag_samples must be >= 1, got {max_lag_samples}")
+
+    two_d = zl.ndim == 2
+    n_axes = shape[1] if two_d else 1
+    settings = getattr(output, "settings", None)
+    given = _per_axis(dither_hz, n_axes, "dither_hz")
+
+    def col(a, j):
+        return None if a is None else (a[:, j] if two_d else a)
+
+    axes = []
+    for j in range(n_axes):
+        notes: list[str] = []
+        zj, fj, sj, tj, cj = col(zl, j), col(fir, j), col(st, j), col(tr, j), col(ct, j)
+        entry: dict[str, Any] = {"axis": j}
+        entry["vs_fir"] = _vs_fir(zj, fj, sj, delay, s0, fs, pa, notes)
+        if tj is not None:
+            entry["vs_truth"] = _vs_truth(zj, fj, sj, tj, delay, s0, fs, pa, max_lag, notes)
+        else:
+            notes.append("no truth: vs_truth metrics omitted")
+        if cj is not None:
+            fd, source = given[j], "argument"
+            if fd is None:
+                fd, source = _settings_dither_hz(settings, j), "settings"
+            if fd is not None:
+                fd = float(fd)
+                if not (math.isfinite(fd) and fd > 0):
+                    raise InputError(f"dither_hz must be a positive number of Hz, got {fd}")
+            entry["dither"] = _dither(zj, fj, sj, cj, tj, delay, s0, fs, pa, fd, source, notes)
+        else:
+            notes.append("no raw counts: residual dither omitted")
+        entry["allan"] = _allan(zj, fj, tj, s0, fs, pa, notes)
+        entry["notes"] = notes
+        axes.append(entry)
+
+    return {
+        "method": str(getattr(output, "method", "unknown")),
+        "n_axes": int(n_axes),
+        "n_samples": int(n),
+        "duration_s": n / fs,
+        "fs_hz": fs,
+        "arcsec_per_pulse": pa,
+        "fir_delay_samples": delay,
+        "fir_delay_ms": 1000.0 * delay / fs,
+        "settle_samples": s0,
+        "settle_s": s0 / fs,
+        "axes": axes,
+    }
+
+
+_UNITS = (  # key suffix -> unit shown, longest first
+    ("_deg_per_sqrt_h", "deg/sqrt(h)"),
+    ("_deg_per_h", "deg/h"),
+    ("_pulses", "pulses"),
+    ("_arcsec", "arcsec"),
+    ("_samples", "samples"),
+    ("_ms", "ms"),
+    ("_hz", "Hz"),
+    ("_db", "dB"),
+    ("_s", "s"),
+)
+
+_GROUPS = (
+    ("vs_fir", "against the time-aligned FIR (fir[k + delay])"),
+    ("vs_truth", "against the truth"),
+    ("dither", "residual dither"),
+    ("allan", "Allan deviation of the rate"),
+)
+
+
+def _split_unit(key: str) -> tuple[str, str]:
+    if key == "n_samples" or key.endswith("_n_samples"):
+        return key, "count"
+    for suffix, unit in _UNITS:
+        if key.endswith(suffix):
+            return key[: -len(suffix)], unit
+    return key, ""
+
+
+def _cell(v: Any) -> str:
+    if v is None:
+        return "n/a"
+    if isinstance(v, bool):
+        return str(v)
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        return f"{float(v):.4g}"
+    return str(v)
+
+
+def format_table(metrics: dict) -> str:
+    """A plain text table of :func:`evaluate`'s metrics, one row per scalar, one column per axis.
+
+    Lists (the Allan deviation curve) are left out; they are data for a plot. Every row carries its
+    unit; "n/a" marks a metric that could not be computed (the notes at the end say why).
+
+    Parameters
+    ----------
+    metrics : dict
+        The result of :func:`evaluate`.
+
+    Returns
+    -------
+    str
+        The table, lines separated by newlines, no trailing newline.
+
+    Examples
+    --------
+    >>> m = {"method": "fir", "n_axes": 1, "n_samples": 4000, "duration_s": 1.0, "fs_hz": 4000.0,
+    ...      "arcsec_per_pulse": 0.466, "fir_delay_samples": 40, "fir_delay_ms": 10.0,
+    ...      "settle_samples": 1000, "settle_s": 0.25,
+    ...      "axes": [{"axis": 0, "vs_fir": {"strip_err_std_pulses": 0.5}, "notes": ["a note"]}]}
+    >>> print(format_table(m))
+    rlgdemod evaluate: method fir, 1 axis, 4000 samples = 1 s at 4000 Hz
+    FIR delay 40 samples = 10 ms; settling 0.25 s = 1000 samples skipped; 0.466 arcsec/pulse
+    <BLANKLINE>
+    metric         unit    axis 0
+    -------------  ------  ------
+    against the time-aligned FIR (fir[k + delay])
+    strip_err_std  pulses  0.5
+    <BLANKLINE>
+    notes:
+      axis 0: a note
+    """
+    axes = metrics.get("axes", [])
+    n_axes = len(axes)
+    head = [
+        f"rlgdemod evaluate: method {metrics.get('method', '?')}, {n_axes} axis"
+        f"{'' if n_axes == 1 else 'es'}, {_cell(metrics.get('n_samples'))} samples = "
+        f"{_cell(metrics.get('duration_s'))} s at {_cell(metrics.get('fs_hz'))} Hz",
+        f"FIR delay {_cell(metrics.get('fir_delay_samples'))} samples = "
+        f"{_cell(metrics.get('fir_delay_ms'))} ms; settling {_cell(metrics.get('settle_s'))} s = "
+        f"{_cell(metrics.get('settle_samples'))} samples skipped; "
+        f"{_cell(metrics.get('arcsec_per_pulse'))} arcsec/pulse",
+    ]
+    rows: list[tuple[str, ...] | str] = []
+    for group, title in _GROUPS:
+        keys: list[str] = []
+        for ax in axes:
+            for key, value in ax.get(group, {}).items():
+                if not isinstance(value, (list, tuple, dict)) and key not in keys:
+                    keys.append(key)
+        if not keys:
+            continue
+        rows.append(title)
+        for key in keys:
+            label, unit = _split_unit(key)
+            cells = [_cell(ax.get(group, {}).get(key)) if key in ax.get(group, {}) else "-"
+                     for ax in axes]
+            rows.append((label, unit, *cells))
+    header = ("metric", "unit", *[f"axis {ax.get('axis', i)}" for i, ax in enumerate(axes)])
+    table = [r for r in rows if isinstance(r, tuple)]
+    widths = [max(len(str(r[c])) for r in [header, *table]) for c in range(len(header))]
+
+    def line(r):
+        return "  ".join(str(c).ljust(w) for c, w in zip(r, widths)).rstrip()
+
+    out = [*head, "", line(header), line(tuple("-" * w for w in widths))]
+    out += [r if isinstance(r, str) else line(r) for r in rows]
+    notes = [(ax.get("axis", i), note) for i, ax in enumerate(axes) for note in ax.get("notes", [])]
+    if notes:
+        out += ["", "notes:"] + [f"  axis {a}: {note}" for a, note in notes]
+    return "\n".join(out)
