@@ -1,3 +1,23 @@
-"""rlgdemod: zero-latency demodulation of mechanically dithered ring laser gyroscopes."""
+"""rlgdemod: zero-latency demodulation of mechanically dithered ring laser gyroscopes.
+
+The API, at a glance:
+
+* :func:`demodulate` (counts, fs, method, **settings) -> :class:`DemodResult`: one record.
+* :class:`Demodulator`: the same, streaming: ``.process(chunk)``, ``.reset()``.
+* :mod:`rlgdemod.design`: the FIR low-pass and band-pass dither reference, with their reports.
+* :mod:`rlgdemod.reference`: plain NumPy implementations, for cross-checks.
+* :mod:`rlgdemod.simulate`: a dithered-RLG simulator with ground truth and named scenarios.
+* :mod:`rlgdemod.evaluate`: the paper's figures of merit and error against truth.
+* :mod:`rlgdemod.io`: reading counter recordings (.npy, .csv, raw int16/32/64) and writing results.
+
+Units: angles in pulses (one pulse = 0.466 arcsec on the seed paper's 90-type gyro), rates in Hz.
+"""
+
+from ._api import METHODS, Demodulator, demodulate
+from ._result import DemodResult
+from .errors import CoreError, InputError
 
 __version__ = "0.1.0"
+
+__all__ = ["METHODS", "CoreError", "DemodResult", "Demodulator", "InputError", "demodulate",
+           "__version__"]

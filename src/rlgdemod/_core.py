@@ -1,0 +1,139 @@
+"""ctypes binding of the compiled C core (csrc/), built by ``pip install``.
+
+Python validates and shapes; C computes. Each C object lives in a NumPy byte buffer that Python owns
+(the C core never allocates), so a streaming state is a plain array: copyable and picklable.
+Two builds are loaded: the double one that the package uses, and the float one that the tests check
+against the double reference.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .errors import CoreError
+
+_HERE = Path(__file__).resolve().parent
+
+_c_double_p = ctypes.POINTER(ctypes.c_double)
+_c_int64_p = ctypes.POINTER(ctypes.c_int64)
+
+
+class KalmanConfig(ctypes.Structure):
+    """Mirror of ``rlgd_kalman_config`` (csrc/rlgd_kalman.h)."""
+
+    _fields_ = [(name, ctypes.c_double) for name in ("q1", "q2", "q3", "r", "p_gain", "p3", "p4")]
+
+
+def _library_names(stem: str) -> list[str]:
+    if sys.platform == "win32":
+        return [f"{stem}.dll", f"lib{stem}.dll"]
+    if sys.platform == "darwin":
+        return [f"lib{stem}.dylib", f"lib{stem}.so"]
+    return [f"lib{stem}.so"]
+
+
+def _load(stem: str) -> ctypes.CDLL:
+    for directory in [os.environ.get("RLGDEMOD_CORE_DIR"), _HERE]:
+        if not directory:
+            continue
+        for name in _library_names(stem):
+            path = Path(directory) / name
+            if path.exists():
+                lib = ctypes.CDLL(str(path))
+                _declare(lib)
+                return lib
+    raise ImportError(
+        f"rlgdemod's compiled core ({_library_names(stem)[0]}) was not found in {_HERE}: install the "
+        f"package with `pip install .` (it builds the C core with CMake), or set RLGDEMOD_CORE_DIR")
+
+
+def _declare(lib: ctypes.CDLL) -> None:
+    v, i, i64, p = None, ctypes.c_int, ctypes.c_int64, ctypes.c_void_p
+    sigs = {
+        "rlgd_status_string": (ctypes.c_char_p, [i]),
+        "rlgd_sizeof_pipeline": (i64, []),
+        "rlgd_real_size": (i, []),
+        "rlgd_pipeline_init": (i, [p, _c_double_p, i, _c_double_p, i, ctypes.POINTER(KalmanConfig)]),
+        "rlgd_pipeline_reset": (v, [p]),
+        "rlgd_pipeline_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
+                                      _c_double_p]),
+    }
+    for name, (restype, argtypes) in sigs.items():
+        fn = getattr(lib, name)
+        fn.restype = restype
+        fn.argtypes = argtypes
+
+
+_libs: dict[str, ctypes.CDLL] = {}
+
+
+def library(precision: str = "double") -> ctypes.CDLL:
+    """The loaded core: ``"double"`` (the package's) or ``"float"`` (for cross-checks)."""
+    stem = {"double": "rlgdemod_core", "float": "rlgdemod_core_f32"}[precision]
+    if stem not in _libs:
+        _libs[stem] = _load(stem)
+    return _libs[stem]
+
+
+def _ptr(a: np.ndarray | None, ctype):
+    if a is None:
+        return None
+    return a.ctypes.data_as(ctypes.POINTER(ctype))
+
+
+def _check(lib: ctypes.CDLL, status: int, what: str) -> None:
+    if status != 0:
+        raise CoreError(f"{what}: {lib.rlgd_status_string(status).decode()} (status {status})")
+
+
+class Pipeline:
+    """One axis of the zero-latency pipeline (``rlgd_pipeline``) in a buffer owned by Python.
+
+    Parameters
+    ----------
+    fir_taps : ndarray
+        Low-pass taps (odd count).
+    sos : ndarray
+        Band-pass sections, shape (sections, 6).
+    kalman : dict
+        The Kalman settings q1, q2, q3, r, p_gain, p3, p4.
+    precision : {"double", "float"}
+        Which build of the core computes.
+    """
+
+    def __init__(self, fir_taps: np.ndarray, sos: np.ndarray, kalman: dict,
+                 precision: str = "double"):
+        self._lib = library(precision)
+        # float64 elements: NumPy aligns them for any C scalar the struct holds.
+        self._state = np.zeros((int(self._lib.rlgd_sizeof_pipeline()) + 7) // 8, dtype=np.float64)
+        taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
+        sos = np.ascontiguousarray(sos, dtype=np.float64)
+        cfg = KalmanConfig(**{k: float(kalman[k]) for k, _ in KalmanConfig._fields_})
+        status = self._lib.rlgd_pipeline_init(self._address, _ptr(taps, ctypes.c_double), len(taps),
+                                              _ptr(sos, ctypes.c_double), sos.shape[0],
+                                              ctypes.byref(cfg))
+        _check(self._lib, status, "rlgd_pipeline_init")
+
+    @property
+    def _address(self) -> int:
+        return self._state.ctypes.data
+
+    def reset(self) -> None:
+        self._lib.rlgd_pipeline_reset(self._address)
+
+    def process(self, counts: np.ndarray, zero_lag: np.ndarray, fir: np.ndarray,
+                stripped: np.ndarray, gains: np.ndarray) -> None:
+        """Run contiguous int64 ``counts`` through; write float64 outputs in place (gains (n, 2))."""
+        self._lib.rlgd_pipeline_process(self._address, _ptr(counts, ctypes.c_int64), counts.shape[0],
+                                        _ptr(zero_lag, ctypes.c_double), _ptr(fir, ctypes.c_double),
+                                        _ptr(stripped, ctypes.c_double),
+                                        _ptr(gains, ctypes.c_double))
+
+    def state_bytes(self) -> int:
+        """Size of the C state, bytes."""
+        return int(self._lib.rlgd_sizeof_pipeline())

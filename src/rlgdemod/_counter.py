@@ -1,0 +1,81 @@
+"""Counter input: validation of counts and unwrapping of a fixed-width counter, streaming."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import InputError
+
+
+class CounterUnwrapper:
+    """Undo a ``bits``-wide two's-complement counter's wrap-around, chunk by chunk.
+
+    Consecutive readings are differenced modulo ``2**bits`` into the signed range (so each step must
+    be below half the counter's range, as in every gyro readout) and summed into a 64-bit count that
+    starts at the first reading.
+
+    Examples
+    --------
+    >>> u = CounterUnwrapper(16)
+    >>> u.process(np.array([32766, 32767, -32768, -32767])).tolist()
+    [32766, 32767, 32768, 32769]
+    >>> u.process(np.array([-32766])).tolist()
+    [32770]
+    """
+
+    def __init__(self, bits: int):
+        if isinstance(bits, bool) or not float(bits).is_integer() or not 2 <= int(bits) <= 64:
+            raise InputError(f"counter_bits must be a whole number from 2 to 64, got {bits!r}")
+        self.bits = int(bits)
+        self.reset()
+
+    def reset(self) -> None:
+        self._last_raw: int | None = None
+        self._total = 0
+
+    def process(self, raw: np.ndarray) -> np.ndarray:
+        raw = np.asarray(raw, dtype=np.int64)
+        if raw.size == 0:
+            return raw.copy()
+        if self.bits == 64:
+            return raw.copy()
+        modulus = 1 << self.bits
+        half = modulus >> 1
+        prev = np.empty_like(raw)
+        prev[0] = raw[0] if self._last_raw is None else self._last_raw
+        prev[1:] = raw[:-1]
+        step = ((raw - prev + half) % modulus) - half  # signed step in (-half, half]
+        out = np.cumsum(step) + (int(raw[0]) if self._last_raw is None else self._total)
+        self._last_raw = int(raw[-1])
+        self._total = int(out[-1])
+        return out
+
+
+def as_counts(values, *, where: str = "counts", first_sample: int = 0) -> np.ndarray:
+    """Validate an array of counter samples and return it as int64, same shape.
+
+    Counts must be numeric, finite and whole pulses (an interpolating counter's fractions should be
+    scaled to integer units first). ``where`` names the source in messages; ``first_sample`` is the
+    index of values[0] in the whole record, so that messages name the sample in the record.
+    """
+    a = np.asarray(values)
+    if a.dtype.kind in "iu":
+        if a.dtype == np.uint64 and a.size and a.max() > np.iinfo(np.int64).max:
+            idx = int(np.argmax(a > np.iinfo(np.int64).max))
+            raise InputError(f"{where}: sample {first_sample + idx} exceeds the int64 range")
+        return a.astype(np.int64, copy=False)
+    if a.dtype.kind == "b" or a.dtype.kind not in "f":
+        raise InputError(f"{where}: counts must be numbers (integer or float), got dtype {a.dtype}")
+    bad = ~np.isfinite(a)
+    if bad.any():
+        flat = int(np.argmax(bad.reshape(len(a), -1).any(axis=1))) if a.ndim > 1 else int(np.argmax(bad))
+        value = a[flat] if a.ndim == 1 else a[flat][~np.isfinite(a[flat])][0]
+        raise InputError(f"{where}: sample {first_sample + flat} is {value} (counts must be finite)")
+    if a.size and (np.abs(a).max() >= 2.0 ** 63):
+        raise InputError(f"{where}: counts beyond the int64 range")
+    frac = a != np.floor(a)
+    if frac.any():
+        flat = int(np.argmax(frac.reshape(len(a), -1).any(axis=1))) if a.ndim > 1 else int(np.argmax(frac))
+        raise InputError(f"{where}: sample {first_sample + flat} is not a whole number of pulses "
+                         f"({a[flat]!r}); scale an interpolating counter to integer units first")
+    return a.astype(np.int64)
