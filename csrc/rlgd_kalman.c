@@ -29,25 +29,25 @@ rlgd_status rlgd_kalman_init(rlgd_kalman *kf, const rlgd_kalman_config *config)
     return RLGD_OK;
 }
 
+/* Index of P(i, j), i <= j, in the packed upper triangle. */
+enum { P00, P01, P02, P03, P11, P12, P13, P22, P23, P33 };
+
 void rlgd_kalman_reset(rlgd_kalman *kf)
 {
-    int i, j;
-    for (i = 0; i < 4; ++i) {
-        kf->x[i] = 0;
-        for (j = 0; j < 4; ++j) kf->P[i][j] = 0;
-    }
-    kf->P[0][0] = (rlgd_real)kf->config.p_gain;
-    kf->P[1][1] = (rlgd_real)kf->config.p_gain;
-    kf->P[2][2] = (rlgd_real)kf->config.p3;
-    kf->P[3][3] = (rlgd_real)kf->config.p4;
+    int i;
+    for (i = 0; i < 4; ++i) kf->x[i] = 0;
+    for (i = 0; i < 10; ++i) kf->P[i] = 0;
+    kf->P[P00] = (rlgd_real)kf->config.p_gain;
+    kf->P[P11] = (rlgd_real)kf->config.p_gain;
+    kf->P[P22] = (rlgd_real)kf->config.p3;
+    kf->P[P33] = (rlgd_real)kf->config.p4;
 }
 
 rlgd_real rlgd_kalman_step(rlgd_kalman *kf, rlgd_real y0, rlgd_real y1, rlgd_real dz)
 {
-    rlgd_real (*P)[4] = kf->P;
+    rlgd_real *P = kf->P;
     rlgd_real *x = kf->x;
-    rlgd_real t2, t3, ph[4], s, inv_s, e;
-    int i, j;
+    rlgd_real t2, t3, p02, p12, p22, p23, ph0, ph1, ph2, ph3, s, inv_s, e;
 
     /* Re-origin the angle states to the new count, then predict: theta_k = 2 theta_k-1 - theta_k-2. */
     t2 = x[2] - dz;
@@ -55,33 +55,46 @@ rlgd_real rlgd_kalman_step(rlgd_kalman *kf, rlgd_real y0, rlgd_real y1, rlgd_rea
     x[2] = 2 * t2 - t3;
     x[3] = t2;
 
-    /* P <- Phi P Phi^T + Q; Phi only mixes indices 2 and 3: rows first, then columns. */
-    for (j = 0; j < 4; ++j) {
-        const rlgd_real r2 = P[2][j], r3 = P[3][j];
-        P[2][j] = 2 * r2 - r3;
-        P[3][j] = r2;
-    }
-    for (i = 0; i < 4; ++i) {
-        const rlgd_real c2 = P[i][2], c3 = P[i][3];
-        P[i][2] = 2 * c2 - c3;
-        P[i][3] = c2;
-    }
-    P[0][0] += (rlgd_real)kf->qq[0];
-    P[1][1] += (rlgd_real)kf->qq[1];
-    P[2][2] += (rlgd_real)kf->qq[2];
+    /* P <- Phi P Phi^T + Q, written out: Phi only mixes the angle indices 2 and 3. */
+    p02 = P[P02];
+    p12 = P[P12];
+    p22 = P[P22];
+    p23 = P[P23];
+    P[P02] = 2 * p02 - P[P03];
+    P[P03] = p02;
+    P[P12] = 2 * p12 - P[P13];
+    P[P13] = p12;
+    P[P22] = 4 * p22 - 4 * p23 + P[P33] + (rlgd_real)kf->qq[2];
+    P[P23] = 2 * p22 - p23;
+    P[P33] = p22;
+    P[P00] += (rlgd_real)kf->qq[0];
+    P[P11] += (rlgd_real)kf->qq[1];
 
-    /* Update with H = [y0, y1, 1, 0] and the measurement Z(k) - Z(k) = 0. */
-    for (i = 0; i < 4; ++i) ph[i] = P[i][0] * y0 + P[i][1] * y1 + P[i][2];
-    s = y0 * ph[0] + y1 * ph[1] + ph[2] + (rlgd_real)kf->config.r;
+    /* Update with H = [y0, y1, 1, 0] and the measurement Z(k) - Z(k) = 0: ph = P H^T. */
+    ph0 = P[P00] * y0 + P[P01] * y1 + P[P02];
+    ph1 = P[P01] * y0 + P[P11] * y1 + P[P12];
+    ph2 = P[P02] * y0 + P[P12] * y1 + P[P22];
+    ph3 = P[P03] * y0 + P[P13] * y1 + P[P23];
+    s = y0 * ph0 + y1 * ph1 + ph2 + (rlgd_real)kf->config.r;
     inv_s = 1 / s;
-    e = -(x[0] * y0 + x[1] * y1 + x[2]);
-    for (i = 0; i < 4; ++i) x[i] += ph[i] * inv_s * e;
-    for (i = 0; i < 4; ++i) {
-        const rlgd_real ki = ph[i] * inv_s;
-        for (j = i; j < 4; ++j) {
-            P[i][j] -= ki * ph[j];
-            P[j][i] = P[i][j];
-        }
+    e = -(x[0] * y0 + x[1] * y1 + x[2]) * inv_s;
+    x[0] += ph0 * e;
+    x[1] += ph1 * e;
+    x[2] += ph2 * e;
+    x[3] += ph3 * e;
+    {
+        /* P <- P - ph ph^T / s */
+        const rlgd_real k0 = ph0 * inv_s, k1 = ph1 * inv_s, k2 = ph2 * inv_s, k3 = ph3 * inv_s;
+        P[P00] -= k0 * ph0;
+        P[P01] -= k0 * ph1;
+        P[P02] -= k0 * ph2;
+        P[P03] -= k0 * ph3;
+        P[P11] -= k1 * ph1;
+        P[P12] -= k1 * ph2;
+        P[P13] -= k1 * ph3;
+        P[P22] -= k2 * ph2;
+        P[P23] -= k2 * ph3;
+        P[P33] -= k3 * ph3;
     }
     return x[0] * y0 + x[1] * y1;
 }

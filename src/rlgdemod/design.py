@@ -26,7 +26,8 @@ True
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
 
 import numpy as np
 import scipy.signal as sig
@@ -258,6 +259,23 @@ def design_filters(fs: float = 4000.0, **settings) -> FilterDesign:
     >>> d.settings["dither_hz"], d.delay_samples
     (420.0, 40)
     """
+    try:
+        d = _design_cached(float(fs), tuple(sorted(settings.items())))
+    except TypeError:  # an unhashable setting value: design it uncached, to report what is wrong
+        return _design(fs, settings)
+    # The caller gets its own arrays and dicts: the cached design stays as it was made.
+    return replace(d, fir_taps=d.fir_taps.copy(), bandpass_sos=d.bandpass_sos.copy(),
+                   fir_report=dict(d.fir_report), bandpass_report=dict(d.bandpass_report),
+                   settings=dict(d.settings))
+
+
+@lru_cache(maxsize=64)
+def _design_cached(fs: float, items: tuple) -> FilterDesign:
+    # Designs are deterministic, so demodulating many records or axes designs each filter once.
+    return _design(fs, dict(items))
+
+
+def _design(fs, settings: dict) -> FilterDesign:
     unknown = sorted(set(settings) - set(DEFAULT_FILTER_SETTINGS))
     if unknown:
         raise InputError(f"unknown filter setting(s) {', '.join(unknown)}; valid: "

@@ -1,0 +1,71 @@
+"""Samples per second of the C pipeline, side by side with baselines, in one run.
+
+    python bench/bench_pipeline.py [--seconds 60] [--repeat 3]
+
+Rows: the C zero-latency pipeline (double and float builds, through demodulate(), including Python's
+validation), scipy.signal.lfilter on the same 81 taps (the FIR alone, compiled), and the plain NumPy
+reference of the whole method (on a short slice: it is slow). The ratio column compares each row
+with the C pipeline. Timing is the best of --repeat runs; nothing here is asserted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import time
+
+import numpy as np
+import scipy.signal as sig
+
+import rlgdemod
+from rlgdemod.design import design_filters
+from rlgdemod.reference import DEFAULT_KALMAN, zero_latency_reference
+
+
+def best_time(fn, repeat: int) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seconds", type=float, default=60.0, help="record length, s at 4 kHz")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--reference-samples", type=int, default=20000)
+    args = ap.parse_args()
+
+    fs = 4000.0
+    n = int(args.seconds * fs)
+    k = np.arange(n)
+    rng = np.random.default_rng(0)
+    counts = np.floor(500 * np.sin(2 * np.pi * 343 * k / fs) + 0.5 * k + rng.uniform(size=n))
+    counts = counts.astype(np.int64)
+    d = design_filters(fs)
+
+    rows = []
+    t = best_time(lambda: rlgdemod.demodulate(counts, fs=fs), args.repeat)
+    rows.append(("C pipeline, double (demodulate)", n / t))
+    t = best_time(lambda: rlgdemod.demodulate(counts, fs=fs, precision="float"), args.repeat)
+    rows.append(("C pipeline, float (demodulate)", n / t))
+    x = counts.astype(np.float64)
+    t = best_time(lambda: sig.lfilter(d.fir_taps, [1.0], x), args.repeat)
+    rows.append(("scipy.signal.lfilter, same 81 taps (FIR only)", n / t))
+    m = min(args.reference_samples, n)
+    t = best_time(lambda: zero_latency_reference(counts[:m], d.fir_taps, d.bandpass_sos,
+                                                 DEFAULT_KALMAN), 1)
+    rows.append((f"NumPy reference, whole method ({m} samples)", m / t))
+
+    c_rate = rows[0][1]
+    print(f"rlgdemod {rlgdemod.__version__} on {platform.machine()} ({platform.processor() or '?'}), "
+          f"numpy {np.__version__}, scipy {__import__('scipy').__version__}; {n} samples at {fs:g} Hz")
+    print(f"{'implementation':<50} {'samples/s':>14} {'C pipeline / this':>18}")
+    for name, rate in rows:
+        print(f"{name:<50} {rate:>14,.0f} {c_rate / rate:>18.2f}")
+
+
+if __name__ == "__main__":
+    main()
