@@ -475,8 +475,9 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
     -------
     dict
         JSON-serialisable (floats, ints, strings, lists, None; never NaN). Top level:
-        ``method``, ``n_axes``, ``n_samples``, ``duration_s``, ``fs_hz``, ``arcsec_per_pulse``,
-        ``fir_delay_samples``, ``fir_delay_ms``, ``settle_samples``, ``settle_s`` and ``axes``: a
+        ``method``, ``n_axes``, ``n_samples``, ``duration_s``, ``fs_hz``, ``pulse_arcsec``
+        (arcsec per pulse), ``fir_delay_samples``, ``fir_delay_ms``, ``settle_samples``,
+        ``settle_s`` and ``axes``: a
         list with one dict per axis (one entry for a 1-D output), each holding ``axis`` (index),
         ``notes`` (list of str: what was omitted and why) and the groups:
 
@@ -632,7 +633,7 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
         "n_samples": int(n),
         "duration_s": n / fs,
         "fs_hz": fs,
-        "arcsec_per_pulse": pa,
+        "pulse_arcsec": pa,
         "fir_delay_samples": delay,
         "fir_delay_ms": 1000.0 * delay / fs,
         "settle_samples": s0,
@@ -701,7 +702,7 @@ def format_table(metrics: dict) -> str:
     Examples
     --------
     >>> m = {"method": "fir", "n_axes": 1, "n_samples": 4000, "duration_s": 1.0, "fs_hz": 4000.0,
-    ...      "arcsec_per_pulse": 0.466, "fir_delay_samples": 40, "fir_delay_ms": 10.0,
+    ...      "pulse_arcsec": 0.466, "fir_delay_samples": 40, "fir_delay_ms": 10.0,
     ...      "settle_samples": 1000, "settle_s": 0.25,
     ...      "axes": [{"axis": 0, "vs_fir": {"strip_err_std_pulses": 0.5}, "notes": ["a note"]}]}
     >>> print(format_table(m))
@@ -725,7 +726,7 @@ def format_table(metrics: dict) -> str:
         f"FIR delay {_cell(metrics.get('fir_delay_samples'))} samples = "
         f"{_cell(metrics.get('fir_delay_ms'))} ms; settling {_cell(metrics.get('settle_s'))} s = "
         f"{_cell(metrics.get('settle_samples'))} samples skipped; "
-        f"{_cell(metrics.get('arcsec_per_pulse'))} arcsec/pulse",
+        f"{_cell(metrics.get('pulse_arcsec'))} arcsec/pulse",
     ]
     rows: list[tuple[str, ...] | str] = []
     for group, title in _GROUPS:

@@ -1,0 +1,364 @@
+"""``rlgdemod evaluate``: print the quality metrics of a demodulated record.
+
+The main command line (:mod:`rlgdemod.cli`) adds a sub-command with :func:`add_arguments` and calls
+:func:`run`; every user error is an :class:`~rlgdemod.errors.InputError` naming the file, array or
+column, which the main command line prints as one line (exit status 2).
+
+Files read:
+
+* OUTPUT ``.npz`` (as written by ``rlgdemod demod``): arrays ``zero_lag``, ``fir``, ``stripped``
+  (pulses, ``(n,)`` or ``(n, axes)``), optional ``gains`` and ``counts``; scalars ``fs`` (Hz) and
+  ``delay`` (samples) (also accepted: ``fs_hz``, ``delay_samples``); optional ``method`` and
+  ``settings`` (a JSON string, list of per-axis dicts).
+* OUTPUT ``.csv``: a header row with columns ``zero_lag,fir,stripped,w1,w2`` (one axis) or the same
+  names with suffixes ``_0``, ``_1``, ... (several axes), optional ``counts`` / ``counts_0``...;
+  optional ``# key=value`` comment lines before the header give ``fs`` and ``delay``. ``--fs`` and
+  ``--delay`` supply them otherwise.
+* ``--truth`` / ``--counts``: ``.npy``, ``.npz`` (array ``truth`` / ``counts``) or ``.csv``
+  (column ``truth`` / ``counts``, or ``truth_0``..., else the first column).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from rlgdemod._result import DemodResult
+from rlgdemod.errors import InputError
+from rlgdemod.evaluate import evaluate, format_table
+
+__all__ = ["add_arguments", "run"]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the ``evaluate`` arguments to ``parser``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The sub-command's parser.
+
+    Examples
+    --------
+    >>> import argparse
+    >>> p = argparse.ArgumentParser(prog="rlgdemod evaluate")
+    >>> add_arguments(p)
+    >>> a = p.parse_args(["out.npz", "--truth", "truth.npy", "--json"])
+    >>> a.output, a.truth, a.fs, a.json, a.pulse_arcsec
+    ('out.npz', 'truth.npy', None, True, 0.466)
+    """
+    parser.add_argument("output", metavar="OUTPUT",
+                        help="demodulated record: .npz or .csv written by `rlgdemod demod`")
+    parser.add_argument("--truth", metavar="FILE",
+                        help="true angle, pulses: .npy, .npz (array 'truth') or .csv (column 'truth')")
+    parser.add_argument("--counts", metavar="FILE",
+                        help="raw counter angle, pulses, for the residual dither, if OUTPUT has none: "
+                             ".npy, .npz (array 'counts') or .csv (column 'counts')")
+    parser.add_argument("--fs", type=float, metavar="HZ",
+                        help="sample rate, Hz (needed when OUTPUT does not say)")
+    parser.add_argument("--delay", type=int, metavar="SAMPLES",
+                        help="FIR group delay, samples (needed when OUTPUT does not say)")
+    parser.add_argument("--settle-s", type=float, metavar="S",
+                        help="initial span to skip, s (default max(0.25 s, 4 x delay / fs))")
+    parser.add_argument("--dither-hz", type=float, metavar="HZ",
+                        help="dither frequency, Hz (default: from the settings, else the spectral peak)")
+    parser.add_argument("--pulse-arcsec", type=float, default=0.466, metavar="ARCSEC",
+                        help="angle of one pulse, arcsec (default 0.466)")
+    parser.add_argument("--json", action="store_true",
+                        help="print the metrics as JSON instead of a table")
+
+
+# --------------------------------------------------------------------------------------------------
+# readers
+
+
+def _exists(path: Path) -> None:
+    if not path.exists():
+        raise InputError(f"{path}: no such file")
+    if path.is_dir():
+        raise InputError(f"{path}: is a directory, expected a file")
+
+
+def _open_npz(path: Path):
+    try:
+        return np.load(path, allow_pickle=False)
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
+        raise InputError(f"{path}: cannot read as .npz ({exc})") from None
+
+
+def _npz_array(path: Path, data, name: str, required: bool = True) -> np.ndarray | None:
+    if name not in data.files:
+        if not required:
+            return None
+        raise InputError(f"{path}: no array '{name}' (has: {', '.join(data.files) or 'none'})")
+    try:
+        arr = data[name]
+    except ValueError as exc:
+        raise InputError(f"{path}: array '{name}' cannot be read ({exc})") from None
+    return arr
+
+
+def _numeric(path: Path, what: str, arr: np.ndarray) -> np.ndarray:
+    if arr.dtype.kind not in "biuf":
+        raise InputError(f"{path}: {what} is not numeric (dtype {arr.dtype})")
+    arr = arr.astype(np.float64)
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        flat = bad.reshape(arr.shape[0], -1) if arr.ndim else bad.reshape(1, 1)
+        i = int(np.flatnonzero(flat.any(axis=1))[0])
+        where = f"sample {i}"
+        if arr.ndim == 2:
+            where += f", axis {int(np.flatnonzero(flat[i])[0])}"
+        raise InputError(f"{path}: {what} has a non-finite value at {where}")
+    return arr
+
+
+def _scalar(path: Path, data, names: tuple[str, ...]) -> float | None:
+    for name in names:
+        if name in data.files:
+            arr = np.asarray(data[name])
+            if arr.size != 1 or arr.dtype.kind not in "biuf":
+                raise InputError(f"{path}: '{name}' must be one number, got shape {arr.shape} "
+                                 f"dtype {arr.dtype}")
+            value = float(arr.reshape(()))
+            if not math.isfinite(value):
+                raise InputError(f"{path}: '{name}' is {value}")
+            return value
+    return None
+
+
+def _read_csv(path: Path) -> tuple[list[str], np.ndarray, dict[str, str]]:
+    """Header names, data (rows, columns) and ``# key=value`` comments of a CSV file."""
+    meta: dict[str, str] = {}
+    header_row = None
+    try:
+        with open(path, encoding="utf-8") as fh:
+            for i, line in enumerate(fh):
+                text = line.strip()
+                if not text:
+                    continue
+                if text.startswith("#"):
+                    for part in text.lstrip("#").replace(",", " ").split():
+                        if "=" in part:
+                            key, value = part.split("=", 1)
+                            meta[key.strip()] = value.strip()
+                    continue
+                header_row, header = i, [c.strip() for c in text.split(",")]
+                break
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path}: cannot read ({exc})") from None
+    if header_row is None:
+        raise InputError(f"{path}: no header row")
+    try:
+        float(header[0])
+    except ValueError:
+        pass
+    else:
+        raise InputError(f"{path}: the first row must be a header of column names, got '{','.join(header)}'")
+    try:
+        data = np.loadtxt(path, delimiter=",", skiprows=header_row + 1, comments="#", ndmin=2,
+                          dtype=np.float64)
+    except ValueError as exc:
+        raise InputError(f"{path}: bad number in the data ({exc})") from None
+    if data.shape[0] == 0:
+        raise InputError(f"{path}: no data rows after the header")
+    if data.shape[1] != len(header):
+        raise InputError(f"{path}: {data.shape[1]} data columns but {len(header)} header names")
+    return header, data, meta
+
+
+def _csv_column(path: Path, header: list[str], data: np.ndarray, name: str) -> np.ndarray:
+    if name not in header:
+        raise InputError(f"{path}: no column '{name}' (header: {','.join(header)})")
+    return _numeric(path, f"column '{name}'", data[:, header.index(name)])
+
+
+def _csv_axes(header: list[str], stem: str) -> int:
+    """Number of axes: 0 for a plain ``stem`` column, else the count of ``stem_0``, ``stem_1``, ..."""
+    if stem in header:
+        return 0
+    m = 0
+    while f"{stem}_{m}" in header:
+        m += 1
+    return m
+
+
+def _csv_signal(path: Path, header, data, stem: str, n_axes: int) -> np.ndarray:
+    if n_axes == 0:
+        return _csv_column(path, header, data, stem)
+    return np.column_stack([_csv_column(path, header, data, f"{stem}_{j}") for j in range(n_axes)])
+
+
+def _meta_number(path: Path, meta: dict, names: tuple[str, ...]) -> float | None:
+    for name in names:
+        if name in meta:
+            try:
+                return float(meta[name])
+            except ValueError:
+                raise InputError(f"{path}: comment '{name}={meta[name]}' is not a number") from None
+    return None
+
+
+def _load_output(path: Path) -> tuple[dict[str, Any], float | None, float | None]:
+    """Arrays (zero_lag, fir, stripped, gains, counts, method, settings), fs and delay of OUTPUT."""
+    _exists(path)
+    suffix = path.suffix.lower()
+    if suffix == ".npz":
+        with _open_npz(path) as data:
+            out: dict[str, Any] = {}
+            for name in ("zero_lag", "fir", "stripped"):
+                out[name] = _numeric(path, f"array '{name}'", _npz_array(path, data, name))
+            for name in ("gains", "counts"):
+                arr = _npz_array(path, data, name, required=False)
+                out[name] = None if arr is None else _numeric(path, f"array '{name}'", arr)
+            fs = _scalar(path, data, ("fs", "fs_hz"))
+            delay = _scalar(path, data, ("delay", "delay_samples"))
+            method = _npz_array(path, data, "method", required=False)
+            out["method"] = str(method) if method is not None else "unknown"
+            settings = _npz_array(path, data, "settings", required=False)
+            out["settings"] = []
+            if settings is not None and settings.dtype.kind in "US":
+                try:
+                    parsed = json.loads(str(settings))
+                except ValueError:
+                    parsed = None
+                if isinstance(parsed, dict):
+                    parsed = [parsed]
+                if isinstance(parsed, list):
+                    out["settings"] = parsed
+        return out, fs, delay
+    if suffix == ".csv":
+        header, data, meta = _read_csv(path)
+        n_axes = _csv_axes(header, "zero_lag")
+        if n_axes == 0 and "zero_lag" not in header:
+            raise InputError(f"{path}: no column 'zero_lag' or 'zero_lag_0' (header: {','.join(header)})")
+        out = {name: _csv_signal(path, header, data, name, n_axes)
+               for name in ("zero_lag", "fir", "stripped")}
+        has_w = all(_csv_axes(header, w) == n_axes and (n_axes or w in header) for w in ("w1", "w2"))
+        out["gains"] = (np.stack([_csv_signal(path, header, data, w, n_axes) for w in ("w1", "w2")],
+                                 axis=-1) if has_w else None)
+        has_counts = ("counts" in header) if n_axes == 0 else ("counts_0" in header)
+        out["counts"] = _csv_signal(path, header, data, "counts", n_axes) if has_counts else None
+        out["method"] = meta.get("method", "unknown")
+        out["settings"] = []
+        return out, _meta_number(path, meta, ("fs", "fs_hz")), _meta_number(path, meta, ("delay", "delay_samples"))
+    raise InputError(f"{path}: unsupported file type '{path.suffix}' (expected .npz or .csv)")
+
+
+def _load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
+    """``truth`` or ``counts`` from .npy, .npz or .csv."""
+    _exists(path)
+    suffix = path.suffix.lower()
+    if suffix == ".npy":
+        try:
+            arr = np.load(path, allow_pickle=False)
+        except (OSError, ValueError, EOFError) as exc:
+            raise InputError(f"{path}: cannot read as .npy ({exc})") from None
+        return _numeric(path, "the array", np.asarray(arr))
+    if suffix == ".npz":
+        with _open_npz(path) as data:
+            return _numeric(path, f"array '{name}'", _npz_array(path, data, name))
+    if suffix == ".csv":
+        header, data, _ = _read_csv(path)
+        m = _csv_axes(header, name)
+        if m == 0 and name in header:
+            return _csv_column(path, header, data, name)
+        if m > 0:
+            return _csv_signal(path, header, data, name, m)
+        if n_axes > 1 and data.shape[1] >= n_axes:
+            return _numeric(path, f"columns 1..{n_axes}", data[:, :n_axes])
+        return _numeric(path, f"column '{header[0]}'", data[:, 0])
+    raise InputError(f"{path}: unsupported file type '{path.suffix}' (expected .npy, .npz or .csv)")
+
+
+def _match(path: Path, arr: np.ndarray, out_path: Path, shape: tuple) -> np.ndarray:
+    if arr.ndim == 0 or arr.ndim > 2:
+        raise InputError(f"{path}: expected shape (samples,) or (samples, axes), got {arr.shape}")
+    if arr.shape[0] != shape[0]:
+        raise InputError(f"{path} has {arr.shape[0]} samples but {out_path} has {shape[0]}")
+    if arr.shape == shape:
+        return arr
+    if arr.size == int(np.prod(shape)) and (arr.ndim == 1 or arr.shape[1] == 1):
+        return arr.reshape(shape)
+    raise InputError(f"{path} has shape {arr.shape} but {out_path} has shape {shape}")
+
+
+# --------------------------------------------------------------------------------------------------
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``rlgdemod evaluate`` with parsed arguments; print the table (or JSON) to stdout.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        From a parser set up by :func:`add_arguments`.
+
+    Returns
+    -------
+    int
+        0 on success.
+
+    Raises
+    ------
+    InputError
+        A missing or unreadable file, a missing array or column, mismatched lengths (both are
+        named), a non-finite value (the sample is named), an unknown sample rate or delay, or a
+        record too short for the metrics (the number of samples needed is given).
+    """
+    out_path = Path(args.output)
+    arrays, fs, delay = _load_output(out_path)
+    shape = arrays["zero_lag"].shape
+    for name in ("fir", "stripped"):
+        if arrays[name].shape != shape:
+            raise InputError(f"{out_path}: '{name}' has shape {arrays[name].shape}, 'zero_lag' {shape}")
+    if args.fs is not None:
+        if fs is not None and not math.isclose(fs, args.fs, rel_tol=1e-9):
+            raise InputError(f"{out_path} says fs = {fs:g} Hz but --fs {args.fs:g} was given")
+        fs = args.fs
+    if fs is None:
+        raise InputError(f"{out_path}: no sample rate in the file; pass --fs HZ")
+    if not fs > 0:
+        raise InputError(f"sample rate must be > 0 Hz, got {fs:g}")
+    if args.delay is not None:
+        if delay is not None and delay != args.delay:
+            raise InputError(f"{out_path} says delay = {delay:g} samples but --delay {args.delay} was given")
+        delay = args.delay
+    if delay is None:
+        raise InputError(f"{out_path}: no FIR delay in the file; pass --delay SAMPLES")
+    if delay != int(delay) or delay < 0:
+        raise InputError(f"{out_path}: FIR delay must be a whole number of samples >= 0, got {delay:g}")
+
+    n_axes = 1 if len(shape) == 1 else shape[1]
+    truth = None
+    if args.truth is not None:
+        truth = _match(Path(args.truth), _load_signal(Path(args.truth), "truth", n_axes), out_path, shape)
+    counts = arrays["counts"]
+    if args.counts is not None:
+        counts = _match(Path(args.counts), _load_signal(Path(args.counts), "counts", n_axes), out_path,
+                        shape)
+    elif counts is not None:
+        counts = _match(out_path, counts, out_path, shape)
+
+    gains = arrays["gains"]
+    if gains is None:
+        gains = np.zeros((*shape, 2))
+    result = DemodResult(zero_lag=arrays["zero_lag"], fir=arrays["fir"], stripped=arrays["stripped"],
+                         gains=gains, fs=float(fs), delay=int(delay), method=arrays["method"],
+                         settings=arrays["settings"])
+    try:
+        metrics = evaluate(result, truth, counts=counts, pulse_arcsec=args.pulse_arcsec,
+                           settle_s=args.settle_s, dither_hz=args.dither_hz)
+    except InputError as exc:
+        raise InputError(f"{out_path}: {exc}") from None
+    if args.json:
+        print(json.dumps(metrics, indent=2, allow_nan=False))
+    else:
+        print(format_table(metrics))
+    return 0

@@ -1,0 +1,443 @@
+"""Tests of rlgdemod.evaluate and rlgdemod.cli_evaluate on synthetic records with known answers."""
+
+from __future__ import annotations
+
+import argparse
+import doctest
+import json
+import math
+
+import numpy as np
+import pytest
+
+from rlgdemod import cli_evaluate
+from rlgdemod import evaluate as evaluate_module
+from rlgdemod._result import DemodResult
+from rlgdemod.errors import InputError
+from rlgdemod.evaluate import MIN_EVAL_SAMPLES, evaluate, format_table, oadev
+
+FS = 4000.0
+D = 40
+PA = 0.466
+
+
+def motion(t):
+    """A ramp plus a slow sine, pulses: not periodic, so the lag is unambiguous."""
+    return 800.0 * t + 300.0 * np.sin(2 * np.pi * 1.3 * t)
+
+
+def result(zero_lag, fir=None, stripped=None, fs=FS, delay=D, settings=None):
+    zero_lag = np.asarray(zero_lag, dtype=float)
+    return DemodResult(zero_lag=zero_lag, fir=zero_lag.copy() if fir is None else fir,
+                       stripped=zero_lag.copy() if stripped is None else stripped,
+                       gains=np.zeros((*zero_lag.shape, 2)), fs=fs, delay=delay,
+                       settings=settings or [])
+
+
+def delayed(x, d):
+    """``x`` late by ``d`` samples (the first ``d`` samples hold x[0])."""
+    return np.concatenate([np.full(d, x[0]), x[:-d]]) if d else x.copy()
+
+
+@pytest.fixture(scope="module")
+def moving():
+    """3 s at 4 kHz of motion, its FIR exactly D late, a zero-lag output with white noise 0.3."""
+    t = np.arange(int(3 * FS)) / FS
+    truth = motion(t)
+    noise = np.random.default_rng(7).normal(0.0, 0.3, t.size)
+    return t, truth, noise
+
+
+def test_doctests():
+    failures, tried = doctest.testmod(evaluate_module, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert tried > 10 and failures == 0
+    failures, tried = doctest.testmod(cli_evaluate)
+    assert tried > 0 and failures == 0
+
+
+def test_rms_of_white_noise(moving):
+    t, truth, noise = moving
+    m = evaluate(result(truth + noise, fir=delayed(truth, D)), truth)
+    vt = m["axes"][0]["vs_truth"]
+    s0 = m["settle_samples"]
+    assert vt["n_samples"] == t.size - s0
+    assert vt["zero_lag_err_rms_pulses"] == pytest.approx(0.3, rel=0.03)
+    assert vt["zero_lag_err_rms_pulses"] == pytest.approx(np.sqrt(np.mean(noise[s0:] ** 2)), rel=1e-12)
+    assert vt["zero_lag_err_max_abs_pulses"] == pytest.approx(np.abs(noise[s0:]).max(), rel=1e-12)
+    assert vt["zero_lag_err_rms_arcsec"] == pytest.approx(vt["zero_lag_err_rms_pulses"] * PA, rel=1e-12)
+    # the delayed FIR's error is the motion over D samples: ~ rate * D / fs, large
+    assert vt["fir_err_rms_pulses"] > 5.0
+
+
+def test_fir_exactly_delayed_gives_lag_d_and_zero_strip_error(moving):
+    _, truth, noise = moving
+    m = evaluate(result(truth + noise, fir=delayed(truth, D), stripped=truth.copy()), truth)
+    ax = m["axes"][0]
+    assert m["fir_delay_samples"] == D and m["fir_delay_ms"] == pytest.approx(10.0)
+    # exact at the integer minimum; the parabola through its neighbours moves it by < 1e-3
+    assert ax["vs_truth"]["fir_lag_samples"] == pytest.approx(D, abs=1e-3)
+    assert ax["vs_truth"]["fir_lag_ms"] == pytest.approx(10.0, abs=1e-3)
+    assert abs(ax["vs_truth"]["zero_lag_lag_samples"]) < 0.05
+    vf = ax["vs_fir"]
+    assert vf["strip_err_std_pulses"] == pytest.approx(0.0, abs=1e-9)
+    assert vf["strip_err_max_abs_pulses"] == pytest.approx(0.0, abs=1e-9)
+    assert vf["increment_err_max_abs_pulses"] == pytest.approx(0.0, abs=1e-9)
+    assert vf["zero_lag_err_std_pulses"] == pytest.approx(0.3, rel=0.03)
+    assert vf["n_samples"] == truth.size - m["settle_samples"] - D
+
+
+def test_fractional_lag_is_refined():
+    t = np.arange(int(3 * FS)) / FS
+    lag = 2.5  # samples
+    m = evaluate(result(motion(t - lag / FS)), motion(t))
+    assert m["axes"][0]["vs_truth"]["zero_lag_lag_samples"] == pytest.approx(lag, abs=0.02)
+
+
+def test_static_record_has_no_lag_and_says_why():
+    n = int(2 * FS)
+    truth = np.full(n, 12.0)
+    zl = truth + np.random.default_rng(1).normal(0.0, 0.5, n)
+    ax = evaluate(result(zl), truth)["axes"][0]
+    assert ax["vs_truth"]["zero_lag_lag_samples"] is None
+    assert ax["vs_truth"]["zero_lag_lag_ms"] is None
+    assert any("zero_lag lag" in note and "static" in note for note in ax["notes"])
+
+
+def test_drift_of_offset_plus_linear_error(moving):
+    t, truth, _ = moving
+    c, r = 3.0, 0.8  # pulses, pulses/s
+    m = evaluate(result(truth + c + r * t), truth)
+    vt, s0, n = m["axes"][0]["vs_truth"], m["settle_samples"], t.size
+    w = int(FS)  # 1 s windows fit in the 2.75 s settled record
+    assert vt["drift_window_s"] == 1.0
+    expected = r * (n - w - s0) / FS  # mean of r*t over [n-w, n) minus over [s0, s0+w)
+    assert vt["zero_lag_drift_pulses"] == pytest.approx(expected, rel=1e-9)
+    assert vt["zero_lag_drift_arcsec"] == pytest.approx(expected * PA, rel=1e-9)
+
+
+def test_drift_window_shrinks_on_short_records():
+    t = np.arange(int(1.25 * FS)) / FS
+    truth = motion(t)
+    ax = evaluate(result(truth + 0.5 * t), truth)["axes"][0]
+    assert ax["vs_truth"]["drift_window_s"] == pytest.approx(0.5)
+    assert any("drift" in note for note in ax["notes"])
+
+
+def dither_case(f_d=343.3, a_raw=480.0, a_err=0.9, seconds=4.0):
+    t = np.arange(int(seconds * FS)) / FS
+    truth = motion(t)
+    rng = np.random.default_rng(3)
+    counts = truth + a_raw * np.sin(2 * np.pi * f_d * t + 0.3) + rng.normal(0.0, 0.3, t.size)
+    zl = truth + a_err * np.sin(2 * np.pi * f_d * t + 1.1) + rng.normal(0.0, 0.05, t.size)
+    return t, truth, counts, zl
+
+
+@pytest.mark.parametrize("how", ["argument", "settings", "spectral_peak"])
+def test_residual_dither_db(how):
+    f_d, a_raw, a_err = 343.3, 480.0, 0.9
+    _, truth, counts, zl = dither_case(f_d, a_raw, a_err)
+    settings = [{"dither_hz": 345.0}] if how == "settings" else None
+    kw = {"dither_hz": 341.0} if how == "argument" else {}
+    dm = evaluate(result(zl, settings=settings), truth, counts=counts, **kw)["axes"][0]["dither"]
+    assert dm["dither_hz_source"] == how
+    assert dm["reference"] == "truth"
+    assert dm["dither_peak_hz"] == pytest.approx(f_d, abs=0.15)
+    assert dm["zero_lag_residual_dither_db"] == pytest.approx(20 * math.log10(a_err / a_raw), abs=0.1)
+    # the absolute amplitudes too: 4x zero padding keeps the Hann scalloping below 0.1 dB
+    assert 20 * math.log10(dm["raw_dither_amplitude_pulses"] / a_raw) == pytest.approx(0.0, abs=0.1)
+    assert dm["zero_lag_residual_amplitude_arcsec"] == pytest.approx(
+        dm["zero_lag_residual_amplitude_pulses"] * PA, rel=1e-12)
+
+
+def test_residual_dither_against_aligned_fir_without_truth():
+    f_d, a_raw, a_err = 343.3, 480.0, 0.9
+    _, truth, counts, zl = dither_case(f_d, a_raw, a_err)
+    ax = evaluate(result(zl, fir=delayed(truth, D), stripped=zl.copy()), counts=counts,
+                  dither_hz=f_d)["axes"][0]
+    dm = ax["dither"]
+    assert dm["reference"] == "aligned_fir" and "fir_residual_dither_db" not in dm
+    assert dm["stripped_residual_dither_db"] == pytest.approx(20 * math.log10(a_err / a_raw), abs=0.1)
+
+
+def test_residual_dither_omitted_without_counts(moving):
+    _, truth, _ = moving
+    ax = evaluate(result(truth.copy()), truth)["axes"][0]
+    assert "dither" not in ax
+    assert any("residual dither omitted" in note for note in ax["notes"])
+
+
+def test_oadev_matches_a_plain_loop():
+    rng = np.random.default_rng(5)
+    angle = np.cumsum(rng.normal(0.0, 1.0, 301))
+    fs = 50.0
+    tau, sig = oadev(angle, fs, pulse_arcsec=PA, m=[1, 3, 7, 150])
+    theta = angle * PA
+    for ti, si, m in zip(tau, sig, [1, 3, 7, 150]):
+        terms = [(theta[k + 2 * m] - 2 * theta[k + m] + theta[k]) ** 2 for k in range(theta.size - 2 * m)]
+        assert ti == m / fs
+        assert si == pytest.approx(math.sqrt(sum(terms) / (2 * ti**2 * len(terms))), rel=1e-12)
+    with pytest.raises(InputError, match="m must be in 1..150"):
+        oadev(angle, fs, m=[151])
+
+
+def test_oadev_of_white_rate_noise_gives_arw():
+    fs, seconds, arw = 500.0, 400.0, 0.003  # Hz, s, deg/sqrt(h)
+    n = int(fs * seconds)
+    sigma_rate = 60.0 * arw * math.sqrt(fs)  # per-sample std of the rate, deg/h
+    rate = np.random.default_rng(11).normal(0.0, sigma_rate, n)
+    angle = np.cumsum(rate / fs / PA)  # deg/h (= arcsec/s) x s / (arcsec/pulse) = pulses
+    m = evaluate(result(angle, fs=fs, delay=D))
+    al = m["axes"][0]["allan"]
+    assert al["arw_tau_s"] == 1.0 and 1.0 in al["tau_s"]
+    assert al["zero_lag_arw_deg_per_sqrt_h"] == pytest.approx(arw, rel=0.10)
+    tau = np.array(al["tau_s"])
+    sig = np.array(al["zero_lag_oadev_deg_per_h"])
+    assert np.all(np.diff(tau) > 0) and len(tau) == len(sig)
+    fit = (tau >= 0.01) & (tau <= 10.0)
+    slope = np.polyfit(np.log10(tau[fit]), np.log10(sig[fit]), 1)[0]
+    assert slope == pytest.approx(-0.5, abs=0.05)
+    # no truth: no error curve
+    assert "zero_lag_err_oadev_deg_per_h" not in al
+
+
+def test_allan_of_the_error_with_truth(moving):
+    t, truth, noise = moving
+    al = evaluate(result(truth + noise), truth)["axes"][0]["allan"]
+    # the motion dominates the output's Allan deviation, not the error's
+    assert al["zero_lag_err_arw_deg_per_sqrt_h"] < 0.01 * al["zero_lag_arw_deg_per_sqrt_h"]
+
+
+def test_increment_error_hand_made():
+    # fir = an arbitrary angle; stripped[k] = fir[k + d] + e[k] with e = 0.5 * (-1)**k
+    n, d = 80, 1  # settle_s = 0: the FIR comparison runs over k = 0 .. n - d - 1
+    rng = np.random.default_rng(2)
+    fir = np.cumsum(rng.normal(0.0, 3.0, n))
+    e = 0.5 * (-1.0) ** np.arange(n)
+    stripped = np.concatenate([fir[d:], fir[-1:] + 7.0]) + e  # the last d samples have no aligned FIR
+    out = result(stripped.copy(), fir=fir, stripped=stripped, fs=10.0, delay=d)
+    vf = evaluate(out, settle_s=0.0)["axes"][0]["vs_fir"]
+    # an alternating +-a sequence of odd length L has mean +-a/L and std a * sqrt(1 - 1/L**2)
+    assert vf["n_samples"] == n - d == 79
+    assert vf["strip_err_std_pulses"] == pytest.approx(0.5 * math.sqrt(1 - 1 / 79**2), rel=1e-12)
+    assert vf["strip_err_max_abs_pulses"] == pytest.approx(0.5, rel=1e-12)
+    # e[k] - e[k-1] = +-1 for k = 1 .. 78: even length, mean 0
+    assert vf["increment_n_samples"] == n - 2 * d == 78
+    assert vf["increment_err_std_pulses"] == pytest.approx(1.0, rel=1e-12)
+    assert vf["increment_err_max_abs_pulses"] == pytest.approx(1.0, rel=1e-12)
+    assert vf["increment_err_max_abs_arcsec"] == pytest.approx(PA, rel=1e-12)
+    assert vf["increment_window_samples"] == d and vf["increment_window_ms"] == pytest.approx(100.0)
+    # a plain loop over the definition, with d = 2 and a random error: e[k] - e[k-2]
+    d = 2
+    e = rng.normal(0.0, 1.0, n)
+    stripped = np.concatenate([fir[d:], fir[-d:]]) + e
+    vf = evaluate(result(stripped.copy(), fir=fir, stripped=stripped, fs=10.0, delay=d),
+                  settle_s=0.3)["axes"][0]["vs_fir"]
+    s0 = 3
+    inc = [(stripped[k] - stripped[k - d]) - (fir[k + d] - fir[k]) for k in range(s0 + d, n - d)]
+    assert vf["increment_n_samples"] == len(inc)
+    assert vf["increment_err_std_pulses"] == pytest.approx(np.std(inc), rel=1e-12)
+    assert vf["increment_err_max_abs_pulses"] == pytest.approx(np.max(np.abs(inc)), rel=1e-12)
+
+
+def test_two_axes_give_per_axis_metrics(moving):
+    t, truth, noise = moving
+    stds = [0.1, 0.3, 0.9]
+    truth3 = np.column_stack([truth, -0.5 * truth, truth + 10.0])
+    zl3 = truth3 + np.column_stack([s / 0.3 * noise for s in stds])
+    rng = np.random.default_rng(4)
+    counts3 = truth3 + np.column_stack(
+        [400.0 * np.sin(2 * np.pi * f * t) + rng.normal(0, 0.3, t.size) for f in (330.0, 343.0, 356.0)])
+    out = result(zl3, fir=np.column_stack([delayed(c, D) for c in truth3.T]))
+    m = evaluate(out, truth3, counts=counts3, dither_hz=[330.0, 343.0, 356.0])
+    assert m["n_axes"] == 3 and [a["axis"] for a in m["axes"]] == [0, 1, 2]
+    for j, s in enumerate(stds):
+        ax = m["axes"][j]
+        assert ax["vs_truth"]["zero_lag_err_rms_pulses"] == pytest.approx(s, rel=0.03)
+        assert ax["vs_truth"]["fir_lag_samples"] == pytest.approx(D, abs=1e-3)
+        assert ax["dither"]["dither_peak_hz"] == pytest.approx([330.0, 343.0, 356.0][j], abs=0.15)
+        one = evaluate(result(zl3[:, j], fir=out.fir[:, j]), truth3[:, j], counts=counts3[:, j],
+                       dither_hz=[330.0, 343.0, 356.0][j])
+        assert one["axes"][0]["vs_truth"] == ax["vs_truth"]
+        assert one["axes"][0]["dither"] == ax["dither"]
+    table = format_table(m)
+    assert "axis 0" in table and "axis 2" in table
+    with pytest.raises(InputError, match="dither_hz has 2 values for 3 axes"):
+        evaluate(out, truth3, counts=counts3, dither_hz=[330.0, 343.0])
+
+
+def test_json_serialisable_and_units_in_keys(moving):
+    _, truth, counts, zl = dither_case()
+    m = evaluate(result(zl), truth, counts=counts)
+    text = json.dumps(m, allow_nan=False)
+    assert "strip_err_std_arcsec" in text and "zero_lag_err_rms_pulses" in text
+    units = ("_pulses", "_arcsec", "_samples", "_ms", "_s", "_hz", "_db", "_deg_per_h",
+             "_deg_per_sqrt_h")
+    unitless = {"method", "n_axes", "axes", "axis", "notes", "reference", "dither_hz_source",
+                "vs_fir", "vs_truth", "dither", "allan"}  # names, counts and groups
+
+    def walk(d):
+        for key, value in d.items():
+            assert key in unitless or key.endswith(units), key
+            if isinstance(value, dict):
+                walk(value)
+    walk(m)
+    for ax in m["axes"]:
+        walk(ax)
+    # a perfect output: residual dither undefined -> None, not -inf
+    m = evaluate(result(truth.copy()), truth, counts=counts)
+    json.dumps(m, allow_nan=False)
+    assert m["axes"][0]["dither"]["zero_lag_residual_dither_db"] is None
+
+
+def test_format_table_has_units_and_notes(moving):
+    _, truth, _ = moving
+    text = format_table(evaluate(result(np.full_like(truth, 5.0)), np.full_like(truth, 5.0)))
+    lines = text.splitlines()
+    assert lines[0].startswith("rlgdemod evaluate: method kalman, 1 axis, 12000 samples = 3 s")
+    row = next(line for line in lines if line.startswith("strip_err_std ") and "arcsec" in line)
+    assert row.split()[-1] == "0"
+    assert any(line.split()[:3] == ["zero_lag_lag", "samples", "n/a"] for line in lines)
+    assert any("deg/sqrt(h)" in line for line in lines)
+    assert "notes:" in lines and any("no raw counts" in line for line in lines)
+
+
+def test_input_errors(moving):
+    _, truth, _ = moving
+    good = result(truth.copy())
+    with pytest.raises(InputError, match="truth has 11999 samples, the output has 12000"):
+        evaluate(good, truth[:-1])
+    bad = truth.copy()
+    bad[1234] = np.nan
+    with pytest.raises(InputError, match="zero_lag has a non-finite value .* at sample 1234"):
+        evaluate(result(bad))
+    bad2 = np.column_stack([truth, truth])
+    bad2[77, 1] = np.inf
+    with pytest.raises(InputError, match="stripped has a non-finite value .* at sample 77, axis 1"):
+        evaluate(result(np.column_stack([truth, truth]), stripped=bad2,
+                        fir=np.column_stack([truth, truth])))
+    short = 1000 + 2 * D + MIN_EVAL_SAMPLES
+    with pytest.raises(InputError, match=f"{short - 1} samples, need at least {short}"):
+        evaluate(result(truth[:short - 1]))
+    evaluate(result(truth[:short]))  # just enough
+    with pytest.raises(InputError, match="fs = 2000.0 Hz given, but the output says 4000.0"):
+        evaluate(good, fs=2000.0)
+    with pytest.raises(InputError, match="no attribute 'fir'"):
+        evaluate(argparse.Namespace(zero_lag=truth, stripped=truth, delay=D, fs=FS))
+    with pytest.raises(InputError, match="settle_s must be >= 0"):
+        evaluate(good, settle_s=-1.0)
+
+
+# --------------------------------------------------------------------------------------------------
+# the command line
+
+
+def parse(argv):
+    parser = argparse.ArgumentParser(prog="rlgdemod evaluate")
+    cli_evaluate.add_arguments(parser)
+    return parser.parse_args([str(a) for a in argv])
+
+
+@pytest.fixture(scope="module")
+def record():
+    _, truth, counts, zl = dither_case(seconds=2.0)
+    fir = delayed(truth, D)
+    return truth, counts, zl, fir
+
+
+def test_cli_npz_round_trip(tmp_path, record, capsys):
+    truth, counts, zl, fir = record
+    out = tmp_path / "out.npz"
+    settings = json.dumps([{"dither_hz": 343.0}])
+    np.savez(out, zero_lag=zl, fir=fir, stripped=zl, gains=np.zeros((zl.size, 2)), fs=FS, delay=D,
+             counts=counts, method="kalman", settings=settings)
+    np.save(tmp_path / "truth.npy", truth)
+    assert cli_evaluate.run(parse([out, "--truth", tmp_path / "truth.npy", "--json"])) == 0
+    got = json.loads(capsys.readouterr().out)
+    want = evaluate(result(zl, fir=fir, settings=[{"dither_hz": 343.0}]), truth, counts=counts)
+    assert got == json.loads(json.dumps(want))
+    assert got["axes"][0]["dither"]["dither_hz_source"] == "settings"
+    # the table, truth from an .npz
+    np.savez(tmp_path / "truth.npz", truth=truth)
+    assert cli_evaluate.run(parse([out, "--truth", tmp_path / "truth.npz"])) == 0
+    text = capsys.readouterr().out
+    assert "zero_lag_err_rms" in text and "pulses" in text and "dB" in text
+
+
+def test_cli_csv_several_axes(tmp_path, record, capsys):
+    truth, counts, zl, fir = record
+    out = tmp_path / "out.csv"
+    cols = {}
+    for j, scale in enumerate((1.0, -2.0)):
+        cols.update({f"zero_lag_{j}": scale * zl, f"fir_{j}": scale * fir, f"stripped_{j}": scale * zl,
+                     f"w1_{j}": np.zeros(zl.size), f"w2_{j}": np.ones(zl.size)})
+    np.savetxt(out, np.column_stack(list(cols.values())), delimiter=",", header=",".join(cols),
+               comments="")
+    tcsv = tmp_path / "truth.csv"
+    np.savetxt(tcsv, np.column_stack([truth, -2.0 * truth]), delimiter=",", header="truth_0,truth_1",
+               comments="")
+    assert cli_evaluate.run(parse([out, "--truth", tcsv, "--fs", FS, "--delay", D, "--json"])) == 0
+    got = json.loads(capsys.readouterr().out)
+    assert got["n_axes"] == 2
+    r0 = got["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"]
+    r1 = got["axes"][1]["vs_truth"]["zero_lag_err_rms_pulses"]
+    assert r1 == pytest.approx(2.0 * r0, rel=1e-6)
+    assert got["axes"][1]["vs_truth"]["fir_lag_samples"] == pytest.approx(D, abs=1e-3)
+    # fs and delay from comment lines; one axis without suffixes; truth as the first column
+    one = tmp_path / "one.csv"
+    with open(one, "w") as fh:
+        fh.write(f"# fs={FS:g} delay={D}\nzero_lag,fir,stripped,w1,w2\n")
+        np.savetxt(fh, np.column_stack([zl, fir, zl, zl * 0, zl * 0]), delimiter=",")
+    np.savetxt(tmp_path / "t1.csv", truth, header="angle_pulses", comments="")
+    assert cli_evaluate.run(parse([one, "--truth", tmp_path / "t1.csv"])) == 0
+    text = capsys.readouterr().out  # a table, not JSON
+    assert text.startswith("rlgdemod evaluate: method unknown, 1 axis") and "against the truth" in text
+    assert "FIR delay 40 samples = 10 ms" in text
+
+
+def test_cli_error_messages(tmp_path, record):
+    truth, counts, zl, fir = record
+    run = cli_evaluate.run
+    with pytest.raises(InputError, match=r"nope\.npz: no such file"):
+        run(parse([tmp_path / "nope.npz"]))
+    no_fir = tmp_path / "nofir.npz"
+    np.savez(no_fir, zero_lag=zl, stripped=zl, fs=FS, delay=D)
+    with pytest.raises(InputError, match=r"nofir\.npz: no array 'fir' \(has: "):
+        run(parse([no_fir]))
+    out = tmp_path / "out.npz"
+    np.savez(out, zero_lag=zl, fir=fir, stripped=zl, fs=FS, delay=D)
+    np.save(tmp_path / "short.npy", truth[:-5])
+    with pytest.raises(InputError, match=rf"short\.npy has {zl.size - 5} samples but .*out\.npz has {zl.size}"):
+        run(parse([out, "--truth", tmp_path / "short.npy"]))
+    bad = truth.copy()
+    bad[321] = np.nan
+    np.save(tmp_path / "bad.npy", bad)
+    with pytest.raises(InputError, match=r"bad\.npy: the array has a non-finite value at sample 321"):
+        run(parse([out, "--truth", tmp_path / "bad.npy"]))
+    nan_out = tmp_path / "nanout.npz"
+    zl_bad = zl.copy()
+    zl_bad[9] = np.inf
+    np.savez(nan_out, zero_lag=zl_bad, fir=fir, stripped=zl, fs=FS, delay=D)
+    with pytest.raises(InputError, match=r"nanout\.npz: array 'zero_lag' has a non-finite value at sample 9"):
+        run(parse([nan_out]))
+    tiny = tmp_path / "tiny.npz"
+    np.savez(tiny, zero_lag=zl[:500], fir=fir[:500], stripped=zl[:500], fs=FS, delay=D)
+    with pytest.raises(InputError, match=r"tiny\.npz: record too short .* 500 samples, need at least 1144"):
+        run(parse([tiny]))
+    csv = tmp_path / "out.csv"
+    np.savetxt(csv, np.column_stack([zl, zl]), delimiter=",", header="zero_lag,stripped", comments="")
+    with pytest.raises(InputError, match=r"out\.csv: no column 'fir' \(header: zero_lag,stripped\)"):
+        run(parse([csv, "--fs", FS, "--delay", D]))
+    np.savetxt(csv, np.column_stack([zl, fir, zl]), delimiter=",", header="zero_lag,fir,stripped",
+               comments="")
+    with pytest.raises(InputError, match=r"out\.csv: no sample rate in the file; pass --fs"):
+        run(parse([csv]))
+    with pytest.raises(InputError, match=r"out\.csv: no FIR delay in the file; pass --delay"):
+        run(parse([csv, "--fs", FS]))
+    with pytest.raises(InputError, match=r"out\.npz says fs = 4000 Hz but --fs 2000"):
+        run(parse([out, "--fs", 2000]))
+    np.savez(tmp_path / "t.npz", angle=truth)
+    with pytest.raises(InputError, match=r"t\.npz: no array 'truth'"):
+        run(parse([out, "--truth", tmp_path / "t.npz"]))
+    (tmp_path / "out.txt").write_text("1\n")
+    with pytest.raises(InputError, match=r"unsupported file type '\.txt'"):
+        run(parse([tmp_path / "out.txt"]))
