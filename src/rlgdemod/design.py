@@ -131,10 +131,13 @@ def design_lowpass(fs: float = 4000.0, fir_taps: int = 81, fir_pass_hz: float = 
     _require(fp < fst, f"fir_pass_hz ({fp:g} Hz) must be below fir_stop_hz ({fst:g} Hz)")
     _require(fst < fs / 2, f"fir_stop_hz ({fst:g} Hz) must be below the Nyquist frequency "
              f"fs/2 = {fs / 2:g} Hz")
-    h = sig.remez(n, [0.0, fp, fst, fs / 2], [1.0, 0.0], fs=fs, maxiter=100)
-    _require(np.all(np.isfinite(h)) and h.sum() > 0.5,
-             f"the FIR low-pass could not be designed: {n} taps, pass {fp:g} Hz, stop {fst:g} Hz "
-             f"at fs {fs:g} Hz (widen the transition band or add taps)")
+    cannot = (f"the FIR low-pass cannot be designed: {n} taps, pass {fp:g} Hz, stop {fst:g} Hz at "
+              f"fs {fs:g} Hz (widen the transition band or change the taps)")
+    try:
+        h = sig.remez(n, [0.0, fp, fst, fs / 2], [1.0, 0.0], fs=fs, maxiter=100)
+    except ValueError:
+        raise InputError(cannot) from None
+    _require(np.all(np.isfinite(h)) and h.sum() > 0.5, cannot)
     h = 0.5 * (h + h[::-1])  # exactly symmetric: exactly linear phase
     return h / h.sum()
 

@@ -1,0 +1,202 @@
+"""The ``rlgdemod`` command.
+
+Sub-commands::
+
+    rlgdemod demod INPUT -o OUTPUT [--fs 4000] [--format ...] [--column ...] [settings]
+    rlgdemod demo
+    rlgdemod simulate SCENARIO -o FILE | --list
+    rlgdemod evaluate OUTPUT [--truth FILE]
+
+A user error prints one line on stderr and exits with status 2; never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+
+import numpy as np
+
+from . import __version__
+from .design import DEFAULT_FILTER_SETTINGS
+from .errors import InputError
+from .reference import DEFAULT_KALMAN
+
+#: Settings that take a value on the command line, with their help text (units included).
+_SETTING_HELP = {
+    "dither_hz": "dither frequency, Hz (centre of the reference band-pass); default 343",
+    "fir_taps": "FIR low-pass length, odd; delay (taps-1)/2 samples; default 81",
+    "fir_pass_hz": "FIR pass-band edge, Hz; default 30",
+    "fir_stop_hz": "FIR stop-band edge, Hz; default 310",
+    "bp_pass_width_hz": "band-pass pass band width (-3 dB), Hz; default 10",
+    "bp_stop_width_hz": "band-pass distance between stop edges, Hz; default 60",
+    "bp_pass_db": "band-pass loss at its pass edges, dB; default 3",
+    "bp_stop_db": "band-pass attenuation at its stop edges, dB; default 60",
+    "bp_order": "band-pass Butterworth order; default: the smallest meeting the spec",
+    "q1": "Kalman: random-walk std of w1 per sample; default 1e-4",
+    "q2": "Kalman: random-walk std of w2 per sample; default 1e-4",
+    "q3": "Kalman: random-walk std of the angle's 2nd difference per sample, pulses; default 0.05",
+    "r": "Kalman: measurement noise variance, pulses^2; default 0.1",
+    "p_gain": "Kalman: initial variance of w1, w2; default 1",
+    "p3": "Kalman: initial variance of theta_k, pulses^2; default 1e4",
+    "p4": "Kalman: initial variance of theta_k-1, pulses^2; default 1e4",
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2 (argparse prints usage too by default)
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _setting_value(text: str):
+    """'343' -> 343.0, '343,379,411' -> [343.0, 379.0, 411.0] (one value per axis)."""
+    parts = [p.strip() for p in text.split(",")]
+    vals = []
+    for p in parts:
+        try:
+            vals.append(int(p) if p.lstrip("-").isdigit() else float(p))
+        except ValueError:
+            raise InputError(f"setting value {text!r} is not a number (or a comma list of numbers)")
+    return vals[0] if len(vals) == 1 else vals
+
+
+def add_setting_arguments(parser: argparse.ArgumentParser) -> None:
+    g = parser.add_argument_group("demodulator settings (a comma list gives each axis its own)")
+    for name, help_text in _SETTING_HELP.items():
+        g.add_argument("--" + name.replace("_", "-"), dest="setting_" + name, metavar="V",
+                       help=help_text)
+
+
+def settings_from_args(args) -> dict:
+    out = {}
+    for name in _SETTING_HELP:
+        v = getattr(args, "setting_" + name, None)
+        if v is not None:
+            out[name] = _setting_value(v)
+    return out
+
+
+class _Progress:
+    """A progress bar on stderr when it is a terminal; silent in a pipe or a file."""
+
+    def __init__(self, total: int, enabled: bool):
+        self.total, self.enabled, self.t0 = max(total, 1), enabled, time.monotonic()
+
+    def update(self, done: int) -> None:
+        if not self.enabled:
+            return
+        frac = done / self.total
+        bar = "#" * int(30 * frac)
+        rate = done / max(time.monotonic() - self.t0, 1e-9)
+        sys.stderr.write(f"\r[{bar:<30}] {100 * frac:5.1f}%  {done:,}/{self.total:,} samples  "
+                         f"{rate / 1e6:.1f} M samples/s")
+        sys.stderr.flush()
+
+    def close(self) -> None:
+        if self.enabled:
+            sys.stderr.write("\n")
+
+
+def _cmd_demod(args) -> int:
+    from ._api import Demodulator
+    from .io import ResultWriter, open_counts
+
+    src = open_counts(args.input, fmt=args.format, column=args.column,
+                      counter_bits=args.counter_bits)
+    fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
+    settings = settings_from_args(args)
+    demod = Demodulator(fs=fs, method=args.method, n_axes=src.n_axes, **settings)
+    progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
+    done = 0
+    with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
+                      method=args.method, settings=demod.settings) as out:
+        for chunk in src.chunks(args.chunk_samples):
+            res = demod.process(chunk, where=str(src.path))
+            out.write(res, chunk)
+            done += len(chunk)
+            progress.update(done)
+    progress.close()
+    if done != src.n_samples:  # a file that changed under us: say so rather than write less
+        raise InputError(f"{src.path}: read {done} samples, expected {src.n_samples}")
+    if not args.quiet:
+        print(f"{args.output}: {done} samples x {src.n_axes} axis(es) demodulated "
+              f"(method {args.method}, fs {fs:g} Hz, FIR delay {demod.delay} samples)")
+    return 0
+
+
+def _cmd_demo(args) -> int:
+    from .demo import run_demo
+
+    return run_demo(seconds=args.seconds, seed=args.seed, report_dir=args.report)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from . import cli_evaluate, cli_simulate
+
+    p = _Parser(prog="rlgdemod", description="Zero-latency demodulation of dithered ring laser "
+                "gyroscopes (FIR + Kalman dither stripping).")
+    p.add_argument("--version", action="version", version=f"rlgdemod {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    d = sub.add_parser("demod", help="demodulate a recording of counter samples")
+    d.add_argument("input", metavar="INPUT", help=".npy, .npz, .csv, or a raw counter dump "
+                   "(.i16/.i32/.i64 or --format)")
+    d.add_argument("-o", "--output", required=True, metavar="OUTPUT", help=".npz or .csv")
+    d.add_argument("--fs", type=float, default=None, help="sample rate, Hz (default: from the "
+                   "file, else 4000)")
+    d.add_argument("--format", choices=["npy", "npz", "csv", "int16", "int32", "int64"],
+                   help="input format (default: from the extension)")
+    d.add_argument("--column", help="CSV column(s) by name or 0-based index, comma list for "
+                   "several axes (default: the first)")
+    d.add_argument("--counter-bits", type=int, default=None,
+                   help="the counts wrap at this width: unwrap them (raw dumps: their width)")
+    d.add_argument("--method", default="kalman", help="demodulation method (default kalman)")
+    d.add_argument("--chunk-samples", type=int, default=1 << 18, help=argparse.SUPPRESS)
+    d.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
+    add_setting_arguments(d)
+    d.set_defaults(func=_cmd_demod)
+
+    m = sub.add_parser("demo", help="the main job on a built-in simulated turntable record")
+    m.add_argument("--seconds", type=float, default=6.0, help="record length, s (default 6)")
+    m.add_argument("--seed", type=int, default=0)
+    m.add_argument("--report", metavar="DIR", default=None,
+                   help="also write the HTML report to DIR (needs the [plot] extra)")
+    m.set_defaults(func=_cmd_demo)
+
+    s = sub.add_parser("simulate", help="write a simulated dithered-RLG record with its truth")
+    cli_simulate.add_arguments(s)
+    s.set_defaults(func=cli_simulate.run)
+
+    e = sub.add_parser("evaluate", help="print the figures of merit of a demodulated record")
+    cli_evaluate.add_arguments(e)
+    e.set_defaults(func=cli_evaluate.run)
+    return p
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if not getattr(args, "command", None):
+            parser.print_help()
+            return 2
+        return int(args.func(args) or 0)
+    except InputError as e:
+        print(f"rlgdemod: error: {e}", file=sys.stderr)
+        return 2
+    except (OSError, MemoryError) as e:
+        print(f"rlgdemod: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("rlgdemod: interrupted", file=sys.stderr)
+        return 130
+    except Exception as e:  # a bug: still one line, and a way to report it
+        print(f"rlgdemod: internal error: {type(e).__name__}: {e} (please report this)",
+              file=sys.stderr)
+        return 3
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,379 @@
+"""Reading counter recordings and writing demodulated output, in bounded memory.
+
+Inputs (by extension, or ``fmt=``):
+
+* ``.npy``: a 1-D (samples) or 2-D (samples x axes) array of counts; memory-mapped.
+* ``.npz``: as written by ``rlgdemod simulate``: array ``counts`` (and ``fs``, ``counter_bits``).
+* ``.csv``: one column of counts chosen by name or 0-based index (default: the first), or several
+  (comma-separated names or indices) for several axes; an optional header line.
+* raw little-endian counter dumps, ``fmt`` ``int16``, ``int32`` or ``int64`` (extensions ``.i16``,
+  ``.i32``, ``.i64``): the counter's readings, unwrapped modulo their width.
+
+Outputs by extension: ``.npz`` (arrays ``zero_lag``, ``fir``, ``stripped``, ``gains``, ``counts``
+and ``fs``, ``delay``, ``method``, ``settings`` (JSON text)) or ``.csv`` (columns ``zero_lag``, ``fir``,
+``stripped``, ``w1``, ``w2``, with ``_0``, ``_1``... per axis for several axes, and a header).
+
+Examples
+--------
+>>> import numpy as np, tempfile, os
+>>> from rlgdemod.io import open_counts
+>>> path = os.path.join(tempfile.mkdtemp(), "rec.i16")
+>>> np.array([32766, 32767, -32768], dtype="<i2").tofile(path)
+>>> src = open_counts(path)
+>>> src.n_samples, np.concatenate(list(src.chunks(2))).tolist()
+(3, [32766, 32767, 32768])
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import tempfile
+import zipfile
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ._counter import CounterUnwrapper, as_counts
+from .errors import InputError
+
+RAW_FORMATS = {"int16": "<i2", "int32": "<i4", "int64": "<i8"}
+_RAW_EXT = {".i16": "int16", ".i32": "int32", ".i64": "int64"}
+INPUT_FORMATS = ("npy", "npz", "csv", *RAW_FORMATS)
+
+
+@dataclass
+class CountSource:
+    """A recording opened for reading in chunks (see :func:`open_counts`).
+
+    Attributes
+    ----------
+    path : Path
+    fmt : str
+        One of ``npy``, ``npz``, ``csv``, ``int16``, ``int32``, ``int64``.
+    n_samples : int
+    n_axes : int
+    counter_bits : int or None
+        Width of the wrapping counter the chunks are unwrapped from (None: already unwrapped).
+    fs : float or None
+        Sample rate stored in the file, Hz, if any.
+    columns : list of str
+        What was read (CSV column names, or array names).
+    """
+
+    path: Path
+    fmt: str
+    n_samples: int
+    n_axes: int
+    counter_bits: int | None = None
+    fs: float | None = None
+    columns: list = field(default_factory=list)
+    _array: np.ndarray | None = None
+    _csv_cols: list | None = None
+    _csv_has_header: bool = False
+
+    def chunks(self, chunk_samples: int = 1 << 18) -> Iterator[np.ndarray]:
+        """Validated int64 counts, unwrapped when the file is a wrapping counter; in order."""
+        unwrap = CounterUnwrapper(self.counter_bits) if self.counter_bits else None
+        if self.fmt == "csv":
+            it = self._csv_chunks(chunk_samples)
+        else:
+            it = self._array_chunks(chunk_samples)
+        for start, raw in it:
+            counts = as_counts(raw, where=f"{self.path}", first_sample=start)
+            yield unwrap.process(counts) if unwrap is not None else counts
+
+    def read(self) -> np.ndarray:
+        """The whole record as int64 (for records that fit in memory)."""
+        parts = list(self.chunks())
+        return np.concatenate(parts) if parts else np.empty((0,), np.int64)
+
+    def _array_chunks(self, chunk_samples: int):
+        a = self._array
+        for start in range(0, self.n_samples, chunk_samples):
+            yield start, np.asarray(a[start:start + chunk_samples])
+
+    def _csv_chunks(self, chunk_samples: int):
+        with open(self.path, newline="") as fh:
+            reader = csv.reader(fh)
+            line = 0
+            if self._csv_has_header:
+                next(reader)
+                line = 1
+            rows: list = []
+            start = 0
+            for row in reader:
+                line += 1
+                if not row or all(not c.strip() for c in row):
+                    continue
+                vals = []
+                for name, idx in zip(self.columns, self._csv_cols):
+                    if idx >= len(row):
+                        raise InputError(f"{self.path}: line {line} has no column {name!r} "
+                                         f"({len(row)} fields)")
+                    text = row[idx].strip()
+                    try:
+                        vals.append(float(text))
+                    except ValueError:
+                        raise InputError(f"{self.path}: line {line}, column {name!r}: {text!r} is "
+                                         f"not a number") from None
+                rows.append(vals)
+                if len(rows) == chunk_samples:
+                    yield start, self._shape(np.array(rows))
+                    start += len(rows)
+                    rows = []
+            if rows:
+                yield start, self._shape(np.array(rows))
+
+    def _shape(self, a: np.ndarray) -> np.ndarray:
+        # Integral text stays exact: parse as float, then as int64 when every value is whole.
+        if a.size and np.all(np.isfinite(a)) and np.all(a == np.floor(a)) and np.abs(a).max() < 2**53:
+            a = a.astype(np.int64)
+        return a[:, 0] if self.n_axes == 1 else a
+
+
+def _infer_format(path: Path, fmt: str | None) -> str:
+    if fmt:
+        if fmt not in INPUT_FORMATS:
+            raise InputError(f"unknown input format {fmt!r}; valid: {', '.join(INPUT_FORMATS)}")
+        return fmt
+    ext = path.suffix.lower()
+    if ext in (".npy", ".npz", ".csv"):
+        return ext[1:]
+    if ext in _RAW_EXT:
+        return _RAW_EXT[ext]
+    raise InputError(f"{path}: cannot tell the format from the extension {ext!r}; give --format "
+                     f"({', '.join(INPUT_FORMATS)})")
+
+
+def _csv_columns(path: Path, column) -> tuple[list, list, bool, int]:
+    with open(path, newline="") as fh:
+        reader = csv.reader(fh)
+        first = None
+        for first in reader:
+            if first and any(c.strip() for c in first):
+                break
+        if not first:
+            raise InputError(f"{path}: the record is empty")
+        n_data = sum(1 for row in reader if row and any(c.strip() for c in row))
+
+    def numeric(c: str) -> bool:
+        try:
+            float(c)
+            return True
+        except ValueError:
+            return False
+
+    has_header = not all(numeric(c.strip()) for c in first)
+    names = [c.strip() for c in first] if has_header else [str(i) for i in range(len(first))]
+    if not has_header:
+        n_data += 1
+    wanted = [None] if column is None else [c.strip() for c in str(column).split(",")]
+    idx, cols = [], []
+    for w in wanted:
+        if w is None:
+            i = 0
+        elif w in names:
+            i = names.index(w)
+        elif w.lstrip("-").isdigit():
+            i = int(w)
+            if not 0 <= i < len(names):
+                raise InputError(f"{path}: no column {i}; the file has {len(names)} columns "
+                                 f"({', '.join(names)})")
+        else:
+            raise InputError(f"{path}: no column named {w!r}; columns: {', '.join(names)}")
+        idx.append(i)
+        cols.append(names[i])
+    return cols, idx, has_header, n_data
+
+
+def open_counts(path, fmt: str | None = None, column=None,
+                counter_bits: int | None = None) -> CountSource:
+    """Open a recording of counter samples for chunked reading.
+
+    Parameters
+    ----------
+    path : str or Path
+    fmt : str, optional
+        ``npy``, ``npz``, ``csv``, ``int16``, ``int32`` or ``int64``; by default from the extension.
+    column : str or int, optional
+        CSV column(s) by name or 0-based index, comma-separated for several axes (default: the
+        first column).
+    counter_bits : int, optional
+        The counts wrap at this width and are unwrapped. Raw dumps default to their width; ``.npz``
+        files from ``rlgdemod simulate`` carry their own.
+
+    Raises
+    ------
+    InputError
+        The file is missing, empty, truncated, or not numeric; the message names it.
+    """
+    path = Path(path)
+    fmt = _infer_format(path, fmt)
+    if not path.exists():
+        raise InputError(f"{path}: no such file")
+    if path.is_dir():
+        raise InputError(f"{path}: is a directory, not a recording")
+    try:
+        if fmt in RAW_FORMATS:
+            dtype = np.dtype(RAW_FORMATS[fmt])
+            size = path.stat().st_size
+            if size % dtype.itemsize:
+                raise InputError(f"{path}: truncated {fmt} file: {size} bytes is not a whole number "
+                                 f"of {dtype.itemsize}-byte samples (last sample cut short)")
+            n = size // dtype.itemsize
+            if n == 0:
+                raise InputError(f"{path}: the record is empty")
+            arr = np.memmap(path, dtype=dtype, mode="r", shape=(n,))
+            bits = counter_bits if counter_bits is not None else 8 * dtype.itemsize
+            return CountSource(path, fmt, n, 1, bits, None, [fmt], _array=arr)
+        if fmt == "npy":
+            try:
+                arr = np.load(path, mmap_mode="r", allow_pickle=False)
+            except ValueError as e:
+                raise InputError(f"{path}: not a readable .npy array ({e})") from None
+            return _array_source(path, fmt, arr, counter_bits, None, ["counts"])
+        if fmt == "npz":
+            try:
+                z = np.load(path, allow_pickle=False)
+            except (ValueError, zipfile.BadZipFile) as e:
+                raise InputError(f"{path}: not a readable .npz archive ({e})") from None
+            if "counts" not in z.files:
+                raise InputError(f"{path}: no array 'counts' (arrays: {', '.join(z.files)})")
+            fs = float(z["fs"]) if "fs" in z.files else None
+            bits = counter_bits
+            if bits is None and "counter_bits" in z.files:
+                b = int(z["counter_bits"])
+                bits = b if b < 64 else None
+            return _array_source(path, fmt, z["counts"], bits, fs, ["counts"])
+        cols, idx, has_header, n = _csv_columns(path, column)
+        if n == 0:
+            raise InputError(f"{path}: the record is empty (a header and no samples)")
+        return CountSource(path, "csv", n, len(cols), counter_bits, None, cols, _csv_cols=idx,
+                           _csv_has_header=has_header)
+    except PermissionError:
+        raise InputError(f"{path}: permission denied") from None
+    except IsADirectoryError:
+        raise InputError(f"{path}: is a directory, not a recording") from None
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not a text CSV file (give --format for a raw dump)") from None
+
+
+def _array_source(path, fmt, arr, counter_bits, fs, columns) -> CountSource:
+    if arr.dtype.kind not in "iuf":
+        raise InputError(f"{path}: counts must be numbers, the array has dtype {arr.dtype}")
+    if arr.ndim not in (1, 2):
+        raise InputError(f"{path}: counts must be 1-D (samples) or 2-D (samples x axes), "
+                         f"got shape {arr.shape}")
+    if arr.shape[0] == 0:
+        raise InputError(f"{path}: the record is empty")
+    n_axes = 1 if arr.ndim == 1 else arr.shape[1]
+    return CountSource(path, fmt, int(arr.shape[0]), int(n_axes), counter_bits, fs, columns,
+                       _array=arr)
+
+
+def _check_writable(path: Path) -> None:
+    parent = path.resolve().parent
+    if not parent.is_dir():
+        raise InputError(f"{path}: cannot write: the folder {parent} does not exist")
+    if not os.access(parent, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        raise InputError(f"{path}: cannot write: permission denied")
+
+
+class ResultWriter:
+    """Write a demodulation result chunk by chunk to ``.npz`` or ``.csv`` (bounded memory).
+
+    Use as a context manager; :meth:`write` takes a :class:`~rlgdemod.DemodResult` chunk and the
+    counts it came from.
+    """
+
+    def __init__(self, path, n_samples: int, n_axes: int, *, fs: float, delay: int, method: str,
+                 settings=None):
+        self.path = Path(path)
+        ext = self.path.suffix.lower()
+        if ext not in (".npz", ".csv"):
+            raise InputError(f"{self.path}: output must be .npz or .csv, not {ext or 'no extension'!r}")
+        _check_writable(self.path)
+        self.kind = ext[1:]
+        self.n, self.m = int(n_samples), int(n_axes)
+        self.meta = {"fs": float(fs), "delay": int(delay), "method": method,
+                     "settings": json.dumps(settings or [], default=str)}
+        self.pos = 0
+
+    def __enter__(self):
+        if self.kind == "csv":
+            self._fh = open(self.path, "w", newline="")
+            names = ["zero_lag", "fir", "stripped", "w1", "w2"]
+            header = names if self.m == 1 else [f"{c}_{a}" for a in range(self.m) for c in names]
+            self._fh.write(",".join(header) + "\n")
+        else:
+            self._tmp = tempfile.TemporaryDirectory(dir=self.path.resolve().parent)
+            shape = (self.n,) if self.m == 1 else (self.n, self.m)
+            gshape = shape + (2,)
+
+            def mm(name, shp, dtype=np.float64):
+                return np.lib.format.open_memmap(os.path.join(self._tmp.name, name + ".npy"),
+                                                 mode="w+", dtype=dtype, shape=shp)
+
+            self._arrays = {"zero_lag": mm("zero_lag", shape), "fir": mm("fir", shape),
+                            "stripped": mm("stripped", shape), "gains": mm("gains", gshape),
+                            "counts": mm("counts", shape, np.int64)}
+        return self
+
+    def write(self, result, counts: np.ndarray) -> None:
+        k = len(result)
+        if self.kind == "csv":
+            m = self.m
+            zl = result.zero_lag.reshape(k, m)
+            fir = result.fir.reshape(k, m)
+            st = result.stripped.reshape(k, m)
+            g = result.gains.reshape(k, m, 2)
+            block = np.stack([zl, fir, st, g[..., 0], g[..., 1]], axis=2).reshape(k, 5 * m)
+            np.savetxt(self._fh, block, delimiter=",", fmt="%.17g")
+        else:
+            sl = slice(self.pos, self.pos + k)
+            for name in ("zero_lag", "fir", "stripped", "gains"):
+                self._arrays[name][sl] = getattr(result, name)
+            self._arrays["counts"][sl] = counts
+        self.pos += k
+
+    def __exit__(self, exc_type, exc, tb):
+        if self.kind == "csv":
+            self._fh.close()
+            if exc_type is not None:
+                self.path.unlink(missing_ok=True)
+            return False
+        try:
+            if exc_type is None:
+                for a in self._arrays.values():
+                    a.flush()
+                tmp_out = self.path.with_name(self.path.name + ".partial")
+                # np.savez streams each memory-mapped array into the archive.
+                with open(tmp_out, "wb") as fh:
+                    np.savez(fh, **self._arrays, **{k: np.asarray(v) for k, v in self.meta.items()})
+                os.replace(tmp_out, self.path)
+        finally:
+            self._arrays = {}
+            self._tmp.cleanup()
+        return False
+
+
+def load_result(path):
+    """Read a ``.npz`` written by :class:`ResultWriter` back into a :class:`~rlgdemod.DemodResult`."""
+    from ._result import DemodResult
+
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"{path}: no such file")
+    z = np.load(path, allow_pickle=False)
+    missing = [k for k in ("zero_lag", "fir", "stripped", "gains", "fs", "delay") if k not in z.files]
+    if missing:
+        raise InputError(f"{path}: missing array(s) {', '.join(missing)}")
+    settings = json.loads(str(z["settings"])) if "settings" in z.files else []
+    return DemodResult(zero_lag=z["zero_lag"], fir=z["fir"], stripped=z["stripped"],
+                       gains=z["gains"], fs=float(z["fs"]), delay=int(z["delay"]),
+                       method=str(z["method"]) if "method" in z.files else "kalman",
+                       settings=settings)
