@@ -62,9 +62,10 @@ def test_rms_of_white_noise(moving):
     s0 = m["settle_samples"]
     assert vt["n_samples"] == t.size - s0
     assert vt["zero_lag_err_rms_pulses"] == pytest.approx(0.3, rel=0.03)
-    assert vt["zero_lag_err_rms_pulses"] == pytest.approx(np.sqrt(np.mean(noise[s0:] ** 2)), rel=1e-12)
+    rms = np.sqrt(np.mean(noise[s0:] ** 2))
+    assert vt["zero_lag_err_rms_pulses"] == pytest.approx(rms, rel=1e-12)
     assert vt["zero_lag_err_max_abs_pulses"] == pytest.approx(np.abs(noise[s0:]).max(), rel=1e-12)
-    assert vt["zero_lag_err_rms_arcsec"] == pytest.approx(vt["zero_lag_err_rms_pulses"] * PA, rel=1e-12)
+    assert vt["zero_lag_err_rms_arcsec"] == pytest.approx(rms * PA, rel=1e-12)
     # the delayed FIR's error is the motion over D samples: ~ rate * D / fs, large
     assert vt["fir_err_rms_pulses"] > 5.0
 
@@ -91,6 +92,22 @@ def test_fractional_lag_is_refined():
     lag = 2.5  # samples
     m = evaluate(result(motion(t - lag / FS)), motion(t))
     assert m["axes"][0]["vs_truth"]["zero_lag_lag_samples"] == pytest.approx(lag, abs=0.02)
+
+
+def test_offset_is_not_read_as_lag(moving):
+    # a constant offset (arbitrary counter start, truncation bias) on a moving record
+    _, truth, noise = moving
+    out = result(truth + 1234.5 + noise, fir=delayed(truth, D) - 0.5)
+    vt = evaluate(out, truth)["axes"][0]["vs_truth"]
+    assert abs(vt["zero_lag_lag_samples"]) < 0.05
+    assert vt["fir_lag_samples"] == pytest.approx(D, abs=1e-3)
+
+
+def test_pure_ramp_has_no_lag():
+    # on a constant rate a shift is an offset: the lag cannot be measured
+    t = np.arange(int(2 * FS)) / FS
+    ax = evaluate(result(500.0 * (t - 3 / FS)), 500.0 * t)["axes"][0]
+    assert ax["vs_truth"]["zero_lag_lag_samples"] is None
 
 
 def test_static_record_has_no_lag_and_says_why():
@@ -142,7 +159,8 @@ def test_residual_dither_db(how):
     assert dm["dither_hz_source"] == how
     assert dm["reference"] == "truth"
     assert dm["dither_peak_hz"] == pytest.approx(f_d, abs=0.15)
-    assert dm["zero_lag_residual_dither_db"] == pytest.approx(20 * math.log10(a_err / a_raw), abs=0.1)
+    expected_db = 20 * math.log10(a_err / a_raw)
+    assert dm["zero_lag_residual_dither_db"] == pytest.approx(expected_db, abs=0.1)
     # the absolute amplitudes too: 4x zero padding keeps the Hann scalloping below 0.1 dB
     assert 20 * math.log10(dm["raw_dither_amplitude_pulses"] / a_raw) == pytest.approx(0.0, abs=0.1)
     assert dm["zero_lag_residual_amplitude_arcsec"] == pytest.approx(
@@ -156,7 +174,8 @@ def test_residual_dither_against_aligned_fir_without_truth():
                   dither_hz=f_d)["axes"][0]
     dm = ax["dither"]
     assert dm["reference"] == "aligned_fir" and "fir_residual_dither_db" not in dm
-    assert dm["stripped_residual_dither_db"] == pytest.approx(20 * math.log10(a_err / a_raw), abs=0.1)
+    expected_db = 20 * math.log10(a_err / a_raw)
+    assert dm["stripped_residual_dither_db"] == pytest.approx(expected_db, abs=0.1)
 
 
 def test_residual_dither_omitted_without_counts(moving):
@@ -173,7 +192,8 @@ def test_oadev_matches_a_plain_loop():
     tau, sig = oadev(angle, fs, pulse_arcsec=PA, m=[1, 3, 7, 150])
     theta = angle * PA
     for ti, si, m in zip(tau, sig, [1, 3, 7, 150]):
-        terms = [(theta[k + 2 * m] - 2 * theta[k + m] + theta[k]) ** 2 for k in range(theta.size - 2 * m)]
+        terms = [(theta[k + 2 * m] - 2 * theta[k + m] + theta[k]) ** 2
+                 for k in range(theta.size - 2 * m)]
         assert ti == m / fs
         assert si == pytest.approx(math.sqrt(sum(terms) / (2 * ti**2 * len(terms))), rel=1e-12)
     with pytest.raises(InputError, match="m must be in 1..150"):
@@ -213,7 +233,7 @@ def test_increment_error_hand_made():
     rng = np.random.default_rng(2)
     fir = np.cumsum(rng.normal(0.0, 3.0, n))
     e = 0.5 * (-1.0) ** np.arange(n)
-    stripped = np.concatenate([fir[d:], fir[-1:] + 7.0]) + e  # the last d samples have no aligned FIR
+    stripped = np.concatenate([fir[d:], fir[-1:] + 7.0]) + e  # the last d: no aligned FIR
     out = result(stripped.copy(), fir=fir, stripped=stripped, fs=10.0, delay=d)
     vf = evaluate(out, settle_s=0.0)["axes"][0]["vs_fir"]
     # an alternating +-a sequence of odd length L has mean +-a/L and std a * sqrt(1 - 1/L**2)
@@ -245,8 +265,9 @@ def test_two_axes_give_per_axis_metrics(moving):
     truth3 = np.column_stack([truth, -0.5 * truth, truth + 10.0])
     zl3 = truth3 + np.column_stack([s / 0.3 * noise for s in stds])
     rng = np.random.default_rng(4)
-    counts3 = truth3 + np.column_stack(
-        [400.0 * np.sin(2 * np.pi * f * t) + rng.normal(0, 0.3, t.size) for f in (330.0, 343.0, 356.0)])
+    dither3 = [400.0 * np.sin(2 * np.pi * f * t) + rng.normal(0, 0.3, t.size)
+               for f in (330.0, 343.0, 356.0)]
+    counts3 = truth3 + np.column_stack(dither3)
     out = result(zl3, fir=np.column_stack([delayed(c, D) for c in truth3.T]))
     m = evaluate(out, truth3, counts=counts3, dither_hz=[330.0, 343.0, 356.0])
     assert m["n_axes"] == 3 and [a["axis"] for a in m["axes"]] == [0, 1, 2]
@@ -368,13 +389,14 @@ def test_cli_csv_several_axes(tmp_path, record, capsys):
     out = tmp_path / "out.csv"
     cols = {}
     for j, scale in enumerate((1.0, -2.0)):
-        cols.update({f"zero_lag_{j}": scale * zl, f"fir_{j}": scale * fir, f"stripped_{j}": scale * zl,
-                     f"w1_{j}": np.zeros(zl.size), f"w2_{j}": np.ones(zl.size)})
+        cols.update({f"zero_lag_{j}": scale * zl, f"fir_{j}": scale * fir,
+                     f"stripped_{j}": scale * zl, f"w1_{j}": np.zeros(zl.size),
+                     f"w2_{j}": np.ones(zl.size)})
     np.savetxt(out, np.column_stack(list(cols.values())), delimiter=",", header=",".join(cols),
                comments="")
     tcsv = tmp_path / "truth.csv"
-    np.savetxt(tcsv, np.column_stack([truth, -2.0 * truth]), delimiter=",", header="truth_0,truth_1",
-               comments="")
+    np.savetxt(tcsv, np.column_stack([truth, -2.0 * truth]), delimiter=",",
+               header="truth_0,truth_1", comments="")
     assert cli_evaluate.run(parse([out, "--truth", tcsv, "--fs", FS, "--delay", D, "--json"])) == 0
     got = json.loads(capsys.readouterr().out)
     assert got["n_axes"] == 2
@@ -390,7 +412,8 @@ def test_cli_csv_several_axes(tmp_path, record, capsys):
     np.savetxt(tmp_path / "t1.csv", truth, header="angle_pulses", comments="")
     assert cli_evaluate.run(parse([one, "--truth", tmp_path / "t1.csv"])) == 0
     text = capsys.readouterr().out  # a table, not JSON
-    assert text.startswith("rlgdemod evaluate: method unknown, 1 axis") and "against the truth" in text
+    assert text.startswith("rlgdemod evaluate: method unknown, 1 axis")
+    assert "against the truth" in text
     assert "FIR delay 40 samples = 10 ms" in text
 
 
@@ -406,26 +429,32 @@ def test_cli_error_messages(tmp_path, record):
     out = tmp_path / "out.npz"
     np.savez(out, zero_lag=zl, fir=fir, stripped=zl, fs=FS, delay=D)
     np.save(tmp_path / "short.npy", truth[:-5])
-    with pytest.raises(InputError, match=rf"short\.npy has {zl.size - 5} samples but .*out\.npz has {zl.size}"):
+    msg = rf"short\.npy has {zl.size - 5} samples but .*out\.npz has {zl.size}"
+    with pytest.raises(InputError, match=msg):
         run(parse([out, "--truth", tmp_path / "short.npy"]))
     bad = truth.copy()
     bad[321] = np.nan
     np.save(tmp_path / "bad.npy", bad)
-    with pytest.raises(InputError, match=r"bad\.npy: the array has a non-finite value at sample 321"):
+    msg = r"bad\.npy: the array has a non-finite value at sample 321$"
+    with pytest.raises(InputError, match=msg):
         run(parse([out, "--truth", tmp_path / "bad.npy"]))
     nan_out = tmp_path / "nanout.npz"
     zl_bad = zl.copy()
     zl_bad[9] = np.inf
     np.savez(nan_out, zero_lag=zl_bad, fir=fir, stripped=zl, fs=FS, delay=D)
-    with pytest.raises(InputError, match=r"nanout\.npz: array 'zero_lag' has a non-finite value at sample 9"):
+    msg = r"nanout\.npz: array 'zero_lag' has a non-finite value at sample 9$"
+    with pytest.raises(InputError, match=msg):
         run(parse([nan_out]))
     tiny = tmp_path / "tiny.npz"
     np.savez(tiny, zero_lag=zl[:500], fir=fir[:500], stripped=zl[:500], fs=FS, delay=D)
-    with pytest.raises(InputError, match=r"tiny\.npz: record too short .* 500 samples, need at least 1144"):
+    msg = r"tiny\.npz: record too short .* 500 samples, need at least 1144"
+    with pytest.raises(InputError, match=msg):
         run(parse([tiny]))
     csv = tmp_path / "out.csv"
-    np.savetxt(csv, np.column_stack([zl, zl]), delimiter=",", header="zero_lag,stripped", comments="")
-    with pytest.raises(InputError, match=r"out\.csv: no column 'fir' \(header: zero_lag,stripped\)"):
+    np.savetxt(csv, np.column_stack([zl, zl]), delimiter=",", header="zero_lag,stripped",
+               comments="")
+    msg = r"out\.csv: no column 'fir' \(header: zero_lag,stripped\)"
+    with pytest.raises(InputError, match=msg):
         run(parse([csv, "--fs", FS, "--delay", D]))
     np.savetxt(csv, np.column_stack([zl, fir, zl]), delimiter=",", header="zero_lag,fir,stripped",
                comments="")

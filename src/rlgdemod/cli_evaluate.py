@@ -56,10 +56,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("output", metavar="OUTPUT",
                         help="demodulated record: .npz or .csv written by `rlgdemod demod`")
     parser.add_argument("--truth", metavar="FILE",
-                        help="true angle, pulses: .npy, .npz (array 'truth') or .csv (column 'truth')")
+                        help="true angle, pulses: .npy, .npz (array 'truth') or .csv "
+                             "(column 'truth')")
     parser.add_argument("--counts", metavar="FILE",
-                        help="raw counter angle, pulses, for the residual dither, if OUTPUT has none: "
-                             ".npy, .npz (array 'counts') or .csv (column 'counts')")
+                        help="raw counter angle, pulses, for the residual dither, if OUTPUT has "
+                             "none: .npy, .npz (array 'counts') or .csv (column 'counts')")
     parser.add_argument("--fs", type=float, metavar="HZ",
                         help="sample rate, Hz (needed when OUTPUT does not say)")
     parser.add_argument("--delay", type=int, metavar="SAMPLES",
@@ -67,7 +68,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--settle-s", type=float, metavar="S",
                         help="initial span to skip, s (default max(0.25 s, 4 x delay / fs))")
     parser.add_argument("--dither-hz", type=float, metavar="HZ",
-                        help="dither frequency, Hz (default: from the settings, else the spectral peak)")
+                        help="dither frequency, Hz (default: from the settings, else the "
+                             "spectral peak)")
     parser.add_argument("--pulse-arcsec", type=float, default=0.466, metavar="ARCSEC",
                         help="angle of one pulse, arcsec (default 0.466)")
     parser.add_argument("--json", action="store_true",
@@ -160,7 +162,8 @@ def _read_csv(path: Path) -> tuple[list[str], np.ndarray, dict[str, str]]:
     except ValueError:
         pass
     else:
-        raise InputError(f"{path}: the first row must be a header of column names, got '{','.join(header)}'")
+        raise InputError(f"{path}: the first row must be a header of column names, "
+                         f"got '{','.join(header)}'")
     try:
         data = np.loadtxt(path, delimiter=",", skiprows=header_row + 1, comments="#", ndmin=2,
                           dtype=np.float64)
@@ -180,7 +183,7 @@ def _csv_column(path: Path, header: list[str], data: np.ndarray, name: str) -> n
 
 
 def _csv_axes(header: list[str], stem: str) -> int:
-    """Number of axes: 0 for a plain ``stem`` column, else the count of ``stem_0``, ``stem_1``, ..."""
+    """0 for a plain ``stem`` column, else the number of columns ``stem_0``, ``stem_1``, ..."""
     if stem in header:
         return 0
     m = 0
@@ -237,17 +240,21 @@ def _load_output(path: Path) -> tuple[dict[str, Any], float | None, float | None
         header, data, meta = _read_csv(path)
         n_axes = _csv_axes(header, "zero_lag")
         if n_axes == 0 and "zero_lag" not in header:
-            raise InputError(f"{path}: no column 'zero_lag' or 'zero_lag_0' (header: {','.join(header)})")
+            raise InputError(f"{path}: no column 'zero_lag' or 'zero_lag_0' "
+                             f"(header: {','.join(header)})")
         out = {name: _csv_signal(path, header, data, name, n_axes)
                for name in ("zero_lag", "fir", "stripped")}
-        has_w = all(_csv_axes(header, w) == n_axes and (n_axes or w in header) for w in ("w1", "w2"))
+        names = (["w1", "w2"] if n_axes == 0
+                 else [f"w{i}_{j}" for i in (1, 2) for j in range(n_axes)])
+        has_w = all(name in header for name in names)
         out["gains"] = (np.stack([_csv_signal(path, header, data, w, n_axes) for w in ("w1", "w2")],
                                  axis=-1) if has_w else None)
         has_counts = ("counts" in header) if n_axes == 0 else ("counts_0" in header)
         out["counts"] = _csv_signal(path, header, data, "counts", n_axes) if has_counts else None
         out["method"] = meta.get("method", "unknown")
         out["settings"] = []
-        return out, _meta_number(path, meta, ("fs", "fs_hz")), _meta_number(path, meta, ("delay", "delay_samples"))
+        fs = _meta_number(path, meta, ("fs", "fs_hz"))
+        return out, fs, _meta_number(path, meta, ("delay", "delay_samples"))
     raise InputError(f"{path}: unsupported file type '{path.suffix}' (expected .npz or .csv)")
 
 
@@ -317,7 +324,8 @@ def run(args: argparse.Namespace) -> int:
     shape = arrays["zero_lag"].shape
     for name in ("fir", "stripped"):
         if arrays[name].shape != shape:
-            raise InputError(f"{out_path}: '{name}' has shape {arrays[name].shape}, 'zero_lag' {shape}")
+            raise InputError(f"{out_path}: '{name}' has shape {arrays[name].shape}, "
+                             f"'zero_lag' {shape}")
     if args.fs is not None:
         if fs is not None and not math.isclose(fs, args.fs, rel_tol=1e-9):
             raise InputError(f"{out_path} says fs = {fs:g} Hz but --fs {args.fs:g} was given")
@@ -328,30 +336,33 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"sample rate must be > 0 Hz, got {fs:g}")
     if args.delay is not None:
         if delay is not None and delay != args.delay:
-            raise InputError(f"{out_path} says delay = {delay:g} samples but --delay {args.delay} was given")
+            raise InputError(f"{out_path} says delay = {delay:g} samples but --delay {args.delay} "
+                             "was given")
         delay = args.delay
     if delay is None:
         raise InputError(f"{out_path}: no FIR delay in the file; pass --delay SAMPLES")
     if delay != int(delay) or delay < 0:
-        raise InputError(f"{out_path}: FIR delay must be a whole number of samples >= 0, got {delay:g}")
+        raise InputError(f"{out_path}: FIR delay must be a whole number of samples >= 0, "
+                         f"got {delay:g}")
 
     n_axes = 1 if len(shape) == 1 else shape[1]
     truth = None
     if args.truth is not None:
-        truth = _match(Path(args.truth), _load_signal(Path(args.truth), "truth", n_axes), out_path, shape)
+        path = Path(args.truth)
+        truth = _match(path, _load_signal(path, "truth", n_axes), out_path, shape)
     counts = arrays["counts"]
     if args.counts is not None:
-        counts = _match(Path(args.counts), _load_signal(Path(args.counts), "counts", n_axes), out_path,
-                        shape)
+        path = Path(args.counts)
+        counts = _match(path, _load_signal(path, "counts", n_axes), out_path, shape)
     elif counts is not None:
         counts = _match(out_path, counts, out_path, shape)
 
     gains = arrays["gains"]
     if gains is None:
         gains = np.zeros((*shape, 2))
-    result = DemodResult(zero_lag=arrays["zero_lag"], fir=arrays["fir"], stripped=arrays["stripped"],
-                         gains=gains, fs=float(fs), delay=int(delay), method=arrays["method"],
-                         settings=arrays["settings"])
+    result = DemodResult(zero_lag=arrays["zero_lag"], fir=arrays["fir"],
+                         stripped=arrays["stripped"], gains=gains, fs=float(fs), delay=int(delay),
+                         method=arrays["method"], settings=arrays["settings"])
     try:
         metrics = evaluate(result, truth, counts=counts, pulse_arcsec=args.pulse_arcsec,
                            settle_s=args.settle_s, dither_hz=args.dither_hz)

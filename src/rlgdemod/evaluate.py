@@ -16,13 +16,14 @@ attributes) in two ways:
 and, with or without truth, the overlapping Allan deviation of the output rate with the angle random
 walk read off at tau = 1 s.
 
-:func:`format_table` prints the result as a plain text table; :func:`oadev` is the Allan deviation on
-its own. Everything is pure NumPy; all angles are in pulses unless a name says otherwise.
+:func:`format_table` prints the result as a plain text table; :func:`oadev` is the Allan deviation
+on its own. Everything is pure NumPy; all angles are in pulses unless a name says otherwise.
 
 Units. Angles: pulses and arcsec (``pulse_arcsec`` arcsec per pulse, 0.466 for the seed's gyro).
-Rates: deg/h, which is numerically the same as arcsec/s. Angle random walk: deg/sqrt(h). Every key of
-the returned dict ends in its unit (``_pulses``, ``_arcsec``, ``_samples``, ``_ms``, ``_s``, ``_hz``,
-``_db``, ``_deg_per_h``, ``_deg_per_sqrt_h``); keys without a unit suffix are counts, names or notes.
+Rates: deg/h, which is numerically the same as arcsec/s. Angle random walk: deg/sqrt(h). Every key
+of the returned dict ends in its unit (``_pulses``, ``_arcsec``, ``_samples``, ``_ms``, ``_s``,
+``_hz``, ``_db``, ``_deg_per_h``, ``_deg_per_sqrt_h``); the few keys without one are counts
+(``n_...``), names or notes.
 """
 
 from __future__ import annotations
@@ -122,7 +123,8 @@ def _as_angles(name: str, a: Any, shape: tuple | None = None) -> np.ndarray:
     except (TypeError, ValueError) as exc:
         raise InputError(f"{name} is not numeric: {exc}") from None
     if arr.ndim not in (1, 2):
-        raise InputError(f"{name} must be 1-D (samples,) or 2-D (samples, axes), got shape {arr.shape}")
+        raise InputError(f"{name} must be 1-D (samples,) or 2-D (samples, axes), "
+                         f"got shape {arr.shape}")
     if shape is not None and arr.shape != shape:
         if arr.shape[0] != shape[0]:
             raise InputError(f"{name} has {arr.shape[0]} samples, the output has {shape[0]}")
@@ -144,7 +146,8 @@ def _per_axis(value: Any, n_axes: int, name: str) -> list:
 def _settings_dither_hz(settings: Any, axis: int) -> float | None:
     if isinstance(settings, dict):
         entry = settings
-    elif isinstance(settings, (list, tuple)) and axis < len(settings) and isinstance(settings[axis], dict):
+    elif (isinstance(settings, (list, tuple)) and axis < len(settings)
+          and isinstance(settings[axis], dict)):
         entry = settings[axis]
     else:
         return None
@@ -183,13 +186,16 @@ def _err_stats(e: np.ndarray, prefix: str, stat: str, pulse_arcsec: float) -> di
     }
 
 
-def _measure_lag(x: np.ndarray, truth: np.ndarray, start: int, max_lag: int) -> tuple[float | None, str | None]:
-    """Shift ``s`` in ``-max_lag..max_lag`` minimising ``mean((x[k] - truth[k - s])**2)``.
+def _measure_lag(x: np.ndarray, truth: np.ndarray, start: int,
+                 max_lag: int) -> tuple[float | None, str | None]:
+    """Shift ``s`` in ``-max_lag..max_lag`` minimising the variance of ``x[k] - truth[k - s]``.
 
-    Positive means ``x`` is late. The same samples of ``x`` are used for every shift. The integer
-    minimum is refined by a parabola through the mean square at the minimum and its two neighbours
-    (for a delayed copy of a smooth signal the mean square is quadratic in the shift, the RMS is
-    not). Returns ``(lag, None)`` or ``(None, reason)``.
+    Positive means ``x`` is late. The same samples of ``x`` are used for every shift. The mean of
+    the difference is removed, so that a constant offset (an arbitrary counter start, the -0.5
+    pulse bias of truncation) does not read as a time shift on a moving record. The integer
+    minimum is refined by a parabola through the variance at the minimum and its two neighbours
+    (for a delayed copy of a smooth signal the variance is quadratic in the shift, the RMS is not).
+    Returns ``(lag, None)`` or ``(None, reason)``.
     """
     n = x.size
     k0, k1 = max(start, max_lag), n - max_lag
@@ -202,14 +208,16 @@ def _measure_lag(x: np.ndarray, truth: np.ndarray, start: int, max_lag: int) -> 
     mse = np.empty(shifts.size)
     for i, s in enumerate(shifts):
         np.subtract(xw, truth[k0 - s:k1 - s], out=buf)
+        buf -= buf.mean()
         mse[i] = np.dot(buf, buf) / buf.size
     lo, hi = float(mse.min()), float(mse.max())
     if not hi - lo > lo:
-        return None, ("lag undefined: the truth moves less, within +-%d samples, than the output's "
-                      "RMS error (a static record?)" % max_lag)
+        return None, (f"lag undefined: the truth's motion within +-{max_lag} samples, apart from "
+                      "a constant rate, is smaller than the output's RMS error (a static record?)")
     i = int(np.argmin(mse))
     if i == 0 or i == shifts.size - 1:
-        return None, f"lag undefined: the best shift is at the edge of the +-{max_lag} sample search"
+        return None, (f"lag undefined: the best shift is at the edge of the +-{max_lag} sample "
+                      "search")
     y0, y1, y2 = mse[i - 1], mse[i], mse[i + 1]
     curvature = y0 - 2.0 * y1 + y2
     frac = 0.5 * (y0 - y2) / curvature if curvature > 0 else 0.0
@@ -288,7 +296,7 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
 
     Examples
     --------
-    A constant rate has zero Allan deviation; a rate that alternates +-r has sigma(1/fs) = r*sqrt(2):
+    A constant rate has zero Allan deviation; a rate alternating +-r has sigma(1/fs) = r * sqrt(2):
 
     >>> import numpy as np
     >>> tau, sig = oadev(np.arange(1000) * 3.0, 100.0, pulse_arcsec=1.0, m=[1, 10])
@@ -495,11 +503,12 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
             ``drift_window_s``, ``zero_lag_drift_pulses|arcsec`` (mean zero-lag error over the
             last window minus over the first; 1 s windows, or half the settled record if shorter);
             ``lag_search_samples``, ``zero_lag_lag_samples|ms``, ``fir_lag_samples|ms``: the shift
-            (positive = late) minimising the mean square of ``x[k] - truth[k - shift]``, refined by
-            a parabola; None, with a note, when the truth moves less within the search range than
-            the output's RMS error (static record) or the minimum is at the edge. A periodic truth
-            with a period inside the search range makes the lag ambiguous: use some motion that
-            is not periodic, e.g. a ramp plus a sine.
+            (positive = late) minimising the RMS of ``x[k] - truth[k - shift]`` after removing its
+            mean (so a constant offset is not read as a lag), refined by a parabola; None, with a
+            note, when the search's RMS curve is flatter than its minimum (a static record, or a
+            pure ramp, where offset and lag cannot be told apart) or the minimum is at the edge.
+            A truth periodic within the search range makes the lag ambiguous: use motion that is
+            not, e.g. a ramp plus a sine.
         ``dither`` (with ``counts``):
             ``reference`` ("truth" or "aligned_fir"), ``nominal_dither_hz`` (the centre of the
             search, None when searched over the whole spectrum), ``dither_hz_source``
@@ -525,23 +534,27 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
 
     Examples
     --------
-    A perfect zero-lag output and an FIR exactly ``delay`` samples late, on a ramp:
+    A perfect zero-lag output and an FIR exactly ``delay`` samples late, on a ramp plus a sine:
 
     >>> import numpy as np
     >>> from rlgdemod._result import DemodResult
     >>> fs, d = 4000.0, 40
     >>> k = np.arange(8000)
-    >>> truth = 0.5 * k  # 2000 pulses/s
-    >>> out = DemodResult(zero_lag=truth.copy(), fir=0.5 * (k - d), stripped=truth + 0.25,
+    >>> def angle(k):  # pulses
+    ...     return 0.5 * k + 200.0 * np.sin(2 * np.pi * 2.0 * k / fs)
+    >>> truth = angle(k)
+    >>> out = DemodResult(zero_lag=truth.copy(), fir=angle(k - d), stripped=truth + 0.25,
     ...                   gains=np.zeros((k.size, 2)), fs=fs, delay=d)
     >>> m = evaluate(out, truth)
     >>> m["settle_s"], m["fir_delay_ms"]
     (0.25, 10.0)
     >>> ax = m["axes"][0]
-    >>> ax["vs_fir"]["strip_err_max_abs_pulses"], ax["vs_fir"]["increment_err_max_abs_pulses"]
+    >>> vf = ax["vs_fir"]
+    >>> round(vf["strip_err_max_abs_pulses"], 9), vf["increment_err_max_abs_pulses"]
     (0.25, 0.0)
-    >>> round(ax["vs_truth"]["fir_lag_samples"], 6), round(ax["vs_truth"]["zero_lag_lag_samples"], 6)
-    (40.0, 0.0)
+    >>> vt = ax["vs_truth"]
+    >>> round(vt["fir_lag_samples"], 3), abs(vt["zero_lag_lag_samples"]) < 1e-3
+    (40.0, True)
     >>> print(format_table(m).splitlines()[0])
     rlgdemod evaluate: method kalman, 1 axis, 8000 samples = 2 s at 4000 Hz
     """
