@@ -408,8 +408,9 @@ def _resolve(scenario, seconds, fs, seed, overrides):
             f0, drift, therm = ax["dither_hz"][a], ax["dither_drift_hz"][a], ax["dither_thermal_hz"][a]
             f_hi, f_lo = f0 + max(drift, 0.0) + therm, f0 + min(drift, 0.0) - therm
             if f_hi >= fs / 2:
-                raise InputError(f"dither_hz={f0:g} Hz{label} (up to {f_hi:g} Hz with drift) must stay "
-                                 f"below the Nyquist frequency fs/2 = {fs / 2:g} Hz")
+                drifts = f" (up to {f_hi:g} Hz with drift)" if f_hi != f0 else ""
+                raise InputError(f"dither_hz={f0:g} Hz{label}{drifts} must stay below the Nyquist "
+                                 f"frequency fs/2 = {fs / 2:g} Hz")
             if f_lo <= 0:
                 raise InputError(f"dither frequency{label} drifts to {f_lo:g} Hz: it must stay above 0")
         if motion == "turntable":
@@ -599,6 +600,21 @@ class _DriveNoise:
         return out
 
 
+def _oscillator_zoh(wn, q, w_ref, h):
+    """Exact discretisation (input held over h) of theta'' + (wn/q) theta' + wn^2 theta = wn^2 u.
+
+    State (theta, theta'/w_ref). Returns the transition matrix and the input vector.
+    """
+    sigma = 0.5 * wn / q
+    wd = wn * math.sqrt(1.0 - 0.25 / (q * q))
+    e, c, s = math.exp(-sigma * h), math.cos(wd * h), math.sin(wd * h)
+    phi = e * np.array([[c + sigma / wd * s, s / wd * w_ref],
+                        [-wn * wn / wd * s / w_ref, c - sigma / wd * s]])
+    # a held input u moves the equilibrium to (u, 0): s' - (u, 0) = phi (s - (u, 0))
+    gam = np.array([1.0 - phi[0, 0], -phi[1, 0]])
+    return phi, gam
+
+
 class _Resonator:
     """Dither resonator theta'' + (w/Q) theta' + w^2 theta = w^2 u, exact for u held per sample.
 
@@ -635,19 +651,15 @@ class _Resonator:
     def _coefs(self, block):
         t_mid = (block + 0.5) * _BLOCK * self.h
         wn = 2 * math.pi * float(self.freq(t_mid))
-        m = np.zeros((3, 3))
-        m[0, 1] = self.w_ref
-        m[1, 0] = -wn * wn / self.w_ref
-        m[1, 1] = -wn / self.q
-        m[1, 2] = wn * wn / self.w_ref
-        e = linalg.expm(m * self.h)
-        phi, gam = e[:2, :2], e[:2, 2]
+        if self.block >= 0 and wn == self.c["wn"]:
+            return self.c
+        phi, gam = _oscillator_zoh(wn, self.q, self.w_ref, self.h)
         a = np.array([1.0, -np.trace(phi), np.linalg.det(phi)])
         pg = phi @ gam
         b = [np.array([0.0, gam[i], pg[i] + a[1] * gam[i]]) for i in range(2)]
         z = np.exp(1j * wn * self.h)
         gain = abs(linalg.solve(z * np.eye(2) - phi, gam.astype(complex))[0])
-        return dict(phi=phi, gam=gam, a=a, b=b, u_nom=self.amp / gain)
+        return dict(phi=phi, gam=gam, a=a, b=b, u_nom=self.amp / gain, wn=wn)
 
     def __call__(self, i0, i1, level):
         """Resonator state (theta, theta'/w_ref) for samples i0..i1-1, pulses."""

@@ -1,0 +1,194 @@
+"""The ``rlgdemod simulate`` subcommand: write a simulated gyro record and its truth to a file.
+
+The main command line builds the subparser and calls :func:`add_arguments` on it, then :func:`run`
+with the parsed arguments; an :class:`~rlgdemod.errors.InputError` from :func:`run` is the user's
+mistake, which the main command line prints as one line (exit status 2).
+
+Output by extension of ``-o FILE``:
+
+* ``.npz``: arrays ``counts``, ``truth``, ``dither``, ``fs`` (Hz), ``counter_bits`` and
+  ``params_json`` (every parameter used, a JSON string).
+* ``.npy``: the counts; the truth beside it as ``<stem>.truth.npy``.
+* ``.csv``: the counts, with a header line (``counts``, or ``counts_x,counts_y,counts_z``); the
+  truth beside it as ``<stem>.truth.csv`` (``truth`` or ``truth_x,...``, pulses).
+* ``.i16``, ``.i32``, ``.i64``: raw little-endian counter dumps of that width (the counts wrapped to
+  it, axes interleaved sample by sample); ``.bin``: the same at the smallest of 16/32/64 bits that
+  holds ``counter_bits``. The truth beside it as ``<stem>.truth.npy``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError
+from .simulate import list_scenarios, simulate, wrap_counts
+
+#: Raw dump extension -> counter width in bits (None: from counter_bits).
+RAW_WIDTHS = {".i16": 16, ".i32": 32, ".i64": 64, ".bin": None}
+EXTENSIONS = (".npz", ".npy", ".csv") + tuple(RAW_WIDTHS)
+
+# direct flags: (flag, parameter name)
+_FLAGS = (("--dither-hz", "dither_hz"), ("--dither-pulses", "dither_pulses"),
+          ("--arw-deg-rth", "arw_deg_rth"), ("--pulse-arcsec", "pulse_arcsec"),
+          ("--counter-bits", "counter_bits"))
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the ``simulate`` subcommand's arguments to ``parser``.
+
+    Examples
+    --------
+    >>> import argparse
+    >>> from rlgdemod import cli_simulate
+    >>> p = argparse.ArgumentParser(prog="rlgdemod simulate")
+    >>> cli_simulate.add_arguments(p)
+    >>> args = p.parse_args(["radar_scan", "--seconds", "1", "--set", "sector_deg=60"])
+    >>> args.scenario, args.seconds, args.set
+    ('radar_scan', 1.0, ['sector_deg=60'])
+    """
+    parser.add_argument("scenario", nargs="?", metavar="SCENARIO",
+                        help="named scenario (see --list)")
+    parser.add_argument("--list", action="store_true", help="list the scenarios and exit")
+    parser.add_argument("--seconds", type=float, default=2.0, help="record length, s (default 2)")
+    parser.add_argument("--fs", type=float, default=4000.0, help="sample rate, Hz (default 4000)")
+    parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a simulator parameter; VALUE is a JSON number or list, else "
+                             "a string (repeatable), e.g. --set noise_injection=0.43")
+    parser.add_argument("--dither-hz", metavar="HZ",
+                        help="dither frequency, Hz (one number, or one per axis: 343,379,411)")
+    parser.add_argument("--dither-pulses", metavar="PULSES", help="peak dither amplitude, pulses")
+    parser.add_argument("--arw-deg-rth", metavar="ARW", help="angle random walk, deg/sqrt(h)")
+    parser.add_argument("--pulse-arcsec", metavar="ARCSEC", help="angle of one pulse, arcsec")
+    parser.add_argument("--counter-bits", metavar="BITS", help="counter width, bits (16, 32, 64)")
+    parser.add_argument("-o", "--output", metavar="FILE",
+                        help=f"output file: {', '.join(EXTENSIONS)} (by extension)")
+
+
+def parse_value(text: str):
+    """A ``--set`` value: a JSON number or list, a comma-separated list of numbers, else the string.
+
+    Examples
+    --------
+    >>> from rlgdemod.cli_simulate import parse_value
+    >>> parse_value("0.43"), parse_value("[50, 90]"), parse_value("343,379,411"), parse_value("sine")
+    (0.43, [50, 90], [343, 379, 411], 'sine')
+    """
+    try:
+        return json.loads(text)
+    except ValueError:
+        pass
+    if "," in text:
+        try:
+            return [json.loads(part) for part in text.split(",")]
+        except ValueError:
+            pass
+    return text
+
+
+def _overrides(args) -> dict:
+    out: dict = {}
+    for item in args.set:
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise InputError(f"--set expects NAME=VALUE, got {item!r}")
+        if name in out:
+            raise InputError(f"--set {name} given twice")
+        out[name] = parse_value(value.strip())
+    for flag, name in _FLAGS:
+        value = getattr(args, name)
+        if value is None:
+            continue
+        if name in out:
+            raise InputError(f"{name} given both as {flag} and as --set {name}=...")
+        out[name] = parse_value(value)
+    return out
+
+
+def _stem(path: Path) -> Path:
+    return path.with_suffix("")
+
+
+def _columns(prefix: str, axes: int) -> str:
+    return prefix if axes == 1 else ",".join(f"{prefix}_{c}" for c in "xyz"[:axes])
+
+
+def write_record(rec, path) -> list[Path]:
+    """Write a :class:`~rlgdemod.simulate.Record` to ``path`` by its extension; return the files."""
+    path = Path(path)
+    ext = path.suffix.lower()
+    if ext not in EXTENSIONS:
+        raise InputError(f"output {str(path)!r}: unknown extension {ext or '(none)'!r}; use one of "
+                         f"{', '.join(EXTENSIONS)}")
+    if not path.parent.is_dir():
+        raise InputError(f"output {str(path)!r}: directory {str(path.parent)!r} does not exist")
+    axes = rec.n_axes
+    try:
+        if ext == ".npz":
+            np.savez(path, counts=rec.counts, truth=rec.truth, dither=rec.dither,
+                     fs=np.float64(rec.fs), counter_bits=np.int64(rec.counter_bits),
+                     params_json=np.array(json.dumps(rec.params)))
+            return [path]
+        if ext == ".npy":
+            truth_path = Path(f"{_stem(path)}.truth.npy")
+            np.save(path, rec.counts)
+            np.save(truth_path, rec.truth)
+            return [path, truth_path]
+        if ext == ".csv":
+            truth_path = Path(f"{_stem(path)}.truth.csv")
+            np.savetxt(path, rec.counts.reshape(len(rec), axes), fmt="%d", delimiter=",",
+                       header=_columns("counts", axes), comments="")
+            np.savetxt(truth_path, rec.truth.reshape(len(rec), axes), fmt="%.6f", delimiter=",",
+                       header=_columns("truth", axes), comments="")
+            return [path, truth_path]
+        width = RAW_WIDTHS[ext] or next(w for w in (16, 32, 64) if w >= rec.counter_bits)
+        raw = wrap_counts(rec.counts, width) if width < rec.counter_bits else rec.counts
+        truth_path = Path(f"{_stem(path)}.truth.npy")
+        raw.astype(f"<i{width // 8}").tofile(path)
+        np.save(truth_path, rec.truth)
+        return [path, truth_path]
+    except OSError as exc:
+        raise InputError(f"output {str(path)!r}: cannot write ({exc.strerror or exc})") from exc
+
+
+def run(args) -> int:
+    """Run ``rlgdemod simulate`` with parsed arguments; return the exit status.
+
+    Examples
+    --------
+    >>> import argparse, tempfile, pathlib
+    >>> from rlgdemod import cli_simulate
+    >>> p = argparse.ArgumentParser()
+    >>> cli_simulate.add_arguments(p)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     out = pathlib.Path(d) / "rec.npz"
+    ...     status = cli_simulate.run(p.parse_args(["static", "--seconds", "0.1", "-o", str(out)]))
+    ...     print(status, out.exists())  # doctest: +ELLIPSIS
+    wrote ...rec.npz: 400 samples x 1 axis at 4000 Hz (0.1 s), scenario static, seed 0
+    0 True
+    """
+    if args.list:
+        scenarios = list_scenarios()
+        width = max(map(len, scenarios))
+        for name, desc in scenarios.items():
+            print(f"{name:<{width}}  {desc}")
+        return 0
+    if not args.scenario:
+        raise InputError(f"simulate: give a SCENARIO ({', '.join(list_scenarios())}) or --list")
+    rec = simulate(args.scenario, seconds=args.seconds, fs=args.fs, seed=args.seed,
+                   **_overrides(args))
+    axes = rec.n_axes
+    what = (f"{len(rec)} samples x {axes} {'axis' if axes == 1 else 'axes'} at {rec.fs:g} Hz "
+            f"({rec.params['seconds']:g} s), scenario {args.scenario}, seed {args.seed}")
+    if not args.output:
+        print(f"simulated {what}; nothing written (give -o FILE)")
+        return 0
+    files = write_record(rec, args.output)
+    beside = f"; truth in {files[1]}" if len(files) > 1 else ""
+    print(f"wrote {files[0]}: {what}{beside}")
+    return 0
