@@ -3,8 +3,8 @@
 #include <math.h>
 
 const rlgd_kalman_config rlgd_kalman_default_config = {
-    1e-4,  /* q1 */
-    1e-4,  /* q2 */
+    3e-4,  /* q1 */
+    3e-4,  /* q2 */
     0.05,  /* q3, pulses */
     0.1,   /* r, pulses^2 */
     1.0,   /* p_gain */

@@ -103,3 +103,8 @@ def test_wrapped_16_bit_counter_is_unwrapped():
     d = rlgdemod.Demodulator(counter_bits=16)
     parts = np.concatenate([d.process(c).zero_lag for c in np.array_split(wrapped, 9)])
     np.testing.assert_array_equal(parts, b.zero_lag)
+
+
+def test_python_and_c_share_the_kalman_defaults():
+    assert _core.default_kalman_config("double") == DEFAULT_KALMAN
+    assert _core.default_kalman_config("float") == DEFAULT_KALMAN

@@ -80,6 +80,12 @@ def library(precision: str = "double") -> ctypes.CDLL:
     return _libs[stem]
 
 
+def default_kalman_config(precision: str = "double") -> dict:
+    """The C core's ``rlgd_kalman_default_config``, as a dict."""
+    cfg = KalmanConfig.in_dll(library(precision), "rlgd_kalman_default_config")
+    return {name: getattr(cfg, name) for name, _ in KalmanConfig._fields_}
+
+
 def _ptr(a: np.ndarray | None, ctype):
     if a is None:
         return None

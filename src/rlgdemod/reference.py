@@ -24,7 +24,7 @@ import numpy as np
 import scipy.signal as sig
 
 #: The Kalman settings' defaults (the same values as ``rlgd_kalman_default_config`` in the C core).
-DEFAULT_KALMAN = {"q1": 1e-4, "q2": 1e-4, "q3": 0.05, "r": 0.1, "p_gain": 1.0, "p3": 1e4, "p4": 1e4}
+DEFAULT_KALMAN = {"q1": 3e-4, "q2": 3e-4, "q3": 0.05, "r": 0.1, "p_gain": 1.0, "p3": 1e4, "p4": 1e4}
 
 
 def fir_reference(counts: np.ndarray, taps: np.ndarray) -> np.ndarray:
