@@ -396,7 +396,7 @@ def test_cli_csv_several_axes(tmp_path, record, capsys):
                comments="")
     tcsv = tmp_path / "truth.csv"
     np.savetxt(tcsv, np.column_stack([truth, -2.0 * truth]), delimiter=",",
-               header="truth_0,truth_1", comments="")
+               header="truth_x,truth_y", comments="")  # as `rlgdemod simulate` names them
     assert cli_evaluate.run(parse([out, "--truth", tcsv, "--fs", FS, "--delay", D, "--json"])) == 0
     got = json.loads(capsys.readouterr().out)
     assert got["n_axes"] == 2
@@ -415,6 +415,24 @@ def test_cli_csv_several_axes(tmp_path, record, capsys):
     assert text.startswith("rlgdemod evaluate: method unknown, 1 axis")
     assert "against the truth" in text
     assert "FIR delay 40 samples = 10 ms" in text
+
+
+def test_cli_counts_from_a_wrapping_counter(tmp_path, record, capsys):
+    # `rlgdemod simulate` writes the counter as it shows: wrapped to counter_bits
+    truth, counts, zl, fir = record
+    out = tmp_path / "out.npz"
+    np.savez(out, zero_lag=zl, fir=fir, stripped=zl, fs=FS, delay=D)
+    whole = np.round(counts).astype(np.int64) + 32000  # crosses +2**15 on the way
+    wrapped = (whole + 2**15) % 2**16 - 2**15
+    assert np.any(wrapped != whole)
+    runs = []
+    for name, c in (("sim.npz", wrapped), ("plain.npz", whole)):
+        np.savez(tmp_path / name, counts=c, truth=truth, counter_bits=np.int64(16), fs=FS)
+        args = ["--truth", tmp_path / name, "--counts", tmp_path / name, "--json"]
+        assert cli_evaluate.run(parse([out, *args])) == 0
+        runs.append(json.loads(capsys.readouterr().out)["axes"][0]["dither"])
+    assert runs[0] == runs[1]
+    assert runs[0]["raw_dither_amplitude_pulses"] == pytest.approx(480.0, rel=0.02)
 
 
 def test_cli_error_messages(tmp_path, record):

@@ -15,7 +15,9 @@ Files read:
   optional ``# key=value`` comment lines before the header give ``fs`` and ``delay``. ``--fs`` and
   ``--delay`` supply them otherwise.
 * ``--truth`` / ``--counts``: ``.npy``, ``.npz`` (array ``truth`` / ``counts``) or ``.csv``
-  (column ``truth`` / ``counts``, or ``truth_0``..., else the first column).
+  (column ``truth`` / ``counts``, or one per axis ``truth_0``... or ``truth_x``..., else the first
+  columns), e.g. the files ``rlgdemod simulate`` writes. Counts in an ``.npz`` with
+  ``counter_bits`` < 64 (a wrapping counter) are unwrapped first.
 """
 
 from __future__ import annotations
@@ -258,6 +260,29 @@ def _load_output(path: Path) -> tuple[dict[str, Any], float | None, float | None
     raise InputError(f"{path}: unsupported file type '{path.suffix}' (expected .npz or .csv)")
 
 
+def _unwrap(counts: np.ndarray, bits: int) -> np.ndarray:
+    """Undo a signed ``bits``-bit counter's wrap-around: each step taken modulo 2**bits."""
+    z = counts.astype(np.int64)
+    half, full = np.int64(1) << (bits - 1), np.int64(1) << bits
+    steps = (np.diff(z, axis=0) + half) % full - half
+    return np.concatenate([z[:1], z[:1] + np.cumsum(steps, axis=0)])
+
+
+def _signal_columns(header: list[str], stem: str) -> list[str] | None:
+    """``[stem]``, or the per-axis columns ``stem_0, stem_1...`` or ``stem_x, stem_y...``."""
+    if stem in header:
+        return [stem]
+    for suffixes in ([str(j) for j in range(len(header))], ["x", "y", "z"]):
+        cols = []
+        for suffix in suffixes:
+            if f"{stem}_{suffix}" not in header:
+                break
+            cols.append(f"{stem}_{suffix}")
+        if cols:
+            return cols
+    return None
+
+
 def _load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
     """``truth`` or ``counts`` from .npy, .npz or .csv."""
     _exists(path)
@@ -270,14 +295,18 @@ def _load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
         return _numeric(path, "the array", np.asarray(arr))
     if suffix == ".npz":
         with _open_npz(path) as data:
-            return _numeric(path, f"array '{name}'", _npz_array(path, data, name))
+            arr = _npz_array(path, data, name)
+            bits = _scalar(path, data, ("counter_bits",)) if name == "counts" else None
+            arr = _numeric(path, f"array '{name}'", arr)
+            if bits is not None and 0 < bits < 64 and arr.shape[0] > 1:
+                arr = _unwrap(arr, int(bits)).astype(np.float64)
+            return arr
     if suffix == ".csv":
         header, data, _ = _read_csv(path)
-        m = _csv_axes(header, name)
-        if m == 0 and name in header:
-            return _csv_column(path, header, data, name)
-        if m > 0:
-            return _csv_signal(path, header, data, name, m)
+        cols = _signal_columns(header, name)
+        if cols is not None:
+            arrs = [_csv_column(path, header, data, c) for c in cols]
+            return arrs[0] if cols == [name] else np.column_stack(arrs)
         if n_axes > 1 and data.shape[1] >= n_axes:
             return _numeric(path, f"columns 1..{n_axes}", data[:, :n_axes])
         return _numeric(path, f"column '{header[0]}'", data[:, 0])
