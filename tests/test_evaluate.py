@@ -110,6 +110,17 @@ def test_pure_ramp_has_no_lag():
     assert ax["vs_truth"]["zero_lag_lag_samples"] is None
 
 
+def test_lag_beyond_the_search_range():
+    t = np.arange(int(3 * FS)) / FS
+    late = result(motion(t - 150 / FS))
+    ax = evaluate(late, motion(t))["axes"][0]  # default search +-max(100, 2 * delay) samples
+    assert ax["vs_truth"]["lag_search_samples"] == 100
+    assert ax["vs_truth"]["zero_lag_lag_samples"] is None
+    assert any("edge of the +-100 sample search" in note for note in ax["notes"])
+    vt = evaluate(late, motion(t), max_lag_samples=200)["axes"][0]["vs_truth"]
+    assert vt["zero_lag_lag_samples"] == pytest.approx(150.0, abs=0.02)
+
+
 def test_static_record_has_no_lag_and_says_why():
     n = int(2 * FS)
     truth = np.full(n, 12.0)
@@ -117,7 +128,8 @@ def test_static_record_has_no_lag_and_says_why():
     ax = evaluate(result(zl), truth)["axes"][0]
     assert ax["vs_truth"]["zero_lag_lag_samples"] is None
     assert ax["vs_truth"]["zero_lag_lag_ms"] is None
-    assert any("zero_lag lag" in note and "static" in note for note in ax["notes"])
+    assert any(note.startswith("zero_lag lag undefined: ") and "static" in note
+               for note in ax["notes"])
 
 
 def test_drift_of_offset_plus_linear_error(moving):
@@ -281,6 +293,7 @@ def test_two_axes_give_per_axis_metrics(moving):
         assert one["axes"][0]["vs_truth"] == ax["vs_truth"]
         assert one["axes"][0]["dither"] == ax["dither"]
     table = format_table(m)
+    assert table.startswith("rlgdemod evaluate: method kalman, 3 axes, ")
     assert "axis 0" in table and "axis 2" in table
     with pytest.raises(InputError, match="dither_hz has 2 values for 3 axes"):
         evaluate(out, truth3, counts=counts3, dither_hz=[330.0, 343.0])

@@ -212,12 +212,11 @@ def _measure_lag(x: np.ndarray, truth: np.ndarray, start: int,
         mse[i] = np.dot(buf, buf) / buf.size
     lo, hi = float(mse.min()), float(mse.max())
     if not hi - lo > lo:
-        return None, (f"lag undefined: the truth's motion within +-{max_lag} samples, apart from "
-                      "a constant rate, is smaller than the output's RMS error (a static record?)")
+        return None, (f"the truth's motion within +-{max_lag} samples, apart from a constant "
+                      "rate, is smaller than the output's RMS error (a static record?)")
     i = int(np.argmin(mse))
     if i == 0 or i == shifts.size - 1:
-        return None, (f"lag undefined: the best shift is at the edge of the +-{max_lag} sample "
-                      "search")
+        return None, f"the best shift is at the edge of the +-{max_lag} sample search"
     y0, y1, y2 = mse[i - 1], mse[i], mse[i + 1]
     curvature = y0 - 2.0 * y1 + y2
     frac = 0.5 * (y0 - y2) / curvature if curvature > 0 else 0.0
@@ -375,7 +374,7 @@ def _vs_truth(zl, fir, st, truth, d, s0, fs, pa, max_lag, notes) -> dict:
         out[f"{name}_lag_samples"] = lag
         out[f"{name}_lag_ms"] = None if lag is None else 1000.0 * lag / fs
         if why is not None:
-            notes.append(f"{name} lag: {why}")
+            notes.append(f"{name} lag undefined: {why}")
     return out
 
 
@@ -524,6 +523,8 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
             ``zero_lag_err_oadev_deg_per_h`` (lists: overlapping Allan deviation of the rate,
             deg/h = arcsec/s); ``..._arw_deg_per_sqrt_h`` = sigma(1 s) * sqrt(1 s in h)
             = sigma(1 s) / 60; ``arw_tau_s``. None when the settled record is under ~2 s.
+            White angle noise sigma_theta (quantisation, stripping error) still adds about
+            sqrt(3) sigma_theta / tau at 1 s, so the zero-lag ARW reads above the fir's.
 
     Raises
     ------
@@ -733,8 +734,8 @@ def format_table(metrics: dict) -> str:
     axes = metrics.get("axes", [])
     n_axes = len(axes)
     head = [
-        f"rlgdemod evaluate: method {metrics.get('method', '?')}, {n_axes} axis"
-        f"{'' if n_axes == 1 else 'es'}, {_cell(metrics.get('n_samples'))} samples = "
+        f"rlgdemod evaluate: method {metrics.get('method', '?')}, {n_axes} "
+        f"{'axis' if n_axes == 1 else 'axes'}, {_cell(metrics.get('n_samples'))} samples = "
         f"{_cell(metrics.get('duration_s'))} s at {_cell(metrics.get('fs_hz'))} Hz",
         f"FIR delay {_cell(metrics.get('fir_delay_samples'))} samples = "
         f"{_cell(metrics.get('fir_delay_ms'))} ms; settling {_cell(metrics.get('settle_s'))} s = "
