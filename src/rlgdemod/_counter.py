@@ -21,6 +21,8 @@ class CounterUnwrapper:
     [32766, 32767, 32768, 32769]
     >>> u.process(np.array([-32766])).tolist()
     [32770]
+    >>> CounterUnwrapper(8).process(np.array([[126, 0], [-128, -1], [-126, 1]])).tolist()
+    [[126, 0], [128, -1], [130, 1]]
     """
 
     def __init__(self, bits: int):
@@ -30,24 +32,24 @@ class CounterUnwrapper:
         self.reset()
 
     def reset(self) -> None:
-        self._last_raw: int | None = None
-        self._total = 0
+        self._last_raw: np.ndarray | None = None  # previous reading, per axis
+        self._total: np.ndarray | None = None     # previous unwrapped count, per axis
 
     def process(self, raw: np.ndarray) -> np.ndarray:
+        """Unwrap the next readings, shape (n,) or (n, axes); state carries to the next call."""
         raw = np.asarray(raw, dtype=np.int64)
-        if raw.size == 0:
-            return raw.copy()
-        if self.bits == 64:
+        if raw.shape[0] == 0 or self.bits == 64:
             return raw.copy()
         modulus = 1 << self.bits
         half = modulus >> 1
         prev = np.empty_like(raw)
         prev[0] = raw[0] if self._last_raw is None else self._last_raw
         prev[1:] = raw[:-1]
-        step = ((raw - prev + half) % modulus) - half  # signed step in (-half, half]
-        out = np.cumsum(step) + (int(raw[0]) if self._last_raw is None else self._total)
-        self._last_raw = int(raw[-1])
-        self._total = int(out[-1])
+        step = ((raw - prev + half) % modulus) - half  # signed step in [-half, half)
+        start = raw[0] if self._total is None else self._total
+        out = np.cumsum(step, axis=0) + start
+        self._last_raw = raw[-1].copy()
+        self._total = out[-1].copy()
         return out
 
 

@@ -11,7 +11,8 @@ Inputs (by extension, or ``fmt=``):
 
 Outputs by extension: ``.npz`` (arrays ``zero_lag``, ``fir``, ``stripped``, ``gains``, ``counts``
 and ``fs``, ``delay``, ``method``, ``settings`` (JSON text)) or ``.csv`` (columns ``zero_lag``, ``fir``,
-``stripped``, ``w1``, ``w2``, with ``_0``, ``_1``... per axis for several axes, and a header).
+``stripped``, ``w1``, ``w2``, with ``_0``, ``_1``... per axis for several axes, under a
+``# fs=... delay=... method=...`` comment line and a header).
 
 Examples
 --------
@@ -308,6 +309,9 @@ class ResultWriter:
             self._fh = open(self.path, "w", newline="")
             names = ["zero_lag", "fir", "stripped", "w1", "w2"]
             header = names if self.m == 1 else [f"{c}_{a}" for a in range(self.m) for c in names]
+            # A comment line first, so that `rlgdemod evaluate` finds fs and the delay.
+            self._fh.write(f"# fs={self.meta['fs']:.17g} delay={self.meta['delay']} "
+                           f"method={self.meta['method']}\n")
             self._fh.write(",".join(header) + "\n")
         else:
             self._tmp = tempfile.TemporaryDirectory(dir=self.path.resolve().parent)

@@ -1,0 +1,118 @@
+"""The rlgdemod command: demod end to end, and every error as one line with a non-zero exit."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import rlgdemod
+from rlgdemod.cli import main
+from conftest import dithered_record
+
+
+def run(*args):
+    r = subprocess.run([sys.executable, "-m", "rlgdemod.cli", *map(str, args)],
+                       capture_output=True, text=True)
+    return r.returncode, r.stdout, r.stderr
+
+
+@pytest.fixture
+def recording(tmp_path):
+    counts, truth = dithered_record(seconds=1.0, rate=2.0, seed=21)
+    p = tmp_path / "rec.npy"
+    np.save(p, counts)
+    return p, counts
+
+
+def test_demod_npy_to_npz_matches_python(tmp_path, recording):
+    p, counts = recording
+    out = tmp_path / "out.npz"
+    code, stdout, stderr = run("demod", p, "-o", out, "--chunk-samples", "777")
+    assert code == 0, stderr
+    assert "4000 samples" in stdout and stderr == ""  # no progress bar in a pipe
+    z = np.load(out)
+    np.testing.assert_array_equal(z["zero_lag"], rlgdemod.demodulate(counts).zero_lag)
+    assert z["zero_lag"].shape == counts.shape
+
+
+def test_demod_settings_and_per_axis_lists(tmp_path):
+    a, _ = dithered_record(seconds=0.5, dither_hz=343.0, seed=1)
+    b, _ = dithered_record(seconds=0.5, dither_hz=411.0, seed=2)
+    p = tmp_path / "two.npy"
+    np.save(p, np.stack([a, b], axis=1))
+    out = tmp_path / "two.csv"
+    assert main(["demod", str(p), "-o", str(out), "-q", "--dither-hz", "343,411",
+                 "--fir-stop-hz", "310,380", "--q3", "0.1"]) == 0
+    rows = np.loadtxt(out, delimiter=",", skiprows=2)
+    assert rows.shape == (2000, 10)
+    ref = rlgdemod.demodulate(b, dither_hz=411.0, fir_stop_hz=380.0, q3=0.1)
+    np.testing.assert_array_equal(rows[:, 5], ref.zero_lag)
+    assert out.read_text().splitlines()[1].startswith("zero_lag_0,fir_0,stripped_0,w1_0,w2_0")
+
+
+@pytest.mark.parametrize("args, words", [
+    (["demod", "missing.npy", "-o", "o.npz"], "missing.npy: no such file"),
+    (["demod", "{rec}", "-o", "{tmp}/nodir/o.npz"], "does not exist"),
+    (["demod", "{rec}", "-o", "{tmp}/o.npz", "--fs", "-5"], "fs must be a positive"),
+    (["demod", "{rec}", "-o", "{tmp}/o.npz", "--fs", "500"], "fs/2"),
+    (["demod", "{rec}", "-o", "{tmp}/o.npz", "--fir-taps", "80"], "odd"),
+    (["demod", "{rec}", "-o", "{tmp}/o.npz", "--q1", "abc"], "not a number"),
+    (["demod", "{rec}", "-o", "{tmp}/o.npz", "--method", "magic"], "unknown method"),
+    (["demod", "{rec}"], "required"),
+    (["nonsense"], "invalid choice"),
+])
+def test_errors_are_one_line_and_nonzero(tmp_path, recording, args, words):
+    p, _ = recording
+    args = [a.format(rec=p, tmp=tmp_path) for a in args]
+    code, stdout, stderr = run(*args)
+    assert code != 0
+    lines = stderr.strip().splitlines()
+    assert len(lines) == 1, stderr
+    assert words in lines[0]
+    assert "Traceback" not in stderr
+
+
+def test_truncated_raw_and_nan_csv_from_the_command_line(tmp_path):
+    raw = tmp_path / "r.i16"
+    raw.write_bytes(b"\x01\x00\x02")
+    code, _, err = run("demod", raw, "-o", tmp_path / "o.npz")
+    assert code == 2 and "truncated" in err and len(err.strip().splitlines()) == 1
+    c = tmp_path / "n.csv"
+    c.write_text("counts\n" + "1\n" * 50 + "nan\n" + "1\n" * 50)
+    code, _, err = run("demod", c, "-o", tmp_path / "o.npz")
+    assert code == 2 and "sample 50 is nan" in err
+
+
+def test_demo_prints_the_paper_table():
+    code, stdout, stderr = run("demo", "--seconds", "3")
+    assert code == 0, stderr
+    assert "10 ms increment error" in stdout and "FIR delay: 40 samples = 10 ms" in stdout
+
+
+def test_every_setting_has_a_flag():
+    from rlgdemod.cli import _SETTING_HELP
+    from rlgdemod.design import DEFAULT_FILTER_SETTINGS
+    from rlgdemod.reference import DEFAULT_KALMAN
+
+    assert set(_SETTING_HELP) == set(DEFAULT_FILTER_SETTINGS) | set(DEFAULT_KALMAN)
+
+
+def test_simulate_demod_evaluate_chain_three_axes(tmp_path):
+    rec = tmp_path / "three.npz"
+    out = tmp_path / "three_out.npz"
+    assert main(["simulate", "three_axes", "--seconds", "2", "-o", str(rec)]) == 0
+    assert main(["demod", str(rec), "-o", str(out), "-q", "--dither-hz", "343,379,411",
+                 "--fir-stop-hz", "310,310,310"]) == 0
+    code, stdout, stderr = run("evaluate", out, "--truth", rec)
+    assert code == 0, stderr
+    assert "axis 2" in stdout and "zero_lag_err_rms" in stdout
+
+
+def test_csv_output_evaluates_without_extra_flags(tmp_path, recording):
+    p, _ = recording
+    out = tmp_path / "o.csv"
+    assert main(["demod", str(p), "-o", str(out), "-q"]) == 0
+    code, stdout, stderr = run("evaluate", out)
+    assert code == 0, stderr
+    assert "strip_err_std" in stdout

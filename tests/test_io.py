@@ -1,0 +1,121 @@
+"""rlgdemod.io: every input format, chunked reading, unwrapping, and errors that name the place."""
+
+import json
+
+import numpy as np
+import pytest
+
+import rlgdemod
+from rlgdemod.errors import InputError
+from rlgdemod.io import ResultWriter, load_result, open_counts
+from conftest import dithered_record
+
+
+@pytest.fixture
+def counts():
+    return dithered_record(seconds=0.5, rate=3.0, start=1000, seed=11)[0]
+
+
+@pytest.mark.parametrize("chunk", [1, 7, 1000, 1 << 18])
+def test_npy_roundtrip_in_chunks(tmp_path, counts, chunk):
+    p = tmp_path / "c.npy"
+    np.save(p, counts)
+    src = open_counts(p)
+    assert (src.n_samples, src.n_axes) == (len(counts), 1)
+    np.testing.assert_array_equal(np.concatenate(list(src.chunks(chunk))), counts)
+
+
+@pytest.mark.parametrize("fmt, dtype, bits", [("int16", "<i2", 16), ("int32", "<i4", 32),
+                                              ("int64", "<i8", 64)])
+def test_raw_dumps_unwrap_modulo_their_width(tmp_path, fmt, dtype, bits):
+    true = np.cumsum(np.full(5000, 97, dtype=np.int64)) + 2**14  # crosses 2^15 many times
+    raw = true.astype(dtype)  # wraps, as a counter does
+    p = tmp_path / "c.bin"
+    raw.tofile(p)
+    src = open_counts(p, fmt=fmt)
+    got = np.concatenate(list(src.chunks(333)))
+    np.testing.assert_array_equal(got - got[0], true - true[0])
+
+
+def test_truncated_raw_file(tmp_path):
+    p = tmp_path / "c.i32"
+    p.write_bytes(b"\x01\x00\x00\x00\x02\x00")
+    with pytest.raises(InputError, match=r"c\.i32.*truncated.*6 bytes"):
+        open_counts(p)
+
+
+def test_csv_by_name_index_and_several_axes(tmp_path, counts):
+    p = tmp_path / "c.csv"
+    other = counts[::-1].copy()
+    p.write_text("time,gyro_x,gyro_y\n" + "".join(f"{i / 4000},{a},{b}\n"
+                                                   for i, (a, b) in enumerate(zip(counts, other))))
+    np.testing.assert_array_equal(open_counts(p, column="gyro_x").read(), counts)
+    np.testing.assert_array_equal(open_counts(p, column=2).read(), other)
+    both = open_counts(p, column="gyro_x,gyro_y")
+    assert both.n_axes == 2
+    np.testing.assert_array_equal(both.read(), np.stack([counts, other], axis=1))
+
+
+def test_csv_errors_name_line_and_column(tmp_path):
+    p = tmp_path / "c.csv"
+    p.write_text("counts\n1\n2\nabc\n4\n")
+    with pytest.raises(InputError, match=r"c\.csv: line 4, column 'counts': 'abc' is not a number"):
+        open_counts(p).read()
+    with pytest.raises(InputError, match="no column named 'gyro'"):
+        open_counts(p, column="gyro")
+    q = tmp_path / "empty.csv"
+    q.write_text("counts\n")
+    with pytest.raises(InputError, match="empty"):
+        open_counts(q)
+
+
+def test_nan_and_fraction_name_the_sample(tmp_path):
+    p = tmp_path / "c.npy"
+    a = np.arange(100, dtype=np.float64)
+    a[57] = np.nan
+    np.save(p, a)
+    with pytest.raises(InputError, match=r"c\.npy: sample 57 is nan"):
+        list(open_counts(p).chunks(10))
+    a[57] = 3.5
+    np.save(p, a)
+    with pytest.raises(InputError, match="sample 57 is not a whole number"):
+        open_counts(p).read()
+
+
+def test_non_numeric_dtype_and_missing_file(tmp_path):
+    p = tmp_path / "c.npy"
+    np.save(p, np.array(["a", "b"]))
+    with pytest.raises(InputError, match="dtype"):
+        open_counts(p)
+    with pytest.raises(InputError, match="no such file"):
+        open_counts(tmp_path / "nope.npy")
+    with pytest.raises(InputError, match="extension"):
+        open_counts(tmp_path / "c.dat")
+
+
+@pytest.mark.parametrize("ext", [".npz", ".csv"])
+def test_writer_streams_one_output_row_per_input_sample(tmp_path, counts, ext):
+    out_path = tmp_path / ("out" + ext)
+    demod = rlgdemod.Demodulator(fs=4000.0)
+    with ResultWriter(out_path, len(counts), 1, fs=4000.0, delay=demod.delay, method="kalman",
+                      settings=demod.settings) as w:
+        for chunk in np.array_split(counts, 5):
+            w.write(demod.process(chunk), chunk)
+    whole = rlgdemod.demodulate(counts)
+    if ext == ".npz":
+        back = load_result(out_path)
+        np.testing.assert_array_equal(back.zero_lag, whole.zero_lag)
+        np.testing.assert_array_equal(back.gains, whole.gains)
+        assert back.delay == 40 and back.fs == 4000.0
+        assert json.loads(str(np.load(out_path)["settings"]))[0]["fir_taps"] == 81
+    else:
+        rows = np.loadtxt(out_path, delimiter=",", skiprows=2)
+        assert rows.shape == (len(counts), 5)
+        np.testing.assert_array_equal(rows[:, 0], whole.zero_lag)  # %.17g round-trips exactly
+
+
+def test_unwritable_output_is_an_input_error(tmp_path):
+    with pytest.raises(InputError, match="does not exist"):
+        ResultWriter(tmp_path / "no" / "dir" / "o.npz", 10, 1, fs=4000.0, delay=40, method="k")
+    with pytest.raises(InputError, match=".npz or .csv"):
+        ResultWriter(tmp_path / "o.txt", 10, 1, fs=4000.0, delay=40, method="k")
