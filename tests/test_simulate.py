@@ -242,7 +242,8 @@ def turntable_kinks():
      lambda t: 5.0 * 2 * math.pi * math.cos(2 * math.pi * t + math.radians(40.0)), []),
     ("slow_tracking", {}, lambda t: 1.0 * 2 * math.pi * 0.1 * math.cos(2 * math.pi * 0.1 * t), []),
     ("radar_scan", {}, sector_rate, sector_kinks(4.0)),
-    ("radar_scan", {"sector_deg": 10.0}, triangle_rate, [i * math.sqrt(10.0 / 400.0) for i in range(80)]),
+    ("radar_scan", {"sector_deg": 10.0}, triangle_rate,
+     [i * math.sqrt(10.0 / 400.0) for i in range(80)]),
     ("turntable", {}, turntable_rate, turntable_kinks()),
 ])
 def test_truth_integrates_each_rate_profile(scenario, overrides, rate, kinks):
@@ -438,7 +439,8 @@ def test_coupling_matrix_and_per_axis_values():
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(scenario=st.sampled_from([s for s in sim.list_scenarios() if s != "lock_in"]),
-       seed=st.integers(0, 2**32), seconds=st.floats(0.01, 0.3), fs=st.sampled_from([2000.0, 4000.0, 10000.0]),
+       seed=st.integers(0, 2**32), seconds=st.floats(0.01, 0.3),
+       fs=st.sampled_from([2000.0, 4000.0, 10000.0]),
        bits=st.sampled_from([None, 16, 32, 64]))
 def test_records_respect_their_invariants(scenario, seed, seconds, fs, bits):
     kw = {} if bits is None else {"counter_bits": bits}

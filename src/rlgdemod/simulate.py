@@ -7,9 +7,20 @@ a fixed-width counter and 64-bit counts.
 
 The model, per gyro axis (angles in pulses; one pulse is ``pulse_arcsec`` of angle):
 
-* Body motion ``b(t)``: static, constant rate, sine, a trapezoidal radar sector scan, turntable rate
-  steps with finite acceleration, or a user rate or angle array. Every profile starts at angle 0 and
-  is integrated analytically, so ``b`` is exact at every sample.
+* Body motion ``b(t)`` (``motion``), times ``axis_scale``; every profile starts at angle 0 and is
+  integrated analytically, so ``b`` is exact at every sample:
+
+  - ``static``; ``rate``: ``rate_deg_s * t``;
+  - ``sine``: ``amplitude_deg * (sin(2 pi freq_hz t + phase) - sin(phase))``;
+  - ``sector_scan``: from rest, accelerate at ``accel_deg_s2`` to ``scan_rate_deg_s``, cruise,
+    decelerate to rest at ``+sector_deg``, then the same back to 0, and again (a triangular rate
+    profile, peak ``sqrt(accel_deg_s2 * sector_deg)``, if the sector is too short to reach the
+    cruise rate);
+  - ``turntable``: at rest for ``static_s``, then step ``i`` starts at ``static_s + i *
+    turntable_step_s``: the rate ramps at ``accel_deg_s2`` from the previous step's rate to
+    ``turntable_rates_deg_s[i]`` and holds it to the step's end; the last rate is held to the end;
+  - ``user``: ``rate_deg_s`` as a NumPy array of per-sample rates (linear between samples, the angle
+    their trapezoid integral) or ``angle_deg`` as a NumPy array of per-sample angles.
 * Truth ``T(t) = counter_start + p0 + (1 + scale_factor_ppm 1e-6) b(t) + bias t + W(t)`` with ``p0``
   the sub-pulse phase at t = 0 and ``W`` the angle random walk (a Wiener process sampled exactly).
 * Dither ``d(t)``: the position of a 2nd-order resonator (``dither_hz``, ``q_factor``), discretised
@@ -55,7 +66,6 @@ _SEGMENT_BATCH = 1024  # drive-noise hold segments drawn per generator
 _STREAM_INIT, _STREAM_ARW, _STREAM_DRIVE = 0, 1, 2
 _MOTIONS = ("static", "rate", "sine", "sector_scan", "turntable", "user")
 _LOCKIN_MODELS = ("adler", "deadzone")
-_FIXED_KEYS = ("scenario", "seconds", "fs", "seed", "n_samples")
 
 
 # --------------------------------------------------------------------------------------------------
@@ -76,6 +86,7 @@ class Record:
     truth : ndarray of float64
         The low-frequency angle an ideal demodulator would output, pulses: body angle (scale factor
         applied) + bias + angle random walk, on the scale of the unwrapped counts (not wrapped).
+        Its resolution is that of float64 at the size of the angle: 2**-12 pulse at 2**40.
     fs : float
         Sample rate, Hz.
     params : dict
