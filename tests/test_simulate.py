@@ -93,8 +93,14 @@ def test_dither_drift_moves_the_frequency_by_the_asked_hz():
     f_last, _ = spectral_peak(rec.dither[-n:], FS, 300, 400)
     assert f_first == pytest.approx(343.0 + 3.0 * 1 / 20, abs=0.05)  # mean over the first 2 s
     assert f_last == pytest.approx(346.0 - 3.0 * 1 / 20, abs=0.05)
-    env = np.abs(hilbert(rec.dither))[n:-n]
-    assert np.ptp(env) / 500 < 0.01  # the resonator follows the drift: amplitude held
+    for rec in (rec, sim.simulate("dither_drift", seconds=2.0, seed=1),  # 1.5 Hz/s
+                sim.simulate("static", seconds=10.0, dither_thermal_hz=2.0, dither_thermal_period_s=5.0)):
+        env = np.abs(hilbert(rec.dither))[400:-400]
+        assert np.ptp(env) / 500 < 0.005  # the resonator follows the drift: amplitude held
+    t = np.arange(len(rec)) / FS
+    phase = 2 * np.pi * (343.0 * t + 2.0 * 5.0 / (2 * np.pi) * (1 - np.cos(2 * np.pi * t / 5.0)))
+    analytic = hilbert(rec.dither)[400:-400] * np.exp(-1j * phase[400:-400])
+    assert np.ptp(np.unwrap(np.angle(analytic))) < 0.05  # rad: the frequency follows the drift law
 
 
 def test_harmonics_have_the_asked_relative_amplitudes():

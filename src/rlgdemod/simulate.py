@@ -25,7 +25,7 @@ The model, per gyro axis (angles in pulses; one pulse is ``pulse_arcsec`` of ang
   the sub-pulse phase at t = 0 and ``W`` the angle random walk (a Wiener process sampled exactly).
 * Dither ``d(t)``: the position of a 2nd-order resonator (``dither_hz``, ``q_factor``), discretised
   exactly for a drive held constant over each sample (as a digital drive is), with its coefficients
-  refreshed every 4096 samples when the frequency drifts. The drive is a sinusoid at the dither
+  refreshed often enough to follow a drifting frequency. The drive is a sinusoid at the dither
   frequency whose nominal level holds the amplitude at ``dither_pulses``; noise injection multiplies it
   by ``1 + noise_injection * U(-1, 1)``, a new value every U(``noise_hold_ms``) ms, which the resonator
   smooths (time constant ``q_factor / (pi dither_hz)``) into a wandering amplitude. 3rd and 5th
@@ -60,7 +60,7 @@ from .errors import InputError
 __all__ = ["Record", "list_scenarios", "simulate", "unwrap_counts", "wrap_counts"]
 
 _CHUNK = 1 << 16  # samples generated per pass: bounds the working memory, not the result
-_BLOCK = 1 << 12  # resonator coefficients (and drive level calibration) refreshed per block, samples
+_BLOCK = 1 << 12  # resonator coefficients refreshed at least every _BLOCK samples (frequency drift)
 _RNG_BLOCK = 1 << 16  # one random generator per this many samples of per-sample noise
 _SEGMENT_BATCH = 1024  # drive-noise hold segments drawn per generator
 _STREAM_INIT, _STREAM_ARW, _STREAM_DRIVE = 0, 1, 2
@@ -631,8 +631,9 @@ class _Resonator:
 
     State ``s = (theta, theta' / w_ref)``, pulses. The drive ``u = level * u_nom * cos(phase(t))``
     follows the (drifting) dither frequency; ``u_nom`` and the natural frequency are refreshed per
-    block of ``_BLOCK`` samples. Within a block, the two state components are two ``lfilter`` calls
-    whose delay lines are carried from chunk to chunk.
+    block of ``block_len`` samples (4096, fewer when the frequency drifts fast). Within a block,
+    the two state components are two ``lfilter`` calls whose delay lines are carried from chunk to
+    chunk.
     """
 
     def __init__(self, s, glob):
@@ -641,6 +642,12 @@ class _Resonator:
         self.f0, self.drift = s["dither_hz"], s["dither_drift_hz"] / glob["seconds"]
         self.therm, self.period = s["dither_thermal_hz"], s["dither_thermal_period_s"]
         self.w_ref = 2 * math.pi * self.f0
+        # refresh often enough that the frequency moves < 1 % of the half bandwidth per block
+        sweep = abs(self.drift) + 2 * math.pi * self.therm / self.period  # Hz/s, at most
+        self.block_len = _BLOCK
+        if sweep > 0:
+            fit = self.fs * (0.5 * self.f0 / self.q) / (100 * sweep)
+            self.block_len = 1 << int(min(max(math.floor(math.log2(max(fit, 1.0))), 5), 12))
         self.phi0 = 0.0
         self.block = -1
         c = self._coefs(0)
@@ -660,7 +667,7 @@ class _Resonator:
                 + self.therm * self.period * (1 - np.cos(2 * math.pi * t / self.period)) + self.phi0)
 
     def _coefs(self, block):
-        t_mid = (block + 0.5) * _BLOCK * self.h
+        t_mid = (block + 0.5) * self.block_len * self.h
         wn = 2 * math.pi * float(self.freq(t_mid))
         if self.block >= 0 and wn == self.c["wn"]:
             return self.c
@@ -677,8 +684,8 @@ class _Resonator:
         x = np.empty((2, i1 - i0))
         j0 = i0
         while j0 < i1:
-            block = j0 // _BLOCK
-            j1 = min(i1, (block + 1) * _BLOCK)
+            block = j0 // self.block_len
+            j1 = min(i1, (block + 1) * self.block_len)
             if block != self.block:  # new coefficients; delay lines from the physical state
                 self.block, self.c = block, self._coefs(block)
                 ps = self.c["phi"] @ self.state
