@@ -518,6 +518,7 @@ def test_lock_in_leaves_a_random_error_and_deadzone_locks_an_undithered_gyro():
     ({"scenario": "turntable", "accel_deg_s2": 10.0}, "turntable"),
     ({"axes": 3, "coupling": [[0.1, 0, 0], [0, 0, 0], [0, 0, 0]]}, "coupling"),
     ({"lockin_model": "kalman"}, "lockin_model"),
+    ({"lockin_deg_s": 0.05, "dither_pulses": 0.0}, "deadzone"),
 ])
 def test_bad_names_and_values_raise_input_error(kwargs, word):
     with pytest.raises(InputError, match=word):

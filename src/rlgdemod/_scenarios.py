@@ -31,8 +31,10 @@ PARAMETERS: dict[str, tuple] = {
     "noise_injection": (0.0, "fraction", True, "drive noise injection: the drive level is "
                         "1 + noise_injection * U(-1, 1) of nominal, 0 turns it off"),
     "noise_hold_ms": ([50.0, 90.0], "ms", False, "each drive level is held U(low, high) ms"),
-    "dither_drift_hz": (0.0, "Hz", True, "linear dither-frequency drift over the whole record"),
-    "dither_thermal_hz": (0.0, "Hz", True, "peak of a sinusoidal (thermal) frequency drift"),
+    "dither_drift_hz": (0.0, "Hz", True, "linear dither-frequency drift over the whole record (the "
+                        "frequency at the end is dither_hz + dither_drift_hz)"),
+    "dither_thermal_hz": (0.0, "Hz", True, "sinusoidal (thermal) drift: the frequency is "
+                          "dither_hz + dither_thermal_hz sin(2 pi t / dither_thermal_period_s)"),
     "dither_thermal_period_s": (600.0, "s", True, "period of the sinusoidal drift"),
     "harmonic3": (0.0, "fraction", True, "3rd-harmonic amplitude, fraction of the fundamental"),
     "harmonic3_phase_deg": (0.0, "deg", True, "3rd-harmonic phase relative to 3x the fundamental's"),

@@ -424,6 +424,10 @@ def _resolve(scenario, seconds, fs, seed, overrides):
                                  f"frequency fs/2 = {fs / 2:g} Hz")
             if f_lo <= 0:
                 raise InputError(f"dither frequency{label} drifts to {f_lo:g} Hz: it must stay above 0")
+        if ax["lockin_deg_s"][a] > 0 and lockin_model == "adler" and ax["dither_pulses"][a] == 0:
+            raise InputError(f"lockin_model='adler'{label} models a dithered gyro (a kick at each fast "
+                             f"zero crossing of the rate); with dither_pulses=0 use "
+                             f"lockin_model='deadzone'")
         if motion == "turntable":
             _turntable_knots(ax["static_s"][a], rates_tt, ax["turntable_step_s"][a],
                              ax["accel_deg_s2"][a])  # raises if a ramp does not fit its step
