@@ -15,16 +15,15 @@ Examples
 from __future__ import annotations
 
 from ._api import demodulate
-from ._counter import CounterUnwrapper
 from .evaluate import evaluate
-from .simulate import list_scenarios, simulate
+from .simulate import list_scenarios, simulate, unwrap_counts
 
 SCENARIO = "turntable"
 
 
 def _demo_run(seconds: float, seed: int):
     rec = simulate(SCENARIO, seconds=seconds, seed=seed)
-    counts = CounterUnwrapper(rec.counter_bits).process(rec.counts)
+    counts = unwrap_counts(rec.counts, rec.counter_bits)
     out = demodulate(counts, fs=rec.fs)
     metrics = evaluate(out, rec.truth, fs=rec.fs, counts=counts,
                        pulse_arcsec=rec.params["pulse_arcsec"])

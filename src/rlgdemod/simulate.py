@@ -54,6 +54,7 @@ from numbers import Integral, Real
 import numpy as np
 from scipy import linalg, signal
 
+from ._counter import CounterUnwrapper
 from ._scenarios import AXIS_DITHER_HZ, DEFAULTS, PARAMETERS, PER_AXIS, SCENARIOS, UNITS
 from .errors import InputError
 
@@ -216,13 +217,7 @@ def unwrap_counts(counts, bits: int) -> np.ndarray:
     c = _as_int_counts(counts, "unwrap_counts")
     if c.ndim == 0:
         raise InputError("unwrap_counts: counts must be an array of samples, got a scalar")
-    out = c.copy()
-    if c.shape[0] < 2 or bits == 64:
-        return out
-    half = 1 << (bits - 1)
-    step = ((np.diff(c, axis=0) + half) & ((1 << bits) - 1)) - half
-    out[1:] = c[0] + np.cumsum(step, axis=0)
-    return out
+    return CounterUnwrapper(bits).process(c)  # the demodulator's own (streaming) unwrapper
 
 
 # --------------------------------------------------------------------------------------------------
