@@ -116,3 +116,29 @@ def test_csv_output_evaluates_without_extra_flags(tmp_path, recording):
     code, stdout, stderr = run("evaluate", out)
     assert code == 0, stderr
     assert "strip_err_std" in stdout
+
+
+def test_progress_bar_on_a_terminal_only(tmp_path, recording):
+    # A pseudo-terminal on stderr gets the bar; a pipe (the other tests) gets nothing.
+    import os
+    import pty
+
+    p, _ = recording
+    out = tmp_path / "o.npz"
+    pid, fd = pty.fork()
+    if pid == 0:  # child: stderr is the terminal
+        os.execv(sys.executable, [sys.executable, "-m", "rlgdemod.cli", "demod", str(p), "-o",
+                                  str(out), "--chunk-samples", "500"])
+    chunks = []
+    while True:
+        try:
+            data = os.read(fd, 4096)
+        except OSError:
+            break
+        if not data:
+            break
+        chunks.append(data)
+    _, status = os.waitpid(pid, 0)
+    text = b"".join(chunks).decode(errors="replace")
+    assert os.waitstatus_to_exitcode(status) == 0, text
+    assert "100.0%" in text and "samples/s" in text
