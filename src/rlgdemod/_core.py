@@ -29,6 +29,44 @@ class KalmanConfig(ctypes.Structure):
     _fields_ = [(name, ctypes.c_double) for name in ("q1", "q2", "q3", "r", "p_gain", "p3", "p4")]
 
 
+class LmsConfig(ctypes.Structure):
+    """Mirror of ``rlgd_lms_config`` (csrc/rlgd_lms.h)."""
+
+    _fields_ = [("mu", ctypes.c_double), ("hp_pole", ctypes.c_double)]
+
+
+class RlsConfig(ctypes.Structure):
+    """Mirror of ``rlgd_rls_config`` (csrc/rlgd_rls.h)."""
+
+    _fields_ = [("lambda_", ctypes.c_double), ("p0", ctypes.c_double), ("hp_pole", ctypes.c_double)]
+
+
+class NotchConfig(ctypes.Structure):
+    """Mirror of ``rlgd_notch_config`` (csrc/rlgd_notch.h)."""
+
+    _fields_ = [(name, ctypes.c_double)
+                for name in ("fs_hz", "dither_hz", "bandwidth_hz", "mu", "track_hz")]
+
+
+class MovingAverageConfig(ctypes.Structure):
+    """Mirror of ``rlgd_moving_average_config`` (csrc/rlgd_moving_average.h)."""
+
+    _fields_ = [("period_samples", ctypes.c_double)]
+
+
+class DemodConfig(ctypes.Structure):
+    """Mirror of ``rlgd_demod_config`` (csrc/rlgd_demod.h)."""
+
+    _fields_ = [("method", ctypes.c_int), ("zero_lag", ctypes.c_int), ("pickoff", ctypes.c_int),
+                ("yardstick", ctypes.c_int), ("kalman", KalmanConfig), ("lms", LmsConfig),
+                ("rls", RlsConfig), ("notch", NotchConfig),
+                ("moving_average", MovingAverageConfig)]
+
+
+#: ``rlgd_method`` codes (csrc/rlgd_demod.h).
+C_METHODS = {"fir": 0, "integer-period": 1, "kalman": 2, "lms": 3, "rls": 4, "notch": 5}
+
+
 def _library_names(stem: str) -> list[str]:
     if sys.platform == "win32":
         return [f"{stem}.dll", f"lib{stem}.dll"]
@@ -60,6 +98,11 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_real_size": (i, []),
         "rlgd_pipeline_init": (i, [p, _c_double_p, i, _c_double_p, i, ctypes.POINTER(KalmanConfig)]),
         "rlgd_pipeline_reset": (v, [p]),
+        "rlgd_sizeof_demod": (i64, []),
+        "rlgd_demod_init": (i, [p, ctypes.POINTER(DemodConfig), _c_double_p, i, _c_double_p, i]),
+        "rlgd_demod_reset": (v, [p]),
+        "rlgd_demod_process": (v, [p, _c_int64_p, _c_double_p, i64, _c_double_p, _c_double_p,
+                                   _c_double_p, _c_double_p]),
         "rlgd_pipeline_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
                                       _c_double_p]),
     }
@@ -84,6 +127,19 @@ def default_kalman_config(precision: str = "double") -> dict:
     """The C core's ``rlgd_kalman_default_config``, as a dict."""
     cfg = KalmanConfig.in_dll(library(precision), "rlgd_kalman_default_config")
     return {name: getattr(cfg, name) for name, _ in KalmanConfig._fields_}
+
+
+def default_demod_config(precision: str = "double") -> dict:
+    """The C core's defaults of the peer methods' settings (``rlgd_*_default_config``), flat."""
+    lib = library(precision)
+    out = {}
+    for sym, cls, prefix in (("rlgd_lms_default_config", LmsConfig, "lms_"),
+                             ("rlgd_rls_default_config", RlsConfig, "rls_"),
+                             ("rlgd_notch_default_config", NotchConfig, "notch_")):
+        cfg = cls.in_dll(lib, sym)
+        for name, _ in cls._fields_:
+            out[prefix + name.rstrip("_")] = getattr(cfg, name)
+    return out
 
 
 def _ptr(a: np.ndarray | None, ctype):
@@ -143,3 +199,67 @@ class Pipeline:
     def state_bytes(self) -> int:
         """Size of the C state, bytes."""
         return int(self._lib.rlgd_sizeof_pipeline())
+
+
+class Demod:
+    """One axis of any method (``rlgd_demod``) in a buffer owned by Python.
+
+    Parameters
+    ----------
+    method : str
+        A key of :data:`C_METHODS`.
+    fir_taps : ndarray or None
+        Low-pass taps (odd count); None only for a stripper alone without the yardstick.
+    sos : ndarray or None
+        Band-pass sections, shape (sections, 6); None when the reference is a pickoff or unused.
+    settings : dict
+        ``zero_lag``, ``pickoff``, ``yardstick`` (bools) and the parts' settings: the Kalman keys
+        (q1 ... p4), ``lms_mu``, ``rls_lambda``, ``rls_p0``, ``notch_fs_hz``, ``notch_dither_hz``,
+        ``notch_bandwidth_hz``, ``notch_mu``, ``notch_track_hz``, ``period_samples``; missing ones
+        are 1 (never read by a method that does not use them).
+    precision : {"double", "float"}
+    """
+
+    def __init__(self, method: str, fir_taps, sos, settings: dict, precision: str = "double"):
+        self._lib = library(precision)
+        self._state = np.zeros((int(self._lib.rlgd_sizeof_demod()) + 7) // 8, dtype=np.float64)
+        g = lambda k: float(settings.get(k, 1.0))  # noqa: E731
+        cfg = DemodConfig(
+            method=C_METHODS[method], zero_lag=int(bool(settings.get("zero_lag"))),
+            pickoff=int(bool(settings.get("pickoff"))),
+            yardstick=int(bool(settings.get("yardstick", True))),
+            kalman=KalmanConfig(**{k: g(k) for k, _ in KalmanConfig._fields_}),
+            lms=LmsConfig(mu=g("lms_mu"), hp_pole=g("hp_pole") if "hp_pole" in settings else 0.0),
+            rls=RlsConfig(lambda_=g("rls_lambda"), p0=g("rls_p0"),
+                          hp_pole=g("hp_pole") if "hp_pole" in settings else 0.0),
+            notch=NotchConfig(fs_hz=g("notch_fs_hz"), dither_hz=g("notch_dither_hz"),
+                              bandwidth_hz=g("notch_bandwidth_hz"), mu=g("notch_mu"),
+                              track_hz=g("notch_track_hz")),
+            moving_average=MovingAverageConfig(period_samples=g("period_samples")))
+        self._keep = []
+        taps = None if fir_taps is None else np.ascontiguousarray(fir_taps, dtype=np.float64)
+        sos = None if sos is None else np.ascontiguousarray(sos, dtype=np.float64)
+        status = self._lib.rlgd_demod_init(
+            self._address, ctypes.byref(cfg), _ptr(taps, ctypes.c_double),
+            0 if taps is None else len(taps), _ptr(sos, ctypes.c_double),
+            0 if sos is None else sos.shape[0])
+        _check(self._lib, status, f"rlgd_demod_init ({method})")
+
+    @property
+    def _address(self) -> int:
+        return self._state.ctypes.data
+
+    def reset(self) -> None:
+        self._lib.rlgd_demod_reset(self._address)
+
+    def process(self, counts: np.ndarray, pickoff: np.ndarray | None, zero_lag: np.ndarray,
+                fir: np.ndarray, stripped: np.ndarray, gains: np.ndarray) -> None:
+        """Run contiguous int64 ``counts`` (and float64 ``pickoff`` or None) through; outputs in place."""
+        self._lib.rlgd_demod_process(self._address, _ptr(counts, ctypes.c_int64),
+                                     _ptr(pickoff, ctypes.c_double), counts.shape[0],
+                                     _ptr(zero_lag, ctypes.c_double), _ptr(fir, ctypes.c_double),
+                                     _ptr(stripped, ctypes.c_double), _ptr(gains, ctypes.c_double))
+
+    def state_bytes(self) -> int:
+        """Size of the C state, bytes."""
+        return int(self._lib.rlgd_sizeof_demod())

@@ -1,0 +1,186 @@
+#include "rlgd_demod.h"
+
+#include <math.h>
+
+const rlgd_demod_config rlgd_demod_default_config = {
+    RLGD_METHOD_FIR, 0, 0, 1,
+    {3e-4, 3e-4, 0.05, 0.1, 1.0, 1e4, 1e4}, /* = rlgd_kalman_default_config */
+    {3e-6, 0.8958737832166025},              /* = rlgd_lms_default_config */
+    {0.95, 1e-2, 0.8958737832166025},        /* = rlgd_rls_default_config */
+    {4000.0, 343.0, 20.0, 1e-2, 20.0},       /* = rlgd_notch_default_config */
+    {4000.0 / 343.0}
+};
+
+static int is_stripper(int method)
+{
+    return method == RLGD_METHOD_KALMAN || method == RLGD_METHOD_LMS ||
+           method == RLGD_METHOD_RLS || method == RLGD_METHOD_NOTCH;
+}
+
+rlgd_status rlgd_demod_init(rlgd_demod *p, const rlgd_demod_config *config, const double *fir_taps,
+                            int num_taps, const double *sos, int num_sections)
+{
+    rlgd_status st = RLGD_OK;
+    int m, i;
+    if (p == 0 || config == 0) return RLGD_ERR_NULL;
+    m = config->method;
+    if (m < RLGD_METHOD_FIR || m > RLGD_METHOD_NOTCH) return RLGD_ERR_RANGE;
+    if ((config->zero_lag != 0 && config->zero_lag != 1) ||
+        (config->pickoff != 0 && config->pickoff != 1) ||
+        (config->yardstick != 0 && config->yardstick != 1))
+        return RLGD_ERR_RANGE;
+    if (config->pickoff && (!is_stripper(m) || m == RLGD_METHOD_NOTCH)) return RLGD_ERR_RANGE;
+    p->config = *config;
+    p->use_fir_of_dither = (m == RLGD_METHOD_NOTCH && !config->zero_lag);
+    p->use_delay_line = is_stripper(m) && config->zero_lag;
+    p->use_fir = config->yardstick || m == RLGD_METHOD_FIR || p->use_delay_line ||
+                 p->use_fir_of_dither;
+    p->use_bandpass = is_stripper(m) && m != RLGD_METHOD_NOTCH && !config->pickoff;
+    p->delay = 0;
+    if (p->use_fir) {
+        if ((st = rlgd_fir_init(&p->fir, fir_taps, num_taps)) != RLGD_OK) return st;
+        p->delay = p->fir.delay;
+    }
+    if (p->use_bandpass && (st = rlgd_bandpass_init(&p->bandpass, sos, num_sections)) != RLGD_OK)
+        return st;
+    switch (m) {
+    case RLGD_METHOD_KALMAN: st = rlgd_kalman_init(&p->part.kalman, &config->kalman); break;
+    case RLGD_METHOD_LMS: st = rlgd_lms_init(&p->part.lms, &config->lms); break;
+    case RLGD_METHOD_RLS: st = rlgd_rls_init(&p->part.rls, &config->rls); break;
+    case RLGD_METHOD_NOTCH: st = rlgd_notch_init(&p->part.notch, &config->notch); break;
+    case RLGD_METHOD_INTEGER_PERIOD:
+        st = rlgd_moving_average_init(&p->part.moving_average, &config->moving_average);
+        break;
+    default: break;
+    }
+    if (st != RLGD_OK) return st;
+    for (i = 0; i < RLGD_FIR_MAX_TAPS; ++i) p->dither_hist[i] = 0;
+    rlgd_demod_reset(p);
+    return RLGD_OK;
+}
+
+void rlgd_demod_reset(rlgd_demod *p)
+{
+    int i;
+    if (p->use_fir) rlgd_fir_reset(&p->fir);
+    if (p->use_bandpass) rlgd_bandpass_reset(&p->bandpass);
+    switch (p->config.method) {
+    case RLGD_METHOD_KALMAN: rlgd_kalman_reset(&p->part.kalman); break;
+    case RLGD_METHOD_LMS: rlgd_lms_reset(&p->part.lms); break;
+    case RLGD_METHOD_RLS: rlgd_rls_reset(&p->part.rls); break;
+    case RLGD_METHOD_NOTCH: rlgd_notch_reset(&p->part.notch); break;
+    case RLGD_METHOD_INTEGER_PERIOD: rlgd_moving_average_reset(&p->part.moving_average); break;
+    default: break;
+    }
+    p->started = 0;
+    p->dpos = 0;
+    p->fpos = 0;
+    p->last = 0;
+    p->ref_prev = 0;
+    for (i = 0; i < p->delay; ++i) p->dither_hist[i] = 0;
+    for (i = 0; i < 2 * RLGD_FIR_MAX_TAPS; ++i) p->dither_fir_hist[i] = 0;
+}
+
+/* sum_j h_j d(k-j) over the FIR's taps, d(k) pushed first (the dither is 0 before the record). */
+static rlgd_real fir_of_dither(rlgd_demod *p, rlgd_real d)
+{
+    const int n = p->fir.num_taps;
+    const rlgd_real *w;
+    rlgd_real acc0 = 0, acc1 = 0;
+    int j;
+    p->dither_fir_hist[p->fpos] = d;
+    p->dither_fir_hist[p->fpos + n] = d;
+    w = &p->dither_fir_hist[p->fpos + 1]; /* oldest first, as rlgd_fir's taps */
+    for (j = 0; j + 1 < n; j += 2) {
+        acc0 += p->fir.taps[j] * w[j];
+        acc1 += p->fir.taps[j + 1] * w[j + 1];
+    }
+    for (; j < n; ++j) acc0 += p->fir.taps[j] * w[j];
+    p->fpos = (p->fpos + 1 == n) ? 0 : p->fpos + 1;
+    return acc0 + acc1;
+}
+
+void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_output *out)
+{
+    const int m = p->config.method;
+    const rlgd_real dz = p->started ? (rlgd_real)(z - p->last) : 0;
+    rlgd_real low = 0, centre = 0, ref = 0, d = 0, zl = 0;
+    out->g1 = out->g2 = 0;
+
+    if (p->use_fir) {
+        low = rlgd_fir_step(&p->fir, z); /* L(k) - Z(k-D) */
+        centre = rlgd_fir_centre_minus_newest(&p->fir);
+    }
+    if (m == RLGD_METHOD_KALMAN || m == RLGD_METHOD_LMS || m == RLGD_METHOD_RLS)
+        ref = p->config.pickoff ? pickoff : rlgd_bandpass_step_increment(&p->bandpass, dz);
+
+    switch (m) {
+    case RLGD_METHOD_FIR: zl = centre + low; break;
+    case RLGD_METHOD_INTEGER_PERIOD:
+        zl = rlgd_moving_average_step(&p->part.moving_average, z);
+        break;
+    case RLGD_METHOD_KALMAN:
+        d = rlgd_kalman_step(&p->part.kalman, ref, p->ref_prev, dz);
+        out->g1 = p->part.kalman.x[0];
+        out->g2 = p->part.kalman.x[1];
+        break;
+    case RLGD_METHOD_LMS:
+        d = rlgd_lms_step(&p->part.lms, ref, dz);
+        out->g1 = p->part.lms.w[0];
+        out->g2 = p->part.lms.w[1];
+        break;
+    case RLGD_METHOD_RLS:
+        d = rlgd_rls_step(&p->part.rls, ref, dz);
+        out->g1 = p->part.rls.w[0];
+        out->g2 = p->part.rls.w[1];
+        break;
+    case RLGD_METHOD_NOTCH:
+        d = rlgd_notch_step(&p->part.notch, dz);
+        out->g1 = p->part.notch.c;
+        out->g2 = p->part.notch.rho;
+        break;
+    default: break;
+    }
+    if (is_stripper(m)) {
+        if (p->use_delay_line) {
+            const rlgd_real d_late = p->dither_hist[p->dpos]; /* d(k-D) */
+            p->dither_hist[p->dpos] = d;
+            p->dpos = (p->dpos + 1 == p->delay) ? 0 : p->dpos + 1;
+            zl = low - d + d_late;
+        } else if (p->use_fir_of_dither) {
+            zl = centre + low - fir_of_dither(p, d);
+        } else {
+            zl = -d;
+        }
+        out->stripped = -d;
+    } else {
+        out->stripped = zl;
+    }
+    p->ref_prev = ref;
+    p->last = z;
+    p->started = 1;
+
+    out->origin = z;
+    out->zero_lag = zl;
+    out->fir = centre + low;
+}
+
+void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickoff, int64_t n,
+                        double *zero_lag, double *fir, double *stripped, double *gains)
+{
+    const int m = p->config.method;
+    const int has_gains = is_stripper(m);
+    rlgd_demod_output o;
+    int64_t i;
+    for (i = 0; i < n; ++i) {
+        const double origin = (double)z[i];
+        rlgd_demod_step(p, z[i], pickoff ? (rlgd_real)pickoff[i] : 0, &o);
+        if (zero_lag) zero_lag[i] = origin + (double)o.zero_lag;
+        if (fir) fir[i] = p->use_fir ? origin + (double)o.fir : NAN;
+        if (stripped) stripped[i] = origin + (double)o.stripped;
+        if (gains) {
+            gains[2 * i] = has_gains ? (double)o.g1 : NAN;
+            gains[2 * i + 1] = has_gains ? (double)o.g2 : NAN;
+        }
+    }
+}

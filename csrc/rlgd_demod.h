@@ -1,0 +1,108 @@
+/* rlgd_demod.h: every demodulation method of rlgdemod behind one object, and the seed paper's
+ * zero-latency combination generalised to any stripper.
+ *
+ * Methods (rlgd_method):
+ *   FIR             zl(k) = L(k), the linear-phase FIR low-pass of Z: exact, D samples late.
+ *   INTEGER_PERIOD  zl(k) = moving average of Z over one dither period (rlgd_moving_average).
+ *   KALMAN, LMS, RLS, NOTCH: a stripper gives a dither estimate d(k), s(k) = Z(k) - d(k), and
+ *     zero_lag = 1:  zl(k) = L(k) + s(k) - s(k-D)   the paper's combination (FIR + stripper over
+ *                                                   the last D samples only)
+ *     zero_lag = 0:  zl(k) = s(k)                   stripping alone (KALMAN, LMS, RLS)
+ *                    zl(k) = FIR of s               NOTCH: strip first, then filter (D late)
+ * The reference a(k) of KALMAN, LMS and RLS is the band-pass y(k) of Z (rlgd_bandpass), or an
+ * external dither pickoff passed with each sample (pickoff = 1). NOTCH needs no reference.
+ *
+ * For rlgd_method KALMAN with zero_lag = 1 and the band-pass reference, the numbers are those of
+ * rlgd_pipeline, bit for bit. Everything is computed relative to the newest count.
+ *
+ * Memory: the caller owns an rlgd_demod (sizeof(rlgd_demod), about 20 kB in double at the default
+ * capacities, whatever the record's length).
+ */
+#ifndef RLGD_DEMOD_H
+#define RLGD_DEMOD_H
+
+#include "rlgd_bandpass.h"
+#include "rlgd_fir.h"
+#include "rlgd_kalman.h"
+#include "rlgd_lms.h"
+#include "rlgd_moving_average.h"
+#include "rlgd_notch.h"
+#include "rlgd_rls.h"
+#include "rlgd_types.h"
+
+typedef enum {
+    RLGD_METHOD_FIR = 0,
+    RLGD_METHOD_INTEGER_PERIOD = 1,
+    RLGD_METHOD_KALMAN = 2,
+    RLGD_METHOD_LMS = 3,
+    RLGD_METHOD_RLS = 4,
+    RLGD_METHOD_NOTCH = 5
+} rlgd_method;
+
+typedef struct {
+    int method;    /* an rlgd_method */
+    int zero_lag;  /* strippers: 1 = the FIR + stripper combination, 0 = see above */
+    int pickoff;   /* KALMAN, LMS, RLS: 1 = the reference is the pickoff given to step */
+    int yardstick; /* 1 = also compute L(k) (the .fir output) when the method does not need it;
+                      0 = only what the method needs (for timing its cost); .fir is then 0 */
+    rlgd_kalman_config kalman;
+    rlgd_lms_config lms;
+    rlgd_rls_config rls;
+    rlgd_notch_config notch;
+    rlgd_moving_average_config moving_average;
+} rlgd_demod_config;
+
+/* method FIR, zero_lag 0, pickoff 0, yardstick 1, and each part's default settings (moving average:
+ * 4000 / 343 samples). */
+extern const rlgd_demod_config rlgd_demod_default_config;
+
+typedef struct {
+    rlgd_demod_config config;
+    int use_fir, use_bandpass, use_fir_of_dither, use_delay_line;
+    rlgd_fir fir;
+    rlgd_bandpass bandpass;
+    union {
+        rlgd_kalman kalman;
+        rlgd_lms lms;
+        rlgd_rls rls;
+        rlgd_notch notch;
+        rlgd_moving_average moving_average;
+    } part;
+    int delay;                                   /* D, samples */
+    int started;
+    int dpos;                                    /* ring index into dither_hist */
+    int fpos;                                    /* ring index into dither_fir_hist */
+    rlgd_count last;                             /* Z(k-1), pulses */
+    rlgd_real ref_prev;                          /* a(k-1) */
+    rlgd_real dither_hist[RLGD_FIR_MAX_TAPS];    /* d(k-D) .. d(k-1), pulses */
+    rlgd_real dither_fir_hist[2 * RLGD_FIR_MAX_TAPS]; /* d, each twice (NOTCH, zero_lag 0) */
+} rlgd_demod;
+
+/* One output sample, relative to origin = Z(k) (as rlgd_pipeline_output). */
+typedef struct {
+    rlgd_count origin;  /* pulses */
+    rlgd_real zero_lag; /* zl(k) - Z(k), pulses */
+    rlgd_real fir;      /* L(k) - Z(k), pulses (0 without the yardstick) */
+    rlgd_real stripped; /* s(k) - Z(k) = -d(k) for strippers; zl(k) - Z(k) for FIR, INTEGER_PERIOD */
+    rlgd_real g1, g2;   /* KALMAN, LMS, RLS: w1, w2; NOTCH: c = -cos(w0), rho; else 0 */
+} rlgd_demod_output;
+
+/* Validates and resets. `fir_taps`/`num_taps`: the low-pass (needed by every method but a
+ * stripper alone without the yardstick, may be NULL then); `sos`/`num_sections`: the band-pass
+ * (needed for a band-pass reference only, may be NULL otherwise). */
+rlgd_status rlgd_demod_init(rlgd_demod *p, const rlgd_demod_config *config, const double *fir_taps,
+                            int num_taps, const double *sos, int num_sections);
+
+void rlgd_demod_reset(rlgd_demod *p);
+
+/* Processes one count; `pickoff` is a(k) with a pickoff reference, ignored otherwise. */
+void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_output *out);
+
+/* Block form, a loop of rlgd_demod_step writing absolute angles as double. `pickoff` (n values)
+ * may be NULL when not used (read as 0); any output may be NULL; `gains` holds n pairs. Without
+ * the FIR (yardstick 0 and a method that does not need it) `fir` gets NaN; FIR and
+ * INTEGER_PERIOD write NaN gains. */
+void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickoff, int64_t n,
+                        double *zero_lag, double *fir, double *stripped, double *gains);
+
+#endif /* RLGD_DEMOD_H */

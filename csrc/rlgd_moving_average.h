@@ -1,0 +1,44 @@
+/* rlgd_moving_average.h: the classical integer-period demodulator, a moving average over exactly one
+ * dither period of L = fs / f_dither samples (L need not be a whole number).
+ *
+ * The average is that of the angle interpolated linearly between samples, over [k - L, k]; with
+ * L = n + f (n whole, 0 <= f < 1):
+ *     y(k) = ( Z(k)/2 + sum_{j=1}^{n-1} Z(k-j) + (1/2 + f - f^2/2) Z(k-n) + (f^2/2) Z(k-n-1) ) / L
+ * For a whole L this is the average of two plain L-sample boxes one sample apart, which nulls the
+ * period exactly; for a fractional L the dither is nulled to about -70 dB. It keeps the noise
+ * above the dither (no low-pass beyond the box) and is late by L/2 samples.
+ *
+ * The sum runs in exact unsigned 64-bit arithmetic (modular: a counter anywhere in the int64 range
+ * is fine) and only differences from Z(k) meet the rlgd_real arithmetic.
+ */
+#ifndef RLGD_MOVING_AVERAGE_H
+#define RLGD_MOVING_AVERAGE_H
+
+#include "rlgd_types.h"
+
+#ifndef RLGD_MA_MAX_PERIOD
+#define RLGD_MA_MAX_PERIOD 1024 /* longest period, samples (a 40 Hz dither at 40 kHz) */
+#endif
+
+typedef struct {
+    double period_samples; /* L, samples, 2 <= L <= RLGD_MA_MAX_PERIOD */
+} rlgd_moving_average_config;
+
+typedef struct {
+    rlgd_moving_average_config config;
+    int n;                  /* floor(L) */
+    rlgd_real c1, c2;       /* weights of Z(k-n) and Z(k-n-1) */
+    rlgd_real inv_l;        /* 1 / L */
+    int pos;                /* ring index of Z(k-1) after a step */
+    int started;
+    uint64_t sum;           /* sum_{j=1}^{n-1} Z(k-j), modulo 2^64, for the next sample */
+    rlgd_count ring[RLGD_MA_MAX_PERIOD + 2]; /* the last n + 1 counts */
+} rlgd_moving_average;
+
+rlgd_status rlgd_moving_average_init(rlgd_moving_average *m, const rlgd_moving_average_config *config);
+void rlgd_moving_average_reset(rlgd_moving_average *m);
+
+/* Pushes Z(k); returns y(k) - Z(k), pulses (the history before the record is taken as Z(0)). */
+rlgd_real rlgd_moving_average_step(rlgd_moving_average *m, rlgd_count z);
+
+#endif /* RLGD_MOVING_AVERAGE_H */

@@ -1,0 +1,87 @@
+#include "rlgd_notch.h"
+
+#include <math.h>
+
+#define RLGD_PI 3.14159265358979323846
+
+const rlgd_notch_config rlgd_notch_default_config = {
+    4000.0, /* fs_hz */
+    343.0,  /* dither_hz */
+    20.0,   /* bandwidth_hz */
+    1e-2,   /* mu */
+    20.0    /* track_hz */
+};
+
+rlgd_status rlgd_notch_init(rlgd_notch *s, const rlgd_notch_config *config)
+{
+    double fs, lo, hi, t;
+    if (s == 0 || config == 0) return RLGD_ERR_NULL;
+    fs = config->fs_hz;
+    if (!isfinite(fs) || !(fs > 0.0)) return RLGD_ERR_RANGE;
+    if (!isfinite(config->dither_hz) || !(config->dither_hz > 0.0) || !(config->dither_hz < fs / 2))
+        return RLGD_ERR_RANGE;
+    if (!isfinite(config->bandwidth_hz) || !(config->bandwidth_hz > 0.0) ||
+        !(config->bandwidth_hz < fs / 2))
+        return RLGD_ERR_RANGE;
+    if (!isfinite(config->mu) || config->mu < 0.0 || !(config->mu < 1.0)) return RLGD_ERR_RANGE;
+    if (!isfinite(config->track_hz) || config->track_hz < 0.0) return RLGD_ERR_RANGE;
+    s->config = *config;
+    t = tan(RLGD_PI * config->bandwidth_hz / fs);
+    s->rho = (rlgd_real)((1.0 - t) / (1.0 + t));
+    s->c0 = (rlgd_real)(-cos(2.0 * RLGD_PI * config->dither_hz / fs));
+    lo = fmax(config->dither_hz - config->track_hz, 1e-6 * fs);
+    hi = fmin(config->dither_hz + config->track_hz, fs / 2 * (1.0 - 1e-6));
+    s->c_lo = (rlgd_real)(-cos(2.0 * RLGD_PI * lo / fs));
+    s->c_hi = (rlgd_real)(-cos(2.0 * RLGD_PI * hi / fs));
+    rlgd_notch_reset(s);
+    return RLGD_OK;
+}
+
+void rlgd_notch_reset(rlgd_notch *s)
+{
+    s->c = s->c0;
+    s->dz1 = 0;
+    s->f0_1 = s->f0_2 = s->f0_3 = 0;
+    s->b1_1 = 0;
+    s->y1 = 0;
+    s->psi1 = s->psi2 = 0;
+    s->phi1 = 0;
+    s->power = 0;
+}
+
+rlgd_real rlgd_notch_step(rlgd_notch *s, rlgd_real dz)
+{
+    const rlgd_real rho = s->rho, c = s->c;
+    const rlgd_real half = (1 - rho) / 2;
+    const rlgd_real v = dz + s->dz1;
+    const rlgd_real f1 = v - rho * s->b1_1;
+    const rlgd_real f0 = f1 - c * s->f0_1;
+    const rlgd_real b1 = c * f0 + s->f0_1;
+    const rlgd_real y = v - half * (f0 - s->f0_2);
+    const rlgd_real psi = (s->f0_1 - s->f0_3) - c * (1 + rho) * s->psi1 - rho * s->psi2;
+    const rlgd_real phi = (1 - rho * rho) / 2 * psi;
+    const rlgd_real ey = y - s->y1, ephi = phi - s->phi1;
+
+    s->power += (rlgd_real)0.01 * (ephi * ephi - s->power);
+    if (s->config.mu > 0.0) {
+        rlgd_real cn = c - (rlgd_real)s->config.mu * ey * ephi / (s->power + (rlgd_real)1e-9);
+        if (cn < s->c_lo) cn = s->c_lo;
+        if (cn > s->c_hi) cn = s->c_hi;
+        s->c = cn;
+    }
+    s->dz1 = dz;
+    s->f0_3 = s->f0_2;
+    s->f0_2 = s->f0_1;
+    s->f0_1 = f0;
+    s->b1_1 = b1;
+    s->y1 = y;
+    s->psi2 = s->psi1;
+    s->psi1 = psi;
+    s->phi1 = phi;
+    return half * f0;
+}
+
+double rlgd_notch_frequency_hz(const rlgd_notch *s)
+{
+    return acos(-(double)s->c) * s->config.fs_hz / (2.0 * RLGD_PI);
+}

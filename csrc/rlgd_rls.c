@@ -1,0 +1,71 @@
+#include "rlgd_rls.h"
+
+#include <math.h>
+
+const rlgd_rls_config rlgd_rls_default_config = {
+    0.95,   /* lambda: memory ~20 samples (1.7 dither periods at 343 Hz, 4 kHz) */
+    1e-2,   /* p0, 1/pulses^2 */
+    0.8958737832166025 /* hp_pole: exp(-2 pi 70 Hz / 4000 Hz) */
+};
+
+rlgd_status rlgd_rls_init(rlgd_rls *s, const rlgd_rls_config *config)
+{
+    if (s == 0 || config == 0) return RLGD_ERR_NULL;
+    if (!isfinite(config->lambda) || !(config->lambda > 0.0) || config->lambda > 1.0)
+        return RLGD_ERR_RANGE;
+    if (!isfinite(config->p0) || !(config->p0 > 0.0)) return RLGD_ERR_RANGE;
+    if (!isfinite(config->hp_pole) || config->hp_pole < 0.0 || !(config->hp_pole < 1.0))
+        return RLGD_ERR_RANGE;
+    s->config = *config;
+    rlgd_rls_reset(s);
+    return RLGD_OK;
+}
+
+void rlgd_rls_reset(rlgd_rls *s)
+{
+    s->w[0] = s->w[1] = 0;
+    s->P[0] = s->P[2] = (rlgd_real)s->config.p0;
+    s->P[1] = 0;
+    s->a1 = s->a2 = 0;
+    s->u1 = 0;
+    s->dz1 = 0;
+    s->h1 = 0;
+}
+
+rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
+{
+    const rlgd_real lambda = (rlgd_real)s->config.lambda;
+    const rlgd_real r = (rlgd_real)s->config.hp_pole;
+    const rlgd_real h = dz - s->dz1 + r * s->h1;
+    const rlgd_real u = (a - s->a1) - (s->a1 - s->a2) + r * s->u1, x1 = s->u1;
+    rlgd_real *P = s->P;
+    const rlgd_real px0 = P[0] * u + P[1] * x1; /* P x */
+    const rlgd_real px1 = P[1] * u + P[2] * x1;
+    const rlgd_real denom = lambda + u * px0 + x1 * px1;
+    const rlgd_real g0 = px0 / denom, g1 = px1 / denom;
+    const rlgd_real e = h - (s->w[0] * u + s->w[1] * x1);
+    const rlgd_real inv_lambda = 1 / lambda;
+    rlgd_real d;
+    s->w[0] += g0 * e;
+    s->w[1] += g1 * e;
+    /* P <- (P - g (P x)^T) / lambda, kept symmetric */
+    P[0] = (P[0] - g0 * px0) * inv_lambda;
+    P[1] = (P[1] - g0 * px1) * inv_lambda;
+    P[2] = (P[2] - g1 * px1) * inv_lambda;
+    {
+        const rlgd_real trace = P[0] + P[2], cap = (rlgd_real)(2 * s->config.p0);
+        if (trace > cap) {
+            const rlgd_real scale = cap / trace;
+            P[0] *= scale;
+            P[1] *= scale;
+            P[2] *= scale;
+        }
+    }
+    d = s->w[0] * a + s->w[1] * s->a1;
+    s->a2 = s->a1;
+    s->a1 = a;
+    s->u1 = u;
+    s->dz1 = dz;
+    s->h1 = h;
+    return d;
+}

@@ -1,0 +1,45 @@
+/* rlgd_rls.h: RLS dither stripper with a forgetting factor.
+ *
+ * The same two-gain model, reference and error signal as rlgd_lms (see rlgd_lms.h):
+ *     h(k) = dZ(k) - dZ(k-1) + R h(k-1),  u(k) = da(k) - da(k-1) + R u(k-1),  x(k) = [u(k), u(k-1)]
+ * with the gains found by exponentially weighted recursive least squares:
+ *     g(k) = P x / (lambda + x^T P x)
+ *     e(k) = h(k) - w^T x(k)                 a priori error
+ *     w   <- w + g e
+ *     P   <- (P - g x^T P) / lambda,   P(0) = p0 I
+ *     (when the reference dies away P would grow by 1/lambda each sample: its trace is held at
+ *      2 p0 at most, by scaling P, so that a record without dither does not overflow)
+ *     d(k) = w1 a(k) + w2 a(k-1),  s(k) = Z(k) - d(k)
+ * which minimises sum_i lambda^(k-i) e_i^2 (memory about 1 / (1 - lambda) samples). padasip's
+ * FilterRLS(n=2, mu=lambda, eps=1/p0) is the same recursion.
+ */
+#ifndef RLGD_RLS_H
+#define RLGD_RLS_H
+
+#include "rlgd_types.h"
+
+typedef struct {
+    double lambda; /* forgetting factor, 0 < lambda <= 1 (memory ~ 1/(1-lambda) samples) */
+    double p0;     /* initial covariance P(0) = p0 I, 1/(reference unit)^2, > 0 */
+    double hp_pole; /* R, pole of the high-pass on the increments, 0 <= R < 1 (see rlgd_lms.h) */
+} rlgd_rls_config;
+
+extern const rlgd_rls_config rlgd_rls_default_config;
+
+typedef struct {
+    rlgd_rls_config config;
+    rlgd_real w[2];   /* w1, w2 */
+    rlgd_real P[3];   /* P00, P01, P11 (symmetric) */
+    rlgd_real a1, a2; /* a(k-1), a(k-2) */
+    rlgd_real u1;     /* u(k-1) */
+    rlgd_real h1;     /* h(k-1), pulses */
+    rlgd_real dz1;    /* Z(k-1) - Z(k-2), pulses */
+} rlgd_rls;
+
+rlgd_status rlgd_rls_init(rlgd_rls *s, const rlgd_rls_config *config);
+void rlgd_rls_reset(rlgd_rls *s);
+
+/* One sample: a = a(k), dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k), pulses. */
+rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz);
+
+#endif /* RLGD_RLS_H */

@@ -1,0 +1,74 @@
+/* rlgd_rls: validation, the equations on a hand-checked sample, convergence to the exact gains with
+ * a pickoff reference, independence of the counter's absolute value. */
+#include "rlgd_test.h"
+
+#define NSAMP 8000
+
+/* hand-checked values: exact but for rounding, relative to the build's type */
+#define TOL_REL (sizeof(rlgd_real) == 8 ? 1e-12 : 1e-6)
+
+int main(void)
+{
+    const double pi = 3.14159265358979323846;
+    rlgd_rls s;
+    rlgd_rls_config cfg = rlgd_rls_default_config;
+    rlgd_count z[NSAMP];
+    double a[NSAMP];
+    int i;
+
+    cfg.lambda = 0;
+    CHECK(rlgd_rls_init(&s, &cfg) == RLGD_ERR_RANGE);
+    cfg.lambda = 1.01;
+    CHECK(rlgd_rls_init(&s, &cfg) == RLGD_ERR_RANGE);
+    cfg.lambda = 0.99;
+    cfg.p0 = -1;
+    CHECK(rlgd_rls_init(&s, &cfg) == RLGD_ERR_RANGE);
+    cfg.p0 = 1;
+    cfg.hp_pole = 1.0;
+    CHECK(rlgd_rls_init(&s, &cfg) == RLGD_ERR_RANGE);
+    CHECK(rlgd_rls_init(0, &cfg) == RLGD_ERR_NULL);
+    cfg = rlgd_rls_default_config;
+    CHECK(rlgd_rls_init(&s, &cfg) == RLGD_OK);
+
+    /* First sample by hand: x = (10, 0), P = p0 I, g = P x / (lambda + x'Px), P <- (P - g x'P)/lambda. */
+    {
+        const double p0 = cfg.p0, lam = cfg.lambda;
+        const double g0 = p0 * 10.0 / (lam + p0 * 100.0);
+        rlgd_rls_step(&s, 10.0, 0.0); /* h = 0: no gain change, P shrinks along x */
+        CHECK(s.w[0] == 0 && s.w[1] == 0);
+        CHECK_NEAR(s.P[0], (p0 - g0 * p0 * 10.0) / lam, TOL_REL);
+        CHECK_NEAR(s.P[1], 0.0, TOL_REL);
+        CHECK_NEAR(s.P[2], p0 / lam, TOL_REL);
+    }
+    /* Without a reference P is held at trace 2 p0 instead of growing without bound. */
+    rlgd_rls_reset(&s);
+    for (i = 0; i < 100000; ++i) rlgd_rls_step(&s, 0, 0);
+    CHECK(s.P[0] + s.P[2] <= 2 * cfg.p0 * (1 + 1e-6));
+
+    /* A counter at 2^40 turning at 3 pulses/sample, dither 400 sin(); the pickoff 0.5 * dither, so the
+     * gains go to (2, 0) and the stripped angle to the truth. */
+    for (i = 0; i < NSAMP; ++i) {
+        const double dither = 400.0 * sin(2 * pi * 343.0 * i / 4000.0 + 0.3);
+        z[i] = ((rlgd_count)1 << 40) + (rlgd_count)floor(3.0 * i + dither + 0.5);
+        a[i] = 0.5 * dither;
+    }
+    rlgd_rls_reset(&s);
+    {
+        double worst = 0;
+        for (i = 0; i < NSAMP; ++i) {
+            const rlgd_real dz = i ? (rlgd_real)(z[i] - z[i - 1]) : 0;
+            const double d = (double)rlgd_rls_step(&s, (rlgd_real)a[i], dz);
+            if (i >= NSAMP / 2) {
+                /* stripped - truth */
+                const double err = (double)(z[i] - ((rlgd_count)1 << 40)) - d - 3.0 * i;
+                worst = fmax(worst, fabs(err));
+            }
+        }
+        printf("rls: gains %.6f %.6f, worst stripped error %.3f pulses\n", (double)s.w[0],
+               (double)s.w[1], worst);
+        CHECK_NEAR(s.w[0], 2.0, 2e-3);
+        CHECK_NEAR(s.w[1], 0.0, 2e-3);
+        CHECK(worst < 1.5); /* quantisation: the dither is stripped, the rounding stays */
+    }
+    return rlgd_test_report("test_rls");
+}
