@@ -6,15 +6,14 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import _core
+from . import _methods
 from ._counter import CounterUnwrapper, as_counts
 from ._result import DemodResult
 from .design import DEFAULT_FILTER_SETTINGS, FilterDesign, design_filters
 from .errors import InputError
-from .reference import DEFAULT_KALMAN
 
-#: Methods this module computes.
-METHODS = ("kalman", "fir")
+#: Methods this module computes (the registry in rlgdemod._methods; docs/methods.md describes them).
+METHODS = tuple(_methods.REGISTRY)
 
 _OTHER_SETTINGS = {"counter_bits": None, "precision": "double"}
 
@@ -23,16 +22,17 @@ def _is_per_axis(value) -> bool:
     return isinstance(value, (list, tuple, np.ndarray)) and not isinstance(value, str)
 
 
-def _split_settings(settings: dict, n_axes: int) -> list[dict]:
+def _split_settings(settings: dict, n_axes: int, method: str = "kalman") -> list[dict]:
     """One complete settings dict per axis; a list/tuple value gives each axis its own."""
-    valid = set(DEFAULT_FILTER_SETTINGS) | set(DEFAULT_KALMAN) | set(_OTHER_SETTINGS)
+    own = {k: v[0] for k, v in _methods.get(method).settings.items()}
+    valid = set(DEFAULT_FILTER_SETTINGS) | set(own) | set(_OTHER_SETTINGS)
     unknown = sorted(set(settings) - valid)
     if unknown:
-        raise InputError(f"unknown setting(s) {', '.join(unknown)}; valid settings: "
-                         f"{', '.join(sorted(valid))}")
+        raise InputError(f"unknown setting(s) {', '.join(unknown)} for method {method!r}; valid "
+                         f"settings: {', '.join(sorted(valid))}")
     per_axis = []
     for axis in range(n_axes):
-        s = {**DEFAULT_FILTER_SETTINGS, **DEFAULT_KALMAN, **_OTHER_SETTINGS}
+        s = {**DEFAULT_FILTER_SETTINGS, **own, **_OTHER_SETTINGS}
         for key, value in settings.items():
             if _is_per_axis(value):
                 if len(value) != n_axes:
@@ -45,53 +45,57 @@ def _split_settings(settings: dict, n_axes: int) -> list[dict]:
     return per_axis
 
 
-def _kalman_settings(s: dict, axis: int) -> dict:
-    out = {}
-    for key in DEFAULT_KALMAN:
-        try:
-            v = float(s[key])
-        except (TypeError, ValueError):
-            raise InputError(f"setting {key} (axis {axis}) must be a number, got {s[key]!r}") from None
-        if not (np.isfinite(v) and v > 0):
-            raise InputError(f"setting {key} (axis {axis}) must be positive and finite, got {s[key]!r}")
-        out[key] = v
-    return out
+def _method_settings(method: _methods.Method, s: dict, axis: int) -> dict:
+    return {key: check(key, s[key], axis) for key, (_, check) in method.settings.items()}
 
 
 class _Axis:
     """Everything one gyro axis needs: design, compiled state, unwrapper."""
 
-    def __init__(self, fs: float, s: dict, axis: int):
+    def __init__(self, fs: float, s: dict, axis: int, method: _methods.Method, zero_lag: bool,
+                 pickoff: bool):
         filt = {k: s[k] for k in DEFAULT_FILTER_SETTINGS}
         try:
             self.design: FilterDesign = design_filters(fs, **filt)
         except InputError as e:
             raise InputError(f"axis {axis}: {e}" if axis else str(e)) from None
-        self.kalman = _kalman_settings(s, axis)
+        own = _method_settings(method, s, axis)
         precision = s["precision"]
         if precision not in ("double", "float"):
             raise InputError(f"precision must be 'double' or 'float', got {precision!r}")
-        self.pipeline = _core.Pipeline(self.design.fir_taps, self.design.bandpass_sos, self.kalman,
-                                       precision=precision)
+        self.ctx = _methods.AxisContext(fs=fs, design=self.design,
+                                        settings={**self.design.settings, **own}, precision=precision,
+                                        zero_lag=zero_lag, pickoff=pickoff)
+        self.method = method
+        # built now, or from the first chunk when a setting is measured on the data
+        self.core = None if own.get("period_samples") == "measure" else method.build(self.ctx)
         self.unwrapper = CounterUnwrapper(s["counter_bits"]) if s["counter_bits"] is not None else None
-        self.settings = {**self.design.settings, **self.kalman, "counter_bits": s["counter_bits"],
+        self.settings = {**self.design.settings, **own, "counter_bits": s["counter_bits"],
                          "precision": precision, "fs_hz": fs,
                          "delay_samples": self.design.delay_samples,
+                         "method": method.name, "zero_lag": zero_lag, "pickoff": pickoff,
                          "fir_report": self.design.fir_report,
                          "bandpass_report": self.design.bandpass_report}
 
     def reset(self) -> None:
-        self.pipeline.reset()
+        if self.core is not None:
+            self.core.reset()
         if self.unwrapper is not None:
             self.unwrapper.reset()
 
-    def process(self, counts: np.ndarray) -> tuple[np.ndarray, ...]:
+    def process(self, counts: np.ndarray, pickoff: np.ndarray | None) -> tuple[np.ndarray, ...]:
         z = self.unwrapper.process(counts) if self.unwrapper is not None else counts
         z = np.ascontiguousarray(z, dtype=np.int64)
+        if self.core is None:
+            self.ctx.first_chunk = z
+            self.core = self.method.build(self.ctx)
+            self.ctx.first_chunk = None
+            self.settings["period_samples_used"] = self.ctx.settings["period_samples_used"]
         n = z.shape[0]
         zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
         gains = np.empty((n, 2))
-        self.pipeline.process(z, zl, fir, st, gains)
+        pk = None if pickoff is None else np.ascontiguousarray(pickoff, dtype=np.float64)
+        self.core.process(z, pk, zl, fir, st, gains)
         return zl, fir, st, gains
 
 
@@ -102,15 +106,27 @@ class Demodulator:
     ----------
     fs : float
         Sample rate, Hz (default 4000).
-    method : {"kalman", "fir"}
-        ``"kalman"``: the seed paper's zero-latency combination (FIR + Kalman stripper over the last
-        D samples). ``"fir"``: the FIR alone (its ``zero_lag`` is the delayed FIR output).
+    method : str
+        One of :data:`METHODS` (docs/methods.md has their equations). ``"kalman"``: the seed
+        paper's zero-latency combination (FIR + Kalman stripper over the last D samples).
+        ``"fir"``: the FIR alone (its ``zero_lag`` is the delayed FIR output). ``"integer-period"``:
+        a moving average over one dither period. ``"lms"``, ``"rls"``: adaptive strippers.
+        ``"notch"``: an adaptive notch, then the FIR.
     n_axes : int, optional
         Number of gyro axes (columns); by default taken from the settings or the first chunk.
+    zero_lag : bool, optional
+        For the strippers (kalman, lms, rls, notch): True puts the stripper into the paper's
+        combination ``zl(k) = L(k) + s(k) - s(k - D)``; False gives the stripper's own output
+        (kalman, lms, rls: the stripped angle, zero lag; notch: the FIR of the notched angle, D
+        samples late). Default: True for kalman, False for the others.
+    pickoff : bool
+        The reference of kalman, lms or rls is an external dither pickoff, given with each chunk
+        (``process(chunk, pickoff=...)``), instead of the band-pass of the counts.
     **settings
         Filter settings (``dither_hz``, ``fir_taps``, ``fir_pass_hz``, ``fir_stop_hz``,
         ``bp_pass_width_hz``, ``bp_stop_width_hz``, ``bp_pass_db``, ``bp_stop_db``, ``bp_order``),
-        Kalman settings (``q1``, ``q2``, ``q3``, ``r``, ``p_gain``, ``p3``, ``p4``),
+        the method's own settings (kalman: ``q1``, ``q2``, ``q3``, ``r``, ``p_gain``, ``p3``,
+        ``p4``; the others: see :mod:`rlgdemod._methods`),
         ``counter_bits`` (the input is a wrapping counter of that width: unwrapped here) and
         ``precision`` (``"double"`` or ``"float"``: which build of the C core computes).
         A list or tuple gives each axis its own value.
@@ -129,16 +145,26 @@ class Demodulator:
     """
 
     def __init__(self, fs: float = 4000.0, method: str = "kalman", n_axes: int | None = None,
-                 **settings):
+                 zero_lag: bool | None = None, pickoff: bool = False, **settings):
         try:
             self.fs = float(fs)
         except (TypeError, ValueError):
             raise InputError(f"fs must be a number of Hz, got {fs!r}") from None
         if not (np.isfinite(self.fs) and self.fs > 0):
             raise InputError(f"fs must be a positive sample rate in Hz, got {fs!r}")
-        if method not in METHODS:
-            raise InputError(f"unknown method {method!r}; valid: {', '.join(METHODS)}")
+        spec = _methods.get(method)
+        if zero_lag is not None and not isinstance(zero_lag, (bool, np.bool_)):
+            raise InputError(f"zero_lag must be True, False or None, got {zero_lag!r}")
+        if zero_lag and not spec.strips:
+            raise InputError(f"zero_lag=True needs a stripper; method {method!r} has none "
+                             f"(strippers: {', '.join(m.name for m in _methods.REGISTRY.values() if m.strips)})")
+        if pickoff and not spec.takes_pickoff:
+            raise InputError(f"method {method!r} takes no pickoff reference (those that do: "
+                             f"{', '.join(m.name for m in _methods.REGISTRY.values() if m.takes_pickoff)})")
         self.method = method
+        self._spec = spec
+        self.zero_lag = bool(spec.zero_lag_default if zero_lag is None else zero_lag)
+        self.pickoff = bool(pickoff)
         self._settings = dict(settings)
         lengths = {len(v) for v in settings.values() if _is_per_axis(v)}
         if len(lengths) > 1:
@@ -153,8 +179,9 @@ class Demodulator:
     def _build(self, n_axes: int) -> None:
         if n_axes < 1:
             raise InputError(f"n_axes must be at least 1, got {n_axes}")
-        per_axis = _split_settings(self._settings, n_axes)
-        self._axes = [_Axis(self.fs, s, i) for i, s in enumerate(per_axis)]
+        per_axis = _split_settings(self._settings, n_axes, self.method)
+        self._axes = [_Axis(self.fs, s, i, self._spec, self.zero_lag, self.pickoff)
+                      for i, s in enumerate(per_axis)]
 
     @property
     def delay(self) -> int:
@@ -177,8 +204,13 @@ class Demodulator:
                 a.reset()
         self._samples_seen = 0
 
-    def process(self, chunk, *, where: str = "counts") -> DemodResult:
-        """Demodulate the next chunk: shape (n,) or (n, axes); returns n output samples."""
+    def process(self, chunk, *, pickoff=None, where: str = "counts") -> DemodResult:
+        """Demodulate the next chunk: shape (n,) or (n, axes); returns n output samples.
+
+        ``pickoff``: the dither pickoff sampled with the counts, same shape (float, in pulses of
+        dither angle or any scale the method's settings are tuned for); required when the
+        demodulator was made with ``pickoff=True``, refused otherwise.
+        """
         arr = np.asarray(chunk)
         if arr.ndim not in (1, 2):
             raise InputError(f"{where}: counts must be 1-D (samples) or 2-D (samples x axes), "
@@ -190,19 +222,43 @@ class Demodulator:
         if n_axes != len(self._axes):
             raise InputError(f"{where}: {n_axes} axes (columns) given, the demodulator has "
                              f"{len(self._axes)}")
+        pk = self._check_pickoff(pickoff, counts.shape, where)
         cols = [counts] if counts.ndim == 1 else [counts[:, i] for i in range(n_axes)]
-        outs = [ax.process(c) for ax, c in zip(self._axes, cols)]
+        pcols = ([None] * n_axes if pk is None else [pk] if pk.ndim == 1
+                 else [pk[:, i] for i in range(n_axes)])
+        outs = [ax.process(c, p) for ax, c, p in zip(self._axes, cols, pcols)]
         self._samples_seen += counts.shape[0]
         zl, fir, st, gains = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
                               else outs[0][j] for j in range(4))
-        if self.method == "fir":
-            zl = fir.copy()
         return DemodResult(zero_lag=zl, fir=fir, stripped=st, gains=gains, fs=self.fs,
                            delay=self._axes[0].design.delay_samples, method=self.method,
                            settings=[a.settings for a in self._axes])
 
 
-def demodulate(counts, fs: float = 4000.0, method: str = "kalman", **settings) -> DemodResult:
+    def _check_pickoff(self, pickoff, shape: tuple, where: str) -> np.ndarray | None:
+        if pickoff is None:
+            if self.pickoff:
+                raise InputError(f"{where}: this demodulator takes a pickoff with every chunk "
+                                 f"(made with pickoff=True), none was given")
+            return None
+        if not self.pickoff:
+            raise InputError(f"{where}: a pickoff was given, but the demodulator was made without "
+                             f"pickoff=True")
+        try:
+            pk = np.asarray(pickoff, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise InputError(f"{where}: pickoff must be numeric") from None
+        if pk.shape != shape:
+            raise InputError(f"{where}: pickoff has shape {pk.shape}, the counts {shape}")
+        bad = ~np.isfinite(pk)
+        if bad.any():
+            i = int(np.argmax(bad.reshape(shape[0], -1).any(axis=1)))
+            raise InputError(f"{where}: pickoff sample {self._samples_seen + i} is not finite")
+        return pk
+
+
+def demodulate(counts, fs: float = 4000.0, method: str = "kalman", *,
+               zero_lag: bool | None = None, pickoff=None, **settings) -> DemodResult:
     """Demodulate a whole record with zero latency.
 
     Parameters
@@ -212,16 +268,23 @@ def demodulate(counts, fs: float = 4000.0, method: str = "kalman", **settings) -
         floats holding whole numbers; finite. With ``counter_bits`` set, the raw wrapping readings.
     fs : float
         Sample rate, Hz.
-    method : {"kalman", "fir"}
+    method : str
+        One of :data:`METHODS`; see :class:`Demodulator`.
+    zero_lag : bool, optional
         See :class:`Demodulator`.
+    pickoff : array_like, optional
+        An external dither pickoff sampled with the counts, same shape: the reference of kalman,
+        lms and rls instead of the band-pass of the counts.
     **settings
         See :class:`Demodulator`.
 
     Returns
     -------
     DemodResult
-        ``.zero_lag``, ``.fir``, ``.stripped`` (pulses) and ``.gains`` (w1, w2), one sample per input
-        sample, and ``.settings`` with the filters' reports.
+        ``.zero_lag`` (the method's real-time angle), ``.fir`` (the FIR of the counts, D samples
+        late: the common yardstick), ``.stripped`` (pulses; for fir and integer-period the same as
+        ``.zero_lag``) and ``.gains`` (the stripper's two coefficients, NaN for fir and
+        integer-period), one sample per input sample, and ``.settings`` with the filters' reports.
 
     Examples
     --------
@@ -239,5 +302,6 @@ def demodulate(counts, fs: float = 4000.0, method: str = "kalman", **settings) -
     if arr.size == 0 or (arr.ndim >= 1 and arr.shape[0] == 0):
         raise InputError("counts: the record is empty")
     n_axes = 1 if arr.ndim == 1 else (arr.shape[1] if arr.ndim == 2 else None)
-    demod = Demodulator(fs=fs, method=method, n_axes=n_axes, **settings)
-    return demod.process(arr)
+    demod = Demodulator(fs=fs, method=method, n_axes=n_axes, zero_lag=zero_lag,
+                        pickoff=pickoff is not None, **settings)
+    return demod.process(arr, pickoff=pickoff)

@@ -1,0 +1,290 @@
+"""The registry of demodulation methods: what each one is called, its own settings and how its
+compiled core is built.
+
+A method is a :class:`Method`; :data:`REGISTRY` maps its name to it, and :func:`register` adds one.
+Adding a method takes a :class:`Method` with a ``build`` function returning an object with
+``process(counts, pickoff, zero_lag, fir, stripped, gains)`` and ``reset()`` (see :class:`_PipelineCore`
+for a three-line adapter), and a ``register(...)`` call below; ``demodulate``, ``Demodulator``, the
+comparison and the command line pick it up from here.
+
+Method settings (all per axis; units in the names where they have one):
+
+* ``kalman``: ``q1``, ``q2``, ``q3``, ``r``, ``p_gain``, ``p3``, ``p4`` (see :mod:`rlgdemod.reference`).
+* ``lms``: ``lms_mu`` (step, 1/pulses^2), ``hp_hz`` (corner of the high-pass on the increments, Hz).
+* ``rls``: ``rls_lambda`` (forgetting factor), ``rls_p0`` (initial covariance, 1/pulses^2), ``hp_hz``.
+* ``notch``: ``notch_bandwidth_hz``, ``notch_mu`` (frequency-tracking step, 0 = fixed notch),
+  ``notch_track_hz`` (how far the notch may move from ``dither_hz``).
+* ``integer-period``: ``period_samples`` (None: ``fs / dither_hz``; ``"measure"``: from the dither
+  frequency measured on the data, see :func:`measure_dither_hz`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _core
+from .errors import InputError
+from .reference import DEFAULT_KALMAN
+
+#: Defaults of the LMS and RLS strippers' settings (the C core's rlgd_lms/rls_default_config at
+#: 4 kHz; docs/methods.md says what they were tuned on).
+DEFAULT_LMS = {"lms_mu": 3e-6, "hp_hz": 70.0}
+DEFAULT_RLS = {"rls_lambda": 0.95, "rls_p0": 1e-2, "hp_hz": 70.0}
+#: Defaults of the adaptive notch (its centre starts at ``dither_hz``).
+DEFAULT_NOTCH = {"notch_bandwidth_hz": 20.0, "notch_mu": 1e-2, "notch_track_hz": 20.0}
+#: Default of the integer-period moving average.
+DEFAULT_INTEGER_PERIOD = {"period_samples": None}
+
+
+def _positive(name, v, axis):
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        raise InputError(f"setting {name} (axis {axis}) must be a number, got {v!r}") from None
+    if not (math.isfinite(x) and x > 0):
+        raise InputError(f"setting {name} (axis {axis}) must be positive and finite, got {v!r}")
+    return x
+
+
+def _non_negative(name, v, axis):
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        raise InputError(f"setting {name} (axis {axis}) must be a number, got {v!r}") from None
+    if not (math.isfinite(x) and x >= 0):
+        raise InputError(f"setting {name} (axis {axis}) must be >= 0 and finite, got {v!r}")
+    return x
+
+
+def _fraction(lo_open: bool, hi_open: bool):
+    def check(name, v, axis):
+        x = _non_negative(name, v, axis)
+        if (x <= 0 if lo_open else x < 0) or (x >= 1 if hi_open else x > 1):
+            rng = f"{'(' if lo_open else '['}0, 1{')' if hi_open else ']'}"
+            raise InputError(f"setting {name} (axis {axis}) must be in {rng}, got {v!r}")
+        return x
+    return check
+
+
+def _period(name, v, axis):
+    if v is None or v == "measure":
+        return v
+    x = _positive(name, v, axis)
+    if not 2.0 <= x <= 1024.0:
+        raise InputError(f"setting {name} (axis {axis}) must be 2 to 1024 samples (the core's "
+                         f"capacity), None (fs / dither_hz) or 'measure', got {v!r}")
+    return x
+
+
+@dataclass(frozen=True)
+class Method:
+    """One demodulation method.
+
+    Attributes
+    ----------
+    name : str
+        What ``method=`` takes.
+    summary : str
+        One line for tables and ``--help``.
+    settings : dict
+        The method's own settings: name -> (default, check(name, value, axis) -> value).
+    strips : bool
+        It has a dither estimate d(k): ``zero_lag=True`` puts it into the FIR combination.
+    zero_lag_default : bool
+        ``zero_lag`` when not given.
+    takes_pickoff : bool
+        It can use an external dither pickoff as its reference.
+    build : callable
+        ``build(ctx) -> core``: ``ctx`` is an :class:`AxisContext`; the core has ``process(counts,
+        pickoff, zero_lag, fir, stripped, gains)`` and ``reset()``.
+    gains : str
+        What ``DemodResult.gains`` holds for it.
+    lag : str
+        The latency of its ``zero_lag`` output, in words.
+    """
+
+    name: str
+    summary: str
+    settings: dict
+    strips: bool
+    zero_lag_default: bool
+    takes_pickoff: bool
+    build: Callable
+    gains: str = "NaN (no gains)"
+    lag: str = "0"
+
+
+@dataclass
+class AxisContext:
+    """What a method's ``build`` gets for one axis."""
+
+    fs: float
+    design: object          # rlgdemod.design.FilterDesign
+    settings: dict          # every setting, validated (filter + method + counter_bits, precision)
+    precision: str
+    zero_lag: bool
+    pickoff: bool
+    yardstick: bool = True  # also compute .fir when the method does not need it
+    first_chunk: np.ndarray | None = field(default=None, repr=False)  # unwrapped counts
+
+
+REGISTRY: dict[str, Method] = {}
+
+
+def register(method: Method) -> Method:
+    """Add ``method`` to the registry (replacing one of the same name) and return it."""
+    REGISTRY[method.name] = method
+    return method
+
+
+def get(name) -> Method:
+    """The registered method ``name``, or an InputError listing the valid ones."""
+    if not isinstance(name, str) or name not in REGISTRY:
+        raise InputError(f"unknown method {name!r}; valid: {', '.join(REGISTRY)}")
+    return REGISTRY[name]
+
+
+# --------------------------------------------------------------------------------------------------
+# the dither frequency, measured
+
+
+def measure_dither_hz(counts, fs: float, lo_hz: float = 20.0, hi_hz: float | None = None) -> float:
+    """The dither frequency of a counter record, Hz: the strongest peak of its increments' spectrum.
+
+    The increments (the counts' first difference: the body's rate is nearly constant) are Hann
+    windowed and zero-padded 8x; the peak between ``lo_hz`` and ``hi_hz`` (default 0.98 fs/2) is
+    refined by a parabola through the log magnitudes of its bin and two neighbours.
+
+    Parameters
+    ----------
+    counts : array_like of int, shape (n,)
+        Unwrapped counts, pulses; at least 64 samples.
+    fs : float
+        Sample rate, Hz.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> k = np.arange(4000)
+    >>> z = np.floor(500 * np.sin(2 * np.pi * 343.3 * k / 4000) + 0.2 * k).astype(np.int64)
+    >>> round(measure_dither_hz(z, 4000.0), 1)
+    343.3
+    """
+    z = np.asarray(counts, dtype=np.int64)
+    if z.ndim != 1 or z.size < 64:
+        raise InputError(f"measuring the dither frequency needs a 1-D record of at least 64 "
+                         f"samples, got shape {z.shape}")
+    dx = np.diff(z).astype(np.float64)
+    dx -= dx.mean()
+    nfft = 1 << int(math.ceil(math.log2(8 * dx.size)))
+    spec = np.abs(np.fft.rfft(dx * np.hanning(dx.size), nfft))
+    f = np.fft.rfftfreq(nfft, 1.0 / fs)
+    hi = 0.98 * fs / 2 if hi_hz is None else hi_hz
+    band = np.flatnonzero((f >= lo_hz) & (f <= hi))
+    if band.size < 3:
+        raise InputError(f"no spectrum between {lo_hz:g} and {hi:g} Hz at fs {fs:g} Hz")
+    i = int(band[np.argmax(spec[band])])
+    if spec[i] <= 0:
+        raise InputError("measuring the dither frequency: the record has no dither (flat spectrum)")
+    if 0 < i < spec.size - 1:
+        a, b, c = np.log(np.maximum(spec[i - 1:i + 2], 1e-300))
+        den = a - 2 * b + c
+        frac = 0.5 * (a - c) / den if den < 0 else 0.0
+    else:
+        frac = 0.0
+    return float((i + frac) * fs / nfft)
+
+
+# --------------------------------------------------------------------------------------------------
+# builders
+
+
+class _PipelineCore:
+    """rlgd_pipeline behind the registry's process signature (the paper's method, as before)."""
+
+    def __init__(self, ctx: AxisContext):
+        kal = {k: ctx.settings[k] for k in DEFAULT_KALMAN}
+        self._p = _core.Pipeline(ctx.design.fir_taps, ctx.design.bandpass_sos, kal,
+                                 precision=ctx.precision)
+
+    def reset(self):
+        self._p.reset()
+
+    def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
+        self._p.process(counts, zero_lag, fir, stripped, gains)
+
+
+def _demod_settings(ctx: AxisContext) -> dict:
+    s = dict(ctx.settings)
+    s.update(zero_lag=ctx.zero_lag, pickoff=ctx.pickoff, yardstick=ctx.yardstick)
+    if "hp_hz" in s:
+        s["hp_pole"] = math.exp(-2.0 * math.pi * s["hp_hz"] / ctx.fs)
+        if not 0.0 <= s["hp_pole"] < 1.0:
+            raise InputError(f"hp_hz {s['hp_hz']:g} Hz gives no usable high-pass at fs {ctx.fs:g} Hz")
+    s.update(notch_fs_hz=ctx.fs, notch_dither_hz=ctx.settings["dither_hz"])
+    return s
+
+
+def _build_demod(name: str):
+    def build(ctx: AxisContext):
+        if name == "kalman" and ctx.zero_lag and not ctx.pickoff and ctx.yardstick:
+            return _PipelineCore(ctx)  # bit-identical to rlgd_demod's KALMAN (tested)
+        s = _demod_settings(ctx)
+        if name == "integer-period":
+            period = s["period_samples"]
+            if period is None:
+                period = ctx.fs / s["dither_hz"]
+            elif period == "measure":
+                if ctx.first_chunk is None or ctx.first_chunk.size < 64:
+                    raise InputError("period_samples='measure' needs at least 64 samples in the "
+                                     "first chunk")
+                period = ctx.fs / measure_dither_hz(ctx.first_chunk, ctx.fs)
+            if not 2.0 <= period <= 1024.0:
+                raise InputError(f"the dither period is {period:g} samples; the moving average "
+                                 f"takes 2 to 1024 (fs {ctx.fs:g} Hz, dither {s['dither_hz']:g} Hz)")
+            s["period_samples"] = period
+            ctx.settings["period_samples_used"] = float(period)
+        needs_sos = name in ("kalman", "lms", "rls") and not ctx.pickoff
+        return _core.Demod(name, ctx.design.fir_taps, ctx.design.bandpass_sos if needs_sos else None,
+                           s, precision=ctx.precision)
+    return build
+
+
+_KALMAN_CHECKS = {k: (v, _positive) for k, v in DEFAULT_KALMAN.items()}
+
+register(Method(
+    name="kalman", summary="the seed paper: FIR + Kalman stripper over the FIR's delay",
+    settings=_KALMAN_CHECKS, strips=True, zero_lag_default=True, takes_pickoff=True,
+    build=_build_demod("kalman"), gains="w1, w2 on the reference a(k), a(k-1)",
+    lag="0 (zero_lag=False: 0, the stripped angle)"))
+register(Method(
+    name="fir", summary="high-rate sampling + the linear-phase FIR low-pass alone",
+    settings={}, strips=False, zero_lag_default=False, takes_pickoff=False,
+    build=_build_demod("fir"), lag="(taps - 1) / 2 samples (40 at the defaults)"))
+register(Method(
+    name="integer-period", summary="moving average over exactly one dither period (classical)",
+    settings={"period_samples": (None, _period)}, strips=False, zero_lag_default=False,
+    takes_pickoff=False, build=_build_demod("integer-period"), lag="half a period"))
+register(Method(
+    name="lms", summary="LMS stripper on the high-passed increment (Widrow; Honeywell US 7440109)",
+    settings={"lms_mu": (DEFAULT_LMS["lms_mu"], _positive), "hp_hz": (DEFAULT_LMS["hp_hz"], _positive)},
+    strips=True, zero_lag_default=False, takes_pickoff=True, build=_build_demod("lms"),
+    gains="w1, w2 on the reference a(k), a(k-1)"))
+register(Method(
+    name="rls", summary="RLS stripper with a forgetting factor, same error and reference as lms",
+    settings={"rls_lambda": (DEFAULT_RLS["rls_lambda"], _fraction(True, False)),
+              "rls_p0": (DEFAULT_RLS["rls_p0"], _positive), "hp_hz": (DEFAULT_RLS["hp_hz"], _positive)},
+    strips=True, zero_lag_default=False, takes_pickoff=True, build=_build_demod("rls"),
+    gains="w1, w2 on the reference a(k), a(k-1)"))
+register(Method(
+    name="notch", summary="adaptive notch on the dither, then the FIR (Zhang Di 2022)",
+    settings={"notch_bandwidth_hz": (DEFAULT_NOTCH["notch_bandwidth_hz"], _positive),
+              "notch_mu": (DEFAULT_NOTCH["notch_mu"], _fraction(False, True)),
+              "notch_track_hz": (DEFAULT_NOTCH["notch_track_hz"], _non_negative)},
+    strips=True, zero_lag_default=False, takes_pickoff=False, build=_build_demod("notch"),
+    gains="the lattice's c = -cos(2 pi f_notch / fs) and rho (bandwidth)",
+    lag="(taps - 1) / 2 samples (zero_lag=True: 0)"))
