@@ -6,6 +6,7 @@ Sub-commands::
     rlgdemod demo
     rlgdemod simulate SCENARIO -o FILE | --list
     rlgdemod evaluate OUTPUT [--truth FILE]
+    rlgdemod compare SCENARIO | FILE [--truth FILE] [--plot FILE]
 
 A user error prints one line on stderr and exits with status 2; never a traceback.
 """
@@ -42,6 +43,14 @@ _SETTING_HELP = {
     "p_gain": "Kalman: initial variance of w1, w2; default 1",
     "p3": "Kalman: initial variance of theta_k, pulses^2; default 1e4",
     "p4": "Kalman: initial variance of theta_k-1, pulses^2; default 1e4",
+    "lms_mu": "LMS: step size, 1/pulses^2; default 3e-6",
+    "hp_hz": "LMS, RLS: corner of the high-pass on the increments, Hz; default 70",
+    "rls_lambda": "RLS: forgetting factor, (0, 1]; default 0.95",
+    "rls_p0": "RLS: initial covariance, 1/pulses^2; default 1e-2",
+    "notch_bandwidth_hz": "notch: -3 dB width, Hz; default 20",
+    "notch_mu": "notch: frequency-tracking step, [0, 1); default 0.01",
+    "notch_track_hz": "notch: how far it may move from dither_hz, Hz; default 20",
+    "period_samples": "integer-period: samples per dither period; default fs/dither_hz",
 }
 
 
@@ -51,7 +60,9 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _setting_value(text: str):
-    """'343' -> 343.0, '343,379,411' -> [343.0, 379.0, 411.0] (one value per axis)."""
+    """'343' -> 343.0, '343,379,411' -> [343.0, 379.0, 411.0] (one value per axis); 'measure'."""
+    if text.strip() == "measure":  # period_samples measured on the data
+        return "measure"
     parts = [p.strip() for p in text.split(",")]
     vals = []
     for p in parts:
@@ -107,7 +118,9 @@ def _cmd_demod(args) -> int:
                       counter_bits=args.counter_bits)
     fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
     settings = settings_from_args(args)
-    demod = Demodulator(fs=fs, method=args.method, n_axes=src.n_axes, **settings)
+    zero_lag = {"default": None, "on": True, "off": False}[args.zero_lag]
+    demod = Demodulator(fs=fs, method=args.method, n_axes=src.n_axes, zero_lag=zero_lag,
+                        **settings)
     progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
     done = 0
     with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
@@ -133,7 +146,7 @@ def _cmd_demo(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from . import cli_evaluate, cli_simulate
+    from . import cli_compare, cli_evaluate, cli_simulate
 
     p = _Parser(prog="rlgdemod", description="Zero-latency demodulation of dithered ring laser "
                 "gyroscopes (FIR + Kalman dither stripping).")
@@ -152,7 +165,10 @@ def build_parser() -> argparse.ArgumentParser:
                    "several axes (default: the first)")
     d.add_argument("--counter-bits", type=int, default=None,
                    help="the counts wrap at this width: unwrap them (raw dumps: their width)")
-    d.add_argument("--method", default="kalman", help="demodulation method (default kalman)")
+    d.add_argument("--method", default="kalman", help="demodulation method: kalman (default), fir, "
+                   "integer-period, lms, rls, notch")
+    d.add_argument("--zero-lag", choices=["default", "on", "off"], default="default",
+                   help="strippers: on = inside the FIR combination, off = the stripper alone")
     d.add_argument("--chunk-samples", type=int, default=1 << 18, help=argparse.SUPPRESS)
     d.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
     add_setting_arguments(d)
@@ -172,6 +188,10 @@ def build_parser() -> argparse.ArgumentParser:
     e = sub.add_parser("evaluate", help="print the figures of merit of a demodulated record")
     cli_evaluate.add_arguments(e)
     e.set_defaults(func=cli_evaluate.run)
+
+    c = sub.add_parser("compare", help="every demodulation method on the same record, side by side")
+    cli_compare.add_arguments(c)
+    c.set_defaults(func=cli_compare.run)
     return p
 
 

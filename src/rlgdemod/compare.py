@@ -1,0 +1,361 @@
+"""Every demodulation method on the same record, side by side: accuracy, latency, cost per sample.
+
+:func:`compare` runs each method (and each stripper inside the seed paper's zero-latency
+combination) on one record and scores all of them the same way, with
+:func:`rlgdemod.evaluate.evaluate` on their ``zero_lag`` output (for fir and notch: their delayed
+output, which is what they give in real time). Against a truth when there is one (a simulated
+record, a turntable), else against the time-aligned FIR of the counts, ``fir[k + D]``.
+
+Row labels: ``NAME`` (the method with its default ``zero_lag``), ``NAME+zl`` (``zero_lag=True``: the
+FIR + stripper combination), ``NAME-zl`` (``zero_lag=False``: the stripper alone), each optionally
+followed by ``/pickoff`` (the external pickoff as the reference). The default rows are
+:data:`DEFAULT_ROWS`, plus the ``/pickoff`` rows of kalman, lms and rls when a pickoff is given.
+
+Columns: error RMS and max-abs of ``zero_lag`` (pulses and arcsec), its lag (samples and ms,
+positive = late), the residual dither at the dither frequency (dB below the raw dither) and the
+cost of the C core (ns per sample, measured by timing the compiled core alone on the record: a
+measurement of this machine, not a promise).
+
+Examples
+--------
+>>> from rlgdemod.compare import compare
+>>> from rlgdemod.simulate import simulate
+>>> table = compare(simulate("fast_tracking", 1.5, seed=1), methods=["fir", "kalman"],
+...                 time_cost=False)
+>>> [row["method"] for row in table.rows]
+['fir', 'kalman']
+>>> fir, kalman = table.rows
+>>> round(fir["lag_samples"]), kalman["err_rms_pulses"] < 1.0 < fir["err_rms_pulses"]
+(40, True)
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import _methods
+from ._api import _method_settings, _split_settings, demodulate
+from ._counter import CounterUnwrapper, as_counts
+from .design import DEFAULT_FILTER_SETTINGS, design_filters
+from .errors import InputError
+from .evaluate import evaluate
+
+__all__ = ["DEFAULT_ROWS", "ComparisonTable", "compare", "parse_label", "simulated_pickoff"]
+
+#: The rows compared by default.
+DEFAULT_ROWS = ("fir", "integer-period", "kalman-zl", "kalman", "lms", "lms+zl", "rls", "rls+zl",
+                "notch", "notch+zl")
+
+#: Samples timed for the cost column at most (the record's start), and the repeats (best taken).
+COST_SAMPLES = 200_000
+COST_REPEATS = 3
+
+_COLUMNS = (  # key, header, format
+    ("method", "method", "{}"),
+    ("err_rms_pulses", "err RMS pulses", "{:.3f}"),
+    ("err_rms_arcsec", "arcsec", "{:.3f}"),
+    ("err_max_pulses", "err max pulses", "{:.2f}"),
+    ("err_max_arcsec", "arcsec", "{:.2f}"),
+    ("lag_samples", "lag samples", "{:.2f}"),
+    ("lag_ms", "ms", "{:.3f}"),
+    ("residual_dither_db", "dither dB", "{:.1f}"),
+    ("cost_ns_per_sample", "cost ns/sample", "{:.0f}"),
+)
+
+
+def parse_label(label: str) -> tuple[str, bool | None, bool]:
+    """``"lms+zl/pickoff"`` -> ``("lms", True, True)``: method, zero_lag (None = default), pickoff.
+
+    Examples
+    --------
+    >>> parse_label("kalman-zl"), parse_label("rls+zl/pickoff"), parse_label("fir")
+    (('kalman', False, False), ('rls', True, True), ('fir', None, False))
+    """
+    if not isinstance(label, str):
+        raise InputError(f"a row is a method label (str), got {label!r}")
+    rest, pickoff = (label[:-8], True) if label.endswith("/pickoff") else (label, False)
+    zero_lag = None
+    if rest.endswith("+zl"):
+        rest, zero_lag = rest[:-3], True
+    elif rest.endswith("-zl"):
+        rest, zero_lag = rest[:-3], False
+    if rest not in _methods.REGISTRY:
+        raise InputError(f"unknown method {rest!r} in row {label!r}; valid methods: "
+                         f"{', '.join(_methods.REGISTRY)} (with +zl, -zl, /pickoff)")
+    spec = _methods.REGISTRY[rest]
+    if zero_lag is not None and not spec.strips:
+        raise InputError(f"row {label!r}: {rest} has no stripper, so no +zl/-zl variant")
+    if pickoff and not spec.takes_pickoff:
+        raise InputError(f"row {label!r}: {rest} takes no pickoff reference")
+    return rest, zero_lag, pickoff
+
+
+def simulated_pickoff(record, delay_samples: float = 0.3, noise_pulses: float = 0.3,
+                      seed: int = 0) -> np.ndarray:
+    """A dither pickoff for a simulated record: its dither, delayed (a phase lag) plus white noise.
+
+    A real pickoff senses the dither motion directly; here ``record.dither`` (pulses) is delayed by
+    ``delay_samples`` (linear interpolation) and ``noise_pulses`` RMS of noise is added. Pulses of
+    dither angle, the scale the defaults are tuned for.
+    """
+    d = np.asarray(record.dither, dtype=np.float64)
+    k = np.arange(d.shape[0], dtype=np.float64)
+    cols = [d] if d.ndim == 1 else [d[:, i] for i in range(d.shape[1])]
+    shifted = [np.interp(k - delay_samples, k, c) for c in cols]
+    out = shifted[0] if d.ndim == 1 else np.stack(shifted, axis=1)
+    return out + np.random.default_rng(seed).normal(0.0, noise_pulses, out.shape)
+
+
+@dataclass
+class ComparisonTable:
+    """The result of :func:`compare`.
+
+    Attributes
+    ----------
+    rows : list of dict
+        One per method: ``method`` (the row label), ``err_rms_pulses``, ``err_rms_arcsec``,
+        ``err_max_pulses``, ``err_max_arcsec``, ``lag_samples``, ``lag_ms``, ``residual_dither_db``,
+        ``cost_ns_per_sample`` (None when not measured or undefined) and ``summary``.
+    reference : str
+        ``"truth"`` or ``"aligned_fir"``: what the errors are measured against.
+    meta : dict
+        ``fs_hz``, ``n_samples``, ``settle_s``, ``pulse_arcsec``, ``dither_hz``, ``source``.
+    errors : dict
+        Row label -> the zero-lag error over time, pulses (for :meth:`plot`).
+    """
+
+    rows: list
+    reference: str
+    meta: dict = field(default_factory=dict)
+    errors: dict = field(default_factory=dict, repr=False)
+
+    def format(self) -> str:
+        """A plain text table, one row per method, units in the header."""
+        m = self.meta
+        head = (f"rlgdemod compare: {m.get('source', 'record')}, {m['n_samples']} samples at "
+                f"{m['fs_hz']:g} Hz, errors against the {self.reference.replace('_', ' ')}, "
+                f"first {m['settle_s']:g} s skipped")
+        cells = [[h for _, h, _ in _COLUMNS]]
+        for r in self.rows:
+            cells.append([("n/a" if r.get(k) is None else fmt.format(r[k])) for k, _, fmt in _COLUMNS])
+        widths = [max(len(c[i]) for c in cells) for i in range(len(_COLUMNS))]
+        lines = [head]
+        for j, row in enumerate(cells):
+            lines.append("  ".join(c.ljust(w) if i == 0 else c.rjust(w)
+                                   for i, (c, w) in enumerate(zip(row, widths))))
+            if j == 0:
+                lines.append("  ".join("-" * w for w in widths))
+        return "\n".join(lines)
+
+    def plot(self, path) -> None:
+        """Draw each method's zero-lag error over time into ``path`` (.png, .pdf, .svg).
+
+        Needs matplotlib (``pip install "rlgdemod[plot]"``); uses its Figure API, no pyplot.
+        """
+        try:
+            from matplotlib.figure import Figure
+        except ImportError:
+            raise InputError('plotting needs matplotlib: pip install "rlgdemod[plot]"') from None
+        n = len(self.errors)
+        if n == 0:
+            raise InputError("nothing to plot: the comparison has no rows")
+        fs = self.meta["fs_hz"]
+        fig = Figure(figsize=(9.0, 1.0 + 1.3 * n), layout="constrained")
+        axes = fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
+        for ax, (label, err) in zip(axes, self.errors.items()):
+            t = np.arange(err.size) / fs
+            ax.plot(t, err, lw=0.6)
+            row = next(r for r in self.rows if r["method"] == label)
+            ax.set_ylabel("pulses")
+            ax.set_title(f"{label}: RMS {row['err_rms_pulses']:.3g} pulses, lag "
+                         f"{'n/a' if row['lag_samples'] is None else format(row['lag_samples'], '.3g')}"
+                         f" samples", fontsize=9, loc="left")
+            ax.grid(True, lw=0.3)
+        axes[-1].set_xlabel("time, s")
+        fig.suptitle(f"zero-lag error against the {self.reference.replace('_', ' ')}")
+        try:
+            fig.savefig(path)
+        except (OSError, ValueError) as e:
+            raise InputError(f"{path}: cannot write the plot ({e})") from None
+
+
+def _cost_ns(label: str, method: str, zero_lag: bool, pickoff: np.ndarray | None, fs: float,
+             settings: dict, z: np.ndarray) -> float:
+    """Best-of wall time of the C core alone over the record's start, ns per sample."""
+    spec = _methods.get(method)
+    s = _split_settings(settings, 1, method)[0]
+    design = design_filters(fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS})
+    own = _method_settings(spec, s, 0)
+    m = min(z.size, COST_SAMPLES)
+    ctx = _methods.AxisContext(fs=fs, design=design, settings={**design.settings, **own},
+                               precision="double", zero_lag=zero_lag, pickoff=pickoff is not None,
+                               yardstick=False, first_chunk=z[:m])
+    core = spec.build(ctx)
+    zz = np.ascontiguousarray(z[:m])
+    pk = None if pickoff is None else np.ascontiguousarray(pickoff[:m], dtype=np.float64)
+    out = [np.empty(m), np.empty(m), np.empty(m), np.empty((m, 2))]
+    best = math.inf
+    for _ in range(COST_REPEATS):
+        core.reset()
+        t0 = time.perf_counter()
+        core.process(zz, pk, *out)
+        best = min(best, time.perf_counter() - t0)
+    return 1e9 * best / m
+
+
+def _applicable(settings: dict, method: str) -> dict:
+    own = set(_methods.get(method).settings)
+    return {k: v for k, v in settings.items()
+            if k in DEFAULT_FILTER_SETTINGS or k in own or k == "counter_bits"}
+
+
+def compare(record, truth=None, fs: float | None = None, methods=None, *, pickoff=None,
+            counter_bits: int | None = None, axis: int = 0, pulse_arcsec: float | None = None,
+            settle_s: float | None = None, time_cost: bool = True, **settings) -> ComparisonTable:
+    """Run every method on one record and score each the same way.
+
+    Parameters
+    ----------
+    record : Record or array_like
+        A :class:`rlgdemod.simulate.Record` (its counts, truth, fs, counter width, pulse size and
+        dither frequency are used unless given here), or the counts, pulses, shape ``(n,)`` or
+        ``(n, axes)``.
+    truth : array_like, optional
+        True angle, pulses, same shape as the counts. Without one, errors and lags are measured
+        against the time-aligned FIR ``fir[k + D]`` (the record's last D samples are dropped).
+    fs : float, optional
+        Sample rate, Hz (default: the record's, else 4000).
+    methods : sequence of str, optional
+        Row labels (see the module docstring); default :data:`DEFAULT_ROWS` (+ pickoff rows).
+    pickoff : array_like, optional
+        An external dither pickoff, same shape as the counts (pulses of dither angle).
+    counter_bits : int, optional
+        The counts wrap at this width (a Record's own width by default).
+    axis : int
+        Which column of a multi-axis record to compare.
+    pulse_arcsec : float, optional
+        Arcsec per pulse (the Record's, else 0.466).
+    settle_s : float, optional
+        Skipped at the start, s (default: evaluate's, 0.25 s at the defaults).
+    time_cost : bool
+        Measure the C core's cost per sample (a few extra passes over the record's start).
+    **settings
+        Filter and method settings, passed to each method that has them (``dither_hz`` to all).
+
+    Returns
+    -------
+    ComparisonTable
+    """
+    source = "counts"
+    if hasattr(record, "counts") and hasattr(record, "truth"):
+        source = f"simulated {record.params.get('scenario', 'record')}" \
+            if isinstance(getattr(record, "params", None), dict) else "record"
+        counts = np.asarray(record.counts)
+        truth = record.truth if truth is None else truth
+        fs = record.fs if fs is None else fs
+        counter_bits = getattr(record, "counter_bits", None) if counter_bits is None else counter_bits
+        params = getattr(record, "params", {}) or {}
+        if pulse_arcsec is None and "pulse_arcsec" in params:
+            pulse_arcsec = params["pulse_arcsec"]
+        if "dither_hz" not in settings and params.get("dither_hz") is not None:
+            fd = params["dither_hz"]
+            settings["dither_hz"] = fd[axis] if isinstance(fd, (list, tuple)) else fd
+    else:
+        counts = np.asarray(record)
+    fs = 4000.0 if fs is None else float(fs)
+    pulse_arcsec = 0.466 if pulse_arcsec is None else float(pulse_arcsec)
+    if counts.ndim == 2:
+        if not 0 <= axis < counts.shape[1]:
+            raise InputError(f"axis {axis} out of range: the record has {counts.shape[1]} axes")
+        counts = counts[:, axis]
+        truth = None if truth is None else np.asarray(truth)[:, axis]
+        pickoff = None if pickoff is None else np.asarray(pickoff)[:, axis]
+    elif counts.ndim != 1:
+        raise InputError(f"counts must be (samples,) or (samples, axes), got shape {counts.shape}")
+    z = as_counts(counts)
+    if counter_bits is not None and counter_bits < 64:
+        z = CounterUnwrapper(counter_bits).process(z)
+    if truth is not None:
+        truth = np.asarray(truth, dtype=np.float64)
+        if truth.shape != z.shape:
+            raise InputError(f"truth has shape {truth.shape}, the counts {z.shape}")
+    if pickoff is not None:
+        pickoff = np.asarray(pickoff, dtype=np.float64)
+        if pickoff.shape != z.shape:
+            raise InputError(f"pickoff has shape {pickoff.shape}, the counts {z.shape}")
+    if methods is None:
+        methods = list(DEFAULT_ROWS)
+        if pickoff is not None:
+            methods += [f"{m}/pickoff" for m in ("kalman", "lms", "rls")]
+    elif isinstance(methods, str):
+        methods = [m.strip() for m in methods.split(",") if m.strip()]
+    parsed = [(label, *parse_label(label)) for label in methods]
+    if not parsed:
+        raise InputError("no methods to compare")
+    valid = set(DEFAULT_FILTER_SETTINGS)
+    for spec in _methods.REGISTRY.values():
+        valid |= set(spec.settings)
+    unknown = sorted(set(settings) - valid)
+    if unknown:
+        raise InputError(f"unknown setting(s) {', '.join(unknown)}; valid: {', '.join(sorted(valid))}")
+
+    results = {}
+    for label, method, zero_lag, with_pickoff in parsed:
+        if with_pickoff and pickoff is None:
+            raise InputError(f"row {label!r} needs a pickoff (pickoff=...)")
+        results[label] = demodulate(z, fs=fs, method=method, zero_lag=zero_lag,
+                                    pickoff=pickoff if with_pickoff else None,
+                                    **_applicable(settings, method))
+    delay = next(iter(results.values())).delay
+    if truth is not None:
+        reference, ref, n_eval = "truth", truth, z.size
+    else:
+        fir = next(iter(results.values())).fir
+        reference, ref, n_eval = "aligned_fir", fir[delay:], z.size - delay
+
+    rows, errors = [], {}
+    settle_used = None
+    dither_hz = settings.get("dither_hz", DEFAULT_FILTER_SETTINGS["dither_hz"])
+    for label, method, zero_lag, with_pickoff in parsed:
+        res = results[label]
+        view = _Trimmed(res, n_eval)
+        m = evaluate(view, ref[:n_eval], counts=z[:n_eval].astype(np.float64),
+                     pulse_arcsec=pulse_arcsec, settle_s=settle_s, dither_hz=dither_hz)
+        settle_used = m["settle_s"]
+        ax = m["axes"][0]
+        vt, dith = ax["vs_truth"], ax.get("dither", {})
+        s0 = m["settle_samples"]
+        err = res.zero_lag[:n_eval] - ref[:n_eval]
+        errors[label] = np.where(np.arange(n_eval) < s0, np.nan, err)
+        row: dict[str, Any] = {
+            "method": label,
+            "err_rms_pulses": vt["zero_lag_err_rms_pulses"],
+            "err_rms_arcsec": vt["zero_lag_err_rms_arcsec"],
+            "err_max_pulses": vt["zero_lag_err_max_abs_pulses"],
+            "err_max_arcsec": vt["zero_lag_err_max_abs_arcsec"],
+            "lag_samples": vt["zero_lag_lag_samples"],
+            "lag_ms": vt["zero_lag_lag_ms"],
+            "residual_dither_db": dith.get("zero_lag_residual_dither_db"),
+            "cost_ns_per_sample": (_cost_ns(label, method, res.settings[0]["zero_lag"],
+                                            pickoff if with_pickoff else None, fs,
+                                            _applicable(settings, method), z)
+                                   if time_cost else None),
+            "summary": _methods.REGISTRY[method].summary,
+        }
+        rows.append(row)
+    meta = {"fs_hz": fs, "n_samples": int(z.size), "settle_s": settle_used,
+            "pulse_arcsec": pulse_arcsec, "dither_hz": float(dither_hz), "source": source}
+    return ComparisonTable(rows=rows, reference=reference, meta=meta, errors=errors)
+
+
+class _Trimmed:
+    """A DemodResult's first n samples, for evaluate (against the aligned FIR the last D go)."""
+
+    def __init__(self, res, n):
+        self.zero_lag, self.fir, self.stripped = res.zero_lag[:n], res.fir[:n], res.stripped[:n]
+        self.delay, self.fs, self.method, self.settings = res.delay, res.fs, res.method, res.settings
