@@ -3,8 +3,9 @@
     python bench/bench_pipeline.py [--seconds 60] [--repeat 3]
 
 Rows: the C zero-latency pipeline (double and float builds, through demodulate(), including Python's
-validation), scipy.signal.lfilter on the same 81 taps (the FIR alone, compiled), and the plain NumPy
-reference of the whole method (on a short slice: it is slow). The ratio column compares each row
+validation), scipy.signal.lfilter on the same 81 taps (the FIR alone, compiled), the plain NumPy
+reference of the whole method (on a short slice: it is slow), and each method of rlgdemod.compare's
+default rows in the C core alone (rlgd_demod, without the yardstick FIR it does not need). The ratio column compares each row
 with the C pipeline. Timing is the best of --repeat runs; nothing here is asserted.
 """
 
@@ -18,6 +19,7 @@ import numpy as np
 import scipy.signal as sig
 
 import rlgdemod
+from rlgdemod import compare as cmp
 from rlgdemod.design import design_filters
 from rlgdemod.reference import DEFAULT_KALMAN, zero_latency_reference
 
@@ -58,11 +60,20 @@ def main() -> None:
     t = best_time(lambda: zero_latency_reference(counts[:m], d.fir_taps, d.bandpass_sos,
                                                  DEFAULT_KALMAN), 1)
     rows.append((f"NumPy reference, whole method ({m} samples)", m / t))
+    pickoff = 500 * np.sin(2 * np.pi * 343 * k / fs + 0.1)
+    for label in list(cmp.DEFAULT_ROWS) + ["lms/pickoff", "rls/pickoff", "kalman/pickoff"]:
+        method, zero_lag, with_pickoff = cmp.parse_label(label)
+        spec = rlgdemod._methods.get(method)
+        zl = spec.zero_lag_default if zero_lag is None else zero_lag
+        best_ns = min(cmp._cost_ns(label, method, zl, pickoff if with_pickoff else None, fs, {},
+                                   counts) for _ in range(args.repeat))
+        rows.append((f"C core alone: {label}", 1e9 / best_ns))
 
     c_rate = rows[0][1]
     print(f"rlgdemod {rlgdemod.__version__} on {platform.machine()} ({platform.processor() or '?'}), "
           f"numpy {np.__version__}, scipy {__import__('scipy').__version__}; {n} samples at {fs:g} Hz")
     print(f"{'implementation':<50} {'samples/s':>14} {'C pipeline / this':>18}")
+    # (the "C core alone" rows time at most compare.COST_SAMPLES samples, best of 3 inside)
     for name, rate in rows:
         print(f"{name:<50} {rate:>14,.0f} {c_rate / rate:>18.2f}")
 
