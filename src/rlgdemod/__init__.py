@@ -2,12 +2,14 @@
 
 The API, at a glance:
 
-* :func:`demodulate` (counts, fs, method, **settings) -> :class:`DemodResult`: one record.
+* :func:`demodulate` (counts, fs, method, zero_lag, pickoff, **settings) -> :class:`DemodResult`:
+  one record; :data:`METHODS` lists the methods (docs/methods.md: their equations).
 * :class:`Demodulator`: the same, streaming: ``.process(chunk)``, ``.reset()``.
 * :mod:`rlgdemod.design`: the FIR low-pass and band-pass dither reference, with their reports.
 * :mod:`rlgdemod.reference`: plain NumPy implementations, for cross-checks.
 * :mod:`rlgdemod.simulate`: a dithered-RLG simulator with ground truth and named scenarios.
 * :mod:`rlgdemod.evaluate`: the paper's figures of merit and error against truth.
+* :mod:`rlgdemod.compare`: every method on the same record, side by side (``rlgdemod compare``).
 * :mod:`rlgdemod.io`: reading counter recordings (.npy, .csv, raw int16/32/64) and writing results.
 
 Units: angles in pulses (one pulse = 0.466 arcsec on the seed paper's 90-type gyro), rates in Hz.
