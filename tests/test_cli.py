@@ -91,11 +91,12 @@ def test_demo_prints_the_paper_table():
 
 
 def test_every_setting_has_a_flag():
+    from rlgdemod._methods import REGISTRY
     from rlgdemod.cli import _SETTING_HELP
     from rlgdemod.design import DEFAULT_FILTER_SETTINGS
-    from rlgdemod.reference import DEFAULT_KALMAN
 
-    assert set(_SETTING_HELP) == set(DEFAULT_FILTER_SETTINGS) | set(DEFAULT_KALMAN)
+    method_settings = set().union(*(m.settings for m in REGISTRY.values()))
+    assert set(_SETTING_HELP) == set(DEFAULT_FILTER_SETTINGS) | method_settings
 
 
 def test_simulate_demod_evaluate_chain_three_axes(tmp_path):
