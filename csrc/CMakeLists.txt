@@ -14,9 +14,11 @@ set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
 
 set(RLGD_SOURCES
-  rlgd_status.c rlgd_sizes.c rlgd_fir.c rlgd_bandpass.c rlgd_kalman.c rlgd_pipeline.c)
+  rlgd_status.c rlgd_sizes.c rlgd_fir.c rlgd_bandpass.c rlgd_kalman.c rlgd_pipeline.c
+  rlgd_iqkf.c)
 set(RLGD_HEADERS
-  rlgdemod.h rlgd_types.h rlgd_fir.h rlgd_bandpass.h rlgd_kalman.h rlgd_pipeline.h)
+  rlgdemod.h rlgd_types.h rlgd_fir.h rlgd_bandpass.h rlgd_kalman.h rlgd_pipeline.h
+  rlgd_iqkf.h)
 
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   # -fno-math-errno lets sqrt and friends vectorise; no -ffast-math: results stay IEEE.
@@ -48,7 +50,7 @@ endif()
 
 if(RLGD_BUILD_TESTS)
   enable_testing()
-  foreach(t fir bandpass kalman pipeline)
+  foreach(t fir bandpass kalman pipeline iqkf)
     foreach(variant "" "_f32")
       add_executable(test_${t}${variant} tests/test_${t}.c)
       target_link_libraries(test_${t}${variant} PRIVATE rlgdemod${variant})

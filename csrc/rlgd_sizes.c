@@ -1,4 +1,5 @@
 #include "rlgdemod.h"
 
 int64_t rlgd_sizeof_pipeline(void) { return (int64_t)sizeof(rlgd_pipeline); }
+int64_t rlgd_sizeof_iqpipe(void) { return (int64_t)sizeof(rlgd_iqpipe); }
 int rlgd_real_size(void) { return (int)sizeof(rlgd_real); }

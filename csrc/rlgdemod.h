@@ -1,6 +1,7 @@
 /* rlgdemod.h: umbrella header of the rlgdemod C core.
  *
- * Objects (one .c/.h pair each): rlgd_fir, rlgd_bandpass, rlgd_kalman, rlgd_pipeline.
+ * Objects (one .c/.h pair each): rlgd_fir, rlgd_bandpass, rlgd_kalman, rlgd_pipeline, rlgd_iqkf
+ * (with rlgd_iqpipe).
  * Conventions: the caller owns every struct; `*_init` validates and returns an rlgd_status;
  * `*_step` handles one sample and only computes; `*_process` is a loop of `*_step`.
  * No malloc, no VLA, no stdio. Build with -DRLGD_USE_FLOAT for single precision.
@@ -17,9 +18,11 @@ extern "C" {
 #include "rlgd_bandpass.h"
 #include "rlgd_kalman.h"
 #include "rlgd_pipeline.h"
+#include "rlgd_iqkf.h"
 
 /* sizeof each object, for callers (such as the Python wrapper) that place them in their own memory. */
 int64_t rlgd_sizeof_pipeline(void);
+int64_t rlgd_sizeof_iqpipe(void);
 int rlgd_real_size(void); /* 8 for the double build, 4 for float */
 
 #ifdef __cplusplus

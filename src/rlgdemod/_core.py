@@ -29,6 +29,19 @@ class KalmanConfig(ctypes.Structure):
     _fields_ = [(name, ctypes.c_double) for name in ("q1", "q2", "q3", "r", "p_gain", "p3", "p4")]
 
 
+#: The compiled capacity of extra tones (csrc/rlgd_iqkf.h, RLGD_IQ_MAX_TONES).
+MAX_IQ_TONES = 8
+
+
+class IQKFConfig(ctypes.Structure):
+    """Mirror of ``rlgd_iqkf_config`` (csrc/rlgd_iqkf.h)."""
+
+    _fields_ = [("omega", ctypes.c_double), ("body_order", ctypes.c_int),
+                ("num_tones", ctypes.c_int), ("tone_mult", ctypes.c_double * MAX_IQ_TONES),
+                ("tone_omega", ctypes.c_double * MAX_IQ_TONES), ("track_gain", ctypes.c_double),
+                ("track_block", ctypes.c_int), ("track_limit", ctypes.c_double)]
+
+
 def _library_names(stem: str) -> list[str]:
     if sys.platform == "win32":
         return [f"{stem}.dll", f"lib{stem}.dll"]
@@ -60,6 +73,11 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_real_size": (i, []),
         "rlgd_pipeline_init": (i, [p, _c_double_p, i, _c_double_p, i, ctypes.POINTER(KalmanConfig)]),
         "rlgd_pipeline_reset": (v, [p]),
+        "rlgd_sizeof_iqpipe": (i64, []),
+        "rlgd_iqpipe_init": (i, [p, _c_double_p, i, ctypes.POINTER(IQKFConfig), _c_double_p, i]),
+        "rlgd_iqpipe_reset": (v, [p]),
+        "rlgd_iqpipe_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
+                                    _c_double_p, _c_double_p]),
         "rlgd_pipeline_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
                                       _c_double_p]),
     }
@@ -143,3 +161,49 @@ class Pipeline:
     def state_bytes(self) -> int:
         """Size of the C state, bytes."""
         return int(self._lib.rlgd_sizeof_pipeline())
+
+
+class IQPipeline:
+    """One axis of the resonator-IQ Kalman demodulator (``rlgd_iqpipe``) in a buffer owned by Python.
+
+    Parameters
+    ----------
+    fir_taps : ndarray
+        Low-pass taps (odd count), for the FIR output beside the zero-lag one.
+    design : rlgdemod.iqkf.IQDesign
+        The estimator's design (its ``config`` and ``gain``).
+    precision : {"double", "float"}
+        Which build of the core computes.
+    """
+
+    def __init__(self, fir_taps: np.ndarray, design, precision: str = "double"):
+        self._lib = library(precision)
+        self._state = np.zeros((int(self._lib.rlgd_sizeof_iqpipe()) + 7) // 8, dtype=np.float64)
+        taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
+        c = design.config
+        cfg = IQKFConfig(omega=c["omega"], body_order=c["body_order"], num_tones=c["num_tones"],
+                         track_gain=c["track_gain"], track_block=c["track_block"],
+                         track_limit=c["track_limit"])
+        for h in range(c["num_tones"]):
+            cfg.tone_mult[h] = c["tone_mult"][h]
+            cfg.tone_omega[h] = c["tone_omega"][h]
+        self._gain = np.ascontiguousarray(design.gain, dtype=np.float64)
+        status = self._lib.rlgd_iqpipe_init(self._state.ctypes.data, _ptr(taps, ctypes.c_double),
+                                            len(taps), ctypes.byref(cfg),
+                                            _ptr(self._gain, ctypes.c_double), len(self._gain))
+        _check(self._lib, status, "rlgd_iqpipe_init")
+
+    def reset(self) -> None:
+        self._lib.rlgd_iqpipe_reset(self._state.ctypes.data)
+
+    def process(self, counts: np.ndarray, zero_lag, fir, stripped, phasor, omega) -> None:
+        """Run contiguous int64 ``counts`` through; write float64 outputs in place (any may be None;
+        ``phasor`` (n, 2), ``omega`` rad/sample)."""
+        self._lib.rlgd_iqpipe_process(self._state.ctypes.data, _ptr(counts, ctypes.c_int64),
+                                      counts.shape[0], _ptr(zero_lag, ctypes.c_double),
+                                      _ptr(fir, ctypes.c_double), _ptr(stripped, ctypes.c_double),
+                                      _ptr(phasor, ctypes.c_double), _ptr(omega, ctypes.c_double))
+
+    def state_bytes(self) -> int:
+        """Size of the C state, bytes."""
+        return int(self._lib.rlgd_sizeof_iqpipe())

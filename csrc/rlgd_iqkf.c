@@ -1,0 +1,205 @@
+#include "rlgd_iqkf.h"
+
+#include <math.h>
+
+static const double RLGD_PI = 3.14159265358979323846;
+
+int rlgd_iqkf_num_states(const rlgd_iqkf_config *config)
+{
+    return config->body_order + 4 + 2 * config->num_tones;
+}
+
+static int in_open_band(double w) { return isfinite(w) && w > 0.0 && w < RLGD_PI; }
+
+rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const double *gain,
+                           int num_gains)
+{
+    int i;
+    if (kf == 0 || config == 0 || gain == 0) return RLGD_ERR_NULL;
+    if (config->num_tones < 0 || config->num_tones > RLGD_IQ_MAX_TONES) return RLGD_ERR_CAPACITY;
+    if (!in_open_band(config->omega)) return RLGD_ERR_RANGE;
+    if (config->body_order < 2 || config->body_order > 4) return RLGD_ERR_RANGE;
+    if (!(isfinite(config->track_gain) && config->track_gain >= 0.0 && config->track_gain <= 1.0))
+        return RLGD_ERR_RANGE;
+    if (config->track_block < 1) return RLGD_ERR_RANGE;
+    if (!(isfinite(config->track_limit) && config->track_limit >= 0.0)) return RLGD_ERR_RANGE;
+    for (i = 0; i < config->num_tones; ++i) {
+        const double m = config->tone_mult[i];
+        if (!(isfinite(m) && m >= 0.0)) return RLGD_ERR_RANGE;
+        if (m == 0.0 && !in_open_band(config->tone_omega[i])) return RLGD_ERR_RANGE;
+    }
+    if (num_gains != rlgd_iqkf_num_states(config)) return RLGD_ERR_RANGE;
+    for (i = 0; i < num_gains; ++i)
+        if (!isfinite(gain[i])) return RLGD_ERR_RANGE;
+    kf->config = *config;
+    kf->n = num_gains;
+    kf->itone = config->body_order + 4;
+    for (i = 0; i < num_gains; ++i) kf->gain[i] = (rlgd_real)gain[i];
+    rlgd_iqkf_reset(kf);
+    return RLGD_OK;
+}
+
+/* cos and sin of the fundamental's and every tone's rotation per sample, for dither frequency w. */
+static void set_rotations(rlgd_iqkf *kf, double w)
+{
+    int h;
+    kf->omega = w;
+    kf->rot[0][0] = (rlgd_real)cos(w);
+    kf->rot[0][1] = (rlgd_real)sin(w);
+    for (h = 0; h < kf->config.num_tones; ++h) {
+        const double m = kf->config.tone_mult[h];
+        const double wh = m > 0.0 ? m * w : kf->config.tone_omega[h];
+        kf->rot[1 + h][0] = (rlgd_real)cos(wh);
+        kf->rot[1 + h][1] = (rlgd_real)sin(wh);
+    }
+}
+
+void rlgd_iqkf_reset(rlgd_iqkf *kf)
+{
+    int i;
+    for (i = 0; i < RLGD_IQ_MAX_STATES; ++i) kf->x[i] = 0;
+    kf->count = 0;
+    set_rotations(kf, kf->config.omega);
+}
+
+/* The frequency tracker: the envelope rate p' holds the phase slope of the dither against the
+ * model's rotation, Im(conj(p) p') / |p|^2 rad/sample; a share of it moves omega, and the same share
+ * is taken out of p' (so that the slope is not counted twice). */
+static void track(rlgd_iqkf *kf)
+{
+    const int nb = kf->config.body_order;
+    rlgd_real *x = kf->x;
+    const double pI = (double)x[nb], pQ = (double)x[nb + 1];
+    const double dI = (double)x[nb + 2], dQ = (double)x[nb + 3];
+    const double mag2 = pI * pI + pQ * pQ;
+    double step, w;
+    if (!(mag2 > 1e-6)) return; /* no dither to lock to */
+    step = kf->config.track_gain * (pI * dQ - pQ * dI) / mag2;
+    w = kf->omega + step;
+    if (w > kf->config.omega + kf->config.track_limit) w = kf->config.omega + kf->config.track_limit;
+    if (w < kf->config.omega - kf->config.track_limit) w = kf->config.omega - kf->config.track_limit;
+    if (!in_open_band(w)) return;
+    step = w - kf->omega;
+    x[nb + 2] = (rlgd_real)(dI + step * pQ);
+    x[nb + 3] = (rlgd_real)(dQ - step * pI);
+    set_rotations(kf, w);
+}
+
+rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
+{
+    rlgd_real *x = kf->x;
+    const rlgd_real *K = kf->gain;
+    const int nb = kf->config.body_order, n = kf->n;
+    rlgd_real c, s, a, b, e;
+    int i, h;
+
+    /* Re-origin the angle to the new count, then predict the body: theta_i += sum_{j>i} theta_j/(j-i)!
+     * (ascending i reads only not-yet-updated higher derivatives). */
+    x[0] -= dz;
+    if (nb == 4) {
+        x[0] += x[1] + (rlgd_real)0.5 * x[2] + x[3] * (rlgd_real)(1.0 / 6.0);
+        x[1] += x[2] + (rlgd_real)0.5 * x[3];
+        x[2] += x[3];
+    } else if (nb == 3) {
+        x[0] += x[1] + (rlgd_real)0.5 * x[2];
+        x[1] += x[2];
+    } else {
+        x[0] += x[1];
+    }
+    /* The dither: p <- R (p + p'), p' <- R p'. */
+    c = kf->rot[0][0];
+    s = kf->rot[0][1];
+    a = x[nb] + x[nb + 2];
+    b = x[nb + 1] + x[nb + 3];
+    x[nb] = c * a - s * b;
+    x[nb + 1] = s * a + c * b;
+    a = x[nb + 2];
+    b = x[nb + 3];
+    x[nb + 2] = c * a - s * b;
+    x[nb + 3] = s * a + c * b;
+    /* The tones. */
+    e = -(x[0] + x[nb]);
+    for (h = 0, i = kf->itone; i < n; ++h, i += 2) {
+        c = kf->rot[1 + h][0];
+        s = kf->rot[1 + h][1];
+        a = x[i];
+        b = x[i + 1];
+        x[i] = c * a - s * b;
+        x[i + 1] = s * a + c * b;
+        e -= x[i];
+    }
+    /* Update with the measurement Z(k) - Z(k) = 0. */
+    for (i = 0; i < n; ++i) x[i] += K[i] * e;
+
+    if (kf->config.track_gain > 0.0 && ++kf->count >= kf->config.track_block) {
+        kf->count = 0;
+        track(kf);
+    }
+    return x[0];
+}
+
+rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf)
+{
+    const rlgd_real *x = kf->x;
+    rlgd_real d = x[kf->config.body_order];
+    int i;
+    for (i = kf->itone; i < kf->n; i += 2) d += x[i];
+    return d;
+}
+
+/* --------------------------------------------------------------------------------------------- */
+
+rlgd_status rlgd_iqpipe_init(rlgd_iqpipe *p, const double *fir_taps, int num_taps,
+                             const rlgd_iqkf_config *config, const double *gain, int num_gains)
+{
+    rlgd_status st;
+    if (p == 0) return RLGD_ERR_NULL;
+    if ((st = rlgd_fir_init(&p->fir, fir_taps, num_taps)) != RLGD_OK) return st;
+    if ((st = rlgd_iqkf_init(&p->kf, config, gain, num_gains)) != RLGD_OK) return st;
+    rlgd_iqpipe_reset(p);
+    return RLGD_OK;
+}
+
+void rlgd_iqpipe_reset(rlgd_iqpipe *p)
+{
+    rlgd_fir_reset(&p->fir);
+    rlgd_iqkf_reset(&p->kf);
+    p->started = 0;
+    p->last = 0;
+}
+
+void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
+{
+    const rlgd_real dz = p->started ? (rlgd_real)(z - p->last) : 0;
+    const rlgd_real low = rlgd_fir_step(&p->fir, z); /* L(k) - Z(k-D) */
+    const rlgd_real zl = rlgd_iqkf_step(&p->kf, dz);
+    const int nb = p->kf.config.body_order;
+    p->last = z;
+    p->started = 1;
+    out->origin = z;
+    out->zero_lag = zl;
+    out->fir = rlgd_fir_centre_minus_newest(&p->fir) + low;
+    out->stripped = -rlgd_iqkf_dither(&p->kf);
+    out->pI = p->kf.x[nb];
+    out->pQ = p->kf.x[nb + 1];
+    out->omega = p->kf.omega;
+}
+
+void rlgd_iqpipe_process(rlgd_iqpipe *p, const rlgd_count *z, int64_t n, double *zero_lag,
+                         double *fir, double *stripped, double *phasor, double *omega)
+{
+    rlgd_iqpipe_output o;
+    int64_t i;
+    for (i = 0; i < n; ++i) {
+        const double origin = (double)z[i];
+        rlgd_iqpipe_step(p, z[i], &o);
+        if (zero_lag) zero_lag[i] = origin + (double)o.zero_lag;
+        if (fir) fir[i] = origin + (double)o.fir;
+        if (stripped) stripped[i] = origin + (double)o.stripped;
+        if (phasor) {
+            phasor[2 * i] = (double)o.pI;
+            phasor[2 * i + 1] = (double)o.pQ;
+        }
+        if (omega) omega[i] = o.omega;
+    }
+}

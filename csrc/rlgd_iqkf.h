@@ -1,0 +1,113 @@
+/* rlgd_iqkf.h: the resonator-IQ Kalman demodulator ("kalman-iq"), a zero-latency estimator of the
+ * body angle that models the dither instead of correlating against a delayed reference.
+ *
+ * Model (one sample per step, angles in pulses, time in samples; docs/zero_latency_estimator.md
+ * derives it):
+ *
+ *     Z(k) = theta(k) + Re p(k) + sum_h Re t_h(k) + v(k),          var(v) = r (quantisation: 1/12)
+ *
+ *   body   theta, theta', ..., theta^(nb-1): a polynomial whose highest derivative is a random walk
+ *          (nb = body_order, 2..4): theta_i(k+1) = sum_{j>=i} theta_j(k) / (j-i)!
+ *   dither p = pI + i pQ, a phasor rotating by omega per sample whose envelope has its own rate
+ *          p' (in the rotating frame):  p(k+1) = R(omega) (p(k) + p'(k)),  p'(k+1) = R(omega) p'(k)
+ *          (both with random-walk noise): the in-phase and quadrature parts of a resonator whose
+ *          amplitude and phase wander;
+ *   tones  t_h = tI + i tQ rotating by omega_h (the dither's 3rd and 5th harmonics, the other gyros'
+ *          coupled dither), random walks.
+ *
+ * The gain K is the model's steady-state Kalman gain (the discrete algebraic Riccati equation,
+ * solved by the designer: rlgdemod.iqkf.design_iqkf in Python); the per-sample step is then
+ *     x <- F x;  e = Z - H x;  x <- x + K e
+ * a few dozen multiply-adds. A frequency tracker (a phase-locked loop closed through the envelope
+ * rate p', which reads the phase slope of the dither) moves omega and the harmonics' rotations every
+ * `track_block` samples, so a drifting dither stays locked while K stays the design's.
+ *
+ * The angle state is held relative to the newest count (re-origined every sample by the exact
+ * integer increment), so nothing depends on the counter's absolute value, in float as in double.
+ *
+ * Memory: the caller owns an rlgd_iqkf (under 1 kB) or an rlgd_iqpipe (the same plus the FIR).
+ */
+#ifndef RLGD_IQKF_H
+#define RLGD_IQKF_H
+
+#include "rlgd_fir.h"
+#include "rlgd_types.h"
+
+#ifndef RLGD_IQ_MAX_TONES
+#define RLGD_IQ_MAX_TONES 8
+#endif
+/* body (up to 4) + dither phasor and its rate (4) + 2 per tone */
+#define RLGD_IQ_MAX_STATES (8 + 2 * RLGD_IQ_MAX_TONES)
+
+typedef struct {
+    double omega;        /* dither frequency at the start, rad/sample, in (0, pi) */
+    int body_order;      /* nb: body states theta .. theta^(nb-1), 2 to 4 */
+    int num_tones;       /* extra tones, 0 to RLGD_IQ_MAX_TONES */
+    /* tone h: tone_mult[h] > 0 makes it that multiple of the (tracked) dither frequency; 0 makes it
+     * the fixed frequency tone_omega[h], rad/sample, in (0, pi) */
+    double tone_mult[RLGD_IQ_MAX_TONES];
+    double tone_omega[RLGD_IQ_MAX_TONES];
+    double track_gain;   /* frequency-tracking loop gain per update, 0 (off) to 1, dimensionless */
+    int track_block;     /* samples between frequency updates, >= 1 */
+    double track_limit;  /* largest |omega - omega_start| the tracker may reach, rad/sample, >= 0 */
+} rlgd_iqkf_config;
+
+typedef struct {
+    rlgd_iqkf_config config;
+    int n;                                    /* number of states */
+    int itone;                                /* index of the first tone state */
+    int count;                                /* samples since the last frequency update */
+    double omega;                             /* tracked dither frequency, rad/sample */
+    rlgd_real gain[RLGD_IQ_MAX_STATES];       /* K */
+    rlgd_real x[RLGD_IQ_MAX_STATES];          /* state; x[0] = theta(k) - Z(k), pulses */
+    rlgd_real rot[1 + RLGD_IQ_MAX_TONES][2];  /* cos, sin of each rotation */
+} rlgd_iqkf;
+
+/* Number of states for a configuration: body_order + 4 + 2 num_tones (no validation). */
+int rlgd_iqkf_num_states(const rlgd_iqkf_config *config);
+
+/* Validates the configuration and the n = rlgd_iqkf_num_states() gains (finite), and resets. */
+rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const double *gain,
+                           int num_gains);
+
+/* Back to the initial state: every state 0, the frequency the configuration's. */
+void rlgd_iqkf_reset(rlgd_iqkf *kf);
+
+/* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
+ * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. */
+rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz);
+
+/* The current dither estimate (phasor plus tones, in-phase parts), pulses. */
+rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf);
+
+/* ---------------------------------------------------------------------------------------------
+ * rlgd_iqpipe: the estimator beside the linear-phase FIR, so that one object gives the zero-lag
+ * angle, the FIR's exact but delayed angle (for the record and for tuning against it) and the
+ * stripped counts. */
+typedef struct {
+    rlgd_fir fir;
+    rlgd_iqkf kf;
+    int started;
+    rlgd_count last; /* Z(k-1), pulses */
+} rlgd_iqpipe;
+
+typedef struct {
+    rlgd_count origin;   /* Z(k), pulses */
+    rlgd_real zero_lag;  /* theta(k) - Z(k), pulses */
+    rlgd_real fir;       /* L(k) - Z(k), pulses (L(k): the FIR's angle of sample k - D) */
+    rlgd_real stripped;  /* -(dither estimate), pulses: Z(k) minus the dither, relative to Z(k) */
+    rlgd_real pI, pQ;    /* dither phasor, pulses */
+    double omega;        /* tracked dither frequency, rad/sample */
+} rlgd_iqpipe_output;
+
+rlgd_status rlgd_iqpipe_init(rlgd_iqpipe *p, const double *fir_taps, int num_taps,
+                             const rlgd_iqkf_config *config, const double *gain, int num_gains);
+void rlgd_iqpipe_reset(rlgd_iqpipe *p);
+void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out);
+
+/* Block form, a loop of rlgd_iqpipe_step writing absolute angles as double. Any output pointer may be
+ * NULL; `phasor` holds n pairs (pI, pQ), `omega` n frequencies (rad/sample). */
+void rlgd_iqpipe_process(rlgd_iqpipe *p, const rlgd_count *z, int64_t n, double *zero_lag,
+                         double *fir, double *stripped, double *phasor, double *omega);
+
+#endif /* RLGD_IQKF_H */

@@ -1,0 +1,346 @@
+"""The resonator-IQ Kalman demodulator ("kalman-iq"): design, NumPy reference, tuning from data.
+
+The model (docs/zero_latency_estimator.md derives it; angles in pulses, time in samples):
+
+    Z(k) = theta(k) + Re p(k) + sum_h Re t_h(k) + v(k),            var(v) = r
+
+* the body angle ``theta`` and its first ``nb - 1`` derivatives, the highest a random walk of
+  standard deviation ``iq_q_body`` per sample (``nb = iq_body_order``, 4: angle, rate, angular
+  acceleration and its rate, so a sine or a turn is followed without lag);
+* the dither as a phasor ``p = pI + i pQ`` (in-phase and quadrature parts) rotating by
+  ``omega = 2 pi f_d / fs`` per sample, with an envelope rate ``p'`` in the rotating frame:
+  ``p(k+1) = R(omega) (p(k) + p'(k)) + w_p``, ``p'(k+1) = R(omega) p'(k) + w_p'`` (random walks of
+  ``iq_q_phasor`` and ``iq_q_envelope``): a resonator whose amplitude and phase wander, as noise
+  injection makes them do;
+* tones ``t_h``: the dither's odd harmonics up to ``iq_max_harmonic`` and, for a block of gyros, the
+  other gyros' dither seen through the mechanical coupling, each a phasor rotating at its own
+  frequency with a random walk of ``iq_q_tone``.
+
+In the fixed (not rotating) frame the model is time-invariant, so the Kalman gain converges to the
+steady-state gain of the discrete algebraic Riccati equation: :func:`design_iqkf` solves it once
+(scipy), and the C core's per-sample step is ``x <- F x; e = Z - H x; x <- x + K e``. A frequency
+tracker closes a phase-locked loop through the envelope rate (it reads the dither's phase slope).
+
+Examples
+--------
+>>> from rlgdemod.iqkf import design_iqkf
+>>> d = design_iqkf(4000.0, 343.0)
+>>> d.num_states, d.tones_hz
+(12, [1029.0, 1715.0])
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as la
+
+from .errors import InputError
+
+#: The estimator's settings and their defaults (units in the comments).
+DEFAULT_IQ = {
+    "iq_body_order": 4,         # body states: angle .. its (order-1)th derivative, 2 to 4
+    "iq_q_body": 3e-6,          # random-walk std of the highest body derivative, pulses/sample^(order-1)
+    "iq_q_phasor": 0.2,         # random-walk std of the dither phasor, pulses
+    "iq_q_envelope": 0.01,      # random-walk std of the dither envelope rate, pulses/sample
+    "iq_q_tone": 0.005,         # random-walk std of each harmonic or coupled tone, pulses
+    "iq_r": 1.0 / 12.0,         # measurement noise variance (counter quantisation), pulses^2
+    "iq_max_harmonic": 5,       # odd harmonics 3 .. this are modelled (1: none)
+    "iq_track_gain": 0.05,      # frequency-tracking loop gain per update, 0 (off) to 1
+    "iq_track_block": 32,       # samples between frequency updates
+    "iq_track_limit_hz": 20.0,  # largest distance the tracker may move from the start frequency, Hz
+    "tune": True,               # pick iq_q_body, iq_q_envelope, iq_q_phasor from the record
+}
+
+#: Candidates :func:`tune_iqkf` tries: (iq_q_body, iq_q_envelope, iq_q_phasor).
+TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 3e-5, 3e-4, 1e-3)
+                        for qe, qp in ((0.01, 0.2), (0.03, 0.5)))
+
+#: Closest a tone may come to 0 Hz, to the Nyquist frequency or to another modelled tone, Hz: closer
+#: ones cannot be told apart from the body motion or from each other in a short window.
+MIN_TONE_SEPARATION_HZ = 40.0
+
+
+@dataclass
+class IQDesign:
+    """A designed resonator-IQ Kalman filter.
+
+    Attributes
+    ----------
+    fs, dither_hz : float
+        Sample rate and dither frequency, Hz.
+    body_order : int
+        Body states.
+    tone_mult : list of float
+        Per tone: the multiple of the dither frequency it follows (harmonics), or 0 (a fixed tone).
+    tones_hz : list of float
+        Each tone's frequency at the start, Hz.
+    F, H, Q : ndarray
+        Transition, measurement row and process noise of the model at the start frequency.
+    r : float
+        Measurement noise variance, pulses^2.
+    gain : ndarray
+        Steady-state Kalman gain K.
+    P : ndarray
+        Steady-state prior covariance.
+    innovation_var : float
+        Steady-state innovation variance H P H' + r, pulses^2.
+    config : dict
+        The C core's ``rlgd_iqkf_config`` fields.
+    dropped : list of str
+        Tones left out of the model, with the reason.
+    """
+
+    fs: float
+    dither_hz: float
+    body_order: int
+    tone_mult: list
+    tones_hz: list
+    F: np.ndarray
+    H: np.ndarray
+    Q: np.ndarray
+    r: float
+    gain: np.ndarray
+    P: np.ndarray
+    innovation_var: float
+    config: dict = field(default_factory=dict)
+    dropped: list = field(default_factory=list)
+
+    @property
+    def num_states(self) -> int:
+        return int(self.F.shape[0])
+
+
+def _rot(w: float) -> np.ndarray:
+    c, s = math.cos(w), math.sin(w)
+    return np.array([[c, -s], [s, c]])
+
+
+def _alias_hz(f: float, fs: float) -> float:
+    """Where a tone of f Hz shows up in a record sampled at fs: 0 .. fs/2."""
+    f = math.fmod(abs(f), fs)
+    return fs - f if f > fs / 2 else f
+
+
+def _tones(fs: float, dither_hz: float, max_harmonic: int, coupled_hz) -> tuple[list, list, list]:
+    """The tones the model can hold apart: (multiples, start frequencies Hz, dropped notes)."""
+    sep = MIN_TONE_SEPARATION_HZ
+    mult, freqs, dropped = [], [], []
+    taken = [_alias_hz(dither_hz, fs)]
+
+    def clear(f_alias: float) -> str | None:
+        if f_alias < sep:
+            return f"within {sep:g} Hz of 0 Hz (indistinguishable from body motion)"
+        if f_alias > fs / 2 - sep / 2:
+            return "at the Nyquist frequency"
+        for t in taken:
+            if abs(f_alias - t) < sep:
+                return f"within {sep:g} Hz of another tone at {t:g} Hz"
+        return None
+
+    for h in range(3, int(max_harmonic) + 1, 2):
+        fa = _alias_hz(h * dither_hz, fs)
+        why = clear(fa)
+        if why:
+            dropped.append(f"harmonic {h} ({h * dither_hz:g} Hz, seen at {fa:g} Hz): {why}")
+            continue
+        mult.append(float(h))
+        freqs.append(h * dither_hz)
+        taken.append(fa)
+    for f in coupled_hz or ():
+        fa = _alias_hz(float(f), fs)
+        why = clear(fa)
+        if why:
+            dropped.append(f"coupled tone {float(f):g} Hz: {why}")
+            continue
+        mult.append(0.0)
+        freqs.append(float(f))
+        taken.append(fa)
+    return mult, freqs, dropped
+
+
+def _positive(name: str, v) -> float:
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        raise InputError(f"setting {name} must be a number, got {v!r}") from None
+    if not (math.isfinite(x) and x > 0):
+        raise InputError(f"setting {name} must be positive and finite, got {v!r}")
+    return x
+
+
+def design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> IQDesign:
+    """Design the estimator: its model, steady-state gain and the C core's configuration.
+
+    Parameters
+    ----------
+    fs : float
+        Sample rate, Hz.
+    dither_hz : float
+        The dither frequency at the start of the record, Hz, below fs/2.
+    coupled_hz : sequence of float
+        Other gyros' dither frequencies to model as fixed tones, Hz.
+    **settings
+        Any of :data:`DEFAULT_IQ` (``tune`` is ignored here).
+
+    Returns
+    -------
+    IQDesign
+
+    Examples
+    --------
+    >>> d = design_iqkf(4000.0, 800.0)   # 5 samples a period: the 5th harmonic aliases to 0 Hz
+    >>> d.tones_hz, d.dropped[0].split(":")[0]
+    ([2400.0], 'harmonic 5 (4000 Hz, seen at 0 Hz)')
+    """
+    unknown = sorted(set(settings) - set(DEFAULT_IQ))
+    if unknown:
+        raise InputError(f"unknown setting(s) {', '.join(unknown)}; valid: {', '.join(DEFAULT_IQ)}")
+    s = {**DEFAULT_IQ, **settings}
+    fs = _positive("fs", fs)
+    fd = _positive("dither_hz", dither_hz)
+    if not fd < fs / 2:
+        raise InputError(f"dither_hz ({fd:g} Hz) must be below the Nyquist frequency fs/2 = "
+                         f"{fs / 2:g} Hz")
+    nb = s["iq_body_order"]
+    if isinstance(nb, bool) or not float(nb).is_integer() or not 2 <= int(nb) <= 4:
+        raise InputError(f"iq_body_order must be 2, 3 or 4, got {nb!r}")
+    nb = int(nb)
+    qb, qp, qe, qt, r = (_positive(k, s[k]) for k in
+                         ("iq_q_body", "iq_q_phasor", "iq_q_envelope", "iq_q_tone", "iq_r"))
+    mh = s["iq_max_harmonic"]
+    if isinstance(mh, bool) or not float(mh).is_integer() or int(mh) < 1:
+        raise InputError(f"iq_max_harmonic must be a whole number >= 1, got {mh!r}")
+    tg = float(s["iq_track_gain"])
+    if not (math.isfinite(tg) and 0 <= tg <= 1):
+        raise InputError(f"iq_track_gain must be 0 to 1, got {s['iq_track_gain']!r}")
+    tb = s["iq_track_block"]
+    if isinstance(tb, bool) or not float(tb).is_integer() or int(tb) < 1:
+        raise InputError(f"iq_track_block must be a whole number of samples >= 1, got {tb!r}")
+    tl = float(s["iq_track_limit_hz"])
+    if not (math.isfinite(tl) and tl >= 0):
+        raise InputError(f"iq_track_limit_hz must be >= 0 Hz, got {s['iq_track_limit_hz']!r}")
+    mult, tones_hz, dropped = _tones(fs, fd, int(mh), coupled_hz)
+    from ._core import MAX_IQ_TONES  # the compiled capacity
+    if len(mult) > MAX_IQ_TONES:
+        raise InputError(f"{len(mult)} tones to model, more than the core's {MAX_IQ_TONES}")
+
+    w = 2 * math.pi * fd / fs
+    Fb = np.zeros((nb, nb))
+    for i in range(nb):
+        for j in range(i, nb):
+            Fb[i, j] = 1.0 / math.factorial(j - i)
+    R = _rot(w)
+    blocks = [Fb, np.block([[R, R], [np.zeros((2, 2)), R]])]
+    qdiag = [0.0] * (nb - 1) + [qb * qb] + [qp * qp] * 2 + [qe * qe] * 2
+    H = [1.0] + [0.0] * (nb - 1) + [1.0, 0.0, 0.0, 0.0]
+    for m, f in zip(mult, tones_hz):
+        blocks.append(_rot(2 * math.pi * f / fs))
+        qdiag += [qt * qt] * 2
+        H += [1.0, 0.0]
+    F = la.block_diag(*blocks)
+    Q = np.diag(qdiag)
+    H = np.array(H)
+    P = la.solve_discrete_are(F.T, H[:, None], Q, np.array([[r]]))
+    S = float(H @ P @ H + r)
+    K = P @ H / S
+    if not np.all(np.isfinite(K)):
+        raise InputError("the resonator-IQ Kalman gain could not be designed for these settings")
+    config = {"omega": w, "body_order": nb, "num_tones": len(mult), "tone_mult": list(mult),
+              "tone_omega": [2 * math.pi * f / fs for f in tones_hz],
+              "track_gain": tg, "track_block": int(tb), "track_limit": 2 * math.pi * tl / fs}
+    return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
+                    F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
+                    dropped=dropped)
+
+
+def iqkf_reference(counts, design: IQDesign) -> dict:
+    """The estimator in plain NumPy, full matrices, one Python step per sample (for cross-checks).
+
+    Returns ``zero_lag`` and ``stripped`` (pulses, absolute), ``phasor`` (n, 2) and ``omega_hz``.
+    Angles are relative to the first count in float64, as the C core's are relative to the newest.
+    """
+    z = np.asarray(counts, dtype=np.int64)
+    zr = (z - z[0]).astype(np.float64)
+    cfg = design.config
+    nb, K, H = design.body_order, design.gain, design.H
+    n = design.num_states
+    F = design.F.copy()
+    x = np.zeros(n)
+    w0 = w = cfg["omega"]
+    out_zl, out_st = np.empty(len(z)), np.empty(len(z))
+    ph, om = np.empty((len(z), 2)), np.empty(len(z))
+    count = 0
+
+    def set_f(wn):
+        R = _rot(wn)
+        F[nb:nb + 2, nb:nb + 2] = R
+        F[nb:nb + 2, nb + 2:nb + 4] = R
+        F[nb + 2:nb + 4, nb + 2:nb + 4] = R
+        for h, m in enumerate(cfg["tone_mult"]):
+            i = nb + 4 + 2 * h
+            F[i:i + 2, i:i + 2] = _rot(m * wn if m > 0 else cfg["tone_omega"][h])
+
+    set_f(w)
+    for k in range(len(z)):
+        x = F @ x
+        e = zr[k] - H @ x
+        x = x + K * e
+        if cfg["track_gain"] > 0:
+            count += 1
+            if count >= cfg["track_block"]:
+                count = 0
+                pI, pQ, dI, dQ = x[nb:nb + 4]
+                mag2 = pI * pI + pQ * pQ
+                if mag2 > 1e-6:
+                    wn = w + cfg["track_gain"] * (pI * dQ - pQ * dI) / mag2
+                    wn = min(max(wn, w0 - cfg["track_limit"]), w0 + cfg["track_limit"])
+                    if 0 < wn < math.pi:
+                        step = wn - w
+                        x[nb + 2] += step * pQ
+                        x[nb + 3] -= step * pI
+                        w = wn
+                        set_f(w)
+        out_zl[k] = x[0]
+        out_st[k] = zr[k] - (x[nb] + sum(x[nb + 4 + 2 * h] for h in range(len(cfg["tone_mult"]))))
+        ph[k] = x[nb:nb + 2]
+        om[k] = w
+    base = float(z[0])
+    return {"zero_lag": out_zl + base, "stripped": out_st + base, "phasor": ph,
+            "omega_hz": om * design.fs / (2 * math.pi)}
+
+
+def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
+              coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
+              candidates=TUNE_CANDIDATES, **settings) -> tuple[dict, list]:
+    """Pick the noise parameters from the record itself, against the time-aligned FIR.
+
+    The FIR's output at sample ``k + D`` is the exact low-passed angle of sample ``k``; each candidate
+    (``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor``) is run on the first ``seconds`` of the record
+    and scored by the RMS of ``zero_lag[k] - fir[k + D]`` after ``settle_s``. No truth is needed: this
+    is the seed paper's own yardstick, turned into a criterion.
+
+    Returns ``(best settings, [(candidate dict, score pulses), ...])``.
+    """
+    from . import _core
+
+    z = np.ascontiguousarray(counts[: max(int(round(seconds * fs)), 1)], dtype=np.int64)
+    d = (len(fir_taps) - 1) // 2
+    s0 = int(round(settle_s * fs))
+    if z.shape[0] < s0 + d + int(0.25 * fs):
+        raise InputError(f"tuning needs at least {(s0 + d) / fs + 0.25:.2f} s of record, have "
+                         f"{z.shape[0] / fs:.2f} s")
+    scores = []
+    for qb, qe, qp in candidates:
+        cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
+        des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
+        pipe = _core.IQPipeline(fir_taps, des, precision=precision)
+        n = z.shape[0]
+        zl, fir = np.empty(n), np.empty(n)
+        pipe.process(z, zl, fir, None, None, None)
+        err = zl[s0:n - d] - fir[s0 + d:]
+        scores.append((cand, float(np.sqrt(np.mean(err * err)))))
+    best = min(scores, key=lambda t: t[1])[0]
+    return best, scores
