@@ -6,15 +6,23 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import _core
+from . import _autoconfig, _core
 from ._counter import CounterUnwrapper, as_counts
 from ._result import DemodResult
 from .design import DEFAULT_FILTER_SETTINGS, FilterDesign, design_filters
 from .errors import InputError
+from .iqkf import DEFAULT_IQ, design_iqkf, tune_iqkf
 from .reference import DEFAULT_KALMAN
 
-#: Methods this module computes.
-METHODS = ("kalman", "fir")
+#: Methods this module computes. "kalman-paper" is the seed paper's method as published ("kalman" is
+#: its alias); "kalman-iq" the resonator-IQ Kalman estimator (docs/zero_latency_estimator.md).
+METHODS = ("kalman", "fir", "kalman-paper", "kalman-iq")
+
+#: The method used when none is given.
+DEFAULT_METHOD = "kalman-iq"
+
+#: Settings of the resonator-IQ estimator that tuning from data picks.
+_TUNED_KEYS = ("iq_q_body", "iq_q_envelope", "iq_q_phasor")
 
 _OTHER_SETTINGS = {"counter_bits": None, "precision": "double"}
 
@@ -25,14 +33,15 @@ def _is_per_axis(value) -> bool:
 
 def _split_settings(settings: dict, n_axes: int) -> list[dict]:
     """One complete settings dict per axis; a list/tuple value gives each axis its own."""
-    valid = set(DEFAULT_FILTER_SETTINGS) | set(DEFAULT_KALMAN) | set(_OTHER_SETTINGS)
+    valid = (set(DEFAULT_FILTER_SETTINGS) | set(DEFAULT_KALMAN) | set(_OTHER_SETTINGS)
+             | set(DEFAULT_IQ))
     unknown = sorted(set(settings) - valid)
     if unknown:
         raise InputError(f"unknown setting(s) {', '.join(unknown)}; valid settings: "
                          f"{', '.join(sorted(valid))}")
     per_axis = []
     for axis in range(n_axes):
-        s = {**DEFAULT_FILTER_SETTINGS, **DEFAULT_KALMAN, **_OTHER_SETTINGS}
+        s = {**DEFAULT_FILTER_SETTINGS, **DEFAULT_KALMAN, **DEFAULT_IQ, **_OTHER_SETTINGS}
         for key, value in settings.items():
             if _is_per_axis(value):
                 if len(value) != n_axes:
@@ -61,7 +70,12 @@ def _kalman_settings(s: dict, axis: int) -> dict:
 class _Axis:
     """Everything one gyro axis needs: design, compiled state, unwrapper."""
 
-    def __init__(self, fs: float, s: dict, axis: int):
+    def __init__(self, fs: float, s: dict, axis: int, method: str = "kalman", auto: dict | None = None,
+                 first: np.ndarray | None = None):
+        if method == "kalman-iq":
+            self._init_iq(fs, s, axis, auto or {}, first)
+            return
+        self.kind = "paper"
         filt = {k: s[k] for k in DEFAULT_FILTER_SETTINGS}
         try:
             self.design: FilterDesign = design_filters(fs, **filt)
@@ -79,6 +93,56 @@ class _Axis:
                          "delay_samples": self.design.delay_samples,
                          "fir_report": self.design.fir_report,
                          "bandpass_report": self.design.bandpass_report}
+        if auto:
+            self.settings["autoconfig"] = auto
+
+    def _init_iq(self, fs: float, s: dict, axis: int, auto: dict, first) -> None:
+        """The resonator-IQ estimator: FIR (for the record), design, optional tuning on `first`."""
+        self.kind = "iq"
+        filt = {k: s[k] for k in DEFAULT_FILTER_SETTINGS}
+        where = f"axis {axis}: " if axis else ""
+        try:
+            self.design: FilterDesign = design_filters(fs, **filt)
+        except InputError as e:
+            raise InputError(f"{where}{e}") from None
+        precision = s["precision"]
+        if precision not in ("double", "float"):
+            raise InputError(f"precision must be 'double' or 'float', got {precision!r}")
+        iq = {k: s[k] for k in DEFAULT_IQ if k != "tune"}
+        coupled = auto.get("coupled_hz", [])
+        tuned = None
+        if s["tune"] and first is not None and not any(k in auto.get("given", ()) for k in
+                                                        _TUNED_KEYS):
+            need = int(round(1.0 * fs)) + self.design.delay_samples
+            if first.shape[0] >= need:
+                best, scores = tune_iqkf(first, fs, s["dither_hz"], self.design.fir_taps,
+                                         coupled_hz=coupled, precision=precision, **iq)
+                iq.update(best)
+                tuned = {"criterion": "rms of zero_lag - aligned FIR, pulses",
+                         "samples": int(min(first.shape[0], round(4.0 * fs))),
+                         "candidates": [{**c, "score_pulses": sc} for c, sc in scores],
+                         "chosen": best}
+            else:
+                tuned = {"skipped": f"first chunk of {first.shape[0]} samples, tuning needs "
+                                    f"{need}: defaults used"}
+        try:
+            self.iq = design_iqkf(fs, s["dither_hz"], coupled_hz=coupled, **iq)
+        except InputError as e:
+            raise InputError(f"{where}{e}") from None
+        self.pipeline = _core.IQPipeline(self.design.fir_taps, self.iq, precision=precision)
+        self.unwrapper = CounterUnwrapper(s["counter_bits"]) if s["counter_bits"] is not None else None
+        self.settings = {**self.design.settings, **iq, "tune": bool(s["tune"]),
+                         "counter_bits": s["counter_bits"], "precision": precision, "fs_hz": fs,
+                         "delay_samples": self.design.delay_samples,
+                         "fir_report": self.design.fir_report,
+                         "iq_tones_hz": list(self.iq.tones_hz), "iq_dropped": list(self.iq.dropped),
+                         "iq_states": self.iq.num_states,
+                         "iq_innovation_var_pulses2": self.iq.innovation_var,
+                         "dither_hz_tracked": float(s["dither_hz"])}
+        if tuned is not None:
+            self.settings["tuning"] = tuned
+        if auto:
+            self.settings["autoconfig"] = {k: v for k, v in auto.items() if k != "given"}
 
     def reset(self) -> None:
         self.pipeline.reset()
@@ -91,7 +155,13 @@ class _Axis:
         n = z.shape[0]
         zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
         gains = np.empty((n, 2))
-        self.pipeline.process(z, zl, fir, st, gains)
+        if self.kind == "iq":
+            omega = np.empty(n)
+            self.pipeline.process(z, zl, fir, st, gains, omega)
+            if n:
+                self.settings["dither_hz_tracked"] = float(omega[-1] * self.design.fs / (2 * np.pi))
+        else:
+            self.pipeline.process(z, zl, fir, st, gains)
         return zl, fir, st, gains
 
 
@@ -128,7 +198,7 @@ class Demodulator:
     True
     """
 
-    def __init__(self, fs: float = 4000.0, method: str = "kalman", n_axes: int | None = None,
+    def __init__(self, fs: float = 4000.0, method: str = DEFAULT_METHOD, n_axes: int | None = None,
                  **settings):
         try:
             self.fs = float(fs)
@@ -147,14 +217,63 @@ class Demodulator:
             n_axes = lengths.pop()
         self._axes: list[_Axis] | None = None
         self._samples_seen = 0
-        if n_axes is not None:
+        if n_axes is not None and not self.needs_data:
             self._build(int(n_axes))
 
-    def _build(self, n_axes: int) -> None:
+    @property
+    def needs_data(self) -> bool:
+        """True while the demodulator waits for its first chunk to configure itself (the dither
+        frequency is found in it when ``dither_hz`` is not given; "kalman-iq" tunes on it)."""
+        if self._axes is not None:
+            return False
+        if "dither_hz" not in self._settings:
+            return True
+        return (self.method == "kalman-iq" and bool(self._settings.get("tune", DEFAULT_IQ["tune"]))
+                and not any(k in self._settings for k in _TUNED_KEYS))
+
+    def _build(self, n_axes: int, counts: np.ndarray | None = None) -> None:
         if n_axes < 1:
             raise InputError(f"n_axes must be at least 1, got {n_axes}")
         per_axis = _split_settings(self._settings, n_axes)
-        self._axes = [_Axis(self.fs, s, i) for i, s in enumerate(per_axis)]
+        given = set(self._settings)
+        autos: list[dict] = [{"given": given} for _ in range(n_axes)]
+        z = None
+        if counts is not None:
+            z = counts if counts.ndim == 2 else counts[:, None]
+            bits = per_axis[0]["counter_bits"]
+            if bits is not None:
+                z = np.stack([CounterUnwrapper(s["counter_bits"]).process(z[:, i])
+                              for i, s in enumerate(per_axis)], axis=1)
+        if "dither_hz" not in given:
+            if z is None:
+                raise InputError("the dither frequency is found in the first chunk: call process() "
+                                 "first, or give dither_hz")
+            found = _autoconfig.detect_dither(z, self.fs)
+            for i, (s, f) in enumerate(zip(per_axis, found)):
+                filt = _autoconfig.filter_settings(self.fs, f["dither_hz"])
+                for key, value in filt.items():
+                    if key not in given:
+                        s[key] = value
+                autos[i].update({"dither_hz_found": f["dither_hz"],
+                                 "dither_amplitude_pulses": f["amplitude_pulses"],
+                                 "dither_peak_db": f["peak_db"],
+                                 "detect_samples": f["samples_used"],
+                                 "fs_notes": _autoconfig.check_fs(self.fs, f["dither_hz"]),
+                                 **_autoconfig.integer_period_samples(self.fs, f["dither_hz"])})
+        for i, s in enumerate(per_axis):
+            if n_axes > 1:  # the other gyros' dither, seen through the mechanical coupling
+                autos[i]["coupled_hz"] = [float(o["dither_hz"]) for j, o in enumerate(per_axis)
+                                          if j != i]
+        method = "kalman-iq" if self.method == "kalman-iq" else "kalman"
+        self._axes = [_Axis(self.fs, s, i, method, autos[i] if len(autos[i]) > 1 else None,
+                            None if z is None else z[:, i])
+                      for i, s in enumerate(per_axis)]
+
+    def configure(self, chunk) -> None:
+        """Configure from a first chunk without demodulating it (as :meth:`process` would)."""
+        if self._axes is None:
+            counts = as_counts(np.asarray(chunk), where="counts")
+            self._build(1 if counts.ndim == 1 else counts.shape[1], counts)
 
     @property
     def delay(self) -> int:
@@ -186,7 +305,7 @@ class Demodulator:
         counts = as_counts(arr, where=where, first_sample=self._samples_seen)
         n_axes = 1 if counts.ndim == 1 else counts.shape[1]
         if self._axes is None:
-            self._build(n_axes)
+            self._build(n_axes, counts)
         if n_axes != len(self._axes):
             raise InputError(f"{where}: {n_axes} axes (columns) given, the demodulator has "
                              f"{len(self._axes)}")
@@ -202,7 +321,7 @@ class Demodulator:
                            settings=[a.settings for a in self._axes])
 
 
-def demodulate(counts, fs: float = 4000.0, method: str = "kalman", **settings) -> DemodResult:
+def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, **settings) -> DemodResult:
     """Demodulate a whole record with zero latency.
 
     Parameters
