@@ -1,10 +1,15 @@
-"""The compiled core against the plain NumPy reference, in both builds, and its streaming form."""
+"""The compiled core against the plain NumPy reference, in both builds, and its streaming form.
+
+These check the seed paper's method as published ("kalman-paper"), at its own filter settings.
+"""
 
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
 import rlgdemod
+
+PAPER = {"method": "kalman-paper", "dither_hz": 343.0}
 from rlgdemod import _core
 from rlgdemod.design import design_filters
 from rlgdemod.reference import DEFAULT_KALMAN, zero_latency_reference
@@ -22,7 +27,7 @@ def design():
 def test_core_matches_numpy_reference(design, rate):
     counts, _ = dithered_record(seconds=1.0, rate=rate, start=123456, seed=1)
     ref = zero_latency_reference(counts, design.fir_taps, design.bandpass_sos, DEFAULT_KALMAN)
-    out = rlgdemod.demodulate(counts, fs=4000.0)
+    out = rlgdemod.demodulate(counts, fs=4000.0, **PAPER)
     for f in FIELDS:
         np.testing.assert_allclose(getattr(out, f), ref[f], rtol=0, atol=1e-9, err_msg=f)
 
@@ -34,7 +39,7 @@ def test_core_matches_reference_with_other_settings():
     d = design_filters(8000.0, **{k: settings[k] for k in ("dither_hz", "fir_taps", "fir_stop_hz")})
     kal = {k: settings[k] for k in DEFAULT_KALMAN}
     ref = zero_latency_reference(counts, d.fir_taps, d.bandpass_sos, kal)
-    out = rlgdemod.demodulate(counts, fs=8000.0, **settings)
+    out = rlgdemod.demodulate(counts, fs=8000.0, method="kalman-paper", **settings)
     assert out.delay == 50
     for f in FIELDS:
         np.testing.assert_allclose(getattr(out, f), ref[f], rtol=0, atol=1e-9, err_msg=f)
@@ -44,8 +49,8 @@ def test_float_build_tracks_double(design):
     # The float core against the double one on a turning gyro with a counter near 2^40: the moving
     # origin keeps single precision at the sub-pulse level.
     counts, truth = dithered_record(seconds=2.0, rate=50.0, start=2**40, seed=3)
-    dbl = rlgdemod.demodulate(counts, precision="double")
-    flt = rlgdemod.demodulate(counts, precision="float")
+    dbl = rlgdemod.demodulate(counts, precision="double", **PAPER)
+    flt = rlgdemod.demodulate(counts, precision="float", **PAPER)
     for f in ("zero_lag", "fir", "stripped"):
         err = np.abs(getattr(flt, f) - getattr(dbl, f))
         assert err.max() < 0.05, (f, err.max())
@@ -54,8 +59,8 @@ def test_float_build_tracks_double(design):
 
 def test_counter_at_2_pow_40_gives_the_same_answer(design):
     counts, _ = dithered_record(seconds=1.0, rate=2.0, seed=4)
-    a = rlgdemod.demodulate(counts)
-    b = rlgdemod.demodulate(counts + 2**40)
+    a = rlgdemod.demodulate(counts, **PAPER)
+    b = rlgdemod.demodulate(counts + 2**40, **PAPER)
     for f in ("zero_lag", "fir", "stripped"):
         # exact but for the last bit of a double at 2^40 (2^-12 pulse)
         assert np.abs((getattr(b, f) - 2**40) - getattr(a, f)).max() <= 2.0**-12
@@ -66,8 +71,8 @@ def test_counter_at_2_pow_40_gives_the_same_answer(design):
 @given(cuts=st.lists(st.integers(min_value=0, max_value=3000), max_size=6))
 def test_any_chunking_equals_one_pass(cuts):
     counts, _ = dithered_record(seconds=0.75, rate=1.3, seed=5)
-    whole = rlgdemod.demodulate(counts)
-    demod = rlgdemod.Demodulator(fs=4000.0)
+    whole = rlgdemod.demodulate(counts, **PAPER)
+    demod = rlgdemod.Demodulator(fs=4000.0, **PAPER)
     parts = [demod.process(c) for c in np.split(counts, sorted(cuts))]
     for f in FIELDS:
         np.testing.assert_array_equal(np.concatenate([getattr(p, f) for p in parts]),
@@ -77,10 +82,10 @@ def test_any_chunking_equals_one_pass(cuts):
 def test_two_axes_each_with_own_dither():
     a, _ = dithered_record(seconds=1.0, dither_hz=343.0, seed=6)
     b, _ = dithered_record(seconds=1.0, dither_hz=411.0, seed=7)
-    both = rlgdemod.demodulate(np.stack([a, b], axis=1), dither_hz=[343.0, 411.0],
+    both = rlgdemod.demodulate(np.stack([a, b], axis=1), method="kalman-paper", dither_hz=[343.0, 411.0],
                                fir_stop_hz=[310.0, 380.0])
-    one_a = rlgdemod.demodulate(a, dither_hz=343.0)
-    one_b = rlgdemod.demodulate(b, dither_hz=411.0, fir_stop_hz=380.0)
+    one_a = rlgdemod.demodulate(a, method="kalman-paper", dither_hz=343.0)
+    one_b = rlgdemod.demodulate(b, method="kalman-paper", dither_hz=411.0, fir_stop_hz=380.0)
     assert both.zero_lag.shape == (4000, 2) and both.gains.shape == (4000, 2, 2)
     np.testing.assert_array_equal(both.zero_lag[:, 0], one_a.zero_lag)
     np.testing.assert_array_equal(both.zero_lag[:, 1], one_b.zero_lag)
@@ -96,11 +101,11 @@ def test_state_is_a_few_kilobytes():
 def test_wrapped_16_bit_counter_is_unwrapped():
     counts, _ = dithered_record(seconds=1.0, rate=40.0, start=30000, seed=8)
     wrapped = ((counts + 2**15) % 2**16) - 2**15
-    a = rlgdemod.demodulate(counts)
-    b = rlgdemod.demodulate(wrapped, counter_bits=16)
+    a = rlgdemod.demodulate(counts, **PAPER)
+    b = rlgdemod.demodulate(wrapped, counter_bits=16, **PAPER)
     np.testing.assert_allclose(b.zero_lag - b.zero_lag[0], a.zero_lag - a.zero_lag[0], atol=1e-9)
     # streaming across wrap points
-    d = rlgdemod.Demodulator(counter_bits=16)
+    d = rlgdemod.Demodulator(counter_bits=16, **PAPER)
     parts = np.concatenate([d.process(c).zero_lag for c in np.array_split(wrapped, 9)])
     np.testing.assert_array_equal(parts, b.zero_lag)
 

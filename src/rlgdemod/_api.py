@@ -94,7 +94,7 @@ class _Axis:
                          "fir_report": self.design.fir_report,
                          "bandpass_report": self.design.bandpass_report}
         if auto:
-            self.settings["autoconfig"] = auto
+            self.settings["autoconfig"] = {k: v for k, v in auto.items() if k != "given"}
 
     def _init_iq(self, fs: float, s: dict, axis: int, auto: dict, first) -> None:
         """The resonator-IQ estimator: FIR (for the record), design, optional tuning on `first`."""
@@ -172,18 +172,34 @@ class Demodulator:
     ----------
     fs : float
         Sample rate, Hz (default 4000).
-    method : {"kalman", "fir"}
-        ``"kalman"``: the seed paper's zero-latency combination (FIR + Kalman stripper over the last
-        D samples). ``"fir"``: the FIR alone (its ``zero_lag`` is the delayed FIR output).
+    method : {"kalman-iq", "kalman-paper", "kalman", "fir"}
+        ``"kalman-iq"`` (the default): the resonator-IQ Kalman estimator (:mod:`rlgdemod.iqkf`,
+        docs/zero_latency_estimator.md): the dither modelled as a phasor with its own amplitude and
+        phase dynamics, its 3rd and 5th harmonics and the other gyros' coupled dither as tones, the
+        body angle with rate, angular acceleration and its rate; zero latency by construction.
+        ``"kalman-paper"`` (alias ``"kalman"``): the seed paper's combination as published (FIR +
+        two-tap Kalman stripper over the last D samples). ``"fir"``: the FIR alone (its ``zero_lag``
+        is the delayed FIR output).
     n_axes : int, optional
         Number of gyro axes (columns); by default taken from the settings or the first chunk.
     **settings
         Filter settings (``dither_hz``, ``fir_taps``, ``fir_pass_hz``, ``fir_stop_hz``,
         ``bp_pass_width_hz``, ``bp_stop_width_hz``, ``bp_pass_db``, ``bp_stop_db``, ``bp_order``),
-        Kalman settings (``q1``, ``q2``, ``q3``, ``r``, ``p_gain``, ``p3``, ``p4``),
+        the paper's Kalman settings (``q1``, ``q2``, ``q3``, ``r``, ``p_gain``, ``p3``, ``p4``), the
+        resonator-IQ estimator's (``iq_*`` and ``tune``, see :data:`rlgdemod.iqkf.DEFAULT_IQ`),
         ``counter_bits`` (the input is a wrapping counter of that width: unwrapped here) and
         ``precision`` (``"double"`` or ``"float"``: which build of the C core computes).
         A list or tuple gives each axis its own value.
+
+    Notes
+    -----
+    Configuration from the data: without ``dither_hz``, each axis's dither frequency is found in the
+    first chunk (its first second; at least 0.1 s is needed) and the seed filters are designed for
+    it (:mod:`rlgdemod._autoconfig`); with ``tune`` (the default) "kalman-iq" also picks its noise
+    parameters on the first chunk (up to 4 s of it, at least 1 s + the FIR delay), scoring each
+    candidate against the time-aligned FIR (:func:`rlgdemod.iqkf.tune_iqkf`). What was found is in
+    :attr:`settings` (``autoconfig``, ``tuning``, ``dither_hz_tracked``). A stream whose first
+    chunk is short should give ``dither_hz`` (and ``tune=False`` or the ``iq_q_*`` values).
 
     Examples
     --------
@@ -191,11 +207,14 @@ class Demodulator:
     >>> from rlgdemod import Demodulator, demodulate
     >>> k = np.arange(4000)
     >>> counts = np.floor(400 * np.sin(2 * np.pi * 343 * k / 4000) + 0.3 * k).astype(np.int64)
-    >>> demod = Demodulator(fs=4000.0)
+    >>> demod = Demodulator(fs=4000.0, dither_hz=343.0, tune=False)
     >>> parts = [demod.process(c) for c in np.array_split(counts, 7)]
-    >>> whole = demodulate(counts, fs=4000.0)
+    >>> whole = demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)
     >>> bool(np.array_equal(np.concatenate([p.zero_lag for p in parts]), whole.zero_lag))
     True
+    >>> auto = demodulate(counts, fs=4000.0)          # everything configured from the record
+    >>> round(auto.settings[0]["autoconfig"]["dither_hz_found"], 1)
+    343.0
     """
 
     def __init__(self, fs: float = 4000.0, method: str = DEFAULT_METHOD, n_axes: int | None = None,
@@ -331,16 +350,17 @@ def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, **setti
         floats holding whole numbers; finite. With ``counter_bits`` set, the raw wrapping readings.
     fs : float
         Sample rate, Hz.
-    method : {"kalman", "fir"}
-        See :class:`Demodulator`.
+    method : {"kalman-iq", "kalman-paper", "kalman", "fir"}
+        See :class:`Demodulator` (default "kalman-iq").
     **settings
         See :class:`Demodulator`.
 
     Returns
     -------
     DemodResult
-        ``.zero_lag``, ``.fir``, ``.stripped`` (pulses) and ``.gains`` (w1, w2), one sample per input
-        sample, and ``.settings`` with the filters' reports.
+        ``.zero_lag``, ``.fir``, ``.stripped`` (pulses) and ``.gains`` (the paper's w1, w2; for
+        "kalman-iq" the dither phasor's in-phase and quadrature parts, pulses), one sample per input
+        sample, and ``.settings`` with the filters' reports and what was configured from the data.
 
     Examples
     --------

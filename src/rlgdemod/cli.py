@@ -99,6 +99,12 @@ class _Progress:
             sys.stderr.write("\n")
 
 
+def _chain(first, rest):
+    if first is not None:
+        yield first
+    yield from rest
+
+
 def _cmd_demod(args) -> int:
     from ._api import Demodulator
     from .io import ResultWriter, open_counts
@@ -107,12 +113,19 @@ def _cmd_demod(args) -> int:
                       counter_bits=args.counter_bits)
     fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
     settings = settings_from_args(args)
+    if args.method is None:
+        from ._api import DEFAULT_METHOD
+        args.method = DEFAULT_METHOD
     demod = Demodulator(fs=fs, method=args.method, n_axes=src.n_axes, **settings)
     progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
     done = 0
+    chunks = src.chunks(args.chunk_samples)
+    first = next(chunks, None)
+    if first is not None and demod.needs_data:
+        demod.configure(first)  # the dither frequency (and kalman-iq's tuning) from the first chunk
     with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
                       method=args.method, settings=demod.settings) as out:
-        for chunk in src.chunks(args.chunk_samples):
+        for chunk in _chain(first, chunks):
             res = demod.process(chunk, where=str(src.path))
             out.write(res, chunk)
             done += len(chunk)
@@ -152,7 +165,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "several axes (default: the first)")
     d.add_argument("--counter-bits", type=int, default=None,
                    help="the counts wrap at this width: unwrap them (raw dumps: their width)")
-    d.add_argument("--method", default="kalman", help="demodulation method (default kalman)")
+    d.add_argument("--method", default=None, help="demodulation method: kalman-iq (default), "
+                   "kalman-paper (the seed paper's, alias kalman), fir")
     d.add_argument("--chunk-samples", type=int, default=1 << 18, help=argparse.SUPPRESS)
     d.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
     add_setting_arguments(d)
