@@ -55,12 +55,16 @@ DEFAULT_IQ = {
 }
 
 #: Candidates :func:`tune_iqkf` tries: (iq_q_body, iq_q_envelope, iq_q_phasor).
-TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 3e-5, 3e-4, 1e-3)
+TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3)
                         for qe, qp in ((0.01, 0.2), (0.03, 0.5)))
+
+#: Tuning's score is RMS + MAX_WEIGHT * max of the error against the aligned FIR: a little weight on
+#: the worst sample prefers the candidate that follows a manoeuvre when two are close in RMS.
+MAX_WEIGHT = 0.1
 
 #: Closest a tone may come to 0 Hz, to the Nyquist frequency or to another modelled tone, Hz: closer
 #: ones cannot be told apart from the body motion or from each other in a short window.
-MIN_TONE_SEPARATION_HZ = 40.0
+MIN_TONE_SEPARATION_HZ = 20.0
 
 
 @dataclass
@@ -341,6 +345,6 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         zl, fir = np.empty(n), np.empty(n)
         pipe.process(z, zl, fir, None, None, None)
         err = zl[s0:n - d] - fir[s0 + d:]
-        scores.append((cand, float(np.sqrt(np.mean(err * err)))))
+        scores.append((cand, float(np.sqrt(np.mean(err * err)) + MAX_WEIGHT * np.max(np.abs(err)))))
     best = min(scores, key=lambda t: t[1])[0]
     return best, scores

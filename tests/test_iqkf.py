@@ -1,0 +1,155 @@
+"""The resonator-IQ Kalman estimator ("kalman-iq"): C core against the NumPy reference, both builds,
+streaming, configuration from the data (dither frequency, tuning) and its reports."""
+
+import numpy as np
+import pytest
+
+import rlgdemod
+from rlgdemod import _core
+from rlgdemod._autoconfig import detect_dither, filter_settings, integer_period_samples
+from rlgdemod.design import design_filters
+from rlgdemod.errors import InputError
+from rlgdemod.iqkf import design_iqkf, iqkf_reference
+from rlgdemod.simulate import simulate
+from conftest import dithered_record
+
+FIXED = {"method": "kalman-iq", "dither_hz": 343.0, "tune": False}
+
+
+def _run_core(counts, design, fir_taps, precision="double"):
+    p = _core.IQPipeline(fir_taps, design, precision=precision)
+    n = counts.shape[0]
+    zl, fir, st, ph, om = np.empty(n), np.empty(n), np.empty(n), np.empty((n, 2)), np.empty(n)
+    p.process(np.ascontiguousarray(counts, dtype=np.int64), zl, fir, st, ph, om)
+    return zl, fir, st, ph, om
+
+
+@pytest.mark.parametrize("tones", [dict(iq_max_harmonic=5), dict(iq_max_harmonic=3, iq_body_order=3)])
+def test_core_matches_numpy_reference(tones):
+    # harmonics, a coupled tone and a dither 0.7 Hz off the design: the tracker moves the rotations
+    rec = simulate("harmonics", seconds=0.6, seed=3, dither_hz=343.7, counter_start=123456)
+    counts = rec.unwrapped()
+    des = design_iqkf(4000.0, 343.0, coupled_hz=[411.0], iq_track_block=8, **tones)
+    taps = design_filters(4000.0).fir_taps
+    zl, _, st, ph, om = _run_core(counts, des, taps)
+    ref = iqkf_reference(counts, des)
+    np.testing.assert_allclose(zl, ref["zero_lag"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(st, ref["stripped"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(ph, ref["phasor"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(om * 4000.0 / (2 * np.pi), ref["omega_hz"], rtol=0, atol=1e-9)
+    assert abs(ref["omega_hz"][-1] - 343.0) > 0.1  # the tracker did move
+
+
+def test_float_build_tracks_double_at_2_pow_40():
+    counts, _ = dithered_record(seconds=2.0, rate=50.0, start=2**40, seed=3)
+    dbl = rlgdemod.demodulate(counts, precision="double", **FIXED)
+    flt = rlgdemod.demodulate(counts, precision="float", **FIXED)
+    for f in ("zero_lag", "fir", "stripped"):
+        assert np.abs(getattr(flt, f) - getattr(dbl, f))[2000:].max() < 0.05, f
+
+
+def test_counter_at_2_pow_40_gives_the_same_answer():
+    counts, _ = dithered_record(seconds=1.0, rate=2.0, seed=4)
+    a = rlgdemod.demodulate(counts, **FIXED)
+    b = rlgdemod.demodulate(counts + 2**40, **FIXED)
+    assert np.abs((b.zero_lag - 2**40) - a.zero_lag).max() <= 2.0**-12
+    np.testing.assert_array_equal(a.gains, b.gains)
+
+
+@pytest.mark.parametrize("cuts", [[1], [7, 1000, 1001], [3999]])
+def test_chunking_equals_one_pass(cuts):
+    counts, _ = dithered_record(seconds=1.0, rate=1.3, seed=5)
+    whole = rlgdemod.demodulate(counts, **FIXED)
+    demod = rlgdemod.Demodulator(fs=4000.0, **FIXED)
+    parts = [demod.process(c) for c in np.split(counts, cuts)]
+    for f in ("zero_lag", "fir", "stripped", "gains"):
+        np.testing.assert_array_equal(np.concatenate([getattr(p, f) for p in parts]),
+                                      getattr(whole, f))
+
+
+@pytest.mark.parametrize("hz", [200.0, 260.0, 343.0, 451.5, 560.0, 800.0])
+def test_dither_frequency_found_from_the_first_second(hz):
+    rec = simulate("slow_tracking", seconds=1.0, seed=7, dither_hz=hz)
+    found = detect_dither(rec.unwrapped(), rec.fs)
+    assert abs(found[0]["dither_hz"] - hz) < 0.02
+    assert abs(found[0]["amplitude_pulses"] - 500.0) < 25.0
+
+
+def test_each_axis_of_a_block_gets_its_own_frequency_and_the_others_as_tones():
+    rec = simulate("three_axes", seconds=1.5, seed=1)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    found = [s["autoconfig"]["dither_hz_found"] for s in out.settings]
+    np.testing.assert_allclose(found, [343.0, 379.0, 411.0], atol=0.02)
+    assert out.settings[0]["autoconfig"]["coupled_hz"] == pytest.approx([379.0, 411.0], abs=0.02)
+    assert 379.0 == pytest.approx(out.settings[0]["iq_tones_hz"][2], abs=0.02)
+
+
+def test_no_dither_is_an_error_that_says_what_to_do():
+    rng = np.random.default_rng(0)
+    counts = np.cumsum(rng.integers(-1, 2, 4000))
+    with pytest.raises(InputError, match="give dither_hz"):
+        rlgdemod.demodulate(counts, fs=4000.0)
+    with pytest.raises(InputError, match="0.1 s"):
+        detect_dither(counts[:100], 4000.0)
+
+
+def test_filters_and_integer_period_designed_for_the_found_frequency():
+    low = filter_settings(4000.0, 200.0)
+    assert low["fir_stop_hz"] == pytest.approx(180.0) and low["fir_taps"] > 81
+    d = design_filters(4000.0, **low)
+    assert d.fir_report["stopband_attenuation_db"] >= 100.0
+    assert filter_settings(4000.0, 343.0)["fir_taps"] == 81  # the paper's design where it fits
+    assert integer_period_samples(4000.0, 400.0) == {"period_samples": 10.0, "window_samples": 10}
+    # the paper's method, given no settings, is set up for a 560 Hz gyro as well
+    rec = simulate("far_dither", seconds=2.0, seed=1)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, method="kalman-paper",
+                              counter_bits=rec.counter_bits)
+    assert out.settings[0]["dither_hz"] == pytest.approx(560.0, abs=0.02)
+    e = out.zero_lag[4000:] - rec.truth[4000:]
+    assert np.sqrt(np.mean(e * e)) < 0.5
+
+
+def test_harmonics_that_alias_onto_the_body_band_are_left_out():
+    d = design_iqkf(4000.0, 800.0)  # 5 x 800 Hz = fs: the 5th harmonic would sit at 0 Hz
+    assert d.tones_hz == [2400.0] and "harmonic 5" in d.dropped[0]
+    with pytest.raises(InputError, match="Nyquist"):
+        design_iqkf(4000.0, 2100.0)
+    with pytest.raises(InputError, match="unknown setting"):
+        design_iqkf(4000.0, 343.0, iq_q=1.0)
+
+
+def test_tuning_is_reported_and_skipped_when_values_are_given():
+    rec = simulate("radar_scan", seconds=2.0, seed=2)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    t = out.settings[0]["tuning"]
+    assert len(t["candidates"]) >= 6 and t["chosen"]["iq_q_body"] >= 1e-4  # a turning gyro
+    scores = [c["score_pulses"] for c in t["candidates"]]
+    assert min(scores) == pytest.approx(
+        next(c["score_pulses"] for c in t["candidates"]
+             if all(c[k] == v for k, v in t["chosen"].items())))
+    given = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits,
+                                iq_q_body=1e-4)
+    assert "tuning" not in given.settings[0] and given.settings[0]["iq_q_body"] == 1e-4
+
+
+def test_method_names():
+    assert rlgdemod.METHODS[:2] == ("kalman", "fir")
+    counts, _ = dithered_record(seconds=0.5, seed=9)
+    a = rlgdemod.demodulate(counts, method="kalman", dither_hz=343.0)
+    b = rlgdemod.demodulate(counts, method="kalman-paper", dither_hz=343.0)
+    np.testing.assert_array_equal(a.zero_lag, b.zero_lag)
+    c = rlgdemod.demodulate(counts, dither_hz=343.0, tune=False)
+    assert c.method == "kalman-iq"
+    with pytest.raises(InputError, match="unknown method"):
+        rlgdemod.demodulate(counts, method="kalman-x")
+
+
+def test_streaming_needs_its_first_chunk_to_configure():
+    d = rlgdemod.Demodulator(fs=4000.0)
+    assert d.needs_data
+    with pytest.raises(InputError, match="give dither_hz"):
+        _ = d.delay
+    counts, _ = dithered_record(seconds=1.5, seed=10)
+    d.configure(counts)
+    assert not d.needs_data and d.delay == 40
+    assert d.settings[0]["autoconfig"]["dither_hz_found"] == pytest.approx(343.0, abs=0.05)
