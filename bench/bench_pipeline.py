@@ -2,8 +2,8 @@
 
     python bench/bench_pipeline.py [--seconds 60] [--repeat 3]
 
-Rows: the C zero-latency pipeline (double and float builds, through demodulate(), including Python's
-validation), scipy.signal.lfilter on the same 81 taps (the FIR alone, compiled), and the plain NumPy
+Rows: the C zero-latency pipeline of the paper's method (double and float builds, through demodulate(), including Python's
+validation), the resonator-IQ Kalman estimator (kalman-iq, the same way), scipy.signal.lfilter on the same 81 taps (the FIR alone, compiled), and the plain NumPy
 reference of the whole method (on a short slice: it is slow). The ratio column compares each row
 with the C pipeline. Timing is the best of --repeat runs; nothing here is asserted.
 """
@@ -47,10 +47,16 @@ def main() -> None:
     d = design_filters(fs)
 
     rows = []
-    t = best_time(lambda: rlgdemod.demodulate(counts, fs=fs), args.repeat)
+    paper = {"method": "kalman-paper", "dither_hz": 343.0}
+    t = best_time(lambda: rlgdemod.demodulate(counts, fs=fs, **paper), args.repeat)
     rows.append(("C pipeline, double (demodulate)", n / t))
-    t = best_time(lambda: rlgdemod.demodulate(counts, fs=fs, precision="float"), args.repeat)
+    t = best_time(lambda: rlgdemod.demodulate(counts, fs=fs, precision="float", **paper),
+                  args.repeat)
     rows.append(("C pipeline, float (demodulate)", n / t))
+    for prec in ("double", "float"):
+        t = best_time(lambda: rlgdemod.demodulate(counts, fs=fs, method="kalman-iq", dither_hz=343.0,
+                                                  tune=False, precision=prec), args.repeat)
+        rows.append((f"kalman-iq, {prec} (demodulate)", n / t))
     x = counts.astype(np.float64)
     t = best_time(lambda: sig.lfilter(d.fir_taps, [1.0], x), args.repeat)
     rows.append(("scipy.signal.lfilter, same 81 taps (FIR only)", n / t))

@@ -32,7 +32,8 @@ Examples
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
 
 import numpy as np
 import scipy.linalg as la
@@ -176,6 +177,35 @@ def _positive(name: str, v) -> float:
 
 
 def design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> IQDesign:
+    """Design the estimator (cached: the same arguments give a copy of the same design).
+
+    See :func:`_design_iqkf` for the parameters.
+
+    Examples
+    --------
+    >>> d = design_iqkf(4000.0, 800.0)   # 5 samples a period: the 5th harmonic aliases to 0 Hz
+    >>> d.tones_hz, d.dropped[0].split(":")[0]
+    ([2400.0], 'harmonic 5 (4000 Hz, seen at 0 Hz)')
+    """
+    try:
+        key = (float(fs), float(dither_hz), tuple(float(f) for f in coupled_hz),
+               tuple(sorted(settings.items())))
+        hash(key)
+    except (TypeError, ValueError):
+        return _design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **settings)
+    d = _design_cached(key)
+    return replace(d, F=d.F.copy(), H=d.H.copy(), Q=d.Q.copy(), gain=d.gain.copy(), P=d.P.copy(),
+                   config=dict(d.config), tone_mult=list(d.tone_mult), tones_hz=list(d.tones_hz),
+                   dropped=list(d.dropped))
+
+
+@lru_cache(maxsize=128)
+def _design_cached(key) -> IQDesign:
+    fs, fd, coupled, items = key
+    return _design_iqkf(fs, fd, coupled_hz=coupled, **dict(items))
+
+
+def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> IQDesign:
     """Design the estimator: its model, steady-state gain and the C core's configuration.
 
     Parameters
@@ -192,12 +222,6 @@ def design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> IQ
     Returns
     -------
     IQDesign
-
-    Examples
-    --------
-    >>> d = design_iqkf(4000.0, 800.0)   # 5 samples a period: the 5th harmonic aliases to 0 Hz
-    >>> d.tones_hz, d.dropped[0].split(":")[0]
-    ([2400.0], 'harmonic 5 (4000 Hz, seen at 0 Hz)')
     """
     unknown = sorted(set(settings) - set(DEFAULT_IQ))
     if unknown:

@@ -1,0 +1,50 @@
+"""The accuracy table of docs/zero_latency_estimator.md: both zero-latency methods on every scenario.
+
+    python bench/accuracy_table.py [--seconds 6] [--seed 1] [--skip 2]
+
+Each record is rlgdemod.simulate.simulate(name, seconds, seed, **overrides); each method gets only the
+counts, fs and counter_bits (everything else is configured from the record). Error zero_lag - truth
+after the first --skip seconds, pulses: RMS / max abs.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+import rlgdemod
+from rlgdemod.simulate import simulate
+
+CASES = [("static", {}), ("slow_tracking", {}), ("fast_tracking", {}), ("high_rate", {}),
+         ("turntable", {}), ("radar_scan", {}), ("noise_mild", {}), ("noise_strong", {}),
+         ("harmonics", {}), ("dither_drift", {}), ("far_dither", {}), ("three_axes", {}),
+         ("static", {"dither_hz": 200.0}), ("static", {"dither_hz": 800.0}),
+         ("fast_tracking", {"dither_hz": 250.0}), ("noise_strong", {"dither_hz": 700.0})]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seconds", type=float, default=6.0)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--skip", type=float, default=2.0, help="settling span left out, s")
+    args = ap.parse_args()
+    methods = ("kalman-paper", "kalman-iq")
+    print(f"seconds={args.seconds:g} seed={args.seed} error after {args.skip:g} s, pulses RMS / max")
+    print(f"{'scenario':<14} {'overrides':<20} " + " ".join(f"{m:>28}" for m in methods))
+    for name, kw in CASES:
+        rec = simulate(name, seconds=args.seconds, seed=args.seed, **kw)
+        k0 = int(args.skip * rec.fs)
+        cells = []
+        for m in methods:
+            out = rlgdemod.demodulate(rec.counts, fs=rec.fs, method=m, counter_bits=rec.counter_bits)
+            e = out.zero_lag[k0:] - rec.truth[k0:]
+            rms = np.atleast_1d(np.sqrt(np.mean(e * e, axis=0)))
+            peak = np.atleast_1d(np.max(np.abs(e), axis=0))
+            cells.append(" ".join(f"{a:.3f}" for a in rms) + " / " + " ".join(f"{b:.2f}" for b in peak))
+        label = ",".join(f"{k}={v:g}" for k, v in kw.items())
+        print(f"{name:<14} {label:<20} " + " ".join(f"{c:>28}" for c in cells))
+
+
+if __name__ == "__main__":
+    main()
