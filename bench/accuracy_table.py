@@ -20,7 +20,8 @@ CASES = [("static", {}), ("slow_tracking", {}), ("fast_tracking", {}), ("high_ra
          ("turntable", {}), ("radar_scan", {}), ("noise_mild", {}), ("noise_strong", {}),
          ("harmonics", {}), ("dither_drift", {}), ("far_dither", {}), ("three_axes", {}),
          ("static", {"dither_hz": 200.0}), ("static", {"dither_hz": 800.0}),
-         ("fast_tracking", {"dither_hz": 250.0}), ("noise_strong", {"dither_hz": 700.0})]
+         ("fast_tracking", {"dither_hz": 250.0}), ("noise_strong", {"dither_hz": 700.0}),
+         ("lock_in", {}), ("counter_wrap", {})]
 
 
 def main() -> None:

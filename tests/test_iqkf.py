@@ -153,3 +153,17 @@ def test_streaming_needs_its_first_chunk_to_configure():
     d.configure(counts)
     assert not d.needs_data and d.delay == 40
     assert d.settings[0]["autoconfig"]["dither_hz_found"] == pytest.approx(343.0, abs=0.05)
+
+
+def test_cli_demod_configures_from_the_file(tmp_path):
+    from rlgdemod.cli import main
+
+    rec = simulate("far_dither", seconds=2.0, seed=2)
+    src = tmp_path / "counts.npy"
+    np.save(src, rec.unwrapped())
+    out = tmp_path / "out.npz"
+    assert main(["demod", str(src), "-o", str(out), "-q"]) == 0
+    with np.load(out) as f:
+        zl = f["zero_lag"]
+    e = zl.reshape(-1)[4000:] - rec.truth[4000:]
+    assert np.sqrt(np.mean(e * e)) < 0.15
