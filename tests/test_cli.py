@@ -42,11 +42,11 @@ def test_demod_settings_and_per_axis_lists(tmp_path):
     p = tmp_path / "two.npy"
     np.save(p, np.stack([a, b], axis=1))
     out = tmp_path / "two.csv"
-    assert main(["demod", str(p), "-o", str(out), "-q", "--dither-hz", "343,411",
-                 "--fir-stop-hz", "310,380", "--q3", "0.1"]) == 0
+    assert main(["demod", str(p), "-o", str(out), "-q", "--method", "kalman-paper",
+                 "--dither-hz", "343,411", "--fir-stop-hz", "310,380", "--q3", "0.1"]) == 0
     rows = np.loadtxt(out, delimiter=",", skiprows=2)
     assert rows.shape == (2000, 10)
-    ref = rlgdemod.demodulate(b, dither_hz=411.0, fir_stop_hz=380.0, q3=0.1)
+    ref = rlgdemod.demodulate(b, method="kalman-paper", dither_hz=411.0, fir_stop_hz=380.0, q3=0.1)
     np.testing.assert_array_equal(rows[:, 5], ref.zero_lag)
     assert out.read_text().splitlines()[1].startswith("zero_lag_0,fir_0,stripped_0,w1_0,w2_0")
 
@@ -55,7 +55,9 @@ def test_demod_settings_and_per_axis_lists(tmp_path):
     (["demod", "missing.npy", "-o", "o.npz"], "missing.npy: no such file"),
     (["demod", "{rec}", "-o", "{tmp}/nodir/o.npz"], "does not exist"),
     (["demod", "{rec}", "-o", "{tmp}/o.npz", "--fs", "-5"], "fs must be a positive"),
-    (["demod", "{rec}", "-o", "{tmp}/o.npz", "--fs", "500"], "fs/2"),
+    (["demod", "{rec}", "-o", "{tmp}/o.npz", "--fs", "500", "--dither-hz", "343"], "fs/2"),
+    (["demod", "{rec}", "-o", "{tmp}/o.npz", "--fs", "500"], "no clear dither line"),
+    (["demod", "{rec}", "-o", "{tmp}/o.npz", "--q1", "0.1"], "unknown setting(s) q1 for method 'kalman-iq'"),
     (["demod", "{rec}", "-o", "{tmp}/o.npz", "--fir-taps", "80"], "odd"),
     (["demod", "{rec}", "-o", "{tmp}/o.npz", "--q1", "abc"], "not a number"),
     (["demod", "{rec}", "-o", "{tmp}/o.npz", "--method", "magic"], "unknown method"),

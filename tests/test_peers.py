@@ -52,7 +52,7 @@ def test_core_matches_numpy_reference(design, variant):
     counts, truth = dithered_record(seconds=0.5, rate=2.3, start=98765, seed=11,
                                     amplitude_wander=0.2)
     pk = pickoff_for(counts, truth) if with_pickoff else None
-    out = rlgdemod.demodulate(counts, method=method, zero_lag=zero_lag, pickoff=pk)
+    out = rlgdemod.demodulate(counts, dither_hz=343.0, method=method, zero_lag=zero_lag, pickoff=pk)
     ref = method_reference(method, counts, design, zero_lag=zero_lag, pickoff=pk)
     for f in FIELDS:
         np.testing.assert_allclose(getattr(out, f), ref[f], rtol=0, atol=1e-9, err_msg=f)
@@ -65,7 +65,7 @@ def test_kalman_pickoff_start_is_ill_conditioned(design):
     # checks; here the abrupt start, to 1e-6.
     counts, truth = dithered_record(seconds=0.5, rate=2.3, start=98765, seed=11)
     pk = pickoff_for(counts, truth, taper=0)
-    out = rlgdemod.demodulate(counts, method="kalman", pickoff=pk)
+    out = rlgdemod.demodulate(counts, dither_hz=343.0, method="kalman", pickoff=pk)
     ref = method_reference("kalman", counts, design, pickoff=pk)
     for f in FIELDS:
         np.testing.assert_allclose(getattr(out, f), ref[f], rtol=0, atol=1e-6, err_msg=f)
@@ -102,7 +102,7 @@ def test_lms_matches_padasip(design):
     pa = pytest.importorskip("padasip")
     counts, truth = dithered_record(seconds=0.5, rate=1.0, seed=12, amplitude_wander=0.1)
     pk = pickoff_for(counts, truth)
-    out = rlgdemod.demodulate(counts, method="lms", pickoff=pk)
+    out = rlgdemod.demodulate(counts, dither_hz=343.0, method="lms", pickoff=pk)
     pole = math.exp(-2 * math.pi * _methods.DEFAULT_LMS["hp_hz"] / 4000.0)
     h, x = _padasip_inputs(counts, pole, pk)
     f = pa.filters.FilterLMS(2, mu=_methods.DEFAULT_LMS["lms_mu"], w="zeros")
@@ -117,7 +117,7 @@ def test_rls_matches_padasip(design):
     pk = pickoff_for(counts, truth)
     pk[0] = 50.0  # excite from the first sample: P never reaches rlgdemod's trace cap
     lam, p0 = 0.99, 1e-3
-    out = rlgdemod.demodulate(counts, method="rls", pickoff=pk, rls_lambda=lam, rls_p0=p0)
+    out = rlgdemod.demodulate(counts, dither_hz=343.0, method="rls", pickoff=pk, rls_lambda=lam, rls_p0=p0)
     pole = math.exp(-2 * math.pi * _methods.DEFAULT_RLS["hp_hz"] / 4000.0)
     h, x = _padasip_inputs(counts, pole, pk)
     f = pa.filters.FilterRLS(2, mu=lam, eps=1.0 / p0, w="zeros")
@@ -142,7 +142,7 @@ def _moving_record(seconds=3.0, seed=21):
 
 def test_fir_is_exactly_40_samples_late():
     counts, truth = _moving_record()
-    out = rlgdemod.demodulate(counts, method="fir")
+    out = rlgdemod.demodulate(counts, dither_hz=343.0, method="fir")
     np.testing.assert_array_equal(out.zero_lag, out.fir)
     lag = evaluate(out, truth)["axes"][0]["vs_truth"]["zero_lag_lag_samples"]
     assert abs(lag - 40.0) < 0.02, lag
@@ -150,7 +150,7 @@ def test_fir_is_exactly_40_samples_late():
 
 def test_integer_period_is_half_a_period_late():
     counts, truth = _moving_record()
-    out = rlgdemod.demodulate(counts, method="integer-period")
+    out = rlgdemod.demodulate(counts, dither_hz=343.0, method="integer-period")
     lag = evaluate(out, truth)["axes"][0]["vs_truth"]["zero_lag_lag_samples"]
     assert abs(lag - 4000.0 / 343.0 / 2) < 0.1, lag
 
@@ -159,15 +159,15 @@ def test_integer_period_is_half_a_period_late():
 def test_strippers_have_no_lag(method):
     counts, truth = _moving_record()
     for zero_lag in (False, True):
-        out = rlgdemod.demodulate(counts, method=method, zero_lag=zero_lag)
+        out = rlgdemod.demodulate(counts, dither_hz=343.0, method=method, zero_lag=zero_lag)
         lag = evaluate(out, truth)["axes"][0]["vs_truth"]["zero_lag_lag_samples"]
         assert abs(lag) < 0.1, (zero_lag, lag)
 
 
 def test_notch_then_fir_is_late_and_its_combination_is_not():
     counts, truth = _moving_record()
-    late = evaluate(rlgdemod.demodulate(counts, method="notch"), truth)
-    zl = evaluate(rlgdemod.demodulate(counts, method="notch", zero_lag=True), truth)
+    late = evaluate(rlgdemod.demodulate(counts, dither_hz=343.0, method="notch"), truth)
+    zl = evaluate(rlgdemod.demodulate(counts, dither_hz=343.0, method="notch", zero_lag=True), truth)
     assert abs(late["axes"][0]["vs_truth"]["zero_lag_lag_samples"] - 40.0) < 0.2
     assert abs(zl["axes"][0]["vs_truth"]["zero_lag_lag_samples"]) < 0.2
 
@@ -177,8 +177,8 @@ def test_chunked_streaming_equals_one_pass(variant):
     method, zero_lag, with_pickoff = variant
     counts, truth = dithered_record(seconds=0.5, rate=1.3, seed=5)
     pk = pickoff_for(counts, truth) if with_pickoff else None
-    whole = rlgdemod.demodulate(counts, method=method, zero_lag=zero_lag, pickoff=pk)
-    demod = rlgdemod.Demodulator(method=method, zero_lag=zero_lag, pickoff=with_pickoff)
+    whole = rlgdemod.demodulate(counts, dither_hz=343.0, method=method, zero_lag=zero_lag, pickoff=pk)
+    demod = rlgdemod.Demodulator(dither_hz=343.0, method=method, zero_lag=zero_lag, pickoff=with_pickoff)
     cuts = [1, 2, 333, 1000, 1001, 1789]
     parts = [demod.process(c, pickoff=None if pk is None else p)
              for c, p in zip(np.split(counts, cuts), np.split(pk if pk is not None else counts, cuts))]
@@ -192,9 +192,9 @@ def test_float_build_and_a_counter_at_2_pow_40(variant):
     method, zero_lag, with_pickoff = variant
     counts, truth = dithered_record(seconds=1.0, rate=50.0, seed=3)
     pk = pickoff_for(counts, truth) if with_pickoff else None
-    dbl = rlgdemod.demodulate(counts, method=method, zero_lag=zero_lag, pickoff=pk)
-    far = rlgdemod.demodulate(counts + 2**40, method=method, zero_lag=zero_lag, pickoff=pk)
-    flt = rlgdemod.demodulate(counts + 2**40, method=method, zero_lag=zero_lag, pickoff=pk,
+    dbl = rlgdemod.demodulate(counts, dither_hz=343.0, method=method, zero_lag=zero_lag, pickoff=pk)
+    far = rlgdemod.demodulate(counts + 2**40, dither_hz=343.0, method=method, zero_lag=zero_lag, pickoff=pk)
+    flt = rlgdemod.demodulate(counts + 2**40, dither_hz=343.0, method=method, zero_lag=zero_lag, pickoff=pk,
                               precision="float")
     for f in ("zero_lag", "fir", "stripped"):
         # exact but for the last bit of a double at 2^40 (2^-12 pulse)
@@ -237,15 +237,15 @@ def test_python_and_c_share_the_defaults():
 def test_gains_of_methods_without_them_are_nan():
     counts, _ = dithered_record(seconds=0.3, seed=4)
     for method in ("fir", "integer-period"):
-        assert np.isnan(rlgdemod.demodulate(counts, method=method).gains).all()
-    notch = rlgdemod.demodulate(counts, method="notch", notch_mu=0.0)
+        assert np.isnan(rlgdemod.demodulate(counts, dither_hz=343.0, method=method).gains).all()
+    notch = rlgdemod.demodulate(counts, dither_hz=343.0, method="notch", notch_mu=0.0)
     c = -math.cos(2 * math.pi * 343.0 / 4000.0)
     np.testing.assert_allclose(notch.gains[:, 0], c, atol=1e-12)
 
 
 def test_period_measured_from_the_data():
     counts, _ = dithered_record(seconds=1.0, dither_hz=351.5, rate=0.4, seed=9)
-    out = rlgdemod.demodulate(counts, method="integer-period", period_samples="measure")
+    out = rlgdemod.demodulate(counts, dither_hz=343.0, method="integer-period", period_samples="measure")
     assert out.settings[0]["period_samples_used"] == pytest.approx(4000.0 / 351.5, rel=1e-3)
     assert _methods.measure_dither_hz(counts, 4000.0) == pytest.approx(351.5, abs=0.05)
 
@@ -280,12 +280,12 @@ def test_strippers_on_simulated_scenarios():
 def test_input_errors_name_what_is_wrong(kwargs, match):
     counts, _ = dithered_record(seconds=0.2, seed=1)
     with pytest.raises(InputError, match=match):
-        rlgdemod.demodulate(counts, **kwargs)
+        rlgdemod.demodulate(counts, dither_hz=343.0, **kwargs)
 
 
 def test_pickoff_required_in_every_chunk_and_finite():
     counts, truth = dithered_record(seconds=0.2, seed=1)
-    d = rlgdemod.Demodulator(method="rls", pickoff=True)
+    d = rlgdemod.Demodulator(dither_hz=343.0, method="rls", pickoff=True)
     with pytest.raises(InputError, match="takes a pickoff with every chunk"):
         d.process(counts)
     pk = pickoff_for(counts, truth)
@@ -293,4 +293,4 @@ def test_pickoff_required_in_every_chunk_and_finite():
     with pytest.raises(InputError, match="pickoff sample 17 is not finite"):
         d.process(counts, pickoff=pk)
     with pytest.raises(InputError, match="without pickoff=True"):
-        rlgdemod.Demodulator(method="rls").process(counts, pickoff=pk)
+        rlgdemod.Demodulator(dither_hz=343.0, method="rls").process(counts, pickoff=pk)

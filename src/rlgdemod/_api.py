@@ -6,14 +6,19 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import _methods
+from . import _autoconfig, _methods
 from ._counter import CounterUnwrapper, as_counts
 from ._result import DemodResult
 from .design import DEFAULT_FILTER_SETTINGS, FilterDesign, design_filters
 from .errors import InputError
 
-#: Methods this module computes (the registry in rlgdemod._methods; docs/methods.md describes them).
+#: Methods this module computes (the registry in rlgdemod._methods; docs/methods.md and
+#: docs/zero_latency_estimator.md describe them). "kalman" is an alias of "kalman-paper".
 METHODS = tuple(_methods.REGISTRY)
+
+#: The method used when none is given: the resonator-IQ estimator, which beats the paper's method
+#: on every simulated scenario (docs/zero_latency_estimator.md).
+DEFAULT_METHOD = "kalman-iq"
 
 _OTHER_SETTINGS = {"counter_bits": None, "precision": "double"}
 
@@ -53,7 +58,8 @@ class _Axis:
     """Everything one gyro axis needs: design, compiled state, unwrapper."""
 
     def __init__(self, fs: float, s: dict, axis: int, method: _methods.Method, zero_lag: bool,
-                 pickoff: bool):
+                 pickoff: bool, given: frozenset = frozenset(), coupled_hz: tuple = (),
+                 auto: dict | None = None):
         filt = {k: s[k] for k in DEFAULT_FILTER_SETTINGS}
         try:
             self.design: FilterDesign = design_filters(fs, **filt)
@@ -65,10 +71,11 @@ class _Axis:
             raise InputError(f"precision must be 'double' or 'float', got {precision!r}")
         self.ctx = _methods.AxisContext(fs=fs, design=self.design,
                                         settings={**self.design.settings, **own}, precision=precision,
-                                        zero_lag=zero_lag, pickoff=pickoff)
+                                        zero_lag=zero_lag, pickoff=pickoff,
+                                        coupled_hz=tuple(coupled_hz), given=frozenset(given))
         self.method = method
-        # built now, or from the first chunk when a setting is measured on the data
-        self.core = None if own.get("period_samples") == "measure" else method.build(self.ctx)
+        # built now, or from the first chunk when a setting is measured (or tuned) on the data
+        self.core = None if method.needs_data(own) else method.build(self.ctx)
         self.unwrapper = CounterUnwrapper(s["counter_bits"]) if s["counter_bits"] is not None else None
         self.settings = {**self.design.settings, **own, "counter_bits": s["counter_bits"],
                          "precision": precision, "fs_hz": fs,
@@ -76,6 +83,14 @@ class _Axis:
                          "method": method.name, "zero_lag": zero_lag, "pickoff": pickoff,
                          "fir_report": self.design.fir_report,
                          "bandpass_report": self.design.bandpass_report}
+        if auto:
+            self.settings["autoconfig"] = auto
+        self._report()
+
+    def _report(self) -> None:
+        """Merge what the core chose or measured (tuning, the tracked frequency) into settings."""
+        if self.core is not None:
+            self.settings.update(getattr(self.core, "report", {}))
 
     def reset(self) -> None:
         if self.core is not None:
@@ -90,12 +105,14 @@ class _Axis:
             self.ctx.first_chunk = z
             self.core = self.method.build(self.ctx)
             self.ctx.first_chunk = None
-            self.settings["period_samples_used"] = self.ctx.settings["period_samples_used"]
+            if "period_samples_used" in self.ctx.settings:
+                self.settings["period_samples_used"] = self.ctx.settings["period_samples_used"]
         n = z.shape[0]
         zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
         gains = np.empty((n, 2))
         pk = None if pickoff is None else np.ascontiguousarray(pickoff, dtype=np.float64)
         self.core.process(z, pk, zl, fir, st, gains)
+        self._report()
         return zl, fir, st, gains
 
 
@@ -107,11 +124,15 @@ class Demodulator:
     fs : float
         Sample rate, Hz (default 4000).
     method : str
-        One of :data:`METHODS` (docs/methods.md has their equations). ``"kalman"``: the seed
-        paper's zero-latency combination (FIR + Kalman stripper over the last D samples).
-        ``"fir"``: the FIR alone (its ``zero_lag`` is the delayed FIR output). ``"integer-period"``:
-        a moving average over one dither period. ``"lms"``, ``"rls"``: adaptive strippers.
-        ``"notch"``: an adaptive notch, then the FIR.
+        One of :data:`METHODS`. ``"kalman-iq"`` (the default): the resonator-IQ Kalman estimator
+        (docs/zero_latency_estimator.md): the dither as a phasor with its own amplitude and phase
+        dynamics, its 3rd and 5th harmonics and the other gyros' coupled dither as tones, the body
+        angle with rate, acceleration and jerk; zero latency by construction; its noise parameters
+        tuned on the record. ``"kalman-paper"`` (alias ``"kalman"``): the seed paper's combination
+        as published (FIR + two-tap Kalman stripper over the last D samples). The peers
+        (docs/methods.md): ``"fir"`` (the FIR alone: its ``zero_lag`` is the delayed FIR output),
+        ``"integer-period"`` (a moving average over one dither period), ``"lms"``, ``"rls"``
+        (adaptive strippers), ``"notch"`` (an adaptive notch, then the FIR).
     n_axes : int, optional
         Number of gyro axes (columns); by default taken from the settings or the first chunk.
     zero_lag : bool, optional
@@ -125,11 +146,23 @@ class Demodulator:
     **settings
         Filter settings (``dither_hz``, ``fir_taps``, ``fir_pass_hz``, ``fir_stop_hz``,
         ``bp_pass_width_hz``, ``bp_stop_width_hz``, ``bp_pass_db``, ``bp_stop_db``, ``bp_order``),
-        the method's own settings (kalman: ``q1``, ``q2``, ``q3``, ``r``, ``p_gain``, ``p3``,
-        ``p4``; the others: see :mod:`rlgdemod._methods`),
+        the method's own settings (kalman-paper: ``q1``, ``q2``, ``q3``, ``r``, ``p_gain``, ``p3``,
+        ``p4``; kalman-iq: ``iq_*`` and ``tune``, see :data:`rlgdemod.iqkf.DEFAULT_IQ`; the
+        others: see :mod:`rlgdemod._methods`),
         ``counter_bits`` (the input is a wrapping counter of that width: unwrapped here) and
         ``precision`` (``"double"`` or ``"float"``: which build of the C core computes).
         A list or tuple gives each axis its own value.
+
+    Notes
+    -----
+    Configuration from the data: without ``dither_hz``, each axis's dither frequency is found in
+    its first second (the first chunk must hold at least 0.1 s) and the filters are designed for it
+    (:mod:`rlgdemod._autoconfig`); with ``tune`` (the default) "kalman-iq" also picks its noise
+    parameters on the first chunk (up to 4 s of it; at least 1 s + the FIR delay, else its defaults,
+    as ``settings["tuning"]`` says), scoring each candidate against the time-aligned FIR. What was
+    found is in :attr:`settings` (``autoconfig``, ``tuning``, ``dither_hz_tracked``). Any split of a
+    record whose first chunk holds the first 4 s gives exactly one :func:`demodulate` call's output;
+    with ``dither_hz`` given and ``tune=False`` (or the ``iq_q_*`` values), any split at all does.
 
     Examples
     --------
@@ -137,14 +170,17 @@ class Demodulator:
     >>> from rlgdemod import Demodulator, demodulate
     >>> k = np.arange(4000)
     >>> counts = np.floor(400 * np.sin(2 * np.pi * 343 * k / 4000) + 0.3 * k).astype(np.int64)
-    >>> demod = Demodulator(fs=4000.0)
+    >>> demod = Demodulator(fs=4000.0, dither_hz=343.0, tune=False)
     >>> parts = [demod.process(c) for c in np.array_split(counts, 7)]
-    >>> whole = demodulate(counts, fs=4000.0)
+    >>> whole = demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)
     >>> bool(np.array_equal(np.concatenate([p.zero_lag for p in parts]), whole.zero_lag))
     True
+    >>> auto = demodulate(counts, fs=4000.0)          # everything configured from the record
+    >>> round(auto.settings[0]["autoconfig"]["dither_hz_found"], 1)
+    343.0
     """
 
-    def __init__(self, fs: float = 4000.0, method: str = "kalman", n_axes: int | None = None,
+    def __init__(self, fs: float = 4000.0, method: str = DEFAULT_METHOD, n_axes: int | None = None,
                  zero_lag: bool | None = None, pickoff: bool = False, **settings):
         try:
             self.fs = float(fs)
@@ -173,14 +209,54 @@ class Demodulator:
             n_axes = lengths.pop()
         self._axes: list[_Axis] | None = None
         self._samples_seen = 0
-        if n_axes is not None:
+        if n_axes is not None and not self.needs_data:
             self._build(int(n_axes))
 
-    def _build(self, n_axes: int) -> None:
+    @property
+    def needs_data(self) -> bool:
+        """True until configured: without ``dither_hz`` the dither frequency of each axis is found
+        in the first chunk (:meth:`process` or :meth:`configure`)."""
+        return self._axes is None and "dither_hz" not in self._settings
+
+    def configure(self, chunk) -> None:
+        """Configure from the start of a record without demodulating it (as :meth:`process` would
+        with the same first chunk)."""
+        if self._axes is None:
+            counts = as_counts(np.asarray(chunk), where="counts")
+            self._build(1 if counts.ndim == 1 else counts.shape[1], counts)
+
+    def _build(self, n_axes: int, counts: np.ndarray | None = None) -> None:
         if n_axes < 1:
             raise InputError(f"n_axes must be at least 1, got {n_axes}")
         per_axis = _split_settings(self._settings, n_axes, self.method)
-        self._axes = [_Axis(self.fs, s, i, self._spec, self.zero_lag, self.pickoff)
+        given = frozenset(self._settings)
+        autos: list[dict] = [{} for _ in range(n_axes)]
+        if "dither_hz" not in given:
+            if counts is None:
+                raise InputError("without dither_hz the dither frequency is found in the first "
+                                 "chunk: call process() (or configure()) first, or give dither_hz")
+            z = counts if counts.ndim == 2 else counts[:, None]
+            if per_axis[0]["counter_bits"] is not None:
+                z = np.stack([CounterUnwrapper(s["counter_bits"]).process(z[:, i])
+                              for i, s in enumerate(per_axis)], axis=1)
+            for i, (s, found) in enumerate(zip(per_axis, _autoconfig.detect_dither(z, self.fs))):
+                f = found["dither_hz"]
+                for key, value in _autoconfig.filter_settings(self.fs, f).items():
+                    if key not in given:
+                        s[key] = value
+                autos[i] = {"dither_hz_found": f,
+                            "dither_amplitude_pulses": found["amplitude_pulses"],
+                            "dither_peak_db": found["peak_db"],
+                            "detect_samples": found["samples_used"],
+                            "fs_notes": _autoconfig.check_fs(self.fs, f),
+                            **_autoconfig.integer_period_samples(self.fs, f)}
+        hz = [float(s["dither_hz"]) for s in per_axis]
+        if n_axes > 1:  # the other gyros' dither, seen through the mechanical coupling
+            for i, a in enumerate(autos):
+                a["coupled_hz"] = [h for j, h in enumerate(hz) if j != i]
+        self._axes = [_Axis(self.fs, s, i, self._spec, self.zero_lag, self.pickoff, given=given,
+                            coupled_hz=tuple(h for j, h in enumerate(hz) if j != i),
+                            auto=autos[i] or None)
                       for i, s in enumerate(per_axis)]
 
     @property
@@ -218,7 +294,7 @@ class Demodulator:
         counts = as_counts(arr, where=where, first_sample=self._samples_seen)
         n_axes = 1 if counts.ndim == 1 else counts.shape[1]
         if self._axes is None:
-            self._build(n_axes)
+            self._build(n_axes, counts)
         if n_axes != len(self._axes):
             raise InputError(f"{where}: {n_axes} axes (columns) given, the demodulator has "
                              f"{len(self._axes)}")
@@ -257,7 +333,7 @@ class Demodulator:
         return pk
 
 
-def demodulate(counts, fs: float = 4000.0, method: str = "kalman", *,
+def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
                zero_lag: bool | None = None, pickoff=None, **settings) -> DemodResult:
     """Demodulate a whole record with zero latency.
 

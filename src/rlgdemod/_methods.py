@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -116,6 +116,8 @@ class Method:
     build: Callable
     gains: str = "NaN (no gains)"
     lag: str = "0"
+    #: ``needs_data(own_settings) -> bool``: build from the first chunk (a setting is measured on it).
+    needs_data: Callable = lambda own: own.get("period_samples") == "measure"
 
 
 @dataclass
@@ -129,6 +131,8 @@ class AxisContext:
     zero_lag: bool
     pickoff: bool
     yardstick: bool = True  # also compute .fir when the method does not need it
+    coupled_hz: tuple = ()  # the other gyros' dither frequencies, Hz (several axes)
+    given: frozenset = frozenset()  # the setting names the user gave
     first_chunk: np.ndarray | None = field(default=None, repr=False)  # unwrapped counts
 
 
@@ -288,3 +292,88 @@ register(Method(
     strips=True, zero_lag_default=False, takes_pickoff=False, build=_build_demod("notch"),
     gains="the lattice's c = -cos(2 pi f_notch / fs) and rho (bandwidth)",
     lag="(taps - 1) / 2 samples (zero_lag=True: 0)"))
+
+register(replace(REGISTRY["kalman"], name="kalman-paper",
+                 summary="the seed paper's method as published (alias: kalman)"))
+
+
+# --------------------------------------------------------------------------------------------------
+# kalman-iq: the resonator-IQ estimator (docs/zero_latency_estimator.md)
+
+def _iq_checks() -> dict:
+    from .iqkf import DEFAULT_IQ
+
+    def whole(lo, hi):
+        def check(name, v, axis):
+            if isinstance(v, bool) or not float(v).is_integer() or not lo <= int(v) <= hi:
+                raise InputError(f"setting {name} (axis {axis}) must be a whole number {lo} to "
+                                 f"{hi}, got {v!r}")
+            return int(v)
+        return check
+
+    def flag(name, v, axis):
+        if not isinstance(v, (bool, np.bool_, int)) or v not in (0, 1):
+            raise InputError(f"setting {name} (axis {axis}) must be True or False, got {v!r}")
+        return bool(v)
+
+    checks = {"iq_body_order": whole(2, 4), "iq_max_harmonic": whole(1, 15),
+              "iq_track_gain": _fraction(False, False), "iq_track_block": whole(1, 1 << 20),
+              "iq_track_limit_hz": _non_negative, "tune": flag}
+    return {k: (v, checks.get(k, _positive)) for k, v in DEFAULT_IQ.items()}
+
+
+#: Settings of kalman-iq that tuning from the data chooses; giving any of them turns tuning off.
+IQ_TUNED_KEYS = ("iq_q_body", "iq_q_envelope", "iq_q_phasor")
+
+
+class _IQCore:
+    """rlgd_iqpipe behind the registry's process signature; ``report`` says what it chose."""
+
+    def __init__(self, ctx: AxisContext):
+        from .iqkf import design_iqkf, tune_iqkf
+
+        s = ctx.settings
+        iq = {k: s[k] for k in _iq_checks() if k != "tune"}
+        self.report: dict = {}
+        tuned_given = [k for k in IQ_TUNED_KEYS if k in ctx.given]
+        if s["tune"] and not tuned_given:
+            z = ctx.first_chunk
+            need = int(round(1.0 * ctx.fs)) + ctx.design.delay_samples
+            if z is not None and z.shape[0] >= need:
+                best, scores = tune_iqkf(z, ctx.fs, s["dither_hz"], ctx.design.fir_taps,
+                                         coupled_hz=ctx.coupled_hz, precision=ctx.precision, **iq)
+                iq.update(best)
+                self.report["tuning"] = {
+                    "criterion": "rms + 0.1 max of zero_lag - aligned FIR, pulses",
+                    "samples": int(min(z.shape[0], round(4.0 * ctx.fs))),
+                    "candidates": [{**c, "score_pulses": sc} for c, sc in scores], "chosen": best}
+            else:
+                have = 0 if z is None else z.shape[0]
+                self.report["tuning"] = {"skipped": f"first chunk of {have} samples, tuning needs "
+                                                    f"{need}: defaults used"}
+        self.design = design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
+        self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision)
+        self._fs = ctx.fs
+        self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),
+                            "iq_dropped": list(self.design.dropped),
+                            "iq_states": self.design.num_states,
+                            "iq_innovation_var_pulses2": self.design.innovation_var,
+                            "dither_hz_tracked": float(s["dither_hz"])})
+
+    def reset(self):
+        self._p.reset()
+        self.report["dither_hz_tracked"] = float(self.design.dither_hz)
+
+    def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
+        omega = np.empty(counts.shape[0])
+        self._p.process(counts, zero_lag, fir, stripped, gains, omega)
+        if counts.shape[0]:
+            self.report["dither_hz_tracked"] = float(omega[-1] * self._fs / (2 * math.pi))
+
+
+register(Method(
+    name="kalman-iq",
+    summary="resonator-IQ Kalman: dither phasor + harmonics + body to jerk, tuned from the data",
+    settings=_iq_checks(), strips=False, zero_lag_default=False, takes_pickoff=False,
+    build=_IQCore, gains="the dither phasor's in-phase and quadrature parts, pulses",
+    needs_data=lambda own: bool(own.get("tune")), lag="0"))

@@ -14,6 +14,7 @@ A user error prints one line on stderr and exits with status 2; never a tracebac
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import sys
 import time
@@ -51,7 +52,22 @@ _SETTING_HELP = {
     "notch_mu": "notch: frequency-tracking step, [0, 1); default 0.01",
     "notch_track_hz": "notch: how far it may move from dither_hz, Hz; default 20",
     "period_samples": "integer-period: samples per dither period; default fs/dither_hz",
+    "iq_body_order": "kalman-iq: body states (angle, rate, acceleration, jerk), 2 to 4; default 4",
+    "iq_q_body": "kalman-iq: random-walk std of the highest body derivative; default: tuned",
+    "iq_q_phasor": "kalman-iq: random-walk std of the dither phasor, pulses; default: tuned",
+    "iq_q_envelope": "kalman-iq: random-walk std of the envelope rate, pulses/sample; default: tuned",
+    "iq_q_tone": "kalman-iq: random-walk std of each harmonic or coupled tone, pulses; default 0.005",
+    "iq_r": "kalman-iq: measurement noise variance, pulses^2; default 1/12 (quantisation)",
+    "iq_max_harmonic": "kalman-iq: highest odd dither harmonic modelled (1: none); default 5",
+    "iq_track_gain": "kalman-iq: dither-frequency tracking loop gain, 0 (off) to 1; default 0.05",
+    "iq_track_block": "kalman-iq: samples between frequency updates; default 32",
+    "iq_track_limit_hz": "kalman-iq: how far the tracker may move, Hz; default 20",
+    "tune": "kalman-iq: 1 = pick iq_q_body, iq_q_envelope, iq_q_phasor from the record (default), 0 = off",
 }
+
+
+#: Seconds at the start of a record that configuration from the data reads (tuning reads 4 s).
+CONFIGURE_SECONDS = 4.0
 
 
 class _Parser(argparse.ArgumentParser):
@@ -118,18 +134,29 @@ def _cmd_demod(args) -> int:
                       counter_bits=args.counter_bits)
     fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
     settings = settings_from_args(args)
+    if args.method is None:
+        from ._api import DEFAULT_METHOD
+        args.method = DEFAULT_METHOD
     zero_lag = {"default": None, "on": True, "off": False}[args.zero_lag]
     demod = Demodulator(fs=fs, method=args.method, n_axes=src.n_axes, zero_lag=zero_lag,
                         **settings)
     progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
     done = 0
+    # The first chunk holds the start that configuration reads (the dither frequency, kalman-iq's
+    # tuning: CONFIGURE_SECONDS), so the output equals one demodulate() call on the whole record.
+    first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512)
+    chunks = src.chunks(args.chunk_samples, first_samples=first)
+    head = next(chunks)
+    if demod.needs_data:
+        demod.configure(head)
     with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
-                      method=args.method, settings=demod.settings) as out:
-        for chunk in src.chunks(args.chunk_samples):
+                      method=args.method) as out:
+        for chunk in itertools.chain([head], chunks):
             res = demod.process(chunk, where=str(src.path))
             out.write(res, chunk)
             done += len(chunk)
             progress.update(done)
+        out.set_settings(demod.settings)  # with what the data configured (tuning, tracking)
     progress.close()
     if done != src.n_samples:  # a file that changed under us: say so rather than write less
         raise InputError(f"{src.path}: read {done} samples, expected {src.n_samples}")
@@ -165,8 +192,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "several axes (default: the first)")
     d.add_argument("--counter-bits", type=int, default=None,
                    help="the counts wrap at this width: unwrap them (raw dumps: their width)")
-    d.add_argument("--method", default="kalman", help="demodulation method: kalman (default), fir, "
-                   "integer-period, lms, rls, notch")
+    d.add_argument("--method", default=None, help="demodulation method: kalman-iq (default), "
+                   "kalman-paper (the seed paper's, alias kalman), fir, integer-period, lms, rls, "
+                   "notch")
     d.add_argument("--zero-lag", choices=["default", "on", "off"], default="default",
                    help="strippers: on = inside the FIR combination, off = the stripper alone")
     d.add_argument("--chunk-samples", type=int, default=1 << 18, help=argparse.SUPPRESS)

@@ -76,13 +76,19 @@ class CountSource:
     _csv_cols: list | None = None
     _csv_has_header: bool = False
 
-    def chunks(self, chunk_samples: int = 1 << 18) -> Iterator[np.ndarray]:
-        """Validated int64 counts, unwrapped when the file is a wrapping counter; in order."""
+    def chunks(self, chunk_samples: int = 1 << 18,
+               first_samples: int | None = None) -> Iterator[np.ndarray]:
+        """Validated int64 counts, unwrapped when the file is a wrapping counter; in order.
+
+        ``first_samples``: the size of the first chunk, when it should differ (a demodulator
+        configures itself from it); then ``chunk_samples`` each.
+        """
         unwrap = CounterUnwrapper(self.counter_bits) if self.counter_bits else None
+        sizes = _chunk_sizes(chunk_samples, first_samples)
         if self.fmt == "csv":
-            it = self._csv_chunks(chunk_samples)
+            it = self._csv_chunks(sizes)
         else:
-            it = self._array_chunks(chunk_samples)
+            it = self._array_chunks(sizes)
         for start, raw in it:
             counts = as_counts(raw, where=f"{self.path}", first_sample=start)
             yield unwrap.process(counts) if unwrap is not None else counts
@@ -92,12 +98,15 @@ class CountSource:
         parts = list(self.chunks())
         return np.concatenate(parts) if parts else np.empty((0,), np.int64)
 
-    def _array_chunks(self, chunk_samples: int):
+    def _array_chunks(self, sizes):
         a = self._array
-        for start in range(0, self.n_samples, chunk_samples):
-            yield start, np.asarray(a[start:start + chunk_samples])
+        start = 0
+        while start < self.n_samples:
+            size = next(sizes)
+            yield start, np.asarray(a[start:start + size])
+            start += size
 
-    def _csv_chunks(self, chunk_samples: int):
+    def _csv_chunks(self, sizes):
         with open(self.path, newline="") as fh:
             reader = csv.reader(fh)
             line = 0
@@ -106,6 +115,7 @@ class CountSource:
                 line = 1
             rows: list = []
             start = 0
+            size = next(sizes)
             for row in reader:
                 line += 1
                 if not row or all(not c.strip() for c in row):
@@ -122,10 +132,11 @@ class CountSource:
                         raise InputError(f"{self.path}: line {line}, column {name!r}: {text!r} is "
                                          f"not a number") from None
                 rows.append(vals)
-                if len(rows) == chunk_samples:
+                if len(rows) == size:
                     yield start, self._shape(np.array(rows))
                     start += len(rows)
                     rows = []
+                    size = next(sizes)
             if rows:
                 yield start, self._shape(np.array(rows))
 
@@ -134,6 +145,14 @@ class CountSource:
         if a.size and np.all(np.isfinite(a)) and np.all(a == np.floor(a)) and np.abs(a).max() < 2**53:
             a = a.astype(np.int64)
         return a[:, 0] if self.n_axes == 1 else a
+
+
+def _chunk_sizes(chunk_samples: int, first_samples: int | None) -> Iterator[int]:
+    if chunk_samples < 1:
+        raise InputError(f"chunk_samples must be at least 1, got {chunk_samples}")
+    yield max(int(first_samples), 1) if first_samples is not None else int(chunk_samples)
+    while True:
+        yield int(chunk_samples)
 
 
 def _infer_format(path: Path, fmt: str | None) -> str:
@@ -326,6 +345,10 @@ class ResultWriter:
                             "stripped": mm("stripped", shape), "gains": mm("gains", gshape),
                             "counts": mm("counts", shape, np.int64)}
         return self
+
+    def set_settings(self, settings) -> None:
+        """The settings stored with the output (``.npz``), when known only after processing."""
+        self.meta["settings"] = json.dumps(settings or [], default=str)
 
     def write(self, result, counts: np.ndarray) -> None:
         k = len(result)
