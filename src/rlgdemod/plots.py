@@ -866,7 +866,7 @@ def compare_data_detail(axes: dict[str, AxisData]) -> dict:
     first = next(iter(axes.values()))
     i0, i1 = detail_window(first)
     out = {"axis": first.axis, "pulse_arcsec": first.pulse_arcsec, "delay": first.delay,
-           "t_detail_s": first.t(i0, i1), "detail_start": i0, "detail_stop": i1,
+           "fs": first.fs, "t_detail_s": first.t(i0, i1), "detail_start": i0, "detail_stop": i1,
            "fir_aligned_detail": first.aligned_fir[i0:i1],
            "truth_detail": None if first.truth is None else first.truth[i0:i1],
            "zero_lag_detail": {name: a.zero_lag[i0:i1] for name, a in axes.items()}}
