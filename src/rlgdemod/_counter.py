@@ -12,7 +12,7 @@ class CounterUnwrapper:
 
     Consecutive readings are differenced modulo ``2**bits`` into the signed range (so each step must
     be below half the counter's range, as in every gyro readout) and summed into a 64-bit count that
-    starts at the first reading.
+    starts at the first reading. Chunks of shape ``(samples, axes)`` unwrap each axis on its own.
 
     Examples
     --------
@@ -45,9 +45,9 @@ class CounterUnwrapper:
         prev[0] = raw[0] if self._last_raw is None else self._last_raw
         prev[1:] = raw[:-1]
         step = ((raw - prev + half) % modulus) - half  # signed step in (-half, half]
-        out = np.cumsum(step) + (int(raw[0]) if self._last_raw is None else self._total)
-        self._last_raw = int(raw[-1])
-        self._total = int(out[-1])
+        out = np.cumsum(step, axis=0) + (raw[0] if self._last_raw is None else self._total)
+        self._last_raw = raw[-1].copy()  # one value per axis for (samples, axes) chunks
+        self._total = out[-1].copy()
         return out
 
 
