@@ -6,6 +6,7 @@ Sub-commands::
     rlgdemod demo
     rlgdemod simulate SCENARIO -o FILE | --list
     rlgdemod evaluate OUTPUT [--truth FILE]
+    rlgdemod report INPUT -o DIR [--truth FILE] [--fs HZ] [--format ...] [--column ...] [settings]
 
 A user error prints one line on stderr and exits with status 2; never a traceback.
 """
@@ -133,7 +134,7 @@ def _cmd_demo(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from . import cli_evaluate, cli_simulate
+    from . import cli_evaluate, cli_report, cli_simulate
 
     p = _Parser(prog="rlgdemod", description="Zero-latency demodulation of dithered ring laser "
                 "gyroscopes (FIR + Kalman dither stripping).")
@@ -172,6 +173,11 @@ def build_parser() -> argparse.ArgumentParser:
     e = sub.add_parser("evaluate", help="print the figures of merit of a demodulated record")
     cli_evaluate.add_arguments(e)
     e.set_defaults(func=cli_evaluate.run)
+
+    r = sub.add_parser("report", help="demodulate a recording and write its HTML report with the "
+                       "paper's figures (needs the [plot] extra)")
+    cli_report.add_arguments(r)
+    r.set_defaults(func=cli_report.run)
     return p
 
 

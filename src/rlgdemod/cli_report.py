@@ -1,0 +1,156 @@
+"""The ``rlgdemod report`` subcommand: demodulate a recording and write its HTML report.
+
+``rlgdemod report INPUT [--truth FILE] [--fs HZ] [--format ...] [--column ...] -o DIR [settings]``
+reads INPUT as ``rlgdemod demod`` does, demodulates it with the given settings and writes
+``DIR/report.html`` (self-contained: the figures are embedded) and ``DIR/metrics.json``. A ``.npz``
+written by ``rlgdemod simulate`` carries its truth (and its pulse size): it is used unless
+``--truth`` names another. The command chooses matplotlib's Agg backend; without matplotlib it
+says how to install it.
+
+The main command line builds the subparser and calls :func:`add_arguments` on it, then :func:`run`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError
+
+__all__ = ["add_arguments", "run"]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the ``report`` arguments to ``parser``.
+
+    Examples
+    --------
+    >>> import argparse
+    >>> p = argparse.ArgumentParser(prog="rlgdemod report")
+    >>> add_arguments(p)
+    >>> a = p.parse_args(["rec.npz", "-o", "out", "--truth", "t.npy", "--q1", "1e-4"])
+    >>> a.input, a.output, a.truth, a.method, a.setting_q1
+    ('rec.npz', 'out', 't.npy', 'kalman', '1e-4')
+    """
+    from .cli import add_setting_arguments
+
+    parser.add_argument("input", metavar="INPUT", help=".npy, .npz (e.g. from rlgdemod simulate: "
+                        "its truth is used), .csv, or a raw counter dump (.i16/.i32/.i64 or "
+                        "--format)")
+    parser.add_argument("-o", "--output", required=True, metavar="DIR",
+                        help="folder for report.html and metrics.json (created if needed)")
+    parser.add_argument("--truth", metavar="FILE",
+                        help="true angle, pulses: .npy, .npz (array 'truth') or .csv (column "
+                             "'truth', or truth_0.. / truth_x..)")
+    parser.add_argument("--fs", type=float, default=None,
+                        help="sample rate, Hz (default: from the file, else 4000)")
+    parser.add_argument("--format", choices=["npy", "npz", "csv", "int16", "int32", "int64"],
+                        help="input format (default: from the extension)")
+    parser.add_argument("--column", help="CSV column(s) by name or 0-based index, comma list for "
+                        "several axes (default: the first)")
+    parser.add_argument("--counter-bits", type=int, default=None,
+                        help="the counts wrap at this width: unwrap them (raw dumps: their width)")
+    parser.add_argument("--method", default="kalman", help="demodulation method (default kalman)")
+    parser.add_argument("--pulse-arcsec", type=float, default=None, metavar="ARCSEC",
+                        help="angle of one pulse, arcsec (default: from a simulate .npz, else "
+                             "0.466)")
+    parser.add_argument("--settle-s", type=float, default=None, metavar="S",
+                        help="initial span the metrics skip, s (default max(0.25 s, 4 x delay / fs))")
+    parser.add_argument("--title", default=None, help="the report's title")
+    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+    add_setting_arguments(parser)
+
+
+def _npz_extras(path: Path) -> tuple[np.ndarray | None, float | None]:
+    """The truth and pulse size an ``rlgdemod simulate`` .npz carries (None when absent)."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            truth = np.asarray(z["truth"], dtype=np.float64) if "truth" in z.files else None
+            pa = None
+            if "params_json" in z.files:
+                try:
+                    pa = json.loads(str(z["params_json"])).get("pulse_arcsec")
+                except (ValueError, AttributeError):
+                    pa = None
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{path}: cannot read as .npz ({exc})") from None
+    return truth, (float(pa) if isinstance(pa, (int, float)) else None)
+
+
+def _on_counter_scale(truth: np.ndarray, counts: np.ndarray, bits: int | None) -> np.ndarray:
+    """Shift the truth by whole counter turns (2**bits) onto the scale of the unwrapped counts,
+    which start at the first (wrapped) reading."""
+    if not bits or bits >= 64:
+        return truth
+    turn = float(2 ** int(bits))
+    first = truth[:1] - counts[:1]
+    return truth - np.round(first / turn) * turn
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``rlgdemod report`` with parsed arguments; returns the exit status (0).
+
+    Raises
+    ------
+    InputError
+        matplotlib missing, an unreadable input or truth, lengths that do not match (both are
+        named), bad settings, a record too short for the metrics, or a folder that cannot be
+        written.
+    """
+    try:
+        import matplotlib
+    except ImportError:
+        from .report import MISSING_MATPLOTLIB
+
+        raise InputError(MISSING_MATPLOTLIB) from None
+    matplotlib.use("Agg")
+
+    from . import cli_evaluate
+    from ._api import demodulate
+    from .cli import settings_from_args
+    from .io import open_counts
+    from .report import write_report
+
+    src = open_counts(args.input, fmt=args.format, column=args.column,
+                      counter_bits=args.counter_bits)
+    counts = src.read()
+    fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
+    settings = settings_from_args(args)
+    result = demodulate(counts, fs=fs, method=args.method, **settings)
+
+    truth, truth_from, truth_path, pulse_arcsec = None, None, src.path, args.pulse_arcsec
+    if src.fmt == "npz":
+        npz_truth, npz_pa = _npz_extras(src.path)
+        if pulse_arcsec is None:
+            pulse_arcsec = npz_pa
+        if args.truth is None and npz_truth is not None:
+            truth, truth_from = npz_truth, f"{src.path} (array 'truth')"
+    shape = counts.shape
+    if args.truth is not None:
+        path = Path(args.truth)
+        truth = cli_evaluate._load_signal(path, "truth", src.n_axes)
+        truth_from, truth_path = str(path), path
+    if truth is not None:
+        truth = cli_evaluate._match(truth_path, truth, src.path, shape)
+        truth = _on_counter_scale(truth, counts, src.counter_bits)
+
+    extra = {"input": str(src.path), "input_format": src.fmt,
+             "input_columns": ", ".join(map(str, src.columns)) or "-",
+             "input_counter_bits": src.counter_bits, "fs_source": (
+                 "--fs" if args.fs is not None else ("file" if src.fs is not None else "default")),
+             "truth": truth_from or "none", "method": args.method,
+             "command_line_settings": settings or "none (defaults)"}
+    title = args.title or f"rlgdemod report: {src.path.name}"
+    try:
+        path = write_report(args.output, counts, result, truth, title=title, extra_settings=extra,
+                            pulse_arcsec=0.466 if pulse_arcsec is None else pulse_arcsec,
+                            settle_s=args.settle_s)
+    except InputError as exc:
+        raise InputError(f"{src.path}: {exc}") from None
+    if not args.quiet:
+        print(f"wrote {path}: {src.n_samples} samples x {src.n_axes} axis(es), method "
+              f"{args.method}, {'with' if truth is not None else 'without'} truth")
+    return 0
