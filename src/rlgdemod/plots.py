@@ -64,6 +64,7 @@ from .evaluate import (ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPECTRUM_SEGMENT_S, _
 
 try:
     from matplotlib.figure import Figure
+    from matplotlib.ticker import FuncFormatter
 except ImportError as exc:  # pragma: no cover - exercised by a test with matplotlib hidden
     raise ImportError('the report needs matplotlib: pip install "rlgdemod[plot]"') from exc
 
@@ -282,6 +283,12 @@ def _arcsec_axis(ax, pa: float, label: str = "arcsec"):
     return sec
 
 
+def _plain_ticks(ax):
+    """Whole-pulse tick labels with thousands separators (no "1e6" offset above the axis)."""
+    ax.yaxis.set_major_formatter(FuncFormatter(
+        lambda v, _: f"{v:,.0f}" if abs(v) >= 1000 else f"{v:g}"))
+
+
 def _degree_axis(ax, pa: float):
     sec = ax.secondary_yaxis("right", functions=(lambda p: p * pa / 3600.0,
                                                  lambda d: d * 3600.0 / pa))
@@ -354,6 +361,7 @@ def plot_raw(d: dict) -> Figure:
     pa = d["pulse_arcsec"]
     _line(ax1, d["t_s"], d["raw"], color=_C_RAW, lw=0.7, label="raw counter angle")
     ax1.set_ylabel("raw angle, pulses")
+    _plain_ticks(ax1)
     span = float(np.ptp(d["raw"])) if d["raw"].size else 0.0
     _angle_axis(ax1, pa, span)
     ax1.legend(loc="upper left", fontsize=8.5)
@@ -390,7 +398,8 @@ def _settled_ylim(ax, t, y, settle_s: float):
     ax.set_ylim(lo - pad, hi + 2.2 * pad)
     if y.size and (y.min() < lo - pad or y.max() > hi + 2.2 * pad):
         ax.text(0.01, 0.02, f"initial transient clipped (from {y.min():.3g} to {y.max():.3g})",
-                transform=ax.transAxes, fontsize=8, color="0.35", ha="left", va="bottom")
+                transform=ax.transAxes, fontsize=8, color="0.3", ha="left", va="bottom",
+                bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.8))
 
 
 def plot_gains(d: dict) -> Figure:
@@ -531,6 +540,8 @@ def plot_tracking(d: dict) -> Figure:
     t0, t1 = d["t_detail_s"][0], d["t_detail_s"][-1]
     ax_a.axvspan(t0, t1, color="C3", alpha=0.15, lw=0, label="detail (b), (c)")
     ax_a.set_ylabel("angle, pulses")
+    _settled_ylim(ax_a, d["t_s"], d["zero_lag"], d["settle_s"])
+    _plain_ticks(ax_a)
     _angle_axis(ax_a, pa, float(np.ptp(d["zero_lag"])) if d["zero_lag"].size else 0.0)
     ax_a.set_xlabel("time, s")
     ax_a.set_title(f"Fig. 6 (a): zero-latency output and FIR, whole record{_tag(d)}")
@@ -548,6 +559,7 @@ def plot_tracking(d: dict) -> Figure:
     ax_b.set_ylabel("angle, pulses")
     span = float(np.ptp(np.concatenate([d["counts_detail"], d["fir_output_detail"]])))
     _angle_axis(ax_b, pa, span)
+    _plain_ticks(ax_b)
     lo, hi = ax_b.get_ylim()
     ax_b.set_ylim(lo, hi + 0.35 * (hi - lo))
     ax_b.set_xlabel("time, s")

@@ -385,6 +385,10 @@ def _captions(name: str, d: dict, ax_m: dict, pa: float) -> str:
     return ""
 
 
+def _lag_text(v) -> str:
+    return "undefined" if v is None else f"{v:+.3f} samples"
+
+
 def _summary_rows(label: str, ax_m: dict, lag: dict) -> list[tuple[str, str]]:
     vf, vt, di = ax_m.get("vs_fir", {}), ax_m.get("vs_truth", {}), ax_m.get("dither", {})
     rows = [
@@ -402,8 +406,9 @@ def _summary_rows(label: str, ax_m: dict, lag: dict) -> list[tuple[str, str]]:
                   _f(vt.get("zero_lag_err_max_abs_pulses"), "pulses"))]
     zl = lag["lag_samples"].get("zero_lag")
     fl = lag["lag_samples"].get("fir")
-    rows.append((f"lag found by alignment with the {lag['reference']}",
-                 f"zero-latency {_f(zl, 'samples')}, FIR {_f(fl, 'samples')}"))
+    text = f"{_lag_text(zl)}" if "fir" not in lag["lag_samples"] else (
+        f"zero-latency {_lag_text(zl)}, FIR {_lag_text(fl)}")
+    rows.append((f"lag found by alignment with the {lag['reference']}", text))
     if di.get("zero_lag_residual_dither_db") is not None:
         rows.append(("dither suppression at the dither peak (zero-latency)",
                      _f(di.get("zero_lag_residual_dither_db"), "dB") +
@@ -649,7 +654,7 @@ def write_compare_report(out_dir, counts, results: dict, truth=None, *,
         sections.append("\n".join(parts))
         for name in names:
             lag_one = {"reference": lag["reference"],
-                       "lag_samples": {"zero_lag": lag["lag_samples"][name], "fir": None}}
+                       "lag_samples": {"zero_lag": lag["lag_samples"][name]}}
             label = name if n_axes == 1 else f"{name}, axis {j}"
             summary.append((label, _summary_rows(label, metrics[name]["axes"][j], lag_one)))
 
