@@ -1,0 +1,298 @@
+"""Tests of rlgdemod.plots: each figure's data against evaluate's metrics, what is drawn, labels."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+pytest.importorskip("matplotlib", reason="the figures need matplotlib (the [plot] extra)")
+
+from rlgdemod import demodulate, plots  # noqa: E402
+from rlgdemod._counter import CounterUnwrapper  # noqa: E402
+from rlgdemod.errors import InputError  # noqa: E402
+from rlgdemod.evaluate import evaluate  # noqa: E402
+from rlgdemod.simulate import simulate  # noqa: E402
+
+REL = 1e-12
+
+
+def _record(scenario, seconds, truth=True, **kw):
+    rec = simulate(scenario, seconds=seconds, seed=3, **kw)
+    counts = CounterUnwrapper(rec.counter_bits).process(rec.counts)
+    out = demodulate(counts, fs=rec.fs)
+    tr = rec.truth if truth else None
+    m = evaluate(out, tr, counts=counts, pulse_arcsec=rec.params["pulse_arcsec"])
+    return counts, out, tr, m
+
+
+@pytest.fixture(scope="module")
+def turntable():
+    """6 s = 24000 samples: longer than DECIMATE_ABOVE, so the envelope is exercised."""
+    counts, out, truth, m = _record("turntable", 6.0)
+    return plots.axis_data(counts, out, truth, metrics=m), m["axes"][0], m
+
+
+@pytest.fixture(scope="module")
+def no_truth():
+    counts, out, _, m = _record("slow_tracking", 2.0, truth=False)
+    return plots.axis_data(counts, out, None, metrics=m), m["axes"][0]
+
+
+def close(a, b):
+    return a == pytest.approx(b, rel=REL, abs=1e-12)
+
+
+# --------------------------------------------------------------------------------------------------
+# the envelope
+
+
+def test_envelope_keeps_every_extreme_and_bounds_the_points():
+    rng = np.random.default_rng(0)
+    x = np.arange(123_457) / 4000.0
+    y = np.cumsum(rng.standard_normal(x.size))
+    xd, yd = plots.envelope(x, y)
+    assert yd.size <= 2 * plots.ENVELOPE_BUCKETS
+    assert yd.max() == y.max() and yd.min() == y.min()
+    assert np.all(np.diff(xd) >= 0)  # time order kept
+    # every drawn point is a real sample
+    idx = np.round(xd * 4000.0).astype(int)
+    assert np.array_equal(y[idx], yd)
+    # each bucket's extremes are kept: the envelope of any span covers the series there
+    size = -(-y.size // plots.ENVELOPE_BUCKETS)
+    for b in (0, 17, -(-y.size // size) - 1):  # the first, one inside, the last (partial)
+        seg = y[b * size:(b + 1) * size]
+        keep = (idx >= b * size) & (idx < (b + 1) * size)
+        assert yd[keep].max() == seg.max() and yd[keep].min() == seg.min()
+
+
+def test_envelope_leaves_short_series_alone():
+    x = np.arange(plots.DECIMATE_ABOVE)
+    xd, yd = plots.envelope(x, np.sin(x))
+    assert xd is x or np.array_equal(xd, x)
+    assert yd.size == plots.DECIMATE_ABOVE
+
+
+# --------------------------------------------------------------------------------------------------
+# each figure's data against the metrics table
+
+
+def test_fig4_strip_error_is_the_tables(turntable):
+    a, ax, _ = turntable
+    d = plots.figure_data_strip_error(a)
+    vf = ax["vs_fir"]
+    assert d["err"].size == vf["n_samples"]
+    assert close(np.std(d["err"]), vf["strip_err_std_pulses"])
+    assert close(np.max(np.abs(d["err"])), vf["strip_err_max_abs_pulses"])
+    assert close(d["std_pulses"] * a.pulse_arcsec, vf["strip_err_std_arcsec"])
+
+
+def test_fig5_increment_error_is_the_tables(turntable):
+    a, ax, _ = turntable
+    d = plots.figure_data_increment_error(a)
+    vf = ax["vs_fir"]
+    assert d["window_samples"] == vf["increment_window_samples"] == a.delay
+    assert d["window_ms"] == vf["increment_window_ms"] == 10.0
+    assert d["err"].size == vf["increment_n_samples"]
+    assert close(np.std(d["err"]), vf["increment_err_std_pulses"])
+    assert close(np.max(np.abs(d["err"])), vf["increment_err_max_abs_pulses"])
+
+
+def test_fig6_tracking_error_and_detail(turntable):
+    a, ax, _ = turntable
+    d = plots.figure_data_tracking(a)
+    vf = ax["vs_fir"]
+    assert close(d["err_std_pulses"], vf["zero_lag_err_std_pulses"])
+    assert close(d["err_max_abs_pulses"], vf["zero_lag_err_max_abs_pulses"])
+    i0, i1 = d["detail_start"], d["detail_stop"]
+    assert i1 - i0 == round(plots.DETAIL_S * a.fs)
+    assert a.settle <= i0 and i1 <= a.n - a.delay
+    # the detail is during the turntable's fastest rotation: 100 deg/s
+    assert d["detail_rate_deg_s"] == pytest.approx(100.0, rel=0.02)
+    np.testing.assert_array_equal(d["err_detail"], a.zero_lag[i0:i1] - a.fir[i0 + a.delay:i1 + a.delay])
+    assert np.max(np.abs(d["err_detail"])) <= vf["zero_lag_err_max_abs_pulses"]
+    np.testing.assert_array_equal(d["fir_output_detail"], a.fir[i0:i1])
+
+
+def test_spectrum_peak_is_the_tables_residual_dither(turntable):
+    a, ax, _ = turntable
+    di = ax["dither"]
+    d = plots.figure_data_spectrum(a)  # finds the peak itself, as evaluate does
+    assert d["peak_hz"] == di["dither_peak_hz"]
+    assert d["reference"] == di["reference"] == "truth"
+    assert d["resolution_hz"] == di["spectrum_resolution_hz"]
+    amp = d["peak_amplitude_pulses"]
+    assert close(amp["raw"], di["raw_dither_amplitude_pulses"])
+    for name in ("zero_lag", "stripped", "fir"):
+        assert close(amp[name], di[f"{name}_residual_amplitude_pulses"])
+        assert d["suppression_db"][name] == pytest.approx(di[f"{name}_residual_dither_db"], rel=1e-9)
+        assert close(d["amplitude_pulses"][name][d["peak_index"]], amp[name])
+    assert d["suppression_db"]["zero_lag"] < -60  # the dither is gone
+
+
+def test_allan_curves_are_the_tables(turntable):
+    a, ax, _ = turntable
+    al = ax["allan"]
+    d = plots.figure_data_allan(a)
+    np.testing.assert_allclose(d["tau_s"], al["tau_s"], rtol=REL)
+    for name in ("zero_lag", "fir", "zero_lag_err"):
+        np.testing.assert_allclose(d["oadev_deg_per_h"][name], al[f"{name}_oadev_deg_per_h"],
+                                   rtol=1e-12)
+        assert close(d["arw_deg_per_sqrt_h"][name], al[f"{name}_arw_deg_per_sqrt_h"])
+
+
+def test_lag_found_is_the_tables(turntable):
+    a, ax, _ = turntable
+    vt = ax["vs_truth"]
+    d = plots.figure_data_lag(a)
+    assert d["reference"] == "truth"
+    assert d["shifts"].size == 2 * vt["lag_search_samples"] + 1
+    assert close(d["lag_samples"]["zero_lag"], vt["zero_lag_lag_samples"])
+    assert close(d["lag_samples"]["fir"], vt["fir_lag_samples"])
+    assert d["lag_samples"]["fir"] == pytest.approx(a.delay, abs=0.05)
+    # the curve's minimum is where the lag is
+    assert d["shifts"][np.argmin(d["curves"]["fir"])] == round(vt["fir_lag_samples"])
+
+
+def test_truth_error_is_the_tables(turntable):
+    a, ax, _ = turntable
+    vt = ax["vs_truth"]
+    d = plots.figure_data_truth_error(a)
+    for name in ("zero_lag", "stripped", "fir"):
+        e = d["err"][name]
+        assert e.size == vt["n_samples"]
+        assert close(np.sqrt(np.mean(e * e)), vt[f"{name}_err_rms_pulses"])
+        assert close(np.max(np.abs(e)), vt[f"{name}_err_max_abs_pulses"])
+
+
+def test_gains_and_raw_cover_the_record(turntable):
+    a, _, _ = turntable
+    g = plots.figure_data_gains(a)
+    assert g["w1"].size == a.n and g["w1_final"] == a.gains[-1, 0]
+    r = plots.figure_data_raw(a)
+    np.testing.assert_array_equal(r["dither"], a.counts - a.stripped)
+    assert 400 < r["dither_peak_pulses"] < 600  # the simulator's +-500 pulse dither
+
+
+# --------------------------------------------------------------------------------------------------
+# what is drawn
+
+
+def _main_axes(fig):
+    """The figure's own axes (not the secondary arcsec/deg axes)."""
+    return [ax for ax in fig.axes if ax.get_label() != "<colorbar>" and hasattr(ax, "lines")
+            and not type(ax).__name__.startswith("Secondary")]
+
+
+def test_the_drawn_strip_error_has_the_tables_extremes(turntable):
+    a, ax, _ = turntable
+    fig, d = plots.make_figure("strip_error", a)
+    (line,) = [ln for ln in _main_axes(fig)[0].lines if ln.get_label().startswith("stripped")]
+    y = line.get_ydata()
+    assert d["err"].size > plots.DECIMATE_ABOVE and y.size <= 2 * plots.ENVELOPE_BUCKETS
+    assert np.max(np.abs(y)) == pytest.approx(ax["vs_fir"]["strip_err_max_abs_pulses"], rel=REL)
+
+
+_UNIT = re.compile(r"pulses|arcsec|deg|, s\b|\bs\b|Hz|samples|ms|dimensionless")
+
+
+@pytest.mark.parametrize("name", list(plots.FIGURES))
+def test_every_figure_is_titled_and_labelled_with_units(turntable, name):
+    a, _, _ = turntable
+    fig, _ = plots.make_figure(name, a)
+    axes = _main_axes(fig)
+    assert axes
+    number = {"raw": "Fig. 2", "gains": "Fig. 3", "strip_error": "Fig. 4",
+              "increment_error": "Fig. 5", "tracking": "Fig. 6"}.get(name)
+    titles = " ".join(ax.get_title() for ax in axes)
+    assert titles.strip()
+    if number:
+        assert number in titles
+    for ax in axes:
+        assert _UNIT.search(ax.get_ylabel()), (name, ax.get_ylabel())
+    assert any(_UNIT.search(ax.get_xlabel()) for ax in axes), name
+    for ax in fig.axes:  # secondary axes carry units too
+        if type(ax).__name__.startswith("Secondary"):
+            label = ax.get_ylabel() or ax.get_xlabel()
+            assert _UNIT.search(label), (name, label)
+    assert plots.figure_png(fig)[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_library_code_never_touches_pyplot():
+    code = ("import sys, numpy as np\n"
+            "from rlgdemod import demodulate, plots\n"
+            "k = np.arange(6000)\n"
+            "c = np.floor(0.2 * k + 400 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)\n"
+            "a = plots.axis_data(c, demodulate(c, fs=4000.0))\n"
+            "plots.figure_png(plots.make_figure('tracking', a)[0])\n"
+            "print('matplotlib.pyplot' in sys.modules)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "False"
+
+
+# --------------------------------------------------------------------------------------------------
+# without truth, several axes, several methods
+
+
+def test_without_truth(no_truth):
+    a, ax = no_truth
+    with pytest.raises(InputError, match="truth"):
+        plots.figure_data_truth_error(a)
+    d = plots.figure_data_lag(a)
+    assert d["reference"] == "time-aligned FIR"
+    assert d["lag_samples"]["fir"] == pytest.approx(a.delay, abs=1e-3)
+    assert abs(d["lag_samples"]["zero_lag"]) < 0.5
+    s = plots.figure_data_spectrum(a)
+    assert s["reference"] == "aligned FIR" and "fir" not in s["amplitude_pulses"]
+    assert close(s["peak_amplitude_pulses"]["zero_lag"],
+                 ax["dither"]["zero_lag_residual_amplitude_pulses"])
+    assert "zero_lag_err" not in plots.figure_data_allan(a)["oadev_deg_per_h"]
+    for name, (_, _, _, needs_truth) in plots.FIGURES.items():
+        if not needs_truth:
+            plots.make_figure(name, a)
+
+
+def test_each_axis_of_a_three_axis_record():
+    counts, out, truth, m = _record("three_axes", 1.5)
+    for j in range(3):
+        a = plots.axis_data(counts, out, truth, j, metrics=m)
+        assert a.axis == j and a.dither_hz == out.settings[j]["dither_hz"]
+        d = plots.figure_data_strip_error(a)
+        assert close(d["std_pulses"], m["axes"][j]["vs_fir"]["strip_err_std_pulses"])
+        fig, _ = plots.make_figure("increment_error", a)
+        assert f"(axis {j})" in fig.axes[0].get_title() or j == 0
+    with pytest.raises(InputError, match="axis 3 out of range"):
+        plots.axis_data(counts, out, truth, 3)
+
+
+def test_compare_figures_overlay_each_methods_metrics(turntable):
+    counts, kal, truth, mk = _record("turntable", 3.0)
+    fir = demodulate(counts, fs=kal.fs, method="fir")
+    mf = evaluate(fir, truth, counts=counts, pulse_arcsec=mk["pulse_arcsec"])
+    axes = {"kalman": plots.axis_data(counts, kal, truth, metrics=mk),
+            "fir": plots.axis_data(counts, fir, truth, metrics=mf)}
+    tables = {"kalman": mk["axes"][0], "fir": mf["axes"][0]}
+    _, err = plots.make_compare_figure("cmp_error", axes)
+    _, lag = plots.make_compare_figure("cmp_lag", axes)
+    _, spec = plots.make_compare_figure("cmp_spectrum", axes)
+    _, allan = plots.make_compare_figure("cmp_allan", axes)
+    for name, ax in tables.items():
+        vt = ax["vs_truth"]
+        assert close(err["stats"][name]["rms_pulses"], vt["zero_lag_err_rms_pulses"])
+        assert close(err["stats"][name]["max_abs_pulses"], vt["zero_lag_err_max_abs_pulses"])
+        assert close(lag["lag_samples"][name], vt["zero_lag_lag_samples"])
+        assert spec["suppression_db"][name] == pytest.approx(
+            ax["dither"]["zero_lag_residual_dither_db"], rel=1e-9)
+        assert close(allan["arw_deg_per_sqrt_h"][name], ax["allan"]["zero_lag_err_arw_deg_per_sqrt_h"])
+    assert lag["lag_samples"]["fir"] == pytest.approx(40.0, abs=0.05)
+    fig, det = plots.make_compare_figure("cmp_detail", axes)
+    assert set(det["zero_lag_detail"]) == {"kalman", "fir"} and fig is not None
+    fig, gains = plots.make_compare_figure("cmp_gains", axes)
+    assert fig is not None and set(gains["w1"]) == {"kalman", "fir"}
+    fake = plots.axis_data(counts, fir, truth, metrics=mf)
+    fake.gains = np.zeros_like(fake.gains)  # a method that reports no gains: nothing to draw
+    assert plots.make_compare_figure("cmp_gains", {"peer": fake})[0] is None
