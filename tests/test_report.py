@@ -1,0 +1,333 @@
+"""Tests of rlgdemod.report and ``rlgdemod report``: the HTML in a real browser, the figures' data
+against the numbers in the page's metrics table, several axes, no truth, several methods, the CLI."""
+
+from __future__ import annotations
+
+import base64
+import json
+import os
+import shutil
+import subprocess
+import sys
+from html.parser import HTMLParser
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("matplotlib", reason="the report needs matplotlib (the [plot] extra)")
+
+from rlgdemod import demodulate, plots  # noqa: E402
+from rlgdemod._counter import CounterUnwrapper  # noqa: E402
+from rlgdemod.cli import main  # noqa: E402
+from rlgdemod.cli_simulate import write_record  # noqa: E402
+from rlgdemod.errors import InputError  # noqa: E402
+from rlgdemod.evaluate import _cell  # noqa: E402
+from rlgdemod.report import MISSING_MATPLOTLIB, write_compare_report, write_report  # noqa: E402
+from rlgdemod.simulate import simulate  # noqa: E402
+
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+class Page(HTMLParser):
+    """What the tests read from a report: images, metrics cells, sections, figure ids."""
+
+    def __init__(self, text: str):
+        super().__init__()
+        self.images, self.cells, self.sections, self.tables = [], {}, [], []
+        self._cell = None
+        self._text = []
+        self.feed(text)
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "img":
+            self.images.append(a)
+        elif tag == "section":
+            self.sections.append(a.get("id"))
+        elif tag == "table":
+            self.tables.append(a)
+        elif tag == "td" and "data-key" in a:
+            self._cell, self._text = a, []
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._text.append(data)
+
+    def handle_endtag(self, tag):
+        if tag == "td" and self._cell is not None:
+            a = self._cell
+            key = (a["data-key"], int(a["data-axis"])) if "data-axis" in a else (a["data-key"], None)
+            self.cells.setdefault(key, []).append((a["data-value"], "".join(self._text)))
+            self._cell = None
+
+    def value(self, key: str, axis: int = 0, column: int = 0) -> float:
+        """The full-precision value of a metrics cell, checked against the text shown."""
+        raw, shown = self.cells[(key, axis)][column]
+        v = float(raw)
+        assert shown == _cell(v), (key, shown)
+        return v
+
+
+def _record(scenario, seconds, **kw):
+    """A simulated record, its unwrapped counts and their demodulation at its dither frequency."""
+    rec = simulate(scenario, seconds=seconds, seed=5, **kw)
+    counts = CounterUnwrapper(rec.counter_bits).process(rec.counts)
+    return rec, counts, demodulate(counts, fs=rec.fs, dither_hz=rec.params["dither_hz"])
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    rec, counts, out = _record("turntable", 3.0)
+    d = tmp_path_factory.mktemp("report")
+    path = write_report(d, counts, out, rec.truth, pulse_arcsec=rec.params["pulse_arcsec"],
+                        title="turntable <test> & co", extra_settings={"input": "simulated"})
+    return path, rec, counts, out
+
+
+# --------------------------------------------------------------------------------------------------
+# in a real browser
+
+
+def _chromium():
+    for name in ("chromium", "chromium-browser", "google-chrome", "chrome"):
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+def _open_in_browser(path: Path, tmp_path: Path) -> dict:
+    exe = _chromium()
+    if exe is None:
+        pytest.skip("no chromium on PATH (.ci/run installs Debian's chromium package): the "
+                    "browser test needs it")
+    cmd = [exe, "--headless", "--disable-gpu", "--no-sandbox", "--no-first-run",
+           f"--user-data-dir={tmp_path / 'profile'}", "--virtual-time-budget=10000", "--dump-dom",
+           path.resolve().as_uri()]
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=120,
+                         env={**os.environ, "HOME": str(tmp_path)})
+    assert out.returncode == 0, out.stderr[-2000:]
+
+    class Body(HTMLParser):
+        attrs: dict = {}
+
+        def handle_starttag(self, tag, attrs):
+            if tag == "body":
+                Body.attrs = dict(attrs)
+
+    Body().feed(out.stdout)
+    return Body.attrs
+
+
+def test_every_image_loads_in_chromium_and_the_metrics_table_is_there(report, tmp_path):
+    path = report[0]
+    body = _open_in_browser(path, tmp_path)
+    assert body.get("data-ready") == "yes", "the page's load handler did not run"
+    n_img = len(Page(path.read_text()).images)
+    assert n_img == len(plots.FIGURES)  # one per figure, with a truth
+    assert int(body["data-images-total"]) == n_img
+    assert int(body["data-images-loaded"]) == n_img, "an image did not decode"
+    assert int(body["data-metrics-tables"]) == 1
+    assert int(body["data-metrics-cells"]) > 40
+
+
+# --------------------------------------------------------------------------------------------------
+# the page itself
+
+
+def test_images_are_embedded_pngs(report):
+    path = report[0]
+    page = Page(path.read_text())
+    ids = {img["id"] for img in page.images}
+    assert ids == {f"fig-0-{name}" for name in plots.FIGURES}
+    for img in page.images:
+        assert img["src"].startswith("data:image/png;base64,")
+        png = base64.b64decode(img["src"].split(",", 1)[1])
+        assert png[:8] == PNG
+        w, h = int.from_bytes(png[16:20], "big"), int.from_bytes(png[20:24], "big")
+        assert (w, h) == (int(img["width"]), int(img["height"]))
+        assert img["alt"]
+    assert sorted(p.name for p in path.parent.iterdir()) == ["metrics.json", "report.html"]
+    text = path.read_text()
+    assert "turntable &lt;test&gt; &amp; co" in text  # the title, escaped
+    assert "src=\"http" not in text and "<link" not in text  # nothing fetched from outside
+
+
+def test_each_figures_data_is_the_number_in_the_table(report):
+    """Recompute every figure's data and compare it with the metrics table the page shows."""
+    path, rec, counts, out = report
+    page = Page(path.read_text())
+    metrics = json.loads((path.parent / "metrics.json").read_text())
+    a = plots.axis_data(counts, out, rec.truth, metrics=metrics)
+    rel = 1e-12
+
+    def eq(x, key):
+        assert x == pytest.approx(page.value(key), rel=rel, abs=1e-12), key
+
+    eq(plots.figure_data_strip_error(a)["std_pulses"], "vs_fir.strip_err_std_pulses")
+    eq(plots.figure_data_strip_error(a)["max_abs_pulses"], "vs_fir.strip_err_max_abs_pulses")
+    inc = plots.figure_data_increment_error(a)
+    eq(inc["max_abs_pulses"], "vs_fir.increment_err_max_abs_pulses")
+    eq(inc["std_pulses"], "vs_fir.increment_err_std_pulses")
+    eq(inc["window_ms"], "vs_fir.increment_window_ms")
+    tr = plots.figure_data_tracking(a)
+    eq(tr["err_std_pulses"], "vs_fir.zero_lag_err_std_pulses")
+    eq(tr["err_max_abs_pulses"], "vs_fir.zero_lag_err_max_abs_pulses")
+    lag = plots.figure_data_lag(a)
+    eq(lag["lag_samples"]["zero_lag"], "vs_truth.zero_lag_lag_samples")
+    eq(lag["lag_samples"]["fir"], "vs_truth.fir_lag_samples")
+    te = plots.figure_data_truth_error(a)
+    for name in ("zero_lag", "stripped", "fir"):
+        eq(te["rms_pulses"][name], f"vs_truth.{name}_err_rms_pulses")
+        eq(te["max_abs_pulses"][name], f"vs_truth.{name}_err_max_abs_pulses")
+    sp = plots.figure_data_spectrum(a)
+    eq(sp["peak_hz"], "dither.dither_peak_hz")
+    eq(sp["peak_amplitude_pulses"]["raw"], "dither.raw_dither_amplitude_pulses")
+    for name in ("zero_lag", "stripped", "fir"):
+        assert sp["suppression_db"][name] == pytest.approx(
+            page.value(f"dither.{name}_residual_dither_db"), rel=1e-9)
+    al = plots.figure_data_allan(a)
+    for name in ("zero_lag", "fir", "zero_lag_err"):
+        eq(al["arw_deg_per_sqrt_h"][name], f"allan.{name}_arw_deg_per_sqrt_h")
+    # the record table: the FIR delay and settling the figures used
+    raw, _ = page.cells[("fir_delay_samples", None)][0]
+    assert int(raw) == out.delay == a.delay
+    raw, _ = page.cells[("settle_samples", None)][0]
+    assert int(raw) == a.settle
+    # the lag found is in the summary too
+    assert f"{lag['lag_samples']['fir']:+.3f} samples" in path.read_text()
+
+
+def test_every_setting_used_is_listed(report):
+    path, _, _, out = report
+    text = path.read_text()
+    for key, value in out.settings[0].items():
+        if not isinstance(value, dict):
+            assert f"<td>{key}</td>" in text, key
+    assert "fir_report.stopband_attenuation_db" in text
+    assert "<td>input</td><td>simulated</td>" in text
+
+
+def test_three_axes_without_truth(tmp_path):
+    rec, counts, out = _record("three_axes", 1.0)
+    path = write_report(tmp_path, counts, out)
+    page = Page(path.read_text())
+    assert [s for s in page.sections if s.startswith("axis-")] == ["axis-0", "axis-1", "axis-2"]
+    per_axis = [name for name, (_, _, _, needs_truth) in plots.FIGURES.items() if not needs_truth]
+    assert {img["id"] for img in page.images} == {f"fig-{j}-{n}" for j in range(3) for n in per_axis}
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    for j in range(3):
+        a = plots.axis_data(counts, out, None, j, metrics=metrics)
+        assert plots.figure_data_strip_error(a)["std_pulses"] == pytest.approx(
+            page.value("vs_fir.strip_err_std_pulses", axis=j), rel=1e-12)
+    assert ("vs_truth.zero_lag_err_rms_pulses", 0) not in page.cells
+    for j in range(3):
+        assert page.value("vs_fir.strip_err_std_pulses", axis=j) < 3.0  # 0.5 % coupled dither
+    assert "no truth" in path.read_text()
+
+
+def test_wrapped_counts_are_unwrapped_from_the_settings(tmp_path):
+    rec = simulate("counter_wrap", seconds=1.0, seed=1)
+    out = demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    path = write_report(tmp_path, rec.counts, out, rec.truth)  # wrapped counts given
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    assert m["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"] < 2.0
+    assert path.exists()
+
+
+def test_compare_report_overlays_any_dict_of_results(tmp_path):
+    rec, counts, kal = _record("turntable", 2.0)
+    results = {"kalman": kal, "fir alone": demodulate(counts, fs=rec.fs, method="fir")}
+    path = write_compare_report(tmp_path, counts, results, rec.truth)
+    page = Page(path.read_text())
+    assert {img["id"] for img in page.images} == {f"fig-0-{n}" for n in plots.COMPARE_FIGURES}
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    assert list(m) == ["kalman", "fir alone"]
+    for col, name in enumerate(results):
+        v = page.value("vs_truth.zero_lag_err_rms_pulses", column=col)
+        assert v == pytest.approx(m[name]["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"],
+                                  rel=1e-12)
+    assert "<th>fir alone</th>" in path.read_text()
+    with pytest.raises(InputError, match="no results"):
+        write_compare_report(tmp_path, counts, {})
+
+
+def test_bad_inputs_say_what_is_wrong(tmp_path):
+    rec, counts, out = _record("static", 1.0)
+    with pytest.raises(InputError, match=r"counts have shape \(10,\)"):
+        write_report(tmp_path, counts[:10], out)
+    with pytest.raises(InputError, match="truth has shape"):
+        write_report(tmp_path, counts, out, rec.truth[:-1])
+    f = tmp_path / "file"
+    f.write_text("x")
+    with pytest.raises(InputError, match="not a folder"):
+        write_report(f, counts, out)
+
+
+def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch, capsys):
+    assert MISSING_MATPLOTLIB == 'the report needs matplotlib: pip install "rlgdemod[plot]"'
+    code = "import sys; sys.modules['matplotlib'] = None\nimport rlgdemod.plots\n"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode != 0 and MISSING_MATPLOTLIB in out.stderr
+    code = ("import sys; sys.modules['matplotlib'] = None\n"
+            "import numpy as np\n"
+            "from rlgdemod import demodulate\n"
+            "from rlgdemod.errors import InputError\n"
+            "from rlgdemod.report import write_report\n"
+            "c = np.zeros(6000, dtype=np.int64)\n"
+            "try:\n"
+            f"    write_report({str(tmp_path)!r}, c, demodulate(c))\n"
+            "except InputError as e:\n"
+            "    print(e)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.stdout.strip() == MISSING_MATPLOTLIB, out.stderr
+    rec, counts, res = _record("static", 1.0)
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    np.save(tmp_path / "c.npy", counts)
+    assert main(["report", str(tmp_path / "c.npy"), "-o", str(tmp_path / "r")]) == 2
+    assert MISSING_MATPLOTLIB in capsys.readouterr().err
+
+
+# --------------------------------------------------------------------------------------------------
+# the command
+
+
+def test_cli_report_uses_the_truth_a_simulate_npz_carries(tmp_path, capsys):
+    rec = simulate("radar_scan", seconds=1.5, seed=2, pulse_arcsec=0.5)
+    write_record(rec, tmp_path / "rec.npz")
+    assert main(["report", str(tmp_path / "rec.npz"), "-o", str(tmp_path / "out"),
+                 "--q3", "0.04"]) == 0
+    assert "with truth" in capsys.readouterr().out
+    text = (tmp_path / "out" / "report.html").read_text()
+    assert 'id="fig-0-truth_error"' in text
+    m = json.loads((tmp_path / "out" / "metrics.json").read_text())
+    assert m["pulse_arcsec"] == 0.5  # from the file's parameters
+    assert "vs_truth" in m["axes"][0]
+    assert "<td>q3</td><td class=\"num\">0.04</td>" in text
+
+
+def test_cli_report_three_wrapped_axes_and_a_truth_file(tmp_path):
+    rec = simulate("three_axes", seconds=1.0, seed=2, counter_bits=16, counter_start=32767)
+    assert rec.counts[0, 0] < 0  # the first reading has wrapped: the truth must follow
+    write_record(rec, tmp_path / "rec.npz")
+    np.save(tmp_path / "truth.npy", rec.truth)
+    assert main(["report", str(tmp_path / "rec.npz"), "--truth", str(tmp_path / "truth.npy"),
+                 "--dither-hz", "343,379,411", "-o", str(tmp_path / "out"), "-q"]) == 0
+    m = json.loads((tmp_path / "out" / "metrics.json").read_text())
+    assert m["n_axes"] == 3
+    for ax in m["axes"]:
+        assert ax["vs_truth"]["zero_lag_err_rms_pulses"] < 5.0  # truth on the counter's scale
+
+
+def test_cli_report_csv_without_truth_and_errors(tmp_path, capsys):
+    rec = simulate("static", seconds=1.0, seed=2)
+    np.savetxt(tmp_path / "c.csv", rec.counts, fmt="%d", header="counts", comments="")
+    assert main(["report", str(tmp_path / "c.csv"), "--fs", "4000", "-o", str(tmp_path / "o")]) == 0
+    assert "without truth" in capsys.readouterr().out
+    assert 'id="fig-0-truth_error"' not in (tmp_path / "o" / "report.html").read_text()
+    assert main(["report", str(tmp_path / "missing.npy"), "-o", str(tmp_path / "o")]) == 2
+    assert "no such file" in capsys.readouterr().err
+    np.save(tmp_path / "short.npy", rec.counts[:200])
+    assert main(["report", str(tmp_path / "short.npy"), "-o", str(tmp_path / "o")]) == 2
+    assert "too short" in capsys.readouterr().err
