@@ -331,3 +331,16 @@ def test_cli_report_csv_without_truth_and_errors(tmp_path, capsys):
     np.save(tmp_path / "short.npy", rec.counts[:200])
     assert main(["report", str(tmp_path / "short.npy"), "-o", str(tmp_path / "o")]) == 2
     assert "too short" in capsys.readouterr().err
+
+
+def test_the_shortest_record_the_metrics_accept(tmp_path):
+    """settle + 2 x delay + 64 samples: no Allan deviation at 1 s, a short lag search; no warning."""
+    k = np.arange(1144)
+    counts = np.floor(0.3 * k + 500 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)
+    out = demodulate(counts)
+    for truth in (0.3 * k, None):
+        path = write_report(tmp_path / str(truth is None), counts, out, truth)
+        assert len(Page(path.read_text()).images) == len(plots.FIGURES) - (truth is None)
+    path = write_compare_report(tmp_path / "cmp", counts,
+                                {"a": out, "b": demodulate(counts, method="fir")})
+    assert Page(path.read_text()).images

@@ -9,6 +9,8 @@ The API, at a glance:
 * :mod:`rlgdemod.simulate`: a dithered-RLG simulator with ground truth and named scenarios.
 * :mod:`rlgdemod.evaluate`: the paper's figures of merit and error against truth.
 * :mod:`rlgdemod.io`: reading counter recordings (.npy, .csv, raw int16/32/64) and writing results.
+* :mod:`rlgdemod.plots`: the seed paper's figures 2-6 and more, data and drawing apart (matplotlib).
+* :mod:`rlgdemod.report`: ``write_report`` / ``write_compare_report``, a self-contained HTML report.
 
 Units: angles in pulses (one pulse = 0.466 arcsec on the seed paper's 90-type gyro), rates in Hz.
 """

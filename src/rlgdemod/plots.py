@@ -1049,7 +1049,11 @@ def plot_compare_lag(d: dict) -> Figure:
     sec.set_xlabel("shift, ms")
     ax.set_title(f"Lag of each method's output, found by alignment{_tag(d)}")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(loc="lower left", fontsize=8.5)
+    if any(rms is not None for rms in d["curves"].values()):
+        ax.legend(loc="lower left", fontsize=8.5)
+    else:
+        ax.text(0.5, 0.5, "record too short for the lag search", transform=ax.transAxes,
+                ha="center")
     return fig
 
 
