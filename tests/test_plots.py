@@ -112,7 +112,8 @@ def test_fig6_tracking_error_and_detail(turntable):
     assert a.settle <= i0 and i1 <= a.n - a.delay
     # the detail is during the turntable's fastest rotation: 100 deg/s
     assert d["detail_rate_deg_s"] == pytest.approx(100.0, rel=0.02)
-    np.testing.assert_array_equal(d["err_detail"], a.zero_lag[i0:i1] - a.fir[i0 + a.delay:i1 + a.delay])
+    np.testing.assert_array_equal(d["err_detail"],
+                                  a.zero_lag[i0:i1] - a.fir[i0 + a.delay:i1 + a.delay])
     assert np.max(np.abs(d["err_detail"])) <= vf["zero_lag_err_max_abs_pulses"]
     np.testing.assert_array_equal(d["fir_output_detail"], a.fir[i0:i1])
 
@@ -128,7 +129,8 @@ def test_spectrum_peak_is_the_tables_residual_dither(turntable):
     assert close(amp["raw"], di["raw_dither_amplitude_pulses"])
     for name in ("zero_lag", "stripped", "fir"):
         assert close(amp[name], di[f"{name}_residual_amplitude_pulses"])
-        assert d["suppression_db"][name] == pytest.approx(di[f"{name}_residual_dither_db"], rel=1e-9)
+        assert d["suppression_db"][name] == pytest.approx(di[f"{name}_residual_dither_db"],
+                                                          rel=1e-9)
         assert close(d["amplitude_pulses"][name][d["peak_index"]], amp[name])
     assert d["suppression_db"]["zero_lag"] < -60  # the dither is gone
 
@@ -287,7 +289,8 @@ def test_compare_figures_overlay_each_methods_metrics(turntable):
         assert close(lag["lag_samples"][name], vt["zero_lag_lag_samples"])
         assert spec["suppression_db"][name] == pytest.approx(
             ax["dither"]["zero_lag_residual_dither_db"], rel=1e-9)
-        assert close(allan["arw_deg_per_sqrt_h"][name], ax["allan"]["zero_lag_err_arw_deg_per_sqrt_h"])
+        assert close(allan["arw_deg_per_sqrt_h"][name],
+                     ax["allan"]["zero_lag_err_arw_deg_per_sqrt_h"])
     assert lag["lag_samples"]["fir"] == pytest.approx(40.0, abs=0.05)
     fig, det = plots.make_compare_figure("cmp_detail", axes)
     assert set(det["zero_lag_detail"]) == {"kalman", "fir"} and fig is not None

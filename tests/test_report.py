@@ -1,5 +1,6 @@
-"""Tests of rlgdemod.report and ``rlgdemod report``: the HTML in a real browser, the figures' data
-against the numbers in the page's metrics table, several axes, no truth, several methods, the CLI."""
+"""Tests of rlgdemod.report and ``rlgdemod report``: the HTML in a real browser, the figures'
+data against the numbers in the page's metrics table, several axes, no truth, several methods, the
+command."""
 
 from __future__ import annotations
 
@@ -57,7 +58,8 @@ class Page(HTMLParser):
     def handle_endtag(self, tag):
         if tag == "td" and self._cell is not None:
             a = self._cell
-            key = (a["data-key"], int(a["data-axis"])) if "data-axis" in a else (a["data-key"], None)
+            axis = int(a["data-axis"]) if "data-axis" in a else None
+            key = (a["data-key"], axis)
             self.cells.setdefault(key, []).append((a["data-value"], "".join(self._text)))
             self._cell = None
 
@@ -215,7 +217,8 @@ def test_three_axes_without_truth(tmp_path):
     page = Page(path.read_text())
     assert [s for s in page.sections if s.startswith("axis-")] == ["axis-0", "axis-1", "axis-2"]
     per_axis = [name for name, (_, _, _, needs_truth) in plots.FIGURES.items() if not needs_truth]
-    assert {img["id"] for img in page.images} == {f"fig-{j}-{n}" for j in range(3) for n in per_axis}
+    ids = {f"fig-{j}-{n}" for j in range(3) for n in per_axis}
+    assert {img["id"] for img in page.images} == ids
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     for j in range(3):
         a = plots.axis_data(counts, out, None, j, metrics=metrics)
@@ -334,7 +337,8 @@ def test_cli_report_csv_without_truth_and_errors(tmp_path, capsys):
 
 
 def test_the_shortest_record_the_metrics_accept(tmp_path):
-    """settle + 2 x delay + 64 samples: no Allan deviation at 1 s, a short lag search; no warning."""
+    """settle + 2 x delay + 64 samples: no Allan deviation at 1 s, a short lag search, no
+    warning."""
     k = np.arange(1144)
     counts = np.floor(0.3 * k + 500 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)
     out = demodulate(counts)

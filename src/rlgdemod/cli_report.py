@@ -58,7 +58,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="angle of one pulse, arcsec (default: from a simulate .npz, else "
                              "0.466)")
     parser.add_argument("--settle-s", type=float, default=None, metavar="S",
-                        help="initial span the metrics skip, s (default max(0.25 s, 4 x delay / fs))")
+                        help="initial span the metrics skip, s (default max(0.25 s, "
+                             "4 x delay / fs))")
     parser.add_argument("--title", default=None, help="the report's title")
     parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
     add_setting_arguments(parser)

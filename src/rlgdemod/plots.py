@@ -8,8 +8,8 @@ Every figure comes in two steps, so that what is drawn can be checked against th
 
 :func:`make_figure` does both. Figures use matplotlib's object API only (no ``pyplot`` state, no
 backend choice: the command line chooses Agg). Long series are drawn through :func:`envelope`, a
-min/max envelope per pixel column, so a one-hour record draws as fast as a one-second one and no peak
-is lost; the data dicts keep every sample, and every number is computed from every sample.
+min/max envelope per pixel column, so a one-hour record draws as fast as a one-second one and no
+peak is lost; the data dicts keep every sample, and every number is computed from every sample.
 
 The figures (``FIGURES``), for one axis:
 
@@ -633,8 +633,10 @@ def figure_data_spectrum(a: AxisData, dither_peak_hz: float | None = None) -> di
             "suppression_db": db}
 
 
-_SPEC_STYLE = {"raw": ("counts - ref (before)", _C_RAW, 1.0), "fir": ("FIR output - ref", _C_FIR, 0.8),
-               "stripped": ("stripped - ref", _C_ST, 0.8), "zero_lag": ("zero-latency - ref", _C_ZL, 1.0)}
+_SPEC_STYLE = {"raw": ("counts - ref (before)", _C_RAW, 1.0),
+               "fir": ("FIR output - ref", _C_FIR, 0.8),
+               "stripped": ("stripped - ref", _C_ST, 0.8),
+               "zero_lag": ("zero-latency - ref", _C_ZL, 1.0)}
 
 
 def plot_spectrum(d: dict) -> Figure:
@@ -652,8 +654,8 @@ def plot_spectrum(d: dict) -> Figure:
         ax.plot(f[keep], floor, color=color, lw=lw, label=label)
     ax.set_yscale("log")
     ax.axvline(d["peak_hz"], color="C3", lw=0.8, ls=":")
-    ax.text(d["peak_hz"], 0.98, f" dither {d['peak_hz']:.1f} Hz", transform=ax.get_xaxis_transform(),
-            ha="left", va="top", fontsize=8, color="C3")
+    ax.text(d["peak_hz"], 0.98, f" dither {d['peak_hz']:.1f} Hz",
+            transform=ax.get_xaxis_transform(), ha="left", va="top", fontsize=8, color="C3")
     ax.set_xlim(0, f[-1])
     ax.set_xlabel("frequency, Hz")
     ax.set_ylabel("amplitude, pulses")
@@ -691,7 +693,8 @@ def figure_data_allan(a: AxisData) -> dict:
     return out
 
 
-_ALLAN_STYLE = {"zero_lag": ("zero-latency output", _C_ZL, "-"), "fir": ("FIR output", _C_FIR, "--"),
+_ALLAN_STYLE = {"zero_lag": ("zero-latency output", _C_ZL, "-"),
+                "fir": ("FIR output", _C_FIR, "--"),
                 "zero_lag_err": ("zero-latency error (vs truth)", "C3", "-")}
 
 
@@ -777,7 +780,7 @@ def plot_lag(d: dict) -> Figure:
     for name, rms in d["curves"].items():
         label, color, ls = styles[name]
         lag = d["lag_samples"][name]
-        label += (f": lag {lag:+.2f} samples = {1000 * lag / fs:+.3g} ms" if lag is not None
+        label += (f": lag {lag:+.3f} samples = {1000 * lag / fs:+.4f} ms" if lag is not None
                   else ": lag undefined")
         ax.semilogy(d["shifts"], np.maximum(rms, 1e-9), color=color, ls=ls, lw=1.2, label=label)
         if lag is not None:
@@ -1011,7 +1014,8 @@ def plot_compare_allan(d: dict) -> Figure:
         arw = d["arw_deg_per_sqrt_h"][name]
         label = name + (f", ARW {arw:.3g} deg/sqrt(h)" if arw is not None else "")
         ax.loglog(tau[ok], s[ok], color=colors[name], lw=1.2, marker=".", ms=3, label=label)
-    what = "zero-latency error (vs truth)" if d["signal"] == "zero_lag_err" else "zero-latency output"
+    what = ("zero-latency error (vs truth)" if d["signal"] == "zero_lag_err"
+            else "zero-latency output")
     ax.set_xlabel("averaging time tau, s")
     ax.set_ylabel("Allan deviation of the rate, deg/h")
     ax.set_title(f"Allan deviation of the rate of the {what}{_tag(d)}")
@@ -1038,7 +1042,7 @@ def plot_compare_lag(d: dict) -> Figure:
         if rms is None:
             continue
         lag = d["lag_samples"][name]
-        label = name + (f": lag {lag:+.2f} samples = {1000 * lag / fs:+.3g} ms" if lag is not None
+        label = name + (f": lag {lag:+.3f} samples = {1000 * lag / fs:+.4f} ms" if lag is not None
                         else ": lag undefined")
         ax.semilogy(d["shifts"], np.maximum(rms, 1e-9), color=colors[name], lw=1.2, label=label)
         if lag is not None:
@@ -1068,18 +1072,23 @@ def compare_data_gains(axes: dict[str, AxisData]) -> dict:
 
 
 def plot_compare_gains(d: dict) -> Figure:
-    fig, (ax,) = _figure(1, 3.4)
+    fig, axes = _figure(2, 4.8, sharex=True)
     colors = _method_colors(d["w1"])
-    for name in d["w1"]:
-        _line(ax, d["t_s"], d["w1"][name], color=colors[name], lw=1.0, label=f"{name}: w1")
-        _line(ax, d["t_s"], d["w2"][name], color=colors[name], lw=1.0, ls="--",
-              label=f"{name}: w2")
-    _settle_mark(ax, d["settle_s"])
-    ax.set_xlabel("time, s")
-    ax.set_ylabel("gain (dimensionless)")
-    ax.set_title(f"Stripping gains w1, w2 (cf. Fig. 3){_tag(d)}")
-    ax.grid(alpha=0.3)
-    ax.legend(loc="best", fontsize=8.5)
+    for ax, w in zip(axes, ("w1", "w2")):
+        for name, y in d[w].items():
+            _line(ax, d["t_s"], y, color=colors[name], lw=1.0, label=name)
+        settled = d["t_s"] >= d["settle_s"]
+        vals = np.concatenate([y[settled] for y in d[w].values()])
+        if vals.size:
+            lo, hi = float(vals.min()), float(vals.max())
+            pad = max(0.25 * (hi - lo), 1e-3 * max(abs(lo), abs(hi)), 1e-9)
+            ax.set_ylim(lo - pad, hi + 2.2 * pad)
+        ax.axvline(d["settle_s"], color="0.5", lw=0.8, ls=":")
+        ax.set_ylabel(f"{w} (dimensionless)")
+        ax.grid(alpha=0.3)
+        _legend(ax, loc="upper right")
+    axes[1].set_xlabel("time, s")
+    axes[0].set_title(f"Stripping gains w1, w2 on the settled range (cf. Fig. 3){_tag(d)}")
     return fig
 
 

@@ -292,8 +292,9 @@ def _page(title: str, subtitle: str, nav: list[tuple[str, str]], body: list[str]
             f"<header><h1>{_e(title)}</h1><p class=\"sub\">{subtitle}</p></header>\n"
             f"<nav>{links}</nav>\n" + "\n".join(body) +
             f"\n<footer>Written by rlgdemod {_e(__version__)} on {_e(now)}. Angles in pulses "
-            f"(arcsec on the right-hand axes); figures drawn from every sample, long series through "
-            f"a min/max envelope per pixel column; every number computed from every sample. "
+            f"(arcsec on the right-hand axes); figures drawn from every sample, long series "
+            f"through a min/max envelope per pixel column; every number computed from every "
+            f"sample. "
             f"The metrics are also in {METRICS_NAME} beside this file.</footer>\n"
             f"<script>{_SCRIPT}</script>\n</body></html>\n")
 
@@ -325,33 +326,33 @@ def _captions(name: str, d: dict, ax_m: dict, pa: float) -> str:
     if name == "raw":
         return (f"The counter angle as read (top) and the dither amount counts − stripped, the "
                 f"stripper's zero-latency estimate of the dither (bottom; settled peak "
-                f"{_f(d['dither_peak_pulses'], 'pulses')} = {_f(d['dither_peak_pulses'] * pa, 'arcsec')}"
-                f"). Paper: ±500 pulses of dither.")
+                f"{_f(d['dither_peak_pulses'], 'pulses')} = "
+                f"{_f(d['dither_peak_pulses'] * pa, 'arcsec')}). Paper: ±500 pulses of dither.")
     if name == "gains":
         return (f"The Kalman stripper's gains on the band-passed reference y(k), y(k−1): final "
                 f"w1 = {d['w1_final']:.5g}, w2 = {d['w2_final']:.5g}. They track the dither's "
                 f"amplitude and phase; the dotted line is where the metrics start.")
     if name == "strip_error":
-        return (f"stripped[k] − fir[k + {d['delay']}]: the stripping error against the FIR shifted "
-                f"{d['delay']} samples forward (its exact low-passed angle). Std "
+        return (f"stripped[k] − fir[k + {d['delay']}]: the stripping error against the FIR "
+                f"shifted {d['delay']} samples forward (its exact low-passed angle). Std "
                 f"{_f(d['std_pulses'], 'pulses')} = {_f(d['std_pulses'] * pa, 'arcsec')}, max |e| "
                 f"{_f(d['max_abs_pulses'], 'pulses')}; {100 * d['within_band']:.1f} % of samples "
                 f"within ±1 pulse (table: strip_err). Paper: within ±1 pulse.")
     if name == "increment_error":
-        return (f"The {d['window_ms']:g} ms ({d['window_samples']}-sample) cumulative angle increment "
-                f"of the stripped output minus that of the aligned FIR: std "
+        return (f"The {d['window_ms']:g} ms ({d['window_samples']}-sample) cumulative angle "
+                f"increment of the stripped output minus that of the aligned FIR: std "
                 f"{_f(d['std_pulses'], 'pulses')}, max |e| {_f(d['max_abs_pulses'], 'pulses')} = "
                 f"{_f(d['max_abs_pulses'] * pa, 'arcsec')} (table: increment_err). Paper: within "
                 f"±2 pulses.")
     if name == "tracking":
         i0, i1 = d["detail_start"], d["detail_stop"]
         return (f"(a) The zero-latency output and the time-aligned FIR over the whole record; "
-                f"(b) the {i1 - i0}-sample detail (samples {i0}..{i1 - 1}) with the fastest rotation "
-                f"({d['detail_rate_deg_s']:.3g} deg/s), with the FIR as it comes out, "
+                f"(b) the {i1 - i0}-sample detail (samples {i0}..{i1 - 1}) with the fastest "
+                f"rotation ({d['detail_rate_deg_s']:.3g} deg/s), with the FIR as it comes out, "
                 f"{d['delay']} samples late; (c) the zero-latency error in that detail (std "
                 f"{_f(d['detail_err_std_pulses'], 'pulses')}). Whole settled record: std "
-                f"{_f(d['err_std_pulses'], 'pulses')}, max |e| {_f(d['err_max_abs_pulses'], 'pulses')}"
-                f" (table: zero_lag_err).")
+                f"{_f(d['err_std_pulses'], 'pulses')}, max |e| "
+                f"{_f(d['err_max_abs_pulses'], 'pulses')} (table: zero_lag_err).")
     if name == "spectrum":
         sup = d["suppression_db"]
         parts = ", ".join(f"{k.replace('_', '-')} {_f(v, 'dB')}" for k, v in sup.items())
@@ -369,12 +370,12 @@ def _captions(name: str, d: dict, ax_m: dict, pa: float) -> str:
     if name == "lag":
         lags = d["lag_samples"]
         fs = d["fs"]
-        parts = "; ".join(f"{k.replace('_', '-')} {lags[k]:+.3f} samples = {1000 * lags[k] / fs:+.4g} "
-                          f"ms" if lags[k] is not None else f"{k.replace('_', '-')} undefined"
-                          for k in lags)
+        parts = "; ".join(
+            f"{k.replace('_', '-')} {lags[k]:+.3f} samples = {1000 * lags[k] / fs:+.4f} ms"
+            if lags[k] is not None else f"{k.replace('_', '-')} undefined" for k in lags)
         return (f"RMS misfit (mean removed, so an offset is not a lag) of each output against the "
-                f"{d['reference']} shifted by s samples; the minimum, refined by a parabola, is the "
-                f"lag found: {parts}. The FIR's nominal delay is {d['delay']} samples.")
+                f"{d['reference']} shifted by s samples; the minimum, refined by a parabola, is "
+                f"the lag found: {parts}. The FIR's nominal delay is {d['delay']} samples.")
     if name == "truth_error":
         r, mx = d["rms_pulses"], d["max_abs_pulses"]
         return (f"Each output minus the truth over the settled record. Zero-latency: RMS "
@@ -394,14 +395,17 @@ def _summary_rows(label: str, ax_m: dict, lag: dict) -> list[tuple[str, str]]:
     rows = [
         ("stripping error vs aligned FIR, std", _f(vf.get("strip_err_std_pulses"), "pulses") +
          f" = {_f(vf.get('strip_err_std_arcsec'), 'arcsec')}"),
-        ("stripping error vs aligned FIR, max |e|", _f(vf.get("strip_err_max_abs_pulses"), "pulses")),
+        ("stripping error vs aligned FIR, max |e|",
+         _f(vf.get("strip_err_max_abs_pulses"), "pulses")),
         (f"{_f(vf.get('increment_window_ms'))} ms increment error, max |e|",
          _f(vf.get("increment_err_max_abs_pulses"), "pulses")),
-        ("zero-latency output vs aligned FIR, std", _f(vf.get("zero_lag_err_std_pulses"), "pulses")),
+        ("zero-latency output vs aligned FIR, std",
+         _f(vf.get("zero_lag_err_std_pulses"), "pulses")),
     ]
     if vt:
-        rows += [("zero-latency error vs truth, RMS", _f(vt.get("zero_lag_err_rms_pulses"), "pulses")
-                  + f" = {_f(vt.get('zero_lag_err_rms_arcsec'), 'arcsec')}"),
+        rows += [("zero-latency error vs truth, RMS",
+                  _f(vt.get("zero_lag_err_rms_pulses"), "pulses") +
+                  f" = {_f(vt.get('zero_lag_err_rms_arcsec'), 'arcsec')}"),
                  ("zero-latency error vs truth, max |e|",
                   _f(vt.get("zero_lag_err_max_abs_pulses"), "pulses"))]
     zl = lag["lag_samples"].get("zero_lag")
@@ -517,7 +521,8 @@ def _metrics_section(records: list[tuple[str, dict]],
                      tables: list[tuple[str, list[tuple[str, dict]]]]) -> str:
     parts = ['<section id="metrics"><h2>Metrics</h2>',
              "<p>From <code>rlgdemod.evaluate.evaluate</code>; the key names carry their units. "
-             "“Aligned FIR” is fir[k + delay], the FIR's exact low-passed angle of sample k.</p>"]
+             "“Aligned FIR” is fir[k + delay], the FIR's exact low-passed angle of sample "
+             "k.</p>"]
     parts.append(_record_table([(label or "value", m) for label, m in records]))
     for i, (label, cols) in enumerate(tables):
         if label:
@@ -691,7 +696,7 @@ def _compare_caption(name: str, d: dict) -> str:
         parts = ", ".join(f"{k} {_f(v, 'deg/sqrt(h)')}" for k, v in d["arw_deg_per_sqrt_h"].items())
         return f"Overlapping Allan deviation of the rate, deg/h. ARW at τ = 1 s: {parts}."
     if name == "cmp_lag":
-        parts = ", ".join(f"{k} {_f(v, 'samples')}" for k, v in d["lag_samples"].items())
+        parts = ", ".join(f"{k} {_lag_text(v)}" for k, v in d["lag_samples"].items())
         return (f"RMS misfit of each zero-latency output against the {d['reference']} shifted by s "
                 f"samples; lag found: {parts}.")
     if name == "cmp_gains":
