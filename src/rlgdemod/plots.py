@@ -957,7 +957,8 @@ def plot_compare_error(d: dict) -> Figure:
         ax.set_xlabel("time, s")
     ax1.axvspan(t0, t1, color="C3", alpha=0.12, lw=0)
     ax1.set_title(f"Zero-latency error of each method against the {d['reference']}{_tag(d)}")
-    ax1.legend(loc="lower right", fontsize=8)
+    fig.legend(handles=ax1.get_legend_handles_labels()[0], loc="outside lower center",
+               fontsize=8.5, ncols=2)
     ax2.set_title(f"the same in the {1000 * (t1 - t0):.0f} ms detail (shaded above)")
     return fig
 
