@@ -7,14 +7,25 @@ a fixed-width counter and 64-bit counts.
 
 The model, per gyro axis (angles in pulses; one pulse is ``pulse_arcsec`` of angle):
 
-* Body motion ``b(t)``: static, constant rate, sine, a trapezoidal radar sector scan, turntable rate
-  steps with finite acceleration, or a user rate or angle array. Every profile starts at angle 0 and
-  is integrated analytically, so ``b`` is exact at every sample.
+* Body motion ``b(t)`` (``motion``), times ``axis_scale``; every profile starts at angle 0 and is
+  integrated analytically, so ``b`` is exact at every sample:
+
+  - ``static``; ``rate``: ``rate_deg_s * t``;
+  - ``sine``: ``amplitude_deg * (sin(2 pi freq_hz t + phase) - sin(phase))``;
+  - ``sector_scan``: from rest, accelerate at ``accel_deg_s2`` to ``scan_rate_deg_s``, cruise,
+    decelerate to rest at ``+sector_deg``, then the same back to 0, and again (a triangular rate
+    profile, peak ``sqrt(accel_deg_s2 * sector_deg)``, if the sector is too short to reach the
+    cruise rate);
+  - ``turntable``: at rest for ``static_s``, then step ``i`` starts at ``static_s + i *
+    turntable_step_s``: the rate ramps at ``accel_deg_s2`` from the previous step's rate to
+    ``turntable_rates_deg_s[i]`` and holds it to the step's end; the last rate is held to the end;
+  - ``user``: ``rate_deg_s`` as a NumPy array of per-sample rates (linear between samples, the angle
+    their trapezoid integral) or ``angle_deg`` as a NumPy array of per-sample angles.
 * Truth ``T(t) = counter_start + p0 + (1 + scale_factor_ppm 1e-6) b(t) + bias t + W(t)`` with ``p0``
   the sub-pulse phase at t = 0 and ``W`` the angle random walk (a Wiener process sampled exactly).
 * Dither ``d(t)``: the position of a 2nd-order resonator (``dither_hz``, ``q_factor``), discretised
   exactly for a drive held constant over each sample (as a digital drive is), with its coefficients
-  refreshed every 4096 samples when the frequency drifts. The drive is a sinusoid at the dither
+  refreshed often enough to follow a drifting frequency. The drive is a sinusoid at the dither
   frequency whose nominal level holds the amplitude at ``dither_pulses``; noise injection multiplies it
   by ``1 + noise_injection * U(-1, 1)``, a new value every U(``noise_hold_ms``) ms, which the resonator
   smooths (time constant ``q_factor / (pi dither_hz)``) into a wandering amplitude. 3rd and 5th
@@ -43,19 +54,19 @@ from numbers import Integral, Real
 import numpy as np
 from scipy import linalg, signal
 
+from ._counter import CounterUnwrapper
 from ._scenarios import AXIS_DITHER_HZ, DEFAULTS, PARAMETERS, PER_AXIS, SCENARIOS, UNITS
 from .errors import InputError
 
 __all__ = ["Record", "list_scenarios", "simulate", "unwrap_counts", "wrap_counts"]
 
 _CHUNK = 1 << 16  # samples generated per pass: bounds the working memory, not the result
-_BLOCK = 1 << 12  # resonator coefficients (and drive level calibration) refreshed per block, samples
+_BLOCK = 1 << 12  # resonator coefficients refreshed at least every _BLOCK samples (frequency drift)
 _RNG_BLOCK = 1 << 16  # one random generator per this many samples of per-sample noise
 _SEGMENT_BATCH = 1024  # drive-noise hold segments drawn per generator
 _STREAM_INIT, _STREAM_ARW, _STREAM_DRIVE = 0, 1, 2
 _MOTIONS = ("static", "rate", "sine", "sector_scan", "turntable", "user")
 _LOCKIN_MODELS = ("adler", "deadzone")
-_FIXED_KEYS = ("scenario", "seconds", "fs", "seed", "n_samples")
 
 
 # --------------------------------------------------------------------------------------------------
@@ -76,6 +87,7 @@ class Record:
     truth : ndarray of float64
         The low-frequency angle an ideal demodulator would output, pulses: body angle (scale factor
         applied) + bias + angle random walk, on the scale of the unwrapped counts (not wrapped).
+        Its resolution is that of float64 at the size of the angle: 2**-12 pulse at 2**40.
     fs : float
         Sample rate, Hz.
     params : dict
@@ -205,13 +217,7 @@ def unwrap_counts(counts, bits: int) -> np.ndarray:
     c = _as_int_counts(counts, "unwrap_counts")
     if c.ndim == 0:
         raise InputError("unwrap_counts: counts must be an array of samples, got a scalar")
-    out = c.copy()
-    if c.shape[0] < 2 or bits == 64:
-        return out
-    half = 1 << (bits - 1)
-    step = ((np.diff(c, axis=0) + half) & ((1 << bits) - 1)) - half
-    out[1:] = c[0] + np.cumsum(step, axis=0)
-    return out
+    return CounterUnwrapper(bits).process(c)  # the demodulator's own (streaming) unwrapper
 
 
 # --------------------------------------------------------------------------------------------------
@@ -413,6 +419,10 @@ def _resolve(scenario, seconds, fs, seed, overrides):
                                  f"frequency fs/2 = {fs / 2:g} Hz")
             if f_lo <= 0:
                 raise InputError(f"dither frequency{label} drifts to {f_lo:g} Hz: it must stay above 0")
+        if ax["lockin_deg_s"][a] > 0 and lockin_model == "adler" and ax["dither_pulses"][a] == 0:
+            raise InputError(f"lockin_model='adler'{label} models a dithered gyro (a kick at each fast "
+                             f"zero crossing of the rate); with dither_pulses=0 use "
+                             f"lockin_model='deadzone'")
         if motion == "turntable":
             _turntable_knots(ax["static_s"][a], rates_tt, ax["turntable_step_s"][a],
                              ax["accel_deg_s2"][a])  # raises if a ramp does not fit its step
@@ -620,8 +630,9 @@ class _Resonator:
 
     State ``s = (theta, theta' / w_ref)``, pulses. The drive ``u = level * u_nom * cos(phase(t))``
     follows the (drifting) dither frequency; ``u_nom`` and the natural frequency are refreshed per
-    block of ``_BLOCK`` samples. Within a block, the two state components are two ``lfilter`` calls
-    whose delay lines are carried from chunk to chunk.
+    block of ``block_len`` samples (4096, fewer when the frequency drifts fast). Within a block,
+    the two state components are two ``lfilter`` calls whose delay lines are carried from chunk to
+    chunk.
     """
 
     def __init__(self, s, glob):
@@ -630,6 +641,12 @@ class _Resonator:
         self.f0, self.drift = s["dither_hz"], s["dither_drift_hz"] / glob["seconds"]
         self.therm, self.period = s["dither_thermal_hz"], s["dither_thermal_period_s"]
         self.w_ref = 2 * math.pi * self.f0
+        # refresh often enough that the frequency moves < 1 % of the half bandwidth per block
+        sweep = abs(self.drift) + 2 * math.pi * self.therm / self.period  # Hz/s, at most
+        self.block_len = _BLOCK
+        if sweep > 0:
+            fit = self.fs * (0.5 * self.f0 / self.q) / (100 * sweep)
+            self.block_len = 1 << int(min(max(math.floor(math.log2(max(fit, 1.0))), 5), 12))
         self.phi0 = 0.0
         self.block = -1
         c = self._coefs(0)
@@ -649,7 +666,7 @@ class _Resonator:
                 + self.therm * self.period * (1 - np.cos(2 * math.pi * t / self.period)) + self.phi0)
 
     def _coefs(self, block):
-        t_mid = (block + 0.5) * _BLOCK * self.h
+        t_mid = (block + 0.5) * self.block_len * self.h
         wn = 2 * math.pi * float(self.freq(t_mid))
         if self.block >= 0 and wn == self.c["wn"]:
             return self.c
@@ -666,8 +683,8 @@ class _Resonator:
         x = np.empty((2, i1 - i0))
         j0 = i0
         while j0 < i1:
-            block = j0 // _BLOCK
-            j1 = min(i1, (block + 1) * _BLOCK)
+            block = j0 // self.block_len
+            j1 = min(i1, (block + 1) * self.block_len)
             if block != self.block:  # new coefficients; delay lines from the physical state
                 self.block, self.c = block, self._coefs(block)
                 ps = self.c["phi"] @ self.state
