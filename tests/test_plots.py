@@ -295,7 +295,7 @@ def test_compare_figures_overlay_each_methods_metrics(turntable):
     fig, det = plots.make_compare_figure("cmp_detail", axes)
     assert set(det["zero_lag_detail"]) == {"kalman", "fir"} and fig is not None
     fig, gains = plots.make_compare_figure("cmp_gains", axes)
-    assert fig is not None and set(gains["w1"]) == {"kalman", "fir"}
+    assert fig is not None and set(gains["w1"]) == {"kalman"}  # fir: NaN gains, left out
     fake = plots.axis_data(counts, fir, truth, metrics=mf)
     fake.gains = np.zeros_like(fake.gains)  # a method that reports no gains: nothing to draw
     assert plots.make_compare_figure("cmp_gains", {"peer": fake})[0] is None

@@ -348,3 +348,20 @@ def test_the_shortest_record_the_metrics_accept(tmp_path):
     path = write_compare_report(tmp_path / "cmp", counts,
                                 {"a": out, "b": demodulate(counts, method="fir")})
     assert Page(path.read_text()).images
+
+
+def test_methods_without_gains_or_with_other_gains(tmp_path):
+    """fir reports NaN gains (Fig. 3 is replaced by a sentence); notch's gains are c and rho."""
+    rec, counts, _ = _record("fast_tracking", 1.0)
+    fir = demodulate(counts, fs=rec.fs, method="fir")
+    path = write_report(tmp_path / "fir", counts, fir, rec.truth)
+    page = Page(path.read_text())
+    assert "fig-0-gains" not in {img["id"] for img in page.images}
+    assert 'id="fig-0-gains-none"' in path.read_text()
+    notch = demodulate(counts, fs=rec.fs, method="notch")
+    a = plots.axis_data(counts, notch, rec.truth)
+    fig, d = plots.make_figure("gains", a)
+    assert d["names"] == ("c", "rho") and "c, rho" in fig.axes[0].get_title()
+    results = {"fir": fir, "notch": notch, "kalman": demodulate(counts, fs=rec.fs)}
+    path = write_compare_report(tmp_path / "cmp", counts, results, rec.truth)
+    assert len(Page(path.read_text()).images) == len(plots.COMPARE_FIGURES)

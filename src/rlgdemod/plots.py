@@ -381,33 +381,47 @@ def plot_raw(d: dict) -> Figure:
 # Fig. 3: gains
 
 
+#: Names of a method's two gains when they are not the paper's w1, w2.
+GAIN_NAMES = {"notch": ("c", "rho")}
+
+
+def has_gains(a: AxisData) -> bool:
+    """Whether the method reports gains (fir and integer-period give NaN: nothing to draw)."""
+    return bool(np.isfinite(a.gains).any())
+
+
 def figure_data_gains(a: AxisData) -> dict:
-    """Fig. 3: the stripper's gains w1, w2 over the whole record (dimensionless)."""
+    """Fig. 3: the stripper's two gains over the whole record (dimensionless): w1, w2 on the
+    reference y(k), y(k-1) (notch: its lattice's c and rho). ``w1``, ``w2`` hold them whatever
+    their names (``names``)."""
+    finite = np.flatnonzero(np.isfinite(a.gains).all(axis=1))
+    last = a.gains[finite[-1]] if finite.size else np.full(2, np.nan)
     return {"axis": a.axis, "t_s": a.t(), "w1": a.gains[:, 0], "w2": a.gains[:, 1],
-            "settle_s": a.settle / a.fs,
-            "w1_final": float(a.gains[-1, 0]), "w2_final": float(a.gains[-1, 1])}
+            "names": GAIN_NAMES.get(a.method, ("w1", "w2")), "method": a.method,
+            "settle_s": a.settle / a.fs, "w1_final": float(last[0]), "w2_final": float(last[1])}
 
 
 def _settled_ylim(ax, t, y, settle_s: float):
     """Limits covering the settled part of ``y``; says so when the start goes beyond them."""
-    ys = y[t >= settle_s]
+    ys = y[(t >= settle_s) & np.isfinite(y)]
     if ys.size == 0:
         return
     lo, hi = float(ys.min()), float(ys.max())
     pad = max(0.25 * (hi - lo), 1e-3 * max(abs(lo), abs(hi)), 1e-9)
     ax.set_ylim(lo - pad, hi + 2.2 * pad)
-    if y.size and (y.min() < lo - pad or y.max() > hi + 2.2 * pad):
-        ax.text(0.01, 0.02, f"initial transient clipped (from {y.min():.3g} to {y.max():.3g})",
+    y_lo, y_hi = float(np.nanmin(y)), float(np.nanmax(y))
+    if y_lo < lo - pad or y_hi > hi + 2.2 * pad:
+        ax.text(0.01, 0.02, f"initial transient clipped (from {y_lo:.3g} to {y_hi:.3g})",
                 transform=ax.transAxes, fontsize=8, color="0.3", ha="left", va="bottom",
                 bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.8))
 
 
 def plot_gains(d: dict) -> Figure:
     fig, axes = _figure(2, 4.8, sharex=True)
-    for ax, name, color in zip(axes, ("w1", "w2"), ("C0", "C3")):
-        _line(ax, d["t_s"], d[name], color=color, lw=1.0,
-              label=f"{name} (final {d[name + '_final']:.5g})")
-        _settled_ylim(ax, d["t_s"], d[name], d["settle_s"])
+    for ax, key, name, color in zip(axes, ("w1", "w2"), d["names"], ("C0", "C3")):
+        _line(ax, d["t_s"], d[key], color=color, lw=1.0,
+              label=f"{name} (final {d[key + '_final']:.5g})")
+        _settled_ylim(ax, d["t_s"], d[key], d["settle_s"])
         ax.axvline(d["settle_s"], color="0.5", lw=0.8, ls=":")
         ax.set_ylabel(f"{name} (dimensionless)")
         ax.grid(alpha=0.3)
@@ -415,7 +429,9 @@ def plot_gains(d: dict) -> Figure:
     axes[0].text(d["settle_s"], 0.98, " settled", transform=axes[0].get_xaxis_transform(),
                  ha="left", va="top", fontsize=8, color="0.35")
     axes[1].set_xlabel("time, s")
-    axes[0].set_title(f"Fig. 3: dither stripping gains w1, w2 on y(k), y(k-1){_tag(d)}")
+    n1, n2 = d["names"]
+    what = "on y(k), y(k-1)" if d["names"] == ("w1", "w2") else f"(method {d['method']})"
+    axes[0].set_title(f"Fig. 3: dither stripping gains {n1}, {n2} {what}{_tag(d)}")
     return fig
 
 
@@ -902,9 +918,10 @@ def plot_compare_detail(d: dict) -> Figure:
     ax.set_ylabel("angle, pulses")
     allv = np.concatenate([d["fir_aligned_detail"], *d["zero_lag_detail"].values()])
     _angle_axis(ax, d["pulse_arcsec"], float(np.ptp(allv)))
+    _plain_ticks(ax)
     ax.set_title(f"Zero-latency outputs against the FIR in a {1000 * DETAIL_S:.0f} ms detail "
                  f"at the fastest rotation (cf. Fig. 6 b){_tag(d)}")
-    ax.legend(loc="best", fontsize=8.5)
+    fig.legend(loc="outside lower center", fontsize=8.5, ncols=3)
     return fig
 
 
@@ -1063,11 +1080,13 @@ def plot_compare_lag(d: dict) -> Figure:
 
 
 def compare_data_gains(axes: dict[str, AxisData]) -> dict:
-    """The gains w1, w2 of the methods that report any (non-zero, finite)."""
+    """The two gains of the methods that report any (finite, not all zero): w1, w2 (notch: c,
+    rho, see ``names``)."""
     first = next(iter(axes.values()))
     keep = {name: a for name, a in axes.items()
-            if np.all(np.isfinite(a.gains)) and np.any(a.gains != 0)}
+            if has_gains(a) and np.any(np.nan_to_num(a.gains) != 0)}
     return {"axis": first.axis, "t_s": first.t(), "settle_s": first.settle / first.fs,
+            "names": {n: GAIN_NAMES.get(a.method, ("w1", "w2")) for n, a in keep.items()},
             "w1": {n: a.gains[:, 0] for n, a in keep.items()},
             "w2": {n: a.gains[:, 1] for n, a in keep.items()}}
 
@@ -1075,21 +1094,24 @@ def compare_data_gains(axes: dict[str, AxisData]) -> dict:
 def plot_compare_gains(d: dict) -> Figure:
     fig, axes = _figure(2, 4.8, sharex=True)
     colors = _method_colors(d["w1"])
-    for ax, w in zip(axes, ("w1", "w2")):
+    for i, (ax, w) in enumerate(zip(axes, ("w1", "w2"))):
         for name, y in d[w].items():
-            _line(ax, d["t_s"], y, color=colors[name], lw=1.0, label=name)
+            _line(ax, d["t_s"], y, color=colors[name], lw=1.0,
+                  label=f"{name}: {d['names'][name][i]}")
         settled = d["t_s"] >= d["settle_s"]
         vals = np.concatenate([y[settled] for y in d[w].values()])
+        vals = vals[np.isfinite(vals)]
         if vals.size:
             lo, hi = float(vals.min()), float(vals.max())
             pad = max(0.25 * (hi - lo), 1e-3 * max(abs(lo), abs(hi)), 1e-9)
             ax.set_ylim(lo - pad, hi + 2.2 * pad)
         ax.axvline(d["settle_s"], color="0.5", lw=0.8, ls=":")
-        ax.set_ylabel(f"{w} (dimensionless)")
+        names = sorted({v[i] for v in d["names"].values()})
+        ax.set_ylabel(f"{' / '.join(names)} (dimensionless)")
         ax.grid(alpha=0.3)
         _legend(ax, loc="upper right")
     axes[1].set_xlabel("time, s")
-    axes[0].set_title(f"Stripping gains w1, w2 on the settled range (cf. Fig. 3){_tag(d)}")
+    axes[0].set_title(f"Stripping gains on the settled range (cf. Fig. 3){_tag(d)}")
     return fig
 
 

@@ -129,7 +129,9 @@ nav a { margin-right: 1.1em; white-space: nowrap; }
 figure { margin: 1.4em 0 2em; }
 figure img { display: block; width: 100%; max-width: 990px; height: auto; border: 1px solid #ddd; }
 figcaption { color: #333; margin-top: 0.4em; font-size: 0.93em; }
+.wide { overflow-x: auto; }
 table { border-collapse: collapse; margin: 0.6em 0 1em; font-size: 0.9em; }
+table.summary td.num { white-space: nowrap; }
 th, td { border: 1px solid #ccc; padding: 0.22em 0.6em; text-align: left; vertical-align: top; }
 th { background: #f0f0f3; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; font-family: ui-monospace,
@@ -220,8 +222,9 @@ def _metrics_table(columns: list[tuple[str, dict]], table_id: str) -> str:
                              f'data-value="{_e(_data_value(v))}">{_e(_num(v))}</td>')
             rows.append(f'<tr><td title="{_e(key)}">{_e(label)}</td>'
                         f'<td class="unit">{_e(unit)}</td>{"".join(cells)}</tr>')
-    return (f'<table class="metrics" id="{_e(table_id)}"><thead><tr><th>metric</th><th>unit</th>'
-            f"{head}</tr></thead><tbody>{''.join(rows)}</tbody></table>")
+    return (f'<div class="wide"><table class="metrics" id="{_e(table_id)}"><thead><tr>'
+            f"<th>metric</th><th>unit</th>{head}</tr></thead><tbody>{''.join(rows)}</tbody>"
+            f"</table></div>")
 
 
 _RECORD_KEYS = (("method", ""), ("n_axes", "count"), ("n_samples", "count"), ("duration_s", "s"),
@@ -263,8 +266,8 @@ def _settings_table(columns: list[tuple[str, dict]]) -> str:
         cells = "".join(f'<td class="num">{_e(_setting_text(s.get(key, "-")))}</td>'
                         for _, s in flat)
         rows.append(f"<tr><td>{_e(key)}</td>{cells}</tr>")
-    return (f'<table class="settings"><thead><tr><th>setting (unit in the name)</th>{head}</tr>'
-            f"</thead><tbody>{''.join(rows)}</tbody></table>")
+    return (f'<div class="wide"><table class="settings"><thead><tr><th>setting (unit in the '
+            f"name)</th>{head}</tr></thead><tbody>{''.join(rows)}</tbody></table></div>")
 
 
 def _setting_text(v: Any) -> str:
@@ -329,7 +332,12 @@ def _captions(name: str, d: dict, ax_m: dict, pa: float) -> str:
                 f"{_f(d['dither_peak_pulses'], 'pulses')} = "
                 f"{_f(d['dither_peak_pulses'] * pa, 'arcsec')}). Paper: ±500 pulses of dither.")
     if name == "gains":
-        return (f"The Kalman stripper's gains on the band-passed reference y(k), y(k−1): final "
+        n1, n2 = d["names"]
+        if (n1, n2) != ("w1", "w2"):
+            return (f"The method {d['method']}'s two coefficients {n1}, {n2}: final "
+                    f"{n1} = {d['w1_final']:.5g}, {n2} = {d['w2_final']:.5g}; the dotted line is "
+                    f"where the metrics start.")
+        return (f"The stripper's gains on the band-passed reference y(k), y(k−1): final "
                 f"w1 = {d['w1_final']:.5g}, w2 = {d['w2_final']:.5g}. They track the dither's "
                 f"amplitude and phase; the dotted line is where the metrics start.")
     if name == "strip_error":
@@ -481,6 +489,10 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
         for name, (fig_title, _, _, needs_truth) in plots.FIGURES.items():
             if needs_truth and t is None:
                 continue
+            if name == "gains" and not plots.has_gains(a):
+                parts.append(f'<p class="skipped" id="fig-{j}-gains-none"><b>{_e(fig_title)}:</b> '
+                             f"method {_e(a.method)} strips no dither and reports no gains.</p>")
+                continue
             kwargs = {}
             if name == "spectrum" and ax_m.get("dither", {}).get("dither_peak_hz") is not None:
                 kwargs["dither_peak_hz"] = ax_m["dither"]["dither_peak_hz"]
@@ -512,9 +524,9 @@ def _summary_html(summary: list[tuple[str, list[tuple[str, str]]]], head: str = 
                         for _, rows_ in summary)
         rows.append(f"<tr><td>{_e(name)}</td>{cells}</tr>")
     hcells = "".join(f"<th>{_e(lbl)}</th>" for lbl in labels)
-    return (f'<section id="summary"><h2>Summary</h2>{head}<table class="summary"><thead><tr>'
-            f"<th>figure of merit</th>{hcells}</tr></thead><tbody>{''.join(rows)}</tbody></table>"
-            f"</section>")
+    return (f'<section id="summary"><h2>Summary</h2>{head}<div class="wide"><table class="summary">'
+            f"<thead><tr><th>figure of merit</th>{hcells}</tr></thead><tbody>{''.join(rows)}"
+            f"</tbody></table></div></section>")
 
 
 def _metrics_section(records: list[tuple[str, dict]],
