@@ -326,9 +326,11 @@ def test_cli_report_three_wrapped_axes_and_a_truth_file(tmp_path):
 def test_cli_report_csv_without_truth_and_errors(tmp_path, capsys):
     rec = simulate("static", seconds=1.0, seed=2)
     np.savetxt(tmp_path / "c.csv", rec.counts, fmt="%d", header="counts", comments="")
-    assert main(["report", str(tmp_path / "c.csv"), "--fs", "4000", "-o", str(tmp_path / "o")]) == 0
+    assert main(["report", str(tmp_path / "c.csv"), "--fs", "4000", "-o", str(tmp_path / "o"),
+                 "--method", "lms", "--zero-lag", "on"]) == 0
     assert "without truth" in capsys.readouterr().out
-    assert 'id="fig-0-truth_error"' not in (tmp_path / "o" / "report.html").read_text()
+    text = (tmp_path / "o" / "report.html").read_text()
+    assert 'id="fig-0-truth_error"' not in text and "method lms" in text
     assert main(["report", str(tmp_path / "missing.npy"), "-o", str(tmp_path / "o")]) == 2
     assert "no such file" in capsys.readouterr().err
     np.save(tmp_path / "short.npy", rec.counts[:200])

@@ -53,7 +53,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "several axes (default: the first)")
     parser.add_argument("--counter-bits", type=int, default=None,
                         help="the counts wrap at this width: unwrap them (raw dumps: their width)")
-    parser.add_argument("--method", default="kalman", help="demodulation method (default kalman)")
+    parser.add_argument("--method", default="kalman", help="demodulation method: kalman (default), "
+                        "fir, integer-period, lms, rls, notch")
+    parser.add_argument("--zero-lag", choices=["default", "on", "off"], default="default",
+                        help="strippers: on = inside the FIR combination, off = the stripper alone")
     parser.add_argument("--pulse-arcsec", type=float, default=None, metavar="ARCSEC",
                         help="angle of one pulse, arcsec (default: from a simulate .npz, else "
                              "0.466)")
@@ -120,7 +123,8 @@ def run(args: argparse.Namespace) -> int:
     counts = src.read()
     fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
     settings = settings_from_args(args)
-    result = demodulate(counts, fs=fs, method=args.method, **settings)
+    zero_lag = {"default": None, "on": True, "off": False}[args.zero_lag]
+    result = demodulate(counts, fs=fs, method=args.method, zero_lag=zero_lag, **settings)
 
     truth, truth_from, truth_path, pulse_arcsec = None, None, src.path, args.pulse_arcsec
     if src.fmt == "npz":
@@ -142,7 +146,7 @@ def run(args: argparse.Namespace) -> int:
              "input_columns": ", ".join(map(str, src.columns)) or "-",
              "input_counter_bits": src.counter_bits, "fs_source": (
                  "--fs" if args.fs is not None else ("file" if src.fs is not None else "default")),
-             "truth": truth_from or "none", "method": args.method,
+             "truth": truth_from or "none", "method": args.method, "zero_lag": args.zero_lag,
              "command_line_settings": settings or "none (defaults)"}
     title = args.title or f"rlgdemod report: {src.path.name}"
     try:
