@@ -7,6 +7,7 @@ Sub-commands::
     rlgdemod simulate SCENARIO -o FILE | --list
     rlgdemod evaluate OUTPUT [--truth FILE]
     rlgdemod compare SCENARIO | FILE [--truth FILE] [--plot FILE]
+    rlgdemod report INPUT -o DIR [--truth FILE] [--fs HZ] [--format ...] [--column ...] [settings]
 
 A user error prints one line on stderr and exits with status 2; never a traceback.
 """
@@ -173,7 +174,7 @@ def _cmd_demo(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from . import cli_compare, cli_evaluate, cli_simulate
+    from . import cli_compare, cli_evaluate, cli_report, cli_simulate
 
     p = _Parser(prog="rlgdemod", description="Zero-latency demodulation of dithered ring laser "
                 "gyroscopes (FIR + Kalman dither stripping).")
@@ -220,6 +221,11 @@ def build_parser() -> argparse.ArgumentParser:
     c = sub.add_parser("compare", help="every demodulation method on the same record, side by side")
     cli_compare.add_arguments(c)
     c.set_defaults(func=cli_compare.run)
+
+    r = sub.add_parser("report", help="demodulate a recording and write its HTML report with the "
+                       "paper's figures (needs the [plot] extra)")
+    cli_report.add_arguments(r)
+    r.set_defaults(func=cli_report.run)
     return p
 
 
