@@ -280,7 +280,7 @@ def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch, capsys):
             "from rlgdemod.report import write_report\n"
             "c = np.zeros(6000, dtype=np.int64)\n"
             "try:\n"
-            f"    write_report({str(tmp_path)!r}, c, demodulate(c))\n"
+            f"    write_report({str(tmp_path)!r}, c, demodulate(c, dither_hz=343.0))\n"
             "except InputError as e:\n"
             "    print(e)\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
@@ -335,6 +335,9 @@ def test_cli_report_csv_without_truth_and_errors(tmp_path, capsys):
     assert "no such file" in capsys.readouterr().err
     np.save(tmp_path / "short.npy", rec.counts[:200])
     assert main(["report", str(tmp_path / "short.npy"), "-o", str(tmp_path / "o")]) == 2
+    assert "needs at least 0.1 s of record" in capsys.readouterr().err  # to find the dither
+    assert main(["report", str(tmp_path / "short.npy"), "-o", str(tmp_path / "o"),
+                 "--dither-hz", "343"]) == 2
     assert "too short" in capsys.readouterr().err
 
 

@@ -123,7 +123,10 @@ def detect_dither(counts, fs: float, *, seconds: float = DETECT_SECONDS,
     for a in range(c.shape[1]):
         inc = np.diff(c[:n, a]).astype(np.float64)
         freq, amp_inc, db = _spectrum_peak(inc, fs, min_hz, hi)
-        if db < MIN_PEAK_DB:
+        if not np.any(inc != inc[0]):
+            raise InputError(f"axis {a}: the first {n / fs:.2f} s show no dither at all (the counter "
+                             f"moves by the same step every sample); give dither_hz")
+        if not db >= MIN_PEAK_DB:
             raise InputError(f"axis {a}: no clear dither line between {min_hz:g} and {hi:g} Hz in "
                              f"the first {n / fs:.2f} s (the strongest, at {freq:.1f} Hz, stands "
                              f"only {db:.1f} dB above the rest); give dither_hz")
