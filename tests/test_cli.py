@@ -86,10 +86,13 @@ def test_truncated_raw_and_nan_csv_from_the_command_line(tmp_path):
     assert code == 2 and "sample 50 is nan" in err
 
 
-def test_demo_prints_the_paper_table():
-    code, stdout, stderr = run("demo", "--seconds", "3")
+def test_demo_prints_the_paper_table_and_writes_its_reports(tmp_path):
+    code, stdout, stderr = run("demo", "--seconds", "3", "--report", tmp_path / "demo")
     assert code == 0, stderr
     assert "10 ms increment error" in stdout and "FIR delay: 40 samples = 10 ms" in stdout
+    assert "kalman-iq" in stdout and "kalman-paper" in stdout
+    for sub in ("kalman-iq", "kalman-paper", "compare"):
+        assert (tmp_path / "demo" / sub / "report.html").stat().st_size > 10_000
 
 
 def test_every_setting_has_a_flag():

@@ -170,7 +170,8 @@ def _cmd_demod(args) -> int:
 def _cmd_demo(args) -> int:
     from .demo import run_demo
 
-    return run_demo(seconds=args.seconds, seed=args.seed, report_dir=args.report)
+    return run_demo(seconds=args.seconds, seed=args.seed,
+                    report_dir=None if args.no_report else args.report)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -206,8 +207,10 @@ def build_parser() -> argparse.ArgumentParser:
     m = sub.add_parser("demo", help="the main job on a built-in simulated turntable record")
     m.add_argument("--seconds", type=float, default=6.0, help="record length, s (default 6)")
     m.add_argument("--seed", type=int, default=0)
-    m.add_argument("--report", metavar="DIR", default=None,
-                   help="also write the HTML report to DIR (needs the [plot] extra)")
+    m.add_argument("--report", metavar="DIR", default="rlgdemod-demo",
+                   help="where to write the HTML report (default ./rlgdemod-demo; needs the [plot] "
+                   "extra, else it is skipped with a note)")
+    m.add_argument("--no-report", action="store_true", help="print the table only")
     m.set_defaults(func=_cmd_demo)
 
     s = sub.add_parser("simulate", help="write a simulated dithered-RLG record with its truth")

@@ -63,6 +63,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--plot", metavar="FILE", help="draw the errors over time (.png/.pdf/.svg; "
                         "needs the [plot] extra)")
     parser.add_argument("--json", action="store_true", help="print the rows as JSON")
+    parser.add_argument("--report", metavar="DIR", help="also write an HTML report overlaying the "
+                        "methods to DIR (needs matplotlib)")
     add_setting_arguments(parser)
 
 
@@ -79,11 +81,12 @@ def run(args: argparse.Namespace) -> int:
 
     settings = settings_from_args(args)
     scenarios = list_scenarios()
-    if args.plot:  # fail before the work, not after it
+    if args.plot or args.report:  # fail before the work, not after it
         try:
             import matplotlib  # noqa: F401
         except ImportError:
-            raise InputError('--plot needs matplotlib: pip install "rlgdemod[plot]"') from None
+            raise InputError(f'--{"plot" if args.plot else "report"} needs matplotlib: pip install '
+                             '"rlgdemod[plot]"') from None
     if args.source in scenarios:
         if args.truth or args.pickoff:
             raise InputError("--truth and --pickoff are for a FILE; a scenario has its own")
@@ -125,4 +128,16 @@ def run(args: argparse.Namespace) -> int:
         table.plot(args.plot)
         if not args.json:
             print(f"{args.plot}: errors over time")
+    if args.report:
+        import matplotlib
+
+        matplotlib.use("Agg")  # the command chooses the backend; the library uses Figure only
+        from .report import write_compare_report
+
+        path = write_compare_report(args.report, table.counts, table.results, table.truth,
+                                    title=f"rlgdemod compare: {table.meta['source']}",
+                                    pulse_arcsec=table.meta["pulse_arcsec"],
+                                    settle_s=args.settle_s)
+        if not args.json:
+            print(f"report: {path}")
     return 0

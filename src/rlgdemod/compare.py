@@ -38,7 +38,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _methods
+from . import _autoconfig, _methods
 from ._api import _method_settings, _split_settings, demodulate
 from ._counter import CounterUnwrapper, as_counts
 from .design import DEFAULT_FILTER_SETTINGS, design_filters
@@ -48,8 +48,8 @@ from .evaluate import evaluate
 __all__ = ["DEFAULT_ROWS", "ComparisonTable", "compare", "parse_label", "simulated_pickoff"]
 
 #: The rows compared by default.
-DEFAULT_ROWS = ("fir", "integer-period", "kalman-zl", "kalman", "lms", "lms+zl", "rls", "rls+zl",
-                "notch", "notch+zl")
+DEFAULT_ROWS = ("fir", "integer-period", "kalman-iq", "kalman-zl", "kalman", "lms", "lms+zl", "rls",
+                "rls+zl", "notch", "notch+zl")
 
 #: Samples timed for the cost column at most (the record's start), and the repeats (best taken).
 COST_SAMPLES = 200_000
@@ -127,12 +127,19 @@ class ComparisonTable:
         ``fs_hz``, ``n_samples``, ``settle_s``, ``pulse_arcsec``, ``dither_hz``, ``source``.
     errors : dict
         Row label -> the zero-lag error over time, pulses (for :meth:`plot`).
+    results : dict
+        Row label -> its :class:`~rlgdemod.DemodResult` (for :func:`rlgdemod.report.write_compare_report`).
+    counts, truth : ndarray
+        The unwrapped counts compared on, and the truth (or None).
     """
 
     rows: list
     reference: str
     meta: dict = field(default_factory=dict)
     errors: dict = field(default_factory=dict, repr=False)
+    results: dict = field(default_factory=dict, repr=False)
+    counts: Any = field(default=None, repr=False)
+    truth: Any = field(default=None, repr=False)
 
     def format(self) -> str:
         """A plain text table, one row per method, units in the header."""
@@ -304,6 +311,11 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
     if unknown:
         raise InputError(f"unknown setting(s) {', '.join(unknown)}; valid: {', '.join(sorted(valid))}")
 
+    if "dither_hz" not in settings:
+        # Configure once from the data, so that every method sees the same dither and filters.
+        found = _autoconfig.detect_dither(z, fs)[0]["dither_hz"]
+        settings = {**_autoconfig.filter_settings(fs, found), **settings}
+
     results = {}
     for label, method, zero_lag, with_pickoff in parsed:
         if with_pickoff and pickoff is None:
@@ -320,7 +332,7 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
 
     rows, errors = [], {}
     settle_used = None
-    dither_hz = settings.get("dither_hz", DEFAULT_FILTER_SETTINGS["dither_hz"])
+    dither_hz = settings["dither_hz"]
     for label, method, zero_lag, with_pickoff in parsed:
         res = results[label]
         view = _Trimmed(res, n_eval)
@@ -350,7 +362,8 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
         rows.append(row)
     meta = {"fs_hz": fs, "n_samples": int(z.size), "settle_s": settle_used,
             "pulse_arcsec": pulse_arcsec, "dither_hz": float(dither_hz), "source": source}
-    return ComparisonTable(rows=rows, reference=reference, meta=meta, errors=errors)
+    return ComparisonTable(rows=rows, reference=reference, meta=meta, errors=errors,
+                           results=results, counts=z, truth=truth)
 
 
 class _Trimmed:

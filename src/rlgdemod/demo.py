@@ -1,84 +1,123 @@
 """``rlgdemod demo``: the main job on a built-in example, with the paper's figures of merit.
 
 A simulated turntable record (the seed paper's experiment: a 90-type gyro at rest, then turning) is
-demodulated with zero latency and judged against the time-aligned FIR (the paper's yardstick) and
-against the simulator's truth.
+demodulated with zero latency by the default method (``kalman-iq``) and by the seed paper's method as
+published (``kalman-paper``), and both are judged against the time-aligned FIR (the paper's
+yardstick) and against the simulator's truth.
 
 Examples
 --------
 >>> from rlgdemod.demo import demo_metrics
 >>> m = demo_metrics(seconds=3.0, seed=0)
->>> m["fir_delay_samples"], m["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"] < 1.0
+>>> m["kalman-paper"]["fir_delay_samples"], m["kalman-iq"]["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"] < 0.5
 (40, True)
 """
 
 from __future__ import annotations
 
-from ._api import demodulate
+from pathlib import Path
+
+from ._api import DEFAULT_METHOD, demodulate
 from .evaluate import evaluate
 from .simulate import list_scenarios, simulate, unwrap_counts
 
 SCENARIO = "turntable"
+METHODS = (DEFAULT_METHOD, "kalman-paper")
+
+#: The seed paper's published figures (section 3), pulses, by row of the table.
+PAPER = {"strip_std": "< 1", "strip_max": "~ 1", "inc_max": "< 2", "zl_std": "< 1"}
 
 
 def _demo_run(seconds: float, seed: int):
     rec = simulate(SCENARIO, seconds=seconds, seed=seed)
     counts = unwrap_counts(rec.counts, rec.counter_bits)
-    out = demodulate(counts, fs=rec.fs)
-    metrics = evaluate(out, rec.truth, fs=rec.fs, counts=counts,
-                       pulse_arcsec=rec.params["pulse_arcsec"])
-    return rec, counts, out, metrics
+    outs, metrics = {}, {}
+    for method in METHODS:
+        outs[method] = demodulate(counts, fs=rec.fs, method=method)
+        metrics[method] = evaluate(outs[method], rec.truth, fs=rec.fs, counts=counts,
+                                   pulse_arcsec=rec.params["pulse_arcsec"])
+    return rec, counts, outs, metrics
 
 
 def demo_metrics(seconds: float = 6.0, seed: int = 0) -> dict:
-    """The demo's metrics (see :func:`rlgdemod.evaluate.evaluate`)."""
+    """The demo's metrics per method (see :func:`rlgdemod.evaluate.evaluate`)."""
     return _demo_run(seconds, seed)[3]
 
 
 def format_paper_table(metrics: dict, pulse_arcsec: float) -> str:
-    """The seed paper's figures of merit, measured, beside the values the paper reports."""
-    a = metrics["axes"][0]
-    f, t = a["vs_fir"], a.get("vs_truth", {})
+    """The seed paper's figures of merit, measured for each method, beside the paper's values."""
     rows = [
-        ("stripping error vs time-aligned FIR, std", f["strip_err_std_pulses"], "< 1"),
-        ("stripping error vs time-aligned FIR, max |e|", f["strip_err_max_abs_pulses"], "~ 1"),
-        ("10 ms increment error, std", f["increment_err_std_pulses"], ""),
-        ("10 ms increment error, max |e|", f["increment_err_max_abs_pulses"], "< 2"),
-        ("zero-latency output vs time-aligned FIR, std", f["zero_lag_err_std_pulses"], "< 1"),
+        ("stripping error vs time-aligned FIR, std", "vs_fir", "strip_err_std_pulses", "strip_std"),
+        ("stripping error vs time-aligned FIR, max |e|", "vs_fir", "strip_err_max_abs_pulses",
+         "strip_max"),
+        ("10 ms increment error, std", "vs_fir", "increment_err_std_pulses", None),
+        ("10 ms increment error, max |e|", "vs_fir", "increment_err_max_abs_pulses", "inc_max"),
+        ("zero-latency output vs time-aligned FIR, std", "vs_fir", "zero_lag_err_std_pulses",
+         "zl_std"),
+        ("zero-latency error vs truth, RMS", "vs_truth", "zero_lag_err_rms_pulses", None),
+        ("zero-latency error vs truth, max |e|", "vs_truth", "zero_lag_err_max_abs_pulses", None),
+        ("FIR alone vs truth (it is late), max |e|", "vs_truth", "fir_err_max_abs_pulses", None),
     ]
-    if t:
-        rows += [
-            ("zero-latency error vs truth, RMS", t["zero_lag_err_rms_pulses"], ""),
-            ("zero-latency error vs truth, max |e|", t["zero_lag_err_max_abs_pulses"], ""),
-            ("FIR alone vs truth (it is late), max |e|", t["fir_err_max_abs_pulses"], ""),
-        ]
-    lines = [f"{'figure of merit':<46} {'pulses':>10} {'arcsec':>10}  {'paper (pulses)':>14}",
-             "-" * 84]
-    for name, v, paper in rows:
-        lines.append(f"{name:<46} {v:>10.3f} {v * pulse_arcsec:>10.3f}  {paper:>14}")
-    lines.append("-" * 84)
-    lines.append(f"FIR delay: {metrics['fir_delay_samples']} samples = {metrics['fir_delay_ms']:g} ms")
-    if t and t.get("zero_lag_lag_samples") is not None:
-        lines.append(f"lag found by alignment with truth: zero-latency output "
-                     f"{t['zero_lag_lag_samples']:+.2f} samples, FIR {t['fir_lag_samples']:+.2f} samples")
+    names = list(metrics)
+    head = f"{'figure of merit':<46}" + "".join(f" {n + ' (pulses, arcsec)':>26}" for n in names)
+    lines = [head + f"  {'paper':>6}", "-" * (len(head) + 8)]
+    for label, group, key, paper in rows:
+        cells = ""
+        for n in names:
+            v = metrics[n]["axes"][0][group][key]
+            cells += f" {v:>15.3f} {v * pulse_arcsec:>10.3f}"
+        lines.append(f"{label:<46}{cells}  {PAPER.get(paper, ''):>6}")
+    lines.append("-" * (len(head) + 8))
+    first = metrics[names[0]]
+    lines.append(f"FIR delay: {first['fir_delay_samples']} samples = {first['fir_delay_ms']:g} ms "
+                 f"(the FIR alone lags by that; both methods have zero lag)")
+    for n in names:
+        t = metrics[n]["axes"][0]["vs_truth"]
+        if t.get("zero_lag_lag_samples") is not None:
+            lines.append(f"lag found by alignment with truth, {n}: {t['zero_lag_lag_samples']:+.2f} "
+                         f"samples (FIR {t['fir_lag_samples']:+.2f})")
     return "\n".join(lines)
 
 
 def run_demo(seconds: float = 6.0, seed: int = 0, report_dir=None) -> int:
-    """Print the demo; write the HTML report to ``report_dir`` when given. Returns an exit code."""
-    rec, counts, out, metrics = _demo_run(seconds, seed)
+    """Print the demo and write its HTML report to ``report_dir`` (None: no report).
+
+    Without matplotlib the report is skipped with a note (the table needs nothing more).
+    Returns an exit code.
+    """
+    rec, counts, outs, metrics = _demo_run(seconds, seed)
     pa = rec.params["pulse_arcsec"]
+    main = outs[DEFAULT_METHOD]
+    auto = main.settings[0].get("autoconfig", {})
     print(f"rlgdemod demo: simulated '{SCENARIO}' record ({list_scenarios()[SCENARIO]}),")
     print(f"  {seconds:g} s at {rec.fs:g} Hz, seed {seed}, {pa} arcsec/pulse, dither "
           f"{rec.params['dither_hz']:g} Hz, +-{rec.params['dither_pulses']:g} pulses")
-    print(f"  method {out.method}: the {out.settings[0]['fir_taps']}-tap FIR ({out.delay} samples late) "
-          f"+ a Kalman dither stripper bridging its last {out.delay} samples: zero latency")
+    print(f"  configured from the record: dither found at {auto.get('dither_hz_found', float('nan')):.2f} Hz; "
+          f"{DEFAULT_METHOD} tuned on its first {main.settings[0].get('tuning', {}).get('samples', 0)} "
+          f"samples")
+    print(f"  {DEFAULT_METHOD}: resonator-IQ Kalman estimator (the default); kalman-paper: the seed "
+          f"paper's FIR + Kalman stripper over the FIR's last {main.delay} samples")
     print()
     print(format_paper_table(metrics, pa))
     if report_dir is not None:
-        from .report import write_report  # needs matplotlib
+        try:
+            import matplotlib
+        except ImportError:
+            print('\n(the HTML report needs matplotlib: pip install "rlgdemod[plot]")')
+            return 0
+        matplotlib.use("Agg")  # the command chooses the backend
+        from .report import write_compare_report, write_report
 
-        path = write_report(report_dir, counts, out, rec.truth, metrics=metrics,
-                            title=f"rlgdemod demo: simulated {SCENARIO} record, seed {seed}")
-        print(f"\nreport: {path}")
+        print()
+        for method in METHODS:  # the paper's figures for each method, then the two overlaid
+            path = write_report(Path(report_dir) / method, counts, outs[method], rec.truth,
+                                metrics=metrics[method], pulse_arcsec=pa,
+                                title=f"rlgdemod demo: simulated {SCENARIO} record, seed {seed}, "
+                                      f"method {method}")
+            print(f"report, {method} (open in a browser): {path}")
+        path = write_compare_report(
+            Path(report_dir) / "compare", counts, outs, rec.truth, metrics=metrics,
+            pulse_arcsec=pa, title=f"rlgdemod demo: simulated {SCENARIO} record, seed {seed}: "
+                                   f"{' and '.join(METHODS)} overlaid")
+        print(f"report, both overlaid: {path}")
     return 0

@@ -382,7 +382,8 @@ def plot_raw(d: dict) -> Figure:
 
 
 #: Names of a method's two gains when they are not the paper's w1, w2.
-GAIN_NAMES = {"notch": ("c", "rho")}
+GAIN_NAMES = {"notch": ("c", "rho"),
+              "kalman-iq": ("dither phasor I, pulses", "dither phasor Q, pulses")}
 
 
 def has_gains(a: AxisData) -> bool:
@@ -423,7 +424,7 @@ def plot_gains(d: dict) -> Figure:
               label=f"{name} (final {d[key + '_final']:.5g})")
         _settled_ylim(ax, d["t_s"], d[key], d["settle_s"])
         ax.axvline(d["settle_s"], color="0.5", lw=0.8, ls=":")
-        ax.set_ylabel(f"{name} (dimensionless)")
+        ax.set_ylabel(name if "pulses" in name else f"{name} (dimensionless)")
         ax.grid(alpha=0.3)
         _legend(ax, loc="upper right")
     axes[0].text(d["settle_s"], 0.98, " settled", transform=axes[0].get_xaxis_transform(),
