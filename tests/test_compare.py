@@ -102,3 +102,15 @@ def test_cli_demod_takes_the_new_methods(tmp_path):
     assert rc == 0
     with np.load(tmp_path / "o.npz") as z:
         assert json.loads(str(z["settings"]))[0]["rls_lambda"] == 0.9
+
+
+def test_cli_compare_report_overlays_the_methods(tmp_path, capsys):
+    rc = cli.main(["compare", "fast_tracking", "--seconds", "1.5", "--methods",
+                   "kalman-iq,kalman,fir", "--no-cost", "--report", str(tmp_path / "rep")])
+    assert rc == 0
+    out = capsys.readouterr().out
+    assert "kalman-iq" in out and "report:" in out
+    html = (tmp_path / "rep" / "report.html").read_text()
+    for label in ("kalman-iq", "kalman", "fir"):
+        assert label in html
+    assert html.count("data:image/png;base64,") >= 3

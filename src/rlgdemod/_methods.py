@@ -156,19 +156,11 @@ def get(name) -> Method:
 # the dither frequency, measured
 
 
-def measure_dither_hz(counts, fs: float, lo_hz: float = 20.0, hi_hz: float | None = None) -> float:
-    """The dither frequency of a counter record, Hz: the strongest peak of its increments' spectrum.
+def measure_dither_hz(counts, fs: float) -> float:
+    """The dither frequency of a counter record, Hz, from its first second (one axis).
 
-    The increments (the counts' first difference: the body's rate is nearly constant) are Hann
-    windowed and zero-padded 8x; the peak between ``lo_hz`` and ``hi_hz`` (default 0.98 fs/2) is
-    refined by a parabola through the log magnitudes of its bin and two neighbours.
-
-    Parameters
-    ----------
-    counts : array_like of int, shape (n,)
-        Unwrapped counts, pulses; at least 64 samples.
-    fs : float
-        Sample rate, Hz.
+    The same detector that configures every method from the data
+    (:func:`rlgdemod._autoconfig.detect_dither`).
 
     Examples
     --------
@@ -178,29 +170,12 @@ def measure_dither_hz(counts, fs: float, lo_hz: float = 20.0, hi_hz: float | Non
     >>> round(measure_dither_hz(z, 4000.0), 1)
     343.3
     """
+    from ._autoconfig import detect_dither
+
     z = np.asarray(counts, dtype=np.int64)
-    if z.ndim != 1 or z.size < 64:
-        raise InputError(f"measuring the dither frequency needs a 1-D record of at least 64 "
-                         f"samples, got shape {z.shape}")
-    dx = np.diff(z).astype(np.float64)
-    dx -= dx.mean()
-    nfft = 1 << int(math.ceil(math.log2(8 * dx.size)))
-    spec = np.abs(np.fft.rfft(dx * np.hanning(dx.size), nfft))
-    f = np.fft.rfftfreq(nfft, 1.0 / fs)
-    hi = 0.98 * fs / 2 if hi_hz is None else hi_hz
-    band = np.flatnonzero((f >= lo_hz) & (f <= hi))
-    if band.size < 3:
-        raise InputError(f"no spectrum between {lo_hz:g} and {hi:g} Hz at fs {fs:g} Hz")
-    i = int(band[np.argmax(spec[band])])
-    if spec[i] <= 0:
-        raise InputError("measuring the dither frequency: the record has no dither (flat spectrum)")
-    if 0 < i < spec.size - 1:
-        a, b, c = np.log(np.maximum(spec[i - 1:i + 2], 1e-300))
-        den = a - 2 * b + c
-        frac = 0.5 * (a - c) / den if den < 0 else 0.0
-    else:
-        frac = 0.0
-    return float((i + frac) * fs / nfft)
+    if z.ndim != 1:
+        raise InputError(f"measuring the dither frequency needs a 1-D record, got shape {z.shape}")
+    return detect_dither(z, fs)[0]["dither_hz"]
 
 
 # --------------------------------------------------------------------------------------------------
@@ -243,9 +218,8 @@ def _build_demod(name: str):
             if period is None:
                 period = ctx.fs / s["dither_hz"]
             elif period == "measure":
-                if ctx.first_chunk is None or ctx.first_chunk.size < 64:
-                    raise InputError("period_samples='measure' needs at least 64 samples in the "
-                                     "first chunk")
+                if ctx.first_chunk is None:
+                    raise InputError("period_samples='measure' needs the first chunk")
                 period = ctx.fs / measure_dither_hz(ctx.first_chunk, ctx.fs)
             if not 2.0 <= period <= 1024.0:
                 raise InputError(f"the dither period is {period:g} samples; the moving average "
