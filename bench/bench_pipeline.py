@@ -61,6 +61,10 @@ def main() -> None:
         t = best_time(lambda: rlgdemod.demodulate(counts, fs=fs, method="kalman-iq", dither_hz=343.0,
                                                   tune=False, precision=prec), args.repeat)
         rows.append((f"kalman-iq, {prec} (demodulate)", n / t))
+    # The default as a user calls it: dither found and noise tuned on the record's first 4 s
+    # (12 candidate runs over 4 s: a fixed start-up cost, large on a short record only).
+    t = best_time(lambda: rlgdemod.demodulate(counts, fs=fs), args.repeat)
+    rows.append(("kalman-iq default, configured + tuned (demodulate)", n / t))
     x = counts.astype(np.float64)
     t = best_time(lambda: sig.lfilter(d.fir_taps, [1.0], x), args.repeat)
     rows.append(("scipy.signal.lfilter, same 81 taps (FIR only)", n / t))
