@@ -148,3 +148,18 @@ def test_progress_bar_on_a_terminal_only(tmp_path, recording):
     text = b"".join(chunks).decode(errors="replace")
     assert os.waitstatus_to_exitcode(status) == 0, text
     assert "100.0%" in text and "samples/s" in text
+
+
+def test_demod_and_report_take_the_same_input_and_method_flags():
+    from rlgdemod.cli import build_parser
+
+    parser = build_parser()
+    flags = {}
+    for name in ("demod", "report"):
+        sub = parser._subparsers._group_actions[0].choices[name]
+        flags[name] = {o for a in sub._actions for o in a.option_strings}
+    shared = {"--fs", "--format", "--column", "--counter-bits", "--method", "--zero-lag"}
+    assert shared <= flags["demod"] and shared <= flags["report"]
+    a = parser.parse_args(["report", "x.npy", "-o", "d"])
+    b = parser.parse_args(["demod", "x.npy", "-o", "o.npz"])
+    assert a.method is None and b.method is None  # both: the package's default method

@@ -300,7 +300,7 @@ def test_cli_report_uses_the_truth_a_simulate_npz_carries(tmp_path, capsys):
     rec = simulate("radar_scan", seconds=1.5, seed=2, pulse_arcsec=0.5)
     write_record(rec, tmp_path / "rec.npz")
     assert main(["report", str(tmp_path / "rec.npz"), "-o", str(tmp_path / "out"),
-                 "--q3", "0.04"]) == 0
+                 "--method", "kalman-paper", "--q3", "0.04"]) == 0
     assert "with truth" in capsys.readouterr().out
     text = (tmp_path / "out" / "report.html").read_text()
     assert 'id="fig-0-truth_error"' in text

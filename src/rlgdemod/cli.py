@@ -97,6 +97,31 @@ def add_setting_arguments(parser: argparse.ArgumentParser) -> None:
                        help=help_text)
 
 
+def add_input_arguments(parser: argparse.ArgumentParser) -> None:
+    """How to read a recording and which method: shared by ``demod`` and ``report``."""
+    parser.add_argument("--fs", type=float, default=None, help="sample rate, Hz (default: from "
+                        "the file, else 4000)")
+    parser.add_argument("--format", choices=["npy", "npz", "csv", "int16", "int32", "int64"],
+                        help="input format (default: from the extension)")
+    parser.add_argument("--column", help="CSV column(s) by name or 0-based index, comma list for "
+                        "several axes (default: the first)")
+    parser.add_argument("--counter-bits", type=int, default=None,
+                        help="the counts wrap at this width: unwrap them (raw dumps: their width)")
+    parser.add_argument("--method", default=None, help="demodulation method: kalman-iq "
+                        "(default), kalman-paper (the seed paper's, alias kalman), fir, "
+                        "integer-period, lms, rls, notch")
+    parser.add_argument("--zero-lag", choices=["default", "on", "off"], default="default",
+                        help="strippers: on = inside the FIR combination, off = the stripper alone")
+
+
+def method_from_args(args) -> tuple[str, bool | None]:
+    """The method and its zero_lag choice, defaults filled in."""
+    from ._api import DEFAULT_METHOD
+
+    method = args.method if args.method is not None else DEFAULT_METHOD
+    return method, {"default": None, "on": True, "off": False}[args.zero_lag]
+
+
 def settings_from_args(args) -> dict:
     out = {}
     for name in _SETTING_HELP:
@@ -135,12 +160,8 @@ def _cmd_demod(args) -> int:
                       counter_bits=args.counter_bits)
     fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
     settings = settings_from_args(args)
-    if args.method is None:
-        from ._api import DEFAULT_METHOD
-        args.method = DEFAULT_METHOD
-    zero_lag = {"default": None, "on": True, "off": False}[args.zero_lag]
-    demod = Demodulator(fs=fs, method=args.method, n_axes=src.n_axes, zero_lag=zero_lag,
-                        **settings)
+    method, zero_lag = method_from_args(args)
+    demod = Demodulator(fs=fs, method=method, n_axes=src.n_axes, zero_lag=zero_lag, **settings)
     progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
     done = 0
     # The first chunk holds the start that configuration reads (the dither frequency, kalman-iq's
@@ -151,7 +172,7 @@ def _cmd_demod(args) -> int:
     if demod.needs_data:
         demod.configure(head)
     with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
-                      method=args.method) as out:
+                      method=method) as out:
         for chunk in itertools.chain([head], chunks):
             res = demod.process(chunk, where=str(src.path))
             out.write(res, chunk)
@@ -163,7 +184,7 @@ def _cmd_demod(args) -> int:
         raise InputError(f"{src.path}: read {done} samples, expected {src.n_samples}")
     if not args.quiet:
         print(f"{args.output}: {done} samples x {src.n_axes} axis(es) demodulated "
-              f"(method {args.method}, fs {fs:g} Hz, FIR delay {demod.delay} samples)")
+              f"(method {method}, fs {fs:g} Hz, FIR delay {demod.delay} samples)")
     return 0
 
 
@@ -186,19 +207,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("input", metavar="INPUT", help=".npy, .npz, .csv, or a raw counter dump "
                    "(.i16/.i32/.i64 or --format)")
     d.add_argument("-o", "--output", required=True, metavar="OUTPUT", help=".npz or .csv")
-    d.add_argument("--fs", type=float, default=None, help="sample rate, Hz (default: from the "
-                   "file, else 4000)")
-    d.add_argument("--format", choices=["npy", "npz", "csv", "int16", "int32", "int64"],
-                   help="input format (default: from the extension)")
-    d.add_argument("--column", help="CSV column(s) by name or 0-based index, comma list for "
-                   "several axes (default: the first)")
-    d.add_argument("--counter-bits", type=int, default=None,
-                   help="the counts wrap at this width: unwrap them (raw dumps: their width)")
-    d.add_argument("--method", default=None, help="demodulation method: kalman-iq (default), "
-                   "kalman-paper (the seed paper's, alias kalman), fir, integer-period, lms, rls, "
-                   "notch")
-    d.add_argument("--zero-lag", choices=["default", "on", "off"], default="default",
-                   help="strippers: on = inside the FIR combination, off = the stripper alone")
+    add_input_arguments(d)
     d.add_argument("--chunk-samples", type=int, default=1 << 18, help=argparse.SUPPRESS)
     d.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
     add_setting_arguments(d)

@@ -33,9 +33,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     >>> add_arguments(p)
     >>> a = p.parse_args(["rec.npz", "-o", "out", "--truth", "t.npy", "--q1", "1e-4"])
     >>> a.input, a.output, a.truth, a.method, a.setting_q1
-    ('rec.npz', 'out', 't.npy', 'kalman', '1e-4')
+    ('rec.npz', 'out', 't.npy', None, '1e-4')
     """
-    from .cli import add_setting_arguments
+    from .cli import add_input_arguments, add_setting_arguments
 
     parser.add_argument("input", metavar="INPUT", help=".npy, .npz (e.g. from rlgdemod simulate: "
                         "its truth is used), .csv, or a raw counter dump (.i16/.i32/.i64 or "
@@ -45,18 +45,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--truth", metavar="FILE",
                         help="true angle, pulses: .npy, .npz (array 'truth') or .csv (column "
                              "'truth', or truth_0.. / truth_x..)")
-    parser.add_argument("--fs", type=float, default=None,
-                        help="sample rate, Hz (default: from the file, else 4000)")
-    parser.add_argument("--format", choices=["npy", "npz", "csv", "int16", "int32", "int64"],
-                        help="input format (default: from the extension)")
-    parser.add_argument("--column", help="CSV column(s) by name or 0-based index, comma list for "
-                        "several axes (default: the first)")
-    parser.add_argument("--counter-bits", type=int, default=None,
-                        help="the counts wrap at this width: unwrap them (raw dumps: their width)")
-    parser.add_argument("--method", default="kalman", help="demodulation method: kalman (default), "
-                        "fir, integer-period, lms, rls, notch")
-    parser.add_argument("--zero-lag", choices=["default", "on", "off"], default="default",
-                        help="strippers: on = inside the FIR combination, off = the stripper alone")
+    add_input_arguments(parser)
     parser.add_argument("--pulse-arcsec", type=float, default=None, metavar="ARCSEC",
                         help="angle of one pulse, arcsec (default: from a simulate .npz, else "
                              "0.466)")
@@ -114,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
 
     from . import cli_evaluate
     from ._api import demodulate
-    from .cli import settings_from_args
+    from .cli import method_from_args, settings_from_args
     from .io import open_counts
     from .report import write_report
 
@@ -123,8 +112,8 @@ def run(args: argparse.Namespace) -> int:
     counts = src.read()
     fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
     settings = settings_from_args(args)
-    zero_lag = {"default": None, "on": True, "off": False}[args.zero_lag]
-    result = demodulate(counts, fs=fs, method=args.method, zero_lag=zero_lag, **settings)
+    method, zero_lag = method_from_args(args)
+    result = demodulate(counts, fs=fs, method=method, zero_lag=zero_lag, **settings)
 
     truth, truth_from, truth_path, pulse_arcsec = None, None, src.path, args.pulse_arcsec
     if src.fmt == "npz":
@@ -146,7 +135,7 @@ def run(args: argparse.Namespace) -> int:
              "input_columns": ", ".join(map(str, src.columns)) or "-",
              "input_counter_bits": src.counter_bits, "fs_source": (
                  "--fs" if args.fs is not None else ("file" if src.fs is not None else "default")),
-             "truth": truth_from or "none", "method": args.method, "zero_lag": args.zero_lag,
+             "truth": truth_from or "none", "method": method, "zero_lag": args.zero_lag,
              "command_line_settings": settings or "none (defaults)"}
     title = args.title or f"rlgdemod report: {src.path.name}"
     try:
@@ -157,5 +146,5 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"{src.path}: {exc}") from None
     if not args.quiet:
         print(f"wrote {path}: {src.n_samples} samples x {src.n_axes} axis(es), method "
-              f"{args.method}, {'with' if truth is not None else 'without'} truth")
+              f"{method}, {'with' if truth is not None else 'without'} truth")
     return 0
