@@ -567,10 +567,14 @@ def test_cli_writes_npz_npy_csv_and_raw(tmp_path, capsys):
     assert lines[0] == "counts" and [int(x) for x in lines[1:]] == rec.counts.tolist()
     truth = np.loadtxt(tmp_path / "r.truth.csv", delimiter=",", skiprows=1)
     assert np.allclose(truth, rec.truth, atol=1e-6)
-    for ext, dtype in ((".i16", "<i2"), (".i32", "<i4"), (".i64", "<i8"), (".bin", "<i2")):
+    for ext, dtype, width in ((".i16", "<i2", 16), (".i32", "<i4", 32), (".i64", "<i8", 64),
+                              (".bin", "<i2", 16)):
         assert cli(args + ["-o", str(tmp_path / f"r{ext}")]) == 0
         raw = np.fromfile(tmp_path / f"r{ext}", dtype=dtype)
-        assert np.array_equal(raw, rec.counts)
+        # the dump wraps at its own width, so unwrapping modulo that width gives the counts back
+        assert np.array_equal(sim.unwrap_counts(raw, width), rec.unwrapped())
+        if width == 16:
+            assert np.array_equal(raw, rec.counts)
         assert (tmp_path / "r.truth.npy").exists()
 
 

@@ -53,6 +53,18 @@ class CounterUnwrapper:
         return out
 
 
+#: Largest count magnitude accepted: outputs are absolute float64 angles, exact to the pulse below it.
+MAX_COUNT = 2**53
+
+
+def _check_range(a: np.ndarray, where: str, first_sample: int) -> None:
+    if a.size and (a.max() >= MAX_COUNT or a.min() <= -MAX_COUNT):
+        big = np.abs(a.astype(np.float64)) >= MAX_COUNT
+        i = int(np.argmax(big.reshape(len(a), -1).any(axis=1)))
+        raise InputError(f"{where}: sample {first_sample + i} is beyond +-2^53 pulses, where the "
+                         f"float64 output cannot hold whole pulses; subtract an offset first")
+
+
 def as_counts(values, *, where: str = "counts", first_sample: int = 0) -> np.ndarray:
     """Validate an array of counter samples and return it as int64, same shape.
 
@@ -62,9 +74,8 @@ def as_counts(values, *, where: str = "counts", first_sample: int = 0) -> np.nda
     """
     a = np.asarray(values)
     if a.dtype.kind in "iu":
-        if a.dtype == np.uint64 and a.size and a.max() > np.iinfo(np.int64).max:
-            idx = int(np.argmax(a > np.iinfo(np.int64).max))
-            raise InputError(f"{where}: sample {first_sample + idx} exceeds the int64 range")
+        if a.dtype.itemsize == 8:
+            _check_range(a, where, first_sample)
         return a.astype(np.int64, copy=False)
     if a.dtype.kind == "b" or a.dtype.kind not in "f":
         raise InputError(f"{where}: counts must be numbers (integer or float), got dtype {a.dtype}")
@@ -73,8 +84,7 @@ def as_counts(values, *, where: str = "counts", first_sample: int = 0) -> np.nda
         flat = int(np.argmax(bad.reshape(len(a), -1).any(axis=1))) if a.ndim > 1 else int(np.argmax(bad))
         value = a[flat] if a.ndim == 1 else a[flat][~np.isfinite(a[flat])][0]
         raise InputError(f"{where}: sample {first_sample + flat} is {value} (counts must be finite)")
-    if a.size and (np.abs(a).max() >= 2.0 ** 63):
-        raise InputError(f"{where}: counts beyond the int64 range")
+    _check_range(a, where, first_sample)
     frac = a != np.floor(a)
     if frac.any():
         flat = int(np.argmax(frac.reshape(len(a), -1).any(axis=1))) if a.ndim > 1 else int(np.argmax(frac))

@@ -172,7 +172,7 @@ def _cmd_demod(args) -> int:
     if demod.needs_data:
         demod.configure(head)
     with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
-                      method=method) as out:
+                      method=method, input_path=src.path) as out:
         for chunk in itertools.chain([head], chunks):
             res = demod.process(chunk, where=str(src.path))
             out.write(res, chunk)

@@ -147,7 +147,10 @@ def write_record(rec, path) -> list[Path]:
                        header=_columns("truth", axes), comments="")
             return [path, truth_path]
         width = RAW_WIDTHS[ext] or next(w for w in (16, 32, 64) if w >= rec.counter_bits)
-        raw = wrap_counts(rec.counts, width) if width < rec.counter_bits else rec.counts
+        # The file's own width is the counter's: wrap the unwrapped counts to it, so that a reader
+        # unwrapping modulo the sample width recovers them (a 16-bit counter in a 32-bit dump would
+        # otherwise wrap where the file's width says it cannot).
+        raw = wrap_counts(rec.unwrapped(), width) if width < 64 else rec.unwrapped()
         truth_path = Path(f"{_stem(path)}.truth.npy")
         raw.astype(f"<i{width // 8}").tofile(path)
         np.save(truth_path, rec.truth)

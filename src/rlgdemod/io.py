@@ -83,7 +83,7 @@ class CountSource:
         ``first_samples``: the size of the first chunk, when it should differ (a demodulator
         configures itself from it); then ``chunk_samples`` each.
         """
-        unwrap = CounterUnwrapper(self.counter_bits) if self.counter_bits else None
+        unwrap = CounterUnwrapper(self.counter_bits) if self.counter_bits is not None else None
         sizes = _chunk_sizes(chunk_samples, first_samples)
         if self.fmt == "csv":
             it = self._csv_chunks(sizes)
@@ -127,24 +127,36 @@ class CountSource:
                                          f"({len(row)} fields)")
                     text = row[idx].strip()
                     try:
-                        vals.append(float(text))
+                        vals.append(_parse_number(text))
                     except ValueError:
                         raise InputError(f"{self.path}: line {line}, column {name!r}: {text!r} is "
                                          f"not a number") from None
                 rows.append(vals)
                 if len(rows) == size:
-                    yield start, self._shape(np.array(rows))
+                    yield start, self._shape(rows)
                     start += len(rows)
                     rows = []
                     size = next(sizes)
             if rows:
-                yield start, self._shape(np.array(rows))
+                yield start, self._shape(rows)
 
-    def _shape(self, a: np.ndarray) -> np.ndarray:
-        # Integral text stays exact: parse as float, then as int64 when every value is whole.
-        if a.size and np.all(np.isfinite(a)) and np.all(a == np.floor(a)) and np.abs(a).max() < 2**53:
-            a = a.astype(np.int64)
+    def _shape(self, rows: list) -> np.ndarray:
+        # Integer text stays exact (int64); any fraction or non-finite value makes the chunk float,
+        # and as_counts then names the sample.
+        try:
+            a = np.array(rows, dtype=np.int64) if all(type(v) is int for r in rows for v in r) \
+                else np.array(rows, dtype=np.float64)
+        except OverflowError:
+            raise InputError(f"{self.path}: a count beyond the int64 range") from None
         return a[:, 0] if self.n_axes == 1 else a
+
+
+def _parse_number(text: str):
+    """An integer exactly (int), else a float; ValueError for anything else."""
+    try:
+        return int(text)
+    except ValueError:
+        return float(text)
 
 
 def _chunk_sizes(chunk_samples: int, first_samples: int | None) -> Iterator[int]:
@@ -249,12 +261,18 @@ def open_counts(path, fmt: str | None = None, column=None,
                 raise InputError(f"{path}: the record is empty")
             arr = np.memmap(path, dtype=dtype, mode="r", shape=(n,))
             bits = counter_bits if counter_bits is not None else 8 * dtype.itemsize
+            _check_bits(bits, path)
+            if bits > 8 * dtype.itemsize:
+                raise InputError(f"{path}: counter_bits {bits} is wider than the file's "
+                                 f"{8 * dtype.itemsize}-bit samples")
             return CountSource(path, fmt, n, 1, bits, None, [fmt], _array=arr)
         if fmt == "npy":
             try:
                 arr = np.load(path, mmap_mode="r", allow_pickle=False)
             except ValueError as e:
                 raise InputError(f"{path}: not a readable .npy array ({e})") from None
+            if counter_bits is not None:
+                _check_bits(counter_bits, path)
             return _array_source(path, fmt, arr, counter_bits, None, ["counts"])
         if fmt == "npz":
             try:
@@ -263,12 +281,21 @@ def open_counts(path, fmt: str | None = None, column=None,
                 raise InputError(f"{path}: not a readable .npz archive ({e})") from None
             if "counts" not in z.files:
                 raise InputError(f"{path}: no array 'counts' (arrays: {', '.join(z.files)})")
-            fs = float(z["fs"]) if "fs" in z.files else None
+            fs = _npz_scalar(z, "fs", path, float) if "fs" in z.files else None
             bits = counter_bits
             if bits is None and "counter_bits" in z.files:
-                b = int(z["counter_bits"])
+                b = _npz_scalar(z, "counter_bits", path, int)
+                _check_bits(b, path)
                 bits = b if b < 64 else None
-            return _array_source(path, fmt, z["counts"], bits, fs, ["counts"])
+            elif bits is not None:
+                _check_bits(bits, path)
+            try:
+                counts = z["counts"]
+            except ValueError as e:  # e.g. an object array, which needs pickle
+                raise InputError(f"{path}: array 'counts' is not numeric ({e})") from None
+            return _array_source(path, fmt, counts, bits, fs, ["counts"])
+        if counter_bits is not None:
+            _check_bits(counter_bits, path)
         cols, idx, has_header, n = _csv_columns(path, column)
         if n == 0:
             raise InputError(f"{path}: the record is empty (a header and no samples)")
@@ -280,6 +307,23 @@ def open_counts(path, fmt: str | None = None, column=None,
         raise InputError(f"{path}: is a directory, not a recording") from None
     except UnicodeDecodeError:
         raise InputError(f"{path}: not a text CSV file (give --format for a raw dump)") from None
+
+
+def _check_bits(bits, path) -> None:
+    if isinstance(bits, bool) or not isinstance(bits, (int, np.integer)) or not 2 <= bits <= 64:
+        raise InputError(f"{path}: counter_bits must be a whole number from 2 to 64, got {bits!r}")
+
+
+def _npz_scalar(z, name: str, path, kind):
+    a = np.asarray(z[name])
+    try:
+        if a.size != 1:
+            raise ValueError
+        v = kind(a.reshape(()).item())
+    except (TypeError, ValueError):
+        raise InputError(f"{path}: '{name}' must be one number, got {a.dtype} of shape "
+                         f"{a.shape}") from None
+    return v
 
 
 def _array_source(path, fmt, arr, counter_bits, fs, columns) -> CountSource:
@@ -311,8 +355,12 @@ class ResultWriter:
     """
 
     def __init__(self, path, n_samples: int, n_axes: int, *, fs: float, delay: int, method: str,
-                 settings=None):
+                 settings=None, input_path=None):
         self.path = Path(path)
+        if input_path is not None and self.path.exists() and \
+                os.path.samefile(self.path, input_path):
+            raise InputError(f"{self.path}: the output would overwrite the input; choose another "
+                             f"file")
         ext = self.path.suffix.lower()
         if ext not in (".npz", ".csv"):
             raise InputError(f"{self.path}: output must be .npz or .csv, not {ext or 'no extension'!r}")
@@ -325,7 +373,10 @@ class ResultWriter:
 
     def __enter__(self):
         if self.kind == "csv":
-            self._fh = open(self.path, "w", newline="")
+            # Written beside the target and renamed at the end: a failed run leaves no half file
+            # and never touches an existing one.
+            self._partial = self.path.with_name(self.path.name + ".partial")
+            self._fh = open(self._partial, "w", newline="")
             names = ["zero_lag", "fir", "stripped", "w1", "w2"]
             header = names if self.m == 1 else [f"{c}_{a}" for a in range(self.m) for c in names]
             # A comment line first, so that `rlgdemod evaluate` finds fs and the delay.
@@ -370,8 +421,10 @@ class ResultWriter:
     def __exit__(self, exc_type, exc, tb):
         if self.kind == "csv":
             self._fh.close()
-            if exc_type is not None:
-                self.path.unlink(missing_ok=True)
+            if exc_type is None:
+                os.replace(self._partial, self.path)
+            else:
+                self._partial.unlink(missing_ok=True)
             return False
         try:
             if exc_type is None:
