@@ -163,3 +163,43 @@ def test_demod_and_report_take_the_same_input_and_method_flags():
     a = parser.parse_args(["report", "x.npy", "-o", "d"])
     b = parser.parse_args(["demod", "x.npy", "-o", "o.npz"])
     assert a.method is None and b.method is None  # both: the package's default method
+
+
+def test_wrapped_simulated_truth_is_put_on_the_counts_scale(tmp_path):
+    # A 16-bit counter whose first reading has wrapped: evaluate and compare align the truth by
+    # whole counter turns, as the report does, instead of reporting 65536 pulses of error.
+    rec = tmp_path / "cw.npz"
+    assert main(["simulate", "counter_wrap", "--seconds", "2", "--set", "counter_start=40000",
+                 "-o", str(rec)]) == 0
+    assert main(["demod", str(rec), "-o", str(tmp_path / "o.npz"), "-q"]) == 0
+    code, out, err = run("evaluate", tmp_path / "o.npz", "--truth", rec, "--json")
+    assert code == 0, err
+    import json as _json
+
+    rms = _json.loads(out)["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"]
+    assert rms < 0.5
+    code, out, err = run("compare", rec, "--truth", rec, "--methods", "kalman-iq", "--no-cost",
+                         "--json")
+    assert code == 0, err
+    assert _json.loads(out)["rows"][0]["err_rms_pulses"] < 0.5
+
+
+def test_output_over_the_input_is_refused_and_the_input_kept(tmp_path):
+    counts, _ = dithered_record(seconds=1.0, seed=3)
+    p = tmp_path / "c.csv"
+    p.write_text("counts\n" + "".join(f"{c}\n" for c in counts))
+    before = p.read_text()
+    code, _, err = run("demod", p, "-o", p)
+    assert code == 2 and "overwrite the input" in err
+    assert p.read_text() == before
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--counter-bits", "0"], "counter_bits must be a whole number from 2 to 64"),
+    (["--counter-bits", "32"], "wider than the file's 16-bit samples"),
+])
+def test_counter_width_that_cannot_be_right_is_refused(tmp_path, args, words):
+    raw = tmp_path / "r.i16"
+    np.arange(5000, dtype="<i2").tofile(raw)
+    code, _, err = run("demod", raw, "-o", tmp_path / "o.npz", "--dither-hz", "343", *args)
+    assert code == 2 and words in err

@@ -119,3 +119,21 @@ def test_unwritable_output_is_an_input_error(tmp_path):
         ResultWriter(tmp_path / "no" / "dir" / "o.npz", 10, 1, fs=4000.0, delay=40, method="k")
     with pytest.raises(InputError, match=".npz or .csv"):
         ResultWriter(tmp_path / "o.txt", 10, 1, fs=4000.0, delay=40, method="k")
+
+
+def test_counts_beyond_2_pow_53_are_refused_by_sample():
+    from rlgdemod._counter import as_counts
+
+    a = np.full(10, 2**53 - 5, dtype=np.int64)
+    a[7] = 2**53 + 1
+    with pytest.raises(InputError, match="sample 7 is beyond"):
+        as_counts(a)
+    as_counts(a[:7])  # below: fine
+
+
+def test_csv_integers_are_read_exactly(tmp_path):
+    p = tmp_path / "c.csv"
+    big = [2**52 + 1, 2**52 + 3, 2**52 + 7]
+    p.write_text("counts\n" + "".join(f"{v}\n" for v in big))
+    got = open_counts(p).read()
+    assert got.dtype == np.int64 and got.tolist() == big

@@ -91,3 +91,21 @@ def as_counts(values, *, where: str = "counts", first_sample: int = 0) -> np.nda
         raise InputError(f"{where}: sample {first_sample + flat} is not a whole number of pulses "
                          f"({a[flat]!r}); scale an interpolating counter to integer units first")
     return a.astype(np.int64)
+
+
+def truth_on_counter_scale(truth: np.ndarray, first_counts: np.ndarray, bits: int | None) -> np.ndarray:
+    """Shift a truth by whole counter turns (2**bits) onto the scale of unwrapped counts.
+
+    Unwrapping starts from the first (wrapped) reading, so a simulated truth, which is not wrapped,
+    can lie a whole number of turns away; ``first_counts`` is the unwrapped first sample (per axis).
+
+    Examples
+    --------
+    >>> truth_on_counter_scale(np.array([70000.25, 70001.0]), np.array(4464), 16).tolist()
+    [4464.25, 4465.0]
+    """
+    truth = np.asarray(truth, dtype=np.float64)
+    if not bits or bits >= 64:
+        return truth
+    turn = float(2 ** int(bits))
+    return truth - np.round((truth[:1] - np.asarray(first_counts, dtype=np.float64)) / turn) * turn

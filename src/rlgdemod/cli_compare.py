@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._counter import truth_on_counter_scale
 from .errors import InputError
 
 __all__ = ["add_arguments", "run"]
@@ -116,6 +117,8 @@ def run(args: argparse.Namespace) -> int:
                 raise InputError(f"{name}: {what} has shape {arr.shape}, {path} has "
                                  f"{counts.shape}")
         fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
+        if truth is not None:  # a simulated truth is not wrapped: onto the unwrapped counts' scale
+            truth = truth_on_counter_scale(truth, counts[:1], src.counter_bits)
         table = compare(counts, truth=truth, fs=fs, methods=args.methods, pickoff=pickoff,
                         settle_s=args.settle_s, time_cost=not args.no_cost, **settings)
         table.meta["source"] = str(path)

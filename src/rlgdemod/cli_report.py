@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._counter import truth_on_counter_scale
 from .errors import InputError
 
 __all__ = ["add_arguments", "run"]
@@ -73,16 +74,6 @@ def _npz_extras(path: Path) -> tuple[np.ndarray | None, float | None]:
     return truth, (float(pa) if isinstance(pa, (int, float)) else None)
 
 
-def _on_counter_scale(truth: np.ndarray, counts: np.ndarray, bits: int | None) -> np.ndarray:
-    """Shift the truth by whole counter turns (2**bits) onto the scale of the unwrapped counts,
-    which start at the first (wrapped) reading."""
-    if not bits or bits >= 64:
-        return truth
-    turn = float(2 ** int(bits))
-    first = truth[:1] - counts[:1]
-    return truth - np.round(first / turn) * turn
-
-
 def run(args: argparse.Namespace) -> int:
     """Run ``rlgdemod report`` with parsed arguments; returns the exit status (0).
 
@@ -129,7 +120,7 @@ def run(args: argparse.Namespace) -> int:
         truth_from, truth_path = str(path), path
     if truth is not None:
         truth = cli_evaluate._match(truth_path, truth, src.path, shape)
-        truth = _on_counter_scale(truth, counts, src.counter_bits)
+        truth = truth_on_counter_scale(truth, counts[:1], src.counter_bits)
 
     extra = {"input": str(src.path), "input_format": src.fmt,
              "input_columns": ", ".join(map(str, src.columns)) or "-",

@@ -40,7 +40,7 @@ import numpy as np
 
 from . import _autoconfig, _methods
 from ._api import _method_settings, _split_settings, demodulate
-from ._counter import CounterUnwrapper, as_counts
+from ._counter import CounterUnwrapper, as_counts, truth_on_counter_scale
 from .design import DEFAULT_FILTER_SETTINGS, design_filters
 from .errors import InputError
 from .evaluate import evaluate
@@ -291,6 +291,7 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
         truth = np.asarray(truth, dtype=np.float64)
         if truth.shape != z.shape:
             raise InputError(f"truth has shape {truth.shape}, the counts {z.shape}")
+        truth = truth_on_counter_scale(truth, z[:1], counter_bits)
     if pickoff is not None:
         pickoff = np.asarray(pickoff, dtype=np.float64)
         if pickoff.shape != z.shape:
