@@ -69,7 +69,7 @@ rlgd_real rlgd_bandpass_step_increment(rlgd_bandpass *bp, rlgd_real dx)
 rlgd_real rlgd_bandpass_step(rlgd_bandpass *bp, rlgd_count x)
 {
     rlgd_real dx = 0;
-    if (bp->started) dx = (rlgd_real)(x - bp->last);
+    if (bp->started) dx = (rlgd_real)rlgd_count_diff(x, bp->last);
     bp->started = 1;
     bp->last = x;
     return rlgd_bandpass_step_increment(bp, dx);

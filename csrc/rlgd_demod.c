@@ -103,7 +103,7 @@ static rlgd_real fir_of_dither(rlgd_demod *p, rlgd_real d)
 void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_output *out)
 {
     const int m = p->config.method;
-    const rlgd_real dz = p->started ? (rlgd_real)(z - p->last) : 0;
+    const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;
     rlgd_real low = 0, centre = 0, ref = 0, d = 0, zl = 0;
     out->g1 = out->g2 = 0;
 

@@ -28,7 +28,7 @@ void rlgd_fir_reset(rlgd_fir *fir)
 /* Moves the integer origin to x, shifting the stored history by the same whole number of pulses. */
 static void rebase(rlgd_fir *fir, rlgd_count x)
 {
-    const rlgd_real shift = (rlgd_real)(x - fir->base);
+    const rlgd_real shift = (rlgd_real)rlgd_count_diff(x, fir->base);
     int j;
     for (j = 0; j < 2 * fir->num_taps; ++j) fir->hist[j] -= shift;
     fir->base = x;
@@ -39,16 +39,20 @@ rlgd_real rlgd_fir_step(rlgd_fir *fir, rlgd_count x)
     const int n = fir->num_taps;
     const rlgd_real *w;
     rlgd_real centre, acc0 = 0, acc1 = 0, acc2 = 0, acc3 = 0, v;
+    int64_t dx;
     int j;
 
     if (!fir->started) {
         fir->base = x;
         for (j = 0; j < 2 * n; ++j) fir->hist[j] = 0;
         fir->started = 1;
-    } else if (x - fir->base > RLGD_REBASE_LIMIT || fir->base - x > RLGD_REBASE_LIMIT) {
-        rebase(fir, x);
     }
-    v = (rlgd_real)(x - fir->base);
+    dx = rlgd_count_diff(x, fir->base);
+    if (dx > RLGD_REBASE_LIMIT || dx < -RLGD_REBASE_LIMIT) {
+        rebase(fir, x);
+        dx = 0;
+    }
+    v = (rlgd_real)dx;
     fir->hist[fir->pos] = v;
     fir->hist[fir->pos + n] = v;
     w = &fir->hist[fir->pos + 1]; /* the window, oldest first */

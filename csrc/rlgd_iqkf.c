@@ -170,7 +170,7 @@ void rlgd_iqpipe_reset(rlgd_iqpipe *p)
 
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
 {
-    const rlgd_real dz = p->started ? (rlgd_real)(z - p->last) : 0;
+    const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;
     const rlgd_real low = rlgd_fir_step(&p->fir, z); /* L(k) - Z(k-D) */
     const rlgd_real zl = rlgd_iqkf_step(&p->kf, dz);
     const int nb = p->kf.config.body_order;

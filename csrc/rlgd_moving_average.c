@@ -50,9 +50,11 @@ rlgd_real rlgd_moving_average_step(rlgd_moving_average *m, rlgd_count z)
     }
     zn = back(m, n);
     zn1 = back(m, n + 1);
-    /* sum_{j=1}^{n-1} (Z(k-j) - Z(k)), exact: a small number computed modulo 2^64 */
+    /* sum_{j=1}^{n-1} (Z(k-j) - Z(k)), exact: a small number computed modulo 2^64 and converted
+     * back to int64 as rlgd_count_diff does */
     inner = (int64_t)(m->sum - (uint64_t)(n - 1) * (uint64_t)z);
-    out = ((rlgd_real)inner + m->c1 * (rlgd_real)(zn - z) + m->c2 * (rlgd_real)(zn1 - z)) * m->inv_l;
+    out = ((rlgd_real)inner + m->c1 * (rlgd_real)rlgd_count_diff(zn, z) +
+           m->c2 * (rlgd_real)rlgd_count_diff(zn1, z)) * m->inv_l;
     /* next window: Z(k) comes in, Z(k-n+1) leaves */
     m->sum += (uint64_t)z - (uint64_t)back(m, n - 1);
     m->pos = (m->pos + 1 == n + 1) ? 0 : m->pos + 1;

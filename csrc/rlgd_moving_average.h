@@ -8,8 +8,10 @@
  * period exactly; for a fractional L the dither is nulled to about -70 dB. It keeps the noise
  * above the dither (no low-pass beyond the box) and is late by L/2 samples.
  *
- * The sum runs in exact unsigned 64-bit arithmetic (modular: a counter anywhere in the int64 range
- * is fine) and only differences from Z(k) meet the rlgd_real arithmetic.
+ * The sum runs in exact unsigned 64-bit arithmetic, and every difference of counts is taken modulo
+ * 2^64 (rlgd_count_diff), so a counter anywhere in the int64 range is fine, including one that
+ * wraps from INT64_MAX to INT64_MIN inside the window; only differences from Z(k) meet the
+ * rlgd_real arithmetic.
  */
 #ifndef RLGD_MOVING_AVERAGE_H
 #define RLGD_MOVING_AVERAGE_H

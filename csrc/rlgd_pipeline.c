@@ -29,7 +29,7 @@ void rlgd_pipeline_reset(rlgd_pipeline *p)
 
 void rlgd_pipeline_step(rlgd_pipeline *p, rlgd_count z, rlgd_pipeline_output *out)
 {
-    const rlgd_real dz = p->started ? (rlgd_real)(z - p->last) : 0;
+    const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;
     const rlgd_real low = rlgd_fir_step(&p->fir, z);        /* L(k) - Z(k-D) */
     const rlgd_real centre = rlgd_fir_centre_minus_newest(&p->fir);
     const rlgd_real y = rlgd_bandpass_step_increment(&p->bandpass, dz);

@@ -14,8 +14,27 @@ typedef float rlgd_real;
 typedef double rlgd_real;
 #endif
 
-/* The unwrapped pulse counter, pulses. */
+/* The unwrapped pulse counter, pulses. It wraps modulo 2^64 like a hardware counter: after
+ * INT64_MAX comes INT64_MIN. Never subtract or add counts with the signed operators (signed overflow
+ * is undefined behaviour in C); use rlgd_count_diff and rlgd_count_add, which wrap. */
 typedef int64_t rlgd_count;
+
+/* a - b, pulses, modulo 2^64: the signed difference of two counts (exact whenever the true
+ * difference fits in int64, which it does for any two samples of one record; across the
+ * INT64_MAX -> INT64_MIN wrap it is the forward distance). The subtraction is done in uint64_t
+ * (defined: modular) and converted back; a uint64_t above INT64_MAX converts to int64_t in an
+ * implementation-defined way (C99 6.3.1.3), which is the two's-complement wrap on every target
+ * this code supports, and is never undefined. For ordinary counts the result is a - b exactly. */
+static inline int64_t rlgd_count_diff(rlgd_count a, rlgd_count b)
+{
+    return (int64_t)((uint64_t)a - (uint64_t)b);
+}
+
+/* base + d, modulo 2^64 (the count d pulses after base), by the same wrap as rlgd_count_diff. */
+static inline rlgd_count rlgd_count_add(rlgd_count base, int64_t d)
+{
+    return (rlgd_count)((uint64_t)base + (uint64_t)d);
+}
 
 typedef enum {
     RLGD_OK = 0,
