@@ -10,7 +10,7 @@ from . import _autoconfig, _methods
 from ._counter import CounterUnwrapper, as_counts
 from ._result import DemodResult
 from .design import DEFAULT_FILTER_SETTINGS, FilterDesign, design_filters
-from .errors import InputError
+from .errors import CoreError, InputError
 
 #: Methods this module computes (the registry in rlgdemod._methods; docs/methods.md and
 #: docs/zero_latency_estimator.md describe them). "kalman" is an alias of "kalman-paper".
@@ -75,7 +75,8 @@ class _Axis:
                                         coupled_hz=tuple(coupled_hz), given=frozenset(given))
         self.method = method
         # built now, or from the first chunk when a setting is measured (or tuned) on the data
-        self.core = None if method.needs_data(own) else method.build(self.ctx)
+        self.built_from_data = method.needs_data(own)
+        self.core = None if self.built_from_data else self._build_core()
         self.unwrapper = CounterUnwrapper(s["counter_bits"]) if s["counter_bits"] is not None else None
         self.settings = {**self.design.settings, **own, "counter_bits": s["counter_bits"],
                          "precision": precision, "fs_hz": fs,
@@ -86,6 +87,17 @@ class _Axis:
         if auto:
             self.settings["autoconfig"] = auto
         self._report()
+
+    def _build_core(self):
+        """The method's compiled core; a configuration the core or the design refuses is the
+        user's settings' fault: an InputError that names the method."""
+        try:
+            return self.method.build(self.ctx)
+        except (CoreError, ArithmeticError, ValueError, np.linalg.LinAlgError) as e:
+            if isinstance(e, InputError):
+                raise
+            raise InputError(f"method {self.method.name!r} cannot run with these settings "
+                             f"({type(e).__name__}: {e}); check the values given") from None
 
     def _report(self) -> None:
         """Merge what the core chose or measured (tuning, the tracked frequency) into settings."""
@@ -103,7 +115,7 @@ class _Axis:
         z = np.ascontiguousarray(z, dtype=np.int64)
         if self.core is None:
             self.ctx.first_chunk = z
-            self.core = self.method.build(self.ctx)
+            self.core = self._build_core()
             self.ctx.first_chunk = None
             if "period_samples_used" in self.ctx.settings:
                 self.settings["period_samples_used"] = self.ctx.settings["period_samples_used"]
@@ -201,8 +213,9 @@ class Demodulator:
         self._spec = spec
         self.zero_lag = bool(spec.zero_lag_default if zero_lag is None else zero_lag)
         self.pickoff = bool(pickoff)
-        self._settings = dict(settings)
-        lengths = {len(v) for v in settings.values() if _is_per_axis(v)}
+        # dither_hz=None is the same as not giving it: found in the data
+        self._settings = {k: v for k, v in settings.items() if not (k == "dither_hz" and v is None)}
+        lengths = {len(v) for v in self._settings.values() if _is_per_axis(v)}
         if len(lengths) > 1:
             raise InputError(f"per-axis settings disagree on the number of axes: {sorted(lengths)}")
         if n_axes is None and lengths:
@@ -236,9 +249,9 @@ class Demodulator:
                 raise InputError("without dither_hz the dither frequency is found in the first "
                                  "chunk: call process() (or configure()) first, or give dither_hz")
             z = counts if counts.ndim == 2 else counts[:, None]
-            if per_axis[0]["counter_bits"] is not None:
-                z = np.stack([CounterUnwrapper(s["counter_bits"]).process(z[:, i])
-                              for i, s in enumerate(per_axis)], axis=1)
+            z = np.stack([z[:, i] if s["counter_bits"] is None else
+                          CounterUnwrapper(s["counter_bits"]).process(z[:, i])
+                          for i, s in enumerate(per_axis)], axis=1)
             for i, (s, found) in enumerate(zip(per_axis, _autoconfig.detect_dither(z, self.fs))):
                 f = found["dither_hz"]
                 for key, value in _autoconfig.filter_settings(self.fs, f).items():
@@ -274,10 +287,15 @@ class Demodulator:
         return [a.settings for a in self._axes]
 
     def reset(self) -> None:
-        """Forget the past: the next chunk starts a new record."""
+        """Forget the past: the next chunk starts a new record. What was configured from the
+        data (the dither frequency found, kalman-iq's tuning) is forgotten too, and found again
+        in the next record's first chunk."""
         if self._axes is not None:
-            for a in self._axes:
-                a.reset()
+            if "dither_hz" not in self._settings or any(a.built_from_data for a in self._axes):
+                self._axes = None
+            else:
+                for a in self._axes:
+                    a.reset()
         self._samples_seen = 0
 
     def process(self, chunk, *, pickoff=None, where: str = "counts") -> DemodResult:
@@ -303,6 +321,13 @@ class Demodulator:
         pcols = ([None] * n_axes if pk is None else [pk] if pk.ndim == 1
                  else [pk[:, i] for i in range(n_axes)])
         outs = [ax.process(c, p) for ax, c, p in zip(self._axes, cols, pcols)]
+        for i, o in enumerate(outs):
+            bad = ~np.isfinite(o[0])
+            if bad.any():  # a diverged adaptive filter: say so, never hand out NaN as an angle
+                k = self._samples_seen + int(np.argmax(bad))
+                raise InputError(f"{where}: method {self.method!r} diverged (axis {i}: zero_lag is "
+                                 f"not finite from sample {k}); its settings are outside their "
+                                 f"stable range")
         self._samples_seen += counts.shape[0]
         zl, fir, st, gains = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
                               else outs[0][j] for j in range(4))

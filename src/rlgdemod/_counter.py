@@ -26,7 +26,11 @@ class CounterUnwrapper:
     """
 
     def __init__(self, bits: int):
-        if isinstance(bits, bool) or not float(bits).is_integer() or not 2 <= int(bits) <= 64:
+        try:
+            whole = not isinstance(bits, bool) and float(bits).is_integer()
+        except (TypeError, ValueError, OverflowError):
+            whole = False
+        if not whole or not 2 <= int(bits) <= 64:
             raise InputError(f"counter_bits must be a whole number from 2 to 64, got {bits!r}")
         self.bits = int(bits)
         self.reset()

@@ -38,6 +38,9 @@ from .errors import InputError
 MAX_FIR_TAPS = 255
 MAX_SOS_SECTIONS = 8
 
+#: The FIR must suppress the dither at least this much, dB: an exact-but-late angle is its job.
+MIN_DITHER_ATTENUATION_DB = 60.0
+
 #: The seed paper's filter settings (eqs. 15 and 16), with units in the names.
 DEFAULT_FILTER_SETTINGS = {
     "dither_hz": 343.0,        # centre of the dither reference band-pass, Hz
@@ -92,6 +95,13 @@ def _require(cond: bool, message: str) -> None:
         raise InputError(message)
 
 
+def _whole(value) -> bool:
+    try:
+        return not isinstance(value, bool) and float(value).is_integer()
+    except (TypeError, ValueError, OverflowError):
+        return False
+
+
 def _positive_finite(name: str, value) -> float:
     try:
         v = float(value)
@@ -123,7 +133,7 @@ def design_lowpass(fs: float = 4000.0, fir_taps: int = 81, fir_pass_hz: float = 
     fs = _positive_finite("fs", fs)
     fp = _positive_finite("fir_pass_hz", fir_pass_hz)
     fst = _positive_finite("fir_stop_hz", fir_stop_hz)
-    if isinstance(fir_taps, bool) or not float(fir_taps).is_integer():
+    if not _whole(fir_taps):
         raise InputError(f"fir_taps must be a whole number, got {fir_taps!r}")
     n = int(fir_taps)
     _require(3 <= n <= MAX_FIR_TAPS and n % 2 == 1,
@@ -183,9 +193,13 @@ def design_bandpass(fs: float = 4000.0, dither_hz: float = 343.0, bp_pass_width_
              f"{hi_stop:g} Hz must be below fs/2 = {fs / 2:g} Hz")
     passband = [fd - wp / 2, fd + wp / 2]
     if bp_order is None:
-        order, wn = sig.buttord(passband, [lo_stop, hi_stop], gp, gs, fs=fs)
+        try:
+            order, wn = sig.buttord(passband, [lo_stop, hi_stop], gp, gs, fs=fs)
+        except (ArithmeticError, ValueError):
+            raise InputError(f"the band-pass cannot be designed for {gs:g} dB at the stop edges "
+                             f"and {gp:g} dB at the pass edges") from None
     else:
-        if isinstance(bp_order, bool) or not float(bp_order).is_integer() or bp_order < 1:
+        if not _whole(bp_order) or bp_order < 1:
             raise InputError(f"bp_order must be a whole number of sections >= 1, got {bp_order!r}")
         order = int(bp_order)
         wn = passband  # a forced order puts its -3 dB points at the pass edges
@@ -289,12 +303,19 @@ def _design(fs, settings: dict) -> FilterDesign:
     s["dither_hz"] = _positive_finite("dither_hz", s["dither_hz"])
     _require(s["dither_hz"] < fs / 2, f"dither_hz ({s['dither_hz']:g} Hz) must be below the Nyquist "
              f"frequency fs/2 = {fs / 2:g} Hz (fs {fs:g} Hz is too low for this dither)")
+    s["fir_stop_hz"] = _positive_finite("fir_stop_hz", s["fir_stop_hz"])
     _require(float(s["fir_stop_hz"]) < s["dither_hz"],
              f"fir_stop_hz ({float(s['fir_stop_hz']):g} Hz) must be below dither_hz "
              f"({s['dither_hz']:g} Hz), or the low-pass would not remove the dither")
     taps = design_lowpass(fs, s["fir_taps"], s["fir_pass_hz"], s["fir_stop_hz"])
     sos = design_bandpass(fs, s["dither_hz"], s["bp_pass_width_hz"], s["bp_stop_width_hz"],
                           s["bp_pass_db"], s["bp_stop_db"], s["bp_order"])
+    report = fir_report(taps, fs, float(s["fir_pass_hz"]), s["fir_stop_hz"], s["dither_hz"])
+    _require(report["attenuation_at_dither_db"] >= MIN_DITHER_ATTENUATION_DB,
+             f"the FIR low-pass ({len(taps)} taps, stop from {s['fir_stop_hz']:g} Hz) attenuates "
+             f"the dither at {s['dither_hz']:g} Hz by only {report['attenuation_at_dither_db']:.1f} "
+             f"dB; at least {MIN_DITHER_ATTENUATION_DB:g} dB are needed (more taps, or a lower "
+             f"fir_stop_hz)")
     s["fir_taps"] = int(len(taps))
     s["bp_order"] = int(sos.shape[0])
     for k in ("fir_pass_hz", "fir_stop_hz", "bp_pass_width_hz", "bp_stop_width_hz", "bp_pass_db",
@@ -302,7 +323,7 @@ def _design(fs, settings: dict) -> FilterDesign:
         s[k] = float(s[k])
     return FilterDesign(
         fs=fs, fir_taps=taps, delay_samples=(len(taps) - 1) // 2, bandpass_sos=sos,
-        fir_report=fir_report(taps, fs, s["fir_pass_hz"], s["fir_stop_hz"], s["dither_hz"]),
+        fir_report=report,
         bandpass_report=bandpass_report(sos, fs, s["dither_hz"], s["bp_pass_width_hz"],
                                         s["bp_stop_width_hz"]),
         settings=s)
