@@ -2,6 +2,9 @@
 
     python bench/accuracy_table.py [--seconds 6] [--seed 1] [--skip 2]
 
+Columns: the paper's method, kalman-iq as configured by default, and kalman-iq with tune=False (its
+untuned defaults, what a C user of design_iqkf(fs, f_d) gets).
+
 Each record is rlgdemod.simulate.simulate(name, seconds, seed, **overrides); each method gets only the
 counts, fs and counter_bits (everything else is configured from the record). Error zero_lag - truth
 after the first --skip seconds, pulses: RMS / max abs.
@@ -21,7 +24,13 @@ CASES = [("static", {}), ("slow_tracking", {}), ("fast_tracking", {}), ("high_ra
          ("harmonics", {}), ("dither_drift", {}), ("far_dither", {}), ("three_axes", {}),
          ("static", {"dither_hz": 200.0}), ("static", {"dither_hz": 800.0}),
          ("fast_tracking", {"dither_hz": 250.0}), ("noise_strong", {"dither_hz": 700.0}),
-         ("lock_in", {}), ("counter_wrap", {})]
+         ("lock_in", {}), ("counter_wrap", {}),
+         # at rest through the 4 s tuning window, then the turntable steps (200 deg/s^2), and
+         # scan-like +-90 deg/s reversals at 400 deg/s^2
+         ("turntable", {"static_s": 4.5}),
+         ("turntable", {"static_s": 4.5, "accel_deg_s2": 400.0,
+                        "turntable_rates_deg_s": [90.0, -90.0, 90.0, -90.0, 90.0],
+                        "turntable_step_s": 0.5})]
 
 
 def main() -> None:
@@ -30,20 +39,21 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--skip", type=float, default=2.0, help="settling span left out, s")
     args = ap.parse_args()
-    methods = ("kalman-paper", "kalman-iq")
+    methods = (("kalman-paper", {}), ("kalman-iq", {}), ("kalman-iq", {"tune": False}))
     print(f"seconds={args.seconds:g} seed={args.seed} error after {args.skip:g} s, pulses RMS / max")
-    print(f"{'scenario':<14} {'overrides':<20} " + " ".join(f"{m:>28}" for m in methods))
+    print(f"{'scenario':<14} {'overrides':<20} " + " ".join(f"{m + (' tune=False' if x else ''):>28}" for m, x in methods))
     for name, kw in CASES:
         rec = simulate(name, seconds=args.seconds, seed=args.seed, **kw)
         k0 = int(args.skip * rec.fs)
         cells = []
-        for m in methods:
-            out = rlgdemod.demodulate(rec.counts, fs=rec.fs, method=m, counter_bits=rec.counter_bits)
+        for m, x in methods:
+            out = rlgdemod.demodulate(rec.counts, fs=rec.fs, method=m, counter_bits=rec.counter_bits,
+                                      **x)
             e = out.zero_lag[k0:] - rec.truth[k0:]
             rms = np.atleast_1d(np.sqrt(np.mean(e * e, axis=0)))
             peak = np.atleast_1d(np.max(np.abs(e), axis=0))
             cells.append(" ".join(f"{a:.3f}" for a in rms) + " / " + " ".join(f"{b:.2f}" for b in peak))
-        label = ",".join(f"{k}={v:g}" for k, v in kw.items())
+        label = ",".join(f"{k}={v:g}" for k, v in kw.items() if not isinstance(v, list))
         print(f"{name:<14} {label:<20} " + " ".join(f"{c:>28}" for c in cells))
 
 

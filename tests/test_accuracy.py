@@ -76,3 +76,53 @@ def test_the_paper_still_reproduces_its_figures():
     vs_fir = m["axes"][0]["vs_fir"] if "axes" in m else m["vs_fir"]
     assert vs_fir["zero_lag_err_std_pulses"] < 1.0
     assert vs_fir["increment_err_max_abs_pulses"] <= 2.0
+
+
+# A default must be safe on a record that is at rest through the tuning window and manoeuvres later
+# (kalman-iq tuned on its first 4 s used to pick the quietest body noise: 1.16 RMS / 10.9 max pulses
+# on the first case, 2.60 / 21.6 on the second, against the paper's 0.37 / 1.68 and 0.43 / 2.97).
+STATIC_START = [
+    ("turntable", {"static_s": 5.0}),
+    ("turntable", {"static_s": 5.0, "accel_deg_s2": 400.0,   # scan-like reversals, 400 deg/s^2
+                   "turntable_rates_deg_s": [90.0, -90.0, 90.0, -90.0, 90.0]}),
+]
+
+
+def _errors_of(rec, zl):
+    k0 = int(SKIP_S * rec.fs)
+    e = zl[k0:] - rec.truth[k0:]
+    return np.sqrt(np.mean(e * e, axis=0)), np.max(np.abs(e), axis=0)
+
+
+@pytest.mark.parametrize("scenario, overrides", STATIC_START)
+def test_kalman_iq_static_start_then_manoeuvre(scenario, overrides):
+    rec = simulate(scenario, seconds=10.0, seed=SEED, **overrides)
+    rms_iq, max_iq = _errors(rec, "kalman-iq")
+    rms_p, max_p = _errors(rec, "kalman-paper")
+    assert np.all(rms_iq <= rms_p) and np.all(max_iq <= max_p), (rms_iq, rms_p, max_iq, max_p)
+
+
+@pytest.mark.parametrize("scenario, overrides", STATIC_START)
+def test_kalman_iq_streamed_static_start_keeps_the_floor(scenario, overrides):
+    # streaming: tuning sees only the 4.5 s first chunk, at rest; the guard keeps q_body safe
+    from rlgdemod.iqkf import Q_BODY_SAFE
+
+    rec = simulate(scenario, seconds=10.0, seed=SEED, **overrides)
+    demod = rlgdemod.Demodulator(fs=rec.fs, counter_bits=rec.counter_bits)
+    n1 = int(4.5 * rec.fs)
+    zl = np.concatenate([demod.process(rec.counts[:n1]).zero_lag,
+                         demod.process(rec.counts[n1:]).zero_lag])
+    tuning = demod.settings[0]["tuning"]
+    assert tuning["chosen"]["iq_q_body"] >= Q_BODY_SAFE and "no motion" in tuning["guard"]
+    rms_iq, max_iq = _errors_of(rec, zl)
+    rms_p, max_p = _errors(rec, "kalman-paper")
+    assert np.all(rms_iq <= rms_p) and np.all(max_iq <= max_p), (rms_iq, rms_p, max_iq, max_p)
+
+
+@pytest.mark.parametrize("scenario", ["turntable", "radar_scan"])
+def test_kalman_iq_untuned_defaults_follow_manoeuvres(scenario):
+    rec = simulate(scenario, seconds=SECONDS, seed=SEED)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, tune=False, counter_bits=rec.counter_bits)
+    rms_iq, max_iq = _errors_of(rec, out.zero_lag)
+    rms_p, max_p = _errors(rec, "kalman-paper")
+    assert np.all(rms_iq <= rms_p) and np.all(max_iq <= max_p), (rms_iq, rms_p, max_iq, max_p)

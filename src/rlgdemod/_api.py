@@ -209,6 +209,7 @@ class Demodulator:
             n_axes = lengths.pop()
         self._axes: list[_Axis] | None = None
         self._samples_seen = 0
+        self._whole_record = False  # set by demodulate() and the command line for a single chunk
         if n_axes is not None and not self.needs_data:
             self._build(int(n_axes))
 
@@ -302,6 +303,9 @@ class Demodulator:
         cols = [counts] if counts.ndim == 1 else [counts[:, i] for i in range(n_axes)]
         pcols = ([None] * n_axes if pk is None else [pk] if pk.ndim == 1
                  else [pk[:, i] for i in range(n_axes)])
+        if self._samples_seen == 0:  # demodulate(): the first chunk is the whole record
+            for ax in self._axes:
+                ax.ctx.whole_record = self._whole_record
         outs = [ax.process(c, p) for ax, c, p in zip(self._axes, cols, pcols)]
         self._samples_seen += counts.shape[0]
         zl, fir, st, gains = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
@@ -380,4 +384,5 @@ def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
     n_axes = 1 if arr.ndim == 1 else (arr.shape[1] if arr.ndim == 2 else None)
     demod = Demodulator(fs=fs, method=method, n_axes=n_axes, zero_lag=zero_lag,
                         pickoff=pickoff is not None, **settings)
+    demod._whole_record = True
     return demod.process(arr, pickoff=pickoff)

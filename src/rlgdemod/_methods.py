@@ -134,6 +134,7 @@ class AxisContext:
     coupled_hz: tuple = ()  # the other gyros' dither frequencies, Hz (several axes)
     given: frozenset = frozenset()  # the setting names the user gave
     first_chunk: np.ndarray | None = field(default=None, repr=False)  # unwrapped counts
+    whole_record: bool = False  # the first chunk is the whole record (demodulate())
 
 
 REGISTRY: dict[str, Method] = {}
@@ -314,17 +315,13 @@ class _IQCore:
             z = ctx.first_chunk
             need = int(round(1.0 * ctx.fs)) + ctx.design.delay_samples
             if z is not None and z.shape[0] >= need:
-                best, scores = tune_iqkf(z, ctx.fs, s["dither_hz"], ctx.design.fir_taps,
-                                         coupled_hz=ctx.coupled_hz, precision=ctx.precision, **iq)
-                iq.update(best)
-                self.report["tuning"] = {
-                    "criterion": "rms + 0.1 max of zero_lag - aligned FIR, pulses",
-                    "samples": int(min(z.shape[0], round(4.0 * ctx.fs))),
-                    "candidates": [{**c, "score_pulses": sc} for c, sc in scores], "chosen": best}
+                self.report["tuning"] = self._tune(ctx, z, iq)
+                iq.update(self.report["tuning"]["chosen"])
             else:
                 have = 0 if z is None else z.shape[0]
                 self.report["tuning"] = {"skipped": f"first chunk of {have} samples, tuning needs "
-                                                    f"{need}: defaults used"}
+                                                    f"{need}: defaults used (iq_q_body "
+                                                    f"{iq['iq_q_body']:g}, manoeuvre-safe)"}
         self.design = design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
         self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision)
         self._fs = ctx.fs
@@ -333,6 +330,46 @@ class _IQCore:
                             "iq_states": self.design.num_states,
                             "iq_innovation_var_pulses2": self.design.innovation_var,
                             "dither_hz_tracked": float(s["dither_hz"])})
+
+    @staticmethod
+    def _tune(ctx: AxisContext, z: np.ndarray, iq: dict) -> dict:
+        """Tune on the record's start and, for a whole record, on its most agile stretch too; on a
+        start alone that held no manoeuvre, keep iq_q_body at the manoeuvre-safe floor."""
+        from .iqkf import MANOEUVRE_ACCEL, Q_BODY_SAFE, fir_acceleration, tune_iqkf
+
+        fs, taps, seconds = ctx.fs, ctx.design.fir_taps, 4.0
+        win = int(round(seconds * fs))
+        to_si = fs * fs  # pulses/sample^2 -> pulses/s^2
+        a0, _ = fir_acceleration(z[:win], taps)
+        starts, note = [0], None
+        if ctx.whole_record and z.shape[0] > win:
+            a_all, where = fir_acceleration(z, taps)
+            if a_all >= MANOEUVRE_ACCEL and a_all > 1.5 * a0:
+                starts.append(int(min(max(where - win // 2, 0), z.shape[0] - win)))
+                note = (f"the record's most agile stretch (peak {a_all * to_si:.3g} pulses/s^2 at "
+                        f"{where / fs:.2f} s) is later than the first {seconds:g} s (peak "
+                        f"{a0 * to_si:.3g} pulses/s^2): tuned on both, worst window's score")
+            else:
+                note = (f"whole record scanned: peak acceleration {a_all * to_si:.3g} pulses/s^2, "
+                        f"{'within' if a_all <= 1.5 * a0 or a_all < MANOEUVRE_ACCEL else 'beyond'} "
+                        f"the first {seconds:g} s's {a0 * to_si:.3g}: tuned on the start")
+        best, scores = tune_iqkf(z, fs, ctx.settings["dither_hz"], taps, coupled_hz=ctx.coupled_hz,
+                                 precision=ctx.precision, seconds=seconds, starts=starts, **iq)
+        best = dict(best)
+        if not ctx.whole_record and a0 < MANOEUVRE_ACCEL and best["iq_q_body"] < Q_BODY_SAFE:
+            note = (f"no motion in the tuning window (peak acceleration {a0 * to_si:.3g} pulses/s^2, "
+                    f"below {MANOEUVRE_ACCEL * to_si:.3g}) and the rest of the stream unseen: "
+                    f"iq_q_body kept >= {Q_BODY_SAFE:g} (tuning chose {best['iq_q_body']:g}) so later "
+                    f"manoeuvres are followed (acceleration steps of 400 deg/s^2 at 0.466 arcsec/pulse "
+                    f"= 8e5 pulses/s^2 tested)")
+            best["iq_q_body"] = Q_BODY_SAFE
+        rep = {"criterion": "rms + 0.1 max of zero_lag - aligned FIR, pulses (worst window)",
+               "samples": int(min(z.shape[0], win)), "window_starts": [int(a) for a in starts],
+               "accel_first_window_pulses_s2": a0 * to_si,
+               "candidates": [{**c, "score_pulses": sc} for c, sc in scores], "chosen": best}
+        if note:
+            rep["guard"] = note
+        return rep
 
     def reset(self):
         self._p.reset()

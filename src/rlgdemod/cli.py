@@ -169,6 +169,8 @@ def _cmd_demod(args) -> int:
     first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512)
     chunks = src.chunks(args.chunk_samples, first_samples=first)
     head = next(chunks)
+    if len(head) == src.n_samples:  # the whole file in the first chunk: tune as demodulate() does
+        demod._whole_record = True
     if demod.needs_data:
         demod.configure(head)
     with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,

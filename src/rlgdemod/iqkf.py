@@ -43,7 +43,8 @@ from .errors import InputError
 #: The estimator's settings and their defaults (units in the comments).
 DEFAULT_IQ = {
     "iq_body_order": 4,         # body states: angle .. its (order-1)th derivative, 2 to 4
-    "iq_q_body": 3e-6,          # random-walk std of the highest body derivative, pulses/sample^(order-1)
+    "iq_q_body": 1e-3,          # random-walk std of the highest body derivative, pulses/sample^(order-1)
+                                # (manoeuvre-safe: follows 400 deg/s^2 steps; tuning goes lower at rest)
     "iq_q_phasor": 0.2,         # random-walk std of the dither phasor, pulses
     "iq_q_envelope": 0.01,      # random-walk std of the dither envelope rate, pulses/sample
     "iq_q_tone": 0.005,         # random-walk std of each harmonic or coupled tone, pulses
@@ -58,6 +59,20 @@ DEFAULT_IQ = {
 #: Candidates :func:`tune_iqkf` tries: (iq_q_body, iq_q_envelope, iq_q_phasor).
 TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3)
                         for qe, qp in ((0.01, 0.2), (0.03, 0.5)))
+
+#: The smallest iq_q_body that follows the simulator's manoeuvres (turntable 200 deg/s^2, radar scan
+#: 400 deg/s^2 acceleration steps) at least as well as the paper's method, RMS and max: the untuned
+#: default, and the floor of tuning on a record's start that contained no manoeuvre (streaming).
+Q_BODY_SAFE = 1e-3
+
+#: Smoothed angular acceleration of the aligned FIR, pulses/sample^2, above which a tuning window is
+#: taken to contain a manoeuvre (0.01 pulses/sample^2 = 1.6e5 pulses/s^2 at 4 kHz, ~21 deg/s^2 at
+#: 0.466 arcsec/pulse). At rest quantisation gives ~0.0015 (0.003 under strong noise injection);
+#: the simulator's turntable steps give 0.1, the radar scan's 0.19.
+MANOEUVRE_ACCEL = 0.01
+
+#: Samples over which the FIR's second difference is averaged to measure the acceleration.
+ACCEL_SMOOTH = 40
 
 #: Tuning's score is RMS + MAX_WEIGHT * max of the error against the aligned FIR: a little weight on
 #: the worst sample prefers the candidate that follows a manoeuvre when two are close in RMS.
@@ -340,35 +355,78 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
             "omega_hz": om * design.fs / (2 * math.pi)}
 
 
+def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, int]:
+    """The largest smoothed angular acceleration of the low-passed angle, and where it is.
+
+    The FIR output's rate (first difference) changes over ``ACCEL_SMOOTH`` samples, divided by
+    ``ACCEL_SMOOTH``: pulses/sample^2 (times fs^2 for pulses/s^2). Computed block by block, so a
+    record of any length is scanned in bounded memory. Returns ``(peak abs, sample index)``; the
+    index is that of the counts, the FIR's delay taken out.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> k = np.arange(4000.0)
+    >>> a, i = fir_acceleration(0.5 * 0.01 * k * k, np.ones(9) / 9)   # 0.01 pulses/sample^2
+    >>> round(a, 3)
+    0.01
+    """
+    z = np.asarray(counts)
+    taps = np.asarray(fir_taps, dtype=np.float64)
+    n, m, d = z.shape[0], ACCEL_SMOOTH, (len(taps) - 1) // 2
+    over = len(taps) + m
+    if n < over + 1:
+        return 0.0, 0
+    peak, where = 0.0, 0
+    for start in range(0, n - over, block):
+        seg = (z[start:start + block + over] - z[start]).astype(np.float64)
+        f = np.convolve(seg, taps, mode="valid")       # f[j]: low-passed angle at sample start + j + d
+        r = np.diff(f)
+        a = np.abs(r[m:] - r[:-m]) / m
+        if a.size:
+            j = int(np.argmax(a))
+            if a[j] > peak:
+                peak, where = float(a[j]), start + j + d + m // 2
+    return peak, where
+
+
 def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
               coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
-              candidates=TUNE_CANDIDATES, **settings) -> tuple[dict, list]:
+              candidates=TUNE_CANDIDATES, starts=(0,), **settings) -> tuple[dict, list]:
     """Pick the noise parameters from the record itself, against the time-aligned FIR.
 
     The FIR's output at sample ``k + D`` is the exact low-passed angle of sample ``k``; each candidate
     (``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor``) is run on the first ``seconds`` of the record
     and scored by the RMS of ``zero_lag[k] - fir[k + D]`` after ``settle_s``. No truth is needed: this
-    is the seed paper's own yardstick, turned into a criterion.
+    is the seed paper's own yardstick, turned into a criterion. With several ``starts`` (sample
+    indices of windows of ``seconds``), a candidate's score is its worst window's: the choice must
+    hold where the record is hardest.
 
     Returns ``(best settings, [(candidate dict, score pulses), ...])``.
     """
     from . import _core
 
-    z = np.ascontiguousarray(counts[: max(int(round(seconds * fs)), 1)], dtype=np.int64)
+    w = max(int(round(seconds * fs)), 1)
+    windows = [np.ascontiguousarray(counts[int(a): int(a) + w], dtype=np.int64) for a in starts]
     d = (len(fir_taps) - 1) // 2
     s0 = int(round(settle_s * fs))
-    if z.shape[0] < s0 + d + int(0.25 * fs):
-        raise InputError(f"tuning needs at least {(s0 + d) / fs + 0.25:.2f} s of record, have "
-                         f"{z.shape[0] / fs:.2f} s")
+    for z in windows:
+        if z.shape[0] < s0 + d + int(0.25 * fs):
+            raise InputError(f"tuning needs at least {(s0 + d) / fs + 0.25:.2f} s of record, have "
+                             f"{z.shape[0] / fs:.2f} s")
     scores = []
     for qb, qe, qp in candidates:
         cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
         des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
         pipe = _core.IQPipeline(fir_taps, des, precision=precision)
-        n = z.shape[0]
-        zl, fir = np.empty(n), np.empty(n)
-        pipe.process(z, zl, fir, None, None, None)
-        err = zl[s0:n - d] - fir[s0 + d:]
-        scores.append((cand, float(np.sqrt(np.mean(err * err)) + MAX_WEIGHT * np.max(np.abs(err)))))
+        worst = 0.0
+        for z in windows:
+            pipe.reset()
+            n = z.shape[0]
+            zl, fir = np.empty(n), np.empty(n)
+            pipe.process(z, zl, fir, None, None, None)
+            err = zl[s0:n - d] - fir[s0 + d:]
+            worst = max(worst, float(np.sqrt(np.mean(err * err)) + MAX_WEIGHT * np.max(np.abs(err))))
+        scores.append((cand, worst))
     best = min(scores, key=lambda t: t[1])[0]
     return best, scores
