@@ -36,6 +36,26 @@ def test_demod_npy_to_npz_matches_python(tmp_path, recording):
     assert z["zero_lag"].shape == counts.shape
 
 
+@pytest.mark.parametrize("flags, kwargs", [
+    # everything given: the chunking cannot matter; force a short first chunk (4 s + 512 samples)
+    (["--method", "kalman-paper", "--dither-hz", "343", "--configure-samples", "0"],
+     dict(method="kalman-paper", dither_hz=343.0)),
+    # configured from the data: the whole record is in the first chunk, as demodulate() sees it
+    ([], {}),
+])
+def test_demod_in_many_chunks_equals_one_pass(tmp_path, flags, kwargs):
+    counts, _ = dithered_record(seconds=6.0, rate=2.0, seed=22)
+    p = tmp_path / "rec.npy"
+    np.save(p, counts)
+    whole = rlgdemod.demodulate(counts, **kwargs)
+    for ext in (".npz", ".csv"):
+        out = tmp_path / ("out" + ext)
+        assert main(["demod", str(p), "-o", str(out), "-q", "--chunk-samples", "777", *flags]) == 0
+        zl = (np.load(out)["zero_lag"] if ext == ".npz"
+              else np.loadtxt(out, delimiter=",", skiprows=2)[:, 0])
+        np.testing.assert_array_equal(zl, whole.zero_lag)
+
+
 def test_demod_settings_and_per_axis_lists(tmp_path):
     a, _ = dithered_record(seconds=0.5, dither_hz=343.0, seed=1)
     b, _ = dithered_record(seconds=0.5, dither_hz=411.0, seed=2)

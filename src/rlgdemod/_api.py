@@ -397,11 +397,13 @@ def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
     >>> from rlgdemod import demodulate
     >>> k = np.arange(8000)
     >>> truth = 0.5 * k                                    # a slow constant rate, pulses
-    >>> counts = np.floor(truth + 500 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)
+    >>> counts = np.round(truth + 500 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)
     >>> out = demodulate(counts, fs=4000.0)
-    >>> err = out.zero_lag[4000:] - truth[4000:]
-    >>> bool(np.sqrt(np.mean((err - err.mean()) ** 2)) < 1.0)   # sub-pulse, zero lag
+    >>> rms = lambda e: float(np.sqrt(np.mean(e[4000:] ** 2)))
+    >>> rms(out.zero_lag - truth) < 0.5                   # sub-pulse, and no lag
     True
+    >>> round(rms(out.fir - truth))                        # the FIR alone: 40 samples late
+    20
     """
     arr = np.asarray(counts)
     if arr.size == 0 or (arr.ndim >= 1 and arr.shape[0] == 0):

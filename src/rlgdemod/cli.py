@@ -70,6 +70,10 @@ _SETTING_HELP = {
 #: Seconds at the start of a record that configuration from the data reads (tuning reads 4 s).
 CONFIGURE_SECONDS = 4.0
 
+#: Samples at most that configuration from the data may read at the start of a file (8.4 M: 35 min
+#: at 4 kHz, 67 MB of int64 counts).
+CONFIGURE_MAX_SAMPLES = 1 << 23
+
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, exit 2 (argparse prints usage too by default)
@@ -164,9 +168,12 @@ def _cmd_demod(args) -> int:
     demod = Demodulator(fs=fs, method=method, n_axes=src.n_axes, zero_lag=zero_lag, **settings)
     progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
     done = 0
-    # The first chunk holds the start that configuration reads (the dither frequency, kalman-iq's
-    # tuning: CONFIGURE_SECONDS), so the output equals one demodulate() call on the whole record.
-    first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512)
+    # Configuration from the data (the dither frequency, kalman-iq's tuning, which also looks for
+    # manoeuvres over the whole record) reads the first chunk: it holds the whole record up to
+    # CONFIGURE_MAX_SAMPLES, so that the output equals one demodulate() call; a longer record is
+    # configured from its first CONFIGURE_MAX_SAMPLES and streams on in chunks.
+    first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
+                min(src.n_samples, args.configure_samples))
     chunks = src.chunks(args.chunk_samples, first_samples=first)
     head = next(chunks)
     if len(head) == src.n_samples:  # the whole file in the first chunk: tune as demodulate() does
@@ -211,6 +218,8 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("-o", "--output", required=True, metavar="OUTPUT", help=".npz or .csv")
     add_input_arguments(d)
     d.add_argument("--chunk-samples", type=int, default=1 << 18, help=argparse.SUPPRESS)
+    d.add_argument("--configure-samples", type=int, default=CONFIGURE_MAX_SAMPLES,
+                   help=argparse.SUPPRESS)
     d.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
     add_setting_arguments(d)
     d.set_defaults(func=_cmd_demod)
