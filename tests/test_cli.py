@@ -223,3 +223,40 @@ def test_counter_width_that_cannot_be_right_is_refused(tmp_path, args, words):
     np.arange(5000, dtype="<i2").tofile(raw)
     code, _, err = run("demod", raw, "-o", tmp_path / "o.npz", "--dither-hz", "343", *args)
     assert code == 2 and words in err
+
+
+@pytest.mark.parametrize("flags, words", [
+    (["--method", "notch", "--notch-bandwidth-hz", "2000", "--dither-hz", "343"],
+     "method 'notch' cannot run with these settings"),
+    (["--iq-r", "1e300", "--dither-hz", "343"], "method 'kalman-iq' cannot run"),
+    (["--bp-stop-db", "1e6", "--method", "kalman-paper", "--dither-hz", "343"],
+     "band-pass cannot be designed"),
+    (["--method", "lms", "--lms-mu", "1", "--dither-hz", "343"], "'lms' diverged"),
+    (["--fir-taps", "3", "--dither-hz", "343", "--method", "kalman-paper"],
+     "attenuates the dither at 343 Hz by only"),
+    (["--method", "rls", "--rls-p0", "1e300", "--dither-hz", "343"], "rls_p0 (axis 0) must be at most"),
+])
+def test_settings_that_break_a_method_are_user_errors(tmp_path, recording, flags, words):
+    # never an internal error (exit 3), never NaN or garbage written with exit 0
+    p, _ = recording
+    out = tmp_path / "o.npz"
+    code, _, err = run("demod", p, "-o", out, *flags)
+    assert code == 2 and words in err and len(err.strip().splitlines()) == 1, err
+    assert not out.exists()
+
+
+def test_simulate_set_of_a_fixed_argument_is_a_user_error(tmp_path):
+    code, _, err = run("simulate", "static", "--set", "seconds=5", "-o", tmp_path / "x.npz")
+    assert code == 2 and "give --seconds" in err
+
+
+def test_reset_forgets_what_the_data_configured():
+    a, _ = dithered_record(seconds=2.0, dither_hz=343.0, seed=1)
+    b, truth_b = dithered_record(seconds=2.0, dither_hz=560.0, seed=2)
+    d = rlgdemod.Demodulator(fs=4000.0)
+    d.process(a)
+    d.reset()
+    again = d.process(b)
+    fresh = rlgdemod.Demodulator(fs=4000.0).process(b)
+    np.testing.assert_array_equal(again.zero_lag, fresh.zero_lag)
+    assert abs(again.settings[0]["autoconfig"]["dither_hz_found"] - 560.0) < 0.1

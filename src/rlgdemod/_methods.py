@@ -70,6 +70,16 @@ def _fraction(lo_open: bool, hi_open: bool):
     return check
 
 
+def _bounded(hi: float):
+    """Positive and at most ``hi``: beyond it the method's arithmetic is no longer meaningful."""
+    def check(name, v, axis):
+        x = _positive(name, v, axis)
+        if x > hi:
+            raise InputError(f"setting {name} (axis {axis}) must be at most {hi:g}, got {v!r}")
+        return x
+    return check
+
+
 def _period(name, v, axis):
     if v is None or v == "measure":
         return v
@@ -256,7 +266,7 @@ register(Method(
 register(Method(
     name="rls", summary="RLS stripper with a forgetting factor, same error and reference as lms",
     settings={"rls_lambda": (DEFAULT_RLS["rls_lambda"], _fraction(True, False)),
-              "rls_p0": (DEFAULT_RLS["rls_p0"], _positive), "hp_hz": (DEFAULT_RLS["hp_hz"], _positive)},
+              "rls_p0": (DEFAULT_RLS["rls_p0"], _bounded(1e3)), "hp_hz": (DEFAULT_RLS["hp_hz"], _positive)},
     strips=True, zero_lag_default=False, takes_pickoff=True, build=_build_demod("rls"),
     gains="w1, w2 on the reference a(k), a(k-1)"))
 register(Method(

@@ -99,6 +99,9 @@ def _overrides(args) -> dict:
             raise InputError(f"--set expects NAME=VALUE, got {item!r}")
         if name in out:
             raise InputError(f"--set {name} given twice")
+        if name in ("scenario", "seconds", "fs", "seed"):
+            raise InputError(f"--set {name}=... is not a simulator parameter: give "
+                             f"{'the SCENARIO argument' if name == 'scenario' else '--' + name}")
         out[name] = parse_value(value.strip())
     for flag, name in _FLAGS:
         value = getattr(args, name)
