@@ -315,7 +315,7 @@ class _IQCore:
     """rlgd_iqpipe behind the registry's process signature; ``report`` says what it chose."""
 
     def __init__(self, ctx: AxisContext):
-        from .iqkf import design_iqkf, tune_iqkf
+        from .iqkf import design_iqkf
 
         s = ctx.settings
         iq = {k: s[k] for k in _iq_checks() if k != "tune"}

@@ -16,16 +16,12 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import json
 import sys
 import time
 
-import numpy as np
 
 from . import __version__
-from .design import DEFAULT_FILTER_SETTINGS
 from .errors import InputError
-from .reference import DEFAULT_KALMAN
 
 #: Settings that take a value on the command line, with their help text (units included).
 _SETTING_HELP = {

@@ -325,7 +325,6 @@ def _f(v, unit="", digits=4) -> str:
 
 def _captions(name: str, d: dict, ax_m: dict, pa: float) -> str:
     """The caption of figure ``name``, quoting its data (the numbers the table also shows)."""
-    vf = ax_m.get("vs_fir", {})
     if name == "raw":
         return (f"The counter angle as read (top) and the dither amount counts − stripped, the "
                 f"stripper's zero-latency estimate of the dither (bottom; settled peak "
