@@ -18,7 +18,8 @@ set(RLGD_SOURCES
   rlgd_lms.c rlgd_rls.c rlgd_notch.c rlgd_moving_average.c rlgd_demod.c rlgd_iqkf.c)
 set(RLGD_HEADERS
   rlgdemod.h rlgd_types.h rlgd_fir.h rlgd_bandpass.h rlgd_kalman.h rlgd_pipeline.h
-  rlgd_lms.h rlgd_rls.h rlgd_notch.h rlgd_moving_average.h rlgd_demod.h rlgd_iqkf.h)
+  rlgd_lms.h rlgd_rls.h rlgd_hp_regressor.h rlgd_notch.h rlgd_moving_average.h rlgd_demod.h
+  rlgd_iqkf.h)
 
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   # -fno-math-errno lets sqrt and friends vectorise; no -ffast-math: results stay IEEE.

@@ -11,8 +11,7 @@ rlgd_status rlgd_lms_init(rlgd_lms *s, const rlgd_lms_config *config)
 {
     if (s == 0 || config == 0) return RLGD_ERR_NULL;
     if (!isfinite(config->mu) || !(config->mu > 0.0)) return RLGD_ERR_RANGE;
-    if (!isfinite(config->hp_pole) || config->hp_pole < 0.0 || !(config->hp_pole < 1.0))
-        return RLGD_ERR_RANGE;
+    if (!rlgd_hp_pole_valid(config->hp_pole)) return RLGD_ERR_RANGE;
     s->config = *config;
     rlgd_lms_reset(s);
     return RLGD_OK;
@@ -21,27 +20,19 @@ rlgd_status rlgd_lms_init(rlgd_lms *s, const rlgd_lms_config *config)
 void rlgd_lms_reset(rlgd_lms *s)
 {
     s->w[0] = s->w[1] = 0;
-    s->a1 = s->a2 = 0;
-    s->u1 = 0;
-    s->dz1 = 0;
-    s->h1 = 0;
+    rlgd_hp_regressor_reset(&s->hp);
 }
 
 rlgd_real rlgd_lms_step(rlgd_lms *s, rlgd_real a, rlgd_real dz)
 {
     const rlgd_real mu = (rlgd_real)s->config.mu;
     const rlgd_real r = (rlgd_real)s->config.hp_pole;
-    const rlgd_real h = dz - s->dz1 + r * s->h1;
-    const rlgd_real u = (a - s->a1) - (s->a1 - s->a2) + r * s->u1;
-    const rlgd_real e = h - (s->w[0] * u + s->w[1] * s->u1);
-    rlgd_real d;
+    rlgd_real h, u, e, d;
+    rlgd_hp_regressor_eval(&s->hp, r, a, dz, &h, &u);
+    e = h - (s->w[0] * u + s->w[1] * s->hp.u1);
     s->w[0] += mu * e * u;
-    s->w[1] += mu * e * s->u1;
-    d = s->w[0] * a + s->w[1] * s->a1;
-    s->a2 = s->a1;
-    s->a1 = a;
-    s->u1 = u;
-    s->dz1 = dz;
-    s->h1 = h;
+    s->w[1] += mu * e * s->hp.u1;
+    d = s->w[0] * a + s->w[1] * s->hp.a1;
+    rlgd_hp_regressor_push(&s->hp, a, dz, h, u);
     return d;
 }

@@ -20,6 +20,7 @@
 #ifndef RLGD_LMS_H
 #define RLGD_LMS_H
 
+#include "rlgd_hp_regressor.h"
 #include "rlgd_types.h"
 
 typedef struct {
@@ -34,10 +35,7 @@ extern const rlgd_lms_config rlgd_lms_default_config;
 typedef struct {
     rlgd_lms_config config;
     rlgd_real w[2];   /* w1, w2, dimensionless (reference units to pulses) */
-    rlgd_real a1, a2; /* a(k-1), a(k-2), reference units */
-    rlgd_real u1;     /* u(k-1) */
-    rlgd_real h1;     /* h(k-1), pulses */
-    rlgd_real dz1;    /* Z(k-1) - Z(k-2), pulses */
+    rlgd_hp_regressor hp; /* h, u and the reference's past (rlgd_hp_regressor.h) */
 } rlgd_lms;
 
 rlgd_status rlgd_lms_init(rlgd_lms *s, const rlgd_lms_config *config);

@@ -14,8 +14,7 @@ rlgd_status rlgd_rls_init(rlgd_rls *s, const rlgd_rls_config *config)
     if (!isfinite(config->lambda) || !(config->lambda > 0.0) || config->lambda > 1.0)
         return RLGD_ERR_RANGE;
     if (!isfinite(config->p0) || !(config->p0 > 0.0)) return RLGD_ERR_RANGE;
-    if (!isfinite(config->hp_pole) || config->hp_pole < 0.0 || !(config->hp_pole < 1.0))
-        return RLGD_ERR_RANGE;
+    if (!rlgd_hp_pole_valid(config->hp_pole)) return RLGD_ERR_RANGE;
     s->config = *config;
     rlgd_rls_reset(s);
     return RLGD_OK;
@@ -26,18 +25,16 @@ void rlgd_rls_reset(rlgd_rls *s)
     s->w[0] = s->w[1] = 0;
     s->P[0] = s->P[2] = (rlgd_real)s->config.p0;
     s->P[1] = 0;
-    s->a1 = s->a2 = 0;
-    s->u1 = 0;
-    s->dz1 = 0;
-    s->h1 = 0;
+    rlgd_hp_regressor_reset(&s->hp);
 }
 
 rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
 {
     const rlgd_real lambda = (rlgd_real)s->config.lambda;
     const rlgd_real r = (rlgd_real)s->config.hp_pole;
-    const rlgd_real h = dz - s->dz1 + r * s->h1;
-    const rlgd_real u = (a - s->a1) - (s->a1 - s->a2) + r * s->u1, x1 = s->u1;
+    rlgd_real h, u;
+    rlgd_hp_regressor_eval(&s->hp, r, a, dz, &h, &u);
+    const rlgd_real x1 = s->hp.u1;
     rlgd_real *P = s->P;
     const rlgd_real px0 = P[0] * u + P[1] * x1; /* P x */
     const rlgd_real px1 = P[1] * u + P[2] * x1;
@@ -61,11 +58,7 @@ rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
             P[2] *= scale;
         }
     }
-    d = s->w[0] * a + s->w[1] * s->a1;
-    s->a2 = s->a1;
-    s->a1 = a;
-    s->u1 = u;
-    s->dz1 = dz;
-    s->h1 = h;
+    d = s->w[0] * a + s->w[1] * s->hp.a1;
+    rlgd_hp_regressor_push(&s->hp, a, dz, h, u);
     return d;
 }

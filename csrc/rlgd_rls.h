@@ -16,6 +16,7 @@
 #ifndef RLGD_RLS_H
 #define RLGD_RLS_H
 
+#include "rlgd_hp_regressor.h"
 #include "rlgd_types.h"
 
 typedef struct {
@@ -30,10 +31,7 @@ typedef struct {
     rlgd_rls_config config;
     rlgd_real w[2];   /* w1, w2 */
     rlgd_real P[3];   /* P00, P01, P11 (symmetric) */
-    rlgd_real a1, a2; /* a(k-1), a(k-2) */
-    rlgd_real u1;     /* u(k-1) */
-    rlgd_real h1;     /* h(k-1), pulses */
-    rlgd_real dz1;    /* Z(k-1) - Z(k-2), pulses */
+    rlgd_hp_regressor hp; /* h, u and the reference's past (rlgd_hp_regressor.h) */
 } rlgd_rls;
 
 rlgd_status rlgd_rls_init(rlgd_rls *s, const rlgd_rls_config *config);
