@@ -450,22 +450,32 @@ def figure_data_strip_error(a: AxisData) -> dict:
             "within_band": float(np.mean(np.abs(err) <= PULSE_BAND)), "band_pulses": PULSE_BAND}
 
 
-def plot_strip_error(d: dict) -> Figure:
+def _error_in_band(d: dict, *, band_label: str, color: str, label: str, ylabel: str, title: str,
+                   stats: str) -> Figure:
+    """An error over time against its +- band (Figs. 4 and 5), pulses with arcsec on the right."""
     fig, (ax,) = _figure(1, 3.4)
-    _band(ax, d["band_pulses"], f"+-{d['band_pulses']:g} pulse")
-    _line(ax, d["t_s"], d["err"], color="C0", lw=0.5, label="stripped - FIR(k + D)")
+    _band(ax, d["band_pulses"], band_label)
+    _line(ax, d["t_s"], d["err"], color=color, lw=0.5, label=label)
     ax.set_xlabel("time, s")
-    ax.set_ylabel("stripping error, pulses")
+    ax.set_ylabel(ylabel)
     _arcsec_axis(ax, d["pulse_arcsec"])
     _sym_ylim(ax, d["err"], 1.2 * d["band_pulses"])
     _legend(ax)
-    ax.set_title(f"Fig. 4: dither stripping error against the FIR shifted {d['delay']} samples "
-                 f"forward{_tag(d)}")
-    pa = d["pulse_arcsec"]
-    _stat_box(ax, f"std {d['std_pulses']:.3g} pulses = {d['std_pulses'] * pa:.3g} arcsec\n"
-                  f"max |e| {d['max_abs_pulses']:.3g} pulses\n"
-                  f"{100 * d['within_band']:.1f} % within +-{d['band_pulses']:g} pulse")
+    ax.set_title(title)
+    _stat_box(ax, stats)
     return fig
+
+
+def plot_strip_error(d: dict) -> Figure:
+    pa = d["pulse_arcsec"]
+    return _error_in_band(
+        d, band_label=f"+-{d['band_pulses']:g} pulse", color="C0", label="stripped - FIR(k + D)",
+        ylabel="stripping error, pulses",
+        title=f"Fig. 4: dither stripping error against the FIR shifted {d['delay']} samples "
+              f"forward{_tag(d)}",
+        stats=f"std {d['std_pulses']:.3g} pulses = {d['std_pulses'] * pa:.3g} arcsec\n"
+              f"max |e| {d['max_abs_pulses']:.3g} pulses\n"
+              f"{100 * d['within_band']:.1f} % within +-{d['band_pulses']:g} pulse")
 
 
 # --------------------------------------------------------------------------------------------------
@@ -486,19 +496,13 @@ def figure_data_increment_error(a: AxisData) -> dict:
 
 
 def plot_increment_error(d: dict) -> Figure:
-    fig, (ax,) = _figure(1, 3.4)
-    _band(ax, d["band_pulses"], f"+-{d['band_pulses']:g} pulses")
-    _line(ax, d["t_s"], d["err"], color="C4", lw=0.5, label="stripped increment - FIR increment")
-    ax.set_xlabel("time, s")
-    ax.set_ylabel("increment error, pulses")
-    _arcsec_axis(ax, d["pulse_arcsec"])
-    _sym_ylim(ax, d["err"], 1.2 * d["band_pulses"])
-    _legend(ax)
-    ax.set_title(f"Fig. 5: {d['window_ms']:g} ms ({d['window_samples']} samples) cumulative "
-                 f"angle increment error{_tag(d)}")
-    _stat_box(ax, f"std {d['std_pulses']:.3g} pulses\nmax |e| {d['max_abs_pulses']:.3g} pulses "
-                  f"= {d['max_abs_pulses'] * d['pulse_arcsec']:.3g} arcsec")
-    return fig
+    return _error_in_band(
+        d, band_label=f"+-{d['band_pulses']:g} pulses", color="C4",
+        label="stripped increment - FIR increment", ylabel="increment error, pulses",
+        title=f"Fig. 5: {d['window_ms']:g} ms ({d['window_samples']} samples) cumulative "
+              f"angle increment error{_tag(d)}",
+        stats=f"std {d['std_pulses']:.3g} pulses\nmax |e| {d['max_abs_pulses']:.3g} pulses "
+              f"= {d['max_abs_pulses'] * d['pulse_arcsec']:.3g} arcsec")
 
 
 # --------------------------------------------------------------------------------------------------
