@@ -78,4 +78,21 @@ static const double rlgd_test_sos[4][6] = {
     {1.0, -2.0, 1.0, 1.0, -1.7189723872188347, 0.9940795619759806},
 };
 
+/* The resonator-IQ estimator at 343 Hz, 4 kHz: body to jerk, no tones, the tracker on. The gain
+ * vector comes with it from rlgdemod.iqkf in the tests that need one. */
+static inline rlgd_iqkf_config rlgd_test_iq_config(void)
+{
+    const double pi = 3.14159265358979323846;
+    rlgd_iqkf_config c;
+    int i;
+    c.omega = 2 * pi * 343.0 / 4000.0;
+    c.body_order = 4;
+    c.num_tones = 0;
+    for (i = 0; i < RLGD_IQ_MAX_TONES; ++i) c.tone_mult[i] = c.tone_omega[i] = 0;
+    c.track_gain = 0.05;
+    c.track_block = 32;
+    c.track_limit = 2 * pi * 20.0 / 4000.0;
+    return c;
+}
+
 #endif /* RLGD_TEST_H */

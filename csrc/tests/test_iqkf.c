@@ -16,26 +16,12 @@ static rlgd_count z[NSAMP], z_far[NSAMP];
 static double truth[NSAMP], zl[NSAMP], fir[NSAMP], st[NSAMP], ph[2 * NSAMP], om[NSAMP];
 static double zl2[NSAMP], fir2[NSAMP], st2[NSAMP], ph2[2 * NSAMP];
 
-static rlgd_iqkf_config base_config(void)
-{
-    rlgd_iqkf_config c;
-    int i;
-    c.omega = 2 * 3.14159265358979323846 * 343.0 / 4000.0;
-    c.body_order = 4;
-    c.num_tones = 0;
-    for (i = 0; i < RLGD_IQ_MAX_TONES; ++i) c.tone_mult[i] = c.tone_omega[i] = 0;
-    c.track_gain = 0.05;
-    c.track_block = 32;
-    c.track_limit = 2 * 3.14159265358979323846 * 20.0 / 4000.0;
-    return c;
-}
-
 int main(void)
 {
     const double pi = 3.14159265358979323846;
     double h[NTAPS], bad[8];
     int i;
-    rlgd_iqkf_config cfg = base_config();
+    rlgd_iqkf_config cfg = rlgd_test_iq_config();
 
     rlgd_test_lowpass(h, NTAPS, 100.0 / 4000.0);
     /* validation */
@@ -43,16 +29,16 @@ int main(void)
     CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 7) == RLGD_ERR_RANGE);
     cfg.omega = pi;
     CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 8) == RLGD_ERR_RANGE);
-    cfg = base_config();
+    cfg = rlgd_test_iq_config();
     cfg.body_order = 5;
     CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 9) == RLGD_ERR_RANGE);
-    cfg = base_config();
+    cfg = rlgd_test_iq_config();
     cfg.num_tones = RLGD_IQ_MAX_TONES + 1;
     CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 8) == RLGD_ERR_CAPACITY);
-    cfg = base_config();
+    cfg = rlgd_test_iq_config();
     cfg.num_tones = 1; /* a fixed tone needs a frequency in (0, pi) */
     CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 10) == RLGD_ERR_RANGE);
-    cfg = base_config();
+    cfg = rlgd_test_iq_config();
     for (i = 0; i < 8; ++i) bad[i] = gain8[i];
     bad[3] = NAN;
     CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, bad, 8) == RLGD_ERR_RANGE);

@@ -28,20 +28,6 @@ static double pk[NSAMP];
 static int same(rlgd_real a, rlgd_real b) { return memcmp(&a, &b, sizeof a) == 0; }
 static int same_d(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 
-static rlgd_iqkf_config iq_config(void)
-{
-    rlgd_iqkf_config c;
-    int i;
-    c.omega = 2 * 3.14159265358979323846 * 343.0 / 4000.0;
-    c.body_order = 4;
-    c.num_tones = 0;
-    for (i = 0; i < RLGD_IQ_MAX_TONES; ++i) c.tone_mult[i] = c.tone_omega[i] = 0;
-    c.track_gain = 0.05;
-    c.track_block = 32;
-    c.track_limit = 2 * 3.14159265358979323846 * 20.0 / 4000.0;
-    return c;
-}
-
 /* z0: the record from 0 (z0[0] = 0); zw: the same record from START, wrapping. */
 static void make_record(double rate)
 {
@@ -112,7 +98,7 @@ static void run_demod(const double *h)
 
 static void run_iqpipe(const double *h)
 {
-    const rlgd_iqkf_config cfg = iq_config();
+    const rlgd_iqkf_config cfg = rlgd_test_iq_config();
     rlgd_iqpipe_output a, b;
     int i, ok = 1;
     CHECK(rlgd_iqpipe_init(&iq0, h, NTAPS, &cfg, gain8, 8) == RLGD_OK);
