@@ -154,6 +154,9 @@ class Demodulator:
     pickoff : bool
         The reference of kalman, lms or rls is an external dither pickoff, given with each chunk
         (``process(chunk, pickoff=...)``), instead of the band-pass of the counts.
+    whole_record : bool
+        The first chunk is the whole record (as in :func:`demodulate`): kalman-iq's tuning may then
+        look at all of it, not only its start.
     **settings
         Filter settings (``dither_hz``, ``fir_taps``, ``fir_pass_hz``, ``fir_stop_hz``,
         ``bp_pass_width_hz``, ``bp_stop_width_hz``, ``bp_pass_db``, ``bp_stop_db``, ``bp_order``),
@@ -192,7 +195,8 @@ class Demodulator:
     """
 
     def __init__(self, fs: float = 4000.0, method: str = DEFAULT_METHOD, n_axes: int | None = None,
-                 zero_lag: bool | None = None, pickoff: bool = False, **settings):
+                 zero_lag: bool | None = None, pickoff: bool = False, whole_record: bool = False,
+                 **settings):
         try:
             self.fs = float(fs)
         except (TypeError, ValueError):
@@ -221,7 +225,7 @@ class Demodulator:
             n_axes = lengths.pop()
         self._axes: list[_Axis] | None = None
         self._samples_seen = 0
-        self._whole_record = False  # set by demodulate() and the command line for a single chunk
+        self._whole_record = bool(whole_record)
         if n_axes is not None and not self.needs_data:
             self._build(int(n_axes))
 
@@ -409,6 +413,5 @@ def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
         raise InputError("counts: the record is empty")
     n_axes = 1 if arr.ndim == 1 else (arr.shape[1] if arr.ndim == 2 else None)
     demod = Demodulator(fs=fs, method=method, n_axes=n_axes, zero_lag=zero_lag,
-                        pickoff=pickoff is not None, **settings)
-    demod._whole_record = True
+                        pickoff=pickoff is not None, whole_record=True, **settings)
     return demod.process(arr, pickoff=pickoff)

@@ -161,19 +161,18 @@ def _cmd_demod(args) -> int:
     fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
     settings = settings_from_args(args)
     method, zero_lag = method_from_args(args)
-    demod = Demodulator(fs=fs, method=method, n_axes=src.n_axes, zero_lag=zero_lag, **settings)
-    progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
-    done = 0
     # Configuration from the data (the dither frequency, kalman-iq's tuning, which also looks for
     # manoeuvres over the whole record) reads the first chunk: it holds the whole record up to
     # CONFIGURE_MAX_SAMPLES, so that the output equals one demodulate() call; a longer record is
     # configured from its first CONFIGURE_MAX_SAMPLES and streams on in chunks.
     first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
                 min(src.n_samples, args.configure_samples))
+    demod = Demodulator(fs=fs, method=method, n_axes=src.n_axes, zero_lag=zero_lag,
+                        whole_record=first >= src.n_samples, **settings)
+    progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
+    done = 0
     chunks = src.chunks(args.chunk_samples, first_samples=first)
     head = next(chunks)
-    if len(head) == src.n_samples:  # the whole file in the first chunk: tune as demodulate() does
-        demod._whole_record = True
     if demod.needs_data:
         demod.configure(head)
     with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
