@@ -23,16 +23,14 @@ TARGETS = [
     ("dither_drift", {}, 0.15, 1.0),
     ("fast_tracking", {}, 0.2, 1.0),
     ("noise_strong", {}, 0.25, 1.5),
-    pytest.param("radar_scan", {}, 0.25, 1.5, marks=pytest.mark.xfail(
-        strict=True, reason="measured 0.281 RMS / 2.17 max pulses (4 s, seed 1): a single "
-        "steady-state gain cannot both hold 0.1 pulse at rest and follow the scan's 400 deg/s^2 "
-        "acceleration steps within a few samples (docs/zero_latency_estimator.md, 'Limits')")),
+    ("radar_scan", {}, 0.25, 1.5),
     ("far_dither", {}, 0.15, 1.0),
     ("static", {"dither_hz": 200.0}, 0.15, 1.0),
     pytest.param("static", {"dither_hz": 800.0}, 0.15, 1.0, marks=pytest.mark.xfail(
-        strict=False, reason="measured 0.1502 RMS / 0.41 max pulses (4 s, seed 1; 0.113 with seed "
-        "2): at exactly fs/5 the dither repeats every 5 samples, so a static gyro's quantisation "
-        "error is periodic, not white, and part of it sits at the dither frequency")),
+        strict=False, reason="at the quantisation floor: 0.1495 RMS / 0.41 max pulses (4 s, seed 1), "
+        "0.144 with seed 3, where the 10 ms-late FIR's own error is 0.142 and 0.139. At exactly fs/5 "
+        "the dither repeats every 5 samples, so a static gyro's quantisation error is periodic, not "
+        "white, and drifts slowly into the body band (test_kalman_iq_at_fs_over_5_is_fir_grade)")),
     ("fast_tracking", {"dither_hz": 250.0}, 0.2, 1.0),
     ("noise_strong", {"dither_hz": 700.0}, 0.25, 1.5),
     ("three_axes", {}, 0.15, 1.0),
@@ -52,6 +50,19 @@ def test_kalman_iq_reaches_the_target(scenario, overrides, rms_target, max_targe
     rms, peak = _errors(rec, "kalman-iq")
     assert np.all(rms <= rms_target), (scenario, overrides, rms)
     assert np.all(peak <= max_target), (scenario, overrides, peak)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_kalman_iq_at_fs_over_5_is_fir_grade(seed):
+    # A dither at exactly fs/5 makes the quantisation error periodic; what is left of it in the body
+    # band is the floor of any demodulator, the delayed FIR included. Zero lag must stay at that floor.
+    rec = simulate("static", seconds=SECONDS, seed=seed, dither_hz=800.0)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    k0, d = int(SKIP_S * rec.fs), out.delay
+    e_zl = out.zero_lag[k0:] - rec.truth[k0:]
+    e_fir = out.fir[k0 + d:] - rec.truth[k0:-d]
+    rms_zl, rms_fir = np.sqrt(np.mean(e_zl ** 2)), np.sqrt(np.mean(e_fir ** 2))
+    assert rms_zl <= 1.1 * rms_fir and np.max(np.abs(e_zl)) <= 1.0, (rms_zl, rms_fir)
 
 
 @pytest.mark.parametrize("scenario", ["static", "fast_tracking", "turntable", "radar_scan",
