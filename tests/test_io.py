@@ -7,7 +7,7 @@ import pytest
 
 import rlgdemod
 from rlgdemod.errors import InputError
-from rlgdemod.io import ResultWriter, load_result, open_counts
+from rlgdemod.io import NpzMetadata, ResultWriter, load_result, npz_metadata, open_counts
 from conftest import dithered_record
 
 
@@ -137,3 +137,67 @@ def test_csv_integers_are_read_exactly(tmp_path):
     p.write_text("counts\n" + "".join(f"{v}\n" for v in big))
     got = open_counts(p).read()
     assert got.dtype == np.int64 and got.tolist() == big
+
+
+def test_npz_metadata_reads_what_simulate_writes(tmp_path):
+    from rlgdemod.cli_simulate import write_record
+    from rlgdemod.simulate import simulate
+
+    rec = simulate("static", 0.2, seed=3, pulse_arcsec=0.5, counter_bits=16)
+    p = tmp_path / "sim.npz"
+    write_record(rec, p)
+    meta = npz_metadata(p, read_truth=True)
+    assert (meta.fs, meta.counter_bits, meta.pulse_arcsec) == (rec.fs, 16, 0.5)
+    np.testing.assert_array_equal(meta.truth, rec.truth)
+    assert npz_metadata(p).truth is None  # the truth only when asked for
+
+
+def test_npz_metadata_of_a_bare_archive_is_all_none(tmp_path):
+    p = tmp_path / "bare.npz"
+    np.savez(p, counts=np.arange(5), params_json=np.array("not json"))
+    meta = npz_metadata(p, read_truth=True)
+    assert meta == NpzMetadata() and meta.truth is None
+
+
+@pytest.mark.parametrize("fields, match", [
+    ({"fs": np.array([4000.0, 8000.0])},
+     r"bad\.npz: 'fs' must be one number, got float64 of shape \(2,\)"),
+    ({"counter_bits": np.int64(1)},
+     r"bad\.npz: counter_bits must be a whole number from 2 to 64, got 1"),
+    ({"counter_bits": np.array("sixteen")}, r"bad\.npz: 'counter_bits' must be one number"),
+    ({"truth": np.array(["a", "b"])}, r"bad\.npz: array 'truth' is not numeric"),
+])
+def test_npz_metadata_names_the_file_and_the_bad_field(tmp_path, fields, match):
+    p = tmp_path / "bad.npz"
+    np.savez(p, counts=np.arange(5), **fields)
+    with pytest.raises(InputError, match=match):
+        npz_metadata(p, read_truth=True)
+
+
+def test_npz_metadata_refuses_what_is_not_an_archive(tmp_path):
+    with pytest.raises(InputError, match=r"nope\.npz: no such file"):
+        npz_metadata(tmp_path / "nope.npz")
+    p = tmp_path / "text.npz"
+    p.write_text("counts\n1\n")
+    with pytest.raises(InputError, match=r"text\.npz: not a readable \.npz archive"):
+        npz_metadata(p)
+    q = tmp_path / "array.npz"
+    with open(q, "wb") as fh:
+        np.save(fh, np.arange(3))
+    with pytest.raises(InputError, match=r"array\.npz: not a \.npz archive"):
+        npz_metadata(q)
+
+
+def test_open_counts_takes_fs_and_counter_bits_from_the_npz(tmp_path):
+    p = tmp_path / "rec.npz"
+    # a 16-bit counter's readings, wrapping
+    raw = (np.arange(0, 100_000, 997) % 65536 - 32768).astype(np.int64)
+    np.savez(p, counts=raw, fs=np.float64(2000.0), counter_bits=np.int64(16))
+    src = open_counts(p)
+    assert (src.fs, src.counter_bits) == (2000.0, 16)
+    np.testing.assert_array_equal(np.diff(src.read()), 997)
+    np.savez(p, counts=raw, counter_bits=np.int64(64))
+    assert open_counts(p).counter_bits is None  # 64 bits never wrap: nothing to unwrap
+    np.savez(p, counts=raw, fs=np.array("fast"))
+    with pytest.raises(InputError, match=r"rec\.npz: 'fs' must be one number"):
+        open_counts(p)

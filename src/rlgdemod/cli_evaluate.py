@@ -35,6 +35,7 @@ from rlgdemod._result import DemodResult
 from rlgdemod._counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
 from rlgdemod.evaluate import evaluate, format_table
+from rlgdemod.io import npz_metadata
 
 __all__ = ["add_arguments", "run"]
 
@@ -329,17 +330,6 @@ def _match(path: Path, arr: np.ndarray, out_path: Path, shape: tuple) -> np.ndar
 # --------------------------------------------------------------------------------------------------
 
 
-def _npz_counter_bits(path: Path) -> int | None:
-    """The counter width a simulate .npz records (None for other files)."""
-    if path.suffix.lower() != ".npz":
-        return None
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            return int(np.asarray(z["counter_bits"]).reshape(())) if "counter_bits" in z.files else None
-    except (OSError, ValueError, TypeError, zipfile.BadZipFile):
-        return None
-
-
 def run(args: argparse.Namespace) -> int:
     """Run ``rlgdemod evaluate`` with parsed arguments; print the table (or JSON) to stdout.
 
@@ -393,7 +383,8 @@ def run(args: argparse.Namespace) -> int:
         truth = _match(path, _load_signal(path, "truth", n_axes), out_path, shape)
         # A simulated truth is not wrapped; the demodulated angles start at the first (wrapped)
         # reading, which fir[0] holds exactly: put the truth on that scale.
-        truth = truth_on_counter_scale(truth, arrays["fir"][:1], _npz_counter_bits(path))
+        truth_bits = npz_metadata(path).counter_bits if path.suffix.lower() == ".npz" else None
+        truth = truth_on_counter_scale(truth, arrays["fir"][:1], truth_bits)
     counts = arrays["counts"]
     if args.counts is not None:
         path = Path(args.counts)

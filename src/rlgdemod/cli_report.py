@@ -13,10 +13,7 @@ The main command line builds the subparser and calls :func:`add_arguments` on it
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
-
-import numpy as np
 
 from ._counter import truth_on_counter_scale
 from .errors import InputError
@@ -58,22 +55,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_setting_arguments(parser)
 
 
-def _npz_extras(path: Path) -> tuple[np.ndarray | None, float | None]:
-    """The truth and pulse size an ``rlgdemod simulate`` .npz carries (None when absent)."""
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            truth = np.asarray(z["truth"], dtype=np.float64) if "truth" in z.files else None
-            pa = None
-            if "params_json" in z.files:
-                try:
-                    pa = json.loads(str(z["params_json"])).get("pulse_arcsec")
-                except (ValueError, AttributeError):
-                    pa = None
-    except (OSError, ValueError) as exc:
-        raise InputError(f"{path}: cannot read as .npz ({exc})") from None
-    return truth, (float(pa) if isinstance(pa, (int, float)) else None)
-
-
 def run(args: argparse.Namespace) -> int:
     """Run ``rlgdemod report`` with parsed arguments; returns the exit status (0).
 
@@ -95,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     from . import cli_evaluate
     from ._api import demodulate
     from .cli import method_from_args, settings_from_args
-    from .io import open_counts
+    from .io import npz_metadata, open_counts
     from .report import write_report
 
     src = open_counts(args.input, fmt=args.format, column=args.column,
@@ -108,11 +89,12 @@ def run(args: argparse.Namespace) -> int:
 
     truth, truth_from, truth_path, pulse_arcsec = None, None, src.path, args.pulse_arcsec
     if src.fmt == "npz":
-        npz_truth, npz_pa = _npz_extras(src.path)
+        # the file's truth is read only when no --truth replaces it
+        extras = npz_metadata(src.path, read_truth=args.truth is None)
         if pulse_arcsec is None:
-            pulse_arcsec = npz_pa
-        if args.truth is None and npz_truth is not None:
-            truth, truth_from = npz_truth, f"{src.path} (array 'truth')"
+            pulse_arcsec = extras.pulse_arcsec
+        if extras.truth is not None:
+            truth, truth_from = extras.truth, f"{src.path} (array 'truth')"
     shape = counts.shape
     if args.truth is not None:
         path = Path(args.truth)
