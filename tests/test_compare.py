@@ -40,6 +40,53 @@ def test_cost_is_measured_and_without_truth_the_aligned_fir_is_the_reference(rec
     assert t.rows[0]["lag_samples"] == pytest.approx(40.0, abs=0.05)
 
 
+def test_cost_column_times_the_reported_configuration_without_tuning_again(monkeypatch):
+    # The accuracy run tunes kalman-iq once on the whole record; rebuilding it to be timed must not
+    # tune again: on a static record a tuning of the start alone keeps iq_q_body at the
+    # manoeuvre-safe floor, and a different core from the one whose accuracy is reported would be
+    # timed.
+    import rlgdemod.iqkf as iqkf
+    from rlgdemod._methods import IQ_TUNED_KEYS
+
+    tunings, designs = [], []
+    real_tune, real_design = iqkf.tune_iqkf, iqkf.design_iqkf
+
+    def counting_tune(*args, **kwargs):
+        tunings.append(kwargs.get("starts"))  # the windows tuned on, for a failure message
+        return real_tune(*args, **kwargs)
+
+    def recording_design(*args, **kwargs):
+        designs.append(kwargs)
+        return real_design(*args, **kwargs)
+
+    monkeypatch.setattr(iqkf, "tune_iqkf", counting_tune)
+    monkeypatch.setattr(iqkf, "design_iqkf", recording_design)
+    t = compare(simulate("static", 1.5, seed=1), methods=["kalman-iq"])
+    assert t.rows[0]["cost_ns_per_sample"] > 0
+    assert len(tunings) == 1
+    used = t.results["kalman-iq"].settings[0]
+    timed = designs[-1]  # the cost column's core is designed last
+    assert {k: timed[k] for k in IQ_TUNED_KEYS} == {k: used[k] for k in IQ_TUNED_KEYS}
+
+
+def test_cost_of_a_measured_period_times_the_period_measured(record, monkeypatch):
+    from rlgdemod import _methods
+
+    measured = []
+    real_measure = _methods.measure_dither_hz
+
+    def counting_measure(counts, fs):
+        measured.append(len(counts))
+        return real_measure(counts, fs)
+
+    monkeypatch.setattr(_methods, "measure_dither_hz", counting_measure)
+    t = compare(record, methods=["integer-period"], period_samples="measure")
+    assert t.rows[0]["cost_ns_per_sample"] > 0
+    assert measured == [record.counts.shape[0]]  # on the whole record, once: not again for the cost
+    assert t.results["integer-period"].settings[0]["period_samples_used"] == \
+        pytest.approx(4000 / 343, rel=1e-3)
+
+
 def test_labels():
     assert parse_label("notch+zl") == ("notch", True, False)
     for bad, match in (("fir+zl", "no stripper"), ("notch/pickoff", "no pickoff"),

@@ -13,8 +13,9 @@ followed by ``/pickoff`` (the external pickoff as the reference). The default ro
 
 Columns: error RMS and max-abs of ``zero_lag`` (pulses and arcsec), its lag (samples and ms,
 positive = late), the residual dither at the dither frequency (dB below the raw dither) and the
-cost of the C core (ns per sample, measured by timing the compiled core alone on the record: a
-measurement of this machine, not a promise).
+cost of the C core (ns per sample, measured by timing the compiled core alone on the record, in
+the configuration the other columns score, e.g. kalman-iq as tuned for them: a measurement of this
+machine, not a promise).
 
 Examples
 --------
@@ -39,7 +40,7 @@ from typing import Any
 import numpy as np
 
 from . import _autoconfig, _methods
-from ._api import _method_settings, _split_settings, demodulate
+from ._api import _method_settings, demodulate
 from ._counter import CounterUnwrapper, as_counts, truth_on_counter_scale
 from .design import DEFAULT_FILTER_SETTINGS, design_filters
 from .errors import InputError
@@ -191,17 +192,32 @@ class ComparisonTable:
             raise InputError(f"{path}: cannot write the plot ({e})") from None
 
 
-def _cost_ns(label: str, method: str, zero_lag: bool, pickoff: np.ndarray | None, fs: float,
-             settings: dict, z: np.ndarray) -> float:
-    """Best-of wall time of the C core alone over the record's start, ns per sample."""
+def _settings_as_used(spec: _methods.Method, used: dict) -> dict:
+    """The filter and method settings of a result's ``settings[0]`` (``used``), with what was
+    chosen on the data written in, so that a core built from them is that result's configuration
+    and nothing is tuned or measured again: kalman-iq's tuned ``iq_q_*`` (already in ``used``)
+    with tuning off, integer-period's measured period."""
+    s = {k: used[k] for k in (*DEFAULT_FILTER_SETTINGS, *spec.settings)}
+    if "tune" in s:
+        s["tune"] = False
+    if s.get("period_samples") == "measure":
+        s["period_samples"] = used["period_samples_used"]
+    return s
+
+
+def _cost_ns(method: str, used: dict, fs: float, pickoff: np.ndarray | None,
+             z: np.ndarray) -> float:
+    """Best-of wall time of the C core alone over the record's start, ns per sample: the core of
+    the configuration a result reports (its ``settings[0]``, ``used``), built again without the
+    yardstick FIR, which the method itself does not need."""
     spec = _methods.get(method)
-    s = _split_settings(settings, 1, method)[0]
+    s = _settings_as_used(spec, used)
     design = design_filters(fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS})
     own = _method_settings(spec, s, 0)
     m = min(z.size, COST_SAMPLES)
     ctx = _methods.AxisContext(fs=fs, design=design, settings={**design.settings, **own},
-                               precision="double", zero_lag=zero_lag, pickoff=pickoff is not None,
-                               yardstick=False, first_chunk=z[:m])
+                               precision=used["precision"], zero_lag=used["zero_lag"],
+                               pickoff=pickoff is not None, yardstick=False, first_chunk=z[:m])
     core = spec.build(ctx)
     zz = np.ascontiguousarray(z[:m])
     pk = None if pickoff is None else np.ascontiguousarray(pickoff[:m], dtype=np.float64)
@@ -354,9 +370,8 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
             "lag_samples": vt["zero_lag_lag_samples"],
             "lag_ms": vt["zero_lag_lag_ms"],
             "residual_dither_db": dith.get("zero_lag_residual_dither_db"),
-            "cost_ns_per_sample": (_cost_ns(label, method, res.settings[0]["zero_lag"],
-                                            pickoff if with_pickoff else None, fs,
-                                            _applicable(settings, method), z)
+            "cost_ns_per_sample": (_cost_ns(method, res.settings[0], fs,
+                                            pickoff if with_pickoff else None, z)
                                    if time_cost else None),
             "summary": _methods.REGISTRY[method].summary,
         }
