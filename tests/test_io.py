@@ -166,6 +166,7 @@ def test_npz_metadata_of_a_bare_archive_is_all_none(tmp_path):
      r"bad\.npz: counter_bits must be a whole number from 2 to 64, got 1"),
     ({"counter_bits": np.array("sixteen")}, r"bad\.npz: 'counter_bits' must be one number"),
     ({"truth": np.array(["a", "b"])}, r"bad\.npz: array 'truth' is not numeric"),
+    ({"fs": np.array([object()], dtype=object)}, r"bad\.npz: 'fs' must be one number"),
 ])
 def test_npz_metadata_names_the_file_and_the_bad_field(tmp_path, fields, match):
     p = tmp_path / "bad.npz"
@@ -201,3 +202,12 @@ def test_open_counts_takes_fs_and_counter_bits_from_the_npz(tmp_path):
     np.savez(p, counts=raw, fs=np.array("fast"))
     with pytest.raises(InputError, match=r"rec\.npz: 'fs' must be one number"):
         open_counts(p)
+
+
+def test_open_counts_refuses_a_npy_named_npz(tmp_path):
+    p = tmp_path / "array.npz"
+    with open(p, "wb") as fh:
+        np.save(fh, np.arange(3))
+    with pytest.raises(InputError, match=r"array\.npz: not a \.npz archive .*--format npy"):
+        open_counts(p)
+    np.testing.assert_array_equal(open_counts(p, fmt="npy").read(), [0, 1, 2])

@@ -280,6 +280,9 @@ def open_counts(path, fmt: str | None = None, column=None,
                 z = np.load(path, allow_pickle=False)
             except (ValueError, zipfile.BadZipFile) as e:
                 raise InputError(f"{path}: not a readable .npz archive ({e})") from None
+            if not isinstance(z, np.lib.npyio.NpzFile):  # a .npy under another name: one array
+                raise InputError(f"{path}: not a .npz archive (it holds a single array; give "
+                                 f"--format npy)")
             if "counts" not in z.files:
                 raise InputError(f"{path}: no array 'counts' (arrays: {', '.join(z.files)})")
             meta = _read_npz_metadata(z, path, read_truth=False)
@@ -314,7 +317,10 @@ def _check_bits(bits, path) -> None:
 
 
 def _npz_scalar(z, name: str, path, kind):
-    a = np.asarray(z[name])
+    try:
+        a = np.asarray(z[name])
+    except ValueError as e:  # e.g. an object array, which needs pickle
+        raise InputError(f"{path}: '{name}' must be one number ({e})") from None
     try:
         if a.size != 1:
             raise ValueError
