@@ -330,6 +330,16 @@ def test_unwrap_counts_matches_a_plain_loop():
     assert sim.wrap_counts(walk, 16).tolist() == wrapped.tolist()
 
 
+@pytest.mark.parametrize("bits", [2, 16, 62, 63])
+def test_unwrap_counts_past_both_ends_of_the_range_at_every_width(bits):
+    # 63 bits once overflowed (2**63 does not fit in int64); the steps are 1, -half, -half+1, -2:
+    # as large as a counter allows either way
+    half = 2 ** (bits - 1)
+    walk = np.array([half - 2, half - 1, half, half + 1, 1, -half + 2, -half + 1, -half - 1],
+                    dtype=np.int64)
+    np.testing.assert_array_equal(sim.unwrap_counts(sim.wrap_counts(walk, bits), bits), walk)
+
+
 @settings(max_examples=60, deadline=None)
 @given(bits=st.integers(2, 64), start=st.integers(-2**40, 2**40),
        steps=st.lists(st.integers(-2**50, 2**50), min_size=1, max_size=40))

@@ -44,12 +44,13 @@ class CounterUnwrapper:
         raw = np.asarray(raw, dtype=np.int64)
         if raw.shape[0] == 0 or self.bits == 64:
             return raw.copy()
-        modulus = 1 << self.bits
-        half = modulus >> 1
+        shift = 64 - self.bits
         prev = np.empty_like(raw)
         prev[0] = raw[0] if self._last_raw is None else self._last_raw
         prev[1:] = raw[:-1]
-        step = ((raw - prev + half) % modulus) - half  # signed step in [-half, half)
+        # The difference's low `bits` bits, sign-extended: the signed step in [-2**(bits-1),
+        # 2**(bits-1)). Shifts rather than % 2**bits, which does not fit in int64 at 63 bits.
+        step = ((raw - prev) << shift) >> shift
         start = raw[0] if self._total is None else self._total
         out = np.cumsum(step, axis=0) + start
         self._last_raw = raw[-1].copy()
