@@ -30,7 +30,9 @@ CASES = [("static", {}), ("slow_tracking", {}), ("fast_tracking", {}), ("high_ra
          ("turntable", {"static_s": 4.5}),
          ("turntable", {"static_s": 4.5, "accel_deg_s2": 400.0,
                         "turntable_rates_deg_s": [90.0, -90.0, 90.0, -90.0, 90.0],
-                        "turntable_step_s": 0.5})]
+                        "turntable_step_s": 0.5}),
+         # the radar scan on a gyro with drive noise injection: manoeuvres and dither jumps at once
+         ("radar_scan", {"noise_injection": 0.2}), ("radar_scan", {"noise_injection": 0.8})]
 
 
 def main() -> None:

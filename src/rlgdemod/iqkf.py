@@ -56,13 +56,13 @@ DEFAULT_IQ = {
     "tune": True,               # pick iq_q_body, iq_q_envelope, iq_q_phasor from the record
 }
 
-#: Candidates :func:`tune_iqkf` tries: (iq_q_body, iq_q_envelope, iq_q_phasor). Three dither models,
+#: Candidates :func:`tune_iqkf` tries: (iq_q_body, iq_q_envelope, iq_q_phasor). Four dither models,
 #: from stiff (a steady drive: the phasor hardly moves, so a step of body acceleration cannot hide in
-#: it) to loose (strong noise injection), times seven body-noise levels from a gyro at rest to a
-#: 400 deg/s^2 acceleration step. The stiff model is what reaches the radar scan's target: with the
+#: it) to loose (strong noise injection), times seven body-noise levels from a gyro at rest to
+#: 400 deg/s^2 acceleration steps. The stiff model is what reaches the radar scan's target: with the
 #: loose ones an acceleration step is partly taken for a dither change (docs/zero_latency_estimator.md).
 TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3)
-                        for qe, qp in ((3e-4, 0.02), (0.01, 0.2), (0.03, 0.5)))
+                        for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5)))
 
 #: The smallest iq_q_body that follows the simulator's manoeuvres (turntable 200 deg/s^2, radar scan
 #: 400 deg/s^2 acceleration steps) at least as well as the paper's method, RMS and max: the untuned
