@@ -62,7 +62,7 @@ def main() -> None:
                                                   tune=False, precision=prec), args.repeat)
         rows.append((f"kalman-iq, {prec} (demodulate)", n / t))
     # The default as a user calls it: dither found and noise tuned on the record's first 4 s
-    # (12 candidate runs over 4 s: a fixed start-up cost, large on a short record only).
+    # (28 candidate runs over 4 s: a fixed start-up cost, large on a short record only).
     t = best_time(lambda: rlgdemod.demodulate(counts, fs=fs), args.repeat)
     rows.append(("kalman-iq default, configured + tuned (demodulate)", n / t))
     x = counts.astype(np.float64)
@@ -77,8 +77,12 @@ def main() -> None:
         method, zero_lag, with_pickoff = cmp.parse_label(label)
         spec = rlgdemod._methods.get(method)
         zl = spec.zero_lag_default if zero_lag is None else zero_lag
-        best_ns = min(cmp._cost_ns(label, method, zl, pickoff if with_pickoff else None, fs, {},
-                                   counts) for _ in range(args.repeat))
+        pk = pickoff if with_pickoff else None
+        # the configuration a user gets (dither_hz given, as in the rows above), then its core alone
+        used = rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method=method, zero_lag=zl,
+                                   pickoff=pk if pk is None else pk[:cmp.COST_SAMPLES],
+                                   dither_hz=343.0).settings[0]
+        best_ns = min(cmp._cost_ns(method, used, fs, pk, counts) for _ in range(args.repeat))
         rows.append((f"C core alone: {label}", 1e9 / best_ns))
 
     c_rate = rows[0][1]
