@@ -1,6 +1,6 @@
 """The accuracy table of docs/zero_latency_estimator.md: both zero-latency methods on every scenario.
 
-    python bench/accuracy_table.py [--seconds 6] [--seed 1] [--skip 2]
+    python bench/accuracy_table.py [--seconds 6] [--seed 1] [--skip 2] [--only SCENARIO ...]
 
 Columns: the paper's method, kalman-iq as configured by default, and kalman-iq with tune=False (its
 untuned defaults, what a C user of design_iqkf(fs, f_d) gets).
@@ -40,11 +40,14 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=6.0)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--skip", type=float, default=2.0, help="settling span left out, s")
+    ap.add_argument("--only", nargs="+", metavar="SCENARIO", help="these scenarios' rows only")
     args = ap.parse_args()
     methods = (("kalman-paper", {}), ("kalman-iq", {}), ("kalman-iq", {"tune": False}))
     print(f"seconds={args.seconds:g} seed={args.seed} error after {args.skip:g} s, pulses RMS / max")
     print(f"{'scenario':<14} {'overrides':<20} " + " ".join(f"{m + (' tune=False' if x else ''):>28}" for m, x in methods))
     for name, kw in CASES:
+        if args.only and name not in args.only:
+            continue
         rec = simulate(name, seconds=args.seconds, seed=args.seed, **kw)
         k0 = int(args.skip * rec.fs)
         cells = []

@@ -1,0 +1,43 @@
+"""The benchmark and prototype scripts in bench/ still run against the package (they are not imported
+by anything else, so an API change would otherwise break them unnoticed). Tiny sizes: this checks
+that they run and print their rows, not their figures (timing is never tested)."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+BENCH = Path(__file__).resolve().parent.parent / "bench"
+
+
+def _run(script: str, *args: str) -> str:
+    proc = subprocess.run([sys.executable, str(BENCH / script), *args], capture_output=True,
+                          text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    return proc.stdout
+
+
+def test_bench_pipeline_prints_every_row():
+    out = _run("bench_pipeline.py", "--seconds", "1", "--repeat", "1", "--reference-samples", "500")
+    for row in ("C pipeline, double", "kalman-iq default", "scipy.signal.lfilter",
+                "NumPy reference", "C core alone: kalman-iq", "C core alone: rls/pickoff"):
+        assert row in out, out
+
+
+def test_accuracy_table_runs_a_scenario():
+    out = _run("accuracy_table.py", "--seconds", "2.5", "--skip", "1", "--only", "radar_scan")
+    rows = [line for line in out.splitlines() if line.startswith("radar_scan")]
+    assert len(rows) == 3, out        # the plain scan and the two with noise injection
+    assert all(line.count(" / ") == 3 for line in rows), out
+
+
+@pytest.mark.parametrize("script, args", [
+    ("ls_window_prototype.py", ("--quick", "--seconds", "2.5", "--skip", "1")),
+    ("imm_prototype.py", ("--seconds", "1.2", "--skip", "0.6")),
+])
+def test_prototypes_run(script, args):
+    out = _run(script, *args)
+    rows = [line for line in out.splitlines() if line.startswith("radar_scan")]
+    assert rows and all(re.search(r"\d\.\d+ ?/ ?\d+\.\d+", line) for line in rows), out
