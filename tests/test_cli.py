@@ -260,3 +260,247 @@ def test_reset_forgets_what_the_data_configured():
     fresh = rlgdemod.Demodulator(fs=4000.0).process(b)
     np.testing.assert_array_equal(again.zero_lag, fresh.zero_lag)
     assert abs(again.settings[0]["autoconfig"]["dither_hz_found"] - 560.0) < 0.1
+
+
+# --------------------------------------------------------------------------------------------------
+# demod with an external dither pickoff (--pickoff FILE, --pickoff-column NAME)
+
+#: Flags that force several chunks on a 6 s record: a first chunk of 4 s + 512 samples, then 777.
+MANY_CHUNKS = ["--chunk-samples", "777", "--configure-samples", "0"]
+
+
+def record_with_pickoff(seconds=6.0, fs=4000.0, dither_hz=(343.0,), seed=0):
+    """Counts of gyros turning at 2 pulses/sample while dithering, and a pickoff of their dither
+    (pulses of dither angle): the dither 0.3 sample late plus 0.3 pulse of noise, as
+    rlgdemod.compare.simulated_pickoff makes one. Shapes (n,) for one gyro, else (n, gyros)."""
+    rng = np.random.default_rng(seed)
+    k = np.arange(int(round(seconds * fs)))[:, None]
+    hz = np.asarray(dither_hz)[None, :]
+    phase = rng.uniform(0, 2 * np.pi, hz.shape)
+    truth = 2.0 * k + 0.005 * np.cumsum(rng.standard_normal((k.shape[0], hz.shape[1])), axis=0)
+    counts = np.floor(truth + 500 * np.sin(2 * np.pi * hz * k / fs + phase)
+                      + rng.uniform(size=hz.shape)).astype(np.int64)
+    pickoff = (500 * np.sin(2 * np.pi * hz * (k - 0.3) / fs + phase)
+               + rng.normal(0.0, 0.3, counts.shape))
+    return (counts[:, 0], pickoff[:, 0]) if hz.shape[1] == 1 else (counts, pickoff)
+
+
+def save_pickoff(path, pickoff):
+    """The pickoff in the format the extension says (.npy, .npz, .csv with a header)."""
+    if path.suffix == ".npy":
+        np.save(path, pickoff)
+    elif path.suffix == ".npz":
+        np.savez(path, pickoff=pickoff)
+    else:
+        names = (["pickoff"] if pickoff.ndim == 1
+                 else [f"pickoff_{j}" for j in range(pickoff.shape[1])])
+        rows = pickoff.reshape(len(pickoff), -1)
+        path.write_text(",".join(names) + "\n"
+                        + "".join(",".join(repr(float(v)) for v in r) + "\n" for r in rows))
+    return path
+
+
+def write_csv_recording(path, counts, pickoff):
+    """A CSV with the counts and the pickoff side by side: counts,pickoff (or _0, _1 per axis)."""
+    c, p = counts.reshape(len(counts), -1), pickoff.reshape(len(pickoff), -1)
+    one = c.shape[1] == 1
+    axes = range(c.shape[1])
+    names = (["counts", "pickoff"] if one
+             else [f"counts_{j}" for j in axes] + [f"pickoff_{j}" for j in axes])
+    path.write_text(",".join(names) + "\n" + "".join(
+        ",".join([str(int(v)) for v in rc] + [repr(float(v)) for v in rp]) + "\n"
+        for rc, rp in zip(c, p)))
+    return path
+
+
+@pytest.fixture(scope="module")
+def pickoff_record():
+    return record_with_pickoff(seed=31)
+
+
+@pytest.mark.parametrize("chunking", [MANY_CHUNKS, []], ids=["chunked", "one-chunk"])
+@pytest.mark.parametrize("method", ["kalman-paper", "lms", "rls"])
+def test_demod_with_a_pickoff_file_equals_demodulate(tmp_path, pickoff_record, method, chunking):
+    counts, pickoff = pickoff_record
+    rec = tmp_path / "rec.npy"
+    np.save(rec, counts)
+    pk = save_pickoff(tmp_path / "pk.npy", pickoff)
+    out = tmp_path / "out.npz"
+    assert main(["demod", str(rec), "-o", str(out), "-q", "--method", method, "--pickoff", str(pk),
+                 *chunking]) == 0
+    z = np.load(out)
+    with_pickoff = rlgdemod.demodulate(counts, fs=4000.0, method=method, pickoff=pickoff)
+    assert z["zero_lag"].shape == counts.shape
+    for name in ("zero_lag", "stripped", "gains"):
+        np.testing.assert_array_equal(z[name], getattr(with_pickoff, name))
+    # the pickoff is really the reference: without it the same method gives another output
+    without = rlgdemod.demodulate(counts, fs=4000.0, method=method)
+    assert np.max(np.abs(z["zero_lag"] - without.zero_lag)) > 1.0
+    assert '"pickoff": true' in str(z["settings"])
+
+
+@pytest.mark.parametrize("ext", [".npz", ".csv"])
+def test_demod_reads_a_pickoff_from_npz_and_csv(tmp_path, pickoff_record, ext):
+    counts, pickoff = pickoff_record
+    rec = tmp_path / "rec.npy"
+    np.save(rec, counts)
+    pk = save_pickoff(tmp_path / ("pk" + ext), pickoff)
+    out = tmp_path / "out.npz"
+    code, stdout, stderr = run("demod", rec, "-o", out, "--method", "kalman-paper", "--pickoff", pk,
+                               *MANY_CHUNKS)
+    assert code == 0, stderr
+    assert f"pickoff {pk}" in stdout
+    whole = rlgdemod.demodulate(counts, method="kalman-paper", pickoff=pickoff)
+    np.testing.assert_array_equal(np.load(out)["zero_lag"], whole.zero_lag)
+
+
+@pytest.mark.parametrize("layout", ["npy", "npz", "npz-fortran"])
+def test_demod_with_a_pickoff_per_axis(tmp_path, layout):
+    counts, pickoff = record_with_pickoff(dither_hz=(343.0, 411.0), seed=32)
+    rec = tmp_path / "rec.npy"
+    np.save(rec, counts)
+    if layout == "npy":
+        pk = save_pickoff(tmp_path / "pk.npy", pickoff)
+    else:  # a Fortran-ordered array cannot be streamed by rows: read whole, same result
+        pk = tmp_path / "pk.npz"
+        np.savez(pk, pickoff=np.asfortranarray(pickoff) if layout == "npz-fortran" else pickoff)
+    out = tmp_path / "out.npz"
+    assert main(["demod", str(rec), "-o", str(out), "-q", "--method", "rls", "--pickoff", str(pk),
+                 *MANY_CHUNKS]) == 0
+    whole = rlgdemod.demodulate(counts, method="rls", pickoff=pickoff)
+    np.testing.assert_array_equal(np.load(out)["zero_lag"], whole.zero_lag)
+
+
+@pytest.mark.parametrize("chunking", [MANY_CHUNKS, []], ids=["chunked", "one-chunk"])
+@pytest.mark.parametrize("pickoff_column", ["pickoff", "1"])
+def test_demod_reads_the_pickoff_column_of_a_csv_input(tmp_path, pickoff_record, pickoff_column,
+                                                       chunking):
+    counts, pickoff = pickoff_record
+    rec = write_csv_recording(tmp_path / "rec.csv", counts, pickoff)
+    out = tmp_path / "out.csv"
+    assert main(["demod", str(rec), "-o", str(out), "-q", "--method", "lms",
+                 "--pickoff-column", pickoff_column, *chunking]) == 0
+    rows = np.loadtxt(out, delimiter=",", skiprows=2)
+    assert rows.shape == (len(counts), 5)
+    whole = rlgdemod.demodulate(counts, method="lms", pickoff=pickoff)
+    np.testing.assert_array_equal(rows[:, 0], whole.zero_lag)
+
+
+def test_demod_reads_one_pickoff_column_per_axis_of_a_csv_input(tmp_path):
+    counts, pickoff = record_with_pickoff(seconds=5.0, dither_hz=(343.0, 411.0), seed=33)
+    rec = write_csv_recording(tmp_path / "rec.csv", counts, pickoff)
+    out = tmp_path / "out.npz"
+    assert main(["demod", str(rec), "-o", str(out), "-q", "--method", "kalman-paper",
+                 "--column", "counts_0,counts_1", "--pickoff-column", "pickoff_0,pickoff_1",
+                 *MANY_CHUNKS]) == 0
+    whole = rlgdemod.demodulate(counts, method="kalman-paper", pickoff=pickoff)
+    np.testing.assert_array_equal(np.load(out)["zero_lag"], whole.zero_lag)
+
+
+@pytest.mark.parametrize("args, words", [
+    (["{rec}", "--pickoff", "{tmp}/short.npy", "--method", "lms"],
+     "short.npy: the pickoff has 23999 samples, the counts ({rec}) 24000"),
+    (["{rec}", "--pickoff", "{tmp}/two.npy", "--method", "lms"],
+     "two.npy: the pickoff has 2 axes, the counts ({rec}) 1"),
+    # a later chunk: the sample is counted from the start of the record
+    (["{rec}", "--pickoff", "{tmp}/nan.npy", "--method", "lms", *MANY_CHUNKS],
+     "nan.npy: pickoff sample 20000 is nan"),
+    (["{csv}", "--pickoff-column", "pickoff", "--method", "lms", *MANY_CHUNKS],
+     "bad.csv: line 20002, column 'pickoff', sample 20000 is inf"),
+    (["{csv}", "--pickoff-column", "pickoff", "--method", "lms", "--chunk-samples", "20"],
+     "bad.csv: line 20002, column 'pickoff', sample 20000 is inf"),
+    (["{csv}", "--pickoff", "{tmp}/word.csv", "--method", "lms"],
+     "word.csv: line 12, column 'pickoff': 'abc' is not a number"),
+    (["{rec}", "--pickoff", "{tmp}/pk.npy"],
+     "--pickoff: method 'kalman-iq' (the default) takes no pickoff reference; give --method with "
+     "one that does: kalman, lms, rls, kalman-paper"),
+    (["{rec}", "--pickoff", "{tmp}/pk.npy", "--method", "notch"],
+     "method 'notch' takes no pickoff reference"),
+    (["{csv}", "--pickoff-column", "pickoff", "--method", "fir"],
+     "--pickoff-column: method 'fir' takes no pickoff reference"),
+    (["{csv}", "--pickoff", "{tmp}/pk.npy", "--pickoff-column", "pickoff", "--method", "lms"],
+     "give the pickoff one way, not both"),
+    (["{rec}", "--pickoff-column", "pickoff", "--method", "lms"],
+     "--pickoff-column pickoff: {rec} is not a CSV (npy)"),
+    (["{csv}", "--pickoff-column", "dither", "--method", "lms"],
+     "bad.csv: no column named 'dither'; columns: counts, pickoff"),
+    (["{csv}", "--pickoff-column", "7", "--method", "lms"], "bad.csv: no column 7"),
+    (["{csv}", "--pickoff-column", "counts", "--method", "lms"],
+     "column 'counts' would be both the counts and the pickoff"),
+    (["{rec}", "--pickoff", "{tmp}/other.npz", "--method", "lms"],
+     "other.npz: no array 'pickoff' (arrays: dither)"),
+    (["{rec}", "--pickoff", "{tmp}/missing.npy", "--method", "lms"], "missing.npy: no such file"),
+    (["{rec}", "--pickoff", "{tmp}/pk.i16", "--method", "lms"],
+     "pk.i16: a pickoff must be .npy, .npz (array 'pickoff') or .csv"),
+])
+def test_pickoff_errors_are_one_line_and_name_the_problem(tmp_path, args, words):
+    counts, pickoff = record_with_pickoff(seed=34)
+    rec = tmp_path / "rec.npy"
+    np.save(rec, counts)
+    np.save(tmp_path / "pk.npy", pickoff)
+    np.save(tmp_path / "short.npy", pickoff[:-1])
+    np.save(tmp_path / "two.npy", np.stack([pickoff, pickoff], axis=1))
+    bad = pickoff.copy()
+    bad[20000] = np.nan
+    np.save(tmp_path / "nan.npy", bad)
+    bad[20000] = np.inf
+    write_csv_recording(tmp_path / "bad.csv", counts, bad)
+    word = save_pickoff(tmp_path / "word.csv", pickoff)
+    lines = word.read_text().splitlines()
+    lines[11] = "abc"  # line 12: sample 10
+    word.write_text("\n".join(lines) + "\n")
+    np.savez(tmp_path / "other.npz", dither=pickoff)
+    fill = dict(rec=rec, tmp=tmp_path, csv=tmp_path / "bad.csv")
+    out = tmp_path / "out.npz"
+    code, stdout, stderr = run("demod", *[a.format(**fill) for a in args], "-o", out)
+    assert code == 2, stderr
+    assert len(stderr.strip().splitlines()) == 1 and "Traceback" not in stderr, stderr
+    assert words.format(**fill) in stderr
+    assert not out.exists()
+
+
+def test_demod_refuses_to_write_over_its_pickoff(tmp_path, pickoff_record):
+    counts, pickoff = pickoff_record
+    rec = tmp_path / "rec.npy"
+    np.save(rec, counts)
+    pk = save_pickoff(tmp_path / "pk.npz", pickoff)
+    before = pk.read_bytes()
+    code, _, err = run("demod", rec, "-o", pk, "--method", "lms", "--pickoff", pk)
+    assert code == 2 and "would overwrite the pickoff" in err
+    assert pk.read_bytes() == before
+
+
+@pytest.mark.parametrize("ext", [".npy", ".npz"])
+def test_a_long_pickoff_is_read_in_bounded_memory(tmp_path, ext):
+    # 2 M samples (16 MB of float64) read 4096 at a time: a memory map or a stream out of the
+    # archive, never the whole array
+    import tracemalloc
+
+    from rlgdemod._pickoff_source import open_pickoff_file
+
+    pickoff = np.random.default_rng(0).normal(0.0, 500.0, 1 << 21)
+    path = save_pickoff(tmp_path / ("pk" + ext), pickoff)
+    tracemalloc.start()
+    try:
+        with open_pickoff_file(path, n_axes=1) as source:
+            assert source.n_samples == len(pickoff)
+            step = 4096
+            for start in range(0, len(pickoff), step):
+                block = source.read(min(step, len(pickoff) - start))
+                assert block[0] == pickoff[start]
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 2_000_000, peak
+
+
+def test_demod_help_lists_the_pickoff_flags_and_the_methods_that_take_one():
+    from rlgdemod._methods import REGISTRY
+    from rlgdemod.cli import build_parser
+
+    demod = build_parser()._subparsers._group_actions[0].choices["demod"]
+    helps = {o: a.help for a in demod._actions for o in a.option_strings}
+    assert "pulses of dither angle" in helps["--pickoff"]
+    assert "pulses of dither angle" in helps["--pickoff-column"]
+    takers = {m.name for m in REGISTRY.values() if m.takes_pickoff} - {"kalman"}  # an alias
+    assert f"({', '.join(sorted(takers))})" in helps["--pickoff"]

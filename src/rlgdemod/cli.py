@@ -2,7 +2,8 @@
 
 Sub-commands::
 
-    rlgdemod demod INPUT -o OUTPUT [--fs 4000] [--format ...] [--column ...] [settings]
+    rlgdemod demod INPUT -o OUTPUT [--fs 4000] [--format ...] [--column ...]
+                   [--pickoff FILE | --pickoff-column NAME] [settings]
     rlgdemod demo
     rlgdemod simulate SCENARIO -o FILE | --list
     rlgdemod evaluate OUTPUT [--truth FILE]
@@ -15,6 +16,7 @@ A user error prints one line on stderr and exits with status 2; never a tracebac
 from __future__ import annotations
 
 import argparse
+import contextlib
 import itertools
 import sys
 import time
@@ -152,43 +154,95 @@ class _Progress:
             sys.stderr.write("\n")
 
 
+def _open_pickoff(args, src, method: str):
+    """The pickoff that ``--pickoff`` or ``--pickoff-column`` gives, checked against the counts
+    ``src``, the method and the output."""
+    from pathlib import Path
+
+    from . import _methods
+    from ._pickoff_source import open_pickoff_column, open_pickoff_file
+
+    flag = "--pickoff" if args.pickoff is not None else "--pickoff-column"
+    if not _methods.get(method).takes_pickoff:
+        takers = ", ".join(m.name for m in _methods.REGISTRY.values() if m.takes_pickoff)
+        default = " (the default)" if args.method is None else ""
+        raise InputError(f"{flag}: method {method!r}{default} takes no pickoff reference; give "
+                         f"--method with one that does: {takers}")
+    if args.pickoff is not None:
+        pickoff = open_pickoff_file(args.pickoff, n_axes=src.n_axes)
+    elif src.fmt != "csv":
+        raise InputError(f"--pickoff-column {args.pickoff_column}: {src.path} is not a CSV "
+                         f"({src.fmt}); give a separate pickoff file with --pickoff FILE")
+    else:
+        pickoff = open_pickoff_column(src.path, args.pickoff_column)
+    try:
+        shared = [c for c in pickoff.columns if c in src.columns] if args.pickoff is None else []
+        if shared:
+            raise InputError(f"{src.path}: column {shared[0]!r} would be both the counts and the "
+                             f"pickoff; choose the counts with --column")
+        for what, have, want in (("samples", pickoff.n_samples, src.n_samples),
+                                 ("axes", pickoff.n_axes, src.n_axes)):
+            if have != want:
+                raise InputError(f"{pickoff.description}: the pickoff has {have} {what}, the "
+                                 f"counts ({src.path}) {want}; they must be sampled together")
+        output = Path(args.output)
+        if output.exists() and output.samefile(pickoff.path):
+            raise InputError(f"{output}: the output would overwrite the pickoff; choose another "
+                             f"file")
+    except BaseException:
+        pickoff.close()
+        raise
+    return pickoff
+
+
 def _cmd_demod(args) -> int:
     from ._api import Demodulator
     from .io import ResultWriter, open_counts
 
+    if args.pickoff is not None and args.pickoff_column is not None:
+        raise InputError(f"--pickoff {args.pickoff} and --pickoff-column {args.pickoff_column}: "
+                         f"give the pickoff one way, not both")
     src = open_counts(args.input, fmt=args.format, column=args.column,
                       counter_bits=args.counter_bits)
     fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
     settings = settings_from_args(args)
     method, zero_lag = method_from_args(args)
-    # Configuration from the data (the dither frequency, kalman-iq's tuning, which also looks for
-    # manoeuvres over the whole record) reads the first chunk: it holds the whole record up to
-    # CONFIGURE_MAX_SAMPLES, so that the output equals one demodulate() call; a longer record is
-    # configured from its first CONFIGURE_MAX_SAMPLES and streams on in chunks.
-    first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
-                min(src.n_samples, args.configure_samples))
-    demod = Demodulator(fs=fs, method=method, n_axes=src.n_axes, zero_lag=zero_lag,
-                        whole_record=first >= src.n_samples, **settings)
-    progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
-    done = 0
-    chunks = src.chunks(args.chunk_samples, first_samples=first)
-    head = next(chunks)
-    if demod.needs_data:
-        demod.configure(head)
-    with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
-                      method=method, input_path=src.path) as out:
-        for chunk in itertools.chain([head], chunks):
-            res = demod.process(chunk, where=str(src.path))
-            out.write(res, chunk)
-            done += len(chunk)
-            progress.update(done)
-        out.set_settings(demod.settings)  # with what the data configured (tuning, tracking)
-    progress.close()
+    pickoff = None
+    if args.pickoff is not None or args.pickoff_column is not None:
+        pickoff = _open_pickoff(args, src, method)
+    with pickoff if pickoff is not None else contextlib.nullcontext():
+        # Configuration from the data (the dither frequency, kalman-iq's tuning, which also looks
+        # for manoeuvres over the whole record) reads the first chunk: it holds the whole record
+        # up to CONFIGURE_MAX_SAMPLES, so that the output equals one demodulate() call; a longer
+        # record is configured from its first CONFIGURE_MAX_SAMPLES and streams on in chunks.
+        first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
+                    min(src.n_samples, args.configure_samples))
+        demod = Demodulator(fs=fs, method=method, n_axes=src.n_axes, zero_lag=zero_lag,
+                            pickoff=pickoff is not None, whole_record=first >= src.n_samples,
+                            **settings)
+        progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
+        done = 0
+        chunks = src.chunks(args.chunk_samples, first_samples=first)
+        head = next(chunks)
+        if demod.needs_data:
+            demod.configure(head)
+        with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
+                          method=method, input_path=src.path) as out:
+            for chunk in itertools.chain([head], chunks):
+                # as many pickoff samples as this chunk has counts: the two stay in step
+                pk = None if pickoff is None else pickoff.read(len(chunk)).reshape(chunk.shape)
+                res = demod.process(chunk, pickoff=pk, where=str(src.path))
+                out.write(res, chunk)
+                done += len(chunk)
+                progress.update(done)
+            out.set_settings(demod.settings)  # with what the data configured (tuning, tracking)
+        progress.close()
     if done != src.n_samples:  # a file that changed under us: say so rather than write less
         raise InputError(f"{src.path}: read {done} samples, expected {src.n_samples}")
     if not args.quiet:
+        reference = "" if pickoff is None else f", pickoff {pickoff.description}"
         print(f"{args.output}: {done} samples x {src.n_axes} axis(es) demodulated "
-              f"(method {method}, fs {fs:g} Hz, FIR delay {demod.delay} samples)")
+              f"(method {method}{reference}, fs {fs:g} Hz, FIR delay {demod.delay} samples)")
     return 0
 
 
@@ -212,6 +266,14 @@ def build_parser() -> argparse.ArgumentParser:
                    "(.i16/.i32/.i64 or --format)")
     d.add_argument("-o", "--output", required=True, metavar="OUTPUT", help=".npz or .csv")
     add_input_arguments(d)
+    d.add_argument("--pickoff", metavar="FILE",
+                   help="the dither pickoff sampled with the counts, pulses of dither angle: .npy, "
+                   ".npz (array 'pickoff') or .csv (column 'pickoff', else the first); the same "
+                   "samples and axes as INPUT; the reference of the methods that take one "
+                   "(kalman-paper, lms, rls) instead of the band-pass of the counts")
+    d.add_argument("--pickoff-column", metavar="NAME|INDEX",
+                   help="CSV INPUT: the column holding the dither pickoff, pulses of dither angle "
+                   "(name or 0-based index, a comma list for several axes)")
     d.add_argument("--chunk-samples", type=int, default=1 << 18, help=argparse.SUPPRESS)
     d.add_argument("--configure-samples", type=int, default=CONFIGURE_MAX_SAMPLES,
                    help=argparse.SUPPRESS)
