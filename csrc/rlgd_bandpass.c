@@ -35,6 +35,10 @@ rlgd_status rlgd_bandpass_init(rlgd_bandpass *bp, const double *sos, int num_sec
             bp->b[i][1] = (rlgd_real)b1;
             bp->b[i][2] = (rlgd_real)b2;
         }
+        /* Poles strictly inside the unit circle (the stability triangle of 1 + a1 z^-1 + a2 z^-2):
+         * an unstable reference would run away without any input to blame. */
+        if (!(fabs(row[5] / a0) < 1.0 && fabs(row[4] / a0) < 1.0 + row[5] / a0))
+            return RLGD_ERR_DESIGN;
         bp->a[i][0] = (rlgd_real)(row[4] / a0);
         bp->a[i][1] = (rlgd_real)(row[5] / a0);
     }

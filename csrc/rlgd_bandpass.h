@@ -23,7 +23,9 @@ typedef struct {
 } rlgd_bandpass;
 
 /* Validates and resets. `sos` holds num_sections rows of 6 doubles (b0 b1 b2 a0 a1 a2).
- * RLGD_ERR_DESIGN when no section has a zero at z = 1 (|b0+b1+b2| <= 1e-9 * max|b|). */
+ * RLGD_ERR_DESIGN when no section has a zero at z = 1 (|b0+b1+b2| <= 1e-9 * max|b|), or when a
+ * section has a pole on or outside the unit circle (unstable: |a2| < 1 and |a1| < 1 + a2 required,
+ * after normalising by a0). */
 rlgd_status rlgd_bandpass_init(rlgd_bandpass *bp, const double *sos, int num_sections);
 
 void rlgd_bandpass_reset(rlgd_bandpass *bp);

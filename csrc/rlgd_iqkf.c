@@ -16,7 +16,8 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
 {
     int i;
     if (kf == 0 || config == 0 || gain == 0) return RLGD_ERR_NULL;
-    if (config->num_tones < 0 || config->num_tones > RLGD_IQ_MAX_TONES) return RLGD_ERR_CAPACITY;
+    if (config->num_tones < 0) return RLGD_ERR_RANGE;
+    if (config->num_tones > RLGD_IQ_MAX_TONES) return RLGD_ERR_CAPACITY;
     if (!in_open_band(config->omega)) return RLGD_ERR_RANGE;
     if (config->body_order < 2 || config->body_order > 4) return RLGD_ERR_RANGE;
     if (!(isfinite(config->track_gain) && config->track_gain >= 0.0 && config->track_gain <= 1.0))

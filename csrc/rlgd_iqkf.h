@@ -66,7 +66,10 @@ typedef struct {
 /* Number of states for a configuration: body_order + 4 + 2 num_tones (no validation). */
 int rlgd_iqkf_num_states(const rlgd_iqkf_config *config);
 
-/* Validates the configuration and the n = rlgd_iqkf_num_states() gains (finite), and resets. */
+/* Validates the configuration and the n = rlgd_iqkf_num_states() gains (finite), and resets.
+ * Not checked: that the gains make a stable filter (the closed loop (I - K H) F inside the unit
+ * circle), which needs an eigenvalue solver; design them with rlgdemod.iqkf.design_iqkf (the
+ * Riccati solution, stable by construction). */
 rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const double *gain,
                            int num_gains);
 

@@ -14,12 +14,18 @@ const rlgd_kalman_config rlgd_kalman_default_config = {
 
 static int positive(double v) { return isfinite(v) && v > 0.0; }
 
+/* A noise std whose variance the filter can hold in rlgd_real (1e200 squares to inf). */
+static int std_ok(double v) { return positive(v) && isfinite((rlgd_real)(v * v)); }
+
+/* A variance the filter can hold in rlgd_real (float: below 3.4e38). */
+static int var_ok(double v) { return positive(v) && isfinite((rlgd_real)v); }
+
 rlgd_status rlgd_kalman_init(rlgd_kalman *kf, const rlgd_kalman_config *config)
 {
     if (kf == 0 || config == 0) return RLGD_ERR_NULL;
-    if (!positive(config->q1) || !positive(config->q2) || !positive(config->q3) ||
-        !positive(config->r) || !positive(config->p_gain) || !positive(config->p3) ||
-        !positive(config->p4))
+    if (!std_ok(config->q1) || !std_ok(config->q2) || !std_ok(config->q3) ||
+        !var_ok(config->r) || !var_ok(config->p_gain) || !var_ok(config->p3) ||
+        !var_ok(config->p4))
         return RLGD_ERR_RANGE;
     kf->config = *config;
     kf->qq[0] = config->q1 * config->q1;

@@ -36,6 +36,8 @@ typedef struct {
     rlgd_real P[10];       /* state covariance, upper triangle by rows: 00 01 02 03 11 12 13 22 23 33 */
 } rlgd_kalman;
 
+/* Validates and resets: every q, r and p finite and > 0, each q's square and each variance finite
+ * in rlgd_real (RLGD_ERR_RANGE otherwise). */
 rlgd_status rlgd_kalman_init(rlgd_kalman *kf, const rlgd_kalman_config *config);
 
 /* Back to the initial state: gains 0, angle at the next count, covariance P0. */

@@ -7,7 +7,7 @@ const char *rlgd_status_string(rlgd_status status)
     case RLGD_ERR_NULL: return "a required pointer is NULL";
     case RLGD_ERR_RANGE: return "a setting is outside its range";
     case RLGD_ERR_CAPACITY: return "more taps or sections than the compiled capacity";
-    case RLGD_ERR_DESIGN: return "the coefficients break a requirement (a band-pass must block DC)";
+    case RLGD_ERR_DESIGN: return "the coefficients break a requirement (a band-pass must block DC and be stable)";
     }
     return "unknown status";
 }

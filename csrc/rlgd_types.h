@@ -41,7 +41,7 @@ typedef enum {
     RLGD_ERR_NULL = 1,      /* a required pointer is NULL */
     RLGD_ERR_RANGE = 2,     /* a setting is outside its documented range */
     RLGD_ERR_CAPACITY = 3,  /* more taps or sections than the compiled capacity */
-    RLGD_ERR_DESIGN = 4     /* coefficients that break a requirement (e.g. a band-pass that passes DC) */
+    RLGD_ERR_DESIGN = 4     /* coefficients that break a requirement (a band-pass that passes DC or is unstable) */
 } rlgd_status;
 
 /* A short English description of a status code (static storage). */

@@ -21,6 +21,18 @@ int main(void)
         const double lowpass[6] = {0.25, 0.5, 0.25, 1.0, -0.5, 0.1};
         CHECK(rlgd_bandpass_init(&bp, lowpass, 1) == RLGD_ERR_DESIGN);
     }
+    {
+        /* a DC-blocking section with poles outside the unit circle (a2 = 1.5), or on it (a2 = 1),
+         * or a real pole outside it (a1 = -2.2, a2 = 0.5 -> z = 1.89 and 0.31): refused */
+        const double outside[6] = {1.0, 0.0, -1.0, 1.0, -0.5, 1.5};
+        const double on[6] = {1.0, 0.0, -1.0, 1.0, -0.5, 1.0};
+        const double real_out[6] = {1.0, 0.0, -1.0, 1.0, -2.2, 0.5};
+        const double scaled_ok[6] = {2.0, 0.0, -2.0, 2.0, -1.0, 1.6};   /* a0 = 2: a2 = 0.8 */
+        CHECK(rlgd_bandpass_init(&bp, outside, 1) == RLGD_ERR_DESIGN);
+        CHECK(rlgd_bandpass_init(&bp, on, 1) == RLGD_ERR_DESIGN);
+        CHECK(rlgd_bandpass_init(&bp, real_out, 1) == RLGD_ERR_DESIGN);
+        CHECK(rlgd_bandpass_init(&bp, scaled_ok, 1) == RLGD_OK);
+    }
     CHECK(rlgd_bandpass_init(&bp, &rlgd_test_sos[0][0], 4) == RLGD_OK);
 
     /* DC and a ramp from 2^40 leave nothing at all once the transient of the ramp's start has gone */

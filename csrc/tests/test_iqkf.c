@@ -36,6 +36,9 @@ int main(void)
     cfg.num_tones = RLGD_IQ_MAX_TONES + 1;
     CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 8) == RLGD_ERR_CAPACITY);
     cfg = rlgd_test_iq_config();
+    cfg.num_tones = -1;   /* a negative count is out of range, not over capacity */
+    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 8) == RLGD_ERR_RANGE);
+    cfg = rlgd_test_iq_config();
     cfg.num_tones = 1; /* a fixed tone needs a frequency in (0, pi) */
     CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 10) == RLGD_ERR_RANGE);
     cfg = rlgd_test_iq_config();

@@ -66,6 +66,12 @@ int main(void)
     cfg.r = NAN;
     CHECK(rlgd_kalman_init(&kf, &cfg) == RLGD_ERR_RANGE);
     cfg = rlgd_kalman_default_config;
+    cfg.q1 = 1e200;    /* finite, but its variance is not */
+    CHECK(rlgd_kalman_init(&kf, &cfg) == RLGD_ERR_RANGE);
+    cfg = rlgd_kalman_default_config;
+    cfg.p3 = 1e300;    /* finite in double; not a float */
+    CHECK(rlgd_kalman_init(&kf, &cfg) == (sizeof(rlgd_real) == sizeof(float) ? RLGD_ERR_RANGE : RLGD_OK));
+    cfg = rlgd_kalman_default_config;
     CHECK(rlgd_kalman_init(&kf, &cfg) == RLGD_OK);
 
     Q[0] = (ld)cfg.q1 * cfg.q1; Q[1] = (ld)cfg.q2 * cfg.q2; Q[2] = (ld)cfg.q3 * cfg.q3; Q[3] = 0;
