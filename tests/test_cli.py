@@ -504,3 +504,38 @@ def test_demod_help_lists_the_pickoff_flags_and_the_methods_that_take_one():
     assert "pulses of dither angle" in helps["--pickoff-column"]
     takers = {m.name for m in REGISTRY.values() if m.takes_pickoff} - {"kalman"}  # an alias
     assert f"({', '.join(sorted(takers))})" in helps["--pickoff"]
+
+
+# --------------------------------------------------------------------------------------------------
+# input fixes
+
+
+def one_line_error(code, stderr):
+    lines = stderr.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and "Traceback" not in stderr, stderr
+    return lines[0]
+
+
+def test_demod_refuses_a_record_stored_axes_by_samples_at_once(tmp_path):
+    counts, _ = dithered_record(seconds=2.0, rate=2.0, seed=5)
+    p = tmp_path / "threeT.npy"
+    np.save(p, np.stack([counts, counts, counts]).astype(np.int64))  # (3, 8000): axes x samples
+    code, _, err = run("demod", p, "-o", tmp_path / "o.npz", "--dither-hz", "343", "--method",
+                       "kalman-paper")
+    line = one_line_error(code, err)
+    assert "threeT.npy: shape (3, 8000) reads as 8000 axes of 3 samples" in line
+    assert "transpose it (arr.T)" in line
+    assert not (tmp_path / "o.npz").exists()
+
+
+def test_demod_names_the_file_and_axis_of_a_bad_npy(tmp_path):
+    p = tmp_path / "empty2d.npy"
+    np.save(p, np.zeros((100, 0), dtype=np.int64))
+    line = one_line_error(*run("demod", p, "-o", tmp_path / "o.npz")[::2])
+    assert "empty2d.npy: shape (100, 0) has no axes" in line
+    q = tmp_path / "nan3.npy"
+    a = np.zeros((6000, 3))
+    a[5000, 2] = np.inf
+    np.save(q, a)
+    line = one_line_error(*run("demod", q, "-o", tmp_path / "o.npz")[::2])
+    assert "nan3.npy: sample 5000, axis 2 is inf" in line

@@ -211,3 +211,67 @@ def test_open_counts_refuses_a_npy_named_npz(tmp_path):
     with pytest.raises(InputError, match=r"array\.npz: not a \.npz archive .*--format npy"):
         open_counts(p)
     np.testing.assert_array_equal(open_counts(p, fmt="npy").read(), [0, 1, 2])
+
+
+# --------------------------------------------------------------------------------------------------
+# input fixes: layout, axes, float32, narrow integers, --column for arrays, CSV comments and BOM
+
+
+def test_an_array_stored_axes_by_samples_is_refused_with_its_shape(tmp_path, counts):
+    three = np.stack([counts, counts + 5, counts - 5], axis=1)
+    p = tmp_path / "threeT.npy"
+    np.save(p, three.T)  # (3, n): n "axes" of 3 samples
+    with pytest.raises(InputError, match=rf"threeT\.npy: shape \(3, {len(counts)}\) reads as "
+                                         rf"{len(counts)} axes of 3 samples; .*transpose it"):
+        open_counts(p)
+    with pytest.raises(InputError, match=r"counts: shape \(3, \d+\) reads as \d+ axes .*transpose"):
+        rlgdemod.demodulate(three.T, dither_hz=343.0, method="kalman-paper")
+    wide = np.zeros((1000, 65), dtype=np.int64)  # more rows than columns, but 65 axes
+    np.save(p, wide)
+    with pytest.raises(InputError, match=r"threeT\.npy: shape \(1000, 65\) reads as 65 axes.*at "
+                                         r"most 64"):
+        open_counts(p)
+    with pytest.raises(InputError, match="n_axes must be 1 to 64, got 1000"):
+        rlgdemod.Demodulator(n_axes=1000, dither_hz=343.0)
+    np.save(p, three)  # the right way round
+    assert open_counts(p).n_axes == 3
+
+
+def test_a_npy_with_no_axes_names_the_file(tmp_path):
+    p = tmp_path / "empty2d.npy"
+    np.save(p, np.zeros((100, 0), dtype=np.int64))
+    with pytest.raises(InputError, match=r"empty2d\.npy: shape \(100, 0\) has no axes"):
+        open_counts(p)
+
+
+def test_non_finite_and_fractional_counts_name_the_axis_and_print_plain_numbers(tmp_path):
+    a = np.zeros((100, 3))
+    a[57, 2] = np.inf
+    p = tmp_path / "three.npy"
+    np.save(p, a)
+    with pytest.raises(InputError, match=r"three\.npy: sample 57, axis 2 is inf"):
+        open_counts(p).read()
+    a[57, 2] = 0.25
+    np.save(p, a)
+    with pytest.raises(InputError, match=r"sample 57, axis 2 is not a whole number of pulses "
+                                         r"\(0\.25\);") as e:
+        list(open_counts(p).chunks(10))
+    assert "np.float64" not in str(e.value)
+    with pytest.raises(InputError, match=r"counts: sample 3 is not a whole number of pulses "
+                                         r"\(0\.00025\)"):
+        rlgdemod.demodulate(np.array([0.0, 1.0, 2.0, 0.00025]))
+
+
+def test_float32_counts_beyond_2_pow_24_are_refused(tmp_path):
+    exact = np.arange(1000, dtype=np.int64) + (2**24 - 500)
+    p = tmp_path / "f32.npy"
+    np.save(p, exact.astype(np.float32))  # 2^24 + 1 is stored as 2^24: silently a pulse off
+    with pytest.raises(InputError, match=r"f32\.npy: sample 500 is 16777216\.0, at or beyond "
+                                         r"\+-2\^24 \(16777216\), where float32 .*int64 or float64"):
+        open_counts(p).read()
+    np.save(p, exact[:500].astype(np.float32))  # below 2^24: every whole number is exact
+    assert open_counts(p).read()[-1] == 2**24 - 1
+    np.save(p, exact.astype(np.float64))  # float64 holds them all
+    assert open_counts(p).read()[501] == 2**24 + 1
+    with pytest.raises(InputError, match=r"counts: sample 0 is -16777716\.0, at or beyond"):
+        rlgdemod.demodulate(-exact[::-1].astype(np.float32))

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _autoconfig, _methods
-from ._counter import CounterUnwrapper, as_counts
+from ._counter import MAX_AXES, CounterUnwrapper, as_counts, check_layout
 from ._result import DemodResult
 from .design import DEFAULT_FILTER_SETTINGS, FilterDesign, design_filters
 from .errors import CoreError, InputError
@@ -243,8 +243,9 @@ class Demodulator:
             self._build(1 if counts.ndim == 1 else counts.shape[1], counts)
 
     def _build(self, n_axes: int, counts: np.ndarray | None = None) -> None:
-        if n_axes < 1:
-            raise InputError(f"n_axes must be at least 1, got {n_axes}")
+        if not 1 <= n_axes <= MAX_AXES:
+            raise InputError(f"n_axes must be 1 to {MAX_AXES}, got {n_axes} (counts are samples x "
+                             f"axes)")
         per_axis = _split_settings(self._settings, n_axes, self.method)
         given = frozenset(self._settings)
         autos: list[dict] = [{} for _ in range(n_axes)]
@@ -411,6 +412,7 @@ def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
     arr = np.asarray(counts)
     if arr.size == 0 or (arr.ndim >= 1 and arr.shape[0] == 0):
         raise InputError("counts: the record is empty")
+    check_layout(arr.shape, "counts")  # before building one filter set per (mistaken) axis
     n_axes = 1 if arr.ndim == 1 else (arr.shape[1] if arr.ndim == 2 else None)
     demod = Demodulator(fs=fs, method=method, n_axes=n_axes, zero_lag=zero_lag,
                         pickoff=pickoff is not None, whole_record=True, **settings)

@@ -61,40 +61,113 @@ class CounterUnwrapper:
 #: Largest count magnitude accepted: outputs are absolute float64 angles, exact to the pulse below it.
 MAX_COUNT = 2**53
 
+#: Most gyro axes (columns) one record may have: a record stored axes x samples reads as thousands
+#: of axes of a few samples, each with its own filters and state.
+MAX_AXES = 64
 
-def _check_range(a: np.ndarray, where: str, first_sample: int) -> None:
+
+def check_layout(shape: tuple, where: str, whole_record: bool = True) -> None:
+    """Refuse a 2-D record that cannot be samples x axes: more than :data:`MAX_AXES` columns, or
+    (``whole_record``) more columns than rows, i.e. most likely stored axes x samples.
+
+    Examples
+    --------
+    >>> check_layout((24000, 3), "rec.npy")
+    >>> check_layout((3, 24000), "rec.npy")
+    Traceback (most recent call last):
+    ...
+    rlgdemod.errors.InputError: rec.npy: shape (3, 24000) reads as 24000 axes of 3 samples; counts are samples x axes: transpose it (arr.T)
+    """
+    if len(shape) != 2:
+        return
+    n, m = int(shape[0]), int(shape[1])
+    if m > n and (whole_record or m > MAX_AXES):
+        raise InputError(f"{where}: shape {tuple(shape)} reads as {m} axes of {n} samples; counts "
+                         f"are samples x axes: transpose it (arr.T)")
+    if m > MAX_AXES:
+        raise InputError(f"{where}: shape {tuple(shape)} reads as {m} axes (columns); at most "
+                         f"{MAX_AXES} gyro axes are demodulated together: give fewer columns")
+
+
+def _first_bad(bad: np.ndarray) -> tuple[int, int | None]:
+    """Row and (for 2-D) column of the first True in ``bad``, in sample order."""
+    if bad.ndim == 1:
+        return int(np.argmax(bad)), None
+    rows = bad.reshape(len(bad), -1)
+    i = int(np.argmax(rows.any(axis=1)))
+    return i, int(np.argmax(rows[i]))
+
+
+def _place(where: str, first_sample: int, i: int, j: int | None, axis_names) -> str:
+    """'where: sample K' or 'where: sample K, axis J' (or the axis's own name)."""
+    text = f"{where}: sample {first_sample + i}"
+    if j is not None:
+        text += ", " + (axis_names[j] if axis_names is not None else f"axis {j}")
+    return text
+
+
+def _number(v) -> str:
+    """A value as Python writes it: 0.00025, 3.5, 12345678.0, nan (not numpy's np.float64(...))."""
+    v = float(v)
+    return repr(v) if np.isfinite(v) else str(v)
+
+
+def _check_range(a: np.ndarray, where: str, first_sample: int, axis_names=None) -> None:
     if a.size and (a.max() >= MAX_COUNT or a.min() <= -MAX_COUNT):
-        big = np.abs(a.astype(np.float64)) >= MAX_COUNT
-        i = int(np.argmax(big.reshape(len(a), -1).any(axis=1)))
-        raise InputError(f"{where}: sample {first_sample + i} is beyond +-2^53 pulses, where the "
-                         f"float64 output cannot hold whole pulses; subtract an offset first")
+        i, j = _first_bad(np.abs(a.astype(np.float64)) >= MAX_COUNT)
+        raise InputError(f"{_place(where, first_sample, i, j, axis_names)} is beyond +-2^53 pulses, "
+                         f"where the float64 output cannot hold whole pulses; subtract an offset "
+                         f"first")
 
 
-def as_counts(values, *, where: str = "counts", first_sample: int = 0) -> np.ndarray:
+def as_counts(values, *, where: str = "counts", first_sample: int = 0,
+              axis_names=None) -> np.ndarray:
     """Validate an array of counter samples and return it as int64, same shape.
 
     Counts must be numeric, finite and whole pulses (an interpolating counter's fractions should be
-    scaled to integer units first). ``where`` names the source in messages; ``first_sample`` is the
-    index of values[0] in the whole record, so that messages name the sample in the record.
+    scaled to integer units first); float32 counts must lie within +-2^24 (float16: +-2^11), below
+    which the type holds every whole number exactly. ``where`` names the source in messages;
+    ``first_sample`` is the index of values[0] in the whole record, so that messages name the
+    sample in the record; ``axis_names`` names the columns of a 2-D array in messages (default
+    ``axis 0``, ``axis 1``...).
+
+    Examples
+    --------
+    >>> as_counts(np.array([[1.0, 2.0], [3.0, np.inf]]), where="rec.npy")
+    Traceback (most recent call last):
+    ...
+    rlgdemod.errors.InputError: rec.npy: sample 1, axis 1 is inf (counts must be finite)
     """
     a = np.asarray(values)
     if a.dtype.kind in "iu":
         if a.dtype.itemsize == 8:
-            _check_range(a, where, first_sample)
+            _check_range(a, where, first_sample, axis_names)
         return a.astype(np.int64, copy=False)
     if a.dtype.kind == "b" or a.dtype.kind not in "f":
         raise InputError(f"{where}: counts must be numbers (integer or float), got dtype {a.dtype}")
     bad = ~np.isfinite(a)
     if bad.any():
-        flat = int(np.argmax(bad.reshape(len(a), -1).any(axis=1))) if a.ndim > 1 else int(np.argmax(bad))
-        value = a[flat] if a.ndim == 1 else a[flat][~np.isfinite(a[flat])][0]
-        raise InputError(f"{where}: sample {first_sample + flat} is {value} (counts must be finite)")
-    _check_range(a, where, first_sample)
+        i, j = _first_bad(bad)
+        value = a[i] if j is None else a.reshape(len(a), -1)[i, j]
+        raise InputError(f"{_place(where, first_sample, i, j, axis_names)} is {_number(value)} "
+                         f"(counts must be finite)")
+    exact_bits = np.finfo(a.dtype).nmant + 1  # float32: 24, float16: 11
+    # From 2**exact_bits on, a value may be a neighbouring count rounded (2**24 + 1 reads 2**24).
+    if exact_bits < 53 and a.size and (a.max() >= 2.0**exact_bits or a.min() <= -2.0**exact_bits):
+        i, j = _first_bad(np.abs(a.astype(np.float64)) >= 2.0**exact_bits)
+        value = a[i] if j is None else a.reshape(len(a), -1)[i, j]
+        raise InputError(f"{_place(where, first_sample, i, j, axis_names)} is {_number(value)}, "
+                         f"at or beyond +-2^{exact_bits} ({2**exact_bits}), where {a.dtype} no "
+                         f"longer holds every whole number (the count may have been rounded); "
+                         f"save the counts as int64 or float64")
+    _check_range(a, where, first_sample, axis_names)
     frac = a != np.floor(a)
     if frac.any():
-        flat = int(np.argmax(frac.reshape(len(a), -1).any(axis=1))) if a.ndim > 1 else int(np.argmax(frac))
-        raise InputError(f"{where}: sample {first_sample + flat} is not a whole number of pulses "
-                         f"({a[flat]!r}); scale an interpolating counter to integer units first")
+        i, j = _first_bad(frac)
+        value = a[i] if j is None else a.reshape(len(a), -1)[i, j]
+        raise InputError(f"{_place(where, first_sample, i, j, axis_names)} is not a whole number "
+                         f"of pulses ({_number(value)}); scale an interpolating counter to integer "
+                         f"units first")
     return a.astype(np.int64)
 
 

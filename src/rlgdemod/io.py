@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._counter import CounterUnwrapper, as_counts
+from ._counter import CounterUnwrapper, as_counts, check_layout
 from .errors import InputError
 
 RAW_FORMATS = {"int16": "<i2", "int32": "<i4", "int64": "<i8"}
@@ -433,6 +433,10 @@ def _array_source(path, fmt, arr, counter_bits, fs, columns) -> CountSource:
                          f"got shape {arr.shape}")
     if arr.shape[0] == 0:
         raise InputError(f"{path}: the record is empty")
+    if arr.ndim == 2 and arr.shape[1] == 0:
+        raise InputError(f"{path}: shape {arr.shape} has no axes (no columns): counts are samples "
+                         f"x axes")
+    check_layout(arr.shape, str(path))
     n_axes = 1 if arr.ndim == 1 else arr.shape[1]
     return CountSource(path, fmt, int(arr.shape[0]), int(n_axes), counter_bits, fs, columns,
                        _array=arr)
