@@ -539,3 +539,23 @@ def test_demod_names_the_file_and_axis_of_a_bad_npy(tmp_path):
     np.save(q, a)
     line = one_line_error(*run("demod", q, "-o", tmp_path / "o.npz")[::2])
     assert "nan3.npy: sample 5000, axis 2 is inf" in line
+
+
+@pytest.mark.parametrize("dtype", ["int16", "uint16"])
+def test_demod_unwraps_a_narrow_integer_npy_and_says_so(tmp_path, dtype):
+    counts, truth = dithered_record(seconds=2.0, rate=2000.0, seed=8)  # 4000 pulses/s: wraps
+    assert np.ptp(counts) > 2**16
+    p = tmp_path / "u.npy"
+    np.save(p, (counts % 2**16).astype(np.uint64).astype(dtype))
+    out = tmp_path / "o.npz"
+    code, stdout, stderr = run("demod", p, "-o", out, "--dither-hz", "343", "--method",
+                               "kalman-paper")
+    assert code == 0, stderr
+    assert f"unwrapped as a 16-bit counter: {dtype} samples" in stdout
+    z = np.load(out)
+    np.testing.assert_array_equal(z["counts"] - z["counts"][0], counts - counts[0])
+    want = rlgdemod.demodulate(counts, dither_hz=343.0, method="kalman-paper")
+    err = z["zero_lag"] - z["counts"][0] - (want.zero_lag - counts[0])
+    assert np.max(np.abs(err)) < 1e-6
+    import json
+    assert json.loads(str(z["settings"]))[0]["input_counter_bits"] == 16

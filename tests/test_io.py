@@ -275,3 +275,51 @@ def test_float32_counts_beyond_2_pow_24_are_refused(tmp_path):
     assert open_counts(p).read()[501] == 2**24 + 1
     with pytest.raises(InputError, match=r"counts: sample 0 is -16777716\.0, at or beyond"):
         rlgdemod.demodulate(-exact[::-1].astype(np.float32))
+
+
+@pytest.mark.parametrize("dtype", ["int8", "uint8", "int16", "uint16", "int32", "uint32"])
+@pytest.mark.parametrize("ext", [".npy", ".npz"])
+def test_narrow_integer_arrays_are_unwrapped_modulo_their_width(tmp_path, dtype, ext):
+    width = 8 * np.dtype(dtype).itemsize
+    step = min(97, 2 ** (width - 2))
+    true = np.arange(3000, dtype=np.int64) * step + 5  # crosses the type's range many times
+    raw = (true % 2**width).astype(np.uint64).astype(dtype)  # what a wrapping counter shows
+    p = tmp_path / ("c" + ext)
+    if ext == ".npy":
+        np.save(p, raw)
+    else:
+        np.savez(p, counts=raw)
+    src = open_counts(p)
+    assert (src.counter_bits, src.counter_bits_from) == (width, f"{dtype} samples")
+    assert src.unwrap_note == f", unwrapped as a {width}-bit counter: {dtype} samples"
+    got = np.concatenate(list(src.chunks(333)))
+    np.testing.assert_array_equal(got - got[0], true - true[0])
+    assert open_counts(p, counter_bits=width - 1).counter_bits == width - 1  # the flag overrides
+    with pytest.raises(InputError, match=rf"counter_bits {width + 1} is wider than the file's "
+                                         rf"{width}-bit samples \({dtype}\)"):
+        open_counts(p, counter_bits=width + 1)
+
+
+def test_wide_and_float_arrays_are_not_unwrapped_and_npz_metadata_comes_first(tmp_path):
+    p = tmp_path / "c.npy"
+    for dtype in ("int64", "uint64", "float64", "float32"):
+        np.save(p, np.arange(10).astype(dtype))
+        src = open_counts(p)
+        assert (src.counter_bits, src.unwrap_note) == (None, "")
+    q = tmp_path / "c.npz"
+    np.savez(q, counts=np.arange(10, dtype=np.int32), counter_bits=np.int64(20))
+    assert (open_counts(q).counter_bits, open_counts(q).counter_bits_from) == \
+        (20, "the file's counter_bits")
+    np.savez(q, counts=np.arange(10, dtype=np.int64), counter_bits=np.int64(64))
+    assert open_counts(q).counter_bits is None
+
+
+def test_writer_records_the_width_the_input_was_unwrapped_from(tmp_path, counts):
+    out_path = tmp_path / "out.npz"
+    demod = rlgdemod.Demodulator(fs=4000.0, method="kalman-paper", dither_hz=343.0)
+    with ResultWriter(out_path, len(counts), 1, fs=4000.0, delay=demod.delay, method="kalman",
+                      input_counter_bits=16) as w:
+        w.write(demod.process(counts), counts)
+        w.set_settings(demod.settings)
+    settings = json.loads(str(np.load(out_path)["settings"]))
+    assert settings[0]["input_counter_bits"] == 16 and settings[0]["counter_bits"] is None

@@ -108,7 +108,8 @@ def add_input_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--column", help="CSV column(s) by name or 0-based index, comma list for "
                         "several axes (default: the first)")
     parser.add_argument("--counter-bits", type=int, default=None,
-                        help="the counts wrap at this width: unwrap them (raw dumps: their width)")
+                        help="the counts wrap at this width: unwrap them (default for raw dumps "
+                        "and .npy/.npz integers narrower than 64 bits: their samples' width)")
     parser.add_argument("--method", default=None, help="demodulation method: kalman-iq "
                         "(default), kalman-paper (the seed paper's, alias kalman), fir, "
                         "integer-period, lms, rls, notch")
@@ -227,7 +228,8 @@ def _cmd_demod(args) -> int:
         if demod.needs_data:
             demod.configure(head)
         with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
-                          method=method, input_path=src.path) as out:
+                          method=method, input_path=src.path,
+                          input_counter_bits=src.counter_bits) as out:
             for chunk in itertools.chain([head], chunks):
                 # as many pickoff samples as this chunk has counts: the two stay in step
                 pk = None if pickoff is None else pickoff.read(len(chunk)).reshape(chunk.shape)
@@ -242,7 +244,8 @@ def _cmd_demod(args) -> int:
     if not args.quiet:
         reference = "" if pickoff is None else f", pickoff {pickoff.description}"
         print(f"{args.output}: {done} samples x {src.n_axes} axis(es) demodulated "
-              f"(method {method}{reference}, fs {fs:g} Hz, FIR delay {demod.delay} samples)")
+              f"(method {method}{reference}, fs {fs:g} Hz, FIR delay {demod.delay} samples"
+              f"{src.unwrap_note})")
     return 0
 
 

@@ -5,6 +5,8 @@ Inputs (by extension, or ``fmt=``):
 * ``.npy``: a 1-D (samples) or 2-D (samples x axes) array of counts; memory-mapped.
 * ``.npz``: as written by ``rlgdemod simulate``: array ``counts`` (and ``fs``, ``counter_bits``;
   :func:`npz_metadata` reads these and the rest of its extras).
+* In both, integers narrower than 64 bits (``int16``, ``uint32``...) are a wrapping counter's
+  readings: unwrapped modulo their width (unless ``counter_bits`` says otherwise).
 * ``.csv``: one column of counts chosen by name or 0-based index (default: the first), or several
   (comma-separated names or indices) for several axes; an optional header line.
 * raw little-endian counter dumps, ``fmt`` ``int16``, ``int32`` or ``int64`` (extensions ``.i16``,
@@ -64,6 +66,9 @@ class CountSource:
         Sample rate stored in the file, Hz, if any.
     columns : list of str
         What was read (CSV column names, or array names).
+    counter_bits_from : str or None
+        Where ``counter_bits`` comes from: ``"counter_bits given"``, ``"the file's counter_bits"``
+        or the file's integer samples, whose width it is (e.g. ``"int16 samples"``).
     """
 
     path: Path
@@ -73,9 +78,18 @@ class CountSource:
     counter_bits: int | None = None
     fs: float | None = None
     columns: list = field(default_factory=list)
+    counter_bits_from: str | None = None
     _array: np.ndarray | None = None
     _csv_cols: list | None = None
     _csv_has_header: bool = False
+
+    @property
+    def unwrap_note(self) -> str:
+        """For a summary: ``", unwrapped as a 16-bit counter: int16 samples"``, or ``""`` when
+        the counts are taken as they are."""
+        if self.counter_bits is None or self.counter_bits >= 64:
+            return ""
+        return f", unwrapped as a {self.counter_bits}-bit counter: {self.counter_bits_from}"
 
     def chunks(self, chunk_samples: int = 1 << 18,
                first_samples: int | None = None) -> Iterator[np.ndarray]:
@@ -236,8 +250,9 @@ def open_counts(path, fmt: str | None = None, column=None,
         CSV column(s) by name or 0-based index, comma-separated for several axes (default: the
         first column).
     counter_bits : int, optional
-        The counts wrap at this width and are unwrapped. Raw dumps default to their width; ``.npz``
-        files from ``rlgdemod simulate`` carry their own.
+        The counts wrap at this width and are unwrapped. ``.npz`` files from ``rlgdemod simulate``
+        carry their own; raw dumps and integer arrays narrower than 64 bits (``int8`` to ``int32``,
+        ``uint8`` to ``uint32``), a wrapping counter's readings, default to their samples' width.
 
     Raises
     ------
@@ -261,20 +276,16 @@ def open_counts(path, fmt: str | None = None, column=None,
             if n == 0:
                 raise InputError(f"{path}: the record is empty")
             arr = np.memmap(path, dtype=dtype, mode="r", shape=(n,))
-            bits = counter_bits if counter_bits is not None else 8 * dtype.itemsize
-            _check_bits(bits, path)
-            if bits > 8 * dtype.itemsize:
-                raise InputError(f"{path}: counter_bits {bits} is wider than the file's "
-                                 f"{8 * dtype.itemsize}-bit samples")
-            return CountSource(path, fmt, n, 1, bits, None, [fmt], _array=arr)
+            bits, why = _counter_width(path, dtype, counter_bits)
+            return CountSource(path, fmt, n, 1, bits, None, [fmt], _array=arr,
+                               counter_bits_from=why)
         if fmt == "npy":
             try:
                 arr = np.load(path, mmap_mode="r", allow_pickle=False)
             except ValueError as e:
                 raise InputError(f"{path}: not a readable .npy array ({e})") from None
-            if counter_bits is not None:
-                _check_bits(counter_bits, path)
-            return _array_source(path, fmt, arr, counter_bits, None, ["counts"])
+            bits, why = _counter_width(path, arr.dtype, counter_bits)
+            return _array_source(path, fmt, arr, bits, None, ["counts"], why)
         if fmt == "npz":
             try:
                 z = np.load(path, allow_pickle=False)
@@ -286,29 +297,53 @@ def open_counts(path, fmt: str | None = None, column=None,
             if "counts" not in z.files:
                 raise InputError(f"{path}: no array 'counts' (arrays: {', '.join(z.files)})")
             meta = _read_npz_metadata(z, path, read_truth=False)
-            bits = counter_bits
-            if bits is None and meta.counter_bits is not None:
-                bits = meta.counter_bits if meta.counter_bits < 64 else None  # 64: never wraps
-            elif bits is not None:
-                _check_bits(bits, path)
             try:
                 counts = z["counts"]
             except ValueError as e:  # e.g. an object array, which needs pickle
                 raise InputError(f"{path}: array 'counts' is not numeric ({e})") from None
-            return _array_source(path, fmt, counts, bits, meta.fs, ["counts"])
+            bits, why = _counter_width(path, counts.dtype, counter_bits, stored=meta.counter_bits)
+            return _array_source(path, fmt, counts, bits, meta.fs, ["counts"], why)
         if counter_bits is not None:
             _check_bits(counter_bits, path)
         cols, idx, has_header, n = _csv_columns(path, column)
         if n == 0:
             raise InputError(f"{path}: the record is empty (a header and no samples)")
         return CountSource(path, "csv", n, len(cols), counter_bits, None, cols, _csv_cols=idx,
-                           _csv_has_header=has_header)
+                           _csv_has_header=has_header,
+                           counter_bits_from=None if counter_bits is None else "counter_bits given")
     except PermissionError:
         raise InputError(f"{path}: permission denied") from None
     except IsADirectoryError:
         raise InputError(f"{path}: is a directory, not a recording") from None
     except UnicodeDecodeError:
         raise InputError(f"{path}: not a text CSV file (give --format for a raw dump)") from None
+
+
+def _counter_width(path, dtype: np.dtype, counter_bits,
+                   stored: int | None = None) -> tuple[int | None, str | None]:
+    """The width the samples are unwrapped at (None: not at all), and where it comes from.
+
+    ``counter_bits`` (given) first, else the file's own ``stored`` counter_bits (an ``.npz``; 64:
+    never wraps), else the width of integer samples narrower than 64 bits (a raw dump's, or an
+    ``int8`` to ``int32``/``uint32`` array's: what a wrapping counter's readings are stored as).
+    """
+    dtype = np.dtype(dtype)
+    width = 8 * dtype.itemsize if dtype.kind in "iu" else None
+    if counter_bits is not None:
+        bits, why = counter_bits, "counter_bits given"
+    elif stored is not None:
+        if stored >= 64:
+            return None, None
+        bits, why = stored, "the file's counter_bits"
+    elif width is not None and width < 64:
+        bits, why = width, f"{dtype.name} samples"
+    else:
+        return None, None
+    _check_bits(bits, path)
+    if width is not None and bits > width:
+        raise InputError(f"{path}: counter_bits {bits} is wider than the file's {width}-bit "
+                         f"samples ({dtype.name}), which cannot hold such a counter")
+    return int(bits), why
 
 
 def _check_bits(bits, path) -> None:
@@ -425,7 +460,7 @@ def _read_npz_metadata(z, path, read_truth: bool) -> NpzMetadata:
     return NpzMetadata(fs=fs, counter_bits=counter_bits, pulse_arcsec=pulse_arcsec, truth=truth)
 
 
-def _array_source(path, fmt, arr, counter_bits, fs, columns) -> CountSource:
+def _array_source(path, fmt, arr, counter_bits, fs, columns, counter_bits_from=None) -> CountSource:
     if arr.dtype.kind not in "iuf":
         raise InputError(f"{path}: counts must be numbers, the array has dtype {arr.dtype}")
     if arr.ndim not in (1, 2):
@@ -439,7 +474,7 @@ def _array_source(path, fmt, arr, counter_bits, fs, columns) -> CountSource:
     check_layout(arr.shape, str(path))
     n_axes = 1 if arr.ndim == 1 else arr.shape[1]
     return CountSource(path, fmt, int(arr.shape[0]), int(n_axes), counter_bits, fs, columns,
-                       _array=arr)
+                       _array=arr, counter_bits_from=counter_bits_from)
 
 
 def _check_writable(path: Path) -> None:
@@ -454,12 +489,15 @@ class ResultWriter:
     """Write a demodulation result chunk by chunk to ``.npz`` or ``.csv`` (bounded memory).
 
     Use as a context manager; :meth:`write` takes a :class:`~rlgdemod.DemodResult` chunk and the
-    counts it came from.
+    counts it came from. ``input_counter_bits``: the width the reader unwrapped the counts from
+    (:attr:`CountSource.counter_bits`), recorded in each axis's settings as ``input_counter_bits``;
+    the ``counts`` stored are the unwrapped ones.
     """
 
     def __init__(self, path, n_samples: int, n_axes: int, *, fs: float, delay: int, method: str,
-                 settings=None, input_path=None):
+                 settings=None, input_path=None, input_counter_bits: int | None = None):
         self.path = Path(path)
+        self.input_counter_bits = input_counter_bits
         if input_path is not None and self.path.exists() and \
                 os.path.samefile(self.path, input_path):
             raise InputError(f"{self.path}: the output would overwrite the input; choose another "
@@ -470,8 +508,8 @@ class ResultWriter:
         _check_writable(self.path)
         self.kind = ext[1:]
         self.n, self.m = int(n_samples), int(n_axes)
-        self.meta = {"fs": float(fs), "delay": int(delay), "method": method,
-                     "settings": json.dumps(settings or [], default=str)}
+        self.meta = {"fs": float(fs), "delay": int(delay), "method": method}
+        self.set_settings(settings)
         self.pos = 0
 
     def __enter__(self):
@@ -502,7 +540,11 @@ class ResultWriter:
 
     def set_settings(self, settings) -> None:
         """The settings stored with the output (``.npz``), when known only after processing."""
-        self.meta["settings"] = json.dumps(settings or [], default=str)
+        settings = list(settings or [])
+        if self.input_counter_bits is not None:
+            settings = [{**s, "input_counter_bits": int(self.input_counter_bits)}
+                        if isinstance(s, dict) else s for s in settings]
+        self.meta["settings"] = json.dumps(settings, default=str)
 
     def write(self, result, counts: np.ndarray) -> None:
         k = len(result)
