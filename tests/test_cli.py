@@ -559,3 +559,19 @@ def test_demod_unwraps_a_narrow_integer_npy_and_says_so(tmp_path, dtype):
     assert np.max(np.abs(err)) < 1e-6
     import json
     assert json.loads(str(z["settings"]))[0]["input_counter_bits"] == 16
+
+
+def test_demod_column_picks_axes_of_an_npy_or_is_refused_with_one_line(tmp_path):
+    counts, _ = dithered_record(seconds=1.0, rate=2.0, seed=9)
+    three = np.stack([counts, counts[::-1], counts + 7], axis=1)
+    p = tmp_path / "three.npy"
+    np.save(p, three)
+    out = tmp_path / "o.npz"
+    code, stdout, stderr = run("demod", p, "-o", out, "--column", "1", "--dither-hz", "343",
+                               "--method", "kalman-paper")
+    assert code == 0, stderr
+    assert "x 1 axis(es)" in stdout
+    want = rlgdemod.demodulate(three[:, 1], dither_hz=343.0, method="kalman-paper")
+    np.testing.assert_array_equal(np.load(out)["zero_lag"], want.zero_lag)
+    line = one_line_error(*run("demod", p, "-o", out, "--column", "counts")[::2])
+    assert "three.npy: column 'counts': an array's columns have no names" in line

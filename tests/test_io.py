@@ -323,3 +323,41 @@ def test_writer_records_the_width_the_input_was_unwrapped_from(tmp_path, counts)
         w.set_settings(demod.settings)
     settings = json.loads(str(np.load(out_path)["settings"]))
     assert settings[0]["input_counter_bits"] == 16 and settings[0]["counter_bits"] is None
+
+
+@pytest.mark.parametrize("ext", [".npy", ".npz"])
+def test_column_picks_the_axes_of_an_array(tmp_path, counts, ext):
+    three = np.stack([counts, counts + 5, counts - 5], axis=1)
+    p = tmp_path / ("c" + ext)
+    np.save(p, three) if ext == ".npy" else np.savez(p, counts=three)
+    one = open_counts(p, column="2")
+    assert one.n_axes == 1
+    np.testing.assert_array_equal(np.concatenate(list(one.chunks(97))), three[:, 2])
+    two = open_counts(p, column="2, 0")
+    assert two.n_axes == 2
+    np.testing.assert_array_equal(two.read(), three[:, [2, 0]])
+    np.testing.assert_array_equal(open_counts(p, column=1).read(), three[:, 1])
+    assert open_counts(p).n_axes == 3  # default: every axis
+    with pytest.raises(InputError, match=rf"c\{ext}: no column 3; the array has 3 columns \(axes\): "
+                                         r"0 to 2"):
+        open_counts(p, column="0,3")
+    with pytest.raises(InputError, match=rf"c\{ext}: column 'gyro_x': an array's columns have no "
+                                         r"names; choose axes by 0-based index \(0 to 2\)"):
+        open_counts(p, column="gyro_x")
+    bad = three.astype(np.float64)
+    bad[10, 2] = np.nan
+    np.save(p, bad) if ext == ".npy" else np.savez(p, counts=bad)
+    with pytest.raises(InputError, match=r"sample 10, axis 2 is nan"):  # the file's axis number
+        open_counts(p, column="0,2").read()
+
+
+def test_column_of_a_1d_array_and_of_a_raw_dump(tmp_path, counts):
+    p = tmp_path / "c.npy"
+    np.save(p, counts)
+    np.testing.assert_array_equal(open_counts(p, column="0").read(), counts)
+    with pytest.raises(InputError, match=r"no column 1; the array has one axis \(a 1-D array\)"):
+        open_counts(p, column="1")
+    r = tmp_path / "c.i32"
+    counts.astype("<i4").tofile(r)
+    with pytest.raises(InputError, match=r"c\.i32: column '1': a raw int32 dump is one axis"):
+        open_counts(r, column="1")

@@ -105,8 +105,9 @@ def add_input_arguments(parser: argparse.ArgumentParser) -> None:
                         "the file, else 4000)")
     parser.add_argument("--format", choices=["npy", "npz", "csv", "int16", "int32", "int64"],
                         help="input format (default: from the extension)")
-    parser.add_argument("--column", help="CSV column(s) by name or 0-based index, comma list for "
-                        "several axes (default: the first)")
+    parser.add_argument("--column", help="CSV column(s) by name or 0-based index, or the "
+                        ".npy/.npz array's columns (axes) by index; a comma list for several axes "
+                        "(default: CSV the first, arrays all)")
     parser.add_argument("--counter-bits", type=int, default=None,
                         help="the counts wrap at this width: unwrap them (default for raw dumps "
                         "and .npy/.npz integers narrower than 64 bits: their samples' width)")

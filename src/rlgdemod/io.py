@@ -2,7 +2,8 @@
 
 Inputs (by extension, or ``fmt=``):
 
-* ``.npy``: a 1-D (samples) or 2-D (samples x axes) array of counts; memory-mapped.
+* ``.npy``: a 1-D (samples) or 2-D (samples x axes) array of counts; memory-mapped. ``column``
+  picks axes (columns) by 0-based index, as for the ``.npz`` array.
 * ``.npz``: as written by ``rlgdemod simulate``: array ``counts`` (and ``fs``, ``counter_bits``;
   :func:`npz_metadata` reads these and the rest of its extras).
 * In both, integers narrower than 64 bits (``int16``, ``uint32``...) are a wrapping counter's
@@ -82,6 +83,8 @@ class CountSource:
     _array: np.ndarray | None = None
     _csv_cols: list | None = None
     _csv_has_header: bool = False
+    _axes: list | None = None        # the array's columns read (--column), None: all
+    _axis_names: list | None = None  # how messages name each axis read
 
     @property
     def unwrap_note(self) -> str:
@@ -105,7 +108,8 @@ class CountSource:
         else:
             it = self._array_chunks(sizes)
         for start, raw in it:
-            counts = as_counts(raw, where=f"{self.path}", first_sample=start)
+            counts = as_counts(raw, where=f"{self.path}", first_sample=start,
+                               axis_names=self._axis_names)
             yield unwrap.process(counts) if unwrap is not None else counts
 
     def read(self) -> np.ndarray:
@@ -118,7 +122,10 @@ class CountSource:
         start = 0
         while start < self.n_samples:
             size = next(sizes)
-            yield start, np.asarray(a[start:start + size])
+            block = np.asarray(a[start:start + size])
+            if self._axes is not None and block.ndim == 2:
+                block = block[:, self._axes[0]] if len(self._axes) == 1 else block[:, self._axes]
+            yield start, block
             start += size
 
     def _csv_chunks(self, sizes):
@@ -248,7 +255,8 @@ def open_counts(path, fmt: str | None = None, column=None,
         ``npy``, ``npz``, ``csv``, ``int16``, ``int32`` or ``int64``; by default from the extension.
     column : str or int, optional
         CSV column(s) by name or 0-based index, comma-separated for several axes (default: the
-        first column).
+        first column); for ``.npy`` and ``.npz``, the array's columns (axes) by 0-based index
+        (default: all).
     counter_bits : int, optional
         The counts wrap at this width and are unwrapped. ``.npz`` files from ``rlgdemod simulate``
         carry their own; raw dumps and integer arrays narrower than 64 bits (``int8`` to ``int32``,
@@ -267,6 +275,9 @@ def open_counts(path, fmt: str | None = None, column=None,
         raise InputError(f"{path}: is a directory, not a recording")
     try:
         if fmt in RAW_FORMATS:
+            if column is not None:
+                raise InputError(f"{path}: column {str(column)!r}: a raw {fmt} dump is one axis, "
+                                 f"without columns; --column is for .csv, .npy and .npz inputs")
             dtype = np.dtype(RAW_FORMATS[fmt])
             size = path.stat().st_size
             if size % dtype.itemsize:
@@ -285,7 +296,7 @@ def open_counts(path, fmt: str | None = None, column=None,
             except ValueError as e:
                 raise InputError(f"{path}: not a readable .npy array ({e})") from None
             bits, why = _counter_width(path, arr.dtype, counter_bits)
-            return _array_source(path, fmt, arr, bits, None, ["counts"], why)
+            return _array_source(path, fmt, arr, bits, None, ["counts"], why, column)
         if fmt == "npz":
             try:
                 z = np.load(path, allow_pickle=False)
@@ -302,7 +313,7 @@ def open_counts(path, fmt: str | None = None, column=None,
             except ValueError as e:  # e.g. an object array, which needs pickle
                 raise InputError(f"{path}: array 'counts' is not numeric ({e})") from None
             bits, why = _counter_width(path, counts.dtype, counter_bits, stored=meta.counter_bits)
-            return _array_source(path, fmt, counts, bits, meta.fs, ["counts"], why)
+            return _array_source(path, fmt, counts, bits, meta.fs, ["counts"], why, column)
         if counter_bits is not None:
             _check_bits(counter_bits, path)
         cols, idx, has_header, n = _csv_columns(path, column)
@@ -460,7 +471,8 @@ def _read_npz_metadata(z, path, read_truth: bool) -> NpzMetadata:
     return NpzMetadata(fs=fs, counter_bits=counter_bits, pulse_arcsec=pulse_arcsec, truth=truth)
 
 
-def _array_source(path, fmt, arr, counter_bits, fs, columns, counter_bits_from=None) -> CountSource:
+def _array_source(path, fmt, arr, counter_bits, fs, columns, counter_bits_from=None,
+                  column=None) -> CountSource:
     if arr.dtype.kind not in "iuf":
         raise InputError(f"{path}: counts must be numbers, the array has dtype {arr.dtype}")
     if arr.ndim not in (1, 2):
@@ -471,10 +483,36 @@ def _array_source(path, fmt, arr, counter_bits, fs, columns, counter_bits_from=N
     if arr.ndim == 2 and arr.shape[1] == 0:
         raise InputError(f"{path}: shape {arr.shape} has no axes (no columns): counts are samples "
                          f"x axes")
-    check_layout(arr.shape, str(path))
-    n_axes = 1 if arr.ndim == 1 else arr.shape[1]
-    return CountSource(path, fmt, int(arr.shape[0]), int(n_axes), counter_bits, fs, columns,
-                       _array=arr, counter_bits_from=counter_bits_from)
+    n, width = int(arr.shape[0]), 1 if arr.ndim == 1 else int(arr.shape[1])
+    if width > n:  # stored axes x samples: say so even when --column picks a few "axes"
+        check_layout(arr.shape, str(path))
+    axes = _array_axes(path, column, width, arr.ndim)
+    n_axes = width if axes is None else len(axes)
+    check_layout((n, n_axes) if arr.ndim == 2 else (n,), str(path))
+    names = None
+    if axes is not None and arr.ndim == 2 and n_axes > 1:
+        names = [f"axis {i}" for i in axes]  # the file's own column numbers, in messages
+    return CountSource(path, fmt, n, n_axes, counter_bits, fs, columns, _array=arr,
+                       counter_bits_from=counter_bits_from, _axes=axes, _axis_names=names)
+
+
+def _array_axes(path, column, width: int, ndim: int) -> list | None:
+    """The columns of a (samples x axes) array that ``column`` picks: 0-based indices, a comma
+    list for several; None for all. An array has no column names, so a name is refused."""
+    if column is None:
+        return None
+    axes = []
+    for item in str(column).split(","):
+        item = item.strip()
+        if not item.lstrip("-").isdigit():
+            raise InputError(f"{path}: column {item!r}: an array's columns have no names; choose "
+                             f"axes by 0-based index (0 to {width - 1}), a comma list for several")
+        i = int(item)
+        if not 0 <= i < width:
+            what = f"{width} columns (axes)" if ndim == 2 else "one axis (a 1-D array)"
+            raise InputError(f"{path}: no column {i}; the array has {what}: 0 to {width - 1}")
+        axes.append(i)
+    return axes
 
 
 def _check_writable(path: Path) -> None:
