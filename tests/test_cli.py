@@ -575,3 +575,71 @@ def test_demod_column_picks_axes_of_an_npy_or_is_refused_with_one_line(tmp_path)
     np.testing.assert_array_equal(np.load(out)["zero_lag"], want.zero_lag)
     line = one_line_error(*run("demod", p, "-o", out, "--column", "counts")[::2])
     assert "three.npy: column 'counts': an array's columns have no names" in line
+
+
+def test_evaluate_of_a_header_only_csv_is_one_line_without_a_warning(tmp_path):
+    p = tmp_path / "hdr.csv"
+    p.write_text("# fs=4000 delay=40\nzero_lag,fir,stripped,w1,w2\n\n")
+    line = one_line_error(*run("evaluate", p)[::2])
+    assert line == f"rlgdemod: error: {p}: no data rows after the header"
+
+
+def test_evaluate_reads_a_csv_with_a_byte_order_mark(tmp_path, recording):
+    p, _ = recording
+    out = tmp_path / "o.csv"
+    assert run("demod", p, "-o", out, "--dither-hz", "343", "-q")[0] == 0
+    bom = tmp_path / "bom.csv"
+    bom.write_bytes(b"\xef\xbb\xbf" + out.read_bytes())
+    code, stdout, stderr = run("evaluate", bom)
+    assert code == 0, stderr
+    assert stdout == run("evaluate", out)[1]
+
+
+def test_demod_reads_a_csv_with_comments_and_takes_fs_from_one(tmp_path):
+    counts, _ = dithered_record(seconds=2.0, rate=2.0, seed=4)
+    p = tmp_path / "c.csv"
+    rows = [f"{i},{c}\n" for i, c in enumerate(counts)]
+    rows.insert(500, "# a note\n")
+    p.write_text("\n# fs=8000\n\nindex,counts\n" + "".join(rows))
+    out = tmp_path / "o.npz"
+    code, stdout, stderr = run("demod", p, "-o", out, "--dither-hz", "686", "--method",
+                               "kalman-paper")
+    assert code == 0, stderr
+    assert "fs 8000 Hz" in stdout
+    z = np.load(out)
+    assert float(z["fs"]) == 8000.0
+    np.testing.assert_array_equal(z["counts"], counts)  # the 'counts' column, every sample
+    want = rlgdemod.demodulate(counts, fs=8000.0, dither_hz=686.0, method="kalman-paper")
+    np.testing.assert_array_equal(z["zero_lag"], want.zero_lag)
+    code, stdout, _ = run("demod", p, "-o", out, "--fs", "4000", "--dither-hz", "343")
+    assert code == 0 and "fs 4000 Hz" in stdout  # --fs overrides the comment
+
+
+def test_demod_names_the_file_and_the_default_column_in_its_errors(tmp_path):
+    p = tmp_path / "ig.csv"
+    p.write_text("index,gyro\n" + "".join(f"{i},{i % 7}\n" for i in range(8000)))
+    line = one_line_error(*run("demod", p, "-o", tmp_path / "o.npz")[::2])
+    assert line.startswith(f"rlgdemod: error: {p}: column 'index' (the first; choose one with "
+                           f"--column): ")
+    assert "dither" in line
+    q = tmp_path / "tc.csv"
+    q.write_text("time_s,gyro\n" + "".join(f"{i / 4000},{i}\n" for i in range(8000)))
+    line = one_line_error(*run("demod", q, "-o", tmp_path / "o.npz")[::2])
+    assert "column 'time_s' (the first; choose one with --column): sample 1 is not a whole " \
+           "number of pulses (0.00025)" in line
+    assert "np.float64" not in line
+
+
+def test_demod_pickoff_column_stays_in_step_across_comments(tmp_path, pickoff_record):
+    counts, pickoff = pickoff_record
+    p = write_csv_recording(tmp_path / "rec.csv", counts, pickoff)
+    lines = p.read_text().splitlines(keepends=True)
+    lines.insert(3000, "# a comment between the samples\n")
+    lines.insert(0, "# fs=4000\n")
+    p.write_text("".join(lines))
+    out = tmp_path / "o.npz"
+    code, _, stderr = run("demod", p, "-o", out, "--pickoff-column", "pickoff", "--method", "lms",
+                          "--dither-hz", "343", *MANY_CHUNKS)
+    assert code == 0, stderr
+    want = rlgdemod.demodulate(counts, method="lms", dither_hz=343.0, pickoff=pickoff)
+    np.testing.assert_array_equal(np.load(out)["zero_lag"], want.zero_lag)

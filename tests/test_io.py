@@ -361,3 +361,73 @@ def test_column_of_a_1d_array_and_of_a_raw_dump(tmp_path, counts):
     counts.astype("<i4").tofile(r)
     with pytest.raises(InputError, match=r"c\.i32: column '1': a raw int32 dump is one axis"):
         open_counts(r, column="1")
+
+
+def test_csv_with_a_byte_order_mark_is_read_by_column_name(tmp_path, counts):
+    p = tmp_path / "bom.csv"
+    p.write_bytes(b"\xef\xbb\xbf" + ("time,counts\n" + "".join(f"{i},{c}\n" for i, c in
+                                                                enumerate(counts))).encode())
+    np.testing.assert_array_equal(open_counts(p, column="counts").read(), counts)
+    np.testing.assert_array_equal(open_counts(p, column="time").read(), np.arange(len(counts)))
+    assert open_counts(p).columns == ["counts"]
+
+
+def test_csv_comment_lines_are_skipped_anywhere_and_give_fs(tmp_path, counts):
+    p = tmp_path / "c.csv"
+    body = [f"{c}\n" for c in counts]
+    body.insert(100, "# a note in the middle\n")
+    p.write_text("# recorded 2024 on the rate table\n# fs=8000 counter_bits=32\n\n\ncounts\n"
+                 + "".join(body) + "# the end\n")
+    src = open_counts(p)
+    assert (src.n_samples, src.fs, src.counter_bits) == (len(counts), 8000.0, 32)
+    assert src.counter_bits_from == "the file's counter_bits"
+    np.testing.assert_array_equal(np.concatenate(list(src.chunks(37))), counts)
+    assert open_counts(p, counter_bits=20).counter_bits == 20  # the flag overrides
+    p.write_text("# fs=fast\ncounts\n1\n2\n")
+    with pytest.raises(InputError, match=r"c\.csv: comment 'fs=fast' is not a positive number"):
+        open_counts(p)
+    p.write_text("counts\n1\n2\n")
+    assert (open_counts(p).fs, open_counts(p).counter_bits) == (None, None)
+
+
+def test_csv_with_blank_lines_before_its_header(tmp_path, counts):
+    p = tmp_path / "c.csv"
+    p.write_text("\n\n  \ncounts\n" + "".join(f"{c}\n" for c in counts))
+    src = open_counts(p)
+    assert src.n_samples == len(counts)
+    np.testing.assert_array_equal(src.read(), counts)
+
+
+def test_csv_defaults_to_its_counts_columns(tmp_path, counts):
+    p = tmp_path / "c.csv"
+    p.write_text("time_s,counts\n" + "".join(f"{i / 4000},{c}\n" for i, c in enumerate(counts)))
+    src = open_counts(p)
+    assert src.columns == ["counts"]
+    np.testing.assert_array_equal(src.read(), counts)
+    three = np.stack([counts, counts + 1, counts + 2], axis=1)
+    for names in (["counts_x", "counts_y", "counts_z"], ["counts_0", "counts_1", "counts_2"]):
+        p.write_text(f"index,{','.join(names)}\n" + "".join(
+            f"{i},{a},{b},{c}\n" for i, (a, b, c) in enumerate(three)))
+        src = open_counts(p)
+        assert (src.n_axes, src.columns) == (3, names)
+        np.testing.assert_array_equal(src.read(), three)
+
+
+def test_csv_errors_name_the_column_taken_by_default(tmp_path):
+    p = tmp_path / "t.csv"
+    p.write_text("time_s,gyro\n" + "".join(f"{i / 4000},{i}\n" for i in range(10)))
+    with pytest.raises(InputError) as e:
+        open_counts(p).read()
+    assert str(e.value).endswith("t.csv: column 'time_s' (the first; choose one with --column): "
+                                 "sample 1 is not a whole number of pulses (0.00025); scale an "
+                                 "interpolating counter to integer units first")
+    p.write_text("a,b\n1,x\n")
+    with pytest.raises(InputError, match=r"t\.csv: line 2, column 'b': 'x' is not a number"):
+        open_counts(p, column="b").read()
+    p.write_text("1,2\n3,nan\n")  # no header: columns by number
+    with pytest.raises(InputError, match=r"t\.csv: sample 1, column 1 is nan"):
+        open_counts(p, column="0,1").read()
+    with pytest.raises(InputError, match=r"t\.csv: column 0 \(the first; choose one with "
+                                         r"--column\): sample 0 is not a whole"):
+        p.write_text("0.5,2\n")
+        open_counts(p).read()

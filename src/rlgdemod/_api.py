@@ -235,12 +235,15 @@ class Demodulator:
         in the first chunk (:meth:`process` or :meth:`configure`)."""
         return self._axes is None and "dither_hz" not in self._settings
 
-    def configure(self, chunk) -> None:
+    def configure(self, chunk, where: str | None = None) -> None:
         """Configure from the start of a record without demodulating it (as :meth:`process` would
-        with the same first chunk)."""
+        with the same first chunk). ``where`` (e.g. the file) starts the messages of errors."""
         if self._axes is None:
-            counts = as_counts(np.asarray(chunk), where="counts")
-            self._build(1 if counts.ndim == 1 else counts.shape[1], counts)
+            counts = as_counts(np.asarray(chunk), where=where or "counts")
+            try:
+                self._build(1 if counts.ndim == 1 else counts.shape[1], counts)
+            except InputError as e:  # e.g. no dither found: say in which file
+                raise InputError(f"{where}: {e}" if where else str(e)) from None
 
     def _build(self, n_axes: int, counts: np.ndarray | None = None) -> None:
         if not 1 <= n_axes <= MAX_AXES:

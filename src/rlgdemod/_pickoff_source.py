@@ -21,7 +21,6 @@ Examples
 
 from __future__ import annotations
 
-import csv
 import itertools
 import math
 import zipfile
@@ -213,11 +212,11 @@ def _npz_source(path: Path) -> PickoffSource:
 
 def _default_csv_columns(path: Path, n_axes: int) -> str:
     """The pickoff columns of a separate CSV: ``pickoff`` (or one per axis), else the first."""
-    from .cli_evaluate import _signal_columns  # the naming rlgdemod compare --pickoff reads
+    from .io import signal_columns  # the naming rlgdemod compare --pickoff reads
 
     header = _first_row(path)
     if header is not None:
-        named = _signal_columns(header, NPZ_ARRAY)
+        named = signal_columns(header, NPZ_ARRAY)
         if named is not None:
             return ",".join(named)
     width = len(header) if header is not None else 1
@@ -225,11 +224,12 @@ def _default_csv_columns(path: Path, n_axes: int) -> str:
 
 
 def _first_row(path: Path) -> list | None:
-    """The first non-blank row's fields, stripped."""
-    with open(path, newline="") as fh:
-        for row in csv.reader(fh):
-            if row and any(c.strip() for c in row):
-                return [c.strip() for c in row]
+    """The first row's fields, stripped (blank lines and # comments skipped, as everywhere)."""
+    from .io import csv_data_rows
+
+    with open(path, newline="", encoding="utf-8-sig") as fh:
+        for _, row in csv_data_rows(fh):
+            return [c.strip() for c in row]
     return None
 
 
@@ -239,12 +239,13 @@ def _csv_source(path: Path, column) -> PickoffSource:
     from .io import _csv_columns
 
     try:
-        names, indices, has_header, n_rows = _csv_columns(path, column)
+        lay = _csv_columns(path, column, default_stem=None)
     except UnicodeDecodeError:
         raise InputError(f"{path}: not a text CSV file") from None
+    names, indices, has_header, n_rows = lay.names, lay.indices, lay.has_header, lay.n_rows
     if n_rows == 0:
         raise InputError(f"{path}: the pickoff is empty (no samples)")
-    fh = open(path, newline="")
+    fh = open(path, newline="", encoding="utf-8-sig")
     rows = _csv_rows(path, fh, names, indices, has_header)
 
     def next_block(n: int) -> np.ndarray:
@@ -255,30 +256,26 @@ def _csv_source(path: Path, column) -> PickoffSource:
 
 
 def _csv_rows(path: Path, fh, names: list, indices: list, has_header: bool) -> Iterator[list]:
-    """The chosen fields of each data row as finite floats; blank rows skipped, as the counts
-    reader does. A bad field is reported here, so that the first one in the file is."""
-    header_left = has_header
+    """The chosen fields of each data row as finite floats; blank rows and # comments skipped, as
+    the counts reader does (the same function). A bad field is reported here, so that the first
+    one in the file is."""
+    from .io import csv_data_rows
+
     sample = 0
-    reader = csv.reader(fh)
-    for row in reader:
-        if not row or all(not c.strip() for c in row):
-            continue
-        if header_left:
-            header_left = False
-            continue
+    for line, row in csv_data_rows(fh, skip_header=has_header):
         values = []
         for name, i in zip(names, indices):
             if i >= len(row):
-                raise InputError(f"{path}: line {reader.line_num} has no column {name!r} "
+                raise InputError(f"{path}: line {line} has no column {name!r} "
                                  f"({len(row)} fields)")
             text = row[i].strip()
             try:
                 value = float(text)
             except ValueError:
-                raise InputError(f"{path}: line {reader.line_num}, column {name!r}: {text!r} is "
+                raise InputError(f"{path}: line {line}, column {name!r}: {text!r} is "
                                  f"not a number (the pickoff)") from None
             if not math.isfinite(value):
-                raise InputError(f"{path}: line {reader.line_num}, column {name!r}, sample "
+                raise InputError(f"{path}: line {line}, column {name!r}, sample "
                                  f"{sample} is {value} (the pickoff must be finite)")
             values.append(value)
         sample += 1

@@ -102,12 +102,13 @@ def add_setting_arguments(parser: argparse.ArgumentParser) -> None:
 def add_input_arguments(parser: argparse.ArgumentParser) -> None:
     """How to read a recording and which method: shared by ``demod`` and ``report``."""
     parser.add_argument("--fs", type=float, default=None, help="sample rate, Hz (default: from "
-                        "the file, else 4000)")
+                        "the file (.npz fs, a CSV's '# fs=' comment), else 4000)")
     parser.add_argument("--format", choices=["npy", "npz", "csv", "int16", "int32", "int64"],
                         help="input format (default: from the extension)")
     parser.add_argument("--column", help="CSV column(s) by name or 0-based index, or the "
                         ".npy/.npz array's columns (axes) by index; a comma list for several axes "
-                        "(default: CSV the first, arrays all)")
+                        "(default: a CSV's 'counts', or counts_0, counts_1... or counts_x..., else "
+                        "its first column; an array's every column)")
     parser.add_argument("--counter-bits", type=int, default=None,
                         help="the counts wrap at this width: unwrap them (default for raw dumps "
                         "and .npy/.npz integers narrower than 64 bits: their samples' width)")
@@ -227,7 +228,7 @@ def _cmd_demod(args) -> int:
         chunks = src.chunks(args.chunk_samples, first_samples=first)
         head = next(chunks)
         if demod.needs_data:
-            demod.configure(head)
+            demod.configure(head, where=src.where)
         with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
                           method=method, input_path=src.path,
                           input_counter_bits=src.counter_bits) as out:

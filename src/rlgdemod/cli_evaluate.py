@@ -35,7 +35,7 @@ from rlgdemod._result import DemodResult
 from rlgdemod._counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
 from rlgdemod.evaluate import evaluate, format_table
-from rlgdemod.io import npz_metadata
+from rlgdemod.io import npz_metadata, signal_columns
 
 __all__ = ["add_arguments", "run"]
 
@@ -143,8 +143,10 @@ def _read_csv(path: Path) -> tuple[list[str], np.ndarray, dict[str, str]]:
     """Header names, data (rows, columns) and ``# key=value`` comments of a CSV file."""
     meta: dict[str, str] = {}
     header_row = None
+    has_data = False
     try:
-        with open(path, encoding="utf-8") as fh:
+        # utf-8-sig: a byte-order mark (Excel's "CSV UTF-8") is not part of the first name
+        with open(path, encoding="utf-8-sig") as fh:
             for i, line in enumerate(fh):
                 text = line.strip()
                 if not text:
@@ -155,8 +157,10 @@ def _read_csv(path: Path) -> tuple[list[str], np.ndarray, dict[str, str]]:
                             key, value = part.split("=", 1)
                             meta[key.strip()] = value.strip()
                     continue
+                if header_row is not None:  # a data row after the header
+                    has_data = True
+                    break
                 header_row, header = i, [c.strip() for c in text.split(",")]
-                break
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"{path}: cannot read ({exc})") from None
     if header_row is None:
@@ -168,9 +172,11 @@ def _read_csv(path: Path) -> tuple[list[str], np.ndarray, dict[str, str]]:
     else:
         raise InputError(f"{path}: the first row must be a header of column names, "
                          f"got '{','.join(header)}'")
+    if not has_data:  # checked here: np.loadtxt would warn on stderr about an empty input
+        raise InputError(f"{path}: no data rows after the header")
     try:
         data = np.loadtxt(path, delimiter=",", skiprows=header_row + 1, comments="#", ndmin=2,
-                          dtype=np.float64)
+                          dtype=np.float64, encoding="utf-8-sig")
     except ValueError as exc:
         raise InputError(f"{path}: bad number in the data ({exc})") from None
     if data.shape[0] == 0:
@@ -272,17 +278,7 @@ def _unwrap(counts: np.ndarray, bits: int) -> np.ndarray:
 
 def _signal_columns(header: list[str], stem: str) -> list[str] | None:
     """``[stem]``, or the per-axis columns ``stem_0, stem_1...`` or ``stem_x, stem_y...``."""
-    if stem in header:
-        return [stem]
-    for suffixes in ([str(j) for j in range(len(header))], ["x", "y", "z"]):
-        cols = []
-        for suffix in suffixes:
-            if f"{stem}_{suffix}" not in header:
-                break
-            cols.append(f"{stem}_{suffix}")
-        if cols:
-            return cols
-    return None
+    return signal_columns(header, stem)
 
 
 def _load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:

@@ -8,8 +8,12 @@ Inputs (by extension, or ``fmt=``):
   :func:`npz_metadata` reads these and the rest of its extras).
 * In both, integers narrower than 64 bits (``int16``, ``uint32``...) are a wrapping counter's
   readings: unwrapped modulo their width (unless ``counter_bits`` says otherwise).
-* ``.csv``: one column of counts chosen by name or 0-based index (default: the first), or several
-  (comma-separated names or indices) for several axes; an optional header line.
+* ``.csv``: one column of counts chosen by name or 0-based index, or several (comma-separated
+  names or indices) for several axes; by default the header's ``counts`` column, or one per axis
+  ``counts_0, counts_1...`` (``counts_x, counts_y...``: what ``rlgdemod simulate`` writes), else the
+  first column. An optional header line; blank lines and ``#`` comment lines are skipped anywhere,
+  and a comment ``# fs=8000 counter_bits=16`` gives the sample rate and counter width (as an
+  ``.npz`` does). UTF-8, with or without a byte-order mark.
 * raw little-endian counter dumps, ``fmt`` ``int16``, ``int32`` or ``int64`` (extensions ``.i16``,
   ``.i32``, ``.i64``): the counter's readings, unwrapped modulo their width.
 
@@ -33,6 +37,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import os
 import tempfile
 import zipfile
@@ -84,7 +89,16 @@ class CountSource:
     _csv_cols: list | None = None
     _csv_has_header: bool = False
     _axes: list | None = None        # the array's columns read (--column), None: all
-    _axis_names: list | None = None  # how messages name each axis read
+    _axis_names: list | None = None  # how messages name each axis read (None: axis 0, axis 1...)
+    _csv_labels: list | None = None  # how messages name each CSV column read
+
+    @property
+    def where(self) -> str:
+        """The file, and for one column of a CSV with several, that column (saying when it was
+        taken by default): what messages about the counts start with."""
+        if self.fmt == "csv" and self.n_axes == 1 and self._axis_names:
+            return f"{self.path}: {self._axis_names[0]}"
+        return str(self.path)
 
     @property
     def unwrap_note(self) -> str:
@@ -108,7 +122,7 @@ class CountSource:
         else:
             it = self._array_chunks(sizes)
         for start, raw in it:
-            counts = as_counts(raw, where=f"{self.path}", first_sample=start,
+            counts = as_counts(raw, where=self.where, first_sample=start,
                                axis_names=self._axis_names)
             yield unwrap.process(counts) if unwrap is not None else counts
 
@@ -129,30 +143,23 @@ class CountSource:
             start += size
 
     def _csv_chunks(self, sizes):
-        with open(self.path, newline="") as fh:
-            reader = csv.reader(fh)
-            line = 0
-            if self._csv_has_header:
-                next(reader)
-                line = 1
+        with open(self.path, newline="", encoding="utf-8-sig") as fh:
             rows: list = []
             start = 0
             size = next(sizes)
-            for row in reader:
-                line += 1
-                if not row or all(not c.strip() for c in row):
-                    continue
+            labels = self._csv_labels
+            for line, row in csv_data_rows(fh, skip_header=self._csv_has_header):
                 vals = []
-                for name, idx in zip(self.columns, self._csv_cols):
+                for label, idx in zip(labels, self._csv_cols):
                     if idx >= len(row):
-                        raise InputError(f"{self.path}: line {line} has no column {name!r} "
+                        raise InputError(f"{self.path}: line {line} has no {label} "
                                          f"({len(row)} fields)")
                     text = row[idx].strip()
                     try:
                         vals.append(_parse_number(text))
                     except ValueError:
-                        raise InputError(f"{self.path}: line {line}, column {name!r}: {text!r} is "
-                                         f"not a number") from None
+                        raise InputError(f"{self.path}: line {line}, {label}: {text!r} is not a "
+                                         f"number") from None
                 rows.append(vals)
                 if len(rows) == size:
                     yield start, self._shape(rows)
@@ -203,16 +210,93 @@ def _infer_format(path: Path, fmt: str | None) -> str:
                      f"({', '.join(INPUT_FORMATS)})")
 
 
-def _csv_columns(path: Path, column) -> tuple[list, list, bool, int]:
-    with open(path, newline="") as fh:
-        reader = csv.reader(fh)
-        first = None
-        for first in reader:
-            if first and any(c.strip() for c in first):
+def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None):
+    """(line number, fields) of each row of a CSV file that holds data, in order.
+
+    Blank lines, rows of empty fields and comment lines (``#`` first) are skipped wherever they are;
+    each comment line's text goes into ``comments`` when given. ``skip_header``: the first row left
+    is the header, skipped too. Every CSV reader here takes rows from this one function, so that
+    they all see the same rows (the counts and a pickoff column are read in step).
+    """
+    where = [0]
+
+    def lines():  # comments go before the CSV parser: a quote in one cannot swallow data lines
+        number = 0
+        for text in fh:
+            number += 1
+            c = text[:1]
+            if c == "#" or (c in " \t" and text.lstrip()[:1] == "#"):
+                if comments is not None:
+                    comments.append(text.strip())
+                continue
+            where[0] = number
+            yield text
+
+    header_left = skip_header
+    for row in csv.reader(lines()):
+        if not row or (not row[0].strip() and all(not c.strip() for c in row)):
+            continue  # blank
+        if header_left:
+            header_left = False
+            continue
+        yield where[0], row
+
+
+def csv_comment_values(comments: list) -> dict:
+    """``key=value`` pairs of comment lines such as ``# fs=8000 counter_bits=16`` (space or comma
+    separated; other words ignored); the first line that gives a key wins."""
+    out: dict = {}
+    for text in comments:
+        for part in text.lstrip("#").replace(",", " ").split():
+            key, sep, value = part.partition("=")
+            if sep and key.strip() and key.strip() not in out:
+                out[key.strip()] = value.strip()
+    return out
+
+
+def signal_columns(header: list, stem: str) -> list | None:
+    """``[stem]``, or the per-axis columns ``stem_0, stem_1...`` or ``stem_x, stem_y...`` (as
+    ``rlgdemod simulate`` writes them), or None."""
+    if stem in header:
+        return [stem]
+    for suffixes in ([str(j) for j in range(len(header))], ["x", "y", "z"]):
+        cols = []
+        for suffix in suffixes:
+            if f"{stem}_{suffix}" not in header:
                 break
-        if not first:
+            cols.append(f"{stem}_{suffix}")
+        if cols:
+            return cols
+    return None
+
+
+@dataclass
+class _CsvLayout:
+    """What :func:`_csv_columns` found: the columns read, the header, the rows, the comments."""
+
+    names: list          # the columns read: header names, or "0", "1"... without a header
+    indices: list        # their 0-based positions
+    labels: list         # how messages name them: "column 'counts'", "column 2"...
+    has_header: bool
+    n_rows: int          # data rows
+    n_fields: int        # columns in the first row
+    meta: dict           # key=value pairs of the comment lines
+
+
+def _csv_columns(path: Path, column, default_stem: str | None = "counts") -> _CsvLayout:
+    """Find the header, the columns ``column`` picks and the number of data rows of a CSV.
+
+    Without ``column``: the ``default_stem`` column (``counts``), or one per axis (``counts_0``...
+    or ``counts_x``...), when the header has them; else the first column, which messages then say
+    was taken by default.
+    """
+    comments: list = []
+    with open(path, newline="", encoding="utf-8-sig") as fh:
+        rows = csv_data_rows(fh, comments=comments)
+        first = next(rows, (0, None))[1]
+        if first is None:
             raise InputError(f"{path}: the record is empty")
-        n_data = sum(1 for row in reader if row and any(c.strip() for c in row))
+        n_data = sum(1 for _ in rows)
 
     def numeric(c: str) -> bool:
         try:
@@ -225,8 +309,17 @@ def _csv_columns(path: Path, column) -> tuple[list, list, bool, int]:
     names = [c.strip() for c in first] if has_header else [str(i) for i in range(len(first))]
     if not has_header:
         n_data += 1
-    wanted = [None] if column is None else [c.strip() for c in str(column).split(",")]
-    idx, cols = [], []
+
+    def label(i: int) -> str:
+        return f"column {names[i]!r}" if has_header else f"column {i}"
+
+    by_default = column is None
+    if by_default:
+        named = signal_columns(names, default_stem) if has_header and default_stem else None
+        wanted = named if named is not None else [None]
+    else:
+        wanted = [c.strip() for c in str(column).split(",")]
+    idx, labels = [], []
     for w in wanted:
         if w is None:
             i = 0
@@ -240,8 +333,22 @@ def _csv_columns(path: Path, column) -> tuple[list, list, bool, int]:
         else:
             raise InputError(f"{path}: no column named {w!r}; columns: {', '.join(names)}")
         idx.append(i)
-        cols.append(names[i])
-    return cols, idx, has_header, n_data
+        labels.append(label(i) + (" (the first; choose one with --column)"
+                                  if w is None and len(names) > 1 else ""))
+    return _CsvLayout([names[i] for i in idx], idx, labels, has_header, n_data, len(names),
+                      csv_comment_values(comments))
+
+
+def _comment_number(path, meta: dict, key: str, kind):
+    if key not in meta:
+        return None
+    try:
+        value = kind(meta[key])
+        if not math.isfinite(value) or value <= 0:
+            raise ValueError
+    except ValueError:
+        raise InputError(f"{path}: comment '{key}={meta[key]}' is not a positive number") from None
+    return value
 
 
 def open_counts(path, fmt: str | None = None, column=None,
@@ -254,12 +361,12 @@ def open_counts(path, fmt: str | None = None, column=None,
     fmt : str, optional
         ``npy``, ``npz``, ``csv``, ``int16``, ``int32`` or ``int64``; by default from the extension.
     column : str or int, optional
-        CSV column(s) by name or 0-based index, comma-separated for several axes (default: the
-        first column); for ``.npy`` and ``.npz``, the array's columns (axes) by 0-based index
-        (default: all).
+        CSV column(s) by name or 0-based index, comma-separated for several axes (default:
+        ``counts``, or ``counts_0``... / ``counts_x``... per axis, else the first column); for
+        ``.npy`` and ``.npz``, the array's columns (axes) by 0-based index (default: all).
     counter_bits : int, optional
         The counts wrap at this width and are unwrapped. ``.npz`` files from ``rlgdemod simulate``
-        carry their own; raw dumps and integer arrays narrower than 64 bits (``int8`` to ``int32``,
+        carry their own (its CSV files in a ``# counter_bits=`` comment); raw dumps and integer arrays narrower than 64 bits (``int8`` to ``int32``,
         ``uint8`` to ``uint32``), a wrapping counter's readings, default to their samples' width.
 
     Raises
@@ -316,12 +423,20 @@ def open_counts(path, fmt: str | None = None, column=None,
             return _array_source(path, fmt, counts, bits, meta.fs, ["counts"], why, column)
         if counter_bits is not None:
             _check_bits(counter_bits, path)
-        cols, idx, has_header, n = _csv_columns(path, column)
-        if n == 0:
+        lay = _csv_columns(path, column)
+        if lay.n_rows == 0:
             raise InputError(f"{path}: the record is empty (a header and no samples)")
-        return CountSource(path, "csv", n, len(cols), counter_bits, None, cols, _csv_cols=idx,
-                           _csv_has_header=has_header,
-                           counter_bits_from=None if counter_bits is None else "counter_bits given")
+        # rlgdemod simulate's "# fs=8000 counter_bits=16" comment, as an .npz carries fs and
+        # counter_bits
+        fs = _comment_number(path, lay.meta, "fs", float)
+        stored = _comment_number(path, lay.meta, "counter_bits", int)
+        bits, why = _counter_width(path, np.dtype(np.float64), counter_bits, stored=stored)
+        # messages name the column when the file has several
+        names = lay.labels if lay.n_fields > 1 else None
+        return CountSource(path, "csv", lay.n_rows, len(lay.names), bits, fs, lay.names,
+                           counter_bits_from=why, _csv_cols=lay.indices,
+                           _csv_has_header=lay.has_header, _axis_names=names,
+                           _csv_labels=lay.labels)
     except PermissionError:
         raise InputError(f"{path}: permission denied") from None
     except IsADirectoryError:
