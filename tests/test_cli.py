@@ -643,3 +643,66 @@ def test_demod_pickoff_column_stays_in_step_across_comments(tmp_path, pickoff_re
     assert code == 0, stderr
     want = rlgdemod.demodulate(counts, method="lms", dither_hz=343.0, pickoff=pickoff)
     np.testing.assert_array_equal(np.load(out)["zero_lag"], want.zero_lag)
+
+
+def test_simulated_files_carry_or_print_what_demod_needs(tmp_path):
+    # a CSV carries fs (and counter_bits) in its comment line; an .npy or raw dump cannot, and
+    # simulate says which flags to give
+    for ext in (".csv", ".npz", ".npy", ".i32", ".bin"):
+        code, stdout, stderr = run("simulate", "static", "--fs", "8000", "--seconds", "1.5",
+                                   "--counter-bits", "16", "-o", tmp_path / f"s8{ext}")
+        assert code == 0, stderr
+        hint = [line for line in stdout.splitlines() if "when demodulating" in line]
+        if ext in (".csv", ".npz"):
+            assert hint == []
+        else:
+            flags = "--fs 8000" + (" --format int16" if ext == ".bin" else "")
+            assert hint == [f"{tmp_path / ('s8' + ext)}: pass {flags} when demodulating (the file "
+                            f"does not record {'it' if ext != '.bin' else 'them'})"]
+    assert (tmp_path / "s8.csv").read_text().startswith("# fs=8000 counter_bits=16\ncounts\n")
+    code, stdout, stderr = run("demod", tmp_path / "s8.csv", "-o", tmp_path / "o.npz")
+    assert code == 0, stderr
+    assert "fs 8000 Hz" in stdout and "unwrapped as a 16-bit counter" in stdout
+    z = np.load(tmp_path / "o.npz")
+    assert float(z["fs"]) == 8000.0
+    code, stdout, stderr = run("evaluate", tmp_path / "o.npz", "--truth", tmp_path / "s8.truth.csv",
+                               "--counts", tmp_path / "s8.csv", "--json")
+    assert code == 0, stderr
+    import json
+    assert json.loads(stdout)["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"] < 0.5
+    # the .npy of a 16-bit counter is int16, which demod unwraps; its fs comes from the flag
+    code, stdout, stderr = run("demod", tmp_path / "s8.npy", "-o", tmp_path / "o2.npz", "--fs",
+                               "8000")
+    assert code == 0, stderr
+    np.testing.assert_array_equal(np.load(tmp_path / "o2.npz")["zero_lag"], z["zero_lag"])
+
+
+def test_simulated_counter_that_wraps_demodulates_from_csv_and_npy(tmp_path):
+    for ext in (".csv", ".npy"):
+        rec = tmp_path / f"cw{ext}"
+        assert run("simulate", "counter_wrap", "--seconds", "2", "--set", "counter_start=32000",
+                   "-o", rec)[0] == 0
+        code, _, stderr = run("demod", rec, "-o", tmp_path / "o.npz", "-q")
+        assert code == 0, stderr
+        truth = tmp_path / f"cw.truth{ext}"
+        code, out, err = run("evaluate", tmp_path / "o.npz", "--truth", truth, "--json")
+        assert code == 0, err
+        import json
+        rms = json.loads(out)["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"]
+        assert rms < 0.5, (ext, rms)
+
+
+def test_evaluate_unwraps_counts_as_demod_reads_them(tmp_path):
+    counts, _ = dithered_record(seconds=2.0, rate=2000.0, seed=12)  # wraps a 16-bit counter
+    wrapped = (counts + 2**15) % 2**16 - 2**15
+    p = tmp_path / "c.npy"
+    np.save(p, counts)
+    out = tmp_path / "o.npz"
+    assert run("demod", p, "-o", out, "--dither-hz", "343", "-q")[0] == 0
+    want = run("evaluate", out, "--counts", p, "--json")
+    assert want[0] == 0, want[2]
+    np.save(tmp_path / "w.npy", wrapped.astype(np.int16))
+    (tmp_path / "w.csv").write_text("# counter_bits=16\ncounts\n" +
+                                    "".join(f"{v}\n" for v in wrapped))
+    for name in ("w.npy", "w.csv"):
+        assert run("evaluate", out, "--counts", tmp_path / name, "--json")[1] == want[1], name

@@ -571,10 +571,12 @@ def test_cli_writes_npz_npy_csv_and_raw(tmp_path, capsys):
         assert json.loads(str(z["params_json"]))["noise_injection"] == 0.43
     assert cli(args + ["-o", str(tmp_path / "r.npy")]) == 0
     assert np.array_equal(np.load(tmp_path / "r.npy"), rec.counts)
+    assert np.load(tmp_path / "r.npy").dtype == np.int16  # a 16-bit counter, unwrapped by demod
     assert np.array_equal(np.load(tmp_path / "r.truth.npy"), rec.truth)
     assert cli(args + ["-o", str(tmp_path / "r.csv")]) == 0
     lines = (tmp_path / "r.csv").read_text().splitlines()
-    assert lines[0] == "counts" and [int(x) for x in lines[1:]] == rec.counts.tolist()
+    assert lines[:2] == ["# fs=4000 counter_bits=16", "counts"]
+    assert [int(x) for x in lines[2:]] == rec.counts.tolist()
     truth = np.loadtxt(tmp_path / "r.truth.csv", delimiter=",", skiprows=1)
     assert np.allclose(truth, rec.truth, atol=1e-6)
     for ext, dtype, width in ((".i16", "<i2", 16), (".i32", "<i4", 32), (".i64", "<i8", 64),
@@ -590,7 +592,7 @@ def test_cli_writes_npz_npy_csv_and_raw(tmp_path, capsys):
 
 def test_cli_three_axes_csv_and_narrow_raw(tmp_path):
     assert cli(["three_axes", "--seconds", "0.1", "-o", str(tmp_path / "t.csv")]) == 0
-    assert (tmp_path / "t.csv").read_text().splitlines()[0] == "counts_x,counts_y,counts_z"
+    assert (tmp_path / "t.csv").read_text().splitlines()[1] == "counts_x,counts_y,counts_z"
     assert (tmp_path / "t.truth.csv").read_text().splitlines()[0] == "truth_x,truth_y,truth_z"
     assert cli(["high_rate", "--seconds", "0.1", "-o", str(tmp_path / "h.i16")]) == 0
     rec = sim.simulate("high_rate", seconds=0.1)

@@ -16,8 +16,9 @@ Files read:
   ``--delay`` supply them otherwise.
 * ``--truth`` / ``--counts``: ``.npy``, ``.npz`` (array ``truth`` / ``counts``) or ``.csv``
   (column ``truth`` / ``counts``, or one per axis ``truth_0``... or ``truth_x``..., else the first
-  columns), e.g. the files ``rlgdemod simulate`` writes. Counts in an ``.npz`` with
-  ``counter_bits`` < 64 (a wrapping counter) are unwrapped first.
+  columns), e.g. the files ``rlgdemod simulate`` writes. Counts of a wrapping counter are
+  unwrapped first, as ``rlgdemod demod`` does: an ``.npz`` or a CSV (``# counter_bits=N``
+  comment) with ``counter_bits`` < 64, an ``.npy`` of integers narrower than 64 bits.
 """
 
 from __future__ import annotations
@@ -290,7 +291,12 @@ def _load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
             arr = np.load(path, allow_pickle=False)
         except (OSError, ValueError, EOFError) as exc:
             raise InputError(f"{path}: cannot read as .npy ({exc})") from None
-        return _numeric(path, "the array", np.asarray(arr))
+        arr = np.asarray(arr)
+        width = 8 * arr.dtype.itemsize if arr.dtype.kind in "iu" else 64
+        out = _numeric(path, "the array", arr)
+        if name == "counts" and width < 64 and arr.ndim >= 1 and arr.shape[0] > 1:
+            out = _unwrap(arr.astype(np.int64), width).astype(np.float64)  # as demod reads it
+        return out
     if suffix == ".npz":
         with _open_npz(path) as data:
             arr = _npz_array(path, data, name)
@@ -300,14 +306,20 @@ def _load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
                 arr = _unwrap(arr, int(bits)).astype(np.float64)
             return arr
     if suffix == ".csv":
-        header, data, _ = _read_csv(path)
+        header, data, meta = _read_csv(path)
         cols = _signal_columns(header, name)
         if cols is not None:
             arrs = [_csv_column(path, header, data, c) for c in cols]
-            return arrs[0] if cols == [name] else np.column_stack(arrs)
-        if n_axes > 1 and data.shape[1] >= n_axes:
-            return _numeric(path, f"columns 1..{n_axes}", data[:, :n_axes])
-        return _numeric(path, f"column '{header[0]}'", data[:, 0])
+            arr = arrs[0] if cols == [name] else np.column_stack(arrs)
+        elif n_axes > 1 and data.shape[1] >= n_axes:
+            arr = _numeric(path, f"columns 1..{n_axes}", data[:, :n_axes])
+        else:
+            arr = _numeric(path, f"column '{header[0]}'", data[:, 0])
+        # rlgdemod simulate's '# counter_bits=N' comment: wrapped counts, as in its .npz
+        bits = _meta_number(path, meta, ("counter_bits",)) if name == "counts" else None
+        if bits is not None and 0 < bits < 64 and arr.shape[0] > 1:
+            arr = _unwrap(arr, int(bits)).astype(np.float64)
+        return arr
     raise InputError(f"{path}: unsupported file type '{path.suffix}' (expected .npy, .npz or .csv)")
 
 

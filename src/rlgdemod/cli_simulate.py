@@ -8,9 +8,15 @@ Output by extension of ``-o FILE``:
 
 * ``.npz``: arrays ``counts``, ``truth``, ``dither``, ``fs`` (Hz), ``counter_bits`` and
   ``params_json`` (every parameter used, a JSON string).
-* ``.npy``: the counts; the truth beside it as ``<stem>.truth.npy``.
-* ``.csv``: the counts, with a header line (``counts``, or ``counts_x,counts_y,counts_z``); the
-  truth beside it as ``<stem>.truth.csv`` (``truth`` or ``truth_x,...``, pulses).
+* ``.npy``: the counts (as ``int8``, ``int16``, ``int32`` for a counter of that width, which
+  ``rlgdemod demod`` unwraps modulo it; else ``int64``); the truth beside it as
+  ``<stem>.truth.npy``.
+* ``.csv``: the counts, under a comment line ``# fs=4000 counter_bits=32`` (which ``rlgdemod demod``
+  reads) and a header line (``counts``, or ``counts_x,counts_y,counts_z``); the truth beside it as
+  ``<stem>.truth.csv`` (``truth`` or ``truth_x,...``, pulses).
+
+What an ``.npy`` or a raw dump cannot carry (a sample rate other than 4000 Hz, an odd counter
+width, a ``.bin``'s width) is printed as the flags to give ``rlgdemod demod``.
 * ``.i16``, ``.i32``, ``.i64``: raw little-endian counter dumps of that width (the counts wrapped to
   it, axes interleaved sample by sample); ``.bin``: the same at the smallest of 16/32/64 bits that
   holds ``counter_bits``. The truth beside it as ``<stem>.truth.npy``.
@@ -113,6 +119,36 @@ def _overrides(args) -> dict:
     return out
 
 
+#: Counter widths an .npy stores as an integer type of that width (others: int64).
+_NPY_TYPES = {8: np.int8, 16: np.int16, 32: np.int32}
+
+
+def demod_flags(rec, path) -> list[str]:
+    """What ``rlgdemod demod`` needs to be told to read ``path`` as written (an .npy or a raw dump
+    has no room for the sample rate; an .npy of an odd counter width none for counter_bits).
+
+    Examples
+    --------
+    >>> from rlgdemod.simulate import simulate
+    >>> rec = simulate("static", seconds=0.1, fs=8000.0, counter_bits=20)
+    >>> demod_flags(rec, "s.npy"), demod_flags(rec, "s.csv"), demod_flags(rec, "s.bin")
+    (['--fs 8000', '--counter-bits 20'], [], ['--fs 8000', '--format int32'])
+    """
+    ext = Path(path).suffix.lower()
+    if ext in (".npz", ".csv"):
+        return []
+    flags = [f"--fs {rec.fs:.17g}"] if rec.fs != 4000.0 else []
+    if ext == ".npy" and rec.counter_bits < 64 and rec.counter_bits not in _NPY_TYPES:
+        flags.append(f"--counter-bits {rec.counter_bits}")
+    if ext == ".bin":
+        flags.append(f"--format int{_raw_width(ext, rec.counter_bits)}")
+    return flags
+
+
+def _raw_width(ext: str, counter_bits: int) -> int:
+    return RAW_WIDTHS[ext] or next(w for w in (16, 32, 64) if w >= counter_bits)
+
+
 def _stem(path: Path) -> Path:
     return path.with_suffix("")
 
@@ -139,17 +175,22 @@ def write_record(rec, path) -> list[Path]:
             return [path]
         if ext == ".npy":
             truth_path = Path(f"{_stem(path)}.truth.npy")
-            np.save(path, rec.counts)
+            # a counter of 8, 16 or 32 bits as that integer type, which a reader unwraps modulo
+            # its width (an .npy has no room for counter_bits)
+            np.save(path, rec.counts.astype(_NPY_TYPES.get(rec.counter_bits, np.int64)))
             np.save(truth_path, rec.truth)
             return [path, truth_path]
         if ext == ".csv":
             truth_path = Path(f"{_stem(path)}.truth.csv")
+            # the comment line carries what an .npz does: `rlgdemod demod` reads fs and
+            # counter_bits from it
             np.savetxt(path, rec.counts.reshape(len(rec), axes), fmt="%d", delimiter=",",
-                       header=_columns("counts", axes), comments="")
+                       header=f"# fs={rec.fs:.17g} counter_bits={rec.counter_bits}\n"
+                              f"{_columns('counts', axes)}", comments="")
             np.savetxt(truth_path, rec.truth.reshape(len(rec), axes), fmt="%.6f", delimiter=",",
                        header=_columns("truth", axes), comments="")
             return [path, truth_path]
-        width = RAW_WIDTHS[ext] or next(w for w in (16, 32, 64) if w >= rec.counter_bits)
+        width = _raw_width(ext, rec.counter_bits)
         # The file's own width is the counter's: wrap the unwrapped counts to it, so that a reader
         # unwrapping modulo the sample width recovers them (a 16-bit counter in a 32-bit dump would
         # otherwise wrap where the file's width says it cannot).
@@ -197,4 +238,8 @@ def run(args) -> int:
     files = write_record(rec, args.output)
     beside = f"; truth in {files[1]}" if len(files) > 1 else ""
     print(f"wrote {files[0]}: {what}{beside}")
+    flags = demod_flags(rec, files[0])
+    if flags:
+        print(f"{files[0]}: pass {' '.join(flags)} when demodulating (the file does not record "
+              f"{'it' if len(flags) == 1 else 'them'})")
     return 0
