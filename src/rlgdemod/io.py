@@ -39,6 +39,7 @@ import csv
 import json
 import math
 import os
+import re
 import tempfile
 import zipfile
 from collections.abc import Iterator
@@ -242,15 +243,20 @@ def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None):
         yield where[0], row
 
 
+_COMMENT_PAIR = re.compile(r"([A-Za-z_]\w*)\s*=\s*([^\s,;]+)")
+
+
 def csv_comment_values(comments: list) -> dict:
-    """``key=value`` pairs of comment lines such as ``# fs=8000 counter_bits=16`` (space or comma
-    separated; other words ignored); the first line that gives a key wins."""
+    """``key=value`` pairs of comment lines such as ``# fs=8000 counter_bits=16`` (``fs = 8000``
+    too; other words ignored); the first line that gives a key wins.
+
+    >>> csv_comment_values(["# recorded 2024, fs = 8000; counter_bits=16", "# fs=4000"])
+    {'fs': '8000', 'counter_bits': '16'}
+    """
     out: dict = {}
     for text in comments:
-        for part in text.lstrip("#").replace(",", " ").split():
-            key, sep, value = part.partition("=")
-            if sep and key.strip() and key.strip() not in out:
-                out[key.strip()] = value.strip()
+        for key, value in _COMMENT_PAIR.findall(text.lstrip("#")):
+            out.setdefault(key, value)
     return out
 
 
