@@ -349,6 +349,8 @@ def test_column_picks_the_axes_of_an_array(tmp_path, counts, ext):
     np.save(p, bad) if ext == ".npy" else np.savez(p, counts=bad)
     with pytest.raises(InputError, match=r"sample 10, axis 2 is nan"):  # the file's axis number
         open_counts(p, column="0,2").read()
+    with pytest.raises(InputError, match=rf"c\{ext}: axis 2: sample 10 is nan"):
+        open_counts(p, column="2").read()
 
 
 def test_column_of_a_1d_array_and_of_a_raw_dump(tmp_path, counts):

@@ -95,9 +95,9 @@ class CountSource:
 
     @property
     def where(self) -> str:
-        """The file, and for one column of a CSV with several, that column (saying when it was
+        """The file, and for one column of several, that column (for a CSV saying when it was
         taken by default): what messages about the counts start with."""
-        if self.fmt == "csv" and self.n_axes == 1 and self._axis_names:
+        if self.n_axes == 1 and self._axis_names:
             return f"{self.path}: {self._axis_names[0]}"
         return str(self.path)
 
@@ -372,8 +372,9 @@ def open_counts(path, fmt: str | None = None, column=None,
         ``.npy`` and ``.npz``, the array's columns (axes) by 0-based index (default: all).
     counter_bits : int, optional
         The counts wrap at this width and are unwrapped. ``.npz`` files from ``rlgdemod simulate``
-        carry their own (its CSV files in a ``# counter_bits=`` comment); raw dumps and integer arrays narrower than 64 bits (``int8`` to ``int32``,
-        ``uint8`` to ``uint32``), a wrapping counter's readings, default to their samples' width.
+        carry their own (its CSV files in a ``# counter_bits=`` comment); raw dumps and integer
+        arrays narrower than 64 bits (``int8`` to ``int32``, ``uint8`` to ``uint32``), a wrapping
+        counter's readings, default to their samples' width.
 
     Raises
     ------
@@ -436,6 +437,7 @@ def open_counts(path, fmt: str | None = None, column=None,
         # counter_bits
         fs = _comment_number(path, lay.meta, "fs", float)
         stored = _comment_number(path, lay.meta, "counter_bits", int)
+        # text has no sample width of its own: only the flag or the comment gives one
         bits, why = _counter_width(path, np.dtype(np.float64), counter_bits, stored=stored)
         # messages name the column when the file has several
         names = lay.labels if lay.n_fields > 1 else None
@@ -611,7 +613,7 @@ def _array_source(path, fmt, arr, counter_bits, fs, columns, counter_bits_from=N
     n_axes = width if axes is None else len(axes)
     check_layout((n, n_axes) if arr.ndim == 2 else (n,), str(path))
     names = None
-    if axes is not None and arr.ndim == 2 and n_axes > 1:
+    if axes is not None and arr.ndim == 2:
         names = [f"axis {i}" for i in axes]  # the file's own column numbers, in messages
     return CountSource(path, fmt, n, n_axes, counter_bits, fs, columns, _array=arr,
                        counter_bits_from=counter_bits_from, _axes=axes, _axis_names=names)
