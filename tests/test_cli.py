@@ -504,3 +504,205 @@ def test_demod_help_lists_the_pickoff_flags_and_the_methods_that_take_one():
     assert "pulses of dither angle" in helps["--pickoff-column"]
     takers = {m.name for m in REGISTRY.values() if m.takes_pickoff} - {"kalman"}  # an alias
     assert f"({', '.join(sorted(takers))})" in helps["--pickoff"]
+
+
+# --------------------------------------------------------------------------------------------------
+# input fixes
+
+
+def one_line_error(code, stderr):
+    lines = stderr.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and "Traceback" not in stderr, stderr
+    return lines[0]
+
+
+def test_demod_refuses_a_record_stored_axes_by_samples_at_once(tmp_path):
+    counts, _ = dithered_record(seconds=2.0, rate=2.0, seed=5)
+    p = tmp_path / "threeT.npy"
+    np.save(p, np.stack([counts, counts, counts]).astype(np.int64))  # (3, 8000): axes x samples
+    code, _, err = run("demod", p, "-o", tmp_path / "o.npz", "--dither-hz", "343", "--method",
+                       "kalman-paper")
+    line = one_line_error(code, err)
+    assert "threeT.npy: shape (3, 8000) reads as 8000 axes of 3 samples" in line
+    assert "transpose it (arr.T)" in line
+    assert not (tmp_path / "o.npz").exists()
+
+
+def test_demod_names_the_file_and_axis_of_a_bad_npy(tmp_path):
+    p = tmp_path / "empty2d.npy"
+    np.save(p, np.zeros((100, 0), dtype=np.int64))
+    line = one_line_error(*run("demod", p, "-o", tmp_path / "o.npz")[::2])
+    assert "empty2d.npy: shape (100, 0) has no axes" in line
+    q = tmp_path / "nan3.npy"
+    a = np.zeros((6000, 3))
+    a[5000, 2] = np.inf
+    np.save(q, a)
+    line = one_line_error(*run("demod", q, "-o", tmp_path / "o.npz")[::2])
+    assert "nan3.npy: sample 5000, axis 2 is inf" in line
+
+
+@pytest.mark.parametrize("dtype", ["int16", "uint16"])
+def test_demod_unwraps_a_narrow_integer_npy_and_says_so(tmp_path, dtype):
+    counts, truth = dithered_record(seconds=2.0, rate=2000.0, seed=8)  # 4000 pulses/s: wraps
+    assert np.ptp(counts) > 2**16
+    p = tmp_path / "u.npy"
+    np.save(p, (counts % 2**16).astype(np.uint64).astype(dtype))
+    out = tmp_path / "o.npz"
+    code, stdout, stderr = run("demod", p, "-o", out, "--dither-hz", "343", "--method",
+                               "kalman-paper")
+    assert code == 0, stderr
+    assert f"unwrapped as a 16-bit counter: {dtype} samples" in stdout
+    z = np.load(out)
+    np.testing.assert_array_equal(z["counts"] - z["counts"][0], counts - counts[0])
+    want = rlgdemod.demodulate(counts, dither_hz=343.0, method="kalman-paper")
+    err = z["zero_lag"] - z["counts"][0] - (want.zero_lag - counts[0])
+    assert np.max(np.abs(err)) < 1e-6
+    import json
+    assert json.loads(str(z["settings"]))[0]["input_counter_bits"] == 16
+
+
+def test_demod_column_picks_axes_of_an_npy_or_is_refused_with_one_line(tmp_path):
+    counts, _ = dithered_record(seconds=1.0, rate=2.0, seed=9)
+    three = np.stack([counts, counts[::-1], counts + 7], axis=1)
+    p = tmp_path / "three.npy"
+    np.save(p, three)
+    out = tmp_path / "o.npz"
+    code, stdout, stderr = run("demod", p, "-o", out, "--column", "1", "--dither-hz", "343",
+                               "--method", "kalman-paper")
+    assert code == 0, stderr
+    assert "x 1 axis(es)" in stdout
+    want = rlgdemod.demodulate(three[:, 1], dither_hz=343.0, method="kalman-paper")
+    np.testing.assert_array_equal(np.load(out)["zero_lag"], want.zero_lag)
+    line = one_line_error(*run("demod", p, "-o", out, "--column", "counts")[::2])
+    assert "three.npy: column 'counts': an array's columns have no names" in line
+
+
+def test_evaluate_of_a_header_only_csv_is_one_line_without_a_warning(tmp_path):
+    p = tmp_path / "hdr.csv"
+    p.write_text("# fs=4000 delay=40\nzero_lag,fir,stripped,w1,w2\n\n")
+    line = one_line_error(*run("evaluate", p)[::2])
+    assert line == f"rlgdemod: error: {p}: no data rows after the header"
+
+
+def test_evaluate_reads_a_csv_with_a_byte_order_mark(tmp_path, recording):
+    p, _ = recording
+    out = tmp_path / "o.csv"
+    assert run("demod", p, "-o", out, "--dither-hz", "343", "-q")[0] == 0
+    bom = tmp_path / "bom.csv"
+    bom.write_bytes(b"\xef\xbb\xbf" + out.read_bytes())
+    code, stdout, stderr = run("evaluate", bom)
+    assert code == 0, stderr
+    assert stdout == run("evaluate", out)[1]
+
+
+def test_demod_reads_a_csv_with_comments_and_takes_fs_from_one(tmp_path):
+    counts, _ = dithered_record(seconds=2.0, rate=2.0, seed=4)
+    p = tmp_path / "c.csv"
+    rows = [f"{i},{c}\n" for i, c in enumerate(counts)]
+    rows.insert(500, "# a note\n")
+    p.write_text("\n# fs=8000\n\nindex,counts\n" + "".join(rows))
+    out = tmp_path / "o.npz"
+    code, stdout, stderr = run("demod", p, "-o", out, "--dither-hz", "686", "--method",
+                               "kalman-paper")
+    assert code == 0, stderr
+    assert "fs 8000 Hz" in stdout
+    z = np.load(out)
+    assert float(z["fs"]) == 8000.0
+    np.testing.assert_array_equal(z["counts"], counts)  # the 'counts' column, every sample
+    want = rlgdemod.demodulate(counts, fs=8000.0, dither_hz=686.0, method="kalman-paper")
+    np.testing.assert_array_equal(z["zero_lag"], want.zero_lag)
+    code, stdout, _ = run("demod", p, "-o", out, "--fs", "4000", "--dither-hz", "343")
+    assert code == 0 and "fs 4000 Hz" in stdout  # --fs overrides the comment
+
+
+def test_demod_names_the_file_and_the_default_column_in_its_errors(tmp_path):
+    p = tmp_path / "ig.csv"
+    p.write_text("index,gyro\n" + "".join(f"{i},{i % 7}\n" for i in range(8000)))
+    line = one_line_error(*run("demod", p, "-o", tmp_path / "o.npz")[::2])
+    assert line.startswith(f"rlgdemod: error: {p}: column 'index' (the first; choose one with "
+                           f"--column): ")
+    assert "dither" in line
+    q = tmp_path / "tc.csv"
+    q.write_text("time_s,gyro\n" + "".join(f"{i / 4000},{i}\n" for i in range(8000)))
+    line = one_line_error(*run("demod", q, "-o", tmp_path / "o.npz")[::2])
+    assert "column 'time_s' (the first; choose one with --column): sample 1 is not a whole " \
+           "number of pulses (0.00025)" in line
+    assert "np.float64" not in line
+
+
+def test_demod_pickoff_column_stays_in_step_across_comments(tmp_path, pickoff_record):
+    counts, pickoff = pickoff_record
+    p = write_csv_recording(tmp_path / "rec.csv", counts, pickoff)
+    lines = p.read_text().splitlines(keepends=True)
+    lines.insert(3000, "# a comment between the samples\n")
+    lines.insert(0, "# fs=4000\n")
+    p.write_text("".join(lines))
+    out = tmp_path / "o.npz"
+    code, _, stderr = run("demod", p, "-o", out, "--pickoff-column", "pickoff", "--method", "lms",
+                          "--dither-hz", "343", *MANY_CHUNKS)
+    assert code == 0, stderr
+    want = rlgdemod.demodulate(counts, method="lms", dither_hz=343.0, pickoff=pickoff)
+    np.testing.assert_array_equal(np.load(out)["zero_lag"], want.zero_lag)
+
+
+def test_simulated_files_carry_or_print_what_demod_needs(tmp_path):
+    # a CSV carries fs (and counter_bits) in its comment line; an .npy or raw dump cannot, and
+    # simulate says which flags to give
+    for ext in (".csv", ".npz", ".npy", ".i32", ".bin"):
+        code, stdout, stderr = run("simulate", "static", "--fs", "8000", "--seconds", "1.5",
+                                   "--counter-bits", "16", "-o", tmp_path / f"s8{ext}")
+        assert code == 0, stderr
+        hint = [line for line in stdout.splitlines() if "when demodulating" in line]
+        if ext in (".csv", ".npz"):
+            assert hint == []
+        else:
+            flags = "--fs 8000" + (" --format int16" if ext == ".bin" else "")
+            assert hint == [f"{tmp_path / ('s8' + ext)}: pass {flags} when demodulating (the file "
+                            f"does not record {'it' if ext != '.bin' else 'them'})"]
+    assert (tmp_path / "s8.csv").read_text().startswith("# fs=8000 counter_bits=16\ncounts\n")
+    code, stdout, stderr = run("demod", tmp_path / "s8.csv", "-o", tmp_path / "o.npz")
+    assert code == 0, stderr
+    assert "fs 8000 Hz" in stdout and "unwrapped as a 16-bit counter" in stdout
+    z = np.load(tmp_path / "o.npz")
+    assert float(z["fs"]) == 8000.0
+    code, stdout, stderr = run("evaluate", tmp_path / "o.npz", "--truth", tmp_path / "s8.truth.csv",
+                               "--counts", tmp_path / "s8.csv", "--json")
+    assert code == 0, stderr
+    import json
+    assert json.loads(stdout)["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"] < 0.5
+    # the .npy of a 16-bit counter is int16, which demod unwraps; its fs comes from the flag
+    code, stdout, stderr = run("demod", tmp_path / "s8.npy", "-o", tmp_path / "o2.npz", "--fs",
+                               "8000")
+    assert code == 0, stderr
+    np.testing.assert_array_equal(np.load(tmp_path / "o2.npz")["zero_lag"], z["zero_lag"])
+
+
+def test_simulated_counter_that_wraps_demodulates_from_csv_and_npy(tmp_path):
+    for ext in (".csv", ".npy"):
+        rec = tmp_path / f"cw{ext}"
+        assert run("simulate", "counter_wrap", "--seconds", "2", "--set", "counter_start=32000",
+                   "-o", rec)[0] == 0
+        code, _, stderr = run("demod", rec, "-o", tmp_path / "o.npz", "-q")
+        assert code == 0, stderr
+        truth = tmp_path / f"cw.truth{ext}"
+        code, out, err = run("evaluate", tmp_path / "o.npz", "--truth", truth, "--json")
+        assert code == 0, err
+        import json
+        rms = json.loads(out)["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"]
+        assert rms < 0.5, (ext, rms)
+
+
+def test_evaluate_unwraps_counts_as_demod_reads_them(tmp_path):
+    counts, _ = dithered_record(seconds=2.0, rate=2000.0, seed=12)  # wraps a 16-bit counter
+    wrapped = (counts + 2**15) % 2**16 - 2**15
+    p = tmp_path / "c.npy"
+    np.save(p, counts)
+    out = tmp_path / "o.npz"
+    assert run("demod", p, "-o", out, "--dither-hz", "343", "-q")[0] == 0
+    want = run("evaluate", out, "--counts", p, "--json")
+    assert want[0] == 0, want[2]
+    np.save(tmp_path / "w.npy", wrapped.astype(np.int16))
+    (tmp_path / "w.csv").write_text("# counter_bits=16\ncounts\n" +
+                                    "".join(f"{v}\n" for v in wrapped))
+    for name in ("w.npy", "w.csv"):
+        assert run("evaluate", out, "--counts", tmp_path / name, "--json")[1] == want[1], name

@@ -211,3 +211,225 @@ def test_open_counts_refuses_a_npy_named_npz(tmp_path):
     with pytest.raises(InputError, match=r"array\.npz: not a \.npz archive .*--format npy"):
         open_counts(p)
     np.testing.assert_array_equal(open_counts(p, fmt="npy").read(), [0, 1, 2])
+
+
+# --------------------------------------------------------------------------------------------------
+# input fixes: layout, axes, float32, narrow integers, --column for arrays, CSV comments and BOM
+
+
+def test_an_array_stored_axes_by_samples_is_refused_with_its_shape(tmp_path, counts):
+    three = np.stack([counts, counts + 5, counts - 5], axis=1)
+    p = tmp_path / "threeT.npy"
+    np.save(p, three.T)  # (3, n): n "axes" of 3 samples
+    with pytest.raises(InputError, match=rf"threeT\.npy: shape \(3, {len(counts)}\) reads as "
+                                         rf"{len(counts)} axes of 3 samples; .*transpose it"):
+        open_counts(p)
+    with pytest.raises(InputError, match=r"counts: shape \(3, \d+\) reads as \d+ axes .*transpose"):
+        rlgdemod.demodulate(three.T, dither_hz=343.0, method="kalman-paper")
+    wide = np.zeros((1000, 65), dtype=np.int64)  # more rows than columns, but 65 axes
+    np.save(p, wide)
+    with pytest.raises(InputError, match=r"threeT\.npy: shape \(1000, 65\) reads as 65 axes.*at "
+                                         r"most 64"):
+        open_counts(p)
+    with pytest.raises(InputError, match="n_axes must be 1 to 64, got 1000"):
+        rlgdemod.Demodulator(n_axes=1000, dither_hz=343.0)
+    np.save(p, three)  # the right way round
+    assert open_counts(p).n_axes == 3
+
+
+def test_a_npy_with_no_axes_names_the_file(tmp_path):
+    p = tmp_path / "empty2d.npy"
+    np.save(p, np.zeros((100, 0), dtype=np.int64))
+    with pytest.raises(InputError, match=r"empty2d\.npy: shape \(100, 0\) has no axes"):
+        open_counts(p)
+
+
+def test_non_finite_and_fractional_counts_name_the_axis_and_print_plain_numbers(tmp_path):
+    a = np.zeros((100, 3))
+    a[57, 2] = np.inf
+    p = tmp_path / "three.npy"
+    np.save(p, a)
+    with pytest.raises(InputError, match=r"three\.npy: sample 57, axis 2 is inf"):
+        open_counts(p).read()
+    a[57, 2] = 0.25
+    np.save(p, a)
+    with pytest.raises(InputError, match=r"sample 57, axis 2 is not a whole number of pulses "
+                                         r"\(0\.25\);") as e:
+        list(open_counts(p).chunks(10))
+    assert "np.float64" not in str(e.value)
+    with pytest.raises(InputError, match=r"counts: sample 3 is not a whole number of pulses "
+                                         r"\(0\.00025\)"):
+        rlgdemod.demodulate(np.array([0.0, 1.0, 2.0, 0.00025]))
+
+
+def test_float32_counts_beyond_2_pow_24_are_refused(tmp_path):
+    exact = np.arange(1000, dtype=np.int64) + (2**24 - 500)
+    p = tmp_path / "f32.npy"
+    np.save(p, exact.astype(np.float32))  # 2^24 + 1 is stored as 2^24: silently a pulse off
+    with pytest.raises(InputError, match=r"f32\.npy: sample 500 is 16777216\.0, at or beyond "
+                                         r"\+-2\^24 \(16777216\), where float32 .*int64 or float64"):
+        open_counts(p).read()
+    np.save(p, exact[:500].astype(np.float32))  # below 2^24: every whole number is exact
+    assert open_counts(p).read()[-1] == 2**24 - 1
+    np.save(p, exact.astype(np.float64))  # float64 holds them all
+    assert open_counts(p).read()[501] == 2**24 + 1
+    with pytest.raises(InputError, match=r"counts: sample 0 is -16777716\.0, at or beyond"):
+        rlgdemod.demodulate(-exact[::-1].astype(np.float32))
+
+
+@pytest.mark.parametrize("dtype", ["int8", "uint8", "int16", "uint16", "int32", "uint32"])
+@pytest.mark.parametrize("ext", [".npy", ".npz"])
+def test_narrow_integer_arrays_are_unwrapped_modulo_their_width(tmp_path, dtype, ext):
+    width = 8 * np.dtype(dtype).itemsize
+    step = min(97, 2 ** (width - 2))
+    true = np.arange(3000, dtype=np.int64) * step + 5  # crosses the type's range many times
+    raw = (true % 2**width).astype(np.uint64).astype(dtype)  # what a wrapping counter shows
+    p = tmp_path / ("c" + ext)
+    if ext == ".npy":
+        np.save(p, raw)
+    else:
+        np.savez(p, counts=raw)
+    src = open_counts(p)
+    assert (src.counter_bits, src.counter_bits_from) == (width, f"{dtype} samples")
+    assert src.unwrap_note == f", unwrapped as a {width}-bit counter: {dtype} samples"
+    got = np.concatenate(list(src.chunks(333)))
+    np.testing.assert_array_equal(got - got[0], true - true[0])
+    assert open_counts(p, counter_bits=width - 1).counter_bits == width - 1  # the flag overrides
+    with pytest.raises(InputError, match=rf"counter_bits {width + 1} is wider than the file's "
+                                         rf"{width}-bit samples \({dtype}\)"):
+        open_counts(p, counter_bits=width + 1)
+
+
+def test_wide_and_float_arrays_are_not_unwrapped_and_npz_metadata_comes_first(tmp_path):
+    p = tmp_path / "c.npy"
+    for dtype in ("int64", "uint64", "float64", "float32"):
+        np.save(p, np.arange(10).astype(dtype))
+        src = open_counts(p)
+        assert (src.counter_bits, src.unwrap_note) == (None, "")
+    q = tmp_path / "c.npz"
+    np.savez(q, counts=np.arange(10, dtype=np.int32), counter_bits=np.int64(20))
+    assert (open_counts(q).counter_bits, open_counts(q).counter_bits_from) == \
+        (20, "the file's counter_bits")
+    np.savez(q, counts=np.arange(10, dtype=np.int64), counter_bits=np.int64(64))
+    assert open_counts(q).counter_bits is None
+
+
+def test_writer_records_the_width_the_input_was_unwrapped_from(tmp_path, counts):
+    out_path = tmp_path / "out.npz"
+    demod = rlgdemod.Demodulator(fs=4000.0, method="kalman-paper", dither_hz=343.0)
+    with ResultWriter(out_path, len(counts), 1, fs=4000.0, delay=demod.delay, method="kalman",
+                      input_counter_bits=16) as w:
+        w.write(demod.process(counts), counts)
+        w.set_settings(demod.settings)
+    settings = json.loads(str(np.load(out_path)["settings"]))
+    assert settings[0]["input_counter_bits"] == 16 and settings[0]["counter_bits"] is None
+
+
+@pytest.mark.parametrize("ext", [".npy", ".npz"])
+def test_column_picks_the_axes_of_an_array(tmp_path, counts, ext):
+    three = np.stack([counts, counts + 5, counts - 5], axis=1)
+    p = tmp_path / ("c" + ext)
+    np.save(p, three) if ext == ".npy" else np.savez(p, counts=three)
+    one = open_counts(p, column="2")
+    assert one.n_axes == 1
+    np.testing.assert_array_equal(np.concatenate(list(one.chunks(97))), three[:, 2])
+    two = open_counts(p, column="2, 0")
+    assert two.n_axes == 2
+    np.testing.assert_array_equal(two.read(), three[:, [2, 0]])
+    np.testing.assert_array_equal(open_counts(p, column=1).read(), three[:, 1])
+    assert open_counts(p).n_axes == 3  # default: every axis
+    with pytest.raises(InputError, match=rf"c\{ext}: no column 3; the array has 3 columns \(axes\): "
+                                         r"0 to 2"):
+        open_counts(p, column="0,3")
+    with pytest.raises(InputError, match=rf"c\{ext}: column 'gyro_x': an array's columns have no "
+                                         r"names; choose axes by 0-based index \(0 to 2\)"):
+        open_counts(p, column="gyro_x")
+    bad = three.astype(np.float64)
+    bad[10, 2] = np.nan
+    np.save(p, bad) if ext == ".npy" else np.savez(p, counts=bad)
+    with pytest.raises(InputError, match=r"sample 10, axis 2 is nan"):  # the file's axis number
+        open_counts(p, column="0,2").read()
+    with pytest.raises(InputError, match=rf"c\{ext}: axis 2: sample 10 is nan"):
+        open_counts(p, column="2").read()
+
+
+def test_column_of_a_1d_array_and_of_a_raw_dump(tmp_path, counts):
+    p = tmp_path / "c.npy"
+    np.save(p, counts)
+    np.testing.assert_array_equal(open_counts(p, column="0").read(), counts)
+    with pytest.raises(InputError, match=r"no column 1; the array has one axis \(a 1-D array\)"):
+        open_counts(p, column="1")
+    r = tmp_path / "c.i32"
+    counts.astype("<i4").tofile(r)
+    with pytest.raises(InputError, match=r"c\.i32: column '1': a raw int32 dump is one axis"):
+        open_counts(r, column="1")
+
+
+def test_csv_with_a_byte_order_mark_is_read_by_column_name(tmp_path, counts):
+    p = tmp_path / "bom.csv"
+    p.write_bytes(b"\xef\xbb\xbf" + ("time,counts\n" + "".join(f"{i},{c}\n" for i, c in
+                                                                enumerate(counts))).encode())
+    np.testing.assert_array_equal(open_counts(p, column="counts").read(), counts)
+    np.testing.assert_array_equal(open_counts(p, column="time").read(), np.arange(len(counts)))
+    assert open_counts(p).columns == ["counts"]
+
+
+def test_csv_comment_lines_are_skipped_anywhere_and_give_fs(tmp_path, counts):
+    p = tmp_path / "c.csv"
+    body = [f"{c}\n" for c in counts]
+    body.insert(100, "# a note in the middle\n")
+    p.write_text("# recorded 2024 on the rate table\n# fs=8000 counter_bits=32\n\n\ncounts\n"
+                 + "".join(body) + "# the end\n")
+    src = open_counts(p)
+    assert (src.n_samples, src.fs, src.counter_bits) == (len(counts), 8000.0, 32)
+    assert src.counter_bits_from == "the file's counter_bits"
+    np.testing.assert_array_equal(np.concatenate(list(src.chunks(37))), counts)
+    assert open_counts(p, counter_bits=20).counter_bits == 20  # the flag overrides
+    p.write_text("# fs=fast\ncounts\n1\n2\n")
+    with pytest.raises(InputError, match=r"c\.csv: comment 'fs=fast' is not a positive number"):
+        open_counts(p)
+    p.write_text("counts\n1\n2\n")
+    assert (open_counts(p).fs, open_counts(p).counter_bits) == (None, None)
+
+
+def test_csv_with_blank_lines_before_its_header(tmp_path, counts):
+    p = tmp_path / "c.csv"
+    p.write_text("\n\n  \ncounts\n" + "".join(f"{c}\n" for c in counts))
+    src = open_counts(p)
+    assert src.n_samples == len(counts)
+    np.testing.assert_array_equal(src.read(), counts)
+
+
+def test_csv_defaults_to_its_counts_columns(tmp_path, counts):
+    p = tmp_path / "c.csv"
+    p.write_text("time_s,counts\n" + "".join(f"{i / 4000},{c}\n" for i, c in enumerate(counts)))
+    src = open_counts(p)
+    assert src.columns == ["counts"]
+    np.testing.assert_array_equal(src.read(), counts)
+    three = np.stack([counts, counts + 1, counts + 2], axis=1)
+    for names in (["counts_x", "counts_y", "counts_z"], ["counts_0", "counts_1", "counts_2"]):
+        p.write_text(f"index,{','.join(names)}\n" + "".join(
+            f"{i},{a},{b},{c}\n" for i, (a, b, c) in enumerate(three)))
+        src = open_counts(p)
+        assert (src.n_axes, src.columns) == (3, names)
+        np.testing.assert_array_equal(src.read(), three)
+
+
+def test_csv_errors_name_the_column_taken_by_default(tmp_path):
+    p = tmp_path / "t.csv"
+    p.write_text("time_s,gyro\n" + "".join(f"{i / 4000},{i}\n" for i in range(10)))
+    with pytest.raises(InputError) as e:
+        open_counts(p).read()
+    assert str(e.value).endswith("t.csv: column 'time_s' (the first; choose one with --column): "
+                                 "sample 1 is not a whole number of pulses (0.00025); scale an "
+                                 "interpolating counter to integer units first")
+    p.write_text("a,b\n1,x\n")
+    with pytest.raises(InputError, match=r"t\.csv: line 2, column 'b': 'x' is not a number"):
+        open_counts(p, column="b").read()
+    p.write_text("1,2\n3,nan\n")  # no header: columns by number
+    with pytest.raises(InputError, match=r"t\.csv: sample 1, column 1 is nan"):
+        open_counts(p, column="0,1").read()
+    with pytest.raises(InputError, match=r"t\.csv: column 0 \(the first; choose one with "
+                                         r"--column\): sample 0 is not a whole"):
+        p.write_text("0.5,2\n")
+        open_counts(p).read()

@@ -16,8 +16,9 @@ Files read:
   ``--delay`` supply them otherwise.
 * ``--truth`` / ``--counts``: ``.npy``, ``.npz`` (array ``truth`` / ``counts``) or ``.csv``
   (column ``truth`` / ``counts``, or one per axis ``truth_0``... or ``truth_x``..., else the first
-  columns), e.g. the files ``rlgdemod simulate`` writes. Counts in an ``.npz`` with
-  ``counter_bits`` < 64 (a wrapping counter) are unwrapped first.
+  columns), e.g. the files ``rlgdemod simulate`` writes. Counts of a wrapping counter are
+  unwrapped first, as ``rlgdemod demod`` does: an ``.npz`` or a CSV (``# counter_bits=N``
+  comment) with ``counter_bits`` < 64, an ``.npy`` of integers narrower than 64 bits.
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ from rlgdemod._result import DemodResult
 from rlgdemod._counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
 from rlgdemod.evaluate import evaluate, format_table
-from rlgdemod.io import npz_metadata
+from rlgdemod.io import npz_metadata, signal_columns
 
 __all__ = ["add_arguments", "run"]
 
@@ -143,8 +144,10 @@ def _read_csv(path: Path) -> tuple[list[str], np.ndarray, dict[str, str]]:
     """Header names, data (rows, columns) and ``# key=value`` comments of a CSV file."""
     meta: dict[str, str] = {}
     header_row = None
+    has_data = False
     try:
-        with open(path, encoding="utf-8") as fh:
+        # utf-8-sig: a byte-order mark (Excel's "CSV UTF-8") is not part of the first name
+        with open(path, encoding="utf-8-sig") as fh:
             for i, line in enumerate(fh):
                 text = line.strip()
                 if not text:
@@ -155,8 +158,10 @@ def _read_csv(path: Path) -> tuple[list[str], np.ndarray, dict[str, str]]:
                             key, value = part.split("=", 1)
                             meta[key.strip()] = value.strip()
                     continue
+                if header_row is not None:  # a data row after the header
+                    has_data = True
+                    break
                 header_row, header = i, [c.strip() for c in text.split(",")]
-                break
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"{path}: cannot read ({exc})") from None
     if header_row is None:
@@ -168,9 +173,11 @@ def _read_csv(path: Path) -> tuple[list[str], np.ndarray, dict[str, str]]:
     else:
         raise InputError(f"{path}: the first row must be a header of column names, "
                          f"got '{','.join(header)}'")
+    if not has_data:  # checked here: np.loadtxt would warn on stderr about an empty input
+        raise InputError(f"{path}: no data rows after the header")
     try:
         data = np.loadtxt(path, delimiter=",", skiprows=header_row + 1, comments="#", ndmin=2,
-                          dtype=np.float64)
+                          dtype=np.float64, encoding="utf-8-sig")
     except ValueError as exc:
         raise InputError(f"{path}: bad number in the data ({exc})") from None
     if data.shape[0] == 0:
@@ -272,17 +279,7 @@ def _unwrap(counts: np.ndarray, bits: int) -> np.ndarray:
 
 def _signal_columns(header: list[str], stem: str) -> list[str] | None:
     """``[stem]``, or the per-axis columns ``stem_0, stem_1...`` or ``stem_x, stem_y...``."""
-    if stem in header:
-        return [stem]
-    for suffixes in ([str(j) for j in range(len(header))], ["x", "y", "z"]):
-        cols = []
-        for suffix in suffixes:
-            if f"{stem}_{suffix}" not in header:
-                break
-            cols.append(f"{stem}_{suffix}")
-        if cols:
-            return cols
-    return None
+    return signal_columns(header, stem)
 
 
 def _load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
@@ -294,7 +291,12 @@ def _load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
             arr = np.load(path, allow_pickle=False)
         except (OSError, ValueError, EOFError) as exc:
             raise InputError(f"{path}: cannot read as .npy ({exc})") from None
-        return _numeric(path, "the array", np.asarray(arr))
+        arr = np.asarray(arr)
+        width = 8 * arr.dtype.itemsize if arr.dtype.kind in "iu" else 64
+        out = _numeric(path, "the array", arr)
+        if name == "counts" and width < 64 and arr.ndim >= 1 and arr.shape[0] > 1:
+            out = _unwrap(arr.astype(np.int64), width).astype(np.float64)  # as demod reads it
+        return out
     if suffix == ".npz":
         with _open_npz(path) as data:
             arr = _npz_array(path, data, name)
@@ -304,14 +306,20 @@ def _load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
                 arr = _unwrap(arr, int(bits)).astype(np.float64)
             return arr
     if suffix == ".csv":
-        header, data, _ = _read_csv(path)
+        header, data, meta = _read_csv(path)
         cols = _signal_columns(header, name)
         if cols is not None:
             arrs = [_csv_column(path, header, data, c) for c in cols]
-            return arrs[0] if cols == [name] else np.column_stack(arrs)
-        if n_axes > 1 and data.shape[1] >= n_axes:
-            return _numeric(path, f"columns 1..{n_axes}", data[:, :n_axes])
-        return _numeric(path, f"column '{header[0]}'", data[:, 0])
+            arr = arrs[0] if cols == [name] else np.column_stack(arrs)
+        elif n_axes > 1 and data.shape[1] >= n_axes:
+            arr = _numeric(path, f"columns 1..{n_axes}", data[:, :n_axes])
+        else:
+            arr = _numeric(path, f"column '{header[0]}'", data[:, 0])
+        # rlgdemod simulate's '# counter_bits=N' comment: wrapped counts, as in its .npz
+        bits = _meta_number(path, meta, ("counter_bits",)) if name == "counts" else None
+        if bits is not None and 0 < bits < 64 and arr.shape[0] > 1:
+            arr = _unwrap(arr, int(bits)).astype(np.float64)
+        return arr
     raise InputError(f"{path}: unsupported file type '{path.suffix}' (expected .npy, .npz or .csv)")
 
 

@@ -2,11 +2,18 @@
 
 Inputs (by extension, or ``fmt=``):
 
-* ``.npy``: a 1-D (samples) or 2-D (samples x axes) array of counts; memory-mapped.
+* ``.npy``: a 1-D (samples) or 2-D (samples x axes) array of counts; memory-mapped. ``column``
+  picks axes (columns) by 0-based index, as for the ``.npz`` array.
 * ``.npz``: as written by ``rlgdemod simulate``: array ``counts`` (and ``fs``, ``counter_bits``;
   :func:`npz_metadata` reads these and the rest of its extras).
-* ``.csv``: one column of counts chosen by name or 0-based index (default: the first), or several
-  (comma-separated names or indices) for several axes; an optional header line.
+* In both, integers narrower than 64 bits (``int16``, ``uint32``...) are a wrapping counter's
+  readings: unwrapped modulo their width (unless ``counter_bits`` says otherwise).
+* ``.csv``: one column of counts chosen by name or 0-based index, or several (comma-separated
+  names or indices) for several axes; by default the header's ``counts`` column, or one per axis
+  ``counts_0, counts_1...`` (``counts_x, counts_y...``: what ``rlgdemod simulate`` writes), else the
+  first column. An optional header line; blank lines and ``#`` comment lines are skipped anywhere,
+  and a comment ``# fs=8000 counter_bits=16`` gives the sample rate and counter width (as an
+  ``.npz`` does). UTF-8, with or without a byte-order mark.
 * raw little-endian counter dumps, ``fmt`` ``int16``, ``int32`` or ``int64`` (extensions ``.i16``,
   ``.i32``, ``.i64``): the counter's readings, unwrapped modulo their width.
 
@@ -30,7 +37,9 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import os
+import re
 import tempfile
 import zipfile
 from collections.abc import Iterator
@@ -39,7 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._counter import CounterUnwrapper, as_counts
+from ._counter import CounterUnwrapper, as_counts, check_layout
 from .errors import InputError
 
 RAW_FORMATS = {"int16": "<i2", "int32": "<i4", "int64": "<i8"}
@@ -64,6 +73,9 @@ class CountSource:
         Sample rate stored in the file, Hz, if any.
     columns : list of str
         What was read (CSV column names, or array names).
+    counter_bits_from : str or None
+        Where ``counter_bits`` comes from: ``"counter_bits given"``, ``"the file's counter_bits"``
+        or the file's integer samples, whose width it is (e.g. ``"int16 samples"``).
     """
 
     path: Path
@@ -73,9 +85,29 @@ class CountSource:
     counter_bits: int | None = None
     fs: float | None = None
     columns: list = field(default_factory=list)
+    counter_bits_from: str | None = None
     _array: np.ndarray | None = None
     _csv_cols: list | None = None
     _csv_has_header: bool = False
+    _axes: list | None = None        # the array's columns read (--column), None: all
+    _axis_names: list | None = None  # how messages name each axis read (None: axis 0, axis 1...)
+    _csv_labels: list | None = None  # how messages name each CSV column read
+
+    @property
+    def where(self) -> str:
+        """The file, and for one column of several, that column (for a CSV saying when it was
+        taken by default): what messages about the counts start with."""
+        if self.n_axes == 1 and self._axis_names:
+            return f"{self.path}: {self._axis_names[0]}"
+        return str(self.path)
+
+    @property
+    def unwrap_note(self) -> str:
+        """For a summary: ``", unwrapped as a 16-bit counter: int16 samples"``, or ``""`` when
+        the counts are taken as they are."""
+        if self.counter_bits is None or self.counter_bits >= 64:
+            return ""
+        return f", unwrapped as a {self.counter_bits}-bit counter: {self.counter_bits_from}"
 
     def chunks(self, chunk_samples: int = 1 << 18,
                first_samples: int | None = None) -> Iterator[np.ndarray]:
@@ -91,7 +123,8 @@ class CountSource:
         else:
             it = self._array_chunks(sizes)
         for start, raw in it:
-            counts = as_counts(raw, where=f"{self.path}", first_sample=start)
+            counts = as_counts(raw, where=self.where, first_sample=start,
+                               axis_names=self._axis_names)
             yield unwrap.process(counts) if unwrap is not None else counts
 
     def read(self) -> np.ndarray:
@@ -104,34 +137,30 @@ class CountSource:
         start = 0
         while start < self.n_samples:
             size = next(sizes)
-            yield start, np.asarray(a[start:start + size])
+            block = np.asarray(a[start:start + size])
+            if self._axes is not None and block.ndim == 2:
+                block = block[:, self._axes[0]] if len(self._axes) == 1 else block[:, self._axes]
+            yield start, block
             start += size
 
     def _csv_chunks(self, sizes):
-        with open(self.path, newline="") as fh:
-            reader = csv.reader(fh)
-            line = 0
-            if self._csv_has_header:
-                next(reader)
-                line = 1
+        with open(self.path, newline="", encoding="utf-8-sig") as fh:
             rows: list = []
             start = 0
             size = next(sizes)
-            for row in reader:
-                line += 1
-                if not row or all(not c.strip() for c in row):
-                    continue
+            labels = self._csv_labels
+            for line, row in csv_data_rows(fh, skip_header=self._csv_has_header):
                 vals = []
-                for name, idx in zip(self.columns, self._csv_cols):
+                for label, idx in zip(labels, self._csv_cols):
                     if idx >= len(row):
-                        raise InputError(f"{self.path}: line {line} has no column {name!r} "
+                        raise InputError(f"{self.path}: line {line} has no {label} "
                                          f"({len(row)} fields)")
                     text = row[idx].strip()
                     try:
                         vals.append(_parse_number(text))
                     except ValueError:
-                        raise InputError(f"{self.path}: line {line}, column {name!r}: {text!r} is "
-                                         f"not a number") from None
+                        raise InputError(f"{self.path}: line {line}, {label}: {text!r} is not a "
+                                         f"number") from None
                 rows.append(vals)
                 if len(rows) == size:
                     yield start, self._shape(rows)
@@ -182,16 +211,98 @@ def _infer_format(path: Path, fmt: str | None) -> str:
                      f"({', '.join(INPUT_FORMATS)})")
 
 
-def _csv_columns(path: Path, column) -> tuple[list, list, bool, int]:
-    with open(path, newline="") as fh:
-        reader = csv.reader(fh)
-        first = None
-        for first in reader:
-            if first and any(c.strip() for c in first):
+def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None):
+    """(line number, fields) of each row of a CSV file that holds data, in order.
+
+    Blank lines, rows of empty fields and comment lines (``#`` first) are skipped wherever they are;
+    each comment line's text goes into ``comments`` when given. ``skip_header``: the first row left
+    is the header, skipped too. Every CSV reader here takes rows from this one function, so that
+    they all see the same rows (the counts and a pickoff column are read in step).
+    """
+    where = [0]
+
+    def lines():  # comments go before the CSV parser: a quote in one cannot swallow data lines
+        number = 0
+        for text in fh:
+            number += 1
+            c = text[:1]
+            if c == "#" or (c in " \t" and text.lstrip()[:1] == "#"):
+                if comments is not None:
+                    comments.append(text.strip())
+                continue
+            where[0] = number
+            yield text
+
+    header_left = skip_header
+    for row in csv.reader(lines()):
+        if not row or (not row[0].strip() and all(not c.strip() for c in row)):
+            continue  # blank
+        if header_left:
+            header_left = False
+            continue
+        yield where[0], row
+
+
+_COMMENT_PAIR = re.compile(r"([A-Za-z_]\w*)\s*=\s*([^\s,;]+)")
+
+
+def csv_comment_values(comments: list) -> dict:
+    """``key=value`` pairs of comment lines such as ``# fs=8000 counter_bits=16`` (``fs = 8000``
+    too; other words ignored); the first line that gives a key wins.
+
+    >>> csv_comment_values(["# recorded 2024, fs = 8000; counter_bits=16", "# fs=4000"])
+    {'fs': '8000', 'counter_bits': '16'}
+    """
+    out: dict = {}
+    for text in comments:
+        for key, value in _COMMENT_PAIR.findall(text.lstrip("#")):
+            out.setdefault(key, value)
+    return out
+
+
+def signal_columns(header: list, stem: str) -> list | None:
+    """``[stem]``, or the per-axis columns ``stem_0, stem_1...`` or ``stem_x, stem_y...`` (as
+    ``rlgdemod simulate`` writes them), or None."""
+    if stem in header:
+        return [stem]
+    for suffixes in ([str(j) for j in range(len(header))], ["x", "y", "z"]):
+        cols = []
+        for suffix in suffixes:
+            if f"{stem}_{suffix}" not in header:
                 break
-        if not first:
+            cols.append(f"{stem}_{suffix}")
+        if cols:
+            return cols
+    return None
+
+
+@dataclass
+class _CsvLayout:
+    """What :func:`_csv_columns` found: the columns read, the header, the rows, the comments."""
+
+    names: list          # the columns read: header names, or "0", "1"... without a header
+    indices: list        # their 0-based positions
+    labels: list         # how messages name them: "column 'counts'", "column 2"...
+    has_header: bool
+    n_rows: int          # data rows
+    n_fields: int        # columns in the first row
+    meta: dict           # key=value pairs of the comment lines
+
+
+def _csv_columns(path: Path, column, default_stem: str | None = "counts") -> _CsvLayout:
+    """Find the header, the columns ``column`` picks and the number of data rows of a CSV.
+
+    Without ``column``: the ``default_stem`` column (``counts``), or one per axis (``counts_0``...
+    or ``counts_x``...), when the header has them; else the first column, which messages then say
+    was taken by default.
+    """
+    comments: list = []
+    with open(path, newline="", encoding="utf-8-sig") as fh:
+        rows = csv_data_rows(fh, comments=comments)
+        first = next(rows, (0, None))[1]
+        if first is None:
             raise InputError(f"{path}: the record is empty")
-        n_data = sum(1 for row in reader if row and any(c.strip() for c in row))
+        n_data = sum(1 for _ in rows)
 
     def numeric(c: str) -> bool:
         try:
@@ -204,8 +315,17 @@ def _csv_columns(path: Path, column) -> tuple[list, list, bool, int]:
     names = [c.strip() for c in first] if has_header else [str(i) for i in range(len(first))]
     if not has_header:
         n_data += 1
-    wanted = [None] if column is None else [c.strip() for c in str(column).split(",")]
-    idx, cols = [], []
+
+    def label(i: int) -> str:
+        return f"column {names[i]!r}" if has_header else f"column {i}"
+
+    by_default = column is None
+    if by_default:
+        named = signal_columns(names, default_stem) if has_header and default_stem else None
+        wanted = named if named is not None else [None]
+    else:
+        wanted = [c.strip() for c in str(column).split(",")]
+    idx, labels = [], []
     for w in wanted:
         if w is None:
             i = 0
@@ -219,8 +339,22 @@ def _csv_columns(path: Path, column) -> tuple[list, list, bool, int]:
         else:
             raise InputError(f"{path}: no column named {w!r}; columns: {', '.join(names)}")
         idx.append(i)
-        cols.append(names[i])
-    return cols, idx, has_header, n_data
+        labels.append(label(i) + (" (the first; choose one with --column)"
+                                  if w is None and len(names) > 1 else ""))
+    return _CsvLayout([names[i] for i in idx], idx, labels, has_header, n_data, len(names),
+                      csv_comment_values(comments))
+
+
+def _comment_number(path, meta: dict, key: str, kind):
+    if key not in meta:
+        return None
+    try:
+        value = kind(meta[key])
+        if not math.isfinite(value) or value <= 0:
+            raise ValueError
+    except ValueError:
+        raise InputError(f"{path}: comment '{key}={meta[key]}' is not a positive number") from None
+    return value
 
 
 def open_counts(path, fmt: str | None = None, column=None,
@@ -233,11 +367,14 @@ def open_counts(path, fmt: str | None = None, column=None,
     fmt : str, optional
         ``npy``, ``npz``, ``csv``, ``int16``, ``int32`` or ``int64``; by default from the extension.
     column : str or int, optional
-        CSV column(s) by name or 0-based index, comma-separated for several axes (default: the
-        first column).
+        CSV column(s) by name or 0-based index, comma-separated for several axes (default:
+        ``counts``, or ``counts_0``... / ``counts_x``... per axis, else the first column); for
+        ``.npy`` and ``.npz``, the array's columns (axes) by 0-based index (default: all).
     counter_bits : int, optional
-        The counts wrap at this width and are unwrapped. Raw dumps default to their width; ``.npz``
-        files from ``rlgdemod simulate`` carry their own.
+        The counts wrap at this width and are unwrapped. ``.npz`` files from ``rlgdemod simulate``
+        carry their own (its CSV files in a ``# counter_bits=`` comment); raw dumps and integer
+        arrays narrower than 64 bits (``int8`` to ``int32``, ``uint8`` to ``uint32``), a wrapping
+        counter's readings, default to their samples' width.
 
     Raises
     ------
@@ -252,6 +389,9 @@ def open_counts(path, fmt: str | None = None, column=None,
         raise InputError(f"{path}: is a directory, not a recording")
     try:
         if fmt in RAW_FORMATS:
+            if column is not None:
+                raise InputError(f"{path}: column {str(column)!r}: a raw {fmt} dump is one axis, "
+                                 f"without columns; --column is for .csv, .npy and .npz inputs")
             dtype = np.dtype(RAW_FORMATS[fmt])
             size = path.stat().st_size
             if size % dtype.itemsize:
@@ -261,20 +401,16 @@ def open_counts(path, fmt: str | None = None, column=None,
             if n == 0:
                 raise InputError(f"{path}: the record is empty")
             arr = np.memmap(path, dtype=dtype, mode="r", shape=(n,))
-            bits = counter_bits if counter_bits is not None else 8 * dtype.itemsize
-            _check_bits(bits, path)
-            if bits > 8 * dtype.itemsize:
-                raise InputError(f"{path}: counter_bits {bits} is wider than the file's "
-                                 f"{8 * dtype.itemsize}-bit samples")
-            return CountSource(path, fmt, n, 1, bits, None, [fmt], _array=arr)
+            bits, why = _counter_width(path, dtype, counter_bits)
+            return CountSource(path, fmt, n, 1, bits, None, [fmt], _array=arr,
+                               counter_bits_from=why)
         if fmt == "npy":
             try:
                 arr = np.load(path, mmap_mode="r", allow_pickle=False)
             except ValueError as e:
                 raise InputError(f"{path}: not a readable .npy array ({e})") from None
-            if counter_bits is not None:
-                _check_bits(counter_bits, path)
-            return _array_source(path, fmt, arr, counter_bits, None, ["counts"])
+            bits, why = _counter_width(path, arr.dtype, counter_bits)
+            return _array_source(path, fmt, arr, bits, None, ["counts"], why, column)
         if fmt == "npz":
             try:
                 z = np.load(path, allow_pickle=False)
@@ -286,29 +422,62 @@ def open_counts(path, fmt: str | None = None, column=None,
             if "counts" not in z.files:
                 raise InputError(f"{path}: no array 'counts' (arrays: {', '.join(z.files)})")
             meta = _read_npz_metadata(z, path, read_truth=False)
-            bits = counter_bits
-            if bits is None and meta.counter_bits is not None:
-                bits = meta.counter_bits if meta.counter_bits < 64 else None  # 64: never wraps
-            elif bits is not None:
-                _check_bits(bits, path)
             try:
                 counts = z["counts"]
             except ValueError as e:  # e.g. an object array, which needs pickle
                 raise InputError(f"{path}: array 'counts' is not numeric ({e})") from None
-            return _array_source(path, fmt, counts, bits, meta.fs, ["counts"])
+            bits, why = _counter_width(path, counts.dtype, counter_bits, stored=meta.counter_bits)
+            return _array_source(path, fmt, counts, bits, meta.fs, ["counts"], why, column)
         if counter_bits is not None:
             _check_bits(counter_bits, path)
-        cols, idx, has_header, n = _csv_columns(path, column)
-        if n == 0:
+        lay = _csv_columns(path, column)
+        if lay.n_rows == 0:
             raise InputError(f"{path}: the record is empty (a header and no samples)")
-        return CountSource(path, "csv", n, len(cols), counter_bits, None, cols, _csv_cols=idx,
-                           _csv_has_header=has_header)
+        # rlgdemod simulate's "# fs=8000 counter_bits=16" comment, as an .npz carries fs and
+        # counter_bits
+        fs = _comment_number(path, lay.meta, "fs", float)
+        stored = _comment_number(path, lay.meta, "counter_bits", int)
+        # text has no sample width of its own: only the flag or the comment gives one
+        bits, why = _counter_width(path, np.dtype(np.float64), counter_bits, stored=stored)
+        # messages name the column when the file has several
+        names = lay.labels if lay.n_fields > 1 else None
+        return CountSource(path, "csv", lay.n_rows, len(lay.names), bits, fs, lay.names,
+                           counter_bits_from=why, _csv_cols=lay.indices,
+                           _csv_has_header=lay.has_header, _axis_names=names,
+                           _csv_labels=lay.labels)
     except PermissionError:
         raise InputError(f"{path}: permission denied") from None
     except IsADirectoryError:
         raise InputError(f"{path}: is a directory, not a recording") from None
     except UnicodeDecodeError:
         raise InputError(f"{path}: not a text CSV file (give --format for a raw dump)") from None
+
+
+def _counter_width(path, dtype: np.dtype, counter_bits,
+                   stored: int | None = None) -> tuple[int | None, str | None]:
+    """The width the samples are unwrapped at (None: not at all), and where it comes from.
+
+    ``counter_bits`` (given) first, else the file's own ``stored`` counter_bits (an ``.npz``; 64:
+    never wraps), else the width of integer samples narrower than 64 bits (a raw dump's, or an
+    ``int8`` to ``int32``/``uint32`` array's: what a wrapping counter's readings are stored as).
+    """
+    dtype = np.dtype(dtype)
+    width = 8 * dtype.itemsize if dtype.kind in "iu" else None
+    if counter_bits is not None:
+        bits, why = counter_bits, "counter_bits given"
+    elif stored is not None:
+        if stored >= 64:
+            return None, None
+        bits, why = stored, "the file's counter_bits"
+    elif width is not None and width < 64:
+        bits, why = width, f"{dtype.name} samples"
+    else:
+        return None, None
+    _check_bits(bits, path)
+    if width is not None and bits > width:
+        raise InputError(f"{path}: counter_bits {bits} is wider than the file's {width}-bit "
+                         f"samples ({dtype.name}), which cannot hold such a counter")
+    return int(bits), why
 
 
 def _check_bits(bits, path) -> None:
@@ -425,7 +594,8 @@ def _read_npz_metadata(z, path, read_truth: bool) -> NpzMetadata:
     return NpzMetadata(fs=fs, counter_bits=counter_bits, pulse_arcsec=pulse_arcsec, truth=truth)
 
 
-def _array_source(path, fmt, arr, counter_bits, fs, columns) -> CountSource:
+def _array_source(path, fmt, arr, counter_bits, fs, columns, counter_bits_from=None,
+                  column=None) -> CountSource:
     if arr.dtype.kind not in "iuf":
         raise InputError(f"{path}: counts must be numbers, the array has dtype {arr.dtype}")
     if arr.ndim not in (1, 2):
@@ -433,9 +603,39 @@ def _array_source(path, fmt, arr, counter_bits, fs, columns) -> CountSource:
                          f"got shape {arr.shape}")
     if arr.shape[0] == 0:
         raise InputError(f"{path}: the record is empty")
-    n_axes = 1 if arr.ndim == 1 else arr.shape[1]
-    return CountSource(path, fmt, int(arr.shape[0]), int(n_axes), counter_bits, fs, columns,
-                       _array=arr)
+    if arr.ndim == 2 and arr.shape[1] == 0:
+        raise InputError(f"{path}: shape {arr.shape} has no axes (no columns): counts are samples "
+                         f"x axes")
+    n, width = int(arr.shape[0]), 1 if arr.ndim == 1 else int(arr.shape[1])
+    if width > n:  # stored axes x samples: say so even when --column picks a few "axes"
+        check_layout(arr.shape, str(path))
+    axes = _array_axes(path, column, width, arr.ndim)
+    n_axes = width if axes is None else len(axes)
+    check_layout((n, n_axes) if arr.ndim == 2 else (n,), str(path))
+    names = None
+    if axes is not None and arr.ndim == 2:
+        names = [f"axis {i}" for i in axes]  # the file's own column numbers, in messages
+    return CountSource(path, fmt, n, n_axes, counter_bits, fs, columns, _array=arr,
+                       counter_bits_from=counter_bits_from, _axes=axes, _axis_names=names)
+
+
+def _array_axes(path, column, width: int, ndim: int) -> list | None:
+    """The columns of a (samples x axes) array that ``column`` picks: 0-based indices, a comma
+    list for several; None for all. An array has no column names, so a name is refused."""
+    if column is None:
+        return None
+    axes = []
+    for item in str(column).split(","):
+        item = item.strip()
+        if not item.lstrip("-").isdigit():
+            raise InputError(f"{path}: column {item!r}: an array's columns have no names; choose "
+                             f"axes by 0-based index (0 to {width - 1}), a comma list for several")
+        i = int(item)
+        if not 0 <= i < width:
+            what = f"{width} columns (axes)" if ndim == 2 else "one axis (a 1-D array)"
+            raise InputError(f"{path}: no column {i}; the array has {what}: 0 to {width - 1}")
+        axes.append(i)
+    return axes
 
 
 def _check_writable(path: Path) -> None:
@@ -450,12 +650,15 @@ class ResultWriter:
     """Write a demodulation result chunk by chunk to ``.npz`` or ``.csv`` (bounded memory).
 
     Use as a context manager; :meth:`write` takes a :class:`~rlgdemod.DemodResult` chunk and the
-    counts it came from.
+    counts it came from. ``input_counter_bits``: the width the reader unwrapped the counts from
+    (:attr:`CountSource.counter_bits`), recorded in each axis's settings as ``input_counter_bits``;
+    the ``counts`` stored are the unwrapped ones.
     """
 
     def __init__(self, path, n_samples: int, n_axes: int, *, fs: float, delay: int, method: str,
-                 settings=None, input_path=None):
+                 settings=None, input_path=None, input_counter_bits: int | None = None):
         self.path = Path(path)
+        self.input_counter_bits = input_counter_bits
         if input_path is not None and self.path.exists() and \
                 os.path.samefile(self.path, input_path):
             raise InputError(f"{self.path}: the output would overwrite the input; choose another "
@@ -466,8 +669,8 @@ class ResultWriter:
         _check_writable(self.path)
         self.kind = ext[1:]
         self.n, self.m = int(n_samples), int(n_axes)
-        self.meta = {"fs": float(fs), "delay": int(delay), "method": method,
-                     "settings": json.dumps(settings or [], default=str)}
+        self.meta = {"fs": float(fs), "delay": int(delay), "method": method}
+        self.set_settings(settings)
         self.pos = 0
 
     def __enter__(self):
@@ -498,7 +701,11 @@ class ResultWriter:
 
     def set_settings(self, settings) -> None:
         """The settings stored with the output (``.npz``), when known only after processing."""
-        self.meta["settings"] = json.dumps(settings or [], default=str)
+        settings = list(settings or [])
+        if self.input_counter_bits is not None:
+            settings = [{**s, "input_counter_bits": int(self.input_counter_bits)}
+                        if isinstance(s, dict) else s for s in settings]
+        self.meta["settings"] = json.dumps(settings, default=str)
 
     def write(self, result, counts: np.ndarray) -> None:
         k = len(result)
