@@ -504,3 +504,39 @@ def test_demod_help_lists_the_pickoff_flags_and_the_methods_that_take_one():
     assert "pulses of dither angle" in helps["--pickoff-column"]
     takers = {m.name for m in REGISTRY.values() if m.takes_pickoff} - {"kalman"}  # an alias
     assert f"({', '.join(sorted(takers))})" in helps["--pickoff"]
+
+
+# --------------------------------------------------------------------------------------------------
+# demod: defects found in review
+
+@pytest.mark.parametrize("fs", ["nan", "inf", "-inf", "0", "-5"])
+@pytest.mark.parametrize("ext", [".npy", ".csv"])
+def test_demod_refuses_a_sample_rate_that_is_not_finite_and_positive(tmp_path, capsys, fs, ext):
+    # --fs nan / inf reached int(CONFIGURE_SECONDS * fs) before anything checked it: an internal
+    # error (exit 3); now the message --fs 0 gets, exit 2, and nothing written
+    counts, _ = dithered_record(seconds=1.0, seed=31)
+    src = tmp_path / ("rec" + ext)
+    np.save(src, counts) if ext == ".npy" else np.savetxt(src, counts, fmt="%d")
+    out = tmp_path / "o.csv"
+    code = main(["demod", str(src), "-o", str(out), "--dither-hz", "343", f"--fs={fs}"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.splitlines() == [f"rlgdemod: error: fs must be a positive sample rate in Hz, got "
+                                f"{float(fs)!r}"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [src.name]
+
+
+@pytest.mark.parametrize("fs", [float("nan"), float("inf"), 0.0])
+def test_demod_names_the_file_whose_own_sample_rate_is_bad(tmp_path, capsys, fs):
+    counts, _ = dithered_record(seconds=1.0, seed=32)
+    src = tmp_path / "rec.npz"
+    np.savez(src, counts=counts, fs=np.float64(fs))
+    code = main(["demod", str(src), "-o", str(tmp_path / "o.npz"), "--dither-hz", "343"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert len(err.splitlines()) == 1
+    assert err.startswith(f"rlgdemod: error: {src}: fs must be a positive sample rate in Hz, got "
+                          f"{fs!r}") and "--fs HZ" in err
+    # --fs overrides the file's
+    assert main(["demod", str(src), "-o", str(tmp_path / "o.npz"), "--dither-hz", "343", "-q",
+                 "--fs", "4000"]) == 0

@@ -22,6 +22,17 @@ DEFAULT_METHOD = "kalman-iq"
 _OTHER_SETTINGS = {"counter_bits": None, "precision": "double"}
 
 
+def check_sample_rate(fs) -> float:
+    """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0."""
+    try:
+        value = float(fs)
+    except (TypeError, ValueError):
+        raise InputError(f"fs must be a number of Hz, got {fs!r}") from None
+    if not (np.isfinite(value) and value > 0):
+        raise InputError(f"fs must be a positive sample rate in Hz, got {fs!r}")
+    return value
+
+
 def _is_per_axis(value) -> bool:
     return isinstance(value, (list, tuple, np.ndarray)) and not isinstance(value, str)
 
@@ -197,12 +208,7 @@ class Demodulator:
     def __init__(self, fs: float = 4000.0, method: str = DEFAULT_METHOD, n_axes: int | None = None,
                  zero_lag: bool | None = None, pickoff: bool = False, whole_record: bool = False,
                  **settings):
-        try:
-            self.fs = float(fs)
-        except (TypeError, ValueError):
-            raise InputError(f"fs must be a number of Hz, got {fs!r}") from None
-        if not (np.isfinite(self.fs) and self.fs > 0):
-            raise InputError(f"fs must be a positive sample rate in Hz, got {fs!r}")
+        self.fs = check_sample_rate(fs)
         spec = _methods.get(method)
         if zero_lag is not None and not isinstance(zero_lag, (bool, np.bool_)):
             raise InputError(f"zero_lag must be True, False or None, got {zero_lag!r}")

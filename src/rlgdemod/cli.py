@@ -124,6 +124,22 @@ def method_from_args(args) -> tuple[str, bool | None]:
     return method, {"default": None, "on": True, "off": False}[args.zero_lag]
 
 
+def fs_from_args(args, src) -> float:
+    """The sample rate: ``--fs``, else the file's, else 4000 Hz; checked (finite, > 0), and the
+    file named when its own ``fs`` is the bad one."""
+    from ._api import check_sample_rate
+
+    if args.fs is not None:
+        return check_sample_rate(args.fs)
+    if src.fs is None:
+        return 4000.0
+    try:
+        return check_sample_rate(src.fs)
+    except InputError as e:
+        raise InputError(f"{src.path}: {e} (the file's own fs; give the right one with --fs HZ)") \
+            from None
+
+
 def settings_from_args(args) -> dict:
     out = {}
     for name in _SETTING_HELP:
@@ -196,15 +212,17 @@ def _open_pickoff(args, src, method: str):
 
 
 def _cmd_demod(args) -> int:
-    from ._api import Demodulator
+    from ._api import Demodulator, check_sample_rate
     from .io import ResultWriter, open_counts
 
     if args.pickoff is not None and args.pickoff_column is not None:
         raise InputError(f"--pickoff {args.pickoff} and --pickoff-column {args.pickoff_column}: "
                          f"give the pickoff one way, not both")
+    if args.fs is not None:  # before anything reads it: --fs nan or inf would reach int() below
+        check_sample_rate(args.fs)
     src = open_counts(args.input, fmt=args.format, column=args.column,
                       counter_bits=args.counter_bits)
-    fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
+    fs = fs_from_args(args, src)
     settings = settings_from_args(args)
     method, zero_lag = method_from_args(args)
     pickoff = None
