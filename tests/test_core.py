@@ -113,3 +113,42 @@ def test_wrapped_16_bit_counter_is_unwrapped():
 def test_python_and_c_share_the_kalman_defaults():
     assert _core.default_kalman_config("double") == DEFAULT_KALMAN
     assert _core.default_kalman_config("float") == DEFAULT_KALMAN
+
+
+# --------------------------------------------------------------------------------------------------
+# Demodulator: defects found in review
+
+def test_reading_delay_or_settings_does_not_fix_the_number_of_axes():
+    # d.delay (or d.settings) before the first chunk built one axis: a 3-axis chunk was then refused
+    counts = np.stack([dithered_record(seconds=0.5, seed=40 + i)[0] for i in range(3)], axis=1)
+    whole = rlgdemod.demodulate(counts, method="kalman-paper", dither_hz=343.0)
+    d = rlgdemod.Demodulator(fs=4000.0, method="kalman-paper", dither_hz=343.0)
+    assert d.delay == 40 == whole.delay
+    with pytest.raises(rlgdemod.InputError, match="number of axes is not known before the first chunk"):
+        d.settings
+    out = d.process(counts)
+    np.testing.assert_array_equal(out.zero_lag, whole.zero_lag)
+    assert len(d.settings) == 3 and d.delay == 40
+    # the same for kalman-iq without tuning, the reviewer's case
+    d = rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, tune=False)
+    assert d.delay == 40
+    assert d.process(counts).zero_lag.shape == (2000, 3)
+    # known axis count: settings are there before any chunk; a chunk of another count is refused
+    d = rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, tune=False, n_axes=3)
+    assert len(d.settings) == 3
+    # the FIR's delay follows the settings, still without any chunk
+    assert rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, fir_taps=101).delay == 50
+
+
+def test_a_given_number_of_axes_holds_when_the_first_chunk_configures():
+    # n_axes=2 without dither_hz: a 3-axis first chunk was silently taken as 3 axes
+    counts = np.stack([dithered_record(seconds=0.5, seed=50 + i)[0] for i in range(3)], axis=1)
+    d = rlgdemod.Demodulator(fs=4000.0, n_axes=2)
+    with pytest.raises(rlgdemod.InputError, match="3 axes .* given, the demodulator has 2"):
+        d.process(counts)
+    with pytest.raises(rlgdemod.InputError, match="3 axes .* given, the demodulator has 2"):
+        d.configure(counts)
+    assert d.process(counts[:, :2]).zero_lag.shape == (2000, 2)
+    for bad in (0, -1, 1.5, "2", True):
+        with pytest.raises(rlgdemod.InputError, match="n_axes must be a whole number"):
+            rlgdemod.Demodulator(fs=4000.0, n_axes=bad)

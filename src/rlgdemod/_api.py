@@ -21,6 +21,10 @@ DEFAULT_METHOD = "kalman-iq"
 
 _OTHER_SETTINGS = {"counter_bits": None, "precision": "double"}
 
+#: What asking for the design before the first chunk gets, when the first chunk designs it.
+_NO_DITHER_YET = ("without dither_hz the dither frequency is found in the first chunk: call "
+                  "process() (or configure()) first, or give dither_hz")
+
 
 def check_sample_rate(fs) -> float:
     """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0."""
@@ -156,7 +160,9 @@ class Demodulator:
         ``"integer-period"`` (a moving average over one dither period), ``"lms"``, ``"rls"``
         (adaptive strippers), ``"notch"`` (an adaptive notch, then the FIR).
     n_axes : int, optional
-        Number of gyro axes (columns); by default taken from the settings or the first chunk.
+        Number of gyro axes (columns); by default taken from the settings (a per-axis list) or
+        the first chunk, never from reading :attr:`delay` or :attr:`settings`. Every chunk must
+        have that many.
     zero_lag : bool, optional
         For the strippers (kalman, lms, rls, notch): True puts the stripper into the paper's
         combination ``zl(k) = L(k) + s(k) - s(k - D)``; False gives the stripper's own output
@@ -229,11 +235,16 @@ class Demodulator:
             raise InputError(f"per-axis settings disagree on the number of axes: {sorted(lengths)}")
         if n_axes is None and lengths:
             n_axes = lengths.pop()
+        if n_axes is not None and (isinstance(n_axes, (bool, np.bool_)) or
+                                   not isinstance(n_axes, (int, np.integer)) or n_axes < 1):
+            raise InputError(f"n_axes must be a whole number >= 1, got {n_axes!r}")
+        # the number of axes: given (n_axes, per-axis settings), else the first chunk's
+        self._n_axes = None if n_axes is None else int(n_axes)
         self._axes: list[_Axis] | None = None
         self._samples_seen = 0
         self._whole_record = bool(whole_record)
-        if n_axes is not None and not self.needs_data:
-            self._build(int(n_axes))
+        if self._n_axes is not None and not self.needs_data:
+            self._build(self._n_axes)
 
     @property
     def needs_data(self) -> bool:
@@ -246,7 +257,15 @@ class Demodulator:
         with the same first chunk)."""
         if self._axes is None:
             counts = as_counts(np.asarray(chunk), where="counts")
-            self._build(1 if counts.ndim == 1 else counts.shape[1], counts)
+            self._build(self._chunk_axes(counts, "counts"), counts)
+
+    def _chunk_axes(self, counts: np.ndarray, where: str) -> int:
+        """The number of axes of ``counts``, which must be the demodulator's when that is known."""
+        n_axes = 1 if counts.ndim == 1 else counts.shape[1]
+        have = len(self._axes) if self._axes is not None else self._n_axes
+        if have is not None and n_axes != have:
+            raise InputError(f"{where}: {n_axes} axes (columns) given, the demodulator has {have}")
+        return n_axes
 
     def _build(self, n_axes: int, counts: np.ndarray | None = None) -> None:
         if n_axes < 1:
@@ -256,8 +275,7 @@ class Demodulator:
         autos: list[dict] = [{} for _ in range(n_axes)]
         if "dither_hz" not in given:
             if counts is None:
-                raise InputError("without dither_hz the dither frequency is found in the first "
-                                 "chunk: call process() (or configure()) first, or give dither_hz")
+                raise InputError(_NO_DITHER_YET)
             z = counts if counts.ndim == 2 else counts[:, None]
             z = np.stack([z[:, i] if s["counter_bits"] is None else
                           CounterUnwrapper(s["counter_bits"]).process(z[:, i])
@@ -284,16 +302,37 @@ class Demodulator:
 
     @property
     def delay(self) -> int:
-        """The FIR's delay, samples (axis 0)."""
-        if self._axes is None:
-            self._build(1)
-        return self._axes[0].design.delay_samples
+        """The FIR's delay, samples (axis 0).
+
+        Known before the first chunk when ``dither_hz`` is given: it is designed from the settings
+        alone, without deciding the number of axes (which the first chunk may still set). Without
+        ``dither_hz`` the FIR is designed for the dither found in the first chunk: an
+        :class:`InputError` until then.
+        """
+        if self._axes is not None:
+            return self._axes[0].design.delay_samples
+        if "dither_hz" not in self._settings:
+            raise InputError(_NO_DITHER_YET)
+        s = _split_settings(self._settings, self._n_axes or 1, self.method)[0]
+        return design_filters(self.fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS}).delay_samples
 
     @property
     def settings(self) -> list[dict]:
-        """Every setting used, one dict per axis."""
+        """Every setting used, one dict per axis.
+
+        Before the first chunk: known when the number of axes is (``n_axes``, or a per-axis
+        setting) and ``dither_hz`` is given; otherwise an :class:`InputError` says what is missing
+        (reading a property never decides the number of axes). What the data configures
+        (``autoconfig``, ``tuning``) is there once a chunk has been seen.
+        """
         if self._axes is None:
-            self._build(1)
+            if "dither_hz" not in self._settings:
+                raise InputError(_NO_DITHER_YET)
+            if self._n_axes is None:
+                raise InputError("the settings are per axis, and the number of axes is not known "
+                                 "before the first chunk: give n_axes, or read them after "
+                                 "process() (or configure())")
+            self._build(self._n_axes)
         return [a.settings for a in self._axes]
 
     def reset(self) -> None:
@@ -320,12 +359,9 @@ class Demodulator:
             raise InputError(f"{where}: counts must be 1-D (samples) or 2-D (samples x axes), "
                              f"got shape {arr.shape}")
         counts = as_counts(arr, where=where, first_sample=self._samples_seen)
-        n_axes = 1 if counts.ndim == 1 else counts.shape[1]
+        n_axes = self._chunk_axes(counts, where)
         if self._axes is None:
             self._build(n_axes, counts)
-        if n_axes != len(self._axes):
-            raise InputError(f"{where}: {n_axes} axes (columns) given, the demodulator has "
-                             f"{len(self._axes)}")
         pk = self._check_pickoff(pickoff, counts.shape, where)
         cols = [counts] if counts.ndim == 1 else [counts[:, i] for i in range(n_axes)]
         pcols = ([None] * n_axes if pk is None else [pk] if pk.ndim == 1
