@@ -242,6 +242,7 @@ class Demodulator:
         self._n_axes = None if n_axes is None else int(n_axes)
         self._axes: list[_Axis] | None = None
         self._samples_seen = 0
+        self._diverged: str | None = None  # what diverged where: no further chunk until reset()
         self._whole_record = bool(whole_record)
         if self._n_axes is not None and not self.needs_data:
             self._build(self._n_axes)
@@ -336,9 +337,9 @@ class Demodulator:
         return [a.settings for a in self._axes]
 
     def reset(self) -> None:
-        """Forget the past: the next chunk starts a new record. What was configured from the
-        data (the dither frequency found, kalman-iq's tuning) is forgotten too, and found again
-        in the next record's first chunk."""
+        """Forget the past: the next chunk starts a new record (at sample 0; a divergence is
+        forgotten too). What was configured from the data (the dither frequency found,
+        kalman-iq's tuning) is forgotten too, and found again in the next record's first chunk."""
         if self._axes is not None:
             if "dither_hz" not in self._settings or any(a.built_from_data for a in self._axes):
                 self._axes = None
@@ -346,6 +347,7 @@ class Demodulator:
                 for a in self._axes:
                     a.reset()
         self._samples_seen = 0
+        self._diverged = None
 
     def process(self, chunk, *, pickoff=None, where: str = "counts") -> DemodResult:
         """Demodulate the next chunk: shape (n,) or (n, axes); returns n output samples.
@@ -353,7 +355,17 @@ class Demodulator:
         ``pickoff``: the dither pickoff sampled with the counts, same shape (float, in pulses of
         dither angle or any scale the method's settings are tuned for); required when the
         demodulator was made with ``pickoff=True``, refused otherwise.
+
+        A method that diverges (an adaptive filter whose settings are outside its stable range)
+        raises an :class:`InputError` naming the axis and the sample of the record (counted over
+        every chunk since the start or :meth:`reset`) from which its output is not finite; that
+        chunk's output is not returned. Its state is then lost (not finite either), so every later
+        chunk is refused with the same sample number until :meth:`reset` starts a new record:
+        nothing is dropped or made up between the chunks a stream has given it.
         """
+        if self._diverged is not None:
+            raise InputError(f"{where}: {self._diverged}; no further chunks: call reset() to start "
+                             f"a new record")
         arr = np.asarray(chunk)
         if arr.ndim not in (1, 2):
             raise InputError(f"{where}: counts must be 1-D (samples) or 2-D (samples x axes), "
@@ -374,8 +386,10 @@ class Demodulator:
             bad = ~np.isfinite(o[0])
             if bad.any():  # a diverged adaptive filter: say so, never hand out NaN as an angle
                 k = self._samples_seen + int(np.argmax(bad))
-                raise InputError(f"{where}: method {self.method!r} diverged (axis {i}: zero_lag is "
-                                 f"not finite from sample {k}); its settings are outside their "
+                self._samples_seen += counts.shape[0]  # the state has moved on (to NaN)
+                self._diverged = (f"method {self.method!r} diverged at sample {k} (axis {i}: "
+                                  f"zero_lag is not finite from there)")
+                raise InputError(f"{where}: {self._diverged}; its settings are outside their "
                                  f"stable range")
         self._samples_seen += counts.shape[0]
         zl, fir, st, gains = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
