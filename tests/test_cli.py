@@ -540,3 +540,72 @@ def test_demod_names_the_file_whose_own_sample_rate_is_bad(tmp_path, capsys, fs)
     # --fs overrides the file's
     assert main(["demod", str(src), "-o", str(tmp_path / "o.npz"), "--dither-hz", "343", "-q",
                  "--fs", "4000"]) == 0
+
+
+def _chunk_lengths(monkeypatch):
+    """The lengths of the chunks demod hands to Demodulator.process, in order."""
+    from rlgdemod._api import Demodulator
+
+    lengths, process = [], Demodulator.process
+
+    def spy(self, chunk, **kw):
+        lengths.append(len(chunk))
+        return process(self, chunk, **kw)
+
+    monkeypatch.setattr(Demodulator, "process", spy)
+    return lengths
+
+
+@pytest.mark.parametrize("flags, kwargs", [
+    (["--dither-hz", "343", "--tune", "0"], dict(dither_hz=343.0, tune=False)),
+    # every tuned parameter given: nothing to tune
+    (["--dither-hz", "343", "--iq-q-body", "1e-3", "--iq-q-envelope", "1e-4", "--iq-q-phasor",
+      "1e-3"], dict(dither_hz=343.0, iq_q_body=1e-3, iq_q_envelope=1e-4, iq_q_phasor=1e-3)),
+    (["--method", "lms", "--dither-hz", "343"], dict(method="lms", dither_hz=343.0)),
+])
+def test_demod_streams_from_the_start_when_nothing_needs_configuring(tmp_path, monkeypatch,
+                                                                      flags, kwargs):
+    # the first chunk was the whole record up to 2^23 samples even when nothing was configured
+    # from it (a CSV then took ~250 bytes a sample); now every chunk is --chunk-samples long
+    counts, _ = dithered_record(seconds=5.0, rate=1.0, seed=33)
+    src = tmp_path / "rec.csv"
+    np.savetxt(src, counts, fmt="%d")
+    lengths = _chunk_lengths(monkeypatch)
+    out = tmp_path / "o.npz"
+    assert main(["demod", str(src), "-o", str(out), "-q", "--chunk-samples", "1000", *flags]) == 0
+    assert lengths == [1000] * 20
+    np.testing.assert_array_equal(np.load(out)["zero_lag"],
+                                  rlgdemod.demodulate(counts, **kwargs).zero_lag)
+
+
+@pytest.mark.parametrize("flags", [[], ["--dither-hz", "343"]])
+def test_demod_still_configures_on_the_whole_record_when_it_needs_to(tmp_path, monkeypatch, flags):
+    # the dither found or kalman-iq tuned on the record: the first chunk is all of it
+    counts, _ = dithered_record(seconds=5.0, rate=1.0, seed=34)
+    src = tmp_path / "rec.npy"
+    np.save(src, counts)
+    lengths = _chunk_lengths(monkeypatch)
+    out = tmp_path / "o.npz"
+    assert main(["demod", str(src), "-o", str(out), "-q", "--chunk-samples", "1000", *flags]) == 0
+    assert lengths == [20000]
+    kwargs = {"dither_hz": 343.0} if flags else {}
+    np.testing.assert_array_equal(np.load(out)["zero_lag"],
+                                  rlgdemod.demodulate(counts, **kwargs).zero_lag)
+
+
+@pytest.mark.parametrize("output, words", [
+    ("out.txt", "output must be .npz or .csv, not '.txt'"),
+    ("no-such-folder/out.npz", "does not exist"),
+    ("rec.csv", "the output would overwrite the input"),
+])
+def test_demod_checks_its_output_before_reading_the_input(tmp_path, capsys, output, words):
+    # the input's last line is not a number: reading it all first gave that error instead, after
+    # the whole read (and the configuration) that the bad output path made useless
+    counts, _ = dithered_record(seconds=2.0, seed=35)
+    src = tmp_path / "rec.csv"
+    src.write_text("".join(f"{c}\n" for c in counts) + "oops\n")
+    code = main(["demod", str(src), "-o", str(tmp_path / output)])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.splitlines()) == 1 and words in err, err
+    assert "oops" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rec.csv"]

@@ -179,3 +179,26 @@ def test_after_a_divergence_every_chunk_names_the_same_sample_until_reset():
     d.reset()
     with pytest.raises(rlgdemod.InputError, match=rf"diverged.* sample {k}\b"):
         d.process(counts[:4000])
+
+
+@pytest.mark.parametrize("kwargs, needs", [
+    ({}, True),                                           # the dither frequency is found
+    (dict(dither_hz=343.0), True),                        # kalman-iq is tuned on the first chunk
+    (dict(dither_hz=343.0, tune=False), False),
+    (dict(dither_hz=343.0, iq_q_body=1e-3), False),       # a tuned parameter given: no tuning
+    (dict(dither_hz=343.0, method="lms"), False),
+    (dict(dither_hz=343.0, method="integer-period", period_samples="measure"), True),
+    (dict(dither_hz=343.0, method="integer-period"), False),
+])
+def test_needs_data_says_whether_the_first_chunk_configures(kwargs, needs):
+    # needs_data was False as soon as dither_hz was given, though kalman-iq still tuned on (and a
+    # measured period came from) the first chunk: where the record was split then mattered
+    counts, _ = dithered_record(seconds=6.0, rate=1.0, seed=61)
+    d = rlgdemod.Demodulator(fs=4000.0, whole_record=True, **kwargs)
+    assert d.needs_data is needs
+    d.configure(counts)
+    assert not d.needs_data
+    # configured on the whole record, then any split gives one demodulate() call's output
+    parts = [d.process(c).zero_lag for c in np.array_split(counts, 9)]
+    np.testing.assert_array_equal(np.concatenate(parts),
+                                  rlgdemod.demodulate(counts, **kwargs).zero_lag)

@@ -89,7 +89,7 @@ class _Axis:
                                         coupled_hz=tuple(coupled_hz), given=frozenset(given))
         self.method = method
         # built now, or from the first chunk when a setting is measured (or tuned) on the data
-        self.built_from_data = method.needs_data(own)
+        self.built_from_data = method.needs_data(own, frozenset(given))
         self.core = None if self.built_from_data else self._build_core()
         self.unwrapper = CounterUnwrapper(s["counter_bits"]) if s["counter_bits"] is not None else None
         self.settings = {**self.design.settings, **own, "counter_bits": s["counter_bits"],
@@ -124,15 +124,28 @@ class _Axis:
         if self.unwrapper is not None:
             self.unwrapper.reset()
 
+    def _build_from(self, z: np.ndarray) -> None:
+        """Build the core from the record's first chunk ``z`` (unwrapped counts)."""
+        self.ctx.first_chunk = z
+        self.core = self._build_core()
+        self.ctx.first_chunk = None
+        if "period_samples_used" in self.ctx.settings:
+            self.settings["period_samples_used"] = self.ctx.settings["period_samples_used"]
+        self._report()
+
+    def configure(self, counts: np.ndarray) -> None:
+        """Build the core from the record's start ``counts`` as :meth:`process` would from them,
+        leaving the stream's unwrapper where it is (at the start)."""
+        if self.core is None:
+            bits = self.settings["counter_bits"]
+            z = CounterUnwrapper(bits).process(counts) if bits is not None else counts
+            self._build_from(np.ascontiguousarray(z, dtype=np.int64))
+
     def process(self, counts: np.ndarray, pickoff: np.ndarray | None) -> tuple[np.ndarray, ...]:
         z = self.unwrapper.process(counts) if self.unwrapper is not None else counts
         z = np.ascontiguousarray(z, dtype=np.int64)
         if self.core is None:
-            self.ctx.first_chunk = z
-            self.core = self._build_core()
-            self.ctx.first_chunk = None
-            if "period_samples_used" in self.ctx.settings:
-                self.settings["period_samples_used"] = self.ctx.settings["period_samples_used"]
+            self._build_from(z)
         n = z.shape[0]
         zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
         gains = np.empty((n, 2))
@@ -244,21 +257,40 @@ class Demodulator:
         self._samples_seen = 0
         self._diverged: str | None = None  # what diverged where: no further chunk until reset()
         self._whole_record = bool(whole_record)
-        if self._n_axes is not None and not self.needs_data:
-            self._build(self._n_axes)
+        if self._n_axes is not None and "dither_hz" in self._settings:
+            self._build(self._n_axes)  # the filters designed, and checked, now
 
     @property
     def needs_data(self) -> bool:
-        """True until configured: without ``dither_hz`` the dither frequency of each axis is found
-        in the first chunk (:meth:`process` or :meth:`configure`)."""
-        return self._axes is None and "dither_hz" not in self._settings
+        """True while the first chunk configures something, so that it matters where a record is
+        split: without ``dither_hz`` each axis's dither frequency is found in it; kalman-iq with
+        ``tune`` (and none of ``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor`` given) is tuned on
+        it; integer-period with ``period_samples="measure"`` measures its period in it. Give that
+        chunk to :meth:`process` or :meth:`configure`; False once they have configured. False from
+        the start when the settings say everything: then any split of a record, from its first
+        sample on, gives exactly one :func:`demodulate` call's output."""
+        if self._axes is not None:
+            return any(a.core is None for a in self._axes)
+        if "dither_hz" not in self._settings:
+            return True
+        given = frozenset(self._settings)
+        return any(self._spec.needs_data({k: s[k] for k in self._spec.settings}, given)
+                   for s in _split_settings(self._settings, self._n_axes or 1, self.method))
 
     def configure(self, chunk) -> None:
-        """Configure from the start of a record without demodulating it (as :meth:`process` would
-        with the same first chunk)."""
+        """Configure from the start of a record without demodulating it, as :meth:`process` would
+        with the same first chunk: the dither frequency, kalman-iq's tuning, a measured period
+        (see :attr:`needs_data`). Then :meth:`process` the record from its first sample; nothing
+        is done when nothing needs the data."""
+        counts = as_counts(np.asarray(chunk), where="counts")
+        n_axes = self._chunk_axes(counts, "counts")
         if self._axes is None:
-            counts = as_counts(np.asarray(chunk), where="counts")
-            self._build(self._chunk_axes(counts, "counts"), counts)
+            self._build(n_axes, counts)
+        if self._samples_seen == 0:  # as process() does with the first chunk
+            for ax in self._axes:
+                ax.ctx.whole_record = self._whole_record
+        for i, ax in enumerate(self._axes):
+            ax.configure(counts if counts.ndim == 1 else counts[:, i])
 
     def _chunk_axes(self, counts: np.ndarray, where: str) -> int:
         """The number of axes of ``counts``, which must be the demodulator's when that is known."""

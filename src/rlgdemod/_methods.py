@@ -126,8 +126,9 @@ class Method:
     build: Callable
     gains: str = "NaN (no gains)"
     lag: str = "0"
-    #: ``needs_data(own_settings) -> bool``: build from the first chunk (a setting is measured on it).
-    needs_data: Callable = lambda own: own.get("period_samples") == "measure"
+    #: ``needs_data(own_settings, given) -> bool``: build from the first chunk (a setting is
+    #: measured or tuned on it); ``given``: the names of the settings the user gave.
+    needs_data: Callable = lambda own, given: own.get("period_samples") == "measure"
 
 
 @dataclass
@@ -397,4 +398,6 @@ register(Method(
     summary="resonator-IQ Kalman: dither phasor + harmonics + body to jerk, tuned from the data",
     settings=_iq_checks(), strips=False, zero_lag_default=False, takes_pickoff=False,
     build=_IQCore, gains="the dither phasor's in-phase and quadrature parts, pulses",
-    needs_data=lambda own: bool(own.get("tune")), lag="0"))
+    # tuned on the first chunk unless tune is off or a tuned parameter is given
+    needs_data=lambda own, given: bool(own.get("tune")) and not set(IQ_TUNED_KEYS) & set(given),
+    lag="0"))

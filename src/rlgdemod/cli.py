@@ -20,6 +20,7 @@ import contextlib
 import itertools
 import sys
 import time
+from pathlib import Path
 
 
 from . import __version__
@@ -173,8 +174,6 @@ class _Progress:
 def _open_pickoff(args, src, method: str):
     """The pickoff that ``--pickoff`` or ``--pickoff-column`` gives, checked against the counts
     ``src``, the method and the output."""
-    from pathlib import Path
-
     from . import _methods
     from ._pickoff_source import open_pickoff_column, open_pickoff_file
 
@@ -220,6 +219,10 @@ def _cmd_demod(args) -> int:
                          f"give the pickoff one way, not both")
     if args.fs is not None:  # before anything reads it: --fs nan or inf would reach int() below
         check_sample_rate(args.fs)
+    # The output (its extension, its folder, not the input) before anything is read or configured:
+    # a ResultWriter checks its path when made and makes nothing until it is entered.
+    ResultWriter(args.output, 0, 1, fs=1.0, delay=0, method="",
+                 input_path=args.input if Path(args.input).exists() else None)
     src = open_counts(args.input, fmt=args.format, column=args.column,
                       counter_bits=args.counter_bits)
     fs = fs_from_args(args, src)
@@ -233,11 +236,15 @@ def _cmd_demod(args) -> int:
         # for manoeuvres over the whole record) reads the first chunk: it holds the whole record
         # up to CONFIGURE_MAX_SAMPLES, so that the output equals one demodulate() call; a longer
         # record is configured from its first CONFIGURE_MAX_SAMPLES and streams on in chunks.
+        # When the settings say everything (needs_data false), any split gives that output: the
+        # record streams in chunks from its start, in bounded memory.
         first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
                     min(src.n_samples, args.configure_samples))
         demod = Demodulator(fs=fs, method=method, n_axes=src.n_axes, zero_lag=zero_lag,
                             pickoff=pickoff is not None, whole_record=first >= src.n_samples,
                             **settings)
+        if not demod.needs_data:
+            first = args.chunk_samples
         progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
         done = 0
         chunks = src.chunks(args.chunk_samples, first_samples=first)
