@@ -609,3 +609,54 @@ def test_demod_checks_its_output_before_reading_the_input(tmp_path, capsys, outp
     assert code == 2 and len(err.splitlines()) == 1 and words in err, err
     assert "oops" not in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rec.csv"]
+
+
+#: demod, stopped in its first chunk with the output under way (the job a timeout kills).
+_STOPPED_DEMOD = """
+import signal, sys, time
+from rlgdemod._api import Demodulator
+from rlgdemod.cli import main
+
+for sig in (signal.SIGTERM, signal.SIGHUP):  # as a job starts, whatever this test inherits (nohup)
+    signal.signal(sig, signal.SIG_DFL)
+
+process = Demodulator.process
+
+def stopped(self, chunk, **kw):
+    out = process(self, chunk, **kw)
+    print("writing", flush=True)
+    time.sleep(120)
+    return out
+
+Demodulator.process = stopped
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGHUP"])
+@pytest.mark.parametrize("ext", [".npz", ".csv"])
+def test_a_terminated_demod_leaves_nothing_beside_its_output(tmp_path, signame, ext):
+    # SIGTERM killed demod where it stood: a tmpXXXX/ folder of .npy arrays (184 MB for a 32 MB
+    # input) stayed beside the output; now it unwinds as Ctrl-C does and exits 128 + signal
+    import signal
+
+    counts, _ = dithered_record(seconds=2.0, seed=36)
+    src = tmp_path / "rec.npy"
+    np.save(src, counts)
+    folder = tmp_path / "out"
+    folder.mkdir()
+    p = subprocess.Popen([sys.executable, "-c", _STOPPED_DEMOD, "demod", str(src), "-o",
+                          str(folder / ("o" + ext)), "-q", "--dither-hz", "343", "--tune", "0",
+                          "--chunk-samples", "1000"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline() == "writing\n"
+        assert list(folder.iterdir())  # the scratch arrays or the partial CSV are there
+        p.send_signal(getattr(signal, signame))
+        _, err = p.communicate(timeout=60)
+    finally:
+        p.kill()
+    assert p.returncode == 128 + getattr(signal, signame), err
+    assert err.splitlines() == [f"rlgdemod: terminated by {signame}"]
+    assert list(folder.iterdir()) == []

@@ -334,14 +334,60 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+class _Terminated(BaseException):
+    """A termination signal, raised where the main thread is: every ``with`` block unwinds, as on
+    Ctrl-C, so that demod's temporary arrays and partial output are removed."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+@contextlib.contextmanager
+def _terminate_cleanly():
+    """SIGTERM (a job's timeout, ``kill``) and SIGHUP (the terminal gone) raise
+    :class:`_Terminated` while the command runs, instead of killing the process where it stands
+    (which left a demod's scratch folder of .npy arrays beside its output). A signal someone
+    ignores (``nohup``) or handles already is left alone; a second one during the cleanup is
+    ignored. Only in the main thread, where Python runs signal handlers."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        for sig in previous:  # the cleanup runs once, uninterrupted
+            signal.signal(sig, signal.SIG_IGN)
+        raise _Terminated(signum)
+
+    previous = {}
+    for name in ("SIGTERM", "SIGHUP"):
+        sig = getattr(signal, name, None)
+        if sig is not None and signal.getsignal(sig) is signal.SIG_DFL:
+            previous[sig] = signal.signal(sig, handler)
+    try:
+        yield
+    finally:
+        for sig, old in previous.items():
+            signal.signal(sig, old)
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     try:
-        args = parser.parse_args(argv)
-        if not getattr(args, "command", None):
-            parser.print_help()
-            return 2
-        return int(args.func(args) or 0)
+        with _terminate_cleanly():
+            args = parser.parse_args(argv)
+            if not getattr(args, "command", None):
+                parser.print_help()
+                return 2
+            return int(args.func(args) or 0)
+    except _Terminated as e:
+        import signal
+
+        print(f"rlgdemod: terminated by {signal.Signals(e.signum).name}", file=sys.stderr)
+        return 128 + e.signum  # as the shell reports a process the signal killed
     except InputError as e:
         print(f"rlgdemod: error: {e}", file=sys.stderr)
         return 2
