@@ -660,3 +660,18 @@ def test_a_terminated_demod_leaves_nothing_beside_its_output(tmp_path, signame, 
     assert p.returncode == 128 + getattr(signal, signame), err
     assert err.splitlines() == [f"rlgdemod: terminated by {signame}"]
     assert list(folder.iterdir()) == []
+
+
+@pytest.mark.parametrize("seconds", ["0.2", "0.05"])
+def test_a_demo_too_short_says_the_shortest_seconds_that_works(seconds):
+    # the message ended "a shorter settle_s lowers the need" (0.2 s) or "give dither_hz" (0.05 s):
+    # the demo has neither option
+    from rlgdemod.demo import demo_metrics
+
+    code, _, err = run("demo", "--seconds", seconds, "--no-report")
+    assert code == 2 and len(err.splitlines()) == 1, err
+    assert "settle_s" not in err and "dither_hz" not in err
+    assert f"a {seconds} s demo record" in err and err.rstrip().endswith("give --seconds 0.29 or more")
+    metrics = demo_metrics(seconds=0.29)  # and that is the shortest that is enough
+    assert metrics["kalman-iq"]["fir_delay_samples"] == 40
+    assert run("demo", "--seconds", "0.28", "--no-report")[0] == 2

@@ -15,10 +15,14 @@ Examples
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 from ._api import DEFAULT_METHOD, demodulate
-from .evaluate import evaluate
+from ._autoconfig import filter_settings
+from .design import design_filters
+from .errors import InputError
+from .evaluate import MIN_EVAL_SAMPLES, default_settle_s, evaluate
 from .simulate import list_scenarios, simulate, unwrap_counts
 
 SCENARIO = "turntable"
@@ -28,8 +32,26 @@ METHODS = (DEFAULT_METHOD, "kalman-paper")
 PAPER = {"strip_std": "< 1", "strip_max": "~ 1", "inc_max": "< 2", "zl_std": "< 1"}
 
 
+def _check_length(rec, seconds: float) -> None:
+    """The figures of merit need the settling span, twice the FIR's delay and a few samples more
+    (:func:`rlgdemod.evaluate.evaluate`); a shorter demo record is refused before any work, with
+    the shortest ``--seconds`` that works (the demo has no settling option to shorten)."""
+    fs = rec.fs
+    # the FIR the demodulator designs for the record's dither (it finds the same frequency)
+    delay = design_filters(fs, **filter_settings(fs, float(rec.params["dither_hz"]))).delay_samples
+    settle = math.ceil(default_settle_s(fs, delay) * fs - 1e-9)
+    need = settle + 2 * delay + MIN_EVAL_SAMPLES
+    if len(rec) < need:
+        shortest = math.ceil(need / fs * 100) / 100
+        raise InputError(f"a {seconds:g} s demo record ({len(rec)} samples at {fs:g} Hz) is too "
+                         f"short for the figures of merit, which need {need} samples (settling "
+                         f"{settle} + 2 x FIR delay {delay} + {MIN_EVAL_SAMPLES}): give --seconds "
+                         f"{shortest:g} or more")
+
+
 def _demo_run(seconds: float, seed: int):
     rec = simulate(SCENARIO, seconds=seconds, seed=seed)
+    _check_length(rec, seconds)
     counts = unwrap_counts(rec.counts, rec.counter_bits)
     outs, metrics = {}, {}
     for method in METHODS:
