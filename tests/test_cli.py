@@ -706,3 +706,171 @@ def test_evaluate_unwraps_counts_as_demod_reads_them(tmp_path):
                                     "".join(f"{v}\n" for v in wrapped))
     for name in ("w.npy", "w.csv"):
         assert run("evaluate", out, "--counts", tmp_path / name, "--json")[1] == want[1], name
+# demod: defects found in review
+
+@pytest.mark.parametrize("fs", ["nan", "inf", "-inf", "0", "-5"])
+@pytest.mark.parametrize("ext", [".npy", ".csv"])
+def test_demod_refuses_a_sample_rate_that_is_not_finite_and_positive(tmp_path, capsys, fs, ext):
+    # --fs nan / inf reached int(CONFIGURE_SECONDS * fs) before anything checked it: an internal
+    # error (exit 3); now the message --fs 0 gets, exit 2, and nothing written
+    counts, _ = dithered_record(seconds=1.0, seed=31)
+    src = tmp_path / ("rec" + ext)
+    np.save(src, counts) if ext == ".npy" else np.savetxt(src, counts, fmt="%d")
+    out = tmp_path / "o.csv"
+    code = main(["demod", str(src), "-o", str(out), "--dither-hz", "343", f"--fs={fs}"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.splitlines() == [f"rlgdemod: error: fs must be a positive sample rate in Hz, got "
+                                f"{float(fs)!r}"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [src.name]
+
+
+@pytest.mark.parametrize("fs", [float("nan"), float("inf"), 0.0])
+def test_demod_names_the_file_whose_own_sample_rate_is_bad(tmp_path, capsys, fs):
+    counts, _ = dithered_record(seconds=1.0, seed=32)
+    src = tmp_path / "rec.npz"
+    np.savez(src, counts=counts, fs=np.float64(fs))
+    code = main(["demod", str(src), "-o", str(tmp_path / "o.npz"), "--dither-hz", "343"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert len(err.splitlines()) == 1
+    assert err.startswith(f"rlgdemod: error: {src}: fs must be a positive sample rate in Hz, got "
+                          f"{fs!r}") and "--fs HZ" in err
+    # --fs overrides the file's
+    assert main(["demod", str(src), "-o", str(tmp_path / "o.npz"), "--dither-hz", "343", "-q",
+                 "--fs", "4000"]) == 0
+
+
+def _chunk_lengths(monkeypatch):
+    """The lengths of the chunks demod hands to Demodulator.process, in order."""
+    from rlgdemod._api import Demodulator
+
+    lengths, process = [], Demodulator.process
+
+    def spy(self, chunk, **kw):
+        lengths.append(len(chunk))
+        return process(self, chunk, **kw)
+
+    monkeypatch.setattr(Demodulator, "process", spy)
+    return lengths
+
+
+@pytest.mark.parametrize("flags, kwargs", [
+    (["--dither-hz", "343", "--tune", "0"], dict(dither_hz=343.0, tune=False)),
+    # every tuned parameter given: nothing to tune
+    (["--dither-hz", "343", "--iq-q-body", "1e-3", "--iq-q-envelope", "1e-4", "--iq-q-phasor",
+      "1e-3"], dict(dither_hz=343.0, iq_q_body=1e-3, iq_q_envelope=1e-4, iq_q_phasor=1e-3)),
+    (["--method", "lms", "--dither-hz", "343"], dict(method="lms", dither_hz=343.0)),
+])
+def test_demod_streams_from_the_start_when_nothing_needs_configuring(tmp_path, monkeypatch,
+                                                                      flags, kwargs):
+    # the first chunk was the whole record up to 2^23 samples even when nothing was configured
+    # from it (a CSV then took ~250 bytes a sample); now every chunk is --chunk-samples long
+    counts, _ = dithered_record(seconds=5.0, rate=1.0, seed=33)
+    src = tmp_path / "rec.csv"
+    np.savetxt(src, counts, fmt="%d")
+    lengths = _chunk_lengths(monkeypatch)
+    out = tmp_path / "o.npz"
+    assert main(["demod", str(src), "-o", str(out), "-q", "--chunk-samples", "1000", *flags]) == 0
+    assert lengths == [1000] * 20
+    np.testing.assert_array_equal(np.load(out)["zero_lag"],
+                                  rlgdemod.demodulate(counts, **kwargs).zero_lag)
+
+
+@pytest.mark.parametrize("flags", [[], ["--dither-hz", "343"]])
+def test_demod_still_configures_on_the_whole_record_when_it_needs_to(tmp_path, monkeypatch, flags):
+    # the dither found or kalman-iq tuned on the record: the first chunk is all of it
+    counts, _ = dithered_record(seconds=5.0, rate=1.0, seed=34)
+    src = tmp_path / "rec.npy"
+    np.save(src, counts)
+    lengths = _chunk_lengths(monkeypatch)
+    out = tmp_path / "o.npz"
+    assert main(["demod", str(src), "-o", str(out), "-q", "--chunk-samples", "1000", *flags]) == 0
+    assert lengths == [20000]
+    kwargs = {"dither_hz": 343.0} if flags else {}
+    np.testing.assert_array_equal(np.load(out)["zero_lag"],
+                                  rlgdemod.demodulate(counts, **kwargs).zero_lag)
+
+
+@pytest.mark.parametrize("output, words", [
+    ("out.txt", "output must be .npz or .csv, not '.txt'"),
+    ("no-such-folder/out.npz", "does not exist"),
+    ("rec.csv", "the output would overwrite the input"),
+])
+def test_demod_checks_its_output_before_reading_the_input(tmp_path, capsys, output, words):
+    # the input's last line is not a number: reading it all first gave that error instead, after
+    # the whole read (and the configuration) that the bad output path made useless
+    counts, _ = dithered_record(seconds=2.0, seed=35)
+    src = tmp_path / "rec.csv"
+    src.write_text("".join(f"{c}\n" for c in counts) + "oops\n")
+    code = main(["demod", str(src), "-o", str(tmp_path / output)])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.splitlines()) == 1 and words in err, err
+    assert "oops" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rec.csv"]
+
+
+#: demod, stopped in its first chunk with the output under way (the job a timeout kills).
+_STOPPED_DEMOD = """
+import signal, sys, time
+from rlgdemod._api import Demodulator
+from rlgdemod.cli import main
+
+for sig in (signal.SIGTERM, signal.SIGHUP):  # as a job starts, whatever this test inherits (nohup)
+    signal.signal(sig, signal.SIG_DFL)
+
+process = Demodulator.process
+
+def stopped(self, chunk, **kw):
+    out = process(self, chunk, **kw)
+    print("writing", flush=True)
+    time.sleep(120)
+    return out
+
+Demodulator.process = stopped
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGHUP"])
+@pytest.mark.parametrize("ext", [".npz", ".csv"])
+def test_a_terminated_demod_leaves_nothing_beside_its_output(tmp_path, signame, ext):
+    # SIGTERM killed demod where it stood: a tmpXXXX/ folder of .npy arrays (184 MB for a 32 MB
+    # input) stayed beside the output; now it unwinds as Ctrl-C does and exits 128 + signal
+    import signal
+
+    counts, _ = dithered_record(seconds=2.0, seed=36)
+    src = tmp_path / "rec.npy"
+    np.save(src, counts)
+    folder = tmp_path / "out"
+    folder.mkdir()
+    p = subprocess.Popen([sys.executable, "-c", _STOPPED_DEMOD, "demod", str(src), "-o",
+                          str(folder / ("o" + ext)), "-q", "--dither-hz", "343", "--tune", "0",
+                          "--chunk-samples", "1000"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline() == "writing\n"
+        assert list(folder.iterdir())  # the scratch arrays or the partial CSV are there
+        p.send_signal(getattr(signal, signame))
+        _, err = p.communicate(timeout=60)
+    finally:
+        p.kill()
+    assert p.returncode == 128 + getattr(signal, signame), err
+    assert err.splitlines() == [f"rlgdemod: terminated by {signame}"]
+    assert list(folder.iterdir()) == []
+
+
+@pytest.mark.parametrize("seconds", ["0.2", "0.05"])
+def test_a_demo_too_short_says_the_shortest_seconds_that_works(seconds):
+    # the message ended "a shorter settle_s lowers the need" (0.2 s) or "give dither_hz" (0.05 s):
+    # the demo has neither option
+    from rlgdemod.demo import demo_metrics
+
+    code, _, err = run("demo", "--seconds", seconds, "--no-report")
+    assert code == 2 and len(err.splitlines()) == 1, err
+    assert "settle_s" not in err and "dither_hz" not in err
+    assert f"a {seconds} s demo record" in err and err.rstrip().endswith("give --seconds 0.29 or more")
+    metrics = demo_metrics(seconds=0.29)  # and that is the shortest that is enough
+    assert metrics["kalman-iq"]["fir_delay_samples"] == 40
+    assert run("demo", "--seconds", "0.28", "--no-report")[0] == 2

@@ -113,3 +113,92 @@ def test_wrapped_16_bit_counter_is_unwrapped():
 def test_python_and_c_share_the_kalman_defaults():
     assert _core.default_kalman_config("double") == DEFAULT_KALMAN
     assert _core.default_kalman_config("float") == DEFAULT_KALMAN
+
+
+# --------------------------------------------------------------------------------------------------
+# Demodulator: defects found in review
+
+def test_reading_delay_or_settings_does_not_fix_the_number_of_axes():
+    # d.delay (or d.settings) before the first chunk built one axis: a 3-axis chunk was then refused
+    counts = np.stack([dithered_record(seconds=0.5, seed=40 + i)[0] for i in range(3)], axis=1)
+    whole = rlgdemod.demodulate(counts, method="kalman-paper", dither_hz=343.0)
+    d = rlgdemod.Demodulator(fs=4000.0, method="kalman-paper", dither_hz=343.0)
+    assert d.delay == 40 == whole.delay
+    with pytest.raises(rlgdemod.InputError, match="number of axes is not known before the first chunk"):
+        d.settings
+    out = d.process(counts)
+    np.testing.assert_array_equal(out.zero_lag, whole.zero_lag)
+    assert len(d.settings) == 3 and d.delay == 40
+    # the same for kalman-iq without tuning, the reviewer's case
+    d = rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, tune=False)
+    assert d.delay == 40
+    assert d.process(counts).zero_lag.shape == (2000, 3)
+    # known axis count: settings are there before any chunk; a chunk of another count is refused
+    d = rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, tune=False, n_axes=3)
+    assert len(d.settings) == 3
+    # the FIR's delay follows the settings, still without any chunk
+    assert rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, fir_taps=101).delay == 50
+
+
+def test_a_given_number_of_axes_holds_when_the_first_chunk_configures():
+    # n_axes=2 without dither_hz: a 3-axis first chunk was silently taken as 3 axes
+    counts = np.stack([dithered_record(seconds=0.5, seed=50 + i)[0] for i in range(3)], axis=1)
+    d = rlgdemod.Demodulator(fs=4000.0, n_axes=2)
+    with pytest.raises(rlgdemod.InputError, match="3 axes .* given, the demodulator has 2"):
+        d.process(counts)
+    with pytest.raises(rlgdemod.InputError, match="3 axes .* given, the demodulator has 2"):
+        d.configure(counts)
+    assert d.process(counts[:, :2]).zero_lag.shape == (2000, 2)
+    for bad in (0, -1, 1.5, "2", True):
+        with pytest.raises(rlgdemod.InputError, match="n_axes must be a whole number"):
+            rlgdemod.Demodulator(fs=4000.0, n_axes=bad)
+
+
+def test_after_a_divergence_every_chunk_names_the_same_sample_until_reset():
+    # the second and third chunks said "not finite from sample 0": the count of samples seen
+    # stopped at the failed chunk while the (NaN) state moved on
+    import re
+
+    counts, _ = dithered_record(seconds=3.0, rate=1.0, seed=60)
+    kw = dict(fs=4000.0, method="lms", dither_hz=343.0, lms_mu=1.0)
+    d = rlgdemod.Demodulator(**kw)
+    with pytest.raises(rlgdemod.InputError, match=r"diverged.* sample (\d+)\b") as first:
+        d.process(counts[:4000])
+    k = int(re.search(r" sample (\d+)\b", str(first.value)).group(1))
+    assert 0 < k < 4000
+    for part in (counts[4000:8000], counts[8000:]):
+        with pytest.raises(rlgdemod.InputError,
+                           match=rf"diverged.* sample {k}\b.*call reset\(\) to start a new record"):
+            d.process(part)
+    # the same sample however the record is split (here the first chunk ends before it)
+    d2 = rlgdemod.Demodulator(**kw)
+    d2.process(counts[:k - 10])
+    with pytest.raises(rlgdemod.InputError, match=rf"diverged.* sample {k}\b"):
+        d2.process(counts[k - 10:8000])
+    # reset() starts a new record: counted from 0 again, and the state is fresh (the same sample)
+    d.reset()
+    with pytest.raises(rlgdemod.InputError, match=rf"diverged.* sample {k}\b"):
+        d.process(counts[:4000])
+
+
+@pytest.mark.parametrize("kwargs, needs", [
+    ({}, True),                                           # the dither frequency is found
+    (dict(dither_hz=343.0), True),                        # kalman-iq is tuned on the first chunk
+    (dict(dither_hz=343.0, tune=False), False),
+    (dict(dither_hz=343.0, iq_q_body=1e-3), False),       # a tuned parameter given: no tuning
+    (dict(dither_hz=343.0, method="lms"), False),
+    (dict(dither_hz=343.0, method="integer-period", period_samples="measure"), True),
+    (dict(dither_hz=343.0, method="integer-period"), False),
+])
+def test_needs_data_says_whether_the_first_chunk_configures(kwargs, needs):
+    # needs_data was False as soon as dither_hz was given, though kalman-iq still tuned on (and a
+    # measured period came from) the first chunk: where the record was split then mattered
+    counts, _ = dithered_record(seconds=6.0, rate=1.0, seed=61)
+    d = rlgdemod.Demodulator(fs=4000.0, whole_record=True, **kwargs)
+    assert d.needs_data is needs
+    d.configure(counts)
+    assert not d.needs_data
+    # configured on the whole record, then any split gives one demodulate() call's output
+    parts = [d.process(c).zero_lag for c in np.array_split(counts, 9)]
+    np.testing.assert_array_equal(np.concatenate(parts),
+                                  rlgdemod.demodulate(counts, **kwargs).zero_lag)

@@ -21,6 +21,21 @@ DEFAULT_METHOD = "kalman-iq"
 
 _OTHER_SETTINGS = {"counter_bits": None, "precision": "double"}
 
+#: What asking for the design before the first chunk gets, when the first chunk designs it.
+_NO_DITHER_YET = ("without dither_hz the dither frequency is found in the first chunk: call "
+                  "process() (or configure()) first, or give dither_hz")
+
+
+def check_sample_rate(fs) -> float:
+    """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0."""
+    try:
+        value = float(fs)
+    except (TypeError, ValueError):
+        raise InputError(f"fs must be a number of Hz, got {fs!r}") from None
+    if not (np.isfinite(value) and value > 0):
+        raise InputError(f"fs must be a positive sample rate in Hz, got {fs!r}")
+    return value
+
 
 def _is_per_axis(value) -> bool:
     return isinstance(value, (list, tuple, np.ndarray)) and not isinstance(value, str)
@@ -74,7 +89,7 @@ class _Axis:
                                         coupled_hz=tuple(coupled_hz), given=frozenset(given))
         self.method = method
         # built now, or from the first chunk when a setting is measured (or tuned) on the data
-        self.built_from_data = method.needs_data(own)
+        self.built_from_data = method.needs_data(own, frozenset(given))
         self.core = None if self.built_from_data else self._build_core()
         self.unwrapper = CounterUnwrapper(s["counter_bits"]) if s["counter_bits"] is not None else None
         self.settings = {**self.design.settings, **own, "counter_bits": s["counter_bits"],
@@ -109,15 +124,28 @@ class _Axis:
         if self.unwrapper is not None:
             self.unwrapper.reset()
 
+    def _build_from(self, z: np.ndarray) -> None:
+        """Build the core from the record's first chunk ``z`` (unwrapped counts)."""
+        self.ctx.first_chunk = z
+        self.core = self._build_core()
+        self.ctx.first_chunk = None
+        if "period_samples_used" in self.ctx.settings:
+            self.settings["period_samples_used"] = self.ctx.settings["period_samples_used"]
+        self._report()
+
+    def configure(self, counts: np.ndarray) -> None:
+        """Build the core from the record's start ``counts`` as :meth:`process` would from them,
+        leaving the stream's unwrapper where it is (at the start)."""
+        if self.core is None:
+            bits = self.settings["counter_bits"]
+            z = CounterUnwrapper(bits).process(counts) if bits is not None else counts
+            self._build_from(np.ascontiguousarray(z, dtype=np.int64))
+
     def process(self, counts: np.ndarray, pickoff: np.ndarray | None) -> tuple[np.ndarray, ...]:
         z = self.unwrapper.process(counts) if self.unwrapper is not None else counts
         z = np.ascontiguousarray(z, dtype=np.int64)
         if self.core is None:
-            self.ctx.first_chunk = z
-            self.core = self._build_core()
-            self.ctx.first_chunk = None
-            if "period_samples_used" in self.ctx.settings:
-                self.settings["period_samples_used"] = self.ctx.settings["period_samples_used"]
+            self._build_from(z)
         n = z.shape[0]
         zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
         gains = np.empty((n, 2))
@@ -145,7 +173,9 @@ class Demodulator:
         ``"integer-period"`` (a moving average over one dither period), ``"lms"``, ``"rls"``
         (adaptive strippers), ``"notch"`` (an adaptive notch, then the FIR).
     n_axes : int, optional
-        Number of gyro axes (columns); by default taken from the settings or the first chunk.
+        Number of gyro axes (columns); by default taken from the settings (a per-axis list) or
+        the first chunk, never from reading :attr:`delay` or :attr:`settings`. Every chunk must
+        have that many.
     zero_lag : bool, optional
         For the strippers (kalman, lms, rls, notch): True puts the stripper into the paper's
         combination ``zl(k) = L(k) + s(k) - s(k - D)``; False gives the stripper's own output
@@ -197,12 +227,7 @@ class Demodulator:
     def __init__(self, fs: float = 4000.0, method: str = DEFAULT_METHOD, n_axes: int | None = None,
                  zero_lag: bool | None = None, pickoff: bool = False, whole_record: bool = False,
                  **settings):
-        try:
-            self.fs = float(fs)
-        except (TypeError, ValueError):
-            raise InputError(f"fs must be a number of Hz, got {fs!r}") from None
-        if not (np.isfinite(self.fs) and self.fs > 0):
-            raise InputError(f"fs must be a positive sample rate in Hz, got {fs!r}")
+        self.fs = check_sample_rate(fs)
         spec = _methods.get(method)
         if zero_lag is not None and not isinstance(zero_lag, (bool, np.bool_)):
             raise InputError(f"zero_lag must be True, False or None, got {zero_lag!r}")
@@ -223,27 +248,60 @@ class Demodulator:
             raise InputError(f"per-axis settings disagree on the number of axes: {sorted(lengths)}")
         if n_axes is None and lengths:
             n_axes = lengths.pop()
+        if n_axes is not None and (isinstance(n_axes, (bool, np.bool_)) or
+                                   not isinstance(n_axes, (int, np.integer)) or n_axes < 1):
+            raise InputError(f"n_axes must be a whole number >= 1, got {n_axes!r}")
+        # the number of axes: given (n_axes, per-axis settings), else the first chunk's
+        self._n_axes = None if n_axes is None else int(n_axes)
         self._axes: list[_Axis] | None = None
         self._samples_seen = 0
+        self._diverged: str | None = None  # what diverged where: no further chunk until reset()
         self._whole_record = bool(whole_record)
-        if n_axes is not None and not self.needs_data:
-            self._build(int(n_axes))
+        if self._n_axes is not None and "dither_hz" in self._settings:
+            self._build(self._n_axes)  # the filters designed, and checked, now
 
     @property
     def needs_data(self) -> bool:
-        """True until configured: without ``dither_hz`` the dither frequency of each axis is found
-        in the first chunk (:meth:`process` or :meth:`configure`)."""
-        return self._axes is None and "dither_hz" not in self._settings
+        """True while the first chunk configures something, so that it matters where a record is
+        split: without ``dither_hz`` each axis's dither frequency is found in it; kalman-iq with
+        ``tune`` (and none of ``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor`` given) is tuned on
+        it; integer-period with ``period_samples="measure"`` measures its period in it. Give that
+        chunk to :meth:`process` or :meth:`configure`; False once they have configured. False from
+        the start when the settings say everything: then any split of a record, from its first
+        sample on, gives exactly one :func:`demodulate` call's output."""
+        if self._axes is not None:
+            return any(a.core is None for a in self._axes)
+        if "dither_hz" not in self._settings:
+            return True
+        given = frozenset(self._settings)
+        return any(self._spec.needs_data({k: s[k] for k in self._spec.settings}, given)
+                   for s in _split_settings(self._settings, self._n_axes or 1, self.method))
 
     def configure(self, chunk, where: str | None = None) -> None:
-        """Configure from the start of a record without demodulating it (as :meth:`process` would
-        with the same first chunk). ``where`` (e.g. the file) starts the messages of errors."""
-        if self._axes is None:
-            counts = as_counts(np.asarray(chunk), where=where or "counts")
-            try:
-                self._build(1 if counts.ndim == 1 else counts.shape[1], counts)
-            except InputError as e:  # e.g. no dither found: say in which file
-                raise InputError(f"{where}: {e}" if where else str(e)) from None
+        """Configure from the start of a record without demodulating it, as :meth:`process` would
+        with the same first chunk: the dither frequency, kalman-iq's tuning, a measured period
+        (see :attr:`needs_data`). Then :meth:`process` the record from its first sample; nothing
+        is done when nothing needs the data. ``where`` (e.g. the file) starts error messages."""
+        counts = as_counts(np.asarray(chunk), where=where or "counts")
+        n_axes = self._chunk_axes(counts, where or "counts")
+        try:
+            if self._axes is None:
+                self._build(n_axes, counts)
+            if self._samples_seen == 0:  # as process() does with the first chunk
+                for ax in self._axes:
+                    ax.ctx.whole_record = self._whole_record
+            for i, ax in enumerate(self._axes):
+                ax.configure(counts if counts.ndim == 1 else counts[:, i])
+        except InputError as e:  # e.g. no dither found: say in which file
+            raise InputError(f"{where}: {e}" if where else str(e)) from None
+
+    def _chunk_axes(self, counts: np.ndarray, where: str) -> int:
+        """The number of axes of ``counts``, which must be the demodulator's when that is known."""
+        n_axes = 1 if counts.ndim == 1 else counts.shape[1]
+        have = len(self._axes) if self._axes is not None else self._n_axes
+        if have is not None and n_axes != have:
+            raise InputError(f"{where}: {n_axes} axes (columns) given, the demodulator has {have}")
+        return n_axes
 
     def _build(self, n_axes: int, counts: np.ndarray | None = None) -> None:
         if not 1 <= n_axes <= MAX_AXES:
@@ -254,8 +312,7 @@ class Demodulator:
         autos: list[dict] = [{} for _ in range(n_axes)]
         if "dither_hz" not in given:
             if counts is None:
-                raise InputError("without dither_hz the dither frequency is found in the first "
-                                 "chunk: call process() (or configure()) first, or give dither_hz")
+                raise InputError(_NO_DITHER_YET)
             z = counts if counts.ndim == 2 else counts[:, None]
             z = np.stack([z[:, i] if s["counter_bits"] is None else
                           CounterUnwrapper(s["counter_bits"]).process(z[:, i])
@@ -282,22 +339,43 @@ class Demodulator:
 
     @property
     def delay(self) -> int:
-        """The FIR's delay, samples (axis 0)."""
-        if self._axes is None:
-            self._build(1)
-        return self._axes[0].design.delay_samples
+        """The FIR's delay, samples (axis 0).
+
+        Known before the first chunk when ``dither_hz`` is given: it is designed from the settings
+        alone, without deciding the number of axes (which the first chunk may still set). Without
+        ``dither_hz`` the FIR is designed for the dither found in the first chunk: an
+        :class:`InputError` until then.
+        """
+        if self._axes is not None:
+            return self._axes[0].design.delay_samples
+        if "dither_hz" not in self._settings:
+            raise InputError(_NO_DITHER_YET)
+        s = _split_settings(self._settings, self._n_axes or 1, self.method)[0]
+        return design_filters(self.fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS}).delay_samples
 
     @property
     def settings(self) -> list[dict]:
-        """Every setting used, one dict per axis."""
+        """Every setting used, one dict per axis.
+
+        Before the first chunk: known when the number of axes is (``n_axes``, or a per-axis
+        setting) and ``dither_hz`` is given; otherwise an :class:`InputError` says what is missing
+        (reading a property never decides the number of axes). What the data configures
+        (``autoconfig``, ``tuning``) is there once a chunk has been seen.
+        """
         if self._axes is None:
-            self._build(1)
+            if "dither_hz" not in self._settings:
+                raise InputError(_NO_DITHER_YET)
+            if self._n_axes is None:
+                raise InputError("the settings are per axis, and the number of axes is not known "
+                                 "before the first chunk: give n_axes, or read them after "
+                                 "process() (or configure())")
+            self._build(self._n_axes)
         return [a.settings for a in self._axes]
 
     def reset(self) -> None:
-        """Forget the past: the next chunk starts a new record. What was configured from the
-        data (the dither frequency found, kalman-iq's tuning) is forgotten too, and found again
-        in the next record's first chunk."""
+        """Forget the past: the next chunk starts a new record (at sample 0; a divergence is
+        forgotten too). What was configured from the data (the dither frequency found,
+        kalman-iq's tuning) is forgotten too, and found again in the next record's first chunk."""
         if self._axes is not None:
             if "dither_hz" not in self._settings or any(a.built_from_data for a in self._axes):
                 self._axes = None
@@ -305,6 +383,7 @@ class Demodulator:
                 for a in self._axes:
                     a.reset()
         self._samples_seen = 0
+        self._diverged = None
 
     def process(self, chunk, *, pickoff=None, where: str = "counts") -> DemodResult:
         """Demodulate the next chunk: shape (n,) or (n, axes); returns n output samples.
@@ -312,18 +391,25 @@ class Demodulator:
         ``pickoff``: the dither pickoff sampled with the counts, same shape (float, in pulses of
         dither angle or any scale the method's settings are tuned for); required when the
         demodulator was made with ``pickoff=True``, refused otherwise.
+
+        A method that diverges (an adaptive filter whose settings are outside its stable range)
+        raises an :class:`InputError` naming the axis and the sample of the record (counted over
+        every chunk since the start or :meth:`reset`) from which its output is not finite; that
+        chunk's output is not returned. Its state is then lost (not finite either), so every later
+        chunk is refused with the same sample number until :meth:`reset` starts a new record:
+        nothing is dropped or made up between the chunks a stream has given it.
         """
+        if self._diverged is not None:
+            raise InputError(f"{where}: {self._diverged}; no further chunks: call reset() to start "
+                             f"a new record")
         arr = np.asarray(chunk)
         if arr.ndim not in (1, 2):
             raise InputError(f"{where}: counts must be 1-D (samples) or 2-D (samples x axes), "
                              f"got shape {arr.shape}")
         counts = as_counts(arr, where=where, first_sample=self._samples_seen)
-        n_axes = 1 if counts.ndim == 1 else counts.shape[1]
+        n_axes = self._chunk_axes(counts, where)
         if self._axes is None:
             self._build(n_axes, counts)
-        if n_axes != len(self._axes):
-            raise InputError(f"{where}: {n_axes} axes (columns) given, the demodulator has "
-                             f"{len(self._axes)}")
         pk = self._check_pickoff(pickoff, counts.shape, where)
         cols = [counts] if counts.ndim == 1 else [counts[:, i] for i in range(n_axes)]
         pcols = ([None] * n_axes if pk is None else [pk] if pk.ndim == 1
@@ -336,8 +422,10 @@ class Demodulator:
             bad = ~np.isfinite(o[0])
             if bad.any():  # a diverged adaptive filter: say so, never hand out NaN as an angle
                 k = self._samples_seen + int(np.argmax(bad))
-                raise InputError(f"{where}: method {self.method!r} diverged (axis {i}: zero_lag is "
-                                 f"not finite from sample {k}); its settings are outside their "
+                self._samples_seen += counts.shape[0]  # the state has moved on (to NaN)
+                self._diverged = (f"method {self.method!r} diverged at sample {k} (axis {i}: "
+                                  f"zero_lag is not finite from there)")
+                raise InputError(f"{where}: {self._diverged}; its settings are outside their "
                                  f"stable range")
         self._samples_seen += counts.shape[0]
         zl, fir, st, gains = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2

@@ -20,6 +20,7 @@ import contextlib
 import itertools
 import sys
 import time
+from pathlib import Path
 
 
 from . import __version__
@@ -127,6 +128,22 @@ def method_from_args(args) -> tuple[str, bool | None]:
     return method, {"default": None, "on": True, "off": False}[args.zero_lag]
 
 
+def fs_from_args(args, src) -> float:
+    """The sample rate: ``--fs``, else the file's, else 4000 Hz; checked (finite, > 0), and the
+    file named when its own ``fs`` is the bad one."""
+    from ._api import check_sample_rate
+
+    if args.fs is not None:
+        return check_sample_rate(args.fs)
+    if src.fs is None:
+        return 4000.0
+    try:
+        return check_sample_rate(src.fs)
+    except InputError as e:
+        raise InputError(f"{src.path}: {e} (the file's own fs; give the right one with --fs HZ)") \
+            from None
+
+
 def settings_from_args(args) -> dict:
     out = {}
     for name in _SETTING_HELP:
@@ -160,8 +177,6 @@ class _Progress:
 def _open_pickoff(args, src, method: str):
     """The pickoff that ``--pickoff`` or ``--pickoff-column`` gives, checked against the counts
     ``src``, the method and the output."""
-    from pathlib import Path
-
     from . import _methods
     from ._pickoff_source import open_pickoff_column, open_pickoff_file
 
@@ -199,15 +214,21 @@ def _open_pickoff(args, src, method: str):
 
 
 def _cmd_demod(args) -> int:
-    from ._api import Demodulator
+    from ._api import Demodulator, check_sample_rate
     from .io import ResultWriter, open_counts
 
     if args.pickoff is not None and args.pickoff_column is not None:
         raise InputError(f"--pickoff {args.pickoff} and --pickoff-column {args.pickoff_column}: "
                          f"give the pickoff one way, not both")
+    if args.fs is not None:  # before anything reads it: --fs nan or inf would reach int() below
+        check_sample_rate(args.fs)
+    # The output (its extension, its folder, not the input) before anything is read or configured:
+    # a ResultWriter checks its path when made and makes nothing until it is entered.
+    ResultWriter(args.output, 0, 1, fs=1.0, delay=0, method="",
+                 input_path=args.input if Path(args.input).exists() else None)
     src = open_counts(args.input, fmt=args.format, column=args.column,
                       counter_bits=args.counter_bits)
-    fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
+    fs = fs_from_args(args, src)
     settings = settings_from_args(args)
     method, zero_lag = method_from_args(args)
     pickoff = None
@@ -218,11 +239,15 @@ def _cmd_demod(args) -> int:
         # for manoeuvres over the whole record) reads the first chunk: it holds the whole record
         # up to CONFIGURE_MAX_SAMPLES, so that the output equals one demodulate() call; a longer
         # record is configured from its first CONFIGURE_MAX_SAMPLES and streams on in chunks.
+        # When the settings say everything (needs_data false), any split gives that output: the
+        # record streams in chunks from its start, in bounded memory.
         first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
                     min(src.n_samples, args.configure_samples))
         demod = Demodulator(fs=fs, method=method, n_axes=src.n_axes, zero_lag=zero_lag,
                             pickoff=pickoff is not None, whole_record=first >= src.n_samples,
                             **settings)
+        if not demod.needs_data:
+            first = args.chunk_samples
         progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
         done = 0
         chunks = src.chunks(args.chunk_samples, first_samples=first)
@@ -314,14 +339,60 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+class _Terminated(BaseException):
+    """A termination signal, raised where the main thread is: every ``with`` block unwinds, as on
+    Ctrl-C, so that demod's temporary arrays and partial output are removed."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+@contextlib.contextmanager
+def _terminate_cleanly():
+    """SIGTERM (a job's timeout, ``kill``) and SIGHUP (the terminal gone) raise
+    :class:`_Terminated` while the command runs, instead of killing the process where it stands
+    (which left a demod's scratch folder of .npy arrays beside its output). A signal someone
+    ignores (``nohup``) or handles already is left alone; a second one during the cleanup is
+    ignored. Only in the main thread, where Python runs signal handlers."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        for sig in previous:  # the cleanup runs once, uninterrupted
+            signal.signal(sig, signal.SIG_IGN)
+        raise _Terminated(signum)
+
+    previous = {}
+    for name in ("SIGTERM", "SIGHUP"):
+        sig = getattr(signal, name, None)
+        if sig is not None and signal.getsignal(sig) is signal.SIG_DFL:
+            previous[sig] = signal.signal(sig, handler)
+    try:
+        yield
+    finally:
+        for sig, old in previous.items():
+            signal.signal(sig, old)
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     try:
-        args = parser.parse_args(argv)
-        if not getattr(args, "command", None):
-            parser.print_help()
-            return 2
-        return int(args.func(args) or 0)
+        with _terminate_cleanly():
+            args = parser.parse_args(argv)
+            if not getattr(args, "command", None):
+                parser.print_help()
+                return 2
+            return int(args.func(args) or 0)
+    except _Terminated as e:
+        import signal
+
+        print(f"rlgdemod: terminated by {signal.Signals(e.signum).name}", file=sys.stderr)
+        return 128 + e.signum  # as the shell reports a process the signal killed
     except InputError as e:
         print(f"rlgdemod: error: {e}", file=sys.stderr)
         return 2
