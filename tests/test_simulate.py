@@ -625,3 +625,20 @@ def test_cli_list_and_errors(tmp_path, capsys):
 def test_docstring_examples_run(module):
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
     assert result.attempted > 0 and result.failed == 0
+
+
+@pytest.mark.parametrize("kw, words", [
+    ({"seconds": 1e300}, "more than the simulator's"),   # was numpy's "Maximum allowed dimension"
+    ({"fs": 1e20}, r"fs must be <= 1e\+06"),            # was a singular resonator matrix
+])
+def test_absurd_record_sizes_are_input_errors(kw, words):
+    with pytest.raises(InputError, match=words):
+        sim.simulate("static", **kw)
+
+
+def test_cli_simulate_absurd_seconds_is_one_line(tmp_path, capsys):
+    from rlgdemod.cli import main
+
+    assert main(["simulate", "static", "--seconds", "1e300", "-o", str(tmp_path / "x.npz")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "more than the simulator's" in err, err

@@ -328,6 +328,14 @@ def _generator(seed: int, *key: int) -> np.random.Generator:
     return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=key)))
 
 
+#: Highest sample rate simulated, Hz: RLG counters are read at 2 to 10 kHz; far above, the
+#: resonator's per-sample discretisation becomes singular (fs = 1e20 did).
+MAX_FS_HZ = 1e6
+
+#: Most samples in one record: 2^33 is 24 days at 4 kHz, far beyond memory for the arrays anyway.
+MAX_SAMPLES = 2 ** 33
+
+
 def _resolve(scenario, seconds, fs, seed, overrides):
     """Merge defaults, scenario and overrides; validate; return (per-axis settings, params, n)."""
     if not isinstance(scenario, str) or scenario not in SCENARIOS:
@@ -337,8 +345,11 @@ def _resolve(scenario, seconds, fs, seed, overrides):
         raise InputError(f"unknown simulate parameter {unknown[0]!r}; valid parameters: "
                          f"{', '.join(PARAMETERS)}")
     seconds = _real("seconds", seconds, lo=0, lo_open=True)
-    fs = _real("fs", fs, lo=0, lo_open=True)
+    fs = _real("fs", fs, lo=0, lo_open=True, hi=MAX_FS_HZ)
     seed = _integer("seed", seed, 0, 2**63 - 1)
+    if seconds * fs > MAX_SAMPLES:
+        raise InputError(f"seconds * fs gives {seconds * fs:.3g} samples, more than the simulator's "
+                         f"{MAX_SAMPLES:.3g} (seconds={seconds:.6g} s at fs={fs:g} Hz)")
     n = int(round(seconds * fs))
     if n < 2:
         raise InputError(f"seconds * fs must give at least 2 samples, got seconds={seconds:g} s at "
