@@ -433,3 +433,35 @@ def test_csv_errors_name_the_column_taken_by_default(tmp_path):
                                          r"--column\): sample 0 is not a whole"):
         p.write_text("0.5,2\n")
         open_counts(p).read()
+
+
+def test_csv_chunk_memory_is_a_few_bytes_per_row(tmp_path):
+    # demod reads up to 2^23 rows in its first chunk: as Python lists of ints that was ~250 bytes
+    # a row (2 GB); parsed into an int64 buffer it is 8, plus the buffer's growth.
+    import tracemalloc
+
+    from rlgdemod.io import open_counts
+
+    n = 200_000
+    path = tmp_path / "big.csv"
+    path.write_text("counts\n" + "\n".join(str(1_000_000_007 + 3 * k) for k in range(n)) + "\n")
+    src = open_counts(path)
+    tracemalloc.start()
+    chunk = next(src.chunks(first_samples=1 << 23))
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert chunk.shape == (n,) and chunk.dtype == np.int64
+    assert chunk[0] == 1_000_000_007 and chunk[-1] == 1_000_000_007 + 3 * (n - 1)
+    assert peak / n < 48, f"{peak / n:.0f} bytes per row"
+
+
+def test_csv_chunk_turns_float_at_a_fraction_and_names_it(tmp_path):
+    from rlgdemod.io import open_counts
+
+    path = tmp_path / "frac.csv"
+    path.write_text("counts\n1\n2\n3.5\n4\n")
+    with pytest.raises(InputError, match=r"sample 2 .*3\.5"):
+        list(open_counts(path).chunks())
+    path.write_text("counts\n1\n99999999999999999999\n")
+    with pytest.raises(InputError, match="line 3, column 'counts'.*beyond the int64 range"):
+        list(open_counts(path).chunks())

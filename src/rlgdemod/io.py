@@ -144,40 +144,43 @@ class CountSource:
             start += size
 
     def _csv_chunks(self, sizes):
+        # Each chunk is parsed straight into a NumPy buffer (8 bytes a value; Python lists of ints
+        # took ~250 bytes a row, 2 GB for demod's 2^23-row first chunk), grown as rows come so a
+        # short file does not allocate a whole chunk. Integer text stays exact (int64); the first
+        # fraction or non-finite value turns the chunk to float64, and as_counts names the sample.
         with open(self.path, newline="", encoding="utf-8-sig") as fh:
-            rows: list = []
-            start = 0
-            size = next(sizes)
-            labels = self._csv_labels
+            labels, cols, n_axes = self._csv_labels, self._csv_cols, self.n_axes
+            start, size = 0, next(sizes)
+            buf, n = np.empty((min(size, 1 << 16), n_axes), np.int64), 0
             for line, row in csv_data_rows(fh, skip_header=self._csv_has_header):
-                vals = []
-                for label, idx in zip(labels, self._csv_cols):
+                if n == buf.shape[0]:
+                    buf = np.concatenate([buf, np.empty((min(size, 2 * n) - n, n_axes), buf.dtype)])
+                for j, (label, idx) in enumerate(zip(labels, cols)):
                     if idx >= len(row):
                         raise InputError(f"{self.path}: line {line} has no {label} "
                                          f"({len(row)} fields)")
                     text = row[idx].strip()
                     try:
-                        vals.append(_parse_number(text))
+                        v = _parse_number(text)
                     except ValueError:
                         raise InputError(f"{self.path}: line {line}, {label}: {text!r} is not a "
                                          f"number") from None
-                rows.append(vals)
-                if len(rows) == size:
-                    yield start, self._shape(rows)
-                    start += len(rows)
-                    rows = []
-                    size = next(sizes)
-            if rows:
-                yield start, self._shape(rows)
+                    if type(v) is not int and buf.dtype == np.int64:
+                        buf = buf.astype(np.float64)
+                    try:
+                        buf[n, j] = v
+                    except OverflowError:
+                        raise InputError(f"{self.path}: line {line}, {label}: {text} is beyond the "
+                                         f"int64 range") from None
+                n += 1
+                if n == size:
+                    yield start, self._shape(buf)
+                    start, size = start + n, next(sizes)
+                    buf, n = np.empty((min(size, 1 << 16), n_axes), np.int64), 0
+            if n:
+                yield start, self._shape(buf[:n])
 
-    def _shape(self, rows: list) -> np.ndarray:
-        # Integer text stays exact (int64); any fraction or non-finite value makes the chunk float,
-        # and as_counts then names the sample.
-        try:
-            a = np.array(rows, dtype=np.int64) if all(type(v) is int for r in rows for v in r) \
-                else np.array(rows, dtype=np.float64)
-        except OverflowError:
-            raise InputError(f"{self.path}: a count beyond the int64 range") from None
+    def _shape(self, a: np.ndarray) -> np.ndarray:
         return a[:, 0] if self.n_axes == 1 else a
 
 
