@@ -197,6 +197,57 @@ def test_residual_dither_omitted_without_counts(moving):
     assert any("residual dither omitted" in note for note in ax["notes"])
 
 
+def _plain_lag_variance(x, ref, start, max_lag):
+    """The lag search's variance by its definition: one pass per shift, mean removed."""
+    k0, k1 = max(start, max_lag), x.size - max_lag
+    var = []
+    for s in range(-max_lag, max_lag + 1):
+        e = x[k0:k1] - ref[k0 - s:k1 - s]
+        e = e - e.mean()
+        var.append(float(e @ e) / e.size)
+    return np.array(var)
+
+
+@pytest.mark.parametrize("kind", ["static_on_a_big_count", "fast_ramp", "turntable", "random_walk",
+                                  "dither_and_ramp"])
+@pytest.mark.parametrize("max_lag", [1, 2, 7, 100])
+def test_lag_search_matches_one_pass_per_shift(kind, max_lag):
+    """The lag search reads every shift's variance from correlations, not a pass per shift: it
+    must give the definition's curve, exactly at the minimum the lag is read from."""
+    rng = np.random.default_rng(max_lag)
+    n = 9000
+    k = np.arange(n, dtype=float)
+    ref = {"static_on_a_big_count": 3e9 + 0.01 * k + rng.normal(0.0, 0.3, n),
+           "fast_ramp": 193.0 * k + 3e8,
+           "turntable": 2e5 * np.sin(2 * np.pi * 1.3 * k / FS) + 50.0 * k,
+           "random_walk": 10.0 * np.cumsum(rng.normal(size=n)),
+           "dither_and_ramp": 500.0 * np.sin(2 * np.pi * 343.0 * k / FS) + 0.3 * k}[kind]
+    late = min(max_lag - 1, 40)
+    signals = {"late": delayed(ref, late) + rng.normal(0.0, 0.3, n) - 0.5,
+               "quantised": np.floor(ref + rng.uniform(size=n))}
+    start = 3 * max_lag + 11
+    shifts, var = evaluate_module._lag_misfit(signals, ref, start, max_lag)
+    assert shifts.tolist() == list(range(-max_lag, max_lag + 1))
+    for name, x in signals.items():
+        plain = _plain_lag_variance(x, ref, start, max_lag)
+        np.testing.assert_allclose(var[name], plain, rtol=1e-8, atol=1e-12)
+        i = int(np.argmin(plain))
+        edge = slice(max(i - 1, 0), i + 2)
+        np.testing.assert_allclose(var[name][edge], plain[edge], rtol=1e-12)
+        lag, why = evaluate_module._lag_from_misfit(shifts, var[name])
+        plain_lag, plain_why = evaluate_module._lag_from_misfit(shifts, plain)
+        assert (lag is None) == (plain_lag is None) and why == plain_why
+        if lag is not None:
+            assert lag == pytest.approx(plain_lag, rel=1e-12, abs=1e-12)
+
+
+def test_lag_search_too_short_and_mismatched_lengths():
+    x = np.arange(30.0)
+    assert evaluate_module._lag_misfit({"x": x}, x, 0, 10)[1] is None  # needs 3 x 10 + 1 samples
+    with pytest.raises(InputError, match="lag search"):
+        evaluate_module._lag_misfit({"x": x, "y": x[:-1]}, x, 0, 2)
+
+
 def test_oadev_matches_a_plain_loop():
     rng = np.random.default_rng(5)
     angle = np.cumsum(rng.normal(0.0, 1.0, 301))

@@ -62,11 +62,13 @@ DRIFT_WINDOW_S = 1.0
 #: The tau at which the angle random walk is read off, s.
 ARW_TAU_S = 1.0
 
-#: Points per decade of the log-spaced Allan deviation taus.
-OADEV_POINTS_PER_DECADE = 10
-
-_CHUNK_SAMPLES = 1 << 18  # working-set bound of the Allan deviation, samples
-_FFT_BATCH_VALUES = 1 << 22  # working-set bound of the spectrum, complex values
+# Samples per block of the loops over a long record (the Allan sums, a pass per tau; the lag
+# search's correlations, about 3 x max_lag multiply-adds per sample): a block of each slice and of
+# the working buffer stays in the CPU cache and no temporary is allocated per block, so the loops
+# run at cache speed, not memory speed.
+_OADEV_BLOCK_SAMPLES = 1 << 13
+_LAG_BLOCK_SAMPLES = 1 << 12
+_FFT_BATCH_VALUES = 1 << 18  # spectrum values per batch of segments: the batch stays in cache
 
 
 def default_settle_s(fs: float, delay: int) -> float:
@@ -171,13 +173,70 @@ def _f(x: float) -> float | None:
     return x if math.isfinite(x) else None
 
 
-def _err_stats(e: np.ndarray, prefix: str, stat: str, pulse_arcsec: float) -> dict:
-    """``{prefix}_{stat}_pulses`` etc.: std or rms, and max abs, in pulses and arcsec."""
+# Samples per block of the statistics and differences formed a block at a time (small enough
+# that each block's temporaries come from the allocator's cache, not from fresh pages).
+_STATS_BLOCK_SAMPLES = 1 << 13
+
+
+class _Blocks:
+    """A 1-D record formed a block at a time: ``x[i:j]`` is ``block(i, j)``, a new array.
+
+    The errors the metrics are read from (``stripped - aligned FIR`` and so on) are used this way:
+    on a long record each full-length temporary costs a pass over memory and, freshly allocated,
+    its page faults, which outweigh the arithmetic. ``size`` is the length.
+    """
+
+    def __init__(self, size: int, block):
+        self.size = int(size)
+        self._block = block
+
+    def __getitem__(self, sl: slice) -> np.ndarray:
+        i, j, step = sl.indices(self.size)
+        if step != 1:
+            raise ValueError("only contiguous slices of a _Blocks")
+        return self._block(i, max(i, j))
+
+    def whole(self) -> np.ndarray:
+        """The whole record as one array, filled a block at a time (one allocation)."""
+        out = np.empty(self.size)
+        for i in range(0, self.size, _STATS_BLOCK_SAMPLES):
+            j = min(i + _STATS_BLOCK_SAMPLES, self.size)
+            out[i:j] = self._block(i, j)
+        return out
+
+
+def _difference(a: np.ndarray, b: np.ndarray) -> _Blocks:
+    """``a - b`` (equal lengths), a block at a time."""
+    return _Blocks(a.size, lambda i, j: a[i:j] - b[i:j])
+
+
+def _spread_and_peak(e, stat: str) -> tuple[float, float]:
+    """``(std or rms, max |e|)`` of every sample of ``e`` (an array or a :class:`_Blocks`).
+
+    In blocks, with no full-length temporary: the std removes the mean first (two passes, as
+    ``np.std``), the rms is ``sqrt(mean(e^2))``; NaN if ``e`` is empty.
+    """
+    n = e.size
+    if n == 0:
+        return float("nan"), float("nan")
+    step = _STATS_BLOCK_SAMPLES
+    mean = 0.0
     if stat == "std":
-        spread = float(np.std(e))
-    else:
-        spread = float(np.sqrt(np.mean(e * e)))
-    peak = float(np.max(np.abs(e)))
+        mean = sum(float(e[i:i + step].sum()) for i in range(0, n, step)) / n
+    total, hi, lo = 0.0, -math.inf, math.inf
+    for i in range(0, n, step):
+        block = e[i:i + step]
+        hi, lo = max(hi, float(block.max())), min(lo, float(block.min()))
+        dev = block - mean if stat == "std" else block
+        total += float(dev @ dev)
+    if math.isnan(hi) or math.isnan(lo):
+        return float("nan"), float("nan")
+    return math.sqrt(total / n), max(hi, -lo)
+
+
+def _err_stats(e, prefix: str, stat: str, pulse_arcsec: float) -> dict:
+    """``{prefix}_{stat}_pulses`` etc.: std or rms, and max abs, in pulses and arcsec."""
+    spread, peak = _spread_and_peak(e, stat)
     return {
         f"{prefix}_{stat}_pulses": spread,
         f"{prefix}_{stat}_arcsec": spread * pulse_arcsec,
@@ -186,41 +245,186 @@ def _err_stats(e: np.ndarray, prefix: str, stat: str, pulse_arcsec: float) -> di
     }
 
 
-def _measure_lag(x: np.ndarray, truth: np.ndarray, start: int,
-                 max_lag: int) -> tuple[float | None, str | None]:
-    """Shift ``s`` in ``-max_lag..max_lag`` minimising the variance of ``x[k] - truth[k - s]``.
+def _lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
+                max_lag: int) -> tuple[np.ndarray, dict[str, np.ndarray] | None]:
+    """Variance of ``x[k] - ref[k - s]`` over k, for each shift ``s = -max_lag .. max_lag``.
 
-    Positive means ``x`` is late. The same samples of ``x`` are used for every shift. The mean of
-    the difference is removed, so that a constant offset (an arbitrary counter start, the -0.5
-    pulse bias of truncation) does not read as a time shift on a moving record. The integer
-    minimum is refined by a parabola through the variance at the minimum and its two neighbours
-    (for a delayed copy of a smooth signal the variance is quadratic in the shift, the RMS is not).
-    Returns ``(lag, None)`` or ``(None, reason)``.
+    Positive ``s`` means ``x`` is late. The same samples ``k = max(start, max_lag) .. n - max_lag``
+    of each signal ``x`` (all of one length ``n``; ``ref`` at least as long) are used for every
+    shift; the variance removes the difference's mean, so that a constant offset (an arbitrary
+    counter start, the -0.5 pulse bias of truncation) does not read as a time shift.
+
+    Over all those samples, without a pass over the record per shift: with ``u = x - ref`` and
+    ``D_s[k] = ref[k] - ref[k - s]`` (a sum of ``s`` increments of the reference),
+    ``x[k] - ref[k - s] = u[k] + D_s[k]``, so the variance at every shift follows from the
+    correlations of ``u`` with the reference's increments at lags ``-max_lag .. max_lag - 1``
+    and of the increments with themselves at lags ``0 .. max_lag - 1`` (plus O(max_lag^2) sums at
+    the window's edges): two passes over the record in cache-sized blocks (the first for ``u``'s
+    mean), about 3 x ``max_lag`` multiply-adds per sample and signal, instead of
+    ``2 max_lag + 1`` passes. The increments are small numbers (the reference's rate less its
+    mean), so nothing large cancels except at a signal's own best shift; there, and at its two
+    neighbours (the points the lag is read from), the variance is recomputed directly over every
+    sample, one pass each.
+
+    Returns ``(shifts, {name: variance in pulses^2})``, the dict None when fewer than
+    ``2 max_lag + 1`` samples remain.
     """
-    n = x.size
-    k0, k1 = max(start, max_lag), n - max_lag
-    if k1 - k0 < 2 * max_lag + 1:
-        return None, (f"record too short for the lag search over +-{max_lag} samples: need "
-                      f"{max(start, max_lag) + 3 * max_lag + 1} samples, have {n}")
-    xw = x[k0:k1]
-    buf = np.empty_like(xw)
     shifts = np.arange(-max_lag, max_lag + 1)
-    mse = np.empty(shifts.size)
-    for i, s in enumerate(shifts):
-        np.subtract(xw, truth[k0 - s:k1 - s], out=buf)
-        buf -= buf.mean()
-        mse[i] = np.dot(buf, buf) / buf.size
-    lo, hi = float(mse.min()), float(mse.max())
+    L = int(max_lag)
+    n = next(iter(signals.values())).size
+    if ref.size < n:
+        raise InputError(f"lag search: the reference has {ref.size} samples, the signals {n}")
+    for name, x in signals.items():
+        if x.size != n:
+            raise InputError(f"lag search: {name} has {x.size} samples, the first signal {n}")
+    k0, k1 = max(start, L), n - L
+    if k1 - k0 < 2 * L + 1:
+        return shifts, None
+    count = k1 - k0
+    block = min(_LAG_BLOCK_SAMPLES, count)
+
+    # Mean of D_s over the window, from the samples the shifted window of ref gains and loses.
+    later = np.cumsum(ref[k1:k1 + L] - ref[k0:k0 + L])  # window sum change, s = -1 .. -L
+    earlier = np.cumsum(ref[k0 - L:k0][::-1] - ref[k1 - L:k1][::-1])  # s = 1 .. L
+    d_mean = -np.concatenate([later[::-1], [0.0], earlier]) / count  # index i: shift i - L
+    rate = float(d_mean[L + 1])  # mean of ref[k] - ref[k - 1], pulses/sample
+    # D_s = s rate + D'_s, D'_s a sum of s increments less the mean rate ("dt" below)
+    dp_mean = d_mean - shifts * rate
+
+    def increments(a: int, b: int) -> np.ndarray:
+        """ref[k] - ref[k - 1] - rate for k = a .. b - 1 (zero where k < 1: never used)."""
+        lo = max(a, 1)
+        out = np.zeros(b - a)
+        out[lo - a:] = np.diff(ref[lo - 1:b]) - rate
+        return out
+
+    # first pass: u's mean; second: sums of u, u^2, u x increments at lags l (c), and of
+    # increments x increments (g, shared by the signals)
+    u_mean = {}
+    for name, x in signals.items():
+        total = 0.0
+        for b0 in range(k0, k1, block):
+            b1 = min(b0 + block, k1)
+            total += float(np.sum(x[b0:b1] - ref[b0:b1]))
+        u_mean[name] = total / count
+    c = {name: np.zeros(2 * L) for name in signals}  # c[q]: lag l = L - 1 - q
+    u_sq = dict.fromkeys(signals, 0.0)
+    u_sum = dict.fromkeys(signals, 0.0)
+    g = np.zeros(L)  # g[q]: lag l = L - 1 - q
+    for b0 in range(k0, k1, block):
+        b1 = min(b0 + block, k1)
+        w = b1 - b0
+        dt = np.diff(ref[b0 - L:b1 + L]) - rate  # increments k = b0 - L + 1 .. b1 + L - 1
+        g += np.correlate(dt[:w + L - 1], dt[L - 1:L - 1 + w], "valid")
+        rb = ref[b0:b1]
+        for name, x in signals.items():
+            u = x[b0:b1] - rb
+            u -= u_mean[name]
+            c[name] += np.correlate(dt, u, "valid")
+            u_sq[name] += float(u @ u)
+            u_sum[name] += float(u.sum())
+    g_lag = g[::-1]  # g_lag[l], l = 0 .. L - 1: sum over the window of dt[k] dt[k - l]
+
+    # Sum of D'_s^2 over the window, shift by shift: D'_{s+1}[k] = D'_s[k] + dt[k - s] needs
+    # the increments' products over windows shifted by j, i.e. the window's sums corrected at its
+    # edges: head[l, j] = sum_{i=1..j} dt[k0 - i] dt[k0 - i - l] (tail: at k1), and forward
+    # sums fhead[l, q] = sum_{i=0..q-1} dt[k0 + i] dt[k0 + i - l] (ftail: at k1).
+    lags = np.arange(L)[:, None]
+
+    def edge_sums(a: int, backward: bool) -> np.ndarray:
+        if backward:  # k = a - 1, a - 2, .., a - L + 1
+            k = a - 1 - np.arange(L - 1)
+        else:  # k = a, a + 1, .., a + L - 1
+            k = a + np.arange(L)
+        if k.size == 0:  # max_lag 1: no window shifted by more than 0 backward
+            return np.zeros((L, 1))
+        base = int(k.min()) - (L - 1)
+        d = increments(base, int(k.max()) + 1)
+        prod = d[k - base][None, :] * d[(k[None, :] - lags) - base]
+        return np.concatenate([np.zeros((L, 1)), np.cumsum(prod, axis=1)], axis=1)
+
+    head, tail = edge_sums(k0, True), edge_sums(k1, True)
+    fhead, ftail = edge_sums(k0, False), edge_sums(k1, False)
+    p_sq = np.zeros(2 * L + 1)  # index i: shift i - L
+    for s in range(L):  # P(s + 1) from P(s), and P(-(s + 1)) from P(-s)
+        j = np.arange(s)
+        lag = s - j
+        cross = np.sum(g_lag[lag] + head[lag, j] - tail[lag, j])
+        square = g_lag[0] + head[0, s] - tail[0, s]
+        p_sq[L + s + 1] = p_sq[L + s] + 2.0 * cross + square
+        q = s + 1
+        j = np.arange(1, s + 1)
+        lag = q - j
+        cross = np.sum(g_lag[lag] - fhead[lag, q] + ftail[lag, q])
+        square = g_lag[0] - fhead[0, q] + ftail[0, q]
+        p_sq[L - s - 1] = p_sq[L - s] + 2.0 * cross + square
+    spread = p_sq - count * dp_mean * dp_mean  # sum of (D'_s - its mean)^2
+
+    out = {}
+    for name, x in signals.items():
+        c_lag = c[name][::-1]  # c_lag[l + L], l = -L .. L - 1: sum of u[k] dt[k - l]
+        cross = np.zeros(2 * L + 1)  # sum of u D'_s
+        cross[L + 1:] = np.cumsum(c_lag[L:])  # s = 1 .. L: lags 0 .. s - 1
+        cross[:L] = -np.cumsum(c_lag[:L][::-1])[::-1]  # s = -t: minus lags -1 .. -t
+        # sum of (u + D'_s - mean(D'_s))^2, less the part of u's rounded mean (u_sum ~ 0)
+        var = (u_sq[name] - u_sum[name] ** 2 / count + 2.0 * cross
+               - 2.0 * dp_mean * u_sum[name] + spread) / count
+        out[name] = _lag_refine_minimum(var, x, ref, k0, k1, shifts,
+                                        u_mean[name] + d_mean, block)
+    return shifts, out
+
+
+def _lag_refine_minimum(var: np.ndarray, x: np.ndarray, ref: np.ndarray, k0: int, k1: int,
+                        shifts: np.ndarray, means: np.ndarray, block: int) -> np.ndarray:
+    """``var`` with its minimum and the minimum's neighbours recomputed directly: the variance of
+    ``x[k] - ref[k - s] - means[i]`` over ``k0 .. k1``, one pass per shift. Moves to a neighbour
+    that turns out lower, so the result's minimum is a minimum of the direct variances."""
+    var = var.copy()
+    done: set[int] = set()
+    i = int(np.argmin(var))
+    buf = np.empty(block)
+    while True:
+        for idx in (i - 1, i, i + 1):
+            if 0 <= idx < var.size and idx not in done:
+                s, total = int(shifts[idx]), 0.0
+                for b0 in range(k0, k1, block):
+                    b1 = min(b0 + block, k1)
+                    e = buf[:b1 - b0]
+                    np.subtract(x[b0:b1], ref[b0 - s:b1 - s], out=e)
+                    e -= means[idx]
+                    total += float(e @ e)
+                var[idx] = total / (k1 - k0)
+                done.add(idx)
+        lo = min((idx for idx in (i - 1, i, i + 1) if 0 <= idx < var.size), key=lambda k: var[k])
+        if lo == i:
+            return var
+        i = lo
+
+
+def _lag_from_misfit(shifts: np.ndarray, var: np.ndarray) -> tuple[float | None, str | None]:
+    """The shift minimising :func:`_lag_misfit`'s variance, refined by a parabola.
+
+    The integer minimum is refined by a parabola through the variance at the minimum and its two
+    neighbours (for a delayed copy of a smooth signal the variance is quadratic in the shift, the
+    RMS is not). Returns ``(lag, None)`` or ``(None, reason)``.
+    """
+    max_lag = int(shifts[-1])
+    lo, hi = float(var.min()), float(var.max())
     if not hi - lo > lo:
         return None, (f"the truth's motion within +-{max_lag} samples, apart from a constant "
                       "rate, is smaller than the output's RMS error (a static record?)")
-    i = int(np.argmin(mse))
+    i = int(np.argmin(var))
     if i == 0 or i == shifts.size - 1:
         return None, f"the best shift is at the edge of the +-{max_lag} sample search"
-    y0, y1, y2 = mse[i - 1], mse[i], mse[i + 1]
+    y0, y1, y2 = var[i - 1], var[i], var[i + 1]
     curvature = y0 - 2.0 * y1 + y2
     frac = 0.5 * (y0 - y2) / curvature if curvature > 0 else 0.0
     return float(shifts[i] + frac), None
+
+
+def _too_short_for_lag(n: int, start: int, max_lag: int) -> str:
+    return (f"record too short for the lag search over +-{max_lag} samples: need "
+            f"{max(start, max_lag) + 3 * max_lag + 1} samples, have {n}")
 
 
 def _periodic_hann(length: int) -> np.ndarray:
@@ -231,8 +435,9 @@ def _amplitude_spectrum(x: np.ndarray, fs: float, seg_len: int) -> tuple[np.ndar
     """Segment-averaged Hann amplitude spectrum: a steady sinusoid of amplitude A peaks at A.
 
     Non-overlapping segments of ``seg_len`` samples, each linearly detrended, Hann windowed and
-    zero-padded 4x (scalloping below 0.1 dB); the power is averaged over segments. Memory stays
-    bounded by processing the segments in batches.
+    zero-padded 4x (scalloping below 0.1 dB); the power is averaged over all segments. The
+    segments are processed a few at a time in one reused buffer, so memory stays bounded and the
+    batch stays in cache.
     """
     n_seg = x.size // seg_len
     nfft = 1 << int(math.ceil(math.log2(4 * seg_len)))
@@ -240,24 +445,31 @@ def _amplitude_spectrum(x: np.ndarray, fs: float, seg_len: int) -> tuple[np.ndar
     t = np.arange(seg_len) - 0.5 * (seg_len - 1)
     tt = float(t @ t) if seg_len > 1 else 1.0
     power = np.zeros(nfft // 2 + 1)
-    batch = max(1, _FFT_BATCH_VALUES // nfft)
+    batch = max(1, min(n_seg, _FFT_BATCH_VALUES // nfft))
+    work = np.empty((batch, seg_len))
     for b0 in range(0, n_seg, batch):
         b1 = min(b0 + batch, n_seg)
-        seg = x[b0 * seg_len:b1 * seg_len].reshape(b1 - b0, seg_len)
-        seg = seg - seg.mean(axis=1, keepdims=True)
+        raw = x[b0 * seg_len:b1 * seg_len].reshape(b1 - b0, seg_len)
+        seg = work[:b1 - b0]
+        np.subtract(raw, raw.mean(axis=1, keepdims=True), out=seg)
         seg -= np.outer(seg @ t / tt, t)
-        spec = np.fft.rfft(seg * window, nfft, axis=1)
-        power += (spec.real ** 2 + spec.imag ** 2).sum(axis=0)
+        seg *= window
+        spec = np.fft.rfft(seg, nfft, axis=1).view(np.float64)  # (re, im) pairs
+        power += np.einsum("ij,ij->j", spec, spec).reshape(-1, 2).sum(axis=1)
     amp = np.sqrt(power / n_seg) * 2.0 / window.sum()
     return np.fft.rfftfreq(nfft, 1.0 / fs), amp
 
 
 def _oadev_m_grid(n_angles: int, m_extra: int | None) -> np.ndarray:
+    """Averaging factors 1, 2, 4, .. up to ``(n_angles - 1) // 2``, with ``m_extra`` added.
+
+    Octaves (about 3 per decade, the usual Allan grid): each tau costs a pass over the record, so
+    a multi-hour record's Allan curve stays at a few dozen passes.
+    """
     m_max = (n_angles - 1) // 2
     if m_max < 1:
         return np.zeros(0, dtype=np.int64)
-    exps = np.arange(0.0, math.log10(m_max) + 1e-9, 1.0 / OADEV_POINTS_PER_DECADE)
-    m = np.unique(np.floor(10.0 ** exps).astype(np.int64))
+    m = 2 ** np.arange(m_max.bit_length(), dtype=np.int64)
     if m_extra is not None and 1 <= m_extra <= m_max:
         m = np.unique(np.append(m, m_extra))
     return m[m <= m_max]
@@ -272,7 +484,8 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
 
         sigma^2(tau) = sum_k (theta[k + 2m] - 2 theta[k + m] + theta[k])^2 / (2 tau^2 (N - 2m))
 
-    in chunks of 2**18 samples, so memory stays bounded for long records.
+    in blocks of a few thousand samples with preallocated buffers (no copy of the record), so
+    memory stays bounded: one pass per tau, O(N) per tau, O(N log N) for the default octaves.
 
     Parameters
     ----------
@@ -283,8 +496,8 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
     pulse_arcsec : float, optional
         Angle of one pulse, arcsec (default 0.466).
     m : array_like of int, optional
-        Averaging factors (tau = m / fs), each in ``1 .. (N - 1) // 2``. Default: 10 per decade,
-        log-spaced, up to ``(N - 1) // 2``.
+        Averaging factors (tau = m / fs), each in ``1 .. (N - 1) // 2``. Default: octaves,
+        ``1, 2, 4, ..`` up to ``(N - 1) // 2``.
 
     Returns
     -------
@@ -310,22 +523,27 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
     if theta.ndim != 1:
         raise InputError(f"oadev needs a 1-D angle record, got shape {theta.shape}")
     n = theta.size
-    theta = (theta - theta[0]) * pulse_arcsec if n else theta
     ms = _oadev_m_grid(n, None) if m is None else np.asarray(m, dtype=np.int64).ravel()
     if ms.size and (ms.min() < 1 or 2 * ms.max() > n - 1):
         raise InputError(f"oadev: m must be in 1..{(n - 1) // 2} for {n} angle samples, got "
                          f"{ms.min()}..{ms.max()}")
     sigma = np.empty(ms.size)
-    for i, mi in enumerate(ms):
-        mi = int(mi)
+    block = min(_OADEV_BLOCK_SAMPLES, max(n, 1))
+    later, earlier = np.empty(block), np.empty(block)
+    for i, mi in enumerate(ms.tolist()):
         count = n - 2 * mi
         total = 0.0
-        for c0 in range(0, count, _CHUNK_SAMPLES):
-            c1 = min(c0 + _CHUNK_SAMPLES, count)
-            d = theta[c0 + 2 * mi:c1 + 2 * mi] - 2.0 * theta[c0 + mi:c1 + mi] + theta[c0:c1]
+        for c0 in range(0, count, block):
+            c1 = min(c0 + block, count)
+            # (theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k]): the two m-sample
+            # increments first, so a large angle (a counter's start) does not cancel
+            d, e = later[:c1 - c0], earlier[:c1 - c0]
+            np.subtract(theta[c0 + 2 * mi:c1 + 2 * mi], theta[c0 + mi:c1 + mi], out=d)
+            np.subtract(theta[c0 + mi:c1 + mi], theta[c0:c1], out=e)
+            d -= e
             total += float(d @ d)
         tau = mi / fs
-        sigma[i] = math.sqrt(total / (2.0 * tau * tau * count))
+        sigma[i] = math.sqrt(total / (2.0 * tau * tau * count)) * pulse_arcsec
     return ms / fs, sigma
 
 
@@ -333,31 +551,43 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
 # one axis
 
 
+def _increment_error(st: np.ndarray, fir: np.ndarray, d: int, s0: int) -> _Blocks:
+    """``(stripped[k] - stripped[k - D]) - (fir[k + D] - fir[k])`` for ``k = s0 + D .. n - D``, a
+    block at a time (the increments first: small numbers, so nothing large cancels)."""
+    k0, stop = s0 + d, st.size - d
+
+    def block(i: int, j: int) -> np.ndarray:
+        e = st[k0 + i:k0 + j] - st[k0 - d + i:k0 - d + j]
+        e -= fir[k0 + d + i:k0 + d + j] - fir[k0 + i:k0 + j]
+        return e
+
+    return _Blocks(max(stop - k0, 0), block)
+
+
 def _vs_fir(zl, fir, st, d, s0, fs, pa, notes) -> dict:
     n = zl.size
     stop = n - d
     aligned = fir[s0 + d:n]
     out = {"n_samples": int(stop - s0)}
-    out.update(_err_stats(st[s0:stop] - aligned, "strip_err", "std", pa))
-    k0 = s0 + d
-    inc = (st[k0:stop] - st[k0 - d:stop - d]) - (fir[k0 + d:n] - fir[k0:stop])
+    out.update(_err_stats(_difference(st[s0:stop], aligned), "strip_err", "std", pa))
     out["increment_window_samples"] = int(d)
     out["increment_window_ms"] = 1000.0 * d / fs
+    inc = _increment_error(st, fir, d, s0)
     out["increment_n_samples"] = int(inc.size)
     out.update(_err_stats(inc, "increment_err", "std", pa))
-    out.update(_err_stats(zl[s0:stop] - aligned, "zero_lag_err", "std", pa))
+    out.update(_err_stats(_difference(zl[s0:stop], aligned), "zero_lag_err", "std", pa))
     if d == 0:
         notes.append("FIR delay 0: the increment error is zero by construction")
     return out
 
 
-def _vs_truth(zl, fir, st, truth, d, s0, fs, pa, max_lag, notes) -> dict:
+def _vs_truth(zl, fir, st, truth, d, s0, fs, pa, max_lag, notes, curves=None) -> dict:
     n = zl.size
     out: dict[str, Any] = {"n_samples": int(n - s0)}
-    e_zl = zl[s0:] - truth[s0:]
+    e_zl = _difference(zl[s0:], truth[s0:])
     out.update(_err_stats(e_zl, "zero_lag_err", "rms", pa))
-    out.update(_err_stats(st[s0:] - truth[s0:], "stripped_err", "rms", pa))
-    out.update(_err_stats(fir[s0:] - truth[s0:], "fir_err", "rms", pa))
+    out.update(_err_stats(_difference(st[s0:], truth[s0:]), "stripped_err", "rms", pa))
+    out.update(_err_stats(_difference(fir[s0:], truth[s0:]), "fir_err", "rms", pa))
 
     w = min(int(round(DRIFT_WINDOW_S * fs)), e_zl.size // 2)
     drift = float(np.mean(e_zl[-w:]) - np.mean(e_zl[:w]))
@@ -369,8 +599,14 @@ def _vs_truth(zl, fir, st, truth, d, s0, fs, pa, max_lag, notes) -> dict:
                      f"record of only {e_zl.size / fs:.3g} s")
 
     out["lag_search_samples"] = int(max_lag)
-    for name, x in (("zero_lag", zl), ("fir", fir)):
-        lag, why = _measure_lag(x, truth, s0, max_lag)
+    shifts, misfit = _lag_misfit({"zero_lag": zl, "fir": fir}, truth, s0, max_lag)
+    if curves is not None:
+        curves["lag"] = {"reference": "truth", "shifts": shifts, "variance_pulses2": misfit}
+    for name in ("zero_lag", "fir"):
+        if misfit is None:
+            lag, why = None, _too_short_for_lag(n, s0, max_lag)
+        else:
+            lag, why = _lag_from_misfit(shifts, misfit[name])
         out[f"{name}_lag_samples"] = lag
         out[f"{name}_lag_ms"] = None if lag is None else 1000.0 * lag / fs
         if why is not None:
@@ -378,17 +614,24 @@ def _vs_truth(zl, fir, st, truth, d, s0, fs, pa, max_lag, notes) -> dict:
     return out
 
 
-def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes) -> dict:
+def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes,
+            curves=None) -> dict:
     n = zl.size
     if truth is not None:
         ref, stop, reference = truth[s0:], n, "truth"
-        errs = {"zero_lag": zl[s0:] - ref, "stripped": st[s0:] - ref, "fir": fir[s0:] - ref}
+        outputs = {"zero_lag": zl, "stripped": st, "fir": fir}
     else:
         ref, stop, reference = fir[s0 + d:n], n - d, "aligned_fir"
-        errs = {"zero_lag": zl[s0:stop] - ref, "stripped": st[s0:stop] - ref}
-    raw = counts[s0:stop] - ref
+        outputs = {"zero_lag": zl, "stripped": st}
+    errs = {name: _difference(x[s0:stop], ref) for name, x in outputs.items()}
+    raw = _difference(counts[s0:stop], ref)
     seg_len = min(raw.size, int(round(SPECTRUM_SEGMENT_S * fs)))
     freqs, a_raw = _amplitude_spectrum(raw, fs, seg_len)
+    amplitudes = {"raw": a_raw}
+    if curves is not None:
+        curves["spectrum"] = {"reference": "truth" if truth is not None else "aligned FIR",
+                              "seg_len": seg_len, "freq_hz": freqs,
+                              "amplitude_pulses": amplitudes}
     if dither_hz is None:
         band = (freqs >= DITHER_MIN_HZ) & (freqs <= 0.98 * fs / 2)
         source = "spectral_peak"
@@ -405,7 +648,8 @@ def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes)
     out["raw_dither_amplitude_pulses"] = float(a_raw[i])
     out["raw_dither_amplitude_arcsec"] = float(a_raw[i]) * pa
     for name, e in errs.items():
-        a = float(_amplitude_spectrum(e, fs, seg_len)[1][i])
+        amplitudes[name] = _amplitude_spectrum(e, fs, seg_len)[1]
+        a = float(amplitudes[name][i])
         out[f"{name}_residual_amplitude_pulses"] = a
         out[f"{name}_residual_amplitude_arcsec"] = a * pa
         db = 20.0 * math.log10(a / a_raw[i]) if a > 0 and a_raw[i] > 0 else float("nan")
@@ -416,7 +660,7 @@ def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes)
     return out
 
 
-def _allan(zl, fir, truth, s0, fs, pa, notes) -> dict:
+def _allan(zl, fir, truth, s0, fs, pa, notes, curves=None) -> dict:
     m1 = int(round(ARW_TAU_S * fs))
     signals = {"zero_lag": zl[s0:], "fir": fir[s0:]}
     if truth is not None:
@@ -425,8 +669,12 @@ def _allan(zl, fir, truth, s0, fs, pa, notes) -> dict:
     ms = _oadev_m_grid(n, m1)
     out: dict[str, Any] = {"tau_s": (ms / fs).tolist()}
     have_arw = m1 in set(ms.tolist())
+    sigmas = {}
+    if curves is not None:
+        curves["allan"] = {"m": ms, "pulse_arcsec": pa, "oadev_deg_per_h": sigmas}
     for name, x in signals.items():
         _, sig = oadev(x, fs, pulse_arcsec=pa, m=ms)
+        sigmas[name] = sig
         out[f"{name}_oadev_deg_per_h"] = [float(v) for v in sig]
         if have_arw:
             s1 = float(sig[int(np.flatnonzero(ms == m1)[0])])
@@ -518,7 +766,7 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
             raw dither). Amplitude spectra: 1 s Hann segments, averaged. A residual at the noise
             floor reads as the floor (an upper bound).
         ``allan`` (always):
-            ``tau_s`` (list, log-spaced, 10 per decade, plus exactly 1 s);
+            ``tau_s`` (list, octave-spaced: ``2**k / fs``, plus exactly 1 s);
             ``zero_lag_oadev_deg_per_h``, ``fir_oadev_deg_per_h`` and, with ``truth``,
             ``zero_lag_err_oadev_deg_per_h`` (lists: overlapping Allan deviation of the rate,
             deg/h = arcsec/s); ``..._arw_deg_per_sqrt_h`` = sigma(1 s) * sqrt(1 s in h)
@@ -558,6 +806,24 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
     (40.0, True)
     >>> print(format_table(m).splitlines()[0])
     rlgdemod evaluate: method kalman, 1 axis, 8000 samples = 2 s at 4000 Hz
+    """
+    return _evaluate_with_curves(output, truth, fs, counts=counts, pulse_arcsec=pulse_arcsec,
+                                 settle_s=settle_s, dither_hz=dither_hz,
+                                 max_lag_samples=max_lag_samples)[0]
+
+
+def _evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None, *,
+                          counts: Any = None, pulse_arcsec: float = 0.466,
+                          settle_s: float | None = None, dither_hz: float | list | None = None,
+                          max_lag_samples: int | None = None) -> tuple[dict, list[dict]]:
+    """:func:`evaluate`, and per axis the curves its numbers were read from.
+
+    For the report, whose figures draw these curves: computed once, not again for the figures.
+    Each axis's dict holds ``settle`` and ``max_lag`` (samples) and, when computed: ``lag`` (with a
+    truth: ``shifts`` and ``variance_pulses2``, name -> the misfit of :func:`_lag_misfit`),
+    ``spectrum`` (with counts: ``freq_hz``, ``seg_len``, ``reference`` and
+    ``amplitude_pulses``, name -> the amplitude spectrum) and ``allan`` (``m``, ``pulse_arcsec``
+    and ``oadev_deg_per_h``, name -> the Allan deviation on those m).
     """
     for attr in ("zero_lag", "fir", "stripped", "delay"):
         if not hasattr(output, attr):
@@ -616,14 +882,16 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
     def col(a, j):
         return None if a is None else (a[:, j] if two_d else a)
 
-    axes = []
+    axes, curves = [], []
     for j in range(n_axes):
         notes: list[str] = []
+        axis_curves: dict[str, Any] = {"settle": s0, "max_lag": max_lag}
         zj, fj, sj, tj, cj = col(zl, j), col(fir, j), col(st, j), col(tr, j), col(ct, j)
         entry: dict[str, Any] = {"axis": j}
         entry["vs_fir"] = _vs_fir(zj, fj, sj, delay, s0, fs, pa, notes)
         if tj is not None:
-            entry["vs_truth"] = _vs_truth(zj, fj, sj, tj, delay, s0, fs, pa, max_lag, notes)
+            entry["vs_truth"] = _vs_truth(zj, fj, sj, tj, delay, s0, fs, pa, max_lag, notes,
+                                          axis_curves)
         else:
             notes.append("no truth: vs_truth metrics omitted")
         if cj is not None:
@@ -634,14 +902,16 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
                 fd = float(fd)
                 if not (math.isfinite(fd) and fd > 0):
                     raise InputError(f"dither_hz must be a positive number of Hz, got {fd}")
-            entry["dither"] = _dither(zj, fj, sj, cj, tj, delay, s0, fs, pa, fd, source, notes)
+            entry["dither"] = _dither(zj, fj, sj, cj, tj, delay, s0, fs, pa, fd, source, notes,
+                                      axis_curves)
         else:
             notes.append("no raw counts: residual dither omitted")
-        entry["allan"] = _allan(zj, fj, tj, s0, fs, pa, notes)
+        entry["allan"] = _allan(zj, fj, tj, s0, fs, pa, notes, axis_curves)
         entry["notes"] = notes
         axes.append(entry)
+        curves.append(axis_curves)
 
-    return {
+    metrics = {
         "method": str(getattr(output, "method", "unknown")),
         "n_axes": int(n_axes),
         "n_samples": int(n),
@@ -654,6 +924,7 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
         "settle_s": s0 / fs,
         "axes": axes,
     }
+    return metrics, curves
 
 
 _UNITS = (  # key suffix -> unit shown, longest first
