@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
 import subprocess
 import sys
@@ -74,6 +75,65 @@ def test_envelope_leaves_short_series_alone():
     xd, yd = plots.envelope(x, np.sin(x))
     assert xd is x or np.array_equal(xd, x)
     assert yd.size == plots.DECIMATE_ABOVE
+
+
+def test_envelope_keeps_a_single_sample_spike_wherever_it_is():
+    """One sample far off the rest, at either end, at a bucket's edges or in the last (shorter)
+    bucket: the drawing holds exactly that sample, at its time."""
+    n = 1_234_567
+    x = np.arange(n) / 4000.0
+    base = np.random.default_rng(1).normal(0.0, 0.3, n)
+    size = -(-n // plots.ENVELOPE_BUCKETS)
+    for k in (0, 1, size - 1, size, 777_777, (n // size) * size, n - 2, n - 1):
+        for spike in (50.0, -50.0):
+            y = base.copy()
+            y[k] = spike
+            xd, yd = plots.envelope(x, y)
+            assert yd.size <= 2 * plots.ENVELOPE_BUCKETS
+            (hit,) = np.flatnonzero(yd == spike)
+            assert xd[hit] == x[k]
+
+
+def _drawn(fig):
+    """Every line drawn in the figure's own axes: (x, y) arrays."""
+    return [(np.asarray(ln.get_xdata(), float), np.asarray(ln.get_ydata(), float))
+            for ax in _main_axes(fig) for ln in ax.lines]
+
+
+def test_every_decimated_figure_keeps_a_single_sample_spike(turntable):
+    """One sample of the stripped output 5000 pulses off (ten times the dither), one of the
+    zero-latency output -1e6 (beyond the motion within a pixel column): every figure that draws
+    those series through the min/max envelope still shows that very sample, and its statistics
+    (over every sample) see it."""
+    a0, _, _ = turntable
+    k_st, k_zl = a0.settle + 5003, a0.settle + 11_111
+    st, zl = a0.stripped.copy(), a0.zero_lag.copy()
+    st[k_st] += 5000.0
+    zl[k_zl] -= 1e6
+    a = dataclasses.replace(a0, stripped=st, zero_lag=zl, curves=None)
+    s0, d = a.settle, a.delay
+    t_st, t_zl = k_st / a.fs, k_zl / a.fs
+    expected = {  # figure -> the (time, value) of the spikes it must draw
+        "raw": [(t_st, a.counts[k_st] - st[k_st])],
+        "strip_error": [(t_st, st[k_st] - a.fir[k_st + d])],
+        "increment_error": [(t_st, (st[k_st] - st[k_st - d]) - (a.fir[k_st + d] - a.fir[k_st])),
+                            (t_st + d / a.fs,
+                             (st[k_st + d] - st[k_st]) - (a.fir[k_st + 2 * d] - a.fir[k_st + d]))],
+        "tracking": [(t_zl, zl[k_zl])],
+        "truth_error": [(t_st, st[k_st] - a.truth[k_st]), (t_zl, zl[k_zl] - a.truth[k_zl])],
+    }
+    for name, spikes in expected.items():
+        fig, data = plots.make_figure(name, a)
+        lines = _drawn(fig)
+        assert any(y.size > 1000 for _, y in lines), name  # a long series is drawn ...
+        assert all(y.size <= 2 * plots.ENVELOPE_BUCKETS for _, y in lines), name  # ... decimated
+        for t_k, v in spikes:
+            assert any(np.any((x == t_k) & (y == v)) for x, y in lines), (name, t_k, v)
+    fig4 = plots.figure_data_strip_error(a)
+    assert fig4["max_abs_pulses"] == abs(st[k_st] - a.fir[k_st + d])
+    err = st[s0:a.n - d] - a.fir[s0 + d:]
+    assert fig4["std_pulses"] == pytest.approx(np.std(err), rel=1e-12)
+    assert plots.figure_data_raw(a)["dither_peak_pulses"] == np.max(np.abs((a.counts - st)[s0:]))
 
 
 # --------------------------------------------------------------------------------------------------

@@ -5,6 +5,7 @@ command."""
 from __future__ import annotations
 
 import base64
+import dataclasses
 import json
 import os
 import shutil
@@ -15,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.signal
 
 pytest.importorskip("matplotlib", reason="the report needs matplotlib (the [plot] extra)")
 
@@ -199,6 +201,83 @@ def test_each_figures_data_is_the_number_in_the_table(report):
     assert int(raw) == a.settle
     # the lag found is in the summary too
     assert f"{lag['lag_samples']['fir']:+.3f} samples" in path.read_text()
+
+
+def test_every_statistic_is_computed_over_every_sample(tmp_path):
+    """The page's numbers against plain NumPy over every settled sample, on a record long enough
+    that its figures are decimated, with one sample of the stripped output 25 pulses off: a number
+    read from a drawing or a subsample would miss it, or get the spread wrong."""
+    rec, counts, out = _record("turntable", 6.0)
+    assert counts.size > plots.DECIMATE_ABOVE
+    k = 13_579
+    st = out.stripped.copy()
+    st[k] += 25.0
+    out = dataclasses.replace(out, stripped=st)
+    pa = rec.params["pulse_arcsec"]
+    path = write_report(tmp_path, counts, out, rec.truth, pulse_arcsec=pa)
+    page = Page(path.read_text())
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    s0, d, n, fs = m["settle_samples"], out.delay, counts.size, out.fs
+    zl, fir, truth = out.zero_lag, out.fir, rec.truth
+
+    def std_max(e):
+        return np.std(e), np.max(np.abs(e))
+
+    def rms_max(e):
+        return np.sqrt(np.mean(e * e)), np.max(np.abs(e))
+
+    strip = st[s0:n - d] - fir[s0 + d:]
+    inc = (st[s0 + d:n - d] - st[s0:n - 2 * d]) - (fir[s0 + 2 * d:] - fir[s0 + d:n - d])
+    expected = {}
+    for key, (spread, peak) in (("strip_err_std", std_max(strip)),
+                                ("increment_err_std", std_max(inc)),
+                                ("zero_lag_err_std", std_max(zl[s0:n - d] - fir[s0 + d:]))):
+        expected[f"vs_fir.{key}_pulses"] = spread
+        expected[f"vs_fir.{key.replace('_std', '_max_abs')}_pulses"] = peak
+    for name, x in (("zero_lag", zl), ("stripped", st), ("fir", fir)):
+        rms, peak = rms_max(x[s0:] - truth[s0:])
+        expected[f"vs_truth.{name}_err_rms_pulses"] = rms
+        expected[f"vs_truth.{name}_err_max_abs_pulses"] = peak
+    e = zl[s0:] - truth[s0:]
+    expected["vs_truth.zero_lag_drift_pulses"] = np.mean(e[-4000:]) - np.mean(e[:4000])
+    for key, value in expected.items():
+        assert page.value(key) == pytest.approx(value, rel=1e-12, abs=1e-12), key
+    assert page.value("vs_fir.strip_err_max_abs_pulses") == abs(strip[k - s0])  # the one sample
+
+    # the lag: the definition's search, one pass per shift, refined by the same parabola
+    max_lag = m["axes"][0]["vs_truth"]["lag_search_samples"]
+    for name, x in (("zero_lag", zl), ("fir", fir)):
+        k0, k1 = max(s0, max_lag), n - max_lag
+        var = np.array([np.var(x[k0:k1] - truth[k0 - s:k1 - s])
+                        for s in range(-max_lag, max_lag + 1)])
+        i = int(np.argmin(var))
+        y0, y1, y2 = var[i - 1:i + 2]
+        lag = i - max_lag + 0.5 * (y0 - y2) / (y0 - 2 * y1 + y2)
+        assert page.value(f"vs_truth.{name}_lag_samples") == pytest.approx(lag, rel=1e-9,
+                                                                          abs=1e-9)
+
+    # the angle random walk: the overlapping Allan deviation at tau = 1 s by its definition
+    m1 = int(fs)
+    for name, x in (("zero_lag", zl), ("fir", fir), ("zero_lag_err", zl - truth)):
+        theta = x[s0:] * pa
+        d2 = theta[2 * m1:] - 2 * theta[m1:-m1] + theta[:-2 * m1]
+        sigma = np.sqrt(np.mean(d2 * d2) / 2.0) / (m1 / fs)
+        assert page.value(f"allan.{name}_arw_deg_per_sqrt_h") == pytest.approx(
+            sigma / 60.0, rel=1e-9), name
+
+    # the residual dither: every 1 s segment detrended, Hann windowed, zero-padded 4x, averaged
+    seg = int(fs)
+    window = scipy.signal.get_window("hann", seg)
+    peak_hz = page.value("dither.dither_peak_hz")
+    for key, x in (("raw_dither_amplitude", counts), ("zero_lag_residual_amplitude", zl),
+                   ("stripped_residual_amplitude", st)):
+        y = (x[s0:] - truth[s0:])
+        segs = scipy.signal.detrend(y[:y.size // seg * seg].reshape(-1, seg), axis=1)
+        power = np.mean(np.abs(np.fft.rfft(segs * window, 4 * 4096, axis=1)) ** 2, axis=0)
+        freqs = np.fft.rfftfreq(4 * 4096, 1.0 / fs)
+        amp = np.sqrt(power) * 2.0 / window.sum()
+        assert page.value(f"dither.{key}_pulses") == pytest.approx(
+            amp[np.argmin(np.abs(freqs - peak_hz))], rel=1e-9), key
 
 
 def test_every_setting_used_is_listed(report):

@@ -53,14 +53,15 @@ True
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from .errors import InputError
 from .evaluate import (ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPECTRUM_SEGMENT_S, _amplitude_spectrum,
-                       _oadev_m_grid, default_settle_s, oadev)
+                       _difference, _increment_error, _lag_from_misfit, _lag_misfit,
+                       _oadev_m_grid, _spread_and_peak, default_settle_s, oadev)
 
 try:
     from matplotlib.figure import Figure
@@ -124,6 +125,11 @@ class AxisData:
         The method that produced the result.
     dither_hz : float or None
         The nominal dither frequency from the settings, Hz.
+    curves : dict or None
+        The curves :func:`rlgdemod.evaluate.evaluate` read this axis's metrics from (lag misfit,
+        spectra, Allan deviation), when the report computed them: the figures draw these instead
+        of computing them again. Used only when their settling span and lag search are this
+        axis's.
     """
 
     counts: np.ndarray
@@ -140,14 +146,20 @@ class AxisData:
     axis: int = 0
     method: str = "kalman"
     dither_hz: float | None = None
+    curves: dict | None = field(default=None, repr=False)
+    _times: np.ndarray | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def n(self) -> int:
         return int(self.zero_lag.size)
 
     def t(self, start: int = 0, stop: int | None = None) -> np.ndarray:
-        """Sample times of samples ``start .. stop``, s."""
-        return np.arange(start, self.n if stop is None else stop) / self.fs
+        """Sample times of samples ``start .. stop``, s: a read-only view of one array of all the
+        sample times, computed once per axis (each figure needs some)."""
+        if self._times is None or self._times.size != self.n:
+            self._times = np.arange(self.n, dtype=np.float64) / self.fs
+            self._times.flags.writeable = False
+        return self._times[start:stop]
 
     @property
     def aligned_fir(self) -> np.ndarray:
@@ -169,7 +181,7 @@ def _column(a, axis: int, n_axes: int, name: str) -> np.ndarray:
 
 def axis_data(counts, result, truth=None, axis: int = 0, *, pulse_arcsec: float = 0.466,
               settle_s: float | None = None, max_lag_samples: int | None = None,
-              metrics: dict | None = None) -> AxisData:
+              metrics: dict | None = None, curves: dict | None = None) -> AxisData:
     """One axis of a record, ready for the figures.
 
     Parameters
@@ -189,6 +201,10 @@ def axis_data(counts, result, truth=None, axis: int = 0, *, pulse_arcsec: float 
     metrics : dict, optional
         :func:`rlgdemod.evaluate.evaluate`'s result for this record: its settling span, pulse
         size and lag search are used, so the figures show what the table measured.
+    curves : dict, optional
+        This axis's curves from the evaluation that gave ``metrics`` (the report's
+        ``rlgdemod.evaluate._evaluate_with_curves``): the figures draw them instead of computing
+        them again (see :class:`AxisData`).
     """
     n_axes = result.n_axes if hasattr(result, "n_axes") else (
         1 if np.ndim(result.zero_lag) == 1 else np.shape(result.zero_lag)[1])
@@ -223,7 +239,16 @@ def axis_data(counts, result, truth=None, axis: int = 0, *, pulse_arcsec: float 
                     gains=gains, truth=tr, fs=fs, delay=delay, settle=settle,
                     pulse_arcsec=float(pulse_arcsec), max_lag=max_lag, axis=axis,
                     method=str(getattr(result, "method", "unknown")),
-                    dither_hz=None if dither_hz is None else float(dither_hz))
+                    dither_hz=None if dither_hz is None else float(dither_hz), curves=curves)
+
+
+def _shared(a: AxisData, kind: str) -> dict | None:
+    """The evaluation's curve ``kind`` for this axis, if it used this axis's settling span and lag
+    search (else the figure computes its own)."""
+    c = a.curves
+    if not c or kind not in c or c.get("settle") != a.settle or c.get("max_lag") != a.max_lag:
+        return None
+    return c[kind]
 
 
 # --------------------------------------------------------------------------------------------------
@@ -255,13 +280,16 @@ def envelope(x, y, max_points: int = DECIMATE_ABOVE,
     if n <= max_points or n <= 2 * buckets:
         return x, y
     size = -(-n // buckets)
-    rows = -(-n // size)
-    pad = np.concatenate([y, np.full(rows * size - n, y[-1])]).reshape(rows, size)
-    base = np.arange(rows) * size
-    i_lo = base + np.argmin(pad, axis=1)
-    i_hi = base + np.argmax(pad, axis=1)
-    idx = np.minimum(np.stack([np.minimum(i_lo, i_hi), np.maximum(i_lo, i_hi)], axis=1).ravel(),
-                     n - 1)
+    full = n // size  # whole buckets, read in place (no copy of the series)
+    whole = y[:full * size].reshape(full, size)
+    base = np.arange(full) * size
+    i_lo = base + np.argmin(whole, axis=1)
+    i_hi = base + np.argmax(whole, axis=1)
+    if full * size < n:  # the last, shorter bucket
+        tail = y[full * size:]
+        i_lo = np.append(i_lo, full * size + np.argmin(tail))
+        i_hi = np.append(i_hi, full * size + np.argmax(tail))
+    idx = np.stack([np.minimum(i_lo, i_hi), np.maximum(i_lo, i_hi)], axis=1).ravel()
     return x[idx], y[idx]
 
 
@@ -320,9 +348,10 @@ def _stat_box(ax, text: str, loc: str = "upper right"):
             bbox=dict(boxstyle="round,pad=0.3", fc="white", ec="0.7", alpha=0.9))
 
 
-def _sym_ylim(ax, values, floor: float, headroom: float = 1.75):
-    """Limits symmetric about 0 covering ``values``, with room above for the legend."""
-    m = max(float(np.max(np.abs(values))) if np.size(values) else 0.0, floor)
+def _sym_ylim(ax, peak: float, floor: float, headroom: float = 1.75):
+    """Limits symmetric about 0 covering +-``peak`` (the largest |value| drawn, already computed
+    with the figure's statistics), with room above for the legend."""
+    m = max(peak if np.isfinite(peak) else 0.0, floor)
     ax.set_ylim(-1.15 * m, headroom * m)
 
 
@@ -353,7 +382,8 @@ def figure_data_raw(a: AxisData) -> dict:
     st = dither[a.settle:]
     return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "t_s": a.t(), "raw": a.counts,
             "dither": dither, "settle_s": a.settle / a.fs,
-            "dither_peak_pulses": float(np.max(np.abs(st))) if st.size else float("nan")}
+            "dither_peak_pulses": max(float(st.max()), -float(st.min())) if st.size
+            else float("nan")}
 
 
 def plot_raw(d: dict) -> Figure:
@@ -395,22 +425,50 @@ def figure_data_gains(a: AxisData) -> dict:
     """Fig. 3: the stripper's two gains over the whole record (dimensionless): w1, w2 on the
     reference y(k), y(k-1) (notch: its lattice's c and rho). ``w1``, ``w2`` hold them whatever
     their names (``names``)."""
-    finite = np.flatnonzero(np.isfinite(a.gains).all(axis=1))
-    last = a.gains[finite[-1]] if finite.size else np.full(2, np.nan)
+    last = _last_finite_row(a.gains)
     return {"axis": a.axis, "t_s": a.t(), "w1": a.gains[:, 0], "w2": a.gains[:, 1],
             "names": GAIN_NAMES.get(a.method, ("w1", "w2")), "method": a.method,
             "settle_s": a.settle / a.fs, "w1_final": float(last[0]), "w2_final": float(last[1])}
 
 
+def _finite_range(y: np.ndarray) -> tuple[float, float] | None:
+    """(min, max) of the finite values of ``y``, None if there are none (two passes and no copy
+    when every value is finite, the usual case)."""
+    if y.size == 0:
+        return None
+    lo, hi = float(y.min()), float(y.max())
+    if not (math.isfinite(lo) and math.isfinite(hi)):  # NaN or infinities: the slow way
+        y = y[np.isfinite(y)]
+        if y.size == 0:
+            return None
+        lo, hi = float(y.min()), float(y.max())
+    return lo, hi
+
+
+def _last_finite_row(g: np.ndarray) -> np.ndarray:
+    """The last row of ``g`` (n, 2) with both values finite (NaN if none), read from the end in
+    blocks: usually the very last row, without a pass over the record."""
+    step = 1 << 12
+    for stop in range(g.shape[0], 0, -step):
+        rows = g[max(stop - step, 0):stop]
+        ok = np.flatnonzero(np.isfinite(rows).all(axis=1))
+        if ok.size:
+            return rows[ok[-1]]
+    return np.full(2, np.nan)
+
+
 def _settled_ylim(ax, t, y, settle_s: float):
-    """Limits covering the settled part of ``y``; says so when the start goes beyond them."""
-    ys = y[(t >= settle_s) & np.isfinite(y)]
-    if ys.size == 0:
+    """Limits covering the settled part of ``y`` (``t`` ascending); says so when the start goes
+    beyond them."""
+    i0 = int(np.searchsorted(t, settle_s))
+    settled = _finite_range(y[i0:])
+    if settled is None:
         return
-    lo, hi = float(ys.min()), float(ys.max())
+    lo, hi = settled
     pad = max(0.25 * (hi - lo), 1e-3 * max(abs(lo), abs(hi)), 1e-9)
     ax.set_ylim(lo - pad, hi + 2.2 * pad)
-    y_lo, y_hi = float(np.nanmin(y)), float(np.nanmax(y))
+    start = _finite_range(y[:i0])  # the whole record's range: the start's with the settled one
+    y_lo, y_hi = (lo, hi) if start is None else (min(lo, start[0]), max(hi, start[1]))
     if y_lo < lo - pad or y_hi > hi + 2.2 * pad:
         ax.text(0.01, 0.02, f"initial transient clipped (from {y_lo:.3g} to {y_hi:.3g})",
                 transform=ax.transAxes, fontsize=8, color="0.3", ha="left", va="bottom",
@@ -444,10 +502,11 @@ def figure_data_strip_error(a: AxisData) -> dict:
     """Fig. 4: ``stripped[k] - fir[k + D]`` over the settled samples ``settle .. n - D``."""
     s0, stop = a.settle, a.n - a.delay
     err = a.stripped[s0:stop] - a.aligned_fir[s0:]
+    std, peak = _spread_and_peak(err, "std")  # as the metrics table, over every sample
+    within = np.count_nonzero((err >= -PULSE_BAND) & (err <= PULSE_BAND)) / err.size
     return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay,
-            "t_s": a.t(s0, stop), "err": err, "std_pulses": float(np.std(err)),
-            "max_abs_pulses": float(np.max(np.abs(err))),
-            "within_band": float(np.mean(np.abs(err) <= PULSE_BAND)), "band_pulses": PULSE_BAND}
+            "t_s": a.t(s0, stop), "err": err, "std_pulses": std, "max_abs_pulses": peak,
+            "within_band": within, "band_pulses": PULSE_BAND}
 
 
 def _error_in_band(d: dict, *, band_label: str, color: str, label: str, ylabel: str, title: str,
@@ -459,7 +518,7 @@ def _error_in_band(d: dict, *, band_label: str, color: str, label: str, ylabel: 
     ax.set_xlabel("time, s")
     ax.set_ylabel(ylabel)
     _arcsec_axis(ax, d["pulse_arcsec"])
-    _sym_ylim(ax, d["err"], 1.2 * d["band_pulses"])
+    _sym_ylim(ax, d["max_abs_pulses"], 1.2 * d["band_pulses"])
     _legend(ax)
     ax.set_title(title)
     _stat_box(ax, stats)
@@ -486,13 +545,11 @@ def figure_data_increment_error(a: AxisData) -> dict:
     """Fig. 5: ``(stripped[k] - stripped[k-D]) - (fir[k+D] - fir[k])``, k = settle + D .. n - D."""
     d, s0, n = a.delay, a.settle, a.n
     k0, stop = s0 + d, n - d
-    st, fir = a.stripped, a.fir
-    inc = (st[k0:stop] - st[k0 - d:stop - d]) - (fir[k0 + d:n] - fir[k0:stop])
+    inc = _increment_error(a.stripped, a.fir, d, s0).whole()  # the metrics' own error
+    std, peak = _spread_and_peak(inc, "std")
     return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "window_samples": d,
             "window_ms": 1000.0 * d / a.fs, "t_s": a.t(k0, stop), "err": inc,
-            "std_pulses": float(np.std(inc)) if inc.size else float("nan"),
-            "max_abs_pulses": float(np.max(np.abs(inc))) if inc.size else float("nan"),
-            "band_pulses": INCREMENT_BAND}
+            "std_pulses": std, "max_abs_pulses": peak, "band_pulses": INCREMENT_BAND}
 
 
 def plot_increment_error(d: dict) -> Figure:
@@ -516,15 +573,26 @@ def detail_window(a: AxisData, seconds: float = DETAIL_S) -> tuple[int, int]:
     """
     s0, stop = a.settle, a.n - a.delay
     w = max(2, min(int(round(seconds * a.fs)), stop - s0))
-    rate = np.abs(np.diff(a.aligned_fir[s0:stop]))
-    if rate.size < w:
+    n_diff = stop - s0 - 1
+    if n_diff < w:
         return s0, s0 + w
-    c = np.concatenate([[0.0], np.cumsum(rate)])
-    sums = c[w - 1:] - c[:-(w - 1)]  # windows of w samples = w - 1 differences
-    if not np.any(sums > 0):
+    # c[k] = sum of |aligned[s0 + j + 1] - aligned[s0 + j]| for j < k, in one array
+    aligned = a.aligned_fir
+    c = np.empty(n_diff + 1)
+    c[0] = 0.0
+    np.subtract(aligned[s0 + 1:stop], aligned[s0:stop - 1], out=c[1:])
+    np.abs(c[1:], out=c[1:])
+    np.cumsum(c[1:], out=c[1:])
+    # the window of w samples (w - 1 differences) with the largest sum, the first if tied
+    n_win, step = n_diff - w + 2, 1 << 16
+    best, i = -math.inf, 0
+    for b in range(0, n_win, step):
+        sums = c[b + w - 1:min(b + step, n_win) + w - 1] - c[b:min(b + step, n_win)]
+        j = int(np.argmax(sums))
+        if sums[j] > best:
+            best, i = float(sums[j]), b + j
+    if not best > 0:
         i = (stop - s0 - w) // 2
-    else:
-        i = int(np.argmax(sums))
     return s0 + i, s0 + i + w
 
 
@@ -533,7 +601,7 @@ def figure_data_tracking(a: AxisData) -> dict:
     s0, stop = a.settle, a.n - a.delay
     i0, i1 = detail_window(a)
     aligned = a.aligned_fir
-    err = a.zero_lag[s0:stop] - aligned[s0:]
+    err_std, err_peak = _spread_and_peak(_difference(a.zero_lag[s0:stop], aligned[s0:]), "std")
     derr = a.zero_lag[i0:i1] - aligned[i0:i1]
     rate = np.diff(aligned[i0:i1]) * a.fs
     return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay, "method": a.method,
@@ -545,7 +613,7 @@ def figure_data_tracking(a: AxisData) -> dict:
             "fir_output_detail": a.fir[i0:i1], "err_detail": derr,
             "detail_rate_deg_s": float(np.mean(np.abs(rate))) * a.pulse_arcsec / 3600.0
             if rate.size else 0.0,
-            "err_std_pulses": float(np.std(err)), "err_max_abs_pulses": float(np.max(np.abs(err))),
+            "err_std_pulses": err_std, "err_max_abs_pulses": err_peak,
             "detail_err_std_pulses": float(np.std(derr)),
             "detail_err_max_abs_pulses": float(np.max(np.abs(derr))), "band_pulses": PULSE_BAND}
 
@@ -593,7 +661,7 @@ def plot_tracking(d: dict) -> Figure:
               label="zero-latency output - FIR(k + D)")
     ax_c.set_ylabel("error, pulses")
     _arcsec_axis(ax_c, pa)
-    _sym_ylim(ax_c, d["err_detail"], 1.2 * d["band_pulses"], headroom=2.0)
+    _sym_ylim(ax_c, d["detail_err_max_abs_pulses"], 1.2 * d["band_pulses"], headroom=2.0)
     ax_c.set_xlabel("time, s")
     ax_c.set_title("Fig. 6 (c): error in the detail")
     _stat_box(ax_c, f"detail: std {d['detail_err_std_pulses']:.3g}, max |e| "
@@ -625,15 +693,19 @@ def figure_data_spectrum(a: AxisData, dither_peak_hz: float | None = None) -> di
     """
     ref, stop, ref_name = _reference(a)
     s0 = a.settle
-    series = {"raw": a.counts[s0:stop] - ref, "zero_lag": a.zero_lag[s0:stop] - ref,
-              "stripped": a.stripped[s0:stop] - ref}
+    sources = {"raw": a.counts, "zero_lag": a.zero_lag, "stripped": a.stripped}
     if a.truth is not None:
-        series["fir"] = a.fir[s0:stop] - ref
-    seg = min(series["raw"].size, int(round(SPECTRUM_SEGMENT_S * a.fs)))
-    amps = {}
-    freqs = None
-    for name, x in series.items():
-        freqs, amps[name] = _amplitude_spectrum(x, a.fs, seg)
+        sources["fir"] = a.fir
+    seg = min(stop - s0, int(round(SPECTRUM_SEGMENT_S * a.fs)))
+    shared = _shared(a, "spectrum")
+    if (shared is not None and shared["seg_len"] == seg and shared["reference"] == ref_name
+            and set(sources) <= set(shared["amplitude_pulses"])):
+        freqs = shared["freq_hz"]
+        amps = {name: shared["amplitude_pulses"][name] for name in sources}
+    else:
+        amps = {}
+        for name, x in sources.items():
+            freqs, amps[name] = _amplitude_spectrum(_difference(x[s0:stop], ref), a.fs, seg)
     if dither_peak_hz is not None:
         i = int(np.argmin(np.abs(freqs - dither_peak_hz)))
     else:
@@ -696,17 +768,23 @@ def figure_data_allan(a: AxisData) -> dict:
     """Overlapping Allan deviation of the rate (deg/h) of the settled outputs; ARW at 1 s.
 
     ``zero_lag`` and ``fir``, and with a truth ``zero_lag_err`` (zero-lag minus truth), on the
-    same taus as :func:`rlgdemod.evaluate.evaluate` (10 per decade, plus exactly 1 s).
+    same taus as :func:`rlgdemod.evaluate.evaluate` (octaves, plus exactly 1 s).
     """
     s0 = a.settle
-    sig = {"zero_lag": a.zero_lag[s0:], "fir": a.fir[s0:]}
-    if a.truth is not None:
-        sig["zero_lag_err"] = a.zero_lag[s0:] - a.truth[s0:]
+    names = ["zero_lag", "fir"] + (["zero_lag_err"] if a.truth is not None else [])
     m1 = int(round(ARW_TAU_S * a.fs))
-    ms = _oadev_m_grid(sig["zero_lag"].size, m1)
+    ms = _oadev_m_grid(a.n - s0, m1)
+    shared = _shared(a, "allan")
+    if (shared is None or shared["pulse_arcsec"] != a.pulse_arcsec
+            or not np.array_equal(shared["m"], ms) or set(shared["oadev_deg_per_h"]) != set(names)):
+        shared = None
     out = {"axis": a.axis, "tau_s": ms / a.fs, "oadev_deg_per_h": {}, "arw_deg_per_sqrt_h": {}}
-    for name, x in sig.items():
-        _, s = oadev(x, a.fs, pulse_arcsec=a.pulse_arcsec, m=ms)
+    for name in names:
+        if shared is not None:
+            s = shared["oadev_deg_per_h"][name]
+        else:
+            x = a.zero_lag[s0:] - a.truth[s0:] if name == "zero_lag_err" else getattr(a, name)[s0:]
+            _, s = oadev(x, a.fs, pulse_arcsec=a.pulse_arcsec, m=ms)
         out["oadev_deg_per_h"][name] = s
         hit = np.flatnonzero(ms == m1)
         out["arw_deg_per_sqrt_h"][name] = (float(s[hit[0]]) * math.sqrt(m1 / a.fs / 3600.0)
@@ -750,30 +828,15 @@ def lag_curve(x: np.ndarray, ref: np.ndarray, start: int,
               max_lag: int) -> tuple[np.ndarray, np.ndarray | None, float | None]:
     """The misfit of ``x[k] - ref[k - s]`` for shifts ``s = -max_lag .. max_lag`` and its minimum.
 
-    As :func:`rlgdemod.evaluate.evaluate`'s lag: the mean of the difference is removed (a constant
-    offset is not a lag), the same samples of ``x`` are used for every shift, and the integer
-    minimum of the variance is refined by a parabola. Returns ``(shifts, rms_pulses, lag)``;
-    ``rms_pulses`` is None when the record is too short, ``lag`` None when it is undefined.
+    :func:`rlgdemod.evaluate.evaluate`'s lag search itself: the mean of the difference is removed
+    (a constant offset is not a lag), the same samples of ``x`` are used for every shift, and the
+    integer minimum of the variance is refined by a parabola. Returns ``(shifts, rms_pulses,
+    lag)``; ``rms_pulses`` is None when the record is too short, ``lag`` None when it is undefined.
     """
-    n = x.size
-    shifts = np.arange(-max_lag, max_lag + 1)
-    k0, k1 = max(start, max_lag), n - max_lag
-    if k1 - k0 < 2 * max_lag + 1:
+    shifts, var = _lag_misfit({"x": x}, ref, start, max_lag)
+    if var is None:
         return shifts, None, None
-    xw = x[k0:k1]
-    mse = np.empty(shifts.size)
-    for i, s in enumerate(shifts):
-        e = xw - ref[k0 - s:k1 - s]
-        e -= e.mean()
-        mse[i] = np.dot(e, e) / e.size
-    lo, hi = float(mse.min()), float(mse.max())
-    i = int(np.argmin(mse))
-    lag = None
-    if hi - lo > lo and 0 < i < shifts.size - 1:
-        y0, y1, y2 = mse[i - 1], mse[i], mse[i + 1]
-        curv = y0 - 2.0 * y1 + y2
-        lag = float(shifts[i] + (0.5 * (y0 - y2) / curv if curv > 0 else 0.0))
-    return shifts, np.sqrt(mse), lag
+    return shifts, np.sqrt(var["x"]), _lag_from_misfit(shifts, var["x"])[0]
 
 
 def figure_data_lag(a: AxisData) -> dict:
@@ -783,14 +846,20 @@ def figure_data_lag(a: AxisData) -> dict:
         ref, n, ref_name = a.truth, a.n, "truth"
     else:
         ref, n, ref_name = a.aligned_fir, a.n - a.delay, "time-aligned FIR"
+    shared = _shared(a, "lag")
+    if shared is not None and shared["reference"] == ref_name:
+        shifts, var = shared["shifts"], shared["variance_pulses2"]
+    else:  # both outputs in one lag search: they share its passes over the reference
+        shifts, var = _lag_misfit({"zero_lag": a.zero_lag[:n], "fir": a.fir[:n]}, ref, a.settle,
+                                  a.max_lag)
     out = {"axis": a.axis, "reference": ref_name, "fs": a.fs, "delay": a.delay, "curves": {},
-           "lag_samples": {}}
-    for name, x in (("zero_lag", a.zero_lag[:n]), ("fir", a.fir[:n])):
-        shifts, rms, lag = lag_curve(x, ref, a.settle, a.max_lag)
-        out["shifts"] = shifts
-        if rms is not None:
-            out["curves"][name] = rms
-        out["lag_samples"][name] = lag
+           "lag_samples": {}, "shifts": shifts}
+    for name in ("zero_lag", "fir"):
+        if var is None:
+            out["lag_samples"][name] = None
+            continue
+        out["curves"][name] = np.sqrt(var[name])
+        out["lag_samples"][name] = _lag_from_misfit(shifts, var[name])[0]
     return out
 
 
@@ -834,10 +903,11 @@ def figure_data_truth_error(a: AxisData) -> dict:
     tr = a.truth[s0:]
     errs = {"zero_lag": a.zero_lag[s0:] - tr, "stripped": a.stripped[s0:] - tr,
             "fir": a.fir[s0:] - tr}
+    stats = {k: _spread_and_peak(e, "rms") for k, e in errs.items()}  # as the metrics table
     return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay, "t_s": a.t(s0),
             "err": errs,
-            "rms_pulses": {k: float(np.sqrt(np.mean(e * e))) for k, e in errs.items()},
-            "max_abs_pulses": {k: float(np.max(np.abs(e))) for k, e in errs.items()}}
+            "rms_pulses": {k: v[0] for k, v in stats.items()},
+            "max_abs_pulses": {k: v[1] for k, v in stats.items()}}
 
 
 def plot_truth_error(d: dict) -> Figure:
@@ -850,7 +920,7 @@ def plot_truth_error(d: dict) -> Figure:
           label=f"zero-latency - truth (RMS {rms['zero_lag']:.3g} pulses)")
     ax1.set_ylabel("error, pulses")
     _arcsec_axis(ax1, pa)
-    _sym_ylim(ax1, np.concatenate([d["err"]["zero_lag"], d["err"]["stripped"]]), 1.0)
+    _sym_ylim(ax1, max(mx["zero_lag"], mx["stripped"]), 1.0)
     _legend(ax1, ncols=1)
     ax1.set_title(f"Error against the truth{_tag(d)}")
     _stat_box(ax1, f"zero-latency max |e| {mx['zero_lag']:.3g} pulses = "
@@ -938,12 +1008,14 @@ def compare_data_error(axes: dict[str, AxisData]) -> dict:
     for name, a in axes.items():
         if a.truth is not None:
             e, t = a.zero_lag[a.settle:] - a.truth[a.settle:], a.t(a.settle)
-            stats[name] = {"rms_pulses": float(np.sqrt(np.mean(e * e)))}
+            spread, peak = _spread_and_peak(e, "rms")
+            stats[name] = {"rms_pulses": spread}
         else:
             stop = a.n - a.delay
             e, t = a.zero_lag[a.settle:stop] - a.aligned_fir[a.settle:], a.t(a.settle, stop)
-            stats[name] = {"std_pulses": float(np.std(e))}
-        stats[name]["max_abs_pulses"] = float(np.max(np.abs(e)))
+            spread, peak = _spread_and_peak(e, "std")
+            stats[name] = {"std_pulses": spread}
+        stats[name]["max_abs_pulses"] = peak
         errs[name], ts[name] = e, t
     i0, i1 = detail_window(first)
     return {"axis": first.axis, "pulse_arcsec": first.pulse_arcsec,
@@ -965,8 +1037,8 @@ def plot_compare_error(d: dict) -> Figure:
                       else f"std {s['std_pulses']:.3g}")
             t, e = d["t_s"][name], d["err"][name]
             if detail:
-                keep = (t >= t0) & (t < t1)
-                ax.plot(t[keep], e[keep], color=colors[name], lw=1.0, label=name)
+                i0, i1 = np.searchsorted(t, (t0, t1))  # t ascending: the detail's samples
+                ax.plot(t[i0:i1], e[i0:i1], color=colors[name], lw=1.0, label=name)
             else:
                 _line(ax, t, e, color=colors[name], lw=0.6,
                       label=f"{name}: {spread}, max |e| {s['max_abs_pulses']:.3g} pulses")
@@ -1103,11 +1175,10 @@ def plot_compare_gains(d: dict) -> Figure:
         for name, y in d[w].items():
             _line(ax, d["t_s"], y, color=colors[name], lw=1.0,
                   label=f"{name}: {d['names'][name][i]}")
-        settled = d["t_s"] >= d["settle_s"]
-        vals = np.concatenate([y[settled] for y in d[w].values()])
-        vals = vals[np.isfinite(vals)]
-        if vals.size:
-            lo, hi = float(vals.min()), float(vals.max())
+        i0 = int(np.searchsorted(d["t_s"], d["settle_s"]))
+        ranges = [r for r in (_finite_range(y[i0:]) for y in d[w].values()) if r is not None]
+        if ranges:
+            lo, hi = min(r[0] for r in ranges), max(r[1] for r in ranges)
             pad = max(0.25 * (hi - lo), 1e-3 * max(abs(lo), abs(hi)), 1e-9)
             ax.set_ylim(lo - pad, hi + 2.2 * pad)
         ax.axvline(d["settle_s"], color="0.5", lw=0.8, ls=":")

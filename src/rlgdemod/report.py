@@ -39,7 +39,7 @@ import numpy as np
 from . import __version__
 from ._counter import CounterUnwrapper
 from .errors import InputError
-from .evaluate import _GROUPS, _cell, _split_unit, evaluate
+from .evaluate import _GROUPS, _cell, _evaluate_with_curves, _split_unit
 
 __all__ = ["write_report", "write_compare_report", "MISSING_MATPLOTLIB"]
 
@@ -98,10 +98,16 @@ def _unwrapped(counts: np.ndarray, result) -> np.ndarray:
     return fixed[0] if out.ndim == 1 else np.stack(fixed, axis=1)
 
 
-def _evaluate(result, truth, counts, pulse_arcsec, settle_s) -> dict:
-    return evaluate(result, truth, counts=counts,
-                    pulse_arcsec=0.466 if pulse_arcsec is None else pulse_arcsec,
-                    settle_s=settle_s)
+def _as_float(counts: np.ndarray) -> np.ndarray:
+    """The counts as float64 once, for the metrics and the figures alike (each would convert)."""
+    return np.asarray(counts, dtype=np.float64)
+
+
+def _evaluate(result, truth, counts, pulse_arcsec, settle_s) -> tuple[dict, list[dict]]:
+    """The metrics, and per axis the curves they were read from (the figures draw those)."""
+    return _evaluate_with_curves(result, truth, counts=counts,
+                                 pulse_arcsec=0.466 if pulse_arcsec is None else pulse_arcsec,
+                                 settle_s=settle_s)
 
 
 def _prepare_dir(out_dir) -> Path:
@@ -468,9 +474,10 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
     """
     plots = _plots()
     c, t = _shape_check(counts, result, truth)
-    c = _unwrapped(c, result)
+    c = _as_float(_unwrapped(c, result))
+    curves = None
     if metrics is None:
-        metrics = _evaluate(result, t, c, pulse_arcsec, settle_s)
+        metrics, curves = _evaluate(result, t, c, pulse_arcsec, settle_s)
     pa = float(metrics.get("pulse_arcsec", 0.466 if pulse_arcsec is None else pulse_arcsec))
     out = _prepare_dir(out_dir)
     n_axes = int(metrics["n_axes"])
@@ -478,7 +485,8 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
 
     sections, nav, summary = [], [("summary", "Summary")], []
     for j in range(n_axes):
-        a = plots.axis_data(c, result, t, j, metrics=metrics)
+        a = plots.axis_data(c, result, t, j, metrics=metrics,
+                            curves=None if curves is None else curves[j])
         ax_m = metrics["axes"][j]
         sec_id = f"axis-{j}"
         nav.append((sec_id, f"Axis {j} figures" if n_axes > 1 else "Figures"))
@@ -637,11 +645,12 @@ def write_compare_report(out_dir, counts, results: dict, truth=None, *,
         if np.shape(r.zero_lag) != np.shape(first.zero_lag):
             raise InputError(f"result {name!r} has shape {np.shape(r.zero_lag)}, the first "
                              f"{np.shape(first.zero_lag)}")
-    c = _unwrapped(c, first)
+    c = _as_float(_unwrapped(c, first))
     metrics = dict(metrics or {})
+    curves: dict[str, list[dict]] = {}
     for name, r in results.items():
         if name not in metrics:
-            metrics[name] = _evaluate(r, t, c, pulse_arcsec, settle_s)
+            metrics[name], curves[name] = _evaluate(r, t, c, pulse_arcsec, settle_s)
     m0 = metrics[next(iter(results))]
     out = _prepare_dir(out_dir)
     n_axes = int(m0["n_axes"])
@@ -651,7 +660,8 @@ def write_compare_report(out_dir, counts, results: dict, truth=None, *,
     sections, nav = [], [("summary", "Summary")]
     summary = []
     for j in range(n_axes):
-        axes = {name: plots.axis_data(c, r, t, j, metrics=metrics[name])
+        axes = {name: plots.axis_data(c, r, t, j, metrics=metrics[name],
+                                      curves=curves[name][j] if name in curves else None)
                 for name, r in results.items()}
         sec_id = f"axis-{j}"
         nav.append((sec_id, f"Axis {j} figures" if n_axes > 1 else "Figures"))
