@@ -325,39 +325,36 @@ def _lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
             u_sum[name] += float(u.sum())
     g_lag = g[::-1]  # g_lag[l], l = 0 .. L - 1: sum over the window of dt[k] dt[k - l]
 
-    # Sum of D'_s^2 over the window, shift by shift: D'_{s+1}[k] = D'_s[k] + dt[k - s] needs
-    # the increments' products over windows shifted by j, i.e. the window's sums corrected at its
-    # edges: head[l, j] = sum_{i=1..j} dt[k0 - i] dt[k0 - i - l] (tail: at k1), and forward
-    # sums fhead[l, q] = sum_{i=0..q-1} dt[k0 + i] dt[k0 + i - l] (ftail: at k1).
-    lags = np.arange(L)[:, None]
-
-    def edge_sums(a: int, backward: bool) -> np.ndarray:
-        if backward:  # k = a - 1, a - 2, .., a - L + 1
-            k = a - 1 - np.arange(L - 1)
-        else:  # k = a, a + 1, .., a + L - 1
-            k = a + np.arange(L)
-        if k.size == 0:  # max_lag 1: no window shifted by more than 0 backward
-            return np.zeros((L, 1))
-        base = int(k.min()) - (L - 1)
+    # Sum P(s) of D'_s^2 over the window, shift by shift: D'_{s+1}[k] = D'_s[k] + dt[k - s], so
+    #   P(s + 1) = P(s) + 2 sum_{j<s} G(s - j; W - j) + G(0; W - s)          (s = 0 .. L - 1)
+    #   P(-q) = P(1 - q) + 2 sum_{0<j<q} G(q - j; W + q) + G(0; W + q)        (q = 1 .. L)
+    # with G(l; U) the sum over U of dt[k] dt[k - l]: the window's g_lag[l] corrected at its two
+    # edges, k0 and k1, by the products over the samples the shifted window gains and loses.
+    # One lag at a time: O(max_lag) memory, O(max_lag^2) time.
+    def edge_products(edge: int, lag: int, backward: bool) -> np.ndarray:
+        """Running sums of dt[k] dt[k - lag] over k = edge - 1, edge - 2, .. (backward, L - 1
+        terms) or k = edge, edge + 1, .. (L terms), with a 0 first."""
+        k = edge - 1 - np.arange(L - 1) if backward else edge + np.arange(L)
+        if k.size == 0:
+            return np.zeros(1)
+        base = int(k.min()) - lag
         d = increments(base, int(k.max()) + 1)
-        prod = d[k - base][None, :] * d[(k[None, :] - lags) - base]
-        return np.concatenate([np.zeros((L, 1)), np.cumsum(prod, axis=1)], axis=1)
+        return np.concatenate([[0.0], np.cumsum(d[k - base] * d[k - lag - base])])
 
-    head, tail = edge_sums(k0, True), edge_sums(k1, True)
-    fhead, ftail = edge_sums(k0, False), edge_sums(k1, False)
+    later_cross = np.zeros(L)  # [s]: sum_{j<s} G(s - j; W - j)
+    earlier_cross = np.zeros(L + 1)  # [q]: sum_{0<j<q} G(q - j; W + q)
+    for lag in range(L):
+        back = edge_products(k0, lag, True) - edge_products(k1, lag, True)  # [j]: W - j vs W
+        fwd = edge_products(k1, lag, False) - edge_products(k0, lag, False)  # [q]: W + q vs W
+        if lag == 0:
+            later_sq = g_lag[0] + back[:L]  # [s]: G(0; W - s)
+            earlier_sq = g_lag[0] + fwd  # [q]: G(0; W + q)
+            continue
+        later_cross[lag:] += g_lag[lag] + back[:L - lag]  # s = lag + j, j = 0 .. L - 1 - lag
+        earlier_cross[lag + 1:] += g_lag[lag] + fwd[lag + 1:]  # q = lag + j, j = 1 .. L - lag
     p_sq = np.zeros(2 * L + 1)  # index i: shift i - L
-    for s in range(L):  # P(s + 1) from P(s), and P(-(s + 1)) from P(-s)
-        j = np.arange(s)
-        lag = s - j
-        cross = np.sum(g_lag[lag] + head[lag, j] - tail[lag, j])
-        square = g_lag[0] + head[0, s] - tail[0, s]
-        p_sq[L + s + 1] = p_sq[L + s] + 2.0 * cross + square
-        q = s + 1
-        j = np.arange(1, s + 1)
-        lag = q - j
-        cross = np.sum(g_lag[lag] - fhead[lag, q] + ftail[lag, q])
-        square = g_lag[0] - fhead[0, q] + ftail[0, q]
-        p_sq[L - s - 1] = p_sq[L - s] + 2.0 * cross + square
+    p_sq[L + 1:] = np.cumsum(2.0 * later_cross + later_sq)
+    p_sq[:L] = np.cumsum(2.0 * earlier_cross[1:] + earlier_sq[1:])[::-1]
     spread = p_sq - count * dp_mean * dp_mean  # sum of (D'_s - its mean)^2
 
     out = {}
