@@ -41,3 +41,10 @@ def test_prototypes_run(script, args):
     out = _run(script, *args)
     rows = [line for line in out.splitlines() if line.startswith("radar_scan")]
     assert rows and all(re.search(r"\d\.\d+ ?/ ?\d+\.\d+", line) for line in rows), out
+
+
+def test_bench_report_prints_its_rows():
+    pytest.importorskip("matplotlib")
+    out = _run("bench_report.py", "--seconds", "2")
+    for row in ("demodulate (baseline)", "evaluate (the metrics alone)", "write_report"):
+        assert row in out, out
