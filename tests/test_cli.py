@@ -874,3 +874,36 @@ def test_a_demo_too_short_says_the_shortest_seconds_that_works(seconds):
     metrics = demo_metrics(seconds=0.29)  # and that is the shortest that is enough
     assert metrics["kalman-iq"]["fir_delay_samples"] == 40
     assert run("demo", "--seconds", "0.28", "--no-report")[0] == 2
+
+
+def test_report_onto_a_file_names_it_once(tmp_path, capsys):
+    from rlgdemod.cli import main
+
+    rec = tmp_path / "s.npz"
+    assert main(["simulate", "static", "--seconds", "2", "-o", str(rec)]) == 0
+    capsys.readouterr()
+    assert main(["report", str(rec), "-o", str(rec)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count(str(rec)) == 1 and "not a folder" in err, err
+
+
+def test_report_names_the_file_whose_fs_is_bad(tmp_path, capsys):
+    from rlgdemod.cli import main
+
+    path = tmp_path / "nanfs.npz"
+    np.savez(path, counts=np.arange(8000, dtype=np.int64), fs=np.nan)
+    assert main(["report", str(path), "-o", str(tmp_path / "rep")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert str(path) in err and "--fs" in err and "\n" not in err, err
+
+
+@pytest.mark.parametrize("value", ["nan", "-5", "0"])
+def test_evaluate_refuses_a_bad_dither_hz(tmp_path, capsys, value):
+    from rlgdemod.cli import main
+
+    rec, out = tmp_path / "s.npz", tmp_path / "o.csv"
+    assert main(["simulate", "static", "--seconds", "3", "-o", str(rec)]) == 0
+    assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
+    capsys.readouterr()
+    assert main(["evaluate", str(out), "--dither-hz", value]) == 2
+    assert "--dither-hz must be a positive number" in capsys.readouterr().err

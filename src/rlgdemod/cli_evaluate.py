@@ -358,6 +358,8 @@ def run(args: argparse.Namespace) -> int:
         named), a non-finite value (the sample is named), an unknown sample rate or delay, or a
         record too short for the metrics (the number of samples needed is given).
     """
+    if args.dither_hz is not None and not (math.isfinite(args.dither_hz) and args.dither_hz > 0):
+        raise InputError(f"--dither-hz must be a positive number of Hz, got {args.dither_hz:g}")
     out_path = Path(args.output)
     arrays, fs, delay = _load_output(out_path)
     shape = arrays["zero_lag"].shape

@@ -75,14 +75,17 @@ def run(args: argparse.Namespace) -> int:
 
     from . import cli_evaluate
     from ._api import demodulate
-    from .cli import method_from_args, settings_from_args
+    from .cli import fs_from_args, method_from_args, settings_from_args
     from .io import npz_metadata, open_counts
     from .report import write_report
 
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():  # before any work, and named once
+        raise InputError(f"{out}: exists and is not a folder (-o is the report's folder)")
     src = open_counts(args.input, fmt=args.format, column=args.column,
                       counter_bits=args.counter_bits)
     counts = src.read()
-    fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
+    fs = fs_from_args(args, src)
     settings = settings_from_args(args)
     method, zero_lag = method_from_args(args)
     result = demodulate(counts, fs=fs, method=method, zero_lag=zero_lag, **settings)
