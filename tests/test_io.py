@@ -465,3 +465,23 @@ def test_csv_chunk_turns_float_at_a_fraction_and_names_it(tmp_path):
     path.write_text("counts\n1\n99999999999999999999\n")
     with pytest.raises(InputError, match="line 3, column 'counts'.*beyond the int64 range"):
         list(open_counts(path).chunks())
+
+
+def test_result_writer_leaves_nothing_when_the_archive_write_fails(tmp_path, monkeypatch):
+    # a full disk or an interrupt while the .npz is written: no .partial archive, no scratch folder
+    import rlgdemod
+    from rlgdemod.io import ResultWriter
+
+    counts = np.arange(4000, dtype=np.int64) * 3
+    res = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)
+    out = tmp_path / "o.npz"
+
+    def full_disk(*a, **k):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(np, "savez", full_disk)
+    with pytest.raises(OSError):
+        with ResultWriter(out, n_samples=len(counts), n_axes=1, fs=4000.0, delay=res.delay,
+                          method=res.method) as w:
+            w.write(res, counts)
+    assert sorted(p.name for p in tmp_path.iterdir()) == []

@@ -689,7 +689,10 @@ class ResultWriter:
                            f"method={self.meta['method']}\n")
             self._fh.write(",".join(header) + "\n")
         else:
-            self._tmp = tempfile.TemporaryDirectory(dir=self.path.resolve().parent)
+            # Beside the output (its disk, not a possibly small /tmp), named for it, so that what
+            # a SIGKILL leaves behind says whose it is.
+            self._tmp = tempfile.TemporaryDirectory(dir=self.path.resolve().parent,
+                                                    prefix=f".{self.path.name}.rlgdemod-tmp-")
             shape = (self.n,) if self.m == 1 else (self.n, self.m)
             gshape = shape + (2,)
 
@@ -740,10 +743,15 @@ class ResultWriter:
                 for a in self._arrays.values():
                     a.flush()
                 tmp_out = self.path.with_name(self.path.name + ".partial")
-                # np.savez streams each memory-mapped array into the archive.
-                with open(tmp_out, "wb") as fh:
-                    np.savez(fh, **self._arrays, **{k: np.asarray(v) for k, v in self.meta.items()})
-                os.replace(tmp_out, self.path)
+                try:
+                    # np.savez streams each memory-mapped array into the archive.
+                    with open(tmp_out, "wb") as fh:
+                        np.savez(fh, **self._arrays,
+                                 **{k: np.asarray(v) for k, v in self.meta.items()})
+                    os.replace(tmp_out, self.path)
+                except BaseException:  # a full disk, an interrupt: no half-written archive left
+                    tmp_out.unlink(missing_ok=True)
+                    raise
         finally:
             self._arrays = {}
             self._tmp.cleanup()
