@@ -907,3 +907,13 @@ def test_evaluate_refuses_a_bad_dither_hz(tmp_path, capsys, value):
     capsys.readouterr()
     assert main(["evaluate", str(out), "--dither-hz", value]) == 2
     assert "--dither-hz must be a positive number" in capsys.readouterr().err
+
+
+def test_report_names_the_file_when_no_dither_is_found(tmp_path, capsys):
+    from rlgdemod.cli import main
+
+    path = tmp_path / "flat.npy"
+    np.save(path, np.arange(8000, dtype=np.int64))   # a ramp: no dither in it
+    assert main(["report", str(path), "-o", str(tmp_path / "rep")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert str(path) in err and "dither" in err and "\n" not in err, err

@@ -88,7 +88,10 @@ def run(args: argparse.Namespace) -> int:
     fs = fs_from_args(args, src)
     settings = settings_from_args(args)
     method, zero_lag = method_from_args(args)
-    result = demodulate(counts, fs=fs, method=method, zero_lag=zero_lag, **settings)
+    try:
+        result = demodulate(counts, fs=fs, method=method, zero_lag=zero_lag, **settings)
+    except InputError as exc:  # e.g. no dither found: say in which file
+        raise InputError(f"{src.where}: {exc}") from None
 
     truth, truth_from, truth_path, pulse_arcsec = None, None, src.path, args.pulse_arcsec
     if src.fmt == "npz":
