@@ -485,3 +485,11 @@ def test_result_writer_leaves_nothing_when_the_archive_write_fails(tmp_path, mon
                           method=res.method) as w:
             w.write(res, counts)
     assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+def test_headerless_csv_with_trailing_commas_keeps_its_first_sample(tmp_path):
+    from rlgdemod.io import open_counts
+
+    path = tmp_path / "trail.csv"
+    path.write_text("".join(f"{v},\n" for v in (10, 11, 13, 16)))
+    assert open_counts(path).read().tolist() == [10, 11, 13, 16]

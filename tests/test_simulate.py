@@ -642,3 +642,14 @@ def test_cli_simulate_absurd_seconds_is_one_line(tmp_path, capsys):
     assert main(["simulate", "static", "--seconds", "1e300", "-o", str(tmp_path / "x.npz")]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "more than the simulator's" in err, err
+
+
+def test_cli_simulate_refuses_a_raw_dump_of_several_gyros(tmp_path, capsys):
+    # tofile() would interleave the three axes into one record three times as long
+    from rlgdemod.cli import main
+
+    out = tmp_path / "t3.i16"
+    assert main(["simulate", "three_axes", "--seconds", "1", "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "holds one gyro" in err and "has 3" in err and "\n" not in err, err
+    assert not out.exists()

@@ -190,6 +190,9 @@ def write_record(rec, path) -> list[Path]:
             np.savetxt(truth_path, rec.truth.reshape(len(rec), axes), fmt="%.6f", delimiter=",",
                        header=_columns("truth", axes), comments="")
             return [path, truth_path]
+        if axes > 1:  # a raw dump is one counter: the axes would interleave into one long record
+            raise InputError(f"output {str(path)!r}: a raw counter dump holds one gyro, this record "
+                             f"has {axes}; write .npy, .npz or .csv")
         width = _raw_width(ext, rec.counter_bits)
         # The file's own width is the counter's: wrap the unwrapped counts to it, so that a reader
         # unwrapping modulo the sample width recovers them (a 16-bit counter in a 32-bit dump would

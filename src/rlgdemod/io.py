@@ -314,7 +314,9 @@ def _csv_columns(path: Path, column, default_stem: str | None = "counts") -> _Cs
         except ValueError:
             return False
 
-    has_header = not all(numeric(c.strip()) for c in first)
+    # Empty fields (a trailing comma) say nothing: a row of numbers and blanks is data, not a
+    # header, or its first sample would be dropped.
+    has_header = not all(numeric(c.strip()) for c in first if c.strip())
     names = [c.strip() for c in first] if has_header else [str(i) for i in range(len(first))]
     if not has_header:
         n_data += 1
