@@ -493,3 +493,34 @@ def test_headerless_csv_with_trailing_commas_keeps_its_first_sample(tmp_path):
     path = tmp_path / "trail.csv"
     path.write_text("".join(f"{v},\n" for v in (10, 11, 13, 16)))
     assert open_counts(path).read().tolist() == [10, 11, 13, 16]
+
+
+def test_result_writer_scratch_is_removed_when_its_removal_is_interrupted(tmp_path, monkeypatch):
+    # demod turns SIGTERM into an exception; arriving inside the scratch folder's removal it used
+    # to leave the folder (TemporaryDirectory detaches its finalizer before removing)
+    import shutil
+    import tempfile
+
+    import rlgdemod
+    from rlgdemod.io import ResultWriter
+
+    counts = np.arange(4000, dtype=np.int64) * 3
+    res = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)
+    real_rmtree = shutil.rmtree
+    calls = []
+
+    def interrupted_rmtree(path, *a, **k):
+        calls.append(path)
+        if len(calls) == 1:
+            raise KeyboardInterrupt  # what the SIGTERM handler raises, mid-removal
+        return real_rmtree(path, *a, **k)
+
+    monkeypatch.setattr(tempfile.TemporaryDirectory, "_rmtree", staticmethod(interrupted_rmtree),
+                        raising=False)
+    monkeypatch.setattr(shutil, "rmtree", interrupted_rmtree)
+    out = tmp_path / "o.npz"
+    with pytest.raises(KeyboardInterrupt):
+        with ResultWriter(out, n_samples=len(counts), n_axes=1, fs=4000.0, delay=res.delay,
+                          method=res.method) as w:
+            w.write(res, counts)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["o.npz"]

@@ -40,6 +40,7 @@ import json
 import math
 import os
 import re
+import shutil
 import tempfile
 import zipfile
 from collections.abc import Iterator
@@ -756,7 +757,11 @@ class ResultWriter:
                     raise
         finally:
             self._arrays = {}
-            self._tmp.cleanup()
+            try:
+                self._tmp.cleanup()
+            except BaseException:  # a SIGTERM inside the removal: finish it, then let it through
+                shutil.rmtree(self._tmp.name, ignore_errors=True)
+                raise
         return False
 
 
