@@ -917,3 +917,113 @@ def test_report_names_the_file_when_no_dither_is_found(tmp_path, capsys):
     assert main(["report", str(path), "-o", str(tmp_path / "rep")]) == 2
     err = capsys.readouterr().err.strip()
     assert str(path) in err and "dither" in err and "\n" not in err, err
+
+
+def _evaluate_json(capsys, *args):
+    import json
+
+    from rlgdemod.cli import main
+
+    capsys.readouterr()
+    code = main(["evaluate", *map(str, args), "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    return json.loads(out)
+
+
+def _wrapped_turntable(tmp_path, capsys, ext=".npy"):
+    from rlgdemod.cli import main
+
+    rec = tmp_path / f"cs{ext}"
+    assert main(["simulate", "turntable", "--seconds", "4", "--counter-bits", "16", "--set",
+                 "counter_start=50000", "-o", str(rec)]) == 0
+    capsys.readouterr()
+    return rec
+
+
+def test_evaluate_puts_an_npy_or_csv_truth_on_the_counter_scale(tmp_path, capsys):
+    # The truth of a wrapped counter is one turn (2**16) off the demodulated angles: the width
+    # comes from the output's settings (input_counter_bits) or from --counts, not only from an
+    # .npz truth.
+    from rlgdemod.cli import main
+
+    rec = _wrapped_turntable(tmp_path, capsys)
+    truth_npy = tmp_path / "cs.truth.npy"
+    assert truth_npy.exists()
+    out_npz, out_csv = tmp_path / "cso.npz", tmp_path / "cso.csv"
+    assert main(["demod", str(rec), "-o", str(out_npz), "-q"]) == 0
+    assert main(["demod", str(rec), "-o", str(out_csv), "-q"]) == 0
+    truth_csv = tmp_path / "t.csv"
+    np.savetxt(truth_csv, np.load(truth_npy), header="truth", comments="")
+    for out, extra in ((out_npz, []), (out_csv, ["--counts", rec])):
+        for truth in (truth_npy, truth_csv):
+            got = _evaluate_json(capsys, out, "--truth", truth, *extra)
+            rms = got["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"]
+            assert rms < 1.0, (out, truth, rms)
+
+
+def test_evaluate_reads_csv_comments_as_demod_does(tmp_path, capsys):
+    # '# fs = 8000; counter_bits = 16' (spaces, ';') and a comment after the header are read,
+    # as by demod: the counts are unwrapped and the residual-dither figures match the .npy's.
+    from rlgdemod.cli import main
+
+    rec = _wrapped_turntable(tmp_path, capsys)
+    out = tmp_path / "o.npz"
+    assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
+    want = _evaluate_json(capsys, out, "--counts", rec)
+    wrapped = np.load(rec)
+    for i, text in enumerate(["# recorded on the bench, fs = 4000; counter_bits = 16\ncounts\n",
+                              "counts\n# fs=4000 counter_bits=16\n"]):
+        p = tmp_path / f"c{i}.csv"
+        with open(p, "w") as fh:
+            fh.write(text)
+            np.savetxt(fh, wrapped, fmt="%d")
+        assert main(["demod", str(p), "-o", str(tmp_path / "d.npz"), "-q"]) == 0
+        got = _evaluate_json(capsys, out, "--counts", p)
+        assert got == want, p
+
+
+def test_evaluate_refuses_a_truth_or_counts_csv_without_the_named_column(tmp_path, capsys):
+    from rlgdemod.cli import main
+
+    rec = _wrapped_turntable(tmp_path, capsys)
+    out = tmp_path / "o.csv"
+    assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
+    capsys.readouterr()
+    for flag, stem in (("--truth", "truth"), ("--counts", "counts")):
+        assert main(["evaluate", str(out), flag, str(out)]) == 2
+        captured = capsys.readouterr()
+        err = captured.err.strip()
+        assert captured.out == "" and "\n" not in err, err
+        assert str(out) in err and f"no column '{stem}'" in err, err
+        assert "zero_lag, fir, stripped, w1, w2" in err, err
+    # headerless: the columns in order, as before
+    truth = np.load(tmp_path / "cs.truth.npy")
+    bare = tmp_path / "bare.csv"
+    np.savetxt(bare, np.column_stack([truth, truth * 0]), delimiter=",")
+    named = tmp_path / "named.csv"
+    np.savetxt(named, np.column_stack([truth * 0, truth]), delimiter=",", header="x,truth",
+               comments="")
+    got = _evaluate_json(capsys, out, "--truth", bare, "--counts", rec)
+    assert got == _evaluate_json(capsys, out, "--truth", named, "--counts", rec)
+
+
+def test_evaluate_takes_raw_counts_dumps(tmp_path, capsys):
+    from rlgdemod.cli import main
+
+    rec = _wrapped_turntable(tmp_path, capsys)
+    out = tmp_path / "o.csv"
+    assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
+    raw = tmp_path / "r16.i16"
+    np.load(rec).astype("<i2").tofile(raw)
+    truth = tmp_path / "cs.truth.npy"
+    want = _evaluate_json(capsys, out, "--counts", rec, "--truth", truth)
+    got = _evaluate_json(capsys, out, "--counts", raw, "--truth", truth)
+    assert got == want
+    assert got["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"] < 1.0
+    # a format evaluate does not take: the message says which it does
+    bad = tmp_path / "t.txt"
+    bad.write_text("1\n2\n")
+    assert main(["evaluate", str(out), "--truth", str(bad)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and str(bad) in err and ".npy, .npz or .csv" in err, err

@@ -12,13 +12,19 @@ Files read:
   ``settings`` (a JSON string, list of per-axis dicts).
 * OUTPUT ``.csv``: a header row with columns ``zero_lag,fir,stripped,w1,w2`` (one axis) or the same
   names with suffixes ``_0``, ``_1``, ... (several axes), optional ``counts`` / ``counts_0``...;
-  optional ``# key=value`` comment lines before the header give ``fs`` and ``delay``. ``--fs`` and
-  ``--delay`` supply them otherwise.
-* ``--truth`` / ``--counts``: ``.npy``, ``.npz`` (array ``truth`` / ``counts``) or ``.csv``
-  (column ``truth`` / ``counts``, or one per axis ``truth_0``... or ``truth_x``..., else the first
-  columns), e.g. the files ``rlgdemod simulate`` writes. Counts of a wrapping counter are
-  unwrapped first, as ``rlgdemod demod`` does: an ``.npz`` or a CSV (``# counter_bits=N``
-  comment) with ``counter_bits`` < 64, an ``.npy`` of integers narrower than 64 bits.
+  optional ``# key=value`` comment lines give ``fs`` and ``delay`` (read as ``rlgdemod demod``
+  reads comments: anywhere in the file, ``fs = 8000; counter_bits = 16`` too, the first line giving
+  a key wins). ``--fs`` and ``--delay`` supply them otherwise.
+* ``--truth`` / ``--counts``: ``.npy``, ``.npz`` (array ``truth`` / ``counts``) or ``.csv``; a CSV
+  with a header must have the column ``truth`` / ``counts``, or one per axis ``truth_0``... or
+  ``truth_x``... (a one-column file: that column); a CSV without a header gives its columns in
+  order. ``--counts`` also takes a raw ``.i16`` / ``.i32`` / ``.i64`` dump. Counts of a wrapping
+  counter are unwrapped first, as ``rlgdemod demod`` does: an ``.npz`` or a CSV (``# counter_bits=N``
+  comment) with ``counter_bits`` < 64, an ``.npy`` of integers narrower than 64 bits, a raw dump.
+* A truth (not wrapped) is shifted by whole counter turns onto the demodulated angles' scale; the
+  counter width comes from OUTPUT's settings (``input_counter_bits`` or ``counter_bits``), else the
+  truth's file (``counter_bits``), else ``--counts``. An OUTPUT ``.csv`` has no settings: give
+  ``--counts`` for a wrapped record.
 """
 
 from __future__ import annotations
@@ -36,7 +42,8 @@ from rlgdemod._result import DemodResult
 from rlgdemod._counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
 from rlgdemod.evaluate import evaluate, format_table
-from rlgdemod.io import npz_metadata, signal_columns
+from rlgdemod.io import (_RAW_EXT, csv_comment_values, csv_data_rows, open_counts,
+                         signal_columns)
 
 __all__ = ["add_arguments", "run"]
 
@@ -62,10 +69,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="demodulated record: .npz or .csv written by `rlgdemod demod`")
     parser.add_argument("--truth", metavar="FILE",
                         help="true angle, pulses: .npy, .npz (array 'truth') or .csv "
-                             "(column 'truth')")
+                             "(column 'truth', or truth_0... / truth_x... per axis)")
     parser.add_argument("--counts", metavar="FILE",
                         help="raw counter angle, pulses, for the residual dither, if OUTPUT has "
-                             "none: .npy, .npz (array 'counts') or .csv (column 'counts')")
+                             "none: .npy, .npz (array 'counts'), .csv (column 'counts') or a raw "
+                             ".i16/.i32/.i64 dump")
     parser.add_argument("--fs", type=float, metavar="HZ",
                         help="sample rate, Hz (needed when OUTPUT does not say)")
     parser.add_argument("--delay", type=int, metavar="SAMPLES",
@@ -140,51 +148,62 @@ def _scalar(path: Path, data, names: tuple[str, ...]) -> float | None:
     return None
 
 
-def _read_csv(path: Path) -> tuple[list[str], np.ndarray, dict[str, str]]:
-    """Header names, data (rows, columns) and ``# key=value`` comments of a CSV file."""
-    meta: dict[str, str] = {}
-    header_row = None
-    has_data = False
+def _read_csv(path: Path, need_header: bool = True
+              ) -> tuple[list[str] | None, np.ndarray, dict[str, str]]:
+    """Header names (None for a headerless file), data (rows, columns) and the ``key=value`` pairs
+    of the comment lines of a CSV file.
+
+    Rows and comments come from :func:`rlgdemod.io.csv_data_rows` and
+    :func:`rlgdemod.io.csv_comment_values`, as ``rlgdemod demod`` reads them: comments anywhere,
+    ``fs = 8000; counter_bits = 16`` too, the first line giving a key wins. ``need_header``: a
+    file without a header row (its first row all numbers) is an error.
+    """
+    comments: list = []
+    rows: list = []
+    lines: list = []
     try:
         # utf-8-sig: a byte-order mark (Excel's "CSV UTF-8") is not part of the first name
-        with open(path, encoding="utf-8-sig") as fh:
-            for i, line in enumerate(fh):
-                text = line.strip()
-                if not text:
-                    continue
-                if text.startswith("#"):
-                    for part in text.lstrip("#").replace(",", " ").split():
-                        if "=" in part:
-                            key, value = part.split("=", 1)
-                            meta[key.strip()] = value.strip()
-                    continue
-                if header_row is not None:  # a data row after the header
-                    has_data = True
-                    break
-                header_row, header = i, [c.strip() for c in text.split(",")]
+        with open(path, newline="", encoding="utf-8-sig") as fh:
+            for line, row in csv_data_rows(fh, comments=comments):
+                rows.append(row)
+                lines.append(line)
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"{path}: cannot read ({exc})") from None
-    if header_row is None:
-        raise InputError(f"{path}: no header row")
-    try:
-        float(header[0])
-    except ValueError:
-        pass
-    else:
+    meta = csv_comment_values(comments)
+    if not rows:
+        raise InputError(f"{path}: no header row" if need_header else f"{path}: no data rows")
+
+    def numeric(text: str) -> bool:
+        try:
+            float(text)
+        except ValueError:
+            return False
+        return True
+
+    first = [c.strip() for c in rows[0]]
+    header = None if all(numeric(c) for c in first) else first
+    if header is None and need_header:
         raise InputError(f"{path}: the first row must be a header of column names, "
-                         f"got '{','.join(header)}'")
-    if not has_data:  # checked here: np.loadtxt would warn on stderr about an empty input
+                         f"got '{','.join(first)}'")
+    body, body_lines = (rows[1:], lines[1:]) if header is not None else (rows, lines)
+    if not body:
         raise InputError(f"{path}: no data rows after the header")
+    width = len(first)
+    for line, row in zip(body_lines, body):
+        if len(row) != width:
+            raise InputError(f"{path}: line {line}: {len(row)} data columns but "
+                             + (f"{width} header names" if header is not None
+                                else f"{width} in the first row"))
     try:
-        data = np.loadtxt(path, delimiter=",", skiprows=header_row + 1, comments="#", ndmin=2,
-                          dtype=np.float64, encoding="utf-8-sig")
-    except ValueError as exc:
-        raise InputError(f"{path}: bad number in the data ({exc})") from None
-    if data.shape[0] == 0:
-        raise InputError(f"{path}: no data rows after the header")
-    if data.shape[1] != len(header):
-        raise InputError(f"{path}: {data.shape[1]} data columns but {len(header)} header names")
-    return header, data, meta
+        data = np.array(body, dtype=np.float64)
+    except ValueError:
+        for line, row in zip(body_lines, body):
+            for j, text in enumerate(row):
+                if not numeric(text.strip()):
+                    raise InputError(f"{path}: line {line}, column {j + 1}: bad number "
+                                     f"{text.strip()!r}") from None
+        raise InputError(f"{path}: bad number in the data") from None
+    return header, data.reshape(len(body), width), meta
 
 
 def _csv_column(path: Path, header: list[str], data: np.ndarray, name: str) -> np.ndarray:
@@ -283,7 +302,13 @@ def _signal_columns(header: list[str], stem: str) -> list[str] | None:
 
 
 def _load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
-    """``truth`` or ``counts`` from .npy, .npz or .csv."""
+    """``truth`` or ``counts`` from .npy, .npz, .csv or (counts) a raw dump."""
+    return _load_signal_and_bits(path, name, n_axes)[0]
+
+
+def _load_signal_and_bits(path: Path, name: str, n_axes: int) -> tuple[np.ndarray, int | None]:
+    """``truth`` or ``counts`` from .npy, .npz, .csv or (counts) a raw ``.i16``/``.i32``/``.i64``
+    dump, and the width of the wrapping counter the file says it came from (None: not known)."""
     _exists(path)
     suffix = path.suffix.lower()
     if suffix == ".npy":
@@ -294,33 +319,61 @@ def _load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
         arr = np.asarray(arr)
         width = 8 * arr.dtype.itemsize if arr.dtype.kind in "iu" else 64
         out = _numeric(path, "the array", arr)
-        if name == "counts" and width < 64 and arr.ndim >= 1 and arr.shape[0] > 1:
-            out = _unwrap(arr.astype(np.int64), width).astype(np.float64)  # as demod reads it
-        return out
+        bits = None
+        if name == "counts" and width < 64:
+            bits = width
+            if arr.ndim >= 1 and arr.shape[0] > 1:
+                out = _unwrap(arr.astype(np.int64), width).astype(np.float64)  # as demod reads it
+        return out, bits
     if suffix == ".npz":
         with _open_npz(path) as data:
             arr = _npz_array(path, data, name)
-            bits = _scalar(path, data, ("counter_bits",)) if name == "counts" else None
+            bits = _scalar(path, data, ("counter_bits",))
             arr = _numeric(path, f"array '{name}'", arr)
-            if bits is not None and 0 < bits < 64 and arr.shape[0] > 1:
-                arr = _unwrap(arr, int(bits)).astype(np.float64)
-            return arr
+            bits = int(bits) if bits is not None and 0 < bits < 64 else None
+            if name == "counts" and bits is not None and arr.shape[0] > 1:
+                arr = _unwrap(arr, bits).astype(np.float64)
+            return arr, bits
     if suffix == ".csv":
-        header, data, meta = _read_csv(path)
-        cols = _signal_columns(header, name)
-        if cols is not None:
+        header, data, meta = _read_csv(path, need_header=False)
+        if header is not None:
+            cols = _signal_columns(header, name)
+            plain = cols == [name]
+            if cols is None and len(header) == 1:
+                cols, plain = header, True  # the only column: it cannot be another one
+            if cols is None:
+                raise InputError(f"{path}: no column '{name}' (nor '{name}_0'..., "
+                                 f"'{name}_x'...); columns: {', '.join(header)}")
             arrs = [_csv_column(path, header, data, c) for c in cols]
-            arr = arrs[0] if cols == [name] else np.column_stack(arrs)
-        elif n_axes > 1 and data.shape[1] >= n_axes:
-            arr = _numeric(path, f"columns 1..{n_axes}", data[:, :n_axes])
+            arr = arrs[0] if plain else np.column_stack(arrs)
+        elif n_axes > 1 and data.shape[1] >= n_axes:  # no header: the columns in order
+            arr = _numeric(path, f"columns 0..{n_axes - 1}", data[:, :n_axes])
         else:
-            arr = _numeric(path, f"column '{header[0]}'", data[:, 0])
+            arr = _numeric(path, "column 0", data[:, 0])
         # rlgdemod simulate's '# counter_bits=N' comment: wrapped counts, as in its .npz
-        bits = _meta_number(path, meta, ("counter_bits",)) if name == "counts" else None
-        if bits is not None and 0 < bits < 64 and arr.shape[0] > 1:
-            arr = _unwrap(arr, int(bits)).astype(np.float64)
-        return arr
-    raise InputError(f"{path}: unsupported file type '{path.suffix}' (expected .npy, .npz or .csv)")
+        bits = _meta_number(path, meta, ("counter_bits",))
+        bits = int(bits) if bits is not None and 0 < bits < 64 else None
+        if name == "counts" and bits is not None and arr.shape[0] > 1:
+            arr = _unwrap(arr, bits).astype(np.float64)
+        return arr, bits
+    if name == "counts" and suffix in _RAW_EXT:
+        src = open_counts(path)  # as `rlgdemod demod` reads it, unwrapped at the samples' width
+        return src.read().astype(np.float64), src.counter_bits
+    raise InputError(f"{path}: unsupported file type '{path.suffix}' for --{name} (evaluate "
+                     f"takes .npy, .npz or .csv"
+                     + (", or a raw .i16/.i32/.i64 dump" if name == "counts" else "") + ")")
+
+
+def _settings_counter_bits(settings: list) -> int | None:
+    """The counter width ``rlgdemod demod`` unwrapped the counts at, from the output's settings
+    (``input_counter_bits``, else ``counter_bits``, of the first axis saying one), or None."""
+    for key in ("input_counter_bits", "counter_bits"):
+        for s in settings:
+            value = s.get(key) if isinstance(s, dict) else None
+            if isinstance(value, (int, float)) and not isinstance(value, bool) \
+                    and math.isfinite(value) and 0 < value < 64 and value == int(value):
+                return int(value)
+    return None
 
 
 def _match(path: Path, arr: np.ndarray, out_path: Path, shape: tuple) -> np.ndarray:
@@ -387,20 +440,26 @@ def run(args: argparse.Namespace) -> int:
                          f"got {delay:g}")
 
     n_axes = 1 if len(shape) == 1 else shape[1]
+    counts, counts_bits = arrays["counts"], None
+    if args.counts is not None:
+        path = Path(args.counts)
+        loaded, counts_bits = _load_signal_and_bits(path, "counts", n_axes)
+        counts = _match(path, loaded, out_path, shape)
+    elif counts is not None:
+        counts = _match(out_path, counts, out_path, shape)
     truth = None
     if args.truth is not None:
         path = Path(args.truth)
-        truth = _match(path, _load_signal(path, "truth", n_axes), out_path, shape)
+        loaded, truth_bits = _load_signal_and_bits(path, "truth", n_axes)
+        truth = _match(path, loaded, out_path, shape)
         # A simulated truth is not wrapped; the demodulated angles start at the first (wrapped)
-        # reading, which fir[0] holds exactly: put the truth on that scale.
-        truth_bits = npz_metadata(path).counter_bits if path.suffix.lower() == ".npz" else None
-        truth = truth_on_counter_scale(truth, arrays["fir"][:1], truth_bits)
-    counts = arrays["counts"]
-    if args.counts is not None:
-        path = Path(args.counts)
-        counts = _match(path, _load_signal(path, "counts", n_axes), out_path, shape)
-    elif counts is not None:
-        counts = _match(out_path, counts, out_path, shape)
+        # reading, which fir[0] holds exactly: put the truth on that scale. The counter's width:
+        # what demod unwrapped at (the output's settings), else the truth's file, else --counts.
+        bits = _settings_counter_bits(arrays["settings"])
+        for other in (truth_bits, counts_bits):
+            if bits is None:
+                bits = other
+        truth = truth_on_counter_scale(truth, arrays["fir"][:1], bits)
 
     gains = arrays["gains"]
     if gains is None:
