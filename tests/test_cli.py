@@ -1027,3 +1027,23 @@ def test_evaluate_takes_raw_counts_dumps(tmp_path, capsys):
     assert main(["evaluate", str(out), "--truth", str(bad)]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and str(bad) in err and ".npy, .npz or .csv" in err, err
+
+
+def test_evaluate_aligns_a_separate_truth_with_a_wrapped_csv_output(tmp_path, capsys):
+    # demod's CSV output carries the input's counter width, so a .csv/.npy truth of a counter that
+    # wrapped before its first sample is put on the counter's scale (was ~65536 pulses of error)
+    import json as _json
+
+    from rlgdemod.cli import main
+
+    rec, out = tmp_path / "cs.csv", tmp_path / "cso.csv"
+    assert main(["simulate", "turntable", "--seconds", "4", "--counter-bits", "16",
+                 "--set", "counter_start=50000", "-o", str(rec)]) == 0
+    assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
+    assert "counter_bits=16" in out.read_text().splitlines()[0]
+    capsys.readouterr()
+    assert main(["evaluate", str(out), "--truth", str(tmp_path / "cs.truth.csv"), "--json"]) == 0
+    text = capsys.readouterr().out
+    assert '"zero_lag_err_rms_pulses"' in text
+    rms = [float(v) for v in __import__("re").findall(r'"zero_lag_err_rms_pulses": ([0-9.e+-]+)', text)]
+    assert rms and max(rms) < 1.0, rms

@@ -23,7 +23,8 @@ Files read:
   comment) with ``counter_bits`` < 64, an ``.npy`` of integers narrower than 64 bits, a raw dump.
 * A truth (not wrapped) is shifted by whole counter turns onto the demodulated angles' scale; the
   counter width comes from OUTPUT's settings (``input_counter_bits`` or ``counter_bits``), else the
-  truth's file (``counter_bits``), else ``--counts``. An OUTPUT ``.csv`` has no settings: give
+  truth's file (``counter_bits``), else ``--counts``. An OUTPUT ``.csv`` has no settings but its
+  comment's ``counter_bits`` (written by demod since the input's width is known); else give
   ``--counts`` for a wrapped record.
 """
 
@@ -282,7 +283,9 @@ def _load_output(path: Path) -> tuple[dict[str, Any], float | None, float | None
         has_counts = ("counts" in header) if n_axes == 0 else ("counts_0" in header)
         out["counts"] = _csv_signal(path, header, data, "counts", n_axes) if has_counts else None
         out["method"] = meta.get("method", "unknown")
-        out["settings"] = []
+        # demod's CSV output has no settings, only its comment line: its counter width, if any
+        bits = _meta_number(path, meta, ("counter_bits",))
+        out["settings"] = [] if bits is None else [{"input_counter_bits": int(bits)}]
         fs = _meta_number(path, meta, ("fs", "fs_hz"))
         return out, fs, _meta_number(path, meta, ("delay", "delay_samples"))
     raise InputError(f"{path}: unsupported file type '{path.suffix}' (expected .npz or .csv)")

@@ -688,8 +688,11 @@ class ResultWriter:
             names = ["zero_lag", "fir", "stripped", "w1", "w2"]
             header = names if self.m == 1 else [f"{c}_{a}" for a in range(self.m) for c in names]
             # A comment line first, so that `rlgdemod evaluate` finds fs and the delay.
+            # counter_bits: evaluate puts a separate truth on the wrapped counter's scale with it
+            bits = (f" counter_bits={int(self.input_counter_bits)}"
+                    if self.input_counter_bits is not None else "")
             self._fh.write(f"# fs={self.meta['fs']:.17g} delay={self.meta['delay']} "
-                           f"method={self.meta['method']}\n")
+                           f"method={self.meta['method']}{bits}\n")
             self._fh.write(",".join(header) + "\n")
         else:
             # Beside the output (its disk, not a possibly small /tmp), named for it, so that what
