@@ -21,10 +21,8 @@ Examples
 
 from __future__ import annotations
 
-import itertools
-import math
 import zipfile
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -236,7 +234,7 @@ def _first_row(path: Path) -> list | None:
 def _csv_source(path: Path, column) -> PickoffSource:
     # The counts reader's column rules, header detection and row counting, so that both take the
     # same rows of the same file in step.
-    from .io import _csv_columns
+    from .io import _csv_columns, csv_block, csv_data_rows
 
     try:
         lay = _csv_columns(path, column, default_stem=None)
@@ -246,37 +244,14 @@ def _csv_source(path: Path, column) -> PickoffSource:
     if n_rows == 0:
         raise InputError(f"{path}: the pickoff is empty (no samples)")
     fh = open(path, newline="", encoding="utf-8-sig")
-    rows = _csv_rows(path, fh, names, indices, has_header)
+    rows = csv_data_rows(fh, skip_header=has_header)
+    labels = [f"column {name!r}" for name in names]
+    done = [0]
 
     def next_block(n: int) -> np.ndarray:
-        block = np.array(list(itertools.islice(rows, n)), dtype=np.float64).reshape(-1, len(names))
+        block = csv_block(path, rows, n, indices, labels, finite_floats="the pickoff",
+                          first_sample=done[0])
+        done[0] += block.shape[0]
         return block[:, 0] if len(names) == 1 else block
 
     return PickoffSource(path, n_rows, len(names), next_block, columns=names, close=fh.close)
-
-
-def _csv_rows(path: Path, fh, names: list, indices: list, has_header: bool) -> Iterator[list]:
-    """The chosen fields of each data row as finite floats; blank rows and # comments skipped, as
-    the counts reader does (the same function). A bad field is reported here, so that the first
-    one in the file is."""
-    from .io import csv_data_rows
-
-    sample = 0
-    for line, row in csv_data_rows(fh, skip_header=has_header):
-        values = []
-        for name, i in zip(names, indices):
-            if i >= len(row):
-                raise InputError(f"{path}: line {line} has no column {name!r} "
-                                 f"({len(row)} fields)")
-            text = row[i].strip()
-            try:
-                value = float(text)
-            except ValueError:
-                raise InputError(f"{path}: line {line}, column {name!r}: {text!r} is "
-                                 f"not a number (the pickoff)") from None
-            if not math.isfinite(value):
-                raise InputError(f"{path}: line {line}, column {name!r}, sample "
-                                 f"{sample} is {value} (the pickoff must be finite)")
-            values.append(value)
-        sample += 1
-        yield values

@@ -145,41 +145,16 @@ class CountSource:
             start += size
 
     def _csv_chunks(self, sizes):
-        # Each chunk is parsed straight into a NumPy buffer (8 bytes a value; Python lists of ints
-        # took ~250 bytes a row, 2 GB for demod's 2^23-row first chunk), grown as rows come so a
-        # short file does not allocate a whole chunk. Integer text stays exact (int64); the first
-        # fraction or non-finite value turns the chunk to float64, and as_counts names the sample.
         with open(self.path, newline="", encoding="utf-8-sig") as fh:
-            labels, cols, n_axes = self._csv_labels, self._csv_cols, self.n_axes
-            start, size = 0, next(sizes)
-            buf, n = np.empty((min(size, 1 << 16), n_axes), np.int64), 0
-            for line, row in csv_data_rows(fh, skip_header=self._csv_has_header):
-                if n == buf.shape[0]:
-                    buf = np.concatenate([buf, np.empty((min(size, 2 * n) - n, n_axes), buf.dtype)])
-                for j, (label, idx) in enumerate(zip(labels, cols)):
-                    if idx >= len(row):
-                        raise InputError(f"{self.path}: line {line} has no {label} "
-                                         f"({len(row)} fields)")
-                    text = row[idx].strip()
-                    try:
-                        v = _parse_number(text)
-                    except ValueError:
-                        raise InputError(f"{self.path}: line {line}, {label}: {text!r} is not a "
-                                         f"number") from None
-                    if type(v) is not int and buf.dtype == np.int64:
-                        buf = buf.astype(np.float64)
-                    try:
-                        buf[n, j] = v
-                    except OverflowError:
-                        raise InputError(f"{self.path}: line {line}, {label}: {text} is beyond the "
-                                         f"int64 range") from None
-                n += 1
-                if n == size:
-                    yield start, self._shape(buf)
-                    start, size = start + n, next(sizes)
-                    buf, n = np.empty((min(size, 1 << 16), n_axes), np.int64), 0
-            if n:
-                yield start, self._shape(buf[:n])
+            rows = csv_data_rows(fh, skip_header=self._csv_has_header)
+            start = 0
+            for size in sizes:
+                block = csv_block(self.path, rows, size, self._csv_cols, self._csv_labels)
+                if block.shape[0]:
+                    yield start, self._shape(block)
+                    start += block.shape[0]
+                if block.shape[0] < size:
+                    return
 
     def _shape(self, a: np.ndarray) -> np.ndarray:
         return a[:, 0] if self.n_axes == 1 else a
@@ -245,6 +220,55 @@ def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None):
             header_left = False
             continue
         yield where[0], row
+
+
+def csv_block(path, rows, n: int, cols: list, labels: list, *,
+              finite_floats: str | None = None, first_sample: int = 0) -> np.ndarray:
+    """Up to ``n`` rows of ``rows`` (the ``(line, fields)`` pairs of :func:`csv_data_rows`), the
+    fields at ``cols`` of each, as an array of shape (rows read, len(cols)); fewer than ``n`` only
+    at the end of the file. Every CSV reader of samples here parses through it.
+
+    The rows go straight into a NumPy buffer (8 bytes a value; Python lists took ~170 bytes a row,
+    2 GB for demod's 2^23-row first chunk), grown as rows come so a short file does not allocate
+    ``n``. Integer text stays exact (int64) and the first fraction or non-finite value turns the
+    block to float64, for the caller to name (counts). With ``finite_floats`` (what the values are,
+    for messages: "the pickoff") the block is float64 and a non-finite value is an error here,
+    naming its line and sample (counted from ``first_sample``), so that the first problem in the
+    file is the one reported. ``labels`` name the columns in messages ("column 'counts'").
+    """
+    m = len(cols)
+    buf = np.empty((min(n, 1 << 16), m), np.float64 if finite_floats else np.int64)
+    k = 0
+    while k < n:
+        item = next(rows, None)
+        if item is None:
+            break
+        line, row = item
+        if k == buf.shape[0]:
+            buf = np.concatenate([buf, np.empty((min(n, 2 * k) - k, m), buf.dtype)])
+        for j, (label, idx) in enumerate(zip(labels, cols)):
+            if idx >= len(row):
+                raise InputError(f"{path}: line {line} has no {label} ({len(row)} fields)")
+            text = row[idx].strip()
+            try:
+                v = float(text) if finite_floats else _parse_number(text)
+            except ValueError:
+                note = f" ({finite_floats})" if finite_floats else ""
+                raise InputError(f"{path}: line {line}, {label}: {text!r} is not a number"
+                                 f"{note}") from None
+            if finite_floats:
+                if not math.isfinite(v):
+                    raise InputError(f"{path}: line {line}, {label}, sample {first_sample + k} is "
+                                     f"{v} ({finite_floats} must be finite)")
+            elif type(v) is not int and buf.dtype == np.int64:
+                buf = buf.astype(np.float64)
+            try:
+                buf[k, j] = v
+            except OverflowError:
+                raise InputError(f"{path}: line {line}, {label}: {text} is beyond the int64 "
+                                 f"range") from None
+        k += 1
+    return buf[:k]
 
 
 _COMMENT_PAIR = re.compile(r"([A-Za-z_]\w*)\s*=\s*([^\s,;]+)")
