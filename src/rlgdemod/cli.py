@@ -220,12 +220,11 @@ def _cmd_demod(args) -> int:
     if args.pickoff is not None and args.pickoff_column is not None:
         raise InputError(f"--pickoff {args.pickoff} and --pickoff-column {args.pickoff_column}: "
                          f"give the pickoff one way, not both")
-    if args.fs is not None:  # before anything reads it: --fs nan or inf would reach int() below
+    # A bad --fs and the output (its extension, its folder, not the input) fail before the input
+    # is read or anything configured; fs_from_args then checks a file's own fs.
+    if args.fs is not None:
         check_sample_rate(args.fs)
-    # The output (its extension, its folder, not the input) before anything is read or configured:
-    # a ResultWriter checks its path when made and makes nothing until it is entered.
-    ResultWriter(args.output, 0, 1, fs=1.0, delay=0, method="",
-                 input_path=args.input if Path(args.input).exists() else None)
+    ResultWriter.check_path(args.output, input_path=args.input)
     src = open_counts(args.input, fmt=args.format, column=args.column,
                       counter_bits=args.counter_bits)
     fs = fs_from_args(args, src)

@@ -689,19 +689,25 @@ class ResultWriter:
                  settings=None, input_path=None, input_counter_bits: int | None = None):
         self.path = Path(path)
         self.input_counter_bits = input_counter_bits
-        if input_path is not None and self.path.exists() and \
-                os.path.samefile(self.path, input_path):
-            raise InputError(f"{self.path}: the output would overwrite the input; choose another "
-                             f"file")
-        ext = self.path.suffix.lower()
-        if ext not in (".npz", ".csv"):
-            raise InputError(f"{self.path}: output must be .npz or .csv, not {ext or 'no extension'!r}")
-        _check_writable(self.path)
-        self.kind = ext[1:]
+        self.kind = self.check_path(self.path, input_path)
         self.n, self.m = int(n_samples), int(n_axes)
         self.meta = {"fs": float(fs), "delay": int(delay), "method": method}
         self.set_settings(settings)
         self.pos = 0
+
+    @staticmethod
+    def check_path(path, input_path=None) -> str:
+        """Check an output path before any work: ``.npz`` or ``.csv`` (returned, without the dot),
+        its folder writable, not the input file. InputError naming the path otherwise."""
+        path = Path(path)
+        if input_path is not None and path.exists() and Path(input_path).exists() and \
+                os.path.samefile(path, input_path):
+            raise InputError(f"{path}: the output would overwrite the input; choose another file")
+        ext = path.suffix.lower()
+        if ext not in (".npz", ".csv"):
+            raise InputError(f"{path}: output must be .npz or .csv, not {ext or 'no extension'!r}")
+        _check_writable(path)
+        return ext[1:]
 
     def __enter__(self):
         if self.kind == "csv":
