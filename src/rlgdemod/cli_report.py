@@ -77,11 +77,9 @@ def run(args: argparse.Namespace) -> int:
     from ._api import demodulate
     from .cli import fs_from_args, method_from_args, settings_from_args
     from .io import npz_metadata, open_counts
-    from .report import write_report
+    from .report import check_out_dir, write_report
 
-    out = Path(args.output)
-    if out.exists() and not out.is_dir():  # before any work, and named once
-        raise InputError(f"{out}: exists and is not a folder (-o is the report's folder)")
+    check_out_dir(args.output)  # before any work, and named once
     src = open_counts(args.input, fmt=args.format, column=args.column,
                       counter_bits=args.counter_bits)
     counts = src.read()

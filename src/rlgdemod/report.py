@@ -110,10 +110,17 @@ def _evaluate(result, truth, counts, pulse_arcsec, settle_s) -> tuple[dict, list
                                  settle_s=settle_s)
 
 
-def _prepare_dir(out_dir) -> Path:
+def check_out_dir(out_dir) -> Path:
+    """The report's folder as a Path; InputError when it is an existing file (checked before any
+    work by the command line, and again when the folder is made)."""
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
-        raise InputError(f"{out}: exists and is not a folder")
+        raise InputError(f"{out}: exists and is not a folder (the report's folder)")
+    return out
+
+
+def _prepare_dir(out_dir) -> Path:
+    out = check_out_dir(out_dir)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
