@@ -877,8 +877,6 @@ def test_a_demo_too_short_says_the_shortest_seconds_that_works(seconds):
 
 
 def test_report_onto_a_file_names_it_once(tmp_path, capsys):
-    from rlgdemod.cli import main
-
     rec = tmp_path / "s.npz"
     assert main(["simulate", "static", "--seconds", "2", "-o", str(rec)]) == 0
     capsys.readouterr()
@@ -888,8 +886,6 @@ def test_report_onto_a_file_names_it_once(tmp_path, capsys):
 
 
 def test_report_names_the_file_whose_fs_is_bad(tmp_path, capsys):
-    from rlgdemod.cli import main
-
     path = tmp_path / "nanfs.npz"
     np.savez(path, counts=np.arange(8000, dtype=np.int64), fs=np.nan)
     assert main(["report", str(path), "-o", str(tmp_path / "rep")]) == 2
@@ -899,8 +895,6 @@ def test_report_names_the_file_whose_fs_is_bad(tmp_path, capsys):
 
 @pytest.mark.parametrize("value", ["nan", "-5", "0"])
 def test_evaluate_refuses_a_bad_dither_hz(tmp_path, capsys, value):
-    from rlgdemod.cli import main
-
     rec, out = tmp_path / "s.npz", tmp_path / "o.csv"
     assert main(["simulate", "static", "--seconds", "3", "-o", str(rec)]) == 0
     assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
@@ -910,8 +904,6 @@ def test_evaluate_refuses_a_bad_dither_hz(tmp_path, capsys, value):
 
 
 def test_report_names_the_file_when_no_dither_is_found(tmp_path, capsys):
-    from rlgdemod.cli import main
-
     path = tmp_path / "flat.npy"
     np.save(path, np.arange(8000, dtype=np.int64))   # a ramp: no dither in it
     assert main(["report", str(path), "-o", str(tmp_path / "rep")]) == 2
@@ -922,8 +914,6 @@ def test_report_names_the_file_when_no_dither_is_found(tmp_path, capsys):
 def _evaluate_json(capsys, *args):
     import json
 
-    from rlgdemod.cli import main
-
     capsys.readouterr()
     code = main(["evaluate", *map(str, args), "--json"])
     out, err = capsys.readouterr()
@@ -932,8 +922,6 @@ def _evaluate_json(capsys, *args):
 
 
 def _wrapped_turntable(tmp_path, capsys, ext=".npy"):
-    from rlgdemod.cli import main
-
     rec = tmp_path / f"cs{ext}"
     assert main(["simulate", "turntable", "--seconds", "4", "--counter-bits", "16", "--set",
                  "counter_start=50000", "-o", str(rec)]) == 0
@@ -945,8 +933,6 @@ def test_evaluate_puts_an_npy_or_csv_truth_on_the_counter_scale(tmp_path, capsys
     # The truth of a wrapped counter is one turn (2**16) off the demodulated angles: the width
     # comes from the output's settings (input_counter_bits) or from --counts, not only from an
     # .npz truth.
-    from rlgdemod.cli import main
-
     rec = _wrapped_turntable(tmp_path, capsys)
     truth_npy = tmp_path / "cs.truth.npy"
     assert truth_npy.exists()
@@ -965,8 +951,6 @@ def test_evaluate_puts_an_npy_or_csv_truth_on_the_counter_scale(tmp_path, capsys
 def test_evaluate_reads_csv_comments_as_demod_does(tmp_path, capsys):
     # '# fs = 8000; counter_bits = 16' (spaces, ';') and a comment after the header are read,
     # as by demod: the counts are unwrapped and the residual-dither figures match the .npy's.
-    from rlgdemod.cli import main
-
     rec = _wrapped_turntable(tmp_path, capsys)
     out = tmp_path / "o.npz"
     assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
@@ -984,8 +968,6 @@ def test_evaluate_reads_csv_comments_as_demod_does(tmp_path, capsys):
 
 
 def test_evaluate_refuses_a_truth_or_counts_csv_without_the_named_column(tmp_path, capsys):
-    from rlgdemod.cli import main
-
     rec = _wrapped_turntable(tmp_path, capsys)
     out = tmp_path / "o.csv"
     assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
@@ -1009,8 +991,6 @@ def test_evaluate_refuses_a_truth_or_counts_csv_without_the_named_column(tmp_pat
 
 
 def test_evaluate_takes_raw_counts_dumps(tmp_path, capsys):
-    from rlgdemod.cli import main
-
     rec = _wrapped_turntable(tmp_path, capsys)
     out = tmp_path / "o.csv"
     assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
@@ -1032,9 +1012,7 @@ def test_evaluate_takes_raw_counts_dumps(tmp_path, capsys):
 def test_evaluate_aligns_a_separate_truth_with_a_wrapped_csv_output(tmp_path, capsys):
     # demod's CSV output carries the input's counter width, so a .csv/.npy truth of a counter that
     # wrapped before its first sample is put on the counter's scale (was ~65536 pulses of error)
-    import json as _json
-
-    from rlgdemod.cli import main
+    import re
 
     rec, out = tmp_path / "cs.csv", tmp_path / "cso.csv"
     assert main(["simulate", "turntable", "--seconds", "4", "--counter-bits", "16",
@@ -1044,6 +1022,5 @@ def test_evaluate_aligns_a_separate_truth_with_a_wrapped_csv_output(tmp_path, ca
     capsys.readouterr()
     assert main(["evaluate", str(out), "--truth", str(tmp_path / "cs.truth.csv"), "--json"]) == 0
     text = capsys.readouterr().out
-    assert '"zero_lag_err_rms_pulses"' in text
-    rms = [float(v) for v in __import__("re").findall(r'"zero_lag_err_rms_pulses": ([0-9.e+-]+)', text)]
+    rms = [float(v) for v in re.findall(r'"zero_lag_err_rms_pulses": ([0-9.e+-]+)', text)]
     assert rms and max(rms) < 1.0, rms
