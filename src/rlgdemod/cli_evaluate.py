@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 
 from rlgdemod._result import DemodResult
-from rlgdemod._counter import truth_on_counter_scale
+from rlgdemod._counter import CounterUnwrapper, truth_on_counter_scale
 from rlgdemod.errors import InputError
 from rlgdemod.evaluate import evaluate, format_table
 from rlgdemod.io import (_RAW_EXT, csv_comment_values, csv_data_rows, open_counts,
@@ -291,19 +291,6 @@ def _load_output(path: Path) -> tuple[dict[str, Any], float | None, float | None
     raise InputError(f"{path}: unsupported file type '{path.suffix}' (expected .npz or .csv)")
 
 
-def _unwrap(counts: np.ndarray, bits: int) -> np.ndarray:
-    """Undo a signed ``bits``-bit counter's wrap-around: each step taken modulo 2**bits."""
-    z = counts.astype(np.int64)
-    half, full = np.int64(1) << (bits - 1), np.int64(1) << bits
-    steps = (np.diff(z, axis=0) + half) % full - half
-    return np.concatenate([z[:1], z[:1] + np.cumsum(steps, axis=0)])
-
-
-def _signal_columns(header: list[str], stem: str) -> list[str] | None:
-    """``[stem]``, or the per-axis columns ``stem_0, stem_1...`` or ``stem_x, stem_y...``."""
-    return signal_columns(header, stem)
-
-
 def _load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
     """``truth`` or ``counts`` from .npy, .npz, .csv or (counts) a raw dump."""
     return _load_signal_and_bits(path, name, n_axes)[0]
@@ -326,7 +313,8 @@ def _load_signal_and_bits(path: Path, name: str, n_axes: int) -> tuple[np.ndarra
         if name == "counts" and width < 64:
             bits = width
             if arr.ndim >= 1 and arr.shape[0] > 1:
-                out = _unwrap(arr.astype(np.int64), width).astype(np.float64)  # as demod reads it
+                # as demod reads it
+                out = CounterUnwrapper(width).process(arr.astype(np.int64)).astype(np.float64)
         return out, bits
     if suffix == ".npz":
         with _open_npz(path) as data:
@@ -335,12 +323,12 @@ def _load_signal_and_bits(path: Path, name: str, n_axes: int) -> tuple[np.ndarra
             arr = _numeric(path, f"array '{name}'", arr)
             bits = int(bits) if bits is not None and 0 < bits < 64 else None
             if name == "counts" and bits is not None and arr.shape[0] > 1:
-                arr = _unwrap(arr, bits).astype(np.float64)
+                arr = CounterUnwrapper(bits).process(arr).astype(np.float64)
             return arr, bits
     if suffix == ".csv":
         header, data, meta = _read_csv(path, need_header=False)
         if header is not None:
-            cols = _signal_columns(header, name)
+            cols = signal_columns(header, name)
             plain = cols == [name]
             if cols is None and len(header) == 1:
                 cols, plain = header, True  # the only column: it cannot be another one
@@ -357,7 +345,7 @@ def _load_signal_and_bits(path: Path, name: str, n_axes: int) -> tuple[np.ndarra
         bits = _meta_number(path, meta, ("counter_bits",))
         bits = int(bits) if bits is not None and 0 < bits < 64 else None
         if name == "counts" and bits is not None and arr.shape[0] > 1:
-            arr = _unwrap(arr, bits).astype(np.float64)
+            arr = CounterUnwrapper(bits).process(arr).astype(np.float64)
         return arr, bits
     if name == "counts" and suffix in _RAW_EXT:
         src = open_counts(path)  # as `rlgdemod demod` reads it, unwrapped at the samples' width
