@@ -5,7 +5,7 @@
 Columns: the paper's method, kalman-iq as configured by default, and kalman-iq with tune=False (its
 untuned defaults, what a C user of design_iqkf(fs, f_d) gets).
 
-Each record is rlgdemod.simulate.simulate(name, seconds, seed, **overrides); each method gets only the
+Each record is rlgdemod.sim.simulator.simulate(name, seconds, seed, **overrides); each method gets only the
 counts, fs and counter_bits (everything else is configured from the record). Error zero_lag - truth
 after the first --skip seconds, pulses: RMS / max abs.
 """
@@ -17,7 +17,7 @@ import argparse
 import numpy as np
 
 import rlgdemod
-from rlgdemod.simulate import simulate
+from rlgdemod.sim.simulator import simulate
 
 CASES = [("static", {}), ("slow_tracking", {}), ("fast_tracking", {}), ("high_rate", {}),
          ("turntable", {}), ("radar_scan", {}), ("noise_mild", {}), ("noise_strong", {}),

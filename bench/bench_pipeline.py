@@ -21,9 +21,10 @@ import numpy as np
 import scipy.signal as sig
 
 import rlgdemod
-from rlgdemod import compare as cmp
-from rlgdemod.design import design_filters
-from rlgdemod.reference import DEFAULT_KALMAN, zero_latency_reference
+import rlgdemod.methods.registry
+from rlgdemod.metrics import comparison as cmp
+from rlgdemod.design.filters import design_filters
+from rlgdemod.methods.reference import DEFAULT_KALMAN, zero_latency_reference
 
 
 def best_time(fn, repeat: int) -> float:
@@ -75,7 +76,7 @@ def main() -> None:
     pickoff = 500 * np.sin(2 * np.pi * 343 * k / fs + 0.1)
     for label in list(cmp.DEFAULT_ROWS) + ["lms/pickoff", "rls/pickoff", "kalman/pickoff"]:
         method, zero_lag, with_pickoff = cmp.parse_label(label)
-        spec = rlgdemod._methods.get(method)
+        spec = rlgdemod.methods.registry.get(method)
         zl = spec.zero_lag_default if zero_lag is None else zero_lag
         pk = pickoff if with_pickoff else None
         # the configuration a user gets (dither_hz given, as in the rows above), then its core alone

@@ -3,8 +3,8 @@
     python bench/bench_report.py [--seconds 3600] [--repeat 1] [--scenario static]
 
 Simulates a record (4 kHz), demodulates it once (the baseline: what ``rlgdemod report`` must do
-anyway), then times ``rlgdemod.evaluate.evaluate`` (the metrics alone) and
-``rlgdemod.report.write_report`` (metrics, every figure, the page) on it. The ratio column compares
+anyway), then times ``rlgdemod.metrics.evaluation.evaluate`` (the metrics alone) and
+``rlgdemod.report.html.write_report`` (metrics, every figure, the page) on it. The ratio column compares
 each row with the demodulation; the rows below it split write_report into its parts. Timing is the
 best of --repeat runs, wall clock, on whatever else the machine is running; nothing is asserted.
 """
@@ -39,11 +39,12 @@ def main() -> None:
     import matplotlib
 
     matplotlib.use("Agg")
-    from rlgdemod import demodulate, plots
-    from rlgdemod._counter import CounterUnwrapper
-    from rlgdemod.evaluate import _evaluate_with_curves, evaluate
-    from rlgdemod.report import write_report
-    from rlgdemod.simulate import simulate
+    from rlgdemod import demodulate
+    from rlgdemod.viz import plots
+    from rlgdemod.core.counter import CounterUnwrapper
+    from rlgdemod.metrics.evaluation import _evaluate_with_curves, evaluate
+    from rlgdemod.report.html import write_report
+    from rlgdemod.sim.simulator import simulate
 
     rec = simulate(args.scenario, seconds=args.seconds, seed=1)
     counts = CounterUnwrapper(rec.counter_bits).process(rec.counts)

@@ -36,8 +36,8 @@ import math
 import numpy as np
 
 import rlgdemod
-from rlgdemod.iqkf import design_iqkf
-from rlgdemod.simulate import simulate
+from rlgdemod.methods.kalman_iq import design_iqkf
+from rlgdemod.sim.simulator import simulate
 
 LOOSE = {"iq_q_envelope": 0.03, "iq_q_phasor": 0.5}
 STIFF = {"iq_q_envelope": 3e-4, "iq_q_phasor": 0.02}

@@ -16,7 +16,7 @@ satisfy h . A = e_0, in particular sum(h) = 1, so the output can be computed as
 ``Z(k) + sum_n h[n] (Z(k-n) - Z(k))`` on integer count differences (the moving-origin trick: exact
 at any counter size).  The script checks that FIR against a direct per-sample lstsq.
 
-Each record is rlgdemod.simulate.simulate(name, seconds, seed); error zero_lag - truth after the
+Each record is rlgdemod.sim.simulator.simulate(name, seconds, seed); error zero_lag - truth after the
 first --skip seconds, pulses, RMS / max abs.  kalman-iq is rlgdemod.demodulate(rec.counts, fs,
 counter_bits) with no other settings.  Also shown: combinations of kalman-iq and an LS FIR (mean,
 and kalman-iq anchored to the LS FIR through a low-pass of their difference).
@@ -30,7 +30,7 @@ import numpy as np
 from scipy.signal import lfilter
 
 import rlgdemod
-from rlgdemod.simulate import simulate
+from rlgdemod.sim.simulator import simulate
 
 SCENARIOS = ["static", "slow_tracking", "fast_tracking", "high_rate", "turntable", "radar_scan",
              "noise_mild", "noise_strong", "harmonics", "dither_drift", "far_dither"]

@@ -1,4 +1,4 @@
-"""Shared test helpers: a small dithered-gyro generator that does not depend on rlgdemod.simulate."""
+"""Shared test helpers: a small dithered-gyro generator that does not depend on rlgdemod.sim.simulator."""
 
 import numpy as np
 import pytest

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import rlgdemod
-from rlgdemod.simulate import simulate
+from rlgdemod.sim.simulator import simulate
 
 SECONDS, SEED, SKIP_S = 4.0, 1, 1.0
 
@@ -78,7 +78,7 @@ def test_kalman_iq_beats_the_paper(scenario):
 def test_the_paper_still_reproduces_its_figures():
     # Seed paper, section 3: zero-lag (stripping) error within about +-1 pulse, its std below 1 pulse
     # against the aligned FIR; the 10 ms (D-sample) increment error within +-2 pulses.
-    from rlgdemod.evaluate import evaluate
+    from rlgdemod.metrics.evaluation import evaluate
 
     rec = simulate("turntable", seconds=SECONDS, seed=SEED)
     out = rlgdemod.demodulate(rec.counts, fs=rec.fs, method="kalman-paper", dither_hz=343.0,
@@ -116,7 +116,7 @@ def test_kalman_iq_static_start_then_manoeuvre(scenario, overrides):
 @pytest.mark.parametrize("scenario, overrides", STATIC_START)
 def test_kalman_iq_streamed_static_start_keeps_the_floor(scenario, overrides):
     # streaming: tuning sees only the 4.5 s first chunk, at rest; the guard keeps q_body safe
-    from rlgdemod.iqkf import Q_BODY_SAFE
+    from rlgdemod.methods.kalman_iq import Q_BODY_SAFE
 
     rec = simulate(scenario, seconds=10.0, seed=SEED, **overrides)
     demod = rlgdemod.Demodulator(fs=rec.fs, counter_bits=rec.counter_bits)

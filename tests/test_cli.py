@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import rlgdemod
-from rlgdemod.cli import main
+from rlgdemod.cli.main import main
 from conftest import dithered_record
 
 
@@ -116,9 +116,9 @@ def test_demo_prints_the_paper_table_and_writes_its_reports(tmp_path):
 
 
 def test_every_setting_has_a_flag():
-    from rlgdemod._methods import REGISTRY
-    from rlgdemod.cli import _SETTING_HELP
-    from rlgdemod.design import DEFAULT_FILTER_SETTINGS
+    from rlgdemod.methods.registry import REGISTRY
+    from rlgdemod.cli.main import _SETTING_HELP
+    from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS
 
     method_settings = set().union(*(m.settings for m in REGISTRY.values()))
     assert set(_SETTING_HELP) == set(DEFAULT_FILTER_SETTINGS) | method_settings
@@ -171,7 +171,7 @@ def test_progress_bar_on_a_terminal_only(tmp_path, recording):
 
 
 def test_demod_and_report_take_the_same_input_and_method_flags():
-    from rlgdemod.cli import build_parser
+    from rlgdemod.cli.main import build_parser
 
     parser = build_parser()
     flags = {}
@@ -272,7 +272,7 @@ MANY_CHUNKS = ["--chunk-samples", "777", "--configure-samples", "0"]
 def record_with_pickoff(seconds=6.0, fs=4000.0, dither_hz=(343.0,), seed=0):
     """Counts of gyros turning at 2 pulses/sample while dithering, and a pickoff of their dither
     (pulses of dither angle): the dither 0.3 sample late plus 0.3 pulse of noise, as
-    rlgdemod.compare.simulated_pickoff makes one. Shapes (n,) for one gyro, else (n, gyros)."""
+    rlgdemod.metrics.comparison.simulated_pickoff makes one. Shapes (n,) for one gyro, else (n, gyros)."""
     rng = np.random.default_rng(seed)
     k = np.arange(int(round(seconds * fs)))[:, None]
     hz = np.asarray(dither_hz)[None, :]
@@ -476,7 +476,7 @@ def test_a_long_pickoff_is_read_in_bounded_memory(tmp_path, ext):
     # archive, never the whole array
     import tracemalloc
 
-    from rlgdemod._pickoff_source import open_pickoff_file
+    from rlgdemod.io.pickoff import open_pickoff_file
 
     pickoff = np.random.default_rng(0).normal(0.0, 500.0, 1 << 21)
     path = save_pickoff(tmp_path / ("pk" + ext), pickoff)
@@ -495,8 +495,8 @@ def test_a_long_pickoff_is_read_in_bounded_memory(tmp_path, ext):
 
 
 def test_demod_help_lists_the_pickoff_flags_and_the_methods_that_take_one():
-    from rlgdemod._methods import REGISTRY
-    from rlgdemod.cli import build_parser
+    from rlgdemod.methods.registry import REGISTRY
+    from rlgdemod.cli.main import build_parser
 
     demod = build_parser()._subparsers._group_actions[0].choices["demod"]
     helps = {o: a.help for a in demod._actions for o in a.option_strings}
@@ -743,7 +743,7 @@ def test_demod_names_the_file_whose_own_sample_rate_is_bad(tmp_path, capsys, fs)
 
 def _chunk_lengths(monkeypatch):
     """The lengths of the chunks demod hands to Demodulator.process, in order."""
-    from rlgdemod._api import Demodulator
+    from rlgdemod.api import Demodulator
 
     lengths, process = [], Demodulator.process
 
@@ -813,8 +813,8 @@ def test_demod_checks_its_output_before_reading_the_input(tmp_path, capsys, outp
 #: demod, stopped in its first chunk with the output under way (the job a timeout kills).
 _STOPPED_DEMOD = """
 import signal, sys, time
-from rlgdemod._api import Demodulator
-from rlgdemod.cli import main
+from rlgdemod.api import Demodulator
+from rlgdemod.cli.main import main
 
 for sig in (signal.SIGTERM, signal.SIGHUP):  # as a job starts, whatever this test inherits (nohup)
     signal.signal(sig, signal.SIG_DFL)
@@ -865,7 +865,7 @@ def test_a_terminated_demod_leaves_nothing_beside_its_output(tmp_path, signame, 
 def test_a_demo_too_short_says_the_shortest_seconds_that_works(seconds):
     # the message ended "a shorter settle_s lowers the need" (0.2 s) or "give dither_hz" (0.05 s):
     # the demo has neither option
-    from rlgdemod.demo import demo_metrics
+    from rlgdemod.cli.demo import demo_metrics
 
     code, _, err = run("demo", "--seconds", seconds, "--no-report")
     assert code == 2 and len(err.splitlines()) == 1, err

@@ -1,14 +1,14 @@
-"""rlgdemod.compare and `rlgdemod compare`: one row per method, the same scoring, errors as one line."""
+"""rlgdemod.metrics.comparison and `rlgdemod compare`: one row per method, the same scoring, errors as one line."""
 
 import json
 
 import numpy as np
 import pytest
 
-from rlgdemod import cli
-from rlgdemod.compare import DEFAULT_ROWS, compare, parse_label, simulated_pickoff
+from rlgdemod.cli import main as cli_main
+from rlgdemod.metrics.comparison import DEFAULT_ROWS, compare, parse_label, simulated_pickoff
 from rlgdemod.errors import InputError
-from rlgdemod.simulate import simulate
+from rlgdemod.sim.simulator import simulate
 
 
 @pytest.fixture(scope="module")
@@ -45,8 +45,8 @@ def test_cost_column_times_the_reported_configuration_without_tuning_again(monke
     # tune again: on a static record a tuning of the start alone keeps iq_q_body at the
     # manoeuvre-safe floor, and a different core from the one whose accuracy is reported would be
     # timed.
-    import rlgdemod.iqkf as iqkf
-    from rlgdemod._methods import IQ_TUNED_KEYS
+    import rlgdemod.methods.kalman_iq as iqkf
+    from rlgdemod.methods.registry import IQ_TUNED_KEYS
 
     tunings, designs = [], []
     real_tune, real_design = iqkf.tune_iqkf, iqkf.design_iqkf
@@ -70,7 +70,7 @@ def test_cost_column_times_the_reported_configuration_without_tuning_again(monke
 
 
 def test_cost_of_a_measured_period_times_the_period_measured(record, monkeypatch):
-    from rlgdemod import _methods
+    from rlgdemod.methods import registry as _methods
 
     measured = []
     real_measure = _methods.measure_dither_hz
@@ -106,7 +106,7 @@ def test_plot_writes_a_figure(record, tmp_path):
 
 def test_cli_compare_scenario_json_and_plot(tmp_path, capsys):
     pytest.importorskip("matplotlib")
-    rc = cli.main(["compare", "static", "--seconds", "1", "--methods", "fir,kalman,rls+zl",
+    rc = cli_main(["compare", "static", "--seconds", "1", "--methods", "fir,kalman,rls+zl",
                    "--json", "--no-cost", "--plot", str(tmp_path / "e.png")])
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
@@ -118,7 +118,7 @@ def test_cli_compare_file_with_truth(tmp_path, capsys):
     rec = simulate("slow_tracking", 1.0, seed=2)
     np.save(tmp_path / "c.npy", rec.counts)
     np.save(tmp_path / "t.npy", rec.truth)
-    rc = cli.main(["compare", str(tmp_path / "c.npy"), "--truth", str(tmp_path / "t.npy"),
+    rc = cli_main(["compare", str(tmp_path / "c.npy"), "--truth", str(tmp_path / "t.npy"),
                    "--counter-bits", str(rec.counter_bits), "--methods", "fir,notch+zl",
                    "--no-cost"])
     assert rc == 0
@@ -133,7 +133,7 @@ def test_cli_compare_file_with_truth(tmp_path, capsys):
     (["compare", "static", "--lms-mu", "-1", "--methods", "lms"], "lms_mu"),
 ])
 def test_cli_errors_are_one_line_exit_2(argv, match, capsys):
-    assert cli.main(argv) == 2
+    assert cli_main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and err.startswith("rlgdemod: error:")
     import re
@@ -143,7 +143,7 @@ def test_cli_errors_are_one_line_exit_2(argv, match, capsys):
 def test_cli_demod_takes_the_new_methods(tmp_path):
     rec = simulate("static", 0.5, seed=3)
     np.save(tmp_path / "c.npy", rec.counts)
-    rc = cli.main(["demod", str(tmp_path / "c.npy"), "-o", str(tmp_path / "o.npz"), "-q",
+    rc = cli_main(["demod", str(tmp_path / "c.npy"), "-o", str(tmp_path / "o.npz"), "-q",
                    "--method", "rls", "--zero-lag", "on", "--rls-lambda", "0.9",
                    "--counter-bits", "32"])
     assert rc == 0
@@ -152,7 +152,7 @@ def test_cli_demod_takes_the_new_methods(tmp_path):
 
 
 def test_cli_compare_report_overlays_the_methods(tmp_path, capsys):
-    rc = cli.main(["compare", "fast_tracking", "--seconds", "1.5", "--methods",
+    rc = cli_main(["compare", "fast_tracking", "--seconds", "1.5", "--methods",
                    "kalman-iq,kalman,fir", "--no-cost", "--report", str(tmp_path / "rep")])
     assert rc == 0
     out = capsys.readouterr().out

@@ -10,9 +10,9 @@ from hypothesis import given, settings, strategies as st
 import rlgdemod
 
 PAPER = {"method": "kalman-paper", "dither_hz": 343.0}
-from rlgdemod import _core
-from rlgdemod.design import design_filters
-from rlgdemod.reference import DEFAULT_KALMAN, zero_latency_reference
+from rlgdemod.core import binding as _core
+from rlgdemod.design.filters import design_filters
+from rlgdemod.methods.reference import DEFAULT_KALMAN, zero_latency_reference
 from conftest import dithered_record
 
 FIELDS = ("zero_lag", "fir", "stripped", "gains")

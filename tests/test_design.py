@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import scipy.signal as sig
 
-from rlgdemod.design import design_bandpass, design_filters, design_lowpass
+from rlgdemod.design.filters import design_bandpass, design_filters, design_lowpass
 from rlgdemod.errors import InputError
 
 

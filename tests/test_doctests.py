@@ -9,7 +9,8 @@ import pytest
 import rlgdemod
 
 MODULES = sorted(m.name for m in pkgutil.walk_packages(rlgdemod.__path__, "rlgdemod.")
-                 if not m.name.startswith("rlgdemod.lib"))  # the C core's shared libraries
+                 if not m.name.startswith("rlgdemod.lib")  # the C core's shared libraries
+           and not m.name.endswith(".__main__"))  # runs the command when imported
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -1,4 +1,4 @@
-"""Tests of rlgdemod.evaluate and rlgdemod.cli_evaluate on synthetic records with known answers."""
+"""Tests of rlgdemod.metrics.evaluation and rlgdemod.cli.evaluate on synthetic records with known answers."""
 
 from __future__ import annotations
 
@@ -10,11 +10,11 @@ import math
 import numpy as np
 import pytest
 
-from rlgdemod import cli_evaluate
-from rlgdemod import evaluate as evaluate_module
-from rlgdemod._result import DemodResult
+from rlgdemod.cli import evaluate as cli_evaluate
+from rlgdemod.metrics import evaluation as evaluate_module
+from rlgdemod.result import DemodResult
 from rlgdemod.errors import InputError
-from rlgdemod.evaluate import MIN_EVAL_SAMPLES, evaluate, format_table, oadev
+from rlgdemod.metrics.evaluation import MIN_EVAL_SAMPLES, evaluate, format_table, oadev
 
 FS = 4000.0
 D = 40

@@ -7,7 +7,7 @@ import pytest
 
 import rlgdemod
 from rlgdemod.errors import InputError
-from rlgdemod.io import NpzMetadata, ResultWriter, load_result, npz_metadata, open_counts
+from rlgdemod.io.files import NpzMetadata, ResultWriter, load_result, npz_metadata, open_counts
 from conftest import dithered_record
 
 
@@ -122,7 +122,7 @@ def test_unwritable_output_is_an_input_error(tmp_path):
 
 
 def test_counts_beyond_2_pow_53_are_refused_by_sample():
-    from rlgdemod._counter import as_counts
+    from rlgdemod.core.counter import as_counts
 
     a = np.full(10, 2**53 - 5, dtype=np.int64)
     a[7] = 2**53 + 1
@@ -140,8 +140,8 @@ def test_csv_integers_are_read_exactly(tmp_path):
 
 
 def test_npz_metadata_reads_what_simulate_writes(tmp_path):
-    from rlgdemod.cli_simulate import write_record
-    from rlgdemod.simulate import simulate
+    from rlgdemod.cli.simulate import write_record
+    from rlgdemod.sim.simulator import simulate
 
     rec = simulate("static", 0.2, seed=3, pulse_arcsec=0.5, counter_bits=16)
     p = tmp_path / "sim.npz"
@@ -440,7 +440,7 @@ def test_csv_chunk_memory_is_a_few_bytes_per_row(tmp_path):
     # a row (2 GB); parsed into an int64 buffer it is 8, plus the buffer's growth.
     import tracemalloc
 
-    from rlgdemod.io import open_counts
+    from rlgdemod.io.files import open_counts
 
     n = 200_000
     path = tmp_path / "big.csv"
@@ -456,7 +456,7 @@ def test_csv_chunk_memory_is_a_few_bytes_per_row(tmp_path):
 
 
 def test_csv_chunk_turns_float_at_a_fraction_and_names_it(tmp_path):
-    from rlgdemod.io import open_counts
+    from rlgdemod.io.files import open_counts
 
     path = tmp_path / "frac.csv"
     path.write_text("counts\n1\n2\n3.5\n4\n")
@@ -470,7 +470,7 @@ def test_csv_chunk_turns_float_at_a_fraction_and_names_it(tmp_path):
 def test_result_writer_leaves_nothing_when_the_archive_write_fails(tmp_path, monkeypatch):
     # a full disk or an interrupt while the .npz is written: no .partial archive, no scratch folder
     import rlgdemod
-    from rlgdemod.io import ResultWriter
+    from rlgdemod.io.files import ResultWriter
 
     counts = np.arange(4000, dtype=np.int64) * 3
     res = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)
@@ -488,7 +488,7 @@ def test_result_writer_leaves_nothing_when_the_archive_write_fails(tmp_path, mon
 
 
 def test_headerless_csv_with_trailing_commas_keeps_its_first_sample(tmp_path):
-    from rlgdemod.io import open_counts
+    from rlgdemod.io.files import open_counts
 
     path = tmp_path / "trail.csv"
     path.write_text("".join(f"{v},\n" for v in (10, 11, 13, 16)))
@@ -502,7 +502,7 @@ def test_result_writer_scratch_is_removed_when_its_removal_is_interrupted(tmp_pa
     import tempfile
 
     import rlgdemod
-    from rlgdemod.io import ResultWriter
+    from rlgdemod.io.files import ResultWriter
 
     counts = np.arange(4000, dtype=np.int64) * 3
     res = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)

@@ -5,12 +5,12 @@ import numpy as np
 import pytest
 
 import rlgdemod
-from rlgdemod import _core
-from rlgdemod._autoconfig import detect_dither, filter_settings, integer_period_samples
-from rlgdemod.design import design_filters
+from rlgdemod.core import binding as _core
+from rlgdemod.design.autoconfig import detect_dither, filter_settings, integer_period_samples
+from rlgdemod.design.filters import design_filters
 from rlgdemod.errors import InputError
-from rlgdemod.iqkf import design_iqkf, iqkf_reference
-from rlgdemod.simulate import simulate
+from rlgdemod.methods.kalman_iq import design_iqkf, iqkf_reference
+from rlgdemod.sim.simulator import simulate
 from conftest import dithered_record
 
 FIXED = {"method": "kalman-iq", "dither_hz": 343.0, "tune": False}
@@ -156,7 +156,7 @@ def test_streaming_needs_its_first_chunk_to_configure():
 
 
 def test_cli_demod_configures_from_the_file(tmp_path):
-    from rlgdemod.cli import main
+    from rlgdemod.cli.main import main
 
     rec = simulate("far_dither", seconds=2.0, seed=2)
     src = tmp_path / "counts.npy"

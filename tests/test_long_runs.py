@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import rlgdemod
-from rlgdemod.simulate import simulate
+from rlgdemod.sim.simulator import simulate
 
 
 @pytest.fixture(scope="module")

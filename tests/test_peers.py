@@ -7,13 +7,14 @@ import numpy as np
 import pytest
 
 import rlgdemod
-from rlgdemod import _core, _methods
-from rlgdemod.design import design_filters
-from rlgdemod.evaluate import evaluate
+from rlgdemod.core import binding as _core
+from rlgdemod.methods import registry as _methods
+from rlgdemod.design.filters import design_filters
+from rlgdemod.metrics.evaluation import evaluate
 from rlgdemod.errors import InputError
-from rlgdemod.reference import DEFAULT_KALMAN
-from rlgdemod.reference_peers import highpass_increment, method_reference
-from rlgdemod.simulate import simulate
+from rlgdemod.methods.reference import DEFAULT_KALMAN
+from rlgdemod.methods.reference_peers import highpass_increment, method_reference
+from rlgdemod.sim.simulator import simulate
 from conftest import dithered_record
 
 FIELDS = ("zero_lag", "fir", "stripped", "gains")

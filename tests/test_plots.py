@@ -1,4 +1,4 @@
-"""Tests of rlgdemod.plots: each figure's data against evaluate's metrics, what is drawn, labels."""
+"""Tests of rlgdemod.viz.plots: each figure's data against evaluate's metrics, what is drawn, labels."""
 
 from __future__ import annotations
 
@@ -12,11 +12,12 @@ import pytest
 
 pytest.importorskip("matplotlib", reason="the figures need matplotlib (the [plot] extra)")
 
-from rlgdemod import demodulate, plots  # noqa: E402
-from rlgdemod._counter import CounterUnwrapper  # noqa: E402
+from rlgdemod import demodulate  # noqa: E402
+from rlgdemod.viz import plots
+from rlgdemod.core.counter import CounterUnwrapper  # noqa: E402
 from rlgdemod.errors import InputError  # noqa: E402
-from rlgdemod.evaluate import evaluate  # noqa: E402
-from rlgdemod.simulate import simulate  # noqa: E402
+from rlgdemod.metrics.evaluation import evaluate  # noqa: E402
+from rlgdemod.sim.simulator import simulate  # noqa: E402
 
 REL = 1e-12
 
@@ -285,7 +286,7 @@ def test_every_figure_is_titled_and_labelled_with_units(turntable, name):
 
 def test_library_code_never_touches_pyplot():
     code = ("import sys, numpy as np\n"
-            "from rlgdemod import demodulate, plots\n"
+            "from rlgdemod import demodulate\nfrom rlgdemod.viz import plots\n"
             "k = np.arange(6000)\n"
             "c = np.floor(0.2 * k + 400 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)\n"
             "a = plots.axis_data(c, demodulate(c, fs=4000.0))\n"

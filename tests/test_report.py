@@ -1,4 +1,4 @@
-"""Tests of rlgdemod.report and ``rlgdemod report``: the HTML in a real browser, the figures'
+"""Tests of rlgdemod.report.html and ``rlgdemod report``: the HTML in a real browser, the figures'
 data against the numbers in the page's metrics table, several axes, no truth, several methods, the
 command."""
 
@@ -20,14 +20,15 @@ import scipy.signal
 
 pytest.importorskip("matplotlib", reason="the report needs matplotlib (the [plot] extra)")
 
-from rlgdemod import demodulate, plots  # noqa: E402
-from rlgdemod._counter import CounterUnwrapper  # noqa: E402
-from rlgdemod.cli import main  # noqa: E402
-from rlgdemod.cli_simulate import write_record  # noqa: E402
+from rlgdemod import demodulate  # noqa: E402
+from rlgdemod.viz import plots
+from rlgdemod.core.counter import CounterUnwrapper  # noqa: E402
+from rlgdemod.cli.main import main  # noqa: E402
+from rlgdemod.cli.simulate import write_record  # noqa: E402
 from rlgdemod.errors import InputError  # noqa: E402
-from rlgdemod.evaluate import _cell  # noqa: E402
-from rlgdemod.report import MISSING_MATPLOTLIB, write_compare_report, write_report  # noqa: E402
-from rlgdemod.simulate import simulate  # noqa: E402
+from rlgdemod.metrics.evaluation import _cell  # noqa: E402
+from rlgdemod.report.html import MISSING_MATPLOTLIB, write_compare_report, write_report  # noqa: E402
+from rlgdemod.sim.simulator import simulate  # noqa: E402
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -349,14 +350,14 @@ def test_bad_inputs_say_what_is_wrong(tmp_path):
 
 def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch, capsys):
     assert MISSING_MATPLOTLIB == 'the report needs matplotlib: pip install "rlgdemod[plot]"'
-    code = "import sys; sys.modules['matplotlib'] = None\nimport rlgdemod.plots\n"
+    code = "import sys; sys.modules['matplotlib'] = None\nimport rlgdemod.viz.plots\n"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode != 0 and MISSING_MATPLOTLIB in out.stderr
     code = ("import sys; sys.modules['matplotlib'] = None\n"
             "import numpy as np\n"
             "from rlgdemod import demodulate\n"
             "from rlgdemod.errors import InputError\n"
-            "from rlgdemod.report import write_report\n"
+            "from rlgdemod.report.html import write_report\n"
             "c = np.zeros(6000, dtype=np.int64)\n"
             "try:\n"
             f"    write_report({str(tmp_path)!r}, c, demodulate(c, dither_hz=343.0))\n"

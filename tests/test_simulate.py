@@ -1,4 +1,4 @@
-"""Tests of rlgdemod.simulate and its CLI glue.
+"""Tests of rlgdemod.sim.simulator and its CLI glue.
 
 Each property is measured from the outputs with methods written here (FFT peak, Hilbert envelope,
 overlapping Allan deviation, numerical integration of the documented rate profiles), not with the
@@ -19,8 +19,8 @@ from scipy import integrate
 from scipy.ndimage import maximum_filter1d
 from scipy.signal import hilbert
 
-from rlgdemod import cli_simulate
-from rlgdemod import simulate as sim
+from rlgdemod.cli import simulate as cli_simulate
+from rlgdemod.sim import simulator as sim
 from rlgdemod.errors import InputError
 
 FS = 4000.0
@@ -637,7 +637,7 @@ def test_absurd_record_sizes_are_input_errors(kw, words):
 
 
 def test_cli_simulate_absurd_seconds_is_one_line(tmp_path, capsys):
-    from rlgdemod.cli import main
+    from rlgdemod.cli.main import main
 
     assert main(["simulate", "static", "--seconds", "1e300", "-o", str(tmp_path / "x.npz")]) == 2
     err = capsys.readouterr().err.strip()
@@ -646,7 +646,7 @@ def test_cli_simulate_absurd_seconds_is_one_line(tmp_path, capsys):
 
 def test_cli_simulate_refuses_a_raw_dump_of_several_gyros(tmp_path, capsys):
     # tofile() would interleave the three axes into one record three times as long
-    from rlgdemod.cli import main
+    from rlgdemod.cli.main import main
 
     out = tmp_path / "t3.i16"
     assert main(["simulate", "three_axes", "--seconds", "1", "-o", str(out)]) == 2

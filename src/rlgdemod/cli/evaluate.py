@@ -39,11 +39,11 @@ from typing import Any
 
 import numpy as np
 
-from rlgdemod._result import DemodResult
-from rlgdemod._counter import CounterUnwrapper, truth_on_counter_scale
+from rlgdemod.result import DemodResult
+from rlgdemod.core.counter import CounterUnwrapper, truth_on_counter_scale
 from rlgdemod.errors import InputError
-from rlgdemod.evaluate import evaluate, format_table
-from rlgdemod.io import (_RAW_EXT, csv_comment_values, csv_data_rows, open_counts,
+from rlgdemod.metrics.evaluation import evaluate, format_table
+from rlgdemod.io.files import (_RAW_EXT, csv_comment_values, csv_data_rows, open_counts,
                          signal_columns)
 
 __all__ = ["add_arguments", "run"]
@@ -154,8 +154,8 @@ def _read_csv(path: Path, need_header: bool = True
     """Header names (None for a headerless file), data (rows, columns) and the ``key=value`` pairs
     of the comment lines of a CSV file.
 
-    Rows and comments come from :func:`rlgdemod.io.csv_data_rows` and
-    :func:`rlgdemod.io.csv_comment_values`, as ``rlgdemod demod`` reads them: comments anywhere,
+    Rows and comments come from :func:`rlgdemod.io.files.csv_data_rows` and
+    :func:`rlgdemod.io.files.csv_comment_values`, as ``rlgdemod demod`` reads them: comments anywhere,
     ``fs = 8000; counter_bits = 16`` too, the first line giving a key wins. ``need_header``: a
     file without a header row (its first row all numbers) is an error.
     """

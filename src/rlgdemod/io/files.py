@@ -25,7 +25,7 @@ and ``fs``, ``delay``, ``method``, ``settings`` (JSON text)) or ``.csv`` (column
 Examples
 --------
 >>> import numpy as np, tempfile, os
->>> from rlgdemod.io import open_counts
+>>> from rlgdemod.io.files import open_counts
 >>> path = os.path.join(tempfile.mkdtemp(), "rec.i16")
 >>> np.array([32766, 32767, -32768], dtype="<i2").tofile(path)
 >>> src = open_counts(path)
@@ -49,8 +49,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ._counter import CounterUnwrapper, as_counts, check_layout
-from .errors import InputError
+from rlgdemod.core.counter import CounterUnwrapper, as_counts, check_layout
+from rlgdemod.errors import InputError
 
 RAW_FORMATS = {"int16": "<i2", "int32": "<i4", "int64": "<i8"}
 _RAW_EXT = {".i16": "int16", ".i32": "int32", ".i64": "int64"}
@@ -573,7 +573,7 @@ def npz_metadata(path, *, read_truth: bool = False) -> NpzMetadata:
     Examples
     --------
     >>> import numpy as np, tempfile, os
-    >>> from rlgdemod.io import npz_metadata
+    >>> from rlgdemod.io.files import npz_metadata
     >>> path = os.path.join(tempfile.mkdtemp(), "rec.npz")
     >>> np.savez(path, counts=np.arange(3), truth=np.array([0.0, 0.5, 1.0]), fs=np.float64(4000.0),
     ...          counter_bits=np.int64(16), params_json=np.array('{"pulse_arcsec": 0.466}'))
@@ -800,7 +800,7 @@ class ResultWriter:
 
 def load_result(path):
     """Read a ``.npz`` written by :class:`ResultWriter` back into a :class:`~rlgdemod.DemodResult`."""
-    from ._result import DemodResult
+    from rlgdemod.result import DemodResult
 
     path = Path(path)
     if not path.exists():

@@ -6,9 +6,9 @@ with or without a truth); :func:`write_compare_report` does the same overlaying 
 results on the same counts. Needs matplotlib (``pip install "rlgdemod[plot]"``); only its
 object API is used, so no backend needs choosing.
 
-The report holds, per axis, the figures of :mod:`rlgdemod.plots` (the seed paper's Fig. 2-6, the
+The report holds, per axis, the figures of :mod:`rlgdemod.viz.plots` (the seed paper's Fig. 2-6, the
 spectrum before and after, the Allan deviation, the lag found by alignment and, with a truth, the
-error against it); the metrics table of :func:`rlgdemod.evaluate.evaluate` (each value cell carries
+error against it); the metrics table of :func:`rlgdemod.metrics.evaluation.evaluate` (each value cell carries
 ``data-key``, ``data-axis`` and the full-precision ``data-value``); its notes; and every setting
 used (``result.settings`` per axis, then the report's own).
 
@@ -16,7 +16,7 @@ Examples
 --------
 >>> import tempfile, numpy as np
 >>> from rlgdemod import demodulate
->>> from rlgdemod.report import write_report
+>>> from rlgdemod.report.html import write_report
 >>> k = np.arange(8000)
 >>> counts = np.floor(0.3 * k + 500 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)
 >>> path = write_report(tempfile.mkdtemp(), counts, demodulate(counts, fs=4000.0))
@@ -36,10 +36,10 @@ from typing import Any
 
 import numpy as np
 
-from . import __version__
-from ._counter import CounterUnwrapper
-from .errors import InputError
-from .evaluate import _GROUPS, _cell, _evaluate_with_curves, _split_unit
+from rlgdemod import __version__
+from rlgdemod.core.counter import CounterUnwrapper
+from rlgdemod.errors import InputError
+from rlgdemod.metrics.evaluation import _GROUPS, _cell, _evaluate_with_curves, _split_unit
 
 __all__ = ["write_report", "write_compare_report", "MISSING_MATPLOTLIB"]
 
@@ -52,7 +52,7 @@ METRICS_NAME = "metrics.json"
 
 def _plots():
     try:
-        from . import plots
+        from rlgdemod.viz import plots
     except ImportError:
         raise InputError(MISSING_MATPLOTLIB) from None
     return plots
@@ -457,7 +457,7 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
     truth : array_like, optional
         The true angle, pulses, same shape: adds the error against it and the lag against it.
     metrics : dict, optional
-        :func:`rlgdemod.evaluate.evaluate`'s result for this record (computed here when absent,
+        :func:`rlgdemod.metrics.evaluation.evaluate`'s result for this record (computed here when absent,
         with ``counts``, ``truth``, ``pulse_arcsec`` and ``settle_s``).
     title : str, optional
         The page's title.
@@ -466,7 +466,7 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
     pulse_arcsec : float, optional
         Angle of one pulse, arcsec (default: the metrics', else 0.466).
     settle_s : float, optional
-        Span skipped by the metrics, s (default: :func:`rlgdemod.evaluate.default_settle_s`).
+        Span skipped by the metrics, s (default: :func:`rlgdemod.metrics.evaluation.default_settle_s`).
 
     Returns
     -------
@@ -546,7 +546,7 @@ def _summary_html(summary: list[tuple[str, list[tuple[str, str]]]], head: str = 
 def _metrics_section(records: list[tuple[str, dict]],
                      tables: list[tuple[str, list[tuple[str, dict]]]]) -> str:
     parts = ['<section id="metrics"><h2>Metrics</h2>',
-             "<p>From <code>rlgdemod.evaluate.evaluate</code>; the key names carry their units. "
+             "<p>From <code>rlgdemod.metrics.evaluation.evaluate</code>; the key names carry their units. "
              "“Aligned FIR” is fir[k + delay], the FIR's exact low-passed angle of sample "
              "k.</p>"]
     parts.append(_record_table([(label or "value", m) for label, m in records]))
@@ -623,7 +623,7 @@ def write_compare_report(out_dir, counts, results: dict, truth=None, *,
     truth : array_like, optional
         The true angle, pulses.
     metrics : dict of str to dict, optional
-        Method name -> :func:`rlgdemod.evaluate.evaluate`'s result (computed when absent).
+        Method name -> :func:`rlgdemod.metrics.evaluation.evaluate`'s result (computed when absent).
     title, extra_settings, pulse_arcsec, settle_s
         As :func:`write_report`.
 

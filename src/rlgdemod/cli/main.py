@@ -23,8 +23,8 @@ import time
 from pathlib import Path
 
 
-from . import __version__
-from .errors import InputError
+from rlgdemod import __version__
+from rlgdemod.errors import InputError
 
 #: Settings that take a value on the command line, with their help text (units included).
 _SETTING_HELP = {
@@ -122,7 +122,7 @@ def add_input_arguments(parser: argparse.ArgumentParser) -> None:
 
 def method_from_args(args) -> tuple[str, bool | None]:
     """The method and its zero_lag choice, defaults filled in."""
-    from ._api import DEFAULT_METHOD
+    from rlgdemod.api import DEFAULT_METHOD
 
     method = args.method if args.method is not None else DEFAULT_METHOD
     return method, {"default": None, "on": True, "off": False}[args.zero_lag]
@@ -131,7 +131,7 @@ def method_from_args(args) -> tuple[str, bool | None]:
 def fs_from_args(args, src) -> float:
     """The sample rate: ``--fs``, else the file's, else 4000 Hz; checked (finite, > 0), and the
     file named when its own ``fs`` is the bad one."""
-    from ._api import check_sample_rate
+    from rlgdemod.api import check_sample_rate
 
     if args.fs is not None:
         return check_sample_rate(args.fs)
@@ -177,8 +177,8 @@ class _Progress:
 def _open_pickoff(args, src, method: str):
     """The pickoff that ``--pickoff`` or ``--pickoff-column`` gives, checked against the counts
     ``src``, the method and the output."""
-    from . import _methods
-    from ._pickoff_source import open_pickoff_column, open_pickoff_file
+    from rlgdemod.methods import registry as _methods
+    from rlgdemod.io.pickoff import open_pickoff_column, open_pickoff_file
 
     flag = "--pickoff" if args.pickoff is not None else "--pickoff-column"
     if not _methods.get(method).takes_pickoff:
@@ -214,8 +214,8 @@ def _open_pickoff(args, src, method: str):
 
 
 def _cmd_demod(args) -> int:
-    from ._api import Demodulator, check_sample_rate
-    from .io import ResultWriter, open_counts
+    from rlgdemod.api import Demodulator, check_sample_rate
+    from rlgdemod.io.files import ResultWriter, open_counts
 
     if args.pickoff is not None and args.pickoff_column is not None:
         raise InputError(f"--pickoff {args.pickoff} and --pickoff-column {args.pickoff_column}: "
@@ -276,14 +276,17 @@ def _cmd_demod(args) -> int:
 
 
 def _cmd_demo(args) -> int:
-    from .demo import run_demo
+    from rlgdemod.cli.demo import run_demo
 
     return run_demo(seconds=args.seconds, seed=args.seed,
                     report_dir=None if args.no_report else args.report)
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from . import cli_compare, cli_evaluate, cli_report, cli_simulate
+    from rlgdemod.cli import compare as cli_compare
+    from rlgdemod.cli import evaluate as cli_evaluate
+    from rlgdemod.cli import report as cli_report
+    from rlgdemod.cli import simulate as cli_simulate
 
     p = _Parser(prog="rlgdemod", description="Zero-latency demodulation of dithered ring laser "
                 "gyroscopes (FIR + Kalman dither stripping).")

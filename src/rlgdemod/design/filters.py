@@ -16,7 +16,7 @@ Two filters, both following from settings (the defaults are the seed paper's, at
 
 Examples
 --------
->>> from rlgdemod.design import design_filters
+>>> from rlgdemod.design.filters import design_filters
 >>> d = design_filters(fs=4000.0)
 >>> len(d.fir_taps), d.delay_samples, d.bandpass_sos.shape
 (81, 40, (4, 6))
@@ -32,7 +32,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.signal as sig
 
-from .errors import InputError
+from rlgdemod.errors import InputError
 
 #: The compiled core's capacities (csrc/rlgd_types.h).
 MAX_FIR_TAPS = 255

@@ -23,7 +23,7 @@ tracker closes a phase-locked loop through the envelope rate (it reads the dithe
 
 Examples
 --------
->>> from rlgdemod.iqkf import design_iqkf
+>>> from rlgdemod.methods.kalman_iq import design_iqkf
 >>> d = design_iqkf(4000.0, 343.0)
 >>> d.num_states, d.tones_hz
 (12, [1029.0, 1715.0])
@@ -38,7 +38,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.linalg as la
 
-from .errors import InputError
+from rlgdemod.errors import InputError
 
 #: The estimator's settings and their defaults (units in the comments).
 DEFAULT_IQ = {
@@ -270,7 +270,7 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     if not (math.isfinite(tl) and tl >= 0):
         raise InputError(f"iq_track_limit_hz must be >= 0 Hz, got {s['iq_track_limit_hz']!r}")
     mult, tones_hz, dropped = _tones(fs, fd, int(mh), coupled_hz)
-    from ._core import MAX_IQ_TONES  # the compiled capacity
+    from rlgdemod.core.binding import MAX_IQ_TONES  # the compiled capacity
     if len(mult) > MAX_IQ_TONES:
         raise InputError(f"{len(mult)} tones to model, more than the core's {MAX_IQ_TONES}")
 
@@ -408,7 +408,7 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
 
     Returns ``(best settings, [(candidate dict, score pulses), ...])``.
     """
-    from . import _core
+    from rlgdemod.core import binding as _core
 
     w = max(int(round(seconds * fs)), 1)
     windows = [np.ascontiguousarray(counts[int(a): int(a) + w], dtype=np.int64) for a in starts]

@@ -1,6 +1,6 @@
 """The simulator's parameter table (defaults, units, meaning) and its named scenarios.
 
-Private to :mod:`rlgdemod.simulate`, which documents the physics. Every parameter name carries its
+Private to :mod:`rlgdemod.sim.simulator`, which documents the physics. Every parameter name carries its
 unit where it has one (``dither_hz``, ``arw_deg_rth``); dimensionless ones are listed in ``UNITS``.
 A scenario is a plain dict of overrides on ``DEFAULTS``; the caller's own overrides win over it.
 """

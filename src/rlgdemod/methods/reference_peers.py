@@ -1,6 +1,6 @@
 """Plain NumPy references of the peer methods' defining equations, for cross-checking the C core.
 
-Slow and textbook on purpose, as :mod:`rlgdemod.reference`: one Python loop iteration per sample,
+Slow and textbook on purpose, as :mod:`rlgdemod.methods.reference`: one Python loop iteration per sample,
 full matrices, the equations of docs/methods.md written out. Angles are taken relative to the first
 count in float64. :func:`method_reference` runs any registered method (and its zero-latency
 combination) the way :func:`rlgdemod.demodulate` does.
@@ -8,7 +8,7 @@ combination) the way :func:`rlgdemod.demodulate` does.
 Examples
 --------
 >>> import numpy as np
->>> from rlgdemod.design import design_filters
+>>> from rlgdemod.design.filters import design_filters
 >>> k = np.arange(600)
 >>> counts = np.floor(300 * np.sin(2 * np.pi * 343 * k / 4000) + 0.5 * k).astype(np.int64)
 >>> out = method_reference("lms", counts, design_filters(4000.0), zero_lag=True)
@@ -22,8 +22,8 @@ import math
 
 import numpy as np
 
-from ._methods import DEFAULT_INTEGER_PERIOD, DEFAULT_LMS, DEFAULT_NOTCH, DEFAULT_RLS
-from .reference import DEFAULT_KALMAN, bandpass_reference, fir_reference, kalman_reference
+from rlgdemod.methods.registry import DEFAULT_INTEGER_PERIOD, DEFAULT_LMS, DEFAULT_NOTCH, DEFAULT_RLS
+from rlgdemod.methods.reference import DEFAULT_KALMAN, bandpass_reference, fir_reference, kalman_reference
 
 __all__ = ["highpass_increment", "lms_reference", "rls_reference", "notch_reference",
            "moving_average_reference", "combine_reference", "method_reference"]
@@ -165,7 +165,7 @@ def method_reference(method: str, counts, design, *, zero_lag: bool | None = Non
                      **settings) -> dict:
     """Any registered method on one axis, as :func:`rlgdemod.demodulate` computes it; pulses.
 
-    ``design`` is a :class:`rlgdemod.design.FilterDesign`; ``settings`` the method's own (defaults
+    ``design`` is a :class:`rlgdemod.design.filters.FilterDesign`; ``settings`` the method's own (defaults
     as in the package). Returns ``zero_lag``, ``fir``, ``stripped`` and ``gains`` (NaN where the
     method has none).
     """

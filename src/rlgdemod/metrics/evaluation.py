@@ -1,6 +1,6 @@
 """Quality metrics of a demodulated ring laser gyro record.
 
-:func:`evaluate` judges a :class:`~rlgdemod._result.DemodResult` (or anything with the same
+:func:`evaluate` judges a :class:`~rlgdemod.result.DemodResult` (or anything with the same
 attributes) in two ways:
 
 * **Against the time-aligned FIR** (the seed paper's own yardstick, no truth needed). The FIR output
@@ -783,7 +783,7 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
     A perfect zero-lag output and an FIR exactly ``delay`` samples late, on a ramp plus a sine:
 
     >>> import numpy as np
-    >>> from rlgdemod._result import DemodResult
+    >>> from rlgdemod.result import DemodResult
     >>> fs, d = 4000.0, 40
     >>> k = np.arange(8000)
     >>> def angle(k):  # pulses

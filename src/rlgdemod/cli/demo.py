@@ -7,7 +7,7 @@ yardstick) and against the simulator's truth.
 
 Examples
 --------
->>> from rlgdemod.demo import demo_metrics
+>>> from rlgdemod.cli.demo import demo_metrics
 >>> m = demo_metrics(seconds=3.0, seed=0)
 >>> m["kalman-paper"]["fir_delay_samples"], m["kalman-iq"]["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"] < 0.5
 (40, True)
@@ -18,12 +18,12 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from ._api import DEFAULT_METHOD, demodulate
-from ._autoconfig import filter_settings
-from .design import design_filters
-from .errors import InputError
-from .evaluate import MIN_EVAL_SAMPLES, default_settle_s, evaluate
-from .simulate import list_scenarios, simulate, unwrap_counts
+from rlgdemod.api import DEFAULT_METHOD, demodulate
+from rlgdemod.design.autoconfig import filter_settings
+from rlgdemod.design.filters import design_filters
+from rlgdemod.errors import InputError
+from rlgdemod.metrics.evaluation import MIN_EVAL_SAMPLES, default_settle_s, evaluate
+from rlgdemod.sim.simulator import list_scenarios, simulate, unwrap_counts
 
 SCENARIO = "turntable"
 METHODS = (DEFAULT_METHOD, "kalman-paper")
@@ -34,7 +34,7 @@ PAPER = {"strip_std": "< 1", "strip_max": "~ 1", "inc_max": "< 2", "zl_std": "< 
 
 def _check_length(rec, seconds: float) -> None:
     """The figures of merit need the settling span, twice the FIR's delay and a few samples more
-    (:func:`rlgdemod.evaluate.evaluate`); a shorter demo record is refused before any work, with
+    (:func:`rlgdemod.metrics.evaluation.evaluate`); a shorter demo record is refused before any work, with
     the shortest ``--seconds`` that works (the demo has no settling option to shorten)."""
     fs = rec.fs
     # the FIR the demodulator designs for the record's dither (it finds the same frequency)
@@ -62,7 +62,7 @@ def _demo_run(seconds: float, seed: int):
 
 
 def demo_metrics(seconds: float = 6.0, seed: int = 0) -> dict:
-    """The demo's metrics per method (see :func:`rlgdemod.evaluate.evaluate`)."""
+    """The demo's metrics per method (see :func:`rlgdemod.metrics.evaluation.evaluate`)."""
     return _demo_run(seconds, seed)[3]
 
 
@@ -128,7 +128,7 @@ def run_demo(seconds: float = 6.0, seed: int = 0, report_dir=None) -> int:
             print('\n(the HTML report needs matplotlib: pip install "rlgdemod[plot]")')
             return 0
         matplotlib.use("Agg")  # the command chooses the backend
-        from .report import write_compare_report, write_report
+        from rlgdemod.report.html import write_compare_report, write_report
 
         print()
         for method in METHODS:  # the paper's figures for each method, then the two overlaid

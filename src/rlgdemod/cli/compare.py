@@ -3,7 +3,7 @@
     rlgdemod compare SCENARIO [--seconds 4] [--seed 0] [--pickoff-sim] [--plot FILE]
     rlgdemod compare FILE [--truth FILE] [--pickoff FILE] [--fs HZ] [--counter-bits N] [--plot FILE]
 
-SCENARIO is one of :func:`rlgdemod.simulate.list_scenarios` (simulated with its truth); FILE a counter
+SCENARIO is one of :func:`rlgdemod.sim.simulator.list_scenarios` (simulated with its truth); FILE a counter
 recording as ``rlgdemod demod`` reads it. Without a truth, errors are measured against the
 time-aligned FIR. The main command line adds the sub-command with :func:`add_arguments` and calls
 :func:`run`; user errors are :class:`~rlgdemod.errors.InputError` (one line, exit status 2).
@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ._counter import truth_on_counter_scale
-from .errors import InputError
+from rlgdemod.core.counter import truth_on_counter_scale
+from rlgdemod.errors import InputError
 
 __all__ = ["add_arguments", "run"]
 
@@ -35,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     >>> a.source, a.seed, a.methods, a.seconds
     ('radar_scan', 3, 'fir,kalman', 4.0)
     """
-    from .cli import add_setting_arguments
+    from rlgdemod.cli.main import add_setting_arguments
 
     parser.add_argument("source", metavar="SCENARIO|FILE",
                         help="a simulator scenario (see `rlgdemod simulate --list`) or a counter "
@@ -70,15 +70,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _load_array(path: Path, name: str) -> np.ndarray:
-    from .cli_evaluate import _load_signal
+    from rlgdemod.cli.evaluate import _load_signal
 
     return np.asarray(_load_signal(path, name, 1), dtype=np.float64)
 
 
 def run(args: argparse.Namespace) -> int:
-    from .cli import settings_from_args
-    from .compare import compare, simulated_pickoff
-    from .simulate import list_scenarios, simulate
+    from rlgdemod.cli.main import settings_from_args
+    from rlgdemod.metrics.comparison import compare, simulated_pickoff
+    from rlgdemod.sim.simulator import list_scenarios, simulate
 
     settings = settings_from_args(args)
     scenarios = list_scenarios()
@@ -98,7 +98,7 @@ def run(args: argparse.Namespace) -> int:
                         time_cost=not args.no_cost, **settings)
         table.meta["source"] = f"scenario {args.source} ({args.seconds:g} s, seed {args.seed})"
     else:
-        from .io import open_counts
+        from rlgdemod.io.files import open_counts
 
         path = Path(args.source)
         if not path.exists() and path.suffix == "":
@@ -135,7 +135,7 @@ def run(args: argparse.Namespace) -> int:
         import matplotlib
 
         matplotlib.use("Agg")  # the command chooses the backend; the library uses Figure only
-        from .report import write_compare_report
+        from rlgdemod.report.html import write_compare_report
 
         path = write_compare_report(args.report, table.counts, table.results, table.truth,
                                     title=f"rlgdemod compare: {table.meta['source']}",

@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import CoreError
+from rlgdemod.errors import CoreError
 
-_HERE = Path(__file__).resolve().parent
+_HERE = Path(__file__).resolve().parents[1]  # the package folder, where pip installs the libraries
 
 _c_double_p = ctypes.POINTER(ctypes.c_double)
 _c_int64_p = ctypes.POINTER(ctypes.c_int64)
@@ -290,7 +290,7 @@ class IQPipeline:
     ----------
     fir_taps : ndarray
         Low-pass taps (odd count), for the FIR output beside the zero-lag one.
-    design : rlgdemod.iqkf.IQDesign
+    design : rlgdemod.methods.kalman_iq.IQDesign
         The estimator's design (its ``config`` and ``gain``).
     precision : {"double", "float"}
         Which build of the core computes.

@@ -29,7 +29,7 @@ The figures (``FIGURES``), for one axis:
 and, overlaying several methods (:func:`make_compare_figure`, ``COMPARE_FIGURES``): ``cmp_detail``,
 ``cmp_error``, ``cmp_spectrum``, ``cmp_allan``, ``cmp_lag``, ``cmp_gains``.
 
-The numbers follow :func:`rlgdemod.evaluate.evaluate` exactly (same settling span, same aligned
+The numbers follow :func:`rlgdemod.metrics.evaluation.evaluate` exactly (same settling span, same aligned
 FIR, same spectrum, Allan deviation and lag search), so each figure can be checked against its
 metrics table: e.g. ``figure_data_strip_error(a)["err"].std()`` is the table's ``strip_err_std``.
 
@@ -37,7 +37,7 @@ Examples
 --------
 >>> import numpy as np
 >>> from rlgdemod import demodulate
->>> from rlgdemod.plots import axis_data, figure_data_strip_error, make_figure
+>>> from rlgdemod.viz.plots import axis_data, figure_data_strip_error, make_figure
 >>> k = np.arange(8000)
 >>> counts = np.floor(0.3 * k + 500 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)
 >>> out = demodulate(counts, fs=4000.0)
@@ -58,8 +58,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
-from .evaluate import (ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPECTRUM_SEGMENT_S, _amplitude_spectrum,
+from rlgdemod.errors import InputError
+from rlgdemod.metrics.evaluation import (ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPECTRUM_SEGMENT_S, _amplitude_spectrum,
                        _difference, _increment_error, _lag_from_misfit, _lag_misfit,
                        _oadev_m_grid, _spread_and_peak, default_settle_s, oadev)
 
@@ -114,7 +114,7 @@ class AxisData:
     delay : int
         The FIR's delay D, samples.
     settle : int
-        Samples skipped at the start of every metric (as :func:`rlgdemod.evaluate.evaluate`).
+        Samples skipped at the start of every metric (as :func:`rlgdemod.metrics.evaluation.evaluate`).
     pulse_arcsec : float
         Angle of one pulse, arcsec.
     max_lag : int
@@ -126,7 +126,7 @@ class AxisData:
     dither_hz : float or None
         The nominal dither frequency from the settings, Hz.
     curves : dict or None
-        The curves :func:`rlgdemod.evaluate.evaluate` read this axis's metrics from (lag misfit,
+        The curves :func:`rlgdemod.metrics.evaluation.evaluate` read this axis's metrics from (lag misfit,
         spectra, Allan deviation), when the report computed them: the figures draw these instead
         of computing them again. Used only when their settling span and lag search are this
         axis's.
@@ -197,13 +197,13 @@ def axis_data(counts, result, truth=None, axis: int = 0, *, pulse_arcsec: float 
     pulse_arcsec : float
         Angle of one pulse, arcsec.
     settle_s, max_lag_samples : optional
-        As :func:`rlgdemod.evaluate.evaluate` (default: its defaults).
+        As :func:`rlgdemod.metrics.evaluation.evaluate` (default: its defaults).
     metrics : dict, optional
-        :func:`rlgdemod.evaluate.evaluate`'s result for this record: its settling span, pulse
+        :func:`rlgdemod.metrics.evaluation.evaluate`'s result for this record: its settling span, pulse
         size and lag search are used, so the figures show what the table measured.
     curves : dict, optional
         This axis's curves from the evaluation that gave ``metrics`` (the report's
-        ``rlgdemod.evaluate._evaluate_with_curves``): the figures draw them instead of computing
+        ``rlgdemod.metrics.evaluation._evaluate_with_curves``): the figures draw them instead of computing
         them again (see :class:`AxisData`).
     """
     n_axes = result.n_axes if hasattr(result, "n_axes") else (
@@ -687,7 +687,7 @@ def figure_data_spectrum(a: AxisData, dither_peak_hz: float | None = None) -> di
 
     ``raw`` is ``counts - ref``, and ``zero_lag``, ``stripped`` (and with a truth ``fir``) are
     each output minus ``ref``, with ``ref`` the truth, else the time-aligned FIR, over the settled
-    samples: the spectra :func:`rlgdemod.evaluate.evaluate` reads the residual dither from.
+    samples: the spectra :func:`rlgdemod.metrics.evaluation.evaluate` reads the residual dither from.
     ``peak_index`` is the bin at ``dither_peak_hz`` (default: the strongest raw bin within +-10 Hz
     of the nominal dither, else above 20 Hz).
     """
@@ -768,7 +768,7 @@ def figure_data_allan(a: AxisData) -> dict:
     """Overlapping Allan deviation of the rate (deg/h) of the settled outputs; ARW at 1 s.
 
     ``zero_lag`` and ``fir``, and with a truth ``zero_lag_err`` (zero-lag minus truth), on the
-    same taus as :func:`rlgdemod.evaluate.evaluate` (octaves, plus exactly 1 s).
+    same taus as :func:`rlgdemod.metrics.evaluation.evaluate` (octaves, plus exactly 1 s).
     """
     s0 = a.settle
     names = ["zero_lag", "fir"] + (["zero_lag_err"] if a.truth is not None else [])
@@ -828,7 +828,7 @@ def lag_curve(x: np.ndarray, ref: np.ndarray, start: int,
               max_lag: int) -> tuple[np.ndarray, np.ndarray | None, float | None]:
     """The misfit of ``x[k] - ref[k - s]`` for shifts ``s = -max_lag .. max_lag`` and its minimum.
 
-    :func:`rlgdemod.evaluate.evaluate`'s lag search itself: the mean of the difference is removed
+    :func:`rlgdemod.metrics.evaluation.evaluate`'s lag search itself: the mean of the difference is removed
     (a constant offset is not a lag), the same samples of ``x`` are used for every shift, and the
     integer minimum of the variance is refined by a parabola. Returns ``(shifts, rms_pulses,
     lag)``; ``rms_pulses`` is None when the record is too short, ``lag`` None when it is undefined.

@@ -8,8 +8,8 @@ with the angle travelled; the core's does not).
 Examples
 --------
 >>> import numpy as np
->>> from rlgdemod.design import design_filters
->>> from rlgdemod.reference import zero_latency_reference, DEFAULT_KALMAN
+>>> from rlgdemod.design.filters import design_filters
+>>> from rlgdemod.methods.reference import zero_latency_reference, DEFAULT_KALMAN
 >>> d = design_filters(4000.0)
 >>> k = np.arange(800)
 >>> counts = np.floor(300 * np.sin(2 * np.pi * 343 * k / 4000) + 0.5 * k).astype(np.int64)

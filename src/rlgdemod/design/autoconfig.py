@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 
-from .errors import InputError
+from rlgdemod.errors import InputError
 
 #: Lowest dither frequency searched, Hz.
 DETECT_MIN_HZ = 100.0
@@ -158,7 +158,7 @@ def integer_period_samples(fs: float, dither_hz: float) -> dict:
 
 def filter_settings(fs: float, dither_hz: float) -> dict:
     """The seed method's filter settings for a dither at ``dither_hz`` (see the module docstring)."""
-    from .design import MAX_FIR_TAPS, design_lowpass, fir_report
+    from rlgdemod.design.filters import MAX_FIR_TAPS, design_lowpass, fir_report
 
     stop = min(310.0, 0.9 * dither_hz)
     best = None

@@ -15,8 +15,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ._counter import truth_on_counter_scale
-from .errors import InputError
+from rlgdemod.core.counter import truth_on_counter_scale
+from rlgdemod.errors import InputError
 
 __all__ = ["add_arguments", "run"]
 
@@ -33,7 +33,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     >>> a.input, a.output, a.truth, a.method, a.setting_q1
     ('rec.npz', 'out', 't.npy', None, '1e-4')
     """
-    from .cli import add_input_arguments, add_setting_arguments
+    from rlgdemod.cli.main import add_input_arguments, add_setting_arguments
 
     parser.add_argument("input", metavar="INPUT", help=".npy, .npz (e.g. from rlgdemod simulate: "
                         "its truth is used), .csv, or a raw counter dump (.i16/.i32/.i64 or "
@@ -68,16 +68,16 @@ def run(args: argparse.Namespace) -> int:
     try:
         import matplotlib
     except ImportError:
-        from .report import MISSING_MATPLOTLIB
+        from rlgdemod.report.html import MISSING_MATPLOTLIB
 
         raise InputError(MISSING_MATPLOTLIB) from None
     matplotlib.use("Agg")
 
-    from . import cli_evaluate
-    from ._api import demodulate
-    from .cli import fs_from_args, method_from_args, settings_from_args
-    from .io import npz_metadata, open_counts
-    from .report import check_out_dir, write_report
+    from rlgdemod.cli import evaluate as cli_evaluate
+    from rlgdemod.api import demodulate
+    from rlgdemod.cli.main import fs_from_args, method_from_args, settings_from_args
+    from rlgdemod.io.files import npz_metadata, open_counts
+    from rlgdemod.report.html import check_out_dir, write_report
 
     check_out_dir(args.output)  # before any work, and named once
     src = open_counts(args.input, fmt=args.format, column=args.column,

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
+from rlgdemod.errors import InputError
 
 __all__ = ["PickoffSource", "open_pickoff_file", "open_pickoff_column"]
 
@@ -210,7 +210,7 @@ def _npz_source(path: Path) -> PickoffSource:
 
 def _default_csv_columns(path: Path, n_axes: int) -> str:
     """The pickoff columns of a separate CSV: ``pickoff`` (or one per axis), else the first."""
-    from .io import signal_columns  # the naming rlgdemod compare --pickoff reads
+    from rlgdemod.io.files import signal_columns  # the naming rlgdemod compare --pickoff reads
 
     header = _first_row(path)
     if header is not None:
@@ -223,7 +223,7 @@ def _default_csv_columns(path: Path, n_axes: int) -> str:
 
 def _first_row(path: Path) -> list | None:
     """The first row's fields, stripped (blank lines and # comments skipped, as everywhere)."""
-    from .io import csv_data_rows
+    from rlgdemod.io.files import csv_data_rows
 
     with open(path, newline="", encoding="utf-8-sig") as fh:
         for _, row in csv_data_rows(fh):
@@ -234,7 +234,7 @@ def _first_row(path: Path) -> list | None:
 def _csv_source(path: Path, column) -> PickoffSource:
     # The counts reader's column rules, header detection and row counting, so that both take the
     # same rows of the same file in step.
-    from .io import _csv_columns, csv_block, csv_data_rows
+    from rlgdemod.io.files import _csv_columns, csv_block, csv_data_rows
 
     try:
         lay = _csv_columns(path, column, default_stem=None)

@@ -30,8 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
-from .simulate import list_scenarios, simulate, wrap_counts
+from rlgdemod.errors import InputError
+from rlgdemod.sim.simulator import list_scenarios, simulate, wrap_counts
 
 #: Raw dump extension -> counter width in bits (None: from counter_bits).
 RAW_WIDTHS = {".i16": 16, ".i32": 32, ".i64": 64, ".bin": None}
@@ -49,7 +49,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     Examples
     --------
     >>> import argparse
-    >>> from rlgdemod import cli_simulate
+    >>> from rlgdemod.cli import simulate as cli_simulate
     >>> p = argparse.ArgumentParser(prog="rlgdemod simulate")
     >>> cli_simulate.add_arguments(p)
     >>> args = p.parse_args(["radar_scan", "--seconds", "1", "--set", "sector_deg=60"])
@@ -80,7 +80,7 @@ def parse_value(text: str):
 
     Examples
     --------
-    >>> from rlgdemod.cli_simulate import parse_value
+    >>> from rlgdemod.cli.simulate import parse_value
     >>> parse_value("0.43"), parse_value("[50, 90]"), parse_value("343,379,411"), parse_value("sine")
     (0.43, [50, 90], [343, 379, 411], 'sine')
     """
@@ -129,7 +129,7 @@ def demod_flags(rec, path) -> list[str]:
 
     Examples
     --------
-    >>> from rlgdemod.simulate import simulate
+    >>> from rlgdemod.sim.simulator import simulate
     >>> rec = simulate("static", seconds=0.1, fs=8000.0, counter_bits=20)
     >>> demod_flags(rec, "s.npy"), demod_flags(rec, "s.csv"), demod_flags(rec, "s.bin")
     (['--fs 8000', '--counter-bits 20'], [], ['--fs 8000', '--format int32'])
@@ -158,7 +158,7 @@ def _columns(prefix: str, axes: int) -> str:
 
 
 def write_record(rec, path) -> list[Path]:
-    """Write a :class:`~rlgdemod.simulate.Record` to ``path`` by its extension; return the files."""
+    """Write a :class:`~rlgdemod.sim.simulator.Record` to ``path`` by its extension; return the files."""
     path = Path(path)
     ext = path.suffix.lower()
     if ext not in EXTENSIONS:
@@ -212,7 +212,7 @@ def run(args) -> int:
     Examples
     --------
     >>> import argparse, tempfile, pathlib
-    >>> from rlgdemod import cli_simulate
+    >>> from rlgdemod.cli import simulate as cli_simulate
     >>> p = argparse.ArgumentParser()
     >>> cli_simulate.add_arguments(p)
     >>> with tempfile.TemporaryDirectory() as d:

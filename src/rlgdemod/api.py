@@ -5,13 +5,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _autoconfig, _methods
-from ._counter import MAX_AXES, CounterUnwrapper, as_counts, check_layout
-from ._result import DemodResult
-from .design import DEFAULT_FILTER_SETTINGS, FilterDesign, design_filters
-from .errors import CoreError, InputError
+from rlgdemod.design import autoconfig as _autoconfig
+from rlgdemod.methods import registry as _methods
+from rlgdemod.core.counter import MAX_AXES, CounterUnwrapper, as_counts, check_layout
+from rlgdemod.result import DemodResult
+from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS, FilterDesign, design_filters
+from rlgdemod.errors import CoreError, InputError
 
-#: Methods this module computes (the registry in rlgdemod._methods; docs/methods.md and
+#: Methods this module computes (the registry in rlgdemod.methods.registry; docs/methods.md and
 #: docs/zero_latency_estimator.md describe them). "kalman" is an alias of "kalman-paper".
 METHODS = tuple(_methods.REGISTRY)
 
@@ -191,8 +192,8 @@ class Demodulator:
         Filter settings (``dither_hz``, ``fir_taps``, ``fir_pass_hz``, ``fir_stop_hz``,
         ``bp_pass_width_hz``, ``bp_stop_width_hz``, ``bp_pass_db``, ``bp_stop_db``, ``bp_order``),
         the method's own settings (kalman-paper: ``q1``, ``q2``, ``q3``, ``r``, ``p_gain``, ``p3``,
-        ``p4``; kalman-iq: ``iq_*`` and ``tune``, see :data:`rlgdemod.iqkf.DEFAULT_IQ`; the
-        others: see :mod:`rlgdemod._methods`),
+        ``p4``; kalman-iq: ``iq_*`` and ``tune``, see :data:`rlgdemod.methods.kalman_iq.DEFAULT_IQ`; the
+        others: see :mod:`rlgdemod.methods.registry`),
         ``counter_bits`` (the input is a wrapping counter of that width: unwrapped here) and
         ``precision`` (``"double"`` or ``"float"``: which build of the C core computes).
         A list or tuple gives each axis its own value.
@@ -201,7 +202,7 @@ class Demodulator:
     -----
     Configuration from the data: without ``dither_hz``, each axis's dither frequency is found in
     its first second (the first chunk must hold at least 0.1 s) and the filters are designed for it
-    (:mod:`rlgdemod._autoconfig`); with ``tune`` (the default) "kalman-iq" also picks its noise
+    (:mod:`rlgdemod.design.autoconfig`); with ``tune`` (the default) "kalman-iq" also picks its noise
     parameters on the first chunk (up to 4 s of it; at least 1 s + the FIR delay, else its defaults,
     as ``settings["tuning"]`` says), scoring each candidate against the time-aligned FIR. What was
     found is in :attr:`settings` (``autoconfig``, ``tuning``, ``dither_hz_tracked``). Any split of a

@@ -9,7 +9,7 @@ comparison and the command line pick it up from here.
 
 Method settings (all per axis; units in the names where they have one):
 
-* ``kalman``: ``q1``, ``q2``, ``q3``, ``r``, ``p_gain``, ``p3``, ``p4`` (see :mod:`rlgdemod.reference`).
+* ``kalman``: ``q1``, ``q2``, ``q3``, ``r``, ``p_gain``, ``p3``, ``p4`` (see :mod:`rlgdemod.methods.reference`).
 * ``lms``: ``lms_mu`` (step, 1/pulses^2), ``hp_hz`` (corner of the high-pass on the increments, Hz).
 * ``rls``: ``rls_lambda`` (forgetting factor), ``rls_p0`` (initial covariance, 1/pulses^2), ``hp_hz``.
 * ``notch``: ``notch_bandwidth_hz``, ``notch_mu`` (frequency-tracking step, 0 = fixed notch),
@@ -26,9 +26,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from . import _core
-from .errors import InputError
-from .reference import DEFAULT_KALMAN
+from rlgdemod.core import binding as _core
+from rlgdemod.errors import InputError
+from rlgdemod.methods.reference import DEFAULT_KALMAN
 
 #: Defaults of the LMS and RLS strippers' settings (the C core's rlgd_lms/rls_default_config at
 #: 4 kHz; docs/methods.md says what they were tuned on).
@@ -136,7 +136,7 @@ class AxisContext:
     """What a method's ``build`` gets for one axis."""
 
     fs: float
-    design: object          # rlgdemod.design.FilterDesign
+    design: object          # rlgdemod.design.filters.FilterDesign
     settings: dict          # every setting, validated (filter + method + counter_bits, precision)
     precision: str
     zero_lag: bool
@@ -172,7 +172,7 @@ def measure_dither_hz(counts, fs: float) -> float:
     """The dither frequency of a counter record, Hz, from its first second (one axis).
 
     The same detector that configures every method from the data
-    (:func:`rlgdemod._autoconfig.detect_dither`).
+    (:func:`rlgdemod.design.autoconfig.detect_dither`).
 
     Examples
     --------
@@ -182,7 +182,7 @@ def measure_dither_hz(counts, fs: float) -> float:
     >>> round(measure_dither_hz(z, 4000.0), 1)
     343.3
     """
-    from ._autoconfig import detect_dither
+    from rlgdemod.design.autoconfig import detect_dither
 
     z = np.asarray(counts, dtype=np.int64)
     if z.ndim != 1:
@@ -287,7 +287,7 @@ register(replace(REGISTRY["kalman"], name="kalman-paper",
 # kalman-iq: the resonator-IQ estimator (docs/zero_latency_estimator.md)
 
 def _iq_checks() -> dict:
-    from .iqkf import DEFAULT_IQ
+    from rlgdemod.methods.kalman_iq import DEFAULT_IQ
 
     def whole(lo, hi):
         def check(name, v, axis):
@@ -316,7 +316,7 @@ class _IQCore:
     """rlgd_iqpipe behind the registry's process signature; ``report`` says what it chose."""
 
     def __init__(self, ctx: AxisContext):
-        from .iqkf import design_iqkf
+        from rlgdemod.methods.kalman_iq import design_iqkf
 
         s = ctx.settings
         iq = {k: s[k] for k in _iq_checks() if k != "tune"}
@@ -346,7 +346,7 @@ class _IQCore:
     def _tune(ctx: AxisContext, z: np.ndarray, iq: dict) -> dict:
         """Tune on the record's start and, for a whole record, on its most agile stretch too; on a
         start alone that held no manoeuvre, keep iq_q_body at the manoeuvre-safe floor."""
-        from .iqkf import MANOEUVRE_ACCEL, Q_BODY_SAFE, fir_acceleration, tune_iqkf
+        from rlgdemod.methods.kalman_iq import MANOEUVRE_ACCEL, Q_BODY_SAFE, fir_acceleration, tune_iqkf
 
         fs, taps, seconds = ctx.fs, ctx.design.fir_taps, 4.0
         win = int(round(seconds * fs))

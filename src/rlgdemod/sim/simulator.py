@@ -54,9 +54,9 @@ from numbers import Integral, Real
 import numpy as np
 from scipy import linalg, signal
 
-from ._counter import CounterUnwrapper
-from ._scenarios import AXIS_DITHER_HZ, DEFAULTS, PARAMETERS, PER_AXIS, SCENARIOS, UNITS
-from .errors import InputError
+from rlgdemod.core.counter import CounterUnwrapper
+from rlgdemod.sim.scenarios import AXIS_DITHER_HZ, DEFAULTS, PARAMETERS, PER_AXIS, SCENARIOS, UNITS
+from rlgdemod.errors import InputError
 
 __all__ = ["Record", "list_scenarios", "simulate", "unwrap_counts", "wrap_counts"]
 
@@ -134,7 +134,7 @@ def list_scenarios() -> dict[str, str]:
 
     Examples
     --------
-    >>> from rlgdemod.simulate import list_scenarios
+    >>> from rlgdemod.sim.simulator import list_scenarios
     >>> scenarios = list_scenarios()
     >>> "radar_scan" in scenarios
     True
@@ -175,7 +175,7 @@ def wrap_counts(counts, bits: int) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np
-    >>> from rlgdemod.simulate import wrap_counts
+    >>> from rlgdemod.sim.simulator import wrap_counts
     >>> wrap_counts(np.array([32767, 32768, 65536, -32769]), 16).tolist()
     [32767, -32768, 0, 32767]
     """
@@ -209,7 +209,7 @@ def unwrap_counts(counts, bits: int) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np
-    >>> from rlgdemod.simulate import unwrap_counts
+    >>> from rlgdemod.sim.simulator import unwrap_counts
     >>> unwrap_counts(np.array([32766, 32767, -32768, -32767, 32767]), 16).tolist()
     [32766, 32767, 32768, 32769, 32767]
     """
@@ -879,7 +879,7 @@ def simulate(scenario: str = "static", seconds: float = 2.0, fs: float = 4000.0,
     Examples
     --------
     >>> import numpy as np
-    >>> from rlgdemod.simulate import simulate
+    >>> from rlgdemod.sim.simulator import simulate
     >>> rec = simulate("radar_scan", seconds=0.5, seed=1)
     >>> rec.counts.shape, rec.counts.dtype, rec.fs
     ((2000,), dtype('int64'), 4000.0)

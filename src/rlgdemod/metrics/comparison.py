@@ -2,7 +2,7 @@
 
 :func:`compare` runs each method (and each stripper inside the seed paper's zero-latency
 combination) on one record and scores all of them the same way, with
-:func:`rlgdemod.evaluate.evaluate` on their ``zero_lag`` output (for fir and notch: their delayed
+:func:`rlgdemod.metrics.evaluation.evaluate` on their ``zero_lag`` output (for fir and notch: their delayed
 output, which is what they give in real time). Against a truth when there is one (a simulated
 record, a turntable), else against the time-aligned FIR of the counts, ``fir[k + D]``.
 
@@ -19,8 +19,8 @@ machine, not a promise).
 
 Examples
 --------
->>> from rlgdemod.compare import compare
->>> from rlgdemod.simulate import simulate
+>>> from rlgdemod.metrics.comparison import compare
+>>> from rlgdemod.sim.simulator import simulate
 >>> table = compare(simulate("fast_tracking", 1.5, seed=1), methods=["fir", "kalman"],
 ...                 time_cost=False)
 >>> [row["method"] for row in table.rows]
@@ -39,12 +39,13 @@ from typing import Any
 
 import numpy as np
 
-from . import _autoconfig, _methods
-from ._api import _method_settings, demodulate
-from ._counter import CounterUnwrapper, as_counts, truth_on_counter_scale
-from .design import DEFAULT_FILTER_SETTINGS, design_filters
-from .errors import InputError
-from .evaluate import evaluate
+from rlgdemod.design import autoconfig as _autoconfig
+from rlgdemod.methods import registry as _methods
+from rlgdemod.api import _method_settings, demodulate
+from rlgdemod.core.counter import CounterUnwrapper, as_counts, truth_on_counter_scale
+from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS, design_filters
+from rlgdemod.errors import InputError
+from rlgdemod.metrics.evaluation import evaluate
 
 __all__ = ["DEFAULT_ROWS", "ComparisonTable", "compare", "parse_label", "simulated_pickoff"]
 
@@ -129,7 +130,7 @@ class ComparisonTable:
     errors : dict
         Row label -> the zero-lag error over time, pulses (for :meth:`plot`).
     results : dict
-        Row label -> its :class:`~rlgdemod.DemodResult` (for :func:`rlgdemod.report.write_compare_report`).
+        Row label -> its :class:`~rlgdemod.DemodResult` (for :func:`rlgdemod.report.html.write_compare_report`).
     counts, truth : ndarray
         The unwrapped counts compared on, and the truth (or None).
     """
@@ -245,7 +246,7 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
     Parameters
     ----------
     record : Record or array_like
-        A :class:`rlgdemod.simulate.Record` (its counts, truth, fs, counter width, pulse size and
+        A :class:`rlgdemod.sim.simulator.Record` (its counts, truth, fs, counter width, pulse size and
         dither frequency are used unless given here), or the counts, pulses, shape ``(n,)`` or
         ``(n, axes)``.
     truth : array_like, optional

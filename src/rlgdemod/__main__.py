@@ -1,0 +1,7 @@
+"""``python -m rlgdemod``: the command, as the ``rlgdemod`` entry point runs it."""
+
+import sys
+
+from rlgdemod.cli.main import main
+
+sys.exit(main())

@@ -1,0 +1,1 @@
+"""The self-contained HTML report of one record, or of every method on one record."""
