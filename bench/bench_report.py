@@ -42,7 +42,7 @@ def main() -> None:
     from rlgdemod import demodulate
     from rlgdemod.viz import plots
     from rlgdemod.core.counter import CounterUnwrapper
-    from rlgdemod.metrics.evaluation import _evaluate_with_curves, evaluate
+    from rlgdemod.metrics.evaluation import evaluate_with_curves, evaluate
     from rlgdemod.report.html import write_report
     from rlgdemod.sim.simulator import simulate
 
@@ -60,7 +60,7 @@ def main() -> None:
     rows.append(("write_report (metrics + figures + page)", t_report))
 
     # write_report's figures on their own: each figure's data, drawing and PNG
-    metrics, curves = _evaluate_with_curves(result, rec.truth, counts=counts, pulse_arcsec=pa)
+    metrics, curves = evaluate_with_curves(result, rec.truth, counts=counts, pulse_arcsec=pa)
     a = plots.axis_data(counts.astype(np.float64), result, rec.truth, metrics=metrics,
                         curves=curves[0])
     parts = {"figure data": 0.0, "drawing": 0.0, "PNG": 0.0}

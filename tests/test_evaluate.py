@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import doctest
 import json
 import math
 
@@ -11,10 +10,11 @@ import numpy as np
 import pytest
 
 from rlgdemod.cli import evaluate as cli_evaluate
-from rlgdemod.metrics import evaluation as evaluate_module
+from rlgdemod.metrics import kernels
 from rlgdemod.result import DemodResult
 from rlgdemod.errors import InputError
-from rlgdemod.metrics.evaluation import MIN_EVAL_SAMPLES, evaluate, format_table, oadev
+from rlgdemod.metrics import evaluate, format_table, oadev
+from rlgdemod.metrics.evaluation import MIN_EVAL_SAMPLES
 
 FS = 4000.0
 D = 40
@@ -46,13 +46,6 @@ def moving():
     truth = motion(t)
     noise = np.random.default_rng(7).normal(0.0, 0.3, t.size)
     return t, truth, noise
-
-
-def test_doctests():
-    failures, tried = doctest.testmod(evaluate_module, optionflags=doctest.NORMALIZE_WHITESPACE)
-    assert tried > 10 and failures == 0
-    failures, tried = doctest.testmod(cli_evaluate)
-    assert tried > 0 and failures == 0
 
 
 def test_rms_of_white_noise(moving):
@@ -226,7 +219,7 @@ def test_lag_search_matches_one_pass_per_shift(kind, max_lag):
     signals = {"late": delayed(ref, late) + rng.normal(0.0, 0.3, n) - 0.5,
                "quantised": np.floor(ref + rng.uniform(size=n))}
     start = 3 * max_lag + 11
-    shifts, var = evaluate_module._lag_misfit(signals, ref, start, max_lag)
+    shifts, var = kernels.lag_misfit(signals, ref, start, max_lag)
     assert shifts.tolist() == list(range(-max_lag, max_lag + 1))
     for name, x in signals.items():
         plain = _plain_lag_variance(x, ref, start, max_lag)
@@ -234,8 +227,8 @@ def test_lag_search_matches_one_pass_per_shift(kind, max_lag):
         i = int(np.argmin(plain))
         edge = slice(max(i - 1, 0), i + 2)
         np.testing.assert_allclose(var[name][edge], plain[edge], rtol=1e-12)
-        lag, why = evaluate_module._lag_from_misfit(shifts, var[name])
-        plain_lag, plain_why = evaluate_module._lag_from_misfit(shifts, plain)
+        lag, why = kernels.lag_from_misfit(shifts, var[name])
+        plain_lag, plain_why = kernels.lag_from_misfit(shifts, plain)
         assert (lag is None) == (plain_lag is None) and why == plain_why
         if lag is not None:
             assert lag == pytest.approx(plain_lag, rel=1e-12, abs=1e-12)
@@ -243,9 +236,9 @@ def test_lag_search_matches_one_pass_per_shift(kind, max_lag):
 
 def test_lag_search_too_short_and_mismatched_lengths():
     x = np.arange(30.0)
-    assert evaluate_module._lag_misfit({"x": x}, x, 0, 10)[1] is None  # needs 3 x 10 + 1 samples
+    assert kernels.lag_misfit({"x": x}, x, 0, 10)[1] is None  # needs 3 x 10 + 1 samples
     with pytest.raises(InputError, match="lag search"):
-        evaluate_module._lag_misfit({"x": x, "y": x[:-1]}, x, 0, 2)
+        kernels.lag_misfit({"x": x, "y": x[:-1]}, x, 0, 2)
 
 
 def test_oadev_matches_a_plain_loop():

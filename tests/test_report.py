@@ -26,7 +26,7 @@ from rlgdemod.core.counter import CounterUnwrapper  # noqa: E402
 from rlgdemod.cli.main import main  # noqa: E402
 from rlgdemod.cli.simulate import write_record  # noqa: E402
 from rlgdemod.errors import InputError  # noqa: E402
-from rlgdemod.metrics.evaluation import _cell  # noqa: E402
+from rlgdemod.metrics.table import format_cell  # noqa: E402
 from rlgdemod.report.html import MISSING_MATPLOTLIB, write_compare_report, write_report  # noqa: E402
 from rlgdemod.sim.simulator import simulate  # noqa: E402
 
@@ -39,7 +39,7 @@ class Page(HTMLParser):
     def __init__(self, text: str):
         super().__init__()
         self.images, self.cells, self.sections, self.tables = [], {}, [], []
-        self._cell = None
+        self.format_cell = None
         self._text = []
         self.feed(text)
 
@@ -52,25 +52,25 @@ class Page(HTMLParser):
         elif tag == "table":
             self.tables.append(a)
         elif tag == "td" and "data-key" in a:
-            self._cell, self._text = a, []
+            self.format_cell, self._text = a, []
 
     def handle_data(self, data):
-        if self._cell is not None:
+        if self.format_cell is not None:
             self._text.append(data)
 
     def handle_endtag(self, tag):
-        if tag == "td" and self._cell is not None:
-            a = self._cell
+        if tag == "td" and self.format_cell is not None:
+            a = self.format_cell
             axis = int(a["data-axis"]) if "data-axis" in a else None
             key = (a["data-key"], axis)
             self.cells.setdefault(key, []).append((a["data-value"], "".join(self._text)))
-            self._cell = None
+            self.format_cell = None
 
     def value(self, key: str, axis: int = 0, column: int = 0) -> float:
         """The full-precision value of a metrics cell, checked against the text shown."""
         raw, shown = self.cells[(key, axis)][column]
         v = float(raw)
-        assert shown == _cell(v), (key, shown)
+        assert shown == format_cell(v), (key, shown)
         return v
 
 

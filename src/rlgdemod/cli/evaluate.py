@@ -42,7 +42,7 @@ import numpy as np
 from rlgdemod.result import DemodResult
 from rlgdemod.core.counter import CounterUnwrapper, truth_on_counter_scale
 from rlgdemod.errors import InputError
-from rlgdemod.metrics.evaluation import evaluate, format_table
+from rlgdemod.metrics import evaluate, format_table
 from rlgdemod.io.files import (_RAW_EXT, csv_comment_values, csv_data_rows, open_counts,
                          signal_columns)
 

@@ -39,7 +39,8 @@ import numpy as np
 from rlgdemod import __version__
 from rlgdemod.core.counter import CounterUnwrapper
 from rlgdemod.errors import InputError
-from rlgdemod.metrics.evaluation import _GROUPS, _cell, _evaluate_with_curves, _split_unit
+from rlgdemod.metrics.evaluation import evaluate_with_curves
+from rlgdemod.metrics.table import METRIC_GROUPS, format_cell, split_unit
 
 __all__ = ["write_report", "write_compare_report", "MISSING_MATPLOTLIB"]
 
@@ -105,7 +106,7 @@ def _as_float(counts: np.ndarray) -> np.ndarray:
 
 def _evaluate(result, truth, counts, pulse_arcsec, settle_s) -> tuple[dict, list[dict]]:
     """The metrics, and per axis the curves they were read from (the figures draw those)."""
-    return _evaluate_with_curves(result, truth, counts=counts,
+    return evaluate_with_curves(result, truth, counts=counts,
                                  pulse_arcsec=0.466 if pulse_arcsec is None else pulse_arcsec,
                                  settle_s=settle_s)
 
@@ -177,7 +178,7 @@ def _e(x: Any) -> str:
 
 def _num(v: Any) -> str:
     """A value as the table shows it (4 significant digits, as the text table)."""
-    return _cell(v)
+    return format_cell(v)
 
 
 def _data_value(v: Any) -> str:
@@ -210,7 +211,7 @@ def _metrics_table(columns: list[tuple[str, dict]], table_id: str) -> str:
     """One row per scalar metric, one column per (label, axis entry); cells carry their key."""
     head = "".join(f"<th>{_e(label)}</th>" for label, _ in columns)
     rows = []
-    for group, title in _GROUPS:
+    for group, title in METRIC_GROUPS:
         keys: list[str] = []
         for _, ax in columns:
             for key, value in ax.get(group, {}).items():
@@ -220,7 +221,7 @@ def _metrics_table(columns: list[tuple[str, dict]], table_id: str) -> str:
             continue
         rows.append(f'<tr class="group"><th colspan="{2 + len(columns)}">{_e(title)}</th></tr>')
         for key in keys:
-            label, unit = _split_unit(key)
+            label, unit = split_unit(key)
             cells = []
             for _, ax in columns:
                 g = ax.get(group, {})

@@ -59,9 +59,9 @@ from typing import Any
 import numpy as np
 
 from rlgdemod.errors import InputError
-from rlgdemod.metrics.evaluation import (ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPECTRUM_SEGMENT_S, _amplitude_spectrum,
-                       _difference, _increment_error, _lag_from_misfit, _lag_misfit,
-                       _oadev_m_grid, _spread_and_peak, default_settle_s, oadev)
+from rlgdemod.metrics.evaluation import ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPECTRUM_SEGMENT_S, default_settle_s
+from rlgdemod.metrics.kernels import (amplitude_spectrum, block_difference, increment_error, lag_from_misfit,
+                                      lag_misfit, oadev, oadev_m_grid, spread_and_peak)
 
 try:
     from matplotlib.figure import Figure
@@ -203,7 +203,7 @@ def axis_data(counts, result, truth=None, axis: int = 0, *, pulse_arcsec: float 
         size and lag search are used, so the figures show what the table measured.
     curves : dict, optional
         This axis's curves from the evaluation that gave ``metrics`` (the report's
-        ``rlgdemod.metrics.evaluation._evaluate_with_curves``): the figures draw them instead of computing
+        ``rlgdemod.metrics.evaluation.evaluate_with_curves``): the figures draw them instead of computing
         them again (see :class:`AxisData`).
     """
     n_axes = result.n_axes if hasattr(result, "n_axes") else (
@@ -502,7 +502,7 @@ def figure_data_strip_error(a: AxisData) -> dict:
     """Fig. 4: ``stripped[k] - fir[k + D]`` over the settled samples ``settle .. n - D``."""
     s0, stop = a.settle, a.n - a.delay
     err = a.stripped[s0:stop] - a.aligned_fir[s0:]
-    std, peak = _spread_and_peak(err, "std")  # as the metrics table, over every sample
+    std, peak = spread_and_peak(err, "std")  # as the metrics table, over every sample
     within = np.count_nonzero((err >= -PULSE_BAND) & (err <= PULSE_BAND)) / err.size
     return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay,
             "t_s": a.t(s0, stop), "err": err, "std_pulses": std, "max_abs_pulses": peak,
@@ -545,8 +545,8 @@ def figure_data_increment_error(a: AxisData) -> dict:
     """Fig. 5: ``(stripped[k] - stripped[k-D]) - (fir[k+D] - fir[k])``, k = settle + D .. n - D."""
     d, s0, n = a.delay, a.settle, a.n
     k0, stop = s0 + d, n - d
-    inc = _increment_error(a.stripped, a.fir, d, s0).whole()  # the metrics' own error
-    std, peak = _spread_and_peak(inc, "std")
+    inc = increment_error(a.stripped, a.fir, d, s0).whole()  # the metrics' own error
+    std, peak = spread_and_peak(inc, "std")
     return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "window_samples": d,
             "window_ms": 1000.0 * d / a.fs, "t_s": a.t(k0, stop), "err": inc,
             "std_pulses": std, "max_abs_pulses": peak, "band_pulses": INCREMENT_BAND}
@@ -601,7 +601,7 @@ def figure_data_tracking(a: AxisData) -> dict:
     s0, stop = a.settle, a.n - a.delay
     i0, i1 = detail_window(a)
     aligned = a.aligned_fir
-    err_std, err_peak = _spread_and_peak(_difference(a.zero_lag[s0:stop], aligned[s0:]), "std")
+    err_std, err_peak = spread_and_peak(block_difference(a.zero_lag[s0:stop], aligned[s0:]), "std")
     derr = a.zero_lag[i0:i1] - aligned[i0:i1]
     rate = np.diff(aligned[i0:i1]) * a.fs
     return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay, "method": a.method,
@@ -705,7 +705,7 @@ def figure_data_spectrum(a: AxisData, dither_peak_hz: float | None = None) -> di
     else:
         amps = {}
         for name, x in sources.items():
-            freqs, amps[name] = _amplitude_spectrum(_difference(x[s0:stop], ref), a.fs, seg)
+            freqs, amps[name] = amplitude_spectrum(block_difference(x[s0:stop], ref), a.fs, seg)
     if dither_peak_hz is not None:
         i = int(np.argmin(np.abs(freqs - dither_peak_hz)))
     else:
@@ -773,7 +773,7 @@ def figure_data_allan(a: AxisData) -> dict:
     s0 = a.settle
     names = ["zero_lag", "fir"] + (["zero_lag_err"] if a.truth is not None else [])
     m1 = int(round(ARW_TAU_S * a.fs))
-    ms = _oadev_m_grid(a.n - s0, m1)
+    ms = oadev_m_grid(a.n - s0, m1)
     shared = _shared(a, "allan")
     if (shared is None or shared["pulse_arcsec"] != a.pulse_arcsec
             or not np.array_equal(shared["m"], ms) or set(shared["oadev_deg_per_h"]) != set(names)):
@@ -833,10 +833,10 @@ def lag_curve(x: np.ndarray, ref: np.ndarray, start: int,
     integer minimum of the variance is refined by a parabola. Returns ``(shifts, rms_pulses,
     lag)``; ``rms_pulses`` is None when the record is too short, ``lag`` None when it is undefined.
     """
-    shifts, var = _lag_misfit({"x": x}, ref, start, max_lag)
+    shifts, var = lag_misfit({"x": x}, ref, start, max_lag)
     if var is None:
         return shifts, None, None
-    return shifts, np.sqrt(var["x"]), _lag_from_misfit(shifts, var["x"])[0]
+    return shifts, np.sqrt(var["x"]), lag_from_misfit(shifts, var["x"])[0]
 
 
 def figure_data_lag(a: AxisData) -> dict:
@@ -850,7 +850,7 @@ def figure_data_lag(a: AxisData) -> dict:
     if shared is not None and shared["reference"] == ref_name:
         shifts, var = shared["shifts"], shared["variance_pulses2"]
     else:  # both outputs in one lag search: they share its passes over the reference
-        shifts, var = _lag_misfit({"zero_lag": a.zero_lag[:n], "fir": a.fir[:n]}, ref, a.settle,
+        shifts, var = lag_misfit({"zero_lag": a.zero_lag[:n], "fir": a.fir[:n]}, ref, a.settle,
                                   a.max_lag)
     out = {"axis": a.axis, "reference": ref_name, "fs": a.fs, "delay": a.delay, "curves": {},
            "lag_samples": {}, "shifts": shifts}
@@ -859,7 +859,7 @@ def figure_data_lag(a: AxisData) -> dict:
             out["lag_samples"][name] = None
             continue
         out["curves"][name] = np.sqrt(var[name])
-        out["lag_samples"][name] = _lag_from_misfit(shifts, var[name])[0]
+        out["lag_samples"][name] = lag_from_misfit(shifts, var[name])[0]
     return out
 
 
@@ -903,7 +903,7 @@ def figure_data_truth_error(a: AxisData) -> dict:
     tr = a.truth[s0:]
     errs = {"zero_lag": a.zero_lag[s0:] - tr, "stripped": a.stripped[s0:] - tr,
             "fir": a.fir[s0:] - tr}
-    stats = {k: _spread_and_peak(e, "rms") for k, e in errs.items()}  # as the metrics table
+    stats = {k: spread_and_peak(e, "rms") for k, e in errs.items()}  # as the metrics table
     return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay, "t_s": a.t(s0),
             "err": errs,
             "rms_pulses": {k: v[0] for k, v in stats.items()},
@@ -1008,12 +1008,12 @@ def compare_data_error(axes: dict[str, AxisData]) -> dict:
     for name, a in axes.items():
         if a.truth is not None:
             e, t = a.zero_lag[a.settle:] - a.truth[a.settle:], a.t(a.settle)
-            spread, peak = _spread_and_peak(e, "rms")
+            spread, peak = spread_and_peak(e, "rms")
             stats[name] = {"rms_pulses": spread}
         else:
             stop = a.n - a.delay
             e, t = a.zero_lag[a.settle:stop] - a.aligned_fir[a.settle:], a.t(a.settle, stop)
-            spread, peak = _spread_and_peak(e, "std")
+            spread, peak = spread_and_peak(e, "std")
             stats[name] = {"std_pulses": spread}
         stats[name]["max_abs_pulses"] = peak
         errs[name], ts[name] = e, t

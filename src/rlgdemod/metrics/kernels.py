@@ -1,0 +1,401 @@
+"""The numerical kernels of the metrics: block-wise error statistics, the lag search, the amplitude
+spectrum and the overlapping Allan deviation.
+
+:mod:`rlgdemod.metrics.evaluation` assembles the figures of merit from them, and
+:mod:`rlgdemod.viz.figure_data` draws its figures from the same kernels, so a figure and its table
+row are the same number. Pure NumPy; angles in pulses unless a name says otherwise. Long records
+are formed a block at a time (:class:`Blocks`): no full-length temporary per statistic.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from rlgdemod.errors import InputError
+
+__all__ = ["Blocks", "block_difference", "spread_and_peak", "increment_error", "lag_misfit",
+           "lag_from_misfit", "too_short_for_lag", "amplitude_spectrum", "oadev_m_grid", "oadev"]
+
+
+# Samples per block of the loops over a long record (the Allan sums, a pass per tau; the lag
+# search's correlations, about 3 x max_lag multiply-adds per sample): a block of each slice and of
+# the working buffer stays in the CPU cache and no temporary is allocated per block, so the loops
+# run at cache speed, not memory speed.
+_OADEV_BLOCK_SAMPLES = 1 << 13
+_LAG_BLOCK_SAMPLES = 1 << 12
+_FFT_BATCH_VALUES = 1 << 18  # spectrum values per batch of segments: the batch stays in cache
+
+
+# Samples per block of the statistics and differences formed a block at a time (small enough
+# that each block's temporaries come from the allocator's cache, not from fresh pages).
+_STATS_BLOCK_SAMPLES = 1 << 13
+
+
+class Blocks:
+    """A 1-D record formed a block at a time: ``x[i:j]`` is ``block(i, j)``, a new array.
+
+    The errors the metrics are read from (``stripped - aligned FIR`` and so on) are used this way:
+    on a long record each full-length temporary costs a pass over memory and, freshly allocated,
+    its page faults, which outweigh the arithmetic. ``size`` is the length.
+    """
+
+    def __init__(self, size: int, block):
+        self.size = int(size)
+        self._block = block
+
+    def __getitem__(self, sl: slice) -> np.ndarray:
+        i, j, step = sl.indices(self.size)
+        if step != 1:
+            raise ValueError("only contiguous slices of a Blocks")
+        return self._block(i, max(i, j))
+
+    def whole(self) -> np.ndarray:
+        """The whole record as one array, filled a block at a time (one allocation)."""
+        out = np.empty(self.size)
+        for i in range(0, self.size, _STATS_BLOCK_SAMPLES):
+            j = min(i + _STATS_BLOCK_SAMPLES, self.size)
+            out[i:j] = self._block(i, j)
+        return out
+
+
+def block_difference(a: np.ndarray, b: np.ndarray) -> Blocks:
+    """``a - b`` (equal lengths), a block at a time."""
+    return Blocks(a.size, lambda i, j: a[i:j] - b[i:j])
+
+
+def spread_and_peak(e, stat: str) -> tuple[float, float]:
+    """``(std or rms, max |e|)`` of every sample of ``e`` (an array or a :class:`Blocks`).
+
+    In blocks, with no full-length temporary: the std removes the mean first (two passes, as
+    ``np.std``), the rms is ``sqrt(mean(e^2))``; NaN if ``e`` is empty.
+    """
+    n = e.size
+    if n == 0:
+        return float("nan"), float("nan")
+    step = _STATS_BLOCK_SAMPLES
+    mean = 0.0
+    if stat == "std":
+        mean = sum(float(e[i:i + step].sum()) for i in range(0, n, step)) / n
+    total, hi, lo = 0.0, -math.inf, math.inf
+    for i in range(0, n, step):
+        block = e[i:i + step]
+        hi, lo = max(hi, float(block.max())), min(lo, float(block.min()))
+        dev = block - mean if stat == "std" else block
+        total += float(dev @ dev)
+    if math.isnan(hi) or math.isnan(lo):
+        return float("nan"), float("nan")
+    return math.sqrt(total / n), max(hi, -lo)
+
+
+def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
+                max_lag: int) -> tuple[np.ndarray, dict[str, np.ndarray] | None]:
+    """Variance of ``x[k] - ref[k - s]`` over k, for each shift ``s = -max_lag .. max_lag``.
+
+    Positive ``s`` means ``x`` is late. The same samples ``k = max(start, max_lag) .. n - max_lag``
+    of each signal ``x`` (all of one length ``n``; ``ref`` at least as long) are used for every
+    shift; the variance removes the difference's mean, so that a constant offset (an arbitrary
+    counter start, the -0.5 pulse bias of truncation) does not read as a time shift.
+
+    Over all those samples, without a pass over the record per shift: with ``u = x - ref`` and
+    ``D_s[k] = ref[k] - ref[k - s]`` (a sum of ``s`` increments of the reference),
+    ``x[k] - ref[k - s] = u[k] + D_s[k]``, so the variance at every shift follows from the
+    correlations of ``u`` with the reference's increments at lags ``-max_lag .. max_lag - 1``
+    and of the increments with themselves at lags ``0 .. max_lag - 1`` (plus O(max_lag^2) sums at
+    the window's edges): two passes over the record in cache-sized blocks (the first for ``u``'s
+    mean), about 3 x ``max_lag`` multiply-adds per sample and signal, instead of
+    ``2 max_lag + 1`` passes. The increments are small numbers (the reference's rate less its
+    mean), so nothing large cancels except at a signal's own best shift; there, and at its two
+    neighbours (the points the lag is read from), the variance is recomputed directly over every
+    sample, one pass each.
+
+    Returns ``(shifts, {name: variance in pulses^2})``, the dict None when fewer than
+    ``2 max_lag + 1`` samples remain.
+    """
+    shifts = np.arange(-max_lag, max_lag + 1)
+    L = int(max_lag)
+    n = next(iter(signals.values())).size
+    if ref.size < n:
+        raise InputError(f"lag search: the reference has {ref.size} samples, the signals {n}")
+    for name, x in signals.items():
+        if x.size != n:
+            raise InputError(f"lag search: {name} has {x.size} samples, the first signal {n}")
+    k0, k1 = max(start, L), n - L
+    if k1 - k0 < 2 * L + 1:
+        return shifts, None
+    count = k1 - k0
+    block = min(_LAG_BLOCK_SAMPLES, count)
+
+    # Mean of D_s over the window, from the samples the shifted window of ref gains and loses.
+    later = np.cumsum(ref[k1:k1 + L] - ref[k0:k0 + L])  # window sum change, s = -1 .. -L
+    earlier = np.cumsum(ref[k0 - L:k0][::-1] - ref[k1 - L:k1][::-1])  # s = 1 .. L
+    d_mean = -np.concatenate([later[::-1], [0.0], earlier]) / count  # index i: shift i - L
+    rate = float(d_mean[L + 1])  # mean of ref[k] - ref[k - 1], pulses/sample
+    # D_s = s rate + D'_s, D'_s a sum of s increments less the mean rate ("dt" below)
+    dp_mean = d_mean - shifts * rate
+
+    def increments(a: int, b: int) -> np.ndarray:
+        """ref[k] - ref[k - 1] - rate for k = a .. b - 1 (zero where k < 1: never used)."""
+        lo = max(a, 1)
+        out = np.zeros(b - a)
+        out[lo - a:] = np.diff(ref[lo - 1:b]) - rate
+        return out
+
+    # first pass: u's mean; second: sums of u, u^2, u x increments at lags l (c), and of
+    # increments x increments (g, shared by the signals)
+    u_mean = {}
+    for name, x in signals.items():
+        total = 0.0
+        for b0 in range(k0, k1, block):
+            b1 = min(b0 + block, k1)
+            total += float(np.sum(x[b0:b1] - ref[b0:b1]))
+        u_mean[name] = total / count
+    c = {name: np.zeros(2 * L) for name in signals}  # c[q]: lag l = L - 1 - q
+    u_sq = dict.fromkeys(signals, 0.0)
+    u_sum = dict.fromkeys(signals, 0.0)
+    g = np.zeros(L)  # g[q]: lag l = L - 1 - q
+    for b0 in range(k0, k1, block):
+        b1 = min(b0 + block, k1)
+        w = b1 - b0
+        dt = np.diff(ref[b0 - L:b1 + L]) - rate  # increments k = b0 - L + 1 .. b1 + L - 1
+        g += np.correlate(dt[:w + L - 1], dt[L - 1:L - 1 + w], "valid")
+        rb = ref[b0:b1]
+        for name, x in signals.items():
+            u = x[b0:b1] - rb
+            u -= u_mean[name]
+            c[name] += np.correlate(dt, u, "valid")
+            u_sq[name] += float(u @ u)
+            u_sum[name] += float(u.sum())
+    g_lag = g[::-1]  # g_lag[l], l = 0 .. L - 1: sum over the window of dt[k] dt[k - l]
+
+    # Sum P(s) of D'_s^2 over the window, shift by shift: D'_{s+1}[k] = D'_s[k] + dt[k - s], so
+    #   P(s + 1) = P(s) + 2 sum_{j<s} G(s - j; W - j) + G(0; W - s)          (s = 0 .. L - 1)
+    #   P(-q) = P(1 - q) + 2 sum_{0<j<q} G(q - j; W + q) + G(0; W + q)        (q = 1 .. L)
+    # with G(l; U) the sum over U of dt[k] dt[k - l]: the window's g_lag[l] corrected at its two
+    # edges, k0 and k1, by the products over the samples the shifted window gains and loses.
+    # One lag at a time: O(max_lag) memory, O(max_lag^2) time.
+    def edge_products(edge: int, lag: int, backward: bool) -> np.ndarray:
+        """Running sums of dt[k] dt[k - lag] over k = edge - 1, edge - 2, .. (backward, L - 1
+        terms) or k = edge, edge + 1, .. (L terms), with a 0 first."""
+        k = edge - 1 - np.arange(L - 1) if backward else edge + np.arange(L)
+        if k.size == 0:
+            return np.zeros(1)
+        base = int(k.min()) - lag
+        d = increments(base, int(k.max()) + 1)
+        return np.concatenate([[0.0], np.cumsum(d[k - base] * d[k - lag - base])])
+
+    later_cross = np.zeros(L)  # [s]: sum_{j<s} G(s - j; W - j)
+    earlier_cross = np.zeros(L + 1)  # [q]: sum_{0<j<q} G(q - j; W + q)
+    for lag in range(L):
+        back = edge_products(k0, lag, True) - edge_products(k1, lag, True)  # [j]: W - j vs W
+        fwd = edge_products(k1, lag, False) - edge_products(k0, lag, False)  # [q]: W + q vs W
+        if lag == 0:
+            later_sq = g_lag[0] + back[:L]  # [s]: G(0; W - s)
+            earlier_sq = g_lag[0] + fwd  # [q]: G(0; W + q)
+            continue
+        later_cross[lag:] += g_lag[lag] + back[:L - lag]  # s = lag + j, j = 0 .. L - 1 - lag
+        earlier_cross[lag + 1:] += g_lag[lag] + fwd[lag + 1:]  # q = lag + j, j = 1 .. L - lag
+    p_sq = np.zeros(2 * L + 1)  # index i: shift i - L
+    p_sq[L + 1:] = np.cumsum(2.0 * later_cross + later_sq)
+    p_sq[:L] = np.cumsum(2.0 * earlier_cross[1:] + earlier_sq[1:])[::-1]
+    spread = p_sq - count * dp_mean * dp_mean  # sum of (D'_s - its mean)^2
+
+    out = {}
+    for name, x in signals.items():
+        c_lag = c[name][::-1]  # c_lag[l + L], l = -L .. L - 1: sum of u[k] dt[k - l]
+        cross = np.zeros(2 * L + 1)  # sum of u D'_s
+        cross[L + 1:] = np.cumsum(c_lag[L:])  # s = 1 .. L: lags 0 .. s - 1
+        cross[:L] = -np.cumsum(c_lag[:L][::-1])[::-1]  # s = -t: minus lags -1 .. -t
+        # sum of (u + D'_s - mean(D'_s))^2, less the part of u's rounded mean (u_sum ~ 0)
+        var = (u_sq[name] - u_sum[name] ** 2 / count + 2.0 * cross
+               - 2.0 * dp_mean * u_sum[name] + spread) / count
+        out[name] = _lag_refine_minimum(var, x, ref, k0, k1, shifts,
+                                        u_mean[name] + d_mean, block)
+    return shifts, out
+
+
+def _lag_refine_minimum(var: np.ndarray, x: np.ndarray, ref: np.ndarray, k0: int, k1: int,
+                        shifts: np.ndarray, means: np.ndarray, block: int) -> np.ndarray:
+    """``var`` with its minimum and the minimum's neighbours recomputed directly: the variance of
+    ``x[k] - ref[k - s] - means[i]`` over ``k0 .. k1``, one pass per shift. Moves to a neighbour
+    that turns out lower, so the result's minimum is a minimum of the direct variances."""
+    var = var.copy()
+    done: set[int] = set()
+    i = int(np.argmin(var))
+    buf = np.empty(block)
+    while True:
+        for idx in (i - 1, i, i + 1):
+            if 0 <= idx < var.size and idx not in done:
+                s, total = int(shifts[idx]), 0.0
+                for b0 in range(k0, k1, block):
+                    b1 = min(b0 + block, k1)
+                    e = buf[:b1 - b0]
+                    np.subtract(x[b0:b1], ref[b0 - s:b1 - s], out=e)
+                    e -= means[idx]
+                    total += float(e @ e)
+                var[idx] = total / (k1 - k0)
+                done.add(idx)
+        lo = min((idx for idx in (i - 1, i, i + 1) if 0 <= idx < var.size), key=lambda k: var[k])
+        if lo == i:
+            return var
+        i = lo
+
+
+def lag_from_misfit(shifts: np.ndarray, var: np.ndarray) -> tuple[float | None, str | None]:
+    """The shift minimising :func:`lag_misfit`'s variance, refined by a parabola.
+
+    The integer minimum is refined by a parabola through the variance at the minimum and its two
+    neighbours (for a delayed copy of a smooth signal the variance is quadratic in the shift, the
+    RMS is not). Returns ``(lag, None)`` or ``(None, reason)``.
+    """
+    max_lag = int(shifts[-1])
+    lo, hi = float(var.min()), float(var.max())
+    if not hi - lo > lo:
+        return None, (f"the truth's motion within +-{max_lag} samples, apart from a constant "
+                      "rate, is smaller than the output's RMS error (a static record?)")
+    i = int(np.argmin(var))
+    if i == 0 or i == shifts.size - 1:
+        return None, f"the best shift is at the edge of the +-{max_lag} sample search"
+    y0, y1, y2 = var[i - 1], var[i], var[i + 1]
+    curvature = y0 - 2.0 * y1 + y2
+    frac = 0.5 * (y0 - y2) / curvature if curvature > 0 else 0.0
+    return float(shifts[i] + frac), None
+
+
+def too_short_for_lag(n: int, start: int, max_lag: int) -> str:
+    return (f"record too short for the lag search over +-{max_lag} samples: need "
+            f"{max(start, max_lag) + 3 * max_lag + 1} samples, have {n}")
+
+
+def _periodic_hann(length: int) -> np.ndarray:
+    return 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(length) / length)
+
+
+def amplitude_spectrum(x: np.ndarray, fs: float, seg_len: int) -> tuple[np.ndarray, np.ndarray]:
+    """Segment-averaged Hann amplitude spectrum: a steady sinusoid of amplitude A peaks at A.
+
+    Non-overlapping segments of ``seg_len`` samples, each linearly detrended, Hann windowed and
+    zero-padded 4x (scalloping below 0.1 dB); the power is averaged over all segments. The
+    segments are processed a few at a time in one reused buffer, so memory stays bounded and the
+    batch stays in cache.
+    """
+    n_seg = x.size // seg_len
+    nfft = 1 << int(math.ceil(math.log2(4 * seg_len)))
+    window = _periodic_hann(seg_len)
+    t = np.arange(seg_len) - 0.5 * (seg_len - 1)
+    tt = float(t @ t) if seg_len > 1 else 1.0
+    power = np.zeros(nfft // 2 + 1)
+    batch = max(1, min(n_seg, _FFT_BATCH_VALUES // nfft))
+    work = np.empty((batch, seg_len))
+    for b0 in range(0, n_seg, batch):
+        b1 = min(b0 + batch, n_seg)
+        raw = x[b0 * seg_len:b1 * seg_len].reshape(b1 - b0, seg_len)
+        seg = work[:b1 - b0]
+        np.subtract(raw, raw.mean(axis=1, keepdims=True), out=seg)
+        seg -= np.outer(seg @ t / tt, t)
+        seg *= window
+        spec = np.fft.rfft(seg, nfft, axis=1).view(np.float64)  # (re, im) pairs
+        power += np.einsum("ij,ij->j", spec, spec).reshape(-1, 2).sum(axis=1)
+    amp = np.sqrt(power / n_seg) * 2.0 / window.sum()
+    return np.fft.rfftfreq(nfft, 1.0 / fs), amp
+
+
+def oadev_m_grid(n_angles: int, m_extra: int | None) -> np.ndarray:
+    """Averaging factors 1, 2, 4, .. up to ``(n_angles - 1) // 2``, with ``m_extra`` added.
+
+    Octaves (about 3 per decade, the usual Allan grid): each tau costs a pass over the record, so
+    a multi-hour record's Allan curve stays at a few dozen passes.
+    """
+    m_max = (n_angles - 1) // 2
+    if m_max < 1:
+        return np.zeros(0, dtype=np.int64)
+    m = 2 ** np.arange(m_max.bit_length(), dtype=np.int64)
+    if m_extra is not None and 1 <= m_extra <= m_max:
+        m = np.unique(np.append(m, m_extra))
+    return m[m <= m_max]
+
+
+def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
+          m: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Overlapping Allan deviation of the rate of an angle record.
+
+    The rate is ``diff(angle) * fs``; its running sum is the angle itself, so the overlapping Allan
+    variance at ``tau = m / fs`` is computed from the angle samples directly::
+
+        sigma^2(tau) = sum_k (theta[k + 2m] - 2 theta[k + m] + theta[k])^2 / (2 tau^2 (N - 2m))
+
+    in blocks of a few thousand samples with preallocated buffers (no copy of the record), so
+    memory stays bounded: one pass per tau, O(N) per tau, O(N log N) for the default octaves.
+
+    Parameters
+    ----------
+    angle_pulses : array_like, shape (N,)
+        Angle samples, pulses.
+    fs : float
+        Sample rate, Hz.
+    pulse_arcsec : float, optional
+        Angle of one pulse, arcsec (default 0.466).
+    m : array_like of int, optional
+        Averaging factors (tau = m / fs), each in ``1 .. (N - 1) // 2``. Default: octaves,
+        ``1, 2, 4, ..`` up to ``(N - 1) // 2``.
+
+    Returns
+    -------
+    tau_s : ndarray
+        Averaging times, s.
+    sigma_deg_per_h : ndarray
+        Allan deviation of the rate, deg/h (numerically equal to arcsec/s).
+
+    Examples
+    --------
+    A constant rate has zero Allan deviation; a rate alternating +-r has sigma(1/fs) = r * sqrt(2):
+
+    >>> import numpy as np
+    >>> tau, sig = oadev(np.arange(1000) * 3.0, 100.0, pulse_arcsec=1.0, m=[1, 10])
+    >>> tau.tolist(), sig.tolist()
+    ([0.01, 0.1], [0.0, 0.0])
+    >>> angle = np.cumsum(np.resize([1.0, -1.0], 1001)) / 100.0  # rate +-1 pulse/s at 100 Hz
+    >>> tau, sig = oadev(angle, 100.0, pulse_arcsec=1.0, m=[1])
+    >>> round(float(sig[0]), 6)  # +-1 arcsec/s = +-1 deg/h
+    1.414214
+    """
+    theta = np.asarray(angle_pulses, dtype=np.float64)
+    if theta.ndim != 1:
+        raise InputError(f"oadev needs a 1-D angle record, got shape {theta.shape}")
+    n = theta.size
+    ms = oadev_m_grid(n, None) if m is None else np.asarray(m, dtype=np.int64).ravel()
+    if ms.size and (ms.min() < 1 or 2 * ms.max() > n - 1):
+        raise InputError(f"oadev: m must be in 1..{(n - 1) // 2} for {n} angle samples, got "
+                         f"{ms.min()}..{ms.max()}")
+    sigma = np.empty(ms.size)
+    block = min(_OADEV_BLOCK_SAMPLES, max(n, 1))
+    later, earlier = np.empty(block), np.empty(block)
+    for i, mi in enumerate(ms.tolist()):
+        count = n - 2 * mi
+        total = 0.0
+        for c0 in range(0, count, block):
+            c1 = min(c0 + block, count)
+            # (theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k]): the two m-sample
+            # increments first, so a large angle (a counter's start) does not cancel
+            d, e = later[:c1 - c0], earlier[:c1 - c0]
+            np.subtract(theta[c0 + 2 * mi:c1 + 2 * mi], theta[c0 + mi:c1 + mi], out=d)
+            np.subtract(theta[c0 + mi:c1 + mi], theta[c0:c1], out=e)
+            d -= e
+            total += float(d @ d)
+        tau = mi / fs
+        sigma[i] = math.sqrt(total / (2.0 * tau * tau * count)) * pulse_arcsec
+    return ms / fs, sigma
+
+
+def increment_error(st: np.ndarray, fir: np.ndarray, d: int, s0: int) -> Blocks:
+    """``(stripped[k] - stripped[k - D]) - (fir[k + D] - fir[k])`` for ``k = s0 + D .. n - D``, a
+    block at a time (the increments first: small numbers, so nothing large cancels)."""
+    k0, stop = s0 + d, st.size - d
+
+    def block(i: int, j: int) -> np.ndarray:
+        e = st[k0 + i:k0 + j] - st[k0 - d + i:k0 - d + j]
+        e -= fir[k0 + d + i:k0 + d + j] - fir[k0 + i:k0 + j]
+        return e
+
+    return Blocks(max(stop - k0, 0), block)
