@@ -1,4 +1,4 @@
-"""Tests of rlgdemod.viz.plots: each figure's data against evaluate's metrics, what is drawn, labels."""
+"""Tests of rlgdemod.viz (figure_data and figures): each figure's data against evaluate's metrics, what is drawn, labels."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import pytest
 pytest.importorskip("matplotlib", reason="the figures need matplotlib (the [plot] extra)")
 
 from rlgdemod import demodulate  # noqa: E402
-from rlgdemod.viz import plots
+from rlgdemod.viz import figure_data, figures  # noqa: E402
 from rlgdemod.core.counter import CounterUnwrapper  # noqa: E402
 from rlgdemod.errors import InputError  # noqa: E402
 from rlgdemod.metrics.evaluation import evaluate  # noqa: E402
@@ -35,13 +35,13 @@ def _record(scenario, seconds, truth=True, **kw):
 def turntable():
     """6 s = 24000 samples: longer than DECIMATE_ABOVE, so the envelope is exercised."""
     counts, out, truth, m = _record("turntable", 6.0)
-    return plots.axis_data(counts, out, truth, metrics=m), m["axes"][0], m
+    return figure_data.axis_data(counts, out, truth, metrics=m), m["axes"][0], m
 
 
 @pytest.fixture(scope="module")
 def no_truth():
     counts, out, _, m = _record("slow_tracking", 2.0, truth=False)
-    return plots.axis_data(counts, out, None, metrics=m), m["axes"][0]
+    return figure_data.axis_data(counts, out, None, metrics=m), m["axes"][0]
 
 
 def close(a, b):
@@ -56,15 +56,15 @@ def test_envelope_keeps_every_extreme_and_bounds_the_points():
     rng = np.random.default_rng(0)
     x = np.arange(123_457) / 4000.0
     y = np.cumsum(rng.standard_normal(x.size))
-    xd, yd = plots.envelope(x, y)
-    assert yd.size <= 2 * plots.ENVELOPE_BUCKETS
+    xd, yd = figure_data.envelope(x, y)
+    assert yd.size <= 2 * figure_data.ENVELOPE_BUCKETS
     assert yd.max() == y.max() and yd.min() == y.min()
     assert np.all(np.diff(xd) >= 0)  # time order kept
     # every drawn point is a real sample
     idx = np.round(xd * 4000.0).astype(int)
     assert np.array_equal(y[idx], yd)
     # each bucket's extremes are kept: the envelope of any span covers the series there
-    size = -(-y.size // plots.ENVELOPE_BUCKETS)
+    size = -(-y.size // figure_data.ENVELOPE_BUCKETS)
     for b in (0, 17, -(-y.size // size) - 1):  # the first, one inside, the last (partial)
         seg = y[b * size:(b + 1) * size]
         keep = (idx >= b * size) & (idx < (b + 1) * size)
@@ -72,10 +72,10 @@ def test_envelope_keeps_every_extreme_and_bounds_the_points():
 
 
 def test_envelope_leaves_short_series_alone():
-    x = np.arange(plots.DECIMATE_ABOVE)
-    xd, yd = plots.envelope(x, np.sin(x))
+    x = np.arange(figure_data.DECIMATE_ABOVE)
+    xd, yd = figure_data.envelope(x, np.sin(x))
     assert xd is x or np.array_equal(xd, x)
-    assert yd.size == plots.DECIMATE_ABOVE
+    assert yd.size == figure_data.DECIMATE_ABOVE
 
 
 def test_envelope_keeps_a_single_sample_spike_wherever_it_is():
@@ -84,13 +84,13 @@ def test_envelope_keeps_a_single_sample_spike_wherever_it_is():
     n = 1_234_567
     x = np.arange(n) / 4000.0
     base = np.random.default_rng(1).normal(0.0, 0.3, n)
-    size = -(-n // plots.ENVELOPE_BUCKETS)
+    size = -(-n // figure_data.ENVELOPE_BUCKETS)
     for k in (0, 1, size - 1, size, 777_777, (n // size) * size, n - 2, n - 1):
         for spike in (50.0, -50.0):
             y = base.copy()
             y[k] = spike
-            xd, yd = plots.envelope(x, y)
-            assert yd.size <= 2 * plots.ENVELOPE_BUCKETS
+            xd, yd = figure_data.envelope(x, y)
+            assert yd.size <= 2 * figure_data.ENVELOPE_BUCKETS
             (hit,) = np.flatnonzero(yd == spike)
             assert xd[hit] == x[k]
 
@@ -124,17 +124,17 @@ def test_every_decimated_figure_keeps_a_single_sample_spike(turntable):
         "truth_error": [(t_st, st[k_st] - a.truth[k_st]), (t_zl, zl[k_zl] - a.truth[k_zl])],
     }
     for name, spikes in expected.items():
-        fig, data = plots.make_figure(name, a)
+        fig, data = figures.make_figure(name, a)
         lines = _drawn(fig)
         assert any(y.size > 1000 for _, y in lines), name  # a long series is drawn ...
-        assert all(y.size <= 2 * plots.ENVELOPE_BUCKETS for _, y in lines), name  # ... decimated
+        assert all(y.size <= 2 * figure_data.ENVELOPE_BUCKETS for _, y in lines), name  # ... decimated
         for t_k, v in spikes:
             assert any(np.any((x == t_k) & (y == v)) for x, y in lines), (name, t_k, v)
-    fig4 = plots.figure_data_strip_error(a)
+    fig4 = figure_data.figure_data_strip_error(a)
     assert fig4["max_abs_pulses"] == abs(st[k_st] - a.fir[k_st + d])
     err = st[s0:a.n - d] - a.fir[s0 + d:]
     assert fig4["std_pulses"] == pytest.approx(np.std(err), rel=1e-12)
-    assert plots.figure_data_raw(a)["dither_peak_pulses"] == np.max(np.abs((a.counts - st)[s0:]))
+    assert figure_data.figure_data_raw(a)["dither_peak_pulses"] == np.max(np.abs((a.counts - st)[s0:]))
 
 
 # --------------------------------------------------------------------------------------------------
@@ -143,7 +143,7 @@ def test_every_decimated_figure_keeps_a_single_sample_spike(turntable):
 
 def test_fig4_strip_error_is_the_tables(turntable):
     a, ax, _ = turntable
-    d = plots.figure_data_strip_error(a)
+    d = figure_data.figure_data_strip_error(a)
     vf = ax["vs_fir"]
     assert d["err"].size == vf["n_samples"]
     assert close(np.std(d["err"]), vf["strip_err_std_pulses"])
@@ -153,7 +153,7 @@ def test_fig4_strip_error_is_the_tables(turntable):
 
 def test_fig5_increment_error_is_the_tables(turntable):
     a, ax, _ = turntable
-    d = plots.figure_data_increment_error(a)
+    d = figure_data.figure_data_increment_error(a)
     vf = ax["vs_fir"]
     assert d["window_samples"] == vf["increment_window_samples"] == a.delay
     assert d["window_ms"] == vf["increment_window_ms"] == 10.0
@@ -164,12 +164,12 @@ def test_fig5_increment_error_is_the_tables(turntable):
 
 def test_fig6_tracking_error_and_detail(turntable):
     a, ax, _ = turntable
-    d = plots.figure_data_tracking(a)
+    d = figure_data.figure_data_tracking(a)
     vf = ax["vs_fir"]
     assert close(d["err_std_pulses"], vf["zero_lag_err_std_pulses"])
     assert close(d["err_max_abs_pulses"], vf["zero_lag_err_max_abs_pulses"])
     i0, i1 = d["detail_start"], d["detail_stop"]
-    assert i1 - i0 == round(plots.DETAIL_S * a.fs)
+    assert i1 - i0 == round(figure_data.DETAIL_S * a.fs)
     assert a.settle <= i0 and i1 <= a.n - a.delay
     # the detail is during the turntable's fastest rotation: 100 deg/s
     assert d["detail_rate_deg_s"] == pytest.approx(100.0, rel=0.02)
@@ -182,7 +182,7 @@ def test_fig6_tracking_error_and_detail(turntable):
 def test_spectrum_peak_is_the_tables_residual_dither(turntable):
     a, ax, _ = turntable
     di = ax["dither"]
-    d = plots.figure_data_spectrum(a)  # finds the peak itself, as evaluate does
+    d = figure_data.figure_data_spectrum(a)  # finds the peak itself, as evaluate does
     assert d["peak_hz"] == di["dither_peak_hz"]
     assert d["reference"] == di["reference"] == "truth"
     assert d["resolution_hz"] == di["spectrum_resolution_hz"]
@@ -199,7 +199,7 @@ def test_spectrum_peak_is_the_tables_residual_dither(turntable):
 def test_allan_curves_are_the_tables(turntable):
     a, ax, _ = turntable
     al = ax["allan"]
-    d = plots.figure_data_allan(a)
+    d = figure_data.figure_data_allan(a)
     np.testing.assert_allclose(d["tau_s"], al["tau_s"], rtol=REL)
     for name in ("zero_lag", "fir", "zero_lag_err"):
         np.testing.assert_allclose(d["oadev_deg_per_h"][name], al[f"{name}_oadev_deg_per_h"],
@@ -210,7 +210,7 @@ def test_allan_curves_are_the_tables(turntable):
 def test_lag_found_is_the_tables(turntable):
     a, ax, _ = turntable
     vt = ax["vs_truth"]
-    d = plots.figure_data_lag(a)
+    d = figure_data.figure_data_lag(a)
     assert d["reference"] == "truth"
     assert d["shifts"].size == 2 * vt["lag_search_samples"] + 1
     assert close(d["lag_samples"]["zero_lag"], vt["zero_lag_lag_samples"])
@@ -223,7 +223,7 @@ def test_lag_found_is_the_tables(turntable):
 def test_truth_error_is_the_tables(turntable):
     a, ax, _ = turntable
     vt = ax["vs_truth"]
-    d = plots.figure_data_truth_error(a)
+    d = figure_data.figure_data_truth_error(a)
     for name in ("zero_lag", "stripped", "fir"):
         e = d["err"][name]
         assert e.size == vt["n_samples"]
@@ -233,9 +233,9 @@ def test_truth_error_is_the_tables(turntable):
 
 def test_gains_and_raw_cover_the_record(turntable):
     a, _, _ = turntable
-    g = plots.figure_data_gains(a)
+    g = figure_data.figure_data_gains(a)
     assert g["w1"].size == a.n and g["w1_final"] == a.gains[-1, 0]
-    r = plots.figure_data_raw(a)
+    r = figure_data.figure_data_raw(a)
     np.testing.assert_array_equal(r["dither"], a.counts - a.stripped)
     assert 400 < r["dither_peak_pulses"] < 600  # the simulator's +-500 pulse dither
 
@@ -252,20 +252,20 @@ def _main_axes(fig):
 
 def test_the_drawn_strip_error_has_the_tables_extremes(turntable):
     a, ax, _ = turntable
-    fig, d = plots.make_figure("strip_error", a)
+    fig, d = figures.make_figure("strip_error", a)
     (line,) = [ln for ln in _main_axes(fig)[0].lines if ln.get_label().startswith("stripped")]
     y = line.get_ydata()
-    assert d["err"].size > plots.DECIMATE_ABOVE and y.size <= 2 * plots.ENVELOPE_BUCKETS
+    assert d["err"].size > figure_data.DECIMATE_ABOVE and y.size <= 2 * figure_data.ENVELOPE_BUCKETS
     assert np.max(np.abs(y)) == pytest.approx(ax["vs_fir"]["strip_err_max_abs_pulses"], rel=REL)
 
 
 _UNIT = re.compile(r"pulses|arcsec|deg|, s\b|\bs\b|Hz|samples|ms|dimensionless")
 
 
-@pytest.mark.parametrize("name", list(plots.FIGURES))
+@pytest.mark.parametrize("name", list(figures.FIGURES))
 def test_every_figure_is_titled_and_labelled_with_units(turntable, name):
     a, _, _ = turntable
-    fig, _ = plots.make_figure(name, a)
+    fig, _ = figures.make_figure(name, a)
     axes = _main_axes(fig)
     assert axes
     number = {"raw": "Fig. 2", "gains": "Fig. 3", "strip_error": "Fig. 4",
@@ -281,16 +281,16 @@ def test_every_figure_is_titled_and_labelled_with_units(turntable, name):
         if type(ax).__name__.startswith("Secondary"):
             label = ax.get_ylabel() or ax.get_xlabel()
             assert _UNIT.search(label), (name, label)
-    assert plots.figure_png(fig)[:8] == b"\x89PNG\r\n\x1a\n"
+    assert figures.figure_png(fig)[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_library_code_never_touches_pyplot():
     code = ("import sys, numpy as np\n"
-            "from rlgdemod import demodulate\nfrom rlgdemod.viz import plots\n"
+            "from rlgdemod import demodulate\nfrom rlgdemod.viz import figure_data, figures\n"
             "k = np.arange(6000)\n"
             "c = np.floor(0.2 * k + 400 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)\n"
-            "a = plots.axis_data(c, demodulate(c, fs=4000.0))\n"
-            "plots.figure_png(plots.make_figure('tracking', a)[0])\n"
+            "a = figure_data.axis_data(c, demodulate(c, fs=4000.0))\n"
+            "figures.figure_png(figures.make_figure('tracking', a)[0])\n"
             "print('matplotlib.pyplot' in sys.modules)\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
@@ -304,45 +304,45 @@ def test_library_code_never_touches_pyplot():
 def test_without_truth(no_truth):
     a, ax = no_truth
     with pytest.raises(InputError, match="truth"):
-        plots.figure_data_truth_error(a)
-    d = plots.figure_data_lag(a)
+        figure_data.figure_data_truth_error(a)
+    d = figure_data.figure_data_lag(a)
     assert d["reference"] == "time-aligned FIR"
     assert d["lag_samples"]["fir"] == pytest.approx(a.delay, abs=1e-3)
     assert abs(d["lag_samples"]["zero_lag"]) < 0.5
-    s = plots.figure_data_spectrum(a)
+    s = figure_data.figure_data_spectrum(a)
     assert s["reference"] == "aligned FIR" and "fir" not in s["amplitude_pulses"]
     assert close(s["peak_amplitude_pulses"]["zero_lag"],
                  ax["dither"]["zero_lag_residual_amplitude_pulses"])
-    assert "zero_lag_err" not in plots.figure_data_allan(a)["oadev_deg_per_h"]
-    for name, (_, _, _, needs_truth) in plots.FIGURES.items():
+    assert "zero_lag_err" not in figure_data.figure_data_allan(a)["oadev_deg_per_h"]
+    for name, (_, _, _, needs_truth) in figures.FIGURES.items():
         if not needs_truth:
-            plots.make_figure(name, a)
+            figures.make_figure(name, a)
 
 
 def test_each_axis_of_a_three_axis_record():
     counts, out, truth, m = _record("three_axes", 1.5)
     for j in range(3):
-        a = plots.axis_data(counts, out, truth, j, metrics=m)
+        a = figure_data.axis_data(counts, out, truth, j, metrics=m)
         assert a.axis == j and a.dither_hz == out.settings[j]["dither_hz"]
-        d = plots.figure_data_strip_error(a)
+        d = figure_data.figure_data_strip_error(a)
         assert close(d["std_pulses"], m["axes"][j]["vs_fir"]["strip_err_std_pulses"])
-        fig, _ = plots.make_figure("increment_error", a)
+        fig, _ = figures.make_figure("increment_error", a)
         assert f"(axis {j})" in fig.axes[0].get_title() or j == 0
     with pytest.raises(InputError, match="axis 3 out of range"):
-        plots.axis_data(counts, out, truth, 3)
+        figure_data.axis_data(counts, out, truth, 3)
 
 
 def test_compare_figures_overlay_each_methods_metrics(turntable):
     counts, kal, truth, mk = _record("turntable", 3.0)
     fir = demodulate(counts, fs=kal.fs, method="fir")
     mf = evaluate(fir, truth, counts=counts, pulse_arcsec=mk["pulse_arcsec"])
-    axes = {"kalman": plots.axis_data(counts, kal, truth, metrics=mk),
-            "fir": plots.axis_data(counts, fir, truth, metrics=mf)}
+    axes = {"kalman": figure_data.axis_data(counts, kal, truth, metrics=mk),
+            "fir": figure_data.axis_data(counts, fir, truth, metrics=mf)}
     tables = {"kalman": mk["axes"][0], "fir": mf["axes"][0]}
-    _, err = plots.make_compare_figure("cmp_error", axes)
-    _, lag = plots.make_compare_figure("cmp_lag", axes)
-    _, spec = plots.make_compare_figure("cmp_spectrum", axes)
-    _, allan = plots.make_compare_figure("cmp_allan", axes)
+    _, err = figures.make_compare_figure("cmp_error", axes)
+    _, lag = figures.make_compare_figure("cmp_lag", axes)
+    _, spec = figures.make_compare_figure("cmp_spectrum", axes)
+    _, allan = figures.make_compare_figure("cmp_allan", axes)
     for name, ax in tables.items():
         vt = ax["vs_truth"]
         assert close(err["stats"][name]["rms_pulses"], vt["zero_lag_err_rms_pulses"])
@@ -353,10 +353,10 @@ def test_compare_figures_overlay_each_methods_metrics(turntable):
         assert close(allan["arw_deg_per_sqrt_h"][name],
                      ax["allan"]["zero_lag_err_arw_deg_per_sqrt_h"])
     assert lag["lag_samples"]["fir"] == pytest.approx(40.0, abs=0.05)
-    fig, det = plots.make_compare_figure("cmp_detail", axes)
+    fig, det = figures.make_compare_figure("cmp_detail", axes)
     assert set(det["zero_lag_detail"]) == {"kalman", "fir"} and fig is not None
-    fig, gains = plots.make_compare_figure("cmp_gains", axes)
+    fig, gains = figures.make_compare_figure("cmp_gains", axes)
     assert fig is not None and set(gains["w1"]) == {"kalman"}  # fir: NaN gains, left out
-    fake = plots.axis_data(counts, fir, truth, metrics=mf)
+    fake = figure_data.axis_data(counts, fir, truth, metrics=mf)
     fake.gains = np.zeros_like(fake.gains)  # a method that reports no gains: nothing to draw
-    assert plots.make_compare_figure("cmp_gains", {"peer": fake})[0] is None
+    assert figures.make_compare_figure("cmp_gains", {"peer": fake})[0] is None

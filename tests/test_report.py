@@ -21,7 +21,7 @@ import scipy.signal
 pytest.importorskip("matplotlib", reason="the report needs matplotlib (the [plot] extra)")
 
 from rlgdemod import demodulate  # noqa: E402
-from rlgdemod.viz import plots
+from rlgdemod.viz import figure_data, figures  # noqa: E402
 from rlgdemod.core.counter import CounterUnwrapper  # noqa: E402
 from rlgdemod.cli.main import main  # noqa: E402
 from rlgdemod.cli.simulate import write_record  # noqa: E402
@@ -130,7 +130,7 @@ def test_every_image_loads_in_chromium_and_the_metrics_table_is_there(report, tm
     body = _open_in_browser(path, tmp_path)
     assert body.get("data-ready") == "yes", "the page's load handler did not run"
     n_img = len(Page(path.read_text()).images)
-    assert n_img == len(plots.FIGURES)  # one per figure, with a truth
+    assert n_img == len(figures.FIGURES)  # one per figure, with a truth
     assert int(body["data-images-total"]) == n_img
     assert int(body["data-images-loaded"]) == n_img, "an image did not decode"
     assert int(body["data-metrics-tables"]) == 1
@@ -145,7 +145,7 @@ def test_images_are_embedded_pngs(report):
     path = report[0]
     page = Page(path.read_text())
     ids = {img["id"] for img in page.images}
-    assert ids == {f"fig-0-{name}" for name in plots.FIGURES}
+    assert ids == {f"fig-0-{name}" for name in figures.FIGURES}
     for img in page.images:
         assert img["src"].startswith("data:image/png;base64,")
         png = base64.b64decode(img["src"].split(",", 1)[1])
@@ -164,35 +164,35 @@ def test_each_figures_data_is_the_number_in_the_table(report):
     path, rec, counts, out = report
     page = Page(path.read_text())
     metrics = json.loads((path.parent / "metrics.json").read_text())
-    a = plots.axis_data(counts, out, rec.truth, metrics=metrics)
+    a = figure_data.axis_data(counts, out, rec.truth, metrics=metrics)
     rel = 1e-12
 
     def eq(x, key):
         assert x == pytest.approx(page.value(key), rel=rel, abs=1e-12), key
 
-    eq(plots.figure_data_strip_error(a)["std_pulses"], "vs_fir.strip_err_std_pulses")
-    eq(plots.figure_data_strip_error(a)["max_abs_pulses"], "vs_fir.strip_err_max_abs_pulses")
-    inc = plots.figure_data_increment_error(a)
+    eq(figure_data.figure_data_strip_error(a)["std_pulses"], "vs_fir.strip_err_std_pulses")
+    eq(figure_data.figure_data_strip_error(a)["max_abs_pulses"], "vs_fir.strip_err_max_abs_pulses")
+    inc = figure_data.figure_data_increment_error(a)
     eq(inc["max_abs_pulses"], "vs_fir.increment_err_max_abs_pulses")
     eq(inc["std_pulses"], "vs_fir.increment_err_std_pulses")
     eq(inc["window_ms"], "vs_fir.increment_window_ms")
-    tr = plots.figure_data_tracking(a)
+    tr = figure_data.figure_data_tracking(a)
     eq(tr["err_std_pulses"], "vs_fir.zero_lag_err_std_pulses")
     eq(tr["err_max_abs_pulses"], "vs_fir.zero_lag_err_max_abs_pulses")
-    lag = plots.figure_data_lag(a)
+    lag = figure_data.figure_data_lag(a)
     eq(lag["lag_samples"]["zero_lag"], "vs_truth.zero_lag_lag_samples")
     eq(lag["lag_samples"]["fir"], "vs_truth.fir_lag_samples")
-    te = plots.figure_data_truth_error(a)
+    te = figure_data.figure_data_truth_error(a)
     for name in ("zero_lag", "stripped", "fir"):
         eq(te["rms_pulses"][name], f"vs_truth.{name}_err_rms_pulses")
         eq(te["max_abs_pulses"][name], f"vs_truth.{name}_err_max_abs_pulses")
-    sp = plots.figure_data_spectrum(a)
+    sp = figure_data.figure_data_spectrum(a)
     eq(sp["peak_hz"], "dither.dither_peak_hz")
     eq(sp["peak_amplitude_pulses"]["raw"], "dither.raw_dither_amplitude_pulses")
     for name in ("zero_lag", "stripped", "fir"):
         assert sp["suppression_db"][name] == pytest.approx(
             page.value(f"dither.{name}_residual_dither_db"), rel=1e-9)
-    al = plots.figure_data_allan(a)
+    al = figure_data.figure_data_allan(a)
     for name in ("zero_lag", "fir", "zero_lag_err"):
         eq(al["arw_deg_per_sqrt_h"][name], f"allan.{name}_arw_deg_per_sqrt_h")
     # the record table: the FIR delay and settling the figures used
@@ -209,7 +209,7 @@ def test_every_statistic_is_computed_over_every_sample(tmp_path):
     that its figures are decimated, with one sample of the stripped output 25 pulses off: a number
     read from a drawing or a subsample would miss it, or get the spread wrong."""
     rec, counts, out = _record("turntable", 6.0)
-    assert counts.size > plots.DECIMATE_ABOVE
+    assert counts.size > figure_data.DECIMATE_ABOVE
     k = 13_579
     st = out.stripped.copy()
     st[k] += 25.0
@@ -296,13 +296,13 @@ def test_three_axes_without_truth(tmp_path):
     path = write_report(tmp_path, counts, out)
     page = Page(path.read_text())
     assert [s for s in page.sections if s.startswith("axis-")] == ["axis-0", "axis-1", "axis-2"]
-    per_axis = [name for name, (_, _, _, needs_truth) in plots.FIGURES.items() if not needs_truth]
+    per_axis = [name for name, (_, _, _, needs_truth) in figures.FIGURES.items() if not needs_truth]
     ids = {f"fig-{j}-{n}" for j in range(3) for n in per_axis}
     assert {img["id"] for img in page.images} == ids
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     for j in range(3):
-        a = plots.axis_data(counts, out, None, j, metrics=metrics)
-        assert plots.figure_data_strip_error(a)["std_pulses"] == pytest.approx(
+        a = figure_data.axis_data(counts, out, None, j, metrics=metrics)
+        assert figure_data.figure_data_strip_error(a)["std_pulses"] == pytest.approx(
             page.value("vs_fir.strip_err_std_pulses", axis=j), rel=1e-12)
     assert ("vs_truth.zero_lag_err_rms_pulses", 0) not in page.cells
     for j in range(3):
@@ -324,7 +324,7 @@ def test_compare_report_overlays_any_dict_of_results(tmp_path):
     results = {"kalman": kal, "fir alone": demodulate(counts, fs=rec.fs, method="fir")}
     path = write_compare_report(tmp_path, counts, results, rec.truth)
     page = Page(path.read_text())
-    assert {img["id"] for img in page.images} == {f"fig-0-{n}" for n in plots.COMPARE_FIGURES}
+    assert {img["id"] for img in page.images} == {f"fig-0-{n}" for n in figures.COMPARE_FIGURES}
     m = json.loads((tmp_path / "metrics.json").read_text())
     assert list(m) == ["kalman", "fir alone"]
     for col, name in enumerate(results):
@@ -350,7 +350,7 @@ def test_bad_inputs_say_what_is_wrong(tmp_path):
 
 def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch, capsys):
     assert MISSING_MATPLOTLIB == 'the report needs matplotlib: pip install "rlgdemod[plot]"'
-    code = "import sys; sys.modules['matplotlib'] = None\nimport rlgdemod.viz.plots\n"
+    code = "import sys; sys.modules['matplotlib'] = None\nimport rlgdemod.viz.figures\n"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode != 0 and MISSING_MATPLOTLIB in out.stderr
     code = ("import sys; sys.modules['matplotlib'] = None\n"
@@ -429,7 +429,7 @@ def test_the_shortest_record_the_metrics_accept(tmp_path):
     out = demodulate(counts)
     for truth in (0.3 * k, None):
         path = write_report(tmp_path / str(truth is None), counts, out, truth)
-        assert len(Page(path.read_text()).images) == len(plots.FIGURES) - (truth is None)
+        assert len(Page(path.read_text()).images) == len(figures.FIGURES) - (truth is None)
     path = write_compare_report(tmp_path / "cmp", counts,
                                 {"a": out, "b": demodulate(counts, method="fir")})
     assert Page(path.read_text()).images
@@ -444,9 +444,9 @@ def test_methods_without_gains_or_with_other_gains(tmp_path):
     assert "fig-0-gains" not in {img["id"] for img in page.images}
     assert 'id="fig-0-gains-none"' in path.read_text()
     notch = demodulate(counts, fs=rec.fs, method="notch")
-    a = plots.axis_data(counts, notch, rec.truth)
-    fig, d = plots.make_figure("gains", a)
+    a = figure_data.axis_data(counts, notch, rec.truth)
+    fig, d = figures.make_figure("gains", a)
     assert d["names"] == ("c", "rho") and "c, rho" in fig.axes[0].get_title()
     results = {"fir": fir, "notch": notch, "kalman": demodulate(counts, fs=rec.fs)}
     path = write_compare_report(tmp_path / "cmp", counts, results, rec.truth)
-    assert len(Page(path.read_text()).images) == len(plots.COMPARE_FIGURES)
+    assert len(Page(path.read_text()).images) == len(figures.COMPARE_FIGURES)

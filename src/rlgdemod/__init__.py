@@ -11,7 +11,8 @@ The API, at a glance:
 * :mod:`rlgdemod.metrics.evaluation`: the paper's figures of merit and error against truth.
 * :mod:`rlgdemod.metrics.comparison`: every method on the same record, side by side (``rlgdemod compare``).
 * :mod:`rlgdemod.io.files`: reading counter recordings (.npy, .csv, raw int16/32/64) and writing results.
-* :mod:`rlgdemod.viz.plots`: the seed paper's figures 2-6 and more, data and drawing apart (matplotlib).
+* :mod:`rlgdemod.viz`: the seed paper's figures 2-6 and more: ``figure_data`` (NumPy) and ``figures``
+  (matplotlib).
 * :mod:`rlgdemod.report.html`: ``write_report`` / ``write_compare_report``, a self-contained HTML report.
 
 Units: angles in pulses (one pulse = 0.466 arcsec on the seed paper's 90-type gyro), rates in Hz.

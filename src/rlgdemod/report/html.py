@@ -6,7 +6,7 @@ with or without a truth); :func:`write_compare_report` does the same overlaying 
 results on the same counts. Needs matplotlib (``pip install "rlgdemod[plot]"``); only its
 object API is used, so no backend needs choosing.
 
-The report holds, per axis, the figures of :mod:`rlgdemod.viz.plots` (the seed paper's Fig. 2-6, the
+The report holds, per axis, the figures of :mod:`rlgdemod.viz.figures` (the seed paper's Fig. 2-6, the
 spectrum before and after, the Allan deviation, the lag found by alignment and, with a truth, the
 error against it); the metrics table of :func:`rlgdemod.metrics.evaluation.evaluate` (each value cell carries
 ``data-key``, ``data-axis`` and the full-precision ``data-value``); its notes; and every setting
@@ -41,6 +41,7 @@ from rlgdemod.core.counter import CounterUnwrapper
 from rlgdemod.errors import InputError
 from rlgdemod.metrics.evaluation import evaluate_with_curves
 from rlgdemod.metrics.table import METRIC_GROUPS, format_cell, split_unit
+from rlgdemod.viz import figure_data
 
 __all__ = ["write_report", "write_compare_report", "MISSING_MATPLOTLIB"]
 
@@ -51,12 +52,14 @@ REPORT_NAME = "report.html"
 METRICS_NAME = "metrics.json"
 
 
-def _plots():
+def _figures():
+    """:mod:`rlgdemod.viz.figures`, imported when a figure is drawn: it needs matplotlib, the plot
+    extra, and the rest of the report's code does not."""
     try:
-        from rlgdemod.viz import plots
+        from rlgdemod.viz import figures
     except ImportError:
         raise InputError(MISSING_MATPLOTLIB) from None
-    return plots
+    return figures
 
 
 # --------------------------------------------------------------------------------------------------
@@ -194,9 +197,9 @@ def _data_value(v: Any) -> str:
 
 
 def _img(fig, fig_id: str, alt: str) -> str:
-    plots = _plots()
-    png = plots.figure_png(fig)
-    w, h = (int(round(v)) for v in fig.get_size_inches() * plots.DPI)
+    figures = _figures()
+    png = figures.figure_png(fig)
+    w, h = (int(round(v)) for v in fig.get_size_inches() * figures.DPI)
     data = base64.b64encode(png).decode("ascii")
     return (f'<img id="{_e(fig_id)}" src="data:image/png;base64,{data}" width="{w}" height="{h}" '
             f'alt="{_e(alt)}">')
@@ -480,7 +483,7 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
         matplotlib missing (the message says how to install it), shapes that do not match, a
         record too short for the metrics, or a folder that cannot be written.
     """
-    plots = _plots()
+    figures = _figures()
     c, t = _shape_check(counts, result, truth)
     c = _as_float(_unwrapped(c, result))
     curves = None
@@ -493,7 +496,7 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
 
     sections, nav, summary = [], [("summary", "Summary")], []
     for j in range(n_axes):
-        a = plots.axis_data(c, result, t, j, metrics=metrics,
+        a = figure_data.axis_data(c, result, t, j, metrics=metrics,
                             curves=None if curves is None else curves[j])
         ax_m = metrics["axes"][j]
         sec_id = f"axis-{j}"
@@ -501,17 +504,17 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
         parts = [f'<section id="{sec_id}" class="axis"><h2>'
                  f'{"Axis " + str(j) + ": figures" if n_axes > 1 else "Figures"}</h2>']
         lag = None
-        for name, (fig_title, _, _, needs_truth) in plots.FIGURES.items():
+        for name, (fig_title, _, _, needs_truth) in figures.FIGURES.items():
             if needs_truth and t is None:
                 continue
-            if name == "gains" and not plots.has_gains(a):
+            if name == "gains" and not figure_data.has_gains(a):
                 parts.append(f'<p class="skipped" id="fig-{j}-gains-none"><b>{_e(fig_title)}:</b> '
                              f"method {_e(a.method)} strips no dither and reports no gains.</p>")
                 continue
             kwargs = {}
             if name == "spectrum" and ax_m.get("dither", {}).get("dither_peak_hz") is not None:
                 kwargs["dither_peak_hz"] = ax_m["dither"]["dither_peak_hz"]
-            fig, data = plots.make_figure(name, a, **kwargs)
+            fig, data = figures.make_figure(name, a, **kwargs)
             if name == "lag":
                 lag = data
             parts.append(_figure_html(fig, f"fig-{j}-{name}", fig_title + (
@@ -581,10 +584,9 @@ def _settings_section(columns: list[tuple[str, dict]], metrics: dict, extra: dic
           "pulse_arcsec": metrics.get("pulse_arcsec"),
           "fir_delay_samples": metrics.get("fir_delay_samples")}
     parts.append("<h3>Evaluation and report</h3>")
-    plots = _plots()
-    rep = {**ev, "detail_window_s": plots.DETAIL_S,
-           "drawing": f"series over {plots.DECIMATE_ABOVE} points drawn as a min/max envelope "
-                      f"of {plots.ENVELOPE_BUCKETS} buckets (for drawing only)",
+    rep = {**ev, "detail_window_s": figure_data.DETAIL_S,
+           "drawing": f"series over {figure_data.DECIMATE_ABOVE} points drawn as a min/max "
+                      f"envelope of {figure_data.ENVELOPE_BUCKETS} buckets (for drawing only)",
            **(extra or {})}
     parts.append(_kv_table(rep))
     parts.append("</section>")
@@ -644,7 +646,7 @@ def write_compare_report(out_dir, counts, results: dict, truth=None, *,
     >>> "kalman" in path.read_text() and "fir" in path.read_text()
     True
     """
-    plots = _plots()
+    figures = _figures()
     if not results:
         raise InputError("no results to compare")
     first = next(iter(results.values()))
@@ -668,7 +670,7 @@ def write_compare_report(out_dir, counts, results: dict, truth=None, *,
     sections, nav = [], [("summary", "Summary")]
     summary = []
     for j in range(n_axes):
-        axes = {name: plots.axis_data(c, r, t, j, metrics=metrics[name],
+        axes = {name: figure_data.axis_data(c, r, t, j, metrics=metrics[name],
                                       curves=curves[name][j] if name in curves else None)
                 for name, r in results.items()}
         sec_id = f"axis-{j}"
@@ -676,8 +678,8 @@ def write_compare_report(out_dir, counts, results: dict, truth=None, *,
         parts = [f'<section id="{sec_id}" class="axis"><h2>'
                  f'{"Axis " + str(j) + ": figures" if n_axes > 1 else "Figures"}</h2>']
         lag = None
-        for fname, (fig_title, _, _) in plots.COMPARE_FIGURES.items():
-            fig, data = plots.make_compare_figure(fname, axes)
+        for fname, (fig_title, _, _) in figures.COMPARE_FIGURES.items():
+            fig, data = figures.make_compare_figure(fname, axes)
             if fname == "cmp_lag":
                 lag = data
             if fig is None:
