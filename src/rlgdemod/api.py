@@ -209,6 +209,10 @@ class Demodulator:
     record whose first chunk holds the first 4 s gives exactly one :func:`demodulate` call's output;
     with ``dither_hz`` given and ``tune=False`` (or the ``iq_q_*`` values), any split at all does.
 
+    A Demodulator deep-copies (``copy.deepcopy``) and pickles at any point of a stream, its C state
+    included (plain bytes), and the copy continues bit for bit, in another process too (the
+    library is loaded there again; a state from a core build of another size is refused).
+
     Examples
     --------
     >>> import numpy as np

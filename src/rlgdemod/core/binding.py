@@ -1,7 +1,9 @@
 """ctypes binding of the compiled C core (csrc/), built by ``pip install``.
 
 Python validates and shapes; C computes. Each C object lives in a NumPy byte buffer that Python owns
-(the C core never allocates), so a streaming state is a plain array: copyable and picklable.
+(the C core never allocates, and no struct holds a pointer: every array a C object uses is inside
+it), so a streaming state is plain bytes: :class:`Pipeline`, :class:`Demod` and :class:`IQPipeline`
+copy and pickle as those bytes and reload the library on the other side (:class:`_CoreObject`).
 Two builds are loaded: the double one that the package uses, and the float one that the tests check
 against the double reference.
 """
@@ -171,7 +173,49 @@ def _check(lib: ctypes.CDLL, status: int, what: str) -> None:
         raise CoreError(f"{what}: {lib.rlgd_status_string(status).decode()} (status {status})")
 
 
-class Pipeline:
+class _CoreObject:
+    """What the three C objects share: a state buffer of ``sizeof`` bytes in a NumPy array.
+
+    Copying or pickling keeps the buffer and the precision and drops the loaded library (a
+    ``ctypes.CDLL``, which neither copies nor pickles); unpickling loads it again and checks that its
+    object has the size the bytes were saved from, so a state never runs on a build it was not
+    made by. The bytes are the whole C object (no pointers inside), so the copy continues the
+    stream bit for bit.
+    """
+
+    _sizeof_name = ""  # the C function giving sizeof(object), e.g. "rlgd_sizeof_pipeline"
+
+    def _alloc(self, precision: str) -> None:
+        self._precision = precision
+        self._lib = library(precision)
+        self._size = int(getattr(self._lib, self._sizeof_name)())
+        # float64 elements: NumPy aligns them for any C scalar the struct holds.
+        self._state = np.zeros((self._size + 7) // 8, dtype=np.float64)
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        del state["_lib"]
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        lib = library(state["_precision"])
+        size = int(getattr(lib, self._sizeof_name)())
+        if size != state["_size"]:
+            raise CoreError(f"{type(self).__name__}: the saved state is a {state['_size']}-byte C "
+                            f"object, this build's is {size} bytes (a different core build)")
+        self.__dict__.update(state)
+        self._lib = lib
+
+    @property
+    def _address(self) -> int:
+        return self._state.ctypes.data
+
+    def state_bytes(self) -> int:
+        """Size of the C state, bytes."""
+        return self._size
+
+
+class Pipeline(_CoreObject):
     """One axis of the zero-latency pipeline (``rlgd_pipeline``) in a buffer owned by Python.
 
     Parameters
@@ -186,11 +230,11 @@ class Pipeline:
         Which build of the core computes.
     """
 
+    _sizeof_name = "rlgd_sizeof_pipeline"
+
     def __init__(self, fir_taps: np.ndarray, sos: np.ndarray, kalman: dict,
                  precision: str = "double"):
-        self._lib = library(precision)
-        # float64 elements: NumPy aligns them for any C scalar the struct holds.
-        self._state = np.zeros((int(self._lib.rlgd_sizeof_pipeline()) + 7) // 8, dtype=np.float64)
+        self._alloc(precision)
         taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
         sos = np.ascontiguousarray(sos, dtype=np.float64)
         cfg = KalmanConfig(**{k: float(kalman[k]) for k, _ in KalmanConfig._fields_})
@@ -198,10 +242,6 @@ class Pipeline:
                                               _ptr(sos, ctypes.c_double), sos.shape[0],
                                               ctypes.byref(cfg))
         _check(self._lib, status, "rlgd_pipeline_init")
-
-    @property
-    def _address(self) -> int:
-        return self._state.ctypes.data
 
     def reset(self) -> None:
         self._lib.rlgd_pipeline_reset(self._address)
@@ -214,12 +254,8 @@ class Pipeline:
                                         _ptr(stripped, ctypes.c_double),
                                         _ptr(gains, ctypes.c_double))
 
-    def state_bytes(self) -> int:
-        """Size of the C state, bytes."""
-        return int(self._lib.rlgd_sizeof_pipeline())
 
-
-class Demod:
+class Demod(_CoreObject):
     """One axis of any method (``rlgd_demod``) in a buffer owned by Python.
 
     Parameters
@@ -238,9 +274,10 @@ class Demod:
     precision : {"double", "float"}
     """
 
+    _sizeof_name = "rlgd_sizeof_demod"
+
     def __init__(self, method: str, fir_taps, sos, settings: dict, precision: str = "double"):
-        self._lib = library(precision)
-        self._state = np.zeros((int(self._lib.rlgd_sizeof_demod()) + 7) // 8, dtype=np.float64)
+        self._alloc(precision)
         g = lambda k: float(settings.get(k, 1.0))  # noqa: E731
         cfg = DemodConfig(
             method=C_METHODS[method], zero_lag=int(bool(settings.get("zero_lag"))),
@@ -254,7 +291,6 @@ class Demod:
                               bandwidth_hz=g("notch_bandwidth_hz"), mu=g("notch_mu"),
                               track_hz=g("notch_track_hz")),
             moving_average=MovingAverageConfig(period_samples=g("period_samples")))
-        self._keep = []
         taps = None if fir_taps is None else np.ascontiguousarray(fir_taps, dtype=np.float64)
         sos = None if sos is None else np.ascontiguousarray(sos, dtype=np.float64)
         status = self._lib.rlgd_demod_init(
@@ -262,10 +298,6 @@ class Demod:
             0 if taps is None else len(taps), _ptr(sos, ctypes.c_double),
             0 if sos is None else sos.shape[0])
         _check(self._lib, status, f"rlgd_demod_init ({method})")
-
-    @property
-    def _address(self) -> int:
-        return self._state.ctypes.data
 
     def reset(self) -> None:
         self._lib.rlgd_demod_reset(self._address)
@@ -278,12 +310,8 @@ class Demod:
                                      _ptr(zero_lag, ctypes.c_double), _ptr(fir, ctypes.c_double),
                                      _ptr(stripped, ctypes.c_double), _ptr(gains, ctypes.c_double))
 
-    def state_bytes(self) -> int:
-        """Size of the C state, bytes."""
-        return int(self._lib.rlgd_sizeof_demod())
 
-
-class IQPipeline:
+class IQPipeline(_CoreObject):
     """One axis of the resonator-IQ Kalman demodulator (``rlgd_iqpipe``) in a buffer owned by Python.
 
     Parameters
@@ -296,9 +324,10 @@ class IQPipeline:
         Which build of the core computes.
     """
 
+    _sizeof_name = "rlgd_sizeof_iqpipe"
+
     def __init__(self, fir_taps: np.ndarray, design, precision: str = "double"):
-        self._lib = library(precision)
-        self._state = np.zeros((int(self._lib.rlgd_sizeof_iqpipe()) + 7) // 8, dtype=np.float64)
+        self._alloc(precision)
         taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
         c = design.config
         cfg = IQKFConfig(omega=c["omega"], body_order=c["body_order"], num_tones=c["num_tones"],
@@ -308,22 +337,19 @@ class IQPipeline:
             cfg.tone_mult[h] = c["tone_mult"][h]
             cfg.tone_omega[h] = c["tone_omega"][h]
         self._gain = np.ascontiguousarray(design.gain, dtype=np.float64)
-        status = self._lib.rlgd_iqpipe_init(self._state.ctypes.data, _ptr(taps, ctypes.c_double),
+        status = self._lib.rlgd_iqpipe_init(self._address, _ptr(taps, ctypes.c_double),
                                             len(taps), ctypes.byref(cfg),
                                             _ptr(self._gain, ctypes.c_double), len(self._gain))
         _check(self._lib, status, "rlgd_iqpipe_init")
 
     def reset(self) -> None:
-        self._lib.rlgd_iqpipe_reset(self._state.ctypes.data)
+        self._lib.rlgd_iqpipe_reset(self._address)
 
     def process(self, counts: np.ndarray, zero_lag, fir, stripped, phasor, omega) -> None:
         """Run contiguous int64 ``counts`` through; write float64 outputs in place (any may be None;
         ``phasor`` (n, 2), ``omega`` rad/sample)."""
-        self._lib.rlgd_iqpipe_process(self._state.ctypes.data, _ptr(counts, ctypes.c_int64),
+        self._lib.rlgd_iqpipe_process(self._address, _ptr(counts, ctypes.c_int64),
                                       counts.shape[0], _ptr(zero_lag, ctypes.c_double),
                                       _ptr(fir, ctypes.c_double), _ptr(stripped, ctypes.c_double),
                                       _ptr(phasor, ctypes.c_double), _ptr(omega, ctypes.c_double))
 
-    def state_bytes(self) -> int:
-        """Size of the C state, bytes."""
-        return int(self._lib.rlgd_sizeof_iqpipe())

@@ -130,6 +130,11 @@ class Method:
     #: measured or tuned on it); ``given``: the names of the settings the user gave.
     needs_data: Callable = lambda own, given: own.get("period_samples") == "measure"
 
+    def __reduce__(self):
+        # a method's functions are closures (not picklable): a copy or a pickle refers to the
+        # registered method by its name
+        return get, (self.name,)
+
 
 @dataclass
 class AxisContext:
