@@ -13,6 +13,10 @@
 
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     int num_sections;
     int started;
@@ -38,5 +42,9 @@ rlgd_real rlgd_bandpass_step_increment(rlgd_bandpass *bp, rlgd_real dx);
 
 /* Block form, a loop of rlgd_bandpass_step. */
 void rlgd_bandpass_process(rlgd_bandpass *bp, const rlgd_count *x, double *y, int64_t n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_BANDPASS_H */

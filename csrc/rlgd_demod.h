@@ -30,6 +30,10 @@
 #include "rlgd_rls.h"
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum {
     RLGD_METHOD_FIR = 0,
     RLGD_METHOD_INTEGER_PERIOD = 1,
@@ -104,5 +108,9 @@ void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_
  * INTEGER_PERIOD write NaN gains. */
 void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickoff, int64_t n,
                         double *zero_lag, double *fir, double *stripped, double *gains);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_DEMOD_H */

@@ -13,6 +13,10 @@
 
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     int num_taps;                             /* odd, 3 .. RLGD_FIR_MAX_TAPS */
     int delay;                                /* (num_taps - 1) / 2, samples */
@@ -37,5 +41,9 @@ rlgd_real rlgd_fir_centre_minus_newest(const rlgd_fir *fir);
 
 /* Block form: out[i] = L(k) as double, absolute pulses. A loop of rlgd_fir_step. */
 void rlgd_fir_process(rlgd_fir *fir, const rlgd_count *x, double *out, int64_t n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_FIR_H */

@@ -14,6 +14,10 @@
 
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     rlgd_real a1, a2; /* a(k-1), a(k-2), reference units */
     rlgd_real u1;     /* u(k-1) */
@@ -51,5 +55,9 @@ static inline void rlgd_hp_regressor_push(rlgd_hp_regressor *s, rlgd_real a, rlg
     s->dz1 = dz;
     s->h1 = h;
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_HP_REGRESSOR_H */

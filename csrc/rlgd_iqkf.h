@@ -33,6 +33,10 @@
 #include "rlgd_fir.h"
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #ifndef RLGD_IQ_MAX_TONES
 #define RLGD_IQ_MAX_TONES 8
 #endif
@@ -112,5 +116,9 @@ void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out);
  * NULL; `phasor` holds n pairs (pI, pQ), `omega` n frequencies (rad/sample). */
 void rlgd_iqpipe_process(rlgd_iqpipe *p, const rlgd_count *z, int64_t n, double *zero_lag,
                          double *fir, double *stripped, double *phasor, double *omega);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_IQKF_H */

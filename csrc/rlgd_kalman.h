@@ -16,6 +16,10 @@
 
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     double q1;      /* per-sample random-walk std of w1, dimensionless (> 0) */
     double q2;      /* per-sample random-walk std of w2, dimensionless (> 0) */
@@ -46,5 +50,9 @@ void rlgd_kalman_reset(rlgd_kalman *kf);
 /* One predict + update. y0 = y(k), y1 = y(k-1), pulses; dz = Z(k) - Z(k-1), pulses (0 on the first
  * sample). Returns the dither estimate d(k), pulses. */
 rlgd_real rlgd_kalman_step(rlgd_kalman *kf, rlgd_real y0, rlgd_real y1, rlgd_real dz);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_KALMAN_H */

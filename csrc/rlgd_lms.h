@@ -23,6 +23,10 @@
 #include "rlgd_hp_regressor.h"
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     double mu;      /* step size, 1/(reference unit)^2, > 0; stable for mu * 2 E[u^2] < 2 */
     double hp_pole; /* R, pole of the high-pass on the increments, 0 <= R < 1 (0: the plain second
@@ -45,5 +49,9 @@ void rlgd_lms_reset(rlgd_lms *s);
 
 /* One sample: a = a(k), dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k), pulses. */
 rlgd_real rlgd_lms_step(rlgd_lms *s, rlgd_real a, rlgd_real dz);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_LMS_H */

@@ -18,6 +18,10 @@
 
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #ifndef RLGD_MA_MAX_PERIOD
 #define RLGD_MA_MAX_PERIOD 1024 /* longest period, samples (a 40 Hz dither at 40 kHz) */
 #endif
@@ -42,5 +46,9 @@ void rlgd_moving_average_reset(rlgd_moving_average *m);
 
 /* Pushes Z(k); returns y(k) - Z(k), pulses (the history before the record is taken as Z(0)). */
 rlgd_real rlgd_moving_average_step(rlgd_moving_average *m, rlgd_count z);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_MOVING_AVERAGE_H */

@@ -29,6 +29,10 @@
 
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     double fs_hz;        /* sample rate, Hz (> 0) */
     double dither_hz;    /* initial notch frequency, Hz (0 < dither_hz < fs/2) */
@@ -62,5 +66,9 @@ rlgd_real rlgd_notch_step(rlgd_notch *s, rlgd_real dz);
 
 /* The notch's current frequency, Hz. */
 double rlgd_notch_frequency_hz(const rlgd_notch *s);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_NOTCH_H */

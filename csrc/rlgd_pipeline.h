@@ -21,6 +21,10 @@
 #include "rlgd_kalman.h"
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     rlgd_fir fir;
     rlgd_bandpass bandpass;
@@ -58,5 +62,9 @@ void rlgd_pipeline_step(rlgd_pipeline *p, rlgd_count z, rlgd_pipeline_output *ou
  * be NULL; `gains` holds n pairs (w1, w2). */
 void rlgd_pipeline_process(rlgd_pipeline *p, const rlgd_count *z, int64_t n, double *zero_lag,
                            double *fir, double *stripped, double *gains);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_PIPELINE_H */

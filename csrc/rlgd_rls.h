@@ -19,6 +19,10 @@
 #include "rlgd_hp_regressor.h"
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     double lambda; /* forgetting factor, 0 < lambda <= 1 (memory ~ 1/(1-lambda) samples) */
     double p0;     /* initial covariance P(0) = p0 I, 1/(reference unit)^2, > 0 */
@@ -39,5 +43,9 @@ void rlgd_rls_reset(rlgd_rls *s);
 
 /* One sample: a = a(k), dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k), pulses. */
 rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_RLS_H */

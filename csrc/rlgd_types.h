@@ -8,6 +8,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #ifdef RLGD_USE_FLOAT
 typedef float rlgd_real;
 #else
@@ -58,5 +62,9 @@ const char *rlgd_status_string(rlgd_status status);
 /* Values held relative to a moving integer origin are re-based once they drift this far from it,
  * so that they stay exact integers in a float (2^24) with room for a window's worth of motion. */
 #define RLGD_REBASE_LIMIT 1048576 /* 2^20 pulses */
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_TYPES_H */

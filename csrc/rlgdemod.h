@@ -10,10 +10,6 @@
 #ifndef RLGDEMOD_H
 #define RLGDEMOD_H
 
-#ifdef __cplusplus
-extern "C" {
-#endif
-
 #include "rlgd_types.h"
 #include "rlgd_fir.h"
 #include "rlgd_bandpass.h"
@@ -21,6 +17,11 @@ extern "C" {
 #include "rlgd_pipeline.h"
 #include "rlgd_demod.h"
 #include "rlgd_iqkf.h"
+
+/* Every header has its own extern "C" guard: any of them may be included alone from C++. */
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* sizeof each object, for callers (such as the Python wrapper) that place them in their own memory. */
 int64_t rlgd_sizeof_pipeline(void);
