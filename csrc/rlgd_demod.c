@@ -176,11 +176,11 @@ void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickof
         const double origin = (double)z[i];
         rlgd_demod_step(p, z[i], pickoff ? (rlgd_real)pickoff[i] : 0, &o);
         if (zero_lag) zero_lag[i] = origin + (double)o.zero_lag;
-        if (fir) fir[i] = p->use_fir ? origin + (double)o.fir : NAN;
+        if (fir) fir[i] = p->use_fir ? origin + (double)o.fir : (double)NAN;
         if (stripped) stripped[i] = origin + (double)o.stripped;
         if (gains) {
-            gains[2 * i] = has_gains ? (double)o.g1 : NAN;
-            gains[2 * i + 1] = has_gains ? (double)o.g2 : NAN;
+            gains[2 * i] = has_gains ? (double)o.g1 : (double)NAN;
+            gains[2 * i + 1] = has_gains ? (double)o.g2 : (double)NAN;
         }
     }
 }

@@ -3,6 +3,7 @@
 #include <math.h>
 
 static const double RLGD_PI = 3.14159265358979323846;
+#define RLGD_PI_R RLGD_R(3.14159265358979323846)
 
 int rlgd_iqkf_num_states(const rlgd_iqkf_config *config)
 {
@@ -10,6 +11,9 @@ int rlgd_iqkf_num_states(const rlgd_iqkf_config *config)
 }
 
 static int in_open_band(double w) { return isfinite(w) && w > 0.0 && w < RLGD_PI; }
+
+/* The same in the build's type, for the tracker. */
+static int in_open_band_r(rlgd_real w) { return isfinite(w) && w > 0 && w < RLGD_PI_R; }
 
 rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const double *gain,
                            int num_gains)
@@ -36,22 +40,30 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
     kf->n = num_gains;
     kf->itone = config->body_order + 4;
     for (i = 0; i < num_gains; ++i) kf->gain[i] = (rlgd_real)gain[i];
+    kf->omega_start = (rlgd_real)config->omega;
+    kf->omega_lo = (rlgd_real)(config->omega - config->track_limit);
+    kf->omega_hi = (rlgd_real)(config->omega + config->track_limit);
+    kf->track_gain = (rlgd_real)config->track_gain;
+    for (i = 0; i < RLGD_IQ_MAX_TONES; ++i) {
+        kf->tone_mult[i] = (rlgd_real)(i < config->num_tones ? config->tone_mult[i] : 0.0);
+        kf->tone_omega[i] = (rlgd_real)(i < config->num_tones ? config->tone_omega[i] : 0.0);
+    }
     rlgd_iqkf_reset(kf);
     return RLGD_OK;
 }
 
 /* cos and sin of the fundamental's and every tone's rotation per sample, for dither frequency w. */
-static void set_rotations(rlgd_iqkf *kf, double w)
+static void set_rotations(rlgd_iqkf *kf, rlgd_real w)
 {
     int h;
     kf->omega = w;
-    kf->rot[0][0] = (rlgd_real)cos(w);
-    kf->rot[0][1] = (rlgd_real)sin(w);
+    kf->rot[0][0] = RLGD_COS(w);
+    kf->rot[0][1] = RLGD_SIN(w);
     for (h = 0; h < kf->config.num_tones; ++h) {
-        const double m = kf->config.tone_mult[h];
-        const double wh = m > 0.0 ? m * w : kf->config.tone_omega[h];
-        kf->rot[1 + h][0] = (rlgd_real)cos(wh);
-        kf->rot[1 + h][1] = (rlgd_real)sin(wh);
+        const rlgd_real m = kf->tone_mult[h];
+        const rlgd_real wh = m > 0 ? m * w : kf->tone_omega[h];
+        kf->rot[1 + h][0] = RLGD_COS(wh);
+        kf->rot[1 + h][1] = RLGD_SIN(wh);
     }
 }
 
@@ -60,7 +72,7 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     int i;
     for (i = 0; i < RLGD_IQ_MAX_STATES; ++i) kf->x[i] = 0;
     kf->count = 0;
-    set_rotations(kf, kf->config.omega);
+    set_rotations(kf, kf->omega_start);
 }
 
 /* The frequency tracker: the envelope rate p' holds the phase slope of the dither against the
@@ -70,19 +82,19 @@ static void track(rlgd_iqkf *kf)
 {
     const int nb = kf->config.body_order;
     rlgd_real *x = kf->x;
-    const double pI = (double)x[nb], pQ = (double)x[nb + 1];
-    const double dI = (double)x[nb + 2], dQ = (double)x[nb + 3];
-    const double mag2 = pI * pI + pQ * pQ;
-    double step, w;
-    if (!(mag2 > 1e-6)) return; /* no dither to lock to */
-    step = kf->config.track_gain * (pI * dQ - pQ * dI) / mag2;
+    const rlgd_real pI = x[nb], pQ = x[nb + 1];
+    const rlgd_real dI = x[nb + 2], dQ = x[nb + 3];
+    const rlgd_real mag2 = pI * pI + pQ * pQ;
+    rlgd_real step, w;
+    if (!(mag2 > RLGD_R(1e-6))) return; /* no dither to lock to */
+    step = kf->track_gain * (pI * dQ - pQ * dI) / mag2;
     w = kf->omega + step;
-    if (w > kf->config.omega + kf->config.track_limit) w = kf->config.omega + kf->config.track_limit;
-    if (w < kf->config.omega - kf->config.track_limit) w = kf->config.omega - kf->config.track_limit;
-    if (!in_open_band(w)) return;
-    step = w - kf->omega;
-    x[nb + 2] = (rlgd_real)(dI + step * pQ);
-    x[nb + 3] = (rlgd_real)(dQ - step * pI);
+    if (w > kf->omega_hi) w = kf->omega_hi;
+    if (w < kf->omega_lo) w = kf->omega_lo;
+    if (!in_open_band_r(w)) return;
+    step = w - kf->omega; /* the step taken, after rounding: the rest stays in p' */
+    x[nb + 2] = dI + step * pQ;
+    x[nb + 3] = dQ - step * pI;
     set_rotations(kf, w);
 }
 
@@ -98,11 +110,11 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
      * (ascending i reads only not-yet-updated higher derivatives). */
     x[0] -= dz;
     if (nb == 4) {
-        x[0] += x[1] + (rlgd_real)0.5 * x[2] + x[3] * (rlgd_real)(1.0 / 6.0);
-        x[1] += x[2] + (rlgd_real)0.5 * x[3];
+        x[0] += x[1] + RLGD_R(0.5) * x[2] + x[3] * (RLGD_R(1.0) / RLGD_R(6.0));
+        x[1] += x[2] + RLGD_R(0.5) * x[3];
         x[2] += x[3];
     } else if (nb == 3) {
-        x[0] += x[1] + (rlgd_real)0.5 * x[2];
+        x[0] += x[1] + RLGD_R(0.5) * x[2];
         x[1] += x[2];
     } else {
         x[0] += x[1];
@@ -132,7 +144,7 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     /* Update with the measurement Z(k) - Z(k) = 0. */
     for (i = 0; i < n; ++i) x[i] += K[i] * e;
 
-    if (kf->config.track_gain > 0.0 && ++kf->count >= kf->config.track_block) {
+    if (kf->track_gain > 0 && ++kf->count >= kf->config.track_block) {
         kf->count = 0;
         track(kf);
     }
@@ -201,6 +213,6 @@ void rlgd_iqpipe_process(rlgd_iqpipe *p, const rlgd_count *z, int64_t n, double 
             phasor[2 * i] = (double)o.pI;
             phasor[2 * i + 1] = (double)o.pQ;
         }
-        if (omega) omega[i] = o.omega;
+        if (omega) omega[i] = (double)o.omega;
     }
 }

@@ -61,7 +61,13 @@ typedef struct {
     int n;                                    /* number of states */
     int itone;                                /* index of the first tone state */
     int count;                                /* samples since the last frequency update */
-    double omega;                             /* tracked dither frequency, rad/sample */
+    rlgd_real omega;                          /* tracked dither frequency, rad/sample */
+    /* the configuration's numbers in the build's type, converted once in init (the tracker runs
+     * in the per-sample path) */
+    rlgd_real omega_start, omega_lo, omega_hi; /* rad/sample: omega's start and tracking range */
+    rlgd_real track_gain;                     /* dimensionless */
+    rlgd_real tone_mult[RLGD_IQ_MAX_TONES];   /* as config.tone_mult */
+    rlgd_real tone_omega[RLGD_IQ_MAX_TONES];  /* rad/sample */
     rlgd_real gain[RLGD_IQ_MAX_STATES];       /* K */
     rlgd_real x[RLGD_IQ_MAX_STATES];          /* state; x[0] = theta(k) - Z(k), pulses */
     rlgd_real rot[1 + RLGD_IQ_MAX_TONES][2];  /* cos, sin of each rotation */
@@ -104,7 +110,7 @@ typedef struct {
     rlgd_real fir;       /* L(k) - Z(k), pulses (L(k): the FIR's angle of sample k - D) */
     rlgd_real stripped;  /* -(dither estimate), pulses: Z(k) minus the dither, relative to Z(k) */
     rlgd_real pI, pQ;    /* dither phasor, pulses */
-    double omega;        /* tracked dither frequency, rad/sample */
+    rlgd_real omega;     /* tracked dither frequency, rad/sample */
 } rlgd_iqpipe_output;
 
 rlgd_status rlgd_iqpipe_init(rlgd_iqpipe *p, const double *fir_taps, int num_taps,

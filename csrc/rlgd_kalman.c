@@ -28,9 +28,10 @@ rlgd_status rlgd_kalman_init(rlgd_kalman *kf, const rlgd_kalman_config *config)
         !var_ok(config->p4))
         return RLGD_ERR_RANGE;
     kf->config = *config;
-    kf->qq[0] = config->q1 * config->q1;
-    kf->qq[1] = config->q2 * config->q2;
-    kf->qq[2] = config->q3 * config->q3;
+    kf->qq[0] = (rlgd_real)(config->q1 * config->q1);
+    kf->qq[1] = (rlgd_real)(config->q2 * config->q2);
+    kf->qq[2] = (rlgd_real)(config->q3 * config->q3);
+    kf->r = (rlgd_real)config->r;
     rlgd_kalman_reset(kf);
     return RLGD_OK;
 }
@@ -70,18 +71,18 @@ rlgd_real rlgd_kalman_step(rlgd_kalman *kf, rlgd_real y0, rlgd_real y1, rlgd_rea
     P[P03] = p02;
     P[P12] = 2 * p12 - P[P13];
     P[P13] = p12;
-    P[P22] = 4 * p22 - 4 * p23 + P[P33] + (rlgd_real)kf->qq[2];
+    P[P22] = 4 * p22 - 4 * p23 + P[P33] + kf->qq[2];
     P[P23] = 2 * p22 - p23;
     P[P33] = p22;
-    P[P00] += (rlgd_real)kf->qq[0];
-    P[P11] += (rlgd_real)kf->qq[1];
+    P[P00] += kf->qq[0];
+    P[P11] += kf->qq[1];
 
     /* Update with H = [y0, y1, 1, 0] and the measurement Z(k) - Z(k) = 0: ph = P H^T. */
     ph0 = P[P00] * y0 + P[P01] * y1 + P[P02];
     ph1 = P[P01] * y0 + P[P11] * y1 + P[P12];
     ph2 = P[P02] * y0 + P[P12] * y1 + P[P22];
     ph3 = P[P03] * y0 + P[P13] * y1 + P[P23];
-    s = y0 * ph0 + y1 * ph1 + ph2 + (rlgd_real)kf->config.r;
+    s = y0 * ph0 + y1 * ph1 + ph2 + kf->r;
     inv_s = 1 / s;
     e = -(x[0] * y0 + x[1] * y1 + x[2]) * inv_s;
     x[0] += ph0 * e;

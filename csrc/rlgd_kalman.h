@@ -35,7 +35,8 @@ extern const rlgd_kalman_config rlgd_kalman_default_config;
 
 typedef struct {
     rlgd_kalman_config config;
-    double qq[3];          /* q1^2, q2^2, q3^2 in the build's type, cached */
+    rlgd_real qq[3];       /* q1^2, q2^2, q3^2 in the build's type, converted once in init */
+    rlgd_real r;           /* config.r in the build's type, pulses^2 */
     rlgd_real x[4];        /* w1, w2, theta_k - Z(k), theta_k-1 - Z(k) */
     rlgd_real P[10];       /* state covariance, upper triangle by rows: 00 01 02 03 11 12 13 22 23 33 */
 } rlgd_kalman;

@@ -13,6 +13,8 @@ rlgd_status rlgd_lms_init(rlgd_lms *s, const rlgd_lms_config *config)
     if (!isfinite(config->mu) || !(config->mu > 0.0)) return RLGD_ERR_RANGE;
     if (!rlgd_hp_pole_valid(config->hp_pole)) return RLGD_ERR_RANGE;
     s->config = *config;
+    s->mu = (rlgd_real)config->mu;
+    s->hp_pole = (rlgd_real)config->hp_pole;
     rlgd_lms_reset(s);
     return RLGD_OK;
 }
@@ -25,8 +27,8 @@ void rlgd_lms_reset(rlgd_lms *s)
 
 rlgd_real rlgd_lms_step(rlgd_lms *s, rlgd_real a, rlgd_real dz)
 {
-    const rlgd_real mu = (rlgd_real)s->config.mu;
-    const rlgd_real r = (rlgd_real)s->config.hp_pole;
+    const rlgd_real mu = s->mu;
+    const rlgd_real r = s->hp_pole;
     rlgd_real h, u, e, d;
     rlgd_hp_regressor_eval(&s->hp, r, a, dz, &h, &u);
     e = h - (s->w[0] * u + s->w[1] * s->hp.u1);

@@ -38,6 +38,7 @@ extern const rlgd_lms_config rlgd_lms_default_config;
 
 typedef struct {
     rlgd_lms_config config;
+    rlgd_real mu, hp_pole; /* config's, in the build's type (converted once in init) */
     rlgd_real w[2];   /* w1, w2, dimensionless (reference units to pulses) */
     rlgd_hp_regressor hp; /* h, u and the reference's past (rlgd_hp_regressor.h) */
 } rlgd_lms;

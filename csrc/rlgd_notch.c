@@ -26,6 +26,7 @@ rlgd_status rlgd_notch_init(rlgd_notch *s, const rlgd_notch_config *config)
     if (!isfinite(config->mu) || config->mu < 0.0 || !(config->mu < 1.0)) return RLGD_ERR_RANGE;
     if (!isfinite(config->track_hz) || config->track_hz < 0.0) return RLGD_ERR_RANGE;
     s->config = *config;
+    s->mu = (rlgd_real)config->mu;
     t = tan(RLGD_PI * config->bandwidth_hz / fs);
     s->rho = (rlgd_real)((1.0 - t) / (1.0 + t));
     s->c0 = (rlgd_real)(-cos(2.0 * RLGD_PI * config->dither_hz / fs));
@@ -62,9 +63,9 @@ rlgd_real rlgd_notch_step(rlgd_notch *s, rlgd_real dz)
     const rlgd_real phi = (1 - rho * rho) / 2 * psi;
     const rlgd_real ey = y - s->y1, ephi = phi - s->phi1;
 
-    s->power += (rlgd_real)0.01 * (ephi * ephi - s->power);
-    if (s->config.mu > 0.0) {
-        rlgd_real cn = c - (rlgd_real)s->config.mu * ey * ephi / (s->power + (rlgd_real)1e-9);
+    s->power += RLGD_R(0.01) * (ephi * ephi - s->power);
+    if (s->mu > 0) {
+        rlgd_real cn = c - s->mu * ey * ephi / (s->power + RLGD_R(1e-9));
         if (cn < s->c_lo) cn = s->c_lo;
         if (cn > s->c_hi) cn = s->c_hi;
         s->c = cn;

@@ -45,6 +45,7 @@ extern const rlgd_notch_config rlgd_notch_default_config;
 
 typedef struct {
     rlgd_notch_config config;
+    rlgd_real mu;             /* config.mu in the build's type (converted once in init) */
     rlgd_real rho;            /* outer lattice coefficient (bandwidth) */
     rlgd_real c;              /* inner lattice coefficient, -cos(w0) (tracked) */
     rlgd_real c0;             /* -cos(2 pi dither_hz / fs) */

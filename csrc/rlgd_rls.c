@@ -16,6 +16,10 @@ rlgd_status rlgd_rls_init(rlgd_rls *s, const rlgd_rls_config *config)
     if (!isfinite(config->p0) || !(config->p0 > 0.0)) return RLGD_ERR_RANGE;
     if (!rlgd_hp_pole_valid(config->hp_pole)) return RLGD_ERR_RANGE;
     s->config = *config;
+    s->lambda = (rlgd_real)config->lambda;
+    s->inv_lambda = 1 / s->lambda;
+    s->hp_pole = (rlgd_real)config->hp_pole;
+    s->trace_cap = (rlgd_real)(2 * config->p0);
     rlgd_rls_reset(s);
     return RLGD_OK;
 }
@@ -30,8 +34,8 @@ void rlgd_rls_reset(rlgd_rls *s)
 
 rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
 {
-    const rlgd_real lambda = (rlgd_real)s->config.lambda;
-    const rlgd_real r = (rlgd_real)s->config.hp_pole;
+    const rlgd_real lambda = s->lambda;
+    const rlgd_real r = s->hp_pole;
     rlgd_real h, u;
     rlgd_hp_regressor_eval(&s->hp, r, a, dz, &h, &u);
     const rlgd_real x1 = s->hp.u1;
@@ -41,7 +45,7 @@ rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
     const rlgd_real denom = lambda + u * px0 + x1 * px1;
     const rlgd_real g0 = px0 / denom, g1 = px1 / denom;
     const rlgd_real e = h - (s->w[0] * u + s->w[1] * x1);
-    const rlgd_real inv_lambda = 1 / lambda;
+    const rlgd_real inv_lambda = s->inv_lambda;
     rlgd_real d;
     s->w[0] += g0 * e;
     s->w[1] += g1 * e;
@@ -50,7 +54,7 @@ rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
     P[1] = (P[1] - g0 * px1) * inv_lambda;
     P[2] = (P[2] - g1 * px1) * inv_lambda;
     {
-        const rlgd_real trace = P[0] + P[2], cap = (rlgd_real)(2 * s->config.p0);
+        const rlgd_real trace = P[0] + P[2], cap = s->trace_cap;
         if (trace > cap) {
             const rlgd_real scale = cap / trace;
             P[0] *= scale;

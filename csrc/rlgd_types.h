@@ -14,8 +14,21 @@ extern "C" {
 
 #ifdef RLGD_USE_FLOAT
 typedef float rlgd_real;
+/* A literal of the build's type: RLGD_R(0.5) is 0.5f in the float build, so no per-sample
+ * arithmetic is promoted to double (on a single-precision FPU each such step is a library call). */
+#define RLGD_R(x) x##f
+/* The math functions of the build's type (C99 <math.h>). */
+#define RLGD_COS cosf
+#define RLGD_SIN sinf
+#define RLGD_SQRT sqrtf
+#define RLGD_FABS fabsf
 #else
 typedef double rlgd_real;
+#define RLGD_R(x) x
+#define RLGD_COS cos
+#define RLGD_SIN sin
+#define RLGD_SQRT sqrt
+#define RLGD_FABS fabs
 #endif
 
 /* The unwrapped pulse counter, pulses. It wraps modulo 2^64 like a hardware counter: after

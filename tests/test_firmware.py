@@ -39,3 +39,20 @@ def test_each_header_compiles_alone_as_cxx(header, tmp_path):
                             "-fsyntax-only", f"-I{CSRC}", *flags, str(src)],
                            capture_output=True, text=True)
         assert r.returncode == 0, r.stderr
+
+
+def _c_compilers():
+    return [cc for cc in ("gcc", "clang") if shutil.which(cc)]
+
+
+@pytest.mark.skipif(not _c_compilers(), reason="neither gcc nor clang is installed")
+@pytest.mark.parametrize("source", sorted(p.name for p in CSRC.glob("*.c")))
+def test_float_build_has_no_double_promotion(source):
+    # On a single-precision FPU (Cortex-M4F) every float widened to double is a software-float
+    # library call; the float build must not do it anywhere (the per-sample path is also checked
+    # on the linked Arm image, test_float_step_functions_call_no_double_routine).
+    for cc in _c_compilers():
+        r = subprocess.run([cc, "-std=c99", "-DRLGD_USE_FLOAT", "-Wall", "-Wextra",
+                            "-Wdouble-promotion", "-Werror", "-fsyntax-only", f"-I{CSRC}",
+                            str(CSRC / source)], capture_output=True, text=True)
+        assert r.returncode == 0, f"{cc}: {r.stderr}"

@@ -26,7 +26,6 @@ static double pk[NSAMP];
 
 /* a and b hold the same bits (so -0 != +0, and a NaN equals only the same NaN) */
 static int same(rlgd_real a, rlgd_real b) { return memcmp(&a, &b, sizeof a) == 0; }
-static int same_d(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 
 /* z0: the record from 0 (z0[0] = 0); zw: the same record from START, wrapping. */
 static void make_record(double rate)
@@ -108,7 +107,7 @@ static void run_iqpipe(const double *h)
         rlgd_iqpipe_step(&iqw, zw[i], &b);
         ok &= b.origin == zw[i] && rlgd_count_diff(b.origin, START) == a.origin;
         ok &= same(a.zero_lag, b.zero_lag) && same(a.fir, b.fir) && same(a.stripped, b.stripped) &&
-              same(a.pI, b.pI) && same(a.pQ, b.pQ) && same_d(a.omega, b.omega);
+              same(a.pI, b.pI) && same(a.pQ, b.pQ) && same(a.omega, b.omega);
     }
     CHECK(ok);
 }
