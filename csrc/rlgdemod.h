@@ -2,7 +2,8 @@
  *
  * Objects (one .c/.h pair each): rlgd_fir, rlgd_bandpass, rlgd_kalman, rlgd_pipeline (the seed
  * paper's method); the peer methods rlgd_lms, rlgd_rls, rlgd_notch, rlgd_moving_average, and
- * rlgd_demod (every method); rlgd_iqkf with rlgd_iqpipe (the resonator-IQ estimator, the default).
+ * rlgd_demod (every method); rlgd_iqkf with rlgd_iqpipe (the resonator-IQ estimator, the default);
+ * rlgd_unwrap (a 16- or 32-bit hardware counter to the 64-bit count).
  * Conventions: the caller owns every struct; `*_init` validates and returns an rlgd_status;
  * `*_step` handles one sample and only computes; `*_process` is a loop of `*_step`.
  * No malloc, no VLA, no stdio. Build with -DRLGD_USE_FLOAT for single precision.
@@ -17,6 +18,7 @@
 #include "rlgd_pipeline.h"
 #include "rlgd_demod.h"
 #include "rlgd_iqkf.h"
+#include "rlgd_unwrap.h"
 
 /* Every header has its own extern "C" guard: any of them may be included alone from C++. */
 #ifdef __cplusplus

@@ -13,6 +13,7 @@
 #include "rlgd_pipeline.h"
 #include "rlgd_demod.h"
 #include "rlgd_iqkf.h"
+#include "rlgd_unwrap.h"
 #include "rlgdemod.h"
 
 #include <cstdio>
@@ -41,6 +42,7 @@ int main()
     static rlgd_pipeline pipe;
     static rlgd_demod demod;
     static rlgd_iqpipe iq;
+    static rlgd_unwrap uw;
     rlgd_moving_average_config mac = {10.5};
     rlgd_iqkf_config iqc = {};
     iqc.omega = 0.54;
@@ -59,6 +61,8 @@ int main()
     check(rlgd_demod_init(&demod, &rlgd_demod_default_config, taps, 3, sos, 1) == RLGD_OK, "demod");
     check(rlgd_iqpipe_init(&iq, taps, 3, &iqc, gain8, 8) == RLGD_OK, "iqpipe");
     check(rlgd_iqkf_num_states(&iqc) == 8, "iqkf states");
+    check(rlgd_unwrap_init(&uw, 16) == RLGD_OK, "unwrap");
+    check(rlgd_unwrap_step(&uw, 0xFFFFu) == -1, "unwrap step");
 
     // one sample through each, a count far from zero
     const rlgd_count z = rlgd_count_add(INT64_C(1) << 40, 7);
