@@ -15,11 +15,11 @@ set(CMAKE_C_EXTENSIONS OFF)
 
 set(RLGD_SOURCES
   rlgd_status.c rlgd_sizes.c rlgd_fir.c rlgd_bandpass.c rlgd_kalman.c rlgd_pipeline.c
-  rlgd_lms.c rlgd_rls.c rlgd_notch.c rlgd_moving_average.c rlgd_demod.c rlgd_iqkf.c rlgd_unwrap.c)
+  rlgd_lms.c rlgd_rls.c rlgd_notch.c rlgd_moving_average.c rlgd_demod.c rlgd_iqkf.c rlgd_unwrap.c rlgd_build.c)
 set(RLGD_HEADERS
   rlgdemod.h rlgd_types.h rlgd_fir.h rlgd_bandpass.h rlgd_kalman.h rlgd_pipeline.h
   rlgd_lms.h rlgd_rls.h rlgd_hp_regressor.h rlgd_notch.h rlgd_moving_average.h rlgd_demod.h
-  rlgd_iqkf.h rlgd_unwrap.h)
+  rlgd_iqkf.h rlgd_unwrap.h rlgd_build.h)
 
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   # -fno-math-errno lets sqrt and friends vectorise; no -ffast-math: results stay IEEE.
@@ -31,6 +31,8 @@ function(rlgd_add_core name type scalar_define)
   add_library(${name} ${type} ${RLGD_SOURCES})
   target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${RLGD_WARNINGS} $<$<CONFIG:Release>:${RLGD_OPT}>)
+  # The library's own sources call the unchecked inits (their callers' builds are the library's).
+  target_compile_definitions(${name} PRIVATE RLGD_BUILDING_CORE)
   if(scalar_define)
     target_compile_definitions(${name} PUBLIC ${scalar_define})
     if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
@@ -55,13 +57,31 @@ endif()
 
 if(RLGD_BUILD_TESTS)
   enable_testing()
-  foreach(t fir bandpass kalman pipeline lms rls notch moving_average demod iqkf wrap unwrap)
+  foreach(t fir bandpass kalman pipeline lms rls notch moving_average demod iqkf wrap unwrap build)
     foreach(variant "" "_f32")
       add_executable(test_${t}${variant} tests/test_${t}.c)
       target_link_libraries(test_${t}${variant} PRIVATE rlgdemod${variant})
       target_compile_options(test_${t}${variant} PRIVATE ${RLGD_WARNINGS})
       add_test(NAME ${t}${variant} COMMAND test_${t}${variant})
     endforeach()
+  endforeach()
+  # A caller compiled with other settings than the library: every init refuses (RLGD_ERR_BUILD).
+  # Linked to the library's file, without its usage requirements (its RLGD_USE_FLOAT).
+  foreach(mismatch "taps:rlgdemod:RLGD_FIR_MAX_TAPS=101" "float:rlgdemod:RLGD_USE_FLOAT"
+                   "double:rlgdemod_f32:" "tones:rlgdemod_f32:RLGD_USE_FLOAT;RLGD_IQ_MAX_TONES=4")
+    string(REPLACE ":" ";" parts "${mismatch}")
+    list(GET parts 0 what)
+    list(GET parts 1 lib)
+    list(SUBLIST parts 2 -1 defs)
+    add_executable(test_build_mismatch_${what} tests/test_build.c)
+    target_include_directories(test_build_mismatch_${what} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(test_build_mismatch_${what} PRIVATE RLGD_EXPECT_MISMATCH ${defs})
+    target_link_libraries(test_build_mismatch_${what} PRIVATE $<TARGET_FILE:${lib}>)
+    add_dependencies(test_build_mismatch_${what} ${lib})
+    if(NOT WIN32)
+      target_link_libraries(test_build_mismatch_${what} PRIVATE m)
+    endif()
+    add_test(NAME build_mismatch_${what} COMMAND test_build_mismatch_${what})
   endforeach()
   # Every header from C++, linked against both libraries (only where a C++ compiler exists: the
   # core itself needs none).

@@ -31,6 +31,12 @@ typedef struct {
  * section has a pole on or outside the unit circle (unstable: |a2| < 1 and |a1| < 1 + a2 required,
  * after normalising by a0). */
 rlgd_status rlgd_bandpass_init(rlgd_bandpass *bp, const double *sos, int num_sections);
+rlgd_status rlgd_bandpass_init_checked(uint64_t build_key, size_t object_size, rlgd_bandpass *bp,
+                                       const double *sos, int num_sections);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_bandpass_init(bp, sos, num_sections) \
+    rlgd_bandpass_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_bandpass), bp, sos, num_sections)
+#endif
 
 void rlgd_bandpass_reset(rlgd_bandpass *bp);
 

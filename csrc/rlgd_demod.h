@@ -96,6 +96,14 @@ typedef struct {
  * (needed for a band-pass reference only, may be NULL otherwise). */
 rlgd_status rlgd_demod_init(rlgd_demod *p, const rlgd_demod_config *config, const double *fir_taps,
                             int num_taps, const double *sos, int num_sections);
+rlgd_status rlgd_demod_init_checked(uint64_t build_key, size_t object_size, rlgd_demod *p,
+                                    const rlgd_demod_config *config, const double *fir_taps,
+                                    int num_taps, const double *sos, int num_sections);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_demod_init(p, config, fir_taps, num_taps, sos, num_sections)                          \
+    rlgd_demod_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_demod), p, config, fir_taps, num_taps, sos, \
+                            num_sections)
+#endif
 
 void rlgd_demod_reset(rlgd_demod *p);
 

@@ -29,6 +29,12 @@ typedef struct {
 
 /* Validates (num_taps odd, within capacity, finite taps) and resets. `taps` are h_0 .. h_{N-1}. */
 rlgd_status rlgd_fir_init(rlgd_fir *fir, const double *taps, int num_taps);
+rlgd_status rlgd_fir_init_checked(uint64_t build_key, size_t object_size, rlgd_fir *fir,
+                                  const double *taps, int num_taps);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_fir_init(fir, taps, num_taps) \
+    rlgd_fir_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_fir), fir, taps, num_taps)
+#endif
 
 /* Forgets the history: the next sample fills it (the record is taken as static before its start). */
 void rlgd_fir_reset(rlgd_fir *fir);

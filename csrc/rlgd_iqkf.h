@@ -37,9 +37,7 @@
 extern "C" {
 #endif
 
-#ifndef RLGD_IQ_MAX_TONES
-#define RLGD_IQ_MAX_TONES 8
-#endif
+/* RLGD_IQ_MAX_TONES, the most extra tones, is set in rlgd_types.h. */
 /* body (up to 4) + dither phasor and its rate (4) + 2 per tone */
 #define RLGD_IQ_MAX_STATES (8 + 2 * RLGD_IQ_MAX_TONES)
 
@@ -82,6 +80,12 @@ int rlgd_iqkf_num_states(const rlgd_iqkf_config *config);
  * Riccati solution, stable by construction). */
 rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const double *gain,
                            int num_gains);
+rlgd_status rlgd_iqkf_init_checked(uint64_t build_key, size_t object_size, rlgd_iqkf *kf,
+                                   const rlgd_iqkf_config *config, const double *gain, int num_gains);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_iqkf_init(kf, config, gain, num_gains) \
+    rlgd_iqkf_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_iqkf), kf, config, gain, num_gains)
+#endif
 
 /* Back to the initial state: every state 0, the frequency the configuration's. */
 void rlgd_iqkf_reset(rlgd_iqkf *kf);
@@ -115,6 +119,15 @@ typedef struct {
 
 rlgd_status rlgd_iqpipe_init(rlgd_iqpipe *p, const double *fir_taps, int num_taps,
                              const rlgd_iqkf_config *config, const double *gain, int num_gains);
+rlgd_status rlgd_iqpipe_init_checked(uint64_t build_key, size_t object_size, rlgd_iqpipe *p,
+                                     const double *fir_taps, int num_taps,
+                                     const rlgd_iqkf_config *config, const double *gain,
+                                     int num_gains);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_iqpipe_init(p, fir_taps, num_taps, config, gain, num_gains)                           \
+    rlgd_iqpipe_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_iqpipe), p, fir_taps, num_taps, config,   \
+                             gain, num_gains)
+#endif
 void rlgd_iqpipe_reset(rlgd_iqpipe *p);
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out);
 

@@ -44,6 +44,12 @@ typedef struct {
 /* Validates and resets: every q, r and p finite and > 0, each q's square and each variance finite
  * in rlgd_real (RLGD_ERR_RANGE otherwise). */
 rlgd_status rlgd_kalman_init(rlgd_kalman *kf, const rlgd_kalman_config *config);
+rlgd_status rlgd_kalman_init_checked(uint64_t build_key, size_t object_size, rlgd_kalman *kf,
+                                     const rlgd_kalman_config *config);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_kalman_init(kf, config) \
+    rlgd_kalman_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_kalman), kf, config)
+#endif
 
 /* Back to the initial state: gains 0, angle at the next count, covariance P0. */
 void rlgd_kalman_reset(rlgd_kalman *kf);

@@ -44,6 +44,12 @@ typedef struct {
 } rlgd_lms;
 
 rlgd_status rlgd_lms_init(rlgd_lms *s, const rlgd_lms_config *config);
+rlgd_status rlgd_lms_init_checked(uint64_t build_key, size_t object_size, rlgd_lms *s,
+                                  const rlgd_lms_config *config);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_lms_init(s, config) \
+    rlgd_lms_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_lms), s, config)
+#endif
 
 /* Gains 0; the record is taken as static with no reference before its first sample. */
 void rlgd_lms_reset(rlgd_lms *s);

@@ -22,9 +22,7 @@
 extern "C" {
 #endif
 
-#ifndef RLGD_MA_MAX_PERIOD
-#define RLGD_MA_MAX_PERIOD 1024 /* longest period, samples (a 40 Hz dither at 40 kHz) */
-#endif
+/* RLGD_MA_MAX_PERIOD, the longest period (samples), is set in rlgd_types.h. */
 
 typedef struct {
     double period_samples; /* L, samples, 2 <= L <= RLGD_MA_MAX_PERIOD */
@@ -42,6 +40,13 @@ typedef struct {
 } rlgd_moving_average;
 
 rlgd_status rlgd_moving_average_init(rlgd_moving_average *m, const rlgd_moving_average_config *config);
+rlgd_status rlgd_moving_average_init_checked(uint64_t build_key, size_t object_size,
+                                             rlgd_moving_average *m,
+                                             const rlgd_moving_average_config *config);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_moving_average_init(m, config) \
+    rlgd_moving_average_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_moving_average), m, config)
+#endif
 void rlgd_moving_average_reset(rlgd_moving_average *m);
 
 /* Pushes Z(k); returns y(k) - Z(k), pulses (the history before the record is taken as Z(0)). */

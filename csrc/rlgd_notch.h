@@ -60,6 +60,12 @@ typedef struct {
 } rlgd_notch;
 
 rlgd_status rlgd_notch_init(rlgd_notch *s, const rlgd_notch_config *config);
+rlgd_status rlgd_notch_init_checked(uint64_t build_key, size_t object_size, rlgd_notch *s,
+                                    const rlgd_notch_config *config);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_notch_init(s, config) \
+    rlgd_notch_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_notch), s, config)
+#endif
 void rlgd_notch_reset(rlgd_notch *s);
 
 /* One sample: dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k) = Z(k) - s(k), pulses. */

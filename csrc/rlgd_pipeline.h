@@ -52,6 +52,14 @@ typedef struct {
 rlgd_status rlgd_pipeline_init(rlgd_pipeline *p, const double *fir_taps, int num_taps,
                                const double *sos, int num_sections,
                                const rlgd_kalman_config *kalman);
+rlgd_status rlgd_pipeline_init_checked(uint64_t build_key, size_t object_size, rlgd_pipeline *p,
+                                       const double *fir_taps, int num_taps, const double *sos,
+                                       int num_sections, const rlgd_kalman_config *kalman);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_pipeline_init(p, fir_taps, num_taps, sos, num_sections, kalman)                      \
+    rlgd_pipeline_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_pipeline), p, fir_taps, num_taps, sos, \
+                               num_sections, kalman)
+#endif
 
 void rlgd_pipeline_reset(rlgd_pipeline *p);
 

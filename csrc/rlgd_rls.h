@@ -41,6 +41,12 @@ typedef struct {
 } rlgd_rls;
 
 rlgd_status rlgd_rls_init(rlgd_rls *s, const rlgd_rls_config *config);
+rlgd_status rlgd_rls_init_checked(uint64_t build_key, size_t object_size, rlgd_rls *s,
+                                  const rlgd_rls_config *config);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_rls_init(s, config) \
+    rlgd_rls_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_rls), s, config)
+#endif
 void rlgd_rls_reset(rlgd_rls *s);
 
 /* One sample: a = a(k), dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k), pulses. */

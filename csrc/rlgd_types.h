@@ -6,6 +6,7 @@
 #ifndef RLGD_TYPES_H
 #define RLGD_TYPES_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #ifdef __cplusplus
@@ -58,7 +59,9 @@ typedef enum {
     RLGD_ERR_NULL = 1,      /* a required pointer is NULL */
     RLGD_ERR_RANGE = 2,     /* a setting is outside its documented range */
     RLGD_ERR_CAPACITY = 3,  /* more taps or sections than the compiled capacity */
-    RLGD_ERR_DESIGN = 4     /* coefficients that break a requirement (a band-pass that passes DC or is unstable) */
+    RLGD_ERR_DESIGN = 4,    /* coefficients that break a requirement (a band-pass that passes DC or is unstable) */
+    RLGD_ERR_BUILD = 5      /* the caller was compiled with another scalar type, capacities or version
+                               than the library (rlgd_build.h): its structs have another layout */
 } rlgd_status;
 
 /* A short English description of a status code (static storage). */
@@ -71,6 +74,31 @@ const char *rlgd_status_string(rlgd_status status);
 #ifndef RLGD_SOS_MAX_SECTIONS
 #define RLGD_SOS_MAX_SECTIONS 8
 #endif
+#ifndef RLGD_MA_MAX_PERIOD
+#define RLGD_MA_MAX_PERIOD 1024 /* longest moving-average period, samples (40 Hz dither at 40 kHz) */
+#endif
+#ifndef RLGD_IQ_MAX_TONES
+#define RLGD_IQ_MAX_TONES 8     /* extra tones of the kalman-iq model */
+#endif
+
+/* The core's version, and the key of everything that changes a struct's layout: a caller compiled
+ * with other settings than the library gets RLGD_ERR_BUILD from every *_init (rlgd_build.h), not
+ * corrupted memory. Bits: 63..56 ABI version, 55..52 sizeof(rlgd_real), 51..36 FIR taps,
+ * 35..28 band-pass sections, 27..8 moving-average period, 7..0 tones. */
+#define RLGD_VERSION_MAJOR 0
+#define RLGD_VERSION_MINOR 1
+#define RLGD_VERSION_PATCH 0
+#define RLGD_VERSION (RLGD_VERSION_MAJOR * 10000 + RLGD_VERSION_MINOR * 100 + RLGD_VERSION_PATCH)
+#define RLGD_ABI_VERSION 1 /* bumped with every change of a public struct */
+#define RLGD_BUILD_KEY                                                                            \
+    (((uint64_t)RLGD_ABI_VERSION << 56) | ((uint64_t)sizeof(rlgd_real) << 52) |                   \
+     ((uint64_t)RLGD_FIR_MAX_TAPS << 36) | ((uint64_t)RLGD_SOS_MAX_SECTIONS << 28) |              \
+     ((uint64_t)RLGD_MA_MAX_PERIOD << 8) | (uint64_t)RLGD_IQ_MAX_TONES)
+/* Each capacity fits its field of the key (a compile error otherwise). */
+typedef char rlgd_capacities_fit_the_build_key
+    [(RLGD_FIR_MAX_TAPS > 0 && RLGD_FIR_MAX_TAPS < 65536 && RLGD_SOS_MAX_SECTIONS > 0 &&
+      RLGD_SOS_MAX_SECTIONS < 256 && RLGD_MA_MAX_PERIOD > 0 && RLGD_MA_MAX_PERIOD < 1048576 &&
+      RLGD_IQ_MAX_TONES >= 0 && RLGD_IQ_MAX_TONES < 256) ? 1 : -1];
 
 /* Values held relative to a moving integer origin are re-based once they drift this far from it,
  * so that they stay exact integers in a float (2^24) with room for a window's worth of motion. */

@@ -30,6 +30,12 @@ typedef struct {
 
 /* Validates (2 <= bits <= 32: RLGD_ERR_RANGE otherwise) and resets. */
 rlgd_status rlgd_unwrap_init(rlgd_unwrap *u, int bits);
+rlgd_status rlgd_unwrap_init_checked(uint64_t build_key, size_t object_size, rlgd_unwrap *u,
+                                     int bits);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_unwrap_init(u, bits) \
+    rlgd_unwrap_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_unwrap), u, bits)
+#endif
 
 /* Forgets the previous reading: the next one starts the count again (sign-extended). */
 void rlgd_unwrap_reset(rlgd_unwrap *u);

@@ -19,6 +19,7 @@
 #include "rlgd_demod.h"
 #include "rlgd_iqkf.h"
 #include "rlgd_unwrap.h"
+#include "rlgd_build.h"
 
 /* Every header has its own extern "C" guard: any of them may be included alone from C++. */
 #ifdef __cplusplus

@@ -14,6 +14,7 @@
 #include "rlgd_demod.h"
 #include "rlgd_iqkf.h"
 #include "rlgd_unwrap.h"
+#include "rlgd_build.h"
 #include "rlgdemod.h"
 
 #include <cstdio>
@@ -86,6 +87,8 @@ int main()
     check(rlgd_sizeof_pipeline() == (int64_t)sizeof(rlgd_pipeline), "sizeof pipeline");
     check(rlgd_real_size() == (int)sizeof(rlgd_real), "real size");
     check(rlgd_status_string(RLGD_OK)[0] == 'o', "status string");
+    check(RLGD_BUILD_CHECK() == RLGD_OK, "build key");
+    check(rlgd_get_build_info()->sizeof_demod == (int64_t)sizeof(rlgd_demod), "build info");
     std::printf("test_cxx (%s): %s\n", sizeof(rlgd_real) == 4 ? "float" : "double",
                 failures ? "FAILED" : "ok");
     return failures ? 1 : 0;

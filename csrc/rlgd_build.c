@@ -1,0 +1,152 @@
+/* rlgd_build.c: the build info, the configuration layout table and the checked inits. */
+#include "rlgdemod.h"
+
+static const rlgd_build_info build_info = {
+    (int32_t)sizeof(rlgd_build_info), RLGD_VERSION, RLGD_ABI_VERSION, (int32_t)sizeof(rlgd_real),
+    RLGD_FIR_MAX_TAPS, RLGD_SOS_MAX_SECTIONS, RLGD_MA_MAX_PERIOD, RLGD_IQ_MAX_TONES,
+    RLGD_BUILD_KEY,
+    (int64_t)sizeof(rlgd_fir), (int64_t)sizeof(rlgd_bandpass), (int64_t)sizeof(rlgd_kalman),
+    (int64_t)sizeof(rlgd_lms), (int64_t)sizeof(rlgd_rls), (int64_t)sizeof(rlgd_notch),
+    (int64_t)sizeof(rlgd_moving_average), (int64_t)sizeof(rlgd_pipeline),
+    (int64_t)sizeof(rlgd_demod), (int64_t)sizeof(rlgd_iqkf), (int64_t)sizeof(rlgd_iqpipe),
+    (int64_t)sizeof(rlgd_unwrap)};
+
+const rlgd_build_info *rlgd_get_build_info(void) { return &build_info; }
+
+rlgd_status rlgd_build_check(uint64_t build_key)
+{
+    return build_key == RLGD_BUILD_KEY ? RLGD_OK : RLGD_ERR_BUILD;
+}
+
+#define STRUCT(T) {#T, 0, (int64_t)sizeof(T)}
+#define FIELD(T, f) {#T "." #f, (int64_t)offsetof(T, f), (int64_t)sizeof(((T *)0)->f)}
+
+static const rlgd_layout_entry layout[] = {
+    STRUCT(rlgd_kalman_config),
+    FIELD(rlgd_kalman_config, q1), FIELD(rlgd_kalman_config, q2), FIELD(rlgd_kalman_config, q3),
+    FIELD(rlgd_kalman_config, r), FIELD(rlgd_kalman_config, p_gain),
+    FIELD(rlgd_kalman_config, p3), FIELD(rlgd_kalman_config, p4),
+    STRUCT(rlgd_lms_config),
+    FIELD(rlgd_lms_config, mu), FIELD(rlgd_lms_config, hp_pole),
+    STRUCT(rlgd_rls_config),
+    FIELD(rlgd_rls_config, lambda), FIELD(rlgd_rls_config, p0), FIELD(rlgd_rls_config, hp_pole),
+    STRUCT(rlgd_notch_config),
+    FIELD(rlgd_notch_config, fs_hz), FIELD(rlgd_notch_config, dither_hz),
+    FIELD(rlgd_notch_config, bandwidth_hz), FIELD(rlgd_notch_config, mu),
+    FIELD(rlgd_notch_config, track_hz),
+    STRUCT(rlgd_moving_average_config),
+    FIELD(rlgd_moving_average_config, period_samples),
+    STRUCT(rlgd_demod_config),
+    FIELD(rlgd_demod_config, method), FIELD(rlgd_demod_config, zero_lag),
+    FIELD(rlgd_demod_config, pickoff), FIELD(rlgd_demod_config, yardstick),
+    FIELD(rlgd_demod_config, kalman), FIELD(rlgd_demod_config, lms),
+    FIELD(rlgd_demod_config, rls), FIELD(rlgd_demod_config, notch),
+    FIELD(rlgd_demod_config, moving_average),
+    STRUCT(rlgd_iqkf_config),
+    FIELD(rlgd_iqkf_config, omega), FIELD(rlgd_iqkf_config, body_order),
+    FIELD(rlgd_iqkf_config, num_tones), FIELD(rlgd_iqkf_config, tone_mult),
+    FIELD(rlgd_iqkf_config, tone_omega), FIELD(rlgd_iqkf_config, track_gain),
+    FIELD(rlgd_iqkf_config, track_block), FIELD(rlgd_iqkf_config, track_limit),
+};
+
+const rlgd_layout_entry *rlgd_get_layout(int *count)
+{
+    if (count) *count = (int)(sizeof layout / sizeof layout[0]);
+    return layout;
+}
+
+/* The checked inits: the caller's key and sizeof against the library's, then the init itself. */
+#define CHECK_BUILD(T)                                                    \
+    do {                                                                  \
+        if (build_key != RLGD_BUILD_KEY || object_size != sizeof(T))      \
+            return RLGD_ERR_BUILD;                                        \
+    } while (0)
+
+rlgd_status rlgd_fir_init_checked(uint64_t build_key, size_t object_size, rlgd_fir *fir,
+                                  const double *taps, int num_taps)
+{
+    CHECK_BUILD(rlgd_fir);
+    return rlgd_fir_init(fir, taps, num_taps);
+}
+
+rlgd_status rlgd_bandpass_init_checked(uint64_t build_key, size_t object_size, rlgd_bandpass *bp,
+                                       const double *sos, int num_sections)
+{
+    CHECK_BUILD(rlgd_bandpass);
+    return rlgd_bandpass_init(bp, sos, num_sections);
+}
+
+rlgd_status rlgd_kalman_init_checked(uint64_t build_key, size_t object_size, rlgd_kalman *kf,
+                                     const rlgd_kalman_config *config)
+{
+    CHECK_BUILD(rlgd_kalman);
+    return rlgd_kalman_init(kf, config);
+}
+
+rlgd_status rlgd_lms_init_checked(uint64_t build_key, size_t object_size, rlgd_lms *s,
+                                  const rlgd_lms_config *config)
+{
+    CHECK_BUILD(rlgd_lms);
+    return rlgd_lms_init(s, config);
+}
+
+rlgd_status rlgd_rls_init_checked(uint64_t build_key, size_t object_size, rlgd_rls *s,
+                                  const rlgd_rls_config *config)
+{
+    CHECK_BUILD(rlgd_rls);
+    return rlgd_rls_init(s, config);
+}
+
+rlgd_status rlgd_notch_init_checked(uint64_t build_key, size_t object_size, rlgd_notch *s,
+                                    const rlgd_notch_config *config)
+{
+    CHECK_BUILD(rlgd_notch);
+    return rlgd_notch_init(s, config);
+}
+
+rlgd_status rlgd_moving_average_init_checked(uint64_t build_key, size_t object_size,
+                                             rlgd_moving_average *m,
+                                             const rlgd_moving_average_config *config)
+{
+    CHECK_BUILD(rlgd_moving_average);
+    return rlgd_moving_average_init(m, config);
+}
+
+rlgd_status rlgd_pipeline_init_checked(uint64_t build_key, size_t object_size, rlgd_pipeline *p,
+                                       const double *fir_taps, int num_taps, const double *sos,
+                                       int num_sections, const rlgd_kalman_config *kalman)
+{
+    CHECK_BUILD(rlgd_pipeline);
+    return rlgd_pipeline_init(p, fir_taps, num_taps, sos, num_sections, kalman);
+}
+
+rlgd_status rlgd_demod_init_checked(uint64_t build_key, size_t object_size, rlgd_demod *p,
+                                    const rlgd_demod_config *config, const double *fir_taps,
+                                    int num_taps, const double *sos, int num_sections)
+{
+    CHECK_BUILD(rlgd_demod);
+    return rlgd_demod_init(p, config, fir_taps, num_taps, sos, num_sections);
+}
+
+rlgd_status rlgd_iqkf_init_checked(uint64_t build_key, size_t object_size, rlgd_iqkf *kf,
+                                   const rlgd_iqkf_config *config, const double *gain, int num_gains)
+{
+    CHECK_BUILD(rlgd_iqkf);
+    return rlgd_iqkf_init(kf, config, gain, num_gains);
+}
+
+rlgd_status rlgd_iqpipe_init_checked(uint64_t build_key, size_t object_size, rlgd_iqpipe *p,
+                                     const double *fir_taps, int num_taps,
+                                     const rlgd_iqkf_config *config, const double *gain,
+                                     int num_gains)
+{
+    CHECK_BUILD(rlgd_iqpipe);
+    return rlgd_iqpipe_init(p, fir_taps, num_taps, config, gain, num_gains);
+}
+
+rlgd_status rlgd_unwrap_init_checked(uint64_t build_key, size_t object_size, rlgd_unwrap *u,
+                                     int bits)
+{
+    CHECK_BUILD(rlgd_unwrap);
+    return rlgd_unwrap_init(u, bits);
+}
