@@ -31,8 +31,6 @@ function(rlgd_add_core name type scalar_define)
   add_library(${name} ${type} ${RLGD_SOURCES})
   target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${RLGD_WARNINGS} $<$<CONFIG:Release>:${RLGD_OPT}>)
-  # The library's own sources call the unchecked inits (their callers' builds are the library's).
-  target_compile_definitions(${name} PRIVATE RLGD_BUILDING_CORE)
   if(scalar_define)
     target_compile_definitions(${name} PUBLIC ${scalar_define})
     if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")

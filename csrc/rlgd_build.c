@@ -1,4 +1,5 @@
 /* rlgd_build.c: the build info, the configuration layout table and the checked inits. */
+#define RLGD_BUILDING_CORE /* the library's own calls use the unchecked inits (rlgd_build.h) */
 #include "rlgdemod.h"
 
 static const rlgd_build_info build_info = {

@@ -1,3 +1,4 @@
+#define RLGD_BUILDING_CORE /* the library's own calls use the unchecked inits (rlgd_build.h) */
 #include "rlgdemod.h"
 
 int64_t rlgd_sizeof_pipeline(void) { return (int64_t)sizeof(rlgd_pipeline); }

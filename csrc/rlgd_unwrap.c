@@ -1,3 +1,4 @@
+#define RLGD_BUILDING_CORE /* the library's own calls use the unchecked inits (rlgd_build.h) */
 #include "rlgd_unwrap.h"
 
 rlgd_status rlgd_unwrap_init(rlgd_unwrap *u, int bits)
