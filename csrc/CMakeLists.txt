@@ -55,7 +55,7 @@ endif()
 
 if(RLGD_BUILD_TESTS)
   enable_testing()
-  foreach(t fir bandpass kalman pipeline lms rls notch moving_average demod iqkf wrap unwrap build)
+  foreach(t fir bandpass kalman pipeline lms rls notch moving_average demod iqkf wrap unwrap build blocks)
     foreach(variant "" "_f32")
       add_executable(test_${t}${variant} tests/test_${t}.c)
       target_link_libraries(test_${t}${variant} PRIVATE rlgdemod${variant})

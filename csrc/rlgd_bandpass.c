@@ -80,7 +80,7 @@ rlgd_real rlgd_bandpass_step(rlgd_bandpass *bp, rlgd_count x)
     return rlgd_bandpass_step_increment(bp, dx);
 }
 
-void rlgd_bandpass_process(rlgd_bandpass *bp, const rlgd_count *x, double *y, int64_t n)
+void rlgd_bandpass_process(rlgd_bandpass *bp, const rlgd_count *x, int64_t n, double *y)
 {
     int64_t i;
     for (i = 0; i < n; ++i) y[i] = (double)rlgd_bandpass_step(bp, x[i]);

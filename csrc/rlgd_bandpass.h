@@ -47,7 +47,7 @@ rlgd_real rlgd_bandpass_step(rlgd_bandpass *bp, rlgd_count x);
 rlgd_real rlgd_bandpass_step_increment(rlgd_bandpass *bp, rlgd_real dx);
 
 /* Block form, a loop of rlgd_bandpass_step. */
-void rlgd_bandpass_process(rlgd_bandpass *bp, const rlgd_count *x, double *y, int64_t n);
+void rlgd_bandpass_process(rlgd_bandpass *bp, const rlgd_count *x, int64_t n, double *y);
 
 #ifdef __cplusplus
 }

@@ -9,9 +9,13 @@ const rlgd_demod_config rlgd_demod_default_config = {
     {3e-6, 0.8958737832166025},              /* = rlgd_lms_default_config */
     {0.95, 1e-2, 0.8958737832166025},        /* = rlgd_rls_default_config */
     {4000.0, 343.0, 20.0, 1e-2, 20.0},       /* = rlgd_notch_default_config */
-    {4000.0 / 343.0}
+    {4000.0 / 343.0},
+    {0.5387831400906495, 4, 0, {0}, {0}, 0.0, 1, 0.0}, /* KALMAN_IQ: 343 Hz at 4 kHz, no tracking */
+    0,
+    {0}                                      /* no gain: KALMAN_IQ needs one designed */
 };
 
+/* Methods that estimate the dither and strip it (KALMAN_IQ estimates the angle directly). */
 static int is_stripper(int method)
 {
     return method == RLGD_METHOD_KALMAN || method == RLGD_METHOD_LMS ||
@@ -25,7 +29,7 @@ rlgd_status rlgd_demod_init(rlgd_demod *p, const rlgd_demod_config *config, cons
     int m, i;
     if (p == 0 || config == 0) return RLGD_ERR_NULL;
     m = config->method;
-    if (m < RLGD_METHOD_FIR || m > RLGD_METHOD_NOTCH) return RLGD_ERR_RANGE;
+    if (m < RLGD_METHOD_FIR || m > RLGD_METHOD_KALMAN_IQ) return RLGD_ERR_RANGE;
     if ((config->zero_lag != 0 && config->zero_lag != 1) ||
         (config->pickoff != 0 && config->pickoff != 1) ||
         (config->yardstick != 0 && config->yardstick != 1))
@@ -52,6 +56,12 @@ rlgd_status rlgd_demod_init(rlgd_demod *p, const rlgd_demod_config *config, cons
     case RLGD_METHOD_INTEGER_PERIOD:
         st = rlgd_moving_average_init(&p->part.moving_average, &config->moving_average);
         break;
+    case RLGD_METHOD_KALMAN_IQ:
+        if (config->iqkf_num_gains < 0 || config->iqkf_num_gains > RLGD_IQ_MAX_STATES)
+            return RLGD_ERR_RANGE;
+        st = rlgd_iqkf_init(&p->part.iqkf, &config->iqkf, config->iqkf_gain,
+                            config->iqkf_num_gains);
+        break;
     default: break;
     }
     if (st != RLGD_OK) return st;
@@ -71,6 +81,7 @@ void rlgd_demod_reset(rlgd_demod *p)
     case RLGD_METHOD_RLS: rlgd_rls_reset(&p->part.rls); break;
     case RLGD_METHOD_NOTCH: rlgd_notch_reset(&p->part.notch); break;
     case RLGD_METHOD_INTEGER_PERIOD: rlgd_moving_average_reset(&p->part.moving_average); break;
+    case RLGD_METHOD_KALMAN_IQ: rlgd_iqkf_reset(&p->part.iqkf); break;
     default: break;
     }
     p->started = 0;
@@ -140,6 +151,11 @@ void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_
         out->g1 = p->part.notch.c;
         out->g2 = p->part.notch.rho;
         break;
+    case RLGD_METHOD_KALMAN_IQ:
+        zl = rlgd_iqkf_step(&p->part.iqkf, dz);
+        out->g1 = p->part.iqkf.x[p->part.iqkf.config.body_order];
+        out->g2 = p->part.iqkf.x[p->part.iqkf.config.body_order + 1];
+        break;
     default: break;
     }
     if (is_stripper(m)) {
@@ -154,6 +170,8 @@ void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_
             zl = -d;
         }
         out->stripped = -d;
+    } else if (m == RLGD_METHOD_KALMAN_IQ) {
+        out->stripped = -rlgd_iqkf_dither(&p->part.iqkf);
     } else {
         out->stripped = zl;
     }
@@ -170,7 +188,7 @@ void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickof
                         double *zero_lag, double *fir, double *stripped, double *gains)
 {
     const int m = p->config.method;
-    const int has_gains = is_stripper(m);
+    const int has_gains = is_stripper(m) || m == RLGD_METHOD_KALMAN_IQ;
     rlgd_demod_output o;
     int64_t i;
     for (i = 0; i < n; ++i) {

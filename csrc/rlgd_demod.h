@@ -2,6 +2,8 @@
  * zero-latency combination generalised to any stripper.
  *
  * Methods (rlgd_method):
+ *   KALMAN_IQ       zl(k) = the resonator-IQ Kalman estimator's angle (rlgd_iqkf, the default
+ *                   method): zero latency, no reference, no FIR (the FIR only as the yardstick).
  *   FIR             zl(k) = L(k), the linear-phase FIR low-pass of Z: exact, D samples late.
  *   INTEGER_PERIOD  zl(k) = moving average of Z over one dither period (rlgd_moving_average).
  *   KALMAN, LMS, RLS, NOTCH: a stripper gives a dither estimate d(k), s(k) = Z(k) - d(k), and
@@ -23,6 +25,7 @@
 
 #include "rlgd_bandpass.h"
 #include "rlgd_fir.h"
+#include "rlgd_iqkf.h"
 #include "rlgd_kalman.h"
 #include "rlgd_lms.h"
 #include "rlgd_moving_average.h"
@@ -40,7 +43,8 @@ typedef enum {
     RLGD_METHOD_KALMAN = 2,
     RLGD_METHOD_LMS = 3,
     RLGD_METHOD_RLS = 4,
-    RLGD_METHOD_NOTCH = 5
+    RLGD_METHOD_NOTCH = 5,
+    RLGD_METHOD_KALMAN_IQ = 6
 } rlgd_method;
 
 typedef struct {
@@ -54,6 +58,11 @@ typedef struct {
     rlgd_rls_config rls;
     rlgd_notch_config notch;
     rlgd_moving_average_config moving_average;
+    /* KALMAN_IQ: the estimator's configuration and its steady-state gain (iqkf_num_gains =
+     * rlgd_iqkf_num_states(&iqkf) values), as rlgdemod.iqkf.design_iqkf gives them */
+    rlgd_iqkf_config iqkf;
+    int iqkf_num_gains;
+    double iqkf_gain[RLGD_IQ_MAX_STATES];
 } rlgd_demod_config;
 
 /* method FIR, zero_lag 0, pickoff 0, yardstick 1, and each part's default settings (moving average:
@@ -71,6 +80,7 @@ typedef struct {
         rlgd_rls rls;
         rlgd_notch notch;
         rlgd_moving_average moving_average;
+        rlgd_iqkf iqkf;
     } part;
     int delay;                                   /* D, samples */
     int started;
@@ -88,7 +98,8 @@ typedef struct {
     rlgd_real zero_lag; /* zl(k) - Z(k), pulses */
     rlgd_real fir;      /* L(k) - Z(k), pulses (0 without the yardstick) */
     rlgd_real stripped; /* s(k) - Z(k) = -d(k) for strippers; zl(k) - Z(k) for FIR, INTEGER_PERIOD */
-    rlgd_real g1, g2;   /* KALMAN, LMS, RLS: w1, w2; NOTCH: c = -cos(w0), rho; else 0 */
+    rlgd_real g1, g2;   /* KALMAN, LMS, RLS: w1, w2; NOTCH: c = -cos(w0), rho; KALMAN_IQ: the
+                           dither phasor pI, pQ (pulses); else 0 */
 } rlgd_demod_output;
 
 /* Validates and resets. `fir_taps`/`num_taps`: the low-pass (needed by every method but a
@@ -110,7 +121,8 @@ void rlgd_demod_reset(rlgd_demod *p);
 /* Processes one count; `pickoff` is a(k) with a pickoff reference, ignored otherwise. */
 void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_output *out);
 
-/* Block form, a loop of rlgd_demod_step writing absolute angles as double. `pickoff` (n values)
+/* Block form, a loop of rlgd_demod_step writing absolute angles as double (the one shape of every
+ * block function: object, inputs, n, outputs). `pickoff` (n values)
  * may be NULL when not used (read as 0); any output may be NULL; `gains` holds n pairs. Without
  * the FIR (yardstick 0 and a method that does not need it) `fir` gets NaN; FIR and
  * INTEGER_PERIOD write NaN gains. */

@@ -78,7 +78,7 @@ rlgd_real rlgd_fir_centre_minus_newest(const rlgd_fir *fir)
     return w[fir->delay] - w[n - 1];
 }
 
-void rlgd_fir_process(rlgd_fir *fir, const rlgd_count *x, double *out, int64_t n)
+void rlgd_fir_process(rlgd_fir *fir, const rlgd_count *x, int64_t n, double *out)
 {
     int64_t i;
     for (i = 0; i < n; ++i) {

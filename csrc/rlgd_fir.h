@@ -45,8 +45,9 @@ rlgd_real rlgd_fir_step(rlgd_fir *fir, rlgd_count x);
 /* x(k-D) - x(k) after the last step, pulses (exact): turns rlgd_fir_step's result into L(k) - x(k). */
 rlgd_real rlgd_fir_centre_minus_newest(const rlgd_fir *fir);
 
-/* Block form: out[i] = L(k) as double, absolute pulses. A loop of rlgd_fir_step. */
-void rlgd_fir_process(rlgd_fir *fir, const rlgd_count *x, double *out, int64_t n);
+/* Block form: out[i] = L(k) as double, absolute pulses. A loop of rlgd_fir_step. Every block
+ * function of the core has this shape: object, inputs, n, outputs. */
+void rlgd_fir_process(rlgd_fir *fir, const rlgd_count *x, int64_t n, double *out);
 
 #ifdef __cplusplus
 }

@@ -217,3 +217,9 @@ void rlgd_iqpipe_process(rlgd_iqpipe *p, const rlgd_count *z, int64_t n, double 
         if (omega) omega[i] = (double)o.omega;
     }
 }
+
+void rlgd_iqkf_process(rlgd_iqkf *kf, const double *dz, int64_t n, double *theta_rel)
+{
+    int64_t i;
+    for (i = 0; i < n; ++i) theta_rel[i] = (double)rlgd_iqkf_step(kf, (rlgd_real)dz[i]);
+}

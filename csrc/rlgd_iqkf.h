@@ -94,6 +94,9 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf);
  * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. */
 rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz);
 
+/* Block form, a loop of rlgd_iqkf_step: dz (n) in, theta(k) - Z(k) (n) out, pulses. */
+void rlgd_iqkf_process(rlgd_iqkf *kf, const double *dz, int64_t n, double *theta_rel);
+
 /* The current dither estimate (phasor plus tones, in-phase parts), pulses. */
 rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf);
 

@@ -106,3 +106,11 @@ rlgd_real rlgd_kalman_step(rlgd_kalman *kf, rlgd_real y0, rlgd_real y1, rlgd_rea
     }
     return x[0] * y0 + x[1] * y1;
 }
+
+void rlgd_kalman_process(rlgd_kalman *kf, const double *y0, const double *y1, const double *dz,
+                         int64_t n, double *d)
+{
+    int64_t i;
+    for (i = 0; i < n; ++i)
+        d[i] = (double)rlgd_kalman_step(kf, (rlgd_real)y0[i], (rlgd_real)y1[i], (rlgd_real)dz[i]);
+}

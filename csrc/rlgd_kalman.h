@@ -58,6 +58,10 @@ void rlgd_kalman_reset(rlgd_kalman *kf);
  * sample). Returns the dither estimate d(k), pulses. */
 rlgd_real rlgd_kalman_step(rlgd_kalman *kf, rlgd_real y0, rlgd_real y1, rlgd_real dz);
 
+/* Block form, a loop of rlgd_kalman_step: y0, y1, dz (n each) in, d (n) out, pulses. */
+void rlgd_kalman_process(rlgd_kalman *kf, const double *y0, const double *y1, const double *dz,
+                         int64_t n, double *d);
+
 #ifdef __cplusplus
 }
 #endif

@@ -39,3 +39,9 @@ rlgd_real rlgd_lms_step(rlgd_lms *s, rlgd_real a, rlgd_real dz)
     rlgd_hp_regressor_push(&s->hp, a, dz, h, u);
     return d;
 }
+
+void rlgd_lms_process(rlgd_lms *s, const double *a, const double *dz, int64_t n, double *d)
+{
+    int64_t i;
+    for (i = 0; i < n; ++i) d[i] = (double)rlgd_lms_step(s, (rlgd_real)a[i], (rlgd_real)dz[i]);
+}

@@ -57,6 +57,9 @@ void rlgd_lms_reset(rlgd_lms *s);
 /* One sample: a = a(k), dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k), pulses. */
 rlgd_real rlgd_lms_step(rlgd_lms *s, rlgd_real a, rlgd_real dz);
 
+/* Block form, a loop of rlgd_lms_step: a, dz (n each) in, d (n) out. */
+void rlgd_lms_process(rlgd_lms *s, const double *a, const double *dz, int64_t n, double *d);
+
 #ifdef __cplusplus
 }
 #endif

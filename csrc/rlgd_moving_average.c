@@ -62,3 +62,10 @@ rlgd_real rlgd_moving_average_step(rlgd_moving_average *m, rlgd_count z)
     m->ring[m->pos] = z;
     return out;
 }
+
+void rlgd_moving_average_process(rlgd_moving_average *m, const rlgd_count *z, int64_t n,
+                                 double *out)
+{
+    int64_t i;
+    for (i = 0; i < n; ++i) out[i] = (double)z[i] + (double)rlgd_moving_average_step(m, z[i]);
+}

@@ -52,6 +52,10 @@ void rlgd_moving_average_reset(rlgd_moving_average *m);
 /* Pushes Z(k); returns y(k) - Z(k), pulses (the history before the record is taken as Z(0)). */
 rlgd_real rlgd_moving_average_step(rlgd_moving_average *m, rlgd_count z);
 
+/* Block form, a loop of rlgd_moving_average_step: out[i] = y(k) as double, absolute pulses. */
+void rlgd_moving_average_process(rlgd_moving_average *m, const rlgd_count *z, int64_t n,
+                                 double *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -87,3 +87,9 @@ double rlgd_notch_frequency_hz(const rlgd_notch *s)
 {
     return acos(-(double)s->c) * s->config.fs_hz / (2.0 * RLGD_PI);
 }
+
+void rlgd_notch_process(rlgd_notch *s, const double *dz, int64_t n, double *d)
+{
+    int64_t i;
+    for (i = 0; i < n; ++i) d[i] = (double)rlgd_notch_step(s, (rlgd_real)dz[i]);
+}

@@ -71,6 +71,9 @@ void rlgd_notch_reset(rlgd_notch *s);
 /* One sample: dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k) = Z(k) - s(k), pulses. */
 rlgd_real rlgd_notch_step(rlgd_notch *s, rlgd_real dz);
 
+/* Block form, a loop of rlgd_notch_step: dz (n) in, d (n) out. */
+void rlgd_notch_process(rlgd_notch *s, const double *dz, int64_t n, double *d);
+
 /* The notch's current frequency, Hz. */
 double rlgd_notch_frequency_hz(const rlgd_notch *s);
 

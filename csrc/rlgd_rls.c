@@ -67,3 +67,9 @@ rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
     rlgd_hp_regressor_push(&s->hp, a, dz, h, u);
     return d;
 }
+
+void rlgd_rls_process(rlgd_rls *s, const double *a, const double *dz, int64_t n, double *d)
+{
+    int64_t i;
+    for (i = 0; i < n; ++i) d[i] = (double)rlgd_rls_step(s, (rlgd_real)a[i], (rlgd_real)dz[i]);
+}

@@ -52,6 +52,9 @@ void rlgd_rls_reset(rlgd_rls *s);
 /* One sample: a = a(k), dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k), pulses. */
 rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz);
 
+/* Block form, a loop of rlgd_rls_step: a, dz (n each) in, d (n) out. */
+void rlgd_rls_process(rlgd_rls *s, const double *a, const double *dz, int64_t n, double *d);
+
 #ifdef __cplusplus
 }
 #endif

@@ -67,7 +67,13 @@ typedef enum {
 /* A short English description of a status code (static storage). */
 const char *rlgd_status_string(rlgd_status status);
 
-/* Capacities of the fixed-size state buffers; override at compile time to trade memory for length. */
+/* Capacities of the fixed-size state buffers; override at compile time to trade memory for length
+ * (firmware sets them to what its configuration needs: `rlgdemod export-c` writes them), with -D
+ * flags or in a header named by -DRLGD_CONFIG_HEADER='"my_rlgd_config.h"'. The library and every
+ * caller must see the same values: RLGD_BUILD_KEY below catches a difference at init. */
+#ifdef RLGD_CONFIG_HEADER
+#include RLGD_CONFIG_HEADER
+#endif
 #ifndef RLGD_FIR_MAX_TAPS
 #define RLGD_FIR_MAX_TAPS 255
 #endif

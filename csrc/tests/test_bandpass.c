@@ -37,7 +37,7 @@ int main(void)
 
     /* DC and a ramp from 2^40 leave nothing at all once the transient of the ramp's start has gone */
     for (i = 0; i < NSAMP; ++i) x[i] = ((rlgd_count)1 << 40) + (rlgd_count)193 * i;
-    rlgd_bandpass_process(&bp, x, y, NSAMP);
+    rlgd_bandpass_process(&bp, x, NSAMP, y);
     {
         double worst = 0;
         for (i = NSAMP / 2; i < NSAMP; ++i) worst = fmax(worst, fabs(y[i]));
@@ -48,7 +48,7 @@ int main(void)
     /* A 343 Hz sine of 500 pulses comes out with the designed gain (|H| ~ 1 at the centre). */
     rlgd_bandpass_reset(&bp);
     for (i = 0; i < NSAMP; ++i) x[i] = (rlgd_count)llround(500.0 * sin(2 * pi * 343.0 * i / 4000.0));
-    rlgd_bandpass_process(&bp, x, y, NSAMP);
+    rlgd_bandpass_process(&bp, x, NSAMP, y);
     {
         double peak = 0;
         for (i = NSAMP / 2; i < NSAMP; ++i) peak = fmax(peak, fabs(y[i]));
@@ -81,8 +81,8 @@ int main(void)
         double y2[NSAMP];
         int ok = 1;
         rlgd_bandpass_reset(&bp);
-        rlgd_bandpass_process(&bp, x, y2, 333);
-        rlgd_bandpass_process(&bp, x + 333, y2 + 333, NSAMP - 333);
+        rlgd_bandpass_process(&bp, x, 333, y2);
+        rlgd_bandpass_process(&bp, x + 333, NSAMP - 333, y2 + 333);
         for (i = 0; i < NSAMP; ++i) ok &= (y2[i] == y[i]);
         CHECK(ok);
     }

@@ -5,7 +5,13 @@
 #define NTAPS 81
 #define NSAMP 12000
 
+/* rlgdemod.iqkf.design_iqkf(4000, 343, iq_max_harmonic=1, iq_q_body=3e-5), as test_iqkf.c */
+static const double gain8[8] = {
+    0.26267440381639096, 0.0278806902963503, 0.0017700553595946784, 5.618756104543081e-05,
+    0.4450068909767605, -0.4312322431237034, 0.019021263275709303, -0.01843248317217508};
+
 static rlgd_pipeline pl;
+static rlgd_iqpipe iq;
 static rlgd_demod dm;
 static rlgd_count z[NSAMP], z_far[NSAMP];
 static double pk[NSAMP], truth[NSAMP];
@@ -58,6 +64,53 @@ int main(void)
             same &= zl[i] == zl2[i] && fir[i] == fir2[i] && st[i] == st2[i] &&
                     g[2 * i] == g2[2 * i] && g[2 * i + 1] == g2[2 * i + 1];
         CHECK(same);
+    }
+
+    /* KALMAN_IQ (with the yardstick) = rlgd_iqpipe, bit for bit; and within a few pulses of the
+     * truth, the same 2^40 higher, block = steps */
+    {
+        int same = 1, split = 1;
+        double worst_far = 0, sum2 = 0;
+        rlgd_demod_output o;
+        const rlgd_iqkf_config iqc = rlgd_test_iq_config();
+        cfg = rlgd_demod_default_config;
+        cfg.method = RLGD_METHOD_KALMAN_IQ;
+        CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE); /* no gain */
+        cfg.iqkf = iqc;
+        cfg.iqkf_num_gains = 8;
+        for (i = 0; i < 8; ++i) cfg.iqkf_gain[i] = gain8[i];
+        cfg.iqkf_num_gains = RLGD_IQ_MAX_STATES + 1;
+        CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE);
+        cfg.iqkf_num_gains = 8;
+        CHECK(rlgd_iqpipe_init(&iq, h, NTAPS, &iqc, gain8, 8) == RLGD_OK);
+        CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_OK);
+        rlgd_iqpipe_process(&iq, z, NSAMP, zl, fir, st, g, 0);
+        rlgd_demod_process(&dm, z, 0, NSAMP, zl2, fir2, st2, g2);
+        for (i = 0; i < NSAMP; ++i)
+            same &= zl[i] == zl2[i] && fir[i] == fir2[i] && st[i] == st2[i] &&
+                    g[2 * i] == g2[2 * i] && g[2 * i + 1] == g2[2 * i + 1];
+        CHECK(same);
+        rlgd_demod_reset(&dm);
+        rlgd_demod_process(&dm, z, 0, 1234, zl2, 0, 0, 0);
+        for (i = 1234; i < NSAMP; ++i) {
+            rlgd_demod_step(&dm, z[i], 0, &o);
+            zl2[i] = (double)o.origin + (double)o.zero_lag;
+        }
+        for (i = 0; i < NSAMP; ++i) split &= zl2[i] == zl[i];
+        CHECK(split);
+        /* without the yardstick: no FIR needed, the same zero-lag angle, NaN for the FIR */
+        cfg.yardstick = 0;
+        CHECK(rlgd_demod_init(&dm, &cfg, 0, 0, 0, 0) == RLGD_OK);
+        rlgd_demod_process(&dm, z_far, 0, NSAMP, zl2, fir2, 0, 0);
+        for (i = 0; i < NSAMP; ++i) {
+            worst_far = fmax(worst_far, fabs((zl2[i] - 1099511627776.0) - zl[i]));
+            if (i >= 4000) sum2 += (zl[i] - truth[i]) * (zl[i] - truth[i]);
+        }
+        CHECK(isnan(fir2[0]));
+        printf("method KALMAN_IQ: rms error vs the truth %.3f, 2^40 offset %.3g\n",
+               sqrt(sum2 / (NSAMP - 4000)), worst_far);
+        CHECK(worst_far <= 1.0 / 4096);
+        CHECK(sqrt(sum2 / (NSAMP - 4000)) < 1.0);
     }
 
     /* every method, with and without zero lag (and a pickoff for the reference-taking ones) */

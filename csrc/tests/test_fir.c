@@ -28,7 +28,7 @@ int main(void)
 
     /* A constant counter at 2^40 passes exactly, whatever the taps' DC gain. */
     for (i = 0; i < 200; ++i) x[i] = ((rlgd_count)1 << 40) + 12345;
-    rlgd_fir_process(&fir, x, out, 200);
+    rlgd_fir_process(&fir, x, 200, out);
     for (i = 0; i < 200; ++i) CHECK(out[i] == (double)x[i]);
 
     /* A ramp from 2^40 at ~100 deg/s (193 pulses/sample) for 10^5 samples, through many re-bases:
@@ -61,7 +61,7 @@ int main(void)
             x[i] = x[i - 1] + (rlgd_count)floor(500.0 * sin(0.54 * i) - 500.0 * sin(0.54 * (i - 1)) +
                                                  20 * rlgd_test_uniform() + 40);
         rlgd_fir_reset(&fir);
-        rlgd_fir_process(&fir, x, out, NSAMP);
+        rlgd_fir_process(&fir, x, NSAMP, out);
         for (i = 0; i < NSAMP; ++i) {
             acc = 0;
             for (j = 0; j < NTAPS; ++j) acc += (long double)h[j] * (long double)x[i - j >= 0 ? i - j : 0];
@@ -83,9 +83,9 @@ int main(void)
         double out2[NSAMP];
         int ok = 1;
         rlgd_fir_init(&fir2, h, NTAPS);
-        rlgd_fir_process(&fir2, x, out2, 7);
-        rlgd_fir_process(&fir2, x + 7, out2 + 7, 1000);
-        rlgd_fir_process(&fir2, x + 1007, out2 + 1007, NSAMP - 1007);
+        rlgd_fir_process(&fir2, x, 7, out2);
+        rlgd_fir_process(&fir2, x + 7, 1000, out2 + 7);
+        rlgd_fir_process(&fir2, x + 1007, NSAMP - 1007, out2 + 1007);
         for (i = 0; i < NSAMP; ++i) ok &= (out2[i] == out[i]);
         CHECK(ok);
     }
