@@ -1,0 +1,320 @@
+"""The configuration of a demodulator as C source for firmware: ``const`` tables per gyro axis.
+
+The desktop designs (scipy, the Riccati solution, the data's dither frequency and tuning), the
+target runs: :func:`export_c` configures a :class:`~rlgdemod.Demodulator` exactly as ``demod`` does
+(from settings, or from a recording's start) and writes, per axis, the ``rlgd_demod_config`` of the
+chosen method (C core, ``csrc/rlgd_demod.h``), its FIR taps, band-pass sections and kalman-iq gain
+and tones, with the sample rate and dither frequency, and the core build it was made for. The C
+side then needs no design code at all::
+
+    #include "gyros.h"                 /* written by rlgdemod export-c --name gyros */
+    static rlgd_demod demod[GYROS_NUM_AXES];
+    rlgd_status st = gyros_init_axis(&demod[0], 0);   /* in the ISR: rlgd_demod_step(...) */
+
+Three files: ``<name>.h`` (declarations, the capacities the tables need, an ``init`` helper),
+``<name>.c`` (the tables) and ``<name>_capacity.h`` (the smallest capacity macros that hold them:
+compile the core and the tables with ``-DRLGD_CONFIG_HEADER='"<name>_capacity.h"'`` for the least
+memory, or with the defaults, which are larger). Numbers are written with 17 significant digits
+(``repr``), so a conforming compiler reads back the exact doubles Python computed with.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .._api import Demodulator
+from .._methods import _demod_settings
+from ..errors import InputError
+
+#: ``rlgd_method`` codes (csrc/rlgd_demod.h); kalman-paper is the C core's KALMAN.
+C_METHOD_CODES = {"fir": 0, "integer-period": 1, "kalman": 2, "kalman-paper": 2, "lms": 3,
+                  "rls": 4, "notch": 5, "kalman-iq": 6}
+_C_METHOD_NAMES = {0: "RLGD_METHOD_FIR", 1: "RLGD_METHOD_INTEGER_PERIOD", 2: "RLGD_METHOD_KALMAN",
+                   3: "RLGD_METHOD_LMS", 4: "RLGD_METHOD_RLS", 5: "RLGD_METHOD_NOTCH",
+                   6: "RLGD_METHOD_KALMAN_IQ"}
+#: The C core's ABI version these tables are written for (csrc/rlgd_types.h, RLGD_ABI_VERSION).
+ABI_VERSION = 1
+_KALMAN_KEYS = ("q1", "q2", "q3", "r", "p_gain", "p3", "p4")
+
+
+@dataclass
+class CExport:
+    """The generated files: ``header`` (<name>.h), ``source`` (<name>.c), ``capacity``
+    (<name>_capacity.h), their ``name``, and per axis the numbers written (``axes``)."""
+
+    name: str
+    header: str
+    source: str
+    capacity: str
+    axes: list
+
+    def write(self, out_dir) -> list[Path]:
+        """Write the three files into ``out_dir`` (created); return their paths."""
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        paths = [out / f"{self.name}.h", out / f"{self.name}.c", out / f"{self.name}_capacity.h"]
+        for path, text in zip(paths, (self.header, self.source, self.capacity)):
+            path.write_text(text)
+        return paths
+
+
+def _num(x: float) -> str:
+    x = float(x)
+    if not np.isfinite(x):
+        raise InputError(f"export-c: a non-finite number ({x!r}) in the configuration")
+    s = repr(x)
+    return s if ("." in s or "e" in s or "inf" in s) else s + ".0"
+
+
+def _axis_config(method: str, ax) -> dict:
+    """The C configuration of one axis of a built Demodulator: the ``rlgd_demod_config`` fields
+    (nested dicts), taps, sections and the dither frequency. Mirrors how each method's build
+    (rlgdemod._methods) fills the core."""
+    ctx, core = ax.ctx, ax.core
+    code = C_METHOD_CODES[method]
+    s = ctx.settings
+    cfg: dict = {"method": code, "zero_lag": int(bool(ctx.zero_lag)), "pickoff": 0,
+                 "yardstick": 0}
+    needs_fir = code in (0,) or (code in (2, 3, 4, 5) and ctx.zero_lag) or (code == 5)
+    needs_sos = code in (2, 3, 4)
+    if code == 6:
+        c = core.design.config
+        cfg["iqkf"] = {"omega": c["omega"], "body_order": int(c["body_order"]),
+                       "num_tones": int(c["num_tones"]),
+                       "tone_mult": [float(v) for v in c["tone_mult"]],
+                       "tone_omega": [float(v) for v in c["tone_omega"]],
+                       "track_gain": c["track_gain"], "track_block": int(c["track_block"]),
+                       "track_limit": c["track_limit"]}
+        gain = np.asarray(core.design.gain, dtype=np.float64)
+        cfg["iqkf_num_gains"] = int(gain.size)
+        cfg["iqkf_gain"] = [float(v) for v in gain]
+    else:
+        d = _demod_settings(ctx)
+        if code == 2:
+            cfg["kalman"] = {k: float(d[k]) for k in _KALMAN_KEYS}
+        elif code == 3:
+            cfg["lms"] = {"mu": float(d["lms_mu"]), "hp_pole": float(d["hp_pole"])}
+        elif code == 4:
+            cfg["rls"] = {"lambda": float(d["rls_lambda"]), "p0": float(d["rls_p0"]),
+                          "hp_pole": float(d["hp_pole"])}
+        elif code == 5:
+            cfg["notch"] = {"fs_hz": float(d["notch_fs_hz"]),
+                            "dither_hz": float(d["notch_dither_hz"]),
+                            "bandwidth_hz": float(d["notch_bandwidth_hz"]),
+                            "mu": float(d["notch_mu"]), "track_hz": float(d["notch_track_hz"])}
+        elif code == 1:
+            cfg["moving_average"] = {"period_samples": float(s["period_samples_used"])}
+    taps = np.asarray(ax.design.fir_taps, dtype=np.float64) if needs_fir else None
+    sos = np.asarray(ax.design.bandpass_sos, dtype=np.float64) if needs_sos else None
+    return {"config": cfg, "taps": taps, "sos": sos, "dither_hz": float(s["dither_hz"]),
+            "period": cfg.get("moving_average", {}).get("period_samples", 0.0)}
+
+
+def _c_init(value, indent: str) -> str:
+    """A C99 designated initializer for a nested dict / list / number."""
+    if isinstance(value, dict):
+        inner = ", ".join(f".{k} = {_c_init(v, indent)}" for k, v in value.items())
+        return "{" + inner + "}"
+    if isinstance(value, (list, tuple)):
+        if not value:
+            return "{0}"
+        return "{" + ", ".join(_c_init(v, indent) for v in value) + "}"
+    if isinstance(value, (bool, int, np.integer)) and not isinstance(value, float):
+        return str(int(value))
+    return _num(value)
+
+
+def _wrap(items: list[str], indent: str = "    ", width: int = 100) -> str:
+    lines, cur = [], indent
+    for i, it in enumerate(items):
+        piece = it + ("," if i < len(items) - 1 else "")
+        if len(cur) + len(piece) + 1 > width and cur.strip():
+            lines.append(cur.rstrip())
+            cur = indent
+        cur += piece + " "
+    lines.append(cur.rstrip())
+    return "\n".join(lines)
+
+
+def export_c_from_demodulator(dm: Demodulator, name: str = "gyros",
+                              yardstick: bool = False) -> CExport:
+    """The C tables of a configured :class:`~rlgdemod.Demodulator` (every axis built).
+
+    ``yardstick`` also computes the FIR output where the method does not need it (off: only what
+    the method needs, the firmware's choice).
+    """
+    if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name or ""):
+        raise InputError(f"export-c: the name must be a C identifier, got {name!r}")
+    if dm.pickoff:
+        raise InputError("export-c: a pickoff reference is not exported (the firmware would pass "
+                         "its own pickoff to rlgd_demod_step); export without --pickoff")
+    if dm._axes is None or any(a.core is None for a in dm._axes):
+        raise InputError("export-c: the demodulator is not configured yet (give dither_hz and "
+                         "n_axes, or a recording to configure it from)")
+    method = dm.method
+    if method not in C_METHOD_CODES:
+        raise InputError(f"export-c: method {method!r} has no C configuration; those that do: "
+                         f"{', '.join(C_METHOD_CODES)}")
+    axes = [_axis_config(method, ax) for ax in dm._axes]
+    for a in axes:
+        if yardstick:
+            a["config"]["yardstick"] = 1
+            a["taps"] = np.asarray(dm._axes[0].design.fir_taps) if a["taps"] is None else a["taps"]
+    fs = float(dm.fs)
+    up = name.upper()
+    need_taps = max([7] + [a["taps"].size for a in axes if a["taps"] is not None])
+    need_sos = max([1] + [a["sos"].shape[0] for a in axes if a["sos"] is not None])
+    need_period = max([2] + [int(np.floor(a["period"])) + 1 for a in axes if a["period"]])
+    need_tones = max([0] + [a["config"].get("iqkf", {}).get("num_tones", 0) for a in axes])
+
+    tables, entries = [], []
+    for i, a in enumerate(axes):
+        cfg = dict(a["config"])
+        method_code = cfg.pop("method")
+        fields = [f".method = {_C_METHOD_NAMES[method_code]}"]
+        fields += [f".{k} = {_c_init(v, '')}" for k, v in cfg.items()]
+        taps_ref, ntaps, sos_ref, nsos = "0", 0, "0", 0
+        if a["taps"] is not None:
+            taps_ref, ntaps = f"{name}_axis{i}_taps", a["taps"].size
+            tables.append(f"/* axis {i}: FIR low-pass, {ntaps} taps (h_0 .. h_N-1) */\n"
+                          f"static const double {taps_ref}[{ntaps}] = {{\n"
+                          + _wrap([_num(v) for v in a["taps"]]) + "};\n")
+        if a["sos"] is not None:
+            sos_ref, nsos = f"&{name}_axis{i}_sos[0][0]", a["sos"].shape[0]
+            rows = ["{" + ", ".join(_num(v) for v in row) + "}" for row in a["sos"]]
+            tables.append(f"/* axis {i}: band-pass, {nsos} second-order sections "
+                          f"(b0 b1 b2 a0 a1 a2) */\n"
+                          f"static const double {name}_axis{i}_sos[{nsos}][6] = {{\n"
+                          + ",\n".join("    " + r for r in rows) + "};\n")
+        entries.append(f"    {{ /* axis {i} */\n        {_num(fs)}, {_num(a['dither_hz'])},\n"
+                       f"        {{{', '.join(fields)}}},\n"
+                       f"        {ntaps}, {taps_ref}, {nsos}, {sos_ref}\n    }}")
+
+    guard = f"{up}_H"
+    header = f"""/* {name}.h: rlgdemod's configuration of {len(axes)} gyro axis/axes for the C core, method
+ * {method!r} at {fs:g} Hz. Written by `rlgdemod export-c`: do not edit, export again.
+ *
+ * Usage (the tables in {name}.c, the core from csrc/):
+ *     static rlgd_demod demod[{up}_NUM_AXES];
+ *     if ({name}_init_axis(&demod[0], 0) != RLGD_OK) ...   at start-up
+ *     rlgd_demod_step(&demod[0], count, 0, &out);          in the sample interrupt
+ */
+#ifndef {guard}
+#define {guard}
+
+#include "rlgdemod.h"
+
+#ifdef __cplusplus
+extern "C" {{
+#endif
+
+#define {up}_NUM_AXES {len(axes)}
+#define {up}_FS_HZ {_num(fs)}
+#define {up}_METHOD "{method}"
+
+/* The core build the tables were made for: its ABI, and the smallest capacities that hold them
+ * ({name}_capacity.h sets exactly these). */
+#define {up}_RLGD_VERSION {_rlgd_version()}
+#define {up}_RLGD_ABI_VERSION {ABI_VERSION}
+#define {up}_NEEDS_FIR_TAPS {need_taps}
+#define {up}_NEEDS_SOS_SECTIONS {need_sos}
+#define {up}_NEEDS_MA_PERIOD {need_period}
+#define {up}_NEEDS_IQ_TONES {need_tones}
+#if RLGD_ABI_VERSION != {up}_RLGD_ABI_VERSION
+#error "{name}.h was exported for another version of the rlgdemod C core: export it again"
+#endif
+
+typedef struct {{
+    double fs_hz;              /* sample rate, Hz */
+    double dither_hz;          /* the axis's dither frequency, Hz */
+    rlgd_demod_config config;  /* the method and its settings */
+    int num_taps;              /* FIR low-pass (0: the method needs none) */
+    const double *taps;
+    int num_sections;          /* band-pass reference (0: none) */
+    const double *sos;
+}} {name}_axis;
+
+extern const {name}_axis {name}_axes[{up}_NUM_AXES];
+
+/* rlgd_demod_init of axis `axis` from the tables. */
+static inline rlgd_status {name}_init_axis(rlgd_demod *demod, int axis)
+{{
+    const {name}_axis *a;
+    if (axis < 0 || axis >= {up}_NUM_AXES) return RLGD_ERR_RANGE;
+    a = &{name}_axes[axis];
+    return rlgd_demod_init(demod, &a->config, a->taps, a->num_taps, a->sos, a->num_sections);
+}}
+
+#ifdef __cplusplus
+}}
+#endif
+
+#endif /* {guard} */
+"""
+    source = (f"/* {name}.c: the tables of {name}.h. Written by `rlgdemod export-c`: do not edit. */\n"
+              f'#include "{name}.h"\n\n'
+              f"/* The capacities this build was compiled with hold the tables (a compile error "
+              f"otherwise). */\n"
+              f"typedef char {name}_capacities_hold_the_tables[\n"
+              f"    (RLGD_FIR_MAX_TAPS >= {up}_NEEDS_FIR_TAPS && RLGD_SOS_MAX_SECTIONS >= "
+              f"{up}_NEEDS_SOS_SECTIONS &&\n"
+              f"     RLGD_MA_MAX_PERIOD >= {up}_NEEDS_MA_PERIOD && RLGD_IQ_MAX_TONES >= "
+              f"{up}_NEEDS_IQ_TONES) ? 1 : -1];\n\n"
+              + "\n".join(tables)
+              + f"\nconst {name}_axis {name}_axes[{up}_NUM_AXES] = {{\n"
+              + ",\n".join(entries) + "\n};\n")
+    capacity = (f"/* {name}_capacity.h: the smallest capacities of the rlgdemod C core that hold "
+                f"{name}.c's tables.\n * Compile the core and {name}.c with "
+                f"-DRLGD_CONFIG_HEADER='\"{name}_capacity.h\"'. Written by `rlgdemod export-c`. */\n"
+                f"#ifndef {up}_CAPACITY_H\n#define {up}_CAPACITY_H\n"
+                f"#define RLGD_FIR_MAX_TAPS {need_taps}\n#define RLGD_SOS_MAX_SECTIONS {need_sos}\n"
+                f"#define RLGD_MA_MAX_PERIOD {need_period}\n#define RLGD_IQ_MAX_TONES {need_tones}\n"
+                f"#endif\n")
+    return CExport(name=name, header=header, source=source, capacity=capacity, axes=axes)
+
+
+def _rlgd_version() -> int:
+    from .. import __version__
+
+    major, minor, patch = (int(v) for v in __version__.split(".")[:3])
+    return major * 10000 + minor * 100 + patch
+
+
+def export_c(fs: float = 4000.0, method: str = "kalman-iq", *, counts=None, n_axes=None,
+             name: str = "gyros", yardstick: bool = False, zero_lag=None, **settings) -> CExport:
+    """Configure a demodulator as ``demod`` would and return its C tables.
+
+    Parameters
+    ----------
+    fs : float
+        Sample rate, Hz.
+    method : str
+        A method with a C configuration (every one of the package's).
+    counts : ndarray, optional
+        A recording (samples x axes, counts as ``demod`` reads them): the demodulator is configured
+        from it (the dither frequency found, kalman-iq tuned) as ``demod`` configures from a record.
+        Without it, ``dither_hz`` (and ``n_axes``) must be given.
+    name : str
+        The C identifier the files and symbols are named by.
+    yardstick : bool
+        Also compute the FIR output where the method does not need it.
+    **settings
+        Any setting ``demod`` takes (per axis as a list).
+
+    Examples
+    --------
+    >>> ex = export_c(4000.0, "kalman-iq", n_axes=1, dither_hz=343.0, tune=False)
+    >>> "RLGD_METHOD_KALMAN_IQ" in ex.source and "GYROS_NUM_AXES 1" in ex.header
+    True
+    """
+    dm = Demodulator(fs=fs, method=method, n_axes=n_axes, zero_lag=zero_lag,
+                     whole_record=counts is not None, **settings)
+    if counts is not None:
+        dm.configure(np.asarray(counts))
+    elif n_axes is None:
+        raise InputError("export-c: without a recording, give n_axes (and dither_hz)")
+    return export_c_from_demodulator(dm, name=name, yardstick=yardstick)
