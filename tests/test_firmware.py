@@ -56,3 +56,62 @@ def test_float_build_has_no_double_promotion(source):
                             "-Wdouble-promotion", "-Werror", "-fsyntax-only", f"-I{CSRC}",
                             str(CSRC / source)], capture_output=True, text=True)
         assert r.returncode == 0, f"{cc}: {r.stderr}"
+
+
+# --------------------------------------------------------------------------------------------------
+# On an emulated Cortex-M4F (QEMU's MPS2 AN386): the example firmware, float build, every method.
+
+import os  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+import firmware_tools as fw  # noqa: E402
+
+_MISSING = fw.have_arm_toolchain()
+needs_arm = pytest.mark.skipif(_MISSING is not None, reason=f"Cortex-M4F tests skipped: {_MISSING}")
+
+#: The records of the accuracy test: 10 s each (QEMU runs 40 000 samples in about a second).
+CASES = {
+    "turntable": dict(scenario="turntable", seconds=10.0, seed=1, counter_start=0),
+    "radar_scan_noisy": dict(scenario="radar_scan", seconds=10.0, seed=2, counter_start=2**40,
+                             noise_injection=0.5),
+}
+
+
+@needs_arm
+@pytest.mark.parametrize("case", list(CASES))
+@pytest.mark.parametrize("method", list(fw.METHODS))
+def test_cortex_m4f_output_is_the_desktop_and_python_result(method, case, tmp_path):
+    gen, build = tmp_path / "gen", tmp_path / "build"
+    z, py, dm = fw.prepare(gen, method, binary=True, **CASES[case])
+    fw.make(gen, build, "m4")
+    out, summary = fw.run_qemu(build, 1)
+    py_float = fw.python_float(z, method)
+    assert out.shape == py.shape and summary["samples"] == z.shape[0]
+    vs_double, vs_float = np.abs(out - py).max(), np.abs(out - py_float).max()
+    print(f"{method} {case}: Cortex-M4F float vs Python double max |diff| {vs_double:.2e}, vs the "
+          f"desktop float core {vs_float:.2e} pulses")
+    assert vs_double <= 0.01
+    assert vs_float <= 0.01
+
+
+@needs_arm
+@pytest.mark.parametrize("method", list(fw.METHODS))
+def test_cortex_m4f_long_run_from_2_pow_40_does_not_drift(method, tmp_path):
+    # 100 deg/s from a counter at 2^40 (scenario high_rate, seed 3), read as a 32-bit counter that
+    # wraps: 30 s in CI; RLGDEMOD_FIRMWARE_HOUR=1 runs the full hour (minutes per method).
+    hour = os.environ.get("RLGDEMOD_FIRMWARE_HOUR") == "1"
+    seconds, every = (3600.0, 400) if hour else (30.0, 40)
+    gen, build = tmp_path / "gen", tmp_path / "build"
+    z, py, _ = fw.prepare(gen, method, "high_rate", seconds, 3, counter_start=2**40,
+                          print_every=every, binary=True)
+    fw.make(gen, build, "m4")
+    out, _ = fw.run_qemu(build, 1, timeout=7200 if hour else 600)
+    diff = out - py[::every]
+    per_s = int(4000 / every)
+    first, last = diff[per_s:2 * per_s], diff[-per_s:]
+    print(f"{method}: {seconds:g} s at 100 deg/s from 2^40 ({z[-1, 0] - z[0, 0]} pulses): target "
+          f"vs Python double, max |diff| {np.abs(diff).max():.2e}, mean 2nd s {first.mean():.2e}, "
+          f"last s {last.mean():.2e} pulses")
+    assert np.abs(diff).max() <= 0.1
+    assert abs(last.mean() - first.mean()) <= 0.1

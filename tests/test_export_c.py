@@ -1,0 +1,52 @@
+"""rlgdemod export-c: the exported C configuration, compiled with the core on the desktop, gives
+the Python package's result (the double build exactly, the float build within 0.01 pulse)."""
+
+import shutil
+
+import numpy as np
+import pytest
+
+import firmware_tools as fw
+from rlgdemod.errors import InputError
+from rlgdemod.export import export_c
+
+pytestmark = pytest.mark.skipif(shutil.which("cc") is None or shutil.which("make") is None,
+                                reason="no C compiler (cc) or make on this machine")
+
+
+@pytest.mark.parametrize("method", list(fw.METHODS))
+def test_exported_configuration_reproduces_the_python_result(method, tmp_path):
+    # turntable, 3 s, seed 1, from a counter at 2^40, read as a 32-bit counter; two axes so that
+    # the tables of more than one axis are exercised (the second axis gets the 1-D record again
+    # through the simulator's axes; here: the same scenario with axes=2)
+    gen, build = tmp_path / "gen", tmp_path / "build"
+    z, py, _ = fw.prepare(gen, method, "turntable", 3.0, 1, counter_start=2**40, axes=2,
+                          dither_hz=[343.0, 379.0])
+    fw.make(gen, build, "desktop")
+    out_d, _ = fw.run_desktop(build, "double", 2)
+    out_f, _ = fw.run_desktop(build, "float", 2)
+    assert out_d.shape == py.shape == z.shape
+    # the double build is the same C code the package runs: the same numbers
+    np.testing.assert_allclose(out_d, py, rtol=0, atol=1e-9)
+    err_f = np.abs(out_f - py).max()
+    print(f"{method}: desktop float vs Python double, max |diff| {err_f:.2e} pulses")
+    assert err_f < 0.01
+
+
+def test_export_from_a_recording_configures_from_the_data(tmp_path):
+    gen = tmp_path / "gen"
+    from make_recording import write_recording
+
+    rec = write_recording(gen, "static", 2.0, seed=4, dither_hz=351.0)
+    ex = export_c(rec.fs, "kalman-iq", counts=rec.counts)  # dither found, tuned on the record
+    assert abs(ex.axes[0]["dither_hz"] - 351.0) < 1.0
+    assert "RLGD_METHOD_KALMAN_IQ" in ex.source
+
+
+def test_export_refuses_what_it_cannot_write():
+    with pytest.raises(InputError, match="C identifier"):
+        export_c(4000.0, "fir", n_axes=1, dither_hz=343.0, name="2bad")
+    with pytest.raises(InputError, match="n_axes"):
+        export_c(4000.0, "fir", dither_hz=343.0)
+    with pytest.raises(InputError, match="pickoff"):
+        export_c(4000.0, "lms", n_axes=1, dither_hz=343.0, pickoff=True)
