@@ -115,3 +115,45 @@ def test_cortex_m4f_long_run_from_2_pow_40_does_not_drift(method, tmp_path):
           f"last s {last.mean():.2e} pulses")
     assert np.abs(diff).max() <= 0.1
     assert abs(last.mean() - first.mean()) <= 0.1
+
+
+@pytest.fixture(scope="module")
+def three_gyro_image(tmp_path_factory):
+    """The default method's firmware for three gyros (scenario three_axes, 2 s, seed 0), built
+    and run once: the image, its build folder and the run's summary."""
+    import measure
+
+    work = tmp_path_factory.mktemp("m4_three_gyros")
+    gen, build = work / "gen", work / "build"
+    z, _, _ = fw.prepare(gen, "kalman-iq", "three_axes", 2.0, 0, binary=True)
+    fw.make(gen, build, "m4")
+    _, summary = fw.run_qemu(build, z.shape[1])
+    return measure, build / "demo_m4.elf", build, summary
+
+
+@needs_arm
+def test_float_step_functions_call_no_double_routine(three_gyro_image):
+    # Read from the linked image: every function the sample interrupt can reach (every method's
+    # path: rlgd_demod_step switches between them), and no call through a register to hide one.
+    measure, elf, build, _ = three_gyro_image
+    graph, _ = measure.call_graph(elf)
+    reached = measure.reachable(graph, "sample_timer_isr")
+    assert {"rlgd_demod_step", "rlgd_iqkf_step", "rlgd_fir_step", "rlgd_unwrap_step",
+            "rlgd_kalman_step", "rlgd_notch_step", "sinf"} <= reached
+    assert "<indirect>" not in reached
+    assert sorted(f for f in reached if measure.DOUBLE_ROUTINE.match(f)) == []
+    # and the check sees one where there is one: init converts the double settings once
+    assert any(measure.DOUBLE_ROUTINE.match(f) for f in measure.reachable(graph, "rlgd_demod_init"))
+
+
+@needs_arm
+def test_default_method_fits_three_gyros_on_a_168_mhz_cortex_m4f(three_gyro_image):
+    measure, _, _, summary = three_gyro_image
+    per_gyro = measure.instructions_per_sample(summary) / 3
+    load = 3 * 4000 * per_gyro / 168e6  # 1 instruction taken as 1 cycle
+    state = int(summary["info"].split("state ")[1].split(" bytes")[0])
+    print(f"kalman-iq, three gyros: {per_gyro:.0f} instructions per sample per gyro, "
+          f"{100 * load:.1f} % of a 168 MHz Cortex-M4F at 4 kHz, state {state} bytes per gyro")
+    assert summary["calibration_ticks_200000"] > 0
+    assert load <= 0.10
+    assert state <= 4096

@@ -70,8 +70,10 @@ static rlgd_demod_output latest[AXES];
 static volatile int fresh;
 static uint64_t isr_ticks; /* cycles spent in the interrupt, summed */
 
-/* The sample-rate timer's interrupt: read, unwrap, demodulate. Nothing else. */
-static void sample_timer_isr(void)
+/* The sample-rate timer's interrupt: read, unwrap, demodulate. Nothing else. (External, as a
+ * vector-table handler is: its call graph in the image is what the float-only check reads.) */
+void sample_timer_isr(void);
+void sample_timer_isr(void)
 {
     const uint32_t t0 = ticks_now();
     int a;
