@@ -16,6 +16,10 @@
 
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     double q1;      /* per-sample random-walk std of w1, dimensionless (> 0) */
     double q2;      /* per-sample random-walk std of w2, dimensionless (> 0) */
@@ -31,7 +35,8 @@ extern const rlgd_kalman_config rlgd_kalman_default_config;
 
 typedef struct {
     rlgd_kalman_config config;
-    double qq[3];          /* q1^2, q2^2, q3^2 in the build's type, cached */
+    rlgd_real qq[3];       /* q1^2, q2^2, q3^2 in the build's type, converted once in init */
+    rlgd_real r;           /* config.r in the build's type, pulses^2 */
     rlgd_real x[4];        /* w1, w2, theta_k - Z(k), theta_k-1 - Z(k) */
     rlgd_real P[10];       /* state covariance, upper triangle by rows: 00 01 02 03 11 12 13 22 23 33 */
 } rlgd_kalman;
@@ -39,6 +44,12 @@ typedef struct {
 /* Validates and resets: every q, r and p finite and > 0, each q's square and each variance finite
  * in rlgd_real (RLGD_ERR_RANGE otherwise). */
 rlgd_status rlgd_kalman_init(rlgd_kalman *kf, const rlgd_kalman_config *config);
+rlgd_status rlgd_kalman_init_checked(uint64_t build_key, size_t object_size, rlgd_kalman *kf,
+                                     const rlgd_kalman_config *config);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_kalman_init(kf, config) \
+    rlgd_kalman_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_kalman), kf, config)
+#endif
 
 /* Back to the initial state: gains 0, angle at the next count, covariance P0. */
 void rlgd_kalman_reset(rlgd_kalman *kf);
@@ -46,5 +57,13 @@ void rlgd_kalman_reset(rlgd_kalman *kf);
 /* One predict + update. y0 = y(k), y1 = y(k-1), pulses; dz = Z(k) - Z(k-1), pulses (0 on the first
  * sample). Returns the dither estimate d(k), pulses. */
 rlgd_real rlgd_kalman_step(rlgd_kalman *kf, rlgd_real y0, rlgd_real y1, rlgd_real dz);
+
+/* Block form, a loop of rlgd_kalman_step: y0, y1, dz (n each) in, d (n) out, pulses. */
+void rlgd_kalman_process(rlgd_kalman *kf, const double *y0, const double *y1, const double *dz,
+                         int64_t n, double *d);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_KALMAN_H */
