@@ -14,6 +14,7 @@ with the C pipeline. Timing is the best of --repeat runs; nothing here is assert
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import time
 
@@ -79,14 +80,21 @@ def main() -> None:
         spec = rlgdemod.methods.registry.get(method)
         zl = spec.zero_lag_default if zero_lag is None else zero_lag
         pk = pickoff if with_pickoff else None
-        # the configuration a user gets (dither_hz given, as in the rows above), then its core alone
-        used = rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method=method, zero_lag=zl,
-                                   pickoff=pk if pk is None else pk[:cmp.COST_SAMPLES],
-                                   dither_hz=343.0).settings[0]
-        best_ns = min(cmp._cost_ns(method, used, fs, pk, counts) for _ in range(args.repeat))
-        rows.append((f"C core alone: {label}", 1e9 / best_ns))
-
+        # the configuration a user gets (dither_hz given, as in the rows above), then its core
+        # alone, in each build
+        for prec in ("double", "float"):
+            used = rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method=method,
+                                       zero_lag=zl, precision=prec, dither_hz=343.0,
+                                       pickoff=pk if pk is None else pk[:cmp.COST_SAMPLES],
+                                       ).settings[0]
+            best_ns = min(cmp._cost_ns(method, used, fs, pk, counts) for _ in range(args.repeat))
+            rows.append((f"C core alone: {label}, {prec}", 1e9 / best_ns))
+        # lfilter again beside each method's pair: the machine is shared, its speed drifts
+        t = best_time(lambda: sig.lfilter(d.fir_taps, [1.0], x[:cmp.COST_SAMPLES]), args.repeat)
+        rows.append(("  scipy.signal.lfilter, same run", min(n, cmp.COST_SAMPLES) / t))
     c_rate = rows[0][1]
+    print("load average (1, 5, 15 min):", " ".join(f"{v:.2f}" for v in os.getloadavg()),
+          f"on {os.cpu_count()} CPUs")
     print(f"rlgdemod {rlgdemod.__version__} on {platform.machine()} ({platform.processor() or '?'}), "
           f"numpy {np.__version__}, scipy {__import__('scipy').__version__}; {n} samples at {fs:g} Hz")
     print(f"{'implementation':<50} {'samples/s':>14} {'C pipeline / this':>18}")

@@ -103,6 +103,21 @@ static rlgd_real fir_of_dither(rlgd_demod *p, rlgd_real d)
     p->dither_fir_hist[p->fpos] = d;
     p->dither_fir_hist[p->fpos + n] = d;
     w = &p->dither_fir_hist[p->fpos + 1]; /* oldest first, as rlgd_fir's taps */
+    if (p->fir.symmetric) { /* folded, as rlgd_fir_step: h_j (d_j + d_{N-1-j}) */
+        const int half = p->fir.delay;
+        const rlgd_real *r = &w[n - 1];
+        rlgd_real acc2 = 0, acc3 = 0;
+        for (j = 0; j + 3 < half; j += 4) {
+            acc0 += p->fir.taps[j] * (w[j] + r[-j]);
+            acc1 += p->fir.taps[j + 1] * (w[j + 1] + r[-j - 1]);
+            acc2 += p->fir.taps[j + 2] * (w[j + 2] + r[-j - 2]);
+            acc3 += p->fir.taps[j + 3] * (w[j + 3] + r[-j - 3]);
+        }
+        for (; j < half; ++j) acc0 += p->fir.taps[j] * (w[j] + r[-j]);
+        acc0 += p->fir.taps[half] * w[half];
+        p->fpos = (p->fpos + 1 == n) ? 0 : p->fpos + 1;
+        return (acc0 + acc1) + (acc2 + acc3);
+    }
     for (j = 0; j + 1 < n; j += 2) {
         acc0 += p->fir.taps[j] * w[j];
         acc1 += p->fir.taps[j + 1] * w[j + 1];
@@ -191,6 +206,26 @@ void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickof
     const int has_gains = is_stripper(m) || m == RLGD_METHOD_KALMAN_IQ;
     rlgd_demod_output o;
     int64_t i;
+    if (m == RLGD_METHOD_KALMAN_IQ && !p->use_fir) {
+        /* The estimator alone: rlgd_demod_step's numbers without its switch per sample. */
+        rlgd_iqkf *kf = &p->part.iqkf;
+        const int nb = kf->config.body_order;
+        for (i = 0; i < n; ++i) {
+            const double origin = (double)z[i];
+            const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z[i], p->last) : 0;
+            const rlgd_real zl = rlgd_iqkf_step(kf, dz);
+            p->last = z[i];
+            p->started = 1;
+            if (zero_lag) zero_lag[i] = origin + (double)zl;
+            if (fir) fir[i] = (double)NAN;
+            if (stripped) stripped[i] = origin - (double)rlgd_iqkf_dither(kf);
+            if (gains) {
+                gains[2 * i] = (double)kf->x[nb];
+                gains[2 * i + 1] = (double)kf->x[nb + 1];
+            }
+        }
+        return;
+    }
     for (i = 0; i < n; ++i) {
         const double origin = (double)z[i];
         rlgd_demod_step(p, z[i], pickoff ? (rlgd_real)pickoff[i] : 0, &o);

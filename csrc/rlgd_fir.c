@@ -15,6 +15,11 @@ rlgd_status rlgd_fir_init(rlgd_fir *fir, const double *taps, int num_taps)
     }
     fir->num_taps = num_taps;
     fir->delay = (num_taps - 1) / 2;
+    /* Linear phase (h_j = h_{N-1-j}, bit for bit, as every design of rlgdemod's) folds the sum in
+     * half; any other taps take the general loop. */
+    fir->symmetric = 1;
+    for (j = 0; j < fir->delay; ++j)
+        if (fir->taps[j] != fir->taps[num_taps - 1 - j]) fir->symmetric = 0;
     rlgd_fir_reset(fir);
     return RLGD_OK;
 }
@@ -31,7 +36,10 @@ static void rebase(rlgd_fir *fir, rlgd_count x)
 {
     const rlgd_real shift = (rlgd_real)rlgd_count_diff(x, fir->base);
     int j;
-    for (j = 0; j < 2 * fir->num_taps; ++j) fir->hist[j] -= shift;
+    for (j = 0; j < 2 * fir->num_taps; ++j) {
+        fir->hist[j] -= shift;
+        fir->rhist[j] -= shift;
+    }
     fir->base = x;
 }
 
@@ -45,7 +53,7 @@ rlgd_real rlgd_fir_step(rlgd_fir *fir, rlgd_count x)
 
     if (!fir->started) {
         fir->base = x;
-        for (j = 0; j < 2 * n; ++j) fir->hist[j] = 0;
+        for (j = 0; j < 2 * n; ++j) fir->hist[j] = fir->rhist[j] = 0;
         fir->started = 1;
     }
     dx = rlgd_count_diff(x, fir->base);
@@ -56,8 +64,35 @@ rlgd_real rlgd_fir_step(rlgd_fir *fir, rlgd_count x)
     v = (rlgd_real)dx;
     fir->hist[fir->pos] = v;
     fir->hist[fir->pos + n] = v;
+    fir->rhist[n - 1 - fir->pos] = v; /* rhist[n-1-pos+i] = w[n-1-i] */
+    fir->rhist[2 * n - 1 - fir->pos] = v;
     w = &fir->hist[fir->pos + 1]; /* the window, oldest first */
     centre = w[fir->delay];
+    if (fir->symmetric) {
+        /* h_j (w_j - c) + h_j (w_{N-1-j} - c) = h_j (w_j + w_{N-1-j} - 2c): half the multiplies.
+         * The history holds whole pulses near the base (within RLGD_REBASE_LIMIT plus a window's
+         * motion), so the bracket is exact in float as in double; only the accumulation's
+         * rounding differs from the unfolded sum.
+         * Eight accumulators (in a fixed order: no reassociation needed) so that the compiler
+         * vectorises and the additions do not wait on each other. */
+        const rlgd_real c2 = centre + centre;
+        const rlgd_real *r = &fir->rhist[n - 1 - fir->pos]; /* r[j] = w[N-1-j] */
+        const int d = fir->delay;
+        rlgd_real acc4 = 0, acc5 = 0, acc6 = 0, acc7 = 0;
+        for (j = 0; j + 7 < d; j += 8) {
+            acc0 += fir->taps[j] * (w[j] + r[j] - c2);
+            acc1 += fir->taps[j + 1] * (w[j + 1] + r[j + 1] - c2);
+            acc2 += fir->taps[j + 2] * (w[j + 2] + r[j + 2] - c2);
+            acc3 += fir->taps[j + 3] * (w[j + 3] + r[j + 3] - c2);
+            acc4 += fir->taps[j + 4] * (w[j + 4] + r[j + 4] - c2);
+            acc5 += fir->taps[j + 5] * (w[j + 5] + r[j + 5] - c2);
+            acc6 += fir->taps[j + 6] * (w[j + 6] + r[j + 6] - c2);
+            acc7 += fir->taps[j + 7] * (w[j + 7] + r[j + 7] - c2);
+        }
+        for (; j < d; ++j) acc0 += fir->taps[j] * (w[j] + r[j] - c2);
+        fir->pos = (fir->pos + 1 == n) ? 0 : fir->pos + 1;
+        return ((acc0 + acc1) + (acc2 + acc3)) + ((acc4 + acc5) + (acc6 + acc7));
+    }
     /* Four accumulators so the compiler can vectorise without reassociating. */
     for (j = 0; j + 3 < n; j += 4) {
         acc0 += fir->taps[j] * (w[j] - centre);

@@ -6,7 +6,11 @@
  * difference of counts: the absolute counter value (2^40, or hours at 100 deg/s) never meets the
  * arithmetic. The history is stored relative to an integer base that follows the input.
  *
- * Memory: the caller owns an rlgd_fir (about 6 kB in double with the default capacity).
+ * Symmetric taps (h_j = h_{N-1-j}, bit for bit: linear phase, every design of rlgdemod's) are
+ * folded: sum_j h_j (x(k-j) + x(k-N+1+j) - 2 x(k-D)), half the multiplies; other taps take the
+ * general sum.
+ *
+ * Memory: the caller owns an rlgd_fir (about 10 kB in double with the default capacity).
  */
 #ifndef RLGD_FIR_H
 #define RLGD_FIR_H
@@ -22,9 +26,12 @@ typedef struct {
     int delay;                                /* (num_taps - 1) / 2, samples */
     int pos;                                  /* write index into hist, 0 .. num_taps-1 */
     int started;                              /* 0 until the first sample has filled the history */
+    int symmetric;                            /* 1: h_j = h_{N-1-j} exactly, the sum is folded */
     rlgd_count base;                          /* pulses: integer origin of hist */
     rlgd_real taps[RLGD_FIR_MAX_TAPS];        /* time-reversed taps, taps[j] pairs with hist[pos+1+j] */
     rlgd_real hist[2 * RLGD_FIR_MAX_TAPS];    /* each sample twice, so a window is contiguous */
+    rlgd_real rhist[2 * RLGD_FIR_MAX_TAPS];   /* the same newest first (symmetric taps), so that the
+                                                 folded sum reads both halves forwards */
 } rlgd_fir;
 
 /* Validates (num_taps odd, within capacity, finite taps) and resets. `taps` are h_0 .. h_{N-1}. */

@@ -40,7 +40,8 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
     kf->config = *config;
     kf->n = num_gains;
     kf->itone = config->body_order + 4;
-    for (i = 0; i < num_gains; ++i) kf->gain[i] = (rlgd_real)gain[i];
+    for (i = 0; i < RLGD_IQ_PADDED_STATES; ++i) kf->gain[i] = (rlgd_real)(i < num_gains ? gain[i] : 0.0);
+    kf->n_padded = (num_gains + 3) / 4 * 4;
     kf->omega_start = (rlgd_real)config->omega;
     kf->omega_lo = (rlgd_real)(config->omega - config->track_limit);
     kf->omega_hi = (rlgd_real)(config->omega + config->track_limit);
@@ -71,7 +72,7 @@ static void set_rotations(rlgd_iqkf *kf, rlgd_real w)
 void rlgd_iqkf_reset(rlgd_iqkf *kf)
 {
     int i;
-    for (i = 0; i < RLGD_IQ_MAX_STATES; ++i) kf->x[i] = 0;
+    for (i = 0; i < RLGD_IQ_PADDED_STATES; ++i) kf->x[i] = 0;
     kf->count = 0;
     set_rotations(kf, kf->omega_start);
 }
@@ -103,7 +104,7 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
 {
     rlgd_real *x = kf->x;
     const rlgd_real *K = kf->gain;
-    const int nb = kf->config.body_order, n = kf->n;
+    const int nb = kf->config.body_order;
     rlgd_real c, s, a, b, e;
     int i, h;
 
@@ -133,17 +134,29 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     x[nb + 3] = s * a + c * b;
     /* The tones. */
     e = -(x[0] + x[nb]);
-    for (h = 0, i = kf->itone; i < n; ++h, i += 2) {
-        c = kf->rot[1 + h][0];
-        s = kf->rot[1 + h][1];
-        a = x[i];
-        b = x[i + 1];
-        x[i] = c * a - s * b;
-        x[i + 1] = s * a + c * b;
-        e -= x[i];
+    {
+        const int nt = kf->config.num_tones;
+        rlgd_real(*r)[2] = &kf->rot[1];
+        rlgd_real *t = &x[kf->itone];
+        for (h = 0; h < nt; ++h, t += 2) {
+            c = r[h][0];
+            s = r[h][1];
+            a = t[0];
+            b = t[1];
+            t[0] = c * a - s * b;
+            t[1] = s * a + c * b;
+            e -= t[0];
+        }
     }
-    /* Update with the measurement Z(k) - Z(k) = 0. */
-    for (i = 0; i < n; ++i) x[i] += K[i] * e;
+    /* Update with the measurement Z(k) - Z(k) = 0, four states at a time (the gains past n are 0
+     * and the states past n never read, so the padding changes nothing): the compiler vectorises
+     * a loop whose length it can split into fours. */
+    for (i = 0; i < kf->n_padded; i += 4) {
+        x[i] += K[i] * e;
+        x[i + 1] += K[i + 1] * e;
+        x[i + 2] += K[i + 2] * e;
+        x[i + 3] += K[i + 3] * e;
+    }
 
     if (kf->track_gain > 0 && ++kf->count >= kf->config.track_block) {
         kf->count = 0;
@@ -154,10 +167,11 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
 
 rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf)
 {
-    const rlgd_real *x = kf->x;
-    rlgd_real d = x[kf->config.body_order];
-    int i;
-    for (i = kf->itone; i < kf->n; i += 2) d += x[i];
+    const rlgd_real *t = &kf->x[kf->itone];
+    const int nt = kf->config.num_tones;
+    rlgd_real d = kf->x[kf->config.body_order];
+    int h;
+    for (h = 0; h < nt; ++h) d += t[2 * h];
     return d;
 }
 

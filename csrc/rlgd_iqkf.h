@@ -40,6 +40,8 @@ extern "C" {
 /* RLGD_IQ_MAX_TONES, the most extra tones, is set in rlgd_types.h. */
 /* body (up to 4) + dither phasor and its rate (4) + 2 per tone */
 #define RLGD_IQ_MAX_STATES (8 + 2 * RLGD_IQ_MAX_TONES)
+/* ... rounded up to a multiple of 4: the update runs four states at a time */
+#define RLGD_IQ_PADDED_STATES ((RLGD_IQ_MAX_STATES + 3) / 4 * 4)
 
 typedef struct {
     double omega;        /* dither frequency at the start, rad/sample, in (0, pi) */
@@ -59,6 +61,7 @@ typedef struct {
     int n;                                    /* number of states */
     int itone;                                /* index of the first tone state */
     int count;                                /* samples since the last frequency update */
+    int n_padded;                             /* n rounded up to a multiple of 4 */
     rlgd_real omega;                          /* tracked dither frequency, rad/sample */
     /* the configuration's numbers in the build's type, converted once in init (the tracker runs
      * in the per-sample path) */
@@ -66,8 +69,8 @@ typedef struct {
     rlgd_real track_gain;                     /* dimensionless */
     rlgd_real tone_mult[RLGD_IQ_MAX_TONES];   /* as config.tone_mult */
     rlgd_real tone_omega[RLGD_IQ_MAX_TONES];  /* rad/sample */
-    rlgd_real gain[RLGD_IQ_MAX_STATES];       /* K */
-    rlgd_real x[RLGD_IQ_MAX_STATES];          /* state; x[0] = theta(k) - Z(k), pulses */
+    rlgd_real gain[RLGD_IQ_PADDED_STATES];    /* K (0 past n) */
+    rlgd_real x[RLGD_IQ_PADDED_STATES];       /* state; x[0] = theta(k) - Z(k), pulses */
     rlgd_real rot[1 + RLGD_IQ_MAX_TONES][2];  /* cos, sin of each rotation */
 } rlgd_iqkf;
 

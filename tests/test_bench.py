@@ -22,7 +22,8 @@ def _run(script: str, *args: str) -> str:
 def test_bench_pipeline_prints_every_row():
     out = _run("bench_pipeline.py", "--seconds", "1", "--repeat", "1", "--reference-samples", "500")
     for row in ("C pipeline, double", "kalman-iq default", "scipy.signal.lfilter",
-                "NumPy reference", "C core alone: kalman-iq", "C core alone: rls/pickoff"):
+                "NumPy reference", "C core alone: kalman-iq, double", "C core alone: kalman-iq, float",
+                "C core alone: rls/pickoff, float"):
         assert row in out, out
 
 

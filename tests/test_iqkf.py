@@ -40,6 +40,45 @@ def test_core_matches_numpy_reference(tones):
     assert abs(ref["omega_hz"][-1] - 343.0) > 0.1  # the tracker did move
 
 
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_estimator_alone_is_the_pipeline_without_its_fir(precision):
+    # the cost column's core (rlgd_demod's KALMAN_IQ, no yardstick FIR) computes the pipeline's
+    # numbers bit for bit; only .fir is missing (NaN)
+    rec = simulate("harmonics", seconds=0.5, seed=3, dither_hz=343.7, counter_start=2**40)
+    counts = np.ascontiguousarray(rec.unwrapped())
+    des = design_iqkf(4000.0, 343.0, coupled_hz=[411.0], iq_track_block=8)
+    zl, _, st, ph, _ = _run_core(counts, des, design_filters(4000.0).fir_taps, precision)
+    alone = _core.Demod("kalman-iq", None, None, {"yardstick": False}, precision=precision,
+                        iq_design=des)
+    n = counts.shape[0]
+    out = [np.empty(n), np.empty(n), np.empty(n), np.empty((n, 2))]
+    alone.process(counts, None, *out)
+    np.testing.assert_array_equal(out[0], zl)
+    np.testing.assert_array_equal(out[2], st)
+    np.testing.assert_array_equal(out[3], ph)
+    assert np.isnan(out[1]).all()
+
+
+def test_ctypes_mirrors_have_the_c_layout():
+    import ctypes
+
+    class Entry(ctypes.Structure):
+        _fields_ = [("name", ctypes.c_char_p), ("offset", ctypes.c_int64), ("size", ctypes.c_int64)]
+
+    lib = _core.library()
+    lib.rlgd_get_layout.restype = ctypes.POINTER(Entry)
+    count = ctypes.c_int()
+    table = lib.rlgd_get_layout(ctypes.byref(count))
+    layout = {table[i].name.decode(): (table[i].offset, table[i].size) for i in range(count.value)}
+    for cname, mirror in (("rlgd_demod_config", _core.DemodConfig),
+                          ("rlgd_iqkf_config", _core.IQKFConfig)):
+        assert layout[cname] == (0, ctypes.sizeof(mirror)), cname
+        for field, _ in mirror._fields_:
+            key = f"{cname}.{field.rstrip('_')}"
+            if key in layout:
+                assert layout[key] == (getattr(mirror, field).offset, getattr(mirror, field).size), key
+
+
 def test_float_build_tracks_double_at_2_pow_40():
     counts, _ = dithered_record(seconds=2.0, rate=50.0, start=2**40, seed=3)
     dbl = rlgdemod.demodulate(counts, precision="double", **FIXED)

@@ -56,21 +56,10 @@ class MovingAverageConfig(ctypes.Structure):
     _fields_ = [("period_samples", ctypes.c_double)]
 
 
-class DemodConfig(ctypes.Structure):
-    """Mirror of ``rlgd_demod_config`` (csrc/rlgd_demod.h)."""
-
-    _fields_ = [("method", ctypes.c_int), ("zero_lag", ctypes.c_int), ("pickoff", ctypes.c_int),
-                ("yardstick", ctypes.c_int), ("kalman", KalmanConfig), ("lms", LmsConfig),
-                ("rls", RlsConfig), ("notch", NotchConfig),
-                ("moving_average", MovingAverageConfig)]
-
-
-#: ``rlgd_method`` codes (csrc/rlgd_demod.h).
-C_METHODS = {"fir": 0, "integer-period": 1, "kalman": 2, "lms": 3, "rls": 4, "notch": 5}
-
-
 #: The compiled capacity of extra tones (csrc/rlgd_iqkf.h, RLGD_IQ_MAX_TONES).
 MAX_IQ_TONES = 8
+#: States of the largest kalman-iq model (RLGD_IQ_MAX_STATES).
+MAX_IQ_STATES = 8 + 2 * MAX_IQ_TONES
 
 
 class IQKFConfig(ctypes.Structure):
@@ -80,6 +69,33 @@ class IQKFConfig(ctypes.Structure):
                 ("num_tones", ctypes.c_int), ("tone_mult", ctypes.c_double * MAX_IQ_TONES),
                 ("tone_omega", ctypes.c_double * MAX_IQ_TONES), ("track_gain", ctypes.c_double),
                 ("track_block", ctypes.c_int), ("track_limit", ctypes.c_double)]
+
+
+def _iqkf_config(c: dict) -> IQKFConfig:
+    """An ``IQKFConfig`` from a kalman-iq design's ``config`` dict."""
+    cfg = IQKFConfig(omega=c["omega"], body_order=c["body_order"], num_tones=c["num_tones"],
+                     track_gain=c["track_gain"], track_block=c["track_block"],
+                     track_limit=c["track_limit"])
+    for h in range(c["num_tones"]):
+        cfg.tone_mult[h] = c["tone_mult"][h]
+        cfg.tone_omega[h] = c["tone_omega"][h]
+    return cfg
+
+
+class DemodConfig(ctypes.Structure):
+    """Mirror of ``rlgd_demod_config`` (csrc/rlgd_demod.h)."""
+
+    _fields_ = [("method", ctypes.c_int), ("zero_lag", ctypes.c_int), ("pickoff", ctypes.c_int),
+                ("yardstick", ctypes.c_int), ("kalman", KalmanConfig), ("lms", LmsConfig),
+                ("rls", RlsConfig), ("notch", NotchConfig),
+                ("moving_average", MovingAverageConfig), ("iqkf", IQKFConfig),
+                ("iqkf_num_gains", ctypes.c_int),
+                ("iqkf_gain", ctypes.c_double * MAX_IQ_STATES)]
+
+
+#: ``rlgd_method`` codes (csrc/rlgd_demod.h).
+C_METHODS = {"fir": 0, "integer-period": 1, "kalman": 2, "lms": 3, "rls": 4, "notch": 5,
+             "kalman-iq": 6}
 
 
 def _library_names(stem: str) -> list[str]:
@@ -272,11 +288,14 @@ class Demod(_CoreObject):
         ``notch_bandwidth_hz``, ``notch_mu``, ``notch_track_hz``, ``period_samples``; missing ones
         are 1 (never read by a method that does not use them).
     precision : {"double", "float"}
+    iq_design : rlgdemod.methods.kalman_iq.IQDesign, optional
+        For ``"kalman-iq"``: the estimator's design (its ``config`` and ``gain``).
     """
 
     _sizeof_name = "rlgd_sizeof_demod"
 
-    def __init__(self, method: str, fir_taps, sos, settings: dict, precision: str = "double"):
+    def __init__(self, method: str, fir_taps, sos, settings: dict, precision: str = "double",
+                 iq_design=None):
         self._alloc(precision)
         g = lambda k: float(settings.get(k, 1.0))  # noqa: E731
         cfg = DemodConfig(
@@ -291,6 +310,11 @@ class Demod(_CoreObject):
                               bandwidth_hz=g("notch_bandwidth_hz"), mu=g("notch_mu"),
                               track_hz=g("notch_track_hz")),
             moving_average=MovingAverageConfig(period_samples=g("period_samples")))
+        if iq_design is not None:
+            cfg.iqkf = _iqkf_config(iq_design.config)
+            gain = np.asarray(iq_design.gain, dtype=np.float64)
+            cfg.iqkf_num_gains = gain.size
+            cfg.iqkf_gain[:gain.size] = gain.tolist()
         taps = None if fir_taps is None else np.ascontiguousarray(fir_taps, dtype=np.float64)
         sos = None if sos is None else np.ascontiguousarray(sos, dtype=np.float64)
         status = self._lib.rlgd_demod_init(
@@ -329,13 +353,7 @@ class IQPipeline(_CoreObject):
     def __init__(self, fir_taps: np.ndarray, design, precision: str = "double"):
         self._alloc(precision)
         taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
-        c = design.config
-        cfg = IQKFConfig(omega=c["omega"], body_order=c["body_order"], num_tones=c["num_tones"],
-                         track_gain=c["track_gain"], track_block=c["track_block"],
-                         track_limit=c["track_limit"])
-        for h in range(c["num_tones"]):
-            cfg.tone_mult[h] = c["tone_mult"][h]
-            cfg.tone_omega[h] = c["tone_omega"][h]
+        cfg = _iqkf_config(design.config)
         self._gain = np.ascontiguousarray(design.gain, dtype=np.float64)
         status = self._lib.rlgd_iqpipe_init(self._address, _ptr(taps, ctypes.c_double),
                                             len(taps), ctypes.byref(cfg),

@@ -37,7 +37,7 @@ _C_METHOD_NAMES = {0: "RLGD_METHOD_FIR", 1: "RLGD_METHOD_INTEGER_PERIOD", 2: "RL
                    3: "RLGD_METHOD_LMS", 4: "RLGD_METHOD_RLS", 5: "RLGD_METHOD_NOTCH",
                    6: "RLGD_METHOD_KALMAN_IQ"}
 #: The C core's ABI version these tables are written for (csrc/rlgd_types.h, RLGD_ABI_VERSION).
-ABI_VERSION = 1
+ABI_VERSION = 2
 _KALMAN_KEYS = ("q1", "q2", "q3", "r", "p_gain", "p3", "p4")
 
 

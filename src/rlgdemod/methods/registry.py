@@ -339,7 +339,11 @@ class _IQCore:
                                                     f"{need}: defaults used (iq_q_body "
                                                     f"{iq['iq_q_body']:g}, manoeuvre-safe)"}
         self.design = design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
-        self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision)
+        if ctx.yardstick:
+            self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision)
+        else:  # the estimator alone (its cost): rlgd_demod's KALMAN_IQ without the FIR, .fir NaN
+            self._p = _core.Demod("kalman-iq", None, None, {"yardstick": False},
+                                  precision=ctx.precision, iq_design=self.design)
         self._fs = ctx.fs
         self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),
                             "iq_dropped": list(self.design.dropped),
@@ -392,6 +396,9 @@ class _IQCore:
         self.report["dither_hz_tracked"] = float(self.design.dither_hz)
 
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
+        if isinstance(self._p, _core.Demod):
+            self._p.process(counts, None, zero_lag, fir, stripped, gains)
+            return
         omega = np.empty(counts.shape[0])
         self._p.process(counts, zero_lag, fir, stripped, gains, omega)
         if counts.shape[0]:

@@ -206,11 +206,10 @@ def _settings_as_used(spec: _methods.Method, used: dict) -> dict:
     return s
 
 
-def _cost_ns(method: str, used: dict, fs: float, pickoff: np.ndarray | None,
-             z: np.ndarray) -> float:
-    """Best-of wall time of the C core alone over the record's start, ns per sample: the core of
-    the configuration a result reports (its ``settings[0]``, ``used``), built again without the
-    yardstick FIR, which the method itself does not need."""
+def cost_core(method: str, used: dict, fs: float, pickoff: np.ndarray | None, z: np.ndarray):
+    """The C core of the configuration a result reports (its ``settings[0]``, ``used``), built again
+    without the yardstick FIR, which the method itself does not need: what the cost column times
+    (and bench/bench_core_instructions.py counts instructions of), fed ``z[:COST_SAMPLES]``."""
     spec = _methods.get(method)
     s = _settings_as_used(spec, used)
     design = design_filters(fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS})
@@ -219,7 +218,14 @@ def _cost_ns(method: str, used: dict, fs: float, pickoff: np.ndarray | None,
     ctx = _methods.AxisContext(fs=fs, design=design, settings={**design.settings, **own},
                                precision=used["precision"], zero_lag=used["zero_lag"],
                                pickoff=pickoff is not None, yardstick=False, first_chunk=z[:m])
-    core = spec.build(ctx)
+    return spec.build(ctx)
+
+
+def _cost_ns(method: str, used: dict, fs: float, pickoff: np.ndarray | None,
+             z: np.ndarray) -> float:
+    """Best-of wall time of :func:`cost_core` over the record's start, ns per sample."""
+    core = cost_core(method, used, fs, pickoff, z)
+    m = min(z.size, COST_SAMPLES)
     zz = np.ascontiguousarray(z[:m])
     pk = None if pickoff is None else np.ascontiguousarray(pickoff[:m], dtype=np.float64)
     out = [np.empty(m), np.empty(m), np.empty(m), np.empty((m, 2))]

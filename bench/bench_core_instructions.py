@@ -1,0 +1,131 @@
+"""Instructions per sample of the C core, per method, double and float: exact counts (callgrind).
+
+    python bench/bench_core_instructions.py [--samples 100000] [--methods kalman-iq,fir] [--lfilter]
+
+Wall-clock timings on a shared machine are noisy; instruction counts are not. For each row of
+bench/bench_pipeline.py's "C core alone" (the configuration rlgdemod.metrics.comparison times:
+dither_hz 343 given, kalman-iq untuned, without the yardstick FIR a method does not need), the
+core object is configured by Python, its bytes (the whole C object: no pointers inside) are written
+to a file, and bench/core_driver.c runs the same shared library's block function over the record
+under ``valgrind --tool=callgrind --toggle-collect=rlgd_*_process``: the instructions of the block
+function and everything it calls, divided by the samples. ``--lfilter`` also counts
+scipy.signal.lfilter on the 81 taps (Python under valgrind: minutes), collected in
+``_pyarray_correlate`` (lfilter with a = [1] is numpy.convolve), and np.convolve's share of it.
+
+Instructions are not time (a vector instruction does 2 or 4 multiplies, a division or a cos costs
+many cycles): this is the deterministic companion of bench_pipeline.py's same-run ratios.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent
+KINDS = {"Demod": ("demod", "rlgd_demod_process"), "IQPipeline": ("iqpipe", "rlgd_iqpipe_process"),
+         "Pipeline": ("pipeline", "rlgd_pipeline_process")}
+
+
+def record(n: int, fs: float = 4000.0) -> tuple[np.ndarray, np.ndarray]:
+    """bench_pipeline.py's synthetic record and pickoff (seed 0)."""
+    k = np.arange(n)
+    rng = np.random.default_rng(0)
+    counts = np.floor(500 * np.sin(2 * np.pi * 343 * k / fs) + 0.5 * k + rng.uniform(size=n))
+    return counts.astype(np.int64), 500 * np.sin(2 * np.pi * 343 * k / fs + 0.1)
+
+
+def callgrind(cmd: list[str], toggle: str, work: Path) -> int:
+    out = work / "cg.out"
+    r = subprocess.run(["valgrind", "--tool=callgrind", "--collect-atstart=no",
+                        f"--toggle-collect={toggle}", f"--callgrind-out-file={out}", *cmd],
+                       capture_output=True, text=True, check=True)
+    m = re.search(r"Collected : (\d+)", r.stderr)
+    if not m:
+        raise RuntimeError(r.stderr[-2000:])
+    return int(m.group(1))
+
+
+def driver(work: Path) -> Path:
+    exe = work / "core_driver"
+    cc = os.environ.get("CC", "cc")
+    subprocess.run([cc, "-O2", "-std=c11", str(ROOT / "core_driver.c"), "-ldl", "-o", str(exe)],
+                   check=True)
+    return exe
+
+
+def core_rows(labels, n: int, work: Path, exe: Path):
+    import rlgdemod
+    import rlgdemod.methods.registry as reg
+    from rlgdemod.core.binding import library
+    from rlgdemod.metrics import comparison as cmp
+
+    fs = 4000.0
+    counts, pickoff = record(max(n, cmp.COST_SAMPLES))
+    zfile, pfile = work / "counts.bin", work / "pickoff.bin"
+    counts[:n].tofile(zfile)
+    pickoff[:n].tofile(pfile)
+    for label in labels:
+        method, zero_lag, with_pickoff = cmp.parse_label(label)
+        spec = reg.get(method)
+        zl = spec.zero_lag_default if zero_lag is None else zero_lag
+        pk = pickoff if with_pickoff else None
+        per = {}
+        for prec in ("double", "float"):
+            used = rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method=method, zero_lag=zl,
+                                       pickoff=None if pk is None else pk[:cmp.COST_SAMPLES],
+                                       dither_hz=343.0, precision=prec).settings[0]
+            core = cmp.cost_core(method, used, fs, pk, counts)
+            obj = getattr(core, "_p", core)
+            kind, fn = KINDS[type(obj).__name__]
+            sfile = work / "state.bin"
+            sfile.write_bytes(obj._state.tobytes()[:obj.state_bytes()])
+            lib = library(prec)._name
+            ir = callgrind([str(exe), lib, kind, str(sfile), str(zfile),
+                            str(pfile) if with_pickoff else "-"], fn, work)
+            per[prec] = ir / n
+        yield label, per
+
+
+LFILTER_SCRIPT = """
+import numpy as np, scipy.signal as sig
+from rlgdemod.design.filters import design_filters
+x = np.random.default_rng(0).normal(size={n}); h = design_filters(4000.0).fir_taps
+sig.lfilter(h, [1.0], x)
+"""
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--samples", type=int, default=100_000)
+    ap.add_argument("--methods", default=None, help="comma list of row labels (default: all)")
+    ap.add_argument("--lfilter", action="store_true")
+    a = ap.parse_args()
+    from rlgdemod.metrics import comparison as cmp
+
+    labels = (a.methods.split(",") if a.methods else
+              list(cmp.DEFAULT_ROWS) + ["lms/pickoff", "rls/pickoff", "kalman/pickoff"])
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        exe = driver(work)
+        print(f"instructions per sample (callgrind, {a.samples} samples, the block function and "
+              f"its callees)")
+        print(f"{'C core alone':<22} {'double':>10} {'float':>10} {'float/double':>13}")
+        for label, per in core_rows(labels, a.samples, work, exe):
+            print(f"{label:<22} {per['double']:>10.1f} {per['float']:>10.1f} "
+                  f"{per['float'] / per['double']:>13.2f}", flush=True)
+        if a.lfilter:
+            script = work / "lfilter.py"
+            script.write_text(LFILTER_SCRIPT.format(n=a.samples))
+            ir = callgrind([sys.executable, str(script)], "_pyarray_correlate", work)
+            print(f"{'scipy lfilter, 81 taps':<22} {ir / a.samples:>10.1f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,74 @@
+/* core_driver.c: runs one C object of the core over a record, for bench/bench_core_instructions.py.
+ *
+ *     core_driver LIBRARY KIND STATE COUNTS PICKOFF|-
+ *
+ * LIBRARY is the shared core the Python package loads (librlgdemod_core.so or _f32); KIND is
+ * demod, iqpipe or pipeline; STATE holds the bytes of the object as Python initialised it (the
+ * C objects hold no pointers, so the bytes are the object); COUNTS n int64 counts; PICKOFF n
+ * float64 values or "-". The block function (rlgd_*_process) runs once over the record, writing
+ * every output, so that valgrind --tool=callgrind --toggle-collect=rlgd_*_process counts its
+ * instructions exactly. A benchmark tool, not part of the core: it may allocate and print.
+ */
+#include <dlfcn.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void *slurp(const char *path, long *size)
+{
+    FILE *f = fopen(path, "rb");
+    void *buf;
+    if (!f) { perror(path); exit(2); }
+    fseek(f, 0, SEEK_END);
+    *size = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    buf = malloc((size_t)*size + 16);
+    if (!buf || fread(buf, 1, (size_t)*size, f) != (size_t)*size) { perror(path); exit(2); }
+    fclose(f);
+    return buf;
+}
+
+typedef void (*demod_fn)(void *, const int64_t *, const double *, int64_t, double *, double *,
+                         double *, double *);
+typedef void (*iqpipe_fn)(void *, const int64_t *, int64_t, double *, double *, double *,
+                          double *, double *);
+typedef void (*pipeline_fn)(void *, const int64_t *, int64_t, double *, double *, double *,
+                            double *);
+
+int main(int argc, char **argv)
+{
+    long state_size, counts_size, pk_size = 0;
+    void *lib, *state, *obj;
+    int64_t *z, n, i;
+    double *pk = NULL, *out[5], check = 0;
+    if (argc != 6) {
+        fprintf(stderr, "usage: core_driver LIBRARY demod|iqpipe|pipeline STATE COUNTS PICKOFF|-\n");
+        return 2;
+    }
+    lib = dlopen(argv[1], RTLD_NOW);
+    if (!lib) { fprintf(stderr, "%s\n", dlerror()); return 2; }
+    state = slurp(argv[3], &state_size);
+    obj = aligned_alloc(64, ((size_t)state_size + 63) / 64 * 64);
+    memcpy(obj, state, (size_t)state_size);
+    z = slurp(argv[4], &counts_size);
+    n = counts_size / 8;
+    if (strcmp(argv[5], "-") != 0) pk = slurp(argv[5], &pk_size);
+    for (i = 0; i < 5; ++i) out[i] = calloc((size_t)(2 * n), sizeof(double));
+    if (strcmp(argv[2], "demod") == 0) {
+        demod_fn f = (demod_fn)dlsym(lib, "rlgd_demod_process");
+        f(obj, z, pk, n, out[0], out[1], out[2], out[3]);
+    } else if (strcmp(argv[2], "iqpipe") == 0) {
+        iqpipe_fn f = (iqpipe_fn)dlsym(lib, "rlgd_iqpipe_process");
+        f(obj, z, n, out[0], out[1], out[2], out[3], out[4]);
+    } else if (strcmp(argv[2], "pipeline") == 0) {
+        pipeline_fn f = (pipeline_fn)dlsym(lib, "rlgd_pipeline_process");
+        f(obj, z, n, out[0], out[1], out[2], out[3]);
+    } else {
+        fprintf(stderr, "unknown kind %s\n", argv[2]);
+        return 2;
+    }
+    for (i = 0; i < n; ++i) check += out[0][i] - (double)z[i];
+    printf("%lld samples, mean zero_lag - counts %.6g\n", (long long)n, check / (double)n);
+    return 0;
+}
