@@ -117,11 +117,11 @@ def test_demo_prints_the_paper_table_and_writes_its_reports(tmp_path):
 
 def test_every_setting_has_a_flag():
     from rlgdemod.methods.registry import REGISTRY
-    from rlgdemod.cli.main import _SETTING_HELP
+    from rlgdemod.cli.args import SETTING_HELP
     from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS
 
     method_settings = set().union(*(m.settings for m in REGISTRY.values()))
-    assert set(_SETTING_HELP) == set(DEFAULT_FILTER_SETTINGS) | method_settings
+    assert set(SETTING_HELP) == set(DEFAULT_FILTER_SETTINGS) | method_settings
 
 
 def test_simulate_demod_evaluate_chain_three_axes(tmp_path):

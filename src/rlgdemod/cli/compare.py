@@ -17,8 +17,13 @@ from pathlib import Path
 
 import numpy as np
 
+from rlgdemod.cli.args import add_setting_arguments, settings_from_args
 from rlgdemod.core.counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
+from rlgdemod.io.files import open_counts
+from rlgdemod.metrics.comparison import compare, simulated_pickoff
+from rlgdemod.report.html import write_compare_report
+from rlgdemod.sim.simulator import list_scenarios, simulate
 
 __all__ = ["add_arguments", "run"]
 
@@ -35,8 +40,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     >>> a.source, a.seed, a.methods, a.seconds
     ('radar_scan', 3, 'fir,kalman', 4.0)
     """
-    from rlgdemod.cli.main import add_setting_arguments
-
     parser.add_argument("source", metavar="SCENARIO|FILE",
                         help="a simulator scenario (see `rlgdemod simulate --list`) or a counter "
                              "recording (.npy, .npz, .csv, raw .i16/.i32/.i64)")
@@ -76,10 +79,6 @@ def _load_array(path: Path, name: str) -> np.ndarray:
 
 
 def run(args: argparse.Namespace) -> int:
-    from rlgdemod.cli.main import settings_from_args
-    from rlgdemod.metrics.comparison import compare, simulated_pickoff
-    from rlgdemod.sim.simulator import list_scenarios, simulate
-
     settings = settings_from_args(args)
     scenarios = list_scenarios()
     if args.plot or args.report:  # fail before the work, not after it
@@ -98,8 +97,6 @@ def run(args: argparse.Namespace) -> int:
                         time_cost=not args.no_cost, **settings)
         table.meta["source"] = f"scenario {args.source} ({args.seconds:g} s, seed {args.seed})"
     else:
-        from rlgdemod.io.files import open_counts
-
         path = Path(args.source)
         if not path.exists() and path.suffix == "":
             raise InputError(f"{args.source!r} is neither a scenario ({', '.join(scenarios)}) nor "
@@ -135,8 +132,6 @@ def run(args: argparse.Namespace) -> int:
         import matplotlib
 
         matplotlib.use("Agg")  # the command chooses the backend; the library uses Figure only
-        from rlgdemod.report.html import write_compare_report
-
         path = write_compare_report(args.report, table.counts, table.results, table.truth,
                                     title=f"rlgdemod compare: {table.meta['source']}",
                                     pulse_arcsec=table.meta["pulse_arcsec"],

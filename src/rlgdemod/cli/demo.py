@@ -15,6 +15,7 @@ Examples
 
 from __future__ import annotations
 
+import argparse
 import math
 from pathlib import Path
 
@@ -23,6 +24,7 @@ from rlgdemod.design.autoconfig import filter_settings
 from rlgdemod.design.filters import design_filters
 from rlgdemod.errors import InputError
 from rlgdemod.metrics.evaluation import MIN_EVAL_SAMPLES, default_settle_s, evaluate
+from rlgdemod.report.html import write_compare_report, write_report
 from rlgdemod.sim.simulator import list_scenarios, simulate, unwrap_counts
 
 SCENARIO = "turntable"
@@ -128,8 +130,6 @@ def run_demo(seconds: float = 6.0, seed: int = 0, report_dir=None) -> int:
             print('\n(the HTML report needs matplotlib: pip install "rlgdemod[plot]")')
             return 0
         matplotlib.use("Agg")  # the command chooses the backend
-        from rlgdemod.report.html import write_compare_report, write_report
-
         print()
         for method in METHODS:  # the paper's figures for each method, then the two overlaid
             path = write_report(Path(report_dir) / method, counts, outs[method], rec.truth,
@@ -143,3 +143,19 @@ def run_demo(seconds: float = 6.0, seed: int = 0, report_dir=None) -> int:
                                    f"{' and '.join(METHODS)} overlaid")
         print(f"report, both overlaid: {path}")
     return 0
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the ``demo`` arguments to ``parser``."""
+    parser.add_argument("--seconds", type=float, default=6.0, help="record length, s (default 6)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--report", metavar="DIR", default="rlgdemod-demo",
+                        help="where to write the HTML report (default ./rlgdemod-demo; needs the "
+                        "[plot] extra, else it is skipped with a note)")
+    parser.add_argument("--no-report", action="store_true", help="print the table only")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``rlgdemod demo`` with parsed arguments; returns the exit status."""
+    return run_demo(seconds=args.seconds, seed=args.seed,
+                    report_dir=None if args.no_report else args.report)

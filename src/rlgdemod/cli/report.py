@@ -15,8 +15,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from rlgdemod.api import demodulate
+from rlgdemod.cli import evaluate as cli_evaluate
+from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_from_args, method_from_args,
+                               settings_from_args)
 from rlgdemod.core.counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
+from rlgdemod.io.files import npz_metadata, open_counts
+from rlgdemod.report.html import MISSING_MATPLOTLIB, check_out_dir, write_report
 
 __all__ = ["add_arguments", "run"]
 
@@ -33,8 +39,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     >>> a.input, a.output, a.truth, a.method, a.setting_q1
     ('rec.npz', 'out', 't.npy', None, '1e-4')
     """
-    from rlgdemod.cli.main import add_input_arguments, add_setting_arguments
-
     parser.add_argument("input", metavar="INPUT", help=".npy, .npz (e.g. from rlgdemod simulate: "
                         "its truth is used), .csv, or a raw counter dump (.i16/.i32/.i64 or "
                         "--format)")
@@ -68,16 +72,8 @@ def run(args: argparse.Namespace) -> int:
     try:
         import matplotlib
     except ImportError:
-        from rlgdemod.report.html import MISSING_MATPLOTLIB
-
         raise InputError(MISSING_MATPLOTLIB) from None
     matplotlib.use("Agg")
-
-    from rlgdemod.cli import evaluate as cli_evaluate
-    from rlgdemod.api import demodulate
-    from rlgdemod.cli.main import fs_from_args, method_from_args, settings_from_args
-    from rlgdemod.io.files import npz_metadata, open_counts
-    from rlgdemod.report.html import check_out_dir, write_report
 
     check_out_dir(args.output)  # before any work, and named once
     src = open_counts(args.input, fmt=args.format, column=args.column,

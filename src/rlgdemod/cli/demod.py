@@ -1,0 +1,169 @@
+"""``rlgdemod demod INPUT -o OUTPUT``: demodulate a recording of counter samples, streaming it in
+chunks from the file to the output (one output sample for every input sample).
+
+The main command line adds the sub-command with :func:`add_arguments` and calls :func:`run`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import itertools
+import sys
+import time
+from pathlib import Path
+
+from rlgdemod.api import Demodulator, check_sample_rate
+from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_from_args, method_from_args,
+                               settings_from_args)
+from rlgdemod.errors import InputError
+from rlgdemod.io.files import ResultWriter, open_counts
+from rlgdemod.io.pickoff import open_pickoff_column, open_pickoff_file
+from rlgdemod.methods import registry as _methods
+
+__all__ = ["add_arguments", "run", "CONFIGURE_SECONDS", "CONFIGURE_MAX_SAMPLES"]
+
+#: Seconds at the start of a record that configuration from the data reads (tuning reads 4 s).
+CONFIGURE_SECONDS = 4.0
+
+#: Samples at most that configuration from the data may read at the start of a file (8.4 M: 35 min
+#: at 4 kHz, 67 MB of int64 counts).
+CONFIGURE_MAX_SAMPLES = 1 << 23
+
+
+class _Progress:
+    """A progress bar on stderr when it is a terminal; silent in a pipe or a file."""
+
+    def __init__(self, total: int, enabled: bool):
+        self.total, self.enabled, self.t0 = max(total, 1), enabled, time.monotonic()
+
+    def update(self, done: int) -> None:
+        if not self.enabled:
+            return
+        frac = done / self.total
+        bar = "#" * int(30 * frac)
+        rate = done / max(time.monotonic() - self.t0, 1e-9)
+        sys.stderr.write(f"\r[{bar:<30}] {100 * frac:5.1f}%  {done:,}/{self.total:,} samples  "
+                         f"{rate / 1e6:.1f} M samples/s")
+        sys.stderr.flush()
+
+    def close(self) -> None:
+        if self.enabled:
+            sys.stderr.write("\n")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the ``demod`` arguments to ``parser``."""
+    parser.add_argument("input", metavar="INPUT", help=".npy, .npz, .csv, or a raw counter dump "
+                   "(.i16/.i32/.i64 or --format)")
+    parser.add_argument("-o", "--output", required=True, metavar="OUTPUT", help=".npz or .csv")
+    add_input_arguments(parser)
+    parser.add_argument("--pickoff", metavar="FILE",
+                   help="the dither pickoff sampled with the counts, pulses of dither angle: .npy, "
+                   ".npz (array 'pickoff') or .csv (column 'pickoff', else the first); the same "
+                   "samples and axes as INPUT; the reference of the methods that take one "
+                   "(kalman-paper, lms, rls) instead of the band-pass of the counts")
+    parser.add_argument("--pickoff-column", metavar="NAME|INDEX",
+                   help="CSV INPUT: the column holding the dither pickoff, pulses of dither angle "
+                   "(name or 0-based index, a comma list for several axes)")
+    parser.add_argument("--chunk-samples", type=int, default=1 << 18, help=argparse.SUPPRESS)
+    parser.add_argument("--configure-samples", type=int, default=CONFIGURE_MAX_SAMPLES,
+                   help=argparse.SUPPRESS)
+    parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
+    add_setting_arguments(parser)
+
+
+def _open_pickoff(args, src, method: str):
+    """The pickoff that ``--pickoff`` or ``--pickoff-column`` gives, checked against the counts
+    ``src``, the method and the output."""
+    flag = "--pickoff" if args.pickoff is not None else "--pickoff-column"
+    if not _methods.get(method).takes_pickoff:
+        takers = ", ".join(m.name for m in _methods.REGISTRY.values() if m.takes_pickoff)
+        default = " (the default)" if args.method is None else ""
+        raise InputError(f"{flag}: method {method!r}{default} takes no pickoff reference; give "
+                         f"--method with one that does: {takers}")
+    if args.pickoff is not None:
+        pickoff = open_pickoff_file(args.pickoff, n_axes=src.n_axes)
+    elif src.fmt != "csv":
+        raise InputError(f"--pickoff-column {args.pickoff_column}: {src.path} is not a CSV "
+                         f"({src.fmt}); give a separate pickoff file with --pickoff FILE")
+    else:
+        pickoff = open_pickoff_column(src.path, args.pickoff_column)
+    try:
+        shared = [c for c in pickoff.columns if c in src.columns] if args.pickoff is None else []
+        if shared:
+            raise InputError(f"{src.path}: column {shared[0]!r} would be both the counts and the "
+                             f"pickoff; choose the counts with --column")
+        for what, have, want in (("samples", pickoff.n_samples, src.n_samples),
+                                 ("axes", pickoff.n_axes, src.n_axes)):
+            if have != want:
+                raise InputError(f"{pickoff.description}: the pickoff has {have} {what}, the "
+                                 f"counts ({src.path}) {want}; they must be sampled together")
+        output = Path(args.output)
+        if output.exists() and output.samefile(pickoff.path):
+            raise InputError(f"{output}: the output would overwrite the pickoff; choose another "
+                             f"file")
+    except BaseException:
+        pickoff.close()
+        raise
+    return pickoff
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``rlgdemod demod`` with parsed arguments; returns the exit status (0)."""
+    if args.pickoff is not None and args.pickoff_column is not None:
+        raise InputError(f"--pickoff {args.pickoff} and --pickoff-column {args.pickoff_column}: "
+                         f"give the pickoff one way, not both")
+    # A bad --fs and the output (its extension, its folder, not the input) fail before the input
+    # is read or anything configured; fs_from_args then checks a file's own fs.
+    if args.fs is not None:
+        check_sample_rate(args.fs)
+    ResultWriter.check_path(args.output, input_path=args.input)
+    src = open_counts(args.input, fmt=args.format, column=args.column,
+                      counter_bits=args.counter_bits)
+    fs = fs_from_args(args, src)
+    settings = settings_from_args(args)
+    method, zero_lag = method_from_args(args)
+    pickoff = None
+    if args.pickoff is not None or args.pickoff_column is not None:
+        pickoff = _open_pickoff(args, src, method)
+    with pickoff if pickoff is not None else contextlib.nullcontext():
+        # Configuration from the data (the dither frequency, kalman-iq's tuning, which also looks
+        # for manoeuvres over the whole record) reads the first chunk: it holds the whole record
+        # up to CONFIGURE_MAX_SAMPLES, so that the output equals one demodulate() call; a longer
+        # record is configured from its first CONFIGURE_MAX_SAMPLES and streams on in chunks.
+        # When the settings say everything (needs_data false), any split gives that output: the
+        # record streams in chunks from its start, in bounded memory.
+        first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
+                    min(src.n_samples, args.configure_samples))
+        demod = Demodulator(fs=fs, method=method, n_axes=src.n_axes, zero_lag=zero_lag,
+                            pickoff=pickoff is not None, whole_record=first >= src.n_samples,
+                            **settings)
+        if not demod.needs_data:
+            first = args.chunk_samples
+        progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
+        done = 0
+        chunks = src.chunks(args.chunk_samples, first_samples=first)
+        head = next(chunks)
+        if demod.needs_data:
+            demod.configure(head, where=src.where)
+        with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
+                          method=method, input_path=src.path,
+                          input_counter_bits=src.counter_bits) as out:
+            for chunk in itertools.chain([head], chunks):
+                # as many pickoff samples as this chunk has counts: the two stay in step
+                pk = None if pickoff is None else pickoff.read(len(chunk)).reshape(chunk.shape)
+                res = demod.process(chunk, pickoff=pk, where=str(src.path))
+                out.write(res, chunk)
+                done += len(chunk)
+                progress.update(done)
+            out.set_settings(demod.settings)  # with what the data configured (tuning, tracking)
+        progress.close()
+    if done != src.n_samples:  # a file that changed under us: say so rather than write less
+        raise InputError(f"{src.path}: read {done} samples, expected {src.n_samples}")
+    if not args.quiet:
+        reference = "" if pickoff is None else f", pickoff {pickoff.description}"
+        print(f"{args.output}: {done} samples x {src.n_axes} axis(es) demodulated "
+              f"(method {method}{reference}, fs {fs:g} Hz, FIR delay {demod.delay} samples"
+              f"{src.unwrap_note})")
+    return 0
