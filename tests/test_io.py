@@ -7,7 +7,8 @@ import pytest
 
 import rlgdemod
 from rlgdemod.errors import InputError
-from rlgdemod.io.files import NpzMetadata, ResultWriter, load_result, npz_metadata, open_counts
+from rlgdemod.io import ResultWriter, load_result, open_counts
+from rlgdemod.io.npz import NpzMetadata, npz_metadata
 from conftest import dithered_record
 
 
@@ -440,8 +441,6 @@ def test_csv_chunk_memory_is_a_few_bytes_per_row(tmp_path):
     # a row (2 GB); parsed into an int64 buffer it is 8, plus the buffer's growth.
     import tracemalloc
 
-    from rlgdemod.io.files import open_counts
-
     n = 200_000
     path = tmp_path / "big.csv"
     path.write_text("counts\n" + "\n".join(str(1_000_000_007 + 3 * k) for k in range(n)) + "\n")
@@ -456,8 +455,6 @@ def test_csv_chunk_memory_is_a_few_bytes_per_row(tmp_path):
 
 
 def test_csv_chunk_turns_float_at_a_fraction_and_names_it(tmp_path):
-    from rlgdemod.io.files import open_counts
-
     path = tmp_path / "frac.csv"
     path.write_text("counts\n1\n2\n3.5\n4\n")
     with pytest.raises(InputError, match=r"sample 2 .*3\.5"):
@@ -470,8 +467,6 @@ def test_csv_chunk_turns_float_at_a_fraction_and_names_it(tmp_path):
 def test_result_writer_leaves_nothing_when_the_archive_write_fails(tmp_path, monkeypatch):
     # a full disk or an interrupt while the .npz is written: no .partial archive, no scratch folder
     import rlgdemod
-    from rlgdemod.io.files import ResultWriter
-
     counts = np.arange(4000, dtype=np.int64) * 3
     res = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)
     out = tmp_path / "o.npz"
@@ -488,8 +483,6 @@ def test_result_writer_leaves_nothing_when_the_archive_write_fails(tmp_path, mon
 
 
 def test_headerless_csv_with_trailing_commas_keeps_its_first_sample(tmp_path):
-    from rlgdemod.io.files import open_counts
-
     path = tmp_path / "trail.csv"
     path.write_text("".join(f"{v},\n" for v in (10, 11, 13, 16)))
     assert open_counts(path).read().tolist() == [10, 11, 13, 16]
@@ -502,8 +495,6 @@ def test_result_writer_scratch_is_removed_when_its_removal_is_interrupted(tmp_pa
     import tempfile
 
     import rlgdemod
-    from rlgdemod.io.files import ResultWriter
-
     counts = np.arange(4000, dtype=np.int64) * 3
     res = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)
     real_rmtree = shutil.rmtree

@@ -10,7 +10,7 @@ The API, at a glance:
 * :mod:`rlgdemod.sim.simulator`: a dithered-RLG simulator with ground truth and named scenarios.
 * :mod:`rlgdemod.metrics.evaluation`: the paper's figures of merit and error against truth.
 * :mod:`rlgdemod.metrics.comparison`: every method on the same record, side by side (``rlgdemod compare``).
-* :mod:`rlgdemod.io.files`: reading counter recordings (.npy, .csv, raw int16/32/64) and writing results.
+* :mod:`rlgdemod.io`: reading counter recordings (.npy, .npz, .csv, raw int16/32/64) and writing results.
 * :mod:`rlgdemod.viz`: the seed paper's figures 2-6 and more: ``figure_data`` (NumPy) and ``figures``
   (matplotlib).
 * :mod:`rlgdemod.report.html`: ``write_report`` / ``write_compare_report``, a self-contained HTML report.

@@ -20,7 +20,7 @@ import numpy as np
 from rlgdemod.cli.args import add_setting_arguments, settings_from_args
 from rlgdemod.core.counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
-from rlgdemod.io.files import open_counts
+from rlgdemod.io.readers import load_signal, open_counts
 from rlgdemod.metrics.comparison import compare, simulated_pickoff
 from rlgdemod.report.html import write_compare_report
 from rlgdemod.sim.simulator import list_scenarios, simulate
@@ -73,9 +73,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _load_array(path: Path, name: str) -> np.ndarray:
-    from rlgdemod.cli.evaluate import _load_signal
-
-    return np.asarray(_load_signal(path, name, 1), dtype=np.float64)
+    return np.asarray(load_signal(path, name, 1), dtype=np.float64)
 
 
 def run(args: argparse.Namespace) -> int:

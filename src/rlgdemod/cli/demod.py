@@ -17,7 +17,8 @@ from rlgdemod.api import Demodulator, check_sample_rate
 from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_from_args, method_from_args,
                                settings_from_args)
 from rlgdemod.errors import InputError
-from rlgdemod.io.files import ResultWriter, open_counts
+from rlgdemod.io.readers import open_counts
+from rlgdemod.io.writers import ResultWriter
 from rlgdemod.io.pickoff import open_pickoff_column, open_pickoff_file
 from rlgdemod.methods import registry as _methods
 

@@ -33,18 +33,16 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import zipfile
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from rlgdemod.result import DemodResult
-from rlgdemod.core.counter import CounterUnwrapper, truth_on_counter_scale
+from rlgdemod.core.counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
+from rlgdemod.io.readers import load_signal_and_bits, match_shape
+from rlgdemod.io.results import read_result_arrays, settings_counter_bits
 from rlgdemod.metrics import evaluate, format_table
-from rlgdemod.io.files import (_RAW_EXT, csv_comment_values, csv_data_rows, open_counts,
-                         signal_columns)
+from rlgdemod.result import DemodResult
 
 __all__ = ["add_arguments", "run"]
 
@@ -94,291 +92,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 # readers
 
 
-def _exists(path: Path) -> None:
-    if not path.exists():
-        raise InputError(f"{path}: no such file")
-    if path.is_dir():
-        raise InputError(f"{path}: is a directory, expected a file")
-
-
-def _open_npz(path: Path):
-    try:
-        return np.load(path, allow_pickle=False)
-    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
-        raise InputError(f"{path}: cannot read as .npz ({exc})") from None
-
-
-def _npz_array(path: Path, data, name: str, required: bool = True) -> np.ndarray | None:
-    if name not in data.files:
-        if not required:
-            return None
-        raise InputError(f"{path}: no array '{name}' (has: {', '.join(data.files) or 'none'})")
-    try:
-        arr = data[name]
-    except ValueError as exc:
-        raise InputError(f"{path}: array '{name}' cannot be read ({exc})") from None
-    return arr
-
-
-def _numeric(path: Path, what: str, arr: np.ndarray) -> np.ndarray:
-    if arr.dtype.kind not in "biuf":
-        raise InputError(f"{path}: {what} is not numeric (dtype {arr.dtype})")
-    arr = arr.astype(np.float64)
-    bad = ~np.isfinite(arr)
-    if bad.any():
-        flat = bad.reshape(arr.shape[0], -1) if arr.ndim else bad.reshape(1, 1)
-        i = int(np.flatnonzero(flat.any(axis=1))[0])
-        where = f"sample {i}"
-        if arr.ndim == 2:
-            where += f", axis {int(np.flatnonzero(flat[i])[0])}"
-        raise InputError(f"{path}: {what} has a non-finite value at {where}")
-    return arr
-
-
-def _scalar(path: Path, data, names: tuple[str, ...]) -> float | None:
-    for name in names:
-        if name in data.files:
-            arr = np.asarray(data[name])
-            if arr.size != 1 or arr.dtype.kind not in "biuf":
-                raise InputError(f"{path}: '{name}' must be one number, got shape {arr.shape} "
-                                 f"dtype {arr.dtype}")
-            value = float(arr.reshape(()))
-            if not math.isfinite(value):
-                raise InputError(f"{path}: '{name}' is {value}")
-            return value
-    return None
-
-
-def _read_csv(path: Path, need_header: bool = True
-              ) -> tuple[list[str] | None, np.ndarray, dict[str, str]]:
-    """Header names (None for a headerless file), data (rows, columns) and the ``key=value`` pairs
-    of the comment lines of a CSV file.
-
-    Rows and comments come from :func:`rlgdemod.io.files.csv_data_rows` and
-    :func:`rlgdemod.io.files.csv_comment_values`, as ``rlgdemod demod`` reads them: comments anywhere,
-    ``fs = 8000; counter_bits = 16`` too, the first line giving a key wins. ``need_header``: a
-    file without a header row (its first row all numbers) is an error.
-    """
-    comments: list = []
-    rows: list = []
-    lines: list = []
-    try:
-        # utf-8-sig: a byte-order mark (Excel's "CSV UTF-8") is not part of the first name
-        with open(path, newline="", encoding="utf-8-sig") as fh:
-            for line, row in csv_data_rows(fh, comments=comments):
-                rows.append(row)
-                lines.append(line)
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read ({exc})") from None
-    meta = csv_comment_values(comments)
-    if not rows:
-        raise InputError(f"{path}: no header row" if need_header else f"{path}: no data rows")
-
-    def numeric(text: str) -> bool:
-        try:
-            float(text)
-        except ValueError:
-            return False
-        return True
-
-    first = [c.strip() for c in rows[0]]
-    header = None if all(numeric(c) for c in first) else first
-    if header is None and need_header:
-        raise InputError(f"{path}: the first row must be a header of column names, "
-                         f"got '{','.join(first)}'")
-    body, body_lines = (rows[1:], lines[1:]) if header is not None else (rows, lines)
-    if not body:
-        raise InputError(f"{path}: no data rows after the header")
-    width = len(first)
-    for line, row in zip(body_lines, body):
-        if len(row) != width:
-            raise InputError(f"{path}: line {line}: {len(row)} data columns but "
-                             + (f"{width} header names" if header is not None
-                                else f"{width} in the first row"))
-    try:
-        data = np.array(body, dtype=np.float64)
-    except ValueError:
-        for line, row in zip(body_lines, body):
-            for j, text in enumerate(row):
-                if not numeric(text.strip()):
-                    raise InputError(f"{path}: line {line}, column {j + 1}: bad number "
-                                     f"{text.strip()!r}") from None
-        raise InputError(f"{path}: bad number in the data") from None
-    return header, data.reshape(len(body), width), meta
-
-
-def _csv_column(path: Path, header: list[str], data: np.ndarray, name: str) -> np.ndarray:
-    if name not in header:
-        raise InputError(f"{path}: no column '{name}' (header: {','.join(header)})")
-    return _numeric(path, f"column '{name}'", data[:, header.index(name)])
-
-
-def _csv_axes(header: list[str], stem: str) -> int:
-    """0 for a plain ``stem`` column, else the number of columns ``stem_0``, ``stem_1``, ..."""
-    if stem in header:
-        return 0
-    m = 0
-    while f"{stem}_{m}" in header:
-        m += 1
-    return m
-
-
-def _csv_signal(path: Path, header, data, stem: str, n_axes: int) -> np.ndarray:
-    if n_axes == 0:
-        return _csv_column(path, header, data, stem)
-    return np.column_stack([_csv_column(path, header, data, f"{stem}_{j}") for j in range(n_axes)])
-
-
-def _meta_number(path: Path, meta: dict, names: tuple[str, ...]) -> float | None:
-    for name in names:
-        if name in meta:
-            try:
-                return float(meta[name])
-            except ValueError:
-                raise InputError(f"{path}: comment '{name}={meta[name]}' is not a number") from None
-    return None
-
-
-def _load_output(path: Path) -> tuple[dict[str, Any], float | None, float | None]:
-    """Arrays (zero_lag, fir, stripped, gains, counts, method, settings), fs and delay of OUTPUT."""
-    _exists(path)
-    suffix = path.suffix.lower()
-    if suffix == ".npz":
-        with _open_npz(path) as data:
-            out: dict[str, Any] = {}
-            for name in ("zero_lag", "fir", "stripped"):
-                out[name] = _numeric(path, f"array '{name}'", _npz_array(path, data, name))
-            for name in ("gains", "counts"):
-                arr = _npz_array(path, data, name, required=False)
-                out[name] = None if arr is None else _numeric(path, f"array '{name}'", arr)
-            fs = _scalar(path, data, ("fs", "fs_hz"))
-            delay = _scalar(path, data, ("delay", "delay_samples"))
-            method = _npz_array(path, data, "method", required=False)
-            out["method"] = str(method) if method is not None else "unknown"
-            settings = _npz_array(path, data, "settings", required=False)
-            out["settings"] = []
-            if settings is not None and settings.dtype.kind in "US":
-                try:
-                    parsed = json.loads(str(settings))
-                except ValueError:
-                    parsed = None
-                if isinstance(parsed, dict):
-                    parsed = [parsed]
-                if isinstance(parsed, list):
-                    out["settings"] = parsed
-        return out, fs, delay
-    if suffix == ".csv":
-        header, data, meta = _read_csv(path)
-        n_axes = _csv_axes(header, "zero_lag")
-        if n_axes == 0 and "zero_lag" not in header:
-            raise InputError(f"{path}: no column 'zero_lag' or 'zero_lag_0' "
-                             f"(header: {','.join(header)})")
-        out = {name: _csv_signal(path, header, data, name, n_axes)
-               for name in ("zero_lag", "fir", "stripped")}
-        names = (["w1", "w2"] if n_axes == 0
-                 else [f"w{i}_{j}" for i in (1, 2) for j in range(n_axes)])
-        has_w = all(name in header for name in names)
-        out["gains"] = (np.stack([_csv_signal(path, header, data, w, n_axes) for w in ("w1", "w2")],
-                                 axis=-1) if has_w else None)
-        has_counts = ("counts" in header) if n_axes == 0 else ("counts_0" in header)
-        out["counts"] = _csv_signal(path, header, data, "counts", n_axes) if has_counts else None
-        out["method"] = meta.get("method", "unknown")
-        # demod's CSV output has no settings, only its comment line: its counter width, if any
-        bits = _meta_number(path, meta, ("counter_bits",))
-        out["settings"] = [] if bits is None else [{"input_counter_bits": int(bits)}]
-        fs = _meta_number(path, meta, ("fs", "fs_hz"))
-        return out, fs, _meta_number(path, meta, ("delay", "delay_samples"))
-    raise InputError(f"{path}: unsupported file type '{path.suffix}' (expected .npz or .csv)")
-
-
-def _load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
-    """``truth`` or ``counts`` from .npy, .npz, .csv or (counts) a raw dump."""
-    return _load_signal_and_bits(path, name, n_axes)[0]
-
-
-def _load_signal_and_bits(path: Path, name: str, n_axes: int) -> tuple[np.ndarray, int | None]:
-    """``truth`` or ``counts`` from .npy, .npz, .csv or (counts) a raw ``.i16``/``.i32``/``.i64``
-    dump, and the width of the wrapping counter the file says it came from (None: not known)."""
-    _exists(path)
-    suffix = path.suffix.lower()
-    if suffix == ".npy":
-        try:
-            arr = np.load(path, allow_pickle=False)
-        except (OSError, ValueError, EOFError) as exc:
-            raise InputError(f"{path}: cannot read as .npy ({exc})") from None
-        arr = np.asarray(arr)
-        width = 8 * arr.dtype.itemsize if arr.dtype.kind in "iu" else 64
-        out = _numeric(path, "the array", arr)
-        bits = None
-        if name == "counts" and width < 64:
-            bits = width
-            if arr.ndim >= 1 and arr.shape[0] > 1:
-                # as demod reads it
-                out = CounterUnwrapper(width).process(arr.astype(np.int64)).astype(np.float64)
-        return out, bits
-    if suffix == ".npz":
-        with _open_npz(path) as data:
-            arr = _npz_array(path, data, name)
-            bits = _scalar(path, data, ("counter_bits",))
-            arr = _numeric(path, f"array '{name}'", arr)
-            bits = int(bits) if bits is not None and 0 < bits < 64 else None
-            if name == "counts" and bits is not None and arr.shape[0] > 1:
-                arr = CounterUnwrapper(bits).process(arr).astype(np.float64)
-            return arr, bits
-    if suffix == ".csv":
-        header, data, meta = _read_csv(path, need_header=False)
-        if header is not None:
-            cols = signal_columns(header, name)
-            plain = cols == [name]
-            if cols is None and len(header) == 1:
-                cols, plain = header, True  # the only column: it cannot be another one
-            if cols is None:
-                raise InputError(f"{path}: no column '{name}' (nor '{name}_0'..., "
-                                 f"'{name}_x'...); columns: {', '.join(header)}")
-            arrs = [_csv_column(path, header, data, c) for c in cols]
-            arr = arrs[0] if plain else np.column_stack(arrs)
-        elif n_axes > 1 and data.shape[1] >= n_axes:  # no header: the columns in order
-            arr = _numeric(path, f"columns 0..{n_axes - 1}", data[:, :n_axes])
-        else:
-            arr = _numeric(path, "column 0", data[:, 0])
-        # rlgdemod simulate's '# counter_bits=N' comment: wrapped counts, as in its .npz
-        bits = _meta_number(path, meta, ("counter_bits",))
-        bits = int(bits) if bits is not None and 0 < bits < 64 else None
-        if name == "counts" and bits is not None and arr.shape[0] > 1:
-            arr = CounterUnwrapper(bits).process(arr).astype(np.float64)
-        return arr, bits
-    if name == "counts" and suffix in _RAW_EXT:
-        src = open_counts(path)  # as `rlgdemod demod` reads it, unwrapped at the samples' width
-        return src.read().astype(np.float64), src.counter_bits
-    raise InputError(f"{path}: unsupported file type '{path.suffix}' for --{name} (evaluate "
-                     f"takes .npy, .npz or .csv"
-                     + (", or a raw .i16/.i32/.i64 dump" if name == "counts" else "") + ")")
-
-
-def _settings_counter_bits(settings: list) -> int | None:
-    """The counter width ``rlgdemod demod`` unwrapped the counts at, from the output's settings
-    (``input_counter_bits``, else ``counter_bits``, of the first axis saying one), or None."""
-    for key in ("input_counter_bits", "counter_bits"):
-        for s in settings:
-            value = s.get(key) if isinstance(s, dict) else None
-            if isinstance(value, (int, float)) and not isinstance(value, bool) \
-                    and math.isfinite(value) and 0 < value < 64 and value == int(value):
-                return int(value)
-    return None
-
-
-def _match(path: Path, arr: np.ndarray, out_path: Path, shape: tuple) -> np.ndarray:
-    if arr.ndim == 0 or arr.ndim > 2:
-        raise InputError(f"{path}: expected shape (samples,) or (samples, axes), got {arr.shape}")
-    if arr.shape[0] != shape[0]:
-        raise InputError(f"{path} has {arr.shape[0]} samples but {out_path} has {shape[0]}")
-    if arr.shape == shape:
-        return arr
-    if arr.size == int(np.prod(shape)) and (arr.ndim == 1 or arr.shape[1] == 1):
-        return arr.reshape(shape)
-    raise InputError(f"{path} has shape {arr.shape} but {out_path} has shape {shape}")
-
-
 # --------------------------------------------------------------------------------------------------
 
 
@@ -405,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
     if args.dither_hz is not None and not (math.isfinite(args.dither_hz) and args.dither_hz > 0):
         raise InputError(f"--dither-hz must be a positive number of Hz, got {args.dither_hz:g}")
     out_path = Path(args.output)
-    arrays, fs, delay = _load_output(out_path)
+    arrays, fs, delay = read_result_arrays(out_path)
     shape = arrays["zero_lag"].shape
     for name in ("fir", "stripped"):
         if arrays[name].shape != shape:
@@ -434,19 +147,19 @@ def run(args: argparse.Namespace) -> int:
     counts, counts_bits = arrays["counts"], None
     if args.counts is not None:
         path = Path(args.counts)
-        loaded, counts_bits = _load_signal_and_bits(path, "counts", n_axes)
-        counts = _match(path, loaded, out_path, shape)
+        loaded, counts_bits = load_signal_and_bits(path, "counts", n_axes)
+        counts = match_shape(path, loaded, out_path, shape)
     elif counts is not None:
-        counts = _match(out_path, counts, out_path, shape)
+        counts = match_shape(out_path, counts, out_path, shape)
     truth = None
     if args.truth is not None:
         path = Path(args.truth)
-        loaded, truth_bits = _load_signal_and_bits(path, "truth", n_axes)
-        truth = _match(path, loaded, out_path, shape)
+        loaded, truth_bits = load_signal_and_bits(path, "truth", n_axes)
+        truth = match_shape(path, loaded, out_path, shape)
         # A simulated truth is not wrapped; the demodulated angles start at the first (wrapped)
         # reading, which fir[0] holds exactly: put the truth on that scale. The counter's width:
         # what demod unwrapped at (the output's settings), else the truth's file, else --counts.
-        bits = _settings_counter_bits(arrays["settings"])
+        bits = settings_counter_bits(arrays["settings"])
         for other in (truth_bits, counts_bits):
             if bits is None:
                 bits = other

@@ -16,12 +16,12 @@ import argparse
 from pathlib import Path
 
 from rlgdemod.api import demodulate
-from rlgdemod.cli import evaluate as cli_evaluate
 from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_from_args, method_from_args,
                                settings_from_args)
 from rlgdemod.core.counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
-from rlgdemod.io.files import npz_metadata, open_counts
+from rlgdemod.io.npz import npz_metadata
+from rlgdemod.io.readers import load_signal, match_shape, open_counts
 from rlgdemod.report.html import MISSING_MATPLOTLIB, check_out_dir, write_report
 
 __all__ = ["add_arguments", "run"]
@@ -98,10 +98,10 @@ def run(args: argparse.Namespace) -> int:
     shape = counts.shape
     if args.truth is not None:
         path = Path(args.truth)
-        truth = cli_evaluate._load_signal(path, "truth", src.n_axes)
+        truth = load_signal(path, "truth", src.n_axes)
         truth_from, truth_path = str(path), path
     if truth is not None:
-        truth = cli_evaluate._match(truth_path, truth, src.path, shape)
+        truth = match_shape(truth_path, truth, src.path, shape)
         truth = truth_on_counter_scale(truth, counts[:1], src.counter_bits)
 
     extra = {"input": str(src.path), "input_format": src.fmt,

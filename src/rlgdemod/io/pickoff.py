@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from rlgdemod.errors import InputError
+from rlgdemod.io.csvfile import csv_block, csv_columns, csv_data_rows, signal_columns
 
 __all__ = ["PickoffSource", "open_pickoff_file", "open_pickoff_column"]
 
@@ -210,9 +211,7 @@ def _npz_source(path: Path) -> PickoffSource:
 
 def _default_csv_columns(path: Path, n_axes: int) -> str:
     """The pickoff columns of a separate CSV: ``pickoff`` (or one per axis), else the first."""
-    from rlgdemod.io.files import signal_columns  # the naming rlgdemod compare --pickoff reads
-
-    header = _first_row(path)
+    header = _first_row(path)  # named as rlgdemod compare --pickoff reads it
     if header is not None:
         named = signal_columns(header, NPZ_ARRAY)
         if named is not None:
@@ -223,8 +222,6 @@ def _default_csv_columns(path: Path, n_axes: int) -> str:
 
 def _first_row(path: Path) -> list | None:
     """The first row's fields, stripped (blank lines and # comments skipped, as everywhere)."""
-    from rlgdemod.io.files import csv_data_rows
-
     with open(path, newline="", encoding="utf-8-sig") as fh:
         for _, row in csv_data_rows(fh):
             return [c.strip() for c in row]
@@ -234,10 +231,8 @@ def _first_row(path: Path) -> list | None:
 def _csv_source(path: Path, column) -> PickoffSource:
     # The counts reader's column rules, header detection and row counting, so that both take the
     # same rows of the same file in step.
-    from rlgdemod.io.files import _csv_columns, csv_block, csv_data_rows
-
     try:
-        lay = _csv_columns(path, column, default_stem=None)
+        lay = csv_columns(path, column, default_stem=None)
     except UnicodeDecodeError:
         raise InputError(f"{path}: not a text CSV file") from None
     names, indices, has_header, n_rows = lay.names, lay.indices, lay.has_header, lay.n_rows

@@ -1,0 +1,320 @@
+"""The one CSV parser: every CSV file the package reads (counts, a pickoff column, a demodulated
+output, a truth) goes through :func:`csv_data_rows`, so that all of them see the same rows.
+
+Rows: blank lines, rows of empty fields and ``#`` comment lines are skipped wherever they are;
+comments ``# fs=8000 counter_bits=16`` give ``key=value`` pairs (:func:`csv_comment_values`).
+Samples stream through :func:`csv_block` a block at a time (counts, pickoff); a small table of
+floats is read whole by :func:`read_csv_table` (a demodulated output, a truth). UTF-8, with or
+without a byte-order mark.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from rlgdemod.errors import InputError
+from rlgdemod.io.checks import finite_float_array
+
+__all__ = ["csv_data_rows", "csv_block", "csv_comment_values", "signal_columns", "CsvLayout",
+           "csv_columns", "comment_number", "comment_float", "read_csv_table", "csv_column",
+           "csv_axes", "csv_signal"]
+
+
+def _parse_number(text: str):
+    """An integer exactly (int), else a float; ValueError for anything else."""
+    try:
+        return int(text)
+    except ValueError:
+        return float(text)
+
+
+def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None):
+    """(line number, fields) of each row of a CSV file that holds data, in order.
+
+    Blank lines, rows of empty fields and comment lines (``#`` first) are skipped wherever they are;
+    each comment line's text goes into ``comments`` when given. ``skip_header``: the first row left
+    is the header, skipped too. Every CSV reader here takes rows from this one function, so that
+    they all see the same rows (the counts and a pickoff column are read in step).
+    """
+    where = [0]
+
+    def lines():  # comments go before the CSV parser: a quote in one cannot swallow data lines
+        number = 0
+        for text in fh:
+            number += 1
+            c = text[:1]
+            if c == "#" or (c in " \t" and text.lstrip()[:1] == "#"):
+                if comments is not None:
+                    comments.append(text.strip())
+                continue
+            where[0] = number
+            yield text
+
+    header_left = skip_header
+    for row in csv.reader(lines()):
+        if not row or (not row[0].strip() and all(not c.strip() for c in row)):
+            continue  # blank
+        if header_left:
+            header_left = False
+            continue
+        yield where[0], row
+
+
+def csv_block(path, rows, n: int, cols: list, labels: list, *,
+              finite_floats: str | None = None, first_sample: int = 0) -> np.ndarray:
+    """Up to ``n`` rows of ``rows`` (the ``(line, fields)`` pairs of :func:`csv_data_rows`), the
+    fields at ``cols`` of each, as an array of shape (rows read, len(cols)); fewer than ``n`` only
+    at the end of the file. Every CSV reader of samples here parses through it.
+
+    The rows go straight into a NumPy buffer (8 bytes a value; Python lists took ~170 bytes a row,
+    2 GB for demod's 2^23-row first chunk), grown as rows come so a short file does not allocate
+    ``n``. Integer text stays exact (int64) and the first fraction or non-finite value turns the
+    block to float64, for the caller to name (counts). With ``finite_floats`` (what the values are,
+    for messages: "the pickoff") the block is float64 and a non-finite value is an error here,
+    naming its line and sample (counted from ``first_sample``), so that the first problem in the
+    file is the one reported. ``labels`` name the columns in messages ("column 'counts'").
+    """
+    m = len(cols)
+    buf = np.empty((min(n, 1 << 16), m), np.float64 if finite_floats else np.int64)
+    k = 0
+    while k < n:
+        item = next(rows, None)
+        if item is None:
+            break
+        line, row = item
+        if k == buf.shape[0]:
+            buf = np.concatenate([buf, np.empty((min(n, 2 * k) - k, m), buf.dtype)])
+        for j, (label, idx) in enumerate(zip(labels, cols)):
+            if idx >= len(row):
+                raise InputError(f"{path}: line {line} has no {label} ({len(row)} fields)")
+            text = row[idx].strip()
+            try:
+                v = float(text) if finite_floats else _parse_number(text)
+            except ValueError:
+                note = f" ({finite_floats})" if finite_floats else ""
+                raise InputError(f"{path}: line {line}, {label}: {text!r} is not a number"
+                                 f"{note}") from None
+            if finite_floats:
+                if not math.isfinite(v):
+                    raise InputError(f"{path}: line {line}, {label}, sample {first_sample + k} is "
+                                     f"{v} ({finite_floats} must be finite)")
+            elif type(v) is not int and buf.dtype == np.int64:
+                buf = buf.astype(np.float64)
+            try:
+                buf[k, j] = v
+            except OverflowError:
+                raise InputError(f"{path}: line {line}, {label}: {text} is beyond the int64 "
+                                 f"range") from None
+        k += 1
+    return buf[:k]
+
+
+_COMMENT_PAIR = re.compile(r"([A-Za-z_]\w*)\s*=\s*([^\s,;]+)")
+
+
+def csv_comment_values(comments: list) -> dict:
+    """``key=value`` pairs of comment lines such as ``# fs=8000 counter_bits=16`` (``fs = 8000``
+    too; other words ignored); the first line that gives a key wins.
+
+    >>> csv_comment_values(["# recorded 2024, fs = 8000; counter_bits=16", "# fs=4000"])
+    {'fs': '8000', 'counter_bits': '16'}
+    """
+    out: dict = {}
+    for text in comments:
+        for key, value in _COMMENT_PAIR.findall(text.lstrip("#")):
+            out.setdefault(key, value)
+    return out
+
+
+def signal_columns(header: list, stem: str) -> list | None:
+    """``[stem]``, or the per-axis columns ``stem_0, stem_1...`` or ``stem_x, stem_y...`` (as
+    ``rlgdemod simulate`` writes them), or None."""
+    if stem in header:
+        return [stem]
+    for suffixes in ([str(j) for j in range(len(header))], ["x", "y", "z"]):
+        cols = []
+        for suffix in suffixes:
+            if f"{stem}_{suffix}" not in header:
+                break
+            cols.append(f"{stem}_{suffix}")
+        if cols:
+            return cols
+    return None
+
+
+@dataclass
+class CsvLayout:
+    """What :func:`csv_columns` found: the columns read, the header, the rows, the comments."""
+
+    names: list          # the columns read: header names, or "0", "1"... without a header
+    indices: list        # their 0-based positions
+    labels: list         # how messages name them: "column 'counts'", "column 2"...
+    has_header: bool
+    n_rows: int          # data rows
+    n_fields: int        # columns in the first row
+    meta: dict           # key=value pairs of the comment lines
+
+
+def csv_columns(path: Path, column, default_stem: str | None = "counts") -> CsvLayout:
+    """Find the header, the columns ``column`` picks and the number of data rows of a CSV.
+
+    Without ``column``: the ``default_stem`` column (``counts``), or one per axis (``counts_0``...
+    or ``counts_x``...), when the header has them; else the first column, which messages then say
+    was taken by default.
+    """
+    comments: list = []
+    with open(path, newline="", encoding="utf-8-sig") as fh:
+        rows = csv_data_rows(fh, comments=comments)
+        first = next(rows, (0, None))[1]
+        if first is None:
+            raise InputError(f"{path}: the record is empty")
+        n_data = sum(1 for _ in rows)
+
+    def numeric(c: str) -> bool:
+        try:
+            float(c)
+            return True
+        except ValueError:
+            return False
+
+    # Empty fields (a trailing comma) say nothing: a row of numbers and blanks is data, not a
+    # header, or its first sample would be dropped.
+    has_header = not all(numeric(c.strip()) for c in first if c.strip())
+    names = [c.strip() for c in first] if has_header else [str(i) for i in range(len(first))]
+    if not has_header:
+        n_data += 1
+
+    def label(i: int) -> str:
+        return f"column {names[i]!r}" if has_header else f"column {i}"
+
+    by_default = column is None
+    if by_default:
+        named = signal_columns(names, default_stem) if has_header and default_stem else None
+        wanted = named if named is not None else [None]
+    else:
+        wanted = [c.strip() for c in str(column).split(",")]
+    idx, labels = [], []
+    for w in wanted:
+        if w is None:
+            i = 0
+        elif w in names:
+            i = names.index(w)
+        elif w.lstrip("-").isdigit():
+            i = int(w)
+            if not 0 <= i < len(names):
+                raise InputError(f"{path}: no column {i}; the file has {len(names)} columns "
+                                 f"({', '.join(names)})")
+        else:
+            raise InputError(f"{path}: no column named {w!r}; columns: {', '.join(names)}")
+        idx.append(i)
+        labels.append(label(i) + (" (the first; choose one with --column)"
+                                  if w is None and len(names) > 1 else ""))
+    return CsvLayout([names[i] for i in idx], idx, labels, has_header, n_data, len(names),
+                      csv_comment_values(comments))
+
+
+def comment_number(path, meta: dict, key: str, kind):
+    if key not in meta:
+        return None
+    try:
+        value = kind(meta[key])
+        if not math.isfinite(value) or value <= 0:
+            raise ValueError
+    except ValueError:
+        raise InputError(f"{path}: comment '{key}={meta[key]}' is not a positive number") from None
+    return value
+
+
+def read_csv_table(path: Path, need_header: bool = True
+              ) -> tuple[list[str] | None, np.ndarray, dict[str, str]]:
+    """Header names (None for a headerless file), data (rows, columns) and the ``key=value`` pairs
+    of the comment lines of a CSV file.
+
+    Rows and comments come from :func:`csv_data_rows` and :func:`csv_comment_values`, as ``rlgdemod demod`` reads them: comments anywhere,
+    ``fs = 8000; counter_bits = 16`` too, the first line giving a key wins. ``need_header``: a
+    file without a header row (its first row all numbers) is an error.
+    """
+    comments: list = []
+    rows: list = []
+    lines: list = []
+    try:
+        # utf-8-sig: a byte-order mark (Excel's "CSV UTF-8") is not part of the first name
+        with open(path, newline="", encoding="utf-8-sig") as fh:
+            for line, row in csv_data_rows(fh, comments=comments):
+                rows.append(row)
+                lines.append(line)
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path}: cannot read ({exc})") from None
+    meta = csv_comment_values(comments)
+    if not rows:
+        raise InputError(f"{path}: no header row" if need_header else f"{path}: no data rows")
+
+    def numeric(text: str) -> bool:
+        try:
+            float(text)
+        except ValueError:
+            return False
+        return True
+
+    first = [c.strip() for c in rows[0]]
+    header = None if all(numeric(c) for c in first) else first
+    if header is None and need_header:
+        raise InputError(f"{path}: the first row must be a header of column names, "
+                         f"got '{','.join(first)}'")
+    body, body_lines = (rows[1:], lines[1:]) if header is not None else (rows, lines)
+    if not body:
+        raise InputError(f"{path}: no data rows after the header")
+    width = len(first)
+    for line, row in zip(body_lines, body):
+        if len(row) != width:
+            raise InputError(f"{path}: line {line}: {len(row)} data columns but "
+                             + (f"{width} header names" if header is not None
+                                else f"{width} in the first row"))
+    try:
+        data = np.array(body, dtype=np.float64)
+    except ValueError:
+        for line, row in zip(body_lines, body):
+            for j, text in enumerate(row):
+                if not numeric(text.strip()):
+                    raise InputError(f"{path}: line {line}, column {j + 1}: bad number "
+                                     f"{text.strip()!r}") from None
+        raise InputError(f"{path}: bad number in the data") from None
+    return header, data.reshape(len(body), width), meta
+
+
+def csv_column(path: Path, header: list[str], data: np.ndarray, name: str) -> np.ndarray:
+    if name not in header:
+        raise InputError(f"{path}: no column '{name}' (header: {','.join(header)})")
+    return finite_float_array(path, f"column '{name}'", data[:, header.index(name)])
+
+
+def csv_axes(header: list[str], stem: str) -> int:
+    """0 for a plain ``stem`` column, else the number of columns ``stem_0``, ``stem_1``, ..."""
+    if stem in header:
+        return 0
+    m = 0
+    while f"{stem}_{m}" in header:
+        m += 1
+    return m
+
+
+def csv_signal(path: Path, header, data, stem: str, n_axes: int) -> np.ndarray:
+    if n_axes == 0:
+        return csv_column(path, header, data, stem)
+    return np.column_stack([csv_column(path, header, data, f"{stem}_{j}") for j in range(n_axes)])
+
+
+def comment_float(path: Path, meta: dict, names: tuple[str, ...]) -> float | None:
+    for name in names:
+        if name in meta:
+            try:
+                return float(meta[name])
+            except ValueError:
+                raise InputError(f"{path}: comment '{name}={meta[name]}' is not a number") from None
+    return None

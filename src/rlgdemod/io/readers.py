@@ -1,0 +1,423 @@
+"""Reading counter recordings in bounded memory (:func:`open_counts`), and a truth or counts
+signal whole (:func:`load_signal`).
+
+Inputs (by extension, or ``fmt=``):
+
+* ``.npy``: a 1-D (samples) or 2-D (samples x axes) array of counts; memory-mapped. ``column``
+  picks axes (columns) by 0-based index, as for the ``.npz`` array.
+* ``.npz``: as written by ``rlgdemod simulate``: array ``counts`` (and ``fs``, ``counter_bits``;
+  :func:`rlgdemod.io.npz.npz_metadata` reads these and the rest of its extras).
+* In both, integers narrower than 64 bits (``int16``, ``uint32``...) are a wrapping counter's
+  readings: unwrapped modulo their width (unless ``counter_bits`` says otherwise).
+* ``.csv``: one column of counts chosen by name or 0-based index, or several (comma-separated
+  names or indices) for several axes; by default the header's ``counts`` column, or one per axis
+  ``counts_0, counts_1...`` (``counts_x, counts_y...``: what ``rlgdemod simulate`` writes), else the
+  first column. An optional header line; blank lines and ``#`` comment lines are skipped anywhere,
+  and a comment ``# fs=8000 counter_bits=16`` gives the sample rate and counter width (as an
+  ``.npz`` does). UTF-8, with or without a byte-order mark.
+* raw little-endian counter dumps, ``fmt`` ``int16``, ``int32`` or ``int64`` (extensions ``.i16``,
+  ``.i32``, ``.i64``): the counter's readings, unwrapped modulo their width.
+
+Outputs: :mod:`rlgdemod.io.writers` writes them, :mod:`rlgdemod.io.results` reads them back.
+
+Examples
+--------
+>>> import numpy as np, tempfile, os
+>>> from rlgdemod.io.readers import open_counts
+>>> path = os.path.join(tempfile.mkdtemp(), "rec.i16")
+>>> np.array([32766, 32767, -32768], dtype="<i2").tofile(path)
+>>> src = open_counts(path)
+>>> src.n_samples, np.concatenate(list(src.chunks(2))).tolist()
+(3, [32766, 32767, 32768])
+"""
+
+from __future__ import annotations
+
+import zipfile
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from rlgdemod.core.counter import CounterUnwrapper, as_counts, check_layout
+from rlgdemod.errors import InputError
+from rlgdemod.io.checks import check_counter_bits, check_file, finite_float_array
+from rlgdemod.io.csvfile import (comment_float, comment_number, csv_block, csv_column, csv_columns,
+                                 csv_data_rows, read_csv_table, signal_columns)
+from rlgdemod.io.npz import npz_array, npz_number, open_npz, read_npz_metadata
+
+__all__ = ["CountSource", "open_counts", "load_signal", "load_signal_and_bits", "match_shape",
+           "RAW_FORMATS", "RAW_EXTENSIONS", "INPUT_FORMATS"]
+
+RAW_FORMATS = {"int16": "<i2", "int32": "<i4", "int64": "<i8"}
+RAW_EXTENSIONS = {".i16": "int16", ".i32": "int32", ".i64": "int64"}
+INPUT_FORMATS = ("npy", "npz", "csv", *RAW_FORMATS)
+
+
+@dataclass
+class CountSource:
+    """A recording opened for reading in chunks (see :func:`open_counts`).
+
+    Attributes
+    ----------
+    path : Path
+    fmt : str
+        One of ``npy``, ``npz``, ``csv``, ``int16``, ``int32``, ``int64``.
+    n_samples : int
+    n_axes : int
+    counter_bits : int or None
+        Width of the wrapping counter the chunks are unwrapped from (None: already unwrapped).
+    fs : float or None
+        Sample rate stored in the file, Hz, if any.
+    columns : list of str
+        What was read (CSV column names, or array names).
+    counter_bits_from : str or None
+        Where ``counter_bits`` comes from: ``"counter_bits given"``, ``"the file's counter_bits"``
+        or the file's integer samples, whose width it is (e.g. ``"int16 samples"``).
+    """
+
+    path: Path
+    fmt: str
+    n_samples: int
+    n_axes: int
+    counter_bits: int | None = None
+    fs: float | None = None
+    columns: list = field(default_factory=list)
+    counter_bits_from: str | None = None
+    _array: np.ndarray | None = None
+    _csv_cols: list | None = None
+    _csv_has_header: bool = False
+    _axes: list | None = None        # the array's columns read (--column), None: all
+    _axis_names: list | None = None  # how messages name each axis read (None: axis 0, axis 1...)
+    _csv_labels: list | None = None  # how messages name each CSV column read
+
+    @property
+    def where(self) -> str:
+        """The file, and for one column of several, that column (for a CSV saying when it was
+        taken by default): what messages about the counts start with."""
+        if self.n_axes == 1 and self._axis_names:
+            return f"{self.path}: {self._axis_names[0]}"
+        return str(self.path)
+
+    @property
+    def unwrap_note(self) -> str:
+        """For a summary: ``", unwrapped as a 16-bit counter: int16 samples"``, or ``""`` when
+        the counts are taken as they are."""
+        if self.counter_bits is None or self.counter_bits >= 64:
+            return ""
+        return f", unwrapped as a {self.counter_bits}-bit counter: {self.counter_bits_from}"
+
+    def chunks(self, chunk_samples: int = 1 << 18,
+               first_samples: int | None = None) -> Iterator[np.ndarray]:
+        """Validated int64 counts, unwrapped when the file is a wrapping counter; in order.
+
+        ``first_samples``: the size of the first chunk, when it should differ (a demodulator
+        configures itself from it); then ``chunk_samples`` each.
+        """
+        unwrap = CounterUnwrapper(self.counter_bits) if self.counter_bits is not None else None
+        sizes = _chunk_sizes(chunk_samples, first_samples)
+        if self.fmt == "csv":
+            it = self._csv_chunks(sizes)
+        else:
+            it = self._array_chunks(sizes)
+        for start, raw in it:
+            counts = as_counts(raw, where=self.where, first_sample=start,
+                               axis_names=self._axis_names)
+            yield unwrap.process(counts) if unwrap is not None else counts
+
+    def read(self) -> np.ndarray:
+        """The whole record as int64 (for records that fit in memory)."""
+        parts = list(self.chunks())
+        return np.concatenate(parts) if parts else np.empty((0,), np.int64)
+
+    def _array_chunks(self, sizes):
+        a = self._array
+        start = 0
+        while start < self.n_samples:
+            size = next(sizes)
+            block = np.asarray(a[start:start + size])
+            if self._axes is not None and block.ndim == 2:
+                block = block[:, self._axes[0]] if len(self._axes) == 1 else block[:, self._axes]
+            yield start, block
+            start += size
+
+    def _csv_chunks(self, sizes):
+        with open(self.path, newline="", encoding="utf-8-sig") as fh:
+            rows = csv_data_rows(fh, skip_header=self._csv_has_header)
+            start = 0
+            for size in sizes:
+                block = csv_block(self.path, rows, size, self._csv_cols, self._csv_labels)
+                if block.shape[0]:
+                    yield start, self._shape(block)
+                    start += block.shape[0]
+                if block.shape[0] < size:
+                    return
+
+    def _shape(self, a: np.ndarray) -> np.ndarray:
+        return a[:, 0] if self.n_axes == 1 else a
+
+
+def _chunk_sizes(chunk_samples: int, first_samples: int | None) -> Iterator[int]:
+    if chunk_samples < 1:
+        raise InputError(f"chunk_samples must be at least 1, got {chunk_samples}")
+    yield max(int(first_samples), 1) if first_samples is not None else int(chunk_samples)
+    while True:
+        yield int(chunk_samples)
+
+
+def _infer_format(path: Path, fmt: str | None) -> str:
+    if fmt:
+        if fmt not in INPUT_FORMATS:
+            raise InputError(f"unknown input format {fmt!r}; valid: {', '.join(INPUT_FORMATS)}")
+        return fmt
+    ext = path.suffix.lower()
+    if ext in (".npy", ".npz", ".csv"):
+        return ext[1:]
+    if ext in RAW_EXTENSIONS:
+        return RAW_EXTENSIONS[ext]
+    raise InputError(f"{path}: cannot tell the format from the extension {ext!r}; give --format "
+                     f"({', '.join(INPUT_FORMATS)})")
+
+
+def open_counts(path, fmt: str | None = None, column=None,
+                counter_bits: int | None = None) -> CountSource:
+    """Open a recording of counter samples for chunked reading.
+
+    Parameters
+    ----------
+    path : str or Path
+    fmt : str, optional
+        ``npy``, ``npz``, ``csv``, ``int16``, ``int32`` or ``int64``; by default from the extension.
+    column : str or int, optional
+        CSV column(s) by name or 0-based index, comma-separated for several axes (default:
+        ``counts``, or ``counts_0``... / ``counts_x``... per axis, else the first column); for
+        ``.npy`` and ``.npz``, the array's columns (axes) by 0-based index (default: all).
+    counter_bits : int, optional
+        The counts wrap at this width and are unwrapped. ``.npz`` files from ``rlgdemod simulate``
+        carry their own (its CSV files in a ``# counter_bits=`` comment); raw dumps and integer
+        arrays narrower than 64 bits (``int8`` to ``int32``, ``uint8`` to ``uint32``), a wrapping
+        counter's readings, default to their samples' width.
+
+    Raises
+    ------
+    InputError
+        The file is missing, empty, truncated, or not numeric; the message names it.
+    """
+    path = Path(path)
+    fmt = _infer_format(path, fmt)
+    if not path.exists():
+        raise InputError(f"{path}: no such file")
+    if path.is_dir():
+        raise InputError(f"{path}: is a directory, not a recording")
+    try:
+        if fmt in RAW_FORMATS:
+            if column is not None:
+                raise InputError(f"{path}: column {str(column)!r}: a raw {fmt} dump is one axis, "
+                                 f"without columns; --column is for .csv, .npy and .npz inputs")
+            dtype = np.dtype(RAW_FORMATS[fmt])
+            size = path.stat().st_size
+            if size % dtype.itemsize:
+                raise InputError(f"{path}: truncated {fmt} file: {size} bytes is not a whole number "
+                                 f"of {dtype.itemsize}-byte samples (last sample cut short)")
+            n = size // dtype.itemsize
+            if n == 0:
+                raise InputError(f"{path}: the record is empty")
+            arr = np.memmap(path, dtype=dtype, mode="r", shape=(n,))
+            bits, why = _counter_width(path, dtype, counter_bits)
+            return CountSource(path, fmt, n, 1, bits, None, [fmt], _array=arr,
+                               counter_bits_from=why)
+        if fmt == "npy":
+            try:
+                arr = np.load(path, mmap_mode="r", allow_pickle=False)
+            except ValueError as e:
+                raise InputError(f"{path}: not a readable .npy array ({e})") from None
+            bits, why = _counter_width(path, arr.dtype, counter_bits)
+            return _array_source(path, fmt, arr, bits, None, ["counts"], why, column)
+        if fmt == "npz":
+            try:
+                z = np.load(path, allow_pickle=False)
+            except (ValueError, zipfile.BadZipFile) as e:
+                raise InputError(f"{path}: not a readable .npz archive ({e})") from None
+            if not isinstance(z, np.lib.npyio.NpzFile):  # a .npy under another name: one array
+                raise InputError(f"{path}: not a .npz archive (it holds a single array; give "
+                                 f"--format npy)")
+            if "counts" not in z.files:
+                raise InputError(f"{path}: no array 'counts' (arrays: {', '.join(z.files)})")
+            meta = read_npz_metadata(z, path, read_truth=False)
+            try:
+                counts = z["counts"]
+            except ValueError as e:  # e.g. an object array, which needs pickle
+                raise InputError(f"{path}: array 'counts' is not numeric ({e})") from None
+            bits, why = _counter_width(path, counts.dtype, counter_bits, stored=meta.counter_bits)
+            return _array_source(path, fmt, counts, bits, meta.fs, ["counts"], why, column)
+        if counter_bits is not None:
+            check_counter_bits(counter_bits, path)
+        lay = csv_columns(path, column)
+        if lay.n_rows == 0:
+            raise InputError(f"{path}: the record is empty (a header and no samples)")
+        # rlgdemod simulate's "# fs=8000 counter_bits=16" comment, as an .npz carries fs and
+        # counter_bits
+        fs = comment_number(path, lay.meta, "fs", float)
+        stored = comment_number(path, lay.meta, "counter_bits", int)
+        # text has no sample width of its own: only the flag or the comment gives one
+        bits, why = _counter_width(path, np.dtype(np.float64), counter_bits, stored=stored)
+        # messages name the column when the file has several
+        names = lay.labels if lay.n_fields > 1 else None
+        return CountSource(path, "csv", lay.n_rows, len(lay.names), bits, fs, lay.names,
+                           counter_bits_from=why, _csv_cols=lay.indices,
+                           _csv_has_header=lay.has_header, _axis_names=names,
+                           _csv_labels=lay.labels)
+    except PermissionError:
+        raise InputError(f"{path}: permission denied") from None
+    except IsADirectoryError:
+        raise InputError(f"{path}: is a directory, not a recording") from None
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not a text CSV file (give --format for a raw dump)") from None
+
+
+def _counter_width(path, dtype: np.dtype, counter_bits,
+                   stored: int | None = None) -> tuple[int | None, str | None]:
+    """The width the samples are unwrapped at (None: not at all), and where it comes from.
+
+    ``counter_bits`` (given) first, else the file's own ``stored`` counter_bits (an ``.npz``; 64:
+    never wraps), else the width of integer samples narrower than 64 bits (a raw dump's, or an
+    ``int8`` to ``int32``/``uint32`` array's: what a wrapping counter's readings are stored as).
+    """
+    dtype = np.dtype(dtype)
+    width = 8 * dtype.itemsize if dtype.kind in "iu" else None
+    if counter_bits is not None:
+        bits, why = counter_bits, "counter_bits given"
+    elif stored is not None:
+        if stored >= 64:
+            return None, None
+        bits, why = stored, "the file's counter_bits"
+    elif width is not None and width < 64:
+        bits, why = width, f"{dtype.name} samples"
+    else:
+        return None, None
+    check_counter_bits(bits, path)
+    if width is not None and bits > width:
+        raise InputError(f"{path}: counter_bits {bits} is wider than the file's {width}-bit "
+                         f"samples ({dtype.name}), which cannot hold such a counter")
+    return int(bits), why
+
+
+def _array_source(path, fmt, arr, counter_bits, fs, columns, counter_bits_from=None,
+                  column=None) -> CountSource:
+    if arr.dtype.kind not in "iuf":
+        raise InputError(f"{path}: counts must be numbers, the array has dtype {arr.dtype}")
+    if arr.ndim not in (1, 2):
+        raise InputError(f"{path}: counts must be 1-D (samples) or 2-D (samples x axes), "
+                         f"got shape {arr.shape}")
+    if arr.shape[0] == 0:
+        raise InputError(f"{path}: the record is empty")
+    if arr.ndim == 2 and arr.shape[1] == 0:
+        raise InputError(f"{path}: shape {arr.shape} has no axes (no columns): counts are samples "
+                         f"x axes")
+    n, width = int(arr.shape[0]), 1 if arr.ndim == 1 else int(arr.shape[1])
+    if width > n:  # stored axes x samples: say so even when --column picks a few "axes"
+        check_layout(arr.shape, str(path))
+    axes = _array_axes(path, column, width, arr.ndim)
+    n_axes = width if axes is None else len(axes)
+    check_layout((n, n_axes) if arr.ndim == 2 else (n,), str(path))
+    names = None
+    if axes is not None and arr.ndim == 2:
+        names = [f"axis {i}" for i in axes]  # the file's own column numbers, in messages
+    return CountSource(path, fmt, n, n_axes, counter_bits, fs, columns, _array=arr,
+                       counter_bits_from=counter_bits_from, _axes=axes, _axis_names=names)
+
+
+def _array_axes(path, column, width: int, ndim: int) -> list | None:
+    """The columns of a (samples x axes) array that ``column`` picks: 0-based indices, a comma
+    list for several; None for all. An array has no column names, so a name is refused."""
+    if column is None:
+        return None
+    axes = []
+    for item in str(column).split(","):
+        item = item.strip()
+        if not item.lstrip("-").isdigit():
+            raise InputError(f"{path}: column {item!r}: an array's columns have no names; choose "
+                             f"axes by 0-based index (0 to {width - 1}), a comma list for several")
+        i = int(item)
+        if not 0 <= i < width:
+            what = f"{width} columns (axes)" if ndim == 2 else "one axis (a 1-D array)"
+            raise InputError(f"{path}: no column {i}; the array has {what}: 0 to {width - 1}")
+        axes.append(i)
+    return axes
+
+
+def load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
+    """``truth`` or ``counts`` from .npy, .npz, .csv or (counts) a raw dump."""
+    return load_signal_and_bits(path, name, n_axes)[0]
+
+
+def load_signal_and_bits(path: Path, name: str, n_axes: int) -> tuple[np.ndarray, int | None]:
+    """``truth`` or ``counts`` from .npy, .npz, .csv or (counts) a raw ``.i16``/``.i32``/``.i64``
+    dump, and the width of the wrapping counter the file says it came from (None: not known)."""
+    check_file(path)
+    suffix = path.suffix.lower()
+    if suffix == ".npy":
+        try:
+            arr = np.load(path, allow_pickle=False)
+        except (OSError, ValueError, EOFError) as exc:
+            raise InputError(f"{path}: cannot read as .npy ({exc})") from None
+        arr = np.asarray(arr)
+        width = 8 * arr.dtype.itemsize if arr.dtype.kind in "iu" else 64
+        out = finite_float_array(path, "the array", arr)
+        bits = None
+        if name == "counts" and width < 64:
+            bits = width
+            if arr.ndim >= 1 and arr.shape[0] > 1:
+                # as demod reads it
+                out = CounterUnwrapper(width).process(arr.astype(np.int64)).astype(np.float64)
+        return out, bits
+    if suffix == ".npz":
+        with open_npz(path) as data:
+            arr = npz_array(path, data, name)
+            bits = npz_number(path, data, ("counter_bits",))
+            arr = finite_float_array(path, f"array '{name}'", arr)
+            bits = int(bits) if bits is not None and 0 < bits < 64 else None
+            if name == "counts" and bits is not None and arr.shape[0] > 1:
+                arr = CounterUnwrapper(bits).process(arr).astype(np.float64)
+            return arr, bits
+    if suffix == ".csv":
+        header, data, meta = read_csv_table(path, need_header=False)
+        if header is not None:
+            cols = signal_columns(header, name)
+            plain = cols == [name]
+            if cols is None and len(header) == 1:
+                cols, plain = header, True  # the only column: it cannot be another one
+            if cols is None:
+                raise InputError(f"{path}: no column '{name}' (nor '{name}_0'..., "
+                                 f"'{name}_x'...); columns: {', '.join(header)}")
+            arrs = [csv_column(path, header, data, c) for c in cols]
+            arr = arrs[0] if plain else np.column_stack(arrs)
+        elif n_axes > 1 and data.shape[1] >= n_axes:  # no header: the columns in order
+            arr = finite_float_array(path, f"columns 0..{n_axes - 1}", data[:, :n_axes])
+        else:
+            arr = finite_float_array(path, "column 0", data[:, 0])
+        # rlgdemod simulate's '# counter_bits=N' comment: wrapped counts, as in its .npz
+        bits = comment_float(path, meta, ("counter_bits",))
+        bits = int(bits) if bits is not None and 0 < bits < 64 else None
+        if name == "counts" and bits is not None and arr.shape[0] > 1:
+            arr = CounterUnwrapper(bits).process(arr).astype(np.float64)
+        return arr, bits
+    if name == "counts" and suffix in RAW_EXTENSIONS:
+        src = open_counts(path)  # as `rlgdemod demod` reads it, unwrapped at the samples' width
+        return src.read().astype(np.float64), src.counter_bits
+    raise InputError(f"{path}: unsupported file type '{path.suffix}' for --{name} (evaluate "
+                     f"takes .npy, .npz or .csv"
+                     + (", or a raw .i16/.i32/.i64 dump" if name == "counts" else "") + ")")
+
+
+def match_shape(path: Path, arr: np.ndarray, out_path: Path, shape: tuple) -> np.ndarray:
+    if arr.ndim == 0 or arr.ndim > 2:
+        raise InputError(f"{path}: expected shape (samples,) or (samples, axes), got {arr.shape}")
+    if arr.shape[0] != shape[0]:
+        raise InputError(f"{path} has {arr.shape[0]} samples but {out_path} has {shape[0]}")
+    if arr.shape == shape:
+        return arr
+    if arr.size == int(np.prod(shape)) and (arr.ndim == 1 or arr.shape[1] == 1):
+        return arr.reshape(shape)
+    raise InputError(f"{path} has shape {arr.shape} but {out_path} has shape {shape}")
