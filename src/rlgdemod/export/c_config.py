@@ -26,9 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .._api import Demodulator
-from .._methods import _demod_settings
-from ..errors import InputError
+from rlgdemod.api import Demodulator
+from rlgdemod.methods.registry import _demod_settings
+from rlgdemod.errors import InputError
 
 #: ``rlgd_method`` codes (csrc/rlgd_demod.h); kalman-paper is the C core's KALMAN.
 C_METHOD_CODES = {"fir": 0, "integer-period": 1, "kalman": 2, "kalman-paper": 2, "lms": 3,
