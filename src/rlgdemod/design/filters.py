@@ -30,9 +30,11 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
-import scipy.signal as sig
+from rlgdemod._lazy import lazy_module
 
 from rlgdemod.errors import InputError
+
+sig = lazy_module("scipy.signal")  # imported at the first design (rlgdemod._lazy)
 
 #: The compiled core's capacities (csrc/rlgd_types.h).
 MAX_FIR_TAPS = 255

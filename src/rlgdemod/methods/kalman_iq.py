@@ -36,9 +36,11 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
-import scipy.linalg as la
+from rlgdemod._lazy import lazy_module
 
 from rlgdemod.errors import InputError
+
+la = lazy_module("scipy.linalg")  # imported at the first design (rlgdemod._lazy)
 
 #: The estimator's settings and their defaults (units in the comments).
 DEFAULT_IQ = {

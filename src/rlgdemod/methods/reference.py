@@ -21,7 +21,10 @@ Examples
 from __future__ import annotations
 
 import numpy as np
-import scipy.signal as sig
+
+from rlgdemod._lazy import lazy_module
+
+sig = lazy_module("scipy.signal")  # imported at first use (rlgdemod._lazy)
 
 #: The Kalman settings' defaults (the same values as ``rlgd_kalman_default_config`` in the C core).
 DEFAULT_KALMAN = {"q1": 3e-4, "q2": 3e-4, "q3": 0.05, "r": 0.1, "p_gain": 1.0, "p3": 1e4, "p4": 1e4}
