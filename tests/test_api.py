@@ -113,3 +113,51 @@ def test_a_diverged_demodulator_pickles_as_diverged():
     clone = pickle.loads(pickle.dumps(demod))
     with pytest.raises(rlgdemod.InputError, match="reset"):
         clone.process(counts[:10])
+
+
+# --------------------------------------------------------------------------------------------------
+# short chunks (issue 15): the work buffers and out=
+
+@pytest.mark.parametrize("method", METHODS)
+def test_short_and_long_chunks_give_one_pass_bit_for_bit(method):
+    """Chunks of 1 to a few samples go through each axis's work buffers (api.SMALL_CHUNK), longer
+    ones straight into their arrays: any mix of the two is one demodulate() call's output."""
+    from rlgdemod.api import SMALL_CHUNK
+
+    counts = _record(n=3 * SMALL_CHUNK)
+    kw = {"dither_hz": 343.0, "counter_bits": 16, **({"tune": False} if method == "kalman-iq" else {})}
+    whole = demodulate(counts, fs=4000.0, method=method, **kw)
+    demod = Demodulator(fs=4000.0, method=method, **kw)
+    cuts = [0, 1, 2, 5, 9, 13, 17, 100, 100 + SMALL_CHUNK + 1, 200 + SMALL_CHUNK + 1, counts.size]
+    parts = [demod.process(counts[a:b]) for a, b in zip(cuts[:-1], cuts[1:])]
+    for field in ("zero_lag", "fir", "stripped", "gains"):
+        np.testing.assert_array_equal(np.concatenate([getattr(p, field) for p in parts]),
+                                      getattr(whole, field))
+
+
+@pytest.mark.parametrize("axes, precision", [(1, "double"), (3, "float")])
+def test_out_reuses_the_result_and_gives_the_same_numbers(axes, precision):
+    counts = _record(n=9000, axes=axes)
+    make = lambda: Demodulator(fs=4000.0, dither_hz=[343.0, 379.0, 411.0][:axes] if axes > 1  # noqa: E731
+                               else 343.0, tune=False, precision=precision)
+    plain, reusing = make(), make()
+    plain.process(counts[:4000])
+    reusing.process(counts[:4000])
+    for start in range(4000, 8000, 1000):
+        want = plain.process(counts[start:start + 1000])
+        if start == 4000:
+            res = reusing.process(counts[start:start + 1000])  # a result of this chunk size
+            arrays = [res.zero_lag, res.fir, res.stripped, res.gains]
+            continue
+        got = reusing.process(counts[start:start + 1000], out=res)
+        assert got is res and all(a is b for a, b in
+                                  zip(arrays, [got.zero_lag, got.fir, got.stripped, got.gains]))
+        assert _equal(got, want)
+
+
+def test_out_of_another_size_is_refused():
+    demod = Demodulator(fs=4000.0, dither_hz=343.0, tune=False)
+    counts = _record(n=4100)
+    res = demod.process(counts[:4000])
+    with pytest.raises(rlgdemod.InputError, match="out: its zero_lag must be"):
+        demod.process(counts[4000:4100], out=res)

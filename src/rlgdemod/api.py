@@ -69,6 +69,29 @@ def _method_settings(method: _methods.Method, s: dict, axis: int) -> dict:
     return {key: check(key, s[key], axis) for key, (_, check) in method.settings.items()}
 
 
+#: Chunks up to this many samples go through each axis's own buffers, whose addresses are kept
+#: (a ctypes address costs about as much as the C core's work on a few samples); longer ones are
+#: written straight into their output arrays.
+SMALL_CHUNK = 4096
+
+
+class _WorkBuffers:
+    """An axis's buffers for short chunks: counts, pickoff and the four outputs in one block, and
+    their addresses, taken once. A copy or a pickle allocates its own (addresses do not travel)."""
+
+    def __init__(self, capacity: int = SMALL_CHUNK):
+        self.capacity = capacity
+        self.counts = np.empty(capacity, dtype=np.int64)
+        self.pickoff = np.empty(capacity)
+        self.block = np.empty(5 * capacity)  # zero_lag, fir, stripped (n each), gains (n x 2)
+        self.counts_at = self.counts.ctypes.data
+        self.pickoff_at = self.pickoff.ctypes.data
+        self.block_at = self.block.ctypes.data
+
+    def __reduce__(self):
+        return _WorkBuffers, (self.capacity,)
+
+
 class _Axis:
     """Everything one gyro axis needs: design, compiled state, unwrapper."""
 
@@ -142,18 +165,50 @@ class _Axis:
             z = CounterUnwrapper(bits).process(counts) if bits is not None else counts
             self._build_from(np.ascontiguousarray(z, dtype=np.int64))
 
-    def process(self, counts: np.ndarray, pickoff: np.ndarray | None) -> tuple[np.ndarray, ...]:
+    def process(self, counts: np.ndarray, pickoff: np.ndarray | None,
+                out: tuple | None = None) -> tuple[np.ndarray, ...]:
+        """(zero_lag, fir, stripped, gains) of the next counts, written into ``out`` (four
+        contiguous float64 arrays of the right sizes) when given, else into new arrays (one
+        allocation: the four are views of it)."""
         z = self.unwrapper.process(counts) if self.unwrapper is not None else counts
-        z = np.ascontiguousarray(z, dtype=np.int64)
         if self.core is None:
+            z = np.ascontiguousarray(z, dtype=np.int64)
             self._build_from(z)
         n = z.shape[0]
-        zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
-        gains = np.empty((n, 2))
+        process_at = getattr(self.core, "process_at", None)
+        if process_at is not None and 0 < n <= SMALL_CHUNK:
+            return self._process_small(process_at, z, pickoff, n, out)
+        z = np.ascontiguousarray(z, dtype=np.int64)
+        if out is None:
+            block = np.empty(5 * n)
+            out = block[:n], block[n:2 * n], block[2 * n:3 * n], block[3 * n:].reshape(n, 2)
         pk = None if pickoff is None else np.ascontiguousarray(pickoff, dtype=np.float64)
-        self.core.process(z, pk, zl, fir, st, gains)
+        self.core.process(z, pk, *out)
         self._report()
-        return zl, fir, st, gains
+        return out
+
+    def _process_small(self, process_at, z, pickoff, n: int, out) -> tuple:
+        """A short chunk through the work buffers: the counts (and pickoff) copied in, one C call
+        on kept addresses, the outputs copied out (into ``out``, or one new block)."""
+        w = self.__dict__.get("_work")
+        if w is None:
+            w = self._work = _WorkBuffers()
+        np.copyto(w.counts[:n], z, casting="unsafe")  # int64 already (as_counts)
+        pk_at = None
+        if pickoff is not None:
+            np.copyto(w.pickoff[:n], pickoff, casting="unsafe")
+            pk_at = w.pickoff_at
+        b = w.block_at
+        process_at(w.counts_at, pk_at, n, b, b + 8 * n, b + 16 * n, b + 24 * n)
+        self._report()
+        block = w.block[:5 * n]
+        if out is None:
+            block = block.copy()
+            return block[:n], block[n:2 * n], block[2 * n:3 * n], block[3 * n:].reshape(n, 2)
+        for j, dst in enumerate(out[:3]):
+            np.copyto(dst, block[j * n:(j + 1) * n])
+        np.copyto(out[3], block[3 * n:].reshape(n, 2))
+        return out
 
 
 class Demodulator:
@@ -390,8 +445,13 @@ class Demodulator:
         self._samples_seen = 0
         self._diverged = None
 
-    def process(self, chunk, *, pickoff=None, where: str = "counts") -> DemodResult:
+    def process(self, chunk, *, pickoff=None, where: str = "counts",
+                out: DemodResult | None = None) -> DemodResult:
         """Demodulate the next chunk: shape (n,) or (n, axes); returns n output samples.
+
+        ``out``: a result of an earlier call with as many samples (and axes): its arrays are
+        overwritten with this chunk's output and it is returned, so that a real-time loop on
+        fixed-size chunks allocates nothing per call.
 
         ``pickoff``: the dither pickoff sampled with the counts, same shape (float, in pulses of
         dither angle or any scale the method's settings are tuned for); required when the
@@ -422,8 +482,11 @@ class Demodulator:
         if self._samples_seen == 0:  # demodulate(): the first chunk is the whole record
             for ax in self._axes:
                 ax.ctx.whole_record = self._whole_record
-        outs = [ax.process(c, p) for ax, c, p in zip(self._axes, cols, pcols)]
+        direct = _out_buffers(out, counts.shape, n_axes)
+        outs = [ax.process(c, p, direct) for ax, c, p in zip(self._axes, cols, pcols)]
         for i, o in enumerate(outs):
+            if np.isfinite(o[0]).all():
+                continue
             bad = ~np.isfinite(o[0])
             if bad.any():  # a diverged adaptive filter: say so, never hand out NaN as an angle
                 k = self._samples_seen + int(np.argmax(bad))
@@ -433,6 +496,12 @@ class Demodulator:
                 raise InputError(f"{where}: {self._diverged}; its settings are outside their "
                                  f"stable range")
         self._samples_seen += counts.shape[0]
+        if out is not None:
+            if direct is None:  # several axes: the columns of out
+                for j, field in enumerate((out.zero_lag, out.fir, out.stripped, out.gains)):
+                    np.stack([o[j] for o in outs], axis=1, out=field)
+            out.settings = [a.settings for a in self._axes]
+            return out
         zl, fir, st, gains = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
                               else outs[0][j] for j in range(4))
         return DemodResult(zero_lag=zl, fir=fir, stripped=st, gains=gains, fs=self.fs,
@@ -460,6 +529,25 @@ class Demodulator:
             i = int(np.argmax(bad.reshape(shape[0], -1).any(axis=1)))
             raise InputError(f"{where}: pickoff sample {self._samples_seen + i} is not finite")
         return pk
+
+
+def _out_buffers(out, shape: tuple, n_axes: int) -> tuple | None:
+    """The arrays of ``out`` (a DemodResult) the core writes straight into for one axis, None for
+    several (their columns are not contiguous: stacked into after); an InputError when ``out``
+    does not fit a chunk of ``shape``."""
+    if out is None:
+        return None
+    gains_shape = (shape[0], 2) if len(shape) == 1 else (shape[0], n_axes, 2)
+    want = {"zero_lag": shape, "fir": shape, "stripped": shape, "gains": gains_shape}
+    for name, fshape in want.items():
+        a = getattr(out, name, None)
+        if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == fshape
+                and a.flags.c_contiguous and a.flags.writeable):
+            raise InputError(f"out: its {name} must be a writeable contiguous float64 array of "
+                             f"shape {fshape} (a result of a chunk like this one)")
+    if len(shape) == 2:
+        return None
+    return out.zero_lag, out.fir, out.stripped, out.gains
 
 
 def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,

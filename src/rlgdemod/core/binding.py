@@ -132,15 +132,14 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_sizeof_demod": (i64, []),
         "rlgd_demod_init": (i, [p, ctypes.POINTER(DemodConfig), _c_double_p, i, _c_double_p, i]),
         "rlgd_demod_reset": (v, [p]),
-        "rlgd_demod_process": (v, [p, _c_int64_p, _c_double_p, i64, _c_double_p, _c_double_p,
-                                   _c_double_p, _c_double_p]),
+        # the block functions take plain addresses (ints): the cheapest argument ctypes converts,
+        # so that a call on a short chunk costs little more than the C it runs
+        "rlgd_demod_process": (v, [p, p, p, i64, p, p, p, p]),
         "rlgd_sizeof_iqpipe": (i64, []),
         "rlgd_iqpipe_init": (i, [p, _c_double_p, i, ctypes.POINTER(IQKFConfig), _c_double_p, i]),
         "rlgd_iqpipe_reset": (v, [p]),
-        "rlgd_iqpipe_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
-                                    _c_double_p, _c_double_p]),
-        "rlgd_pipeline_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
-                                      _c_double_p]),
+        "rlgd_iqpipe_process": (v, [p, p, i64, p, p, p, p, p]),
+        "rlgd_pipeline_process": (v, [p, p, i64, p, p, p, p]),
     }
     for name, (restype, argtypes) in sigs.items():
         fn = getattr(lib, name)
@@ -184,6 +183,11 @@ def _ptr(a: np.ndarray | None, ctype):
     return a.ctypes.data_as(ctypes.POINTER(ctype))
 
 
+def _addr(a: np.ndarray | None) -> int | None:
+    """The address of a contiguous array's data (None: NULL), for the block functions."""
+    return None if a is None else a.ctypes.data
+
+
 def _check(lib: ctypes.CDLL, status: int, what: str) -> None:
     if status != 0:
         raise CoreError(f"{what}: {lib.rlgd_status_string(status).decode()} (status {status})")
@@ -200,6 +204,7 @@ class _CoreObject:
     """
 
     _sizeof_name = ""  # the C function giving sizeof(object), e.g. "rlgd_sizeof_pipeline"
+    _process_name = ""  # its block function, e.g. "rlgd_pipeline_process"
 
     def _alloc(self, precision: str) -> None:
         self._precision = precision
@@ -207,10 +212,17 @@ class _CoreObject:
         self._size = int(getattr(self._lib, self._sizeof_name)())
         # float64 elements: NumPy aligns them for any C scalar the struct holds.
         self._state = np.zeros((self._size + 7) // 8, dtype=np.float64)
+        self._bind()
+
+    def _bind(self) -> None:
+        """What each call would otherwise look up: the state's address and the block function."""
+        self._address = self._state.ctypes.data
+        self._process_fn = getattr(self._lib, self._process_name)
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
-        del state["_lib"]
+        for name in ("_lib", "_address", "_process_fn"):
+            del state[name]
         return state
 
     def __setstate__(self, state: dict) -> None:
@@ -221,10 +233,7 @@ class _CoreObject:
                             f"object, this build's is {size} bytes (a different core build)")
         self.__dict__.update(state)
         self._lib = lib
-
-    @property
-    def _address(self) -> int:
-        return self._state.ctypes.data
+        self._bind()
 
     def state_bytes(self) -> int:
         """Size of the C state, bytes."""
@@ -247,6 +256,7 @@ class Pipeline(_CoreObject):
     """
 
     _sizeof_name = "rlgd_sizeof_pipeline"
+    _process_name = "rlgd_pipeline_process"
 
     def __init__(self, fir_taps: np.ndarray, sos: np.ndarray, kalman: dict,
                  precision: str = "double"):
@@ -265,10 +275,14 @@ class Pipeline(_CoreObject):
     def process(self, counts: np.ndarray, zero_lag: np.ndarray, fir: np.ndarray,
                 stripped: np.ndarray, gains: np.ndarray) -> None:
         """Run contiguous int64 ``counts`` through; write float64 outputs in place (gains (n, 2))."""
-        self._lib.rlgd_pipeline_process(self._address, _ptr(counts, ctypes.c_int64), counts.shape[0],
-                                        _ptr(zero_lag, ctypes.c_double), _ptr(fir, ctypes.c_double),
-                                        _ptr(stripped, ctypes.c_double),
-                                        _ptr(gains, ctypes.c_double))
+        self._process_fn(self._address, counts.ctypes.data, counts.shape[0], _addr(zero_lag),
+                         _addr(fir), _addr(stripped), _addr(gains))
+
+    def process_at(self, counts: int, pickoff, n: int, zero_lag: int, fir: int, stripped: int,
+                   gains: int) -> None:
+        """:meth:`process` on addresses (ints) of buffers the caller keeps: no conversion per call
+        (``pickoff`` is ignored)."""
+        self._process_fn(self._address, counts, n, zero_lag, fir, stripped, gains)
 
 
 class Demod(_CoreObject):
@@ -293,6 +307,7 @@ class Demod(_CoreObject):
     """
 
     _sizeof_name = "rlgd_sizeof_demod"
+    _process_name = "rlgd_demod_process"
 
     def __init__(self, method: str, fir_taps, sos, settings: dict, precision: str = "double",
                  iq_design=None):
@@ -329,10 +344,14 @@ class Demod(_CoreObject):
     def process(self, counts: np.ndarray, pickoff: np.ndarray | None, zero_lag: np.ndarray,
                 fir: np.ndarray, stripped: np.ndarray, gains: np.ndarray) -> None:
         """Run contiguous int64 ``counts`` (and float64 ``pickoff`` or None) through; outputs in place."""
-        self._lib.rlgd_demod_process(self._address, _ptr(counts, ctypes.c_int64),
-                                     _ptr(pickoff, ctypes.c_double), counts.shape[0],
-                                     _ptr(zero_lag, ctypes.c_double), _ptr(fir, ctypes.c_double),
-                                     _ptr(stripped, ctypes.c_double), _ptr(gains, ctypes.c_double))
+        self._process_fn(self._address, counts.ctypes.data, _addr(pickoff), counts.shape[0],
+                         _addr(zero_lag), _addr(fir), _addr(stripped), _addr(gains))
+
+    def process_at(self, counts: int, pickoff: int | None, n: int, zero_lag: int, fir: int,
+                   stripped: int, gains: int) -> None:
+        """:meth:`process` on addresses (ints) of buffers the caller keeps: no conversion per
+        call."""
+        self._process_fn(self._address, counts, pickoff, n, zero_lag, fir, stripped, gains)
 
 
 class IQPipeline(_CoreObject):
@@ -349,6 +368,7 @@ class IQPipeline(_CoreObject):
     """
 
     _sizeof_name = "rlgd_sizeof_iqpipe"
+    _process_name = "rlgd_iqpipe_process"
 
     def __init__(self, fir_taps: np.ndarray, design, precision: str = "double"):
         self._alloc(precision)
@@ -366,8 +386,11 @@ class IQPipeline(_CoreObject):
     def process(self, counts: np.ndarray, zero_lag, fir, stripped, phasor, omega) -> None:
         """Run contiguous int64 ``counts`` through; write float64 outputs in place (any may be None;
         ``phasor`` (n, 2), ``omega`` rad/sample)."""
-        self._lib.rlgd_iqpipe_process(self._address, _ptr(counts, ctypes.c_int64),
-                                      counts.shape[0], _ptr(zero_lag, ctypes.c_double),
-                                      _ptr(fir, ctypes.c_double), _ptr(stripped, ctypes.c_double),
-                                      _ptr(phasor, ctypes.c_double), _ptr(omega, ctypes.c_double))
+        self._process_fn(self._address, counts.ctypes.data, counts.shape[0], _addr(zero_lag),
+                         _addr(fir), _addr(stripped), _addr(phasor), _addr(omega))
+
+    def process_at(self, counts: int, n: int, zero_lag: int, fir: int, stripped: int,
+                   phasor: int, omega: int) -> None:
+        """:meth:`process` on addresses (ints) of buffers the caller keeps."""
+        self._process_fn(self._address, counts, n, zero_lag, fir, stripped, phasor, omega)
 

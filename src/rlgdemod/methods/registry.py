@@ -3,7 +3,8 @@ compiled core is built.
 
 A method is a :class:`Method`; :data:`REGISTRY` maps its name to it, and :func:`register` adds one.
 Adding a method takes a :class:`Method` with a ``build`` function returning an object with
-``process(counts, pickoff, zero_lag, fir, stripped, gains)`` and ``reset()`` (see :class:`_PipelineCore`
+``process(counts, pickoff, zero_lag, fir, stripped, gains)`` and ``reset()`` (and optionally
+``process_at``, the same on the addresses of buffers, for streaming short chunks cheaply) (see :class:`_PipelineCore`
 for a three-line adapter), and a ``register(...)`` call below; ``demodulate``, ``Demodulator``, the
 comparison and the command line pick it up from here.
 
@@ -213,6 +214,9 @@ class _PipelineCore:
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
         self._p.process(counts, zero_lag, fir, stripped, gains)
 
+    def process_at(self, counts, pickoff, n, zero_lag, fir, stripped, gains):
+        self._p.process_at(counts, None, n, zero_lag, fir, stripped, gains)
+
 
 def _demod_settings(ctx: AxisContext) -> dict:
     s = dict(ctx.settings)
@@ -345,6 +349,8 @@ class _IQCore:
             self._p = _core.Demod("kalman-iq", None, None, {"yardstick": False},
                                   precision=ctx.precision, iq_design=self.design)
         self._fs = ctx.fs
+        self._omega = np.empty(0)  # the tracked frequency per sample, rad/sample (a work buffer)
+        self._omega_at = self._omega.ctypes.data
         self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),
                             "iq_dropped": list(self.design.dropped),
                             "iq_states": self.design.num_states,
@@ -399,10 +405,31 @@ class _IQCore:
         if isinstance(self._p, _core.Demod):
             self._p.process(counts, None, zero_lag, fir, stripped, gains)
             return
-        omega = np.empty(counts.shape[0])
-        self._p.process(counts, zero_lag, fir, stripped, gains, omega)
-        if counts.shape[0]:
-            self.report["dither_hz_tracked"] = float(omega[-1] * self._fs / (2 * math.pi))
+        n = counts.shape[0]
+        if self._omega.shape[0] < n:  # reused: a stream of short chunks allocates nothing here
+            self._omega = np.empty(n)
+            self._omega_at = self._omega.ctypes.data
+        self._p.process(counts, zero_lag, fir, stripped, gains, self._omega)
+        self._track(n)
+
+    def process_at(self, counts, pickoff, n, zero_lag, fir, stripped, gains):
+        """:meth:`process` on addresses (ints): for the streaming fast path (rlgdemod.api)."""
+        if isinstance(self._p, _core.Demod):
+            self._p.process_at(counts, None, n, zero_lag, fir, stripped, gains)
+            return
+        if self._omega.shape[0] < n:
+            self._omega = np.empty(n)
+            self._omega_at = self._omega.ctypes.data
+        self._p.process_at(counts, n, zero_lag, fir, stripped, gains, self._omega_at)
+        self._track(n)
+
+    def __setstate__(self, state: dict) -> None:  # a copy's work buffer is at another address
+        self.__dict__.update(state)
+        self._omega_at = self._omega.ctypes.data
+
+    def _track(self, n: int) -> None:
+        if n:
+            self.report["dither_hz_tracked"] = float(self._omega[n - 1] * self._fs / (2 * math.pi))
 
 
 register(Method(
