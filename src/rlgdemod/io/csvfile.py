@@ -11,8 +11,11 @@ without a byte-order mark.
 from __future__ import annotations
 
 import csv
+import itertools
 import math
 import re
+import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -34,7 +37,117 @@ def _parse_number(text: str):
         return float(text)
 
 
-def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None):
+def _is_comment(text: str) -> bool:
+    c = text[:1]
+    return c == "#" or (c in " \t" and text.lstrip()[:1] == "#")
+
+
+def _is_blank(row: list) -> bool:
+    return not row or (not row[0].strip() and all(not c.strip() for c in row))
+
+
+class CsvRows:
+    """The data rows of a CSV file, as :func:`csv_data_rows` gives them; also the raw lines of the
+    next rows, for :func:`csv_block`'s fast path (a C parser on whole blocks).
+
+    Iterating gives ``(line number, fields)``; :meth:`take_lines` hands over up to ``m`` further
+    raw lines instead (comment lines dropped, numbered), from the same place in the file, so the
+    two ways can alternate. csv.reader reads a line only when it needs one, so between two rows no
+    line waits inside it.
+    """
+
+    def __init__(self, fh, skip_header: bool = False, comments: list | None = None):
+        self._fh = fh
+        self._comments = comments
+        self._header_left = skip_header
+        self._number = 0       # lines of the file read so far
+        self._where = 0        # the line the last row ended on
+        self._reader = csv.reader(self._lines())
+
+    def _lines(self):  # comments go before the CSV parser: a quote in one cannot swallow data lines
+        for text in self._fh:
+            self._number += 1
+            if _is_comment(text):
+                if self._comments is not None:
+                    self._comments.append(text.strip())
+                continue
+            self._where = self._number
+            yield text
+
+    def __iter__(self):
+        return self
+
+    def __next__(self) -> tuple[int, list]:
+        while True:
+            row = next(self._reader)
+            if _is_blank(row):
+                continue
+            if self._header_left:
+                self._header_left = False
+                continue
+            return self._where, row
+
+    def skip_header(self) -> None:
+        """Consume the header row now, if it is still ahead (before :meth:`take_lines`)."""
+        while self._header_left:
+            row = next(self._reader, None)
+            if row is None:
+                return
+            if not _is_blank(row):
+                self._header_left = False
+
+    def take_lines(self, m: int) -> tuple[int, list[str]]:
+        """Up to ``m`` raw lines that are not comments (blank ones included), and the number of
+        the first; fewer only at the end of the file."""
+        self.skip_header()
+        while True:
+            first = self._number + 1
+            lines = list(itertools.islice(self._fh, m))
+            self._number += len(lines)
+            if not lines or "#" not in "".join(lines) or not any(_is_comment(t) for t in lines):
+                return first, lines
+            kept, number = [], first
+            for t in lines:  # the rare file with comments inside a block: keep their order
+                if _is_comment(t):
+                    if self._comments is not None:
+                        self._comments.append(t.strip())
+                else:
+                    kept.append((number, t))
+                number += 1
+            if kept:  # (only comments: read on, an empty list means the end of the file)
+                return first, kept
+
+    def count_rest(self) -> int:
+        """The number of data rows left (the file read to its end, comments collected): as many
+        as iterating would give, counted a block of lines at a time."""
+        n = 0
+        while True:
+            first, lines = self.take_lines(FAST_ROWS)
+            if not lines:
+                return n
+            texts = [t for _, t in lines] if isinstance(lines[0], tuple) else lines
+            if '"' in "".join(texts):  # quoted fields: the CSV parser decides what a row is
+                n += sum(1 for _ in self.rows_of(first, lines))
+            else:  # a row is blank when its fields are all whitespace
+                n += sum(1 for t in texts if t.replace(",", "").strip())
+
+    def rows_of(self, first: int, lines: list) -> Iterator[tuple[int, list]]:
+        """The data rows of lines :meth:`take_lines` gave, numbered as iterating would have."""
+        numbered = lines if lines and isinstance(lines[0], tuple) else \
+            [(first + i, t) for i, t in enumerate(lines)]
+        where = [0]
+
+        def feed():
+            for number, t in numbered:
+                where[0] = number
+                yield t
+
+        for row in csv.reader(feed()):
+            if not _is_blank(row):
+                yield where[0], row
+
+
+def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None) -> CsvRows:
     """(line number, fields) of each row of a CSV file that holds data, in order.
 
     Blank lines, rows of empty fields and comment lines (``#`` first) are skipped wherever they are;
@@ -42,28 +155,12 @@ def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None):
     is the header, skipped too. Every CSV reader here takes rows from this one function, so that
     they all see the same rows (the counts and a pickoff column are read in step).
     """
-    where = [0]
+    return CsvRows(fh, skip_header=skip_header, comments=comments)
 
-    def lines():  # comments go before the CSV parser: a quote in one cannot swallow data lines
-        number = 0
-        for text in fh:
-            number += 1
-            c = text[:1]
-            if c == "#" or (c in " \t" and text.lstrip()[:1] == "#"):
-                if comments is not None:
-                    comments.append(text.strip())
-                continue
-            where[0] = number
-            yield text
 
-    header_left = skip_header
-    for row in csv.reader(lines()):
-        if not row or (not row[0].strip() and all(not c.strip() for c in row)):
-            continue  # blank
-        if header_left:
-            header_left = False
-            continue
-        yield where[0], row
+#: Rows parsed by the C parser at a time (numpy.loadtxt), at most: a block's raw lines are held
+#: as Python strings while it parses them (some 60 bytes a row: 1 MB).
+FAST_ROWS = 1 << 14
 
 
 def csv_block(path, rows, n: int, cols: list, labels: list, *,
@@ -72,14 +169,62 @@ def csv_block(path, rows, n: int, cols: list, labels: list, *,
     fields at ``cols`` of each, as an array of shape (rows read, len(cols)); fewer than ``n`` only
     at the end of the file. Every CSV reader of samples here parses through it.
 
-    The rows go straight into a NumPy buffer (8 bytes a value; Python lists took ~170 bytes a row,
-    2 GB for demod's 2^23-row first chunk), grown as rows come so a short file does not allocate
-    ``n``. Integer text stays exact (int64) and the first fraction or non-finite value turns the
-    block to float64, for the caller to name (counts). With ``finite_floats`` (what the values are,
-    for messages: "the pickoff") the block is float64 and a non-finite value is an error here,
-    naming its line and sample (counted from ``first_sample``), so that the first problem in the
-    file is the one reported. ``labels`` name the columns in messages ("column 'counts'").
+    Fast path: the rows of a :class:`CsvRows` are parsed a sub-block at a time by numpy.loadtxt
+    (NumPy's C parser, numpy being a dependency already: integers exact as int64, floats as
+    Python reads them), when every value of the sub-block is a plain integer (a float block:
+    finite numbers). Anything else in a sub-block (a fraction in the counts, a bad field, a
+    missing column, a non-finite pickoff, rows of empty fields) sends that sub-block through the
+    row-by-row parser below, which gives today's results and messages (the line and field named).
+
+    Row by row, the rows go straight into a NumPy buffer (8 bytes a value; Python lists took ~170
+    bytes a row, 2 GB for demod's 2^23-row first chunk), grown as rows come so a short file does
+    not allocate ``n``. Integer text stays exact (int64) and the first fraction or non-finite
+    value turns the block to float64, for the caller to name (counts). With ``finite_floats``
+    (what the values are, for messages: "the pickoff") the block is float64 and a non-finite value
+    is an error here, naming its line and sample (counted from ``first_sample``), so that the
+    first problem in the file is the one reported. ``labels`` name the columns in messages
+    ("column 'counts'").
     """
+    if not isinstance(rows, CsvRows):
+        return _rows_block(path, rows, n, cols, labels, finite_floats, first_sample)
+    dtype = np.float64 if finite_floats else np.int64
+    parts, k = [], 0
+    while k < n:
+        first, lines = rows.take_lines(min(n - k, FAST_ROWS))
+        if not lines:
+            break
+        part = _fast_parse(lines, cols, dtype, finite_floats)
+        if part is None or part.shape[0] > n - k:
+            part = _rows_block(path, rows.rows_of(first, lines), len(lines), cols, labels,
+                               finite_floats, first_sample + k)
+        if part.dtype != dtype:  # a fraction in the counts: the whole block is float64
+            dtype = np.float64
+            parts = [p.astype(np.float64) for p in parts]
+        parts.append(part)
+        k += part.shape[0]
+    if not parts:
+        return np.empty((0, len(cols)), dtype)
+    return parts[0] if len(parts) == 1 else np.concatenate(parts)
+
+
+def _fast_parse(lines: list, cols: list, dtype, finite_floats) -> np.ndarray | None:
+    """The lines parsed by numpy.loadtxt, or None where it would differ from the row parser."""
+    if isinstance(lines[0], tuple):
+        lines = [t for _, t in lines]
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # "input contained no data": blank lines only
+            a = np.loadtxt(lines, delimiter=",", usecols=cols, dtype=dtype, ndmin=2,
+                           quotechar='"', comments=None, encoding=None)
+    except (ValueError, OverflowError, IndexError, TypeError):
+        return None
+    if finite_floats and not np.isfinite(a).all():
+        return None
+    return a
+
+
+def _rows_block(path, rows, n: int, cols: list, labels: list, finite_floats, first_sample: int):
+    """csv_block row by row (the slow path: exact results and messages for any input)."""
     m = len(cols)
     buf = np.empty((min(n, 1 << 16), m), np.float64 if finite_floats else np.int64)
     k = 0
@@ -174,7 +319,7 @@ def csv_columns(path: Path, column, default_stem: str | None = "counts") -> CsvL
         first = next(rows, (0, None))[1]
         if first is None:
             raise InputError(f"{path}: the record is empty")
-        n_data = sum(1 for _ in rows)
+        n_data = rows.count_rest()
 
     def numeric(c: str) -> bool:
         try:
