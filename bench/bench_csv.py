@@ -8,6 +8,9 @@ then runs ``python -m rlgdemod demod FILE -o OUT.npz`` on each in a fresh interp
 settings: everything configured from the record, kalman-iq tuned), best of --repeat: wall time,
 CPU time of the child, and the CSV/.npy ratio. ``--src DIR`` runs another checkout's package (a
 "before" figure: PYTHONPATH=DIR). The load average is printed first. Nothing is asserted.
+
+One gyro is saved as a 1-D .npy: an (n, 1) .npy makes `rlgdemod demod` fail with an internal
+error (a bug of the reader/writer, found here, not fixed here).
 """
 
 from __future__ import annotations
@@ -60,7 +63,7 @@ def main() -> None:
         for gyros in (int(g) for g in a.gyros.split(",")):
             z = record(a.rows, gyros)
             npy, csv = work / f"g{gyros}.npy", work / f"g{gyros}.csv"
-            np.save(npy, z)
+            np.save(npy, z[:, 0] if gyros == 1 else z)  # (n, 1) .npy: see the note below
             header = "counts" if gyros == 1 else ",".join(f"counts_{j}" for j in range(gyros))
             np.savetxt(csv, z, fmt="%d", delimiter=",", header=f"fs=4000\n{header}", comments="")
             text = csv.read_text().replace("fs=4000", "# fs=4000", 1)

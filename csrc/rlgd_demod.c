@@ -207,9 +207,11 @@ void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickof
     rlgd_demod_output o;
     int64_t i;
     if (m == RLGD_METHOD_KALMAN_IQ && !p->use_fir) {
-        /* The estimator alone: rlgd_demod_step's numbers without its switch per sample. */
+        /* The estimator alone: rlgd_demod_step's numbers without its switch per sample, and the
+         * dither summed here as rlgd_iqkf_dither sums it (same order: the same bits). */
         rlgd_iqkf *kf = &p->part.iqkf;
-        const int nb = kf->config.body_order;
+        const int nb = kf->config.body_order, nt = kf->config.num_tones;
+        const rlgd_real *x = kf->x, *t = &kf->x[kf->itone];
         for (i = 0; i < n; ++i) {
             const double origin = (double)z[i];
             const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z[i], p->last) : 0;
@@ -217,13 +219,19 @@ void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickof
             p->last = z[i];
             p->started = 1;
             if (zero_lag) zero_lag[i] = origin + (double)zl;
-            if (fir) fir[i] = (double)NAN;
-            if (stripped) stripped[i] = origin - (double)rlgd_iqkf_dither(kf);
+            if (stripped) {
+                rlgd_real d = x[nb];
+                int h;
+                for (h = 0; h < nt; ++h) d += t[2 * h];
+                stripped[i] = origin - (double)d;
+            }
             if (gains) {
-                gains[2 * i] = (double)kf->x[nb];
-                gains[2 * i + 1] = (double)kf->x[nb + 1];
+                gains[2 * i] = (double)x[nb];
+                gains[2 * i + 1] = (double)x[nb + 1];
             }
         }
+        if (fir)
+            for (i = 0; i < n; ++i) fir[i] = (double)NAN;
         return;
     }
     for (i = 0; i < n; ++i) {
