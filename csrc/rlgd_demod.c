@@ -2,18 +2,87 @@
 #include "rlgd_demod.h"
 
 #include <math.h>
+#include <string.h>
+
+#define RLGD_PI 3.14159265358979323846
 
 const rlgd_demod_config rlgd_demod_default_config = {
     RLGD_METHOD_FIR, 0, 0, 1,
+    4000.0, 343.0,
     {3e-4, 3e-4, 0.05, 0.1, 1.0, 1e4, 1e4}, /* = rlgd_kalman_default_config */
-    {3e-6, 0.8958737832166025},              /* = rlgd_lms_default_config */
-    {0.95, 1e-2, 0.8958737832166025},        /* = rlgd_rls_default_config */
-    {4000.0, 343.0, 20.0, 1e-2, 20.0},       /* = rlgd_notch_default_config */
-    {4000.0 / 343.0},
-    {0.5387831400906495, 4, 0, {0}, {0}, 0.0, 1, 0.0}, /* KALMAN_IQ: 343 Hz at 4 kHz, no tracking */
-    0,
-    {0}                                      /* no gain: KALMAN_IQ needs one designed */
+    {3e-6, 70.0},                            /* = rlgd_lms_default_config at 4 kHz */
+    {0.95, 1e-2, 70.0},                      /* = rlgd_rls_default_config at 4 kHz */
+    {20.0, 1e-2, 20.0},                      /* = rlgd_notch_default_config */
+    {0.0},                                   /* one dither period */
+    {4, 0, {0}, {0}, 0.0, 0.008, 0.0, 0, {0}} /* KALMAN_IQ: no tracking, no gain */
 };
+
+static int finite_positive(double v) { return isfinite(v) && v > 0.0; }
+
+/* The settings, in Hz and seconds, converted into the parts' per-sample configurations. fs and
+ * the dither frequency are checked where the method uses them (FIR and KALMAN do not). */
+static rlgd_status convert(const rlgd_demod_config *c, rlgd_lms_config *lms, rlgd_rls_config *rls,
+                           rlgd_notch_config *notch, rlgd_moving_average_config *ma,
+                           rlgd_iqkf_config *iq)
+{
+    const double fs = c->fs_hz;
+    const int m = c->method;
+    const int uses_dither = m == RLGD_METHOD_NOTCH || m == RLGD_METHOD_KALMAN_IQ ||
+                            (m == RLGD_METHOD_INTEGER_PERIOD && c->moving_average.period_s == 0.0);
+    int h;
+    if (m == RLGD_METHOD_FIR || m == RLGD_METHOD_KALMAN) return RLGD_OK;
+    if (!finite_positive(fs)) return RLGD_ERR_RANGE;
+    if (uses_dither && (!finite_positive(c->dither_hz) || !(c->dither_hz < fs / 2)))
+        return RLGD_ERR_RANGE;
+    switch (m) {
+    case RLGD_METHOD_LMS:
+    case RLGD_METHOD_RLS: {
+        const double hp = c->method == RLGD_METHOD_LMS ? c->lms.hp_hz : c->rls.hp_hz;
+        double pole;
+        if (!finite_positive(hp) || !(hp < fs / 2)) return RLGD_ERR_RANGE;
+        pole = exp(-2.0 * RLGD_PI * hp / fs);
+        lms->mu = c->lms.mu;
+        lms->hp_pole = pole;
+        rls->lambda = c->rls.lambda;
+        rls->p0 = c->rls.p0;
+        rls->hp_pole = pole;
+        break;
+    }
+    case RLGD_METHOD_NOTCH:
+        notch->fs_hz = fs;
+        notch->dither_hz = c->dither_hz;
+        notch->bandwidth_hz = c->notch.bandwidth_hz;
+        notch->mu = c->notch.mu;
+        notch->track_hz = c->notch.track_hz;
+        break;
+    case RLGD_METHOD_INTEGER_PERIOD:
+        if (!isfinite(c->moving_average.period_s) || c->moving_average.period_s < 0.0)
+            return RLGD_ERR_RANGE;
+        ma->period_samples = c->moving_average.period_s > 0.0 ? c->moving_average.period_s * fs
+                                                               : fs / c->dither_hz;
+        break;
+    case RLGD_METHOD_KALMAN_IQ: {
+        const double block = floor(c->iqkf.track_interval_s * fs + 0.5);
+        if (!isfinite(block) || block < 1.0 || block > 1e9) return RLGD_ERR_RANGE;
+        if (c->iqkf.num_tones < 0) return RLGD_ERR_RANGE;
+        if (c->iqkf.num_tones > RLGD_IQ_MAX_TONES) return RLGD_ERR_CAPACITY;
+        iq->omega = 2.0 * RLGD_PI * c->dither_hz / fs;
+        iq->body_order = c->iqkf.body_order;
+        iq->num_tones = c->iqkf.num_tones;
+        for (h = 0; h < RLGD_IQ_MAX_TONES; ++h) {
+            const int used = h < c->iqkf.num_tones;
+            iq->tone_mult[h] = used ? c->iqkf.tone_mult[h] : 0.0;
+            iq->tone_omega[h] = used ? 2.0 * RLGD_PI * c->iqkf.tone_hz[h] / fs : 0.0;
+        }
+        iq->track_gain = c->iqkf.track_gain;
+        iq->track_block = (int)block;
+        iq->track_limit = 2.0 * RLGD_PI * c->iqkf.track_limit_hz / fs;
+        break;
+    }
+    default: break;
+    }
+    return RLGD_OK;
+}
 
 /* Methods that estimate the dither and strip it (KALMAN_IQ estimates the angle directly). */
 static int is_stripper(int method)
@@ -26,8 +95,14 @@ rlgd_status rlgd_demod_init(rlgd_demod *p, const rlgd_demod_config *config, cons
                             int num_taps, const double *sos, int num_sections)
 {
     rlgd_status st = RLGD_OK;
+    rlgd_lms_config lms = {0, 0};
+    rlgd_rls_config rls = {0, 0, 0};
+    rlgd_notch_config notch = {0, 0, 0, 0, 0};
+    rlgd_moving_average_config ma = {0};
+    rlgd_iqkf_config iq;
     int m, i;
     if (p == 0 || config == 0) return RLGD_ERR_NULL;
+    memset(&iq, 0, sizeof iq);
     m = config->method;
     if (m < RLGD_METHOD_FIR || m > RLGD_METHOD_KALMAN_IQ) return RLGD_ERR_RANGE;
     if ((config->zero_lag != 0 && config->zero_lag != 1) ||
@@ -35,6 +110,7 @@ rlgd_status rlgd_demod_init(rlgd_demod *p, const rlgd_demod_config *config, cons
         (config->yardstick != 0 && config->yardstick != 1))
         return RLGD_ERR_RANGE;
     if (config->pickoff && (!is_stripper(m) || m == RLGD_METHOD_NOTCH)) return RLGD_ERR_RANGE;
+    if ((st = convert(config, &lms, &rls, &notch, &ma, &iq)) != RLGD_OK) return st;
     p->config = *config;
     p->use_fir_of_dither = (m == RLGD_METHOD_NOTCH && !config->zero_lag);
     p->use_delay_line = is_stripper(m) && config->zero_lag;
@@ -50,17 +126,16 @@ rlgd_status rlgd_demod_init(rlgd_demod *p, const rlgd_demod_config *config, cons
         return st;
     switch (m) {
     case RLGD_METHOD_KALMAN: st = rlgd_kalman_init(&p->part.kalman, &config->kalman); break;
-    case RLGD_METHOD_LMS: st = rlgd_lms_init(&p->part.lms, &config->lms); break;
-    case RLGD_METHOD_RLS: st = rlgd_rls_init(&p->part.rls, &config->rls); break;
-    case RLGD_METHOD_NOTCH: st = rlgd_notch_init(&p->part.notch, &config->notch); break;
+    case RLGD_METHOD_LMS: st = rlgd_lms_init(&p->part.lms, &lms); break;
+    case RLGD_METHOD_RLS: st = rlgd_rls_init(&p->part.rls, &rls); break;
+    case RLGD_METHOD_NOTCH: st = rlgd_notch_init(&p->part.notch, &notch); break;
     case RLGD_METHOD_INTEGER_PERIOD:
-        st = rlgd_moving_average_init(&p->part.moving_average, &config->moving_average);
+        st = rlgd_moving_average_init(&p->part.moving_average, &ma);
         break;
     case RLGD_METHOD_KALMAN_IQ:
-        if (config->iqkf_num_gains < 0 || config->iqkf_num_gains > RLGD_IQ_MAX_STATES)
+        if (config->iqkf.num_gains < 0 || config->iqkf.num_gains > RLGD_IQ_MAX_STATES)
             return RLGD_ERR_RANGE;
-        st = rlgd_iqkf_init(&p->part.iqkf, &config->iqkf, config->iqkf_gain,
-                            config->iqkf_num_gains);
+        st = rlgd_iqkf_init(&p->part.iqkf, &iq, config->iqkf.gain, config->iqkf.num_gains);
         break;
     default: break;
     }

@@ -47,26 +47,62 @@ typedef enum {
     RLGD_METHOD_KALMAN_IQ = 6
 } rlgd_method;
 
+/* The methods' settings in rlgd_demod_config: in Hz, seconds, pulses or dimensionless, with the
+ * sample rate given once (rlgd_demod_config.fs_hz); init converts them into each part's own
+ * per-sample configuration (rlgd_lms_config, rlgd_iqkf_config, ...). */
 typedef struct {
-    int method;    /* an rlgd_method */
-    int zero_lag;  /* strippers: 1 = the FIR + stripper combination, 0 = see above */
-    int pickoff;   /* KALMAN, LMS, RLS: 1 = the reference is the pickoff given to step */
-    int yardstick; /* 1 = also compute L(k) (the .fir output) when the method does not need it;
-                      0 = only what the method needs (for timing its cost); .fir is then 0 */
-    rlgd_kalman_config kalman;
-    rlgd_lms_config lms;
-    rlgd_rls_config rls;
-    rlgd_notch_config notch;
-    rlgd_moving_average_config moving_average;
-    /* KALMAN_IQ: the estimator's configuration and its steady-state gain (iqkf_num_gains =
-     * rlgd_iqkf_num_states(&iqkf) values), as rlgdemod.iqkf.design_iqkf gives them */
-    rlgd_iqkf_config iqkf;
-    int iqkf_num_gains;
-    double iqkf_gain[RLGD_IQ_MAX_STATES];
+    double mu;    /* step size, 1/(reference unit)^2, > 0 */
+    double hp_hz; /* corner of the high-pass on the increments, Hz, 0 < hp_hz < fs/2
+                     (pole exp(-2 pi hp_hz / fs), rlgd_lms.h) */
+} rlgd_demod_lms_settings;
+
+typedef struct {
+    double lambda; /* forgetting factor per sample, 0 < lambda <= 1, dimensionless */
+    double p0;     /* initial covariance, 1/(reference unit)^2, > 0 */
+    double hp_hz;  /* as the LMS's, Hz */
+} rlgd_demod_rls_settings;
+
+typedef struct {
+    double bandwidth_hz; /* -3 dB width of the notch, Hz */
+    double mu;           /* normalised frequency-tracking step, dimensionless, 0 <= mu < 1 */
+    double track_hz;     /* the notch may move this far from dither_hz, Hz */
+} rlgd_demod_notch_settings;
+
+typedef struct {
+    double period_s; /* averaging period, s (0: one dither period, 1 / dither_hz) */
+} rlgd_demod_moving_average_settings;
+
+typedef struct {
+    int body_order;                       /* body states, 2 to 4 */
+    int num_tones;                        /* extra tones, 0 to RLGD_IQ_MAX_TONES */
+    double tone_mult[RLGD_IQ_MAX_TONES];  /* > 0: that multiple of the tracked dither frequency */
+    double tone_hz[RLGD_IQ_MAX_TONES];    /* tone_mult 0: this fixed frequency, Hz */
+    double track_gain;                    /* frequency-tracking loop gain, 0 (off) to 1 */
+    double track_interval_s;              /* time between frequency updates, s (>= 1 sample) */
+    double track_limit_hz;                /* largest move from dither_hz, Hz, >= 0 */
+    int num_gains;                        /* body_order + 4 + 2 num_tones */
+    double gain[RLGD_IQ_MAX_STATES];      /* the steady-state Kalman gain (rlgdemod.iqkf) */
+} rlgd_demod_iqkf_settings;
+
+typedef struct {
+    int method;       /* an rlgd_method */
+    int zero_lag;     /* strippers: 1 = the FIR + stripper combination, 0 = see above */
+    int pickoff;      /* KALMAN, LMS, RLS: 1 = the reference is the pickoff given to step */
+    int yardstick;    /* 1 = also compute L(k) (the .fir output) when the method does not need it;
+                         0 = only what the method needs (for timing its cost); .fir is then 0 */
+    double fs_hz;     /* sample rate, Hz (> 0): the one place it is given */
+    double dither_hz; /* the dither frequency, Hz, 0 < dither_hz < fs/2: where the notch and
+                         kalman-iq start, and the moving average's default period */
+    rlgd_kalman_config kalman; /* KALMAN (pulses, dimensionless: no time unit) */
+    rlgd_demod_lms_settings lms;
+    rlgd_demod_rls_settings rls;
+    rlgd_demod_notch_settings notch;
+    rlgd_demod_moving_average_settings moving_average;
+    rlgd_demod_iqkf_settings iqkf;   /* KALMAN_IQ */
 } rlgd_demod_config;
 
-/* method FIR, zero_lag 0, pickoff 0, yardstick 1, and each part's default settings (moving average:
- * 4000 / 343 samples). */
+/* method FIR, zero_lag 0, pickoff 0, yardstick 1, fs 4000 Hz, dither 343 Hz, and each part's
+ * default settings (moving average: one dither period; KALMAN_IQ: no gain, one must be designed). */
 extern const rlgd_demod_config rlgd_demod_default_config;
 
 typedef struct {

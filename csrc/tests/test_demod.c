@@ -76,12 +76,25 @@ int main(void)
         cfg = rlgd_demod_default_config;
         cfg.method = RLGD_METHOD_KALMAN_IQ;
         CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE); /* no gain */
-        cfg.iqkf = iqc;
-        cfg.iqkf_num_gains = 8;
-        for (i = 0; i < 8; ++i) cfg.iqkf_gain[i] = gain8[i];
-        cfg.iqkf_num_gains = RLGD_IQ_MAX_STATES + 1;
+        /* the same settings in Hz and seconds (rlgd_test_iq_config: 343 Hz, tracking every 32
+         * samples within 20 Hz, gain 0.05) */
+        cfg.iqkf.body_order = iqc.body_order;
+        cfg.iqkf.num_tones = 0;
+        cfg.iqkf.track_gain = iqc.track_gain;
+        cfg.iqkf.track_interval_s = 32 / 4000.0;
+        cfg.iqkf.track_limit_hz = 20.0;
+        for (i = 0; i < 8; ++i) cfg.iqkf.gain[i] = gain8[i];
+        cfg.iqkf.num_gains = RLGD_IQ_MAX_STATES + 1;
         CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE);
-        cfg.iqkf_num_gains = 8;
+        cfg.iqkf.num_gains = 8;
+        cfg.fs_hz = 0;
+        CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE);
+        cfg.fs_hz = NAN;
+        CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE);
+        cfg.fs_hz = 4000.0;
+        cfg.dither_hz = 2000.0;
+        CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE);
+        cfg.dither_hz = 343.0;
         CHECK(rlgd_iqpipe_init(&iq, h, NTAPS, &iqc, gain8, 8) == RLGD_OK);
         CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_OK);
         rlgd_iqpipe_process(&iq, z, NSAMP, zl, fir, st, g, 0);
