@@ -50,3 +50,37 @@ def test_export_refuses_what_it_cannot_write():
         export_c(4000.0, "fir", dither_hz=343.0)
     with pytest.raises(InputError, match="pickoff"):
         export_c(4000.0, "lms", n_axes=1, dither_hz=343.0, pickoff=True)
+
+
+def test_cli_export_c_from_settings_and_from_a_recording(tmp_path, capsys):
+    from rlgdemod.cli.main import main
+    from make_recording import write_recording
+
+    assert main(["export-c", "-o", str(tmp_path / "a"), "--dither-hz", "343,379,411",
+                 "--method", "lms"]) == 0
+    text = (tmp_path / "a" / "gyros.c").read_text()
+    assert text.count("RLGD_METHOD_LMS") == 3 and ".hp_hz = 70.0" in text
+    assert "#define GYROS_NUM_AXES 3" in (tmp_path / "a" / "gyros.h").read_text()
+    rec = write_recording(tmp_path, "static", 2.0, seed=4, dither_hz=351.0)
+    np.save(tmp_path / "rec.npy", rec.counts)
+    assert main(["export-c", str(tmp_path / "rec.npy"), "-o", str(tmp_path / "b"), "--name",
+                 "imu"]) == 0
+    out = capsys.readouterr().out
+    assert "configured from" in out and "rec.npy" in out
+    src = (tmp_path / "b" / "imu.c").read_text()
+    assert "RLGD_METHOD_KALMAN_IQ" in src and ".dither_hz = 351." in src
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["export-c", "-o", "x"], "needs --dither-hz"),
+    (["export-c", "-o", "x", "--dither-hz", "343", "--name", "9x"], "C identifier"),
+    (["export-c", "-o", "x", "--dither-hz", "343", "--tune", "1"], "configured from data"),
+    (["export-c", "missing.npz", "-o", "x"], "missing.npz"),
+])
+def test_cli_export_c_errors_are_one_line(argv, message, tmp_path, capsys, monkeypatch):
+    from rlgdemod.cli.main import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and "Traceback" not in err

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rlgdemod.simulate import simulate
+from rlgdemod.sim import simulate
 
 
 def write_recording(out_dir, scenario: str, seconds: float, *, seed: int = 0, bits: int = 32,

@@ -9,6 +9,7 @@ Sub-commands::
     rlgdemod evaluate OUTPUT [--truth FILE]
     rlgdemod compare SCENARIO | FILE [--truth FILE] [--plot FILE]
     rlgdemod report INPUT -o DIR [--truth FILE] [--fs HZ] [--format ...] [--column ...] [settings]
+    rlgdemod export-c [RECORDING] -o DIR [--name gyros] [--axes N] [settings]
 
 A user error prints one line on stderr and exits with status 2; never a traceback.
 """
@@ -285,6 +286,7 @@ def _cmd_demo(args) -> int:
 def build_parser() -> argparse.ArgumentParser:
     from rlgdemod.cli import compare as cli_compare
     from rlgdemod.cli import evaluate as cli_evaluate
+    from rlgdemod.cli import export_c as cli_export_c
     from rlgdemod.cli import report as cli_report
     from rlgdemod.cli import simulate as cli_simulate
 
@@ -338,6 +340,11 @@ def build_parser() -> argparse.ArgumentParser:
                        "paper's figures (needs the [plot] extra)")
     cli_report.add_arguments(r)
     r.set_defaults(func=cli_report.run)
+
+    x = sub.add_parser("export-c", help="the demodulator's configuration as C tables for firmware "
+                       "(from settings or configured from a recording)")
+    cli_export_c.add_arguments(x)
+    x.set_defaults(func=cli_export_c.run)
     return p
 
 

@@ -1,5 +1,5 @@
 """Exports of a configured demodulator for other targets: C tables for firmware."""
 
-from .c_config import CExport, export_c, export_c_from_demodulator
+from rlgdemod.export.c_config import CExport, export_c, export_c_from_demodulator
 
 __all__ = ["CExport", "export_c", "export_c_from_demodulator"]

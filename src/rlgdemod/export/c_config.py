@@ -26,16 +26,21 @@ from pathlib import Path
 
 import numpy as np
 
-from .._api import Demodulator
-from .._methods import _demod_settings
-from ..errors import InputError
+import ctypes
+
+from rlgdemod.api import Demodulator
+from rlgdemod.core.binding import C_METHODS, DemodConfig, demod_config
+from rlgdemod.errors import InputError
+from rlgdemod.methods.registry import _demod_settings
 
 #: ``rlgd_method`` codes (csrc/rlgd_demod.h); kalman-paper is the C core's KALMAN.
-C_METHOD_CODES = {"fir": 0, "integer-period": 1, "kalman": 2, "kalman-paper": 2, "lms": 3,
-                  "rls": 4, "notch": 5, "kalman-iq": 6}
+C_METHOD_CODES = {**C_METHODS, "kalman-paper": C_METHODS["kalman"]}
 _C_METHOD_NAMES = {0: "RLGD_METHOD_FIR", 1: "RLGD_METHOD_INTEGER_PERIOD", 2: "RLGD_METHOD_KALMAN",
                    3: "RLGD_METHOD_LMS", 4: "RLGD_METHOD_RLS", 5: "RLGD_METHOD_NOTCH",
                    6: "RLGD_METHOD_KALMAN_IQ"}
+#: The part of rlgd_demod_config each method reads (the others are left zero in the tables).
+_PARTS = ("kalman", "lms", "rls", "notch", "moving_average", "iqkf")
+_OWN_PART = {0: None, 1: "moving_average", 2: "kalman", 3: "lms", 4: "rls", 5: "notch", 6: "iqkf"}
 #: The C core's ABI version these tables are written for (csrc/rlgd_types.h, RLGD_ABI_VERSION).
 ABI_VERSION = 1
 _KALMAN_KEYS = ("q1", "q2", "q3", "r", "p_gain", "p3", "p4")
@@ -70,62 +75,84 @@ def _num(x: float) -> str:
     return s if ("." in s or "e" in s or "inf" in s) else s + ".0"
 
 
-def _axis_config(method: str, ax) -> dict:
-    """The C configuration of one axis of a built Demodulator: the ``rlgd_demod_config`` fields
-    (nested dicts), taps, sections and the dither frequency. Mirrors how each method's build
-    (rlgdemod._methods) fills the core."""
+def _axis_config(method: str, ax, yardstick: bool) -> dict:
+    """The C configuration of one axis of a built Demodulator: the ``rlgd_demod_config`` (the
+    binding's own mirror, filled as the binding fills it for the package), taps, sections and the
+    dither frequency."""
     ctx, core = ax.ctx, ax.core
     code = C_METHOD_CODES[method]
     s = ctx.settings
-    cfg: dict = {"method": code, "zero_lag": int(bool(ctx.zero_lag)), "pickoff": 0,
-                 "yardstick": 0}
-    needs_fir = code in (0,) or (code in (2, 3, 4, 5) and ctx.zero_lag) or (code == 5)
-    needs_sos = code in (2, 3, 4)
-    if code == 6:
-        c = core.design.config
-        cfg["iqkf"] = {"omega": c["omega"], "body_order": int(c["body_order"]),
-                       "num_tones": int(c["num_tones"]),
-                       "tone_mult": [float(v) for v in c["tone_mult"]],
-                       "tone_omega": [float(v) for v in c["tone_omega"]],
-                       "track_gain": c["track_gain"], "track_block": int(c["track_block"]),
-                       "track_limit": c["track_limit"]}
-        gain = np.asarray(core.design.gain, dtype=np.float64)
-        cfg["iqkf_num_gains"] = int(gain.size)
-        cfg["iqkf_gain"] = [float(v) for v in gain]
+    if code == C_METHODS["kalman-iq"]:
+        des = core.design
+        c = des.config
+        cfg = DemodConfig(method=code, zero_lag=1, pickoff=0, yardstick=int(yardstick),
+                          fs_hz=float(ctx.fs), dither_hz=float(des.dither_hz))
+        cfg.iqkf.body_order = int(c["body_order"])
+        cfg.iqkf.num_tones = int(c["num_tones"])
+        for h in range(int(c["num_tones"])):
+            cfg.iqkf.tone_mult[h] = float(c["tone_mult"][h])
+            cfg.iqkf.tone_hz[h] = float(des.tones_hz[h])
+        cfg.iqkf.track_gain = float(c["track_gain"])
+        cfg.iqkf.track_interval_s = int(c["track_block"]) / float(ctx.fs)
+        cfg.iqkf.track_limit_hz = float(s["iq_track_limit_hz"])
+        gain = np.asarray(des.gain, dtype=np.float64)
+        cfg.iqkf.num_gains = int(gain.size)
+        for i, v in enumerate(gain):
+            cfg.iqkf.gain[i] = float(v)
     else:
         d = _demod_settings(ctx)
-        if code == 2:
-            cfg["kalman"] = {k: float(d[k]) for k in _KALMAN_KEYS}
-        elif code == 3:
-            cfg["lms"] = {"mu": float(d["lms_mu"]), "hp_pole": float(d["hp_pole"])}
-        elif code == 4:
-            cfg["rls"] = {"lambda": float(d["rls_lambda"]), "p0": float(d["rls_p0"]),
-                          "hp_pole": float(d["hp_pole"])}
-        elif code == 5:
-            cfg["notch"] = {"fs_hz": float(d["notch_fs_hz"]),
-                            "dither_hz": float(d["notch_dither_hz"]),
-                            "bandwidth_hz": float(d["notch_bandwidth_hz"]),
-                            "mu": float(d["notch_mu"]), "track_hz": float(d["notch_track_hz"])}
-        elif code == 1:
-            cfg["moving_average"] = {"period_samples": float(s["period_samples_used"])}
+        d.update(fs_hz=float(ctx.fs), yardstick=yardstick, pickoff=False)
+        if code == C_METHODS["integer-period"]:
+            d["period_samples"] = float(s["period_samples_used"])
+        name = "kalman" if method == "kalman-paper" else method
+        cfg = demod_config(name, d)
+    needs_fir = bool(yardstick) or code == C_METHODS["fir"] or (
+        code in (C_METHODS["kalman"], C_METHODS["lms"], C_METHODS["rls"], C_METHODS["notch"])
+        and (ctx.zero_lag or code == C_METHODS["notch"]))
+    needs_sos = code in (C_METHODS["kalman"], C_METHODS["lms"], C_METHODS["rls"])
     taps = np.asarray(ax.design.fir_taps, dtype=np.float64) if needs_fir else None
     sos = np.asarray(ax.design.bandpass_sos, dtype=np.float64) if needs_sos else None
+    period = cfg.moving_average.period_s * cfg.fs_hz if code == C_METHODS["integer-period"] else 0.0
+    if code == C_METHODS["integer-period"] and period == 0.0:
+        period = cfg.fs_hz / cfg.dither_hz
     return {"config": cfg, "taps": taps, "sos": sos, "dither_hz": float(s["dither_hz"]),
-            "period": cfg.get("moving_average", {}).get("period_samples", 0.0)}
+            "period": period, "num_tones": int(cfg.iqkf.num_tones)}
 
 
-def _c_init(value, indent: str) -> str:
-    """A C99 designated initializer for a nested dict / list / number."""
-    if isinstance(value, dict):
-        inner = ", ".join(f".{k} = {_c_init(v, indent)}" for k, v in value.items())
-        return "{" + inner + "}"
-    if isinstance(value, (list, tuple)):
-        if not value:
-            return "{0}"
-        return "{" + ", ".join(_c_init(v, indent) for v in value) + "}"
-    if isinstance(value, (bool, int, np.integer)) and not isinstance(value, float):
-        return str(int(value))
-    return _num(value)
+def _c_struct(value) -> str:
+    """A C99 designated initializer of a ctypes mirror (every field, nested)."""
+    if isinstance(value, ctypes.Structure):
+        parts = []
+        for fname, ftype in value._fields_:
+            v = getattr(value, fname)
+            parts.append(f".{fname.rstrip('_')} = {_c_struct(v)}")
+        return "{" + ", ".join(parts) + "}"
+    if isinstance(value, ctypes.Array):
+        vals = list(value)
+        while vals and vals[-1] == 0:  # trailing zeros: C fills them
+            vals.pop()
+        return "{" + ", ".join(_c_struct(v) for v in vals) + "}" if vals else "{0}"
+    if isinstance(value, float):
+        return _num(value)
+    return str(int(value))
+
+
+def _split_fields(body: str) -> list[str]:
+    """The top-level ``.field = value`` items of an initializer body."""
+    out, depth, cur = [], 0, ""
+    for ch in body:
+        if ch == "{":
+            depth += 1
+        elif ch == "}":
+            depth -= 1
+        if ch == "," and depth == 0:
+            out.append(cur.strip())
+            cur = ""
+        else:
+            cur += ch
+    if cur.strip():
+        out.append(cur.strip())
+    return out
 
 
 def _wrap(items: list[str], indent: str = "    ", width: int = 100) -> str:
@@ -159,24 +186,21 @@ def export_c_from_demodulator(dm: Demodulator, name: str = "gyros",
     if method not in C_METHOD_CODES:
         raise InputError(f"export-c: method {method!r} has no C configuration; those that do: "
                          f"{', '.join(C_METHOD_CODES)}")
-    axes = [_axis_config(method, ax) for ax in dm._axes]
-    for a in axes:
-        if yardstick:
-            a["config"]["yardstick"] = 1
-            a["taps"] = np.asarray(dm._axes[0].design.fir_taps) if a["taps"] is None else a["taps"]
+    axes = [_axis_config(method, ax, yardstick) for ax in dm._axes]
     fs = float(dm.fs)
     up = name.upper()
     need_taps = max([7] + [a["taps"].size for a in axes if a["taps"] is not None])
     need_sos = max([1] + [a["sos"].shape[0] for a in axes if a["sos"] is not None])
     need_period = max([2] + [int(np.floor(a["period"])) + 1 for a in axes if a["period"]])
-    need_tones = max([0] + [a["config"].get("iqkf", {}).get("num_tones", 0) for a in axes])
+    need_tones = max([0] + [a["num_tones"] for a in axes])
 
     tables, entries = [], []
     for i, a in enumerate(axes):
-        cfg = dict(a["config"])
-        method_code = cfg.pop("method")
-        fields = [f".method = {_C_METHOD_NAMES[method_code]}"]
-        fields += [f".{k} = {_c_init(v, '')}" for k, v in cfg.items()]
+        body = _c_struct(a["config"])[1:-1].split(", ", 1)[1]  # all but .method
+        own = _OWN_PART[a["config"].method]
+        fields = [f".method = {_C_METHOD_NAMES[a['config'].method]}"] + [
+            f for f in _split_fields(body)
+            if f.split(" =")[0].lstrip(".") not in _PARTS or f.startswith(f".{own} ")]
         taps_ref, ntaps, sos_ref, nsos = "0", 0, "0", 0
         if a["taps"] is not None:
             taps_ref, ntaps = f"{name}_axis{i}_taps", a["taps"].size
@@ -190,8 +214,9 @@ def export_c_from_demodulator(dm: Demodulator, name: str = "gyros",
                           f"(b0 b1 b2 a0 a1 a2) */\n"
                           f"static const double {name}_axis{i}_sos[{nsos}][6] = {{\n"
                           + ",\n".join("    " + r for r in rows) + "};\n")
+        cfg_text = ",\n            ".join(fields)
         entries.append(f"    {{ /* axis {i} */\n        {_num(fs)}, {_num(a['dither_hz'])},\n"
-                       f"        {{{', '.join(fields)}}},\n"
+                       f"        {{{cfg_text}}},\n"
                        f"        {ntaps}, {taps_ref}, {nsos}, {sos_ref}\n    }}")
 
     guard = f"{up}_H"
@@ -278,7 +303,7 @@ static inline rlgd_status {name}_init_axis(rlgd_demod *demod, int axis)
 
 
 def _rlgd_version() -> int:
-    from .. import __version__
+    from rlgdemod import __version__
 
     major, minor, patch = (int(v) for v in __version__.split(".")[:3])
     return major * 10000 + minor * 100 + patch
