@@ -157,3 +157,55 @@ def test_default_method_fits_three_gyros_on_a_168_mhz_cortex_m4f(three_gyro_imag
     assert summary["calibration_ticks_200000"] > 0
     assert load <= 0.10
     assert state <= 4096
+
+
+# --------------------------------------------------------------------------------------------------
+# The Python binding against the library's build info: the mirrors are checked, not trusted.
+
+def test_binding_checks_its_mirrors_against_the_library(monkeypatch):
+    import ctypes
+
+    from rlgdemod.core import binding
+
+    lib = binding.library("double")
+    info = binding.check_build(lib, "double")
+    assert info.real_size == 8 and info.sizeof_demod == lib.rlgd_sizeof_demod()
+    assert binding.check_build(binding.library("float"), "float").real_size == 4
+    with pytest.raises(ImportError, match="scalar is 8 bytes"):
+        binding.check_build(lib, "float")  # the double library taken for the float one
+
+    class WrongLms(ctypes.Structure):  # a mirror that drifted from the C struct
+        _fields_ = [("mu", ctypes.c_double), ("hp_hz", ctypes.c_float)]
+
+    monkeypatch.setitem(binding.MIRRORS, "rlgd_demod_lms_settings", WrongLms)
+    with pytest.raises(ImportError, match=r"rlgd_demod_lms_settings.hp_hz is at offset 8, 8 bytes"):
+        binding.check_build(lib, "double")
+
+    class Extra(ctypes.Structure):  # a field C does not have
+        _fields_ = [("period_s", ctypes.c_double), ("spare", ctypes.c_double)]
+
+    monkeypatch.setitem(binding.MIRRORS, "rlgd_demod_lms_settings", binding.DemodLmsSettings)
+    monkeypatch.setitem(binding.MIRRORS, "rlgd_demod_moving_average_settings", Extra)
+    with pytest.raises(ImportError, match="Extra.spare is not in the library's layout table"):
+        binding.check_build(lib, "double")
+
+
+def test_checked_init_refuses_another_build_key_before_touching_memory():
+    import ctypes
+
+    import numpy as np
+
+    from rlgdemod.core import binding
+
+    lib = binding.library("double")
+    size = lib.rlgd_sizeof_demod()
+    buf = np.full(size, 0xAB, dtype=np.uint8)
+    cfg = binding.demod_config("fir", {})
+    taps = np.array([0.25, 0.5, 0.25])
+    args = (ctypes.c_void_p(buf.ctypes.data), ctypes.byref(cfg),
+            taps.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 3, None, 0)
+    float_key = binding.library("float").build_info.build_key
+    assert lib.rlgd_demod_init_checked(float_key, size, *args) == 5  # RLGD_ERR_BUILD
+    assert lib.rlgd_demod_init_checked(lib.build_info.build_key, size + 8, *args) == 5
+    assert (buf == 0xAB).all()
+    assert lib.rlgd_demod_init_checked(lib.build_info.build_key, size, *args) == 0
