@@ -15,7 +15,15 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from rlgdemod.api import Demodulator, check_sample_rate
+from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_from_args,
+                               method_from_args, settings_from_args)
+from rlgdemod.cli.demod import CONFIGURE_MAX_SAMPLES, CONFIGURE_SECONDS
 from rlgdemod.errors import InputError
+from rlgdemod.export.c_config import export_c_from_demodulator
+from rlgdemod.io.readers import open_counts
+
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,8 +39,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     >>> args.output, args.axes, args.name, args.setting_dither_hz
     ('fw', 3, 'gyros', '343')
     """
-    from rlgdemod.cli.main import add_input_arguments, add_setting_arguments
-
     parser.add_argument("input", nargs="?", metavar="RECORDING",
                         help="configure from this recording, as demod would (.npy, .npz, .csv, a "
                         "raw dump); without it the settings say everything (--dither-hz)")
@@ -51,11 +57,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args) -> int:
     """Configure, export, write; print one line saying what was written."""
-    from rlgdemod.api import Demodulator, check_sample_rate
-    from rlgdemod.cli.main import (CONFIGURE_MAX_SAMPLES, CONFIGURE_SECONDS, fs_from_args,
-                                   method_from_args, settings_from_args)
-    from rlgdemod.export.c_config import export_c_from_demodulator
-
     settings = settings_from_args(args)
     method, zero_lag = method_from_args(args)
     out = Path(args.output)
@@ -79,8 +80,6 @@ def run(args) -> int:
             dm = Demodulator(fs=fs, method=method, n_axes=1, zero_lag=zero_lag, **settings)
         where = "settings"
     else:
-        from rlgdemod.io.files import open_counts
-
         if args.axes is not None:
             raise InputError("--axes: the recording's columns say how many axes")
         src = open_counts(args.input, fmt=args.format, column=args.column,
