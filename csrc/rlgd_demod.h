@@ -17,8 +17,13 @@
  * For rlgd_method KALMAN with zero_lag = 1 and the band-pass reference, the numbers are those of
  * rlgd_pipeline, bit for bit. Everything is computed relative to the newest count.
  *
- * Memory: the caller owns an rlgd_demod (sizeof(rlgd_demod), about 20 kB in double at the default
- * capacities, whatever the record's length).
+ * Memory: the caller owns an rlgd_demod (sizeof(rlgd_demod), whatever the record's length): about
+ * 21 kB in double at the desktop's default capacities (255 taps, a 1024-sample moving average);
+ * firmware compiles with the capacities its configuration needs (`rlgdemod export-c` writes them),
+ * e.g. 1 kB in float for kalman-iq.
+ *
+ * Settings are in Hz, seconds and pulses with the sample rate given once (fs_hz); init converts
+ * them into each part's per-sample configuration.
  */
 #ifndef RLGD_DEMOD_H
 #define RLGD_DEMOD_H
