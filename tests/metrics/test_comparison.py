@@ -99,8 +99,10 @@ def test_labels():
 
 def test_plot_writes_a_figure(record, tmp_path):
     pytest.importorskip("matplotlib")
+    from rlgdemod.viz import figures
+
     t = compare(record, methods=["fir", "kalman"], time_cost=False)
-    t.plot(tmp_path / "errors.png")
+    figures.save_figure(figures.plot_comparison_errors(t), tmp_path / "errors.png")
     assert (tmp_path / "errors.png").stat().st_size > 1000
 
 

@@ -81,10 +81,11 @@ def run(args: argparse.Namespace) -> int:
     scenarios = list_scenarios()
     if args.plot or args.report:  # fail before the work, not after it
         try:
-            import matplotlib  # noqa: F401
+            import matplotlib
         except ImportError:
             raise InputError(f'--{"plot" if args.plot else "report"} needs matplotlib: pip install '
                              '"rlgdemod[plot]"') from None
+        matplotlib.use("Agg")  # the command chooses the backend; the library uses Figure only
     if args.source in scenarios:
         if args.truth or args.pickoff:
             raise InputError("--truth and --pickoff are for a FILE; a scenario has its own")
@@ -123,13 +124,12 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(table.format())
     if args.plot:
-        table.plot(args.plot)
+        from rlgdemod.viz import figures  # the plot extra, checked above
+
+        figures.save_figure(figures.plot_comparison_errors(table), args.plot)
         if not args.json:
             print(f"{args.plot}: errors over time")
     if args.report:
-        import matplotlib
-
-        matplotlib.use("Agg")  # the command chooses the backend; the library uses Figure only
         path = write_compare_report(args.report, table.counts, table.results, table.truth,
                                     title=f"rlgdemod compare: {table.meta['source']}",
                                     pulse_arcsec=table.meta["pulse_arcsec"],

@@ -128,7 +128,7 @@ class ComparisonTable:
     meta : dict
         ``fs_hz``, ``n_samples``, ``settle_s``, ``pulse_arcsec``, ``dither_hz``, ``source``.
     errors : dict
-        Row label -> the zero-lag error over time, pulses (for :meth:`plot`).
+        Row label -> the zero-lag error over time, pulses (for :func:`rlgdemod.viz.figures.plot_comparison_errors`).
     results : dict
         Row label -> its :class:`~rlgdemod.DemodResult` (for :func:`rlgdemod.report.html.write_compare_report`).
     counts, truth : ndarray
@@ -160,37 +160,6 @@ class ComparisonTable:
             if j == 0:
                 lines.append("  ".join("-" * w for w in widths))
         return "\n".join(lines)
-
-    def plot(self, path) -> None:
-        """Draw each method's zero-lag error over time into ``path`` (.png, .pdf, .svg).
-
-        Needs matplotlib (``pip install "rlgdemod[plot]"``); uses its Figure API, no pyplot.
-        """
-        try:
-            from matplotlib.figure import Figure
-        except ImportError:
-            raise InputError('plotting needs matplotlib: pip install "rlgdemod[plot]"') from None
-        n = len(self.errors)
-        if n == 0:
-            raise InputError("nothing to plot: the comparison has no rows")
-        fs = self.meta["fs_hz"]
-        fig = Figure(figsize=(9.0, 1.0 + 1.3 * n), layout="constrained")
-        axes = fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
-        for ax, (label, err) in zip(axes, self.errors.items()):
-            t = np.arange(err.size) / fs
-            ax.plot(t, err, lw=0.6)
-            row = next(r for r in self.rows if r["method"] == label)
-            ax.set_ylabel("pulses")
-            ax.set_title(f"{label}: RMS {row['err_rms_pulses']:.3g} pulses, lag "
-                         f"{'n/a' if row['lag_samples'] is None else format(row['lag_samples'], '.3g')}"
-                         f" samples", fontsize=9, loc="left")
-            ax.grid(True, lw=0.3)
-        axes[-1].set_xlabel("time, s")
-        fig.suptitle(f"zero-lag error against the {self.reference.replace('_', ' ')}")
-        try:
-            fig.savefig(path)
-        except (OSError, ValueError) as e:
-            raise InputError(f"{path}: cannot write the plot ({e})") from None
 
 
 def _settings_as_used(spec: _methods.Method, used: dict) -> dict:

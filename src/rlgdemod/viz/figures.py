@@ -68,7 +68,8 @@ try:
 except ImportError as exc:  # pragma: no cover - exercised by a test with matplotlib hidden
     raise ImportError('the report needs matplotlib: pip install "rlgdemod[plot]"') from exc
 
-__all__ = ["make_figure", "make_compare_figure", "figure_png", "FIGURES", "COMPARE_FIGURES"]
+__all__ = ["make_figure", "make_compare_figure", "plot_comparison_errors", "save_figure", "figure_png",
+           "FIGURES", "COMPARE_FIGURES"]
 
 
 WIDTH_IN, DPI = 9.0, 110
@@ -663,6 +664,37 @@ def make_compare_figure(name: str, axes: dict[str, AxisData]) -> tuple[Figure | 
     if name == "cmp_gains" and not data["w1"]:
         return None, data
     return plot_fn(data), data
+
+
+def plot_comparison_errors(table) -> Figure:
+    """Each method's zero-lag error over time, one panel a row of a
+    :class:`~rlgdemod.metrics.comparison.Comparison` (``rlgdemod compare --plot``)."""
+    n = len(table.errors)
+    if n == 0:
+        raise InputError("nothing to plot: the comparison has no rows")
+    fs = table.meta["fs_hz"]
+    fig = Figure(figsize=(9.0, 1.0 + 1.3 * n), layout="constrained")
+    axes = fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
+    for ax, (label, err) in zip(axes, table.errors.items()):
+        t = np.arange(err.size) / fs
+        ax.plot(t, err, lw=0.6)
+        row = next(r for r in table.rows if r["method"] == label)
+        ax.set_ylabel("pulses")
+        ax.set_title(f"{label}: RMS {row['err_rms_pulses']:.3g} pulses, lag "
+                     f"{'n/a' if row['lag_samples'] is None else format(row['lag_samples'], '.3g')}"
+                     f" samples", fontsize=9, loc="left")
+        ax.grid(True, lw=0.3)
+    axes[-1].set_xlabel("time, s")
+    fig.suptitle(f"zero-lag error against the {table.reference.replace('_', ' ')}")
+    return fig
+
+
+def save_figure(fig: Figure, path) -> None:
+    """Write ``fig`` to ``path`` (.png, .pdf, .svg...); InputError naming the path if it cannot."""
+    try:
+        fig.savefig(path)
+    except (OSError, ValueError) as e:
+        raise InputError(f"{path}: cannot write the plot ({e})") from None
 
 
 def figure_png(fig: Figure) -> bytes:
