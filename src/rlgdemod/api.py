@@ -65,7 +65,7 @@ def _split_settings(settings: dict, n_axes: int, method: str = "kalman") -> list
     return per_axis
 
 
-def _method_settings(method: _methods.Method, s: dict, axis: int) -> dict:
+def method_settings(method: _methods.Method, s: dict, axis: int) -> dict:
     return {key: check(key, s[key], axis) for key, (_, check) in method.settings.items()}
 
 
@@ -80,7 +80,7 @@ class _Axis:
             self.design: FilterDesign = design_filters(fs, **filt)
         except InputError as e:
             raise InputError(f"axis {axis}: {e}" if axis else str(e)) from None
-        own = _method_settings(method, s, axis)
+        own = method_settings(method, s, axis)
         precision = s["precision"]
         if precision not in ("double", "float"):
             raise InputError(f"precision must be 'double' or 'float', got {precision!r}")

@@ -29,6 +29,7 @@ import math
 
 import numpy as np
 
+from rlgdemod.design.filters import MAX_FIR_TAPS, design_lowpass, fir_report
 from rlgdemod.errors import InputError
 
 #: Lowest dither frequency searched, Hz.
@@ -158,8 +159,6 @@ def integer_period_samples(fs: float, dither_hz: float) -> dict:
 
 def filter_settings(fs: float, dither_hz: float) -> dict:
     """The seed method's filter settings for a dither at ``dither_hz`` (see the module docstring)."""
-    from rlgdemod.design.filters import MAX_FIR_TAPS, design_lowpass, fir_report
-
     stop = min(310.0, 0.9 * dither_hz)
     best = None
     for taps in range(81, MAX_FIR_TAPS + 1, 20):

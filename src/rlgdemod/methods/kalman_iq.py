@@ -38,6 +38,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.linalg as la
 
+from rlgdemod.core import binding as _core
 from rlgdemod.errors import InputError
 
 #: The estimator's settings and their defaults (units in the comments).
@@ -270,9 +271,8 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     if not (math.isfinite(tl) and tl >= 0):
         raise InputError(f"iq_track_limit_hz must be >= 0 Hz, got {s['iq_track_limit_hz']!r}")
     mult, tones_hz, dropped = _tones(fs, fd, int(mh), coupled_hz)
-    from rlgdemod.core.binding import MAX_IQ_TONES  # the compiled capacity
-    if len(mult) > MAX_IQ_TONES:
-        raise InputError(f"{len(mult)} tones to model, more than the core's {MAX_IQ_TONES}")
+    if len(mult) > _core.MAX_IQ_TONES:  # the compiled capacity
+        raise InputError(f"{len(mult)} tones to model, more than the core's {_core.MAX_IQ_TONES}")
 
     w = 2 * math.pi * fd / fs
     Fb = np.zeros((nb, nb))
@@ -408,8 +408,6 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
 
     Returns ``(best settings, [(candidate dict, score pulses), ...])``.
     """
-    from rlgdemod.core import binding as _core
-
     w = max(int(round(seconds * fs)), 1)
     windows = [np.ascontiguousarray(counts[int(a): int(a) + w], dtype=np.int64) for a in starts]
     d = (len(fir_taps) - 1) // 2

@@ -27,7 +27,10 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from rlgdemod.core import binding as _core
+from rlgdemod.design.autoconfig import detect_dither
 from rlgdemod.errors import InputError
+from rlgdemod.methods.kalman_iq import (DEFAULT_IQ, MANOEUVRE_ACCEL, Q_BODY_SAFE, design_iqkf,
+                                        fir_acceleration, tune_iqkf)
 from rlgdemod.methods.reference import DEFAULT_KALMAN
 
 #: Defaults of the LMS and RLS strippers' settings (the C core's rlgd_lms/rls_default_config at
@@ -187,8 +190,6 @@ def measure_dither_hz(counts, fs: float) -> float:
     >>> round(measure_dither_hz(z, 4000.0), 1)
     343.3
     """
-    from rlgdemod.design.autoconfig import detect_dither
-
     z = np.asarray(counts, dtype=np.int64)
     if z.ndim != 1:
         raise InputError(f"measuring the dither frequency needs a 1-D record, got shape {z.shape}")
@@ -292,8 +293,6 @@ register(replace(REGISTRY["kalman"], name="kalman-paper",
 # kalman-iq: the resonator-IQ estimator (docs/zero_latency_estimator.md)
 
 def _iq_checks() -> dict:
-    from rlgdemod.methods.kalman_iq import DEFAULT_IQ
-
     def whole(lo, hi):
         def check(name, v, axis):
             if isinstance(v, bool) or not float(v).is_integer() or not lo <= int(v) <= hi:
@@ -321,8 +320,6 @@ class _IQCore:
     """rlgd_iqpipe behind the registry's process signature; ``report`` says what it chose."""
 
     def __init__(self, ctx: AxisContext):
-        from rlgdemod.methods.kalman_iq import design_iqkf
-
         s = ctx.settings
         iq = {k: s[k] for k in _iq_checks() if k != "tune"}
         self.report: dict = {}
@@ -351,8 +348,6 @@ class _IQCore:
     def _tune(ctx: AxisContext, z: np.ndarray, iq: dict) -> dict:
         """Tune on the record's start and, for a whole record, on its most agile stretch too; on a
         start alone that held no manoeuvre, keep iq_q_body at the manoeuvre-safe floor."""
-        from rlgdemod.methods.kalman_iq import MANOEUVRE_ACCEL, Q_BODY_SAFE, fir_acceleration, tune_iqkf
-
         fs, taps, seconds = ctx.fs, ctx.design.fir_taps, 4.0
         win = int(round(seconds * fs))
         to_si = fs * fs  # pulses/sample^2 -> pulses/s^2

@@ -41,7 +41,7 @@ import numpy as np
 
 from rlgdemod.design import autoconfig as _autoconfig
 from rlgdemod.methods import registry as _methods
-from rlgdemod.api import _method_settings, demodulate
+from rlgdemod.api import demodulate, method_settings
 from rlgdemod.core.counter import CounterUnwrapper, as_counts, truth_on_counter_scale
 from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS, design_filters
 from rlgdemod.errors import InputError
@@ -183,7 +183,7 @@ def _cost_ns(method: str, used: dict, fs: float, pickoff: np.ndarray | None,
     spec = _methods.get(method)
     s = _settings_as_used(spec, used)
     design = design_filters(fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS})
-    own = _method_settings(spec, s, 0)
+    own = method_settings(spec, s, 0)
     m = min(z.size, COST_SAMPLES)
     ctx = _methods.AxisContext(fs=fs, design=design, settings={**design.settings, **own},
                                precision=used["precision"], zero_lag=used["zero_lag"],
