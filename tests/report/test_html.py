@@ -102,14 +102,36 @@ def _chromium():
     return None
 
 
+#: Run by the browser on a copy of the report (the report itself ships no script): what the page
+#: rendered, written on <body> for --dump-dom to show.
+PROBE = """<script>
+window.addEventListener('load', function () {
+  var imgs = document.images, ok = 0;
+  for (var i = 0; i < imgs.length; i++) {
+    if (imgs[i].complete && imgs[i].naturalWidth > 0) { ok++; }
+  }
+  var b = document.body.dataset;
+  b.imagesLoaded = ok;
+  b.imagesTotal = imgs.length;
+  b.metricsTables = document.querySelectorAll('table.metrics').length;
+  b.metricsCells = document.querySelectorAll('table.metrics td[data-key]').length;
+  b.ready = 'yes';
+});
+</script>"""
+
+
 def _open_in_browser(path: Path, tmp_path: Path) -> dict:
     exe = _chromium()
     if exe is None:
         pytest.skip("no chromium on PATH (.ci/run installs Debian's chromium package): the "
                     "browser test needs it")
+    page = path.read_text()
+    assert "<script" not in page  # the report a user gets has no script
+    probed = tmp_path / "probed.html"  # self-contained: it shows the same anywhere
+    probed.write_text(page.replace("</body>", PROBE + "</body>"))
     cmd = [exe, "--headless", "--disable-gpu", "--no-sandbox", "--no-first-run",
            f"--user-data-dir={tmp_path / 'profile'}", "--virtual-time-budget=10000", "--dump-dom",
-           path.resolve().as_uri()]
+           probed.resolve().as_uri()]
     out = subprocess.run(cmd, capture_output=True, text=True, timeout=120,
                          env={**os.environ, "HOME": str(tmp_path)})
     assert out.returncode == 0, out.stderr[-2000:]

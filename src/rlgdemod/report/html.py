@@ -159,22 +159,6 @@ tr.group th { background: #e4e8f0; text-align: left; }
 footer { margin-top: 3em; color: #777; font-size: 0.85em; }
 """
 
-_SCRIPT = """
-window.addEventListener('load', function () {
-  var imgs = document.images, ok = 0;
-  for (var i = 0; i < imgs.length; i++) {
-    if (imgs[i].complete && imgs[i].naturalWidth > 0) { ok++; }
-  }
-  var b = document.body.dataset;
-  b.imagesLoaded = ok;
-  b.imagesTotal = imgs.length;
-  b.metricsTables = document.querySelectorAll('table.metrics').length;
-  b.metricsCells = document.querySelectorAll('table.metrics td[data-key]').length;
-  b.ready = 'yes';
-});
-"""
-
-
 def _e(x: Any) -> str:
     return html.escape(str(x), quote=True)
 
@@ -316,7 +300,7 @@ def _page(title: str, subtitle: str, nav: list[tuple[str, str]], body: list[str]
             f"through a min/max envelope per pixel column; every number computed from every "
             f"sample. "
             f"The metrics are also in {METRICS_NAME} beside this file.</footer>\n"
-            f"<script>{_SCRIPT}</script>\n</body></html>\n")
+            f"</body></html>\n")
 
 
 def _subtitle(m: dict, has_truth: bool, methods: str | None = None) -> str:
