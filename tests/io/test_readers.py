@@ -1,14 +1,12 @@
-"""rlgdemod.io: every input format, chunked reading, unwrapping, and errors that name the place."""
-
-import json
+"""rlgdemod.io.readers: every input format, chunked reading, unwrapping, and errors that name the
+place."""
 
 import numpy as np
 import pytest
 
 import rlgdemod
 from rlgdemod.errors import InputError
-from rlgdemod.io import ResultWriter, load_result, open_counts
-from rlgdemod.io.npz import NpzMetadata, npz_metadata
+from rlgdemod.io import open_counts
 from conftest import dithered_record
 
 
@@ -94,34 +92,6 @@ def test_non_numeric_dtype_and_missing_file(tmp_path):
         open_counts(tmp_path / "c.dat")
 
 
-@pytest.mark.parametrize("ext", [".npz", ".csv"])
-def test_writer_streams_one_output_row_per_input_sample(tmp_path, counts, ext):
-    out_path = tmp_path / ("out" + ext)
-    demod = rlgdemod.Demodulator(fs=4000.0, method="kalman-paper", dither_hz=343.0, n_axes=1)
-    with ResultWriter(out_path, len(counts), 1, fs=4000.0, delay=demod.delay, method="kalman",
-                      settings=demod.settings) as w:
-        for chunk in np.array_split(counts, 5):
-            w.write(demod.process(chunk), chunk)
-    whole = rlgdemod.demodulate(counts, method="kalman-paper", dither_hz=343.0)
-    if ext == ".npz":
-        back = load_result(out_path)
-        np.testing.assert_array_equal(back.zero_lag, whole.zero_lag)
-        np.testing.assert_array_equal(back.gains, whole.gains)
-        assert back.delay == 40 and back.fs == 4000.0
-        assert json.loads(str(np.load(out_path)["settings"]))[0]["fir_taps"] == 81
-    else:
-        rows = np.loadtxt(out_path, delimiter=",", skiprows=2)
-        assert rows.shape == (len(counts), 5)
-        np.testing.assert_array_equal(rows[:, 0], whole.zero_lag)  # %.17g round-trips exactly
-
-
-def test_unwritable_output_is_an_input_error(tmp_path):
-    with pytest.raises(InputError, match="does not exist"):
-        ResultWriter(tmp_path / "no" / "dir" / "o.npz", 10, 1, fs=4000.0, delay=40, method="k")
-    with pytest.raises(InputError, match=".npz or .csv"):
-        ResultWriter(tmp_path / "o.txt", 10, 1, fs=4000.0, delay=40, method="k")
-
-
 def test_counts_beyond_2_pow_53_are_refused_by_sample():
     from rlgdemod.core.counter import as_counts
 
@@ -138,56 +108,6 @@ def test_csv_integers_are_read_exactly(tmp_path):
     p.write_text("counts\n" + "".join(f"{v}\n" for v in big))
     got = open_counts(p).read()
     assert got.dtype == np.int64 and got.tolist() == big
-
-
-def test_npz_metadata_reads_what_simulate_writes(tmp_path):
-    from rlgdemod.cli.simulate import write_record
-    from rlgdemod.sim.simulator import simulate
-
-    rec = simulate("static", 0.2, seed=3, pulse_arcsec=0.5, counter_bits=16)
-    p = tmp_path / "sim.npz"
-    write_record(rec, p)
-    meta = npz_metadata(p, read_truth=True)
-    assert (meta.fs, meta.counter_bits, meta.pulse_arcsec) == (rec.fs, 16, 0.5)
-    np.testing.assert_array_equal(meta.truth, rec.truth)
-    assert npz_metadata(p).truth is None  # the truth only when asked for
-
-
-def test_npz_metadata_of_a_bare_archive_is_all_none(tmp_path):
-    p = tmp_path / "bare.npz"
-    np.savez(p, counts=np.arange(5), params_json=np.array("not json"))
-    meta = npz_metadata(p, read_truth=True)
-    assert meta == NpzMetadata() and meta.truth is None
-
-
-@pytest.mark.parametrize("fields, match", [
-    ({"fs": np.array([4000.0, 8000.0])},
-     r"bad\.npz: 'fs' must be one number, got float64 of shape \(2,\)"),
-    ({"counter_bits": np.int64(1)},
-     r"bad\.npz: counter_bits must be a whole number from 2 to 64, got 1"),
-    ({"counter_bits": np.array("sixteen")}, r"bad\.npz: 'counter_bits' must be one number"),
-    ({"truth": np.array(["a", "b"])}, r"bad\.npz: array 'truth' is not numeric"),
-    ({"fs": np.array([object()], dtype=object)}, r"bad\.npz: 'fs' must be one number"),
-])
-def test_npz_metadata_names_the_file_and_the_bad_field(tmp_path, fields, match):
-    p = tmp_path / "bad.npz"
-    np.savez(p, counts=np.arange(5), **fields)
-    with pytest.raises(InputError, match=match):
-        npz_metadata(p, read_truth=True)
-
-
-def test_npz_metadata_refuses_what_is_not_an_archive(tmp_path):
-    with pytest.raises(InputError, match=r"nope\.npz: no such file"):
-        npz_metadata(tmp_path / "nope.npz")
-    p = tmp_path / "text.npz"
-    p.write_text("counts\n1\n")
-    with pytest.raises(InputError, match=r"text\.npz: not a readable \.npz archive"):
-        npz_metadata(p)
-    q = tmp_path / "array.npz"
-    with open(q, "wb") as fh:
-        np.save(fh, np.arange(3))
-    with pytest.raises(InputError, match=r"array\.npz: not a \.npz archive"):
-        npz_metadata(q)
 
 
 def test_open_counts_takes_fs_and_counter_bits_from_the_npz(tmp_path):
@@ -313,17 +233,6 @@ def test_wide_and_float_arrays_are_not_unwrapped_and_npz_metadata_comes_first(tm
         (20, "the file's counter_bits")
     np.savez(q, counts=np.arange(10, dtype=np.int64), counter_bits=np.int64(64))
     assert open_counts(q).counter_bits is None
-
-
-def test_writer_records_the_width_the_input_was_unwrapped_from(tmp_path, counts):
-    out_path = tmp_path / "out.npz"
-    demod = rlgdemod.Demodulator(fs=4000.0, method="kalman-paper", dither_hz=343.0)
-    with ResultWriter(out_path, len(counts), 1, fs=4000.0, delay=demod.delay, method="kalman",
-                      input_counter_bits=16) as w:
-        w.write(demod.process(counts), counts)
-        w.set_settings(demod.settings)
-    settings = json.loads(str(np.load(out_path)["settings"]))
-    assert settings[0]["input_counter_bits"] == 16 and settings[0]["counter_bits"] is None
 
 
 @pytest.mark.parametrize("ext", [".npy", ".npz"])
@@ -464,54 +373,9 @@ def test_csv_chunk_turns_float_at_a_fraction_and_names_it(tmp_path):
         list(open_counts(path).chunks())
 
 
-def test_result_writer_leaves_nothing_when_the_archive_write_fails(tmp_path, monkeypatch):
-    # a full disk or an interrupt while the .npz is written: no .partial archive, no scratch folder
-    import rlgdemod
-    counts = np.arange(4000, dtype=np.int64) * 3
-    res = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)
-    out = tmp_path / "o.npz"
-
-    def full_disk(*a, **k):
-        raise OSError(28, "No space left on device")
-
-    monkeypatch.setattr(np, "savez", full_disk)
-    with pytest.raises(OSError):
-        with ResultWriter(out, n_samples=len(counts), n_axes=1, fs=4000.0, delay=res.delay,
-                          method=res.method) as w:
-            w.write(res, counts)
-    assert sorted(p.name for p in tmp_path.iterdir()) == []
-
-
 def test_headerless_csv_with_trailing_commas_keeps_its_first_sample(tmp_path):
     path = tmp_path / "trail.csv"
     path.write_text("".join(f"{v},\n" for v in (10, 11, 13, 16)))
     assert open_counts(path).read().tolist() == [10, 11, 13, 16]
 
 
-def test_result_writer_scratch_is_removed_when_its_removal_is_interrupted(tmp_path, monkeypatch):
-    # demod turns SIGTERM into an exception; arriving inside the scratch folder's removal it used
-    # to leave the folder (TemporaryDirectory detaches its finalizer before removing)
-    import shutil
-    import tempfile
-
-    import rlgdemod
-    counts = np.arange(4000, dtype=np.int64) * 3
-    res = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)
-    real_rmtree = shutil.rmtree
-    calls = []
-
-    def interrupted_rmtree(path, *a, **k):
-        calls.append(path)
-        if len(calls) == 1:
-            raise KeyboardInterrupt  # what the SIGTERM handler raises, mid-removal
-        return real_rmtree(path, *a, **k)
-
-    monkeypatch.setattr(tempfile.TemporaryDirectory, "_rmtree", staticmethod(interrupted_rmtree),
-                        raising=False)
-    monkeypatch.setattr(shutil, "rmtree", interrupted_rmtree)
-    out = tmp_path / "o.npz"
-    with pytest.raises(KeyboardInterrupt):
-        with ResultWriter(out, n_samples=len(counts), n_axes=1, fs=4000.0, delay=res.delay,
-                          method=res.method) as w:
-            w.write(res, counts)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["o.npz"]

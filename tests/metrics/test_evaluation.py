@@ -1,4 +1,4 @@
-"""Tests of rlgdemod.metrics.evaluation and rlgdemod.cli.evaluate on synthetic records with known answers."""
+"""Tests of rlgdemod.metrics (evaluation, kernels, table) on synthetic records with known answers."""
 
 from __future__ import annotations
 
@@ -9,34 +9,13 @@ import math
 import numpy as np
 import pytest
 
-from rlgdemod.cli import evaluate as cli_evaluate
 from rlgdemod.metrics import kernels
-from rlgdemod.result import DemodResult
 from rlgdemod.errors import InputError
 from rlgdemod.metrics import evaluate, format_table, oadev
 from rlgdemod.metrics.evaluation import MIN_EVAL_SAMPLES
+from conftest import D, FS, delayed, demod_result, dither_case, motion
 
-FS = 4000.0
-D = 40
 PA = 0.466
-
-
-def motion(t):
-    """A ramp plus a slow sine, pulses: not periodic, so the lag is unambiguous."""
-    return 800.0 * t + 300.0 * np.sin(2 * np.pi * 1.3 * t)
-
-
-def result(zero_lag, fir=None, stripped=None, fs=FS, delay=D, settings=None):
-    zero_lag = np.asarray(zero_lag, dtype=float)
-    return DemodResult(zero_lag=zero_lag, fir=zero_lag.copy() if fir is None else fir,
-                       stripped=zero_lag.copy() if stripped is None else stripped,
-                       gains=np.zeros((*zero_lag.shape, 2)), fs=fs, delay=delay,
-                       settings=settings or [])
-
-
-def delayed(x, d):
-    """``x`` late by ``d`` samples (the first ``d`` samples hold x[0])."""
-    return np.concatenate([np.full(d, x[0]), x[:-d]]) if d else x.copy()
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +29,7 @@ def moving():
 
 def test_rms_of_white_noise(moving):
     t, truth, noise = moving
-    m = evaluate(result(truth + noise, fir=delayed(truth, D)), truth)
+    m = evaluate(demod_result(truth + noise, fir=delayed(truth, D)), truth)
     vt = m["axes"][0]["vs_truth"]
     s0 = m["settle_samples"]
     assert vt["n_samples"] == t.size - s0
@@ -65,7 +44,7 @@ def test_rms_of_white_noise(moving):
 
 def test_fir_exactly_delayed_gives_lag_d_and_zero_strip_error(moving):
     _, truth, noise = moving
-    m = evaluate(result(truth + noise, fir=delayed(truth, D), stripped=truth.copy()), truth)
+    m = evaluate(demod_result(truth + noise, fir=delayed(truth, D), stripped=truth.copy()), truth)
     ax = m["axes"][0]
     assert m["fir_delay_samples"] == D and m["fir_delay_ms"] == pytest.approx(10.0)
     # exact at the integer minimum; the parabola through its neighbours moves it by < 1e-3
@@ -83,14 +62,14 @@ def test_fir_exactly_delayed_gives_lag_d_and_zero_strip_error(moving):
 def test_fractional_lag_is_refined():
     t = np.arange(int(3 * FS)) / FS
     lag = 2.5  # samples
-    m = evaluate(result(motion(t - lag / FS)), motion(t))
+    m = evaluate(demod_result(motion(t - lag / FS)), motion(t))
     assert m["axes"][0]["vs_truth"]["zero_lag_lag_samples"] == pytest.approx(lag, abs=0.02)
 
 
 def test_offset_is_not_read_as_lag(moving):
     # a constant offset (arbitrary counter start, truncation bias) on a moving record
     _, truth, noise = moving
-    out = result(truth + 1234.5 + noise, fir=delayed(truth, D) - 0.5)
+    out = demod_result(truth + 1234.5 + noise, fir=delayed(truth, D) - 0.5)
     vt = evaluate(out, truth)["axes"][0]["vs_truth"]
     assert abs(vt["zero_lag_lag_samples"]) < 0.05
     assert vt["fir_lag_samples"] == pytest.approx(D, abs=1e-3)
@@ -99,13 +78,13 @@ def test_offset_is_not_read_as_lag(moving):
 def test_pure_ramp_has_no_lag():
     # on a constant rate a shift is an offset: the lag cannot be measured
     t = np.arange(int(2 * FS)) / FS
-    ax = evaluate(result(500.0 * (t - 3 / FS)), 500.0 * t)["axes"][0]
+    ax = evaluate(demod_result(500.0 * (t - 3 / FS)), 500.0 * t)["axes"][0]
     assert ax["vs_truth"]["zero_lag_lag_samples"] is None
 
 
 def test_lag_beyond_the_search_range():
     t = np.arange(int(3 * FS)) / FS
-    late = result(motion(t - 150 / FS))
+    late = demod_result(motion(t - 150 / FS))
     ax = evaluate(late, motion(t))["axes"][0]  # default search +-max(100, 2 * delay) samples
     assert ax["vs_truth"]["lag_search_samples"] == 100
     assert ax["vs_truth"]["zero_lag_lag_samples"] is None
@@ -118,7 +97,7 @@ def test_static_record_has_no_lag_and_says_why():
     n = int(2 * FS)
     truth = np.full(n, 12.0)
     zl = truth + np.random.default_rng(1).normal(0.0, 0.5, n)
-    ax = evaluate(result(zl), truth)["axes"][0]
+    ax = evaluate(demod_result(zl), truth)["axes"][0]
     assert ax["vs_truth"]["zero_lag_lag_samples"] is None
     assert ax["vs_truth"]["zero_lag_lag_ms"] is None
     assert any(note.startswith("zero_lag lag undefined: ") and "static" in note
@@ -128,7 +107,7 @@ def test_static_record_has_no_lag_and_says_why():
 def test_drift_of_offset_plus_linear_error(moving):
     t, truth, _ = moving
     c, r = 3.0, 0.8  # pulses, pulses/s
-    m = evaluate(result(truth + c + r * t), truth)
+    m = evaluate(demod_result(truth + c + r * t), truth)
     vt, s0, n = m["axes"][0]["vs_truth"], m["settle_samples"], t.size
     w = int(FS)  # 1 s windows fit in the 2.75 s settled record
     assert vt["drift_window_s"] == 1.0
@@ -140,18 +119,9 @@ def test_drift_of_offset_plus_linear_error(moving):
 def test_drift_window_shrinks_on_short_records():
     t = np.arange(int(1.25 * FS)) / FS
     truth = motion(t)
-    ax = evaluate(result(truth + 0.5 * t), truth)["axes"][0]
+    ax = evaluate(demod_result(truth + 0.5 * t), truth)["axes"][0]
     assert ax["vs_truth"]["drift_window_s"] == pytest.approx(0.5)
     assert any("drift" in note for note in ax["notes"])
-
-
-def dither_case(f_d=343.3, a_raw=480.0, a_err=0.9, seconds=4.0):
-    t = np.arange(int(seconds * FS)) / FS
-    truth = motion(t)
-    rng = np.random.default_rng(3)
-    counts = truth + a_raw * np.sin(2 * np.pi * f_d * t + 0.3) + rng.normal(0.0, 0.3, t.size)
-    zl = truth + a_err * np.sin(2 * np.pi * f_d * t + 1.1) + rng.normal(0.0, 0.05, t.size)
-    return t, truth, counts, zl
 
 
 @pytest.mark.parametrize("how", ["argument", "settings", "spectral_peak"])
@@ -160,7 +130,7 @@ def test_residual_dither_db(how):
     _, truth, counts, zl = dither_case(f_d, a_raw, a_err)
     settings = [{"dither_hz": 345.0}] if how == "settings" else None
     kw = {"dither_hz": 341.0} if how == "argument" else {}
-    dm = evaluate(result(zl, settings=settings), truth, counts=counts, **kw)["axes"][0]["dither"]
+    dm = evaluate(demod_result(zl, settings=settings), truth, counts=counts, **kw)["axes"][0]["dither"]
     assert dm["dither_hz_source"] == how
     assert dm["reference"] == "truth"
     assert dm["dither_peak_hz"] == pytest.approx(f_d, abs=0.15)
@@ -175,7 +145,7 @@ def test_residual_dither_db(how):
 def test_residual_dither_against_aligned_fir_without_truth():
     f_d, a_raw, a_err = 343.3, 480.0, 0.9
     _, truth, counts, zl = dither_case(f_d, a_raw, a_err)
-    ax = evaluate(result(zl, fir=delayed(truth, D), stripped=zl.copy()), counts=counts,
+    ax = evaluate(demod_result(zl, fir=delayed(truth, D), stripped=zl.copy()), counts=counts,
                   dither_hz=f_d)["axes"][0]
     dm = ax["dither"]
     assert dm["reference"] == "aligned_fir" and "fir_residual_dither_db" not in dm
@@ -185,7 +155,7 @@ def test_residual_dither_against_aligned_fir_without_truth():
 
 def test_residual_dither_omitted_without_counts(moving):
     _, truth, _ = moving
-    ax = evaluate(result(truth.copy()), truth)["axes"][0]
+    ax = evaluate(demod_result(truth.copy()), truth)["axes"][0]
     assert "dither" not in ax
     assert any("residual dither omitted" in note for note in ax["notes"])
 
@@ -262,7 +232,7 @@ def test_oadev_of_white_rate_noise_gives_arw():
     sigma_rate = 60.0 * arw * math.sqrt(fs)  # per-sample std of the rate, deg/h
     rate = np.random.default_rng(11).normal(0.0, sigma_rate, n)
     angle = np.cumsum(rate / fs / PA)  # deg/h (= arcsec/s) x s / (arcsec/pulse) = pulses
-    m = evaluate(result(angle, fs=fs, delay=D))
+    m = evaluate(demod_result(angle, fs=fs, delay=D))
     al = m["axes"][0]["allan"]
     assert al["arw_tau_s"] == 1.0 and 1.0 in al["tau_s"]
     assert al["zero_lag_arw_deg_per_sqrt_h"] == pytest.approx(arw, rel=0.10)
@@ -278,7 +248,7 @@ def test_oadev_of_white_rate_noise_gives_arw():
 
 def test_allan_of_the_error_with_truth(moving):
     t, truth, noise = moving
-    al = evaluate(result(truth + noise), truth)["axes"][0]["allan"]
+    al = evaluate(demod_result(truth + noise), truth)["axes"][0]["allan"]
     # the motion dominates the output's Allan deviation, not the error's
     assert al["zero_lag_err_arw_deg_per_sqrt_h"] < 0.01 * al["zero_lag_arw_deg_per_sqrt_h"]
 
@@ -290,7 +260,7 @@ def test_increment_error_hand_made():
     fir = np.cumsum(rng.normal(0.0, 3.0, n))
     e = 0.5 * (-1.0) ** np.arange(n)
     stripped = np.concatenate([fir[d:], fir[-1:] + 7.0]) + e  # the last d: no aligned FIR
-    out = result(stripped.copy(), fir=fir, stripped=stripped, fs=10.0, delay=d)
+    out = demod_result(stripped.copy(), fir=fir, stripped=stripped, fs=10.0, delay=d)
     vf = evaluate(out, settle_s=0.0)["axes"][0]["vs_fir"]
     # an alternating +-a sequence of odd length L has mean +-a/L and std a * sqrt(1 - 1/L**2)
     assert vf["n_samples"] == n - d == 79
@@ -306,7 +276,7 @@ def test_increment_error_hand_made():
     d = 2
     e = rng.normal(0.0, 1.0, n)
     stripped = np.concatenate([fir[d:], fir[-d:]]) + e
-    vf = evaluate(result(stripped.copy(), fir=fir, stripped=stripped, fs=10.0, delay=d),
+    vf = evaluate(demod_result(stripped.copy(), fir=fir, stripped=stripped, fs=10.0, delay=d),
                   settle_s=0.3)["axes"][0]["vs_fir"]
     s0 = 3
     inc = [(stripped[k] - stripped[k - d]) - (fir[k + d] - fir[k]) for k in range(s0 + d, n - d)]
@@ -324,7 +294,7 @@ def test_two_axes_give_per_axis_metrics(moving):
     dither3 = [400.0 * np.sin(2 * np.pi * f * t) + rng.normal(0, 0.3, t.size)
                for f in (330.0, 343.0, 356.0)]
     counts3 = truth3 + np.column_stack(dither3)
-    out = result(zl3, fir=np.column_stack([delayed(c, D) for c in truth3.T]))
+    out = demod_result(zl3, fir=np.column_stack([delayed(c, D) for c in truth3.T]))
     m = evaluate(out, truth3, counts=counts3, dither_hz=[330.0, 343.0, 356.0])
     assert m["n_axes"] == 3 and [a["axis"] for a in m["axes"]] == [0, 1, 2]
     for j, s in enumerate(stds):
@@ -332,7 +302,7 @@ def test_two_axes_give_per_axis_metrics(moving):
         assert ax["vs_truth"]["zero_lag_err_rms_pulses"] == pytest.approx(s, rel=0.03)
         assert ax["vs_truth"]["fir_lag_samples"] == pytest.approx(D, abs=1e-3)
         assert ax["dither"]["dither_peak_hz"] == pytest.approx([330.0, 343.0, 356.0][j], abs=0.15)
-        one = evaluate(result(zl3[:, j], fir=out.fir[:, j]), truth3[:, j], counts=counts3[:, j],
+        one = evaluate(demod_result(zl3[:, j], fir=out.fir[:, j]), truth3[:, j], counts=counts3[:, j],
                        dither_hz=[330.0, 343.0, 356.0][j])
         assert one["axes"][0]["vs_truth"] == ax["vs_truth"]
         assert one["axes"][0]["dither"] == ax["dither"]
@@ -345,7 +315,7 @@ def test_two_axes_give_per_axis_metrics(moving):
 
 def test_json_serialisable_and_units_in_keys(moving):
     _, truth, counts, zl = dither_case()
-    m = evaluate(result(zl), truth, counts=counts)
+    m = evaluate(demod_result(zl), truth, counts=counts)
     text = json.dumps(m, allow_nan=False)
     assert "strip_err_std_arcsec" in text and "zero_lag_err_rms_pulses" in text
     units = ("_pulses", "_arcsec", "_samples", "_ms", "_s", "_hz", "_db", "_deg_per_h",
@@ -362,14 +332,14 @@ def test_json_serialisable_and_units_in_keys(moving):
     for ax in m["axes"]:
         walk(ax)
     # a perfect output: residual dither undefined -> None, not -inf
-    m = evaluate(result(truth.copy()), truth, counts=counts)
+    m = evaluate(demod_result(truth.copy()), truth, counts=counts)
     json.dumps(m, allow_nan=False)
     assert m["axes"][0]["dither"]["zero_lag_residual_dither_db"] is None
 
 
 def test_format_table_has_units_and_notes(moving):
     _, truth, _ = moving
-    text = format_table(evaluate(result(np.full_like(truth, 5.0)), np.full_like(truth, 5.0)))
+    text = format_table(evaluate(demod_result(np.full_like(truth, 5.0)), np.full_like(truth, 5.0)))
     lines = text.splitlines()
     assert lines[0].startswith("rlgdemod evaluate: method kalman, 1 axis, 12000 samples = 3 s")
     row = next(line for line in lines if line.startswith("strip_err_std ") and "arcsec" in line)
@@ -381,167 +351,25 @@ def test_format_table_has_units_and_notes(moving):
 
 def test_input_errors(moving):
     _, truth, _ = moving
-    good = result(truth.copy())
+    good = demod_result(truth.copy())
     with pytest.raises(InputError, match="truth has 11999 samples, the output has 12000"):
         evaluate(good, truth[:-1])
     bad = truth.copy()
     bad[1234] = np.nan
     with pytest.raises(InputError, match="zero_lag has a non-finite value .* at sample 1234"):
-        evaluate(result(bad))
+        evaluate(demod_result(bad))
     bad2 = np.column_stack([truth, truth])
     bad2[77, 1] = np.inf
     with pytest.raises(InputError, match="stripped has a non-finite value .* at sample 77, axis 1"):
-        evaluate(result(np.column_stack([truth, truth]), stripped=bad2,
+        evaluate(demod_result(np.column_stack([truth, truth]), stripped=bad2,
                         fir=np.column_stack([truth, truth])))
     short = 1000 + 2 * D + MIN_EVAL_SAMPLES
     with pytest.raises(InputError, match=f"{short - 1} samples, need at least {short}"):
-        evaluate(result(truth[:short - 1]))
-    evaluate(result(truth[:short]))  # just enough
+        evaluate(demod_result(truth[:short - 1]))
+    evaluate(demod_result(truth[:short]))  # just enough
     with pytest.raises(InputError, match="fs = 2000.0 Hz given, but the output says 4000.0"):
         evaluate(good, fs=2000.0)
     with pytest.raises(InputError, match="no attribute 'fir'"):
         evaluate(argparse.Namespace(zero_lag=truth, stripped=truth, delay=D, fs=FS))
     with pytest.raises(InputError, match="settle_s must be >= 0"):
         evaluate(good, settle_s=-1.0)
-
-
-# --------------------------------------------------------------------------------------------------
-# the command line
-
-
-def parse(argv):
-    parser = argparse.ArgumentParser(prog="rlgdemod evaluate")
-    cli_evaluate.add_arguments(parser)
-    return parser.parse_args([str(a) for a in argv])
-
-
-@pytest.fixture(scope="module")
-def record():
-    _, truth, counts, zl = dither_case(seconds=2.0)
-    fir = delayed(truth, D)
-    return truth, counts, zl, fir
-
-
-def test_cli_npz_round_trip(tmp_path, record, capsys):
-    truth, counts, zl, fir = record
-    out = tmp_path / "out.npz"
-    settings = json.dumps([{"dither_hz": 343.0}])
-    np.savez(out, zero_lag=zl, fir=fir, stripped=zl, gains=np.zeros((zl.size, 2)), fs=FS, delay=D,
-             counts=counts, method="kalman", settings=settings)
-    np.save(tmp_path / "truth.npy", truth)
-    assert cli_evaluate.run(parse([out, "--truth", tmp_path / "truth.npy", "--json"])) == 0
-    got = json.loads(capsys.readouterr().out)
-    want = evaluate(result(zl, fir=fir, settings=[{"dither_hz": 343.0}]), truth, counts=counts)
-    assert got == json.loads(json.dumps(want))
-    assert got["axes"][0]["dither"]["dither_hz_source"] == "settings"
-    # the table, truth from an .npz
-    np.savez(tmp_path / "truth.npz", truth=truth)
-    assert cli_evaluate.run(parse([out, "--truth", tmp_path / "truth.npz"])) == 0
-    text = capsys.readouterr().out
-    assert "zero_lag_err_rms" in text and "pulses" in text and "dB" in text
-
-
-def test_cli_csv_several_axes(tmp_path, record, capsys):
-    truth, counts, zl, fir = record
-    out = tmp_path / "out.csv"
-    cols = {}
-    for j, scale in enumerate((1.0, -2.0)):
-        cols.update({f"zero_lag_{j}": scale * zl, f"fir_{j}": scale * fir,
-                     f"stripped_{j}": scale * zl, f"w1_{j}": np.zeros(zl.size),
-                     f"w2_{j}": np.ones(zl.size)})
-    np.savetxt(out, np.column_stack(list(cols.values())), delimiter=",", header=",".join(cols),
-               comments="")
-    tcsv = tmp_path / "truth.csv"
-    np.savetxt(tcsv, np.column_stack([truth, -2.0 * truth]), delimiter=",",
-               header="truth_x,truth_y", comments="")  # as `rlgdemod simulate` names them
-    assert cli_evaluate.run(parse([out, "--truth", tcsv, "--fs", FS, "--delay", D, "--json"])) == 0
-    got = json.loads(capsys.readouterr().out)
-    assert got["n_axes"] == 2
-    r0 = got["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"]
-    r1 = got["axes"][1]["vs_truth"]["zero_lag_err_rms_pulses"]
-    assert r1 == pytest.approx(2.0 * r0, rel=1e-6)
-    assert got["axes"][1]["vs_truth"]["fir_lag_samples"] == pytest.approx(D, abs=1e-3)
-    # fs and delay from comment lines; one axis without suffixes; truth as the first column
-    one = tmp_path / "one.csv"
-    with open(one, "w") as fh:
-        fh.write(f"# fs={FS:g} delay={D}\nzero_lag,fir,stripped,w1,w2\n")
-        np.savetxt(fh, np.column_stack([zl, fir, zl, zl * 0, zl * 0]), delimiter=",")
-    np.savetxt(tmp_path / "t1.csv", truth, header="angle_pulses", comments="")
-    assert cli_evaluate.run(parse([one, "--truth", tmp_path / "t1.csv"])) == 0
-    text = capsys.readouterr().out  # a table, not JSON
-    assert text.startswith("rlgdemod evaluate: method unknown, 1 axis")
-    assert "against the truth" in text
-    assert "FIR delay 40 samples = 10 ms" in text
-
-
-def test_cli_counts_from_a_wrapping_counter(tmp_path, record, capsys):
-    # `rlgdemod simulate` writes the counter as it shows: wrapped to counter_bits
-    truth, counts, zl, fir = record
-    out = tmp_path / "out.npz"
-    np.savez(out, zero_lag=zl, fir=fir, stripped=zl, fs=FS, delay=D)
-    whole = np.round(counts).astype(np.int64) + 32000  # crosses +2**15 on the way
-    wrapped = (whole + 2**15) % 2**16 - 2**15
-    assert np.any(wrapped != whole)
-    runs = []
-    for name, c in (("sim.npz", wrapped), ("plain.npz", whole)):
-        np.savez(tmp_path / name, counts=c, truth=truth, counter_bits=np.int64(16), fs=FS)
-        args = ["--truth", tmp_path / name, "--counts", tmp_path / name, "--json"]
-        assert cli_evaluate.run(parse([out, *args])) == 0
-        runs.append(json.loads(capsys.readouterr().out)["axes"][0]["dither"])
-    assert runs[0] == runs[1]
-    assert runs[0]["raw_dither_amplitude_pulses"] == pytest.approx(480.0, rel=0.02)
-
-
-def test_cli_error_messages(tmp_path, record):
-    truth, counts, zl, fir = record
-    run = cli_evaluate.run
-    with pytest.raises(InputError, match=r"nope\.npz: no such file"):
-        run(parse([tmp_path / "nope.npz"]))
-    no_fir = tmp_path / "nofir.npz"
-    np.savez(no_fir, zero_lag=zl, stripped=zl, fs=FS, delay=D)
-    with pytest.raises(InputError, match=r"nofir\.npz: no array 'fir' \(has: "):
-        run(parse([no_fir]))
-    out = tmp_path / "out.npz"
-    np.savez(out, zero_lag=zl, fir=fir, stripped=zl, fs=FS, delay=D)
-    np.save(tmp_path / "short.npy", truth[:-5])
-    msg = rf"short\.npy has {zl.size - 5} samples but .*out\.npz has {zl.size}"
-    with pytest.raises(InputError, match=msg):
-        run(parse([out, "--truth", tmp_path / "short.npy"]))
-    bad = truth.copy()
-    bad[321] = np.nan
-    np.save(tmp_path / "bad.npy", bad)
-    msg = r"bad\.npy: the array has a non-finite value at sample 321$"
-    with pytest.raises(InputError, match=msg):
-        run(parse([out, "--truth", tmp_path / "bad.npy"]))
-    nan_out = tmp_path / "nanout.npz"
-    zl_bad = zl.copy()
-    zl_bad[9] = np.inf
-    np.savez(nan_out, zero_lag=zl_bad, fir=fir, stripped=zl, fs=FS, delay=D)
-    msg = r"nanout\.npz: array 'zero_lag' has a non-finite value at sample 9$"
-    with pytest.raises(InputError, match=msg):
-        run(parse([nan_out]))
-    tiny = tmp_path / "tiny.npz"
-    np.savez(tiny, zero_lag=zl[:500], fir=fir[:500], stripped=zl[:500], fs=FS, delay=D)
-    msg = r"tiny\.npz: record too short .* 500 samples, need at least 1144"
-    with pytest.raises(InputError, match=msg):
-        run(parse([tiny]))
-    csv = tmp_path / "out.csv"
-    np.savetxt(csv, np.column_stack([zl, zl]), delimiter=",", header="zero_lag,stripped",
-               comments="")
-    msg = r"out\.csv: no column 'fir' \(header: zero_lag,stripped\)"
-    with pytest.raises(InputError, match=msg):
-        run(parse([csv, "--fs", FS, "--delay", D]))
-    np.savetxt(csv, np.column_stack([zl, fir, zl]), delimiter=",", header="zero_lag,fir,stripped",
-               comments="")
-    with pytest.raises(InputError, match=r"out\.csv: no sample rate in the file; pass --fs"):
-        run(parse([csv]))
-    with pytest.raises(InputError, match=r"out\.csv: no FIR delay in the file; pass --delay"):
-        run(parse([csv, "--fs", FS]))
-    with pytest.raises(InputError, match=r"out\.npz says fs = 4000 Hz but --fs 2000"):
-        run(parse([out, "--fs", 2000]))
-    np.savez(tmp_path / "t.npz", angle=truth)
-    with pytest.raises(InputError, match=r"t\.npz: no array 'truth'"):
-        run(parse([out, "--truth", tmp_path / "t.npz"]))
-    (tmp_path / "out.txt").write_text("1\n")
-    with pytest.raises(InputError, match=r"unsupported file type '\.txt'"):
-        run(parse([tmp_path / "out.txt"]))

@@ -10,7 +10,7 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 
-__all__ = ["check_file", "finite_float_array", "check_counter_bits"]
+__all__ = ["check_file", "float_array", "check_counter_bits"]
 
 
 def check_counter_bits(bits, path) -> None:
@@ -19,16 +19,21 @@ def check_counter_bits(bits, path) -> None:
 
 
 def check_file(path: Path) -> None:
+    """InputError unless ``path`` is an existing file (not a folder)."""
     if not path.exists():
         raise InputError(f"{path}: no such file")
     if path.is_dir():
         raise InputError(f"{path}: is a directory, expected a file")
 
 
-def finite_float_array(path: Path, what: str, arr: np.ndarray) -> np.ndarray:
+def float_array(path: Path, what: str, arr: np.ndarray, *, finite: bool = True) -> np.ndarray:
+    """``arr`` as float64; InputError naming ``path`` and ``what`` (and with ``finite``, the first
+    non-finite sample and axis) if it is not numbers."""
     if arr.dtype.kind not in "biuf":
         raise InputError(f"{path}: {what} is not numeric (dtype {arr.dtype})")
     arr = arr.astype(np.float64)
+    if not finite:
+        return arr
     bad = ~np.isfinite(arr)
     if bad.any():
         flat = bad.reshape(arr.shape[0], -1) if arr.ndim else bad.reshape(1, 1)

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from rlgdemod.errors import InputError
-from rlgdemod.io.checks import finite_float_array
+from rlgdemod.io.checks import float_array
 
 __all__ = ["csv_data_rows", "csv_block", "csv_comment_values", "signal_columns", "CsvLayout",
            "csv_columns", "comment_number", "comment_float", "read_csv_table", "csv_column",
@@ -288,10 +288,12 @@ def read_csv_table(path: Path, need_header: bool = True
     return header, data.reshape(len(body), width), meta
 
 
-def csv_column(path: Path, header: list[str], data: np.ndarray, name: str) -> np.ndarray:
+def csv_column(path: Path, header: list[str], data: np.ndarray, name: str, *,
+               finite: bool = True) -> np.ndarray:
+    """Column ``name`` of a :func:`read_csv_table` table, float64 (finite unless not ``finite``)."""
     if name not in header:
         raise InputError(f"{path}: no column '{name}' (header: {','.join(header)})")
-    return finite_float_array(path, f"column '{name}'", data[:, header.index(name)])
+    return float_array(path, f"column '{name}'", data[:, header.index(name)], finite=finite)
 
 
 def csv_axes(header: list[str], stem: str) -> int:
@@ -304,10 +306,13 @@ def csv_axes(header: list[str], stem: str) -> int:
     return m
 
 
-def csv_signal(path: Path, header, data, stem: str, n_axes: int) -> np.ndarray:
+def csv_signal(path: Path, header, data, stem: str, n_axes: int, *,
+               finite: bool = True) -> np.ndarray:
+    """Column ``stem`` (``n_axes`` 0), else columns ``stem_0 .. stem_{n_axes - 1}`` stacked."""
     if n_axes == 0:
-        return csv_column(path, header, data, stem)
-    return np.column_stack([csv_column(path, header, data, f"{stem}_{j}") for j in range(n_axes)])
+        return csv_column(path, header, data, stem, finite=finite)
+    return np.column_stack([csv_column(path, header, data, f"{stem}_{j}", finite=finite)
+                            for j in range(n_axes)])
 
 
 def comment_float(path: Path, meta: dict, names: tuple[str, ...]) -> float | None:

@@ -42,7 +42,7 @@ import numpy as np
 
 from rlgdemod.core.counter import CounterUnwrapper, as_counts, check_layout
 from rlgdemod.errors import InputError
-from rlgdemod.io.checks import check_counter_bits, check_file, finite_float_array
+from rlgdemod.io.checks import check_counter_bits, check_file, float_array
 from rlgdemod.io.csvfile import (comment_float, comment_number, csv_block, csv_column, csv_columns,
                                  csv_data_rows, read_csv_table, signal_columns)
 from rlgdemod.io.npz import npz_array, npz_number, open_npz, read_npz_metadata
@@ -242,13 +242,14 @@ def open_counts(path, fmt: str | None = None, column=None,
             if not isinstance(z, np.lib.npyio.NpzFile):  # a .npy under another name: one array
                 raise InputError(f"{path}: not a .npz archive (it holds a single array; give "
                                  f"--format npy)")
-            if "counts" not in z.files:
-                raise InputError(f"{path}: no array 'counts' (arrays: {', '.join(z.files)})")
-            meta = read_npz_metadata(z, path, read_truth=False)
-            try:
-                counts = z["counts"]
-            except ValueError as e:  # e.g. an object array, which needs pickle
-                raise InputError(f"{path}: array 'counts' is not numeric ({e})") from None
+            with z:  # an .npz is read whole: the archive is closed before any chunk is asked for
+                if "counts" not in z.files:
+                    raise InputError(f"{path}: no array 'counts' (arrays: {', '.join(z.files)})")
+                meta = read_npz_metadata(z, path, read_truth=False)
+                try:
+                    counts = z["counts"]
+                except ValueError as e:  # e.g. an object array, which needs pickle
+                    raise InputError(f"{path}: array 'counts' is not numeric ({e})") from None
             bits, why = _counter_width(path, counts.dtype, counter_bits, stored=meta.counter_bits)
             return _array_source(path, fmt, counts, bits, meta.fs, ["counts"], why, column)
         if counter_bits is not None:
@@ -364,7 +365,7 @@ def load_signal_and_bits(path: Path, name: str, n_axes: int) -> tuple[np.ndarray
             raise InputError(f"{path}: cannot read as .npy ({exc})") from None
         arr = np.asarray(arr)
         width = 8 * arr.dtype.itemsize if arr.dtype.kind in "iu" else 64
-        out = finite_float_array(path, "the array", arr)
+        out = float_array(path, "the array", arr)
         bits = None
         if name == "counts" and width < 64:
             bits = width
@@ -376,7 +377,7 @@ def load_signal_and_bits(path: Path, name: str, n_axes: int) -> tuple[np.ndarray
         with open_npz(path) as data:
             arr = npz_array(path, data, name)
             bits = npz_number(path, data, ("counter_bits",))
-            arr = finite_float_array(path, f"array '{name}'", arr)
+            arr = float_array(path, f"array '{name}'", arr)
             bits = int(bits) if bits is not None and 0 < bits < 64 else None
             if name == "counts" and bits is not None and arr.shape[0] > 1:
                 arr = CounterUnwrapper(bits).process(arr).astype(np.float64)
@@ -394,9 +395,9 @@ def load_signal_and_bits(path: Path, name: str, n_axes: int) -> tuple[np.ndarray
             arrs = [csv_column(path, header, data, c) for c in cols]
             arr = arrs[0] if plain else np.column_stack(arrs)
         elif n_axes > 1 and data.shape[1] >= n_axes:  # no header: the columns in order
-            arr = finite_float_array(path, f"columns 0..{n_axes - 1}", data[:, :n_axes])
+            arr = float_array(path, f"columns 0..{n_axes - 1}", data[:, :n_axes])
         else:
-            arr = finite_float_array(path, "column 0", data[:, 0])
+            arr = float_array(path, "column 0", data[:, 0])
         # rlgdemod simulate's '# counter_bits=N' comment: wrapped counts, as in its .npz
         bits = comment_float(path, meta, ("counter_bits",))
         bits = int(bits) if bits is not None and 0 < bits < 64 else None

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from rlgdemod.errors import InputError
-from rlgdemod.io.checks import check_file, finite_float_array
+from rlgdemod.io.checks import check_file, float_array
 from rlgdemod.io.csvfile import comment_float, csv_axes, csv_signal, read_csv_table
 from rlgdemod.io.npz import npz_array, npz_number, open_npz
 from rlgdemod.result import DemodResult
@@ -21,34 +21,52 @@ from rlgdemod.result import DemodResult
 __all__ = ["load_result", "read_result_arrays", "settings_counter_bits"]
 
 
-def load_result(path):
-    """Read a ``.npz`` written by :class:`ResultWriter` back into a :class:`~rlgdemod.DemodResult`."""
+def load_result(path) -> DemodResult:
+    """Read an output of ``rlgdemod demod`` (a :class:`~rlgdemod.io.writers.ResultWriter`'s
+    ``.npz`` or ``.csv``) back into a :class:`~rlgdemod.DemodResult`; the file is closed when it
+    returns. The file must hold the gains and say ``fs`` and ``delay``.
+
+    Examples
+    --------
+    >>> import numpy as np, tempfile, os
+    >>> from rlgdemod import demodulate
+    >>> from rlgdemod.io import ResultWriter
+    >>> counts = np.arange(1000, dtype=np.int64)
+    >>> out = demodulate(counts, fs=4000.0, method="fir", dither_hz=343.0)
+    >>> path = os.path.join(tempfile.mkdtemp(), "out.npz")
+    >>> with ResultWriter(path, 1000, 1, fs=4000.0, delay=out.delay, method="fir") as w:
+    ...     w.write(out, counts)
+    >>> back = load_result(path)
+    >>> back.method, back.delay, bool(np.array_equal(back.zero_lag, out.zero_lag))
+    ('fir', 40, True)
+    """
     path = Path(path)
-    if not path.exists():
-        raise InputError(f"{path}: no such file")
-    z = np.load(path, allow_pickle=False)
-    missing = [k for k in ("zero_lag", "fir", "stripped", "gains", "fs", "delay") if k not in z.files]
+    arrays, fs, delay = read_result_arrays(path)
+    missing = [name for name, v in (("gains", arrays["gains"]), ("fs", fs), ("delay", delay))
+               if v is None]
     if missing:
         raise InputError(f"{path}: missing array(s) {', '.join(missing)}")
-    settings = json.loads(str(z["settings"])) if "settings" in z.files else []
-    return DemodResult(zero_lag=z["zero_lag"], fir=z["fir"], stripped=z["stripped"],
-                       gains=z["gains"], fs=float(z["fs"]), delay=int(z["delay"]),
-                       method=str(z["method"]) if "method" in z.files else "kalman",
-                       settings=settings)
+    return DemodResult(zero_lag=arrays["zero_lag"], fir=arrays["fir"], stripped=arrays["stripped"],
+                       gains=arrays["gains"], fs=float(fs), delay=int(delay),
+                       method=arrays["method"], settings=arrays["settings"])
 
 
-def read_result_arrays(path: Path) -> tuple[dict[str, Any], float | None, float | None]:
-    """Arrays (zero_lag, fir, stripped, gains, counts, method, settings), fs and delay of OUTPUT."""
+def read_result_arrays(path) -> tuple[dict[str, Any], float | None, float | None]:
+    """Arrays (zero_lag, fir, stripped, gains, counts, method, settings), fs and delay of an output
+    (None when the file does not say). The outputs must be finite; the gains may be NaN (the
+    methods without gains, fir and integer-period, write NaN)."""
+    path = Path(path)
     check_file(path)
     suffix = path.suffix.lower()
     if suffix == ".npz":
         with open_npz(path) as data:
             out: dict[str, Any] = {}
             for name in ("zero_lag", "fir", "stripped"):
-                out[name] = finite_float_array(path, f"array '{name}'", npz_array(path, data, name))
+                out[name] = float_array(path, f"array '{name}'", npz_array(path, data, name))
             for name in ("gains", "counts"):
                 arr = npz_array(path, data, name, required=False)
-                out[name] = None if arr is None else finite_float_array(path, f"array '{name}'", arr)
+                out[name] = None if arr is None else float_array(path, f"array '{name}'", arr,
+                                                                 finite=name != "gains")
             fs = npz_number(path, data, ("fs", "fs_hz"))
             delay = npz_number(path, data, ("delay", "delay_samples"))
             method = npz_array(path, data, "method", required=False)
@@ -76,8 +94,8 @@ def read_result_arrays(path: Path) -> tuple[dict[str, Any], float | None, float 
         names = (["w1", "w2"] if n_axes == 0
                  else [f"w{i}_{j}" for i in (1, 2) for j in range(n_axes)])
         has_w = all(name in header for name in names)
-        out["gains"] = (np.stack([csv_signal(path, header, data, w, n_axes) for w in ("w1", "w2")],
-                                 axis=-1) if has_w else None)
+        out["gains"] = (np.stack([csv_signal(path, header, data, w, n_axes, finite=False)
+                                  for w in ("w1", "w2")], axis=-1) if has_w else None)
         has_counts = ("counts" in header) if n_axes == 0 else ("counts_0" in header)
         out["counts"] = csv_signal(path, header, data, "counts", n_axes) if has_counts else None
         out["method"] = meta.get("method", "unknown")

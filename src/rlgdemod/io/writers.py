@@ -17,7 +17,7 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 
-__all__ = ["ResultWriter"]
+__all__ = ["ResultWriter", "CsvResultWriter", "NpzResultWriter"]
 
 
 def _check_writable(path: Path) -> None:
@@ -31,11 +31,28 @@ def _check_writable(path: Path) -> None:
 class ResultWriter:
     """Write a demodulation result chunk by chunk to ``.npz`` or ``.csv`` (bounded memory).
 
-    Use as a context manager; :meth:`write` takes a :class:`~rlgdemod.DemodResult` chunk and the
-    counts it came from. ``input_counter_bits``: the width the reader unwrapped the counts from
+    ``ResultWriter(path, ...)`` gives the writer of the path's format (:class:`NpzResultWriter`,
+    :class:`CsvResultWriter`; :attr:`formats` maps each extension to its class). Use as a context
+    manager; :meth:`write` takes a :class:`~rlgdemod.DemodResult` chunk and the counts it came
+    from. ``input_counter_bits``: the width the reader unwrapped the counts from
     (:attr:`CountSource.counter_bits`), recorded in each axis's settings as ``input_counter_bits``;
-    the ``counts`` stored are the unwrapped ones.
+    the ``counts`` stored are the unwrapped ones. Nothing is left at ``path`` unless the ``with``
+    block ends without an exception: each format writes beside it and renames at the end.
     """
+
+    #: Output extension (without the dot) -> its writer class.
+    formats: dict[str, type[ResultWriter]] = {}
+    #: The extension a subclass writes.
+    extension = ""
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        ResultWriter.formats[cls.extension] = cls
+
+    def __new__(cls, path, *args, input_path=None, **kwargs):
+        if cls is ResultWriter:  # the writer of the path's format
+            cls = ResultWriter.formats[ResultWriter.check_path(path, input_path)]
+        return super().__new__(cls)
 
     def __init__(self, path, n_samples: int, n_axes: int, *, fs: float, delay: int, method: str,
                  settings=None, input_path=None, input_counter_bits: int | None = None):
@@ -56,42 +73,10 @@ class ResultWriter:
                 os.path.samefile(path, input_path):
             raise InputError(f"{path}: the output would overwrite the input; choose another file")
         ext = path.suffix.lower()
-        if ext not in (".npz", ".csv"):
+        if ext[1:] not in ResultWriter.formats:
             raise InputError(f"{path}: output must be .npz or .csv, not {ext or 'no extension'!r}")
         _check_writable(path)
         return ext[1:]
-
-    def __enter__(self):
-        if self.kind == "csv":
-            # Written beside the target and renamed at the end: a failed run leaves no half file
-            # and never touches an existing one.
-            self._partial = self.path.with_name(self.path.name + ".partial")
-            self._fh = open(self._partial, "w", newline="")
-            names = ["zero_lag", "fir", "stripped", "w1", "w2"]
-            header = names if self.m == 1 else [f"{c}_{a}" for a in range(self.m) for c in names]
-            # A comment line first, so that `rlgdemod evaluate` finds fs and the delay.
-            # counter_bits: evaluate puts a separate truth on the wrapped counter's scale with it
-            bits = (f" counter_bits={int(self.input_counter_bits)}"
-                    if self.input_counter_bits is not None else "")
-            self._fh.write(f"# fs={self.meta['fs']:.17g} delay={self.meta['delay']} "
-                           f"method={self.meta['method']}{bits}\n")
-            self._fh.write(",".join(header) + "\n")
-        else:
-            # Beside the output (its disk, not a possibly small /tmp), named for it, so that what
-            # a SIGKILL leaves behind says whose it is.
-            self._tmp = tempfile.TemporaryDirectory(dir=self.path.resolve().parent,
-                                                    prefix=f".{self.path.name}.rlgdemod-tmp-")
-            shape = (self.n,) if self.m == 1 else (self.n, self.m)
-            gshape = shape + (2,)
-
-            def mm(name, shp, dtype=np.float64):
-                return np.lib.format.open_memmap(os.path.join(self._tmp.name, name + ".npy"),
-                                                 mode="w+", dtype=dtype, shape=shp)
-
-            self._arrays = {"zero_lag": mm("zero_lag", shape), "fir": mm("fir", shape),
-                            "stripped": mm("stripped", shape), "gains": mm("gains", gshape),
-                            "counts": mm("counts", shape, np.int64)}
-        return self
 
     def set_settings(self, settings) -> None:
         """The settings stored with the output (``.npz``), when known only after processing."""
@@ -101,33 +86,99 @@ class ResultWriter:
                         if isinstance(s, dict) else s for s in settings]
         self.meta["settings"] = json.dumps(settings, default=str)
 
+    def __enter__(self):
+        self._open()
+        return self
+
     def write(self, result, counts: np.ndarray) -> None:
-        k = len(result)
-        if self.kind == "csv":
-            m = self.m
-            zl = result.zero_lag.reshape(k, m)
-            fir = result.fir.reshape(k, m)
-            st = result.stripped.reshape(k, m)
-            g = result.gains.reshape(k, m, 2)
-            block = np.stack([zl, fir, st, g[..., 0], g[..., 1]], axis=2).reshape(k, 5 * m)
-            np.savetxt(self._fh, block, delimiter=",", fmt="%.17g")
-        else:
-            sl = slice(self.pos, self.pos + k)
-            for name in ("zero_lag", "fir", "stripped", "gains"):
-                self._arrays[name][sl] = getattr(result, name)
-            self._arrays["counts"][sl] = counts
-        self.pos += k
+        """Append a chunk: ``result`` (a DemodResult of ``k`` samples) and its ``counts``."""
+        self._write(result, counts, slice(self.pos, self.pos + len(result)))
+        self.pos += len(result)
 
     def __exit__(self, exc_type, exc, tb):
-        if self.kind == "csv":
-            self._fh.close()
-            if exc_type is None:
-                os.replace(self._partial, self.path)
-            else:
-                self._partial.unlink(missing_ok=True)
-            return False
+        self._close(commit=exc_type is None)
+        return False
+
+    # what each format does
+    def _open(self) -> None:
+        raise NotImplementedError
+
+    def _write(self, result, counts: np.ndarray, rows: slice) -> None:
+        raise NotImplementedError
+
+    def _close(self, commit: bool) -> None:
+        """Finish the file at ``path`` (``commit``) or remove every trace of it."""
+        raise NotImplementedError
+
+
+class CsvResultWriter(ResultWriter):
+    """``.csv``: columns ``zero_lag, fir, stripped, w1, w2`` (``_0``, ``_1``... per axis) under a
+    ``# fs=... delay=... method=... [counter_bits=...]`` comment line and a header."""
+
+    extension = "csv"
+
+    def _open(self) -> None:
+        # Written beside the target and renamed at the end: a failed run leaves no half file
+        # and never touches an existing one.
+        self._partial = self.path.with_name(self.path.name + ".partial")
+        self._fh = open(self._partial, "w", newline="")
+        names = ["zero_lag", "fir", "stripped", "w1", "w2"]
+        header = names if self.m == 1 else [f"{c}_{a}" for a in range(self.m) for c in names]
+        # A comment line first, so that `rlgdemod evaluate` finds fs and the delay.
+        # counter_bits: evaluate puts a separate truth on the wrapped counter's scale with it
+        bits = (f" counter_bits={int(self.input_counter_bits)}"
+                if self.input_counter_bits is not None else "")
+        self._fh.write(f"# fs={self.meta['fs']:.17g} delay={self.meta['delay']} "
+                       f"method={self.meta['method']}{bits}\n")
+        self._fh.write(",".join(header) + "\n")
+
+    def _write(self, result, counts: np.ndarray, rows: slice) -> None:
+        k, m = len(result), self.m
+        zl = result.zero_lag.reshape(k, m)
+        fir = result.fir.reshape(k, m)
+        st = result.stripped.reshape(k, m)
+        g = result.gains.reshape(k, m, 2)
+        block = np.stack([zl, fir, st, g[..., 0], g[..., 1]], axis=2).reshape(k, 5 * m)
+        np.savetxt(self._fh, block, delimiter=",", fmt="%.17g")
+
+    def _close(self, commit: bool) -> None:
+        self._fh.close()
+        if commit:
+            os.replace(self._partial, self.path)
+        else:
+            self._partial.unlink(missing_ok=True)
+
+
+class NpzResultWriter(ResultWriter):
+    """``.npz``: arrays ``zero_lag``, ``fir``, ``stripped``, ``gains``, ``counts`` (memory-mapped
+    while written) and ``fs``, ``delay``, ``method``, ``settings`` (JSON text)."""
+
+    extension = "npz"
+
+    def _open(self) -> None:
+        # Beside the output (its disk, not a possibly small /tmp), named for it, so that what
+        # a SIGKILL leaves behind says whose it is.
+        self._tmp = tempfile.TemporaryDirectory(dir=self.path.resolve().parent,
+                                                prefix=f".{self.path.name}.rlgdemod-tmp-")
+        shape = (self.n,) if self.m == 1 else (self.n, self.m)
+        gshape = shape + (2,)
+
+        def mm(name, shp, dtype=np.float64):
+            return np.lib.format.open_memmap(os.path.join(self._tmp.name, name + ".npy"),
+                                             mode="w+", dtype=dtype, shape=shp)
+
+        self._arrays = {"zero_lag": mm("zero_lag", shape), "fir": mm("fir", shape),
+                        "stripped": mm("stripped", shape), "gains": mm("gains", gshape),
+                        "counts": mm("counts", shape, np.int64)}
+
+    def _write(self, result, counts: np.ndarray, rows: slice) -> None:
+        for name in ("zero_lag", "fir", "stripped", "gains"):
+            self._arrays[name][rows] = getattr(result, name)
+        self._arrays["counts"][rows] = counts
+
+    def _close(self, commit: bool) -> None:
         try:
-            if exc_type is None:
+            if commit:
                 for a in self._arrays.values():
                     a.flush()
                 tmp_out = self.path.with_name(self.path.name + ".partial")
@@ -147,4 +198,3 @@ class ResultWriter:
             except BaseException:  # a SIGTERM inside the removal: finish it, then let it through
                 shutil.rmtree(self._tmp.name, ignore_errors=True)
                 raise
-        return False
