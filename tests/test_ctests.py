@@ -1,5 +1,6 @@
 """The C core's own tests (csrc/tests), built standalone with CMake and run by ctest, both builds."""
 
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -22,14 +23,18 @@ def test_c_core_builds_standalone_and_passes_ctest(tmp_path):
     print(r.stdout)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "100% tests passed" in r.stdout
-    # both precisions ran
-    assert "pipeline_f32" in r.stdout and "kalman_f32" in r.stdout
+    # every csrc/tests/test_*.c was built and run (a file missing from CMake's list would
+    # otherwise pass unseen), and both precisions ran
+    sources = sorted(p.stem.removeprefix("test_") for p in (CSRC / "tests").glob("test_*.c"))
+    assert len(sources) >= 10, sources
+    ran = set(re.findall(r"Test +#\d+: (\S+) \.+ +Passed", r.stdout))
+    missing = [s for s in sources if not any(n == s or n.startswith(s + "_") for n in ran)]
+    assert missing == [], f"C tests never run by ctest: {missing}"
+    assert {"pipeline_f32", "kalman_f32"} <= ran
 
 
 def test_processing_code_has_no_malloc_vla_or_stdio():
     # Portability promise of the C core: caller-owned memory, nothing printed.
-    import re
-
     for src in CSRC.glob("*.c"):
         text = src.read_text()
         for banned in ("malloc", "calloc", "realloc", "free(", "printf", "<stdio.h>", "alloca"):

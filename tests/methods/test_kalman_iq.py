@@ -123,10 +123,22 @@ def test_tuning_is_reported_and_skipped_when_values_are_given():
     out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
     t = out.settings[0]["tuning"]
     assert len(t["candidates"]) >= 6 and t["chosen"]["iq_q_body"] >= 1e-4  # a turning gyro
-    scores = [c["score_pulses"] for c in t["candidates"]]
-    assert min(scores) == pytest.approx(
-        next(c["score_pulses"] for c in t["candidates"]
-             if all(c[k] == v for k, v in t["chosen"].items())))
+    # Judged against the simulator's truth, which the tuning never sees, the choice it made from
+    # the counts alone is within 10 % of the best candidate and better than the untuned defaults.
+    s0 = int(0.5 * rec.fs)
+
+    def truth_rms(result):
+        e = result.zero_lag[s0:] - rec.truth[s0:]
+        return float(np.sqrt(np.mean(e * e)))
+
+    per_candidate = [truth_rms(rlgdemod.demodulate(rec.counts, fs=rec.fs,
+                                                   counter_bits=rec.counter_bits,
+                                                   **{k: c[k] for k in t["chosen"]}))
+                     for c in t["candidates"]]
+    untuned = truth_rms(rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits,
+                                            tune=False))
+    assert truth_rms(out) <= 1.10 * min(per_candidate)
+    assert truth_rms(out) < untuned
     given = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits,
                                 iq_q_body=1e-4)
     assert "tuning" not in given.settings[0] and given.settings[0]["iq_q_body"] == 1e-4
