@@ -138,11 +138,13 @@ def function_level_imports(package_dir: Path, package: str,
     return found
 
 
-def layered_packages(pyproject: Path) -> list[str]:
-    """The modules named in the layers contract, in order, top first."""
+def layered_packages(pyproject: Path) -> dict[str, bool]:
+    """The modules named in the layers contract, top first: name -> whether it must exist (an
+    optional layer, in parentheses, need not)."""
     config = tomllib.loads(pyproject.read_text(encoding="utf-8"))["tool"]["importlinter"]
     (layers,) = [c["layers"] for c in config["contracts"] if c["type"] == "layers"]
-    return [name.strip() for layer in layers for name in layer.replace(":", "|").split("|")]
+    names = [name.strip() for layer in layers for name in layer.replace(":", "|").split("|")]
+    return {name.strip("()"): not name.startswith("(") for name in names}
 
 
 # --------------------------------------------------------------------------------------------------
@@ -157,11 +159,12 @@ def test_import_contracts_are_kept(monkeypatch):
 
 
 def test_every_subpackage_has_its_layer():
-    placed = set(layered_packages(PYPROJECT))
+    placed = layered_packages(PYPROJECT)
     present = {f"rlgdemod.{m.name}" for m in pkgutil.iter_modules([str(PACKAGE_DIR)])
                if m.name != "__main__" and not m.name.startswith("lib")}
-    assert present - placed == set(), "place the new sub-package in pyproject's layers contract"
-    assert placed - present == set(), "the layers contract names a module that does not exist"
+    assert present - set(placed) == set(), "place the new sub-package in pyproject's layers"
+    required = {name for name, must in placed.items() if must}
+    assert required - present == set(), "the layers contract names a module that does not exist"
 
 
 def test_no_module_uses_another_modules_underscore_names():

@@ -35,36 +35,29 @@ from rlgdemod.cli.args import CommandParser
 from rlgdemod.errors import InputError
 
 
+#: The sub-commands, in the order ``--help`` lists them: name -> (module with ``add_arguments``
+#: and ``run``, one-line help).
+COMMANDS = {
+    "demod": (cli_demod, "demodulate a recording of counter samples"),
+    "demo": (cli_demo, "the main job on a built-in simulated turntable record"),
+    "simulate": (cli_simulate, "write a simulated dithered-RLG record with its truth"),
+    "evaluate": (cli_evaluate, "print the figures of merit of a demodulated record"),
+    "compare": (cli_compare, "every demodulation method on the same record, side by side"),
+    "report": (cli_report, "demodulate a recording and write its HTML report with the paper's "
+                           "figures (needs the [plot] extra)"),
+}
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = CommandParser(prog="rlgdemod", description="Zero-latency demodulation of dithered ring laser "
                 "gyroscopes (FIR + Kalman dither stripping).")
     p.add_argument("--version", action="version", version=f"rlgdemod {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=CommandParser)
 
-    d = sub.add_parser("demod", help="demodulate a recording of counter samples")
-    cli_demod.add_arguments(d)
-    d.set_defaults(func=cli_demod.run)
-
-    m = sub.add_parser("demo", help="the main job on a built-in simulated turntable record")
-    cli_demo.add_arguments(m)
-    m.set_defaults(func=cli_demo.run)
-
-    s = sub.add_parser("simulate", help="write a simulated dithered-RLG record with its truth")
-    cli_simulate.add_arguments(s)
-    s.set_defaults(func=cli_simulate.run)
-
-    e = sub.add_parser("evaluate", help="print the figures of merit of a demodulated record")
-    cli_evaluate.add_arguments(e)
-    e.set_defaults(func=cli_evaluate.run)
-
-    c = sub.add_parser("compare", help="every demodulation method on the same record, side by side")
-    cli_compare.add_arguments(c)
-    c.set_defaults(func=cli_compare.run)
-
-    r = sub.add_parser("report", help="demodulate a recording and write its HTML report with the "
-                       "paper's figures (needs the [plot] extra)")
-    cli_report.add_arguments(r)
-    r.set_defaults(func=cli_report.run)
+    for name, (module, help_text) in COMMANDS.items():
+        command = sub.add_parser(name, help=help_text)
+        module.add_arguments(command)
+        command.set_defaults(func=module.run)
     return p
 
 

@@ -406,11 +406,16 @@ def plot_allan(d: dict) -> Figure:
 # lag
 
 
-def plot_lag(d: dict) -> Figure:
+def _lag_figure(d: dict, styles: dict, title: str) -> Figure:
+    """The misfit curves ``d["curves"]`` (name -> RMS misfit over ``d["shifts"]``, or None) on a
+    log scale, each styled ``styles[name] = (label, colour, line style)`` and its lag marked: the
+    drawing of :func:`plot_lag` and :func:`plot_compare_lag`."""
     fig, (ax,) = _figure(1, 3.6)
-    styles = {"zero_lag": ("zero-latency output", _C_ZL, "-"), "fir": ("FIR output", _C_FIR, "--")}
     fs = d["fs"]
+    drawn = False
     for name, rms in d["curves"].items():
+        if rms is None:
+            continue
         label, color, ls = styles[name]
         lag = d["lag_samples"][name]
         label += (f": lag {lag:+.3f} samples = {1000 * lag / fs:+.4f} ms" if lag is not None
@@ -418,19 +423,25 @@ def plot_lag(d: dict) -> Figure:
         ax.semilogy(d["shifts"], np.maximum(rms, 1e-9), color=color, ls=ls, lw=1.2, label=label)
         if lag is not None:
             ax.axvline(lag, color=color, lw=0.8, ls=":")
+        drawn = True
     ax.set_xlabel(f"shift against the {d['reference']}, samples (positive = late)")
     ax.set_ylabel("RMS misfit (mean removed), pulses")
     sec = ax.secondary_xaxis("top", functions=(lambda s: 1000 * s / fs, lambda ms: ms * fs / 1000))
     sec.set_xlabel("shift, ms")
-    ax.set_title(f"Lag found by alignment (FIR delay {d['delay']} samples = "
-                 f"{1000 * d['delay'] / fs:g} ms){_tag(d)}")
+    ax.set_title(title)
     ax.grid(alpha=0.3, which="both")
-    if d["curves"]:
+    if drawn:
         ax.legend(loc="lower left", fontsize=8.5)
     else:
         ax.text(0.5, 0.5, "record too short for the lag search", transform=ax.transAxes,
                 ha="center")
     return fig
+
+
+def plot_lag(d: dict) -> Figure:
+    styles = {"zero_lag": ("zero-latency output", _C_ZL, "-"), "fir": ("FIR output", _C_FIR, "--")}
+    return _lag_figure(d, styles, f"Lag found by alignment (FIR delay {d['delay']} samples = "
+                                  f"{1000 * d['delay'] / d['fs']:g} ms){_tag(d)}")
 
 
 # --------------------------------------------------------------------------------------------------
@@ -591,30 +602,9 @@ def plot_compare_allan(d: dict) -> Figure:
 
 
 def plot_compare_lag(d: dict) -> Figure:
-    fig, (ax,) = _figure(1, 3.6)
-    fs = d["fs"]
     colors = _method_colors(d["curves"])
-    for name, rms in d["curves"].items():
-        if rms is None:
-            continue
-        lag = d["lag_samples"][name]
-        label = name + (f": lag {lag:+.3f} samples = {1000 * lag / fs:+.4f} ms" if lag is not None
-                        else ": lag undefined")
-        ax.semilogy(d["shifts"], np.maximum(rms, 1e-9), color=colors[name], lw=1.2, label=label)
-        if lag is not None:
-            ax.axvline(lag, color=colors[name], lw=0.8, ls=":")
-    ax.set_xlabel(f"shift against the {d['reference']}, samples (positive = late)")
-    ax.set_ylabel("RMS misfit (mean removed), pulses")
-    sec = ax.secondary_xaxis("top", functions=(lambda s: 1000 * s / fs, lambda ms: ms * fs / 1000))
-    sec.set_xlabel("shift, ms")
-    ax.set_title(f"Lag of each method's output, found by alignment{_tag(d)}")
-    ax.grid(alpha=0.3, which="both")
-    if any(rms is not None for rms in d["curves"].values()):
-        ax.legend(loc="lower left", fontsize=8.5)
-    else:
-        ax.text(0.5, 0.5, "record too short for the lag search", transform=ax.transAxes,
-                ha="center")
-    return fig
+    styles = {name: (name, colors[name], "-") for name in d["curves"]}
+    return _lag_figure(d, styles, f"Lag of each method's output, found by alignment{_tag(d)}")
 
 
 def plot_compare_gains(d: dict) -> Figure:
