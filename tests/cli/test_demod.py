@@ -1,5 +1,6 @@
 """The rlgdemod command: demod end to end, and every error as one line with a non-zero exit."""
 
+import json
 import subprocess
 import sys
 
@@ -8,6 +9,7 @@ import pytest
 
 import rlgdemod
 from rlgdemod.cli.main import main
+from rlgdemod.sim.simulator import simulate
 from conftest import dithered_record
 
 
@@ -194,14 +196,13 @@ def test_wrapped_simulated_truth_is_put_on_the_counts_scale(tmp_path):
     assert main(["demod", str(rec), "-o", str(tmp_path / "o.npz"), "-q"]) == 0
     code, out, err = run("evaluate", tmp_path / "o.npz", "--truth", rec, "--json")
     assert code == 0, err
-    import json as _json
 
-    rms = _json.loads(out)["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"]
+    rms = json.loads(out)["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"]
     assert rms < 0.5
     code, out, err = run("compare", rec, "--truth", rec, "--methods", "kalman-iq", "--no-cost",
                          "--json")
     assert code == 0, err
-    assert _json.loads(out)["rows"][0]["err_rms_pulses"] < 0.5
+    assert json.loads(out)["rows"][0]["err_rms_pulses"] < 0.5
 
 
 def test_output_over_the_input_is_refused_and_the_input_kept(tmp_path):
@@ -557,7 +558,6 @@ def test_demod_unwraps_a_narrow_integer_npy_and_says_so(tmp_path, dtype):
     want = rlgdemod.demodulate(counts, dither_hz=343.0, method="kalman-paper")
     err = z["zero_lag"] - z["counts"][0] - (want.zero_lag - counts[0])
     assert np.max(np.abs(err)) < 1e-6
-    import json
     assert json.loads(str(z["settings"]))[0]["input_counter_bits"] == 16
 
 
@@ -668,7 +668,6 @@ def test_simulated_files_carry_or_print_what_demod_needs(tmp_path):
     code, stdout, stderr = run("evaluate", tmp_path / "o.npz", "--truth", tmp_path / "s8.truth.csv",
                                "--counts", tmp_path / "s8.csv", "--json")
     assert code == 0, stderr
-    import json
     assert json.loads(stdout)["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"] < 0.5
     # the .npy of a 16-bit counter is int16, which demod unwraps; its fs comes from the flag
     code, stdout, stderr = run("demod", tmp_path / "s8.npy", "-o", tmp_path / "o2.npz", "--fs",
@@ -687,7 +686,6 @@ def test_simulated_counter_that_wraps_demodulates_from_csv_and_npy(tmp_path):
         truth = tmp_path / f"cw.truth{ext}"
         code, out, err = run("evaluate", tmp_path / "o.npz", "--truth", truth, "--json")
         assert code == 0, err
-        import json
         rms = json.loads(out)["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"]
         assert rms < 0.5, (ext, rms)
 
@@ -912,7 +910,6 @@ def test_report_names_the_file_when_no_dither_is_found(tmp_path, capsys):
 
 
 def _evaluate_json(capsys, *args):
-    import json
 
     capsys.readouterr()
     code = main(["evaluate", *map(str, args), "--json"])
@@ -1024,3 +1021,14 @@ def test_evaluate_aligns_a_separate_truth_with_a_wrapped_csv_output(tmp_path, ca
     text = capsys.readouterr().out
     rms = [float(v) for v in re.findall(r'"zero_lag_err_rms_pulses": ([0-9.e+-]+)', text)]
     assert rms and max(rms) < 1.0, rms
+
+
+def test_cli_demod_takes_the_new_methods(tmp_path):
+    rec = simulate("static", 0.5, seed=3)
+    np.save(tmp_path / "c.npy", rec.counts)
+    rc = main(["demod", str(tmp_path / "c.npy"), "-o", str(tmp_path / "o.npz"), "-q",
+                   "--method", "rls", "--zero-lag", "on", "--rls-lambda", "0.9",
+                   "--counter-bits", "32"])
+    assert rc == 0
+    with np.load(tmp_path / "o.npz") as z:
+        assert json.loads(str(z["settings"]))[0]["rls_lambda"] == 0.9
