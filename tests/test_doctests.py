@@ -2,6 +2,7 @@
 
 import doctest
 import importlib
+import importlib.util
 import pkgutil
 
 import pytest
@@ -13,8 +14,25 @@ MODULES = sorted(m.name for m in pkgutil.walk_packages(rlgdemod.__path__, "rlgde
            and not m.name.endswith(".__main__"))  # runs the command when imported
 
 
+#: The modules whose examples draw figures: they need matplotlib (the [plot] extra).
+DRAWING = {"rlgdemod.viz.figures", "rlgdemod.report.html"}
+
+
+def _have_matplotlib() -> bool:
+    try:
+        return importlib.util.find_spec("matplotlib") is not None
+    except ValueError:  # hidden (sys.modules["matplotlib"] = None)
+        return False
+
+
+def test_the_drawing_modules_exist():
+    assert DRAWING <= set(MODULES)
+
+
 @pytest.mark.parametrize("name", MODULES)
 def test_docstring_examples(name):
+    if name in DRAWING and not _have_matplotlib():
+        pytest.skip("its examples draw figures: they need matplotlib (the [plot] extra)")
     module = importlib.import_module(name)
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
     assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed in {name}"

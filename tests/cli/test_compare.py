@@ -47,6 +47,7 @@ def test_cli_errors_are_one_line_exit_2(argv, match, capsys):
 
 
 def test_cli_compare_report_overlays_the_methods(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
     rc = cli_main(["compare", "fast_tracking", "--seconds", "1.5", "--methods",
                    "kalman-iq,kalman,fir", "--no-cost", "--report", str(tmp_path / "rep")])
     assert rc == 0

@@ -1,5 +1,6 @@
 """The rlgdemod command: demod end to end, and every error as one line with a non-zero exit."""
 
+import importlib.util
 import json
 import subprocess
 import sys
@@ -113,6 +114,10 @@ def test_demo_prints_the_paper_table_and_writes_its_reports(tmp_path):
     assert code == 0, stderr
     assert "10 ms increment error" in stdout and "FIR delay: 40 samples = 10 ms" in stdout
     assert "kalman-iq" in stdout and "kalman-paper" in stdout
+    if importlib.util.find_spec("matplotlib") is None:  # no plot extra: the report is skipped
+        assert 'the HTML report needs matplotlib: pip install "rlgdemod[plot]"' in stdout
+        assert not (tmp_path / "demo").exists()
+        return
     for sub in ("kalman-iq", "kalman-paper", "compare"):
         assert (tmp_path / "demo" / sub / "report.html").stat().st_size > 10_000
 

@@ -29,8 +29,8 @@ import numpy as np
 from rlgdemod.core import binding as _core
 from rlgdemod.design.autoconfig import detect_dither
 from rlgdemod.errors import InputError
-from rlgdemod.methods.kalman_iq import (DEFAULT_IQ, MANOEUVRE_ACCEL, Q_BODY_SAFE, design_iqkf,
-                                        fir_acceleration, tune_iqkf)
+from rlgdemod.methods import kalman_iq
+from rlgdemod.methods.kalman_iq import DEFAULT_IQ, MANOEUVRE_ACCEL, Q_BODY_SAFE, fir_acceleration
 from rlgdemod.methods.reference import DEFAULT_KALMAN
 
 #: Defaults of the LMS and RLS strippers' settings (the C core's rlgd_lms/rls_default_config at
@@ -335,7 +335,7 @@ class _IQCore:
                 self.report["tuning"] = {"skipped": f"first chunk of {have} samples, tuning needs "
                                                     f"{need}: defaults used (iq_q_body "
                                                     f"{iq['iq_q_body']:g}, manoeuvre-safe)"}
-        self.design = design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
+        self.design = kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
         self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision)
         self._fs = ctx.fs
         self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),
@@ -364,8 +364,9 @@ class _IQCore:
                 note = (f"whole record scanned: peak acceleration {a_all * to_si:.3g} pulses/s^2, "
                         f"{'within' if a_all <= 1.5 * a0 or a_all < MANOEUVRE_ACCEL else 'beyond'} "
                         f"the first {seconds:g} s's {a0 * to_si:.3g}: tuned on the start")
-        best, scores = tune_iqkf(z, fs, ctx.settings["dither_hz"], taps, coupled_hz=ctx.coupled_hz,
-                                 precision=ctx.precision, seconds=seconds, starts=starts, **iq)
+        best, scores = kalman_iq.tune_iqkf(z, fs, ctx.settings["dither_hz"], taps,
+                                           coupled_hz=ctx.coupled_hz, precision=ctx.precision,
+                                           seconds=seconds, starts=starts, **iq)
         best = dict(best)
         if not ctx.whole_record and a0 < MANOEUVRE_ACCEL and best["iq_q_body"] < Q_BODY_SAFE:
             note = (f"no motion in the tuning window (peak acceleration {a0 * to_si:.3g} pulses/s^2, "
