@@ -33,9 +33,11 @@
 #include "rlgd_fir.h"
 #include "rlgd_types.h"
 
-#ifndef RLGD_IQ_MAX_TONES
-#define RLGD_IQ_MAX_TONES 8
+#ifdef __cplusplus
+extern "C" {
 #endif
+
+/* RLGD_IQ_MAX_TONES, the most extra tones, is set in rlgd_types.h. */
 /* body (up to 4) + dither phasor and its rate (4) + 2 per tone */
 #define RLGD_IQ_MAX_STATES (8 + 2 * RLGD_IQ_MAX_TONES)
 
@@ -57,7 +59,13 @@ typedef struct {
     int n;                                    /* number of states */
     int itone;                                /* index of the first tone state */
     int count;                                /* samples since the last frequency update */
-    double omega;                             /* tracked dither frequency, rad/sample */
+    rlgd_real omega;                          /* tracked dither frequency, rad/sample */
+    /* the configuration's numbers in the build's type, converted once in init (the tracker runs
+     * in the per-sample path) */
+    rlgd_real omega_start, omega_lo, omega_hi; /* rad/sample: omega's start and tracking range */
+    rlgd_real track_gain;                     /* dimensionless */
+    rlgd_real tone_mult[RLGD_IQ_MAX_TONES];   /* as config.tone_mult */
+    rlgd_real tone_omega[RLGD_IQ_MAX_TONES];  /* rad/sample */
     rlgd_real gain[RLGD_IQ_MAX_STATES];       /* K */
     rlgd_real x[RLGD_IQ_MAX_STATES];          /* state; x[0] = theta(k) - Z(k), pulses */
     rlgd_real rot[1 + RLGD_IQ_MAX_TONES][2];  /* cos, sin of each rotation */
@@ -72,6 +80,12 @@ int rlgd_iqkf_num_states(const rlgd_iqkf_config *config);
  * Riccati solution, stable by construction). */
 rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const double *gain,
                            int num_gains);
+rlgd_status rlgd_iqkf_init_checked(uint64_t build_key, size_t object_size, rlgd_iqkf *kf,
+                                   const rlgd_iqkf_config *config, const double *gain, int num_gains);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_iqkf_init(kf, config, gain, num_gains) \
+    rlgd_iqkf_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_iqkf), kf, config, gain, num_gains)
+#endif
 
 /* Back to the initial state: every state 0, the frequency the configuration's. */
 void rlgd_iqkf_reset(rlgd_iqkf *kf);
@@ -79,6 +93,9 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf);
 /* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
  * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. */
 rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz);
+
+/* Block form, a loop of rlgd_iqkf_step: dz (n) in, theta(k) - Z(k) (n) out, pulses. */
+void rlgd_iqkf_process(rlgd_iqkf *kf, const double *dz, int64_t n, double *theta_rel);
 
 /* The current dither estimate (phasor plus tones, in-phase parts), pulses. */
 rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf);
@@ -100,11 +117,20 @@ typedef struct {
     rlgd_real fir;       /* L(k) - Z(k), pulses (L(k): the FIR's angle of sample k - D) */
     rlgd_real stripped;  /* -(dither estimate), pulses: Z(k) minus the dither, relative to Z(k) */
     rlgd_real pI, pQ;    /* dither phasor, pulses */
-    double omega;        /* tracked dither frequency, rad/sample */
+    rlgd_real omega;     /* tracked dither frequency, rad/sample */
 } rlgd_iqpipe_output;
 
 rlgd_status rlgd_iqpipe_init(rlgd_iqpipe *p, const double *fir_taps, int num_taps,
                              const rlgd_iqkf_config *config, const double *gain, int num_gains);
+rlgd_status rlgd_iqpipe_init_checked(uint64_t build_key, size_t object_size, rlgd_iqpipe *p,
+                                     const double *fir_taps, int num_taps,
+                                     const rlgd_iqkf_config *config, const double *gain,
+                                     int num_gains);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_iqpipe_init(p, fir_taps, num_taps, config, gain, num_gains)                           \
+    rlgd_iqpipe_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_iqpipe), p, fir_taps, num_taps, config,   \
+                             gain, num_gains)
+#endif
 void rlgd_iqpipe_reset(rlgd_iqpipe *p);
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out);
 
@@ -112,5 +138,9 @@ void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out);
  * NULL; `phasor` holds n pairs (pI, pQ), `omega` n frequencies (rad/sample). */
 void rlgd_iqpipe_process(rlgd_iqpipe *p, const rlgd_count *z, int64_t n, double *zero_lag,
                          double *fir, double *stripped, double *phasor, double *omega);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_IQKF_H */

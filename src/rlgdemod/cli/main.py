@@ -9,9 +9,10 @@ Sub-commands::
     rlgdemod evaluate OUTPUT [--truth FILE]
     rlgdemod compare SCENARIO | FILE [--truth FILE] [--plot FILE]
     rlgdemod report INPUT -o DIR [--truth FILE] [--fs HZ] [--format ...] [--column ...] [settings]
+    rlgdemod export-c [RECORDING] -o DIR [--name gyros] [--axes N] [settings]
 
 One module per sub-command (``rlgdemod.cli.demod``, ``.demo``, ``.simulate``, ``.evaluate``,
-``.compare``, ``.report``), each with ``add_arguments(parser)`` and ``run(args)``; what they share
+``.compare``, ``.report``, ``.export_c``), each with ``add_arguments(parser)`` and ``run(args)``; what they share
 is in :mod:`rlgdemod.cli.args`. This module only builds the parser and dispatches. A user error
 prints one line on stderr and exits with status 2; never a traceback.
 """
@@ -29,6 +30,7 @@ from rlgdemod.cli import compare as cli_compare
 from rlgdemod.cli import demo as cli_demo
 from rlgdemod.cli import demod as cli_demod
 from rlgdemod.cli import evaluate as cli_evaluate
+from rlgdemod.cli import export_c as cli_export_c
 from rlgdemod.cli import report as cli_report
 from rlgdemod.cli import simulate as cli_simulate
 from rlgdemod.cli.args import CommandParser
@@ -45,6 +47,8 @@ COMMANDS = {
     "compare": (cli_compare, "every demodulation method on the same record, side by side"),
     "report": (cli_report, "demodulate a recording and write its HTML report with the paper's "
                            "figures (needs the [plot] extra)"),
+    "export-c": (cli_export_c, "the demodulator's configuration as C tables for firmware (from "
+                               "settings or configured from a recording)"),
 }
 
 
