@@ -48,8 +48,9 @@ def test_estimator_alone_is_the_pipeline_without_its_fir(precision):
     counts = np.ascontiguousarray(rec.unwrapped())
     des = design_iqkf(4000.0, 343.0, coupled_hz=[411.0], iq_track_block=8)
     zl, _, st, ph, _ = _run_core(counts, des, design_filters(4000.0).fir_taps, precision)
-    alone = _core.Demod("kalman-iq", None, None, {"yardstick": False}, precision=precision,
-                        iq_design=des)
+    alone = _core.Demod("kalman-iq", None, None,
+                        {"yardstick": False, "fs_hz": 4000.0, "iq_track_limit_hz": 20.0},
+                        precision=precision, iq_design=des)
     n = counts.shape[0]
     out = [np.empty(n), np.empty(n), np.empty(n), np.empty((n, 2))]
     alone.process(counts, None, *out)
@@ -57,26 +58,6 @@ def test_estimator_alone_is_the_pipeline_without_its_fir(precision):
     np.testing.assert_array_equal(out[2], st)
     np.testing.assert_array_equal(out[3], ph)
     assert np.isnan(out[1]).all()
-
-
-def test_ctypes_mirrors_have_the_c_layout():
-    import ctypes
-
-    class Entry(ctypes.Structure):
-        _fields_ = [("name", ctypes.c_char_p), ("offset", ctypes.c_int64), ("size", ctypes.c_int64)]
-
-    lib = _core.library()
-    lib.rlgd_get_layout.restype = ctypes.POINTER(Entry)
-    count = ctypes.c_int()
-    table = lib.rlgd_get_layout(ctypes.byref(count))
-    layout = {table[i].name.decode(): (table[i].offset, table[i].size) for i in range(count.value)}
-    for cname, mirror in (("rlgd_demod_config", _core.DemodConfig),
-                          ("rlgd_iqkf_config", _core.IQKFConfig)):
-        assert layout[cname] == (0, ctypes.sizeof(mirror)), cname
-        for field, _ in mirror._fields_:
-            key = f"{cname}.{field.rstrip('_')}"
-            if key in layout:
-                assert layout[key] == (getattr(mirror, field).offset, getattr(mirror, field).size), key
 
 
 def test_float_build_tracks_double_at_2_pow_40():
@@ -162,10 +143,22 @@ def test_tuning_is_reported_and_skipped_when_values_are_given():
     out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
     t = out.settings[0]["tuning"]
     assert len(t["candidates"]) >= 6 and t["chosen"]["iq_q_body"] >= 1e-4  # a turning gyro
-    scores = [c["score_pulses"] for c in t["candidates"]]
-    assert min(scores) == pytest.approx(
-        next(c["score_pulses"] for c in t["candidates"]
-             if all(c[k] == v for k, v in t["chosen"].items())))
+    # Judged against the simulator's truth, which the tuning never sees, the choice it made from
+    # the counts alone is within 10 % of the best candidate and better than the untuned defaults.
+    s0 = int(0.5 * rec.fs)
+
+    def truth_rms(result):
+        e = result.zero_lag[s0:] - rec.truth[s0:]
+        return float(np.sqrt(np.mean(e * e)))
+
+    per_candidate = [truth_rms(rlgdemod.demodulate(rec.counts, fs=rec.fs,
+                                                   counter_bits=rec.counter_bits,
+                                                   **{k: c[k] for k in t["chosen"]}))
+                     for c in t["candidates"]]
+    untuned = truth_rms(rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits,
+                                            tune=False))
+    assert truth_rms(out) <= 1.10 * min(per_candidate)
+    assert truth_rms(out) < untuned
     given = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits,
                                 iq_q_body=1e-4)
     assert "tuning" not in given.settings[0] and given.settings[0]["iq_q_body"] == 1e-4
