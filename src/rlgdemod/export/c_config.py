@@ -28,10 +28,11 @@ import numpy as np
 
 import ctypes
 
+from rlgdemod import __version__
 from rlgdemod.api import Demodulator
 from rlgdemod.core.binding import C_METHODS, DemodConfig, demod_config
 from rlgdemod.errors import InputError
-from rlgdemod.methods.registry import _demod_settings
+from rlgdemod.methods.registry import demod_settings
 
 #: ``rlgd_method`` codes (csrc/rlgd_demod.h); kalman-paper is the C core's KALMAN.
 C_METHOD_CODES = {**C_METHODS, "kalman-paper": C_METHODS["kalman"]}
@@ -100,7 +101,7 @@ def _axis_config(method: str, ax, yardstick: bool) -> dict:
         for i, v in enumerate(gain):
             cfg.iqkf.gain[i] = float(v)
     else:
-        d = _demod_settings(ctx)
+        d = demod_settings(ctx)
         d.update(fs_hz=float(ctx.fs), yardstick=yardstick, pickoff=False)
         if code == C_METHODS["integer-period"]:
             d["period_samples"] = float(s["period_samples_used"])
@@ -303,8 +304,6 @@ static inline rlgd_status {name}_init_axis(rlgd_demod *demod, int axis)
 
 
 def _rlgd_version() -> int:
-    from rlgdemod import __version__
-
     major, minor, patch = (int(v) for v in __version__.split(".")[:3])
     return major * 10000 + minor * 100 + patch
 

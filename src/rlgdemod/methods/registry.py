@@ -215,7 +215,7 @@ class _PipelineCore:
         self._p.process(counts, zero_lag, fir, stripped, gains)
 
 
-def _demod_settings(ctx: AxisContext) -> dict:
+def demod_settings(ctx: AxisContext) -> dict:
     s = dict(ctx.settings)
     s.update(zero_lag=ctx.zero_lag, pickoff=ctx.pickoff, yardstick=ctx.yardstick)
     if "hp_hz" in s:
@@ -230,7 +230,7 @@ def _build_demod(name: str):
     def build(ctx: AxisContext):
         if name == "kalman" and ctx.zero_lag and not ctx.pickoff and ctx.yardstick:
             return _PipelineCore(ctx)  # bit-identical to rlgd_demod's KALMAN (tested)
-        s = _demod_settings(ctx)
+        s = demod_settings(ctx)
         if name == "integer-period":
             period = s["period_samples"]
             if period is None:
