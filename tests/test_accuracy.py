@@ -12,6 +12,8 @@ import pytest
 import rlgdemod
 from rlgdemod.sim.simulator import simulate
 
+pytestmark = pytest.mark.slow  # every accuracy-table scenario, ~5 s each (.ci/run runs it)
+
 SECONDS, SEED, SKIP_S = 4.0, 1, 1.0
 
 # scenario, overrides, RMS target, max target (pulses)

@@ -11,6 +11,7 @@ seeing nothing.
 from __future__ import annotations
 
 import ast
+import re
 import pkgutil
 import sys
 import textwrap
@@ -250,3 +251,11 @@ def test_import_linter_breaks_on_an_upward_import_and_a_circle(tmp_path, monkeyp
                                                no_logo=True, limit_to_contracts=(contract,))
         assert status == 1, contract
     sys.modules.pop("archpkg", None)
+
+
+def test_ci_runs_the_slow_tests_too():
+    # `slow` only lets a developer skip them (-m "not slow"); CI must not
+    config = tomllib.loads(PYPROJECT.read_text(encoding="utf-8"))["tool"]["pytest"]["ini_options"]
+    assert "slow" not in config.get("addopts", "")
+    ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
+    assert re.search(r"^[^#\n]*\bpytest\b", ci, re.M) and "not slow" not in ci

@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.slow  # the bench scripts, up to 30 s each (.ci/run runs them)
+
 BENCH = Path(__file__).resolve().parent.parent / "bench"
 
 

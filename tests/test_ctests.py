@@ -10,6 +10,7 @@ import pytest
 CSRC = Path(__file__).resolve().parents[1] / "csrc"
 
 
+@pytest.mark.slow  # builds both libraries and every C test
 @pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake is not installed")
 def test_c_core_builds_standalone_and_passes_ctest(tmp_path):
     build = tmp_path / "build"

@@ -6,6 +6,8 @@ import pytest
 import rlgdemod
 from rlgdemod.sim.simulator import simulate
 
+pytestmark = pytest.mark.slow  # an hour of record in each build (.ci/run runs it)
+
 
 @pytest.fixture(scope="module")
 def hour_at_100_deg_s():

@@ -146,6 +146,7 @@ def _open_in_browser(path: Path, tmp_path: Path) -> dict:
     return Body.attrs
 
 
+@pytest.mark.slow  # starts a headless browser
 def test_every_image_loads_in_chromium_and_the_metrics_table_is_there(report, tmp_path):
     path = report[0]
     body = _open_in_browser(path, tmp_path)
