@@ -51,7 +51,7 @@ endif()
 
 if(RLGD_BUILD_TESTS)
   enable_testing()
-  foreach(t fir bandpass kalman pipeline lms rls notch moving_average demod iqkf wrap)
+  foreach(t fir bandpass kalman pipeline lms rls notch moving_average demod iqkf wrap robustness)
     foreach(variant "" "_f32")
       add_executable(test_${t}${variant} tests/test_${t}.c)
       target_link_libraries(test_${t}${variant} PRIVATE rlgdemod${variant})

@@ -19,6 +19,16 @@ rlgd_status rlgd_bandpass_init(rlgd_bandpass *bp, const double *sos, int num_sec
         if (bmax > 0.0 && fabs(row[0] + row[1] + row[2]) <= 1e-9 * bmax) dc_section = i;
     }
     if (dc_section < 0) return RLGD_ERR_DESIGN;
+    {
+        /* each section's first step: |out|, |state| <= 4 sum|b| |in| (|a1| < 2, |a2| < 1) */
+        double growth = RLGD_COUNT_SPAN;
+        for (i = 0; i < num_sections; ++i) {
+            const double *row = sos + 6 * i;
+            if (row[3] == 0.0) return RLGD_ERR_RANGE;
+            growth *= 4.0 * (fabs(row[0]) + fabs(row[1]) + fabs(row[2])) / fabs(row[3]);
+        }
+        if (!(growth <= RLGD_REAL_MAX / 16)) return RLGD_ERR_RANGE;
+    }
     for (i = 0; i < num_sections; ++i) {
         const double *row = sos + 6 * i;
         a0 = row[3];

@@ -22,7 +22,10 @@ typedef struct {
     rlgd_real s[RLGD_SOS_MAX_SECTIONS][2];         /* transposed direct form II state */
 } rlgd_bandpass;
 
-/* Validates and resets. `sos` holds num_sections rows of 6 doubles (b0 b1 b2 a0 a1 a2).
+/* Validates and resets. `sos` holds num_sections rows of 6 doubles (b0 b1 b2 a0 a1 a2), finite;
+ * RLGD_ERR_RANGE when a0 = 0, or when the product over the sections of 4 (|b0|+|b1|+|b2|) / |a0|
+ * times RLGD_COUNT_SPAN exceeds 1/16 of the largest rlgd_real (a first step on any increment could
+ * overflow: float product <= 1.1e18, i.e. coefficients of 1e39 are refused).
  * RLGD_ERR_DESIGN when no section has a zero at z = 1 (|b0+b1+b2| <= 1e-9 * max|b|), or when a
  * section has a pole on or outside the unit circle (unstable: |a2| < 1 and |a1| < 1 + a2 required,
  * after normalising by a0). */

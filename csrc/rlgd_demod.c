@@ -81,6 +81,17 @@ void rlgd_demod_reset(rlgd_demod *p)
     for (i = 0; i < 2 * RLGD_FIR_MAX_TAPS; ++i) p->dither_fir_hist[i] = 0;
 }
 
+int64_t rlgd_demod_recoveries(const rlgd_demod *p)
+{
+    switch (p->config.method) {
+    case RLGD_METHOD_KALMAN: return p->part.kalman.recoveries;
+    case RLGD_METHOD_LMS: return p->part.lms.recoveries;
+    case RLGD_METHOD_RLS: return p->part.rls.recoveries;
+    case RLGD_METHOD_NOTCH: return p->part.notch.recoveries;
+    default: return 0;
+    }
+}
+
 /* sum_j h_j d(k-j) over the FIR's taps, d(k) pushed first (the dither is 0 before the record). */
 static rlgd_real fir_of_dither(rlgd_demod *p, rlgd_real d)
 {

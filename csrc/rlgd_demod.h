@@ -95,6 +95,10 @@ rlgd_status rlgd_demod_init(rlgd_demod *p, const rlgd_demod_config *config, cons
 
 void rlgd_demod_reset(rlgd_demod *p);
 
+/* How many times the method's adaptive stripper (KALMAN, LMS, RLS, NOTCH) blew up and was
+ * re-initialised since init or reset (see rlgd_lms_step); 0 for FIR and INTEGER_PERIOD. */
+int64_t rlgd_demod_recoveries(const rlgd_demod *p);
+
 /* Processes one count; `pickoff` is a(k) with a pickoff reference, ignored otherwise. */
 void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_output *out);
 

@@ -5,11 +5,16 @@
 rlgd_status rlgd_fir_init(rlgd_fir *fir, const double *taps, int num_taps)
 {
     int j;
+    double sum_abs = 0;
     if (fir == 0 || taps == 0) return RLGD_ERR_NULL;
     if (num_taps > RLGD_FIR_MAX_TAPS) return RLGD_ERR_CAPACITY;
     if (num_taps < 3 || num_taps % 2 == 0) return RLGD_ERR_RANGE;
     for (j = 0; j < num_taps; ++j) {
         if (!isfinite(taps[j])) return RLGD_ERR_RANGE;
+        sum_abs += fabs(taps[j]);
+    }
+    if (!(sum_abs * RLGD_COUNT_SPAN <= RLGD_REAL_MAX / 16)) return RLGD_ERR_RANGE;
+    for (j = 0; j < num_taps; ++j) {
         fir->taps[j] = (rlgd_real)taps[num_taps - 1 - j];
     }
     fir->num_taps = num_taps;

@@ -23,7 +23,9 @@ typedef struct {
     rlgd_real hist[2 * RLGD_FIR_MAX_TAPS];    /* each sample twice, so a window is contiguous */
 } rlgd_fir;
 
-/* Validates (num_taps odd, within capacity, finite taps) and resets. `taps` are h_0 .. h_{N-1}. */
+/* Validates (num_taps odd, within capacity, finite taps with sum |h_j| * RLGD_COUNT_SPAN at most 1/16
+ * of the largest rlgd_real, so that no difference of counts overflows the sum: float sum |h_j| <=
+ * 1.1e18) and resets. `taps` are h_0 .. h_{N-1}. */
 rlgd_status rlgd_fir_init(rlgd_fir *fir, const double *taps, int num_taps);
 
 /* Forgets the history: the next sample fills it (the record is taken as static before its start). */

@@ -24,6 +24,13 @@ typedef struct {
 /* A usable high-pass pole R: finite, 0 <= R < 1. */
 static inline int rlgd_hp_pole_valid(double r) { return isfinite(r) && r >= 0.0 && r < 1.0; }
 
+/* Every stored value finite (after a non-finite input it is not, and it is reset). */
+static inline int rlgd_hp_regressor_finite(const rlgd_hp_regressor *s)
+{
+    return isfinite(s->a1) && isfinite(s->a2) && isfinite(s->u1) && isfinite(s->h1) &&
+           isfinite(s->dz1);
+}
+
 /* The record is taken as static with no reference before its first sample. */
 static inline void rlgd_hp_regressor_reset(rlgd_hp_regressor *s)
 {

@@ -31,7 +31,8 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
     }
     if (num_gains != rlgd_iqkf_num_states(config)) return RLGD_ERR_RANGE;
     for (i = 0; i < num_gains; ++i)
-        if (!isfinite(gain[i])) return RLGD_ERR_RANGE;
+        if (!isfinite(gain[i]) || !(fabs(gain[i]) * RLGD_COUNT_SPAN <= RLGD_REAL_MAX / 16))
+            return RLGD_ERR_RANGE;
     kf->config = *config;
     kf->n = num_gains;
     kf->itone = config->body_order + 4;

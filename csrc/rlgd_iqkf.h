@@ -66,7 +66,9 @@ typedef struct {
 /* Number of states for a configuration: body_order + 4 + 2 num_tones (no validation). */
 int rlgd_iqkf_num_states(const rlgd_iqkf_config *config);
 
-/* Validates the configuration and the n = rlgd_iqkf_num_states() gains (finite), and resets.
+/* Validates the configuration and the n = rlgd_iqkf_num_states() gains (finite, |gain| * 2^68 at most
+ * the largest rlgd_real: K e with |e| <= RLGD_COUNT_SPAN and 16 to spare; float |gain| <= 1.1e18),
+ * and resets.
  * Not checked: that the gains make a stable filter (the closed loop (I - K H) F inside the unit
  * circle), which needs an eigenvalue solver; design them with rlgdemod.iqkf.design_iqkf (the
  * Riccati solution, stable by construction). */

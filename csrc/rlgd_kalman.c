@@ -14,18 +14,23 @@ const rlgd_kalman_config rlgd_kalman_default_config = {
 
 static int positive(double v) { return isfinite(v) && v > 0.0; }
 
-/* A noise std whose variance the filter can hold in rlgd_real (1e200 squares to inf). */
-static int std_ok(double v) { return positive(v) && isfinite((rlgd_real)(v * v)); }
+/* The bounds of rlgd_kalman.h: a variance at most `share` of the largest rlgd_real. */
+#define RLGD_KF_ANGLE_SHARE (1.0 / 1024.0)                    /* 2^-10 */
+#define RLGD_KF_GAIN_SHARE (1.0 / 1237940039285380274899124224.0) /* 2^-90 */
 
-/* A variance the filter can hold in rlgd_real (float: below 3.4e38). */
-static int var_ok(double v) { return positive(v) && isfinite((rlgd_real)v); }
+/* A noise std whose variance is within `share` of the type's range (1e200 squares to inf). */
+static int std_ok(double v, double share) { return positive(v) && v * v <= share * RLGD_REAL_MAX; }
+
+/* A variance within `share` of the type's range (float, angle: 4 * 1e38 overflows). */
+static int var_ok(double v, double share) { return positive(v) && v <= share * RLGD_REAL_MAX; }
 
 rlgd_status rlgd_kalman_init(rlgd_kalman *kf, const rlgd_kalman_config *config)
 {
     if (kf == 0 || config == 0) return RLGD_ERR_NULL;
-    if (!std_ok(config->q1) || !std_ok(config->q2) || !std_ok(config->q3) ||
-        !var_ok(config->r) || !var_ok(config->p_gain) || !var_ok(config->p3) ||
-        !var_ok(config->p4))
+    if (!std_ok(config->q1, RLGD_KF_GAIN_SHARE) || !std_ok(config->q2, RLGD_KF_GAIN_SHARE) ||
+        !std_ok(config->q3, RLGD_KF_ANGLE_SHARE) || !var_ok(config->r, RLGD_KF_ANGLE_SHARE) ||
+        !var_ok(config->p_gain, RLGD_KF_GAIN_SHARE) || !var_ok(config->p3, RLGD_KF_ANGLE_SHARE) ||
+        !var_ok(config->p4, RLGD_KF_ANGLE_SHARE))
         return RLGD_ERR_RANGE;
     kf->config = *config;
     kf->qq[0] = config->q1 * config->q1;
@@ -47,6 +52,7 @@ void rlgd_kalman_reset(rlgd_kalman *kf)
     kf->P[P11] = (rlgd_real)kf->config.p_gain;
     kf->P[P22] = (rlgd_real)kf->config.p3;
     kf->P[P33] = (rlgd_real)kf->config.p4;
+    kf->recoveries = 0;
 }
 
 rlgd_real rlgd_kalman_step(rlgd_kalman *kf, rlgd_real y0, rlgd_real y1, rlgd_real dz)
@@ -102,5 +108,14 @@ rlgd_real rlgd_kalman_step(rlgd_kalman *kf, rlgd_real y0, rlgd_real y1, rlgd_rea
         P[P23] -= k2 * ph3;
         P[P33] -= k3 * ph3;
     }
-    return x[0] * y0 + x[1] * y1;
+    {
+        const rlgd_real d = x[0] * y0 + x[1] * y1;
+        if (!(fabs(d) <= (rlgd_real)RLGD_DITHER_LIMIT) || !isfinite(x[2]) || !isfinite(P[P22])) {
+            const int64_t n = kf->recoveries; /* blown up (or NaN): start again from here */
+            rlgd_kalman_reset(kf);
+            kf->recoveries = n + 1;
+            return 0;
+        }
+        return d;
+    }
 }

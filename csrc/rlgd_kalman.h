@@ -34,17 +34,23 @@ typedef struct {
     double qq[3];          /* q1^2, q2^2, q3^2 in the build's type, cached */
     rlgd_real x[4];        /* w1, w2, theta_k - Z(k), theta_k-1 - Z(k) */
     rlgd_real P[10];       /* state covariance, upper triangle by rows: 00 01 02 03 11 12 13 22 23 33 */
+    int64_t recoveries;    /* times the state blew up and was re-initialised (rlgd_kalman_step) */
 } rlgd_kalman;
 
-/* Validates and resets: every q, r and p finite and > 0, each q's square and each variance finite
- * in rlgd_real (RLGD_ERR_RANGE otherwise). */
+/* Validates and resets: every q, r and p finite and > 0 (RLGD_ERR_RANGE otherwise), and small
+ * enough that the first steps stay finite in rlgd_real: q3^2, r, p3 and p4 at most 2^-10 of the
+ * largest rlgd_real (the predict forms 4 P22 - 4 P23 + P33 + q3^2; float: p3 <= 3.3e35, double:
+ * p3 = 1e308 is refused), q1^2, q2^2 and p_gain at most 2^-90 of it (the update's y^2 P00 with a
+ * reference |y| <= RLGD_INPUT_SCALE; float: p_gain <= 2.7e11). */
 rlgd_status rlgd_kalman_init(rlgd_kalman *kf, const rlgd_kalman_config *config);
 
 /* Back to the initial state: gains 0, angle at the next count, covariance P0. */
 void rlgd_kalman_reset(rlgd_kalman *kf);
 
 /* One predict + update. y0 = y(k), y1 = y(k-1), pulses; dz = Z(k) - Z(k-1), pulses (0 on the first
- * sample). Returns the dither estimate d(k), pulses. */
+ * sample). Returns the dither estimate d(k), pulses. A d(k) that is not finite or beyond
+ * RLGD_DITHER_LIMIT resets the filter (gains 0, the angle at the newest count, covariance P0), returns
+ * 0 for this sample and counts one recovery. */
 rlgd_real rlgd_kalman_step(rlgd_kalman *kf, rlgd_real y0, rlgd_real y1, rlgd_real dz);
 
 #endif /* RLGD_KALMAN_H */

@@ -11,6 +11,7 @@ rlgd_status rlgd_lms_init(rlgd_lms *s, const rlgd_lms_config *config)
 {
     if (s == 0 || config == 0) return RLGD_ERR_NULL;
     if (!isfinite(config->mu) || !(config->mu > 0.0)) return RLGD_ERR_RANGE;
+    if (config->mu > RLGD_REAL_MAX / 154742504910672534362390528.0 /* 2^87 */) return RLGD_ERR_RANGE;
     if (!rlgd_hp_pole_valid(config->hp_pole)) return RLGD_ERR_RANGE;
     s->config = *config;
     rlgd_lms_reset(s);
@@ -20,6 +21,7 @@ rlgd_status rlgd_lms_init(rlgd_lms *s, const rlgd_lms_config *config)
 void rlgd_lms_reset(rlgd_lms *s)
 {
     s->w[0] = s->w[1] = 0;
+    s->recoveries = 0;
     rlgd_hp_regressor_reset(&s->hp);
 }
 
@@ -34,5 +36,11 @@ rlgd_real rlgd_lms_step(rlgd_lms *s, rlgd_real a, rlgd_real dz)
     s->w[1] += mu * e * s->hp.u1;
     d = s->w[0] * a + s->w[1] * s->hp.a1;
     rlgd_hp_regressor_push(&s->hp, a, dz, h, u);
+    if (!(fabs(d) <= (rlgd_real)RLGD_DITHER_LIMIT)) { /* blown up (or NaN): start again from here */
+        s->w[0] = s->w[1] = 0;
+        if (!rlgd_hp_regressor_finite(&s->hp)) rlgd_hp_regressor_reset(&s->hp);
+        ++s->recoveries;
+        d = 0;
+    }
     return d;
 }

@@ -36,14 +36,21 @@ typedef struct {
     rlgd_lms_config config;
     rlgd_real w[2];   /* w1, w2, dimensionless (reference units to pulses) */
     rlgd_hp_regressor hp; /* h, u and the reference's past (rlgd_hp_regressor.h) */
+    int64_t recoveries;   /* times the gains blew up and were re-initialised (rlgd_lms_step) */
 } rlgd_lms;
 
+/* Validates and resets. RLGD_ERR_RANGE unless 0 < mu and mu * 2^87 <= the largest rlgd_real (the
+ * first update mu e u, |e|, |u| <= 8 RLGD_INPUT_SCALE, with 16 to spare: float mu <= 2.2e12), and
+ * the pole is valid. */
 rlgd_status rlgd_lms_init(rlgd_lms *s, const rlgd_lms_config *config);
 
-/* Gains 0; the record is taken as static with no reference before its first sample. */
+/* Gains 0, recoveries 0; the record is taken as static with no reference before its first sample. */
 void rlgd_lms_reset(rlgd_lms *s);
 
-/* One sample: a = a(k), dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k), pulses. */
+/* One sample: a = a(k), dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k), pulses.
+ * A d(k) that is not finite or beyond RLGD_DITHER_LIMIT (a step size too large for the data, or one
+ * absurd sample) re-initialises the gains to 0 (the regressor keeps the data's past), returns 0 for
+ * this sample and counts one recovery: one bad sample does not end the stripping. */
 rlgd_real rlgd_lms_step(rlgd_lms *s, rlgd_real a, rlgd_real dz);
 
 #endif /* RLGD_LMS_H */

@@ -23,6 +23,7 @@ void rlgd_moving_average_reset(rlgd_moving_average *m)
 {
     m->pos = 0;
     m->started = 0;
+    m->wide = 0;
     m->sum = 0;
 }
 
@@ -50,11 +51,25 @@ rlgd_real rlgd_moving_average_step(rlgd_moving_average *m, rlgd_count z)
     }
     zn = back(m, n);
     zn1 = back(m, n + 1);
-    /* sum_{j=1}^{n-1} (Z(k-j) - Z(k)), exact: a small number computed modulo 2^64 and converted
-     * back to int64 as rlgd_count_diff does */
-    inner = (int64_t)(m->sum - (uint64_t)(n - 1) * (uint64_t)z);
-    out = ((rlgd_real)inner + m->c1 * (rlgd_real)rlgd_count_diff(zn, z) +
-           m->c2 * (rlgd_real)rlgd_count_diff(zn1, z)) * m->inv_l;
+    {
+        /* |sum_{j<n} (Z(k-j) - Z(k))| <= n^2/2 max|increment|: beyond 2^62 / (n+1)^2 it could wrap */
+        const int64_t dz = rlgd_count_diff(z, back(m, 1));
+        const uint64_t mag = dz < 0 ? (uint64_t)0 - (uint64_t)dz : (uint64_t)dz;
+        if (mag > ((uint64_t)1 << 62) / ((uint64_t)(n + 1) * (uint64_t)(n + 1))) m->wide = n + 2;
+    }
+    if (m->wide > 0) {
+        rlgd_real acc = 0;
+        --m->wide;
+        for (j = 1; j < n; ++j) acc += (rlgd_real)rlgd_count_diff(back(m, j), z);
+        out = (acc + m->c1 * (rlgd_real)rlgd_count_diff(zn, z) +
+               m->c2 * (rlgd_real)rlgd_count_diff(zn1, z)) * m->inv_l;
+    } else {
+        /* sum_{j=1}^{n-1} (Z(k-j) - Z(k)), exact: a small number computed modulo 2^64 and
+         * converted back to int64 as rlgd_count_diff does */
+        inner = (int64_t)(m->sum - (uint64_t)(n - 1) * (uint64_t)z);
+        out = ((rlgd_real)inner + m->c1 * (rlgd_real)rlgd_count_diff(zn, z) +
+               m->c2 * (rlgd_real)rlgd_count_diff(zn1, z)) * m->inv_l;
+    }
     /* next window: Z(k) comes in, Z(k-n+1) leaves */
     m->sum += (uint64_t)z - (uint64_t)back(m, n - 1);
     m->pos = (m->pos + 1 == n + 1) ? 0 : m->pos + 1;

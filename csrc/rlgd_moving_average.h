@@ -11,7 +11,10 @@
  * The sum runs in exact unsigned 64-bit arithmetic, and every difference of counts is taken modulo
  * 2^64 (rlgd_count_diff), so a counter anywhere in the int64 range is fine, including one that
  * wraps from INT64_MAX to INT64_MIN inside the window; only differences from Z(k) meet the
- * rlgd_real arithmetic.
+ * rlgd_real arithmetic. At absurd rates (an increment beyond 2^62 / (n+1)^2 pulses per sample, some
+ * 4e12 for a 12-sample period) the window's sum of differences could pass 2^63 and wrap; while such
+ * an increment is in the window, the sum is taken difference by difference in rlgd_real instead
+ * (exact differences, each below 2^63, so the output is right to the type's precision).
  */
 #ifndef RLGD_MOVING_AVERAGE_H
 #define RLGD_MOVING_AVERAGE_H
@@ -33,6 +36,7 @@ typedef struct {
     rlgd_real inv_l;        /* 1 / L */
     int pos;                /* ring index of Z(k-1) after a step */
     int started;
+    int wide;               /* samples for which the window holds an increment too large for `sum` */
     uint64_t sum;           /* sum_{j=1}^{n-1} Z(k-j), modulo 2^64, for the next sample */
     rlgd_count ring[RLGD_MA_MAX_PERIOD + 2]; /* the last n + 1 counts */
 } rlgd_moving_average;

@@ -47,6 +47,7 @@ void rlgd_notch_reset(rlgd_notch *s)
     s->psi1 = s->psi2 = 0;
     s->phi1 = 0;
     s->power = 0;
+    s->recoveries = 0;
 }
 
 rlgd_real rlgd_notch_step(rlgd_notch *s, rlgd_real dz)
@@ -78,7 +79,18 @@ rlgd_real rlgd_notch_step(rlgd_notch *s, rlgd_real dz)
     s->psi2 = s->psi1;
     s->psi1 = psi;
     s->phi1 = phi;
-    return half * f0;
+    {
+        const rlgd_real d = half * f0;
+        if (!(fabs(d) <= (rlgd_real)RLGD_DITHER_LIMIT) || !isfinite(s->c) || !isfinite(s->power) ||
+            !isfinite(b1) || !isfinite(psi)) {
+            const int64_t n = s->recoveries; /* blown up (or NaN): start again from here */
+            rlgd_notch_reset(s);
+            s->dz1 = isfinite(dz) ? dz : 0;
+            s->recoveries = n + 1;
+            return 0;
+        }
+        return d;
+    }
 }
 
 double rlgd_notch_frequency_hz(const rlgd_notch *s)

@@ -52,12 +52,16 @@ typedef struct {
     rlgd_real psi1, psi2;     /* psi(k-1), psi(k-2) */
     rlgd_real phi1;           /* phi(k-1) */
     rlgd_real power;          /* Pw */
+    int64_t recoveries;       /* times the state blew up and was re-initialised (rlgd_notch_step) */
 } rlgd_notch;
 
 rlgd_status rlgd_notch_init(rlgd_notch *s, const rlgd_notch_config *config);
 void rlgd_notch_reset(rlgd_notch *s);
 
-/* One sample: dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k) = Z(k) - s(k), pulses. */
+/* One sample: dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k) = Z(k) - s(k), pulses.
+ * A d(k) or tracked frequency that is not finite, or a d(k) beyond RLGD_DITHER_LIMIT (a spike of
+ * 2^62 pulses), resets the notch to its initial frequency with this sample's increment as its past,
+ * returns 0 for this sample and counts one recovery. */
 rlgd_real rlgd_notch_step(rlgd_notch *s, rlgd_real dz);
 
 /* The notch's current frequency, Hz. */

@@ -14,6 +14,9 @@ rlgd_status rlgd_rls_init(rlgd_rls *s, const rlgd_rls_config *config)
     if (!isfinite(config->lambda) || !(config->lambda > 0.0) || config->lambda > 1.0)
         return RLGD_ERR_RANGE;
     if (!isfinite(config->p0) || !(config->p0 > 0.0)) return RLGD_ERR_RANGE;
+    if (!((rlgd_real)config->lambda > 0) ||
+        2.0 * config->p0 / config->lambda > RLGD_REAL_MAX / 154742504910672534362390528.0 /* 2^87 */)
+        return RLGD_ERR_RANGE;
     if (!rlgd_hp_pole_valid(config->hp_pole)) return RLGD_ERR_RANGE;
     s->config = *config;
     rlgd_rls_reset(s);
@@ -25,6 +28,7 @@ void rlgd_rls_reset(rlgd_rls *s)
     s->w[0] = s->w[1] = 0;
     s->P[0] = s->P[2] = (rlgd_real)s->config.p0;
     s->P[1] = 0;
+    s->recoveries = 0;
     rlgd_hp_regressor_reset(&s->hp);
 }
 
@@ -60,5 +64,13 @@ rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
     }
     d = s->w[0] * a + s->w[1] * s->hp.a1;
     rlgd_hp_regressor_push(&s->hp, a, dz, h, u);
+    if (!(fabs(d) <= (rlgd_real)RLGD_DITHER_LIMIT)) { /* blown up (or NaN): start again from here */
+        s->w[0] = s->w[1] = 0;
+        s->P[0] = s->P[2] = (rlgd_real)s->config.p0;
+        s->P[1] = 0;
+        if (!rlgd_hp_regressor_finite(&s->hp)) rlgd_hp_regressor_reset(&s->hp);
+        ++s->recoveries;
+        d = 0;
+    }
     return d;
 }

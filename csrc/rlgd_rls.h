@@ -32,12 +32,18 @@ typedef struct {
     rlgd_real w[2];   /* w1, w2 */
     rlgd_real P[3];   /* P00, P01, P11 (symmetric) */
     rlgd_hp_regressor hp; /* h, u and the reference's past (rlgd_hp_regressor.h) */
+    int64_t recoveries;   /* times the state blew up and was re-initialised (rlgd_rls_step) */
 } rlgd_rls;
 
+/* Validates and resets. RLGD_ERR_RANGE unless 0 < lambda <= 1, 0 < p0, and 2 p0 / lambda * 2^87 <=
+ * the largest rlgd_real (x^T P x / lambda at the first steps, |x| <= 8 RLGD_INPUT_SCALE, with 16 to
+ * spare: in float p0 <= 1e12 at lambda 1, and lambda = 1e-46, which is 0 in float, is refused). */
 rlgd_status rlgd_rls_init(rlgd_rls *s, const rlgd_rls_config *config);
 void rlgd_rls_reset(rlgd_rls *s);
 
-/* One sample: a = a(k), dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k), pulses. */
+/* One sample: a = a(k), dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k), pulses.
+ * A d(k) not finite or beyond RLGD_DITHER_LIMIT re-initialises w and P (the regressor keeps the
+ * data's past), returns 0 for this sample and counts one recovery (as rlgd_lms_step). */
 rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz);
 
 #endif /* RLGD_RLS_H */

@@ -6,13 +6,32 @@
 #ifndef RLGD_TYPES_H
 #define RLGD_TYPES_H
 
+#include <float.h>
 #include <stdint.h>
 
 #ifdef RLGD_USE_FLOAT
 typedef float rlgd_real;
+#define RLGD_REAL_MAX FLT_MAX
 #else
 typedef double rlgd_real;
+#define RLGD_REAL_MAX DBL_MAX
 #endif
+
+/* What the inits' bounds are derived from (issue 16): a setting is refused when the first steps
+ * could overflow rlgd_real for inputs up to these sizes, with a factor 16 to spare:
+ *   RLGD_COUNT_SPAN    2^64 pulses, the largest difference of two counts (the FIR, the band-pass's
+ *                      increment: non-recursive in the counts, so any input is covered);
+ *   RLGD_INPUT_SCALE   2^40 pulses, the increment or reference value the adaptive strippers' first
+ *                      steps are sized for (far beyond any dither; a 2^20 glitch is inside it).
+ * Each init's header says its bound. */
+#define RLGD_COUNT_SPAN 18446744073709551616.0 /* 2^64 */
+#define RLGD_INPUT_SCALE 1099511627776.0       /* 2^40 */
+
+/* A dither estimate larger than this is a stripper whose state blew up (non-finite, or far beyond
+ * any mechanical dither, which is a few thousand pulses): the adaptive strippers (Kalman, LMS, RLS,
+ * notch) then re-initialise themselves from the current sample on, output no dither for that sample,
+ * and count the event in their `recoveries` field. */
+#define RLGD_DITHER_LIMIT 1073741824.0 /* 2^30 pulses */
 
 /* The unwrapped pulse counter, pulses. It wraps modulo 2^64 like a hardware counter: after
  * INT64_MAX comes INT64_MIN. Never subtract or add counts with the signed operators (signed overflow
