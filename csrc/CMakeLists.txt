@@ -5,6 +5,12 @@ project(rlgdemod_core C)
 
 option(RLGD_BUILD_TESTS "Build the C tests" ON)
 option(RLGD_PYTHON "Build the shared libraries the Python package loads" OFF)
+# Every target under AddressSanitizer + UndefinedBehaviorSanitizer, stopping at the first report
+# (gcc or clang; tests/test_sanitizers.py runs ctest so, and .ci/run with it).
+option(RLGD_SANITIZE "Build with -fsanitize=address,undefined -fno-sanitize-recover=all" OFF)
+# The fuzz harness of the C API (csrc/fuzz/README.md): a seeded random driver with any compiler,
+# and a libFuzzer target when the compiler is clang and has libFuzzer.
+option(RLGD_FUZZ "Build the fuzz harness (csrc/fuzz)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release)
@@ -25,6 +31,16 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   # -fno-math-errno lets sqrt and friends vectorise; no -ffast-math: results stay IEEE.
   set(RLGD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
   set(RLGD_OPT -O3 -fno-math-errno)
+endif()
+
+if(RLGD_SANITIZE)
+  set(RLGD_SAN_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  # the float-cast and divide checks: the core must never convert an out-of-range float to an int
+  if(CMAKE_C_COMPILER_ID MATCHES "Clang")
+    list(APPEND RLGD_SAN_FLAGS -fsanitize=float-cast-overflow)
+  endif()
+  add_compile_options(${RLGD_SAN_FLAGS})
+  add_link_options(${RLGD_SAN_FLAGS})
 endif()
 
 function(rlgd_add_core name type scalar_define)
@@ -59,4 +75,8 @@ if(RLGD_BUILD_TESTS)
       add_test(NAME ${t}${variant} COMMAND test_${t}${variant})
     endforeach()
   endforeach()
+endif()
+
+if(RLGD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

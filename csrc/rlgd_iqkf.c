@@ -61,6 +61,7 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     int i;
     for (i = 0; i < RLGD_IQ_MAX_STATES; ++i) kf->x[i] = 0;
     kf->count = 0;
+    kf->recoveries = 0;
     set_rotations(kf, kf->config.omega);
 }
 
@@ -132,6 +133,14 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     }
     /* Update with the measurement Z(k) - Z(k) = 0. */
     for (i = 0; i < n; ++i) x[i] += K[i] * e;
+    if (!(fabs(x[0]) <= (rlgd_real)RLGD_DITHER_LIMIT) ||
+        !(fabs(rlgd_iqkf_dither(kf)) <= (rlgd_real)RLGD_DITHER_LIMIT) ||
+        !isfinite(x[1])) {
+        const int64_t m = kf->recoveries; /* blown up (or NaN): start again from here */
+        rlgd_iqkf_reset(kf);
+        kf->recoveries = m + 1;
+        return 0;
+    }
 
     if (kf->config.track_gain > 0.0 && ++kf->count >= kf->config.track_block) {
         kf->count = 0;

@@ -61,6 +61,7 @@ typedef struct {
     rlgd_real gain[RLGD_IQ_MAX_STATES];       /* K */
     rlgd_real x[RLGD_IQ_MAX_STATES];          /* state; x[0] = theta(k) - Z(k), pulses */
     rlgd_real rot[1 + RLGD_IQ_MAX_TONES][2];  /* cos, sin of each rotation */
+    int64_t recoveries;                       /* times the state blew up and was reset (step) */
 } rlgd_iqkf;
 
 /* Number of states for a configuration: body_order + 4 + 2 num_tones (no validation). */
@@ -79,7 +80,10 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
 void rlgd_iqkf_reset(rlgd_iqkf *kf);
 
 /* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
- * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. */
+ * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. When that or the
+ * dither estimate is not finite or beyond RLGD_DITHER_LIMIT (gains unstable at the frequency the
+ * tracker reached, a spike of 2^62 pulses), the state is reset (every state 0: the angle at the
+ * newest count; the frequency the configuration's), 0 returned and one recovery counted. */
 rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz);
 
 /* The current dither estimate (phasor plus tones, in-phase parts), pulses. */
