@@ -179,6 +179,8 @@ void rlgd_iqpipe_reset(rlgd_iqpipe *p)
     p->last = 0;
 }
 
+int64_t rlgd_iqpipe_recoveries(const rlgd_iqpipe *p) { return p->kf.recoveries; }
+
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
 {
     const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;

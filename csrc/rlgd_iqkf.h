@@ -114,6 +114,9 @@ rlgd_status rlgd_iqpipe_init(rlgd_iqpipe *p, const double *fir_taps, int num_tap
 void rlgd_iqpipe_reset(rlgd_iqpipe *p);
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out);
 
+/* How many times the estimator's state blew up and was reset (rlgd_iqkf_step) since init or reset. */
+int64_t rlgd_iqpipe_recoveries(const rlgd_iqpipe *p);
+
 /* Block form, a loop of rlgd_iqpipe_step writing absolute angles as double. Any output pointer may be
  * NULL; `phasor` holds n pairs (pI, pQ), `omega` n frequencies (rad/sample). */
 void rlgd_iqpipe_process(rlgd_iqpipe *p, const rlgd_count *z, int64_t n, double *zero_lag,

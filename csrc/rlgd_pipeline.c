@@ -27,6 +27,8 @@ void rlgd_pipeline_reset(rlgd_pipeline *p)
     for (i = 0; i < p->delay; ++i) p->dither_hist[i] = 0;
 }
 
+int64_t rlgd_pipeline_recoveries(const rlgd_pipeline *p) { return p->kalman.recoveries; }
+
 void rlgd_pipeline_step(rlgd_pipeline *p, rlgd_count z, rlgd_pipeline_output *out)
 {
     const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;

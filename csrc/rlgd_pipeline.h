@@ -51,6 +51,10 @@ rlgd_status rlgd_pipeline_init(rlgd_pipeline *p, const double *fir_taps, int num
 
 void rlgd_pipeline_reset(rlgd_pipeline *p);
 
+/* How many times the Kalman stripper blew up and was re-initialised (rlgd_kalman_step) since init
+ * or reset. */
+int64_t rlgd_pipeline_recoveries(const rlgd_pipeline *p);
+
 /* Processes one count. */
 void rlgd_pipeline_step(rlgd_pipeline *p, rlgd_count z, rlgd_pipeline_output *out);
 
