@@ -29,7 +29,7 @@ from hypothesis import strategies as st
 
 from rlgdemod.cli import main
 from rlgdemod.errors import InputError
-from rlgdemod.io import csv_comment_values, open_counts
+from rlgdemod.io.files import csv_comment_values, open_counts
 
 EXAMPLES = int(os.environ.get("RLGD_HYPOTHESIS_EXAMPLES", "150"))
 
@@ -132,8 +132,10 @@ def _write_cases(d: Path) -> dict:
     case("a CSV field over 131072 characters", [d / "longfield.csv"], 2, "line 2")
     (d / "longcomment.csv").write_text("#" + "a" * 500_000 + "\n# fs=4000\ncounts\n" + text)
     case("a 500 kB comment line", [d / "longcomment.csv", "--dither-hz", "343"], 0, None)
-    np.save(d / "f16.npy", (c % 1000).astype(np.float16))
-    case("float16 .npy", [d / "f16.npy"], 2, "float16")
+    np.save(d / "f16.npy", (c % 1000).astype(np.float16))  # float16 holds these exactly: read them
+    case("float16 .npy", [d / "f16.npy", "--dither-hz", "343"], 0, None)
+    np.save(d / "f16big.npy", c.astype(np.float16))        # from 2048 on it rounds: refused
+    case("float16 .npy beyond 2048", [d / "f16big.npy"], 2, "float16")
     return cases
 
 
@@ -150,6 +152,7 @@ CASE_NAMES = [
     "counter_bits=65 in an .npz", "fs=1e308 in an .npz", "--fs 1e308", "# counter_bits=99 in a CSV",
     "# counter_bits=3.5 in a CSV", "# counter_bits=inf in a CSV", "# fs=1e308 in a CSV",
     "a CSV field over 131072 characters", "a 500 kB comment line", "float16 .npy",
+    "float16 .npy beyond 2048",
 ]
 
 
@@ -186,7 +189,7 @@ def test_counter_bits_rule_is_the_same_everywhere(tmp_path):
 
 def test_a_long_comment_line_parses_in_linear_time():
     # quadratic in the line's length before: 40 000 characters took 40 s, 500 kB never ended
-    line = "# " + "a" * 500_000 + " fs=8000 " + "b" * 100_000 + "=" + " counter_bits = 16"
+    line = "# " + "a" * 500_000 + " fs=8000 " + "b" * 100_000 + " counter_bits = 16"
     result = {}
     t = threading.Thread(target=lambda: result.update(csv_comment_values([line])), daemon=True)
     t.start()
@@ -281,8 +284,14 @@ def npz_files(draw):
                     st.sampled_from([4000.0, 3.5, np.inf, np.nan, -1.0, 0.0, 1e308, 65.0, 99.0, 16.0,
                                      2.0**70]),
                     st.integers(-2**40, 2**40)))
-                a = np.array(value, dtype=draw(st.sampled_from(["<f8", "<i8", "<f2", "<U5"]))
-                             ) if draw(st.booleans()) else np.array([value, value])
+                dtype = draw(st.sampled_from(["<f8", "<i8", "<f2", "<U5"]))
+                one = draw(st.booleans())
+                with np.errstate(all="ignore"), warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    try:
+                        a = np.array(value if one else [value, value], dtype=dtype)
+                    except (OverflowError, ValueError):  # 2^70 as int64, nan as int64
+                        a = np.array(value if one else [value, value], dtype="<f8")
                 payload = _npy_bytes(a)
             elif draw(st.integers(0, 4)) == 0:
                 payload = draw(st.binary(max_size=64))

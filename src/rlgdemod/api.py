@@ -27,14 +27,24 @@ _NO_DITHER_YET = ("without dither_hz the dither frequency is found in the first 
                   "process() (or configure()) first, or give dither_hz")
 
 
+# Far above any pulse counter's sample rate (RLG electronics sample at kHz to a few hundred kHz);
+# beyond it a second of record (what configuration reads) is no longer an int64 count of samples
+# that fits in memory, and --fs 1e308 overflowed to an internal error.
+MAX_SAMPLE_RATE_HZ = 1e9
+
+
 def check_sample_rate(fs) -> float:
-    """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0."""
+    """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0, at
+    most :data:`MAX_SAMPLE_RATE_HZ` (1 GHz)."""
     try:
         value = float(fs)
     except (TypeError, ValueError):
         raise InputError(f"fs must be a number of Hz, got {fs!r}") from None
     if not (np.isfinite(value) and value > 0):
         raise InputError(f"fs must be a positive sample rate in Hz, got {fs!r}")
+    if value > MAX_SAMPLE_RATE_HZ:
+        raise InputError(f"fs {value:g} Hz is beyond any counter's sample rate (at most "
+                         f"{MAX_SAMPLE_RATE_HZ:g} Hz)")
     return value
 
 

@@ -113,7 +113,8 @@ def _number(v) -> str:
 
 
 def _check_range(a: np.ndarray, where: str, first_sample: int, axis_names=None) -> None:
-    if a.size and (a.max() >= MAX_COUNT or a.min() <= -MAX_COUNT):
+    # compared as Python numbers: 2^53 cast to a float16 array's type overflowed with a warning
+    if a.size and (float(a.max()) >= MAX_COUNT or float(a.min()) <= -MAX_COUNT):
         i, j = _first_bad(np.abs(a.astype(np.float64)) >= MAX_COUNT)
         raise InputError(f"{_place(where, first_sample, i, j, axis_names)} is beyond +-2^53 pulses, "
                          f"where the float64 output cannot hold whole pulses; subtract an offset "

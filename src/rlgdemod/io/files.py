@@ -42,7 +42,9 @@ import os
 import re
 import shutil
 import tempfile
+import tokenize
 import zipfile
+import zlib
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -213,13 +215,30 @@ def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None):
             yield text
 
     header_left = skip_header
-    for row in csv.reader(lines()):
+    for row in _csv_rows(fh, lines(), where):
         if not row or (not row[0].strip() and all(not c.strip() for c in row)):
             continue  # blank
         if header_left:
             header_left = False
             continue
         yield where[0], row
+
+
+def _csv_rows(fh, lines, where):
+    """csv.reader's rows, its csv.Error (a field over 131 072 characters, a NUL byte) an InputError
+    naming the file and the line."""
+    reader = csv.reader(lines)
+    while True:
+        try:
+            row = next(reader)
+        except StopIteration:
+            return
+        except csv.Error as e:
+            what = (f"a field longer than {csv.field_size_limit()} characters"
+                    if "field larger" in str(e) else f"not a CSV row ({e})")
+            raise InputError(f"{getattr(fh, 'name', 'the CSV file')}: line {where[0]}: "
+                             f"{what}") from None
+        yield row
 
 
 def csv_block(path, rows, n: int, cols: list, labels: list, *,
@@ -271,7 +290,9 @@ def csv_block(path, rows, n: int, cols: list, labels: list, *,
     return buf[:k]
 
 
-_COMMENT_PAIR = re.compile(r"([A-Za-z_]\w*)\s*=\s*([^\s,;]+)")
+# A key starts only where a word starts (the look-behind): tried at every letter of a long word, the
+# key's \w* ran to the word's end each time, quadratic in the line (a 500 kB comment never ended).
+_COMMENT_PAIR = re.compile(r"(?<!\w)([A-Za-z_]\w*)\s*=\s*([^\s,;]+)")
 
 
 def csv_comment_values(comments: list) -> dict:
@@ -378,6 +399,8 @@ def _csv_columns(path: Path, column, default_stem: str | None = "counts") -> _Cs
 def _comment_number(path, meta: dict, key: str, kind):
     if key not in meta:
         return None
+    if key == "counter_bits":  # the rule of every stored counter width (an .npz's too)
+        return counter_bits_value(meta[key], f"{path}: comment 'counter_bits={meta[key]}'")
     try:
         value = kind(meta[key])
         if not math.isfinite(value) or value <= 0:
@@ -435,27 +458,42 @@ def open_counts(path, fmt: str | None = None, column=None,
             return CountSource(path, fmt, n, 1, bits, None, [fmt], _array=arr,
                                counter_bits_from=why)
         if fmt == "npy":
+            if _magic(path).startswith(b"PK"):  # a zip: np.load would open it as an .npz
+                if not zipfile.is_zipfile(path):
+                    raise InputError(f"{path}: not a .npy array: it starts as a zip archive "
+                                     f"(\"PK\") but is not a readable one either")
+                raise InputError(f"{path}: a .npz archive (zip), not a .npy array: give --format "
+                                 f"npz (or name it .npz)")
             try:
                 arr = np.load(path, mmap_mode="r", allow_pickle=False)
-            except ValueError as e:
-                raise InputError(f"{path}: not a readable .npy array ({e})") from None
+            except PermissionError:
+                raise
+            except _MEMBER_ERRORS as e:  # a damaged header, a negative shape, "PK" but no zip
+                raise InputError(f"{path}: not a readable .npy array ({type(e).__name__}: "
+                                 f"{e})") from None
+            if isinstance(arr, np.lib.npyio.NpzFile):  # an .npz archive under a .npy name
+                arr.close()
+                raise InputError(f"{path}: a .npz archive, not a .npy array: give --format npz "
+                                 f"(or name it .npz)")
             bits, why = _counter_width(path, arr.dtype, counter_bits)
             return _array_source(path, fmt, arr, bits, None, ["counts"], why, column)
         if fmt == "npz":
+            _check_zip(path)
             try:
                 z = np.load(path, allow_pickle=False)
-            except (ValueError, zipfile.BadZipFile) as e:
-                raise InputError(f"{path}: not a readable .npz archive ({e})") from None
+            except PermissionError:
+                raise
+            except _MEMBER_ERRORS as e:
+                raise InputError(f"{path}: not a readable .npz archive ({type(e).__name__}: "
+                                 f"{e})") from None
             if not isinstance(z, np.lib.npyio.NpzFile):  # a .npy under another name: one array
                 raise InputError(f"{path}: not a .npz archive (it holds a single array; give "
                                  f"--format npy)")
             if "counts" not in z.files:
-                raise InputError(f"{path}: no array 'counts' (arrays: {', '.join(z.files)})")
+                raise InputError(f"{path}: no array 'counts' (arrays: "
+                                 f"{', '.join(z.files) or 'none, the archive is empty'})")
             meta = _read_npz_metadata(z, path, read_truth=False)
-            try:
-                counts = z["counts"]
-            except ValueError as e:  # e.g. an object array, which needs pickle
-                raise InputError(f"{path}: array 'counts' is not numeric ({e})") from None
+            counts = _npz_member(z, "counts", path)
             bits, why = _counter_width(path, counts.dtype, counter_bits, stored=meta.counter_bits)
             return _array_source(path, fmt, counts, bits, meta.fs, ["counts"], why, column)
         if counter_bits is not None:
@@ -466,7 +504,7 @@ def open_counts(path, fmt: str | None = None, column=None,
         # rlgdemod simulate's "# fs=8000 counter_bits=16" comment, as an .npz carries fs and
         # counter_bits
         fs = _comment_number(path, lay.meta, "fs", float)
-        stored = _comment_number(path, lay.meta, "counter_bits", int)
+        stored = _comment_number(path, lay.meta, "counter_bits", None)
         # text has no sample width of its own: only the flag or the comment gives one
         bits, why = _counter_width(path, np.dtype(np.float64), counter_bits, stored=stored)
         # messages name the column when the file has several
@@ -510,21 +548,93 @@ def _counter_width(path, dtype: np.dtype, counter_bits,
     return int(bits), why
 
 
+def counter_bits_value(value, where: str) -> int:
+    """A stored counter width (an .npz's ``counter_bits``, a CSV's ``# counter_bits=`` comment) as
+    an int, by the one rule of every reader: a whole number from 2 to 64 (``16``, ``16.0``, an
+    integer array of one element); anything else, ``3.5``, ``inf``, ``99``, text, an InputError
+    starting with ``where``.
+
+    >>> counter_bits_value("16.0", "rec.csv")
+    16
+    >>> counter_bits_value(3.5, "rec.npz")
+    Traceback (most recent call last):
+    ...
+    rlgdemod.errors.InputError: rec.npz: counter_bits must be a whole number from 2 to 64, got 3.5
+    """
+    v = value
+    if isinstance(v, (str, bytes)):
+        text = v.decode() if isinstance(v, bytes) else v
+        try:
+            v = int(text)
+        except ValueError:
+            try:
+                v = float(text)
+            except ValueError:
+                v = text
+    if isinstance(v, (float, np.floating)) and math.isfinite(v) and float(v).is_integer():
+        v = int(v)
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)) or not 2 <= v <= 64:
+        shown = _number_text(value)
+        raise InputError(f"{where}: counter_bits must be a whole number from 2 to 64, got {shown}")
+    return int(v)
+
+
+def _number_text(value) -> str:
+    if isinstance(value, (float, np.floating)):
+        return repr(float(value)) if math.isfinite(value) else str(float(value))
+    if isinstance(value, np.integer):
+        return str(int(value))
+    return str(value) if isinstance(value, str) else repr(value)
+
+
 def _check_bits(bits, path) -> None:
     if isinstance(bits, bool) or not isinstance(bits, (int, np.integer)) or not 2 <= bits <= 64:
         raise InputError(f"{path}: counter_bits must be a whole number from 2 to 64, got {bits!r}")
 
 
+# What reading one member of an archive can raise on a damaged or foreign file: a bad CRC or a cut
+# archive (BadZipFile, EOFError, zlib.error), a bad .npy header (ValueError, a negative shape's
+# OverflowError; numpy parses the header dict with the tokenizer: TokenError, SyntaxError, and a
+# TypeError or KeyError for a dict of the wrong shape), an object array (ValueError: needs pickle).
+_MEMBER_ERRORS = (ValueError, OverflowError, EOFError, OSError, zipfile.BadZipFile, zlib.error,
+                  NotImplementedError, SyntaxError, tokenize.TokenError, TypeError, KeyError)
+
+
+def _magic(path) -> bytes:
+    with open(path, "rb") as fh:
+        return fh.read(6)
+
+
+def _check_zip(path) -> None:
+    """A file that starts as a zip must be a readable one before np.load opens it (np.load leaves
+    the file open when zipfile refuses it)."""
+    if _magic(path).startswith(b"PK") and not zipfile.is_zipfile(path):
+        raise InputError(f"{path}: not a readable .npz archive (a damaged or cut zip file)")
+
+
+def _npz_member(z, name: str, path) -> np.ndarray:
+    """Array ``name`` of an open archive, or an InputError naming the file and the member."""
+    try:
+        a = z[name]
+    except PermissionError:
+        raise
+    except _MEMBER_ERRORS as e:
+        raise InputError(f"{path}: array '{name}' cannot be read: the archive is damaged or the "
+                         f"member is not a plain .npy array ({type(e).__name__}: {e})") from None
+    if not isinstance(a, np.ndarray):  # a member that is not .npy data comes back as bytes
+        raise InputError(f"{path}: member '{name}' of the archive is not an array (.npy data)")
+    return a
+
+
 def _npz_scalar(z, name: str, path, kind):
+    """One number of an archive: ``kind`` of it (float), or the value itself for ``kind`` None."""
+    a = np.asarray(_npz_member(z, name, path))
     try:
-        a = np.asarray(z[name])
-    except ValueError as e:  # e.g. an object array, which needs pickle
-        raise InputError(f"{path}: '{name}' must be one number ({e})") from None
-    try:
-        if a.size != 1:
+        if a.size != 1 or a.dtype.kind not in "iufb":
             raise ValueError
-        v = kind(a.reshape(()).item())
-    except (TypeError, ValueError):
+        v = a.reshape(()).item()
+        v = kind(v) if kind is not None else v
+    except (TypeError, ValueError, OverflowError):
         raise InputError(f"{path}: '{name}' must be one number, got {a.dtype} of shape "
                          f"{a.shape}") from None
     return v
@@ -590,11 +700,12 @@ def npz_metadata(path, *, read_truth: bool = False) -> NpzMetadata:
     if path.is_dir():
         raise InputError(f"{path}: is a directory, not a .npz archive")
     try:
+        _check_zip(path)
         z = np.load(path, allow_pickle=False)
     except PermissionError:
         raise InputError(f"{path}: permission denied") from None
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
-        raise InputError(f"{path}: not a readable .npz archive ({e})") from None
+    except _MEMBER_ERRORS as e:
+        raise InputError(f"{path}: not a readable .npz archive ({type(e).__name__}: {e})") from None
     if not isinstance(z, np.lib.npyio.NpzFile):  # a .npy under another name: one array
         raise InputError(f"{path}: not a .npz archive (it holds a single array)")
     with z:
@@ -606,19 +717,20 @@ def _read_npz_metadata(z, path, read_truth: bool) -> NpzMetadata:
     fs = _npz_scalar(z, "fs", path, float) if "fs" in z.files else None
     counter_bits = None
     if "counter_bits" in z.files:
-        counter_bits = _npz_scalar(z, "counter_bits", path, int)
-        _check_bits(counter_bits, path)
+        counter_bits = counter_bits_value(_npz_scalar(z, "counter_bits", path, None), str(path))
     pulse_arcsec = None
     if "params_json" in z.files:
         try:
             value = json.loads(str(z["params_json"])).get("pulse_arcsec")
-        except (ValueError, AttributeError):  # not JSON, or not a JSON object
+        except PermissionError:
+            raise
+        except (AttributeError, *_MEMBER_ERRORS):  # not JSON, not a JSON object, unreadable
             value = None
         pulse_arcsec = float(value) if isinstance(value, (int, float)) else None
     truth = None
     if read_truth and "truth" in z.files:
         try:
-            truth = np.asarray(z["truth"], dtype=np.float64)
+            truth = np.asarray(_npz_member(z, "truth", path), dtype=np.float64)
         except (ValueError, TypeError) as e:  # e.g. text, or an object array (needs pickle)
             raise InputError(f"{path}: array 'truth' is not numeric ({e})") from None
     return NpzMetadata(fs=fs, counter_bits=counter_bits, pulse_arcsec=pulse_arcsec, truth=truth)
