@@ -109,6 +109,7 @@ class _Axis:
                          "method": method.name, "zero_lag": zero_lag, "pickoff": pickoff,
                          "fir_report": self.design.fir_report,
                          "bandpass_report": self.design.bandpass_report}
+        self.settings["recoveries"] = 0  # a blown-up stripper re-initialised (_count_recoveries)
         if auto:
             self.settings["autoconfig"] = auto
         self._report()
@@ -134,6 +135,7 @@ class _Axis:
             self.core.reset()
         if self.unwrapper is not None:
             self.unwrapper.reset()
+        self.settings["recoveries"] = 0
 
     def _build_from(self, z: np.ndarray) -> None:
         """Build the core from the record's first chunk ``z`` (unwrapped counts)."""
@@ -163,7 +165,15 @@ class _Axis:
         pk = None if pickoff is None else np.ascontiguousarray(pickoff, dtype=np.float64)
         self.core.process(z, pk, zl, fir, st, gains)
         self._report()
+        self._count_recoveries()
         return zl, fir, st, gains
+
+    def _count_recoveries(self) -> None:
+        """The core's count of a stripper (or estimator) that blew up and was re-initialised from
+        the data (rlgd_*_step: a dither estimate not finite or beyond 2^30 pulses, from one absurd
+        sample or settings unstable for the data), kept in settings["recoveries"]."""
+        count = self.core.recoveries() if hasattr(self.core, "recoveries") else 0
+        self.settings["recoveries"] = int(count)
 
 
 class Demodulator:
@@ -403,12 +413,14 @@ class Demodulator:
         dither angle or any scale the method's settings are tuned for); required when the
         demodulator was made with ``pickoff=True``, refused otherwise.
 
-        A method that diverges (an adaptive filter whose settings are outside its stable range)
-        raises an :class:`InputError` naming the axis and the sample of the record (counted over
-        every chunk since the start or :meth:`reset`) from which its output is not finite; that
-        chunk's output is not returned. Its state is then lost (not finite either), so every later
-        chunk is refused with the same sample number until :meth:`reset` starts a new record:
-        nothing is dropped or made up between the chunks a stream has given it.
+        A stripper whose state blows up (one absurd sample, a counter glitch of 2^20 pulses, or
+        settings unstable for the data) is re-initialised from the data by the core and goes on;
+        each axis's ``settings["recoveries"]`` counts those events (the output around them is not
+        stripped). Should an output still not be finite, an :class:`InputError` names the axis and
+        the sample of the record (counted over every chunk since the start or :meth:`reset`) from
+        which it is not; that chunk's output is not returned, and every later chunk is refused with
+        the same sample number until :meth:`reset` starts a new record: nothing is dropped or made
+        up between the chunks a stream has given it.
         """
         if self._diverged is not None:
             raise InputError(f"{where}: {self._diverged}; no further chunks: call reset() to start "
@@ -434,10 +446,10 @@ class Demodulator:
             if bad.any():  # a diverged adaptive filter: say so, never hand out NaN as an angle
                 k = self._samples_seen + int(np.argmax(bad))
                 self._samples_seen += counts.shape[0]  # the state has moved on (to NaN)
-                self._diverged = (f"method {self.method!r} diverged at sample {k} (axis {i}: "
-                                  f"zero_lag is not finite from there)")
-                raise InputError(f"{where}: {self._diverged}; its settings are outside their "
-                                 f"stable range")
+                self._diverged = (f"method {self.method!r} gave a non-finite output at sample "
+                                  f"{k} (axis {i}: zero_lag is not finite from there)")
+                raise InputError(f"{where}: {self._diverged}; the core should have re-initialised "
+                                 f"it (please report this, with the record)")
         self._samples_seen += counts.shape[0]
         zl, fir, st, gains = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
                               else outs[0][j] for j in range(4))

@@ -272,7 +272,23 @@ def _cmd_demod(args) -> int:
         print(f"{args.output}: {done} samples x {src.n_axes} axis(es) demodulated "
               f"(method {method}{reference}, fs {fs:g} Hz, FIR delay {demod.delay} samples"
               f"{src.unwrap_note})")
+        note = recoveries_note(demod.settings)
+        if note:
+            print(f"{args.output}: {note}")
     return 0
+
+
+def recoveries_note(settings) -> str:
+    """What the summary says when a stripper blew up and was re-initialised (settings'
+    "recoveries"), or ""."""
+    parts = [f"axis {i}: {s['recoveries']} time(s)" for i, s in enumerate(settings)
+             if isinstance(s, dict) and s.get("recoveries")]
+    if not parts:
+        return ""
+    return ("note: the stripper's state blew up (its dither estimate beyond 2^30 pulses or not "
+            "finite: a sample far outside the rest, e.g. a counter glitch, or settings unstable "
+            "for this record) and was re-initialised from the data, " + ", ".join(parts) +
+            "; the output around those samples is not stripped (settings['recoveries'])")
 
 
 def _cmd_demo(args) -> int:
@@ -381,6 +397,11 @@ def _terminate_cleanly():
             signal.signal(sig, old)
 
 
+def _one_line(e: BaseException) -> str:
+    """An error message on one line whatever it quotes (a CSV header name with a newline in it)."""
+    return str(e).replace("\r", "\\r").replace("\n", "\\n")
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     try:
@@ -396,10 +417,10 @@ def main(argv=None) -> int:
         print(f"rlgdemod: terminated by {signal.Signals(e.signum).name}", file=sys.stderr)
         return 128 + e.signum  # as the shell reports a process the signal killed
     except InputError as e:
-        print(f"rlgdemod: error: {e}", file=sys.stderr)
+        print(f"rlgdemod: error: {_one_line(e)}", file=sys.stderr)
         return 2
     except (OSError, MemoryError) as e:
-        print(f"rlgdemod: error: {e}", file=sys.stderr)
+        print(f"rlgdemod: error: {_one_line(e)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("rlgdemod: interrupted", file=sys.stderr)

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rlgdemod.errors import CoreError
+from rlgdemod.errors import CoreError, InputError
 
 _HERE = Path(__file__).resolve().parents[1]  # the package folder, where pip installs the libraries
 
@@ -123,6 +123,9 @@ def _declare(lib: ctypes.CDLL) -> None:
                                     _c_double_p, _c_double_p]),
         "rlgd_pipeline_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
                                       _c_double_p]),
+        "rlgd_pipeline_recoveries": (i64, [p]),
+        "rlgd_demod_recoveries": (i64, [p]),
+        "rlgd_iqpipe_recoveries": (i64, [p]),
     }
     for name, (restype, argtypes) in sigs.items():
         fn = getattr(lib, name)
@@ -166,9 +169,31 @@ def _ptr(a: np.ndarray | None, ctype):
     return a.ctypes.data_as(ctypes.POINTER(ctype))
 
 
-def _check(lib: ctypes.CDLL, status: int, what: str) -> None:
+def _check(lib: ctypes.CDLL, status: int, what: str, blame: str | None = None) -> None:
     if status != 0:
+        if blame:  # a setting the core refuses: the user's value, named (an InputError)
+            raise InputError(blame)
         raise CoreError(f"{what}: {lib.rlgd_status_string(status).decode()} (status {status})")
+
+
+_RANGE = 2  # RLGD_ERR_RANGE
+
+
+def _blame(lib, init, cfg, parts, precision: str) -> str | None:
+    """Which setting an init refused: each (struct, field, name) of ``parts`` set back to its
+    default in turn; the first that lets ``init(cfg)`` pass is named. The core's bounds stay the
+    only rule (rlgd_*.h: a setting whose first steps overflow the build's type is refused).
+    None when no single setting is to blame."""
+    for struct_name, field_name, setting, default in parts:
+        trial = type(cfg).from_buffer_copy(cfg)
+        target = getattr(trial, struct_name) if struct_name else trial
+        value = getattr(target, field_name)
+        setattr(target, field_name, default)
+        if init(trial) == 0:
+            return (f"setting {setting}={value:g} is refused by the {precision} build of the core: "
+                    f"outside the range its arithmetic holds (its first steps would overflow or "
+                    f"make no sense; the bounds are in the C headers, csrc/rlgd_*.h)")
+    return None
 
 
 class Pipeline:
@@ -194,10 +219,19 @@ class Pipeline:
         taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
         sos = np.ascontiguousarray(sos, dtype=np.float64)
         cfg = KalmanConfig(**{k: float(kalman[k]) for k, _ in KalmanConfig._fields_})
-        status = self._lib.rlgd_pipeline_init(self._address, _ptr(taps, ctypes.c_double), len(taps),
-                                              _ptr(sos, ctypes.c_double), sos.shape[0],
-                                              ctypes.byref(cfg))
-        _check(self._lib, status, "rlgd_pipeline_init")
+        def init(c):
+            return self._lib.rlgd_pipeline_init(self._address, _ptr(taps, ctypes.c_double),
+                                                len(taps), _ptr(sos, ctypes.c_double), sos.shape[0],
+                                                ctypes.byref(c))
+
+        status = init(cfg)
+        blame = None
+        if status == _RANGE:
+            dflt = KalmanConfig.in_dll(self._lib, "rlgd_kalman_default_config")
+            blame = _blame(self._lib, init, cfg,
+                           [(None, k, k, getattr(dflt, k)) for k, _ in KalmanConfig._fields_],
+                           precision)
+        _check(self._lib, status, "rlgd_pipeline_init", blame)
 
     @property
     def _address(self) -> int:
@@ -205,6 +239,10 @@ class Pipeline:
 
     def reset(self) -> None:
         self._lib.rlgd_pipeline_reset(self._address)
+
+    def recoveries(self) -> int:
+        """Times the stripper blew up and was re-initialised from the data since init or reset."""
+        return int(self._lib.rlgd_pipeline_recoveries(self._address))
 
     def process(self, counts: np.ndarray, zero_lag: np.ndarray, fir: np.ndarray,
                 stripped: np.ndarray, gains: np.ndarray) -> None:
@@ -217,6 +255,20 @@ class Pipeline:
     def state_bytes(self) -> int:
         """Size of the C state, bytes."""
         return int(self._lib.rlgd_sizeof_pipeline())
+
+
+# The settings of each method's part of rlgd_demod_config: (struct, field, the setting's name, a
+# value its init accepts), for naming a refused one (_blame).
+_DEMOD_PARTS = {
+    "kalman": [("kalman", k, k, v) for k, v in
+               zip(("q1", "q2", "q3", "r", "p_gain", "p3", "p4"), (3e-4, 3e-4, 0.05, 0.1, 1.0, 1e4, 1e4))],
+    "lms": [("lms", "mu", "lms_mu", 3e-6), ("lms", "hp_pole", "hp_hz (its pole)", 0.9)],
+    "rls": [("rls", "lambda_", "rls_lambda", 0.95), ("rls", "p0", "rls_p0", 1e-2),
+            ("rls", "hp_pole", "hp_hz (its pole)", 0.9)],
+    "notch": [("notch", "bandwidth_hz", "notch_bandwidth_hz", 20.0), ("notch", "mu", "notch_mu", 1e-2),
+              ("notch", "track_hz", "notch_track_hz", 20.0)],
+    "integer-period": [("moving_average", "period_samples", "period_samples", 4000.0 / 343.0)],
+}
 
 
 class Demod:
@@ -257,11 +309,17 @@ class Demod:
         self._keep = []
         taps = None if fir_taps is None else np.ascontiguousarray(fir_taps, dtype=np.float64)
         sos = None if sos is None else np.ascontiguousarray(sos, dtype=np.float64)
-        status = self._lib.rlgd_demod_init(
-            self._address, ctypes.byref(cfg), _ptr(taps, ctypes.c_double),
-            0 if taps is None else len(taps), _ptr(sos, ctypes.c_double),
-            0 if sos is None else sos.shape[0])
-        _check(self._lib, status, f"rlgd_demod_init ({method})")
+        def init(c):
+            return self._lib.rlgd_demod_init(
+                self._address, ctypes.byref(c), _ptr(taps, ctypes.c_double),
+                0 if taps is None else len(taps), _ptr(sos, ctypes.c_double),
+                0 if sos is None else sos.shape[0])
+
+        status = init(cfg)
+        blame = None
+        if status == _RANGE:
+            blame = _blame(self._lib, init, cfg, _DEMOD_PARTS.get(method, []), precision)
+        _check(self._lib, status, f"rlgd_demod_init ({method})", blame)
 
     @property
     def _address(self) -> int:
@@ -269,6 +327,11 @@ class Demod:
 
     def reset(self) -> None:
         self._lib.rlgd_demod_reset(self._address)
+
+    def recoveries(self) -> int:
+        """Times the method's stripper blew up and was re-initialised from the data (0 for fir and
+        integer-period) since init or reset."""
+        return int(self._lib.rlgd_demod_recoveries(self._address))
 
     def process(self, counts: np.ndarray, pickoff: np.ndarray | None, zero_lag: np.ndarray,
                 fir: np.ndarray, stripped: np.ndarray, gains: np.ndarray) -> None:
@@ -315,6 +378,10 @@ class IQPipeline:
 
     def reset(self) -> None:
         self._lib.rlgd_iqpipe_reset(self._state.ctypes.data)
+
+    def recoveries(self) -> int:
+        """Times the estimator's state blew up and was reset (rlgd_iqkf_step) since init or reset."""
+        return int(self._lib.rlgd_iqpipe_recoveries(self._state.ctypes.data))
 
     def process(self, counts: np.ndarray, zero_lag, fir, stripped, phasor, omega) -> None:
         """Run contiguous int64 ``counts`` through; write float64 outputs in place (any may be None;

@@ -41,7 +41,9 @@ import math
 import os
 import re
 import shutil
+import sys
 import tempfile
+import time
 import tokenize
 import zipfile
 import zlib
@@ -780,6 +782,76 @@ def _array_axes(path, column, width: int, ndim: int) -> list | None:
     return axes
 
 
+# When this process started (near enough: this module's import): a writer's leftover older than it
+# is not this run's.
+_PROCESS_START = time.time()
+
+
+def _scratch_prefix(path: Path) -> str:
+    return f".{path.name}.rlgdemod-tmp-"
+
+
+def _partial_prefix(path: Path) -> str:
+    return f".{path.name}.rlgdemod-partial-"
+
+
+def partial_path(path: Path) -> Path:
+    """Where a ResultWriter writes before the final rename: hidden, named for the output and this
+    process, and not ending in .csv or .npz, so that what a SIGKILL leaves cannot pass for a result
+    (``out.csv.partial`` was a truncated CSV that looked valid)."""
+    return path.with_name(f"{_partial_prefix(path)}{os.getpid()}")
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    if sys.platform == "win32":  # no signal 0 there: only the age decides
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # someone else's process: alive
+        return True
+    return True
+
+
+def remove_leftovers(path) -> list[str]:
+    """Remove what killed runs writing ``path`` left beside it; the names removed.
+
+    A leftover is a scratch folder ``.NAME.rlgdemod-tmp-PID-*`` or a partial file
+    ``.NAME.rlgdemod-partial-PID`` (and the ``NAME.partial`` of earlier versions) that is older
+    than this process and whose process PID is not running (a run still writing is left alone).
+    """
+    path = Path(path)
+    parent = path.resolve().parent
+    prefixes = (_scratch_prefix(path), _partial_prefix(path))
+    removed = []
+    try:
+        entries = list(os.scandir(parent))
+    except OSError:
+        return removed
+    for entry in entries:
+        name = entry.name
+        prefix = next((p for p in prefixes if name.startswith(p)), None)
+        if prefix is None and name != path.name + ".partial":
+            continue
+        pid_text = name[len(prefix):].split("-")[0] if prefix else ""
+        if pid_text.isdigit() and _alive(int(pid_text)):
+            continue
+        try:
+            if entry.stat(follow_symlinks=False).st_mtime >= _PROCESS_START:
+                continue
+            if entry.is_dir(follow_symlinks=False):
+                shutil.rmtree(entry.path, ignore_errors=True)
+            else:
+                os.unlink(entry.path)
+        except OSError:
+            continue
+        removed.append(name)
+    return removed
+
+
 def _check_writable(path: Path) -> None:
     parent = path.resolve().parent
     if not parent.is_dir():
@@ -822,10 +894,12 @@ class ResultWriter:
         return ext[1:]
 
     def __enter__(self):
+        # what a killed run writing this output left (its scratch arrays, a cut partial file)
+        self.removed_leftovers = remove_leftovers(self.path)
         if self.kind == "csv":
             # Written beside the target and renamed at the end: a failed run leaves no half file
             # and never touches an existing one.
-            self._partial = self.path.with_name(self.path.name + ".partial")
+            self._partial = partial_path(self.path)
             self._fh = open(self._partial, "w", newline="")
             names = ["zero_lag", "fir", "stripped", "w1", "w2"]
             header = names if self.m == 1 else [f"{c}_{a}" for a in range(self.m) for c in names]
@@ -840,7 +914,8 @@ class ResultWriter:
             # Beside the output (its disk, not a possibly small /tmp), named for it, so that what
             # a SIGKILL leaves behind says whose it is.
             self._tmp = tempfile.TemporaryDirectory(dir=self.path.resolve().parent,
-                                                    prefix=f".{self.path.name}.rlgdemod-tmp-")
+                                                    prefix=f"{_scratch_prefix(self.path)}"
+                                                           f"{os.getpid()}-")
             shape = (self.n,) if self.m == 1 else (self.n, self.m)
             gshape = shape + (2,)
 
@@ -890,7 +965,7 @@ class ResultWriter:
             if exc_type is None:
                 for a in self._arrays.values():
                     a.flush()
-                tmp_out = self.path.with_name(self.path.name + ".partial")
+                tmp_out = partial_path(self.path)
                 try:
                     # np.savez streams each memory-mapped array into the archive.
                     with open(tmp_out, "wb") as fh:

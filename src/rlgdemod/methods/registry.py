@@ -386,6 +386,9 @@ class _IQCore:
         self._p.reset()
         self.report["dither_hz_tracked"] = float(self.design.dither_hz)
 
+    def recoveries(self) -> int:
+        return self._p.recoveries()
+
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
         omega = np.empty(counts.shape[0])
         self._p.process(counts, zero_lag, fir, stripped, gains, omega)
