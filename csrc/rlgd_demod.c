@@ -77,6 +77,7 @@ void rlgd_demod_reset(rlgd_demod *p)
     p->fpos = 0;
     p->last = 0;
     p->ref_prev = 0;
+    rlgd_recovery_log_reset(&p->recovery_log);
     for (i = 0; i < p->delay; ++i) p->dither_hist[i] = 0;
     for (i = 0; i < 2 * RLGD_FIR_MAX_TAPS; ++i) p->dither_fir_hist[i] = 0;
 }
@@ -90,6 +91,12 @@ int64_t rlgd_demod_recoveries(const rlgd_demod *p)
     case RLGD_METHOD_NOTCH: return p->part.notch.recoveries;
     default: return 0;
     }
+}
+
+void rlgd_demod_recovery_burst(const rlgd_demod *p, int64_t *first, int64_t *last)
+{
+    *first = p->recovery_log.burst_first;
+    *last = p->recovery_log.burst_last;
 }
 
 /* sum_j h_j d(k-j) over the FIR's taps, d(k) pushed first (the dither is 0 before the record). */
@@ -153,6 +160,7 @@ void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_
     default: break;
     }
     if (is_stripper(m)) {
+        rlgd_recovery_log_step(&p->recovery_log, rlgd_demod_recoveries(p));
         if (p->use_delay_line) {
             const rlgd_real d_late = p->dither_hist[p->dpos]; /* d(k-D) */
             p->dither_hist[p->dpos] = d;

@@ -74,6 +74,7 @@ typedef struct {
     int fpos;                                    /* ring index into dither_fir_hist */
     rlgd_count last;                             /* Z(k-1), pulses */
     rlgd_real ref_prev;                          /* a(k-1) */
+    rlgd_recovery_log recovery_log;              /* where the stripper's recoveries happened */
     rlgd_real dither_hist[RLGD_FIR_MAX_TAPS];    /* d(k-D) .. d(k-1), pulses */
     rlgd_real dither_fir_hist[2 * RLGD_FIR_MAX_TAPS]; /* d, each twice (NOTCH, zero_lag 0) */
 } rlgd_demod;
@@ -98,6 +99,10 @@ void rlgd_demod_reset(rlgd_demod *p);
 /* How many times the method's adaptive stripper (KALMAN, LMS, RLS, NOTCH) blew up and was
  * re-initialised since init or reset (see rlgd_lms_step); 0 for FIR and INTEGER_PERIOD. */
 int64_t rlgd_demod_recoveries(const rlgd_demod *p);
+
+/* The latest burst of recoveries: the samples (since init or reset) of its first and last, -1 before
+ * any (rlgd_recovery_log). */
+void rlgd_demod_recovery_burst(const rlgd_demod *p, int64_t *first, int64_t *last);
 
 /* Processes one count; `pickoff` is a(k) with a pickoff reference, ignored otherwise. */
 void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_output *out);

@@ -177,9 +177,16 @@ void rlgd_iqpipe_reset(rlgd_iqpipe *p)
     rlgd_iqkf_reset(&p->kf);
     p->started = 0;
     p->last = 0;
+    rlgd_recovery_log_reset(&p->recovery_log);
 }
 
 int64_t rlgd_iqpipe_recoveries(const rlgd_iqpipe *p) { return p->kf.recoveries; }
+
+void rlgd_iqpipe_recovery_burst(const rlgd_iqpipe *p, int64_t *first, int64_t *last)
+{
+    *first = p->recovery_log.burst_first;
+    *last = p->recovery_log.burst_last;
+}
 
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
 {
@@ -187,6 +194,7 @@ void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
     const rlgd_real low = rlgd_fir_step(&p->fir, z); /* L(k) - Z(k-D) */
     const rlgd_real zl = rlgd_iqkf_step(&p->kf, dz);
     const int nb = p->kf.config.body_order;
+    rlgd_recovery_log_step(&p->recovery_log, p->kf.recoveries);
     p->last = z;
     p->started = 1;
     out->origin = z;

@@ -98,6 +98,7 @@ typedef struct {
     rlgd_iqkf kf;
     int started;
     rlgd_count last; /* Z(k-1), pulses */
+    rlgd_recovery_log recovery_log; /* where the estimator's recoveries happened */
 } rlgd_iqpipe;
 
 typedef struct {
@@ -116,6 +117,9 @@ void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out);
 
 /* How many times the estimator's state blew up and was reset (rlgd_iqkf_step) since init or reset. */
 int64_t rlgd_iqpipe_recoveries(const rlgd_iqpipe *p);
+
+/* The latest burst of recoveries (as rlgd_demod_recovery_burst). */
+void rlgd_iqpipe_recovery_burst(const rlgd_iqpipe *p, int64_t *first, int64_t *last);
 
 /* Block form, a loop of rlgd_iqpipe_step writing absolute angles as double. Any output pointer may be
  * NULL; `phasor` holds n pairs (pI, pQ), `omega` n frequencies (rad/sample). */

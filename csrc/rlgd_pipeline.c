@@ -24,10 +24,17 @@ void rlgd_pipeline_reset(rlgd_pipeline *p)
     p->dpos = 0;
     p->last = 0;
     p->y_prev = 0;
+    rlgd_recovery_log_reset(&p->recovery_log);
     for (i = 0; i < p->delay; ++i) p->dither_hist[i] = 0;
 }
 
 int64_t rlgd_pipeline_recoveries(const rlgd_pipeline *p) { return p->kalman.recoveries; }
+
+void rlgd_pipeline_recovery_burst(const rlgd_pipeline *p, int64_t *first, int64_t *last)
+{
+    *first = p->recovery_log.burst_first;
+    *last = p->recovery_log.burst_last;
+}
 
 void rlgd_pipeline_step(rlgd_pipeline *p, rlgd_count z, rlgd_pipeline_output *out)
 {
@@ -37,6 +44,8 @@ void rlgd_pipeline_step(rlgd_pipeline *p, rlgd_count z, rlgd_pipeline_output *ou
     const rlgd_real y = rlgd_bandpass_step_increment(&p->bandpass, dz);
     const rlgd_real d = rlgd_kalman_step(&p->kalman, y, p->y_prev, dz);
     const rlgd_real d_late = p->dither_hist[p->dpos];        /* d(k-D) */
+
+    rlgd_recovery_log_step(&p->recovery_log, p->kalman.recoveries);
 
     p->dither_hist[p->dpos] = d;
     p->dpos = (p->dpos + 1 == p->delay) ? 0 : p->dpos + 1;

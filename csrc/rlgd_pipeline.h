@@ -30,6 +30,7 @@ typedef struct {
     int dpos;                                 /* ring index into dither_hist */
     rlgd_count last;                          /* Z(k-1), pulses */
     rlgd_real y_prev;                         /* y(k-1), pulses */
+    rlgd_recovery_log recovery_log;           /* where the Kalman stripper's recoveries happened */
     rlgd_real dither_hist[RLGD_FIR_MAX_TAPS]; /* d(k-D) .. d(k-1), pulses */
 } rlgd_pipeline;
 
@@ -54,6 +55,9 @@ void rlgd_pipeline_reset(rlgd_pipeline *p);
 /* How many times the Kalman stripper blew up and was re-initialised (rlgd_kalman_step) since init
  * or reset. */
 int64_t rlgd_pipeline_recoveries(const rlgd_pipeline *p);
+
+/* The latest burst of recoveries (as rlgd_demod_recovery_burst). */
+void rlgd_pipeline_recovery_burst(const rlgd_pipeline *p, int64_t *first, int64_t *last);
 
 /* Processes one count. */
 void rlgd_pipeline_step(rlgd_pipeline *p, rlgd_count z, rlgd_pipeline_output *out);

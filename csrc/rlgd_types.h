@@ -33,6 +33,37 @@ typedef double rlgd_real;
  * and count the event in their `recoveries` field. */
 #define RLGD_DITHER_LIMIT 1073741824.0 /* 2^30 pulses */
 
+/* Where the recoveries happened, for telling one bad sample from settings that are unstable for the
+ * data: the samples (counted since init or reset) of the first and last recovery of the latest
+ * burst, recoveries less than RLGD_RECOVERY_BURST_GAP samples apart making one burst. A glitch gives
+ * a short burst while the reference rings; unstable settings one that does not end. */
+#define RLGD_RECOVERY_BURST_GAP 4096
+typedef struct {
+    int64_t steps;       /* samples seen */
+    int64_t seen;        /* the recovery count at the last sample */
+    int64_t burst_first; /* sample of the latest burst's first recovery, -1 before any */
+    int64_t burst_last;  /* sample of its last recovery, -1 before any */
+} rlgd_recovery_log;
+
+static inline void rlgd_recovery_log_reset(rlgd_recovery_log *l)
+{
+    l->steps = 0;
+    l->seen = 0;
+    l->burst_first = l->burst_last = -1;
+}
+
+/* After each sample, with the part's recovery count. */
+static inline void rlgd_recovery_log_step(rlgd_recovery_log *l, int64_t count)
+{
+    if (count != l->seen) {
+        if (l->burst_last < 0 || l->steps - l->burst_last > RLGD_RECOVERY_BURST_GAP)
+            l->burst_first = l->steps;
+        l->burst_last = l->steps;
+        l->seen = count;
+    }
+    ++l->steps;
+}
+
 /* The unwrapped pulse counter, pulses. It wraps modulo 2^64 like a hardware counter: after
  * INT64_MAX comes INT64_MIN. Never subtract or add counts with the signed operators (signed overflow
  * is undefined behaviour in C); use rlgd_count_diff and rlgd_count_add, which wrap. */

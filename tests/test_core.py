@@ -156,17 +156,19 @@ def test_a_given_number_of_axes_holds_when_the_first_chunk_configures():
 
 def test_after_a_divergence_every_chunk_names_the_same_sample_until_reset():
     # the second and third chunks said "not finite from sample 0": the count of samples seen
-    # stopped at the failed chunk while the (NaN) state moved on
+    # stopped at the failed chunk while the (NaN) state moved on. Since issue 16 the core
+    # re-initialises a stripper that blows up; settings that keep it blowing up for more than
+    # UNSTABLE_BURST_S (2 s) are this divergence: hence chunks of 3 s
     import re
 
-    counts, _ = dithered_record(seconds=3.0, rate=1.0, seed=60)
+    counts, _ = dithered_record(seconds=8.0, rate=1.0, seed=60)
     kw = dict(fs=4000.0, method="lms", dither_hz=343.0, lms_mu=1.0)
     d = rlgdemod.Demodulator(**kw)
     with pytest.raises(rlgdemod.InputError, match=r"diverged.* sample (\d+)\b") as first:
-        d.process(counts[:4000])
+        d.process(counts[:12000])
     k = int(re.search(r" sample (\d+)\b", str(first.value)).group(1))
-    assert 0 < k < 4000
-    for part in (counts[4000:8000], counts[8000:]):
+    assert 0 < k < 12000
+    for part in (counts[12000:20000], counts[20000:]):
         with pytest.raises(rlgdemod.InputError,
                            match=rf"diverged.* sample {k}\b.*call reset\(\) to start a new record"):
             d.process(part)
@@ -174,11 +176,11 @@ def test_after_a_divergence_every_chunk_names_the_same_sample_until_reset():
     d2 = rlgdemod.Demodulator(**kw)
     d2.process(counts[:k - 10])
     with pytest.raises(rlgdemod.InputError, match=rf"diverged.* sample {k}\b"):
-        d2.process(counts[k - 10:8000])
+        d2.process(counts[k - 10:20000])
     # reset() starts a new record: counted from 0 again, and the state is fresh (the same sample)
     d.reset()
     with pytest.raises(rlgdemod.InputError, match=rf"diverged.* sample {k}\b"):
-        d.process(counts[:4000])
+        d.process(counts[:12000])
 
 
 @pytest.mark.parametrize("kwargs, needs", [

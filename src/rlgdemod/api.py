@@ -33,6 +33,13 @@ _NO_DITHER_YET = ("without dither_hz the dither frequency is found in the first 
 MAX_SAMPLE_RATE_HZ = 1e9
 
 
+# A stripper that keeps blowing up for this long (recoveries never more than ~1 s apart) has
+# settings unstable for the record: an error, not a note. One glitch makes a shorter burst, while
+# the band-pass reference rings down below what the stripper can follow (with the default
+# settings at 4 kHz: a 2^20-pulse jump 0.2 s, 2^30 0.8 s, 2^40 1.4 s).
+UNSTABLE_BURST_S = 2.0
+
+
 def check_sample_rate(fs) -> float:
     """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0, at
     most :data:`MAX_SAMPLE_RATE_HZ` (1 GHz)."""
@@ -121,6 +128,9 @@ class _Axis:
             return self.method.build(self.ctx)
         except (CoreError, ArithmeticError, ValueError, np.linalg.LinAlgError) as e:
             if isinstance(e, InputError):
+                if str(e).startswith("setting "):  # one the core refused (binding._blame)
+                    raise InputError(f"method {self.method.name!r} cannot run with these "
+                                     f"settings: {e}") from None
                 raise
             raise InputError(f"method {self.method.name!r} cannot run with these settings "
                              f"({type(e).__name__}: {e}); check the values given") from None
@@ -174,6 +184,18 @@ class _Axis:
         sample or settings unstable for the data), kept in settings["recoveries"]."""
         count = self.core.recoveries() if hasattr(self.core, "recoveries") else 0
         self.settings["recoveries"] = int(count)
+
+    def unstable_since(self, record_samples: int | None = None) -> int | None:
+        """The sample from which the stripper keeps blowing up (a burst of recoveries longer than
+        UNSTABLE_BURST_S, or than half of a whole record of ``record_samples``: settings unstable
+        for the data, not one bad sample), or None."""
+        if not self.settings.get("recoveries") or not hasattr(self.core, "recovery_burst"):
+            return None
+        first, last = self.core.recovery_burst()
+        limit = UNSTABLE_BURST_S * self.settings["fs_hz"]
+        if record_samples is not None:
+            limit = min(limit, 0.5 * record_samples)
+        return first if first >= 0 and last - first >= limit else None
 
 
 class Demodulator:
@@ -441,6 +463,18 @@ class Demodulator:
             for ax in self._axes:
                 ax.ctx.whole_record = self._whole_record
         outs = [ax.process(c, p) for ax, c, p in zip(self._axes, cols, pcols)]
+        # a whole record given at once: a burst over half of it is not one bad sample either
+        whole = counts.shape[0] if (self._whole_record and self._samples_seen == 0) else None
+        for i, ax in enumerate(self._axes):
+            k = ax.unstable_since(whole)
+            if k is not None:  # not one bad sample: the settings, for this record
+                self._samples_seen += counts.shape[0]
+                self._diverged = (f"method {self.method!r} diverged (axis {i}): its stripper kept "
+                                  f"blowing up, re-initialised from the data "
+                                  f"{ax.settings['recoveries']} times in a burst of more than "
+                                  f"{UNSTABLE_BURST_S:g} s (or half the record) from sample {k}")
+                raise InputError(f"{where}: {self._diverged}; its settings are unstable for this "
+                                 f"record")
         for i, o in enumerate(outs):
             bad = ~np.isfinite(o[0])
             if bad.any():  # a diverged adaptive filter: say so, never hand out NaN as an angle

@@ -126,6 +126,9 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_pipeline_recoveries": (i64, [p]),
         "rlgd_demod_recoveries": (i64, [p]),
         "rlgd_iqpipe_recoveries": (i64, [p]),
+        "rlgd_pipeline_recovery_burst": (v, [p, _c_int64_p, _c_int64_p]),
+        "rlgd_demod_recovery_burst": (v, [p, _c_int64_p, _c_int64_p]),
+        "rlgd_iqpipe_recovery_burst": (v, [p, _c_int64_p, _c_int64_p]),
     }
     for name, (restype, argtypes) in sigs.items():
         fn = getattr(lib, name)
@@ -167,6 +170,12 @@ def _ptr(a: np.ndarray | None, ctype):
     if a is None:
         return None
     return a.ctypes.data_as(ctypes.POINTER(ctype))
+
+
+def _burst(fn, address) -> tuple[int, int]:
+    first, last = ctypes.c_int64(-1), ctypes.c_int64(-1)
+    fn(address, ctypes.byref(first), ctypes.byref(last))
+    return int(first.value), int(last.value)
 
 
 def _check(lib: ctypes.CDLL, status: int, what: str, blame: str | None = None) -> None:
@@ -243,6 +252,10 @@ class Pipeline:
     def recoveries(self) -> int:
         """Times the stripper blew up and was re-initialised from the data since init or reset."""
         return int(self._lib.rlgd_pipeline_recoveries(self._address))
+
+    def recovery_burst(self) -> tuple[int, int]:
+        """Samples (since init or reset) of the latest burst's first and last recovery; -1, -1."""
+        return _burst(self._lib.rlgd_pipeline_recovery_burst, self._address)
 
     def process(self, counts: np.ndarray, zero_lag: np.ndarray, fir: np.ndarray,
                 stripped: np.ndarray, gains: np.ndarray) -> None:
@@ -333,6 +346,10 @@ class Demod:
         integer-period) since init or reset."""
         return int(self._lib.rlgd_demod_recoveries(self._address))
 
+    def recovery_burst(self) -> tuple[int, int]:
+        """Samples (since init or reset) of the latest burst's first and last recovery; -1, -1."""
+        return _burst(self._lib.rlgd_demod_recovery_burst, self._address)
+
     def process(self, counts: np.ndarray, pickoff: np.ndarray | None, zero_lag: np.ndarray,
                 fir: np.ndarray, stripped: np.ndarray, gains: np.ndarray) -> None:
         """Run contiguous int64 ``counts`` (and float64 ``pickoff`` or None) through; outputs in place."""
@@ -382,6 +399,10 @@ class IQPipeline:
     def recoveries(self) -> int:
         """Times the estimator's state blew up and was reset (rlgd_iqkf_step) since init or reset."""
         return int(self._lib.rlgd_iqpipe_recoveries(self._state.ctypes.data))
+
+    def recovery_burst(self) -> tuple[int, int]:
+        """Samples (since init or reset) of the latest burst's first and last recovery; -1, -1."""
+        return _burst(self._lib.rlgd_iqpipe_recovery_burst, self._state.ctypes.data)
 
     def process(self, counts: np.ndarray, zero_lag, fir, stripped, phasor, omega) -> None:
         """Run contiguous int64 ``counts`` through; write float64 outputs in place (any may be None;

@@ -495,7 +495,7 @@ def open_counts(path, fmt: str | None = None, column=None,
                 raise InputError(f"{path}: no array 'counts' (arrays: "
                                  f"{', '.join(z.files) or 'none, the archive is empty'})")
             meta = _read_npz_metadata(z, path, read_truth=False)
-            counts = _npz_member(z, "counts", path)
+            counts = _npz_member(z, "counts", path, value_error="array 'counts' is not numeric")
             bits, why = _counter_width(path, counts.dtype, counter_bits, stored=meta.counter_bits)
             return _array_source(path, fmt, counts, bits, meta.fs, ["counts"], why, column)
         if counter_bits is not None:
@@ -610,16 +610,29 @@ def _magic(path) -> bytes:
 def _check_zip(path) -> None:
     """A file that starts as a zip must be a readable one before np.load opens it (np.load leaves
     the file open when zipfile refuses it)."""
-    if _magic(path).startswith(b"PK") and not zipfile.is_zipfile(path):
-        raise InputError(f"{path}: not a readable .npz archive (a damaged or cut zip file)")
+    if _magic(path).startswith(b"PK"):
+        try:
+            with zipfile.ZipFile(path) as zf:  # closes the file when it refuses it
+                zf.namelist()
+        except (zipfile.BadZipFile, OSError, ValueError, EOFError, NotImplementedError) as e:
+            if isinstance(e, PermissionError):
+                raise
+            raise InputError(f"{path}: not a readable .npz archive (a damaged or cut zip file: "
+                             f"{e})") from None
 
 
-def _npz_member(z, name: str, path) -> np.ndarray:
-    """Array ``name`` of an open archive, or an InputError naming the file and the member."""
+def _npz_member(z, name: str, path, value_error: str | None = None) -> np.ndarray:
+    """Array ``name`` of an open archive, or an InputError naming the file and the member
+    (``value_error``: what to say of a ValueError, e.g. an object array, instead)."""
     try:
         a = z[name]
     except PermissionError:
         raise
+    except ValueError as e:
+        if value_error is None:
+            raise InputError(f"{path}: array '{name}' cannot be read: the archive is damaged or "
+                             f"the member is not a plain .npy array ({e})") from None
+        raise InputError(f"{path}: {value_error} ({e})") from None
     except _MEMBER_ERRORS as e:
         raise InputError(f"{path}: array '{name}' cannot be read: the archive is damaged or the "
                          f"member is not a plain .npy array ({type(e).__name__}: {e})") from None
@@ -630,7 +643,7 @@ def _npz_member(z, name: str, path) -> np.ndarray:
 
 def _npz_scalar(z, name: str, path, kind):
     """One number of an archive: ``kind`` of it (float), or the value itself for ``kind`` None."""
-    a = np.asarray(_npz_member(z, name, path))
+    a = np.asarray(_npz_member(z, name, path, value_error=f"'{name}' must be one number"))
     try:
         if a.size != 1 or a.dtype.kind not in "iufb":
             raise ValueError
@@ -732,7 +745,8 @@ def _read_npz_metadata(z, path, read_truth: bool) -> NpzMetadata:
     truth = None
     if read_truth and "truth" in z.files:
         try:
-            truth = np.asarray(_npz_member(z, "truth", path), dtype=np.float64)
+            truth = np.asarray(_npz_member(z, "truth", path, value_error="array 'truth' is not "
+                                           "numeric"), dtype=np.float64)
         except (ValueError, TypeError) as e:  # e.g. text, or an object array (needs pickle)
             raise InputError(f"{path}: array 'truth' is not numeric ({e})") from None
     return NpzMetadata(fs=fs, counter_bits=counter_bits, pulse_arcsec=pulse_arcsec, truth=truth)

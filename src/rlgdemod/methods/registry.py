@@ -205,6 +205,12 @@ class _PipelineCore:
     def reset(self):
         self._p.reset()
 
+    def recoveries(self) -> int:
+        return self._p.recoveries()
+
+    def recovery_burst(self) -> tuple[int, int]:
+        return self._p.recovery_burst()
+
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
         self._p.process(counts, zero_lag, fir, stripped, gains)
 
@@ -388,6 +394,9 @@ class _IQCore:
 
     def recoveries(self) -> int:
         return self._p.recoveries()
+
+    def recovery_burst(self) -> tuple[int, int]:
+        return self._p.recovery_burst()
 
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
         omega = np.empty(counts.shape[0])
