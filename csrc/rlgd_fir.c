@@ -1,3 +1,4 @@
+#define RLGD_BUILDING_CORE /* the library's own calls use the unchecked inits (rlgd_build.h) */
 #include "rlgd_fir.h"
 
 #include <math.h>
@@ -82,7 +83,7 @@ rlgd_real rlgd_fir_centre_minus_newest(const rlgd_fir *fir)
     return w[fir->delay] - w[n - 1];
 }
 
-void rlgd_fir_process(rlgd_fir *fir, const rlgd_count *x, double *out, int64_t n)
+void rlgd_fir_process(rlgd_fir *fir, const rlgd_count *x, int64_t n, double *out)
 {
     int64_t i;
     for (i = 0; i < n; ++i) {

@@ -13,6 +13,10 @@
 
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     int num_taps;                             /* odd, 3 .. RLGD_FIR_MAX_TAPS */
     int delay;                                /* (num_taps - 1) / 2, samples */
@@ -27,6 +31,12 @@ typedef struct {
  * of the largest rlgd_real, so that no difference of counts overflows the sum: float sum |h_j| <=
  * 1.1e18) and resets. `taps` are h_0 .. h_{N-1}. */
 rlgd_status rlgd_fir_init(rlgd_fir *fir, const double *taps, int num_taps);
+rlgd_status rlgd_fir_init_checked(uint64_t build_key, size_t object_size, rlgd_fir *fir,
+                                  const double *taps, int num_taps);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_fir_init(fir, taps, num_taps) \
+    rlgd_fir_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_fir), fir, taps, num_taps)
+#endif
 
 /* Forgets the history: the next sample fills it (the record is taken as static before its start). */
 void rlgd_fir_reset(rlgd_fir *fir);
@@ -37,7 +47,12 @@ rlgd_real rlgd_fir_step(rlgd_fir *fir, rlgd_count x);
 /* x(k-D) - x(k) after the last step, pulses (exact): turns rlgd_fir_step's result into L(k) - x(k). */
 rlgd_real rlgd_fir_centre_minus_newest(const rlgd_fir *fir);
 
-/* Block form: out[i] = L(k) as double, absolute pulses. A loop of rlgd_fir_step. */
-void rlgd_fir_process(rlgd_fir *fir, const rlgd_count *x, double *out, int64_t n);
+/* Block form: out[i] = L(k) as double, absolute pulses. A loop of rlgd_fir_step. Every block
+ * function of the core has this shape: object, inputs, n, outputs. */
+void rlgd_fir_process(rlgd_fir *fir, const rlgd_count *x, int64_t n, double *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_FIR_H */

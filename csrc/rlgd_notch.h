@@ -29,6 +29,10 @@
 
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     double fs_hz;        /* sample rate, Hz (> 0) */
     double dither_hz;    /* initial notch frequency, Hz (0 < dither_hz < fs/2) */
@@ -41,6 +45,7 @@ extern const rlgd_notch_config rlgd_notch_default_config;
 
 typedef struct {
     rlgd_notch_config config;
+    rlgd_real mu;             /* config.mu in the build's type (converted once in init) */
     rlgd_real rho;            /* outer lattice coefficient (bandwidth) */
     rlgd_real c;              /* inner lattice coefficient, -cos(w0) (tracked) */
     rlgd_real c0;             /* -cos(2 pi dither_hz / fs) */
@@ -56,6 +61,12 @@ typedef struct {
 } rlgd_notch;
 
 rlgd_status rlgd_notch_init(rlgd_notch *s, const rlgd_notch_config *config);
+rlgd_status rlgd_notch_init_checked(uint64_t build_key, size_t object_size, rlgd_notch *s,
+                                    const rlgd_notch_config *config);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_notch_init(s, config) \
+    rlgd_notch_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_notch), s, config)
+#endif
 void rlgd_notch_reset(rlgd_notch *s);
 
 /* One sample: dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k) = Z(k) - s(k), pulses.
@@ -64,7 +75,14 @@ void rlgd_notch_reset(rlgd_notch *s);
  * returns 0 for this sample and counts one recovery. */
 rlgd_real rlgd_notch_step(rlgd_notch *s, rlgd_real dz);
 
+/* Block form, a loop of rlgd_notch_step: dz (n) in, d (n) out. */
+void rlgd_notch_process(rlgd_notch *s, const double *dz, int64_t n, double *d);
+
 /* The notch's current frequency, Hz. */
 double rlgd_notch_frequency_hz(const rlgd_notch *s);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_NOTCH_H */

@@ -1,3 +1,4 @@
+#define RLGD_BUILDING_CORE /* the library's own calls use the unchecked inits (rlgd_build.h) */
 #include "rlgd_rls.h"
 
 #include <math.h>
@@ -19,6 +20,10 @@ rlgd_status rlgd_rls_init(rlgd_rls *s, const rlgd_rls_config *config)
         return RLGD_ERR_RANGE;
     if (!rlgd_hp_pole_valid(config->hp_pole)) return RLGD_ERR_RANGE;
     s->config = *config;
+    s->lambda = (rlgd_real)config->lambda;
+    s->inv_lambda = 1 / s->lambda;
+    s->hp_pole = (rlgd_real)config->hp_pole;
+    s->trace_cap = (rlgd_real)(2 * config->p0);
     rlgd_rls_reset(s);
     return RLGD_OK;
 }
@@ -34,8 +39,8 @@ void rlgd_rls_reset(rlgd_rls *s)
 
 rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
 {
-    const rlgd_real lambda = (rlgd_real)s->config.lambda;
-    const rlgd_real r = (rlgd_real)s->config.hp_pole;
+    const rlgd_real lambda = s->lambda;
+    const rlgd_real r = s->hp_pole;
     rlgd_real h, u;
     rlgd_hp_regressor_eval(&s->hp, r, a, dz, &h, &u);
     const rlgd_real x1 = s->hp.u1;
@@ -45,7 +50,7 @@ rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
     const rlgd_real denom = lambda + u * px0 + x1 * px1;
     const rlgd_real g0 = px0 / denom, g1 = px1 / denom;
     const rlgd_real e = h - (s->w[0] * u + s->w[1] * x1);
-    const rlgd_real inv_lambda = 1 / lambda;
+    const rlgd_real inv_lambda = s->inv_lambda;
     rlgd_real d;
     s->w[0] += g0 * e;
     s->w[1] += g1 * e;
@@ -54,7 +59,7 @@ rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
     P[1] = (P[1] - g0 * px1) * inv_lambda;
     P[2] = (P[2] - g1 * px1) * inv_lambda;
     {
-        const rlgd_real trace = P[0] + P[2], cap = (rlgd_real)(2 * s->config.p0);
+        const rlgd_real trace = P[0] + P[2], cap = s->trace_cap;
         if (trace > cap) {
             const rlgd_real scale = cap / trace;
             P[0] *= scale;
@@ -64,7 +69,7 @@ rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
     }
     d = s->w[0] * a + s->w[1] * s->hp.a1;
     rlgd_hp_regressor_push(&s->hp, a, dz, h, u);
-    if (!(fabs(d) <= (rlgd_real)RLGD_DITHER_LIMIT)) { /* blown up (or NaN): start again from here */
+    if (!(RLGD_FABS(d) <= (rlgd_real)RLGD_DITHER_LIMIT)) { /* blown up (or NaN): start again from here */
         s->w[0] = s->w[1] = 0;
         s->P[0] = s->P[2] = (rlgd_real)s->config.p0;
         s->P[1] = 0;
@@ -73,4 +78,10 @@ rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
         d = 0;
     }
     return d;
+}
+
+void rlgd_rls_process(rlgd_rls *s, const double *a, const double *dz, int64_t n, double *d)
+{
+    int64_t i;
+    for (i = 0; i < n; ++i) d[i] = (double)rlgd_rls_step(s, (rlgd_real)a[i], (rlgd_real)dz[i]);
 }

@@ -85,7 +85,7 @@ def test_a_setting_whose_first_steps_overflow_is_refused_by_name(method, setting
 
 _SLOW_DEMOD = """
 import sys, time
-import rlgdemod.io.files as files
+import rlgdemod.io.writers as files
 real_write = files.ResultWriter.write
 def write(self, result, counts):
     real_write(self, result, counts)
@@ -143,7 +143,7 @@ def test_a_killed_run_leaves_nothing_that_looks_like_a_result_and_the_next_run_c
 
 @pytest.mark.skipif(sys.platform == "win32", reason="POSIX processes")
 def test_a_running_writers_scratch_is_left_alone(tmp_path):
-    from rlgdemod.io.files import remove_leftovers
+    from rlgdemod.io.writers import remove_leftovers
 
     sleeper = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
     try:

@@ -29,7 +29,8 @@ from hypothesis import strategies as st
 
 from rlgdemod.cli import main
 from rlgdemod.errors import InputError
-from rlgdemod.io.files import csv_comment_values, open_counts
+from rlgdemod.io.csvfile import csv_comment_values
+from rlgdemod.io.readers import open_counts
 
 EXAMPLES = int(os.environ.get("RLGD_HYPOTHESIS_EXAMPLES", "150"))
 

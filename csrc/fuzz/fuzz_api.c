@@ -337,7 +337,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         n = take_record(&r, &bounded);
         for (done = 0; done < n; done += k) {
             k = next_chunk(&r, split, n - done);
-            rlgd_fir_process(&fir, counts + done, out_a + done, k);
+            rlgd_fir_process(&fir, counts + done, k, out_a + done);
         }
         for (k = 0; k < n; ++k) check_finite("FIR output", out_a[k]);
         break;
@@ -349,7 +349,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         n = take_record(&r, &bounded);
         for (done = 0; done < n; done += k) {
             k = next_chunk(&r, split, n - done);
-            rlgd_bandpass_process(&bandpass, counts + done, out_a + done, k);
+            rlgd_bandpass_process(&bandpass, counts + done, k, out_a + done);
         }
         if (reference_sos && bounded)
             for (k = 0; k < n; ++k) check_finite("band-pass output", out_a[k]);
@@ -423,16 +423,44 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     case 8: { /* every method behind rlgd_demod */
         rlgd_demod_config c = rlgd_demod_default_config;
         const unsigned flags = take_u8(&r);
-        c.method = (int)(take_u8(&r) % 8) - 1;
+        c.method = (int)(take_u8(&r) % 9) - 1;
+        c.fs_hz = take_setting(&r, 4000.0);
+        c.dither_hz = take_setting(&r, 343.0);
         c.zero_lag = flags & 1;
         c.pickoff = (flags >> 1) & 1;
         c.yardstick = (flags >> 2) & 1;
         if (flags & 8) c.zero_lag = 2;
         if (take_u8(&r) & 1) c.kalman = take_kalman(&r);
-        if (take_u8(&r) & 1) c.lms = take_lms(&r);
-        if (take_u8(&r) & 1) c.rls = take_rls(&r);
-        if (take_u8(&r) & 1) c.notch = take_notch(&r);
-        if (take_u8(&r) & 1) c.moving_average.period_samples = take_setting(&r, 4000.0 / 343.0);
+        if (take_u8(&r) & 1) {
+            c.lms.mu = take_setting(&r, c.lms.mu);
+            c.lms.hp_hz = take_setting(&r, 70.0);
+        }
+        if (take_u8(&r) & 1) {
+            c.rls.lambda = take_u8(&r) < 200 ? 1.0 - 0.5 * take_unit(&r) : take_setting(&r, 0.95);
+            c.rls.p0 = take_setting(&r, c.rls.p0);
+            c.rls.hp_hz = take_setting(&r, 70.0);
+        }
+        if (take_u8(&r) & 1) {
+            c.notch.bandwidth_hz = take_setting(&r, 20.0);
+            c.notch.mu = take_u8(&r) < 200 ? take_unit(&r) : take_setting(&r, 0.01);
+            c.notch.track_hz = take_setting(&r, 20.0);
+        }
+        if (take_u8(&r) & 1) c.moving_average.period_s = take_u8(&r) & 1 ? 0.0 : take_setting(&r, 1.0 / 343.0);
+        if (c.method == RLGD_METHOD_KALMAN_IQ) { /* the designed gain, or arbitrary ones */
+            const int designed_iq = take_u8(&r) < 160;
+            c.iqkf.body_order = designed_iq ? 4 : (int)(take_u8(&r) % 7);
+            c.iqkf.num_tones = designed_iq ? 0 : (int)(take_u8(&r) % (RLGD_IQ_MAX_TONES + 3)) - 1;
+            c.iqkf.track_gain = take_u8(&r) < 200 ? take_unit(&r) : take_setting(&r, 0.05);
+            c.iqkf.track_interval_s = take_setting(&r, 0.008);
+            c.iqkf.track_limit_hz = take_setting(&r, 20.0);
+            c.iqkf.num_gains = designed_iq ? 8 : (int)(take_u8(&r) % (RLGD_IQ_MAX_STATES + 2));
+            for (i = 0; i < RLGD_IQ_MAX_STATES; ++i)
+                c.iqkf.gain[i] = designed_iq ? (i < 8 ? iq_gain8[i] : 0.0) : take_setting(&r, 0.1);
+            for (i = 0; i < RLGD_IQ_MAX_TONES; ++i) {
+                c.iqkf.tone_mult[i] = (double)(take_u8(&r) % 7);
+                c.iqkf.tone_hz[i] = take_setting(&r, 1000.0);
+            }
+        }
         take_fir_taps(&r, h, &ntaps);
         take_sos(&r, sos, &nsec);
         check_status(st = rlgd_demod_init(&demod, &c, (flags & 16) ? 0 : h, ntaps,
@@ -448,7 +476,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             check_finite("demod zero_lag", out_a[k]);
             check_finite("demod stripped", out_c[k]);
             if (demod.use_fir) check_finite("demod fir", out_b[k]);
-            if (c.method >= RLGD_METHOD_KALMAN)
+            if (c.method >= RLGD_METHOD_KALMAN && c.method != RLGD_METHOD_KALMAN_IQ)
                 check_finite("demod gains", out_g[2 * k] + out_g[2 * k + 1]);
         }
         if (rlgd_demod_recoveries(&demod) < 0) fail("negative recoveries", 0);
