@@ -162,7 +162,17 @@ def main(argv=None) -> int:
     last_print = t0
     start = 0
     chunk_i = 0
-    while start < n_total:
+    # SIGINT or SIGTERM ends the run early with the figures of what was done (stated as such)
+    import signal
+
+    stop = {"now": False}
+
+    def on_signal(signum, frame):
+        stop["now"] = True
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, on_signal)
+    while start < n_total and not stop["now"]:
         n = min(first_chunk if start == 0 else args.chunk, n_total - start)
         gyros = [counts_chunk(i, start, n, fs) for i in range(max(axes_list))]
         for j, (m, axes, d) in enumerate(demods):
@@ -187,6 +197,11 @@ def main(argv=None) -> int:
             print(f"  {start / fs / 3600:.2f} h of {args.hours:g} h, RSS {rss[-1][1] / 2**20:.1f} MiB, "
                   f"{now - t0:.0f} s", flush=True)
 
+    if stop["now"]:
+        print(f"soak: stopped early by a signal after {start / fs / 3600:.3f} h of the "
+              f"{args.hours:g} h asked: the figures below are for that length", flush=True)
+        args.hours = start / fs / 3600
+        n_total = start
     warm = max(2, int(0.02 * len(rss)))
     base = rss[min(warm, len(rss) - 1)][1]
     growth = (rss[-1][1] - base) / base if base else 0.0
