@@ -27,7 +27,10 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from rlgdemod.core import binding as _core
+from rlgdemod.design.autoconfig import detect_dither
 from rlgdemod.errors import InputError
+from rlgdemod.methods import kalman_iq
+from rlgdemod.methods.kalman_iq import DEFAULT_IQ, MANOEUVRE_ACCEL, Q_BODY_SAFE, fir_acceleration
 from rlgdemod.methods.reference import DEFAULT_KALMAN
 
 #: Defaults of the LMS and RLS strippers' settings (the C core's rlgd_lms/rls_default_config at
@@ -187,8 +190,6 @@ def measure_dither_hz(counts, fs: float) -> float:
     >>> round(measure_dither_hz(z, 4000.0), 1)
     343.3
     """
-    from rlgdemod.design.autoconfig import detect_dither
-
     z = np.asarray(counts, dtype=np.int64)
     if z.ndim != 1:
         raise InputError(f"measuring the dither frequency needs a 1-D record, got shape {z.shape}")
@@ -298,8 +299,6 @@ register(replace(REGISTRY["kalman"], name="kalman-paper",
 # kalman-iq: the resonator-IQ estimator (docs/zero_latency_estimator.md)
 
 def _iq_checks() -> dict:
-    from rlgdemod.methods.kalman_iq import DEFAULT_IQ
-
     def whole(lo, hi):
         def check(name, v, axis):
             if isinstance(v, bool) or not float(v).is_integer() or not lo <= int(v) <= hi:
@@ -327,8 +326,6 @@ class _IQCore:
     """rlgd_iqpipe behind the registry's process signature; ``report`` says what it chose."""
 
     def __init__(self, ctx: AxisContext):
-        from rlgdemod.methods.kalman_iq import design_iqkf
-
         s = ctx.settings
         iq = {k: s[k] for k in _iq_checks() if k != "tune"}
         self.report: dict = {}
@@ -344,7 +341,7 @@ class _IQCore:
                 self.report["tuning"] = {"skipped": f"first chunk of {have} samples, tuning needs "
                                                     f"{need}: defaults used (iq_q_body "
                                                     f"{iq['iq_q_body']:g}, manoeuvre-safe)"}
-        self.design = design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
+        self.design = kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
         self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision)
         self._fs = ctx.fs
         self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),
@@ -357,8 +354,6 @@ class _IQCore:
     def _tune(ctx: AxisContext, z: np.ndarray, iq: dict) -> dict:
         """Tune on the record's start and, for a whole record, on its most agile stretch too; on a
         start alone that held no manoeuvre, keep iq_q_body at the manoeuvre-safe floor."""
-        from rlgdemod.methods.kalman_iq import MANOEUVRE_ACCEL, Q_BODY_SAFE, fir_acceleration, tune_iqkf
-
         fs, taps, seconds = ctx.fs, ctx.design.fir_taps, 4.0
         win = int(round(seconds * fs))
         to_si = fs * fs  # pulses/sample^2 -> pulses/s^2
@@ -375,8 +370,9 @@ class _IQCore:
                 note = (f"whole record scanned: peak acceleration {a_all * to_si:.3g} pulses/s^2, "
                         f"{'within' if a_all <= 1.5 * a0 or a_all < MANOEUVRE_ACCEL else 'beyond'} "
                         f"the first {seconds:g} s's {a0 * to_si:.3g}: tuned on the start")
-        best, scores = tune_iqkf(z, fs, ctx.settings["dither_hz"], taps, coupled_hz=ctx.coupled_hz,
-                                 precision=ctx.precision, seconds=seconds, starts=starts, **iq)
+        best, scores = kalman_iq.tune_iqkf(z, fs, ctx.settings["dither_hz"], taps,
+                                           coupled_hz=ctx.coupled_hz, precision=ctx.precision,
+                                           seconds=seconds, starts=starts, **iq)
         best = dict(best)
         if not ctx.whole_record and a0 < MANOEUVRE_ACCEL and best["iq_q_body"] < Q_BODY_SAFE:
             note = (f"no motion in the tuning window (peak acceleration {a0 * to_si:.3g} pulses/s^2, "
