@@ -167,4 +167,20 @@ def run(args: argparse.Namespace) -> int:
         print(f"{args.output}: {done} samples x {src.n_axes} axis(es) demodulated "
               f"(method {method}{reference}, fs {fs:g} Hz, FIR delay {demod.delay} samples"
               f"{src.unwrap_note})")
+        note = recoveries_note(demod.settings)
+        if note:
+            print(f"{args.output}: {note}")
     return 0
+
+
+def recoveries_note(settings) -> str:
+    """What the summary says when a stripper blew up and was re-initialised (settings'
+    "recoveries"), or ""."""
+    parts = [f"axis {i}: {s['recoveries']} time(s)" for i, s in enumerate(settings)
+             if isinstance(s, dict) and s.get("recoveries")]
+    if not parts:
+        return ""
+    return ("note: the stripper's state blew up (its dither estimate beyond 2^30 pulses or not "
+            "finite: a sample far outside the rest, e.g. a counter glitch, or settings unstable "
+            "for this record) and was re-initialised from the data, " + ", ".join(parts) +
+            "; the output around those samples is not stripped (settings['recoveries'])")

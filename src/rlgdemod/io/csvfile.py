@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from rlgdemod.errors import InputError
-from rlgdemod.io.checks import float_array
+from rlgdemod.io.checks import counter_bits_value, float_array
 
 __all__ = ["csv_data_rows", "csv_block", "csv_comment_values", "signal_columns", "CsvLayout",
            "csv_columns", "comment_number", "comment_float", "read_csv_table", "csv_column",
@@ -57,13 +57,30 @@ def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None):
             yield text
 
     header_left = skip_header
-    for row in csv.reader(lines()):
+    for row in _csv_rows(fh, lines(), where):
         if not row or (not row[0].strip() and all(not c.strip() for c in row)):
             continue  # blank
         if header_left:
             header_left = False
             continue
         yield where[0], row
+
+
+def _csv_rows(fh, lines, where):
+    """csv.reader's rows, its csv.Error (a field over 131 072 characters, a NUL byte) an InputError
+    naming the file and the line."""
+    reader = csv.reader(lines)
+    while True:
+        try:
+            row = next(reader)
+        except StopIteration:
+            return
+        except csv.Error as e:
+            what = (f"a field longer than {csv.field_size_limit()} characters"
+                    if "field larger" in str(e) else f"not a CSV row ({e})")
+            raise InputError(f"{getattr(fh, 'name', 'the CSV file')}: line {where[0]}: "
+                             f"{what}") from None
+        yield row
 
 
 def csv_block(path, rows, n: int, cols: list, labels: list, *,
@@ -115,7 +132,9 @@ def csv_block(path, rows, n: int, cols: list, labels: list, *,
     return buf[:k]
 
 
-_COMMENT_PAIR = re.compile(r"([A-Za-z_]\w*)\s*=\s*([^\s,;]+)")
+# A key starts only where a word starts (the look-behind): tried at every letter of a long word, the
+# key's \w* ran to the word's end each time, quadratic in the line (a 500 kB comment never ended).
+_COMMENT_PAIR = re.compile(r"(?<!\w)([A-Za-z_]\w*)\s*=\s*([^\s,;]+)")
 
 
 def csv_comment_values(comments: list) -> dict:
@@ -222,6 +241,8 @@ def csv_columns(path: Path, column, default_stem: str | None = "counts") -> CsvL
 def comment_number(path, meta: dict, key: str, kind):
     if key not in meta:
         return None
+    if key == "counter_bits":  # the rule of every stored counter width (an .npz's too)
+        return counter_bits_value(meta[key], f"{path}: comment 'counter_bits={meta[key]}'")
     try:
         value = kind(meta[key])
         if not math.isfinite(value) or value <= 0:

@@ -6,32 +6,82 @@ from __future__ import annotations
 
 import json
 import math
+import tokenize
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from rlgdemod.errors import InputError
-from rlgdemod.io.checks import check_counter_bits
+from rlgdemod.io.checks import counter_bits_value
 
 __all__ = ["NpzMetadata", "npz_metadata", "read_npz_metadata", "open_npz", "npz_array",
            "npz_number", "npz_scalar"]
 
 
+# What reading one member of an archive can raise on a damaged or foreign file: a bad CRC or a cut
+# archive (BadZipFile, EOFError, zlib.error), a bad .npy header (ValueError, a negative shape's
+# OverflowError; numpy parses the header dict with the tokenizer: TokenError, SyntaxError, and a
+# TypeError or KeyError for a dict of the wrong shape), an object array (ValueError: needs pickle).
+MEMBER_ERRORS = (ValueError, OverflowError, EOFError, OSError, zipfile.BadZipFile, zlib.error,
+                  NotImplementedError, SyntaxError, tokenize.TokenError, TypeError, KeyError)
+
+
+def magic(path) -> bytes:
+    with open(path, "rb") as fh:
+        return fh.read(6)
+
+
+def check_zip(path) -> None:
+    """A file that starts as a zip must be a readable one before np.load opens it (np.load leaves
+    the file open when zipfile refuses it)."""
+    if magic(path).startswith(b"PK"):
+        try:
+            with zipfile.ZipFile(path) as zf:  # closes the file when it refuses it
+                zf.namelist()
+        except (zipfile.BadZipFile, OSError, ValueError, EOFError, NotImplementedError) as e:
+            if isinstance(e, PermissionError):
+                raise
+            raise InputError(f"{path}: not a readable .npz archive (a damaged or cut zip file: "
+                             f"{e})") from None
+
+
+def npz_member(z, name: str, path, value_error: str | None = None) -> np.ndarray:
+    """Array ``name`` of an open archive, or an InputError naming the file and the member
+    (``value_error``: what to say of a ValueError, e.g. an object array, instead)."""
+    try:
+        a = z[name]
+    except PermissionError:
+        raise
+    except ValueError as e:
+        if value_error is None:
+            raise InputError(f"{path}: array '{name}' cannot be read: the archive is damaged or "
+                             f"the member is not a plain .npy array ({e})") from None
+        raise InputError(f"{path}: {value_error} ({e})") from None
+    except MEMBER_ERRORS as e:
+        raise InputError(f"{path}: array '{name}' cannot be read: the archive is damaged or the "
+                         f"member is not a plain .npy array ({type(e).__name__}: {e})") from None
+    if not isinstance(a, np.ndarray):  # a member that is not .npy data comes back as bytes
+        raise InputError(f"{path}: member '{name}' of the archive is not an array (.npy data)")
+    return a
+
+
 def npz_scalar(z, name: str, path, kind):
+    """One number of an archive: ``kind`` of it (float), or the value itself for ``kind`` None."""
+    a = np.asarray(npz_member(z, name, path, value_error=f"'{name}' must be one number"))
     try:
-        a = np.asarray(z[name])
-    except ValueError as e:  # e.g. an object array, which needs pickle
-        raise InputError(f"{path}: '{name}' must be one number ({e})") from None
-    try:
-        if a.size != 1:
+        if a.size != 1 or a.dtype.kind not in "iufb":
             raise ValueError
-        v = kind(a.reshape(()).item())
-    except (TypeError, ValueError):
+        v = a.reshape(()).item()
+        v = kind(v) if kind is not None else v
+    except (TypeError, ValueError, OverflowError):
         raise InputError(f"{path}: '{name}' must be one number, got {a.dtype} of shape "
                          f"{a.shape}") from None
     return v
+
+
 
 
 @dataclass(frozen=True)
@@ -94,11 +144,12 @@ def npz_metadata(path, *, read_truth: bool = False) -> NpzMetadata:
     if path.is_dir():
         raise InputError(f"{path}: is a directory, not a .npz archive")
     try:
+        check_zip(path)
         z = np.load(path, allow_pickle=False)
     except PermissionError:
         raise InputError(f"{path}: permission denied") from None
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
-        raise InputError(f"{path}: not a readable .npz archive ({e})") from None
+    except MEMBER_ERRORS as e:
+        raise InputError(f"{path}: not a readable .npz archive ({type(e).__name__}: {e})") from None
     if not isinstance(z, np.lib.npyio.NpzFile):  # a .npy under another name: one array
         raise InputError(f"{path}: not a .npz archive (it holds a single array)")
     with z:
@@ -110,19 +161,21 @@ def read_npz_metadata(z, path, read_truth: bool) -> NpzMetadata:
     fs = npz_scalar(z, "fs", path, float) if "fs" in z.files else None
     counter_bits = None
     if "counter_bits" in z.files:
-        counter_bits = npz_scalar(z, "counter_bits", path, int)
-        check_counter_bits(counter_bits, path)
+        counter_bits = counter_bits_value(npz_scalar(z, "counter_bits", path, None), str(path))
     pulse_arcsec = None
     if "params_json" in z.files:
         try:
             value = json.loads(str(z["params_json"])).get("pulse_arcsec")
-        except (ValueError, AttributeError):  # not JSON, or not a JSON object
+        except PermissionError:
+            raise
+        except (AttributeError, *MEMBER_ERRORS):  # not JSON, not a JSON object, unreadable
             value = None
         pulse_arcsec = float(value) if isinstance(value, (int, float)) else None
     truth = None
     if read_truth and "truth" in z.files:
         try:
-            truth = np.asarray(z["truth"], dtype=np.float64)
+            truth = np.asarray(npz_member(z, "truth", path, value_error="array 'truth' is not "
+                                          "numeric"), dtype=np.float64)
         except (ValueError, TypeError) as e:  # e.g. text, or an object array (needs pickle)
             raise InputError(f"{path}: array 'truth' is not numeric ({e})") from None
     return NpzMetadata(fs=fs, counter_bits=counter_bits, pulse_arcsec=pulse_arcsec, truth=truth)

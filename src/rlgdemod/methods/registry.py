@@ -211,6 +211,12 @@ class _PipelineCore:
     def reset(self):
         self._p.reset()
 
+    def recoveries(self) -> int:
+        return self._p.recoveries()
+
+    def recovery_burst(self) -> tuple[int, int]:
+        return self._p.recovery_burst()
+
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
         self._p.process(counts, zero_lag, fir, stripped, gains)
 
@@ -386,6 +392,12 @@ class _IQCore:
     def reset(self):
         self._p.reset()
         self.report["dither_hz_tracked"] = float(self.design.dither_hz)
+
+    def recoveries(self) -> int:
+        return self._p.recoveries()
+
+    def recovery_burst(self) -> tuple[int, int]:
+        return self._p.recovery_burst()
 
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
         omega = np.empty(counts.shape[0])
