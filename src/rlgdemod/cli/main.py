@@ -9,6 +9,7 @@ Sub-commands::
     rlgdemod evaluate OUTPUT [--truth FILE]
     rlgdemod compare SCENARIO | FILE [--truth FILE] [--plot FILE]
     rlgdemod report INPUT -o DIR [--truth FILE] [--fs HZ] [--format ...] [--column ...] [settings]
+    rlgdemod batch INPUT... -o OUTDIR [--workers N | --scheduler ADDRESS] [--force] [demod options]
 
 A user error prints one line on stderr and exits with status 2; never a traceback.
 """
@@ -233,6 +234,12 @@ def _cmd_demod(args) -> int:
     pickoff = None
     if args.pickoff is not None or args.pickoff_column is not None:
         pickoff = _open_pickoff(args, src, method)
+    if getattr(args, "workers", None) is not None or getattr(args, "scheduler", None) is not None:
+        from rlgdemod.cli import cluster  # in parallel segments on Dask, when the input allows
+
+        status = cluster.run_demod(args, src, fs, settings, method, zero_lag, pickoff)
+        if status is not None:
+            return status
     with pickoff if pickoff is not None else contextlib.nullcontext():
         # Configuration from the data (the dither frequency, kalman-iq's tuning, which also looks
         # for manoeuvres over the whole record) reads the first chunk: it holds the whole record
@@ -283,6 +290,8 @@ def _cmd_demo(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from rlgdemod.cli import batch as cli_batch
+    from rlgdemod.cli import cluster as cli_cluster
     from rlgdemod.cli import compare as cli_compare
     from rlgdemod.cli import evaluate as cli_evaluate
     from rlgdemod.cli import report as cli_report
@@ -310,6 +319,9 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--configure-samples", type=int, default=CONFIGURE_MAX_SAMPLES,
                    help=argparse.SUPPRESS)
     d.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
+    cli_cluster.add_cluster_arguments(d, "demodulate the record in parallel segments (.npy, raw "
+                                      "dumps)")
+    d.add_argument("--segment-samples", type=int, default=1 << 20, help=argparse.SUPPRESS)
     add_setting_arguments(d)
     d.set_defaults(func=_cmd_demod)
 
@@ -338,6 +350,11 @@ def build_parser() -> argparse.ArgumentParser:
                        "paper's figures (needs the [plot] extra)")
     cli_report.add_arguments(r)
     r.set_defaults(func=cli_report.run)
+
+    b = sub.add_parser("batch", help="demodulate a fleet of recordings on Dask, with each one's "
+                       "metrics and a fleet summary (CSV, HTML)")
+    cli_batch.add_arguments(b, demod_parser=d)
+    b.set_defaults(func=cli_batch.run)
     return p
 
 

@@ -128,6 +128,18 @@ class CountSource:
                                axis_names=self._axis_names)
             yield unwrap.process(counts) if unwrap is not None else counts
 
+    def raw_block(self, start: int, stop: int) -> np.ndarray:
+        """Samples ``start .. stop`` as stored (not unwrapped), validated as int64 counts: random
+        access into a memory-mapped input (``.npy``, raw dumps), what parallel demodulation reads
+        by path. A ``.csv`` or ``.npz`` has none: InputError."""
+        if self.fmt in ("csv", "npz"):
+            raise InputError(f"{self.path}: a .{self.fmt} file cannot be read at an offset; "
+                             f"convert it to .npy for parallel reading")
+        block = np.asarray(self._array[start:stop])
+        if self._axes is not None and block.ndim == 2:
+            block = block[:, self._axes[0]] if len(self._axes) == 1 else block[:, self._axes]
+        return as_counts(block, where=self.where, first_sample=start, axis_names=self._axis_names)
+
     def read(self) -> np.ndarray:
         """The whole record as int64 (for records that fit in memory)."""
         parts = list(self.chunks())

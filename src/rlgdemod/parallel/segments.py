@@ -454,6 +454,7 @@ def iter_segments(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=
 
         window = 2 * runner.parallelism + 1
         prev_tail = None
+        last = None
         for i, seg in enumerate(_in_order(runner, make, n_seg, window)):
             overlap = plan.overlap
             while prev_tail is not None and not _seam_ok(prev_tail, seg):
@@ -465,7 +466,11 @@ def iter_segments(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=
                              f"with an overlap of {min(overlap, starts[i])} samples")
                 seg = runner.submit(make(i, overlap)).result()
             prev_tail = seg.pop("tail")
+            last = seg.pop("settings")
             yield starts[i], _as_result(seg, fs, run), seg["counts"]
+        for s, t in zip(run.settings, last or []):  # where the tracker ended, as serially
+            if "dither_hz_tracked" in t:
+                s["dither_hz_tracked"] = t["dither_hz_tracked"]
     finally:
         runner.close()
 
@@ -521,6 +526,9 @@ def _serial(x, spec, bits, where, run: ParallelRun):
         raw = as_counts(np.asarray(x[b:b + seg].compute()), where=where, first_sample=b)
         z = unwrap.process(raw) if unwrap is not None else raw
         res = demod.process(z, where=where)
+        for s, t in zip(run.settings, res.settings):
+            if "dither_hz_tracked" in t:
+                s["dither_hz_tracked"] = t["dither_hz_tracked"]
         res.settings = run.settings
         yield b, res, z
 

@@ -1,0 +1,136 @@
+"""The Dask engine of the command line: a local cluster or an existing scheduler, and ``demod
+--workers N`` (one record in parallel segments, :mod:`rlgdemod.parallel.segments`).
+
+``--workers N`` starts a ``LocalCluster`` of N single-threaded worker processes (default: one per
+core); ``--scheduler ADDRESS`` (``tcp://host:8786``) uses a running ``dask.distributed`` cluster
+(``dask scheduler`` on one machine, ``dask worker tcp://host:8786`` on each), whose workers read the
+inputs by path: give paths they see (a shared file system).
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import itertools
+import logging
+import os
+import sys
+
+from rlgdemod.errors import InputError
+
+
+def add_cluster_arguments(parser: argparse.ArgumentParser, what: str) -> None:
+    parser.add_argument("--workers", type=int, default=None, metavar="N",
+                        help=f"{what} on a local Dask cluster of N worker processes (default: one "
+                        f"per core, {os.cpu_count()} here)")
+    parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                        help="use a running dask.distributed cluster (e.g. tcp://host:8786; start "
+                        "it with 'dask scheduler' and 'dask worker ADDRESS'); the workers read "
+                        "the inputs by path")
+
+
+def have_dask() -> bool:
+    try:
+        import dask  # noqa: F401
+        import distributed  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+@contextlib.contextmanager
+def dask_client(workers: int | None, scheduler: str | None):
+    """A ``distributed.Client``: of ``scheduler``, else of a new LocalCluster of ``workers``
+    single-threaded processes (no dashboard: the machine may run several)."""
+    from distributed import Client, LocalCluster
+
+    if workers is not None and workers < 1:
+        raise InputError(f"--workers must be at least 1, got {workers}")
+    if scheduler is not None:
+        try:
+            client = Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError) as e:
+            raise InputError(f"--scheduler {scheduler}: cannot connect ({e})") from None
+        with client:
+            yield client
+        return
+    n = workers or os.cpu_count() or 1
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        yield client
+
+
+def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, pickoff) -> int | None:
+    """``demod --workers N`` / ``--scheduler``: the record in parallel segments through the same
+    ResultWriter as the serial path. None (after saying why on stderr) when it cannot run in
+    parallel, and the serial path goes on."""
+    from rlgdemod.cli.main import CONFIGURE_SECONDS, _Progress
+    from rlgdemod.io.files import ResultWriter
+
+    why = None
+    if pickoff is not None:
+        why = "a pickoff streams with the counts"
+    elif src.fmt in ("csv", "npz"):
+        why = f"a .{src.fmt} input cannot be read at an offset by the workers (use .npy or a raw dump)"
+    elif not have_dask():
+        why = "dask is not installed (pip install \"rlgdemod[dask]\")"
+    if why is not None:
+        print(f"rlgdemod demod: --workers: {why}; one process", file=sys.stderr)
+        return None
+    from rlgdemod.parallel.segments import iter_segments
+
+    first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
+                min(src.n_samples, args.configure_samples))
+    x = source_array(src, args, args.segment_samples)
+    with dask_client(args.workers, args.scheduler) as client:
+        it = iter_segments(x, fs, method, zero_lag=zero_lag, counter_bits=src.counter_bits,
+                           segment_samples=args.segment_samples, configure_samples=first,
+                           client=client, where=str(src.path), **settings)
+        run = next(it)
+        for note in run.notes:
+            print(f"rlgdemod demod: {note}", file=sys.stderr)
+        progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
+        done = 0
+        with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=run.delay,
+                          method=method, input_path=src.path,
+                          input_counter_bits=src.counter_bits) as out:
+            for _, res, counts in itertools.chain(it):
+                out.write(res, counts)
+                done += len(res)
+                progress.update(done)
+            out.set_settings([{**s, "parallel_notes": run.notes} for s in run.settings])
+        progress.close()
+    if done != src.n_samples:
+        raise InputError(f"{src.path}: read {done} samples, expected {src.n_samples}")
+    if not args.quiet:
+        p = run.plan
+        how = (f"{p.rule} overlap {p.overlap} samples, segments of {p.segment}"
+               if p.rule != "serial" else "serially")
+        print(f"{args.output}: {done} samples x {src.n_axes} axis(es) demodulated (method "
+              f"{method}, fs {fs:g} Hz, FIR delay {run.delay} samples{src.unwrap_note}; parallel: "
+              f"{how})")
+    return 0
+
+
+def source_array(src, args, chunk_samples: int):
+    """A Dask array of the recording ``src`` whose tasks open it by path and read their own
+    samples (memory-mapped: nothing of the file is in the task graph)."""
+    import dask.array as dask_array
+    from dask import delayed
+
+    path = str(src.path.resolve())
+    opener = {"fmt": args.format, "column": args.column, "counter_bits": args.counter_bits}
+    shape_tail = () if src.n_axes == 1 else (src.n_axes,)
+    parts = []
+    for b in range(0, src.n_samples, chunk_samples):
+        e = min(src.n_samples, b + chunk_samples)
+        d = delayed(read_block, pure=True)(path, opener, b, e)
+        parts.append(dask_array.from_delayed(d, shape=(e - b,) + shape_tail, dtype="int64"))
+    return dask_array.concatenate(parts, axis=0) if len(parts) > 1 else parts[0]
+
+
+def read_block(path: str, opener: dict, start: int, stop: int):
+    """Task: samples ``start .. stop`` of a recording, as stored (the counter not unwrapped)."""
+    from rlgdemod.io.files import open_counts
+
+    return open_counts(path, **opener).raw_block(start, stop)
