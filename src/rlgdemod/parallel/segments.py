@@ -210,8 +210,9 @@ def _measured_overlap(spec: dict, head: np.ndarray, block: int) -> tuple[int | N
     bad = np.flatnonzero(_differs(serial, fresh, s, FORGET_PULSES))
     n = 0 if bad.size == 0 else int(bad[-1]) + 1
     if n > (m - s) * 3 // 4:
-        return None, (f"a demodulator started at sample {s} had not forgotten its start after "
-                      f"{m - s} samples (still {FORGET_PULSES:g} pulse apart at sample {s + n})")
+        return None, (f"a demodulator started at sample {s} of the first chunk had not "
+                      f"forgotten its start {m - s} samples later (more than {FORGET_PULSES:g} "
+                      f"pulse from the serial pass up to sample {s + n - 1})")
     return n, f"started at sample {s} of the first chunk, equal to the serial pass after {n} samples"
 
 
@@ -265,12 +266,12 @@ def plan_segments(demod: Demodulator, head: np.ndarray, segment_samples: int) ->
             "why": f"||((I-KH)F)^n|| * {scale:.3g} pulses < {FORGET_PULSES:g} pulse",
             "spectral_radius": rhos, "state_scale_pulses": scale})
     n, how = _measured_overlap(spec, head, block)
-    if n is None:
-        return Plan("serial", 0, 0, seg, block, {
-            "why": f"method {method!r}: its adaptive state forgets at a rate the data sets; {how}: "
-                   f"run serially"})
     why = ("the frequency tracker's state" if method == "kalman-iq" else
            "the adaptive gains' state")
+    if n is None:
+        return Plan("serial", 0, 0, seg, block, {
+            "why": f"method {method!r}: {why} forgets at a rate the data sets (never without "
+                   f"dither); {how}: run serially"})
     return Plan("measured", _align_up(max(2 * n, taps), block), check, seg, block, {
         "why": f"{why} forgets only while the dither excites it (no bound for every record): "
                f"twice the samples measured, every cut checked",
@@ -493,8 +494,16 @@ def _start_counts(x, warms, bits, where, runner, delayed):
     for j, t in enumerate(_in_order(runner, make, len(anchors), 2 * runner.parallelism + 1)):
         totals[anchors[j]] = value.copy()
         value = value + t
+
+    def count_at(w: int):
+        if w not in totals:  # a recomputed cut's earlier start: from the anchor before it
+            a = max(k for k in totals if k <= w)
+            t = runner.submit(delayed(step_total, pure=False)(x[a:w + 1], bits, a, where))
+            totals[w] = totals[a] + t.result()
+        return totals[w]
+
     del n
-    return lambda w: totals[w]
+    return count_at
 
 
 def _seam_ok(tail: dict, seg: dict) -> bool:
