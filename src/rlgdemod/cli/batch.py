@@ -262,7 +262,7 @@ def file_metrics(output, pulse_arcsec: float = 0.466) -> dict:
                 "zero_lag_err_max_abs_pulses": vf.get("zero_lag_err_max_abs_pulses")})
             col = (lambda a: a[:, j]) if res.n_axes > 1 else (lambda a: a)
             rate_std, mean_rate = _rate_stats(col(res.fir), fs, delay, pulse_arcsec)
-            static = rate_std is not None and rate_std < STATIC_RATE_STD_DEG_PER_H
+            static = None if rate_std is None else rate_std < STATIC_RATE_STD_DEG_PER_H
             row.update({"static": static, "mean_rate_deg_per_h": mean_rate,
                         "rate_std_1s_deg_per_h": rate_std})
             if static:
