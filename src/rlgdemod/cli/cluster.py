@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import itertools
 import logging
 import os
 import sys
@@ -55,7 +54,7 @@ def dask_client(workers: int | None, scheduler: str | None):
             yield client
         return
     n = workers or os.cpu_count() or 1
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                       silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
         yield client
 
@@ -82,10 +81,16 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
     first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
                 min(src.n_samples, args.configure_samples))
     x = source_array(src, args, args.segment_samples)
+    # A local cluster's workers write their segments straight into the writer's memory-mapped
+    # arrays (the same page cache); a remote one's results, or a CSV's rows, come back here.
+    # The paths are filled in once the writer exists (it needs the FIR delay that configuration
+    # gives), before the first segment is submitted.
+    local_npz = args.scheduler is None and str(args.output).lower().endswith(".npz")
+    paths: dict | None = {} if local_npz else None
     with dask_client(args.workers, args.scheduler) as client:
         it = iter_segments(x, fs, method, zero_lag=zero_lag, counter_bits=src.counter_bits,
                            segment_samples=args.segment_samples, configure_samples=first,
-                           client=client, where=str(src.path), **settings)
+                           client=client, where=str(src.path), out_paths=paths, **settings)
         run = next(it)
         for note in run.notes:
             print(f"rlgdemod demod: {note}", file=sys.stderr)
@@ -94,9 +99,14 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
         with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=run.delay,
                           method=method, input_path=src.path,
                           input_counter_bits=src.counter_bits) as out:
-            for _, res, counts in itertools.chain(it):
-                out.write(res, counts)
-                done += len(res)
+            if paths is not None:
+                paths.update(out.scratch_paths())
+            for _, stop, res, counts in it:
+                if res is not None:
+                    out.write(res, counts)
+                else:
+                    out.wrote(stop)
+                done = stop
                 progress.update(done)
             out.set_settings([{**s, "parallel_notes": run.notes} for s in run.settings])
         progress.close()

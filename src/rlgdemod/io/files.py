@@ -753,6 +753,20 @@ class ResultWriter:
                             "counts": mm("counts", shape, np.int64)}
         return self
 
+    def scratch_paths(self) -> dict | None:
+        """An ``.npz`` output's memory-mapped arrays (name -> ``.npy`` path, the whole record's
+        shape), for other processes on this machine to fill in place (parallel demodulation's
+        segments); :meth:`wrote` then says how far. None for a ``.csv`` (written in order)."""
+        if self.kind == "csv":
+            return None
+        for a in self._arrays.values():
+            a.flush()
+        return {name: os.path.join(self._tmp.name, name + ".npy") for name in self._arrays}
+
+    def wrote(self, n_samples: int) -> None:
+        """The arrays hold the first ``n_samples`` (filled through :meth:`scratch_paths`)."""
+        self.pos = max(self.pos, int(n_samples))
+
     def set_settings(self, settings) -> None:
         """The settings stored with the output (``.npz``), when known only after processing."""
         settings = list(settings or [])

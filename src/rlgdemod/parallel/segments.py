@@ -305,18 +305,32 @@ def step_total(raw, bits: int, first_sample: int, where: str) -> np.ndarray:
 
 
 def segment_task(spec: dict, raw, warm: int, begin: int, end: int, start_count, bits,
-                 where: str) -> dict:
-    """Task: demodulate raw samples ``warm .. end + check`` from a fresh configured demodulator;
-    return the outputs of ``begin .. end`` (and ``counts``), and past ``end`` the ``tail`` that the
-    next segment's start is checked against."""
+                 where: str, check: int, out_paths: dict | None = None) -> dict:
+    """Task: demodulate raw samples ``warm .. end + check`` from a fresh configured demodulator.
+
+    The outputs of ``begin .. end`` (and the ``counts``) are returned, or with ``out_paths``
+    (name -> a ``.npy`` file of the whole record's shape, on a file system this worker sees)
+    written into those files in place (memory-mapped: only this segment's pages), so that they do
+    not travel back; written again, the same, when the task is retried. Always returned: the
+    first ``check`` outputs of ``begin ..`` (``head``) and those past ``end`` (``tail``, the raw
+    block's last samples), which the cuts are checked with."""
     raw = as_counts(np.asarray(raw), where=where, first_sample=warm)
     z = _unwrap_block(raw, None if start_count is None else np.asarray(start_count), bits)
     res = build_demodulator(spec).process(z, where=where)
     k, m = begin - warm, end - warm
-    out = {f: np.ascontiguousarray(getattr(res, f)[k:m]) for f in _FIELDS}
-    out["counts"] = np.ascontiguousarray(z[k:m])
-    out["tail"] = {f: np.ascontiguousarray(getattr(res, f)[m:]) for f in _FIELDS}
-    out["settings"] = res.settings
+    kept = {f: getattr(res, f)[k:m] for f in _FIELDS}
+    kept["counts"] = z[k:m]
+    out = {"tail": {f: np.ascontiguousarray(getattr(res, f)[m:]) for f in _FIELDS},
+           "head": {f: np.ascontiguousarray(kept[f][:check]) for f in _FIELDS},
+           "settings": res.settings}
+    if out_paths is None:
+        out.update({f: np.ascontiguousarray(a) for f, a in kept.items()})
+    else:
+        for f, a in kept.items():
+            target = np.load(out_paths[f], mmap_mode="r+")
+            target[begin:end] = a
+            target.flush()
+            del target
     return out
 
 
@@ -406,10 +420,12 @@ def iter_segments(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=
                   counter_bits: int | None = None, segment_samples: int = DEFAULT_SEGMENT_SAMPLES,
                   configure_samples: int = DEFAULT_CONFIGURE_SAMPLES, client=None,
                   scheduler: str | None = None, workers: int | None = None, retries: int = 2,
-                  where: str = "counts", on_plan: Callable | None = None,
+                  where: str = "counts", out_paths: dict | None = None,
                   **settings) -> Iterator:
-    """The segments of :func:`demodulate`, in order, as ``(start, DemodResult, counts)``; first
-    yields the :class:`ParallelRun` (the settings, the plan). Memory: a few segments at a time."""
+    """The segments of :func:`demodulate`, in order, as ``(start, stop, DemodResult, counts)``
+    (with ``out_paths``, see :func:`segment_task`: ``None, None``, the outputs being in the files);
+    first yields the :class:`ParallelRun` (the settings, the plan). Memory: a few segments at a
+    time."""
     _dask()
     import dask.array as dask_array
     from dask import delayed
@@ -439,7 +455,16 @@ def iter_segments(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=
     yield run
     try:
         if plan.rule == "serial":
-            yield from _serial(x, spec, bits, where, run)
+            for b, res, z in _serial(x, spec, bits, where, run):
+                if out_paths is None:
+                    yield b, b + len(res), res, z
+                    continue
+                for f in _FIELDS + ("counts",):
+                    target = np.load(out_paths[f], mmap_mode="r+")
+                    target[b:b + len(res)] = z if f == "counts" else getattr(res, f)
+                    target.flush()
+                    del target
+                yield b, b + len(res), None, None
             return
         starts = [i * plan.segment for i in range(n_seg)]
         warms = [max(0, b - plan.overlap) for b in starts]
@@ -451,7 +476,8 @@ def iter_segments(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=
             w = max(0, b - overlap)
             c = min(n, e + plan.check)
             sc = counts_at(w) if bits is not None else None
-            return delayed(segment_task, pure=False)(spec, x[w:c], w, b, e, sc, bits, where)
+            return delayed(segment_task, pure=False)(spec, x[w:c], w, b, e, sc, bits, where,
+                                                     plan.check, out_paths)
 
         window = 2 * runner.parallelism + 1
         prev_tail = None
@@ -468,7 +494,11 @@ def iter_segments(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=
                 seg = runner.submit(make(i, overlap)).result()
             prev_tail = seg.pop("tail")
             last = seg.pop("settings")
-            yield starts[i], _as_result(seg, fs, run), seg["counts"]
+            stop = min(n, starts[i] + plan.segment)
+            if out_paths is None:
+                yield starts[i], stop, _as_result(seg, fs, run), seg["counts"]
+            else:
+                yield starts[i], stop, None, None
         for s, t in zip(run.settings, last or []):  # where the tracker ended, as serially
             if "dither_hz_tracked" in t:
                 s["dither_hz_tracked"] = t["dither_hz_tracked"]
@@ -512,7 +542,7 @@ def _seam_ok(tail: dict, seg: dict) -> bool:
         return True
     for f in _FIELDS:
         a = tail[f].reshape(n, -1)
-        b = seg[f][:n].reshape(n, -1)
+        b = seg["head"][f][:n].reshape(n, -1)
         tol = SEAM_PULSES + 2 * np.spacing(np.abs(a))
         if ((np.abs(a - b) > tol) & ~(np.isnan(a) & np.isnan(b))).any():
             return False
@@ -579,38 +609,39 @@ def demodulate(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=Non
         ``settings[axis]["parallel"]``: the rule, the overlap and check lengths, and what they
         were derived from; ``["parallel_notes"]`` any serial fallback or recomputed cut.
     """
+    n = int(x.shape[0])
+    shape = (n,) if len(x.shape) == 1 else (n, int(x.shape[1]))
+    shapes = {f: shape + (2,) if f == "gains" else shape for f in _FIELDS}
+    shapes["counts"] = shape
+    out_paths = None
+    if out is not None:  # the workers write their segments into these files
+        folder = Path(out).resolve()
+        folder.mkdir(parents=True, exist_ok=True)
+        out_paths = {}
+        for f, shp in shapes.items():
+            out_paths[f] = str(folder / f"{f}.npy")
+            np.lib.format.open_memmap(out_paths[f], mode="w+", shape=shp,
+                                      dtype=np.int64 if f == "counts" else np.float64).flush()
+        arrays = None
+    else:
+        arrays = {f: np.empty(shp, dtype=np.int64 if f == "counts" else np.float64)
+                  for f, shp in shapes.items()}
     it = iter_segments(x, fs, method, zero_lag=zero_lag, counter_bits=counter_bits,
                        segment_samples=segment_samples, configure_samples=configure_samples,
                        client=client, scheduler=scheduler, workers=workers, retries=retries,
-                       **settings)
+                       out_paths=out_paths, **settings)
     run = next(it)
-    n = int(x.shape[0])
-    shape = (n,) if len(x.shape) == 1 else (n, int(x.shape[1]))
-    if out is not None:
-        folder = Path(out)
-        folder.mkdir(parents=True, exist_ok=True)
-
-        def alloc(name, shp, dtype=np.float64):
-            return np.lib.format.open_memmap(folder / f"{name}.npy", mode="w+", dtype=dtype,
-                                             shape=shp)
-    else:
-        def alloc(name, shp, dtype=np.float64):
-            return np.empty(shp, dtype=dtype)
-    arrays = {f: alloc(f, shape + (2,) if f == "gains" else shape) for f in _FIELDS}
-    arrays["counts"] = alloc("counts", shape, np.int64)
     done = 0
-    for start, res, counts in it:
-        k = len(res)
-        for f in _FIELDS:
-            arrays[f][start:start + k] = getattr(res, f)
-        arrays["counts"][start:start + k] = counts
-        done = start + k
+    for start, stop, res, counts in it:
+        if arrays is not None:
+            for f in _FIELDS:
+                arrays[f][start:stop] = getattr(res, f)
+            arrays["counts"][start:stop] = counts
+        done = stop
     if done != n:
         raise RuntimeError(f"{done} of {n} samples demodulated (a bug)")
-    if out is not None:
-        for a in arrays.values():
-            a.flush()
-        arrays = {f: np.load(folder / f"{f}.npy", mmap_mode="r") for f in arrays}
+    if out_paths is not None:
+        arrays = {f: np.load(p, mmap_mode="r") for f, p in out_paths.items()}
     settings_out = [{**s, "parallel_notes": list(run.notes)} for s in run.settings]
     return DemodResult(zero_lag=arrays["zero_lag"], fir=arrays["fir"],
                        stripped=arrays["stripped"], gains=arrays["gains"], fs=float(fs),
