@@ -13,7 +13,7 @@ import dask.array as da  # noqa: E402
 import rlgdemod  # noqa: E402
 import rlgdemod.dask as rdask  # noqa: E402
 from rlgdemod.cli import main  # noqa: E402
-from rlgdemod.io.files import load_result  # noqa: E402
+from rlgdemod.io.results import load_result  # noqa: E402
 from rlgdemod.parallel import segments  # noqa: E402
 from rlgdemod.sim.simulator import simulate  # noqa: E402
 

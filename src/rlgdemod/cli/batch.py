@@ -19,9 +19,11 @@ Without Dask the files run one at a time in this process (and ``batch`` says so)
 from __future__ import annotations
 
 import argparse
+import base64
 import csv
 import glob
 import html
+import io
 import json
 import math
 import os
@@ -29,11 +31,18 @@ import shutil
 import sys
 import time
 import uuid
+import zipfile
 from pathlib import Path
 
 import numpy as np
 
+from rlgdemod.api import check_sample_rate
+from rlgdemod.cli import cluster as cli_cluster
+from rlgdemod.cli.cluster import add_cluster_arguments, dask_client
+from rlgdemod.cli.demod import run as demod_run
 from rlgdemod.errors import InputError
+from rlgdemod.metrics.evaluation import evaluate
+from rlgdemod.result import DemodResult
 
 #: Inputs a folder contributes (with --format, every file).
 INPUT_EXTENSIONS = (".npy", ".npz", ".csv", ".i16", ".i32", ".i64")
@@ -63,8 +72,6 @@ def add_arguments(p: argparse.ArgumentParser, demod_parser: argparse.ArgumentPar
     for action in demod_parser._actions:
         if action.dest not in _NOT_COPIED:
             p._add_action(action)
-    from rlgdemod.cli.cluster import add_cluster_arguments
-
     add_cluster_arguments(p, "demodulate the files")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--resume", action="store_true",
@@ -163,8 +170,6 @@ def process_file(options: dict, job: dict) -> dict:
     """Demodulate ``job["input"]`` into ``job["output"]`` through demod's code path, with
     ``options`` (the batch's parsed demod options); then its metrics. Never raises for the file's
     own faults: the record says ``failed`` and the one-line error."""
-    from rlgdemod.cli.main import _cmd_demod
-
     t0 = time.monotonic()
     attempts = _bump_attempts(Path(job["attempts"]))
     record = {"file": job["input"], "name": job["name"], "output": job["output"],
@@ -173,7 +178,7 @@ def process_file(options: dict, job: dict) -> dict:
         ns = argparse.Namespace(**options)
         ns.input, ns.output, ns.quiet, ns.pickoff = job["input"], job["output"], True, None
         ns.workers = ns.scheduler = None
-        _cmd_demod(ns)
+        demod_run(ns)
         record.update(status="ok", error="", **file_metrics(job["output"], options["pulse_arcsec"]))
     except InputError as e:
         record.update(status="failed", error=_one_line(e))
@@ -191,8 +196,6 @@ def process_file(options: dict, job: dict) -> dict:
 
 def _npz_member(path: Path, name: str) -> np.ndarray:
     """Array ``name`` of an uncompressed .npz (ResultWriter's), memory-mapped in place."""
-    import zipfile
-
     with zipfile.ZipFile(path) as zf:
         info = zf.getinfo(name + ".npy")
         if info.compress_type != zipfile.ZIP_STORED:
@@ -221,9 +224,6 @@ def file_metrics(output, pulse_arcsec: float = 0.466) -> dict:
     METRICS_MAX_SAMPLES samples at most): per axis the dither frequency found, the residual
     dither, the zero-lag error against the aligned FIR, rejected samples when the settings count
     them, whether the record is static and then its Allan deviation at 1 s and ARW."""
-    from rlgdemod.metrics.evaluation import evaluate
-    from rlgdemod.result import DemodResult
-
     path = Path(output)
     with np.load(path, allow_pickle=False) as z:
         fs, delay = float(z["fs"]), int(z["delay"])
@@ -343,9 +343,6 @@ def _figures(records: list[dict]) -> tuple[list[str], str | None]:
     except ImportError:
         return [], ("matplotlib is not installed (pip install \"rlgdemod[plot]\"): the fleet's "
                     "distributions are not drawn, the table is complete")
-    import base64
-    import io
-
     imgs = []
     ok = [r for r in records if r.get("status") == "ok"]
     for key in _PLOTTED:
@@ -439,14 +436,10 @@ class _FleetProgress:
 
 
 def run(args) -> int:
-    from rlgdemod.cli.cluster import dask_client, have_dask
-
     outdir = Path(args.output)
     if outdir.exists() and not outdir.is_dir():
         raise InputError(f"{outdir}: exists and is not a folder (the batch's OUTDIR)")
     if args.fs is not None:
-        from rlgdemod.api import check_sample_rate
-
         check_sample_rate(args.fs)
     paths = expand_inputs(args.inputs, outdir, any_extension=args.format is not None)
     resume = not args.force
@@ -471,7 +464,7 @@ def run(args) -> int:
     if not args.quiet and len(todo) < len(jobs):
         print(f"rlgdemod batch: {len(jobs) - len(todo)} of {len(jobs)} files already done in "
               f"{outdir} (--force redoes them)", file=sys.stderr)
-    if todo and not have_dask():
+    if todo and not cli_cluster.have_dask():
         print("rlgdemod batch: dask is not installed (pip install \"rlgdemod[dask]\"): one file at "
               "a time in this process", file=sys.stderr)
         for job in todo:

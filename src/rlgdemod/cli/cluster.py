@@ -63,8 +63,8 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
     """``demod --workers N`` / ``--scheduler``: the record in parallel segments through the same
     ResultWriter as the serial path. None (after saying why on stderr) when it cannot run in
     parallel, and the serial path goes on."""
-    from rlgdemod.cli.main import CONFIGURE_SECONDS, _Progress
-    from rlgdemod.io.files import ResultWriter
+    from rlgdemod.cli.demod import CONFIGURE_SECONDS, _Progress
+    from rlgdemod.io.writers import ResultWriter
 
     why = None
     if pickoff is not None:
@@ -141,6 +141,6 @@ def source_array(src, args, chunk_samples: int):
 
 def read_block(path: str, opener: dict, start: int, stop: int):
     """Task: samples ``start .. stop`` of a recording, as stored (the counter not unwrapped)."""
-    from rlgdemod.io.files import open_counts
+    from rlgdemod.io.readers import open_counts
 
     return open_counts(path, **opener).raw_block(start, stop)

@@ -54,6 +54,7 @@ True
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 import sys
@@ -65,9 +66,7 @@ import numpy as np
 
 from rlgdemod.api import Demodulator
 from rlgdemod.core.counter import CounterUnwrapper, as_counts
-from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS
 from rlgdemod.errors import InputError
-from rlgdemod.methods import registry as _methods
 from rlgdemod.result import DemodResult
 
 #: The state difference (pulses) below which a warm-started segment counts as the serial pass.
@@ -98,46 +97,15 @@ def _dask():
 
 
 # --------------------------------------------------------------------------------------------------
-# a configured demodulator, rebuilt on a worker
+# a configured demodulator, shipped to the workers
 
 
-def demodulator_spec(demod: Demodulator) -> dict:
-    """What rebuilds ``demod`` (configured) on a worker without the data: keyword arguments of
-    :class:`~rlgdemod.Demodulator` with every setting the first chunk measured or tuned made
-    explicit (the dither frequency found, the filters designed for it, kalman-iq's chosen noise,
-    a measured period), so that the rebuilt one needs no data and computes the same numbers.
-    Counter unwrapping is left out: segments are handed unwrapped counts."""
-    from rlgdemod.api import _split_settings
-
-    spec = demod._spec
-    own = set(spec.settings)
-    given = _split_settings(demod._settings, len(demod.settings), demod.method)
-    per_axis = []
-    for s, g in zip(demod.settings, given):
-        d = {k: s[k] for k in DEFAULT_FILTER_SETTINGS if k in s}
-        # the design reports the band-pass order it chose; "auto" (None) chooses it the same way,
-        # while the same number given designs to other edges
-        d["bp_order"] = g["bp_order"]
-        d.update({k: s[k] for k in own if k in s})
-        d["precision"] = s["precision"]
-        if demod.method == "integer-period" and "period_samples_used" in s:
-            d["period_samples"] = s["period_samples_used"]
-        if "tune" in d:
-            d["tune"] = False  # its choice is in the iq_q_* values now
-        per_axis.append(d)
-    keys = per_axis[0].keys()
-    settings = {k: (per_axis[0][k] if len(per_axis) == 1 else [a[k] for a in per_axis])
-                for k in keys}
-    return {"fs": demod.fs, "method": demod.method, "n_axes": len(per_axis),
-            "zero_lag": demod.zero_lag, **settings}
-
-
-def build_demodulator(spec: dict) -> Demodulator:
-    """A fresh demodulator from :func:`demodulator_spec`'s output: configured, at sample 0."""
-    demod = Demodulator(**spec)
-    if demod.needs_data:  # a setting the spec missed would make each segment configure itself
-        raise RuntimeError("demodulator_spec left a setting to the data (a bug)")
-    return demod
+def build_demodulator(configured: Demodulator) -> Demodulator:
+    """A fresh copy of the demodulator configured on the record's first chunk, at sample 0 (a
+    Demodulator pickles and deep-copies with its compiled state): each segment starts from it.
+    On a worker the task's argument is already its own unpickled copy; the copy here keeps tasks
+    that share a process (threads) apart."""
+    return copy.deepcopy(configured)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -237,7 +205,7 @@ class Plan:
 def plan_segments(demod: Demodulator, head: np.ndarray, segment_samples: int) -> Plan:
     """The overlap that makes a warm-started segment the serial pass, for the configured
     ``demod`` and the record's unwrapped first chunk ``head`` (see the module's notes)."""
-    spec = demodulator_spec(demod)
+    spec = demod
     block = _track_block(demod)
     taps = max(int(s["fir_taps"]) for s in demod.settings)
     seg = _align_up(max(int(segment_samples), 1), block)
@@ -442,7 +410,7 @@ def iter_segments(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=
     bits = None if counter_bits is None or int(counter_bits) >= 64 else int(counter_bits)
     n = int(x.shape[0])
     demod, head = _configure(x, fs, method, zero_lag, configure_samples, bits, where, settings)
-    spec = demodulator_spec(demod)
+    spec = demod  # configured, at sample 0: what every segment starts from
     plan = plan_segments(demod, head, segment_samples)
     del head
     runner = _Runner(client, scheduler, workers, retries)
