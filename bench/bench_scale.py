@@ -119,7 +119,8 @@ def main() -> None:
     ap.add_argument("--long-seconds", type=float, default=3600.0)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--tasks", type=int, default=500, help="no-op tasks for the overhead")
-    ap.add_argument("--segment-samples", type=int, default=rdask.DEFAULT_SEGMENT_SAMPLES)
+    ap.add_argument("--segment-samples", type=int, default=None,
+                    help="default: rlgdemod.dask's (2^20, or 12 overlaps when longer)")
     args = ap.parse_args()
     load0 = os.getloadavg()
     print(f"machine: {os.cpu_count()} cores, load average {load0[0]:.2f} {load0[1]:.2f} "
@@ -144,12 +145,12 @@ def main() -> None:
         np.save(path, record(args.long_seconds, 12345))
         n = int(args.long_seconds * FS)
         configure = 1 << 23
-        ts = serial_long(path, tmp / "serial", args.segment_samples, configure)
+        ts = serial_long(path, tmp / "serial", args.segment_samples or (1 << 20), configure)
         c, client, _ = cluster(args.workers)
         try:
             batch_s, trip_s = task_overhead(client, args.tasks)
             t = time.perf_counter()
-            par = rdask.demodulate(rdask.from_npy(path, args.segment_samples), fs=FS,
+            par = rdask.demodulate(rdask.from_npy(path, args.segment_samples or (1 << 20)), fs=FS,
                                    segment_samples=args.segment_samples,
                                    configure_samples=configure, client=client, out=tmp / "par")
             tp = time.perf_counter() - t

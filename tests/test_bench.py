@@ -48,3 +48,13 @@ def test_bench_report_prints_its_rows():
     out = _run("bench_report.py", "--seconds", "2")
     for row in ("demodulate (baseline)", "evaluate (the metrics alone)", "write_report"):
         assert row in out, out
+
+
+def test_bench_scale_prints_its_ratios():
+    pytest.importorskip("distributed", reason="dask[distributed] is not installed: bench_scale.py "
+                        "needs it")
+    out = _run("bench_scale.py", "--fleet-files", "2", "--fleet-seconds", "3", "--long-seconds",
+               "12", "--tasks", "10", "--segment-samples", "16000")
+    for row in ("1 worker:", "2 workers:", "serial stream:", "per-task overhead", "load average"):
+        assert row in out, out
+    assert out.count("ratio ") == 2, out

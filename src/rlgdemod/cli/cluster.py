@@ -80,7 +80,7 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
 
     first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
                 min(src.n_samples, args.configure_samples))
-    x = source_array(src, args, args.segment_samples)
+    x = source_array(src, args, args.segment_samples or (1 << 20))
     # A local cluster's workers write their segments straight into the writer's memory-mapped
     # arrays (the same page cache); a remote one's results, or a CSV's rows, come back here.
     # The paths are filled in once the writer exists (it needs the FIR delay that configuration

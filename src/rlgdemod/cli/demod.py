@@ -74,7 +74,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
     cli_cluster.add_cluster_arguments(parser, "demodulate the record in parallel segments (.npy, "
                                   "raw dumps)")
-    parser.add_argument("--segment-samples", type=int, default=1 << 20, help=argparse.SUPPRESS)
+    parser.add_argument("--segment-samples", type=int, default=None, help=argparse.SUPPRESS)
     add_setting_arguments(parser)
 
 

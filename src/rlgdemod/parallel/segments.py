@@ -25,7 +25,7 @@ The overlap, per method (``settings[axis]["parallel"]`` says which rule and its 
   (the tracked frequency; the adaptive gains, random walks or LMS/RLS weights) forgets only while the
   dither excites it, at a rate set by the data, so no bound holds for every record (with no dither
   the gains never forget). Measured instead: on the first chunk, a demodulator started a quarter of
-  the way in is compared with the serial pass; the overlap is twice the samples it took to agree to
+  the way in is compared with the serial pass; the overlap is 1.25 times the samples it took to agree to
   1e-12 pulse. When it does not agree within the chunk, the record runs serially, and
   the settings say why.
 
@@ -78,8 +78,14 @@ SEAM_PULSES = 1e-9
 #: Samples of the first chunk the forgetting measurement reads (65 s at 4 kHz).
 MEASURE_MAX_SAMPLES = 1 << 18
 
-#: Default segment length, samples (2^20: 4.4 min at 4 kHz; ~70 MB of work arrays per axis).
+#: Default segment length, samples (2^20: 4.4 min at 4 kHz; ~70 MB of work arrays per axis), or
+#: SEGMENT_OVERLAPS overlaps when that is longer (the warm-up then costs at most 1/12 more work).
 DEFAULT_SEGMENT_SAMPLES = 1 << 20
+SEGMENT_OVERLAPS = 12
+
+#: The measured overlap is this many times the samples the measurement took to forget (every cut
+#: is checked, so the margin buys fewer recomputed cuts, not correctness).
+MEASURE_MARGIN = 1.25
 
 #: Default samples read for configuration (the command line's: 2^23, 35 min at 4 kHz).
 DEFAULT_CONFIGURE_SAMPLES = 1 << 23
@@ -173,8 +179,12 @@ def _measured_overlap(spec: dict, head: np.ndarray, block: int) -> tuple[int | N
     s = _align_up(m // 4, block)
     if m - s < 1024:
         return None, f"the first chunk ({head.shape[0]} samples) is too short to measure"
-    serial = build_demodulator(spec).process(head[:m])
-    fresh = build_demodulator(spec).process(head[s:m])
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(2) as pool:  # the C core releases the GIL: both runs at once
+        a = pool.submit(build_demodulator(spec).process, head[:m])
+        b = pool.submit(build_demodulator(spec).process, head[s:m])
+        serial, fresh = a.result(), b.result()
     bad = np.flatnonzero(_differs(serial, fresh, s, FORGET_PULSES))
     n = 0 if bad.size == 0 else int(bad[-1]) + 1
     if n > (m - s) * 3 // 4:
@@ -202,9 +212,18 @@ class Plan:
                 **self.details}
 
 
-def plan_segments(demod: Demodulator, head: np.ndarray, segment_samples: int) -> Plan:
+def plan_segments(demod: Demodulator, head: np.ndarray, segment_samples: int | None) -> Plan:
     """The overlap that makes a warm-started segment the serial pass, for the configured
-    ``demod`` and the record's unwrapped first chunk ``head`` (see the module's notes)."""
+    ``demod`` and the record's unwrapped first chunk ``head`` (see the module's notes); segments
+    of ``segment_samples``, or by default of DEFAULT_SEGMENT_SAMPLES or SEGMENT_OVERLAPS
+    overlaps, the longer."""
+    plan = _plan(demod, head, segment_samples or DEFAULT_SEGMENT_SAMPLES)
+    if segment_samples is None:
+        plan.segment = max(plan.segment, _align_up(SEGMENT_OVERLAPS * plan.overlap, plan.block))
+    return plan
+
+
+def _plan(demod: Demodulator, head: np.ndarray, segment_samples: int) -> Plan:
     spec = demod
     block = _track_block(demod)
     taps = max(int(s["fir_taps"]) for s in demod.settings)
@@ -240,9 +259,10 @@ def plan_segments(demod: Demodulator, head: np.ndarray, segment_samples: int) ->
         return Plan("serial", 0, 0, seg, block, {
             "why": f"method {method!r}: {why} forgets at a rate the data sets (never without "
                    f"dither); {how}: run serially"})
-    return Plan("measured", _align_up(max(2 * n, taps), block), check, seg, block, {
+    return Plan("measured", _align_up(max(int(MEASURE_MARGIN * n), taps), block), check, seg,
+                block, {
         "why": f"{why} forgets only while the dither excites it (no bound for every record): "
-               f"twice the samples measured, every cut checked",
+               f"{MEASURE_MARGIN:g} times the samples measured, every cut checked",
         "measured": how, "measured_samples": n})
 
 
@@ -376,8 +396,9 @@ def _configure(x, fs, method, zero_lag, configure_samples, counter_bits, where, 
     first = min(n, int(configure_samples))
     demod = Demodulator(fs=fs, method=method, n_axes=n_axes, zero_lag=zero_lag,
                         whole_record=first >= n, **settings)
-    head_raw = as_counts(np.asarray(x[:first].compute() if hasattr(x, "compute") else x[:first]),
-                         where=where)
+    # read here (threads), not through a cluster: the first chunk would travel back from it
+    head_raw = as_counts(np.asarray(x[:first].compute(scheduler="threads")
+                                    if hasattr(x, "compute") else x[:first]), where=where)
     head = CounterUnwrapper(counter_bits).process(head_raw) if counter_bits else head_raw
     # as process() would with this first chunk; with everything given, designed from the settings
     demod.configure(head, where=where)
@@ -385,7 +406,7 @@ def _configure(x, fs, method, zero_lag, configure_samples, counter_bits, where, 
 
 
 def iter_segments(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=None,
-                  counter_bits: int | None = None, segment_samples: int = DEFAULT_SEGMENT_SAMPLES,
+                  counter_bits: int | None = None, segment_samples: int | None = None,
                   configure_samples: int = DEFAULT_CONFIGURE_SAMPLES, client=None,
                   scheduler: str | None = None, workers: int | None = None, retries: int = 2,
                   where: str = "counts", out_paths: dict | None = None,
@@ -402,7 +423,8 @@ def iter_segments(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=
 
     method = method or DEFAULT_METHOD
     if not hasattr(x, "dask"):
-        x = dask_array.from_array(np.asarray(x), chunks=max(1, int(segment_samples)))
+        x = dask_array.from_array(np.asarray(x),
+                                  chunks=max(1, int(segment_samples or DEFAULT_SEGMENT_SAMPLES)))
     if x.ndim not in (1, 2) or x.shape[0] == 0:
         raise InputError(f"{where}: counts must be 1-D or 2-D and not empty, got shape {x.shape}")
     if counter_bits is not None and not (2 <= int(counter_bits) <= 64):
@@ -542,7 +564,7 @@ def _serial(x, spec, bits, where, run: ParallelRun):
 
 def demodulate(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=None,
                counter_bits: int | None = None, out=None,
-               segment_samples: int = DEFAULT_SEGMENT_SAMPLES,
+               segment_samples: int | None = None,
                configure_samples: int = DEFAULT_CONFIGURE_SAMPLES, client=None,
                scheduler: str | None = None, workers: int | None = None, retries: int = 2,
                **settings) -> DemodResult:
@@ -563,8 +585,8 @@ def demodulate(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=Non
         files (``zero_lag.npy``, ``fir.npy``, ``stripped.npy``, ``gains.npy``, ``counts.npy``) and
         returned memory-mapped, so that a record larger than memory never is in memory whole.
         Without it the result is gathered in memory.
-    segment_samples : int
-        Samples per task (default 2^20).
+    segment_samples : int, optional
+        Samples per task (default: 2^20, or 12 overlaps when that is longer).
     configure_samples : int
         Samples of the record's start that configuration reads (default 2^23, as the command line).
     client : distributed.Client, optional
