@@ -87,7 +87,7 @@ def task_overhead(client, n: int) -> tuple[float, float]:
     return batch, statistics.median(trips)
 
 
-def serial_long(path: Path, out: Path, segment: int, configure: int) -> float:
+def serial_long(path: Path, out: Path, segment: int, configure: int, **settings) -> float:
     """The serial stream: one Demodulator, configured on the same first chunk, into memory-mapped
     .npy outputs (what the parallel run writes)."""
     t = time.perf_counter()
@@ -98,7 +98,7 @@ def serial_long(path: Path, out: Path, segment: int, configure: int) -> float:
                                            shape=(n, 2) if f == "gains" else (n,))
               for f in ("zero_lag", "fir", "stripped", "gains")}
     first = min(n, configure)
-    demod = rlgdemod.Demodulator(fs=FS, n_axes=1, whole_record=first >= n)
+    demod = rlgdemod.Demodulator(fs=FS, n_axes=1, whole_record=first >= n, **settings)
     demod.configure(np.asarray(x[:first]))
     b = 0
     while b < n:
@@ -145,31 +145,43 @@ def main() -> None:
         np.save(path, record(args.long_seconds, 12345))
         n = int(args.long_seconds * FS)
         configure = 1 << 23
-        ts = serial_long(path, tmp / "serial", args.segment_samples or (1 << 20), configure)
+        seg = args.segment_samples or (1 << 20)
+        # configured from the record (kalman-iq's tuning: 28 Riccati solves, serial in both), and
+        # with every setting given (nothing to configure: the engine's own scaling)
+        given = {"dither_hz": 343.0, "iq_q_body": 1e-3, "iq_q_phasor": 0.02, "iq_q_envelope": 3e-4}
         c, client, _ = cluster(args.workers)
+        rows = []
         try:
             batch_s, trip_s = task_overhead(client, args.tasks)
-            t = time.perf_counter()
-            par = rdask.demodulate(rdask.from_npy(path, args.segment_samples or (1 << 20)), fs=FS,
-                                   segment_samples=args.segment_samples,
-                                   configure_samples=configure, client=client, out=tmp / "par")
-            tp = time.perf_counter() - t
+            for label, kw in (("configured from the record", {}), ("settings given", given)):
+                ts = serial_long(path, tmp / "serial", seg, configure, **kw)
+                t = time.perf_counter()
+                par = rdask.demodulate(rdask.from_npy(path, seg), fs=FS,
+                                       segment_samples=args.segment_samples,
+                                       configure_samples=configure, client=client, out=tmp / "par",
+                                       **kw)
+                tp = time.perf_counter() - t
+                ser = {f: np.load(tmp / "serial" / f"{f}.npy", mmap_mode="r")
+                       for f in ("zero_lag", "fir", "stripped")}
+                worst = max(float(np.max(np.abs(np.asarray(getattr(par, f)) - ser[f])))
+                            for f in ser)
+                ulp = float(np.spacing(np.max(np.abs(ser["zero_lag"]))))
+                rows.append((label, ts, tp, par.settings[0]["parallel"], worst, ulp))
+                del par, ser
         finally:
             client.close()
             c.close()
-        ser = {f: np.load(tmp / "serial" / f"{f}.npy", mmap_mode="r")
-               for f in ("zero_lag", "fir", "stripped")}
-        worst = max(float(np.max(np.abs(np.asarray(getattr(par, f)) - ser[f])
-                                 - 2 * np.spacing(np.abs(ser[f])))) for f in ser)
-        p = par.settings[0]["parallel"]
-        print(f"one record of {args.long_seconds:g} s ({n / 1e6:.1f} M samples), "
-              f"configured on its first {min(n, configure)} samples:")
-        print(f"  serial stream: {ts:8.2f} s  {n / ts / 1e6:6.2f} M samples/s")
-        print(f"  {args.workers} workers:     {tp:8.2f} s  {n / tp / 1e6:6.2f} M samples/s   "
-              f"({p['rule']} overlap {p['overlap_samples']} samples, segments of "
-              f"{p['segment_samples']}: {-(-n // p['segment_samples'])} tasks)")
-        print(f"  ratio {ts / tp:.2f}x   (target >= 1.6x on 2 workers); largest difference from "
-              f"the serial stream beyond 2 ulps: {max(worst, 0.0):.2g} pulses")
+        print(f"one record of {args.long_seconds:g} s ({n / 1e6:.1f} M samples), first chunk "
+              f"{min(n, configure)} samples:")
+        for label, ts, tp, p, worst, ulp in rows:
+            print(f"  {label}:")
+            print(f"    serial stream: {ts:8.2f} s  {n / ts / 1e6:6.2f} M samples/s")
+            print(f"    {args.workers} workers:     {tp:8.2f} s  {n / tp / 1e6:6.2f} M samples/s   "
+                  f"({p['rule']} overlap {p['overlap_samples']} samples, segments of "
+                  f"{p['segment_samples']}: {-(-n // p['segment_samples'])} tasks)")
+            print(f"    ratio {ts / tp:.2f}x   (target >= 1.6x on 2 workers); largest difference "
+                  f"from the serial stream {worst:.2g} pulses (one ulp of its largest angle: "
+                  f"{ulp:.2g})")
         print(f"per-task overhead on {args.workers} local workers: {1e3 * batch_s:.2f} ms a task "
               f"submitted in bulk ({args.tasks} no-op tasks), {1e3 * trip_s:.2f} ms a round trip "
               f"(median of one at a time)")

@@ -57,4 +57,4 @@ def test_bench_scale_prints_its_ratios():
                "12", "--tasks", "10", "--segment-samples", "16000")
     for row in ("1 worker:", "2 workers:", "serial stream:", "per-task overhead", "load average"):
         assert row in out, out
-    assert out.count("ratio ") == 2, out
+    assert out.count("ratio ") == 3, out
