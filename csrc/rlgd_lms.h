@@ -23,6 +23,10 @@
 #include "rlgd_hp_regressor.h"
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     double mu;      /* step size, 1/(reference unit)^2, > 0; stable for mu * 2 E[u^2] < 2 */
     double hp_pole; /* R, pole of the high-pass on the increments, 0 <= R < 1 (0: the plain second
@@ -34,16 +38,30 @@ extern const rlgd_lms_config rlgd_lms_default_config;
 
 typedef struct {
     rlgd_lms_config config;
+    rlgd_real mu, hp_pole; /* config's, in the build's type (converted once in init) */
     rlgd_real w[2];   /* w1, w2, dimensionless (reference units to pulses) */
     rlgd_hp_regressor hp; /* h, u and the reference's past (rlgd_hp_regressor.h) */
 } rlgd_lms;
 
 rlgd_status rlgd_lms_init(rlgd_lms *s, const rlgd_lms_config *config);
+rlgd_status rlgd_lms_init_checked(uint64_t build_key, size_t object_size, rlgd_lms *s,
+                                  const rlgd_lms_config *config);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_lms_init(s, config) \
+    rlgd_lms_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_lms), s, config)
+#endif
 
 /* Gains 0; the record is taken as static with no reference before its first sample. */
 void rlgd_lms_reset(rlgd_lms *s);
 
 /* One sample: a = a(k), dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k), pulses. */
 rlgd_real rlgd_lms_step(rlgd_lms *s, rlgd_real a, rlgd_real dz);
+
+/* Block form, a loop of rlgd_lms_step: a, dz (n each) in, d (n) out. */
+void rlgd_lms_process(rlgd_lms *s, const double *a, const double *dz, int64_t n, double *d);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_LMS_H */

@@ -39,6 +39,7 @@ import numpy as np
 from rlgdemod.api import check_sample_rate
 from rlgdemod.cli import cluster as cli_cluster
 from rlgdemod.cli.cluster import add_cluster_arguments, dask_client
+from rlgdemod.cli import demod as cli_demod
 from rlgdemod.cli.demod import run as demod_run
 from rlgdemod.errors import InputError
 from rlgdemod.metrics.evaluation import evaluate
@@ -62,13 +63,15 @@ _STATE = ".rlgdemod-batch"  # OUTDIR's folder of attempt counters
 _NOT_COPIED = {"help", "input", "output", "pickoff", "workers", "scheduler", "segment_samples"}
 
 
-def add_arguments(p: argparse.ArgumentParser, demod_parser: argparse.ArgumentParser) -> None:
+def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("inputs", nargs="+", metavar="INPUT",
                    help="recordings: files, folders (their .npy .npz .csv .i16 .i32 .i64 files) "
                    "or globs (quoted, e.g. 'runs/**/*.npy')")
     p.add_argument("-o", "--output", required=True, metavar="OUTDIR",
                    help="where each NAME.npz, NAME.metrics.json and summary.csv/.html go")
-    # demod's options, the same actions (so that a new one applies here too)
+    # demod's options, the same definitions (so that a new one applies here too)
+    demod_parser = argparse.ArgumentParser(add_help=False)
+    cli_demod.add_arguments(demod_parser)
     for action in demod_parser._actions:
         if action.dest not in _NOT_COPIED:
             p._add_action(action)

@@ -16,6 +16,9 @@ import os
 import sys
 
 from rlgdemod.errors import InputError
+from rlgdemod.io.readers import open_counts
+from rlgdemod.io.writers import ResultWriter
+from rlgdemod.parallel.segments import iter_segments
 
 
 def add_cluster_arguments(parser: argparse.ArgumentParser, what: str) -> None:
@@ -59,13 +62,12 @@ def dask_client(workers: int | None, scheduler: str | None):
         yield client
 
 
-def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, pickoff) -> int | None:
+def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, pickoff,
+              first: int, progress) -> int | None:
     """``demod --workers N`` / ``--scheduler``: the record in parallel segments through the same
-    ResultWriter as the serial path. None (after saying why on stderr) when it cannot run in
-    parallel, and the serial path goes on."""
-    from rlgdemod.cli.demod import CONFIGURE_SECONDS, _Progress
-    from rlgdemod.io.writers import ResultWriter
-
+    ResultWriter as the serial path, configured on its ``first`` samples as that path is;
+    ``progress`` the demod's progress bar. None (after saying why on stderr) when it cannot run
+    in parallel, and the serial path goes on."""
     why = None
     if pickoff is not None:
         why = "a pickoff streams with the counts"
@@ -76,10 +78,6 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
     if why is not None:
         print(f"rlgdemod demod: --workers: {why}; one process", file=sys.stderr)
         return None
-    from rlgdemod.parallel.segments import iter_segments
-
-    first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
-                min(src.n_samples, args.configure_samples))
     x = source_array(src, args, args.segment_samples or (1 << 20))
     # A local cluster's workers write their segments straight into the writer's memory-mapped
     # arrays (the same page cache); a remote one's results, or a CSV's rows, come back here.
@@ -94,7 +92,6 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
         run = next(it)
         for note in run.notes:
             print(f"rlgdemod demod: {note}", file=sys.stderr)
-        progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
         done = 0
         with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=run.delay,
                           method=method, input_path=src.path,
@@ -141,6 +138,4 @@ def source_array(src, args, chunk_samples: int):
 
 def read_block(path: str, opener: dict, start: int, stop: int):
     """Task: samples ``start .. stop`` of a recording, as stored (the counter not unwrapped)."""
-    from rlgdemod.io.readers import open_counts
-
     return open_counts(path, **opener).raw_block(start, stop)

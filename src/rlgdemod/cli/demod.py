@@ -133,8 +133,12 @@ def run(args: argparse.Namespace) -> int:
     if args.pickoff is not None or args.pickoff_column is not None:
         pickoff = _open_pickoff(args, src, method)
     if getattr(args, "workers", None) is not None or getattr(args, "scheduler", None) is not None:
-        # in parallel segments on Dask, when the input allows
-        status = cli_cluster.run_demod(args, src, fs, settings, method, zero_lag, pickoff)
+        # in parallel segments on Dask, when the input allows; configured as below
+        first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
+                    min(src.n_samples, args.configure_samples))
+        progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
+        status = cli_cluster.run_demod(args, src, fs, settings, method, zero_lag, pickoff, first,
+                                       progress)
         if status is not None:
             return status
     with pickoff if pickoff is not None else contextlib.nullcontext():

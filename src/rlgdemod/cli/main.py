@@ -9,10 +9,11 @@ Sub-commands::
     rlgdemod evaluate OUTPUT [--truth FILE]
     rlgdemod compare SCENARIO | FILE [--truth FILE] [--plot FILE]
     rlgdemod report INPUT -o DIR [--truth FILE] [--fs HZ] [--format ...] [--column ...] [settings]
+    rlgdemod export-c [RECORDING] -o DIR [--name gyros] [--axes N] [settings]
     rlgdemod batch INPUT... -o OUTDIR [--workers N | --scheduler ADDRESS] [--force] [demod options]
 
 One module per sub-command (``rlgdemod.cli.demod``, ``.demo``, ``.simulate``, ``.evaluate``,
-``.compare``, ``.report``, ``.batch``), each with ``add_arguments(parser)`` and ``run(args)``; what they share
+``.compare``, ``.report``, ``.export_c``, ``.batch``), each with ``add_arguments(parser)`` and ``run(args)``; what they share
 is in :mod:`rlgdemod.cli.args`. This module only builds the parser and dispatches. A user error
 prints one line on stderr and exits with status 2; never a traceback.
 """
@@ -31,10 +32,28 @@ from rlgdemod.cli import compare as cli_compare
 from rlgdemod.cli import demo as cli_demo
 from rlgdemod.cli import demod as cli_demod
 from rlgdemod.cli import evaluate as cli_evaluate
+from rlgdemod.cli import export_c as cli_export_c
 from rlgdemod.cli import report as cli_report
 from rlgdemod.cli import simulate as cli_simulate
 from rlgdemod.cli.args import CommandParser
 from rlgdemod.errors import InputError
+
+
+#: The sub-commands, in the order ``--help`` lists them: name -> (module with ``add_arguments``
+#: and ``run``, one-line help).
+COMMANDS = {
+    "demod": (cli_demod, "demodulate a recording of counter samples"),
+    "demo": (cli_demo, "the main job on a built-in simulated turntable record"),
+    "simulate": (cli_simulate, "write a simulated dithered-RLG record with its truth"),
+    "evaluate": (cli_evaluate, "print the figures of merit of a demodulated record"),
+    "compare": (cli_compare, "every demodulation method on the same record, side by side"),
+    "report": (cli_report, "demodulate a recording and write its HTML report with the paper's "
+                           "figures (needs the [plot] extra)"),
+    "export-c": (cli_export_c, "the demodulator's configuration as C tables for firmware (from "
+                               "settings or configured from a recording)"),
+    "batch": (cli_batch, "demodulate a fleet of recordings on Dask, with each one's metrics and a "
+                         "fleet summary (CSV, HTML)"),
+}
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -43,35 +62,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"rlgdemod {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=CommandParser)
 
-    d = sub.add_parser("demod", help="demodulate a recording of counter samples")
-    cli_demod.add_arguments(d)
-    d.set_defaults(func=cli_demod.run)
-
-    m = sub.add_parser("demo", help="the main job on a built-in simulated turntable record")
-    cli_demo.add_arguments(m)
-    m.set_defaults(func=cli_demo.run)
-
-    s = sub.add_parser("simulate", help="write a simulated dithered-RLG record with its truth")
-    cli_simulate.add_arguments(s)
-    s.set_defaults(func=cli_simulate.run)
-
-    e = sub.add_parser("evaluate", help="print the figures of merit of a demodulated record")
-    cli_evaluate.add_arguments(e)
-    e.set_defaults(func=cli_evaluate.run)
-
-    c = sub.add_parser("compare", help="every demodulation method on the same record, side by side")
-    cli_compare.add_arguments(c)
-    c.set_defaults(func=cli_compare.run)
-
-    r = sub.add_parser("report", help="demodulate a recording and write its HTML report with the "
-                       "paper's figures (needs the [plot] extra)")
-    cli_report.add_arguments(r)
-    r.set_defaults(func=cli_report.run)
-
-    b = sub.add_parser("batch", help="demodulate a fleet of recordings on Dask, with each one's "
-                       "metrics and a fleet summary (CSV, HTML)")
-    cli_batch.add_arguments(b, demod_parser=d)
-    b.set_defaults(func=cli_batch.run)
+    for name, (module, help_text) in COMMANDS.items():
+        command = sub.add_parser(name, help=help_text)
+        module.add_arguments(command)
+        command.set_defaults(func=module.run)
     return p
 
 

@@ -56,6 +56,7 @@ from __future__ import annotations
 
 import copy
 import math
+from concurrent.futures import ThreadPoolExecutor
 import os
 import sys
 from collections.abc import Callable, Iterator
@@ -64,7 +65,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rlgdemod.api import Demodulator
+from rlgdemod.api import DEFAULT_METHOD, Demodulator
 from rlgdemod.core.counter import CounterUnwrapper, as_counts
 from rlgdemod.errors import InputError
 from rlgdemod.result import DemodResult
@@ -179,8 +180,6 @@ def _measured_overlap(spec: dict, head: np.ndarray, block: int) -> tuple[int | N
     s = _align_up(m // 4, block)
     if m - s < 1024:
         return None, f"the first chunk ({head.shape[0]} samples) is too short to measure"
-    from concurrent.futures import ThreadPoolExecutor
-
     with ThreadPoolExecutor(2) as pool:  # the C core releases the GIL: both runs at once
         a = pool.submit(build_demodulator(spec).process, head[:m])
         b = pool.submit(build_demodulator(spec).process, head[s:m])
@@ -242,7 +241,7 @@ def _plan(demod: Demodulator, head: np.ndarray, segment_samples: int) -> Plan:
     if method == "kalman-iq" and block == 1:  # no tracking: linear and time-invariant
         scale = _state_scale(head, demod)
         worst, rhos = 0, []
-        for ax in demod._axes:
+        for ax in demod._axes:  # each axis's designed filter (F, H, K): no public accessor yet
             n, rho = _closed_loop_overlap(ax.core.design, scale)
             rhos.append(rho)
             if n < 0:
@@ -337,8 +336,6 @@ class _Runner:
         self.scheduler = scheduler
         self._pool = None
         if client is None and scheduler != "sync":
-            from concurrent.futures import ThreadPoolExecutor
-
             self._pool = ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1)
 
     @property
@@ -418,8 +415,6 @@ def iter_segments(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=
     _dask()
     import dask.array as dask_array
     from dask import delayed
-
-    from rlgdemod.api import DEFAULT_METHOD
 
     method = method or DEFAULT_METHOD
     if not hasattr(x, "dask"):
