@@ -173,6 +173,17 @@ class ResultWriter:
         self._close(commit=exc_type is None)
         return False
 
+    def scratch_paths(self) -> dict | None:
+        """The memory-mapped arrays the output is made from (name -> ``.npy`` path, the whole
+        record's shape), for other processes on this machine to fill in place (parallel
+        demodulation's segments); :meth:`wrote` then says how far. None when the format writes in
+        order (``.csv``)."""
+        return None
+
+    def wrote(self, n_samples: int) -> None:
+        """The arrays hold the first ``n_samples`` (filled through :meth:`scratch_paths`)."""
+        self.pos = max(self.pos, int(n_samples))
+
     # what each format does
     def _open(self) -> None:
         raise NotImplementedError
@@ -244,6 +255,11 @@ class NpzResultWriter(ResultWriter):
         self._arrays = {"zero_lag": mm("zero_lag", shape), "fir": mm("fir", shape),
                         "stripped": mm("stripped", shape), "gains": mm("gains", gshape),
                         "counts": mm("counts", shape, np.int64)}
+
+    def scratch_paths(self) -> dict:
+        for a in self._arrays.values():
+            a.flush()
+        return {name: os.path.join(self._tmp.name, name + ".npy") for name in self._arrays}
 
     def _write(self, result, counts: np.ndarray, rows: slice) -> None:
         for name in ("zero_lag", "fir", "stripped", "gains"):
