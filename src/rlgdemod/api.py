@@ -27,14 +27,31 @@ _NO_DITHER_YET = ("without dither_hz the dither frequency is found in the first 
                   "process() (or configure()) first, or give dither_hz")
 
 
+# Far above any pulse counter's sample rate (RLG electronics sample at kHz to a few hundred kHz);
+# beyond it a second of record (what configuration reads) is no longer an int64 count of samples
+# that fits in memory, and --fs 1e308 overflowed to an internal error.
+MAX_SAMPLE_RATE_HZ = 1e9
+
+
+# A stripper that keeps blowing up for this long (recoveries never more than ~1 s apart) has
+# settings unstable for the record: an error, not a note. One glitch makes a shorter burst, while
+# the band-pass reference rings down below what the stripper can follow (with the default
+# settings at 4 kHz: a 2^20-pulse jump 0.2 s, 2^30 0.8 s, 2^40 1.4 s).
+UNSTABLE_BURST_S = 2.0
+
+
 def check_sample_rate(fs) -> float:
-    """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0."""
+    """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0, at
+    most :data:`MAX_SAMPLE_RATE_HZ` (1 GHz)."""
     try:
         value = float(fs)
     except (TypeError, ValueError):
         raise InputError(f"fs must be a number of Hz, got {fs!r}") from None
     if not (np.isfinite(value) and value > 0):
         raise InputError(f"fs must be a positive sample rate in Hz, got {fs!r}")
+    if value > MAX_SAMPLE_RATE_HZ:
+        raise InputError(f"fs {value:g} Hz is beyond any counter's sample rate (at most "
+                         f"{MAX_SAMPLE_RATE_HZ:g} Hz)")
     return value
 
 
@@ -99,6 +116,7 @@ class _Axis:
                          "method": method.name, "zero_lag": zero_lag, "pickoff": pickoff,
                          "fir_report": self.design.fir_report,
                          "bandpass_report": self.design.bandpass_report}
+        self.settings["recoveries"] = 0  # a blown-up stripper re-initialised (_count_recoveries)
         if auto:
             self.settings["autoconfig"] = auto
         self._report()
@@ -110,6 +128,9 @@ class _Axis:
             return self.method.build(self.ctx)
         except (CoreError, ArithmeticError, ValueError, np.linalg.LinAlgError) as e:
             if isinstance(e, InputError):
+                if str(e).startswith("setting "):  # one the core refused (binding._blame)
+                    raise InputError(f"method {self.method.name!r} cannot run with these "
+                                     f"settings: {e}") from None
                 raise
             raise InputError(f"method {self.method.name!r} cannot run with these settings "
                              f"({type(e).__name__}: {e}); check the values given") from None
@@ -124,6 +145,7 @@ class _Axis:
             self.core.reset()
         if self.unwrapper is not None:
             self.unwrapper.reset()
+        self.settings["recoveries"] = 0
 
     def _build_from(self, z: np.ndarray) -> None:
         """Build the core from the record's first chunk ``z`` (unwrapped counts)."""
@@ -153,7 +175,27 @@ class _Axis:
         pk = None if pickoff is None else np.ascontiguousarray(pickoff, dtype=np.float64)
         self.core.process(z, pk, zl, fir, st, gains)
         self._report()
+        self._count_recoveries()
         return zl, fir, st, gains
+
+    def _count_recoveries(self) -> None:
+        """The core's count of a stripper (or estimator) that blew up and was re-initialised from
+        the data (rlgd_*_step: a dither estimate not finite or beyond 2^30 pulses, from one absurd
+        sample or settings unstable for the data), kept in settings["recoveries"]."""
+        count = self.core.recoveries() if hasattr(self.core, "recoveries") else 0
+        self.settings["recoveries"] = int(count)
+
+    def unstable_since(self, record_samples: int | None = None) -> int | None:
+        """The sample from which the stripper keeps blowing up (a burst of recoveries longer than
+        UNSTABLE_BURST_S, or than half of a whole record of ``record_samples``: settings unstable
+        for the data, not one bad sample), or None."""
+        if not self.settings.get("recoveries") or not hasattr(self.core, "recovery_burst"):
+            return None
+        first, last = self.core.recovery_burst()
+        limit = UNSTABLE_BURST_S * self.settings["fs_hz"]
+        if record_samples is not None:
+            limit = min(limit, 0.5 * record_samples)
+        return first if first >= 0 and last - first >= limit else None
 
 
 class Demodulator:
@@ -397,12 +439,14 @@ class Demodulator:
         dither angle or any scale the method's settings are tuned for); required when the
         demodulator was made with ``pickoff=True``, refused otherwise.
 
-        A method that diverges (an adaptive filter whose settings are outside its stable range)
-        raises an :class:`InputError` naming the axis and the sample of the record (counted over
-        every chunk since the start or :meth:`reset`) from which its output is not finite; that
-        chunk's output is not returned. Its state is then lost (not finite either), so every later
-        chunk is refused with the same sample number until :meth:`reset` starts a new record:
-        nothing is dropped or made up between the chunks a stream has given it.
+        A stripper whose state blows up (one absurd sample, a counter glitch of 2^20 pulses, or
+        settings unstable for the data) is re-initialised from the data by the core and goes on;
+        each axis's ``settings["recoveries"]`` counts those events (the output around them is not
+        stripped). Should an output still not be finite, an :class:`InputError` names the axis and
+        the sample of the record (counted over every chunk since the start or :meth:`reset`) from
+        which it is not; that chunk's output is not returned, and every later chunk is refused with
+        the same sample number until :meth:`reset` starts a new record: nothing is dropped or made
+        up between the chunks a stream has given it.
         """
         if self._diverged is not None:
             raise InputError(f"{where}: {self._diverged}; no further chunks: call reset() to start "
@@ -423,15 +467,27 @@ class Demodulator:
             for ax in self._axes:
                 ax.ctx.whole_record = self._whole_record
         outs = [ax.process(c, p) for ax, c, p in zip(self._axes, cols, pcols)]
+        # a whole record given at once: a burst over half of it is not one bad sample either
+        whole = counts.shape[0] if (self._whole_record and self._samples_seen == 0) else None
+        for i, ax in enumerate(self._axes):
+            k = ax.unstable_since(whole)
+            if k is not None:  # not one bad sample: the settings, for this record
+                self._samples_seen += counts.shape[0]
+                self._diverged = (f"method {self.method!r} diverged (axis {i}): its stripper kept "
+                                  f"blowing up, re-initialised from the data "
+                                  f"{ax.settings['recoveries']} times in a burst of more than "
+                                  f"{UNSTABLE_BURST_S:g} s (or half the record) from sample {k}")
+                raise InputError(f"{where}: {self._diverged}; its settings are unstable for this "
+                                 f"record")
         for i, o in enumerate(outs):
             bad = ~np.isfinite(o[0])
             if bad.any():  # a diverged adaptive filter: say so, never hand out NaN as an angle
                 k = self._samples_seen + int(np.argmax(bad))
                 self._samples_seen += counts.shape[0]  # the state has moved on (to NaN)
-                self._diverged = (f"method {self.method!r} diverged at sample {k} (axis {i}: "
-                                  f"zero_lag is not finite from there)")
-                raise InputError(f"{where}: {self._diverged}; its settings are outside their "
-                                 f"stable range")
+                self._diverged = (f"method {self.method!r} gave a non-finite output at sample "
+                                  f"{k} (axis {i}: zero_lag is not finite from there)")
+                raise InputError(f"{where}: {self._diverged}; the core should have re-initialised "
+                                 f"it (please report this, with the record)")
         self._samples_seen += counts.shape[0]
         zl, fir, st, gains = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
                               else outs[0][j] for j in range(4))

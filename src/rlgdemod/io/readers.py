@@ -45,7 +45,8 @@ from rlgdemod.errors import InputError
 from rlgdemod.io.checks import check_counter_bits, check_file, float_array
 from rlgdemod.io.csvfile import (comment_float, comment_number, csv_block, csv_column, csv_columns,
                                  csv_data_rows, read_csv_table, signal_columns)
-from rlgdemod.io.npz import npz_array, npz_number, open_npz, read_npz_metadata
+from rlgdemod.io.npz import (MEMBER_ERRORS, check_zip, magic, npz_array, npz_member, npz_number,
+                             open_npz, read_npz_metadata)
 
 __all__ = ["CountSource", "open_counts", "load_signal", "load_signal_and_bits", "match_shape",
            "RAW_FORMATS", "RAW_EXTENSIONS", "INPUT_FORMATS"]
@@ -125,6 +126,18 @@ class CountSource:
             counts = as_counts(raw, where=self.where, first_sample=start,
                                axis_names=self._axis_names)
             yield unwrap.process(counts) if unwrap is not None else counts
+
+    def raw_block(self, start: int, stop: int) -> np.ndarray:
+        """Samples ``start .. stop`` as stored (not unwrapped), validated as int64 counts: random
+        access into a memory-mapped input (``.npy``, raw dumps), what parallel demodulation reads
+        by path. A ``.csv`` or ``.npz`` has none: InputError."""
+        if self.fmt in ("csv", "npz"):
+            raise InputError(f"{self.path}: a .{self.fmt} file cannot be read at an offset; "
+                             f"convert it to .npy for parallel reading")
+        block = np.asarray(self._array[start:stop])
+        if self._axes is not None and block.ndim == 2:
+            block = block[:, self._axes[0]] if len(self._axes) == 1 else block[:, self._axes]
+        return as_counts(block, where=self.where, first_sample=start, axis_names=self._axis_names)
 
     def read(self) -> np.ndarray:
         """The whole record as int64 (for records that fit in memory)."""
@@ -228,28 +241,39 @@ def open_counts(path, fmt: str | None = None, column=None,
             return CountSource(path, fmt, n, 1, bits, None, [fmt], _array=arr,
                                counter_bits_from=why)
         if fmt == "npy":
+            if magic(path).startswith(b"PK"):  # a zip: np.load would open it as an .npz
+                if not zipfile.is_zipfile(path):
+                    raise InputError(f"{path}: not a .npy array: it starts as a zip archive "
+                                     f"(\"PK\") but is not a readable one either")
+                raise InputError(f"{path}: a .npz archive (zip), not a .npy array: give --format "
+                                 f"npz (or name it .npz)")
             try:
                 arr = np.load(path, mmap_mode="r", allow_pickle=False)
-            except ValueError as e:
-                raise InputError(f"{path}: not a readable .npy array ({e})") from None
+            except PermissionError:
+                raise
+            except MEMBER_ERRORS as e:  # a damaged header, a negative shape, tokenizer errors
+                raise InputError(f"{path}: not a readable .npy array ({type(e).__name__}: "
+                                 f"{e})") from None
             bits, why = _counter_width(path, arr.dtype, counter_bits)
             return _array_source(path, fmt, arr, bits, None, ["counts"], why, column)
         if fmt == "npz":
+            check_zip(path)
             try:
                 z = np.load(path, allow_pickle=False)
-            except (ValueError, zipfile.BadZipFile) as e:
-                raise InputError(f"{path}: not a readable .npz archive ({e})") from None
+            except PermissionError:
+                raise
+            except MEMBER_ERRORS as e:
+                raise InputError(f"{path}: not a readable .npz archive ({type(e).__name__}: "
+                                 f"{e})") from None
             if not isinstance(z, np.lib.npyio.NpzFile):  # a .npy under another name: one array
                 raise InputError(f"{path}: not a .npz archive (it holds a single array; give "
                                  f"--format npy)")
             with z:  # an .npz is read whole: the archive is closed before any chunk is asked for
                 if "counts" not in z.files:
-                    raise InputError(f"{path}: no array 'counts' (arrays: {', '.join(z.files)})")
+                    raise InputError(f"{path}: no array 'counts' (arrays: "
+                                     f"{', '.join(z.files) or 'none, the archive is empty'})")
                 meta = read_npz_metadata(z, path, read_truth=False)
-                try:
-                    counts = z["counts"]
-                except ValueError as e:  # e.g. an object array, which needs pickle
-                    raise InputError(f"{path}: array 'counts' is not numeric ({e})") from None
+                counts = npz_member(z, "counts", path, value_error="array 'counts' is not numeric")
             bits, why = _counter_width(path, counts.dtype, counter_bits, stored=meta.counter_bits)
             return _array_source(path, fmt, counts, bits, meta.fs, ["counts"], why, column)
         if counter_bits is not None:
@@ -260,7 +284,7 @@ def open_counts(path, fmt: str | None = None, column=None,
         # rlgdemod simulate's "# fs=8000 counter_bits=16" comment, as an .npz carries fs and
         # counter_bits
         fs = comment_number(path, lay.meta, "fs", float)
-        stored = comment_number(path, lay.meta, "counter_bits", int)
+        stored = comment_number(path, lay.meta, "counter_bits", None)
         # text has no sample width of its own: only the flag or the comment gives one
         bits, why = _counter_width(path, np.dtype(np.float64), counter_bits, stored=stored)
         # messages name the column when the file has several
