@@ -462,8 +462,8 @@ def test_records_respect_their_invariants(scenario, seed, seconds, fs, bits):
     kw = {} if bits is None else {"counter_bits": bits}
     try:
         rec = sim.simulate(scenario, seconds=seconds, fs=fs, seed=seed, **kw)
-    except InputError as exc:  # only a dither above fs/2 may be refused
-        assert "Nyquist" in str(exc)
+    except InputError as exc:  # only a dither above fs/2, or faults too many for the record
+        assert "Nyquist" in str(exc) or "do not fit" in str(exc)
         return
     n = int(round(seconds * fs))
     axes = rec.params["axes"]

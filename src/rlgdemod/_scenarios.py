@@ -66,6 +66,51 @@ PARAMETERS: dict[str, tuple] = {
     "turntable_rates_deg_s": ([20.0, 50.0, -50.0, 100.0], "deg/s", False,
                               "turntable: rate of each step; the last one is held to the end"),
     "turntable_step_s": (1.0, "s", True, "turntable: duration of each step, ramp included"),
+    # field faults (rlgdemod._faults): drawn ones lie after faults_after_s, at least ~50 ms apart;
+    # sample indices are those of the whole record, before dropped samples are removed
+    "faults_after_s": (1.0, "s", False, "drawn faults (read errors, slips, drops, shocks) lie "
+                       "between this time and 0.1 s before the end (in a shorter record: its "
+                       "middle half), each in its own slot, at least 50 ms apart"),
+    "read_errors": (0, "", False, "single-sample counter read errors per axis: one sample's count "
+                    "is wrong, the next one right again"),
+    "read_error_pulses": ([100.0, 10000.0], "pulses", False, "[low, high] of the read errors' "
+                          "size, drawn log-uniform, sign drawn"),
+    "read_error_samples": (None, "samples", False, "sample index of each read error (with "
+                           "read_error_values, every axis); None draws read_errors of them"),
+    "read_error_values": (None, "pulses", False, "each read error's signed size, pulses (with "
+                          "read_error_samples)"),
+    "slips": (0, "", False, "counter slips per axis: from one sample on, the count carries an "
+              "extra whole number of pulses, which stays; truth carries it too (what a "
+              "demodulator follows: Record.slip_offset)"),
+    "slip_pulses": ([1, 100], "pulses", False, "[low, high] of the slips' size, whole pulses "
+                    "drawn uniform, sign drawn"),
+    "slip_samples": (None, "samples", False, "first sample of each slip (with slip_values, every "
+                     "axis); None draws slips of them"),
+    "slip_values": (None, "pulses", False, "each slip's signed size, whole pulses (with "
+                    "slip_samples)"),
+    "drops": (0, "", False, "gaps where the logger dropped consecutive samples (the counter keeps "
+              "counting: the next kept sample holds the whole increment); the record keeps "
+              "sample_numbers"),
+    "drop_length_samples": ([1, 20], "samples", False, "[low, high] of each gap's length, drawn "
+                            "uniform"),
+    "drop_samples": (None, "samples", False, "first missing sample of each gap (with "
+                     "drop_lengths); None draws drops of them"),
+    "drop_lengths": (None, "samples", False, "each gap's length (with drop_samples)"),
+    "shocks": (0, "", False, "mechanical shocks: a rate pulse of shock_rate_deg_s on top of the "
+               "motion (every axis, times axis_scale)"),
+    "shock_rate_deg_s": (150.0, "deg/s", False, "shock: peak rate (its sign is the pulse's)"),
+    "shock_rise_ms": (5.0, "ms", False, "shock: duration of each edge, 0 to 100 % of the peak "
+                      "rate (the fall is the rise mirrored)"),
+    "shock_hold_ms": (10.0, "ms", False, "shock: time held at the peak rate between the edges"),
+    "shock_shape": ("half_sine", "", False, "shock edges: 'half_sine' (rate (1 - cos(pi u / "
+                    "rise)) / 2, smooth) or 'ramp' (linear)"),
+    "shock_at_s": (None, "s", False, "start time of each shock; None draws shocks of them"),
+    "vibration_pulses": (0.0, "pulses", False, "angular vibration on top of the motion: each "
+                         "tone's angle amplitude, or sqrt(2) x the RMS of band noise; 0 turns it "
+                         "off"),
+    "vibration_hz": ([80.0], "Hz", False, "vibration tones' frequencies"),
+    "vibration_band_hz": (None, "Hz", False, "[low, high]: band-limited vibration noise (64 tones "
+                          "of drawn frequency and phase in the band) instead of the tones"),
 }
 
 DEFAULTS = {name: spec[0] for name, spec in PARAMETERS.items()}
@@ -107,4 +152,32 @@ SCENARIOS: dict[str, tuple[str, dict]] = {
     "counter_wrap": ("16-bit counter starting near its top, 50 deg/s: wraps every ~0.17 s",
                      {"counter_bits": 16, "counter_start": 32000, "motion": "rate",
                       "rate_deg_s": 50.0}),
+    # field faults (issue 10)
+    "read_errors": ("4 single-sample counter read errors of 100 to 10000 pulses on the turntable",
+                    {"motion": "turntable", "static_s": 1.0, "turntable_step_s": 1.0,
+                     "turntable_rates_deg_s": [20.0, 50.0, -50.0, 100.0], "accel_deg_s2": 200.0,
+                     "read_errors": 4}),
+    "slips": ("4 counter slips of up to 100 pulses (they stay) on the turntable",
+              {"motion": "turntable", "static_s": 1.0, "turntable_step_s": 1.0,
+               "turntable_rates_deg_s": [20.0, 50.0, -50.0, 100.0], "accel_deg_s2": 200.0,
+               "slips": 4, "slip_pulses": [20, 100]}),
+    "shock": ("2 mechanical shocks at rest: 200 deg/s rate pulses, 5 ms edges, 10 ms at the peak",
+              {"shocks": 2, "shock_rate_deg_s": 200.0, "shock_rise_ms": 5.0,
+               "shock_hold_ms": 10.0}),
+    "vibration": ("angular vibration 15 pulses at 60 and 140 Hz on fast sine tracking",
+                  {"motion": "sine", "amplitude_deg": 5.0, "freq_hz": 1.0,
+                   "vibration_pulses": 15.0, "vibration_hz": [60.0, 140.0]}),
+    "vibration_band": ("band-limited vibration 50-150 Hz (30 pulses: sqrt 2 x RMS) on a 20 deg/s "
+                       "turn",
+                       {"motion": "rate", "rate_deg_s": 20.0, "vibration_pulses": 30.0,
+                        "vibration_band_hz": [50.0, 150.0]}),
+    "dropped_samples": ("4 gaps of 1 to 20 dropped samples (timestamps kept) on the turntable",
+                        {"motion": "turntable", "static_s": 1.0, "turntable_step_s": 1.0,
+                         "turntable_rates_deg_s": [20.0, 50.0, -50.0, 100.0],
+                         "accel_deg_s2": 200.0, "drops": 4}),
+    "field": ("a field day on the radar scan: 2 read errors, 2 slips, 2 drops, 1 shock, "
+              "vibration 10 pulses at 90 Hz",
+              {"motion": "sector_scan", "scan_rate_deg_s": 90.0, "sector_deg": 90.0,
+               "accel_deg_s2": 400.0, "read_errors": 2, "slips": 2, "drops": 2, "shocks": 1,
+               "vibration_pulses": 10.0, "vibration_hz": [90.0]}),
 }

@@ -39,6 +39,28 @@ The model, per gyro axis (angles in pulses; one pulse is ``pulse_arcsec`` of ang
 * Counter: ``counts = floor(T + d + lock-in error + 1/2)``, wrapped to ``counter_bits`` as a signed
   two's-complement value. The half pulse makes the average count of a well-dithered gyro equal
   ``T + d``, so a perfect low-pass of ``counts - dither`` matches ``truth`` without offset.
+* Field faults (all off by default; the ``read_errors``, ``slips``, ``shock``, ``vibration``,
+  ``vibration_band``, ``dropped_samples`` and ``field`` scenarios turn them on). Drawn ones lie after
+  ``faults_after_s``, each in its own time slot (at least 50 ms apart); where each one is, and how
+  big, is in ``params`` (``read_error_samples``, ``slip_values``, ``drop_lengths``, ``shock_at_s``...).
+
+  - *shocks* (body motion, in ``T``): a rate pulse of ``shock_rate_deg_s``, each edge
+    ``shock_rise_ms`` long (``half_sine``: ``(1 - cos(pi u / rise)) / 2`` of the peak; ``ramp``:
+    linear), ``shock_hold_ms`` at the peak, then back to the profile's rate; the angle is the exact
+    integral, so the shock leaves the body turned by ``rate x (rise + hold)``;
+  - *vibration* (body motion, in ``T``, pulses): tones ``vibration_pulses (sin(2 pi f t + phase) -
+    sin(phase))`` at each ``vibration_hz``, or band-limited noise (``vibration_band_hz``): 64 tones of
+    drawn frequency in the band whose total RMS is ``vibration_pulses / sqrt(2)``;
+  - *read errors* (counter only): one sample's count is off by a drawn 100 to 10 000 pulses
+    (log-uniform, either sign), the next one right: ``truth`` does not see them;
+  - *slips* (counter): from one sample on the count carries a drawn whole number of pulses more or
+    less, and keeps it. No counts can tell that offset from angle once it has stayed, so the angle
+    a demodulator should output follows it: ``truth`` carries it too, ``Record.slip_offset`` says
+    how much (``truth - slip_offset`` is the angle without slips);
+  - *dropped samples* (the logger): ``drops`` gaps of 1 to 20 consecutive samples are missing from
+    the record; the counter kept counting, so the next kept sample holds the whole increment.
+    ``Record.sample_numbers`` numbers the kept samples (``Record.t`` their times); ``truth`` is the
+    angle at each kept sample.
 
 Records are generated in chunks with carried state and per-block random generators keyed by sample
 index, so any length fits in bounded working memory and the same seed gives the same record bit for
@@ -55,6 +77,7 @@ import numpy as np
 from scipy import linalg, signal
 
 from ._counter import CounterUnwrapper
+from ._faults import plan_faults
 from ._scenarios import AXIS_DITHER_HZ, DEFAULTS, PARAMETERS, PER_AXIS, SCENARIOS, UNITS
 from .errors import InputError
 
@@ -97,6 +120,12 @@ class Record:
         Counter width, bits.
     dither : ndarray of float64
         The dither angle added to each axis (own dither, harmonics and coupled dither), pulses.
+    slip_offset : ndarray of int64 or None
+        The counter's slips summed up to each sample, pulses (None without slips): ``truth``
+        carries them (a demodulator follows a slip), ``truth - slip_offset`` is the angle without.
+    sample_numbers : ndarray of int64 or None
+        The logger's number of each kept sample when samples were dropped (``drops``), None when
+        every sample was kept; the sample times are ``t = sample_numbers / fs``.
     """
 
     counts: np.ndarray
@@ -105,6 +134,8 @@ class Record:
     params: dict
     counter_bits: int
     dither: np.ndarray
+    slip_offset: np.ndarray | None = None
+    sample_numbers: np.ndarray | None = None
 
     def __len__(self) -> int:
         return int(self.counts.shape[0])
@@ -116,7 +147,9 @@ class Record:
 
     @property
     def t(self) -> np.ndarray:
-        """Sample times, s."""
+        """Sample times, s (of the kept samples when some were dropped)."""
+        if self.sample_numbers is not None:
+            return self.sample_numbers / self.fs
         return np.arange(len(self)) / self.fs
 
     def unwrapped(self) -> np.ndarray:
@@ -460,6 +493,9 @@ def _resolve(scenario, seconds, fs, seed, overrides):
             params[name] = None
     if what is not None:
         params[what] = f"<user array, shape {list(user.shape)}>"
+    plan, fault_params = plan_faults(p, n=n, fs=fs, seconds=seconds, seed=seed, axes=axes)
+    params.update(fault_params)
+    glob["faults"] = plan
     params["units"] = {**UNITS, "seconds": "s", "fs": "Hz", "n_samples": "samples"}
     return glob, settings, params
 
@@ -725,6 +761,7 @@ class _Axis:
         self.bias = s["bias_deg_h"] / glob["pulse_arcsec"]  # pulses/s
         self.arw_step = 60.0 * s["arw_deg_rth"] / glob["pulse_arcsec"] / math.sqrt(self.fs)  # pulses
         self.motion = _make_motion(glob["motion"], s, glob)
+        self.faults = glob["faults"]
         self.resonator = _Resonator(s, glob) if s["dither_pulses"] > 0 else None
         self.drive = (_DriveNoise(self.seed, self.index, s["noise_injection"],
                                   [x / 1000.0 for x in glob["noise_hold_ms"]])
@@ -754,7 +791,14 @@ class _Axis:
     def truth(self, i0, i1, t, need_rate):
         """Relative truth (without counter_start) and, for lock-in, the body + bias rate (pulses/s)."""
         angle, rate = self.motion(i0, i1, t, need_rate)
+        shock, shock_rate = self.faults.shock_deg(t, need_rate)
+        if shock is not None:  # a shock is body motion on top of the profile
+            angle = angle + shock
+            rate = rate + shock_rate if need_rate else None
         rel = self.s["counter_phase_pulses"] + self.body_gain * angle + self.bias * t
+        vib, vib_rate = self.faults.vibration_pulses(t, need_rate)
+        if vib is not None:
+            rel = rel + vib
         if self.arw_step > 0:
             steps = self.arw_step * self._normals(i0, i1)
             if i0 == 0:
@@ -762,7 +806,10 @@ class _Axis:
             walk = np.cumsum(np.concatenate([[self.walk], steps]))[1:]
             self.walk = float(walk[-1])
             rel = rel + walk
-        return rel, (self.body_gain * rate + self.bias) if need_rate else None
+        if not need_rate:
+            return rel, None
+        body_rate = self.body_gain * rate + self.bias
+        return rel, body_rate + vib_rate if vib is not None else body_rate
 
     def dither(self, i0, i1, t, need_rate):
         """This gyro's own dither angle (pulses) and, for lock-in, its rate (pulses/s)."""
@@ -901,6 +948,8 @@ def simulate(scenario: str = "static", seconds: float = 2.0, fs: float = 4000.0,
     truth = np.empty((n, axes))
     dither = np.empty((n, axes))
     bits = glob["counter_bits"]
+    plan = glob["faults"]
+    slip_offset = np.zeros((n, axes), dtype=np.int64) if any(plan.slip_samples) else None
     for i0 in range(0, n, chunk):
         i1 = min(n, i0 + chunk)
         t = np.arange(i0, i1) / fs
@@ -919,12 +968,26 @@ def simulate(scenario: str = "static", seconds: float = 2.0, fs: float = 4000.0,
                 total = total + g.lock_error(i0, total, body_rate + dr)
             start = g.s["counter_start"]
             c = np.floor(total + 0.5).astype(np.int64) + start
-            counts[i0:i1, a] = wrap_counts(c, bits) if bits < 64 else c
             truth[i0:i1, a] = rel + start
+            if plan.any_counter_fault:  # the counter's faults: its count, not the angle, is wrong
+                read, slip = plan.counter_faults(a, i0, i1)
+                c = c + read + slip
+                if slip_offset is not None:  # what the counter measures from a slip on (_faults)
+                    truth[i0:i1, a] += slip
+                    slip_offset[i0:i1, a] = slip
+            counts[i0:i1, a] = wrap_counts(c, bits) if bits < 64 else c
             dither[i0:i1, a] = d
+    kept = plan.kept()
+    numbers = None
+    if kept is not None:  # the logger's drops: the kept samples and their sample numbers
+        counts, truth, dither = counts[kept], truth[kept], dither[kept]
+        slip_offset = None if slip_offset is None else slip_offset[kept]
+        numbers = kept.astype(np.int64)
     if axes == 1:
         counts, truth, dither = counts[:, 0], truth[:, 0], dither[:, 0]
-    return Record(counts=counts, truth=truth, fs=fs, params=params, counter_bits=bits, dither=dither)
+        slip_offset = None if slip_offset is None else slip_offset[:, 0]
+    return Record(counts=counts, truth=truth, fs=fs, params=params, counter_bits=bits, dither=dither,
+                  slip_offset=slip_offset, sample_numbers=numbers)
 
 
 def _parameter_doc() -> str:
