@@ -15,11 +15,11 @@ set(CMAKE_C_EXTENSIONS OFF)
 
 set(RLGD_SOURCES
   rlgd_status.c rlgd_sizes.c rlgd_fir.c rlgd_bandpass.c rlgd_kalman.c rlgd_pipeline.c
-  rlgd_lms.c rlgd_rls.c rlgd_notch.c rlgd_moving_average.c rlgd_demod.c rlgd_iqkf.c)
+  rlgd_lms.c rlgd_rls.c rlgd_notch.c rlgd_moving_average.c rlgd_demod.c rlgd_iqkf.c rlgd_guard.c)
 set(RLGD_HEADERS
   rlgdemod.h rlgd_types.h rlgd_fir.h rlgd_bandpass.h rlgd_kalman.h rlgd_pipeline.h
   rlgd_lms.h rlgd_rls.h rlgd_hp_regressor.h rlgd_notch.h rlgd_moving_average.h rlgd_demod.h
-  rlgd_iqkf.h)
+  rlgd_iqkf.h rlgd_guard.h)
 
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   # -fno-math-errno lets sqrt and friends vectorise; no -ffast-math: results stay IEEE.
@@ -51,7 +51,7 @@ endif()
 
 if(RLGD_BUILD_TESTS)
   enable_testing()
-  foreach(t fir bandpass kalman pipeline lms rls notch moving_average demod iqkf wrap)
+  foreach(t fir bandpass kalman pipeline lms rls notch moving_average demod iqkf wrap guard)
     foreach(variant "" "_f32")
       add_executable(test_${t}${variant} tests/test_${t}.c)
       target_link_libraries(test_${t}${variant} PRIVATE rlgdemod${variant})

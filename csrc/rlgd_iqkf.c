@@ -148,6 +148,27 @@ rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf)
     return d;
 }
 
+rlgd_real rlgd_iqkf_predict_dz(const rlgd_iqkf *kf)
+{
+    const rlgd_real *x = kf->x;
+    const int nb = kf->config.body_order;
+    rlgd_real z, c, s;
+    int i, h;
+    /* the body's Taylor step of the angle (relative to the last count), as rlgd_iqkf_step's */
+    if (nb == 4)
+        z = x[0] + x[1] + (rlgd_real)0.5 * x[2] + x[3] * (rlgd_real)(1.0 / 6.0);
+    else if (nb == 3)
+        z = x[0] + x[1] + (rlgd_real)0.5 * x[2];
+    else
+        z = x[0] + x[1];
+    c = kf->rot[0][0];
+    s = kf->rot[0][1];
+    z += c * (x[nb] + x[nb + 2]) - s * (x[nb + 1] + x[nb + 3]); /* Re R (p + p') */
+    for (h = 0, i = kf->itone; i < kf->n; ++h, i += 2)
+        z += kf->rot[1 + h][0] * x[i] - kf->rot[1 + h][1] * x[i + 1];
+    return z;
+}
+
 /* --------------------------------------------------------------------------------------------- */
 
 rlgd_status rlgd_iqpipe_init(rlgd_iqpipe *p, const double *fir_taps, int num_taps,

@@ -83,6 +83,10 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz);
 /* The current dither estimate (phasor plus tones, in-phase parts), pulses. */
 rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf);
 
+/* The predicted next increment Z(k+1) - Z(k), pulses: H F x, without moving the state (the
+ * read-error guard's prediction, rlgd_guard.h). */
+rlgd_real rlgd_iqkf_predict_dz(const rlgd_iqkf *kf);
+
 /* ---------------------------------------------------------------------------------------------
  * rlgd_iqpipe: the estimator beside the linear-phase FIR, so that one object gives the zero-lag
  * angle, the FIR's exact but delayed angle (for the record and for tuning against it) and the

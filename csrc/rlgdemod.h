@@ -2,7 +2,8 @@
  *
  * Objects (one .c/.h pair each): rlgd_fir, rlgd_bandpass, rlgd_kalman, rlgd_pipeline (the seed
  * paper's method); the peer methods rlgd_lms, rlgd_rls, rlgd_notch, rlgd_moving_average, and
- * rlgd_demod (every method); rlgd_iqkf with rlgd_iqpipe (the resonator-IQ estimator, the default).
+ * rlgd_demod (every method); rlgd_iqkf with rlgd_iqpipe (the resonator-IQ estimator, the default);
+ * rlgd_guard (the read-error guard in front of any of them, and missing samples).
  * Conventions: the caller owns every struct; `*_init` validates and returns an rlgd_status;
  * `*_step` handles one sample and only computes; `*_process` is a loop of `*_step`.
  * No malloc, no VLA, no stdio. Build with -DRLGD_USE_FLOAT for single precision.
@@ -21,11 +22,13 @@ extern "C" {
 #include "rlgd_pipeline.h"
 #include "rlgd_demod.h"
 #include "rlgd_iqkf.h"
+#include "rlgd_guard.h"
 
 /* sizeof each object, for callers (such as the Python wrapper) that place them in their own memory. */
 int64_t rlgd_sizeof_pipeline(void);
 int64_t rlgd_sizeof_demod(void);
 int64_t rlgd_sizeof_iqpipe(void);
+int64_t rlgd_sizeof_guard(void);
 int rlgd_real_size(void); /* 8 for the double build, 4 for float */
 
 #ifdef __cplusplus

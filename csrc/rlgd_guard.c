@@ -1,0 +1,299 @@
+#include "rlgd_guard.h"
+
+#include <math.h>
+
+const rlgd_guard_config rlgd_guard_default_config = {0.35, 10.0, 3.0, 4000.0, 64, 40, 1};
+
+/* The running innovation std is kept within [1, SIGMA_CAP] times the design's: a long manoeuvre
+ * (or vibration the model does not follow) widens the threshold, but never without bound. */
+#define SIGMA_CAP 4.0
+/* Innovations enter the running variance clipped at this many current stds. */
+#define CLIP_SIGMAS 3.0
+
+rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config)
+{
+    if (g == 0 || config == 0) return RLGD_ERR_NULL;
+    if (!(isfinite(config->sigma) && config->sigma > 0.0)) return RLGD_ERR_RANGE;
+    if (!(isfinite(config->k_sigma) && config->k_sigma >= 0.0)) return RLGD_ERR_RANGE;
+    if (!(isfinite(config->floor) && config->floor >= 0.0)) return RLGD_ERR_RANGE;
+    if (!(isfinite(config->rms_samples) && config->rms_samples >= 1.0)) return RLGD_ERR_RANGE;
+    if (config->arm_samples < 1) return RLGD_ERR_RANGE;
+    if (config->delay < 0 || config->delay > 4096) return RLGD_ERR_RANGE;
+    if (config->enabled != 0 && config->enabled != 1) return RLGD_ERR_RANGE;
+    if (config->enabled && config->k_sigma == 0.0 && config->floor == 0.0) return RLGD_ERR_RANGE;
+    g->config = *config;
+    g->own_predictor = 0;
+    rlgd_guard_reset(g);
+    return RLGD_OK;
+}
+
+rlgd_status rlgd_guard_init_predictor(rlgd_guard *g, const rlgd_guard_config *config,
+                                      const rlgd_iqkf_config *predictor, const double *gain,
+                                      int num_gains)
+{
+    rlgd_status st;
+    if (g == 0) return RLGD_ERR_NULL;
+    if ((st = rlgd_iqkf_init(&g->predictor, predictor, gain, num_gains)) != RLGD_OK) return st;
+    if ((st = rlgd_guard_init(g, config)) != RLGD_OK) return st;
+    g->own_predictor = 1;
+    return RLGD_OK;
+}
+
+void rlgd_guard_reset(rlgd_guard *g)
+{
+    g->started = 0;
+    g->held = 0;
+    g->after_gap = 0;
+    g->quiet = 0;
+    g->armed = 0;
+    g->last_fed = 0;
+    g->offset = 0;
+    g->held_e = 0.0;
+    g->var = g->config.sigma * g->config.sigma;
+    g->var_alpha = 1.0 / g->config.rms_samples;
+    g->sample = 0;
+    g->rejected = g->read_errors = g->jumps = g->released = g->bridged = 0;
+    g->npend = 0;
+    g->delayed_offset = 0;
+    if (g->own_predictor) rlgd_iqkf_reset(&g->predictor);
+}
+
+static double threshold(const rlgd_guard *g)
+{
+    const double t = g->config.k_sigma * sqrt(g->var);
+    return t > g->config.floor ? t : g->config.floor;
+}
+
+/* The jumps older than D samples move into the delayed offset. */
+static void age_jumps(rlgd_guard *g)
+{
+    const int64_t oldest = g->sample - 1 - g->config.delay; /* the delayed output's sample */
+    int i, j = 0;
+    for (i = 0; i < g->npend; ++i) {
+        if (g->pend_at[i] <= oldest) {
+            g->delayed_offset += g->pend_amount[i];
+        } else {
+            g->pend_at[j] = g->pend_at[i];
+            g->pend_amount[j] = g->pend_amount[i];
+            ++j;
+        }
+    }
+    g->npend = j;
+}
+
+static void push_jump(rlgd_guard *g, int64_t at, int64_t amount)
+{
+    int i;
+    if (g->npend == RLGD_GUARD_MAX_PENDING) { /* full: the oldest counts as D samples old */
+        g->delayed_offset += g->pend_amount[0];
+        for (i = 1; i < g->npend; ++i) {
+            g->pend_at[i - 1] = g->pend_at[i];
+            g->pend_amount[i - 1] = g->pend_amount[i];
+        }
+        --g->npend;
+    }
+    g->pend_at[g->npend] = at;
+    g->pend_amount[g->npend] = amount;
+    ++g->npend;
+}
+
+/* Running variance and arming from the innovation of a sample that was fed as read. */
+static void learn(rlgd_guard *g, double e, double t)
+{
+    const double sd = sqrt(g->var), lo = g->config.sigma, hi = SIGMA_CAP * g->config.sigma;
+    double c = fabs(e), v;
+    if (c > CLIP_SIGMAS * sd) c = CLIP_SIGMAS * sd;
+    v = g->var + g->var_alpha * (c * c - g->var);
+    if (v < lo * lo) v = lo * lo;
+    if (v > hi * hi) v = hi * hi;
+    g->var = v;
+    if (fabs(e) <= t) {
+        if (g->quiet < g->config.arm_samples) ++g->quiet;
+        if (g->quiet >= g->config.arm_samples) g->armed = 1;
+    } else {
+        g->quiet = 0;
+    }
+}
+
+static int64_t round_pulses(double x) { return (int64_t)llround(x); }
+
+rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz, int *flags)
+{
+    int fl = 0;
+    rlgd_count fed;
+    double e, t;
+    ++g->sample;
+    if (!g->started) {
+        g->started = 1;
+        g->last_fed = rlgd_count_add(z, -g->offset);
+        if (flags) *flags = 0;
+        return g->last_fed;
+    }
+    fed = rlgd_count_add(z, -g->offset);
+    /* e = (Z - O - last fed) - prediction: the integer part exact, then real */
+    e = (double)rlgd_count_diff(fed, g->last_fed) - (double)predicted_dz;
+    t = threshold(g);
+    if (!g->config.enabled) {
+        learn(g, e, t);
+    } else if (g->held) {
+        g->held = 0;
+        if (fabs(e) <= t) { /* the counter came back: the held sample was a read error */
+            ++g->read_errors;
+            fl |= RLGD_GUARD_READ_ERROR;
+            learn(g, e, t);
+        } else if (fabs(e - g->held_e) <= t) { /* it stayed: a jump, followed from here */
+            const int64_t jump = round_pulses(0.5 * (e + g->held_e));
+            g->offset += jump;
+            push_jump(g, g->sample - 2, jump); /* it began at the held sample */
+            ++g->jumps;
+            fl |= RLGD_GUARD_JUMP;
+            fed = rlgd_count_add(z, -g->offset);
+            learn(g, e - (double)jump, t);
+        } else { /* neither: motion the model did not expect; stand down until quiet again */
+            ++g->released;
+            fl |= RLGD_GUARD_RELEASED;
+            g->armed = 0;
+            g->quiet = 0;
+        }
+    } else if (g->after_gap) { /* the prediction bridged a gap: no test on its first sample */
+        g->after_gap = 0;
+    } else if (g->armed && fabs(e) > t) { /* a count the model cannot have produced: hold it */
+        g->held = 1;
+        g->held_e = e;
+        ++g->rejected;
+        fl |= RLGD_GUARD_HELD;
+        fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
+    } else {
+        learn(g, e, t);
+    }
+    g->last_fed = fed;
+    age_jumps(g);
+    if (flags) *flags = fl;
+    return fed;
+}
+
+rlgd_count rlgd_guard_bridge(rlgd_guard *g, rlgd_real predicted_dz)
+{
+    ++g->sample;
+    ++g->bridged;
+    g->last_fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
+    g->after_gap = 1;
+    age_jumps(g);
+    return g->last_fed;
+}
+
+int64_t rlgd_guard_offset(const rlgd_guard *g) { return g->offset; }
+
+int64_t rlgd_guard_delayed_offset(const rlgd_guard *g) { return g->delayed_offset; }
+
+/* --------------------------------------------------------------------------------------------- */
+
+void rlgd_guard_iqpipe_process(rlgd_guard *g, rlgd_iqpipe *p, const rlgd_count *z,
+                               const int64_t *gaps, int64_t n, double *zero_lag, double *fir,
+                               double *stripped, double *phasor, double *omega,
+                               unsigned char *rejected)
+{
+    rlgd_iqpipe_output o;
+    int64_t i, m;
+    int fl;
+    for (i = 0; i < n; ++i) {
+        rlgd_count fed;
+        double origin, late;
+        if (gaps && p->started)
+            for (m = 0; m < gaps[i]; ++m)
+                rlgd_iqpipe_step(p, rlgd_guard_bridge(g, rlgd_iqkf_predict_dz(&p->kf)), &o);
+        fed = rlgd_guard_screen(g, z[i], p->started ? rlgd_iqkf_predict_dz(&p->kf) : 0, &fl);
+        rlgd_iqpipe_step(p, fed, &o);
+        origin = (double)rlgd_count_add(fed, g->offset);
+        late = (double)rlgd_count_add(fed, g->delayed_offset);
+        if (zero_lag) zero_lag[i] = origin + (double)o.zero_lag;
+        if (fir) fir[i] = late + (double)o.fir;
+        if (stripped) stripped[i] = origin + (double)o.stripped;
+        if (phasor) {
+            phasor[2 * i] = (double)o.pI;
+            phasor[2 * i + 1] = (double)o.pQ;
+        }
+        if (omega) omega[i] = o.omega;
+        if (rejected) rejected[i] = (unsigned char)((fl & RLGD_GUARD_HELD) != 0);
+    }
+}
+
+/* One count through the guard's own predictor: screen, then move the predictor with what was fed. */
+static rlgd_count screen_own(rlgd_guard *g, rlgd_count z, int *fl)
+{
+    const int started = g->started;
+    const rlgd_count before = g->last_fed;
+    const rlgd_count fed =
+        rlgd_guard_screen(g, z, started ? rlgd_iqkf_predict_dz(&g->predictor) : 0, fl);
+    rlgd_iqkf_step(&g->predictor, started ? (rlgd_real)rlgd_count_diff(fed, before) : 0);
+    return fed;
+}
+
+static rlgd_count bridge_own(rlgd_guard *g)
+{
+    const rlgd_count before = g->last_fed;
+    const rlgd_count fed = rlgd_guard_bridge(g, rlgd_iqkf_predict_dz(&g->predictor));
+    rlgd_iqkf_step(&g->predictor, (rlgd_real)rlgd_count_diff(fed, before));
+    return fed;
+}
+
+void rlgd_guard_pipeline_process(rlgd_guard *g, rlgd_pipeline *p, const rlgd_count *z,
+                                 const int64_t *gaps, int64_t n, double *zero_lag, double *fir,
+                                 double *stripped, double *gains, unsigned char *rejected)
+{
+    rlgd_pipeline_output o;
+    int64_t i, m;
+    int fl;
+    for (i = 0; i < n; ++i) {
+        rlgd_count fed;
+        double origin, late;
+        if (gaps && g->started)
+            for (m = 0; m < gaps[i]; ++m) rlgd_pipeline_step(p, bridge_own(g), &o);
+        fed = screen_own(g, z[i], &fl);
+        rlgd_pipeline_step(p, fed, &o);
+        origin = (double)rlgd_count_add(fed, g->offset);
+        late = (double)rlgd_count_add(fed, g->delayed_offset);
+        if (zero_lag) zero_lag[i] = origin + (double)o.zero_lag;
+        if (fir) fir[i] = late + (double)o.fir;
+        if (stripped) stripped[i] = origin + (double)o.stripped;
+        if (gains) {
+            gains[2 * i] = (double)o.w1;
+            gains[2 * i + 1] = (double)o.w2;
+        }
+        if (rejected) rejected[i] = (unsigned char)((fl & RLGD_GUARD_HELD) != 0);
+    }
+}
+
+void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
+                              const double *pickoff, const int64_t *gaps, int64_t n,
+                              double *zero_lag, double *fir, double *stripped, double *gains,
+                              unsigned char *rejected)
+{
+    const int m_ = p->config.method;
+    const int has_gains = m_ == RLGD_METHOD_KALMAN || m_ == RLGD_METHOD_LMS ||
+                          m_ == RLGD_METHOD_RLS || m_ == RLGD_METHOD_NOTCH;
+    /* the outputs that are the angle of sample k - D (the FIR; the FIR of the notched counts)
+     * get the offset of sample k - D; the others (zero lag, or a period's moving average) O now */
+    const int late_zl = m_ == RLGD_METHOD_FIR || (m_ == RLGD_METHOD_NOTCH && !p->config.zero_lag);
+    rlgd_demod_output o;
+    int64_t i, m;
+    int fl;
+    for (i = 0; i < n; ++i) {
+        rlgd_count fed;
+        double origin, late;
+        if (gaps && g->started)
+            for (m = 0; m < gaps[i]; ++m) rlgd_demod_step(p, bridge_own(g), 0, &o);
+        fed = screen_own(g, z[i], &fl);
+        rlgd_demod_step(p, fed, pickoff ? (rlgd_real)pickoff[i] : 0, &o);
+        origin = (double)rlgd_count_add(fed, g->offset);
+        late = (double)rlgd_count_add(fed, g->delayed_offset);
+        if (zero_lag) zero_lag[i] = (late_zl ? late : origin) + (double)o.zero_lag;
+        if (fir) fir[i] = p->use_fir ? late + (double)o.fir : NAN;
+        if (stripped) stripped[i] = (has_gains || !late_zl ? origin : late) + (double)o.stripped;
+        if (gains) {
+            gains[2 * i] = has_gains ? (double)o.g1 : NAN;
+            gains[2 * i + 1] = has_gains ? (double)o.g2 : NAN;
+        }
+        if (rejected) rejected[i] = (unsigned char)((fl & RLGD_GUARD_HELD) != 0);
+    }
+}

@@ -1,0 +1,145 @@
+/* rlgd_guard.h: the read-error guard, in front of every demodulation method.
+ *
+ * A count the model cannot have produced must not move any method's state. The guard screens each
+ * count Z(k) before the method sees it, against a one-step prediction of the count from a
+ * dither-aware model (the kalman-iq filter's own prediction, or a kalman-iq predictor run beside
+ * the method): the innovation e(k) = Z(k) - O - Zhat(k), with O the offset of the jumps accepted
+ * so far.
+ *
+ *   |e| <= T              the count is fed to the method (Z - O)
+ *   |e| >  T              HELD: the method is fed the predicted count instead (rounded to whole
+ *                         pulses: counts stay exact integers), so its output for this sample is
+ *                         the prediction; the next sample decides:
+ *     next |e'| <= T      the counter came back: a READ ERROR (the held sample was wrong alone)
+ *     next |e' - e| <= T  the counter stayed: a JUMP (slip, re-sync). O += round((e + e') / 2),
+ *                         and from this sample on the method is fed Z - O: it never sees the step,
+ *                         and every output is given back + O, so the output follows the counter at
+ *                         once. The delayed (FIR) output, the angle of sample k - D, gets the
+ *                         offset of sample k - D.
+ *     otherwise           RELEASED: the model is wrong (a manoeuvre it did not expect): the count
+ *                         is fed as it is, and the guard stands down until `arm_samples`
+ *                         consecutive innovations are back within T (during a shock it never holds
+ *                         every other sample).
+ * T = max(k_sigma * sigma, floor), sigma = max(the design's innovation std, a running RMS of the
+ * innovations clipped at T). The guard arms itself once `arm_samples` consecutive innovations were
+ * within T (the predictor has converged).
+ *
+ * Missing samples (a logger's gap, the counter counting on): rlgd_guard_bridge gives the count to
+ * feed for each missing sample (the prediction, rounded), so that the method steps through the gap
+ * keeping its dither phase; the first sample after a gap is fed unscreened.
+ *
+ * Cost per sample: one prediction (about 20 flops beside kalman-iq), a compare, and for the
+ * counters and the offset a few integer operations.
+ */
+#ifndef RLGD_GUARD_H
+#define RLGD_GUARD_H
+
+#include "rlgd_demod.h"
+#include "rlgd_iqkf.h"
+#include "rlgd_pipeline.h"
+#include "rlgd_types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Jumps remembered for the delayed output (those within the last D samples). */
+#ifndef RLGD_GUARD_MAX_PENDING
+#define RLGD_GUARD_MAX_PENDING 8
+#endif
+
+typedef struct {
+    double sigma;        /* the predictor's steady-state innovation std, pulses, > 0 */
+    double k_sigma;      /* threshold in innovation stds, > 0 (0 with floor 0: the guard is off) */
+    double floor;        /* threshold at least this, pulses, >= 0 */
+    double rms_samples;  /* time constant of the running innovation RMS, samples, >= 1 */
+    int arm_samples;     /* consecutive innovations within the threshold before it acts, >= 1 */
+    int delay;           /* D: the delayed output is the angle of sample k - D, 0 .. 4096 */
+    int enabled;         /* 0: every count passes (the guard only re-origins; for comparison) */
+} rlgd_guard_config;
+
+/* sigma 0.35, k_sigma 10, floor 3 pulses, rms over 4000 samples, armed after 64, D = 40, on. */
+extern const rlgd_guard_config rlgd_guard_default_config;
+
+/* What the guard did with one sample (flags of rlgd_guard_screen; several may be set). */
+enum {
+    RLGD_GUARD_HELD = 1,        /* this sample's count was not used (the method got the prediction) */
+    RLGD_GUARD_READ_ERROR = 2,  /* the previous held sample was a read error */
+    RLGD_GUARD_JUMP = 4,        /* the previous held sample began a jump, followed from this one */
+    RLGD_GUARD_RELEASED = 8,    /* the previous held sample was motion: this count fed as read */
+    RLGD_GUARD_BRIDGED = 16     /* a missing sample (rlgd_guard_bridge) */
+};
+
+typedef struct {
+    rlgd_guard_config config;
+    int started;
+    int held;                  /* the previous sample was held */
+    int after_gap;             /* the next sample follows a gap: fed unscreened */
+    int quiet;                 /* consecutive innovations within the threshold */
+    int armed;
+    rlgd_count last_fed;       /* what the method got last, pulses (Z - O, or a prediction) */
+    int64_t offset;            /* O: the accepted jumps, pulses */
+    double held_e;             /* innovation of the held sample, pulses */
+    double var;                /* running innovation variance, pulses^2 */
+    double var_alpha;          /* 1 / rms_samples */
+    int64_t sample;            /* samples screened (bridged ones included) */
+    int64_t rejected, read_errors, jumps, released, bridged;
+    int npend;                 /* jumps not yet D samples old */
+    int64_t pend_at[RLGD_GUARD_MAX_PENDING];     /* sample of each */
+    int64_t pend_amount[RLGD_GUARD_MAX_PENDING]; /* its size, pulses */
+    int64_t delayed_offset;    /* O as it was at sample k - D (the older jumps' sum) */
+    rlgd_iqkf predictor;       /* for methods without their own (rlgd_guard_init_predictor) */
+    int own_predictor;
+} rlgd_guard;
+
+/* Validates and resets: the caller gives each prediction (rlgd_guard_screen). */
+rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config);
+
+/* The same, with a kalman-iq predictor of its own (its configuration and steady-state gain, as
+ * rlgd_iqkf_init), for methods that have no dither-aware prediction (rlgd_guard_pipeline_process,
+ * rlgd_guard_demod_process). */
+rlgd_status rlgd_guard_init_predictor(rlgd_guard *g, const rlgd_guard_config *config,
+                                      const rlgd_iqkf_config *predictor, const double *gain,
+                                      int num_gains);
+
+void rlgd_guard_reset(rlgd_guard *g);
+
+/* Screens count z, given the predicted increment over the last fed count, pulses. Returns the count
+ * to feed the method; *flags (may be NULL) gets the RLGD_GUARD_* flags of this sample. */
+rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz, int *flags);
+
+/* A missing sample: the count to feed the method (the prediction, rounded). */
+rlgd_count rlgd_guard_bridge(rlgd_guard *g, rlgd_real predicted_dz);
+
+/* O now, and O as it was at sample k - D (for the delayed output), pulses; after a screen. */
+int64_t rlgd_guard_offset(const rlgd_guard *g);
+int64_t rlgd_guard_delayed_offset(const rlgd_guard *g);
+
+/* ---------------------------------------------------------------------------------------------
+ * The guard in front of each method, block form: as the method's *_process, plus
+ *   gaps      n counts (may be NULL): gaps[i] samples are missing before z[i] (0 .. 4096), each
+ *             bridged by the prediction (the method steps through it, nothing is written for it);
+ *   rejected  n bytes (may be NULL): 1 where the sample's count was not used.
+ * Outputs are absolute angles of the counter as read (the accepted jumps included). */
+void rlgd_guard_iqpipe_process(rlgd_guard *g, rlgd_iqpipe *p, const rlgd_count *z,
+                               const int64_t *gaps, int64_t n, double *zero_lag, double *fir,
+                               double *stripped, double *phasor, double *omega,
+                               unsigned char *rejected);
+
+/* The paper's pipeline behind a guard with its own predictor. */
+void rlgd_guard_pipeline_process(rlgd_guard *g, rlgd_pipeline *p, const rlgd_count *z,
+                                 const int64_t *gaps, int64_t n, double *zero_lag, double *fir,
+                                 double *stripped, double *gains, unsigned char *rejected);
+
+/* Any method of rlgd_demod behind a guard with its own predictor; `pickoff` as rlgd_demod_process
+ * (a bridged sample gets a pickoff of 0). */
+void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
+                              const double *pickoff, const int64_t *gaps, int64_t n,
+                              double *zero_lag, double *fir, double *stripped, double *gains,
+                              unsigned char *rejected);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RLGD_GUARD_H */

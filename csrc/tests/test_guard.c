@@ -1,0 +1,174 @@
+/* rlgd_guard: validation; a clean record passes untouched (bit for bit); read errors are held and
+ * counted, and leave the output as on the clean record; a slip is followed at once; missing
+ * samples are bridged; the FIR yardstick of rlgd_demod is protected as well; 2^40 offsets.
+ * The kalman-iq gain is rlgdemod.iqkf.design_iqkf(4000, 343, iq_max_harmonic=1, iq_q_body=3e-5)
+ * (8 states), whose innovation std is 0.534 pulses. */
+#include "rlgd_test.h"
+
+#define NTAPS 81
+#define NSAMP 16000
+
+static const double gain8[8] = {
+    0.26267440381639096, 0.0278806902963503, 0.0017700553595946784, 5.618756104543081e-05,
+    0.4450068909767605, -0.4312322431237034, 0.019021263275709303, -0.01843248317217508};
+
+static rlgd_iqpipe p;
+static rlgd_guard g;
+static rlgd_demod d;
+static rlgd_count z[NSAMP], zbad[NSAMP], zfar[NSAMP], zkept[NSAMP];
+static int64_t gaps[NSAMP];
+static int kept_index[NSAMP];
+static double truth[NSAMP], zl[NSAMP], fir[NSAMP], zl2[NSAMP], fir2[NSAMP];
+static unsigned char rej[NSAMP];
+
+static rlgd_guard_config guard_config(void)
+{
+    rlgd_guard_config c = rlgd_guard_default_config;
+    c.sigma = 0.534;
+    c.delay = (NTAPS - 1) / 2;
+    return c;
+}
+
+int main(void)
+{
+    const double pi = 3.14159265358979323846;
+    double h[NTAPS];
+    int i, n_kept;
+    rlgd_iqkf_config cfg = rlgd_test_iq_config();
+    rlgd_guard_config gc = guard_config();
+
+    rlgd_test_lowpass(h, NTAPS, 100.0 / 4000.0);
+    /* validation */
+    CHECK(rlgd_guard_init(0, &gc) == RLGD_ERR_NULL);
+    gc.sigma = 0.0;
+    CHECK(rlgd_guard_init(&g, &gc) == RLGD_ERR_RANGE);
+    gc = guard_config();
+    gc.arm_samples = 0;
+    CHECK(rlgd_guard_init(&g, &gc) == RLGD_ERR_RANGE);
+    gc = guard_config();
+    gc.delay = -1;
+    CHECK(rlgd_guard_init(&g, &gc) == RLGD_ERR_RANGE);
+    gc = guard_config();
+    gc.rms_samples = NAN;
+    CHECK(rlgd_guard_init(&g, &gc) == RLGD_ERR_RANGE);
+    gc = guard_config();
+    CHECK(rlgd_guard_init_predictor(&g, &gc, &cfg, gain8, 7) == RLGD_ERR_RANGE);
+    CHECK(rlgd_guard_init(&g, &gc) == RLGD_OK);
+    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 8) == RLGD_OK);
+
+    /* a turn at 0.3 pulses/sample with a 0.5 Hz sine on it, dither 500 pulses at 343 Hz */
+    for (i = 0; i < NSAMP; ++i) {
+        const double t = i / 4000.0;
+        truth[i] = 0.3 * i + 200.0 * sin(2 * pi * 0.5 * t);
+        z[i] = (rlgd_count)floor(truth[i] + 500.0 * sin(2 * pi * 343.0 * t + 1.0) + 0.5);
+    }
+
+    /* clean: the guard changes nothing, bit for bit, and holds nothing */
+    rlgd_iqpipe_process(&p, z, NSAMP, zl, fir, 0, 0, 0);
+    rlgd_iqpipe_reset(&p);
+    rlgd_guard_iqpipe_process(&g, &p, z, 0, NSAMP, zl2, fir2, 0, 0, 0, rej);
+    {
+        int same = 1, held = 0;
+        for (i = 0; i < NSAMP; ++i) {
+            same &= zl2[i] == zl[i] && fir2[i] == fir[i];
+            held += rej[i];
+        }
+        CHECK(same);
+        CHECK(held == 0 && g.rejected == 0);
+        CHECK(g.armed == 1);
+    }
+
+    /* read errors of 150, -4000 and 10000 pulses, and a slip of 60 pulses at 3 s that stays */
+    for (i = 0; i < NSAMP; ++i) zbad[i] = z[i] + (i >= 12000 ? 60 : 0);
+    zbad[6000] += 150;
+    zbad[8001] -= 4000;
+    zbad[10002] += 10000;
+    rlgd_iqpipe_reset(&p);
+    rlgd_guard_reset(&g);
+    rlgd_guard_iqpipe_process(&g, &p, zbad, 0, NSAMP, zl2, fir2, 0, 0, 0, rej);
+    {
+        double worst = 0, worst_fir = 0;
+        int held = 0;
+        for (i = 0; i < NSAMP; ++i) {
+            const double slip = i >= 12000 ? 60.0 : 0.0;
+            held += rej[i];
+            if (i != 12000) worst = fmax(worst, fabs(zl2[i] - slip - zl[i]));
+            if (i < 12000 || i >= 12000 + NTAPS / 2)
+                worst_fir = fmax(worst_fir, fabs(fir2[i] - (i >= 12000 + NTAPS / 2 ? 60 : 0) - fir[i]));
+        }
+        printf("guarded: %d held, %lld read errors, %lld jumps; worst difference from the clean "
+               "record's output %.3f pulses (FIR %.3f)\n", held, (long long)g.read_errors,
+               (long long)g.jumps, worst, worst_fir);
+        CHECK(held == 4 && rej[6000] && rej[8001] && rej[10002] && rej[12000]);
+        CHECK(g.read_errors == 3 && g.jumps == 1 && g.released == 0);
+        CHECK(g.offset >= 59 && g.offset <= 61); /* whole pulses, from two noisy innovations */
+        CHECK(worst < 1.0);     /* every sample, the bad ones included */
+        CHECK(worst_fir < 0.5); /* the FIR never saw them either */
+        CHECK_NEAR(zl2[12000], zl[12000], 1.0); /* the slip's first sample: the prediction */
+    }
+
+    /* the same 2^40 pulses higher: the same output, 2^40 higher */
+    for (i = 0; i < NSAMP; ++i) zfar[i] = zbad[i] + ((rlgd_count)1 << 40);
+    rlgd_iqpipe_reset(&p);
+    rlgd_guard_reset(&g);
+    rlgd_guard_iqpipe_process(&g, &p, zfar, 0, NSAMP, zl, fir, 0, 0, 0, rej);
+    {
+        double worst = 0;
+        const double off = (double)((rlgd_count)1 << 40);
+        for (i = 0; i < NSAMP; ++i) worst = fmax(worst, fabs(zl[i] - off - zl2[i]));
+        printf("offset by 2^40: worst difference %.3g\n", worst);
+        CHECK(worst <= 1.0 / 4096);
+        CHECK(g.read_errors == 3 && g.jumps == 1);
+    }
+
+    /* missing samples: gaps of 20, 7 and 1 samples, bridged; outputs at the kept samples */
+    rlgd_iqpipe_reset(&p);
+    rlgd_iqpipe_process(&p, z, NSAMP, zl, 0, 0, 0, 0);
+    n_kept = 0;
+    for (i = 0; i < NSAMP; ++i) {
+        if ((i >= 6000 && i < 6020) || (i >= 9000 && i < 9007) || i == 11000) continue;
+        gaps[n_kept] = (i == 6020) ? 20 : (i == 9007) ? 7 : (i == 11001) ? 1 : 0;
+        zkept[n_kept] = z[i];
+        kept_index[n_kept++] = i;
+    }
+    rlgd_iqpipe_reset(&p);
+    rlgd_guard_reset(&g);
+    rlgd_guard_iqpipe_process(&g, &p, zkept, gaps, n_kept, zl2, 0, 0, 0, 0, rej);
+    {
+        double worst = 0, worst_late = 0;
+        int held = 0;
+        for (i = 0; i < n_kept; ++i) {
+            const int k = kept_index[i];
+            const double e = fabs(zl2[i] - truth[k]);
+            held += rej[i];
+            if (k > 4000) worst = fmax(worst, e);
+            if (k > 4000 && !(k >= 6020 && k < 6060) && !(k >= 9007 && k < 9047))
+                worst_late = fmax(worst_late, e);
+        }
+        printf("gaps bridged: error after 1 s max %.3f pulses, from 10 ms after each gap %.3f\n",
+               worst, worst_late);
+        CHECK(held == 0 && g.bridged == 28);
+        CHECK(worst < 3.0);
+        CHECK(worst_late < 1.5);
+    }
+
+    /* the FIR method (rlgd_demod) behind a guard with its own kalman-iq predictor: a read error of
+     * 5000 pulses no longer poisons its 81 taps */
+    {
+        rlgd_demod_config dc = rlgd_demod_default_config;
+        double worst = 0;
+        dc.method = RLGD_METHOD_FIR;
+        CHECK(rlgd_demod_init(&d, &dc, h, NTAPS, 0, 0) == RLGD_OK);
+        rlgd_demod_process(&d, z, 0, NSAMP, zl, fir, 0, 0);
+        for (i = 0; i < NSAMP; ++i) zbad[i] = z[i];
+        zbad[7000] += 5000;
+        rlgd_demod_reset(&d);
+        CHECK(rlgd_guard_init_predictor(&g, &gc, &cfg, gain8, 8) == RLGD_OK);
+        rlgd_guard_demod_process(&g, &d, zbad, 0, 0, NSAMP, zl2, fir2, 0, 0, rej);
+        for (i = 0; i < NSAMP; ++i) worst = fmax(worst, fabs(fir2[i] - fir[i]));
+        printf("FIR behind the guard: worst difference from the clean record %.3f pulses\n", worst);
+        CHECK(rej[7000] == 1 && g.read_errors == 1 && g.rejected == 1);
+        CHECK(worst < 0.2);
+    }
+    return rlgd_test_report("test_guard");
+}
