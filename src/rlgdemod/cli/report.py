@@ -1,0 +1,127 @@
+"""The ``rlgdemod report`` subcommand: demodulate a recording and write its HTML report.
+
+``rlgdemod report INPUT [--truth FILE] [--fs HZ] [--format ...] [--column ...] -o DIR [settings]``
+reads INPUT as ``rlgdemod demod`` does, demodulates it with the given settings and writes
+``DIR/report.html`` (self-contained: the figures are embedded) and ``DIR/metrics.json``. A ``.npz``
+written by ``rlgdemod simulate`` carries its truth (and its pulse size): it is used unless
+``--truth`` names another. The command chooses matplotlib's Agg backend; without matplotlib it
+says how to install it.
+
+The main command line builds the subparser and calls :func:`add_arguments` on it, then :func:`run`.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rlgdemod.core.counter import truth_on_counter_scale
+from rlgdemod.errors import InputError
+
+__all__ = ["add_arguments", "run"]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the ``report`` arguments to ``parser``.
+
+    Examples
+    --------
+    >>> import argparse
+    >>> p = argparse.ArgumentParser(prog="rlgdemod report")
+    >>> add_arguments(p)
+    >>> a = p.parse_args(["rec.npz", "-o", "out", "--truth", "t.npy", "--q1", "1e-4"])
+    >>> a.input, a.output, a.truth, a.method, a.setting_q1
+    ('rec.npz', 'out', 't.npy', None, '1e-4')
+    """
+    from rlgdemod.cli.main import add_input_arguments, add_setting_arguments
+
+    parser.add_argument("input", metavar="INPUT", help=".npy, .npz (e.g. from rlgdemod simulate: "
+                        "its truth is used), .csv, or a raw counter dump (.i16/.i32/.i64 or "
+                        "--format)")
+    parser.add_argument("-o", "--output", required=True, metavar="DIR",
+                        help="folder for report.html and metrics.json (created if needed)")
+    parser.add_argument("--truth", metavar="FILE",
+                        help="true angle, pulses: .npy, .npz (array 'truth') or .csv (column "
+                             "'truth', or truth_0.. / truth_x..)")
+    add_input_arguments(parser)
+    parser.add_argument("--pulse-arcsec", type=float, default=None, metavar="ARCSEC",
+                        help="angle of one pulse, arcsec (default: from a simulate .npz, else "
+                             "0.466)")
+    parser.add_argument("--settle-s", type=float, default=None, metavar="S",
+                        help="initial span the metrics skip, s (default max(0.25 s, "
+                             "4 x delay / fs))")
+    parser.add_argument("--title", default=None, help="the report's title")
+    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+    add_setting_arguments(parser)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``rlgdemod report`` with parsed arguments; returns the exit status (0).
+
+    Raises
+    ------
+    InputError
+        matplotlib missing, an unreadable input or truth, lengths that do not match (both are
+        named), bad settings, a record too short for the metrics, or a folder that cannot be
+        written.
+    """
+    try:
+        import matplotlib
+    except ImportError:
+        from rlgdemod.report.html import MISSING_MATPLOTLIB
+
+        raise InputError(MISSING_MATPLOTLIB) from None
+    matplotlib.use("Agg")
+
+    from rlgdemod.cli import evaluate as cli_evaluate
+    from rlgdemod.api import demodulate
+    from rlgdemod.cli.main import fs_from_args, method_from_args, settings_from_args
+    from rlgdemod.io.files import npz_metadata, open_counts
+    from rlgdemod.report.html import check_out_dir, write_report
+
+    check_out_dir(args.output)  # before any work, and named once
+    src = open_counts(args.input, fmt=args.format, column=args.column,
+                      counter_bits=args.counter_bits)
+    counts = src.read()
+    fs = fs_from_args(args, src)
+    settings = settings_from_args(args)
+    method, zero_lag = method_from_args(args)
+    try:
+        result = demodulate(counts, fs=fs, method=method, zero_lag=zero_lag, **settings)
+    except InputError as exc:  # e.g. no dither found: say in which file
+        raise InputError(f"{src.where}: {exc}") from None
+
+    truth, truth_from, truth_path, pulse_arcsec = None, None, src.path, args.pulse_arcsec
+    if src.fmt == "npz":
+        # the file's truth is read only when no --truth replaces it
+        extras = npz_metadata(src.path, read_truth=args.truth is None)
+        if pulse_arcsec is None:
+            pulse_arcsec = extras.pulse_arcsec
+        if extras.truth is not None:
+            truth, truth_from = extras.truth, f"{src.path} (array 'truth')"
+    shape = counts.shape
+    if args.truth is not None:
+        path = Path(args.truth)
+        truth = cli_evaluate._load_signal(path, "truth", src.n_axes)
+        truth_from, truth_path = str(path), path
+    if truth is not None:
+        truth = cli_evaluate._match(truth_path, truth, src.path, shape)
+        truth = truth_on_counter_scale(truth, counts[:1], src.counter_bits)
+
+    extra = {"input": str(src.path), "input_format": src.fmt,
+             "input_columns": ", ".join(map(str, src.columns)) or "-",
+             "input_counter_bits": src.counter_bits, "fs_source": (
+                 "--fs" if args.fs is not None else ("file" if src.fs is not None else "default")),
+             "truth": truth_from or "none", "method": method, "zero_lag": args.zero_lag,
+             "command_line_settings": settings or "none (defaults)"}
+    title = args.title or f"rlgdemod report: {src.path.name}"
+    try:
+        path = write_report(args.output, counts, result, truth, title=title, extra_settings=extra,
+                            pulse_arcsec=0.466 if pulse_arcsec is None else pulse_arcsec,
+                            settle_s=args.settle_s)
+    except InputError as exc:
+        raise InputError(f"{src.path}: {exc}") from None
+    if not args.quiet:
+        print(f"wrote {path}: {src.n_samples} samples x {src.n_axes} axis(es), method "
+              f"{method}, {'with' if truth is not None else 'without'} truth")
+    return 0
