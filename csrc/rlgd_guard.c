@@ -177,10 +177,26 @@ rlgd_count rlgd_guard_bridge(rlgd_guard *g, rlgd_real predicted_dz)
     ++g->sample;
     ++g->bridged;
     g->last_fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
+    /* what the prediction missed over the gap comes in with the next counts: stand down until
+     * the innovations are back within the threshold */
     g->after_gap = 1;
+    g->armed = 0;
+    g->quiet = 0;
     age_jumps(g);
     return g->last_fed;
 }
+
+void rlgd_guard_stats(const rlgd_guard *g, int64_t *rejected, int64_t *read_errors, int64_t *jumps,
+                      int64_t *released, int64_t *bridged)
+{
+    if (rejected) *rejected = g->rejected;
+    if (read_errors) *read_errors = g->read_errors;
+    if (jumps) *jumps = g->jumps;
+    if (released) *released = g->released;
+    if (bridged) *bridged = g->bridged;
+}
+
+double rlgd_guard_threshold(const rlgd_guard *g) { return threshold(g); }
 
 int64_t rlgd_guard_offset(const rlgd_guard *g) { return g->offset; }
 

@@ -26,7 +26,8 @@
  *
  * Missing samples (a logger's gap, the counter counting on): rlgd_guard_bridge gives the count to
  * feed for each missing sample (the prediction, rounded), so that the method steps through the gap
- * keeping its dither phase; the first sample after a gap is fed unscreened.
+ * keeping its dither phase; after a gap the guard stands down until it is quiet again (what the
+ * prediction missed over the gap comes in with the next counts).
  *
  * Cost per sample: one prediction (about 20 flops beside kalman-iq), a compare, and for the
  * counters and the offset a few integer operations.
@@ -110,6 +111,15 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
 
 /* A missing sample: the count to feed the method (the prediction, rounded). */
 rlgd_count rlgd_guard_bridge(rlgd_guard *g, rlgd_real predicted_dz);
+
+/* What it has done since the reset: samples held (rejected), held samples found to be read errors,
+ * jumps followed, held samples released as motion, missing samples bridged. Any pointer may be
+ * NULL. */
+void rlgd_guard_stats(const rlgd_guard *g, int64_t *rejected, int64_t *read_errors, int64_t *jumps,
+                      int64_t *released, int64_t *bridged);
+
+/* The current threshold, pulses. */
+double rlgd_guard_threshold(const rlgd_guard *g);
 
 /* O now, and O as it was at sample k - D (for the delayed output), pulses; after a screen. */
 int64_t rlgd_guard_offset(const rlgd_guard *g);

@@ -20,7 +20,14 @@ METHODS = tuple(_methods.REGISTRY)
 #: on every simulated scenario (docs/zero_latency_estimator.md).
 DEFAULT_METHOD = "kalman-iq"
 
-_OTHER_SETTINGS = {"counter_bits": None, "precision": "double"}
+_OTHER_SETTINGS = {"counter_bits": None, "precision": "double", "guard": True}
+
+#: The longest gap of missing samples (``t=``) bridged by prediction, samples; a longer one is an
+#: input error (docs/zero_latency_estimator.md, section 8).
+MAX_GAP_SAMPLES = 50
+
+#: How far a time (``t=`` in seconds) may sit from the sample grid ``k / fs``, samples.
+GRID_TOLERANCE_SAMPLES = 0.01
 
 #: What asking for the design before the first chunk gets, when the first chunk designs it.
 _NO_DITHER_YET = ("without dither_hz the dither frequency is found in the first chunk: call "
@@ -84,17 +91,21 @@ class _Axis:
         precision = s["precision"]
         if precision not in ("double", "float"):
             raise InputError(f"precision must be 'double' or 'float', got {precision!r}")
+        guard = s["guard"]
+        if not isinstance(guard, (bool, np.bool_)):
+            raise InputError(f"guard must be True or False, got {guard!r}")
         self.ctx = _methods.AxisContext(fs=fs, design=self.design,
                                         settings={**self.design.settings, **own}, precision=precision,
                                         zero_lag=zero_lag, pickoff=pickoff,
-                                        coupled_hz=tuple(coupled_hz), given=frozenset(given))
+                                        coupled_hz=tuple(coupled_hz), given=frozenset(given),
+                                        guard=bool(guard))
         self.method = method
         # built now, or from the first chunk when a setting is measured (or tuned) on the data
         self.built_from_data = method.needs_data(own, frozenset(given))
         self.core = None if self.built_from_data else self._build_core()
         self.unwrapper = CounterUnwrapper(s["counter_bits"]) if s["counter_bits"] is not None else None
         self.settings = {**self.design.settings, **own, "counter_bits": s["counter_bits"],
-                         "precision": precision, "fs_hz": fs,
+                         "precision": precision, "guard": bool(guard), "fs_hz": fs,
                          "delay_samples": self.design.delay_samples,
                          "method": method.name, "zero_lag": zero_lag, "pickoff": pickoff,
                          "fir_report": self.design.fir_report,
@@ -125,11 +136,14 @@ class _Axis:
         if self.unwrapper is not None:
             self.unwrapper.reset()
 
-    def _build_from(self, z: np.ndarray) -> None:
-        """Build the core from the record's first chunk ``z`` (unwrapped counts)."""
+    def _build_from(self, z: np.ndarray, gaps: np.ndarray | None = None) -> None:
+        """Build the core from the record's first chunk ``z`` (unwrapped counts; ``gaps``: the
+        samples missing before each, or None)."""
         self.ctx.first_chunk = z
+        self.ctx.first_chunk_gaps = gaps
         self.core = self._build_core()
         self.ctx.first_chunk = None
+        self.ctx.first_chunk_gaps = None
         if "period_samples_used" in self.ctx.settings:
             self.settings["period_samples_used"] = self.ctx.settings["period_samples_used"]
         self._report()
@@ -142,18 +156,26 @@ class _Axis:
             z = CounterUnwrapper(bits).process(counts) if bits is not None else counts
             self._build_from(np.ascontiguousarray(z, dtype=np.int64))
 
-    def process(self, counts: np.ndarray, pickoff: np.ndarray | None) -> tuple[np.ndarray, ...]:
+    def process(self, counts: np.ndarray, pickoff: np.ndarray | None,
+                gaps: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
         z = self.unwrapper.process(counts) if self.unwrapper is not None else counts
         z = np.ascontiguousarray(z, dtype=np.int64)
         if self.core is None:
-            self._build_from(z)
+            self._build_from(z, gaps)
         n = z.shape[0]
         zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
         gains = np.empty((n, 2))
+        rejected = np.zeros(n, dtype=np.uint8)
         pk = None if pickoff is None else np.ascontiguousarray(pickoff, dtype=np.float64)
-        self.core.process(z, pk, zl, fir, st, gains)
+        if getattr(self.core, "guarded", False):
+            self.core.process(z, pk, zl, fir, st, gains, gaps=gaps, rejected=rejected)
+        elif gaps is not None and gaps.any():
+            raise InputError(f"method {self.method.name!r} cannot bridge missing samples (its core "
+                             f"takes no gaps)")
+        else:  # a registered method of its own, without the guard
+            self.core.process(z, pk, zl, fir, st, gains)
         self._report()
-        return zl, fir, st, gains
+        return zl, fir, st, gains, rejected.astype(bool)
 
 
 class Demodulator:
@@ -256,6 +278,7 @@ class Demodulator:
         self._n_axes = None if n_axes is None else int(n_axes)
         self._axes: list[_Axis] | None = None
         self._samples_seen = 0
+        self._last_number: int | None = None  # the last sample number seen (t), across chunks
         self._diverged: str | None = None  # what diverged where: no further chunk until reset()
         self._whole_record = bool(whole_record)
         if self._n_axes is not None and "dither_hz" in self._settings:
@@ -384,14 +407,23 @@ class Demodulator:
                 for a in self._axes:
                     a.reset()
         self._samples_seen = 0
+        self._last_number = None
         self._diverged = None
 
-    def process(self, chunk, *, pickoff=None, where: str = "counts") -> DemodResult:
+    def process(self, chunk, *, pickoff=None, t=None, where: str = "counts") -> DemodResult:
         """Demodulate the next chunk: shape (n,) or (n, axes); returns n output samples.
 
         ``pickoff``: the dither pickoff sampled with the counts, same shape (float, in pulses of
         dither angle or any scale the method's settings are tuned for); required when the
         demodulator was made with ``pickoff=True``, refused otherwise.
+
+        ``t``: each sample's time, shape (n,): seconds (floats, on the grid ``k / fs``) or sample
+        numbers (integers), for a record with missing samples. A gap of up to
+        :data:`MAX_GAP_SAMPLES` is bridged by prediction (the estimator steps through the missing
+        samples, keeping the dither's phase); the output is one sample for each given one, at its
+        own time. Across chunks the times go on from the previous chunk's last. Time that does not
+        increase, a gap longer than that or a time off the sample grid is an :class:`InputError`
+        naming the first such sample. Once a stream has had ``t``, every chunk needs it.
 
         A method that diverges (an adaptive filter whose settings are outside its stable range)
         raises an :class:`InputError` naming the axis and the sample of the record (counted over
@@ -409,16 +441,20 @@ class Demodulator:
                              f"got shape {arr.shape}")
         counts = as_counts(arr, where=where, first_sample=self._samples_seen)
         n_axes = self._chunk_axes(counts, where)
+        gaps, numbers = self._check_times(t, counts.shape[0], where)
         if self._axes is None:
             self._build(n_axes, counts)
         pk = self._check_pickoff(pickoff, counts.shape, where)
+        if gaps is not None and pk is not None and gaps.any():
+            raise InputError(f"{where}: samples are missing (t) and the method takes a pickoff: a "
+                             f"pickoff reference cannot be bridged; give the samples without gaps")
         cols = [counts] if counts.ndim == 1 else [counts[:, i] for i in range(n_axes)]
         pcols = ([None] * n_axes if pk is None else [pk] if pk.ndim == 1
                  else [pk[:, i] for i in range(n_axes)])
         if self._samples_seen == 0:  # demodulate(): the first chunk is the whole record
             for ax in self._axes:
                 ax.ctx.whole_record = self._whole_record
-        outs = [ax.process(c, p) for ax, c, p in zip(self._axes, cols, pcols)]
+        outs = [ax.process(c, p, gaps) for ax, c, p in zip(self._axes, cols, pcols)]
         for i, o in enumerate(outs):
             bad = ~np.isfinite(o[0])
             if bad.any():  # a diverged adaptive filter: say so, never hand out NaN as an angle
@@ -429,11 +465,64 @@ class Demodulator:
                 raise InputError(f"{where}: {self._diverged}; its settings are outside their "
                                  f"stable range")
         self._samples_seen += counts.shape[0]
-        zl, fir, st, gains = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
-                              else outs[0][j] for j in range(4))
+        if numbers is not None and numbers.size:
+            self._last_number = int(numbers[-1])
+        zl, fir, st, gains, rejected = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
+                                        else outs[0][j] for j in range(5))
         return DemodResult(zero_lag=zl, fir=fir, stripped=st, gains=gains, fs=self.fs,
                            delay=self._axes[0].design.delay_samples, method=self.method,
-                           settings=[a.settings for a in self._axes])
+                           settings=[a.settings for a in self._axes], rejected=rejected,
+                           sample_numbers=numbers)
+
+    def _check_times(self, t, n: int, where: str):
+        """``t`` as (samples missing before each sample, int64; the sample numbers), or (None, None)."""
+        if t is None:
+            if self._last_number is not None:
+                raise InputError(f"{where}: the stream's earlier chunks had times (t); give them "
+                                 f"with every chunk")
+            return None, None
+        if self._samples_seen and self._last_number is None:
+            raise InputError(f"{where}: times (t) given from the middle of a stream; give them "
+                             f"from its first chunk on (or reset() first)")
+        arr = np.asarray(t)
+        if arr.ndim != 1 or arr.shape[0] != n:
+            raise InputError(f"{where}: t has shape {arr.shape}, the counts {n} samples: one time "
+                             f"per sample")
+        first = self._samples_seen
+        if arr.dtype.kind in "iu":
+            numbers = arr.astype(np.int64)
+        elif arr.dtype.kind == "f":
+            bad = ~np.isfinite(arr)
+            if bad.any():
+                raise InputError(f"{where}: sample {first + int(np.argmax(bad))}: time t is not "
+                                 f"finite")
+            k = arr.astype(np.float64) * self.fs
+            numbers = np.round(k).astype(np.int64)
+            off = np.abs(k - numbers) > GRID_TOLERANCE_SAMPLES
+            if off.any():
+                i = int(np.argmax(off))
+                raise InputError(f"{where}: sample {first + i}: time {arr[i]!r} s is "
+                                 f"{k[i] - numbers[i]:+.3f} samples off the sample grid k / fs "
+                                 f"(fs = {self.fs:g} Hz): irregular sampling is not bridged")
+        else:
+            raise InputError(f"{where}: t must be times in seconds (floats) or sample numbers "
+                             f"(integers), got dtype {arr.dtype}")
+        step = np.diff(numbers) if self._last_number is None else np.diff(
+            np.concatenate([[self._last_number], numbers]))
+        gaps = np.zeros(n, dtype=np.int64)
+        if step.size:
+            if (step < 1).any():
+                i = int(np.argmax(step < 1)) + (1 if self._last_number is None else 0)
+                raise InputError(f"{where}: sample {first + i}: time does not increase (sample "
+                                 f"number {int(numbers[i])} after {int(numbers[i - 1]) if i else self._last_number})")
+            if (step - 1 > MAX_GAP_SAMPLES).any():
+                i = int(np.argmax(step - 1 > MAX_GAP_SAMPLES))
+                j = i + (1 if self._last_number is None else 0)
+                raise InputError(f"{where}: sample {first + j}: {int(step[i]) - 1} samples are "
+                                 f"missing before it, more than the {MAX_GAP_SAMPLES} bridged by "
+                                 f"prediction")
+            gaps[n - step.size:] = step - 1
+        return np.ascontiguousarray(gaps), numbers
 
 
     def _check_pickoff(self, pickoff, shape: tuple, where: str) -> np.ndarray | None:
@@ -459,7 +548,7 @@ class Demodulator:
 
 
 def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
-               zero_lag: bool | None = None, pickoff=None, **settings) -> DemodResult:
+               zero_lag: bool | None = None, pickoff=None, t=None, **settings) -> DemodResult:
     """Demodulate a whole record with zero latency.
 
     Parameters
@@ -476,8 +565,13 @@ def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
     pickoff : array_like, optional
         An external dither pickoff sampled with the counts, same shape: the reference of kalman,
         lms and rls instead of the band-pass of the counts.
+    t : array_like, optional
+        Each sample's time, seconds (floats) or sample numbers (integers), for a record with missing
+        samples: gaps of up to :data:`MAX_GAP_SAMPLES` are bridged by prediction, the output is
+        given at the input's own times (see :meth:`Demodulator.process`).
     **settings
-        See :class:`Demodulator`.
+        See :class:`Demodulator`. ``guard`` (default True): the read-error guard in front of the
+        method (docs/zero_latency_estimator.md, section 8); False lets every count in as read.
 
     Returns
     -------
@@ -485,7 +579,9 @@ def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
         ``.zero_lag`` (the method's real-time angle), ``.fir`` (the FIR of the counts, D samples
         late: the common yardstick), ``.stripped`` (pulses; for fir and integer-period the same as
         ``.zero_lag``) and ``.gains`` (the stripper's two coefficients, NaN for fir and
-        integer-period), one sample per input sample, and ``.settings`` with the filters' reports.
+        integer-period), one sample per input sample, ``.rejected`` (True where the read-error guard
+        held the sample's count: its output is the prediction) and ``.settings`` with the filters'
+        reports and each axis's guard counters (``settings[axis]["read_error_guard"]``).
 
     Examples
     --------
@@ -508,4 +604,4 @@ def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
     n_axes = 1 if arr.ndim == 1 else (arr.shape[1] if arr.ndim == 2 else None)
     demod = Demodulator(fs=fs, method=method, n_axes=n_axes, zero_lag=zero_lag,
                         pickoff=pickoff is not None, whole_record=True, **settings)
-    return demod.process(arr, pickoff=pickoff)
+    return demod.process(arr, pickoff=pickoff, t=t)

@@ -33,7 +33,13 @@ class DemodResult:
     method : str
         The method that produced the result.
     settings : list of dict
-        Every setting used, one dict per axis, with units in the key names.
+        Every setting used, one dict per axis, with units in the key names; the read-error guard's
+        counters in ``settings[axis]["read_error_guard"]``.
+    rejected : ndarray of bool or None
+        True where the read-error guard held the sample's count (it was not used: the output there
+        is the prediction), shape as ``zero_lag``.
+    sample_numbers : ndarray of int64 or None
+        The sample number of each sample when times were given (``t=``), else None.
     """
 
     zero_lag: np.ndarray
@@ -44,9 +50,19 @@ class DemodResult:
     delay: int
     method: str = "kalman"
     settings: list = field(default_factory=list)
+    rejected: np.ndarray | None = None
+    sample_numbers: np.ndarray | None = None
 
     def __len__(self) -> int:
         return int(self.zero_lag.shape[0])
+
+    @property
+    def n_rejected(self) -> list:
+        """Samples the guard rejected, per axis."""
+        if self.rejected is None:
+            return [0] * self.n_axes
+        r = self.rejected.reshape(len(self), -1)
+        return [int(x) for x in r.sum(axis=0)]
 
     @property
     def n_axes(self) -> int:

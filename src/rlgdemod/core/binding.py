@@ -9,6 +9,7 @@ against the double reference.
 from __future__ import annotations
 
 import ctypes
+import math
 import os
 import sys
 from pathlib import Path
@@ -21,6 +22,7 @@ _HERE = Path(__file__).resolve().parents[1]  # the package folder, where pip ins
 
 _c_double_p = ctypes.POINTER(ctypes.c_double)
 _c_int64_p = ctypes.POINTER(ctypes.c_int64)
+_c_uint8_p = ctypes.POINTER(ctypes.c_uint8)
 
 
 class KalmanConfig(ctypes.Structure):
@@ -80,6 +82,24 @@ class IQKFConfig(ctypes.Structure):
                 ("track_block", ctypes.c_int), ("track_limit", ctypes.c_double)]
 
 
+class GuardConfig(ctypes.Structure):
+    """Mirror of ``rlgd_guard_config`` (csrc/rlgd_guard.h)."""
+
+    _fields_ = [("sigma", ctypes.c_double), ("k_sigma", ctypes.c_double), ("floor", ctypes.c_double),
+                ("rms_samples", ctypes.c_double), ("arm_samples", ctypes.c_int),
+                ("delay", ctypes.c_int), ("enabled", ctypes.c_int)]
+
+
+#: The read-error guard's settings (csrc/rlgd_guard.h; docs/zero_latency_estimator.md, section 8):
+#: a count is held when its innovation exceeds ``k_sigma`` innovation stds (the design's, or the
+#: running RMS when larger, up to 4x), and at least ``floor_pulses``; the running RMS averages over
+#: ``rms_seconds``; the guard acts after ``arm_samples`` innovations in a row within the threshold.
+GUARD_DEFAULTS = {"k_sigma": 10.0, "floor_pulses": 3.0, "rms_seconds": 1.0, "arm_samples": 64}
+
+#: What the guard's counters are called in ``settings["guard"]``.
+GUARD_COUNTS = ("rejected", "read_errors", "jumps", "released", "bridged")
+
+
 def _library_names(stem: str) -> list[str]:
     if sys.platform == "win32":
         return [f"{stem}.dll", f"lib{stem}.dll"]
@@ -123,6 +143,21 @@ def _declare(lib: ctypes.CDLL) -> None:
                                     _c_double_p, _c_double_p]),
         "rlgd_pipeline_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
                                       _c_double_p]),
+        "rlgd_sizeof_guard": (i64, []),
+        "rlgd_guard_init": (i, [p, ctypes.POINTER(GuardConfig)]),
+        "rlgd_guard_init_predictor": (i, [p, ctypes.POINTER(GuardConfig), ctypes.POINTER(IQKFConfig),
+                                          _c_double_p, i]),
+        "rlgd_guard_reset": (v, [p]),
+        "rlgd_guard_stats": (v, [p, _c_int64_p, _c_int64_p, _c_int64_p, _c_int64_p, _c_int64_p]),
+        "rlgd_guard_threshold": (ctypes.c_double, [p]),
+        "rlgd_guard_iqpipe_process": (v, [p, p, _c_int64_p, _c_int64_p, i64, _c_double_p,
+                                          _c_double_p, _c_double_p, _c_double_p, _c_double_p,
+                                          _c_uint8_p]),
+        "rlgd_guard_pipeline_process": (v, [p, p, _c_int64_p, _c_int64_p, i64, _c_double_p,
+                                            _c_double_p, _c_double_p, _c_double_p, _c_uint8_p]),
+        "rlgd_guard_demod_process": (v, [p, p, _c_int64_p, _c_double_p, _c_int64_p, i64,
+                                         _c_double_p, _c_double_p, _c_double_p, _c_double_p,
+                                         _c_uint8_p]),
     }
     for name, (restype, argtypes) in sigs.items():
         fn = getattr(lib, name)
@@ -171,6 +206,80 @@ def _check(lib: ctypes.CDLL, status: int, what: str) -> None:
         raise CoreError(f"{what}: {lib.rlgd_status_string(status).decode()} (status {status})")
 
 
+def _iq_config(design) -> IQKFConfig:
+    """An ``rlgd_iqkf_config`` from a design's ``config`` dict."""
+    c = design.config
+    cfg = IQKFConfig(omega=c["omega"], body_order=c["body_order"], num_tones=c["num_tones"],
+                     track_gain=c["track_gain"], track_block=c["track_block"],
+                     track_limit=c["track_limit"])
+    for h in range(c["num_tones"]):
+        cfg.tone_mult[h] = c["tone_mult"][h]
+        cfg.tone_omega[h] = c["tone_omega"][h]
+    return cfg
+
+
+class Guard:
+    """The read-error guard (``rlgd_guard``) of one axis, in a buffer owned by Python.
+
+    Parameters
+    ----------
+    sigma : float
+        The predictor's steady-state innovation std, pulses.
+    delay : int
+        The FIR's delay D, samples (the delayed output gets the offset of sample k - D).
+    fs : float
+        Sample rate, Hz (for ``rms_seconds``).
+    predictor : design, optional
+        A kalman-iq design (its ``config`` and ``gain``) the guard runs as its own predictor, for
+        methods without a dither-aware prediction; None: the method predicts (kalman-iq).
+    enabled : bool
+        False: every count passes (the wrappers still run, for timing and comparison).
+    precision : {"double", "float"}
+    settings : dict, optional
+        Overrides of :data:`GUARD_DEFAULTS`.
+    """
+
+    def __init__(self, sigma: float, delay: int, fs: float, *, predictor=None, enabled: bool = True,
+                 precision: str = "double", settings: dict | None = None):
+        self._lib = library(precision)
+        self._state = np.zeros((int(self._lib.rlgd_sizeof_guard()) + 7) // 8, dtype=np.float64)
+        s = {**GUARD_DEFAULTS, **(settings or {})}
+        self.config = GuardConfig(sigma=float(sigma), k_sigma=float(s["k_sigma"]),
+                                  floor=float(s["floor_pulses"]),
+                                  rms_samples=max(1.0, float(s["rms_seconds"]) * fs),
+                                  arm_samples=int(s["arm_samples"]), delay=int(delay),
+                                  enabled=int(bool(enabled)))
+        self.settings = {**s, "enabled": bool(enabled), "sigma_pulses": float(sigma),
+                         "own_predictor": predictor is not None}
+        if predictor is None:
+            status = self._lib.rlgd_guard_init(self.address, ctypes.byref(self.config))
+        else:
+            self._gain = np.ascontiguousarray(predictor.gain, dtype=np.float64)
+            status = self._lib.rlgd_guard_init_predictor(
+                self.address, ctypes.byref(self.config), ctypes.byref(_iq_config(predictor)),
+                _ptr(self._gain, ctypes.c_double), len(self._gain))
+        _check(self._lib, status, "rlgd_guard_init")
+
+    @property
+    def address(self) -> int:
+        return self._state.ctypes.data
+
+    def reset(self) -> None:
+        self._lib.rlgd_guard_reset(self.address)
+
+    def stats(self) -> dict:
+        """The guard's counters since the reset (:data:`GUARD_COUNTS`), and its threshold now."""
+        vals = [ctypes.c_int64() for _ in GUARD_COUNTS]
+        self._lib.rlgd_guard_stats(self.address, *[ctypes.byref(v) for v in vals])
+        out = {k: int(v.value) for k, v in zip(GUARD_COUNTS, vals)}
+        out["threshold_pulses"] = float(self._lib.rlgd_guard_threshold(self.address))
+        return out
+
+
+def _gaps_ptr(gaps):
+    return None if gaps is None else _ptr(gaps, ctypes.c_int64)
+
+
 class Pipeline:
     """One axis of the zero-latency pipeline (``rlgd_pipeline``) in a buffer owned by Python.
 
@@ -184,10 +293,13 @@ class Pipeline:
         The Kalman settings q1, q2, q3, r, p_gain, p3, p4.
     precision : {"double", "float"}
         Which build of the core computes.
+    guard : Guard, optional
+        The read-error guard in front of it (with its own predictor); None: counts go in as read.
     """
 
     def __init__(self, fir_taps: np.ndarray, sos: np.ndarray, kalman: dict,
-                 precision: str = "double"):
+                 precision: str = "double", guard: Guard | None = None):
+        self.guard = guard
         self._lib = library(precision)
         # float64 elements: NumPy aligns them for any C scalar the struct holds.
         self._state = np.zeros((int(self._lib.rlgd_sizeof_pipeline()) + 7) // 8, dtype=np.float64)
@@ -205,10 +317,22 @@ class Pipeline:
 
     def reset(self) -> None:
         self._lib.rlgd_pipeline_reset(self._address)
+        if self.guard is not None:
+            self.guard.reset()
 
     def process(self, counts: np.ndarray, zero_lag: np.ndarray, fir: np.ndarray,
-                stripped: np.ndarray, gains: np.ndarray) -> None:
-        """Run contiguous int64 ``counts`` through; write float64 outputs in place (gains (n, 2))."""
+                stripped: np.ndarray, gains: np.ndarray, gaps: np.ndarray | None = None,
+                rejected: np.ndarray | None = None) -> None:
+        """Run contiguous int64 ``counts`` through; write float64 outputs in place (gains (n, 2)).
+        With a guard: ``gaps`` (int64, samples missing before each count, or None) and
+        ``rejected`` (uint8, 1 where a count was held, or None)."""
+        if self.guard is not None:
+            self._lib.rlgd_guard_pipeline_process(
+                self.guard.address, self._address, _ptr(counts, ctypes.c_int64), _gaps_ptr(gaps),
+                counts.shape[0], _ptr(zero_lag, ctypes.c_double), _ptr(fir, ctypes.c_double),
+                _ptr(stripped, ctypes.c_double), _ptr(gains, ctypes.c_double),
+                _ptr(rejected, ctypes.c_uint8))
+            return
         self._lib.rlgd_pipeline_process(self._address, _ptr(counts, ctypes.c_int64), counts.shape[0],
                                         _ptr(zero_lag, ctypes.c_double), _ptr(fir, ctypes.c_double),
                                         _ptr(stripped, ctypes.c_double),
@@ -236,9 +360,13 @@ class Demod:
         ``notch_bandwidth_hz``, ``notch_mu``, ``notch_track_hz``, ``period_samples``; missing ones
         are 1 (never read by a method that does not use them).
     precision : {"double", "float"}
+    guard : Guard, optional
+        The read-error guard in front of it (with its own predictor); None: counts go in as read.
     """
 
-    def __init__(self, method: str, fir_taps, sos, settings: dict, precision: str = "double"):
+    def __init__(self, method: str, fir_taps, sos, settings: dict, precision: str = "double",
+                 guard: Guard | None = None):
+        self.guard = guard
         self._lib = library(precision)
         self._state = np.zeros((int(self._lib.rlgd_sizeof_demod()) + 7) // 8, dtype=np.float64)
         g = lambda k: float(settings.get(k, 1.0))  # noqa: E731
@@ -269,10 +397,22 @@ class Demod:
 
     def reset(self) -> None:
         self._lib.rlgd_demod_reset(self._address)
+        if self.guard is not None:
+            self.guard.reset()
 
     def process(self, counts: np.ndarray, pickoff: np.ndarray | None, zero_lag: np.ndarray,
-                fir: np.ndarray, stripped: np.ndarray, gains: np.ndarray) -> None:
-        """Run contiguous int64 ``counts`` (and float64 ``pickoff`` or None) through; outputs in place."""
+                fir: np.ndarray, stripped: np.ndarray, gains: np.ndarray,
+                gaps: np.ndarray | None = None, rejected: np.ndarray | None = None) -> None:
+        """Run contiguous int64 ``counts`` (and float64 ``pickoff`` or None) through; outputs in place.
+        With a guard: ``gaps`` and ``rejected`` as :meth:`Pipeline.process`."""
+        if self.guard is not None:
+            self._lib.rlgd_guard_demod_process(
+                self.guard.address, self._address, _ptr(counts, ctypes.c_int64),
+                _ptr(pickoff, ctypes.c_double), _gaps_ptr(gaps), counts.shape[0],
+                _ptr(zero_lag, ctypes.c_double), _ptr(fir, ctypes.c_double),
+                _ptr(stripped, ctypes.c_double), _ptr(gains, ctypes.c_double),
+                _ptr(rejected, ctypes.c_uint8))
+            return
         self._lib.rlgd_demod_process(self._address, _ptr(counts, ctypes.c_int64),
                                      _ptr(pickoff, ctypes.c_double), counts.shape[0],
                                      _ptr(zero_lag, ctypes.c_double), _ptr(fir, ctypes.c_double),
@@ -294,19 +434,27 @@ class IQPipeline:
         The estimator's design (its ``config`` and ``gain``).
     precision : {"double", "float"}
         Which build of the core computes.
+    guard : bool or dict
+        The read-error guard in front of it, predicting with the estimator's own state (True: the
+        :data:`GUARD_DEFAULTS`; a dict overrides them, with ``enabled`` False to let every count
+        pass; False: no guard at all, counts go in as read). Its threshold's scale is the design's
+        innovation std.
+    fs : float
+        Sample rate, Hz (for the guard's running RMS).
     """
 
-    def __init__(self, fir_taps: np.ndarray, design, precision: str = "double"):
+    def __init__(self, fir_taps: np.ndarray, design, precision: str = "double", guard=True,
+                 fs: float = 4000.0):
         self._lib = library(precision)
         self._state = np.zeros((int(self._lib.rlgd_sizeof_iqpipe()) + 7) // 8, dtype=np.float64)
         taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
-        c = design.config
-        cfg = IQKFConfig(omega=c["omega"], body_order=c["body_order"], num_tones=c["num_tones"],
-                         track_gain=c["track_gain"], track_block=c["track_block"],
-                         track_limit=c["track_limit"])
-        for h in range(c["num_tones"]):
-            cfg.tone_mult[h] = c["tone_mult"][h]
-            cfg.tone_omega[h] = c["tone_omega"][h]
+        cfg = _iq_config(design)
+        self.guard = None
+        if guard is not False:
+            opts = dict(guard) if isinstance(guard, dict) else {}
+            enabled = opts.pop("enabled", True)
+            self.guard = Guard(math.sqrt(design.innovation_var), (len(taps) - 1) // 2, fs,
+                               enabled=enabled, precision=precision, settings=opts)
         self._gain = np.ascontiguousarray(design.gain, dtype=np.float64)
         status = self._lib.rlgd_iqpipe_init(self._state.ctypes.data, _ptr(taps, ctypes.c_double),
                                             len(taps), ctypes.byref(cfg),
@@ -315,10 +463,22 @@ class IQPipeline:
 
     def reset(self) -> None:
         self._lib.rlgd_iqpipe_reset(self._state.ctypes.data)
+        if self.guard is not None:
+            self.guard.reset()
 
-    def process(self, counts: np.ndarray, zero_lag, fir, stripped, phasor, omega) -> None:
+    def process(self, counts: np.ndarray, zero_lag, fir, stripped, phasor, omega,
+                gaps: np.ndarray | None = None, rejected: np.ndarray | None = None) -> None:
         """Run contiguous int64 ``counts`` through; write float64 outputs in place (any may be None;
-        ``phasor`` (n, 2), ``omega`` rad/sample)."""
+        ``phasor`` (n, 2), ``omega`` rad/sample). With the guard: ``gaps`` and ``rejected`` as
+        :meth:`Pipeline.process`."""
+        if self.guard is not None:
+            self._lib.rlgd_guard_iqpipe_process(
+                self.guard.address, self._state.ctypes.data, _ptr(counts, ctypes.c_int64),
+                _gaps_ptr(gaps), counts.shape[0], _ptr(zero_lag, ctypes.c_double),
+                _ptr(fir, ctypes.c_double), _ptr(stripped, ctypes.c_double),
+                _ptr(phasor, ctypes.c_double), _ptr(omega, ctypes.c_double),
+                _ptr(rejected, ctypes.c_uint8))
+            return
         self._lib.rlgd_iqpipe_process(self._state.ctypes.data, _ptr(counts, ctypes.c_int64),
                                       counts.shape[0], _ptr(zero_lag, ctypes.c_double),
                                       _ptr(fir, ctypes.c_double), _ptr(stripped, ctypes.c_double),

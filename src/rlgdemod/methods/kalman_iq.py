@@ -396,7 +396,8 @@ def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, 
 
 def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
               coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
-              candidates=TUNE_CANDIDATES, starts=(0,), **settings) -> tuple[dict, list]:
+              candidates=TUNE_CANDIDATES, starts=(0,), guard: bool = True, gaps=None,
+              **settings) -> tuple[dict, list]:
     """Pick the noise parameters from the record itself, against the time-aligned FIR.
 
     The FIR's output at sample ``k + D`` is the exact low-passed angle of sample ``k``; each candidate
@@ -404,7 +405,10 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     and scored by the RMS of ``zero_lag[k] - fir[k + D]`` after ``settle_s``. No truth is needed: this
     is the seed paper's own yardstick, turned into a criterion. With several ``starts`` (sample
     indices of windows of ``seconds``), a candidate's score is its worst window's: the choice must
-    hold where the record is hardest.
+    hold where the record is hardest. Each run is behind the read-error guard (``guard``), as the
+    demodulation will be, so a bad count in the window scores no candidate. ``gaps`` (samples
+    missing before each count, or None) are bridged as in the demodulation, and the FIR is aligned
+    by sample number.
 
     Returns ``(best settings, [(candidate dict, score pulses), ...])``.
     """
@@ -412,6 +416,11 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
 
     w = max(int(round(seconds * fs)), 1)
     windows = [np.ascontiguousarray(counts[int(a): int(a) + w], dtype=np.int64) for a in starts]
+    holes = [None] * len(windows)
+    if gaps is not None and np.any(gaps):
+        holes = [np.ascontiguousarray(gaps[int(a): int(a) + w], dtype=np.int64) for a in starts]
+        for h in holes:
+            h[0] = 0  # a window's first sample starts it
     d = (len(fir_taps) - 1) // 2
     s0 = int(round(settle_s * fs))
     for z in windows:
@@ -422,14 +431,24 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     for qb, qe, qp in candidates:
         cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
         des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
-        pipe = _core.IQPipeline(fir_taps, des, precision=precision)
+        pipe = _core.IQPipeline(fir_taps, des, precision=precision, guard=guard, fs=fs)
         worst = 0.0
-        for z in windows:
+        for z, h in zip(windows, holes):
             pipe.reset()
             n = z.shape[0]
             zl, fir = np.empty(n), np.empty(n)
-            pipe.process(z, zl, fir, None, None, None)
-            err = zl[s0:n - d] - fir[s0 + d:]
+            pipe.process(z, zl, fir, None, None, None, gaps=h)
+            if h is None:
+                err = zl[s0:n - d] - fir[s0 + d:]
+            else:  # fir[j] is the angle of sample number num[j] - D: pair it with that sample
+                num = np.cumsum(h + 1)
+                j = np.flatnonzero(np.isin(num - d, num[s0:]))
+                i = np.searchsorted(num, num[j] - d)
+                # leave out what a gap's bridging touched (its first D samples after it, and the
+                # FIR's window over it): the score is the steady tracking, as without gaps
+                after = np.cumsum(np.bincount(num[h > 0], minlength=num[-1] + 1))
+                touched = after[num[j]] - after[np.maximum(num[i] - 2 * d, 0)] > 0
+                err = (zl[i] - fir[j])[~touched]
             worst = max(worst, float(np.sqrt(np.mean(err * err)) + MAX_WEIGHT * np.max(np.abs(err))))
         scores.append((cand, worst))
     best = min(scores, key=lambda t: t[1])[0]

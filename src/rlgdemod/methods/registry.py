@@ -145,7 +145,9 @@ class AxisContext:
     coupled_hz: tuple = ()  # the other gyros' dither frequencies, Hz (several axes)
     given: frozenset = frozenset()  # the setting names the user gave
     first_chunk: np.ndarray | None = field(default=None, repr=False)  # unwrapped counts
+    first_chunk_gaps: np.ndarray | None = field(default=None, repr=False)  # samples missing before each
     whole_record: bool = False  # the first chunk is the whole record (demodulate())
+    guard: bool = True  # the read-error guard in front of the method (rlgd_guard)
 
 
 REGISTRY: dict[str, Method] = {}
@@ -194,19 +196,67 @@ def measure_dither_hz(counts, fs: float) -> float:
 # builders
 
 
-class _PipelineCore:
-    """rlgd_pipeline behind the registry's process signature (the paper's method, as before)."""
+def _side_guard(ctx: AxisContext):
+    """The read-error guard of a method without a dither-aware prediction of its own: a kalman-iq
+    predictor (the untuned, manoeuvre-safe design for this dither) runs beside it. None when the
+    guard is off."""
+    if not ctx.guard:
+        return None
+    from rlgdemod.methods.kalman_iq import design_iqkf
+
+    predictor = design_iqkf(ctx.fs, ctx.settings["dither_hz"], coupled_hz=ctx.coupled_hz)
+    return _core.Guard(math.sqrt(predictor.innovation_var), ctx.design.delay_samples, ctx.fs,
+                       predictor=predictor, precision=ctx.precision)
+
+
+class _GuardedCore:
+    """What every built-in core shares: the guard's counters in ``report["read_error_guard"]``."""
+
+    guarded = True  # process() takes gaps= and rejected=
+
+    def _guard_report(self) -> None:
+        g = self._p.guard
+        self.report["read_error_guard"] = ({"enabled": False} if g is None else
+                                           {**g.settings, **g.stats()})
+
+
+class _PipelineCore(_GuardedCore):
+    """rlgd_pipeline behind the registry's process signature (the paper's method, as before),
+    behind the read-error guard."""
 
     def __init__(self, ctx: AxisContext):
         kal = {k: ctx.settings[k] for k in DEFAULT_KALMAN}
         self._p = _core.Pipeline(ctx.design.fir_taps, ctx.design.bandpass_sos, kal,
-                                 precision=ctx.precision)
+                                 precision=ctx.precision, guard=_side_guard(ctx))
+        self.report: dict = {}
+        self._guard_report()
 
     def reset(self):
         self._p.reset()
+        self._guard_report()
 
-    def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
-        self._p.process(counts, zero_lag, fir, stripped, gains)
+    def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
+        self._p.process(counts, zero_lag, fir, stripped, gains, gaps=gaps, rejected=rejected)
+        self._guard_report()
+
+
+class _DemodCore(_GuardedCore):
+    """rlgd_demod (any peer method) behind the registry's process signature and the guard."""
+
+    def __init__(self, name, ctx: AxisContext, sos, settings):
+        self._p = _core.Demod(name, ctx.design.fir_taps, sos, settings, precision=ctx.precision,
+                              guard=_side_guard(ctx))
+        self.report: dict = {}
+        self._guard_report()
+
+    def reset(self):
+        self._p.reset()
+        self._guard_report()
+
+    def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
+        self._p.process(counts, pickoff, zero_lag, fir, stripped, gains, gaps=gaps,
+                        rejected=rejected)
+        self._guard_report()
 
 
 def _demod_settings(ctx: AxisContext) -> dict:
@@ -239,8 +289,7 @@ def _build_demod(name: str):
             s["period_samples"] = period
             ctx.settings["period_samples_used"] = float(period)
         needs_sos = name in ("kalman", "lms", "rls") and not ctx.pickoff
-        return _core.Demod(name, ctx.design.fir_taps, ctx.design.bandpass_sos if needs_sos else None,
-                           s, precision=ctx.precision)
+        return _DemodCore(name, ctx, ctx.design.bandpass_sos if needs_sos else None, s)
     return build
 
 
@@ -312,8 +361,9 @@ def _iq_checks() -> dict:
 IQ_TUNED_KEYS = ("iq_q_body", "iq_q_envelope", "iq_q_phasor")
 
 
-class _IQCore:
-    """rlgd_iqpipe behind the registry's process signature; ``report`` says what it chose."""
+class _IQCore(_GuardedCore):
+    """rlgd_iqpipe behind the registry's process signature and the read-error guard (predicting
+    with the estimator's own state); ``report`` says what it chose."""
 
     def __init__(self, ctx: AxisContext):
         from rlgdemod.methods.kalman_iq import design_iqkf
@@ -334,8 +384,10 @@ class _IQCore:
                                                     f"{need}: defaults used (iq_q_body "
                                                     f"{iq['iq_q_body']:g}, manoeuvre-safe)"}
         self.design = design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
-        self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision)
+        self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision,
+                                   guard=bool(ctx.guard), fs=ctx.fs)
         self._fs = ctx.fs
+        self._guard_report()
         self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),
                             "iq_dropped": list(self.design.dropped),
                             "iq_states": self.design.num_states,
@@ -351,6 +403,19 @@ class _IQCore:
         fs, taps, seconds = ctx.fs, ctx.design.fir_taps, 4.0
         win = int(round(seconds * fs))
         to_si = fs * fs  # pulses/sample^2 -> pulses/s^2
+        gaps = ctx.first_chunk_gaps
+        if gaps is not None and np.any(gaps):
+            # a gap's whole increment in one sample is no acceleration: scan the stretches between
+            cuts = np.concatenate([[0], np.flatnonzero(gaps), [z.shape[0]]])
+
+            def fir_acceleration(x, h, _scan=fir_acceleration):  # noqa: F811
+                best = (0.0, 0)
+                for a, b in zip(cuts[:-1], cuts[1:]):
+                    b = min(b, x.shape[0])
+                    if b - a > 2 * len(h):
+                        acc, where = _scan(x[a:b], h)
+                        best = max(best, (acc, int(a) + where))
+                return best
         a0, _ = fir_acceleration(z[:win], taps)
         starts, note = [0], None
         if ctx.whole_record and z.shape[0] > win:
@@ -365,7 +430,8 @@ class _IQCore:
                         f"{'within' if a_all <= 1.5 * a0 or a_all < MANOEUVRE_ACCEL else 'beyond'} "
                         f"the first {seconds:g} s's {a0 * to_si:.3g}: tuned on the start")
         best, scores = tune_iqkf(z, fs, ctx.settings["dither_hz"], taps, coupled_hz=ctx.coupled_hz,
-                                 precision=ctx.precision, seconds=seconds, starts=starts, **iq)
+                                 precision=ctx.precision, seconds=seconds, starts=starts,
+                                 guard=bool(ctx.guard), gaps=ctx.first_chunk_gaps, **iq)
         best = dict(best)
         if not ctx.whole_record and a0 < MANOEUVRE_ACCEL and best["iq_q_body"] < Q_BODY_SAFE:
             note = (f"no motion in the tuning window (peak acceleration {a0 * to_si:.3g} pulses/s^2, "
@@ -385,12 +451,14 @@ class _IQCore:
     def reset(self):
         self._p.reset()
         self.report["dither_hz_tracked"] = float(self.design.dither_hz)
+        self._guard_report()
 
-    def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
+    def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
         omega = np.empty(counts.shape[0])
-        self._p.process(counts, zero_lag, fir, stripped, gains, omega)
+        self._p.process(counts, zero_lag, fir, stripped, gains, omega, gaps=gaps, rejected=rejected)
         if counts.shape[0]:
             self.report["dither_hz_tracked"] = float(omega[-1] * self._fs / (2 * math.pi))
+        self._guard_report()
 
 
 register(Method(
