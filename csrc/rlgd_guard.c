@@ -2,13 +2,24 @@
 
 #include <math.h>
 
-const rlgd_guard_config rlgd_guard_default_config = {0.35, 10.0, 3.0, 4000.0, 64, 40, 1};
+const rlgd_guard_config rlgd_guard_default_config = {0.35, 10.0, 3.0, 4000.0, 400, 40, 1};
 
 /* The running innovation std is kept within [1, SIGMA_CAP] times the design's: a long manoeuvre
  * (or vibration the model does not follow) widens the threshold, but never without bound. */
 #define SIGMA_CAP 4.0
 /* Innovations enter the running variance clipped at this many current stds. */
 #define CLIP_SIGMAS 3.0
+/* A held count's innovation must also exceed this many times the recent mean |innovation| (over
+ * about SHORT_SAMPLES samples): a burst of innovations (a drive jump the model follows late, an
+ * oscillation at the dither) is the model's trouble, not a bad count. In quiet conditions the mean
+ * |innovation| is 0.8 sigma, so this test is below the threshold and does not act. */
+#define BURST_FACTOR 6.0
+/* Samples a jump must stay at its new level (each held) before it is followed. 2 was tried: it
+ * told a burst of innovations at the dither frequency from a jump better, but the prediction
+ * coasting over two samples cost a slip's following more (1.13 instead of 0.97 pulse 5 ms after a
+ * slip, slips scenario, seed 3). */
+#define JUMP_CONFIRMATIONS 1
+#define SHORT_SAMPLES 16.0
 
 rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config)
 {
@@ -49,6 +60,10 @@ void rlgd_guard_reset(rlgd_guard *g)
     g->last_fed = 0;
     g->offset = 0;
     g->held_e = 0.0;
+    g->held_sum = 0.0;
+    g->last_e = 0.0;
+    g->mean_abs = g->config.sigma;
+    g->offset_step = 0;
     g->var = g->config.sigma * g->config.sigma;
     g->var_alpha = 1.0 / g->config.rms_samples;
     g->sample = 0;
@@ -107,6 +122,8 @@ static void learn(rlgd_guard *g, double e, double t)
     if (v < lo * lo) v = lo * lo;
     if (v > hi * hi) v = hi * hi;
     g->var = v;
+    c = fabs(e) < t ? fabs(e) : t;
+    g->mean_abs += (c - g->mean_abs) * (1.0 / SHORT_SAMPLES);
     if (fabs(e) <= t) {
         if (g->quiet < g->config.arm_samples) ++g->quiet;
         if (g->quiet >= g->config.arm_samples) g->armed = 1;
@@ -136,15 +153,24 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
     if (!g->config.enabled) {
         learn(g, e, t);
     } else if (g->held) {
+        const int held = g->held;
         g->held = 0;
-        if (fabs(e) <= t) { /* the counter came back: the held sample was a read error */
-            ++g->read_errors;
+        if (fabs(e) <= t) { /* the counter came back: the held samples were read errors */
+            g->read_errors += held;
             fl |= RLGD_GUARD_READ_ERROR;
             learn(g, e, t);
+        } else if (fabs(e - g->held_e) <= t && held < JUMP_CONFIRMATIONS) {
+            /* it stayed: hold once more, a jump must stay for JUMP_CONFIRMATIONS samples */
+            g->held = held + 1;
+            g->held_sum += e;
+            ++g->rejected;
+            fl |= RLGD_GUARD_HELD;
+            fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
         } else if (fabs(e - g->held_e) <= t) { /* it stayed: a jump, followed from here */
-            const int64_t jump = round_pulses(0.5 * (e + g->held_e));
+            const int64_t jump = round_pulses((g->held_sum + e) / (held + 1));
             g->offset += jump;
-            push_jump(g, g->sample - 2, jump); /* it began at the held sample */
+            g->offset_step = jump;
+            push_jump(g, g->sample - 1 - held, jump); /* it began at the first held sample */
             ++g->jumps;
             fl |= RLGD_GUARD_JUMP;
             fed = rlgd_count_add(z, -g->offset);
@@ -153,19 +179,27 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
             ++g->released;
             fl |= RLGD_GUARD_RELEASED;
             g->armed = 0;
+            learn(g, e, t);
             g->quiet = 0;
         }
     } else if (g->after_gap) { /* the prediction bridged a gap: no test on its first sample */
         g->after_gap = 0;
-    } else if (g->armed && fabs(e) > t) { /* a count the model cannot have produced: hold it */
+        learn(g, e, t);
+    } else if (g->armed && fabs(e) > t && fabs(e - g->last_e) > t &&
+               fabs(e) > BURST_FACTOR * g->mean_abs) {
+        /* a count the model cannot have produced, and a sudden one (the innovation did not build
+         * up over the last samples, as it does when motion outruns the model): hold it */
         g->held = 1;
         g->held_e = e;
+        g->held_sum = e;
         ++g->rejected;
         fl |= RLGD_GUARD_HELD;
         fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
     } else {
         learn(g, e, t);
     }
+    /* the innovation this sample leaves (a held one: none, the state moved on the prediction) */
+    g->last_e = (fl & RLGD_GUARD_HELD) ? 0.0 : (fl & RLGD_GUARD_JUMP) ? e - (double)g->offset_step : e;
     g->last_fed = fed;
     age_jumps(g);
     if (flags) *flags = fl;

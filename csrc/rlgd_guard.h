@@ -7,9 +7,13 @@
  * so far.
  *
  *   |e| <= T              the count is fed to the method (Z - O)
- *   |e| >  T              HELD: the method is fed the predicted count instead (rounded to whole
- *                         pulses: counts stay exact integers), so its output for this sample is
- *                         the prediction; the next sample decides:
+ *   |e| > T and           HELD: the method is fed the predicted count instead (rounded to whole
+ *   |e - e(k-1)| > T      pulses: counts stay exact integers), so its output for this sample is
+ *                         the prediction. The second condition asks for a sudden jump: when motion
+ *                         outruns the model, the innovation builds up over several samples
+ *                         instead; and |e| must be 6x the recent mean |innovation| (over ~16
+ *                         samples): a burst of innovations is the model's trouble, not a bad
+ *                         count. The next sample decides:
  *     next |e'| <= T      the counter came back: a READ ERROR (the held sample was wrong alone)
  *     next |e' - e| <= T  the counter stayed: a JUMP (slip, re-sync). O += round((e + e') / 2),
  *                         and from this sample on the method is fed Z - O: it never sees the step,
@@ -59,7 +63,7 @@ typedef struct {
     int enabled;         /* 0: every count passes (the guard only re-origins; for comparison) */
 } rlgd_guard_config;
 
-/* sigma 0.35, k_sigma 10, floor 3 pulses, rms over 4000 samples, armed after 64, D = 40, on. */
+/* sigma 0.35, k_sigma 10, floor 3 pulses, rms over 4000 samples, armed after 400, D = 40, on. */
 extern const rlgd_guard_config rlgd_guard_default_config;
 
 /* What the guard did with one sample (flags of rlgd_guard_screen; several may be set). */
@@ -74,13 +78,17 @@ enum {
 typedef struct {
     rlgd_guard_config config;
     int started;
-    int held;                  /* the previous sample was held */
+    int held;                  /* how many samples in a row have been held (0: none) */
     int after_gap;             /* the next sample follows a gap: fed unscreened */
     int quiet;                 /* consecutive innovations within the threshold */
     int armed;
     rlgd_count last_fed;       /* what the method got last, pulses (Z - O, or a prediction) */
     int64_t offset;            /* O: the accepted jumps, pulses */
-    double held_e;             /* innovation of the held sample, pulses */
+    double held_e;             /* innovation of the first held sample, pulses */
+    double held_sum;           /* sum of the held samples' innovations, pulses */
+    double last_e;             /* innovation the previous sample left, pulses */
+    double mean_abs;           /* recent mean |innovation| (clipped at T), pulses */
+    int64_t offset_step;       /* the last jump, pulses */
     double var;                /* running innovation variance, pulses^2 */
     double var_alpha;          /* 1 / rms_samples */
     int64_t sample;            /* samples screened (bridged ones included) */

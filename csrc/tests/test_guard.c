@@ -1,5 +1,6 @@
 /* rlgd_guard: validation; a clean record passes untouched (bit for bit); read errors are held and
- * counted, and leave the output as on the clean record; a slip is followed at once; missing
+ * counted, and leave the output as on the clean record; a slip is followed from its second sample
+ * on (its first is held); missing
  * samples are bridged; the FIR yardstick of rlgd_demod is protected as well; 2^40 offsets.
  * The kalman-iq gain is rlgdemod.iqkf.design_iqkf(4000, 343, iq_max_harmonic=1, iq_q_body=3e-5)
  * (8 states), whose innovation std is 0.534 pulses. */
@@ -104,7 +105,8 @@ int main(void)
         CHECK(g.offset >= 59 && g.offset <= 61); /* whole pulses, from two noisy innovations */
         CHECK(worst < 1.0);     /* every sample, the bad ones included */
         CHECK(worst_fir < 0.5); /* the FIR never saw them either */
-        CHECK_NEAR(zl2[12000], zl[12000], 1.0); /* the slip's first sample: the prediction */
+        /* the slip's first sample: held (the prediction), then followed */
+        CHECK_NEAR(zl2[12000], zl[12000], 1.0);
     }
 
     /* the same 2^40 pulses higher: the same output, 2^40 higher */

@@ -93,8 +93,14 @@ class GuardConfig(ctypes.Structure):
 #: The read-error guard's settings (csrc/rlgd_guard.h; docs/zero_latency_estimator.md, section 8):
 #: a count is held when its innovation exceeds ``k_sigma`` innovation stds (the design's, or the
 #: running RMS when larger, up to 4x), and at least ``floor_pulses``; the running RMS averages over
-#: ``rms_seconds``; the guard acts after ``arm_samples`` innovations in a row within the threshold.
-GUARD_DEFAULTS = {"k_sigma": 10.0, "floor_pulses": 3.0, "rms_seconds": 1.0, "arm_samples": 64}
+#: ``rms_seconds``; the guard acts after ``arm_seconds`` of innovations in a row within the threshold
+#: (at the start, and again after a gap or a release).
+GUARD_DEFAULTS = {"k_sigma": 10.0, "floor_pulses": 3.0, "rms_seconds": 1.0, "arm_seconds": 0.1}
+
+#: ``k_sigma`` when the predictor is kalman-iq's untuned design (the side predictor of the other
+#: methods, or kalman-iq with ``tune=False``): its innovations stray further from the design's std
+#: than a tuned model's (up to 12.5 of them under strong noise injection at a 700 Hz dither).
+K_SIGMA_UNTUNED = 15.0
 
 #: What the guard's counters are called in ``settings["guard"]``.
 GUARD_COUNTS = ("rejected", "read_errors", "jumps", "released", "bridged")
@@ -247,7 +253,8 @@ class Guard:
         self.config = GuardConfig(sigma=float(sigma), k_sigma=float(s["k_sigma"]),
                                   floor=float(s["floor_pulses"]),
                                   rms_samples=max(1.0, float(s["rms_seconds"]) * fs),
-                                  arm_samples=int(s["arm_samples"]), delay=int(delay),
+                                  arm_samples=max(1, int(round(float(s["arm_seconds"]) * fs))),
+                                  delay=int(delay),
                                   enabled=int(bool(enabled)))
         self.settings = {**s, "enabled": bool(enabled), "sigma_pulses": float(sigma),
                          "own_predictor": predictor is not None}

@@ -206,7 +206,8 @@ def _side_guard(ctx: AxisContext):
 
     predictor = design_iqkf(ctx.fs, ctx.settings["dither_hz"], coupled_hz=ctx.coupled_hz)
     return _core.Guard(math.sqrt(predictor.innovation_var), ctx.design.delay_samples, ctx.fs,
-                       predictor=predictor, precision=ctx.precision)
+                       predictor=predictor, precision=ctx.precision,
+                       settings={"k_sigma": _core.K_SIGMA_UNTUNED})
 
 
 class _GuardedCore:
@@ -384,8 +385,11 @@ class _IQCore(_GuardedCore):
                                                     f"{need}: defaults used (iq_q_body "
                                                     f"{iq['iq_q_body']:g}, manoeuvre-safe)"}
         self.design = design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
+        guard = bool(ctx.guard)
+        if guard and "chosen" not in self.report.get("tuning", {}):  # the untuned design
+            guard = {"k_sigma": _core.K_SIGMA_UNTUNED}
         self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision,
-                                   guard=bool(ctx.guard), fs=ctx.fs)
+                                   guard=guard, fs=ctx.fs)
         self._fs = ctx.fs
         self._guard_report()
         self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),

@@ -153,10 +153,9 @@ SCENARIOS: dict[str, tuple[str, dict]] = {
                      {"counter_bits": 16, "counter_start": 32000, "motion": "rate",
                       "rate_deg_s": 50.0}),
     # field faults (issue 10)
-    "read_errors": ("4 single-sample counter read errors of 100 to 10000 pulses on the turntable",
-                    {"motion": "turntable", "static_s": 1.0, "turntable_step_s": 1.0,
-                     "turntable_rates_deg_s": [20.0, 50.0, -50.0, 100.0], "accel_deg_s2": 200.0,
-                     "read_errors": 4}),
+    "read_errors": ("4 single-sample counter read errors of 100 to 10000 pulses on slow sine "
+                    "tracking (1 deg at 0.1 Hz)",
+                    {"motion": "sine", "amplitude_deg": 1.0, "freq_hz": 0.1, "read_errors": 4}),
     "slips": ("4 counter slips of up to 100 pulses (they stay) on the turntable",
               {"motion": "turntable", "static_s": 1.0, "turntable_step_s": 1.0,
                "turntable_rates_deg_s": [20.0, 50.0, -50.0, 100.0], "accel_deg_s2": 200.0,
