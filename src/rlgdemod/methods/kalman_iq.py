@@ -437,7 +437,12 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
             pipe.reset()
             n = z.shape[0]
             zl, fir = np.empty(n), np.empty(n)
-            pipe.process(z, zl, fir, None, None, None, gaps=h)
+            held = np.zeros(n, dtype=np.uint8)
+            pipe.process(z, zl, fir, None, None, None, gaps=h, rejected=held)
+            # a count the guard held has the prediction as its output, by design: the first
+            # sample of a slip is then off by the slip, in every candidate that caught it;
+            # scoring it would favour the candidates too loose to catch it
+            zl[held.astype(bool)] = np.nan
             if h is None:
                 err = zl[s0:n - d] - fir[s0 + d:]
             else:  # fir[j] is the angle of sample number num[j] - D: pair it with that sample
@@ -449,6 +454,7 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
                 after = np.cumsum(np.bincount(num[h > 0], minlength=num[-1] + 1))
                 touched = after[num[j]] - after[np.maximum(num[i] - 2 * d, 0)] > 0
                 err = (zl[i] - fir[j])[~touched]
+            err = err[np.isfinite(err)]
             worst = max(worst, float(np.sqrt(np.mean(err * err)) + MAX_WEIGHT * np.max(np.abs(err))))
         scores.append((cand, worst))
     best = min(scores, key=lambda t: t[1])[0]
