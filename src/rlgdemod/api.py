@@ -148,13 +148,13 @@ class _Axis:
             self.settings["period_samples_used"] = self.ctx.settings["period_samples_used"]
         self._report()
 
-    def configure(self, counts: np.ndarray) -> None:
+    def configure(self, counts: np.ndarray, gaps: np.ndarray | None = None) -> None:
         """Build the core from the record's start ``counts`` as :meth:`process` would from them,
         leaving the stream's unwrapper where it is (at the start)."""
         if self.core is None:
             bits = self.settings["counter_bits"]
             z = CounterUnwrapper(bits).process(counts) if bits is not None else counts
-            self._build_from(np.ascontiguousarray(z, dtype=np.int64))
+            self._build_from(np.ascontiguousarray(z, dtype=np.int64), gaps)
 
     def process(self, counts: np.ndarray, pickoff: np.ndarray | None,
                 gaps: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
@@ -301,13 +301,15 @@ class Demodulator:
         return any(self._spec.needs_data({k: s[k] for k in self._spec.settings}, given)
                    for s in _split_settings(self._settings, self._n_axes or 1, self.method))
 
-    def configure(self, chunk, where: str | None = None) -> None:
+    def configure(self, chunk, where: str | None = None, t=None) -> None:
         """Configure from the start of a record without demodulating it, as :meth:`process` would
         with the same first chunk: the dither frequency, kalman-iq's tuning, a measured period
         (see :attr:`needs_data`). Then :meth:`process` the record from its first sample; nothing
-        is done when nothing needs the data. ``where`` (e.g. the file) starts error messages."""
+        is done when nothing needs the data. ``where`` (e.g. the file) starts error messages;
+        ``t``: the chunk's times, as :meth:`process` takes them."""
         counts = as_counts(np.asarray(chunk), where=where or "counts")
         n_axes = self._chunk_axes(counts, where or "counts")
+        gaps, _ = self._check_times(t, counts.shape[0], where or "counts")
         try:
             if self._axes is None:
                 self._build(n_axes, counts)
@@ -315,7 +317,7 @@ class Demodulator:
                 for ax in self._axes:
                     ax.ctx.whole_record = self._whole_record
             for i, ax in enumerate(self._axes):
-                ax.configure(counts if counts.ndim == 1 else counts[:, i])
+                ax.configure(counts if counts.ndim == 1 else counts[:, i], gaps)
         except InputError as e:  # e.g. no dither found: say in which file
             raise InputError(f"{where}: {e}" if where else str(e)) from None
 

@@ -3,7 +3,7 @@
 Sub-commands::
 
     rlgdemod demod INPUT -o OUTPUT [--fs 4000] [--format ...] [--column ...]
-                   [--pickoff FILE | --pickoff-column NAME] [settings]
+                   [--pickoff FILE | --pickoff-column NAME] [--time-column NAME] [settings]
     rlgdemod demo
     rlgdemod simulate SCENARIO -o FILE | --list
     rlgdemod evaluate OUTPUT [--truth FILE]
@@ -233,7 +233,9 @@ def _cmd_demod(args) -> int:
     pickoff = None
     if args.pickoff is not None or args.pickoff_column is not None:
         pickoff = _open_pickoff(args, src, method)
-    with pickoff if pickoff is not None else contextlib.nullcontext():
+    times = _open_times(args, src)
+    with pickoff if pickoff is not None else contextlib.nullcontext(), \
+            times if times is not None else contextlib.nullcontext():
         # Configuration from the data (the dither frequency, kalman-iq's tuning, which also looks
         # for manoeuvres over the whole record) reads the first chunk: it holds the whole record
         # up to CONFIGURE_MAX_SAMPLES, so that the output equals one demodulate() call; a longer
@@ -251,15 +253,22 @@ def _cmd_demod(args) -> int:
         done = 0
         chunks = src.chunks(args.chunk_samples, first_samples=first)
         head = next(chunks)
+        t_head = None if times is None else _time_values(times.read(len(head)), args, times)
         if demod.needs_data:
-            demod.configure(head, where=src.where)
+            demod.configure(head, where=src.where, t=t_head)
         with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
                           method=method, input_path=src.path,
                           input_counter_bits=src.counter_bits) as out:
             for chunk in itertools.chain([head], chunks):
                 # as many pickoff samples as this chunk has counts: the two stay in step
                 pk = None if pickoff is None else pickoff.read(len(chunk)).reshape(chunk.shape)
-                res = demod.process(chunk, pickoff=pk, where=str(src.path))
+                if times is None:
+                    tt = None
+                elif t_head is not None:
+                    tt, t_head = t_head, None
+                else:
+                    tt = _time_values(times.read(len(chunk)), args, times)
+                res = demod.process(chunk, pickoff=pk, t=tt, where=str(src.path))
                 out.write(res, chunk)
                 done += len(chunk)
                 progress.update(done)
@@ -271,8 +280,70 @@ def _cmd_demod(args) -> int:
         reference = "" if pickoff is None else f", pickoff {pickoff.description}"
         print(f"{args.output}: {done} samples x {src.n_axes} axis(es) demodulated "
               f"(method {method}{reference}, fs {fs:g} Hz, FIR delay {demod.delay} samples"
-              f"{src.unwrap_note})")
+              f"{src.unwrap_note}){guard_summary(demod.settings)}")
     return 0
+
+
+def guard_summary(settings) -> str:
+    """What the read-error guard did, for the summary line: '; read-error guard: ...'.
+
+    Examples
+    --------
+    >>> guard_summary([{"read_error_guard": {"rejected": 3, "read_errors": 2, "jumps": 1,
+    ...                 "released": 0, "bridged": 40}}])
+    '; read-error guard: 3 samples rejected (2 read errors, 1 jump followed, 0 released), 40 missing samples bridged'
+    """
+    stats = [s.get("read_error_guard", {}) for s in settings]
+    if not any("rejected" in g for g in stats):
+        return "; read-error guard off"
+
+    def one(g):
+        return (f"{g.get('rejected', 0)} samples rejected ({g.get('read_errors', 0)} read errors, "
+                f"{g.get('jumps', 0)} jump{'' if g.get('jumps', 0) == 1 else 's'} followed, "
+                f"{g.get('released', 0)} released)")
+    text = one(stats[0]) if len(stats) == 1 else "; ".join(
+        f"axis {i}: {one(g)}" for i, g in enumerate(stats))
+    bridged = sum(int(g.get("bridged", 0)) for g in stats[:1])
+    return f"; read-error guard: {text}" + (f", {bridged} missing samples bridged" if bridged else "")
+
+
+def _open_times(args, src):
+    """The samples' times that ``--time-column`` names, checked against the counts ``src``."""
+    if args.time_column is None:
+        return None
+    from rlgdemod.io.pickoff import open_time_column
+
+    times = open_time_column(src.path, args.time_column)
+    try:
+        if args.column is not None and args.time_column in str(args.column).split(","):
+            raise InputError(f"{src.path}: column {args.time_column!r} would be both the counts "
+                             f"and the times")
+        if times.n_axes != 1 or times.n_samples != src.n_samples:
+            raise InputError(f"{src.path}: --time-column {args.time_column}: {times.n_samples} "
+                             f"samples x {times.n_axes}, the counts {src.n_samples} samples: one "
+                             f"time per sample")
+    except BaseException:
+        times.close()
+        raise
+    return times
+
+
+def _time_values(block, args, times):
+    """A block of ``--time-column`` values as ``t=``: seconds (float) or sample numbers (int)."""
+    import numpy as np
+
+    block = np.asarray(block).reshape(-1)
+    unit = args.time_unit
+    if unit == "auto":
+        unit = "samples" if str(args.time_column).lower().startswith("sample") else "s"
+    if unit == "s":
+        return block.astype(np.float64)
+    whole = np.isfinite(block) & (block == np.round(block))
+    if not whole.all():
+        raise InputError(f"{times.path}: --time-column {args.time_column}: value "
+                         f"{block[int(np.argmax(~whole))]!r} is not a whole sample number "
+                         f"(--time-unit s for seconds)")
+    return block.astype(np.int64)
 
 
 def _cmd_demo(args) -> int:
@@ -306,6 +377,14 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--pickoff-column", metavar="NAME|INDEX",
                    help="CSV INPUT: the column holding the dither pickoff, pulses of dither angle "
                    "(name or 0-based index, a comma list for several axes)")
+    d.add_argument("--time-column", metavar="NAME",
+                   help="a record with missing samples: the CSV column (or .npz array) holding each "
+                   "sample's time, in seconds or sample numbers (--time-unit); gaps of up to "
+                   "some tens of samples are bridged by prediction, the output is at the input's "
+                   "own times; irregular sampling beyond that is an error naming the sample")
+    d.add_argument("--time-unit", choices=["auto", "s", "samples"], default="auto",
+                   help="what --time-column holds (default auto: sample numbers when its name "
+                   "begins with 'sample', else seconds)")
     d.add_argument("--chunk-samples", type=int, default=1 << 18, help=argparse.SUPPRESS)
     d.add_argument("--configure-samples", type=int, default=CONFIGURE_MAX_SAMPLES,
                    help=argparse.SUPPRESS)

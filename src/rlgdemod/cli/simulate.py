@@ -7,13 +7,16 @@ mistake, which the main command line prints as one line (exit status 2).
 Output by extension of ``-o FILE``:
 
 * ``.npz``: arrays ``counts``, ``truth``, ``dither``, ``fs`` (Hz), ``counter_bits`` and
-  ``params_json`` (every parameter used, a JSON string).
+  ``params_json`` (every parameter used, a JSON string); with dropped samples also
+  ``sample_numbers`` (``rlgdemod demod --time-column sample_numbers``).
 * ``.npy``: the counts (as ``int8``, ``int16``, ``int32`` for a counter of that width, which
   ``rlgdemod demod`` unwraps modulo it; else ``int64``); the truth beside it as
   ``<stem>.truth.npy``.
 * ``.csv``: the counts, under a comment line ``# fs=4000 counter_bits=32`` (which ``rlgdemod demod``
   reads) and a header line (``counts``, or ``counts_x,counts_y,counts_z``); the truth beside it as
-  ``<stem>.truth.csv`` (``truth`` or ``truth_x,...``, pulses).
+  ``<stem>.truth.csv`` (``truth`` or ``truth_x,...``, pulses). With dropped samples a first column
+  ``sample`` numbers the kept samples (``rlgdemod demod --time-column sample``); ``.npy`` and raw
+  dumps cannot carry them, and are refused for such a record.
 
 What an ``.npy`` or a raw dump cannot carry (a sample rate other than 4000 Hz, an odd counter
 width, a ``.bin``'s width) is printed as the flags to give ``rlgdemod demod``.
@@ -168,11 +171,16 @@ def write_record(rec, path) -> list[Path]:
         raise InputError(f"output {str(path)!r}: directory {str(path.parent)!r} does not exist")
     axes = rec.n_axes
     try:
+        numbers = getattr(rec, "sample_numbers", None)  # dropped samples: the kept ones' numbers
         if ext == ".npz":
+            extra = {} if numbers is None else {"sample_numbers": numbers}
             np.savez(path, counts=rec.counts, truth=rec.truth, dither=rec.dither,
                      fs=np.float64(rec.fs), counter_bits=np.int64(rec.counter_bits),
-                     params_json=np.array(json.dumps(rec.params)))
+                     params_json=np.array(json.dumps(rec.params)), **extra)
             return [path]
+        if numbers is not None and ext != ".csv":
+            raise InputError(f"output {str(path)!r}: this record has dropped samples, and "
+                             f"{ext} has no room for their sample numbers; write .npz or .csv")
         if ext == ".npy":
             truth_path = Path(f"{_stem(path)}.truth.npy")
             # a counter of 8, 16 or 32 bits as that integer type, which a reader unwraps modulo
@@ -184,9 +192,12 @@ def write_record(rec, path) -> list[Path]:
             truth_path = Path(f"{_stem(path)}.truth.csv")
             # the comment line carries what an .npz does: `rlgdemod demod` reads fs and
             # counter_bits from it
-            np.savetxt(path, rec.counts.reshape(len(rec), axes), fmt="%d", delimiter=",",
+            body, names = rec.counts.reshape(len(rec), axes), _columns("counts", axes)
+            if numbers is not None:  # `rlgdemod demod --time-column sample` reads them
+                body, names = np.column_stack([numbers, body]), "sample," + names
+            np.savetxt(path, body, fmt="%d", delimiter=",",
                        header=f"# fs={rec.fs:.17g} counter_bits={rec.counter_bits}\n"
-                              f"{_columns('counts', axes)}", comments="")
+                              f"{names}", comments="")
             np.savetxt(truth_path, rec.truth.reshape(len(rec), axes), fmt="%.6f", delimiter=",",
                        header=_columns("truth", axes), comments="")
             return [path, truth_path]

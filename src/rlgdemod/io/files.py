@@ -17,7 +17,8 @@ Inputs (by extension, or ``fmt=``):
 * raw little-endian counter dumps, ``fmt`` ``int16``, ``int32`` or ``int64`` (extensions ``.i16``,
   ``.i32``, ``.i64``): the counter's readings, unwrapped modulo their width.
 
-Outputs by extension: ``.npz`` (arrays ``zero_lag``, ``fir``, ``stripped``, ``gains``, ``counts``
+Outputs by extension: ``.npz`` (arrays ``zero_lag``, ``fir``, ``stripped``, ``gains``, ``counts``,
+``rejected`` (1 where the read-error guard held the sample's count)
 and ``fs``, ``delay``, ``method``, ``settings`` (JSON text)) or ``.csv`` (columns ``zero_lag``, ``fir``,
 ``stripped``, ``w1``, ``w2``, with ``_0``, ``_1``... per axis for several axes, under a
 ``# fs=... delay=... method=...`` comment line and a header).
@@ -738,7 +739,8 @@ class ResultWriter:
 
             self._arrays = {"zero_lag": mm("zero_lag", shape), "fir": mm("fir", shape),
                             "stripped": mm("stripped", shape), "gains": mm("gains", gshape),
-                            "counts": mm("counts", shape, np.int64)}
+                            "counts": mm("counts", shape, np.int64),
+                            "rejected": mm("rejected", shape, np.uint8)}
         return self
 
     def set_settings(self, settings) -> None:
@@ -764,6 +766,8 @@ class ResultWriter:
             for name in ("zero_lag", "fir", "stripped", "gains"):
                 self._arrays[name][sl] = getattr(result, name)
             self._arrays["counts"][sl] = counts
+            if getattr(result, "rejected", None) is not None:  # the read-error guard's
+                self._arrays["rejected"][sl] = result.rejected
         self.pos += k
 
     def __exit__(self, exc_type, exc, tb):
@@ -813,4 +817,5 @@ def load_result(path):
     return DemodResult(zero_lag=z["zero_lag"], fir=z["fir"], stripped=z["stripped"],
                        gains=z["gains"], fs=float(z["fs"]), delay=int(z["delay"]),
                        method=str(z["method"]) if "method" in z.files else "kalman",
-                       settings=settings)
+                       settings=settings,
+                       rejected=z["rejected"].astype(bool) if "rejected" in z.files else None)

@@ -29,7 +29,7 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 
-__all__ = ["PickoffSource", "open_pickoff_file", "open_pickoff_column"]
+__all__ = ["PickoffSource", "open_pickoff_file", "open_pickoff_column", "open_time_column"]
 
 #: The array an .npz pickoff file must hold.
 NPZ_ARRAY = "pickoff"
@@ -130,6 +130,25 @@ def open_pickoff_column(path, column) -> PickoffSource:
     """Open column(s) ``column`` (name or 0-based index, a comma list for several axes) of the
     CSV recording ``path`` as its pickoff."""
     return _csv_source(Path(path), column)
+
+
+def open_time_column(path, column) -> PickoffSource:
+    """Open the samples' times of a recording, read in step with its counts like a pickoff: column
+    ``column`` of a CSV, or array ``column`` of an ``.npz`` (``rlgdemod demod --time-column``)."""
+    path = Path(path)
+    ext = path.suffix.lower()
+    if ext == ".csv":
+        return _csv_source(path, column)
+    if ext == ".npz":
+        with np.load(path, allow_pickle=False) as z:
+            if column not in z.files:
+                raise InputError(f"{path}: no array {column!r} for the times (--time-column); it "
+                                 f"has {', '.join(z.files)}")
+            arr = z[column]
+        _check_array(path, arr.shape, arr.dtype, f"array {column!r} (the times)")
+        return _array_source(path, arr)
+    raise InputError(f"{path}: --time-column {column} needs a .csv (a column) or .npz (an array) "
+                     f"input, not {ext or 'no extension'!r}")
 
 
 def _check_array(path: Path, shape: tuple, dtype: np.dtype, what: str) -> None:
