@@ -1,6 +1,7 @@
 """The accuracy table of docs/zero_latency_estimator.md: both zero-latency methods on every scenario.
 
     python bench/accuracy_table.py [--seconds 6] [--seed 1] [--skip 2] [--only SCENARIO ...]
+                                   [--no-guard] [--rejected]
 
 Columns: the paper's method, kalman-iq as configured by default, and kalman-iq with tune=False (its
 untuned defaults, what a C user of design_iqkf(fs, f_d) gets).
@@ -8,6 +9,12 @@ untuned defaults, what a C user of design_iqkf(fs, f_d) gets).
 Each record is rlgdemod.sim.simulator.simulate(name, seconds, seed, **overrides); each method gets only the
 counts, fs and counter_bits (everything else is configured from the record). Error zero_lag - truth
 after the first --skip seconds, pulses: RMS / max abs.
+
+The field rows (issue 10: read errors, slips, dropped samples, shocks, vibration) pass the record's
+sample numbers as ``t``; on them the error leaves out what the targets leave out: the 5 ms after
+each slip began and the 10 ms after each gap (the read errors' samples are kept: the target is every
+sample). ``--rejected`` adds, to each cell, the samples the read-error guard rejected;
+``--no-guard`` runs every method without it (the figures before it, in the same run).
 """
 
 from __future__ import annotations
@@ -32,7 +39,25 @@ CASES = [("static", {}), ("slow_tracking", {}), ("fast_tracking", {}), ("high_ra
                         "turntable_rates_deg_s": [90.0, -90.0, 90.0, -90.0, 90.0],
                         "turntable_step_s": 0.5}),
          # the radar scan on a gyro with drive noise injection: manoeuvres and dither jumps at once
-         ("radar_scan", {"noise_injection": 0.2}), ("radar_scan", {"noise_injection": 0.8})]
+         ("radar_scan", {"noise_injection": 0.2}), ("radar_scan", {"noise_injection": 0.8}),
+         # field faults (issue 10)
+         ("read_errors", {}), ("read_errors", {"motion": "turntable", "accel_deg_s2": 200.0}), ("slips", {}),
+         ("dropped_samples", {}), ("shock", {}), ("vibration", {}), ("vibration_band", {}),
+         ("field", {})]
+
+
+def scored(rec) -> np.ndarray:
+    """The samples the error is measured on (by sample number): all but the 5 ms after each slip
+    began and the 10 ms after each gap (the targets of issue 10 start there)."""
+    numbers = np.arange(len(rec)) if rec.sample_numbers is None else rec.sample_numbers
+    keep = np.ones(len(rec), dtype=bool)
+    p = rec.params
+    slips = p.get("slip_samples") or []
+    for k in (x for axis in slips for x in (axis if isinstance(axis, list) else [axis])):
+        keep &= ~((numbers >= k) & (numbers < k + int(0.005 * rec.fs)))
+    for k, length in zip(p.get("drop_samples") or [], p.get("drop_lengths") or []):
+        keep &= ~((numbers >= k) & (numbers < k + length + int(0.010 * rec.fs)))
+    return keep
 
 
 def main() -> None:
@@ -41,6 +66,8 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--skip", type=float, default=2.0, help="settling span left out, s")
     ap.add_argument("--only", nargs="+", metavar="SCENARIO", help="these scenarios' rows only")
+    ap.add_argument("--no-guard", action="store_true", help="every method without the guard")
+    ap.add_argument("--rejected", action="store_true", help="add the guard's rejected samples")
     args = ap.parse_args()
     methods = (("kalman-paper", {}), ("kalman-iq", {}), ("kalman-iq", {"tune": False}))
     print(f"seconds={args.seconds:g} seed={args.seed} error after {args.skip:g} s, pulses RMS / max")
@@ -49,16 +76,21 @@ def main() -> None:
         if args.only and name not in args.only:
             continue
         rec = simulate(name, seconds=args.seconds, seed=args.seed, **kw)
-        k0 = int(args.skip * rec.fs)
+        numbers = np.arange(len(rec)) if rec.sample_numbers is None else rec.sample_numbers
+        keep = scored(rec) & (numbers >= int(args.skip * rec.fs))
         cells = []
         for m, x in methods:
             out = rlgdemod.demodulate(rec.counts, fs=rec.fs, method=m, counter_bits=rec.counter_bits,
-                                      **x)
-            e = out.zero_lag[k0:] - rec.truth[k0:]
+                                      t=rec.sample_numbers, guard=not args.no_guard, **x)
+            e = out.zero_lag[keep] - rec.truth[keep]
             rms = np.atleast_1d(np.sqrt(np.mean(e * e, axis=0)))
             peak = np.atleast_1d(np.max(np.abs(e), axis=0))
-            cells.append(" ".join(f"{a:.3f}" for a in rms) + " / " + " ".join(f"{b:.2f}" for b in peak))
-        label = ",".join(f"{k}={v:g}" for k, v in kw.items() if not isinstance(v, list))
+            cell = " ".join(f"{a:.3f}" for a in rms) + " / " + " ".join(f"{b:.2f}" for b in peak)
+            if args.rejected:
+                cell += f" [{sum(out.n_rejected)}]"
+            cells.append(cell)
+        label = ",".join(f"{k}={v:g}" if not isinstance(v, str) else f"{k}={v}"
+                         for k, v in kw.items() if not isinstance(v, list))
         print(f"{name:<14} {label:<20} " + " ".join(f"{c:>28}" for c in cells))
 
 

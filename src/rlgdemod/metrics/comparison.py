@@ -240,7 +240,8 @@ def _applicable(settings: dict, method: str) -> dict:
 
 def compare(record, truth=None, fs: float | None = None, methods=None, *, pickoff=None,
             counter_bits: int | None = None, axis: int = 0, pulse_arcsec: float | None = None,
-            settle_s: float | None = None, time_cost: bool = True, **settings) -> ComparisonTable:
+            settle_s: float | None = None, time_cost: bool = True, t=None,
+            **settings) -> ComparisonTable:
     """Run every method on one record and score each the same way.
 
     Parameters
@@ -268,6 +269,9 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
         Skipped at the start, s (default: evaluate's, 0.25 s at the defaults).
     time_cost : bool
         Measure the C core's cost per sample (a few extra passes over the record's start).
+    t : array_like, optional
+        Each sample's time or sample number, for a record with missing samples (a Record's
+        ``sample_numbers`` by default); passed to every method (see ``demodulate``).
     **settings
         Filter and method settings, passed to each method that has them (``dither_hz`` to all).
 
@@ -283,6 +287,7 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
         truth = record.truth if truth is None else truth
         fs = record.fs if fs is None else fs
         counter_bits = getattr(record, "counter_bits", None) if counter_bits is None else counter_bits
+        t = getattr(record, "sample_numbers", None) if t is None else t
         params = getattr(record, "params", {}) or {}
         if pulse_arcsec is None and "pulse_arcsec" in params:
             pulse_arcsec = params["pulse_arcsec"]
@@ -339,7 +344,7 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
         if with_pickoff and pickoff is None:
             raise InputError(f"row {label!r} needs a pickoff (pickoff=...)")
         results[label] = demodulate(z, fs=fs, method=method, zero_lag=zero_lag,
-                                    pickoff=pickoff if with_pickoff else None,
+                                    pickoff=pickoff if with_pickoff else None, t=t,
                                     **_applicable(settings, method))
     delay = next(iter(results.values())).delay
     if truth is not None:
@@ -375,6 +380,7 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
                                             pickoff if with_pickoff else None, z)
                                    if time_cost else None),
             "summary": _methods.REGISTRY[method].summary,
+            "rejected": sum(res.n_rejected),  # samples the read-error guard held
         }
         rows.append(row)
     meta = {"fs_hz": fs, "n_samples": int(z.size), "settle_s": settle_used,

@@ -517,7 +517,8 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
                 f" (axis {j})" if n_axes > 1 else ""), _captions(name, data, ax_m, pa)))
         parts.append("</section>")
         sections.append("\n".join(parts))
-        summary.append((f"axis {j}", _summary_rows(f"axis {j}", ax_m, lag)))
+        summary.append((f"axis {j}", _summary_rows(f"axis {j}", ax_m, lag)
+                        + _guard_rows(result.settings[j] if j < len(result.settings or []) else {})))
 
     body = [_summary_html(summary), *sections]
     nav += [("metrics", "Metrics"), ("settings", "Settings")]
@@ -527,6 +528,17 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
                                   metrics, extra_settings))
     page = _page(title, _subtitle(metrics, t is not None), nav, body)
     return _write(out, page, metrics)
+
+
+def _guard_rows(settings: dict) -> list[tuple[str, str]]:
+    """The read-error guard's counts for the summary table (none when it did not run)."""
+    g = settings.get("read_error_guard", {}) if isinstance(settings, dict) else {}
+    if "rejected" not in g:
+        return [("samples rejected (read-error guard)", "guard off")]
+    return [("samples rejected (read-error guard)",
+             f"{g['rejected']}: {g['read_errors']} read errors, {g['jumps']} jumps followed, "
+             f"{g['released']} released"),
+            ("missing samples bridged", f"{g['bridged']}")]
 
 
 def _summary_html(summary: list[tuple[str, list[tuple[str, str]]]], head: str = "") -> str:
