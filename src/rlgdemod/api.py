@@ -503,7 +503,7 @@ class Demodulator:
             off = np.abs(k - numbers) > GRID_TOLERANCE_SAMPLES
             if off.any():
                 i = int(np.argmax(off))
-                raise InputError(f"{where}: sample {first + i}: time {arr[i]!r} s is "
+                raise InputError(f"{where}: sample {first + i}: time {float(arr[i]):.9g} s is "
                                  f"{k[i] - numbers[i]:+.3f} samples off the sample grid k / fs "
                                  f"(fs = {self.fs:g} Hz): irregular sampling is not bridged")
         else:

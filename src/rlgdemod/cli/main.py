@@ -341,7 +341,7 @@ def _time_values(block, args, times):
     whole = np.isfinite(block) & (block == np.round(block))
     if not whole.all():
         raise InputError(f"{times.path}: --time-column {args.time_column}: value "
-                         f"{block[int(np.argmax(~whole))]!r} is not a whole sample number "
+                         f"{float(block[int(np.argmax(~whole))]):.9g} is not a whole sample number "
                          f"(--time-unit s for seconds)")
     return block.astype(np.int64)
 

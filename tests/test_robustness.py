@@ -1,0 +1,232 @@
+"""Issue 10's field faults against the demodulator: the read-error guard, slips, missing samples.
+
+Every record is simulated (rlgdemod.sim, the faults measured in tests/test_simulate_faults.py) with
+the seed given; every method gets only the counts, fs, counter_bits (and t), as a user would.
+Errors are zero_lag - truth, pulses, after the first second.
+"""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from rlgdemod import Demodulator, demodulate
+from rlgdemod.errors import InputError
+from rlgdemod.sim import simulate
+
+CLEAN = [("static", {}), ("slow_tracking", {}), ("fast_tracking", {}), ("high_rate", {}),
+         ("turntable", {}), ("radar_scan", {}), ("noise_mild", {}), ("noise_strong", {}),
+         ("harmonics", {}), ("dither_drift", {}), ("far_dither", {}), ("three_axes", {}),
+         ("static", {"dither_hz": 200.0}), ("static", {"dither_hz": 800.0}),
+         ("fast_tracking", {"dither_hz": 250.0}), ("noise_strong", {"dither_hz": 700.0}),
+         ("lock_in", {}), ("counter_wrap", {}), ("turntable", {"static_s": 4.5}),
+         ("radar_scan", {"noise_injection": 0.2}), ("radar_scan", {"noise_injection": 0.8})]
+
+
+def run(rec, **kw):
+    return demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits, t=rec.sample_numbers,
+                      **kw)
+
+
+def after(rec, seconds=1.0):
+    numbers = np.arange(len(rec)) if rec.sample_numbers is None else rec.sample_numbers
+    return numbers >= seconds * rec.fs
+
+
+# --------------------------------------------------------------------------------------------------
+# read errors
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_read_errors_leave_the_default_within_its_targets_on_every_sample(seed):
+    rec = simulate("read_errors", seconds=6.0, seed=seed)
+    out = run(rec)
+    e = (out.zero_lag - rec.truth)[after(rec)]
+    assert np.sqrt(np.mean(e * e)) <= 0.12
+    assert np.max(np.abs(e)) <= 1.0  # the bad samples included
+    # every read error counted, exactly there, and nothing else
+    np.testing.assert_array_equal(np.flatnonzero(out.rejected), rec.params["read_error_samples"])
+    g = out.settings[0]["read_error_guard"]
+    assert g["rejected"] == g["read_errors"] == 4 and g["jumps"] == g["released"] == 0
+
+
+@pytest.mark.parametrize("method", ["kalman-paper", "fir", "lms", "notch", "integer-period"])
+def test_the_guard_protects_every_method_and_the_fir_yardstick(method):
+    rec = simulate("read_errors", seconds=4.0, seed=2)
+    clean = simulate("read_errors", seconds=4.0, seed=2, read_errors=0)
+    out, ref = run(rec, method=method), run(clean, method=method)
+    k = after(rec)
+    np.testing.assert_array_equal(np.flatnonzero(out.rejected), rec.params["read_error_samples"])
+    # the output is the clean record's, within a pulse, on every sample (the FIR was poisoned for
+    # its 81 taps before: thousands of pulses)
+    assert np.max(np.abs(out.zero_lag - ref.zero_lag)[k]) < 1.0
+    assert np.max(np.abs(out.fir - ref.fir)[k]) < 0.5
+
+
+def test_without_the_guard_a_read_error_smears():  # what the guard is for (guard=False: as before)
+    rec = simulate("read_errors", seconds=4.0, seed=1)
+    e = (run(rec, guard=False).zero_lag - rec.truth)[after(rec)]
+    assert np.max(np.abs(e)) > 50.0
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+@pytest.mark.parametrize("name, kw", CLEAN)
+def test_no_false_rejections_on_clean_records(name, kw, seed):
+    rec = simulate(name, seconds=4.0, seed=seed, **kw)
+    for method, x in (("kalman-iq", {}), ("kalman-paper", {}), ("kalman-iq", {"tune": False})):
+        out = run(rec, method=method, **x)
+        assert out.rejected.sum() == 0, (method, x)
+        assert all(s["read_error_guard"]["rejected"] == 0 for s in out.settings)
+
+
+def test_on_a_clean_record_the_guard_changes_nothing_bit_for_bit():
+    rec = simulate("turntable", seconds=3.0, seed=4)
+    for method in ("kalman-iq", "kalman-paper", "fir"):
+        a, b = run(rec, method=method), run(rec, method=method, guard=False)
+        np.testing.assert_array_equal(a.zero_lag, b.zero_lag)
+        np.testing.assert_array_equal(a.fir, b.fir)
+        assert b.settings[0]["read_error_guard"] == {"enabled": False}
+
+
+def test_read_errors_at_2_40_in_the_float_build():
+    rec = simulate("read_errors", seconds=4.0, seed=3, counter_bits=64, counter_start=2 ** 40)
+    out = run(rec, precision="float")
+    e = (out.zero_lag - rec.truth)[after(rec)]
+    assert np.max(np.abs(e)) <= 1.0 and out.rejected.sum() == 4
+
+
+def test_streaming_keeps_the_guard_across_chunks():
+    rec = simulate("read_errors", seconds=3.0, seed=5, read_error_samples=[6000, 8999, 9000 + 1500],
+                   read_error_values=[3000, -700, 120])
+    kw = dict(fs=rec.fs, dither_hz=343.0, tune=False)
+    whole = demodulate(rec.counts, **kw)
+    demod = Demodulator(**kw)
+    parts = [demod.process(c) for c in np.split(rec.counts, [4000, 9000, 9001, 10500])]
+    np.testing.assert_array_equal(np.concatenate([p.zero_lag for p in parts]), whole.zero_lag)
+    np.testing.assert_array_equal(np.concatenate([p.rejected for p in parts]), whole.rejected)
+    assert demod.settings[0]["read_error_guard"]["read_errors"] == 3
+
+
+# --------------------------------------------------------------------------------------------------
+# slips
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_slips_are_followed_within_a_pulse_5_ms_after(seed):
+    rec = simulate("slips", seconds=6.0, seed=seed, slip_pulses=[5, 100])
+    out = run(rec)
+    e = np.abs(out.zero_lag - rec.truth)
+    ks = rec.params["slip_samples"]
+    ends = list(ks[1:]) + [len(rec)]
+    for k, end in zip(ks, ends):
+        assert e[k + 20:end].max() <= 1.0, (k, rec.params["slip_values"])
+    g = out.settings[0]["read_error_guard"]
+    assert g["jumps"] == 4 and g["read_errors"] == 0
+
+
+# --------------------------------------------------------------------------------------------------
+# missing samples
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_gaps_of_up_to_20_samples_are_bridged(seed):
+    rec = simulate("dropped_samples", seconds=6.0, seed=seed, drop_length_samples=[15, 20])
+    out = run(rec)
+    assert out.zero_lag.shape == rec.counts.shape  # one output per input sample
+    numbers = rec.sample_numbers
+    keep = after(rec)
+    for k, length in zip(rec.params["drop_samples"], rec.params["drop_lengths"]):
+        keep &= ~((numbers >= k) & (numbers < k + length + 40))  # from 10 ms after the gap
+    e = (out.zero_lag - rec.truth)[keep]
+    assert np.max(np.abs(e)) <= 1.0
+    assert out.settings[0]["read_error_guard"]["bridged"] == sum(rec.params["drop_lengths"])
+    assert out.rejected.sum() == 0
+    np.testing.assert_array_equal(out.sample_numbers, numbers)
+    # the same in seconds
+    sec = demodulate(rec.counts, fs=rec.fs, t=numbers / rec.fs)
+    np.testing.assert_array_equal(sec.zero_lag, out.zero_lag)
+
+
+def test_without_t_a_gap_is_a_jump_and_with_it_the_dither_phase_is_kept():
+    rec = simulate("static", seconds=3.0, seed=2, drop_samples=[6000], drop_lengths=[17])
+    k = np.searchsorted(rec.sample_numbers, 6017)
+    bridged = demodulate(rec.counts, fs=rec.fs, t=rec.sample_numbers)
+    blind = demodulate(rec.counts, fs=rec.fs)
+    assert np.max(np.abs(bridged.zero_lag - rec.truth)[k + 40:]) < 1.0
+    assert np.max(np.abs(blind.zero_lag - rec.truth)[k:k + 400]) > 10.0
+
+
+def test_times_stream_across_chunk_boundaries():
+    rec = simulate("dropped_samples", seconds=4.0, seed=4)
+    kw = dict(fs=rec.fs, dither_hz=343.0, tune=False)
+    whole = demodulate(rec.counts, t=rec.sample_numbers, **kw)
+    # split right at a gap (its first kept sample after it starts a chunk) and elsewhere
+    gap_at = int(np.searchsorted(rec.sample_numbers, rec.params["drop_samples"][1]))
+    cuts = [1000, gap_at, gap_at + 1, 9000]
+    demod = Demodulator(**kw)
+    parts = [demod.process(c, t=t) for c, t in zip(np.split(rec.counts, cuts),
+                                                   np.split(rec.sample_numbers, cuts))]
+    np.testing.assert_array_equal(np.concatenate([p.zero_lag for p in parts]), whole.zero_lag)
+    with pytest.raises(InputError, match="every chunk"):
+        demod.process(rec.counts[:10])
+
+
+@pytest.mark.parametrize("t, words", [
+    (np.array([0, 1, 2, 2, 3, 4]), "sample 3: time does not increase"),
+    (np.array([0, 1, 2, 1, 4, 5]), "sample 3: time does not increase"),
+    (np.array([0, 1, 2, 100, 101, 102]), "sample 3: 97 samples are missing"),
+    (np.array([0.0, 0.00025, 0.0005, 0.00080, 0.001, 0.00125]), "sample 3: time 0.0008 s"),
+    (np.array([0.0, 0.00025, np.nan, 0.00075, 0.001, 0.00125]), "sample 2: time t is not finite"),
+    (np.arange(5), "one time per sample"),
+    (np.array(["a"] * 6), "seconds"),
+])
+def test_irregular_sampling_is_an_error_naming_the_first_bad_sample(t, words):
+    counts = np.arange(6) * 3
+    with pytest.raises(InputError, match=words):
+        demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False, t=t)
+
+
+def test_a_gap_across_chunks_is_checked_too():
+    demod = Demodulator(fs=4000.0, dither_hz=343.0, tune=False)
+    demod.process(np.arange(100) * 2, t=np.arange(100))
+    with pytest.raises(InputError, match="sample 100: 60 samples are missing"):
+        demod.process(np.arange(10), t=np.arange(160, 170))
+
+
+def test_a_pickoff_cannot_be_bridged():
+    rec = simulate("static", seconds=1.0, seed=1, drop_samples=[2000], drop_lengths=[5])
+    with pytest.raises(InputError, match="pickoff"):
+        demodulate(rec.counts, fs=rec.fs, method="lms", pickoff=rec.dither, t=rec.sample_numbers,
+                   dither_hz=343.0)
+
+
+# --------------------------------------------------------------------------------------------------
+# the command line
+
+
+def _cli(*argv):
+    return subprocess.run([sys.executable, "-m", "rlgdemod.cli", *argv], capture_output=True,
+                          text=True)
+
+
+def test_cli_demod_bridges_a_time_column_and_says_what_the_guard_did(tmp_path):
+    rec_path = tmp_path / "rec.csv"
+    r = _cli("simulate", "field", "--seconds", "3", "--seed", "1", "-o", str(rec_path))
+    assert r.returncode == 0, r.stderr
+    assert rec_path.read_text().splitlines()[1] == "sample,counts"
+    out = tmp_path / "out.npz"
+    r = _cli("demod", str(rec_path), "-o", str(out), "--time-column", "sample")
+    assert r.returncode == 0, r.stderr
+    assert "read-error guard:" in r.stdout and "missing samples bridged" in r.stdout
+    rec = simulate("field", seconds=3.0, seed=1)
+    z = np.load(out)
+    assert z["zero_lag"].shape == rec.counts.shape and z["rejected"].sum() >= 1
+    e = np.abs(z["zero_lag"] - rec.truth)[after(rec)]
+    assert np.median(e) < 0.5
+    # a bad time column is one line and exit status 2
+    r = _cli("demod", str(rec_path), "-o", str(tmp_path / "o2.npz"), "--time-column", "nope")
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
+    r = _cli("demod", str(rec_path), "-o", str(tmp_path / "o3.npz"), "--time-column", "sample",
+             "--time-unit", "s")
+    assert r.returncode == 2 and "missing before it" in r.stderr
