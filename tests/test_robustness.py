@@ -86,7 +86,7 @@ def test_on_a_clean_record_the_guard_changes_nothing_bit_for_bit():
         a, b = run(rec, method=method), run(rec, method=method, guard=False)
         np.testing.assert_array_equal(a.zero_lag, b.zero_lag)
         np.testing.assert_array_equal(a.fir, b.fir)
-        assert b.settings[0]["read_error_guard"] == {"enabled": False}
+        assert b.settings[0]["read_error_guard"]["enabled"] is False
 
 
 def test_read_errors_at_2_40_in_the_float_build():

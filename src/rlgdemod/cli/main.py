@@ -294,8 +294,10 @@ def guard_summary(settings) -> str:
     '; read-error guard: 3 samples rejected (2 read errors, 1 jump followed, 0 released), 40 missing samples bridged'
     """
     stats = [s.get("read_error_guard", {}) for s in settings]
-    if not any("rejected" in g for g in stats):
-        return "; read-error guard off"
+    bridged = sum(int(g.get("bridged", 0)) for g in stats[:1])
+    bridge = f", {bridged} missing samples bridged" if bridged else ""
+    if not any(g.get("enabled", "rejected" in g) for g in stats):
+        return "; read-error guard off" + bridge
 
     def one(g):
         return (f"{g.get('rejected', 0)} samples rejected ({g.get('read_errors', 0)} read errors, "
@@ -303,8 +305,7 @@ def guard_summary(settings) -> str:
                 f"{g.get('released', 0)} released)")
     text = one(stats[0]) if len(stats) == 1 else "; ".join(
         f"axis {i}: {one(g)}" for i, g in enumerate(stats))
-    bridged = sum(int(g.get("bridged", 0)) for g in stats[:1])
-    return f"; read-error guard: {text}" + (f", {bridged} missing samples bridged" if bridged else "")
+    return f"; read-error guard: {text}" + bridge
 
 
 def _open_times(args, src):

@@ -431,7 +431,8 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     for qb, qe, qp in candidates:
         cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
         des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
-        pipe = _core.IQPipeline(fir_taps, des, precision=precision, guard=guard, fs=fs)
+        pipe = _core.IQPipeline(fir_taps, des, precision=precision, guard={"enabled": guard},
+                                fs=fs)
         worst = 0.0
         for z, h in zip(windows, holes):
             pipe.reset()

@@ -198,15 +198,13 @@ def measure_dither_hz(counts, fs: float) -> float:
 
 def _side_guard(ctx: AxisContext):
     """The read-error guard of a method without a dither-aware prediction of its own: a kalman-iq
-    predictor (the untuned, manoeuvre-safe design for this dither) runs beside it. None when the
-    guard is off."""
-    if not ctx.guard:
-        return None
+    predictor (the untuned, manoeuvre-safe design for this dither) runs beside it. With the guard
+    off it still runs, disabled: every count passes, and it bridges missing samples."""
     from rlgdemod.methods.kalman_iq import design_iqkf
 
     predictor = design_iqkf(ctx.fs, ctx.settings["dither_hz"], coupled_hz=ctx.coupled_hz)
     return _core.Guard(math.sqrt(predictor.innovation_var), ctx.design.delay_samples, ctx.fs,
-                       predictor=predictor, precision=ctx.precision,
+                       predictor=predictor, precision=ctx.precision, enabled=bool(ctx.guard),
                        settings={"k_sigma": _core.K_SIGMA_UNTUNED})
 
 
@@ -217,8 +215,7 @@ class _GuardedCore:
 
     def _guard_report(self) -> None:
         g = self._p.guard
-        self.report["read_error_guard"] = ({"enabled": False} if g is None else
-                                           {**g.settings, **g.stats()})
+        self.report["read_error_guard"] = {**g.settings, **g.stats()}
 
 
 class _PipelineCore(_GuardedCore):
@@ -385,9 +382,9 @@ class _IQCore(_GuardedCore):
                                                     f"{need}: defaults used (iq_q_body "
                                                     f"{iq['iq_q_body']:g}, manoeuvre-safe)"}
         self.design = design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
-        guard = bool(ctx.guard)
-        if guard and "chosen" not in self.report.get("tuning", {}):  # the untuned design
-            guard = {"k_sigma": _core.K_SIGMA_UNTUNED}
+        guard = {"enabled": bool(ctx.guard)}  # off: it still bridges missing samples
+        if "chosen" not in self.report.get("tuning", {}):  # the untuned design
+            guard["k_sigma"] = _core.K_SIGMA_UNTUNED
         self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision,
                                    guard=guard, fs=ctx.fs)
         self._fs = ctx.fs

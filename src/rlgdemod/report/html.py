@@ -534,7 +534,10 @@ def _guard_rows(settings: dict) -> list[tuple[str, str]]:
     """The read-error guard's counts for the summary table (none when it did not run)."""
     g = settings.get("read_error_guard", {}) if isinstance(settings, dict) else {}
     if "rejected" not in g:
-        return [("samples rejected (read-error guard)", "guard off")]
+        return []
+    if not g.get("enabled", True):
+        return [("samples rejected (read-error guard)", "guard off"),
+                ("missing samples bridged", f"{g['bridged']}")]
     return [("samples rejected (read-error guard)",
              f"{g['rejected']}: {g['read_errors']} read errors, {g['jumps']} jumps followed, "
              f"{g['released']} released"),
