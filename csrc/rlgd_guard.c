@@ -21,6 +21,8 @@ const rlgd_guard_config rlgd_guard_default_config = {0.35, 10.0, 3.0, 4000.0, 40
 #define JUMP_CONFIRMATIONS 1
 #define SHORT_SAMPLES 16.0
 
+static void refresh(rlgd_guard *g);
+
 rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config)
 {
     if (g == 0 || config == 0) return RLGD_ERR_NULL;
@@ -66,6 +68,8 @@ void rlgd_guard_reset(rlgd_guard *g)
     g->offset_step = 0;
     g->var = g->config.sigma * g->config.sigma;
     g->var_alpha = 1.0 / g->config.rms_samples;
+    g->tick = 0;
+    refresh(g);
     g->sample = 0;
     g->rejected = g->read_errors = g->jumps = g->released = g->bridged = 0;
     g->npend = 0;
@@ -73,10 +77,20 @@ void rlgd_guard_reset(rlgd_guard *g)
     if (g->own_predictor) rlgd_iqkf_reset(&g->predictor);
 }
 
-static double threshold(const rlgd_guard *g)
+/* The threshold and the clip from the running variance (kept within its bounds). Refreshed every
+ * REFRESH_SAMPLES samples, not every sample: the variance moves with a time constant of ~1 s, and
+ * a square root per sample was a fifth of the guard's cost. */
+#define REFRESH_SAMPLES 16
+static void refresh(rlgd_guard *g)
 {
-    const double t = g->config.k_sigma * sqrt(g->var);
-    return t > g->config.floor ? t : g->config.floor;
+    const double lo = g->config.sigma, hi = SIGMA_CAP * g->config.sigma;
+    double sd, t;
+    if (g->var < lo * lo) g->var = lo * lo;
+    if (g->var > hi * hi) g->var = hi * hi;
+    sd = sqrt(g->var);
+    t = g->config.k_sigma * sd;
+    g->t = t > g->config.floor ? t : g->config.floor;
+    g->clip = CLIP_SIGMAS * sd;
 }
 
 /* The jumps older than D samples move into the delayed offset. */
@@ -113,22 +127,20 @@ static void push_jump(rlgd_guard *g, int64_t at, int64_t amount)
 }
 
 /* Running variance and arming from the innovation of a sample that was fed as read. */
-static void learn(rlgd_guard *g, double e, double t)
+static void learn(rlgd_guard *g, double e)
 {
-    const double sd = sqrt(g->var), lo = g->config.sigma, hi = SIGMA_CAP * g->config.sigma;
-    double c = fabs(e), v;
-    if (c > CLIP_SIGMAS * sd) c = CLIP_SIGMAS * sd;
-    v = g->var + g->var_alpha * (c * c - g->var);
-    if (v < lo * lo) v = lo * lo;
-    if (v > hi * hi) v = hi * hi;
-    g->var = v;
-    c = fabs(e) < t ? fabs(e) : t;
-    g->mean_abs += (c - g->mean_abs) * (1.0 / SHORT_SAMPLES);
-    if (fabs(e) <= t) {
+    const double a = fabs(e), c = a > g->clip ? g->clip : a;
+    g->var += g->var_alpha * (c * c - g->var);
+    g->mean_abs += ((a < g->t ? a : g->t) - g->mean_abs) * (1.0 / SHORT_SAMPLES);
+    if (a <= g->t) {
         if (g->quiet < g->config.arm_samples) ++g->quiet;
         if (g->quiet >= g->config.arm_samples) g->armed = 1;
     } else {
         g->quiet = 0;
+    }
+    if (++g->tick >= REFRESH_SAMPLES) {
+        g->tick = 0;
+        refresh(g);
     }
 }
 
@@ -149,16 +161,16 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
     fed = rlgd_count_add(z, -g->offset);
     /* e = (Z - O - last fed) - prediction: the integer part exact, then real */
     e = (double)rlgd_count_diff(fed, g->last_fed) - (double)predicted_dz;
-    t = threshold(g);
+    t = g->t;
     if (!g->config.enabled) {
-        learn(g, e, t);
+        learn(g, e);
     } else if (g->held) {
         const int held = g->held;
         g->held = 0;
         if (fabs(e) <= t) { /* the counter came back: the held samples were read errors */
             g->read_errors += held;
             fl |= RLGD_GUARD_READ_ERROR;
-            learn(g, e, t);
+            learn(g, e);
         } else if (fabs(e - g->held_e) <= t && held < JUMP_CONFIRMATIONS) {
             /* it stayed: hold once more, a jump must stay for JUMP_CONFIRMATIONS samples */
             g->held = held + 1;
@@ -174,17 +186,17 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
             ++g->jumps;
             fl |= RLGD_GUARD_JUMP;
             fed = rlgd_count_add(z, -g->offset);
-            learn(g, e - (double)jump, t);
+            learn(g, e - (double)jump);
         } else { /* neither: motion the model did not expect; stand down until quiet again */
             ++g->released;
             fl |= RLGD_GUARD_RELEASED;
             g->armed = 0;
-            learn(g, e, t);
+            learn(g, e);
             g->quiet = 0;
         }
     } else if (g->after_gap) { /* the prediction bridged a gap: no test on its first sample */
         g->after_gap = 0;
-        learn(g, e, t);
+        learn(g, e);
     } else if (g->armed && fabs(e) > t && fabs(e - g->last_e) > t &&
                fabs(e) > BURST_FACTOR * g->mean_abs) {
         /* a count the model cannot have produced, and a sudden one (the innovation did not build
@@ -196,7 +208,7 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
         fl |= RLGD_GUARD_HELD;
         fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
     } else {
-        learn(g, e, t);
+        learn(g, e);
     }
     /* the innovation this sample leaves (a held one: none, the state moved on the prediction) */
     g->last_e = (fl & RLGD_GUARD_HELD) ? 0.0 : (fl & RLGD_GUARD_JUMP) ? e - (double)g->offset_step : e;
@@ -230,7 +242,7 @@ void rlgd_guard_stats(const rlgd_guard *g, int64_t *rejected, int64_t *read_erro
     if (bridged) *bridged = g->bridged;
 }
 
-double rlgd_guard_threshold(const rlgd_guard *g) { return threshold(g); }
+double rlgd_guard_threshold(const rlgd_guard *g) { return g->t; }
 
 int64_t rlgd_guard_offset(const rlgd_guard *g) { return g->offset; }
 

@@ -91,6 +91,9 @@ typedef struct {
     int64_t offset_step;       /* the last jump, pulses */
     double var;                /* running innovation variance, pulses^2 */
     double var_alpha;          /* 1 / rms_samples */
+    double t;                  /* the threshold, pulses (refreshed from var every 16 samples) */
+    double clip;               /* innovations enter var clipped at this, pulses */
+    int tick;                  /* samples since the last refresh */
     int64_t sample;            /* samples screened (bridged ones included) */
     int64_t rejected, read_errors, jumps, released, bridged;
     int npend;                 /* jumps not yet D samples old */
