@@ -1,3 +1,4 @@
+#define RLGD_BUILDING_CORE /* the library's own calls use the unchecked inits (rlgd_build.h) */
 #include "rlgd_guard.h"
 
 #include <math.h>
@@ -50,6 +51,23 @@ rlgd_status rlgd_guard_init_predictor(rlgd_guard *g, const rlgd_guard_config *co
     if ((st = rlgd_guard_init(g, config)) != RLGD_OK) return st;
     g->own_predictor = 1;
     return RLGD_OK;
+}
+
+/* The checked inits: the caller's build key and sizeof against the library's (rlgd_build.h). */
+rlgd_status rlgd_guard_init_checked(uint64_t build_key, size_t object_size, rlgd_guard *g,
+                                    const rlgd_guard_config *config)
+{
+    if (build_key != RLGD_BUILD_KEY || object_size != sizeof(rlgd_guard)) return RLGD_ERR_BUILD;
+    return rlgd_guard_init(g, config);
+}
+
+rlgd_status rlgd_guard_init_predictor_checked(uint64_t build_key, size_t object_size,
+                                              rlgd_guard *g, const rlgd_guard_config *config,
+                                              const rlgd_iqkf_config *predictor,
+                                              const double *gain, int num_gains)
+{
+    if (build_key != RLGD_BUILD_KEY || object_size != sizeof(rlgd_guard)) return RLGD_ERR_BUILD;
+    return rlgd_guard_init_predictor(g, config, predictor, gain, num_gains);
 }
 
 void rlgd_guard_reset(rlgd_guard *g)
@@ -350,11 +368,11 @@ void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
         origin = (double)rlgd_count_add(fed, g->offset);
         late = (double)rlgd_count_add(fed, g->delayed_offset);
         if (zero_lag) zero_lag[i] = (late_zl ? late : origin) + (double)o.zero_lag;
-        if (fir) fir[i] = p->use_fir ? late + (double)o.fir : NAN;
+        if (fir) fir[i] = p->use_fir ? late + (double)o.fir : (double)NAN;
         if (stripped) stripped[i] = (has_gains || !late_zl ? origin : late) + (double)o.stripped;
         if (gains) {
-            gains[2 * i] = has_gains ? (double)o.g1 : NAN;
-            gains[2 * i + 1] = has_gains ? (double)o.g2 : NAN;
+            gains[2 * i] = has_gains ? (double)o.g1 : (double)NAN;
+            gains[2 * i + 1] = has_gains ? (double)o.g2 : (double)NAN;
         }
         if (rejected) rejected[i] = (unsigned char)((fl & RLGD_GUARD_HELD) != 0);
     }

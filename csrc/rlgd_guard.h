@@ -44,6 +44,8 @@
 #include "rlgd_pipeline.h"
 #include "rlgd_types.h"
 
+#include <stddef.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -104,8 +106,11 @@ typedef struct {
     int own_predictor;
 } rlgd_guard;
 
-/* Validates and resets: the caller gives each prediction (rlgd_guard_screen). */
+/* Validates and resets: the caller gives each prediction (rlgd_guard_screen). As every init, a
+ * macro passing the caller's build key and sizeof to the checked form (rlgd_build.h). */
 rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config);
+rlgd_status rlgd_guard_init_checked(uint64_t build_key, size_t object_size, rlgd_guard *g,
+                                    const rlgd_guard_config *config);
 
 /* The same, with a kalman-iq predictor of its own (its configuration and steady-state gain, as
  * rlgd_iqkf_init), for methods that have no dither-aware prediction (rlgd_guard_pipeline_process,
@@ -113,6 +118,17 @@ rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config);
 rlgd_status rlgd_guard_init_predictor(rlgd_guard *g, const rlgd_guard_config *config,
                                       const rlgd_iqkf_config *predictor, const double *gain,
                                       int num_gains);
+rlgd_status rlgd_guard_init_predictor_checked(uint64_t build_key, size_t object_size,
+                                              rlgd_guard *g, const rlgd_guard_config *config,
+                                              const rlgd_iqkf_config *predictor,
+                                              const double *gain, int num_gains);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_guard_init(g, config) \
+    rlgd_guard_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_guard), g, config)
+#define rlgd_guard_init_predictor(g, config, predictor, gain, num_gains)                        \
+    rlgd_guard_init_predictor_checked(RLGD_BUILD_KEY, sizeof(rlgd_guard), g, config, predictor, \
+                                      gain, num_gains)
+#endif
 
 void rlgd_guard_reset(rlgd_guard *g);
 

@@ -1,3 +1,4 @@
+#define RLGD_BUILDING_CORE /* the library's own calls use the unchecked inits (rlgd_build.h) */
 #include "rlgd_moving_average.h"
 
 #include <math.h>
@@ -60,4 +61,11 @@ rlgd_real rlgd_moving_average_step(rlgd_moving_average *m, rlgd_count z)
     m->pos = (m->pos + 1 == n + 1) ? 0 : m->pos + 1;
     m->ring[m->pos] = z;
     return out;
+}
+
+void rlgd_moving_average_process(rlgd_moving_average *m, const rlgd_count *z, int64_t n,
+                                 double *out)
+{
+    int64_t i;
+    for (i = 0; i < n; ++i) out[i] = (double)z[i] + (double)rlgd_moving_average_step(m, z[i]);
 }
