@@ -1,6 +1,6 @@
 """Issue 10's field faults against the demodulator: the read-error guard, slips, missing samples.
 
-Every record is simulated (rlgdemod.sim, the faults measured in tests/test_simulate_faults.py) with
+Every record is simulated (rlgdemod.sim, the faults measured in tests/sim/test_faults.py) with
 the seed given; every method gets only the counts, fs, counter_bits (and t), as a user would.
 Errors are zero_lag - truth, pulses, after the first second.
 """

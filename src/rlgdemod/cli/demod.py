@@ -13,6 +13,8 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 from rlgdemod.api import Demodulator, check_sample_rate
 from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_from_args, method_from_args,
                                settings_from_args)
@@ -233,8 +235,6 @@ def _open_times(args, src):
 
 def _time_values(block, args, times):
     """A block of ``--time-column`` values as ``t=``: seconds (float) or sample numbers (int)."""
-    import numpy as np
-
     block = np.asarray(block).reshape(-1)
     unit = args.time_unit
     if unit == "auto":

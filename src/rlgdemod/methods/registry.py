@@ -27,7 +27,10 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from rlgdemod.core import binding as _core
+from rlgdemod.design.autoconfig import detect_dither
 from rlgdemod.errors import InputError
+from rlgdemod.methods import kalman_iq
+from rlgdemod.methods.kalman_iq import DEFAULT_IQ, MANOEUVRE_ACCEL, Q_BODY_SAFE, fir_acceleration
 from rlgdemod.methods.reference import DEFAULT_KALMAN
 
 #: Defaults of the LMS and RLS strippers' settings (the C core's rlgd_lms/rls_default_config at
@@ -189,8 +192,6 @@ def measure_dither_hz(counts, fs: float) -> float:
     >>> round(measure_dither_hz(z, 4000.0), 1)
     343.3
     """
-    from rlgdemod.design.autoconfig import detect_dither
-
     z = np.asarray(counts, dtype=np.int64)
     if z.ndim != 1:
         raise InputError(f"measuring the dither frequency needs a 1-D record, got shape {z.shape}")
@@ -205,9 +206,7 @@ def _side_guard(ctx: AxisContext):
     """The read-error guard of a method without a dither-aware prediction of its own: a kalman-iq
     predictor (the untuned, manoeuvre-safe design for this dither) runs beside it. With the guard
     off it still runs, disabled: every count passes, and it bridges missing samples."""
-    from rlgdemod.methods.kalman_iq import design_iqkf
-
-    predictor = design_iqkf(ctx.fs, ctx.settings["dither_hz"], coupled_hz=ctx.coupled_hz)
+    predictor = kalman_iq.design_iqkf(ctx.fs, ctx.settings["dither_hz"], coupled_hz=ctx.coupled_hz)
     return _core.Guard(math.sqrt(predictor.innovation_var), ctx.design.delay_samples, ctx.fs,
                        predictor=predictor, precision=ctx.precision, enabled=bool(ctx.guard),
                        settings={"k_sigma": _core.K_SIGMA_UNTUNED})
@@ -339,8 +338,6 @@ register(replace(REGISTRY["kalman"], name="kalman-paper",
 # kalman-iq: the resonator-IQ estimator (docs/zero_latency_estimator.md)
 
 def _iq_checks() -> dict:
-    from rlgdemod.methods.kalman_iq import DEFAULT_IQ
-
     def whole(lo, hi):
         def check(name, v, axis):
             if isinstance(v, bool) or not float(v).is_integer() or not lo <= int(v) <= hi:
@@ -369,8 +366,6 @@ class _IQCore(_GuardedCore):
     with the estimator's own state); ``report`` says what it chose."""
 
     def __init__(self, ctx: AxisContext):
-        from rlgdemod.methods.kalman_iq import design_iqkf
-
         s = ctx.settings
         iq = {k: s[k] for k in _iq_checks() if k != "tune"}
         self.report: dict = {}
@@ -386,7 +381,7 @@ class _IQCore(_GuardedCore):
                 self.report["tuning"] = {"skipped": f"first chunk of {have} samples, tuning needs "
                                                     f"{need}: defaults used (iq_q_body "
                                                     f"{iq['iq_q_body']:g}, manoeuvre-safe)"}
-        self.design = design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
+        self.design = kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
         guard = {"enabled": bool(ctx.guard)}  # off: it still bridges missing samples
         if "chosen" not in self.report.get("tuning", {}):  # the untuned design
             guard["k_sigma"] = _core.K_SIGMA_UNTUNED
@@ -404,28 +399,27 @@ class _IQCore(_GuardedCore):
     def _tune(ctx: AxisContext, z: np.ndarray, iq: dict) -> dict:
         """Tune on the record's start and, for a whole record, on its most agile stretch too; on a
         start alone that held no manoeuvre, keep iq_q_body at the manoeuvre-safe floor."""
-        from rlgdemod.methods.kalman_iq import MANOEUVRE_ACCEL, Q_BODY_SAFE, fir_acceleration, tune_iqkf
-
         fs, taps, seconds = ctx.fs, ctx.design.fir_taps, 4.0
         win = int(round(seconds * fs))
         to_si = fs * fs  # pulses/sample^2 -> pulses/s^2
         gaps = ctx.first_chunk_gaps
+        scan = fir_acceleration
         if gaps is not None and np.any(gaps):
             # a gap's whole increment in one sample is no acceleration: scan the stretches between
             cuts = np.concatenate([[0], np.flatnonzero(gaps), [z.shape[0]]])
 
-            def fir_acceleration(x, h, _scan=fir_acceleration):  # noqa: F811
+            def scan(x, h):
                 best = (0.0, 0)
                 for a, b in zip(cuts[:-1], cuts[1:]):
                     b = min(b, x.shape[0])
                     if b - a > 2 * len(h):
-                        acc, where = _scan(x[a:b], h)
+                        acc, where = fir_acceleration(x[a:b], h)
                         best = max(best, (acc, int(a) + where))
                 return best
-        a0, _ = fir_acceleration(z[:win], taps)
+        a0, _ = scan(z[:win], taps)
         starts, note = [0], None
         if ctx.whole_record and z.shape[0] > win:
-            a_all, where = fir_acceleration(z, taps)
+            a_all, where = scan(z, taps)
             if a_all >= MANOEUVRE_ACCEL and a_all > 1.5 * a0:
                 starts.append(int(min(max(where - win // 2, 0), z.shape[0] - win)))
                 note = (f"the record's most agile stretch (peak {a_all * to_si:.3g} pulses/s^2 at "
@@ -435,9 +429,10 @@ class _IQCore(_GuardedCore):
                 note = (f"whole record scanned: peak acceleration {a_all * to_si:.3g} pulses/s^2, "
                         f"{'within' if a_all <= 1.5 * a0 or a_all < MANOEUVRE_ACCEL else 'beyond'} "
                         f"the first {seconds:g} s's {a0 * to_si:.3g}: tuned on the start")
-        best, scores = tune_iqkf(z, fs, ctx.settings["dither_hz"], taps, coupled_hz=ctx.coupled_hz,
-                                 precision=ctx.precision, seconds=seconds, starts=starts,
-                                 guard=bool(ctx.guard), gaps=ctx.first_chunk_gaps, **iq)
+        best, scores = kalman_iq.tune_iqkf(z, fs, ctx.settings["dither_hz"], taps,
+                                           coupled_hz=ctx.coupled_hz, precision=ctx.precision,
+                                           seconds=seconds, starts=starts, guard=bool(ctx.guard),
+                                           gaps=ctx.first_chunk_gaps, **iq)
         best = dict(best)
         if not ctx.whole_record and a0 < MANOEUVRE_ACCEL and best["iq_q_body"] < Q_BODY_SAFE:
             note = (f"no motion in the tuning window (peak acceleration {a0 * to_si:.3g} pulses/s^2, "

@@ -41,7 +41,7 @@ import numpy as np
 
 from rlgdemod.design import autoconfig as _autoconfig
 from rlgdemod.methods import registry as _methods
-from rlgdemod.api import _method_settings, demodulate
+from rlgdemod.api import demodulate, method_settings
 from rlgdemod.core.counter import CounterUnwrapper, as_counts, truth_on_counter_scale
 from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS, design_filters
 from rlgdemod.errors import InputError
@@ -128,7 +128,7 @@ class ComparisonTable:
     meta : dict
         ``fs_hz``, ``n_samples``, ``settle_s``, ``pulse_arcsec``, ``dither_hz``, ``source``.
     errors : dict
-        Row label -> the zero-lag error over time, pulses (for :meth:`plot`).
+        Row label -> the zero-lag error over time, pulses (for :func:`rlgdemod.viz.figures.plot_comparison_errors`).
     results : dict
         Row label -> its :class:`~rlgdemod.DemodResult` (for :func:`rlgdemod.report.html.write_compare_report`).
     counts, truth : ndarray
@@ -161,37 +161,6 @@ class ComparisonTable:
                 lines.append("  ".join("-" * w for w in widths))
         return "\n".join(lines)
 
-    def plot(self, path) -> None:
-        """Draw each method's zero-lag error over time into ``path`` (.png, .pdf, .svg).
-
-        Needs matplotlib (``pip install "rlgdemod[plot]"``); uses its Figure API, no pyplot.
-        """
-        try:
-            from matplotlib.figure import Figure
-        except ImportError:
-            raise InputError('plotting needs matplotlib: pip install "rlgdemod[plot]"') from None
-        n = len(self.errors)
-        if n == 0:
-            raise InputError("nothing to plot: the comparison has no rows")
-        fs = self.meta["fs_hz"]
-        fig = Figure(figsize=(9.0, 1.0 + 1.3 * n), layout="constrained")
-        axes = fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
-        for ax, (label, err) in zip(axes, self.errors.items()):
-            t = np.arange(err.size) / fs
-            ax.plot(t, err, lw=0.6)
-            row = next(r for r in self.rows if r["method"] == label)
-            ax.set_ylabel("pulses")
-            ax.set_title(f"{label}: RMS {row['err_rms_pulses']:.3g} pulses, lag "
-                         f"{'n/a' if row['lag_samples'] is None else format(row['lag_samples'], '.3g')}"
-                         f" samples", fontsize=9, loc="left")
-            ax.grid(True, lw=0.3)
-        axes[-1].set_xlabel("time, s")
-        fig.suptitle(f"zero-lag error against the {self.reference.replace('_', ' ')}")
-        try:
-            fig.savefig(path)
-        except (OSError, ValueError) as e:
-            raise InputError(f"{path}: cannot write the plot ({e})") from None
-
 
 def _settings_as_used(spec: _methods.Method, used: dict) -> dict:
     """The filter and method settings of a result's ``settings[0]`` (``used``), with what was
@@ -214,7 +183,7 @@ def _cost_ns(method: str, used: dict, fs: float, pickoff: np.ndarray | None,
     spec = _methods.get(method)
     s = _settings_as_used(spec, used)
     design = design_filters(fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS})
-    own = _method_settings(spec, s, 0)
+    own = method_settings(spec, s, 0)
     m = min(z.size, COST_SAMPLES)
     ctx = _methods.AxisContext(fs=fs, design=design, settings={**design.settings, **own},
                                precision=used["precision"], zero_lag=used["zero_lag"],
