@@ -18,6 +18,7 @@ import numpy as np
 from rlgdemod.api import Demodulator, check_sample_rate
 from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_from_args, method_from_args,
                                settings_from_args)
+from rlgdemod.cli import cluster as cli_cluster
 from rlgdemod.errors import InputError
 from rlgdemod.io.readers import open_counts
 from rlgdemod.io.writers import ResultWriter
@@ -82,6 +83,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--configure-samples", type=int, default=CONFIGURE_MAX_SAMPLES,
                    help=argparse.SUPPRESS)
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
+    cli_cluster.add_cluster_arguments(parser, "demodulate the record in parallel segments (.npy, "
+                                  "raw dumps)")
+    parser.add_argument("--segment-samples", type=int, default=None, help=argparse.SUPPRESS)
     add_setting_arguments(parser)
 
 
@@ -140,6 +144,19 @@ def run(args: argparse.Namespace) -> int:
     if args.pickoff is not None or args.pickoff_column is not None:
         pickoff = _open_pickoff(args, src, method)
     times = _open_times(args, src)
+    if getattr(args, "workers", None) is not None or getattr(args, "scheduler", None) is not None:
+        if times is not None:
+            times.close()
+            raise InputError("--time-column does not run in parallel segments yet: leave out "
+                             "--workers/--scheduler")
+        # in parallel segments on Dask, when the input allows; configured as below
+        first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
+                    min(src.n_samples, args.configure_samples))
+        progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
+        status = cli_cluster.run_demod(args, src, fs, settings, method, zero_lag, pickoff, first,
+                                       progress)
+        if status is not None:
+            return status
     with pickoff if pickoff is not None else contextlib.nullcontext(), \
             times if times is not None else contextlib.nullcontext():
         # Configuration from the data (the dither frequency, kalman-iq's tuning, which also looks
@@ -187,7 +204,23 @@ def run(args: argparse.Namespace) -> int:
         print(f"{args.output}: {done} samples x {src.n_axes} axis(es) demodulated "
               f"(method {method}{reference}, fs {fs:g} Hz, FIR delay {demod.delay} samples"
               f"{src.unwrap_note}){guard_summary(demod.settings)}")
+        note = recoveries_note(demod.settings)
+        if note:
+            print(f"{args.output}: {note}")
     return 0
+
+
+def recoveries_note(settings) -> str:
+    """What the summary says when a stripper blew up and was re-initialised (settings'
+    "recoveries"), or ""."""
+    parts = [f"axis {i}: {s['recoveries']} time(s)" for i, s in enumerate(settings)
+             if isinstance(s, dict) and s.get("recoveries")]
+    if not parts:
+        return ""
+    return ("note: the stripper's state blew up (its dither estimate beyond 2^30 pulses or not "
+            "finite: a sample far outside the rest, e.g. a counter glitch, or settings unstable "
+            "for this record) and was re-initialised from the data, " + ", ".join(parts) +
+            "; the output around those samples is not stripped (settings['recoveries'])")
 
 
 def guard_summary(settings) -> str:

@@ -10,9 +10,10 @@ Sub-commands::
     rlgdemod compare SCENARIO | FILE [--truth FILE] [--plot FILE]
     rlgdemod report INPUT -o DIR [--truth FILE] [--fs HZ] [--format ...] [--column ...] [settings]
     rlgdemod export-c [RECORDING] -o DIR [--name gyros] [--axes N] [settings]
+    rlgdemod batch INPUT... -o OUTDIR [--workers N | --scheduler ADDRESS] [--force] [demod options]
 
 One module per sub-command (``rlgdemod.cli.demod``, ``.demo``, ``.simulate``, ``.evaluate``,
-``.compare``, ``.report``, ``.export_c``), each with ``add_arguments(parser)`` and ``run(args)``; what they share
+``.compare``, ``.report``, ``.export_c``, ``.batch``), each with ``add_arguments(parser)`` and ``run(args)``; what they share
 is in :mod:`rlgdemod.cli.args`. This module only builds the parser and dispatches. A user error
 prints one line on stderr and exits with status 2; never a traceback.
 """
@@ -26,6 +27,7 @@ import sys
 import threading
 
 from rlgdemod import __version__
+from rlgdemod.cli import batch as cli_batch
 from rlgdemod.cli import compare as cli_compare
 from rlgdemod.cli import demo as cli_demo
 from rlgdemod.cli import demod as cli_demod
@@ -49,6 +51,8 @@ COMMANDS = {
                            "figures (needs the [plot] extra)"),
     "export-c": (cli_export_c, "the demodulator's configuration as C tables for firmware (from "
                                "settings or configured from a recording)"),
+    "batch": (cli_batch, "demodulate a fleet of recordings on Dask, with each one's metrics and a "
+                         "fleet summary (CSV, HTML)"),
 }
 
 
@@ -102,6 +106,11 @@ def _terminate_cleanly():
             signal.signal(sig, old)
 
 
+def _one_line(e: BaseException) -> str:
+    """An error message on one line whatever it quotes (a CSV header name with a newline in it)."""
+    return str(e).replace("\r", "\\r").replace("\n", "\\n")
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     try:
@@ -115,10 +124,10 @@ def main(argv=None) -> int:
         print(f"rlgdemod: terminated by {signal.Signals(e.signum).name}", file=sys.stderr)
         return 128 + e.signum  # as the shell reports a process the signal killed
     except InputError as e:
-        print(f"rlgdemod: error: {e}", file=sys.stderr)
+        print(f"rlgdemod: error: {_one_line(e)}", file=sys.stderr)
         return 2
     except (OSError, MemoryError) as e:
-        print(f"rlgdemod: error: {e}", file=sys.stderr)
+        print(f"rlgdemod: error: {_one_line(e)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("rlgdemod: interrupted", file=sys.stderr)

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rlgdemod.errors import CoreError
+from rlgdemod.errors import CoreError, InputError
 
 _HERE = Path(__file__).resolve().parents[1]  # the package folder, where pip installs the libraries
 
@@ -286,6 +286,12 @@ def _declare(lib: ctypes.CDLL) -> None:
                                     _c_double_p, _c_double_p]),
         "rlgd_pipeline_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
                                       _c_double_p]),
+        "rlgd_pipeline_recoveries": (i64, [p]),
+        "rlgd_demod_recoveries": (i64, [p]),
+        "rlgd_iqpipe_recoveries": (i64, [p]),
+        "rlgd_pipeline_recovery_burst": (v, [p, _c_int64_p, _c_int64_p]),
+        "rlgd_demod_recovery_burst": (v, [p, _c_int64_p, _c_int64_p]),
+        "rlgd_iqpipe_recovery_burst": (v, [p, _c_int64_p, _c_int64_p]),
         "rlgd_sizeof_guard": (i64, []),
         "rlgd_guard_init_checked": (i, [key, size, p, ctypes.POINTER(GuardConfig)]),
         "rlgd_guard_init_predictor_checked": (i, [key, size, p, ctypes.POINTER(GuardConfig),
@@ -344,9 +350,37 @@ def _ptr(a: np.ndarray | None, ctype):
     return a.ctypes.data_as(ctypes.POINTER(ctype))
 
 
-def _check(lib: ctypes.CDLL, status: int, what: str) -> None:
+def _burst(fn, address) -> tuple[int, int]:
+    first, last = ctypes.c_int64(-1), ctypes.c_int64(-1)
+    fn(address, ctypes.byref(first), ctypes.byref(last))
+    return int(first.value), int(last.value)
+
+
+def _check(lib: ctypes.CDLL, status: int, what: str, blame: str | None = None) -> None:
     if status != 0:
+        if blame:  # a setting the core refuses: the user's value, named (an InputError)
+            raise InputError(blame)
         raise CoreError(f"{what}: {lib.rlgd_status_string(status).decode()} (status {status})")
+
+
+_RANGE = 2  # RLGD_ERR_RANGE
+
+
+def _blame(lib, init, cfg, parts, precision: str) -> str | None:
+    """Which setting an init refused: each (struct, field, name) of ``parts`` set back to its
+    default in turn; the first that lets ``init(cfg)`` pass is named. The core's bounds stay the
+    only rule (rlgd_*.h: a setting whose first steps overflow the build's type is refused).
+    None when no single setting is to blame."""
+    for struct_name, field_name, setting, default in parts:
+        trial = type(cfg).from_buffer_copy(cfg)
+        target = getattr(trial, struct_name) if struct_name else trial
+        value = getattr(target, field_name)
+        setattr(target, field_name, default)
+        if init(trial) == 0:
+            return (f"setting {setting}={value:g} is refused by the {precision} build of the core: "
+                    f"outside the range its arithmetic holds (its first steps would overflow or "
+                    f"make no sense; the bounds are in the C headers, csrc/rlgd_*.h)")
+    return None
 
 
 class _CoreObject:
@@ -505,16 +539,33 @@ class Pipeline(_CoreObject):
         taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
         sos = np.ascontiguousarray(sos, dtype=np.float64)
         cfg = KalmanConfig(**{k: float(kalman[k]) for k, _ in KalmanConfig._fields_})
-        status = self._lib.rlgd_pipeline_init_checked(
-            self._lib.build_info.build_key, self._size, self._address,
-            _ptr(taps, ctypes.c_double), len(taps), _ptr(sos, ctypes.c_double), sos.shape[0],
-            ctypes.byref(cfg))
-        _check(self._lib, status, "rlgd_pipeline_init")
+        def init(c):
+            return self._lib.rlgd_pipeline_init_checked(
+                self._lib.build_info.build_key, self._size, self._address,
+                _ptr(taps, ctypes.c_double), len(taps), _ptr(sos, ctypes.c_double), sos.shape[0],
+                ctypes.byref(c))
+
+        status = init(cfg)
+        blame = None
+        if status == _RANGE:
+            dflt = KalmanConfig.in_dll(self._lib, "rlgd_kalman_default_config")
+            blame = _blame(self._lib, init, cfg,
+                           [(None, k, k, getattr(dflt, k)) for k, _ in KalmanConfig._fields_],
+                           precision)
+        _check(self._lib, status, "rlgd_pipeline_init", blame)
 
     def reset(self) -> None:
         self._lib.rlgd_pipeline_reset(self._address)
         if self.guard is not None:
             self.guard.reset()
+
+    def recoveries(self) -> int:
+        """Times the stripper blew up and was re-initialised from the data since init or reset."""
+        return int(self._lib.rlgd_pipeline_recoveries(self._address))
+
+    def recovery_burst(self) -> tuple[int, int]:
+        """Samples (since init or reset) of the latest burst's first and last recovery; -1, -1."""
+        return _burst(self._lib.rlgd_pipeline_recovery_burst, self._address)
 
     def process(self, counts: np.ndarray, zero_lag: np.ndarray, fir: np.ndarray,
                 stripped: np.ndarray, gains: np.ndarray, gaps: np.ndarray | None = None,
@@ -557,6 +608,21 @@ def demod_config(method: str, settings: dict) -> DemodConfig:
             period_s=0.0 if period is None else float(period) / fs))
 
 
+# The settings of each method's part of rlgd_demod_config: (struct, field, the setting's name, a
+# value its init accepts), for naming a refused one (_blame); fs and dither_hz last.
+_DEMOD_COMMON = [(None, "dither_hz", "dither_hz", 343.0), (None, "fs_hz", "fs", 4000.0)]
+_DEMOD_PARTS = {
+    "kalman": [("kalman", k, k, v) for k, v in
+               zip(("q1", "q2", "q3", "r", "p_gain", "p3", "p4"), (3e-4, 3e-4, 0.05, 0.1, 1.0, 1e4, 1e4))],
+    "lms": [("lms", "mu", "lms_mu", 3e-6), ("lms", "hp_hz", "hp_hz", 70.0)],
+    "rls": [("rls", "lambda_", "rls_lambda", 0.95), ("rls", "p0", "rls_p0", 1e-2),
+            ("rls", "hp_hz", "hp_hz", 70.0)],
+    "notch": [("notch", "bandwidth_hz", "notch_bandwidth_hz", 20.0), ("notch", "mu", "notch_mu", 1e-2),
+              ("notch", "track_hz", "notch_track_hz", 20.0)],
+    "integer-period": [("moving_average", "period_s", "period_samples (in s)", 0.0)],
+}
+
+
 class Demod(_CoreObject):
     """One axis of any method (``rlgd_demod``) in a buffer owned by Python.
 
@@ -588,16 +654,32 @@ class Demod(_CoreObject):
         cfg = demod_config(method, settings)
         taps = None if fir_taps is None else np.ascontiguousarray(fir_taps, dtype=np.float64)
         sos = None if sos is None else np.ascontiguousarray(sos, dtype=np.float64)
-        status = self._lib.rlgd_demod_init_checked(
-            self._lib.build_info.build_key, self._size, self._address, ctypes.byref(cfg), _ptr(taps, ctypes.c_double),
-            0 if taps is None else len(taps), _ptr(sos, ctypes.c_double),
-            0 if sos is None else sos.shape[0])
-        _check(self._lib, status, f"rlgd_demod_init ({method})")
+        def init(c):
+            return self._lib.rlgd_demod_init_checked(
+                self._lib.build_info.build_key, self._size, self._address, ctypes.byref(c),
+                _ptr(taps, ctypes.c_double), 0 if taps is None else len(taps),
+                _ptr(sos, ctypes.c_double), 0 if sos is None else sos.shape[0])
+
+        status = init(cfg)
+        blame = None
+        if status == _RANGE:
+            blame = _blame(self._lib, init, cfg, _DEMOD_PARTS.get(method, []) + _DEMOD_COMMON,
+                           precision)
+        _check(self._lib, status, f"rlgd_demod_init ({method})", blame)
 
     def reset(self) -> None:
         self._lib.rlgd_demod_reset(self._address)
         if self.guard is not None:
             self.guard.reset()
+
+    def recoveries(self) -> int:
+        """Times the method's stripper blew up and was re-initialised from the data (0 for fir and
+        integer-period) since init or reset."""
+        return int(self._lib.rlgd_demod_recoveries(self._address))
+
+    def recovery_burst(self) -> tuple[int, int]:
+        """Samples (since init or reset) of the latest burst's first and last recovery; -1, -1."""
+        return _burst(self._lib.rlgd_demod_recovery_burst, self._address)
 
     def process(self, counts: np.ndarray, pickoff: np.ndarray | None, zero_lag: np.ndarray,
                 fir: np.ndarray, stripped: np.ndarray, gains: np.ndarray,
@@ -662,6 +744,14 @@ class IQPipeline(_CoreObject):
         self._lib.rlgd_iqpipe_reset(self._address)
         if self.guard is not None:
             self.guard.reset()
+
+    def recoveries(self) -> int:
+        """Times the estimator's state blew up and was reset (rlgd_iqkf_step) since init or reset."""
+        return int(self._lib.rlgd_iqpipe_recoveries(self._state.ctypes.data))
+
+    def recovery_burst(self) -> tuple[int, int]:
+        """Samples (since init or reset) of the latest burst's first and last recovery; -1, -1."""
+        return _burst(self._lib.rlgd_iqpipe_recovery_burst, self._state.ctypes.data)
 
     def process(self, counts: np.ndarray, zero_lag, fir, stripped, phasor, omega,
                 gaps: np.ndarray | None = None, rejected: np.ndarray | None = None) -> None:

@@ -217,6 +217,12 @@ class _GuardedCore:
 
     guarded = True  # process() takes gaps= and rejected=
 
+    def recoveries(self) -> int:
+        return self._p.recoveries()
+
+    def recovery_burst(self) -> tuple[int, int]:
+        return self._p.recovery_burst()
+
     def _guard_report(self) -> None:
         g = self._p.guard
         self.report["read_error_guard"] = {**g.settings, **g.stats()}
@@ -261,7 +267,7 @@ class _DemodCore(_GuardedCore):
         self._guard_report()
 
 
-def _demod_settings(ctx: AxisContext) -> dict:
+def demod_settings(ctx: AxisContext) -> dict:
     s = dict(ctx.settings)
     s.update(zero_lag=ctx.zero_lag, pickoff=ctx.pickoff, yardstick=ctx.yardstick)
     if "hp_hz" in s:
@@ -276,7 +282,7 @@ def _build_demod(name: str):
     def build(ctx: AxisContext):
         if name == "kalman" and ctx.zero_lag and not ctx.pickoff and ctx.yardstick:
             return _PipelineCore(ctx)  # bit-identical to rlgd_demod's KALMAN (tested)
-        s = _demod_settings(ctx)
+        s = demod_settings(ctx)
         if name == "integer-period":
             period = s["period_samples"]
             if period is None:
