@@ -1,6 +1,6 @@
 """Writing demodulated output chunk by chunk, in bounded memory: ``.npz`` (arrays ``zero_lag``,
-``fir``, ``stripped``, ``gains``, ``counts`` and ``fs``, ``delay``, ``method``, ``settings`` (JSON
-text)) or ``.csv`` (columns ``zero_lag``, ``fir``, ``stripped``, ``w1``, ``w2``, with ``_0``,
+``fir``, ``stripped``, ``gains``, ``counts``, ``rejected`` (1 where the read-error guard held the
+count) and ``fs``, ``delay``, ``method``, ``settings`` (JSON text)) or ``.csv`` (columns ``zero_lag``, ``fir``, ``stripped``, ``w1``, ``w2``, with ``_0``,
 ``_1``... per axis for several axes, under a ``# fs=... delay=... method=...`` comment line and a
 header), by the output's extension.
 """
@@ -254,7 +254,8 @@ class NpzResultWriter(ResultWriter):
 
         self._arrays = {"zero_lag": mm("zero_lag", shape), "fir": mm("fir", shape),
                         "stripped": mm("stripped", shape), "gains": mm("gains", gshape),
-                        "counts": mm("counts", shape, np.int64)}
+                        "counts": mm("counts", shape, np.int64),
+                        "rejected": mm("rejected", shape, np.uint8)}
 
     def scratch_paths(self) -> dict:
         for a in self._arrays.values():
@@ -265,6 +266,8 @@ class NpzResultWriter(ResultWriter):
         for name in ("zero_lag", "fir", "stripped", "gains"):
             self._arrays[name][rows] = getattr(result, name)
         self._arrays["counts"][rows] = counts
+        if getattr(result, "rejected", None) is not None:  # the read-error guard's
+            self._arrays["rejected"][rows] = result.rejected
 
     def _close(self, commit: bool) -> None:
         try:
