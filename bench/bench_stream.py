@@ -7,9 +7,9 @@ A Demodulator configured up front (dither_hz given, kalman-iq untuned) is fed --
 for
 
 * ``process(chunk)``: a new result per call;
-* ``process(chunk, out=result)``: the previous result's arrays reused (nothing allocated);
-* the binding alone: one ctypes call of the block function on kept addresses (the floor of any
-  ctypes binding: what the Python around it adds is the difference);
+* the binding alone: one ctypes call of the block function on kept addresses, declared with
+  plain-address arguments on a handle of its own (the floor of any ctypes binding: what the Python
+  around it adds is the difference);
 * the C core's own time for the same samples: a 400 000-sample run through the same core, per
   sample, times --samples (no per-call cost at all).
 
@@ -20,6 +20,7 @@ as the code's. Nothing is asserted.
 from __future__ import annotations
 
 import argparse
+import ctypes
 import os
 import time
 
@@ -48,32 +49,48 @@ def main() -> None:
     kw = {"tune": False} if a.method == "kalman-iq" else {}
     chunks = [counts[4000 + i * m:4000 + (i + 1) * m] for i in range(a.calls)]
 
-    def stream(use_out: bool):
+    def stream():
         d = rlgdemod.Demodulator(fs=fs, method=a.method, dither_hz=343.0, **kw)
         res = d.process(counts[:4000 - m])
         res = d.process(counts[4000 - m:4000])
         ts, clock = [], time.perf_counter
         for c in chunks:
             t0 = clock()
-            d.process(c, out=res) if use_out else d.process(c)
+            d.process(c)
             ts.append(clock() - t0)
         return ts, d
 
     rows = []
-    ts, d = stream(False)
+    ts, d = stream()
     rows.append(("Demodulator.process(chunk)", *percentiles(ts)))
-    ts, _ = stream(True)
-    rows.append(("Demodulator.process(chunk, out=result)", *percentiles(ts)))
 
-    # the binding alone: the block function on kept addresses
+    # the binding alone: the block function on kept addresses, on a handle of its own (its own
+    # argtypes: the package's are left alone)
     core = d._axes[0].core
+    obj = getattr(core, "_p", core)
+    kind = type(obj).__name__
+    lib = ctypes.CDLL(obj._lib._name)
+    v, p, i64 = None, ctypes.c_void_p, ctypes.c_int64
     z = np.ascontiguousarray(counts[:m])
-    outb = np.empty(5 * m)
-    za, ob = z.ctypes.data, outb.ctypes.data
+    outb = np.empty(6 * m)
+    za, ob, st = z.ctypes.data, outb.ctypes.data, obj._state.copy()
+    sa = st.ctypes.data
+    if kind == "IQPipeline":
+        fn = lib.rlgd_iqpipe_process
+        fn.argtypes, fn.restype = [p, p, i64, p, p, p, p, p], v
+        args = (sa, za, m, ob, ob + 8 * m, ob + 16 * m, ob + 24 * m, ob + 40 * m)
+    elif kind == "Pipeline":
+        fn = lib.rlgd_pipeline_process
+        fn.argtypes, fn.restype = [p, p, i64, p, p, p, p], v
+        args = (sa, za, m, ob, ob + 8 * m, ob + 16 * m, ob + 24 * m)
+    else:
+        fn = lib.rlgd_demod_process
+        fn.argtypes, fn.restype = [p, p, p, i64, p, p, p, p], v
+        args = (sa, za, None, m, ob, ob + 8 * m, ob + 16 * m, ob + 24 * m)
     ts, clock = [], time.perf_counter
     for _ in range(a.calls):
         t0 = clock()
-        core.process_at(za, None, m, ob, ob + 8 * m, ob + 16 * m, ob + 24 * m)
+        fn(*args)
         ts.append(clock() - t0)
     rows.append(("one ctypes call on kept addresses", *percentiles(ts)))
 

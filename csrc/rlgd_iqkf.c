@@ -36,7 +36,8 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
     }
     if (num_gains != rlgd_iqkf_num_states(config)) return RLGD_ERR_RANGE;
     for (i = 0; i < num_gains; ++i)
-        if (!isfinite(gain[i])) return RLGD_ERR_RANGE;
+        if (!isfinite(gain[i]) || !(fabs(gain[i]) * RLGD_COUNT_SPAN <= RLGD_REAL_MAX / 16))
+            return RLGD_ERR_RANGE;
     kf->config = *config;
     kf->n = num_gains;
     kf->itone = config->body_order + 4;
@@ -74,6 +75,7 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     int i;
     for (i = 0; i < RLGD_IQ_PADDED_STATES; ++i) kf->x[i] = 0;
     kf->count = 0;
+    kf->recoveries = 0;
     set_rotations(kf, kf->omega_start);
 }
 
@@ -157,6 +159,14 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         x[i + 2] += K[i + 2] * e;
         x[i + 3] += K[i + 3] * e;
     }
+    if (!(RLGD_FABS(x[0]) <= (rlgd_real)RLGD_DITHER_LIMIT) ||
+        !(RLGD_FABS(rlgd_iqkf_dither(kf)) <= (rlgd_real)RLGD_DITHER_LIMIT) ||
+        !isfinite(x[1])) {
+        const int64_t m = kf->recoveries; /* blown up (or NaN): start again from here */
+        rlgd_iqkf_reset(kf);
+        kf->recoveries = m + 1;
+        return 0;
+    }
 
     if (kf->track_gain > 0 && ++kf->count >= kf->config.track_block) {
         kf->count = 0;
@@ -173,6 +183,27 @@ rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf)
     int h;
     for (h = 0; h < nt; ++h) d += t[2 * h];
     return d;
+}
+
+rlgd_real rlgd_iqkf_predict_dz(const rlgd_iqkf *kf)
+{
+    const rlgd_real *x = kf->x;
+    const int nb = kf->config.body_order;
+    rlgd_real z, c, s;
+    int i, h;
+    /* the body's Taylor step of the angle (relative to the last count), as rlgd_iqkf_step's */
+    if (nb == 4)
+        z = x[0] + x[1] + (rlgd_real)0.5 * x[2] + x[3] * (rlgd_real)(1.0 / 6.0);
+    else if (nb == 3)
+        z = x[0] + x[1] + (rlgd_real)0.5 * x[2];
+    else
+        z = x[0] + x[1];
+    c = kf->rot[0][0];
+    s = kf->rot[0][1];
+    z += c * (x[nb] + x[nb + 2]) - s * (x[nb + 1] + x[nb + 3]); /* Re R (p + p') */
+    for (h = 0, i = kf->itone; i < kf->n; ++h, i += 2)
+        z += kf->rot[1 + h][0] * x[i] - kf->rot[1 + h][1] * x[i + 1];
+    return z;
 }
 
 /* --------------------------------------------------------------------------------------------- */
@@ -194,6 +225,15 @@ void rlgd_iqpipe_reset(rlgd_iqpipe *p)
     rlgd_iqkf_reset(&p->kf);
     p->started = 0;
     p->last = 0;
+    rlgd_recovery_log_reset(&p->recovery_log);
+}
+
+int64_t rlgd_iqpipe_recoveries(const rlgd_iqpipe *p) { return p->kf.recoveries; }
+
+void rlgd_iqpipe_recovery_burst(const rlgd_iqpipe *p, int64_t *first, int64_t *last)
+{
+    *first = p->recovery_log.burst_first;
+    *last = p->recovery_log.burst_last;
 }
 
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
@@ -202,6 +242,7 @@ void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
     const rlgd_real low = rlgd_fir_step(&p->fir, z); /* L(k) - Z(k-D) */
     const rlgd_real zl = rlgd_iqkf_step(&p->kf, dz);
     const int nb = p->kf.config.body_order;
+    rlgd_recovery_log_step(&p->recovery_log, p->kf.recoveries);
     p->last = z;
     p->started = 1;
     out->origin = z;

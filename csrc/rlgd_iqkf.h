@@ -72,12 +72,15 @@ typedef struct {
     rlgd_real gain[RLGD_IQ_PADDED_STATES];    /* K (0 past n) */
     rlgd_real x[RLGD_IQ_PADDED_STATES];       /* state; x[0] = theta(k) - Z(k), pulses */
     rlgd_real rot[1 + RLGD_IQ_MAX_TONES][2];  /* cos, sin of each rotation */
+    int64_t recoveries;                       /* times the state blew up and was reset (step) */
 } rlgd_iqkf;
 
 /* Number of states for a configuration: body_order + 4 + 2 num_tones (no validation). */
 int rlgd_iqkf_num_states(const rlgd_iqkf_config *config);
 
-/* Validates the configuration and the n = rlgd_iqkf_num_states() gains (finite), and resets.
+/* Validates the configuration and the n = rlgd_iqkf_num_states() gains (finite, |gain| * 2^68 at most
+ * the largest rlgd_real: K e with |e| <= RLGD_COUNT_SPAN and 16 to spare; float |gain| <= 1.1e18),
+ * and resets.
  * Not checked: that the gains make a stable filter (the closed loop (I - K H) F inside the unit
  * circle), which needs an eigenvalue solver; design them with rlgdemod.iqkf.design_iqkf (the
  * Riccati solution, stable by construction). */
@@ -94,7 +97,10 @@ rlgd_status rlgd_iqkf_init_checked(uint64_t build_key, size_t object_size, rlgd_
 void rlgd_iqkf_reset(rlgd_iqkf *kf);
 
 /* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
- * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. */
+ * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. When that or the
+ * dither estimate is not finite or beyond RLGD_DITHER_LIMIT (gains unstable at the frequency the
+ * tracker reached, a spike of 2^62 pulses), the state is reset (every state 0: the angle at the
+ * newest count; the frequency the configuration's), 0 returned and one recovery counted. */
 rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz);
 
 /* Block form, a loop of rlgd_iqkf_step: dz (n) in, theta(k) - Z(k) (n) out, pulses. */
@@ -102,6 +108,10 @@ void rlgd_iqkf_process(rlgd_iqkf *kf, const double *dz, int64_t n, double *theta
 
 /* The current dither estimate (phasor plus tones, in-phase parts), pulses. */
 rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf);
+
+/* The predicted next increment Z(k+1) - Z(k), pulses: H F x, without moving the state (the
+ * read-error guard's prediction, rlgd_guard.h). */
+rlgd_real rlgd_iqkf_predict_dz(const rlgd_iqkf *kf);
 
 /* ---------------------------------------------------------------------------------------------
  * rlgd_iqpipe: the estimator beside the linear-phase FIR, so that one object gives the zero-lag
@@ -112,6 +122,7 @@ typedef struct {
     rlgd_iqkf kf;
     int started;
     rlgd_count last; /* Z(k-1), pulses */
+    rlgd_recovery_log recovery_log; /* where the estimator's recoveries happened */
 } rlgd_iqpipe;
 
 typedef struct {
@@ -136,6 +147,12 @@ rlgd_status rlgd_iqpipe_init_checked(uint64_t build_key, size_t object_size, rlg
 #endif
 void rlgd_iqpipe_reset(rlgd_iqpipe *p);
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out);
+
+/* How many times the estimator's state blew up and was reset (rlgd_iqkf_step) since init or reset. */
+int64_t rlgd_iqpipe_recoveries(const rlgd_iqpipe *p);
+
+/* The latest burst of recoveries (as rlgd_demod_recovery_burst). */
+void rlgd_iqpipe_recovery_burst(const rlgd_iqpipe *p, int64_t *first, int64_t *last);
 
 /* Block form, a loop of rlgd_iqpipe_step writing absolute angles as double. Any output pointer may be
  * NULL; `phasor` holds n pairs (pI, pQ), `omega` n frequencies (rad/sample). */

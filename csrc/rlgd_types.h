@@ -6,6 +6,7 @@
 #ifndef RLGD_TYPES_H
 #define RLGD_TYPES_H
 
+#include <float.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -18,6 +19,7 @@ typedef float rlgd_real;
 /* A literal of the build's type: RLGD_R(0.5) is 0.5f in the float build, so no per-sample
  * arithmetic is promoted to double (on a single-precision FPU each such step is a library call). */
 #define RLGD_R(x) x##f
+#define RLGD_REAL_MAX ((double)FLT_MAX) /* a double: bounds are checked in double */
 /* The math functions of the build's type (C99 <math.h>). */
 #define RLGD_COS cosf
 #define RLGD_SIN sinf
@@ -26,11 +28,59 @@ typedef float rlgd_real;
 #else
 typedef double rlgd_real;
 #define RLGD_R(x) x
+#define RLGD_REAL_MAX DBL_MAX
 #define RLGD_COS cos
 #define RLGD_SIN sin
 #define RLGD_SQRT sqrt
 #define RLGD_FABS fabs
 #endif
+
+/* What the inits' bounds are derived from (issue 16): a setting is refused when the first steps
+ * could overflow rlgd_real for inputs up to these sizes, with a factor 16 to spare:
+ *   RLGD_COUNT_SPAN    2^64 pulses, the largest difference of two counts (the FIR, the band-pass's
+ *                      increment: non-recursive in the counts, so any input is covered);
+ *   RLGD_INPUT_SCALE   2^40 pulses, the increment or reference value the adaptive strippers' first
+ *                      steps are sized for (far beyond any dither; a 2^20 glitch is inside it).
+ * Each init's header says its bound. */
+#define RLGD_COUNT_SPAN 18446744073709551616.0 /* 2^64 */
+#define RLGD_INPUT_SCALE 1099511627776.0       /* 2^40 */
+
+/* A dither estimate larger than this is a stripper whose state blew up (non-finite, or far beyond
+ * any mechanical dither, which is a few thousand pulses): the adaptive strippers (Kalman, LMS, RLS,
+ * notch) then re-initialise themselves from the current sample on, output no dither for that sample,
+ * and count the event in their `recoveries` field. */
+#define RLGD_DITHER_LIMIT 1073741824.0 /* 2^30 pulses */
+
+/* Where the recoveries happened, for telling one bad sample from settings that are unstable for the
+ * data: the samples (counted since init or reset) of the first and last recovery of the latest
+ * burst, recoveries less than RLGD_RECOVERY_BURST_GAP samples apart making one burst. A glitch gives
+ * a short burst while the reference rings; unstable settings one that does not end. */
+#define RLGD_RECOVERY_BURST_GAP 4096
+typedef struct {
+    int64_t steps;       /* samples seen */
+    int64_t seen;        /* the recovery count at the last sample */
+    int64_t burst_first; /* sample of the latest burst's first recovery, -1 before any */
+    int64_t burst_last;  /* sample of its last recovery, -1 before any */
+} rlgd_recovery_log;
+
+static inline void rlgd_recovery_log_reset(rlgd_recovery_log *l)
+{
+    l->steps = 0;
+    l->seen = 0;
+    l->burst_first = l->burst_last = -1;
+}
+
+/* After each sample, with the part's recovery count. */
+static inline void rlgd_recovery_log_step(rlgd_recovery_log *l, int64_t count)
+{
+    if (count != l->seen) {
+        if (l->burst_last < 0 || l->steps - l->burst_last > RLGD_RECOVERY_BURST_GAP)
+            l->burst_first = l->steps;
+        l->burst_last = l->steps;
+        l->seen = count;
+    }
+    ++l->steps;
+}
 
 /* The unwrapped pulse counter, pulses. It wraps modulo 2^64 like a hardware counter: after
  * INT64_MAX comes INT64_MIN. Never subtract or add counts with the signed operators (signed overflow

@@ -20,21 +20,45 @@ METHODS = tuple(_methods.REGISTRY)
 #: on every simulated scenario (docs/zero_latency_estimator.md).
 DEFAULT_METHOD = "kalman-iq"
 
-_OTHER_SETTINGS = {"counter_bits": None, "precision": "double"}
+_OTHER_SETTINGS = {"counter_bits": None, "precision": "double", "guard": True}
+
+#: The longest gap of missing samples (``t=``) bridged by prediction, samples; a longer one is an
+#: input error (docs/zero_latency_estimator.md, section 8).
+MAX_GAP_SAMPLES = 50
+
+#: How far a time (``t=`` in seconds) may sit from the sample grid ``k / fs``, samples.
+GRID_TOLERANCE_SAMPLES = 0.01
 
 #: What asking for the design before the first chunk gets, when the first chunk designs it.
 _NO_DITHER_YET = ("without dither_hz the dither frequency is found in the first chunk: call "
                   "process() (or configure()) first, or give dither_hz")
 
 
+# Far above any pulse counter's sample rate (RLG electronics sample at kHz to a few hundred kHz);
+# beyond it a second of record (what configuration reads) is no longer an int64 count of samples
+# that fits in memory, and --fs 1e308 overflowed to an internal error.
+MAX_SAMPLE_RATE_HZ = 1e9
+
+
+# A stripper that keeps blowing up for this long (recoveries never more than ~1 s apart) has
+# settings unstable for the record: an error, not a note. One glitch makes a shorter burst, while
+# the band-pass reference rings down below what the stripper can follow (with the default
+# settings at 4 kHz: a 2^20-pulse jump 0.2 s, 2^30 0.8 s, 2^40 1.4 s).
+UNSTABLE_BURST_S = 2.0
+
+
 def check_sample_rate(fs) -> float:
-    """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0."""
+    """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0, at
+    most :data:`MAX_SAMPLE_RATE_HZ` (1 GHz)."""
     try:
         value = float(fs)
     except (TypeError, ValueError):
         raise InputError(f"fs must be a number of Hz, got {fs!r}") from None
     if not (np.isfinite(value) and value > 0):
         raise InputError(f"fs must be a positive sample rate in Hz, got {fs!r}")
+    if value > MAX_SAMPLE_RATE_HZ:
+        raise InputError(f"fs {value:g} Hz is beyond any counter's sample rate (at most "
+                         f"{MAX_SAMPLE_RATE_HZ:g} Hz)")
     return value
 
 
@@ -69,29 +93,6 @@ def method_settings(method: _methods.Method, s: dict, axis: int) -> dict:
     return {key: check(key, s[key], axis) for key, (_, check) in method.settings.items()}
 
 
-#: Chunks up to this many samples go through each axis's own buffers, whose addresses are kept
-#: (a ctypes address costs about as much as the C core's work on a few samples); longer ones are
-#: written straight into their output arrays.
-SMALL_CHUNK = 4096
-
-
-class _WorkBuffers:
-    """An axis's buffers for short chunks: counts, pickoff and the four outputs in one block, and
-    their addresses, taken once. A copy or a pickle allocates its own (addresses do not travel)."""
-
-    def __init__(self, capacity: int = SMALL_CHUNK):
-        self.capacity = capacity
-        self.counts = np.empty(capacity, dtype=np.int64)
-        self.pickoff = np.empty(capacity)
-        self.block = np.empty(5 * capacity)  # zero_lag, fir, stripped (n each), gains (n x 2)
-        self.counts_at = self.counts.ctypes.data
-        self.pickoff_at = self.pickoff.ctypes.data
-        self.block_at = self.block.ctypes.data
-
-    def __reduce__(self):
-        return _WorkBuffers, (self.capacity,)
-
-
 class _Axis:
     """Everything one gyro axis needs: design, compiled state, unwrapper."""
 
@@ -107,21 +108,26 @@ class _Axis:
         precision = s["precision"]
         if precision not in ("double", "float"):
             raise InputError(f"precision must be 'double' or 'float', got {precision!r}")
+        guard = s["guard"]
+        if not isinstance(guard, (bool, np.bool_)):
+            raise InputError(f"guard must be True or False, got {guard!r}")
         self.ctx = _methods.AxisContext(fs=fs, design=self.design,
                                         settings={**self.design.settings, **own}, precision=precision,
                                         zero_lag=zero_lag, pickoff=pickoff,
-                                        coupled_hz=tuple(coupled_hz), given=frozenset(given))
+                                        coupled_hz=tuple(coupled_hz), given=frozenset(given),
+                                        guard=bool(guard))
         self.method = method
         # built now, or from the first chunk when a setting is measured (or tuned) on the data
         self.built_from_data = method.needs_data(own, frozenset(given))
         self.core = None if self.built_from_data else self._build_core()
         self.unwrapper = CounterUnwrapper(s["counter_bits"]) if s["counter_bits"] is not None else None
         self.settings = {**self.design.settings, **own, "counter_bits": s["counter_bits"],
-                         "precision": precision, "fs_hz": fs,
+                         "precision": precision, "guard": bool(guard), "fs_hz": fs,
                          "delay_samples": self.design.delay_samples,
                          "method": method.name, "zero_lag": zero_lag, "pickoff": pickoff,
                          "fir_report": self.design.fir_report,
                          "bandpass_report": self.design.bandpass_report}
+        self.settings["recoveries"] = 0  # a blown-up stripper re-initialised (_count_recoveries)
         if auto:
             self.settings["autoconfig"] = auto
         self._report()
@@ -133,6 +139,9 @@ class _Axis:
             return self.method.build(self.ctx)
         except (CoreError, ArithmeticError, ValueError, np.linalg.LinAlgError) as e:
             if isinstance(e, InputError):
+                if str(e).startswith("setting "):  # one the core refused (binding._blame)
+                    raise InputError(f"method {self.method.name!r} cannot run with these "
+                                     f"settings: {e}") from None
                 raise
             raise InputError(f"method {self.method.name!r} cannot run with these settings "
                              f"({type(e).__name__}: {e}); check the values given") from None
@@ -147,68 +156,68 @@ class _Axis:
             self.core.reset()
         if self.unwrapper is not None:
             self.unwrapper.reset()
+        self.settings["recoveries"] = 0
 
-    def _build_from(self, z: np.ndarray) -> None:
-        """Build the core from the record's first chunk ``z`` (unwrapped counts)."""
+    def _build_from(self, z: np.ndarray, gaps: np.ndarray | None = None) -> None:
+        """Build the core from the record's first chunk ``z`` (unwrapped counts; ``gaps``: the
+        samples missing before each, or None)."""
         self.ctx.first_chunk = z
+        self.ctx.first_chunk_gaps = gaps
         self.core = self._build_core()
         self.ctx.first_chunk = None
+        self.ctx.first_chunk_gaps = None
         if "period_samples_used" in self.ctx.settings:
             self.settings["period_samples_used"] = self.ctx.settings["period_samples_used"]
         self._report()
 
-    def configure(self, counts: np.ndarray) -> None:
+    def configure(self, counts: np.ndarray, gaps: np.ndarray | None = None) -> None:
         """Build the core from the record's start ``counts`` as :meth:`process` would from them,
         leaving the stream's unwrapper where it is (at the start)."""
         if self.core is None:
             bits = self.settings["counter_bits"]
             z = CounterUnwrapper(bits).process(counts) if bits is not None else counts
-            self._build_from(np.ascontiguousarray(z, dtype=np.int64))
+            self._build_from(np.ascontiguousarray(z, dtype=np.int64), gaps)
 
     def process(self, counts: np.ndarray, pickoff: np.ndarray | None,
-                out: tuple | None = None) -> tuple[np.ndarray, ...]:
-        """(zero_lag, fir, stripped, gains) of the next counts, written into ``out`` (four
-        contiguous float64 arrays of the right sizes) when given, else into new arrays (one
-        allocation: the four are views of it)."""
+                gaps: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
         z = self.unwrapper.process(counts) if self.unwrapper is not None else counts
-        if self.core is None:
-            z = np.ascontiguousarray(z, dtype=np.int64)
-            self._build_from(z)
-        n = z.shape[0]
-        process_at = getattr(self.core, "process_at", None)
-        if process_at is not None and 0 < n <= SMALL_CHUNK:
-            return self._process_small(process_at, z, pickoff, n, out)
         z = np.ascontiguousarray(z, dtype=np.int64)
-        if out is None:
-            block = np.empty(5 * n)
-            out = block[:n], block[n:2 * n], block[2 * n:3 * n], block[3 * n:].reshape(n, 2)
+        if self.core is None:
+            self._build_from(z, gaps)
+        n = z.shape[0]
+        zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
+        gains = np.empty((n, 2))
+        rejected = np.zeros(n, dtype=np.uint8)
         pk = None if pickoff is None else np.ascontiguousarray(pickoff, dtype=np.float64)
-        self.core.process(z, pk, *out)
+        if getattr(self.core, "guarded", False):
+            self.core.process(z, pk, zl, fir, st, gains, gaps=gaps, rejected=rejected)
+        elif gaps is not None and gaps.any():
+            raise InputError(f"method {self.method.name!r} cannot bridge missing samples (its core "
+                             f"takes no gaps)")
+        else:  # a registered method of its own, without the guard
+            self.core.process(z, pk, zl, fir, st, gains)
         self._report()
-        return out
+        self._count_recoveries()
+        return zl, fir, st, gains, rejected.astype(bool)
 
-    def _process_small(self, process_at, z, pickoff, n: int, out) -> tuple:
-        """A short chunk through the work buffers: the counts (and pickoff) copied in, one C call
-        on kept addresses, the outputs copied out (into ``out``, or one new block)."""
-        w = self.__dict__.get("_work")
-        if w is None:
-            w = self._work = _WorkBuffers()
-        np.copyto(w.counts[:n], z, casting="unsafe")  # int64 already (as_counts)
-        pk_at = None
-        if pickoff is not None:
-            np.copyto(w.pickoff[:n], pickoff, casting="unsafe")
-            pk_at = w.pickoff_at
-        b = w.block_at
-        process_at(w.counts_at, pk_at, n, b, b + 8 * n, b + 16 * n, b + 24 * n)
-        self._report()
-        block = w.block[:5 * n]
-        if out is None:
-            block = block.copy()
-            return block[:n], block[n:2 * n], block[2 * n:3 * n], block[3 * n:].reshape(n, 2)
-        for j, dst in enumerate(out[:3]):
-            np.copyto(dst, block[j * n:(j + 1) * n])
-        np.copyto(out[3], block[3 * n:].reshape(n, 2))
-        return out
+    def _count_recoveries(self) -> None:
+        """The core's count of a stripper (or estimator) that blew up and was re-initialised from
+        the data (rlgd_*_step: a dither estimate not finite or beyond 2^30 pulses, from one absurd
+        sample or settings unstable for the data), kept in settings["recoveries"]."""
+        count = self.core.recoveries() if hasattr(self.core, "recoveries") else 0
+        self.settings["recoveries"] = int(count)
+
+    def unstable_since(self, record_samples: int | None = None) -> int | None:
+        """The sample from which the stripper keeps blowing up (a burst of recoveries longer than
+        UNSTABLE_BURST_S, or than half of a whole record of ``record_samples``: settings unstable
+        for the data, not one bad sample), or None."""
+        if not self.settings.get("recoveries") or not hasattr(self.core, "recovery_burst"):
+            return None
+        first, last = self.core.recovery_burst()
+        limit = UNSTABLE_BURST_S * self.settings["fs_hz"]
+        if record_samples is not None:
+            limit = min(limit, 0.5 * record_samples)
+        return first if first >= 0 and last - first >= limit else None
 
 
 class Demodulator:
@@ -315,6 +324,7 @@ class Demodulator:
         self._n_axes = None if n_axes is None else int(n_axes)
         self._axes: list[_Axis] | None = None
         self._samples_seen = 0
+        self._last_number: int | None = None  # the last sample number seen (t), across chunks
         self._diverged: str | None = None  # what diverged where: no further chunk until reset()
         self._whole_record = bool(whole_record)
         if self._n_axes is not None and "dither_hz" in self._settings:
@@ -337,13 +347,15 @@ class Demodulator:
         return any(self._spec.needs_data({k: s[k] for k in self._spec.settings}, given)
                    for s in _split_settings(self._settings, self._n_axes or 1, self.method))
 
-    def configure(self, chunk, where: str | None = None) -> None:
+    def configure(self, chunk, where: str | None = None, t=None) -> None:
         """Configure from the start of a record without demodulating it, as :meth:`process` would
         with the same first chunk: the dither frequency, kalman-iq's tuning, a measured period
         (see :attr:`needs_data`). Then :meth:`process` the record from its first sample; nothing
-        is done when nothing needs the data. ``where`` (e.g. the file) starts error messages."""
+        is done when nothing needs the data. ``where`` (e.g. the file) starts error messages;
+        ``t``: the chunk's times, as :meth:`process` takes them."""
         counts = as_counts(np.asarray(chunk), where=where or "counts")
         n_axes = self._chunk_axes(counts, where or "counts")
+        gaps, _ = self._check_times(t, counts.shape[0], where or "counts")
         try:
             if self._axes is None:
                 self._build(n_axes, counts)
@@ -351,7 +363,7 @@ class Demodulator:
                 for ax in self._axes:
                     ax.ctx.whole_record = self._whole_record
             for i, ax in enumerate(self._axes):
-                ax.configure(counts if counts.ndim == 1 else counts[:, i])
+                ax.configure(counts if counts.ndim == 1 else counts[:, i], gaps)
         except InputError as e:  # e.g. no dither found: say in which file
             raise InputError(f"{where}: {e}" if where else str(e)) from None
 
@@ -443,26 +455,32 @@ class Demodulator:
                 for a in self._axes:
                     a.reset()
         self._samples_seen = 0
+        self._last_number = None
         self._diverged = None
 
-    def process(self, chunk, *, pickoff=None, where: str = "counts",
-                out: DemodResult | None = None) -> DemodResult:
+    def process(self, chunk, *, pickoff=None, t=None, where: str = "counts") -> DemodResult:
         """Demodulate the next chunk: shape (n,) or (n, axes); returns n output samples.
-
-        ``out``: a result of an earlier call with as many samples (and axes): its arrays are
-        overwritten with this chunk's output and it is returned, so that a real-time loop on
-        fixed-size chunks allocates nothing per call.
 
         ``pickoff``: the dither pickoff sampled with the counts, same shape (float, in pulses of
         dither angle or any scale the method's settings are tuned for); required when the
         demodulator was made with ``pickoff=True``, refused otherwise.
 
-        A method that diverges (an adaptive filter whose settings are outside its stable range)
-        raises an :class:`InputError` naming the axis and the sample of the record (counted over
-        every chunk since the start or :meth:`reset`) from which its output is not finite; that
-        chunk's output is not returned. Its state is then lost (not finite either), so every later
-        chunk is refused with the same sample number until :meth:`reset` starts a new record:
-        nothing is dropped or made up between the chunks a stream has given it.
+        ``t``: each sample's time, shape (n,): seconds (floats, on the grid ``k / fs``) or sample
+        numbers (integers), for a record with missing samples. A gap of up to
+        :data:`MAX_GAP_SAMPLES` is bridged by prediction (the estimator steps through the missing
+        samples, keeping the dither's phase); the output is one sample for each given one, at its
+        own time. Across chunks the times go on from the previous chunk's last. Time that does not
+        increase, a gap longer than that or a time off the sample grid is an :class:`InputError`
+        naming the first such sample. Once a stream has had ``t``, every chunk needs it.
+
+        A stripper whose state blows up (one absurd sample, a counter glitch of 2^20 pulses, or
+        settings unstable for the data) is re-initialised from the data by the core and goes on;
+        each axis's ``settings["recoveries"]`` counts those events (the output around them is not
+        stripped). Should an output still not be finite, an :class:`InputError` names the axis and
+        the sample of the record (counted over every chunk since the start or :meth:`reset`) from
+        which it is not; that chunk's output is not returned, and every later chunk is refused with
+        the same sample number until :meth:`reset` starts a new record: nothing is dropped or made
+        up between the chunks a stream has given it.
         """
         if self._diverged is not None:
             raise InputError(f"{where}: {self._diverged}; no further chunks: call reset() to start "
@@ -473,40 +491,100 @@ class Demodulator:
                              f"got shape {arr.shape}")
         counts = as_counts(arr, where=where, first_sample=self._samples_seen)
         n_axes = self._chunk_axes(counts, where)
+        gaps, numbers = self._check_times(t, counts.shape[0], where)
         if self._axes is None:
             self._build(n_axes, counts)
         pk = self._check_pickoff(pickoff, counts.shape, where)
+        if gaps is not None and pk is not None and gaps.any():
+            raise InputError(f"{where}: samples are missing (t) and the method takes a pickoff: a "
+                             f"pickoff reference cannot be bridged; give the samples without gaps")
         cols = [counts] if counts.ndim == 1 else [counts[:, i] for i in range(n_axes)]
         pcols = ([None] * n_axes if pk is None else [pk] if pk.ndim == 1
                  else [pk[:, i] for i in range(n_axes)])
         if self._samples_seen == 0:  # demodulate(): the first chunk is the whole record
             for ax in self._axes:
                 ax.ctx.whole_record = self._whole_record
-        direct = _out_buffers(out, counts.shape, n_axes)
-        outs = [ax.process(c, p, direct) for ax, c, p in zip(self._axes, cols, pcols)]
+        outs = [ax.process(c, p, gaps) for ax, c, p in zip(self._axes, cols, pcols)]
+        # a whole record given at once: a burst over half of it is not one bad sample either
+        whole = counts.shape[0] if (self._whole_record and self._samples_seen == 0) else None
+        for i, ax in enumerate(self._axes):
+            k = ax.unstable_since(whole)
+            if k is not None:  # not one bad sample: the settings, for this record
+                self._samples_seen += counts.shape[0]
+                self._diverged = (f"method {self.method!r} diverged (axis {i}): its stripper kept "
+                                  f"blowing up, re-initialised from the data "
+                                  f"{ax.settings['recoveries']} times in a burst of more than "
+                                  f"{UNSTABLE_BURST_S:g} s (or half the record) from sample {k}")
+                raise InputError(f"{where}: {self._diverged}; its settings are unstable for this "
+                                 f"record")
         for i, o in enumerate(outs):
-            if np.isfinite(o[0]).all():
-                continue
             bad = ~np.isfinite(o[0])
             if bad.any():  # a diverged adaptive filter: say so, never hand out NaN as an angle
                 k = self._samples_seen + int(np.argmax(bad))
                 self._samples_seen += counts.shape[0]  # the state has moved on (to NaN)
-                self._diverged = (f"method {self.method!r} diverged at sample {k} (axis {i}: "
-                                  f"zero_lag is not finite from there)")
-                raise InputError(f"{where}: {self._diverged}; its settings are outside their "
-                                 f"stable range")
+                self._diverged = (f"method {self.method!r} gave a non-finite output at sample "
+                                  f"{k} (axis {i}: zero_lag is not finite from there)")
+                raise InputError(f"{where}: {self._diverged}; the core should have re-initialised "
+                                 f"it (please report this, with the record)")
         self._samples_seen += counts.shape[0]
-        if out is not None:
-            if direct is None:  # several axes: the columns of out
-                for j, field in enumerate((out.zero_lag, out.fir, out.stripped, out.gains)):
-                    np.stack([o[j] for o in outs], axis=1, out=field)
-            out.settings = [a.settings for a in self._axes]
-            return out
-        zl, fir, st, gains = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
-                              else outs[0][j] for j in range(4))
+        if numbers is not None and numbers.size:
+            self._last_number = int(numbers[-1])
+        zl, fir, st, gains, rejected = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
+                                        else outs[0][j] for j in range(5))
         return DemodResult(zero_lag=zl, fir=fir, stripped=st, gains=gains, fs=self.fs,
                            delay=self._axes[0].design.delay_samples, method=self.method,
-                           settings=[a.settings for a in self._axes])
+                           settings=[a.settings for a in self._axes], rejected=rejected,
+                           sample_numbers=numbers)
+
+    def _check_times(self, t, n: int, where: str):
+        """``t`` as (samples missing before each sample, int64; the sample numbers), or (None, None)."""
+        if t is None:
+            if self._last_number is not None:
+                raise InputError(f"{where}: the stream's earlier chunks had times (t); give them "
+                                 f"with every chunk")
+            return None, None
+        if self._samples_seen and self._last_number is None:
+            raise InputError(f"{where}: times (t) given from the middle of a stream; give them "
+                             f"from its first chunk on (or reset() first)")
+        arr = np.asarray(t)
+        if arr.ndim != 1 or arr.shape[0] != n:
+            raise InputError(f"{where}: t has shape {arr.shape}, the counts {n} samples: one time "
+                             f"per sample")
+        first = self._samples_seen
+        if arr.dtype.kind in "iu":
+            numbers = arr.astype(np.int64)
+        elif arr.dtype.kind == "f":
+            bad = ~np.isfinite(arr)
+            if bad.any():
+                raise InputError(f"{where}: sample {first + int(np.argmax(bad))}: time t is not "
+                                 f"finite")
+            k = arr.astype(np.float64) * self.fs
+            numbers = np.round(k).astype(np.int64)
+            off = np.abs(k - numbers) > GRID_TOLERANCE_SAMPLES
+            if off.any():
+                i = int(np.argmax(off))
+                raise InputError(f"{where}: sample {first + i}: time {float(arr[i]):.9g} s is "
+                                 f"{k[i] - numbers[i]:+.3f} samples off the sample grid k / fs "
+                                 f"(fs = {self.fs:g} Hz): irregular sampling is not bridged")
+        else:
+            raise InputError(f"{where}: t must be times in seconds (floats) or sample numbers "
+                             f"(integers), got dtype {arr.dtype}")
+        step = np.diff(numbers) if self._last_number is None else np.diff(
+            np.concatenate([[self._last_number], numbers]))
+        gaps = np.zeros(n, dtype=np.int64)
+        if step.size:
+            if (step < 1).any():
+                i = int(np.argmax(step < 1)) + (1 if self._last_number is None else 0)
+                raise InputError(f"{where}: sample {first + i}: time does not increase (sample "
+                                 f"number {int(numbers[i])} after {int(numbers[i - 1]) if i else self._last_number})")
+            if (step - 1 > MAX_GAP_SAMPLES).any():
+                i = int(np.argmax(step - 1 > MAX_GAP_SAMPLES))
+                j = i + (1 if self._last_number is None else 0)
+                raise InputError(f"{where}: sample {first + j}: {int(step[i]) - 1} samples are "
+                                 f"missing before it, more than the {MAX_GAP_SAMPLES} bridged by "
+                                 f"prediction")
+            gaps[n - step.size:] = step - 1
+        return np.ascontiguousarray(gaps), numbers
 
 
     def _check_pickoff(self, pickoff, shape: tuple, where: str) -> np.ndarray | None:
@@ -531,27 +609,8 @@ class Demodulator:
         return pk
 
 
-def _out_buffers(out, shape: tuple, n_axes: int) -> tuple | None:
-    """The arrays of ``out`` (a DemodResult) the core writes straight into for one axis, None for
-    several (their columns are not contiguous: stacked into after); an InputError when ``out``
-    does not fit a chunk of ``shape``."""
-    if out is None:
-        return None
-    gains_shape = (shape[0], 2) if len(shape) == 1 else (shape[0], n_axes, 2)
-    want = {"zero_lag": shape, "fir": shape, "stripped": shape, "gains": gains_shape}
-    for name, fshape in want.items():
-        a = getattr(out, name, None)
-        if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == fshape
-                and a.flags.c_contiguous and a.flags.writeable):
-            raise InputError(f"out: its {name} must be a writeable contiguous float64 array of "
-                             f"shape {fshape} (a result of a chunk like this one)")
-    if len(shape) == 2:
-        return None
-    return out.zero_lag, out.fir, out.stripped, out.gains
-
-
 def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
-               zero_lag: bool | None = None, pickoff=None, **settings) -> DemodResult:
+               zero_lag: bool | None = None, pickoff=None, t=None, **settings) -> DemodResult:
     """Demodulate a whole record with zero latency.
 
     Parameters
@@ -568,8 +627,13 @@ def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
     pickoff : array_like, optional
         An external dither pickoff sampled with the counts, same shape: the reference of kalman,
         lms and rls instead of the band-pass of the counts.
+    t : array_like, optional
+        Each sample's time, seconds (floats) or sample numbers (integers), for a record with missing
+        samples: gaps of up to :data:`MAX_GAP_SAMPLES` are bridged by prediction, the output is
+        given at the input's own times (see :meth:`Demodulator.process`).
     **settings
-        See :class:`Demodulator`.
+        See :class:`Demodulator`. ``guard`` (default True): the read-error guard in front of the
+        method (docs/zero_latency_estimator.md, section 8); False lets every count in as read.
 
     Returns
     -------
@@ -577,7 +641,9 @@ def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
         ``.zero_lag`` (the method's real-time angle), ``.fir`` (the FIR of the counts, D samples
         late: the common yardstick), ``.stripped`` (pulses; for fir and integer-period the same as
         ``.zero_lag``) and ``.gains`` (the stripper's two coefficients, NaN for fir and
-        integer-period), one sample per input sample, and ``.settings`` with the filters' reports.
+        integer-period), one sample per input sample, ``.rejected`` (True where the read-error guard
+        held the sample's count: its output is the prediction) and ``.settings`` with the filters'
+        reports and each axis's guard counters (``settings[axis]["read_error_guard"]``).
 
     Examples
     --------
@@ -600,4 +666,4 @@ def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
     n_axes = 1 if arr.ndim == 1 else (arr.shape[1] if arr.ndim == 2 else None)
     demod = Demodulator(fs=fs, method=method, n_axes=n_axes, zero_lag=zero_lag,
                         pickoff=pickoff is not None, whole_record=True, **settings)
-    return demod.process(arr, pickoff=pickoff)
+    return demod.process(arr, pickoff=pickoff, t=t)

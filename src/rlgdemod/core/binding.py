@@ -11,18 +11,20 @@ against the double reference.
 from __future__ import annotations
 
 import ctypes
+import math
 import os
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from rlgdemod.errors import CoreError
+from rlgdemod.errors import CoreError, InputError
 
 _HERE = Path(__file__).resolve().parents[1]  # the package folder, where pip installs the libraries
 
 _c_double_p = ctypes.POINTER(ctypes.c_double)
 _c_int64_p = ctypes.POINTER(ctypes.c_int64)
+_c_uint8_p = ctypes.POINTER(ctypes.c_uint8)
 
 
 class KalmanConfig(ctypes.Structure):
@@ -69,6 +71,30 @@ class IQKFConfig(ctypes.Structure):
                 ("num_tones", ctypes.c_int), ("tone_mult", ctypes.c_double * MAX_IQ_TONES),
                 ("tone_omega", ctypes.c_double * MAX_IQ_TONES), ("track_gain", ctypes.c_double),
                 ("track_block", ctypes.c_int), ("track_limit", ctypes.c_double)]
+
+
+class GuardConfig(ctypes.Structure):
+    """Mirror of ``rlgd_guard_config`` (csrc/rlgd_guard.h)."""
+
+    _fields_ = [("sigma", ctypes.c_double), ("k_sigma", ctypes.c_double), ("floor", ctypes.c_double),
+                ("rms_samples", ctypes.c_double), ("arm_samples", ctypes.c_int),
+                ("delay", ctypes.c_int), ("enabled", ctypes.c_int)]
+
+
+#: The read-error guard's settings (csrc/rlgd_guard.h; docs/zero_latency_estimator.md, section 8):
+#: a count is held when its innovation exceeds ``k_sigma`` innovation stds (the design's, or the
+#: running RMS when larger, up to 4x), and at least ``floor_pulses``; the running RMS averages over
+#: ``rms_seconds``; the guard acts after ``arm_seconds`` of innovations in a row within the threshold
+#: (at the start, and again after a gap or a release).
+GUARD_DEFAULTS = {"k_sigma": 10.0, "floor_pulses": 3.0, "rms_seconds": 1.0, "arm_seconds": 0.1}
+
+#: ``k_sigma`` when the predictor is kalman-iq's untuned design (the side predictor of the other
+#: methods, or kalman-iq with ``tune=False``): its innovations stray further from the design's std
+#: than a tuned model's (up to 12.5 of them under strong noise injection at a 700 Hz dither).
+K_SIGMA_UNTUNED = 15.0
+
+#: What the guard's counters are called in ``settings["read_error_guard"]``.
+GUARD_COUNTS = ("rejected", "read_errors", "jumps", "released", "bridged")
 
 
 class DemodLmsSettings(ctypes.Structure):
@@ -250,15 +276,37 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_demod_init_checked": (i, [key, size, p, ctypes.POINTER(DemodConfig), _c_double_p,
                                         i, _c_double_p, i]),
         "rlgd_demod_reset": (v, [p]),
-        # the block functions take plain addresses (ints): the cheapest argument ctypes converts,
-        # so that a call on a short chunk costs little more than the C it runs
-        "rlgd_demod_process": (v, [p, p, p, i64, p, p, p, p]),
+        "rlgd_demod_process": (v, [p, _c_int64_p, _c_double_p, i64, _c_double_p, _c_double_p,
+                                   _c_double_p, _c_double_p]),
         "rlgd_sizeof_iqpipe": (i64, []),
         "rlgd_iqpipe_init_checked": (i, [key, size, p, _c_double_p, i,
                                          ctypes.POINTER(IQKFConfig), _c_double_p, i]),
         "rlgd_iqpipe_reset": (v, [p]),
-        "rlgd_iqpipe_process": (v, [p, p, i64, p, p, p, p, p]),
-        "rlgd_pipeline_process": (v, [p, p, i64, p, p, p, p]),
+        "rlgd_iqpipe_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
+                                    _c_double_p, _c_double_p]),
+        "rlgd_pipeline_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
+                                      _c_double_p]),
+        "rlgd_pipeline_recoveries": (i64, [p]),
+        "rlgd_demod_recoveries": (i64, [p]),
+        "rlgd_iqpipe_recoveries": (i64, [p]),
+        "rlgd_pipeline_recovery_burst": (v, [p, _c_int64_p, _c_int64_p]),
+        "rlgd_demod_recovery_burst": (v, [p, _c_int64_p, _c_int64_p]),
+        "rlgd_iqpipe_recovery_burst": (v, [p, _c_int64_p, _c_int64_p]),
+        "rlgd_sizeof_guard": (i64, []),
+        "rlgd_guard_init_checked": (i, [key, size, p, ctypes.POINTER(GuardConfig)]),
+        "rlgd_guard_init_predictor_checked": (i, [key, size, p, ctypes.POINTER(GuardConfig),
+                                                  ctypes.POINTER(IQKFConfig), _c_double_p, i]),
+        "rlgd_guard_reset": (v, [p]),
+        "rlgd_guard_stats": (v, [p, _c_int64_p, _c_int64_p, _c_int64_p, _c_int64_p, _c_int64_p]),
+        "rlgd_guard_threshold": (ctypes.c_double, [p]),
+        "rlgd_guard_iqpipe_process": (v, [p, p, _c_int64_p, _c_int64_p, i64, _c_double_p,
+                                          _c_double_p, _c_double_p, _c_double_p, _c_double_p,
+                                          _c_uint8_p]),
+        "rlgd_guard_pipeline_process": (v, [p, p, _c_int64_p, _c_int64_p, i64, _c_double_p,
+                                            _c_double_p, _c_double_p, _c_double_p, _c_uint8_p]),
+        "rlgd_guard_demod_process": (v, [p, p, _c_int64_p, _c_double_p, _c_int64_p, i64,
+                                         _c_double_p, _c_double_p, _c_double_p, _c_double_p,
+                                         _c_uint8_p]),
     }
     for name, (restype, argtypes) in sigs.items():
         fn = getattr(lib, name)
@@ -302,14 +350,37 @@ def _ptr(a: np.ndarray | None, ctype):
     return a.ctypes.data_as(ctypes.POINTER(ctype))
 
 
-def _addr(a: np.ndarray | None) -> int | None:
-    """The address of a contiguous array's data (None: NULL), for the block functions."""
-    return None if a is None else a.ctypes.data
+def _burst(fn, address) -> tuple[int, int]:
+    first, last = ctypes.c_int64(-1), ctypes.c_int64(-1)
+    fn(address, ctypes.byref(first), ctypes.byref(last))
+    return int(first.value), int(last.value)
 
 
-def _check(lib: ctypes.CDLL, status: int, what: str) -> None:
+def _check(lib: ctypes.CDLL, status: int, what: str, blame: str | None = None) -> None:
     if status != 0:
+        if blame:  # a setting the core refuses: the user's value, named (an InputError)
+            raise InputError(blame)
         raise CoreError(f"{what}: {lib.rlgd_status_string(status).decode()} (status {status})")
+
+
+_RANGE = 2  # RLGD_ERR_RANGE
+
+
+def _blame(lib, init, cfg, parts, precision: str) -> str | None:
+    """Which setting an init refused: each (struct, field, name) of ``parts`` set back to its
+    default in turn; the first that lets ``init(cfg)`` pass is named. The core's bounds stay the
+    only rule (rlgd_*.h: a setting whose first steps overflow the build's type is refused).
+    None when no single setting is to blame."""
+    for struct_name, field_name, setting, default in parts:
+        trial = type(cfg).from_buffer_copy(cfg)
+        target = getattr(trial, struct_name) if struct_name else trial
+        value = getattr(target, field_name)
+        setattr(target, field_name, default)
+        if init(trial) == 0:
+            return (f"setting {setting}={value:g} is refused by the {precision} build of the core: "
+                    f"outside the range its arithmetic holds (its first steps would overflow or "
+                    f"make no sense; the bounds are in the C headers, csrc/rlgd_*.h)")
+    return None
 
 
 class _CoreObject:
@@ -323,7 +394,6 @@ class _CoreObject:
     """
 
     _sizeof_name = ""  # the C function giving sizeof(object), e.g. "rlgd_sizeof_pipeline"
-    _process_name = ""  # its block function, e.g. "rlgd_pipeline_process"
 
     def _alloc(self, precision: str) -> None:
         self._precision = precision
@@ -331,17 +401,10 @@ class _CoreObject:
         self._size = int(getattr(self._lib, self._sizeof_name)())
         # float64 elements: NumPy aligns them for any C scalar the struct holds.
         self._state = np.zeros((self._size + 7) // 8, dtype=np.float64)
-        self._bind()
-
-    def _bind(self) -> None:
-        """What each call would otherwise look up: the state's address and the block function."""
-        self._address = self._state.ctypes.data
-        self._process_fn = getattr(self._lib, self._process_name)
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
-        for name in ("_lib", "_address", "_process_fn"):
-            del state[name]
+        del state["_lib"]
         return state
 
     def __setstate__(self, state: dict) -> None:
@@ -352,11 +415,102 @@ class _CoreObject:
                             f"object, this build's is {size} bytes (a different core build)")
         self.__dict__.update(state)
         self._lib = lib
-        self._bind()
+
+    @property
+    def _address(self) -> int:
+        return self._state.ctypes.data
 
     def state_bytes(self) -> int:
         """Size of the C state, bytes."""
         return self._size
+
+
+def _iq_config(design) -> IQKFConfig:
+    """An ``rlgd_iqkf_config`` from a design's ``config`` dict."""
+    c = design.config
+    cfg = IQKFConfig(omega=c["omega"], body_order=c["body_order"], num_tones=c["num_tones"],
+                     track_gain=c["track_gain"], track_block=c["track_block"],
+                     track_limit=c["track_limit"])
+    for h in range(c["num_tones"]):
+        cfg.tone_mult[h] = c["tone_mult"][h]
+        cfg.tone_omega[h] = c["tone_omega"][h]
+    return cfg
+
+
+class Guard(_CoreObject):
+    """The read-error guard (``rlgd_guard``) of one axis, in a buffer owned by Python.
+
+    Parameters
+    ----------
+    sigma : float
+        The predictor's steady-state innovation std, pulses.
+    delay : int
+        The FIR's delay D, samples (the delayed output gets the offset of sample k - D).
+    fs : float
+        Sample rate, Hz (for ``rms_seconds`` and ``arm_seconds``).
+    predictor : design, optional
+        A kalman-iq design (its ``config`` and ``gain``) the guard runs as its own predictor, for
+        methods without a dither-aware prediction; None: the method predicts (kalman-iq).
+    enabled : bool
+        False: every count passes (the guard still bridges missing samples).
+    precision : {"double", "float"}
+    settings : dict, optional
+        Overrides of :data:`GUARD_DEFAULTS`.
+    """
+
+    _sizeof_name = "rlgd_sizeof_guard"
+
+    def __init__(self, sigma: float, delay: int, fs: float, *, predictor=None, enabled: bool = True,
+                 precision: str = "double", settings: dict | None = None):
+        self._alloc(precision)
+        s = {**GUARD_DEFAULTS, **(settings or {})}
+        self.config = GuardConfig(sigma=float(sigma), k_sigma=float(s["k_sigma"]),
+                                  floor=float(s["floor_pulses"]),
+                                  rms_samples=max(1.0, float(s["rms_seconds"]) * fs),
+                                  arm_samples=max(1, int(round(float(s["arm_seconds"]) * fs))),
+                                  delay=int(delay), enabled=int(bool(enabled)))
+        self.settings = {**s, "enabled": bool(enabled), "sigma_pulses": float(sigma),
+                         "own_predictor": predictor is not None}
+        key = self._lib.build_info.build_key
+        if predictor is None:
+            status = self._lib.rlgd_guard_init_checked(key, self._size, self._address,
+                                                       ctypes.byref(self.config))
+        else:
+            self._gain = np.ascontiguousarray(predictor.gain, dtype=np.float64)
+            status = self._lib.rlgd_guard_init_predictor_checked(
+                key, self._size, self._address, ctypes.byref(self.config),
+                ctypes.byref(_iq_config(predictor)), _ptr(self._gain, ctypes.c_double),
+                len(self._gain))
+        _check(self._lib, status, "rlgd_guard_init")
+
+    def __getstate__(self) -> dict:
+        state = super().__getstate__()
+        state["config"] = {name: getattr(self.config, name) for name, _ in GuardConfig._fields_}
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        state = dict(state)
+        state["config"] = GuardConfig(**state["config"])
+        super().__setstate__(state)
+
+    @property
+    def address(self) -> int:
+        return self._address
+
+    def reset(self) -> None:
+        self._lib.rlgd_guard_reset(self._address)
+
+    def stats(self) -> dict:
+        """The guard's counters since the reset (:data:`GUARD_COUNTS`), and its threshold now."""
+        vals = [ctypes.c_int64() for _ in GUARD_COUNTS]
+        self._lib.rlgd_guard_stats(self._address, *[ctypes.byref(v) for v in vals])
+        out = {k: int(v.value) for k, v in zip(GUARD_COUNTS, vals)}
+        out["threshold_pulses"] = float(self._lib.rlgd_guard_threshold(self._address))
+        return out
+
+
+def _gaps_ptr(gaps):
+    return None if gaps is None else _ptr(gaps, ctypes.c_int64)
 
 
 class Pipeline(_CoreObject):
@@ -372,37 +526,64 @@ class Pipeline(_CoreObject):
         The Kalman settings q1, q2, q3, r, p_gain, p3, p4.
     precision : {"double", "float"}
         Which build of the core computes.
+    guard : Guard, optional
+        The read-error guard in front of it (with its own predictor); None: counts go in as read.
     """
 
     _sizeof_name = "rlgd_sizeof_pipeline"
-    _process_name = "rlgd_pipeline_process"
 
     def __init__(self, fir_taps: np.ndarray, sos: np.ndarray, kalman: dict,
-                 precision: str = "double"):
+                 precision: str = "double", guard: Guard | None = None):
+        self.guard = guard
         self._alloc(precision)
         taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
         sos = np.ascontiguousarray(sos, dtype=np.float64)
         cfg = KalmanConfig(**{k: float(kalman[k]) for k, _ in KalmanConfig._fields_})
-        status = self._lib.rlgd_pipeline_init_checked(
-            self._lib.build_info.build_key, self._size, self._address,
-            _ptr(taps, ctypes.c_double), len(taps), _ptr(sos, ctypes.c_double), sos.shape[0],
-            ctypes.byref(cfg))
-        _check(self._lib, status, "rlgd_pipeline_init")
+        def init(c):
+            return self._lib.rlgd_pipeline_init_checked(
+                self._lib.build_info.build_key, self._size, self._address,
+                _ptr(taps, ctypes.c_double), len(taps), _ptr(sos, ctypes.c_double), sos.shape[0],
+                ctypes.byref(c))
+
+        status = init(cfg)
+        blame = None
+        if status == _RANGE:
+            dflt = KalmanConfig.in_dll(self._lib, "rlgd_kalman_default_config")
+            blame = _blame(self._lib, init, cfg,
+                           [(None, k, k, getattr(dflt, k)) for k, _ in KalmanConfig._fields_],
+                           precision)
+        _check(self._lib, status, "rlgd_pipeline_init", blame)
 
     def reset(self) -> None:
         self._lib.rlgd_pipeline_reset(self._address)
+        if self.guard is not None:
+            self.guard.reset()
+
+    def recoveries(self) -> int:
+        """Times the stripper blew up and was re-initialised from the data since init or reset."""
+        return int(self._lib.rlgd_pipeline_recoveries(self._address))
+
+    def recovery_burst(self) -> tuple[int, int]:
+        """Samples (since init or reset) of the latest burst's first and last recovery; -1, -1."""
+        return _burst(self._lib.rlgd_pipeline_recovery_burst, self._address)
 
     def process(self, counts: np.ndarray, zero_lag: np.ndarray, fir: np.ndarray,
-                stripped: np.ndarray, gains: np.ndarray) -> None:
-        """Run contiguous int64 ``counts`` through; write float64 outputs in place (gains (n, 2))."""
-        self._process_fn(self._address, counts.ctypes.data, counts.shape[0], _addr(zero_lag),
-                         _addr(fir), _addr(stripped), _addr(gains))
-
-    def process_at(self, counts: int, pickoff, n: int, zero_lag: int, fir: int, stripped: int,
-                   gains: int) -> None:
-        """:meth:`process` on addresses (ints) of buffers the caller keeps: no conversion per call
-        (``pickoff`` is ignored)."""
-        self._process_fn(self._address, counts, n, zero_lag, fir, stripped, gains)
+                stripped: np.ndarray, gains: np.ndarray, gaps: np.ndarray | None = None,
+                rejected: np.ndarray | None = None) -> None:
+        """Run contiguous int64 ``counts`` through; write float64 outputs in place (gains (n, 2)).
+        With a guard: ``gaps`` (int64, samples missing before each count, or None) and
+        ``rejected`` (uint8, 1 where a count was held, or None)."""
+        if self.guard is not None:
+            self._lib.rlgd_guard_pipeline_process(
+                self.guard.address, self._address, _ptr(counts, ctypes.c_int64), _gaps_ptr(gaps),
+                counts.shape[0], _ptr(zero_lag, ctypes.c_double), _ptr(fir, ctypes.c_double),
+                _ptr(stripped, ctypes.c_double), _ptr(gains, ctypes.c_double),
+                _ptr(rejected, ctypes.c_uint8))
+            return
+        self._lib.rlgd_pipeline_process(self._address, _ptr(counts, ctypes.c_int64), counts.shape[0],
+                                        _ptr(zero_lag, ctypes.c_double), _ptr(fir, ctypes.c_double),
+                                        _ptr(stripped, ctypes.c_double),
+                                        _ptr(gains, ctypes.c_double))
 
 
 def demod_config(method: str, settings: dict) -> DemodConfig:
@@ -427,22 +608,19 @@ def demod_config(method: str, settings: dict) -> DemodConfig:
             period_s=0.0 if period is None else float(period) / fs))
 
 
-def _iqkf_settings(cfg: DemodConfig, des, fs: float, track_limit_hz: float) -> None:
-    """Fill ``cfg.iqkf`` from a kalman-iq design, as ``rlgdemod export-c`` writes it."""
-    c = des.config
-    cfg.dither_hz = float(des.dither_hz)
-    cfg.iqkf.body_order = int(c["body_order"])
-    cfg.iqkf.num_tones = int(c["num_tones"])
-    for h in range(int(c["num_tones"])):
-        cfg.iqkf.tone_mult[h] = float(c["tone_mult"][h])
-        cfg.iqkf.tone_hz[h] = float(des.tones_hz[h])
-    cfg.iqkf.track_gain = float(c["track_gain"])
-    cfg.iqkf.track_interval_s = int(c["track_block"]) / fs
-    cfg.iqkf.track_limit_hz = track_limit_hz
-    gain = np.asarray(des.gain, dtype=np.float64)
-    cfg.iqkf.num_gains = int(gain.size)
-    for i, v in enumerate(gain):
-        cfg.iqkf.gain[i] = float(v)
+# The settings of each method's part of rlgd_demod_config: (struct, field, the setting's name, a
+# value its init accepts), for naming a refused one (_blame); fs and dither_hz last.
+_DEMOD_COMMON = [(None, "dither_hz", "dither_hz", 343.0), (None, "fs_hz", "fs", 4000.0)]
+_DEMOD_PARTS = {
+    "kalman": [("kalman", k, k, v) for k, v in
+               zip(("q1", "q2", "q3", "r", "p_gain", "p3", "p4"), (3e-4, 3e-4, 0.05, 0.1, 1.0, 1e4, 1e4))],
+    "lms": [("lms", "mu", "lms_mu", 3e-6), ("lms", "hp_hz", "hp_hz", 70.0)],
+    "rls": [("rls", "lambda_", "rls_lambda", 0.95), ("rls", "p0", "rls_p0", 1e-2),
+            ("rls", "hp_hz", "hp_hz", 70.0)],
+    "notch": [("notch", "bandwidth_hz", "notch_bandwidth_hz", 20.0), ("notch", "mu", "notch_mu", 1e-2),
+              ("notch", "track_hz", "notch_track_hz", 20.0)],
+    "integer-period": [("moving_average", "period_s", "period_samples (in s)", 0.0)],
+}
 
 
 class Demod(_CoreObject):
@@ -463,43 +641,63 @@ class Demod(_CoreObject):
         ``notch_bandwidth_hz``, ``notch_mu``, ``notch_track_hz``, ``period_samples``; missing ones
         are 1 (never read by a method that does not use them). See :func:`demod_config`.
     precision : {"double", "float"}
-    iq_design : rlgdemod.methods.kalman_iq.IQDesign, optional
-        For ``"kalman-iq"``: the estimator's design (its ``config``, ``gain`` and tones);
-        ``settings`` then needs ``fs_hz`` and ``iq_track_limit_hz``.
+    guard : Guard, optional
+        The read-error guard in front of it (with its own predictor); None: counts go in as read.
     """
 
     _sizeof_name = "rlgd_sizeof_demod"
-    _process_name = "rlgd_demod_process"
 
     def __init__(self, method: str, fir_taps, sos, settings: dict, precision: str = "double",
-                 iq_design=None):
+                 guard: Guard | None = None):
+        self.guard = guard
         self._alloc(precision)
         cfg = demod_config(method, settings)
-        if iq_design is not None:
-            _iqkf_settings(cfg, iq_design, float(settings["fs_hz"]),
-                           float(settings["iq_track_limit_hz"]))
         taps = None if fir_taps is None else np.ascontiguousarray(fir_taps, dtype=np.float64)
         sos = None if sos is None else np.ascontiguousarray(sos, dtype=np.float64)
-        status = self._lib.rlgd_demod_init_checked(
-            self._lib.build_info.build_key, self._size, self._address, ctypes.byref(cfg), _ptr(taps, ctypes.c_double),
-            0 if taps is None else len(taps), _ptr(sos, ctypes.c_double),
-            0 if sos is None else sos.shape[0])
-        _check(self._lib, status, f"rlgd_demod_init ({method})")
+        def init(c):
+            return self._lib.rlgd_demod_init_checked(
+                self._lib.build_info.build_key, self._size, self._address, ctypes.byref(c),
+                _ptr(taps, ctypes.c_double), 0 if taps is None else len(taps),
+                _ptr(sos, ctypes.c_double), 0 if sos is None else sos.shape[0])
+
+        status = init(cfg)
+        blame = None
+        if status == _RANGE:
+            blame = _blame(self._lib, init, cfg, _DEMOD_PARTS.get(method, []) + _DEMOD_COMMON,
+                           precision)
+        _check(self._lib, status, f"rlgd_demod_init ({method})", blame)
 
     def reset(self) -> None:
         self._lib.rlgd_demod_reset(self._address)
+        if self.guard is not None:
+            self.guard.reset()
+
+    def recoveries(self) -> int:
+        """Times the method's stripper blew up and was re-initialised from the data (0 for fir and
+        integer-period) since init or reset."""
+        return int(self._lib.rlgd_demod_recoveries(self._address))
+
+    def recovery_burst(self) -> tuple[int, int]:
+        """Samples (since init or reset) of the latest burst's first and last recovery; -1, -1."""
+        return _burst(self._lib.rlgd_demod_recovery_burst, self._address)
 
     def process(self, counts: np.ndarray, pickoff: np.ndarray | None, zero_lag: np.ndarray,
-                fir: np.ndarray, stripped: np.ndarray, gains: np.ndarray) -> None:
-        """Run contiguous int64 ``counts`` (and float64 ``pickoff`` or None) through; outputs in place."""
-        self._process_fn(self._address, counts.ctypes.data, _addr(pickoff), counts.shape[0],
-                         _addr(zero_lag), _addr(fir), _addr(stripped), _addr(gains))
-
-    def process_at(self, counts: int, pickoff: int | None, n: int, zero_lag: int, fir: int,
-                   stripped: int, gains: int) -> None:
-        """:meth:`process` on addresses (ints) of buffers the caller keeps: no conversion per
-        call."""
-        self._process_fn(self._address, counts, pickoff, n, zero_lag, fir, stripped, gains)
+                fir: np.ndarray, stripped: np.ndarray, gains: np.ndarray,
+                gaps: np.ndarray | None = None, rejected: np.ndarray | None = None) -> None:
+        """Run contiguous int64 ``counts`` (and float64 ``pickoff`` or None) through; outputs in place.
+        With a guard: ``gaps`` and ``rejected`` as :meth:`Pipeline.process`."""
+        if self.guard is not None:
+            self._lib.rlgd_guard_demod_process(
+                self.guard.address, self._address, _ptr(counts, ctypes.c_int64),
+                _ptr(pickoff, ctypes.c_double), _gaps_ptr(gaps), counts.shape[0],
+                _ptr(zero_lag, ctypes.c_double), _ptr(fir, ctypes.c_double),
+                _ptr(stripped, ctypes.c_double), _ptr(gains, ctypes.c_double),
+                _ptr(rejected, ctypes.c_uint8))
+            return
+        self._lib.rlgd_demod_process(self._address, _ptr(counts, ctypes.c_int64),
+                                     _ptr(pickoff, ctypes.c_double), counts.shape[0],
+                                     _ptr(zero_lag, ctypes.c_double), _ptr(fir, ctypes.c_double),
+                                     _ptr(stripped, ctypes.c_double), _ptr(gains, ctypes.c_double))
 
 
 class IQPipeline(_CoreObject):
@@ -513,21 +711,28 @@ class IQPipeline(_CoreObject):
         The estimator's design (its ``config`` and ``gain``).
     precision : {"double", "float"}
         Which build of the core computes.
+    guard : bool or dict
+        The read-error guard in front of it, predicting with the estimator's own state (True: the
+        :data:`GUARD_DEFAULTS`; a dict overrides them, with ``enabled`` False to let every count
+        pass, gaps still bridged; False: no guard at all, counts go in as read). Its threshold's
+        scale is the design's innovation std.
+    fs : float
+        Sample rate, Hz (for the guard's running RMS).
     """
 
     _sizeof_name = "rlgd_sizeof_iqpipe"
-    _process_name = "rlgd_iqpipe_process"
 
-    def __init__(self, fir_taps: np.ndarray, design, precision: str = "double"):
+    def __init__(self, fir_taps: np.ndarray, design, precision: str = "double", guard=True,
+                 fs: float = 4000.0):
         self._alloc(precision)
         taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
-        c = design.config
-        cfg = IQKFConfig(omega=c["omega"], body_order=c["body_order"], num_tones=c["num_tones"],
-                         track_gain=c["track_gain"], track_block=c["track_block"],
-                         track_limit=c["track_limit"])
-        for h in range(c["num_tones"]):
-            cfg.tone_mult[h] = c["tone_mult"][h]
-            cfg.tone_omega[h] = c["tone_omega"][h]
+        cfg = _iq_config(design)
+        self.guard = None
+        if guard is not False:
+            opts = dict(guard) if isinstance(guard, dict) else {}
+            enabled = opts.pop("enabled", True)
+            self.guard = Guard(math.sqrt(design.innovation_var), (len(taps) - 1) // 2, fs,
+                               enabled=enabled, precision=precision, settings=opts)
         self._gain = np.ascontiguousarray(design.gain, dtype=np.float64)
         status = self._lib.rlgd_iqpipe_init_checked(
             self._lib.build_info.build_key, self._size, self._address,
@@ -537,15 +742,32 @@ class IQPipeline(_CoreObject):
 
     def reset(self) -> None:
         self._lib.rlgd_iqpipe_reset(self._address)
+        if self.guard is not None:
+            self.guard.reset()
 
-    def process(self, counts: np.ndarray, zero_lag, fir, stripped, phasor, omega) -> None:
+    def recoveries(self) -> int:
+        """Times the estimator's state blew up and was reset (rlgd_iqkf_step) since init or reset."""
+        return int(self._lib.rlgd_iqpipe_recoveries(self._state.ctypes.data))
+
+    def recovery_burst(self) -> tuple[int, int]:
+        """Samples (since init or reset) of the latest burst's first and last recovery; -1, -1."""
+        return _burst(self._lib.rlgd_iqpipe_recovery_burst, self._state.ctypes.data)
+
+    def process(self, counts: np.ndarray, zero_lag, fir, stripped, phasor, omega,
+                gaps: np.ndarray | None = None, rejected: np.ndarray | None = None) -> None:
         """Run contiguous int64 ``counts`` through; write float64 outputs in place (any may be None;
-        ``phasor`` (n, 2), ``omega`` rad/sample)."""
-        self._process_fn(self._address, counts.ctypes.data, counts.shape[0], _addr(zero_lag),
-                         _addr(fir), _addr(stripped), _addr(phasor), _addr(omega))
-
-    def process_at(self, counts: int, n: int, zero_lag: int, fir: int, stripped: int,
-                   phasor: int, omega: int) -> None:
-        """:meth:`process` on addresses (ints) of buffers the caller keeps."""
-        self._process_fn(self._address, counts, n, zero_lag, fir, stripped, phasor, omega)
+        ``phasor`` (n, 2), ``omega`` rad/sample). With the guard: ``gaps`` and ``rejected`` as
+        :meth:`Pipeline.process`."""
+        if self.guard is not None:
+            self._lib.rlgd_guard_iqpipe_process(
+                self.guard.address, self._address, _ptr(counts, ctypes.c_int64),
+                _gaps_ptr(gaps), counts.shape[0], _ptr(zero_lag, ctypes.c_double),
+                _ptr(fir, ctypes.c_double), _ptr(stripped, ctypes.c_double),
+                _ptr(phasor, ctypes.c_double), _ptr(omega, ctypes.c_double),
+                _ptr(rejected, ctypes.c_uint8))
+            return
+        self._lib.rlgd_iqpipe_process(self._address, _ptr(counts, ctypes.c_int64),
+                                      counts.shape[0], _ptr(zero_lag, ctypes.c_double),
+                                      _ptr(fir, ctypes.c_double), _ptr(stripped, ctypes.c_double),
+                                      _ptr(phasor, ctypes.c_double), _ptr(omega, ctypes.c_double))
 

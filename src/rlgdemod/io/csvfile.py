@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from rlgdemod.errors import InputError
-from rlgdemod.io.checks import float_array
+from rlgdemod.io.checks import counter_bits_value, float_array
 
 __all__ = ["csv_data_rows", "csv_block", "csv_comment_values", "signal_columns", "CsvLayout",
            "csv_columns", "comment_number", "comment_float", "read_csv_table", "csv_column",
@@ -61,8 +61,8 @@ class CsvRows:
         self._comments = comments
         self._header_left = skip_header
         self._number = 0       # lines of the file read so far
-        self._where = 0        # the line the last row ended on
-        self._reader = csv.reader(self._lines())
+        self._where = [0]      # the line the last row ended on
+        self._reader = _csv_rows(fh, self._lines(), self._where)
 
     def _lines(self):  # comments go before the CSV parser: a quote in one cannot swallow data lines
         for text in self._fh:
@@ -71,7 +71,7 @@ class CsvRows:
                 if self._comments is not None:
                     self._comments.append(text.strip())
                 continue
-            self._where = self._number
+            self._where[0] = self._number
             yield text
 
     def __iter__(self):
@@ -79,13 +79,13 @@ class CsvRows:
 
     def __next__(self) -> tuple[int, list]:
         while True:
-            row = next(self._reader)
+            row = next(self._reader)  # StopIteration at the end: the iterator's end
             if _is_blank(row):
                 continue
             if self._header_left:
                 self._header_left = False
                 continue
-            return self._where, row
+            return self._where[0], row
 
     def skip_header(self) -> None:
         """Consume the header row now, if it is still ahead (before :meth:`take_lines`)."""
@@ -142,7 +142,7 @@ class CsvRows:
                 where[0] = number
                 yield t
 
-        for row in csv.reader(feed()):
+        for row in _csv_rows(self._fh, feed(), where):
             if not _is_blank(row):
                 yield where[0], row
 
@@ -161,6 +161,23 @@ def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None) -
 #: Rows parsed by the C parser at a time (numpy.loadtxt), at most: a block's raw lines are held
 #: as Python strings while it parses them (some 60 bytes a row: 1 MB).
 FAST_ROWS = 1 << 14
+
+
+def _csv_rows(fh, lines, where):
+    """csv.reader's rows, its csv.Error (a field over 131 072 characters, a NUL byte) an InputError
+    naming the file and the line."""
+    reader = csv.reader(lines)
+    while True:
+        try:
+            row = next(reader)
+        except StopIteration:
+            return
+        except csv.Error as e:
+            what = (f"a field longer than {csv.field_size_limit()} characters"
+                    if "field larger" in str(e) else f"not a CSV row ({e})")
+            raise InputError(f"{getattr(fh, 'name', 'the CSV file')}: line {where[0]}: "
+                             f"{what}") from None
+        yield row
 
 
 def csv_block(path, rows, n: int, cols: list, labels: list, *,
@@ -211,6 +228,10 @@ def _fast_parse(lines: list, cols: list, dtype, finite_floats) -> np.ndarray | N
     """The lines parsed by numpy.loadtxt, or None where it would differ from the row parser."""
     if isinstance(lines[0], tuple):
         lines = [t for _, t in lines]
+    # what csv.reader refuses (a NUL byte, a field over its limit), even in a column not read,
+    # goes to the row parser, which names it
+    if "\x00" in "".join(lines) or max(map(len, lines)) > csv.field_size_limit():
+        return None
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # "input contained no data": blank lines only
@@ -260,7 +281,9 @@ def _rows_block(path, rows, n: int, cols: list, labels: list, finite_floats, fir
     return buf[:k]
 
 
-_COMMENT_PAIR = re.compile(r"([A-Za-z_]\w*)\s*=\s*([^\s,;]+)")
+# A key starts only where a word starts (the look-behind): tried at every letter of a long word, the
+# key's \w* ran to the word's end each time, quadratic in the line (a 500 kB comment never ended).
+_COMMENT_PAIR = re.compile(r"(?<!\w)([A-Za-z_]\w*)\s*=\s*([^\s,;]+)")
 
 
 def csv_comment_values(comments: list) -> dict:
@@ -367,6 +390,8 @@ def csv_columns(path: Path, column, default_stem: str | None = "counts") -> CsvL
 def comment_number(path, meta: dict, key: str, kind):
     if key not in meta:
         return None
+    if key == "counter_bits":  # the rule of every stored counter width (an .npz's too)
+        return counter_bits_value(meta[key], f"{path}: comment 'counter_bits={meta[key]}'")
     try:
         value = kind(meta[key])
         if not math.isfinite(value) or value <= 0:

@@ -1,6 +1,6 @@
 """Writing demodulated output chunk by chunk, in bounded memory: ``.npz`` (arrays ``zero_lag``,
-``fir``, ``stripped``, ``gains``, ``counts`` and ``fs``, ``delay``, ``method``, ``settings`` (JSON
-text)) or ``.csv`` (columns ``zero_lag``, ``fir``, ``stripped``, ``w1``, ``w2``, with ``_0``,
+``fir``, ``stripped``, ``gains``, ``counts``, ``rejected`` (1 where the read-error guard held the
+count) and ``fs``, ``delay``, ``method``, ``settings`` (JSON text)) or ``.csv`` (columns ``zero_lag``, ``fir``, ``stripped``, ``w1``, ``w2``, with ``_0``,
 ``_1``... per axis for several axes, under a ``# fs=... delay=... method=...`` comment line and a
 header), by the output's extension.
 """
@@ -10,7 +10,9 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import sys
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +20,76 @@ import numpy as np
 from rlgdemod.errors import InputError
 
 __all__ = ["ResultWriter", "CsvResultWriter", "NpzResultWriter"]
+
+
+# When this process started (near enough: this module's import): a writer's leftover older than it
+# is not this run's.
+_PROCESS_START = time.time()
+
+
+def _scratch_prefix(path: Path) -> str:
+    return f".{path.name}.rlgdemod-tmp-"
+
+
+def _partial_prefix(path: Path) -> str:
+    return f".{path.name}.rlgdemod-partial-"
+
+
+def partial_path(path: Path) -> Path:
+    """Where a ResultWriter writes before the final rename: hidden, named for the output and this
+    process, and not ending in .csv or .npz, so that what a SIGKILL leaves cannot pass for a result
+    (``out.csv.partial`` was a truncated CSV that looked valid)."""
+    return path.with_name(f"{_partial_prefix(path)}{os.getpid()}")
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    if sys.platform == "win32":  # no signal 0 there: only the age decides
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # someone else's process: alive
+        return True
+    return True
+
+
+def remove_leftovers(path) -> list[str]:
+    """Remove what killed runs writing ``path`` left beside it; the names removed.
+
+    A leftover is a scratch folder ``.NAME.rlgdemod-tmp-PID-*`` or a partial file
+    ``.NAME.rlgdemod-partial-PID`` (and the ``NAME.partial`` of earlier versions) that is older
+    than this process and whose process PID is not running (a run still writing is left alone).
+    """
+    path = Path(path)
+    parent = path.resolve().parent
+    prefixes = (_scratch_prefix(path), _partial_prefix(path))
+    removed = []
+    try:
+        entries = list(os.scandir(parent))
+    except OSError:
+        return removed
+    for entry in entries:
+        name = entry.name
+        prefix = next((p for p in prefixes if name.startswith(p)), None)
+        if prefix is None and name != path.name + ".partial":
+            continue
+        pid_text = name[len(prefix):].split("-")[0] if prefix else ""
+        if pid_text.isdigit() and _alive(int(pid_text)):
+            continue
+        try:
+            if entry.stat(follow_symlinks=False).st_mtime >= _PROCESS_START:
+                continue
+            if entry.is_dir(follow_symlinks=False):
+                shutil.rmtree(entry.path, ignore_errors=True)
+            else:
+                os.unlink(entry.path)
+        except OSError:
+            continue
+        removed.append(name)
+    return removed
 
 
 def _check_writable(path: Path) -> None:
@@ -87,6 +159,8 @@ class ResultWriter:
         self.meta["settings"] = json.dumps(settings, default=str)
 
     def __enter__(self):
+        # what a killed run writing this output left (its scratch arrays, a cut partial file)
+        self.removed_leftovers = remove_leftovers(self.path)
         self._open()
         return self
 
@@ -98,6 +172,17 @@ class ResultWriter:
     def __exit__(self, exc_type, exc, tb):
         self._close(commit=exc_type is None)
         return False
+
+    def scratch_paths(self) -> dict | None:
+        """The memory-mapped arrays the output is made from (name -> ``.npy`` path, the whole
+        record's shape), for other processes on this machine to fill in place (parallel
+        demodulation's segments); :meth:`wrote` then says how far. None when the format writes in
+        order (``.csv``)."""
+        return None
+
+    def wrote(self, n_samples: int) -> None:
+        """The arrays hold the first ``n_samples`` (filled through :meth:`scratch_paths`)."""
+        self.pos = max(self.pos, int(n_samples))
 
     # what each format does
     def _open(self) -> None:
@@ -120,7 +205,7 @@ class CsvResultWriter(ResultWriter):
     def _open(self) -> None:
         # Written beside the target and renamed at the end: a failed run leaves no half file
         # and never touches an existing one.
-        self._partial = self.path.with_name(self.path.name + ".partial")
+        self._partial = partial_path(self.path)
         self._fh = open(self._partial, "w", newline="")
         names = ["zero_lag", "fir", "stripped", "w1", "w2"]
         header = names if self.m == 1 else [f"{c}_{a}" for a in range(self.m) for c in names]
@@ -159,7 +244,7 @@ class NpzResultWriter(ResultWriter):
         # Beside the output (its disk, not a possibly small /tmp), named for it, so that what
         # a SIGKILL leaves behind says whose it is.
         self._tmp = tempfile.TemporaryDirectory(dir=self.path.resolve().parent,
-                                                prefix=f".{self.path.name}.rlgdemod-tmp-")
+                                                prefix=f"{_scratch_prefix(self.path)}{os.getpid()}-")
         shape = (self.n,) if self.m == 1 else (self.n, self.m)
         gshape = shape + (2,)
 
@@ -169,19 +254,27 @@ class NpzResultWriter(ResultWriter):
 
         self._arrays = {"zero_lag": mm("zero_lag", shape), "fir": mm("fir", shape),
                         "stripped": mm("stripped", shape), "gains": mm("gains", gshape),
-                        "counts": mm("counts", shape, np.int64)}
+                        "counts": mm("counts", shape, np.int64),
+                        "rejected": mm("rejected", shape, np.uint8)}
+
+    def scratch_paths(self) -> dict:
+        for a in self._arrays.values():
+            a.flush()
+        return {name: os.path.join(self._tmp.name, name + ".npy") for name in self._arrays}
 
     def _write(self, result, counts: np.ndarray, rows: slice) -> None:
         for name in ("zero_lag", "fir", "stripped", "gains"):
             self._arrays[name][rows] = getattr(result, name)
         self._arrays["counts"][rows] = counts
+        if getattr(result, "rejected", None) is not None:  # the read-error guard's
+            self._arrays["rejected"][rows] = result.rejected
 
     def _close(self, commit: bool) -> None:
         try:
             if commit:
                 for a in self._arrays.values():
                     a.flush()
-                tmp_out = self.path.with_name(self.path.name + ".partial")
+                tmp_out = partial_path(self.path)
                 try:
                     # np.savez streams each memory-mapped array into the archive.
                     with open(tmp_out, "wb") as fh:

@@ -3,8 +3,7 @@ compiled core is built.
 
 A method is a :class:`Method`; :data:`REGISTRY` maps its name to it, and :func:`register` adds one.
 Adding a method takes a :class:`Method` with a ``build`` function returning an object with
-``process(counts, pickoff, zero_lag, fir, stripped, gains)`` and ``reset()`` (and optionally
-``process_at``, the same on the addresses of buffers, for streaming short chunks cheaply) (see :class:`_PipelineCore`
+``process(counts, pickoff, zero_lag, fir, stripped, gains)`` and ``reset()`` (see :class:`_PipelineCore`
 for a three-line adapter), and a ``register(...)`` call below; ``demodulate``, ``Demodulator``, the
 comparison and the command line pick it up from here.
 
@@ -154,7 +153,9 @@ class AxisContext:
     coupled_hz: tuple = ()  # the other gyros' dither frequencies, Hz (several axes)
     given: frozenset = frozenset()  # the setting names the user gave
     first_chunk: np.ndarray | None = field(default=None, repr=False)  # unwrapped counts
+    first_chunk_gaps: np.ndarray | None = field(default=None, repr=False)  # samples missing before each
     whole_record: bool = False  # the first chunk is the whole record (demodulate())
+    guard: bool = True  # the read-error guard in front of the method (rlgd_guard)
 
 
 REGISTRY: dict[str, Method] = {}
@@ -201,25 +202,72 @@ def measure_dither_hz(counts, fs: float) -> float:
 # builders
 
 
-class _PipelineCore:
-    """rlgd_pipeline behind the registry's process signature (the paper's method, as before)."""
+def _side_guard(ctx: AxisContext):
+    """The read-error guard of a method without a dither-aware prediction of its own: a kalman-iq
+    predictor (the untuned, manoeuvre-safe design for this dither) runs beside it. With the guard
+    off it still runs, disabled: every count passes, and it bridges missing samples."""
+    predictor = kalman_iq.design_iqkf(ctx.fs, ctx.settings["dither_hz"], coupled_hz=ctx.coupled_hz)
+    return _core.Guard(math.sqrt(predictor.innovation_var), ctx.design.delay_samples, ctx.fs,
+                       predictor=predictor, precision=ctx.precision, enabled=bool(ctx.guard),
+                       settings={"k_sigma": _core.K_SIGMA_UNTUNED})
+
+
+class _GuardedCore:
+    """What every built-in core shares: the guard's counters in ``report["read_error_guard"]``."""
+
+    guarded = True  # process() takes gaps= and rejected=
+
+    def recoveries(self) -> int:
+        return self._p.recoveries()
+
+    def recovery_burst(self) -> tuple[int, int]:
+        return self._p.recovery_burst()
+
+    def _guard_report(self) -> None:
+        g = self._p.guard
+        self.report["read_error_guard"] = {**g.settings, **g.stats()}
+
+
+class _PipelineCore(_GuardedCore):
+    """rlgd_pipeline behind the registry's process signature (the paper's method, as before),
+    behind the read-error guard."""
 
     def __init__(self, ctx: AxisContext):
         kal = {k: ctx.settings[k] for k in DEFAULT_KALMAN}
         self._p = _core.Pipeline(ctx.design.fir_taps, ctx.design.bandpass_sos, kal,
-                                 precision=ctx.precision)
+                                 precision=ctx.precision, guard=_side_guard(ctx))
+        self.report: dict = {}
+        self._guard_report()
 
     def reset(self):
         self._p.reset()
+        self._guard_report()
 
-    def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
-        self._p.process(counts, zero_lag, fir, stripped, gains)
-
-    def process_at(self, counts, pickoff, n, zero_lag, fir, stripped, gains):
-        self._p.process_at(counts, None, n, zero_lag, fir, stripped, gains)
+    def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
+        self._p.process(counts, zero_lag, fir, stripped, gains, gaps=gaps, rejected=rejected)
+        self._guard_report()
 
 
-def _demod_settings(ctx: AxisContext) -> dict:
+class _DemodCore(_GuardedCore):
+    """rlgd_demod (any peer method) behind the registry's process signature and the guard."""
+
+    def __init__(self, name, ctx: AxisContext, sos, settings):
+        self._p = _core.Demod(name, ctx.design.fir_taps, sos, settings, precision=ctx.precision,
+                              guard=_side_guard(ctx))
+        self.report: dict = {}
+        self._guard_report()
+
+    def reset(self):
+        self._p.reset()
+        self._guard_report()
+
+    def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
+        self._p.process(counts, pickoff, zero_lag, fir, stripped, gains, gaps=gaps,
+                        rejected=rejected)
+        self._guard_report()
+
+
+def demod_settings(ctx: AxisContext) -> dict:
     s = dict(ctx.settings)
     s.update(zero_lag=ctx.zero_lag, pickoff=ctx.pickoff, yardstick=ctx.yardstick)
     if "hp_hz" in s:
@@ -234,7 +282,7 @@ def _build_demod(name: str):
     def build(ctx: AxisContext):
         if name == "kalman" and ctx.zero_lag and not ctx.pickoff and ctx.yardstick:
             return _PipelineCore(ctx)  # bit-identical to rlgd_demod's KALMAN (tested)
-        s = _demod_settings(ctx)
+        s = demod_settings(ctx)
         if name == "integer-period":
             period = s["period_samples"]
             if period is None:
@@ -249,8 +297,7 @@ def _build_demod(name: str):
             s["period_samples"] = period
             ctx.settings["period_samples_used"] = float(period)
         needs_sos = name in ("kalman", "lms", "rls") and not ctx.pickoff
-        return _core.Demod(name, ctx.design.fir_taps, ctx.design.bandpass_sos if needs_sos else None,
-                           s, precision=ctx.precision)
+        return _DemodCore(name, ctx, ctx.design.bandpass_sos if needs_sos else None, s)
     return build
 
 
@@ -320,8 +367,9 @@ def _iq_checks() -> dict:
 IQ_TUNED_KEYS = ("iq_q_body", "iq_q_envelope", "iq_q_phasor")
 
 
-class _IQCore:
-    """rlgd_iqpipe behind the registry's process signature; ``report`` says what it chose."""
+class _IQCore(_GuardedCore):
+    """rlgd_iqpipe behind the registry's process signature and the read-error guard (predicting
+    with the estimator's own state); ``report`` says what it chose."""
 
     def __init__(self, ctx: AxisContext):
         s = ctx.settings
@@ -340,16 +388,13 @@ class _IQCore:
                                                     f"{need}: defaults used (iq_q_body "
                                                     f"{iq['iq_q_body']:g}, manoeuvre-safe)"}
         self.design = kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
-        if ctx.yardstick:
-            self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision)
-        else:  # the estimator alone (its cost): rlgd_demod's KALMAN_IQ without the FIR, .fir NaN
-            self._p = _core.Demod("kalman-iq", None, None,
-                                  {"yardstick": False, "fs_hz": ctx.fs,
-                                   "iq_track_limit_hz": s["iq_track_limit_hz"]},
-                                  precision=ctx.precision, iq_design=self.design)
+        guard = {"enabled": bool(ctx.guard)}  # off: it still bridges missing samples
+        if "chosen" not in self.report.get("tuning", {}):  # the untuned design
+            guard["k_sigma"] = _core.K_SIGMA_UNTUNED
+        self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision,
+                                   guard=guard, fs=ctx.fs)
         self._fs = ctx.fs
-        self._omega = np.empty(0)  # the tracked frequency per sample, rad/sample (a work buffer)
-        self._omega_at = self._omega.ctypes.data
+        self._guard_report()
         self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),
                             "iq_dropped": list(self.design.dropped),
                             "iq_states": self.design.num_states,
@@ -363,10 +408,24 @@ class _IQCore:
         fs, taps, seconds = ctx.fs, ctx.design.fir_taps, 4.0
         win = int(round(seconds * fs))
         to_si = fs * fs  # pulses/sample^2 -> pulses/s^2
-        a0, _ = fir_acceleration(z[:win], taps)
+        gaps = ctx.first_chunk_gaps
+        scan = fir_acceleration
+        if gaps is not None and np.any(gaps):
+            # a gap's whole increment in one sample is no acceleration: scan the stretches between
+            cuts = np.concatenate([[0], np.flatnonzero(gaps), [z.shape[0]]])
+
+            def scan(x, h):
+                best = (0.0, 0)
+                for a, b in zip(cuts[:-1], cuts[1:]):
+                    b = min(b, x.shape[0])
+                    if b - a > 2 * len(h):
+                        acc, where = fir_acceleration(x[a:b], h)
+                        best = max(best, (acc, int(a) + where))
+                return best
+        a0, _ = scan(z[:win], taps)
         starts, note = [0], None
         if ctx.whole_record and z.shape[0] > win:
-            a_all, where = fir_acceleration(z, taps)
+            a_all, where = scan(z, taps)
             if a_all >= MANOEUVRE_ACCEL and a_all > 1.5 * a0:
                 starts.append(int(min(max(where - win // 2, 0), z.shape[0] - win)))
                 note = (f"the record's most agile stretch (peak {a_all * to_si:.3g} pulses/s^2 at "
@@ -378,7 +437,8 @@ class _IQCore:
                         f"the first {seconds:g} s's {a0 * to_si:.3g}: tuned on the start")
         best, scores = kalman_iq.tune_iqkf(z, fs, ctx.settings["dither_hz"], taps,
                                            coupled_hz=ctx.coupled_hz, precision=ctx.precision,
-                                           seconds=seconds, starts=starts, **iq)
+                                           seconds=seconds, starts=starts, guard=bool(ctx.guard),
+                                           gaps=ctx.first_chunk_gaps, **iq)
         best = dict(best)
         if not ctx.whole_record and a0 < MANOEUVRE_ACCEL and best["iq_q_body"] < Q_BODY_SAFE:
             note = (f"no motion in the tuning window (peak acceleration {a0 * to_si:.3g} pulses/s^2, "
@@ -398,36 +458,14 @@ class _IQCore:
     def reset(self):
         self._p.reset()
         self.report["dither_hz_tracked"] = float(self.design.dither_hz)
+        self._guard_report()
 
-    def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
-        if isinstance(self._p, _core.Demod):
-            self._p.process(counts, None, zero_lag, fir, stripped, gains)
-            return
-        n = counts.shape[0]
-        if self._omega.shape[0] < n:  # reused: a stream of short chunks allocates nothing here
-            self._omega = np.empty(n)
-            self._omega_at = self._omega.ctypes.data
-        self._p.process(counts, zero_lag, fir, stripped, gains, self._omega)
-        self._track(n)
-
-    def process_at(self, counts, pickoff, n, zero_lag, fir, stripped, gains):
-        """:meth:`process` on addresses (ints): for the streaming fast path (rlgdemod.api)."""
-        if isinstance(self._p, _core.Demod):
-            self._p.process_at(counts, None, n, zero_lag, fir, stripped, gains)
-            return
-        if self._omega.shape[0] < n:
-            self._omega = np.empty(n)
-            self._omega_at = self._omega.ctypes.data
-        self._p.process_at(counts, n, zero_lag, fir, stripped, gains, self._omega_at)
-        self._track(n)
-
-    def __setstate__(self, state: dict) -> None:  # a copy's work buffer is at another address
-        self.__dict__.update(state)
-        self._omega_at = self._omega.ctypes.data
-
-    def _track(self, n: int) -> None:
-        if n:
-            self.report["dither_hz_tracked"] = float(self._omega[n - 1] * self._fs / (2 * math.pi))
+    def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
+        omega = np.empty(counts.shape[0])
+        self._p.process(counts, zero_lag, fir, stripped, gains, omega, gaps=gaps, rejected=rejected)
+        if counts.shape[0]:
+            self.report["dither_hz_tracked"] = float(omega[-1] * self._fs / (2 * math.pi))
+        self._guard_report()
 
 
 register(Method(
