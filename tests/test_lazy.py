@@ -1,5 +1,5 @@
 """Start-up: scipy.signal, scipy.linalg and matplotlib wait until a design, the simulator or a figure
-needs them (rlgdemod._lazy). Checked in fresh interpreters: what a module imports is the question,
+needs them (rlgdemod.lazy). Checked in fresh interpreters: what a module imports is the question,
 never how long it takes."""
 
 import subprocess
@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from rlgdemod._lazy import lazy_module
+from rlgdemod.lazy import lazy_module
 
 HEAVY = ("scipy.signal", "scipy.linalg", "scipy.stats", "matplotlib")
 

@@ -30,11 +30,11 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
-from rlgdemod._lazy import lazy_module
+from rlgdemod.lazy import lazy_module
 
 from rlgdemod.errors import InputError
 
-sig = lazy_module("scipy.signal")  # imported at the first design (rlgdemod._lazy)
+sig = lazy_module("scipy.signal")  # imported at the first design (rlgdemod.lazy)
 
 #: The compiled core's capacities (csrc/rlgd_types.h).
 MAX_FIR_TAPS = 255

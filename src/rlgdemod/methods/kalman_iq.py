@@ -36,12 +36,12 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
-from rlgdemod._lazy import lazy_module
+from rlgdemod.lazy import lazy_module
 
 from rlgdemod.core import binding as _core
 from rlgdemod.errors import InputError
 
-la = lazy_module("scipy.linalg")  # imported at the first design (rlgdemod._lazy)
+la = lazy_module("scipy.linalg")  # imported at the first design (rlgdemod.lazy)
 
 #: The estimator's settings and their defaults (units in the comments).
 DEFAULT_IQ = {

@@ -22,9 +22,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from rlgdemod._lazy import lazy_module
+from rlgdemod.lazy import lazy_module
 
-sig = lazy_module("scipy.signal")  # imported at first use (rlgdemod._lazy)
+sig = lazy_module("scipy.signal")  # imported at first use (rlgdemod.lazy)
 
 #: The Kalman settings' defaults (the same values as ``rlgd_kalman_default_config`` in the C core).
 DEFAULT_KALMAN = {"q1": 3e-4, "q2": 3e-4, "q3": 0.05, "r": 0.1, "p_gain": 1.0, "p3": 1e4, "p4": 1e4}

@@ -74,14 +74,14 @@ from dataclasses import dataclass
 from numbers import Integral, Real
 
 import numpy as np
-from rlgdemod._lazy import lazy_module
+from rlgdemod.lazy import lazy_module
 
 from rlgdemod.core.counter import CounterUnwrapper
 from rlgdemod.errors import InputError
 from rlgdemod.sim.faults import plan_faults
 from rlgdemod.sim.scenarios import AXIS_DITHER_HZ, DEFAULTS, PARAMETERS, PER_AXIS, SCENARIOS, UNITS
 
-linalg = lazy_module("scipy.linalg")  # imported at first use (rlgdemod._lazy)
+linalg = lazy_module("scipy.linalg")  # imported at first use (rlgdemod.lazy)
 signal = lazy_module("scipy.signal")
 
 __all__ = ["Record", "list_scenarios", "simulate", "unwrap_counts", "wrap_counts"]

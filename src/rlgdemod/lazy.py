@@ -5,7 +5,7 @@ that ``import rlgdemod`` and ``rlgdemod --help`` would wait for it while only a 
 simulator or kalman-iq's Riccati solution needs it. This module is the package's one way of
 deferring such an import (the architecture keeps imports at the top of a module otherwise):
 
->>> from rlgdemod._lazy import lazy_module
+>>> from rlgdemod.lazy import lazy_module
 >>> sig = lazy_module("scipy.signal")     # nothing imported yet
 >>> round(float(sig.remez(5, [0, 0.1, 0.2, 0.5], [1, 0]).sum()), 6) > 0   # imported here
 True
