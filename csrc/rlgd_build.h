@@ -56,7 +56,8 @@ typedef struct {
 
 /* Every field of the configuration structs a caller fills in (rlgd_kalman_config, rlgd_lms_config,
  * rlgd_rls_config, rlgd_notch_config, rlgd_moving_average_config, rlgd_iqkf_config,
- * rlgd_demod_config and its rlgd_demod_*_settings); *count gets the number of entries. */
+ * rlgd_demod_config and its rlgd_demod_*_settings, rlgd_guard_config); *count gets the number of
+ * entries. */
 const rlgd_layout_entry *rlgd_get_layout(int *count);
 
 #ifdef __cplusplus

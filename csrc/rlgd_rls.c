@@ -24,6 +24,7 @@ rlgd_status rlgd_rls_init(rlgd_rls *s, const rlgd_rls_config *config)
     s->inv_lambda = 1 / s->lambda;
     s->hp_pole = (rlgd_real)config->hp_pole;
     s->trace_cap = (rlgd_real)(2 * config->p0);
+    s->p_init = (rlgd_real)config->p0;
     rlgd_rls_reset(s);
     return RLGD_OK;
 }
@@ -31,7 +32,7 @@ rlgd_status rlgd_rls_init(rlgd_rls *s, const rlgd_rls_config *config)
 void rlgd_rls_reset(rlgd_rls *s)
 {
     s->w[0] = s->w[1] = 0;
-    s->P[0] = s->P[2] = (rlgd_real)s->config.p0;
+    s->P[0] = s->P[2] = s->p_init;
     s->P[1] = 0;
     s->recoveries = 0;
     rlgd_hp_regressor_reset(&s->hp);
@@ -71,7 +72,7 @@ rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
     rlgd_hp_regressor_push(&s->hp, a, dz, h, u);
     if (!(RLGD_FABS(d) <= (rlgd_real)RLGD_DITHER_LIMIT)) { /* blown up (or NaN): start again from here */
         s->w[0] = s->w[1] = 0;
-        s->P[0] = s->P[2] = (rlgd_real)s->config.p0;
+        s->P[0] = s->P[2] = s->p_init;
         s->P[1] = 0;
         if (!rlgd_hp_regressor_finite(&s->hp)) rlgd_hp_regressor_reset(&s->hp);
         ++s->recoveries;

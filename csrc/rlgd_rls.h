@@ -35,6 +35,7 @@ typedef struct {
     rlgd_rls_config config;
     rlgd_real lambda, inv_lambda, hp_pole; /* config's, in the build's type (converted in init) */
     rlgd_real trace_cap;                   /* 2 p0, the largest trace of P */
+    rlgd_real p_init;                      /* p0 in the build's type (reset, recovery) */
     rlgd_real w[2];   /* w1, w2 */
     rlgd_real P[3];   /* P00, P01, P11 (symmetric) */
     rlgd_hp_regressor hp; /* h, u and the reference's past (rlgd_hp_regressor.h) */

@@ -15,6 +15,7 @@
 #include "rlgd_iqkf.h"
 #include "rlgd_unwrap.h"
 #include "rlgd_build.h"
+#include "rlgd_guard.h"
 #include "rlgdemod.h"
 
 #include <cstdio>
@@ -44,6 +45,7 @@ int main()
     static rlgd_demod demod;
     static rlgd_iqpipe iq;
     static rlgd_unwrap uw;
+    static rlgd_guard guard;
     rlgd_moving_average_config mac = {10.5};
     rlgd_iqkf_config iqc = {};
     iqc.omega = 0.54;
@@ -64,6 +66,9 @@ int main()
     check(rlgd_iqkf_num_states(&iqc) == 8, "iqkf states");
     check(rlgd_unwrap_init(&uw, 16) == RLGD_OK, "unwrap");
     check(rlgd_unwrap_step(&uw, 0xFFFFu) == -1, "unwrap step");
+    check(rlgd_guard_init(&guard, &rlgd_guard_default_config) == RLGD_OK, "guard");
+    rlgd_guard_reset(&guard);
+    check(rlgd_guard_offset(&guard) == 0, "guard offset");
 
     // one sample through each, a count far from zero
     const rlgd_count z = rlgd_count_add(INT64_C(1) << 40, 7);

@@ -173,7 +173,7 @@ MIRRORS = {"rlgd_kalman_config": KalmanConfig, "rlgd_lms_config": LmsConfig,
            "rlgd_demod_rls_settings": DemodRlsSettings,
            "rlgd_demod_notch_settings": DemodNotchSettings,
            "rlgd_demod_moving_average_settings": DemodMovingAverageSettings,
-           "rlgd_demod_iqkf_settings": DemodIQKFSettings}
+           "rlgd_demod_iqkf_settings": DemodIQKFSettings, "rlgd_guard_config": GuardConfig}
 
 #: The C core's ABI version this binding is written for (csrc/rlgd_types.h, RLGD_ABI_VERSION).
 ABI_VERSION = 1
