@@ -5,6 +5,12 @@ project(rlgdemod_core C)
 
 option(RLGD_BUILD_TESTS "Build the C tests" ON)
 option(RLGD_PYTHON "Build the shared libraries the Python package loads" OFF)
+# Every target under AddressSanitizer + UndefinedBehaviorSanitizer, stopping at the first report
+# (gcc or clang; tests/test_sanitizers.py runs ctest so, and .ci/run with it).
+option(RLGD_SANITIZE "Build with -fsanitize=address,undefined -fno-sanitize-recover=all" OFF)
+# The fuzz harness of the C API (csrc/fuzz/README.md): a seeded random driver with any compiler,
+# and a libFuzzer target when the compiler is clang and has libFuzzer.
+option(RLGD_FUZZ "Build the fuzz harness (csrc/fuzz)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release)
@@ -15,16 +21,27 @@ set(CMAKE_C_EXTENSIONS OFF)
 
 set(RLGD_SOURCES
   rlgd_status.c rlgd_sizes.c rlgd_fir.c rlgd_bandpass.c rlgd_kalman.c rlgd_pipeline.c
-  rlgd_lms.c rlgd_rls.c rlgd_notch.c rlgd_moving_average.c rlgd_demod.c rlgd_iqkf.c rlgd_unwrap.c rlgd_build.c)
+  rlgd_lms.c rlgd_rls.c rlgd_notch.c rlgd_moving_average.c rlgd_demod.c rlgd_iqkf.c rlgd_unwrap.c rlgd_build.c
+  rlgd_guard.c)
 set(RLGD_HEADERS
   rlgdemod.h rlgd_types.h rlgd_fir.h rlgd_bandpass.h rlgd_kalman.h rlgd_pipeline.h
   rlgd_lms.h rlgd_rls.h rlgd_hp_regressor.h rlgd_notch.h rlgd_moving_average.h rlgd_demod.h
-  rlgd_iqkf.h rlgd_unwrap.h rlgd_build.h)
+  rlgd_iqkf.h rlgd_unwrap.h rlgd_build.h rlgd_guard.h)
 
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   # -fno-math-errno lets sqrt and friends vectorise; no -ffast-math: results stay IEEE.
   set(RLGD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
   set(RLGD_OPT -O3 -fno-math-errno)
+endif()
+
+if(RLGD_SANITIZE)
+  set(RLGD_SAN_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  # the float-cast and divide checks: the core must never convert an out-of-range float to an int
+  if(CMAKE_C_COMPILER_ID MATCHES "Clang")
+    list(APPEND RLGD_SAN_FLAGS -fsanitize=float-cast-overflow)
+  endif()
+  add_compile_options(${RLGD_SAN_FLAGS})
+  add_link_options(${RLGD_SAN_FLAGS})
 endif()
 
 function(rlgd_add_core name type scalar_define)
@@ -55,7 +72,7 @@ endif()
 
 if(RLGD_BUILD_TESTS)
   enable_testing()
-  foreach(t fir bandpass kalman pipeline lms rls notch moving_average demod iqkf wrap unwrap build blocks)
+  foreach(t fir bandpass kalman pipeline lms rls notch moving_average demod iqkf wrap unwrap build blocks robustness guard)
     foreach(variant "" "_f32")
       add_executable(test_${t}${variant} tests/test_${t}.c)
       target_link_libraries(test_${t}${variant} PRIVATE rlgdemod${variant})
@@ -98,4 +115,8 @@ if(RLGD_BUILD_TESTS)
   else()
     message(STATUS "rlgdemod: no C++ compiler, the C++ header test is not built")
   endif()
+endif()
+
+if(RLGD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

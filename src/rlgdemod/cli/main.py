@@ -106,6 +106,11 @@ def _terminate_cleanly():
             signal.signal(sig, old)
 
 
+def _one_line(e: BaseException) -> str:
+    """An error message on one line whatever it quotes (a CSV header name with a newline in it)."""
+    return str(e).replace("\r", "\\r").replace("\n", "\\n")
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     try:
@@ -119,10 +124,10 @@ def main(argv=None) -> int:
         print(f"rlgdemod: terminated by {signal.Signals(e.signum).name}", file=sys.stderr)
         return 128 + e.signum  # as the shell reports a process the signal killed
     except InputError as e:
-        print(f"rlgdemod: error: {e}", file=sys.stderr)
+        print(f"rlgdemod: error: {_one_line(e)}", file=sys.stderr)
         return 2
     except (OSError, MemoryError) as e:
-        print(f"rlgdemod: error: {e}", file=sys.stderr)
+        print(f"rlgdemod: error: {_one_line(e)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("rlgdemod: interrupted", file=sys.stderr)

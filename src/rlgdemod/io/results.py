@@ -46,9 +46,14 @@ def load_result(path) -> DemodResult:
                if v is None]
     if missing:
         raise InputError(f"{path}: missing array(s) {', '.join(missing)}")
+    rejected = None
+    if path.suffix.lower() == ".npz":  # the read-error guard's mask, when the writer had one
+        with np.load(path, allow_pickle=False) as z:
+            if "rejected" in z.files:
+                rejected = z["rejected"].astype(bool)
     return DemodResult(zero_lag=arrays["zero_lag"], fir=arrays["fir"], stripped=arrays["stripped"],
                        gains=arrays["gains"], fs=float(fs), delay=int(delay),
-                       method=arrays["method"], settings=arrays["settings"])
+                       method=arrays["method"], settings=arrays["settings"], rejected=rejected)
 
 
 def read_result_arrays(path) -> tuple[dict[str, Any], float | None, float | None]:

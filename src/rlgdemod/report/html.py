@@ -228,7 +228,8 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
                 f" (axis {j})" if n_axes > 1 else ""), figure_caption(name, data, ax_m, pa)))
         parts.append("</section>")
         sections.append("\n".join(parts))
-        summary.append((f"axis {j}", summary_rows(f"axis {j}", ax_m, lag)))
+        summary.append((f"axis {j}", summary_rows(f"axis {j}", ax_m, lag)
+                        + _guard_rows(result.settings[j] if j < len(result.settings or []) else {})))
 
     body = [summary_html(summary), *sections]
     nav += [("metrics", "Metrics"), ("settings", "Settings")]
@@ -238,6 +239,20 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
                                   metrics, extra_settings))
     page = html_page(title, subtitle(metrics, t is not None), nav, body)
     return _write(out, page, metrics)
+
+
+def _guard_rows(settings: dict) -> list[tuple[str, str]]:
+    """The read-error guard's counts for the summary table (none when it did not run)."""
+    g = settings.get("read_error_guard", {}) if isinstance(settings, dict) else {}
+    if "rejected" not in g:
+        return []
+    if not g.get("enabled", True):
+        return [("samples rejected (read-error guard)", "guard off"),
+                ("missing samples bridged", f"{g['bridged']}")]
+    return [("samples rejected (read-error guard)",
+             f"{g['rejected']}: {g['read_errors']} read errors, {g['jumps']} jumps followed, "
+             f"{g['released']} released"),
+            ("missing samples bridged", f"{g['bridged']}")]
 
 
 def _settings_section(columns: list[tuple[str, dict]], metrics: dict, extra: dict | None,
