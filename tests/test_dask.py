@@ -146,7 +146,7 @@ def test_workers_see_their_segment_not_the_record(turntable16, tmp_path, monkeyp
     assert max(sizes) <= seg + p["overlap_samples"] + p["check_samples"] < raw.shape[0]
     assert isinstance(par.zero_lag, np.memmap)
     assert sorted(f.name for f in (tmp_path / "out").iterdir()) == [
-        "counts.npy", "fir.npy", "gains.npy", "stripped.npy", "zero_lag.npy"]
+        "counts.npy", "fir.npy", "gains.npy", "rejected.npy", "stripped.npy", "zero_lag.npy"]
     # configured from its first 40000 samples, as a stream whose first chunk they are
     demod = rlgdemod.Demodulator(fs=fs, counter_bits=16)
     parts = [demod.process(raw[:40000])] + [demod.process(raw[i:i + 20000])
@@ -185,3 +185,16 @@ def test_demod_workers_on_a_csv_says_why_and_runs_in_one_process(tmp_path, capsy
                  "--workers", "2", "-q"]) == 0
     assert "cannot be read at an offset" in capsys.readouterr().err
     assert (tmp_path / "o.npz").exists()
+
+
+def test_the_read_error_guards_rejections_carry_across_the_cuts(turntable16):
+    """A counter read error (one wrong sample) inside a later segment: the guard rejects the same
+    samples in parallel as serially, and the outputs still agree."""
+    raw, fs = turntable16
+    raw = raw.copy()
+    raw[45000] += 3000  # a mixed word read once
+    ser = rlgdemod.demodulate(raw, fs=fs, counter_bits=16)
+    assert ser.rejected.any()
+    par = rdask.demodulate(raw, fs=fs, counter_bits=16, segment_samples=10000, workers=2)
+    assert np.array_equal(par.rejected, ser.rejected)
+    _assert_serial(par, ser)

@@ -240,6 +240,9 @@ def file_metrics(output, pulse_arcsec: float = 0.466) -> dict:
                       method=method, settings=settings)
     out = {"n_samples": n, "n_axes": res.n_axes, "fs_hz": fs, "duration_s": n / fs,
            "method": method, "metrics_samples": m}
+    with zipfile.ZipFile(path) as zf:
+        has_rejected = "rejected.npy" in zf.namelist()
+    rejected = _npz_member(path, "rejected") if has_rejected else None
     try:
         ev = evaluate(res, counts=arr["counts"][:m], pulse_arcsec=pulse_arcsec)
     except InputError as e:  # e.g. a record too short for the metrics: the output stands
@@ -252,9 +255,9 @@ def file_metrics(output, pulse_arcsec: float = 0.466) -> dict:
         row = {"dither_hz": s.get("dither_hz"), "dither_hz_found": auto.get("dither_hz_found"),
                "dither_amplitude_pulses": auto.get("dither_amplitude_pulses"),
                "dither_hz_tracked": s.get("dither_hz_tracked")}
-        for k, v in s.items():  # a method or reader that rejects samples says how many
-            if "reject" in k and isinstance(v, (int, float)):
-                row[k] = v
+        if rejected is not None:  # the read-error guard's rejected samples (the whole record)
+            r = rejected if rejected.ndim == 1 else rejected[:, j]
+            row["rejected_samples"] = int(np.count_nonzero(r))
         if ev is not None:
             ax = ev["axes"][j]
             d, vf, al = ax.get("dither", {}), ax["vs_fir"], ax["allan"]

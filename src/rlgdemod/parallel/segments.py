@@ -305,15 +305,18 @@ def segment_task(spec: dict, raw, warm: int, begin: int, end: int, start_count, 
     z = _unwrap_block(raw, None if start_count is None else np.asarray(start_count), bits)
     res = build_demodulator(spec).process(z, where=where)
     k, m = begin - warm, end - warm
-    kept = {f: getattr(res, f)[k:m] for f in _FIELDS}
-    kept["counts"] = z[k:m]
-    out = {"tail": {f: np.ascontiguousarray(getattr(res, f)[m:]) for f in _FIELDS},
-           "head": {f: np.ascontiguousarray(kept[f][:check]) for f in _FIELDS},
+    fields = _FIELDS + (("rejected",) if res.rejected is not None else ())
+    kept = {f: getattr(res, f)[k:m] for f in fields}
+    out = {"tail": {f: np.ascontiguousarray(getattr(res, f)[m:]) for f in fields},
+           "head": {f: np.ascontiguousarray(kept[f][:check]) for f in fields},
            "settings": res.settings}
+    kept["counts"] = z[k:m]
     if out_paths is None:
         out.update({f: np.ascontiguousarray(a) for f, a in kept.items()})
     else:
         for f, a in kept.items():
+            if f not in out_paths:
+                continue
             target = np.load(out_paths[f], mmap_mode="r+")
             target[begin:end] = a
             target.flush()
@@ -444,7 +447,9 @@ def iter_segments(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=
                 if out_paths is None:
                     yield b, b + len(res), res, z
                     continue
-                for f in _FIELDS + ("counts",):
+                for f in _FIELDS + ("counts", "rejected"):
+                    if f not in out_paths or (f == "rejected" and res.rejected is None):
+                        continue
                     target = np.load(out_paths[f], mmap_mode="r+")
                     target[b:b + len(res)] = z if f == "counts" else getattr(res, f)
                     target.flush()
@@ -525,6 +530,8 @@ def _seam_ok(tail: dict, seg: dict) -> bool:
     n = tail["zero_lag"].shape[0]
     if n == 0:
         return True
+    if "rejected" in tail and not np.array_equal(tail["rejected"], seg["head"]["rejected"][:n]):
+        return False
     for f in _FIELDS:
         a = tail[f].reshape(n, -1)
         b = seg["head"][f][:n].reshape(n, -1)
@@ -537,7 +544,8 @@ def _seam_ok(tail: dict, seg: dict) -> bool:
 def _as_result(seg: dict, fs: float, run: ParallelRun) -> DemodResult:
     return DemodResult(zero_lag=seg["zero_lag"], fir=seg["fir"], stripped=seg["stripped"],
                        gains=seg["gains"], fs=fs, delay=run.delay,
-                       method=run.settings[0]["method"], settings=run.settings)
+                       method=run.settings[0]["method"], settings=run.settings,
+                       rejected=seg.get("rejected"))
 
 
 def _serial(x, spec, bits, where, run: ParallelRun):
@@ -577,7 +585,8 @@ def demodulate(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=Non
         The counts are a wrapping counter of that width: unwrapped exactly across segments.
     out : str or Path, optional
         A folder: the outputs are written there segment by segment as memory-mapped ``.npy``
-        files (``zero_lag.npy``, ``fir.npy``, ``stripped.npy``, ``gains.npy``, ``counts.npy``) and
+        files (``zero_lag.npy``, ``fir.npy``, ``stripped.npy``, ``gains.npy``, ``counts.npy``,
+        ``rejected.npy``: where the read-error guard held the estimate) and
         returned memory-mapped, so that a record larger than memory never is in memory whole.
         Without it the result is gathered in memory.
     segment_samples : int, optional
@@ -598,6 +607,8 @@ def demodulate(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=Non
     shape = (n,) if len(x.shape) == 1 else (n, int(x.shape[1]))
     shapes = {f: shape + (2,) if f == "gains" else shape for f in _FIELDS}
     shapes["counts"] = shape
+    shapes["rejected"] = shape
+    dtypes = {"counts": np.int64, "rejected": np.uint8}
     out_paths = None
     if out is not None:  # the workers write their segments into these files
         folder = Path(out).resolve()
@@ -606,11 +617,10 @@ def demodulate(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=Non
         for f, shp in shapes.items():
             out_paths[f] = str(folder / f"{f}.npy")
             np.lib.format.open_memmap(out_paths[f], mode="w+", shape=shp,
-                                      dtype=np.int64 if f == "counts" else np.float64).flush()
+                                      dtype=dtypes.get(f, np.float64)).flush()
         arrays = None
     else:
-        arrays = {f: np.empty(shp, dtype=np.int64 if f == "counts" else np.float64)
-                  for f, shp in shapes.items()}
+        arrays = {f: np.zeros(shp, dtype=dtypes.get(f, np.float64)) for f, shp in shapes.items()}
     it = iter_segments(x, fs, method, zero_lag=zero_lag, counter_bits=counter_bits,
                        segment_samples=segment_samples, configure_samples=configure_samples,
                        client=client, scheduler=scheduler, workers=workers, retries=retries,
@@ -622,6 +632,8 @@ def demodulate(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=Non
             for f in _FIELDS:
                 arrays[f][start:stop] = getattr(res, f)
             arrays["counts"][start:stop] = counts
+            if res.rejected is not None:
+                arrays["rejected"][start:stop] = res.rejected
         done = stop
     if done != n:
         raise RuntimeError(f"{done} of {n} samples demodulated (a bug)")
@@ -630,7 +642,8 @@ def demodulate(x, fs: float = 4000.0, method: str | None = None, *, zero_lag=Non
     settings_out = [{**s, "parallel_notes": list(run.notes)} for s in run.settings]
     return DemodResult(zero_lag=arrays["zero_lag"], fir=arrays["fir"],
                        stripped=arrays["stripped"], gains=arrays["gains"], fs=float(fs),
-                       delay=run.delay, method=run.settings[0]["method"], settings=settings_out)
+                       delay=run.delay, method=run.settings[0]["method"], settings=settings_out,
+                       rejected=arrays["rejected"].astype(bool))
 
 
 def from_npy(path, chunk_samples: int = DEFAULT_SEGMENT_SAMPLES):
