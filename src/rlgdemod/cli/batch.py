@@ -225,8 +225,8 @@ def _npz_member(path: Path, name: str) -> np.ndarray:
 def file_metrics(output, pulse_arcsec: float = 0.466) -> dict:
     """The summary's numbers for one demodulated file (``evaluate`` without truth, on its first
     METRICS_MAX_SAMPLES samples at most): per axis the dither frequency found, the residual
-    dither, the zero-lag error against the aligned FIR, rejected samples when the settings count
-    them, whether the record is static and then its Allan deviation at 1 s and ARW."""
+    dither, the zero-lag error against the aligned FIR, the samples the read-error guard rejected
+    (the whole record), whether the record is static and then its Allan deviation at 1 s and ARW."""
     path = Path(output)
     with np.load(path, allow_pickle=False) as z:
         fs, delay = float(z["fs"]), int(z["delay"])
