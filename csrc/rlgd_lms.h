@@ -26,7 +26,7 @@
 typedef struct {
     double mu;      /* step size, 1/(reference unit)^2, > 0; stable for mu * 2 E[u^2] < 2 */
     double hp_pole; /* R, pole of the high-pass on the increments, 0 <= R < 1 (0: the plain second
-                       difference; rlgdemod's default exp(-2 pi 30 Hz / fs)) */
+                       difference; rlgdemod's default exp(-2 pi 70 Hz / fs)) */
 } rlgd_lms_config;
 
 /* The defaults rlgdemod documents (docs/methods.md says what they were tuned on). */

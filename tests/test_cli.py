@@ -32,7 +32,7 @@ def test_demod_npy_to_npz_matches_python(tmp_path, recording):
     assert code == 0, stderr
     assert "4000 samples" in stdout and stderr == ""  # no progress bar in a pipe
     z = np.load(out)
-    np.testing.assert_array_equal(z["zero_lag"], rlgdemod.demodulate(counts).zero_lag)
+    np.testing.assert_array_equal(z["zero_lag"], rlgdemod.demodulate(counts, fs=4000.0).zero_lag)
     assert z["zero_lag"].shape == counts.shape
 
 
@@ -47,7 +47,7 @@ def test_demod_in_many_chunks_equals_one_pass(tmp_path, flags, kwargs):
     counts, _ = dithered_record(seconds=6.0, rate=2.0, seed=22)
     p = tmp_path / "rec.npy"
     np.save(p, counts)
-    whole = rlgdemod.demodulate(counts, **kwargs)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, **kwargs)
     for ext in (".npz", ".csv"):
         out = tmp_path / ("out" + ext)
         assert main(["demod", str(p), "-o", str(out), "-q", "--chunk-samples", "777", *flags]) == 0
@@ -66,7 +66,7 @@ def test_demod_settings_and_per_axis_lists(tmp_path):
                  "--dither-hz", "343,411", "--fir-stop-hz", "310,380", "--q3", "0.1"]) == 0
     rows = np.loadtxt(out, delimiter=",", skiprows=2)
     assert rows.shape == (2000, 10)
-    ref = rlgdemod.demodulate(b, method="kalman-paper", dither_hz=411.0, fir_stop_hz=380.0, q3=0.1)
+    ref = rlgdemod.demodulate(b, fs=4000.0, method="kalman-paper", dither_hz=411.0, fir_stop_hz=380.0, q3=0.1)
     np.testing.assert_array_equal(rows[:, 5], ref.zero_lag)
     assert out.read_text().splitlines()[1].startswith("zero_lag_0,fir_0,stripped_0,w1_0,w2_0")
 
@@ -178,7 +178,7 @@ def test_demod_and_report_take_the_same_input_and_method_flags():
     for name in ("demod", "report"):
         sub = parser._subparsers._group_actions[0].choices[name]
         flags[name] = {o for a in sub._actions for o in a.option_strings}
-    shared = {"--fs", "--format", "--column", "--counter-bits", "--method", "--zero-lag"}
+    shared = {"--fs", "--format", "--column", "--counter-bits", "--method", "--fir-combination"}
     assert shared <= flags["demod"] and shared <= flags["report"]
     a = parser.parse_args(["report", "x.npy", "-o", "d"])
     b = parser.parse_args(["demod", "x.npy", "-o", "o.npz"])
@@ -234,7 +234,7 @@ def test_counter_width_that_cannot_be_right_is_refused(tmp_path, args, words):
     (["--method", "lms", "--lms-mu", "1", "--dither-hz", "343"], "'lms' diverged"),
     (["--fir-taps", "3", "--dither-hz", "343", "--method", "kalman-paper"],
      "attenuates the dither at 343 Hz by only"),
-    (["--method", "rls", "--rls-p0", "1e300", "--dither-hz", "343"], "rls_p0 (axis 0) must be at most"),
+    (["--method", "rls", "--rls-p0", "1e300", "--dither-hz", "343"], "rls_p0 (gyro 0) must be at most"),
 ])
 def test_settings_that_break_a_method_are_user_errors(tmp_path, recording, flags, words):
     # never an internal error (exit 3), never NaN or garbage written with exit 0
@@ -350,7 +350,7 @@ def test_demod_reads_a_pickoff_from_npz_and_csv(tmp_path, pickoff_record, ext):
                                *MANY_CHUNKS)
     assert code == 0, stderr
     assert f"pickoff {pk}" in stdout
-    whole = rlgdemod.demodulate(counts, method="kalman-paper", pickoff=pickoff)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, method="kalman-paper", pickoff=pickoff)
     np.testing.assert_array_equal(np.load(out)["zero_lag"], whole.zero_lag)
 
 
@@ -367,7 +367,7 @@ def test_demod_with_a_pickoff_per_axis(tmp_path, layout):
     out = tmp_path / "out.npz"
     assert main(["demod", str(rec), "-o", str(out), "-q", "--method", "rls", "--pickoff", str(pk),
                  *MANY_CHUNKS]) == 0
-    whole = rlgdemod.demodulate(counts, method="rls", pickoff=pickoff)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, method="rls", pickoff=pickoff)
     np.testing.assert_array_equal(np.load(out)["zero_lag"], whole.zero_lag)
 
 
@@ -382,7 +382,7 @@ def test_demod_reads_the_pickoff_column_of_a_csv_input(tmp_path, pickoff_record,
                  "--pickoff-column", pickoff_column, *chunking]) == 0
     rows = np.loadtxt(out, delimiter=",", skiprows=2)
     assert rows.shape == (len(counts), 5)
-    whole = rlgdemod.demodulate(counts, method="lms", pickoff=pickoff)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, method="lms", pickoff=pickoff)
     np.testing.assert_array_equal(rows[:, 0], whole.zero_lag)
 
 
@@ -393,7 +393,7 @@ def test_demod_reads_one_pickoff_column_per_axis_of_a_csv_input(tmp_path):
     assert main(["demod", str(rec), "-o", str(out), "-q", "--method", "kalman-paper",
                  "--column", "counts_0,counts_1", "--pickoff-column", "pickoff_0,pickoff_1",
                  *MANY_CHUNKS]) == 0
-    whole = rlgdemod.demodulate(counts, method="kalman-paper", pickoff=pickoff)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, method="kalman-paper", pickoff=pickoff)
     np.testing.assert_array_equal(np.load(out)["zero_lag"], whole.zero_lag)
 
 
@@ -554,7 +554,7 @@ def test_demod_unwraps_a_narrow_integer_npy_and_says_so(tmp_path, dtype):
     assert f"unwrapped as a 16-bit counter: {dtype} samples" in stdout
     z = np.load(out)
     np.testing.assert_array_equal(z["counts"] - z["counts"][0], counts - counts[0])
-    want = rlgdemod.demodulate(counts, dither_hz=343.0, method="kalman-paper")
+    want = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method="kalman-paper")
     err = z["zero_lag"] - z["counts"][0] - (want.zero_lag - counts[0])
     assert np.max(np.abs(err)) < 1e-6
     import json
@@ -571,7 +571,7 @@ def test_demod_column_picks_axes_of_an_npy_or_is_refused_with_one_line(tmp_path)
                                "--method", "kalman-paper")
     assert code == 0, stderr
     assert "x 1 axis(es)" in stdout
-    want = rlgdemod.demodulate(three[:, 1], dither_hz=343.0, method="kalman-paper")
+    want = rlgdemod.demodulate(three[:, 1], fs=4000.0, dither_hz=343.0, method="kalman-paper")
     np.testing.assert_array_equal(np.load(out)["zero_lag"], want.zero_lag)
     line = one_line_error(*run("demod", p, "-o", out, "--column", "counts")[::2])
     assert "three.npy: column 'counts': an array's columns have no names" in line
@@ -641,7 +641,7 @@ def test_demod_pickoff_column_stays_in_step_across_comments(tmp_path, pickoff_re
     code, _, stderr = run("demod", p, "-o", out, "--pickoff-column", "pickoff", "--method", "lms",
                           "--dither-hz", "343", *MANY_CHUNKS)
     assert code == 0, stderr
-    want = rlgdemod.demodulate(counts, method="lms", dither_hz=343.0, pickoff=pickoff)
+    want = rlgdemod.demodulate(counts, fs=4000.0, method="lms", dither_hz=343.0, pickoff=pickoff)
     np.testing.assert_array_equal(np.load(out)["zero_lag"], want.zero_lag)
 
 
@@ -774,7 +774,7 @@ def test_demod_streams_from_the_start_when_nothing_needs_configuring(tmp_path, m
     assert main(["demod", str(src), "-o", str(out), "-q", "--chunk-samples", "1000", *flags]) == 0
     assert lengths == [1000] * 20
     np.testing.assert_array_equal(np.load(out)["zero_lag"],
-                                  rlgdemod.demodulate(counts, **kwargs).zero_lag)
+                                  rlgdemod.demodulate(counts, fs=4000.0, **kwargs).zero_lag)
 
 
 @pytest.mark.parametrize("flags", [[], ["--dither-hz", "343"]])
@@ -789,7 +789,7 @@ def test_demod_still_configures_on_the_whole_record_when_it_needs_to(tmp_path, m
     assert lengths == [20000]
     kwargs = {"dither_hz": 343.0} if flags else {}
     np.testing.assert_array_equal(np.load(out)["zero_lag"],
-                                  rlgdemod.demodulate(counts, **kwargs).zero_lag)
+                                  rlgdemod.demodulate(counts, fs=4000.0, **kwargs).zero_lag)
 
 
 @pytest.mark.parametrize("output, words", [

@@ -144,7 +144,7 @@ def test_cli_demod_takes_the_new_methods(tmp_path):
     rec = simulate("static", 0.5, seed=3)
     np.save(tmp_path / "c.npy", rec.counts)
     rc = cli_main(["demod", str(tmp_path / "c.npy"), "-o", str(tmp_path / "o.npz"), "-q",
-                   "--method", "rls", "--zero-lag", "on", "--rls-lambda", "0.9",
+                   "--method", "rls", "--fir-combination", "on", "--rls-lambda", "0.9",
                    "--counter-bits", "32"])
     assert rc == 0
     with np.load(tmp_path / "o.npz") as z:

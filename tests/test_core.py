@@ -49,8 +49,8 @@ def test_float_build_tracks_double(design):
     # The float core against the double one on a turning gyro with a counter near 2^40: the moving
     # origin keeps single precision at the sub-pulse level.
     counts, truth = dithered_record(seconds=2.0, rate=50.0, start=2**40, seed=3)
-    dbl = rlgdemod.demodulate(counts, precision="double", **PAPER)
-    flt = rlgdemod.demodulate(counts, precision="float", **PAPER)
+    dbl = rlgdemod.demodulate(counts, fs=4000.0, precision="double", **PAPER)
+    flt = rlgdemod.demodulate(counts, fs=4000.0, precision="float", **PAPER)
     for f in ("zero_lag", "fir", "stripped"):
         err = np.abs(getattr(flt, f) - getattr(dbl, f))
         assert err.max() < 0.05, (f, err.max())
@@ -59,8 +59,8 @@ def test_float_build_tracks_double(design):
 
 def test_counter_at_2_pow_40_gives_the_same_answer(design):
     counts, _ = dithered_record(seconds=1.0, rate=2.0, seed=4)
-    a = rlgdemod.demodulate(counts, **PAPER)
-    b = rlgdemod.demodulate(counts + 2**40, **PAPER)
+    a = rlgdemod.demodulate(counts, fs=4000.0, **PAPER)
+    b = rlgdemod.demodulate(counts + 2**40, fs=4000.0, **PAPER)
     for f in ("zero_lag", "fir", "stripped"):
         # exact but for the last bit of a double at 2^40 (2^-12 pulse)
         assert np.abs((getattr(b, f) - 2**40) - getattr(a, f)).max() <= 2.0**-12
@@ -71,7 +71,7 @@ def test_counter_at_2_pow_40_gives_the_same_answer(design):
 @given(cuts=st.lists(st.integers(min_value=0, max_value=3000), max_size=6))
 def test_any_chunking_equals_one_pass(cuts):
     counts, _ = dithered_record(seconds=0.75, rate=1.3, seed=5)
-    whole = rlgdemod.demodulate(counts, **PAPER)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, **PAPER)
     demod = rlgdemod.Demodulator(fs=4000.0, **PAPER)
     parts = [demod.process(c) for c in np.split(counts, sorted(cuts))]
     for f in FIELDS:
@@ -82,10 +82,10 @@ def test_any_chunking_equals_one_pass(cuts):
 def test_two_axes_each_with_own_dither():
     a, _ = dithered_record(seconds=1.0, dither_hz=343.0, seed=6)
     b, _ = dithered_record(seconds=1.0, dither_hz=411.0, seed=7)
-    both = rlgdemod.demodulate(np.stack([a, b], axis=1), method="kalman-paper", dither_hz=[343.0, 411.0],
+    both = rlgdemod.demodulate(np.stack([a, b], axis=1), fs=4000.0, method="kalman-paper", dither_hz=[343.0, 411.0],
                                fir_stop_hz=[310.0, 380.0])
-    one_a = rlgdemod.demodulate(a, method="kalman-paper", dither_hz=343.0)
-    one_b = rlgdemod.demodulate(b, method="kalman-paper", dither_hz=411.0, fir_stop_hz=380.0)
+    one_a = rlgdemod.demodulate(a, fs=4000.0, method="kalman-paper", dither_hz=343.0)
+    one_b = rlgdemod.demodulate(b, fs=4000.0, method="kalman-paper", dither_hz=411.0, fir_stop_hz=380.0)
     assert both.zero_lag.shape == (4000, 2) and both.gains.shape == (4000, 2, 2)
     np.testing.assert_array_equal(both.zero_lag[:, 0], one_a.zero_lag)
     np.testing.assert_array_equal(both.zero_lag[:, 1], one_b.zero_lag)
@@ -101,11 +101,11 @@ def test_state_is_a_few_kilobytes():
 def test_wrapped_16_bit_counter_is_unwrapped():
     counts, _ = dithered_record(seconds=1.0, rate=40.0, start=30000, seed=8)
     wrapped = ((counts + 2**15) % 2**16) - 2**15
-    a = rlgdemod.demodulate(counts, **PAPER)
-    b = rlgdemod.demodulate(wrapped, counter_bits=16, **PAPER)
+    a = rlgdemod.demodulate(counts, fs=4000.0, **PAPER)
+    b = rlgdemod.demodulate(wrapped, fs=4000.0, counter_bits=16, **PAPER)
     np.testing.assert_allclose(b.zero_lag - b.zero_lag[0], a.zero_lag - a.zero_lag[0], atol=1e-9)
     # streaming across wrap points
-    d = rlgdemod.Demodulator(counter_bits=16, **PAPER)
+    d = rlgdemod.Demodulator(fs=4000.0, counter_bits=16, **PAPER)
     parts = np.concatenate([d.process(c).zero_lag for c in np.array_split(wrapped, 9)])
     np.testing.assert_array_equal(parts, b.zero_lag)
 
@@ -121,10 +121,10 @@ def test_python_and_c_share_the_kalman_defaults():
 def test_reading_delay_or_settings_does_not_fix_the_number_of_axes():
     # d.delay (or d.settings) before the first chunk built one axis: a 3-axis chunk was then refused
     counts = np.stack([dithered_record(seconds=0.5, seed=40 + i)[0] for i in range(3)], axis=1)
-    whole = rlgdemod.demodulate(counts, method="kalman-paper", dither_hz=343.0)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, method="kalman-paper", dither_hz=343.0)
     d = rlgdemod.Demodulator(fs=4000.0, method="kalman-paper", dither_hz=343.0)
     assert d.delay == 40 == whole.delay
-    with pytest.raises(rlgdemod.InputError, match="number of axes is not known before the first chunk"):
+    with pytest.raises(rlgdemod.InputError, match="number of gyros is not known before the first chunk"):
         d.settings
     out = d.process(counts)
     np.testing.assert_array_equal(out.zero_lag, whole.zero_lag)
@@ -134,7 +134,7 @@ def test_reading_delay_or_settings_does_not_fix_the_number_of_axes():
     assert d.delay == 40
     assert d.process(counts).zero_lag.shape == (2000, 3)
     # known axis count: settings are there before any chunk; a chunk of another count is refused
-    d = rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, tune=False, n_axes=3)
+    d = rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, tune=False, n_gyros=3)
     assert len(d.settings) == 3
     # the FIR's delay follows the settings, still without any chunk
     assert rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, fir_taps=101).delay == 50
@@ -143,15 +143,15 @@ def test_reading_delay_or_settings_does_not_fix_the_number_of_axes():
 def test_a_given_number_of_axes_holds_when_the_first_chunk_configures():
     # n_axes=2 without dither_hz: a 3-axis first chunk was silently taken as 3 axes
     counts = np.stack([dithered_record(seconds=0.5, seed=50 + i)[0] for i in range(3)], axis=1)
-    d = rlgdemod.Demodulator(fs=4000.0, n_axes=2)
-    with pytest.raises(rlgdemod.InputError, match="3 axes .* given, the demodulator has 2"):
+    d = rlgdemod.Demodulator(fs=4000.0, n_gyros=2)
+    with pytest.raises(rlgdemod.InputError, match="3 gyros .* given, the demodulator has 2"):
         d.process(counts)
-    with pytest.raises(rlgdemod.InputError, match="3 axes .* given, the demodulator has 2"):
+    with pytest.raises(rlgdemod.InputError, match="3 gyros .* given, the demodulator has 2"):
         d.configure(counts)
     assert d.process(counts[:, :2]).zero_lag.shape == (2000, 2)
     for bad in (0, -1, 1.5, "2", True):
-        with pytest.raises(rlgdemod.InputError, match="n_axes must be a whole number"):
-            rlgdemod.Demodulator(fs=4000.0, n_axes=bad)
+        with pytest.raises(rlgdemod.InputError, match="n_gyros must be a whole number"):
+            rlgdemod.Demodulator(fs=4000.0, n_gyros=bad)
 
 
 def test_after_a_divergence_every_chunk_names_the_same_sample_until_reset():
@@ -201,4 +201,4 @@ def test_needs_data_says_whether_the_first_chunk_configures(kwargs, needs):
     # configured on the whole record, then any split gives one demodulate() call's output
     parts = [d.process(c).zero_lag for c in np.array_split(counts, 9)]
     np.testing.assert_array_equal(np.concatenate(parts),
-                                  rlgdemod.demodulate(counts, **kwargs).zero_lag)
+                                  rlgdemod.demodulate(counts, fs=4000.0, **kwargs).zero_lag)

@@ -31,7 +31,7 @@ def result(zero_lag, fir=None, stripped=None, fs=FS, delay=D, settings=None):
     return DemodResult(zero_lag=zero_lag, fir=zero_lag.copy() if fir is None else fir,
                        stripped=zero_lag.copy() if stripped is None else stripped,
                        gains=np.zeros((*zero_lag.shape, 2)), fs=fs, delay=delay,
-                       settings=settings or [])
+                       method="kalman", settings=settings or [])
 
 
 def delayed(x, d):

@@ -96,12 +96,12 @@ def test_non_numeric_dtype_and_missing_file(tmp_path):
 @pytest.mark.parametrize("ext", [".npz", ".csv"])
 def test_writer_streams_one_output_row_per_input_sample(tmp_path, counts, ext):
     out_path = tmp_path / ("out" + ext)
-    demod = rlgdemod.Demodulator(fs=4000.0, method="kalman-paper", dither_hz=343.0, n_axes=1)
+    demod = rlgdemod.Demodulator(fs=4000.0, method="kalman-paper", dither_hz=343.0, n_gyros=1)
     with ResultWriter(out_path, len(counts), 1, fs=4000.0, delay=demod.delay, method="kalman",
-                      settings=demod.settings) as w:
+                      gain_names=demod.gain_names, settings=demod.settings) as w:
         for chunk in np.array_split(counts, 5):
             w.write(demod.process(chunk), chunk)
-    whole = rlgdemod.demodulate(counts, method="kalman-paper", dither_hz=343.0)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, method="kalman-paper", dither_hz=343.0)
     if ext == ".npz":
         back = load_result(out_path)
         np.testing.assert_array_equal(back.zero_lag, whole.zero_lag)
@@ -116,9 +116,9 @@ def test_writer_streams_one_output_row_per_input_sample(tmp_path, counts, ext):
 
 def test_unwritable_output_is_an_input_error(tmp_path):
     with pytest.raises(InputError, match="does not exist"):
-        ResultWriter(tmp_path / "no" / "dir" / "o.npz", 10, 1, fs=4000.0, delay=40, method="k")
+        ResultWriter(tmp_path / "no" / "dir" / "o.npz", 10, 1, fs=4000.0, delay=40, method="k", gain_names=())
     with pytest.raises(InputError, match=".npz or .csv"):
-        ResultWriter(tmp_path / "o.txt", 10, 1, fs=4000.0, delay=40, method="k")
+        ResultWriter(tmp_path / "o.txt", 10, 1, fs=4000.0, delay=40, method="k", gain_names=())
 
 
 def test_counts_beyond_2_pow_53_are_refused_by_sample():
@@ -225,14 +225,14 @@ def test_an_array_stored_axes_by_samples_is_refused_with_its_shape(tmp_path, cou
                                          rf"{len(counts)} axes of 3 samples; .*transpose it"):
         open_counts(p)
     with pytest.raises(InputError, match=r"counts: shape \(3, \d+\) reads as \d+ axes .*transpose"):
-        rlgdemod.demodulate(three.T, dither_hz=343.0, method="kalman-paper")
+        rlgdemod.demodulate(three.T, fs=4000.0, dither_hz=343.0, method="kalman-paper")
     wide = np.zeros((1000, 65), dtype=np.int64)  # more rows than columns, but 65 axes
     np.save(p, wide)
     with pytest.raises(InputError, match=r"threeT\.npy: shape \(1000, 65\) reads as 65 axes.*at "
                                          r"most 64"):
         open_counts(p)
-    with pytest.raises(InputError, match="n_axes must be 1 to 64, got 1000"):
-        rlgdemod.Demodulator(n_axes=1000, dither_hz=343.0)
+    with pytest.raises(InputError, match="n_gyros must be 1 to 64, got 1000"):
+        rlgdemod.Demodulator(fs=4000.0, n_gyros=1000, dither_hz=343.0)
     np.save(p, three)  # the right way round
     assert open_counts(p).n_axes == 3
 
@@ -259,7 +259,7 @@ def test_non_finite_and_fractional_counts_name_the_axis_and_print_plain_numbers(
     assert "np.float64" not in str(e.value)
     with pytest.raises(InputError, match=r"counts: sample 3 is not a whole number of pulses "
                                          r"\(0\.00025\)"):
-        rlgdemod.demodulate(np.array([0.0, 1.0, 2.0, 0.00025]))
+        rlgdemod.demodulate(np.array([0.0, 1.0, 2.0, 0.00025]), fs=4000.0)
 
 
 def test_float32_counts_beyond_2_pow_24_are_refused(tmp_path):
@@ -274,7 +274,7 @@ def test_float32_counts_beyond_2_pow_24_are_refused(tmp_path):
     np.save(p, exact.astype(np.float64))  # float64 holds them all
     assert open_counts(p).read()[501] == 2**24 + 1
     with pytest.raises(InputError, match=r"counts: sample 0 is -16777716\.0, at or beyond"):
-        rlgdemod.demodulate(-exact[::-1].astype(np.float32))
+        rlgdemod.demodulate(-exact[::-1].astype(np.float32), fs=4000.0)
 
 
 @pytest.mark.parametrize("dtype", ["int8", "uint8", "int16", "uint16", "int32", "uint32"])
@@ -318,7 +318,7 @@ def test_writer_records_the_width_the_input_was_unwrapped_from(tmp_path, counts)
     out_path = tmp_path / "out.npz"
     demod = rlgdemod.Demodulator(fs=4000.0, method="kalman-paper", dither_hz=343.0)
     with ResultWriter(out_path, len(counts), 1, fs=4000.0, delay=demod.delay, method="kalman",
-                      input_counter_bits=16) as w:
+                      gain_names=demod.gain_names, input_counter_bits=16) as w:
         w.write(demod.process(counts), counts)
         w.set_settings(demod.settings)
     settings = json.loads(str(np.load(out_path)["settings"]))
@@ -482,7 +482,7 @@ def test_result_writer_leaves_nothing_when_the_archive_write_fails(tmp_path, mon
     monkeypatch.setattr(np, "savez", full_disk)
     with pytest.raises(OSError):
         with ResultWriter(out, n_samples=len(counts), n_axes=1, fs=4000.0, delay=res.delay,
-                          method=res.method) as w:
+                          method=res.method, gain_names=res.gain_names) as w:
             w.write(res, counts)
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
@@ -521,6 +521,6 @@ def test_result_writer_scratch_is_removed_when_its_removal_is_interrupted(tmp_pa
     out = tmp_path / "o.npz"
     with pytest.raises(KeyboardInterrupt):
         with ResultWriter(out, n_samples=len(counts), n_axes=1, fs=4000.0, delay=res.delay,
-                          method=res.method) as w:
+                          method=res.method, gain_names=res.gain_names) as w:
             w.write(res, counts)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["o.npz"]

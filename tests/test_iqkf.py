@@ -42,16 +42,16 @@ def test_core_matches_numpy_reference(tones):
 
 def test_float_build_tracks_double_at_2_pow_40():
     counts, _ = dithered_record(seconds=2.0, rate=50.0, start=2**40, seed=3)
-    dbl = rlgdemod.demodulate(counts, precision="double", **FIXED)
-    flt = rlgdemod.demodulate(counts, precision="float", **FIXED)
+    dbl = rlgdemod.demodulate(counts, fs=4000.0, precision="double", **FIXED)
+    flt = rlgdemod.demodulate(counts, fs=4000.0, precision="float", **FIXED)
     for f in ("zero_lag", "fir", "stripped"):
         assert np.abs(getattr(flt, f) - getattr(dbl, f))[2000:].max() < 0.05, f
 
 
 def test_counter_at_2_pow_40_gives_the_same_answer():
     counts, _ = dithered_record(seconds=1.0, rate=2.0, seed=4)
-    a = rlgdemod.demodulate(counts, **FIXED)
-    b = rlgdemod.demodulate(counts + 2**40, **FIXED)
+    a = rlgdemod.demodulate(counts, fs=4000.0, **FIXED)
+    b = rlgdemod.demodulate(counts + 2**40, fs=4000.0, **FIXED)
     assert np.abs((b.zero_lag - 2**40) - a.zero_lag).max() <= 2.0**-12
     np.testing.assert_array_equal(a.gains, b.gains)
 
@@ -59,7 +59,7 @@ def test_counter_at_2_pow_40_gives_the_same_answer():
 @pytest.mark.parametrize("cuts", [[1], [7, 1000, 1001], [3999]])
 def test_chunking_equals_one_pass(cuts):
     counts, _ = dithered_record(seconds=1.0, rate=1.3, seed=5)
-    whole = rlgdemod.demodulate(counts, **FIXED)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, **FIXED)
     demod = rlgdemod.Demodulator(fs=4000.0, **FIXED)
     parts = [demod.process(c) for c in np.split(counts, cuts)]
     for f in ("zero_lag", "fir", "stripped", "gains"):
@@ -135,13 +135,13 @@ def test_tuning_is_reported_and_skipped_when_values_are_given():
 def test_method_names():
     assert rlgdemod.METHODS[:2] == ("kalman", "fir")
     counts, _ = dithered_record(seconds=0.5, seed=9)
-    a = rlgdemod.demodulate(counts, method="kalman", dither_hz=343.0)
-    b = rlgdemod.demodulate(counts, method="kalman-paper", dither_hz=343.0)
+    a = rlgdemod.demodulate(counts, fs=4000.0, method="kalman", dither_hz=343.0)
+    b = rlgdemod.demodulate(counts, fs=4000.0, method="kalman-paper", dither_hz=343.0)
     np.testing.assert_array_equal(a.zero_lag, b.zero_lag)
-    c = rlgdemod.demodulate(counts, dither_hz=343.0, tune=False)
+    c = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)
     assert c.method == "kalman-iq"
     with pytest.raises(InputError, match="unknown method"):
-        rlgdemod.demodulate(counts, method="kalman-x")
+        rlgdemod.demodulate(counts, fs=4000.0, method="kalman-x")
 
 
 def test_streaming_needs_its_first_chunk_to_configure():

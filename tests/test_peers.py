@@ -53,8 +53,8 @@ def test_core_matches_numpy_reference(design, variant):
     counts, truth = dithered_record(seconds=0.5, rate=2.3, start=98765, seed=11,
                                     amplitude_wander=0.2)
     pk = pickoff_for(counts, truth) if with_pickoff else None
-    out = rlgdemod.demodulate(counts, dither_hz=343.0, method=method, zero_lag=zero_lag, pickoff=pk)
-    ref = method_reference(method, counts, design, zero_lag=zero_lag, pickoff=pk)
+    out = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method=method, fir_combination=zero_lag, pickoff=pk)
+    ref = method_reference(method, counts, design, fir_combination=zero_lag, pickoff=pk)
     for f in FIELDS:
         np.testing.assert_allclose(getattr(out, f), ref[f], rtol=0, atol=1e-9, err_msg=f)
 
@@ -66,7 +66,7 @@ def test_kalman_pickoff_start_is_ill_conditioned(design):
     # checks; here the abrupt start, to 1e-6.
     counts, truth = dithered_record(seconds=0.5, rate=2.3, start=98765, seed=11)
     pk = pickoff_for(counts, truth, taper=0)
-    out = rlgdemod.demodulate(counts, dither_hz=343.0, method="kalman", pickoff=pk)
+    out = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method="kalman", pickoff=pk)
     ref = method_reference("kalman", counts, design, pickoff=pk)
     for f in FIELDS:
         np.testing.assert_allclose(getattr(out, f), ref[f], rtol=0, atol=1e-6, err_msg=f)
@@ -103,7 +103,7 @@ def test_lms_matches_padasip(design):
     pa = pytest.importorskip("padasip")
     counts, truth = dithered_record(seconds=0.5, rate=1.0, seed=12, amplitude_wander=0.1)
     pk = pickoff_for(counts, truth)
-    out = rlgdemod.demodulate(counts, dither_hz=343.0, method="lms", pickoff=pk)
+    out = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method="lms", pickoff=pk)
     pole = math.exp(-2 * math.pi * _methods.DEFAULT_LMS["hp_hz"] / 4000.0)
     h, x = _padasip_inputs(counts, pole, pk)
     f = pa.filters.FilterLMS(2, mu=_methods.DEFAULT_LMS["lms_mu"], w="zeros")
@@ -118,7 +118,7 @@ def test_rls_matches_padasip(design):
     pk = pickoff_for(counts, truth)
     pk[0] = 50.0  # excite from the first sample: P never reaches rlgdemod's trace cap
     lam, p0 = 0.99, 1e-3
-    out = rlgdemod.demodulate(counts, dither_hz=343.0, method="rls", pickoff=pk, rls_lambda=lam, rls_p0=p0)
+    out = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method="rls", pickoff=pk, rls_lambda=lam, rls_p0=p0)
     pole = math.exp(-2 * math.pi * _methods.DEFAULT_RLS["hp_hz"] / 4000.0)
     h, x = _padasip_inputs(counts, pole, pk)
     f = pa.filters.FilterRLS(2, mu=lam, eps=1.0 / p0, w="zeros")
@@ -143,7 +143,7 @@ def _moving_record(seconds=3.0, seed=21):
 
 def test_fir_is_exactly_40_samples_late():
     counts, truth = _moving_record()
-    out = rlgdemod.demodulate(counts, dither_hz=343.0, method="fir")
+    out = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method="fir")
     np.testing.assert_array_equal(out.zero_lag, out.fir)
     lag = evaluate(out, truth)["axes"][0]["vs_truth"]["zero_lag_lag_samples"]
     assert abs(lag - 40.0) < 0.02, lag
@@ -151,7 +151,7 @@ def test_fir_is_exactly_40_samples_late():
 
 def test_integer_period_is_half_a_period_late():
     counts, truth = _moving_record()
-    out = rlgdemod.demodulate(counts, dither_hz=343.0, method="integer-period")
+    out = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method="integer-period")
     lag = evaluate(out, truth)["axes"][0]["vs_truth"]["zero_lag_lag_samples"]
     assert abs(lag - 4000.0 / 343.0 / 2) < 0.1, lag
 
@@ -160,15 +160,15 @@ def test_integer_period_is_half_a_period_late():
 def test_strippers_have_no_lag(method):
     counts, truth = _moving_record()
     for zero_lag in (False, True):
-        out = rlgdemod.demodulate(counts, dither_hz=343.0, method=method, zero_lag=zero_lag)
+        out = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method=method, fir_combination=zero_lag)
         lag = evaluate(out, truth)["axes"][0]["vs_truth"]["zero_lag_lag_samples"]
         assert abs(lag) < 0.1, (zero_lag, lag)
 
 
 def test_notch_then_fir_is_late_and_its_combination_is_not():
     counts, truth = _moving_record()
-    late = evaluate(rlgdemod.demodulate(counts, dither_hz=343.0, method="notch"), truth)
-    zl = evaluate(rlgdemod.demodulate(counts, dither_hz=343.0, method="notch", zero_lag=True), truth)
+    late = evaluate(rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method="notch"), truth)
+    zl = evaluate(rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method="notch", fir_combination=True), truth)
     assert abs(late["axes"][0]["vs_truth"]["zero_lag_lag_samples"] - 40.0) < 0.2
     assert abs(zl["axes"][0]["vs_truth"]["zero_lag_lag_samples"]) < 0.2
 
@@ -178,8 +178,8 @@ def test_chunked_streaming_equals_one_pass(variant):
     method, zero_lag, with_pickoff = variant
     counts, truth = dithered_record(seconds=0.5, rate=1.3, seed=5)
     pk = pickoff_for(counts, truth) if with_pickoff else None
-    whole = rlgdemod.demodulate(counts, dither_hz=343.0, method=method, zero_lag=zero_lag, pickoff=pk)
-    demod = rlgdemod.Demodulator(dither_hz=343.0, method=method, zero_lag=zero_lag, pickoff=with_pickoff)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method=method, fir_combination=zero_lag, pickoff=pk)
+    demod = rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, method=method, fir_combination=zero_lag, pickoff=with_pickoff)
     cuts = [1, 2, 333, 1000, 1001, 1789]
     parts = [demod.process(c, pickoff=None if pk is None else p)
              for c, p in zip(np.split(counts, cuts), np.split(pk if pk is not None else counts, cuts))]
@@ -193,9 +193,9 @@ def test_float_build_and_a_counter_at_2_pow_40(variant):
     method, zero_lag, with_pickoff = variant
     counts, truth = dithered_record(seconds=1.0, rate=50.0, seed=3)
     pk = pickoff_for(counts, truth) if with_pickoff else None
-    dbl = rlgdemod.demodulate(counts, dither_hz=343.0, method=method, zero_lag=zero_lag, pickoff=pk)
-    far = rlgdemod.demodulate(counts + 2**40, dither_hz=343.0, method=method, zero_lag=zero_lag, pickoff=pk)
-    flt = rlgdemod.demodulate(counts + 2**40, dither_hz=343.0, method=method, zero_lag=zero_lag, pickoff=pk,
+    dbl = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method=method, fir_combination=zero_lag, pickoff=pk)
+    far = rlgdemod.demodulate(counts + 2**40, fs=4000.0, dither_hz=343.0, method=method, fir_combination=zero_lag, pickoff=pk)
+    flt = rlgdemod.demodulate(counts + 2**40, fs=4000.0, dither_hz=343.0, method=method, fir_combination=zero_lag, pickoff=pk,
                               precision="float")
     for f in ("zero_lag", "fir", "stripped"):
         # exact but for the last bit of a double at 2^40 (2^-12 pulse)
@@ -238,15 +238,15 @@ def test_python_and_c_share_the_defaults():
 def test_gains_of_methods_without_them_are_nan():
     counts, _ = dithered_record(seconds=0.3, seed=4)
     for method in ("fir", "integer-period"):
-        assert np.isnan(rlgdemod.demodulate(counts, dither_hz=343.0, method=method).gains).all()
-    notch = rlgdemod.demodulate(counts, dither_hz=343.0, method="notch", notch_mu=0.0)
+        assert np.isnan(rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method=method).gains).all()
+    notch = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method="notch", notch_mu=0.0)
     c = -math.cos(2 * math.pi * 343.0 / 4000.0)
     np.testing.assert_allclose(notch.gains[:, 0], c, atol=1e-12)
 
 
 def test_period_measured_from_the_data():
     counts, _ = dithered_record(seconds=1.0, dither_hz=351.5, rate=0.4, seed=9)
-    out = rlgdemod.demodulate(counts, dither_hz=343.0, method="integer-period", period_samples="measure")
+    out = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method="integer-period", period_samples="measure")
     assert out.settings[0]["period_samples_used"] == pytest.approx(4000.0 / 351.5, rel=1e-3)
     assert _methods.measure_dither_hz(counts, 4000.0) == pytest.approx(351.5, abs=0.05)
 
@@ -257,7 +257,7 @@ def test_strippers_on_simulated_scenarios():
     rec = simulate("static", 1.5, seed=4)
     for method, zero_lag in (("kalman", True), ("lms", False), ("lms", True), ("rls", False),
                              ("rls", True), ("notch", True)):
-        out = rlgdemod.demodulate(rec.counts, method=method, zero_lag=zero_lag,
+        out = rlgdemod.demodulate(rec.counts, fs=4000.0, method=method, fir_combination=zero_lag,
                                   counter_bits=rec.counter_bits)
         e = (out.zero_lag - rec.truth)[2000:]
         assert np.std(e) < 1.0, (method, zero_lag, np.std(e))
@@ -269,24 +269,25 @@ def test_strippers_on_simulated_scenarios():
 
 @pytest.mark.parametrize("kwargs, match", [
     (dict(method="magic"), "unknown method 'magic'; valid: kalman, fir"),
-    (dict(method="fir", zero_lag=True), "zero_lag=True needs a stripper"),
+    (dict(method="fir", fir_combination=True), "fir_combination=True needs a stripper"),
     (dict(method="notch", pickoff=np.zeros(800)), "takes no pickoff"),
     (dict(method="lms", pickoff=np.zeros(799)), r"pickoff has shape \(799,\), the counts \(800,\)"),
-    (dict(method="lms", q1=1e-3), "unknown setting.*q1 for method 'lms'"),
-    (dict(method="rls", rls_lambda=1.5), r"rls_lambda \(axis 0\) must be in \(0, 1\]"),
+    (dict(method="lms", q1=1e-3),
+     r"unknown setting q1 \(a setting of kalman-paper, not of lms\) for method 'lms'"),
+    (dict(method="rls", rls_lambda=1.5), r"rls_lambda \(gyro 0\) must be in \(0, 1\]"),
     (dict(method="lms", lms_mu=-1.0), "lms_mu .* must be positive"),
     (dict(method="integer-period", period_samples=1.0), "period_samples .* 2 to 1024"),
-    (dict(method="kalman", zero_lag="yes"), "zero_lag must be True, False or None"),
+    (dict(method="kalman", fir_combination="yes"), "fir_combination must be True, False or None"),
 ])
 def test_input_errors_name_what_is_wrong(kwargs, match):
     counts, _ = dithered_record(seconds=0.2, seed=1)
     with pytest.raises(InputError, match=match):
-        rlgdemod.demodulate(counts, dither_hz=343.0, **kwargs)
+        rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, **kwargs)
 
 
 def test_pickoff_required_in_every_chunk_and_finite():
     counts, truth = dithered_record(seconds=0.2, seed=1)
-    d = rlgdemod.Demodulator(dither_hz=343.0, method="rls", pickoff=True)
+    d = rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, method="rls", pickoff=True)
     with pytest.raises(InputError, match="takes a pickoff with every chunk"):
         d.process(counts)
     pk = pickoff_for(counts, truth)
@@ -294,4 +295,4 @@ def test_pickoff_required_in_every_chunk_and_finite():
     with pytest.raises(InputError, match="pickoff sample 17 is not finite"):
         d.process(counts, pickoff=pk)
     with pytest.raises(InputError, match="without pickoff=True"):
-        rlgdemod.Demodulator(dither_hz=343.0, method="rls").process(counts, pickoff=pk)
+        rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, method="rls").process(counts, pickoff=pk)

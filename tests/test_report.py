@@ -360,7 +360,7 @@ def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch, capsys):
             "from rlgdemod.report.html import write_report\n"
             "c = np.zeros(6000, dtype=np.int64)\n"
             "try:\n"
-            f"    write_report({str(tmp_path)!r}, c, demodulate(c, dither_hz=343.0))\n"
+            f"    write_report({str(tmp_path)!r}, c, demodulate(c, fs=4000.0, dither_hz=343.0))\n"
             "except InputError as e:\n"
             "    print(e)\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
@@ -407,7 +407,7 @@ def test_cli_report_csv_without_truth_and_errors(tmp_path, capsys):
     rec = simulate("static", seconds=1.0, seed=2)
     np.savetxt(tmp_path / "c.csv", rec.counts, fmt="%d", header="counts", comments="")
     assert main(["report", str(tmp_path / "c.csv"), "--fs", "4000", "-o", str(tmp_path / "o"),
-                 "--method", "lms", "--zero-lag", "on"]) == 0
+                 "--method", "lms", "--fir-combination", "on"]) == 0
     assert "without truth" in capsys.readouterr().out
     text = (tmp_path / "o" / "report.html").read_text()
     assert 'id="fig-0-truth_error"' not in text and "method lms" in text
@@ -426,12 +426,12 @@ def test_the_shortest_record_the_metrics_accept(tmp_path):
     warning."""
     k = np.arange(1144)
     counts = np.floor(0.3 * k + 500 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)
-    out = demodulate(counts)
+    out = demodulate(counts, fs=4000.0)
     for truth in (0.3 * k, None):
         path = write_report(tmp_path / str(truth is None), counts, out, truth)
         assert len(Page(path.read_text()).images) == len(plots.FIGURES) - (truth is None)
     path = write_compare_report(tmp_path / "cmp", counts,
-                                {"a": out, "b": demodulate(counts, method="fir")})
+                                {"a": out, "b": demodulate(counts, fs=4000.0, method="fir")})
     assert Page(path.read_text()).images
 
 

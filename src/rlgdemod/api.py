@@ -1,16 +1,26 @@
-"""demodulate() and Demodulator: the zero-latency demodulator from Python."""
+"""demodulate() and Demodulator: the zero-latency demodulator from Python.
+
+A :class:`Demodulator` is a few small pieces: the input checks (:func:`check_sample_rate`,
+:func:`_check_chunk`, :func:`_check_pickoff`), the user's settings split per gyro
+(:func:`split_per_gyro`), the configuration from the data (:class:`_Configurator`: the dither
+frequency found in the first chunk, the filters for it), one :class:`_GyroChannel` per gyro (its
+design, compiled core and counter unwrapper) and the stream's bookkeeping (:class:`_Stream`:
+samples seen, divergence).
+"""
 
 from __future__ import annotations
 
+import warnings
 
 import numpy as np
 
-from rlgdemod.design import autoconfig as _autoconfig
-from rlgdemod.methods import registry as _methods
+from rlgdemod import settings as _settings
 from rlgdemod.core.counter import MAX_AXES, CounterUnwrapper, as_counts, check_layout
-from rlgdemod.result import DemodResult
+from rlgdemod.design import autoconfig as _autoconfig
 from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS, FilterDesign, design_filters
 from rlgdemod.errors import CoreError, InputError
+from rlgdemod.methods import registry as _methods
+from rlgdemod.result import DemodResult
 
 #: Methods this module computes (the registry in rlgdemod.methods.registry; docs/methods.md and
 #: docs/zero_latency_estimator.md describe them). "kalman" is an alias of "kalman-paper".
@@ -20,7 +30,9 @@ METHODS = tuple(_methods.REGISTRY)
 #: on every simulated scenario (docs/zero_latency_estimator.md).
 DEFAULT_METHOD = "kalman-iq"
 
-_OTHER_SETTINGS = {"counter_bits": None, "precision": "double"}
+#: The keywords of demodulate() and Demodulator that are not settings (offered as close matches
+#: of a mistyped keyword too).
+API_KEYWORDS = ("fs", "method", "n_gyros", "fir_combination", "pickoff", "whole_record", "settings")
 
 #: What asking for the design before the first chunk gets, when the first chunk designs it.
 _NO_DITHER_YET = ("without dither_hz the dither frequency is found in the first chunk: call "
@@ -28,7 +40,10 @@ _NO_DITHER_YET = ("without dither_hz the dither frequency is found in the first 
 
 
 def check_sample_rate(fs) -> float:
-    """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0."""
+    """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0,
+    and there is no default (a record's rate is part of the record)."""
+    if fs is None:
+        raise InputError("fs is required: give the sample rate of the counts in Hz (fs=4000.0)")
     try:
         value = float(fs)
     except (TypeError, ValueError):
@@ -38,65 +53,217 @@ def check_sample_rate(fs) -> float:
     return value
 
 
-def _is_per_axis(value) -> bool:
+def _deprecated(old: str, new: str) -> None:
+    warnings.warn(f"{old} is deprecated: use {new}", DeprecationWarning, stacklevel=4)
+
+
+def _renamed(keywords: dict, given, old: str, new: str):
+    """The value of a renamed keyword: ``given`` (the new name's), or the old name's with a
+    DeprecationWarning; both at once is an error."""
+    if old not in keywords:
+        return given
+    value = keywords.pop(old)
+    if given is not None:
+        raise InputError(f"{old}= and {new}= are the same thing: give {new}= only")
+    _deprecated(f"{old}=", f"{new}=")
+    return value
+
+
+# --------------------------------------------------------------------------------------------------
+# input checks
+
+
+def _check_chunk(chunk, where: str, first_sample: int) -> np.ndarray:
+    """A chunk of counts as int64, shape (n,) or (n, gyros), or an InputError saying what is wrong
+    and at which sample of the record."""
+    arr = np.asarray(chunk)
+    if arr.ndim not in (1, 2):
+        raise InputError(f"{where}: counts must be 1-D (samples) or 2-D (samples x gyros), "
+                         f"got shape {arr.shape}")
+    return as_counts(arr, where=where, first_sample=first_sample)
+
+
+def _check_pickoff(pickoff, shape: tuple, where: str, expected: bool,
+                   first_sample: int) -> np.ndarray | None:
+    """The pickoff of a chunk of counts of ``shape``: required when ``expected``, refused when not,
+    numeric, of the counts' shape and finite."""
+    if pickoff is None:
+        if expected:
+            raise InputError(f"{where}: this demodulator takes a pickoff with every chunk "
+                             f"(made with pickoff=True), none was given")
+        return None
+    if not expected:
+        raise InputError(f"{where}: a pickoff was given, but the demodulator was made without "
+                         f"pickoff=True")
+    try:
+        pk = np.asarray(pickoff, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InputError(f"{where}: pickoff must be numeric") from None
+    if pk.shape != shape:
+        raise InputError(f"{where}: pickoff has shape {pk.shape}, the counts {shape}")
+    bad = ~np.isfinite(pk)
+    if bad.any():
+        i = int(np.argmax(bad.reshape(shape[0], -1).any(axis=1)))
+        raise InputError(f"{where}: pickoff sample {first_sample + i} is not finite")
+    return pk
+
+
+def _check_n_gyros(n_gyros) -> int | None:
+    if n_gyros is not None and (isinstance(n_gyros, (bool, np.bool_)) or
+                                not isinstance(n_gyros, (int, np.integer)) or n_gyros < 1):
+        raise InputError(f"n_gyros must be a whole number >= 1, got {n_gyros!r}")
+    return None if n_gyros is None else int(n_gyros)
+
+
+def _columns(a: np.ndarray | None, n: int) -> list:
+    """One 1-D column per gyro of ``a`` (None: None for each)."""
+    if a is None:
+        return [None] * n
+    return [a] if a.ndim == 1 else [a[:, i] for i in range(n)]
+
+
+# --------------------------------------------------------------------------------------------------
+# settings, per gyro
+
+
+def _is_per_gyro(value) -> bool:
     return isinstance(value, (list, tuple, np.ndarray)) and not isinstance(value, str)
 
 
-def _split_settings(settings: dict, n_axes: int, method: str = "kalman") -> list[dict]:
-    """One complete settings dict per axis; a list/tuple value gives each axis its own."""
-    own = {k: v[0] for k, v in _methods.get(method).settings.items()}
-    valid = set(DEFAULT_FILTER_SETTINGS) | set(own) | set(_OTHER_SETTINGS)
-    unknown = sorted(set(settings) - valid)
-    if unknown:
-        raise InputError(f"unknown setting(s) {', '.join(unknown)} for method {method!r}; valid "
-                         f"settings: {', '.join(sorted(valid))}")
-    per_axis = []
-    for axis in range(n_axes):
-        s = {**DEFAULT_FILTER_SETTINGS, **own, **_OTHER_SETTINGS}
+def split_per_gyro(settings: dict, n_gyros: int, method: str) -> list[dict]:
+    """One complete settings dict per gyro (defaults filled in); a list/tuple value gives each gyro
+    its own. An unknown setting is an InputError naming it and its close matches."""
+    spec = _methods.get(method)
+    own = {k: v[0] for k, v in spec.settings.items()}
+    common = {**DEFAULT_FILTER_SETTINGS, **_settings.defaults(_settings.InputSettings)}
+    _settings.check_known(settings, method, valid=(*common, *own), extra=API_KEYWORDS)
+    per_gyro = []
+    for gyro in range(n_gyros):
+        s = {**DEFAULT_FILTER_SETTINGS, **own, **_settings.defaults(_settings.InputSettings)}
         for key, value in settings.items():
-            if _is_per_axis(value):
-                if len(value) != n_axes:
-                    raise InputError(f"setting {key} has {len(value)} values for {n_axes} axes")
-                value = value[axis]
+            if _is_per_gyro(value):
+                if len(value) != n_gyros:
+                    raise InputError(f"setting {key} has {len(value)} values for {n_gyros} gyros")
+                value = value[gyro]
                 if isinstance(value, np.generic):
                     value = value.item()
             s[key] = value
-        per_axis.append(s)
-    return per_axis
+        per_gyro.append(s)
+    return per_gyro
 
 
-def _method_settings(method: _methods.Method, s: dict, axis: int) -> dict:
-    return {key: check(key, s[key], axis) for key, (_, check) in method.settings.items()}
+def method_settings(method: _methods.Method, s: dict, gyro: int) -> dict:
+    """The method's own settings of ``s`` (one gyro's), each checked."""
+    return {key: check(key, s[key], gyro) for key, (_, check) in method.settings.items()}
 
 
-class _Axis:
-    """Everything one gyro axis needs: design, compiled state, unwrapper."""
+#: The old name of :func:`method_settings` (rlgdemod.metrics.comparison imports it).
+_method_settings = method_settings
 
-    def __init__(self, fs: float, s: dict, axis: int, method: _methods.Method, zero_lag: bool,
-                 pickoff: bool, given: frozenset = frozenset(), coupled_hz: tuple = (),
-                 auto: dict | None = None):
+
+class _Configurator:
+    """The user's settings, and what the first chunk configures: each gyro's dither frequency
+    (found in its first second when ``dither_hz`` is not given) and the filters designed for it;
+    the other gyros' frequencies as each one's coupled tones."""
+
+    def __init__(self, fs: float, method: str, settings: dict):
+        self.fs, self.method = fs, method
+        self.settings = settings
+        self.given = frozenset(settings)
+
+    @property
+    def finds_dither(self) -> bool:
+        return "dither_hz" not in self.given
+
+    def per_gyro(self, n_gyros: int) -> list[dict]:
+        return split_per_gyro(self.settings, n_gyros, self.method)
+
+    def configure(self, n_gyros: int, counts: np.ndarray | None = None):
+        """``[(settings, autoconfig report or None, coupled_hz)]``, one per gyro."""
+        if not 1 <= n_gyros <= MAX_AXES:
+            raise InputError(f"n_gyros must be 1 to {MAX_AXES}, got {n_gyros} (counts are samples "
+                             f"x gyros)")
+        per_gyro = self.per_gyro(n_gyros)
+        autos: list[dict] = [{} for _ in range(n_gyros)]
+        if self.finds_dither:
+            if counts is None:
+                raise InputError(_NO_DITHER_YET)
+            autos = self._find_dither(per_gyro, counts)
+        hz = [float(s["dither_hz"]) for s in per_gyro]
+        coupled = [tuple(h for j, h in enumerate(hz) if j != i) for i in range(n_gyros)]
+        if n_gyros > 1:  # the other gyros' dither, seen through the mechanical coupling
+            for a, c in zip(autos, coupled):
+                a["coupled_hz"] = list(c)
+        return [(s, a or None, c) for s, a, c in zip(per_gyro, autos, coupled)]
+
+    def _find_dither(self, per_gyro: list[dict], counts: np.ndarray) -> list[dict]:
+        """Fill each gyro's dither_hz and the filter settings not given from its first second."""
+        z = counts if counts.ndim == 2 else counts[:, None]
+        z = np.stack([z[:, i] if s["counter_bits"] is None else
+                      CounterUnwrapper(s["counter_bits"]).process(z[:, i])
+                      for i, s in enumerate(per_gyro)], axis=1)
+        autos = []
+        for s, found in zip(per_gyro, _autoconfig.detect_dither(z, self.fs)):
+            f = found["dither_hz"]
+            for key, value in _autoconfig.filter_settings(self.fs, f).items():
+                if key not in self.given:
+                    s[key] = value
+            autos.append({"dither_hz_found": f,
+                          "dither_amplitude_pulses": found["amplitude_pulses"],
+                          "dither_peak_db": found["peak_db"],
+                          "detect_samples": found["samples_used"],
+                          "fs_notes": _autoconfig.check_fs(self.fs, f),
+                          **_autoconfig.integer_period_samples(self.fs, f)})
+        return autos
+
+    def needs_data(self, n_gyros: int) -> bool:
+        """Whether the first chunk configures something (see :attr:`Demodulator.needs_data`)."""
+        if self.finds_dither:
+            return True
+        spec = _methods.get(self.method)
+        return any(spec.needs_data({k: s[k] for k in spec.settings}, self.given)
+                   for s in self.per_gyro(n_gyros))
+
+    def delay(self, n_gyros: int) -> int:
+        """The FIR's delay from the settings alone (``dither_hz`` given)."""
+        s = self.per_gyro(n_gyros)[0]
+        return design_filters(self.fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS}).delay_samples
+
+
+# --------------------------------------------------------------------------------------------------
+# one gyro
+
+
+class _GyroChannel:
+    """Everything one gyro needs: its filter design, its compiled core (built now, or from the first
+    chunk when a setting is measured or tuned on the data), its counter unwrapper, and every
+    setting it uses (``settings``)."""
+
+    def __init__(self, fs: float, s: dict, gyro: int, method: _methods.Method,
+                 fir_combination: bool, pickoff: bool, given: frozenset = frozenset(),
+                 coupled_hz: tuple = (), auto: dict | None = None):
         filt = {k: s[k] for k in DEFAULT_FILTER_SETTINGS}
         try:
             self.design: FilterDesign = design_filters(fs, **filt)
         except InputError as e:
-            raise InputError(f"axis {axis}: {e}" if axis else str(e)) from None
-        own = _method_settings(method, s, axis)
+            raise InputError(f"gyro {gyro}: {e}" if gyro else str(e)) from None
+        own = method_settings(method, s, gyro)
         precision = s["precision"]
         if precision not in ("double", "float"):
             raise InputError(f"precision must be 'double' or 'float', got {precision!r}")
         self.ctx = _methods.AxisContext(fs=fs, design=self.design,
                                         settings={**self.design.settings, **own}, precision=precision,
-                                        zero_lag=zero_lag, pickoff=pickoff,
+                                        fir_combination=fir_combination, pickoff=pickoff,
                                         coupled_hz=tuple(coupled_hz), given=frozenset(given))
         self.method = method
-        # built now, or from the first chunk when a setting is measured (or tuned) on the data
         self.built_from_data = method.needs_data(own, frozenset(given))
         self.core = None if self.built_from_data else self._build_core()
         self.unwrapper = CounterUnwrapper(s["counter_bits"]) if s["counter_bits"] is not None else None
         self.settings = {**self.design.settings, **own, "counter_bits": s["counter_bits"],
                          "precision": precision, "fs_hz": fs,
                          "delay_samples": self.design.delay_samples,
-                         "method": method.name, "zero_lag": zero_lag, "pickoff": pickoff,
+                         "method": method.name, "fir_combination": fir_combination,
+                         "pickoff": pickoff, "gain_names": list(method.gain_names),
                          "fir_report": self.design.fir_report,
                          "bandpass_report": self.design.bandpass_report}
         if auto:
@@ -156,13 +323,48 @@ class _Axis:
         return zl, fir, st, gains
 
 
+# --------------------------------------------------------------------------------------------------
+# the stream
+
+
+class _Stream:
+    """Where the stream is: the samples seen since the start (or reset), and whether a method has
+    diverged, after which every chunk is refused with the same sample number until reset."""
+
+    def __init__(self):
+        self.reset()
+
+    def reset(self) -> None:
+        self.samples_seen = 0
+        self.diverged: str | None = None
+
+    def check_open(self, where: str) -> None:
+        if self.diverged is not None:
+            raise InputError(f"{where}: {self.diverged}; no further chunks: call reset() to start "
+                             f"a new record")
+
+    def advance(self, outs: list, n: int, method: str, where: str) -> None:
+        """Count ``n`` samples; an InputError if a gyro's angle is not finite (a diverged adaptive
+        filter: never hand out NaN as an angle)."""
+        for i, o in enumerate(outs):
+            bad = ~np.isfinite(o[0])
+            if bad.any():
+                k = self.samples_seen + int(np.argmax(bad))
+                self.samples_seen += n  # the state has moved on (to NaN)
+                self.diverged = (f"method {method!r} diverged at sample {k} (gyro {i}: "
+                                 f"zero_lag is not finite from there)")
+                raise InputError(f"{where}: {self.diverged}; its settings are outside their "
+                                 f"stable range")
+        self.samples_seen += n
+
+
 class Demodulator:
     """Streaming zero-latency demodulator: feed chunks, get the same output as one pass.
 
     Parameters
     ----------
     fs : float
-        Sample rate, Hz (default 4000).
+        Sample rate, Hz. Required: there is no default rate.
     method : str
         One of :data:`METHODS`. ``"kalman-iq"`` (the default): the resonator-IQ Kalman estimator
         (docs/zero_latency_estimator.md): the dither as a phasor with its own amplitude and phase
@@ -173,34 +375,35 @@ class Demodulator:
         (docs/methods.md): ``"fir"`` (the FIR alone: its ``zero_lag`` is the delayed FIR output),
         ``"integer-period"`` (a moving average over one dither period), ``"lms"``, ``"rls"``
         (adaptive strippers), ``"notch"`` (an adaptive notch, then the FIR).
-    n_axes : int, optional
-        Number of gyro axes (columns); by default taken from the settings (a per-axis list) or
-        the first chunk, never from reading :attr:`delay` or :attr:`settings`. Every chunk must
-        have that many.
-    zero_lag : bool, optional
-        For the strippers (kalman, lms, rls, notch): True puts the stripper into the paper's
-        combination ``zl(k) = L(k) + s(k) - s(k - D)``; False gives the stripper's own output
-        (kalman, lms, rls: the stripped angle, zero lag; notch: the FIR of the notched angle, D
-        samples late). Default: True for kalman, False for the others.
+    n_gyros : int, optional
+        Number of gyros (columns of the counts); by default taken from the settings (a per-gyro
+        list) or the first chunk, never from reading :attr:`delay` or :attr:`settings`. Every
+        chunk must have that many. (``n_axes=``: its deprecated name.)
+    fir_combination : bool, optional
+        For the strippers (kalman-paper, lms, rls, notch): True puts the stripper inside the
+        paper's FIR combination ``zl(k) = L(k) + s(k) - s(k - D)``; False gives the stripper's own
+        output (kalman-paper, lms, rls: the stripped angle, zero lag; notch: the FIR of the
+        notched angle, D samples late). Default: True for kalman-paper, False for the others.
+        kalman-iq, fir and integer-period have no stripper to combine (kalman-iq is zero-lag by
+        itself): True is refused. (``zero_lag=``: its deprecated name.)
     pickoff : bool
-        The reference of kalman, lms or rls is an external dither pickoff, given with each chunk
-        (``process(chunk, pickoff=...)``), instead of the band-pass of the counts.
+        The reference of kalman-paper, lms or rls is an external dither pickoff, given with each
+        chunk (``process(chunk, pickoff=...)``), instead of the band-pass of the counts.
     whole_record : bool
         The first chunk is the whole record (as in :func:`demodulate`): kalman-iq's tuning may then
         look at all of it, not only its start.
-    **settings
-        Filter settings (``dither_hz``, ``fir_taps``, ``fir_pass_hz``, ``fir_stop_hz``,
-        ``bp_pass_width_hz``, ``bp_stop_width_hz``, ``bp_pass_db``, ``bp_stop_db``, ``bp_order``),
-        the method's own settings (kalman-paper: ``q1``, ``q2``, ``q3``, ``r``, ``p_gain``, ``p3``,
-        ``p4``; kalman-iq: ``iq_*`` and ``tune``, see :data:`rlgdemod.methods.kalman_iq.DEFAULT_IQ`; the
-        others: see :mod:`rlgdemod.methods.registry`),
-        ``counter_bits`` (the input is a wrapping counter of that width: unwrapped here) and
-        ``precision`` (``"double"`` or ``"float"``: which build of the C core computes).
-        A list or tuple gives each axis its own value.
+    settings : settings object or sequence of them, optional
+        Typed settings (:mod:`rlgdemod.settings`: ``FilterSettings``, ``KalmanSettings``,
+        ``KalmanIQSettings``, ``LmsSettings``, ``RlsSettings``, ``NotchSettings``,
+        ``IntegerPeriodSettings``, ``InputSettings``); their fields left at None are not given.
+    **keywords
+        The same settings as keywords (``dither_hz=343.0``, ``q3=0.05``...; the table in README.md
+        and docs/methods.md, :data:`rlgdemod.settings.SETTINGS`). A list or tuple gives each gyro
+        its own value. An unknown name is an :class:`InputError` naming it and its close matches.
 
     Notes
     -----
-    Configuration from the data: without ``dither_hz``, each axis's dither frequency is found in
+    Configuration from the data: without ``dither_hz``, each gyro's dither frequency is found in
     its first second (the first chunk must hold at least 0.1 s) and the filters are designed for it
     (:mod:`rlgdemod.design.autoconfig`); with ``tune`` (the default) "kalman-iq" also picks its noise
     parameters on the first chunk (up to 4 s of it; at least 1 s + the FIR delay, else its defaults,
@@ -224,63 +427,82 @@ class Demodulator:
     >>> whole = demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)
     >>> bool(np.array_equal(np.concatenate([p.zero_lag for p in parts]), whole.zero_lag))
     True
+    >>> whole.gain_names                               # kalman-iq's "gains": its dither phasor
+    ('phasor_i', 'phasor_q')
     >>> auto = demodulate(counts, fs=4000.0)          # everything configured from the record
     >>> round(auto.settings[0]["autoconfig"]["dither_hz_found"], 1)
     343.0
     """
 
-    def __init__(self, fs: float = 4000.0, method: str = DEFAULT_METHOD, n_axes: int | None = None,
-                 zero_lag: bool | None = None, pickoff: bool = False, whole_record: bool = False,
-                 **settings):
+    def __init__(self, fs: float, method: str = DEFAULT_METHOD, *, n_gyros: int | None = None,
+                 fir_combination: bool | None = None, pickoff: bool = False,
+                 whole_record: bool = False, settings=None, **keywords):
         self.fs = check_sample_rate(fs)
         spec = _methods.get(method)
-        if zero_lag is not None and not isinstance(zero_lag, (bool, np.bool_)):
-            raise InputError(f"zero_lag must be True, False or None, got {zero_lag!r}")
-        if zero_lag and not spec.strips:
-            raise InputError(f"zero_lag=True needs a stripper; method {method!r} has none "
-                             f"(strippers: {', '.join(m.name for m in _methods.REGISTRY.values() if m.strips)})")
+        fir_combination = _renamed(keywords, fir_combination, "zero_lag", "fir_combination")
+        n_gyros = _renamed(keywords, n_gyros, "n_axes", "n_gyros")
+        if fir_combination is not None and not isinstance(fir_combination, (bool, np.bool_)):
+            raise InputError(f"fir_combination must be True, False or None, got {fir_combination!r}")
+        if fir_combination and not spec.strips:
+            why = " (it is zero-lag by itself)" if method == "kalman-iq" else ""
+            raise InputError(f"fir_combination=True needs a stripper; method {method!r} has "
+                             f"none{why} (strippers: "
+                             f"{', '.join(m.name for m in _methods.REGISTRY.values() if m.strips)})")
         if pickoff and not spec.takes_pickoff:
             raise InputError(f"method {method!r} takes no pickoff reference (those that do: "
                              f"{', '.join(m.name for m in _methods.REGISTRY.values() if m.takes_pickoff)})")
         self.method = method
         self._spec = spec
-        self.zero_lag = bool(spec.zero_lag_default if zero_lag is None else zero_lag)
+        self.fir_combination = bool(spec.fir_combination_default if fir_combination is None
+                                    else fir_combination)
         self.pickoff = bool(pickoff)
-        # dither_hz=None is the same as not giving it: found in the data
-        self._settings = {k: v for k, v in settings.items() if not (k == "dither_hz" and v is None)}
-        lengths = {len(v) for v in self._settings.values() if _is_per_axis(v)}
+        objects = _settings.as_keywords(settings)
+        twice = sorted(set(objects) & set(keywords))
+        if twice:
+            raise InputError(f"setting(s) {', '.join(twice)} given both in settings= and as "
+                             f"keywords")
+        # a setting given as None is not given: found in the data, tuned, or its default
+        given = {k: v for k, v in {**objects, **keywords}.items() if v is not None}
+        self._config = _Configurator(self.fs, method, given)
+        lengths = {len(v) for v in given.values() if _is_per_gyro(v)}
         if len(lengths) > 1:
-            raise InputError(f"per-axis settings disagree on the number of axes: {sorted(lengths)}")
-        if n_axes is None and lengths:
-            n_axes = lengths.pop()
-        if n_axes is not None and (isinstance(n_axes, (bool, np.bool_)) or
-                                   not isinstance(n_axes, (int, np.integer)) or n_axes < 1):
-            raise InputError(f"n_axes must be a whole number >= 1, got {n_axes!r}")
-        # the number of axes: given (n_axes, per-axis settings), else the first chunk's
-        self._n_axes = None if n_axes is None else int(n_axes)
-        self._axes: list[_Axis] | None = None
-        self._samples_seen = 0
-        self._diverged: str | None = None  # what diverged where: no further chunk until reset()
+            raise InputError(f"per-gyro settings disagree on the number of gyros: {sorted(lengths)}")
+        n_gyros = _check_n_gyros(n_gyros)
+        if n_gyros is None and lengths:
+            n_gyros = lengths.pop()
+        # the number of gyros: given (n_gyros, per-gyro settings), else the first chunk's
+        self._n_gyros = n_gyros
+        self._channels: list[_GyroChannel] | None = None
+        self._stream = _Stream()
         self._whole_record = bool(whole_record)
-        if self._n_axes is not None and "dither_hz" in self._settings:
-            self._build(self._n_axes)  # the filters designed, and checked, now
+        if self._n_gyros is not None and not self._config.finds_dither:
+            self._build(self._n_gyros)  # the filters designed, and checked, now
+        else:
+            split_per_gyro(given, self._n_gyros or 1, method)  # an unknown setting: say so now
+
+    @property
+    def zero_lag(self) -> bool:
+        """Deprecated: :attr:`fir_combination`."""
+        _deprecated("Demodulator.zero_lag", "Demodulator.fir_combination")
+        return self.fir_combination
+
+    @property
+    def gain_names(self) -> tuple:
+        """The names of the two gains of the results (``()`` for a method without gains)."""
+        return tuple(self._spec.gain_names)
 
     @property
     def needs_data(self) -> bool:
         """True while the first chunk configures something, so that it matters where a record is
-        split: without ``dither_hz`` each axis's dither frequency is found in it; kalman-iq with
+        split: without ``dither_hz`` each gyro's dither frequency is found in it; kalman-iq with
         ``tune`` (and none of ``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor`` given) is tuned on
         it; integer-period with ``period_samples="measure"`` measures its period in it. Give that
         chunk to :meth:`process` or :meth:`configure`; False once they have configured. False from
         the start when the settings say everything: then any split of a record, from its first
         sample on, gives exactly one :func:`demodulate` call's output."""
-        if self._axes is not None:
-            return any(a.core is None for a in self._axes)
-        if "dither_hz" not in self._settings:
-            return True
-        given = frozenset(self._settings)
-        return any(self._spec.needs_data({k: s[k] for k in self._spec.settings}, given)
-                   for s in _split_settings(self._settings, self._n_axes or 1, self.method))
+        if self._channels is not None:
+            return any(c.core is None for c in self._channels)
+        return self._config.needs_data(self._n_gyros or 1)
 
     def configure(self, chunk, where: str | None = None) -> None:
         """Configure from the start of a record without demodulating it, as :meth:`process` would
@@ -288,208 +510,150 @@ class Demodulator:
         (see :attr:`needs_data`). Then :meth:`process` the record from its first sample; nothing
         is done when nothing needs the data. ``where`` (e.g. the file) starts error messages."""
         counts = as_counts(np.asarray(chunk), where=where or "counts")
-        n_axes = self._chunk_axes(counts, where or "counts")
+        n_gyros = self._chunk_gyros(counts, where or "counts")
         try:
-            if self._axes is None:
-                self._build(n_axes, counts)
-            if self._samples_seen == 0:  # as process() does with the first chunk
-                for ax in self._axes:
-                    ax.ctx.whole_record = self._whole_record
-            for i, ax in enumerate(self._axes):
-                ax.configure(counts if counts.ndim == 1 else counts[:, i])
+            self._start(n_gyros, counts)
+            for ch, col in zip(self._channels, _columns(counts, n_gyros)):
+                ch.configure(col)
         except InputError as e:  # e.g. no dither found: say in which file
             raise InputError(f"{where}: {e}" if where else str(e)) from None
 
-    def _chunk_axes(self, counts: np.ndarray, where: str) -> int:
-        """The number of axes of ``counts``, which must be the demodulator's when that is known."""
-        n_axes = 1 if counts.ndim == 1 else counts.shape[1]
-        have = len(self._axes) if self._axes is not None else self._n_axes
-        if have is not None and n_axes != have:
-            raise InputError(f"{where}: {n_axes} axes (columns) given, the demodulator has {have}")
-        return n_axes
+    def _chunk_gyros(self, counts: np.ndarray, where: str) -> int:
+        """The number of gyros of ``counts``, which must be the demodulator's when that is known."""
+        n = 1 if counts.ndim == 1 else counts.shape[1]
+        have = len(self._channels) if self._channels is not None else self._n_gyros
+        if have is not None and n != have:
+            raise InputError(f"{where}: {n} gyros (columns) given, the demodulator has {have}")
+        return n
 
-    def _build(self, n_axes: int, counts: np.ndarray | None = None) -> None:
-        if not 1 <= n_axes <= MAX_AXES:
-            raise InputError(f"n_axes must be 1 to {MAX_AXES}, got {n_axes} (counts are samples x "
-                             f"axes)")
-        per_axis = _split_settings(self._settings, n_axes, self.method)
-        given = frozenset(self._settings)
-        autos: list[dict] = [{} for _ in range(n_axes)]
-        if "dither_hz" not in given:
-            if counts is None:
-                raise InputError(_NO_DITHER_YET)
-            z = counts if counts.ndim == 2 else counts[:, None]
-            z = np.stack([z[:, i] if s["counter_bits"] is None else
-                          CounterUnwrapper(s["counter_bits"]).process(z[:, i])
-                          for i, s in enumerate(per_axis)], axis=1)
-            for i, (s, found) in enumerate(zip(per_axis, _autoconfig.detect_dither(z, self.fs))):
-                f = found["dither_hz"]
-                for key, value in _autoconfig.filter_settings(self.fs, f).items():
-                    if key not in given:
-                        s[key] = value
-                autos[i] = {"dither_hz_found": f,
-                            "dither_amplitude_pulses": found["amplitude_pulses"],
-                            "dither_peak_db": found["peak_db"],
-                            "detect_samples": found["samples_used"],
-                            "fs_notes": _autoconfig.check_fs(self.fs, f),
-                            **_autoconfig.integer_period_samples(self.fs, f)}
-        hz = [float(s["dither_hz"]) for s in per_axis]
-        if n_axes > 1:  # the other gyros' dither, seen through the mechanical coupling
-            for i, a in enumerate(autos):
-                a["coupled_hz"] = [h for j, h in enumerate(hz) if j != i]
-        self._axes = [_Axis(self.fs, s, i, self._spec, self.zero_lag, self.pickoff, given=given,
-                            coupled_hz=tuple(h for j, h in enumerate(hz) if j != i),
-                            auto=autos[i] or None)
-                      for i, s in enumerate(per_axis)]
+    def _build(self, n_gyros: int, counts: np.ndarray | None = None) -> None:
+        given = self._config.given
+        self._channels = [
+            _GyroChannel(self.fs, s, i, self._spec, self.fir_combination, self.pickoff,
+                         given=given, coupled_hz=coupled, auto=auto)
+            for i, (s, auto, coupled) in enumerate(self._config.configure(n_gyros, counts))]
+
+    def _start(self, n_gyros: int, counts: np.ndarray) -> None:
+        """Build the channels (from ``counts``, the first chunk, when it configures them) and tell
+        them, at the record's start, whether that chunk is the whole record."""
+        if self._channels is None:
+            self._build(n_gyros, counts)
+        if self._stream.samples_seen == 0:  # demodulate(): the first chunk is the whole record
+            for ch in self._channels:
+                ch.ctx.whole_record = self._whole_record
 
     @property
     def delay(self) -> int:
-        """The FIR's delay, samples (axis 0).
+        """The FIR's delay, samples (gyro 0).
 
         Known before the first chunk when ``dither_hz`` is given: it is designed from the settings
-        alone, without deciding the number of axes (which the first chunk may still set). Without
+        alone, without deciding the number of gyros (which the first chunk may still set). Without
         ``dither_hz`` the FIR is designed for the dither found in the first chunk: an
         :class:`InputError` until then.
         """
-        if self._axes is not None:
-            return self._axes[0].design.delay_samples
-        if "dither_hz" not in self._settings:
+        if self._channels is not None:
+            return self._channels[0].design.delay_samples
+        if self._config.finds_dither:
             raise InputError(_NO_DITHER_YET)
-        s = _split_settings(self._settings, self._n_axes or 1, self.method)[0]
-        return design_filters(self.fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS}).delay_samples
+        return self._config.delay(self._n_gyros or 1)
 
     @property
     def settings(self) -> list[dict]:
-        """Every setting used, one dict per axis.
+        """Every setting used, one dict per gyro.
 
-        Before the first chunk: known when the number of axes is (``n_axes``, or a per-axis
+        Before the first chunk: known when the number of gyros is (``n_gyros``, or a per-gyro
         setting) and ``dither_hz`` is given; otherwise an :class:`InputError` says what is missing
-        (reading a property never decides the number of axes). What the data configures
+        (reading a property never decides the number of gyros). What the data configures
         (``autoconfig``, ``tuning``) is there once a chunk has been seen.
         """
-        if self._axes is None:
-            if "dither_hz" not in self._settings:
+        if self._channels is None:
+            if self._config.finds_dither:
                 raise InputError(_NO_DITHER_YET)
-            if self._n_axes is None:
-                raise InputError("the settings are per axis, and the number of axes is not known "
-                                 "before the first chunk: give n_axes, or read them after "
+            if self._n_gyros is None:
+                raise InputError("the settings are per gyro, and the number of gyros is not known "
+                                 "before the first chunk: give n_gyros, or read them after "
                                  "process() (or configure())")
-            self._build(self._n_axes)
-        return [a.settings for a in self._axes]
+            self._build(self._n_gyros)
+        return [c.settings for c in self._channels]
 
     def reset(self) -> None:
         """Forget the past: the next chunk starts a new record (at sample 0; a divergence is
         forgotten too). What was configured from the data (the dither frequency found,
         kalman-iq's tuning) is forgotten too, and found again in the next record's first chunk."""
-        if self._axes is not None:
-            if "dither_hz" not in self._settings or any(a.built_from_data for a in self._axes):
-                self._axes = None
+        if self._channels is not None:
+            if self._config.finds_dither or any(c.built_from_data for c in self._channels):
+                self._channels = None
             else:
-                for a in self._axes:
-                    a.reset()
-        self._samples_seen = 0
-        self._diverged = None
+                for c in self._channels:
+                    c.reset()
+        self._stream.reset()
 
     def process(self, chunk, *, pickoff=None, where: str = "counts") -> DemodResult:
-        """Demodulate the next chunk: shape (n,) or (n, axes); returns n output samples.
+        """Demodulate the next chunk: shape (n,) or (n, gyros); returns n output samples.
 
         ``pickoff``: the dither pickoff sampled with the counts, same shape (float, in pulses of
         dither angle or any scale the method's settings are tuned for); required when the
         demodulator was made with ``pickoff=True``, refused otherwise.
 
         A method that diverges (an adaptive filter whose settings are outside its stable range)
-        raises an :class:`InputError` naming the axis and the sample of the record (counted over
+        raises an :class:`InputError` naming the gyro and the sample of the record (counted over
         every chunk since the start or :meth:`reset`) from which its output is not finite; that
         chunk's output is not returned. Its state is then lost (not finite either), so every later
         chunk is refused with the same sample number until :meth:`reset` starts a new record:
         nothing is dropped or made up between the chunks a stream has given it.
         """
-        if self._diverged is not None:
-            raise InputError(f"{where}: {self._diverged}; no further chunks: call reset() to start "
-                             f"a new record")
-        arr = np.asarray(chunk)
-        if arr.ndim not in (1, 2):
-            raise InputError(f"{where}: counts must be 1-D (samples) or 2-D (samples x axes), "
-                             f"got shape {arr.shape}")
-        counts = as_counts(arr, where=where, first_sample=self._samples_seen)
-        n_axes = self._chunk_axes(counts, where)
-        if self._axes is None:
-            self._build(n_axes, counts)
-        pk = self._check_pickoff(pickoff, counts.shape, where)
-        cols = [counts] if counts.ndim == 1 else [counts[:, i] for i in range(n_axes)]
-        pcols = ([None] * n_axes if pk is None else [pk] if pk.ndim == 1
-                 else [pk[:, i] for i in range(n_axes)])
-        if self._samples_seen == 0:  # demodulate(): the first chunk is the whole record
-            for ax in self._axes:
-                ax.ctx.whole_record = self._whole_record
-        outs = [ax.process(c, p) for ax, c, p in zip(self._axes, cols, pcols)]
-        for i, o in enumerate(outs):
-            bad = ~np.isfinite(o[0])
-            if bad.any():  # a diverged adaptive filter: say so, never hand out NaN as an angle
-                k = self._samples_seen + int(np.argmax(bad))
-                self._samples_seen += counts.shape[0]  # the state has moved on (to NaN)
-                self._diverged = (f"method {self.method!r} diverged at sample {k} (axis {i}: "
-                                  f"zero_lag is not finite from there)")
-                raise InputError(f"{where}: {self._diverged}; its settings are outside their "
-                                 f"stable range")
-        self._samples_seen += counts.shape[0]
+        self._stream.check_open(where)
+        counts = _check_chunk(chunk, where, self._stream.samples_seen)
+        n_gyros = self._chunk_gyros(counts, where)
+        if self._channels is None:
+            self._build(n_gyros, counts)
+        pk = _check_pickoff(pickoff, counts.shape, where, self.pickoff, self._stream.samples_seen)
+        self._start(n_gyros, counts)
+        outs = [ch.process(c, p) for ch, c, p in
+                zip(self._channels, _columns(counts, n_gyros), _columns(pk, n_gyros))]
+        self._stream.advance(outs, counts.shape[0], self.method, where)
         zl, fir, st, gains = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
                               else outs[0][j] for j in range(4))
         return DemodResult(zero_lag=zl, fir=fir, stripped=st, gains=gains, fs=self.fs,
-                           delay=self._axes[0].design.delay_samples, method=self.method,
-                           settings=[a.settings for a in self._axes])
+                           delay=self._channels[0].design.delay_samples, method=self.method,
+                           settings=[c.settings for c in self._channels],
+                           gain_names=self.gain_names)
 
 
-    def _check_pickoff(self, pickoff, shape: tuple, where: str) -> np.ndarray | None:
-        if pickoff is None:
-            if self.pickoff:
-                raise InputError(f"{where}: this demodulator takes a pickoff with every chunk "
-                                 f"(made with pickoff=True), none was given")
-            return None
-        if not self.pickoff:
-            raise InputError(f"{where}: a pickoff was given, but the demodulator was made without "
-                             f"pickoff=True")
-        try:
-            pk = np.asarray(pickoff, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise InputError(f"{where}: pickoff must be numeric") from None
-        if pk.shape != shape:
-            raise InputError(f"{where}: pickoff has shape {pk.shape}, the counts {shape}")
-        bad = ~np.isfinite(pk)
-        if bad.any():
-            i = int(np.argmax(bad.reshape(shape[0], -1).any(axis=1)))
-            raise InputError(f"{where}: pickoff sample {self._samples_seen + i} is not finite")
-        return pk
-
-
-def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
-               zero_lag: bool | None = None, pickoff=None, **settings) -> DemodResult:
+def demodulate(counts, fs: float, method: str = DEFAULT_METHOD, *,
+               fir_combination: bool | None = None, pickoff=None, settings=None,
+               **keywords) -> DemodResult:
     """Demodulate a whole record with zero latency.
 
     Parameters
     ----------
     counts : array_like
-        The accumulated pulse counter, pulses: shape (n,) for one gyro or (n, axes). Integers, or
+        The accumulated pulse counter, pulses: shape (n,) for one gyro or (n, gyros). Integers, or
         floats holding whole numbers; finite. With ``counter_bits`` set, the raw wrapping readings.
     fs : float
-        Sample rate, Hz.
+        Sample rate, Hz. Required: there is no default rate.
     method : str
         One of :data:`METHODS`; see :class:`Demodulator`.
-    zero_lag : bool, optional
-        See :class:`Demodulator`.
+    fir_combination : bool, optional
+        Put the method's stripper inside the paper's FIR combination; see :class:`Demodulator`.
+        (``zero_lag=``: its deprecated name.)
     pickoff : array_like, optional
-        An external dither pickoff sampled with the counts, same shape: the reference of kalman,
-        lms and rls instead of the band-pass of the counts.
-    **settings
+        An external dither pickoff sampled with the counts, same shape: the reference of
+        kalman-paper, lms and rls instead of the band-pass of the counts.
+    settings : settings object or sequence of them, optional
         See :class:`Demodulator`.
+    **keywords
+        The settings as keywords; see :class:`Demodulator`.
 
     Returns
     -------
     DemodResult
         ``.zero_lag`` (the method's real-time angle), ``.fir`` (the FIR of the counts, D samples
         late: the common yardstick), ``.stripped`` (pulses; for fir and integer-period the same as
-        ``.zero_lag``) and ``.gains`` (the stripper's two coefficients, NaN for fir and
-        integer-period), one sample per input sample, and ``.settings`` with the filters' reports.
+        ``.zero_lag``) and ``.gains`` (the method's two coefficients, named by ``.gain_names``: w1,
+        w2 for kalman-paper, lms and rls, c, rho for notch, kalman-iq's dither phasor; NaN for fir
+        and integer-period), one sample per input sample, and ``.settings`` with the filters'
+        reports.
 
     Examples
     --------
@@ -504,12 +668,19 @@ def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
     True
     >>> round(rms(out.fir - truth))                        # the FIR alone: 40 samples late
     20
+    >>> demodulate(counts, fs=4000.0, method="kalman-paper", q33=0.1)
+    Traceback (most recent call last):
+    ...
+    rlgdemod.errors.InputError: unknown setting q33 (did you mean q3?) for method 'kalman-paper'; ...
     """
     arr = np.asarray(counts)
+    check_sample_rate(fs)
     if arr.size == 0 or (arr.ndim >= 1 and arr.shape[0] == 0):
         raise InputError("counts: the record is empty")
-    check_layout(arr.shape, "counts")  # before building one filter set per (mistaken) axis
-    n_axes = 1 if arr.ndim == 1 else (arr.shape[1] if arr.ndim == 2 else None)
-    demod = Demodulator(fs=fs, method=method, n_axes=n_axes, zero_lag=zero_lag,
-                        pickoff=pickoff is not None, whole_record=True, **settings)
+    check_layout(arr.shape, "counts")  # before building one filter set per (mistaken) gyro
+    n_gyros = 1 if arr.ndim == 1 else (arr.shape[1] if arr.ndim == 2 else None)
+    fir_combination = _renamed(keywords, fir_combination, "zero_lag", "fir_combination")
+    demod = Demodulator(fs=fs, method=method, n_gyros=n_gyros, fir_combination=fir_combination,
+                        pickoff=pickoff is not None, whole_record=True, settings=settings,
+                        **keywords)
     return demod.process(arr, pickoff=pickoff)

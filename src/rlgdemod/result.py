@@ -2,9 +2,23 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from rlgdemod.methods import registry as _methods
+
+#: The gains' names of a result whose method is not registered (a file from elsewhere).
+UNKNOWN_GAIN_NAMES = ("gain_1", "gain_2")
+
+
+def gain_names(method: str) -> tuple:
+    """The names of ``method``'s two gains: ("w1", "w2") for kalman-paper, lms and rls, ("c",
+    "rho") for notch, ("phasor_i", "phasor_q") for kalman-iq, () for fir and integer-period (their
+    gains are NaN); :data:`UNKNOWN_GAIN_NAMES` for a method that is not registered."""
+    spec = _methods.REGISTRY.get(method)
+    return UNKNOWN_GAIN_NAMES if spec is None else tuple(spec.gain_names)
 
 
 @dataclass
@@ -13,7 +27,7 @@ class DemodResult:
 
     All angles are float64 in pulses, with the same number of samples as the input. For a 1-D input
     of ``n`` samples the angle arrays have shape ``(n,)`` and ``gains`` ``(n, 2)``; for a 2-D input of
-    ``n`` samples x ``m`` axes they have shape ``(n, m)`` and ``gains`` ``(n, m, 2)``.
+    ``n`` samples x ``m`` gyros they have shape ``(n, m)`` and ``gains`` ``(n, m, 2)``.
 
     Attributes
     ----------
@@ -25,7 +39,10 @@ class DemodResult:
     stripped : ndarray
         Counts minus the dither estimate, pulses (zero latency, less exact).
     gains : ndarray
-        The stripper's gains (w1, w2) on the reference y(k), y(k-1), dimensionless.
+        The method's two coefficients, named by :attr:`gain_names`: the stripper's gains w1, w2 on
+        the reference a(k), a(k-1) (kalman-paper, lms, rls; dimensionless), the notch's lattice
+        coefficients c, rho (notch), kalman-iq's dither phasor phasor_i, phasor_q (pulses); NaN for
+        fir and integer-period, which have none.
     fs : float
         Sample rate, Hz.
     delay : int
@@ -33,7 +50,10 @@ class DemodResult:
     method : str
         The method that produced the result.
     settings : list of dict
-        Every setting used, one dict per axis, with units in the key names.
+        Every setting used, one dict per gyro, with units in the key names.
+    gain_names : tuple of str
+        The names of the two columns of ``gains`` (the same for every gyro; ``()`` when the method
+        has no gains); by default the method's (:func:`gain_names`).
     """
 
     zero_lag: np.ndarray
@@ -42,12 +62,25 @@ class DemodResult:
     gains: np.ndarray
     fs: float
     delay: int
-    method: str = "kalman"
+    method: str
     settings: list = field(default_factory=list)
+    gain_names: tuple | None = None
+
+    def __post_init__(self):
+        self.gain_names = (gain_names(self.method) if self.gain_names is None
+                           else tuple(self.gain_names))
 
     def __len__(self) -> int:
         return int(self.zero_lag.shape[0])
 
     @property
-    def n_axes(self) -> int:
+    def n_gyros(self) -> int:
+        """The number of gyros (1 for a 1-D result)."""
         return 1 if self.zero_lag.ndim == 1 else int(self.zero_lag.shape[1])
+
+    @property
+    def n_axes(self) -> int:
+        """Deprecated: :attr:`n_gyros`."""
+        warnings.warn("DemodResult.n_axes is deprecated: use DemodResult.n_gyros",
+                      DeprecationWarning, stacklevel=2)
+        return self.n_gyros

@@ -51,7 +51,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seconds", type=float, default=4.0, help="scenario length, s (default 4)")
     parser.add_argument("--seed", type=int, default=0, help="scenario seed (default 0)")
     parser.add_argument("--fs", type=float, default=None,
-                        help="sample rate, Hz (a scenario: simulated at it; default 4000)")
+                        help="sample rate, Hz (a scenario: simulated at it, default 4000; a FILE: "
+                        "default its own, required when it has none)")
     parser.add_argument("--counter-bits", type=int, default=None,
                         help="FILE: the counts wrap at this width")
     parser.add_argument("--column", help="FILE: CSV column of the counts (default: the first)")
@@ -116,7 +117,9 @@ def run(args: argparse.Namespace) -> int:
             if arr is not None and arr.shape != counts.shape:
                 raise InputError(f"{name}: {what} has shape {arr.shape}, {path} has "
                                  f"{counts.shape}")
-        fs = args.fs if args.fs is not None else (src.fs if src.fs is not None else 4000.0)
+        if args.fs is None and src.fs is None:
+            raise InputError(f"{path}: the file does not say its sample rate: give it with --fs HZ")
+        fs = args.fs if args.fs is not None else src.fs
         if truth is not None:  # a simulated truth is not wrapped: onto the unwrapped counts' scale
             truth = truth_on_counter_scale(truth, counts[:1], src.counter_bits)
         table = compare(counts, truth=truth, fs=fs, methods=args.methods, pickoff=pickoff,

@@ -39,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from rlgdemod.result import DemodResult
+from rlgdemod.result import UNKNOWN_GAIN_NAMES, DemodResult, gain_names
 from rlgdemod.core.counter import CounterUnwrapper, truth_on_counter_scale
 from rlgdemod.errors import InputError
 from rlgdemod.metrics.evaluation import evaluate, format_table
@@ -275,10 +275,15 @@ def _load_output(path: Path) -> tuple[dict[str, Any], float | None, float | None
                              f"(header: {','.join(header)})")
         out = {name: _csv_signal(path, header, data, name, n_axes)
                for name in ("zero_lag", "fir", "stripped")}
-        names = (["w1", "w2"] if n_axes == 0
-                 else [f"w{i}_{j}" for i in (1, 2) for j in range(n_axes)])
-        has_w = all(name in header for name in names)
-        out["gains"] = (np.stack([_csv_signal(path, header, data, w, n_axes) for w in ("w1", "w2")],
+        # the gains' columns are named by the method (w1, w2; c, rho; phasor_i, phasor_q; none
+        # for fir and integer-period); a file of another method, or none said, has w1, w2
+        gain_cols = gain_names(meta.get("method", "unknown"))
+        if gain_cols == UNKNOWN_GAIN_NAMES:
+            gain_cols = ("w1", "w2")
+        names = (list(gain_cols) if n_axes == 0
+                 else [f"{w}_{j}" for w in gain_cols for j in range(n_axes)])
+        has_w = bool(gain_cols) and all(name in header for name in names)
+        out["gains"] = (np.stack([_csv_signal(path, header, data, w, n_axes) for w in gain_cols],
                                  axis=-1) if has_w else None)
         has_counts = ("counts" in header) if n_axes == 0 else ("counts_0" in header)
         out["counts"] = _csv_signal(path, header, data, "counts", n_axes) if has_counts else None

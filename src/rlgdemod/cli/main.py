@@ -25,45 +25,11 @@ from pathlib import Path
 
 from rlgdemod import __version__
 from rlgdemod.errors import InputError
+from rlgdemod.settings import SETTINGS, cli_help
 
-#: Settings that take a value on the command line, with their help text (units included).
-_SETTING_HELP = {
-    "dither_hz": "dither frequency, Hz (centre of the reference band-pass); default 343",
-    "fir_taps": "FIR low-pass length, odd; delay (taps-1)/2 samples; default 81",
-    "fir_pass_hz": "FIR pass-band edge, Hz; default 30",
-    "fir_stop_hz": "FIR stop-band edge, Hz; default 310",
-    "bp_pass_width_hz": "band-pass pass band width (-3 dB), Hz; default 10",
-    "bp_stop_width_hz": "band-pass distance between stop edges, Hz; default 60",
-    "bp_pass_db": "band-pass loss at its pass edges, dB; default 3",
-    "bp_stop_db": "band-pass attenuation at its stop edges, dB; default 60",
-    "bp_order": "band-pass Butterworth order; default: the smallest meeting the spec",
-    "q1": "Kalman: random-walk std of w1 per sample; default 3e-4",
-    "q2": "Kalman: random-walk std of w2 per sample; default 3e-4",
-    "q3": "Kalman: random-walk std of the angle's 2nd difference per sample, pulses; default 0.05",
-    "r": "Kalman: measurement noise variance, pulses^2; default 0.1",
-    "p_gain": "Kalman: initial variance of w1, w2; default 1",
-    "p3": "Kalman: initial variance of theta_k, pulses^2; default 1e4",
-    "p4": "Kalman: initial variance of theta_k-1, pulses^2; default 1e4",
-    "lms_mu": "LMS: step size, 1/pulses^2; default 3e-6",
-    "hp_hz": "LMS, RLS: corner of the high-pass on the increments, Hz; default 70",
-    "rls_lambda": "RLS: forgetting factor, (0, 1]; default 0.95",
-    "rls_p0": "RLS: initial covariance, 1/pulses^2; default 1e-2",
-    "notch_bandwidth_hz": "notch: -3 dB width, Hz; default 20",
-    "notch_mu": "notch: frequency-tracking step, [0, 1); default 0.01",
-    "notch_track_hz": "notch: how far it may move from dither_hz, Hz; default 20",
-    "period_samples": "integer-period: samples per dither period; default fs/dither_hz",
-    "iq_body_order": "kalman-iq: body states (angle, rate, acceleration, jerk), 2 to 4; default 4",
-    "iq_q_body": "kalman-iq: random-walk std of the highest body derivative; default: tuned",
-    "iq_q_phasor": "kalman-iq: random-walk std of the dither phasor, pulses; default: tuned",
-    "iq_q_envelope": "kalman-iq: random-walk std of the envelope rate, pulses/sample; default: tuned",
-    "iq_q_tone": "kalman-iq: random-walk std of each harmonic or coupled tone, pulses; default 0.005",
-    "iq_r": "kalman-iq: measurement noise variance, pulses^2; default 1/12 (quantisation)",
-    "iq_max_harmonic": "kalman-iq: highest odd dither harmonic modelled (1: none); default 5",
-    "iq_track_gain": "kalman-iq: dither-frequency tracking loop gain, 0 (off) to 1; default 0.05",
-    "iq_track_block": "kalman-iq: samples between frequency updates; default 32",
-    "iq_track_limit_hz": "kalman-iq: how far the tracker may move, Hz; default 20",
-    "tune": "kalman-iq: 1 = pick iq_q_body, iq_q_envelope, iq_q_phasor from the record (default), 0 = off",
-}
+#: Settings that take a value on the command line, with their help text (units and defaults
+#: included): generated from the settings registry, so that they cannot disagree with it.
+_SETTING_HELP = {s.name: cli_help(s) for s in SETTINGS.values() if s.cli}
 
 
 #: Seconds at the start of a record that configuration from the data reads (tuning reads 4 s).
@@ -94,20 +60,20 @@ def _setting_value(text: str):
 
 
 def add_setting_arguments(parser: argparse.ArgumentParser) -> None:
-    g = parser.add_argument_group("demodulator settings (a comma list gives each axis its own)")
+    """A ``--flag`` for every setting of the registry that has one (rlgdemod.settings)."""
+    g = parser.add_argument_group("demodulator settings (a comma list gives each gyro its own)")
     for name, help_text in _SETTING_HELP.items():
-        g.add_argument("--" + name.replace("_", "-"), dest="setting_" + name, metavar="V",
-                       help=help_text)
+        g.add_argument(SETTINGS[name].flag, dest="setting_" + name, metavar="V", help=help_text)
 
 
 def add_input_arguments(parser: argparse.ArgumentParser) -> None:
     """How to read a recording and which method: shared by ``demod`` and ``report``."""
-    parser.add_argument("--fs", type=float, default=None, help="sample rate, Hz (default: from "
-                        "the file (.npz fs, a CSV's '# fs=' comment), else 4000)")
+    parser.add_argument("--fs", type=float, default=None, help="sample rate, Hz (default: the "
+                        "file's: .npz fs, a CSV's '# fs=' comment; required for other files)")
     parser.add_argument("--format", choices=["npy", "npz", "csv", "int16", "int32", "int64"],
                         help="input format (default: from the extension)")
     parser.add_argument("--column", help="CSV column(s) by name or 0-based index, or the "
-                        ".npy/.npz array's columns (axes) by index; a comma list for several axes "
+                        ".npy/.npz array's columns (gyros) by index; a comma list for several gyros "
                         "(default: a CSV's 'counts', or counts_0, counts_1... or counts_x..., else "
                         "its first column; an array's every column)")
     parser.add_argument("--counter-bits", type=int, default=None,
@@ -116,27 +82,36 @@ def add_input_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--method", default=None, help="demodulation method: kalman-iq "
                         "(default), kalman-paper (the seed paper's, alias kalman), fir, "
                         "integer-period, lms, rls, notch")
-    parser.add_argument("--zero-lag", choices=["default", "on", "off"], default="default",
-                        help="strippers: on = inside the FIR combination, off = the stripper alone")
+    parser.add_argument("--fir-combination", choices=["default", "on", "off"], default=None,
+                        help="strippers (kalman-paper, lms, rls, notch): on = inside the paper's "
+                        "FIR combination, off = the stripper alone (default: on for kalman-paper, "
+                        "off for the others; kalman-iq, fir and integer-period have no stripper)")
+    # its old name, kept working
+    parser.add_argument("--zero-lag", choices=["default", "on", "off"], default=None,
+                        help=argparse.SUPPRESS)
 
 
 def method_from_args(args) -> tuple[str, bool | None]:
-    """The method and its zero_lag choice, defaults filled in."""
+    """The method and its fir_combination choice (None: the method's default)."""
     from rlgdemod.api import DEFAULT_METHOD
 
     method = args.method if args.method is not None else DEFAULT_METHOD
-    return method, {"default": None, "on": True, "off": False}[args.zero_lag]
+    if args.fir_combination is not None and args.zero_lag is not None:
+        raise InputError("--zero-lag is the old name of --fir-combination: give one of them")
+    choice = args.fir_combination or args.zero_lag or "default"
+    return method, {"default": None, "on": True, "off": False}[choice]
 
 
 def fs_from_args(args, src) -> float:
-    """The sample rate: ``--fs``, else the file's, else 4000 Hz; checked (finite, > 0), and the
-    file named when its own ``fs`` is the bad one."""
+    """The sample rate: ``--fs``, else the file's; checked (finite, > 0), and the file named when
+    its own ``fs`` is the bad one, or when it has none and no ``--fs`` is given."""
     from rlgdemod.api import check_sample_rate
 
     if args.fs is not None:
         return check_sample_rate(args.fs)
     if src.fs is None:
-        return 4000.0
+        raise InputError(f"{src.path}: the file does not say its sample rate (an .npz's fs, a "
+                         f"CSV's '# fs=' comment): give it with --fs HZ")
     try:
         return check_sample_rate(src.fs)
     except InputError as e:
@@ -242,7 +217,7 @@ def _cmd_demod(args) -> int:
         # record streams in chunks from its start, in bounded memory.
         first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
                     min(src.n_samples, args.configure_samples))
-        demod = Demodulator(fs=fs, method=method, n_axes=src.n_axes, zero_lag=zero_lag,
+        demod = Demodulator(fs=fs, method=method, n_gyros=src.n_axes, fir_combination=zero_lag,
                             pickoff=pickoff is not None, whole_record=first >= src.n_samples,
                             **settings)
         if not demod.needs_data:
@@ -254,7 +229,7 @@ def _cmd_demod(args) -> int:
         if demod.needs_data:
             demod.configure(head, where=src.where)
         with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
-                          method=method, input_path=src.path,
+                          method=method, gain_names=demod.gain_names, input_path=src.path,
                           input_counter_bits=src.counter_bits) as out:
             for chunk in itertools.chain([head], chunks):
                 # as many pickoff samples as this chunk has counts: the two stay in step
@@ -269,7 +244,7 @@ def _cmd_demod(args) -> int:
         raise InputError(f"{src.path}: read {done} samples, expected {src.n_samples}")
     if not args.quiet:
         reference = "" if pickoff is None else f", pickoff {pickoff.description}"
-        print(f"{args.output}: {done} samples x {src.n_axes} axis(es) demodulated "
+        print(f"{args.output}: {done} samples x {src.n_axes} gyro(s) demodulated "
               f"(method {method}{reference}, fs {fs:g} Hz, FIR delay {demod.delay} samples"
               f"{src.unwrap_note})")
     return 0

@@ -85,9 +85,10 @@ def run(args: argparse.Namespace) -> int:
     counts = src.read()
     fs = fs_from_args(args, src)
     settings = settings_from_args(args)
-    method, zero_lag = method_from_args(args)
+    method, fir_combination = method_from_args(args)
     try:
-        result = demodulate(counts, fs=fs, method=method, zero_lag=zero_lag, **settings)
+        result = demodulate(counts, fs=fs, method=method, fir_combination=fir_combination,
+                            **settings)
     except InputError as exc:  # e.g. no dither found: say in which file
         raise InputError(f"{src.where}: {exc}") from None
 
@@ -111,8 +112,9 @@ def run(args: argparse.Namespace) -> int:
     extra = {"input": str(src.path), "input_format": src.fmt,
              "input_columns": ", ".join(map(str, src.columns)) or "-",
              "input_counter_bits": src.counter_bits, "fs_source": (
-                 "--fs" if args.fs is not None else ("file" if src.fs is not None else "default")),
-             "truth": truth_from or "none", "method": method, "zero_lag": args.zero_lag,
+                 "--fs" if args.fs is not None else "file"),
+             "truth": truth_from or "none", "method": method,
+             "fir_combination": args.fir_combination or args.zero_lag or "default",
              "command_line_settings": settings or "none (defaults)"}
     title = args.title or f"rlgdemod report: {src.path.name}"
     try:
@@ -122,6 +124,6 @@ def run(args: argparse.Namespace) -> int:
     except InputError as exc:
         raise InputError(f"{src.path}: {exc}") from None
     if not args.quiet:
-        print(f"wrote {path}: {src.n_samples} samples x {src.n_axes} axis(es), method "
+        print(f"wrote {path}: {src.n_samples} samples x {src.n_axes} gyro(s), method "
               f"{method}, {'with' if truth is not None else 'without'} truth")
     return 0

@@ -33,6 +33,7 @@ import numpy as np
 import scipy.signal as sig
 
 from rlgdemod.errors import InputError
+from rlgdemod.settings import FilterSettings, defaults
 
 #: The compiled core's capacities (csrc/rlgd_types.h).
 MAX_FIR_TAPS = 255
@@ -41,18 +42,10 @@ MAX_SOS_SECTIONS = 8
 #: The FIR must suppress the dither at least this much, dB: an exact-but-late angle is its job.
 MIN_DITHER_ATTENUATION_DB = 60.0
 
-#: The seed paper's filter settings (eqs. 15 and 16), with units in the names.
-DEFAULT_FILTER_SETTINGS = {
-    "dither_hz": 343.0,        # centre of the dither reference band-pass, Hz
-    "fir_taps": 81,            # FIR length (odd): delay (taps - 1) / 2 samples
-    "fir_pass_hz": 30.0,       # FIR pass-band edge, Hz
-    "fir_stop_hz": 310.0,      # FIR stop-band edge, Hz
-    "bp_pass_width_hz": 10.0,  # band-pass pass band (between its -bp_pass_db points), Hz: 338-348
-    "bp_stop_width_hz": 60.0,  # band-pass stop edges apart, Hz: 313-373
-    "bp_pass_db": 3.0,         # loss allowed at the pass edges, dB
-    "bp_stop_db": 60.0,        # attenuation required at the stop edges, dB
-    "bp_order": None,          # Butterworth order (sections); None = the smallest that meets the spec
-}
+#: The seed paper's filter settings (eqs. 15 and 16), units in the names: from
+#: :class:`rlgdemod.settings.FilterSettings`, which says each one's meaning (``dither_hz`` 343 is
+#: the design's default; the demodulator finds it in the data when it is not given).
+DEFAULT_FILTER_SETTINGS = defaults(FilterSettings)
 
 
 @dataclass

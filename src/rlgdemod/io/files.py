@@ -18,8 +18,10 @@ Inputs (by extension, or ``fmt=``):
   ``.i32``, ``.i64``): the counter's readings, unwrapped modulo their width.
 
 Outputs by extension: ``.npz`` (arrays ``zero_lag``, ``fir``, ``stripped``, ``gains``, ``counts``
-and ``fs``, ``delay``, ``method``, ``settings`` (JSON text)) or ``.csv`` (columns ``zero_lag``, ``fir``,
-``stripped``, ``w1``, ``w2``, with ``_0``, ``_1``... per axis for several axes, under a
+and ``fs``, ``delay``, ``method``, ``gain_names``, ``settings`` (JSON text)) or ``.csv`` (columns
+``zero_lag``, ``fir``, ``stripped`` and the method's two gains by their names (``w1``, ``w2`` for
+kalman-paper, lms and rls; ``c``, ``rho`` for notch; ``phasor_i``, ``phasor_q`` for kalman-iq; none
+for fir and integer-period), with ``_0``, ``_1``... per gyro for several gyros, under a
 ``# fs=... delay=... method=...`` comment line and a header).
 
 Examples
@@ -686,12 +688,15 @@ class ResultWriter:
     """
 
     def __init__(self, path, n_samples: int, n_axes: int, *, fs: float, delay: int, method: str,
-                 settings=None, input_path=None, input_counter_bits: int | None = None):
+                 gain_names, settings=None, input_path=None,
+                 input_counter_bits: int | None = None):
         self.path = Path(path)
+        self.gain_names = tuple(gain_names)  # the result's (DemodResult.gain_names): () for none
         self.input_counter_bits = input_counter_bits
         self.kind = self.check_path(self.path, input_path)
         self.n, self.m = int(n_samples), int(n_axes)
-        self.meta = {"fs": float(fs), "delay": int(delay), "method": method}
+        self.meta = {"fs": float(fs), "delay": int(delay), "method": method,
+                     "gain_names": np.array(self.gain_names, dtype=str)}
         self.set_settings(settings)
         self.pos = 0
 
@@ -715,7 +720,7 @@ class ResultWriter:
             # and never touches an existing one.
             self._partial = self.path.with_name(self.path.name + ".partial")
             self._fh = open(self._partial, "w", newline="")
-            names = ["zero_lag", "fir", "stripped", "w1", "w2"]
+            names = ["zero_lag", "fir", "stripped", *self.gain_names]
             header = names if self.m == 1 else [f"{c}_{a}" for a in range(self.m) for c in names]
             # A comment line first, so that `rlgdemod evaluate` finds fs and the delay.
             # counter_bits: evaluate puts a separate truth on the wrapped counter's scale with it
@@ -757,7 +762,8 @@ class ResultWriter:
             fir = result.fir.reshape(k, m)
             st = result.stripped.reshape(k, m)
             g = result.gains.reshape(k, m, 2)
-            block = np.stack([zl, fir, st, g[..., 0], g[..., 1]], axis=2).reshape(k, 5 * m)
+            cols = [zl, fir, st] + [g[..., j] for j in range(len(self.gain_names))]
+            block = np.stack(cols, axis=2).reshape(k, len(cols) * m)
             np.savetxt(self._fh, block, delimiter=",", fmt="%.17g")
         else:
             sl = slice(self.pos, self.pos + k)
@@ -810,7 +816,9 @@ def load_result(path):
     if missing:
         raise InputError(f"{path}: missing array(s) {', '.join(missing)}")
     settings = json.loads(str(z["settings"])) if "settings" in z.files else []
+    # a file without a method is not one of ours: its method is not known, nor its gains' names
+    names = tuple(str(n) for n in z["gain_names"]) if "gain_names" in z.files else None
     return DemodResult(zero_lag=z["zero_lag"], fir=z["fir"], stripped=z["stripped"],
                        gains=z["gains"], fs=float(z["fs"]), delay=int(z["delay"]),
-                       method=str(z["method"]) if "method" in z.files else "kalman",
-                       settings=settings)
+                       method=str(z["method"]) if "method" in z.files else "unknown",
+                       settings=settings, gain_names=names)

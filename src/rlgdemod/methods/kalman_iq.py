@@ -39,22 +39,12 @@ import numpy as np
 import scipy.linalg as la
 
 from rlgdemod.errors import InputError
+from rlgdemod.settings import KalmanIQSettings, defaults
 
-#: The estimator's settings and their defaults (units in the comments).
-DEFAULT_IQ = {
-    "iq_body_order": 4,         # body states: angle .. its (order-1)th derivative, 2 to 4
-    "iq_q_body": 1e-3,          # random-walk std of the highest body derivative, pulses/sample^(order-1)
-                                # (manoeuvre-safe: follows 400 deg/s^2 steps; tuning goes lower at rest)
-    "iq_q_phasor": 0.2,         # random-walk std of the dither phasor, pulses
-    "iq_q_envelope": 0.01,      # random-walk std of the dither envelope rate, pulses/sample
-    "iq_q_tone": 0.005,         # random-walk std of each harmonic or coupled tone, pulses
-    "iq_r": 1.0 / 12.0,         # measurement noise variance (counter quantisation), pulses^2
-    "iq_max_harmonic": 5,       # odd harmonics 3 .. this are modelled (1: none)
-    "iq_track_gain": 0.05,      # frequency-tracking loop gain per update, 0 (off) to 1
-    "iq_track_block": 32,       # samples between frequency updates
-    "iq_track_limit_hz": 20.0,  # largest distance the tracker may move from the start frequency, Hz
-    "tune": True,               # pick iq_q_body, iq_q_envelope, iq_q_phasor from the record
-}
+#: The estimator's settings and their defaults: :class:`rlgdemod.settings.KalmanIQSettings` says
+#: each one's type, unit and meaning (``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor``: the
+#: untuned values; ``tune`` picks them from the record).
+DEFAULT_IQ = defaults(KalmanIQSettings)
 
 #: Candidates :func:`tune_iqkf` tries: (iq_q_body, iq_q_envelope, iq_q_phasor). Four dither models,
 #: from stiff (a steady drive: the phasor hardly moves, so a step of body acceleration cannot hide in
@@ -434,3 +424,56 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         scores.append((cand, worst))
     best = min(scores, key=lambda t: t[1])[0]
     return best, scores
+
+
+def tune_for_stream(z: np.ndarray | None, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
+                    coupled_hz=(), precision: str = "double", whole_record: bool = False,
+                    seconds: float = 4.0, **iq) -> dict:
+    """The tuning policy of a demodulator: :func:`tune_iqkf` on a record's first chunk ``z``
+    (unwrapped counts), with its guards; returns the report (``settings["tuning"]``), whose
+    ``chosen`` holds the three ``iq_q_*`` (absent when the chunk is too short to tune on).
+
+    It tunes on the record's start and, when ``z`` is the whole record (``whole_record``), on its
+    most agile stretch too (worst window's score). On a start alone that held no manoeuvre (a
+    stream whose rest is unseen), ``iq_q_body`` is kept at the manoeuvre-safe floor
+    :data:`Q_BODY_SAFE`. A first chunk shorter than 1 s + the FIR delay is not tuned on: the
+    defaults ``iq`` are used, and the report says so.
+    """
+    delay = (len(fir_taps) - 1) // 2
+    need = int(round(1.0 * fs)) + delay
+    if z is None or z.shape[0] < need:
+        have = 0 if z is None else z.shape[0]
+        return {"skipped": f"first chunk of {have} samples, tuning needs {need}: defaults used "
+                           f"(iq_q_body {iq['iq_q_body']:g}, manoeuvre-safe)"}
+    win = int(round(seconds * fs))
+    to_si = fs * fs  # pulses/sample^2 -> pulses/s^2
+    a0, _ = fir_acceleration(z[:win], fir_taps)
+    starts, note = [0], None
+    if whole_record and z.shape[0] > win:
+        a_all, where = fir_acceleration(z, fir_taps)
+        if a_all >= MANOEUVRE_ACCEL and a_all > 1.5 * a0:
+            starts.append(int(min(max(where - win // 2, 0), z.shape[0] - win)))
+            note = (f"the record's most agile stretch (peak {a_all * to_si:.3g} pulses/s^2 at "
+                    f"{where / fs:.2f} s) is later than the first {seconds:g} s (peak "
+                    f"{a0 * to_si:.3g} pulses/s^2): tuned on both, worst window's score")
+        else:
+            note = (f"whole record scanned: peak acceleration {a_all * to_si:.3g} pulses/s^2, "
+                    f"{'within' if a_all <= 1.5 * a0 or a_all < MANOEUVRE_ACCEL else 'beyond'} "
+                    f"the first {seconds:g} s's {a0 * to_si:.3g}: tuned on the start")
+    best, scores = tune_iqkf(z, fs, dither_hz, fir_taps, coupled_hz=coupled_hz,
+                             precision=precision, seconds=seconds, starts=starts, **iq)
+    best = dict(best)
+    if not whole_record and a0 < MANOEUVRE_ACCEL and best["iq_q_body"] < Q_BODY_SAFE:
+        note = (f"no motion in the tuning window (peak acceleration {a0 * to_si:.3g} pulses/s^2, "
+                f"below {MANOEUVRE_ACCEL * to_si:.3g}) and the rest of the stream unseen: "
+                f"iq_q_body kept >= {Q_BODY_SAFE:g} (tuning chose {best['iq_q_body']:g}) so later "
+                f"manoeuvres are followed (acceleration steps of 400 deg/s^2 at 0.466 arcsec/pulse "
+                f"= 8e5 pulses/s^2 tested)")
+        best["iq_q_body"] = Q_BODY_SAFE
+    rep = {"criterion": "rms + 0.1 max of zero_lag - aligned FIR, pulses (worst window)",
+           "samples": int(min(z.shape[0], win)), "window_starts": [int(a) for a in starts],
+           "accel_first_window_pulses_s2": a0 * to_si,
+           "candidates": [{**c, "score_pulses": sc} for c, sc in scores], "chosen": best}
+    if note:
+        rep["guard"] = note
+    return rep

@@ -23,8 +23,11 @@ from __future__ import annotations
 import numpy as np
 import scipy.signal as sig
 
-#: The Kalman settings' defaults (the same values as ``rlgd_kalman_default_config`` in the C core).
-DEFAULT_KALMAN = {"q1": 3e-4, "q2": 3e-4, "q3": 0.05, "r": 0.1, "p_gain": 1.0, "p3": 1e4, "p4": 1e4}
+from rlgdemod.settings import KalmanSettings, defaults
+
+#: The Kalman settings' defaults, from :mod:`rlgdemod.settings` (where ``rlgd_kalman_default_config``
+#: of the C core is held against them).
+DEFAULT_KALMAN = defaults(KalmanSettings)
 
 
 def fir_reference(counts: np.ndarray, taps: np.ndarray) -> np.ndarray:

@@ -11,7 +11,7 @@ Examples
 >>> from rlgdemod.design.filters import design_filters
 >>> k = np.arange(600)
 >>> counts = np.floor(300 * np.sin(2 * np.pi * 343 * k / 4000) + 0.5 * k).astype(np.int64)
->>> out = method_reference("lms", counts, design_filters(4000.0), zero_lag=True)
+>>> out = method_reference("lms", counts, design_filters(4000.0), fir_combination=True)
 >>> sorted(out)
 ['fir', 'gains', 'stripped', 'zero_lag']
 """
@@ -161,9 +161,9 @@ def combine_reference(counts, fir_taps, d: np.ndarray) -> np.ndarray:
     return low + (s_rel - s_late)
 
 
-def method_reference(method: str, counts, design, *, zero_lag: bool | None = None, pickoff=None,
-                     **settings) -> dict:
-    """Any registered method on one axis, as :func:`rlgdemod.demodulate` computes it; pulses.
+def method_reference(method: str, counts, design, *, fir_combination: bool | None = None,
+                     pickoff=None, **settings) -> dict:
+    """Any registered method on one gyro, as :func:`rlgdemod.demodulate` computes it; pulses.
 
     ``design`` is a :class:`rlgdemod.design.filters.FilterDesign`; ``settings`` the method's own (defaults
     as in the package). Returns ``zero_lag``, ``fir``, ``stripped`` and ``gains`` (NaN where the
@@ -188,7 +188,7 @@ def method_reference(method: str, counts, design, *, zero_lag: bool | None = Non
     pole = math.exp(-2 * math.pi * s["hp_hz"] / fs)
     if method == "kalman":
         d, gains = kalman_reference(z, a, {k: s[k] for k in DEFAULT_KALMAN})
-        zero_lag = True if zero_lag is None else zero_lag
+        fir_combination = True if fir_combination is None else fir_combination
     elif method == "lms":
         d, gains = lms_reference(z, a, s["lms_mu"], pole)
     elif method == "rls":
@@ -199,7 +199,7 @@ def method_reference(method: str, counts, design, *, zero_lag: bool | None = Non
     else:
         raise ValueError(f"no reference for method {method!r}")
     stripped = z.astype(np.float64) - d
-    if zero_lag:
+    if fir_combination:
         zl = combine_reference(z, design.fir_taps, d)
     elif method == "notch":  # strip first, then filter: the FIR of Z - d, d = 0 before the record
         zl = low - np.convolve(np.concatenate([np.zeros(len(design.fir_taps) - 1), d]),

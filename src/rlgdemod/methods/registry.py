@@ -7,15 +7,11 @@ Adding a method takes a :class:`Method` with a ``build`` function returning an o
 for a three-line adapter), and a ``register(...)`` call below; ``demodulate``, ``Demodulator``, the
 comparison and the command line pick it up from here.
 
-Method settings (all per axis; units in the names where they have one):
-
-* ``kalman``: ``q1``, ``q2``, ``q3``, ``r``, ``p_gain``, ``p3``, ``p4`` (see :mod:`rlgdemod.methods.reference`).
-* ``lms``: ``lms_mu`` (step, 1/pulses^2), ``hp_hz`` (corner of the high-pass on the increments, Hz).
-* ``rls``: ``rls_lambda`` (forgetting factor), ``rls_p0`` (initial covariance, 1/pulses^2), ``hp_hz``.
-* ``notch``: ``notch_bandwidth_hz``, ``notch_mu`` (frequency-tracking step, 0 = fixed notch),
-  ``notch_track_hz`` (how far the notch may move from ``dither_hz``).
-* ``integer-period``: ``period_samples`` (None: ``fs / dither_hz``; ``"measure"``: from the dither
-  frequency measured on the data, see :func:`measure_dither_hz`).
+The registry only dispatches: each method's settings (all per gyro) are its group in
+:mod:`rlgdemod.settings` (types, defaults, units, checks: kalman ``KalmanSettings``, lms
+``LmsSettings``, rls ``RlsSettings``, notch ``NotchSettings``, integer-period
+``IntegerPeriodSettings``, kalman-iq ``KalmanIQSettings``), kalman-iq's design and tuning are in
+:mod:`rlgdemod.methods.kalman_iq`.
 """
 
 from __future__ import annotations
@@ -26,68 +22,28 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from rlgdemod import settings as _settings
+from rlgdemod.design.autoconfig import detect_dither
 from rlgdemod.core import binding as _core
 from rlgdemod.errors import InputError
-from rlgdemod.methods.reference import DEFAULT_KALMAN
+from rlgdemod.methods import kalman_iq as _kalman_iq
+from rlgdemod.settings import (IntegerPeriodSettings, KalmanIQSettings, KalmanSettings,
+                               LmsSettings, NotchSettings, RlsSettings)
 
-#: Defaults of the LMS and RLS strippers' settings (the C core's rlgd_lms/rls_default_config at
-#: 4 kHz; docs/methods.md says what they were tuned on).
-DEFAULT_LMS = {"lms_mu": 3e-6, "hp_hz": 70.0}
-DEFAULT_RLS = {"rls_lambda": 0.95, "rls_p0": 1e-2, "hp_hz": 70.0}
+#: Defaults of the LMS and RLS strippers' settings (from rlgdemod.settings, where the C core's
+#: rlgd_lms/rls_default_config are held against them; docs/methods.md says what they were tuned on).
+DEFAULT_LMS = _settings.defaults(LmsSettings)
+DEFAULT_RLS = _settings.defaults(RlsSettings)
 #: Defaults of the adaptive notch (its centre starts at ``dither_hz``).
-DEFAULT_NOTCH = {"notch_bandwidth_hz": 20.0, "notch_mu": 1e-2, "notch_track_hz": 20.0}
+DEFAULT_NOTCH = _settings.defaults(NotchSettings)
 #: Default of the integer-period moving average.
-DEFAULT_INTEGER_PERIOD = {"period_samples": None}
+DEFAULT_INTEGER_PERIOD = _settings.defaults(IntegerPeriodSettings)
 
 
-def _positive(name, v, axis):
-    try:
-        x = float(v)
-    except (TypeError, ValueError):
-        raise InputError(f"setting {name} (axis {axis}) must be a number, got {v!r}") from None
-    if not (math.isfinite(x) and x > 0):
-        raise InputError(f"setting {name} (axis {axis}) must be positive and finite, got {v!r}")
-    return x
-
-
-def _non_negative(name, v, axis):
-    try:
-        x = float(v)
-    except (TypeError, ValueError):
-        raise InputError(f"setting {name} (axis {axis}) must be a number, got {v!r}") from None
-    if not (math.isfinite(x) and x >= 0):
-        raise InputError(f"setting {name} (axis {axis}) must be >= 0 and finite, got {v!r}")
-    return x
-
-
-def _fraction(lo_open: bool, hi_open: bool):
-    def check(name, v, axis):
-        x = _non_negative(name, v, axis)
-        if (x <= 0 if lo_open else x < 0) or (x >= 1 if hi_open else x > 1):
-            rng = f"{'(' if lo_open else '['}0, 1{')' if hi_open else ']'}"
-            raise InputError(f"setting {name} (axis {axis}) must be in {rng}, got {v!r}")
-        return x
-    return check
-
-
-def _bounded(hi: float):
-    """Positive and at most ``hi``: beyond it the method's arithmetic is no longer meaningful."""
-    def check(name, v, axis):
-        x = _positive(name, v, axis)
-        if x > hi:
-            raise InputError(f"setting {name} (axis {axis}) must be at most {hi:g}, got {v!r}")
-        return x
-    return check
-
-
-def _period(name, v, axis):
-    if v is None or v == "measure":
-        return v
-    x = _positive(name, v, axis)
-    if not 2.0 <= x <= 1024.0:
-        raise InputError(f"setting {name} (axis {axis}) must be 2 to 1024 samples (the core's "
-                         f"capacity), None (fs / dither_hz) or 'measure', got {v!r}")
-    return x
+def own_settings(group: type) -> dict:
+    """A method's own settings, as :attr:`Method.settings` holds them: name -> (default, check)."""
+    return {name: (_settings.SETTINGS[name].default, _settings.SETTINGS[name].check)
+            for name in _settings.names(group)}
 
 
 @dataclass(frozen=True)
@@ -101,18 +57,26 @@ class Method:
     summary : str
         One line for tables and ``--help``.
     settings : dict
-        The method's own settings: name -> (default, check(name, value, axis) -> value).
+        The method's own settings: name -> (default, check(name, value, gyro) -> value), from its
+        group in :mod:`rlgdemod.settings` (:func:`own_settings`).
     strips : bool
-        It has a dither estimate d(k): ``zero_lag=True`` puts it into the FIR combination.
-    zero_lag_default : bool
-        ``zero_lag`` when not given.
+        It has a dither estimate d(k): ``fir_combination=True`` puts it into the FIR combination.
+    fir_combination_default : bool
+        ``fir_combination`` when not given.
     takes_pickoff : bool
         It can use an external dither pickoff as its reference.
     build : callable
         ``build(ctx) -> core``: ``ctx`` is an :class:`AxisContext`; the core has ``process(counts,
         pickoff, zero_lag, fir, stripped, gains)`` and ``reset()``.
     gains : str
-        What ``DemodResult.gains`` holds for it.
+        What ``DemodResult.gains`` holds for it, in words.
+    gain_names : tuple of str
+        The two gains' names (``DemodResult.gain_names``, the output files' columns): ``()`` for a
+        method without gains (its gains are NaN).
+    gain_labels : tuple of str
+        The gains as the figures label them (default: their names).
+    gain_unit : str
+        Their unit ("" for dimensionless coefficients).
     lag : str
         The latency of its ``zero_lag`` output, in words.
     """
@@ -121,14 +85,21 @@ class Method:
     summary: str
     settings: dict
     strips: bool
-    zero_lag_default: bool
+    fir_combination_default: bool
     takes_pickoff: bool
     build: Callable
     gains: str = "NaN (no gains)"
+    gain_names: tuple = ()
+    gain_labels: tuple = ()
+    gain_unit: str = ""
     lag: str = "0"
     #: ``needs_data(own_settings, given) -> bool``: build from the first chunk (a setting is
     #: measured or tuned on it); ``given``: the names of the settings the user gave.
     needs_data: Callable = lambda own, given: own.get("period_samples") == "measure"
+
+    def __post_init__(self):
+        if not self.gain_labels:
+            object.__setattr__(self, "gain_labels", tuple(self.gain_names))
 
     def __reduce__(self):
         # a method's functions are closures (not picklable): a copy or a pickle refers to the
@@ -144,7 +115,7 @@ class AxisContext:
     design: object          # rlgdemod.design.filters.FilterDesign
     settings: dict          # every setting, validated (filter + method + counter_bits, precision)
     precision: str
-    zero_lag: bool
+    fir_combination: bool   # the stripper inside the paper's FIR combination
     pickoff: bool
     yardstick: bool = True  # also compute .fir when the method does not need it
     coupled_hz: tuple = ()  # the other gyros' dither frequencies, Hz (several axes)
@@ -160,6 +131,16 @@ def register(method: Method) -> Method:
     """Add ``method`` to the registry (replacing one of the same name) and return it."""
     REGISTRY[method.name] = method
     return method
+
+
+def gain_labels(name: str) -> tuple:
+    """How the figures label method ``name``'s two gains (its ``gain_labels`` with the unit): one
+    source for every figure; ("w1", "w2") for a method without gains or not registered."""
+    spec = REGISTRY.get(name)
+    if spec is None or not spec.gain_names:
+        return ("w1", "w2")
+    return tuple(f"{label}, {spec.gain_unit}" if spec.gain_unit else label
+                 for label in spec.gain_labels)
 
 
 def get(name) -> Method:
@@ -187,8 +168,6 @@ def measure_dither_hz(counts, fs: float) -> float:
     >>> round(measure_dither_hz(z, 4000.0), 1)
     343.3
     """
-    from rlgdemod.design.autoconfig import detect_dither
-
     z = np.asarray(counts, dtype=np.int64)
     if z.ndim != 1:
         raise InputError(f"measuring the dither frequency needs a 1-D record, got shape {z.shape}")
@@ -203,7 +182,7 @@ class _PipelineCore:
     """rlgd_pipeline behind the registry's process signature (the paper's method, as before)."""
 
     def __init__(self, ctx: AxisContext):
-        kal = {k: ctx.settings[k] for k in DEFAULT_KALMAN}
+        kal = {k: ctx.settings[k] for k in _settings.names(KalmanSettings)}
         self._p = _core.Pipeline(ctx.design.fir_taps, ctx.design.bandpass_sos, kal,
                                  precision=ctx.precision)
 
@@ -216,7 +195,7 @@ class _PipelineCore:
 
 def _demod_settings(ctx: AxisContext) -> dict:
     s = dict(ctx.settings)
-    s.update(zero_lag=ctx.zero_lag, pickoff=ctx.pickoff, yardstick=ctx.yardstick)
+    s.update(zero_lag=ctx.fir_combination, pickoff=ctx.pickoff, yardstick=ctx.yardstick)
     if "hp_hz" in s:
         s["hp_pole"] = math.exp(-2.0 * math.pi * s["hp_hz"] / ctx.fs)
         if not 0.0 <= s["hp_pole"] < 1.0:
@@ -227,7 +206,7 @@ def _demod_settings(ctx: AxisContext) -> dict:
 
 def _build_demod(name: str):
     def build(ctx: AxisContext):
-        if name == "kalman" and ctx.zero_lag and not ctx.pickoff and ctx.yardstick:
+        if name == "kalman" and ctx.fir_combination and not ctx.pickoff and ctx.yardstick:
             return _PipelineCore(ctx)  # bit-identical to rlgd_demod's KALMAN (tested)
         s = _demod_settings(ctx)
         if name == "integer-period":
@@ -249,40 +228,37 @@ def _build_demod(name: str):
     return build
 
 
-_KALMAN_CHECKS = {k: (v, _positive) for k, v in DEFAULT_KALMAN.items()}
+_W = ("w1", "w2")  # the strippers' two gains on the reference a(k), a(k-1)
 
 register(Method(
     name="kalman", summary="the seed paper: FIR + Kalman stripper over the FIR's delay",
-    settings=_KALMAN_CHECKS, strips=True, zero_lag_default=True, takes_pickoff=True,
-    build=_build_demod("kalman"), gains="w1, w2 on the reference a(k), a(k-1)",
-    lag="0 (zero_lag=False: 0, the stripped angle)"))
+    settings=own_settings(KalmanSettings), strips=True, fir_combination_default=True, takes_pickoff=True,
+    build=_build_demod("kalman"), gains="w1, w2 on the reference a(k), a(k-1)", gain_names=_W,
+    lag="0 (fir_combination=False: 0, the stripped angle)"))
 register(Method(
     name="fir", summary="high-rate sampling + the linear-phase FIR low-pass alone",
-    settings={}, strips=False, zero_lag_default=False, takes_pickoff=False,
+    settings={}, strips=False, fir_combination_default=False, takes_pickoff=False,
     build=_build_demod("fir"), lag="(taps - 1) / 2 samples (40 at the defaults)"))
 register(Method(
     name="integer-period", summary="moving average over exactly one dither period (classical)",
-    settings={"period_samples": (None, _period)}, strips=False, zero_lag_default=False,
+    settings=own_settings(IntegerPeriodSettings), strips=False, fir_combination_default=False,
     takes_pickoff=False, build=_build_demod("integer-period"), lag="half a period"))
 register(Method(
     name="lms", summary="LMS stripper on the high-passed increment (Widrow; Honeywell US 7440109)",
-    settings={"lms_mu": (DEFAULT_LMS["lms_mu"], _positive), "hp_hz": (DEFAULT_LMS["hp_hz"], _positive)},
-    strips=True, zero_lag_default=False, takes_pickoff=True, build=_build_demod("lms"),
-    gains="w1, w2 on the reference a(k), a(k-1)"))
+    settings=own_settings(LmsSettings),
+    strips=True, fir_combination_default=False, takes_pickoff=True, build=_build_demod("lms"),
+    gains="w1, w2 on the reference a(k), a(k-1)", gain_names=_W))
 register(Method(
     name="rls", summary="RLS stripper with a forgetting factor, same error and reference as lms",
-    settings={"rls_lambda": (DEFAULT_RLS["rls_lambda"], _fraction(True, False)),
-              "rls_p0": (DEFAULT_RLS["rls_p0"], _bounded(1e3)), "hp_hz": (DEFAULT_RLS["hp_hz"], _positive)},
-    strips=True, zero_lag_default=False, takes_pickoff=True, build=_build_demod("rls"),
-    gains="w1, w2 on the reference a(k), a(k-1)"))
+    settings=own_settings(RlsSettings),
+    strips=True, fir_combination_default=False, takes_pickoff=True, build=_build_demod("rls"),
+    gains="w1, w2 on the reference a(k), a(k-1)", gain_names=_W))
 register(Method(
     name="notch", summary="adaptive notch on the dither, then the FIR (Zhang Di 2022)",
-    settings={"notch_bandwidth_hz": (DEFAULT_NOTCH["notch_bandwidth_hz"], _positive),
-              "notch_mu": (DEFAULT_NOTCH["notch_mu"], _fraction(False, True)),
-              "notch_track_hz": (DEFAULT_NOTCH["notch_track_hz"], _non_negative)},
-    strips=True, zero_lag_default=False, takes_pickoff=False, build=_build_demod("notch"),
-    gains="the lattice's c = -cos(2 pi f_notch / fs) and rho (bandwidth)",
-    lag="(taps - 1) / 2 samples (zero_lag=True: 0)"))
+    settings=own_settings(NotchSettings),
+    strips=True, fir_combination_default=False, takes_pickoff=False, build=_build_demod("notch"),
+    gains="the lattice's c = -cos(2 pi f_notch / fs) and rho (bandwidth)", gain_names=("c", "rho"),
+    lag="(taps - 1) / 2 samples (fir_combination=True: 0)"))
 
 register(replace(REGISTRY["kalman"], name="kalman-paper",
                  summary="the seed paper's method as published (alias: kalman)"))
@@ -291,54 +267,25 @@ register(replace(REGISTRY["kalman"], name="kalman-paper",
 # --------------------------------------------------------------------------------------------------
 # kalman-iq: the resonator-IQ estimator (docs/zero_latency_estimator.md)
 
-def _iq_checks() -> dict:
-    from rlgdemod.methods.kalman_iq import DEFAULT_IQ
-
-    def whole(lo, hi):
-        def check(name, v, axis):
-            if isinstance(v, bool) or not float(v).is_integer() or not lo <= int(v) <= hi:
-                raise InputError(f"setting {name} (axis {axis}) must be a whole number {lo} to "
-                                 f"{hi}, got {v!r}")
-            return int(v)
-        return check
-
-    def flag(name, v, axis):
-        if not isinstance(v, (bool, np.bool_, int)) or v not in (0, 1):
-            raise InputError(f"setting {name} (axis {axis}) must be True or False, got {v!r}")
-        return bool(v)
-
-    checks = {"iq_body_order": whole(2, 4), "iq_max_harmonic": whole(1, 15),
-              "iq_track_gain": _fraction(False, False), "iq_track_block": whole(1, 1 << 20),
-              "iq_track_limit_hz": _non_negative, "tune": flag}
-    return {k: (v, checks.get(k, _positive)) for k, v in DEFAULT_IQ.items()}
-
-
 #: Settings of kalman-iq that tuning from the data chooses; giving any of them turns tuning off.
 IQ_TUNED_KEYS = ("iq_q_body", "iq_q_envelope", "iq_q_phasor")
 
 
 class _IQCore:
-    """rlgd_iqpipe behind the registry's process signature; ``report`` says what it chose."""
+    """rlgd_iqpipe behind the registry's process signature; ``report`` says what it chose (the
+    tuning itself is kalman_iq.tune_for_stream's)."""
 
     def __init__(self, ctx: AxisContext):
-        from rlgdemod.methods.kalman_iq import design_iqkf
-
         s = ctx.settings
-        iq = {k: s[k] for k in _iq_checks() if k != "tune"}
+        iq = {k: s[k] for k in _settings.names(KalmanIQSettings) if k != "tune"}
         self.report: dict = {}
-        tuned_given = [k for k in IQ_TUNED_KEYS if k in ctx.given]
-        if s["tune"] and not tuned_given:
-            z = ctx.first_chunk
-            need = int(round(1.0 * ctx.fs)) + ctx.design.delay_samples
-            if z is not None and z.shape[0] >= need:
-                self.report["tuning"] = self._tune(ctx, z, iq)
-                iq.update(self.report["tuning"]["chosen"])
-            else:
-                have = 0 if z is None else z.shape[0]
-                self.report["tuning"] = {"skipped": f"first chunk of {have} samples, tuning needs "
-                                                    f"{need}: defaults used (iq_q_body "
-                                                    f"{iq['iq_q_body']:g}, manoeuvre-safe)"}
-        self.design = design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
+        if s["tune"] and not set(IQ_TUNED_KEYS) & set(ctx.given):
+            self.report["tuning"] = _kalman_iq.tune_for_stream(
+                ctx.first_chunk, ctx.fs, s["dither_hz"], ctx.design.fir_taps,
+                coupled_hz=ctx.coupled_hz, precision=ctx.precision,
+                whole_record=ctx.whole_record, **iq)
+            iq.update(self.report["tuning"].get("chosen", {}))
+        self.design = _kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
         self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision)
         self._fs = ctx.fs
         self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),
@@ -346,46 +293,6 @@ class _IQCore:
                             "iq_states": self.design.num_states,
                             "iq_innovation_var_pulses2": self.design.innovation_var,
                             "dither_hz_tracked": float(s["dither_hz"])})
-
-    @staticmethod
-    def _tune(ctx: AxisContext, z: np.ndarray, iq: dict) -> dict:
-        """Tune on the record's start and, for a whole record, on its most agile stretch too; on a
-        start alone that held no manoeuvre, keep iq_q_body at the manoeuvre-safe floor."""
-        from rlgdemod.methods.kalman_iq import MANOEUVRE_ACCEL, Q_BODY_SAFE, fir_acceleration, tune_iqkf
-
-        fs, taps, seconds = ctx.fs, ctx.design.fir_taps, 4.0
-        win = int(round(seconds * fs))
-        to_si = fs * fs  # pulses/sample^2 -> pulses/s^2
-        a0, _ = fir_acceleration(z[:win], taps)
-        starts, note = [0], None
-        if ctx.whole_record and z.shape[0] > win:
-            a_all, where = fir_acceleration(z, taps)
-            if a_all >= MANOEUVRE_ACCEL and a_all > 1.5 * a0:
-                starts.append(int(min(max(where - win // 2, 0), z.shape[0] - win)))
-                note = (f"the record's most agile stretch (peak {a_all * to_si:.3g} pulses/s^2 at "
-                        f"{where / fs:.2f} s) is later than the first {seconds:g} s (peak "
-                        f"{a0 * to_si:.3g} pulses/s^2): tuned on both, worst window's score")
-            else:
-                note = (f"whole record scanned: peak acceleration {a_all * to_si:.3g} pulses/s^2, "
-                        f"{'within' if a_all <= 1.5 * a0 or a_all < MANOEUVRE_ACCEL else 'beyond'} "
-                        f"the first {seconds:g} s's {a0 * to_si:.3g}: tuned on the start")
-        best, scores = tune_iqkf(z, fs, ctx.settings["dither_hz"], taps, coupled_hz=ctx.coupled_hz,
-                                 precision=ctx.precision, seconds=seconds, starts=starts, **iq)
-        best = dict(best)
-        if not ctx.whole_record and a0 < MANOEUVRE_ACCEL and best["iq_q_body"] < Q_BODY_SAFE:
-            note = (f"no motion in the tuning window (peak acceleration {a0 * to_si:.3g} pulses/s^2, "
-                    f"below {MANOEUVRE_ACCEL * to_si:.3g}) and the rest of the stream unseen: "
-                    f"iq_q_body kept >= {Q_BODY_SAFE:g} (tuning chose {best['iq_q_body']:g}) so later "
-                    f"manoeuvres are followed (acceleration steps of 400 deg/s^2 at 0.466 arcsec/pulse "
-                    f"= 8e5 pulses/s^2 tested)")
-            best["iq_q_body"] = Q_BODY_SAFE
-        rep = {"criterion": "rms + 0.1 max of zero_lag - aligned FIR, pulses (worst window)",
-               "samples": int(min(z.shape[0], win)), "window_starts": [int(a) for a in starts],
-               "accel_first_window_pulses_s2": a0 * to_si,
-               "candidates": [{**c, "score_pulses": sc} for c, sc in scores], "chosen": best}
-        if note:
-            rep["guard"] = note
-        return rep
 
     def reset(self):
         self._p.reset()
@@ -401,8 +308,10 @@ class _IQCore:
 register(Method(
     name="kalman-iq",
     summary="resonator-IQ Kalman: dither phasor + harmonics + body to jerk, tuned from the data",
-    settings=_iq_checks(), strips=False, zero_lag_default=False, takes_pickoff=False,
-    build=_IQCore, gains="the dither phasor's in-phase and quadrature parts, pulses",
+    settings=own_settings(KalmanIQSettings), strips=False, fir_combination_default=False,
+    takes_pickoff=False, build=_IQCore, gains="the dither phasor's in-phase and quadrature parts, pulses",
+    gain_names=("phasor_i", "phasor_q"), gain_labels=("dither phasor I", "dither phasor Q"),
+    gain_unit="pulses",
     # tuned on the first chunk unless tune is off or a tuned parameter is given
     needs_data=lambda own, given: bool(own.get("tune")) and not set(IQ_TUNED_KEYS) & set(given),
     lag="0"))

@@ -6,8 +6,9 @@ combination) on one record and scores all of them the same way, with
 output, which is what they give in real time). Against a truth when there is one (a simulated
 record, a turntable), else against the time-aligned FIR of the counts, ``fir[k + D]``.
 
-Row labels: ``NAME`` (the method with its default ``zero_lag``), ``NAME+zl`` (``zero_lag=True``: the
-FIR + stripper combination), ``NAME-zl`` (``zero_lag=False``: the stripper alone), each optionally
+Row labels: ``NAME`` (the method with its default ``fir_combination``), ``NAME+zl``
+(``fir_combination=True``: the FIR + stripper combination), ``NAME-zl`` (``fir_combination=False``:
+the stripper alone), each optionally
 followed by ``/pickoff`` (the external pickoff as the reference). The default rows are
 :data:`DEFAULT_ROWS`, plus the ``/pickoff`` rows of kalman, lms and rls when a pickoff is given.
 
@@ -34,6 +35,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -41,7 +43,7 @@ import numpy as np
 
 from rlgdemod.design import autoconfig as _autoconfig
 from rlgdemod.methods import registry as _methods
-from rlgdemod.api import _method_settings, demodulate
+from rlgdemod.api import check_sample_rate, demodulate, method_settings
 from rlgdemod.core.counter import CounterUnwrapper, as_counts, truth_on_counter_scale
 from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS, design_filters
 from rlgdemod.errors import InputError
@@ -71,7 +73,8 @@ _COLUMNS = (  # key, header, format
 
 
 def parse_label(label: str) -> tuple[str, bool | None, bool]:
-    """``"lms+zl/pickoff"`` -> ``("lms", True, True)``: method, zero_lag (None = default), pickoff.
+    """``"lms+zl/pickoff"`` -> ``("lms", True, True)``: method, fir_combination (None = default),
+    pickoff.
 
     Examples
     --------
@@ -214,10 +217,10 @@ def _cost_ns(method: str, used: dict, fs: float, pickoff: np.ndarray | None,
     spec = _methods.get(method)
     s = _settings_as_used(spec, used)
     design = design_filters(fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS})
-    own = _method_settings(spec, s, 0)
+    own = method_settings(spec, s, 0)
     m = min(z.size, COST_SAMPLES)
     ctx = _methods.AxisContext(fs=fs, design=design, settings={**design.settings, **own},
-                               precision=used["precision"], zero_lag=used["zero_lag"],
+                               precision=used["precision"], fir_combination=used["fir_combination"],
                                pickoff=pickoff is not None, yardstick=False, first_chunk=z[:m])
     core = spec.build(ctx)
     zz = np.ascontiguousarray(z[:m])
@@ -239,8 +242,9 @@ def _applicable(settings: dict, method: str) -> dict:
 
 
 def compare(record, truth=None, fs: float | None = None, methods=None, *, pickoff=None,
-            counter_bits: int | None = None, axis: int = 0, pulse_arcsec: float | None = None,
-            settle_s: float | None = None, time_cost: bool = True, **settings) -> ComparisonTable:
+            counter_bits: int | None = None, gyro: int | None = None,
+            pulse_arcsec: float | None = None, settle_s: float | None = None,
+            time_cost: bool = True, **settings) -> ComparisonTable:
     """Run every method on one record and score each the same way.
 
     Parameters
@@ -253,15 +257,16 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
         True angle, pulses, same shape as the counts. Without one, errors and lags are measured
         against the time-aligned FIR ``fir[k + D]`` (the record's last D samples are dropped).
     fs : float, optional
-        Sample rate, Hz (default: the record's, else 4000).
+        Sample rate, Hz: the Record's unless given here; required with an array.
     methods : sequence of str, optional
         Row labels (see the module docstring); default :data:`DEFAULT_ROWS` (+ pickoff rows).
     pickoff : array_like, optional
         An external dither pickoff, same shape as the counts (pulses of dither angle).
     counter_bits : int, optional
         The counts wrap at this width (a Record's own width by default).
-    axis : int
-        Which column of a multi-axis record to compare.
+    gyro : int
+        Which gyro (column) of a record of several to compare (default 0). (``axis=``: its
+        deprecated name.)
     pulse_arcsec : float, optional
         Arcsec per pulse (the Record's, else 0.466).
     settle_s : float, optional
@@ -275,6 +280,12 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
     -------
     ComparisonTable
     """
+    if "axis" in settings:
+        warnings.warn("compare(axis=) is deprecated: use gyro=", DeprecationWarning, stacklevel=2)
+        if gyro is not None:
+            raise InputError("axis= and gyro= are the same thing: give gyro= only")
+        gyro = settings.pop("axis")
+    gyro = 0 if gyro is None else gyro
     source = "counts"
     if hasattr(record, "counts") and hasattr(record, "truth"):
         source = f"simulated {record.params.get('scenario', 'record')}" \
@@ -288,17 +299,17 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
             pulse_arcsec = params["pulse_arcsec"]
         if "dither_hz" not in settings and params.get("dither_hz") is not None:
             fd = params["dither_hz"]
-            settings["dither_hz"] = fd[axis] if isinstance(fd, (list, tuple)) else fd
+            settings["dither_hz"] = fd[gyro] if isinstance(fd, (list, tuple)) else fd
     else:
         counts = np.asarray(record)
-    fs = 4000.0 if fs is None else float(fs)
+    fs = check_sample_rate(fs)
     pulse_arcsec = 0.466 if pulse_arcsec is None else float(pulse_arcsec)
     if counts.ndim == 2:
-        if not 0 <= axis < counts.shape[1]:
-            raise InputError(f"axis {axis} out of range: the record has {counts.shape[1]} axes")
-        counts = counts[:, axis]
-        truth = None if truth is None else np.asarray(truth)[:, axis]
-        pickoff = None if pickoff is None else np.asarray(pickoff)[:, axis]
+        if not 0 <= gyro < counts.shape[1]:
+            raise InputError(f"gyro {gyro} out of range: the record has {counts.shape[1]} gyros")
+        counts = counts[:, gyro]
+        truth = None if truth is None else np.asarray(truth)[:, gyro]
+        pickoff = None if pickoff is None else np.asarray(pickoff)[:, gyro]
     elif counts.ndim != 1:
         raise InputError(f"counts must be (samples,) or (samples, axes), got shape {counts.shape}")
     z = as_counts(counts)
@@ -338,7 +349,7 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
     for label, method, zero_lag, with_pickoff in parsed:
         if with_pickoff and pickoff is None:
             raise InputError(f"row {label!r} needs a pickoff (pickoff=...)")
-        results[label] = demodulate(z, fs=fs, method=method, zero_lag=zero_lag,
+        results[label] = demodulate(z, fs=fs, method=method, fir_combination=zero_lag,
                                     pickoff=pickoff if with_pickoff else None,
                                     **_applicable(settings, method))
     delay = next(iter(results.values())).delay

@@ -790,7 +790,7 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
     ...     return 0.5 * k + 200.0 * np.sin(2 * np.pi * 2.0 * k / fs)
     >>> truth = angle(k)
     >>> out = DemodResult(zero_lag=truth.copy(), fir=angle(k - d), stripped=truth + 0.25,
-    ...                   gains=np.zeros((k.size, 2)), fs=fs, delay=d)
+    ...                   gains=np.zeros((k.size, 2)), fs=fs, delay=d, method="kalman")
     >>> m = evaluate(out, truth)
     >>> m["settle_s"], m["fir_delay_ms"]
     (0.25, 10.0)

@@ -59,6 +59,7 @@ from typing import Any
 import numpy as np
 
 from rlgdemod.errors import InputError
+from rlgdemod.methods.registry import REGISTRY, gain_labels
 from rlgdemod.metrics.evaluation import (ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPECTRUM_SEGMENT_S, _amplitude_spectrum,
                        _difference, _increment_error, _lag_from_misfit, _lag_misfit,
                        _oadev_m_grid, _spread_and_peak, default_settle_s, oadev)
@@ -206,7 +207,7 @@ def axis_data(counts, result, truth=None, axis: int = 0, *, pulse_arcsec: float 
         ``rlgdemod.metrics.evaluation._evaluate_with_curves``): the figures draw them instead of computing
         them again (see :class:`AxisData`).
     """
-    n_axes = result.n_axes if hasattr(result, "n_axes") else (
+    n_axes = result.n_gyros if hasattr(result, "n_gyros") else (
         1 if np.ndim(result.zero_lag) == 1 else np.shape(result.zero_lag)[1])
     if not 0 <= axis < n_axes:
         raise InputError(f"axis {axis} out of range: the result has {n_axes} axes")
@@ -411,9 +412,8 @@ def plot_raw(d: dict) -> Figure:
 # Fig. 3: gains
 
 
-#: Names of a method's two gains when they are not the paper's w1, w2.
-GAIN_NAMES = {"notch": ("c", "rho"),
-              "kalman-iq": ("dither phasor I, pulses", "dither phasor Q, pulses")}
+#: Labels of each method's two gains (from the method registry, the one source of their names).
+GAIN_NAMES = {name: gain_labels(name) for name in REGISTRY}
 
 
 def has_gains(a: AxisData) -> bool:
@@ -427,7 +427,7 @@ def figure_data_gains(a: AxisData) -> dict:
     their names (``names``)."""
     last = _last_finite_row(a.gains)
     return {"axis": a.axis, "t_s": a.t(), "w1": a.gains[:, 0], "w2": a.gains[:, 1],
-            "names": GAIN_NAMES.get(a.method, ("w1", "w2")), "method": a.method,
+            "names": gain_labels(a.method), "method": a.method,
             "settle_s": a.settle / a.fs, "w1_final": float(last[0]), "w2_final": float(last[1])}
 
 
@@ -1163,7 +1163,7 @@ def compare_data_gains(axes: dict[str, AxisData]) -> dict:
     keep = {name: a for name, a in axes.items()
             if has_gains(a) and np.any(np.nan_to_num(a.gains) != 0)}
     return {"axis": first.axis, "t_s": first.t(), "settle_s": first.settle / first.fs,
-            "names": {n: GAIN_NAMES.get(a.method, ("w1", "w2")) for n, a in keep.items()},
+            "names": {n: gain_labels(a.method) for n, a in keep.items()},
             "w1": {n: a.gains[:, 0] for n, a in keep.items()},
             "w2": {n: a.gains[:, 1] for n, a in keep.items()}}
 
