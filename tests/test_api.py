@@ -113,3 +113,169 @@ def test_a_diverged_demodulator_pickles_as_diverged():
     clone = pickle.loads(pickle.dumps(demod))
     with pytest.raises(rlgdemod.InputError, match="reset"):
         clone.process(counts[:10])
+
+
+# --------------------------------------------------------------------------------------------------
+# demodulate and Demodulator: what the parameters mean
+
+def test_fs_is_required():
+    counts = _record(4000)
+    with pytest.raises(TypeError, match="fs"):
+        demodulate(counts)
+    with pytest.raises(TypeError, match="fs"):
+        Demodulator()
+    for bad in (None, 0.0, -4000.0, float("nan"), "fast"):
+        with pytest.raises(rlgdemod.InputError, match="fs"):
+            demodulate(counts, fs=bad)
+    with pytest.raises(rlgdemod.InputError, match="fs is required"):
+        Demodulator(fs=None)
+
+
+def test_fir_combination_means_inside_the_papers_fir_combination():
+    counts = _record(8000)
+    inside = demodulate(counts, fs=4000.0, method="lms", dither_hz=343.0, fir_combination=True)
+    alone = demodulate(counts, fs=4000.0, method="lms", dither_hz=343.0, fir_combination=False)
+    d = inside.delay
+    # zl(k) = L(k) + s(k) - s(k - D): the FIR's late angle plus the stripped increment
+    want = inside.fir[d:] + alone.stripped[d:] - alone.stripped[:-d]
+    np.testing.assert_allclose(inside.zero_lag[d:], want, rtol=0, atol=1e-6)
+    np.testing.assert_array_equal(alone.zero_lag, alone.stripped)
+    assert inside.settings[0]["fir_combination"] is True
+    # kalman-paper is inside it by default; kalman-iq, zero-lag by itself, has nothing to put in it
+    assert Demodulator(fs=4000.0, method="kalman-paper").fir_combination is True
+    assert Demodulator(fs=4000.0, method="lms").fir_combination is False
+    with pytest.raises(rlgdemod.InputError, match="kalman-iq' has none .it is zero-lag by itself"):
+        demodulate(counts, fs=4000.0, method="kalman-iq", fir_combination=True)
+    for method in ("fir", "integer-period"):
+        with pytest.raises(rlgdemod.InputError, match="needs a stripper"):
+            Demodulator(fs=4000.0, method=method, fir_combination=True)
+
+
+def test_the_old_names_still_work_with_a_deprecation_warning():
+    counts = _record(6000)
+    new = demodulate(counts, fs=4000.0, method="rls", dither_hz=343.0, fir_combination=True)
+    with pytest.warns(DeprecationWarning, match="zero_lag= is deprecated: use fir_combination="):
+        old = demodulate(counts, fs=4000.0, method="rls", dither_hz=343.0, zero_lag=True)
+    assert _equal(old, new)
+    with pytest.warns(DeprecationWarning, match="n_axes= is deprecated: use n_gyros="):
+        d = Demodulator(fs=4000.0, n_axes=2, dither_hz=343.0, tune=False)
+    assert len(d.settings) == 2
+    with pytest.warns(DeprecationWarning, match="n_gyros"):
+        assert new.n_axes == 1
+    with pytest.warns(DeprecationWarning, match="fir_combination"):
+        assert Demodulator(fs=4000.0, method="kalman-paper").zero_lag is True
+    with pytest.raises(rlgdemod.InputError, match="give fir_combination= only"):
+        demodulate(counts, fs=4000.0, method="rls", zero_lag=True, fir_combination=True)
+
+
+def test_an_unknown_keyword_names_itself_and_its_close_matches():
+    counts = _record(4000)
+    with pytest.raises(rlgdemod.InputError, match=r"unknown setting dither_Hz \(did you mean "
+                                                   r"dither_hz\?\) for method 'kalman-iq'"):
+        demodulate(counts, fs=4000.0, dither_Hz=343.0)
+    with pytest.raises(rlgdemod.InputError, match=r"fir_combinaton \(did you mean fir_combination\?\)"):
+        demodulate(counts, fs=4000.0, method="lms", fir_combinaton=True)
+    with pytest.raises(rlgdemod.InputError, match=r"lms_mu \(a setting of lms, not of rls\)"):
+        Demodulator(fs=4000.0, method="rls", lms_mu=1e-6)  # at once, before any chunk
+
+
+def test_settings_objects_are_the_keywords():
+    from rlgdemod.settings import FilterSettings, KalmanIQSettings, KalmanSettings
+
+    counts = _record(12000)
+    by_kw = demodulate(counts, fs=4000.0, method="kalman-paper", dither_hz=343.0, q3=0.1, r=0.2)
+    by_obj = demodulate(counts, fs=4000.0, method="kalman-paper",
+                        settings=[FilterSettings(dither_hz=343.0), KalmanSettings(q3=0.1, r=0.2)])
+    mixed = demodulate(counts, fs=4000.0, method="kalman-paper", dither_hz=343.0,
+                       settings=KalmanSettings(q3=0.1, r=0.2))
+    assert _equal(by_obj, by_kw) and _equal(mixed, by_kw)
+    # a field left at None is not given: tuned, or found in the data, as with no keyword
+    assert _equal(demodulate(counts, fs=4000.0, settings=KalmanIQSettings()),
+                  demodulate(counts, fs=4000.0))
+    with pytest.raises(rlgdemod.InputError, match="q3 given both in settings= and as keywords"):
+        demodulate(counts, fs=4000.0, method="kalman-paper", q3=0.1, settings=KalmanSettings())
+    with pytest.raises(rlgdemod.InputError, match=r"iq_r \(a setting of kalman-iq, not of lms\)"):
+        demodulate(counts, fs=4000.0, method="lms", settings=KalmanIQSettings(iq_r=0.1))
+
+
+# --------------------------------------------------------------------------------------------------
+# DemodResult and METHODS
+
+GAIN_NAMES = {"kalman-iq": ("phasor_i", "phasor_q"), "kalman-paper": ("w1", "w2"),
+              "kalman": ("w1", "w2"), "lms": ("w1", "w2"), "rls": ("w1", "w2"),
+              "notch": ("c", "rho"), "fir": (), "integer-period": ()}
+
+
+def test_methods_and_the_names_of_their_gains():
+    assert set(METHODS) == set(GAIN_NAMES) and rlgdemod.api.DEFAULT_METHOD == "kalman-iq"
+    counts = _record(8000, axes=2)
+    for method, names in GAIN_NAMES.items():
+        out = demodulate(counts, fs=4000.0, method=method, dither_hz=[343.0, 379.0])
+        assert out.gain_names == names == Demodulator(fs=4000.0, method=method).gain_names
+        assert out.settings[1]["gain_names"] == list(names)
+        assert out.gains.shape == (8000, 2, 2) and out.n_gyros == 2 and len(out) == 8000
+        assert np.isfinite(out.gains[100:]).all() == bool(names)
+    # notch: the lattice's c = -cos(2 pi f / fs) at the dither; kalman-iq: the dither phasor
+    notch = demodulate(counts[:, 0], fs=4000.0, method="notch", dither_hz=343.0, notch_mu=0.0)
+    assert notch.gains[-1, 0] == pytest.approx(-np.cos(2 * np.pi * 343.0 / 4000.0))
+    iq = demodulate(counts[:, 0], fs=4000.0, dither_hz=343.0, tune=False)
+    assert np.hypot(iq.gains[-2000:, 0], iq.gains[-2000:, 1]).mean() == pytest.approx(400, rel=0.02)
+
+
+def test_a_result_says_its_method():
+    with pytest.raises(TypeError, match="method"):
+        rlgdemod.DemodResult(zero_lag=np.zeros(3), fir=np.zeros(3), stripped=np.zeros(3),
+                             gains=np.zeros((3, 2)), fs=4000.0, delay=40)
+    r = rlgdemod.DemodResult(zero_lag=np.zeros(3), fir=np.zeros(3), stripped=np.zeros(3),
+                             gains=np.zeros((3, 2)), fs=4000.0, delay=40, method="someone-else")
+    assert r.gain_names == ("gain_1", "gain_2")
+
+
+def test_errors_are_value_and_runtime_errors():
+    assert issubclass(rlgdemod.InputError, ValueError)
+    assert issubclass(rlgdemod.CoreError, RuntimeError)
+    with pytest.raises(rlgdemod.InputError, match="unknown method 'kalmann'"):
+        demodulate(_record(4000), fs=4000.0, method="kalmann")
+    with pytest.raises(rlgdemod.InputError, match="counts: the record is empty"):
+        demodulate(np.zeros(0), fs=4000.0)
+    with pytest.raises(rlgdemod.InputError, match="2 gyros .columns. given, the demodulator has 3"):
+        Demodulator(fs=4000.0, n_gyros=3, dither_hz=343.0).process(_record(4000, axes=2))
+
+
+@pytest.mark.parametrize("ext", [".npz", ".csv"])
+@pytest.mark.parametrize("method", ["kalman-iq", "notch", "fir"])
+def test_the_output_files_name_the_gains_by_the_method(tmp_path, ext, method):
+    from rlgdemod.cli import main as cli_main
+    from rlgdemod.io.results import load_result, read_result_arrays
+
+    counts = _record(8000)
+    src = tmp_path / "rec.npz"
+    np.savez(src, counts=counts, fs=4000.0)
+    out = tmp_path / ("out" + ext)
+    assert cli_main(["demod", str(src), "-o", str(out), "--method", method, "--dither-hz", "343",
+                     "-q"]) == 0
+    want = demodulate(counts, fs=4000.0, method=method, dither_hz=343.0)
+    if ext == ".csv":
+        header = out.read_text().splitlines()[1].split(",")
+        assert header == ["zero_lag", "fir", "stripped", *GAIN_NAMES[method]]
+        arrays, _, _ = read_result_arrays(out)
+        if GAIN_NAMES[method]:
+            np.testing.assert_array_equal(arrays["gains"], want.gains)
+        else:
+            assert arrays["gains"] is None
+    else:
+        back = load_result(out)
+        assert back.gain_names == GAIN_NAMES[method] and back.method == method
+        np.testing.assert_array_equal(back.gains, want.gains)
+
+
+def test_compare_takes_gyro_and_refuses_an_array_without_fs():
+    from rlgdemod.metrics import compare
+
+    counts = _record(12000, axes=2)
+    t = compare(counts, fs=4000.0, methods=["fir"], gyro=1, time_cost=False)
+    assert t.results["fir"].settings[0]["dither_hz"] == pytest.approx(379.0, abs=0.5)
+    with pytest.warns(DeprecationWarning, match="gyro="):
+        compare(counts, fs=4000.0, methods=["fir"], axis=1, time_cost=False)
+    with pytest.raises(rlgdemod.InputError, match="fs is required"):
+        compare(counts, methods=["fir"], time_cost=False)

@@ -143,7 +143,7 @@ def test_cli_errors_are_one_line_exit_2(argv, match, capsys):
 def test_cli_demod_takes_the_new_methods(tmp_path):
     rec = simulate("static", 0.5, seed=3)
     np.save(tmp_path / "c.npy", rec.counts)
-    rc = cli_main(["demod", str(tmp_path / "c.npy"), "-o", str(tmp_path / "o.npz"), "-q",
+    rc = cli_main(["demod", str(tmp_path / "c.npy"), "--fs", "4000", "-o", str(tmp_path / "o.npz"), "-q",
                    "--method", "rls", "--fir-combination", "on", "--rls-lambda", "0.9",
                    "--counter-bits", "32"])
     assert rc == 0

@@ -162,7 +162,7 @@ def test_cli_demod_configures_from_the_file(tmp_path):
     src = tmp_path / "counts.npy"
     np.save(src, rec.unwrapped())
     out = tmp_path / "out.npz"
-    assert main(["demod", str(src), "-o", str(out), "-q"]) == 0
+    assert main(["demod", str(src), "--fs", "4000", "-o", str(out), "-q"]) == 0
     with np.load(out) as f:
         zl = f["zero_lag"]
     e = zl.reshape(-1)[4000:] - rec.truth[4000:]

@@ -21,12 +21,12 @@ import scipy.signal
 pytest.importorskip("matplotlib", reason="the report needs matplotlib (the [plot] extra)")
 
 from rlgdemod import demodulate  # noqa: E402
-from rlgdemod.viz import plots
+from rlgdemod.viz import figure_data, figures  # noqa: E402
 from rlgdemod.core.counter import CounterUnwrapper  # noqa: E402
 from rlgdemod.cli.main import main  # noqa: E402
 from rlgdemod.cli.simulate import write_record  # noqa: E402
 from rlgdemod.errors import InputError  # noqa: E402
-from rlgdemod.metrics.evaluation import _cell  # noqa: E402
+from rlgdemod.metrics.table import format_cell  # noqa: E402
 from rlgdemod.report.html import MISSING_MATPLOTLIB, write_compare_report, write_report  # noqa: E402
 from rlgdemod.sim.simulator import simulate  # noqa: E402
 
@@ -39,7 +39,7 @@ class Page(HTMLParser):
     def __init__(self, text: str):
         super().__init__()
         self.images, self.cells, self.sections, self.tables = [], {}, [], []
-        self._cell = None
+        self.format_cell = None
         self._text = []
         self.feed(text)
 
@@ -52,25 +52,25 @@ class Page(HTMLParser):
         elif tag == "table":
             self.tables.append(a)
         elif tag == "td" and "data-key" in a:
-            self._cell, self._text = a, []
+            self.format_cell, self._text = a, []
 
     def handle_data(self, data):
-        if self._cell is not None:
+        if self.format_cell is not None:
             self._text.append(data)
 
     def handle_endtag(self, tag):
-        if tag == "td" and self._cell is not None:
-            a = self._cell
+        if tag == "td" and self.format_cell is not None:
+            a = self.format_cell
             axis = int(a["data-axis"]) if "data-axis" in a else None
             key = (a["data-key"], axis)
             self.cells.setdefault(key, []).append((a["data-value"], "".join(self._text)))
-            self._cell = None
+            self.format_cell = None
 
     def value(self, key: str, axis: int = 0, column: int = 0) -> float:
         """The full-precision value of a metrics cell, checked against the text shown."""
         raw, shown = self.cells[(key, axis)][column]
         v = float(raw)
-        assert shown == _cell(v), (key, shown)
+        assert shown == format_cell(v), (key, shown)
         return v
 
 
@@ -130,7 +130,7 @@ def test_every_image_loads_in_chromium_and_the_metrics_table_is_there(report, tm
     body = _open_in_browser(path, tmp_path)
     assert body.get("data-ready") == "yes", "the page's load handler did not run"
     n_img = len(Page(path.read_text()).images)
-    assert n_img == len(plots.FIGURES)  # one per figure, with a truth
+    assert n_img == len(figures.FIGURES)  # one per figure, with a truth
     assert int(body["data-images-total"]) == n_img
     assert int(body["data-images-loaded"]) == n_img, "an image did not decode"
     assert int(body["data-metrics-tables"]) == 1
@@ -145,7 +145,7 @@ def test_images_are_embedded_pngs(report):
     path = report[0]
     page = Page(path.read_text())
     ids = {img["id"] for img in page.images}
-    assert ids == {f"fig-0-{name}" for name in plots.FIGURES}
+    assert ids == {f"fig-0-{name}" for name in figures.FIGURES}
     for img in page.images:
         assert img["src"].startswith("data:image/png;base64,")
         png = base64.b64decode(img["src"].split(",", 1)[1])
@@ -164,35 +164,35 @@ def test_each_figures_data_is_the_number_in_the_table(report):
     path, rec, counts, out = report
     page = Page(path.read_text())
     metrics = json.loads((path.parent / "metrics.json").read_text())
-    a = plots.axis_data(counts, out, rec.truth, metrics=metrics)
+    a = figure_data.axis_data(counts, out, rec.truth, metrics=metrics)
     rel = 1e-12
 
     def eq(x, key):
         assert x == pytest.approx(page.value(key), rel=rel, abs=1e-12), key
 
-    eq(plots.figure_data_strip_error(a)["std_pulses"], "vs_fir.strip_err_std_pulses")
-    eq(plots.figure_data_strip_error(a)["max_abs_pulses"], "vs_fir.strip_err_max_abs_pulses")
-    inc = plots.figure_data_increment_error(a)
+    eq(figure_data.figure_data_strip_error(a)["std_pulses"], "vs_fir.strip_err_std_pulses")
+    eq(figure_data.figure_data_strip_error(a)["max_abs_pulses"], "vs_fir.strip_err_max_abs_pulses")
+    inc = figure_data.figure_data_increment_error(a)
     eq(inc["max_abs_pulses"], "vs_fir.increment_err_max_abs_pulses")
     eq(inc["std_pulses"], "vs_fir.increment_err_std_pulses")
     eq(inc["window_ms"], "vs_fir.increment_window_ms")
-    tr = plots.figure_data_tracking(a)
+    tr = figure_data.figure_data_tracking(a)
     eq(tr["err_std_pulses"], "vs_fir.zero_lag_err_std_pulses")
     eq(tr["err_max_abs_pulses"], "vs_fir.zero_lag_err_max_abs_pulses")
-    lag = plots.figure_data_lag(a)
+    lag = figure_data.figure_data_lag(a)
     eq(lag["lag_samples"]["zero_lag"], "vs_truth.zero_lag_lag_samples")
     eq(lag["lag_samples"]["fir"], "vs_truth.fir_lag_samples")
-    te = plots.figure_data_truth_error(a)
+    te = figure_data.figure_data_truth_error(a)
     for name in ("zero_lag", "stripped", "fir"):
         eq(te["rms_pulses"][name], f"vs_truth.{name}_err_rms_pulses")
         eq(te["max_abs_pulses"][name], f"vs_truth.{name}_err_max_abs_pulses")
-    sp = plots.figure_data_spectrum(a)
+    sp = figure_data.figure_data_spectrum(a)
     eq(sp["peak_hz"], "dither.dither_peak_hz")
     eq(sp["peak_amplitude_pulses"]["raw"], "dither.raw_dither_amplitude_pulses")
     for name in ("zero_lag", "stripped", "fir"):
         assert sp["suppression_db"][name] == pytest.approx(
             page.value(f"dither.{name}_residual_dither_db"), rel=1e-9)
-    al = plots.figure_data_allan(a)
+    al = figure_data.figure_data_allan(a)
     for name in ("zero_lag", "fir", "zero_lag_err"):
         eq(al["arw_deg_per_sqrt_h"][name], f"allan.{name}_arw_deg_per_sqrt_h")
     # the record table: the FIR delay and settling the figures used
@@ -209,7 +209,7 @@ def test_every_statistic_is_computed_over_every_sample(tmp_path):
     that its figures are decimated, with one sample of the stripped output 25 pulses off: a number
     read from a drawing or a subsample would miss it, or get the spread wrong."""
     rec, counts, out = _record("turntable", 6.0)
-    assert counts.size > plots.DECIMATE_ABOVE
+    assert counts.size > figure_data.DECIMATE_ABOVE
     k = 13_579
     st = out.stripped.copy()
     st[k] += 25.0
@@ -296,13 +296,13 @@ def test_three_axes_without_truth(tmp_path):
     path = write_report(tmp_path, counts, out)
     page = Page(path.read_text())
     assert [s for s in page.sections if s.startswith("axis-")] == ["axis-0", "axis-1", "axis-2"]
-    per_axis = [name for name, (_, _, _, needs_truth) in plots.FIGURES.items() if not needs_truth]
+    per_axis = [name for name, (_, _, _, needs_truth) in figures.FIGURES.items() if not needs_truth]
     ids = {f"fig-{j}-{n}" for j in range(3) for n in per_axis}
     assert {img["id"] for img in page.images} == ids
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     for j in range(3):
-        a = plots.axis_data(counts, out, None, j, metrics=metrics)
-        assert plots.figure_data_strip_error(a)["std_pulses"] == pytest.approx(
+        a = figure_data.axis_data(counts, out, None, j, metrics=metrics)
+        assert figure_data.figure_data_strip_error(a)["std_pulses"] == pytest.approx(
             page.value("vs_fir.strip_err_std_pulses", axis=j), rel=1e-12)
     assert ("vs_truth.zero_lag_err_rms_pulses", 0) not in page.cells
     for j in range(3):
@@ -324,7 +324,7 @@ def test_compare_report_overlays_any_dict_of_results(tmp_path):
     results = {"kalman": kal, "fir alone": demodulate(counts, fs=rec.fs, method="fir")}
     path = write_compare_report(tmp_path, counts, results, rec.truth)
     page = Page(path.read_text())
-    assert {img["id"] for img in page.images} == {f"fig-0-{n}" for n in plots.COMPARE_FIGURES}
+    assert {img["id"] for img in page.images} == {f"fig-0-{n}" for n in figures.COMPARE_FIGURES}
     m = json.loads((tmp_path / "metrics.json").read_text())
     assert list(m) == ["kalman", "fir alone"]
     for col, name in enumerate(results):
@@ -350,7 +350,7 @@ def test_bad_inputs_say_what_is_wrong(tmp_path):
 
 def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch, capsys):
     assert MISSING_MATPLOTLIB == 'the report needs matplotlib: pip install "rlgdemod[plot]"'
-    code = "import sys; sys.modules['matplotlib'] = None\nimport rlgdemod.viz.plots\n"
+    code = "import sys; sys.modules['matplotlib'] = None\nimport rlgdemod.viz.figures\n"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode != 0 and MISSING_MATPLOTLIB in out.stderr
     code = ("import sys; sys.modules['matplotlib'] = None\n"
@@ -368,7 +368,7 @@ def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch, capsys):
     rec, counts, res = _record("static", 1.0)
     monkeypatch.setitem(sys.modules, "matplotlib", None)
     np.save(tmp_path / "c.npy", counts)
-    assert main(["report", str(tmp_path / "c.npy"), "-o", str(tmp_path / "r")]) == 2
+    assert main(["report", str(tmp_path / "c.npy"), "--fs", "4000", "-o", str(tmp_path / "r")]) == 2
     assert MISSING_MATPLOTLIB in capsys.readouterr().err
 
 
@@ -379,7 +379,7 @@ def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch, capsys):
 def test_cli_report_uses_the_truth_a_simulate_npz_carries(tmp_path, capsys):
     rec = simulate("radar_scan", seconds=1.5, seed=2, pulse_arcsec=0.5)
     write_record(rec, tmp_path / "rec.npz")
-    assert main(["report", str(tmp_path / "rec.npz"), "-o", str(tmp_path / "out"),
+    assert main(["report", str(tmp_path / "rec.npz"), "--fs", "4000", "-o", str(tmp_path / "out"),
                  "--method", "kalman-paper", "--q3", "0.04"]) == 0
     assert "with truth" in capsys.readouterr().out
     text = (tmp_path / "out" / "report.html").read_text()
@@ -395,7 +395,7 @@ def test_cli_report_three_wrapped_axes_and_a_truth_file(tmp_path):
     assert rec.counts[0, 0] < 0  # the first reading has wrapped: the truth must follow
     write_record(rec, tmp_path / "rec.npz")
     np.save(tmp_path / "truth.npy", rec.truth)
-    assert main(["report", str(tmp_path / "rec.npz"), "--truth", str(tmp_path / "truth.npy"),
+    assert main(["report", str(tmp_path / "rec.npz"), "--fs", "4000", "--truth", str(tmp_path / "truth.npy"),
                  "--dither-hz", "343,379,411", "-o", str(tmp_path / "out"), "-q"]) == 0
     m = json.loads((tmp_path / "out" / "metrics.json").read_text())
     assert m["n_axes"] == 3
@@ -411,12 +411,12 @@ def test_cli_report_csv_without_truth_and_errors(tmp_path, capsys):
     assert "without truth" in capsys.readouterr().out
     text = (tmp_path / "o" / "report.html").read_text()
     assert 'id="fig-0-truth_error"' not in text and "method lms" in text
-    assert main(["report", str(tmp_path / "missing.npy"), "-o", str(tmp_path / "o")]) == 2
+    assert main(["report", str(tmp_path / "missing.npy"), "--fs", "4000", "-o", str(tmp_path / "o")]) == 2
     assert "no such file" in capsys.readouterr().err
     np.save(tmp_path / "short.npy", rec.counts[:200])
-    assert main(["report", str(tmp_path / "short.npy"), "-o", str(tmp_path / "o")]) == 2
+    assert main(["report", str(tmp_path / "short.npy"), "--fs", "4000", "-o", str(tmp_path / "o")]) == 2
     assert "needs at least 0.1 s of record" in capsys.readouterr().err  # to find the dither
-    assert main(["report", str(tmp_path / "short.npy"), "-o", str(tmp_path / "o"),
+    assert main(["report", str(tmp_path / "short.npy"), "--fs", "4000", "-o", str(tmp_path / "o"),
                  "--dither-hz", "343"]) == 2
     assert "too short" in capsys.readouterr().err
 
@@ -429,7 +429,7 @@ def test_the_shortest_record_the_metrics_accept(tmp_path):
     out = demodulate(counts, fs=4000.0)
     for truth in (0.3 * k, None):
         path = write_report(tmp_path / str(truth is None), counts, out, truth)
-        assert len(Page(path.read_text()).images) == len(plots.FIGURES) - (truth is None)
+        assert len(Page(path.read_text()).images) == len(figures.FIGURES) - (truth is None)
     path = write_compare_report(tmp_path / "cmp", counts,
                                 {"a": out, "b": demodulate(counts, fs=4000.0, method="fir")})
     assert Page(path.read_text()).images
@@ -444,9 +444,9 @@ def test_methods_without_gains_or_with_other_gains(tmp_path):
     assert "fig-0-gains" not in {img["id"] for img in page.images}
     assert 'id="fig-0-gains-none"' in path.read_text()
     notch = demodulate(counts, fs=rec.fs, method="notch")
-    a = plots.axis_data(counts, notch, rec.truth)
-    fig, d = plots.make_figure("gains", a)
+    a = figure_data.axis_data(counts, notch, rec.truth)
+    fig, d = figures.make_figure("gains", a)
     assert d["names"] == ("c", "rho") and "c, rho" in fig.axes[0].get_title()
     results = {"fir": fir, "notch": notch, "kalman": demodulate(counts, fs=rec.fs)}
     path = write_compare_report(tmp_path / "cmp", counts, results, rec.truth)
-    assert len(Page(path.read_text()).images) == len(plots.COMPARE_FIGURES)
+    assert len(Page(path.read_text()).images) == len(figures.COMPARE_FIGURES)

@@ -157,10 +157,6 @@ def method_settings(method: _methods.Method, s: dict, gyro: int) -> dict:
     return {key: check(key, s[key], gyro) for key, (_, check) in method.settings.items()}
 
 
-#: The old name of :func:`method_settings` (rlgdemod.metrics.comparison imports it).
-_method_settings = method_settings
-
-
 class _Configurator:
     """The user's settings, and what the first chunk configures: each gyro's dither frequency
     (found in its first second when ``dither_hz`` is not given) and the filters designed for it;

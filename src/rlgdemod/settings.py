@@ -500,6 +500,26 @@ def as_keywords(objects) -> dict:
     return out
 
 
+def c_config(obj, fs: float = C_REFERENCE["fs"],
+             dither_hz: float = C_REFERENCE["dither_hz"]) -> dict:
+    """A settings object as the C configs it maps onto: ``{struct: {member: value}}`` at ``fs``
+    and ``dither_hz`` (its fields left at None take their defaults).
+
+    Examples
+    --------
+    >>> c_config(LmsSettings(lms_mu=1e-6))["rlgd_lms_config"]
+    {'mu': 1e-06, 'hp_pole': 0.8958737832166025}
+    """
+    out: dict = {}
+    for name in names(type(obj)):
+        s = SETTINGS[name]
+        value = getattr(obj, name)
+        for f in s.c_fields:
+            struct, member = f.split(".")
+            out.setdefault(struct, {})[member] = s.c_value(value, fs, dither_hz)
+    return out
+
+
 def _who(methods: tuple) -> str:
     """Methods in words: "all", or their names without the alias kalman."""
     return "all" if methods == ALL_METHODS else ", ".join(m for m in methods if m != "kalman")

@@ -1,0 +1,107 @@
+"""What the sub-commands share: the parser class, the input and method arguments, the demodulator
+settings as flags, and reading them back (:func:`settings_from_args`, :func:`fs_from_args`,
+:func:`method_from_args`).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from rlgdemod.api import DEFAULT_METHOD, check_sample_rate
+from rlgdemod.errors import InputError
+from rlgdemod.settings import SETTINGS, cli_help
+
+__all__ = ["CommandParser", "add_setting_arguments", "add_input_arguments", "method_from_args",
+           "fir_combination_choice", "fs_from_args", "settings_from_args", "SETTING_HELP"]
+
+#: Settings that take a value on the command line, with their help text (units and defaults
+#: included): generated from the settings registry (rlgdemod.settings), so they cannot disagree.
+SETTING_HELP = {s.name: cli_help(s) for s in SETTINGS.values() if s.cli}
+
+
+class CommandParser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2 (argparse prints usage too by default)
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _setting_value(text: str):
+    """'343' -> 343.0, '343,379,411' -> [343.0, 379.0, 411.0] (one value per gyro); 'measure'."""
+    if text.strip() == "measure":  # period_samples measured on the data
+        return "measure"
+    parts = [p.strip() for p in text.split(",")]
+    vals = []
+    for p in parts:
+        try:
+            vals.append(int(p) if p.lstrip("-").isdigit() else float(p))
+        except ValueError:
+            raise InputError(f"setting value {text!r} is not a number (or a comma list of numbers)")
+    return vals[0] if len(vals) == 1 else vals
+
+
+def add_setting_arguments(parser: argparse.ArgumentParser) -> None:
+    """A ``--flag`` for every setting of the registry that has one (rlgdemod.settings)."""
+    g = parser.add_argument_group("demodulator settings (a comma list gives each gyro its own)")
+    for name, help_text in SETTING_HELP.items():
+        g.add_argument(SETTINGS[name].flag, dest="setting_" + name, metavar="V", help=help_text)
+
+
+def add_input_arguments(parser: argparse.ArgumentParser) -> None:
+    """How to read a recording and which method: shared by ``demod`` and ``report``."""
+    parser.add_argument("--fs", type=float, default=None, help="sample rate, Hz (default: the "
+                        "file's: .npz fs, a CSV's '# fs=' comment; required for other files)")
+    parser.add_argument("--format", choices=["npy", "npz", "csv", "int16", "int32", "int64"],
+                        help="input format (default: from the extension)")
+    parser.add_argument("--column", help="CSV column(s) by name or 0-based index, or the "
+                        ".npy/.npz array's columns (gyros) by index; a comma list for several gyros "
+                        "(default: a CSV's 'counts', or counts_0, counts_1... or counts_x..., else "
+                        "its first column; an array's every column)")
+    parser.add_argument("--counter-bits", type=int, default=None,
+                        help="the counts wrap at this width: unwrap them (default for raw dumps "
+                        "and .npy/.npz integers narrower than 64 bits: their samples' width)")
+    parser.add_argument("--method", default=None, help="demodulation method: kalman-iq "
+                        "(default), kalman-paper (the seed paper's, alias kalman), fir, "
+                        "integer-period, lms, rls, notch")
+    parser.add_argument("--fir-combination", choices=["default", "on", "off"], default=None,
+                        help="strippers (kalman-paper, lms, rls, notch): on = inside the paper's "
+                        "FIR combination, off = the stripper alone (default: on for kalman-paper, "
+                        "off for the others; kalman-iq, fir and integer-period have no stripper)")
+    # its old name, kept working
+    parser.add_argument("--zero-lag", choices=["default", "on", "off"], default=None,
+                        help=argparse.SUPPRESS)
+
+
+def fir_combination_choice(args) -> str:
+    """``--fir-combination`` (or its old name ``--zero-lag``): "default", "on" or "off"."""
+    if args.fir_combination is not None and args.zero_lag is not None:
+        raise InputError("--zero-lag is the old name of --fir-combination: give one of them")
+    return args.fir_combination or args.zero_lag or "default"
+
+
+def method_from_args(args) -> tuple[str, bool | None]:
+    """The method and its fir_combination choice (None: the method's default)."""
+    method = args.method if args.method is not None else DEFAULT_METHOD
+    return method, {"default": None, "on": True, "off": False}[fir_combination_choice(args)]
+
+
+def fs_from_args(args, src) -> float:
+    """The sample rate: ``--fs``, else the file's; checked (finite, > 0), and the file named when
+    its own ``fs`` is the bad one, or when it has none and no ``--fs`` is given."""
+    if args.fs is not None:
+        return check_sample_rate(args.fs)
+    if src.fs is None:
+        raise InputError(f"{src.path}: the file does not say its sample rate (an .npz's fs, a "
+                         f"CSV's '# fs=' comment): give it with --fs HZ")
+    try:
+        return check_sample_rate(src.fs)
+    except InputError as e:
+        raise InputError(f"{src.path}: {e} (the file's own fs; give the right one with --fs HZ)") \
+            from None
+
+
+def settings_from_args(args) -> dict:
+    out = {}
+    for name in SETTING_HELP:
+        v = getattr(args, "setting_" + name, None)
+        if v is not None:
+            out[name] = _setting_value(v)
+    return out
