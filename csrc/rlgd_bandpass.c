@@ -1,3 +1,4 @@
+#define RLGD_BUILDING_CORE /* the library's own calls use the unchecked inits (rlgd_build.h) */
 #include "rlgd_bandpass.h"
 
 #include <math.h>
@@ -19,6 +20,16 @@ rlgd_status rlgd_bandpass_init(rlgd_bandpass *bp, const double *sos, int num_sec
         if (bmax > 0.0 && fabs(row[0] + row[1] + row[2]) <= 1e-9 * bmax) dc_section = i;
     }
     if (dc_section < 0) return RLGD_ERR_DESIGN;
+    {
+        /* each section's first step: |out|, |state| <= 4 sum|b| |in| (|a1| < 2, |a2| < 1) */
+        double growth = RLGD_COUNT_SPAN;
+        for (i = 0; i < num_sections; ++i) {
+            const double *row = sos + 6 * i;
+            if (row[3] == 0.0) return RLGD_ERR_RANGE;
+            growth *= 4.0 * (fabs(row[0]) + fabs(row[1]) + fabs(row[2])) / fabs(row[3]);
+        }
+        if (!(growth <= RLGD_REAL_MAX / 16)) return RLGD_ERR_RANGE;
+    }
     for (i = 0; i < num_sections; ++i) {
         const double *row = sos + 6 * i;
         a0 = row[3];
@@ -79,7 +90,7 @@ rlgd_real rlgd_bandpass_step(rlgd_bandpass *bp, rlgd_count x)
     return rlgd_bandpass_step_increment(bp, dx);
 }
 
-void rlgd_bandpass_process(rlgd_bandpass *bp, const rlgd_count *x, double *y, int64_t n)
+void rlgd_bandpass_process(rlgd_bandpass *bp, const rlgd_count *x, int64_t n, double *y)
 {
     int64_t i;
     for (i = 0; i < n; ++i) y[i] = (double)rlgd_bandpass_step(bp, x[i]);

@@ -1,3 +1,4 @@
+#define RLGD_BUILDING_CORE /* the library's own calls use the unchecked inits (rlgd_build.h) */
 #include "rlgd_fir.h"
 
 #include <math.h>
@@ -5,11 +6,16 @@
 rlgd_status rlgd_fir_init(rlgd_fir *fir, const double *taps, int num_taps)
 {
     int j;
+    double sum_abs = 0;
     if (fir == 0 || taps == 0) return RLGD_ERR_NULL;
     if (num_taps > RLGD_FIR_MAX_TAPS) return RLGD_ERR_CAPACITY;
     if (num_taps < 3 || num_taps % 2 == 0) return RLGD_ERR_RANGE;
     for (j = 0; j < num_taps; ++j) {
         if (!isfinite(taps[j])) return RLGD_ERR_RANGE;
+        sum_abs += fabs(taps[j]);
+    }
+    if (!(sum_abs * RLGD_COUNT_SPAN <= RLGD_REAL_MAX / 16)) return RLGD_ERR_RANGE;
+    for (j = 0; j < num_taps; ++j) {
         fir->taps[j] = (rlgd_real)taps[num_taps - 1 - j];
     }
     fir->num_taps = num_taps;
@@ -77,7 +83,7 @@ rlgd_real rlgd_fir_centre_minus_newest(const rlgd_fir *fir)
     return w[fir->delay] - w[n - 1];
 }
 
-void rlgd_fir_process(rlgd_fir *fir, const rlgd_count *x, double *out, int64_t n)
+void rlgd_fir_process(rlgd_fir *fir, const rlgd_count *x, int64_t n, double *out)
 {
     int64_t i;
     for (i = 0; i < n; ++i) {

@@ -14,6 +14,10 @@
 
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     rlgd_real a1, a2; /* a(k-1), a(k-2), reference units */
     rlgd_real u1;     /* u(k-1) */
@@ -23,6 +27,13 @@ typedef struct {
 
 /* A usable high-pass pole R: finite, 0 <= R < 1. */
 static inline int rlgd_hp_pole_valid(double r) { return isfinite(r) && r >= 0.0 && r < 1.0; }
+
+/* Every stored value finite (after a non-finite input it is not, and it is reset). */
+static inline int rlgd_hp_regressor_finite(const rlgd_hp_regressor *s)
+{
+    return isfinite(s->a1) && isfinite(s->a2) && isfinite(s->u1) && isfinite(s->h1) &&
+           isfinite(s->dz1);
+}
 
 /* The record is taken as static with no reference before its first sample. */
 static inline void rlgd_hp_regressor_reset(rlgd_hp_regressor *s)
@@ -51,5 +62,9 @@ static inline void rlgd_hp_regressor_push(rlgd_hp_regressor *s, rlgd_real a, rlg
     s->dz1 = dz;
     s->h1 = h;
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_HP_REGRESSOR_H */

@@ -1,3 +1,4 @@
+#define RLGD_BUILDING_CORE /* the library's own calls use the unchecked inits (rlgd_build.h) */
 #include "rlgd_notch.h"
 
 #include <math.h>
@@ -26,6 +27,7 @@ rlgd_status rlgd_notch_init(rlgd_notch *s, const rlgd_notch_config *config)
     if (!isfinite(config->mu) || config->mu < 0.0 || !(config->mu < 1.0)) return RLGD_ERR_RANGE;
     if (!isfinite(config->track_hz) || config->track_hz < 0.0) return RLGD_ERR_RANGE;
     s->config = *config;
+    s->mu = (rlgd_real)config->mu;
     t = tan(RLGD_PI * config->bandwidth_hz / fs);
     s->rho = (rlgd_real)((1.0 - t) / (1.0 + t));
     s->c0 = (rlgd_real)(-cos(2.0 * RLGD_PI * config->dither_hz / fs));
@@ -47,6 +49,7 @@ void rlgd_notch_reset(rlgd_notch *s)
     s->psi1 = s->psi2 = 0;
     s->phi1 = 0;
     s->power = 0;
+    s->recoveries = 0;
 }
 
 rlgd_real rlgd_notch_step(rlgd_notch *s, rlgd_real dz)
@@ -62,9 +65,9 @@ rlgd_real rlgd_notch_step(rlgd_notch *s, rlgd_real dz)
     const rlgd_real phi = (1 - rho * rho) / 2 * psi;
     const rlgd_real ey = y - s->y1, ephi = phi - s->phi1;
 
-    s->power += (rlgd_real)0.01 * (ephi * ephi - s->power);
-    if (s->config.mu > 0.0) {
-        rlgd_real cn = c - (rlgd_real)s->config.mu * ey * ephi / (s->power + (rlgd_real)1e-9);
+    s->power += RLGD_R(0.01) * (ephi * ephi - s->power);
+    if (s->mu > 0) {
+        rlgd_real cn = c - s->mu * ey * ephi / (s->power + RLGD_R(1e-9));
         if (cn < s->c_lo) cn = s->c_lo;
         if (cn > s->c_hi) cn = s->c_hi;
         s->c = cn;
@@ -78,10 +81,27 @@ rlgd_real rlgd_notch_step(rlgd_notch *s, rlgd_real dz)
     s->psi2 = s->psi1;
     s->psi1 = psi;
     s->phi1 = phi;
-    return half * f0;
+    {
+        const rlgd_real d = half * f0;
+        if (!(RLGD_FABS(d) <= (rlgd_real)RLGD_DITHER_LIMIT) || !isfinite(s->c) || !isfinite(s->power) ||
+            !isfinite(b1) || !isfinite(psi)) {
+            const int64_t n = s->recoveries; /* blown up (or NaN): start again from here */
+            rlgd_notch_reset(s);
+            s->dz1 = isfinite(dz) ? dz : 0;
+            s->recoveries = n + 1;
+            return 0;
+        }
+        return d;
+    }
 }
 
 double rlgd_notch_frequency_hz(const rlgd_notch *s)
 {
     return acos(-(double)s->c) * s->config.fs_hz / (2.0 * RLGD_PI);
+}
+
+void rlgd_notch_process(rlgd_notch *s, const double *dz, int64_t n, double *d)
+{
+    int64_t i;
+    for (i = 0; i < n; ++i) d[i] = (double)rlgd_notch_step(s, (rlgd_real)dz[i]);
 }

@@ -21,6 +21,10 @@
 #include "rlgd_kalman.h"
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     rlgd_fir fir;
     rlgd_bandpass bandpass;
@@ -30,6 +34,7 @@ typedef struct {
     int dpos;                                 /* ring index into dither_hist */
     rlgd_count last;                          /* Z(k-1), pulses */
     rlgd_real y_prev;                         /* y(k-1), pulses */
+    rlgd_recovery_log recovery_log;           /* where the Kalman stripper's recoveries happened */
     rlgd_real dither_hist[RLGD_FIR_MAX_TAPS]; /* d(k-D) .. d(k-1), pulses */
 } rlgd_pipeline;
 
@@ -48,8 +53,23 @@ typedef struct {
 rlgd_status rlgd_pipeline_init(rlgd_pipeline *p, const double *fir_taps, int num_taps,
                                const double *sos, int num_sections,
                                const rlgd_kalman_config *kalman);
+rlgd_status rlgd_pipeline_init_checked(uint64_t build_key, size_t object_size, rlgd_pipeline *p,
+                                       const double *fir_taps, int num_taps, const double *sos,
+                                       int num_sections, const rlgd_kalman_config *kalman);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_pipeline_init(p, fir_taps, num_taps, sos, num_sections, kalman)                      \
+    rlgd_pipeline_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_pipeline), p, fir_taps, num_taps, sos, \
+                               num_sections, kalman)
+#endif
 
 void rlgd_pipeline_reset(rlgd_pipeline *p);
+
+/* How many times the Kalman stripper blew up and was re-initialised (rlgd_kalman_step) since init
+ * or reset. */
+int64_t rlgd_pipeline_recoveries(const rlgd_pipeline *p);
+
+/* The latest burst of recoveries (as rlgd_demod_recovery_burst). */
+void rlgd_pipeline_recovery_burst(const rlgd_pipeline *p, int64_t *first, int64_t *last);
 
 /* Processes one count. */
 void rlgd_pipeline_step(rlgd_pipeline *p, rlgd_count z, rlgd_pipeline_output *out);
@@ -58,5 +78,9 @@ void rlgd_pipeline_step(rlgd_pipeline *p, rlgd_count z, rlgd_pipeline_output *ou
  * be NULL; `gains` holds n pairs (w1, w2). */
 void rlgd_pipeline_process(rlgd_pipeline *p, const rlgd_count *z, int64_t n, double *zero_lag,
                            double *fir, double *stripped, double *gains);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_PIPELINE_H */

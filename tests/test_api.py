@@ -121,9 +121,9 @@ def test_a_diverged_demodulator_pickles_as_diverged():
 def test_fs_is_required():
     counts = _record(4000)
     with pytest.raises(TypeError, match="fs"):
-        demodulate(counts)
+        demodulate(counts, fs=4000.0)
     with pytest.raises(TypeError, match="fs"):
-        Demodulator()
+        Demodulator(fs=4000.0)
     for bad in (None, 0.0, -4000.0, float("nan"), "fast"):
         with pytest.raises(rlgdemod.InputError, match="fs"):
             demodulate(counts, fs=bad)
@@ -252,7 +252,7 @@ def test_the_output_files_name_the_gains_by_the_method(tmp_path, ext, method):
     src = tmp_path / "rec.npz"
     np.savez(src, counts=counts, fs=4000.0)
     out = tmp_path / ("out" + ext)
-    assert cli_main(["demod", str(src), "-o", str(out), "--method", method, "--dither-hz", "343",
+    assert cli_main(["demod", str(src), "--fs", "4000", "-o", str(out), "--method", method, "--dither-hz", "343",
                      "-q"]) == 0
     want = demodulate(counts, fs=4000.0, method=method, dither_hz=343.0)
     if ext == ".csv":

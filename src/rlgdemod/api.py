@@ -32,7 +32,26 @@ DEFAULT_METHOD = "kalman-iq"
 
 #: The keywords of demodulate() and Demodulator that are not settings (offered as close matches
 #: of a mistyped keyword too).
-API_KEYWORDS = ("fs", "method", "n_gyros", "fir_combination", "pickoff", "whole_record", "settings")
+API_KEYWORDS = ("fs", "method", "n_gyros", "fir_combination", "pickoff", "whole_record", "settings",
+                "t")
+
+#: The longest gap of missing samples (``t=``) bridged by prediction, samples; a longer one is an
+#: input error (docs/zero_latency_estimator.md, section 8).
+MAX_GAP_SAMPLES = 50
+
+#: How far a time (``t=`` in seconds) may sit from the sample grid ``k / fs``, samples.
+GRID_TOLERANCE_SAMPLES = 0.01
+
+# Far above any pulse counter's sample rate (RLG electronics sample at kHz to a few hundred kHz);
+# beyond it a second of record (what configuration reads) is no longer an int64 count of samples
+# that fits in memory, and --fs 1e308 overflowed to an internal error.
+MAX_SAMPLE_RATE_HZ = 1e9
+
+# A stripper that keeps blowing up for this long (recoveries never more than ~1 s apart) has
+# settings unstable for the record: an error, not a note. One glitch makes a shorter burst, while
+# the band-pass reference rings down below what the stripper can follow (with the default
+# settings at 4 kHz: a 2^20-pulse jump 0.2 s, 2^30 0.8 s, 2^40 1.4 s).
+UNSTABLE_BURST_S = 2.0
 
 #: What asking for the design before the first chunk gets, when the first chunk designs it.
 _NO_DITHER_YET = ("without dither_hz the dither frequency is found in the first chunk: call "
@@ -40,8 +59,9 @@ _NO_DITHER_YET = ("without dither_hz the dither frequency is found in the first 
 
 
 def check_sample_rate(fs) -> float:
-    """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0,
-    and there is no default (a record's rate is part of the record)."""
+    """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0, at
+    most :data:`MAX_SAMPLE_RATE_HZ` (1 GHz), and there is no default (a record's rate is part of
+    the record)."""
     if fs is None:
         raise InputError("fs is required: give the sample rate of the counts in Hz (fs=4000.0)")
     try:
@@ -50,6 +70,9 @@ def check_sample_rate(fs) -> float:
         raise InputError(f"fs must be a number of Hz, got {fs!r}") from None
     if not (np.isfinite(value) and value > 0):
         raise InputError(f"fs must be a positive sample rate in Hz, got {fs!r}")
+    if value > MAX_SAMPLE_RATE_HZ:
+        raise InputError(f"fs {value:g} Hz is beyond any counter's sample rate (at most "
+                         f"{MAX_SAMPLE_RATE_HZ:g} Hz)")
     return value
 
 
@@ -247,21 +270,26 @@ class _GyroChannel:
         precision = s["precision"]
         if precision not in ("double", "float"):
             raise InputError(f"precision must be 'double' or 'float', got {precision!r}")
+        guard = s["guard"]
+        if not isinstance(guard, (bool, np.bool_)):
+            raise InputError(f"guard must be True or False, got {guard!r}")
         self.ctx = _methods.AxisContext(fs=fs, design=self.design,
                                         settings={**self.design.settings, **own}, precision=precision,
                                         fir_combination=fir_combination, pickoff=pickoff,
-                                        coupled_hz=tuple(coupled_hz), given=frozenset(given))
+                                        coupled_hz=tuple(coupled_hz), given=frozenset(given),
+                                        guard=bool(guard))
         self.method = method
         self.built_from_data = method.needs_data(own, frozenset(given))
         self.core = None if self.built_from_data else self._build_core()
         self.unwrapper = CounterUnwrapper(s["counter_bits"]) if s["counter_bits"] is not None else None
         self.settings = {**self.design.settings, **own, "counter_bits": s["counter_bits"],
-                         "precision": precision, "fs_hz": fs,
+                         "precision": precision, "guard": bool(guard), "fs_hz": fs,
                          "delay_samples": self.design.delay_samples,
                          "method": method.name, "fir_combination": fir_combination,
                          "pickoff": pickoff, "gain_names": list(method.gain_names),
                          "fir_report": self.design.fir_report,
                          "bandpass_report": self.design.bandpass_report}
+        self.settings["recoveries"] = 0  # a blown-up stripper re-initialised (_count_recoveries)
         if auto:
             self.settings["autoconfig"] = auto
         self._report()
@@ -273,6 +301,9 @@ class _GyroChannel:
             return self.method.build(self.ctx)
         except (CoreError, ArithmeticError, ValueError, np.linalg.LinAlgError) as e:
             if isinstance(e, InputError):
+                if str(e).startswith("setting "):  # one the core refused (binding._blame)
+                    raise InputError(f"method {self.method.name!r} cannot run with these "
+                                     f"settings: {e}") from None
                 raise
             raise InputError(f"method {self.method.name!r} cannot run with these settings "
                              f"({type(e).__name__}: {e}); check the values given") from None
@@ -287,36 +318,70 @@ class _GyroChannel:
             self.core.reset()
         if self.unwrapper is not None:
             self.unwrapper.reset()
+        self.settings["recoveries"] = 0
 
-    def _build_from(self, z: np.ndarray) -> None:
-        """Build the core from the record's first chunk ``z`` (unwrapped counts)."""
+    def _build_from(self, z: np.ndarray, gaps: np.ndarray | None = None) -> None:
+        """Build the core from the record's first chunk ``z`` (unwrapped counts; ``gaps``: the
+        samples missing before each, or None)."""
         self.ctx.first_chunk = z
+        self.ctx.first_chunk_gaps = gaps
         self.core = self._build_core()
         self.ctx.first_chunk = None
+        self.ctx.first_chunk_gaps = None
         if "period_samples_used" in self.ctx.settings:
             self.settings["period_samples_used"] = self.ctx.settings["period_samples_used"]
         self._report()
 
-    def configure(self, counts: np.ndarray) -> None:
+    def configure(self, counts: np.ndarray, gaps: np.ndarray | None = None) -> None:
         """Build the core from the record's start ``counts`` as :meth:`process` would from them,
         leaving the stream's unwrapper where it is (at the start)."""
         if self.core is None:
             bits = self.settings["counter_bits"]
             z = CounterUnwrapper(bits).process(counts) if bits is not None else counts
-            self._build_from(np.ascontiguousarray(z, dtype=np.int64))
+            self._build_from(np.ascontiguousarray(z, dtype=np.int64), gaps)
 
-    def process(self, counts: np.ndarray, pickoff: np.ndarray | None) -> tuple[np.ndarray, ...]:
+    def process(self, counts: np.ndarray, pickoff: np.ndarray | None,
+                gaps: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
         z = self.unwrapper.process(counts) if self.unwrapper is not None else counts
         z = np.ascontiguousarray(z, dtype=np.int64)
         if self.core is None:
-            self._build_from(z)
+            self._build_from(z, gaps)
         n = z.shape[0]
         zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
         gains = np.empty((n, 2))
+        rejected = np.zeros(n, dtype=np.uint8)
         pk = None if pickoff is None else np.ascontiguousarray(pickoff, dtype=np.float64)
-        self.core.process(z, pk, zl, fir, st, gains)
+        if getattr(self.core, "guarded", False):
+            self.core.process(z, pk, zl, fir, st, gains, gaps=gaps, rejected=rejected)
+        elif gaps is not None and gaps.any():
+            raise InputError(f"method {self.method.name!r} cannot bridge missing samples (its core "
+                             f"takes no gaps)")
+        else:  # a registered method of its own, without the guard
+            self.core.process(z, pk, zl, fir, st, gains)
         self._report()
-        return zl, fir, st, gains
+        self._count_recoveries()
+        return zl, fir, st, gains, rejected.astype(bool)
+
+    def _count_recoveries(self) -> None:
+        """The core's count of a stripper (or estimator) that blew up and was re-initialised from
+        the data (rlgd_*_step: a dither estimate not finite or beyond 2^30 pulses, from one absurd
+        sample or settings unstable for the data), kept in settings["recoveries"]."""
+        count = self.core.recoveries() if hasattr(self.core, "recoveries") else 0
+        self.settings["recoveries"] = int(count)
+
+    def unstable_since(self, record_samples: int | None = None) -> int | None:
+        """The sample from which the stripper keeps blowing up (a burst of recoveries longer than
+        UNSTABLE_BURST_S, or than half of a whole record of ``record_samples``: settings unstable
+        for the data, not one bad sample), or None."""
+        if not self.settings.get("recoveries") or not hasattr(self.core, "recovery_burst"):
+            return None
+        first, last = self.core.recovery_burst()
+        limit = UNSTABLE_BURST_S * self.settings["fs_hz"]
+        if record_samples is not None:
+            limit = min(limit, 0.5 * record_samples)
+        return first if first >= 0 and last - first >= limit else None
+
+
 
 
 # --------------------------------------------------------------------------------------------------
@@ -332,6 +397,7 @@ class _Stream:
 
     def reset(self) -> None:
         self.samples_seen = 0
+        self.last_number: int | None = None  # the last sample number seen (t), across chunks
         self.diverged: str | None = None
 
     def check_open(self, where: str) -> None:
@@ -339,19 +405,84 @@ class _Stream:
             raise InputError(f"{where}: {self.diverged}; no further chunks: call reset() to start "
                              f"a new record")
 
-    def advance(self, outs: list, n: int, method: str, where: str) -> None:
-        """Count ``n`` samples; an InputError if a gyro's angle is not finite (a diverged adaptive
-        filter: never hand out NaN as an angle)."""
+    def advance(self, outs: list, channels: list, n: int, method: str, where: str,
+                whole_record: bool, numbers: np.ndarray | None) -> None:
+        """Count ``n`` samples; an InputError if a gyro's stripper kept blowing up (settings
+        unstable for the record) or its angle is not finite: never hand out NaN as an angle."""
+        # a whole record given at once: a burst over half of it is not one bad sample either
+        whole = n if (whole_record and self.samples_seen == 0) else None
+        for i, ch in enumerate(channels):
+            k = ch.unstable_since(whole)
+            if k is not None:  # not one bad sample: the settings, for this record
+                self.samples_seen += n
+                self.diverged = (f"method {method!r} diverged (gyro {i}): its stripper kept "
+                                 f"blowing up, re-initialised from the data "
+                                 f"{ch.settings['recoveries']} times in a burst of more than "
+                                 f"{UNSTABLE_BURST_S:g} s (or half the record) from sample {k}")
+                raise InputError(f"{where}: {self.diverged}; its settings are unstable for this "
+                                 f"record")
         for i, o in enumerate(outs):
             bad = ~np.isfinite(o[0])
             if bad.any():
                 k = self.samples_seen + int(np.argmax(bad))
                 self.samples_seen += n  # the state has moved on (to NaN)
-                self.diverged = (f"method {method!r} diverged at sample {k} (gyro {i}: "
-                                 f"zero_lag is not finite from there)")
-                raise InputError(f"{where}: {self.diverged}; its settings are outside their "
-                                 f"stable range")
+                self.diverged = (f"method {method!r} gave a non-finite output at sample {k} "
+                                 f"(gyro {i}: zero_lag is not finite from there)")
+                raise InputError(f"{where}: {self.diverged}; the core should have re-initialised "
+                                 f"it (please report this, with the record)")
         self.samples_seen += n
+        if numbers is not None and numbers.size:
+            self.last_number = int(numbers[-1])
+
+    def check_times(self, t, n: int, where: str, fs: float):
+        """``t`` as (samples missing before each sample, int64; the sample numbers), or (None, None)."""
+        if t is None:
+            if self.last_number is not None:
+                raise InputError(f"{where}: the stream's earlier chunks had times (t); give them "
+                                 f"with every chunk")
+            return None, None
+        if self.samples_seen and self.last_number is None:
+            raise InputError(f"{where}: times (t) given from the middle of a stream; give them "
+                             f"from its first chunk on (or reset() first)")
+        arr = np.asarray(t)
+        if arr.ndim != 1 or arr.shape[0] != n:
+            raise InputError(f"{where}: t has shape {arr.shape}, the counts {n} samples: one time "
+                             f"per sample")
+        first = self.samples_seen
+        if arr.dtype.kind in "iu":
+            numbers = arr.astype(np.int64)
+        elif arr.dtype.kind == "f":
+            bad = ~np.isfinite(arr)
+            if bad.any():
+                raise InputError(f"{where}: sample {first + int(np.argmax(bad))}: time t is not "
+                                 f"finite")
+            k = arr.astype(np.float64) * fs
+            numbers = np.round(k).astype(np.int64)
+            off = np.abs(k - numbers) > GRID_TOLERANCE_SAMPLES
+            if off.any():
+                i = int(np.argmax(off))
+                raise InputError(f"{where}: sample {first + i}: time {float(arr[i]):.9g} s is "
+                                 f"{k[i] - numbers[i]:+.3f} samples off the sample grid k / fs "
+                                 f"(fs = {fs:g} Hz): irregular sampling is not bridged")
+        else:
+            raise InputError(f"{where}: t must be times in seconds (floats) or sample numbers "
+                             f"(integers), got dtype {arr.dtype}")
+        step = np.diff(numbers) if self.last_number is None else np.diff(
+            np.concatenate([[self.last_number], numbers]))
+        gaps = np.zeros(n, dtype=np.int64)
+        if step.size:
+            if (step < 1).any():
+                i = int(np.argmax(step < 1)) + (1 if self.last_number is None else 0)
+                raise InputError(f"{where}: sample {first + i}: time does not increase (sample "
+                                 f"number {int(numbers[i])} after {int(numbers[i - 1]) if i else self.last_number})")
+            if (step - 1 > MAX_GAP_SAMPLES).any():
+                i = int(np.argmax(step - 1 > MAX_GAP_SAMPLES))
+                j = i + (1 if self.last_number is None else 0)
+                raise InputError(f"{where}: sample {first + j}: {int(step[i]) - 1} samples are "
+                                 f"missing before it, more than the {MAX_GAP_SAMPLES} bridged by "
+                                 f"prediction")
+            gaps[n - step.size:] = step - 1
+        return np.ascontiguousarray(gaps), numbers
 
 
 class Demodulator:
@@ -500,17 +631,19 @@ class Demodulator:
             return any(c.core is None for c in self._channels)
         return self._config.needs_data(self._n_gyros or 1)
 
-    def configure(self, chunk, where: str | None = None) -> None:
+    def configure(self, chunk, where: str | None = None, t=None) -> None:
         """Configure from the start of a record without demodulating it, as :meth:`process` would
         with the same first chunk: the dither frequency, kalman-iq's tuning, a measured period
         (see :attr:`needs_data`). Then :meth:`process` the record from its first sample; nothing
-        is done when nothing needs the data. ``where`` (e.g. the file) starts error messages."""
+        is done when nothing needs the data. ``where`` (e.g. the file) starts error messages;
+        ``t``: the chunk's times, as :meth:`process` takes them."""
         counts = as_counts(np.asarray(chunk), where=where or "counts")
         n_gyros = self._chunk_gyros(counts, where or "counts")
+        gaps, _ = self._stream.check_times(t, counts.shape[0], where or "counts", self.fs)
         try:
             self._start(n_gyros, counts)
             for ch, col in zip(self._channels, _columns(counts, n_gyros)):
-                ch.configure(col)
+                ch.configure(col, gaps)
         except InputError as e:  # e.g. no dither found: say in which file
             raise InputError(f"{where}: {e}" if where else str(e)) from None
 
@@ -584,40 +717,56 @@ class Demodulator:
                     c.reset()
         self._stream.reset()
 
-    def process(self, chunk, *, pickoff=None, where: str = "counts") -> DemodResult:
+    def process(self, chunk, *, pickoff=None, t=None, where: str = "counts") -> DemodResult:
         """Demodulate the next chunk: shape (n,) or (n, gyros); returns n output samples.
 
         ``pickoff``: the dither pickoff sampled with the counts, same shape (float, in pulses of
         dither angle or any scale the method's settings are tuned for); required when the
         demodulator was made with ``pickoff=True``, refused otherwise.
 
-        A method that diverges (an adaptive filter whose settings are outside its stable range)
-        raises an :class:`InputError` naming the gyro and the sample of the record (counted over
-        every chunk since the start or :meth:`reset`) from which its output is not finite; that
-        chunk's output is not returned. Its state is then lost (not finite either), so every later
-        chunk is refused with the same sample number until :meth:`reset` starts a new record:
-        nothing is dropped or made up between the chunks a stream has given it.
+        ``t``: each sample's time, shape (n,): seconds (floats, on the grid ``k / fs``) or sample
+        numbers (integers), for a record with missing samples. A gap of up to
+        :data:`MAX_GAP_SAMPLES` is bridged by prediction (the estimator steps through the missing
+        samples, keeping the dither's phase); the output is one sample for each given one, at its
+        own time. Across chunks the times go on from the previous chunk's last. Time that does not
+        increase, a gap longer than that or a time off the sample grid is an :class:`InputError`
+        naming the first such sample. Once a stream has had ``t``, every chunk needs it.
+
+        A stripper whose state blows up (one absurd sample, a counter glitch of 2^20 pulses, or
+        settings unstable for the data) is re-initialised from the data by the core and goes on;
+        each gyro's ``settings["recoveries"]`` counts those events (the output around them is not
+        stripped). Should an output still not be finite, an :class:`InputError` names the gyro and
+        the sample of the record (counted over every chunk since the start or :meth:`reset`) from
+        which it is not; that chunk's output is not returned, and every later chunk is refused with
+        the same sample number until :meth:`reset` starts a new record: nothing is dropped or made
+        up between the chunks a stream has given it.
         """
         self._stream.check_open(where)
         counts = _check_chunk(chunk, where, self._stream.samples_seen)
         n_gyros = self._chunk_gyros(counts, where)
+        gaps, numbers = self._stream.check_times(t, counts.shape[0], where, self.fs)
         if self._channels is None:
             self._build(n_gyros, counts)
         pk = _check_pickoff(pickoff, counts.shape, where, self.pickoff, self._stream.samples_seen)
+        if gaps is not None and pk is not None and gaps.any():
+            raise InputError(f"{where}: samples are missing (t) and the method takes a pickoff: a "
+                             f"pickoff reference cannot be bridged; give the samples without gaps")
         self._start(n_gyros, counts)
-        outs = [ch.process(c, p) for ch, c, p in
+        outs = [ch.process(c, p, gaps) for ch, c, p in
                 zip(self._channels, _columns(counts, n_gyros), _columns(pk, n_gyros))]
-        self._stream.advance(outs, counts.shape[0], self.method, where)
-        zl, fir, st, gains = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
-                              else outs[0][j] for j in range(4))
+        self._stream.advance(outs, self._channels, counts.shape[0], self.method, where,
+                             self._whole_record, numbers)
+        zl, fir, st, gains, rejected = (np.stack([o[j] for o in outs], axis=1)
+                                        if counts.ndim == 2 else outs[0][j] for j in range(5))
         return DemodResult(zero_lag=zl, fir=fir, stripped=st, gains=gains, fs=self.fs,
                            delay=self._channels[0].design.delay_samples, method=self.method,
                            settings=[c.settings for c in self._channels],
-                           gain_names=self.gain_names)
+                           gain_names=self.gain_names, rejected=rejected,
+                           sample_numbers=numbers)
 
 
 def demodulate(counts, fs: float, method: str = DEFAULT_METHOD, *,
-               fir_combination: bool | None = None, pickoff=None, settings=None,
+               fir_combination: bool | None = None, pickoff=None, t=None, settings=None,
                **keywords) -> DemodResult:
     """Demodulate a whole record with zero latency.
 
@@ -636,10 +785,16 @@ def demodulate(counts, fs: float, method: str = DEFAULT_METHOD, *,
     pickoff : array_like, optional
         An external dither pickoff sampled with the counts, same shape: the reference of
         kalman-paper, lms and rls instead of the band-pass of the counts.
+    t : array_like, optional
+        Each sample's time, seconds (floats) or sample numbers (integers), for a record with missing
+        samples: gaps of up to :data:`MAX_GAP_SAMPLES` are bridged by prediction, the output is
+        given at the input's own times (see :meth:`Demodulator.process`).
     settings : settings object or sequence of them, optional
         See :class:`Demodulator`.
     **keywords
-        The settings as keywords; see :class:`Demodulator`.
+        The settings as keywords; see :class:`Demodulator`. ``guard`` (default True): the
+        read-error guard in front of the method (docs/zero_latency_estimator.md, section 8);
+        False lets every count in as read.
 
     Returns
     -------
@@ -648,8 +803,9 @@ def demodulate(counts, fs: float, method: str = DEFAULT_METHOD, *,
         late: the common yardstick), ``.stripped`` (pulses; for fir and integer-period the same as
         ``.zero_lag``) and ``.gains`` (the method's two coefficients, named by ``.gain_names``: w1,
         w2 for kalman-paper, lms and rls, c, rho for notch, kalman-iq's dither phasor; NaN for fir
-        and integer-period), one sample per input sample, and ``.settings`` with the filters'
-        reports.
+        and integer-period), one sample per input sample, ``.rejected`` (True where the read-error
+        guard held the sample's count: its output is the prediction) and ``.settings`` with the
+        filters' reports and each gyro's guard counters (``settings[gyro]["read_error_guard"]``).
 
     Examples
     --------
@@ -679,4 +835,4 @@ def demodulate(counts, fs: float, method: str = DEFAULT_METHOD, *,
     demod = Demodulator(fs=fs, method=method, n_gyros=n_gyros, fir_combination=fir_combination,
                         pickoff=pickoff is not None, whole_record=True, settings=settings,
                         **keywords)
-    return demod.process(arr, pickoff=pickoff)
+    return demod.process(arr, pickoff=pickoff, t=t)

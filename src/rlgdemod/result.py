@@ -50,10 +50,16 @@ class DemodResult:
     method : str
         The method that produced the result.
     settings : list of dict
-        Every setting used, one dict per gyro, with units in the key names.
+        Every setting used, one dict per gyro, with units in the key names; the read-error guard's
+        counters in ``settings[gyro]["read_error_guard"]``.
     gain_names : tuple of str
         The names of the two columns of ``gains`` (the same for every gyro; ``()`` when the method
         has no gains); by default the method's (:func:`gain_names`).
+    rejected : ndarray of bool or None
+        True where the read-error guard held the sample's count (it was not used: the output there
+        is the prediction), shape as ``zero_lag``.
+    sample_numbers : ndarray of int64 or None
+        The sample number of each sample when times were given (``t=``), else None.
     """
 
     zero_lag: np.ndarray
@@ -65,6 +71,8 @@ class DemodResult:
     method: str
     settings: list = field(default_factory=list)
     gain_names: tuple | None = None
+    rejected: np.ndarray | None = None
+    sample_numbers: np.ndarray | None = None
 
     def __post_init__(self):
         self.gain_names = (gain_names(self.method) if self.gain_names is None
@@ -72,6 +80,14 @@ class DemodResult:
 
     def __len__(self) -> int:
         return int(self.zero_lag.shape[0])
+
+    @property
+    def n_rejected(self) -> list:
+        """Samples the guard rejected, per gyro."""
+        if self.rejected is None:
+            return [0] * self.n_gyros
+        r = self.rejected.reshape(len(self), -1)
+        return [int(x) for x in r.sum(axis=0)]
 
     @property
     def n_gyros(self) -> int:

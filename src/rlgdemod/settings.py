@@ -408,6 +408,9 @@ class InputSettings:
     precision: str = _setting(
         "double", "", "which build of the C core computes: 'double' or 'float'", type="str",
         cli=False)
+    guard: bool = _setting(
+        True, "", "the read-error guard in front of the method (docs/zero_latency_estimator.md, "
+        "section 8); False lets every count in as read", type="bool", check=flag, cli=False)
 
 
 #: The typed groups, in the order the tables list them.

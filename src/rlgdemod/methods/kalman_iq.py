@@ -38,6 +38,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.linalg as la
 
+from rlgdemod.core import binding as _core
 from rlgdemod.errors import InputError
 from rlgdemod.settings import KalmanIQSettings, defaults
 
@@ -260,9 +261,8 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     if not (math.isfinite(tl) and tl >= 0):
         raise InputError(f"iq_track_limit_hz must be >= 0 Hz, got {s['iq_track_limit_hz']!r}")
     mult, tones_hz, dropped = _tones(fs, fd, int(mh), coupled_hz)
-    from rlgdemod.core.binding import MAX_IQ_TONES  # the compiled capacity
-    if len(mult) > MAX_IQ_TONES:
-        raise InputError(f"{len(mult)} tones to model, more than the core's {MAX_IQ_TONES}")
+    if len(mult) > _core.MAX_IQ_TONES:  # the compiled capacity
+        raise InputError(f"{len(mult)} tones to model, more than the core's {_core.MAX_IQ_TONES}")
 
     w = 2 * math.pi * fd / fs
     Fb = np.zeros((nb, nb))
@@ -386,7 +386,8 @@ def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, 
 
 def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
               coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
-              candidates=TUNE_CANDIDATES, starts=(0,), **settings) -> tuple[dict, list]:
+              candidates=TUNE_CANDIDATES, starts=(0,), guard: bool = True, gaps=None,
+              **settings) -> tuple[dict, list]:
     """Pick the noise parameters from the record itself, against the time-aligned FIR.
 
     The FIR's output at sample ``k + D`` is the exact low-passed angle of sample ``k``; each candidate
@@ -394,14 +395,20 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     and scored by the RMS of ``zero_lag[k] - fir[k + D]`` after ``settle_s``. No truth is needed: this
     is the seed paper's own yardstick, turned into a criterion. With several ``starts`` (sample
     indices of windows of ``seconds``), a candidate's score is its worst window's: the choice must
-    hold where the record is hardest.
+    hold where the record is hardest. Each run is behind the read-error guard (``guard``), as the
+    demodulation will be, so a bad count in the window scores no candidate. ``gaps`` (samples
+    missing before each count, or None) are bridged as in the demodulation, and the FIR is aligned
+    by sample number.
 
     Returns ``(best settings, [(candidate dict, score pulses), ...])``.
     """
-    from rlgdemod.core import binding as _core
-
     w = max(int(round(seconds * fs)), 1)
     windows = [np.ascontiguousarray(counts[int(a): int(a) + w], dtype=np.int64) for a in starts]
+    holes = [None] * len(windows)
+    if gaps is not None and np.any(gaps):
+        holes = [np.ascontiguousarray(gaps[int(a): int(a) + w], dtype=np.int64) for a in starts]
+        for h in holes:
+            h[0] = 0  # a window's first sample starts it
     d = (len(fir_taps) - 1) // 2
     s0 = int(round(settle_s * fs))
     for z in windows:
@@ -412,14 +419,31 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     for qb, qe, qp in candidates:
         cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
         des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
-        pipe = _core.IQPipeline(fir_taps, des, precision=precision)
+        pipe = _core.IQPipeline(fir_taps, des, precision=precision, guard={"enabled": guard},
+                                fs=fs)
         worst = 0.0
-        for z in windows:
+        for z, h in zip(windows, holes):
             pipe.reset()
             n = z.shape[0]
             zl, fir = np.empty(n), np.empty(n)
-            pipe.process(z, zl, fir, None, None, None)
-            err = zl[s0:n - d] - fir[s0 + d:]
+            held = np.zeros(n, dtype=np.uint8)
+            pipe.process(z, zl, fir, None, None, None, gaps=h, rejected=held)
+            # a count the guard held has the prediction as its output, by design: the first
+            # sample of a slip is then off by the slip, in every candidate that caught it;
+            # scoring it would favour the candidates too loose to catch it
+            zl[held.astype(bool)] = np.nan
+            if h is None:
+                err = zl[s0:n - d] - fir[s0 + d:]
+            else:  # fir[j] is the angle of sample number num[j] - D: pair it with that sample
+                num = np.cumsum(h + 1)
+                j = np.flatnonzero(np.isin(num - d, num[s0:]))
+                i = np.searchsorted(num, num[j] - d)
+                # leave out what a gap's bridging touched (its first D samples after it, and the
+                # FIR's window over it): the score is the steady tracking, as without gaps
+                after = np.cumsum(np.bincount(num[h > 0], minlength=num[-1] + 1))
+                touched = after[num[j]] - after[np.maximum(num[i] - 2 * d, 0)] > 0
+                err = (zl[i] - fir[j])[~touched]
+            err = err[np.isfinite(err)]
             worst = max(worst, float(np.sqrt(np.mean(err * err)) + MAX_WEIGHT * np.max(np.abs(err))))
         scores.append((cand, worst))
     best = min(scores, key=lambda t: t[1])[0]
@@ -428,7 +452,7 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
 
 def tune_for_stream(z: np.ndarray | None, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
                     coupled_hz=(), precision: str = "double", whole_record: bool = False,
-                    seconds: float = 4.0, **iq) -> dict:
+                    seconds: float = 4.0, guard: bool = True, gaps=None, **iq) -> dict:
     """The tuning policy of a demodulator: :func:`tune_iqkf` on a record's first chunk ``z``
     (unwrapped counts), with its guards; returns the report (``settings["tuning"]``), whose
     ``chosen`` holds the three ``iq_q_*`` (absent when the chunk is too short to tune on).
@@ -437,7 +461,9 @@ def tune_for_stream(z: np.ndarray | None, fs: float, dither_hz: float, fir_taps:
     most agile stretch too (worst window's score). On a start alone that held no manoeuvre (a
     stream whose rest is unseen), ``iq_q_body`` is kept at the manoeuvre-safe floor
     :data:`Q_BODY_SAFE`. A first chunk shorter than 1 s + the FIR delay is not tuned on: the
-    defaults ``iq`` are used, and the report says so.
+    defaults ``iq`` are used, and the report says so. ``guard`` and ``gaps`` (samples missing
+    before each count, or None) are :func:`tune_iqkf`'s; the acceleration is scanned on the
+    stretches between gaps (a gap's whole increment in one sample is no acceleration).
     """
     delay = (len(fir_taps) - 1) // 2
     need = int(round(1.0 * fs)) + delay
@@ -447,10 +473,22 @@ def tune_for_stream(z: np.ndarray | None, fs: float, dither_hz: float, fir_taps:
                            f"(iq_q_body {iq['iq_q_body']:g}, manoeuvre-safe)"}
     win = int(round(seconds * fs))
     to_si = fs * fs  # pulses/sample^2 -> pulses/s^2
-    a0, _ = fir_acceleration(z[:win], fir_taps)
+    scan = fir_acceleration
+    if gaps is not None and np.any(gaps):
+        cuts = np.concatenate([[0], np.flatnonzero(gaps), [z.shape[0]]])
+
+        def scan(x, h):
+            best = (0.0, 0)
+            for a, b in zip(cuts[:-1], cuts[1:]):
+                b = min(b, x.shape[0])
+                if b - a > 2 * len(h):
+                    acc, where = fir_acceleration(x[a:b], h)
+                    best = max(best, (acc, int(a) + where))
+            return best
+    a0, _ = scan(z[:win], fir_taps)
     starts, note = [0], None
     if whole_record and z.shape[0] > win:
-        a_all, where = fir_acceleration(z, fir_taps)
+        a_all, where = scan(z, fir_taps)
         if a_all >= MANOEUVRE_ACCEL and a_all > 1.5 * a0:
             starts.append(int(min(max(where - win // 2, 0), z.shape[0] - win)))
             note = (f"the record's most agile stretch (peak {a_all * to_si:.3g} pulses/s^2 at "
@@ -461,7 +499,8 @@ def tune_for_stream(z: np.ndarray | None, fs: float, dither_hz: float, fir_taps:
                     f"{'within' if a_all <= 1.5 * a0 or a_all < MANOEUVRE_ACCEL else 'beyond'} "
                     f"the first {seconds:g} s's {a0 * to_si:.3g}: tuned on the start")
     best, scores = tune_iqkf(z, fs, dither_hz, fir_taps, coupled_hz=coupled_hz,
-                             precision=precision, seconds=seconds, starts=starts, **iq)
+                             precision=precision, seconds=seconds, starts=starts, guard=guard,
+                             gaps=gaps, **iq)
     best = dict(best)
     if not whole_record and a0 < MANOEUVRE_ACCEL and best["iq_q_body"] < Q_BODY_SAFE:
         note = (f"no motion in the tuning window (peak acceleration {a0 * to_si:.3g} pulses/s^2, "

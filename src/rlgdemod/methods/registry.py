@@ -25,8 +25,9 @@ import numpy as np
 from rlgdemod import settings as _settings
 from rlgdemod.design.autoconfig import detect_dither
 from rlgdemod.core import binding as _core
+from rlgdemod.design.autoconfig import detect_dither
 from rlgdemod.errors import InputError
-from rlgdemod.methods import kalman_iq as _kalman_iq
+from rlgdemod.methods import kalman_iq
 from rlgdemod.settings import (IntegerPeriodSettings, KalmanIQSettings, KalmanSettings,
                                LmsSettings, NotchSettings, RlsSettings)
 
@@ -121,7 +122,9 @@ class AxisContext:
     coupled_hz: tuple = ()  # the other gyros' dither frequencies, Hz (several axes)
     given: frozenset = frozenset()  # the setting names the user gave
     first_chunk: np.ndarray | None = field(default=None, repr=False)  # unwrapped counts
+    first_chunk_gaps: np.ndarray | None = field(default=None, repr=False)  # samples missing before each
     whole_record: bool = False  # the first chunk is the whole record (demodulate())
+    guard: bool = True  # the read-error guard in front of the method (rlgd_guard)
 
 
 REGISTRY: dict[str, Method] = {}
@@ -178,22 +181,72 @@ def measure_dither_hz(counts, fs: float) -> float:
 # builders
 
 
-class _PipelineCore:
-    """rlgd_pipeline behind the registry's process signature (the paper's method, as before)."""
+def _side_guard(ctx: AxisContext):
+    """The read-error guard of a method without a dither-aware prediction of its own: a kalman-iq
+    predictor (the untuned, manoeuvre-safe design for this dither) runs beside it. With the guard
+    off it still runs, disabled: every count passes, and it bridges missing samples."""
+    predictor = kalman_iq.design_iqkf(ctx.fs, ctx.settings["dither_hz"], coupled_hz=ctx.coupled_hz)
+    return _core.Guard(math.sqrt(predictor.innovation_var), ctx.design.delay_samples, ctx.fs,
+                       predictor=predictor, precision=ctx.precision, enabled=bool(ctx.guard),
+                       settings={"k_sigma": _core.K_SIGMA_UNTUNED})
+
+
+class _GuardedCore:
+    """What every built-in core shares: the guard's counters in ``report["read_error_guard"]``."""
+
+    guarded = True  # process() takes gaps= and rejected=
+
+    def recoveries(self) -> int:
+        return self._p.recoveries()
+
+    def recovery_burst(self) -> tuple[int, int]:
+        return self._p.recovery_burst()
+
+    def _guard_report(self) -> None:
+        g = self._p.guard
+        self.report["read_error_guard"] = {**g.settings, **g.stats()}
+
+
+class _PipelineCore(_GuardedCore):
+    """rlgd_pipeline behind the registry's process signature (the paper's method, as before),
+    behind the read-error guard."""
 
     def __init__(self, ctx: AxisContext):
         kal = {k: ctx.settings[k] for k in _settings.names(KalmanSettings)}
         self._p = _core.Pipeline(ctx.design.fir_taps, ctx.design.bandpass_sos, kal,
-                                 precision=ctx.precision)
+                                 precision=ctx.precision, guard=_side_guard(ctx))
+        self.report: dict = {}
+        self._guard_report()
 
     def reset(self):
         self._p.reset()
+        self._guard_report()
 
-    def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
-        self._p.process(counts, zero_lag, fir, stripped, gains)
+    def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
+        self._p.process(counts, zero_lag, fir, stripped, gains, gaps=gaps, rejected=rejected)
+        self._guard_report()
 
 
-def _demod_settings(ctx: AxisContext) -> dict:
+class _DemodCore(_GuardedCore):
+    """rlgd_demod (any peer method) behind the registry's process signature and the guard."""
+
+    def __init__(self, name, ctx: AxisContext, sos, settings):
+        self._p = _core.Demod(name, ctx.design.fir_taps, sos, settings, precision=ctx.precision,
+                              guard=_side_guard(ctx))
+        self.report: dict = {}
+        self._guard_report()
+
+    def reset(self):
+        self._p.reset()
+        self._guard_report()
+
+    def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
+        self._p.process(counts, pickoff, zero_lag, fir, stripped, gains, gaps=gaps,
+                        rejected=rejected)
+        self._guard_report()
+
+
+def demod_settings(ctx: AxisContext) -> dict:
     s = dict(ctx.settings)
     s.update(zero_lag=ctx.fir_combination, pickoff=ctx.pickoff, yardstick=ctx.yardstick)
     if "hp_hz" in s:
@@ -208,7 +261,7 @@ def _build_demod(name: str):
     def build(ctx: AxisContext):
         if name == "kalman" and ctx.fir_combination and not ctx.pickoff and ctx.yardstick:
             return _PipelineCore(ctx)  # bit-identical to rlgd_demod's KALMAN (tested)
-        s = _demod_settings(ctx)
+        s = demod_settings(ctx)
         if name == "integer-period":
             period = s["period_samples"]
             if period is None:
@@ -223,8 +276,7 @@ def _build_demod(name: str):
             s["period_samples"] = period
             ctx.settings["period_samples_used"] = float(period)
         needs_sos = name in ("kalman", "lms", "rls") and not ctx.pickoff
-        return _core.Demod(name, ctx.design.fir_taps, ctx.design.bandpass_sos if needs_sos else None,
-                           s, precision=ctx.precision)
+        return _DemodCore(name, ctx, ctx.design.bandpass_sos if needs_sos else None, s)
     return build
 
 
@@ -271,23 +323,30 @@ register(replace(REGISTRY["kalman"], name="kalman-paper",
 IQ_TUNED_KEYS = ("iq_q_body", "iq_q_envelope", "iq_q_phasor")
 
 
-class _IQCore:
-    """rlgd_iqpipe behind the registry's process signature; ``report`` says what it chose (the
-    tuning itself is kalman_iq.tune_for_stream's)."""
+class _IQCore(_GuardedCore):
+    """rlgd_iqpipe behind the registry's process signature and the read-error guard (predicting
+    with the estimator's own state); ``report`` says what it chose (the tuning itself is
+    kalman_iq.tune_for_stream's)."""
 
     def __init__(self, ctx: AxisContext):
         s = ctx.settings
         iq = {k: s[k] for k in _settings.names(KalmanIQSettings) if k != "tune"}
         self.report: dict = {}
         if s["tune"] and not set(IQ_TUNED_KEYS) & set(ctx.given):
-            self.report["tuning"] = _kalman_iq.tune_for_stream(
+            self.report["tuning"] = kalman_iq.tune_for_stream(
                 ctx.first_chunk, ctx.fs, s["dither_hz"], ctx.design.fir_taps,
                 coupled_hz=ctx.coupled_hz, precision=ctx.precision,
-                whole_record=ctx.whole_record, **iq)
+                whole_record=ctx.whole_record, guard=bool(ctx.guard),
+                gaps=ctx.first_chunk_gaps, **iq)
             iq.update(self.report["tuning"].get("chosen", {}))
-        self.design = _kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
-        self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision)
+        self.design = kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
+        guard = {"enabled": bool(ctx.guard)}  # off: it still bridges missing samples
+        if "chosen" not in self.report.get("tuning", {}):  # the untuned design
+            guard["k_sigma"] = _core.K_SIGMA_UNTUNED
+        self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision,
+                                   guard=guard, fs=ctx.fs)
         self._fs = ctx.fs
+        self._guard_report()
         self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),
                             "iq_dropped": list(self.design.dropped),
                             "iq_states": self.design.num_states,
@@ -297,12 +356,14 @@ class _IQCore:
     def reset(self):
         self._p.reset()
         self.report["dither_hz_tracked"] = float(self.design.dither_hz)
+        self._guard_report()
 
-    def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
+    def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
         omega = np.empty(counts.shape[0])
-        self._p.process(counts, zero_lag, fir, stripped, gains, omega)
+        self._p.process(counts, zero_lag, fir, stripped, gains, omega, gaps=gaps, rejected=rejected)
         if counts.shape[0]:
             self.report["dither_hz_tracked"] = float(omega[-1] * self._fs / (2 * math.pi))
+        self._guard_report()
 
 
 register(Method(
