@@ -87,7 +87,7 @@ def test_kalman_iq_without_tracking_takes_its_overlap_from_the_closed_loop(turnt
     # the overlap is where rho^n (times the state's scale) is far below a pulse: at least the
     # spectral radius's own decay to 1e-12 (the norm bound is never shorter)
     assert p["overlap_samples"] >= np.log(1e-12 / p["state_scale_pulses"]) / np.log(rho) - 32
-    _assert_serial(par, rlgdemod.demodulate(raw, **kw))
+    _assert_serial(par, rlgdemod.demodulate(raw, fs=4000.0, **kw))
 
 
 def test_a_state_that_does_not_forget_runs_serially():
@@ -165,9 +165,9 @@ def test_on_a_cluster_and_from_the_command_line(turntable16, cluster, tmp_path, 
     # demod --scheduler (--workers N starts its own LocalCluster the same way)
     np.save(tmp_path / "rec.npy", raw)
     addr = cluster.scheduler.address
-    assert main(["demod", str(tmp_path / "rec.npy"), "-o", str(tmp_path / "serial.npz"),
+    assert main(["demod", str(tmp_path / "rec.npy"), "--fs", "4000", "-o", str(tmp_path / "serial.npz"),
                  "-q"]) == 0
-    assert main(["demod", str(tmp_path / "rec.npy"), "-o", str(tmp_path / "par.npz"),
+    assert main(["demod", str(tmp_path / "rec.npy"), "--fs", "4000", "-o", str(tmp_path / "par.npz"),
                  "--scheduler", addr, "--segment-samples", "12000"]) == 0
     out = capsys.readouterr().out
     assert "parallel: measured overlap" in out
@@ -181,7 +181,7 @@ def test_on_a_cluster_and_from_the_command_line(turntable16, cluster, tmp_path, 
 def test_demod_workers_on_a_csv_says_why_and_runs_in_one_process(tmp_path, capsys):
     counts = np.floor(400 * np.sin(2 * np.pi * 343 * np.arange(8000) / 4000)).astype(int)
     (tmp_path / "rec.csv").write_text("counts\n" + "\n".join(map(str, counts)) + "\n")
-    assert main(["demod", str(tmp_path / "rec.csv"), "-o", str(tmp_path / "o.npz"),
+    assert main(["demod", str(tmp_path / "rec.csv"), "--fs", "4000", "-o", str(tmp_path / "o.npz"),
                  "--workers", "2", "-q"]) == 0
     assert "cannot be read at an offset" in capsys.readouterr().err
     assert (tmp_path / "o.npz").exists()

@@ -56,7 +56,7 @@ def test_the_recovery_is_in_the_summary_and_the_saved_settings(turntable, tmp_pa
     src = tmp_path / "rec.npy"
     np.save(src, c)
     out = tmp_path / "out.npz"
-    assert main(["demod", str(src), "-o", str(out), "--method", "lms", "--dither-hz", "343"]) == 0
+    assert main(["demod", str(src), "--fs", "4000", "-o", str(out), "--method", "lms", "--dither-hz", "343"]) == 0
     text = capsys.readouterr().out
     assert "blew up" in text and "re-initialised from the data" in text and "axis 0" in text
     assert "stable range" not in text
@@ -112,7 +112,7 @@ def test_a_killed_run_leaves_nothing_that_looks_like_a_result_and_the_next_run_c
     folder = tmp_path / "out"
     folder.mkdir()
     target = folder / ("o" + ext)
-    argv = ["demod", str(src), "-o", str(target), "-q", "--dither-hz", "343", "--tune", "0",
+    argv = ["demod", str(src), "--fs", "4000", "-o", str(target), "-q", "--dither-hz", "343", "--tune", "0",
             "--chunk-samples", "4000"]
     p = subprocess.Popen([sys.executable, "-c", _SLOW_DEMOD, *argv], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)

@@ -335,7 +335,7 @@ def test_random_malformed_files_never_reach_internal_error(file, flags):
         path.write_bytes(data)
         read_all(path)                      # the reader alone: InputError or counts
         out = Path(tmp) / "out.npz"
-        argv = ["demod", path, "-o", out, *[x for f in flags for x in f]]
+        argv = ["demod", path, "--fs", "4000", "-o", out, *[x for f in flags for x in f]]
         code, stderr, caught = run_cli(argv)
         check_refusal_or_success(code, stderr, caught, f"{ext} {flags}")
         if code != 0:

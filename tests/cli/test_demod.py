@@ -31,11 +31,11 @@ def recording(tmp_path):
 def test_demod_npy_to_npz_matches_python(tmp_path, recording):
     p, counts = recording
     out = tmp_path / "out.npz"
-    code, stdout, stderr = run("demod", p, "-o", out, "--chunk-samples", "777")
+    code, stdout, stderr = run("demod", "--fs", "4000", p, "-o", out, "--chunk-samples", "777")
     assert code == 0, stderr
     assert "4000 samples" in stdout and stderr == ""  # no progress bar in a pipe
     z = np.load(out)
-    np.testing.assert_array_equal(z["zero_lag"], rlgdemod.demodulate(counts).zero_lag)
+    np.testing.assert_array_equal(z["zero_lag"], rlgdemod.demodulate(counts, fs=4000.0).zero_lag)
     assert z["zero_lag"].shape == counts.shape
 
 
@@ -50,10 +50,10 @@ def test_demod_in_many_chunks_equals_one_pass(tmp_path, flags, kwargs):
     counts, _ = dithered_record(seconds=6.0, rate=2.0, seed=22)
     p = tmp_path / "rec.npy"
     np.save(p, counts)
-    whole = rlgdemod.demodulate(counts, **kwargs)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, **kwargs)
     for ext in (".npz", ".csv"):
         out = tmp_path / ("out" + ext)
-        assert main(["demod", str(p), "-o", str(out), "-q", "--chunk-samples", "777", *flags]) == 0
+        assert main(["demod", str(p), "--fs", "4000", "-o", str(out), "-q", "--chunk-samples", "777", *flags]) == 0
         zl = (np.load(out)["zero_lag"] if ext == ".npz"
               else np.loadtxt(out, delimiter=",", skiprows=2)[:, 0])
         np.testing.assert_array_equal(zl, whole.zero_lag)
@@ -65,26 +65,26 @@ def test_demod_settings_and_per_axis_lists(tmp_path):
     p = tmp_path / "two.npy"
     np.save(p, np.stack([a, b], axis=1))
     out = tmp_path / "two.csv"
-    assert main(["demod", str(p), "-o", str(out), "-q", "--method", "kalman-paper",
+    assert main(["demod", str(p), "--fs", "4000", "-o", str(out), "-q", "--method", "kalman-paper",
                  "--dither-hz", "343,411", "--fir-stop-hz", "310,380", "--q3", "0.1"]) == 0
     rows = np.loadtxt(out, delimiter=",", skiprows=2)
     assert rows.shape == (2000, 10)
-    ref = rlgdemod.demodulate(b, method="kalman-paper", dither_hz=411.0, fir_stop_hz=380.0, q3=0.1)
+    ref = rlgdemod.demodulate(b, fs=4000.0, method="kalman-paper", dither_hz=411.0, fir_stop_hz=380.0, q3=0.1)
     np.testing.assert_array_equal(rows[:, 5], ref.zero_lag)
     assert out.read_text().splitlines()[1].startswith("zero_lag_0,fir_0,stripped_0,w1_0,w2_0")
 
 
 @pytest.mark.parametrize("args, words", [
-    (["demod", "missing.npy", "-o", "o.npz"], "missing.npy: no such file"),
-    (["demod", "{rec}", "-o", "{tmp}/nodir/o.npz"], "does not exist"),
+    (["demod", "missing.npy", "--fs", "4000", "-o", "o.npz"], "missing.npy: no such file"),
+    (["demod", "{rec}", "--fs", "4000", "-o", "{tmp}/nodir/o.npz"], "does not exist"),
     (["demod", "{rec}", "-o", "{tmp}/o.npz", "--fs", "-5"], "fs must be a positive"),
     (["demod", "{rec}", "-o", "{tmp}/o.npz", "--fs", "500", "--dither-hz", "343"], "fs/2"),
     (["demod", "{rec}", "-o", "{tmp}/o.npz", "--fs", "500"], "no clear dither line"),
-    (["demod", "{rec}", "-o", "{tmp}/o.npz", "--q1", "0.1"], "unknown setting(s) q1 for method 'kalman-iq'"),
-    (["demod", "{rec}", "-o", "{tmp}/o.npz", "--fir-taps", "80"], "odd"),
-    (["demod", "{rec}", "-o", "{tmp}/o.npz", "--q1", "abc"], "not a number"),
-    (["demod", "{rec}", "-o", "{tmp}/o.npz", "--method", "magic"], "unknown method"),
-    (["demod", "{rec}"], "required"),
+    (["demod", "{rec}", "--fs", "4000", "-o", "{tmp}/o.npz", "--q1", "0.1"], "unknown setting q1 (a setting of kalman-paper, not of kalman-iq) for method 'kalman-iq'"),
+    (["demod", "{rec}", "--fs", "4000", "-o", "{tmp}/o.npz", "--fir-taps", "80"], "odd"),
+    (["demod", "{rec}", "--fs", "4000", "-o", "{tmp}/o.npz", "--q1", "abc"], "not a number"),
+    (["demod", "{rec}", "--fs", "4000", "-o", "{tmp}/o.npz", "--method", "magic"], "unknown method"),
+    (["demod", "{rec}", "--fs", "4000"], "required"),
     (["nonsense"], "invalid choice"),
 ])
 def test_errors_are_one_line_and_nonzero(tmp_path, recording, args, words):
@@ -101,11 +101,11 @@ def test_errors_are_one_line_and_nonzero(tmp_path, recording, args, words):
 def test_truncated_raw_and_nan_csv_from_the_command_line(tmp_path):
     raw = tmp_path / "r.i16"
     raw.write_bytes(b"\x01\x00\x02")
-    code, _, err = run("demod", raw, "-o", tmp_path / "o.npz")
+    code, _, err = run("demod", "--fs", "4000", raw, "-o", tmp_path / "o.npz")
     assert code == 2 and "truncated" in err and len(err.strip().splitlines()) == 1
     c = tmp_path / "n.csv"
     c.write_text("counts\n" + "1\n" * 50 + "nan\n" + "1\n" * 50)
-    code, _, err = run("demod", c, "-o", tmp_path / "o.npz")
+    code, _, err = run("demod", "--fs", "4000", c, "-o", tmp_path / "o.npz")
     assert code == 2 and "sample 50 is nan" in err
 
 
@@ -135,7 +135,7 @@ def test_simulate_demod_evaluate_chain_three_axes(tmp_path):
     rec = tmp_path / "three.npz"
     out = tmp_path / "three_out.npz"
     assert main(["simulate", "three_axes", "--seconds", "2", "-o", str(rec)]) == 0
-    assert main(["demod", str(rec), "-o", str(out), "-q", "--dither-hz", "343,379,411",
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q", "--dither-hz", "343,379,411",
                  "--fir-stop-hz", "310,310,310"]) == 0
     code, stdout, stderr = run("evaluate", out, "--truth", rec)
     assert code == 0, stderr
@@ -145,7 +145,7 @@ def test_simulate_demod_evaluate_chain_three_axes(tmp_path):
 def test_csv_output_evaluates_without_extra_flags(tmp_path, recording):
     p, _ = recording
     out = tmp_path / "o.csv"
-    assert main(["demod", str(p), "-o", str(out), "-q"]) == 0
+    assert main(["demod", str(p), "--fs", "4000", "-o", str(out), "-q"]) == 0
     code, stdout, stderr = run("evaluate", out)
     assert code == 0, stderr
     assert "strip_err_std" in stdout
@@ -160,7 +160,7 @@ def test_progress_bar_on_a_terminal_only(tmp_path, recording):
     out = tmp_path / "o.npz"
     pid, fd = pty.fork()
     if pid == 0:  # child: stderr is the terminal
-        os.execv(sys.executable, [sys.executable, "-m", "rlgdemod.cli", "demod", str(p), "-o",
+        os.execv(sys.executable, [sys.executable, "-m", "rlgdemod.cli", "demod", "--fs", "4000", str(p), "-o",
                                   str(out), "--chunk-samples", "500"])
     chunks = []
     while True:
@@ -185,10 +185,10 @@ def test_demod_and_report_take_the_same_input_and_method_flags():
     for name in ("demod", "report"):
         sub = parser._subparsers._group_actions[0].choices[name]
         flags[name] = {o for a in sub._actions for o in a.option_strings}
-    shared = {"--fs", "--format", "--column", "--counter-bits", "--method", "--zero-lag"}
+    shared = {"--fs", "--format", "--column", "--counter-bits", "--method", "--fir-combination"}
     assert shared <= flags["demod"] and shared <= flags["report"]
-    a = parser.parse_args(["report", "x.npy", "-o", "d"])
-    b = parser.parse_args(["demod", "x.npy", "-o", "o.npz"])
+    a = parser.parse_args(["report", "x.npy", "--fs", "4000", "-o", "d"])
+    b = parser.parse_args(["demod", "x.npy", "--fs", "4000", "-o", "o.npz"])
     assert a.method is None and b.method is None  # both: the package's default method
 
 
@@ -198,7 +198,7 @@ def test_wrapped_simulated_truth_is_put_on_the_counts_scale(tmp_path):
     rec = tmp_path / "cw.npz"
     assert main(["simulate", "counter_wrap", "--seconds", "2", "--set", "counter_start=40000",
                  "-o", str(rec)]) == 0
-    assert main(["demod", str(rec), "-o", str(tmp_path / "o.npz"), "-q"]) == 0
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(tmp_path / "o.npz"), "-q"]) == 0
     code, out, err = run("evaluate", tmp_path / "o.npz", "--truth", rec, "--json")
     assert code == 0, err
 
@@ -215,7 +215,7 @@ def test_output_over_the_input_is_refused_and_the_input_kept(tmp_path):
     p = tmp_path / "c.csv"
     p.write_text("counts\n" + "".join(f"{c}\n" for c in counts))
     before = p.read_text()
-    code, _, err = run("demod", p, "-o", p)
+    code, _, err = run("demod", "--fs", "4000", p, "-o", p)
     assert code == 2 and "overwrite the input" in err
     assert p.read_text() == before
 
@@ -227,7 +227,7 @@ def test_output_over_the_input_is_refused_and_the_input_kept(tmp_path):
 def test_counter_width_that_cannot_be_right_is_refused(tmp_path, args, words):
     raw = tmp_path / "r.i16"
     np.arange(5000, dtype="<i2").tofile(raw)
-    code, _, err = run("demod", raw, "-o", tmp_path / "o.npz", "--dither-hz", "343", *args)
+    code, _, err = run("demod", "--fs", "4000", raw, "-o", tmp_path / "o.npz", "--dither-hz", "343", *args)
     assert code == 2 and words in err
 
 
@@ -240,13 +240,13 @@ def test_counter_width_that_cannot_be_right_is_refused(tmp_path, args, words):
     (["--method", "lms", "--lms-mu", "1", "--dither-hz", "343"], "'lms' diverged"),
     (["--fir-taps", "3", "--dither-hz", "343", "--method", "kalman-paper"],
      "attenuates the dither at 343 Hz by only"),
-    (["--method", "rls", "--rls-p0", "1e300", "--dither-hz", "343"], "rls_p0 (axis 0) must be at most"),
+    (["--method", "rls", "--rls-p0", "1e300", "--dither-hz", "343"], "rls_p0 (gyro 0) must be at most"),
 ])
 def test_settings_that_break_a_method_are_user_errors(tmp_path, recording, flags, words):
     # never an internal error (exit 3), never NaN or garbage written with exit 0
     p, _ = recording
     out = tmp_path / "o.npz"
-    code, _, err = run("demod", p, "-o", out, *flags)
+    code, _, err = run("demod", "--fs", "4000", p, "-o", out, *flags)
     assert code == 2 and words in err and len(err.strip().splitlines()) == 1, err
     assert not out.exists()
 
@@ -332,7 +332,7 @@ def test_demod_with_a_pickoff_file_equals_demodulate(tmp_path, pickoff_record, m
     np.save(rec, counts)
     pk = save_pickoff(tmp_path / "pk.npy", pickoff)
     out = tmp_path / "out.npz"
-    assert main(["demod", str(rec), "-o", str(out), "-q", "--method", method, "--pickoff", str(pk),
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q", "--method", method, "--pickoff", str(pk),
                  *chunking]) == 0
     z = np.load(out)
     with_pickoff = rlgdemod.demodulate(counts, fs=4000.0, method=method, pickoff=pickoff)
@@ -352,11 +352,11 @@ def test_demod_reads_a_pickoff_from_npz_and_csv(tmp_path, pickoff_record, ext):
     np.save(rec, counts)
     pk = save_pickoff(tmp_path / ("pk" + ext), pickoff)
     out = tmp_path / "out.npz"
-    code, stdout, stderr = run("demod", rec, "-o", out, "--method", "kalman-paper", "--pickoff", pk,
+    code, stdout, stderr = run("demod", "--fs", "4000", rec, "-o", out, "--method", "kalman-paper", "--pickoff", pk,
                                *MANY_CHUNKS)
     assert code == 0, stderr
     assert f"pickoff {pk}" in stdout
-    whole = rlgdemod.demodulate(counts, method="kalman-paper", pickoff=pickoff)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, method="kalman-paper", pickoff=pickoff)
     np.testing.assert_array_equal(np.load(out)["zero_lag"], whole.zero_lag)
 
 
@@ -371,9 +371,9 @@ def test_demod_with_a_pickoff_per_axis(tmp_path, layout):
         pk = tmp_path / "pk.npz"
         np.savez(pk, pickoff=np.asfortranarray(pickoff) if layout == "npz-fortran" else pickoff)
     out = tmp_path / "out.npz"
-    assert main(["demod", str(rec), "-o", str(out), "-q", "--method", "rls", "--pickoff", str(pk),
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q", "--method", "rls", "--pickoff", str(pk),
                  *MANY_CHUNKS]) == 0
-    whole = rlgdemod.demodulate(counts, method="rls", pickoff=pickoff)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, method="rls", pickoff=pickoff)
     np.testing.assert_array_equal(np.load(out)["zero_lag"], whole.zero_lag)
 
 
@@ -384,11 +384,11 @@ def test_demod_reads_the_pickoff_column_of_a_csv_input(tmp_path, pickoff_record,
     counts, pickoff = pickoff_record
     rec = write_csv_recording(tmp_path / "rec.csv", counts, pickoff)
     out = tmp_path / "out.csv"
-    assert main(["demod", str(rec), "-o", str(out), "-q", "--method", "lms",
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q", "--method", "lms",
                  "--pickoff-column", pickoff_column, *chunking]) == 0
     rows = np.loadtxt(out, delimiter=",", skiprows=2)
     assert rows.shape == (len(counts), 5)
-    whole = rlgdemod.demodulate(counts, method="lms", pickoff=pickoff)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, method="lms", pickoff=pickoff)
     np.testing.assert_array_equal(rows[:, 0], whole.zero_lag)
 
 
@@ -396,10 +396,10 @@ def test_demod_reads_one_pickoff_column_per_axis_of_a_csv_input(tmp_path):
     counts, pickoff = record_with_pickoff(seconds=5.0, dither_hz=(343.0, 411.0), seed=33)
     rec = write_csv_recording(tmp_path / "rec.csv", counts, pickoff)
     out = tmp_path / "out.npz"
-    assert main(["demod", str(rec), "-o", str(out), "-q", "--method", "kalman-paper",
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q", "--method", "kalman-paper",
                  "--column", "counts_0,counts_1", "--pickoff-column", "pickoff_0,pickoff_1",
                  *MANY_CHUNKS]) == 0
-    whole = rlgdemod.demodulate(counts, method="kalman-paper", pickoff=pickoff)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, method="kalman-paper", pickoff=pickoff)
     np.testing.assert_array_equal(np.load(out)["zero_lag"], whole.zero_lag)
 
 
@@ -458,7 +458,7 @@ def test_pickoff_errors_are_one_line_and_name_the_problem(tmp_path, args, words)
     np.savez(tmp_path / "other.npz", dither=pickoff)
     fill = dict(rec=rec, tmp=tmp_path, csv=tmp_path / "bad.csv")
     out = tmp_path / "out.npz"
-    code, stdout, stderr = run("demod", *[a.format(**fill) for a in args], "-o", out)
+    code, stdout, stderr = run("demod", "--fs", "4000", *[a.format(**fill) for a in args], "-o", out)
     assert code == 2, stderr
     assert len(stderr.strip().splitlines()) == 1 and "Traceback" not in stderr, stderr
     assert words.format(**fill) in stderr
@@ -471,7 +471,7 @@ def test_demod_refuses_to_write_over_its_pickoff(tmp_path, pickoff_record):
     np.save(rec, counts)
     pk = save_pickoff(tmp_path / "pk.npz", pickoff)
     before = pk.read_bytes()
-    code, _, err = run("demod", rec, "-o", pk, "--method", "lms", "--pickoff", pk)
+    code, _, err = run("demod", "--fs", "4000", rec, "-o", pk, "--method", "lms", "--pickoff", pk)
     assert code == 2 and "would overwrite the pickoff" in err
     assert pk.read_bytes() == before
 
@@ -526,7 +526,7 @@ def test_demod_refuses_a_record_stored_axes_by_samples_at_once(tmp_path):
     counts, _ = dithered_record(seconds=2.0, rate=2.0, seed=5)
     p = tmp_path / "threeT.npy"
     np.save(p, np.stack([counts, counts, counts]).astype(np.int64))  # (3, 8000): axes x samples
-    code, _, err = run("demod", p, "-o", tmp_path / "o.npz", "--dither-hz", "343", "--method",
+    code, _, err = run("demod", "--fs", "4000", p, "-o", tmp_path / "o.npz", "--dither-hz", "343", "--method",
                        "kalman-paper")
     line = one_line_error(code, err)
     assert "threeT.npy: shape (3, 8000) reads as 8000 axes of 3 samples" in line
@@ -537,13 +537,13 @@ def test_demod_refuses_a_record_stored_axes_by_samples_at_once(tmp_path):
 def test_demod_names_the_file_and_axis_of_a_bad_npy(tmp_path):
     p = tmp_path / "empty2d.npy"
     np.save(p, np.zeros((100, 0), dtype=np.int64))
-    line = one_line_error(*run("demod", p, "-o", tmp_path / "o.npz")[::2])
+    line = one_line_error(*run("demod", "--fs", "4000", p, "-o", tmp_path / "o.npz")[::2])
     assert "empty2d.npy: shape (100, 0) has no axes" in line
     q = tmp_path / "nan3.npy"
     a = np.zeros((6000, 3))
     a[5000, 2] = np.inf
     np.save(q, a)
-    line = one_line_error(*run("demod", q, "-o", tmp_path / "o.npz")[::2])
+    line = one_line_error(*run("demod", "--fs", "4000", q, "-o", tmp_path / "o.npz")[::2])
     assert "nan3.npy: sample 5000, axis 2 is inf" in line
 
 
@@ -554,13 +554,13 @@ def test_demod_unwraps_a_narrow_integer_npy_and_says_so(tmp_path, dtype):
     p = tmp_path / "u.npy"
     np.save(p, (counts % 2**16).astype(np.uint64).astype(dtype))
     out = tmp_path / "o.npz"
-    code, stdout, stderr = run("demod", p, "-o", out, "--dither-hz", "343", "--method",
+    code, stdout, stderr = run("demod", "--fs", "4000", p, "-o", out, "--dither-hz", "343", "--method",
                                "kalman-paper")
     assert code == 0, stderr
     assert f"unwrapped as a 16-bit counter: {dtype} samples" in stdout
     z = np.load(out)
     np.testing.assert_array_equal(z["counts"] - z["counts"][0], counts - counts[0])
-    want = rlgdemod.demodulate(counts, dither_hz=343.0, method="kalman-paper")
+    want = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method="kalman-paper")
     err = z["zero_lag"] - z["counts"][0] - (want.zero_lag - counts[0])
     assert np.max(np.abs(err)) < 1e-6
     assert json.loads(str(z["settings"]))[0]["input_counter_bits"] == 16
@@ -572,13 +572,13 @@ def test_demod_column_picks_axes_of_an_npy_or_is_refused_with_one_line(tmp_path)
     p = tmp_path / "three.npy"
     np.save(p, three)
     out = tmp_path / "o.npz"
-    code, stdout, stderr = run("demod", p, "-o", out, "--column", "1", "--dither-hz", "343",
+    code, stdout, stderr = run("demod", "--fs", "4000", p, "-o", out, "--column", "1", "--dither-hz", "343",
                                "--method", "kalman-paper")
     assert code == 0, stderr
     assert "x 1 axis(es)" in stdout
-    want = rlgdemod.demodulate(three[:, 1], dither_hz=343.0, method="kalman-paper")
+    want = rlgdemod.demodulate(three[:, 1], fs=4000.0, dither_hz=343.0, method="kalman-paper")
     np.testing.assert_array_equal(np.load(out)["zero_lag"], want.zero_lag)
-    line = one_line_error(*run("demod", p, "-o", out, "--column", "counts")[::2])
+    line = one_line_error(*run("demod", "--fs", "4000", p, "-o", out, "--column", "counts")[::2])
     assert "three.npy: column 'counts': an array's columns have no names" in line
 
 
@@ -592,7 +592,7 @@ def test_evaluate_of_a_header_only_csv_is_one_line_without_a_warning(tmp_path):
 def test_evaluate_reads_a_csv_with_a_byte_order_mark(tmp_path, recording):
     p, _ = recording
     out = tmp_path / "o.csv"
-    assert run("demod", p, "-o", out, "--dither-hz", "343", "-q")[0] == 0
+    assert run("demod", "--fs", "4000", p, "-o", out, "--dither-hz", "343", "-q")[0] == 0
     bom = tmp_path / "bom.csv"
     bom.write_bytes(b"\xef\xbb\xbf" + out.read_bytes())
     code, stdout, stderr = run("evaluate", bom)
@@ -607,7 +607,7 @@ def test_demod_reads_a_csv_with_comments_and_takes_fs_from_one(tmp_path):
     rows.insert(500, "# a note\n")
     p.write_text("\n# fs=8000\n\nindex,counts\n" + "".join(rows))
     out = tmp_path / "o.npz"
-    code, stdout, stderr = run("demod", p, "-o", out, "--dither-hz", "686", "--method",
+    code, stdout, stderr = run("demod", "--fs", "4000", p, "-o", out, "--dither-hz", "686", "--method",
                                "kalman-paper")
     assert code == 0, stderr
     assert "fs 8000 Hz" in stdout
@@ -623,13 +623,13 @@ def test_demod_reads_a_csv_with_comments_and_takes_fs_from_one(tmp_path):
 def test_demod_names_the_file_and_the_default_column_in_its_errors(tmp_path):
     p = tmp_path / "ig.csv"
     p.write_text("index,gyro\n" + "".join(f"{i},{i % 7}\n" for i in range(8000)))
-    line = one_line_error(*run("demod", p, "-o", tmp_path / "o.npz")[::2])
+    line = one_line_error(*run("demod", "--fs", "4000", p, "-o", tmp_path / "o.npz")[::2])
     assert line.startswith(f"rlgdemod: error: {p}: column 'index' (the first; choose one with "
                            f"--column): ")
     assert "dither" in line
     q = tmp_path / "tc.csv"
     q.write_text("time_s,gyro\n" + "".join(f"{i / 4000},{i}\n" for i in range(8000)))
-    line = one_line_error(*run("demod", q, "-o", tmp_path / "o.npz")[::2])
+    line = one_line_error(*run("demod", "--fs", "4000", q, "-o", tmp_path / "o.npz")[::2])
     assert "column 'time_s' (the first; choose one with --column): sample 1 is not a whole " \
            "number of pulses (0.00025)" in line
     assert "np.float64" not in line
@@ -643,10 +643,10 @@ def test_demod_pickoff_column_stays_in_step_across_comments(tmp_path, pickoff_re
     lines.insert(0, "# fs=4000\n")
     p.write_text("".join(lines))
     out = tmp_path / "o.npz"
-    code, _, stderr = run("demod", p, "-o", out, "--pickoff-column", "pickoff", "--method", "lms",
+    code, _, stderr = run("demod", "--fs", "4000", p, "-o", out, "--pickoff-column", "pickoff", "--method", "lms",
                           "--dither-hz", "343", *MANY_CHUNKS)
     assert code == 0, stderr
-    want = rlgdemod.demodulate(counts, method="lms", dither_hz=343.0, pickoff=pickoff)
+    want = rlgdemod.demodulate(counts, fs=4000.0, method="lms", dither_hz=343.0, pickoff=pickoff)
     np.testing.assert_array_equal(np.load(out)["zero_lag"], want.zero_lag)
 
 
@@ -665,7 +665,7 @@ def test_simulated_files_carry_or_print_what_demod_needs(tmp_path):
             assert hint == [f"{tmp_path / ('s8' + ext)}: pass {flags} when demodulating (the file "
                             f"does not record {'it' if ext != '.bin' else 'them'})"]
     assert (tmp_path / "s8.csv").read_text().startswith("# fs=8000 counter_bits=16\ncounts\n")
-    code, stdout, stderr = run("demod", tmp_path / "s8.csv", "-o", tmp_path / "o.npz")
+    code, stdout, stderr = run("demod", "--fs", "4000", tmp_path / "s8.csv", "-o", tmp_path / "o.npz")
     assert code == 0, stderr
     assert "fs 8000 Hz" in stdout and "unwrapped as a 16-bit counter" in stdout
     z = np.load(tmp_path / "o.npz")
@@ -686,7 +686,7 @@ def test_simulated_counter_that_wraps_demodulates_from_csv_and_npy(tmp_path):
         rec = tmp_path / f"cw{ext}"
         assert run("simulate", "counter_wrap", "--seconds", "2", "--set", "counter_start=32000",
                    "-o", rec)[0] == 0
-        code, _, stderr = run("demod", rec, "-o", tmp_path / "o.npz", "-q")
+        code, _, stderr = run("demod", "--fs", "4000", rec, "-o", tmp_path / "o.npz", "-q")
         assert code == 0, stderr
         truth = tmp_path / f"cw.truth{ext}"
         code, out, err = run("evaluate", tmp_path / "o.npz", "--truth", truth, "--json")
@@ -701,7 +701,7 @@ def test_evaluate_unwraps_counts_as_demod_reads_them(tmp_path):
     p = tmp_path / "c.npy"
     np.save(p, counts)
     out = tmp_path / "o.npz"
-    assert run("demod", p, "-o", out, "--dither-hz", "343", "-q")[0] == 0
+    assert run("demod", "--fs", "4000", p, "-o", out, "--dither-hz", "343", "-q")[0] == 0
     want = run("evaluate", out, "--counts", p, "--json")
     assert want[0] == 0, want[2]
     np.save(tmp_path / "w.npy", wrapped.astype(np.int16))
@@ -720,7 +720,7 @@ def test_demod_refuses_a_sample_rate_that_is_not_finite_and_positive(tmp_path, c
     src = tmp_path / ("rec" + ext)
     np.save(src, counts) if ext == ".npy" else np.savetxt(src, counts, fmt="%d")
     out = tmp_path / "o.csv"
-    code = main(["demod", str(src), "-o", str(out), "--dither-hz", "343", f"--fs={fs}"])
+    code = main(["demod", str(src), "--fs", "4000", "-o", str(out), "--dither-hz", "343", f"--fs={fs}"])
     err = capsys.readouterr().err
     assert code == 2, err
     assert err.splitlines() == [f"rlgdemod: error: fs must be a positive sample rate in Hz, got "
@@ -733,7 +733,7 @@ def test_demod_names_the_file_whose_own_sample_rate_is_bad(tmp_path, capsys, fs)
     counts, _ = dithered_record(seconds=1.0, seed=32)
     src = tmp_path / "rec.npz"
     np.savez(src, counts=counts, fs=np.float64(fs))
-    code = main(["demod", str(src), "-o", str(tmp_path / "o.npz"), "--dither-hz", "343"])
+    code = main(["demod", str(src), "--fs", "4000", "-o", str(tmp_path / "o.npz"), "--dither-hz", "343"])
     err = capsys.readouterr().err
     assert code == 2, err
     assert len(err.splitlines()) == 1
@@ -774,10 +774,10 @@ def test_demod_streams_from_the_start_when_nothing_needs_configuring(tmp_path, m
     np.savetxt(src, counts, fmt="%d")
     lengths = _chunk_lengths(monkeypatch)
     out = tmp_path / "o.npz"
-    assert main(["demod", str(src), "-o", str(out), "-q", "--chunk-samples", "1000", *flags]) == 0
+    assert main(["demod", str(src), "--fs", "4000", "-o", str(out), "-q", "--chunk-samples", "1000", *flags]) == 0
     assert lengths == [1000] * 20
     np.testing.assert_array_equal(np.load(out)["zero_lag"],
-                                  rlgdemod.demodulate(counts, **kwargs).zero_lag)
+                                  rlgdemod.demodulate(counts, fs=4000.0, **kwargs).zero_lag)
 
 
 @pytest.mark.parametrize("flags", [[], ["--dither-hz", "343"]])
@@ -788,11 +788,11 @@ def test_demod_still_configures_on_the_whole_record_when_it_needs_to(tmp_path, m
     np.save(src, counts)
     lengths = _chunk_lengths(monkeypatch)
     out = tmp_path / "o.npz"
-    assert main(["demod", str(src), "-o", str(out), "-q", "--chunk-samples", "1000", *flags]) == 0
+    assert main(["demod", str(src), "--fs", "4000", "-o", str(out), "-q", "--chunk-samples", "1000", *flags]) == 0
     assert lengths == [20000]
     kwargs = {"dither_hz": 343.0} if flags else {}
     np.testing.assert_array_equal(np.load(out)["zero_lag"],
-                                  rlgdemod.demodulate(counts, **kwargs).zero_lag)
+                                  rlgdemod.demodulate(counts, fs=4000.0, **kwargs).zero_lag)
 
 
 @pytest.mark.parametrize("output, words", [
@@ -806,7 +806,7 @@ def test_demod_checks_its_output_before_reading_the_input(tmp_path, capsys, outp
     counts, _ = dithered_record(seconds=2.0, seed=35)
     src = tmp_path / "rec.csv"
     src.write_text("".join(f"{c}\n" for c in counts) + "oops\n")
-    code = main(["demod", str(src), "-o", str(tmp_path / output)])
+    code = main(["demod", str(src), "--fs", "4000", "-o", str(tmp_path / output)])
     err = capsys.readouterr().err
     assert code == 2 and len(err.splitlines()) == 1 and words in err, err
     assert "oops" not in err
@@ -883,7 +883,7 @@ def test_report_onto_a_file_names_it_once(tmp_path, capsys):
     rec = tmp_path / "s.npz"
     assert main(["simulate", "static", "--seconds", "2", "-o", str(rec)]) == 0
     capsys.readouterr()
-    assert main(["report", str(rec), "-o", str(rec)]) == 2
+    assert main(["report", str(rec), "--fs", "4000", "-o", str(rec)]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count(str(rec)) == 1 and "not a folder" in err, err
 
@@ -891,7 +891,7 @@ def test_report_onto_a_file_names_it_once(tmp_path, capsys):
 def test_report_names_the_file_whose_fs_is_bad(tmp_path, capsys):
     path = tmp_path / "nanfs.npz"
     np.savez(path, counts=np.arange(8000, dtype=np.int64), fs=np.nan)
-    assert main(["report", str(path), "-o", str(tmp_path / "rep")]) == 2
+    assert main(["report", str(path), "--fs", "4000", "-o", str(tmp_path / "rep")]) == 2
     err = capsys.readouterr().err.strip()
     assert str(path) in err and "--fs" in err and "\n" not in err, err
 
@@ -900,7 +900,7 @@ def test_report_names_the_file_whose_fs_is_bad(tmp_path, capsys):
 def test_evaluate_refuses_a_bad_dither_hz(tmp_path, capsys, value):
     rec, out = tmp_path / "s.npz", tmp_path / "o.csv"
     assert main(["simulate", "static", "--seconds", "3", "-o", str(rec)]) == 0
-    assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q"]) == 0
     capsys.readouterr()
     assert main(["evaluate", str(out), "--dither-hz", value]) == 2
     assert "--dither-hz must be a positive number" in capsys.readouterr().err
@@ -909,7 +909,7 @@ def test_evaluate_refuses_a_bad_dither_hz(tmp_path, capsys, value):
 def test_report_names_the_file_when_no_dither_is_found(tmp_path, capsys):
     path = tmp_path / "flat.npy"
     np.save(path, np.arange(8000, dtype=np.int64))   # a ramp: no dither in it
-    assert main(["report", str(path), "-o", str(tmp_path / "rep")]) == 2
+    assert main(["report", str(path), "--fs", "4000", "-o", str(tmp_path / "rep")]) == 2
     err = capsys.readouterr().err.strip()
     assert str(path) in err and "dither" in err and "\n" not in err, err
 
@@ -939,8 +939,8 @@ def test_evaluate_puts_an_npy_or_csv_truth_on_the_counter_scale(tmp_path, capsys
     truth_npy = tmp_path / "cs.truth.npy"
     assert truth_npy.exists()
     out_npz, out_csv = tmp_path / "cso.npz", tmp_path / "cso.csv"
-    assert main(["demod", str(rec), "-o", str(out_npz), "-q"]) == 0
-    assert main(["demod", str(rec), "-o", str(out_csv), "-q"]) == 0
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out_npz), "-q"]) == 0
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out_csv), "-q"]) == 0
     truth_csv = tmp_path / "t.csv"
     np.savetxt(truth_csv, np.load(truth_npy), header="truth", comments="")
     for out, extra in ((out_npz, []), (out_csv, ["--counts", rec])):
@@ -955,7 +955,7 @@ def test_evaluate_reads_csv_comments_as_demod_does(tmp_path, capsys):
     # as by demod: the counts are unwrapped and the residual-dither figures match the .npy's.
     rec = _wrapped_turntable(tmp_path, capsys)
     out = tmp_path / "o.npz"
-    assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q"]) == 0
     want = _evaluate_json(capsys, out, "--counts", rec)
     wrapped = np.load(rec)
     for i, text in enumerate(["# recorded on the bench, fs = 4000; counter_bits = 16\ncounts\n",
@@ -964,7 +964,7 @@ def test_evaluate_reads_csv_comments_as_demod_does(tmp_path, capsys):
         with open(p, "w") as fh:
             fh.write(text)
             np.savetxt(fh, wrapped, fmt="%d")
-        assert main(["demod", str(p), "-o", str(tmp_path / "d.npz"), "-q"]) == 0
+        assert main(["demod", str(p), "--fs", "4000", "-o", str(tmp_path / "d.npz"), "-q"]) == 0
         got = _evaluate_json(capsys, out, "--counts", p)
         assert got == want, p
 
@@ -972,7 +972,7 @@ def test_evaluate_reads_csv_comments_as_demod_does(tmp_path, capsys):
 def test_evaluate_refuses_a_truth_or_counts_csv_without_the_named_column(tmp_path, capsys):
     rec = _wrapped_turntable(tmp_path, capsys)
     out = tmp_path / "o.csv"
-    assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q"]) == 0
     capsys.readouterr()
     for flag, stem in (("--truth", "truth"), ("--counts", "counts")):
         assert main(["evaluate", str(out), flag, str(out)]) == 2
@@ -995,7 +995,7 @@ def test_evaluate_refuses_a_truth_or_counts_csv_without_the_named_column(tmp_pat
 def test_evaluate_takes_raw_counts_dumps(tmp_path, capsys):
     rec = _wrapped_turntable(tmp_path, capsys)
     out = tmp_path / "o.csv"
-    assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q"]) == 0
     raw = tmp_path / "r16.i16"
     np.load(rec).astype("<i2").tofile(raw)
     truth = tmp_path / "cs.truth.npy"
@@ -1019,7 +1019,7 @@ def test_evaluate_aligns_a_separate_truth_with_a_wrapped_csv_output(tmp_path, ca
     rec, out = tmp_path / "cs.csv", tmp_path / "cso.csv"
     assert main(["simulate", "turntable", "--seconds", "4", "--counter-bits", "16",
                  "--set", "counter_start=50000", "-o", str(rec)]) == 0
-    assert main(["demod", str(rec), "-o", str(out), "-q"]) == 0
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q"]) == 0
     assert "counter_bits=16" in out.read_text().splitlines()[0]
     capsys.readouterr()
     assert main(["evaluate", str(out), "--truth", str(tmp_path / "cs.truth.csv"), "--json"]) == 0
@@ -1031,7 +1031,7 @@ def test_evaluate_aligns_a_separate_truth_with_a_wrapped_csv_output(tmp_path, ca
 def test_cli_demod_takes_the_new_methods(tmp_path):
     rec = simulate("static", 0.5, seed=3)
     np.save(tmp_path / "c.npy", rec.counts)
-    rc = main(["demod", str(tmp_path / "c.npy"), "-o", str(tmp_path / "o.npz"), "-q",
+    rc = main(["demod", str(tmp_path / "c.npy"), "--fs", "4000", "-o", str(tmp_path / "o.npz"), "-q",
                    "--method", "rls", "--zero-lag", "on", "--rls-lambda", "0.9",
                    "--counter-bits", "32"])
     assert rc == 0

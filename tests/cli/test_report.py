@@ -16,7 +16,7 @@ from rlgdemod.sim.simulator import simulate  # noqa: E402
 def test_cli_report_uses_the_truth_a_simulate_npz_carries(tmp_path, capsys):
     rec = simulate("radar_scan", seconds=1.5, seed=2, pulse_arcsec=0.5)
     write_record(rec, tmp_path / "rec.npz")
-    assert main(["report", str(tmp_path / "rec.npz"), "-o", str(tmp_path / "out"),
+    assert main(["report", str(tmp_path / "rec.npz"), "--fs", "4000", "-o", str(tmp_path / "out"),
                  "--method", "kalman-paper", "--q3", "0.04"]) == 0
     assert "with truth" in capsys.readouterr().out
     text = (tmp_path / "out" / "report.html").read_text()
@@ -32,7 +32,7 @@ def test_cli_report_three_wrapped_axes_and_a_truth_file(tmp_path):
     assert rec.counts[0, 0] < 0  # the first reading has wrapped: the truth must follow
     write_record(rec, tmp_path / "rec.npz")
     np.save(tmp_path / "truth.npy", rec.truth)
-    assert main(["report", str(tmp_path / "rec.npz"), "--truth", str(tmp_path / "truth.npy"),
+    assert main(["report", str(tmp_path / "rec.npz"), "--fs", "4000", "--truth", str(tmp_path / "truth.npy"),
                  "--dither-hz", "343,379,411", "-o", str(tmp_path / "out"), "-q"]) == 0
     m = json.loads((tmp_path / "out" / "metrics.json").read_text())
     assert m["n_axes"] == 3
@@ -48,11 +48,11 @@ def test_cli_report_csv_without_truth_and_errors(tmp_path, capsys):
     assert "without truth" in capsys.readouterr().out
     text = (tmp_path / "o" / "report.html").read_text()
     assert 'id="fig-0-truth_error"' not in text and "method lms" in text
-    assert main(["report", str(tmp_path / "missing.npy"), "-o", str(tmp_path / "o")]) == 2
+    assert main(["report", str(tmp_path / "missing.npy"), "--fs", "4000", "-o", str(tmp_path / "o")]) == 2
     assert "no such file" in capsys.readouterr().err
     np.save(tmp_path / "short.npy", rec.counts[:200])
-    assert main(["report", str(tmp_path / "short.npy"), "-o", str(tmp_path / "o")]) == 2
+    assert main(["report", str(tmp_path / "short.npy"), "--fs", "4000", "-o", str(tmp_path / "o")]) == 2
     assert "needs at least 0.1 s of record" in capsys.readouterr().err  # to find the dither
-    assert main(["report", str(tmp_path / "short.npy"), "-o", str(tmp_path / "o"),
+    assert main(["report", str(tmp_path / "short.npy"), "--fs", "4000", "-o", str(tmp_path / "o"),
                  "--dither-hz", "343"]) == 2
     assert "too short" in capsys.readouterr().err

@@ -10,8 +10,9 @@ Files read:
   (pulses, ``(n,)`` or ``(n, axes)``), optional ``gains`` and ``counts``; scalars ``fs`` (Hz) and
   ``delay`` (samples) (also accepted: ``fs_hz``, ``delay_samples``); optional ``method`` and
   ``settings`` (a JSON string, list of per-axis dicts).
-* OUTPUT ``.csv``: a header row with columns ``zero_lag,fir,stripped,w1,w2`` (one axis) or the same
-  names with suffixes ``_0``, ``_1``, ... (several axes), optional ``counts`` / ``counts_0``...;
+* OUTPUT ``.csv``: a header row with columns ``zero_lag,fir,stripped`` and the method's two gains
+  (``w1,w2``; notch ``c,rho``; kalman-iq ``phasor_i,phasor_q``; none for fir and integer-period;
+  ``w1,w2`` when the file names no method) (one gyro) or the same names with suffixes ``_0``, ``_1``, ... (several axes), optional ``counts`` / ``counts_0``...;
   optional ``# key=value`` comment lines give ``fs`` and ``delay`` (read as ``rlgdemod demod``
   reads comments: anywhere in the file, ``fs = 8000; counter_bits = 16`` too, the first line giving
   a key wins). ``--fs`` and ``--delay`` supply them otherwise.

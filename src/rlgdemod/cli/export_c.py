@@ -71,13 +71,13 @@ def run(args) -> int:
         fs = args.fs if args.fs is not None else 4000.0
         if method == "kalman-iq" and "tune" not in settings:
             settings["tune"] = 0  # no data to tune on: design_iqkf's defaults
-        dm = Demodulator(fs=fs, method=method, n_axes=args.axes, zero_lag=zero_lag, **settings)
+        dm = Demodulator(fs=fs, method=method, n_gyros=args.axes, fir_combination=zero_lag, **settings)
         if dm.needs_data:
             raise InputError(f"export-c: method {method!r} with these settings is configured "
                              f"from data (tuning, a measured period): give a recording, or "
                              f"--tune 0 / a period")
         if args.axes is None and dm._n_axes is None:
-            dm = Demodulator(fs=fs, method=method, n_axes=1, zero_lag=zero_lag, **settings)
+            dm = Demodulator(fs=fs, method=method, n_gyros=1, fir_combination=zero_lag, **settings)
         where = "settings"
     else:
         if args.axes is not None:
@@ -88,7 +88,7 @@ def run(args) -> int:
             fs = fs_from_args(args, src)
             first = min(src.n_samples, max(int(CONFIGURE_SECONDS * fs) + 512,
                                            CONFIGURE_MAX_SAMPLES))
-            dm = Demodulator(fs=fs, method=method, n_axes=src.n_axes, zero_lag=zero_lag,
+            dm = Demodulator(fs=fs, method=method, n_gyros=src.n_axes, fir_combination=zero_lag,
                              whole_record=first >= src.n_samples, **settings)
             head = next(src.chunks(first, first_samples=first))
             dm.configure(head, where=src.where)
@@ -98,6 +98,6 @@ def run(args) -> int:
                 close()
         where = str(src.path)
     paths = export_c_from_demodulator(dm, name=args.name, yardstick=args.yardstick).write(out)
-    print(f"{', '.join(str(p) for p in paths)}: method {method}, {len(dm._axes)} axis(es), fs "
+    print(f"{', '.join(str(p) for p in paths)}: method {method}, {len(dm._channels)} axis(es), fs "
           f"{fs:g} Hz, configured from {where}")
     return 0

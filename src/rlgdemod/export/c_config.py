@@ -109,7 +109,7 @@ def _axis_config(method: str, ax, yardstick: bool) -> dict:
         cfg = demod_config(name, d)
     needs_fir = bool(yardstick) or code == C_METHODS["fir"] or (
         code in (C_METHODS["kalman"], C_METHODS["lms"], C_METHODS["rls"], C_METHODS["notch"])
-        and (ctx.zero_lag or code == C_METHODS["notch"]))
+        and (ctx.fir_combination or code == C_METHODS["notch"]))
     needs_sos = code in (C_METHODS["kalman"], C_METHODS["lms"], C_METHODS["rls"])
     taps = np.asarray(ax.design.fir_taps, dtype=np.float64) if needs_fir else None
     sos = np.asarray(ax.design.bandpass_sos, dtype=np.float64) if needs_sos else None
@@ -180,14 +180,14 @@ def export_c_from_demodulator(dm: Demodulator, name: str = "gyros",
     if dm.pickoff:
         raise InputError("export-c: a pickoff reference is not exported (the firmware would pass "
                          "its own pickoff to rlgd_demod_step); export without --pickoff")
-    if dm._axes is None or any(a.core is None for a in dm._axes):
+    if dm._channels is None or any(a.core is None for a in dm._channels):
         raise InputError("export-c: the demodulator is not configured yet (give dither_hz and "
                          "n_axes, or a recording to configure it from)")
     method = dm.method
     if method not in C_METHOD_CODES:
         raise InputError(f"export-c: method {method!r} has no C configuration; those that do: "
                          f"{', '.join(C_METHOD_CODES)}")
-    axes = [_axis_config(method, ax, yardstick) for ax in dm._axes]
+    axes = [_axis_config(method, ax, yardstick) for ax in dm._channels]
     fs = float(dm.fs)
     up = name.upper()
     need_taps = max([7] + [a["taps"].size for a in axes if a["taps"] is not None])
@@ -335,7 +335,7 @@ def export_c(fs: float = 4000.0, method: str = "kalman-iq", *, counts=None, n_ax
     >>> "RLGD_METHOD_KALMAN_IQ" in ex.source and "GYROS_NUM_AXES 1" in ex.header
     True
     """
-    dm = Demodulator(fs=fs, method=method, n_axes=n_axes, zero_lag=zero_lag,
+    dm = Demodulator(fs=fs, method=method, n_gyros=n_axes, fir_combination=zero_lag,
                      whole_record=counts is not None, **settings)
     if counts is not None:
         dm.configure(np.asarray(counts))

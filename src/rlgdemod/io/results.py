@@ -16,7 +16,7 @@ from rlgdemod.errors import InputError
 from rlgdemod.io.checks import check_file, float_array
 from rlgdemod.io.csvfile import comment_float, csv_axes, csv_signal, read_csv_table
 from rlgdemod.io.npz import npz_array, npz_number, open_npz
-from rlgdemod.result import DemodResult
+from rlgdemod.result import UNKNOWN_GAIN_NAMES, DemodResult, gain_names
 
 __all__ = ["load_result", "read_result_arrays", "settings_counter_bits"]
 
@@ -42,18 +42,23 @@ def load_result(path) -> DemodResult:
     """
     path = Path(path)
     arrays, fs, delay = read_result_arrays(path)
+    if arrays["gains"] is None and gain_names(arrays["method"]) == ():  # fir, integer-period
+        arrays["gains"] = np.full((*arrays["zero_lag"].shape, 2), np.nan)
     missing = [name for name, v in (("gains", arrays["gains"]), ("fs", fs), ("delay", delay))
                if v is None]
     if missing:
         raise InputError(f"{path}: missing array(s) {', '.join(missing)}")
-    rejected = None
+    rejected, names = None, None
     if path.suffix.lower() == ".npz":  # the read-error guard's mask, when the writer had one
         with np.load(path, allow_pickle=False) as z:
             if "rejected" in z.files:
                 rejected = z["rejected"].astype(bool)
+            if "gain_names" in z.files:
+                names = tuple(str(n) for n in z["gain_names"])
     return DemodResult(zero_lag=arrays["zero_lag"], fir=arrays["fir"], stripped=arrays["stripped"],
                        gains=arrays["gains"], fs=float(fs), delay=int(delay),
-                       method=arrays["method"], settings=arrays["settings"], rejected=rejected)
+                       method=arrays["method"], settings=arrays["settings"], rejected=rejected,
+                       gain_names=names)
 
 
 def read_result_arrays(path) -> tuple[dict[str, Any], float | None, float | None]:
@@ -96,11 +101,16 @@ def read_result_arrays(path) -> tuple[dict[str, Any], float | None, float | None
                              f"(header: {','.join(header)})")
         out = {name: csv_signal(path, header, data, name, n_axes)
                for name in ("zero_lag", "fir", "stripped")}
-        names = (["w1", "w2"] if n_axes == 0
-                 else [f"w{i}_{j}" for i in (1, 2) for j in range(n_axes)])
-        has_w = all(name in header for name in names)
+        # the gains' columns are named by the method (w1, w2; c, rho; phasor_i, phasor_q; none
+        # for fir and integer-period); a file of another method, or none said, has w1, w2
+        gain_cols = gain_names(meta.get("method", "unknown"))
+        if gain_cols == UNKNOWN_GAIN_NAMES:
+            gain_cols = ("w1", "w2")
+        names = (list(gain_cols) if n_axes == 0
+                 else [f"{w}_{j}" for w in gain_cols for j in range(n_axes)])
+        has_w = bool(gain_cols) and all(name in header for name in names)
         out["gains"] = (np.stack([csv_signal(path, header, data, w, n_axes, finite=False)
-                                  for w in ("w1", "w2")], axis=-1) if has_w else None)
+                                  for w in gain_cols], axis=-1) if has_w else None)
         has_counts = ("counts" in header) if n_axes == 0 else ("counts_0" in header)
         out["counts"] = csv_signal(path, header, data, "counts", n_axes) if has_counts else None
         out["method"] = meta.get("method", "unknown")

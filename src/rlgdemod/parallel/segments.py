@@ -241,7 +241,7 @@ def _plan(demod: Demodulator, head: np.ndarray, segment_samples: int) -> Plan:
     if method == "kalman-iq" and block == 1:  # no tracking: linear and time-invariant
         scale = _state_scale(head, demod)
         worst, rhos = 0, []
-        for ax in demod._axes:  # each axis's designed filter (F, H, K): no public accessor yet
+        for ax in demod._channels:  # each axis's designed filter (F, H, K): no public accessor yet
             n, rho = _closed_loop_overlap(ax.core.design, scale)
             rhos.append(rho)
             if n < 0:
@@ -394,7 +394,7 @@ def _configure(x, fs, method, zero_lag, configure_samples, counter_bits, where, 
     n = int(x.shape[0])
     n_axes = 1 if x.ndim == 1 else int(x.shape[1])
     first = min(n, int(configure_samples))
-    demod = Demodulator(fs=fs, method=method, n_axes=n_axes, zero_lag=zero_lag,
+    demod = Demodulator(fs=fs, method=method, n_gyros=n_axes, fir_combination=zero_lag,
                         whole_record=first >= n, **settings)
     # read here (threads), not through a cluster: the first chunk would travel back from it
     head_raw = as_counts(np.asarray(x[:first].compute(scheduler="threads")
