@@ -63,7 +63,7 @@ def _rows(outdir: Path) -> dict:
 
 def _assert_as_demod(path: Path, output: Path, tmp: Path) -> None:
     ref = tmp / f"ref-{path.stem}.npz"
-    assert main(["demod", str(path), "-o", str(ref), "-q"]) == 0
+    assert main(["demod", str(path), "--fs", "4000", "-o", str(ref), "-q"]) == 0
     a, b = np.load(ref), np.load(output)
     for k in ARRAYS:
         assert np.array_equal(a[k], b[k], equal_nan=True), (path, k)

@@ -87,7 +87,7 @@ def test_kalman_iq_without_tracking_takes_its_overlap_from_the_closed_loop(turnt
     # the overlap is where rho^n (times the state's scale) is far below a pulse: at least the
     # spectral radius's own decay to 1e-12 (the norm bound is never shorter)
     assert p["overlap_samples"] >= np.log(1e-12 / p["state_scale_pulses"]) / np.log(rho) - 32
-    _assert_serial(par, rlgdemod.demodulate(raw, **kw))
+    _assert_serial(par, rlgdemod.demodulate(raw, fs=4000.0, **kw))
 
 
 def test_a_state_that_does_not_forget_runs_serially():
@@ -146,7 +146,7 @@ def test_workers_see_their_segment_not_the_record(turntable16, tmp_path, monkeyp
     assert max(sizes) <= seg + p["overlap_samples"] + p["check_samples"] < raw.shape[0]
     assert isinstance(par.zero_lag, np.memmap)
     assert sorted(f.name for f in (tmp_path / "out").iterdir()) == [
-        "counts.npy", "fir.npy", "gains.npy", "stripped.npy", "zero_lag.npy"]
+        "counts.npy", "fir.npy", "gains.npy", "rejected.npy", "stripped.npy", "zero_lag.npy"]
     # configured from its first 40000 samples, as a stream whose first chunk they are
     demod = rlgdemod.Demodulator(fs=fs, counter_bits=16)
     parts = [demod.process(raw[:40000])] + [demod.process(raw[i:i + 20000])
@@ -165,9 +165,9 @@ def test_on_a_cluster_and_from_the_command_line(turntable16, cluster, tmp_path, 
     # demod --scheduler (--workers N starts its own LocalCluster the same way)
     np.save(tmp_path / "rec.npy", raw)
     addr = cluster.scheduler.address
-    assert main(["demod", str(tmp_path / "rec.npy"), "-o", str(tmp_path / "serial.npz"),
+    assert main(["demod", str(tmp_path / "rec.npy"), "--fs", "4000", "-o", str(tmp_path / "serial.npz"),
                  "-q"]) == 0
-    assert main(["demod", str(tmp_path / "rec.npy"), "-o", str(tmp_path / "par.npz"),
+    assert main(["demod", str(tmp_path / "rec.npy"), "--fs", "4000", "-o", str(tmp_path / "par.npz"),
                  "--scheduler", addr, "--segment-samples", "12000"]) == 0
     out = capsys.readouterr().out
     assert "parallel: measured overlap" in out
@@ -181,7 +181,20 @@ def test_on_a_cluster_and_from_the_command_line(turntable16, cluster, tmp_path, 
 def test_demod_workers_on_a_csv_says_why_and_runs_in_one_process(tmp_path, capsys):
     counts = np.floor(400 * np.sin(2 * np.pi * 343 * np.arange(8000) / 4000)).astype(int)
     (tmp_path / "rec.csv").write_text("counts\n" + "\n".join(map(str, counts)) + "\n")
-    assert main(["demod", str(tmp_path / "rec.csv"), "-o", str(tmp_path / "o.npz"),
+    assert main(["demod", str(tmp_path / "rec.csv"), "--fs", "4000", "-o", str(tmp_path / "o.npz"),
                  "--workers", "2", "-q"]) == 0
     assert "cannot be read at an offset" in capsys.readouterr().err
     assert (tmp_path / "o.npz").exists()
+
+
+def test_the_read_error_guards_rejections_carry_across_the_cuts(turntable16):
+    """A counter read error (one wrong sample) inside a later segment: the guard rejects the same
+    samples in parallel as serially, and the outputs still agree."""
+    raw, fs = turntable16
+    raw = raw.copy()
+    raw[45000] += 3000  # a mixed word read once
+    ser = rlgdemod.demodulate(raw, fs=fs, counter_bits=16)
+    assert ser.rejected.any()
+    par = rdask.demodulate(raw, fs=fs, counter_bits=16, segment_samples=10000, workers=2)
+    assert np.array_equal(par.rejected, ser.rejected)
+    _assert_serial(par, ser)

@@ -146,14 +146,14 @@ def test_an_array_stored_axes_by_samples_is_refused_with_its_shape(tmp_path, cou
                                          rf"{len(counts)} axes of 3 samples; .*transpose it"):
         open_counts(p)
     with pytest.raises(InputError, match=r"counts: shape \(3, \d+\) reads as \d+ axes .*transpose"):
-        rlgdemod.demodulate(three.T, dither_hz=343.0, method="kalman-paper")
+        rlgdemod.demodulate(three.T, fs=4000.0, dither_hz=343.0, method="kalman-paper")
     wide = np.zeros((1000, 65), dtype=np.int64)  # more rows than columns, but 65 axes
     np.save(p, wide)
     with pytest.raises(InputError, match=r"threeT\.npy: shape \(1000, 65\) reads as 65 axes.*at "
                                          r"most 64"):
         open_counts(p)
-    with pytest.raises(InputError, match="n_axes must be 1 to 64, got 1000"):
-        rlgdemod.Demodulator(n_axes=1000, dither_hz=343.0)
+    with pytest.raises(InputError, match="n_gyros must be 1 to 64, got 1000"):
+        rlgdemod.Demodulator(fs=4000.0, n_gyros=1000, dither_hz=343.0)
     np.save(p, three)  # the right way round
     assert open_counts(p).n_axes == 3
 
@@ -180,7 +180,7 @@ def test_non_finite_and_fractional_counts_name_the_axis_and_print_plain_numbers(
     assert "np.float64" not in str(e.value)
     with pytest.raises(InputError, match=r"counts: sample 3 is not a whole number of pulses "
                                          r"\(0\.00025\)"):
-        rlgdemod.demodulate(np.array([0.0, 1.0, 2.0, 0.00025]))
+        rlgdemod.demodulate(np.array([0.0, 1.0, 2.0, 0.00025]), fs=4000.0)
 
 
 def test_float32_counts_beyond_2_pow_24_are_refused(tmp_path):
@@ -195,7 +195,7 @@ def test_float32_counts_beyond_2_pow_24_are_refused(tmp_path):
     np.save(p, exact.astype(np.float64))  # float64 holds them all
     assert open_counts(p).read()[501] == 2**24 + 1
     with pytest.raises(InputError, match=r"counts: sample 0 is -16777716\.0, at or beyond"):
-        rlgdemod.demodulate(-exact[::-1].astype(np.float32))
+        rlgdemod.demodulate(-exact[::-1].astype(np.float32), fs=4000.0)
 
 
 @pytest.mark.parametrize("dtype", ["int8", "uint8", "int16", "uint16", "int32", "uint32"])

@@ -27,7 +27,7 @@ def test_writer_streams_one_output_row_per_input_sample(tmp_path, counts, ext):
                       settings=demod.settings) as w:
         for chunk in np.array_split(counts, 5):
             w.write(demod.process(chunk), chunk)
-    whole = rlgdemod.demodulate(counts, method="kalman-paper", dither_hz=343.0)
+    whole = rlgdemod.demodulate(counts, fs=4000.0, method="kalman-paper", dither_hz=343.0)
     if ext == ".npz":
         back = load_result(out_path)
         np.testing.assert_array_equal(back.zero_lag, whole.zero_lag)

@@ -382,7 +382,7 @@ def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch, capsys):
             "from rlgdemod.report.html import write_report\n"
             "c = np.zeros(6000, dtype=np.int64)\n"
             "try:\n"
-            f"    write_report({str(tmp_path)!r}, c, demodulate(c, dither_hz=343.0))\n"
+            f"    write_report({str(tmp_path)!r}, c, demodulate(c, fs=4000.0, dither_hz=343.0))\n"
             "except InputError as e:\n"
             "    print(e)\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
@@ -390,7 +390,7 @@ def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch, capsys):
     rec, counts, res = _record("static", 1.0)
     monkeypatch.setitem(sys.modules, "matplotlib", None)
     np.save(tmp_path / "c.npy", counts)
-    assert main(["report", str(tmp_path / "c.npy"), "-o", str(tmp_path / "r")]) == 2
+    assert main(["report", str(tmp_path / "c.npy"), "--fs", "4000", "-o", str(tmp_path / "r")]) == 2
     assert MISSING_MATPLOTLIB in capsys.readouterr().err
 
 
@@ -403,12 +403,12 @@ def test_the_shortest_record_the_metrics_accept(tmp_path):
     warning."""
     k = np.arange(1144)
     counts = np.floor(0.3 * k + 500 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)
-    out = demodulate(counts)
+    out = demodulate(counts, fs=4000.0)
     for truth in (0.3 * k, None):
         path = write_report(tmp_path / str(truth is None), counts, out, truth)
         assert len(Page(path.read_text()).images) == len(figures.FIGURES) - (truth is None)
     path = write_compare_report(tmp_path / "cmp", counts,
-                                {"a": out, "b": demodulate(counts, method="fir")})
+                                {"a": out, "b": demodulate(counts, fs=4000.0, method="fir")})
     assert Page(path.read_text()).images
 
 

@@ -139,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
                       counter_bits=args.counter_bits)
     fs = fs_from_args(args, src)
     settings = settings_from_args(args)
-    method, zero_lag = method_from_args(args)
+    method, fir_combination = method_from_args(args)
     pickoff = None
     if args.pickoff is not None or args.pickoff_column is not None:
         pickoff = _open_pickoff(args, src, method)
@@ -167,7 +167,8 @@ def run(args: argparse.Namespace) -> int:
         # record streams in chunks from its start, in bounded memory.
         first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
                     min(src.n_samples, args.configure_samples))
-        demod = Demodulator(fs=fs, method=method, n_axes=src.n_axes, zero_lag=zero_lag,
+        demod = Demodulator(fs=fs, method=method, n_gyros=src.n_axes,
+                            fir_combination=fir_combination,
                             pickoff=pickoff is not None, whole_record=first >= src.n_samples,
                             **settings)
         if not demod.needs_data:
@@ -180,7 +181,7 @@ def run(args: argparse.Namespace) -> int:
         if demod.needs_data:
             demod.configure(head, where=src.where, t=t_head)
         with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
-                          method=method, input_path=src.path,
+                          method=method, gain_names=demod.gain_names, input_path=src.path,
                           input_counter_bits=src.counter_bits) as out:
             for chunk in itertools.chain([head], chunks):
                 # as many pickoff samples as this chunk has counts: the two stay in step
@@ -201,7 +202,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"{src.path}: read {done} samples, expected {src.n_samples}")
     if not args.quiet:
         reference = "" if pickoff is None else f", pickoff {pickoff.description}"
-        print(f"{args.output}: {done} samples x {src.n_axes} axis(es) demodulated "
+        print(f"{args.output}: {done} samples x {src.n_axes} gyro(s) demodulated "
               f"(method {method}{reference}, fs {fs:g} Hz, FIR delay {demod.delay} samples"
               f"{src.unwrap_note}){guard_summary(demod.settings)}")
         note = recoveries_note(demod.settings)

@@ -1,8 +1,10 @@
 """Writing demodulated output chunk by chunk, in bounded memory: ``.npz`` (arrays ``zero_lag``,
 ``fir``, ``stripped``, ``gains``, ``counts``, ``rejected`` (1 where the read-error guard held the
-count) and ``fs``, ``delay``, ``method``, ``settings`` (JSON text)) or ``.csv`` (columns ``zero_lag``, ``fir``, ``stripped``, ``w1``, ``w2``, with ``_0``,
-``_1``... per axis for several axes, under a ``# fs=... delay=... method=...`` comment line and a
-header), by the output's extension.
+count) and ``fs``, ``delay``, ``method``, ``gain_names``, ``settings`` (JSON text)) or ``.csv``
+(columns ``zero_lag``, ``fir``, ``stripped`` and the method's two gains by their names: ``w1``,
+``w2`` for kalman-paper, lms and rls, ``c``, ``rho`` for notch, ``phasor_i``, ``phasor_q`` for
+kalman-iq, none for fir and integer-period; with ``_0``, ``_1``... per gyro for several gyros,
+under a ``# fs=... delay=... method=...`` comment line and a header), by the output's extension.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from rlgdemod.errors import InputError
+from rlgdemod.result import gain_names as method_gain_names
 
 __all__ = ["ResultWriter", "CsvResultWriter", "NpzResultWriter"]
 
@@ -127,12 +130,16 @@ class ResultWriter:
         return super().__new__(cls)
 
     def __init__(self, path, n_samples: int, n_axes: int, *, fs: float, delay: int, method: str,
-                 settings=None, input_path=None, input_counter_bits: int | None = None):
+                 settings=None, input_path=None, input_counter_bits: int | None = None,
+                 gain_names=None):
         self.path = Path(path)
         self.input_counter_bits = input_counter_bits
         self.kind = self.check_path(self.path, input_path)
         self.n, self.m = int(n_samples), int(n_axes)
-        self.meta = {"fs": float(fs), "delay": int(delay), "method": method}
+        # the gains' names (DemodResult.gain_names; by default the method's): the CSV's columns
+        self.gain_names = tuple(method_gain_names(method) if gain_names is None else gain_names)
+        self.meta = {"fs": float(fs), "delay": int(delay), "method": method,
+                     "gain_names": np.array(self.gain_names, dtype=str)}
         self.set_settings(settings)
         self.pos = 0
 
@@ -197,7 +204,8 @@ class ResultWriter:
 
 
 class CsvResultWriter(ResultWriter):
-    """``.csv``: columns ``zero_lag, fir, stripped, w1, w2`` (``_0``, ``_1``... per axis) under a
+    """``.csv``: columns ``zero_lag, fir, stripped`` and the gains by their names (``_0``, ``_1``...
+    per gyro) under a
     ``# fs=... delay=... method=... [counter_bits=...]`` comment line and a header."""
 
     extension = "csv"
@@ -207,7 +215,7 @@ class CsvResultWriter(ResultWriter):
         # and never touches an existing one.
         self._partial = partial_path(self.path)
         self._fh = open(self._partial, "w", newline="")
-        names = ["zero_lag", "fir", "stripped", "w1", "w2"]
+        names = ["zero_lag", "fir", "stripped", *self.gain_names]
         header = names if self.m == 1 else [f"{c}_{a}" for a in range(self.m) for c in names]
         # A comment line first, so that `rlgdemod evaluate` finds fs and the delay.
         # counter_bits: evaluate puts a separate truth on the wrapped counter's scale with it
@@ -223,7 +231,8 @@ class CsvResultWriter(ResultWriter):
         fir = result.fir.reshape(k, m)
         st = result.stripped.reshape(k, m)
         g = result.gains.reshape(k, m, 2)
-        block = np.stack([zl, fir, st, g[..., 0], g[..., 1]], axis=2).reshape(k, 5 * m)
+        cols = [zl, fir, st] + [g[..., j] for j in range(len(self.gain_names))]
+        block = np.stack(cols, axis=2).reshape(k, len(cols) * m)
         np.savetxt(self._fh, block, delimiter=",", fmt="%.17g")
 
     def _close(self, commit: bool) -> None:
@@ -236,7 +245,7 @@ class CsvResultWriter(ResultWriter):
 
 class NpzResultWriter(ResultWriter):
     """``.npz``: arrays ``zero_lag``, ``fir``, ``stripped``, ``gains``, ``counts`` (memory-mapped
-    while written) and ``fs``, ``delay``, ``method``, ``settings`` (JSON text)."""
+    while written) and ``fs``, ``delay``, ``method``, ``gain_names``, ``settings`` (JSON text)."""
 
     extension = "npz"
 

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from rlgdemod.errors import InputError
+from rlgdemod.methods.registry import REGISTRY, gain_labels
 from rlgdemod.metrics.evaluation import ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPECTRUM_SEGMENT_S, default_settle_s
 from rlgdemod.metrics.kernels import (amplitude_spectrum, block_difference, increment_error, lag_from_misfit,
                                       lag_misfit, oadev, oadev_m_grid, spread_and_peak)
@@ -175,7 +176,7 @@ def axis_data(counts, result, truth=None, axis: int = 0, *, pulse_arcsec: float 
         ``rlgdemod.metrics.evaluation.evaluate_with_curves``): the figures draw them instead of computing
         them again (see :class:`AxisData`).
     """
-    n_axes = result.n_axes if hasattr(result, "n_axes") else (
+    n_axes = result.n_gyros if hasattr(result, "n_gyros") else (
         1 if np.ndim(result.zero_lag) == 1 else np.shape(result.zero_lag)[1])
     if not 0 <= axis < n_axes:
         raise InputError(f"axis {axis} out of range: the result has {n_axes} axes")
@@ -268,9 +269,8 @@ def figure_data_raw(a: AxisData) -> dict:
             else float("nan")}
 
 
-#: Names of a method's two gains when they are not the paper's w1, w2.
-GAIN_NAMES = {"notch": ("c", "rho"),
-              "kalman-iq": ("dither phasor I, pulses", "dither phasor Q, pulses")}
+#: Labels of each method's two gains (from the method registry, the one source of their names).
+GAIN_NAMES = {name: gain_labels(name) for name in REGISTRY}
 
 
 def has_gains(a: AxisData) -> bool:
@@ -284,7 +284,7 @@ def figure_data_gains(a: AxisData) -> dict:
     their names (``names``)."""
     last = _last_finite_row(a.gains)
     return {"axis": a.axis, "t_s": a.t(), "w1": a.gains[:, 0], "w2": a.gains[:, 1],
-            "names": GAIN_NAMES.get(a.method, ("w1", "w2")), "method": a.method,
+            "names": gain_labels(a.method), "method": a.method,
             "settle_s": a.settle / a.fs, "w1_final": float(last[0]), "w2_final": float(last[1])}
 
 
@@ -595,6 +595,6 @@ def compare_data_gains(axes: dict[str, AxisData]) -> dict:
     keep = {name: a for name, a in axes.items()
             if has_gains(a) and np.any(np.nan_to_num(a.gains) != 0)}
     return {"axis": first.axis, "t_s": first.t(), "settle_s": first.settle / first.fs,
-            "names": {n: GAIN_NAMES.get(a.method, ("w1", "w2")) for n, a in keep.items()},
+            "names": {n: gain_labels(a.method) for n, a in keep.items()},
             "w1": {n: a.gains[:, 0] for n, a in keep.items()},
             "w2": {n: a.gains[:, 1] for n, a in keep.items()}}
