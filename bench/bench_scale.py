@@ -59,7 +59,7 @@ def fleet(folder: Path, files: int, seconds: float, workers: int) -> tuple[float
     try:
         out = folder / f"out{workers}"
         t = time.perf_counter()
-        rc = cli_main(["batch", str(folder / "fleet"), "-o", str(out), "--scheduler",
+        rc = cli_main(["batch", str(folder / "fleet"), "--fs", "4000", "-o", str(out), "--scheduler",
                        c.scheduler_address, "--force", "-q"])
         wall = time.perf_counter() - t
         if rc != 0:
@@ -98,7 +98,7 @@ def serial_long(path: Path, out: Path, segment: int, configure: int, **settings)
                                            shape=(n, 2) if f == "gains" else (n,))
               for f in ("zero_lag", "fir", "stripped", "gains")}
     first = min(n, configure)
-    demod = rlgdemod.Demodulator(fs=FS, n_axes=1, whole_record=first >= n, **settings)
+    demod = rlgdemod.Demodulator(fs=FS, n_gyros=1, whole_record=first >= n, **settings)
     demod.configure(np.asarray(x[:first]))
     b = 0
     while b < n:

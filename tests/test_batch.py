@@ -76,7 +76,7 @@ def test_mixed_folder(cluster, tmp_path, capsys):
     good = _good(src, 3, seconds=5.0)
     bad = _bad(src)
     out = tmp_path / "out"
-    rc = main(["batch", str(src), "-o", str(out), "--scheduler", cluster.scheduler.address])
+    rc = main(["batch", str(src), "--fs", "4000", "-o", str(out), "--scheduler", cluster.scheduler.address])
     assert rc == 1  # some failed
     err = capsys.readouterr().err
     rows = _rows(out)
@@ -112,7 +112,7 @@ def test_resume_after_a_killed_batch_redoes_only_the_missing(cluster, tmp_path):
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(
         [str(Path(__file__).resolve().parents[1] / "src"), os.environ.get("PYTHONPATH", "")])}
     # its own LocalCluster of two worker processes, in its own process group: killed whole
-    proc = subprocess.Popen([sys.executable, "-m", "rlgdemod", "batch", str(src), "-o", str(out),
+    proc = subprocess.Popen([sys.executable, "-m", "rlgdemod", "batch", str(src), "--fs", "4000", "-o", str(out),
                              "--workers", "2", "-q"], env=env, start_new_session=True,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 120
@@ -127,7 +127,7 @@ def test_resume_after_a_killed_batch_redoes_only_the_missing(cluster, tmp_path):
         proc.wait()
     done_before = {p.name: p.stat().st_mtime_ns for p in out.glob("*.metrics.json")}
     assert 1 <= len(done_before) < len(good), "the kill came after every file was done"
-    rc = main(["batch", str(src), "-o", str(out), "--scheduler", cluster.scheduler.address, "-q"])
+    rc = main(["batch", str(src), "--fs", "4000", "-o", str(out), "--scheduler", cluster.scheduler.address, "-q"])
     assert rc == 0
     rows = _rows(out)
     for name, mtime in done_before.items():  # not redone
@@ -139,7 +139,7 @@ def test_resume_after_a_killed_batch_redoes_only_the_missing(cluster, tmp_path):
     leftovers = [p.name for p in out.iterdir() if p.name.endswith(".partial") or "tmp" in p.name]
     assert leftovers == []
     # --force redoes them all
-    assert main(["batch", str(src), "-o", str(out), "--scheduler", cluster.scheduler.address,
+    assert main(["batch", str(src), "--fs", "4000", "-o", str(out), "--scheduler", cluster.scheduler.address,
                  "-q", "--force"]) == 0
     assert not any(r.get("resumed") == "True" for r in _rows(out).values())
 
@@ -168,7 +168,7 @@ def test_a_worker_killed_mid_task_costs_a_retry(cluster, tmp_path, capsys):
 
     t = threading.Thread(target=kill_one_busy_worker)
     t.start()
-    rc = main(["batch", str(src), "-o", str(out), "--scheduler", cluster.scheduler.address])
+    rc = main(["batch", str(src), "--fs", "4000", "-o", str(out), "--scheduler", cluster.scheduler.address])
     t.join()
     assert killed, "no worker was caught busy"
     assert rc == 0
@@ -192,7 +192,7 @@ def test_without_dask_or_matplotlib_it_says_so(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(cli_cluster, "have_dask", lambda: False)
     monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib fails
     out = tmp_path / "out"
-    assert main(["batch", str(src / "*.npy"), "-o", str(out)]) == 0
+    assert main(["batch", str(src / "*.npy"), "--fs", "4000", "-o", str(out)]) == 0
     err = capsys.readouterr().err
     assert "dask is not installed" in err and "one file at a time" in err
     assert "matplotlib is not installed" in (out / "summary.html").read_text()

@@ -87,7 +87,7 @@ def test_kalman_iq_without_tracking_takes_its_overlap_from_the_closed_loop(turnt
     # the overlap is where rho^n (times the state's scale) is far below a pulse: at least the
     # spectral radius's own decay to 1e-12 (the norm bound is never shorter)
     assert p["overlap_samples"] >= np.log(1e-12 / p["state_scale_pulses"]) / np.log(rho) - 32
-    _assert_serial(par, rlgdemod.demodulate(raw, fs=4000.0, **kw))
+    _assert_serial(par, rlgdemod.demodulate(raw, **kw))
 
 
 def test_a_state_that_does_not_forget_runs_serially():
