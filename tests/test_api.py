@@ -121,9 +121,9 @@ def test_a_diverged_demodulator_pickles_as_diverged():
 def test_fs_is_required():
     counts = _record(4000)
     with pytest.raises(TypeError, match="fs"):
-        demodulate(counts, fs=4000.0)
+        demodulate(counts)
     with pytest.raises(TypeError, match="fs"):
-        Demodulator(fs=4000.0)
+        Demodulator()
     for bad in (None, 0.0, -4000.0, float("nan"), "fast"):
         with pytest.raises(rlgdemod.InputError, match="fs"):
             demodulate(counts, fs=bad)
@@ -270,7 +270,7 @@ def test_the_output_files_name_the_gains_by_the_method(tmp_path, ext, method):
 
 
 def test_compare_takes_gyro_and_refuses_an_array_without_fs():
-    from rlgdemod.metrics import compare
+    from rlgdemod.metrics.comparison import compare
 
     counts = _record(12000, axes=2)
     t = compare(counts, fs=4000.0, methods=["fir"], gyro=1, time_cost=False)

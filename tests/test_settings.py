@@ -21,14 +21,15 @@ CSRC = ROOT / "csrc"
 C_DEFAULTS = {
     "rlgd_kalman_config": [("rlgd_kalman_default_config", binding.KalmanConfig, None),
                            ("rlgd_demod_default_config", binding.DemodConfig, "kalman")],
-    "rlgd_lms_config": [("rlgd_lms_default_config", binding.LmsConfig, None),
-                        ("rlgd_demod_default_config", binding.DemodConfig, "lms")],
-    "rlgd_rls_config": [("rlgd_rls_default_config", binding.RlsConfig, None),
-                        ("rlgd_demod_default_config", binding.DemodConfig, "rls")],
-    "rlgd_notch_config": [("rlgd_notch_default_config", binding.NotchConfig, None),
-                          ("rlgd_demod_default_config", binding.DemodConfig, "notch")],
-    "rlgd_moving_average_config": [("rlgd_demod_default_config", binding.DemodConfig,
-                                    "moving_average")],
+    "rlgd_lms_config": [("rlgd_lms_default_config", binding.LmsConfig, None)],
+    "rlgd_rls_config": [("rlgd_rls_default_config", binding.RlsConfig, None)],
+    "rlgd_notch_config": [("rlgd_notch_default_config", binding.NotchConfig, None)],
+    # rlgd_demod_config's own settings structs (in Hz and seconds, fs given once)
+    "rlgd_demod_lms_settings": [("rlgd_demod_default_config", binding.DemodConfig, "lms")],
+    "rlgd_demod_rls_settings": [("rlgd_demod_default_config", binding.DemodConfig, "rls")],
+    "rlgd_demod_notch_settings": [("rlgd_demod_default_config", binding.DemodConfig, "notch")],
+    "rlgd_demod_moving_average_settings": [("rlgd_demod_default_config", binding.DemodConfig,
+                                            "moving_average")],
 }
 
 
@@ -77,10 +78,14 @@ def test_the_c_default_configs_hold_the_registry_defaults(precision):
                     assert c_value == S.C_REFERENCE["fs"]
                     continue
                 assert field in by_field, f"{symbol}: {field} is no setting's C field"
-                want = by_field[field].c_value()
+                want = by_field[field].c_value(field=field)
                 assert math.isclose(c_value, want, rel_tol=1e-15), (symbol, field, c_value, want)
                 checked += 1
-    assert checked == 2 * (7 + 2 + 3 + 4) + 1
+    # and rlgd_demod_config's own fs_hz and dither_hz
+    demod = binding.DemodConfig.in_dll(lib, "rlgd_demod_default_config")
+    assert demod.fs_hz == S.C_REFERENCE["fs"]
+    assert demod.dither_hz == S.SETTINGS["dither_hz"].c_value(field="rlgd_demod_config.dither_hz")
+    assert checked == 2 * 7 + 2 * 2 + 2 * 3 + (4 + 3) + 1  # kalman, lms, rls, notch, period
 
 
 def test_the_c_sources_comments_state_the_registry_defaults():

@@ -153,6 +153,16 @@ def period_of(period_samples, fs, dither_hz) -> float:
     return fs / dither_hz if period_samples is None else float(period_samples)
 
 
+def period_s_of(period_samples, fs, dither_hz) -> float:
+    """None -> 0 (rlgd_demod_config: one dither period); samples -> seconds."""
+    return 0.0 if period_samples is None else float(period_samples) / fs
+
+
+def seconds_of(samples, fs, dither_hz) -> float:
+    """Samples -> seconds."""
+    return float(samples) / fs
+
+
 def rad_per_sample(hz, fs, dither_hz) -> float:
     """Hz -> rad/sample."""
     return 2.0 * math.pi * float(hz) / fs
@@ -188,8 +198,10 @@ class Setting:
         One line.
     default_text : str
         The default as README, docs and ``--help`` state it (e.g. "found in the data").
-    to_c : callable or None
-        ``(value, fs, dither_hz) -> the C field's value`` where that differs from the value.
+    to_c : dict
+        ``{field: (value, fs, dither_hz) -> the C field's value}`` for the fields that hold it in
+        other terms (the LMS's pole, the moving average's period in s...); the others hold it as
+        it is.
     check : callable or None
         ``(name, value, gyro) -> value`` (an InputError if it is wrong); None: the design checks it.
     cli : bool
@@ -207,7 +219,7 @@ class Setting:
     c_fields: tuple
     help: str
     default_text: str
-    to_c: Callable | None
+    to_c: dict
     check: Callable | None
     cli: bool
     group: str
@@ -218,19 +230,21 @@ class Setting:
         return "--" + self.name.replace("_", "-")
 
     def c_value(self, value=None, fs: float = C_REFERENCE["fs"],
-                dither_hz: float = C_REFERENCE["dither_hz"]):
-        """``value`` (default: the default) as the C field holds it, at ``fs`` and ``dither_hz``."""
+                dither_hz: float = C_REFERENCE["dither_hz"], field: str | None = None):
+        """``value`` (default: the default) as the C field ``field`` (default: the first) holds
+        it, at ``fs`` and ``dither_hz``."""
         value = self.default if value is None and self.default is not None else value
-        return value if self.to_c is None else self.to_c(value, fs, dither_hz)
+        convert = self.to_c.get(field or (self.c_fields[0] if self.c_fields else ""))
+        return value if convert is None else convert(value, fs, dither_hz)
 
 
-def _setting(default, unit: str, help: str, *, type: str = "float", c=(), to_c=None, check=None,
+def _setting(default, unit: str, help: str, *, type: str = "float", c=(), to_c=(), check=None,
              default_text: str | None = None, methods: tuple | None = None, cli: bool = True,
              from_data: bool = False):
     """A field of a settings group. ``from_data``: when not given it is found or tuned from the
     record, so the group's field is None ("not given") while the registry keeps ``default``."""
     meta = {"default": default, "unit": unit, "help": help, "type": type, "c": tuple(c),
-            "to_c": to_c, "check": check, "default_text": default_text, "methods": methods,
+            "to_c": dict(to_c), "check": check, "default_text": default_text, "methods": methods,
             "cli": cli}
     return field(default=None if from_data else default, metadata=meta)
 
@@ -249,7 +263,8 @@ class FilterSettings:
 
     dither_hz: float | None = _setting(
         343.0, "Hz", "the dither frequency: the band-pass's centre, the notch's start, kalman-iq's "
-        "resonator", c=("rlgd_notch_config.dither_hz",), check=positive, from_data=True,
+        "resonator", c=("rlgd_notch_config.dither_hz", "rlgd_demod_config.dither_hz"),
+        check=positive, from_data=True,
         default_text="found in the data (the paper's: 343)")
     fir_taps: int = _setting(
         81, "taps", "FIR low-pass length, odd; its delay D = (taps - 1) / 2 samples", type="int",
@@ -304,7 +319,7 @@ class KalmanIQSettings:
 
     iq_body_order: int = _setting(
         4, "states", "body states: angle, rate, acceleration, jerk (2 to 4)", type="int",
-        c=("rlgd_iqkf_config.body_order",), check=whole(2, 4))
+        c=("rlgd_iqkf_config.body_order", "rlgd_demod_iqkf_settings.body_order"), check=whole(2, 4))
     iq_q_body: float | None = _setting(
         1e-3, "pulses/sample^(order-1)", "random-walk std of the highest body derivative",
         check=positive, from_data=True,
@@ -324,13 +339,16 @@ class KalmanIQSettings:
         check=whole(1, 15))
     iq_track_gain: float = _setting(
         0.05, "", "dither-frequency tracking loop gain per update, 0 (off) to 1",
-        c=("rlgd_iqkf_config.track_gain",), check=fraction(False, False))
+        c=("rlgd_iqkf_config.track_gain", "rlgd_demod_iqkf_settings.track_gain"),
+        check=fraction(False, False))
     iq_track_block: int = _setting(
         32, "samples", "samples between frequency-tracking updates", type="int",
-        c=("rlgd_iqkf_config.track_block",), check=whole(1, 1 << 20))
+        c=("rlgd_iqkf_config.track_block", "rlgd_demod_iqkf_settings.track_interval_s"),
+        to_c={"rlgd_demod_iqkf_settings.track_interval_s": seconds_of}, check=whole(1, 1 << 20))
     iq_track_limit_hz: float = _setting(
         20.0, "Hz", "how far the tracker may move from the start frequency",
-        c=("rlgd_iqkf_config.track_limit",), to_c=rad_per_sample, check=non_negative)
+        c=("rlgd_iqkf_config.track_limit", "rlgd_demod_iqkf_settings.track_limit_hz"),
+        to_c={"rlgd_iqkf_config.track_limit": rad_per_sample}, check=non_negative)
     tune: bool = _setting(
         True, "", "pick iq_q_body, iq_q_envelope, iq_q_phasor on the record's first 4 s "
         "(1 or 0 on the command line); giving any of them turns it off", type="bool", check=flag,
@@ -340,7 +358,9 @@ class KalmanIQSettings:
 def _hp_hz():
     """One setting in two groups: the LMS's and the RLS's high-pass."""
     return _setting(70.0, "Hz", "corner of the high-pass on the increments the gains adapt on",
-                    c=("rlgd_lms_config.hp_pole", "rlgd_rls_config.hp_pole"), to_c=hp_pole,
+                    c=("rlgd_lms_config.hp_pole", "rlgd_rls_config.hp_pole",
+                       "rlgd_demod_lms_settings.hp_hz", "rlgd_demod_rls_settings.hp_hz"),
+                    to_c={"rlgd_lms_config.hp_pole": hp_pole, "rlgd_rls_config.hp_pole": hp_pole},
                     check=positive, methods=("lms", "rls"))
 
 
@@ -351,7 +371,7 @@ class LmsSettings:
     methods: ClassVar[tuple] = ("lms",)
 
     lms_mu: float = _setting(3e-6, "1/pulses^2", "LMS step size (stable while mu |x|^2 < 2)",
-                             c=("rlgd_lms_config.mu",), check=positive)
+                             c=("rlgd_lms_config.mu", "rlgd_demod_lms_settings.mu"), check=positive)
     hp_hz: float = _hp_hz()
 
 
@@ -362,9 +382,11 @@ class RlsSettings:
     methods: ClassVar[tuple] = ("rls",)
 
     rls_lambda: float = _setting(0.95, "", "forgetting factor in (0, 1] (memory ~1/(1 - lambda))",
-                                 c=("rlgd_rls_config.lambda",), check=fraction(True, False))
+                                 c=("rlgd_rls_config.lambda", "rlgd_demod_rls_settings.lambda"),
+                                 check=fraction(True, False))
     rls_p0: float = _setting(1e-2, "1/pulses^2", "initial covariance P(0) = p0 I",
-                             c=("rlgd_rls_config.p0",), check=bounded(1e3))
+                             c=("rlgd_rls_config.p0", "rlgd_demod_rls_settings.p0"),
+                             check=bounded(1e3))
     hp_hz: float = _hp_hz()
 
 
@@ -376,11 +398,16 @@ class NotchSettings:
     methods: ClassVar[tuple] = ("notch",)
 
     notch_bandwidth_hz: float = _setting(20.0, "Hz", "-3 dB width of the notch",
-                                         c=("rlgd_notch_config.bandwidth_hz",), check=positive)
+                                         c=("rlgd_notch_config.bandwidth_hz",
+                                            "rlgd_demod_notch_settings.bandwidth_hz"),
+                                         check=positive)
     notch_mu: float = _setting(0.01, "", "frequency-tracking step in [0, 1) (0: a fixed notch)",
-                               c=("rlgd_notch_config.mu",), check=fraction(False, True))
+                               c=("rlgd_notch_config.mu", "rlgd_demod_notch_settings.mu"),
+                               check=fraction(False, True))
     notch_track_hz: float = _setting(20.0, "Hz", "how far the notch may move from dither_hz",
-                                     c=("rlgd_notch_config.track_hz",), check=non_negative)
+                                     c=("rlgd_notch_config.track_hz",
+                                        "rlgd_demod_notch_settings.track_hz"),
+                                     check=non_negative)
 
 
 @dataclass
@@ -391,8 +418,10 @@ class IntegerPeriodSettings:
 
     period_samples: float | str | None = _setting(
         None, "samples", "the averaging window; 'measure': fs over the dither frequency measured "
-        "on the first chunk", type="float, None or 'measure'", c=(
-            "rlgd_moving_average_config.period_samples",), to_c=period_of, check=period,
+        "on the first chunk", type="float, None or 'measure'",
+        c=("rlgd_moving_average_config.period_samples", "rlgd_demod_moving_average_settings.period_s"),
+        to_c={"rlgd_moving_average_config.period_samples": period_of,
+              "rlgd_demod_moving_average_settings.period_s": period_s_of}, check=period,
         default_text="fs / dither_hz")
 
 
@@ -519,7 +548,7 @@ def c_config(obj, fs: float = C_REFERENCE["fs"],
         value = getattr(obj, name)
         for f in s.c_fields:
             struct, member = f.split(".")
-            out.setdefault(struct, {})[member] = s.c_value(value, fs, dither_hz)
+            out.setdefault(struct, {})[member] = s.c_value(value, fs, dither_hz, field=f)
     return out
 
 

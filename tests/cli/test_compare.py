@@ -24,7 +24,7 @@ def test_cli_compare_file_with_truth(tmp_path, capsys):
     rec = simulate("slow_tracking", 1.0, seed=2)
     np.save(tmp_path / "c.npy", rec.counts)
     np.save(tmp_path / "t.npy", rec.truth)
-    rc = cli_main(["compare", str(tmp_path / "c.npy"), "--truth", str(tmp_path / "t.npy"),
+    rc = cli_main(["compare", str(tmp_path / "c.npy"), "--fs", "4000", "--truth", str(tmp_path / "t.npy"),
                    "--counter-bits", str(rec.counter_bits), "--methods", "fir,notch+zl",
                    "--no-cost"])
     assert rc == 0
