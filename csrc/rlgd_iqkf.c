@@ -36,7 +36,59 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
     kf->n = num_gains;
     kf->itone = config->body_order + 4;
     for (i = 0; i < num_gains; ++i) kf->gain[i] = (rlgd_real)gain[i];
+    kf->agile_on = 0;
     rlgd_iqkf_reset(kf);
+    return RLGD_OK;
+}
+
+rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
+                                  const double *q, const double *inflate, int n, double r,
+                                  double sigma, double tol, int max_len)
+{
+    int i, j, h;
+    double s, kmax = 0.0;
+    if (kf == 0) return RLGD_ERR_NULL;
+    kf->agile = 0;
+    kf->agile_len = 0;
+    if (!enable) {
+        kf->agile_on = 0;
+        return RLGD_OK;
+    }
+    if (p_quiet == 0 || q == 0 || inflate == 0) return RLGD_ERR_NULL;
+    if (n != kf->n || num_p != n * n) return RLGD_ERR_RANGE;
+    if (!(isfinite(r) && r > 0.0 && isfinite(sigma) && sigma > 0.0 && isfinite(tol) && tol >= 0.0))
+        return RLGD_ERR_RANGE;
+    if (max_len < 1) return RLGD_ERR_RANGE;
+    for (i = 0; i < n; ++i) {
+        if (!(isfinite(q[i]) && q[i] >= 0.0 && isfinite(inflate[i]) && inflate[i] >= 0.0))
+            return RLGD_ERR_RANGE;
+        if (!(p_quiet[i * n + i] > 0.0)) return RLGD_ERR_RANGE; /* a covariance: positive diagonal */
+        for (j = 0; j < n; ++j)
+            if (!isfinite(p_quiet[i * n + j]) || p_quiet[i * n + j] != p_quiet[j * n + i])
+                return RLGD_ERR_RANGE;
+    }
+    /* S = H P H' + r, H = 1 at the angle, the phasor's in-phase part and each tone's */
+    s = r;
+    for (i = 0; i < n; ++i) {
+        if (!(i == 0 || i == kf->config.body_order || (i >= kf->itone && (i - kf->itone) % 2 == 0)))
+            continue;
+        for (h = 0; h < n; ++h) {
+            if (h == 0 || h == kf->config.body_order || (h >= kf->itone && (h - kf->itone) % 2 == 0))
+                s += p_quiet[i * n + h];
+        }
+    }
+    for (i = 0; i < n; ++i) {
+        kf->q[i] = (rlgd_real)q[i];
+        kf->inflate[i] = (rlgd_real)inflate[i];
+        for (j = 0; j < n; ++j) kf->p_quiet[i * n + j] = (rlgd_real)p_quiet[i * n + j];
+        if (fabs((double)kf->gain[i]) > kmax) kmax = fabs((double)kf->gain[i]);
+    }
+    kf->r = (rlgd_real)r;
+    kf->s_quiet = (rlgd_real)s;
+    kf->sigma2 = (rlgd_real)(sigma * sigma);
+    kf->gain_tol = (rlgd_real)(tol * kmax);
+    kf->agile_max = max_len;
+    kf->agile_on = 1;
     return RLGD_OK;
 }
 
@@ -60,7 +112,87 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     int i;
     for (i = 0; i < RLGD_IQ_MAX_STATES; ++i) kf->x[i] = 0;
     kf->count = 0;
+    kf->agile = 0;
+    kf->agile_len = 0;
+    kf->agile_events = 0;
     set_rotations(kf, kf->config.omega);
+}
+
+/* v <- F v for a vector of n values `stride` apart (a column or a row of the covariance): the same
+ * Taylor step and rotations as the state's prediction. */
+static void apply_f(const rlgd_iqkf *kf, rlgd_real *v, int stride)
+{
+    const int nb = kf->config.body_order, n = kf->n;
+    rlgd_real c, s, a, b;
+    int i, h;
+#define V(k) v[(k) * stride]
+    if (nb == 4) {
+        V(0) += V(1) + (rlgd_real)0.5 * V(2) + V(3) * (rlgd_real)(1.0 / 6.0);
+        V(1) += V(2) + (rlgd_real)0.5 * V(3);
+        V(2) += V(3);
+    } else if (nb == 3) {
+        V(0) += V(1) + (rlgd_real)0.5 * V(2);
+        V(1) += V(2);
+    } else {
+        V(0) += V(1);
+    }
+    c = kf->rot[0][0];
+    s = kf->rot[0][1];
+    a = V(nb) + V(nb + 2);
+    b = V(nb + 1) + V(nb + 3);
+    V(nb) = c * a - s * b;
+    V(nb + 1) = s * a + c * b;
+    a = V(nb + 2);
+    b = V(nb + 3);
+    V(nb + 2) = c * a - s * b;
+    V(nb + 3) = s * a + c * b;
+    for (h = 0, i = kf->itone; i < n; ++h, i += 2) {
+        c = kf->rot[1 + h][0];
+        s = kf->rot[1 + h][1];
+        a = V(i);
+        b = V(i + 1);
+        V(i) = c * a - s * b;
+        V(i + 1) = s * a + c * b;
+    }
+#undef V
+}
+
+/* ph = P H' (H: 1 at the angle, the phasor's in-phase part and each tone's); returns H P H'. */
+static rlgd_real cov_ph(rlgd_iqkf *kf)
+{
+    const int nb = kf->config.body_order, n = kf->n;
+    const rlgd_real *p = kf->p;
+    rlgd_real hph = 0;
+    int i, j;
+    for (i = 0; i < n; ++i) {
+        rlgd_real t = p[i * n] + p[i * n + nb];
+        for (j = kf->itone; j < n; j += 2) t += p[i * n + j];
+        kf->ph[i] = t;
+    }
+    hph = kf->ph[0] + kf->ph[nb];
+    for (j = kf->itone; j < n; j += 2) hph += kf->ph[j];
+    return hph;
+}
+
+/* The agile step's update: x += K e with K = P H' / S, P <- P - P H' H P / S; returns whether the
+ * gain is back within tolerance of the fixed one. */
+static int agile_update(rlgd_iqkf *kf, rlgd_real s, rlgd_real e)
+{
+    const int n = kf->n;
+    rlgd_real *p = kf->p, *x = kf->x;
+    const rlgd_real inv = (rlgd_real)1 / s;
+    int i, j, near = 1;
+    for (i = 0; i < n; ++i) {
+        const rlgd_real k = kf->ph[i] * inv;
+        const rlgd_real d = k - kf->gain[i];
+        x[i] += k * e;
+        if (d > kf->gain_tol || -d > kf->gain_tol) near = 0;
+    }
+    for (i = 0; i < n; ++i) { /* the upper triangle, mirrored: P stays exactly symmetric */
+        const rlgd_real a = kf->ph[i] * inv;
+        for (j = i; j < n; ++j) p[j * n + i] = p[i * n + j] -= a * kf->ph[j];
+    }
+    return near;
 }
 
 /* The frequency tracker: the envelope rate p' holds the phase slope of the dither against the
@@ -129,6 +261,36 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         x[i + 1] = s * a + c * b;
         e -= x[i];
     }
+    if (kf->agile_on) {
+        /* Agility: the innovation against the variance the filter predicts for it. */
+        rlgd_real sv = kf->s_quiet;
+        if (kf->agile) {
+            rlgd_real *p = kf->p;
+            for (i = 0; i < n; ++i) apply_f(kf, p + i, n);     /* P <- F P */
+            for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1); /* P <- P F' */
+            for (i = 0; i < n; ++i) {                          /* symmetric again, + Q */
+                int j;
+                for (j = i + 1; j < n; ++j)
+                    p[j * n + i] = p[i * n + j] = (rlgd_real)0.5 * (p[i * n + j] + p[j * n + i]);
+                p[i * n + i] += kf->q[i];
+            }
+            sv = cov_ph(kf) + kf->r;
+        }
+        if (e * e > kf->sigma2 * sv) {
+            if (!kf->agile) {
+                for (i = 0; i < n * n; ++i) kf->p[i] = kf->p_quiet[i];
+                kf->agile = 1;
+                ++kf->agile_events;
+            }
+            kf->agile_len = 0;
+            for (i = 0; i < n; ++i) kf->p[i * n + i] += kf->inflate[i];
+            sv = cov_ph(kf) + kf->r;
+        }
+        if (kf->agile) {
+            if (agile_update(kf, sv, e) || ++kf->agile_len >= kf->agile_max) kf->agile = 0;
+            return x[0]; /* the tracker waits while agile: p' is not the dither's alone then */
+        }
+    }
     /* Update with the measurement Z(k) - Z(k) = 0. */
     for (i = 0; i < n; ++i) x[i] += K[i] * e;
 
@@ -168,6 +330,17 @@ void rlgd_iqpipe_reset(rlgd_iqpipe *p)
     p->started = 0;
     p->last = 0;
 }
+
+rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_quiet, int num_p,
+                                    const double *q, const double *inflate, int n, double r,
+                                    double sigma, double tol, int max_len)
+{
+    if (p == 0) return RLGD_ERR_NULL;
+    return rlgd_iqkf_set_agility(&p->kf, enable, p_quiet, num_p, q, inflate, n, r, sigma, tol,
+                                 max_len);
+}
+
+int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p) { return p->kf.agile_events; }
 
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
 {

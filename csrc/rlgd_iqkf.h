@@ -25,7 +25,9 @@
  * The angle state is held relative to the newest count (re-origined every sample by the exact
  * integer increment), so nothing depends on the counter's absolute value, in float as in double.
  *
- * Memory: the caller owns an rlgd_iqkf (under 1 kB) or an rlgd_iqpipe (the same plus the FIR).
+ * Memory: the caller owns an rlgd_iqkf (about 2 (RLGD_IQ_MAX_STATES)^2 reals: 9.4 kB in double with
+ * the default 8 tones; compile with a smaller RLGD_IQ_MAX_TONES for less) or an rlgd_iqpipe (the
+ * same plus the FIR).
  */
 #ifndef RLGD_IQKF_H
 #define RLGD_IQKF_H
@@ -61,6 +63,22 @@ typedef struct {
     rlgd_real gain[RLGD_IQ_MAX_STATES];       /* K */
     rlgd_real x[RLGD_IQ_MAX_STATES];          /* state; x[0] = theta(k) - Z(k), pulses */
     rlgd_real rot[1 + RLGD_IQ_MAX_TONES][2];  /* cos, sin of each rotation */
+    /* Agility (rlgd_iqkf_set_agility): while `agile`, the Kalman covariance p runs beside the state
+     * and its gain replaces K; off (agile_on = 0) the step is the fixed-gain one alone. */
+    int agile_on;                             /* agility configured */
+    int agile;                                /* an episode is running */
+    int agile_len;                            /* samples of the running episode */
+    int agile_max;                            /* longest episode, samples */
+    int64_t agile_events;                     /* episodes begun since the last reset */
+    rlgd_real sigma2;                         /* trigger: e^2 > sigma2 S */
+    rlgd_real s_quiet;                        /* steady-state innovation variance, pulses^2 */
+    rlgd_real r;                              /* measurement noise variance, pulses^2 */
+    rlgd_real gain_tol;                       /* episode ends when every |K_i - gain_i| <= this */
+    rlgd_real q[RLGD_IQ_MAX_STATES];          /* process noise variances (Q is diagonal) */
+    rlgd_real inflate[RLGD_IQ_MAX_STATES];    /* variances added to p at each trigger */
+    rlgd_real ph[RLGD_IQ_MAX_STATES];         /* scratch: p H' */
+    rlgd_real p_quiet[RLGD_IQ_MAX_STATES * RLGD_IQ_MAX_STATES]; /* steady-state prior covariance */
+    rlgd_real p[RLGD_IQ_MAX_STATES * RLGD_IQ_MAX_STATES];       /* running prior covariance */
 } rlgd_iqkf;
 
 /* Number of states for a configuration: body_order + 4 + 2 num_tones (no validation). */
@@ -73,8 +91,30 @@ int rlgd_iqkf_num_states(const rlgd_iqkf_config *config);
 rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const double *gain,
                            int num_gains);
 
-/* Back to the initial state: every state 0, the frequency the configuration's. */
+/* Back to the initial state: every state 0, the frequency the configuration's, no agile episode
+ * running (the agility settings are kept). */
 void rlgd_iqkf_reset(rlgd_iqkf *kf);
+
+/* Agility: when the body does what the quiet model does not expect (a shock, a manoeuvre), the
+ * estimator becomes a full Kalman filter for a while and then the fixed-gain one again.
+ * Every sample the innovation e is tested against the variance S the filter predicts for it
+ * (S = H P H' + r: the steady state's while quiet, the running covariance's while agile):
+ * e^2 > sigma^2 S starts an episode, or renews the running one: the covariance P (the steady-state
+ * prior p_quiet when an episode starts) gets `inflate` added to its diagonal, and from then on
+ * P <- F P F' + Q, K = P H' / S, x += K e, P <- P - K S K' run every sample, this sample's update
+ * already with K. The episode ends (the fixed gain K_q again, the same state) when every
+ * |K_i - K_q,i| <= tol max_i |K_q,i|, or after max_len samples. The frequency tracker waits while
+ * agile. The inflation only ever adds uncertainty to a consistent covariance, so x' P^-1 x of the
+ * error never grows (docs/zero_latency_estimator.md, section 5.2, the stability argument).
+ *   p_quiet: n x n, row-major (the design's steady-state prior covariance, whose gain K_q the
+ *            filter holds); q: n process noise variances (the model's Q, diagonal); inflate: n
+ *            variances >= 0, pulses^2 (per sample^i for derivative i); r > 0, pulses^2; sigma > 0;
+ *            tol >= 0; max_len >= 1 samples. n = rlgd_iqkf_num_states. Cost while agile: about
+ *            4 n^2 multiply-adds a sample (n = 12: ~600), otherwise one comparison.
+ * enable = 0 turns agility off (the other arguments are then not read). Ends a running episode. */
+rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
+                                  const double *q, const double *inflate, int n, double r,
+                                  double sigma, double tol, int max_len);
 
 /* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
  * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. */
@@ -106,6 +146,11 @@ typedef struct {
 rlgd_status rlgd_iqpipe_init(rlgd_iqpipe *p, const double *fir_taps, int num_taps,
                              const rlgd_iqkf_config *config, const double *gain, int num_gains);
 void rlgd_iqpipe_reset(rlgd_iqpipe *p);
+/* rlgd_iqkf_set_agility on the pipeline's estimator; the count of agile episodes since the reset. */
+rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_quiet, int num_p,
+                                    const double *q, const double *inflate, int n, double r,
+                                    double sigma, double tol, int max_len);
+int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p);
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out);
 
 /* Block form, a loop of rlgd_iqpipe_step writing absolute angles as double. Any output pointer may be
