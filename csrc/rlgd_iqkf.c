@@ -115,6 +115,7 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     kf->agile = 0;
     kf->agile_len = 0;
     kf->agile_events = 0;
+    kf->agile_samples = 0;
     set_rotations(kf, kf->config.omega);
 }
 
@@ -287,6 +288,7 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
             sv = cov_ph(kf) + kf->r;
         }
         if (kf->agile) {
+            ++kf->agile_samples;
             if (agile_update(kf, sv, e) || ++kf->agile_len >= kf->agile_max) kf->agile = 0;
             return x[0]; /* the tracker waits while agile: p' is not the dither's alone then */
         }
@@ -341,6 +343,7 @@ rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_
 }
 
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p) { return p->kf.agile_events; }
+int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p) { return p->kf.agile_samples; }
 
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
 {

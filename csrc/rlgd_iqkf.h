@@ -70,6 +70,7 @@ typedef struct {
     int agile_len;                            /* samples of the running episode */
     int agile_max;                            /* longest episode, samples */
     int64_t agile_events;                     /* episodes begun since the last reset */
+    int64_t agile_samples;                    /* samples spent agile since the last reset */
     rlgd_real sigma2;                         /* trigger: e^2 > sigma2 S */
     rlgd_real s_quiet;                        /* steady-state innovation variance, pulses^2 */
     rlgd_real r;                              /* measurement noise variance, pulses^2 */
@@ -146,11 +147,13 @@ typedef struct {
 rlgd_status rlgd_iqpipe_init(rlgd_iqpipe *p, const double *fir_taps, int num_taps,
                              const rlgd_iqkf_config *config, const double *gain, int num_gains);
 void rlgd_iqpipe_reset(rlgd_iqpipe *p);
-/* rlgd_iqkf_set_agility on the pipeline's estimator; the count of agile episodes since the reset. */
+/* rlgd_iqkf_set_agility on the pipeline's estimator; the agile episodes begun and the samples spent
+ * agile since the last reset. */
 rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_quiet, int num_p,
                                     const double *q, const double *inflate, int n, double r,
                                     double sigma, double tol, int max_len);
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p);
+int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p);
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out);
 
 /* Block form, a loop of rlgd_iqpipe_step writing absolute angles as double. Any output pointer may be
