@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from rlgdemod import simulate as sim
+from rlgdemod.sim import simulator as sim
 from rlgdemod.errors import InputError
 
 FS = 4000.0

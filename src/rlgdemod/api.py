@@ -1,0 +1,511 @@
+"""demodulate() and Demodulator: the zero-latency demodulator from Python."""
+
+from __future__ import annotations
+
+
+import numpy as np
+
+from rlgdemod.design import autoconfig as _autoconfig
+from rlgdemod.methods import registry as _methods
+from rlgdemod.core.counter import MAX_AXES, CounterUnwrapper, as_counts, check_layout
+from rlgdemod.result import DemodResult
+from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS, FilterDesign, design_filters
+from rlgdemod.errors import CoreError, InputError
+
+#: Methods this module computes (the registry in rlgdemod.methods.registry; docs/methods.md and
+#: docs/zero_latency_estimator.md describe them). "kalman" is an alias of "kalman-paper".
+METHODS = tuple(_methods.REGISTRY)
+
+#: The method used when none is given: the resonator-IQ estimator, which beats the paper's method
+#: on every simulated scenario (docs/zero_latency_estimator.md).
+DEFAULT_METHOD = "kalman-iq"
+
+_OTHER_SETTINGS = {"counter_bits": None, "precision": "double"}
+
+#: What asking for the design before the first chunk gets, when the first chunk designs it.
+_NO_DITHER_YET = ("without dither_hz the dither frequency is found in the first chunk: call "
+                  "process() (or configure()) first, or give dither_hz")
+
+
+def check_sample_rate(fs) -> float:
+    """``fs`` as a float, or an :class:`InputError`: a sample rate is a finite number of Hz > 0."""
+    try:
+        value = float(fs)
+    except (TypeError, ValueError):
+        raise InputError(f"fs must be a number of Hz, got {fs!r}") from None
+    if not (np.isfinite(value) and value > 0):
+        raise InputError(f"fs must be a positive sample rate in Hz, got {fs!r}")
+    return value
+
+
+def _is_per_axis(value) -> bool:
+    return isinstance(value, (list, tuple, np.ndarray)) and not isinstance(value, str)
+
+
+def _split_settings(settings: dict, n_axes: int, method: str = "kalman") -> list[dict]:
+    """One complete settings dict per axis; a list/tuple value gives each axis its own."""
+    own = {k: v[0] for k, v in _methods.get(method).settings.items()}
+    valid = set(DEFAULT_FILTER_SETTINGS) | set(own) | set(_OTHER_SETTINGS)
+    unknown = sorted(set(settings) - valid)
+    if unknown:
+        raise InputError(f"unknown setting(s) {', '.join(unknown)} for method {method!r}; valid "
+                         f"settings: {', '.join(sorted(valid))}")
+    per_axis = []
+    for axis in range(n_axes):
+        s = {**DEFAULT_FILTER_SETTINGS, **own, **_OTHER_SETTINGS}
+        for key, value in settings.items():
+            if _is_per_axis(value):
+                if len(value) != n_axes:
+                    raise InputError(f"setting {key} has {len(value)} values for {n_axes} axes")
+                value = value[axis]
+                if isinstance(value, np.generic):
+                    value = value.item()
+            s[key] = value
+        per_axis.append(s)
+    return per_axis
+
+
+def _method_settings(method: _methods.Method, s: dict, axis: int) -> dict:
+    return {key: check(key, s[key], axis) for key, (_, check) in method.settings.items()}
+
+
+class _Axis:
+    """Everything one gyro axis needs: design, compiled state, unwrapper."""
+
+    def __init__(self, fs: float, s: dict, axis: int, method: _methods.Method, zero_lag: bool,
+                 pickoff: bool, given: frozenset = frozenset(), coupled_hz: tuple = (),
+                 auto: dict | None = None):
+        filt = {k: s[k] for k in DEFAULT_FILTER_SETTINGS}
+        try:
+            self.design: FilterDesign = design_filters(fs, **filt)
+        except InputError as e:
+            raise InputError(f"axis {axis}: {e}" if axis else str(e)) from None
+        own = _method_settings(method, s, axis)
+        precision = s["precision"]
+        if precision not in ("double", "float"):
+            raise InputError(f"precision must be 'double' or 'float', got {precision!r}")
+        self.ctx = _methods.AxisContext(fs=fs, design=self.design,
+                                        settings={**self.design.settings, **own}, precision=precision,
+                                        zero_lag=zero_lag, pickoff=pickoff,
+                                        coupled_hz=tuple(coupled_hz), given=frozenset(given))
+        self.method = method
+        # built now, or from the first chunk when a setting is measured (or tuned) on the data
+        self.built_from_data = method.needs_data(own, frozenset(given))
+        self.core = None if self.built_from_data else self._build_core()
+        self.unwrapper = CounterUnwrapper(s["counter_bits"]) if s["counter_bits"] is not None else None
+        self.settings = {**self.design.settings, **own, "counter_bits": s["counter_bits"],
+                         "precision": precision, "fs_hz": fs,
+                         "delay_samples": self.design.delay_samples,
+                         "method": method.name, "zero_lag": zero_lag, "pickoff": pickoff,
+                         "fir_report": self.design.fir_report,
+                         "bandpass_report": self.design.bandpass_report}
+        if auto:
+            self.settings["autoconfig"] = auto
+        self._report()
+
+    def _build_core(self):
+        """The method's compiled core; a configuration the core or the design refuses is the
+        user's settings' fault: an InputError that names the method."""
+        try:
+            return self.method.build(self.ctx)
+        except (CoreError, ArithmeticError, ValueError, np.linalg.LinAlgError) as e:
+            if isinstance(e, InputError):
+                raise
+            raise InputError(f"method {self.method.name!r} cannot run with these settings "
+                             f"({type(e).__name__}: {e}); check the values given") from None
+
+    def _report(self) -> None:
+        """Merge what the core chose or measured (tuning, the tracked frequency) into settings."""
+        if self.core is not None:
+            self.settings.update(getattr(self.core, "report", {}))
+
+    def reset(self) -> None:
+        if self.core is not None:
+            self.core.reset()
+        if self.unwrapper is not None:
+            self.unwrapper.reset()
+
+    def _build_from(self, z: np.ndarray) -> None:
+        """Build the core from the record's first chunk ``z`` (unwrapped counts)."""
+        self.ctx.first_chunk = z
+        self.core = self._build_core()
+        self.ctx.first_chunk = None
+        if "period_samples_used" in self.ctx.settings:
+            self.settings["period_samples_used"] = self.ctx.settings["period_samples_used"]
+        self._report()
+
+    def configure(self, counts: np.ndarray) -> None:
+        """Build the core from the record's start ``counts`` as :meth:`process` would from them,
+        leaving the stream's unwrapper where it is (at the start)."""
+        if self.core is None:
+            bits = self.settings["counter_bits"]
+            z = CounterUnwrapper(bits).process(counts) if bits is not None else counts
+            self._build_from(np.ascontiguousarray(z, dtype=np.int64))
+
+    def process(self, counts: np.ndarray, pickoff: np.ndarray | None) -> tuple[np.ndarray, ...]:
+        z = self.unwrapper.process(counts) if self.unwrapper is not None else counts
+        z = np.ascontiguousarray(z, dtype=np.int64)
+        if self.core is None:
+            self._build_from(z)
+        n = z.shape[0]
+        zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
+        gains = np.empty((n, 2))
+        pk = None if pickoff is None else np.ascontiguousarray(pickoff, dtype=np.float64)
+        self.core.process(z, pk, zl, fir, st, gains)
+        self._report()
+        return zl, fir, st, gains
+
+
+class Demodulator:
+    """Streaming zero-latency demodulator: feed chunks, get the same output as one pass.
+
+    Parameters
+    ----------
+    fs : float
+        Sample rate, Hz (default 4000).
+    method : str
+        One of :data:`METHODS`. ``"kalman-iq"`` (the default): the resonator-IQ Kalman estimator
+        (docs/zero_latency_estimator.md): the dither as a phasor with its own amplitude and phase
+        dynamics, its 3rd and 5th harmonics and the other gyros' coupled dither as tones, the body
+        angle with rate, acceleration and jerk; zero latency by construction; its noise parameters
+        tuned on the record. ``"kalman-paper"`` (alias ``"kalman"``): the seed paper's combination
+        as published (FIR + two-tap Kalman stripper over the last D samples). The peers
+        (docs/methods.md): ``"fir"`` (the FIR alone: its ``zero_lag`` is the delayed FIR output),
+        ``"integer-period"`` (a moving average over one dither period), ``"lms"``, ``"rls"``
+        (adaptive strippers), ``"notch"`` (an adaptive notch, then the FIR).
+    n_axes : int, optional
+        Number of gyro axes (columns); by default taken from the settings (a per-axis list) or
+        the first chunk, never from reading :attr:`delay` or :attr:`settings`. Every chunk must
+        have that many.
+    zero_lag : bool, optional
+        For the strippers (kalman, lms, rls, notch): True puts the stripper into the paper's
+        combination ``zl(k) = L(k) + s(k) - s(k - D)``; False gives the stripper's own output
+        (kalman, lms, rls: the stripped angle, zero lag; notch: the FIR of the notched angle, D
+        samples late). Default: True for kalman, False for the others.
+    pickoff : bool
+        The reference of kalman, lms or rls is an external dither pickoff, given with each chunk
+        (``process(chunk, pickoff=...)``), instead of the band-pass of the counts.
+    whole_record : bool
+        The first chunk is the whole record (as in :func:`demodulate`): kalman-iq's tuning may then
+        look at all of it, not only its start.
+    **settings
+        Filter settings (``dither_hz``, ``fir_taps``, ``fir_pass_hz``, ``fir_stop_hz``,
+        ``bp_pass_width_hz``, ``bp_stop_width_hz``, ``bp_pass_db``, ``bp_stop_db``, ``bp_order``),
+        the method's own settings (kalman-paper: ``q1``, ``q2``, ``q3``, ``r``, ``p_gain``, ``p3``,
+        ``p4``; kalman-iq: ``iq_*`` and ``tune``, see :data:`rlgdemod.methods.kalman_iq.DEFAULT_IQ`; the
+        others: see :mod:`rlgdemod.methods.registry`),
+        ``counter_bits`` (the input is a wrapping counter of that width: unwrapped here) and
+        ``precision`` (``"double"`` or ``"float"``: which build of the C core computes).
+        A list or tuple gives each axis its own value.
+
+    Notes
+    -----
+    Configuration from the data: without ``dither_hz``, each axis's dither frequency is found in
+    its first second (the first chunk must hold at least 0.1 s) and the filters are designed for it
+    (:mod:`rlgdemod.design.autoconfig`); with ``tune`` (the default) "kalman-iq" also picks its noise
+    parameters on the first chunk (up to 4 s of it; at least 1 s + the FIR delay, else its defaults,
+    as ``settings["tuning"]`` says), scoring each candidate against the time-aligned FIR. What was
+    found is in :attr:`settings` (``autoconfig``, ``tuning``, ``dither_hz_tracked``). Any split of a
+    record whose first chunk holds the first 4 s gives exactly one :func:`demodulate` call's output;
+    with ``dither_hz`` given and ``tune=False`` (or the ``iq_q_*`` values), any split at all does.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rlgdemod import Demodulator, demodulate
+    >>> k = np.arange(4000)
+    >>> counts = np.floor(400 * np.sin(2 * np.pi * 343 * k / 4000) + 0.3 * k).astype(np.int64)
+    >>> demod = Demodulator(fs=4000.0, dither_hz=343.0, tune=False)
+    >>> parts = [demod.process(c) for c in np.array_split(counts, 7)]
+    >>> whole = demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)
+    >>> bool(np.array_equal(np.concatenate([p.zero_lag for p in parts]), whole.zero_lag))
+    True
+    >>> auto = demodulate(counts, fs=4000.0)          # everything configured from the record
+    >>> round(auto.settings[0]["autoconfig"]["dither_hz_found"], 1)
+    343.0
+    """
+
+    def __init__(self, fs: float = 4000.0, method: str = DEFAULT_METHOD, n_axes: int | None = None,
+                 zero_lag: bool | None = None, pickoff: bool = False, whole_record: bool = False,
+                 **settings):
+        self.fs = check_sample_rate(fs)
+        spec = _methods.get(method)
+        if zero_lag is not None and not isinstance(zero_lag, (bool, np.bool_)):
+            raise InputError(f"zero_lag must be True, False or None, got {zero_lag!r}")
+        if zero_lag and not spec.strips:
+            raise InputError(f"zero_lag=True needs a stripper; method {method!r} has none "
+                             f"(strippers: {', '.join(m.name for m in _methods.REGISTRY.values() if m.strips)})")
+        if pickoff and not spec.takes_pickoff:
+            raise InputError(f"method {method!r} takes no pickoff reference (those that do: "
+                             f"{', '.join(m.name for m in _methods.REGISTRY.values() if m.takes_pickoff)})")
+        self.method = method
+        self._spec = spec
+        self.zero_lag = bool(spec.zero_lag_default if zero_lag is None else zero_lag)
+        self.pickoff = bool(pickoff)
+        # dither_hz=None is the same as not giving it: found in the data
+        self._settings = {k: v for k, v in settings.items() if not (k == "dither_hz" and v is None)}
+        lengths = {len(v) for v in self._settings.values() if _is_per_axis(v)}
+        if len(lengths) > 1:
+            raise InputError(f"per-axis settings disagree on the number of axes: {sorted(lengths)}")
+        if n_axes is None and lengths:
+            n_axes = lengths.pop()
+        if n_axes is not None and (isinstance(n_axes, (bool, np.bool_)) or
+                                   not isinstance(n_axes, (int, np.integer)) or n_axes < 1):
+            raise InputError(f"n_axes must be a whole number >= 1, got {n_axes!r}")
+        # the number of axes: given (n_axes, per-axis settings), else the first chunk's
+        self._n_axes = None if n_axes is None else int(n_axes)
+        self._axes: list[_Axis] | None = None
+        self._samples_seen = 0
+        self._diverged: str | None = None  # what diverged where: no further chunk until reset()
+        self._whole_record = bool(whole_record)
+        if self._n_axes is not None and "dither_hz" in self._settings:
+            self._build(self._n_axes)  # the filters designed, and checked, now
+
+    @property
+    def needs_data(self) -> bool:
+        """True while the first chunk configures something, so that it matters where a record is
+        split: without ``dither_hz`` each axis's dither frequency is found in it; kalman-iq with
+        ``tune`` (and none of ``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor`` given) is tuned on
+        it; integer-period with ``period_samples="measure"`` measures its period in it. Give that
+        chunk to :meth:`process` or :meth:`configure`; False once they have configured. False from
+        the start when the settings say everything: then any split of a record, from its first
+        sample on, gives exactly one :func:`demodulate` call's output."""
+        if self._axes is not None:
+            return any(a.core is None for a in self._axes)
+        if "dither_hz" not in self._settings:
+            return True
+        given = frozenset(self._settings)
+        return any(self._spec.needs_data({k: s[k] for k in self._spec.settings}, given)
+                   for s in _split_settings(self._settings, self._n_axes or 1, self.method))
+
+    def configure(self, chunk, where: str | None = None) -> None:
+        """Configure from the start of a record without demodulating it, as :meth:`process` would
+        with the same first chunk: the dither frequency, kalman-iq's tuning, a measured period
+        (see :attr:`needs_data`). Then :meth:`process` the record from its first sample; nothing
+        is done when nothing needs the data. ``where`` (e.g. the file) starts error messages."""
+        counts = as_counts(np.asarray(chunk), where=where or "counts")
+        n_axes = self._chunk_axes(counts, where or "counts")
+        try:
+            if self._axes is None:
+                self._build(n_axes, counts)
+            if self._samples_seen == 0:  # as process() does with the first chunk
+                for ax in self._axes:
+                    ax.ctx.whole_record = self._whole_record
+            for i, ax in enumerate(self._axes):
+                ax.configure(counts if counts.ndim == 1 else counts[:, i])
+        except InputError as e:  # e.g. no dither found: say in which file
+            raise InputError(f"{where}: {e}" if where else str(e)) from None
+
+    def _chunk_axes(self, counts: np.ndarray, where: str) -> int:
+        """The number of axes of ``counts``, which must be the demodulator's when that is known."""
+        n_axes = 1 if counts.ndim == 1 else counts.shape[1]
+        have = len(self._axes) if self._axes is not None else self._n_axes
+        if have is not None and n_axes != have:
+            raise InputError(f"{where}: {n_axes} axes (columns) given, the demodulator has {have}")
+        return n_axes
+
+    def _build(self, n_axes: int, counts: np.ndarray | None = None) -> None:
+        if not 1 <= n_axes <= MAX_AXES:
+            raise InputError(f"n_axes must be 1 to {MAX_AXES}, got {n_axes} (counts are samples x "
+                             f"axes)")
+        per_axis = _split_settings(self._settings, n_axes, self.method)
+        given = frozenset(self._settings)
+        autos: list[dict] = [{} for _ in range(n_axes)]
+        if "dither_hz" not in given:
+            if counts is None:
+                raise InputError(_NO_DITHER_YET)
+            z = counts if counts.ndim == 2 else counts[:, None]
+            z = np.stack([z[:, i] if s["counter_bits"] is None else
+                          CounterUnwrapper(s["counter_bits"]).process(z[:, i])
+                          for i, s in enumerate(per_axis)], axis=1)
+            for i, (s, found) in enumerate(zip(per_axis, _autoconfig.detect_dither(z, self.fs))):
+                f = found["dither_hz"]
+                for key, value in _autoconfig.filter_settings(self.fs, f).items():
+                    if key not in given:
+                        s[key] = value
+                autos[i] = {"dither_hz_found": f,
+                            "dither_amplitude_pulses": found["amplitude_pulses"],
+                            "dither_peak_db": found["peak_db"],
+                            "detect_samples": found["samples_used"],
+                            "fs_notes": _autoconfig.check_fs(self.fs, f),
+                            **_autoconfig.integer_period_samples(self.fs, f)}
+        hz = [float(s["dither_hz"]) for s in per_axis]
+        if n_axes > 1:  # the other gyros' dither, seen through the mechanical coupling
+            for i, a in enumerate(autos):
+                a["coupled_hz"] = [h for j, h in enumerate(hz) if j != i]
+        self._axes = [_Axis(self.fs, s, i, self._spec, self.zero_lag, self.pickoff, given=given,
+                            coupled_hz=tuple(h for j, h in enumerate(hz) if j != i),
+                            auto=autos[i] or None)
+                      for i, s in enumerate(per_axis)]
+
+    @property
+    def delay(self) -> int:
+        """The FIR's delay, samples (axis 0).
+
+        Known before the first chunk when ``dither_hz`` is given: it is designed from the settings
+        alone, without deciding the number of axes (which the first chunk may still set). Without
+        ``dither_hz`` the FIR is designed for the dither found in the first chunk: an
+        :class:`InputError` until then.
+        """
+        if self._axes is not None:
+            return self._axes[0].design.delay_samples
+        if "dither_hz" not in self._settings:
+            raise InputError(_NO_DITHER_YET)
+        s = _split_settings(self._settings, self._n_axes or 1, self.method)[0]
+        return design_filters(self.fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS}).delay_samples
+
+    @property
+    def settings(self) -> list[dict]:
+        """Every setting used, one dict per axis.
+
+        Before the first chunk: known when the number of axes is (``n_axes``, or a per-axis
+        setting) and ``dither_hz`` is given; otherwise an :class:`InputError` says what is missing
+        (reading a property never decides the number of axes). What the data configures
+        (``autoconfig``, ``tuning``) is there once a chunk has been seen.
+        """
+        if self._axes is None:
+            if "dither_hz" not in self._settings:
+                raise InputError(_NO_DITHER_YET)
+            if self._n_axes is None:
+                raise InputError("the settings are per axis, and the number of axes is not known "
+                                 "before the first chunk: give n_axes, or read them after "
+                                 "process() (or configure())")
+            self._build(self._n_axes)
+        return [a.settings for a in self._axes]
+
+    def reset(self) -> None:
+        """Forget the past: the next chunk starts a new record (at sample 0; a divergence is
+        forgotten too). What was configured from the data (the dither frequency found,
+        kalman-iq's tuning) is forgotten too, and found again in the next record's first chunk."""
+        if self._axes is not None:
+            if "dither_hz" not in self._settings or any(a.built_from_data for a in self._axes):
+                self._axes = None
+            else:
+                for a in self._axes:
+                    a.reset()
+        self._samples_seen = 0
+        self._diverged = None
+
+    def process(self, chunk, *, pickoff=None, where: str = "counts") -> DemodResult:
+        """Demodulate the next chunk: shape (n,) or (n, axes); returns n output samples.
+
+        ``pickoff``: the dither pickoff sampled with the counts, same shape (float, in pulses of
+        dither angle or any scale the method's settings are tuned for); required when the
+        demodulator was made with ``pickoff=True``, refused otherwise.
+
+        A method that diverges (an adaptive filter whose settings are outside its stable range)
+        raises an :class:`InputError` naming the axis and the sample of the record (counted over
+        every chunk since the start or :meth:`reset`) from which its output is not finite; that
+        chunk's output is not returned. Its state is then lost (not finite either), so every later
+        chunk is refused with the same sample number until :meth:`reset` starts a new record:
+        nothing is dropped or made up between the chunks a stream has given it.
+        """
+        if self._diverged is not None:
+            raise InputError(f"{where}: {self._diverged}; no further chunks: call reset() to start "
+                             f"a new record")
+        arr = np.asarray(chunk)
+        if arr.ndim not in (1, 2):
+            raise InputError(f"{where}: counts must be 1-D (samples) or 2-D (samples x axes), "
+                             f"got shape {arr.shape}")
+        counts = as_counts(arr, where=where, first_sample=self._samples_seen)
+        n_axes = self._chunk_axes(counts, where)
+        if self._axes is None:
+            self._build(n_axes, counts)
+        pk = self._check_pickoff(pickoff, counts.shape, where)
+        cols = [counts] if counts.ndim == 1 else [counts[:, i] for i in range(n_axes)]
+        pcols = ([None] * n_axes if pk is None else [pk] if pk.ndim == 1
+                 else [pk[:, i] for i in range(n_axes)])
+        if self._samples_seen == 0:  # demodulate(): the first chunk is the whole record
+            for ax in self._axes:
+                ax.ctx.whole_record = self._whole_record
+        outs = [ax.process(c, p) for ax, c, p in zip(self._axes, cols, pcols)]
+        for i, o in enumerate(outs):
+            bad = ~np.isfinite(o[0])
+            if bad.any():  # a diverged adaptive filter: say so, never hand out NaN as an angle
+                k = self._samples_seen + int(np.argmax(bad))
+                self._samples_seen += counts.shape[0]  # the state has moved on (to NaN)
+                self._diverged = (f"method {self.method!r} diverged at sample {k} (axis {i}: "
+                                  f"zero_lag is not finite from there)")
+                raise InputError(f"{where}: {self._diverged}; its settings are outside their "
+                                 f"stable range")
+        self._samples_seen += counts.shape[0]
+        zl, fir, st, gains = (np.stack([o[j] for o in outs], axis=1) if counts.ndim == 2
+                              else outs[0][j] for j in range(4))
+        return DemodResult(zero_lag=zl, fir=fir, stripped=st, gains=gains, fs=self.fs,
+                           delay=self._axes[0].design.delay_samples, method=self.method,
+                           settings=[a.settings for a in self._axes])
+
+
+    def _check_pickoff(self, pickoff, shape: tuple, where: str) -> np.ndarray | None:
+        if pickoff is None:
+            if self.pickoff:
+                raise InputError(f"{where}: this demodulator takes a pickoff with every chunk "
+                                 f"(made with pickoff=True), none was given")
+            return None
+        if not self.pickoff:
+            raise InputError(f"{where}: a pickoff was given, but the demodulator was made without "
+                             f"pickoff=True")
+        try:
+            pk = np.asarray(pickoff, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise InputError(f"{where}: pickoff must be numeric") from None
+        if pk.shape != shape:
+            raise InputError(f"{where}: pickoff has shape {pk.shape}, the counts {shape}")
+        bad = ~np.isfinite(pk)
+        if bad.any():
+            i = int(np.argmax(bad.reshape(shape[0], -1).any(axis=1)))
+            raise InputError(f"{where}: pickoff sample {self._samples_seen + i} is not finite")
+        return pk
+
+
+def demodulate(counts, fs: float = 4000.0, method: str = DEFAULT_METHOD, *,
+               zero_lag: bool | None = None, pickoff=None, **settings) -> DemodResult:
+    """Demodulate a whole record with zero latency.
+
+    Parameters
+    ----------
+    counts : array_like
+        The accumulated pulse counter, pulses: shape (n,) for one gyro or (n, axes). Integers, or
+        floats holding whole numbers; finite. With ``counter_bits`` set, the raw wrapping readings.
+    fs : float
+        Sample rate, Hz.
+    method : str
+        One of :data:`METHODS`; see :class:`Demodulator`.
+    zero_lag : bool, optional
+        See :class:`Demodulator`.
+    pickoff : array_like, optional
+        An external dither pickoff sampled with the counts, same shape: the reference of kalman,
+        lms and rls instead of the band-pass of the counts.
+    **settings
+        See :class:`Demodulator`.
+
+    Returns
+    -------
+    DemodResult
+        ``.zero_lag`` (the method's real-time angle), ``.fir`` (the FIR of the counts, D samples
+        late: the common yardstick), ``.stripped`` (pulses; for fir and integer-period the same as
+        ``.zero_lag``) and ``.gains`` (the stripper's two coefficients, NaN for fir and
+        integer-period), one sample per input sample, and ``.settings`` with the filters' reports.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rlgdemod import demodulate
+    >>> k = np.arange(8000)
+    >>> truth = 0.5 * k                                    # a slow constant rate, pulses
+    >>> counts = np.round(truth + 500 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)
+    >>> out = demodulate(counts, fs=4000.0)
+    >>> rms = lambda e: float(np.sqrt(np.mean(e[4000:] ** 2)))
+    >>> rms(out.zero_lag - truth) < 0.5                   # sub-pulse, and no lag
+    True
+    >>> round(rms(out.fir - truth))                        # the FIR alone: 40 samples late
+    20
+    """
+    arr = np.asarray(counts)
+    if arr.size == 0 or (arr.ndim >= 1 and arr.shape[0] == 0):
+        raise InputError("counts: the record is empty")
+    check_layout(arr.shape, "counts")  # before building one filter set per (mistaken) axis
+    n_axes = 1 if arr.ndim == 1 else (arr.shape[1] if arr.ndim == 2 else None)
+    demod = Demodulator(fs=fs, method=method, n_axes=n_axes, zero_lag=zero_lag,
+                        pickoff=pickoff is not None, whole_record=True, **settings)
+    return demod.process(arr, pickoff=pickoff)
