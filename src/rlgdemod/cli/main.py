@@ -63,6 +63,8 @@ _SETTING_HELP = {
     "iq_track_block": "kalman-iq: samples between frequency updates; default 32",
     "iq_track_limit_hz": "kalman-iq: how far the tracker may move, Hz; default 20",
     "tune": "kalman-iq: 1 = pick iq_q_body, iq_q_envelope, iq_q_phasor from the record (default), 0 = off",
+    "iq_agile": "kalman-iq: 1 = a full Kalman filter for a while after a shock (default), 0 = off",
+    "iq_agile_sigma": "kalman-iq: innovation that starts agility, in sigma; default 5",
 }
 
 

@@ -119,6 +119,10 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_sizeof_iqpipe": (i64, []),
         "rlgd_iqpipe_init": (i, [p, _c_double_p, i, ctypes.POINTER(IQKFConfig), _c_double_p, i]),
         "rlgd_iqpipe_reset": (v, [p]),
+        "rlgd_iqpipe_set_agility": (i, [p, i, _c_double_p, i, _c_double_p, _c_double_p, i,
+                                        ctypes.c_double, ctypes.c_double, ctypes.c_double, i]),
+        "rlgd_iqpipe_agile_events": (i64, [p]),
+        "rlgd_iqpipe_agile_samples": (i64, [p]),
         "rlgd_iqpipe_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
                                     _c_double_p, _c_double_p]),
         "rlgd_pipeline_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
@@ -294,9 +298,12 @@ class IQPipeline:
         The estimator's design (its ``config`` and ``gain``).
     precision : {"double", "float"}
         Which build of the core computes.
+    agile_sigma : float, optional
+        The agility threshold instead of the design's (tuning runs with a higher one).
     """
 
-    def __init__(self, fir_taps: np.ndarray, design, precision: str = "double"):
+    def __init__(self, fir_taps: np.ndarray, design, precision: str = "double",
+                 agile_sigma: float | None = None):
         self._lib = library(precision)
         self._state = np.zeros((int(self._lib.rlgd_sizeof_iqpipe()) + 7) // 8, dtype=np.float64)
         taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
@@ -312,9 +319,27 @@ class IQPipeline:
                                             len(taps), ctypes.byref(cfg),
                                             _ptr(self._gain, ctypes.c_double), len(self._gain))
         _check(self._lib, status, "rlgd_iqpipe_init")
+        ag = getattr(design, "agility", None)
+        if ag is not None:
+            n = len(self._gain)
+            self._agility = [np.ascontiguousarray(ag[k], dtype=np.float64)
+                             for k in ("p_quiet", "q", "inflate")]
+            p_quiet, q, inflate = self._agility
+            sigma = ag["sigma"] if agile_sigma is None else agile_sigma
+            status = self._lib.rlgd_iqpipe_set_agility(
+                self._state.ctypes.data, 1, _ptr(p_quiet, ctypes.c_double), p_quiet.size,
+                _ptr(q, ctypes.c_double), _ptr(inflate, ctypes.c_double), n, ag["r"], sigma,
+                ag["tol"], ag["max_len"])
+            _check(self._lib, status, "rlgd_iqpipe_set_agility")
 
     def reset(self) -> None:
         self._lib.rlgd_iqpipe_reset(self._state.ctypes.data)
+
+    def agile_counts(self) -> tuple[int, int]:
+        """(agile episodes begun, samples spent agile) since the last reset."""
+        a = self._state.ctypes.data
+        return (int(self._lib.rlgd_iqpipe_agile_events(a)),
+                int(self._lib.rlgd_iqpipe_agile_samples(a)))
 
     def process(self, counts: np.ndarray, zero_lag, fir, stripped, phasor, omega) -> None:
         """Run contiguous int64 ``counts`` through; write float64 outputs in place (any may be None;

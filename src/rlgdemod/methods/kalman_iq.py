@@ -54,15 +54,52 @@ DEFAULT_IQ = {
     "iq_track_block": 32,       # samples between frequency updates
     "iq_track_limit_hz": 20.0,  # largest distance the tracker may move from the start frequency, Hz
     "tune": True,               # pick iq_q_body, iq_q_envelope, iq_q_phasor from the record
+    "iq_agile": True,           # agility: a shock or manoeuvre the quiet model does not expect
+                                # makes the filter a full Kalman filter until it is quiet again
+    "iq_agile_sigma": 5.0,      # agility starts when an innovation is beyond this many sigma
 }
+
+#: Agility (``rlgd_iqkf_set_agility``): the standard deviations added to the body states' covariance
+#: at each trigger, pulses, pulses/sample, pulses/sample^2, pulses/sample^3 (a shock of 200 deg/s in
+#: 5 ms is 19 pulses/sample^2 at 4 kHz and 0.466 arcsec/pulse; repeated triggers add more).
+AGILE_INFLATE = (30.0, 30.0, 20.0, 2.0)
+
+#: Agility ends when every gain is within this fraction of the largest steady-state gain ...
+AGILE_GAIN_TOL = 1e-4
+
+#: ... or after this many samples since the last trigger.
+AGILE_MAX_SAMPLES = 16384
+
+#: Tuning runs each candidate with agility at this threshold, sigma: shocks (tens of sigma) still
+#: start an episode, so a shock in the window does not wreck the candidate's score, but the ordinary
+#: manoeuvres that the candidates themselves must follow do not.
+TUNE_AGILE_SIGMA = 20.0
+
+#: Smoothed FIR acceleration, pulses/sample^2, from which on motion is a shock (agility's business):
+#: 1 pulse/sample^2 = 2071 deg/s^2 at 4 kHz and 0.466 arcsec/pulse, 5x the radar scan's 400 deg/s^2
+#: steps; the simulator's 200 deg/s shock with 5 ms edges reads 9.9. Tuning scores no sample within
+#: SHOCK_PAD samples of one, and the manoeuvre guard does not take one for a manoeuvre.
+SHOCK_ACCEL = 1.0
+
+#: Samples around a shock that tuning leaves out (the FIR's length and the smoothing, each side).
+SHOCK_PAD = 128
+
+#: Tuning's second criterion, the innovations' likelihood: when a candidate with the same dither
+#: model and a more agile body explains the innovations better than the FIR-aligned choice by more
+#: than this (mean negative log-likelihood per sample, nats), it is taken instead: body vibration
+#: that the FIR's 30 Hz pass band hides is angle (docs/zero_latency_estimator.md, section 5.3).
+NLL_MARGIN = 0.05
 
 #: Candidates :func:`tune_iqkf` tries: (iq_q_body, iq_q_envelope, iq_q_phasor). Four dither models,
 #: from stiff (a steady drive: the phasor hardly moves, so a step of body acceleration cannot hide in
 #: it) to loose (strong noise injection), times seven body-noise levels from a gyro at rest to
 #: 400 deg/s^2 acceleration steps. The stiff model is what reaches the radar scan's target: with the
 #: loose ones an acceleration step is partly taken for a dither change (docs/zero_latency_estimator.md).
+#: Then, for angular vibration (up to 150 Hz and 30 pulses at a 343 Hz dither), four more agile
+#: bodies with the two stiffer dither models; only the likelihood criterion picks them.
 TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3)
-                        for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5)))
+                        for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5))) + \
+    tuple((qb, qe, qp) for qb in (1e-2, 3e-2, 0.1, 0.3) for qe, qp in ((3e-4, 0.02), (3e-3, 0.1)))
 
 #: The smallest iq_q_body that follows the simulator's manoeuvres (turntable 200 deg/s^2, radar scan
 #: 400 deg/s^2 acceleration steps) at least as well as the paper's method, RMS and max: the untuned
@@ -115,6 +152,9 @@ class IQDesign:
         The C core's ``rlgd_iqkf_config`` fields.
     dropped : list of str
         Tones left out of the model, with the reason.
+    agility : dict or None
+        ``rlgd_iqkf_set_agility``'s arguments (``p_quiet``, ``q``, ``inflate``, ``r``, ``sigma``,
+        ``tol``, ``max_len``), or None when ``iq_agile`` is off.
     """
 
     fs: float
@@ -131,6 +171,7 @@ class IQDesign:
     innovation_var: float
     config: dict = field(default_factory=dict)
     dropped: list = field(default_factory=list)
+    agility: dict | None = None
 
     @property
     def num_states(self) -> int:
@@ -213,9 +254,11 @@ def design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> IQ
     except (TypeError, ValueError):
         return _design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **settings)
     d = _design_cached(key)
+    agility = None if d.agility is None else {k: (v.copy() if isinstance(v, np.ndarray) else v)
+                                              for k, v in d.agility.items()}
     return replace(d, F=d.F.copy(), H=d.H.copy(), Q=d.Q.copy(), gain=d.gain.copy(), P=d.P.copy(),
                    config=dict(d.config), tone_mult=list(d.tone_mult), tones_hz=list(d.tones_hz),
-                   dropped=list(d.dropped))
+                   dropped=list(d.dropped), agility=agility)
 
 
 @lru_cache(maxsize=128)
@@ -269,6 +312,10 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     tl = float(s["iq_track_limit_hz"])
     if not (math.isfinite(tl) and tl >= 0):
         raise InputError(f"iq_track_limit_hz must be >= 0 Hz, got {s['iq_track_limit_hz']!r}")
+    agile = s["iq_agile"]
+    if not isinstance(agile, (bool, np.bool_, int)) or agile not in (0, 1):
+        raise InputError(f"iq_agile must be True or False, got {agile!r}")
+    sigma = _positive("iq_agile_sigma", s["iq_agile_sigma"])
     mult, tones_hz, dropped = _tones(fs, fd, int(mh), coupled_hz)
     from rlgdemod.core.binding import MAX_IQ_TONES  # the compiled capacity
     if len(mult) > MAX_IQ_TONES:
@@ -298,16 +345,24 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     config = {"omega": w, "body_order": nb, "num_tones": len(mult), "tone_mult": list(mult),
               "tone_omega": [2 * math.pi * f / fs for f in tones_hz],
               "track_gain": tg, "track_block": int(tb), "track_limit": 2 * math.pi * tl / fs}
+    agility = None
+    if agile:
+        inflate = np.zeros(F.shape[0])
+        inflate[:nb] = np.square(AGILE_INFLATE[:nb])
+        agility = {"p_quiet": 0.5 * (P + P.T), "q": np.array(qdiag), "inflate": inflate, "r": r,
+                   "sigma": sigma, "tol": AGILE_GAIN_TOL, "max_len": AGILE_MAX_SAMPLES}
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
                     F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
-                    dropped=dropped)
+                    dropped=dropped, agility=agility)
 
 
 def iqkf_reference(counts, design: IQDesign) -> dict:
     """The estimator in plain NumPy, full matrices, one Python step per sample (for cross-checks).
 
-    Returns ``zero_lag`` and ``stripped`` (pulses, absolute), ``phasor`` (n, 2) and ``omega_hz``.
-    Angles are relative to the first count in float64, as the C core's are relative to the newest.
+    Returns ``zero_lag`` and ``stripped`` (pulses, absolute), ``phasor`` (n, 2), ``omega_hz``, and
+    with agility ``agile`` (bool per sample: the running covariance's gain was used) and
+    ``agile_events`` (episodes begun). Angles are relative to the first count in float64, as the C
+    core's are relative to the newest.
     """
     z = np.asarray(counts, dtype=np.int64)
     zr = (z - z[0]).astype(np.float64)
@@ -320,6 +375,13 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     out_zl, out_st = np.empty(len(z)), np.empty(len(z))
     ph, om = np.empty((len(z), 2)), np.empty(len(z))
     count = 0
+    ag = design.agility
+    P = None                      # the running covariance while agile
+    agile = np.zeros(len(z), dtype=bool)
+    events, agile_len = 0, 0
+    if ag is not None:
+        tol = ag["tol"] * float(np.max(np.abs(K)))
+        s_quiet = float(H @ ag["p_quiet"] @ H + ag["r"])
 
     def set_f(wn):
         R = _rot(wn)
@@ -334,8 +396,30 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     for k in range(len(z)):
         x = F @ x
         e = zr[k] - H @ x
-        x = x + K * e
-        if cfg["track_gain"] > 0:
+        if ag is not None:
+            s_k = s_quiet
+            if P is not None:
+                P = F @ P @ F.T + np.diag(ag["q"])
+                s_k = float(H @ P @ H + ag["r"])
+            if e * e > ag["sigma"] ** 2 * s_k:
+                if P is None:
+                    P = ag["p_quiet"].copy()
+                    events += 1
+                agile_len = 0
+                P = P + np.diag(ag["inflate"])
+                s_k = float(H @ P @ H + ag["r"])
+        if ag is not None and P is not None:
+            ph_ = P @ H
+            gain = ph_ / s_k
+            x = x + gain * e
+            P = P - np.outer(gain, ph_)
+            agile[k] = True
+            agile_len += 1
+            if np.all(np.abs(gain - K) <= tol) or agile_len >= ag["max_len"]:
+                P = None
+        else:
+            x = x + K * e
+        if cfg["track_gain"] > 0 and not agile[k]:
             count += 1
             if count >= cfg["track_block"]:
                 count = 0
@@ -356,16 +440,41 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         om[k] = w
     base = float(z[0])
     return {"zero_lag": out_zl + base, "stripped": out_st + base, "phasor": ph,
-            "omega_hz": om * design.fs / (2 * math.pi)}
+            "omega_hz": om * design.fs / (2 * math.pi), "agile": agile, "agile_events": events}
+
+
+def _accel_series(z: np.ndarray, taps: np.ndarray) -> np.ndarray:
+    """|smoothed FIR acceleration| at each sample of ``z``, pulses/sample^2 (0 where undefined)."""
+    m, d = ACCEL_SMOOTH, (len(taps) - 1) // 2
+    out = np.zeros(z.shape[0])
+    if z.shape[0] < len(taps) + m + 1:
+        return out
+    f = np.convolve((z - z[0]).astype(np.float64), taps, mode="valid")  # angle at sample j + d
+    r = np.diff(f)
+    a = np.abs(r[m:] - r[:-m]) / m
+    off = d + m // 2
+    out[off:off + a.size] = a
+    return out
+
+
+def shock_free(z: np.ndarray, taps: np.ndarray) -> np.ndarray:
+    """True at each sample of ``z`` farther than SHOCK_PAD samples from a shock (smoothed FIR
+    acceleration of SHOCK_ACCEL or more): where the aligned FIR is a fair yardstick."""
+    bad = _accel_series(np.asarray(z), np.asarray(taps, dtype=np.float64)) >= SHOCK_ACCEL
+    if not bad.any():
+        return np.ones(bad.size, dtype=bool)
+    return np.convolve(bad.astype(np.float64), np.ones(2 * SHOCK_PAD + 1), mode="same") < 0.5
 
 
 def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, int]:
-    """The largest smoothed angular acceleration of the low-passed angle, and where it is.
+    """The largest smoothed angular acceleration of the low-passed angle outside shocks, and where.
 
     The FIR output's rate (first difference) changes over ``ACCEL_SMOOTH`` samples, divided by
-    ``ACCEL_SMOOTH``: pulses/sample^2 (times fs^2 for pulses/s^2). Computed block by block, so a
-    record of any length is scanned in bounded memory. Returns ``(peak abs, sample index)``; the
-    index is that of the counts, the FIR's delay taken out.
+    ``ACCEL_SMOOTH``: pulses/sample^2 (times fs^2 for pulses/s^2). Samples within ``SHOCK_PAD`` of
+    a shock (``SHOCK_ACCEL`` or more) are left out: a shock is agility's, not tuning's, and it is
+    not a manoeuvre to tune for. Computed block by block, so a record of any length is scanned in
+    bounded memory. Returns ``(peak abs, sample index)``; the index is that of the counts, the
+    FIR's delay taken out.
 
     Examples
     --------
@@ -377,36 +486,47 @@ def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, 
     """
     z = np.asarray(counts)
     taps = np.asarray(fir_taps, dtype=np.float64)
-    n, m, d = z.shape[0], ACCEL_SMOOTH, (len(taps) - 1) // 2
-    over = len(taps) + m
-    if n < over + 1:
-        return 0.0, 0
+    n = z.shape[0]
+    ext = len(taps) + ACCEL_SMOOTH + SHOCK_PAD
     peak, where = 0.0, 0
-    for start in range(0, n - over, block):
-        seg = (z[start:start + block + over] - z[start]).astype(np.float64)
-        f = np.convolve(seg, taps, mode="valid")       # f[j]: low-passed angle at sample start + j + d
-        r = np.diff(f)
-        a = np.abs(r[m:] - r[:-m]) / m
+    for start in range(0, n, block):
+        lo, hi = max(start - ext, 0), min(start + block + ext, n)
+        a = _accel_series(z[lo:hi], taps)
+        bad = a >= SHOCK_ACCEL
+        if bad.any():
+            a = np.where(np.convolve(bad.astype(np.float64), np.ones(2 * SHOCK_PAD + 1),
+                                     mode="same") < 0.5, a, 0.0)
+        a = a[start - lo:start - lo + block]
         if a.size:
             j = int(np.argmax(a))
             if a[j] > peak:
-                peak, where = float(a[j]), start + j + d + m // 2
+                peak, where = float(a[j]), start + j
     return peak, where
 
 
 def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
               coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
               candidates=TUNE_CANDIDATES, starts=(0,), **settings) -> tuple[dict, list]:
-    """Pick the noise parameters from the record itself, against the time-aligned FIR.
+    """Pick the noise parameters from the record itself: the aligned FIR, then the innovations.
 
     The FIR's output at sample ``k + D`` is the exact low-passed angle of sample ``k``; each candidate
     (``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor``) is run on the first ``seconds`` of the record
-    and scored by the RMS of ``zero_lag[k] - fir[k + D]`` after ``settle_s``. No truth is needed: this
-    is the seed paper's own yardstick, turned into a criterion. With several ``starts`` (sample
-    indices of windows of ``seconds``), a candidate's score is its worst window's: the choice must
-    hold where the record is hardest.
+    and scored by ``RMS + MAX_WEIGHT max`` of ``zero_lag[k] - fir[k + D]`` after ``settle_s``. No
+    truth is needed: this is the seed paper's own yardstick, turned into a criterion. With several
+    ``starts`` (sample indices of windows of ``seconds``), a candidate's score is its worst window's:
+    the choice must hold where the record is hardest.
 
-    Returns ``(best settings, [(candidate dict, score pulses), ...])``.
+    The FIR's 30 Hz pass band hides body motion above it (vibration), so the score alone picks a
+    body that filters vibration away. Each candidate's innovations' mean negative log-likelihood
+    per sample, ``log S + e^2 / S`` with the steady-state innovation variance ``S`` (``e`` from the
+    post-update residual, ``e = (S / r) (stripped - zero_lag)``), says when the body does more than
+    the chosen model allows: the candidate with the same dither model and a more agile body that
+    explains the innovations best is taken instead when it is better by more than ``NLL_MARGIN``.
+
+    Candidates run with agility at ``TUNE_AGILE_SIGMA`` (only a shock starts an episode), and no
+    sample near a shock is scored (:func:`shock_free`): the FIR cannot follow one.
+
+    Returns ``(best settings, [(candidate dict, score pulses, nll), ...])``.
     """
     from rlgdemod.core import binding as _core
 
@@ -418,19 +538,30 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         if z.shape[0] < s0 + d + int(0.25 * fs):
             raise InputError(f"tuning needs at least {(s0 + d) / fs + 0.25:.2f} s of record, have "
                              f"{z.shape[0] / fs:.2f} s")
+    keeps = [shock_free(z, fir_taps) for z in windows]
     scores = []
     for qb, qe, qp in candidates:
         cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
         des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
-        pipe = _core.IQPipeline(fir_taps, des, precision=precision)
-        worst = 0.0
-        for z in windows:
+        pipe = _core.IQPipeline(fir_taps, des, precision=precision, agile_sigma=TUNE_AGILE_SIGMA)
+        worst, nll = 0.0, -np.inf
+        for z, keep in zip(windows, keeps):
             pipe.reset()
             n = z.shape[0]
-            zl, fir = np.empty(n), np.empty(n)
-            pipe.process(z, zl, fir, None, None, None)
-            err = zl[s0:n - d] - fir[s0 + d:]
+            zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
+            pipe.process(z, zl, fir, st, None, None)
+            k = keep[s0:n - d]
+            err = (zl[s0:n - d] - fir[s0 + d:])[k] if k.any() else np.zeros(1)
             worst = max(worst, float(np.sqrt(np.mean(err * err)) + MAX_WEIGHT * np.max(np.abs(err))))
-        scores.append((cand, worst))
-    best = min(scores, key=lambda t: t[1])[0]
-    return best, scores
+            k = keep[s0:]
+            e = ((st - zl)[s0:] * (des.innovation_var / des.r))[k] if k.any() else np.zeros(1)
+            nll = max(nll, float(math.log(des.innovation_var)
+                                 + np.mean(e * e) / des.innovation_var))
+        scores.append((cand, worst, nll))
+    best_fir = min(scores, key=lambda t: t[1])
+    c0 = best_fir[0]
+    agiler = [t for t in scores if t[0]["iq_q_envelope"] == c0["iq_q_envelope"]
+              and t[0]["iq_q_phasor"] == c0["iq_q_phasor"] and t[0]["iq_q_body"] >= c0["iq_q_body"]]
+    best_nll = min(agiler, key=lambda t: t[2])
+    best = best_nll if best_fir[2] - best_nll[2] > NLL_MARGIN else best_fir
+    return dict(best[0]), scores

@@ -304,7 +304,7 @@ def _iq_checks() -> dict:
 
     checks = {"iq_body_order": whole(2, 4), "iq_max_harmonic": whole(1, 15),
               "iq_track_gain": _fraction(False, False), "iq_track_block": whole(1, 1 << 20),
-              "iq_track_limit_hz": _non_negative, "tune": flag}
+              "iq_track_limit_hz": _non_negative, "tune": flag, "iq_agile": flag}
     return {k: (v, checks.get(k, _positive)) for k, v in DEFAULT_IQ.items()}
 
 
@@ -374,10 +374,12 @@ class _IQCore:
                     f"manoeuvres are followed (acceleration steps of 400 deg/s^2 at 0.466 arcsec/pulse "
                     f"= 8e5 pulses/s^2 tested)")
             best["iq_q_body"] = Q_BODY_SAFE
-        rep = {"criterion": "rms + 0.1 max of zero_lag - aligned FIR, pulses (worst window)",
+        rep = {"criterion": "rms + 0.1 max of zero_lag - aligned FIR, pulses (worst window), then "
+                            "the innovations' likelihood for a more agile body (nll per sample)",
                "samples": int(min(z.shape[0], win)), "window_starts": [int(a) for a in starts],
                "accel_first_window_pulses_s2": a0 * to_si,
-               "candidates": [{**c, "score_pulses": sc} for c, sc in scores], "chosen": best}
+               "candidates": [{**c, "score_pulses": sc, "nll": nll} for c, sc, nll in scores],
+               "chosen": best}
         if note:
             rep["guard"] = note
         return rep
@@ -385,12 +387,17 @@ class _IQCore:
     def reset(self):
         self._p.reset()
         self.report["dither_hz_tracked"] = float(self.design.dither_hz)
+        if self.design.agility is not None:
+            self.report["agile_episodes"] = self.report["agile_samples"] = 0
 
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
         omega = np.empty(counts.shape[0])
         self._p.process(counts, zero_lag, fir, stripped, gains, omega)
         if counts.shape[0]:
             self.report["dither_hz_tracked"] = float(omega[-1] * self._fs / (2 * math.pi))
+        if self.design.agility is not None:
+            events, samples = self._p.agile_counts()
+            self.report["agile_episodes"], self.report["agile_samples"] = events, samples
 
 
 register(Method(
