@@ -43,7 +43,8 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
 
 rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
                                   const double *q, const double *inflate, int n, double r,
-                                  double sigma, double tol, int max_len)
+                                  double sigma, double tol, int max_len, int holdoff,
+                                  int max_triggers, double twin_sigma)
 {
     int i, j, h;
     double s, kmax = 0.0;
@@ -58,7 +59,8 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
     if (n != kf->n || num_p != n * n) return RLGD_ERR_RANGE;
     if (!(isfinite(r) && r > 0.0 && isfinite(sigma) && sigma > 0.0 && isfinite(tol) && tol >= 0.0))
         return RLGD_ERR_RANGE;
-    if (max_len < 1) return RLGD_ERR_RANGE;
+    if (max_len < 1 || holdoff < 0 || max_triggers < 1) return RLGD_ERR_RANGE;
+    if (!(twin_sigma >= 0.0)) return RLGD_ERR_RANGE;
     for (i = 0; i < n; ++i) {
         if (!(isfinite(q[i]) && q[i] >= 0.0 && isfinite(inflate[i]) && inflate[i] >= 0.0))
             return RLGD_ERR_RANGE;
@@ -88,7 +90,11 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
     kf->sigma2 = (rlgd_real)(sigma * sigma);
     kf->gain_tol = (rlgd_real)(tol * kmax);
     kf->agile_max = max_len;
+    kf->agile_holdoff = holdoff;
+    kf->agile_max_triggers = max_triggers;
+    kf->twin_limit2 = (rlgd_real)(twin_sigma * twin_sigma * s);
     kf->agile_on = 1;
+    kf->arm_in = holdoff;
     return RLGD_OK;
 }
 
@@ -116,6 +122,9 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     kf->agile_len = 0;
     kf->agile_events = 0;
     kf->agile_samples = 0;
+    kf->arm_in = kf->agile_on ? kf->agile_holdoff : 0;
+    kf->agile_triggers = 0;
+    kf->agile_aborts = 0;
     set_rotations(kf, kf->config.omega);
 }
 
@@ -266,7 +275,7 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         /* Agility: the innovation against the variance the filter predicts for it. */
         rlgd_real sv = kf->s_quiet;
         if (kf->agile) {
-            rlgd_real *p = kf->p;
+            rlgd_real *p = kf->p, *xq = kf->xq, eq;
             for (i = 0; i < n; ++i) apply_f(kf, p + i, n);     /* P <- F P */
             for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1); /* P <- P F' */
             for (i = 0; i < n; ++i) {                          /* symmetric again, + Q */
@@ -276,14 +285,43 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
                 p[i * n + i] += kf->q[i];
             }
             sv = cov_ph(kf) + kf->r;
+            /* the fixed-gain filter beside it */
+            xq[0] -= dz;
+            apply_f(kf, xq, 1);
+            eq = -(xq[0] + xq[nb]);
+            for (i = kf->itone; i < n; i += 2) eq -= xq[i];
+            for (i = 0; i < n; ++i) xq[i] += K[i] * eq;
+            kf->eq2 += eq * eq;
+            ++kf->eq_count;
         }
-        if (e * e > kf->sigma2 * sv) {
+        if (kf->arm_in > 0) {
+            --kf->arm_in;
+        } else if (e * e > kf->sigma2 * sv) {
             if (!kf->agile) {
                 for (i = 0; i < n * n; ++i) kf->p[i] = kf->p_quiet[i];
+                for (i = 0; i < n; ++i) kf->xq[i] = x[i] + K[i] * e; /* its update of this sample */
                 kf->agile = 1;
+                kf->agile_triggers = 0;
+                kf->eq2 = 0;
+                kf->eq_count = 0;
                 ++kf->agile_events;
             }
             kf->agile_len = 0;
+            if (++kf->agile_triggers > kf->agile_max_triggers &&
+                kf->eq2 <= kf->twin_limit2 * (rlgd_real)kf->eq_count) {
+                /* no shock: the fixed-gain filter beside explains the data (a body that moved would
+                 * leave it far behind): its state back, agility waits as after a reset */
+                for (i = 0; i < n; ++i) x[i] = kf->xq[i];
+                kf->agile = 0;
+                ++kf->agile_aborts;
+                kf->arm_in = kf->agile_holdoff << (kf->agile_aborts < 6 ? kf->agile_aborts : 6);
+                return x[0];
+            }
+            if (kf->agile_triggers > kf->agile_max_triggers) { /* real motion: count afresh */
+                kf->agile_triggers = 1;
+                kf->eq2 = 0;
+                kf->eq_count = 0;
+            }
             for (i = 0; i < n; ++i) kf->p[i * n + i] += kf->inflate[i];
             sv = cov_ph(kf) + kf->r;
         }
@@ -356,15 +394,17 @@ void rlgd_iqpipe_reset(rlgd_iqpipe *p)
 
 rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_quiet, int num_p,
                                     const double *q, const double *inflate, int n, double r,
-                                    double sigma, double tol, int max_len)
+                                    double sigma, double tol, int max_len, int holdoff,
+                                    int max_triggers, double twin_sigma)
 {
     if (p == 0) return RLGD_ERR_NULL;
     return rlgd_iqkf_set_agility(&p->kf, enable, p_quiet, num_p, q, inflate, n, r, sigma, tol,
-                                 max_len);
+                                 max_len, holdoff, max_triggers, twin_sigma);
 }
 
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p) { return p->kf.agile_events; }
 int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p) { return p->kf.agile_samples; }
+int64_t rlgd_iqpipe_agile_aborts(const rlgd_iqpipe *p) { return p->kf.agile_aborts; }
 
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
 {

@@ -69,6 +69,14 @@ typedef struct {
     int agile;                                /* an episode is running */
     int agile_len;                            /* samples of the running episode */
     int agile_max;                            /* longest episode, samples */
+    int agile_holdoff;                        /* samples after a reset before agility arms */
+    int agile_max_triggers;                   /* triggers in one episode beyond which it is no shock */
+    int agile_triggers;                       /* triggers in the running episode */
+    int eq_count;                             /* the twin's innovations summed in eq2 */
+    rlgd_real eq2;                            /* sum of the fixed-gain twin's squared innovations */
+    rlgd_real twin_limit2;                    /* twin_sigma^2 S_quiet, pulses^2 */
+    int64_t agile_aborts;                     /* episodes abandoned as no shock */
+    int arm_in;                               /* samples until agility arms (again) */
     int64_t agile_events;                     /* episodes begun since the last reset */
     int64_t agile_samples;                    /* samples spent agile since the last reset */
     rlgd_real sigma2;                         /* trigger: e^2 > sigma2 S */
@@ -78,6 +86,7 @@ typedef struct {
     rlgd_real q[RLGD_IQ_MAX_STATES];          /* process noise variances (Q is diagonal) */
     rlgd_real inflate[RLGD_IQ_MAX_STATES];    /* variances added to p at each trigger */
     rlgd_real ph[RLGD_IQ_MAX_STATES];         /* scratch: p H' */
+    rlgd_real xq[RLGD_IQ_MAX_STATES];         /* while agile: the fixed-gain filter's state beside */
     rlgd_real p_quiet[RLGD_IQ_MAX_STATES * RLGD_IQ_MAX_STATES]; /* steady-state prior covariance */
     rlgd_real p[RLGD_IQ_MAX_STATES * RLGD_IQ_MAX_STATES];       /* running prior covariance */
 } rlgd_iqkf;
@@ -104,8 +113,13 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf);
  * prior p_quiet when an episode starts) gets `inflate` added to its diagonal, and from then on
  * P <- F P F' + Q, K = P H' / S, x += K e, P <- P - K S K' run every sample, this sample's update
  * already with K. The episode ends (the fixed gain K_q again, the same state) when every
- * |K_i - K_q,i| <= tol max_i |K_q,i|, or after max_len samples. The frequency tracker waits while
- * agile. The inflation only ever adds uncertainty to a consistent covariance, so x' P^-1 x of the
+ * |K_i - K_q,i| <= tol max_i |K_q,i|, or after max_len samples since the last trigger. The fixed-gain
+ * filter runs on beside it from its state at the start: an episode that needs more than
+ * max_triggers triggers while that filter's innovations stay within twin_sigma sqrt(S_quiet) RMS
+ * is no shock (a dither the model does not describe, which the inflated body would take; a body
+ * that moved leaves the fixed-gain filter far behind): it is abandoned, the fixed-gain filter's
+ * state taken back, and agility waits
+ * holdoff samples as after a reset, twice as long after each abandoned episode (up to 64 times). The frequency tracker waits while agile. The inflation only ever adds uncertainty to a consistent covariance, so x' P^-1 x of the
  * error never grows (docs/zero_latency_estimator.md, section 5.2, the stability argument).
  *   p_quiet: n x n, row-major (the design's steady-state prior covariance, whose gain K_q the
  *            filter holds); q: n process noise variances (the model's Q, diagonal); inflate: n
@@ -115,7 +129,8 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf);
  * enable = 0 turns agility off (the other arguments are then not read). Ends a running episode. */
 rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
                                   const double *q, const double *inflate, int n, double r,
-                                  double sigma, double tol, int max_len);
+                                  double sigma, double tol, int max_len, int holdoff,
+                                  int max_triggers, double twin_sigma);
 
 /* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
  * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. */
@@ -151,13 +166,15 @@ typedef struct {
 rlgd_status rlgd_iqpipe_init(rlgd_iqpipe *p, const double *fir_taps, int num_taps,
                              const rlgd_iqkf_config *config, const double *gain, int num_gains);
 void rlgd_iqpipe_reset(rlgd_iqpipe *p);
-/* rlgd_iqkf_set_agility on the pipeline's estimator; the agile episodes begun and the samples spent
- * agile since the last reset. */
+/* rlgd_iqkf_set_agility on the pipeline's estimator; the agile episodes begun, the samples spent
+ * agile and the episodes abandoned since the last reset. */
 rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_quiet, int num_p,
                                     const double *q, const double *inflate, int n, double r,
-                                    double sigma, double tol, int max_len);
+                                    double sigma, double tol, int max_len, int holdoff,
+                                  int max_triggers, double twin_sigma);
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p);
+int64_t rlgd_iqpipe_agile_aborts(const rlgd_iqpipe *p);
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out);
 
 /* Block form, a loop of rlgd_iqpipe_step writing absolute angles as double. Any output pointer may be

@@ -120,9 +120,11 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_iqpipe_init": (i, [p, _c_double_p, i, ctypes.POINTER(IQKFConfig), _c_double_p, i]),
         "rlgd_iqpipe_reset": (v, [p]),
         "rlgd_iqpipe_set_agility": (i, [p, i, _c_double_p, i, _c_double_p, _c_double_p, i,
-                                        ctypes.c_double, ctypes.c_double, ctypes.c_double, i]),
+                                        ctypes.c_double, ctypes.c_double, ctypes.c_double, i, i,
+                                        i, ctypes.c_double]),
         "rlgd_iqpipe_agile_events": (i64, [p]),
         "rlgd_iqpipe_agile_samples": (i64, [p]),
+        "rlgd_iqpipe_agile_aborts": (i64, [p]),
         "rlgd_iqpipe_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
                                     _c_double_p, _c_double_p]),
         "rlgd_pipeline_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
@@ -329,17 +331,19 @@ class IQPipeline:
             status = self._lib.rlgd_iqpipe_set_agility(
                 self._state.ctypes.data, 1, _ptr(p_quiet, ctypes.c_double), p_quiet.size,
                 _ptr(q, ctypes.c_double), _ptr(inflate, ctypes.c_double), n, ag["r"], sigma,
-                ag["tol"], ag["max_len"])
+                ag["tol"], ag["max_len"], ag["holdoff"], ag["max_triggers"],
+                ag["twin_sigma"])
             _check(self._lib, status, "rlgd_iqpipe_set_agility")
 
     def reset(self) -> None:
         self._lib.rlgd_iqpipe_reset(self._state.ctypes.data)
 
-    def agile_counts(self) -> tuple[int, int]:
-        """(agile episodes begun, samples spent agile) since the last reset."""
+    def agile_counts(self) -> tuple[int, int, int]:
+        """(agile episodes begun, samples spent agile, episodes abandoned) since the last reset."""
         a = self._state.ctypes.data
         return (int(self._lib.rlgd_iqpipe_agile_events(a)),
-                int(self._lib.rlgd_iqpipe_agile_samples(a)))
+                int(self._lib.rlgd_iqpipe_agile_samples(a)),
+                int(self._lib.rlgd_iqpipe_agile_aborts(a)))
 
     def process(self, counts: np.ndarray, zero_lag, fir, stripped, phasor, omega) -> None:
         """Run contiguous int64 ``counts`` through; write float64 outputs in place (any may be None;

@@ -70,6 +70,20 @@ AGILE_GAIN_TOL = 1e-4
 #: ... or after this many samples since the last trigger.
 AGILE_MAX_SAMPLES = 16384
 
+#: An episode that needs more triggers than this is no shock (a shock's edges take 4 to 7): a dither
+#: the model does not describe, which the inflated body would take over. It is abandoned: the
+#: fixed-gain filter, run beside it, gives its state back, and agility waits as after a reset.
+AGILE_MAX_TRIGGERS = 16
+
+#: ... but only while the fixed-gain filter beside it explains the data within this many sigma, RMS
+#: over the episode: a body that really moved leaves it hundreds of pulses behind.
+AGILE_TWIN_SIGMA = 30.0
+
+#: Agility arms once the fixed-gain filter's start-up transient (from a zero state, the dither not
+#: yet learnt) has decayed to this fraction: a start is not a shock, and inflating the body alone
+#: while the dither is still unknown would hand the dither to the body.
+AGILE_ARM_DECAY = 1e-3
+
 #: Tuning runs each candidate with agility at this threshold, sigma: shocks (tens of sigma) still
 #: start an episode, so a shock in the window does not wreck the candidate's score, but the ordinary
 #: manoeuvres that the candidates themselves must follow do not.
@@ -154,7 +168,8 @@ class IQDesign:
         Tones left out of the model, with the reason.
     agility : dict or None
         ``rlgd_iqkf_set_agility``'s arguments (``p_quiet``, ``q``, ``inflate``, ``r``, ``sigma``,
-        ``tol``, ``max_len``), or None when ``iq_agile`` is off.
+        ``tol``, ``max_len``, ``holdoff``, ``max_triggers``) and the closed loop's spectral radius, or None when
+        ``iq_agile`` is off.
     """
 
     fs: float
@@ -349,8 +364,13 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     if agile:
         inflate = np.zeros(F.shape[0])
         inflate[:nb] = np.square(AGILE_INFLATE[:nb])
+        rho = float(np.max(np.abs(np.linalg.eigvals(F - np.outer(K, H) @ F))))
+        holdoff = int(min(math.ceil(math.log(AGILE_ARM_DECAY) / math.log(rho)), 1 << 20))
         agility = {"p_quiet": 0.5 * (P + P.T), "q": np.array(qdiag), "inflate": inflate, "r": r,
-                   "sigma": sigma, "tol": AGILE_GAIN_TOL, "max_len": AGILE_MAX_SAMPLES}
+                   "sigma": sigma, "tol": AGILE_GAIN_TOL, "max_len": AGILE_MAX_SAMPLES,
+                   "holdoff": holdoff, "max_triggers": AGILE_MAX_TRIGGERS,
+                   "twin_sigma": AGILE_TWIN_SIGMA,
+                   "closed_loop_radius": rho}
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
                     F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
                     dropped=dropped, agility=agility)
@@ -378,10 +398,14 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     ag = design.agility
     P = None                      # the running covariance while agile
     agile = np.zeros(len(z), dtype=bool)
-    events, agile_len = 0, 0
+    events, agile_len, aborts, n_trig, xq = 0, 0, 0, 0, None
+    arm_in = ag["holdoff"] if ag is not None else 0
+    triggers = []
     if ag is not None:
         tol = ag["tol"] * float(np.max(np.abs(K)))
         s_quiet = float(H @ ag["p_quiet"] @ H + ag["r"])
+        twin2 = ag["twin_sigma"] ** 2 * s_quiet
+    eq2, eq_n = 0.0, 0
 
     def set_f(wn):
         R = _rot(wn)
@@ -401,13 +425,32 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
             if P is not None:
                 P = F @ P @ F.T + np.diag(ag["q"])
                 s_k = float(H @ P @ H + ag["r"])
-            if e * e > ag["sigma"] ** 2 * s_k:
+                xq = F @ xq
+                eq = zr[k] - H @ xq
+                xq = xq + K * eq
+                eq2 += eq * eq
+                eq_n += 1
+            if arm_in > 0:
+                arm_in -= 1
+            elif e * e > ag["sigma"] ** 2 * s_k:
                 if P is None:
                     P = ag["p_quiet"].copy()
+                    xq = x + K * e
                     events += 1
+                    n_trig, eq2, eq_n = 0, 0.0, 0
                 agile_len = 0
-                P = P + np.diag(ag["inflate"])
-                s_k = float(H @ P @ H + ag["r"])
+                triggers.append(k)
+                n_trig += 1
+                if n_trig > ag["max_triggers"] and eq2 <= twin2 * eq_n:
+                    x, P = xq, None
+                    aborts += 1
+                    arm_in = ag["holdoff"] << min(aborts, 6)
+                    agile[k] = True
+                else:
+                    if n_trig > ag["max_triggers"]:
+                        n_trig, eq2, eq_n = 1, 0.0, 0
+                    P = P + np.diag(ag["inflate"])
+                    s_k = float(H @ P @ H + ag["r"])
         if ag is not None and P is not None:
             ph_ = P @ H
             gain = ph_ / s_k
@@ -417,7 +460,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
             agile_len += 1
             if np.all(np.abs(gain - K) <= tol) or agile_len >= ag["max_len"]:
                 P = None
-        else:
+        elif not agile[k]:
             x = x + K * e
         if cfg["track_gain"] > 0 and not agile[k]:
             count += 1
@@ -440,7 +483,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         om[k] = w
     base = float(z[0])
     return {"zero_lag": out_zl + base, "stripped": out_st + base, "phasor": ph,
-            "omega_hz": om * design.fs / (2 * math.pi), "agile": agile, "agile_events": events}
+            "omega_hz": om * design.fs / (2 * math.pi), "agile": agile, "agile_events": events, "agile_aborts": aborts, "triggers": triggers}
 
 
 def _accel_series(z: np.ndarray, taps: np.ndarray) -> np.ndarray:

@@ -389,6 +389,7 @@ class _IQCore:
         self.report["dither_hz_tracked"] = float(self.design.dither_hz)
         if self.design.agility is not None:
             self.report["agile_episodes"] = self.report["agile_samples"] = 0
+            self.report["agile_abandoned"] = 0
 
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains):
         omega = np.empty(counts.shape[0])
@@ -396,8 +397,8 @@ class _IQCore:
         if counts.shape[0]:
             self.report["dither_hz_tracked"] = float(omega[-1] * self._fs / (2 * math.pi))
         if self.design.agility is not None:
-            events, samples = self._p.agile_counts()
-            self.report["agile_episodes"], self.report["agile_samples"] = events, samples
+            (self.report["agile_episodes"], self.report["agile_samples"],
+             self.report["agile_abandoned"]) = self._p.agile_counts()
 
 
 register(Method(
