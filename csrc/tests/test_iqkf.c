@@ -11,10 +11,103 @@ static const double gain8[8] = {
     0.26267440381639096, 0.0278806902963503, 0.0017700553595946784, 5.618756104543081e-05,
     0.4450068909767605, -0.4312322431237034, 0.019021263275709303, -0.01843248317217508};
 
-static rlgd_iqpipe p;
+/* Agility for the same design: its steady-state prior covariance (P, symmetric) and process noise
+ * (rlgdemod's design_iqkf(...).agility["p_quiet"], ["q"]). */
+static const double p8[64] = {
+    0.09637661488733464, 0.010908241030841231, 0.0007235751895871541, 2.388712839386689e-05, -0.021494189433663043, -0.08970591682528997, -0.0011979510434444503, -0.0037217527241384927,
+    0.010908241030841231, 0.001545138789707452, 0.00011794582932147575, 4.433116931675967e-06, -0.002960098073704458, -0.009225236167957708, -0.00015395170294618037, -0.00037791320447551834,
+    0.0007235751895871541, 0.00011794582932147575, 1.03125043492323e-05, 4.6076294640373227e-07, -0.0002189731553273923, -0.0005687559900719639, -1.0969040715455553e-05, -2.3074072414125806e-05,
+    2.388712839386689e-05, 4.433116931675967e-06, 4.6076294640373227e-07, 2.9252357603618172e-08, -7.869348243696486e-06, -1.740400116318425e-05, -3.8232944034356227e-07, -6.993710465897992e-07,
+    -0.021494189433663043, -0.002960098073704458, -0.0002189731553273923, -7.869348243696486e-06, 0.14835540946799364, -0.03322846821476169, 0.00662047531144873, -0.0015329238907601794,
+    -0.08970591682528997, -0.009225236167957708, -0.0005687559900719639, -1.740400116318425e-05, -0.03322846821476169, 0.2375549544871018, -0.001118291567973765, 0.01045274187861826,
+    -0.0011979510434444503, -0.00015395170294618037, -1.0969040715455553e-05, -3.8232944034356227e-07, 0.00662047531144873, -0.001118291567973765, 0.0023574930167383134, -5.260442052124342e-05,
+    -0.0037217527241384927, -0.00037791320447551834, -2.3074072414125806e-05, -6.993710465897992e-07, -0.0015329238907601794, 0.01045274187861826, -5.260442052124342e-05, 0.00252155363254476};
+static const double q8[8] = {0.0, 0.0, 0.0, 9e-10, 0.04000000000000001, 0.04000000000000001, 0.0001, 0.0001};
+static const double inflate8[8] = {900.0, 900.0, 400.0, 4.0, 0, 0, 0, 0};
+
+static rlgd_iqpipe p, quiet;
 static rlgd_count z[NSAMP], z_far[NSAMP];
 static double truth[NSAMP], zl[NSAMP], fir[NSAMP], st[NSAMP], ph[2 * NSAMP], om[NSAMP];
 static double zl2[NSAMP], fir2[NSAMP], st2[NSAMP], ph2[2 * NSAMP];
+
+/* A shock: at rest, then at 2.5 s the rate ramps to 400 pulses/sample in 20 samples (200 deg/s at
+ * 4 kHz and 0.466 arcsec/pulse, a 5 ms rise), holds 40 samples and ramps back; dither 500 pulses. */
+static void test_agility(const double *h)
+{
+    const double pi = 3.14159265358979323846, r = 1.0 / 12.0;
+    rlgd_iqkf_config cfg = rlgd_test_iq_config();
+    double rate = 0, angle = 0, worst = 0, worst_quiet = 0, after = 0, sum2 = 0, asym[64];
+    int i, n = 0;
+    for (i = 0; i < NSAMP; ++i) {
+        const int k = i - 10000;
+        const double target = k < 0 ? 0 : k < 20 ? 20.0 * (k + 1) : k < 60 ? 400.0
+                              : k < 80 ? 400.0 - 20.0 * (k - 59) : 0.0;
+        angle += 0.5 * (rate + target);
+        rate = target;
+        truth[i] = angle;
+        z[i] = (rlgd_count)floor(angle + 500.0 * sin(2 * pi * 343.0 * i / 4000.0 + 1.0) + 0.5);
+    }
+    CHECK(rlgd_iqpipe_init(&quiet, h, NTAPS, &cfg, gain8, 8) == RLGD_OK);
+    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 8) == RLGD_OK);
+    /* validation */
+    CHECK(rlgd_iqpipe_set_agility(0, 1, p8, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 16,
+                                  30.0) == RLGD_ERR_NULL);
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, 0, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 16,
+                                  30.0) == RLGD_ERR_NULL);
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 7, r, 5.0, 1e-4, 16384, 206, 16,
+                                  30.0) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 8, r, 0.0, 1e-4, 16384, 206, 16,
+                                  30.0) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 8, r, NAN, 1e-4, 16384, 206, 16,
+                                  30.0) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, -1, 16,
+                                  30.0) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 0,
+                                  30.0) == RLGD_ERR_RANGE);
+    for (i = 0; i < 64; ++i) asym[i] = p8[i];
+    asym[1] += 1e-3; /* not a covariance */
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, asym, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 16,
+                                  30.0) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 16,
+                                  30.0) == RLGD_OK);
+
+    rlgd_iqpipe_process(&quiet, z, NSAMP, zl2, 0, 0, 0, 0);
+    rlgd_iqpipe_process(&p, z, NSAMP, zl, 0, 0, 0, 0);
+    for (i = 4000; i < NSAMP; ++i) {
+        const double e = zl[i] - truth[i];
+        sum2 += e * e;
+        ++n;
+        worst = fmax(worst, fabs(e));
+        worst_quiet = fmax(worst_quiet, fabs(zl2[i] - truth[i]));
+        if (i >= 10080 + 80) after = fmax(after, fabs(e)); /* 20 ms after the rate settles */
+    }
+    printf("shock: agile rms %.3f max %.2f, within %.2f 20 ms after; fixed gain alone max %.1f; "
+           "%lld episode(s), %lld samples agile\n", sqrt(sum2 / n), worst, after, worst_quiet,
+           (long long)rlgd_iqpipe_agile_events(&p), (long long)rlgd_iqpipe_agile_samples(&p));
+    CHECK(sqrt(sum2 / n) < 0.3);
+    CHECK(worst < 6.0);
+    CHECK(after < 1.0);
+    CHECK(worst_quiet > 50.0); /* the fixed gain alone cannot follow it */
+    CHECK(rlgd_iqpipe_agile_events(&p) >= 1 && rlgd_iqpipe_agile_events(&p) <= 3);
+    CHECK(rlgd_iqpipe_agile_aborts(&p) == 0);
+    /* reset: counters back to 0, the same output again; agility off: the fixed-gain output */
+    rlgd_iqpipe_reset(&p);
+    CHECK(rlgd_iqpipe_agile_events(&p) == 0 && rlgd_iqpipe_agile_samples(&p) == 0);
+    rlgd_iqpipe_process(&p, z, NSAMP, st2, 0, 0, 0, 0);
+    {
+        int same = 1;
+        for (i = 0; i < NSAMP; ++i) same &= (st2[i] == zl[i]);
+        CHECK(same);
+    }
+    CHECK(rlgd_iqpipe_set_agility(&p, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0) == RLGD_OK);
+    rlgd_iqpipe_reset(&p);
+    rlgd_iqpipe_process(&p, z, NSAMP, st2, 0, 0, 0, 0);
+    {
+        int same = 1;
+        for (i = 0; i < NSAMP; ++i) same &= (st2[i] == zl2[i]);
+        CHECK(same);
+    }
+}
 
 int main(void)
 {
@@ -124,5 +217,6 @@ int main(void)
         for (i = 8000; i < NSAMP; ++i) worst = fmax(worst, fabs(zl[i] - 0.3 * i));
         CHECK(worst < 1.5);
     }
+    test_agility(h);
     return rlgd_test_report("test_iqkf");
 }

@@ -1,0 +1,106 @@
+"""kalman-iq under shocks and vibration (issue 10): agility (the running Kalman covariance after an
+innovation the quiet model did not expect) against the NumPy reference, the issue's targets on the
+simulator's shock and vibration records (default method, nothing configured, seeds stated), and
+no agility on records without a shock."""
+
+import numpy as np
+import pytest
+
+import rlgdemod
+from rlgdemod.core import binding as _core
+from rlgdemod.design.filters import design_filters
+from rlgdemod.methods.kalman_iq import design_iqkf, iqkf_reference
+from rlgdemod.sim.simulator import simulate
+
+QUIET = {"iq_q_body": 3e-6, "iq_q_envelope": 3e-4, "iq_q_phasor": 0.02}  # tuning's pick at rest
+
+
+def _errors(rec, out, skip_s=1.0):
+    k0 = int(skip_s * rec.fs)
+    return out.zero_lag[k0:] - rec.truth[k0:]
+
+
+def test_agile_core_matches_numpy_reference_through_a_shock():
+    rec = simulate("shock", seconds=1.0, seed=1, shocks=1, shock_at_s=[0.6])
+    counts = rec.unwrapped()
+    des = design_iqkf(4000.0, 343.0, **QUIET)
+    p = _core.IQPipeline(design_filters(4000.0).fir_taps, des)
+    n = counts.shape[0]
+    zl, st = np.empty(n), np.empty(n)
+    p.process(np.ascontiguousarray(counts), zl, None, st, None, None)
+    ref = iqkf_reference(counts, des)
+    k = int(0.6 * 4000)
+    np.testing.assert_allclose(zl[:k], ref["zero_lag"][:k], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(st[:k], ref["stripped"][:k], rtol=0, atol=1e-9)
+    # Through the shock the agile gains are near 1 and the covariance ill-conditioned (the angle's
+    # variance inflated to 900 beside a jerk variance of 1e-10), so the two frames' rounding (C:
+    # relative to the newest count; NumPy: to the first) grows to ~1e-9 of the angle (2e4 pulses).
+    np.testing.assert_allclose(zl, ref["zero_lag"], rtol=2e-9, atol=1e-9)
+    np.testing.assert_allclose(st, ref["stripped"], rtol=2e-9, atol=1e-9)
+    events, samples, aborts = p.agile_counts()
+    assert events == ref["agile_events"] == 1 and aborts == 0
+    assert ref["agile"][k + 4:int(0.62 * 4000)].all()  # agile through the shock (from its 2nd ms)
+    assert not ref["agile"][:k].any()                      # and not before it
+    assert 0 < samples < 4000
+    assert np.abs(zl - rec.truth)[2000:].max() < 6.0
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_two_shocks_meet_the_issue_targets(seed):
+    # 2 shocks of 200 deg/s, 5 ms edges, 10 ms at the peak, at rest; 10 s
+    rec = simulate("shock", seconds=10.0, seed=seed)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    e = _errors(rec, out)
+    assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 6.0
+    p = rec.params
+    for t0 in p["shock_at_s"]:
+        settled = t0 + (2 * p["shock_rise_ms"] + p["shock_hold_ms"]) / 1000.0
+        k = int((settled + 0.020) * rec.fs)
+        assert np.abs(out.zero_lag - rec.truth)[k:k + int(0.5 * rec.fs)].max() <= 1.0, t0
+    s = out.settings[0]
+    assert s["agile_episodes"] == 2 and s["agile_abandoned"] == 0
+    assert s["iq_q_body"] < 1e-4  # the quiet body tuning chose at rest, kept
+
+
+def test_without_agility_a_shock_is_not_followed():
+    rec = simulate("shock", seconds=4.0, seed=1, shocks=1, shock_at_s=[2.5])
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits, iq_agile=False,
+                              **QUIET)
+    assert np.abs(_errors(rec, out)).max() > 50.0
+    assert "agile_episodes" not in out.settings[0]
+
+
+@pytest.mark.parametrize("name, overrides", [
+    ("vibration", {}),                                                   # 15 pulses, 60 + 140 Hz
+    ("vibration", {"vibration_pulses": 30.0, "vibration_hz": [150.0]}),
+    ("vibration", {"vibration_pulses": 30.0, "vibration_hz": [50.0]}),
+    ("vibration_band", {}),                                              # 50-150 Hz, 30 pulses
+])
+def test_vibration_is_kept_as_angle(name, overrides):
+    rec = simulate(name, seconds=6.0, seed=1, **overrides)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    e = _errors(rec, out)
+    assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 1.0
+    t = out.settings[0]["tuning"]
+    fir_best = min(t["candidates"], key=lambda c: c["score_pulses"])
+    chosen = next(c for c in t["candidates"]
+                  if all(c[k] == v for k, v in t["chosen"].items()))
+    # the likelihood, not the FIR-aligned score, chose a body agile enough for the vibration
+    assert chosen["nll"] < fir_best["nll"] - 0.05 or chosen is fir_best
+    assert t["chosen"]["iq_q_body"] >= 3e-3
+
+
+@pytest.mark.parametrize("name", ["static", "turntable", "radar_scan", "noise_strong"])
+def test_no_agility_without_a_shock(name):
+    rec = simulate(name, seconds=6.0, seed=1)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    assert out.settings[0]["agile_episodes"] == 0
+
+
+def test_float_build_follows_a_shock_as_double():
+    rec = simulate("shock", seconds=3.0, seed=2, shocks=1, shock_at_s=[2.0])
+    kw = dict(fs=rec.fs, counter_bits=rec.counter_bits, dither_hz=343.0, tune=False, **QUIET)
+    dbl = rlgdemod.demodulate(rec.counts, **kw)
+    flt = rlgdemod.demodulate(rec.counts, precision="float", **kw)
+    assert np.abs(flt.zero_lag - dbl.zero_lag)[4000:].max() < 0.05
+    assert flt.settings[0]["agile_episodes"] == dbl.settings[0]["agile_episodes"] == 1
