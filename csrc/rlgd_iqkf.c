@@ -44,7 +44,8 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
 rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
                                   const double *q, const double *inflate, int n, double r,
                                   double sigma, double tol, int max_len, int holdoff,
-                                  int max_triggers, double twin_sigma)
+                                  int max_triggers, double twin_sigma, int window,
+                                  double spike_sigma)
 {
     int i, j, h;
     double s, kmax = 0.0;
@@ -61,6 +62,8 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
         return RLGD_ERR_RANGE;
     if (max_len < 1 || holdoff < 0 || max_triggers < 1) return RLGD_ERR_RANGE;
     if (!(twin_sigma >= 0.0)) return RLGD_ERR_RANGE;
+    if (window < 1 || window > RLGD_IQ_MAX_WINDOW) return RLGD_ERR_RANGE;
+    if (!(spike_sigma > 0.0)) return RLGD_ERR_RANGE; /* +inf: the window's test alone */
     for (i = 0; i < n; ++i) {
         if (!(isfinite(q[i]) && q[i] >= 0.0 && isfinite(inflate[i]) && inflate[i] >= 0.0))
             return RLGD_ERR_RANGE;
@@ -93,6 +96,11 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
     kf->agile_holdoff = holdoff;
     kf->agile_max_triggers = max_triggers;
     kf->twin_limit2 = (rlgd_real)(twin_sigma * twin_sigma * s);
+    kf->window = window;
+    kf->spike2 = (rlgd_real)(spike_sigma * spike_sigma);
+    kf->wpos = 0;
+    kf->esum = 0;
+    for (i = 0; i < RLGD_IQ_MAX_WINDOW; ++i) kf->ebuf[i] = 0;
     kf->agile_on = 1;
     kf->arm_in = holdoff;
     return RLGD_OK;
@@ -125,6 +133,9 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     kf->arm_in = kf->agile_on ? kf->agile_holdoff : 0;
     kf->agile_triggers = 0;
     kf->agile_aborts = 0;
+    kf->wpos = 0;
+    kf->esum = 0;
+    for (i = 0; i < RLGD_IQ_MAX_WINDOW; ++i) kf->ebuf[i] = 0;
     set_rotations(kf, kf->config.omega);
 }
 
@@ -294,9 +305,18 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
             kf->eq2 += eq * eq;
             ++kf->eq_count;
         }
+        /* the innovations' sum over the window (summed afresh once a window: no drift) */
+        kf->esum += e - kf->ebuf[kf->wpos];
+        kf->ebuf[kf->wpos] = e;
+        if (++kf->wpos >= kf->window) {
+            kf->wpos = 0;
+            kf->esum = 0;
+            for (i = 0; i < kf->window; ++i) kf->esum += kf->ebuf[i];
+        }
         if (kf->arm_in > 0) {
             --kf->arm_in;
-        } else if (e * e > kf->sigma2 * sv) {
+        } else if (kf->esum * kf->esum > kf->sigma2 * (rlgd_real)kf->window * sv ||
+                   e * e > kf->spike2 * sv) {
             if (!kf->agile) {
                 for (i = 0; i < n * n; ++i) kf->p[i] = kf->p_quiet[i];
                 for (i = 0; i < n; ++i) kf->xq[i] = x[i] + K[i] * e; /* its update of this sample */
@@ -307,6 +327,9 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
                 ++kf->agile_events;
             }
             kf->agile_len = 0;
+            /* the window restarts: only what the filter does after this trigger counts next */
+            for (i = 0; i < kf->window; ++i) kf->ebuf[i] = 0;
+            kf->esum = 0;
             if (++kf->agile_triggers > kf->agile_max_triggers &&
                 kf->eq2 <= kf->twin_limit2 * (rlgd_real)kf->eq_count) {
                 /* no shock: the fixed-gain filter beside explains the data (a body that moved would
@@ -395,11 +418,13 @@ void rlgd_iqpipe_reset(rlgd_iqpipe *p)
 rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_quiet, int num_p,
                                     const double *q, const double *inflate, int n, double r,
                                     double sigma, double tol, int max_len, int holdoff,
-                                    int max_triggers, double twin_sigma)
+                                    int max_triggers, double twin_sigma, int window,
+                                  double spike_sigma)
 {
     if (p == 0) return RLGD_ERR_NULL;
     return rlgd_iqkf_set_agility(&p->kf, enable, p_quiet, num_p, q, inflate, n, r, sigma, tol,
-                                 max_len, holdoff, max_triggers, twin_sigma);
+                                 max_len, holdoff, max_triggers, twin_sigma, window,
+                                 spike_sigma);
 }
 
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p) { return p->kf.agile_events; }

@@ -40,6 +40,10 @@
 #endif
 /* body (up to 4) + dither phasor and its rate (4) + 2 per tone */
 #define RLGD_IQ_MAX_STATES (8 + 2 * RLGD_IQ_MAX_TONES)
+/* longest innovation window of agility's trigger (a dither period: 20 samples at 200 Hz, 4 kHz) */
+#ifndef RLGD_IQ_MAX_WINDOW
+#define RLGD_IQ_MAX_WINDOW 64
+#endif
 
 typedef struct {
     double omega;        /* dither frequency at the start, rad/sample, in (0, pi) */
@@ -75,6 +79,11 @@ typedef struct {
     int eq_count;                             /* the twin's innovations summed in eq2 */
     rlgd_real eq2;                            /* sum of the fixed-gain twin's squared innovations */
     rlgd_real twin_limit2;                    /* twin_sigma^2 S_quiet, pulses^2 */
+    int window;                               /* innovations summed by the trigger */
+    rlgd_real spike2;                         /* ... or one innovation: e^2 > spike2 S */
+    int wpos;                                 /* next slot of ebuf */
+    rlgd_real esum;                           /* sum of ebuf */
+    rlgd_real ebuf[RLGD_IQ_MAX_WINDOW];       /* the last `window` innovations, pulses */
     int64_t agile_aborts;                     /* episodes abandoned as no shock */
     int arm_in;                               /* samples until agility arms (again) */
     int64_t agile_events;                     /* episodes begun since the last reset */
@@ -107,9 +116,12 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf);
 
 /* Agility: when the body does what the quiet model does not expect (a shock, a manoeuvre), the
  * estimator becomes a full Kalman filter for a while and then the fixed-gain one again.
- * Every sample the innovation e is tested against the variance S the filter predicts for it
- * (S = H P H' + r: the steady state's while quiet, the running covariance's while agile):
- * e^2 > sigma^2 S starts an episode, or renews the running one: the covariance P (the steady-state
+ * Every sample the sum E of the last `window` innovations (a dither period: what the dither, its
+ * harmonics or a jump of its amplitude leave in the innovations averages out over it, a body that
+ * moved does not) is tested against the variance the filter predicts for it (window S, S = H P H'
+ * + r: the steady state's while quiet, the running covariance's while agile): E^2 > sigma^2
+ * window S, or one innovation beyond spike_sigma (a shock's first samples, before the window has
+ * seen enough of it: e^2 > spike_sigma^2 S), starts an episode, or renews the running one: the covariance P (the steady-state
  * prior p_quiet when an episode starts) gets `inflate` added to its diagonal, and from then on
  * P <- F P F' + Q, K = P H' / S, x += K e, P <- P - K S K' run every sample, this sample's update
  * already with K. The episode ends (the fixed gain K_q again, the same state) when every
@@ -130,7 +142,8 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf);
 rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
                                   const double *q, const double *inflate, int n, double r,
                                   double sigma, double tol, int max_len, int holdoff,
-                                  int max_triggers, double twin_sigma);
+                                  int max_triggers, double twin_sigma, int window,
+                                  double spike_sigma);
 
 /* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
  * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. */
@@ -171,7 +184,8 @@ void rlgd_iqpipe_reset(rlgd_iqpipe *p);
 rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_quiet, int num_p,
                                     const double *q, const double *inflate, int n, double r,
                                     double sigma, double tol, int max_len, int holdoff,
-                                  int max_triggers, double twin_sigma);
+                                  int max_triggers, double twin_sigma, int window,
+                                  double spike_sigma);
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_aborts(const rlgd_iqpipe *p);

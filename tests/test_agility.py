@@ -9,7 +9,7 @@ import pytest
 import rlgdemod
 from rlgdemod.core import binding as _core
 from rlgdemod.design.filters import design_filters
-from rlgdemod.methods.kalman_iq import design_iqkf, iqkf_reference
+from rlgdemod.methods.kalman_iq import agility_check, design_iqkf, iqkf_reference
 from rlgdemod.sim.simulator import simulate
 
 QUIET = {"iq_q_body": 3e-6, "iq_q_envelope": 3e-4, "iq_q_phasor": 0.02}  # tuning's pick at rest
@@ -30,19 +30,23 @@ def test_agile_core_matches_numpy_reference_through_a_shock():
     p.process(np.ascontiguousarray(counts), zl, None, st, None, None)
     ref = iqkf_reference(counts, des)
     k = int(0.6 * 4000)
-    np.testing.assert_allclose(zl[:k], ref["zero_lag"][:k], rtol=0, atol=1e-9)
-    np.testing.assert_allclose(st[:k], ref["stripped"][:k], rtol=0, atol=1e-9)
-    # Through the shock the agile gains are near 1 and the covariance ill-conditioned (the angle's
-    # variance inflated to 900 beside a jerk variance of 1e-10), so the two frames' rounding (C:
-    # relative to the newest count; NumPy: to the first) grows to ~1e-9 of the angle (2e4 pulses).
-    np.testing.assert_allclose(zl, ref["zero_lag"], rtol=2e-9, atol=1e-9)
-    np.testing.assert_allclose(st, ref["stripped"], rtol=2e-9, atol=1e-9)
+    np.testing.assert_allclose(zl, ref["zero_lag"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(st, ref["stripped"], rtol=0, atol=1e-9)
     events, samples, aborts = p.agile_counts()
     assert events == ref["agile_events"] == 1 and aborts == 0
     assert ref["agile"][k + 4:int(0.62 * 4000)].all()  # agile through the shock (from its 2nd ms)
     assert not ref["agile"][:k].any()                      # and not before it
     assert 0 < samples < 4000
     assert np.abs(zl - rec.truth)[2000:].max() < 6.0
+
+
+@pytest.mark.parametrize("quiet", [QUIET, {}])
+def test_an_episode_contracts_the_error(quiet):
+    # the stability argument's numbers (docs/zero_latency_estimator.md 5.2): V = e' P^-1 e never
+    # grows along an episode nor at a trigger; the episode's end can raise it by end_factor, and
+    # the whole episode, end included, multiplies V_quiet by at most growth < 1
+    for c in agility_check(design_iqkf(4000.0, 343.0, **quiet), triggers=(1, 16)):
+        assert c["growth"] < 0.5 and 1.0 <= c["end_factor"] < 1.05 and c["samples"] < 1000, c
 
 
 @pytest.mark.parametrize("seed", [1, 2])

@@ -121,7 +121,7 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_iqpipe_reset": (v, [p]),
         "rlgd_iqpipe_set_agility": (i, [p, i, _c_double_p, i, _c_double_p, _c_double_p, i,
                                         ctypes.c_double, ctypes.c_double, ctypes.c_double, i, i,
-                                        i, ctypes.c_double]),
+                                        i, ctypes.c_double, i, ctypes.c_double]),
         "rlgd_iqpipe_agile_events": (i64, [p]),
         "rlgd_iqpipe_agile_samples": (i64, [p]),
         "rlgd_iqpipe_agile_aborts": (i64, [p]),
@@ -332,7 +332,7 @@ class IQPipeline:
                 self._state.ctypes.data, 1, _ptr(p_quiet, ctypes.c_double), p_quiet.size,
                 _ptr(q, ctypes.c_double), _ptr(inflate, ctypes.c_double), n, ag["r"], sigma,
                 ag["tol"], ag["max_len"], ag["holdoff"], ag["max_triggers"],
-                ag["twin_sigma"])
+                ag["twin_sigma"], ag["window"], ag["spike_sigma"])
             _check(self._lib, status, "rlgd_iqpipe_set_agility")
 
     def reset(self) -> None:

@@ -79,6 +79,16 @@ AGILE_MAX_TRIGGERS = 16
 #: over the episode: a body that really moved leaves it hundreds of pulses behind.
 AGILE_TWIN_SIGMA = 30.0
 
+#: The trigger sums the innovations over whole dither periods (the number of samples closest to a
+#: whole number of periods, at most this: 35 at 343 Hz and 4 kHz, 40 at 700 Hz):
+#: the dither's own residue (a drive jump of noise injection, a harmonic) averages out over it, a
+#: body that moved does not (the C core's RLGD_IQ_MAX_WINDOW).
+AGILE_MAX_WINDOW = 64
+
+#: ... or when a single innovation is beyond this many sigma: a shock's first samples, before the
+#: window has seen enough of it.
+AGILE_SPIKE_SIGMA = 15.0
+
 #: Agility arms once the fixed-gain filter's start-up transient (from a zero state, the dither not
 #: yet learnt) has decayed to this fraction: a start is not a shock, and inflating the body alone
 #: while the dither is still unknown would hand the dither to the body.
@@ -370,10 +380,68 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
                    "sigma": sigma, "tol": AGILE_GAIN_TOL, "max_len": AGILE_MAX_SAMPLES,
                    "holdoff": holdoff, "max_triggers": AGILE_MAX_TRIGGERS,
                    "twin_sigma": AGILE_TWIN_SIGMA,
+                   "window": _whole_periods(fs / fd), "spike_sigma": AGILE_SPIKE_SIGMA,
                    "closed_loop_radius": rho}
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
                     F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
                     dropped=dropped, agility=agility)
+
+
+def agility_check(design: IQDesign, triggers=(1, 4, 16)) -> list[dict]:
+    """The stability numbers of an agile episode (docs/zero_latency_estimator.md, section 5.2).
+
+    Along an episode the error's ``V = e' P^-1 e`` (``P`` the running prior covariance) never
+    grows, and a trigger only lowers it (``P + dP >= P``); the one step that can raise it is the
+    episode's end, the switch from the running gain back to the fixed one (metric ``P_quiet``).
+    For an episode of ``m`` triggers in a row from the steady state (``P_0 = P_quiet + m dP``), with
+    no further trigger until the gain is back within tolerance, this returns the episode's length
+    and ``growth = || P_quiet^-1/2 Phi P_0^1/2 ||^2``: the largest factor by which ``V_quiet`` can
+    differ after the episode from ``V`` at its start (``Phi`` the error's transition over the
+    episode). Below 1, an episode contracts the error whatever it was.
+
+    Returns ``[{"triggers": m, "samples": L, "growth": g, "end_factor": c}, ...]`` where ``c`` is
+    the largest eigenvalue of ``P_quiet^-1 P_end`` (the end's own jump, compensated by the episode).
+    """
+    ag = design.agility
+    if ag is None:
+        raise InputError("the design has no agility (iq_agile=False)")
+    F, H, r = design.F, design.H, ag["r"]
+    n = design.num_states
+    Q = np.diag(ag["q"])
+    Pq = ag["p_quiet"]
+    tol = ag["tol"] * float(np.max(np.abs(design.gain)))
+    Lq = la.cholesky(Pq, lower=True)
+    out = []
+    for m in triggers:
+        P0 = Pq + m * np.diag(ag["inflate"])
+        P, Phi = P0.copy(), np.eye(n)
+        for k in range(ag["max_len"]):
+            ph = P @ H
+            K = ph / float(H @ ph + r)
+            Phi = F @ (np.eye(n) - np.outer(K, H)) @ Phi
+            P = F @ (P - np.outer(K, ph)) @ F.T + Q
+            P = 0.5 * (P + P.T)
+            if np.all(np.abs(K - design.gain) <= tol):
+                break
+        L0 = la.cholesky(P0, lower=True)
+        M = la.solve_triangular(Lq, Phi @ L0, lower=True)
+        c = float(la.eigh(P, Pq, eigvals_only=True)[-1])
+        out.append({"triggers": int(m), "samples": k + 1, "growth": float(np.linalg.norm(M, 2) ** 2),
+                    "end_factor": c})
+    return out
+
+
+def _whole_periods(period: float) -> int:
+    """The window, samples, closest to a whole number of dither periods of ``period`` samples, at
+    most AGILE_MAX_WINDOW: over it the dither's residue averages out."""
+    best, miss = max(1, min(int(round(period)), AGILE_MAX_WINDOW)), 1.0
+    k = 1
+    while k * period <= AGILE_MAX_WINDOW + 0.5:
+        m = int(round(k * period))
+        if 1 <= m <= AGILE_MAX_WINDOW and abs(k * period - m) / period < miss - 1e-3:
+            best, miss = m, abs(k * period - m) / period
+        k += 1
+    return best
 
 
 def iqkf_reference(counts, design: IQDesign) -> dict:
@@ -405,7 +473,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         tol = ag["tol"] * float(np.max(np.abs(K)))
         s_quiet = float(H @ ag["p_quiet"] @ H + ag["r"])
         twin2 = ag["twin_sigma"] ** 2 * s_quiet
-    eq2, eq_n = 0.0, 0
+        ebuf = [0.0] * ag["window"]
+    eq2, eq_n, esum, wpos = 0.0, 0, 0.0, 0
 
     def set_f(wn):
         R = _rot(wn)
@@ -423,22 +492,34 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         if ag is not None:
             s_k = s_quiet
             if P is not None:
-                P = F @ P @ F.T + np.diag(ag["q"])
+                P = F @ P @ F.T
+                P = 0.5 * (P + P.T) + np.diag(ag["q"])   # symmetric, as the C core keeps it
                 s_k = float(H @ P @ H + ag["r"])
                 xq = F @ xq
                 eq = zr[k] - H @ xq
                 xq = xq + K * eq
                 eq2 += eq * eq
                 eq_n += 1
+            esum += e - ebuf[wpos]
+            ebuf[wpos] = e
+            wpos += 1
+            if wpos >= len(ebuf):
+                wpos = 0
+                esum = 0.0
+                for v in ebuf:
+                    esum += v
             if arm_in > 0:
                 arm_in -= 1
-            elif e * e > ag["sigma"] ** 2 * s_k:
+            elif (esum * esum > ag["sigma"] ** 2 * len(ebuf) * s_k
+                  or e * e > ag["spike_sigma"] ** 2 * s_k):
                 if P is None:
                     P = ag["p_quiet"].copy()
                     xq = x + K * e
                     events += 1
                     n_trig, eq2, eq_n = 0, 0.0, 0
                 agile_len = 0
+                ebuf = [0.0] * len(ebuf)
+                esum = 0.0
                 triggers.append(k)
                 n_trig += 1
                 if n_trig > ag["max_triggers"] and eq2 <= twin2 * eq_n:
@@ -456,6 +537,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
             gain = ph_ / s_k
             x = x + gain * e
             P = P - np.outer(gain, ph_)
+            P = np.triu(P) + np.triu(P, 1).T            # the upper triangle, mirrored (as in C)
             agile[k] = True
             agile_len += 1
             if np.all(np.abs(gain - K) <= tol) or agile_len >= ag["max_len"]:
