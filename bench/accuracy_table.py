@@ -32,7 +32,10 @@ CASES = [("static", {}), ("slow_tracking", {}), ("fast_tracking", {}), ("high_ra
                         "turntable_rates_deg_s": [90.0, -90.0, 90.0, -90.0, 90.0],
                         "turntable_step_s": 0.5}),
          # the radar scan on a gyro with drive noise injection: manoeuvres and dither jumps at once
-         ("radar_scan", {"noise_injection": 0.2}), ("radar_scan", {"noise_injection": 0.8})]
+         ("radar_scan", {"noise_injection": 0.2}), ("radar_scan", {"noise_injection": 0.8}),
+         # issue 10: two 200 deg/s shocks (5 ms edges) at rest; angular vibration on tracking
+         ("shock", {}), ("vibration", {}), ("vibration_band", {}),
+         ("vibration", {"vibration_pulses": 30.0, "vibration_hz": [150.0]})]
 
 
 def main() -> None:
