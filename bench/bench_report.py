@@ -40,7 +40,7 @@ def main() -> None:
 
     matplotlib.use("Agg")
     from rlgdemod import demodulate
-    from rlgdemod.viz import plots
+    from rlgdemod.viz import figure_data, figures
     from rlgdemod.core.counter import CounterUnwrapper
     from rlgdemod.metrics.evaluation import evaluate_with_curves, evaluate
     from rlgdemod.report.html import write_report
@@ -61,10 +61,10 @@ def main() -> None:
 
     # write_report's figures on their own: each figure's data, drawing and PNG
     metrics, curves = evaluate_with_curves(result, rec.truth, counts=counts, pulse_arcsec=pa)
-    a = plots.axis_data(counts.astype(np.float64), result, rec.truth, metrics=metrics,
+    a = figure_data.axis_data(counts.astype(np.float64), result, rec.truth, metrics=metrics,
                         curves=curves[0])
     parts = {"figure data": 0.0, "drawing": 0.0, "PNG": 0.0}
-    for name, (_, data_fn, plot_fn, _) in plots.FIGURES.items():
+    for name, (_, data_fn, plot_fn, _) in figures.FIGURES.items():
         kwargs = ({"dither_peak_hz": metrics["axes"][0]["dither"]["dither_peak_hz"]}
                   if name == "spectrum" else {})
         t0 = time.perf_counter()
@@ -72,12 +72,12 @@ def main() -> None:
         t1 = time.perf_counter()
         fig = plot_fn(data)
         t2 = time.perf_counter()
-        plots.figure_png(fig)
+        figures.figure_png(fig)
         t3 = time.perf_counter()
         parts["figure data"] += t1 - t0
         parts["drawing"] += t2 - t1
         parts["PNG"] += t3 - t2
-    rows += [(f"  of which {name} (all {len(plots.FIGURES)} figures)", t)
+    rows += [(f"  of which {name} (all {len(figures.FIGURES)} figures)", t)
              for name, t in parts.items()]
 
     n = counts.size
