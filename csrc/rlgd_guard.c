@@ -288,11 +288,11 @@ void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
         origin = (double)rlgd_count_add(fed, g->offset);
         late = (double)rlgd_count_add(fed, g->delayed_offset);
         if (zero_lag) zero_lag[i] = (late_zl ? late : origin) + (double)o.zero_lag;
-        if (fir) fir[i] = p->use_fir ? late + (double)o.fir : NAN;
+        if (fir) fir[i] = p->use_fir ? late + (double)o.fir : (double)NAN;
         if (stripped) stripped[i] = (has_gains || !late_zl ? origin : late) + (double)o.stripped;
         if (gains) {
-            gains[2 * i] = has_gains ? (double)o.g1 : NAN;
-            gains[2 * i + 1] = has_gains ? (double)o.g2 : NAN;
+            gains[2 * i] = has_gains ? (double)o.g1 : (double)NAN;
+            gains[2 * i + 1] = has_gains ? (double)o.g2 : (double)NAN;
         }
         if (rejected) rejected[i] = (unsigned char)((fl & RLGD_GUARD_HELD) != 0);
     }

@@ -21,6 +21,10 @@
 #include "rlgd_kalman.h"
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     rlgd_fir fir;
     rlgd_bandpass bandpass;
@@ -48,6 +52,14 @@ typedef struct {
 rlgd_status rlgd_pipeline_init(rlgd_pipeline *p, const double *fir_taps, int num_taps,
                                const double *sos, int num_sections,
                                const rlgd_kalman_config *kalman);
+rlgd_status rlgd_pipeline_init_checked(uint64_t build_key, size_t object_size, rlgd_pipeline *p,
+                                       const double *fir_taps, int num_taps, const double *sos,
+                                       int num_sections, const rlgd_kalman_config *kalman);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_pipeline_init(p, fir_taps, num_taps, sos, num_sections, kalman)                      \
+    rlgd_pipeline_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_pipeline), p, fir_taps, num_taps, sos, \
+                               num_sections, kalman)
+#endif
 
 void rlgd_pipeline_reset(rlgd_pipeline *p);
 
@@ -58,5 +70,9 @@ void rlgd_pipeline_step(rlgd_pipeline *p, rlgd_count z, rlgd_pipeline_output *ou
  * be NULL; `gains` holds n pairs (w1, w2). */
 void rlgd_pipeline_process(rlgd_pipeline *p, const rlgd_count *z, int64_t n, double *zero_lag,
                            double *fir, double *stripped, double *gains);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_PIPELINE_H */

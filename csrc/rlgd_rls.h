@@ -19,6 +19,10 @@
 #include "rlgd_hp_regressor.h"
 #include "rlgd_types.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     double lambda; /* forgetting factor, 0 < lambda <= 1 (memory ~ 1/(1-lambda) samples) */
     double p0;     /* initial covariance P(0) = p0 I, 1/(reference unit)^2, > 0 */
@@ -29,15 +33,30 @@ extern const rlgd_rls_config rlgd_rls_default_config;
 
 typedef struct {
     rlgd_rls_config config;
+    rlgd_real lambda, inv_lambda, hp_pole; /* config's, in the build's type (converted in init) */
+    rlgd_real trace_cap;                   /* 2 p0, the largest trace of P */
     rlgd_real w[2];   /* w1, w2 */
     rlgd_real P[3];   /* P00, P01, P11 (symmetric) */
     rlgd_hp_regressor hp; /* h, u and the reference's past (rlgd_hp_regressor.h) */
 } rlgd_rls;
 
 rlgd_status rlgd_rls_init(rlgd_rls *s, const rlgd_rls_config *config);
+rlgd_status rlgd_rls_init_checked(uint64_t build_key, size_t object_size, rlgd_rls *s,
+                                  const rlgd_rls_config *config);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_rls_init(s, config) \
+    rlgd_rls_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_rls), s, config)
+#endif
 void rlgd_rls_reset(rlgd_rls *s);
 
 /* One sample: a = a(k), dz = Z(k) - Z(k-1) (0 on the first sample). Returns d(k), pulses. */
 rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz);
+
+/* Block form, a loop of rlgd_rls_step: a, dz (n each) in, d (n) out. */
+void rlgd_rls_process(rlgd_rls *s, const double *a, const double *dz, int64_t n, double *d);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* RLGD_RLS_H */

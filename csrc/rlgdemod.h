@@ -3,17 +3,14 @@
  * Objects (one .c/.h pair each): rlgd_fir, rlgd_bandpass, rlgd_kalman, rlgd_pipeline (the seed
  * paper's method); the peer methods rlgd_lms, rlgd_rls, rlgd_notch, rlgd_moving_average, and
  * rlgd_demod (every method); rlgd_iqkf with rlgd_iqpipe (the resonator-IQ estimator, the default);
- * rlgd_guard (the read-error guard in front of any of them, and missing samples).
+ * rlgd_unwrap (a 16- or 32-bit hardware counter to the 64-bit count); rlgd_guard (the read-error
+ * guard in front of any of them, and missing samples).
  * Conventions: the caller owns every struct; `*_init` validates and returns an rlgd_status;
  * `*_step` handles one sample and only computes; `*_process` is a loop of `*_step`.
  * No malloc, no VLA, no stdio. Build with -DRLGD_USE_FLOAT for single precision.
  */
 #ifndef RLGDEMOD_H
 #define RLGDEMOD_H
-
-#ifdef __cplusplus
-extern "C" {
-#endif
 
 #include "rlgd_types.h"
 #include "rlgd_fir.h"
@@ -22,7 +19,14 @@ extern "C" {
 #include "rlgd_pipeline.h"
 #include "rlgd_demod.h"
 #include "rlgd_iqkf.h"
+#include "rlgd_unwrap.h"
+#include "rlgd_build.h"
 #include "rlgd_guard.h"
+
+/* Every header has its own extern "C" guard: any of them may be included alone from C++. */
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* sizeof each object, for callers (such as the Python wrapper) that place them in their own memory. */
 int64_t rlgd_sizeof_pipeline(void);

@@ -9,9 +9,10 @@ Sub-commands::
     rlgdemod evaluate OUTPUT [--truth FILE]
     rlgdemod compare SCENARIO | FILE [--truth FILE] [--plot FILE]
     rlgdemod report INPUT -o DIR [--truth FILE] [--fs HZ] [--format ...] [--column ...] [settings]
+    rlgdemod export-c [RECORDING] -o DIR [--name gyros] [--axes N] [settings]
 
 One module per sub-command (``rlgdemod.cli.demod``, ``.demo``, ``.simulate``, ``.evaluate``,
-``.compare``, ``.report``), each with ``add_arguments(parser)`` and ``run(args)``; what they share
+``.compare``, ``.report``, ``.export_c``), each with ``add_arguments(parser)`` and ``run(args)``; what they share
 is in :mod:`rlgdemod.cli.args`. This module only builds the parser and dispatches. A user error
 prints one line on stderr and exits with status 2; never a traceback.
 """
@@ -29,6 +30,7 @@ from rlgdemod.cli import compare as cli_compare
 from rlgdemod.cli import demo as cli_demo
 from rlgdemod.cli import demod as cli_demod
 from rlgdemod.cli import evaluate as cli_evaluate
+from rlgdemod.cli import export_c as cli_export_c
 from rlgdemod.cli import report as cli_report
 from rlgdemod.cli import simulate as cli_simulate
 from rlgdemod.cli.args import CommandParser
@@ -65,6 +67,11 @@ def build_parser() -> argparse.ArgumentParser:
                        "paper's figures (needs the [plot] extra)")
     cli_report.add_arguments(r)
     r.set_defaults(func=cli_report.run)
+
+    x = sub.add_parser("export-c", help="the demodulator's configuration as C tables for firmware "
+                       "(from settings or configured from a recording)")
+    cli_export_c.add_arguments(x)
+    x.set_defaults(func=cli_export_c.run)
     return p
 
 
