@@ -164,8 +164,27 @@ void rlgd_demod_reset(rlgd_demod *p)
     p->fpos = 0;
     p->last = 0;
     p->ref_prev = 0;
+    rlgd_recovery_log_reset(&p->recovery_log);
     for (i = 0; i < p->delay; ++i) p->dither_hist[i] = 0;
     for (i = 0; i < 2 * RLGD_FIR_MAX_TAPS; ++i) p->dither_fir_hist[i] = 0;
+}
+
+int64_t rlgd_demod_recoveries(const rlgd_demod *p)
+{
+    switch (p->config.method) {
+    case RLGD_METHOD_KALMAN: return p->part.kalman.recoveries;
+    case RLGD_METHOD_LMS: return p->part.lms.recoveries;
+    case RLGD_METHOD_RLS: return p->part.rls.recoveries;
+    case RLGD_METHOD_NOTCH: return p->part.notch.recoveries;
+    case RLGD_METHOD_KALMAN_IQ: return p->part.iqkf.recoveries;
+    default: return 0;
+    }
+}
+
+void rlgd_demod_recovery_burst(const rlgd_demod *p, int64_t *first, int64_t *last)
+{
+    *first = p->recovery_log.burst_first;
+    *last = p->recovery_log.burst_last;
 }
 
 /* sum_j h_j d(k-j) over the FIR's taps, d(k) pushed first (the dither is 0 before the record). */
@@ -233,6 +252,8 @@ void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_
         break;
     default: break;
     }
+    if (is_stripper(m) || m == RLGD_METHOD_KALMAN_IQ)
+        rlgd_recovery_log_step(&p->recovery_log, rlgd_demod_recoveries(p));
     if (is_stripper(m)) {
         if (p->use_delay_line) {
             const rlgd_real d_late = p->dither_hist[p->dpos]; /* d(k-D) */

@@ -1,14 +1,28 @@
+#define RLGD_BUILDING_CORE /* the library's own calls use the unchecked inits (rlgd_build.h) */
 #include "rlgd_guard.h"
 
 #include <math.h>
 
-const rlgd_guard_config rlgd_guard_default_config = {0.35, 10.0, 3.0, 4000.0, 64, 40, 1};
+const rlgd_guard_config rlgd_guard_default_config = {0.35, 10.0, 3.0, 4000.0, 400, 40, 1};
 
 /* The running innovation std is kept within [1, SIGMA_CAP] times the design's: a long manoeuvre
  * (or vibration the model does not follow) widens the threshold, but never without bound. */
 #define SIGMA_CAP 4.0
 /* Innovations enter the running variance clipped at this many current stds. */
 #define CLIP_SIGMAS 3.0
+/* A held count's innovation must also exceed this many times the recent mean |innovation| (over
+ * about SHORT_SAMPLES samples): a burst of innovations (a drive jump the model follows late, an
+ * oscillation at the dither) is the model's trouble, not a bad count. In quiet conditions the mean
+ * |innovation| is 0.8 sigma, so this test is below the threshold and does not act. */
+#define BURST_FACTOR 6.0
+/* Samples a jump must stay at its new level (each held) before it is followed. 2 was tried: it
+ * told a burst of innovations at the dither frequency from a jump better, but the prediction
+ * coasting over two samples cost a slip's following more (1.13 instead of 0.97 pulse 5 ms after a
+ * slip, slips scenario, seed 3). */
+#define JUMP_CONFIRMATIONS 1
+#define SHORT_SAMPLES 16.0
+
+static void refresh(rlgd_guard *g);
 
 rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config)
 {
@@ -39,6 +53,23 @@ rlgd_status rlgd_guard_init_predictor(rlgd_guard *g, const rlgd_guard_config *co
     return RLGD_OK;
 }
 
+/* The checked inits: the caller's build key and sizeof against the library's (rlgd_build.h). */
+rlgd_status rlgd_guard_init_checked(uint64_t build_key, size_t object_size, rlgd_guard *g,
+                                    const rlgd_guard_config *config)
+{
+    if (build_key != RLGD_BUILD_KEY || object_size != sizeof(rlgd_guard)) return RLGD_ERR_BUILD;
+    return rlgd_guard_init(g, config);
+}
+
+rlgd_status rlgd_guard_init_predictor_checked(uint64_t build_key, size_t object_size,
+                                              rlgd_guard *g, const rlgd_guard_config *config,
+                                              const rlgd_iqkf_config *predictor,
+                                              const double *gain, int num_gains)
+{
+    if (build_key != RLGD_BUILD_KEY || object_size != sizeof(rlgd_guard)) return RLGD_ERR_BUILD;
+    return rlgd_guard_init_predictor(g, config, predictor, gain, num_gains);
+}
+
 void rlgd_guard_reset(rlgd_guard *g)
 {
     g->started = 0;
@@ -49,8 +80,14 @@ void rlgd_guard_reset(rlgd_guard *g)
     g->last_fed = 0;
     g->offset = 0;
     g->held_e = 0.0;
+    g->held_sum = 0.0;
+    g->last_e = 0.0;
+    g->mean_abs = g->config.sigma;
+    g->offset_step = 0;
     g->var = g->config.sigma * g->config.sigma;
     g->var_alpha = 1.0 / g->config.rms_samples;
+    g->tick = 0;
+    refresh(g);
     g->sample = 0;
     g->rejected = g->read_errors = g->jumps = g->released = g->bridged = 0;
     g->npend = 0;
@@ -58,10 +95,20 @@ void rlgd_guard_reset(rlgd_guard *g)
     if (g->own_predictor) rlgd_iqkf_reset(&g->predictor);
 }
 
-static double threshold(const rlgd_guard *g)
+/* The threshold and the clip from the running variance (kept within its bounds). Refreshed every
+ * REFRESH_SAMPLES samples, not every sample: the variance moves with a time constant of ~1 s, and
+ * a square root per sample was a fifth of the guard's cost. */
+#define REFRESH_SAMPLES 16
+static void refresh(rlgd_guard *g)
 {
-    const double t = g->config.k_sigma * sqrt(g->var);
-    return t > g->config.floor ? t : g->config.floor;
+    const double lo = g->config.sigma, hi = SIGMA_CAP * g->config.sigma;
+    double sd, t;
+    if (g->var < lo * lo) g->var = lo * lo;
+    if (g->var > hi * hi) g->var = hi * hi;
+    sd = sqrt(g->var);
+    t = g->config.k_sigma * sd;
+    g->t = t > g->config.floor ? t : g->config.floor;
+    g->clip = CLIP_SIGMAS * sd;
 }
 
 /* The jumps older than D samples move into the delayed offset. */
@@ -98,20 +145,20 @@ static void push_jump(rlgd_guard *g, int64_t at, int64_t amount)
 }
 
 /* Running variance and arming from the innovation of a sample that was fed as read. */
-static void learn(rlgd_guard *g, double e, double t)
+static void learn(rlgd_guard *g, double e)
 {
-    const double sd = sqrt(g->var), lo = g->config.sigma, hi = SIGMA_CAP * g->config.sigma;
-    double c = fabs(e), v;
-    if (c > CLIP_SIGMAS * sd) c = CLIP_SIGMAS * sd;
-    v = g->var + g->var_alpha * (c * c - g->var);
-    if (v < lo * lo) v = lo * lo;
-    if (v > hi * hi) v = hi * hi;
-    g->var = v;
-    if (fabs(e) <= t) {
+    const double a = fabs(e), c = a > g->clip ? g->clip : a;
+    g->var += g->var_alpha * (c * c - g->var);
+    g->mean_abs += ((a < g->t ? a : g->t) - g->mean_abs) * (1.0 / SHORT_SAMPLES);
+    if (a <= g->t) {
         if (g->quiet < g->config.arm_samples) ++g->quiet;
         if (g->quiet >= g->config.arm_samples) g->armed = 1;
     } else {
         g->quiet = 0;
+    }
+    if (++g->tick >= REFRESH_SAMPLES) {
+        g->tick = 0;
+        refresh(g);
     }
 }
 
@@ -132,40 +179,57 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
     fed = rlgd_count_add(z, -g->offset);
     /* e = (Z - O - last fed) - prediction: the integer part exact, then real */
     e = (double)rlgd_count_diff(fed, g->last_fed) - (double)predicted_dz;
-    t = threshold(g);
+    t = g->t;
     if (!g->config.enabled) {
-        learn(g, e, t);
+        learn(g, e);
     } else if (g->held) {
+        const int held = g->held;
         g->held = 0;
-        if (fabs(e) <= t) { /* the counter came back: the held sample was a read error */
-            ++g->read_errors;
+        if (fabs(e) <= t) { /* the counter came back: the held samples were read errors */
+            g->read_errors += held;
             fl |= RLGD_GUARD_READ_ERROR;
-            learn(g, e, t);
+            learn(g, e);
+        } else if (fabs(e - g->held_e) <= t && held < JUMP_CONFIRMATIONS) {
+            /* it stayed: hold once more, a jump must stay for JUMP_CONFIRMATIONS samples */
+            g->held = held + 1;
+            g->held_sum += e;
+            ++g->rejected;
+            fl |= RLGD_GUARD_HELD;
+            fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
         } else if (fabs(e - g->held_e) <= t) { /* it stayed: a jump, followed from here */
-            const int64_t jump = round_pulses(0.5 * (e + g->held_e));
+            const int64_t jump = round_pulses((g->held_sum + e) / (held + 1));
             g->offset += jump;
-            push_jump(g, g->sample - 2, jump); /* it began at the held sample */
+            g->offset_step = jump;
+            push_jump(g, g->sample - 1 - held, jump); /* it began at the first held sample */
             ++g->jumps;
             fl |= RLGD_GUARD_JUMP;
             fed = rlgd_count_add(z, -g->offset);
-            learn(g, e - (double)jump, t);
+            learn(g, e - (double)jump);
         } else { /* neither: motion the model did not expect; stand down until quiet again */
             ++g->released;
             fl |= RLGD_GUARD_RELEASED;
             g->armed = 0;
+            learn(g, e);
             g->quiet = 0;
         }
     } else if (g->after_gap) { /* the prediction bridged a gap: no test on its first sample */
         g->after_gap = 0;
-    } else if (g->armed && fabs(e) > t) { /* a count the model cannot have produced: hold it */
+        learn(g, e);
+    } else if (g->armed && fabs(e) > t && fabs(e - g->last_e) > t &&
+               fabs(e) > BURST_FACTOR * g->mean_abs) {
+        /* a count the model cannot have produced, and a sudden one (the innovation did not build
+         * up over the last samples, as it does when motion outruns the model): hold it */
         g->held = 1;
         g->held_e = e;
+        g->held_sum = e;
         ++g->rejected;
         fl |= RLGD_GUARD_HELD;
         fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
     } else {
-        learn(g, e, t);
+        learn(g, e);
     }
+    /* the innovation this sample leaves (a held one: none, the state moved on the prediction) */
+    g->last_e = (fl & RLGD_GUARD_HELD) ? 0.0 : (fl & RLGD_GUARD_JUMP) ? e - (double)g->offset_step : e;
     g->last_fed = fed;
     age_jumps(g);
     if (flags) *flags = fl;
@@ -177,10 +241,26 @@ rlgd_count rlgd_guard_bridge(rlgd_guard *g, rlgd_real predicted_dz)
     ++g->sample;
     ++g->bridged;
     g->last_fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
+    /* what the prediction missed over the gap comes in with the next counts: stand down until
+     * the innovations are back within the threshold */
     g->after_gap = 1;
+    g->armed = 0;
+    g->quiet = 0;
     age_jumps(g);
     return g->last_fed;
 }
+
+void rlgd_guard_stats(const rlgd_guard *g, int64_t *rejected, int64_t *read_errors, int64_t *jumps,
+                      int64_t *released, int64_t *bridged)
+{
+    if (rejected) *rejected = g->rejected;
+    if (read_errors) *read_errors = g->read_errors;
+    if (jumps) *jumps = g->jumps;
+    if (released) *released = g->released;
+    if (bridged) *bridged = g->bridged;
+}
+
+double rlgd_guard_threshold(const rlgd_guard *g) { return g->t; }
 
 int64_t rlgd_guard_offset(const rlgd_guard *g) { return g->offset; }
 
@@ -213,7 +293,7 @@ void rlgd_guard_iqpipe_process(rlgd_guard *g, rlgd_iqpipe *p, const rlgd_count *
             phasor[2 * i] = (double)o.pI;
             phasor[2 * i + 1] = (double)o.pQ;
         }
-        if (omega) omega[i] = o.omega;
+        if (omega) omega[i] = (double)o.omega;
         if (rejected) rejected[i] = (unsigned char)((fl & RLGD_GUARD_HELD) != 0);
     }
 }

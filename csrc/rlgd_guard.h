@@ -7,9 +7,13 @@
  * so far.
  *
  *   |e| <= T              the count is fed to the method (Z - O)
- *   |e| >  T              HELD: the method is fed the predicted count instead (rounded to whole
- *                         pulses: counts stay exact integers), so its output for this sample is
- *                         the prediction; the next sample decides:
+ *   |e| > T and           HELD: the method is fed the predicted count instead (rounded to whole
+ *   |e - e(k-1)| > T      pulses: counts stay exact integers), so its output for this sample is
+ *                         the prediction. The second condition asks for a sudden jump: when motion
+ *                         outruns the model, the innovation builds up over several samples
+ *                         instead; and |e| must be 6x the recent mean |innovation| (over ~16
+ *                         samples): a burst of innovations is the model's trouble, not a bad
+ *                         count. The next sample decides:
  *     next |e'| <= T      the counter came back: a READ ERROR (the held sample was wrong alone)
  *     next |e' - e| <= T  the counter stayed: a JUMP (slip, re-sync). O += round((e + e') / 2),
  *                         and from this sample on the method is fed Z - O: it never sees the step,
@@ -26,7 +30,8 @@
  *
  * Missing samples (a logger's gap, the counter counting on): rlgd_guard_bridge gives the count to
  * feed for each missing sample (the prediction, rounded), so that the method steps through the gap
- * keeping its dither phase; the first sample after a gap is fed unscreened.
+ * keeping its dither phase; after a gap the guard stands down until it is quiet again (what the
+ * prediction missed over the gap comes in with the next counts).
  *
  * Cost per sample: one prediction (about 20 flops beside kalman-iq), a compare, and for the
  * counters and the offset a few integer operations.
@@ -38,6 +43,8 @@
 #include "rlgd_iqkf.h"
 #include "rlgd_pipeline.h"
 #include "rlgd_types.h"
+
+#include <stddef.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -58,7 +65,7 @@ typedef struct {
     int enabled;         /* 0: every count passes (the guard only re-origins; for comparison) */
 } rlgd_guard_config;
 
-/* sigma 0.35, k_sigma 10, floor 3 pulses, rms over 4000 samples, armed after 64, D = 40, on. */
+/* sigma 0.35, k_sigma 10, floor 3 pulses, rms over 4000 samples, armed after 400, D = 40, on. */
 extern const rlgd_guard_config rlgd_guard_default_config;
 
 /* What the guard did with one sample (flags of rlgd_guard_screen; several may be set). */
@@ -73,15 +80,22 @@ enum {
 typedef struct {
     rlgd_guard_config config;
     int started;
-    int held;                  /* the previous sample was held */
+    int held;                  /* how many samples in a row have been held (0: none) */
     int after_gap;             /* the next sample follows a gap: fed unscreened */
     int quiet;                 /* consecutive innovations within the threshold */
     int armed;
     rlgd_count last_fed;       /* what the method got last, pulses (Z - O, or a prediction) */
     int64_t offset;            /* O: the accepted jumps, pulses */
-    double held_e;             /* innovation of the held sample, pulses */
+    double held_e;             /* innovation of the first held sample, pulses */
+    double held_sum;           /* sum of the held samples' innovations, pulses */
+    double last_e;             /* innovation the previous sample left, pulses */
+    double mean_abs;           /* recent mean |innovation| (clipped at T), pulses */
+    int64_t offset_step;       /* the last jump, pulses */
     double var;                /* running innovation variance, pulses^2 */
     double var_alpha;          /* 1 / rms_samples */
+    double t;                  /* the threshold, pulses (refreshed from var every 16 samples) */
+    double clip;               /* innovations enter var clipped at this, pulses */
+    int tick;                  /* samples since the last refresh */
     int64_t sample;            /* samples screened (bridged ones included) */
     int64_t rejected, read_errors, jumps, released, bridged;
     int npend;                 /* jumps not yet D samples old */
@@ -92,8 +106,11 @@ typedef struct {
     int own_predictor;
 } rlgd_guard;
 
-/* Validates and resets: the caller gives each prediction (rlgd_guard_screen). */
+/* Validates and resets: the caller gives each prediction (rlgd_guard_screen). As every init, a
+ * macro passing the caller's build key and sizeof to the checked form (rlgd_build.h). */
 rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config);
+rlgd_status rlgd_guard_init_checked(uint64_t build_key, size_t object_size, rlgd_guard *g,
+                                    const rlgd_guard_config *config);
 
 /* The same, with a kalman-iq predictor of its own (its configuration and steady-state gain, as
  * rlgd_iqkf_init), for methods that have no dither-aware prediction (rlgd_guard_pipeline_process,
@@ -101,6 +118,17 @@ rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config);
 rlgd_status rlgd_guard_init_predictor(rlgd_guard *g, const rlgd_guard_config *config,
                                       const rlgd_iqkf_config *predictor, const double *gain,
                                       int num_gains);
+rlgd_status rlgd_guard_init_predictor_checked(uint64_t build_key, size_t object_size,
+                                              rlgd_guard *g, const rlgd_guard_config *config,
+                                              const rlgd_iqkf_config *predictor,
+                                              const double *gain, int num_gains);
+#ifndef RLGD_BUILDING_CORE
+#define rlgd_guard_init(g, config) \
+    rlgd_guard_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_guard), g, config)
+#define rlgd_guard_init_predictor(g, config, predictor, gain, num_gains)                        \
+    rlgd_guard_init_predictor_checked(RLGD_BUILD_KEY, sizeof(rlgd_guard), g, config, predictor, \
+                                      gain, num_gains)
+#endif
 
 void rlgd_guard_reset(rlgd_guard *g);
 
@@ -110,6 +138,15 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
 
 /* A missing sample: the count to feed the method (the prediction, rounded). */
 rlgd_count rlgd_guard_bridge(rlgd_guard *g, rlgd_real predicted_dz);
+
+/* What it has done since the reset: samples held (rejected), held samples found to be read errors,
+ * jumps followed, held samples released as motion, missing samples bridged. Any pointer may be
+ * NULL. */
+void rlgd_guard_stats(const rlgd_guard *g, int64_t *rejected, int64_t *read_errors, int64_t *jumps,
+                      int64_t *released, int64_t *bridged);
+
+/* The current threshold, pulses. */
+double rlgd_guard_threshold(const rlgd_guard *g);
 
 /* O now, and O as it was at sample k - D (for the delayed output), pulses; after a screen. */
 int64_t rlgd_guard_offset(const rlgd_guard *g);

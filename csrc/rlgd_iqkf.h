@@ -104,12 +104,15 @@ typedef struct {
     rlgd_real xq[RLGD_IQ_MAX_STATES];         /* while agile: the fixed-gain filter's state beside */
     rlgd_real p_quiet[RLGD_IQ_MAX_STATES * RLGD_IQ_MAX_STATES]; /* steady-state prior covariance */
     rlgd_real p[RLGD_IQ_MAX_STATES * RLGD_IQ_MAX_STATES];       /* running prior covariance */
+    int64_t recoveries;                       /* times the state blew up and was reset (step) */
 } rlgd_iqkf;
 
 /* Number of states for a configuration: body_order + 4 + 2 num_tones (no validation). */
 int rlgd_iqkf_num_states(const rlgd_iqkf_config *config);
 
-/* Validates the configuration and the n = rlgd_iqkf_num_states() gains (finite), and resets.
+/* Validates the configuration and the n = rlgd_iqkf_num_states() gains (finite, |gain| * 2^68 at most
+ * the largest rlgd_real: K e with |e| <= RLGD_COUNT_SPAN and 16 to spare; float |gain| <= 1.1e18),
+ * and resets.
  * Not checked: that the gains make a stable filter (the closed loop (I - K H) F inside the unit
  * circle), which needs an eigenvalue solver; design them with rlgdemod.iqkf.design_iqkf (the
  * Riccati solution, stable by construction). */
@@ -158,7 +161,10 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
                                   double spike_sigma);
 
 /* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
- * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. */
+ * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. When that or the
+ * dither estimate is not finite or beyond RLGD_DITHER_LIMIT (gains unstable at the frequency the
+ * tracker reached, a spike of 2^62 pulses), the state is reset (every state 0: the angle at the
+ * newest count; the frequency the configuration's), 0 returned and one recovery counted. */
 rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz);
 
 /* Block form, a loop of rlgd_iqkf_step: dz (n) in, theta(k) - Z(k) (n) out, pulses. */
@@ -180,6 +186,7 @@ typedef struct {
     rlgd_iqkf kf;
     int started;
     rlgd_count last; /* Z(k-1), pulses */
+    rlgd_recovery_log recovery_log; /* where the estimator's recoveries happened */
 } rlgd_iqpipe;
 
 typedef struct {
@@ -214,6 +221,12 @@ int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_aborts(const rlgd_iqpipe *p);
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out);
+
+/* How many times the estimator's state blew up and was reset (rlgd_iqkf_step) since init or reset. */
+int64_t rlgd_iqpipe_recoveries(const rlgd_iqpipe *p);
+
+/* The latest burst of recoveries (as rlgd_demod_recovery_burst). */
+void rlgd_iqpipe_recovery_burst(const rlgd_iqpipe *p, int64_t *first, int64_t *last);
 
 /* Block form, a loop of rlgd_iqpipe_step writing absolute angles as double. Any output pointer may be
  * NULL; `phasor` holds n pairs (pI, pQ), `omega` n frequencies (rad/sample). */

@@ -4,7 +4,7 @@
  * paper's method); the peer methods rlgd_lms, rlgd_rls, rlgd_notch, rlgd_moving_average, and
  * rlgd_demod (every method); rlgd_iqkf with rlgd_iqpipe (the resonator-IQ estimator, the default);
  * rlgd_unwrap (a 16- or 32-bit hardware counter to the 64-bit count); rlgd_guard (the read-error
- * guard in front of any of them, and missing samples).
+ * guard in front of any method, and missing samples).
  * Conventions: the caller owns every struct; `*_init` validates and returns an rlgd_status;
  * `*_step` handles one sample and only computes; `*_process` is a loop of `*_step`.
  * No malloc, no VLA, no stdio. Build with -DRLGD_USE_FLOAT for single precision.

@@ -38,6 +38,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.linalg as la
 
+from rlgdemod.core import binding as _core
 from rlgdemod.errors import InputError
 
 #: The estimator's settings and their defaults (units in the comments).
@@ -342,9 +343,8 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
         raise InputError(f"iq_agile must be True or False, got {agile!r}")
     sigma = _positive("iq_agile_sigma", s["iq_agile_sigma"])
     mult, tones_hz, dropped = _tones(fs, fd, int(mh), coupled_hz)
-    from rlgdemod.core.binding import MAX_IQ_TONES  # the compiled capacity
-    if len(mult) > MAX_IQ_TONES:
-        raise InputError(f"{len(mult)} tones to model, more than the core's {MAX_IQ_TONES}")
+    if len(mult) > _core.MAX_IQ_TONES:  # the compiled capacity
+        raise InputError(f"{len(mult)} tones to model, more than the core's {_core.MAX_IQ_TONES}")
 
     w = 2 * math.pi * fd / fs
     Fb = np.zeros((nb, nb))
@@ -631,7 +631,8 @@ def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, 
 
 def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
               coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
-              candidates=TUNE_CANDIDATES, starts=(0,), **settings) -> tuple[dict, list]:
+              candidates=TUNE_CANDIDATES, starts=(0,), guard: bool = True, gaps=None,
+              **settings) -> tuple[dict, list]:
     """Pick the noise parameters from the record itself: the aligned FIR, then the innovations.
 
     The FIR's output at sample ``k + D`` is the exact low-passed angle of sample ``k``; each candidate
@@ -639,7 +640,10 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     and scored by ``RMS + MAX_WEIGHT max`` of ``zero_lag[k] - fir[k + D]`` after ``settle_s``. No
     truth is needed: this is the seed paper's own yardstick, turned into a criterion. With several
     ``starts`` (sample indices of windows of ``seconds``), a candidate's score is its worst window's:
-    the choice must hold where the record is hardest.
+    the choice must hold where the record is hardest. Each run is behind the read-error guard
+    (``guard``), as the demodulation will be, so a bad count in the window scores no candidate.
+    ``gaps`` (samples missing before each count, or None) are bridged as in the demodulation, and
+    the FIR is aligned by sample number.
 
     The FIR's 30 Hz pass band hides body motion above it (vibration), so the score alone picks a
     body that filters vibration away. Each candidate's innovations' mean negative log-likelihood
@@ -653,10 +657,13 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
 
     Returns ``(best settings, [(candidate dict, score pulses, nll), ...])``.
     """
-    from rlgdemod.core import binding as _core
-
     w = max(int(round(seconds * fs)), 1)
     windows = [np.ascontiguousarray(counts[int(a): int(a) + w], dtype=np.int64) for a in starts]
+    holes = [None] * len(windows)
+    if gaps is not None and np.any(gaps):
+        holes = [np.ascontiguousarray(gaps[int(a): int(a) + w], dtype=np.int64) for a in starts]
+        for h in holes:
+            h[0] = 0  # a window's first sample starts it
     d = (len(fir_taps) - 1) // 2
     s0 = int(round(settle_s * fs))
     for z in windows:
@@ -668,18 +675,39 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     for qb, qe, qp in candidates:
         cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
         des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
-        pipe = _core.IQPipeline(fir_taps, des, precision=precision, agile_sigma=TUNE_AGILE_SIGMA)
+        pipe = _core.IQPipeline(fir_taps, des, precision=precision, guard={"enabled": guard},
+                                fs=fs, agile_sigma=TUNE_AGILE_SIGMA)
         worst, nll = 0.0, -np.inf
-        for z, keep in zip(windows, keeps):
+        for z, h, keep in zip(windows, holes, keeps):
             pipe.reset()
             n = z.shape[0]
             zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
-            pipe.process(z, zl, fir, st, None, None)
-            k = keep[s0:n - d]
-            err = (zl[s0:n - d] - fir[s0 + d:])[k] if k.any() else np.zeros(1)
+            held = np.zeros(n, dtype=np.uint8)
+            pipe.process(z, zl, fir, st, None, None, gaps=h, rejected=held)
+            # a count the guard held has the prediction as its output, by design: the first
+            # sample of a slip is then off by the slip, in every candidate that caught it;
+            # scoring it would favour the candidates too loose to catch it
+            zl[held.astype(bool)] = np.nan
+            if h is None:
+                err = (zl[s0:n - d] - fir[s0 + d:])[keep[s0:n - d]]
+            else:  # fir[j] is the angle of sample number num[j] - D: pair it with that sample
+                num = np.cumsum(h + 1)
+                j = np.flatnonzero(np.isin(num - d, num[s0:]))
+                i = np.searchsorted(num, num[j] - d)
+                # leave out what a gap's bridging touched (its first D samples after it, and the
+                # FIR's window over it): the score is the steady tracking, as without gaps
+                after = np.cumsum(np.bincount(num[h > 0], minlength=num[-1] + 1))
+                touched = after[num[j]] - after[np.maximum(num[i] - 2 * d, 0)] > 0
+                err = (zl[i] - fir[j])[~touched & keep[i]]
+            err = err[np.isfinite(err)]
+            if not err.size:
+                err = np.zeros(1)
             worst = max(worst, float(np.sqrt(np.mean(err * err)) + MAX_WEIGHT * np.max(np.abs(err))))
             k = keep[s0:]
-            e = ((st - zl)[s0:] * (des.innovation_var / des.r))[k] if k.any() else np.zeros(1)
+            e = ((st - zl)[s0:] * (des.innovation_var / des.r))[k]
+            e = e[np.isfinite(e)]  # (held counts: no innovation)
+            if not e.size:
+                e = np.zeros(1)
             nll = max(nll, float(math.log(des.innovation_var)
                                  + np.mean(e * e) / des.innovation_var))
         scores.append((cand, worst, nll))

@@ -41,7 +41,7 @@ import numpy as np
 
 from rlgdemod.design import autoconfig as _autoconfig
 from rlgdemod.methods import registry as _methods
-from rlgdemod.api import _method_settings, demodulate
+from rlgdemod.api import demodulate, method_settings
 from rlgdemod.core.counter import CounterUnwrapper, as_counts, truth_on_counter_scale
 from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS, design_filters
 from rlgdemod.errors import InputError
@@ -128,7 +128,7 @@ class ComparisonTable:
     meta : dict
         ``fs_hz``, ``n_samples``, ``settle_s``, ``pulse_arcsec``, ``dither_hz``, ``source``.
     errors : dict
-        Row label -> the zero-lag error over time, pulses (for :meth:`plot`).
+        Row label -> the zero-lag error over time, pulses (for :func:`rlgdemod.viz.figures.plot_comparison_errors`).
     results : dict
         Row label -> its :class:`~rlgdemod.DemodResult` (for :func:`rlgdemod.report.html.write_compare_report`).
     counts, truth : ndarray
@@ -161,37 +161,6 @@ class ComparisonTable:
                 lines.append("  ".join("-" * w for w in widths))
         return "\n".join(lines)
 
-    def plot(self, path) -> None:
-        """Draw each method's zero-lag error over time into ``path`` (.png, .pdf, .svg).
-
-        Needs matplotlib (``pip install "rlgdemod[plot]"``); uses its Figure API, no pyplot.
-        """
-        try:
-            from matplotlib.figure import Figure
-        except ImportError:
-            raise InputError('plotting needs matplotlib: pip install "rlgdemod[plot]"') from None
-        n = len(self.errors)
-        if n == 0:
-            raise InputError("nothing to plot: the comparison has no rows")
-        fs = self.meta["fs_hz"]
-        fig = Figure(figsize=(9.0, 1.0 + 1.3 * n), layout="constrained")
-        axes = fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
-        for ax, (label, err) in zip(axes, self.errors.items()):
-            t = np.arange(err.size) / fs
-            ax.plot(t, err, lw=0.6)
-            row = next(r for r in self.rows if r["method"] == label)
-            ax.set_ylabel("pulses")
-            ax.set_title(f"{label}: RMS {row['err_rms_pulses']:.3g} pulses, lag "
-                         f"{'n/a' if row['lag_samples'] is None else format(row['lag_samples'], '.3g')}"
-                         f" samples", fontsize=9, loc="left")
-            ax.grid(True, lw=0.3)
-        axes[-1].set_xlabel("time, s")
-        fig.suptitle(f"zero-lag error against the {self.reference.replace('_', ' ')}")
-        try:
-            fig.savefig(path)
-        except (OSError, ValueError) as e:
-            raise InputError(f"{path}: cannot write the plot ({e})") from None
-
 
 def _settings_as_used(spec: _methods.Method, used: dict) -> dict:
     """The filter and method settings of a result's ``settings[0]`` (``used``), with what was
@@ -214,7 +183,7 @@ def _cost_ns(method: str, used: dict, fs: float, pickoff: np.ndarray | None,
     spec = _methods.get(method)
     s = _settings_as_used(spec, used)
     design = design_filters(fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS})
-    own = _method_settings(spec, s, 0)
+    own = method_settings(spec, s, 0)
     m = min(z.size, COST_SAMPLES)
     ctx = _methods.AxisContext(fs=fs, design=design, settings={**design.settings, **own},
                                precision=used["precision"], zero_lag=used["zero_lag"],
@@ -240,7 +209,8 @@ def _applicable(settings: dict, method: str) -> dict:
 
 def compare(record, truth=None, fs: float | None = None, methods=None, *, pickoff=None,
             counter_bits: int | None = None, axis: int = 0, pulse_arcsec: float | None = None,
-            settle_s: float | None = None, time_cost: bool = True, **settings) -> ComparisonTable:
+            settle_s: float | None = None, time_cost: bool = True, t=None,
+            **settings) -> ComparisonTable:
     """Run every method on one record and score each the same way.
 
     Parameters
@@ -268,6 +238,9 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
         Skipped at the start, s (default: evaluate's, 0.25 s at the defaults).
     time_cost : bool
         Measure the C core's cost per sample (a few extra passes over the record's start).
+    t : array_like, optional
+        Each sample's time or sample number, for a record with missing samples (a Record's
+        ``sample_numbers`` by default); passed to every method (see ``demodulate``).
     **settings
         Filter and method settings, passed to each method that has them (``dither_hz`` to all).
 
@@ -283,6 +256,7 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
         truth = record.truth if truth is None else truth
         fs = record.fs if fs is None else fs
         counter_bits = getattr(record, "counter_bits", None) if counter_bits is None else counter_bits
+        t = getattr(record, "sample_numbers", None) if t is None else t
         params = getattr(record, "params", {}) or {}
         if pulse_arcsec is None and "pulse_arcsec" in params:
             pulse_arcsec = params["pulse_arcsec"]
@@ -339,7 +313,7 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
         if with_pickoff and pickoff is None:
             raise InputError(f"row {label!r} needs a pickoff (pickoff=...)")
         results[label] = demodulate(z, fs=fs, method=method, zero_lag=zero_lag,
-                                    pickoff=pickoff if with_pickoff else None,
+                                    pickoff=pickoff if with_pickoff else None, t=t,
                                     **_applicable(settings, method))
     delay = next(iter(results.values())).delay
     if truth is not None:
@@ -375,6 +349,7 @@ def compare(record, truth=None, fs: float | None = None, methods=None, *, pickof
                                             pickoff if with_pickoff else None, z)
                                    if time_cost else None),
             "summary": _methods.REGISTRY[method].summary,
+            "rejected": sum(res.n_rejected),  # samples the read-error guard held
         }
         rows.append(row)
     meta = {"fs_hz": fs, "n_samples": int(z.size), "settle_s": settle_used,
