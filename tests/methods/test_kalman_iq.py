@@ -131,10 +131,14 @@ def test_tuning_is_reported_and_skipped_when_values_are_given():
         e = result.zero_lag[s0:] - rec.truth[s0:]
         return float(np.sqrt(np.mean(e * e)))
 
+    # (each candidate as the fixed-gain filter it is scored as: with agility a quiet body that
+    # follows the scan's steps by agile episodes has a lower RMS and a larger max, which the
+    # score's max term weighs; the chosen one starts no episode on this record)
     per_candidate = [truth_rms(rlgdemod.demodulate(rec.counts, fs=rec.fs,
-                                                   counter_bits=rec.counter_bits,
+                                                   counter_bits=rec.counter_bits, iq_agile=False,
                                                    **{k: c[k] for k in t["chosen"]}))
                      for c in t["candidates"]]
+    assert out.settings[0]["agile_episodes"] == 0
     untuned = truth_rms(rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits,
                                             tune=False))
     assert truth_rms(out) <= 1.10 * min(per_candidate)
