@@ -43,7 +43,7 @@ CASES = [("static", {}), ("slow_tracking", {}), ("fast_tracking", {}), ("high_ra
          # field faults (issue 10)
          ("read_errors", {}), ("read_errors", {"motion": "turntable", "accel_deg_s2": 200.0}), ("slips", {}),
          ("dropped_samples", {}), ("shock", {}), ("vibration", {}), ("vibration_band", {}),
-         ("field", {})]
+         ("field", {}), ("vibration", {"vibration_pulses": 30.0, "vibration_hz": [150.0]})]
 
 
 def scored(rec) -> np.ndarray:

@@ -43,6 +43,7 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
     kf->itone = config->body_order + 4;
     for (i = 0; i < RLGD_IQ_PADDED_STATES; ++i) kf->gain[i] = (rlgd_real)(i < num_gains ? gain[i] : 0.0);
     kf->n_padded = (num_gains + 3) / 4 * 4;
+    kf->agile_on = 0;
     kf->omega_start = (rlgd_real)config->omega;
     kf->omega_lo = (rlgd_real)(config->omega - config->track_limit);
     kf->omega_hi = (rlgd_real)(config->omega + config->track_limit);
@@ -52,6 +53,71 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
         kf->tone_omega[i] = (rlgd_real)(i < config->num_tones ? config->tone_omega[i] : 0.0);
     }
     rlgd_iqkf_reset(kf);
+    return RLGD_OK;
+}
+
+rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
+                                  const double *q, const double *inflate, int n, double r,
+                                  double sigma, double tol, int max_len, int holdoff,
+                                  int max_triggers, double twin_sigma, int window,
+                                  double spike_sigma)
+{
+    int i, j, h;
+    double s, kmax = 0.0;
+    if (kf == 0) return RLGD_ERR_NULL;
+    kf->agile = 0;
+    kf->agile_len = 0;
+    if (!enable) {
+        kf->agile_on = 0;
+        return RLGD_OK;
+    }
+    if (p_quiet == 0 || q == 0 || inflate == 0) return RLGD_ERR_NULL;
+    if (n != kf->n || num_p != n * n) return RLGD_ERR_RANGE;
+    if (!(isfinite(r) && r > 0.0 && isfinite(sigma) && sigma > 0.0 && isfinite(tol) && tol >= 0.0))
+        return RLGD_ERR_RANGE;
+    if (max_len < 1 || holdoff < 0 || max_triggers < 1) return RLGD_ERR_RANGE;
+    if (!(twin_sigma >= 0.0)) return RLGD_ERR_RANGE;
+    if (window < 1 || window > RLGD_IQ_MAX_WINDOW) return RLGD_ERR_RANGE;
+    if (!(spike_sigma > 0.0)) return RLGD_ERR_RANGE; /* +inf: the window's test alone */
+    for (i = 0; i < n; ++i) {
+        if (!(isfinite(q[i]) && q[i] >= 0.0 && isfinite(inflate[i]) && inflate[i] >= 0.0))
+            return RLGD_ERR_RANGE;
+        if (!(p_quiet[i * n + i] > 0.0)) return RLGD_ERR_RANGE; /* a covariance: positive diagonal */
+        for (j = 0; j < n; ++j)
+            if (!isfinite(p_quiet[i * n + j]) || p_quiet[i * n + j] != p_quiet[j * n + i])
+                return RLGD_ERR_RANGE;
+    }
+    /* S = H P H' + r, H = 1 at the angle, the phasor's in-phase part and each tone's */
+    s = r;
+    for (i = 0; i < n; ++i) {
+        if (!(i == 0 || i == kf->config.body_order || (i >= kf->itone && (i - kf->itone) % 2 == 0)))
+            continue;
+        for (h = 0; h < n; ++h) {
+            if (h == 0 || h == kf->config.body_order || (h >= kf->itone && (h - kf->itone) % 2 == 0))
+                s += p_quiet[i * n + h];
+        }
+    }
+    for (i = 0; i < n; ++i) {
+        kf->q[i] = (rlgd_real)q[i];
+        kf->inflate[i] = (rlgd_real)inflate[i];
+        for (j = 0; j < n; ++j) kf->p_quiet[i * n + j] = (rlgd_real)p_quiet[i * n + j];
+        if (fabs((double)kf->gain[i]) > kmax) kmax = fabs((double)kf->gain[i]);
+    }
+    kf->r = (rlgd_real)r;
+    kf->s_quiet = (rlgd_real)s;
+    kf->sigma2 = (rlgd_real)(sigma * sigma);
+    kf->gain_tol = (rlgd_real)(tol * kmax);
+    kf->agile_max = max_len;
+    kf->agile_holdoff = holdoff;
+    kf->agile_max_triggers = max_triggers;
+    kf->twin_limit2 = (rlgd_real)(twin_sigma * twin_sigma * s);
+    kf->window = window;
+    kf->spike2 = (rlgd_real)(spike_sigma * spike_sigma);
+    kf->wpos = 0;
+    kf->esum = 0;
+    for (i = 0; i < RLGD_IQ_MAX_WINDOW; ++i) kf->ebuf[i] = 0;
+    kf->agile_on = 1;
+    kf->arm_in = holdoff;
     return RLGD_OK;
 }
 
@@ -75,8 +141,95 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     int i;
     for (i = 0; i < RLGD_IQ_PADDED_STATES; ++i) kf->x[i] = 0;
     kf->count = 0;
+    kf->agile = 0;
+    kf->agile_len = 0;
+    kf->agile_events = 0;
+    kf->agile_samples = 0;
+    kf->arm_in = kf->agile_on ? kf->agile_holdoff : 0;
+    kf->agile_triggers = 0;
+    kf->agile_aborts = 0;
+    kf->wpos = 0;
+    kf->esum = 0;
+    for (i = 0; i < RLGD_IQ_MAX_WINDOW; ++i) kf->ebuf[i] = 0;
     kf->recoveries = 0;
     set_rotations(kf, kf->omega_start);
+}
+
+/* v <- F v for a vector of n values `stride` apart (a column or a row of the covariance): the same
+ * Taylor step and rotations as the state's prediction. */
+static void apply_f(const rlgd_iqkf *kf, rlgd_real *v, int stride)
+{
+    const int nb = kf->config.body_order, n = kf->n;
+    rlgd_real c, s, a, b;
+    int i, h;
+#define V(k) v[(k) * stride]
+    if (nb == 4) {
+        V(0) += V(1) + (rlgd_real)0.5 * V(2) + V(3) * (rlgd_real)(1.0 / 6.0);
+        V(1) += V(2) + (rlgd_real)0.5 * V(3);
+        V(2) += V(3);
+    } else if (nb == 3) {
+        V(0) += V(1) + (rlgd_real)0.5 * V(2);
+        V(1) += V(2);
+    } else {
+        V(0) += V(1);
+    }
+    c = kf->rot[0][0];
+    s = kf->rot[0][1];
+    a = V(nb) + V(nb + 2);
+    b = V(nb + 1) + V(nb + 3);
+    V(nb) = c * a - s * b;
+    V(nb + 1) = s * a + c * b;
+    a = V(nb + 2);
+    b = V(nb + 3);
+    V(nb + 2) = c * a - s * b;
+    V(nb + 3) = s * a + c * b;
+    for (h = 0, i = kf->itone; i < n; ++h, i += 2) {
+        c = kf->rot[1 + h][0];
+        s = kf->rot[1 + h][1];
+        a = V(i);
+        b = V(i + 1);
+        V(i) = c * a - s * b;
+        V(i + 1) = s * a + c * b;
+    }
+#undef V
+}
+
+/* ph = P H' (H: 1 at the angle, the phasor's in-phase part and each tone's); returns H P H'. */
+static rlgd_real cov_ph(rlgd_iqkf *kf)
+{
+    const int nb = kf->config.body_order, n = kf->n;
+    const rlgd_real *p = kf->p;
+    rlgd_real hph = 0;
+    int i, j;
+    for (i = 0; i < n; ++i) {
+        rlgd_real t = p[i * n] + p[i * n + nb];
+        for (j = kf->itone; j < n; j += 2) t += p[i * n + j];
+        kf->ph[i] = t;
+    }
+    hph = kf->ph[0] + kf->ph[nb];
+    for (j = kf->itone; j < n; j += 2) hph += kf->ph[j];
+    return hph;
+}
+
+/* The agile step's update: x += K e with K = P H' / S, P <- P - P H' H P / S; returns whether the
+ * gain is back within tolerance of the fixed one. */
+static int agile_update(rlgd_iqkf *kf, rlgd_real s, rlgd_real e)
+{
+    const int n = kf->n;
+    rlgd_real *p = kf->p, *x = kf->x;
+    const rlgd_real inv = (rlgd_real)1 / s;
+    int i, j, near = 1;
+    for (i = 0; i < n; ++i) {
+        const rlgd_real k = kf->ph[i] * inv;
+        const rlgd_real d = k - kf->gain[i];
+        x[i] += k * e;
+        if (d > kf->gain_tol || -d > kf->gain_tol) near = 0;
+    }
+    for (i = 0; i < n; ++i) { /* the upper triangle, mirrored: P stays exactly symmetric */
+        const rlgd_real a = kf->ph[i] * inv;
+        for (j = i; j < n; ++j) p[j * n + i] = p[i * n + j] -= a * kf->ph[j];
+    }
+    return near;
 }
 
 /* The frequency tracker: the envelope rate p' holds the phase slope of the dither against the
@@ -148,6 +301,78 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
             t[0] = c * a - s * b;
             t[1] = s * a + c * b;
             e -= t[0];
+        }
+    }
+    if (kf->agile_on) {
+        /* Agility: the innovation against the variance the filter predicts for it. */
+        rlgd_real sv = kf->s_quiet;
+        if (kf->agile) {
+            rlgd_real *p = kf->p, *xq = kf->xq, eq;
+            for (i = 0; i < n; ++i) apply_f(kf, p + i, n);     /* P <- F P */
+            for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1); /* P <- P F' */
+            for (i = 0; i < n; ++i) {                          /* symmetric again, + Q */
+                int j;
+                for (j = i + 1; j < n; ++j)
+                    p[j * n + i] = p[i * n + j] = (rlgd_real)0.5 * (p[i * n + j] + p[j * n + i]);
+                p[i * n + i] += kf->q[i];
+            }
+            sv = cov_ph(kf) + kf->r;
+            /* the fixed-gain filter beside it */
+            xq[0] -= dz;
+            apply_f(kf, xq, 1);
+            eq = -(xq[0] + xq[nb]);
+            for (i = kf->itone; i < n; i += 2) eq -= xq[i];
+            for (i = 0; i < n; ++i) xq[i] += K[i] * eq;
+            kf->eq2 += eq * eq;
+            ++kf->eq_count;
+        }
+        /* the innovations' sum over the window (summed afresh once a window: no drift) */
+        kf->esum += e - kf->ebuf[kf->wpos];
+        kf->ebuf[kf->wpos] = e;
+        if (++kf->wpos >= kf->window) {
+            kf->wpos = 0;
+            kf->esum = 0;
+            for (i = 0; i < kf->window; ++i) kf->esum += kf->ebuf[i];
+        }
+        if (kf->arm_in > 0) {
+            --kf->arm_in;
+        } else if (kf->esum * kf->esum > kf->sigma2 * (rlgd_real)kf->window * sv ||
+                   e * e > kf->spike2 * sv) {
+            if (!kf->agile) {
+                for (i = 0; i < n * n; ++i) kf->p[i] = kf->p_quiet[i];
+                for (i = 0; i < n; ++i) kf->xq[i] = x[i] + K[i] * e; /* its update of this sample */
+                kf->agile = 1;
+                kf->agile_triggers = 0;
+                kf->eq2 = 0;
+                kf->eq_count = 0;
+                ++kf->agile_events;
+            }
+            kf->agile_len = 0;
+            /* the window restarts: only what the filter does after this trigger counts next */
+            for (i = 0; i < kf->window; ++i) kf->ebuf[i] = 0;
+            kf->esum = 0;
+            if (++kf->agile_triggers > kf->agile_max_triggers &&
+                kf->eq2 <= kf->twin_limit2 * (rlgd_real)kf->eq_count) {
+                /* no shock: the fixed-gain filter beside explains the data (a body that moved would
+                 * leave it far behind): its state back, agility waits as after a reset */
+                for (i = 0; i < n; ++i) x[i] = kf->xq[i];
+                kf->agile = 0;
+                ++kf->agile_aborts;
+                kf->arm_in = kf->agile_holdoff << (kf->agile_aborts < 6 ? kf->agile_aborts : 6);
+                return x[0];
+            }
+            if (kf->agile_triggers > kf->agile_max_triggers) { /* real motion: count afresh */
+                kf->agile_triggers = 1;
+                kf->eq2 = 0;
+                kf->eq_count = 0;
+            }
+            for (i = 0; i < n; ++i) kf->p[i * n + i] += kf->inflate[i];
+            sv = cov_ph(kf) + kf->r;
+        }
+        if (kf->agile) {
+            ++kf->agile_samples;
+            if (agile_update(kf, sv, e) || ++kf->agile_len >= kf->agile_max) kf->agile = 0;
+            return x[0]; /* the tracker waits while agile: p' is not the dither's alone then */
         }
     }
     /* Update with the measurement Z(k) - Z(k) = 0, four states at a time (the gains past n are 0
@@ -235,6 +460,22 @@ void rlgd_iqpipe_recovery_burst(const rlgd_iqpipe *p, int64_t *first, int64_t *l
     *first = p->recovery_log.burst_first;
     *last = p->recovery_log.burst_last;
 }
+
+rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_quiet, int num_p,
+                                    const double *q, const double *inflate, int n, double r,
+                                    double sigma, double tol, int max_len, int holdoff,
+                                    int max_triggers, double twin_sigma, int window,
+                                  double spike_sigma)
+{
+    if (p == 0) return RLGD_ERR_NULL;
+    return rlgd_iqkf_set_agility(&p->kf, enable, p_quiet, num_p, q, inflate, n, r, sigma, tol,
+                                 max_len, holdoff, max_triggers, twin_sigma, window,
+                                 spike_sigma);
+}
+
+int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p) { return p->kf.agile_events; }
+int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p) { return p->kf.agile_samples; }
+int64_t rlgd_iqpipe_agile_aborts(const rlgd_iqpipe *p) { return p->kf.agile_aborts; }
 
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
 {

@@ -25,7 +25,9 @@
  * The angle state is held relative to the newest count (re-origined every sample by the exact
  * integer increment), so nothing depends on the counter's absolute value, in float as in double.
  *
- * Memory: the caller owns an rlgd_iqkf (under 1 kB) or an rlgd_iqpipe (the same plus the FIR).
+ * Memory: the caller owns an rlgd_iqkf (about 2 (RLGD_IQ_MAX_STATES)^2 reals: 9.4 kB in double with
+ * the default 8 tones; compile with a smaller RLGD_IQ_MAX_TONES for less) or an rlgd_iqpipe (the
+ * same plus the FIR).
  */
 #ifndef RLGD_IQKF_H
 #define RLGD_IQKF_H
@@ -42,6 +44,8 @@ extern "C" {
 #define RLGD_IQ_MAX_STATES (8 + 2 * RLGD_IQ_MAX_TONES)
 /* ... rounded up to a multiple of 4: the update runs four states at a time */
 #define RLGD_IQ_PADDED_STATES ((RLGD_IQ_MAX_STATES + 3) / 4 * 4)
+/* longest innovation window of agility's trigger (whole dither periods: 35 samples at 343 Hz) */
+#define RLGD_IQ_MAX_WINDOW 64
 
 typedef struct {
     double omega;        /* dither frequency at the start, rad/sample, in (0, pi) */
@@ -72,6 +76,37 @@ typedef struct {
     rlgd_real gain[RLGD_IQ_PADDED_STATES];    /* K (0 past n) */
     rlgd_real x[RLGD_IQ_PADDED_STATES];       /* state; x[0] = theta(k) - Z(k), pulses */
     rlgd_real rot[1 + RLGD_IQ_MAX_TONES][2];  /* cos, sin of each rotation */
+    /* Agility (rlgd_iqkf_set_agility): while `agile`, the Kalman covariance p runs beside the state
+     * and its gain replaces K; off (agile_on = 0) the step is the fixed-gain one alone. */
+    int agile_on;                             /* agility configured */
+    int agile;                                /* an episode is running */
+    int agile_len;                            /* samples of the running episode */
+    int agile_max;                            /* longest episode, samples */
+    int agile_holdoff;                        /* samples after a reset before agility arms */
+    int agile_max_triggers;                   /* triggers in one episode beyond which it is no shock */
+    int agile_triggers;                       /* triggers in the running episode */
+    int eq_count;                             /* the twin's innovations summed in eq2 */
+    rlgd_real eq2;                            /* sum of the fixed-gain twin's squared innovations */
+    rlgd_real twin_limit2;                    /* twin_sigma^2 S_quiet, pulses^2 */
+    int window;                               /* innovations summed by the trigger */
+    rlgd_real spike2;                         /* ... or one innovation: e^2 > spike2 S */
+    int wpos;                                 /* next slot of ebuf */
+    rlgd_real esum;                           /* sum of ebuf */
+    rlgd_real ebuf[RLGD_IQ_MAX_WINDOW];       /* the last `window` innovations, pulses */
+    int64_t agile_aborts;                     /* episodes abandoned as no shock */
+    int arm_in;                               /* samples until agility arms (again) */
+    int64_t agile_events;                     /* episodes begun since the last reset */
+    int64_t agile_samples;                    /* samples spent agile since the last reset */
+    rlgd_real sigma2;                         /* trigger: e^2 > sigma2 S */
+    rlgd_real s_quiet;                        /* steady-state innovation variance, pulses^2 */
+    rlgd_real r;                              /* measurement noise variance, pulses^2 */
+    rlgd_real gain_tol;                       /* episode ends when every |K_i - gain_i| <= this */
+    rlgd_real q[RLGD_IQ_MAX_STATES];          /* process noise variances (Q is diagonal) */
+    rlgd_real inflate[RLGD_IQ_MAX_STATES];    /* variances added to p at each trigger */
+    rlgd_real ph[RLGD_IQ_MAX_STATES];         /* scratch: p H' */
+    rlgd_real xq[RLGD_IQ_MAX_STATES];         /* while agile: the fixed-gain filter's state beside */
+    rlgd_real p_quiet[RLGD_IQ_MAX_STATES * RLGD_IQ_MAX_STATES]; /* steady-state prior covariance */
+    rlgd_real p[RLGD_IQ_MAX_STATES * RLGD_IQ_MAX_STATES];       /* running prior covariance */
     int64_t recoveries;                       /* times the state blew up and was reset (step) */
 } rlgd_iqkf;
 
@@ -93,8 +128,40 @@ rlgd_status rlgd_iqkf_init_checked(uint64_t build_key, size_t object_size, rlgd_
     rlgd_iqkf_init_checked(RLGD_BUILD_KEY, sizeof(rlgd_iqkf), kf, config, gain, num_gains)
 #endif
 
-/* Back to the initial state: every state 0, the frequency the configuration's. */
+/* Back to the initial state: every state 0, the frequency the configuration's, no agile episode
+ * running (the agility settings are kept). */
 void rlgd_iqkf_reset(rlgd_iqkf *kf);
+
+/* Agility: when the body does what the quiet model does not expect (a shock, a manoeuvre), the
+ * estimator becomes a full Kalman filter for a while and then the fixed-gain one again.
+ * Every sample the sum E of the last `window` innovations (a dither period: what the dither, its
+ * harmonics or a jump of its amplitude leave in the innovations averages out over it, a body that
+ * moved does not) is tested against the variance the filter predicts for it (window S, S = H P H'
+ * + r: the steady state's while quiet, the running covariance's while agile): E^2 > sigma^2
+ * window S, or one innovation beyond spike_sigma (a shock's first samples, before the window has
+ * seen enough of it: e^2 > spike_sigma^2 S), starts an episode, or renews the running one: the covariance P (the steady-state
+ * prior p_quiet when an episode starts) gets `inflate` added to its diagonal, and from then on
+ * P <- F P F' + Q, K = P H' / S, x += K e, P <- P - K S K' run every sample, this sample's update
+ * already with K. The episode ends (the fixed gain K_q again, the same state) when every
+ * |K_i - K_q,i| <= tol max_i |K_q,i|, or after max_len samples since the last trigger. The fixed-gain
+ * filter runs on beside it from its state at the start: an episode that needs more than
+ * max_triggers triggers while that filter's innovations stay within twin_sigma sqrt(S_quiet) RMS
+ * is no shock (a dither the model does not describe, which the inflated body would take; a body
+ * that moved leaves the fixed-gain filter far behind): it is abandoned, the fixed-gain filter's
+ * state taken back, and agility waits
+ * holdoff samples as after a reset, twice as long after each abandoned episode (up to 64 times). The frequency tracker waits while agile. The inflation only ever adds uncertainty to a consistent covariance, so x' P^-1 x of the
+ * error never grows (docs/zero_latency_estimator.md, section 5.2, the stability argument).
+ *   p_quiet: n x n, row-major (the design's steady-state prior covariance, whose gain K_q the
+ *            filter holds); q: n process noise variances (the model's Q, diagonal); inflate: n
+ *            variances >= 0, pulses^2 (per sample^i for derivative i); r > 0, pulses^2; sigma > 0;
+ *            tol >= 0; max_len >= 1 samples. n = rlgd_iqkf_num_states. Cost while agile: about
+ *            4 n^2 multiply-adds a sample (n = 12: ~600), otherwise one comparison.
+ * enable = 0 turns agility off (the other arguments are then not read). Ends a running episode. */
+rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
+                                  const double *q, const double *inflate, int n, double r,
+                                  double sigma, double tol, int max_len, int holdoff,
+                                  int max_triggers, double twin_sigma, int window,
+                                  double spike_sigma);
 
 /* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
  * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. When that or the
@@ -146,6 +213,16 @@ rlgd_status rlgd_iqpipe_init_checked(uint64_t build_key, size_t object_size, rlg
                              gain, num_gains)
 #endif
 void rlgd_iqpipe_reset(rlgd_iqpipe *p);
+/* rlgd_iqkf_set_agility on the pipeline's estimator; the agile episodes begun, the samples spent
+ * agile and the episodes abandoned since the last reset. */
+rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_quiet, int num_p,
+                                    const double *q, const double *inflate, int n, double r,
+                                    double sigma, double tol, int max_len, int holdoff,
+                                  int max_triggers, double twin_sigma, int window,
+                                  double spike_sigma);
+int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p);
+int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p);
+int64_t rlgd_iqpipe_agile_aborts(const rlgd_iqpipe *p);
 void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out);
 
 /* How many times the estimator's state blew up and was reset (rlgd_iqkf_step) since init or reset. */

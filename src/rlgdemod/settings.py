@@ -353,6 +353,13 @@ class KalmanIQSettings:
         True, "", "pick iq_q_body, iq_q_envelope, iq_q_phasor on the record's first 4 s "
         "(1 or 0 on the command line); giving any of them turns it off", type="bool", check=flag,
         default_text="True (1)")
+    iq_agile: bool = _setting(
+        True, "", "agility: after a shock or manoeuvre the quiet model does not expect, a full Kalman "
+        "filter until it is quiet again (1 or 0 on the command line)", type="bool", check=flag,
+        default_text="True (1)")
+    iq_agile_sigma: float = _setting(
+        5.0, "sigma", "agility starts when the innovations summed over whole dither periods are "
+        "beyond this many sigma", check=positive)
 
 
 def _hp_hz():

@@ -282,6 +282,12 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_iqpipe_init_checked": (i, [key, size, p, _c_double_p, i,
                                          ctypes.POINTER(IQKFConfig), _c_double_p, i]),
         "rlgd_iqpipe_reset": (v, [p]),
+        "rlgd_iqpipe_set_agility": (i, [p, i, _c_double_p, i, _c_double_p, _c_double_p, i,
+                                        ctypes.c_double, ctypes.c_double, ctypes.c_double, i, i,
+                                        i, ctypes.c_double, i, ctypes.c_double]),
+        "rlgd_iqpipe_agile_events": (i64, [p]),
+        "rlgd_iqpipe_agile_samples": (i64, [p]),
+        "rlgd_iqpipe_agile_aborts": (i64, [p]),
         "rlgd_iqpipe_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
                                     _c_double_p, _c_double_p]),
         "rlgd_pipeline_process": (v, [p, _c_int64_p, i64, _c_double_p, _c_double_p, _c_double_p,
@@ -711,6 +717,8 @@ class IQPipeline(_CoreObject):
         The estimator's design (its ``config`` and ``gain``).
     precision : {"double", "float"}
         Which build of the core computes.
+    agile_sigma : float, optional
+        The agility threshold instead of the design's (tuning runs with a higher one).
     guard : bool or dict
         The read-error guard in front of it, predicting with the estimator's own state (True: the
         :data:`GUARD_DEFAULTS`; a dict overrides them, with ``enabled`` False to let every count
@@ -723,7 +731,7 @@ class IQPipeline(_CoreObject):
     _sizeof_name = "rlgd_sizeof_iqpipe"
 
     def __init__(self, fir_taps: np.ndarray, design, precision: str = "double", guard=True,
-                 fs: float = 4000.0):
+                 fs: float = 4000.0, agile_sigma: float | None = None):
         self._alloc(precision)
         taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
         cfg = _iq_config(design)
@@ -739,11 +747,31 @@ class IQPipeline(_CoreObject):
             _ptr(taps, ctypes.c_double), len(taps), ctypes.byref(cfg),
             _ptr(self._gain, ctypes.c_double), len(self._gain))
         _check(self._lib, status, "rlgd_iqpipe_init")
+        ag = getattr(design, "agility", None)
+        if ag is not None:
+            n = len(self._gain)
+            self._agility = [np.ascontiguousarray(ag[k], dtype=np.float64)
+                             for k in ("p_quiet", "q", "inflate")]
+            p_quiet, q, inflate = self._agility
+            sigma = ag["sigma"] if agile_sigma is None else agile_sigma
+            status = self._lib.rlgd_iqpipe_set_agility(
+                self._address, 1, _ptr(p_quiet, ctypes.c_double), p_quiet.size,
+                _ptr(q, ctypes.c_double), _ptr(inflate, ctypes.c_double), n, ag["r"], sigma,
+                ag["tol"], ag["max_len"], ag["holdoff"], ag["max_triggers"],
+                ag["twin_sigma"], ag["window"], ag["spike_sigma"])
+            _check(self._lib, status, "rlgd_iqpipe_set_agility")
 
     def reset(self) -> None:
         self._lib.rlgd_iqpipe_reset(self._address)
         if self.guard is not None:
             self.guard.reset()
+
+    def agile_counts(self) -> tuple[int, int, int]:
+        """(agile episodes begun, samples spent agile, episodes abandoned) since the last reset."""
+        a = self._address
+        return (int(self._lib.rlgd_iqpipe_agile_events(a)),
+                int(self._lib.rlgd_iqpipe_agile_samples(a)),
+                int(self._lib.rlgd_iqpipe_agile_aborts(a)))
 
     def recoveries(self) -> int:
         """Times the estimator's state blew up and was reset (rlgd_iqkf_step) since init or reset."""

@@ -49,13 +49,71 @@ la = lazy_module("scipy.linalg")  # imported at the first design (rlgdemod.lazy)
 #: untuned values; ``tune`` picks them from the record).
 DEFAULT_IQ = defaults(KalmanIQSettings)
 
+#: Agility (``rlgd_iqkf_set_agility``): the standard deviations added to the body states' covariance
+#: at each trigger, pulses, pulses/sample, pulses/sample^2, pulses/sample^3 (a shock of 200 deg/s in
+#: 5 ms is 19 pulses/sample^2 at 4 kHz and 0.466 arcsec/pulse; repeated triggers add more).
+AGILE_INFLATE = (30.0, 30.0, 20.0, 2.0)
+
+#: Agility ends when every gain is within this fraction of the largest steady-state gain ...
+AGILE_GAIN_TOL = 1e-4
+
+#: ... or after this many samples since the last trigger.
+AGILE_MAX_SAMPLES = 16384
+
+#: An episode that needs more triggers than this is no shock (a shock's edges take 4 to 7): a dither
+#: the model does not describe, which the inflated body would take over. It is abandoned: the
+#: fixed-gain filter, run beside it, gives its state back, and agility waits as after a reset.
+AGILE_MAX_TRIGGERS = 16
+
+#: ... but only while the fixed-gain filter beside it explains the data within this many sigma, RMS
+#: over the episode: a body that really moved leaves it hundreds of pulses behind.
+AGILE_TWIN_SIGMA = 30.0
+
+#: The trigger sums the innovations over whole dither periods (the number of samples closest to a
+#: whole number of periods, at most this: 35 at 343 Hz and 4 kHz, 40 at 700 Hz):
+#: the dither's own residue (a drive jump of noise injection, a harmonic) averages out over it, a
+#: body that moved does not (the C core's RLGD_IQ_MAX_WINDOW).
+AGILE_MAX_WINDOW = 64
+
+#: ... or when a single innovation is beyond this many sigma: a shock's first samples, before the
+#: window has seen enough of it.
+AGILE_SPIKE_SIGMA = 15.0
+
+#: Agility arms once the fixed-gain filter's start-up transient (from a zero state, the dither not
+#: yet learnt) has decayed to this fraction: a start is not a shock, and inflating the body alone
+#: while the dither is still unknown would hand the dither to the body.
+AGILE_ARM_DECAY = 1e-3
+
+#: Tuning runs each candidate with agility at this threshold, sigma: shocks (tens of sigma) still
+#: start an episode, so a shock in the window does not wreck the candidate's score, but the ordinary
+#: manoeuvres that the candidates themselves must follow do not.
+TUNE_AGILE_SIGMA = 20.0
+
+#: Smoothed FIR acceleration, pulses/sample^2, from which on motion is a shock (agility's business):
+#: 1 pulse/sample^2 = 2071 deg/s^2 at 4 kHz and 0.466 arcsec/pulse, 5x the radar scan's 400 deg/s^2
+#: steps; the simulator's 200 deg/s shock with 5 ms edges reads 9.9. Tuning scores no sample within
+#: SHOCK_PAD samples of one, and the manoeuvre guard does not take one for a manoeuvre.
+SHOCK_ACCEL = 1.0
+
+#: Samples around a shock that tuning leaves out (the FIR's length and the smoothing, each side).
+SHOCK_PAD = 128
+
+#: Tuning's second criterion, the innovations' likelihood: when a candidate with the same dither
+#: model and a more agile body explains the innovations better than the FIR-aligned choice by more
+#: than this (mean negative log-likelihood per sample, nats), it is taken instead: body vibration
+#: that the FIR's 30 Hz pass band hides is angle (docs/zero_latency_estimator.md, section 5.3).
+NLL_MARGIN = 0.05
+
 #: Candidates :func:`tune_iqkf` tries: (iq_q_body, iq_q_envelope, iq_q_phasor). Four dither models,
 #: from stiff (a steady drive: the phasor hardly moves, so a step of body acceleration cannot hide in
 #: it) to loose (strong noise injection), times seven body-noise levels from a gyro at rest to
 #: 400 deg/s^2 acceleration steps. The stiff model is what reaches the radar scan's target: with the
 #: loose ones an acceleration step is partly taken for a dither change (docs/zero_latency_estimator.md).
+#: Then, for angular vibration (up to 150 Hz and 30 pulses at a 343 Hz dither), four more agile
+#: bodies with the two stiffer dither models; only the likelihood criterion picks them.
 TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3)
-                        for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5)))
+                        for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5))) + \
+    tuple((qb, qe, qp) for qb in (1e-2, 3e-2, 0.1, 0.3) for qe, qp in ((3e-4, 0.02), (3e-3, 0.1)))
 
 #: The smallest iq_q_body that follows the simulator's manoeuvres (turntable 200 deg/s^2, radar scan
 #: 400 deg/s^2 acceleration steps) at least as well as the paper's method, RMS and max: the untuned
@@ -108,6 +166,10 @@ class IQDesign:
         The C core's ``rlgd_iqkf_config`` fields.
     dropped : list of str
         Tones left out of the model, with the reason.
+    agility : dict or None
+        ``rlgd_iqkf_set_agility``'s arguments (``p_quiet``, ``q``, ``inflate``, ``r``, ``sigma``,
+        ``tol``, ``max_len``, ``holdoff``, ``max_triggers``) and the closed loop's spectral radius, or None when
+        ``iq_agile`` is off.
     """
 
     fs: float
@@ -124,6 +186,7 @@ class IQDesign:
     innovation_var: float
     config: dict = field(default_factory=dict)
     dropped: list = field(default_factory=list)
+    agility: dict | None = None
 
     @property
     def num_states(self) -> int:
@@ -206,9 +269,11 @@ def design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> IQ
     except (TypeError, ValueError):
         return _design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **settings)
     d = _design_cached(key)
+    agility = None if d.agility is None else {k: (v.copy() if isinstance(v, np.ndarray) else v)
+                                              for k, v in d.agility.items()}
     return replace(d, F=d.F.copy(), H=d.H.copy(), Q=d.Q.copy(), gain=d.gain.copy(), P=d.P.copy(),
                    config=dict(d.config), tone_mult=list(d.tone_mult), tones_hz=list(d.tones_hz),
-                   dropped=list(d.dropped))
+                   dropped=list(d.dropped), agility=agility)
 
 
 @lru_cache(maxsize=128)
@@ -262,6 +327,10 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     tl = float(s["iq_track_limit_hz"])
     if not (math.isfinite(tl) and tl >= 0):
         raise InputError(f"iq_track_limit_hz must be >= 0 Hz, got {s['iq_track_limit_hz']!r}")
+    agile = s["iq_agile"]
+    if not isinstance(agile, (bool, np.bool_, int)) or agile not in (0, 1):
+        raise InputError(f"iq_agile must be True or False, got {agile!r}")
+    sigma = _positive("iq_agile_sigma", s["iq_agile_sigma"])
     mult, tones_hz, dropped = _tones(fs, fd, int(mh), coupled_hz)
     if len(mult) > _core.MAX_IQ_TONES:  # the compiled capacity
         raise InputError(f"{len(mult)} tones to model, more than the core's {_core.MAX_IQ_TONES}")
@@ -290,16 +359,87 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     config = {"omega": w, "body_order": nb, "num_tones": len(mult), "tone_mult": list(mult),
               "tone_omega": [2 * math.pi * f / fs for f in tones_hz],
               "track_gain": tg, "track_block": int(tb), "track_limit": 2 * math.pi * tl / fs}
+    agility = None
+    if agile:
+        inflate = np.zeros(F.shape[0])
+        inflate[:nb] = np.square(AGILE_INFLATE[:nb])
+        rho = float(np.max(np.abs(np.linalg.eigvals(F - np.outer(K, H) @ F))))
+        holdoff = int(min(math.ceil(math.log(AGILE_ARM_DECAY) / math.log(rho)), 1 << 20))
+        agility = {"p_quiet": 0.5 * (P + P.T), "q": np.array(qdiag), "inflate": inflate, "r": r,
+                   "sigma": sigma, "tol": AGILE_GAIN_TOL, "max_len": AGILE_MAX_SAMPLES,
+                   "holdoff": holdoff, "max_triggers": AGILE_MAX_TRIGGERS,
+                   "twin_sigma": AGILE_TWIN_SIGMA,
+                   "window": _whole_periods(fs / fd), "spike_sigma": AGILE_SPIKE_SIGMA,
+                   "closed_loop_radius": rho}
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
                     F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
-                    dropped=dropped)
+                    dropped=dropped, agility=agility)
+
+
+def agility_check(design: IQDesign, triggers=(1, 4, 16)) -> list[dict]:
+    """The stability numbers of an agile episode (docs/zero_latency_estimator.md, section 5.2).
+
+    Along an episode the error's ``V = e' P^-1 e`` (``P`` the running prior covariance) never
+    grows, and a trigger only lowers it (``P + dP >= P``); the one step that can raise it is the
+    episode's end, the switch from the running gain back to the fixed one (metric ``P_quiet``).
+    For an episode of ``m`` triggers in a row from the steady state (``P_0 = P_quiet + m dP``), with
+    no further trigger until the gain is back within tolerance, this returns the episode's length
+    and ``growth = || P_quiet^-1/2 Phi P_0^1/2 ||^2``: the largest factor by which ``V_quiet`` can
+    differ after the episode from ``V`` at its start (``Phi`` the error's transition over the
+    episode). Below 1, an episode contracts the error whatever it was.
+
+    Returns ``[{"triggers": m, "samples": L, "growth": g, "end_factor": c}, ...]`` where ``c`` is
+    the largest eigenvalue of ``P_quiet^-1 P_end`` (the end's own jump, compensated by the episode).
+    """
+    ag = design.agility
+    if ag is None:
+        raise InputError("the design has no agility (iq_agile=False)")
+    F, H, r = design.F, design.H, ag["r"]
+    n = design.num_states
+    Q = np.diag(ag["q"])
+    Pq = ag["p_quiet"]
+    tol = ag["tol"] * float(np.max(np.abs(design.gain)))
+    Lq = la.cholesky(Pq, lower=True)
+    out = []
+    for m in triggers:
+        P0 = Pq + m * np.diag(ag["inflate"])
+        P, Phi = P0.copy(), np.eye(n)
+        for k in range(ag["max_len"]):
+            ph = P @ H
+            K = ph / float(H @ ph + r)
+            Phi = F @ (np.eye(n) - np.outer(K, H)) @ Phi
+            P = F @ (P - np.outer(K, ph)) @ F.T + Q
+            P = 0.5 * (P + P.T)
+            if np.all(np.abs(K - design.gain) <= tol):
+                break
+        L0 = la.cholesky(P0, lower=True)
+        M = la.solve_triangular(Lq, Phi @ L0, lower=True)
+        c = float(la.eigh(P, Pq, eigvals_only=True)[-1])
+        out.append({"triggers": int(m), "samples": k + 1, "growth": float(np.linalg.norm(M, 2) ** 2),
+                    "end_factor": c})
+    return out
+
+
+def _whole_periods(period: float) -> int:
+    """The window, samples, closest to a whole number of dither periods of ``period`` samples, at
+    most AGILE_MAX_WINDOW: over it the dither's residue averages out."""
+    best, miss = max(1, min(int(round(period)), AGILE_MAX_WINDOW)), 1.0
+    k = 1
+    while k * period <= AGILE_MAX_WINDOW + 0.5:
+        m = int(round(k * period))
+        if 1 <= m <= AGILE_MAX_WINDOW and abs(k * period - m) / period < miss - 1e-3:
+            best, miss = m, abs(k * period - m) / period
+        k += 1
+    return best
 
 
 def iqkf_reference(counts, design: IQDesign) -> dict:
     """The estimator in plain NumPy, full matrices, one Python step per sample (for cross-checks).
 
-    Returns ``zero_lag`` and ``stripped`` (pulses, absolute), ``phasor`` (n, 2) and ``omega_hz``.
-    Angles are relative to the first count in float64, as the C core's are relative to the newest.
+    Returns ``zero_lag`` and ``stripped`` (pulses, absolute), ``phasor`` (n, 2), ``omega_hz``, and
+    with agility ``agile`` (bool per sample: the running covariance's gain was used) and
+    ``agile_events`` (episodes begun). Angles are relative to the first count in float64, as the C
+    core's are relative to the newest.
     """
     z = np.asarray(counts, dtype=np.int64)
     zr = (z - z[0]).astype(np.float64)
@@ -312,6 +452,18 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     out_zl, out_st = np.empty(len(z)), np.empty(len(z))
     ph, om = np.empty((len(z), 2)), np.empty(len(z))
     count = 0
+    ag = design.agility
+    P = None                      # the running covariance while agile
+    agile = np.zeros(len(z), dtype=bool)
+    events, agile_len, aborts, n_trig, xq = 0, 0, 0, 0, None
+    arm_in = ag["holdoff"] if ag is not None else 0
+    triggers = []
+    if ag is not None:
+        tol = ag["tol"] * float(np.max(np.abs(K)))
+        s_quiet = float(H @ ag["p_quiet"] @ H + ag["r"])
+        twin2 = ag["twin_sigma"] ** 2 * s_quiet
+        ebuf = [0.0] * ag["window"]
+    eq2, eq_n, esum, wpos = 0.0, 0, 0.0, 0
 
     def set_f(wn):
         R = _rot(wn)
@@ -326,8 +478,62 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     for k in range(len(z)):
         x = F @ x
         e = zr[k] - H @ x
-        x = x + K * e
-        if cfg["track_gain"] > 0:
+        if ag is not None:
+            s_k = s_quiet
+            if P is not None:
+                P = F @ P @ F.T
+                P = 0.5 * (P + P.T) + np.diag(ag["q"])   # symmetric, as the C core keeps it
+                s_k = float(H @ P @ H + ag["r"])
+                xq = F @ xq
+                eq = zr[k] - H @ xq
+                xq = xq + K * eq
+                eq2 += eq * eq
+                eq_n += 1
+            esum += e - ebuf[wpos]
+            ebuf[wpos] = e
+            wpos += 1
+            if wpos >= len(ebuf):
+                wpos = 0
+                esum = 0.0
+                for v in ebuf:
+                    esum += v
+            if arm_in > 0:
+                arm_in -= 1
+            elif (esum * esum > ag["sigma"] ** 2 * len(ebuf) * s_k
+                  or e * e > ag["spike_sigma"] ** 2 * s_k):
+                if P is None:
+                    P = ag["p_quiet"].copy()
+                    xq = x + K * e
+                    events += 1
+                    n_trig, eq2, eq_n = 0, 0.0, 0
+                agile_len = 0
+                ebuf = [0.0] * len(ebuf)
+                esum = 0.0
+                triggers.append(k)
+                n_trig += 1
+                if n_trig > ag["max_triggers"] and eq2 <= twin2 * eq_n:
+                    x, P = xq, None
+                    aborts += 1
+                    arm_in = ag["holdoff"] << min(aborts, 6)
+                    agile[k] = True
+                else:
+                    if n_trig > ag["max_triggers"]:
+                        n_trig, eq2, eq_n = 1, 0.0, 0
+                    P = P + np.diag(ag["inflate"])
+                    s_k = float(H @ P @ H + ag["r"])
+        if ag is not None and P is not None:
+            ph_ = P @ H
+            gain = ph_ / s_k
+            x = x + gain * e
+            P = P - np.outer(gain, ph_)
+            P = np.triu(P) + np.triu(P, 1).T            # the upper triangle, mirrored (as in C)
+            agile[k] = True
+            agile_len += 1
+            if np.all(np.abs(gain - K) <= tol) or agile_len >= ag["max_len"]:
+                P = None
+        elif not agile[k]:
+            x = x + K * e
+        if cfg["track_gain"] > 0 and not agile[k]:
             count += 1
             if count >= cfg["track_block"]:
                 count = 0
@@ -348,16 +554,41 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         om[k] = w
     base = float(z[0])
     return {"zero_lag": out_zl + base, "stripped": out_st + base, "phasor": ph,
-            "omega_hz": om * design.fs / (2 * math.pi)}
+            "omega_hz": om * design.fs / (2 * math.pi), "agile": agile, "agile_events": events, "agile_aborts": aborts, "triggers": triggers}
+
+
+def _accel_series(z: np.ndarray, taps: np.ndarray) -> np.ndarray:
+    """|smoothed FIR acceleration| at each sample of ``z``, pulses/sample^2 (0 where undefined)."""
+    m, d = ACCEL_SMOOTH, (len(taps) - 1) // 2
+    out = np.zeros(z.shape[0])
+    if z.shape[0] < len(taps) + m + 1:
+        return out
+    f = np.convolve((z - z[0]).astype(np.float64), taps, mode="valid")  # angle at sample j + d
+    r = np.diff(f)
+    a = np.abs(r[m:] - r[:-m]) / m
+    off = d + m // 2
+    out[off:off + a.size] = a
+    return out
+
+
+def shock_free(z: np.ndarray, taps: np.ndarray) -> np.ndarray:
+    """True at each sample of ``z`` farther than SHOCK_PAD samples from a shock (smoothed FIR
+    acceleration of SHOCK_ACCEL or more): where the aligned FIR is a fair yardstick."""
+    bad = _accel_series(np.asarray(z), np.asarray(taps, dtype=np.float64)) >= SHOCK_ACCEL
+    if not bad.any():
+        return np.ones(bad.size, dtype=bool)
+    return np.convolve(bad.astype(np.float64), np.ones(2 * SHOCK_PAD + 1), mode="same") < 0.5
 
 
 def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, int]:
-    """The largest smoothed angular acceleration of the low-passed angle, and where it is.
+    """The largest smoothed angular acceleration of the low-passed angle outside shocks, and where.
 
     The FIR output's rate (first difference) changes over ``ACCEL_SMOOTH`` samples, divided by
-    ``ACCEL_SMOOTH``: pulses/sample^2 (times fs^2 for pulses/s^2). Computed block by block, so a
-    record of any length is scanned in bounded memory. Returns ``(peak abs, sample index)``; the
-    index is that of the counts, the FIR's delay taken out.
+    ``ACCEL_SMOOTH``: pulses/sample^2 (times fs^2 for pulses/s^2). Samples within ``SHOCK_PAD`` of
+    a shock (``SHOCK_ACCEL`` or more) are left out: a shock is agility's, not tuning's, and it is
+    not a manoeuvre to tune for. Computed block by block, so a record of any length is scanned in
+    bounded memory. Returns ``(peak abs, sample index)``; the index is that of the counts, the
+    FIR's delay taken out.
 
     Examples
     --------
@@ -369,20 +600,21 @@ def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, 
     """
     z = np.asarray(counts)
     taps = np.asarray(fir_taps, dtype=np.float64)
-    n, m, d = z.shape[0], ACCEL_SMOOTH, (len(taps) - 1) // 2
-    over = len(taps) + m
-    if n < over + 1:
-        return 0.0, 0
+    n = z.shape[0]
+    ext = len(taps) + ACCEL_SMOOTH + SHOCK_PAD
     peak, where = 0.0, 0
-    for start in range(0, n - over, block):
-        seg = (z[start:start + block + over] - z[start]).astype(np.float64)
-        f = np.convolve(seg, taps, mode="valid")       # f[j]: low-passed angle at sample start + j + d
-        r = np.diff(f)
-        a = np.abs(r[m:] - r[:-m]) / m
+    for start in range(0, n, block):
+        lo, hi = max(start - ext, 0), min(start + block + ext, n)
+        a = _accel_series(z[lo:hi], taps)
+        bad = a >= SHOCK_ACCEL
+        if bad.any():
+            a = np.where(np.convolve(bad.astype(np.float64), np.ones(2 * SHOCK_PAD + 1),
+                                     mode="same") < 0.5, a, 0.0)
+        a = a[start - lo:start - lo + block]
         if a.size:
             j = int(np.argmax(a))
             if a[j] > peak:
-                peak, where = float(a[j]), start + j + d + m // 2
+                peak, where = float(a[j]), start + j
     return peak, where
 
 
@@ -390,19 +622,29 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
               coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
               candidates=TUNE_CANDIDATES, starts=(0,), guard: bool = True, gaps=None,
               **settings) -> tuple[dict, list]:
-    """Pick the noise parameters from the record itself, against the time-aligned FIR.
+    """Pick the noise parameters from the record itself: the aligned FIR, then the innovations.
 
     The FIR's output at sample ``k + D`` is the exact low-passed angle of sample ``k``; each candidate
     (``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor``) is run on the first ``seconds`` of the record
-    and scored by the RMS of ``zero_lag[k] - fir[k + D]`` after ``settle_s``. No truth is needed: this
-    is the seed paper's own yardstick, turned into a criterion. With several ``starts`` (sample
-    indices of windows of ``seconds``), a candidate's score is its worst window's: the choice must
-    hold where the record is hardest. Each run is behind the read-error guard (``guard``), as the
-    demodulation will be, so a bad count in the window scores no candidate. ``gaps`` (samples
-    missing before each count, or None) are bridged as in the demodulation, and the FIR is aligned
-    by sample number.
+    and scored by ``RMS + MAX_WEIGHT max`` of ``zero_lag[k] - fir[k + D]`` after ``settle_s``. No
+    truth is needed: this is the seed paper's own yardstick, turned into a criterion. With several
+    ``starts`` (sample indices of windows of ``seconds``), a candidate's score is its worst window's:
+    the choice must hold where the record is hardest. Each run is behind the read-error guard
+    (``guard``), as the demodulation will be, so a bad count in the window scores no candidate.
+    ``gaps`` (samples missing before each count, or None) are bridged as in the demodulation, and
+    the FIR is aligned by sample number.
 
-    Returns ``(best settings, [(candidate dict, score pulses), ...])``.
+    The FIR's 30 Hz pass band hides body motion above it (vibration), so the score alone picks a
+    body that filters vibration away. Each candidate's innovations' mean negative log-likelihood
+    per sample, ``log S + e^2 / S`` with the steady-state innovation variance ``S`` (``e`` from the
+    post-update residual, ``e = (S / r) (stripped - zero_lag)``), says when the body does more than
+    the chosen model allows: the candidate with the same dither model and a more agile body that
+    explains the innovations best is taken instead when it is better by more than ``NLL_MARGIN``.
+
+    Candidates run with agility at ``TUNE_AGILE_SIGMA`` (only a shock starts an episode), and no
+    sample near a shock is scored (:func:`shock_free`): the FIR cannot follow one.
+
+    Returns ``(best settings, [(candidate dict, score pulses, nll), ...])``.
     """
     w = max(int(round(seconds * fs)), 1)
     windows = [np.ascontiguousarray(counts[int(a): int(a) + w], dtype=np.int64) for a in starts]
@@ -417,25 +659,26 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         if z.shape[0] < s0 + d + int(0.25 * fs):
             raise InputError(f"tuning needs at least {(s0 + d) / fs + 0.25:.2f} s of record, have "
                              f"{z.shape[0] / fs:.2f} s")
+    keeps = [shock_free(z, fir_taps) for z in windows]
     scores = []
     for qb, qe, qp in candidates:
         cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
         des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
         pipe = _core.IQPipeline(fir_taps, des, precision=precision, guard={"enabled": guard},
-                                fs=fs)
-        worst = 0.0
-        for z, h in zip(windows, holes):
+                                fs=fs, agile_sigma=TUNE_AGILE_SIGMA)
+        worst, nll = 0.0, -np.inf
+        for z, h, keep in zip(windows, holes, keeps):
             pipe.reset()
             n = z.shape[0]
-            zl, fir = np.empty(n), np.empty(n)
+            zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
             held = np.zeros(n, dtype=np.uint8)
-            pipe.process(z, zl, fir, None, None, None, gaps=h, rejected=held)
+            pipe.process(z, zl, fir, st, None, None, gaps=h, rejected=held)
             # a count the guard held has the prediction as its output, by design: the first
             # sample of a slip is then off by the slip, in every candidate that caught it;
             # scoring it would favour the candidates too loose to catch it
             zl[held.astype(bool)] = np.nan
             if h is None:
-                err = zl[s0:n - d] - fir[s0 + d:]
+                err = (zl[s0:n - d] - fir[s0 + d:])[keep[s0:n - d]]
             else:  # fir[j] is the angle of sample number num[j] - D: pair it with that sample
                 num = np.cumsum(h + 1)
                 j = np.flatnonzero(np.isin(num - d, num[s0:]))
@@ -444,12 +687,26 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
                 # FIR's window over it): the score is the steady tracking, as without gaps
                 after = np.cumsum(np.bincount(num[h > 0], minlength=num[-1] + 1))
                 touched = after[num[j]] - after[np.maximum(num[i] - 2 * d, 0)] > 0
-                err = (zl[i] - fir[j])[~touched]
+                err = (zl[i] - fir[j])[~touched & keep[i]]
             err = err[np.isfinite(err)]
+            if not err.size:
+                err = np.zeros(1)
             worst = max(worst, float(np.sqrt(np.mean(err * err)) + MAX_WEIGHT * np.max(np.abs(err))))
-        scores.append((cand, worst))
-    best = min(scores, key=lambda t: t[1])[0]
-    return best, scores
+            k = keep[s0:]
+            e = ((st - zl)[s0:] * (des.innovation_var / des.r))[k]
+            e = e[np.isfinite(e)]  # (held counts: no innovation)
+            if not e.size:
+                e = np.zeros(1)
+            nll = max(nll, float(math.log(des.innovation_var)
+                                 + np.mean(e * e) / des.innovation_var))
+        scores.append((cand, worst, nll))
+    best_fir = min(scores, key=lambda t: t[1])
+    c0 = best_fir[0]
+    agiler = [t for t in scores if t[0]["iq_q_envelope"] == c0["iq_q_envelope"]
+              and t[0]["iq_q_phasor"] == c0["iq_q_phasor"] and t[0]["iq_q_body"] >= c0["iq_q_body"]]
+    best_nll = min(agiler, key=lambda t: t[2])
+    best = best_nll if best_fir[2] - best_nll[2] > NLL_MARGIN else best_fir
+    return dict(best[0]), scores
 
 
 def tune_for_stream(z: np.ndarray | None, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
@@ -511,10 +768,12 @@ def tune_for_stream(z: np.ndarray | None, fs: float, dither_hz: float, fir_taps:
                 f"manoeuvres are followed (acceleration steps of 400 deg/s^2 at 0.466 arcsec/pulse "
                 f"= 8e5 pulses/s^2 tested)")
         best["iq_q_body"] = Q_BODY_SAFE
-    rep = {"criterion": "rms + 0.1 max of zero_lag - aligned FIR, pulses (worst window)",
+    rep = {"criterion": "rms + 0.1 max of zero_lag - aligned FIR, pulses (worst window), then "
+                        "the innovations' likelihood for a more agile body (nll per sample)",
            "samples": int(min(z.shape[0], win)), "window_starts": [int(a) for a in starts],
            "accel_first_window_pulses_s2": a0 * to_si,
-           "candidates": [{**c, "score_pulses": sc} for c, sc in scores], "chosen": best}
+           "candidates": [{**c, "score_pulses": sc, "nll": nll} for c, sc, nll in scores],
+           "chosen": best}
     if note:
         rep["guard"] = note
     return rep

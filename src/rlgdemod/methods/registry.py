@@ -356,6 +356,9 @@ class _IQCore(_GuardedCore):
     def reset(self):
         self._p.reset()
         self.report["dither_hz_tracked"] = float(self.design.dither_hz)
+        if self.design.agility is not None:
+            self.report["agile_episodes"] = self.report["agile_samples"] = 0
+            self.report["agile_abandoned"] = 0
         self._guard_report()
 
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
@@ -363,6 +366,9 @@ class _IQCore(_GuardedCore):
         self._p.process(counts, zero_lag, fir, stripped, gains, omega, gaps=gaps, rejected=rejected)
         if counts.shape[0]:
             self.report["dither_hz_tracked"] = float(omega[-1] * self._fs / (2 * math.pi))
+        if self.design.agility is not None:
+            (self.report["agile_episodes"], self.report["agile_samples"],
+             self.report["agile_abandoned"]) = self._p.agile_counts()
         self._guard_report()
 
 
