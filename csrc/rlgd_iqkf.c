@@ -259,7 +259,7 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
 {
     rlgd_real *x = kf->x;
     const rlgd_real *K = kf->gain;
-    const int nb = kf->config.body_order;
+    const int nb = kf->config.body_order, n = kf->n;
     rlgd_real c, s, a, b, e;
     int i, h;
 
