@@ -293,7 +293,7 @@ void rlgd_guard_iqpipe_process(rlgd_guard *g, rlgd_iqpipe *p, const rlgd_count *
             phasor[2 * i] = (double)o.pI;
             phasor[2 * i + 1] = (double)o.pQ;
         }
-        if (omega) omega[i] = o.omega;
+        if (omega) omega[i] = (double)o.omega;
         if (rejected) rejected[i] = (unsigned char)((fl & RLGD_GUARD_HELD) != 0);
     }
 }

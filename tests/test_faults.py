@@ -37,8 +37,9 @@ def test_one_bad_sample_does_not_end_lms(turntable, precision, kind, size):
     else:
         c[k:] += int(size)
         truth[k:] += size
+    # the stripper's own recovery, behind no read-error guard (which would hold the bad sample)
     out = rlgdemod.demodulate(c, fs=rec.fs, counter_bits=rec.counter_bits, method="lms",
-                              dither_hz=343.0, precision=precision)
+                              dither_hz=343.0, precision=precision, guard=False)
     assert np.isfinite(out.zero_lag).all() and np.isfinite(out.gains).all()
     assert out.settings[0]["recoveries"] >= 1
     err = out.zero_lag[-4000:] - truth[-4000:]          # 1 s after the fault ... the end
@@ -58,7 +59,8 @@ def test_the_recovery_is_in_the_summary_and_the_saved_settings(turntable, tmp_pa
     out = tmp_path / "out.npz"
     assert main(["demod", str(src), "-o", str(out), "--method", "lms", "--dither-hz", "343"]) == 0
     text = capsys.readouterr().out
-    assert "blew up" in text and "re-initialised from the data" in text and "axis 0" in text
+    # the read-error guard holds the bad sample before the stripper sees it (issue 10)
+    assert "read-error guard: 1 samples rejected (1 read errors" in text
     assert "stable range" not in text
     import json
 

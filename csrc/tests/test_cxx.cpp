@@ -15,6 +15,7 @@
 #include "rlgd_iqkf.h"
 #include "rlgd_unwrap.h"
 #include "rlgd_build.h"
+#include "rlgd_guard.h"
 #include "rlgdemod.h"
 
 #include <cstdio>
