@@ -65,7 +65,7 @@ def test_the_recovery_is_in_the_summary_and_the_saved_settings(turntable, tmp_pa
     import json
 
     settings = json.loads(str(np.load(out)["settings"]))
-    assert settings[0]["recoveries"] >= 1
+    assert settings[0]["recoveries"] == 0 and settings[0]["read_error_guard"]["read_errors"] == 1
 
 
 @pytest.mark.parametrize("method, setting, value, precision", [
