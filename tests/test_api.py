@@ -121,9 +121,9 @@ def test_a_diverged_demodulator_pickles_as_diverged():
 def test_fs_is_required():
     counts = _record(4000)
     with pytest.raises(TypeError, match="fs"):
-        demodulate(counts, fs=4000.0)
+        demodulate(counts)
     with pytest.raises(TypeError, match="fs"):
-        Demodulator(fs=4000.0)
+        Demodulator()
     for bad in (None, 0.0, -4000.0, float("nan"), "fast"):
         with pytest.raises(rlgdemod.InputError, match="fs"):
             demodulate(counts, fs=bad)
@@ -270,7 +270,7 @@ def test_the_output_files_name_the_gains_by_the_method(tmp_path, ext, method):
 
 
 def test_compare_takes_gyro_and_refuses_an_array_without_fs():
-    from rlgdemod.metrics import compare
+    from rlgdemod.metrics.comparison import compare
 
     counts = _record(12000, axes=2)
     t = compare(counts, fs=4000.0, methods=["fir"], gyro=1, time_cost=False)
@@ -279,3 +279,20 @@ def test_compare_takes_gyro_and_refuses_an_array_without_fs():
         compare(counts, fs=4000.0, methods=["fir"], axis=1, time_cost=False)
     with pytest.raises(rlgdemod.InputError, match="fs is required"):
         compare(counts, methods=["fir"], time_cost=False)
+
+
+# short chunks (issue 15)
+
+@pytest.mark.parametrize("method", METHODS)
+def test_short_and_long_chunks_give_one_pass_bit_for_bit(method):
+    """Chunks of 1 to a few samples and long ones, mixed, are one demodulate() call's output."""
+    long_chunk = 4096
+    counts = _record(n=3 * long_chunk)
+    kw = {"dither_hz": 343.0, "counter_bits": 16, **({"tune": False} if method == "kalman-iq" else {})}
+    whole = demodulate(counts, fs=4000.0, method=method, **kw)
+    demod = Demodulator(fs=4000.0, method=method, **kw)
+    cuts = [0, 1, 2, 5, 9, 13, 17, 100, 100 + long_chunk + 1, 200 + long_chunk + 1, counts.size]
+    parts = [demod.process(counts[a:b]) for a, b in zip(cuts[:-1], cuts[1:])]
+    for field in ("zero_lag", "fir", "stripped", "gains"):
+        np.testing.assert_array_equal(np.concatenate([getattr(p, field) for p in parts]),
+                                      getattr(whole, field))

@@ -176,7 +176,7 @@ MIRRORS = {"rlgd_kalman_config": KalmanConfig, "rlgd_lms_config": LmsConfig,
            "rlgd_demod_iqkf_settings": DemodIQKFSettings, "rlgd_guard_config": GuardConfig}
 
 #: The C core's ABI version this binding is written for (csrc/rlgd_types.h, RLGD_ABI_VERSION).
-ABI_VERSION = 1
+ABI_VERSION = 2
 
 
 def check_build(lib: ctypes.CDLL, precision: str, where: str = "") -> BuildInfo:

@@ -30,10 +30,12 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
-import scipy.signal as sig
+from rlgdemod.lazy import lazy_module
 
 from rlgdemod.errors import InputError
 from rlgdemod.settings import FilterSettings, defaults
+
+sig = lazy_module("scipy.signal")  # imported at the first design (rlgdemod.lazy)
 
 #: The compiled core's capacities (csrc/rlgd_types.h).
 MAX_FIR_TAPS = 255

@@ -43,7 +43,7 @@ _C_METHOD_NAMES = {0: "RLGD_METHOD_FIR", 1: "RLGD_METHOD_INTEGER_PERIOD", 2: "RL
 _PARTS = ("kalman", "lms", "rls", "notch", "moving_average", "iqkf")
 _OWN_PART = {0: None, 1: "moving_average", 2: "kalman", 3: "lms", 4: "rls", 5: "notch", 6: "iqkf"}
 #: The C core's ABI version these tables are written for (csrc/rlgd_types.h, RLGD_ABI_VERSION).
-ABI_VERSION = 1
+ABI_VERSION = 2
 _KALMAN_KEYS = ("q1", "q2", "q3", "r", "p_gain", "p3", "p4")
 
 

@@ -36,11 +36,13 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
-import scipy.linalg as la
+from rlgdemod.lazy import lazy_module
 
 from rlgdemod.core import binding as _core
 from rlgdemod.errors import InputError
 from rlgdemod.settings import KalmanIQSettings, defaults
+
+la = lazy_module("scipy.linalg")  # imported at the first design (rlgdemod.lazy)
 
 #: The estimator's settings and their defaults: :class:`rlgdemod.settings.KalmanIQSettings` says
 #: each one's type, unit and meaning (``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor``: the

@@ -21,7 +21,10 @@ Examples
 from __future__ import annotations
 
 import numpy as np
-import scipy.signal as sig
+
+from rlgdemod.lazy import lazy_module
+
+sig = lazy_module("scipy.signal")  # imported at first use (rlgdemod.lazy)
 
 from rlgdemod.settings import KalmanSettings, defaults
 
