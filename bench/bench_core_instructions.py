@@ -74,11 +74,11 @@ def core_rows(labels, n: int, work: Path, exe: Path):
     for label in labels:
         method, zero_lag, with_pickoff = cmp.parse_label(label)
         spec = reg.get(method)
-        zl = spec.zero_lag_default if zero_lag is None else zero_lag
+        zl = spec.fir_combination_default if zero_lag is None else zero_lag
         pk = pickoff if with_pickoff else None
         per = {}
         for prec in ("double", "float"):
-            used = rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method=method, zero_lag=zl,
+            used = rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method=method, fir_combination=zl,
                                        pickoff=None if pk is None else pk[:cmp.COST_SAMPLES],
                                        dither_hz=343.0, precision=prec).settings[0]
             core = cmp.cost_core(method, used, fs, pk, counts)

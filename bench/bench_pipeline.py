@@ -78,13 +78,13 @@ def main() -> None:
     for label in list(cmp.DEFAULT_ROWS) + ["lms/pickoff", "rls/pickoff", "kalman/pickoff"]:
         method, zero_lag, with_pickoff = cmp.parse_label(label)
         spec = rlgdemod.methods.registry.get(method)
-        zl = spec.zero_lag_default if zero_lag is None else zero_lag
+        zl = spec.fir_combination_default if zero_lag is None else zero_lag
         pk = pickoff if with_pickoff else None
         # the configuration a user gets (dither_hz given, as in the rows above), then its core
         # alone, in each build
         for prec in ("double", "float"):
             used = rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method=method,
-                                       zero_lag=zl, precision=prec, dither_hz=343.0,
+                                       fir_combination=zl, precision=prec, dither_hz=343.0,
                                        pickoff=pk if pk is None else pk[:cmp.COST_SAMPLES],
                                        ).settings[0]
             best_ns = min(cmp._cost_ns(method, used, fs, pk, counts) for _ in range(args.repeat))

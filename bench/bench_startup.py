@@ -5,7 +5,7 @@
 Each row runs a fresh interpreter --repeat times and prints the median and the best wall time and
 the median CPU time (user + system of the child: less sensitive to a shared machine's load than
 the wall clock). ``import scipy.signal`` is the cost rlgdemod no longer pays at start-up
-(rlgdemod._lazy). The load average is printed first. Nothing is asserted.
+(rlgdemod.lazy). The load average is printed first. Nothing is asserted.
 """
 
 from __future__ import annotations

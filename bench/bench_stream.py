@@ -66,7 +66,7 @@ def main() -> None:
 
     # the binding alone: the block function on kept addresses, on a handle of its own (its own
     # argtypes: the package's are left alone)
-    core = d._axes[0].core
+    core = d._channels[0].core
     obj = getattr(core, "_p", core)
     kind = type(obj).__name__
     lib = ctypes.CDLL(obj._lib._name)
