@@ -38,6 +38,9 @@ rlgd_status rlgd_kalman_init(rlgd_kalman *kf, const rlgd_kalman_config *config)
     kf->qq[1] = (rlgd_real)(config->q2 * config->q2);
     kf->qq[2] = (rlgd_real)(config->q3 * config->q3);
     kf->r = (rlgd_real)config->r;
+    kf->p0[0] = (rlgd_real)config->p_gain;
+    kf->p0[1] = (rlgd_real)config->p3;
+    kf->p0[2] = (rlgd_real)config->p4;
     rlgd_kalman_reset(kf);
     return RLGD_OK;
 }
@@ -50,10 +53,10 @@ void rlgd_kalman_reset(rlgd_kalman *kf)
     int i;
     for (i = 0; i < 4; ++i) kf->x[i] = 0;
     for (i = 0; i < 10; ++i) kf->P[i] = 0;
-    kf->P[P00] = (rlgd_real)kf->config.p_gain;
-    kf->P[P11] = (rlgd_real)kf->config.p_gain;
-    kf->P[P22] = (rlgd_real)kf->config.p3;
-    kf->P[P33] = (rlgd_real)kf->config.p4;
+    kf->P[P00] = kf->p0[0];
+    kf->P[P11] = kf->p0[0];
+    kf->P[P22] = kf->p0[1];
+    kf->P[P33] = kf->p0[2];
     kf->recoveries = 0;
 }
 

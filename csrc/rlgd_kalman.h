@@ -37,6 +37,8 @@ typedef struct {
     rlgd_kalman_config config;
     rlgd_real qq[3];       /* q1^2, q2^2, q3^2 in the build's type, converted once in init */
     rlgd_real r;           /* config.r in the build's type, pulses^2 */
+    rlgd_real p0[3];       /* p_gain, p3, p4 in the build's type (a recovery resets P without
+                              converting: the step stays free of double arithmetic) */
     rlgd_real x[4];        /* w1, w2, theta_k - Z(k), theta_k-1 - Z(k) */
     rlgd_real P[10];       /* state covariance, upper triangle by rows: 00 01 02 03 11 12 13 22 23 33 */
     int64_t recoveries;    /* times the state blew up and was re-initialised (rlgd_kalman_step) */

@@ -71,7 +71,7 @@ rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
     rlgd_hp_regressor_push(&s->hp, a, dz, h, u);
     if (!(RLGD_FABS(d) <= (rlgd_real)RLGD_DITHER_LIMIT)) { /* blown up (or NaN): start again from here */
         s->w[0] = s->w[1] = 0;
-        s->P[0] = s->P[2] = (rlgd_real)s->config.p0;
+        s->P[0] = s->P[2] = s->trace_cap / 2; /* p0, in the build's type: no conversion here */
         s->P[1] = 0;
         if (!rlgd_hp_regressor_finite(&s->hp)) rlgd_hp_regressor_reset(&s->hp);
         ++s->recoveries;
