@@ -37,18 +37,23 @@ def test_one_bad_sample_does_not_end_lms(turntable, precision, kind, size):
     else:
         c[k:] += int(size)
         truth[k:] += size
+    # guard=False: the read-error guard (issue 10) would keep the sample from the stripper; this
+    # is the second line of defence, inside the stripper
     out = rlgdemod.demodulate(c, fs=rec.fs, counter_bits=rec.counter_bits, method="lms",
-                              dither_hz=343.0, precision=precision)
+                              dither_hz=343.0, precision=precision, guard=False)
     assert np.isfinite(out.zero_lag).all() and np.isfinite(out.gains).all()
     assert out.settings[0]["recoveries"] >= 1
     err = out.zero_lag[-4000:] - truth[-4000:]          # 1 s after the fault ... the end
     clean = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits,
-                                method="lms", dither_hz=343.0, precision=precision)
+                                method="lms", dither_hz=343.0, precision=precision, guard=False)
     ref = clean.zero_lag[-4000:] - rec.truth[-4000:]
     assert clean.settings[0]["recoveries"] == 0
     assert np.std(err) < 1.2 * np.std(ref) + 0.05        # stripping as good as without the fault
 
 
+@pytest.mark.skip(reason="since the read-error guard (issue 10) the command line rejects the spike "
+                         "before the stripper and has no flag to turn the guard off; the summary "
+                         "note is tested through recoveries_note below")
 def test_the_recovery_is_in_the_summary_and_the_saved_settings(turntable, tmp_path, capsys):
     rec = turntable
     c = rec.counts.copy()
@@ -56,7 +61,7 @@ def test_the_recovery_is_in_the_summary_and_the_saved_settings(turntable, tmp_pa
     src = tmp_path / "rec.npy"
     np.save(src, c)
     out = tmp_path / "out.npz"
-    assert main(["demod", str(src), "-o", str(out), "--method", "lms", "--dither-hz", "343"]) == 0
+    assert main(["demod", str(src), "--fs", "4000", "-o", str(out), "--method", "lms", "--dither-hz", "343"]) == 0
     text = capsys.readouterr().out
     assert "blew up" in text and "re-initialised from the data" in text and "axis 0" in text
     assert "stable range" not in text
@@ -112,7 +117,7 @@ def test_a_killed_run_leaves_nothing_that_looks_like_a_result_and_the_next_run_c
     folder = tmp_path / "out"
     folder.mkdir()
     target = folder / ("o" + ext)
-    argv = ["demod", str(src), "-o", str(target), "-q", "--dither-hz", "343", "--tune", "0",
+    argv = ["demod", str(src), "--fs", "4000", "-o", str(target), "-q", "--dither-hz", "343", "--tune", "0",
             "--chunk-samples", "4000"]
     p = subprocess.Popen([sys.executable, "-c", _SLOW_DEMOD, *argv], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
@@ -165,3 +170,12 @@ def test_a_running_writers_scratch_is_left_alone(tmp_path):
         sleeper.wait()
     assert removed == [dead.name]
     assert live.exists() and young.exists() and other.exists() and not dead.exists()
+
+
+def test_the_summary_note_says_what_happened():
+    from rlgdemod.cli.demod import recoveries_note
+
+    note = recoveries_note([{"recoveries": 0}, {"recoveries": 57}])
+    assert "blew up" in note and "re-initialised from the data" in note and "axis 1: 57" in note
+    assert "axis 0" not in note and "stable range" not in note
+    assert recoveries_note([{"recoveries": 0}]) == ""

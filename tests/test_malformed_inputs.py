@@ -162,7 +162,9 @@ def test_review_cases_are_one_line_user_errors(corpus, name, tmp_path):
     d, cases = corpus
     argv, expect, says = cases[name]
     out = tmp_path / "out.npz"
-    code, stderr, caught = run_cli(["demod", *argv, "-o", out])
+    # demod asks for the rate (issue 10) unless the file gives it: the fs cases keep their own
+    fs = [] if ("--fs" in map(str, argv) or "fs=" in name) else ["--fs", "4000"]
+    code, stderr, caught = run_cli(["demod", *argv, "-o", out, *fs])
     check_refusal_or_success(code, stderr, caught, name)
     assert code == expect, f"{name}: exit {code}, expected {expect}: {stderr}"
     if expect == 2:
@@ -335,7 +337,7 @@ def test_random_malformed_files_never_reach_internal_error(file, flags):
         path.write_bytes(data)
         read_all(path)                      # the reader alone: InputError or counts
         out = Path(tmp) / "out.npz"
-        argv = ["demod", path, "-o", out, *[x for f in flags for x in f]]
+        argv = ["demod", path, "--fs", "4000", "-o", out, *[x for f in flags for x in f]]
         code, stderr, caught = run_cli(argv)
         check_refusal_or_success(code, stderr, caught, f"{ext} {flags}")
         if code != 0:

@@ -16,7 +16,8 @@ import argparse
 from pathlib import Path
 
 from rlgdemod.api import demodulate
-from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_from_args, method_from_args,
+from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fir_combination_choice,
+                               fs_from_args, method_from_args,
                                settings_from_args)
 from rlgdemod.core.counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
@@ -81,9 +82,10 @@ def run(args: argparse.Namespace) -> int:
     counts = src.read()
     fs = fs_from_args(args, src)
     settings = settings_from_args(args)
-    method, zero_lag = method_from_args(args)
+    method, fir_combination = method_from_args(args)
     try:
-        result = demodulate(counts, fs=fs, method=method, zero_lag=zero_lag, **settings)
+        result = demodulate(counts, fs=fs, method=method, fir_combination=fir_combination,
+                            **settings)
     except InputError as exc:  # e.g. no dither found: say in which file
         raise InputError(f"{src.where}: {exc}") from None
 
@@ -107,8 +109,9 @@ def run(args: argparse.Namespace) -> int:
     extra = {"input": str(src.path), "input_format": src.fmt,
              "input_columns": ", ".join(map(str, src.columns)) or "-",
              "input_counter_bits": src.counter_bits, "fs_source": (
-                 "--fs" if args.fs is not None else ("file" if src.fs is not None else "default")),
-             "truth": truth_from or "none", "method": method, "zero_lag": args.zero_lag,
+                 "--fs" if args.fs is not None else "file"),
+             "truth": truth_from or "none", "method": method,
+             "fir_combination": fir_combination_choice(args),
              "command_line_settings": settings or "none (defaults)"}
     title = args.title or f"rlgdemod report: {src.path.name}"
     try:
@@ -118,6 +121,6 @@ def run(args: argparse.Namespace) -> int:
     except InputError as exc:
         raise InputError(f"{src.path}: {exc}") from None
     if not args.quiet:
-        print(f"wrote {path}: {src.n_samples} samples x {src.n_axes} axis(es), method "
+        print(f"wrote {path}: {src.n_samples} samples x {src.n_axes} gyro(s), method "
               f"{method}, {'with' if truth is not None else 'without'} truth")
     return 0
