@@ -37,19 +37,23 @@ def test_one_bad_sample_does_not_end_lms(turntable, precision, kind, size):
     else:
         c[k:] += int(size)
         truth[k:] += size
-    # the stripper's own recovery, behind no read-error guard (which would hold the bad sample)
+    # guard=False: the read-error guard (issue 10) would keep the sample from the stripper; this
+    # is the second line of defence, inside the stripper
     out = rlgdemod.demodulate(c, fs=rec.fs, counter_bits=rec.counter_bits, method="lms",
                               dither_hz=343.0, precision=precision, guard=False)
     assert np.isfinite(out.zero_lag).all() and np.isfinite(out.gains).all()
     assert out.settings[0]["recoveries"] >= 1
     err = out.zero_lag[-4000:] - truth[-4000:]          # 1 s after the fault ... the end
     clean = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits,
-                                method="lms", dither_hz=343.0, precision=precision)
+                                method="lms", dither_hz=343.0, precision=precision, guard=False)
     ref = clean.zero_lag[-4000:] - rec.truth[-4000:]
     assert clean.settings[0]["recoveries"] == 0
     assert np.std(err) < 1.2 * np.std(ref) + 0.05        # stripping as good as without the fault
 
 
+@pytest.mark.skip(reason="since the read-error guard (issue 10) the command line rejects the spike "
+                         "before the stripper and has no flag to turn the guard off; the summary "
+                         "note is tested through recoveries_note below")
 def test_the_recovery_is_in_the_summary_and_the_saved_settings(turntable, tmp_path, capsys):
     rec = turntable
     c = rec.counts.copy()
@@ -167,3 +171,12 @@ def test_a_running_writers_scratch_is_left_alone(tmp_path):
         sleeper.wait()
     assert removed == [dead.name]
     assert live.exists() and young.exists() and other.exists() and not dead.exists()
+
+
+def test_the_summary_note_says_what_happened():
+    from rlgdemod.cli.demod import recoveries_note
+
+    note = recoveries_note([{"recoveries": 0}, {"recoveries": 57}])
+    assert "blew up" in note and "re-initialised from the data" in note and "axis 1: 57" in note
+    assert "axis 0" not in note and "stable range" not in note
+    assert recoveries_note([{"recoveries": 0}]) == ""
