@@ -152,7 +152,7 @@ def test_workers_see_their_segment_not_the_record(turntable16, tmp_path, monkeyp
     parts = [demod.process(raw[:40000])] + [demod.process(raw[i:i + 20000])
                                             for i in range(40000, raw.shape[0], 20000)]
     ser = rlgdemod.DemodResult(*(np.concatenate([getattr(q, f) for q in parts]) for f in FIELDS),
-                               fs=fs, delay=demod.delay)
+                               fs=fs, delay=demod.delay, method=demod.method)
     _assert_serial(par, ser)
 
 

@@ -153,8 +153,8 @@ def run(args: argparse.Namespace) -> int:
         first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
                     min(src.n_samples, args.configure_samples))
         progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
-        status = cli_cluster.run_demod(args, src, fs, settings, method, zero_lag, pickoff, first,
-                                       progress)
+        status = cli_cluster.run_demod(args, src, fs, settings, method, fir_combination, pickoff,
+                                       first, progress)
         if status is not None:
             return status
     with pickoff if pickoff is not None else contextlib.nullcontext(), \

@@ -23,7 +23,6 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from rlgdemod import settings as _settings
-from rlgdemod.design.autoconfig import detect_dither
 from rlgdemod.core import binding as _core
 from rlgdemod.design.autoconfig import detect_dither
 from rlgdemod.errors import InputError
