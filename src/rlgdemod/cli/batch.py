@@ -238,7 +238,7 @@ def file_metrics(output, pulse_arcsec: float = 0.466) -> dict:
     res = DemodResult(zero_lag=arr["zero_lag"][:m], fir=arr["fir"][:m],
                       stripped=arr["stripped"][:m], gains=arr["gains"][:m], fs=fs, delay=delay,
                       method=method, settings=settings)
-    out = {"n_samples": n, "n_axes": res.n_axes, "fs_hz": fs, "duration_s": n / fs,
+    out = {"n_samples": n, "n_axes": res.n_gyros, "fs_hz": fs, "duration_s": n / fs,
            "method": method, "metrics_samples": m}
     with zipfile.ZipFile(path) as zf:
         has_rejected = "rejected.npy" in zf.namelist()
@@ -248,7 +248,7 @@ def file_metrics(output, pulse_arcsec: float = 0.466) -> dict:
     except InputError as e:  # e.g. a record too short for the metrics: the output stands
         out["metrics_note"] = _one_line(e)
         ev = None
-    for j in range(res.n_axes):
+    for j in range(res.n_gyros):
         sfx = "" if j == 0 else f"_axis{j}"
         s = settings[j] if j < len(settings) and isinstance(settings[j], dict) else {}
         auto = s.get("autoconfig") or {}
@@ -266,7 +266,7 @@ def file_metrics(output, pulse_arcsec: float = 0.466) -> dict:
                 "stripped_residual_dither_db": d.get("stripped_residual_dither_db"),
                 "zero_lag_err_std_pulses": vf.get("zero_lag_err_std_pulses"),
                 "zero_lag_err_max_abs_pulses": vf.get("zero_lag_err_max_abs_pulses")})
-            col = (lambda a: a[:, j]) if res.n_axes > 1 else (lambda a: a)
+            col = (lambda a: a[:, j]) if res.n_gyros > 1 else (lambda a: a)
             rate_std, mean_rate = _rate_stats(col(res.fir), fs, delay, pulse_arcsec)
             static = None if rate_std is None else rate_std < STATIC_RATE_STD_DEG_PER_H
             row.update({"static": static, "mean_rate_deg_per_h": mean_rate,
