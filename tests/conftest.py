@@ -30,13 +30,14 @@ FS = 4000.0
 D = 40
 
 
-def demod_result(zero_lag, fir=None, stripped=None, fs=FS, delay=D, settings=None):
+def demod_result(zero_lag, fir=None, stripped=None, fs=FS, delay=D, settings=None,
+                 method="kalman-paper"):
     """A DemodResult of the given outputs (fir and stripped default to zero_lag), no gains."""
     zero_lag = np.asarray(zero_lag, dtype=float)
     return DemodResult(zero_lag=zero_lag, fir=zero_lag.copy() if fir is None else fir,
                        stripped=zero_lag.copy() if stripped is None else stripped,
                        gains=np.zeros((*zero_lag.shape, 2)), fs=fs, delay=delay,
-                       settings=settings or [])
+                       method=method, settings=settings or [])
 
 
 def motion(t):

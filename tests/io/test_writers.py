@@ -22,7 +22,7 @@ def counts():
 @pytest.mark.parametrize("ext", [".npz", ".csv"])
 def test_writer_streams_one_output_row_per_input_sample(tmp_path, counts, ext):
     out_path = tmp_path / ("out" + ext)
-    demod = rlgdemod.Demodulator(fs=4000.0, method="kalman-paper", dither_hz=343.0, n_axes=1)
+    demod = rlgdemod.Demodulator(fs=4000.0, method="kalman-paper", dither_hz=343.0, n_gyros=1)
     with ResultWriter(out_path, len(counts), 1, fs=4000.0, delay=demod.delay, method="kalman",
                       settings=demod.settings) as w:
         for chunk in np.array_split(counts, 5):
