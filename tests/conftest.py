@@ -31,7 +31,7 @@ D = 40
 
 
 def demod_result(zero_lag, fir=None, stripped=None, fs=FS, delay=D, settings=None,
-                 method="kalman-paper"):
+                 method="kalman"):
     """A DemodResult of the given outputs (fir and stripped default to zero_lag), no gains."""
     zero_lag = np.asarray(zero_lag, dtype=float)
     return DemodResult(zero_lag=zero_lag, fir=zero_lag.copy() if fir is None else fir,
