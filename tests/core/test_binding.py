@@ -163,7 +163,7 @@ def test_after_a_divergence_every_chunk_names_the_same_sample_until_reset():
 
     counts, _ = dithered_record(seconds=8.0, rate=1.0, seed=60)
     kw = dict(fs=4000.0, method="lms", dither_hz=343.0, lms_mu=1.0)
-    d = rlgdemod.Demodulator(fs=4000.0, **kw)
+    d = rlgdemod.Demodulator(**kw)
     with pytest.raises(rlgdemod.InputError, match=r"diverged.* sample (\d+)\b") as first:
         d.process(counts[:12000])
     k = int(re.search(r" sample (\d+)\b", str(first.value)).group(1))
@@ -173,7 +173,7 @@ def test_after_a_divergence_every_chunk_names_the_same_sample_until_reset():
                            match=rf"diverged.* sample {k}\b.*call reset\(\) to start a new record"):
             d.process(part)
     # the same sample however the record is split (here the first chunk ends before it)
-    d2 = rlgdemod.Demodulator(fs=4000.0, **kw)
+    d2 = rlgdemod.Demodulator(**kw)
     d2.process(counts[:k - 10])
     with pytest.raises(rlgdemod.InputError, match=rf"diverged.* sample {k}\b"):
         d2.process(counts[k - 10:20000])

@@ -30,7 +30,7 @@ def test_every_default_row_and_the_pickoff_rows(record):
 
 
 def test_cost_is_measured_and_without_truth_the_aligned_fir_is_the_reference(record):
-    t = compare(record.counts, counter_bits=record.counter_bits, methods="fir,kalman,lms")
+    t = compare(record.counts, fs=record.fs, counter_bits=record.counter_bits, methods="fir,kalman,lms")
     assert t.reference == "aligned_fir"
     assert all(r["cost_ns_per_sample"] > 0 for r in t.rows)
     assert t.rows[0]["lag_samples"] == pytest.approx(40.0, abs=0.05)
