@@ -151,7 +151,7 @@ def main(argv=None) -> int:
         for m in methods:
             dither = list(DITHER_HZ[:axes]) if axes > 1 else DITHER_HZ[0]
             name, zl = (m[:-3], True) if m.endswith("+zl") else (m, None)
-            d = rlgdemod.Demodulator(fs=fs, method=name, n_axes=axes, dither_hz=dither,
+            d = rlgdemod.Demodulator(fs=fs, method=name, n_gyros=axes, dither_hz=dither,
                                      zero_lag=zl)
             demods.append((m, axes, d))
             tallies.append(None)

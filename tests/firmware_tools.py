@@ -55,7 +55,7 @@ def prepare(gen: Path, method: str, scenario: str, seconds: float, seed: int, *,
     kw.update(settings or {})
     if method == "kalman-iq":
         kw.setdefault("tune", False)
-    dm = rlgdemod.Demodulator(fs=rec.fs, method=method, n_axes=z.shape[1], whole_record=True, **kw)
+    dm = rlgdemod.Demodulator(fs=rec.fs, method=method, n_gyros=z.shape[1], whole_record=True, **kw)
     dm.configure(z)
     export_c_from_demodulator(dm, name="gyros").write(gen)
     py = dm.process(z).zero_lag
@@ -68,7 +68,7 @@ def python_float(z: np.ndarray, method: str, fs: float = 4000.0, settings: dict 
     kw.update(settings or {})
     if method == "kalman-iq":
         kw.setdefault("tune", False)
-    dm = rlgdemod.Demodulator(fs=fs, method=method, n_axes=z.shape[1], whole_record=True,
+    dm = rlgdemod.Demodulator(fs=fs, method=method, n_gyros=z.shape[1], whole_record=True,
                               precision="float", **kw)
     dm.configure(z)
     return dm.process(z).zero_lag.reshape(z.shape)
