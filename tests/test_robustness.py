@@ -100,8 +100,8 @@ def test_streaming_keeps_the_guard_across_chunks():
     rec = simulate("read_errors", seconds=3.0, seed=5, read_error_samples=[6000, 8999, 9000 + 1500],
                    read_error_values=[3000, -700, 120])
     kw = dict(fs=rec.fs, dither_hz=343.0, tune=False)
-    whole = demodulate(rec.counts, fs=4000.0, **kw)
-    demod = Demodulator(fs=4000.0, **kw)
+    whole = demodulate(rec.counts, **kw)
+    demod = Demodulator(**kw)
     parts = [demod.process(c) for c in np.split(rec.counts, [4000, 9000, 9001, 10500])]
     np.testing.assert_array_equal(np.concatenate([p.zero_lag for p in parts]), whole.zero_lag)
     np.testing.assert_array_equal(np.concatenate([p.rejected for p in parts]), whole.rejected)
@@ -160,11 +160,11 @@ def test_without_t_a_gap_is_a_jump_and_with_it_the_dither_phase_is_kept():
 def test_times_stream_across_chunk_boundaries():
     rec = simulate("dropped_samples", seconds=4.0, seed=4)
     kw = dict(fs=rec.fs, dither_hz=343.0, tune=False)
-    whole = demodulate(rec.counts, fs=4000.0, t=rec.sample_numbers, **kw)
+    whole = demodulate(rec.counts, t=rec.sample_numbers, **kw)
     # split right at a gap (its first kept sample after it starts a chunk) and elsewhere
     gap_at = int(np.searchsorted(rec.sample_numbers, rec.params["drop_samples"][1]))
     cuts = [1000, gap_at, gap_at + 1, 9000]
-    demod = Demodulator(fs=4000.0, **kw)
+    demod = Demodulator(**kw)
     parts = [demod.process(c, t=t) for c, t in zip(np.split(rec.counts, cuts),
                                                    np.split(rec.sample_numbers, cuts))]
     np.testing.assert_array_equal(np.concatenate([p.zero_lag for p in parts]), whole.zero_lag)

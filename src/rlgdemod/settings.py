@@ -28,7 +28,7 @@ Examples
 >>> from rlgdemod.settings import SETTINGS, KalmanSettings, defaults
 >>> s = SETTINGS["lms_mu"]
 >>> s.default, s.unit, s.methods, s.c_fields
-(3e-06, '1/pulses^2', ('lms',), ('rlgd_lms_config.mu',))
+(3e-06, '1/pulses^2', ('lms',), ('rlgd_lms_config.mu', 'rlgd_demod_lms_settings.mu'))
 >>> defaults(KalmanSettings)["q3"]
 0.05
 >>> as_keywords(KalmanSettings(q3=0.1))["q3"]

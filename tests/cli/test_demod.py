@@ -575,7 +575,7 @@ def test_demod_column_picks_axes_of_an_npy_or_is_refused_with_one_line(tmp_path)
     code, stdout, stderr = run("demod", "--fs", "4000", p, "-o", out, "--column", "1", "--dither-hz", "343",
                                "--method", "kalman-paper")
     assert code == 0, stderr
-    assert "x 1 axis(es)" in stdout
+    assert "x 1 gyro(s)" in stdout
     want = rlgdemod.demodulate(three[:, 1], fs=4000.0, dither_hz=343.0, method="kalman-paper")
     np.testing.assert_array_equal(np.load(out)["zero_lag"], want.zero_lag)
     line = one_line_error(*run("demod", "--fs", "4000", p, "-o", out, "--column", "counts")[::2])
@@ -607,7 +607,7 @@ def test_demod_reads_a_csv_with_comments_and_takes_fs_from_one(tmp_path):
     rows.insert(500, "# a note\n")
     p.write_text("\n# fs=8000\n\nindex,counts\n" + "".join(rows))
     out = tmp_path / "o.npz"
-    code, stdout, stderr = run("demod", "--fs", "4000", p, "-o", out, "--dither-hz", "686", "--method",
+    code, stdout, stderr = run("demod", p, "-o", out, "--dither-hz", "686", "--method",
                                "kalman-paper")
     assert code == 0, stderr
     assert "fs 8000 Hz" in stdout
@@ -665,7 +665,7 @@ def test_simulated_files_carry_or_print_what_demod_needs(tmp_path):
             assert hint == [f"{tmp_path / ('s8' + ext)}: pass {flags} when demodulating (the file "
                             f"does not record {'it' if ext != '.bin' else 'them'})"]
     assert (tmp_path / "s8.csv").read_text().startswith("# fs=8000 counter_bits=16\ncounts\n")
-    code, stdout, stderr = run("demod", "--fs", "4000", tmp_path / "s8.csv", "-o", tmp_path / "o.npz")
+    code, stdout, stderr = run("demod", tmp_path / "s8.csv", "-o", tmp_path / "o.npz")
     assert code == 0, stderr
     assert "fs 8000 Hz" in stdout and "unwrapped as a 16-bit counter" in stdout
     z = np.load(tmp_path / "o.npz")
@@ -733,7 +733,7 @@ def test_demod_names_the_file_whose_own_sample_rate_is_bad(tmp_path, capsys, fs)
     counts, _ = dithered_record(seconds=1.0, seed=32)
     src = tmp_path / "rec.npz"
     np.savez(src, counts=counts, fs=np.float64(fs))
-    code = main(["demod", str(src), "--fs", "4000", "-o", str(tmp_path / "o.npz"), "--dither-hz", "343"])
+    code = main(["demod", str(src), "-o", str(tmp_path / "o.npz"), "--dither-hz", "343"])
     err = capsys.readouterr().err
     assert code == 2, err
     assert len(err.splitlines()) == 1
@@ -849,7 +849,7 @@ def test_a_terminated_demod_leaves_nothing_beside_its_output(tmp_path, signame, 
     folder = tmp_path / "out"
     folder.mkdir()
     p = subprocess.Popen([sys.executable, "-c", _STOPPED_DEMOD, "demod", str(src), "-o",
-                          str(folder / ("o" + ext)), "-q", "--dither-hz", "343", "--tune", "0",
+                          str(folder / ("o" + ext)), "-q", "--fs", "4000", "--dither-hz", "343", "--tune", "0",
                           "--chunk-samples", "1000"],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
@@ -891,7 +891,7 @@ def test_report_onto_a_file_names_it_once(tmp_path, capsys):
 def test_report_names_the_file_whose_fs_is_bad(tmp_path, capsys):
     path = tmp_path / "nanfs.npz"
     np.savez(path, counts=np.arange(8000, dtype=np.int64), fs=np.nan)
-    assert main(["report", str(path), "--fs", "4000", "-o", str(tmp_path / "rep")]) == 2
+    assert main(["report", str(path), "-o", str(tmp_path / "rep")]) == 2
     err = capsys.readouterr().err.strip()
     assert str(path) in err and "--fs" in err and "\n" not in err, err
 
@@ -980,7 +980,7 @@ def test_evaluate_refuses_a_truth_or_counts_csv_without_the_named_column(tmp_pat
         err = captured.err.strip()
         assert captured.out == "" and "\n" not in err, err
         assert str(out) in err and f"no column '{stem}'" in err, err
-        assert "zero_lag, fir, stripped, w1, w2" in err, err
+        assert "zero_lag, fir, stripped, phasor_i, phasor_q" in err, err
     # headerless: the columns in order, as before
     truth = np.load(tmp_path / "cs.truth.npy")
     bare = tmp_path / "bare.csv"
