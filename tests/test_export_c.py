@@ -63,8 +63,8 @@ def test_cli_export_c_from_settings_and_from_a_recording(tmp_path, capsys):
     assert "#define GYROS_NUM_AXES 3" in (tmp_path / "a" / "gyros.h").read_text()
     rec = write_recording(tmp_path, "static", 2.0, seed=4, dither_hz=351.0)
     np.save(tmp_path / "rec.npy", rec.counts)
-    assert main(["export-c", str(tmp_path / "rec.npy"), "-o", str(tmp_path / "b"), "--name",
-                 "imu"]) == 0
+    assert main(["export-c", str(tmp_path / "rec.npy"), "--fs", str(rec.fs), "-o",
+                 str(tmp_path / "b"), "--name", "imu"]) == 0
     out = capsys.readouterr().out
     assert "configured from" in out and "rec.npy" in out
     src = (tmp_path / "b" / "imu.c").read_text()

@@ -631,6 +631,12 @@ class Demodulator:
             return any(c.core is None for c in self._channels)
         return self._config.needs_data(self._n_gyros or 1)
 
+    @property
+    def n_gyros(self) -> int | None:
+        """How many gyros, when known before the first chunk (``n_gyros=`` or per-gyro settings);
+        None until the first chunk says."""
+        return self._n_gyros
+
     def configure(self, chunk, where: str | None = None, t=None) -> None:
         """Configure from the start of a record without demodulating it, as :meth:`process` would
         with the same first chunk: the dither frequency, kalman-iq's tuning, a measured period

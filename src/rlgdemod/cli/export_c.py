@@ -76,7 +76,7 @@ def run(args) -> int:
             raise InputError(f"export-c: method {method!r} with these settings is configured "
                              f"from data (tuning, a measured period): give a recording, or "
                              f"--tune 0 / a period")
-        if args.axes is None and dm._n_axes is None:
+        if dm.n_gyros is None:  # neither --axes nor per-gyro settings: one gyro
             dm = Demodulator(fs=fs, method=method, n_gyros=1, fir_combination=zero_lag, **settings)
         where = "settings"
     else:
