@@ -118,14 +118,17 @@ def test_resume_after_a_killed_batch_redoes_only_the_missing(cluster, tmp_path):
     deadline = time.monotonic() + 120
     try:
         while time.monotonic() < deadline and proc.poll() is None:
-            if list(out.glob("*.metrics.json")):
+            if any(json.loads(p.read_text()).get("status") == "ok"
+                   for p in out.glob("*.metrics.json")):  # written atomically: whole or absent
                 break
             time.sleep(0.02)
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
-    done_before = {p.name: p.stat().st_mtime_ns for p in out.glob("*.metrics.json")}
+    # done = a record that says ok (a task writes its record at its start too, to count attempts)
+    done_before = {p.name: p.stat().st_mtime_ns for p in out.glob("*.metrics.json")
+                   if json.loads(p.read_text()).get("status") == "ok"}
     assert 1 <= len(done_before) < len(good), "the kill came after every file was done"
     rc = main(["batch", str(src), "--fs", "4000", "-o", str(out), "--scheduler", cluster.scheduler.address, "-q"])
     assert rc == 0
