@@ -19,6 +19,8 @@ pytest.importorskip("distributed", reason="dask[distributed] is not installed (p
 
 from conftest import dithered_record  # noqa: E402
 
+import rlgdemod  # noqa: E402
+
 from rlgdemod.cli import main  # noqa: E402
 from rlgdemod.cli import batch as cli_batch  # noqa: E402
 
@@ -109,12 +111,16 @@ def test_resume_after_a_killed_batch_redoes_only_the_missing(cluster, tmp_path):
     src.mkdir()
     good = _good(src, 8, seconds=4.0)
     out = tmp_path / "out"
+    # the child imports the very package under test: in CI that is the installed one, whose
+    # compiled core src/ does not hold (a child on src/ died at once and nothing was ever done)
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(
-        [str(Path(__file__).resolve().parents[1] / "src"), os.environ.get("PYTHONPATH", "")])}
+        [str(Path(rlgdemod.__file__).resolve().parents[1]), os.environ.get("PYTHONPATH", "")])}
+    errors = tmp_path / "stderr.txt"
     # its own LocalCluster of two worker processes, in its own process group: killed whole
-    proc = subprocess.Popen([sys.executable, "-m", "rlgdemod", "batch", str(src), "--fs", "4000", "-o", str(out),
-                             "--workers", "2", "-q"], env=env, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    with open(errors, "wb") as stderr:
+        proc = subprocess.Popen([sys.executable, "-m", "rlgdemod", "batch", str(src), "--fs", "4000", "-o",
+                                 str(out), "--workers", "2", "-q"], env=env, start_new_session=True,
+                                stdout=subprocess.DEVNULL, stderr=stderr)
     deadline = time.monotonic() + 120
     try:
         while time.monotonic() < deadline and proc.poll() is None:
@@ -129,7 +135,8 @@ def test_resume_after_a_killed_batch_redoes_only_the_missing(cluster, tmp_path):
     # done = a record that says ok (a task writes its record at its start too, to count attempts)
     done_before = {p.name: p.stat().st_mtime_ns for p in out.glob("*.metrics.json")
                    if json.loads(p.read_text()).get("status") == "ok"}
-    assert 1 <= len(done_before) < len(good), "the kill came after every file was done"
+    assert done_before, f"no file was done before the kill; the batch said: {errors.read_text()[-2000:]}"
+    assert len(done_before) < len(good), "the kill came after every file was done"
     rc = main(["batch", str(src), "--fs", "4000", "-o", str(out), "--scheduler", cluster.scheduler.address, "-q"])
     assert rc == 0
     rows = _rows(out)
