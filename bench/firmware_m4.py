@@ -30,7 +30,7 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "tests" / "csrc"))
 sys.path.insert(0, str(ROOT / "examples" / "firmware"))
 
 import firmware_tools as fw  # noqa: E402

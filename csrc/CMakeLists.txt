@@ -6,7 +6,7 @@ project(rlgdemod_core C)
 option(RLGD_BUILD_TESTS "Build the C tests" ON)
 option(RLGD_PYTHON "Build the shared libraries the Python package loads" OFF)
 # Every target under AddressSanitizer + UndefinedBehaviorSanitizer, stopping at the first report
-# (gcc or clang; tests/test_sanitizers.py runs ctest so, and .ci/run with it).
+# (gcc or clang; tests/csrc/test_sanitizers.py runs ctest so, and .ci/run with it).
 option(RLGD_SANITIZE "Build with -fsanitize=address,undefined -fno-sanitize-recover=all" OFF)
 # The fuzz harness of the C API (csrc/fuzz/README.md): a seeded random driver with any compiler,
 # and a libFuzzer target when the compiler is clang and has libFuzzer.

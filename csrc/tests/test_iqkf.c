@@ -91,7 +91,7 @@ static void test_agility(const double *h)
            "%lld episode(s), %lld samples agile\n", sqrt(sum2 / n), worst, after, worst_quiet,
            (long long)rlgd_iqpipe_agile_events(&p), (long long)rlgd_iqpipe_agile_samples(&p));
     /* (this design's dither model is the untuned, looser one, and the rate jumps with no edge: the
-     * issue's targets are checked on the simulator's shocks in tests/test_agility.py) */
+     * issue's targets are checked on the simulator's shocks in tests/methods/test_agility.py) */
     CHECK(sqrt(sum2 / n) < 0.5);
     CHECK(worst < 12.0);
     CHECK(after < 1.0);

@@ -1,7 +1,7 @@
 """Read a linked Cortex-M image of the firmware example: its call graph, the code and worst stack
 of the per-sample path, the soft-float double routines it reaches, and the interrupt's cost.
 
-Used by bench/firmware_m4.py (the figures in docs/firmware.md) and tests/test_firmware.py.
+Used by bench/firmware_m4.py (the figures in docs/firmware.md) and tests/csrc/test_firmware.py.
 Instructions are counted by QEMU's -icount (one instruction per virtual nanosecond) through
 SysTick, calibrated by a loop of a known number of instructions; a Cortex-M4 executes most
 instructions in one cycle (loads, branches and divisions take more), so "1 instruction = 1 cycle"

@@ -8,12 +8,12 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CSRC = ROOT / "csrc"
 
 
 def test_cxx_test_includes_every_header_first_on_its_own():
-    # csrc/tests/test_cxx.cpp is the C++ link test ctest runs (tests/test_ctests.py): a header it
+    # csrc/tests/test_cxx.cpp is the C++ link test ctest runs (tests/csrc/test_ctests.py): a header it
     # forgot would go unchecked.
     text = (CSRC / "tests" / "test_cxx.cpp").read_text()
     included = re.findall(r'^#include "(\w+\.h)"', text, re.M)

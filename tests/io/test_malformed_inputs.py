@@ -8,7 +8,7 @@ with mutated headers, members, dtypes and metadata; raw dumps; odd --fs, --forma
 (never 3, "internal error"), prints no traceback and no warning, and a refusal is one line.
 
 A few hundred random cases run in CI; ``RLGD_HYPOTHESIS_EXAMPLES=10000 pytest
-tests/test_malformed_inputs.py`` is the long run.
+tests/io/test_malformed_inputs.py`` is the long run.
 """
 
 from __future__ import annotations

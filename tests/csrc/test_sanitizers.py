@@ -7,7 +7,7 @@
   *_step/*_process on random records), through its seeded random driver (any compiler), and through
   libFuzzer when clang and its libFuzzer runtime are installed (otherwise that test skips and says
   why). Each fuzz target runs RLGD_FUZZ_SECONDS seconds (default 8: about 30 s in all for CI);
-  `RLGD_FUZZ_SECONDS=600 pytest tests/test_sanitizers.py` fuzzes ten minutes a target.
+  `RLGD_FUZZ_SECONDS=600 pytest tests/csrc/test_sanitizers.py` fuzzes ten minutes a target.
   RLGD_FUZZ_SEED picks the random driver's seed (default 1).
 """
 
@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-CSRC = Path(__file__).resolve().parents[1] / "csrc"
+CSRC = Path(__file__).resolve().parents[2] / "csrc"
 FUZZ_SECONDS = float(os.environ.get("RLGD_FUZZ_SECONDS", "8"))
 FUZZ_SEED = int(os.environ.get("RLGD_FUZZ_SEED", "1"))
 
