@@ -15,10 +15,11 @@ import warnings
 import numpy as np
 
 from rlgdemod import settings as _settings
+from rlgdemod import settings_file as _settings_file
 from rlgdemod.core.counter import MAX_AXES, CounterUnwrapper, as_counts, check_layout
 from rlgdemod.design import autoconfig as _autoconfig
 from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS, FilterDesign, design_filters
-from rlgdemod.errors import CoreError, InputError
+from rlgdemod.errors import CoreError, InputError, UntunedWarning
 from rlgdemod.methods import registry as _methods
 from rlgdemod.result import DemodResult
 
@@ -260,7 +261,7 @@ class _GyroChannel:
 
     def __init__(self, fs: float, s: dict, gyro: int, method: _methods.Method,
                  fir_combination: bool, pickoff: bool, given: frozenset = frozenset(),
-                 coupled_hz: tuple = (), auto: dict | None = None):
+                 coupled_hz: tuple = (), auto: dict | None = None, tuned_before: bool = False):
         filt = {k: s[k] for k in DEFAULT_FILTER_SETTINGS}
         try:
             self.design: FilterDesign = design_filters(fs, **filt)
@@ -277,7 +278,7 @@ class _GyroChannel:
                                         settings={**self.design.settings, **own}, precision=precision,
                                         fir_combination=fir_combination, pickoff=pickoff,
                                         coupled_hz=tuple(coupled_hz), given=frozenset(given),
-                                        guard=bool(guard))
+                                        guard=bool(guard), tuned_before=bool(tuned_before))
         self.method = method
         self.built_from_data = method.needs_data(own, frozenset(given))
         self.core = None if self.built_from_data else self._build_core()
@@ -561,13 +562,22 @@ class Demodulator:
     343.0
     """
 
-    def __init__(self, fs: float, method: str = DEFAULT_METHOD, *, n_gyros: int | None = None,
+    def __init__(self, fs: float, method: str | None = None, *, n_gyros: int | None = None,
                  fir_combination: bool | None = None, pickoff: bool = False,
                  whole_record: bool = False, settings=None, **keywords):
         self.fs = check_sample_rate(fs)
-        spec = _methods.get(method)
         fir_combination = _renamed(keywords, fir_combination, "zero_lag", "fir_combination")
         n_gyros = _renamed(keywords, n_gyros, "n_axes", "n_gyros")
+        # a saved run's settings (rlgdemod.settings_file): its method, its gyros, all it found
+        saved = _settings_file.as_saved(settings)
+        self._tuned_before: tuple = ()
+        if saved is not None:
+            method, fir_combination = saved.check_run(self.fs, method, fir_combination, pickoff,
+                                                      _check_n_gyros(n_gyros))
+            n_gyros, self._tuned_before = saved.n_gyros, saved.tuned
+            settings = None
+        method = DEFAULT_METHOD if method is None else method
+        spec = _methods.get(method)
         if fir_combination is not None and not isinstance(fir_combination, (bool, np.bool_)):
             raise InputError(f"fir_combination must be True, False or None, got {fir_combination!r}")
         if fir_combination and not spec.strips:
@@ -583,7 +593,7 @@ class Demodulator:
         self.fir_combination = bool(spec.fir_combination_default if fir_combination is None
                                     else fir_combination)
         self.pickoff = bool(pickoff)
-        objects = _settings.as_keywords(settings)
+        objects = _settings.as_keywords(settings) if saved is None else saved.keywords()
         twice = sorted(set(objects) & set(keywords))
         if twice:
             raise InputError(f"setting(s) {', '.join(twice)} given both in settings= and as "
@@ -602,6 +612,7 @@ class Demodulator:
         self._channels: list[_GyroChannel] | None = None
         self._stream = _Stream()
         self._whole_record = bool(whole_record)
+        self._untuned_warned = False
         if self._n_gyros is not None and not self._config.finds_dither:
             self._build(self._n_gyros)  # the filters designed, and checked, now
         else:
@@ -652,6 +663,25 @@ class Demodulator:
                 ch.configure(col, gaps)
         except InputError as e:  # e.g. no dither found: say in which file
             raise InputError(f"{where}: {e}" if where else str(e)) from None
+        self._warn_untuned(where or "counts")
+
+    def _warn_untuned(self, where: str) -> None:
+        """An :class:`~rlgdemod.errors.UntunedWarning`, once per record, when the configuration
+        wanted tuning (kalman-iq with ``tune``, no ``iq_q_*`` given) and the first chunk was too
+        short for it: the output is then the untuned defaults', not what a batch run gives."""
+        if self._untuned_warned or self._channels is None:
+            return
+        skipped = [(i, c.settings["tuning"]["skipped"]) for i, c in enumerate(self._channels)
+                   if isinstance(c.settings.get("tuning"), dict) and "skipped" in c.settings["tuning"]]
+        if not skipped:
+            return
+        self._untuned_warned = True
+        which = "" if len(self._channels) == 1 else f" (gyro {', '.join(str(i) for i, _ in skipped)})"
+        warnings.warn(f"{where}: {self.method} not tuned{which}: {skipped[0][1]}; give a first "
+                      f"chunk of at least 1 s + the FIR delay (or configure() with one), or the "
+                      f"settings of a tuned run (settings=, saved by rlgdemod demod "
+                      f"--save-settings), or tune=False to run on the defaults",
+                      UntunedWarning, stacklevel=3)
 
     def _chunk_gyros(self, counts: np.ndarray, where: str) -> int:
         """The number of gyros of ``counts``, which must be the demodulator's when that is known."""
@@ -665,7 +695,8 @@ class Demodulator:
         given = self._config.given
         self._channels = [
             _GyroChannel(self.fs, s, i, self._spec, self.fir_combination, self.pickoff,
-                         given=given, coupled_hz=coupled, auto=auto)
+                         given=given, coupled_hz=coupled, auto=auto,
+                         tuned_before=i < len(self._tuned_before) and self._tuned_before[i])
             for i, (s, auto, coupled) in enumerate(self._config.configure(n_gyros, counts))]
 
     def _start(self, n_gyros: int, counts: np.ndarray) -> None:
@@ -718,6 +749,7 @@ class Demodulator:
         if self._channels is not None:
             if self._config.finds_dither or any(c.built_from_data for c in self._channels):
                 self._channels = None
+                self._untuned_warned = False
             else:
                 for c in self._channels:
                     c.reset()
@@ -762,6 +794,7 @@ class Demodulator:
                 zip(self._channels, _columns(counts, n_gyros), _columns(pk, n_gyros))]
         self._stream.advance(outs, self._channels, counts.shape[0], self.method, where,
                              self._whole_record, numbers)
+        self._warn_untuned(where)
         zl, fir, st, gains, rejected = (np.stack([o[j] for o in outs], axis=1)
                                         if counts.ndim == 2 else outs[0][j] for j in range(5))
         return DemodResult(zero_lag=zl, fir=fir, stripped=st, gains=gains, fs=self.fs,
@@ -771,7 +804,7 @@ class Demodulator:
                            sample_numbers=numbers)
 
 
-def demodulate(counts, fs: float, method: str = DEFAULT_METHOD, *,
+def demodulate(counts, fs: float, method: str | None = None, *,
                fir_combination: bool | None = None, pickoff=None, t=None, settings=None,
                **keywords) -> DemodResult:
     """Demodulate a whole record with zero latency.

@@ -11,3 +11,8 @@ class InputError(ValueError):
 
 class CoreError(RuntimeError):
     """The compiled core refused a configuration that Python had accepted (a bug: please report)."""
+
+
+class UntunedWarning(UserWarning):
+    """A demodulator that was to tune itself on the data could not (its first chunk too short)
+    and runs on its untuned defaults: less accurate than a tuned run."""

@@ -7,12 +7,17 @@ from __future__ import annotations
 
 import argparse
 
+from rlgdemod import __version__
 from rlgdemod.api import DEFAULT_METHOD, check_sample_rate
 from rlgdemod.errors import InputError
+from rlgdemod.io.output_names import QUANTITIES, gyro_names, parse_csv_quantities
 from rlgdemod.settings import SETTINGS, cli_help
+from rlgdemod.settings_file import SavedSettings, load_settings, save_settings
 
 __all__ = ["CommandParser", "add_setting_arguments", "add_input_arguments", "method_from_args",
-           "fir_combination_choice", "fs_from_args", "settings_from_args", "SETTING_HELP"]
+           "fir_combination_choice", "fs_from_args", "settings_from_args", "SETTING_HELP",
+           "add_output_arguments", "writer_options", "saved_settings_from_args",
+           "save_settings_from_run"]
 
 #: Settings that take a value on the command line, with their help text (units and defaults
 #: included): generated from the settings registry (rlgdemod.settings), so they cannot disagree.
@@ -77,10 +82,60 @@ def fir_combination_choice(args) -> str:
     return args.fir_combination or args.zero_lag or "default"
 
 
-def method_from_args(args) -> tuple[str, bool | None]:
-    """The method and its fir_combination choice (None: the method's default)."""
-    method = args.method if args.method is not None else DEFAULT_METHOD
+def method_from_args(args, saved: SavedSettings | None = None) -> tuple[str, bool | None]:
+    """The method (``--method``, else a ``--settings`` file's, else the default) and its
+    fir_combination choice (None: the method's default, or the settings file's)."""
+    method = args.method if args.method is not None else (
+        saved.method if saved is not None else DEFAULT_METHOD)
     return method, {"default": None, "on": True, "off": False}[fir_combination_choice(args)]
+
+
+def add_output_arguments(parser: argparse.ArgumentParser) -> None:
+    """What ``demod`` writes besides OUTPUT, and the settings it saves or takes."""
+    parser.add_argument("--csv-columns", metavar="LIST", default=None,
+                        help=f"a .csv OUTPUT's columns, a comma list of {', '.join(QUANTITIES)} "
+                        f"(gains: the method's, by name), or all (default time,zero_lag: each "
+                        f"sample's time_s and each gyro's zero-lag angle; .npz and .mat hold "
+                        f"them all)")
+    parser.add_argument("--save-settings", metavar="FILE", default=None,
+                        help="write what configuration and tuning found (each gyro's dither "
+                        "frequency, its filters, kalman-iq's tuned noise) as JSON to FILE, for "
+                        "--settings or Demodulator(settings=...) to give exactly this run's output")
+    parser.add_argument("--settings", metavar="FILE", default=None,
+                        help="demodulate with the settings a --save-settings run wrote (nothing "
+                        "is found or tuned again; its method, unless --method, which must agree; "
+                        "a setting flag may not repeat one of the file's)")
+
+
+def saved_settings_from_args(args) -> SavedSettings | None:
+    """``--settings FILE``, read and checked; None without it."""
+    if getattr(args, "settings", None) is None:
+        return None
+    return load_settings(args.settings)
+
+
+def writer_options(args):
+    """The ResultWriter keywords of the output flags: a function of the opened input (its
+    columns name the gyros)."""
+    output = str(getattr(args, "output", ""))
+    text = getattr(args, "csv_columns", None)
+    if text is not None and not output.lower().endswith(".csv"):
+        raise InputError(f"--csv-columns: {output} is not a .csv (an .npz or .mat holds every "
+                         f"quantity)")
+    quantities = parse_csv_quantities(text)
+
+    def options(src) -> dict:
+        return {"gyro_names": gyro_names(src.columns, src.n_axes), "csv_quantities": quantities,
+                "metadata": {"rlgdemod_version": __version__, "input": str(src.path),
+                             "input_format": src.fmt, "input_columns": list(src.columns)}}
+    return options
+
+
+def save_settings_from_run(args, settings: list, names) -> None:
+    """``--save-settings FILE``: what the run configured, written to FILE."""
+    path = getattr(args, "save_settings", None)
+    if path is not None:
+        save_settings(path, SavedSettings.from_run(settings, gyro_names=names))
 
 
 def fs_from_args(args, src) -> float:

@@ -15,6 +15,7 @@ import logging
 import os
 import sys
 
+from rlgdemod.cli.args import save_settings_from_run, writer_options
 from rlgdemod.errors import InputError
 from rlgdemod.io.readers import open_counts
 from rlgdemod.io.writers import ResultWriter
@@ -69,7 +70,9 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
     ``progress`` the demod's progress bar. None (after saying why on stderr) when it cannot run
     in parallel, and the serial path goes on."""
     why = None
-    if pickoff is not None:
+    if getattr(args, "settings", None) is not None:
+        why = "--settings configures the whole record at once (not yet in parallel segments)"
+    elif pickoff is not None:
         why = "a pickoff streams with the counts"
     elif src.fmt in ("csv", "npz"):
         why = f"a .{src.fmt} input cannot be read at an offset by the workers (use .npy or a raw dump)"
@@ -95,7 +98,8 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
         done = 0
         with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=run.delay,
                           method=method, input_path=src.path,
-                          input_counter_bits=src.counter_bits) as out:
+                          input_counter_bits=src.counter_bits,
+                          **writer_options(args)(src)) as out:
             if paths is not None:
                 paths.update(out.scratch_paths())
             for _, stop, res, counts in it:
@@ -106,6 +110,7 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
                 done = stop
                 progress.update(done)
             out.set_settings([{**s, "parallel_notes": run.notes} for s in run.settings])
+            save_settings_from_run(args, run.settings, out.gyro_names)
         progress.close()
     if done != src.n_samples:
         raise InputError(f"{src.path}: read {done} samples, expected {src.n_samples}")

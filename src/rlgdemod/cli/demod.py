@@ -17,7 +17,8 @@ import numpy as np
 
 from rlgdemod.api import Demodulator, check_sample_rate
 from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_from_args, method_from_args,
-                               settings_from_args)
+                               settings_from_args, writer_options, add_output_arguments,
+                               saved_settings_from_args, save_settings_from_run)
 from rlgdemod.cli import cluster as cli_cluster
 from rlgdemod.errors import InputError
 from rlgdemod.io.readers import open_counts
@@ -60,8 +61,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the ``demod`` arguments to ``parser``."""
     parser.add_argument("input", metavar="INPUT", help=".npy, .npz, .csv, or a raw counter dump "
                    "(.i16/.i32/.i64 or --format)")
-    parser.add_argument("-o", "--output", required=True, metavar="OUTPUT", help=".npz or .csv")
+    parser.add_argument("-o", "--output", required=True, metavar="OUTPUT",
+                        help=".csv (with its JSON sidecar OUTPUT.json), .npz or .mat (MATLAB)")
     add_input_arguments(parser)
+    add_output_arguments(parser)
     parser.add_argument("--pickoff", metavar="FILE",
                    help="the dither pickoff sampled with the counts, pulses of dither angle: .npy, "
                    ".npz (array 'pickoff') or .csv (column 'pickoff', else the first); the same "
@@ -135,11 +138,13 @@ def run(args: argparse.Namespace) -> int:
     if args.fs is not None:
         check_sample_rate(args.fs)
     ResultWriter.check_path(args.output, input_path=args.input)
+    saved = saved_settings_from_args(args)  # --settings FILE: a saved run's, checked early
+    writer_opts = writer_options(args)
     src = open_counts(args.input, fmt=args.format, column=args.column,
                       counter_bits=args.counter_bits)
     fs = fs_from_args(args, src)
     settings = settings_from_args(args)
-    method, fir_combination = method_from_args(args)
+    method, fir_combination = method_from_args(args, saved)
     pickoff = None
     if args.pickoff is not None or args.pickoff_column is not None:
         pickoff = _open_pickoff(args, src, method)
@@ -167,10 +172,15 @@ def run(args: argparse.Namespace) -> int:
         # record streams in chunks from its start, in bounded memory.
         first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
                     min(src.n_samples, args.configure_samples))
-        demod = Demodulator(fs=fs, method=method, n_gyros=src.n_axes,
-                            fir_combination=fir_combination,
-                            pickoff=pickoff is not None, whole_record=first >= src.n_samples,
-                            **settings)
+        try:
+            demod = Demodulator(fs=fs, method=method, n_gyros=src.n_axes,
+                                fir_combination=fir_combination,
+                                pickoff=pickoff is not None, whole_record=first >= src.n_samples,
+                                settings=saved, **settings)
+        except InputError as e:
+            if saved is None:
+                raise
+            raise InputError(f"--settings {args.settings}: {e}") from None
         if not demod.needs_data:
             first = args.chunk_samples
         progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
@@ -182,7 +192,8 @@ def run(args: argparse.Namespace) -> int:
             demod.configure(head, where=src.where, t=t_head)
         with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
                           method=method, gain_names=demod.gain_names, input_path=src.path,
-                          input_counter_bits=src.counter_bits) as out:
+                          input_counter_bits=src.counter_bits,
+                          **writer_opts(src)) as out:
             for chunk in itertools.chain([head], chunks):
                 # as many pickoff samples as this chunk has counts: the two stay in step
                 pk = None if pickoff is None else pickoff.read(len(chunk)).reshape(chunk.shape)
@@ -197,6 +208,7 @@ def run(args: argparse.Namespace) -> int:
                 done += len(chunk)
                 progress.update(done)
             out.set_settings(demod.settings)  # with what the data configured (tuning, tracking)
+            save_settings_from_run(args, demod.settings, out.gyro_names)
         progress.close()
     if done != src.n_samples:  # a file that changed under us: say so rather than write less
         raise InputError(f"{src.path}: read {done} samples, expected {src.n_samples}")

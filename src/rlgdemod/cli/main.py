@@ -25,6 +25,7 @@ import contextlib
 import signal
 import sys
 import threading
+import warnings
 
 from rlgdemod import __version__
 from rlgdemod.cli import batch as cli_batch
@@ -36,7 +37,7 @@ from rlgdemod.cli import export_c as cli_export_c
 from rlgdemod.cli import report as cli_report
 from rlgdemod.cli import simulate as cli_simulate
 from rlgdemod.cli.args import CommandParser
-from rlgdemod.errors import InputError
+from rlgdemod.errors import InputError, UntunedWarning
 
 
 #: The sub-commands, in the order ``--help`` lists them: name -> (module with ``add_arguments``
@@ -59,7 +60,7 @@ COMMANDS = {
 def build_parser() -> argparse.ArgumentParser:
     p = CommandParser(prog="rlgdemod", description="Zero-latency demodulation of dithered ring laser "
                 "gyroscopes (FIR + Kalman dither stripping).")
-    p.add_argument("--version", action="version", version=f"rlgdemod {__version__}")
+    p.add_argument("-V", "--version", action="version", version=f"rlgdemod {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=CommandParser)
 
     for name, (module, help_text) in COMMANDS.items():
@@ -111,10 +112,19 @@ def _one_line(e: BaseException) -> str:
     return str(e).replace("\r", "\\r").replace("\n", "\\n")
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """rlgdemod's own warnings on the command line: one line on stderr, without the source."""
+    print(f"rlgdemod: warning: {_one_line(message)}", file=sys.stderr)
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     try:
-        with _terminate_cleanly():
+        with _terminate_cleanly(), warnings.catch_warnings():
+            # what the user should know, said once on stderr (never an exception, even where
+            # warnings are errors, as under pytest)
+            warnings.filterwarnings("always", category=UntunedWarning)
+            warnings.showwarning = _show_warning
             args = parser.parse_args(argv)
             if not getattr(args, "command", None):
                 parser.print_help()

@@ -1,6 +1,8 @@
-"""Reading a demodulated output back: the ``.npz`` or ``.csv`` that ``rlgdemod demod`` (a
-:class:`~rlgdemod.io.writers.ResultWriter`) writes, as arrays (:func:`read_result_arrays`) or as a
-:class:`~rlgdemod.result.DemodResult` (:func:`load_result`).
+"""Reading a demodulated output back: the ``.npz``, ``.csv`` (with its JSON sidecar) or ``.mat``
+that ``rlgdemod demod`` (a :class:`~rlgdemod.io.writers.ResultWriter`) writes, as arrays
+(:func:`read_result_arrays`) or as a :class:`~rlgdemod.result.DemodResult` (:func:`load_result`).
+A CSV of earlier versions (a ``# fs=... delay=...`` comment line, columns ``zero_lag``,
+``zero_lag_0``...) and one written by hand with those names are read too.
 """
 
 from __future__ import annotations
@@ -11,11 +13,13 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import scipy.io
 
 from rlgdemod.errors import InputError
 from rlgdemod.io.checks import check_file, float_array
 from rlgdemod.io.csvfile import comment_float, csv_axes, csv_signal, read_csv_table
 from rlgdemod.io.npz import npz_array, npz_number, open_npz
+from rlgdemod.io.output_names import sidecar_path
 from rlgdemod.result import UNKNOWN_GAIN_NAMES, DemodResult, gain_names
 
 __all__ = ["load_result", "read_result_arrays", "settings_counter_bits"]
@@ -84,42 +88,138 @@ def read_result_arrays(path) -> tuple[dict[str, Any], float | None, float | None
             settings = npz_array(path, data, "settings", required=False)
             out["settings"] = []
             if settings is not None and settings.dtype.kind in "US":
-                try:
-                    parsed = json.loads(str(settings))
-                except ValueError:
-                    parsed = None
-                if isinstance(parsed, dict):
-                    parsed = [parsed]
-                if isinstance(parsed, list):
-                    out["settings"] = parsed
+                out["settings"] = _parse_settings(settings)
+            gyros = npz_array(path, data, "gyro_names", required=False)
+            out["gyro_names"] = (None if gyros is None or gyros.dtype.kind not in "US"
+                                 else [str(g) for g in gyros.reshape(-1)])
         return out, fs, delay
     if suffix == ".csv":
-        header, data, meta = read_csv_table(path)
-        n_axes = csv_axes(header, "zero_lag")
-        if n_axes == 0 and "zero_lag" not in header:
-            raise InputError(f"{path}: no column 'zero_lag' or 'zero_lag_0' "
-                             f"(header: {','.join(header)})")
-        out = {name: csv_signal(path, header, data, name, n_axes)
-               for name in ("zero_lag", "fir", "stripped")}
-        # the gains' columns are named by the method (w1, w2; c, rho; phasor_i, phasor_q; none
-        # for fir and integer-period); a file of another method, or none said, has w1, w2
-        gain_cols = gain_names(meta.get("method", "unknown"))
-        if gain_cols == UNKNOWN_GAIN_NAMES:
-            gain_cols = ("w1", "w2")
-        names = (list(gain_cols) if n_axes == 0
-                 else [f"{w}_{j}" for w in gain_cols for j in range(n_axes)])
-        has_w = bool(gain_cols) and all(name in header for name in names)
-        out["gains"] = (np.stack([csv_signal(path, header, data, w, n_axes, finite=False)
-                                  for w in gain_cols], axis=-1) if has_w else None)
-        has_counts = ("counts" in header) if n_axes == 0 else ("counts_0" in header)
-        out["counts"] = csv_signal(path, header, data, "counts", n_axes) if has_counts else None
-        out["method"] = meta.get("method", "unknown")
-        # demod's CSV output has no settings, only its comment line: its counter width, if any
-        bits = comment_float(path, meta, ("counter_bits",))
-        out["settings"] = [] if bits is None else [{"input_counter_bits": int(bits)}]
-        fs = comment_float(path, meta, ("fs", "fs_hz"))
-        return out, fs, comment_float(path, meta, ("delay", "delay_samples"))
-    raise InputError(f"{path}: unsupported file type '{path.suffix}' (expected .npz or .csv)")
+        side = Path(sidecar_path(path))
+        if side.is_file():
+            return _read_csv_with_sidecar(path, side)
+        return _read_csv_of_names(path)
+    if suffix == ".mat":
+        return _read_mat(path)
+    raise InputError(f"{path}: unsupported file type '{path.suffix}' (expected .npz, .csv or .mat)")
+
+
+def _parse_settings(text) -> list:
+    try:
+        parsed = json.loads(str(text))
+    except ValueError:
+        return []
+    if isinstance(parsed, dict):
+        parsed = [parsed]
+    return parsed if isinstance(parsed, list) else []
+
+
+def _read_csv_with_sidecar(path: Path, side: Path):
+    """A CSV output and its JSON sidecar (what each column is, fs, the delay, the settings)."""
+    try:
+        meta = json.loads(side.read_text(encoding="utf-8"))
+        columns = meta["columns"]
+        n_gyros = int(meta["n_gyros"])
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise InputError(f"{side}: not the sidecar of an rlgdemod output ({exc})") from None
+    header, data, _ = read_csv_table(path)
+    found = {(c.get("quantity"), c.get("gain"), c.get("gyro")): c.get("name") for c in columns}
+
+    def signal(quantity, gain=None, finite=True):
+        names = [found.get((quantity, gain, g)) for g in range(n_gyros)]
+        if None in names:
+            return None
+        cols = [csv_column(path, header, data, name, finite=finite) for name in names]
+        return cols[0] if n_gyros == 1 else np.column_stack(cols)
+
+    out: dict[str, Any] = {}
+    written = ",".join(header)
+    for name in ("zero_lag", "fir", "stripped"):
+        out[name] = signal(name)
+        if out[name] is None:
+            raise InputError(f"{path}: no {name} column (it holds {written}): write it with "
+                             f"`rlgdemod demod --csv-columns all`, or as .npz or .mat")
+    gains = [signal("gains", w, finite=False) for w in meta.get("gain_names", [])]
+    out["gains"] = np.stack(gains, axis=-1) if gains and None not in gains else None
+    out["counts"] = signal("counts")
+    out["method"] = str(meta.get("method", "unknown"))
+    out["settings"] = meta.get("settings") if isinstance(meta.get("settings"), list) else []
+    out["gyro_names"] = [str(g) for g in meta.get("gyro_names", [])] or None
+    return out, meta.get("fs_hz"), meta.get("delay_samples")
+
+
+def _read_csv_of_names(path: Path):
+    """A CSV without a sidecar: columns ``zero_lag`` (or ``zero_lag_0``...), ``fir``,
+    ``stripped``, the gains by name, ``# key=value`` comments for fs and the delay (the format
+    of earlier versions, or one written by hand)."""
+    header, data, meta = read_csv_table(path)
+    n_axes = csv_axes(header, "zero_lag")
+    if n_axes == 0 and "zero_lag" not in header:
+        raise InputError(f"{path}: no column 'zero_lag' or 'zero_lag_0' "
+                         f"(header: {','.join(header)}; an rlgdemod output's metadata is in "
+                         f"{Path(sidecar_path(path)).name}, not found)")
+    out = {name: csv_signal(path, header, data, name, n_axes)
+           for name in ("zero_lag", "fir", "stripped")}
+    # the gains' columns are named by the method (w1, w2; c, rho; phasor_i, phasor_q; none
+    # for fir and integer-period); a file of another method, or none said, has w1, w2
+    gain_cols = gain_names(meta.get("method", "unknown"))
+    if gain_cols == UNKNOWN_GAIN_NAMES:
+        gain_cols = ("w1", "w2")
+    names = (list(gain_cols) if n_axes == 0
+             else [f"{w}_{j}" for w in gain_cols for j in range(n_axes)])
+    has_w = bool(gain_cols) and all(name in header for name in names)
+    out["gains"] = (np.stack([csv_signal(path, header, data, w, n_axes, finite=False)
+                              for w in gain_cols], axis=-1) if has_w else None)
+    has_counts = ("counts" in header) if n_axes == 0 else ("counts_0" in header)
+    out["counts"] = csv_signal(path, header, data, "counts", n_axes) if has_counts else None
+    out["method"] = meta.get("method", "unknown")
+    # such a CSV has no settings, at most a comment line: its counter width, if any
+    bits = comment_float(path, meta, ("counter_bits",))
+    out["settings"] = [] if bits is None else [{"input_counter_bits": int(bits)}]
+    out["gyro_names"] = None
+    fs = comment_float(path, meta, ("fs", "fs_hz"))
+    return out, fs, comment_float(path, meta, ("delay", "delay_samples"))
+
+
+def _read_mat(path: Path):
+    """A ``.mat`` output (MatResultWriter's): columns samples x gyros, each gain by its name."""
+    try:
+        z = scipy.io.loadmat(path, squeeze_me=False, chars_as_strings=True)
+    except (ValueError, OSError, NotImplementedError, TypeError) as exc:
+        raise InputError(f"{path}: not a MATLAB v5 file scipy can read ({exc})") from None
+
+    def text(name):
+        v = z.get(name)
+        return None if v is None or v.size == 0 else str(np.asarray(v).ravel()[0])
+
+    meta = _parse_settings(text("metadata") or "{}")
+    meta = meta[0] if meta and isinstance(meta[0], dict) else {}
+    n_gyros = int(meta.get("n_gyros", 0)) or None
+
+    def signal(name, finite=True):
+        if name not in z:
+            return None
+        arr = np.asarray(z[name], dtype=np.float64)
+        arr = arr.reshape(arr.shape[0], -1)
+        if n_gyros == 1 or arr.shape[1] == 1:
+            arr = arr[:, 0]
+        return float_array(path, f"variable '{name}'", arr, finite=finite)
+
+    out: dict[str, Any] = {}
+    for name in ("zero_lag", "fir", "stripped"):
+        out[name] = signal(name)
+        if out[name] is None:
+            raise InputError(f"{path}: no variable '{name}' (variables: "
+                             f"{', '.join(k for k in z if not k.startswith('__'))})")
+    gains = [signal(w, finite=False) for w in meta.get("gain_names", [])]
+    out["gains"] = np.stack(gains, axis=-1) if gains and None not in gains else None
+    out["counts"] = signal("counts")
+    out["method"] = text("method") or "unknown"
+    out["settings"] = _parse_settings(text("settings") or "[]")
+    out["gyro_names"] = meta.get("gyro_names")
+    fs = z.get("fs")
+    delay = z.get("delay")
+    return (out, None if fs is None else float(np.asarray(fs).ravel()[0]),
+            None if delay is None else float(np.asarray(delay).ravel()[0]))
 
 
 def settings_counter_bits(settings: list) -> int | None:

@@ -1,10 +1,19 @@
-"""Writing demodulated output chunk by chunk, in bounded memory: ``.npz`` (arrays ``zero_lag``,
-``fir``, ``stripped``, ``gains``, ``counts``, ``rejected`` (1 where the read-error guard held the
-count) and ``fs``, ``delay``, ``method``, ``gain_names``, ``settings`` (JSON text)) or ``.csv``
-(columns ``zero_lag``, ``fir``, ``stripped`` and the method's two gains by their names: ``w1``,
-``w2`` for kalman-paper, lms and rls, ``c``, ``rho`` for notch, ``phasor_i``, ``phasor_q`` for
-kalman-iq, none for fir and integer-period; with ``_0``, ``_1``... per gyro for several gyros,
-under a ``# fs=... delay=... method=...`` comment line and a header), by the output's extension.
+"""Writing demodulated output chunk by chunk, by the output's extension, in files that open with
+their readers' defaults (pandas, Excel, MATLAB, numpy):
+
+* ``.csv``: a header row first, then one row per input sample: ``time_s`` and each gyro's zero-lag
+  angle (``zero_lag_x_pulses``..., the gyros named as the input names them:
+  :mod:`rlgdemod.io.output_names`), to 0.001 pulse; ``csv_quantities`` (``--csv-columns``) adds
+  the FIR, the stripped angle, the method's gains by their names (kalman-iq's
+  ``phasor_i_pulses``, ``phasor_q_pulses``; ``w1``, ``w2``; ``c``, ``rho``), the counts and the
+  guard's rejections. The metadata (fs, the FIR delay, the method, every column's unit and
+  meaning, the settings) goes to the JSON sidecar ``out.csv.json``.
+* ``.npz``: arrays ``zero_lag``, ``fir``, ``stripped``, ``gains``, ``counts``, ``rejected``,
+  ``time_s``, and as plain (not pickled) fields ``fs``, ``delay``, ``method``, ``gain_names``,
+  ``gyro_names``, ``settings`` and ``metadata`` (JSON text: the sidecar's content).
+* ``.mat`` (MATLAB v5, :func:`scipy.io.savemat`): the same arrays as columns (samples x gyros),
+  the gains as one variable each by name, ``units`` a struct, ``metadata`` and ``settings`` JSON
+  text.
 """
 
 from __future__ import annotations
@@ -19,10 +28,20 @@ from pathlib import Path
 
 import numpy as np
 
+import scipy.io
+
 from rlgdemod.errors import InputError
+from rlgdemod.io import output_names as names_
 from rlgdemod.result import gain_names as method_gain_names
 
-__all__ = ["ResultWriter", "CsvResultWriter", "NpzResultWriter"]
+__all__ = ["ResultWriter", "CsvResultWriter", "NpzResultWriter", "MatResultWriter",
+           "remove_leftovers", "partial_path"]
+
+#: MATLAB v5 files hold at most 2^31 bytes per variable.
+MAT_MAX_BYTES = (1 << 31) - 1
+
+#: Samples per block when the time column is filled at the end (bounded memory).
+_TIME_BLOCK = 1 << 20
 
 
 # When this process started (near enough: this module's import): a writer's leftover older than it
@@ -104,15 +123,20 @@ def _check_writable(path: Path) -> None:
 
 
 class ResultWriter:
-    """Write a demodulation result chunk by chunk to ``.npz`` or ``.csv`` (bounded memory).
+    """Write a demodulation result chunk by chunk to ``.csv``, ``.npz`` or ``.mat`` (bounded
+    memory, but for ``.mat``, which is written whole at the end).
 
-    ``ResultWriter(path, ...)`` gives the writer of the path's format (:class:`NpzResultWriter`,
-    :class:`CsvResultWriter`; :attr:`formats` maps each extension to its class). Use as a context
-    manager; :meth:`write` takes a :class:`~rlgdemod.DemodResult` chunk and the counts it came
-    from. ``input_counter_bits``: the width the reader unwrapped the counts from
-    (:attr:`CountSource.counter_bits`), recorded in each axis's settings as ``input_counter_bits``;
-    the ``counts`` stored are the unwrapped ones. Nothing is left at ``path`` unless the ``with``
-    block ends without an exception: each format writes beside it and renames at the end.
+    ``ResultWriter(path, ...)`` gives the writer of the path's format (:class:`CsvResultWriter`,
+    :class:`NpzResultWriter`, :class:`MatResultWriter`; :attr:`formats` maps each extension to
+    its class). Use as a context manager; :meth:`write` takes a :class:`~rlgdemod.DemodResult`
+    chunk and the counts it came from. ``input_counter_bits``: the width the reader unwrapped the
+    counts from (:attr:`CountSource.counter_bits`), recorded in each gyro's settings as
+    ``input_counter_bits``; the ``counts`` stored are the unwrapped ones. ``gyro_names``: how the
+    input names the gyros (:func:`~rlgdemod.io.output_names.gyro_names`; default ``0``, ``1``...);
+    ``csv_quantities``: the CSV's columns (:data:`~rlgdemod.io.output_names.QUANTITIES`, default
+    the time and the zero-lag angle); ``metadata``: more for the metadata (the input file, the
+    version). Nothing is left at ``path`` unless the ``with`` block ends without an exception:
+    each format writes beside it and renames at the end.
     """
 
     #: Output extension (without the dot) -> its writer class.
@@ -129,41 +153,78 @@ class ResultWriter:
             cls = ResultWriter.formats[ResultWriter.check_path(path, input_path)]
         return super().__new__(cls)
 
-    def __init__(self, path, n_samples: int, n_axes: int, *, fs: float, delay: int, method: str,
+    def __init__(self, path, n_samples: int, n_gyros: int, *, fs: float, delay: int, method: str,
                  settings=None, input_path=None, input_counter_bits: int | None = None,
-                 gain_names=None):
+                 gain_names=None, gyro_names=None, csv_quantities=None, metadata=None):
         self.path = Path(path)
         self.input_counter_bits = input_counter_bits
         self.kind = self.check_path(self.path, input_path)
-        self.n, self.m = int(n_samples), int(n_axes)
+        self.n, self.m = int(n_samples), int(n_gyros)
         # the gains' names (DemodResult.gain_names; by default the method's): the CSV's columns
         self.gain_names = tuple(method_gain_names(method) if gain_names is None else gain_names)
-        self.meta = {"fs": float(fs), "delay": int(delay), "method": method,
-                     "gain_names": np.array(self.gain_names, dtype=str)}
+        names = list(gyro_names) if gyro_names is not None else names_.gyro_names(None, self.m)
+        if len(names) != self.m:
+            raise ValueError(f"{len(names)} gyro names for {self.m} gyros")
+        self.gyro_names = names
+        self.csv_quantities = tuple(names_.DEFAULT_CSV_QUANTITIES if csv_quantities is None
+                                    else csv_quantities)
+        self.fs, self.delay, self.method = float(fs), int(delay), method
+        self.extra_metadata = dict(metadata or {})
+        self.settings: list = []
         self.set_settings(settings)
         self.pos = 0
 
+    @property
+    def meta(self) -> dict:
+        """The scalar fields of an ``.npz`` output (``settings``, ``metadata``: JSON text)."""
+        return {"fs": self.fs, "delay": self.delay, "method": self.method,
+                "gain_names": np.array(self.gain_names, dtype=str),
+                "gyro_names": np.array(self.gyro_names, dtype=str),
+                "settings": json.dumps(self.settings, default=str),
+                "metadata": json.dumps(self.metadata(), default=str)}
+
+    def metadata(self, columns=None) -> dict:
+        """What the output is: fs, the FIR delay, the method, the gyros, the units, the settings
+        (the CSV's JSON sidecar; the ``metadata`` field of an ``.npz`` or ``.mat``)."""
+        spec_unit = names_.csv_columns([""], ("gains",), self.method, self.fs, self.gain_names)
+        out = {"format": "rlgdemod demodulated output", **self.extra_metadata,
+               "fs_hz": self.fs, "delay_samples": self.delay, "method": self.method,
+               "n_samples": self.n, "n_gyros": self.m, "gyro_names": list(self.gyro_names),
+               "gain_names": list(self.gain_names),
+               "gain_unit": spec_unit[0].unit if spec_unit else "",
+               "input_counter_bits": (None if self.input_counter_bits is None
+                                      else int(self.input_counter_bits)),
+               "units": {**{q: u for q, u in names_.UNITS.items()},
+                         "gains": spec_unit[0].unit if spec_unit else ""}}
+        if columns is not None:
+            out["columns"] = [c.sidecar() for c in columns]
+        out["settings"] = self.settings
+        return out
+
     @staticmethod
     def check_path(path, input_path=None) -> str:
-        """Check an output path before any work: ``.npz`` or ``.csv`` (returned, without the dot),
-        its folder writable, not the input file. InputError naming the path otherwise."""
+        """Check an output path before any work: ``.csv``, ``.npz`` or ``.mat`` (returned,
+        without the dot), its folder writable, not the input file. InputError naming the path
+        otherwise."""
         path = Path(path)
         if input_path is not None and path.exists() and Path(input_path).exists() and \
                 os.path.samefile(path, input_path):
             raise InputError(f"{path}: the output would overwrite the input; choose another file")
         ext = path.suffix.lower()
         if ext[1:] not in ResultWriter.formats:
-            raise InputError(f"{path}: output must be .npz or .csv, not {ext or 'no extension'!r}")
+            raise InputError(f"{path}: output must be .csv, .npz or .mat, not "
+                             f"{ext or 'no extension'!r}")
         _check_writable(path)
         return ext[1:]
 
     def set_settings(self, settings) -> None:
-        """The settings stored with the output (``.npz``), when known only after processing."""
+        """The settings stored with the output, when known only after processing."""
         settings = list(settings or [])
         if self.input_counter_bits is not None:
             settings = [{**s, "input_counter_bits": int(self.input_counter_bits)}
                         if isinstance(s, dict) else s for s in settings]
-        self.meta["settings"] = json.dumps(settings, default=str)
+        # through JSON, so that what is stored is what is read back (numpy scalars as numbers)
+        self.settings = _strict(json.loads(json.dumps(settings, default=_json_default)))
 
     def __enter__(self):
         # what a killed run writing this output left (its scratch arrays, a cut partial file)
@@ -191,6 +252,13 @@ class ResultWriter:
         """The arrays hold the first ``n_samples`` (filled through :meth:`scratch_paths`)."""
         self.pos = max(self.pos, int(n_samples))
 
+    def _times(self, result, rows: slice) -> np.ndarray:
+        """The chunk's times, s: its sample numbers (``t=``) over fs, else its rows'."""
+        numbers = getattr(result, "sample_numbers", None)
+        if numbers is None:
+            numbers = np.arange(rows.start, rows.stop)
+        return np.asarray(numbers, dtype=np.float64) / self.fs
+
     # what each format does
     def _open(self) -> None:
         raise NotImplementedError
@@ -203,49 +271,86 @@ class ResultWriter:
         raise NotImplementedError
 
 
+def _json_default(x):
+    if isinstance(x, np.generic):
+        return x.item()
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    return str(x)
+
+
+def _strict(x):
+    """``x`` with NaN and infinities as None: strict JSON, which MATLAB's jsondecode and every
+    other parser read (Python's NaN token is not JSON)."""
+    if isinstance(x, float) and not np.isfinite(x):
+        return None
+    if isinstance(x, dict):
+        return {k: _strict(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_strict(v) for v in x]
+    return x
+
+
 class CsvResultWriter(ResultWriter):
-    """``.csv``: columns ``zero_lag, fir, stripped`` and the gains by their names (``_0``, ``_1``...
-    per gyro) under a
-    ``# fs=... delay=... method=... [counter_bits=...]`` comment line and a header."""
+    """``.csv``: a header row, then the columns of ``csv_quantities`` (default ``time_s`` and
+    each gyro's ``zero_lag_<gyro>_pulses``; :func:`~rlgdemod.io.output_names.csv_columns`), at
+    0.001 pulse; the metadata in the JSON sidecar ``<path>.json``."""
 
     extension = "csv"
 
     def _open(self) -> None:
         # Written beside the target and renamed at the end: a failed run leaves no half file
         # and never touches an existing one.
+        self.sidecar = Path(names_.sidecar_path(self.path))
+        self.removed_leftovers += remove_leftovers(self.sidecar)
+        self.columns = names_.csv_columns(self.gyro_names, self.csv_quantities, self.method,
+                                          self.fs, self.gain_names)
+        self._fmt = ",".join(c.fmt for c in self.columns)
         self._partial = partial_path(self.path)
         self._fh = open(self._partial, "w", newline="")
-        names = ["zero_lag", "fir", "stripped", *self.gain_names]
-        header = names if self.m == 1 else [f"{c}_{a}" for a in range(self.m) for c in names]
-        # A comment line first, so that `rlgdemod evaluate` finds fs and the delay.
-        # counter_bits: evaluate puts a separate truth on the wrapped counter's scale with it
-        bits = (f" counter_bits={int(self.input_counter_bits)}"
-                if self.input_counter_bits is not None else "")
-        self._fh.write(f"# fs={self.meta['fs']:.17g} delay={self.meta['delay']} "
-                       f"method={self.meta['method']}{bits}\n")
-        self._fh.write(",".join(header) + "\n")
+        self._fh.write(",".join(c.name for c in self.columns) + "\n")
 
     def _write(self, result, counts: np.ndarray, rows: slice) -> None:
         k, m = len(result), self.m
-        zl = result.zero_lag.reshape(k, m)
-        fir = result.fir.reshape(k, m)
-        st = result.stripped.reshape(k, m)
-        g = result.gains.reshape(k, m, 2)
-        cols = [zl, fir, st] + [g[..., j] for j in range(len(self.gain_names))]
-        block = np.stack(cols, axis=2).reshape(k, len(cols) * m)
-        np.savetxt(self._fh, block, delimiter=",", fmt="%.17g")
+        source = {"zero_lag": result.zero_lag, "fir": result.fir, "stripped": result.stripped,
+                  "counts": counts,
+                  "rejected": (np.zeros(k) if getattr(result, "rejected", None) is None
+                               else result.rejected)}
+        gains = result.gains.reshape(k, m, 2)
+        times = self._times(result, rows)
+        cols = []
+        for c in self.columns:
+            if c.quantity == "time":
+                cols.append(times)
+            elif c.quantity == "gains":
+                cols.append(gains[:, c.gyro, self.gain_names.index(c.gain)])
+            else:
+                cols.append(np.asarray(source[c.quantity], dtype=np.float64).reshape(k, m)[:, c.gyro])
+        block = np.column_stack(cols) if cols else np.empty((k, 0))
+        # -0.000 (a tiny negative) reads as 0 anywhere, but is a byte more: print 0.000
+        block[block == 0] = 0.0
+        np.savetxt(self._fh, block, delimiter=",", fmt=self._fmt)
 
     def _close(self, commit: bool) -> None:
         self._fh.close()
-        if commit:
-            os.replace(self._partial, self.path)
-        else:
+        side = partial_path(self.sidecar)
+        try:
+            if commit:
+                with open(side, "w", encoding="utf-8") as fh:
+                    json.dump(_strict(self.metadata(self.columns)), fh, indent=1,
+                              default=_json_default, allow_nan=False)
+                    fh.write("\n")
+                os.replace(self._partial, self.path)
+                os.replace(side, self.sidecar)
+        finally:
             self._partial.unlink(missing_ok=True)
+            side.unlink(missing_ok=True)
 
 
 class NpzResultWriter(ResultWriter):
-    """``.npz``: arrays ``zero_lag``, ``fir``, ``stripped``, ``gains``, ``counts`` (memory-mapped
-    while written) and ``fs``, ``delay``, ``method``, ``gain_names``, ``settings`` (JSON text)."""
+    """``.npz``: arrays ``zero_lag``, ``fir``, ``stripped``, ``gains``, ``counts``, ``rejected``,
+    ``time_s`` (memory-mapped while written) and ``fs``, ``delay``, ``method``, ``gain_names``,
+    ``gyro_names``, ``settings`` and ``metadata`` (JSON text)."""
 
     extension = "npz"
 
@@ -265,6 +370,8 @@ class NpzResultWriter(ResultWriter):
                         "stripped": mm("stripped", shape), "gains": mm("gains", gshape),
                         "counts": mm("counts", shape, np.int64),
                         "rejected": mm("rejected", shape, np.uint8)}
+        self._time = mm("time_s", (self.n,))
+        self._own_times = False  # a chunk gave its sample numbers (t=): the times are its
 
     def scratch_paths(self) -> dict:
         for a in self._arrays.values():
@@ -277,26 +384,77 @@ class NpzResultWriter(ResultWriter):
         self._arrays["counts"][rows] = counts
         if getattr(result, "rejected", None) is not None:  # the read-error guard's
             self._arrays["rejected"][rows] = result.rejected
+        if getattr(result, "sample_numbers", None) is not None:
+            self._own_times = True
+            self._time[rows] = self._times(result, rows)
+
+    def _fill_times(self) -> None:
+        """Each sample's time, block by block, unless the chunks gave their own."""
+        if self._own_times:
+            return
+        for a in range(0, self.n, _TIME_BLOCK):
+            b = min(self.n, a + _TIME_BLOCK)
+            self._time[a:b] = np.arange(a, b) / self.fs
+
+    def _save(self, fh) -> None:
+        # np.savez streams each memory-mapped array into the archive.
+        np.savez(fh, **self._arrays, time_s=self._time,
+                 **{k: np.asarray(v) for k, v in self.meta.items()})
 
     def _close(self, commit: bool) -> None:
         try:
             if commit:
-                for a in self._arrays.values():
+                self._fill_times()
+                for a in (*self._arrays.values(), self._time):
                     a.flush()
                 tmp_out = partial_path(self.path)
                 try:
-                    # np.savez streams each memory-mapped array into the archive.
                     with open(tmp_out, "wb") as fh:
-                        np.savez(fh, **self._arrays,
-                                 **{k: np.asarray(v) for k, v in self.meta.items()})
+                        self._save(fh)
                     os.replace(tmp_out, self.path)
                 except BaseException:  # a full disk, an interrupt: no half-written archive left
                     tmp_out.unlink(missing_ok=True)
                     raise
         finally:
             self._arrays = {}
+            self._time = None
             try:
                 self._tmp.cleanup()
             except BaseException:  # a SIGTERM inside the removal: finish it, then let it through
                 shutil.rmtree(self._tmp.name, ignore_errors=True)
                 raise
+
+
+class MatResultWriter(NpzResultWriter):
+    """``.mat`` (MATLAB v5, :func:`scipy.io.savemat`): ``time_s`` (samples x 1), ``zero_lag``,
+    ``fir``, ``stripped``, ``counts``, ``rejected`` (samples x gyros), each gain by its name
+    (``phasor_i``, ``phasor_q``; ``w1``, ``w2``; ``c``, ``rho``), ``fs``, ``delay``, ``method``,
+    ``gyro_names`` and ``gain_names`` (cell arrays), ``units`` (a struct) and ``metadata``,
+    ``settings`` (JSON text). Written whole at the end, from the memory-mapped arrays: a v5 file
+    holds at most 2 GiB per variable (some 268 M samples x gyros), a longer record is refused
+    before any work."""
+
+    extension = "mat"
+
+    def _open(self) -> None:
+        if self.n * self.m * 8 > MAT_MAX_BYTES:
+            raise InputError(f"{self.path}: {self.n} samples x {self.m} gyros is beyond a MATLAB "
+                             f"v5 file's 2 GiB per variable; write .npz")
+        super()._open()
+
+    def _save(self, fh) -> None:
+        cols = (self.n, self.m)
+        data = {name: np.asarray(self._arrays[name]).reshape(cols)
+                for name in ("zero_lag", "fir", "stripped", "counts", "rejected")}
+        gains = np.asarray(self._arrays["gains"]).reshape(self.n, self.m, 2)
+        for j, name in enumerate(self.gain_names):
+            data[name] = np.ascontiguousarray(gains[:, :, j])
+        meta = self.metadata()
+        data.update(time_s=np.asarray(self._time).reshape(self.n, 1), fs=self.fs,
+                    delay=float(self.delay), method=self.method,
+                    gyro_names=np.array(self.gyro_names, dtype=object),
+                    gain_names=np.array(self.gain_names, dtype=object),
+                    units={k: v for k, v in meta["units"].items()},
+                    settings=json.dumps(self.settings, default=_json_default),
+                    metadata=json.dumps(meta, default=_json_default))
+        scipy.io.savemat(fh, data, do_compression=False, oned_as="column")

@@ -124,6 +124,9 @@ class AxisContext:
     first_chunk_gaps: np.ndarray | None = field(default=None, repr=False)  # samples missing before each
     whole_record: bool = False  # the first chunk is the whole record (demodulate())
     guard: bool = True  # the read-error guard in front of the method (rlgd_guard)
+    # kalman-iq: the iq_q_* given were chosen by tuning in an earlier run (a settings file): the
+    # design is a tuned one, for the guard too
+    tuned_before: bool = False
 
 
 REGISTRY: dict[str, Method] = {}
@@ -338,6 +341,9 @@ class _IQCore(_GuardedCore):
                 whole_record=ctx.whole_record, guard=bool(ctx.guard),
                 gaps=ctx.first_chunk_gaps, **iq)
             iq.update(self.report["tuning"].get("chosen", {}))
+        elif ctx.tuned_before:  # what an earlier run's tuning chose, given back (settings file)
+            self.report["tuning"] = {"from_settings": True,
+                                     "chosen": {k: iq[k] for k in IQ_TUNED_KEYS}}
         self.design = kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
         guard = {"enabled": bool(ctx.guard)}  # off: it still bridges missing samples
         if "chosen" not in self.report.get("tuning", {}):  # the untuned design
