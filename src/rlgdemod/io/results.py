@@ -17,7 +17,7 @@ import scipy.io
 
 from rlgdemod.errors import InputError
 from rlgdemod.io.checks import check_file, float_array
-from rlgdemod.io.csvfile import comment_float, csv_axes, csv_signal, read_csv_table
+from rlgdemod.io.csvfile import comment_float, csv_axes, csv_column, csv_signal, read_csv_table
 from rlgdemod.io.npz import npz_array, npz_number, open_npz
 from rlgdemod.io.output_names import sidecar_path
 from rlgdemod.result import UNKNOWN_GAIN_NAMES, DemodResult, gain_names
@@ -139,7 +139,8 @@ def _read_csv_with_sidecar(path: Path, side: Path):
             raise InputError(f"{path}: no {name} column (it holds {written}): write it with "
                              f"`rlgdemod demod --csv-columns all`, or as .npz or .mat")
     gains = [signal("gains", w, finite=False) for w in meta.get("gain_names", [])]
-    out["gains"] = np.stack(gains, axis=-1) if gains and None not in gains else None
+    out["gains"] = (np.stack(gains, axis=-1) if gains and all(g is not None for g in gains)
+                    else None)
     out["counts"] = signal("counts")
     out["method"] = str(meta.get("method", "unknown"))
     out["settings"] = meta.get("settings") if isinstance(meta.get("settings"), list) else []
@@ -211,7 +212,8 @@ def _read_mat(path: Path):
             raise InputError(f"{path}: no variable '{name}' (variables: "
                              f"{', '.join(k for k in z if not k.startswith('__'))})")
     gains = [signal(w, finite=False) for w in meta.get("gain_names", [])]
-    out["gains"] = np.stack(gains, axis=-1) if gains and None not in gains else None
+    out["gains"] = (np.stack(gains, axis=-1) if gains and all(g is not None for g in gains)
+                    else None)
     out["counts"] = signal("counts")
     out["method"] = text("method") or "unknown"
     out["settings"] = _parse_settings(text("settings") or "[]")
