@@ -667,9 +667,11 @@ class Demodulator:
 
     def _warn_untuned(self, where: str) -> None:
         """An :class:`~rlgdemod.errors.UntunedWarning`, once per record, when the configuration
-        wanted tuning (kalman-iq with ``tune``, no ``iq_q_*`` given) and the first chunk was too
-        short for it: the output is then the untuned defaults', not what a batch run gives."""
-        if self._untuned_warned or self._channels is None:
+        wanted tuning (kalman-iq with ``tune``, no ``iq_q_*`` given) and a stream's first chunk
+        was too short for it: the output is then the untuned defaults', not what a batch run
+        gives. A whole record (``whole_record``) too short to tune on is not warned about: no
+        split would tune it, and ``settings["tuning"]["skipped"]`` says so."""
+        if self._untuned_warned or self._channels is None or self._whole_record:
             return
         skipped = [(i, c.settings["tuning"]["skipped"]) for i, c in enumerate(self._channels)
                    if isinstance(c.settings.get("tuning"), dict) and "skipped" in c.settings["tuning"]]

@@ -54,9 +54,11 @@ def test_demod_in_many_chunks_equals_one_pass(tmp_path, flags, kwargs):
     for ext in (".npz", ".csv"):
         out = tmp_path / ("out" + ext)
         assert main(["demod", str(p), "--fs", "4000", "-o", str(out), "-q", "--chunk-samples", "777", *flags]) == 0
-        zl = (np.load(out)["zero_lag"] if ext == ".npz"
-              else np.loadtxt(out, delimiter=",", skiprows=2)[:, 0])
-        np.testing.assert_array_equal(zl, whole.zero_lag)
+        if ext == ".npz":
+            np.testing.assert_array_equal(np.load(out)["zero_lag"], whole.zero_lag)
+        else:  # time_s, zero_lag_pulses, to 0.001 pulse
+            zl = np.loadtxt(out, delimiter=",", skiprows=1)[:, 1]
+            np.testing.assert_allclose(zl, whole.zero_lag, rtol=0, atol=5e-4 + 1e-9)
 
 
 def test_demod_settings_and_per_axis_lists(tmp_path):
@@ -66,12 +68,15 @@ def test_demod_settings_and_per_axis_lists(tmp_path):
     np.save(p, np.stack([a, b], axis=1))
     out = tmp_path / "two.csv"
     assert main(["demod", str(p), "--fs", "4000", "-o", str(out), "-q", "--method", "kalman-paper",
-                 "--dither-hz", "343,411", "--fir-stop-hz", "310,380", "--q3", "0.1"]) == 0
-    rows = np.loadtxt(out, delimiter=",", skiprows=2)
-    assert rows.shape == (2000, 10)
+                 "--dither-hz", "343,411", "--fir-stop-hz", "310,380", "--q3", "0.1",
+                 "--csv-columns", "all"]) == 0
+    rows = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert rows.shape == (2000, 1 + 2 * 7)  # time, then each quantity for gyros 0 and 1
     ref = rlgdemod.demodulate(b, fs=4000.0, method="kalman-paper", dither_hz=411.0, fir_stop_hz=380.0, q3=0.1)
-    np.testing.assert_array_equal(rows[:, 5], ref.zero_lag)
-    assert out.read_text().splitlines()[1].startswith("zero_lag_0,fir_0,stripped_0,w1_0,w2_0")
+    np.testing.assert_allclose(rows[:, 2], ref.zero_lag, rtol=0, atol=5e-4 + 1e-9)
+    assert out.read_text().splitlines()[0].startswith(
+        "time_s,zero_lag_0_pulses,zero_lag_1_pulses,fir_0_pulses,fir_1_pulses,stripped_0_pulses,"
+        "stripped_1_pulses,w1_0,w1_1,w2_0,w2_1")
 
 
 @pytest.mark.parametrize("args, words", [
@@ -145,7 +150,9 @@ def test_simulate_demod_evaluate_chain_three_axes(tmp_path):
 def test_csv_output_evaluates_without_extra_flags(tmp_path, recording):
     p, _ = recording
     out = tmp_path / "o.csv"
-    assert main(["demod", str(p), "--fs", "4000", "-o", str(out), "-q"]) == 0
+    # fs and the delay come from the sidecar; the FIR and the stripped angle, which evaluate
+    # needs, are in the CSV when asked for (the default CSV holds the time and the output)
+    assert main(["demod", str(p), "--fs", "4000", "-o", str(out), "-q", "--csv-columns", "all"]) == 0
     code, stdout, stderr = run("evaluate", out)
     assert code == 0, stderr
     assert "strip_err_std" in stdout
@@ -386,10 +393,10 @@ def test_demod_reads_the_pickoff_column_of_a_csv_input(tmp_path, pickoff_record,
     out = tmp_path / "out.csv"
     assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q", "--method", "lms",
                  "--pickoff-column", pickoff_column, *chunking]) == 0
-    rows = np.loadtxt(out, delimiter=",", skiprows=2)
-    assert rows.shape == (len(counts), 5)
+    rows = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert rows.shape == (len(counts), 2)
     whole = rlgdemod.demodulate(counts, fs=4000.0, method="lms", pickoff=pickoff)
-    np.testing.assert_array_equal(rows[:, 0], whole.zero_lag)
+    np.testing.assert_allclose(rows[:, 1], whole.zero_lag, rtol=0, atol=5e-4 + 1e-9)
 
 
 def test_demod_reads_one_pickoff_column_per_axis_of_a_csv_input(tmp_path):
@@ -592,9 +599,11 @@ def test_evaluate_of_a_header_only_csv_is_one_line_without_a_warning(tmp_path):
 def test_evaluate_reads_a_csv_with_a_byte_order_mark(tmp_path, recording):
     p, _ = recording
     out = tmp_path / "o.csv"
-    assert run("demod", "--fs", "4000", p, "-o", out, "--dither-hz", "343", "-q")[0] == 0
+    assert run("demod", "--fs", "4000", p, "-o", out, "--dither-hz", "343", "-q",
+               "--csv-columns", "all")[0] == 0
     bom = tmp_path / "bom.csv"
     bom.write_bytes(b"\xef\xbb\xbf" + out.read_bytes())
+    (tmp_path / "bom.csv.json").write_bytes((tmp_path / "o.csv.json").read_bytes())  # its sidecar
     code, stdout, stderr = run("evaluate", bom)
     assert code == 0, stderr
     assert stdout == run("evaluate", out)[1]
@@ -796,7 +805,7 @@ def test_demod_still_configures_on_the_whole_record_when_it_needs_to(tmp_path, m
 
 
 @pytest.mark.parametrize("output, words", [
-    ("out.txt", "output must be .npz or .csv, not '.txt'"),
+    ("out.txt", "output must be .csv, .npz or .mat, not '.txt'"),
     ("no-such-folder/out.npz", "does not exist"),
     ("rec.csv", "the output would overwrite the input"),
 ])
@@ -940,7 +949,7 @@ def test_evaluate_puts_an_npy_or_csv_truth_on_the_counter_scale(tmp_path, capsys
     assert truth_npy.exists()
     out_npz, out_csv = tmp_path / "cso.npz", tmp_path / "cso.csv"
     assert main(["demod", str(rec), "--fs", "4000", "-o", str(out_npz), "-q"]) == 0
-    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out_csv), "-q"]) == 0
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out_csv), "-q", "--csv-columns", "all"]) == 0
     truth_csv = tmp_path / "t.csv"
     np.savetxt(truth_csv, np.load(truth_npy), header="truth", comments="")
     for out, extra in ((out_npz, []), (out_csv, ["--counts", rec])):
@@ -972,7 +981,7 @@ def test_evaluate_reads_csv_comments_as_demod_does(tmp_path, capsys):
 def test_evaluate_refuses_a_truth_or_counts_csv_without_the_named_column(tmp_path, capsys):
     rec = _wrapped_turntable(tmp_path, capsys)
     out = tmp_path / "o.csv"
-    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q"]) == 0
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q", "--csv-columns", "all"]) == 0
     capsys.readouterr()
     for flag, stem in (("--truth", "truth"), ("--counts", "counts")):
         assert main(["evaluate", str(out), flag, str(out)]) == 2
@@ -980,7 +989,7 @@ def test_evaluate_refuses_a_truth_or_counts_csv_without_the_named_column(tmp_pat
         err = captured.err.strip()
         assert captured.out == "" and "\n" not in err, err
         assert str(out) in err and f"no column '{stem}'" in err, err
-        assert "zero_lag, fir, stripped, phasor_i, phasor_q" in err, err
+        assert "time_s, zero_lag_pulses, fir_pulses, stripped_pulses, phasor_i_pulses" in err, err
     # headerless: the columns in order, as before
     truth = np.load(tmp_path / "cs.truth.npy")
     bare = tmp_path / "bare.csv"
@@ -995,7 +1004,7 @@ def test_evaluate_refuses_a_truth_or_counts_csv_without_the_named_column(tmp_pat
 def test_evaluate_takes_raw_counts_dumps(tmp_path, capsys):
     rec = _wrapped_turntable(tmp_path, capsys)
     out = tmp_path / "o.csv"
-    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q"]) == 0
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q", "--csv-columns", "all"]) == 0
     raw = tmp_path / "r16.i16"
     np.load(rec).astype("<i2").tofile(raw)
     truth = tmp_path / "cs.truth.npy"
@@ -1019,8 +1028,8 @@ def test_evaluate_aligns_a_separate_truth_with_a_wrapped_csv_output(tmp_path, ca
     rec, out = tmp_path / "cs.csv", tmp_path / "cso.csv"
     assert main(["simulate", "turntable", "--seconds", "4", "--counter-bits", "16",
                  "--set", "counter_start=50000", "-o", str(rec)]) == 0
-    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q"]) == 0
-    assert "counter_bits=16" in out.read_text().splitlines()[0]
+    assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q", "--csv-columns", "all"]) == 0
+    assert json.loads((tmp_path / "cso.csv.json").read_text())["input_counter_bits"] == 16
     capsys.readouterr()
     assert main(["evaluate", str(out), "--truth", str(tmp_path / "cs.truth.csv"), "--json"]) == 0
     text = capsys.readouterr().out
@@ -1086,11 +1095,12 @@ def test_streaming_that_cannot_tune_says_so_with_a_warning(tmp_path):
     # the configuration did not want tuning: nothing to say
     quiet = rlgdemod.Demodulator(fs=rec.fs, dither_hz=343.0, tune=False)
     quiet.process(chunks[0])
-    # on the command line: one line on stderr, exit 0
+    # a whole record too short to tune on: no split would tune it; the summary says so
     short = tmp_path / "short.npy"
     np.save(short, rec.counts[:2000])
-    code, _, stderr = run("demod", short, "--fs", "4000", "-o", tmp_path / "o.npz", "-q")
-    assert code == 0 and stderr.startswith("rlgdemod: warning: ") and stderr.count("\n") == 1, stderr
+    code, stdout, stderr = run("demod", short, "--fs", "4000", "-o", tmp_path / "o.npz")
+    assert code == 0 and stderr == "", stderr
+    assert "note: not tuned, the record is too short: first chunk of 2000 samples" in stdout
 
 
 def test_settings_that_do_not_fit_the_run_are_one_line_errors(tmp_path):

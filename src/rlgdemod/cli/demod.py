@@ -217,10 +217,18 @@ def run(args: argparse.Namespace) -> int:
         print(f"{args.output}: {done} samples x {src.n_axes} gyro(s) demodulated "
               f"(method {method}{reference}, fs {fs:g} Hz, FIR delay {demod.delay} samples"
               f"{src.unwrap_note}){guard_summary(demod.settings)}")
-        note = recoveries_note(demod.settings)
-        if note:
-            print(f"{args.output}: {note}")
+        for note in (untuned_note(demod.settings), recoveries_note(demod.settings)):
+            if note:
+                print(f"{args.output}: {note}")
     return 0
+
+
+def untuned_note(settings) -> str:
+    """What the summary says when tuning was wanted and the record was too short for it, or ""."""
+    skipped = [s["tuning"]["skipped"] for s in settings
+               if isinstance(s, dict) and isinstance(s.get("tuning"), dict)
+               and "skipped" in s["tuning"]]
+    return f"note: not tuned, the record is too short: {skipped[0]}" if skipped else ""
 
 
 def recoveries_note(settings) -> str:

@@ -153,6 +153,7 @@ def _read_csv_of_names(path: Path):
     ``stripped``, the gains by name, ``# key=value`` comments for fs and the delay (the format
     of earlier versions, or one written by hand)."""
     header, data, meta = read_csv_table(path)
+    header = _old_names(header)
     n_axes = csv_axes(header, "zero_lag")
     if n_axes == 0 and "zero_lag" not in header:
         raise InputError(f"{path}: no column 'zero_lag' or 'zero_lag_0' "
@@ -179,6 +180,30 @@ def _read_csv_of_names(path: Path):
     out["gyro_names"] = None
     fs = comment_float(path, meta, ("fs", "fs_hz"))
     return out, fs, comment_float(path, meta, ("delay", "delay_samples"))
+
+
+def _old_names(header: list) -> list:
+    """A header of this version's names without the sidecar (``zero_lag_pulses``,
+    ``fir_x_pulses``...) as the names of earlier versions (``zero_lag``, ``fir_0``...), by the
+    gyros of the zero-lag columns, in order."""
+    if "zero_lag_pulses" in header:
+        return [h[:-len("_pulses")] if h.endswith("_pulses") else h for h in header]
+    gyros = [h[len("zero_lag_"):-len("_pulses")] for h in header
+             if h.startswith("zero_lag_") and h.endswith("_pulses")]
+    if not gyros:
+        return header
+    out = []
+    for h in header:
+        new = h
+        for j, g in enumerate(gyros):
+            for suffix in (f"_{g}_pulses", f"_{g}"):
+                if h.endswith(suffix) and h != suffix[1:]:
+                    new = f"{h[:-len(suffix)]}_{j}"
+                    break
+            if new != h:
+                break
+        out.append(new)
+    return out
 
 
 def _read_mat(path: Path):
