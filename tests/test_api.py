@@ -253,14 +253,16 @@ def test_the_output_files_name_the_gains_by_the_method(tmp_path, ext, method):
     np.savez(src, counts=counts, fs=4000.0)
     out = tmp_path / ("out" + ext)
     assert cli_main(["demod", str(src), "--fs", "4000", "-o", str(out), "--method", method, "--dither-hz", "343",
-                     "-q"]) == 0
+                     "-q", *(["--csv-columns", "zero_lag,fir,stripped,gains"] if ext == ".csv" else [])]) == 0
     want = demodulate(counts, fs=4000.0, method=method, dither_hz=343.0)
     if ext == ".csv":
-        header = out.read_text().splitlines()[1].split(",")
-        assert header == ["zero_lag", "fir", "stripped", *GAIN_NAMES[method]]
+        header = out.read_text().splitlines()[0].split(",")
+        unit = "_pulses" if method == "kalman-iq" else ""  # the phasor is in pulses, w and c, rho none
+        assert header == ["zero_lag_pulses", "fir_pulses", "stripped_pulses",
+                          *(g + unit for g in GAIN_NAMES[method])]
         arrays, _, _ = read_result_arrays(out)
-        if GAIN_NAMES[method]:
-            np.testing.assert_array_equal(arrays["gains"], want.gains)
+        if GAIN_NAMES[method]:  # to 0.001 pulse (the phasor), 7 digits (a coefficient)
+            np.testing.assert_allclose(arrays["gains"], want.gains, rtol=1e-6, atol=5e-4)
         else:
             assert arrays["gains"] is None
     else:

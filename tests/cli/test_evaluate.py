@@ -166,7 +166,7 @@ def test_cli_evaluates_an_output_without_gains(tmp_path, capsys, ext):
     np.save(tmp_path / "t.npy", truth)
     out = tmp_path / f"fir{ext}"
     assert main(["demod", str(tmp_path / "c.npy"), "--fs", "4000", "-o", str(out), "-q", "--method", "fir",
-                 "--dither-hz", "343"]) == 0
+                 "--dither-hz", "343", *(["--csv-columns", "all"] if ext == ".csv" else [])]) == 0
     capsys.readouterr()
     assert main(["evaluate", str(out), "--truth", str(tmp_path / "t.npy"), "--json"]) == 0
     got = json.loads(capsys.readouterr().out)
