@@ -265,14 +265,15 @@ class FilterSettings:
         343.0, "Hz", "the dither frequency: the band-pass's centre, the notch's start, kalman-iq's "
         "resonator", c=("rlgd_notch_config.dither_hz", "rlgd_demod_config.dither_hz"),
         check=positive, from_data=True,
-        default_text="found in the data (the paper's: 343)")
+        default_text="found in the data (each gyro's, in its first second)")
     fir_taps: int = _setting(
         81, "taps", "FIR low-pass length, odd; its delay D = (taps - 1) / 2 samples", type="int",
-        default_text="81 (autoconfig: fewest from 81 for 100 dB at the dither)")
+        default_text="81 with dither_hz given; found in the data: the fewest from 81 for 100 dB "
+        "at the dither")
     fir_pass_hz: float = _setting(30.0, "Hz", "FIR pass-band edge")
     fir_stop_hz: float = _setting(
         310.0, "Hz", "FIR stop-band edge (equiripple, Parks-McClellan)",
-        default_text="310 (below a low dither: 0.9 dither_hz)")
+        default_text="310 (dither found in the data below 344 Hz: 0.9 times it)")
     bp_pass_width_hz: float = _setting(
         10.0, "Hz", "band-pass width between its -bp_pass_db points (338-348 Hz at 343 Hz)",
         methods=_BANDPASS_USERS)

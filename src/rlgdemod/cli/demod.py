@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rlgdemod.api import Demodulator, check_sample_rate
+from rlgdemod.api import MAX_GAP_SAMPLES, Demodulator, check_sample_rate
 from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_from_args, method_from_args,
                                settings_from_args, writer_options, add_output_arguments,
                                saved_settings_from_args, save_settings_from_run)
@@ -76,7 +76,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--time-column", metavar="NAME",
                         help="a record with missing samples: the CSV column (or .npz array) holding "
                         "each sample's time, in seconds or sample numbers (--time-unit); gaps of up "
-                        "to some tens of samples are bridged by prediction, the output is at the "
+                        f"to {MAX_GAP_SAMPLES} samples are bridged by prediction, the output is at the "
                         "input's own times; irregular sampling beyond that is an error naming the "
                         "sample")
     parser.add_argument("--time-unit", choices=["auto", "s", "samples"], default="auto",
