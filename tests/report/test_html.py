@@ -186,7 +186,7 @@ def test_each_figures_data_is_the_number_in_the_table(report):
     path, rec, counts, out = report
     page = Page(path.read_text())
     metrics = json.loads((path.parent / "metrics.json").read_text())
-    a = figure_data.axis_data(counts, out, rec.truth, metrics=metrics)
+    a = figure_data.gyro_data(counts, out, rec.truth, metrics=metrics)
     rel = 1e-12
 
     def eq(x, key):
@@ -317,13 +317,13 @@ def test_three_axes_without_truth(tmp_path):
     rec, counts, out = _record("three_axes", 1.0)
     path = write_report(tmp_path, counts, out)
     page = Page(path.read_text())
-    assert [s for s in page.sections if s.startswith("axis-")] == ["axis-0", "axis-1", "axis-2"]
+    assert [s for s in page.sections if s.startswith("gyro-")] == ["gyro-0", "gyro-1", "gyro-2"]
     per_axis = [name for name, (_, _, _, needs_truth) in figures.FIGURES.items() if not needs_truth]
     ids = {f"fig-{j}-{n}" for j in range(3) for n in per_axis}
     assert {img["id"] for img in page.images} == ids
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     for j in range(3):
-        a = figure_data.axis_data(counts, out, None, j, metrics=metrics)
+        a = figure_data.gyro_data(counts, out, None, j, metrics=metrics)
         assert figure_data.figure_data_strip_error(a)["std_pulses"] == pytest.approx(
             page.value("vs_fir.strip_err_std_pulses", axis=j), rel=1e-12)
     assert ("vs_truth.zero_lag_err_rms_pulses", 0) not in page.cells
@@ -421,7 +421,7 @@ def test_methods_without_gains_or_with_other_gains(tmp_path):
     assert "fig-0-gains" not in {img["id"] for img in page.images}
     assert 'id="fig-0-gains-none"' in path.read_text()
     notch = demodulate(counts, fs=rec.fs, method="notch")
-    a = figure_data.axis_data(counts, notch, rec.truth)
+    a = figure_data.gyro_data(counts, notch, rec.truth)
     fig, d = figures.make_figure("gains", a)
     assert d["names"] == ("c", "rho") and "c, rho" in fig.axes[0].get_title()
     results = {"fir": fir, "notch": notch, "kalman": demodulate(counts, fs=rec.fs)}

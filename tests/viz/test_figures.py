@@ -35,13 +35,13 @@ def _record(scenario, seconds, truth=True, **kw):
 def turntable():
     """6 s = 24000 samples: longer than DECIMATE_ABOVE, so the envelope is exercised."""
     counts, out, truth, m = _record("turntable", 6.0)
-    return figure_data.axis_data(counts, out, truth, metrics=m), m["axes"][0], m
+    return figure_data.gyro_data(counts, out, truth, metrics=m), m["axes"][0], m
 
 
 @pytest.fixture(scope="module")
 def no_truth():
     counts, out, _, m = _record("slow_tracking", 2.0, truth=False)
-    return figure_data.axis_data(counts, out, None, metrics=m), m["axes"][0]
+    return figure_data.gyro_data(counts, out, None, metrics=m), m["axes"][0]
 
 
 def close(a, b):
@@ -289,7 +289,7 @@ def test_library_code_never_touches_pyplot():
             "from rlgdemod import demodulate\nfrom rlgdemod.viz import figure_data, figures\n"
             "k = np.arange(6000)\n"
             "c = np.floor(0.2 * k + 400 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)\n"
-            "a = figure_data.axis_data(c, demodulate(c, fs=4000.0))\n"
+            "a = figure_data.gyro_data(c, demodulate(c, fs=4000.0))\n"
             "figures.figure_png(figures.make_figure('tracking', a)[0])\n"
             "print('matplotlib.pyplot' in sys.modules)\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
@@ -322,22 +322,22 @@ def test_without_truth(no_truth):
 def test_each_axis_of_a_three_axis_record():
     counts, out, truth, m = _record("three_axes", 1.5)
     for j in range(3):
-        a = figure_data.axis_data(counts, out, truth, j, metrics=m)
-        assert a.axis == j and a.dither_hz == out.settings[j]["dither_hz"]
+        a = figure_data.gyro_data(counts, out, truth, j, metrics=m)
+        assert a.gyro == j and a.dither_hz == out.settings[j]["dither_hz"]
         d = figure_data.figure_data_strip_error(a)
         assert close(d["std_pulses"], m["axes"][j]["vs_fir"]["strip_err_std_pulses"])
         fig, _ = figures.make_figure("increment_error", a)
         assert f"(axis {j})" in fig.axes[0].get_title() or j == 0
     with pytest.raises(InputError, match="axis 3 out of range"):
-        figure_data.axis_data(counts, out, truth, 3)
+        figure_data.gyro_data(counts, out, truth, 3)
 
 
 def test_compare_figures_overlay_each_methods_metrics(turntable):
     counts, kal, truth, mk = _record("turntable", 3.0)
     fir = demodulate(counts, fs=kal.fs, method="fir")
     mf = evaluate(fir, truth, counts=counts, pulse_arcsec=mk["pulse_arcsec"])
-    axes = {"kalman": figure_data.axis_data(counts, kal, truth, metrics=mk),
-            "fir": figure_data.axis_data(counts, fir, truth, metrics=mf)}
+    axes = {"kalman": figure_data.gyro_data(counts, kal, truth, metrics=mk),
+            "fir": figure_data.gyro_data(counts, fir, truth, metrics=mf)}
     tables = {"kalman": mk["axes"][0], "fir": mf["axes"][0]}
     _, err = figures.make_compare_figure("cmp_error", axes)
     _, lag = figures.make_compare_figure("cmp_lag", axes)
@@ -357,6 +357,6 @@ def test_compare_figures_overlay_each_methods_metrics(turntable):
     assert set(det["zero_lag_detail"]) == {"kalman", "fir"} and fig is not None
     fig, gains = figures.make_compare_figure("cmp_gains", axes)
     assert fig is not None and set(gains["w1"]) == {"kalman"}  # fir: NaN gains, left out
-    fake = figure_data.axis_data(counts, fir, truth, metrics=mf)
+    fake = figure_data.gyro_data(counts, fir, truth, metrics=mf)
     fake.gains = np.zeros_like(fake.gains)  # a method that reports no gains: nothing to draw
     assert figures.make_compare_figure("cmp_gains", {"peer": fake})[0] is None

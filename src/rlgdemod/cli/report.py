@@ -21,6 +21,7 @@ from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fir_c
                                settings_from_args)
 from rlgdemod.core.counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
+from rlgdemod.io.output_names import gyro_names
 from rlgdemod.io.npz import npz_metadata
 from rlgdemod.io.readers import load_signal, match_shape, open_counts
 from rlgdemod.report.html import MISSING_MATPLOTLIB, check_out_dir, write_report
@@ -117,7 +118,8 @@ def run(args: argparse.Namespace) -> int:
     try:
         path = write_report(args.output, counts, result, truth, title=title, extra_settings=extra,
                             pulse_arcsec=0.466 if pulse_arcsec is None else pulse_arcsec,
-                            settle_s=args.settle_s)
+                            settle_s=args.settle_s,
+                            gyro_names=gyro_names(src.columns, src.n_axes))
     except InputError as exc:
         raise InputError(f"{src.path}: {exc}") from None
     if not args.quiet:

@@ -13,7 +13,7 @@ __all__ = ["figure_caption", "compare_caption", "summary_rows", "subtitle", "lag
 
 def subtitle(m: dict, has_truth: bool, methods: str | None = None) -> str:
     n_axes = m["n_axes"]
-    parts = [f"method {methods or m['method']}", f"{n_axes} {'axis' if n_axes == 1 else 'axes'}",
+    parts = [f"method {methods or m['method']}", f"{n_axes} {'gyro' if n_axes == 1 else 'gyros'}",
              f"{m['n_samples']} samples = {cell_text(m['duration_s'])} s at {cell_text(m['fs_hz'])} Hz",
              f"FIR delay {m['fir_delay_samples']} samples = {cell_text(m['fir_delay_ms'])} ms",
              f"settling {cell_text(m['settle_s'])} s skipped by the metrics",
@@ -34,7 +34,18 @@ def figure_caption(name: str, d: dict, ax_m: dict, pa: float) -> str:
         return (f"The counter angle as read (top) and the dither amount counts − stripped, the "
                 f"stripper's zero-latency estimate of the dither (bottom; settled peak "
                 f"{fmt(d['dither_peak_pulses'], 'pulses')} = "
-                f"{fmt(d['dither_peak_pulses'] * pa, 'arcsec')}). Paper: ±500 pulses of dither.")
+                f"{fmt(d['dither_peak_pulses'] * pa, 'arcsec')}). For comparison, the seed paper reports "
+                f"±500 pulses of dither on its gyro (its Fig. 2).")
+    if name == "gains" and d.get("kind") == "phasor":
+        off = d["frequency_offset_hz"]
+        slope = ("" if off is None else f"; its settled slope is a frequency offset of "
+                 f"{off:+.3g} Hz from the nominal {d['carrier_hz']:.2f} Hz (the tracker follows it)")
+        return (f"{d['method']} models the dither as a phasor turning at the dither frequency "
+                f"(its gains phasor_i, phasor_q, pulses, which the .npz and the CSV keep): drawn "
+                f"here as the dither's envelope |phasor| (top; final "
+                f"{fmt(d['envelope_final_pulses'], 'pulses')}) and its phase against a carrier at "
+                f"the nominal dither frequency (bottom, degrees, the settled median removed)"
+                f"{slope}. The dotted line is where the metrics start.")
     if name == "gains":
         n1, n2 = d["names"]
         if (n1, n2) != ("w1", "w2"):
@@ -49,13 +60,15 @@ def figure_caption(name: str, d: dict, ax_m: dict, pa: float) -> str:
                 f"shifted {d['delay']} samples forward (its exact low-passed angle). Std "
                 f"{fmt(d['std_pulses'], 'pulses')} = {fmt(d['std_pulses'] * pa, 'arcsec')}, max |e| "
                 f"{fmt(d['max_abs_pulses'], 'pulses')}; {100 * d['within_band']:.1f} % of samples "
-                f"within ±1 pulse (table: strip_err). Paper: within ±1 pulse.")
+                f"within ±1 pulse (table: strip_err). The seed paper reports its stripping error "
+                f"within ±1 pulse on its own record (its Fig. 4): a reference, not a bound for "
+                f"this one.")
     if name == "increment_error":
         return (f"The {d['window_ms']:g} ms ({d['window_samples']}-sample) cumulative angle "
                 f"increment of the stripped output minus that of the aligned FIR: std "
                 f"{fmt(d['std_pulses'], 'pulses')}, max |e| {fmt(d['max_abs_pulses'], 'pulses')} = "
-                f"{fmt(d['max_abs_pulses'] * pa, 'arcsec')} (table: increment_err). Paper: within "
-                f"±2 pulses.")
+                f"{fmt(d['max_abs_pulses'] * pa, 'arcsec')} (table: increment_err). The seed paper "
+                f"reports its increment error within ±2 pulses on its own record (its Fig. 5).")
     if name == "tracking":
         i0, i1 = d["detail_start"], d["detail_stop"]
         return (f"(a) The zero-latency output and the time-aligned FIR over the whole record; "
@@ -74,11 +87,18 @@ def figure_caption(name: str, d: dict, ax_m: dict, pa: float) -> str:
                 f"{fmt(d['peak_amplitude_pulses']['raw'], 'pulses')}; suppressed by {parts} "
                 f"(table: residual dither). A residual at the noise floor reads as the floor.")
     if name == "allan":
-        arw = d["arw_deg_per_sqrt_h"]
+        arw = {k: v for k, v in d["arw_deg_per_sqrt_h"].items() if v is not None}
         parts = ", ".join(f"{k.replace('_', '-')} {fmt(v, 'deg/sqrt(h)')}" for k, v in arw.items())
+        if d.get("turning"):
+            read = (f" The error's angle random walk at τ = 1 s: {parts}." if parts else "")
+            return (f"Overlapping Allan deviation of the rate of the settled outputs (deg/h = "
+                    f"arcsec/s). The record turns (its 1 s rates vary by "
+                    f"{fmt(d['rate_std_1s_deg_per_h'], 'deg/h')}, std; at rest they vary by under "
+                    f"10): the outputs' curves show the motion, and no angle random walk is read "
+                    f"from them (the table's *_arw values are not ARWs here).{read}")
         return (f"Overlapping Allan deviation of the rate of the settled outputs (deg/h = arcsec/s)"
-                f". Angle random walk read at τ = 1 s: {parts}. On a moving record the outputs' "
-                f"curves show the motion; the error's curve (with a truth) shows the noise.")
+                f". Angle random walk read at τ = 1 s: {parts or 'n/a'}. The record is at rest "
+                f"(its 1 s rates vary by {fmt(d.get('rate_std_1s_deg_per_h'), 'deg/h')}, std).")
     if name == "lag":
         lags = d["lag_samples"]
         fs = d["fs"]

@@ -35,6 +35,7 @@ import numpy as np
 
 from rlgdemod.core.counter import CounterUnwrapper
 from rlgdemod.errors import InputError
+from rlgdemod.io.output_names import gyro_label
 from rlgdemod.metrics.evaluation import evaluate_with_curves
 from rlgdemod.report.captions import compare_caption, figure_caption, subtitle, summary_rows
 from rlgdemod.report.page import (METRICS_NAME, escape, html_page, kv_table, metrics_section,
@@ -151,9 +152,31 @@ def _figure_html(fig, fig_id: str, title: str, caption: str) -> str:
 # one record
 
 
+def _gyro_heading(j: int, n_gyros: int, gyro_names) -> tuple[str, str, str]:
+    """A gyro's label ("gyro x", as the input names it), its section's id and heading."""
+    name = None if gyro_names is None else str(gyro_names[j])
+    label = gyro_label(name, j, n_gyros)
+    heading = f"{label[0].upper()}{label[1:]}: figures" if label != "gyro" else "Figures"
+    return label, f"gyro-{j}", heading
+
+
+def _arw_notes(metrics: dict, allan: dict, label: str, j: int) -> None:
+    """A turning record's Allan-derived ARW flagged in the metrics' notes (the table shows it)."""
+    if not allan.get("turning"):
+        return
+    note = (f"zero_lag_arw_deg_per_sqrt_h and fir_arw_deg_per_sqrt_h are not angle random "
+            f"walks: {label} turns (its 1 s rates vary by {allan['rate_std_1s_deg_per_h']:.4g} "
+            f"deg/h, std), so its rate's Allan deviation is the motion; read the ARW of a "
+            f"record at rest")
+    notes = metrics["axes"][j].setdefault("notes", [])
+    if note not in notes:
+        notes.append(note)
+
+
 def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = None,
                  title: str | None = None, extra_settings: dict | None = None,
-                 pulse_arcsec: float | None = None, settle_s: float | None = None) -> Path:
+                 pulse_arcsec: float | None = None, settle_s: float | None = None,
+                 gyro_names=None) -> Path:
     """Write ``report.html`` (self-contained) and ``metrics.json`` for one demodulated record.
 
     Parameters
@@ -178,6 +201,9 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
         Angle of one pulse, arcsec (default: the metrics', else 0.466).
     settle_s : float, optional
         Span skipped by the metrics, s (default: :func:`rlgdemod.metrics.evaluation.default_settle_s`).
+    gyro_names : list of str, optional
+        How the input names the gyros (:func:`rlgdemod.io.output_names.gyro_names`: ``x`` for
+        ``counts_x``): the headings and titles say "gyro x"; default by index.
 
     Returns
     -------
@@ -202,14 +228,16 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
     title = title or f"rlgdemod report: method {metrics['method']}"
 
     sections, nav, summary = [], [("summary", "Summary")], []
+    labels = []
     for j in range(n_axes):
-        a = figure_data.axis_data(c, result, t, j, metrics=metrics,
-                            curves=None if curves is None else curves[j])
+        a = figure_data.gyro_data(c, result, t, j, metrics=metrics,
+                                  curves=None if curves is None else curves[j],
+                                  gyro_names=gyro_names)
         ax_m = metrics["axes"][j]
-        sec_id = f"axis-{j}"
-        nav.append((sec_id, f"Axis {j} figures" if n_axes > 1 else "Figures"))
-        parts = [f'<section id="{sec_id}" class="axis"><h2>'
-                 f'{"Axis " + str(j) + ": figures" if n_axes > 1 else "Figures"}</h2>']
+        label, sec_id, heading = _gyro_heading(j, n_axes, gyro_names)
+        labels.append(label)
+        nav.append((sec_id, heading))
+        parts = [f'<section id="{sec_id}" class="gyro"><h2>{escape(heading)}</h2>']
         lag = None
         for name, (fig_title, _, _, needs_truth) in figures.FIGURES.items():
             if needs_truth and t is None:
@@ -224,18 +252,24 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
             fig, data = figures.make_figure(name, a, **kwargs)
             if name == "lag":
                 lag = data
+            if name == "allan":
+                _arw_notes(metrics, data, label, j)
+            if name == "gains" and data.get("kind") == "phasor":
+                fig_title = f"Fig. 3 ({a.method}): the dither's envelope and phase"
             parts.append(_figure_html(fig, f"fig-{j}-{name}", fig_title + (
-                f" (axis {j})" if n_axes > 1 else ""), figure_caption(name, data, ax_m, pa)))
+                f" ({label})" if label != "gyro" else ""), figure_caption(name, data, ax_m, pa)))
         parts.append("</section>")
         sections.append("\n".join(parts))
-        summary.append((f"axis {j}", summary_rows(f"axis {j}", ax_m, lag)
+        summary.append((label, summary_rows(label, ax_m, lag)
                         + _guard_rows(result.settings[j] if j < len(result.settings or []) else {})))
 
     body = [summary_html(summary), *sections]
     nav += [("metrics", "Metrics"), ("settings", "Settings")]
-    cols = [(f"axis {ax.get('axis', j)}", ax) for j, ax in enumerate(metrics["axes"])]
-    body.append(metrics_section([("", metrics)], [("", cols)]))
-    body.append(_settings_section([(f"axis {j}", s) for j, s in enumerate(result.settings or [])],
+    cols = [(labels[j] if j < len(labels) else f"gyro {j}", ax)
+            for j, ax in enumerate(metrics["axes"])]
+    body.append(metrics_section([("", metrics)], [("", cols)], gyro_labels=labels))
+    body.append(_settings_section([(labels[j] if j < len(labels) else f"gyro {j}", s)
+                                   for j, s in enumerate(result.settings or [])],
                                   metrics, extra_settings))
     page = html_page(title, subtitle(metrics, t is not None), nav, body)
     return _write(out, page, metrics)
@@ -296,7 +330,7 @@ def _write(out: Path, page: str, metrics: Any) -> Path:
 def write_compare_report(out_dir, counts, results: dict, truth=None, *,
                          metrics: dict | None = None, title: str | None = None,
                          extra_settings: dict | None = None, pulse_arcsec: float | None = None,
-                         settle_s: float | None = None) -> Path:
+                         settle_s: float | None = None, gyro_names=None) -> Path:
     """Write ``report.html`` and ``metrics.json`` overlaying several methods on the same counts.
 
     Parameters
@@ -312,7 +346,7 @@ def write_compare_report(out_dir, counts, results: dict, truth=None, *,
         The true angle, pulses.
     metrics : dict of str to dict, optional
         Method name -> :func:`rlgdemod.metrics.evaluation.evaluate`'s result (computed when absent).
-    title, extra_settings, pulse_arcsec, settle_s
+    title, extra_settings, pulse_arcsec, settle_s, gyro_names
         As :func:`write_report`.
 
     Returns
@@ -354,14 +388,16 @@ def write_compare_report(out_dir, counts, results: dict, truth=None, *,
 
     sections, nav = [], [("summary", "Summary")]
     summary = []
+    labels = []
     for j in range(n_axes):
-        axes = {name: figure_data.axis_data(c, r, t, j, metrics=metrics[name],
-                                      curves=curves[name][j] if name in curves else None)
+        axes = {name: figure_data.gyro_data(c, r, t, j, metrics=metrics[name],
+                                            curves=curves[name][j] if name in curves else None,
+                                            gyro_names=gyro_names)
                 for name, r in results.items()}
-        sec_id = f"axis-{j}"
-        nav.append((sec_id, f"Axis {j} figures" if n_axes > 1 else "Figures"))
-        parts = [f'<section id="{sec_id}" class="axis"><h2>'
-                 f'{"Axis " + str(j) + ": figures" if n_axes > 1 else "Figures"}</h2>']
+        glabel, sec_id, heading = _gyro_heading(j, n_axes, gyro_names)
+        labels.append(glabel)
+        nav.append((sec_id, heading))
+        parts = [f'<section id="{sec_id}" class="gyro"><h2>{escape(heading)}</h2>']
         lag = None
         for fname, (fig_title, _, _) in figures.COMPARE_FIGURES.items():
             fig, data = figures.make_compare_figure(fname, axes)
@@ -370,21 +406,23 @@ def write_compare_report(out_dir, counts, results: dict, truth=None, *,
             if fig is None:
                 continue
             parts.append(_figure_html(fig, f"fig-{j}-{fname}", fig_title + (
-                f" (axis {j})" if n_axes > 1 else ""), compare_caption(fname, data)))
+                f" ({glabel})" if glabel != "gyro" else ""), compare_caption(fname, data)))
         parts.append("</section>")
         sections.append("\n".join(parts))
         for name in names:
             lag_one = {"reference": lag["reference"],
                        "lag_samples": {"zero_lag": lag["lag_samples"][name]}}
-            label = name if n_axes == 1 else f"{name}, axis {j}"
+            label = name if glabel == "gyro" else f"{name}, {glabel}"
             summary.append((label, summary_rows(label, metrics[name]["axes"][j], lag_one)))
 
     body = [summary_html(summary), *sections]
     nav += [("metrics", "Metrics"), ("settings", "Settings")]
-    tables = [(f"axis {j}" if n_axes > 1 else "",
+    tables = [(labels[j] if labels[j] != "gyro" else "",
                [(name, metrics[name]["axes"][j]) for name in names]) for j in range(n_axes)]
-    body.append(metrics_section([(name, metrics[name]) for name in names], tables))
-    per_method = [(name, [(f"axis {j}", s) for j, s in enumerate(results[name].settings or [])])
+    body.append(metrics_section([(name, metrics[name]) for name in names], tables,
+                                gyro_labels=labels))
+    per_method = [(name, [(labels[j] if j < len(labels) else f"gyro {j}", s)
+                          for j, s in enumerate(results[name].settings or [])])
                   for name in names]
     body.append(_settings_section([], m0, extra_settings, per_method=per_method))
     page = html_page(title, subtitle(m0, t is not None, methods=", ".join(names)), nav, body)

@@ -192,7 +192,7 @@ def summary_html(summary: list[tuple[str, list[tuple[str, str]]]], head: str = "
 
 
 def metrics_section(records: list[tuple[str, dict]],
-                     tables: list[tuple[str, list[tuple[str, dict]]]]) -> str:
+                     tables: list[tuple[str, list[tuple[str, dict]]]], gyro_labels=None) -> str:
     parts = ['<section id="metrics"><h2>Metrics</h2>',
              "<p>From <code>rlgdemod.metrics.evaluation.evaluate</code>; the key names carry their units. "
              "“Aligned FIR” is fir[k + delay], the FIR's exact low-passed angle of sample "
@@ -206,8 +206,10 @@ def metrics_section(records: list[tuple[str, dict]],
     for label, m in records:
         for j, ax in enumerate(m.get("axes", [])):
             for note in ax.get("notes", []):
-                notes.append(f"<li>{escape((label + ', ') if label else '')}axis "
-                             f"{escape(ax.get('axis', j))}: {escape(note)}</li>")
+                who = (gyro_labels[j] if gyro_labels and j < len(gyro_labels)
+                       else f"gyro {ax.get('axis', j)}")
+                notes.append(f"<li>{escape((label + ', ') if label else '')}{escape(who)}: "
+                             f"{escape(note)}</li>")
     if notes:
         parts.append(f'<h3>Notes</h3><ul class="notes">{"".join(notes)}</ul>')
     parts.append("</section>")

@@ -1,8 +1,8 @@
 """What each figure of the report shows, computed with NumPy alone (no matplotlib needed).
 
 ``figure_data_<name>(a)`` computes, at full resolution, everything figure ``<name>`` of
-:mod:`rlgdemod.viz.figures` shows (a dict of arrays and numbers, angles in pulses) from one axis
-of a record, an :class:`AxisData` (:func:`axis_data` makes one); ``compare_data_<name>(axes)`` does
+:mod:`rlgdemod.viz.figures` shows (a dict of arrays and numbers, angles in pulses) from one gyro
+of a record, an :class:`GyroData` (:func:`gyro_data` makes one); ``compare_data_<name>(axes)`` does
 the same for the figures that overlay several methods. The numbers follow
 :func:`rlgdemod.metrics.evaluate` exactly (same settling span, same aligned FIR, same spectrum,
 Allan deviation and lag search, from :mod:`rlgdemod.metrics.kernels`), so each figure can be
@@ -16,7 +16,7 @@ Examples
 >>> k = np.arange(8000)
 >>> counts = np.floor(0.3 * k + 500 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)
 >>> out = demodulate(counts, fs=4000.0)
->>> a = axis_data(counts, out)
+>>> a = gyro_data(counts, out)
 >>> d = figure_data_strip_error(a)
 >>> d["t_s"].size == d["err"].size == 8000 - a.settle - a.delay
 True
@@ -31,11 +31,13 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 from rlgdemod.methods.registry import REGISTRY, gain_labels
+from rlgdemod.viz.dither_motion import (STATIC_RATE_STD_DEG_PER_H, phasor_envelope_phase,
+                                        rate_spread_deg_per_h)
 from rlgdemod.metrics.evaluation import ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPECTRUM_SEGMENT_S, default_settle_s
 from rlgdemod.metrics.kernels import (amplitude_spectrum, block_difference, increment_error, lag_from_misfit,
                                       lag_misfit, oadev, oadev_m_grid, spread_and_peak)
 
-__all__ = ["AxisData", "axis_data", "envelope", "detail_window", "lag_curve", "has_gains",
+__all__ = ["GyroData", "gyro_data", "envelope", "detail_window", "lag_curve", "has_gains",
            "finite_range", "GAIN_NAMES", "DECIMATE_ABOVE", "ENVELOPE_BUCKETS", "DETAIL_S",
            "PULSE_BAND", "INCREMENT_BAND",
            "figure_data_raw", "figure_data_gains", "figure_data_strip_error",
@@ -66,8 +68,8 @@ INCREMENT_BAND = 2.0
 
 
 @dataclass
-class AxisData:
-    """One gyro axis of a demodulated record: what every figure is computed from.
+class GyroData:
+    """One gyro of a demodulated record: what every figure is computed from.
 
     Attributes
     ----------
@@ -89,17 +91,22 @@ class AxisData:
         Angle of one pulse, arcsec.
     max_lag : int
         Half-width of the lag search, samples.
-    axis : int
-        The axis index.
+    gyro : int
+        The gyro's index (the column of the counts).
+    gyro_name : str or None
+        How the input names it (:func:`rlgdemod.io.output_names.gyro_names`: ``x`` for the column
+        ``counts_x``); None: by its index when there are several.
+    n_gyros : int
+        How many gyros the record has.
     method : str
         The method that produced the result.
     dither_hz : float or None
         The nominal dither frequency from the settings, Hz.
     curves : dict or None
-        The curves :func:`rlgdemod.metrics.evaluation.evaluate` read this axis's metrics from (lag misfit,
+        The curves :func:`rlgdemod.metrics.evaluation.evaluate` read this gyro's metrics from (lag misfit,
         spectra, Allan deviation), when the report computed them: the figures draw these instead
         of computing them again. Used only when their settling span and lag search are this
-        axis's.
+        gyro's.
     """
 
     counts: np.ndarray
@@ -113,19 +120,29 @@ class AxisData:
     settle: int
     pulse_arcsec: float
     max_lag: int
-    axis: int = 0
+    gyro: int = 0
     method: str = "kalman"
     dither_hz: float | None = None
     curves: dict | None = field(default=None, repr=False)
+    gyro_name: str | None = None
+    n_gyros: int = 1
     _times: np.ndarray | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def n(self) -> int:
         return int(self.zero_lag.size)
 
+    @property
+    def label(self) -> str | None:
+        """How titles name the gyro: ``gyro x`` (``gyro 1``), or None for a record's only one
+        when the input does not name it."""
+        name = self.gyro_name if self.gyro_name is not None else (
+            "" if self.n_gyros == 1 else str(self.gyro))
+        return f"gyro {name}" if name else None
+
     def t(self, start: int = 0, stop: int | None = None) -> np.ndarray:
         """Sample times of samples ``start .. stop``, s: a read-only view of one array of all the
-        sample times, computed once per axis (each figure needs some)."""
+        sample times, computed once per gyro (each figure needs some)."""
         if self._times is None or self._times.size != self.n:
             self._times = np.arange(self.n, dtype=np.float64) / self.fs
             self._times.flags.writeable = False
@@ -137,22 +154,23 @@ class AxisData:
         return self.fir[self.delay:]
 
 
-def _column(a, axis: int, n_axes: int, name: str) -> np.ndarray:
+def _column(a, gyro: int, n_gyros: int, name: str) -> np.ndarray:
     arr = np.asarray(a, dtype=np.float64)
-    if n_axes == 1 and arr.ndim == 1:
+    if n_gyros == 1 and arr.ndim == 1:
         return arr
-    if arr.ndim == 2 and arr.shape[1] == n_axes:
-        return arr[:, axis]
-    if n_axes == 1 and arr.ndim == 2 and arr.shape[1] == 1:
+    if arr.ndim == 2 and arr.shape[1] == n_gyros:
+        return arr[:, gyro]
+    if n_gyros == 1 and arr.ndim == 2 and arr.shape[1] == 1:
         return arr[:, 0]
     raise InputError(f"{name} has shape {arr.shape}, expected ({arr.shape[0]},) or "
-                     f"({arr.shape[0]}, {n_axes}) like the result")
+                     f"({arr.shape[0]}, {n_gyros}) like the result")
 
 
-def axis_data(counts, result, truth=None, axis: int = 0, *, pulse_arcsec: float = 0.466,
+def gyro_data(counts, result, truth=None, gyro: int = 0, *, pulse_arcsec: float = 0.466,
               settle_s: float | None = None, max_lag_samples: int | None = None,
-              metrics: dict | None = None, curves: dict | None = None) -> AxisData:
-    """One axis of a record, ready for the figures.
+              metrics: dict | None = None, curves: dict | None = None,
+              gyro_names=None) -> GyroData:
+    """One gyro of a record, ready for the figures.
 
     Parameters
     ----------
@@ -162,8 +180,8 @@ def axis_data(counts, result, truth=None, axis: int = 0, *, pulse_arcsec: float 
         The demodulation.
     truth : array_like, optional
         The true angle, pulses, same shape.
-    axis : int
-        Which axis (column).
+    gyro : int
+        Which gyro (column).
     pulse_arcsec : float
         Angle of one pulse, arcsec.
     settle_s, max_lag_samples : optional
@@ -174,28 +192,30 @@ def axis_data(counts, result, truth=None, axis: int = 0, *, pulse_arcsec: float 
     curves : dict, optional
         This axis's curves from the evaluation that gave ``metrics`` (the report's
         ``rlgdemod.metrics.evaluation.evaluate_with_curves``): the figures draw them instead of computing
-        them again (see :class:`AxisData`).
+        them again (see :class:`GyroData`).
+    gyro_names : list of str, optional
+        How the input names the gyros (the titles say ``gyro x``); default by index.
     """
-    n_axes = result.n_gyros if hasattr(result, "n_gyros") else (
+    n_gyros = result.n_gyros if hasattr(result, "n_gyros") else (
         1 if np.ndim(result.zero_lag) == 1 else np.shape(result.zero_lag)[1])
-    if not 0 <= axis < n_axes:
-        raise InputError(f"axis {axis} out of range: the result has {n_axes} axes")
-    zl = _column(result.zero_lag, axis, n_axes, "zero_lag")
+    if not 0 <= gyro < n_gyros:
+        raise InputError(f"gyro {gyro} out of range: the result has {n_gyros} gyro(s)")
+    zl = _column(result.zero_lag, gyro, n_gyros, "zero_lag")
     n = zl.size
-    cols = {name: _column(getattr(result, name), axis, n_axes, name)
+    cols = {name: _column(getattr(result, name), gyro, n_gyros, name)
             for name in ("fir", "stripped")}
-    ct = _column(counts, axis, n_axes, "counts")
-    tr = None if truth is None else _column(truth, axis, n_axes, "truth")
+    ct = _column(counts, gyro, n_gyros, "counts")
+    tr = None if truth is None else _column(truth, gyro, n_gyros, "truth")
     for name, arr in (("counts", ct), ("truth", tr), *cols.items()):
         if arr is not None and arr.size != n:
             raise InputError(f"{name} has {arr.size} samples, the result has {n}")
     g = np.asarray(result.gains, dtype=np.float64)
-    gains = (g if g.ndim == 2 else g[:, axis, :]) if g.size else np.zeros((n, 2))
+    gains = (g if g.ndim == 2 else g[:, gyro, :]) if g.size else np.zeros((n, 2))
     fs, delay = float(result.fs), int(result.delay)
     if metrics is not None:
         pulse_arcsec = float(metrics.get("pulse_arcsec", pulse_arcsec))
         settle = int(metrics["settle_samples"])
-        vt = metrics["axes"][axis].get("vs_truth", {})
+        vt = metrics["axes"][gyro].get("vs_truth", {})
         max_lag = int(vt.get("lag_search_samples") or max(DEFAULT_MAX_LAG_SAMPLES, 2 * delay))
     else:
         s = default_settle_s(fs, delay) if settle_s is None else float(settle_s)
@@ -203,16 +223,18 @@ def axis_data(counts, result, truth=None, axis: int = 0, *, pulse_arcsec: float 
         max_lag = (max(DEFAULT_MAX_LAG_SAMPLES, 2 * delay) if max_lag_samples is None
                    else int(max_lag_samples))
     settings = getattr(result, "settings", None) or []
-    entry = settings[axis] if axis < len(settings) and isinstance(settings[axis], dict) else {}
+    entry = settings[gyro] if gyro < len(settings) and isinstance(settings[gyro], dict) else {}
     dither_hz = entry.get("dither_hz")
-    return AxisData(counts=ct, zero_lag=zl, fir=cols["fir"], stripped=cols["stripped"],
+    return GyroData(counts=ct, zero_lag=zl, fir=cols["fir"], stripped=cols["stripped"],
                     gains=gains, truth=tr, fs=fs, delay=delay, settle=settle,
-                    pulse_arcsec=float(pulse_arcsec), max_lag=max_lag, axis=axis,
+                    pulse_arcsec=float(pulse_arcsec), max_lag=max_lag, gyro=gyro,
                     method=str(getattr(result, "method", "unknown")),
-                    dither_hz=None if dither_hz is None else float(dither_hz), curves=curves)
+                    dither_hz=None if dither_hz is None else float(dither_hz), curves=curves,
+                    gyro_name=None if gyro_names is None else str(gyro_names[gyro]),
+                    n_gyros=n_gyros)
 
 
-def _shared(a: AxisData, kind: str) -> dict | None:
+def _shared(a: GyroData, kind: str) -> dict | None:
     """The evaluation's curve ``kind`` for this axis, if it used this axis's settling span and lag
     search (else the figure computes its own)."""
     c = a.curves
@@ -259,11 +281,11 @@ def envelope(x, y, max_points: int = DECIMATE_ABOVE,
     return x[idx], y[idx]
 
 
-def figure_data_raw(a: AxisData) -> dict:
+def figure_data_raw(a: GyroData) -> dict:
     """Fig. 2: ``counts`` (raw angle) and the dither amount ``counts - stripped``, pulses."""
     dither = a.counts - a.stripped
     st = dither[a.settle:]
-    return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "t_s": a.t(), "raw": a.counts,
+    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "t_s": a.t(), "raw": a.counts,
             "dither": dither, "settle_s": a.settle / a.fs,
             "dither_peak_pulses": max(float(st.max()), -float(st.min())) if st.size
             else float("nan")}
@@ -273,17 +295,24 @@ def figure_data_raw(a: AxisData) -> dict:
 GAIN_NAMES = {name: gain_labels(name) for name in REGISTRY}
 
 
-def has_gains(a: AxisData) -> bool:
+def has_gains(a: GyroData) -> bool:
     """Whether the method reports gains (fir and integer-period give NaN: nothing to draw)."""
     return bool(np.isfinite(a.gains).any())
 
 
-def figure_data_gains(a: AxisData) -> dict:
+def figure_data_gains(a: GyroData) -> dict:
     """Fig. 3: the stripper's two gains over the whole record (dimensionless): w1, w2 on the
     reference y(k), y(k-1) (notch: its lattice's c and rho). ``w1``, ``w2`` hold them whatever
-    their names (``names``)."""
+    their names (``names``). A method whose gains are a dither phasor in pulses (kalman-iq's,
+    turning at the dither frequency) gets ``kind`` "phasor" and the dither's envelope and phase
+    (:func:`~rlgdemod.viz.dither_motion.phasor_envelope_phase`) instead; else ``kind`` "gains"."""
     last = _last_finite_row(a.gains)
-    return {"axis": a.axis, "t_s": a.t(), "w1": a.gains[:, 0], "w2": a.gains[:, 1],
+    spec = REGISTRY.get(a.method)
+    if spec is not None and spec.gain_unit == "pulses":
+        return {"gyro": a.gyro, "gyro_label": a.label, "kind": "phasor", "t_s": a.t(),
+                "method": a.method, "settle_s": a.settle / a.fs,
+                **phasor_envelope_phase(a.gains, a.fs, a.dither_hz, a.settle)}
+    return {"kind": "gains", "gyro": a.gyro, "gyro_label": a.label, "t_s": a.t(), "w1": a.gains[:, 0], "w2": a.gains[:, 1],
             "names": gain_labels(a.method), "method": a.method,
             "settle_s": a.settle / a.fs, "w1_final": float(last[0]), "w2_final": float(last[1])}
 
@@ -314,29 +343,29 @@ def _last_finite_row(g: np.ndarray) -> np.ndarray:
     return np.full(2, np.nan)
 
 
-def figure_data_strip_error(a: AxisData) -> dict:
+def figure_data_strip_error(a: GyroData) -> dict:
     """Fig. 4: ``stripped[k] - fir[k + D]`` over the settled samples ``settle .. n - D``."""
     s0, stop = a.settle, a.n - a.delay
     err = a.stripped[s0:stop] - a.aligned_fir[s0:]
     std, peak = spread_and_peak(err, "std")  # as the metrics table, over every sample
     within = np.count_nonzero((err >= -PULSE_BAND) & (err <= PULSE_BAND)) / err.size
-    return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay,
+    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay,
             "t_s": a.t(s0, stop), "err": err, "std_pulses": std, "max_abs_pulses": peak,
             "within_band": within, "band_pulses": PULSE_BAND}
 
 
-def figure_data_increment_error(a: AxisData) -> dict:
+def figure_data_increment_error(a: GyroData) -> dict:
     """Fig. 5: ``(stripped[k] - stripped[k-D]) - (fir[k+D] - fir[k])``, k = settle + D .. n - D."""
     d, s0, n = a.delay, a.settle, a.n
     k0, stop = s0 + d, n - d
     inc = increment_error(a.stripped, a.fir, d, s0).whole()  # the metrics' own error
     std, peak = spread_and_peak(inc, "std")
-    return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "window_samples": d,
+    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "window_samples": d,
             "window_ms": 1000.0 * d / a.fs, "t_s": a.t(k0, stop), "err": inc,
             "std_pulses": std, "max_abs_pulses": peak, "band_pulses": INCREMENT_BAND}
 
 
-def detail_window(a: AxisData, seconds: float = DETAIL_S) -> tuple[int, int]:
+def detail_window(a: GyroData, seconds: float = DETAIL_S) -> tuple[int, int]:
     """Samples ``(start, stop)`` of the settled ``seconds`` with the fastest rotation.
 
     The rate is read from the aligned FIR; the window lies within ``settle .. n - D``.
@@ -366,7 +395,7 @@ def detail_window(a: AxisData, seconds: float = DETAIL_S) -> tuple[int, int]:
     return s0 + i, s0 + i + w
 
 
-def figure_data_tracking(a: AxisData) -> dict:
+def figure_data_tracking(a: GyroData) -> dict:
     """Fig. 6: zero-lag output and time-aligned FIR; a detail window; the error in it."""
     s0, stop = a.settle, a.n - a.delay
     i0, i1 = detail_window(a)
@@ -374,7 +403,7 @@ def figure_data_tracking(a: AxisData) -> dict:
     err_std, err_peak = spread_and_peak(block_difference(a.zero_lag[s0:stop], aligned[s0:]), "std")
     derr = a.zero_lag[i0:i1] - aligned[i0:i1]
     rate = np.diff(aligned[i0:i1]) * a.fs
-    return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay, "method": a.method,
+    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay, "method": a.method,
             "t_s": a.t(), "zero_lag": a.zero_lag, "t_aligned_s": a.t(0, stop),
             "fir_aligned": aligned, "settle_s": s0 / a.fs,
             "detail_start": i0, "detail_stop": i1, "t_detail_s": a.t(i0, i1),
@@ -388,14 +417,14 @@ def figure_data_tracking(a: AxisData) -> dict:
             "detail_err_max_abs_pulses": float(np.max(np.abs(derr))), "band_pulses": PULSE_BAND}
 
 
-def _reference(a: AxisData) -> tuple[np.ndarray, int, str]:
+def _reference(a: GyroData) -> tuple[np.ndarray, int, str]:
     """The residual-dither reference over ``settle .. stop``: truth, else the aligned FIR."""
     if a.truth is not None:
         return a.truth[a.settle:], a.n, "truth"
     return a.aligned_fir[a.settle:], a.n - a.delay, "aligned FIR"
 
 
-def figure_data_spectrum(a: AxisData, dither_peak_hz: float | None = None) -> dict:
+def figure_data_spectrum(a: GyroData, dither_peak_hz: float | None = None) -> dict:
     """Amplitude spectra (1 s Hann segments, averaged) of the dither before and after.
 
     ``raw`` is ``counts - ref``, and ``zero_lag``, ``stripped`` (and with a truth ``fir``) are
@@ -432,14 +461,14 @@ def figure_data_spectrum(a: AxisData, dither_peak_hz: float | None = None) -> di
     db = {name: (20.0 * math.log10(amps[name][i] / raw_peak)
                  if amps[name][i] > 0 and raw_peak > 0 else float("nan"))
           for name in amps if name != "raw"}
-    return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "reference": ref_name,
+    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "reference": ref_name,
             "freq_hz": freqs, "amplitude_pulses": amps, "peak_index": i,
             "peak_hz": float(freqs[i]), "resolution_hz": a.fs / seg,
             "peak_amplitude_pulses": {name: float(v[i]) for name, v in amps.items()},
             "suppression_db": db}
 
 
-def figure_data_allan(a: AxisData) -> dict:
+def figure_data_allan(a: GyroData) -> dict:
     """Overlapping Allan deviation of the rate (deg/h) of the settled outputs; ARW at 1 s.
 
     ``zero_lag`` and ``fir``, and with a truth ``zero_lag_err`` (zero-lag minus truth), on the
@@ -453,7 +482,12 @@ def figure_data_allan(a: AxisData) -> dict:
     if (shared is None or shared["pulse_arcsec"] != a.pulse_arcsec
             or not np.array_equal(shared["m"], ms) or set(shared["oadev_deg_per_h"]) != set(names)):
         shared = None
-    out = {"axis": a.axis, "tau_s": ms / a.fs, "oadev_deg_per_h": {}, "arw_deg_per_sqrt_h": {}}
+    spread, mean = rate_spread_deg_per_h(a.fir, a.fs, a.delay, a.pulse_arcsec)
+    # a record that turns: its outputs' Allan deviation is the motion, not a random walk
+    turning = spread is not None and spread >= STATIC_RATE_STD_DEG_PER_H
+    out = {"gyro": a.gyro, "gyro_label": a.label, "tau_s": ms / a.fs, "oadev_deg_per_h": {},
+           "arw_deg_per_sqrt_h": {}, "rate_std_1s_deg_per_h": spread,
+           "mean_rate_deg_per_h": mean, "turning": turning, "arw_withheld": []}
     for name in names:
         if shared is not None:
             s = shared["oadev_deg_per_h"][name]
@@ -464,6 +498,9 @@ def figure_data_allan(a: AxisData) -> dict:
         hit = np.flatnonzero(ms == m1)
         out["arw_deg_per_sqrt_h"][name] = (float(s[hit[0]]) * math.sqrt(m1 / a.fs / 3600.0)
                                            if hit.size else None)
+        if turning and name != "zero_lag_err" and out["arw_deg_per_sqrt_h"][name] is not None:
+            out["arw_deg_per_sqrt_h"][name] = None  # not an ARW: the error's (truth) still is
+            out["arw_withheld"].append(name)
     return out
 
 
@@ -482,7 +519,7 @@ def lag_curve(x: np.ndarray, ref: np.ndarray, start: int,
     return shifts, np.sqrt(var["x"]), lag_from_misfit(shifts, var["x"])[0]
 
 
-def figure_data_lag(a: AxisData) -> dict:
+def figure_data_lag(a: GyroData) -> dict:
     """The lag found by alignment, samples: zero-lag and FIR against the truth (else the
     time-aligned FIR, ``fir[k + D]``), with the misfit curve over the search."""
     if a.truth is not None:
@@ -495,7 +532,7 @@ def figure_data_lag(a: AxisData) -> dict:
     else:  # both outputs in one lag search: they share its passes over the reference
         shifts, var = lag_misfit({"zero_lag": a.zero_lag[:n], "fir": a.fir[:n]}, ref, a.settle,
                                   a.max_lag)
-    out = {"axis": a.axis, "reference": ref_name, "fs": a.fs, "delay": a.delay, "curves": {},
+    out = {"gyro": a.gyro, "gyro_label": a.label, "reference": ref_name, "fs": a.fs, "delay": a.delay, "curves": {},
            "lag_samples": {}, "shifts": shifts}
     for name in ("zero_lag", "fir"):
         if var is None:
@@ -506,7 +543,7 @@ def figure_data_lag(a: AxisData) -> dict:
     return out
 
 
-def figure_data_truth_error(a: AxisData) -> dict:
+def figure_data_truth_error(a: GyroData) -> dict:
     """With a truth: ``zero_lag``, ``stripped`` and ``fir`` (as output, i.e. late) minus the truth
     over the settled samples ``settle .. n``."""
     if a.truth is None:
@@ -516,17 +553,17 @@ def figure_data_truth_error(a: AxisData) -> dict:
     errs = {"zero_lag": a.zero_lag[s0:] - tr, "stripped": a.stripped[s0:] - tr,
             "fir": a.fir[s0:] - tr}
     stats = {k: spread_and_peak(e, "rms") for k, e in errs.items()}  # as the metrics table
-    return {"axis": a.axis, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay, "t_s": a.t(s0),
+    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay, "t_s": a.t(s0),
             "err": errs,
             "rms_pulses": {k: v[0] for k, v in stats.items()},
             "max_abs_pulses": {k: v[1] for k, v in stats.items()}}
 
 
-def compare_data_detail(axes: dict[str, AxisData]) -> dict:
+def compare_data_detail(axes: dict[str, GyroData]) -> dict:
     """Each method's zero-lag output in the detail window of the first method's record."""
     first = next(iter(axes.values()))
     i0, i1 = detail_window(first)
-    out = {"axis": first.axis, "pulse_arcsec": first.pulse_arcsec, "delay": first.delay,
+    out = {"gyro": first.gyro, "gyro_label": first.label, "pulse_arcsec": first.pulse_arcsec, "delay": first.delay,
            "fs": first.fs, "t_detail_s": first.t(i0, i1), "detail_start": i0, "detail_stop": i1,
            "fir_aligned_detail": first.aligned_fir[i0:i1],
            "truth_detail": None if first.truth is None else first.truth[i0:i1],
@@ -534,7 +571,7 @@ def compare_data_detail(axes: dict[str, AxisData]) -> dict:
     return out
 
 
-def compare_data_error(axes: dict[str, AxisData]) -> dict:
+def compare_data_error(axes: dict[str, GyroData]) -> dict:
     """Each method's zero-lag error over the settled record: against the truth when there is one
     (samples ``settle .. n``), else against its own time-aligned FIR (``settle .. n - D``)."""
     first = next(iter(axes.values()))
@@ -552,49 +589,49 @@ def compare_data_error(axes: dict[str, AxisData]) -> dict:
         stats[name]["max_abs_pulses"] = peak
         errs[name], ts[name] = e, t
     i0, i1 = detail_window(first)
-    return {"axis": first.axis, "pulse_arcsec": first.pulse_arcsec,
+    return {"gyro": first.gyro, "gyro_label": first.label, "pulse_arcsec": first.pulse_arcsec,
             "reference": "truth" if first.truth is not None else "time-aligned FIR",
             "t_s": ts, "err": errs, "stats": stats, "t_detail": (i0 / first.fs, i1 / first.fs)}
 
 
-def compare_data_spectrum(axes: dict[str, AxisData]) -> dict:
+def compare_data_spectrum(axes: dict[str, GyroData]) -> dict:
     """Raw dither spectrum (first method's reference) and each method's zero-lag residual."""
     per = {name: figure_data_spectrum(a) for name, a in axes.items()}
     first = next(iter(per.values()))
-    return {"axis": first["axis"], "pulse_arcsec": first["pulse_arcsec"],
+    return {"gyro": first["gyro"], "gyro_label": first["gyro_label"], "pulse_arcsec": first["pulse_arcsec"],
             "reference": first["reference"], "freq_hz": first["freq_hz"],
             "raw": first["amplitude_pulses"]["raw"], "peak_hz": first["peak_hz"],
             "zero_lag": {name: p["amplitude_pulses"]["zero_lag"] for name, p in per.items()},
             "suppression_db": {name: p["suppression_db"]["zero_lag"] for name, p in per.items()}}
 
 
-def compare_data_allan(axes: dict[str, AxisData]) -> dict:
+def compare_data_allan(axes: dict[str, GyroData]) -> dict:
     """Allan deviation per method: of the zero-lag error with a truth, else of the zero-lag rate."""
     per = {name: figure_data_allan(a) for name, a in axes.items()}
     first = next(iter(per.values()))
     key = "zero_lag_err" if "zero_lag_err" in first["oadev_deg_per_h"] else "zero_lag"
-    return {"axis": first["axis"], "signal": key, "tau_s": {n: p["tau_s"] for n, p in per.items()},
+    return {"gyro": first["gyro"], "gyro_label": first["gyro_label"], "signal": key, "tau_s": {n: p["tau_s"] for n, p in per.items()},
             "oadev_deg_per_h": {n: p["oadev_deg_per_h"][key] for n, p in per.items()},
             "arw_deg_per_sqrt_h": {n: p["arw_deg_per_sqrt_h"][key] for n, p in per.items()}}
 
 
-def compare_data_lag(axes: dict[str, AxisData]) -> dict:
+def compare_data_lag(axes: dict[str, GyroData]) -> dict:
     """Each method's zero-lag misfit curve and lag against the truth (else its aligned FIR)."""
     per = {name: figure_data_lag(a) for name, a in axes.items()}
     first = next(iter(per.values()))
-    return {"axis": first["axis"], "reference": first["reference"], "fs": first["fs"],
+    return {"gyro": first["gyro"], "gyro_label": first["gyro_label"], "reference": first["reference"], "fs": first["fs"],
             "delay": first["delay"], "shifts": first["shifts"],
             "curves": {n: p["curves"].get("zero_lag") for n, p in per.items()},
             "lag_samples": {n: p["lag_samples"]["zero_lag"] for n, p in per.items()}}
 
 
-def compare_data_gains(axes: dict[str, AxisData]) -> dict:
+def compare_data_gains(axes: dict[str, GyroData]) -> dict:
     """The two gains of the methods that report any (finite, not all zero): w1, w2 (notch: c,
     rho, see ``names``)."""
     first = next(iter(axes.values()))
     keep = {name: a for name, a in axes.items()
             if has_gains(a) and np.any(np.nan_to_num(a.gains) != 0)}
-    return {"axis": first.axis, "t_s": first.t(), "settle_s": first.settle / first.fs,
+    return {"gyro": first.gyro, "gyro_label": first.label, "t_s": first.t(), "settle_s": first.settle / first.fs,
             "names": {n: gain_labels(a.method) for n, a in keep.items()},
             "w1": {n: a.gains[:, 0] for n, a in keep.items()},
             "w2": {n: a.gains[:, 1] for n, a in keep.items()}}

@@ -4,7 +4,7 @@ Every figure comes in two steps, so that what is drawn can be checked against th
 
 * ``figure_data_<name>(a)`` (:mod:`rlgdemod.viz.figure_data`, NumPy only) computes, at full
   resolution, everything the figure shows (a dict of arrays and numbers, angles in pulses) from
-  one axis of a record, an :class:`~rlgdemod.viz.figure_data.AxisData`;
+  one gyro of a record, an :class:`~rlgdemod.viz.figure_data.GyroData`;
 * ``plot_<name>(data)`` (here) draws that dict on a new :class:`matplotlib.figure.Figure` and
   returns it.
 
@@ -36,11 +36,11 @@ Examples
 --------
 >>> import numpy as np
 >>> from rlgdemod import demodulate
->>> from rlgdemod.viz.figure_data import axis_data
+>>> from rlgdemod.viz.figure_data import gyro_data
 >>> k = np.arange(8000)
 >>> counts = np.floor(0.3 * k + 500 * np.sin(2 * np.pi * 343 * k / 4000)).astype(np.int64)
 >>> out = demodulate(counts, fs=4000.0)
->>> a = axis_data(counts, out)
+>>> a = gyro_data(counts, out)
 >>> fig, data = make_figure("strip_error", a)
 >>> fig.axes[0].get_ylabel()
 'stripping error, pulses'
@@ -55,7 +55,7 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 from rlgdemod.metrics.evaluation import ARW_TAU_S
-from rlgdemod.viz.figure_data import (DETAIL_S, AxisData, compare_data_allan, compare_data_detail,
+from rlgdemod.viz.figure_data import (DETAIL_S, GyroData, compare_data_allan, compare_data_detail,
                                       compare_data_error, compare_data_gains, compare_data_lag,
                                       compare_data_spectrum, envelope, figure_data_allan,
                                       figure_data_gains, figure_data_increment_error, figure_data_lag,
@@ -154,7 +154,8 @@ def _legend(ax, **kw):
 
 
 def _tag(data: dict) -> str:
-    return f" (axis {data['axis']})" if data.get("axis") else ""
+    """The gyro a figure shows, as the input names it: " (gyro x)", or "" for a lone gyro."""
+    return f" ({data['gyro_label']})" if data.get("gyro_label") else ""
 
 
 def _fmt(v: float | None, unit: str = "", digits: int = 3) -> str:
@@ -210,7 +211,40 @@ def _settled_ylim(ax, t, y, settle_s: float):
                 bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.8))
 
 
+def plot_phasor(d: dict) -> Figure:
+    """kalman-iq's Fig. 3: its dither phasor as the dither's envelope (pulses) and phase against
+    a carrier at the nominal dither frequency (degrees; a slope is a frequency offset)."""
+    fig, axes = _figure(2, 4.8, sharex=True)
+    t = d["t_s"]
+    env, phase = d["envelope_pulses"], d["phase_deg"]
+    _line(axes[0], t, env, color="C0", lw=1.0,
+          label=f"envelope |phasor| (final {d['envelope_final_pulses']:.4g} pulses)")
+    _settled_ylim(axes[0], t, env, d["settle_s"])
+    axes[0].set_ylabel("dither envelope, pulses")
+    if phase is not None:
+        off = d["frequency_offset_hz"]
+        label = f"phase against {d['carrier_hz']:.2f} Hz" + (
+            f" (slope: {off:+.3g} Hz)" if off is not None else "")
+        _line(axes[1], t, phase, color="C3", lw=1.0, label=label)
+        _settled_ylim(axes[1], t, phase, d["settle_s"])
+    else:
+        axes[1].text(0.5, 0.5, "no nominal dither frequency in the settings: no phase",
+                     transform=axes[1].transAxes, ha="center", va="center", fontsize=9)
+    axes[1].set_ylabel("dither phase, deg")
+    for ax in axes:
+        ax.axvline(d["settle_s"], color="0.5", lw=0.8, ls=":")
+        ax.grid(alpha=0.3)
+        if ax.get_lines():
+            _legend(ax, loc="upper right")
+    axes[1].set_xlabel("time, s")
+    axes[0].set_title(f"Fig. 3 ({d['method']}): the dither's envelope and phase, from its "
+                      f"phasor{_tag(d)}")
+    return fig
+
+
 def plot_gains(d: dict) -> Figure:
+    if d.get("kind") == "phasor":
+        return plot_phasor(d)
     fig, axes = _figure(2, 4.8, sharex=True)
     for ax, key, name, color in zip(axes, ("w1", "w2"), d["names"], ("C0", "C3")):
         _line(ax, d["t_s"], d[key], color=color, lw=1.0,
@@ -387,6 +421,8 @@ def plot_allan(d: dict) -> Figure:
         arw = d["arw_deg_per_sqrt_h"][name]
         if arw is not None:
             label += f", ARW {arw:.3g} deg/sqrt(h)"
+        elif name in d.get("arw_withheld", ()):
+            label += ": the motion (the record turns), not an ARW"
         ok = s > 0
         ax.loglog(tau[ok], s[ok], color=color, ls=ls, lw=1.2, marker=".", ms=3, label=label)
     ax.axvline(ARW_TAU_S, color="0.6", lw=0.8, ls=":")
@@ -488,7 +524,7 @@ FIGURES = {
 }
 
 
-def make_figure(name: str, a: AxisData, **kwargs) -> tuple[Figure, dict]:
+def make_figure(name: str, a: GyroData, **kwargs) -> tuple[Figure, dict]:
     """Compute and draw one figure of :data:`FIGURES`; returns ``(figure, data)``."""
     if name not in FIGURES:
         raise InputError(f"unknown figure {name!r}; valid: {', '.join(FIGURES)}")
@@ -641,9 +677,9 @@ COMPARE_FIGURES = {
 }
 
 
-def make_compare_figure(name: str, axes: dict[str, AxisData]) -> tuple[Figure | None, dict]:
+def make_compare_figure(name: str, axes: dict[str, GyroData]) -> tuple[Figure | None, dict]:
     """Compute and draw one figure of :data:`COMPARE_FIGURES` overlaying the methods in ``axes``
-    (name -> :class:`AxisData` of the same axis); the figure is None when there is nothing to draw
+    (name -> :class:`GyroData` of the same axis); the figure is None when there is nothing to draw
     (``cmp_gains`` with no method reporting gains)."""
     if name not in COMPARE_FIGURES:
         raise InputError(f"unknown figure {name!r}; valid: {', '.join(COMPARE_FIGURES)}")
