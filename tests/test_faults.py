@@ -144,7 +144,9 @@ def test_a_killed_run_leaves_nothing_that_looks_like_a_result_and_the_next_run_c
                            "sys.exit(main(sys.argv[1:]))", *argv], capture_output=True,
                           text=True, timeout=300)
     assert code.returncode == 0, code.stderr
-    assert sorted(x.name for x in folder.iterdir()) == ["o" + ext]
+    # the output, and a CSV's JSON sidecar (its fs, delay, columns' units)
+    assert sorted(x.name for x in folder.iterdir()) == ["o" + ext] + (
+        ["o.csv.json"] if ext == ".csv" else [])
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="POSIX processes")
@@ -177,6 +179,6 @@ def test_the_summary_note_says_what_happened():
     from rlgdemod.cli.demod import recoveries_note
 
     note = recoveries_note([{"recoveries": 0}, {"recoveries": 57}])
-    assert "blew up" in note and "re-initialised from the data" in note and "axis 1: 57" in note
-    assert "axis 0" not in note and "stable range" not in note
+    assert "blew up" in note and "re-initialised from the data" in note and "gyro 1: 57" in note
+    assert "gyro 0" not in note and "stable range" not in note
     assert recoveries_note([{"recoveries": 0}]) == ""

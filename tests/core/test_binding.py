@@ -143,7 +143,8 @@ def test_reading_delay_or_settings_does_not_fix_the_number_of_axes():
 def test_a_given_number_of_axes_holds_when_the_first_chunk_configures():
     # n_axes=2 without dither_hz: a 3-axis first chunk was silently taken as 3 axes
     counts = np.stack([dithered_record(seconds=0.5, seed=50 + i)[0] for i in range(3)], axis=1)
-    d = rlgdemod.Demodulator(fs=4000.0, n_gyros=2)
+    # tune off: a 0.5 s first chunk cannot tune (an UntunedWarning), and that is not the point here
+    d = rlgdemod.Demodulator(fs=4000.0, n_gyros=2, tune=False)
     with pytest.raises(rlgdemod.InputError, match="3 gyros .* given, the demodulator has 2"):
         d.process(counts)
     with pytest.raises(rlgdemod.InputError, match="3 gyros .* given, the demodulator has 2"):

@@ -427,3 +427,90 @@ def test_methods_without_gains_or_with_other_gains(tmp_path):
     results = {"fir": fir, "notch": notch, "kalman": demodulate(counts, fs=rec.fs)}
     path = write_compare_report(tmp_path / "cmp", counts, results, rec.truth)
     assert len(Page(path.read_text()).images) == len(figures.COMPARE_FIGURES)
+
+
+# --------------------------------------------------------------------------------------------------
+# the report says what it shows: the input's gyro names, kalman-iq's phasor as envelope and phase,
+# no ARW read from a turning record, the paper's values as the paper's
+
+
+def _section_text(page_text: str, fig_id: str) -> str:
+    """The caption of figure ``fig_id`` (the text after its image, up to the next image)."""
+    import re
+    i = page_text.index(f'id="{fig_id}"')
+    j = page_text.find("<img", i + 1)
+    text = re.sub(r'src="[^"]*"', "", page_text[i:j if j > 0 else None])
+    return re.sub(r"<[^>]+>", " ", text)
+
+
+def test_the_report_names_the_gyros_as_the_input_does(tmp_path):
+    pd = pytest.importorskip("pandas")
+    rec = simulate("three_axes", seconds=3.0, seed=2)
+    frame = pd.DataFrame({"time_s": np.arange(len(rec.counts)) / rec.fs,
+                          **{f"counts_{g}": rec.counts[:, j] for j, g in enumerate("xyz")}})
+    src = tmp_path / "rec.csv"
+    frame.to_csv(src, index=False)
+    assert main(["report", str(src), "--fs", "4000", "-o", str(tmp_path / "rep"), "-q"]) == 0
+    text = (tmp_path / "rep" / "report.html").read_text()
+    page = Page(text)
+    assert [s for s in page.sections if s.startswith("gyro-")] == ["gyro-0", "gyro-1", "gyro-2"]
+    for g in "xyz":
+        assert f"Gyro {g}: figures" in text and f"(gyro {g})" in text
+    assert "Axis" not in text and "axis 0" not in text.lower().replace("data-axis", "")
+
+
+def test_kalman_iq_fig3_is_the_dithers_envelope_and_phase(tmp_path):
+    rec, counts, out = _record("turntable", 3.0)
+    a = figure_data.gyro_data(counts, out, rec.truth)
+    d = figure_data.figure_data_gains(a)
+    assert d["kind"] == "phasor" and d["carrier_hz"] == pytest.approx(rec.params["dither_hz"])
+    # the envelope is the dither's amplitude, the simulator's, within a pulse once settled
+    s0 = a.settle
+    env = d["envelope_pulses"][s0:]
+    assert np.median(env) == pytest.approx(rec.params["dither_pulses"], abs=1.0)
+    # the phase against the nominal dither is steady: no offset from a dither it was given
+    assert abs(d["frequency_offset_hz"]) < 0.01
+    assert np.ptp(d["phase_deg"][s0:]) < 5.0
+    fig = figures.plot_gains(d)
+    title = fig.axes[0].get_title()
+    assert title.startswith("Fig. 3 (kalman-iq): the dither's envelope and phase")
+    assert "stripping gains" not in title and "pulses," not in title
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+    path = write_report(tmp_path, counts, out, rec.truth, pulse_arcsec=rec.params["pulse_arcsec"])
+    caption = _section_text(path.read_text(), "fig-0-gains")
+    assert "envelope" in caption and "phase" in caption and "w1" not in caption
+    # a stripper's gains are still its gains
+    kp = demodulate(counts, fs=rec.fs, method="kalman-paper", dither_hz=rec.params["dither_hz"])
+    assert figure_data.figure_data_gains(figure_data.gyro_data(counts, kp))["kind"] == "gains"
+
+
+def test_an_allan_arw_is_not_read_from_a_turning_record(tmp_path):
+    pa = 0.466
+    rec, counts, out = _record("turntable", 6.0)
+    a = figure_data.gyro_data(counts, out, None, pulse_arcsec=pa)
+    al = figure_data.figure_data_allan(a)
+    assert al["turning"] and al["rate_std_1s_deg_per_h"] > 1e4  # steps of tens of deg/s
+    assert set(al["arw_withheld"]) == {"zero_lag", "fir"}
+    path = write_report(tmp_path / "turn", counts, out, pulse_arcsec=pa)
+    text = path.read_text()
+    caption = _section_text(text, "fig-0-allan")
+    assert "The record turns" in caption and "no angle random walk is read" in caption
+    assert "not angle random walks" in text  # the metrics' notes, beside the table's numbers
+    # a record at rest: the ARW is read, and said
+    rest, c2, o2 = _record("static", 6.0)
+    al2 = figure_data.figure_data_allan(figure_data.gyro_data(c2, o2, None, pulse_arcsec=pa))
+    assert not al2["turning"] and al2["arw_withheld"] == []
+    path = write_report(tmp_path / "rest", c2, o2, pulse_arcsec=pa)
+    caption = _section_text(path.read_text(), "fig-0-allan")
+    assert "Angle random walk read at τ = 1 s: zero-lag" in caption and "turns" not in caption
+
+
+def test_the_papers_reference_values_are_worded_as_the_papers(report):
+    path, *_ = report
+    text = path.read_text()
+    assert "Paper:" not in text
+    for fig_id, value in (("fig-0-raw", "±500 pulses"), ("fig-0-strip_error", "±1 pulse"),
+                          ("fig-0-increment_error", "±2 pulses")):
+        caption = _section_text(text, fig_id)
+        assert "the seed paper reports" in caption.lower() and value in caption, fig_id

@@ -234,7 +234,11 @@ def test_truth_error_is_the_tables(turntable):
 def test_gains_and_raw_cover_the_record(turntable):
     a, _, _ = turntable
     g = figure_data.figure_data_gains(a)
-    assert g["w1"].size == a.n and g["w1_final"] == a.gains[-1, 0]
+    if a.method == "kalman-iq":  # its gains are the dither phasor: drawn as envelope and phase
+        assert g["kind"] == "phasor" and g["envelope_pulses"].size == a.n
+        assert g["envelope_final_pulses"] == pytest.approx(float(np.hypot(*a.gains[-1])))
+    else:
+        assert g["w1"].size == a.n and g["w1_final"] == a.gains[-1, 0]
     r = figure_data.figure_data_raw(a)
     np.testing.assert_array_equal(r["dither"], a.counts - a.stripped)
     assert 400 < r["dither_peak_pulses"] < 600  # the simulator's +-500 pulse dither
@@ -327,8 +331,8 @@ def test_each_axis_of_a_three_axis_record():
         d = figure_data.figure_data_strip_error(a)
         assert close(d["std_pulses"], m["axes"][j]["vs_fir"]["strip_err_std_pulses"])
         fig, _ = figures.make_figure("increment_error", a)
-        assert f"(axis {j})" in fig.axes[0].get_title() or j == 0
-    with pytest.raises(InputError, match="axis 3 out of range"):
+        assert f"(gyro {j})" in fig.axes[0].get_title()  # every gyro of several says which
+    with pytest.raises(InputError, match="gyro 3 out of range"):
         figure_data.gyro_data(counts, out, truth, 3)
 
 

@@ -21,6 +21,7 @@ from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_fr
                                saved_settings_from_args, save_settings_from_run)
 from rlgdemod.cli import cluster as cli_cluster
 from rlgdemod.errors import InputError
+from rlgdemod.io.output_names import gyro_label
 from rlgdemod.io.readers import open_counts
 from rlgdemod.io.writers import ResultWriter
 from rlgdemod.io.pickoff import open_pickoff_column, open_pickoff_file, open_time_column
@@ -216,8 +217,8 @@ def run(args: argparse.Namespace) -> int:
         reference = "" if pickoff is None else f", pickoff {pickoff.description}"
         print(f"{args.output}: {done} samples x {src.n_axes} gyro(s) demodulated "
               f"(method {method}{reference}, fs {fs:g} Hz, FIR delay {demod.delay} samples"
-              f"{src.unwrap_note}){guard_summary(demod.settings)}")
-        for note in (untuned_note(demod.settings), recoveries_note(demod.settings)):
+              f"{src.unwrap_note}){guard_summary(demod.settings, out.gyro_names)}")
+        for note in (untuned_note(demod.settings), recoveries_note(demod.settings, out.gyro_names)):
             if note:
                 print(f"{args.output}: {note}")
     return 0
@@ -231,10 +232,17 @@ def untuned_note(settings) -> str:
     return f"note: not tuned, the record is too short: {skipped[0]}" if skipped else ""
 
 
-def recoveries_note(settings) -> str:
+def _labels(settings, names) -> list[str]:
+    """Each gyro as messages name it: "gyro x" (the input's name), else "gyro 0", "gyro 1"..."""
+    n = len(settings)
+    return [gyro_label(None if names is None else names[i], i, max(n, 2)) for i in range(n)]
+
+
+def recoveries_note(settings, names=None) -> str:
     """What the summary says when a stripper blew up and was re-initialised (settings'
-    "recoveries"), or ""."""
-    parts = [f"axis {i}: {s['recoveries']} time(s)" for i, s in enumerate(settings)
+    "recoveries"), or ""; ``names``: the gyros' names (the input's)."""
+    labels = _labels(settings, names)
+    parts = [f"{labels[i]}: {s['recoveries']} time(s)" for i, s in enumerate(settings)
              if isinstance(s, dict) and s.get("recoveries")]
     if not parts:
         return ""
@@ -244,7 +252,7 @@ def recoveries_note(settings) -> str:
             "; the output around those samples is not stripped (settings['recoveries'])")
 
 
-def guard_summary(settings) -> str:
+def guard_summary(settings, names=None) -> str:
     """What the read-error guard did, for the summary line: '; read-error guard: ...'.
 
     Examples
@@ -263,8 +271,9 @@ def guard_summary(settings) -> str:
         return (f"{g.get('rejected', 0)} samples rejected ({g.get('read_errors', 0)} read errors, "
                 f"{g.get('jumps', 0)} jump{'' if g.get('jumps', 0) == 1 else 's'} followed, "
                 f"{g.get('released', 0)} released)")
+    labels = _labels(settings, names)
     text = one(stats[0]) if len(stats) == 1 else "; ".join(
-        f"axis {i}: {one(g)}" for i, g in enumerate(stats))
+        f"{labels[i]}: {one(g)}" for i, g in enumerate(stats))
     return f"; read-error guard: {text}" + bridge
 
 

@@ -87,7 +87,8 @@ def figure_caption(name: str, d: dict, ax_m: dict, pa: float) -> str:
                 f"{fmt(d['peak_amplitude_pulses']['raw'], 'pulses')}; suppressed by {parts} "
                 f"(table: residual dither). A residual at the noise floor reads as the floor.")
     if name == "allan":
-        arw = {k: v for k, v in d["arw_deg_per_sqrt_h"].items() if v is not None}
+        arw = {k: v for k, v in d["arw_deg_per_sqrt_h"].items()
+               if v is not None and k not in d.get("arw_withheld", ())}
         parts = ", ".join(f"{k.replace('_', '-')} {fmt(v, 'deg/sqrt(h)')}" for k, v in arw.items())
         if d.get("turning"):
             read = (f" The error's angle random walk at τ = 1 s: {parts}." if parts else "")
@@ -170,6 +171,10 @@ def compare_caption(name: str, d: dict) -> str:
         return (f"Amplitude spectra of the counts and of each zero-latency output minus the "
                 f"{d['reference']}; at the dither ({d['peak_hz']:.2f} Hz): {parts}.")
     if name == "cmp_allan":
+        if d.get("arw_withheld"):
+            return (f"Overlapping Allan deviation of the rate, deg/h. The record turns (its 1 s "
+                    f"rates vary by {fmt(d['rate_std_1s_deg_per_h'], 'deg/h')}, std): the curves "
+                    f"show the motion, and no angle random walk is read from them.")
         parts = ", ".join(f"{k} {fmt(v, 'deg/sqrt(h)')}" for k, v in d["arw_deg_per_sqrt_h"].items())
         return f"Overlapping Allan deviation of the rate, deg/h. ARW at τ = 1 s: {parts}."
     if name == "cmp_lag":

@@ -473,6 +473,10 @@ def figure_data_allan(a: GyroData) -> dict:
 
     ``zero_lag`` and ``fir``, and with a truth ``zero_lag_err`` (zero-lag minus truth), on the
     same taus as :func:`rlgdemod.metrics.evaluation.evaluate` (octaves, plus exactly 1 s).
+    ``rate_std_1s_deg_per_h``: the spread of the record's 1 s rates (from the FIR); a record
+    whose rates spread by :data:`~rlgdemod.viz.dither_motion.STATIC_RATE_STD_DEG_PER_H` or more
+    is ``turning``, and the outputs' ARW (the table's numbers, kept here) is the motion, not an
+    angle random walk: ``arw_withheld`` names them (the error's, with a truth, stays an ARW).
     """
     s0 = a.settle
     names = ["zero_lag", "fir"] + (["zero_lag_err"] if a.truth is not None else [])
@@ -498,8 +502,7 @@ def figure_data_allan(a: GyroData) -> dict:
         hit = np.flatnonzero(ms == m1)
         out["arw_deg_per_sqrt_h"][name] = (float(s[hit[0]]) * math.sqrt(m1 / a.fs / 3600.0)
                                            if hit.size else None)
-        if turning and name != "zero_lag_err" and out["arw_deg_per_sqrt_h"][name] is not None:
-            out["arw_deg_per_sqrt_h"][name] = None  # not an ARW: the error's (truth) still is
+        if turning and name != "zero_lag_err":  # not an ARW: the error's (truth) still is
             out["arw_withheld"].append(name)
     return out
 
@@ -610,9 +613,13 @@ def compare_data_allan(axes: dict[str, GyroData]) -> dict:
     per = {name: figure_data_allan(a) for name, a in axes.items()}
     first = next(iter(per.values()))
     key = "zero_lag_err" if "zero_lag_err" in first["oadev_deg_per_h"] else "zero_lag"
-    return {"gyro": first["gyro"], "gyro_label": first["gyro_label"], "signal": key, "tau_s": {n: p["tau_s"] for n, p in per.items()},
+    return {"gyro": first["gyro"], "gyro_label": first["gyro_label"], "signal": key,
+            "tau_s": {n: p["tau_s"] for n, p in per.items()},
             "oadev_deg_per_h": {n: p["oadev_deg_per_h"][key] for n, p in per.items()},
-            "arw_deg_per_sqrt_h": {n: p["arw_deg_per_sqrt_h"][key] for n, p in per.items()}}
+            "arw_deg_per_sqrt_h": {n: p["arw_deg_per_sqrt_h"][key] for n, p in per.items()},
+            "turning": first["turning"], "arw_withheld": [n for n, p in per.items()
+                                                          if key in p["arw_withheld"]],
+            "rate_std_1s_deg_per_h": first["rate_std_1s_deg_per_h"]}
 
 
 def compare_data_lag(axes: dict[str, GyroData]) -> dict:

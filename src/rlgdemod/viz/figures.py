@@ -419,10 +419,10 @@ def plot_allan(d: dict) -> Figure:
     for name, s in d["oadev_deg_per_h"].items():
         label, color, ls = _ALLAN_STYLE[name]
         arw = d["arw_deg_per_sqrt_h"][name]
-        if arw is not None:
+        if name in d.get("arw_withheld", ()):  # a turning record's: the motion, not an ARW
+            label += ": the motion (the record turns), no ARW"
+        elif arw is not None:
             label += f", ARW {arw:.3g} deg/sqrt(h)"
-        elif name in d.get("arw_withheld", ()):
-            label += ": the motion (the record turns), not an ARW"
         ok = s > 0
         ax.loglog(tau[ok], s[ok], color=color, ls=ls, lw=1.2, marker=".", ms=3, label=label)
     ax.axvline(ARW_TAU_S, color="0.6", lw=0.8, ls=":")
@@ -625,7 +625,9 @@ def plot_compare_allan(d: dict) -> Figure:
         tau = d["tau_s"][name]
         ok = s > 0
         arw = d["arw_deg_per_sqrt_h"][name]
-        label = name + (f", ARW {arw:.3g} deg/sqrt(h)" if arw is not None else "")
+        label = name + (": the motion (the record turns), no ARW"
+                        if name in d.get("arw_withheld", ()) else
+                        f", ARW {arw:.3g} deg/sqrt(h)" if arw is not None else "")
         ax.loglog(tau[ok], s[ok], color=colors[name], lw=1.2, marker=".", ms=3, label=label)
     what = ("zero-latency error (vs truth)" if d["signal"] == "zero_lag_err"
             else "zero-latency output")
