@@ -34,7 +34,7 @@ import numpy as np
 import rlgdemod
 
 # every method with its default output, and the strippers that default to stripping alone also in
-# the paper's zero-latency combination ("+zl": zero_lag=True)
+# the paper's zero-latency combination ("+zl": fir_combination=True)
 METHODS = ("kalman-iq", "kalman-paper", "fir", "integer-period", "lms", "rls", "notch", "lms+zl",
            "rls+zl", "notch+zl")
 DITHER_HZ = (343.0, 379.0, 411.0)
@@ -150,9 +150,9 @@ def main(argv=None) -> int:
     for axes in axes_list:
         for m in methods:
             dither = list(DITHER_HZ[:axes]) if axes > 1 else DITHER_HZ[0]
-            name, zl = (m[:-3], True) if m.endswith("+zl") else (m, None)
+            name, combined = (m[:-3], True) if m.endswith("+zl") else (m, None)
             d = rlgdemod.Demodulator(fs=fs, method=name, n_gyros=axes, dither_hz=dither,
-                                     zero_lag=zl)
+                                     fir_combination=combined)
             demods.append((m, axes, d))
             tallies.append(None)
             recs.append(0)
