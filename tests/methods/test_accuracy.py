@@ -118,7 +118,7 @@ def test_kalman_iq_static_start_then_manoeuvre(scenario, overrides):
 @pytest.mark.parametrize("scenario, overrides", STATIC_START)
 def test_kalman_iq_streamed_static_start_keeps_the_floor(scenario, overrides):
     # streaming: tuning sees only the 4.5 s first chunk, at rest; the guard keeps q_body safe
-    from rlgdemod.methods.kalman_iq import Q_BODY_SAFE
+    from rlgdemod.methods.kalman_iq_tuning import Q_BODY_SAFE
 
     rec = simulate(scenario, seconds=10.0, seed=SEED, **overrides)
     demod = rlgdemod.Demodulator(fs=rec.fs, counter_bits=rec.counter_bits)

@@ -42,10 +42,11 @@ def test_cost_column_times_the_reported_configuration_without_tuning_again(monke
     # manoeuvre-safe floor, and a different core from the one whose accuracy is reported would be
     # timed.
     import rlgdemod.methods.kalman_iq as iqkf
+    import rlgdemod.methods.kalman_iq_tuning as tuning
     from rlgdemod.methods.registry import IQ_TUNED_KEYS
 
     tunings, designs = [], []
-    real_tune, real_design = iqkf.tune_iqkf, iqkf.design_iqkf
+    real_tune, real_design = tuning.tune_iqkf, iqkf.design_iqkf
 
     def counting_tune(*args, **kwargs):
         tunings.append(kwargs.get("starts"))  # the windows tuned on, for a failure message
@@ -55,7 +56,7 @@ def test_cost_column_times_the_reported_configuration_without_tuning_again(monke
         designs.append(kwargs)
         return real_design(*args, **kwargs)
 
-    monkeypatch.setattr(iqkf, "tune_iqkf", counting_tune)
+    monkeypatch.setattr(tuning, "tune_iqkf", counting_tune)
     monkeypatch.setattr(iqkf, "design_iqkf", recording_design)
     t = compare(simulate("static", 1.5, seed=1), methods=["kalman-iq"])
     assert t.rows[0]["cost_ns_per_sample"] > 0

@@ -26,7 +26,7 @@ from rlgdemod import settings as _settings
 from rlgdemod.core import binding as _core
 from rlgdemod.design.autoconfig import detect_dither
 from rlgdemod.errors import InputError
-from rlgdemod.methods import kalman_iq
+from rlgdemod.methods import kalman_iq, kalman_iq_tuning
 from rlgdemod.settings import (IntegerPeriodSettings, KalmanIQSettings, KalmanSettings,
                                LmsSettings, NotchSettings, RlsSettings)
 
@@ -325,14 +325,14 @@ IQ_TUNED_KEYS = ("iq_q_body", "iq_q_envelope", "iq_q_phasor")
 class _IQCore(_GuardedCore):
     """rlgd_iqpipe behind the registry's process signature and the read-error guard (predicting
     with the estimator's own state); ``report`` says what it chose (the tuning itself is
-    kalman_iq.tune_for_stream's)."""
+    kalman_iq_tuning.tune_for_stream's)."""
 
     def __init__(self, ctx: AxisContext):
         s = ctx.settings
         iq = {k: s[k] for k in _settings.names(KalmanIQSettings) if k != "tune"}
         self.report: dict = {}
         if s["tune"] and not set(IQ_TUNED_KEYS) & set(ctx.given):
-            self.report["tuning"] = kalman_iq.tune_for_stream(
+            self.report["tuning"] = kalman_iq_tuning.tune_for_stream(
                 ctx.first_chunk, ctx.fs, s["dither_hz"], ctx.design.fir_taps,
                 coupled_hz=ctx.coupled_hz, precision=ctx.precision,
                 whole_record=ctx.whole_record, guard=bool(ctx.guard),

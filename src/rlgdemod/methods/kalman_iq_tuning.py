@@ -1,0 +1,296 @@
+"""Kalman-iq's noise parameters from the record itself: the tuning search and its guards.
+
+:func:`tune_iqkf` runs each candidate (``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor``) of
+:data:`TUNE_CANDIDATES` behind the C core and scores it against the aligned FIR (the seed paper's
+yardstick, no truth needed), then by the innovations' likelihood; :func:`tune_for_stream` is the
+policy a demodulator applies (where to tune, the manoeuvre-safe floor :data:`Q_BODY_SAFE`).
+The estimator itself, its design and NumPy reference, is :mod:`rlgdemod.methods.kalman_iq`;
+docs/zero_latency_estimator.md, sections 5 and 6, says why each criterion is there.
+
+Examples
+--------
+>>> from rlgdemod.methods.kalman_iq_tuning import Q_BODY_SAFE, TUNE_CANDIDATES
+>>> Q_BODY_SAFE, len(TUNE_CANDIDATES)
+(0.001, 36)
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from rlgdemod.core import binding as _core
+from rlgdemod.errors import InputError
+from rlgdemod.methods.kalman_iq import design_iqkf
+
+#: Tuning runs each candidate with agility at this threshold, sigma: shocks (tens of sigma) still
+#: start an episode, so a shock in the window does not wreck the candidate's score, but the ordinary
+#: manoeuvres that the candidates themselves must follow do not.
+TUNE_AGILE_SIGMA = 20.0
+
+#: Smoothed FIR acceleration, pulses/sample^2, from which on motion is a shock (agility's business):
+#: 1 pulse/sample^2 = 2071 deg/s^2 at 4 kHz and 0.466 arcsec/pulse, 5x the radar scan's 400 deg/s^2
+#: steps; the simulator's 200 deg/s shock with 5 ms edges reads 9.9. Tuning scores no sample within
+#: SHOCK_PAD samples of one, and the manoeuvre guard does not take one for a manoeuvre.
+SHOCK_ACCEL = 1.0
+
+#: Samples around a shock that tuning leaves out (the FIR's length and the smoothing, each side).
+SHOCK_PAD = 128
+
+#: Tuning's second criterion, the innovations' likelihood: when a candidate with the same dither
+#: model and a more agile body explains the innovations better than the FIR-aligned choice by more
+#: than this (mean negative log-likelihood per sample, nats), it is taken instead: body vibration
+#: that the FIR's 30 Hz pass band hides is angle (docs/zero_latency_estimator.md, section 5.3).
+NLL_MARGIN = 0.05
+
+#: Candidates :func:`tune_iqkf` tries: (iq_q_body, iq_q_envelope, iq_q_phasor). Four dither models,
+#: from stiff (a steady drive: the phasor hardly moves, so a step of body acceleration cannot hide in
+#: it) to loose (strong noise injection), times seven body-noise levels from a gyro at rest to
+#: 400 deg/s^2 acceleration steps. The stiff model is what reaches the radar scan's target: with the
+#: loose ones an acceleration step is partly taken for a dither change (docs/zero_latency_estimator.md).
+#: Then, for angular vibration (up to 150 Hz and 30 pulses at a 343 Hz dither), four more agile
+#: bodies with the two stiffer dither models; only the likelihood criterion picks them.
+TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3)
+                        for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5))) + \
+    tuple((qb, qe, qp) for qb in (1e-2, 3e-2, 0.1, 0.3) for qe, qp in ((3e-4, 0.02), (3e-3, 0.1)))
+
+#: The smallest iq_q_body that follows the simulator's manoeuvres (turntable 200 deg/s^2, radar scan
+#: 400 deg/s^2 acceleration steps) at least as well as the paper's method, RMS and max: the untuned
+#: default, and the floor of tuning on a record's start that contained no manoeuvre (streaming).
+Q_BODY_SAFE = 1e-3
+
+#: Smoothed angular acceleration of the aligned FIR, pulses/sample^2, above which a tuning window is
+#: taken to contain a manoeuvre (0.01 pulses/sample^2 = 1.6e5 pulses/s^2 at 4 kHz, ~21 deg/s^2 at
+#: 0.466 arcsec/pulse). At rest quantisation gives ~0.0015 (0.003 under strong noise injection);
+#: the simulator's turntable steps give 0.1, the radar scan's 0.19.
+MANOEUVRE_ACCEL = 0.01
+
+#: Samples over which the FIR's second difference is averaged to measure the acceleration.
+ACCEL_SMOOTH = 40
+
+#: Tuning's score is RMS + MAX_WEIGHT * max of the error against the aligned FIR: a little weight on
+#: the worst sample prefers the candidate that follows a manoeuvre when two are close in RMS.
+MAX_WEIGHT = 0.1
+
+
+def _accel_series(z: np.ndarray, taps: np.ndarray) -> np.ndarray:
+    """|smoothed FIR acceleration| at each sample of ``z``, pulses/sample^2 (0 where undefined)."""
+    m, d = ACCEL_SMOOTH, (len(taps) - 1) // 2
+    out = np.zeros(z.shape[0])
+    if z.shape[0] < len(taps) + m + 1:
+        return out
+    f = np.convolve((z - z[0]).astype(np.float64), taps, mode="valid")  # angle at sample j + d
+    r = np.diff(f)
+    a = np.abs(r[m:] - r[:-m]) / m
+    off = d + m // 2
+    out[off:off + a.size] = a
+    return out
+
+
+def shock_free(z: np.ndarray, taps: np.ndarray) -> np.ndarray:
+    """True at each sample of ``z`` farther than SHOCK_PAD samples from a shock (smoothed FIR
+    acceleration of SHOCK_ACCEL or more): where the aligned FIR is a fair yardstick."""
+    bad = _accel_series(np.asarray(z), np.asarray(taps, dtype=np.float64)) >= SHOCK_ACCEL
+    if not bad.any():
+        return np.ones(bad.size, dtype=bool)
+    return np.convolve(bad.astype(np.float64), np.ones(2 * SHOCK_PAD + 1), mode="same") < 0.5
+
+
+def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, int]:
+    """The largest smoothed angular acceleration of the low-passed angle outside shocks, and where.
+
+    The FIR output's rate (first difference) changes over ``ACCEL_SMOOTH`` samples, divided by
+    ``ACCEL_SMOOTH``: pulses/sample^2 (times fs^2 for pulses/s^2). Samples within ``SHOCK_PAD`` of
+    a shock (``SHOCK_ACCEL`` or more) are left out: a shock is agility's, not tuning's, and it is
+    not a manoeuvre to tune for. Computed block by block, so a record of any length is scanned in
+    bounded memory. Returns ``(peak abs, sample index)``; the index is that of the counts, the
+    FIR's delay taken out.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> k = np.arange(4000.0)
+    >>> a, i = fir_acceleration(0.5 * 0.01 * k * k, np.ones(9) / 9)   # 0.01 pulses/sample^2
+    >>> round(a, 3)
+    0.01
+    """
+    z = np.asarray(counts)
+    taps = np.asarray(fir_taps, dtype=np.float64)
+    n = z.shape[0]
+    ext = len(taps) + ACCEL_SMOOTH + SHOCK_PAD
+    peak, where = 0.0, 0
+    for start in range(0, n, block):
+        lo, hi = max(start - ext, 0), min(start + block + ext, n)
+        a = _accel_series(z[lo:hi], taps)
+        bad = a >= SHOCK_ACCEL
+        if bad.any():
+            a = np.where(np.convolve(bad.astype(np.float64), np.ones(2 * SHOCK_PAD + 1),
+                                     mode="same") < 0.5, a, 0.0)
+        a = a[start - lo:start - lo + block]
+        if a.size:
+            j = int(np.argmax(a))
+            if a[j] > peak:
+                peak, where = float(a[j]), start + j
+    return peak, where
+
+
+def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
+              coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
+              candidates=TUNE_CANDIDATES, starts=(0,), guard: bool = True, gaps=None,
+              **settings) -> tuple[dict, list]:
+    """Pick the noise parameters from the record itself: the aligned FIR, then the innovations.
+
+    The FIR's output at sample ``k + D`` is the exact low-passed angle of sample ``k``; each candidate
+    (``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor``) is run on the first ``seconds`` of the record
+    and scored by ``RMS + MAX_WEIGHT max`` of ``zero_lag[k] - fir[k + D]`` after ``settle_s``. No
+    truth is needed: this is the seed paper's own yardstick, turned into a criterion. With several
+    ``starts`` (sample indices of windows of ``seconds``), a candidate's score is its worst window's:
+    the choice must hold where the record is hardest. Each run is behind the read-error guard
+    (``guard``), as the demodulation will be, so a bad count in the window scores no candidate.
+    ``gaps`` (samples missing before each count, or None) are bridged as in the demodulation, and
+    the FIR is aligned by sample number.
+
+    The FIR's 30 Hz pass band hides body motion above it (vibration), so the score alone picks a
+    body that filters vibration away. Each candidate's innovations' mean negative log-likelihood
+    per sample, ``log S + e^2 / S`` with the steady-state innovation variance ``S`` (``e`` from the
+    post-update residual, ``e = (S / r) (stripped - zero_lag)``), says when the body does more than
+    the chosen model allows: the candidate with the same dither model and a more agile body that
+    explains the innovations best is taken instead when it is better by more than ``NLL_MARGIN``.
+
+    Candidates run with agility at ``TUNE_AGILE_SIGMA`` (only a shock starts an episode), and no
+    sample near a shock is scored (:func:`shock_free`): the FIR cannot follow one.
+
+    Returns ``(best settings, [(candidate dict, score pulses, nll), ...])``.
+    """
+    w = max(int(round(seconds * fs)), 1)
+    windows = [np.ascontiguousarray(counts[int(a): int(a) + w], dtype=np.int64) for a in starts]
+    holes = [None] * len(windows)
+    if gaps is not None and np.any(gaps):
+        holes = [np.ascontiguousarray(gaps[int(a): int(a) + w], dtype=np.int64) for a in starts]
+        for h in holes:
+            h[0] = 0  # a window's first sample starts it
+    d = (len(fir_taps) - 1) // 2
+    s0 = int(round(settle_s * fs))
+    for z in windows:
+        if z.shape[0] < s0 + d + int(0.25 * fs):
+            raise InputError(f"tuning needs at least {(s0 + d) / fs + 0.25:.2f} s of record, have "
+                             f"{z.shape[0] / fs:.2f} s")
+    keeps = [shock_free(z, fir_taps) for z in windows]
+    scores = []
+    for qb, qe, qp in candidates:
+        cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
+        des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
+        pipe = _core.IQPipeline(fir_taps, des, precision=precision, guard={"enabled": guard},
+                                fs=fs, agile_sigma=TUNE_AGILE_SIGMA)
+        worst, nll = 0.0, -np.inf
+        for z, h, keep in zip(windows, holes, keeps):
+            pipe.reset()
+            n = z.shape[0]
+            zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
+            held = np.zeros(n, dtype=np.uint8)
+            pipe.process(z, zl, fir, st, None, None, gaps=h, rejected=held)
+            # a count the guard held has the prediction as its output, by design: the first
+            # sample of a slip is then off by the slip, in every candidate that caught it;
+            # scoring it would favour the candidates too loose to catch it
+            zl[held.astype(bool)] = np.nan
+            if h is None:
+                err = (zl[s0:n - d] - fir[s0 + d:])[keep[s0:n - d]]
+            else:  # fir[j] is the angle of sample number num[j] - D: pair it with that sample
+                num = np.cumsum(h + 1)
+                j = np.flatnonzero(np.isin(num - d, num[s0:]))
+                i = np.searchsorted(num, num[j] - d)
+                # leave out what a gap's bridging touched (its first D samples after it, and the
+                # FIR's window over it): the score is the steady tracking, as without gaps
+                after = np.cumsum(np.bincount(num[h > 0], minlength=num[-1] + 1))
+                touched = after[num[j]] - after[np.maximum(num[i] - 2 * d, 0)] > 0
+                err = (zl[i] - fir[j])[~touched & keep[i]]
+            err = err[np.isfinite(err)]
+            if not err.size:
+                err = np.zeros(1)
+            worst = max(worst, float(np.sqrt(np.mean(err * err)) + MAX_WEIGHT * np.max(np.abs(err))))
+            k = keep[s0:]
+            e = ((st - zl)[s0:] * (des.innovation_var / des.r))[k]
+            e = e[np.isfinite(e)]  # (held counts: no innovation)
+            if not e.size:
+                e = np.zeros(1)
+            nll = max(nll, float(math.log(des.innovation_var)
+                                 + np.mean(e * e) / des.innovation_var))
+        scores.append((cand, worst, nll))
+    best_fir = min(scores, key=lambda t: t[1])
+    c0 = best_fir[0]
+    agiler = [t for t in scores if t[0]["iq_q_envelope"] == c0["iq_q_envelope"]
+              and t[0]["iq_q_phasor"] == c0["iq_q_phasor"] and t[0]["iq_q_body"] >= c0["iq_q_body"]]
+    best_nll = min(agiler, key=lambda t: t[2])
+    best = best_nll if best_fir[2] - best_nll[2] > NLL_MARGIN else best_fir
+    return dict(best[0]), scores
+
+
+def tune_for_stream(z: np.ndarray | None, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
+                    coupled_hz=(), precision: str = "double", whole_record: bool = False,
+                    seconds: float = 4.0, guard: bool = True, gaps=None, **iq) -> dict:
+    """The tuning policy of a demodulator: :func:`tune_iqkf` on a record's first chunk ``z``
+    (unwrapped counts), with its guards; returns the report (``settings["tuning"]``), whose
+    ``chosen`` holds the three ``iq_q_*`` (absent when the chunk is too short to tune on).
+
+    It tunes on the record's start and, when ``z`` is the whole record (``whole_record``), on its
+    most agile stretch too (worst window's score). On a start alone that held no manoeuvre (a
+    stream whose rest is unseen), ``iq_q_body`` is kept at the manoeuvre-safe floor
+    :data:`Q_BODY_SAFE`. A first chunk shorter than 1 s + the FIR delay is not tuned on: the
+    defaults ``iq`` are used, and the report says so. ``guard`` and ``gaps`` (samples missing
+    before each count, or None) are :func:`tune_iqkf`'s; the acceleration is scanned on the
+    stretches between gaps (a gap's whole increment in one sample is no acceleration).
+    """
+    delay = (len(fir_taps) - 1) // 2
+    need = int(round(1.0 * fs)) + delay
+    if z is None or z.shape[0] < need:
+        have = 0 if z is None else z.shape[0]
+        return {"skipped": f"first chunk of {have} samples, tuning needs {need}: defaults used "
+                           f"(iq_q_body {iq['iq_q_body']:g}, manoeuvre-safe)"}
+    win = int(round(seconds * fs))
+    to_si = fs * fs  # pulses/sample^2 -> pulses/s^2
+    scan = fir_acceleration
+    if gaps is not None and np.any(gaps):
+        cuts = np.concatenate([[0], np.flatnonzero(gaps), [z.shape[0]]])
+
+        def scan(x, h):
+            best = (0.0, 0)
+            for a, b in zip(cuts[:-1], cuts[1:]):
+                b = min(b, x.shape[0])
+                if b - a > 2 * len(h):
+                    acc, where = fir_acceleration(x[a:b], h)
+                    best = max(best, (acc, int(a) + where))
+            return best
+    a0, _ = scan(z[:win], fir_taps)
+    starts, note = [0], None
+    if whole_record and z.shape[0] > win:
+        a_all, where = scan(z, fir_taps)
+        if a_all >= MANOEUVRE_ACCEL and a_all > 1.5 * a0:
+            starts.append(int(min(max(where - win // 2, 0), z.shape[0] - win)))
+            note = (f"the record's most agile stretch (peak {a_all * to_si:.3g} pulses/s^2 at "
+                    f"{where / fs:.2f} s) is later than the first {seconds:g} s (peak "
+                    f"{a0 * to_si:.3g} pulses/s^2): tuned on both, worst window's score")
+        else:
+            note = (f"whole record scanned: peak acceleration {a_all * to_si:.3g} pulses/s^2, "
+                    f"{'within' if a_all <= 1.5 * a0 or a_all < MANOEUVRE_ACCEL else 'beyond'} "
+                    f"the first {seconds:g} s's {a0 * to_si:.3g}: tuned on the start")
+    best, scores = tune_iqkf(z, fs, dither_hz, fir_taps, coupled_hz=coupled_hz,
+                             precision=precision, seconds=seconds, starts=starts, guard=guard,
+                             gaps=gaps, **iq)
+    best = dict(best)
+    if not whole_record and a0 < MANOEUVRE_ACCEL and best["iq_q_body"] < Q_BODY_SAFE:
+        note = (f"no motion in the tuning window (peak acceleration {a0 * to_si:.3g} pulses/s^2, "
+                f"below {MANOEUVRE_ACCEL * to_si:.3g}) and the rest of the stream unseen: "
+                f"iq_q_body kept >= {Q_BODY_SAFE:g} (tuning chose {best['iq_q_body']:g}) so later "
+                f"manoeuvres are followed (acceleration steps of 400 deg/s^2 at 0.466 arcsec/pulse "
+                f"= 8e5 pulses/s^2 tested)")
+        best["iq_q_body"] = Q_BODY_SAFE
+    rep = {"criterion": "rms + 0.1 max of zero_lag - aligned FIR, pulses (worst window), then "
+                        "the innovations' likelihood for a more agile body (nll per sample)",
+           "samples": int(min(z.shape[0], win)), "window_starts": [int(a) for a in starts],
+           "accel_first_window_pulses_s2": a0 * to_si,
+           "candidates": [{**c, "score_pulses": sc, "nll": nll} for c, sc, nll in scores],
+           "chosen": best}
+    if note:
+        rep["guard"] = note
+    return rep
