@@ -64,12 +64,7 @@ def check_sample_rate(fs) -> float:
     the record)."""
     if fs is None:
         raise InputError("fs is required: give the sample rate of the counts in Hz (fs=4000.0)")
-    try:
-        value = float(fs)
-    except (TypeError, ValueError):
-        raise InputError(f"fs must be a number of Hz, got {fs!r}") from None
-    if not (np.isfinite(value) and value > 0):
-        raise InputError(f"fs must be a positive sample rate in Hz, got {fs!r}")
+    value = _settings.positive("fs", fs, what="a positive sample rate in Hz")
     if value > MAX_SAMPLE_RATE_HZ:
         raise InputError(f"fs {value:g} Hz is beyond any counter's sample rate (at most "
                          f"{MAX_SAMPLE_RATE_HZ:g} Hz)")

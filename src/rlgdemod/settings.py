@@ -59,21 +59,36 @@ C_REFERENCE = {"fs": 4000.0, "dither_hz": 343.0}
 # checks: value -> value, an InputError naming the setting (and the gyro) otherwise
 
 
-def _number(name, v, gyro) -> float:
+def _subject(name, gyro) -> str:
+    """How a message names the value: a gyro's setting with its gyro, an argument by its name."""
+    return name if gyro is None else f"setting {name} (gyro {gyro})"
+
+
+def _number(name, v, gyro=None) -> float:
     try:
         x = float(v)
     except (TypeError, ValueError):
-        raise InputError(f"setting {name} (gyro {gyro}) must be a number, got {v!r}") from None
+        raise InputError(f"{_subject(name, gyro)} must be a number, got {v!r}") from None
     if isinstance(v, bool):
-        raise InputError(f"setting {name} (gyro {gyro}) must be a number, got {v!r}")
+        raise InputError(f"{_subject(name, gyro)} must be a number, got {v!r}")
     return x
 
 
-def positive(name, v, gyro) -> float:
-    """A finite number > 0."""
+def positive(name, v, gyro=None, *, what: str = "positive and finite") -> float:
+    """A finite number > 0: the one positive-number check of the package (the settings', the
+    sample rate's, the filter and estimator designs' arguments). ``gyro`` is None for an argument
+    (the message names it alone); ``what`` is the message's word for the value.
+
+    >>> positive("fs", "4e3")
+    4000.0
+    >>> positive("fs", 0, what="a positive sample rate in Hz")
+    Traceback (most recent call last):
+    ...
+    rlgdemod.errors.InputError: fs must be a positive sample rate in Hz, got 0
+    """
     x = _number(name, v, gyro)
     if not (math.isfinite(x) and x > 0):
-        raise InputError(f"setting {name} (gyro {gyro}) must be positive and finite, got {v!r}")
+        raise InputError(f"{_subject(name, gyro)} must be {what}, got {v!r}")
     return x
 
 

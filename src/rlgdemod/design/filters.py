@@ -33,7 +33,7 @@ import numpy as np
 from rlgdemod.lazy import lazy_module
 
 from rlgdemod.errors import InputError
-from rlgdemod.settings import FilterSettings, defaults
+from rlgdemod.settings import FilterSettings, defaults, positive
 
 sig = lazy_module("scipy.signal")  # imported at the first design (rlgdemod.lazy)
 
@@ -97,15 +97,6 @@ def _whole(value) -> bool:
         return False
 
 
-def _positive_finite(name: str, value) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be a number, got {value!r}") from None
-    _require(np.isfinite(v) and v > 0, f"{name} must be a positive finite number, got {value!r}")
-    return v
-
-
 def design_lowpass(fs: float = 4000.0, fir_taps: int = 81, fir_pass_hz: float = 30.0,
                    fir_stop_hz: float = 310.0) -> np.ndarray:
     """Equiripple linear-phase FIR low-pass, DC gain exactly 1.
@@ -125,9 +116,9 @@ def design_lowpass(fs: float = 4000.0, fir_taps: int = 81, fir_pass_hz: float = 
     >>> h.shape, round(float(h.sum()), 12)
     ((81,), 1.0)
     """
-    fs = _positive_finite("fs", fs)
-    fp = _positive_finite("fir_pass_hz", fir_pass_hz)
-    fst = _positive_finite("fir_stop_hz", fir_stop_hz)
+    fs = positive("fs", fs)
+    fp = positive("fir_pass_hz", fir_pass_hz)
+    fst = positive("fir_stop_hz", fir_stop_hz)
     if not _whole(fir_taps):
         raise InputError(f"fir_taps must be a whole number, got {fir_taps!r}")
     n = int(fir_taps)
@@ -173,12 +164,12 @@ def design_bandpass(fs: float = 4000.0, dither_hz: float = 343.0, bp_pass_width_
     >>> sos.shape
     (4, 6)
     """
-    fs = _positive_finite("fs", fs)
-    fd = _positive_finite("dither_hz", dither_hz)
-    wp = _positive_finite("bp_pass_width_hz", bp_pass_width_hz)
-    ws = _positive_finite("bp_stop_width_hz", bp_stop_width_hz)
-    gp = _positive_finite("bp_pass_db", bp_pass_db)
-    gs = _positive_finite("bp_stop_db", bp_stop_db)
+    fs = positive("fs", fs)
+    fd = positive("dither_hz", dither_hz)
+    wp = positive("bp_pass_width_hz", bp_pass_width_hz)
+    ws = positive("bp_stop_width_hz", bp_stop_width_hz)
+    gp = positive("bp_pass_db", bp_pass_db)
+    gs = positive("bp_stop_db", bp_stop_db)
     _require(wp < ws, f"bp_pass_width_hz ({wp:g} Hz) must be less than bp_stop_width_hz ({ws:g} Hz)")
     _require(gp < gs, f"bp_pass_db ({gp:g} dB) must be less than bp_stop_db ({gs:g} dB)")
     lo_stop, hi_stop = fd - ws / 2, fd + ws / 2
@@ -294,11 +285,11 @@ def _design(fs, settings: dict) -> FilterDesign:
                          f"{', '.join(DEFAULT_FILTER_SETTINGS)}")
     s = dict(DEFAULT_FILTER_SETTINGS)
     s.update(settings)
-    fs = _positive_finite("fs", fs)
-    s["dither_hz"] = _positive_finite("dither_hz", s["dither_hz"])
+    fs = positive("fs", fs)
+    s["dither_hz"] = positive("dither_hz", s["dither_hz"])
     _require(s["dither_hz"] < fs / 2, f"dither_hz ({s['dither_hz']:g} Hz) must be below the Nyquist "
              f"frequency fs/2 = {fs / 2:g} Hz (fs {fs:g} Hz is too low for this dither)")
-    s["fir_stop_hz"] = _positive_finite("fir_stop_hz", s["fir_stop_hz"])
+    s["fir_stop_hz"] = positive("fir_stop_hz", s["fir_stop_hz"])
     _require(float(s["fir_stop_hz"]) < s["dither_hz"],
              f"fir_stop_hz ({float(s['fir_stop_hz']):g} Hz) must be below dither_hz "
              f"({s['dither_hz']:g} Hz), or the low-pass would not remove the dither")

@@ -42,7 +42,7 @@ from rlgdemod.lazy import lazy_module
 
 from rlgdemod.core import binding as _core
 from rlgdemod.errors import InputError
-from rlgdemod.settings import KalmanIQSettings, defaults
+from rlgdemod.settings import KalmanIQSettings, defaults, positive
 
 la = lazy_module("scipy.linalg")  # imported at the first design (rlgdemod.lazy)
 
@@ -194,16 +194,6 @@ def _tones(fs: float, dither_hz: float, max_harmonic: int, coupled_hz) -> tuple[
     return mult, freqs, dropped
 
 
-def _positive(name: str, v) -> float:
-    try:
-        x = float(v)
-    except (TypeError, ValueError):
-        raise InputError(f"setting {name} must be a number, got {v!r}") from None
-    if not (math.isfinite(x) and x > 0):
-        raise InputError(f"setting {name} must be positive and finite, got {v!r}")
-    return x
-
-
 def design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> IQDesign:
     """Design the estimator (cached: the same arguments give a copy of the same design).
 
@@ -257,8 +247,8 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     if unknown:
         raise InputError(f"unknown setting(s) {', '.join(unknown)}; valid: {', '.join(DEFAULT_IQ)}")
     s = {**DEFAULT_IQ, **settings}
-    fs = _positive("fs", fs)
-    fd = _positive("dither_hz", dither_hz)
+    fs = positive("fs", fs)
+    fd = positive("dither_hz", dither_hz)
     if not fd < fs / 2:
         raise InputError(f"dither_hz ({fd:g} Hz) must be below the Nyquist frequency fs/2 = "
                          f"{fs / 2:g} Hz")
@@ -266,7 +256,7 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     if isinstance(nb, bool) or not float(nb).is_integer() or not 2 <= int(nb) <= 4:
         raise InputError(f"iq_body_order must be 2, 3 or 4, got {nb!r}")
     nb = int(nb)
-    qb, qp, qe, qt, r = (_positive(k, s[k]) for k in
+    qb, qp, qe, qt, r = (positive(k, s[k]) for k in
                          ("iq_q_body", "iq_q_phasor", "iq_q_envelope", "iq_q_tone", "iq_r"))
     mh = s["iq_max_harmonic"]
     if isinstance(mh, bool) or not float(mh).is_integer() or int(mh) < 1:
@@ -283,7 +273,7 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     agile = s["iq_agile"]
     if not isinstance(agile, (bool, np.bool_, int)) or agile not in (0, 1):
         raise InputError(f"iq_agile must be True or False, got {agile!r}")
-    sigma = _positive("iq_agile_sigma", s["iq_agile_sigma"])
+    sigma = positive("iq_agile_sigma", s["iq_agile_sigma"])
     mult, tones_hz, dropped = _tones(fs, fd, int(mh), coupled_hz)
     if len(mult) > _core.MAX_IQ_TONES:  # the compiled capacity
         raise InputError(f"{len(mult)} tones to model, more than the core's {_core.MAX_IQ_TONES}")
