@@ -198,3 +198,29 @@ def test_the_read_error_guards_rejections_carry_across_the_cuts(turntable16):
     par = rdask.demodulate(raw, fs=fs, counter_bits=16, segment_samples=10000, workers=2)
     assert np.array_equal(par.rejected, ser.rejected)
     _assert_serial(par, ser)
+
+
+def test_fs_is_required_and_checked_before_anything_is_written(tmp_path):
+    """As rlgdemod.demodulate: no default sample rate (the record's rate is part of the record)."""
+    counts = np.floor(400 * np.sin(2 * np.pi * 343 * np.arange(8000) / 4000)).astype(np.int64)
+    with pytest.raises(TypeError, match="fs"):
+        rdask.demodulate(counts)  # no fs
+    with pytest.raises(rlgdemod.InputError, match="fs is required"):
+        rdask.demodulate(counts, None, out=tmp_path / "out")
+    with pytest.raises(rlgdemod.InputError, match="fs must be a positive sample rate in Hz"):
+        rdask.demodulate(counts, 0.0, out=tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
+def test_fir_combination_as_in_demodulate_and_zero_lag_its_deprecated_name():
+    counts = simulate("turntable", seconds=3.0, seed=4).counts
+    kw = dict(fs=4000.0, method="rls", dither_hz=343.0, segment_samples=4096, scheduler="sync")
+    ser = rlgdemod.demodulate(counts, fs=4000.0, method="rls", dither_hz=343.0,
+                              fir_combination=True)
+    par = rdask.demodulate(counts, fir_combination=True, **kw)
+    _assert_serial(par, ser)
+    with pytest.warns(DeprecationWarning, match="zero_lag= is deprecated: use fir_combination="):
+        old = rdask.demodulate(counts, zero_lag=True, **kw)
+    _assert_serial(old, ser)
+    with pytest.raises(rlgdemod.InputError, match="give fir_combination= only"):
+        rdask.demodulate(counts, zero_lag=True, fir_combination=True, **kw)

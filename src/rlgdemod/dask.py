@@ -8,7 +8,7 @@ explains how (the overlap each method needs, the checks at every cut). Needs the
 ``dask`` with absolute imports, so the two never mix.
 """
 
-from rlgdemod.parallel.segments import (DEFAULT_SEGMENT_SAMPLES, demodulate, from_npy,
-                                        iter_segments, plan_segments)
+from rlgdemod.parallel.overlap import DEFAULT_SEGMENT_SAMPLES, plan_segments
+from rlgdemod.parallel.segments import demodulate, from_npy, iter_segments
 
 __all__ = ["DEFAULT_SEGMENT_SAMPLES", "demodulate", "from_npy", "iter_segments", "plan_segments"]

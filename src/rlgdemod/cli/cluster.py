@@ -86,9 +86,10 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
     local_npz = args.scheduler is None and str(args.output).lower().endswith(".npz")
     paths: dict | None = {} if local_npz else None
     with dask_client(args.workers, args.scheduler) as client:
-        it = iter_segments(x, fs, method, zero_lag=zero_lag, counter_bits=src.counter_bits,
-                           segment_samples=args.segment_samples, configure_samples=first,
-                           client=client, where=str(src.path), out_paths=paths, **settings)
+        it = iter_segments(x, fs, method, fir_combination=zero_lag,
+                           counter_bits=src.counter_bits, segment_samples=args.segment_samples,
+                           configure_samples=first, client=client, where=str(src.path),
+                           out_paths=paths, **settings)
         run = next(it)
         for note in run.notes:
             print(f"rlgdemod demod: {note}", file=sys.stderr)
