@@ -23,6 +23,11 @@ so, else the default. A list (one value per gyro) works in a field as in a keywo
 
 This module is a bottom layer: it imports numpy and, of the package, :mod:`rlgdemod.errors` only.
 
+Why this module is long (about 670 lines): it is the registry, one thing by design. Every setting
+is written here once, with its check and its conversion to the C field, beside what is derived from
+it (flags, help, defaults, the docs tables); split, the one place where a setting is read whole
+would become several, which is what the registry exists to prevent.
+
 Examples
 --------
 >>> from rlgdemod.settings import SETTINGS, KalmanSettings, defaults
