@@ -79,98 +79,37 @@ const rlgd_layout_entry *rlgd_get_layout(int *count)
     return layout;
 }
 
-/* The checked inits: the caller's key and sizeof against the library's, then the init itself. */
-#define CHECK_BUILD(T)                                                    \
-    do {                                                                  \
-        if (build_key != RLGD_BUILD_KEY || object_size != sizeof(T))      \
-            return RLGD_ERR_BUILD;                                        \
-    } while (0)
+/* The checked inits: the caller's key and sizeof against the library's, then the init itself.
+ * They differ only in the object and the init's own parameters, so one macro writes each:
+ * CHECKED_INIT(T, object, (parameters), (arguments)) defines T_init_checked, which calls T_init
+ * (the unchecked one: RLGD_BUILDING_CORE). rlgd_guard's is in rlgd_guard.c. */
+#define EXPAND(...) __VA_ARGS__
+#define CHECKED_INIT(T, obj, PARAMS, ARGS)                                                        \
+    rlgd_status T##_init_checked(uint64_t build_key, size_t object_size, T *obj, EXPAND PARAMS)  \
+    {                                                                                             \
+        if (build_key != RLGD_BUILD_KEY || object_size != sizeof(T)) return RLGD_ERR_BUILD;       \
+        return T##_init(obj, EXPAND ARGS);                                                        \
+    }
 
-rlgd_status rlgd_fir_init_checked(uint64_t build_key, size_t object_size, rlgd_fir *fir,
-                                  const double *taps, int num_taps)
-{
-    CHECK_BUILD(rlgd_fir);
-    return rlgd_fir_init(fir, taps, num_taps);
-}
-
-rlgd_status rlgd_bandpass_init_checked(uint64_t build_key, size_t object_size, rlgd_bandpass *bp,
-                                       const double *sos, int num_sections)
-{
-    CHECK_BUILD(rlgd_bandpass);
-    return rlgd_bandpass_init(bp, sos, num_sections);
-}
-
-rlgd_status rlgd_kalman_init_checked(uint64_t build_key, size_t object_size, rlgd_kalman *kf,
-                                     const rlgd_kalman_config *config)
-{
-    CHECK_BUILD(rlgd_kalman);
-    return rlgd_kalman_init(kf, config);
-}
-
-rlgd_status rlgd_lms_init_checked(uint64_t build_key, size_t object_size, rlgd_lms *s,
-                                  const rlgd_lms_config *config)
-{
-    CHECK_BUILD(rlgd_lms);
-    return rlgd_lms_init(s, config);
-}
-
-rlgd_status rlgd_rls_init_checked(uint64_t build_key, size_t object_size, rlgd_rls *s,
-                                  const rlgd_rls_config *config)
-{
-    CHECK_BUILD(rlgd_rls);
-    return rlgd_rls_init(s, config);
-}
-
-rlgd_status rlgd_notch_init_checked(uint64_t build_key, size_t object_size, rlgd_notch *s,
-                                    const rlgd_notch_config *config)
-{
-    CHECK_BUILD(rlgd_notch);
-    return rlgd_notch_init(s, config);
-}
-
-rlgd_status rlgd_moving_average_init_checked(uint64_t build_key, size_t object_size,
-                                             rlgd_moving_average *m,
-                                             const rlgd_moving_average_config *config)
-{
-    CHECK_BUILD(rlgd_moving_average);
-    return rlgd_moving_average_init(m, config);
-}
-
-rlgd_status rlgd_pipeline_init_checked(uint64_t build_key, size_t object_size, rlgd_pipeline *p,
-                                       const double *fir_taps, int num_taps, const double *sos,
-                                       int num_sections, const rlgd_kalman_config *kalman)
-{
-    CHECK_BUILD(rlgd_pipeline);
-    return rlgd_pipeline_init(p, fir_taps, num_taps, sos, num_sections, kalman);
-}
-
-rlgd_status rlgd_demod_init_checked(uint64_t build_key, size_t object_size, rlgd_demod *p,
-                                    const rlgd_demod_config *config, const double *fir_taps,
-                                    int num_taps, const double *sos, int num_sections)
-{
-    CHECK_BUILD(rlgd_demod);
-    return rlgd_demod_init(p, config, fir_taps, num_taps, sos, num_sections);
-}
-
-rlgd_status rlgd_iqkf_init_checked(uint64_t build_key, size_t object_size, rlgd_iqkf *kf,
-                                   const rlgd_iqkf_config *config, const double *gain, int num_gains)
-{
-    CHECK_BUILD(rlgd_iqkf);
-    return rlgd_iqkf_init(kf, config, gain, num_gains);
-}
-
-rlgd_status rlgd_iqpipe_init_checked(uint64_t build_key, size_t object_size, rlgd_iqpipe *p,
-                                     const double *fir_taps, int num_taps,
-                                     const rlgd_iqkf_config *config, const double *gain,
-                                     int num_gains)
-{
-    CHECK_BUILD(rlgd_iqpipe);
-    return rlgd_iqpipe_init(p, fir_taps, num_taps, config, gain, num_gains);
-}
-
-rlgd_status rlgd_unwrap_init_checked(uint64_t build_key, size_t object_size, rlgd_unwrap *u,
-                                     int bits)
-{
-    CHECK_BUILD(rlgd_unwrap);
-    return rlgd_unwrap_init(u, bits);
-}
+CHECKED_INIT(rlgd_fir, fir, (const double *taps, int num_taps), (taps, num_taps))
+CHECKED_INIT(rlgd_bandpass, bp, (const double *sos, int num_sections), (sos, num_sections))
+CHECKED_INIT(rlgd_kalman, kf, (const rlgd_kalman_config *config), (config))
+CHECKED_INIT(rlgd_lms, s, (const rlgd_lms_config *config), (config))
+CHECKED_INIT(rlgd_rls, s, (const rlgd_rls_config *config), (config))
+CHECKED_INIT(rlgd_notch, s, (const rlgd_notch_config *config), (config))
+CHECKED_INIT(rlgd_moving_average, m, (const rlgd_moving_average_config *config), (config))
+CHECKED_INIT(rlgd_pipeline, p,
+             (const double *fir_taps, int num_taps, const double *sos, int num_sections,
+              const rlgd_kalman_config *kalman),
+             (fir_taps, num_taps, sos, num_sections, kalman))
+CHECKED_INIT(rlgd_demod, p,
+             (const rlgd_demod_config *config, const double *fir_taps, int num_taps,
+              const double *sos, int num_sections),
+             (config, fir_taps, num_taps, sos, num_sections))
+CHECKED_INIT(rlgd_iqkf, kf, (const rlgd_iqkf_config *config, const double *gain, int num_gains),
+             (config, gain, num_gains))
+CHECKED_INIT(rlgd_iqpipe, p,
+             (const double *fir_taps, int num_taps, const rlgd_iqkf_config *config,
+              const double *gain, int num_gains),
+             (fir_taps, num_taps, config, gain, num_gains))
+CHECKED_INIT(rlgd_unwrap, u, (int bits), (bits))
