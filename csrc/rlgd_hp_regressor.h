@@ -63,6 +63,21 @@ static inline void rlgd_hp_regressor_push(rlgd_hp_regressor *s, rlgd_real a, rlg
     s->h1 = h;
 }
 
+/* The end of either stripper's step, shared: the dither estimate d = w0 a(k) + w1 a(k-1), then the
+ * state moved on. Returns 1 (and *d = 0, the state reset if no longer finite) when d is beyond
+ * RLGD_DITHER_LIMIT or NaN: the weights blew up, and the caller starts them again from here and
+ * counts a recovery; 0 otherwise. Inline: it costs nothing per sample over the code written out. */
+static inline int rlgd_hp_regressor_output(rlgd_hp_regressor *s, const rlgd_real w[2], rlgd_real a,
+                                           rlgd_real dz, rlgd_real h, rlgd_real u, rlgd_real *d)
+{
+    *d = w[0] * a + w[1] * s->a1;
+    rlgd_hp_regressor_push(s, a, dz, h, u);
+    if (RLGD_FABS(*d) <= (rlgd_real)RLGD_DITHER_LIMIT) return 0;
+    if (!rlgd_hp_regressor_finite(s)) rlgd_hp_regressor_reset(s);
+    *d = 0;
+    return 1;
+}
+
 #ifdef __cplusplus
 }
 #endif

@@ -37,13 +37,9 @@ rlgd_real rlgd_lms_step(rlgd_lms *s, rlgd_real a, rlgd_real dz)
     e = h - (s->w[0] * u + s->w[1] * s->hp.u1);
     s->w[0] += mu * e * u;
     s->w[1] += mu * e * s->hp.u1;
-    d = s->w[0] * a + s->w[1] * s->hp.a1;
-    rlgd_hp_regressor_push(&s->hp, a, dz, h, u);
-    if (!(RLGD_FABS(d) <= (rlgd_real)RLGD_DITHER_LIMIT)) { /* blown up (or NaN): start again from here */
+    if (rlgd_hp_regressor_output(&s->hp, s->w, a, dz, h, u, &d)) { /* blown up (or NaN) */
         s->w[0] = s->w[1] = 0;
-        if (!rlgd_hp_regressor_finite(&s->hp)) rlgd_hp_regressor_reset(&s->hp);
         ++s->recoveries;
-        d = 0;
     }
     return d;
 }
