@@ -24,6 +24,7 @@ import argparse
 import numpy as np
 
 import rlgdemod
+from rlgdemod.metrics.table import format_error
 from rlgdemod.sim.simulator import simulate
 
 CASES = [("static", {}), ("slow_tracking", {}), ("fast_tracking", {}), ("high_rate", {}),
@@ -82,10 +83,7 @@ def main() -> None:
         for m, x in methods:
             out = rlgdemod.demodulate(rec.counts, fs=rec.fs, method=m, counter_bits=rec.counter_bits,
                                       t=rec.sample_numbers, guard=not args.no_guard, **x)
-            e = out.zero_lag[keep] - rec.truth[keep]
-            rms = np.atleast_1d(np.sqrt(np.mean(e * e, axis=0)))
-            peak = np.atleast_1d(np.max(np.abs(e), axis=0))
-            cell = " ".join(f"{a:.3f}" for a in rms) + " / " + " ".join(f"{b:.2f}" for b in peak)
+            cell = format_error(out.zero_lag[keep] - rec.truth[keep])
             if args.rejected:
                 cell += f" [{sum(out.n_rejected)}]"
             cells.append(cell)

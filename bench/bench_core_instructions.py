@@ -26,19 +26,11 @@ import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
+from bench_common import synthetic_record
 
 ROOT = Path(__file__).resolve().parent
 KINDS = {"Demod": ("demod", "rlgd_demod_process"), "IQPipeline": ("iqpipe", "rlgd_iqpipe_process"),
          "Pipeline": ("pipeline", "rlgd_pipeline_process")}
-
-
-def record(n: int, fs: float = 4000.0) -> tuple[np.ndarray, np.ndarray]:
-    """bench_pipeline.py's synthetic record and pickoff (seed 0)."""
-    k = np.arange(n)
-    rng = np.random.default_rng(0)
-    counts = np.floor(500 * np.sin(2 * np.pi * 343 * k / fs) + 0.5 * k + rng.uniform(size=n))
-    return counts.astype(np.int64), 500 * np.sin(2 * np.pi * 343 * k / fs + 0.1)
 
 
 def callgrind(cmd: list[str], toggle: str, work: Path) -> int:
@@ -67,7 +59,7 @@ def core_rows(labels, n: int, work: Path, exe: Path):
     from rlgdemod.metrics import comparison as cmp
 
     fs = 4000.0
-    counts, pickoff = record(max(n, cmp.COST_SAMPLES))
+    counts, pickoff = synthetic_record(max(n, cmp.COST_SAMPLES))
     zfile, pfile = work / "counts.bin", work / "pickoff.bin"
     counts[:n].tofile(zfile)
     pickoff[:n].tofile(pfile)

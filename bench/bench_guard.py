@@ -17,6 +17,7 @@ import time
 import numpy as np
 
 import rlgdemod
+from bench_common import synthetic_record
 from rlgdemod.core import binding as core
 from rlgdemod.design import design_filters
 from rlgdemod.methods.kalman_iq import design_iqkf
@@ -42,10 +43,7 @@ def main() -> None:
     args = ap.parse_args()
     fs = 4000.0
     n = int(args.seconds * fs)
-    k = np.arange(n)
-    rng = np.random.default_rng(0)
-    z = np.floor(500 * np.sin(2 * np.pi * 343 * k / fs) + 0.5 * k + rng.uniform(size=n))
-    z = np.ascontiguousarray(z.astype(np.int64))
+    z = np.ascontiguousarray(synthetic_record(n, fs)[0])
     d = design_filters(fs, dither_hz=343.0)
     des = design_iqkf(fs, 343.0)
     zl, fir, st, om = np.empty(n), np.empty(n), np.empty(n), np.empty(n)

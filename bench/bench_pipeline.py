@@ -16,25 +16,16 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import time
 
 import numpy as np
 import scipy.signal as sig
 
 import rlgdemod
 import rlgdemod.methods.registry
+from bench_common import best_time, synthetic_record
 from rlgdemod.metrics import comparison as cmp
 from rlgdemod.design.filters import design_filters
 from rlgdemod.methods.reference import DEFAULT_KALMAN, zero_latency_reference
-
-
-def best_time(fn, repeat: int) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def main() -> None:
@@ -46,10 +37,7 @@ def main() -> None:
 
     fs = 4000.0
     n = int(args.seconds * fs)
-    k = np.arange(n)
-    rng = np.random.default_rng(0)
-    counts = np.floor(500 * np.sin(2 * np.pi * 343 * k / fs) + 0.5 * k + rng.uniform(size=n))
-    counts = counts.astype(np.int64)
+    counts, pickoff = synthetic_record(n, fs)
     d = design_filters(fs)
 
     rows = []
@@ -74,7 +62,6 @@ def main() -> None:
     t = best_time(lambda: zero_latency_reference(counts[:m], d.fir_taps, d.bandpass_sos,
                                                  DEFAULT_KALMAN), 1)
     rows.append((f"NumPy reference, whole method ({m} samples)", m / t))
-    pickoff = 500 * np.sin(2 * np.pi * 343 * k / fs + 0.1)
     for label in list(cmp.DEFAULT_ROWS) + ["lms/pickoff", "rls/pickoff", "kalman/pickoff"]:
         method, zero_lag, with_pickoff = cmp.parse_label(label)
         spec = rlgdemod.methods.registry.get(method)

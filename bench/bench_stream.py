@@ -27,6 +27,7 @@ import time
 import numpy as np
 
 import rlgdemod
+from bench_common import synthetic_record
 
 
 def percentiles(ts) -> tuple[float, float]:
@@ -42,10 +43,7 @@ def main() -> None:
     a = ap.parse_args()
     fs, m = 4000.0, a.samples
     n = 4000 + a.calls * m
-    k = np.arange(max(n, 400_000))
-    rng = np.random.default_rng(0)
-    counts = np.floor(500 * np.sin(2 * np.pi * 343 * k / fs) + 0.5 * k + rng.uniform(size=k.size))
-    counts = counts.astype(np.int64)
+    counts = synthetic_record(max(n, 400_000), fs)[0]
     kw = {"tune": False} if a.method == "kalman-iq" else {}
     chunks = [counts[4000 + i * m:4000 + (i + 1) * m] for i in range(a.calls)]
 

@@ -37,6 +37,7 @@ import numpy as np
 
 import rlgdemod
 from rlgdemod.methods.kalman_iq import design_iqkf
+from rlgdemod.metrics.table import format_error
 from rlgdemod.sim.simulator import simulate
 
 LOOSE = {"iq_q_envelope": 0.03, "iq_q_phasor": 0.5}
@@ -113,8 +114,7 @@ def main() -> None:
         k0 = int(args.skip * rec.fs)
 
         def cell(zl):
-            e = zl[k0:] - rec.truth[k0:]
-            return f"{np.sqrt(np.mean(e * e)):.3f} / {np.max(np.abs(e)):.2f}"
+            return format_error(zl[k0:] - rec.truth[k0:])
 
         rows = {"IMM": imm(rec.counts, rec.fs, fd, modes, trans)}
         for label, qb in (("agile 1e-3", 1e-3), ("quiet 3e-6", 3e-6)):

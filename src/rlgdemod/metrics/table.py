@@ -1,6 +1,8 @@
 """The metrics of :func:`rlgdemod.metrics.evaluate` as a plain text table (:func:`format_table`),
 and the pieces the HTML report lays out the same way: the groups (:data:`METRIC_GROUPS`), a key's
-label and unit (:func:`split_unit`), a value's cell (:func:`format_cell`).
+label and unit (:func:`split_unit`), a value's cell (:func:`format_cell`); and the cell of an
+accuracy table, an error's RMS and max (:func:`format_error`: bench/accuracy_table.py and the
+prototypes beside it).
 """
 
 from __future__ import annotations
@@ -9,7 +11,9 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["format_table", "format_cell", "split_unit", "METRIC_GROUPS"]
+from rlgdemod.metrics.kernels import spread_and_peak
+
+__all__ = ["format_table", "format_cell", "format_error", "split_unit", "METRIC_GROUPS"]
 
 
 _UNITS = (  # key suffix -> unit shown, longest first
@@ -52,6 +56,24 @@ def format_cell(v: Any) -> str:
     if isinstance(v, (float, np.floating)):
         return f"{float(v):.4g}"
     return str(v)
+
+
+def format_error(error, rms_digits: int = 3, max_digits: int = 2) -> str:
+    """``"RMS / max"`` of an error, pulses: ``max`` of its absolute value; one figure per gyro for
+    a 2-D ``error`` (samples x gyros), the RMS figures first. NaN if it is empty.
+
+    Examples
+    --------
+    >>> format_error(np.array([0.1, -0.3, 0.2]))
+    '0.216 / 0.30'
+    >>> format_error(np.array([[0.1, 1.0], [-0.1, -2.0]]))
+    '0.100 1.581 / 0.10 2.00'
+    """
+    e = np.asarray(error, dtype=np.float64)
+    columns = [e] if e.ndim < 2 else [np.ascontiguousarray(c) for c in e.reshape(len(e), -1).T]
+    stats = [spread_and_peak(c.ravel(), "rms") for c in columns]
+    return (" ".join(f"{rms:.{rms_digits}f}" for rms, _ in stats) + " / "
+            + " ".join(f"{peak:.{max_digits}f}" for _, peak in stats))
 
 
 def format_table(metrics: dict) -> str:
