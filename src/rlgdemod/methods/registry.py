@@ -195,6 +195,10 @@ class _GuardedCore:
 
     guarded = True  # process() takes gaps= and rejected=
 
+    def reset(self):
+        self._p.reset()
+        self._guard_report()
+
     def recoveries(self) -> int:
         return self._p.recoveries()
 
@@ -217,10 +221,6 @@ class _PipelineCore(_GuardedCore):
         self.report: dict = {}
         self._guard_report()
 
-    def reset(self):
-        self._p.reset()
-        self._guard_report()
-
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
         self._p.process(counts, zero_lag, fir, stripped, gains, gaps=gaps, rejected=rejected)
         self._guard_report()
@@ -233,10 +233,6 @@ class _DemodCore(_GuardedCore):
         self._p = _core.Demod(name, ctx.design.fir_taps, sos, settings, precision=ctx.precision,
                               guard=_side_guard(ctx))
         self.report: dict = {}
-        self._guard_report()
-
-    def reset(self):
-        self._p.reset()
         self._guard_report()
 
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
