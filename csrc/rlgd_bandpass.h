@@ -34,6 +34,7 @@ typedef struct {
  * section has a pole on or outside the unit circle (unstable: |a2| < 1 and |a1| < 1 + a2 required,
  * after normalising by a0). */
 rlgd_status rlgd_bandpass_init(rlgd_bandpass *bp, const double *sos, int num_sections);
+/* (the checked init, reset, step and process: every object's shape, rlgdemod.h) */
 rlgd_status rlgd_bandpass_init_checked(uint64_t build_key, size_t object_size, rlgd_bandpass *bp,
                                        const double *sos, int num_sections);
 #ifndef RLGD_BUILDING_CORE

@@ -38,6 +38,7 @@ typedef struct {
  * of the largest rlgd_real, so that no difference of counts overflows the sum: float sum |h_j| <=
  * 1.1e18) and resets. `taps` are h_0 .. h_{N-1}. */
 rlgd_status rlgd_fir_init(rlgd_fir *fir, const double *taps, int num_taps);
+/* (the checked init, reset, step and process: every object's shape, rlgdemod.h) */
 rlgd_status rlgd_fir_init_checked(uint64_t build_key, size_t object_size, rlgd_fir *fir,
                                   const double *taps, int num_taps);
 #ifndef RLGD_BUILDING_CORE

@@ -50,6 +50,7 @@ typedef struct {
  * p3 = 1e308 is refused), q1^2, q2^2 and p_gain at most 2^-90 of it (the update's y^2 P00 with a
  * reference |y| <= RLGD_INPUT_SCALE; float: p_gain <= 2.7e11). */
 rlgd_status rlgd_kalman_init(rlgd_kalman *kf, const rlgd_kalman_config *config);
+/* (the checked init, reset, step and process: every object's shape, rlgdemod.h) */
 rlgd_status rlgd_kalman_init_checked(uint64_t build_key, size_t object_size, rlgd_kalman *kf,
                                      const rlgd_kalman_config *config);
 #ifndef RLGD_BUILDING_CORE

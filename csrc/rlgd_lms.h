@@ -48,6 +48,7 @@ typedef struct {
  * first update mu e u, |e|, |u| <= 8 RLGD_INPUT_SCALE, with 16 to spare: float mu <= 2.2e12), and
  * the pole is valid. */
 rlgd_status rlgd_lms_init(rlgd_lms *s, const rlgd_lms_config *config);
+/* (the checked init, reset, step and process: every object's shape, rlgdemod.h) */
 rlgd_status rlgd_lms_init_checked(uint64_t build_key, size_t object_size, rlgd_lms *s,
                                   const rlgd_lms_config *config);
 #ifndef RLGD_BUILDING_CORE

@@ -44,6 +44,7 @@ typedef struct {
 } rlgd_moving_average;
 
 rlgd_status rlgd_moving_average_init(rlgd_moving_average *m, const rlgd_moving_average_config *config);
+/* (the checked init, reset, step and process: every object's shape, rlgdemod.h) */
 rlgd_status rlgd_moving_average_init_checked(uint64_t build_key, size_t object_size,
                                              rlgd_moving_average *m,
                                              const rlgd_moving_average_config *config);

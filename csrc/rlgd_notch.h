@@ -61,6 +61,7 @@ typedef struct {
 } rlgd_notch;
 
 rlgd_status rlgd_notch_init(rlgd_notch *s, const rlgd_notch_config *config);
+/* (the checked init, reset, step and process: every object's shape, rlgdemod.h) */
 rlgd_status rlgd_notch_init_checked(uint64_t build_key, size_t object_size, rlgd_notch *s,
                                     const rlgd_notch_config *config);
 #ifndef RLGD_BUILDING_CORE

@@ -53,6 +53,7 @@ typedef struct {
 rlgd_status rlgd_pipeline_init(rlgd_pipeline *p, const double *fir_taps, int num_taps,
                                const double *sos, int num_sections,
                                const rlgd_kalman_config *kalman);
+/* (the checked init, reset, step and process: every object's shape, rlgdemod.h) */
 rlgd_status rlgd_pipeline_init_checked(uint64_t build_key, size_t object_size, rlgd_pipeline *p,
                                        const double *fir_taps, int num_taps, const double *sos,
                                        int num_sections, const rlgd_kalman_config *kalman);

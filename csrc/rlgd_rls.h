@@ -46,6 +46,7 @@ typedef struct {
  * the largest rlgd_real (x^T P x / lambda at the first steps, |x| <= 8 RLGD_INPUT_SCALE, with 16 to
  * spare: in float p0 <= 1e12 at lambda 1, and lambda = 1e-46, which is 0 in float, is refused). */
 rlgd_status rlgd_rls_init(rlgd_rls *s, const rlgd_rls_config *config);
+/* (the checked init, reset, step and process: every object's shape, rlgdemod.h) */
 rlgd_status rlgd_rls_init_checked(uint64_t build_key, size_t object_size, rlgd_rls *s,
                                   const rlgd_rls_config *config);
 #ifndef RLGD_BUILDING_CORE

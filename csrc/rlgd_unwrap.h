@@ -30,6 +30,7 @@ typedef struct {
 
 /* Validates (2 <= bits <= 32: RLGD_ERR_RANGE otherwise) and resets. */
 rlgd_status rlgd_unwrap_init(rlgd_unwrap *u, int bits);
+/* (the checked init, reset, step and process: every object's shape, rlgdemod.h) */
 rlgd_status rlgd_unwrap_init_checked(uint64_t build_key, size_t object_size, rlgd_unwrap *u,
                                      int bits);
 #ifndef RLGD_BUILDING_CORE

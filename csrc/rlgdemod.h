@@ -7,6 +7,9 @@
  * guard in front of any method, and missing samples).
  * Conventions: the caller owns every struct; `*_init` validates and returns an rlgd_status;
  * `*_step` handles one sample and only computes; `*_process` is a loop of `*_step`.
+ * So every object's header has the same shape (config, state, init and its checked form, reset,
+ * step, process) and every .c the same pattern (init validates then resets, reset zeroes the
+ * state, process loops over step), each with its own fields: a repeat by design, one convention.
  * No malloc, no VLA, no stdio. Build with -DRLGD_USE_FLOAT for single precision.
  */
 #ifndef RLGDEMOD_H

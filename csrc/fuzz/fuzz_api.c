@@ -256,6 +256,8 @@ static rlgd_notch_config take_notch(reader *r)
     return c;
 }
 
+/* Starts from the model of csrc/tests/rlgd_test.h's rlgd_test_iq_config, written again on purpose:
+ * the fuzz harness builds on its own, without the test harness (its CHECK counters and printing). */
 static rlgd_iqkf_config take_iq(reader *r, int *designed)
 {
     const double pi = 3.14159265358979323846;
@@ -288,7 +290,8 @@ static rlgd_iqkf_config take_iq(reader *r, int *designed)
     return c;
 }
 
-/* rlgdemod.iqkf.design_iqkf(4000, 343, iq_max_harmonic=1, iq_q_body=3e-5): body order 4, no tones */
+/* rlgdemod.methods.kalman_iq.design_iqkf(4000, 343, iq_max_harmonic=1, iq_q_body=3e-5): body order 4,
+ * no tones; rlgd_test_iq_gain8() of the C tests, here again for the reason above take_iq. */
 static const double iq_gain8[8] = {
     0.26267440381639096, 0.0278806902963503, 0.0017700553595946784, 5.618756104543081e-05,
     0.4450068909767605, -0.4312322431237034, 0.019021263275709303, -0.01843248317217508};

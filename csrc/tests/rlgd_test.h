@@ -95,4 +95,65 @@ static inline rlgd_iqkf_config rlgd_test_iq_config(void)
     return c;
 }
 
+/* rlgdemod.methods.kalman_iq.design_iqkf(4000, 343, iq_max_harmonic=1, iq_q_body=3e-5): the
+ * steady-state gain of rlgd_test_iq_config's model (body order 4, no tones: 8 states), whose
+ * innovation std is 0.534 pulses. */
+static inline const double *rlgd_test_iq_gain8(void)
+{
+    static const double gain8[8] = {
+        0.26267440381639096, 0.0278806902963503, 0.0017700553595946784, 5.618756104543081e-05,
+        0.4450068909767605, -0.4312322431237034, 0.019021263275709303, -0.01843248317217508};
+    return gain8;
+}
+
+/* The zero-lag output's error against the truth from sample `from` to n (RMS and max, pulses) and
+ * the FIR's max beside it (it lags: the zero-lag output must not), printed and returned. */
+static inline void rlgd_test_error_after(const double *zero_lag, const double *fir,
+                                         const double *truth, int from, int n, double *rms,
+                                         double *worst, double *fir_worst)
+{
+    double sum2 = 0;
+    int i;
+    *worst = *fir_worst = 0;
+    for (i = from; i < n; ++i) {
+        const double e = zero_lag[i] - truth[i];
+        sum2 += e * e;
+        *worst = fmax(*worst, fabs(e));
+        *fir_worst = fmax(*fir_worst, fabs(fir[i] - truth[i]));
+    }
+    *rms = sqrt(sum2 / (n - from));
+    printf("zero-lag error after sample %d: rms %.3f, max %.3f pulses; FIR alone max %.1f\n", from,
+           *rms, *worst, *fir_worst);
+}
+
+/* A stripper's step on its own state (the LMS and RLS tests wrap theirs in one of these). */
+typedef rlgd_real (*rlgd_test_step)(void *state, rlgd_real a, rlgd_real dz);
+
+/* The record the LMS and RLS strippers are both held to: a counter at 2^40 turning at 3
+ * pulses/sample, dither 400 sin(), a pickoff of 0.5 x the dither. Runs `step` over its n samples
+ * from the state as it is, then checks that the gains `w` went to (2, 0) and the stripped angle to
+ * the truth (within the rounding) over the second half. */
+static inline void rlgd_test_strip_pickoff(const char *name, rlgd_test_step step, void *state,
+                                           const rlgd_real *w, int n)
+{
+    const double pi = 3.14159265358979323846;
+    const rlgd_count origin = (rlgd_count)1 << 40;
+    rlgd_count prev = origin;
+    double worst = 0;
+    int i;
+    for (i = 0; i < n; ++i) {
+        const double dither = 400.0 * sin(2 * pi * 343.0 * i / 4000.0 + 0.3);
+        const rlgd_count z = origin + (rlgd_count)floor(3.0 * i + dither + 0.5);
+        const rlgd_real dz = i ? (rlgd_real)(z - prev) : 0;
+        const double d = (double)step(state, (rlgd_real)(0.5 * dither), dz);
+        if (i >= n / 2) worst = fmax(worst, fabs((double)(z - origin) - d - 3.0 * i));
+        prev = z;
+    }
+    printf("%s: gains %.6f %.6f, worst stripped error %.3f pulses\n", name, (double)w[0],
+           (double)w[1], worst);
+    CHECK_NEAR(w[0], 2.0, 2e-3);
+    CHECK_NEAR(w[1], 0.0, 2e-3);
+    CHECK(worst < 1.5); /* quantisation: the dither is stripped, the rounding stays */
+}
+
 #endif /* RLGD_TEST_H */

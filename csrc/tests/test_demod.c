@@ -5,11 +5,6 @@
 #define NTAPS 81
 #define NSAMP 12000
 
-/* rlgdemod.iqkf.design_iqkf(4000, 343, iq_max_harmonic=1, iq_q_body=3e-5), as test_iqkf.c */
-static const double gain8[8] = {
-    0.26267440381639096, 0.0278806902963503, 0.0017700553595946784, 5.618756104543081e-05,
-    0.4450068909767605, -0.4312322431237034, 0.019021263275709303, -0.01843248317217508};
-
 static rlgd_pipeline pl;
 static rlgd_iqpipe iq;
 static rlgd_demod dm;
@@ -83,7 +78,7 @@ int main(void)
         cfg.iqkf.track_gain = iqc.track_gain;
         cfg.iqkf.track_interval_s = 32 / 4000.0;
         cfg.iqkf.track_limit_hz = 20.0;
-        for (i = 0; i < 8; ++i) cfg.iqkf.gain[i] = gain8[i];
+        for (i = 0; i < 8; ++i) cfg.iqkf.gain[i] = rlgd_test_iq_gain8()[i];
         cfg.iqkf.num_gains = RLGD_IQ_MAX_STATES + 1;
         CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE);
         cfg.iqkf.num_gains = 8;
@@ -95,7 +90,7 @@ int main(void)
         cfg.dither_hz = 2000.0;
         CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE);
         cfg.dither_hz = 343.0;
-        CHECK(rlgd_iqpipe_init(&iq, h, NTAPS, &iqc, gain8, 8) == RLGD_OK);
+        CHECK(rlgd_iqpipe_init(&iq, h, NTAPS, &iqc, rlgd_test_iq_gain8(), 8) == RLGD_OK);
         CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_OK);
         rlgd_iqpipe_process(&iq, z, NSAMP, zl, fir, st, g, 0);
         rlgd_demod_process(&dm, z, 0, NSAMP, zl2, fir2, st2, g2);

@@ -2,16 +2,12 @@
  * counted, and leave the output as on the clean record; a slip is followed from its second sample
  * on (its first is held); missing
  * samples are bridged; the FIR yardstick of rlgd_demod is protected as well; 2^40 offsets.
- * The kalman-iq gain is rlgdemod.iqkf.design_iqkf(4000, 343, iq_max_harmonic=1, iq_q_body=3e-5)
- * (8 states), whose innovation std is 0.534 pulses. */
+ * The kalman-iq gain is rlgd_test_iq_gain8() (rlgd_test.h: 8 states), whose innovation std is
+ * 0.534 pulses. */
 #include "rlgd_test.h"
 
 #define NTAPS 81
 #define NSAMP 16000
-
-static const double gain8[8] = {
-    0.26267440381639096, 0.0278806902963503, 0.0017700553595946784, 5.618756104543081e-05,
-    0.4450068909767605, -0.4312322431237034, 0.019021263275709303, -0.01843248317217508};
 
 static rlgd_iqpipe p;
 static rlgd_guard g;
@@ -53,9 +49,9 @@ int main(void)
     gc.rms_samples = NAN;
     CHECK(rlgd_guard_init(&g, &gc) == RLGD_ERR_RANGE);
     gc = guard_config();
-    CHECK(rlgd_guard_init_predictor(&g, &gc, &cfg, gain8, 7) == RLGD_ERR_RANGE);
+    CHECK(rlgd_guard_init_predictor(&g, &gc, &cfg, rlgd_test_iq_gain8(), 7) == RLGD_ERR_RANGE);
     CHECK(rlgd_guard_init(&g, &gc) == RLGD_OK);
-    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 8) == RLGD_OK);
+    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 8) == RLGD_OK);
 
     /* a turn at 0.3 pulses/sample with a 0.5 Hz sine on it, dither 500 pulses at 343 Hz */
     for (i = 0; i < NSAMP; ++i) {
@@ -165,7 +161,7 @@ int main(void)
         for (i = 0; i < NSAMP; ++i) zbad[i] = z[i];
         zbad[7000] += 5000;
         rlgd_demod_reset(&d);
-        CHECK(rlgd_guard_init_predictor(&g, &gc, &cfg, gain8, 8) == RLGD_OK);
+        CHECK(rlgd_guard_init_predictor(&g, &gc, &cfg, rlgd_test_iq_gain8(), 8) == RLGD_OK);
         rlgd_guard_demod_process(&g, &d, zbad, 0, 0, NSAMP, zl2, fir2, 0, 0, rej);
         for (i = 0; i < NSAMP; ++i) worst = fmax(worst, fabs(fir2[i] - fir[i]));
         printf("FIR behind the guard: worst difference from the clean record %.3f pulses\n", worst);

@@ -1,15 +1,10 @@
 /* rlgd_iqkf / rlgd_iqpipe: validation, zero latency on a synthetic dithered spin-up, independence of
  * the counter's absolute value, block = steps in any split, frequency tracking of an offset dither.
- * The gain is the steady-state Kalman gain rlgdemod.iqkf.design_iqkf(4000, 343, iq_max_harmonic=1,
- * iq_q_body=3e-5) computes (body order 4, no tones: 8 states). */
+ * The gain is rlgd_test_iq_gain8() (rlgd_test.h: body order 4, no tones, 8 states). */
 #include "rlgd_test.h"
 
 #define NTAPS 81
 #define NSAMP 16000
-
-static const double gain8[8] = {
-    0.26267440381639096, 0.0278806902963503, 0.0017700553595946784, 5.618756104543081e-05,
-    0.4450068909767605, -0.4312322431237034, 0.019021263275709303, -0.01843248317217508};
 
 /* Agility for the same design: its steady-state prior covariance (P, symmetric) and process noise
  * (rlgdemod's design_iqkf(...).agility["p_quiet"], ["q"]). */
@@ -47,8 +42,8 @@ static void test_agility(const double *h)
         truth[i] = angle;
         z[i] = (rlgd_count)floor(angle + 500.0 * sin(2 * pi * 343.0 * i / 4000.0 + 1.0) + 0.5);
     }
-    CHECK(rlgd_iqpipe_init(&quiet, h, NTAPS, &cfg, gain8, 8) == RLGD_OK);
-    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 8) == RLGD_OK);
+    CHECK(rlgd_iqpipe_init(&quiet, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 8) == RLGD_OK);
+    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 8) == RLGD_OK);
     /* validation */
     CHECK(rlgd_iqpipe_set_agility(0, 1, p8, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 16,
                                   30.0, 35, 15.0) == RLGD_ERR_NULL);
@@ -126,27 +121,27 @@ int main(void)
 
     rlgd_test_lowpass(h, NTAPS, 100.0 / 4000.0);
     /* validation */
-    CHECK(rlgd_iqpipe_init(0, h, NTAPS, &cfg, gain8, 8) == RLGD_ERR_NULL);
-    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 7) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_init(0, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 8) == RLGD_ERR_NULL);
+    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 7) == RLGD_ERR_RANGE);
     cfg.omega = pi;
-    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 8) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 8) == RLGD_ERR_RANGE);
     cfg = rlgd_test_iq_config();
     cfg.body_order = 5;
-    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 9) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 9) == RLGD_ERR_RANGE);
     cfg = rlgd_test_iq_config();
     cfg.num_tones = RLGD_IQ_MAX_TONES + 1;
-    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 8) == RLGD_ERR_CAPACITY);
+    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 8) == RLGD_ERR_CAPACITY);
     cfg = rlgd_test_iq_config();
     cfg.num_tones = -1;   /* a negative count is out of range, not over capacity */
-    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 8) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 8) == RLGD_ERR_RANGE);
     cfg = rlgd_test_iq_config();
     cfg.num_tones = 1; /* a fixed tone needs a frequency in (0, pi) */
-    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 10) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 10) == RLGD_ERR_RANGE);
     cfg = rlgd_test_iq_config();
-    for (i = 0; i < 8; ++i) bad[i] = gain8[i];
+    for (i = 0; i < 8; ++i) bad[i] = rlgd_test_iq_gain8()[i];
     bad[3] = NAN;
     CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, bad, 8) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 8) == RLGD_OK);
+    CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 8) == RLGD_OK);
     CHECK(rlgd_iqkf_num_states(&cfg) == 8);
 
     /* 2 s static, then a 0.25 s spin-up to 2 pulses/sample, dither 500 pulses at 343 Hz. */
@@ -161,18 +156,9 @@ int main(void)
     }
     rlgd_iqpipe_process(&p, z, NSAMP, zl, fir, st, ph, om);
     {
-        double sum2 = 0, worst = 0, fir_worst = 0;
-        int n = 0;
-        for (i = 4000; i < NSAMP; ++i) {
-            const double e = zl[i] - truth[i];
-            sum2 += e * e;
-            ++n;
-            worst = fmax(worst, fabs(e));
-            fir_worst = fmax(fir_worst, fabs(fir[i] - truth[i]));
-        }
-        printf("zero-lag error after 1 s: rms %.3f, max %.3f pulses; FIR alone max %.1f\n",
-               sqrt(sum2 / n), worst, fir_worst);
-        CHECK(sqrt(sum2 / n) < 0.3);
+        double rms, worst, fir_worst;
+        rlgd_test_error_after(zl, fir, truth, 4000, NSAMP, &rms, &worst, &fir_worst);
+        CHECK(rms < 0.3);
         CHECK(worst < 1.5);
         CHECK(fir_worst > 70.0);
         /* the dither estimate and the phasor: amplitude 500 */

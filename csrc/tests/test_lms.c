@@ -7,14 +7,15 @@
 /* hand-checked values: exact but for rounding, relative to the build's type */
 #define TOL_REL (sizeof(rlgd_real) == 8 ? 1e-12 : 1e-6)
 
+static rlgd_real lms_step(void *s, rlgd_real a, rlgd_real dz)
+{
+    return rlgd_lms_step((rlgd_lms *)s, a, dz);
+}
+
 int main(void)
 {
-    const double pi = 3.14159265358979323846;
     rlgd_lms s;
     rlgd_lms_config cfg = rlgd_lms_default_config;
-    rlgd_count z[NSAMP];
-    double a[NSAMP];
-    int i;
 
     cfg.mu = 0;
     CHECK(rlgd_lms_init(&s, &cfg) == RLGD_ERR_RANGE);
@@ -43,30 +44,8 @@ int main(void)
         CHECK_NEAR(d, w0 * 4.0 + w1 * 10.0, TOL_REL);
     }
 
-    /* A counter at 2^40 turning at 3 pulses/sample, dither 400 sin(); the pickoff 0.5 * dither, so the
-     * gains go to (2, 0) and the stripped angle to the truth. */
-    for (i = 0; i < NSAMP; ++i) {
-        const double dither = 400.0 * sin(2 * pi * 343.0 * i / 4000.0 + 0.3);
-        z[i] = ((rlgd_count)1 << 40) + (rlgd_count)floor(3.0 * i + dither + 0.5);
-        a[i] = 0.5 * dither;
-    }
+    /* The pickoff record: the gains go to (2, 0), the stripped angle to the truth. */
     rlgd_lms_reset(&s);
-    {
-        double worst = 0;
-        for (i = 0; i < NSAMP; ++i) {
-            const rlgd_real dz = i ? (rlgd_real)(z[i] - z[i - 1]) : 0;
-            const double d = (double)rlgd_lms_step(&s, (rlgd_real)a[i], dz);
-            if (i >= NSAMP / 2) {
-                /* stripped - truth */
-                const double err = (double)(z[i] - ((rlgd_count)1 << 40)) - d - 3.0 * i;
-                worst = fmax(worst, fabs(err));
-            }
-        }
-        printf("lms: gains %.6f %.6f, worst stripped error %.3f pulses\n", (double)s.w[0],
-               (double)s.w[1], worst);
-        CHECK_NEAR(s.w[0], 2.0, 2e-3);
-        CHECK_NEAR(s.w[1], 0.0, 2e-3);
-        CHECK(worst < 1.5); /* quantisation: the dither is stripped, the rounding stays */
-    }
+    rlgd_test_strip_pickoff("lms", lms_step, &s, s.w, NSAMP);
     return rlgd_test_report("test_lms");
 }

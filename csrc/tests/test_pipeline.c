@@ -38,18 +38,9 @@ int main(void)
     }
     rlgd_pipeline_process(&p, z, NSAMP, zl, fir, st, g);
     {
-        double sum2 = 0, worst = 0, fir_worst = 0;
-        int n = 0;
-        for (i = 4000; i < NSAMP; ++i) {
-            const double e = zl[i] - truth[i];
-            sum2 += e * e;
-            ++n;
-            worst = fmax(worst, fabs(e));
-            fir_worst = fmax(fir_worst, fabs(fir[i] - truth[i]));
-        }
-        printf("zero-lag error after 1 s: rms %.3f, max %.3f pulses; FIR alone max %.1f\n",
-               sqrt(sum2 / n), worst, fir_worst);
-        CHECK(sqrt(sum2 / n) < 1.0);
+        double rms, worst, fir_worst;
+        rlgd_test_error_after(zl, fir, truth, 4000, NSAMP, &rms, &worst, &fir_worst);
+        CHECK(rms < 1.0);
         CHECK(worst < 3.0);
         CHECK(fir_worst > 70.0); /* the FIR lags 40 samples of 2 pulses */
     }

@@ -13,10 +13,6 @@
 #define NSAMP 12000
 #define START (INT64_MAX - 5000)
 
-static const double gain8[8] = {
-    0.26267440381639096, 0.0278806902963503, 0.0017700553595946784, 5.618756104543081e-05,
-    0.4450068909767605, -0.4312322431237034, 0.019021263275709303, -0.01843248317217508};
-
 static rlgd_pipeline pl0, plw;
 static rlgd_demod dm0, dmw;
 static rlgd_iqpipe iq0, iqw;
@@ -100,8 +96,8 @@ static void run_iqpipe(const double *h)
     const rlgd_iqkf_config cfg = rlgd_test_iq_config();
     rlgd_iqpipe_output a, b;
     int i, ok = 1;
-    CHECK(rlgd_iqpipe_init(&iq0, h, NTAPS, &cfg, gain8, 8) == RLGD_OK);
-    CHECK(rlgd_iqpipe_init(&iqw, h, NTAPS, &cfg, gain8, 8) == RLGD_OK);
+    CHECK(rlgd_iqpipe_init(&iq0, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 8) == RLGD_OK);
+    CHECK(rlgd_iqpipe_init(&iqw, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 8) == RLGD_OK);
     for (i = 0; i < NSAMP; ++i) {
         rlgd_iqpipe_step(&iq0, z0[i], &a);
         rlgd_iqpipe_step(&iqw, zw[i], &b);

@@ -11,6 +11,8 @@ from __future__ import annotations
 AXIS_DITHER_HZ = (343.0, 379.0, 411.0)
 
 #: name -> (default, unit, per_axis, meaning). ``per_axis``: a list of one value per axis is accepted.
+#: A table, one row a parameter: rows of one kind share their shape (read errors, slips and drops
+#: each have a count, a [low, high], positions and values) by design, not by copying.
 PARAMETERS: dict[str, tuple] = {
     # geometry of the block and the counter
     "axes": (1, "gyros", False, "number of gyro axes, 1 to 3"),
