@@ -47,13 +47,26 @@ def design():
     return design_filters(4000.0)
 
 
+def _variant_record(variant, **record):
+    """The variant's method, its FIR combination, a dithered record (``dithered_record(**record)``)
+    with its truth and, for a /pickoff variant, the pickoff."""
+    method, zero_lag, with_pickoff = variant
+    counts, truth = dithered_record(**record)
+    return method, zero_lag, counts, truth, pickoff_for(counts, truth) if with_pickoff else None
+
+
+def _run(variant, counts, pk, **kw):
+    """``demodulate`` of ``counts`` by the variant (fs 4000 Hz, dither 343 Hz)."""
+    method, zero_lag, _ = variant
+    return rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method=method,
+                               fir_combination=zero_lag, pickoff=pk, **kw)
+
+
 @pytest.mark.parametrize("variant", VARIANTS, ids=_id)
 def test_core_matches_numpy_reference(design, variant):
-    method, zero_lag, with_pickoff = variant
-    counts, truth = dithered_record(seconds=0.5, rate=2.3, start=98765, seed=11,
-                                    amplitude_wander=0.2)
-    pk = pickoff_for(counts, truth) if with_pickoff else None
-    out = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method=method, fir_combination=zero_lag, pickoff=pk)
+    method, zero_lag, counts, truth, pk = _variant_record(
+        variant, seconds=0.5, rate=2.3, start=98765, seed=11, amplitude_wander=0.2)
+    out = _run(variant, counts, pk)
     ref = method_reference(method, counts, design, fir_combination=zero_lag, pickoff=pk)
     for f in FIELDS:
         np.testing.assert_allclose(getattr(out, f), ref[f], rtol=0, atol=1e-9, err_msg=f)
@@ -175,11 +188,10 @@ def test_notch_then_fir_is_late_and_its_combination_is_not():
 
 @pytest.mark.parametrize("variant", VARIANTS, ids=_id)
 def test_chunked_streaming_equals_one_pass(variant):
-    method, zero_lag, with_pickoff = variant
-    counts, truth = dithered_record(seconds=0.5, rate=1.3, seed=5)
-    pk = pickoff_for(counts, truth) if with_pickoff else None
-    whole = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method=method, fir_combination=zero_lag, pickoff=pk)
-    demod = rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, method=method, fir_combination=zero_lag, pickoff=with_pickoff)
+    method, zero_lag, counts, truth, pk = _variant_record(variant, seconds=0.5, rate=1.3, seed=5)
+    whole = _run(variant, counts, pk)
+    demod = rlgdemod.Demodulator(fs=4000.0, dither_hz=343.0, method=method,
+                                 fir_combination=zero_lag, pickoff=pk is not None)
     cuts = [1, 2, 333, 1000, 1001, 1789]
     parts = [demod.process(c, pickoff=None if pk is None else p)
              for c, p in zip(np.split(counts, cuts), np.split(pk if pk is not None else counts, cuts))]
@@ -190,13 +202,10 @@ def test_chunked_streaming_equals_one_pass(variant):
 
 @pytest.mark.parametrize("variant", VARIANTS, ids=_id)
 def test_float_build_and_a_counter_at_2_pow_40(variant):
-    method, zero_lag, with_pickoff = variant
-    counts, truth = dithered_record(seconds=1.0, rate=50.0, seed=3)
-    pk = pickoff_for(counts, truth) if with_pickoff else None
-    dbl = rlgdemod.demodulate(counts, fs=4000.0, dither_hz=343.0, method=method, fir_combination=zero_lag, pickoff=pk)
-    far = rlgdemod.demodulate(counts + 2**40, fs=4000.0, dither_hz=343.0, method=method, fir_combination=zero_lag, pickoff=pk)
-    flt = rlgdemod.demodulate(counts + 2**40, fs=4000.0, dither_hz=343.0, method=method, fir_combination=zero_lag, pickoff=pk,
-                              precision="float")
+    _, _, counts, truth, pk = _variant_record(variant, seconds=1.0, rate=50.0, seed=3)
+    dbl = _run(variant, counts, pk)
+    far = _run(variant, counts + 2**40, pk)
+    flt = _run(variant, counts + 2**40, pk, precision="float")
     for f in ("zero_lag", "fir", "stripped"):
         # exact but for the last bit of a double at 2^40 (2^-12 pulse)
         assert np.abs((getattr(far, f) - 2**40) - getattr(dbl, f)).max() <= 2.0**-12, f
