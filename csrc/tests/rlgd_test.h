@@ -106,6 +106,28 @@ static inline const double *rlgd_test_iq_gain8(void)
     return gain8;
 }
 
+/* The spin-up record of the zero-lag tests: 2 s static, then a 0.25 s spin-up to 2 pulses/sample
+ * (~13 deg/s at 0.466"), dither 500 pulses at 343 Hz, 4 kHz; counts floor(angle + offset), the
+ * same counts 2^40 higher in z_far, the body angle in truth. */
+static inline void rlgd_test_spin_up(rlgd_count *z, rlgd_count *z_far, double *truth, int n,
+                                     double offset)
+{
+    const double pi = 3.14159265358979323846, ramp = 1000.0; /* samples of spin-up */
+    int i;
+    for (i = 0; i < n; ++i) {
+        const double t = i / 4000.0;
+        const double body = t < 2.0 ? 0.0
+                            : (i - 8000 < ramp) ? (i - 8000.0) * (i - 8000.0) / ramp
+                                                : 2.0 * (i - 8000 - ramp) + ramp;
+        truth[i] = body;
+        z[i] = (rlgd_count)floor(body + 500.0 * sin(2 * pi * 343.0 * t + 1.0) + offset);
+        z_far[i] = z[i] + ((rlgd_count)1 << 40);
+    }
+}
+
+/* hand-checked values: exact but for rounding, relative to the build's type */
+#define TOL_REL (sizeof(rlgd_real) == 8 ? 1e-12 : 1e-6)
+
 /* The zero-lag output's error against the truth from sample `from` to n (RMS and max, pulses) and
  * the FIR's max beside it (it lags: the zero-lag output must not), printed and returned. */
 static inline void rlgd_test_error_after(const double *zero_lag, const double *fir,

@@ -144,16 +144,7 @@ int main(void)
     CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 8) == RLGD_OK);
     CHECK(rlgd_iqkf_num_states(&cfg) == 8);
 
-    /* 2 s static, then a 0.25 s spin-up to 2 pulses/sample, dither 500 pulses at 343 Hz. */
-    for (i = 0; i < NSAMP; ++i) {
-        const double t = i / 4000.0, ramp = 1000.0;
-        const double body = t < 2.0 ? 0.0
-                            : (i - 8000 < ramp) ? (i - 8000.0) * (i - 8000.0) / ramp
-                                                : 2.0 * (i - 8000 - ramp) + ramp;
-        truth[i] = body;
-        z[i] = (rlgd_count)floor(body + 500.0 * sin(2 * pi * 343.0 * t + 1.0) + 0.5);
-        z_far[i] = z[i] + ((rlgd_count)1 << 40);
-    }
+    rlgd_test_spin_up(z, z_far, truth, NSAMP, 0.5); /* rlgd_test.h */
     rlgd_iqpipe_process(&p, z, NSAMP, zl, fir, st, ph, om);
     {
         double rms, worst, fir_worst;

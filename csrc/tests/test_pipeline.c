@@ -12,7 +12,6 @@ static double zl2[NSAMP], fir2[NSAMP], st2[NSAMP], g2[2 * NSAMP];
 
 int main(void)
 {
-    const double pi = 3.14159265358979323846;
     double h[NTAPS];
     int i;
     rlgd_kalman_config cfg = rlgd_kalman_default_config;
@@ -25,17 +24,7 @@ int main(void)
     CHECK(rlgd_pipeline_init(&p, h, NTAPS, &rlgd_test_sos[0][0], 4, &cfg) == RLGD_OK);
     CHECK(p.delay == 40);
 
-    /* 2 s static, then a 0.25 s spin-up to 2 pulses/sample (~13 deg/s at 0.466"), dither 500 pulses
-     * at 343 Hz. */
-    for (i = 0; i < NSAMP; ++i) {
-        const double t = i / 4000.0, ramp = 1000.0; /* samples of spin-up */
-        const double body = t < 2.0 ? 0.0
-                            : (i - 8000 < ramp) ? (i - 8000.0) * (i - 8000.0) / ramp
-                                                : 2.0 * (i - 8000 - ramp) + ramp;
-        truth[i] = body;
-        z[i] = (rlgd_count)floor(body + 500.0 * sin(2 * pi * 343.0 * t + 1.0) + 0.37);
-        z_far[i] = z[i] + ((rlgd_count)1 << 40);
-    }
+    rlgd_test_spin_up(z, z_far, truth, NSAMP, 0.37); /* rlgd_test.h */
     rlgd_pipeline_process(&p, z, NSAMP, zl, fir, st, g);
     {
         double rms, worst, fir_worst;

@@ -4,9 +4,6 @@
 
 #define NSAMP 8000
 
-/* hand-checked values: exact but for rounding, relative to the build's type */
-#define TOL_REL (sizeof(rlgd_real) == 8 ? 1e-12 : 1e-6)
-
 static rlgd_real rls_step(void *s, rlgd_real a, rlgd_real dz)
 {
     return rlgd_rls_step((rlgd_rls *)s, a, dz);
