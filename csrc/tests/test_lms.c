@@ -4,6 +4,8 @@
 
 #define NSAMP 8000
 
+/* The step as rlgd_test_strip_pickoff takes it (test_rls.c has its stripper's twin of this and
+ * of the checks below: the two strippers are held to the same record and bounds). */
 static rlgd_real lms_step(void *s, rlgd_real a, rlgd_real dz)
 {
     return rlgd_lms_step((rlgd_lms *)s, a, dz);

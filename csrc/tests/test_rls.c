@@ -4,6 +4,8 @@
 
 #define NSAMP 8000
 
+/* The step as rlgd_test_strip_pickoff takes it (test_lms.c has its stripper's twin of this and
+ * of the checks below: the two strippers are held to the same record and bounds). */
 static rlgd_real rls_step(void *s, rlgd_real a, rlgd_real dz)
 {
     return rlgd_rls_step((rlgd_rls *)s, a, dz);
