@@ -68,6 +68,8 @@ from rlgdemod.core.counter import CounterUnwrapper, as_counts
 from rlgdemod.errors import InputError
 from rlgdemod.parallel.overlap import (DEFAULT_SEGMENT_SAMPLES, OUTPUT_FIELDS, Plan,
                                        build_demodulator, plan_segments)
+from rlgdemod.parallel.overlap import (FORGET_PULSES, MEASURE_MARGIN,  # noqa: F401  (importable
+                                       MEASURE_MAX_SAMPLES, SEGMENT_OVERLAPS)  # here, as before)
 from rlgdemod.result import DemodResult
 
 #: What a checked cut must agree to, pulses (plus two ulps of the angle's magnitude).

@@ -83,6 +83,7 @@ from rlgdemod.core.counter import CounterUnwrapper
 from rlgdemod.errors import InputError
 from rlgdemod.sim.gyro import GyroAxis
 from rlgdemod.sim.parameters import check_bits, check_integer, resolve
+from rlgdemod.sim.parameters import MAX_FS_HZ, MAX_SAMPLES  # noqa: F401  (importable here, as before the split)
 from rlgdemod.sim.scenarios import PARAMETERS, SCENARIOS
 
 __all__ = ["Record", "list_scenarios", "simulate", "unwrap_counts", "wrap_counts"]
