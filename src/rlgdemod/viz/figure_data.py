@@ -11,7 +11,7 @@ checked against its metrics table: e.g. ``figure_data_strip_error(a)["err"].std(
 
 Why this module is long (600 lines): it is one table, what each figure shows, one short
 ``figure_data_<name>`` or ``compare_data_<name>`` per figure of :mod:`rlgdemod.viz.figures` over the
-one :class:`AxisData`; it reads side by side with the drawing, figure by figure.
+one :class:`GyroData`; it reads side by side with the drawing, figure by figure.
 
 Examples
 --------
