@@ -394,9 +394,9 @@ def test_demod_reads_the_pickoff_column_of_a_csv_input(tmp_path, pickoff_record,
     assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q", "--method", "lms",
                  "--pickoff-column", pickoff_column, *chunking]) == 0
     rows = np.loadtxt(out, delimiter=",", skiprows=1)
-    assert rows.shape == (len(counts), 2)
+    assert rows.shape == (len(counts),)  # a CSV of counts (no time column) in: the angles out
     whole = rlgdemod.demodulate(counts, fs=4000.0, method="lms", pickoff=pickoff)
-    np.testing.assert_allclose(rows[:, 1], whole.zero_lag, rtol=0, atol=5e-4 + 1e-9)
+    np.testing.assert_allclose(rows, whole.zero_lag, rtol=0, atol=5e-4 + 1e-9)
 
 
 def test_demod_reads_one_pickoff_column_per_axis_of_a_csv_input(tmp_path):

@@ -96,6 +96,16 @@ def test_the_csv_output_is_at_most_twice_its_input_csv(tmp_path):
     assert main(["demod", str(rec), "--fs", "4000", "-o", str(out), "-q"]) == 0
     ratio = out.stat().st_size / rec.stat().st_size
     assert ratio <= 2.0, ratio
+    # rlgdemod simulate's CSV, counts alone (no time column): its layout kept, the angles alone
+    sim = tmp_path / "sim.csv"
+    assert main(["simulate", "turntable", "--seconds", "3", "-o", str(sim)]) == 0
+    out1 = tmp_path / "out1.csv"
+    assert main(["demod", str(sim), "-o", str(out1), "-q"]) == 0
+    assert out1.read_text().splitlines()[0] == "zero_lag_pulses"
+    assert out1.stat().st_size / sim.stat().st_size <= 2.0
+    with_time = tmp_path / "out2.csv"  # a time column asked for: there, at its size
+    assert main(["demod", str(sim), "-o", str(with_time), "-q", "--csv-columns", "time,zero_lag"]) == 0
+    assert with_time.read_text().splitlines()[0] == "time_s,zero_lag_pulses"
     # and 0.001 pulse is kept: the .npz's angles, rounded
     npz = tmp_path / "out.npz"
     assert main(["demod", str(rec), "--fs", "4000", "-o", str(npz), "-q"]) == 0

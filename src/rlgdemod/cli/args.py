@@ -6,11 +6,13 @@ settings as flags, and reading them back (:func:`settings_from_args`, :func:`fs_
 from __future__ import annotations
 
 import argparse
+import csv
 
 from rlgdemod import __version__
 from rlgdemod.api import DEFAULT_METHOD, check_sample_rate
 from rlgdemod.errors import InputError
-from rlgdemod.io.output_names import QUANTITIES, gyro_names, parse_csv_quantities
+from rlgdemod.io.output_names import (DEFAULT_CSV_QUANTITIES, QUANTITIES, gyro_names,
+                                      parse_csv_quantities)
 from rlgdemod.settings import SETTINGS, cli_help
 from rlgdemod.settings_file import SavedSettings, load_settings, save_settings
 
@@ -95,8 +97,9 @@ def add_output_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--csv-columns", metavar="LIST", default=None,
                         help=f"a .csv OUTPUT's columns, a comma list of {', '.join(QUANTITIES)} "
                         f"(gains: the method's, by name), or all (default time,zero_lag: each "
-                        f"sample's time_s and each gyro's zero-lag angle; .npz and .mat hold "
-                        f"them all)")
+                        f"sample's time_s and each gyro's zero-lag angle, to 0.001 pulse; from a "
+                        f"CSV INPUT without a time or sample column, zero_lag alone, as its "
+                        f"layout is; .npz and .mat hold them all)")
     parser.add_argument("--save-settings", metavar="FILE", default=None,
                         help="write what configuration and tuning found (each gyro's dither "
                         "frequency, its filters, kalman-iq's tuned noise) as JSON to FILE, for "
@@ -122,13 +125,43 @@ def writer_options(args):
     if text is not None and not output.lower().endswith(".csv"):
         raise InputError(f"--csv-columns: {output} is not a .csv (an .npz or .mat holds every "
                          f"quantity)")
-    quantities = parse_csv_quantities(text)
+    chosen = parse_csv_quantities(text)  # a bad list fails before the input is read
 
     def options(src) -> dict:
+        quantities = chosen
+        if text is None and src.fmt == "csv" and not _csv_has_time_column(src.path):
+            # the input's layout kept: a CSV of counts alone gives the angles alone (its row is
+            # the sample number, fs is in the sidecar), at most twice its size
+            quantities = tuple(q for q in DEFAULT_CSV_QUANTITIES if q != "time")
         return {"gyro_names": gyro_names(src.columns, src.n_axes), "csv_quantities": quantities,
                 "metadata": {"rlgdemod_version": __version__, "input": str(src.path),
                              "input_format": src.fmt, "input_columns": list(src.columns)}}
     return options
+
+
+#: Header names (lower case) of a CSV column holding each sample's time or number.
+TIME_COLUMN_NAMES = ("t", "time", "timestamp", "seconds", "sec", "s", "sample", "samples", "n", "k",
+                     "index")
+
+
+def _csv_has_time_column(path) -> bool:
+    """Whether a CSV's header names a time or sample-number column (``time_s``, ``t``,
+    ``sample``...), besides its counts."""
+    try:
+        with open(path, newline="", encoding="utf-8-sig") as fh:
+            line = next((ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")), "")
+    except (OSError, UnicodeDecodeError):
+        return False
+    try:
+        dialect = csv.Sniffer().sniff(line, delimiters=",;\t ")
+        names = next(csv.reader([line], dialect))
+    except csv.Error:
+        names = line.split(",")
+    for name in (n.strip().lower() for n in names):
+        stem = name.split("_")[0].split("[")[0].split("(")[0].strip()
+        if stem in TIME_COLUMN_NAMES or name.startswith(("time", "sample")):
+            return True
+    return False
 
 
 def save_settings_from_run(args, settings: list, names) -> None:
