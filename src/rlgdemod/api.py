@@ -488,12 +488,14 @@ class Demodulator:
     ----------
     fs : float
         Sample rate, Hz. Required: there is no default rate.
-    method : str
-        One of :data:`METHODS`. ``"kalman-iq"`` (the default): the resonator-IQ Kalman estimator
+    method : str, optional
+        One of :data:`METHODS` (default ``"kalman-iq"``, or a saved run's ``settings=``'s).
+        ``"kalman-iq"``: the resonator-IQ Kalman estimator
         (docs/zero_latency_estimator.md): the dither as a phasor with its own amplitude and phase
         dynamics, its 3rd and 5th harmonics and the other gyros' coupled dither as tones, the body
         angle with rate, acceleration and jerk; zero latency by construction; its noise parameters
-        tuned on the record. ``"kalman-paper"`` (alias ``"kalman"``): the seed paper's combination
+        tuned on the record (a first chunk too short to tune on gives an
+        :class:`~rlgdemod.errors.UntunedWarning`). ``"kalman-paper"`` (alias ``"kalman"``): the seed paper's combination
         as published (FIR + two-tap Kalman stripper over the last D samples). The peers
         (docs/methods.md): ``"fir"`` (the FIR alone: its ``zero_lag`` is the delayed FIR output),
         ``"integer-period"`` (a moving average over one dither period), ``"lms"``, ``"rls"``
@@ -515,10 +517,16 @@ class Demodulator:
     whole_record : bool
         The first chunk is the whole record (as in :func:`demodulate`): kalman-iq's tuning may then
         look at all of it, not only its start.
-    settings : settings object or sequence of them, optional
+    settings : settings object or sequence of them, or a saved run's settings, optional
         Typed settings (:mod:`rlgdemod.settings`: ``FilterSettings``, ``KalmanSettings``,
         ``KalmanIQSettings``, ``LmsSettings``, ``RlsSettings``, ``NotchSettings``,
         ``IntegerPeriodSettings``, ``InputSettings``); their fields left at None are not given.
+        Or what a run configured and tuned (:class:`rlgdemod.settings_file.SavedSettings`, as
+        ``rlgdemod demod --save-settings FILE`` writes it: the file's path, its loaded JSON or
+        :func:`~rlgdemod.settings_file.load_settings`'s result): its method, gyros and every
+        setting, nothing found or tuned again, so that any split of a record gives that run's
+        output bit for bit; ``fs`` must be the run's, ``method``, ``n_gyros``,
+        ``fir_combination`` and ``pickoff`` may be left out (given, they must agree).
     **keywords
         The same settings as keywords (``dither_hz=343.0``, ``q3=0.05``...; the table in README.md
         and docs/methods.md, :data:`rlgdemod.settings.SETTINGS`). A list or tuple gives each gyro

@@ -12,8 +12,8 @@ __all__ = ["figure_caption", "compare_caption", "summary_rows", "subtitle", "lag
 
 
 def subtitle(m: dict, has_truth: bool, methods: str | None = None) -> str:
-    n_axes = m["n_axes"]
-    parts = [f"method {methods or m['method']}", f"{n_axes} {'gyro' if n_axes == 1 else 'gyros'}",
+    n_gyros = m["n_axes"]  # the metrics' key (rlgdemod.metrics.evaluation)
+    parts = [f"method {methods or m['method']}", f"{n_gyros} {'gyro' if n_gyros == 1 else 'gyros'}",
              f"{m['n_samples']} samples = {cell_text(m['duration_s'])} s at {cell_text(m['fs_hz'])} Hz",
              f"FIR delay {m['fir_delay_samples']} samples = {cell_text(m['fir_delay_ms'])} ms",
              f"settling {cell_text(m['settle_s'])} s skipped by the metrics",

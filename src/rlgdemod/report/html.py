@@ -1,16 +1,16 @@
 """A self-contained HTML report of a demodulated record: the paper's figures, metrics, settings.
 
 :func:`write_report` writes ``report.html`` (every figure embedded as a PNG data URI, so the folder
-can be mailed as it is) and ``metrics.json`` into a folder, for one record (one or several axes,
+can be mailed as it is) and ``metrics.json`` into a folder, for one record (one or several gyros,
 with or without a truth); :func:`write_compare_report` does the same overlaying several methods'
 results on the same counts. Needs matplotlib (``pip install "rlgdemod[plot]"``); only its
 object API is used, so no backend needs choosing.
 
-The report holds, per axis, the figures of :mod:`rlgdemod.viz.figures` (the seed paper's Fig. 2-6, the
+The report holds, per gyro, the figures of :mod:`rlgdemod.viz.figures` (the seed paper's Fig. 2-6, the
 spectrum before and after, the Allan deviation, the lag found by alignment and, with a truth, the
 error against it); the metrics table of :func:`rlgdemod.metrics.evaluation.evaluate` (each value cell carries
 ``data-key``, ``data-axis`` and the full-precision ``data-value``); its notes; and every setting
-used (``result.settings`` per axis, then the report's own).
+used (``result.settings`` per gyro, then the report's own).
 
 Examples
 --------
@@ -86,7 +86,7 @@ def _shape_check(counts, result, truth) -> tuple[np.ndarray, np.ndarray | None]:
 
 
 def _unwrapped(counts: np.ndarray, result) -> np.ndarray:
-    """Counts unwrapped per axis where the settings name a counter width (no-op if already)."""
+    """Counts unwrapped per gyro where the settings name a counter width (no-op if already)."""
     settings = getattr(result, "settings", None) or []
     out = np.asarray(counts, dtype=np.int64) if counts.dtype.kind in "iu" else counts
     cols = [out] if out.ndim == 1 else [out[:, j] for j in range(out.shape[1])]
@@ -106,7 +106,7 @@ def _as_float(counts: np.ndarray) -> np.ndarray:
 
 
 def _evaluate(result, truth, counts, pulse_arcsec, settle_s) -> tuple[dict, list[dict]]:
-    """The metrics, and per axis the curves they were read from (the figures draw those)."""
+    """The metrics, and per gyro the curves they were read from (the figures draw those)."""
     return evaluate_with_curves(result, truth, counts=counts,
                                  pulse_arcsec=0.466 if pulse_arcsec is None else pulse_arcsec,
                                  settle_s=settle_s)
@@ -184,7 +184,7 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
     out_dir : str or Path
         The folder, created if needed; files in it of the same names are replaced.
     counts : array_like
-        The result's input: unwrapped counts, pulses, shape ``(n,)`` or ``(n, axes)``. (Counts of
+        The result's input: unwrapped counts, pulses, shape ``(n,)`` or ``(n, gyros)``. (Counts of
         a wrapping counter are unwrapped here when ``result.settings`` names ``counter_bits``.)
     result : DemodResult
         The demodulation of ``counts``.
@@ -224,17 +224,17 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
         metrics, curves = _evaluate(result, t, c, pulse_arcsec, settle_s)
     pa = float(metrics.get("pulse_arcsec", 0.466 if pulse_arcsec is None else pulse_arcsec))
     out = _prepare_dir(out_dir)
-    n_axes = int(metrics["n_axes"])
+    n_gyros = int(metrics["n_axes"])  # the metrics' key
     title = title or f"rlgdemod report: method {metrics['method']}"
 
     sections, nav, summary = [], [("summary", "Summary")], []
     labels = []
-    for j in range(n_axes):
+    for j in range(n_gyros):
         a = figure_data.gyro_data(c, result, t, j, metrics=metrics,
                                   curves=None if curves is None else curves[j],
                                   gyro_names=gyro_names)
         ax_m = metrics["axes"][j]
-        label, sec_id, heading = _gyro_heading(j, n_axes, gyro_names)
+        label, sec_id, heading = _gyro_heading(j, n_gyros, gyro_names)
         labels.append(label)
         nav.append((sec_id, heading))
         parts = [f'<section id="{sec_id}" class="gyro"><h2>{escape(heading)}</h2>']
@@ -297,7 +297,7 @@ def _settings_section(columns: list[tuple[str, dict]], metrics: dict, extra: dic
             parts.append(f"<h3>{escape(label)}</h3>")
             parts.append(settings_table(cols) if cols else "<p>no settings recorded</p>")
     else:
-        parts.append("<h3>Demodulator (every setting used, per axis)</h3>")
+        parts.append("<h3>Demodulator (every setting used, per gyro)</h3>")
         parts.append(settings_table(columns) if columns else "<p>no settings recorded</p>")
     ev = {"settle_s": metrics.get("settle_s"), "settle_samples": metrics.get("settle_samples"),
           "pulse_arcsec": metrics.get("pulse_arcsec"),
@@ -338,7 +338,7 @@ def write_compare_report(out_dir, counts, results: dict, truth=None, *,
     out_dir : str or Path
         The folder, created if needed.
     counts : array_like
-        The unwrapped counts all results were computed from, pulses, ``(n,)`` or ``(n, axes)``.
+        The unwrapped counts all results were computed from, pulses, ``(n,)`` or ``(n, gyros)``.
     results : dict of str to DemodResult
         Method name -> its result (any objects with DemodResult's attributes), each the shape of
         ``counts``; the order is kept (the first gives the detail window).
@@ -382,19 +382,19 @@ def write_compare_report(out_dir, counts, results: dict, truth=None, *,
             metrics[name], curves[name] = _evaluate(r, t, c, pulse_arcsec, settle_s)
     m0 = metrics[next(iter(results))]
     out = _prepare_dir(out_dir)
-    n_axes = int(m0["n_axes"])
+    n_gyros = int(m0["n_axes"])  # the metrics' key
     names = list(results)
     title = title or f"rlgdemod comparison: {', '.join(names)}"
 
     sections, nav = [], [("summary", "Summary")]
     summary = []
     labels = []
-    for j in range(n_axes):
+    for j in range(n_gyros):
         axes = {name: figure_data.gyro_data(c, r, t, j, metrics=metrics[name],
                                             curves=curves[name][j] if name in curves else None,
                                             gyro_names=gyro_names)
                 for name, r in results.items()}
-        glabel, sec_id, heading = _gyro_heading(j, n_axes, gyro_names)
+        glabel, sec_id, heading = _gyro_heading(j, n_gyros, gyro_names)
         labels.append(glabel)
         nav.append((sec_id, heading))
         parts = [f'<section id="{sec_id}" class="gyro"><h2>{escape(heading)}</h2>']
@@ -418,7 +418,7 @@ def write_compare_report(out_dir, counts, results: dict, truth=None, *,
     body = [summary_html(summary), *sections]
     nav += [("metrics", "Metrics"), ("settings", "Settings")]
     tables = [(labels[j] if labels[j] != "gyro" else "",
-               [(name, metrics[name]["axes"][j]) for name in names]) for j in range(n_axes)]
+               [(name, metrics[name]["axes"][j]) for name in names]) for j in range(n_gyros)]
     body.append(metrics_section([(name, metrics[name]) for name in names], tables,
                                 gyro_labels=labels))
     per_method = [(name, [(labels[j] if j < len(labels) else f"gyro {j}", s)

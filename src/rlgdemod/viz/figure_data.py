@@ -2,7 +2,7 @@
 
 ``figure_data_<name>(a)`` computes, at full resolution, everything figure ``<name>`` of
 :mod:`rlgdemod.viz.figures` shows (a dict of arrays and numbers, angles in pulses) from one gyro
-of a record, an :class:`GyroData` (:func:`gyro_data` makes one); ``compare_data_<name>(axes)`` does
+of a record, an :class:`GyroData` (:func:`gyro_data` makes one); ``compare_data_<name>(gyros)`` does
 the same for the figures that overlay several methods. The numbers follow
 :func:`rlgdemod.metrics.evaluate` exactly (same settling span, same aligned FIR, same spectrum,
 Allan deviation and lag search, from :mod:`rlgdemod.metrics.kernels`), so each figure can be
@@ -194,7 +194,7 @@ def gyro_data(counts, result, truth=None, gyro: int = 0, *, pulse_arcsec: float 
         :func:`rlgdemod.metrics.evaluation.evaluate`'s result for this record: its settling span, pulse
         size and lag search are used, so the figures show what the table measured.
     curves : dict, optional
-        This axis's curves from the evaluation that gave ``metrics`` (the report's
+        This gyro's curves from the evaluation that gave ``metrics`` (the report's
         ``rlgdemod.metrics.evaluation.evaluate_with_curves``): the figures draw them instead of computing
         them again (see :class:`GyroData`).
     gyro_names : list of str, optional
@@ -239,7 +239,7 @@ def gyro_data(counts, result, truth=None, gyro: int = 0, *, pulse_arcsec: float 
 
 
 def _shared(a: GyroData, kind: str) -> dict | None:
-    """The evaluation's curve ``kind`` for this axis, if it used this axis's settling span and lag
+    """The evaluation's curve ``kind`` for this gyro, if it used this gyro's settling span and lag
     search (else the figure computes its own)."""
     c = a.curves
     if not c or kind not in c or c.get("settle") != a.settle or c.get("max_lag") != a.max_lag:

@@ -14,7 +14,7 @@ backend choice: the command line chooses Agg). Long series are drawn through
 record draws as fast as a one-second one and no peak is lost; the data dicts keep every sample,
 and every number is computed from every sample.
 
-The figures (``FIGURES``), for one axis:
+The figures (``FIGURES``), for one gyro:
 
 ==================  ===========================================================================
 ``raw``             Fig. 2: the raw counter angle and the dither amount (counts - stripped)
@@ -82,7 +82,7 @@ _C_ZL, _C_FIR, _C_ST, _C_RAW, _C_LATE, _C_TRUTH = "C0", "C1", "C2", "0.35", "0.5
 
 
 # --------------------------------------------------------------------------------------------------
-# the data of one axis
+# the data of one gyro
 
 
 # --------------------------------------------------------------------------------------------------
@@ -539,7 +539,7 @@ def make_figure(name: str, a: GyroData, **kwargs) -> tuple[Figure, dict]:
 
 
 # --------------------------------------------------------------------------------------------------
-# several methods overlaid (one axis)
+# several methods overlaid (one gyro)
 
 
 def _method_colors(names) -> dict:
@@ -686,7 +686,7 @@ COMPARE_FIGURES = {
 
 def make_compare_figure(name: str, axes: dict[str, GyroData]) -> tuple[Figure | None, dict]:
     """Compute and draw one figure of :data:`COMPARE_FIGURES` overlaying the methods in ``axes``
-    (name -> :class:`GyroData` of the same axis); the figure is None when there is nothing to draw
+    (name -> :class:`GyroData` of the same gyro); the figure is None when there is nothing to draw
     (``cmp_gains`` with no method reporting gains)."""
     if name not in COMPARE_FIGURES:
         raise InputError(f"unknown figure {name!r}; valid: {', '.join(COMPARE_FIGURES)}")
