@@ -216,9 +216,23 @@ def save_settings(path, saved: SavedSettings) -> None:
         tmp.unlink(missing_ok=True)
 
 
+#: What an output's metadata says it is (rlgdemod.io.writers: a CSV's sidecar).
+OUTPUT_FORMAT = "rlgdemod demodulated output"
+
+
 def load_settings(path) -> SavedSettings:
-    """Read a settings file written by :func:`save_settings` (``demod --save-settings``)."""
+    """Read a settings file written by :func:`save_settings` (``demod --save-settings``), or
+    take the settings of a run from its output: an ``.npz`` that ``rlgdemod demod`` or
+    ``batch`` wrote, or a CSV output's JSON sidecar (``out.csv.json``)."""
     path = Path(path)
+    if path.suffix.lower() == ".npz":
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                runs = json.loads(str(z["settings"]))
+                names = [str(g) for g in z["gyro_names"]] if "gyro_names" in z.files else None
+        except (OSError, ValueError, KeyError) as exc:
+            raise InputError(f"{path}: not an rlgdemod output with its settings ({exc})") from None
+        return SavedSettings.from_run(runs, gyro_names=names)
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
@@ -227,6 +241,8 @@ def load_settings(path) -> SavedSettings:
         data = json.loads(text)
     except ValueError as exc:
         raise InputError(f"{path}: not JSON ({exc})") from None
+    if isinstance(data, dict) and data.get("format") == OUTPUT_FORMAT:  # a CSV output's sidecar
+        return SavedSettings.from_run(data.get("settings") or [], data.get("gyro_names"))
     return SavedSettings.from_json(data, str(path))
 
 

@@ -1078,6 +1078,9 @@ def test_saved_settings_give_the_batch_output_bit_for_bit_in_4_sample_chunks(
     out2 = tmp_path / "again.npz"
     assert main(["demod", str(src), "-o", str(out2), "-q", "--settings", str(saved)]) == 0
     np.testing.assert_array_equal(np.load(out2)["zero_lag"], batch["zero_lag"])
+    # an output carries its run's settings too: the .npz (a batch's NAME.npz) gives them back
+    from_output = rlgdemod.demodulate(rec.counts, fs=rec.fs, settings=str(out))
+    np.testing.assert_array_equal(from_output.zero_lag, batch["zero_lag"])
 
 
 def test_streaming_that_cannot_tune_says_so_with_a_warning(tmp_path):

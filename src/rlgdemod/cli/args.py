@@ -105,7 +105,8 @@ def add_output_arguments(parser: argparse.ArgumentParser) -> None:
                         "frequency, its filters, kalman-iq's tuned noise) as JSON to FILE, for "
                         "--settings or Demodulator(settings=...) to give exactly this run's output")
     parser.add_argument("--settings", metavar="FILE", default=None,
-                        help="demodulate with the settings a --save-settings run wrote (nothing "
+                        help="demodulate with the settings a --save-settings run wrote, or that "
+                        "an output .npz (or a CSV output's .json sidecar) holds (nothing "
                         "is found or tuned again; its method, unless --method, which must agree; "
                         "a setting flag may not repeat one of the file's)")
 

@@ -60,7 +60,8 @@ STATIC_RATE_STD_DEG_PER_H = 10.0
 _STATE = ".rlgdemod-batch"  # OUTDIR's folder of attempt counters
 
 #: Options of ``demod`` that do not carry to a fleet (one file's pickoff, its own engine).
-_NOT_COPIED = {"help", "input", "output", "pickoff", "workers", "scheduler", "segment_samples"}
+_NOT_COPIED = {"help", "input", "output", "pickoff", "workers", "scheduler", "segment_samples",
+               "csv_columns", "save_settings"}  # a fleet writes NAME.npz, its settings inside
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

@@ -10,7 +10,10 @@ Files read:
   (pulses, ``(n,)`` or ``(n, axes)``), optional ``gains`` and ``counts``; scalars ``fs`` (Hz) and
   ``delay`` (samples) (also accepted: ``fs_hz``, ``delay_samples``); optional ``method`` and
   ``settings`` (a JSON string, list of per-axis dicts).
-* OUTPUT ``.csv``: a header row with columns ``zero_lag,fir,stripped`` and the method's two gains
+* OUTPUT ``.csv`` written by ``rlgdemod demod --csv-columns all`` (its default CSV holds the time
+  and the zero-lag angle alone, not the FIR evaluate needs): its JSON sidecar ``OUTPUT.json`` says
+  what each column is, fs, the delay, the method and the settings. ``.mat``: as ``demod`` writes it.
+* OUTPUT ``.csv`` without a sidecar: a header row with columns ``zero_lag,fir,stripped`` and the method's two gains
   (``w1,w2``; notch ``c,rho``; kalman-iq ``phasor_i,phasor_q``; none for fir and integer-period;
   ``w1,w2`` when the file names no method) (one gyro) or the same names with suffixes ``_0``, ``_1``, ... (several axes), optional ``counts`` / ``counts_0``...;
   optional ``# key=value`` comment lines give ``fs`` and ``delay`` (read as ``rlgdemod demod``
@@ -66,7 +69,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     ('out.npz', 'truth.npy', None, True, 0.466)
     """
     parser.add_argument("output", metavar="OUTPUT",
-                        help="demodulated record: .npz or .csv written by `rlgdemod demod`")
+                        help="demodulated record: .npz, .mat or .csv (--csv-columns all) written by "
+                        "`rlgdemod demod`")
     parser.add_argument("--truth", metavar="FILE",
                         help="true angle, pulses: .npy, .npz (array 'truth') or .csv "
                              "(column 'truth', or truth_0... / truth_x... per axis)")

@@ -314,7 +314,7 @@ class CsvResultWriter(ResultWriter):
         k, m = len(result), self.m
         source = {"zero_lag": result.zero_lag, "fir": result.fir, "stripped": result.stripped,
                   "counts": counts,
-                  "rejected": (np.zeros(k) if getattr(result, "rejected", None) is None
+                  "rejected": (np.zeros((k, m)) if getattr(result, "rejected", None) is None
                                else result.rejected)}
         gains = result.gains.reshape(k, m, 2)
         times = self._times(result, rows)
