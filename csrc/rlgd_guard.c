@@ -2,6 +2,7 @@
 #include "rlgd_guard.h"
 
 #include <math.h>
+#include <string.h>
 
 const rlgd_guard_config rlgd_guard_default_config = {0.35, 10.0, 3.0, 4000.0, 400, 40, 1};
 
@@ -92,6 +93,7 @@ void rlgd_guard_reset(rlgd_guard *g)
     g->rejected = g->read_errors = g->jumps = g->released = g->bridged = 0;
     g->npend = 0;
     g->delayed_offset = 0;
+    g->provisional = 0;
     if (g->own_predictor) rlgd_iqkf_reset(&g->predictor);
 }
 
@@ -185,6 +187,8 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
     } else if (g->held) {
         const int held = g->held;
         g->held = 0;
+        const int provisional = g->provisional;
+        g->provisional = 0;
         if (fabs(e) <= t) { /* the counter came back: the held samples were read errors */
             g->read_errors += held;
             fl |= RLGD_GUARD_READ_ERROR;
@@ -194,7 +198,8 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
             g->held = held + 1;
             g->held_sum += e;
             ++g->rejected;
-            fl |= RLGD_GUARD_HELD;
+            g->provisional = provisional;
+            fl |= RLGD_GUARD_HELD | (provisional ? RLGD_GUARD_PROVISIONAL : 0);
             fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
         } else if (fabs(e - g->held_e) <= t) { /* it stayed: a jump, followed from here */
             const int64_t jump = round_pulses((g->held_sum + e) / (held + 1));
@@ -207,7 +212,7 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
             learn(g, e - (double)jump);
         } else { /* neither: motion the model did not expect; stand down until quiet again */
             ++g->released;
-            fl |= RLGD_GUARD_RELEASED;
+            fl |= RLGD_GUARD_RELEASED | (provisional ? RLGD_GUARD_REPLAY : 0);
             g->armed = 0;
             learn(g, e);
             g->quiet = 0;
@@ -224,6 +229,11 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
         g->held_sum = e;
         ++g->rejected;
         fl |= RLGD_GUARD_HELD;
+        /* within what a body can do in one sample: maybe motion's onset, decided next sample */
+        if (fabs(e) <= RLGD_GUARD_MOTION_PULSES) {
+            g->provisional = 1;
+            fl |= RLGD_GUARD_PROVISIONAL;
+        }
         fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
     } else {
         learn(g, e);
@@ -244,6 +254,7 @@ rlgd_count rlgd_guard_bridge(rlgd_guard *g, rlgd_real predicted_dz)
     /* what the prediction missed over the gap comes in with the next counts: stand down until
      * the innovations are back within the threshold */
     g->after_gap = 1;
+    g->provisional = 0; /* a held run across a gap goes on as held (the spare missed the gap) */
     g->armed = 0;
     g->quiet = 0;
     age_jumps(g);
@@ -266,81 +277,141 @@ int64_t rlgd_guard_offset(const rlgd_guard *g) { return g->offset; }
 
 int64_t rlgd_guard_delayed_offset(const rlgd_guard *g) { return g->delayed_offset; }
 
-/* --------------------------------------------------------------------------------------------- */
+/* ---------------------------------------------------------------------------------------------
+ * The block forms: one loop (guarded_run), each method giving it a step callback that steps the
+ * method with one count and, when asked, writes that sample's outputs. The loop is static inline
+ * and every call passes a constant callback, so the compiler specialises it per method (no
+ * indirect call per sample). */
+
+enum { STEP_BRIDGE, STEP_QUIET, STEP_WRITE }; /* a missing sample; no outputs; this sample's */
+
+/* Steps `method` with count `fed`; with STEP_WRITE writes the outputs of sample i, origin and late
+ * being the absolute values of `fed` with the offsets now and at k - D. */
+typedef void (*guarded_step)(const void *io, void *method, rlgd_count fed, int64_t i, int mode,
+                             double origin, double late);
+
+static inline void guarded_run(rlgd_guard *g, void *method, size_t size, const int *started,
+                               rlgd_iqkf *predictor, const rlgd_count *z, const int64_t *gaps,
+                               int64_t n, unsigned char *rejected, guarded_step step,
+                               const void *io)
+{
+    void *spare = &g->spare;
+    const int own = predictor == &g->predictor; /* else the method's own, moved by its step */
+    int64_t i, m;
+    int fl;
+    for (i = 0; i < n; ++i) {
+        rlgd_count fed, before;
+        if (gaps && *started) {
+            for (m = 0; m < gaps[i]; ++m) {
+                before = g->last_fed;
+                fed = rlgd_guard_bridge(g, rlgd_iqkf_predict_dz(predictor));
+                if (own) rlgd_iqkf_step(predictor, (rlgd_real)rlgd_count_diff(fed, before));
+                step(io, method, fed, i, STEP_BRIDGE, 0.0, 0.0);
+            }
+        }
+        const int was_started = *started;
+        before = g->last_fed;
+        fed = rlgd_guard_screen(g, z[i], was_started ? rlgd_iqkf_predict_dz(predictor) : 0, &fl);
+        if (own) rlgd_iqkf_step(predictor, was_started ? (rlgd_real)rlgd_count_diff(fed, before) : 0);
+        if (fl & RLGD_GUARD_REPLAY) memcpy(method, spare, size); /* the held samples were motion */
+        if (fl & RLGD_GUARD_PROVISIONAL) {
+            /* the spare goes on with the count as read (from the method as it was before the run)
+             * and gives this sample's outputs; the method takes the prediction */
+            const rlgd_count read = rlgd_count_add(z[i], -g->offset);
+            if (g->held == 1) memcpy(spare, method, size);
+            step(io, spare, read, i, STEP_WRITE, (double)rlgd_count_add(read, g->offset),
+                 (double)rlgd_count_add(read, g->delayed_offset));
+            step(io, method, fed, i, STEP_QUIET, 0.0, 0.0);
+        } else {
+            step(io, method, fed, i, STEP_WRITE, (double)rlgd_count_add(fed, g->offset),
+                 (double)rlgd_count_add(fed, g->delayed_offset));
+        }
+        if (rejected) rejected[i] = (unsigned char)((fl & RLGD_GUARD_HELD) != 0);
+    }
+}
+
+typedef struct {
+    double *zero_lag, *fir, *stripped, *phasor, *omega;
+} iqpipe_io;
+
+static void iqpipe_step(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
+                        double origin, double late)
+{
+    const iqpipe_io *io = (const iqpipe_io *)io_;
+    rlgd_iqpipe_output o;
+    rlgd_iqpipe_step((rlgd_iqpipe *)method, fed, &o);
+    if (mode != STEP_WRITE) return;
+    if (io->zero_lag) io->zero_lag[i] = origin + (double)o.zero_lag;
+    if (io->fir) io->fir[i] = late + (double)o.fir;
+    if (io->stripped) io->stripped[i] = origin + (double)o.stripped;
+    if (io->phasor) {
+        io->phasor[2 * i] = (double)o.pI;
+        io->phasor[2 * i + 1] = (double)o.pQ;
+    }
+    if (io->omega) io->omega[i] = (double)o.omega;
+}
 
 void rlgd_guard_iqpipe_process(rlgd_guard *g, rlgd_iqpipe *p, const rlgd_count *z,
                                const int64_t *gaps, int64_t n, double *zero_lag, double *fir,
                                double *stripped, double *phasor, double *omega,
                                unsigned char *rejected)
 {
-    rlgd_iqpipe_output o;
-    int64_t i, m;
-    int fl;
-    for (i = 0; i < n; ++i) {
-        rlgd_count fed;
-        double origin, late;
-        if (gaps && p->started)
-            for (m = 0; m < gaps[i]; ++m)
-                rlgd_iqpipe_step(p, rlgd_guard_bridge(g, rlgd_iqkf_predict_dz(&p->kf)), &o);
-        fed = rlgd_guard_screen(g, z[i], p->started ? rlgd_iqkf_predict_dz(&p->kf) : 0, &fl);
-        rlgd_iqpipe_step(p, fed, &o);
-        origin = (double)rlgd_count_add(fed, g->offset);
-        late = (double)rlgd_count_add(fed, g->delayed_offset);
-        if (zero_lag) zero_lag[i] = origin + (double)o.zero_lag;
-        if (fir) fir[i] = late + (double)o.fir;
-        if (stripped) stripped[i] = origin + (double)o.stripped;
-        if (phasor) {
-            phasor[2 * i] = (double)o.pI;
-            phasor[2 * i + 1] = (double)o.pQ;
-        }
-        if (omega) omega[i] = (double)o.omega;
-        if (rejected) rejected[i] = (unsigned char)((fl & RLGD_GUARD_HELD) != 0);
+    const iqpipe_io io = {zero_lag, fir, stripped, phasor, omega};
+    /* the prediction is the estimator's own: after a replay, the spare's, copied into p */
+    guarded_run(g, p, sizeof *p, &p->started, &p->kf, z, gaps, n, rejected, iqpipe_step, &io);
+}
+
+typedef struct {
+    double *zero_lag, *fir, *stripped, *gains;
+} pipeline_io;
+
+static void pipeline_step(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
+                          double origin, double late)
+{
+    const pipeline_io *io = (const pipeline_io *)io_;
+    rlgd_pipeline_output o;
+    rlgd_pipeline_step((rlgd_pipeline *)method, fed, &o);
+    if (mode != STEP_WRITE) return;
+    if (io->zero_lag) io->zero_lag[i] = origin + (double)o.zero_lag;
+    if (io->fir) io->fir[i] = late + (double)o.fir;
+    if (io->stripped) io->stripped[i] = origin + (double)o.stripped;
+    if (io->gains) {
+        io->gains[2 * i] = (double)o.w1;
+        io->gains[2 * i + 1] = (double)o.w2;
     }
-}
-
-/* One count through the guard's own predictor: screen, then move the predictor with what was fed. */
-static rlgd_count screen_own(rlgd_guard *g, rlgd_count z, int *fl)
-{
-    const int started = g->started;
-    const rlgd_count before = g->last_fed;
-    const rlgd_count fed =
-        rlgd_guard_screen(g, z, started ? rlgd_iqkf_predict_dz(&g->predictor) : 0, fl);
-    rlgd_iqkf_step(&g->predictor, started ? (rlgd_real)rlgd_count_diff(fed, before) : 0);
-    return fed;
-}
-
-static rlgd_count bridge_own(rlgd_guard *g)
-{
-    const rlgd_count before = g->last_fed;
-    const rlgd_count fed = rlgd_guard_bridge(g, rlgd_iqkf_predict_dz(&g->predictor));
-    rlgd_iqkf_step(&g->predictor, (rlgd_real)rlgd_count_diff(fed, before));
-    return fed;
 }
 
 void rlgd_guard_pipeline_process(rlgd_guard *g, rlgd_pipeline *p, const rlgd_count *z,
                                  const int64_t *gaps, int64_t n, double *zero_lag, double *fir,
                                  double *stripped, double *gains, unsigned char *rejected)
 {
-    rlgd_pipeline_output o;
-    int64_t i, m;
-    int fl;
-    for (i = 0; i < n; ++i) {
-        rlgd_count fed;
-        double origin, late;
-        if (gaps && g->started)
-            for (m = 0; m < gaps[i]; ++m) rlgd_pipeline_step(p, bridge_own(g), &o);
-        fed = screen_own(g, z[i], &fl);
-        rlgd_pipeline_step(p, fed, &o);
-        origin = (double)rlgd_count_add(fed, g->offset);
-        late = (double)rlgd_count_add(fed, g->delayed_offset);
-        if (zero_lag) zero_lag[i] = origin + (double)o.zero_lag;
-        if (fir) fir[i] = late + (double)o.fir;
-        if (stripped) stripped[i] = origin + (double)o.stripped;
-        if (gains) {
-            gains[2 * i] = (double)o.w1;
-            gains[2 * i + 1] = (double)o.w2;
-        }
-        if (rejected) rejected[i] = (unsigned char)((fl & RLGD_GUARD_HELD) != 0);
+    const pipeline_io io = {zero_lag, fir, stripped, gains};
+    guarded_run(g, p, sizeof *p, &g->started, &g->predictor, z, gaps, n, rejected, pipeline_step,
+                &io);
+}
+
+typedef struct {
+    const double *pickoff;
+    double *zero_lag, *fir, *stripped, *gains;
+    int late_zl, has_gains;
+} demod_io;
+
+static void demod_step(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
+                       double origin, double late)
+{
+    const demod_io *io = (const demod_io *)io_;
+    rlgd_demod *p = (rlgd_demod *)method;
+    rlgd_demod_output o;
+    /* a bridged sample gets a pickoff of 0 */
+    rlgd_demod_step(p, fed, io->pickoff && mode != STEP_BRIDGE ? (rlgd_real)io->pickoff[i] : 0, &o);
+    if (mode != STEP_WRITE) return;
+    if (io->zero_lag) io->zero_lag[i] = (io->late_zl ? late : origin) + (double)o.zero_lag;
+    if (io->fir) io->fir[i] = p->use_fir ? late + (double)o.fir : (double)NAN;
+    if (io->stripped)
+        io->stripped[i] = (io->has_gains || !io->late_zl ? origin : late) + (double)o.stripped;
+    if (io->gains) {
+        io->gains[2 * i] = io->has_gains ? (double)o.g1 : (double)NAN;
+        io->gains[2 * i + 1] = io->has_gains ? (double)o.g2 : (double)NAN;
     }
 }
 
@@ -350,30 +421,17 @@ void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
                               unsigned char *rejected)
 {
     const int m_ = p->config.method;
-    const int has_gains = m_ == RLGD_METHOD_KALMAN || m_ == RLGD_METHOD_LMS ||
-                          m_ == RLGD_METHOD_RLS || m_ == RLGD_METHOD_NOTCH;
+    demod_io io;
+    io.pickoff = pickoff;
+    io.zero_lag = zero_lag;
+    io.fir = fir;
+    io.stripped = stripped;
+    io.gains = gains;
+    io.has_gains = m_ == RLGD_METHOD_KALMAN || m_ == RLGD_METHOD_LMS || m_ == RLGD_METHOD_RLS ||
+                   m_ == RLGD_METHOD_NOTCH;
     /* the outputs that are the angle of sample k - D (the FIR; the FIR of the notched counts)
      * get the offset of sample k - D; the others (zero lag, or a period's moving average) O now */
-    const int late_zl = m_ == RLGD_METHOD_FIR || (m_ == RLGD_METHOD_NOTCH && !p->config.zero_lag);
-    rlgd_demod_output o;
-    int64_t i, m;
-    int fl;
-    for (i = 0; i < n; ++i) {
-        rlgd_count fed;
-        double origin, late;
-        if (gaps && g->started)
-            for (m = 0; m < gaps[i]; ++m) rlgd_demod_step(p, bridge_own(g), 0, &o);
-        fed = screen_own(g, z[i], &fl);
-        rlgd_demod_step(p, fed, pickoff ? (rlgd_real)pickoff[i] : 0, &o);
-        origin = (double)rlgd_count_add(fed, g->offset);
-        late = (double)rlgd_count_add(fed, g->delayed_offset);
-        if (zero_lag) zero_lag[i] = (late_zl ? late : origin) + (double)o.zero_lag;
-        if (fir) fir[i] = p->use_fir ? late + (double)o.fir : (double)NAN;
-        if (stripped) stripped[i] = (has_gains || !late_zl ? origin : late) + (double)o.stripped;
-        if (gains) {
-            gains[2 * i] = has_gains ? (double)o.g1 : (double)NAN;
-            gains[2 * i + 1] = has_gains ? (double)o.g2 : (double)NAN;
-        }
-        if (rejected) rejected[i] = (unsigned char)((fl & RLGD_GUARD_HELD) != 0);
-    }
+    io.late_zl = m_ == RLGD_METHOD_FIR || (m_ == RLGD_METHOD_NOTCH && !p->config.zero_lag);
+    guarded_run(g, p, sizeof *p, &g->started, &g->predictor, z, gaps, n, rejected, demod_step,
+                &io);
 }

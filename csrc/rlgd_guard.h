@@ -9,7 +9,8 @@
  *   |e| <= T              the count is fed to the method (Z - O)
  *   |e| > T and           HELD: the method is fed the predicted count instead (rounded to whole
  *   |e - e(k-1)| > T      pulses: counts stay exact integers), so its output for this sample is
- *                         the prediction. The second condition asks for a sudden jump: when motion
+ *                         the prediction (but see PROVISIONAL below). The second condition asks
+ *                         for a sudden jump: when motion
  *                         outruns the model, the innovation builds up over several samples
  *                         instead; and |e| must be 6x the recent mean |innovation| (over ~16
  *                         samples): a burst of innovations is the model's trouble, not a bad
@@ -24,6 +25,16 @@
  *                         is fed as it is, and the guard stands down until `arm_samples`
  *                         consecutive innovations are back within T (during a shock it never holds
  *                         every other sample).
+ *   PROVISIONAL           a held count whose |e| is at most RLGD_GUARD_MOTION_PULSES (what a body
+ *                         can do in the sample its innovation leaves T: a shock's onset) is held
+ *                         as above, and the method is also stepped, in the guard's spare copy of
+ *                         it, with the count as read; this sample's outputs are that copy's. The
+ *                         next sample's verdict picks the state: a read error or a jump keeps the
+ *                         held one (the method never saw the count), RELEASED takes the copy (the
+ *                         method continues as if nothing had been held, its agility triggered at
+ *                         the onset). At sample k only samples <= k are used: the count of k
+ *                         cannot yet say whether it comes back, only its size can, and a read
+ *                         error of 100 pulses and more is beyond what a body does in one sample.
  * T = max(k_sigma * sigma, floor), sigma = max(the design's innovation std, a running RMS of the
  * innovations clipped at T). The guard arms itself once `arm_samples` consecutive innovations were
  * within T (the predictor has converged).
@@ -50,6 +61,13 @@
 extern "C" {
 #endif
 
+/* A held innovation up to this size may be the onset of motion (PROVISIONAL above), pulses: a
+ * 200 deg/s shock with a 2 ms rise at 4 kHz (0.466 arcsec/pulse) leaves T by up to 33 pulses in
+ * one sample; the read errors the guard is for are 100 pulses and more. */
+#ifndef RLGD_GUARD_MOTION_PULSES
+#define RLGD_GUARD_MOTION_PULSES 50.0
+#endif
+
 /* Jumps remembered for the delayed output (those within the last D samples). */
 #ifndef RLGD_GUARD_MAX_PENDING
 #define RLGD_GUARD_MAX_PENDING 8
@@ -74,7 +92,11 @@ enum {
     RLGD_GUARD_READ_ERROR = 2,  /* the previous held sample was a read error */
     RLGD_GUARD_JUMP = 4,        /* the previous held sample began a jump, followed from this one */
     RLGD_GUARD_RELEASED = 8,    /* the previous held sample was motion: this count fed as read */
-    RLGD_GUARD_BRIDGED = 16     /* a missing sample (rlgd_guard_bridge) */
+    RLGD_GUARD_BRIDGED = 16,    /* a missing sample (rlgd_guard_bridge) */
+    RLGD_GUARD_PROVISIONAL = 32, /* held, and small enough to be motion: the outputs are those of
+                                    the method stepped with the count (in the spare copy) */
+    RLGD_GUARD_REPLAY = 64      /* released after provisional samples: the method continues from
+                                   the spare copy, which was fed their counts */
 };
 
 typedef struct {
@@ -104,6 +126,14 @@ typedef struct {
     int64_t delayed_offset;    /* O as it was at sample k - D (the older jumps' sum) */
     rlgd_iqkf predictor;       /* for methods without their own (rlgd_guard_init_predictor) */
     int own_predictor;
+    int provisional;           /* the held run is provisional: the spare holds the method fed it */
+    /* the spare copy of the method for provisional samples (the block forms below; a caller that
+     * screens with rlgd_guard_screen itself handles RLGD_GUARD_PROVISIONAL its own way) */
+    union {
+        rlgd_iqpipe iqpipe;
+        rlgd_pipeline pipeline;
+        rlgd_demod demod;
+    } spare;
 } rlgd_guard;
 
 /* Validates and resets: the caller gives each prediction (rlgd_guard_screen). As every init, a
@@ -157,7 +187,12 @@ int64_t rlgd_guard_delayed_offset(const rlgd_guard *g);
  *   gaps      n counts (may be NULL): gaps[i] samples are missing before z[i] (0 .. 4096), each
  *             bridged by the prediction (the method steps through it, nothing is written for it);
  *   rejected  n bytes (may be NULL): 1 where the sample's count was not used.
- * Outputs are absolute angles of the counter as read (the accepted jumps included). */
+ * Outputs are absolute angles of the counter as read (the accepted jumps included). A provisional
+ * sample (RLGD_GUARD_PROVISIONAL) steps the method twice (the spare copy with the count, the method
+ * with the prediction) and copies it once: the cost of a copy of the method (up to 29 kB) on the
+ * rare held samples, none on the others. The guard's own predictor (rlgd_guard_pipeline_process,
+ * rlgd_guard_demod_process) is not replayed: it only screens, and the guard stands down after a
+ * release. */
 void rlgd_guard_iqpipe_process(rlgd_guard *g, rlgd_iqpipe *p, const rlgd_count *z,
                                const int64_t *gaps, int64_t n, double *zero_lag, double *fir,
                                double *stripped, double *phasor, double *omega,
