@@ -123,6 +123,50 @@ int main(void)
         CHECK(g.read_errors == 3 && g.jumps == 1);
     }
 
+    /* provisional samples (|innovation| within RLGD_GUARD_MOTION_PULSES): a read error of 20
+     * pulses is held and counted, its own sample's output is the method's stepped with it (as
+     * without the guard), and nothing after it moved; an abrupt turn at 30 pulses/sample from
+     * sample 7000 on (a shock's onset, which stays) is released, and the method continues from the
+     * copy fed its count: every output as without the guard, bit for bit */
+    rlgd_iqpipe_reset(&p);
+    rlgd_iqpipe_process(&p, z, NSAMP, zl, 0, 0, 0, 0);
+    for (i = 0; i < NSAMP; ++i) zbad[i] = z[i];
+    zbad[6000] += 20;
+    rlgd_iqpipe_reset(&p);
+    rlgd_iqpipe_process(&p, zbad, NSAMP, fir, 0, 0, 0, 0); /* unguarded, on the bad counts */
+    rlgd_iqpipe_reset(&p);
+    rlgd_guard_reset(&g);
+    rlgd_guard_iqpipe_process(&g, &p, zbad, 0, NSAMP, zl2, 0, 0, 0, 0, rej);
+    {
+        double worst = 0;
+        int held = 0;
+        for (i = 0; i < NSAMP; ++i) {
+            held += rej[i];
+            if (i != 6000) worst = fmax(worst, fabs(zl2[i] - zl[i]));
+        }
+        printf("a read error of 20 pulses: %d held, %lld read errors; its sample %.2f pulses from "
+               "the clean output, the others at most %.3f\n", held, (long long)g.read_errors,
+               fabs(zl2[6000] - zl[6000]), worst);
+        CHECK(held == 1 && rej[6000] && g.read_errors == 1 && g.released == 0);
+        CHECK(zl2[6000] == fir[6000]);                 /* the method stepped with the count */
+        CHECK(fabs(zl2[6000] - zl[6000]) > 2.0);      /* ... which is not the prediction */
+        CHECK(worst < 1.0);                            /* and it left no trace */
+    }
+    for (i = 0; i < NSAMP; ++i) zbad[i] = z[i] + (i >= 7000 ? 30 * (rlgd_count)(i - 6999) : 0);
+    rlgd_iqpipe_reset(&p);
+    rlgd_iqpipe_process(&p, zbad, NSAMP, zl, fir, 0, 0, 0);
+    rlgd_iqpipe_reset(&p);
+    rlgd_guard_reset(&g);
+    rlgd_guard_iqpipe_process(&g, &p, zbad, 0, NSAMP, zl2, fir2, 0, 0, 0, rej);
+    {
+        int same = 1;
+        for (i = 0; i < NSAMP; ++i) same &= zl2[i] == zl[i] && fir2[i] == fir[i];
+        printf("an abrupt turn: %lld held, %lld released; outputs as unguarded: %d\n",
+               (long long)g.rejected, (long long)g.released, same);
+        CHECK(rej[7000] && g.rejected == 1 && g.released == 1 && g.read_errors == 0);
+        CHECK(same);
+    }
+
     /* missing samples: gaps of 20, 7 and 1 samples, bridged; outputs at the kept samples */
     rlgd_iqpipe_reset(&p);
     rlgd_iqpipe_process(&p, z, NSAMP, zl, 0, 0, 0, 0);

@@ -49,9 +49,9 @@ def test_an_episode_contracts_the_error(quiet):
         assert c["growth"] < 0.5 and 1.0 <= c["end_factor"] < 1.05 and c["samples"] < 1000, c
 
 
-def _shock_errors(seed, **kw):
-    # 2 shocks of 200 deg/s, 5 ms edges, 10 ms at the peak, at rest; 10 s
-    rec = simulate("shock", seconds=10.0, seed=seed)
+def _shock_errors(seed, sim=None, **kw):
+    # 2 shocks of 200 deg/s, 5 ms edges, 10 ms at the peak, at rest; 10 s (sim: other magnitudes)
+    rec = simulate("shock", seconds=10.0, seed=seed, **(sim or {}))
     out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits, **kw)
     after = []
     p = rec.params
@@ -64,7 +64,7 @@ def _shock_errors(seed, **kw):
 
 @pytest.mark.parametrize("seed", [1, 2])
 def test_two_shocks_meet_the_issue_targets_with_agility(seed):
-    # agility alone (the read-error guard off: see the next test)
+    # agility alone (the read-error guard off: the next tests have it on)
     e, after, s = _shock_errors(seed, guard=False)
     assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 6.0
     assert max(after) <= 1.0  # within 1 pulse from 20 ms after the rate settles
@@ -72,21 +72,35 @@ def test_two_shocks_meet_the_issue_targets_with_agility(seed):
     assert s["iq_q_body"] < 1e-4  # the quiet body tuning chose at rest, kept
 
 
-@pytest.mark.parametrize("seed", [1, 2])
-def test_two_shocks_with_the_default_guard(seed):
-    # The default puts the read-error guard in front, and it holds a shock's first samples as read
-    # errors (the method gets the prediction for them): RMS and the return are met, the max is not
-    # (6.9 and 13.9 pulses, seeds 2 and 1, against 6; 2.9 and 3.6 without the guard).
-    e, after, _ = _shock_errors(seed)
-    assert np.sqrt(np.mean(e * e)) <= 0.3
+@pytest.mark.parametrize("seed, sim", [
+    (1, {}), (2, {}),                                            # the scenario: 200 deg/s, 5 ms
+    (3, {"shock_rate_deg_s": 50.0}), (4, {"shock_rate_deg_s": 100.0}),
+    (5, {"shock_rate_deg_s": 150.0}), (6, {}),
+    (3, {"shock_rise_ms": 2.0}), (4, {"shock_rate_deg_s": 100.0, "shock_rise_ms": 2.0}),
+])
+def test_two_shocks_meet_the_issue_targets_with_the_default_guard(seed, sim):
+    # The guard holds each shock's onset (an innovation jump beyond its threshold, as a read
+    # error's) and releases it at the next sample; the onset's innovation is within what a body
+    # can do in a sample (RLGD_GUARD_MOTION_PULSES), so the held sample's output is the method's
+    # stepped with its count and the method continues from that: as without the guard (before,
+    # the held sample's output was the prediction: max 6.9 and 13.9 pulses, seeds 2 and 1).
+    e, after, s = _shock_errors(seed, sim)
+    assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 6.0
     assert max(after) <= 1.0
+    g = s["read_error_guard"]
+    assert g["read_errors"] == g["jumps"] == 0 and g["released"] == g["rejected"]
 
 
-@pytest.mark.xfail(strict=False, reason="the read-error guard holds a shock's onset: max 6.9-13.9")
-@pytest.mark.parametrize("seed", [1, 2])
-def test_two_shocks_max_with_the_default_guard(seed):
-    e, _, _ = _shock_errors(seed)
-    assert np.abs(e).max() <= 6.0
+def test_a_released_onset_leaves_every_output_as_without_the_guard_bit_for_bit():
+    rec = simulate("shock", seconds=4.0, seed=1, shocks=1, shock_at_s=[2.5])
+    for method, x in (("kalman-iq", dict(tune=False, **QUIET)), ("kalman-paper", {}), ("fir", {})):
+        kw = dict(fs=rec.fs, counter_bits=rec.counter_bits, dither_hz=343.0, method=method, **x)
+        a = rlgdemod.demodulate(rec.counts, **kw)
+        b = rlgdemod.demodulate(rec.counts, guard=False, **kw)
+        assert a.rejected.sum() == a.settings[0]["read_error_guard"]["released"] == 1, method
+        np.testing.assert_array_equal(a.zero_lag, b.zero_lag)
+        np.testing.assert_array_equal(a.fir, b.fir)
+        np.testing.assert_array_equal(a.stripped, b.stripped)
 
 
 def test_without_agility_a_shock_is_not_followed():

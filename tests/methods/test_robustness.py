@@ -51,6 +51,33 @@ def test_read_errors_leave_the_default_within_its_targets_on_every_sample(seed):
     assert g["rejected"] == g["read_errors"] == 4 and g["jumps"] == g["released"] == 0
 
 
+@pytest.mark.parametrize("seed", [1, 2])
+def test_read_errors_small_enough_to_be_motion_are_counted_and_leave_no_trace(seed):
+    # 10-50 pulses is within what a body can do in a sample (RLGD_GUARD_MOTION_PULSES: a shock's
+    # onset), so at its own sample the guard cannot tell such a read error from motion: that
+    # sample's output is the method's stepped with the count. The next sample (the counter came
+    # back) makes it a read error, and the method goes on from the state that never saw it.
+    rec = simulate("read_errors", seconds=6.0, seed=seed, read_error_pulses=[10.0, 50.0])
+    out = run(rec)
+    bad = rec.params["read_error_samples"]
+    np.testing.assert_array_equal(np.flatnonzero(out.rejected), bad)
+    g = out.settings[0]["read_error_guard"]
+    assert g["rejected"] == g["read_errors"] == 4 and g["jumps"] == g["released"] == 0
+    e = out.zero_lag - rec.truth
+    keep = after(rec)
+    keep[bad] = False
+    assert np.sqrt(np.mean(e[keep] ** 2)) <= 0.12 and np.max(np.abs(e[keep])) <= 1.0
+    assert np.all(np.abs(e[bad]) <= np.abs(rec.params["read_error_values"]) + 1.0)
+
+
+def test_read_errors_just_beyond_motion_are_held_on_their_own_sample_too():
+    rec = simulate("read_errors", seconds=6.0, seed=3, read_error_pulses=[60.0, 100.0])
+    out = run(rec)
+    e = (out.zero_lag - rec.truth)[after(rec)]
+    assert np.max(np.abs(e)) <= 1.0  # the bad samples included
+    assert out.settings[0]["read_error_guard"]["read_errors"] == 4
+
+
 @pytest.mark.parametrize("method", ["kalman-paper", "fir", "lms", "notch", "integer-period"])
 def test_the_guard_protects_every_method_and_the_fir_yardstick(method):
     rec = simulate("read_errors", seconds=4.0, seed=2)
