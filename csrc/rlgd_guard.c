@@ -4,7 +4,7 @@
 #include <math.h>
 #include <string.h>
 
-const rlgd_guard_config rlgd_guard_default_config = {0.35, 10.0, 3.0, 4000.0, 400, 40, 1};
+const rlgd_guard_config rlgd_guard_default_config = {0.35, 7.0, 2.4, 4000.0, 400, 40, 1};
 
 /* The running innovation std is kept within [1, SIGMA_CAP] times the design's: a long manoeuvre
  * (or vibration the model does not follow) widens the threshold, but never without bound. */

@@ -83,7 +83,7 @@ typedef struct {
     int enabled;         /* 0: every count passes (the guard only re-origins; for comparison) */
 } rlgd_guard_config;
 
-/* sigma 0.35, k_sigma 10, floor 3 pulses, rms over 4000 samples, armed after 400, D = 40, on. */
+/* sigma 0.35, k_sigma 7, floor 2.4 pulses, rms over 4000 samples, armed after 400, D = 40, on. */
 extern const rlgd_guard_config rlgd_guard_default_config;
 
 /* What the guard did with one sample (flags of rlgd_guard_screen; several may be set). */

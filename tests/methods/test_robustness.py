@@ -152,6 +152,21 @@ def test_slips_are_followed_within_a_pulse_5_ms_after(seed):
     assert g["jumps"] == 4 and g["read_errors"] == 0
 
 
+@pytest.mark.parametrize("seed", [1, 2])
+@pytest.mark.parametrize("name", ["static", "slow_tracking"])
+@pytest.mark.parametrize("pulses", [3, -4, 5])
+def test_slips_of_a_few_pulses_are_followed_too(name, pulses, seed):
+    # a slip is held (its innovation jumps beyond the threshold: 7 sigma, at least 2.4 pulses;
+    # its output is the method's with the count, as motion's onset) and followed as a jump: 3 to
+    # 5 pulses were below the former 10 sigma / 3 pulses and went into the estimator as a step
+    # (1.0-1.5 pulses 5 ms after 3 pulses)
+    rec = simulate(name, seconds=4.0, seed=seed, slip_samples=[10000], slip_values=[pulses])
+    out = run(rec)
+    assert np.abs(out.zero_lag - rec.truth)[10020:].max() <= 1.0
+    g = out.settings[0]["read_error_guard"]
+    assert g["read_errors"] == 0 and g["jumps"] <= 1
+
+
 # --------------------------------------------------------------------------------------------------
 # missing samples
 

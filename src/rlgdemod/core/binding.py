@@ -86,7 +86,7 @@ class GuardConfig(ctypes.Structure):
 #: running RMS when larger, up to 4x), and at least ``floor_pulses``; the running RMS averages over
 #: ``rms_seconds``; the guard acts after ``arm_seconds`` of innovations in a row within the threshold
 #: (at the start, and again after a gap or a release).
-GUARD_DEFAULTS = {"k_sigma": 10.0, "floor_pulses": 3.0, "rms_seconds": 1.0, "arm_seconds": 0.1}
+GUARD_DEFAULTS = {"k_sigma": 7.0, "floor_pulses": 2.4, "rms_seconds": 1.0, "arm_seconds": 0.1}
 
 #: ``k_sigma`` when the predictor is kalman-iq's untuned design (the side predictor of the other
 #: methods, or kalman-iq with ``tune=False``): its innovations stray further from the design's std
