@@ -57,7 +57,8 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
 }
 
 rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
-                                  const double *q, const double *inflate, int n, double r,
+                                  const double *q, const double *inflate,
+                                  const double *manoeuvre, int n, double r,
                                   double sigma, double tol, int max_len, int holdoff,
                                   int max_triggers, double twin_sigma, int window,
                                   double spike_sigma)
@@ -82,6 +83,7 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
     for (i = 0; i < n; ++i) {
         if (!(isfinite(q[i]) && q[i] >= 0.0 && isfinite(inflate[i]) && inflate[i] >= 0.0))
             return RLGD_ERR_RANGE;
+        if (manoeuvre && !(isfinite(manoeuvre[i]) && manoeuvre[i] >= 0.0)) return RLGD_ERR_RANGE;
         if (!(p_quiet[i * n + i] > 0.0)) return RLGD_ERR_RANGE; /* a covariance: positive diagonal */
         for (j = 0; j < n; ++j)
             if (!isfinite(p_quiet[i * n + j]) || p_quiet[i * n + j] != p_quiet[j * n + i])
@@ -100,6 +102,7 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
     for (i = 0; i < n; ++i) {
         kf->q[i] = (rlgd_real)q[i];
         kf->inflate[i] = (rlgd_real)inflate[i];
+        kf->manoeuvre[i] = (rlgd_real)(manoeuvre ? manoeuvre[i] : 0.0);
         for (j = 0; j < n; ++j) kf->p_quiet[i * n + j] = (rlgd_real)p_quiet[i * n + j];
         if (fabs((double)kf->gain[i]) > kmax) kmax = fabs((double)kf->gain[i]);
     }
@@ -308,13 +311,14 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         rlgd_real sv = kf->s_quiet;
         if (kf->agile) {
             rlgd_real *p = kf->p, *xq = kf->xq, eq;
+            const int manoeuvring = kf->agile_len < kf->window; /* within a window of a trigger */
             for (i = 0; i < n; ++i) apply_f(kf, p + i, n);     /* P <- F P */
             for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1); /* P <- P F' */
             for (i = 0; i < n; ++i) {                          /* symmetric again, + Q */
                 int j;
                 for (j = i + 1; j < n; ++j)
                     p[j * n + i] = p[i * n + j] = (rlgd_real)0.5 * (p[i * n + j] + p[j * n + i]);
-                p[i * n + i] += kf->q[i];
+                p[i * n + i] += kf->q[i] + (manoeuvring ? kf->manoeuvre[i] : 0);
             }
             sv = cov_ph(kf) + kf->r;
             /* the fixed-gain filter beside it */
@@ -462,13 +466,15 @@ void rlgd_iqpipe_recovery_burst(const rlgd_iqpipe *p, int64_t *first, int64_t *l
 }
 
 rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_quiet, int num_p,
-                                    const double *q, const double *inflate, int n, double r,
+                                    const double *q, const double *inflate,
+                                    const double *manoeuvre, int n, double r,
                                     double sigma, double tol, int max_len, int holdoff,
                                     int max_triggers, double twin_sigma, int window,
                                   double spike_sigma)
 {
     if (p == 0) return RLGD_ERR_NULL;
-    return rlgd_iqkf_set_agility(&p->kf, enable, p_quiet, num_p, q, inflate, n, r, sigma, tol,
+    return rlgd_iqkf_set_agility(&p->kf, enable, p_quiet, num_p, q, inflate, manoeuvre, n, r,
+                                 sigma, tol,
                                  max_len, holdoff, max_triggers, twin_sigma, window,
                                  spike_sigma);
 }

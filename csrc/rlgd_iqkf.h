@@ -103,6 +103,7 @@ typedef struct {
     rlgd_real gain_tol;                       /* episode ends when every |K_i - gain_i| <= this */
     rlgd_real q[RLGD_IQ_MAX_STATES];          /* process noise variances (Q is diagonal) */
     rlgd_real inflate[RLGD_IQ_MAX_STATES];    /* variances added to p at each trigger */
+    rlgd_real manoeuvre[RLGD_IQ_MAX_STATES];  /* added to q for `window` samples after a trigger */
     rlgd_real ph[RLGD_IQ_MAX_STATES];         /* scratch: p H' */
     rlgd_real xq[RLGD_IQ_MAX_STATES];         /* while agile: the fixed-gain filter's state beside */
     rlgd_real p_quiet[RLGD_IQ_MAX_STATES * RLGD_IQ_MAX_STATES]; /* steady-state prior covariance */
@@ -142,7 +143,8 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf);
  * seen enough of it: e^2 > spike_sigma^2 S), starts an episode, or renews the running one: the covariance P (the steady-state
  * prior p_quiet when an episode starts) gets `inflate` added to its diagonal, and from then on
  * P <- F P F' + Q, K = P H' / S, x += K e, P <- P - K S K' run every sample, this sample's update
- * already with K. The episode ends (the fixed gain K_q again, the same state) when every
+ * already with K; for `window` samples after each trigger Q has `manoeuvre` added (the body's
+ * acceleration and jerk may go on changing: a shock's edge is longer than one trigger's worth). The episode ends (the fixed gain K_q again, the same state) when every
  * |K_i - K_q,i| <= tol max_i |K_q,i|, or after max_len samples since the last trigger. The fixed-gain
  * filter runs on beside it from its state at the start: an episode that needs more than
  * max_triggers triggers while that filter's innovations stay within twin_sigma sqrt(S_quiet) RMS
@@ -153,12 +155,14 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf);
  * error never grows (docs/zero_latency_estimator.md, section 5.2, the stability argument).
  *   p_quiet: n x n, row-major (the design's steady-state prior covariance, whose gain K_q the
  *            filter holds); q: n process noise variances (the model's Q, diagonal); inflate: n
- *            variances >= 0, pulses^2 (per sample^i for derivative i); r > 0, pulses^2; sigma > 0;
+ *            variances >= 0, pulses^2 (per sample^i for derivative i); manoeuvre: n variances
+ *            >= 0 per sample, the same units (NULL: none); r > 0, pulses^2; sigma > 0;
  *            tol >= 0; max_len >= 1 samples. n = rlgd_iqkf_num_states. Cost while agile: about
  *            4 n^2 multiply-adds a sample (n = 12: ~600), otherwise one comparison.
  * enable = 0 turns agility off (the other arguments are then not read). Ends a running episode. */
 rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
-                                  const double *q, const double *inflate, int n, double r,
+                                  const double *q, const double *inflate,
+                                  const double *manoeuvre, int n, double r,
                                   double sigma, double tol, int max_len, int holdoff,
                                   int max_triggers, double twin_sigma, int window,
                                   double spike_sigma);
@@ -216,7 +220,8 @@ void rlgd_iqpipe_reset(rlgd_iqpipe *p);
 /* rlgd_iqkf_set_agility on the pipeline's estimator; the agile episodes begun, the samples spent
  * agile and the episodes abandoned since the last reset. */
 rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_quiet, int num_p,
-                                    const double *q, const double *inflate, int n, double r,
+                                    const double *q, const double *inflate,
+                                    const double *manoeuvre, int n, double r,
                                     double sigma, double tol, int max_len, int holdoff,
                                   int max_triggers, double twin_sigma, int window,
                                   double spike_sigma);

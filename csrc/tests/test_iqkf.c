@@ -50,31 +50,36 @@ static void test_agility(const double *h)
     CHECK(rlgd_iqpipe_init(&quiet, h, NTAPS, &cfg, gain8, 8) == RLGD_OK);
     CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, gain8, 8) == RLGD_OK);
     /* validation */
-    CHECK(rlgd_iqpipe_set_agility(0, 1, p8, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 16,
+    CHECK(rlgd_iqpipe_set_agility(0, 1, p8, 64, q8, inflate8, 0, 8, r, 5.0, 1e-4, 16384, 206, 16,
                                   30.0, 35, 15.0) == RLGD_ERR_NULL);
-    CHECK(rlgd_iqpipe_set_agility(&p, 1, 0, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 16,
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, 0, 64, q8, inflate8, 0, 8, r, 5.0, 1e-4, 16384, 206, 16,
                                   30.0, 35, 15.0) == RLGD_ERR_NULL);
-    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 7, r, 5.0, 1e-4, 16384, 206, 16,
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 0, 7, r, 5.0, 1e-4, 16384, 206, 16,
                                   30.0, 35, 15.0) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 8, r, 0.0, 1e-4, 16384, 206, 16,
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 0, 8, r, 0.0, 1e-4, 16384, 206, 16,
                                   30.0, 35, 15.0) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 8, r, NAN, 1e-4, 16384, 206, 16,
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 0, 8, r, NAN, 1e-4, 16384, 206, 16,
                                   30.0, 35, 15.0) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, -1, 16,
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 0, 8, r, 5.0, 1e-4, 16384, -1, 16,
                                   30.0, 35, 15.0) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 0,
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 0, 8, r, 5.0, 1e-4, 16384, 206, 0,
                                   30.0, 35, 15.0) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 16,
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 0, 8, r, 5.0, 1e-4, 16384, 206, 16,
                                   30.0, 0, 15.0) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 16,
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 0, 8, r, 5.0, 1e-4, 16384, 206, 16,
                                   30.0, RLGD_IQ_MAX_WINDOW + 1, 15.0) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 16,
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 0, 8, r, 5.0, 1e-4, 16384, 206, 16,
                                   30.0, 35, 0.0) == RLGD_ERR_RANGE);
+    {
+        double bad[8] = {0, 0, 0, -1.0, 0, 0, 0, 0}; /* a negative variance */
+        CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, bad, 8, r, 5.0, 1e-4, 16384, 206,
+                                      16, 30.0, 35, 15.0) == RLGD_ERR_RANGE);
+    }
     for (i = 0; i < 64; ++i) asym[i] = p8[i];
     asym[1] += 1e-3; /* not a covariance */
-    CHECK(rlgd_iqpipe_set_agility(&p, 1, asym, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 16,
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, asym, 64, q8, inflate8, 0, 8, r, 5.0, 1e-4, 16384, 206, 16,
                                   30.0, 35, 15.0) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 8, r, 5.0, 1e-4, 16384, 206, 16,
+    CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 0, 8, r, 5.0, 1e-4, 16384, 206, 16,
                                   30.0, 35, 15.0) == RLGD_OK);
 
     rlgd_iqpipe_process(&quiet, z, NSAMP, zl2, 0, 0, 0, 0);
@@ -107,7 +112,7 @@ static void test_agility(const double *h)
         for (i = 0; i < NSAMP; ++i) same &= (st2[i] == zl[i]);
         CHECK(same);
     }
-    CHECK(rlgd_iqpipe_set_agility(&p, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0) == RLGD_OK);
+    CHECK(rlgd_iqpipe_set_agility(&p, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0) == RLGD_OK);
     rlgd_iqpipe_reset(&p);
     rlgd_iqpipe_process(&p, z, NSAMP, st2, 0, 0, 0, 0);
     {

@@ -282,9 +282,10 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_iqpipe_init_checked": (i, [key, size, p, _c_double_p, i,
                                          ctypes.POINTER(IQKFConfig), _c_double_p, i]),
         "rlgd_iqpipe_reset": (v, [p]),
-        "rlgd_iqpipe_set_agility": (i, [p, i, _c_double_p, i, _c_double_p, _c_double_p, i,
-                                        ctypes.c_double, ctypes.c_double, ctypes.c_double, i, i,
-                                        i, ctypes.c_double, i, ctypes.c_double]),
+        "rlgd_iqpipe_set_agility": (i, [p, i, _c_double_p, i, _c_double_p, _c_double_p,
+                                        _c_double_p, i, ctypes.c_double, ctypes.c_double,
+                                        ctypes.c_double, i, i, i, ctypes.c_double, i,
+                                        ctypes.c_double]),
         "rlgd_iqpipe_agile_events": (i64, [p]),
         "rlgd_iqpipe_agile_samples": (i64, [p]),
         "rlgd_iqpipe_agile_aborts": (i64, [p]),
@@ -751,12 +752,13 @@ class IQPipeline(_CoreObject):
         if ag is not None:
             n = len(self._gain)
             self._agility = [np.ascontiguousarray(ag[k], dtype=np.float64)
-                             for k in ("p_quiet", "q", "inflate")]
-            p_quiet, q, inflate = self._agility
+                             for k in ("p_quiet", "q", "inflate", "manoeuvre")]
+            p_quiet, q, inflate, manoeuvre = self._agility
             sigma = ag["sigma"] if agile_sigma is None else agile_sigma
             status = self._lib.rlgd_iqpipe_set_agility(
                 self._address, 1, _ptr(p_quiet, ctypes.c_double), p_quiet.size,
-                _ptr(q, ctypes.c_double), _ptr(inflate, ctypes.c_double), n, ag["r"], sigma,
+                _ptr(q, ctypes.c_double), _ptr(inflate, ctypes.c_double),
+                _ptr(manoeuvre, ctypes.c_double), n, ag["r"], sigma,
                 ag["tol"], ag["max_len"], ag["holdoff"], ag["max_triggers"],
                 ag["twin_sigma"], ag["window"], ag["spike_sigma"])
             _check(self._lib, status, "rlgd_iqpipe_set_agility")

@@ -54,6 +54,12 @@ DEFAULT_IQ = defaults(KalmanIQSettings)
 #: 5 ms is 19 pulses/sample^2 at 4 kHz and 0.466 arcsec/pulse; repeated triggers add more).
 AGILE_INFLATE = (30.0, 30.0, 20.0, 2.0)
 
+#: ... and the standard deviations per sample added to the body's random walks for a window after
+#: each trigger (angle, rate, acceleration, jerk): a shock's edge (5-10 ms) outlasts one trigger's
+#: inflation, and without it the quiet body's fixed jerk left its changes to the dither estimate
+#: (200 deg/s with 10 ms edges: 6.4 pulses, 2.4 still 20 ms after; with it 4.5 and 0.6).
+AGILE_MANOEUVRE = (0.0, 0.0, 1.0, 0.3)
+
 #: Agility ends when every gain is within this fraction of the largest steady-state gain ...
 AGILE_GAIN_TOL = 1e-4
 
@@ -363,9 +369,12 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     if agile:
         inflate = np.zeros(F.shape[0])
         inflate[:nb] = np.square(AGILE_INFLATE[:nb])
+        manoeuvre = np.zeros(F.shape[0])
+        manoeuvre[:nb] = np.square(AGILE_MANOEUVRE[:nb])
         rho = float(np.max(np.abs(np.linalg.eigvals(F - np.outer(K, H) @ F))))
         holdoff = int(min(math.ceil(math.log(AGILE_ARM_DECAY) / math.log(rho)), 1 << 20))
-        agility = {"p_quiet": 0.5 * (P + P.T), "q": np.array(qdiag), "inflate": inflate, "r": r,
+        agility = {"p_quiet": 0.5 * (P + P.T), "q": np.array(qdiag), "inflate": inflate,
+                   "manoeuvre": manoeuvre, "r": r,
                    "sigma": sigma, "tol": AGILE_GAIN_TOL, "max_len": AGILE_MAX_SAMPLES,
                    "holdoff": holdoff, "max_triggers": AGILE_MAX_TRIGGERS,
                    "twin_sigma": AGILE_TWIN_SIGMA,
@@ -396,7 +405,7 @@ def agility_check(design: IQDesign, triggers=(1, 4, 16)) -> list[dict]:
         raise InputError("the design has no agility (iq_agile=False)")
     F, H, r = design.F, design.H, ag["r"]
     n = design.num_states
-    Q = np.diag(ag["q"])
+    Q, Qm = np.diag(ag["q"]), np.diag(ag["manoeuvre"])
     Pq = ag["p_quiet"]
     tol = ag["tol"] * float(np.max(np.abs(design.gain)))
     Lq = la.cholesky(Pq, lower=True)
@@ -408,7 +417,7 @@ def agility_check(design: IQDesign, triggers=(1, 4, 16)) -> list[dict]:
             ph = P @ H
             K = ph / float(H @ ph + r)
             Phi = F @ (np.eye(n) - np.outer(K, H)) @ Phi
-            P = F @ (P - np.outer(K, ph)) @ F.T + Q
+            P = F @ (P - np.outer(K, ph)) @ F.T + Q + (Qm if k + 1 < ag["window"] else 0.0)
             P = 0.5 * (P + P.T)
             if np.all(np.abs(K - design.gain) <= tol):
                 break
@@ -483,6 +492,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
             if P is not None:
                 P = F @ P @ F.T
                 P = 0.5 * (P + P.T) + np.diag(ag["q"])   # symmetric, as the C core keeps it
+                if agile_len < ag["window"]:              # within a window of the last trigger
+                    P = P + np.diag(ag["manoeuvre"])
                 s_k = float(H @ P @ H + ag["r"])
                 xq = F @ xq
                 eq = zr[k] - H @ xq
