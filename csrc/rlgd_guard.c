@@ -330,24 +330,36 @@ static inline void guarded_run(rlgd_guard *g, void *method, size_t size, const i
     }
 }
 
+/* What the block forms write, and for rlgd_demod how. */
 typedef struct {
-    double *zero_lag, *fir, *stripped, *phasor, *omega;
-} iqpipe_io;
+    const double *pickoff;                /* rlgd_demod's reference (n), or NULL */
+    double *zero_lag, *fir, *stripped;    /* n each, or NULL */
+    double *pairs;                        /* 2n: the phasor (pI, pQ) or the gains, or NULL */
+    double *omega;                        /* n (kalman-iq), or NULL */
+    int late_zl, has_gains;               /* rlgd_demod: the zero-lag output is delayed; gains */
+} block_io;
+
+static void write_row(const block_io *io, int64_t i, double zero_lag, double fir, double stripped,
+                      double a, double b)
+{
+    if (io->zero_lag) io->zero_lag[i] = zero_lag;
+    if (io->fir) io->fir[i] = fir;
+    if (io->stripped) io->stripped[i] = stripped;
+    if (io->pairs) {
+        io->pairs[2 * i] = a;
+        io->pairs[2 * i + 1] = b;
+    }
+}
 
 static void iqpipe_step(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
                         double origin, double late)
 {
-    const iqpipe_io *io = (const iqpipe_io *)io_;
+    const block_io *io = (const block_io *)io_;
     rlgd_iqpipe_output o;
     rlgd_iqpipe_step((rlgd_iqpipe *)method, fed, &o);
     if (mode != STEP_WRITE) return;
-    if (io->zero_lag) io->zero_lag[i] = origin + (double)o.zero_lag;
-    if (io->fir) io->fir[i] = late + (double)o.fir;
-    if (io->stripped) io->stripped[i] = origin + (double)o.stripped;
-    if (io->phasor) {
-        io->phasor[2 * i] = (double)o.pI;
-        io->phasor[2 * i + 1] = (double)o.pQ;
-    }
+    write_row(io, i, origin + (double)o.zero_lag, late + (double)o.fir,
+              origin + (double)o.stripped, (double)o.pI, (double)o.pQ);
     if (io->omega) io->omega[i] = (double)o.omega;
 }
 
@@ -356,63 +368,44 @@ void rlgd_guard_iqpipe_process(rlgd_guard *g, rlgd_iqpipe *p, const rlgd_count *
                                double *stripped, double *phasor, double *omega,
                                unsigned char *rejected)
 {
-    const iqpipe_io io = {zero_lag, fir, stripped, phasor, omega};
+    const block_io io = {0, zero_lag, fir, stripped, phasor, omega, 0, 0};
     /* the prediction is the estimator's own: after a replay, the spare's, copied into p */
     guarded_run(g, p, sizeof *p, &p->started, &p->kf, z, gaps, n, rejected, iqpipe_step, &io);
 }
 
-typedef struct {
-    double *zero_lag, *fir, *stripped, *gains;
-} pipeline_io;
-
 static void pipeline_step(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
                           double origin, double late)
 {
-    const pipeline_io *io = (const pipeline_io *)io_;
+    const block_io *io = (const block_io *)io_;
     rlgd_pipeline_output o;
     rlgd_pipeline_step((rlgd_pipeline *)method, fed, &o);
     if (mode != STEP_WRITE) return;
-    if (io->zero_lag) io->zero_lag[i] = origin + (double)o.zero_lag;
-    if (io->fir) io->fir[i] = late + (double)o.fir;
-    if (io->stripped) io->stripped[i] = origin + (double)o.stripped;
-    if (io->gains) {
-        io->gains[2 * i] = (double)o.w1;
-        io->gains[2 * i + 1] = (double)o.w2;
-    }
+    write_row(io, i, origin + (double)o.zero_lag, late + (double)o.fir,
+              origin + (double)o.stripped, (double)o.w1, (double)o.w2);
 }
 
 void rlgd_guard_pipeline_process(rlgd_guard *g, rlgd_pipeline *p, const rlgd_count *z,
                                  const int64_t *gaps, int64_t n, double *zero_lag, double *fir,
                                  double *stripped, double *gains, unsigned char *rejected)
 {
-    const pipeline_io io = {zero_lag, fir, stripped, gains};
+    const block_io io = {0, zero_lag, fir, stripped, gains, 0, 0, 0};
     guarded_run(g, p, sizeof *p, &g->started, &g->predictor, z, gaps, n, rejected, pipeline_step,
                 &io);
 }
 
-typedef struct {
-    const double *pickoff;
-    double *zero_lag, *fir, *stripped, *gains;
-    int late_zl, has_gains;
-} demod_io;
-
 static void demod_step(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
                        double origin, double late)
 {
-    const demod_io *io = (const demod_io *)io_;
+    const block_io *io = (const block_io *)io_;
     rlgd_demod *p = (rlgd_demod *)method;
     rlgd_demod_output o;
     /* a bridged sample gets a pickoff of 0 */
     rlgd_demod_step(p, fed, io->pickoff && mode != STEP_BRIDGE ? (rlgd_real)io->pickoff[i] : 0, &o);
     if (mode != STEP_WRITE) return;
-    if (io->zero_lag) io->zero_lag[i] = (io->late_zl ? late : origin) + (double)o.zero_lag;
-    if (io->fir) io->fir[i] = p->use_fir ? late + (double)o.fir : (double)NAN;
-    if (io->stripped)
-        io->stripped[i] = (io->has_gains || !io->late_zl ? origin : late) + (double)o.stripped;
-    if (io->gains) {
-        io->gains[2 * i] = io->has_gains ? (double)o.g1 : (double)NAN;
-        io->gains[2 * i + 1] = io->has_gains ? (double)o.g2 : (double)NAN;
-    }
+    write_row(io, i, (io->late_zl ? late : origin) + (double)o.zero_lag,
+              p->use_fir ? late + (double)o.fir : (double)NAN,
+              (io->has_gains || !io->late_zl ? origin : late) + (double)o.stripped,
+              io->has_gains ? (double)o.g1 : (double)NAN, io->has_gains ? (double)o.g2 : (double)NAN);
 }
 
 void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
@@ -421,12 +414,12 @@ void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
                               unsigned char *rejected)
 {
     const int m_ = p->config.method;
-    demod_io io;
+    block_io io = {0, 0, 0, 0, 0, 0, 0, 0};
     io.pickoff = pickoff;
     io.zero_lag = zero_lag;
     io.fir = fir;
     io.stripped = stripped;
-    io.gains = gains;
+    io.pairs = gains;
     io.has_gains = m_ == RLGD_METHOD_KALMAN || m_ == RLGD_METHOD_LMS || m_ == RLGD_METHOD_RLS ||
                    m_ == RLGD_METHOD_NOTCH;
     /* the outputs that are the angle of sample k - D (the FIR; the FIR of the notched counts)
