@@ -311,7 +311,10 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         rlgd_real sv = kf->s_quiet;
         if (kf->agile) {
             rlgd_real *p = kf->p, *xq = kf->xq, eq;
-            const int manoeuvring = kf->agile_len < kf->window; /* within a window of a trigger */
+            /* within a window of a trigger, and the body really moving: the fixed-gain filter
+             * beside left behind (what the twin test of an abandoned episode asks, below) */
+            const int manoeuvring =
+                kf->agile_len < kf->window && kf->eq2 > kf->twin_limit2 * (rlgd_real)kf->eq_count;
             for (i = 0; i < n; ++i) apply_f(kf, p + i, n);     /* P <- F P */
             for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1); /* P <- P F' */
             for (i = 0; i < n; ++i) {                          /* symmetric again, + Q */

@@ -435,7 +435,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
             if P is not None:
                 P = F @ P @ F.T
                 P = 0.5 * (P + P.T) + np.diag(ag["q"])   # symmetric, as the C core keeps it
-                if agile_len < ag["window"]:              # within a window of the last trigger
+                if agile_len < ag["window"] and eq2 > twin2 * eq_n:  # a window, the body moving
                     P = P + np.diag(ag["manoeuvre"])
                 s_k = float(H @ P @ H + ag["r"])
                 xq = F @ xq
