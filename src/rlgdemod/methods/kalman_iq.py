@@ -126,8 +126,9 @@ class IQDesign:
     dropped : list of str
         Tones left out of the model, with the reason.
     agility : dict or None
-        ``rlgd_iqkf_set_agility``'s arguments (``p_quiet``, ``q``, ``inflate``, ``r``, ``sigma``,
-        ``tol``, ``max_len``, ``holdoff``, ``max_triggers``) and the closed loop's spectral radius, or None when
+        ``rlgd_iqkf_set_agility``'s arguments (``p_quiet``, ``q``, ``inflate``, ``manoeuvre``,
+        ``r``, ``sigma``, ``tol``, ``max_len``, ``holdoff``, ``max_triggers``) and the closed
+        loop's spectral radius, or None when
         ``iq_agile`` is off.
     """
 
