@@ -103,6 +103,19 @@ def test_a_released_onset_leaves_every_output_as_without_the_guard_bit_for_bit()
         np.testing.assert_array_equal(a.stripped, b.stripped)
 
 
+def test_a_provisional_sample_at_a_chunk_boundary_streams_as_one_pass():
+    # the held onset is the last sample of a chunk: the spare copy (in the guard's state) carries
+    # the method fed its count over to the next chunk, whose first sample releases it
+    rec = simulate("shock", seconds=4.0, seed=1, shocks=1, shock_at_s=[2.5])
+    kw = dict(fs=rec.fs, counter_bits=rec.counter_bits, dither_hz=343.0, tune=False, **QUIET)
+    whole = rlgdemod.demodulate(rec.counts, **kw)
+    held = int(np.flatnonzero(whole.rejected)[0])
+    demod = rlgdemod.Demodulator(**kw)
+    parts = [demod.process(c) for c in np.split(rec.counts, [held + 1, held + 2])]
+    np.testing.assert_array_equal(np.concatenate([p.zero_lag for p in parts]), whole.zero_lag)
+    assert demod.settings[0]["read_error_guard"]["released"] == 1
+
+
 def test_without_agility_a_shock_is_not_followed():
     rec = simulate("shock", seconds=4.0, seed=1, shocks=1, shock_at_s=[2.5])
     out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits, iq_agile=False,
