@@ -312,7 +312,8 @@ static inline void guarded_run(rlgd_guard *g, void *method, size_t size, const i
         const int was_started = *started;
         before = g->last_fed;
         fed = rlgd_guard_screen(g, z[i], was_started ? rlgd_iqkf_predict_dz(predictor) : 0, &fl);
-        if (own) rlgd_iqkf_step(predictor, was_started ? (rlgd_real)rlgd_count_diff(fed, before) : 0);
+        if (own)
+            rlgd_iqkf_step(predictor, was_started ? (rlgd_real)rlgd_count_diff(fed, before) : 0);
         if (fl & RLGD_GUARD_REPLAY) memcpy(method, spare, size); /* the held samples were motion */
         if (fl & RLGD_GUARD_PROVISIONAL) {
             /* the spare goes on with the count as read (from the method as it was before the run)
@@ -405,7 +406,8 @@ static void demod_step(const void *io_, void *method, rlgd_count fed, int64_t i,
     write_row(io, i, (io->late_zl ? late : origin) + (double)o.zero_lag,
               p->use_fir ? late + (double)o.fir : (double)NAN,
               (io->has_gains || !io->late_zl ? origin : late) + (double)o.stripped,
-              io->has_gains ? (double)o.g1 : (double)NAN, io->has_gains ? (double)o.g2 : (double)NAN);
+              io->has_gains ? (double)o.g1 : (double)NAN,
+              io->has_gains ? (double)o.g2 : (double)NAN);
 }
 
 void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
