@@ -51,6 +51,33 @@ def test_read_errors_leave_the_default_within_its_targets_on_every_sample(seed):
     assert g["rejected"] == g["read_errors"] == 4 and g["jumps"] == g["released"] == 0
 
 
+@pytest.mark.parametrize("seed", [1, 2])
+def test_read_errors_small_enough_to_be_motion_are_counted_and_leave_no_trace(seed):
+    # 10-50 pulses is within what a body can do in a sample (RLGD_GUARD_MOTION_PULSES: a shock's
+    # onset), so at its own sample the guard cannot tell such a read error from motion: that
+    # sample's output is the method's stepped with the count. The next sample (the counter came
+    # back) makes it a read error, and the method goes on from the state that never saw it.
+    rec = simulate("read_errors", seconds=6.0, seed=seed, read_error_pulses=[10.0, 50.0])
+    out = run(rec)
+    bad = rec.params["read_error_samples"]
+    np.testing.assert_array_equal(np.flatnonzero(out.rejected), bad)
+    g = out.settings[0]["read_error_guard"]
+    assert g["rejected"] == g["read_errors"] == 4 and g["jumps"] == g["released"] == 0
+    e = out.zero_lag - rec.truth
+    keep = after(rec)
+    keep[bad] = False
+    assert np.sqrt(np.mean(e[keep] ** 2)) <= 0.12 and np.max(np.abs(e[keep])) <= 1.0
+    assert np.all(np.abs(e[bad]) <= np.abs(rec.params["read_error_values"]) + 1.0)
+
+
+def test_read_errors_just_beyond_motion_are_held_on_their_own_sample_too():
+    rec = simulate("read_errors", seconds=6.0, seed=3, read_error_pulses=[60.0, 100.0])
+    out = run(rec)
+    e = (out.zero_lag - rec.truth)[after(rec)]
+    assert np.max(np.abs(e)) <= 1.0  # the bad samples included
+    assert out.settings[0]["read_error_guard"]["read_errors"] == 4
+
+
 @pytest.mark.parametrize("method", ["kalman-paper", "fir", "lms", "notch", "integer-period"])
 def test_the_guard_protects_every_method_and_the_fir_yardstick(method):
     rec = simulate("read_errors", seconds=4.0, seed=2)
@@ -123,6 +150,21 @@ def test_slips_are_followed_within_a_pulse_5_ms_after(seed):
         assert e[k + 20:end].max() <= 1.0, (k, rec.params["slip_values"])
     g = out.settings[0]["read_error_guard"]
     assert g["jumps"] == 4 and g["read_errors"] == 0
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+@pytest.mark.parametrize("name", ["static", "slow_tracking"])
+@pytest.mark.parametrize("pulses", [3, -4, 5])
+def test_slips_of_a_few_pulses_are_followed_too(name, pulses, seed):
+    # a slip is held (its innovation jumps beyond the threshold: 7 sigma, at least 2.4 pulses;
+    # its output is the method's with the count, as motion's onset) and followed as a jump: 3 to
+    # 5 pulses were below the former 10 sigma / 3 pulses and went into the estimator as a step
+    # (1.0-1.5 pulses 5 ms after 3 pulses)
+    rec = simulate(name, seconds=4.0, seed=seed, slip_samples=[10000], slip_values=[pulses])
+    out = run(rec)
+    assert np.abs(out.zero_lag - rec.truth)[10020:].max() <= 1.0
+    g = out.settings[0]["read_error_guard"]
+    assert g["read_errors"] == 0 and g["jumps"] <= 1
 
 
 # --------------------------------------------------------------------------------------------------
