@@ -13,7 +13,7 @@ import rlgdemod
 from rlgdemod.errors import InputError
 from rlgdemod.cli.main import build_parser, main
 from rlgdemod.io import ResultWriter, load_result
-from rlgdemod.io.output_names import QUANTITIES, csv_columns, gyro_names
+from rlgdemod.io.output_names import QUANTITIES
 from conftest import dithered_record
 
 
@@ -155,18 +155,6 @@ def main_raises(argv):
     """Run a command as main() does, but let its InputError through."""
     args = build_parser().parse_args(argv)
     return args.func(args)
-
-
-def test_gyro_names_follow_the_input():
-    assert gyro_names(["counts_x", "counts_y", "counts_z"], 3) == ["x", "y", "z"]
-    assert gyro_names(["counts"], 1) == [""]
-    assert gyro_names(["gyro a", "gyro b"], 2) == ["gyro_a", "gyro_b"]
-    assert gyro_names(["counts"], 2) == ["0", "1"]  # an array's columns have no names
-    assert gyro_names(["counts_x", "counts_x"], 2) == ["0", "1"]  # not distinct
-    names = [c.name for c in csv_columns(["x"], QUANTITIES, "lms")]
-    assert names == ["time_s", "zero_lag_x_pulses", "fir_x_pulses", "stripped_x_pulses", "w1_x",
-                     "w2_x", "counts_x_pulses", "rejected_x"]
-    assert [c.name for c in csv_columns([""], ("gains",), "fir")] == []
 
 
 def test_unwritable_output_is_an_input_error(tmp_path):

@@ -9,7 +9,7 @@ Allan deviation and lag search, from :mod:`rlgdemod.metrics.kernels`), so each f
 checked against its metrics table: e.g. ``figure_data_strip_error(a)["err"].std()`` is the table's
 ``strip_err_std``. :func:`envelope` thins a long series for drawing without losing a peak.
 
-Why this module is long (600 lines): it is one table, what each figure shows, one short
+Why this module is long (about 650 lines): it is one table, what each figure shows, one short
 ``figure_data_<name>`` or ``compare_data_<name>`` per figure of :mod:`rlgdemod.viz.figures` over the
 one :class:`GyroData`; it reads side by side with the drawing, figure by figure.
 

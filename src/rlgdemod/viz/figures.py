@@ -32,7 +32,7 @@ The figures (``FIGURES``), for one gyro:
 and, overlaying several methods (:func:`make_compare_figure`, ``COMPARE_FIGURES``): ``cmp_detail``,
 ``cmp_error``, ``cmp_spectrum``, ``cmp_allan``, ``cmp_lag``, ``cmp_gains``.
 
-Why this module is long (about 700 lines): it is one thing, the matplotlib half of every figure,
+Why this module is long (about 740 lines): it is one thing, the matplotlib half of every figure,
 one short ``plot_<name>`` per ``figure_data_<name>`` drawn with one set of private axis helpers,
 colours and styles. Split (the comparison figures apart, say), those helpers would have to become
 a drawing API of their own, with no caller but the figures.
