@@ -359,8 +359,13 @@ def test_compare_figures_overlay_each_methods_metrics(turntable):
     assert lag["lag_samples"]["fir"] == pytest.approx(40.0, abs=0.05)
     fig, det = figures.make_compare_figure("cmp_detail", axes)
     assert set(det["zero_lag_detail"]) == {"kalman", "fir"} and fig is not None
+    # kalman-iq's "gains" are its dither phasor (drawn in its own Fig. 3), fir has none (NaN):
+    # no stripping gains to overlay; a stripper's are
+    assert figures.make_compare_figure("cmp_gains", axes)[0] is None
+    paper = demodulate(counts, fs=kal.fs, method="kalman-paper")
+    axes["paper"] = figure_data.gyro_data(counts, paper, truth)
     fig, gains = figures.make_compare_figure("cmp_gains", axes)
-    assert fig is not None and set(gains["w1"]) == {"kalman"}  # fir: NaN gains, left out
+    assert fig is not None and set(gains["w1"]) == {"paper"}
     fake = figure_data.gyro_data(counts, fir, truth, metrics=mf)
     fake.gains = np.zeros_like(fake.gains)  # a method that reports no gains: nothing to draw
     assert figures.make_compare_figure("cmp_gains", {"peer": fake})[0] is None

@@ -299,6 +299,12 @@ def figure_data_raw(a: GyroData) -> dict:
 GAIN_NAMES = {name: gain_labels(name) for name in REGISTRY}
 
 
+def _is_phasor(method: str) -> bool:
+    """Whether ``method``'s two gains are a dither phasor in pulses (kalman-iq's), not gains."""
+    spec = REGISTRY.get(method)
+    return spec is not None and spec.gain_unit == "pulses"
+
+
 def has_gains(a: GyroData) -> bool:
     """Whether the method reports gains (fir and integer-period give NaN: nothing to draw)."""
     return bool(np.isfinite(a.gains).any())
@@ -311,8 +317,7 @@ def figure_data_gains(a: GyroData) -> dict:
     turning at the dither frequency) gets ``kind`` "phasor" and the dither's envelope and phase
     (:func:`~rlgdemod.viz.dither_motion.phasor_envelope_phase`) instead; else ``kind`` "gains"."""
     last = _last_finite_row(a.gains)
-    spec = REGISTRY.get(a.method)
-    if spec is not None and spec.gain_unit == "pulses":
+    if _is_phasor(a.method):
         return {"gyro": a.gyro, "gyro_label": a.label, "kind": "phasor", "t_s": a.t(),
                 "method": a.method, "settle_s": a.settle / a.fs,
                 **phasor_envelope_phase(a.gains, a.fs, a.dither_hz, a.settle)}
@@ -638,10 +643,12 @@ def compare_data_lag(axes: dict[str, GyroData]) -> dict:
 
 def compare_data_gains(axes: dict[str, GyroData]) -> dict:
     """The two gains of the methods that report any (finite, not all zero): w1, w2 (notch: c,
-    rho, see ``names``)."""
+    rho, see ``names``). A dither phasor (kalman-iq's, pulses, turning at the dither) is no
+    stripping gain: it is left out here (its own Fig. 3 draws its envelope and phase)."""
     first = next(iter(axes.values()))
     keep = {name: a for name, a in axes.items()
-            if has_gains(a) and np.any(np.nan_to_num(a.gains) != 0)}
+            if has_gains(a) and not _is_phasor(a.method)
+            and np.any(np.nan_to_num(a.gains) != 0)}
     return {"gyro": first.gyro, "gyro_label": first.label, "t_s": first.t(), "settle_s": first.settle / first.fs,
             "names": {n: gain_labels(a.method) for n, a in keep.items()},
             "w1": {n: a.gains[:, 0] for n, a in keep.items()},
