@@ -98,3 +98,20 @@ def test_settings_that_do_not_fit_the_run_are_one_line_errors(tmp_path):
     assert code == 2 and "not an rlgdemod settings file" in stderr
     with pytest.raises(rlgdemod.InputError, match="the settings are for 1 gyro"):
         rlgdemod.Demodulator(fs=4000.0, n_gyros=3, settings=str(saved))
+
+
+@pytest.mark.parametrize("method", ["kalman-paper", "lms", "notch", "integer-period"])
+def test_every_method_replays_bit_for_bit_from_its_saved_settings(tmp_path, method):
+    # the band-pass reference (kalman-paper, lms) too: its order found for the spec is saved as
+    # not given (a forced order designs another filter), a measured period as the one measured
+    rec = simulate("three_axes", 3.0, seed=4)
+    src = tmp_path / "rec.npz"
+    np.savez(src, counts=rec.counts, fs=rec.fs)
+    out, saved = tmp_path / "out.npz", tmp_path / "run.json"
+    extra = ["--period-samples", "measure"] if method == "integer-period" else []
+    assert main(["demod", str(src), "-o", str(out), "-q", "--method", method, "--save-settings",
+                 str(saved), *extra]) == 0
+    live = rlgdemod.Demodulator(fs=rec.fs, settings=str(saved))
+    got = np.concatenate([live.process(c).zero_lag
+                          for c in np.array_split(rec.counts, len(rec.counts) // 4)])
+    np.testing.assert_array_equal(got, np.load(out)["zero_lag"])

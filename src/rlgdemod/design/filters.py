@@ -303,7 +303,11 @@ def _design(fs, settings: dict) -> FilterDesign:
              f"dB; at least {MIN_DITHER_ATTENUATION_DB:g} dB are needed (more taps, or a lower "
              f"fir_stop_hz)")
     s["fir_taps"] = int(len(taps))
-    s["bp_order"] = int(sos.shape[0])
+    # bp_order stays as given: None (the smallest order meeting the spec, its -3 dB points from
+    # buttord) designs another band-pass than the same order forced (-3 dB at the pass edges), so
+    # a run's settings given back must say which; the order designed is bandpass_report's
+    if s["bp_order"] is not None:
+        s["bp_order"] = int(s["bp_order"])
     for k in ("fir_pass_hz", "fir_stop_hz", "bp_pass_width_hz", "bp_stop_width_hz", "bp_pass_db",
               "bp_stop_db"):
         s[k] = float(s[k])
