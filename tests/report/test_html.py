@@ -346,7 +346,10 @@ def test_compare_report_overlays_any_dict_of_results(tmp_path):
     results = {"kalman": kal, "fir alone": demodulate(counts, fs=rec.fs, method="fir")}
     path = write_compare_report(tmp_path, counts, results, rec.truth)
     page = Page(path.read_text())
-    assert {img["id"] for img in page.images} == {f"fig-0-{n}" for n in figures.COMPARE_FIGURES}
+    # every comparison figure but the gains: kalman-iq's are its dither phasor (its own Fig. 3),
+    # the FIR has none
+    assert {img["id"] for img in page.images} == {f"fig-0-{n}" for n in figures.COMPARE_FIGURES
+                                                  if n != "cmp_gains"}
     m = json.loads((tmp_path / "metrics.json").read_text())
     assert list(m) == ["kalman", "fir alone"]
     for col, name in enumerate(results):
