@@ -171,8 +171,10 @@ def test_slips_of_a_few_pulses_are_followed_too(name, pulses, seed):
 # missing samples
 
 
-@pytest.mark.parametrize("seed", [1, 2, 3])
+@pytest.mark.parametrize("seed", [1, 2, 3, 5])
 def test_gaps_of_up_to_20_samples_are_bridged(seed):
+    # seed 5: the gaps in the tuning window moved q_b 3e-4 and 1e-3 by 1 % of their scores, and the
+    # first, chosen, gave 1.02 pulses at 4.75 s, past the window (tuning's TIE_FRACTION: 0.73)
     rec = simulate("dropped_samples", seconds=6.0, seed=seed, drop_length_samples=[15, 20])
     out = run(rec)
     assert out.zero_lag.shape == rec.counts.shape  # one output per input sample
