@@ -167,6 +167,30 @@ def test_slips_of_a_few_pulses_are_followed_too(name, pulses, seed):
     assert g["read_errors"] == 0 and g["jumps"] <= 1
 
 
+@pytest.mark.parametrize("seed", [1, 2])
+@pytest.mark.parametrize("pulses", [5, -5])
+def test_a_5_pulse_slip_under_strong_noise_injection_is_held_as_a_jump(pulses, seed):
+    rec = simulate("noise_strong", seconds=4.0, seed=seed, slip_samples=[10000],
+                   slip_values=[pulses])
+    out = run(rec)
+    g = out.settings[0]["read_error_guard"]
+    assert g["jumps"] == 1 and g["read_errors"] == 0 and g["released"] == 0
+    assert out.rejected[10000] and out.rejected.sum() == 1
+
+
+@pytest.mark.xfail(strict=True, reason="issue 10's slip target under strong noise injection: "
+                   "3-4 pulses are not held (the innovations' own peaks, section 8.3), and the "
+                   "model tuning picks for a held 5-pulse slip gives 1.07-1.42 pulses")
+@pytest.mark.parametrize("seed", [1, 2])
+def test_slips_of_3_to_5_pulses_under_strong_noise_injection_within_a_pulse(seed):
+    worst = 0.0
+    for pulses in (3, -4, 5):
+        rec = simulate("noise_strong", seconds=4.0, seed=seed, slip_samples=[10000],
+                       slip_values=[pulses])
+        worst = max(worst, np.abs(run(rec).zero_lag - rec.truth)[10020:].max())
+    assert worst <= 1.0
+
+
 # --------------------------------------------------------------------------------------------------
 # missing samples
 

@@ -166,6 +166,10 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     the chosen model allows: the candidate with the same dither model and a more agile body that
     explains the innovations best is taken instead when it is better by more than ``NLL_MARGIN``.
 
+    Candidates within ``TIE_FRACTION`` of the best score, with its dither model and a body between
+    its and :data:`Q_BODY_SAFE`, are a tie: the most agile body of them is the FIR-aligned choice
+    (equal inside the window, it follows a harder manoeuvre beyond it).
+
     Candidates run with agility at ``TUNE_AGILE_SIGMA`` (only a shock starts an episode), and no
     sample near a shock is scored (:func:`shock_free`): the FIR cannot follow one.
 
