@@ -622,15 +622,16 @@ def test_demod_reads_a_csv_with_comments_and_takes_fs_from_one(tmp_path):
 
 def test_demod_names_the_file_and_the_default_column_in_its_errors(tmp_path):
     p = tmp_path / "ig.csv"
-    p.write_text("index,gyro\n" + "".join(f"{i},{i % 7}\n" for i in range(8000)))
+    # (a time or sample-number column, "index", "time_s", is never the counts by default)
+    p.write_text("level,gyro\n" + "".join(f"{i},{i % 7}\n" for i in range(8000)))
     line = one_line_error(*run("demod", "--fs", "4000", p, "-o", tmp_path / "o.npz")[::2])
-    assert line.startswith(f"rlgdemod: error: {p}: column 'index' (the first; choose one with "
+    assert line.startswith(f"rlgdemod: error: {p}: column 'level' (the first; choose one with "
                            f"--column): ")
     assert "dither" in line
     q = tmp_path / "tc.csv"
-    q.write_text("time_s,gyro\n" + "".join(f"{i / 4000},{i}\n" for i in range(8000)))
+    q.write_text("angle,gyro\n" + "".join(f"{i / 4000},{i}\n" for i in range(8000)))
     line = one_line_error(*run("demod", "--fs", "4000", q, "-o", tmp_path / "o.npz")[::2])
-    assert "column 'time_s' (the first; choose one with --column): sample 1 is not a whole " \
+    assert "column 'angle' (the first; choose one with --column): sample 1 is not a whole " \
            "number of pulses (0.00025)" in line
     assert "np.float64" not in line
 

@@ -271,7 +271,8 @@ def test_column_of_a_1d_array_and_of_a_raw_dump(tmp_path, counts):
         open_counts(p, column="1")
     r = tmp_path / "c.i32"
     counts.astype("<i4").tofile(r)
-    with pytest.raises(InputError, match=r"c\.i32: column '1': a raw int32 dump is one axis"):
+    # a raw dump's columns are its --axes (interleaved), here one
+    with pytest.raises(InputError, match=r"c\.i32: no column 1; the array has one axis"):
         open_counts(r, column="1")
 
 
@@ -328,9 +329,12 @@ def test_csv_defaults_to_its_counts_columns(tmp_path, counts):
 def test_csv_errors_name_the_column_taken_by_default(tmp_path):
     p = tmp_path / "t.csv"
     p.write_text("time_s,gyro\n" + "".join(f"{i / 4000},{i}\n" for i in range(10)))
+    src = open_counts(p)  # a time column is not the counts: it gives the rate
+    assert src.columns == ["gyro"] and src.timebase.fs == 4000.0
+    p.write_text("angle,gyro\n" + "".join(f"{i / 4000},{i}\n" for i in range(10)))
     with pytest.raises(InputError) as e:
         open_counts(p).read()
-    assert str(e.value).endswith("t.csv: column 'time_s' (the first; choose one with --column): "
+    assert str(e.value).endswith("t.csv: column 'angle' (the first; choose one with --column): "
                                  "sample 1 is not a whole number of pulses (0.00025); scale an "
                                  "interpolating counter to integer units first")
     p.write_text("a,b\n1,x\n")

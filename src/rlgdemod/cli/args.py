@@ -6,13 +6,19 @@ settings as flags, and reading them back (:func:`settings_from_args`, :func:`fs_
 from __future__ import annotations
 
 import argparse
+import sys
 
 from rlgdemod.api import DEFAULT_METHOD, check_sample_rate
 from rlgdemod.errors import InputError
+from rlgdemod.io.checks import dither_findings
+from rlgdemod.io.rawfile import BYTE_ORDERS
+from rlgdemod.io.readers import INPUT_FORMATS, RAW_FORMATS, open_counts
+from rlgdemod.io.samplerate import gap_warning, resolve_sample_rate
 from rlgdemod.settings import SETTINGS, cli_help
 
 __all__ = ["CommandParser", "add_setting_arguments", "add_input_arguments", "method_from_args",
-           "fir_combination_choice", "fs_from_args", "settings_from_args", "SETTING_HELP"]
+           "fir_combination_choice", "fs_from_args", "settings_from_args", "SETTING_HELP",
+           "open_input", "warn", "check_dither_found", "record_warnings"]
 
 #: Settings that take a value on the command line, with their help text (units and defaults
 #: included): generated from the settings registry (rlgdemod.settings), so they cannot disagree.
@@ -48,16 +54,32 @@ def add_setting_arguments(parser: argparse.ArgumentParser) -> None:
 def add_input_arguments(parser: argparse.ArgumentParser) -> None:
     """How to read a recording and which method: shared by ``demod`` and ``report``."""
     parser.add_argument("--fs", type=float, default=None, help="sample rate, Hz (default: the "
-                        "file's: .npz fs, a CSV's '# fs=' comment; required for other files)")
-    parser.add_argument("--format", choices=["npy", "npz", "csv", "int16", "int32", "int64"],
-                        help="input format (default: from the extension)")
-    parser.add_argument("--column", help="CSV column(s) by name or 0-based index, or the "
-                        ".npy/.npz array's columns (gyros) by index; a comma list for several gyros "
-                        "(default: a CSV's 'counts', or counts_0, counts_1... or counts_x..., else "
-                        "its first column; an array's every column)")
+                        "file's: an .npz's or .mat's fs, a CSV's '# fs=' comment, an HDF5 'fs' "
+                        "attribute, else the step of its time column (time_s, t...); required "
+                        "for other files; a file's rate that disagrees is a warning)")
+    parser.add_argument("--format", choices=list(INPUT_FORMATS), metavar="FORMAT",
+                        help="input format: " + ", ".join(INPUT_FORMATS) + " (default: from the "
+                        "extension: .npy .npz .csv .mat .h5 .hdf5, raw .i8 .i16 .i32 .i64 .u8 "
+                        ".u16 .u32 .u64)")
+    if "--axes" not in parser._option_string_actions:  # export-c has its own, used the same way
+        parser.add_argument("--axes", type=int, default=None, metavar="N",
+                            help="a raw dump holds N axes interleaved, one word of each per "
+                            "sample (default 1)")
+    parser.add_argument("--byte-order", choices=list(BYTE_ORDERS), default=None,
+                        help="a raw dump's words (default little)")
+    parser.add_argument("--variable", metavar="NAME",
+                        help="the array of a .mat, .h5 (a dataset's path) or .npz file that holds "
+                        "the counts (default: 'counts', else the only numeric one; the ones there "
+                        "are listed when it is missing or unclear)")
+    parser.add_argument("--column", help="CSV column(s) by name or 0-based index, or an array's "
+                        "columns (gyros) by index; a comma list for several gyros (default: a "
+                        "CSV's 'counts', or counts_0, counts_1... or counts_x..., else its first "
+                        "column that is not a time; an array's every column)")
     parser.add_argument("--counter-bits", type=int, default=None,
-                        help="the counts wrap at this width: unwrap them (default for raw dumps "
-                        "and .npy/.npz integers narrower than 64 bits: their samples' width)")
+                        help="the counts wrap at this width: unwrap them; 64: they never wrap "
+                        "(default for raw dumps and integer arrays narrower than 64 bits: their "
+                        "samples' width; other counts are taken as unwrapped, and jumps of a "
+                        "counter's width in them are an error)")
     parser.add_argument("--method", default=None, help="demodulation method: kalman-iq "
                         "(default), kalman-paper (the seed paper's, alias kalman), fir, "
                         "integer-period, lms, rls, notch")
@@ -83,19 +105,63 @@ def method_from_args(args) -> tuple[str, bool | None]:
     return method, {"default": None, "on": True, "off": False}[fir_combination_choice(args)]
 
 
+def open_input(args, path=None):
+    """The recording ``path`` (default ``args.input``) opened as the input flags say: every
+    command reads its input through here."""
+    return open_counts(args.input if path is None else path, fmt=getattr(args, "format", None),
+                       column=getattr(args, "column", None),
+                       counter_bits=getattr(args, "counter_bits", None),
+                       axes=getattr(args, "axes", None),
+                       byte_order=getattr(args, "byte_order", None),
+                       variable=getattr(args, "variable", None),
+                       time_column=getattr(args, "time_column", None),
+                       time_unit=getattr(args, "time_unit", None))
+
+
+def warn(src, messages=()) -> None:
+    """New warnings kept in ``src.warnings`` (for the result's settings), and every one not yet
+    shown (the reader's too) printed on stderr, one line each."""
+    for text in messages:
+        if text and text not in src.warnings:
+            src.warnings.append(text)
+    for text in src.warnings[src.warnings_shown:]:
+        print(f"rlgdemod: warning: {text}", file=sys.stderr)
+    src.warnings_shown = len(src.warnings)
+
+
 def fs_from_args(args, src) -> float:
-    """The sample rate: ``--fs``, else the file's; checked (finite, > 0), and the file named when
-    its own ``fs`` is the bad one, or when it has none and no ``--fs`` is given."""
+    """The sample rate by the one rule of :func:`rlgdemod.io.samplerate.resolve_sample_rate`
+    (``--fs``, the file's ``fs``, its time column), checked (finite, > 0), the file named when its
+    own ``fs`` is the bad one; the warnings it gives are printed (:func:`warn`)."""
     if args.fs is not None:
-        return check_sample_rate(args.fs)
-    if src.fs is None:
-        raise InputError(f"{src.path}: the file does not say its sample rate (an .npz's fs, a "
-                         f"CSV's '# fs=' comment): give it with --fs HZ")
-    try:
-        return check_sample_rate(src.fs)
-    except InputError as e:
-        raise InputError(f"{src.path}: {e} (the file's own fs; give the right one with --fs HZ)") \
-            from None
+        check_sample_rate(args.fs)
+    stored = src.fs
+    if stored is not None and args.fs is None:
+        try:
+            check_sample_rate(stored)
+        except InputError as e:
+            raise InputError(f"{src.path}: {e} (the file's own fs; give the right one with --fs "
+                             f"HZ)") from None
+    fs, notes, _ = resolve_sample_rate(src.path, args.fs, stored, src.timebase)
+    fs = check_sample_rate(fs)
+    if getattr(args, "time_column", None) is None:
+        notes.append(gap_warning(src.path, src.timebase, fs))
+    warn(src, notes)
+    return fs
+
+
+def check_dither_found(src, settings) -> None:
+    """The detected dither checked against real gyros' (:func:`~rlgdemod.io.checks.dither_findings`:
+    an error for an amplitude no gyro has, warnings printed), after configuration."""
+    warn(src, dither_findings(settings, str(src.where), raw_dump=src.fmt in RAW_FORMATS))
+
+
+def record_warnings(src, settings) -> None:
+    """The input's warnings into each gyro's ``settings["warnings"]`` (a list of lines)."""
+    for s in settings:
+        if isinstance(s, dict) and src.warnings:
+            have = s.setdefault("warnings", [])
+            have.extend(w for w in src.warnings if w not in have)
 
 
 def settings_from_args(args) -> dict:

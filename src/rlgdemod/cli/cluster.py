@@ -126,7 +126,8 @@ def source_array(src, args, chunk_samples: int):
     from dask import delayed
 
     path = str(src.path.resolve())
-    opener = {"fmt": args.format, "column": args.column, "counter_bits": args.counter_bits}
+    opener = {"fmt": args.format, "column": args.column, "counter_bits": args.counter_bits,
+              "axes": getattr(args, "axes", None), "byte_order": getattr(args, "byte_order", None)}
     shape_tail = () if src.n_axes == 1 else (src.n_axes,)
     parts = []
     for b in range(0, src.n_samples, chunk_samples):

@@ -17,10 +17,10 @@ from pathlib import Path
 
 import numpy as np
 
-from rlgdemod.cli.args import add_setting_arguments, settings_from_args
+from rlgdemod.cli.args import add_setting_arguments, fs_from_args, open_input, settings_from_args
 from rlgdemod.core.counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
-from rlgdemod.io.readers import load_signal, open_counts
+from rlgdemod.io.readers import load_signal
 from rlgdemod.metrics.comparison import compare, simulated_pickoff
 from rlgdemod.report.html import write_compare_report
 from rlgdemod.sim.simulator import list_scenarios, simulate
@@ -103,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
                              f"a file")
         if args.pickoff_sim:
             raise InputError("--pickoff-sim is for a scenario; give a FILE's pickoff with --pickoff")
-        src = open_counts(path, column=args.column, counter_bits=args.counter_bits)
+        src = open_input(args, path)
         if src.n_axes != 1:
             raise InputError(f"{path}: {src.n_axes} axes; compare one at a time (--column)")
         counts = src.read()
@@ -113,9 +113,7 @@ def run(args: argparse.Namespace) -> int:
             if arr is not None and arr.shape != counts.shape:
                 raise InputError(f"{name}: {what} has shape {arr.shape}, {path} has "
                                  f"{counts.shape}")
-        if args.fs is None and src.fs is None:
-            raise InputError(f"{path}: the file does not say its sample rate: give it with --fs HZ")
-        fs = args.fs if args.fs is not None else src.fs
+        fs = fs_from_args(args, src)  # the rule of every command (io.samplerate)
         if truth is not None:  # a simulated truth is not wrapped: onto the unwrapped counts' scale
             truth = truth_on_counter_scale(truth, counts[:1], src.counter_bits)
         table = compare(counts, truth=truth, fs=fs, methods=args.methods, pickoff=pickoff,

@@ -16,11 +16,11 @@ from pathlib import Path
 import numpy as np
 
 from rlgdemod.api import Demodulator, check_sample_rate
-from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_from_args, method_from_args,
+from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, check_dither_found,
+                               fs_from_args, method_from_args, open_input, record_warnings,
                                settings_from_args)
 from rlgdemod.cli import cluster as cli_cluster
 from rlgdemod.errors import InputError
-from rlgdemod.io.readers import open_counts
 from rlgdemod.io.writers import ResultWriter
 from rlgdemod.io.pickoff import open_pickoff_column, open_pickoff_file, open_time_column
 from rlgdemod.methods import registry as _methods
@@ -58,8 +58,8 @@ class _Progress:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the ``demod`` arguments to ``parser``."""
-    parser.add_argument("input", metavar="INPUT", help=".npy, .npz, .csv, or a raw counter dump "
-                   "(.i16/.i32/.i64 or --format)")
+    parser.add_argument("input", metavar="INPUT", help=".npy, .npz, .csv, .mat, .h5, or a raw "
+                   "counter dump (.i16, .u32... or --format)")
     parser.add_argument("-o", "--output", required=True, metavar="OUTPUT", help=".npz or .csv")
     add_input_arguments(parser)
     parser.add_argument("--pickoff", metavar="FILE",
@@ -135,8 +135,7 @@ def run(args: argparse.Namespace) -> int:
     if args.fs is not None:
         check_sample_rate(args.fs)
     ResultWriter.check_path(args.output, input_path=args.input)
-    src = open_counts(args.input, fmt=args.format, column=args.column,
-                      counter_bits=args.counter_bits)
+    src = open_input(args)
     fs = fs_from_args(args, src)
     settings = settings_from_args(args)
     method, fir_combination = method_from_args(args)
@@ -180,6 +179,7 @@ def run(args: argparse.Namespace) -> int:
         t_head = None if times is None else _time_values(times.read(len(head)), args, times)
         if demod.needs_data:
             demod.configure(head, where=src.where, t=t_head)
+            check_dither_found(src, demod.settings)
         with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
                           method=method, gain_names=demod.gain_names, input_path=src.path,
                           input_counter_bits=src.counter_bits) as out:
@@ -196,6 +196,7 @@ def run(args: argparse.Namespace) -> int:
                 out.write(res, chunk)
                 done += len(chunk)
                 progress.update(done)
+            record_warnings(src, demod.settings)
             out.set_settings(demod.settings)  # with what the data configured (tuning, tracking)
         progress.close()
     if done != src.n_samples:  # a file that changed under us: say so rather than write less

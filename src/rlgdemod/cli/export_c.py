@@ -16,12 +16,12 @@ import argparse
 from pathlib import Path
 
 from rlgdemod.api import Demodulator, check_sample_rate
-from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_from_args,
+from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, check_dither_found,
+                               fs_from_args, open_input,
                                method_from_args, settings_from_args)
 from rlgdemod.cli.demod import CONFIGURE_MAX_SAMPLES, CONFIGURE_SECONDS
 from rlgdemod.errors import InputError
 from rlgdemod.export.c_config import export_c_from_demodulator
-from rlgdemod.io.readers import open_counts
 
 __all__ = ["add_arguments", "run"]
 
@@ -48,7 +48,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="C identifier the files and symbols are named by (default gyros)")
     parser.add_argument("--axes", type=int, default=None,
                         help="gyro axes without a recording (default 1; a comma-list setting sets "
-                        "it too)")
+                        "it too); with a raw dump, its interleaved axes")
     parser.add_argument("--yardstick", action="store_true",
                         help="also compute the FIR output where the method does not need it")
     add_input_arguments(parser)
@@ -80,10 +80,7 @@ def run(args) -> int:
             dm = Demodulator(fs=fs, method=method, n_gyros=1, fir_combination=zero_lag, **settings)
         where = "settings"
     else:
-        if args.axes is not None:
-            raise InputError("--axes: the recording's columns say how many axes")
-        src = open_counts(args.input, fmt=args.format, column=args.column,
-                          counter_bits=args.counter_bits)
+        src = open_input(args)  # --axes: a raw dump's interleaved axes
         try:
             fs = fs_from_args(args, src)
             first = min(src.n_samples, max(int(CONFIGURE_SECONDS * fs) + 512,
@@ -92,6 +89,7 @@ def run(args) -> int:
                              whole_record=first >= src.n_samples, **settings)
             head = next(src.chunks(first, first_samples=first))
             dm.configure(head, where=src.where)
+            check_dither_found(src, dm.settings)
         finally:
             close = getattr(src, "close", None)
             if close is not None:

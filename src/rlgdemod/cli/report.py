@@ -16,13 +16,14 @@ import argparse
 from pathlib import Path
 
 from rlgdemod.api import demodulate
-from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fir_combination_choice,
+from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, check_dither_found,
+                               fir_combination_choice, open_input, record_warnings,
                                fs_from_args, method_from_args,
                                settings_from_args)
 from rlgdemod.core.counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
 from rlgdemod.io.npz import npz_metadata
-from rlgdemod.io.readers import load_signal, match_shape, open_counts
+from rlgdemod.io.readers import load_signal, match_shape
 from rlgdemod.report.html import MISSING_MATPLOTLIB, check_out_dir, write_report
 
 __all__ = ["add_arguments", "run"]
@@ -77,8 +78,7 @@ def run(args: argparse.Namespace) -> int:
     matplotlib.use("Agg")
 
     check_out_dir(args.output)  # before any work, and named once
-    src = open_counts(args.input, fmt=args.format, column=args.column,
-                      counter_bits=args.counter_bits)
+    src = open_input(args)
     counts = src.read()
     fs = fs_from_args(args, src)
     settings = settings_from_args(args)
@@ -88,6 +88,8 @@ def run(args: argparse.Namespace) -> int:
                             **settings)
     except InputError as exc:  # e.g. no dither found: say in which file
         raise InputError(f"{src.where}: {exc}") from None
+    check_dither_found(src, result.settings)
+    record_warnings(src, result.settings)
 
     truth, truth_from, truth_path, pulse_arcsec = None, None, src.path, args.pulse_arcsec
     if src.fmt == "npz":

@@ -1,6 +1,10 @@
 """The one CSV parser: every CSV file the package reads (counts, a pickoff column, a demodulated
 output, a truth) goes through :func:`csv_data_rows`, so that all of them see the same rows.
 
+The separator and decimal mark are the file's own (:mod:`rlgdemod.io.dialect`: a ``;``-separated
+export with decimal commas reads as a ``,``-separated one), found once when the file is opened;
+fields come out with a decimal point.
+
 Rows: blank lines, rows of empty fields and ``#`` comment lines are skipped wherever they are;
 comments ``# fs=8000 counter_bits=16`` give ``key=value`` pairs (:func:`csv_comment_values`).
 Samples stream through :func:`csv_block` a block at a time (counts, pickoff); a small table of
@@ -23,6 +27,8 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 from rlgdemod.io.checks import counter_bits_value, float_array
+from rlgdemod.io.dialect import CsvDialect, sniff_file
+from rlgdemod.io.samplerate import time_column_kind
 
 __all__ = ["csv_data_rows", "csv_block", "csv_comment_values", "signal_columns", "CsvLayout",
            "csv_columns", "comment_number", "comment_float", "read_csv_table", "csv_column",
@@ -56,13 +62,15 @@ class CsvRows:
     line waits inside it.
     """
 
-    def __init__(self, fh, skip_header: bool = False, comments: list | None = None):
+    def __init__(self, fh, skip_header: bool = False, comments: list | None = None,
+                 dialect: CsvDialect | None = None):
         self._fh = fh
+        self.dialect = dialect if dialect is not None else sniff_file(fh)
         self._comments = comments
         self._header_left = skip_header
         self._number = 0       # lines of the file read so far
         self._where = [0]      # the line the last row ended on
-        self._reader = _csv_rows(fh, self._lines(), self._where)
+        self._reader = _csv_rows(fh, self._lines(), self._where, self.dialect)
 
     def _lines(self):  # comments go before the CSV parser: a quote in one cannot swallow data lines
         for text in self._fh:
@@ -129,7 +137,8 @@ class CsvRows:
             if '"' in "".join(texts):  # quoted fields: the CSV parser decides what a row is
                 n += sum(1 for _ in self.rows_of(first, lines))
             else:  # a row is blank when its fields are all whitespace
-                n += sum(1 for t in texts if t.replace(",", "").strip())
+                sep = self.dialect.delimiter
+                n += sum(1 for t in texts if t.replace(sep, "").strip())
 
     def rows_of(self, first: int, lines: list) -> Iterator[tuple[int, list]]:
         """The data rows of lines :meth:`take_lines` gave, numbered as iterating would have."""
@@ -142,20 +151,23 @@ class CsvRows:
                 where[0] = number
                 yield t
 
-        for row in _csv_rows(self._fh, feed(), where):
+        for row in _csv_rows(self._fh, feed(), where, self.dialect):
             if not _is_blank(row):
                 yield where[0], row
 
 
-def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None) -> CsvRows:
+def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None,
+                  dialect: CsvDialect | None = None) -> CsvRows:
     """(line number, fields) of each row of a CSV file that holds data, in order.
 
     Blank lines, rows of empty fields and comment lines (``#`` first) are skipped wherever they are;
     each comment line's text goes into ``comments`` when given. ``skip_header``: the first row left
     is the header, skipped too. Every CSV reader here takes rows from this one function, so that
-    they all see the same rows (the counts and a pickoff column are read in step).
+    they all see the same rows (the counts and a pickoff column are read in step). ``dialect``:
+    the separator and decimal mark, by default sniffed from the file (:mod:`rlgdemod.io.dialect`);
+    a decimal comma comes out as a point.
     """
-    return CsvRows(fh, skip_header=skip_header, comments=comments)
+    return CsvRows(fh, skip_header=skip_header, comments=comments, dialect=dialect)
 
 
 #: Rows parsed by the C parser at a time (numpy.loadtxt), at most: a block's raw lines are held
@@ -163,10 +175,12 @@ def csv_data_rows(fh, skip_header: bool = False, comments: list | None = None) -
 FAST_ROWS = 1 << 14
 
 
-def _csv_rows(fh, lines, where):
-    """csv.reader's rows, its csv.Error (a field over 131 072 characters, a NUL byte) an InputError
-    naming the file and the line."""
-    reader = csv.reader(lines)
+def _csv_rows(fh, lines, where, dialect: CsvDialect):
+    """csv.reader's rows (decimal commas made points), its csv.Error (a field over 131 072
+    characters, a NUL byte) an InputError naming the file and the line."""
+    reader = csv.reader(lines, delimiter=dialect.delimiter)
+    comma = dialect.decimal == ","
+
     while True:
         try:
             row = next(reader)
@@ -177,7 +191,7 @@ def _csv_rows(fh, lines, where):
                     if "field larger" in str(e) else f"not a CSV row ({e})")
             raise InputError(f"{getattr(fh, 'name', 'the CSV file')}: line {where[0]}: "
                              f"{what}") from None
-        yield row
+        yield [c.replace(",", ".") for c in row] if comma else row
 
 
 def csv_block(path, rows, n: int, cols: list, labels: list, *,
@@ -210,7 +224,7 @@ def csv_block(path, rows, n: int, cols: list, labels: list, *,
         first, lines = rows.take_lines(min(n - k, FAST_ROWS))
         if not lines:
             break
-        part = _fast_parse(lines, cols, dtype, finite_floats)
+        part = _fast_parse(lines, cols, dtype, finite_floats, rows.dialect)
         if part is None or part.shape[0] > n - k:
             part = _rows_block(path, rows.rows_of(first, lines), len(lines), cols, labels,
                                finite_floats, first_sample + k)
@@ -224,7 +238,8 @@ def csv_block(path, rows, n: int, cols: list, labels: list, *,
     return parts[0] if len(parts) == 1 else np.concatenate(parts)
 
 
-def _fast_parse(lines: list, cols: list, dtype, finite_floats) -> np.ndarray | None:
+def _fast_parse(lines: list, cols: list, dtype, finite_floats,
+                dialect: CsvDialect) -> np.ndarray | None:
     """The lines parsed by numpy.loadtxt, or None where it would differ from the row parser."""
     if isinstance(lines[0], tuple):
         lines = [t for _, t in lines]
@@ -232,10 +247,12 @@ def _fast_parse(lines: list, cols: list, dtype, finite_floats) -> np.ndarray | N
     # goes to the row parser, which names it
     if "\x00" in "".join(lines) or max(map(len, lines)) > csv.field_size_limit():
         return None
+    if dialect.decimal == ",":
+        lines = [t.replace(",", ".") for t in lines]
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # "input contained no data": blank lines only
-            a = np.loadtxt(lines, delimiter=",", usecols=cols, dtype=dtype, ndmin=2,
+            a = np.loadtxt(lines, delimiter=dialect.delimiter, usecols=cols, dtype=dtype, ndmin=2,
                            quotechar='"', comments=None, encoding=None)
     except (ValueError, OverflowError, IndexError, TypeError):
         return None
@@ -327,14 +344,16 @@ class CsvLayout:
     n_rows: int          # data rows
     n_fields: int        # columns in the first row
     meta: dict           # key=value pairs of the comment lines
+    dialect: CsvDialect = CsvDialect()  # the separator and decimal mark found
+    header: tuple = ()   # every column's name (a header's; "0", "1"... without one)
 
 
 def csv_columns(path: Path, column, default_stem: str | None = "counts") -> CsvLayout:
     """Find the header, the columns ``column`` picks and the number of data rows of a CSV.
 
     Without ``column``: the ``default_stem`` column (``counts``), or one per axis (``counts_0``...
-    or ``counts_x``...), when the header has them; else the first column, which messages then say
-    was taken by default.
+    or ``counts_x``...), when the header has them; else the first column that is not a time or
+    sample number (``time_s``, ``sample``...), which messages then say was taken by default.
     """
     comments: list = []
     with open(path, newline="", encoding="utf-8-sig") as fh:
@@ -343,6 +362,7 @@ def csv_columns(path: Path, column, default_stem: str | None = "counts") -> CsvL
         if first is None:
             raise InputError(f"{path}: the record is empty")
         n_data = rows.count_rest()
+        dialect = rows.dialect
 
     def numeric(c: str) -> bool:
         try:
@@ -367,10 +387,12 @@ def csv_columns(path: Path, column, default_stem: str | None = "counts") -> CsvL
         wanted = named if named is not None else [None]
     else:
         wanted = [c.strip() for c in str(column).split(",")]
+    # by default not a time or sample-number column: those give the rate (io.samplerate)
+    untimed = [j for j, n in enumerate(names) if not has_header or time_column_kind(n) is None]
     idx, labels = [], []
     for w in wanted:
         if w is None:
-            i = 0
+            i = untimed[0] if untimed else 0
         elif w in names:
             i = names.index(w)
         elif w.lstrip("-").isdigit():
@@ -381,10 +403,11 @@ def csv_columns(path: Path, column, default_stem: str | None = "counts") -> CsvL
         else:
             raise InputError(f"{path}: no column named {w!r}; columns: {', '.join(names)}")
         idx.append(i)
-        labels.append(label(i) + (" (the first; choose one with --column)"
+        first = "the first" if i == 0 else "the first that is not a time"
+        labels.append(label(i) + (f" ({first}; choose one with --column)"
                                   if w is None and len(names) > 1 else ""))
     return CsvLayout([names[i] for i in idx], idx, labels, has_header, n_data, len(names),
-                      csv_comment_values(comments))
+                     csv_comment_values(comments), dialect, tuple(names))
 
 
 def comment_number(path, meta: dict, key: str, kind):

@@ -12,11 +12,23 @@ Inputs (by extension, or ``fmt=``):
 * ``.csv``: one column of counts chosen by name or 0-based index, or several (comma-separated
   names or indices) for several axes; by default the header's ``counts`` column, or one per axis
   ``counts_0, counts_1...`` (``counts_x, counts_y...``: what ``rlgdemod simulate`` writes), else the
-  first column. An optional header line; blank lines and ``#`` comment lines are skipped anywhere,
-  and a comment ``# fs=8000 counter_bits=16`` gives the sample rate and counter width (as an
-  ``.npz`` does). UTF-8, with or without a byte-order mark.
-* raw little-endian counter dumps, ``fmt`` ``int16``, ``int32`` or ``int64`` (extensions ``.i16``,
-  ``.i32``, ``.i64``): the counter's readings, unwrapped modulo their width.
+  first column that is not a time. An optional header line; blank lines and ``#`` comment lines
+  are skipped anywhere, and a comment ``# fs=8000 counter_bits=16`` gives the sample rate and
+  counter width (as an ``.npz`` does). The separator and decimal mark are sniffed from the file
+  (:mod:`rlgdemod.io.dialect`: ``;`` with decimal commas too). UTF-8, with or without a byte-order
+  mark.
+* ``.mat`` (v5, and v7.3 with h5py) and ``.h5``/``.hdf5`` (h5py): the array ``variable`` names,
+  else ``counts``, else the only numeric one (:mod:`rlgdemod.io.matfile`); their ``fs``.
+* raw counter dumps (:mod:`rlgdemod.io.rawfile`), ``fmt`` ``int8`` to ``int64`` or ``uint8`` to
+  ``uint64`` (extensions ``.i16``, ``.u32``...), little- or big-endian (``byte_order``), ``axes``
+  interleaved: the counter's readings, unwrapped modulo their width.
+* A time or sample-number column (array, variable) beside the counts, named as one (``time_s``,
+  ``sample``...; or ``time_column``), is read for the sample rate it shows
+  (:attr:`CountSource.timebase`; :mod:`rlgdemod.io.samplerate` weighs it against ``fs``).
+
+Every chunk is checked for what no gyro counter does (:mod:`rlgdemod.io.checks`): readings the
+counter width cannot hold, jumps of a counter's width in counts not unwrapped, steps far beyond
+any gyro's; each an error that says which flag fits.
 
 Outputs: :mod:`rlgdemod.io.writers` writes them, :mod:`rlgdemod.io.results` reads them back.
 
@@ -42,18 +54,24 @@ import numpy as np
 
 from rlgdemod.core.counter import CounterUnwrapper, as_counts, check_layout
 from rlgdemod.errors import InputError
-from rlgdemod.io.checks import check_counter_bits, check_file, float_array
+from rlgdemod.io.checks import (check_counter_bits, check_file, check_fits_width, check_steps,
+                                counter_bits_value, float_array, wrap_error, wrap_width)
 from rlgdemod.io.csvfile import (comment_float, comment_number, csv_block, csv_column, csv_columns,
                                  csv_data_rows, read_csv_table, signal_columns)
+from rlgdemod.io.dialect import CsvDialect
+from rlgdemod.io.matfile import FS_NAMES, open_named_arrays
 from rlgdemod.io.npz import (MEMBER_ERRORS, check_zip, magic, npz_array, npz_member, npz_number,
                              open_npz, read_npz_metadata)
+from rlgdemod.io.rawfile import RAW_EXTENSIONS, RAW_FORMATS, open_raw
+from rlgdemod.io.samplerate import TIME_ROWS, TimeBase, find_time_name, timebase_from_values
 
 __all__ = ["CountSource", "open_counts", "load_signal", "load_signal_and_bits", "match_shape",
            "RAW_FORMATS", "RAW_EXTENSIONS", "INPUT_FORMATS"]
 
-RAW_FORMATS = {"int16": "<i2", "int32": "<i4", "int64": "<i8"}
-RAW_EXTENSIONS = {".i16": "int16", ".i32": "int32", ".i64": "int64"}
-INPUT_FORMATS = ("npy", "npz", "csv", *RAW_FORMATS)
+INPUT_FORMATS = ("npy", "npz", "csv", "mat", "h5", *RAW_FORMATS)
+#: Extensions of the formats that are not raw dumps.
+FORMAT_EXTENSIONS = {".npy": "npy", ".npz": "npz", ".csv": "csv", ".mat": "mat", ".h5": "h5",
+                     ".hdf5": "h5"}
 
 
 @dataclass
@@ -64,7 +82,7 @@ class CountSource:
     ----------
     path : Path
     fmt : str
-        One of ``npy``, ``npz``, ``csv``, ``int16``, ``int32``, ``int64``.
+        One of :data:`INPUT_FORMATS` (``npy``, ``csv``, ``mat``, ``h5``, ``int32``, ``uint16``...).
     n_samples : int
     n_axes : int
     counter_bits : int or None
@@ -76,6 +94,13 @@ class CountSource:
     counter_bits_from : str or None
         Where ``counter_bits`` comes from: ``"counter_bits given"``, ``"the file's counter_bits"``
         or the file's integer samples, whose width it is (e.g. ``"int16 samples"``).
+    timebase : TimeBase or None
+        What the file's time or sample-number column says of its sampling (None: it has none).
+    warnings : list of str
+        What the reading found doubtful (one line each): the commands print them and keep them in
+        the result's ``settings["warnings"]``.
+    dialect : CsvDialect or None
+        A CSV's separator and decimal mark.
     """
 
     path: Path
@@ -86,12 +111,17 @@ class CountSource:
     fs: float | None = None
     columns: list = field(default_factory=list)
     counter_bits_from: str | None = None
+    timebase: TimeBase | None = None
+    warnings: list = field(default_factory=list)
+    warnings_shown: int = 0  # how many of them the command line has printed
+    dialect: CsvDialect | None = None
     _array: np.ndarray | None = None
     _csv_cols: list | None = None
     _csv_has_header: bool = False
     _axes: list | None = None        # the array's columns read (--column), None: all
     _axis_names: list | None = None  # how messages name each axis read (None: axis 0, axis 1...)
     _csv_labels: list | None = None  # how messages name each CSV column read
+    _handle: object = None           # an open HDF5 file whose dataset is _array
 
     @property
     def where(self) -> str:
@@ -122,16 +152,32 @@ class CountSource:
             it = self._csv_chunks(sizes)
         else:
             it = self._array_chunks(sizes)
+        # a width the user or the file gives is checked; a width of the samples' type always fits
+        given = self.counter_bits is not None and not str(self.counter_bits_from).endswith(
+            "samples")
+        previous, first = None, True
         for start, raw in it:
             counts = as_counts(raw, where=self.where, first_sample=start,
                                axis_names=self._axis_names)
-            yield unwrap.process(counts) if unwrap is not None else counts
+            if given:
+                check_fits_width(counts, self.counter_bits, self.counter_bits_from, self.where,
+                                 start)
+            if self.counter_bits is None and counts.shape[0]:
+                found = wrap_width(counts, previous)
+                if found is not None:
+                    raise wrap_error(self.where, found, start)
+                previous = counts[-1]
+            out = unwrap.process(counts) if unwrap is not None else counts
+            if first:
+                check_steps(out, self.where, raw_dump=self.fmt in RAW_FORMATS)
+                first = False
+            yield out
 
     def raw_block(self, start: int, stop: int) -> np.ndarray:
         """Samples ``start .. stop`` as stored (not unwrapped), validated as int64 counts: random
         access into a memory-mapped input (``.npy``, raw dumps), what parallel demodulation reads
         by path. A ``.csv`` or ``.npz`` has none: InputError."""
-        if self.fmt in ("csv", "npz"):
+        if self.fmt in ("csv", "npz", "mat", "h5"):
             raise InputError(f"{self.path}: a .{self.fmt} file cannot be read at an offset; "
                              f"convert it to .npy for parallel reading")
         block = np.asarray(self._array[start:stop])
@@ -157,7 +203,7 @@ class CountSource:
 
     def _csv_chunks(self, sizes):
         with open(self.path, newline="", encoding="utf-8-sig") as fh:
-            rows = csv_data_rows(fh, skip_header=self._csv_has_header)
+            rows = csv_data_rows(fh, skip_header=self._csv_has_header, dialect=self.dialect)
             start = 0
             for size in sizes:
                 block = csv_block(self.path, rows, size, self._csv_cols, self._csv_labels)
@@ -185,32 +231,46 @@ def _infer_format(path: Path, fmt: str | None) -> str:
             raise InputError(f"unknown input format {fmt!r}; valid: {', '.join(INPUT_FORMATS)}")
         return fmt
     ext = path.suffix.lower()
-    if ext in (".npy", ".npz", ".csv"):
-        return ext[1:]
+    if ext in FORMAT_EXTENSIONS:
+        return FORMAT_EXTENSIONS[ext]
     if ext in RAW_EXTENSIONS:
         return RAW_EXTENSIONS[ext]
     raise InputError(f"{path}: cannot tell the format from the extension {ext!r}; give --format "
                      f"({', '.join(INPUT_FORMATS)})")
 
 
-def open_counts(path, fmt: str | None = None, column=None,
-                counter_bits: int | None = None) -> CountSource:
+def open_counts(path, fmt: str | None = None, column=None, counter_bits: int | None = None, *,
+                axes: int | None = None, byte_order: str | None = None,
+                variable: str | None = None, time_column: str | None = None,
+                time_unit: str | None = None) -> CountSource:
     """Open a recording of counter samples for chunked reading.
 
     Parameters
     ----------
     path : str or Path
     fmt : str, optional
-        ``npy``, ``npz``, ``csv``, ``int16``, ``int32`` or ``int64``; by default from the extension.
+        One of :data:`INPUT_FORMATS`; by default from the extension.
     column : str or int, optional
         CSV column(s) by name or 0-based index, comma-separated for several axes (default:
-        ``counts``, or ``counts_0``... / ``counts_x``... per axis, else the first column); for
-        ``.npy`` and ``.npz``, the array's columns (axes) by 0-based index (default: all).
+        ``counts``, or ``counts_0``... / ``counts_x``... per axis, else the first column that is
+        not a time); for arrays (``.npy``, ``.npz``, ``.mat``, ``.h5``), their columns (axes) by
+        0-based index (default: all).
     counter_bits : int, optional
         The counts wrap at this width and are unwrapped. ``.npz`` files from ``rlgdemod simulate``
         carry their own (its CSV files in a ``# counter_bits=`` comment); raw dumps and integer
         arrays narrower than 64 bits (``int8`` to ``int32``, ``uint8`` to ``uint32``), a wrapping
         counter's readings, default to their samples' width.
+    axes : int, optional
+        A raw dump's interleaved axes (default 1).
+    byte_order : str, optional
+        A raw dump's: ``"little"`` (default) or ``"big"``.
+    variable : str, optional
+        The array of a ``.mat`` or HDF5 file that holds the counts (an HDF5 path for a dataset in a
+        group); by default ``counts``, else the only numeric array that is not a time.
+    time_column : str, optional
+        The column (array) of times or sample numbers read for the rate (default: one named as a
+        time, ``time_s``, ``t``, ``sample``...). ``time_unit``: ``"s"``, ``"samples"`` (default:
+        from its name).
 
     Raises
     ------
@@ -223,82 +283,150 @@ def open_counts(path, fmt: str | None = None, column=None,
         raise InputError(f"{path}: no such file")
     if path.is_dir():
         raise InputError(f"{path}: is a directory, not a recording")
+    if fmt not in RAW_FORMATS and (axes is not None or byte_order is not None):
+        raise InputError(f"{path}: --axes and --byte-order are for raw dumps (--format "
+                         f"{'|'.join(RAW_FORMATS)}); a .{fmt} file says its own shape")
+    if variable is not None and fmt not in ("mat", "h5", "npz"):
+        raise InputError(f"{path}: --variable names an array of a .mat, .h5 or .npz file, not of "
+                         f"a .{fmt} file (--column chooses a CSV's columns)")
     try:
         if fmt in RAW_FORMATS:
-            if column is not None:
-                raise InputError(f"{path}: column {str(column)!r}: a raw {fmt} dump is one axis, "
-                                 f"without columns; --column is for .csv, .npy and .npz inputs")
-            dtype = np.dtype(RAW_FORMATS[fmt])
-            size = path.stat().st_size
-            if size % dtype.itemsize:
-                raise InputError(f"{path}: truncated {fmt} file: {size} bytes is not a whole number "
-                                 f"of {dtype.itemsize}-byte samples (last sample cut short)")
-            n = size // dtype.itemsize
-            if n == 0:
-                raise InputError(f"{path}: the record is empty")
-            arr = np.memmap(path, dtype=dtype, mode="r", shape=(n,))
-            bits, why = _counter_width(path, dtype, counter_bits)
-            return CountSource(path, fmt, n, 1, bits, None, [fmt], _array=arr,
-                               counter_bits_from=why)
+            arr = open_raw(path, fmt, byte_order, axes)  # --column picks of its --axes
+            bits, why = _counter_width(path, arr.dtype, counter_bits)
+            return _array_source(path, fmt, arr, bits, None, [fmt], why, column)
         if fmt == "npy":
-            if magic(path).startswith(b"PK"):  # a zip: np.load would open it as an .npz
-                if not zipfile.is_zipfile(path):
-                    raise InputError(f"{path}: not a .npy array: it starts as a zip archive "
-                                     f"(\"PK\") but is not a readable one either")
-                raise InputError(f"{path}: a .npz archive (zip), not a .npy array: give --format "
-                                 f"npz (or name it .npz)")
-            try:
-                arr = np.load(path, mmap_mode="r", allow_pickle=False)
-            except PermissionError:
-                raise
-            except MEMBER_ERRORS as e:  # a damaged header, a negative shape, tokenizer errors
-                raise InputError(f"{path}: not a readable .npy array ({type(e).__name__}: "
-                                 f"{e})") from None
+            arr = _load_npy(path)
             bits, why = _counter_width(path, arr.dtype, counter_bits)
             return _array_source(path, fmt, arr, bits, None, ["counts"], why, column)
         if fmt == "npz":
-            check_zip(path)
-            try:
-                z = np.load(path, allow_pickle=False)
-            except PermissionError:
-                raise
-            except MEMBER_ERRORS as e:
-                raise InputError(f"{path}: not a readable .npz archive ({type(e).__name__}: "
-                                 f"{e})") from None
-            if not isinstance(z, np.lib.npyio.NpzFile):  # a .npy under another name: one array
-                raise InputError(f"{path}: not a .npz archive (it holds a single array; give "
-                                 f"--format npy)")
-            with z:  # an .npz is read whole: the archive is closed before any chunk is asked for
-                if "counts" not in z.files:
-                    raise InputError(f"{path}: no array 'counts' (arrays: "
-                                     f"{', '.join(z.files) or 'none, the archive is empty'})")
-                meta = read_npz_metadata(z, path, read_truth=False)
-                counts = npz_member(z, "counts", path, value_error="array 'counts' is not numeric")
-            bits, why = _counter_width(path, counts.dtype, counter_bits, stored=meta.counter_bits)
-            return _array_source(path, fmt, counts, bits, meta.fs, ["counts"], why, column)
-        if counter_bits is not None:
-            check_counter_bits(counter_bits, path)
-        lay = csv_columns(path, column)
-        if lay.n_rows == 0:
-            raise InputError(f"{path}: the record is empty (a header and no samples)")
-        # rlgdemod simulate's "# fs=8000 counter_bits=16" comment, as an .npz carries fs and
-        # counter_bits
-        fs = comment_number(path, lay.meta, "fs", float)
-        stored = comment_number(path, lay.meta, "counter_bits", None)
-        # text has no sample width of its own: only the flag or the comment gives one
-        bits, why = _counter_width(path, np.dtype(np.float64), counter_bits, stored=stored)
-        # messages name the column when the file has several
-        names = lay.labels if lay.n_fields > 1 else None
-        return CountSource(path, "csv", lay.n_rows, len(lay.names), bits, fs, lay.names,
-                           counter_bits_from=why, _csv_cols=lay.indices,
-                           _csv_has_header=lay.has_header, _axis_names=names,
-                           _csv_labels=lay.labels)
+            return _open_npz(path, column, counter_bits, variable, time_column, time_unit)
+        if fmt in ("mat", "h5"):
+            return _open_named(path, fmt, column, counter_bits, variable, time_column, time_unit)
+        return _open_csv(path, column, counter_bits, time_column, time_unit)
     except PermissionError:
         raise InputError(f"{path}: permission denied") from None
     except IsADirectoryError:
         raise InputError(f"{path}: is a directory, not a recording") from None
     except UnicodeDecodeError:
         raise InputError(f"{path}: not a text CSV file (give --format for a raw dump)") from None
+
+
+def _load_npy(path: Path) -> np.ndarray:
+    if magic(path).startswith(b"PK"):  # a zip: np.load would open it as an .npz
+        if not zipfile.is_zipfile(path):
+            raise InputError(f"{path}: not a .npy array: it starts as a zip archive "
+                             f"(\"PK\") but is not a readable one either")
+        raise InputError(f"{path}: a .npz archive (zip), not a .npy array: give --format "
+                         f"npz (or name it .npz)")
+    try:
+        arr = np.load(path, mmap_mode="r", allow_pickle=False)
+    except PermissionError:
+        raise
+    except MEMBER_ERRORS as e:  # a damaged header, a negative shape, tokenizer errors
+        raise InputError(f"{path}: not a readable .npy array ({type(e).__name__}: "
+                         f"{e})") from None
+    if arr.size == 0 and not isinstance(arr, np.memmap):  # numpy does not map an empty file
+        arr = np.asarray(arr)
+    return arr
+
+
+def _open_npz(path, column, counter_bits, variable, time_column, time_unit) -> CountSource:
+    check_zip(path)
+    try:
+        z = np.load(path, allow_pickle=False)
+    except PermissionError:
+        raise
+    except MEMBER_ERRORS as e:
+        raise InputError(f"{path}: not a readable .npz archive ({type(e).__name__}: "
+                         f"{e})") from None
+    if not isinstance(z, np.lib.npyio.NpzFile):  # a .npy under another name: one array
+        raise InputError(f"{path}: not a .npz archive (it holds a single array; give "
+                         f"--format npy)")
+    name = variable or "counts"
+    with z:  # an .npz is read whole: the archive is closed before any chunk is asked for
+        if name not in z.files:
+            raise InputError(f"{path}: no array {name!r} (arrays: "
+                             f"{', '.join(z.files) or 'none, the archive is empty'}"
+                             + ("" if variable else "; choose one with --variable NAME") + ")")
+        meta = read_npz_metadata(z, path, read_truth=False)
+        counts = npz_member(z, name, path, value_error=f"array {name!r} is not numeric")
+        tname = time_column or find_time_name(n for n in z.files if n != name)
+        times = None
+        if tname is not None and tname in z.files:
+            times = npz_member(z, tname, path, value_error=f"array {tname!r} is not numeric")
+    bits, why = _counter_width(path, counts.dtype, counter_bits, stored=meta.counter_bits)
+    src = _array_source(path, "npz", counts, bits, meta.fs, [name], why, column)
+    _set_timebase(src, tname, times, time_unit)
+    return src
+
+
+def _open_named(path, fmt, column, counter_bits, variable, time_column, time_unit) -> CountSource:
+    """A ``.mat`` or HDF5 file's counts (:mod:`rlgdemod.io.matfile`)."""
+    named = open_named_arrays(path, fmt)
+    name, arr = named.choose(variable)
+    fs = next((named.number(name, k) for k in FS_NAMES if named.number(name, k) is not None),
+              None)
+    stored = named.number(name, "counter_bits")
+    if stored is not None:
+        stored = counter_bits_value(stored, f"{path}: counter_bits")
+    bits, why = _counter_width(path, arr.dtype, counter_bits, stored=stored)
+    src = _array_source(path, fmt, arr, bits, fs, [name], why, column)
+    src._handle = named.handle
+    timed = named.time_array(exclude=name) if time_column is None else (
+        (time_column, np.asarray(named.choose(time_column)[1][:])))
+    if timed is not None:
+        _set_timebase(src, timed[0], timed[1], time_unit)
+    return src
+
+
+def _open_csv(path, column, counter_bits, time_column, time_unit) -> CountSource:
+    if counter_bits is not None:
+        check_counter_bits(counter_bits, path)
+    lay = csv_columns(path, column)
+    if lay.n_rows == 0:
+        raise InputError(f"{path}: the record is empty (a header and no samples)")
+    # rlgdemod simulate's "# fs=8000 counter_bits=16" comment, as an .npz carries fs and
+    # counter_bits
+    fs = comment_number(path, lay.meta, "fs", float)
+    stored = comment_number(path, lay.meta, "counter_bits", None)
+    # text has no sample width of its own: only the flag or the comment gives one
+    bits, why = _counter_width(path, np.dtype(np.float64), counter_bits, stored=stored)
+    # messages name the column when the file has several
+    names = lay.labels if lay.n_fields > 1 else None
+    src = CountSource(path, "csv", lay.n_rows, len(lay.names), bits, fs, lay.names,
+                      counter_bits_from=why, dialect=lay.dialect, _csv_cols=lay.indices,
+                      _csv_has_header=lay.has_header, _axis_names=names,
+                      _csv_labels=lay.labels)
+    tname = time_column
+    if tname is None and lay.has_header:
+        tname = find_time_name(n for n in lay.header if n not in lay.names)
+    if tname is not None and lay.has_header and tname in lay.header:
+        where = lay.header.index(tname)
+        label = f"column {tname!r}"
+        try:
+            with open(path, newline="", encoding="utf-8-sig") as fh:
+                rows = csv_data_rows(fh, skip_header=True, dialect=lay.dialect)
+                block = csv_block(path, rows, TIME_ROWS, [where], [label],
+                                  finite_floats="the times")
+        except InputError as e:
+            if time_column is not None:
+                raise
+            src.warnings.append(f"{e} (not used for the sample rate)")
+            return src
+        _set_timebase(src, tname, block[:, 0], time_unit)
+    return src
+
+
+def _set_timebase(src: CountSource, name, values, unit) -> None:
+    if name is None or values is None:
+        return
+    values = np.asarray(values)
+    if values.ndim != 1 and not (values.ndim == 2 and 1 in values.shape):
+        src.warnings.append(f"{src.path}: array {name!r} of shape {values.shape} is not one time "
+                            f"per sample (not used for the sample rate)")
+        return
+    values = values.reshape(-1)[:TIME_ROWS]
+    src.timebase = timebase_from_values(values, name, unit)
 
 
 def _counter_width(path, dtype: np.dtype, counter_bits,
@@ -344,10 +472,12 @@ def _array_source(path, fmt, arr, counter_bits, fs, columns, counter_bits_from=N
     if width > n:  # stored axes x samples: say so even when --column picks a few "axes"
         check_layout(arr.shape, str(path))
     axes = _array_axes(path, column, width, arr.ndim)
+    if axes is None and arr.ndim == 2 and width == 1:  # (n, 1): one gyro, read as (n,)
+        axes = [0]
     n_axes = width if axes is None else len(axes)
     check_layout((n, n_axes) if arr.ndim == 2 else (n,), str(path))
     names = None
-    if axes is not None and arr.ndim == 2:
+    if axes is not None and arr.ndim == 2 and width > 1:
         names = [f"axis {i}" for i in axes]  # the file's own column numbers, in messages
     return CountSource(path, fmt, n, n_axes, counter_bits, fs, columns, _array=arr,
                        counter_bits_from=counter_bits_from, _axes=axes, _axis_names=names)
