@@ -63,16 +63,16 @@ def time_column_kind(name: str) -> tuple[str, float] | None:
     n = str(name).strip().lower()
     if n in _SAMPLE_NAMES:
         return "samples", 1.0
+    if n in _TIME_STEMS:
+        return "s", 1.0
+    if n in _UNITS:  # a column named "s" or "ms"
+        return "s", _UNITS[n]
     m = _TIME_NAME.fullmatch(n)
-    if m is None:
+    if m is None or m.group("unit") is None:
         return None
-    stem, unit = m.group("stem").rstrip("_"), m.group("unit")
-    if stem in _TIME_STEMS:
-        if stem in ("seconds", "secs", "sec"):
-            return ("s", 1.0) if unit is None else None
-        return "s", _UNITS[unit] if unit else 1.0
-    if unit is None and stem in _UNITS:  # a column named "s" or "ms"
-        return "s", _UNITS[stem]
+    stem = m.group("stem").rstrip("_")
+    if stem in _TIME_STEMS and stem not in ("seconds", "secs", "sec"):
+        return "s", _UNITS[m.group("unit")]
     return None
 
 
