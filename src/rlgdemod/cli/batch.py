@@ -42,11 +42,12 @@ from rlgdemod.cli.cluster import add_cluster_arguments, dask_client
 from rlgdemod.cli import demod as cli_demod
 from rlgdemod.cli.demod import run as demod_run
 from rlgdemod.errors import InputError
+from rlgdemod.io.readers import FORMAT_EXTENSIONS, RAW_EXTENSIONS
 from rlgdemod.metrics.evaluation import evaluate
 from rlgdemod.result import DemodResult
 
 #: Inputs a folder contributes (with --format, every file).
-INPUT_EXTENSIONS = (".npy", ".npz", ".csv", ".i16", ".i32", ".i64")
+INPUT_EXTENSIONS = (*FORMAT_EXTENSIONS, *RAW_EXTENSIONS)  # every format demod reads
 
 #: Samples of each output the metrics read at most (2^24: 70 min at 4 kHz), memory-mapped.
 METRICS_MAX_SAMPLES = 1 << 24
@@ -65,8 +66,8 @@ _NOT_COPIED = {"help", "input", "output", "pickoff", "workers", "scheduler", "se
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("inputs", nargs="+", metavar="INPUT",
-                   help="recordings: files, folders (their .npy .npz .csv .i16 .i32 .i64 files) "
-                   "or globs (quoted, e.g. 'runs/**/*.npy')")
+                   help="recordings: files, folders (their .npy .npz .csv .mat .h5 .hdf5 and raw "
+                   ".i16 .u32... files) or globs (quoted, e.g. 'runs/**/*.npy')")
     p.add_argument("-o", "--output", required=True, metavar="OUTDIR",
                    help="where each NAME.npz, NAME.metrics.json and summary.csv/.html go")
     # demod's options, the same definitions (so that a new one applies here too)

@@ -42,7 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """
     parser.add_argument("source", metavar="SCENARIO|FILE",
                         help="a simulator scenario (see `rlgdemod simulate --list`) or a counter "
-                             "recording (.npy, .npz, .csv, raw .i16/.i32/.i64)")
+                             "recording (.npy, .npz, .csv, .mat, .h5, raw .i16/.i32/.i64...)")
     parser.add_argument("--truth", metavar="FILE",
                         help="true angle of FILE, pulses: .npy, .npz (array 'truth') or .csv")
     parser.add_argument("--pickoff", metavar="FILE",

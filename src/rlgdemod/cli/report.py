@@ -42,8 +42,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     ('rec.npz', 'out', 't.npy', None, '1e-4')
     """
     parser.add_argument("input", metavar="INPUT", help=".npy, .npz (e.g. from rlgdemod simulate: "
-                        "its truth is used), .csv, or a raw counter dump (.i16/.i32/.i64 or "
-                        "--format)")
+                        "its truth is used), .csv, .mat, .h5, or a raw counter dump (.i16, .u32... "
+                        "or --format)")
     parser.add_argument("-o", "--output", required=True, metavar="DIR",
                         help="folder for report.html and metrics.json (created if needed)")
     parser.add_argument("--truth", metavar="FILE",
