@@ -75,7 +75,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "each sample's time, in seconds or sample numbers (--time-unit); gaps of up "
                         "to some tens of samples are bridged by prediction, the output is at the "
                         "input's own times; irregular sampling beyond that is an error naming the "
-                        "sample")
+                        "sample. Without it a column named as a time (time_s, t, sample...) still "
+                        "gives the sample rate, and gaps in it are a warning")
     parser.add_argument("--time-unit", choices=["auto", "s", "samples"], default="auto",
                         help="what --time-column holds (default auto: sample numbers when its name "
                         "begins with 'sample', else seconds)")

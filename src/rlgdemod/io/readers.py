@@ -508,7 +508,7 @@ def load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
 
 
 def load_signal_and_bits(path: Path, name: str, n_axes: int) -> tuple[np.ndarray, int | None]:
-    """``truth`` or ``counts`` from .npy, .npz, .csv or (counts) a raw ``.i16``/``.i32``/``.i64``
+    """``truth`` or ``counts`` from .npy, .npz, .csv, .mat, .h5 or (counts) a raw ``.i16``/``.i32``...
     dump, and the width of the wrapping counter the file says it came from (None: not known)."""
     check_file(path)
     suffix = path.suffix.lower()
@@ -558,12 +558,15 @@ def load_signal_and_bits(path: Path, name: str, n_axes: int) -> tuple[np.ndarray
         if name == "counts" and bits is not None and arr.shape[0] > 1:
             arr = CounterUnwrapper(bits).process(arr).astype(np.float64)
         return arr, bits
-    if name == "counts" and suffix in RAW_EXTENSIONS:
+    if name == "counts" and (suffix in RAW_EXTENSIONS or suffix in (".mat", ".h5", ".hdf5")):
         src = open_counts(path)  # as `rlgdemod demod` reads it, unwrapped at the samples' width
         return src.read().astype(np.float64), src.counter_bits
+    if suffix in (".mat", ".h5", ".hdf5"):  # the array of that name (e.g. 'truth')
+        _, arr = open_named_arrays(path).choose(name)
+        return float_array(path, f"array '{name}'", np.asarray(arr[()])), None
     raise InputError(f"{path}: unsupported file type '{path.suffix}' for --{name} (evaluate "
-                     f"takes .npy, .npz or .csv"
-                     + (", or a raw .i16/.i32/.i64 dump" if name == "counts" else "") + ")")
+                     f"takes .npy, .npz, .csv, .mat or .h5"
+                     + (", or a raw .i16/.i32/.i64... dump" if name == "counts" else "") + ")")
 
 
 def match_shape(path: Path, arr: np.ndarray, out_path: Path, shape: tuple) -> np.ndarray:
