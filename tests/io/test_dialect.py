@@ -36,3 +36,16 @@ def test_a_pandas_european_export_is_sniffed(tmp_path):
     with open(p, newline="") as fh:
         d = sniff_file(fh)
     assert d == CsvDialect(";", ",") and d.describe() == "';'-separated, decimal comma"
+
+
+def test_decimal_commas_become_points_in_numbers_only(tmp_path):
+    from rlgdemod.io import open_counts
+
+    p = tmp_path / "names.csv"
+    p.write_text('Zeit [s];"Zähler, X"\n0,000125;12\n0,00025;-15\n0,000375;7\n', encoding="utf-8")
+    src = open_counts(p)  # the first column that is not a time; its name keeps its comma
+    assert src.columns == ["Zähler, X"] and src.timebase.fs == 8000.0
+    assert src.read().tolist() == [12, -15, 7]
+    p.write_text("counts;t\n1,5;0\n", encoding="utf-8")
+    with pytest.raises(Exception, match="not a whole number of pulses"):
+        open_counts(p).read()

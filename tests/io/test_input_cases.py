@@ -181,3 +181,14 @@ def test_a_detected_dither_no_gyro_has(tmp_path, capsys):
     assert "faster than gyros dither (200 to 1000 Hz)" in line
     assert load_result(tmp_path / "f.npz").settings[0]["warnings"] == [line[len("rlgdemod: "
                                                                                  "warning: "):]]
+
+
+def test_a_pandas_csv_with_its_index_column(tmp_path, capsys):
+    rec = simulate("static", seconds=1.0, seed=5)
+    p = tmp_path / "indexed.csv"
+    pd.DataFrame({"gyro": rec.counts}).to_csv(p)  # index=True: an unnamed first column 0, 1, 2...
+    assert p.read_text().startswith(",gyro\n0,")
+    code, out, err = run(capsys, "demod", p, "-o", tmp_path / "i.npz", "--fs", rec.fs)
+    assert code == 0 and err == "", err
+    np.testing.assert_array_equal(load_result(tmp_path / "i.npz").zero_lag,
+                                  rlgdemod.demodulate(rec.counts, fs=rec.fs).zero_lag)

@@ -71,7 +71,7 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
     why = None
     if pickoff is not None:
         why = "a pickoff streams with the counts"
-    elif src.fmt in ("csv", "npz"):
+    elif src.fmt in ("csv", "npz", "mat", "h5"):
         why = f"a .{src.fmt} input cannot be read at an offset by the workers (use .npy or a raw dump)"
     elif not have_dask():
         why = "dask is not installed (pip install \"rlgdemod[dask]\")"
@@ -105,7 +105,8 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
                     out.wrote(stop)
                 done = stop
                 progress.update(done)
-            out.set_settings([{**s, "parallel_notes": run.notes} for s in run.settings])
+            notes = {"warnings": list(src.warnings)} if src.warnings else {}  # the input's
+            out.set_settings([{**s, "parallel_notes": run.notes, **notes} for s in run.settings])
         progress.close()
     if done != src.n_samples:
         raise InputError(f"{src.path}: read {done} samples, expected {src.n_samples}")

@@ -27,7 +27,7 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 from rlgdemod.io.checks import counter_bits_value, float_array
-from rlgdemod.io.dialect import CsvDialect, sniff_file
+from rlgdemod.io.dialect import DECIMAL_COMMA, CsvDialect, sniff_file
 from rlgdemod.io.samplerate import time_column_kind
 
 __all__ = ["csv_data_rows", "csv_block", "csv_comment_values", "signal_columns", "CsvLayout",
@@ -191,7 +191,9 @@ def _csv_rows(fh, lines, where, dialect: CsvDialect):
                     if "field larger" in str(e) else f"not a CSV row ({e})")
             raise InputError(f"{getattr(fh, 'name', 'the CSV file')}: line {where[0]}: "
                              f"{what}") from None
-        yield [c.replace(",", ".") for c in row] if comma else row
+        # only numbers: a header name or a text field keeps its commas
+        yield [c.replace(",", ".") if "," in c and DECIMAL_COMMA.match(c) else c
+               for c in row] if comma else row
 
 
 def csv_block(path, rows, n: int, cols: list, labels: list, *,

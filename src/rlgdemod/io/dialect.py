@@ -22,14 +22,15 @@ import csv
 import re
 from dataclasses import dataclass
 
-__all__ = ["CsvDialect", "COMMA", "sniff_text", "sniff_file", "SNIFF_LINES"]
+__all__ = ["CsvDialect", "COMMA", "sniff_text", "sniff_file", "SNIFF_LINES", "DECIMAL_COMMA"]
 
 #: Data lines (comments and blank lines dropped) the sniffer reads from the start of a file.
 SNIFF_LINES = 64
 #: The separators looked for, in the order the sniffer prefers them on a tie.
 SEPARATORS = ",\t;| "
 
-_DECIMAL_COMMA = re.compile(r"^\s*[-+]?\d*,\d+([eE][-+]?\d+)?\s*$")
+#: A number written with a decimal comma: digits, a comma, digits (an exponent allowed).
+DECIMAL_COMMA = re.compile(r"^\s*[-+]?\d*,\d+([eE][-+]?\d+)?\s*$")
 
 
 @dataclass(frozen=True)
@@ -70,7 +71,7 @@ def _fields(lines: list, delimiter: str) -> list:
 def _decimal(rows: list) -> str:
     """``,`` when some field of the data rows (a header skipped) is digits, a comma, digits."""
     body = rows[1:] if rows and not all(_is_number(c, ",") for c in rows[0]) else rows
-    return "," if any(_DECIMAL_COMMA.match(c) for r in body for c in r) else "."
+    return "," if any(DECIMAL_COMMA.match(c) for r in body for c in r) else "."
 
 
 def _all_numbers(rows: list, decimal: str) -> bool:

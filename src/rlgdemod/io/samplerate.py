@@ -10,7 +10,8 @@ shows (:func:`read_timebase`).
 
 A time column is one named for it (:func:`time_column_kind`: ``t``, ``time``, ``time_s``,
 ``timestamp``, ``time_ms``, ``time [us]``..., in seconds unless its name gives the unit) or a
-sample-number column (``sample``, ``sample_number``, ``index``...), which gives no rate but shows
+sample-number column (``sample``, ``sample_number``, ``index``, the unnamed index column of
+pandas' ``to_csv``...), which gives no rate but shows
 missing samples; so does a time column's step that is longer than the rest (a warning that
 ``--time-column NAME`` bridges them).
 
@@ -41,8 +42,9 @@ FS_TOLERANCE = 1e-3
 #: Samples of a time column read to find the rate (its first; 1 M at most).
 TIME_ROWS = 1 << 20
 
+# "": the unnamed first column pandas' to_csv writes its index into (re-read: "Unnamed: 0")
 _SAMPLE_NAMES = {"sample", "samples", "sample_number", "sample_no", "sample_nr", "sample_index",
-                 "sample_idx", "samplenumber", "index", "idx", "n", "k"}
+                 "sample_idx", "samplenumber", "index", "idx", "n", "k", "", "unnamed: 0"}
 _TIME_STEMS = ("t", "time", "times", "timestamp", "time_stamp", "elapsed", "elapsed_time", "zeit",
                "seconds", "secs", "sec")
 _UNITS = {"s": 1.0, "sec": 1.0, "secs": 1.0, "seconds": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6,
