@@ -64,4 +64,5 @@ def test_every_input_format_gives_the_same_zero_lag(tmp_path, capsys, save_mat73
         outputs[name] = got.zero_lag
     reference = outputs["npy"]
     worst = {name: float(np.abs(z - reference).max()) for name, z in outputs.items()}
+    print("largest |zero_lag - the .npy's| per format, pulses:", worst)  # shown with -s
     assert all(w <= 1e-9 for w in worst.values()), worst

@@ -72,7 +72,8 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
     if pickoff is not None:
         why = "a pickoff streams with the counts"
     elif src.fmt in ("csv", "npz", "mat", "h5"):
-        why = f"a .{src.fmt} input cannot be read at an offset by the workers (use .npy or a raw dump)"
+        why = (f"a .{src.fmt} input cannot be read at an offset by the workers (use .npy or a "
+               f"raw dump)")
     elif not have_dask():
         why = "dask is not installed (pip install \"rlgdemod[dask]\")"
     if why is not None:

@@ -105,7 +105,7 @@ DITHER_MAX_PULSES, DITHER_MIN_PULSES = 1e5, 1.0
 
 
 def counter_range(bits: int) -> tuple[int, int]:
-    """The readings a ``bits``-wide counter can give, signed or unsigned: -2^(bits-1) to 2^bits-1."""
+    """The readings a ``bits``-wide counter gives, signed or unsigned: -2^(bits-1) to 2^bits-1."""
     return -(1 << (bits - 1)), (1 << bits) - 1
 
 
@@ -123,10 +123,10 @@ def check_fits_width(raw: np.ndarray, bits: int, why: str, where: str, first_sam
     v = int(raw.reshape(raw.shape[0], -1)[i][flat[i]][0])
     need = _bits_for(int(raw.min()), int(raw.max()))
     article = "an" if str(bits)[0] == "8" or bits in (11, 18) else "a"
-    raise InputError(f"{where}: sample {first_sample + i} is {v}, which {article} {bits}-bit counter "
-                     f"cannot read ({lo} to {hi}; {why}): these counts need at least {need} bits; "
-                     f"give the counter's real width with --counter-bits, or --counter-bits 64 if "
-                     f"they are already unwrapped")
+    raise InputError(f"{where}: sample {first_sample + i} is {v}, which {article} {bits}-bit "
+                     f"counter cannot read ({lo} to {hi}; {why}): these counts need at least "
+                     f"{need} bits; give the counter's real width with --counter-bits, or "
+                     f"--counter-bits 64 if they are already unwrapped")
 
 
 def _bits_for(lo: int, hi: int) -> int:
@@ -167,8 +167,8 @@ def wrap_error(where: str, found: tuple[int, int, int], first_sample: int) -> In
     bits, i, jump = found
     article = "an" if str(bits)[0] == "8" or bits in (11, 18) else "a"
     return InputError(f"{where}: the counts jump by {jump} at sample {first_sample + i - 1} to "
-                      f"{first_sample + i}, and every value fits in {bits} bits: {article} {bits}-bit "
-                      f"counter that wraps; give --counter-bits {bits} (or --counter-bits 64 if "
+                      f"{first_sample + i}, and every value fits in {bits} bits: {article} "
+                      f"{bits}-bit counter that wraps; give --counter-bits {bits} (or --counter-bits 64 if "
                       f"the jumps are real)")
 
 

@@ -162,7 +162,8 @@ class CountSource:
             if given:
                 check_fits_width(counts, self.counter_bits, self.counter_bits_from, self.where,
                                  start)
-            if self.counter_bits is None and counts.shape[0]:
+            said = self.counter_bits is not None or self.counter_bits_from is not None
+            if not said and counts.shape[0]:
                 found = wrap_width(counts, previous)
                 if found is not None:
                     raise wrap_error(self.where, found, start)
@@ -325,8 +326,6 @@ def _load_npy(path: Path) -> np.ndarray:
     except MEMBER_ERRORS as e:  # a damaged header, a negative shape, tokenizer errors
         raise InputError(f"{path}: not a readable .npy array ({type(e).__name__}: "
                          f"{e})") from None
-    if arr.size == 0 and not isinstance(arr, np.memmap):  # numpy does not map an empty file
-        arr = np.asarray(arr)
     return arr
 
 
@@ -364,8 +363,7 @@ def _open_named(path, fmt, column, counter_bits, variable, time_column, time_uni
     """A ``.mat`` or HDF5 file's counts (:mod:`rlgdemod.io.matfile`)."""
     named = open_named_arrays(path, fmt)
     name, arr = named.choose(variable)
-    fs = next((named.number(name, k) for k in FS_NAMES if named.number(name, k) is not None),
-              None)
+    fs = next((v for v in (named.number(name, k) for k in FS_NAMES) if v is not None), None)
     stored = named.number(name, "counter_bits")
     if stored is not None:
         stored = counter_bits_value(stored, f"{path}: counter_bits")
@@ -442,8 +440,8 @@ def _counter_width(path, dtype: np.dtype, counter_bits,
     if counter_bits is not None:
         bits, why = counter_bits, "counter_bits given"
     elif stored is not None:
-        if stored >= 64:
-            return None, None
+        if stored >= 64:  # said not to wrap: no jump is taken for a wrap either
+            return None, "the file's counter_bits 64: never wraps"
         bits, why = stored, "the file's counter_bits"
     elif width is not None and width < 64:
         bits, why = width, f"{dtype.name} samples"
@@ -508,8 +506,8 @@ def load_signal(path: Path, name: str, n_axes: int) -> np.ndarray:
 
 
 def load_signal_and_bits(path: Path, name: str, n_axes: int) -> tuple[np.ndarray, int | None]:
-    """``truth`` or ``counts`` from .npy, .npz, .csv, .mat, .h5 or (counts) a raw ``.i16``/``.i32``...
-    dump, and the width of the wrapping counter the file says it came from (None: not known)."""
+    """``truth`` or ``counts`` from .npy, .npz, .csv, .mat, .h5 or (counts) a raw ``.i16``,
+    ``.i32``... dump, and the width of the wrapping counter the file says it came from (None: not known)."""
     check_file(path)
     suffix = path.suffix.lower()
     if suffix == ".npy":

@@ -49,8 +49,8 @@ _TIME_STEMS = ("t", "time", "times", "timestamp", "time_stamp", "elapsed", "elap
                "seconds", "secs", "sec")
 _UNITS = {"s": 1.0, "sec": 1.0, "secs": 1.0, "seconds": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6,
           "ns": 1e-9}
-_TIME_NAME = re.compile(r"(?P<stem>[a-zäöü_]+?)(?:[\s_\-]*[\[\(]?(?P<unit>s|sec|secs|seconds|ms|us|"
-                        r"µs|ns)[\]\)]?)?")
+_TIME_NAME = re.compile(r"(?P<stem>[a-zäöü_]+?)"
+                        r"(?:[\s_\-]*[\[\(]?(?P<unit>s|sec|secs|seconds|ms|us|µs|ns)[\]\)]?)?")
 
 
 def time_column_kind(name: str) -> tuple[str, float] | None:
