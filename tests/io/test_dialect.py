@@ -2,10 +2,15 @@
 
 import io
 
+import hypothesis.extra.numpy as hnp
+import hypothesis.strategies as st
 import numpy as np
 import pandas as pd
 import pytest
+from hypothesis import HealthCheck, given, settings
 
+from rlgdemod.errors import InputError
+from rlgdemod.io import open_counts
 from rlgdemod.io.dialect import COMMA, CsvDialect, sniff_file, sniff_text
 
 
@@ -39,13 +44,34 @@ def test_a_pandas_european_export_is_sniffed(tmp_path):
 
 
 def test_decimal_commas_become_points_in_numbers_only(tmp_path):
-    from rlgdemod.io import open_counts
-
     p = tmp_path / "names.csv"
     p.write_text('Zeit [s];"Zähler, X"\n0,000125;12\n0,00025;-15\n0,000375;7\n', encoding="utf-8")
     src = open_counts(p)  # the first column that is not a time; its name keeps its comma
     assert src.columns == ["Zähler, X"] and src.timebase.fs == 8000.0
     assert src.read().tolist() == [12, -15, 7]
     p.write_text("counts;t\n1,5;0\n", encoding="utf-8")
-    with pytest.raises(Exception, match="not a whole number of pulses"):
+    with pytest.raises(InputError, match="not a whole number of pulses"):
         open_counts(p).read()
+
+
+@settings(max_examples=20, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(steps=hnp.arrays(np.int64, st.tuples(st.integers(2, 40), st.integers(1, 4)),
+                        elements=st.integers(-5000, 5000)),
+       start=st.integers(-10**9, 10**9),
+       style=st.sampled_from([(",", "."), (";", ","), (";", "."), ("\t", "."), ("\t", ",")]),
+       with_time=st.booleans())
+def test_pandas_tables_in_any_dialect_read_back_exactly(tmp_path, steps, start, style, with_time):
+    counts = start + np.cumsum(steps, axis=0)  # a counter's readings: steps a gyro could make
+    sep, decimal = style
+    names = [f"counts_{j}" for j in range(counts.shape[1])]
+    frame = pd.DataFrame(counts, columns=names)
+    if with_time:
+        frame.insert(0, "time_s", np.arange(len(counts)) / 4000.0)
+    p = tmp_path / "t.csv"
+    frame.to_csv(p, sep=sep, decimal=decimal, index=False)
+    src = open_counts(p, column=",".join(names), counter_bits=64)
+    got = src.read()
+    np.testing.assert_array_equal(got.reshape(counts.shape), counts)
+    if with_time:
+        assert src.timebase.fs == 4000.0
