@@ -9,8 +9,8 @@ settings: everything configured from the record, kalman-iq tuned), best of --rep
 CPU time of the child, and the CSV/.npy ratio. ``--src DIR`` runs another checkout's package (a
 "before" figure: PYTHONPATH=DIR). The load average is printed first. Nothing is asserted.
 
-One gyro is saved as a 1-D .npy: an (n, 1) .npy makes `rlgdemod demod` fail with an internal
-error (a bug of the reader/writer, found here, not fixed here).
+One gyro is saved as a 1-D .npy (an (n, 1) .npy, an internal error until issue 12, now reads as
+one gyro too).
 """
 
 from __future__ import annotations
@@ -38,7 +38,8 @@ def record(rows: int, gyros: int) -> np.ndarray:
 def run(path: Path, out: Path, env: dict) -> tuple[float, float]:
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "rlgdemod", "demod", str(path), "-o", str(out)],
+    rate = ["--fs", "4000"] if path.suffix == ".npy" else []  # the CSV says it in a comment
+    subprocess.run([sys.executable, "-m", "rlgdemod", "demod", str(path), "-o", str(out), *rate],
                    check=True, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
