@@ -12,7 +12,6 @@ static double zl2[NSAMP], fir2[NSAMP], st2[NSAMP], g2[2 * NSAMP];
 
 int main(void)
 {
-    const double pi = 3.14159265358979323846;
     double h[NTAPS];
     int i;
     rlgd_kalman_config cfg = rlgd_kalman_default_config;
@@ -25,31 +24,12 @@ int main(void)
     CHECK(rlgd_pipeline_init(&p, h, NTAPS, &rlgd_test_sos[0][0], 4, &cfg) == RLGD_OK);
     CHECK(p.delay == 40);
 
-    /* 2 s static, then a 0.25 s spin-up to 2 pulses/sample (~13 deg/s at 0.466"), dither 500 pulses
-     * at 343 Hz. */
-    for (i = 0; i < NSAMP; ++i) {
-        const double t = i / 4000.0, ramp = 1000.0; /* samples of spin-up */
-        const double body = t < 2.0 ? 0.0
-                            : (i - 8000 < ramp) ? (i - 8000.0) * (i - 8000.0) / ramp
-                                                : 2.0 * (i - 8000 - ramp) + ramp;
-        truth[i] = body;
-        z[i] = (rlgd_count)floor(body + 500.0 * sin(2 * pi * 343.0 * t + 1.0) + 0.37);
-        z_far[i] = z[i] + ((rlgd_count)1 << 40);
-    }
+    rlgd_test_spin_up(z, z_far, truth, NSAMP, 0.37); /* rlgd_test.h */
     rlgd_pipeline_process(&p, z, NSAMP, zl, fir, st, g);
     {
-        double sum2 = 0, worst = 0, fir_worst = 0;
-        int n = 0;
-        for (i = 4000; i < NSAMP; ++i) {
-            const double e = zl[i] - truth[i];
-            sum2 += e * e;
-            ++n;
-            worst = fmax(worst, fabs(e));
-            fir_worst = fmax(fir_worst, fabs(fir[i] - truth[i]));
-        }
-        printf("zero-lag error after 1 s: rms %.3f, max %.3f pulses; FIR alone max %.1f\n",
-               sqrt(sum2 / n), worst, fir_worst);
-        CHECK(sqrt(sum2 / n) < 1.0);
+        double rms, worst, fir_worst;
+        rlgd_test_error_after(zl, fir, truth, 4000, NSAMP, &rms, &worst, &fir_worst);
+        CHECK(rms < 1.0);
         CHECK(worst < 3.0);
         CHECK(fir_worst > 70.0); /* the FIR lags 40 samples of 2 pulses */
     }
