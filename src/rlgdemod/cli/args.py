@@ -69,8 +69,9 @@ def add_input_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a raw dump's words (default little)")
     parser.add_argument("--variable", metavar="NAME",
                         help="the array of a .mat, .h5 (a dataset's path) or .npz file that holds "
-                        "the counts (default: 'counts', else the only numeric one; the ones there "
-                        "are listed when it is missing or unclear)")
+                        "the counts (default: 'counts'; in a .mat or .h5, else the only numeric "
+                        "array that is not a time; the ones there are listed when it is missing "
+                        "or unclear)")
     parser.add_argument("--column", help="CSV column(s) by name or 0-based index, or an array's "
                         "columns (gyros) by index; a comma list for several gyros (default: a "
                         "CSV's 'counts', or counts_0, counts_1... or counts_x..., else its first "
