@@ -192,3 +192,16 @@ def test_a_pandas_csv_with_its_index_column(tmp_path, capsys):
     assert code == 0 and err == "", err
     np.testing.assert_array_equal(load_result(tmp_path / "i.npz").zero_lag,
                                   rlgdemod.demodulate(rec.counts, fs=rec.fs).zero_lag)
+
+
+def test_missing_samples_that_nothing_bridges_are_a_warning(tmp_path, capsys):
+    rec = simulate("dropped_samples", seconds=2.0, seed=0)  # the kept samples' numbers
+    p = tmp_path / "drop.csv"
+    pd.DataFrame({"sample": rec.sample_numbers, "gyro": rec.counts}).to_csv(p, index=False)
+    code, _, err = run(capsys, "demod", p, "-o", tmp_path / "d.npz", "--fs", rec.fs)
+    line = one_line(code, err, status=0)
+    assert "the sample-number column 'sample' skips samples" in line
+    assert line.endswith("give --time-column sample to bridge the gaps")
+    code, _, err = run(capsys, "demod", p, "-o", tmp_path / "d.npz", "--fs", rec.fs,
+                       "--time-column", "sample")
+    assert code == 0 and err == "", err

@@ -43,8 +43,9 @@ FS_TOLERANCE = 1e-3
 TIME_ROWS = 1 << 20
 
 # "": the unnamed first column pandas' to_csv writes its index into (re-read: "Unnamed: 0")
-_SAMPLE_NAMES = {"sample", "samples", "sample_number", "sample_no", "sample_nr", "sample_index",
-                 "sample_idx", "samplenumber", "index", "idx", "n", "k", "", "unnamed: 0"}
+_SAMPLE_NAMES = {"sample", "samples", "sample_number", "sample_numbers", "sample_no", "sample_nr",
+                 "sample_index", "sample_idx", "samplenumber", "index", "idx", "n", "k", "",
+                 "unnamed: 0"}
 _TIME_STEMS = ("t", "time", "times", "timestamp", "time_stamp", "elapsed", "elapsed_time", "zeit",
                "seconds", "secs", "sec")
 _UNITS = {"s": 1.0, "sec": 1.0, "secs": 1.0, "seconds": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6,
