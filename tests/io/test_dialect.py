@@ -20,6 +20,7 @@ from rlgdemod.io.dialect import COMMA, CsvDialect, sniff_file, sniff_text
     ("0,000125;12\n0,00025;15\n0,000375;-3\n", CsvDialect(";", ",")),
     ("counts_x;counts_y\n12;5\n13;7\n", CsvDialect(";", ".")),
     ("a\tb\n1.5\t2\n3\t4\n", CsvDialect("\t", ".")),
+    ("t counts\n0.5 12\n1.0 -15\n", CsvDialect(" ", ".")),
     ("time,counts\n0.5,12\n1.0,15\n", COMMA),
     ("counts\n12\n15\n", COMMA),            # one column: nothing to separate
     ("# fs=4000; counter_bits=16\ncounts\n1\n2\n", COMMA),  # comments are not sniffed
@@ -75,3 +76,12 @@ def test_pandas_tables_in_any_dialect_read_back_exactly(tmp_path, steps, start, 
     np.testing.assert_array_equal(got.reshape(counts.shape), counts)
     if with_time:
         assert src.timebase.fs == 4000.0
+
+
+
+def test_space_separated_columns_read(tmp_path):
+    p = tmp_path / "spaced.txt"
+    p.write_text("time_s counts\n" + "".join(f"{i / 4000} {c}\n"
+                                             for i, c in enumerate([5, -12, 300, 7])))
+    src = open_counts(p, fmt="csv")
+    assert src.columns == ["counts"] and src.read().tolist() == [5, -12, 300, 7]

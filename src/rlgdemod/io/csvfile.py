@@ -178,7 +178,9 @@ FAST_ROWS = 1 << 14
 def _csv_rows(fh, lines, where, dialect: CsvDialect):
     """csv.reader's rows (decimal commas made points), its csv.Error (a field over 131 072
     characters, a NUL byte) an InputError naming the file and the line."""
-    reader = csv.reader(lines, delimiter=dialect.delimiter)
+    # space-separated: a run of spaces (aligned columns) is one separator
+    reader = csv.reader(lines, delimiter=dialect.delimiter,
+                        skipinitialspace=dialect.delimiter == " ")
     comma = dialect.decimal == ","
 
     while True:
@@ -254,7 +256,8 @@ def _fast_parse(lines: list, cols: list, dtype, finite_floats,
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # "input contained no data": blank lines only
-            a = np.loadtxt(lines, delimiter=dialect.delimiter, usecols=cols, dtype=dtype, ndmin=2,
+            sep = None if dialect.delimiter == " " else dialect.delimiter  # None: any blanks
+            a = np.loadtxt(lines, delimiter=sep, usecols=cols, dtype=dtype, ndmin=2,
                            quotechar='"', comments=None, encoding=None)
     except (ValueError, OverflowError, IndexError, TypeError):
         return None

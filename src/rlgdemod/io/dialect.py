@@ -65,7 +65,7 @@ def _is_number(text: str, decimal: str) -> bool:
 
 
 def _fields(lines: list, delimiter: str) -> list:
-    return list(csv.reader(lines, delimiter=delimiter))
+    return list(csv.reader(lines, delimiter=delimiter, skipinitialspace=delimiter == " "))
 
 
 def _decimal(rows: list) -> str:
