@@ -1009,7 +1009,7 @@ def test_evaluate_takes_raw_counts_dumps(tmp_path, capsys):
     bad.write_text("1\n2\n")
     assert main(["evaluate", str(out), "--truth", str(bad)]) == 2
     err = capsys.readouterr().err.strip()
-    assert "\n" not in err and str(bad) in err and ".npy, .npz or .csv" in err, err
+    assert "\n" not in err and str(bad) in err and ".npy, .npz, .csv, .mat or .h5" in err, err
 
 
 def test_evaluate_aligns_a_separate_truth_with_a_wrapped_csv_output(tmp_path, capsys):
