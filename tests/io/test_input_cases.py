@@ -32,6 +32,7 @@ def three():
     return simulate("three_axes", seconds=2.0, seed=1)
 
 
+@pytest.mark.slow  # three gyros configured and tuned, twice or more
 def test_european_excel_csv_semicolons_and_decimal_commas(tmp_path, capsys, three):
     c, fs = three.counts, three.fs
     p = tmp_path / "eu.csv"
@@ -67,6 +68,7 @@ def test_csv_of_a_16_bit_counter_that_wraps(tmp_path, capsys):
     assert np.abs(got - truth)[settle:].max() < 20  # pulses: unwrapped, not 9e5 off
 
 
+@pytest.mark.slow  # three gyros configured and tuned, twice or more
 def test_three_axis_interleaved_int32_dump(tmp_path, capsys, three):
     c = three.counts + np.array([1_300_000_000, -700_000_000, 5_000_000])  # counters' offsets
     p = tmp_path / "three.i32"
@@ -121,6 +123,7 @@ def test_counter_bits_too_narrow_for_the_values(tmp_path, capsys, three):
     assert "need at least 22 bits" in line  # 3e6 < 2^22
 
 
+@pytest.mark.slow  # three gyros configured and tuned, twice or more
 def test_mat_v5_mat_v73_and_hdf5(tmp_path, capsys, three, save_mat73):
     c, fs = three.counts, three.fs
     want = rlgdemod.demodulate(c, fs=fs).zero_lag
