@@ -1,5 +1,7 @@
 """rlgdemod.io.matfile and open_counts on .mat (v5 by scipy.io, v7.3 by h5py) and HDF5 files."""
 
+import sys
+
 import h5py
 import numpy as np
 import pytest
@@ -85,3 +87,13 @@ def test_named_arrays_skip_time_truth_and_pickoff(tmp_path, three):
                          "truth": three[:, 0] + 0.5})
     f = open_named_arrays(p)
     assert f.choose(None)[0] == "gyro"
+
+
+def test_without_h5py_it_says_which_extra(tmp_path, monkeypatch, three):
+    p = tmp_path / "rec.h5"
+    with h5py.File(p, "w") as f:
+        f.create_dataset("counts", data=three)
+    monkeypatch.setitem(sys.modules, "h5py", None)  # import h5py raises ImportError
+    with pytest.raises(InputError, match=r"rec\.h5: reading an HDF5 file needs h5py: pip install "
+                                         r"'rlgdemod\[hdf5\]'"):
+        open_counts(p)
