@@ -72,3 +72,13 @@ def test_dither_no_gyro_has():
                            "gyros dither (200 to 1000 Hz)") and "give --dither-hz 171.5" in line
     tiny = [{"autoconfig": {"dither_hz_found": 400.0, "dither_amplitude_pulses": 0.2}}]
     assert "smaller than a gyro's mechanical dither" in dither_findings(tiny, "r")[0]
+
+
+def test_a_dither_at_fs_over_n_in_a_raw_dump_is_n_interleaved_axes():
+    found = [{"fs_hz": 4000.0, "autoconfig": {"dither_hz_found": 1333.4,
+                                              "dither_amplitude_pulses": 1390.0}}]
+    with pytest.raises(InputError, match=r"rec\.i32: the dither found at 1333.4 Hz \(1.39e\+03 "
+                                         r"pulses\) is fs/3 \(4000/3 Hz\), the mark of 3 axes "
+                                         r"interleaved in one dump: give --axes 3"):
+        dither_findings(found, "rec.i32", raw_dump=True)
+    assert len(dither_findings(found, "rec.csv")) == 1  # not a raw dump: a warning only

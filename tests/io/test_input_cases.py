@@ -79,6 +79,10 @@ def test_three_axis_interleaved_int32_dump(tmp_path, capsys, three):
     assert code == 0, err
     np.testing.assert_array_equal(load_result(tmp_path / "t.npz").zero_lag,
                                   rlgdemod.demodulate(c, fs=4000.0).zero_lag)
+    # counters that start together: steps like a gyro's, but the "dither" is at fs/3
+    three.counts.astype("<i4").tofile(p)
+    line = one_line(*run(capsys, "demod", p, "-o", tmp_path / "t.npz", "--fs", "4000")[::2])
+    assert "is fs/3 (4000/3 Hz), the mark of 3 axes interleaved in one dump: give --axes 3" in line
 
 
 def test_8_khz_csv_with_a_time_column_and_no_fs(tmp_path, capsys):

@@ -192,9 +192,19 @@ def check_steps(counts: np.ndarray, where: str, raw_dump: bool) -> None:
                      f"read right: {hint}")
 
 
+def _interleaved_axes(hz: float, fs: float) -> int | None:
+    """N when ``hz`` is fs/N (3 <= N <= 8, to 0.2 %) and faster than the small gyros' 800 Hz:
+    what N axes read as one show (their dither steps alternate every N samples)."""
+    for n in range(3, 9):
+        if abs(hz - fs / n) <= 0.002 * fs / n and hz > 800.0:
+            return n
+    return None
+
+
 def dither_findings(settings: list, where: str, *, raw_dump: bool = False) -> list[str]:
     """Check each gyro's detected dither (``settings[i]["autoconfig"]``) against what real gyros
-    have: an amplitude beyond :data:`DITHER_MAX_PULSES` is an InputError; a frequency outside
+    have: in a raw dump, a frequency of fs/N (N = 3 to 8, above 800 Hz: N axes read as one) is an
+    InputError that names ``--axes N``; an amplitude beyond :data:`DITHER_MAX_PULSES` is an InputError; a frequency outside
     :data:`DITHER_MIN_HZ` .. :data:`DITHER_MAX_HZ` or an amplitude under
     :data:`DITHER_MIN_PULSES` is a warning, returned (one line each). Settings without a
     detection (``--dither-hz`` given) are not checked: that is the override.
@@ -213,6 +223,12 @@ def dither_findings(settings: list, where: str, *, raw_dump: bool = False) -> li
         found = f"{where}{gyro}: the dither found at {hz:.5g} Hz ({amp:.3g} pulses)"
         hint = ("are several axes interleaved (--axes N), or the word size or byte order wrong "
                 "(--format, --byte-order)?" if raw_dump else "is --column the counts?")
+        fs = s.get("fs_hz")
+        axes = _interleaved_axes(hz, fs) if raw_dump and fs else None
+        if axes is not None:
+            raise InputError(f"{found} is fs/{axes} ({fs:g}/{axes} Hz), the mark of {axes} axes "
+                             f"interleaved in one dump: give --axes {axes} (or, if it is one "
+                             f"gyro's dither, --dither-hz {hz:.5g})")
         if amp > DITHER_MAX_PULSES:
             raise InputError(f"{found} is larger than any gyro's ({DITHER_MAX_PULSES:.0e} pulses "
                              f"at most): is the file read right? {hint} if it is, give "
