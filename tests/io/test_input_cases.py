@@ -212,3 +212,14 @@ def test_missing_samples_that_nothing_bridges_are_a_warning(tmp_path, capsys):
     code, _, err = run(capsys, "demod", p, "-o", tmp_path / "d.npz", "--fs", rec.fs,
                        "--time-column", "sample")
     assert code == 0 and err == "", err
+
+
+def test_a_time_column_in_milliseconds_gives_the_rate_and_bridges_gaps(tmp_path, capsys):
+    rec = simulate("dropped_samples", seconds=2.0, seed=0)
+    p = tmp_path / "ms.csv"
+    pd.DataFrame({"time_ms": rec.sample_numbers * (1e3 / rec.fs), "gyro": rec.counts}).to_csv(
+        p, index=False)
+    code, out, err = run(capsys, "demod", p, "-o", tmp_path / "a.npz", "--time-column", "time_ms")
+    assert code == 0 and err == "" and f"fs {rec.fs:g} Hz" in out, err
+    want = rlgdemod.demodulate(rec.counts, fs=rec.fs, t=rec.sample_numbers).zero_lag
+    np.testing.assert_allclose(load_result(tmp_path / "a.npz").zero_lag, want, rtol=0, atol=1e-9)

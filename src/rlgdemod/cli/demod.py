@@ -22,6 +22,7 @@ from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, check
 from rlgdemod.cli import cluster as cli_cluster
 from rlgdemod.errors import InputError
 from rlgdemod.io.writers import ResultWriter
+from rlgdemod.io.samplerate import time_column_kind
 from rlgdemod.io.pickoff import open_pickoff_column, open_pickoff_file, open_time_column
 from rlgdemod.methods import registry as _methods
 
@@ -78,8 +79,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "sample. Without it a column named as a time (time_s, t, sample...) still "
                         "gives the sample rate, and gaps in it are a warning")
     parser.add_argument("--time-unit", choices=["auto", "s", "samples"], default="auto",
-                        help="what --time-column holds (default auto: sample numbers when its name "
-                        "begins with 'sample', else seconds)")
+                        help="what --time-column holds (default auto, by its name: sample numbers "
+                        "for sample, index..., milliseconds for time_ms, microseconds for "
+                        "time_us..., else seconds)")
     parser.add_argument("--chunk-samples", type=int, default=1 << 18, help=argparse.SUPPRESS)
     parser.add_argument("--configure-samples", type=int, default=CONFIGURE_MAX_SAMPLES,
                    help=argparse.SUPPRESS)
@@ -272,11 +274,12 @@ def _open_times(args, src):
 def _time_values(block, args, times):
     """A block of ``--time-column`` values as ``t=``: seconds (float) or sample numbers (int)."""
     block = np.asarray(block).reshape(-1)
-    unit = args.time_unit
-    if unit == "auto":
-        unit = "samples" if str(args.time_column).lower().startswith("sample") else "s"
+    unit, scale = args.time_unit, 1.0
+    if unit == "auto":  # by its name, as the rate is read (io.samplerate): time_ms, sample...
+        unit, scale = time_column_kind(args.time_column) or (
+            "samples" if str(args.time_column).lower().startswith("sample") else "s", 1.0)
     if unit == "s":
-        return block.astype(np.float64)
+        return block.astype(np.float64) * scale
     whole = np.isfinite(block) & (block == np.round(block))
     if not whole.all():
         raise InputError(f"{times.path}: --time-column {args.time_column}: value "
