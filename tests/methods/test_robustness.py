@@ -229,4 +229,6 @@ def test_cli_demod_bridges_a_time_column_and_says_what_the_guard_did(tmp_path):
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
     r = _cli("demod", str(rec_path), "-o", str(tmp_path / "o3.npz"), "--time-column", "sample",
              "--time-unit", "s")
-    assert r.returncode == 2 and "missing before it" in r.stderr
+    # (sample numbers read as seconds: a step of 1 s, which the file's fs contradicts)
+    assert r.returncode == 2 and "--time-unit" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1

@@ -192,7 +192,7 @@ def resolve_sample_rate(path, given: float | None, stored: float | None,
     if stored is not None and timed is not None and _differ(stored, timed):
         raise InputError(f"{path}: the file's fs {stored:g} Hz and its {timebase.label} (a step of "
                          f"{timebase.step_s:.6g} s: {timed:g} Hz) disagree; give the right rate "
-                         f"with --fs HZ")
+                         f"with --fs HZ, or the column's unit with --time-unit")
     if stored is not None:
         return float(stored), warnings, "the file's fs"
     if timed is not None:
