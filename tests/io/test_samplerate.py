@@ -26,6 +26,8 @@ def test_rate_of_a_time_column_in_seconds_and_milliseconds():
     t = np.round(np.arange(5000) / 8000.0, 6)  # printed with 6 decimals, as a logger does
     assert timebase_from_values(t, "time_s").fs == 8000.0
     assert timebase_from_values(t * 1e3, "time_ms").fs == 8000.0
+    gappy = np.round(np.delete(np.arange(3000), [10, 11, 500]) / 3000.0, 6)  # 333/334 us steps
+    assert timebase_from_values(gappy, "t").fs == 3000.0
     tb = timebase_from_values(np.delete(np.arange(1000), [10, 11, 500]) / 4000.0, "t")
     assert (tb.fs, tb.gaps, tb.first_gap) == (4000.0, 2, 10)
     assert timebase_from_values(np.arange(100)[::-1], "t").problem.startswith("it does not increase")

@@ -157,8 +157,9 @@ def timebase_from_values(values, name: str, unit: str | None = None) -> TimeBase
         return TimeBase(name, unit, None, None, gaps, first)
     step_s = typical * scale
     regular = np.abs(steps - typical) <= 0.01 * typical
-    # the whole span over the steps, when every step is regular: least sensitive to rounding
-    span = (t[-1] - t[0]) * scale / (t.size - 1) if regular.all() else step_s
+    # the mean of the regular steps (all of them: the span over their number): less sensitive to
+    # the rounding of printed times than any one step
+    span = float(np.mean(steps[regular])) * scale
     return TimeBase(name, unit, _round_rate(1.0 / span), step_s, gaps, first)
 
 
