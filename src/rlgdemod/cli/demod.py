@@ -16,12 +16,13 @@ from pathlib import Path
 import numpy as np
 
 from rlgdemod.api import Demodulator, check_sample_rate
-from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, fs_from_args, method_from_args,
+from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, check_dither_found,
+                               fs_from_args, method_from_args, open_input, record_warnings,
                                settings_from_args)
 from rlgdemod.cli import cluster as cli_cluster
 from rlgdemod.errors import InputError
-from rlgdemod.io.readers import open_counts
 from rlgdemod.io.writers import ResultWriter
+from rlgdemod.io.samplerate import time_column_kind
 from rlgdemod.io.pickoff import open_pickoff_column, open_pickoff_file, open_time_column
 from rlgdemod.methods import registry as _methods
 
@@ -58,8 +59,8 @@ class _Progress:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the ``demod`` arguments to ``parser``."""
-    parser.add_argument("input", metavar="INPUT", help=".npy, .npz, .csv, or a raw counter dump "
-                   "(.i16/.i32/.i64 or --format)")
+    parser.add_argument("input", metavar="INPUT", help=".npy, .npz, .csv, .mat, .h5, or a raw "
+                   "counter dump (.i16, .u32... or --format)")
     parser.add_argument("-o", "--output", required=True, metavar="OUTPUT", help=".npz or .csv")
     add_input_arguments(parser)
     parser.add_argument("--pickoff", metavar="FILE",
@@ -75,10 +76,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "each sample's time, in seconds or sample numbers (--time-unit); gaps of up "
                         "to some tens of samples are bridged by prediction, the output is at the "
                         "input's own times; irregular sampling beyond that is an error naming the "
-                        "sample")
+                        "sample. Without it a column named as a time (time_s, t, sample...) still "
+                        "gives the sample rate, and gaps in it are a warning")
     parser.add_argument("--time-unit", choices=["auto", "s", "samples"], default="auto",
-                        help="what --time-column holds (default auto: sample numbers when its name "
-                        "begins with 'sample', else seconds)")
+                        help="what --time-column holds (default auto, by its name: sample numbers "
+                        "for sample, index..., milliseconds for time_ms, microseconds for "
+                        "time_us..., else seconds)")
     parser.add_argument("--chunk-samples", type=int, default=1 << 18, help=argparse.SUPPRESS)
     parser.add_argument("--configure-samples", type=int, default=CONFIGURE_MAX_SAMPLES,
                    help=argparse.SUPPRESS)
@@ -135,8 +138,7 @@ def run(args: argparse.Namespace) -> int:
     if args.fs is not None:
         check_sample_rate(args.fs)
     ResultWriter.check_path(args.output, input_path=args.input)
-    src = open_counts(args.input, fmt=args.format, column=args.column,
-                      counter_bits=args.counter_bits)
+    src = open_input(args)
     fs = fs_from_args(args, src)
     settings = settings_from_args(args)
     method, fir_combination = method_from_args(args)
@@ -180,6 +182,7 @@ def run(args: argparse.Namespace) -> int:
         t_head = None if times is None else _time_values(times.read(len(head)), args, times)
         if demod.needs_data:
             demod.configure(head, where=src.where, t=t_head)
+            check_dither_found(src, demod.settings)
         with ResultWriter(args.output, src.n_samples, src.n_axes, fs=fs, delay=demod.delay,
                           method=method, gain_names=demod.gain_names, input_path=src.path,
                           input_counter_bits=src.counter_bits) as out:
@@ -196,6 +199,7 @@ def run(args: argparse.Namespace) -> int:
                 out.write(res, chunk)
                 done += len(chunk)
                 progress.update(done)
+            record_warnings(src, demod.settings)
             out.set_settings(demod.settings)  # with what the data configured (tuning, tracking)
         progress.close()
     if done != src.n_samples:  # a file that changed under us: say so rather than write less
@@ -270,11 +274,12 @@ def _open_times(args, src):
 def _time_values(block, args, times):
     """A block of ``--time-column`` values as ``t=``: seconds (float) or sample numbers (int)."""
     block = np.asarray(block).reshape(-1)
-    unit = args.time_unit
-    if unit == "auto":
-        unit = "samples" if str(args.time_column).lower().startswith("sample") else "s"
+    unit, scale = args.time_unit, 1.0
+    if unit == "auto":  # by its name, as the rate is read (io.samplerate): time_ms, sample...
+        unit, scale = time_column_kind(args.time_column) or (
+            "samples" if str(args.time_column).lower().startswith("sample") else "s", 1.0)
     if unit == "s":
-        return block.astype(np.float64)
+        return block.astype(np.float64) * scale
     whole = np.isfinite(block) & (block == np.round(block))
     if not whole.all():
         raise InputError(f"{times.path}: --time-column {args.time_column}: value "
