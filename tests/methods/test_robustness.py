@@ -167,12 +167,38 @@ def test_slips_of_a_few_pulses_are_followed_too(name, pulses, seed):
     assert g["read_errors"] == 0 and g["jumps"] <= 1
 
 
+@pytest.mark.parametrize("seed", [1, 2])
+@pytest.mark.parametrize("pulses", [5, -5])
+def test_a_5_pulse_slip_under_strong_noise_injection_is_held_as_a_jump(pulses, seed):
+    rec = simulate("noise_strong", seconds=4.0, seed=seed, slip_samples=[10000],
+                   slip_values=[pulses])
+    out = run(rec)
+    g = out.settings[0]["read_error_guard"]
+    assert g["jumps"] == 1 and g["read_errors"] == 0 and g["released"] == 0
+    assert out.rejected[10000] and out.rejected.sum() == 1
+
+
+@pytest.mark.xfail(strict=True, reason="issue 10's slip target under strong noise injection: "
+                   "3-4 pulses are not held (the innovations' own peaks, section 8.3), and the "
+                   "model tuning picks for a held 5-pulse slip gives 1.07-1.42 pulses")
+@pytest.mark.parametrize("seed", [1, 2])
+def test_slips_of_3_to_5_pulses_under_strong_noise_injection_within_a_pulse(seed):
+    worst = 0.0
+    for pulses in (3, -4, 5):
+        rec = simulate("noise_strong", seconds=4.0, seed=seed, slip_samples=[10000],
+                       slip_values=[pulses])
+        worst = max(worst, np.abs(run(rec).zero_lag - rec.truth)[10020:].max())
+    assert worst <= 1.0
+
+
 # --------------------------------------------------------------------------------------------------
 # missing samples
 
 
-@pytest.mark.parametrize("seed", [1, 2, 3])
+@pytest.mark.parametrize("seed", [1, 2, 3, 5])
 def test_gaps_of_up_to_20_samples_are_bridged(seed):
+    # seed 5: the gaps in the tuning window moved q_b 3e-4 and 1e-3 by 1 % of their scores, and the
+    # first, chosen, gave 1.02 pulses at 4.75 s, past the window (tuning's TIE_FRACTION: 0.73)
     rec = simulate("dropped_samples", seconds=6.0, seed=seed, drop_length_samples=[15, 20])
     out = run(rec)
     assert out.zero_lag.shape == rec.counts.shape  # one output per input sample
@@ -271,4 +297,6 @@ def test_cli_demod_bridges_a_time_column_and_says_what_the_guard_did(tmp_path):
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
     r = _cli("demod", str(rec_path), "-o", str(tmp_path / "o3.npz"), "--time-column", "sample",
              "--time-unit", "s")
-    assert r.returncode == 2 and "missing before it" in r.stderr
+    # (sample numbers read as seconds: a step of 1 s, which the file's fs contradicts)
+    assert r.returncode == 2 and "--time-unit" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1

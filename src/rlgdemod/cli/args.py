@@ -6,20 +6,24 @@ settings as flags, and reading them back (:func:`settings_from_args`, :func:`fs_
 from __future__ import annotations
 
 import argparse
-import csv
+import sys
 
 from rlgdemod import __version__
 from rlgdemod.api import DEFAULT_METHOD, check_sample_rate
 from rlgdemod.errors import InputError
+from rlgdemod.io.checks import dither_findings
+from rlgdemod.io.rawfile import BYTE_ORDERS
+from rlgdemod.io.readers import INPUT_FORMATS, RAW_FORMATS, open_counts
 from rlgdemod.io.output_names import (DEFAULT_CSV_QUANTITIES, QUANTITIES, gyro_names,
                                       parse_csv_quantities)
+from rlgdemod.io.samplerate import gap_warning, resolve_sample_rate
 from rlgdemod.settings import SETTINGS, cli_help
 from rlgdemod.settings_file import SavedSettings, load_settings, save_settings
 
 __all__ = ["CommandParser", "add_setting_arguments", "add_input_arguments", "method_from_args",
            "fir_combination_choice", "fs_from_args", "settings_from_args", "SETTING_HELP",
            "add_output_arguments", "writer_options", "saved_settings_from_args",
-           "save_settings_from_run"]
+           "save_settings_from_run", "open_input", "warn", "check_dither_found", "record_warnings"]
 
 #: Settings that take a value on the command line, with their help text (units and defaults
 #: included): generated from the settings registry (rlgdemod.settings), so they cannot disagree.
@@ -55,16 +59,33 @@ def add_setting_arguments(parser: argparse.ArgumentParser) -> None:
 def add_input_arguments(parser: argparse.ArgumentParser) -> None:
     """How to read a recording and which method: shared by ``demod`` and ``report``."""
     parser.add_argument("--fs", type=float, default=None, help="sample rate, Hz (default: the "
-                        "file's: .npz fs, a CSV's '# fs=' comment; required for other files)")
-    parser.add_argument("--format", choices=["npy", "npz", "csv", "int16", "int32", "int64"],
-                        help="input format (default: from the extension)")
-    parser.add_argument("--column", help="CSV column(s) by name or 0-based index, or the "
-                        ".npy/.npz array's columns (gyros) by index; a comma list for several gyros "
-                        "(default: a CSV's 'counts', or counts_0, counts_1... or counts_x..., else "
-                        "its first column; an array's every column)")
+                        "file's: an .npz's or .mat's fs, a CSV's '# fs=' comment, an HDF5 'fs' "
+                        "attribute, else the step of its time column (time_s, t...); required "
+                        "for other files; a file's rate that disagrees is a warning)")
+    parser.add_argument("--format", choices=list(INPUT_FORMATS), metavar="FORMAT",
+                        help="input format: " + ", ".join(INPUT_FORMATS) + " (default: from the "
+                        "extension: .npy .npz .csv .mat .h5 .hdf5, raw .i8 .i16 .i32 .i64 .u8 "
+                        ".u16 .u32 .u64)")
+    if "--axes" not in parser._option_string_actions:  # export-c has its own, used the same way
+        parser.add_argument("--axes", type=int, default=None, metavar="N",
+                            help="a raw dump holds N axes interleaved, one word of each per "
+                            "sample (default 1)")
+    parser.add_argument("--byte-order", choices=list(BYTE_ORDERS), default=None,
+                        help="a raw dump's words (default little)")
+    parser.add_argument("--variable", metavar="NAME",
+                        help="the array of a .mat, .h5 (a dataset's path) or .npz file that holds "
+                        "the counts (default: 'counts'; in a .mat or .h5, else the only numeric "
+                        "array that is not a time; the ones there are listed when it is missing "
+                        "or unclear)")
+    parser.add_argument("--column", help="CSV column(s) by name or 0-based index, or an array's "
+                        "columns (gyros) by index; a comma list for several gyros (default: a "
+                        "CSV's 'counts', or counts_0, counts_1... or counts_x..., else its first "
+                        "column that is not a time; an array's every column)")
     parser.add_argument("--counter-bits", type=int, default=None,
-                        help="the counts wrap at this width: unwrap them (default for raw dumps "
-                        "and .npy/.npz integers narrower than 64 bits: their samples' width)")
+                        help="the counts wrap at this width: unwrap them; 64: they never wrap "
+                        "(default for raw dumps and integer arrays narrower than 64 bits: their "
+                        "samples' width; other counts are taken as unwrapped, and jumps of a "
+                        "counter's width in them are an error)")
     parser.add_argument("--method", default=None, help="demodulation method: kalman-iq "
                         "(default), kalman-paper (the seed paper's, alias kalman), fir, "
                         "integer-period, lms, rls, notch")
@@ -90,6 +111,30 @@ def method_from_args(args, saved: SavedSettings | None = None) -> tuple[str, boo
     method = args.method if args.method is not None else (
         saved.method if saved is not None else DEFAULT_METHOD)
     return method, {"default": None, "on": True, "off": False}[fir_combination_choice(args)]
+
+
+def open_input(args, path=None):
+    """The recording ``path`` (default ``args.input``) opened as the input flags say: every
+    command reads its input through here."""
+    return open_counts(args.input if path is None else path, fmt=getattr(args, "format", None),
+                       column=getattr(args, "column", None),
+                       counter_bits=getattr(args, "counter_bits", None),
+                       axes=getattr(args, "axes", None),
+                       byte_order=getattr(args, "byte_order", None),
+                       variable=getattr(args, "variable", None),
+                       time_column=getattr(args, "time_column", None),
+                       time_unit=getattr(args, "time_unit", None))
+
+
+def warn(src, messages=()) -> None:
+    """New warnings kept in ``src.warnings`` (for the result's settings), and every one not yet
+    shown (the reader's too) printed on stderr, one line each."""
+    for text in messages:
+        if text and text not in src.warnings:
+            src.warnings.append(text)
+    for text in src.warnings[src.warnings_shown:]:
+        print(f"rlgdemod: warning: {text}", file=sys.stderr)
+    src.warnings_shown = len(src.warnings)
 
 
 def add_output_arguments(parser: argparse.ArgumentParser) -> None:
@@ -130,7 +175,7 @@ def writer_options(args):
 
     def options(src) -> dict:
         quantities = chosen
-        if text is None and src.fmt == "csv" and not _csv_has_time_column(src.path):
+        if text is None and src.fmt == "csv" and getattr(src, "timebase", None) is None:
             # the input's layout kept: a CSV of counts alone gives the angles alone (its row is
             # the sample number, fs is in the sidecar), at most twice its size
             quantities = tuple(q for q in DEFAULT_CSV_QUANTITIES if q != "time")
@@ -138,31 +183,6 @@ def writer_options(args):
                 "metadata": {"rlgdemod_version": __version__, "input": str(src.path),
                              "input_format": src.fmt, "input_columns": list(src.columns)}}
     return options
-
-
-#: Header names (lower case) of a CSV column holding each sample's time or number.
-TIME_COLUMN_NAMES = ("t", "time", "timestamp", "seconds", "sec", "s", "sample", "samples", "n", "k",
-                     "index")
-
-
-def _csv_has_time_column(path) -> bool:
-    """Whether a CSV's header names a time or sample-number column (``time_s``, ``t``,
-    ``sample``...), besides its counts."""
-    try:
-        with open(path, newline="", encoding="utf-8-sig") as fh:
-            line = next((ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")), "")
-    except (OSError, UnicodeDecodeError):
-        return False
-    try:
-        dialect = csv.Sniffer().sniff(line, delimiters=",;\t ")
-        names = next(csv.reader([line], dialect))
-    except csv.Error:
-        names = line.split(",")
-    for name in (n.strip().lower() for n in names):
-        stem = name.split("_")[0].split("[")[0].split("(")[0].strip()
-        if stem in TIME_COLUMN_NAMES or name.startswith(("time", "sample")):
-            return True
-    return False
 
 
 def save_settings_from_run(args, settings: list, names) -> None:
@@ -173,18 +193,38 @@ def save_settings_from_run(args, settings: list, names) -> None:
 
 
 def fs_from_args(args, src) -> float:
-    """The sample rate: ``--fs``, else the file's; checked (finite, > 0), and the file named when
-    its own ``fs`` is the bad one, or when it has none and no ``--fs`` is given."""
+    """The sample rate by the one rule of :func:`rlgdemod.io.samplerate.resolve_sample_rate`
+    (``--fs``, the file's ``fs``, its time column), checked (finite, > 0), the file named when its
+    own ``fs`` is the bad one; the warnings it gives are printed (:func:`warn`)."""
     if args.fs is not None:
-        return check_sample_rate(args.fs)
-    if src.fs is None:
-        raise InputError(f"{src.path}: the file does not say its sample rate (an .npz's fs, a "
-                         f"CSV's '# fs=' comment): give it with --fs HZ")
-    try:
-        return check_sample_rate(src.fs)
-    except InputError as e:
-        raise InputError(f"{src.path}: {e} (the file's own fs; give the right one with --fs HZ)") \
-            from None
+        check_sample_rate(args.fs)
+    stored = src.fs
+    if stored is not None and args.fs is None:
+        try:
+            check_sample_rate(stored)
+        except InputError as e:
+            raise InputError(f"{src.path}: {e} (the file's own fs; give the right one with --fs "
+                             f"HZ)") from None
+    fs, notes, _ = resolve_sample_rate(src.path, args.fs, stored, src.timebase)
+    fs = check_sample_rate(fs)
+    if getattr(args, "time_column", None) is None:
+        notes.append(gap_warning(src.path, src.timebase, fs))
+    warn(src, notes)
+    return fs
+
+
+def check_dither_found(src, settings) -> None:
+    """The detected dither checked against real gyros' (:func:`~rlgdemod.io.checks.dither_findings`:
+    an error for an amplitude no gyro has, warnings printed), after configuration."""
+    warn(src, dither_findings(settings, str(src.where), raw_dump=src.fmt in RAW_FORMATS))
+
+
+def record_warnings(src, settings) -> None:
+    """The input's warnings into each gyro's ``settings["warnings"]`` (a list of lines)."""
+    for s in settings:
+        if isinstance(s, dict) and src.warnings:
+            have = s.setdefault("warnings", [])
+            have.extend(w for w in src.warnings if w not in have)
 
 
 def settings_from_args(args) -> dict:
