@@ -92,7 +92,8 @@ def test_settings_that_do_not_fit_the_run_are_one_line_errors(tmp_path):
     ]
     for extra, message in cases:
         code, _, stderr = run("demod", src, "-o", tmp_path / "x.npz", "--settings", saved, *extra)
-        assert code == 2 and message in stderr and stderr.count("\n") == 1, stderr
+        last = stderr.strip().splitlines()[-1]  # (--fs 8000 also warns that the file says 4000)
+        assert code == 2 and last.startswith("rlgdemod: error: ") and message in last, stderr
     (tmp_path / "bad.json").write_text('{"format": "something else"}')
     code, _, stderr = run("demod", src, "-o", tmp_path / "x.npz", "--settings", tmp_path / "bad.json")
     assert code == 2 and "not an rlgdemod settings file" in stderr
