@@ -71,6 +71,17 @@ static const rlgd_layout_entry layout[] = {
     FIELD(rlgd_iqkf_config, num_tones), FIELD(rlgd_iqkf_config, tone_mult),
     FIELD(rlgd_iqkf_config, tone_omega), FIELD(rlgd_iqkf_config, track_gain),
     FIELD(rlgd_iqkf_config, track_block), FIELD(rlgd_iqkf_config, track_limit),
+    /* The counters a binding reads from an object's bytes after each block (no call per counter):
+     * where the recoveries happened, the guard's counts and threshold, kalman-iq's agility counts.
+     * Read-only; the *_recoveries, rlgd_guard_stats ... functions return the same values. */
+    FIELD(rlgd_pipeline, recovery_log), FIELD(rlgd_demod, recovery_log),
+    FIELD(rlgd_iqpipe, recovery_log), FIELD(rlgd_iqpipe, kf),
+    FIELD(rlgd_recovery_log, steps), FIELD(rlgd_recovery_log, seen),
+    FIELD(rlgd_recovery_log, burst_first), FIELD(rlgd_recovery_log, burst_last),
+    FIELD(rlgd_iqkf, agile_events), FIELD(rlgd_iqkf, agile_samples),
+    FIELD(rlgd_iqkf, agile_aborts),
+    FIELD(rlgd_guard, rejected), FIELD(rlgd_guard, read_errors), FIELD(rlgd_guard, jumps),
+    FIELD(rlgd_guard, released), FIELD(rlgd_guard, bridged), FIELD(rlgd_guard, t),
 };
 
 const rlgd_layout_entry *rlgd_get_layout(int *count)
