@@ -8,9 +8,12 @@ and :class:`Guard` copy and pickle as those bytes and reload the library on the 
 counts, kalman-iq's agility) are read from those bytes, at the offsets the library's layout table
 gives, without a call per counter.
 
+For streaming short chunks, each object's ``block_call`` binds its block function to the kept
+buffers of a :class:`BlockBuffers` (addresses taken once): one ctypes call per chunk on plain
+addresses, which costs little more than the C it runs.
+
 The library and its checks are :mod:`rlgdemod.core.library`, the configuration structs
-:mod:`rlgdemod.core.structs` (their names are re-exported here); the streaming fast path's kept
-buffers :mod:`rlgdemod.core.block`.
+:mod:`rlgdemod.core.structs` (their names are re-exported here).
 """
 
 from __future__ import annotations
@@ -227,6 +230,28 @@ class Guard(_CoreObject):
         """:meth:`stats` written into ``into`` (a report kept from call to call)."""
         into.update(zip(GUARD_COUNTS, self._ints[self._count_at].tolist()))
         into["threshold_pulses"] = float(self._state[self._t_at])
+
+
+class BlockBuffers:
+    """Kept buffers for streaming chunks of up to ``capacity`` samples through a core, and their
+    addresses, taken once (``arr.ctypes.data`` costs about as much as the core's work on a few
+    samples). ``out`` holds a chunk of n samples' float64 outputs packed for that n: zero_lag,
+    fir, stripped (n each), then the gains (n x 2); ``rejected`` its bytes; ``omega`` kalman-iq's
+    tracked frequency. A copy or a pickle allocates its own (addresses do not travel).
+    """
+
+    def __init__(self, capacity: int):
+        self.capacity = int(capacity)
+        self.counts = np.zeros(self.capacity, dtype=np.int64)
+        self.pickoff = np.zeros(self.capacity)
+        self.out = np.zeros(5 * self.capacity)
+        self.omega = np.zeros(self.capacity)
+        self.rejected = np.zeros(self.capacity, dtype=np.uint8)
+        self.counts_at, self.pickoff_at, self.out_at, self.omega_at, self.rejected_at = (
+            a.ctypes.data for a in (self.counts, self.pickoff, self.out, self.omega, self.rejected))
+
+    def __reduce__(self):
+        return BlockBuffers, (self.capacity,)
 
 
 def _addr(a: np.ndarray | None) -> int | None:

@@ -202,8 +202,24 @@ class _GuardedCore:
         return self._p.recovery_burst()
 
     def _guard_report(self) -> None:
-        g = self._p.guard
-        self.report["read_error_guard"] = {**g.settings, **g.stats()}
+        """The guard's settings and counters, in one dict kept from call to call (updated in
+        place: a streaming call builds no new dict)."""
+        rep = self.report.get("read_error_guard")
+        if rep is None:
+            rep = self.report["read_error_guard"] = dict(self._p.guard.settings)
+        self._p.guard.update_stats(rep)
+
+    def block_call(self, buffers: _core.BlockBuffers, pickoff: bool):
+        """The core's block function bound to ``buffers`` (the streaming fast path,
+        rlgdemod.api): ``run(n, zero_lag, fir, stripped, gains, rejected)`` on addresses runs
+        ``buffers.counts[:n]`` (and ``buffers.pickoff[:n]`` when ``pickoff``)."""
+        return self._p.block_call(buffers.counts_at, buffers.pickoff_at if pickoff else None,
+                                  buffers.omega_at)
+
+    def block_done(self, n: int, buffers: _core.BlockBuffers, settings: dict) -> None:
+        """After ``run(n)``: what :meth:`process` reports, in ``report`` and in ``settings`` (the
+        gyro's, which holds the report)."""
+        self._guard_report()
 
 
 class _PipelineCore(_GuardedCore):
@@ -363,11 +379,22 @@ class _IQCore(_GuardedCore):
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
         omega = np.empty(counts.shape[0])
         self._p.process(counts, zero_lag, fir, stripped, gains, omega, gaps=gaps, rejected=rejected)
-        if counts.shape[0]:
-            self.report["dither_hz_tracked"] = float(omega[-1] * self._fs / (2 * math.pi))
+        self._track(omega, counts.shape[0], self.report)
+
+    def block_done(self, n: int, buffers: _core.BlockBuffers, settings: dict) -> None:
+        self._track(buffers.omega, n, settings)
+
+    def _track(self, omega: np.ndarray, n: int, settings: dict) -> None:
+        """The tracked frequency (of omega[n - 1], rad/sample), the agility counts and the guard's
+        into ``report`` (and ``settings``, when it is another dict)."""
+        if n:
+            hz = float(omega[n - 1]) * self._fs / (2 * math.pi)
+            self.report["dither_hz_tracked"] = settings["dither_hz_tracked"] = hz
         if self.design.agility is not None:
-            (self.report["agile_episodes"], self.report["agile_samples"],
-             self.report["agile_abandoned"]) = self._p.agile_counts()
+            counts = dict(zip(("agile_episodes", "agile_samples", "agile_abandoned"),
+                              self._p.agile_counts()))
+            self.report.update(counts)
+            settings.update(counts)
         self._guard_report()
 
 
