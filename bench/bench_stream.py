@@ -1,26 +1,27 @@
 """The cost of one streaming call: Demodulator.process on short chunks, beside the C core's own time.
 
-    python bench/bench_stream.py [--samples 4] [--calls 20000] [--method kalman-iq]
+    python bench/bench_stream.py [--samples 4] [--calls 20000] [--method kalman-iq] [--repeats 3]
 
-A Demodulator configured up front (dither_hz given, kalman-iq untuned) is fed --calls chunks of
---samples samples each, timing every call: the median and the 99th percentile, in microseconds,
-for
+A Demodulator configured up front (dither_hz given, kalman-iq untuned) is fed --calls successive
+chunks of --samples samples each, timing every call: the median and the 99th percentile, in
+microseconds, for
 
 * ``process(chunk)``: a new result per call;
-* the binding alone: one ctypes call of the block function on kept addresses, declared with
-  plain-address arguments on a handle of its own (the floor of any ctypes binding: what the Python
-  around it adds is the difference);
-* the C core's own time for the same samples: a 400 000-sample run through the same core, per
-  sample, times --samples (no per-call cost at all).
+* ``process(chunk, out=result)``: an earlier result's arrays reused (the core writes into them);
+* the bound block call alone: the one ctypes call the fast path makes per chunk (the guarded core's
+  block function on the kept buffers' addresses, Demodulator._fast.run), fed the same successive
+  chunks: the floor of a ctypes binding, what the Python around it adds is the difference;
+* the C core's own time for the same samples: a 400 000-sample run through the same guarded core in
+  one call, per sample, times --samples (no per-call cost at all).
 
-The load average is printed first; on a shared machine the percentiles are the machine's as much
-as the code's. Nothing is asserted.
+Each row is also given as a ratio to the C core's time in the same run. The whole is repeated
+--repeats times (each row: the run with the lowest median). The load average is printed first; on
+a shared machine the percentiles are the machine's as much as the code's. Nothing is asserted.
 """
 
 from __future__ import annotations
 
 import argparse
-import ctypes
 import os
 import time
 
@@ -39,79 +40,78 @@ def main() -> None:
     ap.add_argument("--samples", type=int, default=4)
     ap.add_argument("--calls", type=int, default=20000)
     ap.add_argument("--method", default="kalman-iq")
+    ap.add_argument("--repeats", type=int, default=3)
     a = ap.parse_args()
     fs, m = 4000.0, a.samples
-    n = 4000 + a.calls * m
-    k = np.arange(max(n, 400_000))
+    k = np.arange(max(4000 + a.calls * m, 400_000))
     rng = np.random.default_rng(0)
     counts = np.floor(500 * np.sin(2 * np.pi * 343 * k / fs) + 0.5 * k + rng.uniform(size=k.size))
     counts = counts.astype(np.int64)
     kw = {"tune": False} if a.method == "kalman-iq" else {}
     chunks = [counts[4000 + i * m:4000 + (i + 1) * m] for i in range(a.calls)]
+    clock = time.perf_counter
 
-    def stream():
+    def started():
         d = rlgdemod.Demodulator(fs=fs, method=a.method, dither_hz=343.0, **kw)
-        res = d.process(counts[:4000 - m])
-        res = d.process(counts[4000 - m:4000])
-        ts, clock = [], time.perf_counter
+        d.process(counts[:4000 - m])
+        return d, d.process(counts[4000 - m:4000])
+
+    def stream(reuse: bool):
+        d, res = started()
+        out = res if reuse else None
+        ts = []
         for c in chunks:
             t0 = clock()
-            d.process(c)
+            d.process(c, out=out)
             ts.append(clock() - t0)
-        return ts, d
+        return ts
 
-    rows = []
-    ts, d = stream()
-    rows.append(("Demodulator.process(chunk)", *percentiles(ts)))
+    def bound_call():
+        d, _ = started()
+        fast = d._fast  # the fast path: its kept buffers and the bound block function
+        buf, run = fast.buffers, fast.run
+        b = buf.out_at
+        at = (b, b + 8 * m, b + 16 * m, b + 24 * m, buf.rejected_at)
+        ts = []
+        for c in chunks:
+            buf.counts[:m] = c
+            t0 = clock()
+            run(m, *at)
+            ts.append(clock() - t0)
+        return ts
 
-    # the binding alone: the block function on kept addresses, on a handle of its own (its own
-    # argtypes: the package's are left alone)
-    core = d._channels[0].core
-    obj = getattr(core, "_p", core)
-    kind = type(obj).__name__
-    lib = ctypes.CDLL(obj._lib._name)
-    v, p, i64 = None, ctypes.c_void_p, ctypes.c_int64
-    z = np.ascontiguousarray(counts[:m])
-    outb = np.empty(6 * m)
-    za, ob, st = z.ctypes.data, outb.ctypes.data, obj._state.copy()
-    sa = st.ctypes.data
-    if kind == "IQPipeline":
-        fn = lib.rlgd_iqpipe_process
-        fn.argtypes, fn.restype = [p, p, i64, p, p, p, p, p], v
-        args = (sa, za, m, ob, ob + 8 * m, ob + 16 * m, ob + 24 * m, ob + 40 * m)
-    elif kind == "Pipeline":
-        fn = lib.rlgd_pipeline_process
-        fn.argtypes, fn.restype = [p, p, i64, p, p, p, p], v
-        args = (sa, za, m, ob, ob + 8 * m, ob + 16 * m, ob + 24 * m)
-    else:
-        fn = lib.rlgd_demod_process
-        fn.argtypes, fn.restype = [p, p, p, i64, p, p, p, p], v
-        args = (sa, za, None, m, ob, ob + 8 * m, ob + 16 * m, ob + 24 * m)
-    ts, clock = [], time.perf_counter
-    for _ in range(a.calls):
-        t0 = clock()
-        fn(*args)
-        ts.append(clock() - t0)
-    rows.append(("one ctypes call on kept addresses", *percentiles(ts)))
-
-    # the C core itself, per sample, on a long run (best of 5)
-    big = np.ascontiguousarray(counts[:400_000])
-    outs = [np.empty(big.size), np.empty(big.size), np.empty(big.size), np.empty((big.size, 2))]
-    best = float("inf")
-    for _ in range(5):
+    def core_alone():
+        d, _ = started()
+        core = d._channels[0].core
+        big = np.ascontiguousarray(counts[:400_000])
+        outs = [np.empty(big.size), np.empty(big.size), np.empty(big.size),
+                np.empty((big.size, 2))]
+        rejected = np.zeros(big.size, dtype=np.uint8)
         core.reset()
-        t0 = time.perf_counter()
-        core.process(big, None, *outs)
-        best = min(best, time.perf_counter() - t0)
-    c_us = best / big.size * m * 1e6
+        t0 = clock()
+        core.process(big, None, *outs, rejected=rejected)
+        return (clock() - t0) / big.size * m * 1e6
+
+    labels = ("Demodulator.process(chunk)", "Demodulator.process(chunk, out=res)",
+              "the bound block call alone (one ctypes call)")
+    best: dict = {}
+    c_us = float("inf")
+    for _ in range(a.repeats):
+        for label, run in zip(labels, (lambda: stream(False), lambda: stream(True), bound_call)):
+            med, p99 = percentiles(run())
+            if label not in best or med < best[label][0]:
+                best[label] = (med, p99)
+        c_us = min(c_us, core_alone())
 
     print("load average (1, 5, 15 min):", " ".join(f"{v:.2f}" for v in os.getloadavg()),
           f"on {os.cpu_count()} CPUs")
-    print(f"{a.method}, chunks of {m} samples, {a.calls} calls; microseconds per call")
-    print(f"{'':42} {'median':>8} {'p99':>8}")
-    for label, med, p99 in rows:
-        print(f"{label:42} {med:8.2f} {p99:8.2f}")
-    print(f"{'C core alone, same samples (long run)':42} {c_us:8.2f}")
+    print(f"{a.method}, chunks of {m} samples, {a.calls} calls, best of {a.repeats} runs; "
+          f"microseconds per call")
+    print(f"{'':46} {'median':>8} {'p99':>8} {'median/C':>9} {'p99/C':>7}")
+    for label in labels:
+        med, p99 = best[label]
+        print(f"{label:46} {med:8.2f} {p99:8.2f} {med / c_us:9.1f} {p99 / c_us:7.1f}")
+    print(f"{'C core alone, same samples (long run)':46} {c_us:8.2f}")
 
 
 if __name__ == "__main__":

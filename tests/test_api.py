@@ -296,3 +296,102 @@ def test_short_and_long_chunks_give_one_pass_bit_for_bit(method):
     for field in ("zero_lag", "fir", "stripped", "gains"):
         np.testing.assert_array_equal(np.concatenate([getattr(p, field) for p in parts]),
                                       getattr(whole, field))
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_the_fast_path_gives_one_pass_bit_for_bit(method):
+    """Without counter_bits, short int64 chunks take the fast path (one C call on kept buffers,
+    Demodulator._fast); any mix of short and long chunks, with out= or not, is still one
+    demodulate() call's output, the guard's counters and the tracked frequency included."""
+    counts = _record(n=3 * 4096)
+    counts[5000] += 40  # a read error, held by the guard inside a short chunk
+    kw = {"dither_hz": 343.0, **({"tune": False} if method == "kalman-iq" else {})}
+    whole = demodulate(counts, fs=4000.0, method=method, **kw)
+    demod = Demodulator(fs=4000.0, method=method, **kw)
+    cuts = [0, 1, 2, 5, 9, 13, 17, 100, 4998, 5002, 5006, 5010, 5010 + 4097, 5010 + 4137,
+            counts.size]
+    parts, out = [], None
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        if b - a == 4 and out is not None:  # a result of a 4-sample chunk, reused
+            got = demod.process(counts[a:b], out=out)
+            assert got is out
+            parts.append(copy.deepcopy(got))
+        else:
+            parts.append(demod.process(counts[a:b]))
+            if b - a == 4:
+                out = parts[-1]
+                parts[-1] = copy.deepcopy(out)
+        assert a == 0 or demod._fast is not None
+    for field in ("zero_lag", "fir", "stripped", "gains", "rejected"):
+        np.testing.assert_array_equal(np.concatenate([getattr(p, field) for p in parts]),
+                                      getattr(whole, field), err_msg=field)
+    assert whole.rejected[5000] and np.concatenate([p.rejected for p in parts])[5000]
+    for key in ("read_error_guard", "recoveries", "dither_hz_tracked"):
+        assert demod.settings[0].get(key) == whole.settings[0].get(key), key
+
+
+def test_the_fast_path_with_a_pickoff_and_a_copy():
+    counts = _record(n=8000)
+    pickoff = 400 * np.sin(2 * np.pi * 343.0 * np.arange(8000) / 4000)
+    kw = {"method": "lms", "pickoff": True, "dither_hz": 343.0}
+    whole = demodulate(counts, fs=4000.0, **{**kw, "pickoff": pickoff})
+    demod = Demodulator(fs=4000.0, **kw)
+    parts = [demod.process(counts[:4000], pickoff=pickoff[:4000])]
+    for a in range(4000, 6000, 4):
+        parts.append(demod.process(counts[a:a + 4], pickoff=pickoff[a:a + 4]))
+    clone = copy.deepcopy(demod)  # its own buffers
+    parts.append(demod.process(counts[6000:], pickoff=pickoff[6000:]))
+    assert _equal(clone.process(counts[6000:], pickoff=pickoff[6000:]), parts[-1])
+    assert np.array_equal(np.concatenate([p.zero_lag for p in parts]), whole.zero_lag)
+    with pytest.raises(rlgdemod.InputError, match="pickoff sample 8001 is not finite"):
+        demod.process(counts[:4], pickoff=np.array([0.0, np.nan, 0.0, 0.0]))
+
+
+def test_bad_chunks_on_the_fast_path_are_the_general_paths_errors():
+    demod = Demodulator(fs=4000.0, dither_hz=343.0, tune=False)
+    counts = _record(n=4100)
+    demod.process(counts[:4000])
+    assert demod._fast is not None
+    with pytest.raises(rlgdemod.InputError, match=r"counts: sample 4001 is nan"):
+        demod.process(np.array([1.0, np.nan, 2.0, 3.0]))
+    with pytest.raises(rlgdemod.InputError, match=r"counts: sample 4002 is beyond \+-2\^53"):
+        demod.process(np.array([1, 2, 2**60, 3], dtype=np.int64))
+    with pytest.raises(rlgdemod.InputError, match="2 gyros"):
+        demod.process(counts[4000:4008].reshape(4, 2))
+    with pytest.raises(rlgdemod.InputError, match="pickoff was given"):
+        demod.process(counts[4000:4004], pickoff=np.zeros(4))
+    ok = demod.process(counts[4000:4004])  # nothing above moved the stream
+    want = demodulate(counts[:4004], fs=4000.0, dither_hz=343.0, tune=False)
+    assert np.array_equal(ok.zero_lag, want.zero_lag[4000:])
+
+
+def test_out_of_another_shape_is_refused_before_the_stream_moves():
+    demod = Demodulator(fs=4000.0, dither_hz=343.0, tune=False)
+    counts = _record(n=4100)
+    res = demod.process(counts[:4000])
+    with pytest.raises(rlgdemod.InputError, match=r"out.zero_lag must be a writeable contiguous "
+                                                  r"float64 array of shape \(100,\)"):
+        demod.process(counts[4000:4100], out=res)
+    small = demod.process(counts[4000:4004])
+    small.fir = small.fir.astype(np.float32)
+    with pytest.raises(rlgdemod.InputError, match="out.fir must be"):
+        demod.process(counts[4004:4008], out=small)
+    with pytest.raises(rlgdemod.InputError, match="out must be a DemodResult"):
+        demod.process(counts[4004:4008], out=np.zeros(4))
+    got = demod.process(counts[4004:4100])
+    want = demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False)
+    assert np.array_equal(got.zero_lag, want.zero_lag[4004:4100])
+
+
+def test_a_divergence_on_the_fast_path_names_its_sample():
+    counts = _record(n=20000)
+    kw = {"method": "lms", "dither_hz": 343.0, "lms_mu": 0.5}
+    with pytest.raises(rlgdemod.InputError) as whole:
+        demodulate(counts, fs=4000.0, **kw)
+    demod = Demodulator(fs=4000.0, **kw)
+    demod.process(counts[:8])
+    with pytest.raises(rlgdemod.InputError) as streamed:
+        for a in range(8, counts.size, 8):
+            demod.process(counts[a:a + 8])
+    assert "diverged" in str(streamed.value)
+    assert str(whole.value).split("from sample")[1] == str(streamed.value).split("from sample")[1]

@@ -169,7 +169,7 @@ class GyroChannel:
                          "pickoff": pickoff, "gain_names": list(method.gain_names),
                          "fir_report": self.design.fir_report,
                          "bandpass_report": self.design.bandpass_report}
-        self.settings["recoveries"] = 0  # a blown-up stripper re-initialised (_count_recoveries)
+        self.settings["recoveries"] = 0  # a blown-up stripper re-initialised (count_recoveries)
         if auto:
             self.settings["autoconfig"] = auto
         self._report()
@@ -239,10 +239,10 @@ class GyroChannel:
         else:  # a registered method of its own, without the guard
             self.core.process(z, pk, zl, fir, st, gains)
         self._report()
-        self._count_recoveries()
+        self.count_recoveries()
         return zl, fir, st, gains, rejected.astype(bool)
 
-    def _count_recoveries(self) -> None:
+    def count_recoveries(self) -> None:
         """The core's count of a stripper (or estimator) that blew up and was re-initialised from
         the data (rlgd_*_step: a dither estimate not finite or beyond 2^30 pulses, from one absurd
         sample or settings unstable for the data), kept in settings["recoveries"]."""

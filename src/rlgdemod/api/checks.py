@@ -10,6 +10,7 @@ import numpy as np
 from rlgdemod.core.counter import as_counts
 from rlgdemod.errors import InputError
 from rlgdemod.methods import registry as _methods
+from rlgdemod.result import DemodResult
 
 #: Methods this module computes (the registry in rlgdemod.methods.registry; docs/methods.md and
 #: docs/zero_latency_estimator.md describe them). "kalman" is an alias of "kalman-paper".
@@ -123,3 +124,33 @@ def columns(a: np.ndarray | None, n: int) -> list:
         return [None] * n
     return [a] if a.ndim == 1 else [a[:, i] for i in range(n)]
 
+
+
+#: What each array of an ``out=`` result holds: (dtype, shape past the chunk's own).
+_OUT_FIELDS = {"zero_lag": (np.float64, ()), "fir": (np.float64, ()), "stripped": (np.float64, ()),
+               "gains": (np.float64, (2,)), "rejected": (np.bool_, ())}
+
+
+def check_out(out, shape: tuple, where: str) -> None:
+    """Refuse an ``out=`` that cannot take the output of a chunk of counts of ``shape``: it must be
+    a DemodResult whose arrays are writeable, C-contiguous, of the output's dtype and shape (a
+    result of an earlier chunk like this one)."""
+    if not isinstance(out, DemodResult):
+        raise InputError(f"{where}: out must be a DemodResult of an earlier chunk of the same "
+                         f"shape, got {type(out).__name__}")
+    for name, (dtype, more) in _OUT_FIELDS.items():
+        a, want = getattr(out, name), tuple(shape) + more
+        if not (isinstance(a, np.ndarray) and a.dtype == dtype and a.shape == want
+                and a.flags.c_contiguous and a.flags.writeable):
+            got = (f"{a.dtype} {a.shape}" if isinstance(a, np.ndarray) else type(a).__name__)
+            raise InputError(f"{where}: out.{name} must be a writeable contiguous "
+                             f"{np.dtype(dtype)} array of shape {want} (a result of an earlier "
+                             f"chunk like this one), got {got}")
+
+
+def write_into(out: DemodResult, result: DemodResult) -> DemodResult:
+    """``result``'s arrays copied into ``out``'s (checked by :func:`check_out`); ``out``."""
+    for name in _OUT_FIELDS:
+        np.copyto(getattr(out, name), getattr(result, name))
+    out.settings, out.sample_numbers = result.settings, result.sample_numbers
+    return out

@@ -7,9 +7,10 @@ import numpy as np
 from rlgdemod import settings as _settings
 from rlgdemod.api.channels import (NO_DITHER_YET, Configurator, GyroChannel, is_per_gyro,
                                    split_per_gyro)
-from rlgdemod.api.checks import (DEFAULT_METHOD, check_chunk, check_n_gyros, check_pickoff,
-                                 check_sample_rate, columns, deprecated, renamed)
-from rlgdemod.api.stream import Stream
+from rlgdemod.api.checks import (DEFAULT_METHOD, check_chunk, check_n_gyros, check_out,
+                                 check_pickoff, check_sample_rate, columns, deprecated, renamed,
+                                 write_into)
+from rlgdemod.api.stream import FastPath, Stream
 from rlgdemod.core.counter import as_counts, check_layout
 from rlgdemod.errors import InputError
 from rlgdemod.methods import registry as _methods
@@ -132,6 +133,7 @@ class Demodulator:
         self._n_gyros = n_gyros
         self._channels: list[GyroChannel] | None = None
         self._stream = Stream()
+        self._fast: FastPath | None = None  # made after the first chunk, when it applies
         self._whole_record = bool(whole_record)
         if self._n_gyros is not None and not self._config.finds_dither:
             self._build(self._n_gyros)  # the filters designed, and checked, now
@@ -253,9 +255,22 @@ class Demodulator:
                 for c in self._channels:
                     c.reset()
         self._stream.reset()
+        self._fast = None  # the next chunk starts a record: the general path takes it
 
-    def process(self, chunk, *, pickoff=None, t=None, where: str = "counts") -> DemodResult:
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        state["_fast"] = None  # kept buffers' addresses do not travel: a copy makes its own
+        return state
+
+    def process(self, chunk, *, pickoff=None, t=None, where: str = "counts",
+                out: DemodResult | None = None) -> DemodResult:
         """Demodulate the next chunk: shape (n,) or (n, gyros); returns n output samples.
+
+        ``out``: a result of an earlier call on a chunk of the same shape: its arrays are
+        overwritten with this chunk's output and it is returned, so that a real-time loop on
+        fixed-size chunks allocates nothing per call (with one gyro and int64 chunks of up to
+        4096 samples the core writes straight into them). A result whose arrays do not fit is an
+        :class:`InputError`.
 
         ``pickoff``: the dither pickoff sampled with the counts, same shape (float, in pulses of
         dither angle or any scale the method's settings are tuned for); required when the
@@ -278,8 +293,15 @@ class Demodulator:
         the same sample number until :meth:`reset` starts a new record: nothing is dropped or made
         up between the chunks a stream has given it.
         """
+        fast = self._fast
+        if fast is not None and t is None and type(chunk) is np.ndarray:
+            result = fast.process(chunk, pickoff, out, where)
+            if result is not None:
+                return result
         self._stream.check_open(where)
         counts = check_chunk(chunk, where, self._stream.samples_seen)
+        if out is not None:
+            check_out(out, counts.shape, where)
         n_gyros = self._chunk_gyros(counts, where)
         gaps, numbers = self._stream.check_times(t, counts.shape[0], where, self.fs)
         if self._channels is None:
@@ -295,11 +317,27 @@ class Demodulator:
                              self._whole_record, numbers)
         zl, fir, st, gains, rejected = (np.stack([o[j] for o in outs], axis=1)
                                         if counts.ndim == 2 else outs[0][j] for j in range(5))
-        return DemodResult(zero_lag=zl, fir=fir, stripped=st, gains=gains, fs=self.fs,
+        if self._fast is None:
+            self._fast = self._fast_path()
+        result = DemodResult(zero_lag=zl, fir=fir, stripped=st, gains=gains, fs=self.fs,
                            delay=self._channels[0].design.delay_samples, method=self.method,
                            settings=[c.settings for c in self._channels],
                            gain_names=self.gain_names, rejected=rejected,
                            sample_numbers=numbers)
+        return result if out is None else write_into(out, result)
+
+    def _fast_path(self) -> FastPath | None:
+        """The fast path for the next chunks, when it applies: one gyro without counter_bits, on
+        a built-in (guarded) core."""
+        if self._whole_record or self._channels is None or len(self._channels) != 1:
+            return None  # demodulate(): one chunk, no stream
+        ch = self._channels[0]
+        if ch.core is None or ch.unwrapper is not None or not hasattr(ch.core, "block_call"):
+            return None
+        fast = FastPath(ch, self._stream, {"fs": self.fs, "delay": ch.design.delay_samples,
+                                           "method": self.method, "gain_names": self.gain_names},
+                        self.pickoff)
+        return fast if fast.run is not None else None
 
 
 def demodulate(counts, fs: float, method: str = DEFAULT_METHOD, *,

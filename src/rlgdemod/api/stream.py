@@ -1,12 +1,18 @@
-"""A stream's bookkeeping (:class:`Stream`: samples seen, times, divergence)."""
+"""A stream's bookkeeping (:class:`Stream`: samples seen, times, divergence) and its fast path
+for short chunks (:class:`FastPath`: one C call per chunk)."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
 from rlgdemod.api.channels import UNSTABLE_BURST_S
-from rlgdemod.api.checks import GRID_TOLERANCE_SAMPLES, MAX_GAP_SAMPLES
+from rlgdemod.api.checks import GRID_TOLERANCE_SAMPLES, MAX_GAP_SAMPLES, check_out
+from rlgdemod.core.binding import BlockBuffers
+from rlgdemod.core.counter import MAX_COUNT
 from rlgdemod.errors import InputError
+from rlgdemod.result import DemodResult
 
 # --------------------------------------------------------------------------------------------------
 # the stream
@@ -108,3 +114,102 @@ class Stream:
             gaps[n - step.size:] = step - 1
         return np.ascontiguousarray(gaps), numbers
 
+
+
+# --------------------------------------------------------------------------------------------------
+# the fast path: a short chunk in one C call
+
+#: Chunks of up to this many samples go through a gyro's kept buffers (one C call on addresses
+#: taken once); longer ones take the general path, whose fixed cost is small beside their own.
+SMALL_CHUNK = 4096
+
+# Up to this many samples a chunk's checks run on a Python list: a NumPy reduction has a fixed
+# cost of about a microsecond, a short list's min() and max() a fraction of it.
+_LIST_CHECK = 32
+
+_INT64 = np.dtype(np.int64)
+_FLOAT64 = np.dtype(np.float64)
+
+
+class FastPath:
+    """:meth:`Demodulator.process` for the common case, at the cost of one C call: one gyro, a
+    well-formed chunk (a 1-D int64 NumPy array of 1 to :data:`SMALL_CHUNK` counts within
+    +-2^53, a finite float64 pickoff of its shape when the method takes one, no ``t``) on a
+    stream that has started, has not diverged and has no times.
+
+    The counts (and pickoff) are copied into the gyro's kept buffers
+    (:class:`rlgdemod.core.binding.BlockBuffers`) and run by the core's block function bound to
+    their addresses; the outputs go into the buffers (then one copy for a new result) or straight
+    into an ``out=`` result's arrays (their addresses taken once for that result). The checks
+    that the general path makes on every chunk are made here too, on what costs least for a short
+    chunk; what fails one of them, and anything else, returns None *before* the core has moved:
+    the general path then takes the chunk, and says what is wrong with it. After the call, a
+    non-finite output or a recovery goes through the general path's bookkeeping
+    (:meth:`Stream.advance`), which names the sample.
+    """
+
+    def __init__(self, channel, stream: Stream, result: dict, pickoff: bool,
+                 capacity: int = SMALL_CHUNK):
+        self.channel, self.stream, self.result, self.pickoff = channel, stream, result, pickoff
+        self.buffers = BlockBuffers(capacity)
+        self.capacity = capacity
+        self.run = channel.core.block_call(self.buffers, pickoff)
+        self.bound = None  # (out, n, the addresses of its arrays): the last out= written into
+
+    def process(self, chunk: np.ndarray, pickoff, out, where: str):
+        """The chunk's DemodResult, or None (nothing done): the general path's case."""
+        stream, buf = self.stream, self.buffers
+        n = chunk.shape[0]
+        if (chunk.dtype != _INT64 or chunk.ndim != 1 or not 0 < n <= self.capacity
+                or stream.diverged is not None or stream.last_number is not None):
+            return None
+        if n <= _LIST_CHECK:
+            v = chunk.tolist()
+            if max(v) >= MAX_COUNT or min(v) <= -MAX_COUNT:
+                return None
+        elif chunk.max() >= MAX_COUNT or chunk.min() <= -MAX_COUNT:
+            return None
+        if self.pickoff:
+            if not (type(pickoff) is np.ndarray and pickoff.dtype == _FLOAT64
+                    and pickoff.shape == chunk.shape and math.isfinite(pickoff.sum())):
+                return None
+            buf.pickoff[:n] = pickoff
+        elif pickoff is not None:
+            return None
+        if out is None:
+            b = buf.out_at
+            at = (b, b + 8 * n, b + 16 * n, b + 24 * n, buf.rejected_at)
+        else:
+            bound = self.bound
+            if bound is None or bound[0] is not out or bound[1] != n or any(
+                    getattr(out, k) is not a for k, a in bound[3]):
+                bound = self._bind(out, n, where)
+            at = bound[2]
+        buf.counts[:n] = chunk
+        self.run(n, *at)
+        ch = self.channel
+        ch.core.block_done(n, buf, ch.settings)
+        zero_lag = buf.out[:n] if out is None else out.zero_lag
+        finite = (math.isfinite(sum(zero_lag.tolist())) if n <= _LIST_CHECK
+                  else math.isfinite(zero_lag.sum()))  # a sum of finite outputs is finite
+        if not finite or ch.core.recoveries() != ch.settings["recoveries"]:
+            ch.count_recoveries()
+            outs = [(zero_lag, None, None, None, None)]
+            stream.advance(outs, [ch], n, self.result["method"], where, False, None)
+        else:
+            stream.samples_seen += n
+        if out is not None:
+            out.settings = [ch.settings]
+            return out
+        block = buf.out[:5 * n].copy()
+        return DemodResult(zero_lag=block[:n], fir=block[n:2 * n], stripped=block[2 * n:3 * n],
+                           gains=block[3 * n:].reshape(n, 2), settings=[ch.settings],
+                           rejected=buf.rejected[:n].view(np.bool_).copy(), **self.result)
+
+    def _bind(self, out, n: int, where: str) -> tuple:
+        """Check ``out`` and take its arrays' addresses, once for as long as it is reused."""
+        check_out(out, (n,), where)
+        arrays = [(k, getattr(out, k)) for k in ("zero_lag", "fir", "stripped", "gains",
+                                                 "rejected")]
+        self.bound = (out, n, tuple(a.ctypes.data for _, a in arrays), tuple(arrays))
+        return self.bound
