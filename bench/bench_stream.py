@@ -70,8 +70,7 @@ def main() -> None:
         d, _ = started()
         fast = d._fast  # the fast path: its kept buffers and the bound block function
         buf, run = fast.buffers, fast.run
-        b = buf.out_at
-        at = (b, b + 8 * m, b + 16 * m, b + 24 * m, buf.rejected_at)
+        at = buf.addresses(m)
         ts = []
         for c in chunks:
             buf.counts[:m] = c

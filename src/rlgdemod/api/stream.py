@@ -131,6 +131,44 @@ _INT64 = np.dtype(np.int64)
 _FLOAT64 = np.dtype(np.float64)
 
 
+# The block new results of the fast path are cut from, bytes (a result keeps its block alive).
+_RESULT_BLOCK_BYTES = 16384
+
+
+class ResultRows:
+    """New results' arrays for chunks of ``n`` samples, cut from one block of many at a time.
+
+    The block holds ``rows`` results, each laid out as :class:`BlockBuffers` lays out one chunk
+    (zero_lag, fir, stripped, gains, rejected), and each field's arrays are views made for the
+    whole block at once, so that a result's arrays are one index each (a slice, a reshape and a
+    view cost several times more) and the core writes its outputs straight into its row: no copy.
+    A result keeps its block alive (at most :data:`_RESULT_BLOCK_BYTES`, or one result).
+    """
+
+    def __init__(self, n: int):
+        self.n, self.words = n, BlockBuffers.words(n)
+        self.rows = max(1, _RESULT_BLOCK_BYTES // (8 * self.words))
+        self.next = self.rows  # the first take() cuts a block
+
+    def _cut(self) -> None:
+        n, rows = self.n, self.rows
+        block = np.empty((rows, self.words))
+        self.zero_lag, self.fir, self.stripped = block[:, :n], block[:, n:2 * n], block[:, 2 * n:3 * n]
+        self.gains = block[:, 3 * n:5 * n].reshape(rows, n, 2)
+        self.rejected = block.view(np.bool_)[:, 40 * n:41 * n]
+        self.flat = memoryview(block).cast("B").cast("d")  # for the finite check
+        self.base, self.next = block.ctypes.data, 0
+
+    def take(self) -> tuple[int, tuple]:
+        """The next row, and where its zero_lag, fir, stripped, gains and rejected go."""
+        if self.next == self.rows:
+            self._cut()
+        i = self.next
+        self.next = i + 1
+        b, n = self.base + 8 * self.words * i, self.n
+        return i, (b, b + 8 * n, b + 16 * n, b + 24 * n, b + 40 * n)
+
+
 class FastPath:
     """:meth:`Demodulator.process` for the common case, at the cost of one C call: one gyro, a
     well-formed chunk (a 1-D int64 NumPy array of 1 to :data:`SMALL_CHUNK` counts within
@@ -155,6 +193,10 @@ class FastPath:
         self.capacity = capacity
         self.run = channel.core.block_call(self.buffers, pickoff)
         self.bound = None  # (out, n, the addresses of its arrays): the last out= written into
+        self.rows = ResultRows(1)  # for the chunk size of the latest call
+        self.tracks = (channel.settings, [channel.settings])
+        r = result
+        self.fixed = (r["fs"], r["delay"], r["method"], tuple(r["gain_names"]))
 
     def process(self, chunk: np.ndarray, pickoff, out, where: str):
         """The chunk's DemodResult, or None (nothing done): the general path's case."""
@@ -177,8 +219,10 @@ class FastPath:
         elif pickoff is not None:
             return None
         if out is None:
-            b = buf.out_at
-            at = (b, b + 8 * n, b + 16 * n, b + 24 * n, buf.rejected_at)
+            rows = self.rows
+            if rows.n != n:
+                rows = self.rows = ResultRows(n)
+            row, at = rows.take()
         else:
             bound = self.bound
             if bound is None or bound[0] is not out or bound[1] != n or any(
@@ -188,28 +232,31 @@ class FastPath:
         buf.counts[:n] = chunk
         self.run(n, *at)
         ch = self.channel
-        ch.core.block_done(n, buf, ch.settings)
-        zero_lag = buf.out[:n] if out is None else out.zero_lag
-        finite = (math.isfinite(sum(zero_lag.tolist())) if n <= _LIST_CHECK
-                  else math.isfinite(zero_lag.sum()))  # a sum of finite outputs is finite
-        if not finite or ch.core.recoveries() != ch.settings["recoveries"]:
-            ch.count_recoveries()
-            outs = [(zero_lag, None, None, None, None)]
-            stream.advance(outs, [ch], n, self.result["method"], where, False, None)
+        settings, listed = self.tracks
+        ch.core.block_done(n, buf, settings)
+        if out is None:
+            first = row * rows.words
+            total = sum(rows.flat[first:first + n]) if n <= _LIST_CHECK else rows.zero_lag[row].sum()
+        else:
+            total = sum(bound[4]) if n <= _LIST_CHECK else out.zero_lag.sum()
+        if not math.isfinite(total) or ch.core.recoveries() != settings["recoveries"]:
+            ch.count_recoveries()  # a sum of finite outputs is finite: this is rare
+            zero_lag = rows.zero_lag[row] if out is None else out.zero_lag
+            stream.advance([(zero_lag,)], [ch], n, self.fixed[2], where, False, None)
         else:
             stream.samples_seen += n
         if out is not None:
-            out.settings = [ch.settings]
+            out.settings = list(listed)
             return out
-        block = buf.out[:5 * n].copy()
-        return DemodResult(zero_lag=block[:n], fir=block[n:2 * n], stripped=block[2 * n:3 * n],
-                           gains=block[3 * n:].reshape(n, 2), settings=[ch.settings],
-                           rejected=buf.rejected[:n].view(np.bool_).copy(), **self.result)
+        fs, delay, method, gain_names = self.fixed
+        return DemodResult(rows.zero_lag[row], rows.fir[row], rows.stripped[row], rows.gains[row],
+                           fs, delay, method, list(listed), gain_names, rows.rejected[row], None)
 
     def _bind(self, out, n: int, where: str) -> tuple:
         """Check ``out`` and take its arrays' addresses, once for as long as it is reused."""
         check_out(out, (n,), where)
         arrays = [(k, getattr(out, k)) for k in ("zero_lag", "fir", "stripped", "gains",
                                                  "rejected")]
-        self.bound = (out, n, tuple(a.ctypes.data for _, a in arrays), tuple(arrays))
+        self.bound = (out, n, tuple(a.ctypes.data for _, a in arrays), tuple(arrays),
+                      memoryview(out.zero_lag))
         return self.bound

@@ -97,7 +97,8 @@ class _CoreObject:
     _sizeof_name = ""  # the C function giving sizeof(object), e.g. "rlgd_sizeof_pipeline"
     _log_field = ""  # its recovery log, e.g. "rlgd_pipeline.recovery_log" ("" when none)
     # rebuilt after a copy (_bind): the library, the state's address and views of it
-    _derived = ("_lib", "_address", "_ints", "_log_at", "_count_at", "_t_at", "_agile_at")
+    _derived = ("_lib", "_address", "_ints", "_reals", "_log_at", "_count_at", "_t_at",
+                "_agile_at")
 
     def _alloc(self, precision: str) -> None:
         self._precision = precision
@@ -111,7 +112,10 @@ class _CoreObject:
         """What each call would otherwise look up: the state's address, its bytes as int64s, the
         index of each counter read from them."""
         self._address = self._state.ctypes.data
-        self._ints = self._state.view(np.int64)
+        # its bytes as int64s and as doubles: a memoryview's item is a Python number at once,
+        # about ten times cheaper to read than a NumPy scalar
+        self._reals = memoryview(self._state)
+        self._ints = self._reals.cast("B").cast("q")
         if self._log_field:
             self._log_at = tuple(self._index(self._log_field, "rlgd_recovery_log." + f)
                                  for f in ("seen", "burst_first", "burst_last"))
@@ -140,11 +144,11 @@ class _CoreObject:
     def recoveries(self) -> int:
         """Times the method's stripper (or estimator) blew up and was re-initialised from the data
         since init or reset (0 for fir and integer-period): the recovery log's count."""
-        return int(self._ints[self._log_at[0]])
+        return self._ints[self._log_at[0]]
 
     def recovery_burst(self) -> tuple[int, int]:
         """Samples (since init or reset) of the latest burst's first and last recovery; -1, -1."""
-        return int(self._ints[self._log_at[1]]), int(self._ints[self._log_at[2]])
+        return self._ints[self._log_at[1]], self._ints[self._log_at[2]]
 
 
 
@@ -222,33 +226,44 @@ class Guard(_CoreObject):
     def stats(self) -> dict:
         """The guard's counters since the reset (:data:`GUARD_COUNTS`), and its threshold now
         (read from its bytes: what rlgd_guard_stats and rlgd_guard_threshold return)."""
-        out = dict(zip(GUARD_COUNTS, self._ints[self._count_at].tolist()))
-        out["threshold_pulses"] = float(self._state[self._t_at])
+        out: dict = {}
+        self.update_stats(out)
         return out
 
     def update_stats(self, into: dict) -> None:
         """:meth:`stats` written into ``into`` (a report kept from call to call)."""
         into.update(zip(GUARD_COUNTS, self._ints[self._count_at].tolist()))
-        into["threshold_pulses"] = float(self._state[self._t_at])
+        into["threshold_pulses"] = self._reals[self._t_at]
 
 
 class BlockBuffers:
     """Kept buffers for streaming chunks of up to ``capacity`` samples through a core, and their
     addresses, taken once (``arr.ctypes.data`` costs about as much as the core's work on a few
-    samples). ``out`` holds a chunk of n samples' float64 outputs packed for that n: zero_lag,
-    fir, stripped (n each), then the gains (n x 2); ``rejected`` its bytes; ``omega`` kalman-iq's
-    tracked frequency. A copy or a pickle allocates its own (addresses do not travel).
+    samples). ``out`` holds a chunk of n samples' outputs packed for that n, so that one copy
+    takes them all (:meth:`addresses`): zero_lag, fir, stripped (n float64 each), the gains (n x
+    2), then the rejected flags (n bytes); ``omega`` kalman-iq's tracked frequency. A copy or a
+    pickle allocates its own (addresses do not travel).
     """
 
     def __init__(self, capacity: int):
         self.capacity = int(capacity)
         self.counts = np.zeros(self.capacity, dtype=np.int64)
         self.pickoff = np.zeros(self.capacity)
-        self.out = np.zeros(5 * self.capacity)
+        self.out = np.zeros(self.words(self.capacity))
         self.omega = np.zeros(self.capacity)
-        self.rejected = np.zeros(self.capacity, dtype=np.uint8)
-        self.counts_at, self.pickoff_at, self.out_at, self.omega_at, self.rejected_at = (
-            a.ctypes.data for a in (self.counts, self.pickoff, self.out, self.omega, self.rejected))
+        self.counts_at, self.pickoff_at, self.out_at, self.omega_at = (
+            a.ctypes.data for a in (self.counts, self.pickoff, self.out, self.omega))
+        self.omega_items = memoryview(self.omega)  # its items are Python floats at once
+
+    @staticmethod
+    def words(n: int) -> int:
+        """The float64 words of ``out`` a chunk of ``n`` samples fills."""
+        return 5 * n + (n + 7) // 8
+
+    def addresses(self, n: int) -> tuple:
+        """Where a chunk of ``n`` samples' zero_lag, fir, stripped, gains and rejected go."""
+        b = self.out_at
+        return b, b + 8 * n, b + 16 * n, b + 24 * n, b + 40 * n
 
     def __reduce__(self):
         return BlockBuffers, (self.capacity,)
@@ -477,8 +492,8 @@ class IQPipeline(_CoreObject):
 
     def agile_counts(self) -> tuple[int, int, int]:
         """(agile episodes begun, samples spent agile, episodes abandoned) since the last reset."""
-        ints = self._ints
-        return tuple(int(ints[i]) for i in self._agile_at)
+        ints, (i, j, k) = self._ints, self._agile_at
+        return ints[i], ints[j], ints[k]
 
     def process(self, counts: np.ndarray, zero_lag, fir, stripped, phasor, omega,
                 gaps: np.ndarray | None = None, rejected: np.ndarray | None = None) -> None:

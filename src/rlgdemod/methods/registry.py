@@ -206,7 +206,7 @@ class _GuardedCore:
         place: a streaming call builds no new dict)."""
         rep = self.report.get("read_error_guard")
         if rep is None:
-            rep = self.report["read_error_guard"] = dict(self._p.guard.settings)
+            rep = self.report["read_error_guard"] = self._guard_rep = dict(self._p.guard.settings)
         self._p.guard.update_stats(rep)
 
     def block_call(self, buffers: _core.BlockBuffers, pickoff: bool):
@@ -361,6 +361,7 @@ class _IQCore(_GuardedCore):
         self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision,
                                    guard=guard, fs=ctx.fs)
         self._fs = ctx.fs
+        self._agile = self.design.agility is not None
         self._guard_report()
         self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),
                             "iq_dropped": list(self.design.dropped),
@@ -382,20 +383,21 @@ class _IQCore(_GuardedCore):
         self._track(omega, counts.shape[0], self.report)
 
     def block_done(self, n: int, buffers: _core.BlockBuffers, settings: dict) -> None:
-        self._track(buffers.omega, n, settings)
+        self._track(buffers.omega_items, n, settings)
 
     def _track(self, omega: np.ndarray, n: int, settings: dict) -> None:
         """The tracked frequency (of omega[n - 1], rad/sample), the agility counts and the guard's
         into ``report`` (and ``settings``, when it is another dict)."""
+        report = self.report
         if n:
             hz = float(omega[n - 1]) * self._fs / (2 * math.pi)
-            self.report["dither_hz_tracked"] = settings["dither_hz_tracked"] = hz
-        if self.design.agility is not None:
-            counts = dict(zip(("agile_episodes", "agile_samples", "agile_abandoned"),
-                              self._p.agile_counts()))
-            self.report.update(counts)
-            settings.update(counts)
-        self._guard_report()
+            report["dither_hz_tracked"] = settings["dither_hz_tracked"] = hz
+        if self._agile:
+            e, s, a = self._p.agile_counts()
+            report["agile_episodes"] = settings["agile_episodes"] = e
+            report["agile_samples"] = settings["agile_samples"] = s
+            report["agile_abandoned"] = settings["agile_abandoned"] = a
+        self._p.guard.update_stats(self._guard_rep)
 
 
 register(Method(
