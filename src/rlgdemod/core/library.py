@@ -99,8 +99,6 @@ def check_build(lib: ctypes.CDLL, precision: str, where: str = "") -> BuildInfo:
     return info
 
 
-
-
 def _library_names(stem: str) -> list[str]:
     if sys.platform == "win32":
         return [f"{stem}.dll", f"lib{stem}.dll"]
@@ -208,6 +206,7 @@ def default_demod_config(precision: str = "double") -> dict:
         cfg = cls.in_dll(lib, sym)
         for name, _ in cls._fields_:
             out[prefix + name.rstrip("_")] = getattr(cfg, name)
+    return out
 
 
 def field_offset(lib: ctypes.CDLL, name: str) -> int:
