@@ -30,7 +30,7 @@ from rlgdemod.core.structs import (  # noqa: F401
     C_METHODS, DEMOD_COMMON, DEMOD_PARTS, MAX_IQ_STATES, MAX_IQ_TONES, MIRRORS, DemodConfig,
     DemodIQKFSettings, DemodLmsSettings, DemodMovingAverageSettings, DemodNotchSettings,
     DemodRlsSettings, GuardConfig, IQKFConfig, KalmanConfig, LmsConfig, MovingAverageConfig,
-    NotchConfig, RlsConfig, demod_config, iq_config)
+    NotchConfig, RlsConfig, demod_config, iq_config, iq_demod_config)
 from rlgdemod.errors import CoreError, InputError
 
 #: The read-error guard's settings (csrc/rlgd_guard.h; docs/zero_latency_estimator.md, section 8):
@@ -369,16 +369,18 @@ class Demod(_CoreObject):
     precision : {"double", "float"}
     guard : Guard, optional
         The read-error guard in front of it (with its own predictor); None: counts go in as read.
+    config : DemodConfig, optional
+        The configuration itself instead of ``settings`` (kalman-iq's, :func:`iq_demod_config`).
     """
 
     _log_field = "rlgd_demod.recovery_log"
     _sizeof_name = "rlgd_sizeof_demod"
 
     def __init__(self, method: str, fir_taps, sos, settings: dict, precision: str = "double",
-                 guard: Guard | None = None):
+                 guard: Guard | None = None, config: DemodConfig | None = None):
         self.guard = guard
         self._alloc(precision)
-        cfg = demod_config(method, settings)
+        cfg = demod_config(method, settings) if config is None else config
         taps = None if fir_taps is None else np.ascontiguousarray(fir_taps, dtype=np.float64)
         sos = None if sos is None else np.ascontiguousarray(sos, dtype=np.float64)
         def init(c):

@@ -204,3 +204,24 @@ def iq_config(design) -> IQKFConfig:
         cfg.tone_omega[h] = c["tone_omega"][h]
     return cfg
 
+
+
+def iq_demod_config(design, fs: float, track_limit_hz: float, yardstick: bool) -> DemodConfig:
+    """kalman-iq's ``rlgd_demod_config`` from its design (rlgdemod.methods.kalman_iq.IQDesign):
+    what ``rlgdemod export-c`` writes, and the FIR-less core the cost column times."""
+    c = design.config
+    cfg = DemodConfig(method=C_METHODS["kalman-iq"], zero_lag=1, pickoff=0,
+                      yardstick=int(yardstick), fs_hz=float(fs), dither_hz=float(design.dither_hz))
+    cfg.iqkf.body_order = int(c["body_order"])
+    cfg.iqkf.num_tones = int(c["num_tones"])
+    for h in range(int(c["num_tones"])):
+        cfg.iqkf.tone_mult[h] = float(c["tone_mult"][h])
+        cfg.iqkf.tone_hz[h] = float(design.tones_hz[h])
+    cfg.iqkf.track_gain = float(c["track_gain"])
+    cfg.iqkf.track_interval_s = int(c["track_block"]) / float(fs)
+    cfg.iqkf.track_limit_hz = float(track_limit_hz)
+    gain = [float(v) for v in design.gain]
+    cfg.iqkf.num_gains = len(gain)
+    for i, v in enumerate(gain):
+        cfg.iqkf.gain[i] = v
+    return cfg

@@ -30,7 +30,7 @@ import ctypes
 
 from rlgdemod import __version__
 from rlgdemod.api import Demodulator
-from rlgdemod.core.binding import C_METHODS, DemodConfig, demod_config
+from rlgdemod.core.binding import C_METHODS, demod_config, iq_demod_config
 from rlgdemod.errors import InputError
 from rlgdemod.methods.registry import demod_settings
 
@@ -84,22 +84,7 @@ def _axis_config(method: str, ax, yardstick: bool) -> dict:
     code = C_METHOD_CODES[method]
     s = ctx.settings
     if code == C_METHODS["kalman-iq"]:
-        des = core.design
-        c = des.config
-        cfg = DemodConfig(method=code, zero_lag=1, pickoff=0, yardstick=int(yardstick),
-                          fs_hz=float(ctx.fs), dither_hz=float(des.dither_hz))
-        cfg.iqkf.body_order = int(c["body_order"])
-        cfg.iqkf.num_tones = int(c["num_tones"])
-        for h in range(int(c["num_tones"])):
-            cfg.iqkf.tone_mult[h] = float(c["tone_mult"][h])
-            cfg.iqkf.tone_hz[h] = float(des.tones_hz[h])
-        cfg.iqkf.track_gain = float(c["track_gain"])
-        cfg.iqkf.track_interval_s = int(c["track_block"]) / float(ctx.fs)
-        cfg.iqkf.track_limit_hz = float(s["iq_track_limit_hz"])
-        gain = np.asarray(des.gain, dtype=np.float64)
-        cfg.iqkf.num_gains = int(gain.size)
-        for i, v in enumerate(gain):
-            cfg.iqkf.gain[i] = float(v)
+        cfg = iq_demod_config(core.design, ctx.fs, s["iq_track_limit_hz"], yardstick)
     else:
         d = demod_settings(ctx)
         d.update(fs_hz=float(ctx.fs), yardstick=yardstick, pickoff=False)

@@ -400,11 +400,36 @@ class _IQCore(_GuardedCore):
         self._p.guard.update_stats(self._guard_rep)
 
 
+class _IQEstimatorCore:
+    """kalman-iq's estimator alone, for the cost column (``ctx.yardstick`` False): rlgd_demod's
+    KALMAN_IQ without the yardstick FIR and without the guard (and so without agility, which only
+    rlgd_iqpipe carries: while quiet it costs one comparison a sample)."""
+
+    def __init__(self, ctx: AxisContext, design):
+        self.design, self.report = design, {}
+        cfg = _core.iq_demod_config(design, ctx.fs, ctx.settings["iq_track_limit_hz"], False)
+        self._p = _core.Demod("kalman-iq", None, None, {}, precision=ctx.precision, config=cfg)
+
+    def reset(self):
+        self._p.reset()
+
+    def recoveries(self) -> int:
+        return self._p.recoveries()
+
+    def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
+        self._p.process(counts, None, zero_lag, fir, stripped, gains)
+
+
+def _build_iq(ctx: AxisContext):
+    core = _IQCore(ctx)
+    return core if ctx.yardstick else _IQEstimatorCore(ctx, core.design)
+
+
 register(Method(
     name="kalman-iq",
     summary="resonator-IQ Kalman: dither phasor + harmonics + body to jerk, tuned from the data",
     settings=own_settings(KalmanIQSettings), strips=False, fir_combination_default=False,
-    takes_pickoff=False, build=_IQCore, gains="the dither phasor's in-phase and quadrature parts, pulses",
+    takes_pickoff=False, build=_build_iq, gains="the dither phasor's in-phase and quadrature parts, pulses",
     gain_names=("phasor_i", "phasor_q"), gain_labels=("dither phasor I", "dither phasor Q"),
     gain_unit="pulses",
     # tuned on the first chunk unless tune is off or a tuned parameter is given
