@@ -132,7 +132,7 @@ _FLOAT64 = np.dtype(np.float64)
 
 
 # The block new results of the fast path are cut from, bytes (a result keeps its block alive).
-_RESULT_BLOCK_BYTES = 16384
+_RESULT_BLOCK_BYTES = 32768
 
 
 class ResultRows:
