@@ -29,6 +29,15 @@ def test_bench_pipeline_prints_every_row():
         assert row in out, out
 
 
+@pytest.mark.parametrize("method", ["kalman-iq", "lms"])
+def test_bench_stream_prints_its_rows(method):
+    out = _run("bench_stream.py", "--calls", "200", "--repeats", "1", "--method", method)
+    for row in ("load average", "Demodulator.process(chunk) ", "process(chunk, out=res)",
+                "the bound block call alone", "C core alone, same samples"):
+        assert row in out, out
+    assert out.count("median/C") == 1, out
+
+
 def test_accuracy_table_runs_a_scenario():
     out = _run("accuracy_table.py", "--seconds", "2.5", "--skip", "1", "--only", "radar_scan")
     rows = [line for line in out.splitlines() if line.startswith("radar_scan")]

@@ -204,3 +204,43 @@ def test_needs_data_says_whether_the_first_chunk_configures(kwargs, needs):
     parts = [d.process(c).zero_lag for c in np.array_split(counts, 9)]
     np.testing.assert_array_equal(np.concatenate(parts),
                                   rlgdemod.demodulate(counts, fs=4000.0, **kwargs).zero_lag)
+
+
+def test_counters_read_from_the_objects_bytes_are_the_c_functions():
+    """recoveries, the recovery burst, the guard's counts and threshold and kalman-iq's agility
+    counts are read from each object's bytes at the layout table's offsets (no call per counter):
+    the same numbers as the C accessors, after glitches, read errors and a shock."""
+    import ctypes
+
+    counts, _ = dithered_record(seconds=3.0, rate=3.7, start=123456, seed=1)
+    counts[4000] += 2**20  # a counter glitch: the strippers recover
+    counts[6000] += 50  # a read error: the guard holds it
+    counts[8000:] += np.round(2000 * np.minimum(np.arange(counts.size - 8000), 40) / 40.0).astype(
+        np.int64)  # a shock: kalman-iq goes agile
+    # the guard off: the glitch reaches the strippers; on: it holds the read errors
+    for method, guard in (("lms", False), ("kalman-paper", False), ("lms", True),
+                          ("kalman-iq", True)):
+        demod = rlgdemod.Demodulator(fs=4000.0, method=method, dither_hz=343.0, guard=guard,
+                                     **({"tune": False} if method == "kalman-iq" else {}))
+        demod.process(counts)
+        obj = demod._channels[0].core._p
+        lib, kind = obj._lib, {"Demod": "demod", "Pipeline": "pipeline",
+                               "IQPipeline": "iqpipe"}[type(obj).__name__]
+        assert obj.recoveries() == getattr(lib, f"rlgd_{kind}_recoveries")(obj._address)
+        first, last = ctypes.c_int64(), ctypes.c_int64()
+        getattr(lib, f"rlgd_{kind}_recovery_burst")(obj._address, ctypes.byref(first),
+                                                    ctypes.byref(last))
+        assert obj.recovery_burst() == (first.value, last.value)
+        vals = [ctypes.c_int64() for _ in _core.GUARD_COUNTS]
+        lib.rlgd_guard_stats(obj.guard.address, *[ctypes.byref(v) for v in vals])
+        stats = obj.guard.stats()
+        assert [stats[k] for k in _core.GUARD_COUNTS] == [v.value for v in vals]
+        assert stats["threshold_pulses"] == lib.rlgd_guard_threshold(obj.guard.address)
+        assert (stats["rejected"] >= 1) == guard, method
+        if kind == "iqpipe":
+            assert obj.agile_counts() == (lib.rlgd_iqpipe_agile_events(obj._address),
+                                          lib.rlgd_iqpipe_agile_samples(obj._address),
+                                          lib.rlgd_iqpipe_agile_aborts(obj._address))
+            assert obj.agile_counts()[0] >= 1  # the shock
+        elif method == "lms" and not guard:  # a burst of recoveries from the glitch on
+            assert obj.recoveries() >= 1 and obj.recovery_burst()[0] >= 4000, method
