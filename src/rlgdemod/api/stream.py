@@ -177,8 +177,9 @@ class FastPath:
 
     The counts (and pickoff) are copied into the gyro's kept buffers
     (:class:`rlgdemod.core.binding.BlockBuffers`) and run by the core's block function bound to
-    their addresses; the outputs go into the buffers (then one copy for a new result) or straight
-    into an ``out=`` result's arrays (their addresses taken once for that result). The checks
+    their addresses; the outputs go straight into a new result's row of a block
+    (:class:`ResultRows`) or into an ``out=`` result's arrays (their addresses taken once for that
+    result). The checks
     that the general path makes on every chunk are made here too, on what costs least for a short
     chunk; what fails one of them, and anything else, returns None *before* the core has moved:
     the general path then takes the chunk, and says what is wrong with it. After the call, a
@@ -188,7 +189,7 @@ class FastPath:
 
     def __init__(self, channel, stream: Stream, result: dict, pickoff: bool,
                  capacity: int = SMALL_CHUNK):
-        self.channel, self.stream, self.result, self.pickoff = channel, stream, result, pickoff
+        self.channel, self.stream, self.pickoff = channel, stream, pickoff
         self.buffers = BlockBuffers(capacity)
         self.capacity = capacity
         self.run = channel.core.block_call(self.buffers, pickoff)
@@ -246,7 +247,7 @@ class FastPath:
         else:
             stream.samples_seen += n
         if out is not None:
-            out.settings = list(listed)
+            out.settings, out.sample_numbers = list(listed), None
             return out
         fs, delay, method, gain_names = self.fixed
         return DemodResult(rows.zero_lag[row], rows.fir[row], rows.stripped[row], rows.gains[row],
