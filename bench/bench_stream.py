@@ -12,7 +12,8 @@ microseconds, for
   block function on the kept buffers' addresses, Demodulator._fast.run), fed the same successive
   chunks: the floor of a ctypes binding, what the Python around it adds is the difference;
 * the C core's own time for the same samples: a 400 000-sample run through the same guarded core in
-  one call, per sample, times --samples (no per-call cost at all).
+  one call (best of 3, into outputs already written once), per sample, times --samples (no
+  per-call cost at all).
 
 Each row is also given as a ratio to the C core's time in the same run. The whole is repeated
 --repeats times (each row: the run with the lowest median). The load average is printed first; on
@@ -83,13 +84,17 @@ def main() -> None:
         d, _ = started()
         core = d._channels[0].core
         big = np.ascontiguousarray(counts[:400_000])
-        outs = [np.empty(big.size), np.empty(big.size), np.empty(big.size),
-                np.empty((big.size, 2))]
+        # outputs written once before (no first-touch page faults in the timing), best of 3
+        outs = [np.zeros(big.size), np.zeros(big.size), np.zeros(big.size),
+                np.zeros((big.size, 2))]
         rejected = np.zeros(big.size, dtype=np.uint8)
-        core.reset()
-        t0 = clock()
-        core.process(big, None, *outs, rejected=rejected)
-        return (clock() - t0) / big.size * m * 1e6
+        best = float("inf")
+        for _ in range(3):
+            core.reset()
+            t0 = clock()
+            core.process(big, None, *outs, rejected=rejected)
+            best = min(best, clock() - t0)
+        return best / big.size * m * 1e6
 
     labels = ("Demodulator.process(chunk)", "Demodulator.process(chunk, out=res)",
               "the bound block call alone (one ctypes call)")
