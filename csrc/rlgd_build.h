@@ -56,7 +56,10 @@ typedef struct {
 
 /* Every field of the configuration structs a caller fills in (rlgd_kalman_config, rlgd_lms_config,
  * rlgd_rls_config, rlgd_notch_config, rlgd_moving_average_config, rlgd_iqkf_config,
- * rlgd_demod_config and its rlgd_demod_*_settings, rlgd_guard_config); *count gets the number of
+ * rlgd_demod_config and its rlgd_demod_*_settings, rlgd_guard_config), and the counters a binding
+ * reads from an object's bytes after each block instead of calling an accessor per counter (the
+ * recovery log of rlgd_pipeline, rlgd_demod and rlgd_iqpipe, rlgd_guard's counts and threshold,
+ * rlgd_iqkf's agility counts: read-only, the accessors return the same); *count gets the number of
  * entries. */
 const rlgd_layout_entry *rlgd_get_layout(int *count);
 
