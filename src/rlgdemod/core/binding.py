@@ -339,7 +339,9 @@ class Pipeline(_CoreObject):
     def block_call(self, counts: int, pickoff: int | None, omega: int):
         """The guarded block function bound to kept buffers: ``run(n, zero_lag, fir, stripped,
         gains, rejected)`` on addresses (ints) runs counts[:n] (``pickoff``, ``omega``: unused);
-        None without a guard."""
+        None without a guard. (Each object's block_call has this shape on purpose: a closure
+        calling its own C signature directly is the cheapest call Python makes; a shared helper
+        would add a layer to every chunk.)"""
         if self.guard is None:
             return None
         fn, g, p = self._lib.rlgd_guard_pipeline_process, self.guard.address, self._address
