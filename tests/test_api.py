@@ -395,3 +395,23 @@ def test_a_divergence_on_the_fast_path_names_its_sample():
             demod.process(counts[a:a + 8])
     assert "diverged" in str(streamed.value)
     assert str(whole.value).split("from sample")[1] == str(streamed.value).split("from sample")[1]
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_out_with_several_gyros_takes_the_general_path_and_the_same_numbers(precision):
+    counts = _record(n=6000, axes=3)
+    make = lambda: Demodulator(fs=4000.0, dither_hz=[343.0, 379.0, 411.0], tune=False,  # noqa: E731
+                               precision=precision)
+    plain, reusing = make(), make()
+    plain.process(counts[:4000])
+    res = reusing.process(counts[:4000])
+    res = reusing.process(counts[4000:4100])
+    plain.process(counts[4000:4100])
+    arrays = [res.zero_lag, res.fir, res.stripped, res.gains, res.rejected]
+    for start in range(4100, 6000, 100):
+        want = plain.process(counts[start:start + 100])
+        got = reusing.process(counts[start:start + 100], out=res)
+        assert got is res and all(a is b for a, b in zip(arrays, [got.zero_lag, got.fir,
+                                                                   got.stripped, got.gains,
+                                                                   got.rejected]))
+        assert _equal(got, want) and np.array_equal(got.rejected, want.rejected)
