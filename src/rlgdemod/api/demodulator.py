@@ -268,9 +268,10 @@ class Demodulator:
 
         ``out``: a result of an earlier call on a chunk of the same shape: its arrays are
         overwritten with this chunk's output and it is returned, so that a real-time loop on
-        fixed-size chunks allocates nothing per call (with one gyro and int64 chunks of up to
-        4096 samples the core writes straight into them). A result whose arrays do not fit is an
-        :class:`InputError`.
+        fixed-size chunks allocates nothing per call (with one gyro, no ``counter_bits`` and int64
+        chunks of up to 4096 samples the core writes straight into them: the fast path,
+        :class:`rlgdemod.api.stream.FastPath`, one C call per chunk). A result whose arrays do not
+        fit is an :class:`InputError`.
 
         ``pickoff``: the dither pickoff sampled with the counts, same shape (float, in pulses of
         dither angle or any scale the method's settings are tuned for); required when the
