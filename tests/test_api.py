@@ -415,3 +415,17 @@ def test_out_with_several_gyros_takes_the_general_path_and_the_same_numbers(prec
                                                                    got.stripped, got.gains,
                                                                    got.rejected]))
         assert _equal(got, want) and np.array_equal(got.rejected, want.rejected)
+
+
+def test_the_fast_path_unwraps_a_wrapping_counter():
+    counts = _record(n=8000)
+    raw = ((counts + 512) % 1024) - 512  # a 10-bit counter: it wraps every few samples
+    kw = {"dither_hz": 343.0, "tune": False, "counter_bits": 10}
+    whole = demodulate(raw, fs=4000.0, **kw)
+    assert np.array_equal(whole.zero_lag, demodulate(counts, fs=4000.0, dither_hz=343.0,
+                                                     tune=False).zero_lag)
+    demod = Demodulator(fs=4000.0, **kw)
+    parts = [demod.process(raw[:4000])]
+    parts += [demod.process(raw[a:a + 4]) for a in range(4000, 8000, 4)]
+    assert demod._fast is not None and demod._fast.unwrap is not None
+    assert np.array_equal(np.concatenate([p.zero_lag for p in parts]), whole.zero_lag)

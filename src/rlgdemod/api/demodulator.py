@@ -268,8 +268,8 @@ class Demodulator:
 
         ``out``: a result of an earlier call on a chunk of the same shape: its arrays are
         overwritten with this chunk's output and it is returned, so that a real-time loop on
-        fixed-size chunks allocates nothing per call (with one gyro, no ``counter_bits`` and int64
-        chunks of up to 4096 samples the core writes straight into them: the fast path,
+        fixed-size chunks allocates nothing per call (with one gyro and int64 chunks of up to 4096
+        samples the core writes straight into them: the fast path,
         :class:`rlgdemod.api.stream.FastPath`, one C call per chunk). A result whose arrays do not
         fit is an :class:`InputError`.
 
@@ -328,12 +328,12 @@ class Demodulator:
         return result if out is None else write_into(out, result)
 
     def _fast_path(self) -> FastPath | None:
-        """The fast path for the next chunks, when it applies: one gyro without counter_bits, on
-        a built-in (guarded) core."""
+        """The fast path for the next chunks, when it applies: one gyro, on a built-in (guarded)
+        core."""
         if self._whole_record or self._channels is None or len(self._channels) != 1:
             return None  # demodulate(): one chunk, no stream
         ch = self._channels[0]
-        if ch.core is None or ch.unwrapper is not None or not hasattr(ch.core, "block_call"):
+        if ch.core is None or not hasattr(ch.core, "block_call"):
             return None
         fast = FastPath(ch, self._stream, {"fs": self.fs, "delay": ch.design.delay_samples,
                                            "method": self.method, "gain_names": self.gain_names},

@@ -170,8 +170,8 @@ class ResultRows:
 
 
 class FastPath:
-    """:meth:`Demodulator.process` for the common case, at the cost of one C call: one gyro, a
-    well-formed chunk (a 1-D int64 NumPy array of 1 to :data:`SMALL_CHUNK` counts within
+    """:meth:`Demodulator.process` for the common case, at the cost of one C call: one gyro (its
+    readings unwrapped first with ``counter_bits``), a well-formed chunk (a 1-D int64 NumPy array of 1 to :data:`SMALL_CHUNK` counts within
     +-2^53, a finite float64 pickoff of its shape when the method takes one, no ``t``) on a
     stream that has started, has not diverged and has no times.
 
@@ -193,6 +193,8 @@ class FastPath:
         self.buffers = BlockBuffers(capacity)
         self.capacity = capacity
         self.run = channel.core.block_call(self.buffers, pickoff)
+        # a wrapping counter's readings unwrapped as the general path does (after the checks)
+        self.unwrap = None if channel.unwrapper is None else channel.unwrapper.process
         self.bound = None  # (out, n, the addresses of its arrays): the last out= written into
         self.rows = ResultRows(1)  # for the chunk size of the latest call
         self.tracks = (channel.settings, [channel.settings])
@@ -230,7 +232,7 @@ class FastPath:
                     getattr(out, k) is not a for k, a in bound[3]):
                 bound = self._bind(out, n, where)
             at = bound[2]
-        buf.counts[:n] = chunk
+        buf.counts[:n] = chunk if self.unwrap is None else self.unwrap(chunk)
         self.run(n, *at)
         ch = self.channel
         settings, listed = self.tracks
