@@ -7,6 +7,11 @@ import numpy as np
 from rlgdemod.errors import InputError
 
 
+# Up to this many readings a 1-D chunk is unwrapped on Python integers (CounterUnwrapper).
+_SHORT = 32
+_INT64_HALF = 1 << 63
+
+
 class CounterUnwrapper:
     """Undo a ``bits``-wide two's-complement counter's wrap-around, chunk by chunk.
 
@@ -44,6 +49,8 @@ class CounterUnwrapper:
         raw = np.asarray(raw, dtype=np.int64)
         if raw.shape[0] == 0 or self.bits == 64:
             return raw.copy()
+        if raw.ndim == 1 and raw.shape[0] <= _SHORT:
+            return self._process_short(raw)
         shift = 64 - self.bits
         prev = np.empty_like(raw)
         prev[0] = raw[0] if self._last_raw is None else self._last_raw
@@ -56,6 +63,27 @@ class CounterUnwrapper:
         self._last_raw = raw[-1].copy()
         self._total = out[-1].copy()
         return out
+
+    def _process_short(self, raw: np.ndarray) -> np.ndarray:
+        """:meth:`process` of a short 1-D chunk on Python integers (NumPy's fixed cost per
+        operation, about a microsecond, is most of the time of a few samples): the same steps
+        and the same int64 wrap-around of the total."""
+        full = 1 << self.bits
+        half, mask = full >> 1, full - 1
+        v = raw.tolist()
+        prev = v[0] if self._last_raw is None else int(self._last_raw)
+        total = v[0] if self._total is None else int(self._total)
+        out = []
+        for r in v:
+            d = (r - prev) & mask
+            total += d - full if d >= half else d
+            out.append(total)
+            prev = r
+        if not (-_INT64_HALF <= min(out) and max(out) < _INT64_HALF):  # int64 wraps, as cumsum
+            out = [(x + _INT64_HALF) % (2 * _INT64_HALF) - _INT64_HALF for x in out]
+        self._last_raw = raw[-1].copy()
+        self._total = np.int64(out[-1])
+        return np.array(out, dtype=np.int64)
 
 
 #: Largest count magnitude accepted: outputs are absolute float64 angles, exact to the pulse below it.
