@@ -71,8 +71,9 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
     why = None
     if pickoff is not None:
         why = "a pickoff streams with the counts"
-    elif src.fmt in ("csv", "npz"):
-        why = f"a .{src.fmt} input cannot be read at an offset by the workers (use .npy or a raw dump)"
+    elif src.fmt in ("csv", "npz", "mat", "h5"):
+        why = (f"a .{src.fmt} input cannot be read at an offset by the workers (use .npy or a "
+               f"raw dump)")
     elif not have_dask():
         why = "dask is not installed (pip install \"rlgdemod[dask]\")"
     if why is not None:
@@ -106,7 +107,8 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
                     out.wrote(stop)
                 done = stop
                 progress.update(done)
-            out.set_settings([{**s, "parallel_notes": run.notes} for s in run.settings])
+            notes = {"warnings": list(src.warnings)} if src.warnings else {}  # the input's
+            out.set_settings([{**s, "parallel_notes": run.notes, **notes} for s in run.settings])
         progress.close()
     if done != src.n_samples:
         raise InputError(f"{src.path}: read {done} samples, expected {src.n_samples}")
@@ -127,7 +129,8 @@ def source_array(src, args, chunk_samples: int):
     from dask import delayed
 
     path = str(src.path.resolve())
-    opener = {"fmt": args.format, "column": args.column, "counter_bits": args.counter_bits}
+    opener = {"fmt": args.format, "column": args.column, "counter_bits": args.counter_bits,
+              "axes": getattr(args, "axes", None), "byte_order": getattr(args, "byte_order", None)}
     shape_tail = () if src.n_axes == 1 else (src.n_axes,)
     parts = []
     for b in range(0, src.n_samples, chunk_samples):
