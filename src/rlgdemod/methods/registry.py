@@ -209,8 +209,24 @@ class _GuardedCore:
         return self._p.recovery_burst()
 
     def _guard_report(self) -> None:
-        g = self._p.guard
-        self.report["read_error_guard"] = {**g.settings, **g.stats()}
+        """The guard's settings and counters, in one dict kept from call to call (updated in
+        place: a streaming call builds no new dict)."""
+        rep = self.report.get("read_error_guard")
+        if rep is None:
+            rep = self.report["read_error_guard"] = self._guard_rep = dict(self._p.guard.settings)
+        self._p.guard.update_stats(rep)
+
+    def block_call(self, buffers: _core.BlockBuffers, pickoff: bool):
+        """The core's block function bound to ``buffers`` (the streaming fast path,
+        rlgdemod.api): ``run(n, zero_lag, fir, stripped, gains, rejected)`` on addresses runs
+        ``buffers.counts[:n]`` (and ``buffers.pickoff[:n]`` when ``pickoff``)."""
+        return self._p.block_call(buffers.counts_at, buffers.pickoff_at if pickoff else None,
+                                  buffers.omega_at)
+
+    def block_done(self, n: int, buffers: _core.BlockBuffers, settings: dict) -> None:
+        """After ``run(n)``: what :meth:`process` reports, in ``report`` and in ``settings`` (the
+        gyro's, which holds the report)."""
+        self._guard_report()
 
 
 class _PipelineCore(_GuardedCore):
@@ -347,6 +363,7 @@ class _IQCore(_GuardedCore):
         self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision,
                                    guard=guard, fs=ctx.fs)
         self._fs = ctx.fs
+        self._agile = self.design.agility is not None
         self._guard_report()
         self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),
                             "iq_dropped": list(self.design.dropped),
@@ -365,19 +382,56 @@ class _IQCore(_GuardedCore):
     def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
         omega = np.empty(counts.shape[0])
         self._p.process(counts, zero_lag, fir, stripped, gains, omega, gaps=gaps, rejected=rejected)
-        if counts.shape[0]:
-            self.report["dither_hz_tracked"] = float(omega[-1] * self._fs / (2 * math.pi))
-        if self.design.agility is not None:
-            (self.report["agile_episodes"], self.report["agile_samples"],
-             self.report["agile_abandoned"]) = self._p.agile_counts()
-        self._guard_report()
+        self._track(omega, counts.shape[0], self.report)
+
+    def block_done(self, n: int, buffers: _core.BlockBuffers, settings: dict) -> None:
+        self._track(buffers.omega_items, n, settings)
+
+    def _track(self, omega: np.ndarray, n: int, settings: dict) -> None:
+        """The tracked frequency (of omega[n - 1], rad/sample), the agility counts and the guard's
+        into ``report`` (and ``settings``, when it is another dict)."""
+        report = self.report
+        if n:
+            hz = float(omega[n - 1]) * self._fs / (2 * math.pi)
+            report["dither_hz_tracked"] = settings["dither_hz_tracked"] = hz
+        if self._agile:
+            e, s, a = self._p.agile_counts()
+            report["agile_episodes"] = settings["agile_episodes"] = e
+            report["agile_samples"] = settings["agile_samples"] = s
+            report["agile_abandoned"] = settings["agile_abandoned"] = a
+        self._p.guard.update_stats(self._guard_rep)
+
+
+class _IQEstimatorCore:
+    """kalman-iq's estimator alone, for the cost column (``ctx.yardstick`` False): rlgd_demod's
+    KALMAN_IQ without the yardstick FIR and without the guard (and so without agility, which only
+    rlgd_iqpipe carries: while quiet it costs one comparison a sample)."""
+
+    def __init__(self, ctx: AxisContext, design):
+        self.design, self.report = design, {}
+        cfg = _core.iq_demod_config(design, ctx.fs, ctx.settings["iq_track_limit_hz"], False)
+        self._p = _core.Demod("kalman-iq", None, None, {}, precision=ctx.precision, config=cfg)
+
+    def reset(self):
+        self._p.reset()
+
+    def recoveries(self) -> int:
+        return self._p.recoveries()
+
+    def process(self, counts, pickoff, zero_lag, fir, stripped, gains, gaps=None, rejected=None):
+        self._p.process(counts, None, zero_lag, fir, stripped, gains)
+
+
+def _build_iq(ctx: AxisContext):
+    core = _IQCore(ctx)
+    return core if ctx.yardstick else _IQEstimatorCore(ctx, core.design)
 
 
 register(Method(
     name="kalman-iq",
     summary="resonator-IQ Kalman: dither phasor + harmonics + body to jerk, tuned from the data",
     settings=own_settings(KalmanIQSettings), strips=False, fir_combination_default=False,
-    takes_pickoff=False, build=_IQCore, gains="the dither phasor's in-phase and quadrature parts, pulses",
+    takes_pickoff=False, build=_build_iq, gains="the dither phasor's in-phase and quadrature parts, pulses",
     gain_names=("phasor_i", "phasor_q"), gain_labels=("dither phasor I", "dither phasor Q"),
     gain_unit="pulses",
     # tuned on the first chunk unless tune is off or a tuned parameter is given
