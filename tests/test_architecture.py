@@ -259,3 +259,44 @@ def test_ci_runs_the_slow_tests_too():
     assert "slow" not in config.get("addopts", "")
     ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
     assert re.search(r"^[^#\n]*\bpytest\b", ci, re.M) and "not slow" not in ci
+
+
+# --------------------------------------------------------------------------------------------------
+# module size (issue 14): the splits of one session regrew in the next one's merges, unnoticed
+
+#: A module may run past this only when its docstring says why, and by how much.
+MODULE_LINES = 600
+_WHY_LONG = re.compile(r"Why this module is long \(about (\d+) lines\)")
+
+
+def long_modules(package_dir: Path, package: str, limit: int = MODULE_LINES) -> list[str]:
+    """The modules over ``limit`` lines whose docstring does not say "Why this module is long
+    (about N lines)", or that have grown more than 10 % past that N."""
+    found = []
+    for name, path, tree in _modules(package_dir, package):
+        lines = len(path.read_text(encoding="utf-8").splitlines())
+        if lines <= limit:
+            continue
+        why = _WHY_LONG.search(ast.get_docstring(tree) or "")
+        if why is None:
+            found.append(f"{name}: {lines} lines, and its docstring does not say why")
+        elif lines > 1.1 * int(why.group(1)):
+            found.append(f"{name}: {lines} lines, more than 10 % past the {why.group(1)} its "
+                         f"docstring explains")
+    return found
+
+
+def test_no_module_is_long_without_saying_why():
+    assert long_modules(PACKAGE_DIR, "rlgdemod") == []
+
+
+def test_the_size_check_finds_a_long_module(tmp_path):
+    pkg = tmp_path / "sizepkg"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    body = "x = 1\n" * 20
+    (pkg / "plain.py").write_text('"""A module."""\n' + body)
+    (pkg / "said.py").write_text('"""Why this module is long (about 21 lines): one table."""\n' + body)
+    (pkg / "grown.py").write_text('"""Why this module is long (about 12 lines): one table."""\n' + body)
+    assert [f.split(":")[0] for f in long_modules(pkg, "sizepkg", limit=10)] == ["sizepkg.grown",
+                                                                                 "sizepkg.plain"]

@@ -44,6 +44,7 @@ from rlgdemod.cli.demod import run as demod_run
 from rlgdemod.errors import InputError
 from rlgdemod.io.readers import FORMAT_EXTENSIONS, RAW_EXTENSIONS
 from rlgdemod.metrics.evaluation import evaluate
+from rlgdemod.metrics.kernels import STATIC_RATE_STD_DEG_PER_H, rate_spread_deg_per_h
 from rlgdemod.result import DemodResult
 
 #: Inputs a folder contributes (with --format, every file).
@@ -52,11 +53,6 @@ INPUT_EXTENSIONS = (*FORMAT_EXTENSIONS, *RAW_EXTENSIONS)  # every format demod r
 #: Samples of each output the metrics read at most (2^24: 70 min at 4 kHz), memory-mapped.
 METRICS_MAX_SAMPLES = 1 << 24
 
-#: A record is static when the standard deviation of its 1 s mean rates (from the FIR angle) is
-#: below this, deg/h: a turntable or vehicle moves by deg/s (3600 deg/h), a gyro at rest shows
-#: its noise (navigation grade: ARW 0.005 deg/sqrt(h) is 0.3 deg/h at 1 s) and the Earth's
-#: constant rate. Allan deviation and ARW are read only then.
-STATIC_RATE_STD_DEG_PER_H = 10.0
 
 _STATE = ".rlgdemod-batch"  # OUTDIR's folder of attempt counters
 
@@ -269,7 +265,7 @@ def file_metrics(output, pulse_arcsec: float = 0.466) -> dict:
                 "zero_lag_err_std_pulses": vf.get("zero_lag_err_std_pulses"),
                 "zero_lag_err_max_abs_pulses": vf.get("zero_lag_err_max_abs_pulses")})
             col = (lambda a: a[:, j]) if res.n_gyros > 1 else (lambda a: a)
-            rate_std, mean_rate = _rate_stats(col(res.fir), fs, delay, pulse_arcsec)
+            rate_std, mean_rate = rate_spread_deg_per_h(col(res.fir), fs, delay, pulse_arcsec)
             static = None if rate_std is None else rate_std < STATIC_RATE_STD_DEG_PER_H
             row.update({"static": static, "mean_rate_deg_per_h": mean_rate,
                         "rate_std_1s_deg_per_h": rate_std})
@@ -284,16 +280,6 @@ def file_metrics(output, pulse_arcsec: float = 0.466) -> dict:
         out.update({k + sfx: v for k, v in row.items()})
     return out
 
-
-def _rate_stats(fir: np.ndarray, fs: float, delay: int, pulse_arcsec: float):
-    """Standard deviation and mean of the 1 s mean rates, deg/h (= arcsec/s), from the FIR angle
-    (settled: from 4 delays on); None with fewer than three whole seconds."""
-    step = int(round(fs))
-    a = np.asarray(fir[4 * delay::step], dtype=np.float64)
-    if a.size < 4:
-        return None, None
-    rates = np.diff(a) * pulse_arcsec * fs / step
-    return float(np.std(rates)), float(np.mean(rates))
 
 
 # --------------------------------------------------------------------------------------------------

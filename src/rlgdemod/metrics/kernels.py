@@ -15,7 +15,7 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 
-__all__ = ["Blocks", "block_difference", "spread_and_peak", "increment_error", "lag_misfit",
+__all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "block_difference", "spread_and_peak", "increment_error", "lag_misfit",
            "lag_from_misfit", "too_short_for_lag", "amplitude_spectrum", "oadev_m_grid", "oadev"]
 
 
@@ -399,3 +399,26 @@ def increment_error(st: np.ndarray, fir: np.ndarray, d: int, s0: int) -> Blocks:
         return e
 
     return Blocks(max(stop - k0, 0), block)
+
+
+#: A record is static when the standard deviation of its 1 s mean rates (from the FIR angle) is
+#: below this, deg/h; only then are Allan deviation and ARW read from it (batch's summary, the
+#: report's Allan figure). A turntable moves by deg/s (3600 deg/h), a gyro at rest shows its
+#: noise (navigation grade: 0.3 deg/h at 1 s) and the Earth's 15 deg/h constant.
+STATIC_RATE_STD_DEG_PER_H = 10.0
+
+
+def rate_spread_deg_per_h(fir: np.ndarray, fs: float, delay: int,
+                          pulse_arcsec: float) -> tuple[float | None, float | None]:
+    """Standard deviation and mean of the 1 s mean rates, deg/h (= arcsec/s), from the FIR angle
+    settled (from 4 delays on); (None, None) with fewer than three whole seconds.
+
+    >>> rate_spread_deg_per_h(np.arange(40000) * 10.0, 4000.0, 40, 0.466)   # a constant rate
+    (0.0, 18640.0)
+    """
+    step = int(round(fs))
+    a = np.asarray(fir[4 * delay::step], dtype=np.float64)
+    if a.size < 4:
+        return None, None
+    rates = np.diff(a) * pulse_arcsec * fs / step
+    return float(np.std(rates)), float(np.mean(rates))

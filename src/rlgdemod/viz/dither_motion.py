@@ -1,7 +1,6 @@
 """What Fig. 3 and the Allan figure need to say what they show: kalman-iq's dither phasor as the
 dither's envelope and phase (not its two components, which turn at the dither frequency and fill a
-plot with colour), and whether a record turns (then its outputs' Allan deviation is the motion, and
-no angle random walk can be read from it).
+plot with colour), (whether a record turns is :func:`rlgdemod.metrics.kernels.rate_spread_deg_per_h`'s).
 
 Examples
 --------
@@ -11,8 +10,6 @@ Examples
 >>> d = phasor_envelope_phase(np.column_stack([p.real, p.imag]), 4000.0, 343.0, settle=400)
 >>> round(d["envelope_final_pulses"], 3), round(d["frequency_offset_hz"], 3)
 (400.0, 0.5)
->>> rate_spread_deg_per_h(np.arange(40000) * 10.0, 4000.0, 40, 0.466)   # a constant rate
-(0.0, 18640.0)
 """
 
 from __future__ import annotations
@@ -21,12 +18,8 @@ import math
 
 import numpy as np
 
-__all__ = ["phasor_envelope_phase", "rate_spread_deg_per_h", "STATIC_RATE_STD_DEG_PER_H"]
+__all__ = ["phasor_envelope_phase"]
 
-#: A record is static when the standard deviation of its 1 s mean rates (from the FIR angle) is
-#: below this, deg/h (rlgdemod batch's rule): a turntable moves by deg/s (3600 deg/h), a gyro at
-#: rest shows its noise (navigation grade: 0.3 deg/h at 1 s) and the Earth's 15 deg/h constant.
-STATIC_RATE_STD_DEG_PER_H = 10.0
 
 
 def phasor_envelope_phase(gains: np.ndarray, fs: float, dither_hz: float | None,
@@ -58,15 +51,3 @@ def phasor_envelope_phase(gains: np.ndarray, fs: float, dither_hz: float | None,
     return {"envelope_pulses": envelope, "phase_deg": phase_deg,
             "envelope_final_pulses": last, "frequency_offset_hz": offset,
             "carrier_hz": None if dither_hz is None else float(dither_hz)}
-
-
-def rate_spread_deg_per_h(fir: np.ndarray, fs: float, delay: int,
-                          pulse_arcsec: float) -> tuple[float | None, float | None]:
-    """Standard deviation and mean of the 1 s mean rates, deg/h (= arcsec/s), from the FIR angle
-    settled (from 4 delays on); (None, None) with fewer than three whole seconds."""
-    step = int(round(fs))
-    a = np.asarray(fir[4 * delay::step], dtype=np.float64)
-    if a.size < 4:
-        return None, None
-    rates = np.diff(a) * pulse_arcsec * fs / step
-    return float(np.std(rates)), float(np.mean(rates))

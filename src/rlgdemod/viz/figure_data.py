@@ -35,8 +35,8 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 from rlgdemod.methods.registry import REGISTRY, gain_labels
-from rlgdemod.viz.dither_motion import (STATIC_RATE_STD_DEG_PER_H, phasor_envelope_phase,
-                                        rate_spread_deg_per_h)
+from rlgdemod.metrics.kernels import STATIC_RATE_STD_DEG_PER_H, rate_spread_deg_per_h
+from rlgdemod.viz.dither_motion import phasor_envelope_phase
 from rlgdemod.metrics.evaluation import ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPECTRUM_SEGMENT_S, default_settle_s
 from rlgdemod.metrics.kernels import (amplitude_spectrum, block_difference, increment_error, lag_from_misfit,
                                       lag_misfit, oadev, oadev_m_grid, spread_and_peak)
@@ -483,7 +483,7 @@ def figure_data_allan(a: GyroData) -> dict:
     ``zero_lag`` and ``fir``, and with a truth ``zero_lag_err`` (zero-lag minus truth), on the
     same taus as :func:`rlgdemod.metrics.evaluation.evaluate` (octaves, plus exactly 1 s).
     ``rate_std_1s_deg_per_h``: the spread of the record's 1 s rates (from the FIR); a record
-    whose rates spread by :data:`~rlgdemod.viz.dither_motion.STATIC_RATE_STD_DEG_PER_H` or more
+    whose rates spread by :data:`~rlgdemod.metrics.kernels.STATIC_RATE_STD_DEG_PER_H` or more
     is ``turning``, and the outputs' ARW (the table's numbers, kept here) is the motion, not an
     angle random walk: ``arw_withheld`` names them (the error's, with a truth, stays an ARW).
     """
