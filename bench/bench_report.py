@@ -61,8 +61,8 @@ def main() -> None:
 
     # write_report's figures on their own: each figure's data, drawing and PNG
     metrics, curves = evaluate_with_curves(result, rec.truth, counts=counts, pulse_arcsec=pa)
-    a = figure_data.axis_data(counts.astype(np.float64), result, rec.truth, metrics=metrics,
-                        curves=curves[0])
+    a = figure_data.gyro_data(counts.astype(np.float64), result, rec.truth, metrics=metrics,
+                              curves=curves[0])
     parts = {"figure data": 0.0, "drawing": 0.0, "PNG": 0.0}
     for name, (_, data_fn, plot_fn, _) in figures.FIGURES.items():
         kwargs = ({"dither_peak_hz": metrics["axes"][0]["dither"]["dither_peak_hz"]}
