@@ -5,7 +5,8 @@ files: a corpus of the cases the review found (kept here as regression cases, ge
 and hypothesis's random ones (CSV text with odd comments, fields and numbers; .npy and .npz files
 with mutated headers, members, dtypes and metadata; raw dumps; odd --fs, --format, --counter-bits,
 --column). For every input: the reader raises only InputError (or reads), the command exits 0 or 2
-(never 3, "internal error"), prints no traceback and no warning, and a refusal is one line.
+(never 3, "internal error"), prints no traceback and no Python warning, and a refusal is one line (after the command's own
+one-line warnings, if any).
 
 A few hundred random cases run in CI; ``RLGD_HYPOTHESIS_EXAMPLES=10000 pytest
 tests/io/test_malformed_inputs.py`` is the long run.
@@ -61,7 +62,10 @@ def check_refusal_or_success(code, stderr, caught, what=""):
         lines = [line for line in stderr.splitlines() if line.strip()]
         # argparse prints its usage line before the error; everything else is one line
         lines = [line for line in lines if not line.startswith(("usage:", "  "))]
-        assert len(lines) == 1, f"{what}: {stderr!r}"
+        # a plausibility warning (issue 12: "rlgdemod: warning: ...", one line each) may come
+        # before the refusal, which is one line
+        errors = [line for line in lines if not line.startswith("rlgdemod: warning: ")]
+        assert len(errors) == 1, f"{what}: {stderr!r}"
 
 
 def read_all(path, **kw):
