@@ -177,6 +177,18 @@ def test_review_cases_are_one_line_user_errors(corpus, name, tmp_path):
         assert not out.exists()
 
 
+@pytest.mark.parametrize("brk", ["\n", "\r", "\x85", "\u2028", "\x0b"])
+def test_an_error_quoting_a_line_break_of_any_kind_is_one_line(tmp_path, brk):
+    """A header name with a NEL or a line separator in it (hypothesis found U+0085) is quoted
+    escaped: str.splitlines, and so any log reader, sees one line."""
+    path = tmp_path / "rec.csv"
+    path.write_bytes(f"a{brk}b\n1\n2\n".encode("utf-8"))
+    code, stderr, caught = run_cli(["demod", str(path), "--column", "7", "--fs", "4000",
+                                    "-o", tmp_path / "o.npz"])
+    assert code == 2
+    check_refusal_or_success(code, stderr, caught, repr(brk))
+
+
 def test_counter_bits_rule_is_the_same_everywhere(tmp_path):
     """One rule for a stored counter width: a whole number from 2 to 64, in an .npz and a CSV
     comment alike (3.5 was truncated to 3, 99 in a CSV read as "never wraps")."""

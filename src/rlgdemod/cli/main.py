@@ -107,9 +107,14 @@ def _terminate_cleanly():
             signal.signal(sig, old)
 
 
+#: every character at which str.splitlines (and so a log reader) breaks a line, as its escape
+_LINE_BREAKS = str.maketrans({c: repr(c)[1:-1] for c in "\n\r\v\f\x1c\x1d\x1e\x85\u2028\u2029"})
+
+
 def _one_line(e: BaseException) -> str:
-    """An error message on one line whatever it quotes (a CSV header name with a newline in it)."""
-    return str(e).replace("\r", "\\r").replace("\n", "\\n")
+    """An error message on one line whatever it quotes (a CSV header name with a newline, or a
+    NEL or line separator, in it)."""
+    return str(e).translate(_LINE_BREAKS)
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
