@@ -249,7 +249,12 @@ def _fast_parse(lines: list, cols: list, dtype, finite_floats,
         lines = [t for _, t in lines]
     # what csv.reader refuses (a NUL byte, a field over its limit), even in a column not read,
     # goes to the row parser, which names it
-    if "\x00" in "".join(lines) or max(map(len, lines)) > csv.field_size_limit():
+    text = "".join(lines)
+    if "\x00" in text or max(map(len, lines)) > csv.field_size_limit():
+        return None
+    # numpy 2.4's loadtxt crashed (a segfault, now and then, in its C parser) on random non-ASCII
+    # blocks that hypothesis made; numbers are ASCII, so any other character is the row parser's
+    if not text.isascii():
         return None
     if dialect.decimal == ",":
         lines = [t.replace(",", ".") for t in lines]
