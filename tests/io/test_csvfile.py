@@ -1,13 +1,21 @@
 """rlgdemod.io.csvfile: csv_block's fast path (numpy.loadtxt on sub-blocks of lines) gives the blocks
 and the messages of the row-by-row parser."""
 
+import io
+import os
 import re
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 
 from rlgdemod.errors import InputError
-
+from rlgdemod.io import csvfile
+from rlgdemod.io.dialect import CsvDialect
 
 
 def _both_ways(path, n, cols, labels, monkeypatch, **kw):
@@ -78,3 +86,83 @@ def test_fast_csv_missing_field_and_non_finite_pickoff_are_named(tmp_path, monke
     path.write_text("counts,pickoff\n" + "".join(f"{i},{i}.5\n" for i in range(15)) + "16,nan\n")
     with pytest.raises(InputError, match=re.escape("line 17, column 'pickoff', sample 15 is nan")):
         _both_ways(path, 100, [1], ["column 'pickoff'"], monkeypatch, finite_floats="the pickoff")
+
+
+# --------------------------------------------------------------------------------------------
+# Where numpy.loadtxt and the row parser part ways, the row parser decides (issue 16).
+
+def _fast_and_slow(text: str, dialect, cols: list, finite_floats):
+    """csv_block over the text's rows, fast path and row by row: an array or the error's text."""
+    out = []
+    for fast in (True, False):
+        rows = csvfile.csv_data_rows(io.StringIO(text, newline=""), dialect=dialect)
+        try:
+            out.append(csvfile.csv_block("f.csv", rows if fast else iter(list(rows)), 1000, cols,
+                                         [f"column {c}" for c in cols],
+                                         finite_floats=finite_floats))
+        except InputError as e:
+            out.append(str(e))
+    return out
+
+
+_BLANKS = ["\t", "\x0b", "\x1f", "\xa0", "\x85", "\u2003", "\u3000"]
+_line = st.lists(st.one_of(st.integers(-99, 99).map(str), st.sampled_from(
+    ["", " ", ",", "5,", ",5", "1,5", "\u0663", "\xe9", "\U0001F600", "\u0100", *_BLANKS])),
+    max_size=6).map("".join)
+
+
+@settings(max_examples=int(os.environ.get("RLGD_HYPOTHESIS_EXAMPLES", "150")), deadline=None,
+          derandomize=True)
+@given(st.lists(_line, min_size=1, max_size=5).map(lambda ls: "\n".join(ls) + "\n"),
+       st.sampled_from([CsvDialect(" ", "."), CsvDialect(",", "."), CsvDialect(";", ","),
+                        CsvDialect("\t", ".")]),
+       st.sampled_from([[0], [0, 1]]), st.sampled_from([None, "the pickoff"]))
+@example("-38\t,-39\n", CsvDialect(" ", "."), [0], None)       # loadtxt split at the tab
+@example("1\xa02\n", CsvDialect(" ", "."), [0, 1], None)      # ... and at a no-break space
+@example("65,\n", CsvDialect(";", ","), [0], "the pickoff")   # "65." to loadtxt, not a number
+def test_the_fast_path_reads_what_the_row_parser_reads(text, dialect, cols, finite_floats):
+    fast, slow = _fast_and_slow(text, dialect, cols, finite_floats)
+    if isinstance(slow, str):
+        assert isinstance(fast, str) and fast == slow, fast
+    else:
+        assert not isinstance(fast, str), fast
+        assert fast.dtype == slow.dtype
+        np.testing.assert_array_equal(fast, slow)
+
+
+_CRASH_IF_PARSED = """
+import sys
+sys.path.insert(0, {here!r})
+from numpy_loadtxt_crash_repro import unmapped_code_point
+from rlgdemod.errors import InputError
+from rlgdemod.io.readers import open_counts
+path = {path!r}
+with open(path, "w", encoding="utf-8") as fh:
+    fh.write("counts\\n" + "".join(f"{{k}}\\n" for k in range(100)))
+for _ in open_counts(path).chunks(4096):  # everything the read needs imported and mapped first
+    pass
+cp = unmapped_code_point()  # then the code point, so that nothing gets mapped in between
+if cp is None:
+    sys.exit(7)
+with open(path, "w", encoding="utf-8") as fh:
+    fh.write("counts\\n" + "".join(f"{{k}}\\n" for k in range(100)) + "1" + chr(cp) + "\\n")
+try:
+    for _ in open_counts(path).chunks(4096):
+        pass
+except InputError as e:
+    print(e)
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's ctype table, /proc")
+def test_an_integer_block_beyond_latin1_never_reaches_numpy_loadtxt(tmp_path):
+    """numpy's integer parser reads glibc's isdigit table out of bounds on a code point above
+    U+00FF (tests/io/numpy_loadtxt_crash_repro.py): with one whose entry is unmapped in the
+    process, loadtxt segfaults for certain; the reader gives the row parser's one-line error."""
+    code = _CRASH_IF_PARSED.format(here=str(Path(__file__).parent), path=str(tmp_path / "r.csv"))
+    for _ in range(10):  # exit 7: this layout maps the whole window, try another process
+        proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+        if proc.returncode != 7:
+            break
+    assert proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr[-500:]}"
+    assert "line 102, column 'counts'" in proc.stdout and "is not a number" in proc.stdout

@@ -242,6 +242,11 @@ def csv_block(path, rows, n: int, cols: list, labels: list, *,
     return parts[0] if len(parts) == 1 else np.concatenate(parts)
 
 
+_BEYOND_LATIN1 = re.compile("[^\x00-\xff]")
+_OTHER_BLANK = re.compile(r"[^\S \r\n]")  # whitespace (str.isspace) but a space or a line end
+_COMMA_NO_DIGIT = re.compile(r",(?![0-9])")
+
+
 def _fast_parse(lines: list, cols: list, dtype, finite_floats,
                 dialect: CsvDialect) -> np.ndarray | None:
     """The lines parsed by numpy.loadtxt, or None where it would differ from the row parser."""
@@ -252,11 +257,20 @@ def _fast_parse(lines: list, cols: list, dtype, finite_floats,
     text = "".join(lines)
     if "\x00" in text or max(map(len, lines)) > csv.field_size_limit():
         return None
-    # numpy 2.4's loadtxt crashed (a segfault, now and then, in its C parser) on random non-ASCII
-    # blocks that hypothesis made; numbers are ASCII, so any other character is the row parser's
-    if not text.isascii():
+    # numpy's integer parser tests each character with C's isdigit(), which glibc looks up in a
+    # table of 384 entries: a code point above U+00FF reads up to 2 MB past it, a segfault where
+    # that is unmapped (tests/io/numpy_loadtxt_crash_repro.py; numpy PR #31586). Its float
+    # parser stops at the first non-ASCII character before any lookup.
+    if dtype is not np.float64 and not text.isascii() and _BEYOND_LATIN1.search(text):
+        return None
+    # space-separated: loadtxt splits at any whitespace (a tab, a no-break space), csv.reader at
+    # spaces only; such a line is the row parser's, which names it
+    if dialect.delimiter == " " and _OTHER_BLANK.search(text):
         return None
     if dialect.decimal == ",":
+        # a comma with no digit after it ("65,") is not a decimal comma to the row parser
+        if _COMMA_NO_DIGIT.search(text):
+            return None
         lines = [t.replace(",", ".") for t in lines]
     try:
         with warnings.catch_warnings():
