@@ -244,6 +244,7 @@ def csv_block(path, rows, n: int, cols: list, labels: list, *,
 
 _BEYOND_LATIN1 = re.compile("[^\x00-\xff]")
 _OTHER_BLANK = re.compile(r"[^\S \r\n]")  # whitespace (str.isspace) but a space or a line end
+_ASCII_OTHER_BLANKS = "\t\x0b\x0c\x1c\x1d\x1e\x1f"  # its ASCII ones (str.find is quicker)
 _COMMA_NO_DIGIT = re.compile(r",(?![0-9])")
 
 
@@ -265,7 +266,8 @@ def _fast_parse(lines: list, cols: list, dtype, finite_floats,
         return None
     # space-separated: loadtxt splits at any whitespace (a tab, a no-break space), csv.reader at
     # spaces only; such a line is the row parser's, which names it
-    if dialect.delimiter == " " and _OTHER_BLANK.search(text):
+    if dialect.delimiter == " " and (any(c in text for c in _ASCII_OTHER_BLANKS) or (
+            not text.isascii() and _OTHER_BLANK.search(text))):
         return None
     if dialect.decimal == ",":
         # a comma with no digit after it ("65,") is not a decimal comma to the row parser
