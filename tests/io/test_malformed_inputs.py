@@ -8,8 +8,9 @@ with mutated headers, members, dtypes and metadata; raw dumps; odd --fs, --forma
 (never 3, "internal error"), prints no traceback and no Python warning, and a refusal is one line (after the command's own
 one-line warnings, if any).
 
-A few hundred random cases run in CI; ``RLGD_HYPOTHESIS_EXAMPLES=10000 pytest
-tests/io/test_malformed_inputs.py`` is the long run.
+A few hundred random cases (300, the same ones every run) run in CI;
+``RLGD_HYPOTHESIS_EXAMPLES=10000 pytest tests/io/test_malformed_inputs.py`` is the long run (17 min
+on a loaded 2-core machine; random cases, new ones every run).
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from rlgdemod.errors import InputError
 from rlgdemod.io.csvfile import csv_comment_values
 from rlgdemod.io.readers import open_counts
 
-EXAMPLES = int(os.environ.get("RLGD_HYPOTHESIS_EXAMPLES", "150"))
+EXAMPLES = int(os.environ.get("RLGD_HYPOTHESIS_EXAMPLES", "300"))  # CI: a few hundred
 
 
 def _counts(n=8000):
