@@ -22,7 +22,7 @@ dtype=np.int64, delimiter=",")``: SIGSEGV. Controls, each in its own child: the 
 dtype float64 (``double_from_ucs4`` stops at any character >= 128 before anything indexes a
 table): a ValueError, no crash; and U+00E9 (inside the table): a ValueError, no crash. Then a few
 fresh children on one fixed code point, U+10FFFF, show the random part: some crash, some do not,
-by layout alone (seen: 5 or 6 of 8 crash). A child that finds the whole window mapped (about 4 in
+by layout alone (seen: 4 to 6 of 8 crash). A child that finds the whole window mapped (about 4 in
 10 here) is retried. ``tests/io/test_csvfile.py`` uses :func:`unmapped_code_point` to check that
 rlgdemod's reader never hands such a field to loadtxt.
 
@@ -66,12 +66,10 @@ def child(dtype_name: str, which: str) -> int:
     """One loadtxt call in this process: exit 7 when no unmapped entry was found."""
     import numpy as np
 
-    cp = unmapped_code_point()
+    cp = 0xE9 if which == "latin1" else unmapped_code_point()
     if cp is None:
         print("every table entry up to U+10FFFF is mapped in this process: no certain crash")
         return 7
-    if which == "latin1":
-        cp = 0xE9
     dtype = {"int": np.int64, "float": np.float64}[dtype_name]
     print(f"np.loadtxt(['1' + chr({cp:#x})], dtype={dtype.__name__}, delimiter=',')", flush=True)
     try:
