@@ -15,19 +15,28 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rlgdemod.api import demodulate
+import itertools
+
+import numpy as np
+
+from rlgdemod.api import Demodulator
 from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, check_dither_found,
                                fir_combination_choice, open_input, record_warnings,
                                fs_from_args, method_from_args,
                                settings_from_args)
-from rlgdemod.core.counter import truth_on_counter_scale
+from rlgdemod.cli.demod import CONFIGURE_MAX_SAMPLES, CONFIGURE_SECONDS
+from rlgdemod.core.counter import counter_turns
 from rlgdemod.errors import InputError
 from rlgdemod.io.output_names import gyro_names
 from rlgdemod.io.npz import npz_metadata
 from rlgdemod.io.readers import load_signal, match_shape
 from rlgdemod.report.html import MISSING_MATPLOTLIB, check_out_dir, write_report
+from rlgdemod.report.stored import RecordStore, StoredResult, stream_truth
 
 __all__ = ["add_arguments", "run"]
+
+#: Samples demodulated and stored per step (the first chunk, which configures, is longer).
+_CHUNK = 1 << 18
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -62,8 +71,71 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_setting_arguments(parser)
 
 
+def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combination,
+                   settings: dict):
+    """Stream the input through the demodulator into ``store`` (counts, outputs, gains); the
+    demodulator. Configured as ``rlgdemod demod`` configures (from the whole record up to
+    CONFIGURE_MAX_SAMPLES, else from its start): a record that fits gives one demodulate() call's
+    output, bit for bit."""
+    n = src.n_samples
+    first = max(_CHUNK, int(CONFIGURE_SECONDS * fs) + 512, min(n, CONFIGURE_MAX_SAMPLES))
+    demod = Demodulator(fs=fs, method=method, n_gyros=src.n_axes, fir_combination=fir_combination,
+                        whole_record=first >= n, **settings)
+    if not demod.needs_data:
+        first = _CHUNK
+    chunks = src.chunks(_CHUNK, first_samples=first)
+    head = next(chunks, None)
+    if head is None:
+        raise InputError(f"{src.where}: the record is empty")
+    if demod.needs_data:
+        demod.configure(head, where=src.where)
+    done = 0
+    for chunk in itertools.chain([head], chunks):
+        for i in range(0, chunk.shape[0], _CHUNK):  # the long first chunk too: bounded buffers
+            part = chunk[i:i + _CHUNK]
+            res = demod.process(part, where=src.where)
+            gains = res.gains.reshape(part.shape[0], src.n_axes, 2)
+            for j in range(src.n_axes):
+                col = (lambda a: a if a.ndim == 1 else a[:, j])
+                store.append("counts", j, col(part))
+                for name in ("zero_lag", "fir", "stripped"):
+                    store.append(name, j, col(getattr(res, name)))
+                store.append("gain_0", j, gains[:, j, 0])
+                store.append("gain_1", j, gains[:, j, 1])
+            done += part.shape[0]
+    if done != n:  # a file that changed under us: say so rather than report on less
+        raise InputError(f"{src.path}: read {done} samples, expected {n}")
+    return demod
+
+
+def _store_truth(store: RecordStore, path: Path, src, first_counts: np.ndarray) -> None:
+    """The truth in ``store``, a block at a time from a .npy or .npz member (else read whole),
+    its shape checked against the counts' and shifted onto the unwrapped counts' scale."""
+    shape = (src.n_samples,) if src.n_axes == 1 else (src.n_samples, src.n_axes)
+    streamed = stream_truth(path)
+    if streamed is None:
+        whole = match_shape(path, load_signal(path, "truth", src.n_axes), src.path, shape)
+        streamed = (whole.shape, lambda: iter([whole]))
+    got, blocks = streamed
+    # the shape rules of match_shape, checked on the shape alone
+    match_shape(path, np.empty(got, dtype=np.uint8), src.path, shape)
+    shift = None
+    for block in blocks():
+        block = block.reshape(block.shape[0], -1)
+        if shift is None:  # truth_on_counter_scale's whole turns, from the first sample
+            shift = counter_turns(block[:1], first_counts, src.counter_bits)
+        block = block - shift
+        for j in range(src.n_axes):
+            store.append("truth", j, block[:, j])
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``rlgdemod report`` with parsed arguments; returns the exit status (0).
+
+    The record streams through: read and demodulated in chunks into a working copy on disk
+    (:class:`rlgdemod.report.stored.RecordStore`, in the system's temporary folder: 56 bytes per
+    sample and gyro), from which the metrics and the figures are computed a block at a time, so
+    memory stays bounded whatever the record's length.
 
     Raises
     ------
@@ -80,50 +152,56 @@ def run(args: argparse.Namespace) -> int:
 
     check_out_dir(args.output)  # before any work, and named once
     src = open_input(args)
-    counts = src.read()
     fs = fs_from_args(args, src)
     settings = settings_from_args(args)
     method, fir_combination = method_from_args(args)
-    try:
-        result = demodulate(counts, fs=fs, method=method, fir_combination=fir_combination,
-                            **settings)
-    except InputError as exc:  # e.g. no dither found: say in which file
-        raise InputError(f"{src.where}: {exc}") from None
-    check_dither_found(src, result.settings)
-    record_warnings(src, result.settings)
 
-    truth, truth_from, truth_path, pulse_arcsec = None, None, src.path, args.pulse_arcsec
+    truth_from, truth_path, pulse_arcsec = None, None, args.pulse_arcsec
     if src.fmt == "npz":
-        # the file's truth is read only when no --truth replaces it
-        extras = npz_metadata(src.path, read_truth=args.truth is None)
+        extras = npz_metadata(src.path, read_truth=False)
         if pulse_arcsec is None:
             pulse_arcsec = extras.pulse_arcsec
-        if extras.truth is not None:
-            truth, truth_from = extras.truth, f"{src.path} (array 'truth')"
-    shape = counts.shape
+        if args.truth is None and stream_truth(src.path) is not None:
+            truth_from, truth_path = f"{src.path} (array 'truth')", src.path
+        elif args.truth is None:  # a truth the stream cannot read (e.g. Fortran order)
+            whole = npz_metadata(src.path, read_truth=True).truth
+            if whole is not None:
+                truth_from, truth_path = f"{src.path} (array 'truth')", src.path
     if args.truth is not None:
-        path = Path(args.truth)
-        truth = load_signal(path, "truth", src.n_axes)
-        truth_from, truth_path = str(path), path
-    if truth is not None:
-        truth = match_shape(truth_path, truth, src.path, shape)
-        truth = truth_on_counter_scale(truth, counts[:1], src.counter_bits)
+        truth_path = Path(args.truth)
+        truth_from = str(truth_path)
 
-    extra = {"input": str(src.path), "input_format": src.fmt,
-             "input_columns": ", ".join(map(str, src.columns)) or "-",
-             "input_counter_bits": src.counter_bits, "fs_source": (
-                 "--fs" if args.fs is not None else "file"),
-             "truth": truth_from or "none", "method": method,
-             "fir_combination": fir_combination_choice(args),
-             "command_line_settings": settings or "none (defaults)"}
-    title = args.title or f"rlgdemod report: {src.path.name}"
-    try:
-        path = write_report(args.output, counts, result, truth, title=title, extra_settings=extra,
-                            pulse_arcsec=0.466 if pulse_arcsec is None else pulse_arcsec,
-                            settle_s=args.settle_s,
-                            gyro_names=gyro_names(src.columns, src.n_axes))
-    except InputError as exc:
-        raise InputError(f"{src.path}: {exc}") from None
+    with RecordStore(n_gyros=src.n_axes) as store:
+        try:
+            demod = _demodulate_to(store, src, fs, method, fir_combination, settings)
+        except InputError as exc:  # e.g. no dither found: say in which file
+            text = str(exc)
+            raise InputError(text if text.startswith(str(src.path)) else
+                             f"{src.where}: {text}") from None
+        check_dither_found(src, demod.settings)
+        record_warnings(src, demod.settings)
+        if truth_path is not None:
+            first = np.array([store.series("counts", j)[0:1][0] for j in range(src.n_axes)])
+            _store_truth(store, truth_path, src, first)
+        result = StoredResult(store, fs=fs, delay=demod.delay, method=demod.method,
+                              settings=demod.settings, gain_names=demod.gain_names)
+        truth = store.table("truth") if truth_path is not None else None
+        extra = {"input": str(src.path), "input_format": src.fmt,
+                 "input_columns": ", ".join(map(str, src.columns)) or "-",
+                 "input_counter_bits": src.counter_bits, "fs_source": (
+                     "--fs" if args.fs is not None else "file"),
+                 "truth": truth_from or "none", "method": method,
+                 "fir_combination": fir_combination_choice(args),
+                 "command_line_settings": settings or "none (defaults)"}
+        title = args.title or f"rlgdemod report: {src.path.name}"
+        try:
+            path = write_report(args.output, store.table("counts"), result, truth, title=title,
+                                extra_settings=extra,
+                                pulse_arcsec=0.466 if pulse_arcsec is None else pulse_arcsec,
+                                settle_s=args.settle_s,
+                                gyro_names=gyro_names(src.columns, src.n_axes))
+        except InputError as exc:
+            raise InputError(f"{src.path}: {exc}") from None
     if not args.quiet:
         print(f"wrote {path}: {src.n_samples} samples x {src.n_axes} gyro(s), method "
               f"{method}, {'with' if truth is not None else 'without'} truth")

@@ -214,5 +214,18 @@ def truth_on_counter_scale(truth: np.ndarray, first_counts: np.ndarray, bits: in
     truth = np.asarray(truth, dtype=np.float64)
     if not bits or bits >= 64:
         return truth
+    return truth - counter_turns(truth[:1], first_counts, bits)
+
+
+def counter_turns(first_truth, first_counts, bits: int | None):
+    """The whole counter turns (pulses) :func:`truth_on_counter_scale` takes off a truth whose
+    first sample is ``first_truth``: for a truth shifted a block at a time. 0 for no width.
+
+    >>> float(counter_turns(np.array(70000.25), np.array(4464), 16))
+    65536.0
+    """
+    if not bits or bits >= 64:
+        return 0.0
     turn = float(2 ** int(bits))
-    return truth - np.round((truth[:1] - np.asarray(first_counts, dtype=np.float64)) / turn) * turn
+    return np.round((np.asarray(first_truth, dtype=np.float64)
+                     - np.asarray(first_counts, dtype=np.float64)) / turn) * turn

@@ -34,8 +34,9 @@ from typing import Any
 import numpy as np
 
 from rlgdemod.errors import InputError
-from rlgdemod.metrics.kernels import (amplitude_spectrum, block_difference, increment_error, lag_from_misfit,
-                                      lag_misfit, oadev, oadev_m_grid, spread_and_peak, too_short_for_lag)
+from rlgdemod.metrics.kernels import (Table, amplitude_spectrum, block_difference, every,
+                                      increment_error, is_blocks, lag_from_misfit, lag_misfit, oadev,
+                                      oadev_m_grid, spread_and_peak, too_short_for_lag)
 
 __all__ = ["evaluate", "evaluate_with_curves", "default_settle_s", "MIN_EVAL_SAMPLES"]
 
@@ -113,7 +114,25 @@ def _check_finite(name: str, a: np.ndarray) -> None:
                      f"at sample {i}, axis {j}")
 
 
+def _check_finite_blocks(name: str, a) -> None:
+    """:func:`_check_finite` of a record read a block at a time (a column, or each column)."""
+    cols = a.columns if isinstance(a, Table) else [a]
+    for j, col in enumerate(cols):
+        for start, block in every(col):
+            bad = ~np.isfinite(block)
+            if bad.any():
+                i = int(np.flatnonzero(bad)[0])
+                where = f", axis {j}" if isinstance(a, Table) else ""
+                raise InputError(f"{name} has a non-finite value ({block[i]}) at sample "
+                                 f"{start + i}{where}")
+
+
 def _as_angles(name: str, a: Any, shape: tuple | None = None) -> np.ndarray:
+    if is_blocks(a):  # a record on disk: checked a block at a time, read by the kernels
+        if shape is not None and a.shape != shape:
+            raise InputError(f"{name} has shape {a.shape}, the output has shape {shape}")
+        _check_finite_blocks(name, a)
+        return a
     try:
         arr = np.asarray(a, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -282,7 +301,7 @@ def _allan(zl, fir, truth, s0, fs, pa, notes, curves=None) -> dict:
     m1 = int(round(ARW_TAU_S * fs))
     signals = {"zero_lag": zl[s0:], "fir": fir[s0:]}
     if truth is not None:
-        signals["zero_lag_err"] = zl[s0:] - truth[s0:]
+        signals["zero_lag_err"] = block_difference(zl[s0:], truth[s0:])
     n = signals["zero_lag"].size
     ms = oadev_m_grid(n, m1)
     out: dict[str, Any] = {"tau_s": (ms / fs).tolist()}

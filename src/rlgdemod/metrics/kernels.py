@@ -15,7 +15,8 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 
-__all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "block_difference", "spread_and_peak", "increment_error", "lag_misfit",
+__all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "Table", "is_blocks",
+           "every", "strided", "VIEW_ABOVE_SAMPLES", "block_difference", "spread_and_peak", "increment_error", "lag_misfit",
            "lag_from_misfit", "too_short_for_lag", "amplitude_spectrum", "oadev_m_grid", "oadev"]
 
 
@@ -33,31 +34,90 @@ _FFT_BATCH_VALUES = 1 << 18  # spectrum values per batch of segments: the batch 
 _STATS_BLOCK_SAMPLES = 1 << 13
 
 
+#: A slice of a :class:`Blocks` longer than this is a view (another Blocks), not an array: a
+#: record on disk stays on disk until a kernel reads it a block at a time.
+VIEW_ABOVE_SAMPLES = 1 << 20
+
+
 class Blocks:
     """A 1-D record formed a block at a time: ``x[i:j]`` is ``block(i, j)``, a new array.
 
     The errors the metrics are read from (``stripped - aligned FIR`` and so on) are used this way:
     on a long record each full-length temporary costs a pass over memory and, freshly allocated,
-    its page faults, which outweigh the arithmetic. ``size`` is the length.
+    its page faults, which outweigh the arithmetic. A record stored on disk is one too (its blocks
+    read from the file), so that every kernel here runs on it in bounded memory. A slice longer
+    than :data:`VIEW_ABOVE_SAMPLES` is a Blocks over that span (nothing is read); ``size``,
+    ``shape`` and ``ndim`` are an array's.
     """
+
+    ndim = 1
 
     def __init__(self, size: int, block):
         self.size = int(size)
         self._block = block
 
-    def __getitem__(self, sl: slice) -> np.ndarray:
+    @property
+    def shape(self) -> tuple[int]:
+        return (self.size,)
+
+    def __getitem__(self, sl: slice):
         i, j, step = sl.indices(self.size)
         if step != 1:
             raise ValueError("only contiguous slices of a Blocks")
-        return self._block(i, max(i, j))
+        j = max(i, j)
+        if j - i > VIEW_ABOVE_SAMPLES:
+            return Blocks(j - i, lambda a, b: self._block(i + a, i + b))
+        return self._block(i, j)
 
-    def whole(self) -> np.ndarray:
-        """The whole record as one array, filled a block at a time (one allocation)."""
-        out = np.empty(self.size)
-        for i in range(0, self.size, _STATS_BLOCK_SAMPLES):
-            j = min(i + _STATS_BLOCK_SAMPLES, self.size)
-            out[i:j] = self._block(i, j)
-        return out
+    def spans(self, step: int = 1 << 16):
+        """``(start, block)`` over the whole record, ``step`` samples at a time."""
+        for i in range(0, self.size, step):
+            yield i, self._block(i, min(i + step, self.size))
+
+
+class Table:
+    """Columns of one length (each an array or a :class:`Blocks`), read as an ``(n, columns)``
+    array is: ``t[:, j]`` is column j, ``t[i:j]`` rows i .. j as an array."""
+
+    ndim = 2
+
+    def __init__(self, columns):
+        self.columns = list(columns)
+        self.shape = (int(self.columns[0].size), len(self.columns))
+        self.size = self.shape[0] * self.shape[1]
+
+    def __getitem__(self, key):
+        if isinstance(key, tuple):
+            rows, col = key
+            if rows != slice(None):
+                raise ValueError("a Table's column is read whole: t[:, j]")
+            return self.columns[col]
+        return np.stack([np.asarray(c[key], dtype=np.float64) for c in self.columns], axis=1)
+
+
+def is_blocks(a) -> bool:
+    """Whether ``a`` is read a block at a time (a :class:`Blocks` or :class:`Table`)."""
+    return isinstance(a, (Blocks, Table))
+
+
+def every(x, step: int = 1 << 16):
+    """``(start, block)`` over all of ``x`` (an array or a :class:`Blocks`)."""
+    if isinstance(x, Blocks):
+        yield from x.spans(step)
+        return
+    for i in range(0, x.size, step):
+        yield i, x[i:i + step]
+
+
+def strided(x, start: int, step: int) -> np.ndarray:
+    """``x[start::step]`` of an array or a :class:`Blocks` (read a block at a time)."""
+    if not isinstance(x, Blocks):
+        return np.asarray(x[start::step])
+    parts = []
+    for i, block in x.spans(step * max(1, (1 << 16) // step)):
+        first = start - i if i <= start else (start - i) % step
+        parts.append(block[first::step])
+    return np.concatenate(parts) if parts else np.zeros(0)
 
 
 def block_difference(a: np.ndarray, b: np.ndarray) -> Blocks:
@@ -360,7 +420,8 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
     >>> round(float(sig[0]), 6)  # +-1 arcsec/s = +-1 deg/h
     1.414214
     """
-    theta = np.asarray(angle_pulses, dtype=np.float64)
+    theta = angle_pulses if isinstance(angle_pulses, Blocks) else np.asarray(angle_pulses,
+                                                                              dtype=np.float64)
     if theta.ndim != 1:
         raise InputError(f"oadev needs a 1-D angle record, got shape {theta.shape}")
     n = theta.size
@@ -417,7 +478,7 @@ def rate_spread_deg_per_h(fir: np.ndarray, fs: float, delay: int,
     (0.0, 18640.0)
     """
     step = int(round(fs))
-    a = np.asarray(fir[4 * delay::step], dtype=np.float64)
+    a = np.asarray(strided(fir, 4 * delay, step), dtype=np.float64)
     if a.size < 4:
         return None, None
     rates = np.diff(a) * pulse_arcsec * fs / step

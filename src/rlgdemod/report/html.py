@@ -37,6 +37,7 @@ from rlgdemod.core.counter import CounterUnwrapper
 from rlgdemod.errors import InputError
 from rlgdemod.io.output_names import gyro_label
 from rlgdemod.metrics.evaluation import evaluate_with_curves
+from rlgdemod.metrics.kernels import is_blocks
 from rlgdemod.report.captions import compare_caption, figure_caption, subtitle, summary_rows
 from rlgdemod.report.page import (METRICS_NAME, escape, html_page, kv_table, metrics_section,
                                   settings_table, summary_html)
@@ -186,6 +187,8 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
     counts : array_like
         The result's input: unwrapped counts, pulses, shape ``(n,)`` or ``(n, gyros)``. (Counts of
         a wrapping counter are unwrapped here when ``result.settings`` names ``counter_bits``.)
+        Or a record on disk, read a block at a time (:func:`rlgdemod.report.stored.report_from_source`:
+        counts, result and truth as :class:`~rlgdemod.metrics.kernels.Blocks`), in bounded memory.
     result : DemodResult
         The demodulation of ``counts``.
     truth : array_like, optional
@@ -217,8 +220,11 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
         record too short for the metrics, or a folder that cannot be written.
     """
     figures = _figures()
-    c, t = _shape_check(counts, result, truth)
-    c = _as_float(_unwrapped(c, result))
+    if is_blocks(counts):  # a record on disk (rlgdemod.report.stored): float64, unwrapped
+        c, t = counts, truth
+    else:
+        c, t = _shape_check(counts, result, truth)
+        c = _as_float(_unwrapped(c, result))
     curves = None
     if metrics is None:
         metrics, curves = _evaluate(result, t, c, pulse_arcsec, settle_s)

@@ -18,36 +18,110 @@ import math
 
 import numpy as np
 
+from rlgdemod.viz.thinning import Thinner, thin_times
+
 __all__ = ["phasor_envelope_phase"]
 
 
 
-def phasor_envelope_phase(gains: np.ndarray, fs: float, dither_hz: float | None,
-                          settle: int) -> dict:
-    """kalman-iq's dither phasor ``(phasor_i, phasor_q)`` (n, 2), pulses, as the dither's
-    envelope ``|phasor|`` (pulses) and its phase against a carrier at ``dither_hz`` (degrees,
-    unwrapped, its settled median removed: a slope is a frequency offset). ``frequency_offset_hz``
-    is that slope fitted over the settled samples; None without ``dither_hz``."""
-    g = np.asarray(gains, dtype=np.float64)
-    envelope = np.hypot(g[:, 0], g[:, 1])
-    angle = np.unwrap(np.arctan2(g[:, 1], g[:, 0]))
-    n = angle.size
-    phase_deg = None
-    offset = None
-    if dither_hz is not None and n:
-        carrier = 2.0 * np.pi * float(dither_hz) * np.arange(n) / fs
+class _Unwrap:
+    """``np.unwrap`` of a series fed a block at a time, in order: the same values, bit for bit
+    (the last sample and the running sum of the corrections carried from block to block)."""
+
+    def __init__(self):
+        self.last, self.total = None, 0.0
+
+    def __call__(self, p: np.ndarray) -> np.ndarray:
+        if p.size == 0:
+            return p
+        first = self.last is None
+        ext = p if first else np.concatenate([[self.last], p])
+        self.last = float(p[-1])
+        dd = np.diff(ext)
+        if dd.size == 0:
+            return p.copy()
+        ddmod = np.mod(dd + np.pi, 2 * np.pi) - np.pi
+        np.copyto(ddmod, np.pi, where=(ddmod == -np.pi) & (dd > 0))
+        correct = ddmod - dd
+        np.copyto(correct, 0, where=np.abs(dd) < np.pi)
+        correct[0] += self.total
+        cs = np.cumsum(correct)
+        self.total = float(cs[-1])
+        out = p.copy()
+        if first:
+            out[1:] += cs
+        else:
+            out += cs
+        return out
+
+
+class _LineFit:
+    """The slope of the least-squares line through points fed a block at a time (block means and
+    co-moments merged, Chan et al.: no sums of large squares cancel)."""
+
+    def __init__(self):
+        self.n, self.mx, self.my, self.sxx, self.sxy = 0, 0.0, 0.0, 0.0, 0.0
+
+    def add(self, x: np.ndarray, y: np.ndarray) -> None:
+        m = x.size
+        if m == 0:
+            return
+        mx, my = float(x.mean()), float(y.mean())
+        dx = x - mx
+        sxx, sxy = float(dx @ dx), float(dx @ (y - my))
+        n = self.n + m
+        ex, ey = mx - self.mx, my - self.my
+        self.sxx += sxx + ex * ex * self.n * m / n
+        self.sxy += sxy + ex * ey * self.n * m / n
+        self.mx += ex * m / n
+        self.my += ey * m / n
+        self.n = n
+
+    def slope(self) -> float:
+        return self.sxy / self.sxx
+
+
+def phasor_envelope_phase(gains, fs: float, dither_hz: float | None, settle: int) -> dict:
+    """kalman-iq's dither phasor ``(phasor_i, phasor_q)`` (n, 2: an array, or a Table read a
+    block at a time), pulses, as the dither's envelope ``|phasor|`` (pulses) and its phase against
+    a carrier at ``dither_hz`` (degrees, unwrapped, its settled median removed: a slope is a
+    frequency offset), both thinned for drawing (:mod:`rlgdemod.viz.thinning`), with their times
+    ``t_s``. ``frequency_offset_hz`` is that slope fitted over the settled samples; None without
+    ``dither_hz``. The median removed is that of the settled points drawn (of every settled
+    sample when the record is short enough to be drawn whole): it only places the curve."""
+    n = int(gains.shape[0])
+    env_thin, phase_thin = Thinner(n), Thinner(n)
+    unwrap_angle, unwrap_residual, fit = _Unwrap(), _Unwrap(), _LineFit()
+    phased = dither_hz is not None and n > 0
+    s0 = min(settle, n - 1)
+    last = math.nan
+    step = 1 << 16
+    for i in range(0, n, step):
+        g = np.asarray(gains[i:i + step], dtype=np.float64)
+        envelope = np.hypot(g[:, 0], g[:, 1])
+        env_thin.add(envelope)
+        finite = np.flatnonzero(np.isfinite(envelope))
+        if finite.size:
+            last = float(envelope[finite[-1]])
+        if not phased:
+            continue
+        angle = unwrap_angle(np.arctan2(g[:, 1], g[:, 0]))
+        k = np.arange(i, i + g.shape[0])
+        carrier = 2.0 * np.pi * float(dither_hz) * k / fs
         # the carrier taken off before unwrapping: what is left turns slowly, unwrap follows it
-        residual = np.unwrap(np.angle(np.exp(1j * (angle - carrier))))
-        ok = np.isfinite(residual)
-        s0 = min(settle, n - 1)
-        if ok[s0:].sum() > 1:
-            t = np.arange(n) / fs
-            slope = np.polyfit(t[s0:][ok[s0:]], residual[s0:][ok[s0:]], 1)[0]
-            offset = float(slope / (2 * np.pi))
-            residual = residual - np.median(residual[s0:][ok[s0:]])
+        residual = unwrap_residual(np.angle(np.exp(1j * (angle - carrier))))
+        phase_thin.add(residual)
+        keep = (k >= s0) & np.isfinite(residual)
+        fit.add(k[keep] / fs, residual[keep])
+    t = thin_times(0, n, fs)
+    phase_deg = offset = None
+    if phased:
+        residual = phase_thin.result()
+        if fit.n > 1:
+            offset = float(fit.slope() / (2 * np.pi))
+            settled = residual[(t >= s0 / fs) & np.isfinite(residual)]
+            residual = residual - np.median(settled)
         phase_deg = np.degrees(residual)
-    finite = np.flatnonzero(np.isfinite(envelope))
-    last = float(envelope[finite[-1]]) if finite.size else math.nan
-    return {"envelope_pulses": envelope, "phase_deg": phase_deg,
+    return {"t_s": t, "envelope_pulses": env_thin.result(), "phase_deg": phase_deg,
             "envelope_final_pulses": last, "frequency_offset_hz": offset,
             "carrier_hz": None if dither_hz is None else float(dither_hz)}

@@ -38,8 +38,10 @@ from rlgdemod.methods.registry import REGISTRY, gain_labels
 from rlgdemod.metrics.kernels import STATIC_RATE_STD_DEG_PER_H, rate_spread_deg_per_h
 from rlgdemod.viz.dither_motion import phasor_envelope_phase
 from rlgdemod.metrics.evaluation import ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPECTRUM_SEGMENT_S, default_settle_s
-from rlgdemod.metrics.kernels import (amplitude_spectrum, block_difference, increment_error, lag_from_misfit,
-                                      lag_misfit, oadev, oadev_m_grid, spread_and_peak)
+from rlgdemod.metrics.kernels import (Table, amplitude_spectrum, block_difference, every,
+                                      increment_error, is_blocks, lag_from_misfit, lag_misfit, oadev,
+                                      oadev_m_grid, spread_and_peak)
+from rlgdemod.viz.thinning import DECIMATE_ABOVE, ENVELOPE_BUCKETS, thin_series
 
 __all__ = ["GyroData", "gyro_data", "envelope", "detail_window", "lag_curve", "has_gains",
            "finite_range", "GAIN_NAMES", "DECIMATE_ABOVE", "ENVELOPE_BUCKETS", "DETAIL_S",
@@ -49,14 +51,6 @@ __all__ = ["GyroData", "gyro_data", "envelope", "detail_window", "lag_curve", "h
            "figure_data_allan", "figure_data_lag", "figure_data_truth_error",
            "compare_data_detail", "compare_data_error", "compare_data_spectrum",
            "compare_data_allan", "compare_data_lag", "compare_data_gains"]
-
-
-#: Series longer than this are drawn through a min/max envelope, points.
-DECIMATE_ABOVE = 20_000
-
-
-#: Buckets (about one per pixel column of a figure's axes) of the min/max envelope.
-ENVELOPE_BUCKETS = 1_000
 
 
 #: Length of the detail window of Fig. 6 (b), (c), s.
@@ -130,7 +124,6 @@ class GyroData:
     curves: dict | None = field(default=None, repr=False)
     gyro_name: str | None = None
     n_gyros: int = 1
-    _times: np.ndarray | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def n(self) -> int:
@@ -145,12 +138,9 @@ class GyroData:
         return f"gyro {name}" if name else None
 
     def t(self, start: int = 0, stop: int | None = None) -> np.ndarray:
-        """Sample times of samples ``start .. stop``, s: a read-only view of one array of all the
-        sample times, computed once per gyro (each figure needs some)."""
-        if self._times is None or self._times.size != self.n:
-            self._times = np.arange(self.n, dtype=np.float64) / self.fs
-            self._times.flags.writeable = False
-        return self._times[start:stop]
+        """Sample times of samples ``start .. stop``, s."""
+        stop = self.n if stop is None else (stop if stop >= 0 else self.n + stop)
+        return np.arange(start, stop, dtype=np.float64) / self.fs
 
     @property
     def aligned_fir(self) -> np.ndarray:
@@ -159,6 +149,8 @@ class GyroData:
 
 
 def _column(a, gyro: int, n_gyros: int, name: str) -> np.ndarray:
+    if is_blocks(a):  # a record on disk: a column read a block at a time
+        return a[:, gyro] if a.ndim == 2 else a
     arr = np.asarray(a, dtype=np.float64)
     if n_gyros == 1 and arr.ndim == 1:
         return arr
@@ -213,8 +205,11 @@ def gyro_data(counts, result, truth=None, gyro: int = 0, *, pulse_arcsec: float 
     for name, arr in (("counts", ct), ("truth", tr), *cols.items()):
         if arr is not None and arr.size != n:
             raise InputError(f"{name} has {arr.size} samples, the result has {n}")
-    g = np.asarray(result.gains, dtype=np.float64)
-    gains = (g if g.ndim == 2 else g[:, gyro, :]) if g.size else np.zeros((n, 2))
+    if isinstance(result.gains, Table):  # on disk: two columns per gyro
+        gains = Table(result.gains.columns[2 * gyro:2 * gyro + 2])
+    else:
+        g = np.asarray(result.gains, dtype=np.float64)
+        gains = (g if g.ndim == 2 else g[:, gyro, :]) if g.size else np.zeros((n, 2))
     fs, delay = float(result.fs), int(result.delay)
     if metrics is not None:
         pulse_arcsec = float(metrics.get("pulse_arcsec", pulse_arcsec))
@@ -287,12 +282,12 @@ def envelope(x, y, max_points: int = DECIMATE_ABOVE,
 
 def figure_data_raw(a: GyroData) -> dict:
     """Fig. 2: ``counts`` (raw angle) and the dither amount ``counts - stripped``, pulses."""
-    dither = a.counts - a.stripped
+    dither = block_difference(a.counts, a.stripped)
     st = dither[a.settle:]
-    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "t_s": a.t(), "raw": a.counts,
-            "dither": dither, "settle_s": a.settle / a.fs,
-            "dither_peak_pulses": max(float(st.max()), -float(st.min())) if st.size
-            else float("nan")}
+    t, thin = thin_series({"raw": a.counts, "dither": dither}, 0, a.fs)
+    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "t_s": t,
+            "raw": thin["raw"], "dither": thin["dither"], "settle_s": a.settle / a.fs,
+            "dither_peak_pulses": spread_and_peak(st, "rms")[1] if st.size else float("nan")}
 
 
 #: Labels of each method's two gains (from the method registry, the one source of their names).
@@ -307,7 +302,7 @@ def _is_phasor(method: str) -> bool:
 
 def has_gains(a: GyroData) -> bool:
     """Whether the method reports gains (fir and integer-period give NaN: nothing to draw)."""
-    return bool(np.isfinite(a.gains).any())
+    return any(np.isfinite(block).any() for j in range(2) for _, block in every(a.gains[:, j]))
 
 
 def figure_data_gains(a: GyroData) -> dict:
@@ -318,10 +313,11 @@ def figure_data_gains(a: GyroData) -> dict:
     (:func:`~rlgdemod.viz.dither_motion.phasor_envelope_phase`) instead; else ``kind`` "gains"."""
     last = _last_finite_row(a.gains)
     if _is_phasor(a.method):
-        return {"gyro": a.gyro, "gyro_label": a.label, "kind": "phasor", "t_s": a.t(),
+        return {"gyro": a.gyro, "gyro_label": a.label, "kind": "phasor",
                 "method": a.method, "settle_s": a.settle / a.fs,
                 **phasor_envelope_phase(a.gains, a.fs, a.dither_hz, a.settle)}
-    return {"kind": "gains", "gyro": a.gyro, "gyro_label": a.label, "t_s": a.t(), "w1": a.gains[:, 0], "w2": a.gains[:, 1],
+    t, thin = thin_series({"w1": a.gains[:, 0], "w2": a.gains[:, 1]}, 0, a.fs)
+    return {"kind": "gains", "gyro": a.gyro, "gyro_label": a.label, "t_s": t, **thin,
             "names": gain_labels(a.method), "method": a.method,
             "settle_s": a.settle / a.fs, "w1_final": float(last[0]), "w2_final": float(last[1])}
 
@@ -355,22 +351,26 @@ def _last_finite_row(g: np.ndarray) -> np.ndarray:
 def figure_data_strip_error(a: GyroData) -> dict:
     """Fig. 4: ``stripped[k] - fir[k + D]`` over the settled samples ``settle .. n - D``."""
     s0, stop = a.settle, a.n - a.delay
-    err = a.stripped[s0:stop] - a.aligned_fir[s0:]
+    err = block_difference(a.stripped[s0:stop], a.aligned_fir[s0:])
     std, peak = spread_and_peak(err, "std")  # as the metrics table, over every sample
-    within = np.count_nonzero((err >= -PULSE_BAND) & (err <= PULSE_BAND)) / err.size
+    within = sum(np.count_nonzero((e >= -PULSE_BAND) & (e <= PULSE_BAND))
+                 for _, e in every(err)) / err.size
+    t, thin = thin_series({"err": err}, s0, a.fs)
     return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay,
-            "t_s": a.t(s0, stop), "err": err, "std_pulses": std, "max_abs_pulses": peak,
+            "t_s": t, "err": thin["err"], "n_samples": err.size, "std_pulses": std,
+            "max_abs_pulses": peak,
             "within_band": within, "band_pulses": PULSE_BAND}
 
 
 def figure_data_increment_error(a: GyroData) -> dict:
     """Fig. 5: ``(stripped[k] - stripped[k-D]) - (fir[k+D] - fir[k])``, k = settle + D .. n - D."""
     d, s0, n = a.delay, a.settle, a.n
-    k0, stop = s0 + d, n - d
-    inc = increment_error(a.stripped, a.fir, d, s0).whole()  # the metrics' own error
+    k0 = s0 + d
+    inc = increment_error(a.stripped, a.fir, d, s0)  # the metrics' own error
     std, peak = spread_and_peak(inc, "std")
+    t, thin = thin_series({"err": inc}, k0, a.fs)
     return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "window_samples": d,
-            "window_ms": 1000.0 * d / a.fs, "t_s": a.t(k0, stop), "err": inc,
+            "window_ms": 1000.0 * d / a.fs, "t_s": t, "err": thin["err"], "n_samples": inc.size,
             "std_pulses": std, "max_abs_pulses": peak, "band_pulses": INCREMENT_BAND}
 
 
@@ -384,21 +384,29 @@ def detail_window(a: GyroData, seconds: float = DETAIL_S) -> tuple[int, int]:
     n_diff = stop - s0 - 1
     if n_diff < w:
         return s0, s0 + w
-    # c[k] = sum of |aligned[s0 + j + 1] - aligned[s0 + j]| for j < k, in one array
+    # c[k] = sum of |aligned[s0 + j + 1] - aligned[s0 + j]| for j < k, a block at a time (each
+    # block's first value carried on, so that the sum is the one running sum of the record); the
+    # window of w samples (w - 1 differences) with the largest sum, the first if tied
     aligned = a.aligned_fir
-    c = np.empty(n_diff + 1)
-    c[0] = 0.0
-    np.subtract(aligned[s0 + 1:stop], aligned[s0:stop - 1], out=c[1:])
-    np.abs(c[1:], out=c[1:])
-    np.cumsum(c[1:], out=c[1:])
-    # the window of w samples (w - 1 differences) with the largest sum, the first if tied
     n_win, step = n_diff - w + 2, 1 << 16
     best, i = -math.inf, 0
-    for b in range(0, n_win, step):
-        sums = c[b + w - 1:min(b + step, n_win) + w - 1] - c[b:min(b + step, n_win)]
-        j = int(np.argmax(sums))
-        if sums[j] > best:
-            best, i = float(sums[j]), b + j
+    buf, b, carry = np.zeros(1), 0, 0.0  # buf: c[b ..] not yet used as a window's start
+    for k0 in range(0, n_diff, step):
+        k1 = min(k0 + step, n_diff)
+        x = np.asarray(aligned[s0 + k0:s0 + k1 + 1], dtype=np.float64)
+        d = np.abs(x[1:] - x[:-1])
+        d[0] += carry
+        c = np.cumsum(d)
+        carry = float(c[-1])
+        buf = np.concatenate([buf, c])
+        last = k1 == n_diff
+        while b < n_win and (buf.size >= step + w - 1 or last):
+            m = min(step, n_win - b, buf.size - w + 1)
+            sums = buf[w - 1:w - 1 + m] - buf[:m]
+            j = int(np.argmax(sums))
+            if sums[j] > best:
+                best, i = float(sums[j]), b + j
+            buf, b = buf[m:], b + m
     if not best > 0:
         i = (stop - s0 - w) // 2
     return s0 + i, s0 + i + w
@@ -412,9 +420,10 @@ def figure_data_tracking(a: GyroData) -> dict:
     err_std, err_peak = spread_and_peak(block_difference(a.zero_lag[s0:stop], aligned[s0:]), "std")
     derr = a.zero_lag[i0:i1] - aligned[i0:i1]
     rate = np.diff(aligned[i0:i1]) * a.fs
+    t, zl = thin_series({"zero_lag": a.zero_lag}, 0, a.fs)
+    t_aligned, fa = thin_series({"fir_aligned": aligned[:stop]}, 0, a.fs)
     return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay, "method": a.method,
-            "t_s": a.t(), "zero_lag": a.zero_lag, "t_aligned_s": a.t(0, stop),
-            "fir_aligned": aligned, "settle_s": s0 / a.fs,
+            "t_s": t, **zl, "t_aligned_s": t_aligned, **fa, "settle_s": s0 / a.fs,
             "detail_start": i0, "detail_stop": i1, "t_detail_s": a.t(i0, i1),
             "zero_lag_detail": a.zero_lag[i0:i1], "fir_aligned_detail": aligned[i0:i1],
             "counts_detail": a.counts[i0:i1],
@@ -505,7 +514,8 @@ def figure_data_allan(a: GyroData) -> dict:
         if shared is not None:
             s = shared["oadev_deg_per_h"][name]
         else:
-            x = a.zero_lag[s0:] - a.truth[s0:] if name == "zero_lag_err" else getattr(a, name)[s0:]
+            x = (block_difference(a.zero_lag[s0:], a.truth[s0:]) if name == "zero_lag_err"
+                 else getattr(a, name)[s0:])
             _, s = oadev(x, a.fs, pulse_arcsec=a.pulse_arcsec, m=ms)
         out["oadev_deg_per_h"][name] = s
         hit = np.flatnonzero(ms == m1)
@@ -562,11 +572,13 @@ def figure_data_truth_error(a: GyroData) -> dict:
         raise InputError("the error against truth needs a truth")
     s0 = a.settle
     tr = a.truth[s0:]
-    errs = {"zero_lag": a.zero_lag[s0:] - tr, "stripped": a.stripped[s0:] - tr,
-            "fir": a.fir[s0:] - tr}
+    errs = {"zero_lag": block_difference(a.zero_lag[s0:], tr),
+            "stripped": block_difference(a.stripped[s0:], tr),
+            "fir": block_difference(a.fir[s0:], tr)}
     stats = {k: spread_and_peak(e, "rms") for k, e in errs.items()}  # as the metrics table
-    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay, "t_s": a.t(s0),
-            "err": errs,
+    t, thin = thin_series(errs, s0, a.fs)
+    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay, "t_s": t,
+            "err": thin, "n_samples": tr.size,
             "rms_pulses": {k: v[0] for k, v in stats.items()},
             "max_abs_pulses": {k: v[1] for k, v in stats.items()}}
 
