@@ -2,6 +2,7 @@
 CSV input, errors as one line."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -56,3 +57,78 @@ def test_cli_report_csv_without_truth_and_errors(tmp_path, capsys):
     assert main(["report", str(tmp_path / "short.npy"), "--fs", "4000", "-o", str(tmp_path / "o"),
                  "--dither-hz", "343"]) == 2
     assert "too short" in capsys.readouterr().err
+
+
+# --------------------------------------------------------------------------------------------------
+# the streamed report (the record on disk, read a block at a time) against the in-memory one
+
+
+_NUMBER = re.compile(r"[-+−]?\d+(?:[.,]\d+)*(?:e[-+]?\d+)?")
+
+
+def _page_text(path) -> str:
+    """The page without its images and its time of writing."""
+    text = re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", path.read_text())
+    return re.sub(r"Written by rlgdemod .*? on [^.]*\.", "", text)
+
+
+def _floats_close(a, b, path=""):
+    """Every number of two metrics dicts within 1e-9 relative (ints, strings, None equal)."""
+    if isinstance(a, dict):
+        assert set(a) == set(b), path
+        for k in a:
+            _floats_close(a[k], b[k], f"{path}.{k}")
+    elif isinstance(a, list):
+        assert len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b)):
+            _floats_close(x, y, f"{path}[{i}]")
+    elif isinstance(a, float) and isinstance(b, float):
+        assert b == pytest.approx(a, rel=1e-9, abs=1e-300), path
+    else:
+        assert a == b, path
+
+
+@pytest.mark.parametrize("scenario, seconds, gyros", [
+    ("turntable", 20.0, 1),
+    pytest.param("three_axes", 18.0, 3, marks=pytest.mark.slow)])
+def test_streamed_report_shows_the_in_memory_reports_numbers(tmp_path, monkeypatch, scenario,
+                                                             seconds, gyros):
+    """``rlgdemod report`` streams the record through the demodulator onto disk in chunks and
+    reads it back a block at a time; ``write_report`` on the whole record in memory (the old
+    path: one demodulate() call, arrays) must give every number of metrics.json and of the
+    page (tables, captions, summary) to 1e-9. Chunks, views and thinning are made small here so
+    that a short record goes through each of them many times."""
+    import rlgdemod.cli.report as cli_report
+    from rlgdemod import demodulate
+    from rlgdemod.core.counter import CounterUnwrapper, truth_on_counter_scale
+    from rlgdemod.metrics import kernels
+    from rlgdemod.report.html import write_report
+
+    rec = simulate(scenario, seconds=seconds, seed=5)
+    write_record(rec, tmp_path / "rec.npz")
+    monkeypatch.setattr(cli_report, "_CHUNK", 5000)  # demodulated and stored 5000 at a time
+    # slices longer than the kernels' own blocks (at most 65537 samples) stay on disk
+    monkeypatch.setattr(kernels, "VIEW_ABOVE_SAMPLES", 70_000)
+    assert main(["report", str(tmp_path / "rec.npz"), "-o", str(tmp_path / "new"), "-q"]) == 0
+
+    counts = CounterUnwrapper(rec.counter_bits).process(rec.counts)
+    result = demodulate(counts, fs=rec.fs)
+    truth = truth_on_counter_scale(rec.truth, counts[:1], rec.counter_bits)
+    names = None if gyros == 1 else ["0", "1", "2"]
+    new = json.loads((tmp_path / "new" / "metrics.json").read_text())
+    write_report(tmp_path / "old", counts, result, truth, pulse_arcsec=new["pulse_arcsec"],
+                 gyro_names=names)
+    old = json.loads((tmp_path / "old" / "metrics.json").read_text())
+    assert new["n_axes"] == gyros and "vs_truth" in new["axes"][0]
+    _floats_close(old, new)
+
+    old_page = _page_text(tmp_path / "old" / "report.html")
+    new_page = _page_text(tmp_path / "new" / "report.html")
+    # the page's every number (the settings table lists the input file, the title its name)
+    body = (lambda t: t[t.index('<section id="summary"'):t.index('<h3>Evaluation and report')])
+    a, b = _NUMBER.findall(body(old_page)), _NUMBER.findall(body(new_page))
+    assert len(a) == len(b) > 200
+    for x, y in zip(a, b):
+        fx, fy = (float(v.replace("−", "-").replace(",", "")) for v in (x, y))
+        assert fy == pytest.approx(fx, rel=1e-9, abs=1e-12), (x, y)
+    assert _NUMBER.sub("#", body(old_page)) == _NUMBER.sub("#", body(new_page))

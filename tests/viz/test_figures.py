@@ -145,8 +145,11 @@ def test_fig4_strip_error_is_the_tables(turntable):
     a, ax, _ = turntable
     d = figure_data.figure_data_strip_error(a)
     vf = ax["vs_fir"]
-    assert d["err"].size == vf["n_samples"]
-    assert close(np.std(d["err"]), vf["strip_err_std_pulses"])
+    err = a.stripped[a.settle:a.n - a.delay] - a.fir[a.settle + a.delay:]
+    assert d["n_samples"] == err.size == vf["n_samples"]
+    assert close(np.std(err), d["std_pulses"]) and close(d["std_pulses"], vf["strip_err_std_pulses"])
+    assert close(d["max_abs_pulses"], vf["strip_err_max_abs_pulses"])
+    # what is drawn, thinned, keeps the extremes
     assert close(np.max(np.abs(d["err"])), vf["strip_err_max_abs_pulses"])
     assert close(d["std_pulses"] * a.pulse_arcsec, vf["strip_err_std_arcsec"])
 
@@ -157,9 +160,10 @@ def test_fig5_increment_error_is_the_tables(turntable):
     vf = ax["vs_fir"]
     assert d["window_samples"] == vf["increment_window_samples"] == a.delay
     assert d["window_ms"] == vf["increment_window_ms"] == 10.0
-    assert d["err"].size == vf["increment_n_samples"]
-    assert close(np.std(d["err"]), vf["increment_err_std_pulses"])
-    assert close(np.max(np.abs(d["err"])), vf["increment_err_max_abs_pulses"])
+    assert d["n_samples"] == vf["increment_n_samples"]
+    assert close(d["std_pulses"], vf["increment_err_std_pulses"])
+    assert close(d["max_abs_pulses"], vf["increment_err_max_abs_pulses"])
+    assert close(np.max(np.abs(d["err"])), vf["increment_err_max_abs_pulses"])  # drawn, thinned
 
 
 def test_fig6_tracking_error_and_detail(turntable):
@@ -224,23 +228,35 @@ def test_truth_error_is_the_tables(turntable):
     a, ax, _ = turntable
     vt = ax["vs_truth"]
     d = figure_data.figure_data_truth_error(a)
+    assert d["n_samples"] == vt["n_samples"]
     for name in ("zero_lag", "stripped", "fir"):
-        e = d["err"][name]
-        assert e.size == vt["n_samples"]
-        assert close(np.sqrt(np.mean(e * e)), vt[f"{name}_err_rms_pulses"])
-        assert close(np.max(np.abs(e)), vt[f"{name}_err_max_abs_pulses"])
+        e = getattr(a, name)[a.settle:] - a.truth[a.settle:]
+        assert close(np.sqrt(np.mean(e * e)), d["rms_pulses"][name])
+        assert close(d["rms_pulses"][name], vt[f"{name}_err_rms_pulses"])
+        assert close(d["max_abs_pulses"][name], vt[f"{name}_err_max_abs_pulses"])
+        # drawn: the min/max envelope of every sample, at the samples' own times
+        t_env, e_env = figure_data.envelope(a.t(a.settle), e)
+        np.testing.assert_array_equal(d["err"][name], e_env)
+        np.testing.assert_array_equal(d["t_s"][name], t_env)
 
 
 def test_gains_and_raw_cover_the_record(turntable):
     a, _, _ = turntable
     g = figure_data.figure_data_gains(a)
     if a.method == "kalman-iq":  # its gains are the dither phasor: drawn as envelope and phase
-        assert g["kind"] == "phasor" and g["envelope_pulses"].size == a.n
+        assert g["kind"] == "phasor"
+        env = np.hypot(a.gains[:, 0], a.gains[:, 1])
+        np.testing.assert_array_equal(g["envelope_pulses"], figure_data.envelope(a.t(), env)[1])
+        assert g["t_s"][-1] <= a.t()[-1] and g["t_phase_s"].size == g["phase_deg"].size
         assert g["envelope_final_pulses"] == pytest.approx(float(np.hypot(*a.gains[-1])))
     else:
-        assert g["w1"].size == a.n and g["w1_final"] == a.gains[-1, 0]
+        np.testing.assert_array_equal(g["w1"], figure_data.envelope(a.t(), a.gains[:, 0])[1])
+        assert g["w1_final"] == a.gains[-1, 0]
     r = figure_data.figure_data_raw(a)
-    np.testing.assert_array_equal(r["dither"], a.counts - a.stripped)
+    # drawn through the min/max envelope of every sample (the record is longer than DECIMATE_ABOVE)
+    t_env, dither = figure_data.envelope(a.t(), a.counts - a.stripped)
+    np.testing.assert_array_equal(r["dither"], dither)
+    np.testing.assert_array_equal(r["t_dither_s"], t_env)
     assert 400 < r["dither_peak_pulses"] < 600  # the simulator's +-500 pulse dither
 
 
@@ -259,7 +275,7 @@ def test_the_drawn_strip_error_has_the_tables_extremes(turntable):
     fig, d = figures.make_figure("strip_error", a)
     (line,) = [ln for ln in _main_axes(fig)[0].lines if ln.get_label().startswith("stripped")]
     y = line.get_ydata()
-    assert d["err"].size > figure_data.DECIMATE_ABOVE and y.size <= 2 * figure_data.ENVELOPE_BUCKETS
+    assert d["n_samples"] > figure_data.DECIMATE_ABOVE and y.size <= 2 * figure_data.ENVELOPE_BUCKETS
     assert np.max(np.abs(y)) == pytest.approx(ax["vs_fir"]["strip_err_max_abs_pulses"], rel=REL)
 
 

@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from rlgdemod.viz.thinning import Thinner, thin_times
+from rlgdemod.viz.thinning import Thinner
 
 __all__ = ["phasor_envelope_phase"]
 
@@ -86,7 +86,7 @@ def phasor_envelope_phase(gains, fs: float, dither_hz: float | None, settle: int
     block at a time), pulses, as the dither's envelope ``|phasor|`` (pulses) and its phase against
     a carrier at ``dither_hz`` (degrees, unwrapped, its settled median removed: a slope is a
     frequency offset), both thinned for drawing (:mod:`rlgdemod.viz.thinning`), with their times
-    ``t_s``. ``frequency_offset_hz`` is that slope fitted over the settled samples; None without
+    ``t_s`` and ``t_phase_s``, s. ``frequency_offset_hz`` is that slope fitted over the settled samples; None without
     ``dither_hz``. The median removed is that of the settled points drawn (of every settled
     sample when the record is short enough to be drawn whole): it only places the curve."""
     n = int(gains.shape[0])
@@ -113,15 +113,17 @@ def phasor_envelope_phase(gains, fs: float, dither_hz: float | None, settle: int
         phase_thin.add(residual)
         keep = (k >= s0) & np.isfinite(residual)
         fit.add(k[keep] / fs, residual[keep])
-    t = thin_times(0, n, fs)
-    phase_deg = offset = None
+    i_env, envelope = env_thin.result()
+    t_phase = phase_deg = offset = None
     if phased:
-        residual = phase_thin.result()
+        i_phase, residual = phase_thin.result()
+        t_phase = i_phase / fs
         if fit.n > 1:
             offset = float(fit.slope() / (2 * np.pi))
-            settled = residual[(t >= s0 / fs) & np.isfinite(residual)]
+            settled = residual[(i_phase >= s0) & np.isfinite(residual)]
             residual = residual - np.median(settled)
         phase_deg = np.degrees(residual)
-    return {"t_s": t, "envelope_pulses": env_thin.result(), "phase_deg": phase_deg,
+    return {"t_s": i_env / fs, "t_phase_s": t_phase, "envelope_pulses": envelope,
+            "phase_deg": phase_deg,
             "envelope_final_pulses": last, "frequency_offset_hz": offset,
             "carrier_hz": None if dither_hz is None else float(dither_hz)}

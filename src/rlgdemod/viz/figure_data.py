@@ -285,7 +285,8 @@ def figure_data_raw(a: GyroData) -> dict:
     dither = block_difference(a.counts, a.stripped)
     st = dither[a.settle:]
     t, thin = thin_series({"raw": a.counts, "dither": dither}, 0, a.fs)
-    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "t_s": t,
+    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec,
+            "t_s": t["raw"], "t_dither_s": t["dither"],
             "raw": thin["raw"], "dither": thin["dither"], "settle_s": a.settle / a.fs,
             "dither_peak_pulses": spread_and_peak(st, "rms")[1] if st.size else float("nan")}
 
@@ -317,7 +318,8 @@ def figure_data_gains(a: GyroData) -> dict:
                 "method": a.method, "settle_s": a.settle / a.fs,
                 **phasor_envelope_phase(a.gains, a.fs, a.dither_hz, a.settle)}
     t, thin = thin_series({"w1": a.gains[:, 0], "w2": a.gains[:, 1]}, 0, a.fs)
-    return {"kind": "gains", "gyro": a.gyro, "gyro_label": a.label, "t_s": t, **thin,
+    return {"kind": "gains", "gyro": a.gyro, "gyro_label": a.label, "t_s": t["w1"],
+            "t_w2_s": t["w2"], **thin,
             "names": gain_labels(a.method), "method": a.method,
             "settle_s": a.settle / a.fs, "w1_final": float(last[0]), "w2_final": float(last[1])}
 
@@ -357,7 +359,7 @@ def figure_data_strip_error(a: GyroData) -> dict:
                  for _, e in every(err)) / err.size
     t, thin = thin_series({"err": err}, s0, a.fs)
     return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay,
-            "t_s": t, "err": thin["err"], "n_samples": err.size, "std_pulses": std,
+            "t_s": t["err"], "err": thin["err"], "n_samples": err.size, "std_pulses": std,
             "max_abs_pulses": peak,
             "within_band": within, "band_pulses": PULSE_BAND}
 
@@ -370,7 +372,7 @@ def figure_data_increment_error(a: GyroData) -> dict:
     std, peak = spread_and_peak(inc, "std")
     t, thin = thin_series({"err": inc}, k0, a.fs)
     return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "window_samples": d,
-            "window_ms": 1000.0 * d / a.fs, "t_s": t, "err": thin["err"], "n_samples": inc.size,
+            "window_ms": 1000.0 * d / a.fs, "t_s": t["err"], "err": thin["err"], "n_samples": inc.size,
             "std_pulses": std, "max_abs_pulses": peak, "band_pulses": INCREMENT_BAND}
 
 
@@ -423,7 +425,8 @@ def figure_data_tracking(a: GyroData) -> dict:
     t, zl = thin_series({"zero_lag": a.zero_lag}, 0, a.fs)
     t_aligned, fa = thin_series({"fir_aligned": aligned[:stop]}, 0, a.fs)
     return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay, "method": a.method,
-            "t_s": t, **zl, "t_aligned_s": t_aligned, **fa, "settle_s": s0 / a.fs,
+            "t_s": t["zero_lag"], **zl, "t_aligned_s": t_aligned["fir_aligned"], **fa,
+            "settle_s": s0 / a.fs,
             "detail_start": i0, "detail_stop": i1, "t_detail_s": a.t(i0, i1),
             "zero_lag_detail": a.zero_lag[i0:i1], "fir_aligned_detail": aligned[i0:i1],
             "counts_detail": a.counts[i0:i1],
@@ -577,8 +580,8 @@ def figure_data_truth_error(a: GyroData) -> dict:
             "fir": block_difference(a.fir[s0:], tr)}
     stats = {k: spread_and_peak(e, "rms") for k, e in errs.items()}  # as the metrics table
     t, thin = thin_series(errs, s0, a.fs)
-    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay, "t_s": t,
-            "err": thin, "n_samples": tr.size,
+    return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay,
+            "t_s": t, "err": thin, "n_samples": tr.size,
             "rms_pulses": {k: v[0] for k, v in stats.items()},
             "max_abs_pulses": {k: v[1] for k, v in stats.items()}}
 

@@ -183,7 +183,7 @@ def plot_raw(d: dict) -> Figure:
     _angle_axis(ax1, pa, span)
     ax1.legend(loc="upper left", fontsize=8.5)
     ax1.set_title(f"Fig. 2: gyro raw output angle and dither amount{_tag(d)}")
-    _line(ax2, d["t_s"], d["dither"], color="C3", lw=0.5,
+    _line(ax2, d.get("t_dither_s", d["t_s"]), d["dither"], color="C3", lw=0.5,
           label="dither amount (counts - stripped)")
     ax2.set_ylabel("dither, pulses")
     _arcsec_axis(ax2, pa)
@@ -230,8 +230,9 @@ def plot_phasor(d: dict) -> Figure:
         off = d["frequency_offset_hz"]
         label = f"phase against {d['carrier_hz']:.2f} Hz" + (
             f" (slope: {off:+.3g} Hz)" if off is not None else "")
-        _line(axes[1], t, phase, color="C3", lw=1.0, label=label)
-        _settled_ylim(axes[1], t, phase, d["settle_s"])
+        t_phase = d.get("t_phase_s", t)
+        _line(axes[1], t_phase, phase, color="C3", lw=1.0, label=label)
+        _settled_ylim(axes[1], t_phase, phase, d["settle_s"])
     else:
         axes[1].text(0.5, 0.5, "no nominal dither frequency in the settings: no phase",
                      transform=axes[1].transAxes, ha="center", va="center", fontsize=9)
@@ -252,9 +253,9 @@ def plot_gains(d: dict) -> Figure:
         return plot_phasor(d)
     fig, axes = _figure(2, 4.8, sharex=True)
     for ax, key, name, color in zip(axes, ("w1", "w2"), d["names"], ("C0", "C3")):
-        _line(ax, d["t_s"], d[key], color=color, lw=1.0,
-              label=f"{name} (final {d[key + '_final']:.5g})")
-        _settled_ylim(ax, d["t_s"], d[key], d["settle_s"])
+        t = d.get(f"t_{key}_s", d["t_s"])
+        _line(ax, t, d[key], color=color, lw=1.0, label=f"{name} (final {d[key + '_final']:.5g})")
+        _settled_ylim(ax, t, d[key], d["settle_s"])
         ax.axvline(d["settle_s"], color="0.5", lw=0.8, ls=":")
         ax.set_ylabel(name if "pulses" in name else f"{name} (dimensionless)")
         ax.grid(alpha=0.3)
@@ -493,9 +494,9 @@ def plot_truth_error(d: dict) -> Figure:
     fig, (ax1, ax2) = _figure(2, 5.2, sharex=True)
     pa = d["pulse_arcsec"]
     rms, mx = d["rms_pulses"], d["max_abs_pulses"]
-    _line(ax1, d["t_s"], d["err"]["stripped"], color=_C_ST, lw=0.5,
+    _line(ax1, d["t_s"]["stripped"], d["err"]["stripped"], color=_C_ST, lw=0.5,
           label=f"stripped - truth (RMS {rms['stripped']:.3g} pulses)")
-    _line(ax1, d["t_s"], d["err"]["zero_lag"], color=_C_ZL, lw=0.6,
+    _line(ax1, d["t_s"]["zero_lag"], d["err"]["zero_lag"], color=_C_ZL, lw=0.6,
           label=f"zero-latency - truth (RMS {rms['zero_lag']:.3g} pulses)")
     ax1.set_ylabel("error, pulses")
     _arcsec_axis(ax1, pa)
@@ -504,7 +505,7 @@ def plot_truth_error(d: dict) -> Figure:
     ax1.set_title(f"Error against the truth{_tag(d)}")
     _stat_box(ax1, f"zero-latency max |e| {mx['zero_lag']:.3g} pulses = "
                    f"{mx['zero_lag'] * pa:.3g} arcsec")
-    _line(ax2, d["t_s"], d["err"]["fir"], color=_C_FIR, lw=0.8,
+    _line(ax2, d["t_s"]["fir"], d["err"]["fir"], color=_C_FIR, lw=0.8,
           label=f"FIR output - truth ({d['delay']} samples late; RMS {rms['fir']:.4g} pulses)")
     ax2.set_ylabel("error, pulses")
     _angle_axis(ax2, pa, 2 * mx["fir"])

@@ -4,9 +4,8 @@ of any length.
 A :class:`Thinner` takes a series of known length a block at a time, in order, and keeps, for each
 of about :data:`ENVELOPE_BUCKETS` equal spans of it (fixed by the length), its lowest and highest
 value in time order: drawn, the line covers exactly the range the series covers in every pixel
-column (no peak is lost), from ``2 x ENVELOPE_BUCKETS`` points whatever the length. The two points
-of a span are drawn at a quarter and three quarters of it, so that every series thinned over the
-same samples shares one time axis. A series of at most :data:`DECIMATE_ABOVE` samples is kept
+column (no peak is lost), from ``2 x ENVELOPE_BUCKETS`` points whatever the length, each drawn
+at its own sample's time. A series of at most :data:`DECIMATE_ABOVE` samples is kept
 whole. For drawing only: never compute a number from the result.
 
 Examples
@@ -14,9 +13,9 @@ Examples
 >>> import numpy as np
 >>> y = np.sin(np.arange(100_000) / 50.0)
 >>> t, thin = thin_series({"y": y}, 0, 4000.0)
->>> t.size == thin["y"].size <= 2 * ENVELOPE_BUCKETS, float(thin["y"].max()) == float(y.max())
+>>> t["y"].size == thin["y"].size <= 2 * ENVELOPE_BUCKETS, float(thin["y"].max()) == float(y.max())
 (True, True)
->>> thin_series({"y": y[:10]}, 5, 1.0)[0].tolist()[:3]
+>>> thin_series({"y": y[:10]}, 5, 1.0)[0]["y"].tolist()[:3]
 [5.0, 6.0, 7.0]
 """
 
@@ -26,7 +25,7 @@ import numpy as np
 
 from rlgdemod.metrics.kernels import every
 
-__all__ = ["Thinner", "thin_series", "thin_times", "DECIMATE_ABOVE", "ENVELOPE_BUCKETS"]
+__all__ = ["Thinner", "thin_series", "DECIMATE_ABOVE", "ENVELOPE_BUCKETS"]
 
 
 #: Series longer than this are drawn through a min/max envelope, points.
@@ -44,73 +43,67 @@ def _bucket_size(n: int) -> int:
     return -(-n // ENVELOPE_BUCKETS)
 
 
-def thin_times(start: int, n: int, fs: float) -> np.ndarray:
-    """The times, s, of the points of a series of ``n`` samples from sample ``start`` thinned
-    by :class:`Thinner` (every sample's, or two per bucket)."""
-    size = _bucket_size(n)
-    if size == 1:
-        return np.arange(start, start + n, dtype=np.float64) / fs
-    first = np.arange(0, n, size, dtype=np.float64)
-    width = np.minimum(size, n - first)
-    pos = np.stack([first + 0.25 * width, first + 0.75 * width], axis=1).ravel()
-    return (start + pos) / fs
-
-
 class Thinner:
     """The min/max envelope of a series of ``n`` samples, fed a block at a time, in order.
 
-    ``add(block)`` as the blocks come; ``result()`` when all ``n`` samples are in (the values
-    matching :func:`thin_times`). NaN is skipped (a bucket of NaN only stays NaN).
+    ``add(block)`` as the blocks come; ``result()`` when all ``n`` samples are in: the kept
+    samples' indices (from 0) and values, in time order. NaN is skipped (a bucket of NaN only
+    stays NaN).
     """
 
     def __init__(self, n: int):
         self.n, self.size = int(n), _bucket_size(int(n))
-        self._parts: list[np.ndarray] = []
+        self._idx: list[np.ndarray] = []
+        self._val: list[np.ndarray] = []
         self._pending = np.zeros(0)
-        self._seen = 0
+        self._seen = 0  # samples added
+        self._base = 0  # index of the first pending sample
 
     def add(self, block) -> None:
         block = np.asarray(block, dtype=np.float64)
         self._seen += block.size
         if self.size == 1:
-            self._parts.append(block.copy())
+            self._val.append(block.copy())
             return
         if self._pending.size:
             block = np.concatenate([self._pending, block])
         whole = block.size // self.size * self.size
         if whole:
-            self._parts.append(self._reduce(block[:whole].reshape(-1, self.size)))
+            self._reduce(block[:whole].reshape(-1, self.size))
         self._pending = block[whole:].copy()
 
-    @staticmethod
-    def _reduce(rows: np.ndarray) -> np.ndarray:
-        lo = np.fmin.reduce(rows, axis=1)
-        hi = np.fmax.reduce(rows, axis=1)
+    def _reduce(self, rows: np.ndarray) -> None:
         bad = np.isnan(rows)
         i_lo = np.argmin(np.where(bad, np.inf, rows), axis=1)
         i_hi = np.argmax(np.where(bad, -np.inf, rows), axis=1)
-        later_low = i_lo > i_hi  # the maximum first: keep time order
-        pair = np.stack([lo, hi], axis=1)
-        pair[later_low] = pair[later_low][:, ::-1]
-        return pair.ravel()
+        idx = np.sort(np.stack([i_lo, i_hi], axis=1), axis=1)
+        r = np.arange(rows.shape[0])[:, None]
+        self._val.append(rows[r, idx].ravel())
+        self._idx.append((self._base + r * rows.shape[1] + idx).ravel())
+        self._base += rows.size
 
-    def result(self) -> np.ndarray:
+    def result(self) -> tuple[np.ndarray, np.ndarray]:
         if self._seen != self.n:
             raise ValueError(f"thinner fed {self._seen} samples, expected {self.n}")
-        parts = list(self._parts)
-        if self.size > 1 and self._pending.size:
-            parts.append(self._reduce(self._pending.reshape(1, -1)))
-        return np.concatenate(parts) if parts else np.zeros(0)
+        if self.size == 1:
+            return np.arange(self.n), (np.concatenate(self._val) if self._val else np.zeros(0))
+        if self._pending.size:
+            self._reduce(self._pending.reshape(1, -1))
+            self._pending = np.zeros(0)
+        if not self._val:
+            return np.zeros(0, dtype=np.int64), np.zeros(0)
+        return np.concatenate(self._idx), np.concatenate(self._val)
 
 
-def thin_series(series: dict, start: int, fs: float) -> tuple[np.ndarray, dict]:
+def thin_series(series: dict, start: int, fs: float) -> tuple[dict, dict]:
     """Each of ``series`` (name -> an array or a Blocks, all of one length, sample ``start`` of
-    the record first) thinned, read a block at a time; and their shared times, s."""
-    n = int(next(iter(series.values())).size)
-    out = {}
+    the record first) thinned, read a block at a time: ``(times, values)``, each a dict by
+    name (the times in s)."""
+    times, values = {}, {}
     for name, x in series.items():
-        thinner = Thinner(n)
+        thinner = Thinner(x.size)
         for _, block in every(x, 1 << 16):
             thinner.add(block)
-        out[name] = thinner.result()
-    return thin_times(start, n, fs), out
+        idx, values[name] = thinner.result()
+        times[name] = (start + idx) / fs
+    return times, values
