@@ -45,6 +45,7 @@ Examples
 
 from __future__ import annotations
 
+import mmap
 import zipfile
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -199,6 +200,7 @@ class CountSource:
             block = np.asarray(a[start:start + size])
             if self._axes is not None and block.ndim == 2:
                 block = block[:, self._axes[0]] if len(self._axes) == 1 else block[:, self._axes]
+            _release_pages(a)
             yield start, block
             start += size
 
@@ -216,6 +218,18 @@ class CountSource:
 
     def _shape(self, a: np.ndarray) -> np.ndarray:
         return a[:, 0] if self.n_axes == 1 else a
+
+
+def _release_pages(a) -> None:
+    """Drop the pages of a memory-mapped input that a chunk was read from out of this process's
+    resident memory (they stay in the system's page cache): a record read in chunks from a
+    ``.npy`` or a raw dump then costs resident memory for a chunk, not for the whole file."""
+    mm = getattr(a, "_mmap", None)  # numpy.memmap's mapping (None: an array in memory)
+    if mm is not None and hasattr(mm, "madvise") and hasattr(mmap, "MADV_DONTNEED"):
+        try:
+            mm.madvise(mmap.MADV_DONTNEED)
+        except (OSError, ValueError):  # a closed or unusual mapping: nothing to release
+            pass
 
 
 def _chunk_sizes(chunk_samples: int, first_samples: int | None) -> Iterator[int]:

@@ -25,6 +25,7 @@ __all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "Tabl
 # the working buffer stays in the CPU cache and no temporary is allocated per block, so the loops
 # run at cache speed, not memory speed.
 _OADEV_BLOCK_SAMPLES = 1 << 13
+_OADEV_DISK_SPAN_SAMPLES = 1 << 16  # from disk: read in spans of this many, 8 blocks
 _LAG_BLOCK_SAMPLES = 1 << 12
 _FFT_BATCH_VALUES = 1 << 18  # spectrum values per batch of segments: the batch stays in cache
 
@@ -432,18 +433,36 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
     sigma = np.empty(ms.size)
     block = min(_OADEV_BLOCK_SAMPLES, max(n, 1))
     later, earlier = np.empty(block), np.empty(block)
+    # a record read from disk is read in spans of many blocks (each read has a fixed cost), the
+    # three slices of a span in one read when they are close together; the blocks, and so the
+    # sums, are the same as in memory
+    span = _OADEV_DISK_SPAN_SAMPLES if isinstance(theta, Blocks) else None
     for i, mi in enumerate(ms.tolist()):
         count = n - 2 * mi
         total = 0.0
-        for c0 in range(0, count, block):
-            c1 = min(c0 + block, count)
-            # (theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k]): the two m-sample
-            # increments first, so a large angle (a counter's start) does not cancel
-            d, e = later[:c1 - c0], earlier[:c1 - c0]
-            np.subtract(theta[c0 + 2 * mi:c1 + 2 * mi], theta[c0 + mi:c1 + mi], out=d)
-            np.subtract(theta[c0 + mi:c1 + mi], theta[c0:c1], out=e)
-            d -= e
-            total += float(d @ d)
+        for s0 in range(0, count, span or count or 1):
+            s1 = min(s0 + (span or count), count)
+            if span is None:
+                x2, x1, x0 = theta[2 * mi:], theta[mi:], theta
+                base = 0
+            elif 2 * mi <= 4 * span:
+                whole = theta[s0:s1 + 2 * mi]
+                x2, x1, x0 = whole[2 * mi:], whole[mi:], whole
+                base = s0
+            else:
+                x2, x1, x0 = (theta[s0 + 2 * mi:s1 + 2 * mi], theta[s0 + mi:s1 + mi],
+                              theta[s0:s1])
+                base = s0
+            for c0 in range(s0, s1, block):
+                c1 = min(c0 + block, s1)
+                a0, a1 = c0 - base, c1 - base
+                # (theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k]): the two m-sample
+                # increments first, so a large angle (a counter's start) does not cancel
+                d, e = later[:c1 - c0], earlier[:c1 - c0]
+                np.subtract(x2[a0:a1], x1[a0:a1], out=d)
+                np.subtract(x1[a0:a1], x0[a0:a1], out=e)
+                d -= e
+                total += float(d @ d)
         tau = mi / fs
         sigma[i] = math.sqrt(total / (2.0 * tau * tau * count)) * pulse_arcsec
     return ms / fs, sigma
