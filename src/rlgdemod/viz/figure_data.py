@@ -1,15 +1,19 @@
 """What each figure of the report shows, computed with NumPy alone (no matplotlib needed).
 
-``figure_data_<name>(a)`` computes, at full resolution, everything figure ``<name>`` of
-:mod:`rlgdemod.viz.figures` shows (a dict of arrays and numbers, angles in pulses) from one gyro
-of a record, an :class:`GyroData` (:func:`gyro_data` makes one); ``compare_data_<name>(gyros)`` does
-the same for the figures that overlay several methods. The numbers follow
+``figure_data_<name>(a)`` computes everything figure ``<name>`` of :mod:`rlgdemod.viz.figures`
+shows (a dict of arrays and numbers, angles in pulses) from one gyro of a record, an
+:class:`GyroData` (:func:`gyro_data` makes one): every number from every sample, each series over
+time thinned for drawing as it is read (:mod:`rlgdemod.viz.thinning`: the min and max of each of
+1000 spans, each at its own time; a series of up to 20000 samples whole), so that a record of any
+length, in memory or on disk (its arrays :class:`~rlgdemod.metrics.kernels.Blocks`, read a block
+at a time), is drawn in bounded memory. ``compare_data_<name>(gyros)`` does the same for the
+figures that overlay several methods (records in memory). The numbers follow
 :func:`rlgdemod.metrics.evaluate` exactly (same settling span, same aligned FIR, same spectrum,
 Allan deviation and lag search, from :mod:`rlgdemod.metrics.kernels`), so each figure can be
-checked against its metrics table: e.g. ``figure_data_strip_error(a)["err"].std()`` is the table's
-``strip_err_std``. :func:`envelope` thins a long series for drawing without losing a peak.
+checked against its metrics table: e.g. ``figure_data_strip_error(a)["std_pulses"]`` is the
+table's ``strip_err_std``.
 
-Why this module is long (about 650 lines): it is one table, what each figure shows, one short
+Why this module is long (about 630 lines): it is one table, what each figure shows, one short
 ``figure_data_<name>`` or ``compare_data_<name>`` per figure of :mod:`rlgdemod.viz.figures` over the
 one :class:`GyroData`; it reads side by side with the drawing, figure by figure.
 
@@ -41,7 +45,7 @@ from rlgdemod.metrics.evaluation import ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPEC
 from rlgdemod.metrics.kernels import (Table, amplitude_spectrum, block_difference, every,
                                       increment_error, is_blocks, lag_from_misfit, lag_misfit, oadev,
                                       oadev_m_grid, spread_and_peak)
-from rlgdemod.viz.thinning import DECIMATE_ABOVE, ENVELOPE_BUCKETS, thin_series
+from rlgdemod.viz.thinning import DECIMATE_ABOVE, ENVELOPE_BUCKETS, envelope, thin_series
 
 __all__ = ["GyroData", "gyro_data", "envelope", "detail_window", "lag_curve", "has_gains",
            "finite_range", "GAIN_NAMES", "DECIMATE_ABOVE", "ENVELOPE_BUCKETS", "DETAIL_S",
@@ -240,44 +244,6 @@ def _shared(a: GyroData, kind: str) -> dict | None:
     if not c or kind not in c or c.get("settle") != a.settle or c.get("max_lag") != a.max_lag:
         return None
     return c[kind]
-
-
-def envelope(x, y, max_points: int = DECIMATE_ABOVE,
-             buckets: int = ENVELOPE_BUCKETS) -> tuple[np.ndarray, np.ndarray]:
-    """Thin a long series for drawing: the min and the max of each of ``buckets`` equal spans.
-
-    Series of at most ``max_points`` points are returned as they are. Otherwise each bucket keeps
-    its lowest and its highest point, in time order, so the drawn line covers exactly the range
-    the full series covers in every pixel column (no peak is lost) with ``2 * buckets`` points.
-    For drawing only: never compute a number from the result.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> x = np.arange(100_000) / 4000.0
-    >>> y = np.sin(2 * np.pi * 343 * x)
-    >>> xd, yd = envelope(x, y)
-    >>> xd.size <= 2 * ENVELOPE_BUCKETS, float(yd.max()) == float(y.max())
-    (True, True)
-    >>> envelope(x[:10], y[:10])[1].size
-    10
-    """
-    x, y = np.asarray(x), np.asarray(y)
-    n = y.size
-    if n <= max_points or n <= 2 * buckets:
-        return x, y
-    size = -(-n // buckets)
-    full = n // size  # whole buckets, read in place (no copy of the series)
-    whole = y[:full * size].reshape(full, size)
-    base = np.arange(full) * size
-    i_lo = base + np.argmin(whole, axis=1)
-    i_hi = base + np.argmax(whole, axis=1)
-    if full * size < n:  # the last, shorter bucket
-        tail = y[full * size:]
-        i_lo = np.append(i_lo, full * size + np.argmin(tail))
-        i_hi = np.append(i_hi, full * size + np.argmax(tail))
-    idx = np.stack([np.minimum(i_lo, i_hi), np.maximum(i_lo, i_hi)], axis=1).ravel()
-    return x[idx], y[idx]
 
 
 def figure_data_raw(a: GyroData) -> dict:

@@ -2,17 +2,16 @@
 
 Every figure comes in two steps, so that what is drawn can be checked against the numbers:
 
-* ``figure_data_<name>(a)`` (:mod:`rlgdemod.viz.figure_data`, NumPy only) computes, at full
-  resolution, everything the figure shows (a dict of arrays and numbers, angles in pulses) from
-  one gyro of a record, an :class:`~rlgdemod.viz.figure_data.GyroData`;
+* ``figure_data_<name>(a)`` (:mod:`rlgdemod.viz.figure_data`, NumPy only) computes
+  everything the figure shows (a dict of arrays and numbers, angles in pulses; numbers from every
+  sample, long series thinned for drawing) from one gyro of a record, an :class:`~rlgdemod.viz.figure_data.GyroData`;
 * ``plot_<name>(data)`` (here) draws that dict on a new :class:`matplotlib.figure.Figure` and
   returns it.
 
 :func:`make_figure` does both. Figures use matplotlib's object API only (no ``pyplot`` state, no
-backend choice: the command line chooses Agg). Long series are drawn through
-:func:`~rlgdemod.viz.figure_data.envelope`, a min/max envelope per pixel column, so a one-hour
-record draws as fast as a one-second one and no peak is lost; the data dicts keep every sample,
-and every number is computed from every sample.
+backend choice: the command line chooses Agg). Long series come thinned to
+a min/max envelope per pixel column (:mod:`rlgdemod.viz.thinning`), so a day-long record draws as
+fast as a one-second one and no peak is lost; every number is computed from every sample.
 
 The figures (``FIGURES``), for one gyro:
 

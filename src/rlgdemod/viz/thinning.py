@@ -6,7 +6,8 @@ of about :data:`ENVELOPE_BUCKETS` equal spans of it (fixed by the length), its l
 value in time order: drawn, the line covers exactly the range the series covers in every pixel
 column (no peak is lost), from ``2 x ENVELOPE_BUCKETS`` points whatever the length, each drawn
 at its own sample's time. A series of at most :data:`DECIMATE_ABOVE` samples is kept
-whole. For drawing only: never compute a number from the result.
+whole. For drawing only: never compute a number from the result. :func:`envelope` does the same
+for a series in memory, with its times.
 
 Examples
 --------
@@ -25,7 +26,7 @@ import numpy as np
 
 from rlgdemod.metrics.kernels import every
 
-__all__ = ["Thinner", "thin_series", "DECIMATE_ABOVE", "ENVELOPE_BUCKETS"]
+__all__ = ["Thinner", "thin_series", "envelope", "DECIMATE_ABOVE", "ENVELOPE_BUCKETS"]
 
 
 #: Series longer than this are drawn through a min/max envelope, points.
@@ -107,3 +108,41 @@ def thin_series(series: dict, start: int, fs: float) -> tuple[dict, dict]:
         idx, values[name] = thinner.result()
         times[name] = (start + idx) / fs
     return times, values
+
+
+def envelope(x, y, max_points: int = DECIMATE_ABOVE,
+             buckets: int = ENVELOPE_BUCKETS) -> tuple[np.ndarray, np.ndarray]:
+    """Thin a long series for drawing: the min and the max of each of ``buckets`` equal spans.
+
+    Series of at most ``max_points`` points are returned as they are. Otherwise each bucket keeps
+    its lowest and its highest point, in time order, so the drawn line covers exactly the range
+    the full series covers in every pixel column (no peak is lost) with ``2 * buckets`` points.
+    For drawing only: never compute a number from the result.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x = np.arange(100_000) / 4000.0
+    >>> y = np.sin(2 * np.pi * 343 * x)
+    >>> xd, yd = envelope(x, y)
+    >>> xd.size <= 2 * ENVELOPE_BUCKETS, float(yd.max()) == float(y.max())
+    (True, True)
+    >>> envelope(x[:10], y[:10])[1].size
+    10
+    """
+    x, y = np.asarray(x), np.asarray(y)
+    n = y.size
+    if n <= max_points or n <= 2 * buckets:
+        return x, y
+    size = -(-n // buckets)
+    full = n // size  # whole buckets, read in place (no copy of the series)
+    whole = y[:full * size].reshape(full, size)
+    base = np.arange(full) * size
+    i_lo = base + np.argmin(whole, axis=1)
+    i_hi = base + np.argmax(whole, axis=1)
+    if full * size < n:  # the last, shorter bucket
+        tail = y[full * size:]
+        i_lo = np.append(i_lo, full * size + np.argmin(tail))
+        i_hi = np.append(i_hi, full * size + np.argmax(tail))
+    idx = np.stack([np.minimum(i_lo, i_hi), np.maximum(i_lo, i_hi)], axis=1).ravel()
+    return x[idx], y[idx]
