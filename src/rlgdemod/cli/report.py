@@ -7,6 +7,14 @@ written by ``rlgdemod simulate`` carries its truth (and its pulse size): it is u
 ``--truth`` names another. The command chooses matplotlib's Agg backend; without matplotlib it
 says how to install it.
 
+A record of any length is reported in bounded memory: it is read and demodulated in chunks (the
+demodulator configured as ``rlgdemod demod`` configures it: from the whole record up to
+``CONFIGURE_MAX_SAMPLES``, so that a record that fits gives one ``demodulate()`` call's output)
+into a working copy on disk (:class:`rlgdemod.report.stored.RecordStore`, in the temporary folder,
+``TMPDIR``: 56 bytes per sample and gyro with a truth; removed afterwards), which the metrics and
+the figures then read a block at a time. A truth streams from a ``.npy`` or an ``.npz`` member;
+of a ``.csv``, ``.mat`` or ``.h5`` it is read whole.
+
 The main command line builds the subparser and calls :func:`add_arguments` on it, then :func:`run`.
 """
 
