@@ -74,11 +74,15 @@ class Thinner:
         self._pending = block[whole:].copy()
 
     def _reduce(self, rows: np.ndarray) -> None:
-        bad = np.isnan(rows)
-        i_lo = np.argmin(np.where(bad, np.inf, rows), axis=1)
-        i_hi = np.argmax(np.where(bad, -np.inf, rows), axis=1)
-        idx = np.sort(np.stack([i_lo, i_hi], axis=1), axis=1)
+        i_lo, i_hi = np.argmin(rows, axis=1), np.argmax(rows, axis=1)
         r = np.arange(rows.shape[0])[:, None]
+        nan = np.isnan(rows[r[:, 0], i_lo])  # argmin finds a NaN first: those rows again
+        if nan.any():
+            some = rows[nan]
+            bad = np.isnan(some)
+            i_lo[nan] = np.argmin(np.where(bad, np.inf, some), axis=1)
+            i_hi[nan] = np.argmax(np.where(bad, -np.inf, some), axis=1)
+        idx = np.sort(np.stack([i_lo, i_hi], axis=1), axis=1)
         self._val.append(rows[r, idx].ravel())
         self._idx.append((self._base + r * rows.shape[1] + idx).ravel())
         self._base += rows.size
