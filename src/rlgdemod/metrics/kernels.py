@@ -117,7 +117,7 @@ def strided(x, start: int, step: int) -> np.ndarray:
     parts = []
     for i, block in x.spans(step * max(1, (1 << 16) // step)):
         first = start - i if i <= start else (start - i) % step
-        parts.append(block[first::step])
+        parts.append(block[first::step].copy())  # not a view: the block is let go
     return np.concatenate(parts) if parts else np.zeros(0)
 
 
