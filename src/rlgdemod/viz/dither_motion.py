@@ -68,7 +68,9 @@ class _LineFit:
             return
         mx, my = float(x.mean()), float(y.mean())
         dx = x - mx
-        sxx, sxy = float(dx @ dx), float(dx @ (y - my))
+        # einsum, not BLAS: OpenBLAS threads a long dot product, which on a busy machine is a
+        # hundred times slower than one core
+        sxx, sxy = float(np.einsum("i,i->", dx, dx)), float(np.einsum("i,i->", dx, y - my))
         n = self.n + m
         ex, ey = mx - self.mx, my - self.my
         self.sxx += sxx + ex * ex * self.n * m / n
@@ -91,7 +93,7 @@ def phasor_envelope_phase(gains, fs: float, dither_hz: float | None, settle: int
     sample when the record is short enough to be drawn whole): it only places the curve."""
     n = int(gains.shape[0])
     env_thin, phase_thin = Thinner(n), Thinner(n)
-    unwrap_residual, fit = _Unwrap(), _LineFit()
+    unwrap_angle, unwrap_residual, fit = _Unwrap(), _Unwrap(), _LineFit()
     phased = dither_hz is not None and n > 0
     s0 = min(settle, n - 1)
     last = math.nan
@@ -105,13 +107,11 @@ def phasor_envelope_phase(gains, fs: float, dither_hz: float | None, settle: int
             last = float(envelope[finite[-1]])
         if not phased:
             continue
+        angle = unwrap_angle(np.arctan2(g[:, 1], g[:, 0]))
         k = np.arange(i, i + g.shape[0])
         carrier = 2.0 * np.pi * float(dither_hz) * k / fs
         # the carrier taken off before unwrapping: what is left turns slowly, unwrap follows it
-        # (the difference wrapped to [-pi, pi) by arithmetic: a complex exponential per sample
-        # costs ten times more and, drawn, differs by rounding only)
-        residual = np.arctan2(g[:, 1], g[:, 0]) - carrier
-        residual = unwrap_residual(np.mod(residual + np.pi, 2.0 * np.pi) - np.pi)
+        residual = unwrap_residual(np.angle(np.exp(1j * (angle - carrier))))
         phase_thin.add(residual)
         keep = (k >= s0) & np.isfinite(residual)
         fit.add(k[keep] / fs, residual[keep])
