@@ -10,7 +10,7 @@ child process, so that the simulator's memory is not the report's), then runs
 and reads that child's own peak RSS (``os.wait4``) and wall time; with ``--baseline-src``, the same
 command with that source tree on PYTHONPATH (for lengths up to ``--baseline-max-minutes``: an
 in-memory report of hours needs GBs). Prints MB, s and s per hour of record per length, and the
-slope of RSS against length (bytes per sample) between the first and the last length. Wall time is
+slope of RSS against length (bytes per sample) and the marginal time between the two longest. Wall time is
 whatever the machine gives (other jobs count); RSS is not noisy. Nothing is asserted.
 """
 
@@ -71,7 +71,7 @@ def main() -> None:
     if env_old is not None:
         head += f" | {'base RSS':>8} {'base s':>7} {'base s/h':>8} {'time x base':>11}"
     print(head)
-    rows = []
+    rows, times = [], []
     for m in minutes:
         with tempfile.TemporaryDirectory(dir=args.tmp) as tmp:
             subprocess.run([sys.executable, "-c", _SIMULATE, args.scenario, str(60.0 * m), tmp],
@@ -86,11 +86,15 @@ def main() -> None:
                 line += f" | {r0:8.0f} {w0:7.1f} {w0 / (m / 60.0):8.1f} {wall / w0:11.2f}"
             print(line, flush=True)
             rows.append((n, rss))
+            times.append(wall)
     if len(rows) > 1:
-        (n0, r0), (n1, r1) = rows[0], rows[-1]
-        print(f"RSS slope from {n0} to {n1} samples: {(r1 - r0) * 2 ** 20 / (n1 - n0):.2f} "
+        # between the two longest: beyond the first CONFIGURE_MAX_SAMPLES (35 min at 4 kHz), the
+        # configuring chunk, which grows with the record up to there
+        (n0, r0), (n1, r1) = rows[-2], rows[-1]
+        print(f"RSS slope from {n0} to {n1} samples: {(r1 - r0) * 2 ** 20 / (n1 - n0):+.2f} "
               f"bytes per sample (24 h at {FS_HZ:g} Hz extrapolated: "
-              f"{r1 + (r1 - r0) * (86400 * FS_HZ - n1) / (n1 - n0):.0f} MB)")
+              f"{r1 + (r1 - r0) * (86400 * FS_HZ - n1) / (n1 - n0):.0f} MB); marginal time "
+              f"{(times[-1] - times[-2]) / ((n1 - n0) / FS_HZ / 3600):.1f} s per hour of record")
 
 
 if __name__ == "__main__":

@@ -70,3 +70,10 @@ def test_bench_scale_prints_its_ratios():
     for row in ("1 worker:", "2 workers:", "serial stream:", "per-task overhead", "load average"):
         assert row in out, out
     assert out.count("ratio ") == 3, out
+
+
+def test_bench_report_memory_prints_a_row_per_length():
+    pytest.importorskip("matplotlib")
+    out = _run("bench_report_memory.py", "--minutes", "0.05,0.1")
+    rows = [line for line in out.splitlines() if re.match(r"\s+0\.(05|1) ", line)]
+    assert len(rows) == 2 and "bytes per sample" in out, out
