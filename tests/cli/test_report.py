@@ -59,6 +59,22 @@ def test_cli_report_csv_without_truth_and_errors(tmp_path, capsys):
     assert "too short" in capsys.readouterr().err
 
 
+
+def test_cli_report_truth_of_another_length_or_from_a_csv(tmp_path, capsys):
+    rec = simulate("turntable", seconds=2.0, seed=2)
+    np.save(tmp_path / "c.npy", rec.counts)
+    np.save(tmp_path / "t.npy", rec.truth[:-5])  # streamed: its shape is checked first
+    assert main(["report", str(tmp_path / "c.npy"), "--fs", "4000", "--truth",
+                 str(tmp_path / "t.npy"), "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert f"{tmp_path / 't.npy'} has {rec.truth.size - 5} samples but {tmp_path / 'c.npy'}" in err
+    np.savetxt(tmp_path / "t.csv", rec.truth, header="truth", comments="")  # read whole
+    assert main(["report", str(tmp_path / "c.npy"), "--fs", "4000", "--truth",
+                 str(tmp_path / "t.csv"), "-o", str(tmp_path / "o"), "-q"]) == 0
+    m = json.loads((tmp_path / "o" / "metrics.json").read_text())
+    assert m["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"] < 5.0
+
 # --------------------------------------------------------------------------------------------------
 # the streamed report (the record on disk, read a block at a time) against the in-memory one
 

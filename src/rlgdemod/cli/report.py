@@ -125,8 +125,8 @@ def _store_truth(store: RecordStore, path: Path, src, first_counts: np.ndarray) 
         whole = match_shape(path, load_signal(path, "truth", src.n_axes), src.path, shape)
         streamed = (whole.shape, lambda: iter([whole]))
     got, blocks = streamed
-    # the shape rules of match_shape, checked on the shape alone
-    match_shape(path, np.empty(got, dtype=np.uint8), src.path, shape)
+    # the shape rules of match_shape, checked on the shape alone (an array of no memory)
+    match_shape(path, np.broadcast_to(np.zeros((), np.uint8), got), src.path, shape)
     shift = None
     for block in blocks():
         block = block.reshape(block.shape[0], -1)
