@@ -10,7 +10,7 @@ one-line warnings, if any).
 
 A few hundred random cases (300, the same ones every run) run in CI;
 ``RLGD_HYPOTHESIS_EXAMPLES=10000 pytest tests/io/test_malformed_inputs.py`` is the long run
-(about 15 min on a loaded 2-core machine; random cases, new ones every run).
+(6 to 17 min on a shared 2-core machine, by its load; random cases, new ones every run).
 """
 
 from __future__ import annotations
