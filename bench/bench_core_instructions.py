@@ -1,6 +1,7 @@
 """Instructions per sample of the C core, per method, double and float: exact counts (callgrind).
 
     python bench/bench_core_instructions.py [--samples 100000] [--methods kalman-iq,fir] [--lfilter]
+                                            [--breakdown]
 
 Wall-clock timings on a shared machine are noisy; instruction counts are not. For each row of
 bench/bench_pipeline.py's "C core alone" (the configuration rlgdemod.metrics.comparison times:
@@ -8,7 +9,12 @@ dither_hz 343 given, kalman-iq untuned, without the yardstick FIR a method does 
 core object is configured by Python, its bytes (the whole C object: no pointers inside) are written
 to a file, and bench/core_driver.c runs the same shared library's block function over the record
 under ``valgrind --tool=callgrind --toggle-collect=rlgd_*_process``: the instructions of the block
-function and everything it calls, divided by the samples. ``--lfilter`` also counts
+function and everything it calls, divided by the samples: the method's own block function
+(rlgd_*_process) and, in the "guarded" columns, the read-error guard's block function in front of
+it (rlgd_guard_*_process, what rlgdemod runs and bench_pipeline.py times), the guard's bytes from
+the same Python object. ``--breakdown`` prints, for each guarded run, the instructions per sample
+of each C function (inclusive: with its callees; callgrind_annotate), to see where they go.
+``--lfilter`` also counts
 scipy.signal.lfilter on the 81 taps (Python under valgrind: minutes), collected in
 ``_pyarray_correlate`` (lfilter with a = [1] is numpy.convolve), and np.convolve's share of it.
 
@@ -19,6 +25,7 @@ many cycles): this is the deterministic companion of bench_pipeline.py's same-ru
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import re
 import subprocess
@@ -33,7 +40,9 @@ KINDS = {"Demod": ("demod", "rlgd_demod_process"), "IQPipeline": ("iqpipe", "rlg
          "Pipeline": ("pipeline", "rlgd_pipeline_process")}
 
 
-def callgrind(cmd: list[str], toggle: str, work: Path) -> int:
+def callgrind(cmd: list[str], toggle: str, work: Path, breakdown: int = 0) -> int:
+    """Instructions collected inside ``toggle``; with ``breakdown`` (the samples) also prints each
+    function's inclusive instructions per sample."""
     out = work / "cg.out"
     r = subprocess.run(["valgrind", "--tool=callgrind", "--collect-atstart=no",
                         f"--toggle-collect={toggle}", f"--callgrind-out-file={out}", *cmd],
@@ -41,6 +50,14 @@ def callgrind(cmd: list[str], toggle: str, work: Path) -> int:
     m = re.search(r"Collected : (\d+)", r.stderr)
     if not m:
         raise RuntimeError(r.stderr[-2000:])
+    if breakdown:
+        ann = subprocess.run(["callgrind_annotate", "--inclusive=yes", str(out)],
+                             capture_output=True, text=True, check=True).stdout
+        for line in ann.splitlines():
+            f = re.match(r"\s*([\d,]+)\s+\([^)]*\)\s+\S*:(rlgd_\w+|\w+)", line)
+            if f and f.group(2).startswith(("rlgd_", "guarded", "iqpipe", "learn", "age_",
+                                             "track", "refresh", "pipeline_", "demod_")):
+                print(f"    {f.group(2):<34} {int(f.group(1).replace(',', '')) / breakdown:8.1f}")
     return int(m.group(1))
 
 
@@ -52,7 +69,7 @@ def driver(work: Path) -> Path:
     return exe
 
 
-def core_rows(labels, n: int, work: Path, exe: Path):
+def core_rows(labels, n: int, work: Path, exe: Path, breakdown: bool = False):
     import rlgdemod
     import rlgdemod.methods.registry as reg
     from rlgdemod.core.binding import library
@@ -76,12 +93,18 @@ def core_rows(labels, n: int, work: Path, exe: Path):
             core = cmp.cost_core(method, used, fs, pk, counts)
             obj = getattr(core, "_p", core)
             kind, fn = KINDS[type(obj).__name__]
-            sfile = work / "state.bin"
+            sfile, gfile = work / "state.bin", work / "guard.bin"
             sfile.write_bytes(obj._state.tobytes()[:obj.state_bytes()])
             lib = library(prec)._name
-            ir = callgrind([str(exe), lib, kind, str(sfile), str(zfile),
-                            str(pfile) if with_pickoff else "-"], fn, work)
-            per[prec] = ir / n
+            cmd = [str(exe), lib, kind, str(sfile), str(zfile), str(pfile) if with_pickoff else "-"]
+            per[prec] = callgrind(cmd, fn, work) / n
+            if obj.guard is not None:
+                g = obj.guard
+                gfile.write_bytes(g._state.tobytes()[:g.state_bytes()])
+                if breakdown:
+                    print(f"  {label}, {prec}, guarded: instructions per sample, inclusive")
+                per["guarded " + prec] = callgrind(cmd + [str(gfile)], fn.replace(
+                    "rlgd_", "rlgd_guard_"), work, n if breakdown else 0) / n
         yield label, per
 
 
@@ -98,6 +121,8 @@ def main() -> None:
     ap.add_argument("--samples", type=int, default=100_000)
     ap.add_argument("--methods", default=None, help="comma list of row labels (default: all)")
     ap.add_argument("--lfilter", action="store_true")
+    ap.add_argument("--breakdown", action="store_true",
+                    help="instructions per sample of each C function of the guarded runs")
     a = ap.parse_args()
     from rlgdemod.metrics import comparison as cmp
 
@@ -108,10 +133,15 @@ def main() -> None:
         exe = driver(work)
         print(f"instructions per sample (callgrind, {a.samples} samples, the block function and "
               f"its callees)")
-        print(f"{'C core alone':<22} {'double':>10} {'float':>10} {'float/double':>13}")
-        for label, per in core_rows(labels, a.samples, work, exe):
+        print("(alone: the method's block function; guarded: behind the read-error guard, as "
+              "rlgdemod runs it)")
+        print(f"{'C core alone':<22} {'double':>10} {'float':>10} {'float/double':>13}"
+              f" {'guarded dbl':>12} {'guarded flt':>12} {'float/double':>13}")
+        for label, per in core_rows(labels, a.samples, work, exe, a.breakdown):
+            gd, gf = per.get("guarded double", math.nan), per.get("guarded float", math.nan)
             print(f"{label:<22} {per['double']:>10.1f} {per['float']:>10.1f} "
-                  f"{per['float'] / per['double']:>13.2f}", flush=True)
+                  f"{per['float'] / per['double']:>13.2f} {gd:>12.1f} {gf:>12.1f} {gf / gd:>13.2f}",
+                  flush=True)
         if a.lfilter:
             script = work / "lfilter.py"
             script.write_text(LFILTER_SCRIPT.format(n=a.samples))

@@ -1,13 +1,14 @@
 /* core_driver.c: runs one C object of the core over a record, for bench/bench_core_instructions.py.
  *
- *     core_driver LIBRARY KIND STATE COUNTS PICKOFF|-
+ *     core_driver LIBRARY KIND STATE COUNTS PICKOFF|- [GUARD]
  *
  * LIBRARY is the shared core the Python package loads (librlgdemod_core.so or _f32); KIND is
  * demod, iqpipe or pipeline; STATE holds the bytes of the object as Python initialised it (the
  * C objects hold no pointers, so the bytes are the object); COUNTS n int64 counts; PICKOFF n
  * float64 values or "-". The block function (rlgd_*_process) runs once over the record, writing
  * every output, so that valgrind --tool=callgrind --toggle-collect=rlgd_*_process counts its
- * instructions exactly. A benchmark tool, not part of the core: it may allocate and print.
+ * instructions exactly. With GUARD (the bytes of the rlgd_guard in front of the method), the guarded
+ * block function (rlgd_guard_*_process, what rlgdemod runs) instead. A benchmark tool, not part of the core: it may allocate and print.
  */
 #include <dlfcn.h>
 #include <stdint.h>
@@ -35,27 +36,54 @@ typedef void (*iqpipe_fn)(void *, const int64_t *, int64_t, double *, double *, 
                           double *, double *);
 typedef void (*pipeline_fn)(void *, const int64_t *, int64_t, double *, double *, double *,
                             double *);
+typedef void (*guard_demod_fn)(void *, void *, const int64_t *, const double *, const int64_t *,
+                               int64_t, double *, double *, double *, double *, unsigned char *);
+typedef void (*guard_iqpipe_fn)(void *, void *, const int64_t *, const int64_t *, int64_t,
+                                double *, double *, double *, double *, double *, unsigned char *);
+typedef void (*guard_pipeline_fn)(void *, void *, const int64_t *, const int64_t *, int64_t,
+                                  double *, double *, double *, double *, unsigned char *);
+
+/* The bytes of a file in 64-byte aligned memory of their own. */
+static void *object(const char *path)
+{
+    long size;
+    void *bytes = slurp(path, &size), *obj = aligned_alloc(64, ((size_t)size + 63) / 64 * 64);
+    memcpy(obj, bytes, (size_t)size);
+    free(bytes);
+    return obj;
+}
 
 int main(int argc, char **argv)
 {
-    long state_size, counts_size, pk_size = 0;
-    void *lib, *state, *obj;
+    long counts_size, pk_size = 0;
+    void *lib, *obj, *guard = NULL;
     int64_t *z, n, i;
     double *pk = NULL, *out[5], check = 0;
-    if (argc != 6) {
-        fprintf(stderr, "usage: core_driver LIBRARY demod|iqpipe|pipeline STATE COUNTS PICKOFF|-\n");
+    unsigned char *rejected;
+    if (argc != 6 && argc != 7) {
+        fprintf(stderr, "usage: core_driver LIBRARY demod|iqpipe|pipeline STATE COUNTS PICKOFF|- "
+                        "[GUARD]\n");
         return 2;
     }
     lib = dlopen(argv[1], RTLD_NOW);
     if (!lib) { fprintf(stderr, "%s\n", dlerror()); return 2; }
-    state = slurp(argv[3], &state_size);
-    obj = aligned_alloc(64, ((size_t)state_size + 63) / 64 * 64);
-    memcpy(obj, state, (size_t)state_size);
+    obj = object(argv[3]);
     z = slurp(argv[4], &counts_size);
     n = counts_size / 8;
     if (strcmp(argv[5], "-") != 0) pk = slurp(argv[5], &pk_size);
+    if (argc == 7) guard = object(argv[6]);
     for (i = 0; i < 5; ++i) out[i] = calloc((size_t)(2 * n), sizeof(double));
-    if (strcmp(argv[2], "demod") == 0) {
+    rejected = calloc((size_t)n + 1, 1);
+    if (guard && strcmp(argv[2], "demod") == 0) {
+        guard_demod_fn f = (guard_demod_fn)dlsym(lib, "rlgd_guard_demod_process");
+        f(guard, obj, z, pk, NULL, n, out[0], out[1], out[2], out[3], rejected);
+    } else if (guard && strcmp(argv[2], "iqpipe") == 0) {
+        guard_iqpipe_fn f = (guard_iqpipe_fn)dlsym(lib, "rlgd_guard_iqpipe_process");
+        f(guard, obj, z, NULL, n, out[0], out[1], out[2], out[3], out[4], rejected);
+    } else if (guard && strcmp(argv[2], "pipeline") == 0) {
+        guard_pipeline_fn f = (guard_pipeline_fn)dlsym(lib, "rlgd_guard_pipeline_process");
+        f(guard, obj, z, NULL, n, out[0], out[1], out[2], out[3], rejected);
+    } else if (strcmp(argv[2], "demod") == 0) {
         demod_fn f = (demod_fn)dlsym(lib, "rlgd_demod_process");
         f(obj, z, pk, n, out[0], out[1], out[2], out[3]);
     } else if (strcmp(argv[2], "iqpipe") == 0) {

@@ -303,29 +303,9 @@ void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickof
     rlgd_demod_output o;
     int64_t i;
     if (m == RLGD_METHOD_KALMAN_IQ && !p->use_fir) {
-        /* The estimator alone: rlgd_demod_step's numbers without its switch per sample, and the
-         * dither summed here as rlgd_iqkf_dither sums it (same order: the same bits). */
-        rlgd_iqkf *kf = &p->part.iqkf;
-        const int nb = kf->config.body_order, nt = kf->config.num_tones;
-        const rlgd_real *x = kf->x, *t = &kf->x[kf->itone];
-        for (i = 0; i < n; ++i) {
-            const double origin = (double)z[i];
-            const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z[i], p->last) : 0;
-            const rlgd_real zl = rlgd_iqkf_step(kf, dz);
-            p->last = z[i];
-            p->started = 1;
-            if (zero_lag) zero_lag[i] = origin + (double)zl;
-            if (stripped) {
-                rlgd_real d = x[nb];
-                int h;
-                for (h = 0; h < nt; ++h) d += t[2 * h];
-                stripped[i] = origin - (double)d;
-            }
-            if (gains) {
-                gains[2 * i] = (double)x[nb];
-                gains[2 * i + 1] = (double)x[nb + 1];
-            }
-        }
+        /* The estimator alone: rlgd_demod_step's numbers without its switch per sample. */
+        rlgd_iqkf_process_counts(&p->part.iqkf, z, n, &p->last, &p->started, zero_lag, stripped,
+                                 gains);
         if (fir)
             for (i = 0; i < n; ++i) fir[i] = (double)NAN;
         return;

@@ -258,14 +258,15 @@ static void track(rlgd_iqkf *kf)
     set_rotations(kf, w);
 }
 
-rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
+/* The prediction x <- F x after re-origining the angle to the new count (dz), and the innovation
+ * it leaves, e = Z(k) - Z(k) - H x = -H x. One function for the per-sample step and the block form
+ * (the same operations in the same order: the same bits); the block form calls it with constant
+ * nb and nt, so that the compiler unrolls it and keeps the state in registers. */
+static inline rlgd_real predict(rlgd_real *x, const rlgd_real (*rot)[2], int nb, int nt,
+                                rlgd_real dz)
 {
-    rlgd_real *x = kf->x;
-    const rlgd_real *K = kf->gain;
-    const int nb = kf->config.body_order, n = kf->n;
     rlgd_real c, s, a, b, e;
-    int i, h;
-
+    int h;
     /* Re-origin the angle to the new count, then predict the body: theta_i += sum_{j>i} theta_j/(j-i)!
      * (ascending i reads only not-yet-updated higher derivatives). */
     x[0] -= dz;
@@ -280,8 +281,8 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         x[0] += x[1];
     }
     /* The dither: p <- R (p + p'), p' <- R p'. */
-    c = kf->rot[0][0];
-    s = kf->rot[0][1];
+    c = rot[0][0];
+    s = rot[0][1];
     a = x[nb] + x[nb + 2];
     b = x[nb + 1] + x[nb + 3];
     x[nb] = c * a - s * b;
@@ -292,20 +293,66 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     x[nb + 3] = s * a + c * b;
     /* The tones. */
     e = -(x[0] + x[nb]);
-    {
-        const int nt = kf->config.num_tones;
-        rlgd_real(*r)[2] = &kf->rot[1];
-        rlgd_real *t = &x[kf->itone];
-        for (h = 0; h < nt; ++h, t += 2) {
-            c = r[h][0];
-            s = r[h][1];
-            a = t[0];
-            b = t[1];
-            t[0] = c * a - s * b;
-            t[1] = s * a + c * b;
-            e -= t[0];
-        }
+    for (h = 0; h < nt; ++h) {
+        rlgd_real *t = &x[nb + 4 + 2 * h];
+        c = rot[1 + h][0];
+        s = rot[1 + h][1];
+        a = t[0];
+        b = t[1];
+        t[0] = c * a - s * b;
+        t[1] = s * a + c * b;
+        e -= t[0];
     }
+    return e;
+}
+
+/* The fixed-gain update with the measurement Z(k) - Z(k) = 0, four states at a time (the gains
+ * past n are 0 and the states past n never read, so the padding changes nothing): the compiler
+ * vectorises a loop whose length it can split into fours. */
+static inline void update(rlgd_real *x, const rlgd_real *K, int n_padded, rlgd_real e)
+{
+    int i;
+    for (i = 0; i < n_padded; i += 4) {
+        x[i] += K[i] * e;
+        x[i + 1] += K[i + 1] * e;
+        x[i + 2] += K[i + 2] * e;
+        x[i + 3] += K[i + 3] * e;
+    }
+}
+
+/* The dither estimate of state x: the phasor's in-phase part plus the tones' (rlgd_iqkf_dither). */
+static inline rlgd_real dither_of(const rlgd_real *x, int nb, int nt)
+{
+    rlgd_real d = x[nb];
+    int h;
+    for (h = 0; h < nt; ++h) d += x[nb + 4 + 2 * h];
+    return d;
+}
+
+/* The state blew up (or is NaN): the angle or the dither beyond RLGD_DITHER_LIMIT. */
+static inline int blown_up(const rlgd_real *x, rlgd_real dither)
+{
+    return !(RLGD_FABS(x[0]) <= (rlgd_real)RLGD_DITHER_LIMIT) ||
+           !(RLGD_FABS(dither) <= (rlgd_real)RLGD_DITHER_LIMIT) || !isfinite(x[1]);
+}
+
+/* After a blow-up: start again from here, the recovery counted. */
+static void recover(rlgd_iqkf *kf)
+{
+    const int64_t m = kf->recoveries;
+    rlgd_iqkf_reset(kf);
+    kf->recoveries = m + 1;
+}
+
+rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
+{
+    rlgd_real *x = kf->x;
+    const rlgd_real *K = kf->gain;
+    const int nb = kf->config.body_order, n = kf->n;
+    rlgd_real e;
+    int i;
+
+    e = predict(x, (const rlgd_real(*)[2])kf->rot, nb, kf->config.num_tones, dz);
     if (kf->agile_on) {
         /* Agility: the innovation against the variance the filter predicts for it. */
         rlgd_real sv = kf->s_quiet;
@@ -382,21 +429,9 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
             return x[0]; /* the tracker waits while agile: p' is not the dither's alone then */
         }
     }
-    /* Update with the measurement Z(k) - Z(k) = 0, four states at a time (the gains past n are 0
-     * and the states past n never read, so the padding changes nothing): the compiler vectorises
-     * a loop whose length it can split into fours. */
-    for (i = 0; i < kf->n_padded; i += 4) {
-        x[i] += K[i] * e;
-        x[i + 1] += K[i + 1] * e;
-        x[i + 2] += K[i + 2] * e;
-        x[i + 3] += K[i + 3] * e;
-    }
-    if (!(RLGD_FABS(x[0]) <= (rlgd_real)RLGD_DITHER_LIMIT) ||
-        !(RLGD_FABS(rlgd_iqkf_dither(kf)) <= (rlgd_real)RLGD_DITHER_LIMIT) ||
-        !isfinite(x[1])) {
-        const int64_t m = kf->recoveries; /* blown up (or NaN): start again from here */
-        rlgd_iqkf_reset(kf);
-        kf->recoveries = m + 1;
+    update(x, K, kf->n_padded, e);
+    if (blown_up(x, rlgd_iqkf_dither(kf))) {
+        recover(kf);
         return 0;
     }
 
@@ -409,12 +444,94 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
 
 rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf)
 {
-    const rlgd_real *t = &kf->x[kf->itone];
-    const int nt = kf->config.num_tones;
-    rlgd_real d = kf->x[kf->config.body_order];
-    int h;
-    for (h = 0; h < nt; ++h) d += t[2 * h];
-    return d;
+    return dither_of(kf->x, kf->config.body_order, kf->config.num_tones);
+}
+
+/* rlgd_iqkf_process_counts for body order nb and nt tones, with the state, gains and rotations
+ * in local copies (in registers when nb and nt are constants), written back at the end and around
+ * the rare calls that work on the object (the frequency tracker, a recovery). */
+static inline void run_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlgd_count *last,
+                              int *started, double *zero_lag, double *stripped, double *phasor,
+                              int nb, int nt)
+{
+    const int np = (nb + 4 + 2 * nt + 3) / 4 * 4; /* kf->n_padded */
+    const int track_on = kf->track_gain > 0, block = kf->config.track_block;
+    rlgd_real x[RLGD_IQ_PADDED_STATES], K[RLGD_IQ_PADDED_STATES], rot[1 + RLGD_IQ_MAX_TONES][2];
+    rlgd_count prev = *last;
+    int st = *started, count = kf->count, i;
+    int64_t k;
+    for (i = 0; i < np; ++i) {
+        x[i] = kf->x[i];
+        K[i] = kf->gain[i];
+    }
+    for (i = 0; i <= nt; ++i) rot[i][0] = kf->rot[i][0], rot[i][1] = kf->rot[i][1];
+    for (k = 0; k < n; ++k) {
+        const double origin = (double)z[k];
+        const rlgd_real dz = st ? (rlgd_real)rlgd_count_diff(z[k], prev) : 0;
+        rlgd_real e, d, zl;
+        prev = z[k];
+        st = 1;
+        e = predict(x, (const rlgd_real(*)[2])rot, nb, nt, dz);
+        update(x, K, np, e);
+        d = dither_of(x, nb, nt);
+        zl = x[0];
+        if (blown_up(x, d) || (track_on && ++count >= block)) {
+            /* rare: on the object, as rlgd_iqkf_step, then the copies again */
+            for (i = 0; i < np; ++i) kf->x[i] = x[i];
+            if (blown_up(x, d)) {
+                recover(kf);
+                zl = d = 0;
+            } else {
+                track(kf);
+            }
+            count = kf->count = 0;
+            for (i = 0; i < np; ++i) x[i] = kf->x[i];
+            for (i = 0; i <= nt; ++i) rot[i][0] = kf->rot[i][0], rot[i][1] = kf->rot[i][1];
+        }
+        if (zero_lag) zero_lag[k] = origin + (double)zl;
+        if (stripped) stripped[k] = origin - (double)d;
+        if (phasor) {
+            phasor[2 * k] = (double)x[nb];
+            phasor[2 * k + 1] = (double)x[nb + 1];
+        }
+    }
+    for (i = 0; i < np; ++i) kf->x[i] = x[i];
+    kf->count = count;
+    *last = prev;
+    *started = st;
+}
+
+void rlgd_iqkf_process_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlgd_count *last,
+                              int *started, double *zero_lag, double *stripped, double *phasor)
+{
+    const int nb = kf->config.body_order, nt = kf->config.num_tones;
+    int64_t k;
+    if (kf->agile_on) { /* the agile step's bookkeeping: the per-sample step */
+        for (k = 0; k < n; ++k) {
+            const double origin = (double)z[k];
+            const rlgd_real dz = *started ? (rlgd_real)rlgd_count_diff(z[k], *last) : 0;
+            const rlgd_real zl = rlgd_iqkf_step(kf, dz);
+            *last = z[k];
+            *started = 1;
+            if (zero_lag) zero_lag[k] = origin + (double)zl;
+            if (stripped) stripped[k] = origin - (double)rlgd_iqkf_dither(kf);
+            if (phasor) {
+                phasor[2 * k] = (double)kf->x[nb];
+                phasor[2 * k + 1] = (double)kf->x[nb + 1];
+            }
+        }
+        return;
+    }
+    /* the configurations rlgdemod designs (a jerk body; the 3rd and 5th harmonics, other gyros'
+     * dither) specialised; any other with the same code on run-time sizes */
+#define RLGD_IQ_RUN(NB, NT) run_counts(kf, z, n, last, started, zero_lag, stripped, phasor, NB, NT)
+    if (nb == 4 && nt == 0) RLGD_IQ_RUN(4, 0);
+    else if (nb == 4 && nt == 1) RLGD_IQ_RUN(4, 1);
+    else if (nb == 4 && nt == 2) RLGD_IQ_RUN(4, 2);
+    else if (nb == 4 && nt == 3) RLGD_IQ_RUN(4, 3);
+    else if (nb == 4 && nt == 4) RLGD_IQ_RUN(4, 4);
+    else RLGD_IQ_RUN(nb, nt);
+#undef RLGD_IQ_RUN
 }
 
 rlgd_real rlgd_iqkf_predict_dz(const rlgd_iqkf *kf)

@@ -177,6 +177,14 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz);
 /* Block form, a loop of rlgd_iqkf_step: dz (n) in, theta(k) - Z(k) (n) out, pulses. */
 void rlgd_iqkf_process(rlgd_iqkf *kf, const double *dz, int64_t n, double *theta_rel);
 
+/* Block form on counts (rlgd_demod's estimator alone): n steps with dz = z[k] - the count before
+ * (*last; dz = 0 on the very first sample, *started 0), writing absolute angles, pulses:
+ * zero_lag[k] = z[k] + theta(k) - Z(k), stripped[k] = z[k] - the dither estimate, and n pairs
+ * (pI, pQ) into phasor (any may be NULL); *last and *started follow. The numbers of a loop of
+ * rlgd_iqkf_step, bit for bit; without agility configured, the state is kept in registers. */
+void rlgd_iqkf_process_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlgd_count *last,
+                              int *started, double *zero_lag, double *stripped, double *phasor);
+
 /* The current dither estimate (phasor plus tones, in-phase parts), pulses. */
 rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf);
 

@@ -117,6 +117,59 @@ static void test_agility(const double *h)
     }
 }
 
+/* rlgd_iqkf_process_counts = a loop of rlgd_iqkf_step, bit for bit, for every body order and
+ * 0 to 5 tones (the specialised configurations and the run-time ones), through the tracker's
+ * updates, a recovery (a count 2^40 out) and any split into blocks. */
+static void test_process_counts(void)
+{
+    static rlgd_iqkf a, b;
+    static double zb[NSAMP], sb[NSAMP], pb[2 * NSAMP];
+    const double pi = 3.14159265358979323846;
+    int nb, nt, i, h, tracked = 0, configs = 0;
+    for (i = 0; i < NSAMP; ++i)
+        z[i] = (rlgd_count)floor(300.0 * sin(2 * pi * 344.5 * i / 4000.0) +
+                                 20.0 * sin(2 * pi * 1033.5 * i / 4000.0) + 0.3 * i + 0.5);
+    z[9000] += (rlgd_count)1 << 40;
+    for (nb = 2; nb <= 4; ++nb) {
+        for (nt = 0; nt <= 5 && nt <= RLGD_IQ_MAX_TONES; ++nt) {
+            rlgd_iqkf_config cfg = rlgd_test_iq_config();
+            double gain[RLGD_IQ_MAX_STATES];
+            rlgd_count last = 0;
+            int started = 0, same = 1;
+            const int n = nb + 4 + 2 * nt;
+            cfg.body_order = nb;
+            cfg.num_tones = nt;
+            cfg.track_block = 7;
+            for (h = 0; h < nt; ++h) cfg.tone_mult[h] = 3.0 + 2.0 * h;
+            if (nt > 1) { /* a tone of fixed frequency */
+                cfg.tone_mult[1] = 0;
+                cfg.tone_omega[1] = 2 * pi * 1033.0 / 4000.0;
+            }
+            for (i = 0; i < n; ++i) /* the 8-state design's, stretched: stable or not alike */
+                gain[i] = i < nb ? rlgd_test_iq_gain8()[i] : 0.5 * rlgd_test_iq_gain8()[4 + i % 4];
+            CHECK(rlgd_iqkf_init(&a, &cfg, gain, n) == RLGD_OK);
+            CHECK(rlgd_iqkf_init(&b, &cfg, gain, n) == RLGD_OK);
+            rlgd_iqkf_process_counts(&b, z, 1, &last, &started, zb, sb, pb);
+            rlgd_iqkf_process_counts(&b, z + 1, 4999, &last, &started, zb + 1, sb + 1, pb + 2);
+            rlgd_iqkf_process_counts(&b, z + 5000, NSAMP - 5000, &last, &started, zb + 5000, 0,
+                                     pb + 10000);
+            for (i = 0; i < NSAMP; ++i) {
+                const double dz = i ? (double)rlgd_count_diff(z[i], z[i - 1]) : 0.0;
+                const double zl_ = (double)z[i] + (double)rlgd_iqkf_step(&a, (rlgd_real)dz);
+                same &= zl_ == zb[i] && pb[2 * i] == (double)a.x[nb] &&
+                        pb[2 * i + 1] == (double)a.x[nb + 1] &&
+                        (i >= 5000 || sb[i] == (double)z[i] - (double)rlgd_iqkf_dither(&a));
+            }
+            CHECK(same);
+            CHECK(a.recoveries >= 1 && b.recoveries == a.recoveries);
+            CHECK(a.omega == b.omega && a.count == b.count);
+            tracked += a.omega != (rlgd_real)cfg.omega;
+            ++configs;
+        }
+    }
+    CHECK(tracked > configs / 2); /* the tracker moved (most runs end unlocked after a recovery) */
+}
+
 int main(void)
 {
     const double pi = 3.14159265358979323846;
@@ -125,6 +178,7 @@ int main(void)
     rlgd_iqkf_config cfg = rlgd_test_iq_config();
 
     rlgd_test_lowpass(h, NTAPS, 100.0 / 4000.0);
+    test_process_counts();
     /* validation */
     CHECK(rlgd_iqpipe_init(0, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 8) == RLGD_ERR_NULL);
     CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 7) == RLGD_ERR_RANGE);
