@@ -32,6 +32,10 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   # -fno-math-errno lets sqrt and friends vectorise; no -ffast-math: results stay IEEE.
   set(RLGD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
   set(RLGD_OPT -O3 -fno-math-errno)
+  # kalman-iq's block form keeps its state in scalar variables (registers); the straight-line
+  # vectoriser packs them into vectors and back, with spills, at a 1.3x cost in float
+  set_source_files_properties(rlgd_iqkf.c PROPERTIES COMPILE_OPTIONS
+                              "$<$<CONFIG:Release>:-fno-tree-slp-vectorize>")
 endif()
 
 if(RLGD_SANITIZE)

@@ -501,6 +501,136 @@ static inline void run_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
     *started = st;
 }
 
+/* RLGD_UNLIKELY: the rare branch (without it the compiler may take the calls there for frequent
+ * and keep the state in memory around them: no register survives a call). */
+#if defined(__GNUC__) || defined(__clang__)
+#define RLGD_SPECIALISE static inline __attribute__((always_inline))
+#define RLGD_UNLIKELY(c) __builtin_expect(!!(c), 0)
+#else
+#define RLGD_SPECIALISE static inline
+#define RLGD_UNLIKELY(c) (c)
+#endif
+
+/* The largest finite rlgd_real: |v| <= it is isfinite(v). */
+#ifdef RLGD_USE_FLOAT
+#define RLGD_REAL_LARGEST FLT_MAX
+#else
+#define RLGD_REAL_LARGEST DBL_MAX
+#endif
+
+/* u + i v <- (c + i s)(u + i v): predict()'s rotation, on two variables. */
+static inline void rotate(rlgd_real *u, rlgd_real *v, rlgd_real c, rlgd_real s)
+{
+    const rlgd_real a = *u, b = *v;
+    *u = c * a - s * b;
+    *v = s * a + c * b;
+}
+
+/* run_counts for body order 4 and NT = 0 .. 4 tones with every state in a variable of its own,
+ * so that the state stays in registers from sample to sample (an array of them goes through memory
+ * whatever the compiler's unrolling, and a 16-byte store read back as two 8-byte halves stalls):
+ * predict(), update() and dither_of() written out, the same operations in the same order (the C
+ * test checks the bits against rlgd_iqkf_step). Tone h's variables are indexed by constants only
+ * (TONES below), which the compiler turns into registers too. */
+RLGD_SPECIALISE void run_jerk(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlgd_count *last,
+                              int *started, double *zero_lag, double *stripped, double *phasor,
+                              const int NT)
+{
+    const int track_on = kf->track_gain > 0, block = kf->config.track_block;
+    const rlgd_real *K = kf->gain;
+    const rlgd_real k0 = K[0], k1 = K[1], k2 = K[2], k3 = K[3], k4 = K[4], k5 = K[5], k6 = K[6],
+                    k7 = K[7];
+    rlgd_real kI[4] = {0, 0, 0, 0}, kQ[4] = {0, 0, 0, 0}, c[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
+    rlgd_real tI[4] = {0, 0, 0, 0}, tQ[4] = {0, 0, 0, 0};
+    rlgd_real x0, x1, x2, x3, pI, pQ, dI, dQ, c0, s0;
+    rlgd_count prev = *last;
+    int st = *started, count = kf->count;
+    int64_t k;
+#define TONES(DO) do { if (NT > 0) DO(0); if (NT > 1) DO(1); if (NT > 2) DO(2); if (NT > 3) DO(3); } while (0)
+#define GAIN(h) (kI[h] = K[8 + 2 * (h)], kQ[h] = K[9 + 2 * (h)])
+#define LOAD_TONE(h) (tI[h] = kf->x[8 + 2 * (h)], tQ[h] = kf->x[9 + 2 * (h)], \
+                      c[h] = kf->rot[1 + (h)][0], s[h] = kf->rot[1 + (h)][1])
+#define STORE_TONE(h) (kf->x[8 + 2 * (h)] = tI[h], kf->x[9 + 2 * (h)] = tQ[h])
+#define LOAD() do { x0 = kf->x[0]; x1 = kf->x[1]; x2 = kf->x[2]; x3 = kf->x[3]; pI = kf->x[4];  \
+                    pQ = kf->x[5]; dI = kf->x[6]; dQ = kf->x[7]; c0 = kf->rot[0][0];         \
+                    s0 = kf->rot[0][1]; TONES(LOAD_TONE); } while (0)
+#define STORE() do { kf->x[0] = x0; kf->x[1] = x1; kf->x[2] = x2; kf->x[3] = x3; kf->x[4] = pI; \
+                     kf->x[5] = pQ; kf->x[6] = dI; kf->x[7] = dQ; TONES(STORE_TONE); } while (0)
+#define PREDICT_TONE(h) (rotate(&tI[h], &tQ[h], c[h], s[h]), e -= tI[h])
+#define UPDATE_TONE(h) (tI[h] += kI[h] * e, tQ[h] += kQ[h] * e)
+#define DITHER_TONE(h) (d += tI[h])
+    TONES(GAIN);
+    LOAD();
+    for (k = 0; k < n; ++k) {
+        const double origin = (double)z[k];
+        const rlgd_real dz = st ? (rlgd_real)rlgd_count_diff(z[k], prev) : 0;
+        rlgd_real e, d, zl, a, b;
+        int sane;
+        prev = z[k];
+        st = 1;
+        /* predict() */
+        x0 -= dz;
+        x0 += x1 + RLGD_R(0.5) * x2 + x3 * (RLGD_R(1.0) / RLGD_R(6.0));
+        x1 += x2 + RLGD_R(0.5) * x3;
+        x2 += x3;
+        a = pI + dI;
+        b = pQ + dQ;
+        pI = c0 * a - s0 * b;
+        pQ = s0 * a + c0 * b;
+        rotate(&dI, &dQ, c0, s0);
+        e = -(x0 + pI);
+        TONES(PREDICT_TONE);
+        /* update() */
+        x0 += k0 * e;
+        x1 += k1 * e;
+        x2 += k2 * e;
+        x3 += k3 * e;
+        pI += k4 * e;
+        pQ += k5 * e;
+        dI += k6 * e;
+        dQ += k7 * e;
+        TONES(UPDATE_TONE);
+        /* dither_of() */
+        d = pI;
+        TONES(DITHER_TONE);
+        zl = x0;
+        /* blown_up() and the tracker's turn, in one branch (& not &&: comparisons, no jumps) */
+        sane = (RLGD_FABS(x0) <= (rlgd_real)RLGD_DITHER_LIMIT) &
+               (RLGD_FABS(d) <= (rlgd_real)RLGD_DITHER_LIMIT) & (RLGD_FABS(x1) <= RLGD_REAL_LARGEST);
+        if (RLGD_UNLIKELY((sane == 0) | (track_on & (++count >= block)))) {
+            /* rare: on the object, as rlgd_iqkf_step, then back */
+            STORE();
+            if (!sane) {
+                recover(kf);
+                zl = d = 0;
+            } else {
+                track(kf);
+            }
+            count = kf->count = 0;
+            LOAD();
+        }
+        if (zero_lag) zero_lag[k] = origin + (double)zl;
+        if (stripped) stripped[k] = origin - (double)d;
+        if (phasor) {
+            phasor[2 * k] = (double)pI;
+            phasor[2 * k + 1] = (double)pQ;
+        }
+    }
+    STORE();
+#undef TONES
+#undef GAIN
+#undef LOAD_TONE
+#undef STORE_TONE
+#undef LOAD
+#undef STORE
+#undef PREDICT_TONE
+#undef UPDATE_TONE
+#undef DITHER_TONE
+    kf->count = count;
+    *last = prev;
+    *started = st;
+}
+
 void rlgd_iqkf_process_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlgd_count *last,
                               int *started, double *zero_lag, double *stripped, double *phasor)
 {
@@ -524,13 +654,13 @@ void rlgd_iqkf_process_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
     }
     /* the configurations rlgdemod designs (a jerk body; the 3rd and 5th harmonics, other gyros'
      * dither) specialised; any other with the same code on run-time sizes */
-#define RLGD_IQ_RUN(NB, NT) run_counts(kf, z, n, last, started, zero_lag, stripped, phasor, NB, NT)
-    if (nb == 4 && nt == 0) RLGD_IQ_RUN(4, 0);
-    else if (nb == 4 && nt == 1) RLGD_IQ_RUN(4, 1);
-    else if (nb == 4 && nt == 2) RLGD_IQ_RUN(4, 2);
-    else if (nb == 4 && nt == 3) RLGD_IQ_RUN(4, 3);
-    else if (nb == 4 && nt == 4) RLGD_IQ_RUN(4, 4);
-    else RLGD_IQ_RUN(nb, nt);
+#define RLGD_IQ_RUN(NT) run_jerk(kf, z, n, last, started, zero_lag, stripped, phasor, NT)
+    if (nb == 4 && nt == 0) RLGD_IQ_RUN(0);
+    else if (nb == 4 && nt == 1) RLGD_IQ_RUN(1);
+    else if (nb == 4 && nt == 2) RLGD_IQ_RUN(2);
+    else if (nb == 4 && nt == 3) RLGD_IQ_RUN(3);
+    else if (nb == 4 && nt == 4) RLGD_IQ_RUN(4);
+    else run_counts(kf, z, n, last, started, zero_lag, stripped, phasor, nb, nt);
 #undef RLGD_IQ_RUN
 }
 
