@@ -349,10 +349,20 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     rlgd_real *x = kf->x;
     const rlgd_real *K = kf->gain;
     const int nb = kf->config.body_order, n = kf->n;
-    rlgd_real e;
+    const rlgd_real(*rot)[2] = (const rlgd_real(*)[2])kf->rot;
+    const int nt = kf->config.num_tones;
+    rlgd_real e, d;
     int i;
 
-    e = predict(x, (const rlgd_real(*)[2])kf->rot, nb, kf->config.num_tones, dz);
+    /* the designs rlgdemod makes (a jerk body, 0 to 4 tones) with constant sizes: unrolled */
+    switch (nb == 4 ? nt : -1) {
+    case 0: e = predict(x, rot, 4, 0, dz); break;
+    case 1: e = predict(x, rot, 4, 1, dz); break;
+    case 2: e = predict(x, rot, 4, 2, dz); break;
+    case 3: e = predict(x, rot, 4, 3, dz); break;
+    case 4: e = predict(x, rot, 4, 4, dz); break;
+    default: e = predict(x, rot, nb, nt, dz); break;
+    }
     if (kf->agile_on) {
         /* Agility: the innovation against the variance the filter predicts for it. */
         rlgd_real sv = kf->s_quiet;
@@ -429,8 +439,15 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
             return x[0]; /* the tracker waits while agile: p' is not the dither's alone then */
         }
     }
-    update(x, K, kf->n_padded, e);
-    if (blown_up(x, rlgd_iqkf_dither(kf))) {
+    switch (nb == 4 ? nt : -1) {
+    case 0: update(x, K, 8, e); d = dither_of(x, 4, 0); break;
+    case 1: update(x, K, 12, e); d = dither_of(x, 4, 1); break;
+    case 2: update(x, K, 12, e); d = dither_of(x, 4, 2); break;
+    case 3: update(x, K, 16, e); d = dither_of(x, 4, 3); break;
+    case 4: update(x, K, 16, e); d = dither_of(x, 4, 4); break;
+    default: update(x, K, kf->n_padded, e); d = dither_of(x, nb, nt); break;
+    }
+    if (blown_up(x, d)) {
         recover(kf);
         return 0;
     }
