@@ -26,6 +26,30 @@ from bench_common import best_time, synthetic_record
 from rlgdemod.metrics import comparison as cmp
 from rlgdemod.design.filters import design_filters
 from rlgdemod.methods.reference import DEFAULT_KALMAN, zero_latency_reference
+from rlgdemod.methods.registry import AxisContext
+from rlgdemod.api import method_settings
+from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS
+
+
+def guarded_iq_ns(used: dict, fs: float, z: np.ndarray, repeat: int) -> float:
+    """kalman-iq's C core as demodulate runs it (with the yardstick FIR and the guard), built from
+    a result's settings as cmp.cost_core builds the bare estimator: best ns per sample."""
+    spec = rlgdemod.methods.registry.get("kalman-iq")
+    s = cmp._settings_as_used(spec, used)
+    design = design_filters(fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS})
+    m = min(z.size, cmp.COST_SAMPLES)
+    ctx = AxisContext(fs=fs, design=design, settings={**design.settings,
+                                                      **method_settings(spec, s, 0)},
+                      precision=used["precision"], fir_combination=False, pickoff=False,
+                      yardstick=True, first_chunk=z[:m])
+    core = spec.build(ctx)
+    zz = np.ascontiguousarray(z[:m])
+    out = [np.empty(m), np.empty(m), np.empty(m), np.empty((m, 2))]
+
+    def run():
+        core.reset()
+        core.process(zz, None, *out)
+    return 1e9 * best_time(run, 3 * repeat) / m
 
 
 def main() -> None:
@@ -62,6 +86,7 @@ def main() -> None:
     t = best_time(lambda: zero_latency_reference(counts[:m], d.fir_taps, d.bandpass_sos,
                                                  DEFAULT_KALMAN), 1)
     rows.append((f"NumPy reference, whole method ({m} samples)", m / t))
+    beside = []  # (label, double, float, lfilter) samples/s, for the second table
     for label in list(cmp.DEFAULT_ROWS) + ["lms/pickoff", "rls/pickoff", "kalman/pickoff"]:
         method, zero_lag, with_pickoff = cmp.parse_label(label)
         spec = rlgdemod.methods.registry.get(method)
@@ -79,6 +104,17 @@ def main() -> None:
         # lfilter again beside each method's pair: the machine is shared, its speed drifts
         t = best_time(lambda: sig.lfilter(d.fir_taps, [1.0], x[:cmp.COST_SAMPLES]), args.repeat)
         rows.append(("  scipy.signal.lfilter, same run", min(n, cmp.COST_SAMPLES) / t))
+        beside.append((label, rows[-3][1], rows[-2][1], rows[-1][1]))
+    # kalman-iq as rlgdemod runs it: estimator + yardstick FIR + guard (agility on), C alone
+    rates = []
+    for prec in ("double", "float"):
+        used = rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method="kalman-iq",
+                                   precision=prec, dither_hz=343.0, tune=False).settings[0]
+        rates.append(1e9 / guarded_iq_ns(used, fs, counts, args.repeat))
+        rows.append((f"C core, guarded pipeline: kalman-iq, {prec}", rates[-1]))
+    t = best_time(lambda: sig.lfilter(d.fir_taps, [1.0], x[:cmp.COST_SAMPLES]), args.repeat)
+    rows.append(("  scipy.signal.lfilter, same run", min(n, cmp.COST_SAMPLES) / t))
+    beside.append(("kalman-iq, guarded pipeline", rates[0], rates[1], rows[-1][1]))
     c_rate = rows[0][1]
     print("load average (1, 5, 15 min):", " ".join(f"{v:.2f}" for v in os.getloadavg()),
           f"on {os.cpu_count()} CPUs")
@@ -88,6 +124,14 @@ def main() -> None:
     # (the "C core alone" rows time at most compare.COST_SAMPLES samples, best of 3 inside)
     for name, rate in rows:
         print(f"{name:<50} {rate:>14,.0f} {c_rate / rate:>18.2f}")
+    print()
+    print("C core alone beside scipy.signal.lfilter on the same 81 taps (FIR only), timed right after "
+          "each pair; M samples/s")
+    print(f"{'method':<28} {'double':>8} {'float':>8} {'float/double':>13} {'lfilter':>8} "
+          f"{'double/lfilter':>15} {'float/lfilter':>14}")
+    for label, dbl, flt, lf in beside:
+        print(f"{label:<28} {dbl / 1e6:>8.1f} {flt / 1e6:>8.1f} {flt / dbl:>13.2f} {lf / 1e6:>8.1f} "
+              f"{dbl / lf:>15.2f} {flt / lf:>14.2f}")
 
 
 if __name__ == "__main__":
