@@ -30,12 +30,11 @@ set(RLGD_HEADERS
 
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   # -fno-math-errno lets sqrt and friends vectorise; no -ffast-math: results stay IEEE.
+  # -fno-tree-slp-vectorize: the straight-line vectoriser packs the per-sample recursions' scalars
+  # into vectors and back (shuffles, spills, a 16-byte store read back in halves), which cost
+  # instructions in every method and most in float; loops (the FIR's taps) still vectorise.
   set(RLGD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
-  set(RLGD_OPT -O3 -fno-math-errno)
-  # kalman-iq's block form keeps its state in scalar variables (registers); the straight-line
-  # vectoriser packs them into vectors and back, with spills, at a 1.3x cost in float
-  set_source_files_properties(rlgd_iqkf.c PROPERTIES COMPILE_OPTIONS
-                              "$<$<CONFIG:Release>:-fno-tree-slp-vectorize>")
+  set(RLGD_OPT -O3 -fno-math-errno -fno-tree-slp-vectorize)
 endif()
 
 if(RLGD_SANITIZE)

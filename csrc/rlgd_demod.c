@@ -221,7 +221,14 @@ static rlgd_real fir_of_dither(rlgd_demod *p, rlgd_real d)
     return acc0 + acc1;
 }
 
-void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_output *out)
+/* rlgd_demod_step's body, inlined into the block form's loop too (its outputs then stay in
+ * registers instead of going through the output struct, and the per-method branches are
+ * predicted per loop). */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline void demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
+                              rlgd_demod_output *out)
 {
     const int m = p->config.method;
     const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;
@@ -295,6 +302,11 @@ void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_
     out->fir = centre + low;
 }
 
+void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_output *out)
+{
+    demod_step(p, z, pickoff, out);
+}
+
 void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickoff, int64_t n,
                         double *zero_lag, double *fir, double *stripped, double *gains)
 {
@@ -312,7 +324,7 @@ void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickof
     }
     for (i = 0; i < n; ++i) {
         const double origin = (double)z[i];
-        rlgd_demod_step(p, z[i], pickoff ? (rlgd_real)pickoff[i] : 0, &o);
+        demod_step(p, z[i], pickoff ? (rlgd_real)pickoff[i] : 0, &o);
         if (zero_lag) zero_lag[i] = origin + (double)o.zero_lag;
         if (fir) fir[i] = p->use_fir ? origin + (double)o.fir : (double)NAN;
         if (stripped) stripped[i] = origin + (double)o.stripped;
