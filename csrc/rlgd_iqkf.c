@@ -344,7 +344,11 @@ static void recover(rlgd_iqkf *kf)
     kf->recoveries = m + 1;
 }
 
-rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
+/* rlgd_iqkf_step's body, inlined into rlgd_iqpipe_step too (no call per sample there). */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
 {
     rlgd_real *x = kf->x;
     const rlgd_real *K = kf->gain;
@@ -459,9 +463,19 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     return x[0];
 }
 
+rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz) { return iqkf_step(kf, dz); }
+
 rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf)
 {
-    return dither_of(kf->x, kf->config.body_order, kf->config.num_tones);
+    const int nb = kf->config.body_order, nt = kf->config.num_tones;
+    switch (nb == 4 ? nt : -1) { /* constant sizes for the designs rlgdemod makes: unrolled */
+    case 0: return dither_of(kf->x, 4, 0);
+    case 1: return dither_of(kf->x, 4, 1);
+    case 2: return dither_of(kf->x, 4, 2);
+    case 3: return dither_of(kf->x, 4, 3);
+    case 4: return dither_of(kf->x, 4, 4);
+    default: return dither_of(kf->x, nb, nt);
+    }
 }
 
 /* rlgd_iqkf_process_counts for body order nb and nt tones, with the state, gains and rotations
@@ -681,12 +695,11 @@ void rlgd_iqkf_process_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
 #undef RLGD_IQ_RUN
 }
 
-rlgd_real rlgd_iqkf_predict_dz(const rlgd_iqkf *kf)
+/* H F x for nb body states and nt tones (rlgd_iqkf_predict_dz), inlined with constant sizes. */
+static inline rlgd_real predicted_dz(const rlgd_real *x, const rlgd_real (*rot)[2], int nb, int nt)
 {
-    const rlgd_real *x = kf->x;
-    const int nb = kf->config.body_order;
     rlgd_real z, c, s;
-    int i, h;
+    int h;
     /* the body's Taylor step of the angle (relative to the last count), as rlgd_iqkf_step's */
     if (nb == 4)
         z = x[0] + x[1] + (rlgd_real)0.5 * x[2] + x[3] * (rlgd_real)(1.0 / 6.0);
@@ -694,12 +707,27 @@ rlgd_real rlgd_iqkf_predict_dz(const rlgd_iqkf *kf)
         z = x[0] + x[1] + (rlgd_real)0.5 * x[2];
     else
         z = x[0] + x[1];
-    c = kf->rot[0][0];
-    s = kf->rot[0][1];
+    c = rot[0][0];
+    s = rot[0][1];
     z += c * (x[nb] + x[nb + 2]) - s * (x[nb + 1] + x[nb + 3]); /* Re R (p + p') */
-    for (h = 0, i = kf->itone; i < kf->n; ++h, i += 2)
-        z += kf->rot[1 + h][0] * x[i] - kf->rot[1 + h][1] * x[i + 1];
+    for (h = 0; h < nt; ++h)
+        z += rot[1 + h][0] * x[nb + 4 + 2 * h] - rot[1 + h][1] * x[nb + 5 + 2 * h];
     return z;
+}
+
+rlgd_real rlgd_iqkf_predict_dz(const rlgd_iqkf *kf)
+{
+    const rlgd_real *x = kf->x;
+    const rlgd_real(*rot)[2] = (const rlgd_real(*)[2])kf->rot;
+    const int nb = kf->config.body_order, nt = kf->config.num_tones;
+    switch (nb == 4 ? nt : -1) {
+    case 0: return predicted_dz(x, rot, 4, 0);
+    case 1: return predicted_dz(x, rot, 4, 1);
+    case 2: return predicted_dz(x, rot, 4, 2);
+    case 3: return predicted_dz(x, rot, 4, 3);
+    case 4: return predicted_dz(x, rot, 4, 4);
+    default: return predicted_dz(x, rot, nb, nt);
+    }
 }
 
 /* --------------------------------------------------------------------------------------------- */
@@ -754,7 +782,7 @@ void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
 {
     const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;
     const rlgd_real low = rlgd_fir_step(&p->fir, z); /* L(k) - Z(k-D) */
-    const rlgd_real zl = rlgd_iqkf_step(&p->kf, dz);
+    const rlgd_real zl = iqkf_step(&p->kf, dz);
     const int nb = p->kf.config.body_order;
     rlgd_recovery_log_step(&p->recovery_log, p->kf.recoveries);
     p->last = z;
