@@ -662,6 +662,12 @@ RLGD_SPECIALISE void run_jerk(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
     *started = st;
 }
 
+/* Also compiled for AVX2 where GCC can (as rlgd_fir_step, rlgd_fir.c): its three-operand
+ * instructions spare the register copies of SSE2's two-operand ones; the same bits. */
+#if defined(__x86_64__) && defined(__ELF__) && !defined(RLGD_NO_MULTIVERSION) &&                 \
+    defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 6
+__attribute__((target_clones("avx2", "default")))
+#endif
 void rlgd_iqkf_process_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlgd_count *last,
                               int *started, double *zero_lag, double *stripped, double *phasor)
 {
