@@ -44,8 +44,9 @@ def callgrind(cmd: list[str], toggle: str, work: Path, breakdown: int = 0) -> in
     """Instructions collected inside ``toggle``; with ``breakdown`` (the samples) also prints each
     function's inclusive instructions per sample."""
     out = work / "cg.out"
+    # toggle*: also the function's clones (rlgd_*_process.avx2, RLGD_X86_CLONES in rlgd_types.h)
     r = subprocess.run(["valgrind", "--tool=callgrind", "--collect-atstart=no",
-                        f"--toggle-collect={toggle}", f"--callgrind-out-file={out}", *cmd],
+                        f"--toggle-collect={toggle}*", f"--callgrind-out-file={out}", *cmd],
                        capture_output=True, text=True, check=True)
     m = re.search(r"Collected : (\d+)", r.stderr)
     if not m:
@@ -54,7 +55,7 @@ def callgrind(cmd: list[str], toggle: str, work: Path, breakdown: int = 0) -> in
         ann = subprocess.run(["callgrind_annotate", "--inclusive=yes", str(out)],
                              capture_output=True, text=True, check=True).stdout
         for line in ann.splitlines():
-            f = re.match(r"\s*([\d,]+)\s+\([^)]*\)\s+\S*:(rlgd_\w+|\w+)", line)
+            f = re.match(r"\s*([\d,]+)\s+\([^)]*\)\s+\S*:(rlgd_[\w.]+|[\w.]+)", line)
             if f and f.group(2).startswith(("rlgd_", "guarded", "iqpipe", "learn", "age_",
                                              "track", "refresh", "pipeline_", "demod_")):
                 print(f"    {f.group(2):<34} {int(f.group(1).replace(',', '')) / breakdown:8.1f}")

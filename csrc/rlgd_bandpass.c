@@ -66,6 +66,7 @@ void rlgd_bandpass_reset(rlgd_bandpass *bp)
     bp->last = 0;
 }
 
+RLGD_X86_CLONES /* rlgd_types.h */
 rlgd_real rlgd_bandpass_step_increment(rlgd_bandpass *bp, rlgd_real dx)
 {
     rlgd_real v = dx;

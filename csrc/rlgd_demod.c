@@ -302,11 +302,13 @@ static inline void demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
     out->fir = centre + low;
 }
 
+RLGD_X86_CLONES /* rlgd_types.h */
 void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_output *out)
 {
     demod_step(p, z, pickoff, out);
 }
 
+RLGD_X86_CLONES /* rlgd_types.h */
 void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickoff, int64_t n,
                         double *zero_lag, double *fir, double *stripped, double *gains)
 {

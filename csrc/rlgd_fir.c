@@ -48,15 +48,8 @@ static void rebase(rlgd_fir *fir, rlgd_count x)
     fir->base = x;
 }
 
-/* On x86-64 with GCC and ELF (ifunc), the step is also compiled for AVX2, chosen at load time on
- * a CPU that has it: the same operations in the same order (no FMA: the results are the same
- * bits), the taps' loop four doubles or eight floats at a time instead of SSE2's two or four.
- * Not with clang (14 leaves the static library's symbol undefined); RLGD_NO_MULTIVERSION turns
- * it off. */
-#if defined(__x86_64__) && defined(__ELF__) && !defined(RLGD_NO_MULTIVERSION) &&                 \
-    defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 6
-__attribute__((target_clones("avx2", "default")))
-#endif
+/* RLGD_X86_CLONES (rlgd_types.h): the taps' loop four doubles or eight floats at a time. */
+RLGD_X86_CLONES
 rlgd_real rlgd_fir_step(rlgd_fir *fir, rlgd_count x)
 {
     const int n = fir->num_taps;

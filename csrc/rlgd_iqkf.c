@@ -463,7 +463,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     return x[0];
 }
 
-rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz) { return iqkf_step(kf, dz); }
+RLGD_X86_CLONES rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz) { return iqkf_step(kf, dz); }
 
 rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf)
 {
@@ -662,12 +662,7 @@ RLGD_SPECIALISE void run_jerk(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
     *started = st;
 }
 
-/* Also compiled for AVX2 where GCC can (as rlgd_fir_step, rlgd_fir.c): its three-operand
- * instructions spare the register copies of SSE2's two-operand ones; the same bits. */
-#if defined(__x86_64__) && defined(__ELF__) && !defined(RLGD_NO_MULTIVERSION) &&                 \
-    defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 6
-__attribute__((target_clones("avx2", "default")))
-#endif
+RLGD_X86_CLONES /* rlgd_types.h */
 void rlgd_iqkf_process_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlgd_count *last,
                               int *started, double *zero_lag, double *stripped, double *phasor)
 {
@@ -721,7 +716,7 @@ static inline rlgd_real predicted_dz(const rlgd_real *x, const rlgd_real (*rot)[
     return z;
 }
 
-rlgd_real rlgd_iqkf_predict_dz(const rlgd_iqkf *kf)
+RLGD_X86_CLONES rlgd_real rlgd_iqkf_predict_dz(const rlgd_iqkf *kf)
 {
     const rlgd_real *x = kf->x;
     const rlgd_real(*rot)[2] = (const rlgd_real(*)[2])kf->rot;
@@ -784,7 +779,7 @@ int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p) { return p->kf.agile_even
 int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p) { return p->kf.agile_samples; }
 int64_t rlgd_iqpipe_agile_aborts(const rlgd_iqpipe *p) { return p->kf.agile_aborts; }
 
-void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
+RLGD_X86_CLONES void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
 {
     const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;
     const rlgd_real low = rlgd_fir_step(&p->fir, z); /* L(k) - Z(k-D) */

@@ -60,6 +60,7 @@ void rlgd_kalman_reset(rlgd_kalman *kf)
     kf->recoveries = 0;
 }
 
+RLGD_X86_CLONES /* rlgd_types.h */
 rlgd_real rlgd_kalman_step(rlgd_kalman *kf, rlgd_real y0, rlgd_real y1, rlgd_real dz)
 {
     rlgd_real *P = kf->P;

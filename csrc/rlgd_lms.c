@@ -28,6 +28,7 @@ void rlgd_lms_reset(rlgd_lms *s)
     rlgd_hp_regressor_reset(&s->hp);
 }
 
+RLGD_X86_CLONES /* rlgd_types.h */
 rlgd_real rlgd_lms_step(rlgd_lms *s, rlgd_real a, rlgd_real dz)
 {
     const rlgd_real mu = s->mu;

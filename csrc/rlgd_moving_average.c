@@ -36,6 +36,7 @@ static rlgd_count back(const rlgd_moving_average *m, int j)
     return m->ring[i];
 }
 
+RLGD_X86_CLONES /* rlgd_types.h */
 rlgd_real rlgd_moving_average_step(rlgd_moving_average *m, rlgd_count z)
 {
     const int n = m->n;

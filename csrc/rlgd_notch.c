@@ -52,6 +52,7 @@ void rlgd_notch_reset(rlgd_notch *s)
     s->recoveries = 0;
 }
 
+RLGD_X86_CLONES /* rlgd_types.h */
 rlgd_real rlgd_notch_step(rlgd_notch *s, rlgd_real dz)
 {
     const rlgd_real rho = s->rho, c = s->c;

@@ -37,6 +37,7 @@ void rlgd_pipeline_recovery_burst(const rlgd_pipeline *p, int64_t *first, int64_
     *last = p->recovery_log.burst_last;
 }
 
+RLGD_X86_CLONES /* rlgd_types.h */
 void rlgd_pipeline_step(rlgd_pipeline *p, rlgd_count z, rlgd_pipeline_output *out)
 {
     const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;

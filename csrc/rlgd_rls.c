@@ -38,6 +38,7 @@ void rlgd_rls_reset(rlgd_rls *s)
     rlgd_hp_regressor_reset(&s->hp);
 }
 
+RLGD_X86_CLONES /* rlgd_types.h */
 rlgd_real rlgd_rls_step(rlgd_rls *s, rlgd_real a, rlgd_real dz)
 {
     const rlgd_real lambda = s->lambda;

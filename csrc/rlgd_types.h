@@ -156,6 +156,20 @@ typedef char rlgd_capacities_fit_the_build_key
       RLGD_SOS_MAX_SECTIONS < 256 && RLGD_MA_MAX_PERIOD > 0 && RLGD_MA_MAX_PERIOD < 1048576 &&
       RLGD_IQ_MAX_TONES >= 0 && RLGD_IQ_MAX_TONES < 256) ? 1 : -1];
 
+#ifdef RLGD_BUILDING_CORE
+/* The core's own (not for callers): a per-sample function also compiled for AVX2, chosen at load
+ * time on a CPU that has it (GCC's target_clones, x86-64 ELF). AVX2's three-operand instructions
+ * spare SSE2's register copies and its loops run twice as wide; no FMA, so the results are the
+ * same bits. Not with clang (14 leaves such a symbol undefined in a static library); off with
+ * -DRLGD_NO_MULTIVERSION. */
+#if defined(__x86_64__) && defined(__ELF__) && !defined(RLGD_NO_MULTIVERSION) &&                 \
+    defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 6
+#define RLGD_X86_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define RLGD_X86_CLONES
+#endif
+#endif
+
 /* Values held relative to a moving integer origin are re-based once they drift this far from it,
  * so that they stay exact integers in a float (2^24) with room for a window's worth of motion. */
 #define RLGD_REBASE_LIMIT 1048576 /* 2^20 pulses */
