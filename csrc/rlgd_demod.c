@@ -201,7 +201,15 @@ static rlgd_real fir_of_dither(rlgd_demod *p, rlgd_real d)
         const int half = p->fir.delay;
         const rlgd_real *r = &w[n - 1];
         rlgd_real acc2 = 0, acc3 = 0;
-        for (j = 0; j + 3 < half; j += 4) {
+        j = 0;
+        if (half >= 4) { /* r[0] is d, just stored: from the register, as rlgd_fir_step does */
+            acc0 += p->fir.taps[0] * (w[0] + d);
+            acc1 += p->fir.taps[1] * (w[1] + r[-1]);
+            acc2 += p->fir.taps[2] * (w[2] + r[-2]);
+            acc3 += p->fir.taps[3] * (w[3] + r[-3]);
+            j = 4;
+        }
+        for (; j + 3 < half; j += 4) {
             acc0 += p->fir.taps[j] * (w[j] + r[-j]);
             acc1 += p->fir.taps[j + 1] * (w[j + 1] + r[-j - 1]);
             acc2 += p->fir.taps[j + 2] * (w[j + 2] + r[-j - 2]);
