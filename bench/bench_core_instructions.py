@@ -33,9 +33,12 @@ import sys
 import tempfile
 from pathlib import Path
 
-from bench_common import synthetic_record
+from bench_common import guarded_iq_core, synthetic_record
 
 ROOT = Path(__file__).resolve().parent
+#: the last row: kalman-iq's core as demodulate runs it (estimator + yardstick FIR + guard), whose
+#: "alone" column is rlgd_iqpipe_process and "guarded" column rlgd_guard_iqpipe_process
+GUARDED_IQ = "kalman-iq/pipeline"
 KINDS = {"Demod": ("demod", "rlgd_demod_process"), "IQPipeline": ("iqpipe", "rlgd_iqpipe_process"),
          "Pipeline": ("pipeline", "rlgd_pipeline_process")}
 
@@ -82,7 +85,7 @@ def core_rows(labels, n: int, work: Path, exe: Path, breakdown: bool = False):
     counts[:n].tofile(zfile)
     pickoff[:n].tofile(pfile)
     for label in labels:
-        method, zero_lag, with_pickoff = cmp.parse_label(label)
+        method, zero_lag, with_pickoff = cmp.parse_label(label.replace("/pipeline", ""))
         spec = reg.get(method)
         zl = spec.fir_combination_default if zero_lag is None else zero_lag
         pk = pickoff if with_pickoff else None
@@ -91,7 +94,8 @@ def core_rows(labels, n: int, work: Path, exe: Path, breakdown: bool = False):
             used = rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method=method, fir_combination=zl,
                                        pickoff=None if pk is None else pk[:cmp.COST_SAMPLES],
                                        dither_hz=343.0, precision=prec).settings[0]
-            core = cmp.cost_core(method, used, fs, pk, counts)
+            core = (guarded_iq_core(used, fs, counts[:cmp.COST_SAMPLES]) if label == GUARDED_IQ
+                    else cmp.cost_core(method, used, fs, pk, counts))
             obj = getattr(core, "_p", core)
             kind, fn = KINDS[type(obj).__name__]
             sfile, gfile = work / "state.bin", work / "guard.bin"
@@ -128,7 +132,7 @@ def main() -> None:
     from rlgdemod.metrics import comparison as cmp
 
     labels = (a.methods.split(",") if a.methods else
-              list(cmp.DEFAULT_ROWS) + ["lms/pickoff", "rls/pickoff", "kalman/pickoff"])
+              list(cmp.DEFAULT_ROWS) + ["lms/pickoff", "rls/pickoff", "kalman/pickoff", GUARDED_IQ])
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
         exe = driver(work)

@@ -22,27 +22,17 @@ import scipy.signal as sig
 
 import rlgdemod
 import rlgdemod.methods.registry
-from bench_common import best_time, synthetic_record
+from bench_common import best_time, guarded_iq_core, synthetic_record
 from rlgdemod.metrics import comparison as cmp
 from rlgdemod.design.filters import design_filters
 from rlgdemod.methods.reference import DEFAULT_KALMAN, zero_latency_reference
-from rlgdemod.methods.registry import AxisContext
-from rlgdemod.api import method_settings
-from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS
 
 
 def guarded_iq_ns(used: dict, fs: float, z: np.ndarray, repeat: int) -> float:
-    """kalman-iq's C core as demodulate runs it (with the yardstick FIR and the guard), built from
-    a result's settings as cmp.cost_core builds the bare estimator: best ns per sample."""
-    spec = rlgdemod.methods.registry.get("kalman-iq")
-    s = cmp._settings_as_used(spec, used)
-    design = design_filters(fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS})
+    """kalman-iq's C core as demodulate runs it (bench_common.guarded_iq_core): best ns per
+    sample over z[:COST_SAMPLES]."""
     m = min(z.size, cmp.COST_SAMPLES)
-    ctx = AxisContext(fs=fs, design=design, settings={**design.settings,
-                                                      **method_settings(spec, s, 0)},
-                      precision=used["precision"], fir_combination=False, pickoff=False,
-                      yardstick=True, first_chunk=z[:m])
-    core = spec.build(ctx)
+    core = guarded_iq_core(used, fs, z[:m])
     zz = np.ascontiguousarray(z[:m])
     out = [np.empty(m), np.empty(m), np.empty(m), np.empty((m, 2))]
 
