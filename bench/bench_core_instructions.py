@@ -33,7 +33,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-from bench_common import guarded_iq_core, synthetic_record
+from bench_common import synthetic_record
+from bench_pipeline import guarded_iq_core
 
 ROOT = Path(__file__).resolve().parent
 #: the last row: kalman-iq's core as demodulate runs it (estimator + yardstick FIR + guard), whose

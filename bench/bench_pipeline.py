@@ -22,15 +22,31 @@ import scipy.signal as sig
 
 import rlgdemod
 import rlgdemod.methods.registry
-from bench_common import best_time, guarded_iq_core, synthetic_record
+from bench_common import best_time, synthetic_record
+from rlgdemod.api import method_settings
+from rlgdemod.design.filters import DEFAULT_FILTER_SETTINGS, design_filters
 from rlgdemod.metrics import comparison as cmp
-from rlgdemod.design.filters import design_filters
 from rlgdemod.methods.reference import DEFAULT_KALMAN, zero_latency_reference
 
 
+def guarded_iq_core(used: dict, fs: float, first_chunk: np.ndarray):
+    """kalman-iq's C core as demodulate runs it: the estimator, the yardstick FIR and the
+    read-error guard (with agility), built from a result's ``settings[0]`` (``used``) as
+    rlgdemod.metrics.comparison.cost_core builds the bare estimator (which leaves the FIR and the
+    guard out)."""
+    spec = rlgdemod.methods.registry.get("kalman-iq")
+    s = cmp._settings_as_used(spec, used)
+    design = design_filters(fs, **{k: s[k] for k in DEFAULT_FILTER_SETTINGS})
+    ctx = rlgdemod.methods.registry.AxisContext(
+        fs=fs, design=design, settings={**design.settings, **method_settings(spec, s, 0)},
+        precision=used["precision"], fir_combination=False, pickoff=False, yardstick=True,
+        first_chunk=first_chunk)
+    return spec.build(ctx)
+
+
 def guarded_iq_ns(used: dict, fs: float, z: np.ndarray, repeat: int) -> float:
-    """kalman-iq's C core as demodulate runs it (bench_common.guarded_iq_core): best ns per
-    sample over z[:COST_SAMPLES]."""
+    """kalman-iq's C core as demodulate runs it (guarded_iq_core): best ns per sample over
+    z[:COST_SAMPLES]."""
     m = min(z.size, cmp.COST_SAMPLES)
     core = guarded_iq_core(used, fs, z[:m])
     zz = np.ascontiguousarray(z[:m])
