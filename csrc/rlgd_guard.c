@@ -22,6 +22,17 @@ const rlgd_guard_config rlgd_guard_default_config = {0.35, 7.0, 2.4, 4000.0, 400
  * slip, slips scenario, seed 3). */
 #define JUMP_CONFIRMATIONS 1
 #define SHORT_SAMPLES 16.0
+/* The step detector (rlgd_guard.h, STEP). A candidate opens at an innovation beyond
+ * STEP_OPEN_SIGMA running RMS (the innovations' own, not floored at the design's std: a tuned loose
+ * dither model's innovations are about half its design's std) and at least STEP_OPEN_FLOOR pulses. It
+ * is a slip when the samples after the onset show the step at STEP_Z RMS or more and the window's
+ * innovations less the step's signature have a mean square of at most STEP_CHI variances. */
+#define STEP_OPEN_SIGMA 3.0
+#define STEP_OPEN_FLOOR 1.5
+#define STEP_Z 4.0
+#define STEP_CHI 1.6
+/* The free running variance enters innovations clipped at this many of its stds. */
+#define FREE_CLIP_SIGMAS 4.0
 
 static void refresh(rlgd_guard *g);
 
@@ -94,7 +105,37 @@ void rlgd_guard_reset(rlgd_guard *g)
     g->npend = 0;
     g->delayed_offset = 0;
     g->provisional = 0;
+    g->step_open = 0;
+    g->free_var = g->config.sigma * g->config.sigma;
+    g->free_clip = FREE_CLIP_SIGMAS * g->config.sigma;
     if (g->own_predictor) rlgd_iqkf_reset(&g->predictor);
+}
+
+rlgd_status rlgd_guard_set_step(rlgd_guard *g, const double *signature, int window,
+                                int mark_window)
+{
+    int j;
+    double g2 = 0.0;
+    if (g == 0) return RLGD_ERR_NULL;
+    if (window == 0) {
+        g->step_window = 0;
+        g->step_open = 0;
+        return RLGD_OK;
+    }
+    if (signature == 0) return RLGD_ERR_NULL;
+    if (g->own_predictor || window < 2 || window > RLGD_GUARD_MAX_STEP_WINDOW) return RLGD_ERR_RANGE;
+    if (signature[0] != 1.0 || (mark_window != 0 && mark_window != 1)) return RLGD_ERR_RANGE;
+    for (j = 0; j < window; ++j) {
+        if (!(isfinite(signature[j]) && fabs(signature[j]) <= 10.0)) return RLGD_ERR_RANGE;
+        g2 += signature[j] * signature[j];
+    }
+    if (!(g2 > 1.0 + 1e-6)) return RLGD_ERR_RANGE; /* the samples after the onset must show it */
+    for (j = 0; j < window; ++j) g->step_sig[j] = signature[j];
+    g->step_g2 = g2;
+    g->step_window = window;
+    g->step_mark = mark_window;
+    g->step_open = 0;
+    return RLGD_OK;
 }
 
 /* The threshold and the clip from the running variance (kept within its bounds). Refreshed every
@@ -111,6 +152,7 @@ static void refresh(rlgd_guard *g)
     t = g->config.k_sigma * sd;
     g->t = t > g->config.floor ? t : g->config.floor;
     g->clip = CLIP_SIGMAS * sd;
+    g->free_clip = FREE_CLIP_SIGMAS * sqrt(g->free_var);
 }
 
 /* The jumps older than D samples move into the delayed offset. */
@@ -150,7 +192,9 @@ static void push_jump(rlgd_guard *g, int64_t at, int64_t amount)
 static void learn(rlgd_guard *g, double e)
 {
     const double a = fabs(e), c = a > g->clip ? g->clip : a;
+    const double f = a > g->free_clip ? g->free_clip : a;
     g->var += g->var_alpha * (c * c - g->var);
+    g->free_var += g->var_alpha * (f * f - g->free_var);
     g->mean_abs += ((a < g->t ? a : g->t) - g->mean_abs) * (1.0 / SHORT_SAMPLES);
     if (a <= g->t) {
         if (g->quiet < g->config.arm_samples) ++g->quiet;
@@ -165,6 +209,56 @@ static void learn(rlgd_guard *g, double e)
 }
 
 static int64_t round_pulses(double x) { return (int64_t)llround(x); }
+
+/* The step detector on a sample fed as read (fed: Z - O), innovation e. Returns the count to feed
+ * (Z - O with the step once found) and adds its flags. */
+static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
+{
+    const int w = g->step_window;
+    if (g->step_open == 0) {
+        const double sd = sqrt(g->free_var);
+        const double open = STEP_OPEN_SIGMA * sd > STEP_OPEN_FLOOR ? STEP_OPEN_SIGMA * sd
+                                                                   : STEP_OPEN_FLOOR;
+        if (g->armed && fabs(e) > open && fabs(e) <= g->t) {
+            g->step_open = 1;
+            g->step_sum = e; /* step_sig[0] = 1 */
+            g->step_sum2 = e * e;
+            g->step_e0 = e;
+            g->step_sd = sd;
+            g->step_fed[0] = fed;
+            *fl |= RLGD_GUARD_STEP_OPEN;
+        }
+        return fed;
+    }
+    {
+        const int j = g->step_open++;
+        g->step_sum += g->step_sig[j] * e;
+        g->step_sum2 += e * e;
+        g->step_fed[j] = fed;
+        if (g->step_open < w) return fed;
+    }
+    g->step_open = 0;
+    {
+        const double g2 = g->step_g2, g21 = g2 - 1.0, sd2 = g->step_sd * g->step_sd;
+        const double after = g->step_sum - g->step_e0; /* sum_{j>=1} s e */
+        const double m = (double)round_pulses(g->step_sum / g2);
+        const double rest = g->step_sum2 - 2.0 * m * g->step_sum + m * m * g2;
+        int j;
+        if (m == 0.0 || after * m <= 0.0) return fed;
+        if (after * after < STEP_Z * STEP_Z * g21 * sd2) return fed; /* the later samples: noise */
+        if (rest > STEP_CHI * (double)w * sd2) return fed; /* not a step's signature */
+        {
+            const int64_t jump = (int64_t)m;
+            g->offset += jump;
+            g->offset_step = jump;
+            push_jump(g, g->sample - w, jump); /* the onset: W - 1 samples before this one */
+            ++g->jumps;
+            for (j = 0; j < w; ++j) g->step_fed[j] = rlgd_count_add(g->step_fed[j], -jump);
+            *fl |= RLGD_GUARD_STEP_FOUND;
+            return g->step_fed[w - 1];
+        }
+    }
+}
 
 rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz, int *flags)
 {
@@ -186,6 +280,7 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
         learn(g, e);
     } else if (g->held) {
         const int held = g->held;
+        g->step_open = 0;
         g->held = 0;
         const int provisional = g->provisional;
         g->provisional = 0;
@@ -219,12 +314,14 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
         }
     } else if (g->after_gap) { /* the prediction bridged a gap: no test on its first sample */
         g->after_gap = 0;
+        g->step_open = 0;
         learn(g, e);
     } else if (g->armed && fabs(e) > t && fabs(e - g->last_e) > t &&
                fabs(e) > BURST_FACTOR * g->mean_abs) {
         /* a count the model cannot have produced, and a sudden one (the innovation did not build
          * up over the last samples, as it does when motion outruns the model): hold it */
         g->held = 1;
+        g->step_open = 0; /* a candidate's window ends unfound (the spare is the hold's now) */
         g->held_e = e;
         g->held_sum = e;
         ++g->rejected;
@@ -237,9 +334,13 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
         fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
     } else {
         learn(g, e);
+        if (g->step_window) fed = step_watch(g, fed, e, &fl);
     }
     /* the innovation this sample leaves (a held one: none, the state moved on the prediction) */
-    g->last_e = (fl & RLGD_GUARD_HELD) ? 0.0 : (fl & RLGD_GUARD_JUMP) ? e - (double)g->offset_step : e;
+    g->last_e = (fl & RLGD_GUARD_HELD) ? 0.0 : (fl & RLGD_GUARD_JUMP) ? e - (double)g->offset_step
+              : (fl & RLGD_GUARD_STEP_FOUND)
+                  ? e - (double)g->offset_step * g->step_sig[g->step_window - 1]
+                  : e;
     g->last_fed = fed;
     age_jumps(g);
     if (flags) *flags = fl;
@@ -255,6 +356,7 @@ rlgd_count rlgd_guard_bridge(rlgd_guard *g, rlgd_real predicted_dz)
      * the innovations are back within the threshold */
     g->after_gap = 1;
     g->provisional = 0; /* a held run across a gap goes on as held (the spare missed the gap) */
+    g->step_open = 0;
     g->armed = 0;
     g->quiet = 0;
     age_jumps(g);
@@ -315,6 +417,17 @@ static inline void guarded_run(rlgd_guard *g, void *method, size_t size, const i
         if (own)
             rlgd_iqkf_step(predictor, was_started ? (rlgd_real)rlgd_count_diff(fed, before) : 0);
         if (fl & RLGD_GUARD_REPLAY) memcpy(method, spare, size); /* the held samples were motion */
+        if (fl & RLGD_GUARD_STEP_OPEN) memcpy(spare, method, size); /* before this sample */
+        if (fl & RLGD_GUARD_STEP_FOUND) {
+            /* a slip: the copy steps through the window with the counts less the slip, as if the
+             * counter had not slipped, and the method continues from it */
+            for (m = 0; m < g->step_window - 1; ++m)
+                step(io, spare, g->step_fed[m], i, STEP_QUIET, 0.0, 0.0);
+            memcpy(method, spare, size);
+            if (rejected && g->step_mark) /* the window's earlier samples of this block */
+                for (m = i - (g->step_window - 1) < 0 ? 0 : i - (g->step_window - 1); m < i; ++m)
+                    rejected[m] |= 2;
+        }
         if (fl & RLGD_GUARD_PROVISIONAL) {
             /* the spare goes on with the count as read (from the method as it was before the run)
              * and gives this sample's outputs; the method takes the prediction */

@@ -44,6 +44,27 @@
  * keeping its dither phase; after a gap the guard stands down until it is quiet again (what the
  * prediction missed over the gap comes in with the next counts).
  *
+ * STEP                  a slip smaller than T (3-5 pulses inside the innovations of a loose dither
+ *                         model) is not held, and the filter takes it in over many samples. With a
+ *                         step signature set (rlgd_guard_set_step: the innovations the method's
+ *                         steady-state filter gives after a unit step of the counts, s(0) = 1), an
+ *                         innovation beyond max(4 x the innovations' own running RMS, 1.5 pulses)
+ *                         opens a candidate (RLGD_GUARD_STEP_OPEN: the caller keeps a copy of the
+ *                         method as it was before this sample). Over the next W - 1 samples the
+ *                         innovations are correlated with s (the generalized likelihood ratio
+ *                         of a measurement step in a Kalman filter, Willsky and Jones 1976): the
+ *                         step's size m = round(sum s e / sum s^2), accepted when m != 0, the
+ *                         samples after the onset alone show it (sum_{j>=1} s e / sqrt(sum_{j>=1}
+ *                         s^2) of m's sign and at least STEP_Z = 4 running RMS) and what is
+ *                         left once m s is taken out is noise (mean square at most
+ *                         STEP_CHI = 1.6 running variances). Found (RLGD_GUARD_STEP_FOUND):
+ *                         O += m from the onset on, a jump as above, and the caller steps its
+ *                         copy again through the window with the counts less m (step_fed), which
+ *                         is the method as if the counter had not slipped. Until then the outputs
+ *                         are the method's with the counts as read (causal: sample k's output uses
+ *                         samples <= k). A hold, a gap or a release closes a candidate unfound.
+ *                         Cost: nothing but a compare while no candidate is open.
+ *
  * Cost per sample: one prediction (about 20 flops beside kalman-iq), a compare, and for the
  * counters and the offset a few integer operations.
  */
@@ -66,6 +87,11 @@ extern "C" {
  * one sample; the read errors the guard is for are 100 pulses and more. */
 #ifndef RLGD_GUARD_MOTION_PULSES
 #define RLGD_GUARD_MOTION_PULSES 50.0
+#endif
+
+/* The step detector's longest window, samples. */
+#ifndef RLGD_GUARD_MAX_STEP_WINDOW
+#define RLGD_GUARD_MAX_STEP_WINDOW 32
 #endif
 
 /* Jumps remembered for the delayed output (those within the last D samples). */
@@ -95,8 +121,13 @@ enum {
     RLGD_GUARD_BRIDGED = 16,    /* a missing sample (rlgd_guard_bridge) */
     RLGD_GUARD_PROVISIONAL = 32, /* held, and small enough to be motion: the outputs are those of
                                     the method stepped with the count (in the spare copy) */
-    RLGD_GUARD_REPLAY = 64      /* released after provisional samples: the method continues from
+    RLGD_GUARD_REPLAY = 64,     /* released after provisional samples: the method continues from
                                    the spare copy, which was fed their counts */
+    RLGD_GUARD_STEP_OPEN = 128, /* a step candidate opened at this sample: keep a copy of the
+                                   method as it was before this sample's step */
+    RLGD_GUARD_STEP_FOUND = 256 /* the candidate was a slip: the offset moved by it from its onset
+                                   on; step the copy through step_fed[0 .. step_window - 2], then
+                                   this sample's count, and continue from it */
 };
 
 typedef struct {
@@ -127,6 +158,17 @@ typedef struct {
     rlgd_iqkf predictor;       /* for methods without their own (rlgd_guard_init_predictor) */
     int own_predictor;
     int provisional;           /* the held run is provisional: the spare holds the method fed it */
+    /* the step detector (rlgd_guard_set_step; step_window 0: off) */
+    int step_window;           /* W, samples */
+    int step_open;             /* samples of the open candidate seen so far (0: none open) */
+    int step_mark;             /* the block forms mark a found slip's window in `rejected` (2) */
+    double step_sig[RLGD_GUARD_MAX_STEP_WINDOW]; /* the innovations' response to a unit step */
+    double step_g2;            /* sum of step_sig^2 */
+    double step_sum, step_sum2, step_e0, step_sd; /* sum s e, sum e^2, the onset's e, the RMS */
+    rlgd_count step_fed[RLGD_GUARD_MAX_STEP_WINDOW]; /* the counts fed in the window (less the
+                                                        step once found) */
+    double free_var;           /* running innovation variance, not floored at the design's */
+    double free_clip;          /* innovations enter free_var clipped at this, pulses */
     /* the spare copy of the method for provisional samples (the block forms below; a caller that
      * screens with rlgd_guard_screen itself handles RLGD_GUARD_PROVISIONAL its own way) */
     union {
@@ -161,6 +203,17 @@ rlgd_status rlgd_guard_init_predictor_checked(uint64_t build_key, size_t object_
 #endif
 
 void rlgd_guard_reset(rlgd_guard *g);
+
+/* Sets the step detector (STEP above): `signature` the innovations of the method's steady-state
+ * filter after a unit step of the counts from a converged state, signature[0] = 1, `window` of
+ * them (2 .. RLGD_GUARD_MAX_STEP_WINDOW; 0 turns it off). Only for a guard whose prediction is the
+ * method's own (rlgd_guard_init, rlgd_guard_iqpipe_process): the copy it replays is the method.
+ * `mark_window` 1: the block forms also write 2 into `rejected` for the samples of a found slip's
+ * window before its last (their outputs were the method's with the slip: tuning leaves them
+ * unscored, as it does held samples); 0: `rejected` stays 1 for held samples only. Kept across
+ * resets. */
+rlgd_status rlgd_guard_set_step(rlgd_guard *g, const double *signature, int window,
+                                int mark_window);
 
 /* Screens count z, given the predicted increment over the last fed count, pulses. Returns the count
  * to feed the method; *flags (may be NULL) gets the RLGD_GUARD_* flags of this sample. */

@@ -1,7 +1,8 @@
 /* rlgd_guard: validation; a clean record passes untouched (bit for bit); read errors are held and
  * counted, and leave the output as on the clean record; a slip is followed from its second sample
  * on (its first is held); missing
- * samples are bridged; the FIR yardstick of rlgd_demod is protected as well; 2^40 offsets.
+ * samples are bridged; the FIR yardstick of rlgd_demod is protected as well; 2^40 offsets; a slip
+ * below the threshold is found by the step detector and followed as if it had not happened.
  * The kalman-iq gain is rlgd_test_iq_gain8() (rlgd_test.h: 8 states), whose innovation std is
  * 0.534 pulses. */
 #include "rlgd_test.h"
@@ -16,6 +17,7 @@ static rlgd_count z[NSAMP], zbad[NSAMP], zfar[NSAMP], zkept[NSAMP];
 static int64_t gaps[NSAMP];
 static int kept_index[NSAMP];
 static double truth[NSAMP], zl[NSAMP], fir[NSAMP], zl2[NSAMP], fir2[NSAMP];
+static double st[NSAMP], st2[NSAMP], zl3[NSAMP];
 static unsigned char rej[NSAMP];
 
 static rlgd_guard_config guard_config(void)
@@ -211,6 +213,78 @@ int main(void)
         printf("FIR behind the guard: worst difference from the clean record %.3f pulses\n", worst);
         CHECK(rej[7000] == 1 && g.read_errors == 1 && g.rejected == 1);
         CHECK(worst < 0.2);
+    }
+
+    /* the step detector: a slip of 3 pulses at sample 12000, below the threshold (7 x 0.534) */
+    {
+        enum { W = 16, AT = 12000, SLIP = 3 };
+        double sig[W], worst_after = 0, worst_before = 0;
+        const double s_over_r = 0.534 * 0.534 * 12.0;
+        int same = 1, marked = 1, chunks_same = 1, j;
+        const int64_t cuts[4] = {0, AT + 5, AT + 11, NSAMP};
+        for (i = 0; i < NSAMP; ++i) zbad[i] = z[i] + (i >= AT ? SLIP : 0);
+        /* the signature, measured: the unguarded filter's innovations on the slipped counts less
+         * those on the clean ones, per pulse (e = S / r (stripped - zero_lag)) */
+        rlgd_iqpipe_reset(&p);
+        rlgd_iqpipe_process(&p, z, NSAMP, zl, 0, st, 0, 0);
+        rlgd_iqpipe_reset(&p);
+        rlgd_iqpipe_process(&p, zbad, NSAMP, zl3, 0, st2, 0, 0); /* unguarded, slipped */
+        for (j = 0; j < W; ++j)
+            sig[j] = s_over_r * ((st2[AT + j] - zl3[AT + j]) - (st[AT + j] - zl[AT + j])) / SLIP;
+        printf("step signature: %.3f %.3f %.3f %.3f %.3f ...\n", sig[0], sig[1], sig[2], sig[3],
+               sig[4]);
+        CHECK_NEAR(sig[0], 1.0, 1e-3); /* 0.534: the std to 3 digits */
+        sig[0] = 1.0;
+        /* validation */
+        CHECK(rlgd_guard_init(&g, &gc) == RLGD_OK);
+        CHECK(rlgd_guard_set_step(0, sig, W, 0) == RLGD_ERR_NULL);
+        CHECK(rlgd_guard_set_step(&g, 0, W, 0) == RLGD_ERR_NULL);
+        CHECK(rlgd_guard_set_step(&g, sig, 1, 0) == RLGD_ERR_RANGE);
+        CHECK(rlgd_guard_set_step(&g, sig, RLGD_GUARD_MAX_STEP_WINDOW + 1, 0) == RLGD_ERR_RANGE);
+        CHECK(rlgd_guard_set_step(&g, sig, W, 2) == RLGD_ERR_RANGE);
+        sig[0] = 0.5;
+        CHECK(rlgd_guard_set_step(&g, sig, W, 0) == RLGD_ERR_RANGE);
+        sig[0] = 1.0;
+        CHECK(rlgd_guard_set_step(&g, sig, W, 1) == RLGD_OK);
+        /* clean counts: nothing found, bit for bit as unguarded */
+        rlgd_iqpipe_reset(&p);
+        rlgd_guard_reset(&g);
+        rlgd_guard_iqpipe_process(&g, &p, z, 0, NSAMP, zl2, 0, 0, 0, 0, rej);
+        for (i = 0; i < NSAMP; ++i) same &= zl2[i] == zl[i] && rej[i] == 0;
+        CHECK(same && g.jumps == 0 && g.rejected == 0);
+        /* slipped: not held, found by the end of its window, and from there the output is the
+         * clean record's + the slip (the method was stepped again as if it had not slipped);
+         * before it, the method's with the counts as read (sample k's output from samples <= k) */
+        rlgd_iqpipe_reset(&p);
+        rlgd_guard_reset(&g);
+        rlgd_guard_iqpipe_process(&g, &p, zbad, 0, NSAMP, zl2, 0, 0, 0, 0, rej);
+        for (i = AT; i < NSAMP; ++i) {
+            if (i >= AT + W - 1) worst_after = fmax(worst_after, fabs(zl2[i] - SLIP - zl[i]));
+            else worst_before = fmax(worst_before, fabs(zl2[i] - zl3[i]));
+            marked &= rej[i] == (i < AT + W - 1 ? 2 : 0);
+        }
+        printf("a slip of %d pulses: %lld jumps (offset %lld), %lld held; from the window's end "
+               "%.2g from the clean output + the slip, before it %.2g from the unguarded one\n",
+               SLIP, (long long)g.jumps, (long long)g.offset, (long long)g.rejected, worst_after,
+               worst_before);
+        CHECK(g.jumps == 1 && g.offset == SLIP && g.rejected == 0 && g.read_errors == 0);
+        CHECK(worst_after < 1e-6 && worst_before == 0.0);
+        CHECK(marked);
+        /* in chunks cut inside the window: the same */
+        CHECK(rlgd_guard_set_step(&g, sig, W, 0) == RLGD_OK);
+        rlgd_iqpipe_reset(&p);
+        rlgd_guard_reset(&g);
+        for (j = 0; j < 3; ++j)
+            rlgd_guard_iqpipe_process(&g, &p, zbad + cuts[j], 0, cuts[j + 1] - cuts[j],
+                                      zl3 + cuts[j], 0, 0, 0, 0, rej + cuts[j]);
+        for (i = 0; i < NSAMP; ++i) chunks_same &= zl3[i] == zl2[i] && rej[i] == 0;
+        CHECK(chunks_same && g.jumps == 1);
+        /* off again: the slip goes into the estimator */
+        CHECK(rlgd_guard_set_step(&g, 0, 0, 0) == RLGD_OK);
+        rlgd_iqpipe_reset(&p);
+        rlgd_guard_reset(&g);
+        rlgd_guard_iqpipe_process(&g, &p, zbad, 0, NSAMP, zl2, 0, 0, 0, 0, rej);
+        CHECK(g.jumps == 0);
     }
     return rlgd_test_report("test_guard");
 }

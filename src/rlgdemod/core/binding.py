@@ -223,6 +223,16 @@ class Guard(_CoreObject):
     def reset(self) -> None:
         self._lib.rlgd_guard_reset(self._address)
 
+    def set_step(self, signature, mark: bool = False) -> None:
+        """Turns on the step detector for slips below the threshold (``rlgd_guard_set_step``):
+        ``signature`` the method's innovations after a unit step of the counts, first 1;
+        ``mark``: a found slip's window before its last sample gets 2 in ``rejected``."""
+        sig = np.ascontiguousarray(signature, dtype=np.float64)
+        status = self._lib.rlgd_guard_set_step(self._address, _ptr(sig, ctypes.c_double), len(sig),
+                                               int(bool(mark)))
+        _check(self._lib, status, "rlgd_guard_set_step")
+        self.settings["step_window_samples"] = len(sig)
+
     def stats(self) -> dict:
         """The guard's counters since the reset (:data:`GUARD_COUNTS`), and its threshold now
         (read from its bytes: what rlgd_guard_stats and rlgd_guard_threshold return)."""
@@ -462,8 +472,13 @@ class IQPipeline(_CoreObject):
         if guard is not False:
             opts = dict(guard) if isinstance(guard, dict) else {}
             enabled = opts.pop("enabled", True)
+            step = opts.pop("step", True)
+            mark = opts.pop("mark_steps", False)
             self.guard = Guard(math.sqrt(design.innovation_var), (len(taps) - 1) // 2, fs,
                                enabled=enabled, precision=precision, settings=opts)
+            signature = getattr(design, "step_signature", None)
+            if step and signature is not None:  # slips below the threshold (rlgd_guard.h, STEP)
+                self.guard.set_step(signature, mark=mark)
         self._gain = np.ascontiguousarray(design.gain, dtype=np.float64)
         status = self._lib.rlgd_iqpipe_init_checked(
             self._lib.build_info.build_key, self._size, self._address,

@@ -168,6 +168,7 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_guard_init_predictor_checked": (i, [key, size, p, ctypes.POINTER(GuardConfig),
                                                   ctypes.POINTER(IQKFConfig), _c_double_p, i]),
         "rlgd_guard_reset": (v, [p]),
+        "rlgd_guard_set_step": (i, [p, _c_double_p, i, i]),
         "rlgd_guard_stats": (v, [p, _c_int64_p, _c_int64_p, _c_int64_p, _c_int64_p, _c_int64_p]),
         "rlgd_guard_threshold": (ctypes.c_double, [p]),
         "rlgd_guard_iqpipe_process": (v, [p, p, p, p, i64, p, p, p, p, p, p]),

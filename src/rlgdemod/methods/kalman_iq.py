@@ -92,6 +92,10 @@ AGILE_SPIKE_SIGMA = 15.0
 #: while the dither is still unknown would hand the dither to the body.
 AGILE_ARM_DECAY = 1e-3
 
+#: The read-error guard's step detector looks this many samples from a candidate slip's onset
+#: (rlgd_guard.h, STEP): 4 ms at 4 kHz, so that a slip found is followed within issue 10's 5 ms.
+STEP_WINDOW_SAMPLES = 16
+
 #: Closest a tone may come to 0 Hz, to the Nyquist frequency or to another modelled tone, Hz: closer
 #: ones cannot be told apart from the body motion or from each other in a short window.
 MIN_TONE_SEPARATION_HZ = 20.0
@@ -147,6 +151,7 @@ class IQDesign:
     config: dict = field(default_factory=dict)
     dropped: list = field(default_factory=list)
     agility: dict | None = None
+    step_signature: np.ndarray | None = None
 
     @property
     def num_states(self) -> int:
@@ -326,7 +331,29 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
                    "closed_loop_radius": rho}
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
                     F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
-                    dropped=dropped, agility=agility)
+                    dropped=dropped, agility=agility, step_signature=step_signature(F, H, K))
+
+
+def step_signature(F: np.ndarray, H: np.ndarray, K: np.ndarray,
+                   window: int = STEP_WINDOW_SAMPLES) -> np.ndarray:
+    """The steady-state filter's innovations after a unit step of the counts, from a converged
+    state: ``s[0] = 1``, ``s[j] = 1 - H d_j`` with ``d_{j+1} = F (d_j + K s[j])``, ``d_0 = 0``
+    (the read-error guard's step detector correlates them with the innovations after a candidate
+    slip's onset).
+
+    Examples
+    --------
+    >>> d = design_iqkf(4000.0, 343.0)
+    >>> s = step_signature(d.F, d.H, d.gain, 4)
+    >>> float(s[0]), len(s)
+    (1.0, 4)
+    """
+    d = np.zeros(len(K))
+    out = np.empty(window)
+    for j in range(window):
+        out[j] = 1.0 - float(H @ d)
+        d = F @ (d + K * out[j])
+    return out
 
 
 def agility_check(design: IQDesign, triggers=(1, 4, 16)) -> list[dict]:

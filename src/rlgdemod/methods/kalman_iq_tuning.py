@@ -193,7 +193,8 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     for qb, qe, qp in candidates:
         cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
         des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
-        pipe = _core.IQPipeline(fir_taps, des, precision=precision, guard={"enabled": guard},
+        pipe = _core.IQPipeline(fir_taps, des, precision=precision,
+                                guard={"enabled": guard, "mark_steps": True},
                                 fs=fs, agile_sigma=TUNE_AGILE_SIGMA)
         worst, nll = 0.0, -np.inf
         for z, h, keep in zip(windows, holes, keeps):
@@ -204,7 +205,9 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
             pipe.process(z, zl, fir, st, None, None, gaps=h, rejected=held)
             # a count the guard held has the prediction as its output, by design: the first
             # sample of a slip is then off by the slip, in every candidate that caught it;
-            # scoring it would favour the candidates too loose to catch it
+            # scoring it would favour the candidates too loose to catch it; so is a slip below
+            # the threshold until the step detector has found it (marked 2: its window), and
+            # scoring that picked a more agile body, worse on the rest of the record
             zl[held.astype(bool)] = np.nan
             if h is None:
                 err = (zl[s0:n - d] - fir[s0 + d:])[keep[s0:n - d]]

@@ -360,6 +360,7 @@ class _IQCore(_GuardedCore):
         guard = {"enabled": bool(ctx.guard)}  # off: it still bridges missing samples
         if "chosen" not in self.report.get("tuning", {}):  # the untuned design
             guard["k_sigma"] = _core.K_SIGMA_UNTUNED
+            guard["step"] = False  # its innovations stray from its design's: no step detector
         self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision,
                                    guard=guard, fs=ctx.fs)
         self._fs = ctx.fs
