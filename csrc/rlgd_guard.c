@@ -97,6 +97,7 @@ void rlgd_guard_reset(rlgd_guard *g)
     g->mean_abs = g->config.sigma;
     g->offset_step = 0;
     g->var = g->config.sigma * g->config.sigma;
+    g->free_var = g->var; /* from the design's std; the innovations' own within ~1 s */
     g->var_alpha = 1.0 / g->config.rms_samples;
     g->tick = 0;
     refresh(g);
@@ -106,8 +107,6 @@ void rlgd_guard_reset(rlgd_guard *g)
     g->delayed_offset = 0;
     g->provisional = 0;
     g->step_open = 0;
-    g->free_var = g->config.sigma * g->config.sigma;
-    g->free_clip = FREE_CLIP_SIGMAS * g->config.sigma;
     if (g->own_predictor) rlgd_iqkf_reset(&g->predictor);
 }
 
@@ -152,7 +151,10 @@ static void refresh(rlgd_guard *g)
     t = g->config.k_sigma * sd;
     g->t = t > g->config.floor ? t : g->config.floor;
     g->clip = CLIP_SIGMAS * sd;
-    g->free_clip = FREE_CLIP_SIGMAS * sqrt(g->free_var);
+    sd = sqrt(g->free_var);
+    g->free_clip = FREE_CLIP_SIGMAS * sd;
+    g->free_sd = sd;
+    g->step_open_t = STEP_OPEN_SIGMA * sd > STEP_OPEN_FLOOR ? STEP_OPEN_SIGMA * sd : STEP_OPEN_FLOOR;
 }
 
 /* The jumps older than D samples move into the delayed offset. */
@@ -215,16 +217,13 @@ static int64_t round_pulses(double x) { return (int64_t)llround(x); }
 static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
 {
     const int w = g->step_window;
-    if (g->step_open == 0) {
-        const double sd = sqrt(g->free_var);
-        const double open = STEP_OPEN_SIGMA * sd > STEP_OPEN_FLOOR ? STEP_OPEN_SIGMA * sd
-                                                                   : STEP_OPEN_FLOOR;
-        if (g->armed && fabs(e) > open && fabs(e) <= g->t) {
+    if (g->step_open == 0) { /* idle: a compare (the threshold is refresh()'s) */
+        if (fabs(e) > g->step_open_t && fabs(e) <= g->t && g->armed) {
             g->step_open = 1;
             g->step_sum = e; /* step_sig[0] = 1 */
             g->step_sum2 = e * e;
             g->step_e0 = e;
-            g->step_sd = sd;
+            g->step_sd = g->free_sd;
             g->step_fed[0] = fed;
             *fl |= RLGD_GUARD_STEP_OPEN;
         }

@@ -168,7 +168,8 @@ typedef struct {
     rlgd_count step_fed[RLGD_GUARD_MAX_STEP_WINDOW]; /* the counts fed in the window (less the
                                                         step once found) */
     double free_var;           /* running innovation variance, not floored at the design's */
-    double free_clip;          /* innovations enter free_var clipped at this, pulses */
+    double free_clip, free_sd; /* innovations enter free_var clipped at free_clip; its std */
+    double step_open_t;        /* a candidate opens beyond this, pulses (with free_sd, refresh) */
     /* the spare copy of the method for provisional samples (the block forms below; a caller that
      * screens with rlgd_guard_screen itself handles RLGD_GUARD_PROVISIONAL its own way) */
     union {

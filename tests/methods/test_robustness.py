@@ -168,27 +168,31 @@ def test_slips_of_a_few_pulses_are_followed_too(name, pulses, seed):
 
 
 @pytest.mark.parametrize("seed", [1, 2])
-@pytest.mark.parametrize("pulses", [5, -5])
-def test_a_5_pulse_slip_under_strong_noise_injection_is_held_as_a_jump(pulses, seed):
-    rec = simulate("noise_strong", seconds=4.0, seed=seed, slip_samples=[10000],
-                   slip_values=[pulses])
-    out = run(rec)
-    g = out.settings[0]["read_error_guard"]
-    assert g["jumps"] == 1 and g["read_errors"] == 0 and g["released"] == 0
-    assert out.rejected[10000] and out.rejected.sum() == 1
-
-
-@pytest.mark.xfail(strict=True, reason="issue 10's slip target under strong noise injection: "
-                   "3-4 pulses are not held (the innovations' own peaks, section 8.3), and the "
-                   "model tuning picks for a held 5-pulse slip gives 1.07-1.42 pulses")
-@pytest.mark.parametrize("seed", [1, 2])
 def test_slips_of_3_to_5_pulses_under_strong_noise_injection_within_a_pulse(seed):
-    worst = 0.0
-    for pulses in (3, -4, 5):
+    # below the threshold (5.96 pulses) inside innovations that peak at 2.0-2.6 pulses: not held
+    # but found by the step detector over 16 samples (rlgd_guard.h, STEP) and followed as a jump
+    # from its onset; tuning, which leaves the slip's window unscored, picks the clean record's model
+    clean = run(simulate("noise_strong", seconds=4.0, seed=seed))
+    for pulses in (3, -3, 4, -4, 5, -5):
         rec = simulate("noise_strong", seconds=4.0, seed=seed, slip_samples=[10000],
                        slip_values=[pulses])
-        worst = max(worst, np.abs(run(rec).zero_lag - rec.truth)[10020:].max())
-    assert worst <= 1.0
+        out = run(rec)
+        assert np.abs(out.zero_lag - rec.truth)[10020:].max() <= 1.0, pulses
+        g = out.settings[0]["read_error_guard"]
+        assert g["jumps"] == 1 and g["read_errors"] == 0 and g["released"] == 0, pulses
+        assert out.settings[0]["tuning"]["chosen"] == clean.settings[0]["tuning"]["chosen"]
+
+
+def test_a_slip_under_strong_noise_injection_leaves_no_trace():
+    # seed 3, -4 pulses: tuning once chose a stiff dither model for the slip, and an agility
+    # episode 0.4 s later ran on it (24.9 pulses); now the output from 5 ms after the slip is the
+    # clean record's + the slip (whose own max there, 1.07 pulses, is above 1: no slip's doing)
+    clean = simulate("noise_strong", seconds=4.0, seed=3)
+    rec = simulate("noise_strong", seconds=4.0, seed=3, slip_samples=[10000], slip_values=[-4])
+    a, b = run(clean), run(rec)
+    np.testing.assert_allclose((b.zero_lag - rec.truth)[10020:], (a.zero_lag - clean.truth)[10020:],
+                               atol=1e-6)
+    assert b.settings[0]["agile_episodes"] == 0
 
 
 # --------------------------------------------------------------------------------------------------
