@@ -31,6 +31,13 @@ const rlgd_guard_config rlgd_guard_default_config = {0.35, 7.0, 2.4, 4000.0, 400
 #define STEP_OPEN_FLOOR 1.5
 #define STEP_Z 4.0
 #define STEP_CHI 1.6
+/* A candidate's onset must be sudden: |e| beyond ONSET_QUIET times the recent mean |innovation|
+ * (~16 samples) and |e - e(k-1)| beyond ONSET_JUMP |e|. Slips of 3-5 pulses under strong noise
+ * injection: mean |e| 0.11-0.22 of |e|, the jump 0.73-1.27 |e|; the clean candidates that got past
+ * the window's two tests (tuning's stiffer candidates on the turntable and the radar scan, whose
+ * body could not follow the manoeuvre): 0.39-1.47 and 0.27-0.63. */
+#define ONSET_QUIET 3.0
+#define ONSET_JUMP 0.5
 /* The free running variance enters innovations clipped at this many of its stds. */
 #define FREE_CLIP_SIGMAS 4.0
 
@@ -218,7 +225,12 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
 {
     const int w = g->step_window;
     if (g->step_open == 0) { /* idle: a compare (the threshold is refresh()'s) */
-        if (fabs(e) > g->step_open_t && fabs(e) <= g->t && g->armed) {
+        const double a = fabs(e);
+        /* ... and a sudden innovation out of quiet ones (as the hold asks of a read error): a
+         * model that does not follow a manoeuvre has a train of innovations growing instead,
+         * which over the window can look like a step's signature */
+        if (a > g->step_open_t && a <= g->t && g->armed && a > ONSET_QUIET * g->mean_abs &&
+            fabs(e - g->last_e) > ONSET_JUMP * a) {
             g->step_open = 1;
             g->step_sum = e; /* step_sig[0] = 1 */
             g->step_sum2 = e * e;

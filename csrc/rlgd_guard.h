@@ -48,8 +48,10 @@
  *                         model) is not held, and the filter takes it in over many samples. With a
  *                         step signature set (rlgd_guard_set_step: the innovations the method's
  *                         steady-state filter gives after a unit step of the counts, s(0) = 1), an
- *                         innovation beyond max(4 x the innovations' own running RMS, 1.5 pulses)
- *                         opens a candidate (RLGD_GUARD_STEP_OPEN: the caller keeps a copy of the
+ *                         innovation beyond max(3 x the innovations' own running RMS, 1.5 pulses),
+ *                         and sudden (beyond 3 x the recent mean |innovation| and at least half
+ *                         its size from the previous one: not a manoeuvre the model lags), opens
+ *                         a candidate (RLGD_GUARD_STEP_OPEN: the caller keeps a copy of the
  *                         method as it was before this sample). Over the next W - 1 samples the
  *                         innovations are correlated with s (the generalized likelihood ratio
  *                         of a measurement step in a Kalman filter, Willsky and Jones 1976): the
