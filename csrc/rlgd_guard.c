@@ -56,6 +56,7 @@ rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config)
     if (config->enabled && config->k_sigma == 0.0 && config->floor == 0.0) return RLGD_ERR_RANGE;
     g->config = *config;
     g->own_predictor = 0;
+    g->step_window = g->step_mark = 0; /* no step detector until rlgd_guard_set_step */
     rlgd_guard_reset(g);
     return RLGD_OK;
 }

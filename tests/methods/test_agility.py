@@ -142,6 +142,8 @@ def test_vibration_is_kept_as_angle(name, overrides):
     # the likelihood, not the FIR-aligned score, chose a body agile enough for the vibration
     assert chosen["nll"] < fir_best["nll"] - 0.05 or chosen is fir_best
     assert t["chosen"]["iq_q_body"] >= 3e-3
+    g = out.settings[0]["read_error_guard"]
+    assert g["rejected"] == g["jumps"] == 0  # no slip found in the vibration (step detector)
 
 
 @pytest.mark.parametrize("name", ["static", "turntable", "radar_scan", "noise_strong"])

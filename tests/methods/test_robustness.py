@@ -105,6 +105,8 @@ def test_no_false_rejections_on_clean_records(name, kw, seed):
         out = run(rec, method=method, **x)
         assert out.rejected.sum() == 0, (method, x)
         assert all(s["read_error_guard"]["rejected"] == 0 for s in out.settings)
+        # nor a slip found by the step detector (a jump that holds no sample)
+        assert all(s["read_error_guard"]["jumps"] == 0 for s in out.settings), (method, x)
 
 
 def test_on_a_clean_record_the_guard_changes_nothing_bit_for_bit():
