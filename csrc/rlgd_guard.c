@@ -30,7 +30,7 @@ const rlgd_guard_config rlgd_guard_default_config = {0.35, 7.0, 2.4, 4000.0, 400
 #define STEP_OPEN_SIGMA 3.0
 #define STEP_OPEN_FLOOR 1.5
 #define STEP_Z 4.0
-#define STEP_CHI 1.6
+#define STEP_CHI 1.2
 /* A candidate's onset must be sudden: |e| beyond ONSET_QUIET times the recent mean |innovation|
  * (~16 samples) and |e - e(k-1)| beyond ONSET_JUMP |e|. Slips of 3-5 pulses under strong noise
  * injection: mean |e| 0.11-0.22 of |e|, the jump 0.73-1.27 |e|; the clean candidates that got past

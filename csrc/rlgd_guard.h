@@ -59,7 +59,7 @@
  *                         samples after the onset alone show it (sum_{j>=1} s e / sqrt(sum_{j>=1}
  *                         s^2) of m's sign and at least STEP_Z = 4 running RMS) and what is
  *                         left once m s is taken out is noise (mean square at most
- *                         STEP_CHI = 1.6 running variances). Found (RLGD_GUARD_STEP_FOUND):
+ *                         STEP_CHI = 1.2 running variances). Found (RLGD_GUARD_STEP_FOUND):
  *                         O += m from the onset on, a jump as above, and the caller steps its
  *                         copy again through the window with the counts less m (step_fed), which
  *                         is the method as if the counter had not slipped. Until then the outputs
