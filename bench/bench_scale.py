@@ -11,8 +11,16 @@ each record). The fleet goes through ``rlgdemod batch`` (demod + metrics per fil
 LocalCluster of N single-threaded worker processes, started before the clock; the long record
 through :func:`rlgdemod.dask.demodulate` (segments written by the workers into memory-mapped .npy
 files) against the serial stream (one Demodulator, the same first chunk, written into the same kind
-of files). The load average is printed before and after: on a shared machine the ratios are what
-the other users left.
+of files, with the same plain writes as the tasks'). The load average is printed before and
+after: on a shared machine the ratios are what the other users left; the CPU seconds (user + sys,
+this process and the workers) of each run beside the wall clock are less sensitive to that.
+
+Every process runs BLAS single-threaded, as Dask's workers do by default (threaded BLAS on the
+small Riccati solves of kalman-iq's tuning is slower, badly so on a loaded machine). Before any
+clock: the clusters start and their workers import what the tasks need (``rlgdemod.cli.cluster.
+warm_up``, printed: once per worker process), and this process imports what its own part needs
+(the configuration's scipy, matplotlib for the summary's plots), so that neither run of a pair
+pays a start the other does not.
 """
 
 from __future__ import annotations
@@ -20,17 +28,24 @@ from __future__ import annotations
 import argparse
 import logging
 import os
-import statistics
-import sys
-import tempfile
-import time
-from pathlib import Path
 
-import numpy as np
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")  # before numpy: as in Dask's workers (see above)
 
-import rlgdemod
-import rlgdemod.dask as rdask
-from rlgdemod.cli import main as cli_main
+import resource  # noqa: E402
+import statistics  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+import rlgdemod  # noqa: E402
+import rlgdemod.dask as rdask  # noqa: E402
+from rlgdemod.cli import main as cli_main  # noqa: E402
+from rlgdemod.cli.cluster import warm_up  # noqa: E402
+from rlgdemod.parallel.blocks import write_rows  # noqa: E402
 
 FS = 4000.0
 
@@ -45,29 +60,60 @@ def record(seconds: float, seed: int) -> np.ndarray:
 
 
 def cluster(n: int):
+    """A LocalCluster of n single-threaded workers, warmed up; its start and the workers'
+    warm-up (seconds, the largest of them)."""
     from distributed import Client, LocalCluster
 
     t = time.perf_counter()
     c = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                      silence_logs=logging.ERROR)
     client = Client(c)
-    return c, client, time.perf_counter() - t
+    start = time.perf_counter() - t
+    warm = max(client.run(warm_up).values())
+    return c, client, start, warm
 
 
-def fleet(folder: Path, files: int, seconds: float, workers: int) -> tuple[float, float]:
-    c, client, start = cluster(workers)
+def _usage() -> tuple[float, int]:
+    """This process's CPU seconds (user + sys) and peak resident memory, kB."""
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime, r.ru_maxrss
+
+
+class CPU:
+    """CPU seconds, user + sys, of this process and of every worker, over a block."""
+
+    def __init__(self, client):
+        self.client = client
+
+    def __enter__(self):
+        self.w0, self.c0 = self.client.run(_usage), _usage()[0]
+        return self
+
+    def __exit__(self, *exc):
+        w1 = self.client.run(_usage)
+        self.workers = sum(w1[k][0] - self.w0[k][0] for k in w1 if k in self.w0)
+        self.here = _usage()[0] - self.c0
+        self.peak_rss_mb = max(v[1] for v in w1.values()) / 1024
+
+    def __str__(self):
+        return f"CPU {self.here + self.workers:.2f} s (here {self.here:.2f}, workers {self.workers:.2f})"
+
+
+def fleet(folder: Path, files: int, seconds: float, workers: int):
+    c, client, start, warm = cluster(workers)
     try:
         out = folder / f"out{workers}"
-        t = time.perf_counter()
-        rc = cli_main(["batch", str(folder / "fleet"), "--fs", "4000", "-o", str(out), "--scheduler",
-                       c.scheduler_address, "--force", "-q"])
-        wall = time.perf_counter() - t
+        with CPU(client) as cpu:
+            t = time.perf_counter()
+            rc = cli_main(["batch", str(folder / "fleet"), "--fs", "4000", "-o", str(out),
+                           "--scheduler", c.scheduler_address, "--force", "-q"])
+            wall = time.perf_counter() - t
         if rc != 0:
             sys.exit(f"batch failed with status {rc}")
     finally:
         client.close()
         c.close()
-    return wall, start
+    return wall, start, warm, cpu
 
 
 def task_overhead(client, n: int) -> tuple[float, float]:
@@ -87,16 +133,19 @@ def task_overhead(client, n: int) -> tuple[float, float]:
     return batch, statistics.median(trips)
 
 
-def serial_long(path: Path, out: Path, segment: int, configure: int, **settings) -> float:
-    """The serial stream: one Demodulator, configured on the same first chunk, into memory-mapped
-    .npy outputs (what the parallel run writes)."""
+def serial_long(path: Path, out: Path, segment: int, configure: int, **settings):
+    """The serial stream: one Demodulator, configured on the same first chunk, into .npy outputs
+    written in order with the tasks' plain writes (``write_rows``); its time and CPU seconds."""
+    cpu0 = _usage()[0]
     t = time.perf_counter()
     x = np.load(path, mmap_mode="r")
     n = x.shape[0]
     out.mkdir(exist_ok=True)
-    arrays = {f: np.lib.format.open_memmap(out / f"{f}.npy", mode="w+", dtype=np.float64,
-                                           shape=(n, 2) if f == "gains" else (n,))
-              for f in ("zero_lag", "fir", "stripped", "gains")}
+    files = {}
+    for f in ("zero_lag", "fir", "stripped", "gains"):
+        files[f] = out / f"{f}.npy"
+        np.lib.format.open_memmap(files[f], mode="w+", dtype=np.float64,
+                                  shape=(n, 2) if f == "gains" else (n,)).flush()
     first = min(n, configure)
     demod = rlgdemod.Demodulator(fs=FS, n_gyros=1, whole_record=first >= n, **settings)
     demod.configure(np.asarray(x[:first]))
@@ -104,12 +153,10 @@ def serial_long(path: Path, out: Path, segment: int, configure: int, **settings)
     while b < n:
         e = min(n, b + (first if b == 0 else segment))
         res = demod.process(np.asarray(x[b:e]))
-        for f, a in arrays.items():
-            a[b:e] = getattr(res, f)
+        for f, p in files.items():
+            write_rows(p, b, getattr(res, f))
         b = e
-    for a in arrays.values():
-        a.flush()
-    return time.perf_counter() - t
+    return time.perf_counter() - t, _usage()[0] - cpu0
 
 
 def main() -> None:
@@ -130,15 +177,21 @@ def main() -> None:
         (tmp / "fleet").mkdir()
         for i in range(args.fleet_files):
             np.save(tmp / "fleet" / f"rec{i:03d}.npy", record(args.fleet_seconds, i))
-        t1, s1 = fleet(tmp, args.fleet_files, args.fleet_seconds, 1)
-        tn, sn = fleet(tmp, args.fleet_files, args.fleet_seconds, args.workers)
+        # this process's own imports, before either clock (see the module's notes)
+        warm_here = warm_up()
+        try:
+            from matplotlib.figure import Figure  # noqa: F401  (the summary's plots)
+        except ImportError:
+            pass
+        t1, s1, w1, cpu1 = fleet(tmp, args.fleet_files, args.fleet_seconds, 1)
+        tn, sn, wn, cpun = fleet(tmp, args.fleet_files, args.fleet_seconds, args.workers)
         samples = args.fleet_files * args.fleet_seconds * FS
         print(f"fleet, {args.fleet_files} records x {args.fleet_seconds:g} s (rlgdemod batch: demod "
-              f"+ metrics per file):")
-        print(f"  1 worker:  {t1:8.2f} s  {samples / t1 / 1e6:6.2f} M samples/s   (cluster start "
-              f"{s1:.1f} s, not counted)")
+              f"+ metrics per file, then the summary):")
+        print(f"  1 worker:  {t1:8.2f} s  {samples / t1 / 1e6:6.2f} M samples/s   {cpu1}   "
+              f"(cluster start {s1:.1f} s + worker warm-up {w1:.1f} s, not counted)")
         print(f"  {args.workers} workers: {tn:8.2f} s  {samples / tn / 1e6:6.2f} M samples/s   "
-              f"(cluster start {sn:.1f} s, not counted)")
+              f"{cpun}   (cluster start {sn:.1f} s + worker warm-up {wn:.1f} s, not counted)")
         print(f"  ratio {t1 / tn:.2f}x   (target >= 1.7x on 2 workers)")
 
         path = tmp / "long.npy"
@@ -149,39 +202,48 @@ def main() -> None:
         # configured from the record (kalman-iq's tuning: 28 Riccati solves, serial in both), and
         # with every setting given (nothing to configure: the engine's own scaling)
         given = {"dither_hz": 343.0, "iq_q_body": 1e-3, "iq_q_phasor": 0.02, "iq_q_envelope": 3e-4}
-        c, client, _ = cluster(args.workers)
+        c, client, _, _ = cluster(args.workers)
         rows = []
         try:
             batch_s, trip_s = task_overhead(client, args.tasks)
             for label, kw in (("configured from the record", {}), ("settings given", given)):
-                ts = serial_long(path, tmp / "serial", seg, configure, **kw)
-                t = time.perf_counter()
-                par = rdask.demodulate(rdask.from_npy(path, seg), fs=FS,
-                                       segment_samples=args.segment_samples,
-                                       configure_samples=configure, client=client, out=tmp / "par",
-                                       **kw)
-                tp = time.perf_counter() - t
+                ts, cpu_s = serial_long(path, tmp / "serial", seg, configure, **kw)
+                with CPU(client) as cpu:
+                    t = time.perf_counter()
+                    par = rdask.demodulate(rdask.from_npy(path, seg), fs=FS,
+                                           segment_samples=args.segment_samples,
+                                           configure_samples=configure, client=client,
+                                           out=tmp / "par", **kw)
+                    tp = time.perf_counter() - t
                 ser = {f: np.load(tmp / "serial" / f"{f}.npy", mmap_mode="r")
                        for f in ("zero_lag", "fir", "stripped")}
                 worst = max(float(np.max(np.abs(np.asarray(getattr(par, f)) - ser[f])))
                             for f in ser)
                 ulp = float(np.spacing(np.max(np.abs(ser["zero_lag"]))))
-                rows.append((label, ts, tp, par.settings[0]["parallel"], worst, ulp))
+                rows.append((label, ts, cpu_s, tp, cpu, par.settings[0]["parallel"], worst, ulp))
                 del par, ser
         finally:
             client.close()
             c.close()
         print(f"one record of {args.long_seconds:g} s ({n / 1e6:.1f} M samples), first chunk "
               f"{min(n, configure)} samples:")
-        for label, ts, tp, p, worst, ulp in rows:
+        for label, ts, cpu_s, tp, cpu, p, worst, ulp in rows:
+            tasks = -(-n // p["segment_samples"]) if p["rule"] != "serial" else 0
             print(f"  {label}:")
-            print(f"    serial stream: {ts:8.2f} s  {n / ts / 1e6:6.2f} M samples/s")
+            print(f"    serial stream: {ts:8.2f} s  {n / ts / 1e6:6.2f} M samples/s   CPU "
+                  f"{cpu_s:.2f} s")
             print(f"    {args.workers} workers:     {tp:8.2f} s  {n / tp / 1e6:6.2f} M samples/s   "
-                  f"({p['rule']} overlap {p['overlap_samples']} samples, segments of "
-                  f"{p['segment_samples']}: {-(-n // p['segment_samples'])} tasks)")
+                  f"{cpu}   ({p['rule']} overlap {p['overlap_samples']} samples, segments of "
+                  f"{p['segment_samples']}: {tasks} tasks)")
             print(f"    ratio {ts / tp:.2f}x   (target >= 1.6x on 2 workers); largest difference "
                   f"from the serial stream {worst:.2g} pulses (one ulp of its largest angle: "
-                  f"{ulp:.2g})")
+                  f"{ulp:.2g}); workers' peak memory {cpu.peak_rss_mb:.0f} MB")
+        if max(r[5]["segment_samples"] for r in rows) and rows:
+            longest = max(r[5]["segment_samples"] + r[5]["overlap_samples"] for r in rows)
+            print(f"  a task's window: at most {longest} samples = {longest * 8 / 2**20:.0f} MB "
+                  f"of counts, the record {n * 8 / 2**20:.0f} MB (peak memory: the largest of "
+                  f"the workers' peak resident sizes since they started)")
+        print(f"  this process's warm-up (imports, not counted): {warm_here:.1f} s")
         print(f"per-task overhead on {args.workers} local workers: {1e3 * batch_s:.2f} ms a task "
               f"submitted in bulk ({args.tasks} no-op tasks), {1e3 * trip_s:.2f} ms a round trip "
               f"(median of one at a time)")

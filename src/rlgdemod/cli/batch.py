@@ -301,8 +301,10 @@ def summary_columns(records: list[dict]) -> list[str]:
     return cols
 
 
-def write_summary(outdir: Path, records: list[dict]) -> tuple[Path, Path, str | None]:
-    """summary.csv and summary.html, atomically; returns their paths and the HTML's note."""
+def write_summary(outdir: Path, records: list[dict],
+                  figures: tuple | None = None) -> tuple[Path, Path, str | None]:
+    """summary.csv and summary.html, atomically; returns their paths and the HTML's note.
+    ``figures``: :func:`draw_figures`'s, else drawn here."""
     cols = summary_columns(records)
     csv_path = outdir / "summary.csv"
     tmp = outdir / f".summary.csv.tmp-{os.getpid()}"
@@ -313,7 +315,7 @@ def write_summary(outdir: Path, records: list[dict]) -> tuple[Path, Path, str | 
             w.writerow(["" if r.get(c) is None else r.get(c) for c in cols])
     os.replace(tmp, csv_path)
     html_path = outdir / "summary.html"
-    page, note = _summary_html(records, cols)
+    page, note = _summary_html(records, cols, figures)
     tmp = outdir / f".summary.html.tmp-{os.getpid()}"
     tmp.write_text(page, encoding="utf-8")
     os.replace(tmp, html_path)
@@ -328,38 +330,57 @@ def _fmt(v) -> str:
     return str(v)
 
 
-def _figures(records: list[dict]) -> tuple[list[str], str | None]:
-    try:
-        import matplotlib
+_NO_MATPLOTLIB = ("matplotlib is not installed (pip install \"rlgdemod[plot]\"): the fleet's "
+                  "distributions are not drawn, the table is complete")
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        return [], ("matplotlib is not installed (pip install \"rlgdemod[plot]\"): the fleet's "
-                    "distributions are not drawn, the table is complete")
-    imgs = []
+
+def histogram_png(key: str, vals: list[float]) -> str:
+    """Task: the summary's plot of one column (a histogram over the files), a base64 PNG."""
+    from matplotlib.figure import Figure
+
+    # a Figure of its own (no pyplot: no global state), fixed margins: a tight layout draws
+    # every figure twice
+    fig = Figure(figsize=(4.2, 2.8), dpi=90)
+    fig.subplots_adjust(left=0.16, right=0.97, bottom=0.18, top=0.9)
+    ax = fig.add_subplot()
+    ax.hist(vals, bins=min(30, max(5, len(vals))))
+    ax.set_xlabel(key)
+    ax.set_ylabel("files")
+    ax.set_title(f"{key} ({len(vals)} files)", fontsize=9)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    return base64.b64encode(buf.getvalue()).decode()
+
+
+def draw_figures(records: list[dict], client=None) -> tuple[list[str], str | None]:
+    """The summary's plots as ``<img>`` tags, and a note when they cannot be drawn. With a Dask
+    ``client`` each plot is a task (they are the batch's last serial work: drawn side by side on
+    the workers rather than one after another here); where the workers have no matplotlib, here."""
     ok = [r for r in records if r.get("status") == "ok"]
+    data = []
     for key in _PLOTTED:
         vals = [float(r[key]) for r in ok if isinstance(r.get(key), (int, float))
                 and not isinstance(r.get(key), bool) and math.isfinite(float(r[key]))]
-        if not vals:
-            continue
-        fig, ax = plt.subplots(figsize=(4.2, 2.8), dpi=90)
-        ax.hist(vals, bins=min(30, max(5, len(vals))))
-        ax.set_xlabel(key)
-        ax.set_ylabel("files")
-        ax.set_title(f"{key} ({len(vals)} files)", fontsize=9)
-        fig.tight_layout()
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png")
-        plt.close(fig)
-        imgs.append(f'<img alt="{html.escape(key)}" src="data:image/png;base64,'
-                    f'{base64.b64encode(buf.getvalue()).decode()}">')
-    return imgs, None
+        if vals:
+            data.append((key, vals))
+    pngs = None
+    if client is not None and data:
+        try:
+            pngs = client.gather(client.map(histogram_png, *zip(*data), pure=False))
+        except ImportError:
+            pngs = None
+    if pngs is None:
+        try:
+            pngs = [histogram_png(key, vals) for key, vals in data]
+        except ImportError:
+            return [], _NO_MATPLOTLIB
+    return [f'<img alt="{html.escape(key)}" src="data:image/png;base64,{png}">'
+            for (key, _), png in zip(data, pngs)], None
 
 
-def _summary_html(records: list[dict], cols: list[str]) -> tuple[str, str | None]:
-    imgs, note = _figures(records)
+def _summary_html(records: list[dict], cols: list[str],
+                  figures: tuple | None = None) -> tuple[str, str | None]:
+    imgs, note = draw_figures(records) if figures is None else figures
     n_ok = sum(r.get("status") == "ok" for r in records)
     head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
     rows = []
@@ -442,6 +463,7 @@ def run(args) -> int:
     _clean_scratch(outdir)
     options = {k: v for k, v in vars(args).items() if k not in ("func", "inputs")}
     jobs, records, todo = [], {}, []
+    figures = None  # the summary's plots, drawn by the cluster when there is one
     for path, name in zip(paths, job_names(paths)):
         job = {"input": str(path), "name": name, "output": str((outdir / f"{name}.npz").resolve()),
                "record": str((outdir / f"{name}.metrics.json").resolve()),
@@ -483,13 +505,14 @@ def run(args) -> int:
                     Path(job["output"]).unlink(missing_ok=True)
                 records[job["name"]] = r
                 progress.update(r)
+            figures = draw_figures([records[j["name"]] for j in jobs], client)
     progress.close()
     _clean_scratch(outdir)
     for job in todo:  # a task whose first start died: its count says so
         r = records[job["name"]]
         r["attempts"] = max(int(r.get("attempts") or 0), _read_int(job["attempts"]))
     ordered = [records[j["name"]] for j in jobs]
-    csv_path, html_path, note = write_summary(outdir, ordered)
+    csv_path, html_path, note = write_summary(outdir, ordered, figures)
     failed = [r for r in ordered if r.get("status") != "ok"]
     retried = [r for r in ordered if not r.get("resumed") and int(r.get("attempts") or 0) > 1]
     if not args.quiet:

@@ -11,14 +11,19 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
+import importlib
 import logging
 import os
 import sys
+import time
 
 from rlgdemod.cli.args import save_settings_from_run, writer_options
+from rlgdemod.core.library import library
 from rlgdemod.errors import InputError
 from rlgdemod.io.readers import open_counts
 from rlgdemod.io.writers import ResultWriter
+from rlgdemod.parallel.blocks import register_reader
 from rlgdemod.parallel.segments import iter_segments
 
 
@@ -41,10 +46,35 @@ def have_dask() -> bool:
     return True
 
 
+#: What a worker imports when it joins (:func:`warm_up`): the tasks' own modules, and the scipy
+#: modules the package imports lazily (scipy.signal alone takes 1 to 2 s on a loaded machine);
+#: matplotlib's Figure (the batch summary's plots) where it is installed.
+WARM_MODULES = ("rlgdemod.cli.batch", "rlgdemod.parallel.segments", "scipy.signal",
+                "scipy.linalg")
+WARM_OPTIONAL = ("matplotlib.figure", "matplotlib.backends.backend_agg")
+
+
+def warm_up() -> float:
+    """Run on every worker when the cluster starts: import :data:`WARM_MODULES` and load the C
+    core, so that a worker's first file or segment does not pay it (once per worker process, like
+    the process's own start). Returns the seconds it took (0 on a worker already warm)."""
+    t = time.perf_counter()
+    for name in WARM_MODULES:
+        importlib.import_module(name)
+    for name in WARM_OPTIONAL:
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            pass
+    library("double")
+    return time.perf_counter() - t
+
+
 @contextlib.contextmanager
 def dask_client(workers: int | None, scheduler: str | None):
     """A ``distributed.Client``: of ``scheduler``, else of a new LocalCluster of ``workers``
-    single-threaded processes (no dashboard: the machine may run several)."""
+    single-threaded processes (no dashboard: the machine may run several); its workers warmed up
+    (:func:`warm_up`)."""
     from distributed import Client, LocalCluster
 
     if workers is not None and workers < 1:
@@ -55,11 +85,13 @@ def dask_client(workers: int | None, scheduler: str | None):
         except (OSError, TimeoutError) as e:
             raise InputError(f"--scheduler {scheduler}: cannot connect ({e})") from None
         with client:
+            client.run(warm_up)
             yield client
         return
     n = workers or os.cpu_count() or 1
     with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                       silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        client.run(warm_up)
         yield client
 
 
@@ -129,7 +161,8 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
 
 def source_array(src, args, chunk_samples: int):
     """A Dask array of the recording ``src`` whose tasks open it by path and read their own
-    samples (memory-mapped: nothing of the file is in the task graph)."""
+    samples (memory-mapped: nothing of the file is in the task graph); a segment task reads its
+    window by offset the same way."""
     import dask.array as dask_array
     from dask import delayed
 
@@ -142,7 +175,9 @@ def source_array(src, args, chunk_samples: int):
         e = min(src.n_samples, b + chunk_samples)
         d = delayed(read_block, pure=True)(path, opener, b, e)
         parts.append(dask_array.from_delayed(d, shape=(e - b,) + shape_tail, dtype="int64"))
-    return dask_array.concatenate(parts, axis=0) if len(parts) > 1 else parts[0]
+    x = dask_array.concatenate(parts, axis=0) if len(parts) > 1 else parts[0]
+    register_reader(x, functools.partial(read_block, path, opener))
+    return x
 
 
 def read_block(path: str, opener: dict, start: int, stop: int):

@@ -405,8 +405,8 @@ class NpzResultWriter(ResultWriter):
         try:
             if commit:
                 self._fill_times()
-                for a in (*self._arrays.values(), self._time):
-                    a.flush()
+                # no flush (msync) first: the archive is copied from these same mappings, and a
+                # scratch file needs no trip to the disk before it is deleted
                 tmp_out = partial_path(self.path)
                 try:
                     with open(tmp_out, "wb") as fh:

@@ -66,6 +66,8 @@ import numpy as np
 from rlgdemod.api import DEFAULT_METHOD, Demodulator, check_sample_rate
 from rlgdemod.core.counter import CounterUnwrapper, as_counts
 from rlgdemod.errors import InputError
+from rlgdemod.parallel.blocks import read, window, write_rows
+from rlgdemod.parallel.blocks import from_npy as _blocks_from_npy
 from rlgdemod.parallel.overlap import (DEFAULT_SEGMENT_SAMPLES, OUTPUT_FIELDS, Plan,
                                        build_demodulator, plan_segments)
 from rlgdemod.parallel.overlap import (FORGET_PULSES, MEASURE_MARGIN,  # noqa: F401  (importable
@@ -118,10 +120,12 @@ def segment_task(spec: dict, raw, warm: int, begin: int, end: int, start_count, 
                  where: str, check: int, out_paths: dict | None = None) -> dict:
     """Task: demodulate raw samples ``warm .. end + check`` from a fresh configured demodulator.
 
-    The outputs of ``begin .. end`` (and the ``counts``) are returned, or with ``out_paths``
+    ``raw``: those samples, or the :class:`~rlgdemod.parallel.blocks.Window` that reads them
+    here. The outputs of ``begin .. end`` (and the ``counts``) are returned, or with ``out_paths``
     (name -> a ``.npy`` file of the whole record's shape, on a file system this worker sees)
-    written into those files in place (memory-mapped: only this segment's pages), so that they do
-    not travel back; written again, the same, when the task is retried. Always returned: the
+    written into those files in place (:func:`~rlgdemod.parallel.blocks.write_rows`: only this
+    segment's rows), so that they do not travel back; written again, the same, when the task is
+    retried. Always returned: the
     first ``check`` outputs of ``begin ..`` (``head``) and those past ``end`` (``tail``, the raw
     block's last samples), which the cuts are checked with."""
     raw = as_counts(np.asarray(raw), where=where, first_sample=warm)
@@ -138,12 +142,8 @@ def segment_task(spec: dict, raw, warm: int, begin: int, end: int, start_count, 
         out.update({f: np.ascontiguousarray(a) for f, a in kept.items()})
     else:
         for f, a in kept.items():
-            if f not in out_paths:
-                continue
-            target = np.load(out_paths[f], mmap_mode="r+")
-            target[begin:end] = a
-            target.flush()
-            del target
+            if f in out_paths:
+                write_rows(out_paths[f], begin, a)
     return out
 
 
@@ -220,8 +220,7 @@ def _configure(x, fs, method, fir_combination, configure_samples, counter_bits, 
     demod = Demodulator(fs=fs, method=method, n_gyros=n_axes, fir_combination=fir_combination,
                         whole_record=first >= n, **settings)
     # read here (threads), not through a cluster: the first chunk would travel back from it
-    head_raw = as_counts(np.asarray(x[:first].compute(scheduler="threads")
-                                    if hasattr(x, "compute") else x[:first]), where=where)
+    head_raw = as_counts(read(x, 0, first), where=where)
     head = CounterUnwrapper(counter_bits).process(head_raw) if counter_bits else head_raw
     # as process() would with this first chunk; with everything given, designed from the settings
     demod.configure(head, where=where)
@@ -240,13 +239,11 @@ def iter_segments(x, fs: float, method: str = DEFAULT_METHOD, *,
     first yields the :class:`ParallelRun` (the settings, the plan). Memory: a few segments at a
     time."""
     _dask()
-    import dask.array as dask_array
     from dask import delayed
 
     method = method or DEFAULT_METHOD
-    if not hasattr(x, "dask"):
-        x = dask_array.from_array(np.asarray(x),
-                                  chunks=max(1, int(segment_samples or DEFAULT_SEGMENT_SAMPLES)))
+    if not hasattr(x, "dask"):  # in memory: each task gets its window's slice
+        x = np.asarray(x)
     if x.ndim not in (1, 2) or x.shape[0] == 0:
         raise InputError(f"{where}: counts must be 1-D or 2-D and not empty, got shape {x.shape}")
     if counter_bits is not None and not (2 <= int(counter_bits) <= 64):
@@ -275,10 +272,7 @@ def iter_segments(x, fs: float, method: str = DEFAULT_METHOD, *,
                 for f in OUTPUT_FIELDS + ("counts", "rejected"):
                     if f not in out_paths or (f == "rejected" and res.rejected is None):
                         continue
-                    target = np.load(out_paths[f], mmap_mode="r+")
-                    target[b:b + len(res)] = z if f == "counts" else getattr(res, f)
-                    target.flush()
-                    del target
+                    write_rows(out_paths[f], b, z if f == "counts" else getattr(res, f))
                 yield b, b + len(res), None, None
             return
         starts = [i * plan.segment for i in range(n_seg)]
@@ -291,13 +285,14 @@ def iter_segments(x, fs: float, method: str = DEFAULT_METHOD, *,
             w = max(0, b - overlap)
             c = min(n, e + plan.check)
             sc = counts_at(w) if bits is not None else None
-            return delayed(segment_task, pure=False)(spec, x[w:c], w, b, e, sc, bits, where,
-                                                     plan.check, out_paths)
+            # the task reads its own window (no chunk travels through the scheduler)
+            return delayed(segment_task, pure=False)(spec, window(x, w, c), w, b, e, sc, bits,
+                                                     where, plan.check, out_paths)
 
-        window = 2 * runner.parallelism + 1
+        in_flight = 2 * runner.parallelism + 1
         prev_tail = None
         last = None
-        for i, seg in enumerate(_in_order(runner, make, n_seg, window)):
+        for i, seg in enumerate(_in_order(runner, make, n_seg, in_flight)):
             overlap = plan.overlap
             while prev_tail is not None and not _seam_ok(prev_tail, seg):
                 if starts[i] - overlap <= 0:
@@ -327,13 +322,13 @@ def _start_counts(x, warms, bits, where, runner, delayed):
         return None
     n = int(x.shape[0])
     anchors = sorted(set(warms))
-    first = as_counts(np.asarray(x[:1].compute()), where=where)[0]
+    first = as_counts(read(x, 0, 1), where=where)[0]
     totals = {}
 
     def make(j):
         a = anchors[j]
         b = anchors[j + 1] if j + 1 < len(anchors) else a
-        return delayed(step_total, pure=False)(x[a:b + 1], bits, a, where)
+        return delayed(step_total, pure=False)(window(x, a, b + 1), bits, a, where)
 
     value = np.asarray(first, dtype=np.int64)
     for j, t in enumerate(_in_order(runner, make, len(anchors), 2 * runner.parallelism + 1)):
@@ -343,7 +338,7 @@ def _start_counts(x, warms, bits, where, runner, delayed):
     def count_at(w: int):
         if w not in totals:  # a recomputed cut's earlier start: from the anchor before it
             a = max(k for k in totals if k <= w)
-            t = runner.submit(delayed(step_total, pure=False)(x[a:w + 1], bits, a, where))
+            t = runner.submit(delayed(step_total, pure=False)(window(x, a, w + 1), bits, a, where))
             totals[w] = totals[a] + t.result()
         return totals[w]
 
@@ -380,7 +375,7 @@ def _serial(x, spec, bits, where, run: ParallelRun):
     n = int(x.shape[0])
     seg = max(run.plan.segment, 1)
     for b in range(0, n, seg):
-        raw = as_counts(np.asarray(x[b:b + seg].compute()), where=where, first_sample=b)
+        raw = as_counts(read(x, b, min(n, b + seg)), where=where, first_sample=b)
         z = unwrap.process(raw) if unwrap is not None else raw
         res = demod.process(z, where=where)
         for s, t in zip(run.settings, res.settings):
@@ -470,26 +465,12 @@ def demodulate(x, fs: float, method: str = DEFAULT_METHOD, *, fir_combination: b
     return DemodResult(zero_lag=arrays["zero_lag"], fir=arrays["fir"],
                        stripped=arrays["stripped"], gains=arrays["gains"], fs=float(fs),
                        delay=run.delay, method=run.settings[0]["method"], settings=settings_out,
-                       rejected=arrays["rejected"].astype(bool))
+                       rejected=arrays["rejected"].view(bool))  # 0/1 bytes: no copy
 
 
 def from_npy(path, chunk_samples: int = DEFAULT_SEGMENT_SAMPLES):
     """A Dask array of a ``.npy`` file whose tasks memory-map it by path (so that a cluster's
-    workers read their own chunks; nothing of the file travels in the task graph)."""
+    workers read their own chunks; nothing of the file travels in the task graph), and whose
+    segments' windows the tasks read by offset."""
     _dask()
-    import dask.array as dask_array
-    from dask import delayed
-
-    path = str(Path(path).resolve())
-    a = np.load(path, mmap_mode="r", allow_pickle=False)
-    n = a.shape[0]
-    parts = []
-    for b in range(0, n, chunk_samples):
-        e = min(n, b + chunk_samples)
-        d = delayed(_read_npy, pure=True)(path, b, e)
-        parts.append(dask_array.from_delayed(d, shape=(e - b,) + a.shape[1:], dtype=a.dtype))
-    return dask_array.concatenate(parts, axis=0) if len(parts) > 1 else parts[0]
-
-
-def _read_npy(path: str, start: int, stop: int) -> np.ndarray:
-    return np.array(np.load(path, mmap_mode="r", allow_pickle=False)[start:stop])
+    return _blocks_from_npy(path, chunk_samples)

@@ -1,0 +1,152 @@
+"""What a segment task reads and writes: its own window of the record, and its own rows of the
+output ``.npy`` files, each in the worker's process.
+
+A task is handed a :class:`Window` (where its samples are, not the samples): it reads them itself,
+so that no chunk of the record passes through the scheduler or from one worker to another, and a
+worker holds only the windows of the tasks it runs. A record from :func:`from_npy` is read by exact
+offset (one copy of the window's bytes); any other Dask array through its own graph, culled to the
+window and computed in the task with dask's synchronous scheduler; a NumPy array is sliced.
+
+Outputs are written with :func:`write_rows`: plain ``pwrite`` of the rows into the file's data at
+their offset. Not through a memory map: first touching a mapped page costs a page fault, and
+``flush`` (``msync``) writes the pages to the disk synchronously, which a scratch file read back
+on the same machine does not need (the page cache is shared, and a killed process's writes are
+in it). Closing the file is enough for a network file system's close-to-open consistency.
+
+>>> import numpy as np, tempfile, os
+>>> path = os.path.join(tempfile.mkdtemp(), "a.npy")
+>>> np.lib.format.open_memmap(path, mode="w+", dtype=np.float64, shape=(6, 2)).flush()
+>>> write_rows(path, 2, np.ones((3, 2)))
+>>> np.load(path)[:, 0].tolist()
+[0.0, 0.0, 1.0, 1.0, 1.0, 0.0]
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+#: Largest write handed to one ``pwrite`` (Linux writes at most 0x7ffff000 bytes a call).
+_WRITE_BYTES = 1 << 30
+
+# Dask arrays made by :func:`from_npy` (their name -> the file's reader), so that a window of one
+# is read by offset rather than through its chunks.
+_READERS: dict[str, functools.partial] = {}
+
+
+def register_reader(array, reader) -> None:
+    """Say that ``array`` (a Dask array, whole) reads as ``reader(start, stop)`` (a picklable
+    callable returning samples ``start .. stop`` as a NumPy array): its segments' windows are then
+    read with it, in the task (the command line's raw and ``.npy`` sources use this)."""
+    _READERS[array.name] = reader
+
+
+class Window:
+    """Samples ``start .. stop`` of a record, read where :meth:`read` runs (a task's worker).
+
+    ``np.asarray(window)`` reads it too."""
+
+    def __init__(self, source, start: int, stop: int, reader=None):
+        self.start, self.stop = int(start), int(stop)
+        self._reader = reader
+        self._piece = None
+        if reader is None:
+            piece = source[self.start:self.stop]
+            if hasattr(piece, "dask"):
+                import dask
+
+                (piece,) = dask.optimize(piece)  # culled: only this window's chunks
+            self._piece = piece
+        tail = tuple(source.shape[1:])
+        self.shape = (self.stop - self.start,) + tail
+
+    def read(self, scheduler: str = "sync") -> np.ndarray:
+        """The samples (a task reads with dask's synchronous scheduler: it is one of the
+        cluster's threads already)."""
+        if self._reader is not None:
+            return np.asarray(self._reader(self.start, self.stop))
+        piece = self._piece
+        if hasattr(piece, "dask"):
+            return np.asarray(piece.compute(scheduler=scheduler))
+        return np.asarray(piece)
+
+    def __array__(self, dtype=None, copy=None):
+        a = self.read()
+        return a if dtype is None else a.astype(dtype, copy=False)
+
+    def __len__(self) -> int:
+        return self.shape[0]
+
+
+def window(source, start: int, stop: int):
+    """A task's argument for samples ``start .. stop`` of ``source``: a :class:`Window` of a Dask
+    array, the slice itself of a NumPy one."""
+    if not hasattr(source, "dask"):
+        return np.asarray(source[start:stop])
+    return Window(source, start, stop, _READERS.get(source.name))
+
+
+def read(source, start: int, stop: int) -> np.ndarray:
+    """Samples ``start .. stop`` of ``source`` here (the client: a Dask array's chunks on local
+    threads), as a NumPy array."""
+    w = window(source, start, stop)
+    return w.read(scheduler="threads") if isinstance(w, Window) else w
+
+
+def from_npy(path, chunk_samples: int):
+    """A Dask array of a ``.npy`` file whose tasks memory-map it by path (nothing of the file is
+    in the task graph); a segment's window of it is read by offset (:class:`Window`)."""
+    import dask.array as dask_array
+    from dask import delayed
+
+    path = str(Path(path).resolve())
+    a = np.load(path, mmap_mode="r", allow_pickle=False)
+    n = a.shape[0]
+    parts = []
+    for b in range(0, n, chunk_samples):
+        e = min(n, b + chunk_samples)
+        d = delayed(read_npy, pure=True)(path, b, e)
+        parts.append(dask_array.from_delayed(d, shape=(e - b,) + a.shape[1:], dtype=a.dtype))
+    x = dask_array.concatenate(parts, axis=0) if len(parts) > 1 else parts[0]
+    register_reader(x, functools.partial(read_npy, path))
+    return x
+
+
+def read_npy(path: str, start: int, stop: int) -> np.ndarray:
+    """Samples ``start .. stop`` of a ``.npy`` file (a copy, from its memory map)."""
+    return np.array(np.load(path, mmap_mode="r", allow_pickle=False)[start:stop])
+
+
+def _data_layout(fh) -> tuple[int, tuple, np.dtype]:
+    version = np.lib.format.read_magic(fh)
+    header = {(1, 0): np.lib.format.read_array_header_1_0,
+              (2, 0): np.lib.format.read_array_header_2_0}.get(version)
+    if header is None:
+        raise ValueError(f"{fh.name}: .npy version {version} is not written by rlgdemod")
+    shape, fortran, dtype = header(fh)
+    if fortran and len(shape) > 1:
+        raise ValueError(f"{fh.name}: a Fortran-ordered array's rows are not contiguous")
+    return fh.tell(), shape, dtype
+
+
+def write_rows(path, start: int, rows: np.ndarray) -> None:
+    """Write ``rows`` into the ``.npy`` file ``path`` from row ``start`` on, in place (``pwrite``
+    at the rows' offset; the file keeps its shape)."""
+    with open(path, "r+b") as fh:
+        offset, shape, dtype = _data_layout(fh)
+        data = np.ascontiguousarray(rows, dtype=dtype)
+        if tuple(data.shape[1:]) != tuple(shape[1:]) or start < 0 or \
+                start + data.shape[0] > shape[0]:
+            raise ValueError(f"{path}: rows {start}..{start + data.shape[0]} of shape "
+                             f"{data.shape} do not fit the file's {shape}")
+        row_bytes = math.prod(shape[1:]) * dtype.itemsize
+        buf = memoryview(data.reshape(-1).view(np.uint8))
+        pos = offset + start * row_bytes
+        fd = fh.fileno()
+        while buf.nbytes:
+            k = os.pwrite(fd, buf[:_WRITE_BYTES], pos)
+            buf, pos = buf[k:], pos + k
