@@ -9,9 +9,9 @@ Records: synthetic dithered counts (343 Hz, 500 pulses, a slow rate and a random
 seed per record), int64 .npy at 4 kHz, demodulated with the defaults (kalman-iq, configured from
 each record). The fleet goes through ``rlgdemod batch`` (demod + metrics per file) on a
 LocalCluster of N single-threaded worker processes, started before the clock; the long record
-through :func:`rlgdemod.dask.demodulate` (segments written by the workers into memory-mapped .npy
-files) against the serial stream (one Demodulator, the same first chunk, written into the same kind
-of files, with the same plain writes as the tasks'). The load average is printed before and
+through :func:`rlgdemod.dask.demodulate` (segments written by the workers into .npy files) against
+the serial stream (one Demodulator, the same first chunk, written into the same files with the
+same plain writes as the tasks'). The load average is printed before and
 after: on a shared machine the ratios are what the other users left; the CPU seconds (user + sys,
 this process and the workers) of each run beside the wall clock are less sensitive to that.
 
@@ -74,9 +74,12 @@ def cluster(n: int):
 
 
 def _usage() -> tuple[float, int]:
-    """This process's CPU seconds (user + sys) and peak resident memory, kB."""
+    """This process's CPU seconds (user + sys) and peak resident memory, kB (VmHWM: its own;
+    ``ru_maxrss`` would carry the spawning process's, which a worker's fork and exec inherit)."""
     r = resource.getrusage(resource.RUSAGE_SELF)
-    return r.ru_utime + r.ru_stime, r.ru_maxrss
+    with open("/proc/self/status") as fh:
+        peak = next((int(line.split()[1]) for line in fh if line.startswith("VmHWM")), 0)
+    return r.ru_utime + r.ru_stime, peak
 
 
 class CPU:
@@ -134,17 +137,19 @@ def task_overhead(client, n: int) -> tuple[float, float]:
 
 
 def serial_long(path: Path, out: Path, segment: int, configure: int, **settings):
-    """The serial stream: one Demodulator, configured on the same first chunk, into .npy outputs
-    written in order with the tasks' plain writes (``write_rows``); its time and CPU seconds."""
+    """The serial stream: one Demodulator, configured on the same first chunk, into the .npy
+    files the parallel run writes (the four outputs, the counts and the guard's rejections),
+    in order, with the tasks' plain writes (``write_rows``); its time and CPU seconds."""
     cpu0 = _usage()[0]
     t = time.perf_counter()
     x = np.load(path, mmap_mode="r")
     n = x.shape[0]
     out.mkdir(exist_ok=True)
     files = {}
-    for f in ("zero_lag", "fir", "stripped", "gains"):
+    for f, dtype in (("zero_lag", np.float64), ("fir", np.float64), ("stripped", np.float64),
+                     ("gains", np.float64), ("counts", np.int64), ("rejected", np.uint8)):
         files[f] = out / f"{f}.npy"
-        np.lib.format.open_memmap(files[f], mode="w+", dtype=np.float64,
+        np.lib.format.open_memmap(files[f], mode="w+", dtype=dtype,
                                   shape=(n, 2) if f == "gains" else (n,)).flush()
     first = min(n, configure)
     demod = rlgdemod.Demodulator(fs=FS, n_gyros=1, whole_record=first >= n, **settings)
@@ -152,9 +157,12 @@ def serial_long(path: Path, out: Path, segment: int, configure: int, **settings)
     b = 0
     while b < n:
         e = min(n, b + (first if b == 0 else segment))
-        res = demod.process(np.asarray(x[b:e]))
+        z = np.asarray(x[b:e])
+        res = demod.process(z)
         for f, p in files.items():
-            write_rows(p, b, getattr(res, f))
+            a = z if f == "counts" else getattr(res, f)
+            if a is not None:
+                write_rows(p, b, a)
         b = e
     return time.perf_counter() - t, _usage()[0] - cpu0
 

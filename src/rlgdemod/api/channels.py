@@ -98,6 +98,9 @@ class Configurator:
     def _find_dither(self, per_gyro: list[dict], counts: np.ndarray) -> list[dict]:
         """Fill each gyro's dither_hz and the filter settings not given from its first second."""
         z = counts if counts.ndim == 2 else counts[:, None]
+        # only the detection's first second is read: not a copy of the whole first chunk (2^23
+        # samples from the command line); unwrapping a prefix gives the same prefix
+        z = z[:max(int(round(_autoconfig.DETECT_SECONDS * self.fs)), 2)]
         z = np.stack([z[:, i] if s["counter_bits"] is None else
                       CounterUnwrapper(s["counter_bits"]).process(z[:, i])
                       for i, s in enumerate(per_gyro)], axis=1)

@@ -134,8 +134,10 @@ def segment_task(spec: dict, raw, warm: int, begin: int, end: int, start_count, 
     k, m = begin - warm, end - warm
     fields = OUTPUT_FIELDS + (("rejected",) if res.rejected is not None else ())
     kept = {f: getattr(res, f)[k:m] for f in fields}
-    out = {"tail": {f: np.ascontiguousarray(getattr(res, f)[m:]) for f in fields},
-           "head": {f: np.ascontiguousarray(kept[f][:check]) for f in fields},
+    # copies (np.array), not views: a view of a contiguous slice would keep the segment's whole
+    # output arrays alive in the worker for as long as the scheduler holds this result
+    out = {"tail": {f: np.array(getattr(res, f)[m:]) for f in fields},
+           "head": {f: np.array(kept[f][:check]) for f in fields},
            "settings": res.settings}
     kept["counts"] = z[k:m]
     if out_paths is None:
