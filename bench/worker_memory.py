@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import multiprocessing
 import os
 import sys
 import tempfile
@@ -51,16 +52,16 @@ def _save_record(path: Path, seconds: float, block: int = 1 << 22) -> None:
     rng = np.random.default_rng(12345)
     n = int(seconds * FS)
     phase = rng.uniform(0, 2 * np.pi)
-    out = np.lib.format.open_memmap(path, mode="w+", dtype=np.int64, shape=(n,))
     walk = 0.0
-    for b in range(0, n, block):
-        k = np.arange(b, min(n, b + block))
-        steps = np.cumsum(rng.standard_normal(k.shape[0])) * 0.005 + walk
-        walk = float(steps[-1])
-        dither = 500.0 * np.sin(2 * np.pi * 343.0 * k / FS + phase)
-        out[b:b + k.shape[0]] = np.floor(0.02 * k + steps + dither + 0.5).astype(np.int64)
-    out.flush()
-    del out
+    with open(path, "wb") as fh:  # plain writes: no mapping of the file in this process
+        np.lib.format.write_array_header_1_0(fh, {"descr": "<i8", "fortran_order": False,
+                                                  "shape": (n,)})
+        for b in range(0, n, block):
+            k = np.arange(b, min(n, b + block))
+            steps = np.cumsum(rng.standard_normal(k.shape[0])) * 0.005 + walk
+            walk = float(steps[-1])
+            dither = 500.0 * np.sin(2 * np.pi * 343.0 * k / FS + phase)
+            np.floor(0.02 * k + steps + dither + 0.5).astype("<i8").tofile(fh)
 
 
 def main() -> None:
@@ -76,7 +77,11 @@ def main() -> None:
         tmp = Path(tmp)
         for minutes in args.minutes:
             path = tmp / "rec.npy"
-            _save_record(path, minutes * 60.0)
+            # made in a process of its own: its temporaries are not this client's peak
+            maker = multiprocessing.get_context("spawn").Process(target=_save_record,
+                                                                 args=(path, minutes * 60.0))
+            maker.start()
+            maker.join()
             n = np.load(path, mmap_mode="r").shape[0]
             with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
                               dashboard_address=":0", silence_logs=logging.ERROR) as c, \
