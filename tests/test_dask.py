@@ -104,6 +104,19 @@ def test_a_state_that_does_not_forget_runs_serially():
     _assert_serial(par, ser)
 
 
+def test_a_record_that_runs_serially_writes_its_outputs_into_out_too(tmp_path):
+    """The serial fallback with ``out=``: the client writes each chunk's rows into the files."""
+    rng = np.random.default_rng(3)
+    counts = np.floor(0.2 * np.arange(40000) + rng.uniform(0, 1, 40000)).astype(np.int64)
+    ser = rlgdemod.demodulate(counts, fs=4000.0, method="lms", dither_hz=343.0)
+    par = rdask.demodulate(counts, fs=4000.0, method="lms", dither_hz=343.0,
+                           segment_samples=4096, workers=2, out=tmp_path / "out")
+    assert par.settings[0]["parallel"]["rule"] == "serial"
+    assert isinstance(par.zero_lag, np.memmap)
+    _assert_serial(par, ser)
+    assert np.array_equal(np.load(tmp_path / "out" / "counts.npy"), counts)
+
+
 def test_a_cut_that_fails_its_check_is_recomputed(turntable16, monkeypatch):
     """An overlap far too short (forced): the checks at the cuts catch it, the cuts are recomputed
     with longer overlaps, and the output is still the serial pass."""
