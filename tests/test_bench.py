@@ -70,3 +70,11 @@ def test_bench_scale_prints_its_ratios():
     for row in ("1 worker:", "2 workers:", "serial stream:", "per-task overhead", "load average"):
         assert row in out, out
     assert out.count("ratio ") == 3, out
+
+
+def test_worker_memory_prints_a_row_per_record():
+    pytest.importorskip("distributed", reason="dask[distributed] is not installed: "
+                        "worker_memory.py needs it")
+    out = _run("worker_memory.py", "--minutes", "0.2", "0.4", "--segment-samples", "16384")
+    rows = re.findall(r"record ([\d.]+) min: .* worker peak (\d+) MB", out)
+    assert [r[0] for r in rows] == ["0.2", "0.4"], out
