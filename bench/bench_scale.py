@@ -33,6 +33,7 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")  # before numpy: as in Dask's workers (see above)
 
 import resource  # noqa: E402
+import shutil  # noqa: E402
 import statistics  # noqa: E402
 import sys  # noqa: E402
 import tempfile  # noqa: E402
@@ -214,22 +215,28 @@ def main() -> None:
         rows = []
         try:
             batch_s, trip_s = task_overhead(client, args.tasks)
-            for label, kw in (("configured from the record", {}), ("settings given", given)):
-                ts, cpu_s = serial_long(path, tmp / "serial", seg, configure, **kw)
+            for i, (label, kw) in enumerate((("configured from the record", {}),
+                                             ("settings given", given))):
+                # fresh output folders (removed after, off the clock): truncating the last
+                # run's files would free their pages inside the next run's timing
+                ser_dir, par_dir = tmp / f"serial{i}", tmp / f"par{i}"
+                ts, cpu_s = serial_long(path, ser_dir, seg, configure, **kw)
                 with CPU(client) as cpu:
                     t = time.perf_counter()
                     par = rdask.demodulate(rdask.from_npy(path, seg), fs=FS,
                                            segment_samples=args.segment_samples,
                                            configure_samples=configure, client=client,
-                                           out=tmp / "par", **kw)
+                                           out=par_dir, **kw)
                     tp = time.perf_counter() - t
-                ser = {f: np.load(tmp / "serial" / f"{f}.npy", mmap_mode="r")
+                ser = {f: np.load(ser_dir / f"{f}.npy", mmap_mode="r")
                        for f in ("zero_lag", "fir", "stripped")}
                 worst = max(float(np.max(np.abs(np.asarray(getattr(par, f)) - ser[f])))
                             for f in ser)
                 ulp = float(np.spacing(np.max(np.abs(ser["zero_lag"]))))
                 rows.append((label, ts, cpu_s, tp, cpu, par.settings[0]["parallel"], worst, ulp))
                 del par, ser
+                shutil.rmtree(ser_dir)
+                shutil.rmtree(par_dir)
         finally:
             client.close()
             c.close()
