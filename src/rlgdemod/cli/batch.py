@@ -337,13 +337,16 @@ _NO_MATPLOTLIB = ("matplotlib is not installed (pip install \"rlgdemod[plot]\"):
 def histogram_png(key: str, vals: list[float]) -> str:
     """Task: the summary's plot of one column (a histogram over the files), a base64 PNG."""
     from matplotlib.figure import Figure
+    from matplotlib.ticker import MaxNLocator
 
     # a Figure of its own (no pyplot: no global state), fixed margins: a tight layout draws
     # every figure twice
     fig = Figure(figsize=(4.2, 2.8), dpi=90)
-    fig.subplots_adjust(left=0.16, right=0.97, bottom=0.18, top=0.9)
+    fig.subplots_adjust(left=0.16, right=0.94, bottom=0.18, top=0.9)
     ax = fig.add_subplot()
     ax.hist(vals, bins=min(30, max(5, len(vals))))
+    ax.xaxis.set_major_locator(MaxNLocator(4))  # a few values that fit side by side
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # files are counted
     ax.set_xlabel(key)
     ax.set_ylabel("files")
     ax.set_title(f"{key} ({len(vals)} files)", fontsize=9)
