@@ -19,8 +19,8 @@ Every process runs BLAS single-threaded, as Dask's workers do by default (thread
 small Riccati solves of kalman-iq's tuning is slower, badly so on a loaded machine). Before any
 clock: the clusters start and their workers import what the tasks need (``rlgdemod.cli.cluster.
 warm_up``, printed: once per worker process), and this process imports what its own part needs
-(the configuration's scipy, matplotlib for the summary's plots), so that neither run of a pair
-pays a start the other does not.
+(the configuration's scipy, matplotlib for the summary's plots, and the parallel path once on a
+5 s record: dask.array's import), so that neither run of a pair pays a start the other does not.
 """
 
 from __future__ import annotations
@@ -215,6 +215,13 @@ def main() -> None:
         rows = []
         try:
             batch_s, trip_s = task_overhead(client, args.tasks)
+            # the client's own first use of the parallel path (dask.array's import, the graph
+            # machinery: ~1 to 2 s of CPU once per process), off the clock as the workers' is
+            t = time.perf_counter()
+            np.save(tmp / "warm.npy", record(5.0, 1))
+            rdask.demodulate(rdask.from_npy(tmp / "warm.npy", 8192), fs=FS, segment_samples=8192,
+                             client=client, out=tmp / "warm", **given)
+            warm_here += time.perf_counter() - t
             for i, (label, kw) in enumerate((("configured from the record", {}),
                                              ("settings given", given))):
                 # fresh output folders (removed after, off the clock): truncating the last
@@ -258,7 +265,8 @@ def main() -> None:
             print(f"  a task's window: at most {longest} samples = {longest * 8 / 2**20:.0f} MB "
                   f"of counts, the record {n * 8 / 2**20:.0f} MB (peak memory: the largest of "
                   f"the workers' peak resident sizes since they started)")
-        print(f"  this process's warm-up (imports, not counted): {warm_here:.1f} s")
+        print(f"  this process's warm-up (imports, its first parallel run, not counted): "
+              f"{warm_here:.1f} s")
         print(f"per-task overhead on {args.workers} local workers: {1e3 * batch_s:.2f} ms a task "
               f"submitted in bulk ({args.tasks} no-op tasks), {1e3 * trip_s:.2f} ms a round trip "
               f"(median of one at a time)")
