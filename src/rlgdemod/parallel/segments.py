@@ -291,7 +291,11 @@ def iter_segments(x, fs: float, method: str = DEFAULT_METHOD, *,
             return delayed(segment_task, pure=False)(spec, window(x, w, c), w, b, e, sc, bits,
                                                      where, plan.check, out_paths)
 
-        in_flight = 2 * runner.parallelism + 1
+        # results are consumed in order (each cut is checked against the one before): a window
+        # of tasks in flight keeps the workers fed while an earlier one runs late. With the
+        # outputs in files a result is 256 samples a side, so the window can be wide; gathered,
+        # each holds its segment's outputs, so it stays narrow (the client's memory)
+        in_flight = (8 if out_paths is not None else 2) * runner.parallelism + 1
         prev_tail = None
         last = None
         for i, seg in enumerate(_in_order(runner, make, n_seg, in_flight)):
