@@ -220,3 +220,27 @@ def test_names_and_inputs(tmp_path):
                                      str(tmp_path / "a" / "rec.npy")], tmp_path / "out", False)
     assert [p.parent.name for p in paths] == ["a", "b"]  # each once, .txt not an input
     assert cli_batch.job_names(paths) == ["a__rec.npy", "b__rec.npy"]
+
+
+def _records_to_plot() -> list[dict]:
+    return [{"status": "ok", "seconds": 0.1 * i, "dither_hz_found": 343.0 + i,
+             "residual_dither_db": None} for i in range(5)] + [{"status": "failed"}]
+
+
+def test_the_summary_plots_drawn_on_the_cluster_are_those_drawn_here(cluster):
+    pytest.importorskip("matplotlib")
+    here, note = cli_batch.draw_figures(_records_to_plot())
+    there, note_there = cli_batch.draw_figures(_records_to_plot(), cluster)
+    assert note is None and note_there is None
+    assert len(here) == 2 and there == here  # a plot per column with numbers, the same bytes
+
+
+def test_the_summary_plots_are_drawn_here_when_the_cluster_cannot():
+    pytest.importorskip("matplotlib")
+
+    class Lost:  # a client whose tasks fail (a worker lost, no matplotlib there)
+        def map(self, *a, **k):
+            raise RuntimeError("lost")
+
+    imgs, note = cli_batch.draw_figures(_records_to_plot(), Lost())
+    assert note is None and imgs == cli_batch.draw_figures(_records_to_plot())[0]

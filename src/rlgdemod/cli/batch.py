@@ -370,7 +370,7 @@ def draw_figures(records: list[dict], client=None) -> tuple[list[str], str | Non
     if client is not None and data:
         try:
             pngs = client.gather(client.map(histogram_png, *zip(*data), pure=False))
-        except ImportError:
+        except Exception:  # no matplotlib there, a worker lost: the files are done, draw here
             pngs = None
     if pngs is None:
         try:
