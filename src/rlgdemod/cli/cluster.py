@@ -85,14 +85,23 @@ def dask_client(workers: int | None, scheduler: str | None):
         except (OSError, TimeoutError) as e:
             raise InputError(f"--scheduler {scheduler}: cannot connect ({e})") from None
         with client:
-            client.run(warm_up)
+            _warm(client)
             yield client
         return
     n = workers or os.cpu_count() or 1
     with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                       silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
-        client.run(warm_up)
+        _warm(client)
         yield client
+
+
+def _warm(client) -> None:
+    """:func:`warm_up` on every worker; a worker that cannot (rlgdemod or scipy missing there)
+    is left to its tasks, whose errors say what is wrong, file by file."""
+    try:
+        client.run(warm_up)
+    except Exception:
+        pass
 
 
 def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, pickoff,
