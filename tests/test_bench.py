@@ -78,3 +78,10 @@ def test_worker_memory_prints_a_row_per_record():
     out = _run("worker_memory.py", "--minutes", "0.2", "0.4", "--segment-samples", "16384")
     rows = re.findall(r"record ([\d.]+) min: .* worker peak (\d+) MB", out)
     assert [r[0] for r in rows] == ["0.2", "0.4"], out
+
+
+def test_bench_report_memory_prints_a_row_per_length():
+    pytest.importorskip("matplotlib")
+    out = _run("bench_report_memory.py", "--minutes", "0.05,0.1")
+    rows = [line for line in out.splitlines() if re.match(r"\s+0\.(05|1) ", line)]
+    assert len(rows) == 2 and "bytes per sample" in out, out

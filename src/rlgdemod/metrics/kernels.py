@@ -15,7 +15,8 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 
-__all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "block_difference", "spread_and_peak", "increment_error", "lag_misfit",
+__all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "Table", "is_blocks",
+           "every", "strided", "VIEW_ABOVE_SAMPLES", "block_difference", "spread_and_peak", "increment_error", "lag_misfit",
            "lag_from_misfit", "too_short_for_lag", "amplitude_spectrum", "oadev_m_grid", "oadev"]
 
 
@@ -24,6 +25,7 @@ __all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "bloc
 # the working buffer stays in the CPU cache and no temporary is allocated per block, so the loops
 # run at cache speed, not memory speed.
 _OADEV_BLOCK_SAMPLES = 1 << 13
+_OADEV_DISK_SPAN_SAMPLES = 1 << 16  # from disk: read in spans of this many, 8 blocks
 _LAG_BLOCK_SAMPLES = 1 << 12
 _FFT_BATCH_VALUES = 1 << 18  # spectrum values per batch of segments: the batch stays in cache
 
@@ -33,31 +35,90 @@ _FFT_BATCH_VALUES = 1 << 18  # spectrum values per batch of segments: the batch 
 _STATS_BLOCK_SAMPLES = 1 << 13
 
 
+#: A slice of a :class:`Blocks` longer than this is a view (another Blocks), not an array: a
+#: record on disk stays on disk until a kernel reads it a block at a time.
+VIEW_ABOVE_SAMPLES = 1 << 20
+
+
 class Blocks:
     """A 1-D record formed a block at a time: ``x[i:j]`` is ``block(i, j)``, a new array.
 
     The errors the metrics are read from (``stripped - aligned FIR`` and so on) are used this way:
     on a long record each full-length temporary costs a pass over memory and, freshly allocated,
-    its page faults, which outweigh the arithmetic. ``size`` is the length.
+    its page faults, which outweigh the arithmetic. A record stored on disk is one too (its blocks
+    read from the file), so that every kernel here runs on it in bounded memory. A slice longer
+    than :data:`VIEW_ABOVE_SAMPLES` is a Blocks over that span (nothing is read); ``size``,
+    ``shape`` and ``ndim`` are an array's.
     """
+
+    ndim = 1
 
     def __init__(self, size: int, block):
         self.size = int(size)
         self._block = block
 
-    def __getitem__(self, sl: slice) -> np.ndarray:
+    @property
+    def shape(self) -> tuple[int]:
+        return (self.size,)
+
+    def __getitem__(self, sl: slice):
         i, j, step = sl.indices(self.size)
         if step != 1:
             raise ValueError("only contiguous slices of a Blocks")
-        return self._block(i, max(i, j))
+        j = max(i, j)
+        if j - i > VIEW_ABOVE_SAMPLES:
+            return Blocks(j - i, lambda a, b: self._block(i + a, i + b))
+        return self._block(i, j)
 
-    def whole(self) -> np.ndarray:
-        """The whole record as one array, filled a block at a time (one allocation)."""
-        out = np.empty(self.size)
-        for i in range(0, self.size, _STATS_BLOCK_SAMPLES):
-            j = min(i + _STATS_BLOCK_SAMPLES, self.size)
-            out[i:j] = self._block(i, j)
-        return out
+    def spans(self, step: int = 1 << 16):
+        """``(start, block)`` over the whole record, ``step`` samples at a time."""
+        for i in range(0, self.size, step):
+            yield i, self._block(i, min(i + step, self.size))
+
+
+class Table:
+    """Columns of one length (each an array or a :class:`Blocks`), read as an ``(n, columns)``
+    array is: ``t[:, j]`` is column j, ``t[i:j]`` rows i .. j as an array."""
+
+    ndim = 2
+
+    def __init__(self, columns):
+        self.columns = list(columns)
+        self.shape = (int(self.columns[0].size), len(self.columns))
+        self.size = self.shape[0] * self.shape[1]
+
+    def __getitem__(self, key):
+        if isinstance(key, tuple):
+            rows, col = key
+            if rows != slice(None):
+                raise ValueError("a Table's column is read whole: t[:, j]")
+            return self.columns[col]
+        return np.stack([np.asarray(c[key], dtype=np.float64) for c in self.columns], axis=1)
+
+
+def is_blocks(a) -> bool:
+    """Whether ``a`` is read a block at a time (a :class:`Blocks` or :class:`Table`)."""
+    return isinstance(a, (Blocks, Table))
+
+
+def every(x, step: int = 1 << 16):
+    """``(start, block)`` over all of ``x`` (an array or a :class:`Blocks`)."""
+    if isinstance(x, Blocks):
+        yield from x.spans(step)
+        return
+    for i in range(0, x.size, step):
+        yield i, x[i:i + step]
+
+
+def strided(x, start: int, step: int) -> np.ndarray:
+    """``x[start::step]`` of an array or a :class:`Blocks` (read a block at a time)."""
+    if not isinstance(x, Blocks):
+        return np.asarray(x[start::step])
+    parts = []
+    for i, block in x.spans(step * max(1, (1 << 16) // step)):
+        first = start - i if i <= start else (start - i) % step
+        parts.append(block[first::step].copy())  # not a view: the block is let go
+    return np.concatenate(parts) if parts else np.zeros(0)
 
 
 def block_difference(a: np.ndarray, b: np.ndarray) -> Blocks:
@@ -360,7 +421,8 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
     >>> round(float(sig[0]), 6)  # +-1 arcsec/s = +-1 deg/h
     1.414214
     """
-    theta = np.asarray(angle_pulses, dtype=np.float64)
+    theta = angle_pulses if isinstance(angle_pulses, Blocks) else np.asarray(angle_pulses,
+                                                                              dtype=np.float64)
     if theta.ndim != 1:
         raise InputError(f"oadev needs a 1-D angle record, got shape {theta.shape}")
     n = theta.size
@@ -371,18 +433,36 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
     sigma = np.empty(ms.size)
     block = min(_OADEV_BLOCK_SAMPLES, max(n, 1))
     later, earlier = np.empty(block), np.empty(block)
+    # a record read from disk is read in spans of many blocks (each read has a fixed cost), the
+    # three slices of a span in one read when they are close together; the blocks, and so the
+    # sums, are the same as in memory
+    span = _OADEV_DISK_SPAN_SAMPLES if isinstance(theta, Blocks) else None
     for i, mi in enumerate(ms.tolist()):
         count = n - 2 * mi
         total = 0.0
-        for c0 in range(0, count, block):
-            c1 = min(c0 + block, count)
-            # (theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k]): the two m-sample
-            # increments first, so a large angle (a counter's start) does not cancel
-            d, e = later[:c1 - c0], earlier[:c1 - c0]
-            np.subtract(theta[c0 + 2 * mi:c1 + 2 * mi], theta[c0 + mi:c1 + mi], out=d)
-            np.subtract(theta[c0 + mi:c1 + mi], theta[c0:c1], out=e)
-            d -= e
-            total += float(d @ d)
+        for s0 in range(0, count, span or count or 1):
+            s1 = min(s0 + (span or count), count)
+            if span is None:
+                x2, x1, x0 = theta[2 * mi:], theta[mi:], theta
+                base = 0
+            elif 2 * mi <= 4 * span:
+                whole = theta[s0:s1 + 2 * mi]
+                x2, x1, x0 = whole[2 * mi:], whole[mi:], whole
+                base = s0
+            else:
+                x2, x1, x0 = (theta[s0 + 2 * mi:s1 + 2 * mi], theta[s0 + mi:s1 + mi],
+                              theta[s0:s1])
+                base = s0
+            for c0 in range(s0, s1, block):
+                c1 = min(c0 + block, s1)
+                a0, a1 = c0 - base, c1 - base
+                # (theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k]): the two m-sample
+                # increments first, so a large angle (a counter's start) does not cancel
+                d, e = later[:c1 - c0], earlier[:c1 - c0]
+                np.subtract(x2[a0:a1], x1[a0:a1], out=d)
+                np.subtract(x1[a0:a1], x0[a0:a1], out=e)
+                d -= e
+                total += float(d @ d)
         tau = mi / fs
         sigma[i] = math.sqrt(total / (2.0 * tau * tau * count)) * pulse_arcsec
     return ms / fs, sigma
@@ -417,7 +497,7 @@ def rate_spread_deg_per_h(fir: np.ndarray, fs: float, delay: int,
     (0.0, 18640.0)
     """
     step = int(round(fs))
-    a = np.asarray(fir[4 * delay::step], dtype=np.float64)
+    a = np.asarray(strided(fir, 4 * delay, step), dtype=np.float64)
     if a.size < 4:
         return None, None
     rates = np.diff(a) * pulse_arcsec * fs / step
