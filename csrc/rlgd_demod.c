@@ -201,7 +201,15 @@ static rlgd_real fir_of_dither(rlgd_demod *p, rlgd_real d)
         const int half = p->fir.delay;
         const rlgd_real *r = &w[n - 1];
         rlgd_real acc2 = 0, acc3 = 0;
-        for (j = 0; j + 3 < half; j += 4) {
+        j = 0;
+        if (half >= 4) { /* r[0] is d, just stored: from the register, as rlgd_fir_step does */
+            acc0 += p->fir.taps[0] * (w[0] + d);
+            acc1 += p->fir.taps[1] * (w[1] + r[-1]);
+            acc2 += p->fir.taps[2] * (w[2] + r[-2]);
+            acc3 += p->fir.taps[3] * (w[3] + r[-3]);
+            j = 4;
+        }
+        for (; j + 3 < half; j += 4) {
             acc0 += p->fir.taps[j] * (w[j] + r[-j]);
             acc1 += p->fir.taps[j + 1] * (w[j + 1] + r[-j - 1]);
             acc2 += p->fir.taps[j + 2] * (w[j + 2] + r[-j - 2]);
@@ -221,7 +229,14 @@ static rlgd_real fir_of_dither(rlgd_demod *p, rlgd_real d)
     return acc0 + acc1;
 }
 
-void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_output *out)
+/* rlgd_demod_step's body, inlined into the block form's loop too (its outputs then stay in
+ * registers instead of going through the output struct, and the per-method branches are
+ * predicted per loop). */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline void demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
+                              rlgd_demod_output *out)
 {
     const int m = p->config.method;
     const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;
@@ -295,6 +310,13 @@ void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_
     out->fir = centre + low;
 }
 
+RLGD_X86_CLONES /* rlgd_types.h */
+void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_output *out)
+{
+    demod_step(p, z, pickoff, out);
+}
+
+RLGD_X86_CLONES /* rlgd_types.h */
 void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickoff, int64_t n,
                         double *zero_lag, double *fir, double *stripped, double *gains)
 {
@@ -303,36 +325,16 @@ void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickof
     rlgd_demod_output o;
     int64_t i;
     if (m == RLGD_METHOD_KALMAN_IQ && !p->use_fir) {
-        /* The estimator alone: rlgd_demod_step's numbers without its switch per sample, and the
-         * dither summed here as rlgd_iqkf_dither sums it (same order: the same bits). */
-        rlgd_iqkf *kf = &p->part.iqkf;
-        const int nb = kf->config.body_order, nt = kf->config.num_tones;
-        const rlgd_real *x = kf->x, *t = &kf->x[kf->itone];
-        for (i = 0; i < n; ++i) {
-            const double origin = (double)z[i];
-            const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z[i], p->last) : 0;
-            const rlgd_real zl = rlgd_iqkf_step(kf, dz);
-            p->last = z[i];
-            p->started = 1;
-            if (zero_lag) zero_lag[i] = origin + (double)zl;
-            if (stripped) {
-                rlgd_real d = x[nb];
-                int h;
-                for (h = 0; h < nt; ++h) d += t[2 * h];
-                stripped[i] = origin - (double)d;
-            }
-            if (gains) {
-                gains[2 * i] = (double)x[nb];
-                gains[2 * i + 1] = (double)x[nb + 1];
-            }
-        }
+        /* The estimator alone: rlgd_demod_step's numbers without its switch per sample. */
+        rlgd_iqkf_process_counts(&p->part.iqkf, z, n, &p->last, &p->started, zero_lag, stripped,
+                                 gains);
         if (fir)
             for (i = 0; i < n; ++i) fir[i] = (double)NAN;
         return;
     }
     for (i = 0; i < n; ++i) {
         const double origin = (double)z[i];
-        rlgd_demod_step(p, z[i], pickoff ? (rlgd_real)pickoff[i] : 0, &o);
+        demod_step(p, z[i], pickoff ? (rlgd_real)pickoff[i] : 0, &o);
         if (zero_lag) zero_lag[i] = origin + (double)o.zero_lag;
         if (fir) fir[i] = p->use_fir ? origin + (double)o.fir : (double)NAN;
         if (stripped) stripped[i] = origin + (double)o.stripped;

@@ -258,14 +258,15 @@ static void track(rlgd_iqkf *kf)
     set_rotations(kf, w);
 }
 
-rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
+/* The prediction x <- F x after re-origining the angle to the new count (dz), and the innovation
+ * it leaves, e = Z(k) - Z(k) - H x = -H x. One function for the per-sample step and the block form
+ * (the same operations in the same order: the same bits); the block form calls it with constant
+ * nb and nt, so that the compiler unrolls it and keeps the state in registers. */
+static inline rlgd_real predict(rlgd_real *x, const rlgd_real (*rot)[2], int nb, int nt,
+                                rlgd_real dz)
 {
-    rlgd_real *x = kf->x;
-    const rlgd_real *K = kf->gain;
-    const int nb = kf->config.body_order, n = kf->n;
     rlgd_real c, s, a, b, e;
-    int i, h;
-
+    int h;
     /* Re-origin the angle to the new count, then predict the body: theta_i += sum_{j>i} theta_j/(j-i)!
      * (ascending i reads only not-yet-updated higher derivatives). */
     x[0] -= dz;
@@ -280,8 +281,8 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         x[0] += x[1];
     }
     /* The dither: p <- R (p + p'), p' <- R p'. */
-    c = kf->rot[0][0];
-    s = kf->rot[0][1];
+    c = rot[0][0];
+    s = rot[0][1];
     a = x[nb] + x[nb + 2];
     b = x[nb + 1] + x[nb + 3];
     x[nb] = c * a - s * b;
@@ -292,19 +293,79 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     x[nb + 3] = s * a + c * b;
     /* The tones. */
     e = -(x[0] + x[nb]);
-    {
-        const int nt = kf->config.num_tones;
-        rlgd_real(*r)[2] = &kf->rot[1];
-        rlgd_real *t = &x[kf->itone];
-        for (h = 0; h < nt; ++h, t += 2) {
-            c = r[h][0];
-            s = r[h][1];
-            a = t[0];
-            b = t[1];
-            t[0] = c * a - s * b;
-            t[1] = s * a + c * b;
-            e -= t[0];
-        }
+    for (h = 0; h < nt; ++h) {
+        rlgd_real *t = &x[nb + 4 + 2 * h];
+        c = rot[1 + h][0];
+        s = rot[1 + h][1];
+        a = t[0];
+        b = t[1];
+        t[0] = c * a - s * b;
+        t[1] = s * a + c * b;
+        e -= t[0];
+    }
+    return e;
+}
+
+/* The fixed-gain update with the measurement Z(k) - Z(k) = 0, four states at a time (the gains
+ * past n are 0 and the states past n never read, so the padding changes nothing): the compiler
+ * vectorises a loop whose length it can split into fours. */
+static inline void update(rlgd_real *x, const rlgd_real *K, int n_padded, rlgd_real e)
+{
+    int i;
+    for (i = 0; i < n_padded; i += 4) {
+        x[i] += K[i] * e;
+        x[i + 1] += K[i + 1] * e;
+        x[i + 2] += K[i + 2] * e;
+        x[i + 3] += K[i + 3] * e;
+    }
+}
+
+/* The dither estimate of state x: the phasor's in-phase part plus the tones' (rlgd_iqkf_dither). */
+static inline rlgd_real dither_of(const rlgd_real *x, int nb, int nt)
+{
+    rlgd_real d = x[nb];
+    int h;
+    for (h = 0; h < nt; ++h) d += x[nb + 4 + 2 * h];
+    return d;
+}
+
+/* The state blew up (or is NaN): the angle or the dither beyond RLGD_DITHER_LIMIT. */
+static inline int blown_up(const rlgd_real *x, rlgd_real dither)
+{
+    return !(RLGD_FABS(x[0]) <= (rlgd_real)RLGD_DITHER_LIMIT) ||
+           !(RLGD_FABS(dither) <= (rlgd_real)RLGD_DITHER_LIMIT) || !isfinite(x[1]);
+}
+
+/* After a blow-up: start again from here, the recovery counted. */
+static void recover(rlgd_iqkf *kf)
+{
+    const int64_t m = kf->recoveries;
+    rlgd_iqkf_reset(kf);
+    kf->recoveries = m + 1;
+}
+
+/* rlgd_iqkf_step's body, inlined into rlgd_iqpipe_step too (no call per sample there). */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
+{
+    rlgd_real *x = kf->x;
+    const rlgd_real *K = kf->gain;
+    const int nb = kf->config.body_order, n = kf->n;
+    const rlgd_real(*rot)[2] = (const rlgd_real(*)[2])kf->rot;
+    const int nt = kf->config.num_tones;
+    rlgd_real e, d;
+    int i;
+
+    /* the designs rlgdemod makes (a jerk body, 0 to 4 tones) with constant sizes: unrolled */
+    switch (nb == 4 ? nt : -1) {
+    case 0: e = predict(x, rot, 4, 0, dz); break;
+    case 1: e = predict(x, rot, 4, 1, dz); break;
+    case 2: e = predict(x, rot, 4, 2, dz); break;
+    case 3: e = predict(x, rot, 4, 3, dz); break;
+    case 4: e = predict(x, rot, 4, 4, dz); break;
+    default: e = predict(x, rot, nb, nt, dz); break;
     }
     if (kf->agile_on) {
         /* Agility: the innovation against the variance the filter predicts for it. */
@@ -382,21 +443,16 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
             return x[0]; /* the tracker waits while agile: p' is not the dither's alone then */
         }
     }
-    /* Update with the measurement Z(k) - Z(k) = 0, four states at a time (the gains past n are 0
-     * and the states past n never read, so the padding changes nothing): the compiler vectorises
-     * a loop whose length it can split into fours. */
-    for (i = 0; i < kf->n_padded; i += 4) {
-        x[i] += K[i] * e;
-        x[i + 1] += K[i + 1] * e;
-        x[i + 2] += K[i + 2] * e;
-        x[i + 3] += K[i + 3] * e;
+    switch (nb == 4 ? nt : -1) {
+    case 0: update(x, K, 8, e); d = dither_of(x, 4, 0); break;
+    case 1: update(x, K, 12, e); d = dither_of(x, 4, 1); break;
+    case 2: update(x, K, 12, e); d = dither_of(x, 4, 2); break;
+    case 3: update(x, K, 16, e); d = dither_of(x, 4, 3); break;
+    case 4: update(x, K, 16, e); d = dither_of(x, 4, 4); break;
+    default: update(x, K, kf->n_padded, e); d = dither_of(x, nb, nt); break;
     }
-    if (!(RLGD_FABS(x[0]) <= (rlgd_real)RLGD_DITHER_LIMIT) ||
-        !(RLGD_FABS(rlgd_iqkf_dither(kf)) <= (rlgd_real)RLGD_DITHER_LIMIT) ||
-        !isfinite(x[1])) {
-        const int64_t m = kf->recoveries; /* blown up (or NaN): start again from here */
-        rlgd_iqkf_reset(kf);
-        kf->recoveries = m + 1;
+    if (blown_up(x, d)) {
+        recover(kf);
         return 0;
     }
 
@@ -407,22 +463,244 @@ rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     return x[0];
 }
 
+RLGD_X86_CLONES rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz) { return iqkf_step(kf, dz); }
+
 rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf)
 {
-    const rlgd_real *t = &kf->x[kf->itone];
-    const int nt = kf->config.num_tones;
-    rlgd_real d = kf->x[kf->config.body_order];
-    int h;
-    for (h = 0; h < nt; ++h) d += t[2 * h];
-    return d;
+    const int nb = kf->config.body_order, nt = kf->config.num_tones;
+    switch (nb == 4 ? nt : -1) { /* constant sizes for the designs rlgdemod makes: unrolled */
+    case 0: return dither_of(kf->x, 4, 0);
+    case 1: return dither_of(kf->x, 4, 1);
+    case 2: return dither_of(kf->x, 4, 2);
+    case 3: return dither_of(kf->x, 4, 3);
+    case 4: return dither_of(kf->x, 4, 4);
+    default: return dither_of(kf->x, nb, nt);
+    }
 }
 
-rlgd_real rlgd_iqkf_predict_dz(const rlgd_iqkf *kf)
+/* rlgd_iqkf_process_counts for body order nb and nt tones, with the state, gains and rotations
+ * in local copies (in registers when nb and nt are constants), written back at the end and around
+ * the rare calls that work on the object (the frequency tracker, a recovery). */
+static inline void run_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlgd_count *last,
+                              int *started, double *zero_lag, double *stripped, double *phasor,
+                              int nb, int nt)
 {
-    const rlgd_real *x = kf->x;
-    const int nb = kf->config.body_order;
+    const int np = (nb + 4 + 2 * nt + 3) / 4 * 4; /* kf->n_padded */
+    const int track_on = kf->track_gain > 0, block = kf->config.track_block;
+    rlgd_real x[RLGD_IQ_PADDED_STATES], K[RLGD_IQ_PADDED_STATES], rot[1 + RLGD_IQ_MAX_TONES][2];
+    rlgd_count prev = *last;
+    int st = *started, count = kf->count, i;
+    int64_t k;
+    for (i = 0; i < np; ++i) {
+        x[i] = kf->x[i];
+        K[i] = kf->gain[i];
+    }
+    for (i = 0; i <= nt; ++i) rot[i][0] = kf->rot[i][0], rot[i][1] = kf->rot[i][1];
+    for (k = 0; k < n; ++k) {
+        const double origin = (double)z[k];
+        const rlgd_real dz = st ? (rlgd_real)rlgd_count_diff(z[k], prev) : 0;
+        rlgd_real e, d, zl;
+        prev = z[k];
+        st = 1;
+        e = predict(x, (const rlgd_real(*)[2])rot, nb, nt, dz);
+        update(x, K, np, e);
+        d = dither_of(x, nb, nt);
+        zl = x[0];
+        if (blown_up(x, d) || (track_on && ++count >= block)) {
+            /* rare: on the object, as rlgd_iqkf_step, then the copies again */
+            for (i = 0; i < np; ++i) kf->x[i] = x[i];
+            if (blown_up(x, d)) {
+                recover(kf);
+                zl = d = 0;
+            } else {
+                track(kf);
+            }
+            count = kf->count = 0;
+            for (i = 0; i < np; ++i) x[i] = kf->x[i];
+            for (i = 0; i <= nt; ++i) rot[i][0] = kf->rot[i][0], rot[i][1] = kf->rot[i][1];
+        }
+        if (zero_lag) zero_lag[k] = origin + (double)zl;
+        if (stripped) stripped[k] = origin - (double)d;
+        if (phasor) {
+            phasor[2 * k] = (double)x[nb];
+            phasor[2 * k + 1] = (double)x[nb + 1];
+        }
+    }
+    for (i = 0; i < np; ++i) kf->x[i] = x[i];
+    kf->count = count;
+    *last = prev;
+    *started = st;
+}
+
+/* RLGD_UNLIKELY: the rare branch (without it the compiler may take the calls there for frequent
+ * and keep the state in memory around them: no register survives a call). */
+#if defined(__GNUC__) || defined(__clang__)
+#define RLGD_SPECIALISE static inline __attribute__((always_inline))
+#define RLGD_UNLIKELY(c) __builtin_expect(!!(c), 0)
+#else
+#define RLGD_SPECIALISE static inline
+#define RLGD_UNLIKELY(c) (c)
+#endif
+
+/* The largest finite rlgd_real: |v| <= it is isfinite(v). */
+#ifdef RLGD_USE_FLOAT
+#define RLGD_REAL_LARGEST FLT_MAX
+#else
+#define RLGD_REAL_LARGEST DBL_MAX
+#endif
+
+/* u + i v <- (c + i s)(u + i v): predict()'s rotation, on two variables. */
+static inline void rotate(rlgd_real *u, rlgd_real *v, rlgd_real c, rlgd_real s)
+{
+    const rlgd_real a = *u, b = *v;
+    *u = c * a - s * b;
+    *v = s * a + c * b;
+}
+
+/* run_counts for body order 4 and NT = 0 .. 4 tones with every state in a variable of its own,
+ * so that the state stays in registers from sample to sample (an array of them goes through memory
+ * whatever the compiler's unrolling, and a 16-byte store read back as two 8-byte halves stalls):
+ * predict(), update() and dither_of() written out, the same operations in the same order (the C
+ * test checks the bits against rlgd_iqkf_step). Tone h's variables are indexed by constants only
+ * (TONES below), which the compiler turns into registers too. */
+RLGD_SPECIALISE void run_jerk(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlgd_count *last,
+                              int *started, double *zero_lag, double *stripped, double *phasor,
+                              const int NT)
+{
+    const int track_on = kf->track_gain > 0, block = kf->config.track_block;
+    const rlgd_real *K = kf->gain;
+    const rlgd_real k0 = K[0], k1 = K[1], k2 = K[2], k3 = K[3], k4 = K[4], k5 = K[5], k6 = K[6],
+                    k7 = K[7];
+    rlgd_real kI[4] = {0, 0, 0, 0}, kQ[4] = {0, 0, 0, 0}, c[4] = {0, 0, 0, 0}, s[4] = {0, 0, 0, 0};
+    rlgd_real tI[4] = {0, 0, 0, 0}, tQ[4] = {0, 0, 0, 0};
+    rlgd_real x0, x1, x2, x3, pI, pQ, dI, dQ, c0, s0;
+    rlgd_count prev = *last;
+    int st = *started, count = kf->count;
+    int64_t k;
+#define TONES(DO) do { if (NT > 0) DO(0); if (NT > 1) DO(1); if (NT > 2) DO(2); if (NT > 3) DO(3); } while (0)
+#define GAIN(h) (kI[h] = K[8 + 2 * (h)], kQ[h] = K[9 + 2 * (h)])
+#define LOAD_TONE(h) (tI[h] = kf->x[8 + 2 * (h)], tQ[h] = kf->x[9 + 2 * (h)], \
+                      c[h] = kf->rot[1 + (h)][0], s[h] = kf->rot[1 + (h)][1])
+#define STORE_TONE(h) (kf->x[8 + 2 * (h)] = tI[h], kf->x[9 + 2 * (h)] = tQ[h])
+#define LOAD() do { x0 = kf->x[0]; x1 = kf->x[1]; x2 = kf->x[2]; x3 = kf->x[3]; pI = kf->x[4];  \
+                    pQ = kf->x[5]; dI = kf->x[6]; dQ = kf->x[7]; c0 = kf->rot[0][0];         \
+                    s0 = kf->rot[0][1]; TONES(LOAD_TONE); } while (0)
+#define STORE() do { kf->x[0] = x0; kf->x[1] = x1; kf->x[2] = x2; kf->x[3] = x3; kf->x[4] = pI; \
+                     kf->x[5] = pQ; kf->x[6] = dI; kf->x[7] = dQ; TONES(STORE_TONE); } while (0)
+#define PREDICT_TONE(h) (rotate(&tI[h], &tQ[h], c[h], s[h]), e -= tI[h])
+#define UPDATE_TONE(h) (tI[h] += kI[h] * e, tQ[h] += kQ[h] * e)
+#define DITHER_TONE(h) (d += tI[h])
+    TONES(GAIN);
+    LOAD();
+    for (k = 0; k < n; ++k) {
+        const double origin = (double)z[k];
+        const rlgd_real dz = st ? (rlgd_real)rlgd_count_diff(z[k], prev) : 0;
+        rlgd_real e, d, zl, a, b;
+        int sane;
+        prev = z[k];
+        st = 1;
+        /* predict() */
+        x0 -= dz;
+        x0 += x1 + RLGD_R(0.5) * x2 + x3 * (RLGD_R(1.0) / RLGD_R(6.0));
+        x1 += x2 + RLGD_R(0.5) * x3;
+        x2 += x3;
+        a = pI + dI;
+        b = pQ + dQ;
+        pI = c0 * a - s0 * b;
+        pQ = s0 * a + c0 * b;
+        rotate(&dI, &dQ, c0, s0);
+        e = -(x0 + pI);
+        TONES(PREDICT_TONE);
+        /* update() */
+        x0 += k0 * e;
+        x1 += k1 * e;
+        x2 += k2 * e;
+        x3 += k3 * e;
+        pI += k4 * e;
+        pQ += k5 * e;
+        dI += k6 * e;
+        dQ += k7 * e;
+        TONES(UPDATE_TONE);
+        /* dither_of() */
+        d = pI;
+        TONES(DITHER_TONE);
+        zl = x0;
+        /* blown_up() and the tracker's turn, in one branch (& not &&: comparisons, no jumps) */
+        sane = (RLGD_FABS(x0) <= (rlgd_real)RLGD_DITHER_LIMIT) &
+               (RLGD_FABS(d) <= (rlgd_real)RLGD_DITHER_LIMIT) & (RLGD_FABS(x1) <= RLGD_REAL_LARGEST);
+        if (RLGD_UNLIKELY((sane == 0) | (track_on & (++count >= block)))) {
+            /* rare: on the object, as rlgd_iqkf_step, then back */
+            STORE();
+            if (!sane) {
+                recover(kf);
+                zl = d = 0;
+            } else {
+                track(kf);
+            }
+            count = kf->count = 0;
+            LOAD();
+        }
+        if (zero_lag) zero_lag[k] = origin + (double)zl;
+        if (stripped) stripped[k] = origin - (double)d;
+        if (phasor) {
+            phasor[2 * k] = (double)pI;
+            phasor[2 * k + 1] = (double)pQ;
+        }
+    }
+    STORE();
+#undef TONES
+#undef GAIN
+#undef LOAD_TONE
+#undef STORE_TONE
+#undef LOAD
+#undef STORE
+#undef PREDICT_TONE
+#undef UPDATE_TONE
+#undef DITHER_TONE
+    kf->count = count;
+    *last = prev;
+    *started = st;
+}
+
+RLGD_X86_CLONES /* rlgd_types.h */
+void rlgd_iqkf_process_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlgd_count *last,
+                              int *started, double *zero_lag, double *stripped, double *phasor)
+{
+    const int nb = kf->config.body_order, nt = kf->config.num_tones;
+    int64_t k;
+    if (kf->agile_on) { /* the agile step's bookkeeping: the per-sample step */
+        for (k = 0; k < n; ++k) {
+            const double origin = (double)z[k];
+            const rlgd_real dz = *started ? (rlgd_real)rlgd_count_diff(z[k], *last) : 0;
+            const rlgd_real zl = rlgd_iqkf_step(kf, dz);
+            *last = z[k];
+            *started = 1;
+            if (zero_lag) zero_lag[k] = origin + (double)zl;
+            if (stripped) stripped[k] = origin - (double)rlgd_iqkf_dither(kf);
+            if (phasor) {
+                phasor[2 * k] = (double)kf->x[nb];
+                phasor[2 * k + 1] = (double)kf->x[nb + 1];
+            }
+        }
+        return;
+    }
+    /* the configurations rlgdemod designs (a jerk body; the 3rd and 5th harmonics, other gyros'
+     * dither) specialised; any other with the same code on run-time sizes */
+#define RLGD_IQ_RUN(NT) run_jerk(kf, z, n, last, started, zero_lag, stripped, phasor, NT)
+    if (nb == 4 && nt == 0) RLGD_IQ_RUN(0);
+    else if (nb == 4 && nt == 1) RLGD_IQ_RUN(1);
+    else if (nb == 4 && nt == 2) RLGD_IQ_RUN(2);
+    else if (nb == 4 && nt == 3) RLGD_IQ_RUN(3);
+    else if (nb == 4 && nt == 4) RLGD_IQ_RUN(4);
+    else run_counts(kf, z, n, last, started, zero_lag, stripped, phasor, nb, nt);
+#undef RLGD_IQ_RUN
+}
+
+/* H F x for nb body states and nt tones (rlgd_iqkf_predict_dz), inlined with constant sizes. */
+static inline rlgd_real predicted_dz(const rlgd_real *x, const rlgd_real (*rot)[2], int nb, int nt)
+{
     rlgd_real z, c, s;
-    int i, h;
+    int h;
     /* the body's Taylor step of the angle (relative to the last count), as rlgd_iqkf_step's */
     if (nb == 4)
         z = x[0] + x[1] + (rlgd_real)0.5 * x[2] + x[3] * (rlgd_real)(1.0 / 6.0);
@@ -430,12 +708,27 @@ rlgd_real rlgd_iqkf_predict_dz(const rlgd_iqkf *kf)
         z = x[0] + x[1] + (rlgd_real)0.5 * x[2];
     else
         z = x[0] + x[1];
-    c = kf->rot[0][0];
-    s = kf->rot[0][1];
+    c = rot[0][0];
+    s = rot[0][1];
     z += c * (x[nb] + x[nb + 2]) - s * (x[nb + 1] + x[nb + 3]); /* Re R (p + p') */
-    for (h = 0, i = kf->itone; i < kf->n; ++h, i += 2)
-        z += kf->rot[1 + h][0] * x[i] - kf->rot[1 + h][1] * x[i + 1];
+    for (h = 0; h < nt; ++h)
+        z += rot[1 + h][0] * x[nb + 4 + 2 * h] - rot[1 + h][1] * x[nb + 5 + 2 * h];
     return z;
+}
+
+RLGD_X86_CLONES rlgd_real rlgd_iqkf_predict_dz(const rlgd_iqkf *kf)
+{
+    const rlgd_real *x = kf->x;
+    const rlgd_real(*rot)[2] = (const rlgd_real(*)[2])kf->rot;
+    const int nb = kf->config.body_order, nt = kf->config.num_tones;
+    switch (nb == 4 ? nt : -1) {
+    case 0: return predicted_dz(x, rot, 4, 0);
+    case 1: return predicted_dz(x, rot, 4, 1);
+    case 2: return predicted_dz(x, rot, 4, 2);
+    case 3: return predicted_dz(x, rot, 4, 3);
+    case 4: return predicted_dz(x, rot, 4, 4);
+    default: return predicted_dz(x, rot, nb, nt);
+    }
 }
 
 /* --------------------------------------------------------------------------------------------- */
@@ -486,11 +779,11 @@ int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p) { return p->kf.agile_even
 int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p) { return p->kf.agile_samples; }
 int64_t rlgd_iqpipe_agile_aborts(const rlgd_iqpipe *p) { return p->kf.agile_aborts; }
 
-void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
+RLGD_X86_CLONES void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
 {
     const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;
     const rlgd_real low = rlgd_fir_step(&p->fir, z); /* L(k) - Z(k-D) */
-    const rlgd_real zl = rlgd_iqkf_step(&p->kf, dz);
+    const rlgd_real zl = iqkf_step(&p->kf, dz);
     const int nb = p->kf.config.body_order;
     rlgd_recovery_log_step(&p->recovery_log, p->kf.recoveries);
     p->last = z;
