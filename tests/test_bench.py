@@ -72,6 +72,14 @@ def test_bench_scale_prints_its_ratios():
     assert out.count("ratio ") == 3, out
 
 
+def test_worker_memory_prints_a_row_per_record():
+    pytest.importorskip("distributed", reason="dask[distributed] is not installed: "
+                        "worker_memory.py needs it")
+    out = _run("worker_memory.py", "--minutes", "0.2", "0.4", "--segment-samples", "16384")
+    rows = re.findall(r"record ([\d.]+) min: .* worker peak (\d+) MB", out)
+    assert [r[0] for r in rows] == ["0.2", "0.4"], out
+
+
 def test_bench_report_memory_prints_a_row_per_length():
     pytest.importorskip("matplotlib")
     out = _run("bench_report_memory.py", "--minutes", "0.05,0.1")
