@@ -20,12 +20,12 @@ __all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "Tabl
            "lag_from_misfit", "too_short_for_lag", "amplitude_spectrum", "oadev_m_grid", "oadev"]
 
 
-# Samples per block of the loops over a long record (the Allan sums, a pass per tau; the lag
+# Samples per block of the loops over a long record (the Allan sums, each tau's; the lag
 # search's correlations, about 3 x max_lag multiply-adds per sample): a block of each slice and of
 # the working buffer stays in the CPU cache and no temporary is allocated per block, so the loops
 # run at cache speed, not memory speed.
 _OADEV_BLOCK_SAMPLES = 1 << 13
-_OADEV_DISK_SPAN_SAMPLES = 1 << 16  # from disk: read in spans of this many, 8 blocks
+_OADEV_CHUNK_BLOCKS = 16  # blocks per chunk of the one pass over the record (1 MB)
 _LAG_BLOCK_SAMPLES = 1 << 12
 _FFT_BATCH_VALUES = 1 << 18  # spectrum values per batch of segments: the batch stays in cache
 
@@ -365,8 +365,8 @@ def amplitude_spectrum(x: np.ndarray, fs: float, seg_len: int) -> tuple[np.ndarr
 def oadev_m_grid(n_angles: int, m_extra: int | None) -> np.ndarray:
     """Averaging factors 1, 2, 4, .. up to ``(n_angles - 1) // 2``, with ``m_extra`` added.
 
-    Octaves (about 3 per decade, the usual Allan grid): each tau costs a pass over the record, so
-    a multi-hour record's Allan curve stays at a few dozen passes.
+    Octaves (about 3 per decade, the usual Allan grid): each tau costs O(N) arithmetic, so a
+    multi-hour record's Allan curve stays at a few dozen multiply-adds per sample.
     """
     m_max = (n_angles - 1) // 2
     if m_max < 1:
@@ -387,7 +387,8 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
         sigma^2(tau) = sum_k (theta[k + 2m] - 2 theta[k + m] + theta[k])^2 / (2 tau^2 (N - 2m))
 
     in blocks of a few thousand samples with preallocated buffers (no copy of the record), so
-    memory stays bounded: one pass per tau, O(N) per tau, O(N log N) for the default octaves.
+    memory stays bounded: every tau from one pass over the record (read a chunk at a time), O(N)
+    per tau, O(N log N) for the default octaves.
 
     Parameters
     ----------
@@ -430,42 +431,62 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
     if ms.size and (ms.min() < 1 or 2 * ms.max() > n - 1):
         raise InputError(f"oadev: m must be in 1..{(n - 1) // 2} for {n} angle samples, got "
                          f"{ms.min()}..{ms.max()}")
-    sigma = np.empty(ms.size)
-    block = min(_OADEV_BLOCK_SAMPLES, max(n, 1))
-    later, earlier = np.empty(block), np.empty(block)
-    # a record read from disk is read in spans of many blocks (each read has a fixed cost), the
-    # three slices of a span in one read when they are close together; the blocks, and so the
-    # sums, are the same as in memory
-    span = _OADEV_DISK_SPAN_SAMPLES if isinstance(theta, Blocks) else None
-    for i, mi in enumerate(ms.tolist()):
-        count = n - 2 * mi
-        total = 0.0
-        for s0 in range(0, count, span or count or 1):
-            s1 = min(s0 + (span or count), count)
-            if span is None:
-                x2, x1, x0 = theta[2 * mi:], theta[mi:], theta
-                base = 0
-            elif 2 * mi <= 4 * span:
-                whole = theta[s0:s1 + 2 * mi]
-                x2, x1, x0 = whole[2 * mi:], whole[mi:], whole
-                base = s0
-            else:
-                x2, x1, x0 = (theta[s0 + 2 * mi:s1 + 2 * mi], theta[s0 + mi:s1 + mi],
-                              theta[s0:s1])
-                base = s0
-            for c0 in range(s0, s1, block):
-                c1 = min(c0 + block, s1)
-                a0, a1 = c0 - base, c1 - base
-                # (theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k]): the two m-sample
-                # increments first, so a large angle (a counter's start) does not cancel
-                d, e = later[:c1 - c0], earlier[:c1 - c0]
-                np.subtract(x2[a0:a1], x1[a0:a1], out=d)
-                np.subtract(x1[a0:a1], x0[a0:a1], out=e)
-                d -= e
-                total += float(d @ d)
-        tau = mi / fs
-        sigma[i] = math.sqrt(total / (2.0 * tau * tau * count)) * pulse_arcsec
+    totals = _oadev_sums(theta, ms.tolist(), min(_OADEV_BLOCK_SAMPLES, max(n, 1)))
+    tau = ms / fs
+    sigma = np.sqrt(totals / (2.0 * tau * tau * (n - 2 * ms))) * pulse_arcsec
     return ms / fs, sigma
+
+
+def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
+    """``sum_k (theta[k + 2m] - 2 theta[k + m] + theta[k])^2`` over ``k < n - 2m``, per m.
+
+    Every tau in one pass over the record: chunks of ``_OADEV_CHUNK_BLOCKS`` blocks, each read
+    once with the tail the small m need (``2 m`` up to a chunk), and for a larger m only its two
+    shifted copies; within a chunk each m's sum runs over the same blocks, in the same order, as
+    a pass per m would (block boundaries at multiples of ``block``), so the sums are the same to
+    the bit. Each block's terms are summed by one dot product of ``block`` samples (BLAS runs it
+    on one core at that size).
+    """
+    n = theta.size
+    chunk = block * _OADEV_CHUNK_BLOCKS
+    small = [m for m in ms if 2 * m <= chunk]
+    large = [m for m in ms if 2 * m > chunk]
+    tail = 2 * max(small, default=0)
+    totals = dict.fromkeys(ms, 0.0)
+    later, earlier = np.empty(block), np.empty(block)
+
+    def add(m: int, x2, x1, x0, c: int, stop: int) -> None:
+        # (theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k]): the two m-sample
+        # increments first, so a large angle (a counter's start) does not cancel
+        total = totals[m]
+        for a0 in range(0, stop - c, block):
+            a1 = min(a0 + block, stop - c)
+            d, e = later[:a1 - a0], earlier[:a1 - a0]
+            np.subtract(x2[a0:a1], x1[a0:a1], out=d)
+            np.subtract(x1[a0:a1], x0[a0:a1], out=e)
+            d -= e
+            total += float(d @ d)
+        totals[m] = total
+
+    for c in range(0, max(n - 2 * min(ms, default=n), 0), chunk):
+        whole = None
+        if small:
+            whole = np.asarray(theta[c:min(c + chunk + tail, n)], dtype=np.float64)
+        for m in small:
+            stop = min(c + chunk, n - 2 * m)
+            if stop > c:
+                add(m, whole[2 * m:], whole[m:], whole, c, stop)
+        if not large:
+            continue
+        width = min(chunk, n - c)
+        x0 = whole[:width] if whole is not None else np.asarray(theta[c:c + width],
+                                                                 dtype=np.float64)
+        for m in large:
+            stop = min(c + chunk, n - 2 * m)
+            if stop > c:
+                add(m, np.asarray(theta[c + 2 * m:stop + 2 * m], dtype=np.float64),
+                    np.asarray(theta[c + m:stop + m], dtype=np.float64), x0, c, stop)
+    return np.array([totals[m] for m in ms], dtype=np.float64)
 
 
 def increment_error(st: np.ndarray, fir: np.ndarray, d: int, s0: int) -> Blocks:
