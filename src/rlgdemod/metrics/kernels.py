@@ -129,22 +129,28 @@ def block_difference(a: np.ndarray, b: np.ndarray) -> Blocks:
 def spread_and_peak(e, stat: str) -> tuple[float, float]:
     """``(std or rms, max |e|)`` of every sample of ``e`` (an array or a :class:`Blocks`).
 
-    In blocks, with no full-length temporary: the std removes the mean first (two passes, as
-    ``np.std``), the rms is ``sqrt(mean(e^2))``; NaN if ``e`` is empty.
+    In blocks, with no full-length temporary, in one pass: the std merges each block's mean and
+    sum of squared deviations from it (Chan et al.: nothing large cancels, as with ``np.std``'s
+    two passes), the rms is ``sqrt(mean(e^2))``; NaN if ``e`` is empty.
     """
     n = e.size
     if n == 0:
         return float("nan"), float("nan")
     step = _STATS_BLOCK_SAMPLES
-    mean = 0.0
-    if stat == "std":
-        mean = sum(float(e[i:i + step].sum()) for i in range(0, n, step)) / n
-    total, hi, lo = 0.0, -math.inf, math.inf
+    mean, total, seen, hi, lo = 0.0, 0.0, 0, -math.inf, math.inf
     for i in range(0, n, step):
         block = e[i:i + step]
         hi, lo = max(hi, float(block.max())), min(lo, float(block.min()))
-        dev = block - mean if stat == "std" else block
-        total += float(dev @ dev)
+        if stat != "std":
+            total += float(block @ block)
+            continue
+        m = block.size
+        block_mean = float(block.mean())
+        dev = block - block_mean
+        seen += m
+        delta = block_mean - mean
+        total += float(dev @ dev) + delta * delta * (seen - m) * m / seen
+        mean += delta * m / seen
     if math.isnan(hi) or math.isnan(lo):
         return float("nan"), float("nan")
     return math.sqrt(total / n), max(hi, -lo)
@@ -453,18 +459,18 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
     large = [m for m in ms if 2 * m > chunk]
     tail = 2 * max(small, default=0)
     totals = dict.fromkeys(ms, 0.0)
-    later, earlier = np.empty(block), np.empty(block)
+    term = np.empty(block)
+    increments = np.empty(chunk + max(small, default=0))
+    later_inc = np.empty(chunk if large else 0)
 
-    def add(m: int, x2, x1, x0, c: int, stop: int) -> None:
-        # (theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k]): the two m-sample
-        # increments first, so a large angle (a counter's start) does not cancel
+    def add(m: int, later: np.ndarray, earlier: np.ndarray, c: int, stop: int) -> None:
+        # later[k] - earlier[k] = (theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k]):
+        # the two m-sample increments first, so a large angle (a counter's start) does not cancel
         total = totals[m]
         for a0 in range(0, stop - c, block):
             a1 = min(a0 + block, stop - c)
-            d, e = later[:a1 - a0], earlier[:a1 - a0]
-            np.subtract(x2[a0:a1], x1[a0:a1], out=d)
-            np.subtract(x1[a0:a1], x0[a0:a1], out=e)
-            d -= e
+            d = term[:a1 - a0]
+            np.subtract(later[a0:a1], earlier[a0:a1], out=d)
             total += float(d @ d)
         totals[m] = total
 
@@ -475,7 +481,9 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
         for m in small:
             stop = min(c + chunk, n - 2 * m)
             if stop > c:
-                add(m, whole[2 * m:], whole[m:], whole, c, stop)
+                w = stop - c + m
+                inc = np.subtract(whole[m:m + w], whole[:w], out=increments[:w])
+                add(m, inc[m:], inc, c, stop)
         if not large:
             continue
         width = min(chunk, n - c)
@@ -484,8 +492,10 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
         for m in large:
             stop = min(c + chunk, n - 2 * m)
             if stop > c:
-                add(m, np.asarray(theta[c + 2 * m:stop + 2 * m], dtype=np.float64),
-                    np.asarray(theta[c + m:stop + m], dtype=np.float64), x0, c, stop)
+                w = stop - c
+                x1 = np.asarray(theta[c + m:stop + m], dtype=np.float64)
+                later = np.subtract(theta[c + 2 * m:stop + 2 * m], x1, out=later_inc[:w])
+                add(m, later, np.subtract(x1, x0[:w], out=increments[:w]), c, stop)
     return np.array([totals[m] for m in ms], dtype=np.float64)
 
 
