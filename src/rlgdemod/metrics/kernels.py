@@ -211,13 +211,13 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
 
     # first pass: u's mean; second: sums of u, u^2, u x increments at lags l (c), and of
     # increments x increments (g, shared by the signals)
-    u_mean = {}
-    for name, x in signals.items():
-        total = 0.0
-        for b0 in range(k0, k1, block):
-            b1 = min(b0 + block, k1)
-            total += float(np.sum(x[b0:b1] - ref[b0:b1]))
-        u_mean[name] = total / count
+    u_total = dict.fromkeys(signals, 0.0)
+    for b0 in range(k0, k1, block):  # the reference read once for every signal
+        b1 = min(b0 + block, k1)
+        rb = ref[b0:b1]
+        for name, x in signals.items():
+            u_total[name] += float(np.sum(x[b0:b1] - rb))
+    u_mean = {name: total / count for name, total in u_total.items()}
     c = {name: np.zeros(2 * L) for name in signals}  # c[q]: lag l = L - 1 - q
     u_sq = dict.fromkeys(signals, 0.0)
     u_sum = dict.fromkeys(signals, 0.0)
@@ -285,23 +285,28 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
 def _lag_refine_minimum(var: np.ndarray, x: np.ndarray, ref: np.ndarray, k0: int, k1: int,
                         shifts: np.ndarray, means: np.ndarray, block: int) -> np.ndarray:
     """``var`` with its minimum and the minimum's neighbours recomputed directly: the variance of
-    ``x[k] - ref[k - s] - means[i]`` over ``k0 .. k1``, one pass per shift. Moves to a neighbour
-    that turns out lower, so the result's minimum is a minimum of the direct variances."""
+    ``x[k] - ref[k - s] - means[i]`` over ``k0 .. k1``, the three shifts in one pass. Moves to a
+    neighbour that turns out lower, so the result's minimum is a minimum of the direct variances."""
     var = var.copy()
     done: set[int] = set()
     i = int(np.argmin(var))
     buf = np.empty(block)
     while True:
-        for idx in (i - 1, i, i + 1):
-            if 0 <= idx < var.size and idx not in done:
-                s, total = int(shifts[idx]), 0.0
-                for b0 in range(k0, k1, block):
-                    b1 = min(b0 + block, k1)
-                    e = buf[:b1 - b0]
-                    np.subtract(x[b0:b1], ref[b0 - s:b1 - s], out=e)
+        todo = [idx for idx in (i - 1, i, i + 1) if 0 <= idx < var.size and idx not in done]
+        if todo:  # the shifts still to do in one pass: x and the span of ref they need read once
+            s_lo, s_hi = int(shifts[todo[0]]), int(shifts[todo[-1]])
+            totals = dict.fromkeys(todo, 0.0)
+            for b0 in range(k0, k1, block):
+                b1 = min(b0 + block, k1)
+                xb, rb = x[b0:b1], ref[b0 - s_hi:b1 - s_lo]
+                e = buf[:b1 - b0]
+                for idx in todo:
+                    off = s_hi - int(shifts[idx])  # ref[b0 - s] is rb[off]
+                    np.subtract(xb, rb[off:off + b1 - b0], out=e)
                     e -= means[idx]
-                    total += float(e @ e)
-                var[idx] = total / (k1 - k0)
+                    totals[idx] += float(e @ e)
+            for idx in todo:
+                var[idx] = totals[idx] / (k1 - k0)
                 done.add(idx)
         lo = min((idx for idx in (i - 1, i, i + 1) if 0 <= idx < var.size), key=lambda k: var[k])
         if lo == i:
