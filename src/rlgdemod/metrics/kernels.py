@@ -448,6 +448,14 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
     return ms / fs, sigma
 
 
+def _read(x, i: int, j: int) -> np.ndarray:
+    """``x[i:j]`` as an array, also where a :class:`Blocks` would give a view (read in spans)."""
+    part = x[i:j]
+    if isinstance(part, Blocks):
+        return np.concatenate([block for _, block in part.spans()]) if part.size else np.zeros(0)
+    return np.asarray(part, dtype=np.float64)
+
+
 def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
     """``sum_k (theta[k + 2m] - 2 theta[k + m] + theta[k])^2`` over ``k < n - 2m``, per m.
 
@@ -482,7 +490,7 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
     for c in range(0, max(n - 2 * min(ms, default=n), 0), chunk):
         whole = None
         if small:
-            whole = np.asarray(theta[c:min(c + chunk + tail, n)], dtype=np.float64)
+            whole = _read(theta, c, min(c + chunk + tail, n))
         for m in small:
             stop = min(c + chunk, n - 2 * m)
             if stop > c:
@@ -492,14 +500,13 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
         if not large:
             continue
         width = min(chunk, n - c)
-        x0 = whole[:width] if whole is not None else np.asarray(theta[c:c + width],
-                                                                 dtype=np.float64)
+        x0 = whole[:width] if whole is not None else _read(theta, c, c + width)
         for m in large:
             stop = min(c + chunk, n - 2 * m)
             if stop > c:
                 w = stop - c
-                x1 = np.asarray(theta[c + m:stop + m], dtype=np.float64)
-                later = np.subtract(theta[c + 2 * m:stop + 2 * m], x1, out=later_inc[:w])
+                x1 = _read(theta, c + m, stop + m)
+                later = np.subtract(_read(theta, c + 2 * m, stop + 2 * m), x1, out=later_inc[:w])
                 add(m, later, np.subtract(x1, x0[:w], out=increments[:w]), c, stop)
     return np.array([totals[m] for m in ms], dtype=np.float64)
 
