@@ -40,10 +40,14 @@ class _Unwrap:
         dd = np.diff(ext)
         if dd.size == 0:
             return p.copy()
-        ddmod = np.mod(dd + np.pi, 2 * np.pi) - np.pi
-        np.copyto(ddmod, np.pi, where=(ddmod == -np.pi) & (dd > 0))
-        correct = ddmod - dd
-        np.copyto(correct, 0, where=np.abs(dd) < np.pi)
+        # np.unwrap's correction, formed only where a step is not below pi (a wrap, or a NaN):
+        # elsewhere it is zero, and the modulo is the costly part
+        jumps = np.flatnonzero(~(np.abs(dd) < np.pi))
+        step = dd[jumps]
+        ddmod = np.mod(step + np.pi, 2 * np.pi) - np.pi
+        np.copyto(ddmod, np.pi, where=(ddmod == -np.pi) & (step > 0))
+        correct = np.zeros_like(dd)
+        correct[jumps] = ddmod - step
         correct[0] += self.total
         cs = np.cumsum(correct)
         self.total = float(cs[-1])
