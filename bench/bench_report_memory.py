@@ -7,7 +7,8 @@ curve, optionally beside a baseline's (another checkout's code) in the same run.
 For each length, simulates a record (4 kHz, seed 1) into ``counts.npy`` and ``truth.npy`` (in a
 child process, so that the simulator's memory is not the report's), then runs
 ``python -m rlgdemod report counts.npy --truth truth.npy --fs 4000 -o DIR -q`` as a child process
-and reads that child's own peak RSS (``os.wait4``) and wall time; with ``--baseline-src``, the same
+and reads that child's own peak RSS, CPU time (user + system; ``os.wait4``) and wall time; with
+``--baseline-src``, the same
 command with that source tree on PYTHONPATH (for lengths up to ``--baseline-max-minutes``: an
 in-memory report of hours needs GBs). Prints MB, s and s per hour of record per length, and the
 slope of RSS against length (bytes per sample) and the marginal time between the two longest. Wall time is
@@ -35,8 +36,8 @@ np.save(sys.argv[3] + "/truth.npy", rec.truth)
 """
 
 
-def run_child(cmd: list[str], env: dict) -> tuple[float, float, int]:
-    """(wall s, peak RSS MB, exit status) of one child process."""
+def run_child(cmd: list[str], env: dict) -> tuple[float, float, int, float]:
+    """(wall s, peak RSS MB, exit status, CPU s: user + system) of one child process."""
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _, status, usage = os.wait4(proc.pid, 0)
@@ -46,7 +47,7 @@ def run_child(cmd: list[str], env: dict) -> tuple[float, float, int]:
     proc.returncode = os.waitstatus_to_exitcode(status)
     if proc.returncode:
         print(f"  {' '.join(cmd[:4])}...: exit {proc.returncode}: {err[-300:]}", file=sys.stderr)
-    return wall, usage.ru_maxrss / 1024.0, proc.returncode
+    return wall, usage.ru_maxrss / 1024.0, proc.returncode, usage.ru_utime + usage.ru_stime
 
 
 def main() -> None:
@@ -67,9 +68,11 @@ def main() -> None:
     extra = [] if args.method is None else ["--method", args.method]
     print(f"rlgdemod report growth curve: scenario {args.scenario}, {FS_HZ:g} Hz, seed 1; "
           f"input counts.npy + --truth truth.npy; python {sys.version.split()[0]}")
-    head = f"{'minutes':>7} {'samples':>10} {'RSS, MB':>8} {'wall, s':>8} {'s/h':>6}"
+    head = (f"{'minutes':>7} {'samples':>10} {'RSS, MB':>8} {'wall, s':>8} {'s/h':>6} "
+            f"{'cpu, s':>7} {'cpu s/h':>7}")
     if env_old is not None:
-        head += f" | {'base RSS':>8} {'base s':>7} {'base s/h':>8} {'time x base':>11}"
+        head += (f" | {'base RSS':>8} {'base s':>7} {'base s/h':>8} {'time x base':>11} "
+                 f"{'base cpu':>8} {'cpu s/h':>7} {'cpu x base':>10}")
     print(head)
     rows, times = [], []
     for m in minutes:
@@ -79,11 +82,14 @@ def main() -> None:
             n = int(60.0 * m * FS_HZ)
             cmd = [sys.executable, "-m", "rlgdemod", "report", f"{tmp}/counts.npy", "--truth",
                    f"{tmp}/truth.npy", "--fs", str(FS_HZ), "-q", *extra]
-            wall, rss, _ = run_child(cmd + ["-o", f"{tmp}/new"], env_new)
-            line = f"{m:7g} {n:10d} {rss:8.0f} {wall:8.1f} {wall / (m / 60.0):6.1f}"
+            wall, rss, _, cpu = run_child(cmd + ["-o", f"{tmp}/new"], env_new)
+            hours = m / 60.0
+            line = (f"{m:7g} {n:10d} {rss:8.0f} {wall:8.1f} {wall / hours:6.1f} {cpu:7.1f} "
+                    f"{cpu / hours:7.1f}")
             if env_old is not None and m <= args.baseline_max_minutes:
-                w0, r0, _ = run_child(cmd + ["-o", f"{tmp}/old"], env_old)
-                line += f" | {r0:8.0f} {w0:7.1f} {w0 / (m / 60.0):8.1f} {wall / w0:11.2f}"
+                w0, r0, _, c0 = run_child(cmd + ["-o", f"{tmp}/old"], env_old)
+                line += (f" | {r0:8.0f} {w0:7.1f} {w0 / hours:8.1f} {wall / w0:11.2f} "
+                         f"{c0:8.1f} {c0 / hours:7.1f} {cpu / c0:10.2f}")
             print(line, flush=True)
             rows.append((n, rss))
             times.append(wall)
