@@ -225,9 +225,10 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
     for b0 in range(k0, k1, block):
         b1 = min(b0 + block, k1)
         w = b1 - b0
-        dt = np.diff(ref[b0 - L:b1 + L]) - rate  # increments k = b0 - L + 1 .. b1 + L - 1
+        span = ref[b0 - L:b1 + L]
+        dt = np.diff(span) - rate  # increments k = b0 - L + 1 .. b1 + L - 1
         g += np.correlate(dt[:w + L - 1], dt[L - 1:L - 1 + w], "valid")
-        rb = ref[b0:b1]
+        rb = span[L:L + w]  # ref[b0:b1], from the same read
         for name, x in signals.items():
             u = x[b0:b1] - rb
             u -= u_mean[name]
