@@ -20,12 +20,12 @@ __all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "Tabl
            "lag_from_misfit", "too_short_for_lag", "amplitude_spectrum", "oadev_m_grid", "oadev"]
 
 
-# Samples per block of the loops over a long record (the Allan sums, a pass per tau; the lag
+# Samples per block of the loops over a long record (the Allan sums, each tau's; the lag
 # search's correlations, about 3 x max_lag multiply-adds per sample): a block of each slice and of
 # the working buffer stays in the CPU cache and no temporary is allocated per block, so the loops
 # run at cache speed, not memory speed.
 _OADEV_BLOCK_SAMPLES = 1 << 13
-_OADEV_DISK_SPAN_SAMPLES = 1 << 16  # from disk: read in spans of this many, 8 blocks
+_OADEV_CHUNK_BLOCKS = 16  # blocks per chunk of the one pass over the record (1 MB)
 _LAG_BLOCK_SAMPLES = 1 << 12
 _FFT_BATCH_VALUES = 1 << 18  # spectrum values per batch of segments: the batch stays in cache
 
@@ -129,22 +129,28 @@ def block_difference(a: np.ndarray, b: np.ndarray) -> Blocks:
 def spread_and_peak(e, stat: str) -> tuple[float, float]:
     """``(std or rms, max |e|)`` of every sample of ``e`` (an array or a :class:`Blocks`).
 
-    In blocks, with no full-length temporary: the std removes the mean first (two passes, as
-    ``np.std``), the rms is ``sqrt(mean(e^2))``; NaN if ``e`` is empty.
+    In blocks, with no full-length temporary, in one pass: the std merges each block's mean and
+    sum of squared deviations from it (Chan et al.: nothing large cancels, as with ``np.std``'s
+    two passes), the rms is ``sqrt(mean(e^2))``; NaN if ``e`` is empty.
     """
     n = e.size
     if n == 0:
         return float("nan"), float("nan")
     step = _STATS_BLOCK_SAMPLES
-    mean = 0.0
-    if stat == "std":
-        mean = sum(float(e[i:i + step].sum()) for i in range(0, n, step)) / n
-    total, hi, lo = 0.0, -math.inf, math.inf
+    mean, total, seen, hi, lo = 0.0, 0.0, 0, -math.inf, math.inf
     for i in range(0, n, step):
         block = e[i:i + step]
         hi, lo = max(hi, float(block.max())), min(lo, float(block.min()))
-        dev = block - mean if stat == "std" else block
-        total += float(dev @ dev)
+        if stat != "std":
+            total += float(block @ block)
+            continue
+        m = block.size
+        block_mean = float(block.mean())
+        dev = block - block_mean
+        seen += m
+        delta = block_mean - mean
+        total += float(dev @ dev) + delta * delta * (seen - m) * m / seen
+        mean += delta * m / seen
     if math.isnan(hi) or math.isnan(lo):
         return float("nan"), float("nan")
     return math.sqrt(total / n), max(hi, -lo)
@@ -205,13 +211,13 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
 
     # first pass: u's mean; second: sums of u, u^2, u x increments at lags l (c), and of
     # increments x increments (g, shared by the signals)
-    u_mean = {}
-    for name, x in signals.items():
-        total = 0.0
-        for b0 in range(k0, k1, block):
-            b1 = min(b0 + block, k1)
-            total += float(np.sum(x[b0:b1] - ref[b0:b1]))
-        u_mean[name] = total / count
+    u_total = dict.fromkeys(signals, 0.0)
+    for b0 in range(k0, k1, block):  # the reference read once for every signal
+        b1 = min(b0 + block, k1)
+        rb = ref[b0:b1]
+        for name, x in signals.items():
+            u_total[name] += float(np.sum(x[b0:b1] - rb))
+    u_mean = {name: total / count for name, total in u_total.items()}
     c = {name: np.zeros(2 * L) for name in signals}  # c[q]: lag l = L - 1 - q
     u_sq = dict.fromkeys(signals, 0.0)
     u_sum = dict.fromkeys(signals, 0.0)
@@ -219,9 +225,10 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
     for b0 in range(k0, k1, block):
         b1 = min(b0 + block, k1)
         w = b1 - b0
-        dt = np.diff(ref[b0 - L:b1 + L]) - rate  # increments k = b0 - L + 1 .. b1 + L - 1
+        span = ref[b0 - L:b1 + L]
+        dt = np.diff(span) - rate  # increments k = b0 - L + 1 .. b1 + L - 1
         g += np.correlate(dt[:w + L - 1], dt[L - 1:L - 1 + w], "valid")
-        rb = ref[b0:b1]
+        rb = span[L:L + w]  # ref[b0:b1], from the same read
         for name, x in signals.items():
             u = x[b0:b1] - rb
             u -= u_mean[name]
@@ -279,23 +286,28 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
 def _lag_refine_minimum(var: np.ndarray, x: np.ndarray, ref: np.ndarray, k0: int, k1: int,
                         shifts: np.ndarray, means: np.ndarray, block: int) -> np.ndarray:
     """``var`` with its minimum and the minimum's neighbours recomputed directly: the variance of
-    ``x[k] - ref[k - s] - means[i]`` over ``k0 .. k1``, one pass per shift. Moves to a neighbour
-    that turns out lower, so the result's minimum is a minimum of the direct variances."""
+    ``x[k] - ref[k - s] - means[i]`` over ``k0 .. k1``, the three shifts in one pass. Moves to a
+    neighbour that turns out lower, so the result's minimum is a minimum of the direct variances."""
     var = var.copy()
     done: set[int] = set()
     i = int(np.argmin(var))
     buf = np.empty(block)
     while True:
-        for idx in (i - 1, i, i + 1):
-            if 0 <= idx < var.size and idx not in done:
-                s, total = int(shifts[idx]), 0.0
-                for b0 in range(k0, k1, block):
-                    b1 = min(b0 + block, k1)
-                    e = buf[:b1 - b0]
-                    np.subtract(x[b0:b1], ref[b0 - s:b1 - s], out=e)
+        todo = [idx for idx in (i - 1, i, i + 1) if 0 <= idx < var.size and idx not in done]
+        if todo:  # the shifts still to do in one pass: x and the span of ref they need read once
+            s_lo, s_hi = int(shifts[todo[0]]), int(shifts[todo[-1]])
+            totals = dict.fromkeys(todo, 0.0)
+            for b0 in range(k0, k1, block):
+                b1 = min(b0 + block, k1)
+                xb, rb = x[b0:b1], ref[b0 - s_hi:b1 - s_lo]
+                e = buf[:b1 - b0]
+                for idx in todo:
+                    off = s_hi - int(shifts[idx])  # ref[b0 - s] is rb[off]
+                    np.subtract(xb, rb[off:off + b1 - b0], out=e)
                     e -= means[idx]
-                    total += float(e @ e)
-                var[idx] = total / (k1 - k0)
+                    totals[idx] += float(e @ e)
+            for idx in todo:
+                var[idx] = totals[idx] / (k1 - k0)
                 done.add(idx)
         lo = min((idx for idx in (i - 1, i, i + 1) if 0 <= idx < var.size), key=lambda k: var[k])
         if lo == i:
@@ -365,8 +377,8 @@ def amplitude_spectrum(x: np.ndarray, fs: float, seg_len: int) -> tuple[np.ndarr
 def oadev_m_grid(n_angles: int, m_extra: int | None) -> np.ndarray:
     """Averaging factors 1, 2, 4, .. up to ``(n_angles - 1) // 2``, with ``m_extra`` added.
 
-    Octaves (about 3 per decade, the usual Allan grid): each tau costs a pass over the record, so
-    a multi-hour record's Allan curve stays at a few dozen passes.
+    Octaves (about 3 per decade, the usual Allan grid): each tau costs O(N) arithmetic, so a
+    multi-hour record's Allan curve stays at a few dozen multiply-adds per sample.
     """
     m_max = (n_angles - 1) // 2
     if m_max < 1:
@@ -387,7 +399,8 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
         sigma^2(tau) = sum_k (theta[k + 2m] - 2 theta[k + m] + theta[k])^2 / (2 tau^2 (N - 2m))
 
     in blocks of a few thousand samples with preallocated buffers (no copy of the record), so
-    memory stays bounded: one pass per tau, O(N) per tau, O(N log N) for the default octaves.
+    memory stays bounded: every tau from one pass over the record (read a chunk at a time), O(N)
+    per tau, O(N log N) for the default octaves.
 
     Parameters
     ----------
@@ -430,42 +443,73 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
     if ms.size and (ms.min() < 1 or 2 * ms.max() > n - 1):
         raise InputError(f"oadev: m must be in 1..{(n - 1) // 2} for {n} angle samples, got "
                          f"{ms.min()}..{ms.max()}")
-    sigma = np.empty(ms.size)
-    block = min(_OADEV_BLOCK_SAMPLES, max(n, 1))
-    later, earlier = np.empty(block), np.empty(block)
-    # a record read from disk is read in spans of many blocks (each read has a fixed cost), the
-    # three slices of a span in one read when they are close together; the blocks, and so the
-    # sums, are the same as in memory
-    span = _OADEV_DISK_SPAN_SAMPLES if isinstance(theta, Blocks) else None
-    for i, mi in enumerate(ms.tolist()):
-        count = n - 2 * mi
-        total = 0.0
-        for s0 in range(0, count, span or count or 1):
-            s1 = min(s0 + (span or count), count)
-            if span is None:
-                x2, x1, x0 = theta[2 * mi:], theta[mi:], theta
-                base = 0
-            elif 2 * mi <= 4 * span:
-                whole = theta[s0:s1 + 2 * mi]
-                x2, x1, x0 = whole[2 * mi:], whole[mi:], whole
-                base = s0
-            else:
-                x2, x1, x0 = (theta[s0 + 2 * mi:s1 + 2 * mi], theta[s0 + mi:s1 + mi],
-                              theta[s0:s1])
-                base = s0
-            for c0 in range(s0, s1, block):
-                c1 = min(c0 + block, s1)
-                a0, a1 = c0 - base, c1 - base
-                # (theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k]): the two m-sample
-                # increments first, so a large angle (a counter's start) does not cancel
-                d, e = later[:c1 - c0], earlier[:c1 - c0]
-                np.subtract(x2[a0:a1], x1[a0:a1], out=d)
-                np.subtract(x1[a0:a1], x0[a0:a1], out=e)
-                d -= e
-                total += float(d @ d)
-        tau = mi / fs
-        sigma[i] = math.sqrt(total / (2.0 * tau * tau * count)) * pulse_arcsec
+    totals = _oadev_sums(theta, ms.tolist(), min(_OADEV_BLOCK_SAMPLES, max(n, 1)))
+    tau = ms / fs
+    sigma = np.sqrt(totals / (2.0 * tau * tau * (n - 2 * ms))) * pulse_arcsec
     return ms / fs, sigma
+
+
+def _read(x, i: int, j: int) -> np.ndarray:
+    """``x[i:j]`` as an array, also where a :class:`Blocks` would give a view (read in spans)."""
+    part = x[i:j]
+    if isinstance(part, Blocks):
+        return np.concatenate([block for _, block in part.spans()]) if part.size else np.zeros(0)
+    return np.asarray(part, dtype=np.float64)
+
+
+def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
+    """``sum_k (theta[k + 2m] - 2 theta[k + m] + theta[k])^2`` over ``k < n - 2m``, per m.
+
+    Every tau in one pass over the record: chunks of ``_OADEV_CHUNK_BLOCKS`` blocks, each read
+    once with the tail the small m need (``2 m`` up to a chunk), and for a larger m only its two
+    shifted copies; within a chunk each m's sum runs over the same blocks, in the same order, as
+    a pass per m would (block boundaries at multiples of ``block``), so the sums are the same to
+    the bit. Each block's terms are summed by one dot product of ``block`` samples (BLAS runs it
+    on one core at that size).
+    """
+    n = theta.size
+    chunk = block * _OADEV_CHUNK_BLOCKS
+    small = [m for m in ms if 2 * m <= chunk]
+    large = [m for m in ms if 2 * m > chunk]
+    tail = 2 * max(small, default=0)
+    totals = dict.fromkeys(ms, 0.0)
+    term = np.empty(block)
+    increments = np.empty(chunk + max(small, default=0))
+    later_inc = np.empty(chunk if large else 0)
+
+    def add(m: int, later: np.ndarray, earlier: np.ndarray, c: int, stop: int) -> None:
+        # later[k] - earlier[k] = (theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k]):
+        # the two m-sample increments first, so a large angle (a counter's start) does not cancel
+        total = totals[m]
+        for a0 in range(0, stop - c, block):
+            a1 = min(a0 + block, stop - c)
+            d = term[:a1 - a0]
+            np.subtract(later[a0:a1], earlier[a0:a1], out=d)
+            total += float(d @ d)
+        totals[m] = total
+
+    for c in range(0, max(n - 2 * min(ms, default=n), 0), chunk):
+        whole = None
+        if small:
+            whole = _read(theta, c, min(c + chunk + tail, n))
+        for m in small:
+            stop = min(c + chunk, n - 2 * m)
+            if stop > c:
+                w = stop - c + m
+                inc = np.subtract(whole[m:m + w], whole[:w], out=increments[:w])
+                add(m, inc[m:], inc, c, stop)
+        if not large:
+            continue
+        width = min(chunk, n - c)
+        x0 = whole[:width] if whole is not None else _read(theta, c, c + width)
+        for m in large:
+            stop = min(c + chunk, n - 2 * m)
+            if stop > c:
+                w = stop - c
+                x1 = _read(theta, c + m, stop + m)
+                later = np.subtract(_read(theta, c + 2 * m, stop + 2 * m), x1, out=later_inc[:w])
+                add(m, later, np.subtract(x1, x0[:w], out=increments[:w]), c, stop)
+    return np.array([totals[m] for m in ms], dtype=np.float64)
 
 
 def increment_error(st: np.ndarray, fir: np.ndarray, d: int, s0: int) -> Blocks:
