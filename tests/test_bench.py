@@ -85,3 +85,13 @@ def test_bench_report_memory_prints_a_row_per_length():
     out = _run("bench_report_memory.py", "--minutes", "0.05,0.1")
     rows = [line for line in out.splitlines() if re.match(r"\s+0\.(05|1) ", line)]
     assert len(rows) == 2 and "bytes per sample" in out, out
+
+
+def test_scale_parts_prints_each_part():
+    pytest.importorskip("distributed", reason="dask[distributed] is not installed: scale_parts.py "
+                        "needs it")
+    out = _run("scale_parts.py", "--long-seconds", "12", "--segment-samples", "16000")
+    for row in ("serial stream:", "2 workers:", "tasks: demodulation", "writes", "outside their "
+                "tasks", "load average"):
+        assert row in out, out
+    assert out.count("ratio ") == 2, out
