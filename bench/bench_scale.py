@@ -65,9 +65,12 @@ def cluster(n: int):
     warm-up (seconds, the largest of them)."""
     from distributed import Client, LocalCluster
 
+    import dask
+
     t = time.perf_counter()
-    c = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
-                     silence_logs=logging.ERROR)
+    with dask.config.set({"distributed.worker.profile.enabled": False}):  # as rlgdemod's own
+        c = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                         dashboard_address=":0", silence_logs=logging.ERROR)
     client = Client(c)
     start = time.perf_counter() - t
     warm = max(client.run(warm_up).values())

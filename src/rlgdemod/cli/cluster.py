@@ -75,6 +75,7 @@ def dask_client(workers: int | None, scheduler: str | None):
     """A ``distributed.Client``: of ``scheduler``, else of a new LocalCluster of ``workers``
     single-threaded processes (no dashboard: the machine may run several); its workers warmed up
     (:func:`warm_up`)."""
+    import dask
     from distributed import Client, LocalCluster
 
     if workers is not None and workers < 1:
@@ -89,8 +90,12 @@ def dask_client(workers: int | None, scheduler: str | None):
             yield client
         return
     n = workers or os.cpu_count() or 1
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
-                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+    # the workers' statistical profiler (a thread sampling every 10 ms, for a dashboard page
+    # nobody reads here) costs ~1 % of a core per worker, measured (docs/scaling.md)
+    with dask.config.set({"distributed.worker.profile.enabled": False}), \
+            LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                         dashboard_address=":0", silence_logs=logging.ERROR) as cluster, \
+            Client(cluster) as client:
         _warm(client)
         yield client
 
