@@ -85,3 +85,9 @@ def test_bench_report_memory_prints_a_row_per_length():
     out = _run("bench_report_memory.py", "--minutes", "0.05,0.1")
     rows = [line for line in out.splitlines() if re.match(r"\s+0\.(05|1) ", line)]
     assert len(rows) == 2 and "bytes per sample" in out, out
+
+
+def test_slip_table_prints_a_row_per_seed():
+    out = _run("slip_table.py", "--seeds", "1", "--slips", "3")
+    rows = [line.split() for line in out.splitlines() if line.strip().startswith("1 ")]
+    assert len(rows) == 1 and rows[0][3] in ("(found)", "(held)", "(through)"), out
