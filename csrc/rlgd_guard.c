@@ -238,12 +238,18 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
             g->step_e0 = e;
             g->step_sd = g->free_sd;
             g->step_fed[0] = fed;
+            g->step_twin = 0; /* until the block form sets the twin */
             *fl |= RLGD_GUARD_STEP_OPEN;
         }
         return fed;
     }
     {
         const int j = g->step_open++;
+        if (g->step_twin) { /* the quiet filter's innovation (agility would have changed it) */
+            const rlgd_real dz = (rlgd_real)rlgd_count_diff(fed, g->last_fed);
+            e = (double)dz - (double)rlgd_iqkf_predict_dz(&g->step_kf);
+            rlgd_iqkf_step(&g->step_kf, dz);
+        }
         g->step_sum += g->step_sig[j] * e;
         g->step_sum2 += e * e;
         g->step_fed[j] = fed;
@@ -426,6 +432,14 @@ static inline void guarded_run(rlgd_guard *g, void *method, size_t size, const i
         const int was_started = *started;
         before = g->last_fed;
         fed = rlgd_guard_screen(g, z[i], was_started ? rlgd_iqkf_predict_dz(predictor) : 0, &fl);
+        if (fl & RLGD_GUARD_STEP_OPEN) {
+            /* the quiet twin: the predictor before this sample, agility off, this sample's count */
+            memcpy(&g->step_kf, predictor, sizeof *predictor);
+            rlgd_iqkf_set_agility(&g->step_kf, 0, 0, 0, 0, 0, 0, 0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0,
+                                  0, 0.0);
+            rlgd_iqkf_step(&g->step_kf, (rlgd_real)rlgd_count_diff(fed, before));
+            g->step_twin = 1;
+        }
         if (own)
             rlgd_iqkf_step(predictor, was_started ? (rlgd_real)rlgd_count_diff(fed, before) : 0);
         if (fl & RLGD_GUARD_REPLAY) memcpy(method, spare, size); /* the held samples were motion */

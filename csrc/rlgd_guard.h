@@ -52,7 +52,10 @@
  *                         and sudden (beyond 3 x the recent mean |innovation| and at least half
  *                         its size from the previous one: not a manoeuvre the model lags), opens
  *                         a candidate (RLGD_GUARD_STEP_OPEN: the caller keeps a copy of the
- *                         method as it was before this sample). Over the next W - 1 samples the
+ *                         method as it was before this sample; the block forms also a quiet twin
+ *                         of the predictor, agility off, whose innovations the window uses: the
+ *                         slip may fire the method's agility, and the agile filter's innovations
+ *                         have no longer the signature s). Over the next W - 1 samples the
  *                         innovations are correlated with s (the generalized likelihood ratio
  *                         of a measurement step in a Kalman filter, Willsky and Jones 1976): the
  *                         step's size m = round(sum s e / sum s^2), accepted when m != 0, the
@@ -172,6 +175,12 @@ typedef struct {
     double free_var;           /* running innovation variance, not floored at the design's */
     double free_clip, free_sd; /* innovations enter free_var clipped at free_clip; its std */
     double step_open_t;        /* a candidate opens beyond this, pulses (with free_sd, refresh) */
+    /* the quiet twin the open candidate's innovations are taken from (the block forms: the
+     * predictor as it was before the onset, agility off, stepped with the counts fed): a slip
+     * fires the method's agility, whose innovations no longer have the steady-state filter's step
+     * signature */
+    rlgd_iqkf step_kf;
+    int step_twin;             /* step_kf is set for the open candidate */
     /* the spare copy of the method for provisional samples (the block forms below; a caller that
      * screens with rlgd_guard_screen itself handles RLGD_GUARD_PROVISIONAL its own way) */
     union {
