@@ -95,3 +95,9 @@ def test_scale_parts_prints_each_part():
                 "tasks", "load average"):
         assert row in out, out
     assert out.count("ratio ") == 2, out
+
+
+def test_slip_table_prints_a_row_per_seed():
+    out = _run("slip_table.py", "--seeds", "1", "--slips", "3")
+    rows = [line.split() for line in out.splitlines() if line.strip().startswith("1 ")]
+    assert len(rows) == 1 and rows[0][3] in ("(found)", "(held)", "(through)"), out
