@@ -142,8 +142,10 @@ with open(path, "w", encoding="utf-8") as fh:
 for _ in open_counts(path).chunks(4096):  # everything the read needs imported and mapped first
     pass
 cp = unmapped_code_point()  # then the code point, so that nothing gets mapped in between
-if cp is None:
-    sys.exit(7)
+if cp is None:  # this layout maps the whole window: no crash to provoke, the error still checked
+    if {need_unmapped!r}:
+        sys.exit(7)
+    cp = 0x10FFFF
 with open(path, "w", encoding="utf-8") as fh:
     fh.write("counts\\n" + "".join(f"{{k}}\\n" for k in range(100)) + "1" + chr(cp) + "\\n")
 try:
@@ -159,10 +161,16 @@ def test_an_integer_block_beyond_latin1_never_reaches_numpy_loadtxt(tmp_path):
     """numpy's integer parser reads glibc's isdigit table out of bounds on a code point above
     U+00FF (tests/io/numpy_loadtxt_crash_repro.py): with one whose entry is unmapped in the
     process, loadtxt segfaults for certain; the reader gives the row parser's one-line error."""
-    code = _CRASH_IF_PARSED.format(here=str(Path(__file__).parent), path=str(tmp_path / "r.csv"))
+    def run(need_unmapped):
+        code = _CRASH_IF_PARSED.format(here=str(Path(__file__).parent), path=str(tmp_path / "r.csv"),
+                                       need_unmapped=need_unmapped)
+        return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+
     for _ in range(10):  # exit 7: this layout maps the whole window, try another process
-        proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+        proc = run(True)
         if proc.returncode != 7:
             break
+    else:  # no process here had an unmapped entry (seen in CI's venv): the error alone is checked
+        proc = run(False)
     assert proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr[-500:]}"
     assert "line 102, column 'counts'" in proc.stdout and "is not a number" in proc.stdout
