@@ -42,6 +42,7 @@ from rlgdemod.cli.cluster import add_cluster_arguments, dask_client
 from rlgdemod.cli import demod as cli_demod
 from rlgdemod.cli.demod import run as demod_run
 from rlgdemod.errors import InputError
+from rlgdemod.io.npz import npy_header
 from rlgdemod.io.readers import FORMAT_EXTENSIONS, RAW_EXTENSIONS
 from rlgdemod.metrics.evaluation import evaluate
 from rlgdemod.metrics.kernels import STATIC_RATE_STD_DEG_PER_H, rate_spread_deg_per_h
@@ -207,12 +208,10 @@ def _npz_member(path: Path, name: str) -> np.ndarray:
         name_len = int.from_bytes(local[26:28], "little")
         extra_len = int.from_bytes(local[28:30], "little")
         fh.seek(info.header_offset + 30 + name_len + extra_len)
-        version = np.lib.format.read_magic(fh)
-        if version not in ((1, 0), (2, 0)):
+        header = npy_header(fh)
+        if header is None:
             return np.load(path)[name]
-        read = (np.lib.format.read_array_header_1_0 if version == (1, 0)
-                else np.lib.format.read_array_header_2_0)
-        shape, fortran, dtype = read(fh)
+        shape, fortran, dtype = header
         offset = fh.tell()
     if dtype.hasobject or math.prod(shape) == 0:
         return np.load(path)[name]

@@ -17,7 +17,7 @@ import numpy as np
 from rlgdemod.errors import InputError
 from rlgdemod.io.checks import counter_bits_value
 
-__all__ = ["NpzMetadata", "npz_metadata", "read_npz_metadata", "open_npz", "npz_array",
+__all__ = ["npy_header", "NpzMetadata", "npz_metadata", "read_npz_metadata", "open_npz", "npz_array",
            "npz_number", "npz_scalar"]
 
 
@@ -27,6 +27,15 @@ __all__ = ["NpzMetadata", "npz_metadata", "read_npz_metadata", "open_npz", "npz_
 # TypeError or KeyError for a dict of the wrong shape), an object array (ValueError: needs pickle).
 MEMBER_ERRORS = (ValueError, OverflowError, EOFError, OSError, zipfile.BadZipFile, zlib.error,
                   NotImplementedError, SyntaxError, tokenize.TokenError, TypeError, KeyError)
+
+
+def npy_header(fh):
+    """``(shape, fortran_order, dtype)`` of the ``.npy`` array that file object ``fh`` is at, which
+    is left at the array's data; None for a format version other than 1.0 and 2.0 (what rlgdemod
+    and NumPy write; the caller then reads the array whole). numpy's own errors pass through."""
+    read = {(1, 0): np.lib.format.read_array_header_1_0,
+            (2, 0): np.lib.format.read_array_header_2_0}.get(np.lib.format.read_magic(fh))
+    return None if read is None else read(fh)
 
 
 def magic(path) -> bytes:

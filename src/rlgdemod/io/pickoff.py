@@ -29,6 +29,7 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 from rlgdemod.io.csvfile import csv_block, csv_columns, csv_data_rows, signal_columns
+from rlgdemod.io.npz import npy_header
 
 __all__ = ["PickoffSource", "open_pickoff_file", "open_pickoff_column", "open_time_column"]
 
@@ -190,13 +191,7 @@ def _npz_source(path: Path) -> PickoffSource:
         raise InputError(f"{path}: no array {NPZ_ARRAY!r} (arrays: {', '.join(names)})")
     try:
         fh = zf.open(member)
-        version = np.lib.format.read_magic(fh)
-        if version == (1, 0):
-            shape, fortran_order, dtype = np.lib.format.read_array_header_1_0(fh)
-        elif version == (2, 0):
-            shape, fortran_order, dtype = np.lib.format.read_array_header_2_0(fh)
-        else:
-            shape = None
+        shape, fortran_order, dtype = npy_header(fh) or (None, False, None)
     except (ValueError, OSError, zipfile.BadZipFile) as e:
         zf.close()
         raise InputError(f"{path}: array {NPZ_ARRAY!r} is not a readable .npy ({e})") from None

@@ -30,6 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
+from rlgdemod.io.npz import npy_header
+
 #: Largest write handed to one ``pwrite`` (Linux writes at most 0x7ffff000 bytes a call).
 _WRITE_BYTES = 1 << 30
 
@@ -122,12 +124,11 @@ def read_npy(path: str, start: int, stop: int) -> np.ndarray:
 
 
 def _data_layout(fh) -> tuple[int, tuple, np.dtype]:
-    version = np.lib.format.read_magic(fh)
-    header = {(1, 0): np.lib.format.read_array_header_1_0,
-              (2, 0): np.lib.format.read_array_header_2_0}.get(version)
+    header = npy_header(fh)
     if header is None:
-        raise ValueError(f"{fh.name}: .npy version {version} is not written by rlgdemod")
-    shape, fortran, dtype = header(fh)
+        raise ValueError(f"{fh.name}: a .npy format version other than 1.0 and 2.0 (rlgdemod "
+                         f"writes those)")
+    shape, fortran, dtype = header
     if fortran and len(shape) > 1:
         raise ValueError(f"{fh.name}: a Fortran-ordered array's rows are not contiguous")
     return fh.tell(), shape, dtype

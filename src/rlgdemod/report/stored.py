@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from rlgdemod.errors import InputError
+from rlgdemod.io.npz import npy_header
 from rlgdemod.metrics.kernels import Blocks, Table
 
 __all__ = ["RecordStore", "StoredResult", "stream_truth", "SERIES"]
@@ -135,15 +136,12 @@ class StoredResult:
         self.n_gyros = store.n_gyros
 
 
-def _npy_header(fh, path) -> tuple[tuple, np.dtype, bool]:
+def _npy_header(fh, path):
+    """``(shape, fortran_order, dtype)``, or None for a version other than 1.0 and 2.0."""
     try:
-        version = np.lib.format.read_magic(fh)
-        read = (np.lib.format.read_array_header_1_0 if version == (1, 0)
-                else np.lib.format.read_array_header_2_0)
-        shape, fortran, dtype = read(fh)
+        return npy_header(fh)
     except (ValueError, OSError, EOFError) as exc:
         raise InputError(f"{path}: not a readable .npy array ({exc})") from None
-    return shape, dtype, fortran
 
 
 def _open_member(path: Path, name: str):
@@ -172,15 +170,19 @@ def _close(fh) -> None:
 def stream_truth(path, name: str = "truth"):
     """The array ``name`` of a ``.npy`` (or a ``.npz`` member) as ``(shape, blocks)``:
     ``blocks()`` yields float64 rows in order, in bounded memory; None when the file is neither
-    (or holds no such member, or is stored in Fortran order): read it whole then."""
+    (or holds no such member, is stored in Fortran order, or in a .npy version other than 1.0 and
+    2.0): read it whole then."""
     path = Path(path)
     fh = _open_member(path, name)
     if fh is None:
         return None
     try:
-        shape, dtype, fortran = _npy_header(fh, path)
+        header = _npy_header(fh, path)
     finally:
         _close(fh)
+    if header is None:
+        return None
+    shape, fortran, dtype = header
     if fortran or dtype.kind not in "iuf" or len(shape) not in (1, 2):
         return None
     width = int(np.prod(shape[1:])) if len(shape) > 1 else 1
