@@ -28,7 +28,8 @@ from rlgdemod.io.samplerate import time_column_kind
 from rlgdemod.io.pickoff import open_pickoff_column, open_pickoff_file, open_time_column
 from rlgdemod.methods import registry as _methods
 
-__all__ = ["add_arguments", "run", "guard_summary", "CONFIGURE_SECONDS", "CONFIGURE_MAX_SAMPLES"]
+__all__ = ["add_arguments", "run", "guard_summary", "CONFIGURE_SECONDS", "CONFIGURE_MAX_SAMPLES",
+           "first_chunk_samples"]
 
 #: Seconds at the start of a record that configuration from the data reads (tuning reads 4 s).
 CONFIGURE_SECONDS = 4.0
@@ -36,6 +37,13 @@ CONFIGURE_SECONDS = 4.0
 #: Samples at most that configuration from the data may read at the start of a file (8.4 M: 35 min
 #: at 4 kHz, 67 MB of int64 counts).
 CONFIGURE_MAX_SAMPLES = 1 << 23
+
+
+def first_chunk_samples(n_samples: int, fs: float, chunk_samples: int,
+                        configure_samples: int = CONFIGURE_MAX_SAMPLES) -> int:
+    """Samples of the first chunk, which configures from the data: the whole record up to
+    ``configure_samples``, at least CONFIGURE_SECONDS (and 512 samples more) and one chunk."""
+    return max(chunk_samples, int(CONFIGURE_SECONDS * fs) + 512, min(n_samples, configure_samples))
 
 
 class _Progress:
@@ -158,8 +166,7 @@ def run(args: argparse.Namespace) -> int:
             raise InputError("--time-column does not run in parallel segments yet: leave out "
                              "--workers/--scheduler")
         # in parallel segments on Dask, when the input allows; configured as below
-        first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
-                    min(src.n_samples, args.configure_samples))
+        first = first_chunk_samples(src.n_samples, fs, args.chunk_samples, args.configure_samples)
         progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)
         status = cli_cluster.run_demod(args, src, fs, settings, method, fir_combination, pickoff,
                                        first, progress)
@@ -173,8 +180,7 @@ def run(args: argparse.Namespace) -> int:
         # record is configured from its first CONFIGURE_MAX_SAMPLES and streams on in chunks.
         # When the settings say everything (needs_data false), any split gives that output: the
         # record streams in chunks from its start, in bounded memory.
-        first = max(args.chunk_samples, int(CONFIGURE_SECONDS * fs) + 512,
-                    min(src.n_samples, args.configure_samples))
+        first = first_chunk_samples(src.n_samples, fs, args.chunk_samples, args.configure_samples)
         try:
             demod = Demodulator(fs=fs, method=method, n_gyros=src.n_axes,
                                 fir_combination=fir_combination,

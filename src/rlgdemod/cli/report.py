@@ -32,7 +32,7 @@ from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, check
                                fir_combination_choice, open_input, record_warnings,
                                fs_from_args, method_from_args,
                                settings_from_args)
-from rlgdemod.cli.demod import CONFIGURE_MAX_SAMPLES, CONFIGURE_SECONDS
+from rlgdemod.cli.demod import first_chunk_samples
 from rlgdemod.core.counter import counter_turns
 from rlgdemod.errors import InputError
 from rlgdemod.io.output_names import gyro_names
@@ -86,7 +86,7 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
     CONFIGURE_MAX_SAMPLES, else from its start): a record that fits gives one demodulate() call's
     output, bit for bit."""
     n = src.n_samples
-    first = max(_CHUNK, int(CONFIGURE_SECONDS * fs) + 512, min(n, CONFIGURE_MAX_SAMPLES))
+    first = first_chunk_samples(n, fs, _CHUNK)
     demod = Demodulator(fs=fs, method=method, n_gyros=src.n_axes, fir_combination=fir_combination,
                         whole_record=first >= n, **settings)
     if not demod.needs_data:
