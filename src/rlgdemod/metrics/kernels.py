@@ -171,8 +171,10 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
     correlations of ``u`` with the reference's increments at lags ``-max_lag .. max_lag - 1``
     and of the increments with themselves at lags ``0 .. max_lag - 1`` (plus O(max_lag^2) sums at
     the window's edges): two passes over the record in cache-sized blocks (the first for ``u``'s
-    mean), about 3 x ``max_lag`` multiply-adds per sample and signal, instead of
-    ``2 max_lag + 1`` passes. The increments are small numbers (the reference's rate less its
+    mean), instead of ``2 max_lag + 1`` passes. The correlations are formed by FFT: each block's
+    spectra multiplied and summed over the blocks (the sum of the blocks' correlations is the
+    inverse transform of the sum of their cross spectra), one inverse transform at the end, so
+    a few FFTs per block instead of 3 x ``max_lag`` multiply-adds per sample and signal. The increments are small numbers (the reference's rate less its
     mean), so nothing large cancels except at a signal's own best shift; there, and at its two
     neighbours (the points the lag is read from), the variance is recomputed directly over every
     sample, one pass each.
@@ -218,24 +220,32 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
         for name, x in signals.items():
             u_total[name] += float(np.sum(x[b0:b1] - rb))
     u_mean = {name: total / count for name, total in u_total.items()}
-    c = {name: np.zeros(2 * L) for name in signals}  # c[q]: lag l = L - 1 - q
     u_sq = dict.fromkeys(signals, 0.0)
     u_sum = dict.fromkeys(signals, 0.0)
-    g = np.zeros(L)  # g[q]: lag l = L - 1 - q
-    for b0 in range(k0, k1, block):
-        b1 = min(b0 + block, k1)
+    # c[q] = sum of dt[k + q] u[k] (lag l = L - 1 - q) and g[q] = sum of dt[k + q] dt[k + L - 1]
+    # (lag l = L - 1 - q): per block, the cross spectrum of dt (w + 2L - 1 values) with u and with
+    # dt's middle w values, zero-padded to fft_len >= w + 2L - 1 so that the circular
+    # correlation's first 2L values are the linear ones; summed over the blocks
+    fft_len = _lag_fft_len(L)
+    width = fft_len - 2 * L
+    cross_c = {name: np.zeros(fft_len // 2 + 1, dtype=np.complex128) for name in signals}
+    cross_g = np.zeros(fft_len // 2 + 1, dtype=np.complex128)
+    for b0 in range(k0, k1, width):
+        b1 = min(b0 + width, k1)
         w = b1 - b0
         span = ref[b0 - L:b1 + L]
         dt = np.diff(span) - rate  # increments k = b0 - L + 1 .. b1 + L - 1
-        g += np.correlate(dt[:w + L - 1], dt[L - 1:L - 1 + w], "valid")
+        spec_dt = np.fft.rfft(dt, fft_len)
+        cross_g += spec_dt * np.conj(np.fft.rfft(dt[L - 1:L - 1 + w], fft_len))
         rb = span[L:L + w]  # ref[b0:b1], from the same read
         for name, x in signals.items():
             u = x[b0:b1] - rb
             u -= u_mean[name]
-            c[name] += np.correlate(dt, u, "valid")
+            cross_c[name] += spec_dt * np.conj(np.fft.rfft(u, fft_len))
             u_sq[name] += float(u @ u)
             u_sum[name] += float(u.sum())
-    g_lag = g[::-1]  # g_lag[l], l = 0 .. L - 1: sum over the window of dt[k] dt[k - l]
+    c = {name: np.fft.irfft(spec, fft_len)[:2 * L] for name, spec in cross_c.items()}
+    g_lag = np.fft.irfft(cross_g, fft_len)[:L][::-1]  # g_lag[l]: sum of dt[k] dt[k - l]
 
     # Sum P(s) of D'_s^2 over the window, shift by shift: D'_{s+1}[k] = D'_s[k] + dt[k - s], so
     #   P(s + 1) = P(s) + 2 sum_{j<s} G(s - j; W - j) + G(0; W - s)          (s = 0 .. L - 1)
@@ -281,6 +291,12 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
         out[name] = _lag_refine_minimum(var, x, ref, k0, k1, shifts,
                                         u_mean[name] + d_mean, block)
     return shifts, out
+
+
+def _lag_fft_len(max_lag: int) -> int:
+    """Length of the lag search's FFTs: a power of two of at least 16 x ``max_lag`` (so that a
+    block's 2 x max_lag samples of overlap are a small part of it) and 8192."""
+    return 1 << max(13, int(math.ceil(math.log2(16 * max(int(max_lag), 1)))))
 
 
 def _lag_refine_minimum(var: np.ndarray, x: np.ndarray, ref: np.ndarray, k0: int, k1: int,
