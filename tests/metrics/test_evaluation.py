@@ -373,3 +373,47 @@ def test_input_errors(moving):
         evaluate(argparse.Namespace(zero_lag=truth, stripped=truth, delay=D, fs=FS))
     with pytest.raises(InputError, match="settle_s must be >= 0"):
         evaluate(good, settle_s=-1.0)
+
+
+def _same(a, b, path=""):
+    """Equal to the bit: dicts, lists, arrays (NaN equal to NaN), numbers, strings, None."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and list(a) == list(b), path
+        for k in a:
+            _same(a[k], b[k], f"{path}.{k}")
+    elif isinstance(a, (list, tuple)):
+        assert len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b)):
+            _same(x, y, f"{path}[{i}]")
+    elif isinstance(a, np.ndarray):
+        np.testing.assert_array_equal(a, b, err_msg=path)
+    else:
+        assert a == b or (a != a and b != b), path
+
+
+def test_passes_on_threads_give_the_serial_numbers_to_the_bit(moving, monkeypatch):
+    """The metrics' passes run on METRIC_THREADS threads: every number, curve and note (in its
+    order) is the one of the passes run one after the other, on three gyros with truth, counts and
+    notes from several groups."""
+    from rlgdemod.metrics import evaluation
+
+    t, truth, noise = moving
+    truth3 = np.column_stack([truth, -0.5 * truth, truth + 10.0])
+    zl3 = truth3 + np.column_stack([s * noise for s in (0.3, 1.0, 3.0)])
+    counts3 = truth3 + np.column_stack([400.0 * np.sin(2 * np.pi * f * t)
+                                        for f in (330.0, 343.0, 356.0)])
+    out = demod_result(zl3, fir=np.column_stack([delayed(c, D) for c in truth3.T]))
+    runs = {}
+    for threads in (1, 2, 3):
+        monkeypatch.setattr(evaluation, "METRIC_THREADS", threads)
+        runs[threads] = evaluation.evaluate_with_curves(out, truth3, counts=counts3,
+                                                        settle_s=0.3)
+    assert runs[1][0]["axes"][0]["notes"]  # notes to keep in order (the short record's ARW)
+    for threads in (2, 3):
+        _same(runs[1], runs[threads])
+    # an error in a pass on a thread is raised to the caller as it is
+    monkeypatch.setattr(evaluation, "METRIC_THREADS", 2)
+    monkeypatch.setattr(evaluation, "oadev", lambda *a, **k: (_ for _ in ()).throw(
+        InputError("from a thread")))
+    with pytest.raises(InputError, match="from a thread"):
+        evaluation.evaluate(out, truth3)

@@ -29,6 +29,8 @@ of the returned dict ends in its unit (``_pulses``, ``_arcsec``, ``_samples``, `
 from __future__ import annotations
 
 import math
+from concurrent.futures import Future, ThreadPoolExecutor
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -64,6 +66,14 @@ DRIFT_WINDOW_S = 1.0
 
 #: The tau at which the angle random walk is read off, s.
 ARW_TAU_S = 1.0
+
+#: Threads the metrics' independent passes over the record run on (the error statistics against
+#: the FIR, the lag search, the spectra, each signal's Allan deviation; every gyro's): numpy's
+#: FFTs, dot products and array loops and the reads of a record on disk release the GIL, so two
+#: passes use two cores. Each pass reads the record a block at a time, so at most this many
+#: blocks are in memory at once. The numbers do not depend on it (each pass is the same code,
+#: on its own data); 1 runs them one after the other on the calling thread.
+METRIC_THREADS = 2
 
 
 def default_settle_s(fs: float, delay: int) -> float:
@@ -297,21 +307,24 @@ def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes,
     return out
 
 
-def _allan(zl, fir, truth, s0, fs, pa, notes, curves=None) -> dict:
+def _allan_signals(zl, fir, truth, s0, fs) -> tuple[dict, np.ndarray, int]:
+    """The signals whose Allan deviation is reported (settled), their averaging factors and the
+    factor of the ARW's tau."""
     m1 = int(round(ARW_TAU_S * fs))
     signals = {"zero_lag": zl[s0:], "fir": fir[s0:]}
     if truth is not None:
         signals["zero_lag_err"] = block_difference(zl[s0:], truth[s0:])
-    n = signals["zero_lag"].size
-    ms = oadev_m_grid(n, m1)
+    return signals, oadev_m_grid(signals["zero_lag"].size, m1), m1
+
+
+def _allan(sigmas: dict, ms: np.ndarray, m1: int, n: int, fs, pa, notes, curves=None) -> dict:
+    """The ``allan`` group from each signal's Allan deviation on ``ms`` (``n`` settled
+    samples)."""
     out: dict[str, Any] = {"tau_s": (ms / fs).tolist()}
     have_arw = m1 in set(ms.tolist())
-    sigmas = {}
     if curves is not None:
         curves["allan"] = {"m": ms, "pulse_arcsec": pa, "oadev_deg_per_h": sigmas}
-    for name, x in signals.items():
-        _, sig = oadev(x, fs, pulse_arcsec=pa, m=ms)
-        sigmas[name] = sig
+    for name, sig in sigmas.items():
         out[f"{name}_oadev_deg_per_h"] = [float(v) for v in sig]
         if have_arw:
             s1 = float(sig[int(np.flatnonzero(ms == m1)[0])])
@@ -326,6 +339,32 @@ def _allan(zl, fir, truth, s0, fs, pa, notes, curves=None) -> dict:
         notes.append(f"ARW read from only {n / fs:.3g} s of settled record: few averages at "
                      f"tau = {ARW_TAU_S:g} s")
     return out
+
+
+class _Passes:
+    """The metrics' passes over the record, run on up to :data:`METRIC_THREADS` threads:
+    ``submit(fn, *args)`` gives a handle whose ``result()`` is ``fn(*args)`` (run at once, on
+    this thread, with one thread)."""
+
+    def __init__(self, threads: int):
+        self._pool = ThreadPoolExecutor(threads) if threads > 1 else None
+
+    def __enter__(self) -> _Passes:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+
+    def submit(self, fn, *args):
+        if self._pool is not None:
+            return self._pool.submit(fn, *args)
+        done: Future = Future()
+        try:
+            done.set_result(fn(*args))
+        except BaseException as exc:  # raised where result() is asked for, as from a thread
+            done.set_exception(exc)
+        return done
 
 
 # --------------------------------------------------------------------------------------------------
@@ -520,34 +559,57 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
     def col(a, j):
         return None if a is None else (a[:, j] if two_d else a)
 
-    axes, curves = [], []
-    for j in range(n_axes):
-        notes: list[str] = []
-        axis_curves: dict[str, Any] = {"settle": s0, "max_lag": max_lag}
-        zj, fj, sj, tj, cj = col(zl, j), col(fir, j), col(st, j), col(tr, j), col(ct, j)
-        entry: dict[str, Any] = {"axis": j}
-        entry["vs_fir"] = _vs_fir(zj, fj, sj, delay, s0, fs, pa, notes)
-        if tj is not None:
-            entry["vs_truth"] = _vs_truth(zj, fj, sj, tj, delay, s0, fs, pa, max_lag, notes,
-                                          axis_curves)
-        else:
-            notes.append("no truth: vs_truth metrics omitted")
-        if cj is not None:
-            fd, source = given[j], "argument"
-            if fd is None:
-                fd, source = _settings_dither_hz(settings, j), "settings"
-            if fd is not None:
-                fd = float(fd)
-                if not (math.isfinite(fd) and fd > 0):
-                    raise InputError(f"dither_hz must be a positive number of Hz, got {fd}")
-            entry["dither"] = _dither(zj, fj, sj, cj, tj, delay, s0, fs, pa, fd, source, notes,
-                                      axis_curves)
-        else:
-            notes.append("no raw counts: residual dither omitted")
-        entry["allan"] = _allan(zj, fj, tj, s0, fs, pa, notes, axis_curves)
-        entry["notes"] = notes
-        axes.append(entry)
-        curves.append(axis_curves)
+    with _Passes(METRIC_THREADS) as passes:
+        # every pass of every gyro submitted first (the longest first), then gathered in order
+        pending = []
+        for j in range(n_axes):
+            zj, fj, sj, tj, cj = col(zl, j), col(fir, j), col(st, j), col(tr, j), col(ct, j)
+            fd, source = None, None
+            if cj is not None:
+                fd, source = given[j], "argument"
+                if fd is None:
+                    fd, source = _settings_dither_hz(settings, j), "settings"
+                if fd is not None:
+                    fd = float(fd)
+                    if not (math.isfinite(fd) and fd > 0):
+                        raise InputError(f"dither_hz must be a positive number of Hz, got {fd}")
+            part = {"curves": {"settle": s0, "max_lag": max_lag},
+                    "notes": {g: [] for g in ("vs_fir", "vs_truth", "dither")}}
+            notes, curves_j = part["notes"], part["curves"]
+            if cj is not None:
+                part["dither"] = passes.submit(_dither, zj, fj, sj, cj, tj, delay, s0, fs, pa, fd,
+                                               source, notes["dither"], curves_j)
+            if tj is not None:
+                part["vs_truth"] = passes.submit(_vs_truth, zj, fj, sj, tj, delay, s0, fs, pa,
+                                                 max_lag, notes["vs_truth"], curves_j)
+            signals, ms, m1 = _allan_signals(zj, fj, tj, s0, fs)
+            allan = partial(oadev, fs=fs, pulse_arcsec=pa, m=ms)
+            part["allan"] = ({name: passes.submit(allan, x)
+                              for name, x in signals.items()}, ms, m1, signals["zero_lag"].size)
+            part["vs_fir"] = passes.submit(_vs_fir, zj, fj, sj, delay, s0, fs, pa,
+                                           notes["vs_fir"])
+            pending.append(part)
+        axes, curves = [], []
+        for j, part in enumerate(pending):
+            notes, axis_curves = [], part["curves"]
+            entry: dict[str, Any] = {"axis": j, "vs_fir": part["vs_fir"].result()}
+            notes += part["notes"]["vs_fir"]
+            if "vs_truth" in part:
+                entry["vs_truth"] = part["vs_truth"].result()
+                notes += part["notes"]["vs_truth"]
+            else:
+                notes.append("no truth: vs_truth metrics omitted")
+            if "dither" in part:
+                entry["dither"] = part["dither"].result()
+                notes += part["notes"]["dither"]
+            else:
+                notes.append("no raw counts: residual dither omitted")
+            futures, ms, m1, n_settled = part["allan"]
+            sigmas = {name: f.result()[1] for name, f in futures.items()}
+            entry["allan"] = _allan(sigmas, ms, m1, n_settled, fs, pa, notes, axis_curves)
+            entry["notes"] = notes
+            axes.append(entry)
+            curves.append(axis_curves)
 
     metrics = {
         "method": str(getattr(output, "method", "unknown")),

@@ -97,7 +97,7 @@ def phasor_envelope_phase(gains, fs: float, dither_hz: float | None, settle: int
     sample when the record is short enough to be drawn whole): it only places the curve."""
     n = int(gains.shape[0])
     env_thin, phase_thin = Thinner(n), Thinner(n)
-    unwrap_angle, unwrap_residual, fit = _Unwrap(), _Unwrap(), _LineFit()
+    unwrap_residual, fit = _Unwrap(), _LineFit()
     phased = dither_hz is not None and n > 0
     s0 = min(settle, n - 1)
     last = math.nan
@@ -111,11 +111,17 @@ def phasor_envelope_phase(gains, fs: float, dither_hz: float | None, settle: int
             last = float(envelope[finite[-1]])
         if not phased:
             continue
-        angle = unwrap_angle(np.arctan2(g[:, 1], g[:, 0]))
         k = np.arange(i, i + g.shape[0])
         carrier = 2.0 * np.pi * float(dither_hz) * k / fs
-        # the carrier taken off before unwrapping: what is left turns slowly, unwrap follows it
-        residual = unwrap_residual(np.angle(np.exp(1j * (angle - carrier))))
+        # the carrier taken off before unwrapping: what is left turns slowly, unwrap follows it;
+        # the phasor's angle less the carrier wrapped into [-pi, pi) by a remainder (the angle
+        # itself needs no unwrapping first: whole turns are what the wrap takes off)
+        residual = np.arctan2(g[:, 1], g[:, 0])
+        residual -= carrier
+        residual += np.pi
+        np.remainder(residual, 2.0 * np.pi, out=residual)
+        residual -= np.pi
+        residual = unwrap_residual(residual)
         phase_thin.add(residual)
         keep = (k >= s0) & np.isfinite(residual)
         fit.add(k[keep] / fs, residual[keep])
