@@ -392,10 +392,10 @@ def _same(a, b, path=""):
 
 
 def test_passes_on_threads_give_the_serial_numbers_to_the_bit(moving, monkeypatch):
-    """The metrics' passes run on METRIC_THREADS threads: every number, curve and note (in its
+    """The metrics' passes run on passes.THREADS threads: every number, curve and note (in its
     order) is the one of the passes run one after the other, on three gyros with truth, counts and
     notes from several groups."""
-    from rlgdemod.metrics import evaluation
+    from rlgdemod.metrics import evaluation, passes
 
     t, truth, noise = moving
     truth3 = np.column_stack([truth, -0.5 * truth, truth + 10.0])
@@ -405,14 +405,14 @@ def test_passes_on_threads_give_the_serial_numbers_to_the_bit(moving, monkeypatc
     out = demod_result(zl3, fir=np.column_stack([delayed(c, D) for c in truth3.T]))
     runs = {}
     for threads in (1, 2, 3):
-        monkeypatch.setattr(evaluation, "METRIC_THREADS", threads)
+        monkeypatch.setattr(passes, "THREADS", threads)
         runs[threads] = evaluation.evaluate_with_curves(out, truth3, counts=counts3,
                                                         settle_s=0.3)
     assert runs[1][0]["axes"][0]["notes"]  # notes to keep in order (the short record's ARW)
     for threads in (2, 3):
         _same(runs[1], runs[threads])
     # an error in a pass on a thread is raised to the caller as it is
-    monkeypatch.setattr(evaluation, "METRIC_THREADS", 2)
+    monkeypatch.setattr(passes, "THREADS", 2)
     monkeypatch.setattr(evaluation, "oadev", lambda *a, **k: (_ for _ in ()).throw(
         InputError("from a thread")))
     with pytest.raises(InputError, match="from a thread"):

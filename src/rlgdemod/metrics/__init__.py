@@ -3,7 +3,8 @@ deviation, and every method compared on one record.
 
 ``kernels`` (the numerical pieces: block statistics, lag search, spectrum, Allan deviation) is the
 bottom of the package; ``evaluation`` assembles the metrics of one record from them, ``table``
-prints them, ``comparison`` runs every method on one record.
+prints them, ``comparison`` runs every method on one record; ``passes`` runs independent passes
+over a record on two threads.
 """
 
 from rlgdemod.metrics.evaluation import evaluate

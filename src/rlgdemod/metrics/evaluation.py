@@ -29,7 +29,6 @@ of the returned dict ends in its unit (``_pulses``, ``_arcsec``, ``_samples``, `
 from __future__ import annotations
 
 import math
-from concurrent.futures import Future, ThreadPoolExecutor
 from functools import partial
 from typing import Any
 
@@ -39,6 +38,7 @@ from rlgdemod.errors import InputError
 from rlgdemod.metrics.kernels import (Table, amplitude_spectrum, block_difference, every,
                                       increment_error, is_blocks, lag_from_misfit, lag_misfit, oadev,
                                       oadev_m_grid, spread_and_peak, too_short_for_lag)
+from rlgdemod.metrics.passes import Passes
 
 __all__ = ["evaluate", "evaluate_with_curves", "default_settle_s", "MIN_EVAL_SAMPLES"]
 
@@ -66,14 +66,6 @@ DRIFT_WINDOW_S = 1.0
 
 #: The tau at which the angle random walk is read off, s.
 ARW_TAU_S = 1.0
-
-#: Threads the metrics' independent passes over the record run on (the error statistics against
-#: the FIR, the lag search, the spectra, each signal's Allan deviation; every gyro's): numpy's
-#: FFTs, dot products and array loops and the reads of a record on disk release the GIL, so two
-#: passes use two cores. Each pass reads the record a block at a time, so at most this many
-#: blocks are in memory at once. The numbers do not depend on it (each pass is the same code,
-#: on its own data); 1 runs them one after the other on the calling thread.
-METRIC_THREADS = 2
 
 
 def default_settle_s(fs: float, delay: int) -> float:
@@ -341,32 +333,6 @@ def _allan(sigmas: dict, ms: np.ndarray, m1: int, n: int, fs, pa, notes, curves=
     return out
 
 
-class _Passes:
-    """The metrics' passes over the record, run on up to :data:`METRIC_THREADS` threads:
-    ``submit(fn, *args)`` gives a handle whose ``result()`` is ``fn(*args)`` (run at once, on
-    this thread, with one thread)."""
-
-    def __init__(self, threads: int):
-        self._pool = ThreadPoolExecutor(threads) if threads > 1 else None
-
-    def __enter__(self) -> _Passes:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
-
-    def submit(self, fn, *args):
-        if self._pool is not None:
-            return self._pool.submit(fn, *args)
-        done: Future = Future()
-        try:
-            done.set_result(fn(*args))
-        except BaseException as exc:  # raised where result() is asked for, as from a thread
-            done.set_exception(exc)
-        return done
-
-
 # --------------------------------------------------------------------------------------------------
 # the public entry points
 
@@ -559,7 +525,8 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
     def col(a, j):
         return None if a is None else (a[:, j] if two_d else a)
 
-    with _Passes(METRIC_THREADS) as passes:
+    # the passes over the record on two threads (rlgdemod.metrics.passes): the same numbers
+    with Passes() as passes:
         # every pass of every gyro submitted first (the longest first), then gathered in order
         pending = []
         for j in range(n_axes):
