@@ -299,6 +299,18 @@ def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes,
     return out
 
 
+def _error_stats(entry: dict) -> dict:
+    """``(std or rms, max abs)`` in pulses of the errors the figures show too ("vs_fir.strip_err",
+    "vs_truth.fir_err", ...): the metrics' own numbers, for the figures not to compute again."""
+    out = {}
+    for group, stat, keys in (("vs_fir", "std", ("strip_err", "increment_err", "zero_lag_err")),
+                              ("vs_truth", "rms", ("zero_lag_err", "stripped_err", "fir_err"))):
+        for key in keys if group in entry else ():
+            out[f"{group}.{key}"] = (entry[group][f"{key}_{stat}_pulses"],
+                                     entry[group][f"{key}_max_abs_pulses"])
+    return out
+
+
 def _allan_signals(zl, fir, truth, s0, fs) -> tuple[dict, np.ndarray, int]:
     """The signals whose Allan deviation is reported (settled), their averaging factors and the
     factor of the ARW's tau."""
@@ -462,7 +474,8 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
     """:func:`evaluate`, and per axis the curves its numbers were read from.
 
     For the report, whose figures draw these curves: computed once, not again for the figures.
-    Each axis's dict holds ``settle`` and ``max_lag`` (samples) and, when computed: ``lag`` (with a
+    Each axis's dict holds ``settle`` and ``max_lag`` (samples), ``stats`` ("vs_fir.strip_err" and
+    the like -> the error's ``(std or rms, max abs)``, pulses) and, when computed: ``lag`` (with a
     truth: ``shifts`` and ``variance_pulses2``, name -> the misfit of :func:`lag_misfit`),
     ``spectrum`` (with counts: ``freq_hz``, ``seg_len``, ``reference`` and
     ``amplitude_pulses``, name -> the amplitude spectrum) and ``allan`` (``m``, ``pulse_arcsec``
@@ -574,6 +587,7 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
             futures, ms, m1, n_settled = part["allan"]
             sigmas = {name: f.result()[1] for name, f in futures.items()}
             entry["allan"] = _allan(sigmas, ms, m1, n_settled, fs, pa, notes, axis_curves)
+            axis_curves["stats"] = _error_stats(entry)
             entry["notes"] = notes
             axes.append(entry)
             curves.append(axis_curves)

@@ -16,7 +16,8 @@ import numpy as np
 from rlgdemod.errors import InputError
 
 __all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "Table", "is_blocks",
-           "every", "strided", "VIEW_ABOVE_SAMPLES", "block_difference", "spread_and_peak", "increment_error", "lag_misfit",
+           "every", "strided", "VIEW_ABOVE_SAMPLES", "block_difference", "spread_and_peak", "SpreadPeak",
+           "increment_error", "lag_misfit",
            "lag_from_misfit", "too_short_for_lag", "amplitude_spectrum", "oadev_m_grid", "oadev"]
 
 
@@ -131,29 +132,44 @@ def spread_and_peak(e, stat: str) -> tuple[float, float]:
 
     In blocks, with no full-length temporary, in one pass: the std merges each block's mean and
     sum of squared deviations from it (Chan et al.: nothing large cancels, as with ``np.std``'s
-    two passes), the rms is ``sqrt(mean(e^2))``; NaN if ``e`` is empty.
+    two passes), the rms is ``sqrt(mean(e^2))``; NaN if ``e`` is empty. :class:`SpreadPeak` is
+    the same, fed by a pass that does more with the blocks.
     """
-    n = e.size
-    if n == 0:
-        return float("nan"), float("nan")
-    step = _STATS_BLOCK_SAMPLES
-    mean, total, seen, hi, lo = 0.0, 0.0, 0, -math.inf, math.inf
-    for i in range(0, n, step):
-        block = e[i:i + step]
-        hi, lo = max(hi, float(block.max())), min(lo, float(block.min()))
-        if stat != "std":
-            total += float(block @ block)
-            continue
-        m = block.size
-        block_mean = float(block.mean())
-        dev = block - block_mean
-        seen += m
-        delta = block_mean - mean
-        total += float(dev @ dev) + delta * delta * (seen - m) * m / seen
-        mean += delta * m / seen
-    if math.isnan(hi) or math.isnan(lo):
-        return float("nan"), float("nan")
-    return math.sqrt(total / n), max(hi, -lo)
+    acc = SpreadPeak(stat)
+    for i in range(0, e.size, _STATS_BLOCK_SAMPLES):
+        acc.add(e[i:i + _STATS_BLOCK_SAMPLES])
+    return acc.result()
+
+
+class SpreadPeak:
+    """:func:`spread_and_peak` fed a span at a time, in order: ``add(span)`` (each span but the
+    last a multiple of 8192 samples long, so that the blocks are spread_and_peak's and the result
+    is the same to the bit), ``result()``."""
+
+    def __init__(self, stat: str):
+        self.stat = stat
+        self.mean, self.total, self.seen, self.hi, self.lo = 0.0, 0.0, 0, -math.inf, math.inf
+
+    def add(self, span: np.ndarray) -> None:
+        step = _STATS_BLOCK_SAMPLES
+        for i in range(0, span.size, step):
+            block = span[i:i + step]
+            self.hi, self.lo = max(self.hi, float(block.max())), min(self.lo, float(block.min()))
+            m = block.size
+            self.seen += m
+            if self.stat != "std":
+                self.total += float(block @ block)
+                continue
+            block_mean = float(block.mean())
+            dev = block - block_mean
+            delta = block_mean - self.mean
+            self.total += float(dev @ dev) + delta * delta * (self.seen - m) * m / self.seen
+            self.mean += delta * m / self.seen
+
+    def result(self) -> tuple[float, float]:
+        if self.seen == 0 or math.isnan(self.hi) or math.isnan(self.lo):
+            return float("nan"), float("nan")
+        return math.sqrt(self.total / self.seen), max(self.hi, -self.lo)
 
 
 def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,

@@ -13,7 +13,7 @@ Allan deviation and lag search, from :mod:`rlgdemod.metrics.kernels`), so each f
 checked against its metrics table: e.g. ``figure_data_strip_error(a)["std_pulses"]`` is the
 table's ``strip_err_std``.
 
-Why this module is long (about 630 lines): it is one table, what each figure shows, one short
+Why this module is long (about 660 lines): it is one table, what each figure shows, one short
 ``figure_data_<name>`` or ``compare_data_<name>`` per figure of :mod:`rlgdemod.viz.figures` over the
 one :class:`GyroData`; it reads side by side with the drawing, figure by figure.
 
@@ -45,7 +45,8 @@ from rlgdemod.metrics.evaluation import ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPEC
 from rlgdemod.metrics.kernels import (Table, amplitude_spectrum, block_difference, every,
                                       increment_error, is_blocks, lag_from_misfit, lag_misfit, oadev,
                                       oadev_m_grid, spread_and_peak)
-from rlgdemod.viz.thinning import DECIMATE_ABOVE, ENVELOPE_BUCKETS, envelope, thin_series
+from rlgdemod.viz.thinning import (DECIMATE_ABOVE, ENVELOPE_BUCKETS, Thinner, envelope,
+                                   thin_series)
 
 __all__ = ["GyroData", "gyro_data", "envelope", "detail_window", "lag_curve", "has_gains",
            "finite_range", "GAIN_NAMES", "DECIMATE_ABOVE", "ENVELOPE_BUCKETS", "DETAIL_S",
@@ -246,15 +247,31 @@ def _shared(a: GyroData, kind: str) -> dict | None:
     return c[kind]
 
 
+def _stats(a: GyroData, key: str, err, stat: str) -> tuple[float, float]:
+    """``(std or rms, max abs)`` of ``err``: the metrics' own numbers for it (``key`` of the
+    evaluation's ``stats``) when this gyro's evaluation is at hand, else computed."""
+    shared = _shared(a, "stats")
+    if shared is not None and key in shared:
+        return shared[key]
+    return spread_and_peak(err, stat)
+
+
 def figure_data_raw(a: GyroData) -> dict:
     """Fig. 2: ``counts`` (raw angle) and the dither amount ``counts - stripped``, pulses."""
-    dither = block_difference(a.counts, a.stripped)
-    st = dither[a.settle:]
-    t, thin = thin_series({"raw": a.counts, "dither": dither}, 0, a.fs)
+    thinners = {"raw": Thinner(a.n), "dither": Thinner(a.n)}
+    hi, lo = -math.inf, math.inf
+    for i, counts in every(a.counts):  # one pass: both envelopes, the settled dither's peak
+        dither = counts - a.stripped[i:i + counts.size]
+        thinners["raw"].add(counts)
+        thinners["dither"].add(dither)
+        settled = dither[max(a.settle - i, 0):]
+        if settled.size:
+            hi, lo = max(hi, float(settled.max())), min(lo, float(settled.min()))
+    (i_raw, raw), (i_dither, dither) = (th.result() for th in thinners.values())
     return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec,
-            "t_s": t["raw"], "t_dither_s": t["dither"],
-            "raw": thin["raw"], "dither": thin["dither"], "settle_s": a.settle / a.fs,
-            "dither_peak_pulses": spread_and_peak(st, "rms")[1] if st.size else float("nan")}
+            "t_s": i_raw / a.fs, "t_dither_s": i_dither / a.fs,
+            "raw": raw, "dither": dither, "settle_s": a.settle / a.fs,
+            "dither_peak_pulses": max(hi, -lo) if a.n > a.settle else float("nan")}
 
 
 #: Labels of each method's two gains (from the method registry, the one source of their names).
@@ -320,14 +337,16 @@ def figure_data_strip_error(a: GyroData) -> dict:
     """Fig. 4: ``stripped[k] - fir[k + D]`` over the settled samples ``settle .. n - D``."""
     s0, stop = a.settle, a.n - a.delay
     err = block_difference(a.stripped[s0:stop], a.aligned_fir[s0:])
-    std, peak = spread_and_peak(err, "std")  # as the metrics table, over every sample
-    within = sum(np.count_nonzero((e >= -PULSE_BAND) & (e <= PULSE_BAND))
-                 for _, e in every(err)) / err.size
-    t, thin = thin_series({"err": err}, s0, a.fs)
+    std, peak = _stats(a, "vs_fir.strip_err", err, "std")  # as the metrics table
+    thinner, within = Thinner(err.size), 0
+    for _, e in every(err):  # one pass: the samples within the band, and the envelope
+        within += np.count_nonzero((e >= -PULSE_BAND) & (e <= PULSE_BAND))
+        thinner.add(e)
+    idx, thin = thinner.result()
     return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay,
-            "t_s": t["err"], "err": thin["err"], "n_samples": err.size, "std_pulses": std,
+            "t_s": (s0 + idx) / a.fs, "err": thin, "n_samples": err.size, "std_pulses": std,
             "max_abs_pulses": peak,
-            "within_band": within, "band_pulses": PULSE_BAND}
+            "within_band": within / err.size, "band_pulses": PULSE_BAND}
 
 
 def figure_data_increment_error(a: GyroData) -> dict:
@@ -335,7 +354,7 @@ def figure_data_increment_error(a: GyroData) -> dict:
     d, s0, n = a.delay, a.settle, a.n
     k0 = s0 + d
     inc = increment_error(a.stripped, a.fir, d, s0)  # the metrics' own error
-    std, peak = spread_and_peak(inc, "std")
+    std, peak = _stats(a, "vs_fir.increment_err", inc, "std")
     t, thin = thin_series({"err": inc}, k0, a.fs)
     return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "window_samples": d,
             "window_ms": 1000.0 * d / a.fs, "t_s": t["err"], "err": thin["err"], "n_samples": inc.size,
@@ -385,7 +404,8 @@ def figure_data_tracking(a: GyroData) -> dict:
     s0, stop = a.settle, a.n - a.delay
     i0, i1 = detail_window(a)
     aligned = a.aligned_fir
-    err_std, err_peak = spread_and_peak(block_difference(a.zero_lag[s0:stop], aligned[s0:]), "std")
+    err_std, err_peak = _stats(a, "vs_fir.zero_lag_err",
+                               block_difference(a.zero_lag[s0:stop], aligned[s0:]), "std")
     derr = a.zero_lag[i0:i1] - aligned[i0:i1]
     rate = np.diff(aligned[i0:i1]) * a.fs
     t, zl = thin_series({"zero_lag": a.zero_lag}, 0, a.fs)
@@ -541,11 +561,17 @@ def figure_data_truth_error(a: GyroData) -> dict:
         raise InputError("the error against truth needs a truth")
     s0 = a.settle
     tr = a.truth[s0:]
-    errs = {"zero_lag": block_difference(a.zero_lag[s0:], tr),
-            "stripped": block_difference(a.stripped[s0:], tr),
-            "fir": block_difference(a.fir[s0:], tr)}
-    stats = {k: spread_and_peak(e, "rms") for k, e in errs.items()}  # as the metrics table
-    t, thin = thin_series(errs, s0, a.fs)
+    outputs = {"zero_lag": a.zero_lag[s0:], "stripped": a.stripped[s0:], "fir": a.fir[s0:]}
+    stats = {k: _stats(a, f"vs_truth.{k}_err", block_difference(x, tr), "rms")
+             for k, x in outputs.items()}  # as the metrics table
+    thinners = {k: Thinner(tr.size) for k in outputs}
+    for i, ref in every(tr):  # one pass, the truth read once for the three errors
+        for k, x in outputs.items():
+            thinners[k].add(x[i:i + ref.size] - ref)
+    t, thin = {}, {}
+    for k, thinner in thinners.items():
+        idx, thin[k] = thinner.result()
+        t[k] = (s0 + idx) / a.fs
     return {"gyro": a.gyro, "gyro_label": a.label, "pulse_arcsec": a.pulse_arcsec, "delay": a.delay,
             "t_s": t, "err": thin, "n_samples": tr.size,
             "rms_pulses": {k: v[0] for k, v in stats.items()},
