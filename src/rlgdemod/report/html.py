@@ -38,6 +38,7 @@ from rlgdemod.errors import InputError
 from rlgdemod.io.output_names import gyro_label
 from rlgdemod.metrics.evaluation import evaluate_with_curves
 from rlgdemod.metrics.kernels import is_blocks
+from rlgdemod.metrics.passes import Passes
 from rlgdemod.report.captions import compare_caption, figure_caption, subtitle, summary_rows
 from rlgdemod.report.page import (METRICS_NAME, escape, html_page, kv_table, metrics_section,
                                   settings_table, summary_html)
@@ -235,39 +236,38 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
 
     sections, nav, summary = [], [("summary", "Summary")], []
     labels = []
-    for j in range(n_gyros):
-        a = figure_data.gyro_data(c, result, t, j, metrics=metrics,
-                                  curves=None if curves is None else curves[j],
-                                  gyro_names=gyro_names)
-        ax_m = metrics["axes"][j]
-        label, sec_id, heading = _gyro_heading(j, n_gyros, gyro_names)
-        labels.append(label)
-        nav.append((sec_id, heading))
-        parts = [f'<section id="{sec_id}" class="gyro"><h2>{escape(heading)}</h2>']
-        lag = None
-        for name, (fig_title, _, _, needs_truth) in figures.FIGURES.items():
-            if needs_truth and t is None:
-                continue
-            if name == "gains" and not figure_data.has_gains(a):
-                parts.append(f'<p class="skipped" id="fig-{j}-gains-none"><b>{escape(fig_title)}:</b> '
-                             f"method {escape(a.method)} strips no dither and reports no gains.</p>")
-                continue
-            kwargs = {}
-            if name == "spectrum" and ax_m.get("dither", {}).get("dither_peak_hz") is not None:
-                kwargs["dither_peak_hz"] = ax_m["dither"]["dither_peak_hz"]
-            fig, data = figures.make_figure(name, a, **kwargs)
-            if name == "lag":
-                lag = data
-            if name == "allan":
-                _arw_notes(metrics, data, label, j)
-            if name == "gains" and data.get("kind") == "phasor":
-                fig_title = f"Fig. 3 ({a.method}): the dither's envelope and phase"
-            parts.append(_figure_html(fig, f"fig-{j}-{name}", fig_title + (
-                f" ({label})" if label != "gyro" else ""), figure_caption(name, data, ax_m, pa)))
-        parts.append("</section>")
-        sections.append("\n".join(parts))
-        summary.append((label, summary_rows(label, ax_m, lag)
-                        + _guard_rows(result.settings[j] if j < len(result.settings or []) else {})))
+    with Passes() as passes:  # every figure's data computed on two threads, drawn here in order
+        pending = [_figure_data(passes, figures, figure_data.gyro_data(
+            c, result, t, j, metrics=metrics, curves=None if curves is None else curves[j],
+            gyro_names=gyro_names), metrics["axes"][j], t is not None) for j in range(n_gyros)]
+        for j, (a, jobs) in enumerate(pending):
+            ax_m = metrics["axes"][j]
+            label, sec_id, heading = _gyro_heading(j, n_gyros, gyro_names)
+            labels.append(label)
+            nav.append((sec_id, heading))
+            parts = [f'<section id="{sec_id}" class="gyro"><h2>{escape(heading)}</h2>']
+            lag = None
+            for name, job in jobs:
+                fig_title, _, plot, _ = figures.FIGURES[name]
+                if job is None:
+                    parts.append(f'<p class="skipped" id="fig-{j}-gains-none"><b>'
+                                 f'{escape(fig_title)}:</b> method {escape(a.method)} strips no '
+                                 f"dither and reports no gains.</p>")
+                    continue
+                data = job.result()
+                fig = plot(data)
+                if name == "lag":
+                    lag = data
+                if name == "allan":
+                    _arw_notes(metrics, data, label, j)
+                if name == "gains" and data.get("kind") == "phasor":
+                    fig_title = f"Fig. 3 ({a.method}): the dither's envelope and phase"
+                parts.append(_figure_html(fig, f"fig-{j}-{name}", fig_title + (
+                    f" ({label})" if label != "gyro" else ""), figure_caption(name, data, ax_m, pa)))
+            parts.append("</section>")
+            sections.append("\n".join(parts))
+            summary.append((label, summary_rows(label, ax_m, lag) + _guard_rows(
+                result.settings[j] if j < len(result.settings or []) else {})))
 
     body = [summary_html(summary), *sections]
     nav += [("metrics", "Metrics"), ("settings", "Settings")]
@@ -279,6 +279,23 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
                                   metrics, extra_settings))
     page = html_page(title, subtitle(metrics, t is not None), nav, body)
     return _write(out, page, metrics)
+
+
+def _figure_data(passes: Passes, figures, a, ax_m: dict, with_truth: bool) -> tuple:
+    """``(a, [(figure name, its data's pending result, or None: no gains to draw)])`` for one
+    gyro's figures, each figure's data submitted to ``passes``."""
+    jobs = []
+    for name, (_, data_fn, _, needs_truth) in figures.FIGURES.items():
+        if needs_truth and not with_truth:
+            continue
+        if name == "gains" and not figure_data.has_gains(a):
+            jobs.append((name, None))
+            continue
+        kwargs = {}
+        if name == "spectrum" and ax_m.get("dither", {}).get("dither_peak_hz") is not None:
+            kwargs["dither_peak_hz"] = ax_m["dither"]["dither_peak_hz"]
+        jobs.append((name, passes.submit(data_fn, a, **kwargs)))
+    return a, jobs
 
 
 def _guard_rows(settings: dict) -> list[tuple[str, str]]:
