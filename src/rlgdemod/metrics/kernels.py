@@ -494,7 +494,7 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
 
     Every tau in one pass over the record: chunks of ``_OADEV_CHUNK_BLOCKS`` blocks, each read
     once with the tail the small m need (``2 m`` up to a chunk), and for a larger m only its two
-    shifted copies; within a chunk each m's sum runs over the same blocks, in the same order, as
+    shifted copies (each read once: an octave's ``c + 2 m`` is the next one's ``c + m``); within a chunk each m's sum runs over the same blocks, in the same order, as
     a pass per m would (block boundaries at multiples of ``block``), so the sums are the same to
     the bit. Each block's terms are summed by one dot product of ``block`` samples (BLAS runs it
     on one core at that size).
@@ -502,7 +502,7 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
     n = theta.size
     chunk = block * _OADEV_CHUNK_BLOCKS
     small = [m for m in ms if 2 * m <= chunk]
-    large = [m for m in ms if 2 * m > chunk]
+    large = sorted(m for m in ms if 2 * m > chunk)
     tail = 2 * max(small, default=0)
     totals = dict.fromkeys(ms, 0.0)
     term = np.empty(block)
@@ -534,13 +534,21 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
             continue
         width = min(chunk, n - c)
         x0 = whole[:width] if whole is not None else _read(theta, c, c + width)
+        # the chunks at c + m and c + 2 m, each read once: for octaves c + 2 m is the next m's
+        # c + m (kept until the m after has used it)
+        ahead: dict[int, np.ndarray] = {}
         for m in large:
             stop = min(c + chunk, n - 2 * m)
             if stop > c:
                 w = stop - c
-                x1 = _read(theta, c + m, stop + m)
-                later = np.subtract(_read(theta, c + 2 * m, stop + 2 * m), x1, out=later_inc[:w])
+                for start in (c + m, c + 2 * m):
+                    if start not in ahead:
+                        ahead[start] = _read(theta, start, min(start + chunk, n))
+                x1, x2 = ahead[c + m][:w], ahead[c + 2 * m][:w]
+                later = np.subtract(x2, x1, out=later_inc[:w])
                 add(m, later, np.subtract(x1, x0[:w], out=increments[:w]), c, stop)
+            for start in [s for s in ahead if s < c + 2 * m]:
+                del ahead[start]
     return np.array([totals[m] for m in ms], dtype=np.float64)
 
 
