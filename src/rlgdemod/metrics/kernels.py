@@ -392,15 +392,15 @@ def amplitude_spectrum(x: np.ndarray, fs: float, seg_len: int) -> tuple[np.ndarr
     tt = float(t @ t) if seg_len > 1 else 1.0
     power = np.zeros(nfft // 2 + 1)
     batch = max(1, min(n_seg, _FFT_BATCH_VALUES // nfft))
-    work = np.empty((batch, seg_len))
+    padded = np.zeros((batch, nfft))  # the segments zero-padded in place: no copy per batch
     for b0 in range(0, n_seg, batch):
         b1 = min(b0 + batch, n_seg)
         raw = x[b0 * seg_len:b1 * seg_len].reshape(b1 - b0, seg_len)
-        seg = work[:b1 - b0]
+        seg = padded[:b1 - b0, :seg_len]
         np.subtract(raw, raw.mean(axis=1, keepdims=True), out=seg)
         seg -= np.outer(seg @ t / tt, t)
         seg *= window
-        spec = np.fft.rfft(seg, nfft, axis=1).view(np.float64)  # (re, im) pairs
+        spec = np.fft.rfft(padded[:b1 - b0], axis=1).view(np.float64)  # (re, im) pairs
         power += np.einsum("ij,ij->j", spec, spec).reshape(-1, 2).sum(axis=1)
     amp = np.sqrt(power / n_seg) * 2.0 / window.sum()
     return np.fft.rfftfreq(nfft, 1.0 / fs), amp
