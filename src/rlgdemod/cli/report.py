@@ -38,6 +38,7 @@ from rlgdemod.errors import InputError
 from rlgdemod.io.output_names import gyro_names
 from rlgdemod.io.npz import npz_metadata
 from rlgdemod.io.readers import load_signal, match_shape
+from rlgdemod.metrics.passes import Passes
 from rlgdemod.report.html import MISSING_MATPLOTLIB, check_out_dir, write_report
 from rlgdemod.report.stored import RecordStore, StoredResult, stream_truth
 
@@ -98,22 +99,38 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
     if demod.needs_data:
         demod.configure(head, where=src.where)
     done = 0
-    for chunk in itertools.chain([head], chunks):
-        for i in range(0, chunk.shape[0], _CHUNK):  # the long first chunk too: bounded buffers
-            part = chunk[i:i + _CHUNK]
-            res = demod.process(part, where=src.where)
-            gains = res.gains.reshape(part.shape[0], src.n_axes, 2)
-            for j in range(src.n_axes):
-                col = (lambda a: a if a.ndim == 1 else a[:, j])
-                store.append("counts", j, col(part))
-                for name in ("zero_lag", "fir", "stripped"):
-                    store.append(name, j, col(getattr(res, name)))
-                store.append("gain_0", j, gains[:, j, 0])
-                store.append("gain_1", j, gains[:, j, 1])
-            done += part.shape[0]
+    # a chunk is written to the store on a second thread while the next one is demodulated
+    # (the C core releases the GIL): at most one chunk is being written at a time
+    with Passes(2) as passes:
+        writing = None
+        for chunk in itertools.chain([head], chunks):
+            for i in range(0, chunk.shape[0], _CHUNK):  # the long first chunk too: bounded
+                part = chunk[i:i + _CHUNK]
+                res = demod.process(part, where=src.where)
+                if writing is not None:
+                    writing.result()
+                # the counts copied here: a reader may reuse its buffer for the next chunk
+                writing = passes.submit(_store_chunk, store, part.astype(np.float64), res,
+                                        src.n_axes)
+                done += part.shape[0]
+        if writing is not None:
+            writing.result()
     if done != n:  # a file that changed under us: say so rather than report on less
         raise InputError(f"{src.path}: read {done} samples, expected {n}")
     return demod
+
+
+def _store_chunk(store: RecordStore, part: np.ndarray, res, n_axes: int) -> None:
+    """One chunk's counts (float64, the caller's copy), outputs and gains appended to ``store``,
+    gyro by gyro."""
+    gains = res.gains.reshape(part.shape[0], n_axes, 2)
+    for j in range(n_axes):
+        col = (lambda a: a if a.ndim == 1 else a[:, j])
+        store.append("counts", j, col(part))
+        for name in ("zero_lag", "fir", "stripped"):
+            store.append(name, j, col(getattr(res, name)))
+        store.append("gain_0", j, gains[:, j, 0])
+        store.append("gain_1", j, gains[:, j, 1])
 
 
 def _store_truth(store: RecordStore, path: Path, src, first_counts: np.ndarray) -> None:
