@@ -101,7 +101,7 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
     done = 0
     # a chunk is written to the store on a second thread while the next one is demodulated
     # (the C core releases the GIL): at most one chunk is being written at a time
-    with Passes(2) as passes:
+    with Passes() as passes:
         writing = None
         for chunk in itertools.chain([head], chunks):
             for i in range(0, chunk.shape[0], _CHUNK):  # the long first chunk too: bounded

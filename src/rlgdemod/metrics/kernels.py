@@ -186,8 +186,8 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
     ``x[k] - ref[k - s] = u[k] + D_s[k]``, so the variance at every shift follows from the
     correlations of ``u`` with the reference's increments at lags ``-max_lag .. max_lag - 1``
     and of the increments with themselves at lags ``0 .. max_lag - 1`` (plus O(max_lag^2) sums at
-    the window's edges): two passes over the record in cache-sized blocks (the first for ``u``'s
-    mean), instead of ``2 max_lag + 1`` passes. The correlations are formed by FFT: each block's
+    the window's edges): one pass over the record in blocks (``u`` less the mean of its first
+    block, so that only small numbers are summed), instead of ``2 max_lag + 1`` passes. The correlations are formed by FFT: each block's
     spectra multiplied and summed over the blocks (the sum of the blocks' correlations is the
     inverse transform of the sum of their cross spectra), one inverse transform at the end, so
     a few FFTs per block instead of 3 x ``max_lag`` multiply-adds per sample and signal. The increments are small numbers (the reference's rate less its
@@ -227,15 +227,10 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
         out[lo - a:] = np.diff(ref[lo - 1:b]) - rate
         return out
 
-    # first pass: u's mean; second: sums of u, u^2, u x increments at lags l (c), and of
-    # increments x increments (g, shared by the signals)
-    u_total = dict.fromkeys(signals, 0.0)
-    for b0 in range(k0, k1, block):  # the reference read once for every signal
-        b1 = min(b0 + block, k1)
-        rb = ref[b0:b1]
-        for name, x in signals.items():
-            u_total[name] += float(np.sum(x[b0:b1] - rb))
-    u_mean = {name: total / count for name, total in u_total.items()}
+    # one pass: sums of u, u^2, u x increments at lags l (c), and of increments x increments (g,
+    # shared by the signals); u taken less the mean of its first block (the variance below holds
+    # for any such offset: it removes what is left of u's mean, so only small numbers are summed)
+    offset: dict[str, float] = {}
     u_sq = dict.fromkeys(signals, 0.0)
     u_sum = dict.fromkeys(signals, 0.0)
     # c[q] = sum of dt[k + q] u[k] (lag l = L - 1 - q) and g[q] = sum of dt[k + q] dt[k + L - 1]
@@ -256,7 +251,9 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
         rb = span[L:L + w]  # ref[b0:b1], from the same read
         for name, x in signals.items():
             u = x[b0:b1] - rb
-            u -= u_mean[name]
+            if name not in offset:
+                offset[name] = float(u.mean())
+            u -= offset[name]
             cross_c[name] += spec_dt * np.conj(np.fft.rfft(u, fft_len))
             u_sq[name] += float(u @ u)
             u_sum[name] += float(u.sum())
@@ -301,11 +298,11 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
         cross = np.zeros(2 * L + 1)  # sum of u D'_s
         cross[L + 1:] = np.cumsum(c_lag[L:])  # s = 1 .. L: lags 0 .. s - 1
         cross[:L] = -np.cumsum(c_lag[:L][::-1])[::-1]  # s = -t: minus lags -1 .. -t
-        # sum of (u + D'_s - mean(D'_s))^2, less the part of u's rounded mean (u_sum ~ 0)
+        # sum of (u + D'_s - their means)^2: u's mean is u_sum / count
         var = (u_sq[name] - u_sum[name] ** 2 / count + 2.0 * cross
                - 2.0 * dp_mean * u_sum[name] + spread) / count
-        out[name] = _lag_refine_minimum(var, x, ref, k0, k1, shifts,
-                                        u_mean[name] + d_mean, block)
+        u_mean = offset[name] + u_sum[name] / count  # the mean of x - ref over the window
+        out[name] = _lag_refine_minimum(var, x, ref, k0, k1, shifts, u_mean + d_mean, block)
     return shifts, out
 
 
