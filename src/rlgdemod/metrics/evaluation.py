@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from rlgdemod.errors import InputError
-from rlgdemod.metrics.kernels import (Table, amplitude_spectrum, block_difference, every,
+from rlgdemod.metrics.kernels import (Table, amplitude_spectra, block_difference, every,
                                       increment_error, is_blocks, lag_from_misfit, lag_misfit, oadev,
                                       oadev_m_grid, spread_and_peak, too_short_for_lag)
 from rlgdemod.metrics.passes import Passes
@@ -262,10 +262,11 @@ def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes,
     else:
         ref, stop, reference = fir[s0 + d:n], n - d, "aligned_fir"
         outputs = {"zero_lag": zl, "stripped": st}
-    errs = {name: block_difference(x[s0:stop], ref) for name, x in outputs.items()}
-    raw = block_difference(counts[s0:stop], ref)
-    seg_len = min(raw.size, int(round(SPECTRUM_SEGMENT_S * fs)))
-    freqs, a_raw = amplitude_spectrum(raw, fs, seg_len)
+    seg_len = min(stop - s0, int(round(SPECTRUM_SEGMENT_S * fs)))
+    # every spectrum in one pass, the reference read once (the others kept if there is a band)
+    sources = {"raw": counts[s0:stop], **{name: x[s0:stop] for name, x in outputs.items()}}
+    freqs, spectra = amplitude_spectra(sources, ref, fs, seg_len)
+    a_raw = spectra["raw"]
     amplitudes = {"raw": a_raw}
     if curves is not None:
         curves["spectrum"] = {"reference": "truth" if truth is not None else "aligned FIR",
@@ -286,8 +287,8 @@ def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes,
     out["dither_peak_hz"] = float(freqs[i])
     out["raw_dither_amplitude_pulses"] = float(a_raw[i])
     out["raw_dither_amplitude_arcsec"] = float(a_raw[i]) * pa
-    for name, e in errs.items():
-        amplitudes[name] = amplitude_spectrum(e, fs, seg_len)[1]
+    for name in outputs:
+        amplitudes[name] = spectra[name]
         a = float(amplitudes[name][i])
         out[f"{name}_residual_amplitude_pulses"] = a
         out[f"{name}_residual_amplitude_arcsec"] = a * pa

@@ -18,7 +18,8 @@ from rlgdemod.errors import InputError
 __all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "Table", "is_blocks",
            "every", "strided", "VIEW_ABOVE_SAMPLES", "block_difference", "spread_and_peak", "SpreadPeak",
            "increment_error", "lag_misfit",
-           "lag_from_misfit", "too_short_for_lag", "amplitude_spectrum", "oadev_m_grid", "oadev"]
+           "lag_from_misfit", "too_short_for_lag", "amplitude_spectrum", "amplitude_spectra",
+           "oadev_m_grid", "oadev"]
 
 
 # Samples per block of the loops over a long record (the Allan sums, each tau's; the lag
@@ -380,27 +381,41 @@ def amplitude_spectrum(x: np.ndarray, fs: float, seg_len: int) -> tuple[np.ndarr
     Non-overlapping segments of ``seg_len`` samples, each linearly detrended, Hann windowed and
     zero-padded 4x (scalloping below 0.1 dB); the power is averaged over all segments. The
     segments are processed a few at a time in one reused buffer, so memory stays bounded and the
-    batch stays in cache.
+    batch stays in cache. :func:`amplitude_spectra` gives several in one pass.
     """
-    n_seg = x.size // seg_len
+    freqs, amps = amplitude_spectra({"x": x}, None, fs, seg_len)
+    return freqs, amps["x"]
+
+
+def amplitude_spectra(signals: dict, ref, fs: float,
+                      seg_len: int) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """:func:`amplitude_spectrum` of each of ``signals`` less ``ref`` (None: of the signals
+    themselves), all in one pass: ``ref`` (at least as long as the signals, all of one length)
+    read once per batch of segments for all of them. Each spectrum is the one
+    :func:`amplitude_spectrum` gives of ``block_difference(x, ref)``, to the bit."""
+    n = next(iter(signals.values())).size
+    n_seg = n // seg_len
     nfft = 1 << int(math.ceil(math.log2(4 * seg_len)))
     window = _periodic_hann(seg_len)
     t = np.arange(seg_len) - 0.5 * (seg_len - 1)
     tt = float(t @ t) if seg_len > 1 else 1.0
-    power = np.zeros(nfft // 2 + 1)
+    power = {name: np.zeros(nfft // 2 + 1) for name in signals}
     batch = max(1, min(n_seg, _FFT_BATCH_VALUES // nfft))
     padded = np.zeros((batch, nfft))  # the segments zero-padded in place: no copy per batch
     for b0 in range(0, n_seg, batch):
         b1 = min(b0 + batch, n_seg)
-        raw = x[b0 * seg_len:b1 * seg_len].reshape(b1 - b0, seg_len)
-        seg = padded[:b1 - b0, :seg_len]
-        np.subtract(raw, raw.mean(axis=1, keepdims=True), out=seg)
-        seg -= np.outer(seg @ t / tt, t)
-        seg *= window
-        spec = np.fft.rfft(padded[:b1 - b0], axis=1).view(np.float64)  # (re, im) pairs
-        power += np.einsum("ij,ij->j", spec, spec).reshape(-1, 2).sum(axis=1)
-    amp = np.sqrt(power / n_seg) * 2.0 / window.sum()
-    return np.fft.rfftfreq(nfft, 1.0 / fs), amp
+        i, j = b0 * seg_len, b1 * seg_len
+        rb = None if ref is None else _read(ref, i, j)
+        for name, x in signals.items():
+            raw = (_read(x, i, j) if rb is None else _read(x, i, j) - rb).reshape(b1 - b0, seg_len)
+            seg = padded[:b1 - b0, :seg_len]
+            np.subtract(raw, raw.mean(axis=1, keepdims=True), out=seg)
+            seg -= np.outer(seg @ t / tt, t)
+            seg *= window
+            spec = np.fft.rfft(padded[:b1 - b0], axis=1).view(np.float64)  # (re, im) pairs
+            power[name] += np.einsum("ij,ij->j", spec, spec).reshape(-1, 2).sum(axis=1)
+    amps = {name: np.sqrt(p / n_seg) * 2.0 / window.sum() for name, p in power.items()}
+    return np.fft.rfftfreq(nfft, 1.0 / fs), amps
 
 
 def oadev_m_grid(n_angles: int, m_extra: int | None) -> np.ndarray:
