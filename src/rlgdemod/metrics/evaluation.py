@@ -35,10 +35,12 @@ from typing import Any
 import numpy as np
 
 from rlgdemod.errors import InputError
-from rlgdemod.metrics.kernels import (Table, amplitude_spectra, block_difference, every,
-                                      increment_error, is_blocks, lag_from_misfit, lag_misfit, oadev,
-                                      oadev_m_grid, spread_and_peak, too_short_for_lag)
+from rlgdemod.metrics.inputs import as_angles, per_axis, settings_dither_hz
+from rlgdemod.metrics.kernels import (block_difference, increment_error, lag_from_misfit,
+                                      lag_misfit, oadev, oadev_m_grid, spread_and_peak,
+                                      spreads_and_peaks, too_short_for_lag)
 from rlgdemod.metrics.passes import Passes
+from rlgdemod.metrics.spectra import amplitude_spectra
 
 __all__ = ["evaluate", "evaluate_with_curves", "default_settle_s", "MIN_EVAL_SAMPLES"]
 
@@ -98,87 +100,6 @@ def default_settle_s(fs: float, delay: int) -> float:
 
 
 # --------------------------------------------------------------------------------------------------
-# validation
-
-
-def _check_finite(name: str, a: np.ndarray) -> None:
-    """Raise InputError naming the first non-finite sample (and axis) of ``a``."""
-    bad = ~np.isfinite(a)
-    if not bad.any():
-        return
-    if a.ndim == 1:
-        i = int(np.flatnonzero(bad)[0])
-        raise InputError(f"{name} has a non-finite value ({a[i]}) at sample {i}")
-    rows = bad.reshape(a.shape[0], -1).any(axis=1)
-    i = int(np.flatnonzero(rows)[0])
-    j = int(np.flatnonzero(bad.reshape(a.shape[0], -1)[i])[0])
-    raise InputError(f"{name} has a non-finite value ({a.reshape(a.shape[0], -1)[i, j]}) "
-                     f"at sample {i}, axis {j}")
-
-
-def _check_finite_blocks(name: str, a) -> None:
-    """:func:`_check_finite` of a record read a block at a time (a column, or each column)."""
-    cols = a.columns if isinstance(a, Table) else [a]
-    for j, col in enumerate(cols):
-        for start, block in every(col):
-            bad = ~np.isfinite(block)
-            if bad.any():
-                i = int(np.flatnonzero(bad)[0])
-                where = f", axis {j}" if isinstance(a, Table) else ""
-                raise InputError(f"{name} has a non-finite value ({block[i]}) at sample "
-                                 f"{start + i}{where}")
-
-
-def _as_angles(name: str, a: Any, shape: tuple | None = None) -> np.ndarray:
-    if is_blocks(a):  # a record on disk: checked a block at a time, read by the kernels
-        if shape is not None and a.shape != shape:
-            raise InputError(f"{name} has shape {a.shape}, the output has shape {shape}")
-        _check_finite_blocks(name, a)
-        return a
-    try:
-        arr = np.asarray(a, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"{name} is not numeric: {exc}") from None
-    if arr.ndim not in (1, 2):
-        raise InputError(f"{name} must be 1-D (samples,) or 2-D (samples, axes), "
-                         f"got shape {arr.shape}")
-    if shape is not None and arr.shape != shape:
-        if arr.shape[0] != shape[0]:
-            raise InputError(f"{name} has {arr.shape[0]} samples, the output has {shape[0]}")
-        raise InputError(f"{name} has shape {arr.shape}, the output has shape {shape}")
-    _check_finite(name, arr)
-    return arr
-
-
-def _per_axis(value: Any, n_axes: int, name: str) -> list:
-    """Broadcast a scalar or a per-axis sequence to a list of ``n_axes`` values."""
-    if value is None or np.ndim(value) == 0:
-        return [value] * n_axes
-    values = list(value)
-    if len(values) != n_axes:
-        raise InputError(f"{name} has {len(values)} values for {n_axes} axes")
-    return values
-
-
-def _settings_dither_hz(settings: Any, axis: int) -> float | None:
-    if isinstance(settings, dict):
-        entry = settings
-    elif (isinstance(settings, (list, tuple)) and axis < len(settings)
-          and isinstance(settings[axis], dict)):
-        entry = settings[axis]
-    else:
-        return None
-    value = entry.get("dither_hz")
-    if value is None:
-        return None
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        return None
-    return value if math.isfinite(value) and value > 0 else None
-
-
-# --------------------------------------------------------------------------------------------------
 # the building blocks
 
 
@@ -189,8 +110,9 @@ def _f(x: float) -> float | None:
 
 
 def _err_stats(e, prefix: str, stat: str, pulse_arcsec: float) -> dict:
-    """``{prefix}_{stat}_pulses`` etc.: std or rms, and max abs, in pulses and arcsec."""
-    spread, peak = spread_and_peak(e, stat)
+    """``{prefix}_{stat}_pulses`` etc.: std or rms, and max abs, in pulses and arcsec (``e``: the
+    error, or its ``(spread, peak)`` from :func:`spreads_and_peaks`)."""
+    spread, peak = e if isinstance(e, tuple) else spread_and_peak(e, stat)
     return {
         f"{prefix}_{stat}_pulses": spread,
         f"{prefix}_{stat}_arcsec": spread * pulse_arcsec,
@@ -206,15 +128,17 @@ def _err_stats(e, prefix: str, stat: str, pulse_arcsec: float) -> dict:
 def _vs_fir(zl, fir, st, d, s0, fs, pa, notes) -> dict:
     n = zl.size
     stop = n - d
-    aligned = fir[s0 + d:n]
+    # the stripping and zero-lag errors in one pass (the aligned FIR read once)
+    stats = spreads_and_peaks({"strip_err": st[s0:stop], "zero_lag_err": zl[s0:stop]},
+                              fir[s0 + d:n], "std")
     out = {"n_samples": int(stop - s0)}
-    out.update(_err_stats(block_difference(st[s0:stop], aligned), "strip_err", "std", pa))
+    out.update(_err_stats(stats["strip_err"], "strip_err", "std", pa))
     out["increment_window_samples"] = int(d)
     out["increment_window_ms"] = 1000.0 * d / fs
     inc = increment_error(st, fir, d, s0)
     out["increment_n_samples"] = int(inc.size)
     out.update(_err_stats(inc, "increment_err", "std", pa))
-    out.update(_err_stats(block_difference(zl[s0:stop], aligned), "zero_lag_err", "std", pa))
+    out.update(_err_stats(stats["zero_lag_err"], "zero_lag_err", "std", pa))
     if d == 0:
         notes.append("FIR delay 0: the increment error is zero by construction")
     return out
@@ -224,9 +148,11 @@ def _vs_truth(zl, fir, st, truth, d, s0, fs, pa, max_lag, notes, curves=None) ->
     n = zl.size
     out: dict[str, Any] = {"n_samples": int(n - s0)}
     e_zl = block_difference(zl[s0:], truth[s0:])
-    out.update(_err_stats(e_zl, "zero_lag_err", "rms", pa))
-    out.update(_err_stats(block_difference(st[s0:], truth[s0:]), "stripped_err", "rms", pa))
-    out.update(_err_stats(block_difference(fir[s0:], truth[s0:]), "fir_err", "rms", pa))
+    # the three errors in one pass (the truth read once)
+    stats = spreads_and_peaks({"zero_lag_err": zl[s0:], "stripped_err": st[s0:],
+                               "fir_err": fir[s0:]}, truth[s0:], "rms")
+    for key, value in stats.items():
+        out.update(_err_stats(value, key, "rms", pa))
 
     w = min(int(round(DRIFT_WINDOW_S * fs)), e_zl.size // 2)
     drift = float(np.mean(e_zl[-w:]) - np.mean(e_zl[:w]))
@@ -485,12 +411,12 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
     for attr in ("zero_lag", "fir", "stripped", "delay"):
         if not hasattr(output, attr):
             raise InputError(f"output has no attribute '{attr}' (expected a DemodResult)")
-    zl = _as_angles("zero_lag", output.zero_lag)
+    zl = as_angles("zero_lag", output.zero_lag)
     shape = zl.shape
-    fir = _as_angles("fir", output.fir, shape)
-    st = _as_angles("stripped", output.stripped, shape)
-    tr = None if truth is None else _as_angles("truth", truth, shape)
-    ct = None if counts is None else _as_angles("counts", counts, shape)
+    fir = as_angles("fir", output.fir, shape)
+    st = as_angles("stripped", output.stripped, shape)
+    tr = None if truth is None else as_angles("truth", truth, shape)
+    ct = None if counts is None else as_angles("counts", counts, shape)
 
     own_fs = getattr(output, "fs", None)
     if fs is None:
@@ -534,7 +460,7 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
     two_d = zl.ndim == 2
     n_axes = shape[1] if two_d else 1
     settings = getattr(output, "settings", None)
-    given = _per_axis(dither_hz, n_axes, "dither_hz")
+    given = per_axis(dither_hz, n_axes, "dither_hz")
 
     def col(a, j):
         return None if a is None else (a[:, j] if two_d else a)
@@ -549,7 +475,7 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
             if cj is not None:
                 fd, source = given[j], "argument"
                 if fd is None:
-                    fd, source = _settings_dither_hz(settings, j), "settings"
+                    fd, source = settings_dither_hz(settings, j), "settings"
                 if fd is not None:
                     fd = float(fd)
                     if not (math.isfinite(fd) and fd > 0):
@@ -572,19 +498,14 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
             pending.append(part)
         axes, curves = [], []
         for j, part in enumerate(pending):
-            notes, axis_curves = [], part["curves"]
-            entry: dict[str, Any] = {"axis": j, "vs_fir": part["vs_fir"].result()}
-            notes += part["notes"]["vs_fir"]
-            if "vs_truth" in part:
-                entry["vs_truth"] = part["vs_truth"].result()
-                notes += part["notes"]["vs_truth"]
-            else:
-                notes.append("no truth: vs_truth metrics omitted")
-            if "dither" in part:
-                entry["dither"] = part["dither"].result()
-                notes += part["notes"]["dither"]
-            else:
-                notes.append("no raw counts: residual dither omitted")
+            notes, axis_curves, entry = [], part["curves"], {"axis": j}
+            for group, missing in (("vs_fir", ""), ("vs_truth", "no truth: vs_truth metrics "
+                                   "omitted"), ("dither", "no raw counts: residual dither omitted")):
+                if group in part:
+                    entry[group] = part[group].result()
+                    notes += part["notes"][group]
+                else:
+                    notes.append(missing)
             futures, ms, m1, n_settled = part["allan"]
             sigmas = {name: f.result()[1] for name, f in futures.items()}
             entry["allan"] = _allan(sigmas, ms, m1, n_settled, fs, pa, notes, axis_curves)

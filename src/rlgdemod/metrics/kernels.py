@@ -1,5 +1,5 @@
-"""The numerical kernels of the metrics: block-wise error statistics, the lag search, the amplitude
-spectrum and the overlapping Allan deviation.
+"""The numerical kernels of the metrics: block-wise error statistics, the lag search and the
+overlapping Allan deviation (the amplitude spectrum: :mod:`rlgdemod.metrics.spectra`).
 
 :mod:`rlgdemod.metrics.evaluation` assembles the figures of merit from them, and
 :mod:`rlgdemod.viz.figure_data` draws its figures from the same kernels, so a figure and its table
@@ -16,10 +16,10 @@ import numpy as np
 from rlgdemod.errors import InputError
 
 __all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "Table", "is_blocks",
-           "every", "strided", "VIEW_ABOVE_SAMPLES", "block_difference", "spread_and_peak", "SpreadPeak",
-           "increment_error", "lag_misfit",
-           "lag_from_misfit", "too_short_for_lag", "amplitude_spectrum", "amplitude_spectra",
-           "oadev_m_grid", "oadev"]
+           "every", "strided", "VIEW_ABOVE_SAMPLES", "block_difference", "spread_and_peak",
+           "SpreadPeak", "spreads_and_peaks",
+           "increment_error", "lag_misfit", "lag_from_misfit", "too_short_for_lag", "oadev_m_grid",
+           "oadev", "read_span"]
 
 
 # Samples per block of the loops over a long record (the Allan sums, each tau's; the lag
@@ -29,7 +29,6 @@ __all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "Tabl
 _OADEV_BLOCK_SAMPLES = 1 << 13
 _OADEV_CHUNK_BLOCKS = 16  # blocks per chunk of the one pass over the record (1 MB)
 _LAG_BLOCK_SAMPLES = 1 << 12
-_FFT_BATCH_VALUES = 1 << 18  # spectrum values per batch of segments: the batch stays in cache
 
 
 # Samples per block of the statistics and differences formed a block at a time (small enough
@@ -140,6 +139,20 @@ def spread_and_peak(e, stat: str) -> tuple[float, float]:
     for i in range(0, e.size, _STATS_BLOCK_SAMPLES):
         acc.add(e[i:i + _STATS_BLOCK_SAMPLES])
     return acc.result()
+
+
+def spreads_and_peaks(signals: dict, ref, stat: str) -> dict[str, tuple[float, float]]:
+    """:func:`spread_and_peak` of each of ``signals`` (all of one length) less ``ref`` (at least
+    as long), in one pass: ``ref`` read once for all of them; each the same to the bit as
+    ``spread_and_peak(block_difference(x, ref), stat)``."""
+    accs = {name: SpreadPeak(stat) for name in signals}
+    n = next(iter(signals.values())).size
+    step = 8 * _STATS_BLOCK_SAMPLES  # whole blocks: spread_and_peak's
+    for i in range(0, n, step):
+        rb = read_span(ref, i, min(i + step, n))
+        for name, x in signals.items():
+            accs[name].add(read_span(x, i, i + rb.size) - rb)
+    return {name: acc.result() for name, acc in accs.items()}
 
 
 class SpreadPeak:
@@ -371,53 +384,6 @@ def too_short_for_lag(n: int, start: int, max_lag: int) -> str:
             f"{max(start, max_lag) + 3 * max_lag + 1} samples, have {n}")
 
 
-def _periodic_hann(length: int) -> np.ndarray:
-    return 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(length) / length)
-
-
-def amplitude_spectrum(x: np.ndarray, fs: float, seg_len: int) -> tuple[np.ndarray, np.ndarray]:
-    """Segment-averaged Hann amplitude spectrum: a steady sinusoid of amplitude A peaks at A.
-
-    Non-overlapping segments of ``seg_len`` samples, each linearly detrended, Hann windowed and
-    zero-padded 4x (scalloping below 0.1 dB); the power is averaged over all segments. The
-    segments are processed a few at a time in one reused buffer, so memory stays bounded and the
-    batch stays in cache. :func:`amplitude_spectra` gives several in one pass.
-    """
-    freqs, amps = amplitude_spectra({"x": x}, None, fs, seg_len)
-    return freqs, amps["x"]
-
-
-def amplitude_spectra(signals: dict, ref, fs: float,
-                      seg_len: int) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """:func:`amplitude_spectrum` of each of ``signals`` less ``ref`` (None: of the signals
-    themselves), all in one pass: ``ref`` (at least as long as the signals, all of one length)
-    read once per batch of segments for all of them. Each spectrum is the one
-    :func:`amplitude_spectrum` gives of ``block_difference(x, ref)``, to the bit."""
-    n = next(iter(signals.values())).size
-    n_seg = n // seg_len
-    nfft = 1 << int(math.ceil(math.log2(4 * seg_len)))
-    window = _periodic_hann(seg_len)
-    t = np.arange(seg_len) - 0.5 * (seg_len - 1)
-    tt = float(t @ t) if seg_len > 1 else 1.0
-    power = {name: np.zeros(nfft // 2 + 1) for name in signals}
-    batch = max(1, min(n_seg, _FFT_BATCH_VALUES // nfft))
-    padded = np.zeros((batch, nfft))  # the segments zero-padded in place: no copy per batch
-    for b0 in range(0, n_seg, batch):
-        b1 = min(b0 + batch, n_seg)
-        i, j = b0 * seg_len, b1 * seg_len
-        rb = None if ref is None else _read(ref, i, j)
-        for name, x in signals.items():
-            raw = (_read(x, i, j) if rb is None else _read(x, i, j) - rb).reshape(b1 - b0, seg_len)
-            seg = padded[:b1 - b0, :seg_len]
-            np.subtract(raw, raw.mean(axis=1, keepdims=True), out=seg)
-            seg -= np.outer(seg @ t / tt, t)
-            seg *= window
-            spec = np.fft.rfft(padded[:b1 - b0], axis=1).view(np.float64)  # (re, im) pairs
-            power[name] += np.einsum("ij,ij->j", spec, spec).reshape(-1, 2).sum(axis=1)
-    amps = {name: np.sqrt(p / n_seg) * 2.0 / window.sum() for name, p in power.items()}
-    return np.fft.rfftfreq(nfft, 1.0 / fs), amps
-
-
 def oadev_m_grid(n_angles: int, m_extra: int | None) -> np.ndarray:
     """Averaging factors 1, 2, 4, .. up to ``(n_angles - 1) // 2``, with ``m_extra`` added.
 
@@ -493,8 +459,8 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
     return ms / fs, sigma
 
 
-def _read(x, i: int, j: int) -> np.ndarray:
-    """``x[i:j]`` as an array, also where a :class:`Blocks` would give a view (read in spans)."""
+def read_span(x, i: int, j: int) -> np.ndarray:
+    """``x[i:j]`` as an array (of a :class:`Blocks`, also a span it would give as a view)."""
     part = x[i:j]
     if isinstance(part, Blocks):
         return np.concatenate([block for _, block in part.spans()]) if part.size else np.zeros(0)
@@ -535,7 +501,7 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
     for c in range(0, max(n - 2 * min(ms, default=n), 0), chunk):
         whole = None
         if small:
-            whole = _read(theta, c, min(c + chunk + tail, n))
+            whole = read_span(theta, c, min(c + chunk + tail, n))
         for m in small:
             stop = min(c + chunk, n - 2 * m)
             if stop > c:
@@ -545,7 +511,7 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
         if not large:
             continue
         width = min(chunk, n - c)
-        x0 = whole[:width] if whole is not None else _read(theta, c, c + width)
+        x0 = whole[:width] if whole is not None else read_span(theta, c, c + width)
         # the chunks at c + m and c + 2 m, each read once: for octaves c + 2 m is the next m's
         # c + m (kept until the m after has used it)
         ahead: dict[int, np.ndarray] = {}
@@ -555,7 +521,7 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
                 w = stop - c
                 for start in (c + m, c + 2 * m):
                     if start not in ahead:
-                        ahead[start] = _read(theta, start, min(start + chunk, n))
+                        ahead[start] = read_span(theta, start, min(start + chunk, n))
                 x1, x2 = ahead[c + m][:w], ahead[c + 2 * m][:w]
                 later = np.subtract(x2, x1, out=later_inc[:w])
                 add(m, later, np.subtract(x1, x0[:w], out=increments[:w]), c, stop)

@@ -42,9 +42,10 @@ from rlgdemod.methods.registry import REGISTRY, gain_labels
 from rlgdemod.metrics.kernels import STATIC_RATE_STD_DEG_PER_H, rate_spread_deg_per_h
 from rlgdemod.viz.dither_motion import phasor_envelope_phase
 from rlgdemod.metrics.evaluation import ARW_TAU_S, DEFAULT_MAX_LAG_SAMPLES, SPECTRUM_SEGMENT_S, default_settle_s
-from rlgdemod.metrics.kernels import (Table, amplitude_spectrum, block_difference, every,
+from rlgdemod.metrics.kernels import (Table, block_difference, every,
                                       increment_error, is_blocks, lag_from_misfit, lag_misfit, oadev,
                                       oadev_m_grid, spread_and_peak)
+from rlgdemod.metrics.spectra import amplitude_spectra
 from rlgdemod.viz.thinning import (DECIMATE_ABOVE, ENVELOPE_BUCKETS, Thinner, envelope,
                                    thin_series)
 
@@ -451,10 +452,9 @@ def figure_data_spectrum(a: GyroData, dither_peak_hz: float | None = None) -> di
             and set(sources) <= set(shared["amplitude_pulses"])):
         freqs = shared["freq_hz"]
         amps = {name: shared["amplitude_pulses"][name] for name in sources}
-    else:
-        amps = {}
-        for name, x in sources.items():
-            freqs, amps[name] = amplitude_spectrum(block_difference(x[s0:stop], ref), a.fs, seg)
+    else:  # every spectrum in one pass, the reference read once
+        freqs, amps = amplitude_spectra({name: x[s0:stop] for name, x in sources.items()}, ref,
+                                        a.fs, seg)
     if dither_peak_hz is not None:
         i = int(np.argmin(np.abs(freqs - dither_peak_hz)))
     else:
