@@ -43,6 +43,10 @@ class _Unwrap:
         # np.unwrap's correction, formed only where a step is not below pi (a wrap, or a NaN):
         # elsewhere it is zero, and the modulo is the costly part
         jumps = np.flatnonzero(~(np.abs(dd) < np.pi))
+        if jumps.size == 0:  # no step to correct: the running correction only (the same sums)
+            out = p.copy()
+            (out[1:] if first else out)[...] += self.total
+            return out
         step = dd[jumps]
         ddmod = np.mod(step + np.pi, 2 * np.pi) - np.pi
         np.copyto(ddmod, np.pi, where=(ddmod == -np.pi) & (step > 0))
@@ -123,8 +127,11 @@ def phasor_envelope_phase(gains, fs: float, dither_hz: float | None, settle: int
         residual -= np.pi
         residual = unwrap_residual(residual)
         phase_thin.add(residual)
-        keep = (k >= s0) & np.isfinite(residual)
-        fit.add(k[keep] / fs, residual[keep])
+        if k[0] >= s0 and np.isfinite(residual).all():  # the usual block: every sample
+            fit.add(k / fs, residual)
+        else:
+            keep = (k >= s0) & np.isfinite(residual)
+            fit.add(k[keep] / fs, residual[keep])
     i_env, envelope = env_thin.result()
     t_phase = phase_deg = offset = None
     if phased:
