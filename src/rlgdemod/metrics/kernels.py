@@ -255,22 +255,30 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
     width = fft_len - 2 * L
     cross_c = {name: np.zeros(fft_len // 2 + 1, dtype=np.complex128) for name in signals}
     cross_g = np.zeros(fft_len // 2 + 1, dtype=np.complex128)
+    # one batch of transforms per block, zero-padded in place: dt, dt's middle, each signal's u
+    padded = np.zeros((2 + len(signals), fft_len))
     for b0 in range(k0, k1, width):
         b1 = min(b0 + width, k1)
         w = b1 - b0
+        if w < width:  # the last, shorter block: what the longer ones left is cleared
+            padded[:] = 0.0
         span = ref[b0 - L:b1 + L]
-        dt = np.diff(span) - rate  # increments k = b0 - L + 1 .. b1 + L - 1
-        spec_dt = np.fft.rfft(dt, fft_len)
-        cross_g += spec_dt * np.conj(np.fft.rfft(dt[L - 1:L - 1 + w], fft_len))
+        dt = padded[0, :w + 2 * L - 1]
+        np.subtract(np.diff(span), rate, out=dt)  # increments k = b0 - L + 1 .. b1 + L - 1
+        padded[1, :w] = dt[L - 1:L - 1 + w]
         rb = span[L:L + w]  # ref[b0:b1], from the same read
-        for name, x in signals.items():
-            u = x[b0:b1] - rb
+        for row, (name, x) in enumerate(signals.items(), start=2):
+            u = padded[row, :w]
+            np.subtract(x[b0:b1], rb, out=u)
             if name not in offset:
                 offset[name] = float(u.mean())
             u -= offset[name]
-            cross_c[name] += spec_dt * np.conj(np.fft.rfft(u, fft_len))
             u_sq[name] += float(u @ u)
             u_sum[name] += float(u.sum())
+        spec = np.fft.rfft(padded, axis=1)
+        cross_g += spec[0] * np.conj(spec[1])
+        for row, name in enumerate(signals, start=2):
+            cross_c[name] += spec[0] * np.conj(spec[row])
     c = {name: np.fft.irfft(spec, fft_len)[:2 * L] for name, spec in cross_c.items()}
     g_lag = np.fft.irfft(cross_g, fft_len)[:L][::-1]  # g_lag[l]: sum of dt[k] dt[k - l]
 
