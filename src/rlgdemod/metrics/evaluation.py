@@ -480,15 +480,16 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
                     fd = float(fd)
                     if not (math.isfinite(fd) and fd > 0):
                         raise InputError(f"dither_hz must be a positive number of Hz, got {fd}")
-            part = {"curves": {"settle": s0, "max_lag": max_lag},
-                    "notes": {g: [] for g in ("vs_fir", "vs_truth", "dither")}}
+            # each pass its own notes and curves, joined in the groups' order when gathered
+            groups = ("vs_fir", "vs_truth", "dither")
+            part = {"notes": {g: [] for g in groups}, "curves": {g: {} for g in groups}}
             notes, curves_j = part["notes"], part["curves"]
             if cj is not None:
                 part["dither"] = passes.submit(_dither, zj, fj, sj, cj, tj, delay, s0, fs, pa, fd,
-                                               source, notes["dither"], curves_j)
+                                               source, notes["dither"], curves_j["dither"])
             if tj is not None:
                 part["vs_truth"] = passes.submit(_vs_truth, zj, fj, sj, tj, delay, s0, fs, pa,
-                                                 max_lag, notes["vs_truth"], curves_j)
+                                                 max_lag, notes["vs_truth"], curves_j["vs_truth"])
             signals, ms, m1 = _allan_signals(zj, fj, tj, s0, fs)
             allan = partial(oadev, fs=fs, pulse_arcsec=pa, m=ms)
             part["allan"] = ({name: passes.submit(allan, x)
@@ -498,12 +499,14 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
             pending.append(part)
         axes, curves = [], []
         for j, part in enumerate(pending):
-            notes, axis_curves, entry = [], part["curves"], {"axis": j}
+            notes, entry = [], {"axis": j}
+            axis_curves: dict[str, Any] = {"settle": s0, "max_lag": max_lag}
             for group, missing in (("vs_fir", ""), ("vs_truth", "no truth: vs_truth metrics "
                                    "omitted"), ("dither", "no raw counts: residual dither omitted")):
                 if group in part:
                     entry[group] = part[group].result()
                     notes += part["notes"][group]
+                    axis_curves.update(part["curves"][group])
                 else:
                     notes.append(missing)
             futures, ms, m1, n_settled = part["allan"]
