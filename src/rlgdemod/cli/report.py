@@ -13,7 +13,9 @@ demodulator configured as ``rlgdemod demod`` configures it: from the whole recor
 into a working copy on disk (:class:`rlgdemod.report.stored.RecordStore`, in the temporary folder,
 ``TMPDIR``: 56 bytes per sample and gyro with a truth; removed afterwards), which the metrics and
 the figures then read a block at a time. A truth streams from a ``.npy`` or an ``.npz`` member;
-of a ``.csv``, ``.mat`` or ``.h5`` it is read whole.
+of a ``.csv``, ``.mat`` or ``.h5`` it is read whole. Two cores are used: each chunk is written to
+the working copy on a second thread while the next is demodulated, and the metrics' and figures'
+passes run two at a time (:mod:`rlgdemod.metrics.passes`; the numbers do not depend on it).
 
 The main command line builds the subparser and calls :func:`add_arguments` on it, then :func:`run`.
 """
