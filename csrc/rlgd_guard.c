@@ -56,7 +56,7 @@ rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config)
     if (config->enabled && config->k_sigma == 0.0 && config->floor == 0.0) return RLGD_ERR_RANGE;
     g->config = *config;
     g->own_predictor = 0;
-    g->step_window = g->step_mark = 0; /* no step detector until rlgd_guard_set_step */
+    g->step_window = g->step_mark = g->step_nuis = 0; /* no step detector until rlgd_guard_set_step */
     rlgd_guard_reset(g);
     return RLGD_OK;
 }
@@ -127,6 +127,7 @@ rlgd_status rlgd_guard_set_step(rlgd_guard *g, const double *signature, int wind
     if (window == 0) {
         g->step_window = 0;
         g->step_open = 0;
+        g->step_nuis = 0;
         return RLGD_OK;
     }
     if (signature == 0) return RLGD_ERR_NULL;
@@ -141,6 +142,101 @@ rlgd_status rlgd_guard_set_step(rlgd_guard *g, const double *signature, int wind
     g->step_g2 = g2;
     g->step_window = window;
     g->step_mark = mark_window;
+    g->step_open = 0;
+    g->step_nuis = 0;
+    return RLGD_OK;
+}
+
+/* Inverts the n x n matrix a (n <= RLGD_GUARD_MAX_STEP_NUISANCE + 1, row-major, overwritten) into
+ * inv by Gauss-Jordan with partial pivoting; 0 when a pivot falls below 1e-9 of the diagonal's
+ * largest (the columns are near-dependent: the fit cannot tell them apart). */
+#define SMALL_N (RLGD_GUARD_MAX_STEP_NUISANCE + 1)
+static int invert_small(double a[SMALL_N][SMALL_N], double inv[SMALL_N][SMALL_N], int n)
+{
+    int i, j, k;
+    double scale = 0.0;
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) inv[i][j] = i == j ? 1.0 : 0.0;
+        if (fabs(a[i][i]) > scale) scale = fabs(a[i][i]);
+    }
+    for (k = 0; k < n; ++k) {
+        int p = k;
+        for (i = k + 1; i < n; ++i)
+            if (fabs(a[i][k]) > fabs(a[p][k])) p = i;
+        if (!(fabs(a[p][k]) > 1e-9 * scale)) return 0;
+        for (j = 0; j < n; ++j) {
+            double t = a[k][j];
+            a[k][j] = a[p][j];
+            a[p][j] = t;
+            t = inv[k][j];
+            inv[k][j] = inv[p][j];
+            inv[p][j] = t;
+        }
+        {
+            const double d = 1.0 / a[k][k];
+            for (j = 0; j < n; ++j) {
+                a[k][j] *= d;
+                inv[k][j] *= d;
+            }
+        }
+        for (i = 0; i < n; ++i) {
+            const double f = a[i][k];
+            if (i == k || f == 0.0) continue;
+            for (j = 0; j < n; ++j) {
+                a[i][j] -= f * a[k][j];
+                inv[i][j] -= f * inv[k][j];
+            }
+        }
+    }
+    return 1;
+}
+
+/* The normal matrix of the columns (s, u_1 .. u_num) over the window's samples from `first` on. */
+static void normal_matrix(const rlgd_guard *g, const double *columns, int num, int first,
+                          double a[SMALL_N][SMALL_N])
+{
+    const int w = g->step_window;
+    int i, j, k;
+    for (i = 0; i <= num; ++i) {
+        const double *ci = i == 0 ? g->step_sig : columns + (i - 1) * w;
+        for (j = 0; j <= num; ++j) {
+            const double *cj = j == 0 ? g->step_sig : columns + (j - 1) * w;
+            double sum = 0.0;
+            for (k = first; k < w; ++k) sum += ci[k] * cj[k];
+            a[i][j] = sum;
+        }
+    }
+}
+
+rlgd_status rlgd_guard_set_step_nuisance(rlgd_guard *g, const double *columns, int num)
+{
+    double a[SMALL_N][SMALL_N], inv[SMALL_N][SMALL_N], u[SMALL_N][SMALL_N], uinv[SMALL_N][SMALL_N];
+    int i, j;
+    if (g == 0) return RLGD_ERR_NULL;
+    if (num == 0) {
+        g->step_nuis = 0;
+        return RLGD_OK;
+    }
+    if (columns == 0) return RLGD_ERR_NULL;
+    if (g->step_window == 0 || num < 0 || num > RLGD_GUARD_MAX_STEP_NUISANCE) return RLGD_ERR_RANGE;
+    for (i = 0; i < num * g->step_window; ++i)
+        if (!(isfinite(columns[i]) && fabs(columns[i]) <= 1e6)) return RLGD_ERR_RANGE;
+    /* the fits with the onset and without it must tell the step from the nuisance */
+    normal_matrix(g, columns, num, 0, a);
+    for (i = 0; i < num; ++i) {
+        for (j = 0; j < num; ++j) u[i][j] = a[i + 1][j + 1];
+        g->step_gs[i] = a[i + 1][0];
+    }
+    if (!invert_small(a, inv, num + 1) || !invert_small(u, uinv, num)) return RLGD_ERR_RANGE;
+    for (j = 0; j <= num; ++j) g->step_ginv[j] = inv[0][j];
+    normal_matrix(g, columns, num, 1, a);
+    if (!invert_small(a, inv, num + 1) || !(inv[0][0] > 0.0)) return RLGD_ERR_RANGE;
+    for (j = 0; j <= num; ++j) g->step_g1inv[j] = inv[0][j];
+    for (i = 0; i < num; ++i) {
+        for (j = 0; j < num; ++j) g->step_uinv[i][j] = uinv[i][j];
+        for (j = 0; j < g->step_window; ++j) g->step_u[i][j] = columns[i * g->step_window + j];
+    }
+    g->step_nuis = num;
     g->step_open = 0;
     return RLGD_OK;
 }
@@ -230,9 +326,11 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
         /* ... and a sudden innovation out of quiet ones (as the hold asks of a read error): a
          * model that does not follow a manoeuvre has a train of innovations growing instead,
          * which over the window can look like a step's signature */
-        if (a > g->step_open_t && a <= g->t && g->armed && a > ONSET_QUIET * g->mean_abs &&
+        if (a > g->step_open_t && g->armed && a > ONSET_QUIET * g->mean_abs &&
             fabs(e - g->last_e) > ONSET_JUMP * a) {
+            int i;
             g->step_open = 1;
+            for (i = 0; i < g->step_nuis; ++i) g->step_usum[i] = g->step_u[i][0] * e;
             g->step_sum = e; /* step_sig[0] = 1 */
             g->step_sum2 = e * e;
             g->step_e0 = e;
@@ -250,6 +348,8 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
             e = (double)dz - (double)rlgd_iqkf_predict_dz(&g->step_kf);
             rlgd_iqkf_step(&g->step_kf, dz);
         }
+        int i;
+        for (i = 0; i < g->step_nuis; ++i) g->step_usum[i] += g->step_u[i][j] * e;
         g->step_sum += g->step_sig[j] * e;
         g->step_sum2 += e * e;
         g->step_fed[j] = fed;
@@ -257,14 +357,29 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
     }
     g->step_open = 0;
     {
-        const double g2 = g->step_g2, g21 = g2 - 1.0, sd2 = g->step_sd * g->step_sd;
-        const double after = g->step_sum - g->step_e0; /* sum_{j>=1} s e */
-        const double m = (double)round_pulses(g->step_sum / g2);
-        const double rest = g->step_sum2 - 2.0 * m * g->step_sum + m * m * g2;
-        int j;
+        /* the joint fit of the step and the nuisance (without nuisance: m = sum s e / sum s^2,
+         * and the later samples' estimate sum_{j>=1} s e / sum_{j>=1} s^2) */
+        const int q = g->step_nuis;
+        const double sd2 = g->step_sd * g->step_sd;
+        double c = g->step_ginv[0] * g->step_sum;
+        double after = g->step_g1inv[0] * (g->step_sum - g->step_e0);
+        double m, rest;
+        int i, j;
+        for (i = 0; i < q; ++i) {
+            c += g->step_ginv[i + 1] * g->step_usum[i];
+            after += g->step_g1inv[i + 1] * (g->step_usum[i] - g->step_u[i][0] * g->step_e0);
+        }
+        m = (double)round_pulses(c);
         if (m == 0.0 || after * m <= 0.0) return fed;
-        if (after * after < STEP_Z * STEP_Z * g21 * sd2) return fed; /* the later samples: noise */
-        if (rest > STEP_CHI * (double)w * sd2) return fed; /* not a step's signature */
+        /* the later samples: noise (their estimate within STEP_Z of its std, sd sqrt(g1inv0)) */
+        if (after * after < STEP_Z * STEP_Z * g->step_g1inv[0] * sd2) return fed;
+        /* the residue with the step at its whole size m, the nuisance fitted to what is left */
+        rest = g->step_sum2 - 2.0 * m * g->step_sum + m * m * g->step_g2;
+        for (i = 0; i < q; ++i)
+            for (j = 0; j < q; ++j)
+                rest -= (g->step_usum[i] - m * g->step_gs[i]) * g->step_uinv[i][j] *
+                        (g->step_usum[j] - m * g->step_gs[j]);
+        if (rest > STEP_CHI * (double)(w - q) * sd2) return fed; /* not a step's signature */
         {
             const int64_t jump = (int64_t)m;
             g->offset += jump;
@@ -302,11 +417,15 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
         g->held = 0;
         const int provisional = g->provisional;
         g->provisional = 0;
-        if (fabs(e) <= t) { /* the counter came back: the held samples were read errors */
+        /* within T of both (a jump of less than 2 T): the nearer (a slip near the threshold,
+         * the prediction coasting over the held sample, had been taken for a read error) */
+        const int stayed = fabs(e - g->held_e) <= t;
+        const int back = fabs(e) <= t && !(stayed && fabs(e - g->held_e) < fabs(e));
+        if (back) { /* the counter came back: the held samples were read errors */
             g->read_errors += held;
             fl |= RLGD_GUARD_READ_ERROR;
             learn(g, e);
-        } else if (fabs(e - g->held_e) <= t && held < JUMP_CONFIRMATIONS) {
+        } else if (stayed && held < JUMP_CONFIRMATIONS) {
             /* it stayed: hold once more, a jump must stay for JUMP_CONFIRMATIONS samples */
             g->held = held + 1;
             g->held_sum += e;
@@ -314,7 +433,7 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
             g->provisional = provisional;
             fl |= RLGD_GUARD_HELD | (provisional ? RLGD_GUARD_PROVISIONAL : 0);
             fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
-        } else if (fabs(e - g->held_e) <= t) { /* it stayed: a jump, followed from here */
+        } else if (stayed) { /* it stayed: a jump, followed from here */
             const int64_t jump = round_pulses((g->held_sum + e) / (held + 1));
             g->offset += jump;
             g->offset_step = jump;

@@ -99,6 +99,11 @@ extern "C" {
 #define RLGD_GUARD_MAX_STEP_WINDOW 32
 #endif
 
+/* The step detector's nuisance directions at most (rlgd_guard_set_step_nuisance). */
+#ifndef RLGD_GUARD_MAX_STEP_NUISANCE
+#define RLGD_GUARD_MAX_STEP_NUISANCE 2
+#endif
+
 /* Jumps remembered for the delayed output (those within the last D samples). */
 #ifndef RLGD_GUARD_MAX_PENDING
 #define RLGD_GUARD_MAX_PENDING 8
@@ -170,6 +175,16 @@ typedef struct {
     double step_sig[RLGD_GUARD_MAX_STEP_WINDOW]; /* the innovations' response to a unit step */
     double step_g2;            /* sum of step_sig^2 */
     double step_sum, step_sum2, step_e0, step_sd; /* sum s e, sum e^2, the onset's e, the RMS */
+    /* the nuisance (rlgd_guard_set_step_nuisance): the innovations' responses u_i to a unit jump
+     * of other states at the onset (a drive change: the dither envelope's rate), fitted with the
+     * step; the precomputed normal equations of the fit, with the onset and without it */
+    int step_nuis;             /* how many (0: the step alone) */
+    double step_u[RLGD_GUARD_MAX_STEP_NUISANCE][RLGD_GUARD_MAX_STEP_WINDOW];
+    double step_usum[RLGD_GUARD_MAX_STEP_NUISANCE]; /* sum u_i e while open */
+    double step_gs[RLGD_GUARD_MAX_STEP_NUISANCE];   /* sum u_i s */
+    double step_uinv[RLGD_GUARD_MAX_STEP_NUISANCE][RLGD_GUARD_MAX_STEP_NUISANCE]; /* (U'U)^-1 */
+    double step_ginv[RLGD_GUARD_MAX_STEP_NUISANCE + 1];  /* first row of ([s U]'[s U])^-1 */
+    double step_g1inv[RLGD_GUARD_MAX_STEP_NUISANCE + 1]; /* the same without the onset's row */
     rlgd_count step_fed[RLGD_GUARD_MAX_STEP_WINDOW]; /* the counts fed in the window (less the
                                                         step once found) */
     double free_var;           /* running innovation variance, not floored at the design's */
@@ -226,6 +241,16 @@ void rlgd_guard_reset(rlgd_guard *g);
  * resets. */
 rlgd_status rlgd_guard_set_step(rlgd_guard *g, const double *signature, int window,
                                 int mark_window);
+
+/* Sets the step detector's nuisance (after rlgd_guard_set_step, which clears it): `columns` holds
+ * `num` rows of the window's length, each the innovations of the method's steady-state filter
+ * after a unit jump of some other state at the onset (the dither envelope's rate: a drive change
+ * under noise injection, which inside the window would otherwise read as a misfit, or as part of
+ * the step). The step is fitted jointly with them (the GLR test with nuisance parameters): its
+ * size and the later samples' statistic from the joint fit, the residue from the fit with the
+ * rounded size, against (W - num) running variances. num 0 .. RLGD_GUARD_MAX_STEP_NUISANCE; the
+ * step must not lie in their span (with the onset and without it). Kept across resets. */
+rlgd_status rlgd_guard_set_step_nuisance(rlgd_guard *g, const double *columns, int num);
 
 /* Screens count z, given the predicted increment over the last fed count, pulses. Returns the count
  * to feed the method; *flags (may be NULL) gets the RLGD_GUARD_* flags of this sample. */

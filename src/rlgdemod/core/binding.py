@@ -223,14 +223,21 @@ class Guard(_CoreObject):
     def reset(self) -> None:
         self._lib.rlgd_guard_reset(self._address)
 
-    def set_step(self, signature, mark: bool = False) -> None:
+    def set_step(self, signature, mark: bool = False, nuisance=None) -> None:
         """Turns on the step detector for slips below the threshold (``rlgd_guard_set_step``):
         ``signature`` the method's innovations after a unit step of the counts, first 1;
-        ``mark``: a found slip's window before its last sample gets 2 in ``rejected``."""
+        ``mark``: a found slip's window before its last sample gets 2 in ``rejected``;
+        ``nuisance`` (rows of the signature's length, or None): the innovations after a jump of
+        other states, fitted beside the step (``rlgd_guard_set_step_nuisance``)."""
         sig = np.ascontiguousarray(signature, dtype=np.float64)
         status = self._lib.rlgd_guard_set_step(self._address, _ptr(sig, ctypes.c_double), len(sig),
                                                int(bool(mark)))
         _check(self._lib, status, "rlgd_guard_set_step")
+        if nuisance is not None:
+            cols = np.ascontiguousarray(np.reshape(nuisance, (-1, len(sig))), dtype=np.float64)
+            status = self._lib.rlgd_guard_set_step_nuisance(
+                self._address, _ptr(cols, ctypes.c_double), cols.shape[0])
+            _check(self._lib, status, "rlgd_guard_set_step_nuisance")
         self.settings["step_window_samples"] = len(sig)
 
     def stats(self) -> dict:
@@ -478,7 +485,8 @@ class IQPipeline(_CoreObject):
                                enabled=enabled, precision=precision, settings=opts)
             signature = getattr(design, "step_signature", None)
             if step and signature is not None:  # slips below the threshold (rlgd_guard.h, STEP)
-                self.guard.set_step(signature, mark=mark)
+                self.guard.set_step(signature, mark=mark,
+                                    nuisance=getattr(design, "step_nuisance", None))
         self._gain = np.ascontiguousarray(design.gain, dtype=np.float64)
         status = self._lib.rlgd_iqpipe_init_checked(
             self._lib.build_info.build_key, self._size, self._address,

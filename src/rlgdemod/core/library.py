@@ -169,6 +169,7 @@ def _declare(lib: ctypes.CDLL) -> None:
                                                   ctypes.POINTER(IQKFConfig), _c_double_p, i]),
         "rlgd_guard_reset": (v, [p]),
         "rlgd_guard_set_step": (i, [p, _c_double_p, i, i]),
+        "rlgd_guard_set_step_nuisance": (i, [p, _c_double_p, i]),
         "rlgd_guard_stats": (v, [p, _c_int64_p, _c_int64_p, _c_int64_p, _c_int64_p, _c_int64_p]),
         "rlgd_guard_threshold": (ctypes.c_double, [p]),
         "rlgd_guard_iqpipe_process": (v, [p, p, p, p, i64, p, p, p, p, p, p]),

@@ -152,6 +152,7 @@ class IQDesign:
     dropped: list = field(default_factory=list)
     agility: dict | None = None
     step_signature: np.ndarray | None = None
+    step_nuisance: np.ndarray | None = None
 
     @property
     def num_states(self) -> int:
@@ -331,15 +332,20 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
                    "closed_loop_radius": rho}
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
                     F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
-                    dropped=dropped, agility=agility, step_signature=step_signature(F, H, K))
+                    dropped=dropped, agility=agility, step_signature=step_signature(F, H, K),
+                    step_nuisance=np.array([step_signature(F, H, K, state_jump=np.eye(len(K))[i])
+                                            for i in (nb + 2, nb + 3)]))
 
 
 def step_signature(F: np.ndarray, H: np.ndarray, K: np.ndarray,
-                   window: int = STEP_WINDOW_SAMPLES) -> np.ndarray:
+                   window: int = STEP_WINDOW_SAMPLES, state_jump=None) -> np.ndarray:
     """The steady-state filter's innovations after a unit step of the counts, from a converged
     state: ``s[0] = 1``, ``s[j] = 1 - H d_j`` with ``d_{j+1} = F (d_j + K s[j])``, ``d_0 = 0``
     (the read-error guard's step detector correlates them with the innovations after a candidate
-    slip's onset).
+    slip's onset). With ``state_jump`` (a state vector ``delta``), the innovations after the true
+    state jumps by ``delta`` instead, the counts not stepping: ``s[j] = H F^j delta - H d_j`` (the
+    envelope rate's: a drive change under noise injection, which the detector fits beside the
+    step as a nuisance).
 
     Examples
     --------
@@ -347,12 +353,18 @@ def step_signature(F: np.ndarray, H: np.ndarray, K: np.ndarray,
     >>> s = step_signature(d.F, d.H, d.gain, 4)
     >>> float(s[0]), len(s)
     (1.0, 4)
+    >>> u = step_signature(d.F, d.H, d.gain, 4, state_jump=np.eye(d.num_states)[6])
+    >>> float(u[0])  # the envelope rate moves the count from the next sample on
+    0.0
     """
+    step = 1.0 if state_jump is None else 0.0
+    true = np.zeros(len(K)) if state_jump is None else np.asarray(state_jump, dtype=float)
     d = np.zeros(len(K))
     out = np.empty(window)
     for j in range(window):
-        out[j] = 1.0 - float(H @ d)
+        out[j] = step + float(H @ true) - float(H @ d)
         d = F @ (d + K * out[j])
+        true = F @ true
     return out
 
 
