@@ -38,6 +38,12 @@ const rlgd_guard_config rlgd_guard_default_config = {0.35, 7.0, 2.4, 4000.0, 400
  * body could not follow the manoeuvre): 0.39-1.47 and 0.27-0.63. */
 #define ONSET_QUIET 3.0
 #define ONSET_JUMP 0.5
+/* The joint fit (step and nuisance) may move the step's size from the plain fit's by at most this
+ * many pulses. Set on the clean sweep (section 8.1 of docs/zero_latency_estimator.md): without it
+ * the stiff candidates of tuning on the noise-injection and lock-in records found slips of 2-10
+ * pulses that were not there, their joint estimates 1.3-9 pulses from the plain ones; a drive
+ * change within a slip's window moved it by 0.5 (noise_strong seed 9, slips of +-3, +4). */
+#define NUISANCE_MOVE 1.0
 /* The free running variance enters innovations clipped at this many of its stds. */
 #define FREE_CLIP_SIGMAS 4.0
 
@@ -316,6 +322,46 @@ static void learn(rlgd_guard *g, double e)
 
 static int64_t round_pulses(double x) { return (int64_t)llround(x); }
 
+/* The closed window's slip, pulses (0: none). First the step alone (the plain GLR test): m =
+ * round(sum s e / sum s^2), the later samples' statistic sum_{j>=1} s e / sqrt(sum_{j>=1} s^2),
+ * the residue with m s taken out. Failing that, the step fitted jointly with the nuisance (a drive
+ * change inside the window, whose misfit failed the plain test), where two conditions hold that
+ * keep the joint fit to what it is for: the innovations' running RMS is within the design's std
+ * (a model whose innovations stray beyond it, a stiff dither model under noise injection, has
+ * structure everywhere that a nuisance would fit, and a step with it), and the joint estimate is
+ * within NUISANCE_MOVE of the plain one (the nuisance corrects a step's size, it does not make a
+ * step). */
+static double step_size(const rlgd_guard *g)
+{
+    const int w = g->step_window, q = g->step_nuis;
+    const double sd2 = g->step_sd * g->step_sd, g2 = g->step_g2, plain = g->step_sum / g2;
+    double m = (double)round_pulses(plain), after = g->step_sum - g->step_e0, c, rest;
+    int i, j;
+    rest = g->step_sum2 - 2.0 * m * g->step_sum + m * m * g2;
+    if (m != 0.0 && after * m > 0.0 && after * after >= STEP_Z * STEP_Z * (g2 - 1.0) * sd2 &&
+        rest <= STEP_CHI * (double)w * sd2)
+        return m;
+    if (q == 0 || g->step_sd > g->config.sigma) return 0.0;
+    c = g->step_ginv[0] * g->step_sum;
+    after = g->step_g1inv[0] * (g->step_sum - g->step_e0);
+    for (i = 0; i < q; ++i) {
+        c += g->step_ginv[i + 1] * g->step_usum[i];
+        after += g->step_g1inv[i + 1] * (g->step_usum[i] - g->step_u[i][0] * g->step_e0);
+    }
+    if (fabs(c - plain) > NUISANCE_MOVE) return 0.0;
+    m = (double)round_pulses(c);
+    if (m == 0.0 || after * m <= 0.0) return 0.0;
+    /* the later samples: their joint estimate beyond STEP_Z of its std, sd sqrt(g1inv_0) */
+    if (after * after < STEP_Z * STEP_Z * g->step_g1inv[0] * sd2) return 0.0;
+    /* the residue with the step at its whole size, the nuisance fitted to what is left */
+    rest = g->step_sum2 - 2.0 * m * g->step_sum + m * m * g2;
+    for (i = 0; i < q; ++i)
+        for (j = 0; j < q; ++j)
+            rest -= (g->step_usum[i] - m * g->step_gs[i]) * g->step_uinv[i][j] *
+                    (g->step_usum[j] - m * g->step_gs[j]);
+    return rest <= STEP_CHI * (double)(w - q) * sd2 ? m : 0.0;
+}
+
 /* The step detector on a sample fed as read (fed: Z - O), innovation e. Returns the count to feed
  * (Z - O with the step once found) and adds its flags. */
 static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
@@ -357,29 +403,9 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
     }
     g->step_open = 0;
     {
-        /* the joint fit of the step and the nuisance (without nuisance: m = sum s e / sum s^2,
-         * and the later samples' estimate sum_{j>=1} s e / sum_{j>=1} s^2) */
-        const int q = g->step_nuis;
-        const double sd2 = g->step_sd * g->step_sd;
-        double c = g->step_ginv[0] * g->step_sum;
-        double after = g->step_g1inv[0] * (g->step_sum - g->step_e0);
-        double m, rest;
-        int i, j;
-        for (i = 0; i < q; ++i) {
-            c += g->step_ginv[i + 1] * g->step_usum[i];
-            after += g->step_g1inv[i + 1] * (g->step_usum[i] - g->step_u[i][0] * g->step_e0);
-        }
-        m = (double)round_pulses(c);
-        if (m == 0.0 || after * m <= 0.0) return fed;
-        /* the later samples: noise (their estimate within STEP_Z of its std, sd sqrt(g1inv0)) */
-        if (after * after < STEP_Z * STEP_Z * g->step_g1inv[0] * sd2) return fed;
-        /* the residue with the step at its whole size m, the nuisance fitted to what is left */
-        rest = g->step_sum2 - 2.0 * m * g->step_sum + m * m * g->step_g2;
-        for (i = 0; i < q; ++i)
-            for (j = 0; j < q; ++j)
-                rest -= (g->step_usum[i] - m * g->step_gs[i]) * g->step_uinv[i][j] *
-                        (g->step_usum[j] - m * g->step_gs[j]);
-        if (rest > STEP_CHI * (double)(w - q) * sd2) return fed; /* not a step's signature */
+        const double m = step_size(g);
+        int j;
+        if (m == 0.0) return fed;
         {
             const int64_t jump = (int64_t)m;
             g->offset += jump;

@@ -246,6 +246,27 @@ int main(void)
         CHECK(rlgd_guard_set_step(&g, sig, W, 0) == RLGD_ERR_RANGE);
         sig[0] = 1.0;
         CHECK(rlgd_guard_set_step(&g, sig, W, 1) == RLGD_OK);
+        /* the nuisance: validated, refused where it cannot be told from the step, cleared by
+         * set_step; a made-up direction here (a sinusoid from the sample after the onset), which
+         * the plain test, tried first, never needs on these counts */
+        {
+            double nu[2 * W];
+            for (j = 0; j < W; ++j) {
+                nu[j] = sig[j];                         /* the step itself: not identifiable */
+                nu[W + j] = j == 0 ? 0.0 : sin(0.54 * j); /* ~ the dither's phase advance */
+            }
+            CHECK(rlgd_guard_set_step_nuisance(0, nu, 1) == RLGD_ERR_NULL);
+            CHECK(rlgd_guard_set_step_nuisance(&g, 0, 1) == RLGD_ERR_NULL);
+            CHECK(rlgd_guard_set_step_nuisance(&g, nu, RLGD_GUARD_MAX_STEP_NUISANCE + 1) ==
+                  RLGD_ERR_RANGE);
+            CHECK(rlgd_guard_set_step_nuisance(&g, nu, -1) == RLGD_ERR_RANGE);
+            CHECK(rlgd_guard_set_step_nuisance(&g, nu, 1) == RLGD_ERR_RANGE); /* collinear */
+            CHECK(rlgd_guard_set_step_nuisance(&g, nu + W, 1) == RLGD_OK && g.step_nuis == 1);
+            CHECK(rlgd_guard_set_step(&g, sig, W, 1) == RLGD_OK && g.step_nuis == 0);
+            CHECK(rlgd_guard_set_step_nuisance(&g, nu + W, 1) == RLGD_OK);
+            CHECK(rlgd_guard_set_step_nuisance(&g, 0, 0) == RLGD_OK && g.step_nuis == 0);
+            CHECK(rlgd_guard_set_step_nuisance(&g, nu + W, 1) == RLGD_OK);
+        }
         /* clean counts: nothing found, bit for bit as unguarded */
         rlgd_iqpipe_reset(&p);
         rlgd_guard_reset(&g);
