@@ -371,7 +371,9 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
         const double a = fabs(e);
         /* ... and a sudden innovation out of quiet ones (as the hold asks of a read error): a
          * model that does not follow a manoeuvre has a train of innovations growing instead,
-         * which over the window can look like a step's signature */
+         * which over the window can look like a step's signature. Beyond T too: a slip just
+         * above T that the hold's |e - e(k-1)| > T missed fell between the two (noise_strong
+         * seed 12, +6 pulses, q_p = 0.5 with T = 5.96: neither held nor opened) */
         if (a > g->step_open_t && g->armed && a > ONSET_QUIET * g->mean_abs &&
             fabs(e - g->last_e) > ONSET_JUMP * a) {
             int i;
@@ -443,8 +445,9 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
         g->held = 0;
         const int provisional = g->provisional;
         g->provisional = 0;
-        /* within T of both (a jump of less than 2 T): the nearer (a slip near the threshold,
-         * the prediction coasting over the held sample, had been taken for a read error) */
+        /* within T of both (a jump of less than 2 T): the nearer; "back" first took a slip just
+         * above T for a read error, and the slip then went into the method (noise_strong seeds
+         * 7 and 16, -6 pulses: |e| 6.43 and 5.98 against T = 5.96, |e'| below T) */
         const int stayed = fabs(e - g->held_e) <= t;
         const int back = fabs(e) <= t && !(stayed && fabs(e - g->held_e) < fabs(e));
         if (back) { /* the counter came back: the held samples were read errors */

@@ -17,6 +17,7 @@
  *                         count. The next sample decides:
  *     next |e'| <= T      the counter came back: a READ ERROR (the held sample was wrong alone)
  *     next |e' - e| <= T  the counter stayed: a JUMP (slip, re-sync). O += round((e + e') / 2),
+ *                         (within T of both, a jump of less than 2 T: the nearer of the two)
  *                         and from this sample on the method is fed Z - O: it never sees the step,
  *                         and every output is given back + O, so the output follows the counter at
  *                         once. The delayed (FIR) output, the angle of sample k - D, gets the
@@ -48,7 +49,8 @@
  *                         model) is not held, and the filter takes it in over many samples. With a
  *                         step signature set (rlgd_guard_set_step: the innovations the method's
  *                         steady-state filter gives after a unit step of the counts, s(0) = 1), an
- *                         innovation beyond max(3 x the innovations' own running RMS, 1.5 pulses),
+ *                         innovation not held beyond max(3 x the innovations' own running RMS,
+ *                         1.5 pulses; beyond T too, when it was not sudden enough to hold),
  *                         and sudden (beyond 3 x the recent mean |innovation| and at least half
  *                         its size from the previous one: not a manoeuvre the model lags), opens
  *                         a candidate (RLGD_GUARD_STEP_OPEN: the caller keeps a copy of the
@@ -62,7 +64,11 @@
  *                         samples after the onset alone show it (sum_{j>=1} s e / sqrt(sum_{j>=1}
  *                         s^2) of m's sign and at least STEP_Z = 4 running RMS) and what is
  *                         left once m s is taken out is noise (mean square at most
- *                         STEP_CHI = 1.2 running variances). Found (RLGD_GUARD_STEP_FOUND):
+ *                         STEP_CHI = 1.2 running variances). Failing that, with a nuisance set
+ *                         (rlgd_guard_set_step_nuisance: a drive change, the dither envelope rate's
+ *                         jump), the same tests on the step fitted jointly with it, where the
+ *                         running RMS is within the design's std and the joint size within a
+ *                         pulse of the plain one. Found (RLGD_GUARD_STEP_FOUND):
  *                         O += m from the onset on, a jump as above, and the caller steps its
  *                         copy again through the window with the counts less m (step_fed), which
  *                         is the method as if the counter had not slipped. Until then the outputs

@@ -185,6 +185,33 @@ def test_slips_of_3_to_5_pulses_under_strong_noise_injection_within_a_pulse(seed
         assert out.settings[0]["tuning"]["chosen"] == clean.settings[0]["tuning"]["chosen"]
 
 
+# Every cell of the sweep over new seeds (bench/slip_table.py --seeds 7 .. 18 --slips 3 -3 4 -4 5 -5
+# 6 -6: noise_strong, 4 s, a slip at 2.5 s) that the detector before the drive-change nuisance
+# (main 585699d) missed by more than 1 pulse where the record without the slip stays within 1
+# pulse (its own max from the same sample: 0.57-0.99): seed 9's +-3, +4 (4.78, 1.57, 6.22: a
+# drive change inside the window failed the residue), and the 6-pulse slips near the hold threshold
+# (1.12-1.30: the loose candidate let them through, and tuning took a stiffer dither model).
+MISSED_BEFORE = [(9, 3), (9, -3), (9, 4), (7, -6), (12, 6), (13, 6), (16, 6), (16, -6), (17, 6),
+                 (18, 6)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed, pulses", MISSED_BEFORE)
+def test_small_slips_with_a_drive_change_or_near_the_threshold_leave_no_trace(seed, pulses):
+    # found as slips (the step fitted jointly with a drive change, rlgd_guard.h STEP; a slip just
+    # above the threshold opens a candidate, or is held and followed as a jump), and the output from
+    # 5 ms after is the clean record's + the slip: tuning picks the clean record's model
+    clean = simulate("noise_strong", seconds=4.0, seed=seed)
+    rec = simulate("noise_strong", seconds=4.0, seed=seed, slip_samples=[10000],
+                   slip_values=[pulses])
+    a, b = run(clean), run(rec)
+    assert np.abs(b.zero_lag - rec.truth)[10020:].max() <= 1.0
+    np.testing.assert_allclose((b.zero_lag - rec.truth)[10020:], (a.zero_lag - clean.truth)[10020:],
+                               atol=1e-6)
+    g = b.settings[0]["read_error_guard"]
+    assert g["jumps"] == 1 and g["read_errors"] == 0 and g["released"] == 0
+
+
 def test_a_slip_under_strong_noise_injection_leaves_no_trace():
     # seed 3, -4 pulses: tuning once chose a stiff dither model for the slip, and an agility
     # episode 0.4 s later ran on it (24.9 pulses); now the output from 5 ms after the slip is the
