@@ -62,7 +62,8 @@ rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config)
     if (config->enabled && config->k_sigma == 0.0 && config->floor == 0.0) return RLGD_ERR_RANGE;
     g->config = *config;
     g->own_predictor = 0;
-    g->step_window = g->step_mark = g->step_nuis = 0; /* no step detector until rlgd_guard_set_step */
+    /* no step detector until rlgd_guard_set_step */
+    g->step_window = g->step_mark = g->step_nuis = 0;
     rlgd_guard_reset(g);
     return RLGD_OK;
 }
@@ -219,10 +220,9 @@ rlgd_status rlgd_guard_set_step_nuisance(rlgd_guard *g, const double *columns, i
     double a[SMALL_N][SMALL_N], inv[SMALL_N][SMALL_N], u[SMALL_N][SMALL_N], uinv[SMALL_N][SMALL_N];
     int i, j;
     if (g == 0) return RLGD_ERR_NULL;
-    if (num == 0) {
-        g->step_nuis = 0;
-        return RLGD_OK;
-    }
+    g->step_nuis = 0; /* off until it is valid (an error leaves it off) */
+    g->step_open = 0;
+    if (num == 0) return RLGD_OK;
     if (columns == 0) return RLGD_ERR_NULL;
     if (g->step_window == 0 || num < 0 || num > RLGD_GUARD_MAX_STEP_NUISANCE) return RLGD_ERR_RANGE;
     for (i = 0; i < num * g->step_window; ++i)
@@ -243,7 +243,6 @@ rlgd_status rlgd_guard_set_step_nuisance(rlgd_guard *g, const double *columns, i
         for (j = 0; j < g->step_window; ++j) g->step_u[i][j] = columns[i * g->step_window + j];
     }
     g->step_nuis = num;
-    g->step_open = 0;
     return RLGD_OK;
 }
 
@@ -391,12 +390,12 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
     }
     {
         const int j = g->step_open++;
+        int i;
         if (g->step_twin) { /* the quiet filter's innovation (agility would have changed it) */
             const rlgd_real dz = (rlgd_real)rlgd_count_diff(fed, g->last_fed);
             e = (double)dz - (double)rlgd_iqkf_predict_dz(&g->step_kf);
             rlgd_iqkf_step(&g->step_kf, dz);
         }
-        int i;
         for (i = 0; i < g->step_nuis; ++i) g->step_usum[i] += g->step_u[i][j] * e;
         g->step_sum += g->step_sig[j] * e;
         g->step_sum2 += e * e;

@@ -255,7 +255,8 @@ rlgd_status rlgd_guard_set_step(rlgd_guard *g, const double *signature, int wind
  * the step). The step is fitted jointly with them (the GLR test with nuisance parameters): its
  * size and the later samples' statistic from the joint fit, the residue from the fit with the
  * rounded size, against (W - num) running variances. num 0 .. RLGD_GUARD_MAX_STEP_NUISANCE; the
- * step must not lie in their span (with the onset and without it). Kept across resets. */
+ * step must not lie in their span (with the onset and without it); an error leaves the nuisance
+ * off. Kept across resets. */
 rlgd_status rlgd_guard_set_step_nuisance(rlgd_guard *g, const double *columns, int num);
 
 /* Screens count z, given the predicted increment over the last fed count, pulses. Returns the count

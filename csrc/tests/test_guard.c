@@ -260,7 +260,9 @@ int main(void)
             CHECK(rlgd_guard_set_step_nuisance(&g, nu, RLGD_GUARD_MAX_STEP_NUISANCE + 1) ==
                   RLGD_ERR_RANGE);
             CHECK(rlgd_guard_set_step_nuisance(&g, nu, -1) == RLGD_ERR_RANGE);
+            CHECK(rlgd_guard_set_step_nuisance(&g, nu + W, 1) == RLGD_OK && g.step_nuis == 1);
             CHECK(rlgd_guard_set_step_nuisance(&g, nu, 1) == RLGD_ERR_RANGE); /* collinear */
+            CHECK(g.step_nuis == 0); /* and the error left it off */
             CHECK(rlgd_guard_set_step_nuisance(&g, nu + W, 1) == RLGD_OK && g.step_nuis == 1);
             CHECK(rlgd_guard_set_step(&g, sig, W, 1) == RLGD_OK && g.step_nuis == 0);
             CHECK(rlgd_guard_set_step_nuisance(&g, nu + W, 1) == RLGD_OK);
