@@ -1,5 +1,5 @@
 """Small counter slips under strong dither-noise injection: the table of
-docs/zero_latency_estimator.md section 8.4, reproduced.
+docs/zero_latency_estimator.md section 8.3, reproduced.
 
     python bench/slip_table.py                       # seeds 1-6, slips of +-3, +-4, +-5 pulses
     python bench/slip_table.py --seeds 3 --slips -4  # one cell
