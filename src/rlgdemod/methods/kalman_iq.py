@@ -134,6 +134,12 @@ class IQDesign:
         ``r``, ``sigma``, ``tol``, ``max_len``, ``holdoff``, ``max_triggers``) and the closed
         loop's spectral radius, or None when
         ``iq_agile`` is off.
+    step_signature : ndarray or None
+        The innovations after a unit step of the counts (:func:`step_signature`), for the
+        read-error guard's step detector.
+    step_nuisance : ndarray or None
+        Rows of the same length: the innovations after a unit jump of the dither envelope rate's
+        two states (a drive change), fitted beside the step (``rlgd_guard_set_step_nuisance``).
     """
 
     fs: float
