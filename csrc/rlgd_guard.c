@@ -330,15 +330,31 @@ static int64_t round_pulses(double x) { return (int64_t)llround(x); }
  * structure everywhere that a nuisance would fit, and a step with it), and the joint estimate is
  * within NUISANCE_MOVE of the plain one (the nuisance corrects a step's size, it does not make a
  * step). */
+static double smooth_residue(const rlgd_guard *g, double m, const double *cu)
+{
+    /* what is left once m s (and the nuisance cu) is taken out, as the mean of neighbours: the
+     * top of the band, where no event a step could be taken for has its energy, left out */
+    const int w = g->step_window;
+    double sum = 0.0, prev = 0.0;
+    int i, j;
+    for (j = 0; j < w; ++j) {
+        double r = g->step_e[j] - m * g->step_sig[j];
+        for (i = 0; cu && i < g->step_nuis; ++i) r -= cu[i] * g->step_u[i][j];
+        if (j > 0) sum += 0.25 * (r + prev) * (r + prev);
+        prev = r;
+    }
+    return sum;
+}
+
 static double step_size(const rlgd_guard *g)
 {
     const int w = g->step_window, q = g->step_nuis;
     const double sd2 = g->step_sd * g->step_sd, g2 = g->step_g2, plain = g->step_sum / g2;
     double m = (double)round_pulses(plain), after = g->step_sum - g->step_e0, c, rest;
+    double cu[RLGD_GUARD_MAX_STEP_NUISANCE];
     int i, j;
-    rest = g->step_sum2 - 2.0 * m * g->step_sum + m * m * g2;
     if (m != 0.0 && after * m > 0.0 && after * after >= STEP_Z * STEP_Z * (g2 - 1.0) * sd2 &&
-        rest <= STEP_CHI * (double)w * sd2)
+        smooth_residue(g, m, 0) <= STEP_CHI * 0.5 * (double)(w - 1) * sd2)
         return m;
     if (q == 0 || g->step_sd > g->config.sigma) return 0.0;
     c = g->step_ginv[0] * g->step_sum;
@@ -353,12 +369,12 @@ static double step_size(const rlgd_guard *g)
     /* the later samples: their joint estimate beyond STEP_Z of its std, sd sqrt(g1inv_0) */
     if (after * after < STEP_Z * STEP_Z * g->step_g1inv[0] * sd2) return 0.0;
     /* the residue with the step at its whole size, the nuisance fitted to what is left */
-    rest = g->step_sum2 - 2.0 * m * g->step_sum + m * m * g2;
-    for (i = 0; i < q; ++i)
-        for (j = 0; j < q; ++j)
-            rest -= (g->step_usum[i] - m * g->step_gs[i]) * g->step_uinv[i][j] *
-                    (g->step_usum[j] - m * g->step_gs[j]);
-    return rest <= STEP_CHI * (double)(w - q) * sd2 ? m : 0.0;
+    for (i = 0; i < q; ++i) {
+        cu[i] = 0.0;
+        for (j = 0; j < q; ++j) cu[i] += g->step_uinv[i][j] * (g->step_usum[j] - m * g->step_gs[j]);
+    }
+    rest = smooth_residue(g, m, cu);
+    return rest <= STEP_CHI * 0.5 * (double)(w - 1 - q) * sd2 ? m : 0.0;
 }
 
 /* The step detector on a sample fed as read (fed: Z - O), innovation e. Returns the count to feed
@@ -380,7 +396,7 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
             for (i = 0; i < g->step_nuis; ++i) g->step_usum[i] = g->step_u[i][0] * e;
             g->step_sum = e; /* step_sig[0] = 1 */
             g->step_sum2 = e * e;
-            g->step_e0 = e;
+            g->step_e0 = g->step_e[0] = e;
             g->step_sd = g->free_sd;
             g->step_fed[0] = fed;
             g->step_twin = 0; /* until the block form sets the twin */
@@ -399,6 +415,7 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
         for (i = 0; i < g->step_nuis; ++i) g->step_usum[i] += g->step_u[i][j] * e;
         g->step_sum += g->step_sig[j] * e;
         g->step_sum2 += e * e;
+        g->step_e[j] = e;
         g->step_fed[j] = fed;
         if (g->step_open < w) return fed;
     }

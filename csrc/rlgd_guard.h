@@ -181,6 +181,7 @@ typedef struct {
     double step_sig[RLGD_GUARD_MAX_STEP_WINDOW]; /* the innovations' response to a unit step */
     double step_g2;            /* sum of step_sig^2 */
     double step_sum, step_sum2, step_e0, step_sd; /* sum s e, sum e^2, the onset's e, the RMS */
+    double step_e[RLGD_GUARD_MAX_STEP_WINDOW];      /* the window's innovations */
     /* the nuisance (rlgd_guard_set_step_nuisance): the innovations' responses u_i to a unit jump
      * of other states at the onset (a drive change: the dither envelope's rate), fitted with the
      * step; the precomputed normal equations of the fit, with the onset and without it */

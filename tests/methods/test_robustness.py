@@ -190,17 +190,20 @@ def test_slips_of_3_to_5_pulses_under_strong_noise_injection_within_a_pulse(seed
 # (main 585699d) missed by more than 1 pulse where the record without the slip stays within 1
 # pulse (its own max from the same sample: 0.57-0.99): seed 9's +-3, +4 (4.78, 1.57, 6.22: a
 # drive change inside the window failed the residue), and the 6-pulse slips near the hold threshold
-# (1.12-1.30: the loose candidate let them through, and tuning took a stiffer dither model).
+# (1.12-1.30: the loose candidate let them through, and tuning took a stiffer dither model), and
+# seed 11's (1.02-1.28: a burst of innovations near the Nyquist frequency in the window failed the
+# residue, and tuning took a stiffer model again).
 MISSED_BEFORE = [(9, 3), (9, -3), (9, 4), (7, -6), (12, 6), (13, 6), (16, 6), (16, -6), (17, 6),
-                 (18, 6)]
+                 (18, 6), (11, 3), (11, -3), (11, 4), (11, -4), (11, 5), (11, -5), (11, -6)]
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("seed, pulses", MISSED_BEFORE)
 def test_small_slips_with_a_drive_change_or_near_the_threshold_leave_no_trace(seed, pulses):
-    # found as slips (the step fitted jointly with a drive change, rlgd_guard.h STEP; a slip just
-    # above the threshold opens a candidate, or is held and followed as a jump), and the output from
-    # 5 ms after is the clean record's + the slip: tuning picks the clean record's model
+    # found as slips (the step fitted jointly with a drive change, rlgd_guard.h STEP; the residue
+    # from neighbours' means; a slip just above the threshold opens a candidate, or is held and
+    # followed as a jump), and the output from 5 ms after is the clean record's + the slip: tuning
+    # picks the clean record's model
     clean = simulate("noise_strong", seconds=4.0, seed=seed)
     rec = simulate("noise_strong", seconds=4.0, seed=seed, slip_samples=[10000],
                    slip_values=[pulses])
