@@ -26,7 +26,8 @@ const rlgd_guard_config rlgd_guard_default_config = {0.35, 7.0, 2.4, 4000.0, 400
  * STEP_OPEN_SIGMA running RMS (the innovations' own, not floored at the design's std: a tuned loose
  * dither model's innovations are about half its design's std) and at least STEP_OPEN_FLOOR pulses. It
  * is a slip when the samples after the onset show the step at STEP_Z RMS or more and the window's
- * innovations less the step's signature have a mean square of at most STEP_CHI variances. */
+ * innovations less the step's signature, as means of neighbours, have a mean square of at most
+ * STEP_CHI times what white noise gives (half the variance). */
 #define STEP_OPEN_SIGMA 3.0
 #define STEP_OPEN_FLOOR 1.5
 #define STEP_Z 4.0
@@ -333,7 +334,10 @@ static int64_t round_pulses(double x) { return (int64_t)llround(x); }
 static double smooth_residue(const rlgd_guard *g, double m, const double *cu)
 {
     /* what is left once m s (and the nuisance cu) is taken out, as the mean of neighbours: the
-     * top of the band, where no event a step could be taken for has its energy, left out */
+     * top of the band, where no event a step could be taken for has its energy, left out (a drive
+     * change's misfit is at the dither, a manoeuvre's below it; noise_strong seed 11 had a burst
+     * near 1.6 kHz in a slip's window: 1.31 variances as it was, 0.31 so). White noise: the sum
+     * over the W - 1 neighbour pairs is (W - 1) / 2 variances. */
     const int w = g->step_window;
     double sum = 0.0, prev = 0.0;
     int i, j;

@@ -63,8 +63,10 @@
  *                         step's size m = round(sum s e / sum s^2), accepted when m != 0, the
  *                         samples after the onset alone show it (sum_{j>=1} s e / sqrt(sum_{j>=1}
  *                         s^2) of m's sign and at least STEP_Z = 4 running RMS) and what is
- *                         left once m s is taken out is noise (mean square at most
- *                         STEP_CHI = 1.2 running variances). Failing that, with a nuisance set
+ *                         left once m s is taken out is noise (the means of neighbouring
+ *                         samples, the top of the band left out: mean square at most STEP_CHI =
+ *                         1.2 times white noise's, half the running variance). Failing that,
+ *                         with a nuisance set
  *                         (rlgd_guard_set_step_nuisance: a drive change, the dither envelope rate's
  *                         jump), the same tests on the step fitted jointly with it, where the
  *                         running RMS is within the design's std and the joint size within a
