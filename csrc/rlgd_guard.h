@@ -256,8 +256,9 @@ rlgd_status rlgd_guard_set_step(rlgd_guard *g, const double *signature, int wind
  * after a unit jump of some other state at the onset (the dither envelope's rate: a drive change
  * under noise injection, which inside the window would otherwise read as a misfit, or as part of
  * the step). The step is fitted jointly with them (the GLR test with nuisance parameters): its
- * size and the later samples' statistic from the joint fit, the residue from the fit with the
- * rounded size, against (W - num) running variances. num 0 .. RLGD_GUARD_MAX_STEP_NUISANCE; the
+ * size and the later samples' statistic from the joint fit, the residue (as STEP: the means of
+ * neighbours) with the rounded size and the nuisance refitted, against (W - 1 - num) / 2 running
+ * variances. num 0 .. RLGD_GUARD_MAX_STEP_NUISANCE; the
  * step must not lie in their span (with the onset and without it); an error leaves the nuisance
  * off. Kept across resets. */
 rlgd_status rlgd_guard_set_step_nuisance(rlgd_guard *g, const double *columns, int num);
