@@ -17,6 +17,7 @@
  *                         count. The next sample decides:
  *     next |e'| <= T      the counter came back: a READ ERROR (the held sample was wrong alone)
  *     next |e' - e| <= T  the counter stayed: a JUMP (slip, re-sync). O += round((e + e') / 2),
+ *                         (within T of both, a jump of less than 2 T: the nearer of the two)
  *                         and from this sample on the method is fed Z - O: it never sees the step,
  *                         and every output is given back + O, so the output follows the counter at
  *                         once. The delayed (FIR) output, the angle of sample k - D, gets the
@@ -48,7 +49,8 @@
  *                         model) is not held, and the filter takes it in over many samples. With a
  *                         step signature set (rlgd_guard_set_step: the innovations the method's
  *                         steady-state filter gives after a unit step of the counts, s(0) = 1), an
- *                         innovation beyond max(3 x the innovations' own running RMS, 1.5 pulses),
+ *                         innovation not held beyond max(3 x the innovations' own running RMS,
+ *                         1.5 pulses; beyond T too, when it was not sudden enough to hold),
  *                         and sudden (beyond 3 x the recent mean |innovation| and at least half
  *                         its size from the previous one: not a manoeuvre the model lags), opens
  *                         a candidate (RLGD_GUARD_STEP_OPEN: the caller keeps a copy of the
@@ -61,8 +63,14 @@
  *                         step's size m = round(sum s e / sum s^2), accepted when m != 0, the
  *                         samples after the onset alone show it (sum_{j>=1} s e / sqrt(sum_{j>=1}
  *                         s^2) of m's sign and at least STEP_Z = 4 running RMS) and what is
- *                         left once m s is taken out is noise (mean square at most
- *                         STEP_CHI = 1.2 running variances). Found (RLGD_GUARD_STEP_FOUND):
+ *                         left once m s is taken out is noise (the means of neighbouring
+ *                         samples, the top of the band left out: mean square at most STEP_CHI =
+ *                         1.2 times white noise's, half the running variance). Failing that,
+ *                         with a nuisance set
+ *                         (rlgd_guard_set_step_nuisance: a drive change, the dither envelope rate's
+ *                         jump), the same tests on the step fitted jointly with it, where the
+ *                         running RMS is within the design's std and the joint size within a
+ *                         pulse of the plain one. Found (RLGD_GUARD_STEP_FOUND):
  *                         O += m from the onset on, a jump as above, and the caller steps its
  *                         copy again through the window with the counts less m (step_fed), which
  *                         is the method as if the counter had not slipped. Until then the outputs
@@ -97,6 +105,11 @@ extern "C" {
 /* The step detector's longest window, samples. */
 #ifndef RLGD_GUARD_MAX_STEP_WINDOW
 #define RLGD_GUARD_MAX_STEP_WINDOW 32
+#endif
+
+/* The step detector's nuisance directions at most (rlgd_guard_set_step_nuisance). */
+#ifndef RLGD_GUARD_MAX_STEP_NUISANCE
+#define RLGD_GUARD_MAX_STEP_NUISANCE 2
 #endif
 
 /* Jumps remembered for the delayed output (those within the last D samples). */
@@ -170,6 +183,17 @@ typedef struct {
     double step_sig[RLGD_GUARD_MAX_STEP_WINDOW]; /* the innovations' response to a unit step */
     double step_g2;            /* sum of step_sig^2 */
     double step_sum, step_sum2, step_e0, step_sd; /* sum s e, sum e^2, the onset's e, the RMS */
+    double step_e[RLGD_GUARD_MAX_STEP_WINDOW];      /* the window's innovations */
+    /* the nuisance (rlgd_guard_set_step_nuisance): the innovations' responses u_i to a unit jump
+     * of other states at the onset (a drive change: the dither envelope's rate), fitted with the
+     * step; the precomputed normal equations of the fit, with the onset and without it */
+    int step_nuis;             /* how many (0: the step alone) */
+    double step_u[RLGD_GUARD_MAX_STEP_NUISANCE][RLGD_GUARD_MAX_STEP_WINDOW];
+    double step_usum[RLGD_GUARD_MAX_STEP_NUISANCE]; /* sum u_i e while open */
+    double step_gs[RLGD_GUARD_MAX_STEP_NUISANCE];   /* sum u_i s */
+    double step_uinv[RLGD_GUARD_MAX_STEP_NUISANCE][RLGD_GUARD_MAX_STEP_NUISANCE]; /* (U'U)^-1 */
+    double step_ginv[RLGD_GUARD_MAX_STEP_NUISANCE + 1];  /* first row of ([s U]'[s U])^-1 */
+    double step_g1inv[RLGD_GUARD_MAX_STEP_NUISANCE + 1]; /* the same without the onset's row */
     rlgd_count step_fed[RLGD_GUARD_MAX_STEP_WINDOW]; /* the counts fed in the window (less the
                                                         step once found) */
     double free_var;           /* running innovation variance, not floored at the design's */
@@ -226,6 +250,18 @@ void rlgd_guard_reset(rlgd_guard *g);
  * resets. */
 rlgd_status rlgd_guard_set_step(rlgd_guard *g, const double *signature, int window,
                                 int mark_window);
+
+/* Sets the step detector's nuisance (after rlgd_guard_set_step, which clears it): `columns` holds
+ * `num` rows of the window's length, each the innovations of the method's steady-state filter
+ * after a unit jump of some other state at the onset (the dither envelope's rate: a drive change
+ * under noise injection, which inside the window would otherwise read as a misfit, or as part of
+ * the step). The step is fitted jointly with them (the GLR test with nuisance parameters): its
+ * size and the later samples' statistic from the joint fit, the residue (as STEP: the means of
+ * neighbours) with the rounded size and the nuisance refitted, against (W - 1 - num) / 2 running
+ * variances. num 0 .. RLGD_GUARD_MAX_STEP_NUISANCE; the
+ * step must not lie in their span (with the onset and without it); an error leaves the nuisance
+ * off. Kept across resets. */
+rlgd_status rlgd_guard_set_step_nuisance(rlgd_guard *g, const double *columns, int num);
 
 /* Screens count z, given the predicted increment over the last fed count, pulses. Returns the count
  * to feed the method; *flags (may be NULL) gets the RLGD_GUARD_* flags of this sample. */
