@@ -26,7 +26,8 @@ const rlgd_guard_config rlgd_guard_default_config = {0.35, 7.0, 2.4, 4000.0, 400
  * STEP_OPEN_SIGMA running RMS (the innovations' own, not floored at the design's std: a tuned loose
  * dither model's innovations are about half its design's std) and at least STEP_OPEN_FLOOR pulses. It
  * is a slip when the samples after the onset show the step at STEP_Z RMS or more and the window's
- * innovations less the step's signature have a mean square of at most STEP_CHI variances. */
+ * innovations less the step's signature, as means of neighbours, have a mean square of at most
+ * STEP_CHI times what white noise gives (half the variance). */
 #define STEP_OPEN_SIGMA 3.0
 #define STEP_OPEN_FLOOR 1.5
 #define STEP_Z 4.0
@@ -38,6 +39,12 @@ const rlgd_guard_config rlgd_guard_default_config = {0.35, 7.0, 2.4, 4000.0, 400
  * body could not follow the manoeuvre): 0.39-1.47 and 0.27-0.63. */
 #define ONSET_QUIET 3.0
 #define ONSET_JUMP 0.5
+/* The joint fit (step and nuisance) may move the step's size from the plain fit's by at most this
+ * many pulses. Set on the clean sweep (section 8.1 of docs/zero_latency_estimator.md): without it
+ * the stiff candidates of tuning on the noise-injection and lock-in records found slips of 2-10
+ * pulses that were not there, their joint estimates 1.3-9 pulses from the plain ones; a drive
+ * change within a slip's window moved it by 0.5 (noise_strong seed 9, slips of +-3, +4). */
+#define NUISANCE_MOVE 1.0
 /* The free running variance enters innovations clipped at this many of its stds. */
 #define FREE_CLIP_SIGMAS 4.0
 
@@ -56,7 +63,8 @@ rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config)
     if (config->enabled && config->k_sigma == 0.0 && config->floor == 0.0) return RLGD_ERR_RANGE;
     g->config = *config;
     g->own_predictor = 0;
-    g->step_window = g->step_mark = 0; /* no step detector until rlgd_guard_set_step */
+    /* no step detector until rlgd_guard_set_step */
+    g->step_window = g->step_mark = g->step_nuis = 0;
     rlgd_guard_reset(g);
     return RLGD_OK;
 }
@@ -127,6 +135,7 @@ rlgd_status rlgd_guard_set_step(rlgd_guard *g, const double *signature, int wind
     if (window == 0) {
         g->step_window = 0;
         g->step_open = 0;
+        g->step_nuis = 0;
         return RLGD_OK;
     }
     if (signature == 0) return RLGD_ERR_NULL;
@@ -142,6 +151,99 @@ rlgd_status rlgd_guard_set_step(rlgd_guard *g, const double *signature, int wind
     g->step_window = window;
     g->step_mark = mark_window;
     g->step_open = 0;
+    g->step_nuis = 0;
+    return RLGD_OK;
+}
+
+/* Inverts the n x n matrix a (n <= RLGD_GUARD_MAX_STEP_NUISANCE + 1, row-major, overwritten) into
+ * inv by Gauss-Jordan with partial pivoting; 0 when a pivot falls below 1e-9 of the diagonal's
+ * largest (the columns are near-dependent: the fit cannot tell them apart). */
+#define SMALL_N (RLGD_GUARD_MAX_STEP_NUISANCE + 1)
+static int invert_small(double a[SMALL_N][SMALL_N], double inv[SMALL_N][SMALL_N], int n)
+{
+    int i, j, k;
+    double scale = 0.0;
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) inv[i][j] = i == j ? 1.0 : 0.0;
+        if (fabs(a[i][i]) > scale) scale = fabs(a[i][i]);
+    }
+    for (k = 0; k < n; ++k) {
+        int p = k;
+        for (i = k + 1; i < n; ++i)
+            if (fabs(a[i][k]) > fabs(a[p][k])) p = i;
+        if (!(fabs(a[p][k]) > 1e-9 * scale)) return 0;
+        for (j = 0; j < n; ++j) {
+            double t = a[k][j];
+            a[k][j] = a[p][j];
+            a[p][j] = t;
+            t = inv[k][j];
+            inv[k][j] = inv[p][j];
+            inv[p][j] = t;
+        }
+        {
+            const double d = 1.0 / a[k][k];
+            for (j = 0; j < n; ++j) {
+                a[k][j] *= d;
+                inv[k][j] *= d;
+            }
+        }
+        for (i = 0; i < n; ++i) {
+            const double f = a[i][k];
+            if (i == k || f == 0.0) continue;
+            for (j = 0; j < n; ++j) {
+                a[i][j] -= f * a[k][j];
+                inv[i][j] -= f * inv[k][j];
+            }
+        }
+    }
+    return 1;
+}
+
+/* The normal matrix of the columns (s, u_1 .. u_num) over the window's samples from `first` on. */
+static void normal_matrix(const rlgd_guard *g, const double *columns, int num, int first,
+                          double a[SMALL_N][SMALL_N])
+{
+    const int w = g->step_window;
+    int i, j, k;
+    for (i = 0; i <= num; ++i) {
+        const double *ci = i == 0 ? g->step_sig : columns + (i - 1) * w;
+        for (j = 0; j <= num; ++j) {
+            const double *cj = j == 0 ? g->step_sig : columns + (j - 1) * w;
+            double sum = 0.0;
+            for (k = first; k < w; ++k) sum += ci[k] * cj[k];
+            a[i][j] = sum;
+        }
+    }
+}
+
+rlgd_status rlgd_guard_set_step_nuisance(rlgd_guard *g, const double *columns, int num)
+{
+    double a[SMALL_N][SMALL_N], inv[SMALL_N][SMALL_N], u[SMALL_N][SMALL_N], uinv[SMALL_N][SMALL_N];
+    int i, j;
+    if (g == 0) return RLGD_ERR_NULL;
+    g->step_nuis = 0; /* off until it is valid (an error leaves it off) */
+    g->step_open = 0;
+    if (num == 0) return RLGD_OK;
+    if (columns == 0) return RLGD_ERR_NULL;
+    if (g->step_window == 0 || num < 0 || num > RLGD_GUARD_MAX_STEP_NUISANCE) return RLGD_ERR_RANGE;
+    for (i = 0; i < num * g->step_window; ++i)
+        if (!(isfinite(columns[i]) && fabs(columns[i]) <= 1e6)) return RLGD_ERR_RANGE;
+    /* the fits with the onset and without it must tell the step from the nuisance */
+    normal_matrix(g, columns, num, 0, a);
+    for (i = 0; i < num; ++i) {
+        for (j = 0; j < num; ++j) u[i][j] = a[i + 1][j + 1];
+        g->step_gs[i] = a[i + 1][0];
+    }
+    if (!invert_small(a, inv, num + 1) || !invert_small(u, uinv, num)) return RLGD_ERR_RANGE;
+    for (j = 0; j <= num; ++j) g->step_ginv[j] = inv[0][j];
+    normal_matrix(g, columns, num, 1, a);
+    if (!invert_small(a, inv, num + 1) || !(inv[0][0] > 0.0)) return RLGD_ERR_RANGE;
+    for (j = 0; j <= num; ++j) g->step_g1inv[j] = inv[0][j];
+    for (i = 0; i < num; ++i) {
+        for (j = 0; j < num; ++j) g->step_uinv[i][j] = uinv[i][j];
+        for (j = 0; j < g->step_window; ++j) g->step_u[i][j] = columns[i * g->step_window + j];
+    }
+    g->step_nuis = num;
     return RLGD_OK;
 }
 
@@ -220,6 +322,65 @@ static void learn(rlgd_guard *g, double e)
 
 static int64_t round_pulses(double x) { return (int64_t)llround(x); }
 
+/* The closed window's slip, pulses (0: none). First the step alone (the plain GLR test): m =
+ * round(sum s e / sum s^2), the later samples' statistic sum_{j>=1} s e / sqrt(sum_{j>=1} s^2),
+ * the residue with m s taken out. Failing that, the step fitted jointly with the nuisance (a drive
+ * change inside the window, whose misfit failed the plain test), where two conditions hold that
+ * keep the joint fit to what it is for: the innovations' running RMS is within the design's std
+ * (a model whose innovations stray beyond it, a stiff dither model under noise injection, has
+ * structure everywhere that a nuisance would fit, and a step with it), and the joint estimate is
+ * within NUISANCE_MOVE of the plain one (the nuisance corrects a step's size, it does not make a
+ * step). */
+static double smooth_residue(const rlgd_guard *g, double m, const double *cu)
+{
+    /* what is left once m s (and the nuisance cu) is taken out, as the mean of neighbours: the
+     * top of the band, where no event a step could be taken for has its energy, left out (a drive
+     * change's misfit is at the dither, a manoeuvre's below it; noise_strong seed 11 had a burst
+     * near 1.6 kHz in a slip's window: 1.31 variances as it was, 0.31 so). White noise: the sum
+     * over the W - 1 neighbour pairs is (W - 1) / 2 variances. */
+    const int w = g->step_window;
+    double sum = 0.0, prev = 0.0;
+    int i, j;
+    for (j = 0; j < w; ++j) {
+        double r = g->step_e[j] - m * g->step_sig[j];
+        for (i = 0; cu && i < g->step_nuis; ++i) r -= cu[i] * g->step_u[i][j];
+        if (j > 0) sum += 0.25 * (r + prev) * (r + prev);
+        prev = r;
+    }
+    return sum;
+}
+
+static double step_size(const rlgd_guard *g)
+{
+    const int w = g->step_window, q = g->step_nuis;
+    const double sd2 = g->step_sd * g->step_sd, g2 = g->step_g2, plain = g->step_sum / g2;
+    double m = (double)round_pulses(plain), after = g->step_sum - g->step_e0, c, rest;
+    double cu[RLGD_GUARD_MAX_STEP_NUISANCE];
+    int i, j;
+    if (m != 0.0 && after * m > 0.0 && after * after >= STEP_Z * STEP_Z * (g2 - 1.0) * sd2 &&
+        smooth_residue(g, m, 0) <= STEP_CHI * 0.5 * (double)(w - 1) * sd2)
+        return m;
+    if (q == 0 || g->step_sd > g->config.sigma) return 0.0;
+    c = g->step_ginv[0] * g->step_sum;
+    after = g->step_g1inv[0] * (g->step_sum - g->step_e0);
+    for (i = 0; i < q; ++i) {
+        c += g->step_ginv[i + 1] * g->step_usum[i];
+        after += g->step_g1inv[i + 1] * (g->step_usum[i] - g->step_u[i][0] * g->step_e0);
+    }
+    if (fabs(c - plain) > NUISANCE_MOVE) return 0.0;
+    m = (double)round_pulses(c);
+    if (m == 0.0 || after * m <= 0.0) return 0.0;
+    /* the later samples: their joint estimate beyond STEP_Z of its std, sd sqrt(g1inv_0) */
+    if (after * after < STEP_Z * STEP_Z * g->step_g1inv[0] * sd2) return 0.0;
+    /* the residue with the step at its whole size, the nuisance fitted to what is left */
+    for (i = 0; i < q; ++i) {
+        cu[i] = 0.0;
+        for (j = 0; j < q; ++j) cu[i] += g->step_uinv[i][j] * (g->step_usum[j] - m * g->step_gs[j]);
+    }
+    rest = smooth_residue(g, m, cu);
+    return rest <= STEP_CHI * 0.5 * (double)(w - 1 - q) * sd2 ? m : 0.0;
+}
+
 /* The step detector on a sample fed as read (fed: Z - O), innovation e. Returns the count to feed
  * (Z - O with the step once found) and adds its flags. */
 static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
@@ -229,13 +390,17 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
         const double a = fabs(e);
         /* ... and a sudden innovation out of quiet ones (as the hold asks of a read error): a
          * model that does not follow a manoeuvre has a train of innovations growing instead,
-         * which over the window can look like a step's signature */
-        if (a > g->step_open_t && a <= g->t && g->armed && a > ONSET_QUIET * g->mean_abs &&
+         * which over the window can look like a step's signature. Beyond T too: a slip just
+         * above T that the hold's |e - e(k-1)| > T missed fell between the two (noise_strong
+         * seed 12, +6 pulses, q_p = 0.5 with T = 5.96: neither held nor opened) */
+        if (a > g->step_open_t && g->armed && a > ONSET_QUIET * g->mean_abs &&
             fabs(e - g->last_e) > ONSET_JUMP * a) {
+            int i;
             g->step_open = 1;
+            for (i = 0; i < g->step_nuis; ++i) g->step_usum[i] = g->step_u[i][0] * e;
             g->step_sum = e; /* step_sig[0] = 1 */
             g->step_sum2 = e * e;
-            g->step_e0 = e;
+            g->step_e0 = g->step_e[0] = e;
             g->step_sd = g->free_sd;
             g->step_fed[0] = fed;
             g->step_twin = 0; /* until the block form sets the twin */
@@ -245,26 +410,24 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
     }
     {
         const int j = g->step_open++;
+        int i;
         if (g->step_twin) { /* the quiet filter's innovation (agility would have changed it) */
             const rlgd_real dz = (rlgd_real)rlgd_count_diff(fed, g->last_fed);
             e = (double)dz - (double)rlgd_iqkf_predict_dz(&g->step_kf);
             rlgd_iqkf_step(&g->step_kf, dz);
         }
+        for (i = 0; i < g->step_nuis; ++i) g->step_usum[i] += g->step_u[i][j] * e;
         g->step_sum += g->step_sig[j] * e;
         g->step_sum2 += e * e;
+        g->step_e[j] = e;
         g->step_fed[j] = fed;
         if (g->step_open < w) return fed;
     }
     g->step_open = 0;
     {
-        const double g2 = g->step_g2, g21 = g2 - 1.0, sd2 = g->step_sd * g->step_sd;
-        const double after = g->step_sum - g->step_e0; /* sum_{j>=1} s e */
-        const double m = (double)round_pulses(g->step_sum / g2);
-        const double rest = g->step_sum2 - 2.0 * m * g->step_sum + m * m * g2;
+        const double m = step_size(g);
         int j;
-        if (m == 0.0 || after * m <= 0.0) return fed;
-        if (after * after < STEP_Z * STEP_Z * g21 * sd2) return fed; /* the later samples: noise */
-        if (rest > STEP_CHI * (double)w * sd2) return fed; /* not a step's signature */
+        if (m == 0.0) return fed;
         {
             const int64_t jump = (int64_t)m;
             g->offset += jump;
@@ -302,11 +465,16 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
         g->held = 0;
         const int provisional = g->provisional;
         g->provisional = 0;
-        if (fabs(e) <= t) { /* the counter came back: the held samples were read errors */
+        /* within T of both (a jump of less than 2 T): the nearer; "back" first took a slip just
+         * above T for a read error, and the slip then went into the method (noise_strong seeds
+         * 7 and 16, -6 pulses: |e| 6.43 and 5.98 against T = 5.96, |e'| below T) */
+        const int stayed = fabs(e - g->held_e) <= t;
+        const int back = fabs(e) <= t && !(stayed && fabs(e - g->held_e) < fabs(e));
+        if (back) { /* the counter came back: the held samples were read errors */
             g->read_errors += held;
             fl |= RLGD_GUARD_READ_ERROR;
             learn(g, e);
-        } else if (fabs(e - g->held_e) <= t && held < JUMP_CONFIRMATIONS) {
+        } else if (stayed && held < JUMP_CONFIRMATIONS) {
             /* it stayed: hold once more, a jump must stay for JUMP_CONFIRMATIONS samples */
             g->held = held + 1;
             g->held_sum += e;
@@ -314,7 +482,7 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
             g->provisional = provisional;
             fl |= RLGD_GUARD_HELD | (provisional ? RLGD_GUARD_PROVISIONAL : 0);
             fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
-        } else if (fabs(e - g->held_e) <= t) { /* it stayed: a jump, followed from here */
+        } else if (stayed) { /* it stayed: a jump, followed from here */
             const int64_t jump = round_pulses((g->held_sum + e) / (held + 1));
             g->offset += jump;
             g->offset_step = jump;
