@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import base64
 import json
+from concurrent.futures import as_completed
 from pathlib import Path
 from typing import Any
 
@@ -236,7 +237,8 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
 
     sections, nav, summary = [], [("summary", "Summary")], []
     labels = []
-    with Passes() as passes:  # every figure's data computed on two threads, drawn here in order
+    # every figure's data computed on two threads, each figure drawn here as its data comes
+    with Passes() as passes:
         pending = [_figure_data(passes, figures, figure_data.gyro_data(
             c, result, t, j, metrics=metrics, curves=None if curves is None else curves[j],
             gyro_names=gyro_names), metrics["axes"][j], t is not None) for j in range(n_gyros)]
@@ -245,16 +247,16 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
             label, sec_id, heading = _gyro_heading(j, n_gyros, gyro_names)
             labels.append(label)
             nav.append((sec_id, heading))
-            parts = [f'<section id="{sec_id}" class="gyro"><h2>{escape(heading)}</h2>']
-            lag = None
+            figs, lag = {}, None
             for name, job in jobs:
-                fig_title, _, plot, _ = figures.FIGURES[name]
                 if job is None:
-                    parts.append(f'<p class="skipped" id="fig-{j}-gains-none"><b>'
-                                 f'{escape(fig_title)}:</b> method {escape(a.method)} strips no '
-                                 f"dither and reports no gains.</p>")
-                    continue
-                data = job.result()
+                    figs[name] = (f'<p class="skipped" id="fig-{j}-gains-none"><b>'
+                                  f'{escape(figures.FIGURES[name][0])}:</b> method '
+                                  f"{escape(a.method)} strips no dither and reports no gains.</p>")
+            named = {job: name for name, job in jobs if job is not None}
+            for job in as_completed(named):  # drawn as their data come, placed in order
+                name, data = named[job], job.result()
+                fig_title, _, plot, _ = figures.FIGURES[name]
                 fig = plot(data)
                 if name == "lag":
                     lag = data
@@ -262,10 +264,11 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
                     _arw_notes(metrics, data, label, j)
                 if name == "gains" and data.get("kind") == "phasor":
                     fig_title = f"Fig. 3 ({a.method}): the dither's envelope and phase"
-                parts.append(_figure_html(fig, f"fig-{j}-{name}", fig_title + (
-                    f" ({label})" if label != "gyro" else ""), figure_caption(name, data, ax_m, pa)))
-            parts.append("</section>")
-            sections.append("\n".join(parts))
+                figs[name] = _figure_html(fig, f"fig-{j}-{name}", fig_title + (
+                    f" ({label})" if label != "gyro" else ""), figure_caption(name, data, ax_m, pa))
+            sections.append("\n".join([f'<section id="{sec_id}" class="gyro"><h2>'
+                                       f"{escape(heading)}</h2>", *(figs[name] for name, _ in jobs),
+                                       "</section>"]))
             summary.append((label, summary_rows(label, ax_m, lag) + _guard_rows(
                 result.settings[j] if j < len(result.settings or []) else {})))
 
