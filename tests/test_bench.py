@@ -45,6 +45,13 @@ def test_accuracy_table_runs_a_scenario():
     assert all(line.count(" / ") == 3 for line in rows), out
 
 
+def test_field_sweep_prints_a_row_per_cell():
+    out = _run("field_sweep.py", "--quick", "--only", "read_errors", "--gyros", "default")
+    rows = [line for line in out.splitlines() if line.startswith("read_errors")]
+    assert len(rows) == 2 and all(re.search(r" (pass|FAIL)", line) for line in rows), out
+    assert "2 cells x 1 seeds" in out, out
+
+
 @pytest.mark.parametrize("script, args", [
     ("ls_window_prototype.py", ("--quick", "--seconds", "2.5", "--skip", "1")),
     ("imm_prototype.py", ("--seconds", "1.2", "--skip", "0.6")),

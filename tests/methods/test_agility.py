@@ -146,6 +146,21 @@ def test_vibration_is_kept_as_angle(name, overrides):
     assert g["rejected"] == g["jumps"] == 0  # no slip found in the vibration (step detector)
 
 
+@pytest.mark.parametrize("seed", [20, 25])
+def test_vibration_on_a_560_hz_gyro_gets_the_dither_model_the_likelihood_prefers(seed):
+    # bench/field_sweep.py: 50-150 Hz band vibration of 30 pulses on a 20 deg/s turn, 560 Hz dither.
+    # The FIR-aligned score (blind to the vibration) ranked the q_p = 0.1 dither model first by
+    # under 1 %, and the likelihood then only chose the body within it: 0.334 / 1.01 (seed 25),
+    # 0.30-0.34 RMS on 5 of seeds 20-27. The likelihood, once it has seen the vibration, now picks
+    # the dither model too (the stiff one: this gyro has no drive noise).
+    rec = simulate("vibration_band", seconds=6.0, seed=seed, dither_hz=560.0)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    e = _errors(rec, out)
+    assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 1.0
+    t = out.settings[0]["tuning"]
+    assert t["chosen"]["iq_q_phasor"] == 0.02 and t["chosen"]["iq_q_body"] >= 3e-3
+
+
 @pytest.mark.parametrize("name", ["static", "turntable", "radar_scan", "noise_strong"])
 def test_no_agility_without_a_shock(name):
     rec = simulate(name, seconds=6.0, seed=1)

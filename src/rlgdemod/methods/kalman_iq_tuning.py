@@ -243,7 +243,12 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     agiler = [t for t in scores if t[0]["iq_q_envelope"] == c0["iq_q_envelope"]
               and t[0]["iq_q_phasor"] == c0["iq_q_phasor"] and t[0]["iq_q_body"] >= c0["iq_q_body"]]
     best_nll = min(agiler, key=lambda t: t[2])
-    best = best_nll if best_fir[2] - best_nll[2] > NLL_MARGIN else best_fir
+    if best_fir[2] - best_nll[2] <= NLL_MARGIN:
+        return dict(best_fir[0]), scores
+    # body motion the FIR hides (vibration): the FIR-aligned score picked the dither model too
+    # blind to it, so the likelihood now picks it as well, among bodies at least this agile
+    best = min((t for t in scores if t[0]["iq_q_body"] >= best_nll[0]["iq_q_body"]),
+               key=lambda t: t[2])
     return dict(best[0]), scores
 
 

@@ -1,0 +1,279 @@
+"""Issue 10's targets swept over fault magnitudes, gyros and seeds the figures so far did not use.
+
+    python bench/field_sweep.py [--seeds 20 21 ... 27] [--only read_errors shock vibration drops]
+                                [--gyros default noise_strong ...] [--jobs 2] [--quick]
+
+Each record is ``rlgdemod.sim.simulate(scenario, seconds, seed, **gyro, **fault)`` and is demodulated
+as a user would: ``rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits,
+t=rec.sample_numbers)``, nothing else configured (the default method, tuned on the record). The
+error is ``zero_lag - truth`` in pulses, zero lag, after the first second (the issue's figure).
+
+One row a cell (a target line, a gyro, a fault magnitude); its figures are the worst over the seeds,
+and ``FAIL`` names the seeds that miss. The lines and what each cell checks (issue 10, "What it must
+reach"; slips are not here: ``bench/slip_table.py``):
+
+* ``read_errors``: 4 single-sample read errors of the given size (sign drawn) on slow sine tracking,
+  6 s: RMS <= 0.12 and max <= 1 on every sample after 1 s, the bad ones included; ``counted``: the
+  guard rejected exactly the read errors' samples and called each a read error; ``clean rej``: the
+  same record without the read errors has nothing rejected and no read error or jump (false finds);
+* ``shock``: two shocks of the given peak rate with 5 ms edges (10 ms at the peak), 10 s, at rest
+  or on a turn: RMS <= 0.3, max <= 6, and ``after``: the largest error from 20 ms after each
+  shock's rate settled (its end) to the next shock or the record's end, <= 1; no read error or
+  jump counted;
+* ``vibration``: angular vibration (a tone of the given frequency and angle amplitude, or 50-150 Hz
+  band noise) on fast sine tracking (5 deg at 1 Hz) or a 20 deg/s turn, 6 s: RMS <= 0.3, max <= 1,
+  nothing rejected;
+* ``drops``: 4 gaps of the given number of consecutive missing samples on the turntable, 6 s, the
+  record's sample numbers passed as ``t``: max <= 1 from 10 ms after each gap (the 10 ms after
+  each gap left out); ``after``: the largest error from 10 to 100 ms after each gap (the gap's
+  own, shown, not judged); no read error or jump counted.
+
+Gyros (``--gyros``): ``default`` (343 Hz, 500 pulses, no drive noise), ``noise_mild`` and
+``noise_strong`` (drive noise injection 0.2 and 0.8), ``dither_250hz`` and ``dither_560hz``,
+``dither_1000p`` (dither amplitude in pulses); on request also ``dither_250p`` and ``q_100``
+(resonator Q). The default gyro gets every magnitude; the others the line's hardest ones (``--all-magnitudes``:
+every one). ``clean`` is the same cell's record without its fault, worst over the seeds: where it
+misses the target too, the miss is the estimator's on that gyro and motion, not the fault's
+(``FAIL max (clean too)``).
+``--quick`` runs one seed, the default and noise_strong gyros and each line's hardest magnitude.
+"""
+
+from __future__ import annotations
+
+import argparse
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+import rlgdemod
+from rlgdemod.sim import simulate
+
+GYROS = {
+    "default": {},
+    "noise_mild": {"noise_injection": 0.2},
+    "noise_strong": {"noise_injection": 0.8},
+    "dither_250hz": {"dither_hz": 250.0},
+    "dither_560hz": {"dither_hz": 560.0},
+    "dither_250p": {"dither_pulses": 250.0},
+    "dither_1000p": {"dither_pulses": 1000.0},
+    "q_100": {"q_factor": 100.0},
+}
+
+#: the gyros swept unless --gyros says otherwise (the others on request)
+DEFAULT_GYROS = ["default", "noise_mild", "noise_strong", "dither_250hz", "dither_560hz",
+                 "dither_1000p"]
+
+SLOW_TRACKING = {"motion": "sine", "amplitude_deg": 1.0, "freq_hz": 0.1}
+FAST_TRACKING = {"motion": "sine", "amplitude_deg": 5.0, "freq_hz": 1.0}
+TURN_20 = {"motion": "rate", "rate_deg_s": 20.0}
+TURNTABLE = {"motion": "turntable", "static_s": 1.0, "turntable_step_s": 1.0,
+             "turntable_rates_deg_s": [20.0, 50.0, -50.0, 100.0], "accel_deg_s2": 200.0}
+
+
+def _shock(rate, background):
+    return {"shocks": 2, "shock_rate_deg_s": rate, "shock_rise_ms": 5.0, "shock_hold_ms": 10.0,
+            **background}
+
+
+def _tone(hz, pulses):
+    return {"vibration_pulses": pulses, "vibration_hz": [hz], **FAST_TRACKING}
+
+
+#: line -> (seconds, [(magnitude label, hardest?, motion + fault overrides, the fault's keys)])
+LINES = {
+    "read_errors": (6.0, [
+        (f"{m:g} pulses", m in (100.0, 10000.0),
+         {"read_errors": 4, "read_error_pulses": [m, m], **SLOW_TRACKING})
+        for m in (100.0, 300.0, 1000.0, 3000.0, 10000.0)]),
+    "shock": (10.0, [
+        (f"{r:+g} deg/s at rest", r == 200.0, _shock(r, {}))
+        for r in (50.0, 100.0, 150.0, 200.0, -200.0)] + [
+        ("+200 deg/s on 30 deg/s", True, _shock(200.0, {"motion": "rate", "rate_deg_s": 30.0})),
+        ("-150 deg/s on tracking", False, _shock(-150.0, FAST_TRACKING))]),
+    "vibration": (6.0, [
+        (f"{p:g} p at {f:g} Hz", (f, p) == (150.0, 30.0), _tone(f, p))
+        for f in (20.0, 50.0, 100.0, 150.0) for p in (10.0, 30.0)] + [
+        ("30 p 60+140 Hz", False, {"vibration_pulses": 30.0, "vibration_hz": [60.0, 140.0],
+                                   **FAST_TRACKING}),
+        ("30 p 50-150 Hz band", True, {"vibration_pulses": 30.0,
+                                       "vibration_band_hz": [50.0, 150.0], **TURN_20})]),
+    "drops": (6.0, [
+        (f"4 gaps of {n}", n == 20, {"drops": 4, "drop_length_samples": [n, n], **TURNTABLE})
+        for n in (1, 5, 10, 20)]),
+}
+
+FAULT_KEYS = {"read_errors", "read_error_pulses", "shocks", "shock_rate_deg_s", "shock_rise_ms",
+              "shock_hold_ms", "vibration_pulses", "vibration_hz", "vibration_band_hz", "drops",
+              "drop_length_samples"}
+
+
+def _guard(out) -> dict:
+    return out.settings[0]["read_error_guard"]
+
+
+def _demodulate(rec):
+    return rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits,
+                               t=rec.sample_numbers)
+
+
+def _numbers(rec) -> np.ndarray:
+    return np.arange(len(rec)) if rec.sample_numbers is None else rec.sample_numbers
+
+
+def measure(line: str, seconds: float, kw: dict, seed: int) -> dict:
+    """One record's figures for its line (see the module docstring)."""
+    rec = simulate("static", seconds=seconds, seed=seed, **kw)
+    out = _demodulate(rec)
+    e = out.zero_lag - rec.truth
+    numbers = _numbers(rec)
+    keep = numbers >= int(rec.fs)
+    g = _guard(out)
+    p = rec.params
+    fig = {"false": g["read_errors"] + g["jumps"]}
+    if line == "read_errors":
+        fig["counted"] = (np.array_equal(np.flatnonzero(out.rejected), p["read_error_samples"])
+                          and g["read_errors"] == len(p["read_error_samples"]))
+        fig["false"] = 0
+    elif line == "vibration":
+        fig["false"] = int(sum(out.n_rejected))
+    elif line == "shock":
+        settle = [int(round((t + (2 * p["shock_rise_ms"] + p["shock_hold_ms"]) / 1e3 + 0.020)
+                            * rec.fs)) for t in p["shock_at_s"]]
+        ends = [int(round(t * rec.fs)) for t in p["shock_at_s"][1:]] + [len(rec)]
+        fig["after"] = max(float(np.abs(e[a:b]).max()) for a, b in zip(settle, ends))
+    elif line == "drops":
+        near = np.zeros(len(rec), dtype=bool)
+        for k, length in zip(p["drop_samples"], p["drop_lengths"]):
+            end = k + length + int(0.010 * rec.fs)
+            keep &= ~((numbers >= k) & (numbers < end))
+            near |= (numbers >= end) & (numbers < end + int(0.090 * rec.fs))
+        fig["after"] = float(np.abs(e[near]).max())
+    fig["rms"] = float(np.sqrt(np.mean(e[keep] ** 2)))
+    fig["max"] = float(np.abs(e[keep]).max())
+    return fig
+
+
+def measure_clean(line: str, seconds: float, kw: dict, seed: int) -> dict:
+    """The same record without its fault: its figures, and what the guard found on it."""
+    clean = {k: v for k, v in kw.items() if k not in FAULT_KEYS}
+    rec = simulate("static", seconds=seconds, seed=seed, **clean)
+    out = _demodulate(rec)
+    e = (out.zero_lag - rec.truth)[int(rec.fs):]
+    g = _guard(out)
+    return {"rms": float(np.sqrt(np.mean(e * e))), "max": float(np.abs(e).max()),
+            "false": int(sum(out.n_rejected)) + g["read_errors"] + g["jumps"]}
+
+
+TARGETS = {"read_errors": {"rms": 0.12, "max": 1.0}, "shock": {"rms": 0.3, "max": 6.0, "after": 1.0},
+           "vibration": {"rms": 0.3, "max": 1.0}, "drops": {"max": 1.0}}
+
+
+def misses(line: str, fig: dict) -> list[str]:
+    """What of its line's target a record's figures miss."""
+    bad = [k for k, limit in TARGETS[line].items() if fig[k] > limit]
+    if line == "read_errors" and not fig["counted"]:
+        bad.append("counted")
+    if fig["false"]:
+        bad.append("false finds")
+    return bad
+
+
+class _Done:
+    """A figure computed at once (no worker processes), with a future's ``result()``."""
+
+    def __init__(self, value):
+        self.value = value
+
+    def result(self):
+        return self.value
+
+
+def _clean_key(seconds: float, kw: dict, seed: int) -> tuple:
+    return seconds, seed, repr(sorted((k, v) for k, v in kw.items() if k not in FAULT_KEYS))
+
+
+def _job(args):
+    kind, line, seconds, kw, seed = args
+    return (measure if kind == "fault" else measure_clean)(line, seconds, kw, seed)
+
+
+def cells(args):
+    """(line, gyro, magnitude label, seconds, overrides) of every cell asked for."""
+    for line in args.only:
+        seconds, mags = LINES[line]
+        for gyro in args.gyros:
+            for label, hardest, kw in mags:
+                if gyro == "default" or hardest or args.all_magnitudes:
+                    if args.quick and not hardest:
+                        continue
+                    yield line, gyro, label, seconds, {**GYROS[gyro], **kw}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, nargs="+", default=list(range(20, 28)))
+    ap.add_argument("--only", nargs="+", choices=list(LINES), default=list(LINES))
+    ap.add_argument("--gyros", nargs="+", choices=list(GYROS), default=DEFAULT_GYROS)
+    ap.add_argument("--all-magnitudes", action="store_true",
+                    help="every magnitude on every gyro, not only the hardest")
+    ap.add_argument("--quick", action="store_true",
+                    help="seed 20, the default and noise_strong gyros, the hardest magnitudes")
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes")
+    args = ap.parse_args()
+    if args.quick:
+        args.seeds = args.seeds[:1]
+        args.gyros = [g for g in args.gyros if g in ("default", "noise_strong")] or args.gyros[:1]
+    grid = list(cells(args))
+    pool = ProcessPoolExecutor(args.jobs) if args.jobs > 1 else None
+
+    def submit(job):
+        if pool is None:
+            return _Done(_job(job))
+        return pool.submit(_job, job)
+
+    # every record submitted in the table's order, so that each row prints as soon as it is done;
+    # the clean records: one for each motion, gyro and seed, however many cells share it
+    futures, clean_of = [], {}
+    for line, _, _, s, kw in grid:
+        futures.append([submit(("fault", line, s, kw, seed)) for seed in args.seeds])
+        for seed in args.seeds:
+            key = _clean_key(s, kw, seed)
+            if key not in clean_of:
+                clean_of[key] = submit(("clean", line, s, kw, seed))
+
+    print(f"seeds {' '.join(map(str, args.seeds))}; demodulate(counts, fs, counter_bits, t) with "
+          f"nothing configured; zero_lag - truth after 1 s, pulses; worst over the seeds")
+    print(f"{'line':<12} {'gyro':<13} {'magnitude':<24} {'RMS':>6} {'max':>6} {'after':>6} "
+          f"{'counted':>8} {'false':>5}  {'clean RMS/max/false':>20}  result", flush=True)
+    n_fail = 0
+    for (line, gyro, label, s, kw), cell in zip(grid, futures):
+        rows = [f.result() for f in cell]
+        base = [clean_of[_clean_key(s, kw, seed)].result() for seed in args.seeds]
+        worst = {k: max(r[k] for r in rows) for k in ("rms", "max", "false")}
+        after = (f"{max(r['after'] for r in rows):6.2f}" if line in ("shock", "drops")
+                 else f"{'':>6}")
+        counted = (f"{sum(r['counted'] for r in rows)}/{len(rows)}" if line == "read_errors"
+                   else "")
+        failing = {}
+        for seed, r, c in zip(args.seeds, rows, base):
+            for what in misses(line, r):
+                # the same record without the fault misses it too: the estimator's, not the fault's
+                floor = what in ("rms", "max") and c[what] > TARGETS[line][what]
+                failing.setdefault(what + (" (clean too)" if floor else ""), []).append(seed)
+        for seed, r in zip(args.seeds, base):
+            if r["false"] and line in ("read_errors", "vibration"):
+                failing.setdefault("clean false finds", []).append(seed)
+        n_fail += bool(failing)
+        verdict = ("pass" if not failing else "FAIL " + "; ".join(
+            f"{what} (seeds {' '.join(map(str, seeds))})" for what, seeds in failing.items()))
+        cb = (f"{max(r['rms'] for r in base):.3f}/{max(r['max'] for r in base):.2f}/"
+              f"{max(r['false'] for r in base)}")
+        print(f"{line:<12} {gyro:<13} {label:<24} {worst['rms']:6.3f} {worst['max']:6.2f} {after} "
+              f"{counted:>8} {worst['false']:>5}  {cb:>20}  {verdict}", flush=True)
+    if pool is not None:
+        pool.shutdown()
+    print(f"{len(grid)} cells x {len(args.seeds)} seeds: {len(grid) - n_fail} pass, {n_fail} fail")
+
+
+if __name__ == "__main__":
+    main()
