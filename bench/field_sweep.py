@@ -3,7 +3,8 @@
     python bench/field_sweep.py [--seeds 20 21 ... 27] [--only read_errors shock vibration drops]
                                 [--gyros default noise_strong ...] [--jobs 2] [--quick]
 
-Each record is ``rlgdemod.sim.simulate(scenario, seconds, seed, **gyro, **fault)`` and is demodulated
+Each record is ``rlgdemod.sim.simulate("static", seconds, seed, **gyro, **motion_and_fault)`` (the
+motion and the fault given as overrides, listed per line below) and is demodulated
 as a user would: ``rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits,
 t=rec.sample_numbers)``, nothing else configured (the default method, tuned on the record). The
 error is ``zero_lag - truth`` in pulses, zero lag, after the first second (the issue's figure).
@@ -30,12 +31,13 @@ reach"; slips are not here: ``bench/slip_table.py``):
 
 Gyros (``--gyros``): ``default`` (343 Hz, 500 pulses, no drive noise), ``noise_mild`` and
 ``noise_strong`` (drive noise injection 0.2 and 0.8), ``dither_250hz`` and ``dither_560hz``,
-``dither_1000p`` (dither amplitude in pulses); on request also ``dither_250p`` and ``q_100``
-(resonator Q). The default gyro gets every magnitude; the others the line's hardest ones (``--all-magnitudes``:
-every one). ``clean`` is the same cell's record without its fault, worst over the seeds: where it
-misses the target too, the miss is the estimator's on that gyro and motion, not the fault's
-(``FAIL max (clean too)``).
-``--quick`` runs one seed, the default and noise_strong gyros and each line's hardest magnitude.
+``dither_1000p`` (dither amplitude in pulses); on request also ``dither_250p``, ``q_100``
+(resonator Q) and ``lock_in`` (lock-in 0.05 deg/s with 0.43 drive noise, the firmware-like
+gyro). The default gyro gets every magnitude; the others the line's hardest ones
+(``--all-magnitudes``: every one). ``clean`` is the same cell's record without its fault, worst
+over the seeds: where it misses the target too, the miss is the estimator's on that gyro and
+motion, not the fault's (``FAIL max (clean too)``). ``--quick`` runs one seed, each line's hardest
+magnitudes, and (unless ``--gyros`` says) the default and noise_strong gyros.
 """
 
 from __future__ import annotations
@@ -57,6 +59,7 @@ GYROS = {
     "dither_250p": {"dither_pulses": 250.0},
     "dither_1000p": {"dither_pulses": 1000.0},
     "q_100": {"q_factor": 100.0},
+    "lock_in": {"lockin_deg_s": 0.05, "noise_injection": 0.43},  # as the lock_in scenario
 }
 
 #: the gyros swept unless --gyros says otherwise (the others on request)
@@ -164,7 +167,8 @@ def measure_clean(line: str, seconds: float, kw: dict, seed: int) -> dict:
             "false": int(sum(out.n_rejected)) + g["read_errors"] + g["jumps"]}
 
 
-TARGETS = {"read_errors": {"rms": 0.12, "max": 1.0}, "shock": {"rms": 0.3, "max": 6.0, "after": 1.0},
+TARGETS = {"read_errors": {"rms": 0.12, "max": 1.0},
+           "shock": {"rms": 0.3, "max": 6.0, "after": 1.0},
            "vibration": {"rms": 0.3, "max": 1.0}, "drops": {"max": 1.0}}
 
 
@@ -213,16 +217,17 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=list(range(20, 28)))
     ap.add_argument("--only", nargs="+", choices=list(LINES), default=list(LINES))
-    ap.add_argument("--gyros", nargs="+", choices=list(GYROS), default=DEFAULT_GYROS)
+    ap.add_argument("--gyros", nargs="+", choices=list(GYROS))
     ap.add_argument("--all-magnitudes", action="store_true",
                     help="every magnitude on every gyro, not only the hardest")
     ap.add_argument("--quick", action="store_true",
                     help="seed 20, the default and noise_strong gyros, the hardest magnitudes")
     ap.add_argument("--jobs", type=int, default=1, help="worker processes")
     args = ap.parse_args()
+    if args.gyros is None:
+        args.gyros = ["default", "noise_strong"] if args.quick else DEFAULT_GYROS
     if args.quick:
         args.seeds = args.seeds[:1]
-        args.gyros = [g for g in args.gyros if g in ("default", "noise_strong")] or args.gyros[:1]
     grid = list(cells(args))
     pool = ProcessPoolExecutor(args.jobs) if args.jobs > 1 else None
 

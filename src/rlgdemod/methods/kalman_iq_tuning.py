@@ -164,7 +164,10 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     per sample, ``log S + e^2 / S`` with the steady-state innovation variance ``S`` (``e`` from the
     post-update residual, ``e = (S / r) (stripped - zero_lag)``), says when the body does more than
     the chosen model allows: the candidate with the same dither model and a more agile body that
-    explains the innovations best is taken instead when it is better by more than ``NLL_MARGIN``.
+    explains the innovations best is taken instead when it is better by more than ``NLL_MARGIN``;
+    then the dither model is the likelihood's too (the FIR-aligned score that ranked them is as
+    blind to the vibration): the candidate with the smallest ``nll`` among those with a body at
+    least that agile, of any dither model.
 
     Candidates within ``TIE_FRACTION`` of the best score, with its dither model and a body between
     its and :data:`Q_BODY_SAFE`, are a tie: the most agile body of them is the FIR-aligned choice
