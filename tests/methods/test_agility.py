@@ -91,6 +91,27 @@ def test_two_shocks_meet_the_issue_targets_with_the_default_guard(seed, sim):
     assert g["read_errors"] == g["jumps"] == 0 and g["released"] == g["rejected"]
 
 
+@pytest.mark.parametrize("seed", [22, 23, 25, 27])
+def test_a_tuned_estimator_starts_agility_before_the_quiet_gain_has_taken_the_shock(seed):
+    # bench/field_sweep.py: a tuned design's agility spike is 8 of its sigma, not the design's 15
+    # (kept for the untuned one, whose innovations stray up to 12.5 sigma): a 200 deg/s shock is
+    # caught a sample earlier, before the quiet gain has put its first samples into the dither
+    # estimate. Before: max 3.1-3.9 pulses on these seeds (5.02 worst of seeds 20-27 and
+    # 50-200 deg/s, against the issue's 6); now 0.8-2.8, within half of the 6 (2.84 worst of the
+    # sweep).
+    e, after, s = _shock_errors(seed, {})
+    assert np.abs(e).max() <= 3.0 and max(after) <= 1.0
+    assert s["agile_episodes"] == 2 and s["agile_abandoned"] == 0
+
+
+def test_an_untuned_design_keeps_its_own_agility_spike():
+    rec = simulate("noise_strong", seconds=6.0, seed=1, dither_hz=700.0)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits, tune=False)
+    # the lower spike would start false episodes here (2.75 / 59.9 pulses instead of 0.29 / 3.2)
+    assert out.settings[0]["agile_episodes"] == 0
+    assert np.abs(_errors(rec, out, 2.0)).max() <= 3.5
+
+
 def test_a_released_onset_leaves_every_output_as_without_the_guard_bit_for_bit():
     rec = simulate("shock", seconds=4.0, seed=1, shocks=1, shock_at_s=[2.5])
     for method, x in (("kalman-iq", dict(tune=False, **QUIET)), ("kalman-paper", {}), ("fir", {})):

@@ -451,6 +451,8 @@ class IQPipeline(_CoreObject):
         Which build of the core computes.
     agile_sigma : float, optional
         The agility threshold instead of the design's (tuning runs with a higher one).
+    agile_spike_sigma : float, optional
+        The single-innovation agility threshold instead of the design's (a tuned design's is lower).
     guard : bool or dict
         The read-error guard in front of it, predicting with the estimator's own state (True: the
         :data:`GUARD_DEFAULTS`; a dict overrides them, with ``enabled`` False to let every count
@@ -464,7 +466,8 @@ class IQPipeline(_CoreObject):
     _sizeof_name = "rlgd_sizeof_iqpipe"
 
     def __init__(self, fir_taps: np.ndarray, design, precision: str = "double", guard=True,
-                 fs: float = 4000.0, agile_sigma: float | None = None):
+                 fs: float = 4000.0, agile_sigma: float | None = None,
+                 agile_spike_sigma: float | None = None):
         self._alloc(precision)
         taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
         cfg = iq_config(design)
@@ -492,12 +495,13 @@ class IQPipeline(_CoreObject):
                              for k in ("p_quiet", "q", "inflate", "manoeuvre")]
             p_quiet, q, inflate, manoeuvre = self._agility
             sigma = ag["sigma"] if agile_sigma is None else agile_sigma
+            spike = ag["spike_sigma"] if agile_spike_sigma is None else agile_spike_sigma
             status = self._lib.rlgd_iqpipe_set_agility(
                 self._address, 1, _ptr(p_quiet, ctypes.c_double), p_quiet.size,
                 _ptr(q, ctypes.c_double), _ptr(inflate, ctypes.c_double),
                 _ptr(manoeuvre, ctypes.c_double), n, ag["r"], sigma,
                 ag["tol"], ag["max_len"], ag["holdoff"], ag["max_triggers"],
-                ag["twin_sigma"], ag["window"], ag["spike_sigma"])
+                ag["twin_sigma"], ag["window"], spike)
             _check(self._lib, status, "rlgd_iqpipe_set_agility")
 
     def _bind(self) -> None:

@@ -87,6 +87,12 @@ AGILE_MAX_WINDOW = 64
 #: window has seen enough of it.
 AGILE_SPIKE_SIGMA = 15.0
 
+#: ... and at this many for a design tuned on the record, whose innovations match its own sigma
+#: (the untuned design's stray up to 12.5 of it: strong noise injection at a 700 Hz dither): the
+#: shock's innovations are caught a sample earlier, before the quiet gain has put them into the
+#: dither (bench/field_sweep.py, seeds 20-27: max 5.02 -> 2.84 pulses on the default gyro).
+AGILE_SPIKE_SIGMA_TUNED = 8.0
+
 #: Agility arms once the fixed-gain filter's start-up transient (from a zero state, the dither not
 #: yet learnt) has decayed to this fraction: a start is not a shock, and inflating the body alone
 #: while the dither is still unknown would hand the dither to the body.
