@@ -164,7 +164,10 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     per sample, ``log S + e^2 / S`` with the steady-state innovation variance ``S`` (``e`` from the
     post-update residual, ``e = (S / r) (stripped - zero_lag)``), says when the body does more than
     the chosen model allows: the candidate with the same dither model and a more agile body that
-    explains the innovations best is taken instead when it is better by more than ``NLL_MARGIN``.
+    explains the innovations best is taken instead when it is better by more than ``NLL_MARGIN``;
+    then the dither model is the likelihood's too (the FIR-aligned score that ranked them is as
+    blind to the vibration): the candidate with the smallest ``nll`` among those with a body at
+    least that agile, of any dither model.
 
     Candidates within ``TIE_FRACTION`` of the best score, with its dither model and a body between
     its and :data:`Q_BODY_SAFE`, are a tie: the most agile body of them is the FIR-aligned choice
@@ -243,7 +246,12 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     agiler = [t for t in scores if t[0]["iq_q_envelope"] == c0["iq_q_envelope"]
               and t[0]["iq_q_phasor"] == c0["iq_q_phasor"] and t[0]["iq_q_body"] >= c0["iq_q_body"]]
     best_nll = min(agiler, key=lambda t: t[2])
-    best = best_nll if best_fir[2] - best_nll[2] > NLL_MARGIN else best_fir
+    if best_fir[2] - best_nll[2] <= NLL_MARGIN:
+        return dict(best_fir[0]), scores
+    # body motion the FIR hides (vibration): the FIR-aligned score picked the dither model too
+    # blind to it, so the likelihood now picks it as well, among bodies at least this agile
+    best = min((t for t in scores if t[0]["iq_q_body"] >= best_nll[0]["iq_q_body"]),
+               key=lambda t: t[2])
     return dict(best[0]), scores
 
 
