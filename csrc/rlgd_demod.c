@@ -316,15 +316,40 @@ void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_
     demod_step(p, z, pickoff, out);
 }
 
-RLGD_X86_CLONES /* rlgd_types.h */
-void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickoff, int64_t n,
-                        double *zero_lag, double *fir, double *stripped, double *gains)
+/* rlgd_demod_process's loop; `same` (a constant: one loop per value) is rlgd_demod_same_outputs,
+ * the outputs that are one value converted and offset once. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline void demod_block(rlgd_demod *p, const rlgd_count *z, const double *pickoff,
+                               int64_t n, double *zero_lag, double *fir, double *stripped,
+                               double *gains, const int same)
 {
     const int m = p->config.method;
     const int has_gains = is_stripper(m) || m == RLGD_METHOD_KALMAN_IQ;
     rlgd_demod_output o;
     int64_t i;
-    if (m == RLGD_METHOD_KALMAN_IQ && !p->use_fir) {
+    for (i = 0; i < n; ++i) {
+        const double origin = (double)z[i];
+        double zl;
+        demod_step(p, z[i], pickoff ? (rlgd_real)pickoff[i] : 0, &o);
+        zl = origin + (double)o.zero_lag;
+        if (zero_lag) zero_lag[i] = zl;
+        if (fir) fir[i] = same == 2 ? zl : p->use_fir ? origin + (double)o.fir : (double)NAN;
+        if (stripped) stripped[i] = same ? zl : origin + (double)o.stripped;
+        if (gains) {
+            gains[2 * i] = has_gains ? (double)o.g1 : (double)NAN;
+            gains[2 * i + 1] = has_gains ? (double)o.g2 : (double)NAN;
+        }
+    }
+}
+
+RLGD_X86_CLONES /* rlgd_types.h */
+void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickoff, int64_t n,
+                        double *zero_lag, double *fir, double *stripped, double *gains)
+{
+    int64_t i;
+    if (p->config.method == RLGD_METHOD_KALMAN_IQ && !p->use_fir) {
         /* The estimator alone: rlgd_demod_step's numbers without its switch per sample. */
         rlgd_iqkf_process_counts(&p->part.iqkf, z, n, &p->last, &p->started, zero_lag, stripped,
                                  gains);
@@ -332,15 +357,9 @@ void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickof
             for (i = 0; i < n; ++i) fir[i] = (double)NAN;
         return;
     }
-    for (i = 0; i < n; ++i) {
-        const double origin = (double)z[i];
-        demod_step(p, z[i], pickoff ? (rlgd_real)pickoff[i] : 0, &o);
-        if (zero_lag) zero_lag[i] = origin + (double)o.zero_lag;
-        if (fir) fir[i] = p->use_fir ? origin + (double)o.fir : (double)NAN;
-        if (stripped) stripped[i] = origin + (double)o.stripped;
-        if (gains) {
-            gains[2 * i] = has_gains ? (double)o.g1 : (double)NAN;
-            gains[2 * i + 1] = has_gains ? (double)o.g2 : (double)NAN;
-        }
+    switch (rlgd_demod_same_outputs(p)) {
+    case 2: demod_block(p, z, pickoff, n, zero_lag, fir, stripped, gains, 2); break;
+    case 1: demod_block(p, z, pickoff, n, zero_lag, fir, stripped, gains, 1); break;
+    default: demod_block(p, z, pickoff, n, zero_lag, fir, stripped, gains, 0); break;
     }
 }

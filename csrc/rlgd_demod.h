@@ -179,6 +179,21 @@ void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_
 void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickoff, int64_t n,
                         double *zero_lag, double *fir, double *stripped, double *gains);
 
+#ifdef RLGD_BUILDING_CORE
+/* The core's own: which outputs of the configuration are one value at one origin, so that a block
+ * form converts and offsets it once (in the float build a conversion to double saved besides the
+ * addition): 2 (FIR) zero_lag = fir = stripped = L(k); 1 (INTEGER_PERIOD, and KALMAN, LMS, RLS
+ * without the zero-lag combination: zl = s) zero_lag = stripped; 0 none. */
+static inline int rlgd_demod_same_outputs(const rlgd_demod *p)
+{
+    const int m = p->config.method;
+    if (m == RLGD_METHOD_FIR) return 2;
+    if (m == RLGD_METHOD_INTEGER_PERIOD) return 1;
+    return (m == RLGD_METHOD_KALMAN || m == RLGD_METHOD_LMS || m == RLGD_METHOD_RLS) &&
+           !p->config.zero_lag;
+}
+#endif
+
 #ifdef __cplusplus
 }
 #endif

@@ -86,24 +86,14 @@ rlgd_real rlgd_fir_step(rlgd_fir *fir, rlgd_count x)
         const rlgd_real *r = &fir->rhist[n - 1 - fir->pos]; /* r[j] = w[N-1-j] */
         const int d = fir->delay;
         rlgd_real acc4 = 0, acc5 = 0, acc6 = 0, acc7 = 0;
-        j = 0;
-        if (d >= 8) {
-            /* The first eight pairs on their own, each accumulator's first term as the loop
-             * would add it: r[0] is the sample just stored, and the loop's vector load of
-             * r[0..7] would wait for that store to reach the cache (a narrow store read back by
-             * a wider load is not forwarded: about 10 ns a step, a third of the FIR's time).
-             * Here r[0] is v, in a register; r[1..7] were stored steps ago. */
-            acc0 += fir->taps[0] * (w[0] + v - c2);
-            acc1 += fir->taps[1] * (w[1] + r[1] - c2);
-            acc2 += fir->taps[2] * (w[2] + r[2] - c2);
-            acc3 += fir->taps[3] * (w[3] + r[3] - c2);
-            acc4 += fir->taps[4] * (w[4] + r[4] - c2);
-            acc5 += fir->taps[5] * (w[5] + r[5] - c2);
-            acc6 += fir->taps[6] * (w[6] + r[6] - c2);
-            acc7 += fir->taps[7] * (w[7] + r[7] - c2);
-            j = 8;
-        }
-        for (; j + 7 < d; j += 8) {
+        /* j = 0 on its own: r[0] is the sample just stored, and a vector load of r[0..7] would
+         * wait for that store to reach the cache (a narrow store read back by a wider load is not
+         * forwarded: about 10 ns a step, a third of the FIR's time); here r[0] is v, in a
+         * register. The loop then takes j = 1 .. d, eight at a time (one AVX vector of floats,
+         * two of doubles): the j = d term is the centre's, w[d] + r[d] - 2c = 0 exactly, so it
+         * adds nothing, and it makes the 81 taps' 40 pairs five whole groups, none left over. */
+        acc0 = fir->taps[0] * (w[0] + v - c2);
+        for (j = 1; j + 7 <= d; j += 8) {
             acc0 += fir->taps[j] * (w[j] + r[j] - c2);
             acc1 += fir->taps[j + 1] * (w[j + 1] + r[j + 1] - c2);
             acc2 += fir->taps[j + 2] * (w[j + 2] + r[j + 2] - c2);

@@ -533,20 +533,42 @@ void rlgd_guard_pipeline_process(rlgd_guard *g, rlgd_pipeline *p, const rlgd_cou
                 &io);
 }
 
-static void demod_step(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
-                       double origin, double late)
+/* Steps rlgd_demod and writes its row; `same` (a constant: each value has its own step callback)
+ * is rlgd_demod_same_outputs: the outputs that are one value are converted and offset once. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline void demod_row(const block_io *io, rlgd_demod *p, rlgd_count fed, int64_t i,
+                             int mode, double origin, double late, const int same)
 {
-    const block_io *io = (const block_io *)io_;
-    rlgd_demod *p = (rlgd_demod *)method;
     rlgd_demod_output o;
+    double zl;
     /* a bridged sample gets a pickoff of 0 */
     rlgd_demod_step(p, fed, io->pickoff && mode != STEP_BRIDGE ? (rlgd_real)io->pickoff[i] : 0, &o);
     if (mode != STEP_WRITE) return;
-    write_row(io, i, (io->late_zl ? late : origin) + (double)o.zero_lag,
-              p->use_fir ? late + (double)o.fir : (double)NAN,
-              (io->has_gains || !io->late_zl ? origin : late) + (double)o.stripped,
+    zl = (io->late_zl ? late : origin) + (double)o.zero_lag;
+    write_row(io, i, zl, same == 2 ? zl : p->use_fir ? late + (double)o.fir : (double)NAN,
+              same ? zl : (io->has_gains || !io->late_zl ? origin : late) + (double)o.stripped,
               io->has_gains ? (double)o.g1 : (double)NAN,
               io->has_gains ? (double)o.g2 : (double)NAN);
+}
+
+static void demod_step(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
+                       double origin, double late)
+{
+    demod_row((const block_io *)io_, (rlgd_demod *)method, fed, i, mode, origin, late, 0);
+}
+
+static void demod_step_same(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
+                            double origin, double late)
+{
+    demod_row((const block_io *)io_, (rlgd_demod *)method, fed, i, mode, origin, late, 1);
+}
+
+static void demod_step_fir(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
+                           double origin, double late)
+{
+    demod_row((const block_io *)io_, (rlgd_demod *)method, fed, i, mode, origin, late, 2);
 }
 
 void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
@@ -554,7 +576,7 @@ void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
                               double *zero_lag, double *fir, double *stripped, double *gains,
                               unsigned char *rejected)
 {
-    const int m_ = p->config.method;
+    const int m_ = p->config.method, same = rlgd_demod_same_outputs(p);
     block_io io = {0, 0, 0, 0, 0, 0, 0, 0};
     io.pickoff = pickoff;
     io.zero_lag = zero_lag;
@@ -566,6 +588,14 @@ void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
     /* the outputs that are the angle of sample k - D (the FIR; the FIR of the notched counts)
      * get the offset of sample k - D; the others (zero lag, or a period's moving average) O now */
     io.late_zl = m_ == RLGD_METHOD_FIR || (m_ == RLGD_METHOD_NOTCH && !p->config.zero_lag);
-    guarded_run(g, p, sizeof *p, &g->started, &g->predictor, z, gaps, n, rejected, demod_step,
-                &io);
+    /* one call per callback, each a constant: guarded_run specialised for it */
+    if (same == 2)
+        guarded_run(g, p, sizeof *p, &g->started, &g->predictor, z, gaps, n, rejected,
+                    demod_step_fir, &io);
+    else if (same)
+        guarded_run(g, p, sizeof *p, &g->started, &g->predictor, z, gaps, n, rejected,
+                    demod_step_same, &io);
+    else
+        guarded_run(g, p, sizeof *p, &g->started, &g->predictor, z, gaps, n, rejected,
+                    demod_step, &io);
 }
