@@ -320,6 +320,15 @@ static inline void update(rlgd_real *x, const rlgd_real *K, int n_padded, rlgd_r
     }
 }
 
+/* update()'s length for 10 or 12 states: in the float build 16 where the arrays hold it (the gains
+ * past n are 0), two whole AVX vectors of eight floats; 12 would leave four to scalar code, which
+ * cost more than the vector work (three vectors of four doubles in the double build). */
+#if defined(RLGD_USE_FLOAT) && RLGD_IQ_PADDED_STATES >= 16
+#define UPDATE_12 16
+#else
+#define UPDATE_12 12
+#endif
+
 /* The dither estimate of state x: the phasor's in-phase part plus the tones' (rlgd_iqkf_dither). */
 static inline rlgd_real dither_of(const rlgd_real *x, int nb, int nt)
 {
@@ -445,8 +454,8 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     }
     switch (nb == 4 ? nt : -1) {
     case 0: update(x, K, 8, e); d = dither_of(x, 4, 0); break;
-    case 1: update(x, K, 12, e); d = dither_of(x, 4, 1); break;
-    case 2: update(x, K, 12, e); d = dither_of(x, 4, 2); break;
+    case 1: update(x, K, UPDATE_12, e); d = dither_of(x, 4, 1); break;
+    case 2: update(x, K, UPDATE_12, e); d = dither_of(x, 4, 2); break;
     case 3: update(x, K, 16, e); d = dither_of(x, 4, 3); break;
     case 4: update(x, K, 16, e); d = dither_of(x, 4, 4); break;
     default: update(x, K, kf->n_padded, e); d = dither_of(x, nb, nt); break;

@@ -57,7 +57,11 @@ rlgd_real rlgd_moving_average_step(rlgd_moving_average *m, rlgd_count z)
         /* |sum_{j<n} (Z(k-j) - Z(k))| <= n^2/2 max|increment|: beyond 2^62 / (n+1)^2 it could wrap */
         const int64_t dz = rlgd_count_diff(z, back(m, 1));
         const uint64_t mag = dz < 0 ? (uint64_t)0 - (uint64_t)dz : (uint64_t)dz;
-        if (mag > ((uint64_t)1 << 62) / ((uint64_t)(n + 1) * (uint64_t)(n + 1))) m->wide = n + 2;
+        /* no 64-bit division per sample (tens of cycles): below 2^21 pulses the bound cannot be
+         * passed, as (n+1)^2 <= 2^40 (RLGD_MA_MAX_PERIOD < 2^20, rlgd_types.h) */
+        if (mag >= ((uint64_t)1 << 21) &&
+            mag > ((uint64_t)1 << 62) / ((uint64_t)(n + 1) * (uint64_t)(n + 1)))
+            m->wide = n + 2;
     }
     if (m->wide > 0) {
         rlgd_real acc = 0;
