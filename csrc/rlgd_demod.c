@@ -169,9 +169,10 @@ void rlgd_demod_reset(rlgd_demod *p)
     for (i = 0; i < 2 * RLGD_FIR_MAX_TAPS; ++i) p->dither_fir_hist[i] = 0;
 }
 
-int64_t rlgd_demod_recoveries(const rlgd_demod *p)
+/* The recovery count of method m's part (m a constant where inlined: one field read). */
+static inline int64_t recoveries_of(const rlgd_demod *p, int m)
 {
-    switch (p->config.method) {
+    switch (m) {
     case RLGD_METHOD_KALMAN: return p->part.kalman.recoveries;
     case RLGD_METHOD_LMS: return p->part.lms.recoveries;
     case RLGD_METHOD_RLS: return p->part.rls.recoveries;
@@ -180,6 +181,8 @@ int64_t rlgd_demod_recoveries(const rlgd_demod *p)
     default: return 0;
     }
 }
+
+int64_t rlgd_demod_recoveries(const rlgd_demod *p) { return recoveries_of(p, p->config.method); }
 
 void rlgd_demod_recovery_burst(const rlgd_demod *p, int64_t *first, int64_t *last)
 {
@@ -229,19 +232,38 @@ static rlgd_real fir_of_dither(rlgd_demod *p, rlgd_real d)
     return acc0 + acc1;
 }
 
-/* rlgd_demod_step's body, inlined into the block form's loop too (its outputs then stay in
- * registers instead of going through the output struct, and the per-method branches are
- * predicted per loop). */
 #if defined(__GNUC__) || defined(__clang__)
-__attribute__((always_inline))
+#define RLGD_INLINE static inline __attribute__((always_inline))
+#else
+#define RLGD_INLINE static inline
 #endif
-static inline void demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
-                              rlgd_demod_output *out)
+
+/* The gains of method m after a step, read from its part (KALMAN, LMS, RLS: w1, w2; NOTCH: c,
+ * rho; KALMAN_IQ: the phasor), 0 for the others. The block form reads them when it writes them,
+ * from the object: not kept in registers across the step's calls. */
+RLGD_INLINE void gains_of(const rlgd_demod *p, int m, rlgd_real *g1, rlgd_real *g2)
 {
-    const int m = p->config.method;
+    switch (m) {
+    case RLGD_METHOD_KALMAN: *g1 = p->part.kalman.x[0]; *g2 = p->part.kalman.x[1]; break;
+    case RLGD_METHOD_LMS: *g1 = p->part.lms.w[0]; *g2 = p->part.lms.w[1]; break;
+    case RLGD_METHOD_RLS: *g1 = p->part.rls.w[0]; *g2 = p->part.rls.w[1]; break;
+    case RLGD_METHOD_NOTCH: *g1 = p->part.notch.c; *g2 = p->part.notch.rho; break;
+    case RLGD_METHOD_KALMAN_IQ:
+        *g1 = p->part.iqkf.x[p->part.iqkf.config.body_order];
+        *g2 = p->part.iqkf.x[p->part.iqkf.config.body_order + 1];
+        break;
+    default: *g1 = *g2 = 0; break;
+    }
+}
+
+/* rlgd_demod_step's body but the gains (gains_of), for method m: inlined into the block form's
+ * loops too, one per method (m a constant there: no switch per sample, the outputs in registers
+ * instead of going through the output struct). */
+RLGD_INLINE void demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
+                            rlgd_demod_output *out, const int m)
+{
     const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;
     rlgd_real low = 0, centre = 0, ref = 0, d = 0, zl = 0;
-    out->g1 = out->g2 = 0;
 
     if (p->use_fir) {
         low = rlgd_fir_step(&p->fir, z); /* L(k) - Z(k-D) */
@@ -257,33 +279,23 @@ static inline void demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
         break;
     case RLGD_METHOD_KALMAN:
         d = rlgd_kalman_step(&p->part.kalman, ref, p->ref_prev, dz);
-        out->g1 = p->part.kalman.x[0];
-        out->g2 = p->part.kalman.x[1];
         break;
     case RLGD_METHOD_LMS:
         d = rlgd_lms_step(&p->part.lms, ref, dz);
-        out->g1 = p->part.lms.w[0];
-        out->g2 = p->part.lms.w[1];
         break;
     case RLGD_METHOD_RLS:
         d = rlgd_rls_step(&p->part.rls, ref, dz);
-        out->g1 = p->part.rls.w[0];
-        out->g2 = p->part.rls.w[1];
         break;
     case RLGD_METHOD_NOTCH:
         d = rlgd_notch_step(&p->part.notch, dz);
-        out->g1 = p->part.notch.c;
-        out->g2 = p->part.notch.rho;
         break;
     case RLGD_METHOD_KALMAN_IQ:
         zl = rlgd_iqkf_step(&p->part.iqkf, dz);
-        out->g1 = p->part.iqkf.x[p->part.iqkf.config.body_order];
-        out->g2 = p->part.iqkf.x[p->part.iqkf.config.body_order + 1];
         break;
     default: break;
     }
     if (is_stripper(m) || m == RLGD_METHOD_KALMAN_IQ)
-        rlgd_recovery_log_step(&p->recovery_log, rlgd_demod_recoveries(p));
+        rlgd_recovery_log_step(&p->recovery_log, recoveries_of(p, m));
     if (is_stripper(m)) {
         if (p->use_delay_line) {
             const rlgd_real d_late = p->dither_hist[p->dpos]; /* d(k-D) */
@@ -313,33 +325,43 @@ static inline void demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
 RLGD_X86_CLONES /* rlgd_types.h */
 void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_output *out)
 {
-    demod_step(p, z, pickoff, out);
+    /* one switch, each case the step of a constant method */
+#define RLGD_STEP(M) (demod_step(p, z, pickoff, out, M), gains_of(p, M, &out->g1, &out->g2))
+    switch (p->config.method) {
+    case RLGD_METHOD_FIR: RLGD_STEP(RLGD_METHOD_FIR); break;
+    case RLGD_METHOD_INTEGER_PERIOD: RLGD_STEP(RLGD_METHOD_INTEGER_PERIOD); break;
+    case RLGD_METHOD_KALMAN: RLGD_STEP(RLGD_METHOD_KALMAN); break;
+    case RLGD_METHOD_LMS: RLGD_STEP(RLGD_METHOD_LMS); break;
+    case RLGD_METHOD_RLS: RLGD_STEP(RLGD_METHOD_RLS); break;
+    case RLGD_METHOD_NOTCH: RLGD_STEP(RLGD_METHOD_NOTCH); break;
+    case RLGD_METHOD_KALMAN_IQ: RLGD_STEP(RLGD_METHOD_KALMAN_IQ); break;
+    default: break; /* init refuses any other */
+    }
+#undef RLGD_STEP
 }
 
-/* rlgd_demod_process's loop; `same` (a constant: one loop per value) is rlgd_demod_same_outputs,
- * the outputs that are one value converted and offset once. */
-#if defined(__GNUC__) || defined(__clang__)
-__attribute__((always_inline))
-#endif
-static inline void demod_block(rlgd_demod *p, const rlgd_count *z, const double *pickoff,
-                               int64_t n, double *zero_lag, double *fir, double *stripped,
-                               double *gains, const int same)
+/* rlgd_demod_process's loop for method m; `same` is rlgd_demod_same_outputs, the outputs that are
+ * one value converted and offset once (both constants: one loop per case). */
+RLGD_INLINE void demod_block(rlgd_demod *p, const rlgd_count *z, const double *pickoff, int64_t n,
+                             double *zero_lag, double *fir, double *stripped, double *gains,
+                             const int m, const int same)
 {
-    const int m = p->config.method;
     const int has_gains = is_stripper(m) || m == RLGD_METHOD_KALMAN_IQ;
     rlgd_demod_output o;
     int64_t i;
     for (i = 0; i < n; ++i) {
         const double origin = (double)z[i];
         double zl;
-        demod_step(p, z[i], pickoff ? (rlgd_real)pickoff[i] : 0, &o);
+        demod_step(p, z[i], pickoff ? (rlgd_real)pickoff[i] : 0, &o, m);
         zl = origin + (double)o.zero_lag;
         if (zero_lag) zero_lag[i] = zl;
         if (fir) fir[i] = same == 2 ? zl : p->use_fir ? origin + (double)o.fir : (double)NAN;
         if (stripped) stripped[i] = same ? zl : origin + (double)o.stripped;
         if (gains) {
-            gains[2 * i] = has_gains ? (double)o.g1 : (double)NAN;
-            gains[2 * i + 1] = has_gains ? (double)o.g2 : (double)NAN;
+            rlgd_real g1, g2;
+            gains_of(p, m, &g1, &g2);
+            gains[2 * i] = has_gains ? (double)g1 : (double)NAN;
+            gains[2 * i + 1] = has_gains ? (double)g2 : (double)NAN;
         }
     }
 }
@@ -348,18 +370,37 @@ RLGD_X86_CLONES /* rlgd_types.h */
 void rlgd_demod_process(rlgd_demod *p, const rlgd_count *z, const double *pickoff, int64_t n,
                         double *zero_lag, double *fir, double *stripped, double *gains)
 {
+    const int same = rlgd_demod_same_outputs(p);
     int64_t i;
-    if (p->config.method == RLGD_METHOD_KALMAN_IQ && !p->use_fir) {
-        /* The estimator alone: rlgd_demod_step's numbers without its switch per sample. */
-        rlgd_iqkf_process_counts(&p->part.iqkf, z, n, &p->last, &p->started, zero_lag, stripped,
-                                 gains);
-        if (fir)
-            for (i = 0; i < n; ++i) fir[i] = (double)NAN;
-        return;
+#define RLGD_BLOCK(M, SAME) demod_block(p, z, pickoff, n, zero_lag, fir, stripped, gains, M, SAME)
+    switch (p->config.method) {
+    case RLGD_METHOD_FIR: RLGD_BLOCK(RLGD_METHOD_FIR, 2); break;
+    case RLGD_METHOD_INTEGER_PERIOD: RLGD_BLOCK(RLGD_METHOD_INTEGER_PERIOD, 1); break;
+    case RLGD_METHOD_KALMAN:
+        if (same) RLGD_BLOCK(RLGD_METHOD_KALMAN, 1);
+        else RLGD_BLOCK(RLGD_METHOD_KALMAN, 0);
+        break;
+    case RLGD_METHOD_LMS:
+        if (same) RLGD_BLOCK(RLGD_METHOD_LMS, 1);
+        else RLGD_BLOCK(RLGD_METHOD_LMS, 0);
+        break;
+    case RLGD_METHOD_RLS:
+        if (same) RLGD_BLOCK(RLGD_METHOD_RLS, 1);
+        else RLGD_BLOCK(RLGD_METHOD_RLS, 0);
+        break;
+    case RLGD_METHOD_NOTCH: RLGD_BLOCK(RLGD_METHOD_NOTCH, 0); break;
+    case RLGD_METHOD_KALMAN_IQ:
+        if (!p->use_fir) {
+            /* The estimator alone: rlgd_demod_step's numbers without its switch per sample. */
+            rlgd_iqkf_process_counts(&p->part.iqkf, z, n, &p->last, &p->started, zero_lag,
+                                     stripped, gains);
+            if (fir)
+                for (i = 0; i < n; ++i) fir[i] = (double)NAN;
+        } else {
+            RLGD_BLOCK(RLGD_METHOD_KALMAN_IQ, 0);
+        }
+        break;
+    default: break;
     }
-    switch (rlgd_demod_same_outputs(p)) {
-    case 2: demod_block(p, z, pickoff, n, zero_lag, fir, stripped, gains, 2); break;
-    case 1: demod_block(p, z, pickoff, n, zero_lag, fir, stripped, gains, 1); break;
-    default: demod_block(p, z, pickoff, n, zero_lag, fir, stripped, gains, 0); break;
-    }
+#undef RLGD_BLOCK
 }
