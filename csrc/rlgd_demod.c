@@ -256,14 +256,15 @@ RLGD_INLINE void gains_of(const rlgd_demod *p, int m, rlgd_real *g1, rlgd_real *
     }
 }
 
-/* rlgd_demod_step's body but the gains (gains_of), for method m: inlined into the block form's
- * loops too, one per method (m a constant there: no switch per sample, the outputs in registers
- * instead of going through the output struct). */
+/* rlgd_demod_step's body for method m, inlined into the block form's loops too, one per method (m a
+ * constant there: no switch per sample, the outputs in registers instead of going through the
+ * output struct, and the gains read by the loop when it writes them: with_gains 0). */
 RLGD_INLINE void demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
-                            rlgd_demod_output *out, const int m)
+                            rlgd_demod_output *out, const int m, const int with_gains)
 {
     const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;
     rlgd_real low = 0, centre = 0, ref = 0, d = 0, zl = 0;
+    if (with_gains) out->g1 = out->g2 = 0;
 
     if (p->use_fir) {
         low = rlgd_fir_step(&p->fir, z); /* L(k) - Z(k-D) */
@@ -279,18 +280,23 @@ RLGD_INLINE void demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
         break;
     case RLGD_METHOD_KALMAN:
         d = rlgd_kalman_step(&p->part.kalman, ref, p->ref_prev, dz);
+        if (with_gains) gains_of(p, RLGD_METHOD_KALMAN, &out->g1, &out->g2);
         break;
     case RLGD_METHOD_LMS:
         d = rlgd_lms_step(&p->part.lms, ref, dz);
+        if (with_gains) gains_of(p, RLGD_METHOD_LMS, &out->g1, &out->g2);
         break;
     case RLGD_METHOD_RLS:
         d = rlgd_rls_step(&p->part.rls, ref, dz);
+        if (with_gains) gains_of(p, RLGD_METHOD_RLS, &out->g1, &out->g2);
         break;
     case RLGD_METHOD_NOTCH:
         d = rlgd_notch_step(&p->part.notch, dz);
+        if (with_gains) gains_of(p, RLGD_METHOD_NOTCH, &out->g1, &out->g2);
         break;
     case RLGD_METHOD_KALMAN_IQ:
         zl = rlgd_iqkf_step(&p->part.iqkf, dz);
+        if (with_gains) gains_of(p, RLGD_METHOD_KALMAN_IQ, &out->g1, &out->g2);
         break;
     default: break;
     }
@@ -325,19 +331,7 @@ RLGD_INLINE void demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
 RLGD_X86_CLONES /* rlgd_types.h */
 void rlgd_demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff, rlgd_demod_output *out)
 {
-    /* one switch, each case the step of a constant method */
-#define RLGD_STEP(M) (demod_step(p, z, pickoff, out, M), gains_of(p, M, &out->g1, &out->g2))
-    switch (p->config.method) {
-    case RLGD_METHOD_FIR: RLGD_STEP(RLGD_METHOD_FIR); break;
-    case RLGD_METHOD_INTEGER_PERIOD: RLGD_STEP(RLGD_METHOD_INTEGER_PERIOD); break;
-    case RLGD_METHOD_KALMAN: RLGD_STEP(RLGD_METHOD_KALMAN); break;
-    case RLGD_METHOD_LMS: RLGD_STEP(RLGD_METHOD_LMS); break;
-    case RLGD_METHOD_RLS: RLGD_STEP(RLGD_METHOD_RLS); break;
-    case RLGD_METHOD_NOTCH: RLGD_STEP(RLGD_METHOD_NOTCH); break;
-    case RLGD_METHOD_KALMAN_IQ: RLGD_STEP(RLGD_METHOD_KALMAN_IQ); break;
-    default: break; /* init refuses any other */
-    }
-#undef RLGD_STEP
+    demod_step(p, z, pickoff, out, p->config.method, 1);
 }
 
 /* rlgd_demod_process's loop for method m; `same` is rlgd_demod_same_outputs, the outputs that are
@@ -352,7 +346,7 @@ RLGD_INLINE void demod_block(rlgd_demod *p, const rlgd_count *z, const double *p
     for (i = 0; i < n; ++i) {
         const double origin = (double)z[i];
         double zl;
-        demod_step(p, z[i], pickoff ? (rlgd_real)pickoff[i] : 0, &o, m);
+        demod_step(p, z[i], pickoff ? (rlgd_real)pickoff[i] : 0, &o, m, 0);
         zl = origin + (double)o.zero_lag;
         if (zero_lag) zero_lag[i] = zl;
         if (fir) fir[i] = same == 2 ? zl : p->use_fir ? origin + (double)o.fir : (double)NAN;
