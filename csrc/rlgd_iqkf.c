@@ -320,10 +320,11 @@ static inline void update(rlgd_real *x, const rlgd_real *K, int n_padded, rlgd_r
     }
 }
 
-/* update()'s length for 10 or 12 states: in the float build 16 where the arrays hold it (the gains
- * past n are 0), two whole AVX vectors of eight floats; 12 would leave four to scalar code, which
- * cost more than the vector work (three vectors of four doubles in the double build). */
-#if defined(RLGD_USE_FLOAT) && RLGD_IQ_PADDED_STATES >= 16
+/* update()'s length for 10 or 12 states: in the float build with AVX2 clones (rlgd_types.h) 16
+ * where the arrays hold it (the gains past n are 0), two whole vectors of eight floats; 12 would
+ * leave four to scalar code, which cost more than the vector work (three vectors of four doubles in
+ * the double build). Without SIMD (a Cortex-M4F) 16 would only add four multiply-adds. */
+#if defined(RLGD_USE_FLOAT) && defined(RLGD_HAS_X86_CLONES) && RLGD_IQ_PADDED_STATES >= 16
 #define UPDATE_12 16
 #else
 #define UPDATE_12 12

@@ -165,6 +165,7 @@ typedef char rlgd_capacities_fit_the_build_key
 #if defined(__x86_64__) && defined(__ELF__) && !defined(RLGD_NO_MULTIVERSION) &&                 \
     defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 6
 #define RLGD_X86_CLONES __attribute__((target_clones("avx2", "default")))
+#define RLGD_HAS_X86_CLONES 1 /* loops may be sized for AVX2's eight floats */
 #else
 #define RLGD_X86_CLONES
 #endif
