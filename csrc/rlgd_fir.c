@@ -86,23 +86,38 @@ rlgd_real rlgd_fir_step(rlgd_fir *fir, rlgd_count x)
         const rlgd_real *r = &fir->rhist[n - 1 - fir->pos]; /* r[j] = w[N-1-j] */
         const int d = fir->delay;
         rlgd_real acc4 = 0, acc5 = 0, acc6 = 0, acc7 = 0;
-        /* j = 0 on its own: r[0] is the sample just stored, and a vector load of r[0..7] would
-         * wait for that store to reach the cache (a narrow store read back by a wider load is not
-         * forwarded: about 10 ns a step, a third of the FIR's time); here r[0] is v, in a
-         * register. The loop then takes j = 1 .. d, eight at a time (one AVX vector of floats,
-         * two of doubles): the j = d term is the centre's, w[d] + r[d] - 2c = 0 exactly, so it
-         * adds nothing, and it makes the 81 taps' 40 pairs five whole groups, none left over. */
+        /* pairs J .. J+7, one to each accumulator; R0 stands for r[J] */
+#define RLGD_FOLD8(J, R0)                                                                          \
+    do {                                                                                           \
+        acc0 += fir->taps[J] * (w[J] + (R0) - c2);                                                 \
+        acc1 += fir->taps[(J) + 1] * (w[(J) + 1] + r[(J) + 1] - c2);                               \
+        acc2 += fir->taps[(J) + 2] * (w[(J) + 2] + r[(J) + 2] - c2);                               \
+        acc3 += fir->taps[(J) + 3] * (w[(J) + 3] + r[(J) + 3] - c2);                               \
+        acc4 += fir->taps[(J) + 4] * (w[(J) + 4] + r[(J) + 4] - c2);                               \
+        acc5 += fir->taps[(J) + 5] * (w[(J) + 5] + r[(J) + 5] - c2);                               \
+        acc6 += fir->taps[(J) + 6] * (w[(J) + 6] + r[(J) + 6] - c2);                               \
+        acc7 += fir->taps[(J) + 7] * (w[(J) + 7] + r[(J) + 7] - c2);                               \
+    } while (0)
+        /* r[0] is the sample just stored, v: taken from the register, not read back (a vector
+         * load of r[0..7] would wait for that store to reach the cache: a narrow store read back
+         * by a wider load is not forwarded, about 10 ns a step, a third of the FIR's time). */
+#ifdef RLGD_HAS_X86_CLONES
+        /* With vectors (rlgd_types.h): j = 0 alone, then j = 1 .. d eight at a time, one AVX
+         * vector of floats or two of doubles: the j = d term is the centre's,
+         * w[d] + r[d] - 2c = 0 exactly, so it adds nothing, and it makes the 81 taps' 40 pairs
+         * five whole groups, none left over to scalar code. */
         acc0 = fir->taps[0] * (w[0] + v - c2);
-        for (j = 1; j + 7 <= d; j += 8) {
-            acc0 += fir->taps[j] * (w[j] + r[j] - c2);
-            acc1 += fir->taps[j + 1] * (w[j + 1] + r[j + 1] - c2);
-            acc2 += fir->taps[j + 2] * (w[j + 2] + r[j + 2] - c2);
-            acc3 += fir->taps[j + 3] * (w[j + 3] + r[j + 3] - c2);
-            acc4 += fir->taps[j + 4] * (w[j + 4] + r[j + 4] - c2);
-            acc5 += fir->taps[j + 5] * (w[j + 5] + r[j + 5] - c2);
-            acc6 += fir->taps[j + 6] * (w[j + 6] + r[j + 6] - c2);
-            acc7 += fir->taps[j + 7] * (w[j + 7] + r[j + 7] - c2);
+        for (j = 1; j + 7 <= d; j += 8) RLGD_FOLD8(j, r[j]);
+#else
+        /* Scalar (a Cortex-M4F): the pairs 0 .. d-1, the first eight on their own */
+        j = 0;
+        if (d >= 8) {
+            RLGD_FOLD8(0, v);
+            j = 8;
         }
+        for (; j + 7 < d; j += 8) RLGD_FOLD8(j, r[j]);
+#endif
+#undef RLGD_FOLD8
         for (; j < d; ++j) acc0 += fir->taps[j] * (w[j] + r[j] - c2);
         fir->pos = (fir->pos + 1 == n) ? 0 : fir->pos + 1;
         return ((acc0 + acc1) + (acc2 + acc3)) + ((acc4 + acc5) + (acc6 + acc7));
