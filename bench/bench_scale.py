@@ -45,7 +45,7 @@ import numpy as np  # noqa: E402
 import rlgdemod  # noqa: E402
 import rlgdemod.dask as rdask  # noqa: E402
 from rlgdemod.cli import main as cli_main  # noqa: E402
-from rlgdemod.cli.cluster import warm_up  # noqa: E402
+from rlgdemod.cli.cluster import LOCAL_CLUSTER_CONFIG, warm_up  # noqa: E402
 from rlgdemod.parallel.blocks import write_rows  # noqa: E402
 
 FS = 4000.0
@@ -68,7 +68,7 @@ def cluster(n: int):
     import dask
 
     t = time.perf_counter()
-    with dask.config.set({"distributed.worker.profile.enabled": False}):  # as rlgdemod's own
+    with dask.config.set(LOCAL_CLUSTER_CONFIG):  # as rlgdemod's own: allocator, no profiler
         c = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                          dashboard_address=":0", silence_logs=logging.ERROR)
     client = Client(c)

@@ -31,7 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_scale import FS  # noqa: E402
 
 import rlgdemod.dask as rdask  # noqa: E402
-from rlgdemod.cli.cluster import warm_up  # noqa: E402
+from rlgdemod.cli.cluster import LOCAL_CLUSTER_CONFIG, warm_up  # noqa: E402
 
 GIVEN = {"dither_hz": 343.0, "iq_q_body": 1e-3, "iq_q_phasor": 0.02, "iq_q_envelope": 3e-4}
 
@@ -65,6 +65,7 @@ def _save_record(path: Path, seconds: float, block: int = 1 << 22) -> None:
 
 
 def main() -> None:
+    import dask
     from distributed import Client, LocalCluster
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -83,8 +84,9 @@ def main() -> None:
             maker.start()
             maker.join()
             n = np.load(path, mmap_mode="r").shape[0]
-            with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
-                              dashboard_address=":0", silence_logs=logging.ERROR) as c, \
+            with dask.config.set(LOCAL_CLUSTER_CONFIG), \
+                    LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                 dashboard_address=":0", silence_logs=logging.ERROR) as c, \
                     Client(c) as client:
                 client.run(warm_up)
                 (warm_now, _), = client.run(_memory).values()

@@ -70,6 +70,25 @@ def warm_up() -> float:
     return time.perf_counter() - t
 
 
+#: glibc's allocator in the workers of the clusters rlgdemod starts (docs/scaling.md). Dask sets
+#: ``MALLOC_TRIM_THRESHOLD_=65536`` (memory back to the kernel at every free), which also fixes the
+#: mmap threshold at 128 kB: every array a task makes (a 60 s record's are 2 MB) is a fresh mapping,
+#: faulted in page by page and unmapped at its free, ~3 times the page faults of one process and a
+#: quarter of a task's CPU in the kernel, more with two workers faulting at once. Arrays up to
+#: 32 MB (glibc's largest mmap threshold) come from the heap instead, and up to 64 MB of free heap
+#: is kept for the next task: a worker's peak is still its largest task's, not more.
+WORKER_MALLOC_ENVIRON = {"MALLOC_MMAP_THRESHOLD_": str(32 << 20),
+                         "MALLOC_TRIM_THRESHOLD_": str(64 << 20)}
+
+#: ``dask.config`` of the local clusters rlgdemod starts: the allocator above (a variable already
+#: in this process's environment wins, as Dask's own rule has it), and no statistical profiler in
+#: the workers (a thread sampling every 10 ms, for a dashboard page nobody reads here: ~1 % of a
+#: core per worker, measured).
+LOCAL_CLUSTER_CONFIG = {"distributed.worker.profile.enabled": False,
+                        **{f"distributed.nanny.pre-spawn-environ.{k}": v
+                           for k, v in WORKER_MALLOC_ENVIRON.items()}}
+
+
 @contextlib.contextmanager
 def dask_client(workers: int | None, scheduler: str | None):
     """A ``distributed.Client``: of ``scheduler``, else of a new LocalCluster of ``workers``
@@ -90,9 +109,7 @@ def dask_client(workers: int | None, scheduler: str | None):
             yield client
         return
     n = workers or os.cpu_count() or 1
-    # the workers' statistical profiler (a thread sampling every 10 ms, for a dashboard page
-    # nobody reads here) costs ~1 % of a core per worker, measured (docs/scaling.md)
-    with dask.config.set({"distributed.worker.profile.enabled": False}), \
+    with dask.config.set(LOCAL_CLUSTER_CONFIG), \
             LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                          dashboard_address=":0", silence_logs=logging.ERROR) as cluster, \
             Client(cluster) as client:
