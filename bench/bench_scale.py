@@ -21,6 +21,9 @@ clock: the clusters start and their workers import what the tasks need (``rlgdem
 warm_up``, printed: once per worker process), and this process imports what its own part needs
 (the configuration's scipy, matplotlib for the summary's plots, and the parallel path once on a
 5 s record: dask.array's import), so that neither run of a pair pays a start the other does not.
+And just before each timed run, 1.5 GB is touched and freed (``prime_memory``, ``--prime-mb``):
+this VM's kernel gives memory free for more than ~2 s back to the host, and the run that
+allocates such pages (the page cache its outputs go into) pays a host fault for each.
 """
 
 from __future__ import annotations
@@ -58,6 +61,23 @@ def record(seconds: float, seed: int) -> np.ndarray:
     angle = 0.02 * k + np.cumsum(rng.standard_normal(n)) * 0.005
     dither = 500.0 * np.sin(2 * np.pi * 343.0 * k / FS + rng.uniform(0, 2 * np.pi))
     return np.floor(angle + dither + rng.uniform()).astype(np.int64)
+
+
+#: Memory touched and freed before each timed run (MB; --prime-mb): see :func:`prime_memory`.
+PRIME_MB = 1536
+
+
+def prime_memory(mb: int) -> None:
+    """Touch ``mb`` MB and free it, just before a timed run. This machine is a Firecracker VM whose
+    kernel reports free memory to the host (``page_reporting.page_reporting_order=11`` on its
+    command line): a page free for more than ~2 s is given back, and allocating it again costs a
+    host fault, 3 to 5 times the kernel's own cost (measured: 704 MB written into the page cache,
+    sys 0.5 to 0.9 s after 4 s free, 0.17 to 0.19 s right after other pages were freed). Without
+    this, whichever run of a pair comes first takes the pages the previous run just freed, and
+    the other pays the host; with it, both start from the same state: pages freed a moment ago."""
+    if mb > 0:
+        a = np.ones(mb << 20, dtype=np.uint8)  # written: every page faulted in
+        del a  # a mapping of its own (glibc: above the mmap threshold): back to the kernel now
 
 
 def cluster(n: int):
@@ -106,10 +126,11 @@ class CPU:
         return f"CPU {self.here + self.workers:.2f} s (here {self.here:.2f}, workers {self.workers:.2f})"
 
 
-def fleet(folder: Path, files: int, seconds: float, workers: int):
+def fleet(folder: Path, files: int, seconds: float, workers: int, prime_mb: int = PRIME_MB):
     c, client, start, warm = cluster(workers)
     try:
         out = folder / f"out{workers}"
+        prime_memory(prime_mb)
         with CPU(client) as cpu:
             t = time.perf_counter()
             rc = cli_main(["batch", str(folder / "fleet"), "--fs", "4000", "-o", str(out),
@@ -140,10 +161,12 @@ def task_overhead(client, n: int) -> tuple[float, float]:
     return batch, statistics.median(trips)
 
 
-def serial_long(path: Path, out: Path, segment: int, configure: int, **settings):
+def serial_long(path: Path, out: Path, segment: int, configure: int, prime_mb: int = PRIME_MB,
+                **settings):
     """The serial stream: one Demodulator, configured on the same first chunk, into the .npy
     files the parallel run writes (the four outputs, the counts and the guard's rejections),
     in order, with the tasks' plain writes (``write_rows``); its time and CPU seconds."""
+    prime_memory(prime_mb)
     cpu0 = _usage()[0]
     t = time.perf_counter()
     x = np.load(path, mmap_mode="r")
@@ -178,6 +201,8 @@ def main() -> None:
     ap.add_argument("--long-seconds", type=float, default=3600.0)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--tasks", type=int, default=500, help="no-op tasks for the overhead")
+    ap.add_argument("--prime-mb", type=int, default=PRIME_MB,
+                    help="MB touched and freed before each timed run (0: none; see prime_memory)")
     ap.add_argument("--segment-samples", type=int, default=None,
                     help="default: rlgdemod.dask's (2^20, or 12 overlaps when longer)")
     args = ap.parse_args()
@@ -195,8 +220,9 @@ def main() -> None:
             from matplotlib.figure import Figure  # noqa: F401  (the summary's plots)
         except ImportError:
             pass
-        t1, s1, w1, cpu1 = fleet(tmp, args.fleet_files, args.fleet_seconds, 1)
-        tn, sn, wn, cpun = fleet(tmp, args.fleet_files, args.fleet_seconds, args.workers)
+        t1, s1, w1, cpu1 = fleet(tmp, args.fleet_files, args.fleet_seconds, 1, args.prime_mb)
+        tn, sn, wn, cpun = fleet(tmp, args.fleet_files, args.fleet_seconds, args.workers,
+                                 args.prime_mb)
         samples = args.fleet_files * args.fleet_seconds * FS
         print(f"fleet, {args.fleet_files} records x {args.fleet_seconds:g} s (rlgdemod batch: demod "
               f"+ metrics per file, then the summary):")
@@ -230,7 +256,8 @@ def main() -> None:
                 # fresh output folders (removed after, off the clock): truncating the last
                 # run's files would free their pages inside the next run's timing
                 ser_dir, par_dir = tmp / f"serial{i}", tmp / f"par{i}"
-                ts, cpu_s = serial_long(path, ser_dir, seg, configure, **kw)
+                ts, cpu_s = serial_long(path, ser_dir, seg, configure, args.prime_mb, **kw)
+                prime_memory(args.prime_mb)
                 with CPU(client) as cpu:
                     t = time.perf_counter()
                     par = rdask.demodulate(rdask.from_npy(path, seg), fs=FS,

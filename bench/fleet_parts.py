@@ -129,6 +129,7 @@ def run_fleet(folder: Path, workers: int):
         _timed_here(name, here_log)
     try:
         client.run(_install)
+        bench_scale.prime_memory(bench_scale.PRIME_MB)  # both runs from the same memory state
         w0 = client.run(_collect)
         c0 = sum(os.times()[:2])
         t0 = time.time()

@@ -127,6 +127,7 @@ def main() -> None:
                                                     1 << 23, **kw)
                 ser = here.take()
                 ser["all"] = time.thread_time() - t0
+                bench_scale.prime_memory(bench_scale.PRIME_MB)  # as the serial stream's
                 w0 = client.run(_collect)
                 c0 = sum(os.times()[:2])
                 t = time.perf_counter()

@@ -155,6 +155,24 @@ def plan_segments(demod: Demodulator, head: np.ndarray, segment_samples: int | N
     return plan
 
 
+def balance_segments(plan: Plan, n: int, parallelism: int) -> Plan:
+    """The default segments (no ``segment_samples`` given) evened out for ``parallelism`` workers:
+    as many as the plan's length makes, rounded up to a multiple of ``parallelism`` where the
+    segments stay at least SEGMENT_OVERLAPS overlaps long, all of one length (on the tracker's
+    grid). A last segment shorter than the others, or one more segment than a multiple of the
+    workers, leaves workers idle while the last ones run (8 segments of a 1 h record on 2 workers
+    were 7 of 1.86 M samples and one of 1.36 M: 3.5 % longer than the even split)."""
+    if plan.rule == "serial" or n <= 0:
+        return plan
+    count = -(-n // plan.segment)
+    p = max(int(parallelism), 1)
+    even = -(-count // p) * p
+    if even != count and n / even < SEGMENT_OVERLAPS * plan.overlap:
+        even = count  # shorter segments would cost more than the idle worker
+    plan.segment = _align_up(-(-n // even), plan.block)
+    return plan
+
+
 def _plan(demod: Demodulator, head: np.ndarray, segment_samples: int) -> Plan:
     spec = demod
     block = _track_block(demod)

@@ -69,7 +69,7 @@ from rlgdemod.errors import InputError
 from rlgdemod.parallel.blocks import read, window, write_rows
 from rlgdemod.parallel.blocks import from_npy as _blocks_from_npy
 from rlgdemod.parallel.overlap import (DEFAULT_SEGMENT_SAMPLES, OUTPUT_FIELDS, Plan,
-                                       build_demodulator, plan_segments)
+                                       balance_segments, build_demodulator, plan_segments)
 from rlgdemod.parallel.overlap import (FORGET_PULSES, MEASURE_MARGIN,  # noqa: F401  (importable
                                        MEASURE_MAX_SAMPLES, SEGMENT_OVERLAPS)  # here, as before)
 from rlgdemod.result import DemodResult
@@ -258,6 +258,8 @@ def iter_segments(x, fs: float, method: str = DEFAULT_METHOD, *,
     plan = plan_segments(demod, head, segment_samples)
     del head
     runner = _Runner(client, scheduler, workers, retries)
+    if segment_samples is None:
+        plan = balance_segments(plan, n, runner.parallelism)
     notes = []
     n_seg = -(-n // plan.segment) if plan.rule != "serial" else 1
     if plan.rule == "serial":
@@ -417,7 +419,8 @@ def demodulate(x, fs: float, method: str = DEFAULT_METHOD, *, fir_combination: b
         returned memory-mapped, so that a record larger than memory never is in memory whole.
         Without it the result is gathered in memory.
     segment_samples : int, optional
-        Samples per task (default: 2^20, or 12 overlaps when that is longer).
+        Samples per task (default: 2^20, or 12 overlaps when that is longer, then evened out so
+        that every worker gets as many segments, all of one length).
     configure_samples : int
         Samples of the record's start that configuration reads (default 2^23, as the command line).
     client : distributed.Client, optional
