@@ -23,6 +23,7 @@ import os
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")  # before numpy: as in Dask's workers
 
+import resource  # noqa: E402
 import shutil  # noqa: E402
 import sys  # noqa: E402
 import tempfile  # noqa: E402
@@ -44,8 +45,14 @@ FS = bench_scale.FS
 GIVEN = {"dither_hz": 343.0, "iq_q_body": 1e-3, "iq_q_phasor": 0.02, "iq_q_envelope": 3e-4}
 
 
+def _thread_usage() -> tuple[float, float, int]:
+    r = resource.getrusage(resource.RUSAGE_THREAD)
+    return r.ru_utime, r.ru_stime, r.ru_minflt
+
+
 class Parts:
-    """Thread CPU seconds spent inside wrapped functions of this process, by name."""
+    """Thread CPU seconds spent inside wrapped functions of this process, by name; their sys
+    seconds and minor page faults under ``name + " sys"`` and ``name + " faults"``."""
 
     def __init__(self):
         self.seconds: dict[str, float] = {}
@@ -55,11 +62,15 @@ class Parts:
         orig = getattr(orig, "_unwrapped", orig)
 
         def timed(*a, **k):
-            t = time.thread_time()
+            u0 = _thread_usage()
             try:
                 return orig(*a, **k)
             finally:
-                self.seconds[label] = self.seconds.get(label, 0.0) + time.thread_time() - t
+                u1 = _thread_usage()
+                for key, v in ((label, u1[0] + u1[1] - u0[0] - u0[1]),
+                               (label + " sys", u1[1] - u0[1]),
+                               (label + " faults", u1[2] - u0[2])):
+                    self.seconds[key] = self.seconds.get(key, 0.0) + v
 
         timed._unwrapped = orig
         setattr(owner, name, timed)
@@ -88,8 +99,12 @@ def _collect() -> tuple[dict[str, float], float]:
     return segments._bench_parts.take(), sum(os.times()[:2])
 
 
-def _ns(seconds: float, samples: int) -> str:
-    return f"{seconds:6.3f} s ({1e9 * seconds / samples:5.1f} ns a sample)"
+def _ns(seconds: float, samples: int, parts: dict | None = None, label: str = "") -> str:
+    text = f"{seconds:6.3f} s ({1e9 * seconds / samples:5.1f} ns a sample)"
+    if parts is not None and label + " sys" in parts:
+        text += (f" [sys {parts[label + ' sys']:.3f} s, {parts[label + ' faults']:.0f} minor "
+                 f"faults]")
+    return text
 
 
 def main() -> None:
@@ -122,9 +137,10 @@ def main() -> None:
             for i, (label, kw) in enumerate((("configured from the record", {}),
                                              ("settings given", GIVEN))):
                 ser_dir, par_dir = tmp / f"serial{i}", tmp / f"par{i}"
+                bench_scale.prime_memory(bench_scale.PRIME_MB)  # off the clock
                 t0 = time.thread_time()
                 ts, cpu_s = bench_scale.serial_long(path, ser_dir, args.segment_samples or 1 << 20,
-                                                    1 << 23, **kw)
+                                                    1 << 23, 0, **kw)
                 ser = here.take()
                 ser["all"] = time.thread_time() - t0
                 bench_scale.prime_memory(bench_scale.PRIME_MB)  # as the serial stream's
@@ -152,8 +168,8 @@ def main() -> None:
                       f"{p['overlap_samples']}, {n_tasks} tasks of {p['segment_samples']}: "
                       f"{demodulated / 1e6:.2f} M samples demodulated):")
                 print(f"  serial stream: wall {ts:.2f} s, CPU {cpu_s:.2f} s")
-                print(f"    demodulation   {_ns(ser.get('demodulation', 0.0), n)}")
-                print(f"    writes         {_ns(ser.get('writes', 0.0), n)}")
+                print(f"    demodulation   {_ns(ser.get('demodulation', 0.0), n, ser, 'demodulation')}")
+                print(f"    writes         {_ns(ser.get('writes', 0.0), n, ser, 'writes')}")
                 rest = ser["all"] - ser.get("demodulation", 0.0) - ser.get("writes", 0.0)
                 print(f"    the rest       {_ns(rest, n)}  (configuration, reading)")
                 print(f"  {args.workers} workers: wall {tp:.2f} s, CPU {client_cpu + worker_cpu:.2f} s "
@@ -162,9 +178,9 @@ def main() -> None:
                       f"plan {cli.get('plan (the overlap)', 0.0):.3f} s (thread CPU); the rest of "
                       f"its CPU is Dask's client and the graph")
                 dem = tasks.get("demodulation", 0.0)
-                print(f"    tasks: demodulation {_ns(dem, n)}, "
+                print(f"    tasks: demodulation {_ns(dem, n, tasks, 'demodulation')}, "
                       f"{1e9 * dem / demodulated:.1f} ns a sample demodulated")
-                print(f"           writes       {_ns(tasks.get('writes', 0.0), n)}")
+                print(f"           writes       {_ns(tasks.get('writes', 0.0), n, tasks, 'writes')}")
                 print(f"           the rest     {_ns(tasks.get('task', 0.0) - dem - tasks.get('writes', 0.0), n)}"
                       f"  (reading the window, unwrapping, the demodulator's copy, the seams)")
                 print(f"    workers outside their tasks: {worker_cpu - tasks.get('task', 0.0):.3f} s "
