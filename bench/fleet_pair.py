@@ -71,7 +71,10 @@ def main() -> None:
     ap.add_argument("--files", type=int, default=8)
     ap.add_argument("--seconds", type=float, default=60.0)
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--prime-mb", type=int, default=bench_scale.PRIME_MB,
+                    help="MB touched and freed before each timed run (bench_scale.prime_memory)")
     args = ap.parse_args()
+    bench_scale.PRIME_MB = args.prime_mb
     with tempfile.TemporaryDirectory(prefix="rlgdemod-fleet-pair-") as tmp:
         files = []
         for i in range(args.files):

@@ -192,7 +192,10 @@ def main() -> None:
     ap.add_argument("--fleet-files", type=int, default=8)
     ap.add_argument("--fleet-seconds", type=float, default=60.0)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--prime-mb", type=int, default=bench_scale.PRIME_MB,
+                    help="MB touched and freed before each timed run (bench_scale.prime_memory)")
     args = ap.parse_args()
+    bench_scale.PRIME_MB = args.prime_mb
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at the start")
     with tempfile.TemporaryDirectory(prefix="rlgdemod-fleet-parts-") as tmp:
         tmp = Path(tmp)

@@ -112,7 +112,10 @@ def main() -> None:
     ap.add_argument("--long-seconds", type=float, default=3600.0)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--segment-samples", type=int, default=None)
+    ap.add_argument("--prime-mb", type=int, default=bench_scale.PRIME_MB,
+                    help="MB touched and freed before each timed run (bench_scale.prime_memory)")
     args = ap.parse_args()
+    bench_scale.PRIME_MB = args.prime_mb
     load0 = os.getloadavg()
     print(f"machine: {os.cpu_count()} cores, load average {load0[0]:.2f} at the start")
     here = Parts()

@@ -66,7 +66,7 @@ def test_bench_scale_prints_its_ratios():
     pytest.importorskip("distributed", reason="dask[distributed] is not installed: bench_scale.py "
                         "needs it")
     out = _run("bench_scale.py", "--fleet-files", "2", "--fleet-seconds", "3", "--long-seconds",
-               "12", "--tasks", "10", "--segment-samples", "16000")
+               "12", "--tasks", "10", "--segment-samples", "16000", "--prime-mb", "8")
     for row in ("1 worker:", "2 workers:", "serial stream:", "per-task overhead", "load average"):
         assert row in out, out
     assert out.count("ratio ") == 3, out
@@ -90,11 +90,29 @@ def test_bench_report_memory_prints_a_row_per_length():
 def test_scale_parts_prints_each_part():
     pytest.importorskip("distributed", reason="dask[distributed] is not installed: scale_parts.py "
                         "needs it")
-    out = _run("scale_parts.py", "--long-seconds", "12", "--segment-samples", "16000")
+    out = _run("scale_parts.py", "--long-seconds", "12", "--segment-samples", "16000",
+               "--prime-mb", "8")
     for row in ("serial stream:", "2 workers:", "tasks: demodulation", "writes", "outside their "
                 "tasks", "load average"):
         assert row in out, out
     assert out.count("ratio ") == 2, out
+
+
+def test_fleet_parts_prints_every_task_and_the_summary():
+    pytest.importorskip("distributed", reason="dask[distributed] is not installed: fleet_parts.py "
+                        "needs it")
+    out = _run("fleet_parts.py", "--fleet-files", "2", "--fleet-seconds", "5", "--prime-mb", "8")
+    assert out.count("   rec00") == 4, out  # 2 files, on 1 worker then on 2
+    for row in ("1 worker(s):", "2 worker(s):", "minor faults", "the summary: draw_figures",
+                "load average"):
+        assert row in out, out
+
+
+def test_fleet_pair_prints_one_against_two():
+    out = _run("fleet_pair.py", "--files", "2", "--seconds", "5", "--repeats", "1",
+               "--prime-mb", "8")
+    assert re.search(r"one process, 2 files: CPU [\d.]+ s .* two at once, 1 each: CPU [\d.]+ s .* "
+                     r"times the CPU", out), out
 
 
 def test_slip_table_prints_a_row_per_seed():
