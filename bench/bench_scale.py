@@ -118,12 +118,19 @@ class CPU:
 
     def __exit__(self, *exc):
         w1 = self.client.run(_usage)
-        self.workers = sum(w1[k][0] - self.w0[k][0] for k in w1 if k in self.w0)
+        per = [w1[k][0] - self.w0[k][0] for k in w1 if k in self.w0]
+        self.workers, self.busiest = sum(per), max(per)
         self.here = _usage()[0] - self.c0
         self.peak_rss_mb = max(v[1] for v in w1.values()) / 1024
 
     def __str__(self):
         return f"CPU {self.here + self.workers:.2f} s (here {self.here:.2f}, workers {self.workers:.2f})"
+
+    def alone(self) -> float:
+        """The run's seconds if every process had a core to itself: the busiest worker's CPU
+        plus all of this process's (as if none of it overlapped the workers). An estimate from
+        CPU seconds, for a shared machine, not a measurement."""
+        return self.busiest + self.here
 
 
 def fleet(folder: Path, files: int, seconds: float, workers: int, prime_mb: int = PRIME_MB):
@@ -230,7 +237,8 @@ def main() -> None:
               f"(cluster start {s1:.1f} s + worker warm-up {w1:.1f} s, not counted)")
         print(f"  {args.workers} workers: {tn:8.2f} s  {samples / tn / 1e6:6.2f} M samples/s   "
               f"{cpun}   (cluster start {sn:.1f} s + worker warm-up {wn:.1f} s, not counted)")
-        print(f"  ratio {t1 / tn:.2f}x   (target >= 1.7x on 2 workers)")
+        print(f"  ratio {t1 / tn:.2f}x   (target >= 1.7x on 2 workers); from the CPU seconds, "
+              f"if every process had a core: {cpu1.alone() / cpun.alone():.2f}x (an estimate)")
 
         path = tmp / "long.npy"
         np.save(path, record(args.long_seconds, 12345))
@@ -287,7 +295,10 @@ def main() -> None:
             print(f"    {args.workers} workers:     {tp:8.2f} s  {n / tp / 1e6:6.2f} M samples/s   "
                   f"{cpu}   ({p['rule']} overlap {p['overlap_samples']} samples, segments of "
                   f"{p['segment_samples']}: {tasks} tasks)")
-            print(f"    ratio {ts / tp:.2f}x   (target >= 1.6x on 2 workers); largest difference "
+            print(f"    ratio {ts / tp:.2f}x   (target >= 1.6x on 2 workers); from the CPU "
+                  f"seconds, if every process had a core: {cpu_s / cpu.alone():.2f}x (an "
+                  f"estimate)")
+            print(f"    largest difference "
                   f"from the serial stream {worst:.2g} pulses (one ulp of its largest angle: "
                   f"{ulp:.2g}); workers' peak memory {cpu.peak_rss_mb:.0f} MB")
         if max(r[5]["segment_samples"] for r in rows) and rows:
