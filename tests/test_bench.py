@@ -115,6 +115,12 @@ def test_fleet_pair_prints_one_against_two():
                      r"times the CPU", out), out
 
 
+def test_page_cache_writes_prints_both_comparisons():
+    out = _run("page_cache_writes.py", "--mb", "48", "--rounds", "1", "--free-seconds", "0",
+               "--prime-mb", "8")
+    assert "free memory: after 0 s free, sys" in out and "two into different files" in out, out
+
+
 def test_slip_table_prints_a_row_per_seed():
     out = _run("slip_table.py", "--seeds", "1", "--slips", "3")
     rows = [line.split() for line in out.splitlines() if line.strip().startswith("1 ")]
