@@ -21,6 +21,9 @@ clock: the clusters start and their workers import what the tasks need (``rlgdem
 warm_up``, printed: once per worker process), and this process imports what its own part needs
 (the configuration's scipy, matplotlib for the summary's plots, and the parallel path once on a
 5 s record: dask.array's import), so that neither run of a pair pays a start the other does not.
+And just before each timed run, 1.5 GB is touched and freed (``prime_memory``, ``--prime-mb``):
+this VM's kernel gives memory free for more than ~2 s back to the host, and the run that
+allocates such pages (the page cache its outputs go into) pays a host fault for each.
 """
 
 from __future__ import annotations
@@ -45,7 +48,7 @@ import numpy as np  # noqa: E402
 import rlgdemod  # noqa: E402
 import rlgdemod.dask as rdask  # noqa: E402
 from rlgdemod.cli import main as cli_main  # noqa: E402
-from rlgdemod.cli.cluster import warm_up  # noqa: E402
+from rlgdemod.cli.cluster import LOCAL_CLUSTER_CONFIG, warm_up  # noqa: E402
 from rlgdemod.parallel.blocks import write_rows  # noqa: E402
 
 FS = 4000.0
@@ -60,6 +63,23 @@ def record(seconds: float, seed: int) -> np.ndarray:
     return np.floor(angle + dither + rng.uniform()).astype(np.int64)
 
 
+#: Memory touched and freed before each timed run (MB; --prime-mb): see :func:`prime_memory`.
+PRIME_MB = 1536
+
+
+def prime_memory(mb: int) -> None:
+    """Touch ``mb`` MB and free it, just before a timed run. This machine is a Firecracker VM whose
+    kernel reports free memory to the host (``page_reporting.page_reporting_order=11`` on its
+    command line): a page free for more than ~2 s is given back, and allocating it again costs a
+    host fault, 3 to 5 times the kernel's own cost (measured: 704 MB written into the page cache,
+    sys 0.5 to 0.9 s after 4 s free, 0.17 to 0.19 s right after other pages were freed). Without
+    this, whichever run of a pair comes first takes the pages the previous run just freed, and
+    the other pays the host; with it, both start from the same state: pages freed a moment ago."""
+    if mb > 0:
+        a = np.ones(mb << 20, dtype=np.uint8)  # written: every page faulted in
+        del a  # a mapping of its own (glibc: above the mmap threshold): back to the kernel now
+
+
 def cluster(n: int):
     """A LocalCluster of n single-threaded workers, warmed up; its start and the workers'
     warm-up (seconds, the largest of them)."""
@@ -68,7 +88,7 @@ def cluster(n: int):
     import dask
 
     t = time.perf_counter()
-    with dask.config.set({"distributed.worker.profile.enabled": False}):  # as rlgdemod's own
+    with dask.config.set(LOCAL_CLUSTER_CONFIG):  # as rlgdemod's own: allocator, no profiler
         c = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                          dashboard_address=":0", silence_logs=logging.ERROR)
     client = Client(c)
@@ -98,18 +118,26 @@ class CPU:
 
     def __exit__(self, *exc):
         w1 = self.client.run(_usage)
-        self.workers = sum(w1[k][0] - self.w0[k][0] for k in w1 if k in self.w0)
+        per = [w1[k][0] - self.w0[k][0] for k in w1 if k in self.w0]
+        self.workers, self.busiest = sum(per), max(per)
         self.here = _usage()[0] - self.c0
         self.peak_rss_mb = max(v[1] for v in w1.values()) / 1024
 
     def __str__(self):
         return f"CPU {self.here + self.workers:.2f} s (here {self.here:.2f}, workers {self.workers:.2f})"
 
+    def alone(self) -> float:
+        """The run's seconds if every process had a core to itself: the busiest worker's CPU
+        plus all of this process's (as if none of it overlapped the workers). An estimate from
+        CPU seconds, for a shared machine, not a measurement."""
+        return self.busiest + self.here
 
-def fleet(folder: Path, files: int, seconds: float, workers: int):
+
+def fleet(folder: Path, files: int, seconds: float, workers: int, prime_mb: int = PRIME_MB):
     c, client, start, warm = cluster(workers)
     try:
         out = folder / f"out{workers}"
+        prime_memory(prime_mb)
         with CPU(client) as cpu:
             t = time.perf_counter()
             rc = cli_main(["batch", str(folder / "fleet"), "--fs", "4000", "-o", str(out),
@@ -140,10 +168,12 @@ def task_overhead(client, n: int) -> tuple[float, float]:
     return batch, statistics.median(trips)
 
 
-def serial_long(path: Path, out: Path, segment: int, configure: int, **settings):
+def serial_long(path: Path, out: Path, segment: int, configure: int, prime_mb: int = PRIME_MB,
+                **settings):
     """The serial stream: one Demodulator, configured on the same first chunk, into the .npy
     files the parallel run writes (the four outputs, the counts and the guard's rejections),
     in order, with the tasks' plain writes (``write_rows``); its time and CPU seconds."""
+    prime_memory(prime_mb)
     cpu0 = _usage()[0]
     t = time.perf_counter()
     x = np.load(path, mmap_mode="r")
@@ -178,6 +208,8 @@ def main() -> None:
     ap.add_argument("--long-seconds", type=float, default=3600.0)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--tasks", type=int, default=500, help="no-op tasks for the overhead")
+    ap.add_argument("--prime-mb", type=int, default=PRIME_MB,
+                    help="MB touched and freed before each timed run (0: none; see prime_memory)")
     ap.add_argument("--segment-samples", type=int, default=None,
                     help="default: rlgdemod.dask's (2^20, or 12 overlaps when longer)")
     args = ap.parse_args()
@@ -195,8 +227,9 @@ def main() -> None:
             from matplotlib.figure import Figure  # noqa: F401  (the summary's plots)
         except ImportError:
             pass
-        t1, s1, w1, cpu1 = fleet(tmp, args.fleet_files, args.fleet_seconds, 1)
-        tn, sn, wn, cpun = fleet(tmp, args.fleet_files, args.fleet_seconds, args.workers)
+        t1, s1, w1, cpu1 = fleet(tmp, args.fleet_files, args.fleet_seconds, 1, args.prime_mb)
+        tn, sn, wn, cpun = fleet(tmp, args.fleet_files, args.fleet_seconds, args.workers,
+                                 args.prime_mb)
         samples = args.fleet_files * args.fleet_seconds * FS
         print(f"fleet, {args.fleet_files} records x {args.fleet_seconds:g} s (rlgdemod batch: demod "
               f"+ metrics per file, then the summary):")
@@ -204,7 +237,8 @@ def main() -> None:
               f"(cluster start {s1:.1f} s + worker warm-up {w1:.1f} s, not counted)")
         print(f"  {args.workers} workers: {tn:8.2f} s  {samples / tn / 1e6:6.2f} M samples/s   "
               f"{cpun}   (cluster start {sn:.1f} s + worker warm-up {wn:.1f} s, not counted)")
-        print(f"  ratio {t1 / tn:.2f}x   (target >= 1.7x on 2 workers)")
+        print(f"  ratio {t1 / tn:.2f}x   (target >= 1.7x on 2 workers); from the CPU seconds, "
+              f"if every process had a core: {cpu1.alone() / cpun.alone():.2f}x (an estimate)")
 
         path = tmp / "long.npy"
         np.save(path, record(args.long_seconds, 12345))
@@ -230,7 +264,8 @@ def main() -> None:
                 # fresh output folders (removed after, off the clock): truncating the last
                 # run's files would free their pages inside the next run's timing
                 ser_dir, par_dir = tmp / f"serial{i}", tmp / f"par{i}"
-                ts, cpu_s = serial_long(path, ser_dir, seg, configure, **kw)
+                ts, cpu_s = serial_long(path, ser_dir, seg, configure, args.prime_mb, **kw)
+                prime_memory(args.prime_mb)
                 with CPU(client) as cpu:
                     t = time.perf_counter()
                     par = rdask.demodulate(rdask.from_npy(path, seg), fs=FS,
@@ -260,7 +295,10 @@ def main() -> None:
             print(f"    {args.workers} workers:     {tp:8.2f} s  {n / tp / 1e6:6.2f} M samples/s   "
                   f"{cpu}   ({p['rule']} overlap {p['overlap_samples']} samples, segments of "
                   f"{p['segment_samples']}: {tasks} tasks)")
-            print(f"    ratio {ts / tp:.2f}x   (target >= 1.6x on 2 workers); largest difference "
+            print(f"    ratio {ts / tp:.2f}x   (target >= 1.6x on 2 workers); from the CPU "
+                  f"seconds, if every process had a core: {cpu_s / cpu.alone():.2f}x (an "
+                  f"estimate)")
+            print(f"    largest difference "
                   f"from the serial stream {worst:.2g} pulses (one ulp of its largest angle: "
                   f"{ulp:.2g}); workers' peak memory {cpu.peak_rss_mb:.0f} MB")
         if max(r[5]["segment_samples"] for r in rows) and rows:
