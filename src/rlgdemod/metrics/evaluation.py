@@ -29,14 +29,18 @@ of the returned dict ends in its unit (``_pulses``, ``_arcsec``, ``_samples``, `
 from __future__ import annotations
 
 import math
+from functools import partial
 from typing import Any
 
 import numpy as np
 
 from rlgdemod.errors import InputError
-from rlgdemod.metrics.kernels import (Table, amplitude_spectrum, block_difference, every,
-                                      increment_error, is_blocks, lag_from_misfit, lag_misfit, oadev,
-                                      oadev_m_grid, spread_and_peak, too_short_for_lag)
+from rlgdemod.metrics.inputs import as_angles, per_axis, settings_dither_hz
+from rlgdemod.metrics.kernels import (block_difference, increment_error, lag_from_misfit,
+                                      lag_misfit, oadev, oadev_m_grid, spread_and_peak,
+                                      spreads_and_peaks, too_short_for_lag)
+from rlgdemod.metrics.passes import Passes
+from rlgdemod.metrics.spectra import amplitude_spectra
 
 __all__ = ["evaluate", "evaluate_with_curves", "default_settle_s", "MIN_EVAL_SAMPLES"]
 
@@ -96,87 +100,6 @@ def default_settle_s(fs: float, delay: int) -> float:
 
 
 # --------------------------------------------------------------------------------------------------
-# validation
-
-
-def _check_finite(name: str, a: np.ndarray) -> None:
-    """Raise InputError naming the first non-finite sample (and axis) of ``a``."""
-    bad = ~np.isfinite(a)
-    if not bad.any():
-        return
-    if a.ndim == 1:
-        i = int(np.flatnonzero(bad)[0])
-        raise InputError(f"{name} has a non-finite value ({a[i]}) at sample {i}")
-    rows = bad.reshape(a.shape[0], -1).any(axis=1)
-    i = int(np.flatnonzero(rows)[0])
-    j = int(np.flatnonzero(bad.reshape(a.shape[0], -1)[i])[0])
-    raise InputError(f"{name} has a non-finite value ({a.reshape(a.shape[0], -1)[i, j]}) "
-                     f"at sample {i}, axis {j}")
-
-
-def _check_finite_blocks(name: str, a) -> None:
-    """:func:`_check_finite` of a record read a block at a time (a column, or each column)."""
-    cols = a.columns if isinstance(a, Table) else [a]
-    for j, col in enumerate(cols):
-        for start, block in every(col):
-            bad = ~np.isfinite(block)
-            if bad.any():
-                i = int(np.flatnonzero(bad)[0])
-                where = f", axis {j}" if isinstance(a, Table) else ""
-                raise InputError(f"{name} has a non-finite value ({block[i]}) at sample "
-                                 f"{start + i}{where}")
-
-
-def _as_angles(name: str, a: Any, shape: tuple | None = None) -> np.ndarray:
-    if is_blocks(a):  # a record on disk: checked a block at a time, read by the kernels
-        if shape is not None and a.shape != shape:
-            raise InputError(f"{name} has shape {a.shape}, the output has shape {shape}")
-        _check_finite_blocks(name, a)
-        return a
-    try:
-        arr = np.asarray(a, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"{name} is not numeric: {exc}") from None
-    if arr.ndim not in (1, 2):
-        raise InputError(f"{name} must be 1-D (samples,) or 2-D (samples, axes), "
-                         f"got shape {arr.shape}")
-    if shape is not None and arr.shape != shape:
-        if arr.shape[0] != shape[0]:
-            raise InputError(f"{name} has {arr.shape[0]} samples, the output has {shape[0]}")
-        raise InputError(f"{name} has shape {arr.shape}, the output has shape {shape}")
-    _check_finite(name, arr)
-    return arr
-
-
-def _per_axis(value: Any, n_axes: int, name: str) -> list:
-    """Broadcast a scalar or a per-axis sequence to a list of ``n_axes`` values."""
-    if value is None or np.ndim(value) == 0:
-        return [value] * n_axes
-    values = list(value)
-    if len(values) != n_axes:
-        raise InputError(f"{name} has {len(values)} values for {n_axes} axes")
-    return values
-
-
-def _settings_dither_hz(settings: Any, axis: int) -> float | None:
-    if isinstance(settings, dict):
-        entry = settings
-    elif (isinstance(settings, (list, tuple)) and axis < len(settings)
-          and isinstance(settings[axis], dict)):
-        entry = settings[axis]
-    else:
-        return None
-    value = entry.get("dither_hz")
-    if value is None:
-        return None
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        return None
-    return value if math.isfinite(value) and value > 0 else None
-
-
-# --------------------------------------------------------------------------------------------------
 # the building blocks
 
 
@@ -187,8 +110,9 @@ def _f(x: float) -> float | None:
 
 
 def _err_stats(e, prefix: str, stat: str, pulse_arcsec: float) -> dict:
-    """``{prefix}_{stat}_pulses`` etc.: std or rms, and max abs, in pulses and arcsec."""
-    spread, peak = spread_and_peak(e, stat)
+    """``{prefix}_{stat}_pulses`` etc.: std or rms, and max abs, in pulses and arcsec (``e``: the
+    error, or its ``(spread, peak)`` from :func:`spreads_and_peaks`)."""
+    spread, peak = e if isinstance(e, tuple) else spread_and_peak(e, stat)
     return {
         f"{prefix}_{stat}_pulses": spread,
         f"{prefix}_{stat}_arcsec": spread * pulse_arcsec,
@@ -204,15 +128,17 @@ def _err_stats(e, prefix: str, stat: str, pulse_arcsec: float) -> dict:
 def _vs_fir(zl, fir, st, d, s0, fs, pa, notes) -> dict:
     n = zl.size
     stop = n - d
-    aligned = fir[s0 + d:n]
+    # the stripping and zero-lag errors in one pass (the aligned FIR read once)
+    stats = spreads_and_peaks({"strip_err": st[s0:stop], "zero_lag_err": zl[s0:stop]},
+                              fir[s0 + d:n], "std")
     out = {"n_samples": int(stop - s0)}
-    out.update(_err_stats(block_difference(st[s0:stop], aligned), "strip_err", "std", pa))
+    out.update(_err_stats(stats["strip_err"], "strip_err", "std", pa))
     out["increment_window_samples"] = int(d)
     out["increment_window_ms"] = 1000.0 * d / fs
     inc = increment_error(st, fir, d, s0)
     out["increment_n_samples"] = int(inc.size)
     out.update(_err_stats(inc, "increment_err", "std", pa))
-    out.update(_err_stats(block_difference(zl[s0:stop], aligned), "zero_lag_err", "std", pa))
+    out.update(_err_stats(stats["zero_lag_err"], "zero_lag_err", "std", pa))
     if d == 0:
         notes.append("FIR delay 0: the increment error is zero by construction")
     return out
@@ -222,9 +148,11 @@ def _vs_truth(zl, fir, st, truth, d, s0, fs, pa, max_lag, notes, curves=None) ->
     n = zl.size
     out: dict[str, Any] = {"n_samples": int(n - s0)}
     e_zl = block_difference(zl[s0:], truth[s0:])
-    out.update(_err_stats(e_zl, "zero_lag_err", "rms", pa))
-    out.update(_err_stats(block_difference(st[s0:], truth[s0:]), "stripped_err", "rms", pa))
-    out.update(_err_stats(block_difference(fir[s0:], truth[s0:]), "fir_err", "rms", pa))
+    # the three errors in one pass (the truth read once)
+    stats = spreads_and_peaks({"zero_lag_err": zl[s0:], "stripped_err": st[s0:],
+                               "fir_err": fir[s0:]}, truth[s0:], "rms")
+    for key, value in stats.items():
+        out.update(_err_stats(value, key, "rms", pa))
 
     w = min(int(round(DRIFT_WINDOW_S * fs)), e_zl.size // 2)
     drift = float(np.mean(e_zl[-w:]) - np.mean(e_zl[:w]))
@@ -260,10 +188,11 @@ def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes,
     else:
         ref, stop, reference = fir[s0 + d:n], n - d, "aligned_fir"
         outputs = {"zero_lag": zl, "stripped": st}
-    errs = {name: block_difference(x[s0:stop], ref) for name, x in outputs.items()}
-    raw = block_difference(counts[s0:stop], ref)
-    seg_len = min(raw.size, int(round(SPECTRUM_SEGMENT_S * fs)))
-    freqs, a_raw = amplitude_spectrum(raw, fs, seg_len)
+    seg_len = min(stop - s0, int(round(SPECTRUM_SEGMENT_S * fs)))
+    # every spectrum in one pass, the reference read once (the others kept if there is a band)
+    sources = {"raw": counts[s0:stop], **{name: x[s0:stop] for name, x in outputs.items()}}
+    freqs, spectra = amplitude_spectra(sources, ref, fs, seg_len)
+    a_raw = spectra["raw"]
     amplitudes = {"raw": a_raw}
     if curves is not None:
         curves["spectrum"] = {"reference": "truth" if truth is not None else "aligned FIR",
@@ -284,8 +213,8 @@ def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes,
     out["dither_peak_hz"] = float(freqs[i])
     out["raw_dither_amplitude_pulses"] = float(a_raw[i])
     out["raw_dither_amplitude_arcsec"] = float(a_raw[i]) * pa
-    for name, e in errs.items():
-        amplitudes[name] = amplitude_spectrum(e, fs, seg_len)[1]
+    for name in outputs:
+        amplitudes[name] = spectra[name]
         a = float(amplitudes[name][i])
         out[f"{name}_residual_amplitude_pulses"] = a
         out[f"{name}_residual_amplitude_arcsec"] = a * pa
@@ -297,21 +226,36 @@ def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes,
     return out
 
 
-def _allan(zl, fir, truth, s0, fs, pa, notes, curves=None) -> dict:
+def _error_stats(entry: dict) -> dict:
+    """``(std or rms, max abs)`` in pulses of the errors the figures show too ("vs_fir.strip_err",
+    "vs_truth.fir_err", ...): the metrics' own numbers, for the figures not to compute again."""
+    out = {}
+    for group, stat, keys in (("vs_fir", "std", ("strip_err", "increment_err", "zero_lag_err")),
+                              ("vs_truth", "rms", ("zero_lag_err", "stripped_err", "fir_err"))):
+        for key in keys if group in entry else ():
+            out[f"{group}.{key}"] = (entry[group][f"{key}_{stat}_pulses"],
+                                     entry[group][f"{key}_max_abs_pulses"])
+    return out
+
+
+def _allan_signals(zl, fir, truth, s0, fs) -> tuple[dict, np.ndarray, int]:
+    """The signals whose Allan deviation is reported (settled), their averaging factors and the
+    factor of the ARW's tau."""
     m1 = int(round(ARW_TAU_S * fs))
     signals = {"zero_lag": zl[s0:], "fir": fir[s0:]}
     if truth is not None:
         signals["zero_lag_err"] = block_difference(zl[s0:], truth[s0:])
-    n = signals["zero_lag"].size
-    ms = oadev_m_grid(n, m1)
+    return signals, oadev_m_grid(signals["zero_lag"].size, m1), m1
+
+
+def _allan(sigmas: dict, ms: np.ndarray, m1: int, n: int, fs, pa, notes, curves=None) -> dict:
+    """The ``allan`` group from each signal's Allan deviation on ``ms`` (``n`` settled
+    samples)."""
     out: dict[str, Any] = {"tau_s": (ms / fs).tolist()}
     have_arw = m1 in set(ms.tolist())
-    sigmas = {}
     if curves is not None:
         curves["allan"] = {"m": ms, "pulse_arcsec": pa, "oadev_deg_per_h": sigmas}
-    for name, x in signals.items():
-        _, sig = oadev(x, fs, pulse_arcsec=pa, m=ms)
-        sigmas[name] = sig
+    for name, sig in sigmas.items():
         out[f"{name}_oadev_deg_per_h"] = [float(v) for v in sig]
         if have_arw:
             s1 = float(sig[int(np.flatnonzero(ms == m1)[0])])
@@ -457,7 +401,8 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
     """:func:`evaluate`, and per axis the curves its numbers were read from.
 
     For the report, whose figures draw these curves: computed once, not again for the figures.
-    Each axis's dict holds ``settle`` and ``max_lag`` (samples) and, when computed: ``lag`` (with a
+    Each axis's dict holds ``settle`` and ``max_lag`` (samples), ``stats`` ("vs_fir.strip_err" and
+    the like -> the error's ``(std or rms, max abs)``, pulses) and, when computed: ``lag`` (with a
     truth: ``shifts`` and ``variance_pulses2``, name -> the misfit of :func:`lag_misfit`),
     ``spectrum`` (with counts: ``freq_hz``, ``seg_len``, ``reference`` and
     ``amplitude_pulses``, name -> the amplitude spectrum) and ``allan`` (``m``, ``pulse_arcsec``
@@ -466,12 +411,12 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
     for attr in ("zero_lag", "fir", "stripped", "delay"):
         if not hasattr(output, attr):
             raise InputError(f"output has no attribute '{attr}' (expected a DemodResult)")
-    zl = _as_angles("zero_lag", output.zero_lag)
+    zl = as_angles("zero_lag", output.zero_lag)
     shape = zl.shape
-    fir = _as_angles("fir", output.fir, shape)
-    st = _as_angles("stripped", output.stripped, shape)
-    tr = None if truth is None else _as_angles("truth", truth, shape)
-    ct = None if counts is None else _as_angles("counts", counts, shape)
+    fir = as_angles("fir", output.fir, shape)
+    st = as_angles("stripped", output.stripped, shape)
+    tr = None if truth is None else as_angles("truth", truth, shape)
+    ct = None if counts is None else as_angles("counts", counts, shape)
 
     own_fs = getattr(output, "fs", None)
     if fs is None:
@@ -515,39 +460,62 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
     two_d = zl.ndim == 2
     n_axes = shape[1] if two_d else 1
     settings = getattr(output, "settings", None)
-    given = _per_axis(dither_hz, n_axes, "dither_hz")
+    given = per_axis(dither_hz, n_axes, "dither_hz")
 
     def col(a, j):
         return None if a is None else (a[:, j] if two_d else a)
 
-    axes, curves = [], []
-    for j in range(n_axes):
-        notes: list[str] = []
-        axis_curves: dict[str, Any] = {"settle": s0, "max_lag": max_lag}
-        zj, fj, sj, tj, cj = col(zl, j), col(fir, j), col(st, j), col(tr, j), col(ct, j)
-        entry: dict[str, Any] = {"axis": j}
-        entry["vs_fir"] = _vs_fir(zj, fj, sj, delay, s0, fs, pa, notes)
-        if tj is not None:
-            entry["vs_truth"] = _vs_truth(zj, fj, sj, tj, delay, s0, fs, pa, max_lag, notes,
-                                          axis_curves)
-        else:
-            notes.append("no truth: vs_truth metrics omitted")
-        if cj is not None:
-            fd, source = given[j], "argument"
-            if fd is None:
-                fd, source = _settings_dither_hz(settings, j), "settings"
-            if fd is not None:
-                fd = float(fd)
-                if not (math.isfinite(fd) and fd > 0):
-                    raise InputError(f"dither_hz must be a positive number of Hz, got {fd}")
-            entry["dither"] = _dither(zj, fj, sj, cj, tj, delay, s0, fs, pa, fd, source, notes,
-                                      axis_curves)
-        else:
-            notes.append("no raw counts: residual dither omitted")
-        entry["allan"] = _allan(zj, fj, tj, s0, fs, pa, notes, axis_curves)
-        entry["notes"] = notes
-        axes.append(entry)
-        curves.append(axis_curves)
+    # the passes over the record on two threads (rlgdemod.metrics.passes): the same numbers
+    with Passes() as passes:
+        # every pass of every gyro submitted first (the longest first), then gathered in order
+        pending = []
+        for j in range(n_axes):
+            zj, fj, sj, tj, cj = col(zl, j), col(fir, j), col(st, j), col(tr, j), col(ct, j)
+            fd, source = None, None
+            if cj is not None:
+                fd, source = given[j], "argument"
+                if fd is None:
+                    fd, source = settings_dither_hz(settings, j), "settings"
+                if fd is not None:
+                    fd = float(fd)
+                    if not (math.isfinite(fd) and fd > 0):
+                        raise InputError(f"dither_hz must be a positive number of Hz, got {fd}")
+            # each pass its own notes and curves, joined in the groups' order when gathered
+            groups = ("vs_fir", "vs_truth", "dither")
+            part = {"notes": {g: [] for g in groups}, "curves": {g: {} for g in groups}}
+            notes, curves_j = part["notes"], part["curves"]
+            if cj is not None:
+                part["dither"] = passes.submit(_dither, zj, fj, sj, cj, tj, delay, s0, fs, pa, fd,
+                                               source, notes["dither"], curves_j["dither"])
+            if tj is not None:
+                part["vs_truth"] = passes.submit(_vs_truth, zj, fj, sj, tj, delay, s0, fs, pa,
+                                                 max_lag, notes["vs_truth"], curves_j["vs_truth"])
+            signals, ms, m1 = _allan_signals(zj, fj, tj, s0, fs)
+            allan = partial(oadev, fs=fs, pulse_arcsec=pa, m=ms)
+            part["allan"] = ({name: passes.submit(allan, x)
+                              for name, x in signals.items()}, ms, m1, signals["zero_lag"].size)
+            part["vs_fir"] = passes.submit(_vs_fir, zj, fj, sj, delay, s0, fs, pa,
+                                           notes["vs_fir"])
+            pending.append(part)
+        axes, curves = [], []
+        for j, part in enumerate(pending):
+            notes, entry = [], {"axis": j}
+            axis_curves: dict[str, Any] = {"settle": s0, "max_lag": max_lag}
+            for group, missing in (("vs_fir", ""), ("vs_truth", "no truth: vs_truth metrics "
+                                   "omitted"), ("dither", "no raw counts: residual dither omitted")):
+                if group in part:
+                    entry[group] = part[group].result()
+                    notes += part["notes"][group]
+                    axis_curves.update(part["curves"][group])
+                else:
+                    notes.append(missing)
+            futures, ms, m1, n_settled = part["allan"]
+            sigmas = {name: f.result()[1] for name, f in futures.items()}
+            entry["allan"] = _allan(sigmas, ms, m1, n_settled, fs, pa, notes, axis_curves)
+            axis_curves["stats"] = _error_stats(entry)
+            entry["notes"] = notes
+            axes.append(entry)
+            curves.append(axis_curves)
 
     metrics = {
         "method": str(getattr(output, "method", "unknown")),

@@ -1,5 +1,5 @@
-"""The numerical kernels of the metrics: block-wise error statistics, the lag search, the amplitude
-spectrum and the overlapping Allan deviation.
+"""The numerical kernels of the metrics: block-wise error statistics, the lag search and the
+overlapping Allan deviation (the amplitude spectrum: :mod:`rlgdemod.metrics.spectra`).
 
 :mod:`rlgdemod.metrics.evaluation` assembles the figures of merit from them, and
 :mod:`rlgdemod.viz.figure_data` draws its figures from the same kernels, so a figure and its table
@@ -16,8 +16,10 @@ import numpy as np
 from rlgdemod.errors import InputError
 
 __all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "Table", "is_blocks",
-           "every", "strided", "VIEW_ABOVE_SAMPLES", "block_difference", "spread_and_peak", "increment_error", "lag_misfit",
-           "lag_from_misfit", "too_short_for_lag", "amplitude_spectrum", "oadev_m_grid", "oadev"]
+           "every", "strided", "VIEW_ABOVE_SAMPLES", "block_difference", "spread_and_peak",
+           "SpreadPeak", "spreads_and_peaks",
+           "increment_error", "lag_misfit", "lag_from_misfit", "too_short_for_lag", "oadev_m_grid",
+           "oadev", "read_span"]
 
 
 # Samples per block of the loops over a long record (the Allan sums, each tau's; the lag
@@ -27,7 +29,6 @@ __all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "Tabl
 _OADEV_BLOCK_SAMPLES = 1 << 13
 _OADEV_CHUNK_BLOCKS = 16  # blocks per chunk of the one pass over the record (1 MB)
 _LAG_BLOCK_SAMPLES = 1 << 12
-_FFT_BATCH_VALUES = 1 << 18  # spectrum values per batch of segments: the batch stays in cache
 
 
 # Samples per block of the statistics and differences formed a block at a time (small enough
@@ -131,29 +132,58 @@ def spread_and_peak(e, stat: str) -> tuple[float, float]:
 
     In blocks, with no full-length temporary, in one pass: the std merges each block's mean and
     sum of squared deviations from it (Chan et al.: nothing large cancels, as with ``np.std``'s
-    two passes), the rms is ``sqrt(mean(e^2))``; NaN if ``e`` is empty.
+    two passes), the rms is ``sqrt(mean(e^2))``; NaN if ``e`` is empty. :class:`SpreadPeak` is
+    the same, fed by a pass that does more with the blocks.
     """
-    n = e.size
-    if n == 0:
-        return float("nan"), float("nan")
-    step = _STATS_BLOCK_SAMPLES
-    mean, total, seen, hi, lo = 0.0, 0.0, 0, -math.inf, math.inf
+    acc = SpreadPeak(stat)
+    for i in range(0, e.size, _STATS_BLOCK_SAMPLES):
+        acc.add(e[i:i + _STATS_BLOCK_SAMPLES])
+    return acc.result()
+
+
+def spreads_and_peaks(signals: dict, ref, stat: str) -> dict[str, tuple[float, float]]:
+    """:func:`spread_and_peak` of each of ``signals`` (all of one length) less ``ref`` (at least
+    as long), in one pass: ``ref`` read once for all of them; each the same to the bit as
+    ``spread_and_peak(block_difference(x, ref), stat)``."""
+    accs = {name: SpreadPeak(stat) for name in signals}
+    n = next(iter(signals.values())).size
+    step = 8 * _STATS_BLOCK_SAMPLES  # whole blocks: spread_and_peak's
     for i in range(0, n, step):
-        block = e[i:i + step]
-        hi, lo = max(hi, float(block.max())), min(lo, float(block.min()))
-        if stat != "std":
-            total += float(block @ block)
-            continue
-        m = block.size
-        block_mean = float(block.mean())
-        dev = block - block_mean
-        seen += m
-        delta = block_mean - mean
-        total += float(dev @ dev) + delta * delta * (seen - m) * m / seen
-        mean += delta * m / seen
-    if math.isnan(hi) or math.isnan(lo):
-        return float("nan"), float("nan")
-    return math.sqrt(total / n), max(hi, -lo)
+        rb = read_span(ref, i, min(i + step, n))
+        for name, x in signals.items():
+            accs[name].add(read_span(x, i, i + rb.size) - rb)
+    return {name: acc.result() for name, acc in accs.items()}
+
+
+class SpreadPeak:
+    """:func:`spread_and_peak` fed a span at a time, in order: ``add(span)`` (each span but the
+    last a multiple of 8192 samples long, so that the blocks are spread_and_peak's and the result
+    is the same to the bit), ``result()``."""
+
+    def __init__(self, stat: str):
+        self.stat = stat
+        self.mean, self.total, self.seen, self.hi, self.lo = 0.0, 0.0, 0, -math.inf, math.inf
+
+    def add(self, span: np.ndarray) -> None:
+        step = _STATS_BLOCK_SAMPLES
+        for i in range(0, span.size, step):
+            block = span[i:i + step]
+            self.hi, self.lo = max(self.hi, float(block.max())), min(self.lo, float(block.min()))
+            m = block.size
+            self.seen += m
+            if self.stat != "std":
+                self.total += float(block @ block)
+                continue
+            block_mean = float(block.mean())
+            dev = block - block_mean
+            delta = block_mean - self.mean
+            self.total += float(dev @ dev) + delta * delta * (self.seen - m) * m / self.seen
+            self.mean += delta * m / self.seen
+
+    def result(self) -> tuple[float, float]:
+        if self.seen == 0 or math.isnan(self.hi) or math.isnan(self.lo):
+            return float("nan"), float("nan")
+        return math.sqrt(self.total / self.seen), max(self.hi, -self.lo)
 
 
 def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
@@ -170,9 +200,11 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
     ``x[k] - ref[k - s] = u[k] + D_s[k]``, so the variance at every shift follows from the
     correlations of ``u`` with the reference's increments at lags ``-max_lag .. max_lag - 1``
     and of the increments with themselves at lags ``0 .. max_lag - 1`` (plus O(max_lag^2) sums at
-    the window's edges): two passes over the record in cache-sized blocks (the first for ``u``'s
-    mean), about 3 x ``max_lag`` multiply-adds per sample and signal, instead of
-    ``2 max_lag + 1`` passes. The increments are small numbers (the reference's rate less its
+    the window's edges): one pass over the record in blocks (``u`` less the mean of its first
+    block, so that only small numbers are summed), instead of ``2 max_lag + 1`` passes. The correlations are formed by FFT: each block's
+    spectra multiplied and summed over the blocks (the sum of the blocks' correlations is the
+    inverse transform of the sum of their cross spectra), one inverse transform at the end, so
+    a few FFTs per block instead of 3 x ``max_lag`` multiply-adds per sample and signal. The increments are small numbers (the reference's rate less its
     mean), so nothing large cancels except at a signal's own best shift; there, and at its two
     neighbours (the points the lag is read from), the variance is recomputed directly over every
     sample, one pass each.
@@ -209,33 +241,46 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
         out[lo - a:] = np.diff(ref[lo - 1:b]) - rate
         return out
 
-    # first pass: u's mean; second: sums of u, u^2, u x increments at lags l (c), and of
-    # increments x increments (g, shared by the signals)
-    u_total = dict.fromkeys(signals, 0.0)
-    for b0 in range(k0, k1, block):  # the reference read once for every signal
-        b1 = min(b0 + block, k1)
-        rb = ref[b0:b1]
-        for name, x in signals.items():
-            u_total[name] += float(np.sum(x[b0:b1] - rb))
-    u_mean = {name: total / count for name, total in u_total.items()}
-    c = {name: np.zeros(2 * L) for name in signals}  # c[q]: lag l = L - 1 - q
+    # one pass: sums of u, u^2, u x increments at lags l (c), and of increments x increments (g,
+    # shared by the signals); u taken less the mean of its first block (the variance below holds
+    # for any such offset: it removes what is left of u's mean, so only small numbers are summed)
+    offset: dict[str, float] = {}
     u_sq = dict.fromkeys(signals, 0.0)
     u_sum = dict.fromkeys(signals, 0.0)
-    g = np.zeros(L)  # g[q]: lag l = L - 1 - q
-    for b0 in range(k0, k1, block):
-        b1 = min(b0 + block, k1)
+    # c[q] = sum of dt[k + q] u[k] (lag l = L - 1 - q) and g[q] = sum of dt[k + q] dt[k + L - 1]
+    # (lag l = L - 1 - q): per block, the cross spectrum of dt (w + 2L - 1 values) with u and with
+    # dt's middle w values, zero-padded to fft_len >= w + 2L - 1 so that the circular
+    # correlation's first 2L values are the linear ones; summed over the blocks
+    fft_len = _lag_fft_len(L)
+    width = fft_len - 2 * L
+    cross_c = {name: np.zeros(fft_len // 2 + 1, dtype=np.complex128) for name in signals}
+    cross_g = np.zeros(fft_len // 2 + 1, dtype=np.complex128)
+    # one batch of transforms per block, zero-padded in place: dt, dt's middle, each signal's u
+    padded = np.zeros((2 + len(signals), fft_len))
+    for b0 in range(k0, k1, width):
+        b1 = min(b0 + width, k1)
         w = b1 - b0
+        if w < width:  # the last, shorter block: what the longer ones left is cleared
+            padded[:] = 0.0
         span = ref[b0 - L:b1 + L]
-        dt = np.diff(span) - rate  # increments k = b0 - L + 1 .. b1 + L - 1
-        g += np.correlate(dt[:w + L - 1], dt[L - 1:L - 1 + w], "valid")
+        dt = padded[0, :w + 2 * L - 1]
+        np.subtract(np.diff(span), rate, out=dt)  # increments k = b0 - L + 1 .. b1 + L - 1
+        padded[1, :w] = dt[L - 1:L - 1 + w]
         rb = span[L:L + w]  # ref[b0:b1], from the same read
-        for name, x in signals.items():
-            u = x[b0:b1] - rb
-            u -= u_mean[name]
-            c[name] += np.correlate(dt, u, "valid")
+        for row, (name, x) in enumerate(signals.items(), start=2):
+            u = padded[row, :w]
+            np.subtract(x[b0:b1], rb, out=u)
+            if name not in offset:
+                offset[name] = float(u.mean())
+            u -= offset[name]
             u_sq[name] += float(u @ u)
             u_sum[name] += float(u.sum())
-    g_lag = g[::-1]  # g_lag[l], l = 0 .. L - 1: sum over the window of dt[k] dt[k - l]
+        spec = np.fft.rfft(padded, axis=1)
+        cross_g += spec[0] * np.conj(spec[1])
+        for row, name in enumerate(signals, start=2):
+            cross_c[name] += spec[0] * np.conj(spec[row])
+    c = {name: np.fft.irfft(spec, fft_len)[:2 * L] for name, spec in cross_c.items()}
+    g_lag = np.fft.irfft(cross_g, fft_len)[:L][::-1]  # g_lag[l]: sum of dt[k] dt[k - l]
 
     # Sum P(s) of D'_s^2 over the window, shift by shift: D'_{s+1}[k] = D'_s[k] + dt[k - s], so
     #   P(s + 1) = P(s) + 2 sum_{j<s} G(s - j; W - j) + G(0; W - s)          (s = 0 .. L - 1)
@@ -275,12 +320,18 @@ def lag_misfit(signals: dict[str, np.ndarray], ref: np.ndarray, start: int,
         cross = np.zeros(2 * L + 1)  # sum of u D'_s
         cross[L + 1:] = np.cumsum(c_lag[L:])  # s = 1 .. L: lags 0 .. s - 1
         cross[:L] = -np.cumsum(c_lag[:L][::-1])[::-1]  # s = -t: minus lags -1 .. -t
-        # sum of (u + D'_s - mean(D'_s))^2, less the part of u's rounded mean (u_sum ~ 0)
+        # sum of (u + D'_s - their means)^2: u's mean is u_sum / count
         var = (u_sq[name] - u_sum[name] ** 2 / count + 2.0 * cross
                - 2.0 * dp_mean * u_sum[name] + spread) / count
-        out[name] = _lag_refine_minimum(var, x, ref, k0, k1, shifts,
-                                        u_mean[name] + d_mean, block)
+        u_mean = offset[name] + u_sum[name] / count  # the mean of x - ref over the window
+        out[name] = _lag_refine_minimum(var, x, ref, k0, k1, shifts, u_mean + d_mean, block)
     return shifts, out
+
+
+def _lag_fft_len(max_lag: int) -> int:
+    """Length of the lag search's FFTs: a power of two of at least 16 x ``max_lag`` (so that a
+    block's 2 x max_lag samples of overlap are a small part of it) and 8192."""
+    return 1 << max(13, int(math.ceil(math.log2(16 * max(int(max_lag), 1)))))
 
 
 def _lag_refine_minimum(var: np.ndarray, x: np.ndarray, ref: np.ndarray, k0: int, k1: int,
@@ -339,39 +390,6 @@ def lag_from_misfit(shifts: np.ndarray, var: np.ndarray) -> tuple[float | None, 
 def too_short_for_lag(n: int, start: int, max_lag: int) -> str:
     return (f"record too short for the lag search over +-{max_lag} samples: need "
             f"{max(start, max_lag) + 3 * max_lag + 1} samples, have {n}")
-
-
-def _periodic_hann(length: int) -> np.ndarray:
-    return 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(length) / length)
-
-
-def amplitude_spectrum(x: np.ndarray, fs: float, seg_len: int) -> tuple[np.ndarray, np.ndarray]:
-    """Segment-averaged Hann amplitude spectrum: a steady sinusoid of amplitude A peaks at A.
-
-    Non-overlapping segments of ``seg_len`` samples, each linearly detrended, Hann windowed and
-    zero-padded 4x (scalloping below 0.1 dB); the power is averaged over all segments. The
-    segments are processed a few at a time in one reused buffer, so memory stays bounded and the
-    batch stays in cache.
-    """
-    n_seg = x.size // seg_len
-    nfft = 1 << int(math.ceil(math.log2(4 * seg_len)))
-    window = _periodic_hann(seg_len)
-    t = np.arange(seg_len) - 0.5 * (seg_len - 1)
-    tt = float(t @ t) if seg_len > 1 else 1.0
-    power = np.zeros(nfft // 2 + 1)
-    batch = max(1, min(n_seg, _FFT_BATCH_VALUES // nfft))
-    work = np.empty((batch, seg_len))
-    for b0 in range(0, n_seg, batch):
-        b1 = min(b0 + batch, n_seg)
-        raw = x[b0 * seg_len:b1 * seg_len].reshape(b1 - b0, seg_len)
-        seg = work[:b1 - b0]
-        np.subtract(raw, raw.mean(axis=1, keepdims=True), out=seg)
-        seg -= np.outer(seg @ t / tt, t)
-        seg *= window
-        spec = np.fft.rfft(seg, nfft, axis=1).view(np.float64)  # (re, im) pairs
-        power += np.einsum("ij,ij->j", spec, spec).reshape(-1, 2).sum(axis=1)
-    amp = np.sqrt(power / n_seg) * 2.0 / window.sum()
-    return np.fft.rfftfreq(nfft, 1.0 / fs), amp
 
 
 def oadev_m_grid(n_angles: int, m_extra: int | None) -> np.ndarray:
@@ -449,8 +467,8 @@ def oadev(angle_pulses: np.ndarray, fs: float, *, pulse_arcsec: float = 0.466,
     return ms / fs, sigma
 
 
-def _read(x, i: int, j: int) -> np.ndarray:
-    """``x[i:j]`` as an array, also where a :class:`Blocks` would give a view (read in spans)."""
+def read_span(x, i: int, j: int) -> np.ndarray:
+    """``x[i:j]`` as an array (of a :class:`Blocks`, also a span it would give as a view)."""
     part = x[i:j]
     if isinstance(part, Blocks):
         return np.concatenate([block for _, block in part.spans()]) if part.size else np.zeros(0)
@@ -462,7 +480,7 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
 
     Every tau in one pass over the record: chunks of ``_OADEV_CHUNK_BLOCKS`` blocks, each read
     once with the tail the small m need (``2 m`` up to a chunk), and for a larger m only its two
-    shifted copies; within a chunk each m's sum runs over the same blocks, in the same order, as
+    shifted copies (each read once: an octave's ``c + 2 m`` is the next one's ``c + m``); within a chunk each m's sum runs over the same blocks, in the same order, as
     a pass per m would (block boundaries at multiples of ``block``), so the sums are the same to
     the bit. Each block's terms are summed by one dot product of ``block`` samples (BLAS runs it
     on one core at that size).
@@ -470,7 +488,7 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
     n = theta.size
     chunk = block * _OADEV_CHUNK_BLOCKS
     small = [m for m in ms if 2 * m <= chunk]
-    large = [m for m in ms if 2 * m > chunk]
+    large = sorted(m for m in ms if 2 * m > chunk)
     tail = 2 * max(small, default=0)
     totals = dict.fromkeys(ms, 0.0)
     term = np.empty(block)
@@ -491,7 +509,7 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
     for c in range(0, max(n - 2 * min(ms, default=n), 0), chunk):
         whole = None
         if small:
-            whole = _read(theta, c, min(c + chunk + tail, n))
+            whole = read_span(theta, c, min(c + chunk + tail, n))
         for m in small:
             stop = min(c + chunk, n - 2 * m)
             if stop > c:
@@ -501,14 +519,22 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
         if not large:
             continue
         width = min(chunk, n - c)
-        x0 = whole[:width] if whole is not None else _read(theta, c, c + width)
+        x0 = whole[:width] if whole is not None else read_span(theta, c, c + width)
+        # the chunks at c + m and c + 2 m, each read once: for octaves c + 2 m is the next m's
+        # c + m (kept until the m after has used it)
+        ahead: dict[int, np.ndarray] = {}
         for m in large:
             stop = min(c + chunk, n - 2 * m)
             if stop > c:
                 w = stop - c
-                x1 = _read(theta, c + m, stop + m)
-                later = np.subtract(_read(theta, c + 2 * m, stop + 2 * m), x1, out=later_inc[:w])
+                for start in (c + m, c + 2 * m):
+                    if start not in ahead:
+                        ahead[start] = read_span(theta, start, min(start + chunk, n))
+                x1, x2 = ahead[c + m][:w], ahead[c + 2 * m][:w]
+                later = np.subtract(x2, x1, out=later_inc[:w])
                 add(m, later, np.subtract(x1, x0[:w], out=increments[:w]), c, stop)
+            for start in [s for s in ahead if s < c + 2 * m]:
+                del ahead[start]
     return np.array([totals[m] for m in ms], dtype=np.float64)
 
 
