@@ -28,7 +28,7 @@ def test_a_cluster_started_by_the_command_line_keeps_its_arrays_on_the_heap(monk
     fixes glibc's mmap threshold at 128 kB: every array a fresh mapping, faulted in page by page),
     and run without the statistical profiler."""
     pytest.importorskip("distributed", reason="dask[distributed] is not installed")
-    for name in cluster.WORKER_MALLOC_ENVIRON:  # another cluster of this process may have set it
+    for name in cluster.WORKER_ENVIRON:  # another cluster of this process may have set it
         monkeypatch.setenv(name, "unset")  # (Dask's nanny leaves its values in os.environ);
         monkeypatch.delenv(name)  # restored, or removed, after the test
 
@@ -37,10 +37,13 @@ def test_a_cluster_started_by_the_command_line_keeps_its_arrays_on_the_heap(monk
 
         import dask
 
-        return ({k: os.environ.get(k) for k in cluster.WORKER_MALLOC_ENVIRON},
-                dask.config.get("distributed.worker.profile.enabled"))
+        from rlgdemod.metrics import passes
+
+        return ({k: os.environ.get(k) for k in cluster.WORKER_ENVIRON},
+                dask.config.get("distributed.worker.profile.enabled"), passes.THREADS)
 
     with cluster.dask_client(1, None) as client:
-        ((environ, profiling),) = client.run(seen).values()
-    assert environ == cluster.WORKER_MALLOC_ENVIRON
+        ((environ, profiling, threads),) = client.run(seen).values()
+    assert environ == cluster.WORKER_ENVIRON
     assert profiling is False
+    assert threads == 1  # the metrics' passes: one thread a worker, the cores are the workers'

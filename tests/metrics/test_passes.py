@@ -7,6 +7,7 @@ import threading
 import pytest
 
 from rlgdemod.errors import InputError
+from rlgdemod.metrics import passes as passes_module
 from rlgdemod.metrics.passes import Passes
 
 
@@ -31,3 +32,15 @@ def test_one_thread_runs_on_the_caller_and_two_do_not():
     with Passes(2) as passes:
         idents = {passes.submit(threading.get_ident).result() for _ in range(4)}
     assert threading.get_ident() not in idents and len(idents) <= 2
+
+
+def test_the_thread_count_comes_from_the_environment_and_a_bad_one_is_named(monkeypatch):
+    passes = passes_module
+    monkeypatch.delenv(passes.THREADS_ENVIRON, raising=False)
+    assert passes._threads_from_environ() == 2
+    monkeypatch.setenv(passes.THREADS_ENVIRON, " 1 ")
+    assert passes._threads_from_environ() == 1
+    for bad in ("0", "-2", "two", "1.5"):
+        monkeypatch.setenv(passes.THREADS_ENVIRON, bad)
+        with pytest.raises(ValueError, match=f"{passes.THREADS_ENVIRON}='{bad}'"):
+            passes._threads_from_environ()

@@ -23,6 +23,7 @@ from rlgdemod.core.library import library
 from rlgdemod.errors import InputError
 from rlgdemod.io.readers import open_counts
 from rlgdemod.io.writers import ResultWriter
+from rlgdemod.metrics.passes import THREADS_ENVIRON
 from rlgdemod.parallel.blocks import register_reader
 from rlgdemod.parallel.segments import iter_segments
 
@@ -80,13 +81,18 @@ def warm_up() -> float:
 WORKER_MALLOC_ENVIRON = {"MALLOC_MMAP_THRESHOLD_": str(32 << 20),
                          "MALLOC_TRIM_THRESHOLD_": str(64 << 20)}
 
-#: ``dask.config`` of the local clusters rlgdemod starts: the allocator above (a variable already
+#: Everything the workers of the clusters rlgdemod starts get in their environment: the allocator
+#: above, and the metrics' passes on one thread (``metrics.passes``): a worker is one of the
+#: cluster's cores, and a second thread per worker only trades the GIL against the other workers.
+WORKER_ENVIRON = {**WORKER_MALLOC_ENVIRON, THREADS_ENVIRON: "1"}
+
+#: ``dask.config`` of the local clusters rlgdemod starts: the environment above (a variable already
 #: in this process's environment wins, as Dask's own rule has it), and no statistical profiler in
 #: the workers (a thread sampling every 10 ms, for a dashboard page nobody reads here: ~1 % of a
 #: core per worker, measured).
 LOCAL_CLUSTER_CONFIG = {"distributed.worker.profile.enabled": False,
                         **{f"distributed.nanny.pre-spawn-environ.{k}": v
-                           for k, v in WORKER_MALLOC_ENVIRON.items()}}
+                           for k, v in WORKER_ENVIRON.items()}}
 
 
 @contextlib.contextmanager

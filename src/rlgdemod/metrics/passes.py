@@ -17,13 +17,34 @@ Examples
 
 from __future__ import annotations
 
+import os
 from concurrent.futures import Future, ThreadPoolExecutor
 
-__all__ = ["Passes", "THREADS"]
+__all__ = ["Passes", "THREADS", "THREADS_ENVIRON"]
 
-#: Passes run at once (the machine's two cores); 1 runs them one after the other on the calling
-#: thread.
-THREADS = 2
+#: The environment variable that sets :data:`THREADS` when this module is imported: the workers
+#: of the clusters rlgdemod starts get ``1`` (``cli.cluster``), since there the cores are the
+#: workers' and two threads per worker would only hand the GIL back and forth.
+THREADS_ENVIRON = "RLGDEMOD_METRIC_THREADS"
+
+
+def _threads_from_environ(default: int = 2) -> int:
+    text = os.environ.get(THREADS_ENVIRON, "").strip()
+    if not text:
+        return default
+    try:
+        threads = int(text)
+    except ValueError:
+        threads = 0
+    if threads < 1:
+        raise ValueError(f"environment variable {THREADS_ENVIRON}={text!r}: expected a whole "
+                         "number of threads, 1 or more")
+    return threads
+
+
+#: Passes run at once (the machine's two cores; :data:`THREADS_ENVIRON` overrides); 1 runs them
+#: one after the other on the calling thread.
+THREADS = _threads_from_environ()
 
 
 class Passes:
