@@ -1,6 +1,6 @@
 """Samples per second of the C pipeline, side by side with baselines, in one run.
 
-    python bench/bench_pipeline.py [--seconds 60] [--repeat 3]
+    python bench/bench_pipeline.py [--seconds 60] [--repeat 9]
 
 Rows: the C zero-latency pipeline of the paper's method (double and float builds, through
 demodulate(), including Python's validation), the resonator-IQ Kalman estimator (kalman-iq, the same
@@ -61,7 +61,10 @@ def guarded_iq_ns(used: dict, fs: float, z: np.ndarray, repeat: int) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=60.0, help="record length, s at 4 kHz")
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=9,
+                    help="best of this many runs (default 9: the float and double builds differ "
+                         "by a few %%, and best of 3 still swung one row by 15 %% on a quiet "
+                         "machine)")
     ap.add_argument("--reference-samples", type=int, default=20000)
     args = ap.parse_args()
 
