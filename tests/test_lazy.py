@@ -9,7 +9,7 @@ import pytest
 
 from rlgdemod.lazy import lazy_module
 
-HEAVY = ("scipy.signal", "scipy.linalg", "scipy.stats", "matplotlib")
+HEAVY = ("scipy.signal", "scipy.linalg", "scipy.stats", "scipy.io", "matplotlib")
 
 
 def _imported_after(code: str) -> set[str]:

@@ -13,14 +13,16 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import scipy.io
 
 from rlgdemod.errors import InputError
 from rlgdemod.io.checks import check_file, float_array
 from rlgdemod.io.csvfile import comment_float, csv_axes, csv_column, csv_signal, read_csv_table
 from rlgdemod.io.npz import npz_array, npz_number, open_npz
 from rlgdemod.io.output_names import sidecar_path
+from rlgdemod.lazy import lazy_module
 from rlgdemod.result import UNKNOWN_GAIN_NAMES, DemodResult, gain_names
+
+sio = lazy_module("scipy.io")  # imported at the first .mat (rlgdemod.lazy): 0.2 s at start-up
 
 __all__ = ["load_result", "read_result_arrays", "settings_counter_bits"]
 
@@ -209,7 +211,7 @@ def _old_names(header: list) -> list:
 def _read_mat(path: Path):
     """A ``.mat`` output (MatResultWriter's): columns samples x gyros, each gain by its name."""
     try:
-        z = scipy.io.loadmat(path, squeeze_me=False, chars_as_strings=True)
+        z = sio.loadmat(path, squeeze_me=False, chars_as_strings=True)
     except (ValueError, OSError, NotImplementedError, TypeError) as exc:
         raise InputError(f"{path}: not a MATLAB v5 file scipy can read ({exc})") from None
 

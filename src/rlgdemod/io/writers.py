@@ -28,11 +28,13 @@ from pathlib import Path
 
 import numpy as np
 
-import scipy.io
 
 from rlgdemod.errors import InputError
 from rlgdemod.io import output_names as names_
+from rlgdemod.lazy import lazy_module
 from rlgdemod.result import gain_names as method_gain_names
+
+sio = lazy_module("scipy.io")  # imported at the first .mat (rlgdemod.lazy): 0.2 s at start-up
 
 __all__ = ["ResultWriter", "CsvResultWriter", "NpzResultWriter", "MatResultWriter",
            "remove_leftovers", "partial_path"]
@@ -457,4 +459,4 @@ class MatResultWriter(NpzResultWriter):
                     units={k: v for k, v in meta["units"].items()},
                     settings=json.dumps(self.settings, default=_json_default),
                     metadata=json.dumps(meta, default=_json_default))
-        scipy.io.savemat(fh, data, do_compression=False, oned_as="column")
+        sio.savemat(fh, data, do_compression=False, oned_as="column")
