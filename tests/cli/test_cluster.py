@@ -40,7 +40,7 @@ def test_a_cluster_started_by_the_command_line_keeps_its_arrays_on_the_heap(monk
         from rlgdemod.metrics import passes
 
         return ({k: os.environ.get(k) for k in cluster.WORKER_ENVIRON},
-                dask.config.get("distributed.worker.profile.enabled"), passes.THREADS)
+                dask.config.get("distributed.worker.profile.enabled"), passes.thread_count())
 
     with cluster.dask_client(1, None) as client:
         ((environ, profiling, threads),) = client.run(seen).values()

@@ -36,11 +36,15 @@ def test_one_thread_runs_on_the_caller_and_two_do_not():
 
 def test_the_thread_count_comes_from_the_environment_and_a_bad_one_is_named(monkeypatch):
     passes = passes_module
+    monkeypatch.setattr(passes, "THREADS", None)
     monkeypatch.delenv(passes.THREADS_ENVIRON, raising=False)
-    assert passes._threads_from_environ() == 2
+    assert passes.thread_count() == 2
     monkeypatch.setenv(passes.THREADS_ENVIRON, " 1 ")
-    assert passes._threads_from_environ() == 1
+    assert passes.thread_count() == 1
+    monkeypatch.setattr(passes, "THREADS", 3)  # set in code, it wins
+    assert passes.thread_count() == 3
+    monkeypatch.setattr(passes, "THREADS", None)
     for bad in ("0", "-2", "two", "1.5"):
         monkeypatch.setenv(passes.THREADS_ENVIRON, bad)
-        with pytest.raises(ValueError, match=f"{passes.THREADS_ENVIRON}='{bad}'"):
-            passes._threads_from_environ()
+        with pytest.raises(InputError, match=f"{passes.THREADS_ENVIRON}='{bad}'"):
+            passes.thread_count()

@@ -20,41 +20,47 @@ from __future__ import annotations
 import os
 from concurrent.futures import Future, ThreadPoolExecutor
 
-__all__ = ["Passes", "THREADS", "THREADS_ENVIRON"]
+from rlgdemod.errors import InputError
 
-#: The environment variable that sets :data:`THREADS` when this module is imported: the workers
+__all__ = ["Passes", "THREADS", "THREADS_ENVIRON", "thread_count"]
+
+#: The environment variable that gives the thread count when :data:`THREADS` is None: the workers
 #: of the clusters rlgdemod starts get ``1`` (``cli.cluster``), since there the cores are the
 #: workers' and two threads per worker would only hand the GIL back and forth.
 THREADS_ENVIRON = "RLGDEMOD_METRIC_THREADS"
 
+#: Passes run at once; None (the default): :data:`THREADS_ENVIRON`, else 2 (the machine's two
+#: cores); 1 runs them one after the other on the calling thread.
+THREADS: int | None = None
 
-def _threads_from_environ(default: int = 2) -> int:
+
+def thread_count() -> int:
+    """The passes that run at once: :data:`THREADS`, else :data:`THREADS_ENVIRON`, else 2. Read
+    when a :class:`Passes` is made (not at import: a bad value is then an error of the run that
+    uses it, one line from the command, not a failed ``import rlgdemod``)."""
+    if THREADS is not None:
+        return int(THREADS)
     text = os.environ.get(THREADS_ENVIRON, "").strip()
     if not text:
-        return default
+        return 2
     try:
         threads = int(text)
     except ValueError:
         threads = 0
     if threads < 1:
-        raise ValueError(f"environment variable {THREADS_ENVIRON}={text!r}: expected a whole "
+        raise InputError(f"environment variable {THREADS_ENVIRON}={text!r}: expected a whole "
                          "number of threads, 1 or more")
     return threads
 
 
-#: Passes run at once (the machine's two cores; :data:`THREADS_ENVIRON` overrides); 1 runs them
-#: one after the other on the calling thread.
-THREADS = _threads_from_environ()
-
-
 class Passes:
-    """Passes run on up to ``threads`` threads (default :data:`THREADS`): ``submit(fn, *args)``
-    gives a handle whose ``result()`` is ``fn(*args)`` or raises what it raised. With one thread
-    ``fn`` runs at once, on the calling thread. Leaving the ``with`` block waits for every pass
-    (on an error, for those running only)."""
+    """Passes run on up to ``threads`` threads (default :func:`thread_count`): ``submit(fn,
+    *args)`` gives a handle whose ``result()`` is ``fn(*args)`` or raises what it raised. With one
+    thread ``fn`` runs at once, on the calling thread. Leaving the ``with`` block waits for every
+    pass (on an error, for those running only)."""
 
     def __init__(self, threads: int | None = None):
-        threads = THREADS if threads is None else int(threads)
+        threads = thread_count() if threads is None else int(threads)
         self._pool = ThreadPoolExecutor(threads) if threads > 1 else None
 
     def __enter__(self) -> Passes:
