@@ -44,6 +44,7 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
     for (i = 0; i < RLGD_IQ_PADDED_STATES; ++i) kf->gain[i] = (rlgd_real)(i < num_gains ? gain[i] : 0.0);
     kf->n_padded = (num_gains + 3) / 4 * 4;
     kf->agile_on = 0;
+    kf->onset2 = 0;
     kf->omega_start = (rlgd_real)config->omega;
     kf->omega_lo = (rlgd_real)(config->omega - config->track_limit);
     kf->omega_hi = (rlgd_real)(config->omega + config->track_limit);
@@ -155,7 +156,19 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     kf->esum = 0;
     for (i = 0; i < RLGD_IQ_MAX_WINDOW; ++i) kf->ebuf[i] = 0;
     kf->recoveries = 0;
+    kf->prev_ok = 0;
+    kf->prev_agile = 0;
+    kf->e_prev = kf->s_prev = 0;
     set_rotations(kf, kf->omega_start);
+}
+
+rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma)
+{
+    if (kf == 0) return RLGD_ERR_NULL;
+    if (!(isfinite(onset_sigma) && onset_sigma >= 0.0)) return RLGD_ERR_RANGE;
+    kf->onset2 = (rlgd_real)(onset_sigma * onset_sigma);
+    kf->prev_ok = 0;
+    return RLGD_OK;
 }
 
 /* v <- F v for a vector of n values `stride` apart (a column or a row of the covariance): the same
@@ -197,6 +210,45 @@ static void apply_f(const rlgd_iqkf *kf, rlgd_real *v, int stride)
 #undef V
 }
 
+/* v <- F^-1 v (apply_f undone: the Taylor step backwards, each rotation transposed), for the
+ * rewind. */
+static void apply_finv(const rlgd_iqkf *kf, rlgd_real *v, int stride)
+{
+    const int nb = kf->config.body_order, n = kf->n;
+    rlgd_real c, s, a, b;
+    int i, h;
+#define V(k) v[(k) * stride]
+    if (nb == 4) { /* ascending: each line reads only higher, not yet changed, derivatives */
+        V(0) += -V(1) + (rlgd_real)0.5 * V(2) - V(3) * (rlgd_real)(1.0 / 6.0);
+        V(1) += -V(2) + (rlgd_real)0.5 * V(3);
+        V(2) -= V(3);
+    } else if (nb == 3) {
+        V(0) += -V(1) + (rlgd_real)0.5 * V(2);
+        V(1) -= V(2);
+    } else {
+        V(0) -= V(1);
+    }
+    c = kf->rot[0][0];
+    s = kf->rot[0][1];
+    a = V(nb + 2); /* p' = R^T p'(k+1) */
+    b = V(nb + 3);
+    V(nb + 2) = c * a + s * b;
+    V(nb + 3) = -s * a + c * b;
+    a = V(nb); /* p = R^T p(k+1) - p' */
+    b = V(nb + 1);
+    V(nb) = c * a + s * b - V(nb + 2);
+    V(nb + 1) = -s * a + c * b - V(nb + 3);
+    for (h = 0, i = kf->itone; i < n; ++h, i += 2) {
+        c = kf->rot[1 + h][0];
+        s = kf->rot[1 + h][1];
+        a = V(i);
+        b = V(i + 1);
+        V(i) = c * a + s * b;
+        V(i + 1) = -s * a + c * b;
+    }
+#undef V
+}
+
 /* ph = P H' (H: 1 at the angle, the phasor's in-phase part and each tone's); returns H P H'. */
 static rlgd_real cov_ph(rlgd_iqkf *kf)
 {
@@ -233,6 +285,72 @@ static int agile_update(rlgd_iqkf *kf, rlgd_real s, rlgd_real e)
         for (j = i; j < n; ++j) p[j * n + i] = p[i * n + j] -= a * kf->ph[j];
     }
     return near;
+}
+
+/* The innovation H x would leave against the newest count (0 relative to itself): -(H x). */
+static rlgd_real innovation_of(const rlgd_iqkf *kf)
+{
+    const rlgd_real *x = kf->x;
+    rlgd_real e = -(x[0] + x[kf->config.body_order]);
+    int i;
+    for (i = kf->itone; i < kf->n; i += 2) e -= x[i];
+    return e;
+}
+
+/* The rewind at a trigger: x and p hold this sample's prior (p not yet inflated; when the episode
+ * starts here, p = P_quiet), `manoeuvred` whether this sample's prediction added the manoeuvre
+ * noise. The sample before is recovered (its posterior backwards through F, its prior from the
+ * stored gain), re-done with the inflation, and predicted to this sample again: x and p are then
+ * this sample's prior as if the trigger had fired one sample earlier. Returns the new innovation. */
+static rlgd_real rewind_one(rlgd_iqkf *kf, rlgd_real dz, int manoeuvred, int first)
+{
+    const int n = kf->n;
+    rlgd_real *p = kf->p, *x = kf->x, s;
+    int i, j;
+    /* the state: x_post(k-1) = F^-1 x_prior(k) + dz (the re-origin), minus the gain times e */
+    apply_finv(kf, x, 1);
+    x[0] += dz;
+    if (kf->prev_agile) {
+        const rlgd_real inv = (rlgd_real)1 / kf->s_prev;
+        for (i = 0; i < n; ++i) x[i] -= kf->ph_prev[i] * inv * kf->e_prev;
+    } else {
+        for (i = 0; i < n; ++i) x[i] -= kf->gain[i] * kf->e_prev;
+    }
+    /* the covariance: P_quiet before an episode; in one, P_post(k-1) = F^-1 (P - Q) F^-T, and the
+     * prior P_post + ph ph' / S */
+    if (!first && kf->prev_agile) {
+        for (i = 0; i < n; ++i) p[i * n + i] -= kf->q[i] + (manoeuvred ? kf->manoeuvre[i] : 0);
+        for (i = 0; i < n; ++i) apply_finv(kf, p + i, n);
+        for (i = 0; i < n; ++i) apply_finv(kf, p + i * n, 1);
+        for (i = 0; i < n; ++i) {
+            const rlgd_real a = kf->ph_prev[i] / kf->s_prev;
+            for (j = i; j < n; ++j)
+                p[j * n + i] = p[i * n + j] =
+                    (rlgd_real)0.5 * (p[i * n + j] + p[j * n + i]) + a * kf->ph_prev[j];
+        }
+    } else {
+        for (i = 0; i < n * n; ++i) p[i] = kf->p_quiet[i];
+    }
+    /* re-done with the inflation, as a trigger there would have */
+    for (i = 0; i < n; ++i) p[i * n + i] += kf->inflate[i];
+    s = cov_ph(kf) + kf->r;
+    (void)agile_update(kf, s, kf->e_prev);
+    ++kf->agile_len;
+    /* and predicted to this sample: x <- F (x - dz), P <- F P F' + Q (+ the manoeuvre noise as the
+     * step's own rule: a window after the trigger while the twin lags) */
+    x[0] -= dz;
+    apply_f(kf, x, 1);
+    for (i = 0; i < n; ++i) apply_f(kf, p + i, n);
+    for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1);
+    {
+        const int man = kf->agile_len < kf->window && kf->eq2 > kf->twin_limit2 * (rlgd_real)kf->eq_count;
+        for (i = 0; i < n; ++i) {
+            for (j = i + 1; j < n; ++j)
+                p[j * n + i] = p[i * n + j] = (rlgd_real)0.5 * (p[i * n + j] + p[j * n + i]);
+            p[i * n + i] += kf->q[i] + (man ? kf->manoeuvre[i] : 0);
+        }
+    }
+    return innovation_of(kf);
 }
 
 /* The frequency tracker: the envelope rate p' holds the phase slope of the dither against the
@@ -380,6 +498,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     if (kf->agile_on) {
         /* Agility: the innovation against the variance the filter predicts for it. */
         rlgd_real sv = kf->s_quiet;
+        int manoeuvred = 0; /* this sample's prediction added the manoeuvre noise */
         if (kf->agile) {
             rlgd_real *p = kf->p, *xq = kf->xq, eq;
             /* within a window of a trigger, and the body really moving: the fixed-gain filter
@@ -394,6 +513,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
                     p[j * n + i] = p[i * n + j] = (rlgd_real)0.5 * (p[i * n + j] + p[j * n + i]);
                 p[i * n + i] += kf->q[i] + (manoeuvring ? kf->manoeuvre[i] : 0);
             }
+            manoeuvred = manoeuvring;
             sv = cov_ph(kf) + kf->r;
             /* the fixed-gain filter beside it */
             xq[0] -= dz;
@@ -416,7 +536,11 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
             --kf->arm_in;
         } else if (kf->esum * kf->esum > kf->sigma2 * (rlgd_real)kf->window * sv ||
                    e * e > kf->spike2 * sv) {
-            if (!kf->agile) {
+            /* the sample before already beyond onset_sigma: a shock's first sample, re-done */
+            const int rewind = kf->prev_ok && kf->onset2 > 0 &&
+                               kf->e_prev * kf->e_prev > kf->onset2 * kf->s_prev;
+            const int first = !kf->agile;
+            if (first) {
                 for (i = 0; i < n * n; ++i) kf->p[i] = kf->p_quiet[i];
                 for (i = 0; i < n; ++i) kf->xq[i] = x[i] + K[i] * e; /* its update of this sample */
                 kf->agile = 1;
@@ -435,6 +559,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
                  * leave it far behind): its state back, agility waits as after a reset */
                 for (i = 0; i < n; ++i) x[i] = kf->xq[i];
                 kf->agile = 0;
+                kf->prev_ok = 0;
                 ++kf->agile_aborts;
                 kf->arm_in = kf->agile_holdoff << (kf->agile_aborts < 6 ? kf->agile_aborts : 6);
                 return x[0];
@@ -444,14 +569,30 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
                 kf->eq2 = 0;
                 kf->eq_count = 0;
             }
-            for (i = 0; i < n; ++i) kf->p[i * n + i] += kf->inflate[i];
+            if (rewind) {
+                e = rewind_one(kf, dz, manoeuvred, first);
+            } else {
+                for (i = 0; i < n; ++i) kf->p[i * n + i] += kf->inflate[i];
+            }
             sv = cov_ph(kf) + kf->r;
         }
         if (kf->agile) {
+            int end;
             ++kf->agile_samples;
-            if (agile_update(kf, sv, e) || ++kf->agile_len >= kf->agile_max) kf->agile = 0;
+            /* what a rewind at the next sample needs: this innovation, its variance, P H' */
+            kf->e_prev = e;
+            kf->s_prev = sv;
+            for (i = 0; i < n; ++i) kf->ph_prev[i] = kf->ph[i];
+            end = agile_update(kf, sv, e) || ++kf->agile_len >= kf->agile_max;
+            if (end) kf->agile = 0;
+            kf->prev_agile = 1;
+            kf->prev_ok = !end; /* the episode's last sample is not re-done from the quiet one's */
             return x[0]; /* the tracker waits while agile: p' is not the dither's alone then */
         }
+        kf->e_prev = e;
+        kf->s_prev = kf->s_quiet;
+        kf->prev_agile = 0;
+        kf->prev_ok = 1;
     }
     switch (nb == 4 ? nt : -1) {
     case 0: update(x, K, 8, e); d = dither_of(x, 4, 0); break;
@@ -783,6 +924,12 @@ rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_
                                  sigma, tol,
                                  max_len, holdoff, max_triggers, twin_sigma, window,
                                  spike_sigma);
+}
+
+rlgd_status rlgd_iqpipe_set_agility_onset(rlgd_iqpipe *p, double onset_sigma)
+{
+    if (p == 0) return RLGD_ERR_NULL;
+    return rlgd_iqkf_set_agility_onset(&p->kf, onset_sigma);
 }
 
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p) { return p->kf.agile_events; }

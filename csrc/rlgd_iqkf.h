@@ -108,6 +108,13 @@ typedef struct {
     rlgd_real xq[RLGD_IQ_MAX_STATES];         /* while agile: the fixed-gain filter's state beside */
     rlgd_real p_quiet[RLGD_IQ_MAX_STATES * RLGD_IQ_MAX_STATES]; /* steady-state prior covariance */
     rlgd_real p[RLGD_IQ_MAX_STATES * RLGD_IQ_MAX_STATES];       /* running prior covariance */
+    /* The rewind (rlgd_iqkf_set_agility_onset): a trigger re-does the sample before it, inflated,
+     * when that sample's innovation was already beyond onset2 of its predicted variance. */
+    rlgd_real onset2;                         /* onset_sigma^2; 0: no rewind */
+    int prev_ok;                              /* the sample before can be re-done */
+    int prev_agile;                           /* ... and it took the running covariance's gain */
+    rlgd_real e_prev, s_prev;                 /* its innovation and predicted variance, pulses^2 */
+    rlgd_real ph_prev[RLGD_IQ_MAX_STATES];    /* its p H' (when agile; else K s_quiet) */
     int64_t recoveries;                       /* times the state blew up and was reset (step) */
 } rlgd_iqkf;
 
@@ -166,6 +173,16 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
                                   double sigma, double tol, int max_len, int holdoff,
                                   int max_triggers, double twin_sigma, int window,
                                   double spike_sigma);
+
+/* The rewind at a trigger (docs/zero_latency_estimator.md, section 5.2): when the sample before the
+ * trigger already had an innovation beyond onset_sigma of its predicted spread (a shock's first
+ * sample, below the trigger's threshold), it is re-done with the inflated covariance, as if the
+ * trigger had fired there: the state and covariance of the sample before are recovered exactly
+ * (F is invertible: x_post = F^-1 x_prior + dz, P_post = F^-1 (P - Q) F^-T, the prior from the
+ * posterior and the stored P H'), and only this sample's output comes from the re-run (the one
+ * before was given already: zero latency). onset_sigma = 0 (the default) turns it off; it is kept
+ * by rlgd_iqkf_set_agility and reset. */
+rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma);
 
 /* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
  * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. When that or the
@@ -233,6 +250,7 @@ rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_
                                     double sigma, double tol, int max_len, int holdoff,
                                   int max_triggers, double twin_sigma, int window,
                                   double spike_sigma);
+rlgd_status rlgd_iqpipe_set_agility_onset(rlgd_iqpipe *p, double onset_sigma);
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_aborts(const rlgd_iqpipe *p);

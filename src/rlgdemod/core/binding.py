@@ -511,6 +511,9 @@ class IQPipeline(_CoreObject):
                 ag["tol"], ag["max_len"], ag["holdoff"], ag["max_triggers"],
                 ag["twin_sigma"], ag["window"], spike)
             _check(self._lib, status, "rlgd_iqpipe_set_agility")
+            status = self._lib.rlgd_iqpipe_set_agility_onset(self._address,
+                                                             ag.get("onset_sigma", 0.0))
+            _check(self._lib, status, "rlgd_iqpipe_set_agility_onset")
 
     def _bind(self) -> None:
         super()._bind()

@@ -42,7 +42,7 @@ class LayoutEntry(ctypes.Structure):
 
 
 #: The C core's ABI version this binding is written for (csrc/rlgd_types.h, RLGD_ABI_VERSION).
-ABI_VERSION = 2
+ABI_VERSION = 3
 
 
 def check_build(lib: ctypes.CDLL, precision: str, where: str = "") -> BuildInfo:
@@ -152,6 +152,7 @@ def _declare(lib: ctypes.CDLL) -> None:
                                         _c_double_p, i, ctypes.c_double, ctypes.c_double,
                                         ctypes.c_double, i, i, i, ctypes.c_double, i,
                                         ctypes.c_double]),
+        "rlgd_iqpipe_set_agility_onset": (i, [p, ctypes.c_double]),
         "rlgd_iqpipe_agile_events": (i64, [p]),
         "rlgd_iqpipe_agile_samples": (i64, [p]),
         "rlgd_iqpipe_agile_aborts": (i64, [p]),

@@ -59,8 +59,17 @@ AGILE_INFLATE = (30.0, 30.0, 20.0, 2.0)
 #: ... and the standard deviations per sample added to the body's random walks for a window after
 #: each trigger (angle, rate, acceleration, jerk): a shock's edge (5-10 ms) outlasts one trigger's
 #: inflation, and without it the quiet body's fixed jerk left its changes to the dither estimate
-#: (200 deg/s with 10 ms edges: 6.4 pulses, 2.4 still 20 ms after; with it 4.5 and 0.6).
-AGILE_MANOEUVRE = (0.0, 0.0, 1.0, 0.3)
+#: (200 deg/s with 10 ms edges: 6.4 pulses, 2.4 still 20 ms after; with (1, 0.3) 4.5 and 0.6).
+#: (2, 0.6) with the rewind (AGILE_ONSET_SIGMA): a half-sine edge steps the jerk by ~4.8
+#: pulses/sample^3 at both of its ends, and under drive noise the loose dither model took what the
+#: body could not follow (bench/field_sweep.py, noise_strong: 18 -> 7 pulses max; section 8.5).
+AGILE_MANOEUVRE = (0.0, 0.0, 2.0, 0.6)
+
+#: The rewind (rlgd_iqkf_set_agility_onset): at a trigger, the sample before it is re-done with the
+#: inflated covariance when its innovation was already beyond this many sigma of its own predicted
+#: spread: a shock's first sample, below the trigger's threshold, then goes to the body, not (73 %
+#: of it, under the loose dither model noise injection needs) to the dither phasor.
+AGILE_ONSET_SIGMA = 2.0
 
 #: Agility ends when every gain is within this fraction of the largest steady-state gain ...
 AGILE_GAIN_TOL = 1e-4
@@ -90,8 +99,10 @@ AGILE_SPIKE_SIGMA = 15.0
 #: ... and at this many for a design tuned on the record, whose innovations match its own sigma
 #: (the untuned design's stray up to 12.5 of it: strong noise injection at a 700 Hz dither): the
 #: shock's innovations are caught a sample earlier, before the quiet gain has put them into the
-#: dither (bench/field_sweep.py, seeds 20-27: max 5.02 -> 2.84 pulses on the default gyro).
-AGILE_SPIKE_SIGMA_TUNED = 8.0
+#: dither (bench/field_sweep.py, seeds 20-27: max 5.02 -> 2.84 pulses on the default gyro at 8;
+#: at 6 with the rewind, the sample before a trigger, the one output the rewind cannot correct,
+#: is at most ~6 sigma (1 - K_0) off: 5 pulses under noise injection, section 8.5).
+AGILE_SPIKE_SIGMA_TUNED = 6.0
 
 #: Agility arms once the fixed-gain filter's start-up transient (from a zero state, the dither not
 #: yet learnt) has decayed to this fraction: a start is not a shock, and inflating the body alone
@@ -341,7 +352,7 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
                    "holdoff": holdoff, "max_triggers": AGILE_MAX_TRIGGERS,
                    "twin_sigma": AGILE_TWIN_SIGMA,
                    "window": _whole_periods(fs / fd), "spike_sigma": AGILE_SPIKE_SIGMA,
-                   "closed_loop_radius": rho}
+                   "onset_sigma": AGILE_ONSET_SIGMA, "closed_loop_radius": rho}
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
                     F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
                     dropped=dropped, agility=agility, step_signature=step_signature(F, H, K),
@@ -468,6 +479,9 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         twin2 = ag["twin_sigma"] ** 2 * s_quiet
         ebuf = [0.0] * ag["window"]
     eq2, eq_n, esum, wpos = 0.0, 0, 0.0, 0
+    # the rewind: the sample before, as rlgd_iqkf keeps it
+    onset2 = ag.get("onset_sigma", 0.0) ** 2 if ag is not None else 0.0
+    prev_ok, prev_agile, e_prev, s_prev, ph_prev = False, False, 0.0, 0.0, None
 
     def set_f(wn):
         R = _rot(wn)
@@ -484,11 +498,13 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         e = zr[k] - H @ x
         if ag is not None:
             s_k = s_quiet
+            manoeuvred = False
             if P is not None:
                 P = F @ P @ F.T
                 P = 0.5 * (P + P.T) + np.diag(ag["q"])   # symmetric, as the C core keeps it
                 if agile_len < ag["window"] and eq2 > twin2 * eq_n:  # a window, the body moving
                     P = P + np.diag(ag["manoeuvre"])
+                    manoeuvred = True
                 s_k = float(H @ P @ H + ag["r"])
                 xq = F @ xq
                 eq = zr[k] - H @ xq
@@ -507,6 +523,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                 arm_in -= 1
             elif (esum * esum > ag["sigma"] ** 2 * len(ebuf) * s_k
                   or e * e > ag["spike_sigma"] ** 2 * s_k):
+                rewind = prev_ok and onset2 > 0 and e_prev * e_prev > onset2 * s_prev
+                first = P is None
                 if P is None:
                     P = ag["p_quiet"].copy()
                     xq = x + K * e
@@ -522,22 +540,53 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                     aborts += 1
                     arm_in = ag["holdoff"] << min(aborts, 6)
                     agile[k] = True
+                    prev_ok = False
                 else:
                     if n_trig > ag["max_triggers"]:
                         n_trig, eq2, eq_n = 1, 0.0, 0
-                    P = P + np.diag(ag["inflate"])
+                    if rewind:  # the sample before re-done, inflated (rlgd_iqkf's rewind_one)
+                        Finv = np.linalg.inv(F)
+                        x = Finv @ x - (ph_prev / s_prev if prev_agile else K) * e_prev
+                        if not first and prev_agile:
+                            P = P - np.diag(ag["q"]) - (np.diag(ag["manoeuvre"]) if manoeuvred
+                                                        else 0.0)
+                            P = Finv @ P @ Finv.T
+                            U = 0.5 * (P + P.T) + np.outer(ph_prev / s_prev, ph_prev)
+                            P = np.triu(U) + np.triu(U, 1).T
+                        else:
+                            P = ag["p_quiet"].copy()
+                        P = P + np.diag(ag["inflate"])
+                        ph_ = P @ H
+                        gain = ph_ / float(H @ ph_ + ag["r"])
+                        x = x + gain * e_prev
+                        P = P - np.outer(gain, ph_)
+                        P = np.triu(P) + np.triu(P, 1).T
+                        agile_len += 1
+                        x = F @ x
+                        P = F @ P @ F.T
+                        P = 0.5 * (P + P.T) + np.diag(ag["q"])
+                        if agile_len < ag["window"] and eq2 > twin2 * eq_n:
+                            P = P + np.diag(ag["manoeuvre"])
+                        e = zr[k] - H @ x
+                    else:
+                        P = P + np.diag(ag["inflate"])
                     s_k = float(H @ P @ H + ag["r"])
         if ag is not None and P is not None:
             ph_ = P @ H
             gain = ph_ / s_k
+            prev_agile, e_prev, s_prev, ph_prev = True, e, s_k, ph_
             x = x + gain * e
             P = P - np.outer(gain, ph_)
             P = np.triu(P) + np.triu(P, 1).T            # the upper triangle, mirrored (as in C)
             agile[k] = True
             agile_len += 1
+            prev_ok = True
             if np.all(np.abs(gain - K) <= tol) or agile_len >= ag["max_len"]:
                 P = None
+                prev_ok = False
         elif not agile[k]:
+            if ag is not None:
+                prev_ok, prev_agile, e_prev, s_prev = True, False, e, s_quiet
             x = x + K * e
         if cfg["track_gain"] > 0 and not agile[k]:
             count += 1
