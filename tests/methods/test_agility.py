@@ -9,6 +9,7 @@ import pytest
 import rlgdemod
 from rlgdemod.core import binding as _core
 from rlgdemod.design.filters import design_filters
+from rlgdemod.methods import kalman_iq
 from rlgdemod.methods.kalman_iq import agility_check, design_iqkf, iqkf_reference
 from rlgdemod.sim.simulator import simulate
 
@@ -38,6 +39,60 @@ def test_agile_core_matches_numpy_reference_through_a_shock():
     assert not ref["agile"][:k].any()                      # and not before it
     assert 0 < samples < 4000
     assert np.abs(zl - rec.truth)[2000:].max() < 6.0
+
+
+LOOSE = {"iq_q_body": 3e-6, "iq_q_envelope": 0.03, "iq_q_phasor": 0.5}  # its pick under drive noise
+
+
+def _rewind_run(onset_sigma, precision="double"):
+    # one 200 deg/s shock on a gyro with strong drive noise injection, the loose dither model and
+    # a tuned design's spike: the shock's first sample is below the trigger, the next one fires
+    # (bench/field_sweep.py's noise_strong shock record, seed 20: tuning picks LOOSE on it)
+    rec = simulate("static", seconds=10.0, seed=20, noise_injection=0.8, shocks=2,
+                   shock_rate_deg_s=200.0, shock_rise_ms=5.0, shock_hold_ms=10.0)
+    counts = rec.unwrapped()
+    des = design_iqkf(4000.0, 343.0, **LOOSE)
+    des.agility["onset_sigma"] = onset_sigma
+    spike = kalman_iq.AGILE_SPIKE_SIGMA_TUNED
+    p = _core.IQPipeline(design_filters(4000.0).fir_taps, des, guard=False, precision=precision,
+                         agile_spike_sigma=spike)
+    zl = np.empty(counts.shape[0])
+    p.process(np.ascontiguousarray(counts), zl, None, None, None, None)
+    des.agility["spike_sigma"] = spike
+    return rec, zl, iqkf_reference(counts, des)
+
+
+def test_the_rewind_in_the_core_matches_the_numpy_reference():
+    rec, zl, ref = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA)
+    np.testing.assert_allclose(zl, ref["zero_lag"], rtol=0, atol=1e-9)
+    _, zl0, ref0 = _rewind_run(0.0)  # no rewind: the episode as before
+    np.testing.assert_allclose(zl0, ref0["zero_lag"], rtol=0, atol=1e-9)
+    k = ref["triggers"][0]
+    assert k == ref0["triggers"][0] and ref["rewinds"][0] == k  # the first trigger re-did k - 1
+    assert len(ref["rewinds"]) >= 2 and not ref0["rewinds"]     # and a later one in the episode
+    np.testing.assert_array_equal(zl[:k], zl0[:k])  # nothing before the trigger changes
+    e, e0 = (np.abs(z - rec.truth)[4000:] for z in (zl, zl0))
+    # re-doing each edge's first sample with the inflated body keeps it out of the dither phasor
+    # (the quiet gain gives the phasor 73 % of an innovation): 4.6 instead of 13.0 pulses max, the
+    # manoeuvre noise and the spike the same
+    assert e.max() <= 6.0 and e0.max() > 10.0
+
+
+def test_the_rewind_in_the_float_build_follows_the_double_one():
+    rec, dbl, _ = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA)
+    _, flt, _ = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA, precision="float")
+    assert np.abs(flt - dbl)[4000:].max() < 0.05
+
+
+@pytest.mark.parametrize("seed, noise", [(21, 0.8), (22, 0.2), (24, 0.8)])
+def test_shocks_on_a_gyro_with_drive_noise_injection_meet_the_issue_targets(seed, noise):
+    # bench/field_sweep.py's noise_mild and noise_strong gyros (seeds 20-27): before the rewind
+    # and the larger manoeuvre noise, max 13-16 pulses on these records (0.41 / 16 and 0.49 / 18
+    # the worst of the sweep), the quiet gain's share of each edge's first samples in the dither
+    e, after, s = _shock_errors(seed, {"noise_injection": noise})
+    assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 6.0
+    assert max(after) <= 1.0
+    assert s["agile_episodes"] == 2 and s["agile_abandoned"] == 0
 
 
 @pytest.mark.parametrize("quiet", [QUIET, {}])

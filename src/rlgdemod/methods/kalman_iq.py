@@ -453,8 +453,9 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
 
     Returns ``zero_lag`` and ``stripped`` (pulses, absolute), ``phasor`` (n, 2), ``omega_hz``, and
     with agility ``agile`` (bool per sample: the running covariance's gain was used) and
-    ``agile_events`` (episodes begun). Angles are relative to the first count in float64, as the C
-    core's are relative to the newest.
+    ``agile_events`` (episodes begun), ``triggers`` and ``rewinds`` (the samples whose trigger
+    fired, and those whose trigger re-did the sample before). Angles are relative to the first
+    count in float64, as the C core's are relative to the newest.
     """
     z = np.asarray(counts, dtype=np.int64)
     zr = (z - z[0]).astype(np.float64)
@@ -472,7 +473,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     agile = np.zeros(len(z), dtype=bool)
     events, agile_len, aborts, n_trig, xq = 0, 0, 0, 0, None
     arm_in = ag["holdoff"] if ag is not None else 0
-    triggers = []
+    triggers, rewinds = [], []
     if ag is not None:
         tol = ag["tol"] * float(np.max(np.abs(K)))
         s_quiet = float(H @ ag["p_quiet"] @ H + ag["r"])
@@ -545,6 +546,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                     if n_trig > ag["max_triggers"]:
                         n_trig, eq2, eq_n = 1, 0.0, 0
                     if rewind:  # the sample before re-done, inflated (rlgd_iqkf's rewind_one)
+                        rewinds.append(k)
                         Finv = np.linalg.inv(F)
                         x = Finv @ x - (ph_prev / s_prev if prev_agile else K) * e_prev
                         if not first and prev_agile:
@@ -609,5 +611,6 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         om[k] = w
     base = float(z[0])
     return {"zero_lag": out_zl + base, "stripped": out_st + base, "phasor": ph,
-            "omega_hz": om * design.fs / (2 * math.pi), "agile": agile, "agile_events": events, "agile_aborts": aborts, "triggers": triggers}
+            "omega_hz": om * design.fs / (2 * math.pi), "agile": agile, "agile_events": events, "agile_aborts": aborts, "triggers": triggers,
+            "rewinds": rewinds}
 
