@@ -44,7 +44,7 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
     for (i = 0; i < RLGD_IQ_PADDED_STATES; ++i) kf->gain[i] = (rlgd_real)(i < num_gains ? gain[i] : 0.0);
     kf->n_padded = (num_gains + 3) / 4 * 4;
     kf->agile_on = 0;
-    kf->onset2 = 0;
+    kf->onset2 = kf->prov2 = kf->prov_gain = 0;
     kf->omega_start = (rlgd_real)config->omega;
     kf->omega_lo = (rlgd_real)(config->omega - config->track_limit);
     kf->omega_hi = (rlgd_real)(config->omega + config->track_limit);
@@ -69,6 +69,8 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
     if (kf == 0) return RLGD_ERR_NULL;
     kf->agile = 0;
     kf->agile_len = 0;
+    kf->onset2 = kf->prov2 = kf->prov_gain = 0; /* rlgd_iqkf_set_agility_onset after this */
+    kf->prev_ok = 0;
     if (!enable) {
         kf->agile_on = 0;
         return RLGD_OK;
@@ -162,12 +164,37 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     set_rotations(kf, kf->omega_start);
 }
 
-rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma)
+rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
+                                        double provisional_sigma)
 {
+    const int n = kf ? kf->n : 0, nb = kf ? kf->config.body_order : 0;
+    double hph = 0.0, ph0 = 0.0;
+    int i, j;
     if (kf == 0) return RLGD_ERR_NULL;
     if (!(isfinite(onset_sigma) && onset_sigma >= 0.0)) return RLGD_ERR_RANGE;
+    if (!(isfinite(provisional_sigma) && provisional_sigma >= 0.0)) return RLGD_ERR_RANGE;
+    if (provisional_sigma > 0.0 && !kf->agile_on) return RLGD_ERR_RANGE; /* nothing to give it */
     kf->onset2 = (rlgd_real)(onset_sigma * onset_sigma);
+    kf->prov2 = (rlgd_real)(provisional_sigma * provisional_sigma);
+    kf->prov_gain = 0;
     kf->prev_ok = 0;
+    if (kf->agile_on) { /* the angle's gain of P_quiet + inflate (a trigger's), in double */
+        for (i = 0; i < n; ++i) {
+            const int hi = i == 0 || i == nb || (i >= kf->itone && (i - kf->itone) % 2 == 0);
+            double row = 0.0;
+            if (!hi) continue;
+            for (j = 0; j < n; ++j) {
+                const int hj = j == 0 || j == nb || (j >= kf->itone && (j - kf->itone) % 2 == 0);
+                if (hj) row += (double)kf->p_quiet[i * n + j] + (i == j ? (double)kf->inflate[i] : 0.0);
+            }
+            hph += row;
+        }
+        for (j = 0; j < n; ++j) {
+            const int hj = j == 0 || j == nb || (j >= kf->itone && (j - kf->itone) % 2 == 0);
+            if (hj) ph0 += (double)kf->p_quiet[j] + (j == 0 ? (double)kf->inflate[0] : 0.0);
+        }
+        kf->prov_gain = (rlgd_real)(ph0 / (hph + (double)kf->r) - (double)kf->gain[0]);
+    }
     return RLGD_OK;
 }
 
@@ -483,7 +510,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     const int nb = kf->config.body_order, n = kf->n;
     const rlgd_real(*rot)[2] = (const rlgd_real(*)[2])kf->rot;
     const int nt = kf->config.num_tones;
-    rlgd_real e, d;
+    rlgd_real e, d, provisional = 0; /* a provisional output's correction */
     int i;
 
     /* the designs rlgdemod makes (a jerk body, 0 to 4 tones) with constant sizes: unrolled */
@@ -499,6 +526,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         /* Agility: the innovation against the variance the filter predicts for it. */
         rlgd_real sv = kf->s_quiet;
         int manoeuvred = 0; /* this sample's prediction added the manoeuvre noise */
+        int armed;          /* the trigger is tested at this sample */
         if (kf->agile) {
             rlgd_real *p = kf->p, *xq = kf->xq, eq;
             /* within a window of a trigger, and the body really moving: the fixed-gain filter
@@ -532,6 +560,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
             kf->esum = 0;
             for (i = 0; i < kf->window; ++i) kf->esum += kf->ebuf[i];
         }
+        armed = kf->arm_in == 0;
         if (kf->arm_in > 0) {
             --kf->arm_in;
         } else if (kf->esum * kf->esum > kf->sigma2 * (rlgd_real)kf->window * sv ||
@@ -593,6 +622,8 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         kf->s_prev = kf->s_quiet;
         kf->prev_agile = 0;
         kf->prev_ok = 1;
+        /* beyond the provisional threshold, no trigger: the output a trigger would have given */
+        if (armed && kf->prov2 > 0 && e * e > kf->prov2 * sv) provisional = kf->prov_gain * e;
     }
     switch (nb == 4 ? nt : -1) {
     case 0: update(x, K, 8, e); d = dither_of(x, 4, 0); break;
@@ -611,7 +642,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         kf->count = 0;
         track(kf);
     }
-    return x[0];
+    return x[0] + provisional;
 }
 
 RLGD_X86_CLONES rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz) { return iqkf_step(kf, dz); }
@@ -926,10 +957,11 @@ rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_
                                  spike_sigma);
 }
 
-rlgd_status rlgd_iqpipe_set_agility_onset(rlgd_iqpipe *p, double onset_sigma)
+rlgd_status rlgd_iqpipe_set_agility_onset(rlgd_iqpipe *p, double onset_sigma,
+                                         double provisional_sigma)
 {
     if (p == 0) return RLGD_ERR_NULL;
-    return rlgd_iqkf_set_agility_onset(&p->kf, onset_sigma);
+    return rlgd_iqkf_set_agility_onset(&p->kf, onset_sigma, provisional_sigma);
 }
 
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p) { return p->kf.agile_events; }

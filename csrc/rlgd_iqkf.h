@@ -111,6 +111,8 @@ typedef struct {
     /* The rewind (rlgd_iqkf_set_agility_onset): a trigger re-does the sample before it, inflated,
      * when that sample's innovation was already beyond onset2 of its predicted variance. */
     rlgd_real onset2;                         /* onset_sigma^2; 0: no rewind */
+    rlgd_real prov2;                          /* provisional_sigma^2; 0: none */
+    rlgd_real prov_gain;                      /* a provisional output's gain minus K[0] */
     int prev_ok;                              /* the sample before can be re-done */
     int prev_agile;                           /* ... and it took the running covariance's gain */
     rlgd_real e_prev, s_prev;                 /* its innovation and predicted variance, pulses^2 */
@@ -180,9 +182,15 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
  * trigger had fired there: the state and covariance of the sample before are recovered exactly
  * (F is invertible: x_post = F^-1 x_prior + dz, P_post = F^-1 (P - Q) F^-T, the prior from the
  * posterior and the stored P H'), and only this sample's output comes from the re-run (the one
- * before was given already: zero latency). onset_sigma = 0 (the default) turns it off; it is kept
- * by rlgd_iqkf_set_agility and reset. */
-rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma);
+ * before was given already: zero latency). onset_sigma = 0 (the default) turns it off.
+ * provisional_sigma > 0 (0: off): a sample whose innovation is beyond it but which does not trigger
+ * (armed, off an episode) keeps the fixed-gain update of its state, but its output is the angle a
+ * trigger there would have given (the inflated covariance's gain on the angle instead of K[0]):
+ * if the next sample triggers, the rewind makes the state agree with that output; if not (a
+ * stray innovation), nothing but that one output changed. Call after rlgd_iqkf_set_agility (it
+ * reads its covariance and inflation); kept by reset, ended by rlgd_iqkf_set_agility. */
+rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
+                                        double provisional_sigma);
 
 /* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
  * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. When that or the
@@ -250,7 +258,8 @@ rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_
                                     double sigma, double tol, int max_len, int holdoff,
                                   int max_triggers, double twin_sigma, int window,
                                   double spike_sigma);
-rlgd_status rlgd_iqpipe_set_agility_onset(rlgd_iqpipe *p, double onset_sigma);
+rlgd_status rlgd_iqpipe_set_agility_onset(rlgd_iqpipe *p, double onset_sigma,
+                                         double provisional_sigma);
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_aborts(const rlgd_iqpipe *p);

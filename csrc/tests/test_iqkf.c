@@ -77,11 +77,16 @@ static void test_agility(const double *h)
     CHECK(rlgd_iqpipe_set_agility(&p, 1, p8, 64, q8, inflate8, 0, 8, r, 5.0, 1e-4, 16384, 206, 16,
                                   30.0, 35, 15.0) == RLGD_OK);
     /* the rewind at a trigger (the sample before re-done when beyond 2 sigma) */
-    CHECK(rlgd_iqpipe_set_agility_onset(0, 2.0) == RLGD_ERR_NULL);
-    CHECK(rlgd_iqpipe_set_agility_onset(&p, -1.0) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility_onset(&p, NAN) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility_onset(&p, INFINITY) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility_onset(&p, 2.0) == RLGD_OK);
+    CHECK(rlgd_iqpipe_set_agility_onset(0, 2.0, 0.0) == RLGD_ERR_NULL);
+    CHECK(rlgd_iqpipe_set_agility_onset(&p, -1.0, 0.0) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_onset(&p, NAN, 0.0) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_onset(&p, INFINITY, 0.0) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_onset(&p, 2.0, -1.0) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_onset(&p, 2.0, NAN) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_onset(&quiet, 2.0, 6.0) == RLGD_ERR_RANGE); /* no agility */
+    CHECK(rlgd_iqpipe_set_agility_onset(&quiet, 2.0, 0.0) == RLGD_OK);
+    CHECK(rlgd_iqpipe_set_agility_onset(&quiet, 0.0, 0.0) == RLGD_OK);
+    CHECK(rlgd_iqpipe_set_agility_onset(&p, 2.0, 6.0) == RLGD_OK);
 
     rlgd_iqpipe_process(&quiet, z, NSAMP, zl2, 0, 0, 0, 0);
     rlgd_iqpipe_process(&p, z, NSAMP, zl, 0, 0, 0, 0);

@@ -460,6 +460,9 @@ class IQPipeline(_CoreObject):
         The agility threshold instead of the design's (tuning runs with a higher one).
     agile_spike_sigma : float, optional
         The single-innovation agility threshold instead of the design's (a tuned design's is lower).
+    agile_provisional_sigma : float, optional
+        The provisional output's threshold instead of the design's (``rlgd_iqkf_set_agility_onset``;
+        0: none, the design's default; a tuned design's is set).
     guard : bool or dict
         The read-error guard in front of it, predicting with the estimator's own state (True: the
         :data:`GUARD_DEFAULTS`; a dict overrides them, with ``enabled`` False to let every count
@@ -474,7 +477,8 @@ class IQPipeline(_CoreObject):
 
     def __init__(self, fir_taps: np.ndarray, design, precision: str = "double", guard=True,
                  fs: float = 4000.0, agile_sigma: float | None = None,
-                 agile_spike_sigma: float | None = None):
+                 agile_spike_sigma: float | None = None,
+                 agile_provisional_sigma: float | None = None):
         self._alloc(precision)
         taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
         cfg = iq_config(design)
@@ -511,8 +515,10 @@ class IQPipeline(_CoreObject):
                 ag["tol"], ag["max_len"], ag["holdoff"], ag["max_triggers"],
                 ag["twin_sigma"], ag["window"], spike)
             _check(self._lib, status, "rlgd_iqpipe_set_agility")
+            prov = (ag.get("provisional_sigma", 0.0) if agile_provisional_sigma is None
+                    else agile_provisional_sigma)
             status = self._lib.rlgd_iqpipe_set_agility_onset(self._address,
-                                                             ag.get("onset_sigma", 0.0))
+                                                             ag.get("onset_sigma", 0.0), prov)
             _check(self._lib, status, "rlgd_iqpipe_set_agility_onset")
 
     def _bind(self) -> None:

@@ -99,10 +99,17 @@ AGILE_SPIKE_SIGMA = 15.0
 #: ... and at this many for a design tuned on the record, whose innovations match its own sigma
 #: (the untuned design's stray up to 12.5 of it: strong noise injection at a 700 Hz dither): the
 #: shock's innovations are caught a sample earlier, before the quiet gain has put them into the
-#: dither (bench/field_sweep.py, seeds 20-27: max 5.02 -> 2.84 pulses on the default gyro at 8;
-#: at 6 with the rewind, the sample before a trigger, the one output the rewind cannot correct,
-#: is at most ~6 sigma (1 - K_0) off: 5 pulses under noise injection, section 8.5).
-AGILE_SPIKE_SIGMA_TUNED = 6.0
+#: dither (bench/field_sweep.py, seeds 20-27: max 5.02 -> 2.84 pulses on the default gyro). 6 was
+#: better still for shocks under drive noise, but started false episodes on vibration under drive
+#: noise (50-150 Hz band, noise 0.8: 1.65 / 12.6 -> 3.50 / 62.7 pulses, seed 20): instead ...
+AGILE_SPIKE_SIGMA_TUNED = 8.0
+
+#: ... a tuned design's sample beyond this many sigma that does not trigger gets the output a
+#: trigger would have given (rlgd_iqkf_set_agility_onset's provisional output; its state stays the
+#: fixed-gain one, and a trigger at the next sample rewinds to it): the sample before a shock's
+#: trigger, the one output the rewind cannot correct, is then at most ~6 sigma (1 - K_0) off (5
+#: pulses under noise injection's loose model) instead of 8 sigma's 6, with no episode started.
+AGILE_PROVISIONAL_SIGMA_TUNED = 6.0
 
 #: Agility arms once the fixed-gain filter's start-up transient (from a zero state, the dither not
 #: yet learnt) has decayed to this fraction: a start is not a shock, and inflating the body alone
@@ -480,8 +487,12 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         twin2 = ag["twin_sigma"] ** 2 * s_quiet
         ebuf = [0.0] * ag["window"]
     eq2, eq_n, esum, wpos = 0.0, 0, 0.0, 0
-    # the rewind: the sample before, as rlgd_iqkf keeps it
+    # the rewind: the sample before, as rlgd_iqkf keeps it; the provisional output's gain
     onset2 = ag.get("onset_sigma", 0.0) ** 2 if ag is not None else 0.0
+    prov2 = ag.get("provisional_sigma", 0.0) ** 2 if ag is not None else 0.0
+    if prov2 > 0:
+        P0 = ag["p_quiet"] + np.diag(ag["inflate"])
+        prov_gain = float((P0 @ H)[0] / (H @ P0 @ H + ag["r"])) - float(K[0])
     prev_ok, prev_agile, e_prev, s_prev, ph_prev = False, False, 0.0, 0.0, None
 
     def set_f(wn):
@@ -497,6 +508,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     for k in range(len(z)):
         x = F @ x
         e = zr[k] - H @ x
+        provisional = 0.0  # a provisional output's correction (rlgd_iqkf_set_agility_onset)
         if ag is not None:
             s_k = s_quiet
             manoeuvred = False
@@ -520,6 +532,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                 esum = 0.0
                 for v in ebuf:
                     esum += v
+            armed = arm_in == 0
             if arm_in > 0:
                 arm_in -= 1
             elif (esum * esum > ag["sigma"] ** 2 * len(ebuf) * s_k
@@ -589,6 +602,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         elif not agile[k]:
             if ag is not None:
                 prev_ok, prev_agile, e_prev, s_prev = True, False, e, s_quiet
+                if prov2 > 0 and armed and e * e > prov2 * s_k:
+                    provisional = prov_gain * e
             x = x + K * e
         if cfg["track_gain"] > 0 and not agile[k]:
             count += 1
@@ -605,7 +620,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                         x[nb + 3] -= step * pI
                         w = wn
                         set_f(w)
-        out_zl[k] = x[0]
+        out_zl[k] = x[0] + provisional
         out_st[k] = zr[k] - (x[nb] + sum(x[nb + 4 + 2 * h] for h in range(len(cfg["tone_mult"]))))
         ph[k] = x[nb:nb + 2]
         om[k] = w

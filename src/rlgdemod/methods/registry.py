@@ -359,12 +359,14 @@ class _IQCore(_GuardedCore):
         self.design = kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
         guard = {"enabled": bool(ctx.guard)}  # off: it still bridges missing samples
         spike = kalman_iq.AGILE_SPIKE_SIGMA_TUNED
+        provisional = kalman_iq.AGILE_PROVISIONAL_SIGMA_TUNED
         if "chosen" not in self.report.get("tuning", {}):  # the untuned design
             guard["k_sigma"] = _core.K_SIGMA_UNTUNED
             guard["step"] = False  # its innovations stray from its design's: no step detector
-            spike = None  # nor a lower agility spike: the design's own
+            spike = provisional = None  # nor a lower agility spike: the design's own
         self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision,
-                                   guard=guard, fs=ctx.fs, agile_spike_sigma=spike)
+                                   guard=guard, fs=ctx.fs, agile_spike_sigma=spike,
+                                   agile_provisional_sigma=provisional)
         self._fs = ctx.fs
         self._agile = self.design.agility is not None
         self._guard_report()
