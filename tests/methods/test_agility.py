@@ -51,20 +51,17 @@ def _rewind_run(onset_sigma, precision="double"):
     rec = simulate("static", seconds=10.0, seed=20, noise_injection=0.8, shocks=2,
                    shock_rate_deg_s=200.0, shock_rise_ms=5.0, shock_hold_ms=10.0)
     counts = rec.unwrapped()
-    des = design_iqkf(4000.0, 343.0, **LOOSE)
-    des.agility["onset_sigma"] = onset_sigma
-    des.agility["provisional_sigma"] = kalman_iq.AGILE_PROVISIONAL_SIGMA_TUNED if onset_sigma else 0
-    spike = kalman_iq.AGILE_SPIKE_SIGMA_TUNED
-    p = _core.IQPipeline(design_filters(4000.0).fir_taps, des, guard=False, precision=precision,
-                         agile_spike_sigma=spike)
+    des = kalman_iq.tuned_agility(design_iqkf(4000.0, 343.0, **LOOSE))
+    if not onset_sigma:  # neither the rewind nor the provisional output, the rest the same
+        des.agility["onset_sigma"] = des.agility["provisional_sigma"] = 0.0
+    p = _core.IQPipeline(design_filters(4000.0).fir_taps, des, guard=False, precision=precision)
     zl = np.empty(counts.shape[0])
     p.process(np.ascontiguousarray(counts), zl, None, None, None, None)
-    des.agility["spike_sigma"] = spike
     return rec, zl, iqkf_reference(counts, des)
 
 
 def test_the_rewind_in_the_core_matches_the_numpy_reference():
-    # (with the provisional output of a tuned design; _rewind_run(0) has neither)
+    # (a tuned design's agility, with the provisional output; _rewind_run(0) has neither)
     rec, zl, ref = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA)
     np.testing.assert_allclose(zl, ref["zero_lag"], rtol=0, atol=1e-9)
     _, zl0, ref0 = _rewind_run(0.0)  # no rewind: the episode as before
@@ -111,12 +108,18 @@ def test_shocks_under_drive_noise_injection_meet_the_max_target(seed, noise):
     assert np.abs(e).max() <= 6.0
 
 
-@pytest.mark.parametrize("quiet", [QUIET, {}])
-def test_an_episode_contracts_the_error(quiet):
+@pytest.mark.parametrize("quiet, tuned", [(QUIET, False), ({}, False), (QUIET, True),
+                                          (LOOSE, True)])
+def test_an_episode_contracts_the_error(quiet, tuned):
     # the stability argument's numbers (docs/zero_latency_estimator.md 5.2): V = e' P^-1 e never
     # grows along an episode nor at a trigger; the episode's end can raise it by end_factor, and
-    # the whole episode, end included, multiplies V_quiet by at most growth < 1
-    for c in agility_check(design_iqkf(4000.0, 343.0, **quiet), triggers=(1, 16)):
+    # the whole episode, end included, multiplies V_quiet by at most growth < 1 (tuned: the
+    # larger manoeuvre noise of a tuned design's agility; a first trigger's rewind is the same
+    # episode started a sample earlier)
+    des = design_iqkf(4000.0, 343.0, **quiet)
+    if tuned:
+        des = kalman_iq.tuned_agility(des)
+    for c in agility_check(des, triggers=(1, 16)):
         assert c["growth"] < 0.5 and 1.0 <= c["end_factor"] < 1.05 and c["samples"] < 1000, c
 
 

@@ -59,13 +59,17 @@ AGILE_INFLATE = (30.0, 30.0, 20.0, 2.0)
 #: ... and the standard deviations per sample added to the body's random walks for a window after
 #: each trigger (angle, rate, acceleration, jerk): a shock's edge (5-10 ms) outlasts one trigger's
 #: inflation, and without it the quiet body's fixed jerk left its changes to the dither estimate
-#: (200 deg/s with 10 ms edges: 6.4 pulses, 2.4 still 20 ms after; with (1, 0.3) 4.5 and 0.6).
-#: (2, 0.6) with the rewind (AGILE_ONSET_SIGMA): a half-sine edge steps the jerk by ~4.8
-#: pulses/sample^3 at both of its ends, and under drive noise the loose dither model took what the
-#: body could not follow (bench/field_sweep.py, noise_strong: 18 -> 7 pulses max; section 8.5).
-AGILE_MANOEUVRE = (0.0, 0.0, 2.0, 0.6)
+#: (200 deg/s with 10 ms edges: 6.4 pulses, 2.4 still 20 ms after; with it 4.5 and 0.6).
+AGILE_MANOEUVRE = (0.0, 0.0, 1.0, 0.3)
 
-#: The rewind (rlgd_iqkf_set_agility_onset): at a trigger, the sample before it is re-done with the
+#: ... and for a design tuned on the record (:func:`tuned_agility`), with the rewind: a half-sine
+#: edge steps the jerk by ~4.8 pulses/sample^3 at both of its ends, and under drive noise the loose
+#: dither model took what the body could not follow (docs/zero_latency_estimator.md, section 8.5).
+#: Not for the untuned design: on the 30-pulse vibration row it made that design's max (already 25
+#: times the target) 10 % worse.
+AGILE_MANOEUVRE_TUNED = (0.0, 0.0, 2.0, 0.6)
+
+#: The rewind (rlgd_iqkf_set_agility_onset; tuned designs): at a trigger, the sample before it is re-done with the
 #: inflated covariance when its innovation was already beyond this many sigma of its own predicted
 #: spread: a shock's first sample, below the trigger's threshold, then goes to the body, not (73 %
 #: of it, under the loose dither model noise injection needs) to the dither phasor.
@@ -359,12 +363,36 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
                    "holdoff": holdoff, "max_triggers": AGILE_MAX_TRIGGERS,
                    "twin_sigma": AGILE_TWIN_SIGMA,
                    "window": _whole_periods(fs / fd), "spike_sigma": AGILE_SPIKE_SIGMA,
-                   "onset_sigma": AGILE_ONSET_SIGMA, "closed_loop_radius": rho}
+                   "onset_sigma": 0.0, "provisional_sigma": 0.0, "closed_loop_radius": rho}
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
                     F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
                     dropped=dropped, agility=agility, step_signature=step_signature(F, H, K),
                     step_nuisance=np.array([step_signature(F, H, K, state_jump=np.eye(len(K))[i])
                                             for i in (nb + 2, nb + 3)]))
+
+
+def tuned_agility(design: IQDesign) -> IQDesign:
+    """The agility of a design tuned on the record, whose innovations keep to its own sigma: the
+    trigger's spike at AGILE_SPIKE_SIGMA_TUNED, the rewind (AGILE_ONSET_SIGMA), the provisional
+    output (AGILE_PROVISIONAL_SIGMA_TUNED) and the manoeuvre noise AGILE_MANOEUVRE_TUNED
+    (docs/zero_latency_estimator.md, section 5.2). Changes ``design.agility`` in place (a design
+    from :func:`design_iqkf` is a copy) and returns the design; without agility, the design as is.
+
+    Examples
+    --------
+    >>> d = tuned_agility(design_iqkf(4000.0, 343.0))
+    >>> d.agility["spike_sigma"], d.agility["onset_sigma"], d.agility["provisional_sigma"]
+    (8.0, 2.0, 6.0)
+    """
+    ag = design.agility
+    if ag is None:
+        return design
+    nb = design.body_order
+    manoeuvre = np.zeros(design.num_states)
+    manoeuvre[:nb] = np.square(AGILE_MANOEUVRE_TUNED[:nb])
+    ag.update(manoeuvre=manoeuvre, spike_sigma=AGILE_SPIKE_SIGMA_TUNED,
+              onset_sigma=AGILE_ONSET_SIGMA, provisional_sigma=AGILE_PROVISIONAL_SIGMA_TUNED)
+    return design
 
 
 def step_signature(F: np.ndarray, H: np.ndarray, K: np.ndarray,

@@ -358,15 +358,13 @@ class _IQCore(_GuardedCore):
                                      "chosen": {k: iq[k] for k in IQ_TUNED_KEYS}}
         self.design = kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
         guard = {"enabled": bool(ctx.guard)}  # off: it still bridges missing samples
-        spike = kalman_iq.AGILE_SPIKE_SIGMA_TUNED
-        provisional = kalman_iq.AGILE_PROVISIONAL_SIGMA_TUNED
         if "chosen" not in self.report.get("tuning", {}):  # the untuned design
             guard["k_sigma"] = _core.K_SIGMA_UNTUNED
             guard["step"] = False  # its innovations stray from its design's: no step detector
-            spike = provisional = None  # nor a lower agility spike: the design's own
+        else:  # nor, untuned, a lower agility spike, the rewind: the design's own agility
+            self.design = kalman_iq.tuned_agility(self.design)
         self._p = _core.IQPipeline(ctx.design.fir_taps, self.design, precision=ctx.precision,
-                                   guard=guard, fs=ctx.fs, agile_spike_sigma=spike,
-                                   agile_provisional_sigma=provisional)
+                                   guard=guard, fs=ctx.fs)
         self._fs = ctx.fs
         self._agile = self.design.agility is not None
         self._guard_report()
