@@ -10,6 +10,7 @@ import sys
 
 from rlgdemod import __version__
 from rlgdemod.api import DEFAULT_METHOD, check_sample_rate
+from rlgdemod.cli.parser import CommandParser
 from rlgdemod.errors import InputError
 from rlgdemod.io.checks import dither_findings
 from rlgdemod.io.rawfile import BYTE_ORDERS
@@ -28,11 +29,6 @@ __all__ = ["CommandParser", "add_setting_arguments", "add_input_arguments", "met
 #: Settings that take a value on the command line, with their help text (units and defaults
 #: included): generated from the settings registry (rlgdemod.settings), so they cannot disagree.
 SETTING_HELP = {s.name: cli_help(s) for s in SETTINGS.values() if s.cli}
-
-
-class CommandParser(argparse.ArgumentParser):
-    def error(self, message):  # one line, exit 2 (argparse prints usage too by default)
-        self.exit(2, f"{self.prog}: error: {message}\n")
 
 
 def _setting_value(text: str):

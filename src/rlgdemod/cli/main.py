@@ -14,7 +14,8 @@ Sub-commands::
 
 One module per sub-command (``rlgdemod.cli.demod``, ``.demo``, ``.simulate``, ``.evaluate``,
 ``.compare``, ``.report``, ``.export_c``, ``.batch``), each with ``add_arguments(parser)`` and ``run(args)``; what they share
-is in :mod:`rlgdemod.cli.args`. This module only builds the parser and dispatches. A user error
+is in :mod:`rlgdemod.cli.args`. This module only builds the parser and dispatches, importing only the
+module of the command that runs (start-up: ``bench/bench_startup.py``). A user error
 prints one line on stderr and exits with status 2; never a traceback.
 """
 
@@ -28,46 +29,68 @@ import threading
 import warnings
 
 from rlgdemod import __version__
-from rlgdemod.cli import batch as cli_batch
-from rlgdemod.cli import compare as cli_compare
-from rlgdemod.cli import demo as cli_demo
-from rlgdemod.cli import demod as cli_demod
-from rlgdemod.cli import evaluate as cli_evaluate
-from rlgdemod.cli import export_c as cli_export_c
-from rlgdemod.cli import report as cli_report
-from rlgdemod.cli import simulate as cli_simulate
-from rlgdemod.cli.args import CommandParser
+from rlgdemod.cli.parser import CommandParser
 from rlgdemod.errors import InputError, UntunedWarning
+from rlgdemod.lazy import lazy_module
 
 
 #: The sub-commands, in the order ``--help`` lists them: name -> (module with ``add_arguments``
-#: and ``run``, one-line help).
+#: and ``run``, one-line help). The modules are lazy (rlgdemod.lazy): a command's module, and
+#: through it numpy, the core and the readers, is imported when the command is parsed, so that
+#: ``rlgdemod --help`` waits for none of them and ``rlgdemod demod --help`` only for demod's.
 COMMANDS = {
-    "demod": (cli_demod, "demodulate a recording of counter samples"),
-    "demo": (cli_demo, "the main job on a built-in simulated turntable record"),
-    "simulate": (cli_simulate, "write a simulated dithered-RLG record with its truth"),
-    "evaluate": (cli_evaluate, "print the figures of merit of a demodulated record"),
-    "compare": (cli_compare, "every demodulation method on the same record, side by side"),
-    "report": (cli_report, "demodulate a recording and write its HTML report with the paper's "
-                           "figures (needs the [plot] extra)"),
-    "export-c": (cli_export_c, "the demodulator's configuration as C tables for firmware (from "
-                               "settings or configured from a recording)"),
-    "batch": (cli_batch, "demodulate a fleet of recordings on Dask, with each one's metrics and a "
-                         "fleet summary (CSV, HTML)"),
+    "demod": (lazy_module("rlgdemod.cli.demod"), "demodulate a recording of counter samples"),
+    "demo": (lazy_module("rlgdemod.cli.demo"),
+             "the main job on a built-in simulated turntable record"),
+    "simulate": (lazy_module("rlgdemod.cli.simulate"),
+                 "write a simulated dithered-RLG record with its truth"),
+    "evaluate": (lazy_module("rlgdemod.cli.evaluate"),
+                 "print the figures of merit of a demodulated record"),
+    "compare": (lazy_module("rlgdemod.cli.compare"),
+                "every demodulation method on the same record, side by side"),
+    "report": (lazy_module("rlgdemod.cli.report"), "demodulate a recording and write its HTML "
+               "report with the paper's figures (needs the [plot] extra)"),
+    "export-c": (lazy_module("rlgdemod.cli.export_c"), "the demodulator's configuration as C "
+                 "tables for firmware (from settings or configured from a recording)"),
+    "batch": (lazy_module("rlgdemod.cli.batch"), "demodulate a fleet of recordings on Dask, with "
+              "each one's metrics and a fleet summary (CSV, HTML)"),
 }
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(commands=None) -> argparse.ArgumentParser:
+    """The command's parser. Every sub-command is listed (for ``--help``), but only those in
+    ``commands`` (default: all) get their arguments, and so their modules imported: :func:`main`
+    passes the one that its arguments name.
+
+    >>> p = build_parser(["simulate"])
+    >>> p.parse_args(["simulate", "--list"]).list
+    True
+    """
     p = CommandParser(prog="rlgdemod", description="Zero-latency demodulation of dithered ring laser "
                 "gyroscopes (FIR + Kalman dither stripping).")
     p.add_argument("-V", "--version", action="version", version=f"rlgdemod {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=CommandParser)
 
+    wanted = COMMANDS if commands is None else set(commands)
     for name, (module, help_text) in COMMANDS.items():
         command = sub.add_parser(name, help=help_text)
-        module.add_arguments(command)
-        command.set_defaults(func=module.run)
+        if name in wanted:  # here the module is imported
+            module.add_arguments(command)
+            command.set_defaults(func=module.run)
     return p
+
+
+def _command_named(argv) -> list[str]:
+    """The sub-command that ``argv`` names, as a list (empty when none does: ``--help``,
+    ``--version``, nothing, or a name that is no command, which argparse then reports). The
+    top-level parser has no option that takes a value, so the first word that is not an option
+    is the command."""
+    for word in argv:
+        if word == "--":
+            break
+        if not word.startswith("-"):
+            return [word] if word in COMMANDS else []
+    return []
 
 
 class _Terminated(BaseException):
@@ -123,7 +146,9 @@ def _show_warning(message, category, filename, lineno, file=None, line=None) -> 
 
 
 def main(argv=None) -> int:
-    parser = build_parser()
+    if argv is None:
+        argv = sys.argv[1:]
+    parser = build_parser(_command_named(argv))
     try:
         with _terminate_cleanly(), warnings.catch_warnings():
             # what the user should know, said once on stderr (never an exception, even where
