@@ -182,6 +182,40 @@ def test_vibration_on_a_560_hz_gyro_gets_the_dither_model_the_likelihood_prefers
     assert t["chosen"]["iq_q_phasor"] == 0.02 and t["chosen"]["iq_q_body"] >= 3e-3
 
 
+FAST_TRACKING = {"motion": "sine", "amplitude_deg": 5.0, "freq_hz": 1.0}  # bench/field_sweep.py's
+
+
+def test_vibration_under_strong_drive_noise_gets_a_loose_dither_model():
+    # bench/field_sweep.py's vibration line on a gyro with drive noise injection 0.8 (30 pulses at
+    # 150 Hz on fast tracking, 6 s, seed 20). The vibration bodies were offered with the two stiff
+    # dither models only, which leave the drive's amplitude wander to the agile body: 3.2 / 20.7
+    # pulses. With the loose ones offered too the likelihood picks q_e = 0.01, q_p = 0.2: 1.02 /
+    # 8.3, the best any candidate gives here (issue 10's 0.3 / 1 stays missed: docs 8.5).
+    rec = simulate("static", seconds=6.0, seed=20, noise_injection=0.8, vibration_pulses=30.0,
+                   vibration_hz=[150.0], **FAST_TRACKING)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    e = _errors(rec, out)
+    assert np.sqrt(np.mean(e * e)) <= 1.2 and np.abs(e).max() <= 10.0
+    chosen = out.settings[0]["tuning"]["chosen"]
+    assert chosen["iq_q_body"] >= 1e-2 and chosen["iq_q_envelope"] >= 0.01
+
+
+def test_the_likelihood_picks_among_every_vibration_body():
+    # 50-150 Hz band vibration, 30 pulses, on a 20 deg/s turn, drive noise 0.2, 6 s, seed 20. The
+    # FIR-aligned scores of the vibration bodies tie (5.376-5.470 pulses); the most agile one
+    # (q_b = 0.3) won by 0.1 % and the likelihood was asked only about bodies at least as agile:
+    # 0.859 / 5.42. The likelihood prefers q_b = 0.1 (nll 0.60 against 0.99): 0.539 / 3.33.
+    rec = simulate("static", seconds=6.0, seed=20, noise_injection=0.2, vibration_pulses=30.0,
+                   vibration_band_hz=[50.0, 150.0], motion="rate", rate_deg_s=20.0)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    e = _errors(rec, out)
+    assert np.sqrt(np.mean(e * e)) <= 0.6 and np.abs(e).max() <= 4.0
+    t = out.settings[0]["tuning"]
+    vib = [c for c in t["candidates"] if c["iq_q_body"] >= 1e-2]
+    best = min(vib, key=lambda c: c["nll"])
+    assert all(t["chosen"][k] == best[k] for k in t["chosen"])
+
+
 @pytest.mark.parametrize("name", ["static", "turntable", "radar_scan", "noise_strong"])
 def test_no_agility_without_a_shock(name):
     rec = simulate(name, seconds=6.0, seed=1)

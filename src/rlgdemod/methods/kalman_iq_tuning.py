@@ -11,7 +11,7 @@ Examples
 --------
 >>> from rlgdemod.methods.kalman_iq_tuning import Q_BODY_SAFE, TUNE_CANDIDATES
 >>> Q_BODY_SAFE, len(TUNE_CANDIDATES)
-(0.001, 36)
+(0.001, 44)
 """
 
 from __future__ import annotations
@@ -52,16 +52,28 @@ TIE_FRACTION = 0.01
 #: that the FIR's 30 Hz pass band hides is angle (docs/zero_latency_estimator.md, section 5.3).
 NLL_MARGIN = 0.05
 
+#: The least agile of the vibration bodies (the candidates from here up): a body this agile is
+#: needed only where the body moves faster than the FIR's 30 Hz pass band shows, and there the
+#: FIR-aligned scores of all of them are within noise of each other (5.376 to 5.470 pulses for
+#: q_b 0.03 to 0.3 on 50-150 Hz band vibration with 0.2 drive noise, seed 20; the one picked by
+#: 0.1 %, q_b = 0.3, gave 0.859 / 5.42 pulses where q_b = 0.1 gives 0.539 / 3.33): once the pick is
+#: one of them, the likelihood chooses among them all, of any dither model.
+VIBRATION_BODY = 1e-2
+
 #: Candidates :func:`tune_iqkf` tries: (iq_q_body, iq_q_envelope, iq_q_phasor). Four dither models,
 #: from stiff (a steady drive: the phasor hardly moves, so a step of body acceleration cannot hide in
 #: it) to loose (strong noise injection), times seven body-noise levels from a gyro at rest to
 #: 400 deg/s^2 acceleration steps. The stiff model is what reaches the radar scan's target: with the
 #: loose ones an acceleration step is partly taken for a dither change (docs/zero_latency_estimator.md).
 #: Then, for angular vibration (up to 150 Hz and 30 pulses at a 343 Hz dither), four more agile
-#: bodies with the two stiffer dither models; only the likelihood criterion picks them.
+#: bodies with each dither model (the loose ones too: under strong drive noise the stiffer ones
+#: leave the drive's amplitude wander to the agile body, 3.2 / 20.7 pulses on 30 pulses at 150 Hz
+#: with 0.8 drive noise, seed 20, where q_e = 0.01, q_p = 0.2 gives 1.02 / 8.3); only the
+#: likelihood criterion picks them.
 TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3)
                         for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5))) + \
-    tuple((qb, qe, qp) for qb in (1e-2, 3e-2, 0.1, 0.3) for qe, qp in ((3e-4, 0.02), (3e-3, 0.1)))
+    tuple((qb, qe, qp) for qb in (1e-2, 3e-2, 0.1, 0.3)
+          for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5)))
 
 #: The smallest iq_q_body that follows the simulator's manoeuvres (turntable 200 deg/s^2, radar scan
 #: 400 deg/s^2 acceleration steps) at least as well as the paper's method, RMS and max: the untuned
@@ -247,11 +259,15 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
               and t[0]["iq_q_phasor"] == c0["iq_q_phasor"] and t[0]["iq_q_body"] >= c0["iq_q_body"]]
     best_nll = min(agiler, key=lambda t: t[2])
     if best_fir[2] - best_nll[2] <= NLL_MARGIN:
-        return dict(best_fir[0]), scores
-    # body motion the FIR hides (vibration): the FIR-aligned score picked the dither model too
-    # blind to it, so the likelihood now picks it as well, among bodies at least this agile
-    best = min((t for t in scores if t[0]["iq_q_body"] >= best_nll[0]["iq_q_body"]),
-               key=lambda t: t[2])
+        best = best_fir
+    else:
+        # body motion the FIR hides (vibration): the FIR-aligned score picked the dither model too
+        # blind to it, so the likelihood now picks it as well, among bodies at least this agile
+        best = min((t for t in scores if t[0]["iq_q_body"] >= best_nll[0]["iq_q_body"]),
+                   key=lambda t: t[2])
+    if best[0]["iq_q_body"] >= VIBRATION_BODY:
+        # a vibration body, however it was reached: the FIR cannot rank these, the likelihood can
+        best = min((t for t in scores if t[0]["iq_q_body"] >= VIBRATION_BODY), key=lambda t: t[2])
     return dict(best[0]), scores
 
 
