@@ -189,8 +189,8 @@ def test_vibration_under_strong_drive_noise_gets_a_loose_dither_model():
     # bench/field_sweep.py's vibration line on a gyro with drive noise injection 0.8 (30 pulses at
     # 150 Hz on fast tracking, 6 s, seed 20). The vibration bodies were offered with the two stiff
     # dither models only, which leave the drive's amplitude wander to the agile body: 3.2 / 20.7
-    # pulses. With the loose ones offered too the likelihood picks q_e = 0.01, q_p = 0.2: 1.02 /
-    # 8.3, the best any candidate gives here (issue 10's 0.3 / 1 stays missed: docs 8.5).
+    # pulses. With a loose envelope rate offered too (q_e = 0.02, q_p = 0.05) the likelihood
+    # picks it: 0.92 / 7.5 (issue 10's 0.3 / 1 stays missed: docs 8.5).
     rec = simulate("static", seconds=6.0, seed=20, noise_injection=0.8, vibration_pulses=30.0,
                    vibration_hz=[150.0], **FAST_TRACKING)
     out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
@@ -204,7 +204,8 @@ def test_the_likelihood_picks_among_every_vibration_body():
     # 50-150 Hz band vibration, 30 pulses, on a 20 deg/s turn, drive noise 0.2, 6 s, seed 20. The
     # FIR-aligned scores of the vibration bodies tie (5.376-5.470 pulses); the most agile one
     # (q_b = 0.3) won by 0.1 % and the likelihood was asked only about bodies at least as agile:
-    # 0.859 / 5.42. The likelihood prefers q_b = 0.1 (nll 0.60 against 0.99): 0.539 / 3.33.
+    # 0.859 / 5.42. Among them all the likelihood prefers q_b = 0.1 (nll 0.60 against 0.99 with
+    # the same dither model): 0.539 / 3.33, and 0.473 / 3.17 with q_e = 0.006, q_p = 0.02.
     rec = simulate("static", seconds=6.0, seed=20, noise_injection=0.2, vibration_pulses=30.0,
                    vibration_band_hz=[50.0, 150.0], motion="rate", rate_deg_s=20.0)
     out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)

@@ -66,14 +66,16 @@ VIBRATION_BODY = 1e-2
 #: 400 deg/s^2 acceleration steps. The stiff model is what reaches the radar scan's target: with the
 #: loose ones an acceleration step is partly taken for a dither change (docs/zero_latency_estimator.md).
 #: Then, for angular vibration (up to 150 Hz and 30 pulses at a 343 Hz dither), four more agile
-#: bodies with each dither model (the loose ones too: under strong drive noise the stiffer ones
-#: leave the drive's amplitude wander to the agile body, 3.2 / 20.7 pulses on 30 pulses at 150 Hz
-#: with 0.8 drive noise, seed 20, where q_e = 0.01, q_p = 0.2 gives 1.02 / 8.3); only the
-#: likelihood criterion picks them.
+#: bodies with the two stiffer dither models and two for drive noise whose envelope rate is loose
+#: but whose phasor is not (q_p 0.02, 0.05: a loose phasor is a wide notch that competes with the
+#: agile body): with the stiff ones alone the drive's amplitude wander went to the body, 3.2 / 20.7
+#: pulses on 30 pulses at 150 Hz with 0.8 drive noise, seed 20; (0.02, 0.05) gives 0.92 / 7.5,
+#: the loose models of the quiet bodies (0.01, 0.2) 1.02 / 8.3 and (0.03, 0.5) 1.04-1.07 /
+#: 6.5-7.8. Only the likelihood criterion picks them.
 TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3)
                         for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5))) + \
     tuple((qb, qe, qp) for qb in (1e-2, 3e-2, 0.1, 0.3)
-          for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5)))
+          for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.006, 0.02), (0.02, 0.05)))
 
 #: The smallest iq_q_body that follows the simulator's manoeuvres (turntable 200 deg/s^2, radar scan
 #: 400 deg/s^2 acceleration steps) at least as well as the paper's method, RMS and max: the untuned
@@ -179,7 +181,9 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     explains the innovations best is taken instead when it is better by more than ``NLL_MARGIN``;
     then the dither model is the likelihood's too (the FIR-aligned score that ranked them is as
     blind to the vibration): the candidate with the smallest ``nll`` among those with a body at
-    least that agile, of any dither model.
+    least that agile, of any dither model. A pick that is a vibration body (``iq_q_body`` at least
+    :data:`VIBRATION_BODY`), by either criterion, is the smallest ``nll`` among all of them: the
+    FIR-aligned score ties them, and may have picked one more agile than the vibration needs.
 
     Candidates within ``TIE_FRACTION`` of the best score, with its dither model and a body between
     its and :data:`Q_BODY_SAFE`, are a tie: the most agile body of them is the FIR-aligned choice
