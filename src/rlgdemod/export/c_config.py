@@ -30,7 +30,7 @@ import ctypes
 
 from rlgdemod import __version__
 from rlgdemod.api import Demodulator
-from rlgdemod.core.binding import C_METHODS, demod_config, iq_demod_config
+from rlgdemod.core.binding import ABI_VERSION, C_METHODS, demod_config, iq_demod_config
 from rlgdemod.errors import InputError
 from rlgdemod.methods.registry import demod_settings
 
@@ -42,8 +42,6 @@ _C_METHOD_NAMES = {0: "RLGD_METHOD_FIR", 1: "RLGD_METHOD_INTEGER_PERIOD", 2: "RL
 #: The part of rlgd_demod_config each method reads (the others are left zero in the tables).
 _PARTS = ("kalman", "lms", "rls", "notch", "moving_average", "iqkf")
 _OWN_PART = {0: None, 1: "moving_average", 2: "kalman", 3: "lms", 4: "rls", 5: "notch", 6: "iqkf"}
-#: The C core's ABI version these tables are written for (csrc/rlgd_types.h, RLGD_ABI_VERSION).
-ABI_VERSION = 2
 _KALMAN_KEYS = ("q1", "q2", "q3", "r", "p_gain", "p3", "p4")
 
 
