@@ -169,6 +169,46 @@ def test_workers_see_their_segment_not_the_record(turntable16, tmp_path, monkeyp
     _assert_serial(par, ser)
 
 
+@pytest.mark.parametrize("into_files", [True, False])
+def test_a_task_reads_and_demodulates_its_window_a_piece_at_a_time(turntable16, tmp_path,
+                                                                   monkeypatch, into_files):
+    """Memory however long a segment is: a task reads its window PIECE_SAMPLES at a time (by
+    offset) and streams the pieces through one demodulator, so that it never holds more; the
+    output is still the serial pass, with the 16-bit counter carried across the pieces."""
+    from rlgdemod.parallel import blocks, overlap
+
+    raw, fs = turntable16
+    path = tmp_path / "rec.npy"
+    np.save(path, raw)
+    reads = []
+    real = blocks.read_npy
+
+    def spy(p, start, stop):
+        reads.append((start, stop))
+        return real(p, start, stop)
+
+    monkeypatch.setattr(blocks, "read_npy", spy)  # before from_npy: its reader holds it
+    monkeypatch.setattr(overlap, "PIECE_SAMPLES", 1000)
+    x = rdask.from_npy(path, chunk_samples=4000)
+    par = rdask.demodulate(x, fs=fs, counter_bits=16, segment_samples=15000, workers=2,
+                           configure_samples=40000,
+                           out=tmp_path / "out" if into_files else None)
+    p = par.settings[0]["parallel"]
+    assert p["rule"] == "measured" and p["segment_samples"] > 10 * 1000
+    in_tasks = [(a, b) for a, b in reads if (a, b) not in ((0, 40000), (0, 1))]  # the client's
+    assert in_tasks and max(b - a for a, b in in_tasks) <= 1000
+    demod = rlgdemod.Demodulator(fs=fs, counter_bits=16)
+    parts = [demod.process(raw[:40000]), demod.process(raw[40000:])]
+    ser = rlgdemod.DemodResult(*(np.concatenate([getattr(q, f) for q in parts]) for f in FIELDS),
+                               fs=fs, delay=demod.delay, method=demod.method)
+    _assert_serial(par, ser)
+    if into_files:  # the unwrapped counts, written piece by piece
+        from rlgdemod.core.counter import CounterUnwrapper
+
+        assert np.array_equal(np.load(tmp_path / "out" / "counts.npy"),
+                              CounterUnwrapper(16).process(raw))
+
+
 def test_on_a_cluster_and_from_the_command_line(turntable16, cluster, tmp_path, capsys):
     raw, fs = turntable16
     ser = rlgdemod.demodulate(raw, fs=fs, counter_bits=16)

@@ -37,3 +37,25 @@ def test_segments_are_not_cut_below_twelve_overlaps():
 def test_a_serial_plan_is_left_alone():
     p = balance_segments(_plan(1 << 20, 0, rule="serial"), 5_000_000, 2)
     assert p.segment == 1 << 20
+
+
+@pytest.mark.parametrize("n, floor, workers, count", [
+    (14_400_000, 1_668_096, 2, 2),      # the bench's 1 h record configured: 2 of 7.2 M, not 9
+    (14_400_000, 1 << 20, 2, 2),        # settings given: 2, not 14
+    (345_600_000, 1 << 20, 64, 64),     # a 24 h axis on 64 workers: one segment each
+    (3_000_000, 1 << 20, 4, 2),         # too short for 4 segments of the floor: 2
+    (900_000, 1 << 20, 2, 1),           # shorter than one: the whole record, one task
+])
+def test_tasks_that_write_their_outputs_get_one_long_segment_a_worker(n, floor, workers, count):
+    from rlgdemod.parallel.overlap import spread_segments
+
+    p = spread_segments(_plan(floor, 50_000), n, workers)
+    assert -(-n // p.segment) == count
+    assert p.segment % 32 == 0 and p.segment * count >= n > p.segment * (count - 1)
+    assert p.segment >= floor or count == 1
+
+
+def test_a_serial_plan_is_not_spread():
+    from rlgdemod.parallel.overlap import spread_segments
+
+    assert spread_segments(_plan(1 << 20, 0, rule="serial"), 5_000_000, 2).segment == 1 << 20

@@ -87,10 +87,20 @@ WORKER_MALLOC_ENVIRON = {"MALLOC_MMAP_THRESHOLD_": str(32 << 20),
 WORKER_ENVIRON = {**WORKER_MALLOC_ENVIRON, THREADS_ENVIRON: "1"}
 
 #: ``dask.config`` of the local clusters rlgdemod starts: the environment above (a variable already
-#: in this process's environment wins, as Dask's own rule has it), and no statistical profiler in
+#: in this process's environment wins, as Dask's own rule has it), no statistical profiler in
 #: the workers (a thread sampling every 10 ms, for a dashboard page nobody reads here: ~1 % of a
-#: core per worker, measured).
+#: core per worker, measured), and Dask's own bookkeeping less often: every server (the scheduler,
+#: each nanny, each worker) measures its event loop's latency every 20 ms (``admin.tick``: only
+#: for a log line when the loop was blocked for 3 s, and a metric) and samples its process's CPU,
+#: memory, disk and network every 500 ms (``admin.system-monitor``: the dashboard's plots). A
+#: two-worker cluster idle cost 11 % of a core with Dask's defaults (the client's process, which
+#: holds the scheduler and the nannies, 6 %; each worker 2.5 %) and 2 to 3 % with these
+#: (docs/scaling.md): on a machine whose cores are the workers', that was taken from them. The
+#: nannies' memory monitor (100 ms, what keeps a runaway worker from the machine's memory) and
+#: the heartbeats are left as they are.
 LOCAL_CLUSTER_CONFIG = {"distributed.worker.profile.enabled": False,
+                        "distributed.admin.tick.interval": "1s",
+                        "distributed.admin.system-monitor.interval": "2s",
                         **{f"distributed.nanny.pre-spawn-environ.{k}": v
                            for k, v in WORKER_ENVIRON.items()}}
 

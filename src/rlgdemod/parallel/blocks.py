@@ -26,6 +26,7 @@ from __future__ import annotations
 import functools
 import math
 import os
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -76,12 +77,35 @@ class Window:
             return np.asarray(piece.compute(scheduler=scheduler))
         return np.asarray(piece)
 
+    def pieces(self, samples: int, scheduler: str = "sync") -> Iterator[tuple[int, np.ndarray]]:
+        """The window ``samples`` at a time, as ``(first sample, samples)``: read by offset piece
+        by piece where the window has a reader (a worker then holds one piece of the counts, not
+        the window); otherwise read whole (a Dask array's chunks, computed once) and sliced."""
+        step = max(int(samples), 1)
+        if self._reader is not None:
+            for a in range(self.start, self.stop, step):
+                yield a, np.asarray(self._reader(a, min(self.stop, a + step)))
+            return
+        yield from pieces(self.read(scheduler), self.start, step)
+
     def __array__(self, dtype=None, copy=None):
         a = self.read()
         return a if dtype is None else a.astype(dtype, copy=False)
 
     def __len__(self) -> int:
         return self.shape[0]
+
+
+def pieces(block, start: int, samples: int) -> Iterator[tuple[int, np.ndarray]]:
+    """A task's block (a :class:`Window`, or the samples themselves, whose first is sample
+    ``start``) ``samples`` at a time, as ``(first sample, samples)``."""
+    if isinstance(block, Window):
+        yield from block.pieces(samples)
+        return
+    a = np.asarray(block)
+    step = max(int(samples), 1)
+    for k in range(0, a.shape[0], step):
+        yield start + k, a[k:k + step]
 
 
 def window(source, start: int, stop: int):
@@ -134,20 +158,47 @@ def _data_layout(fh) -> tuple[int, tuple, np.dtype]:
     return fh.tell(), shape, dtype
 
 
-def write_rows(path, start: int, rows: np.ndarray) -> None:
-    """Write ``rows`` into the ``.npy`` file ``path`` from row ``start`` on, in place (``pwrite``
-    at the rows' offset; the file keeps its shape)."""
-    with open(path, "r+b") as fh:
-        offset, shape, dtype = _data_layout(fh)
-        data = np.ascontiguousarray(rows, dtype=dtype)
+class RowWriter:
+    """Rows written into a ``.npy`` file in place (``pwrite`` at their offset; the file keeps its
+    shape), the file opened and its header read once for all the rows a task writes."""
+
+    def __init__(self, path):
+        self.path = path
+        self._fh = open(path, "r+b")
+        try:
+            self._offset, self._shape, self._dtype = _data_layout(self._fh)
+        except BaseException:
+            self._fh.close()
+            raise
+        self._row_bytes = math.prod(self._shape[1:]) * self._dtype.itemsize
+
+    def write(self, start: int, rows: np.ndarray) -> None:
+        """``rows`` from row ``start`` on."""
+        shape = self._shape
+        data = np.ascontiguousarray(rows, dtype=self._dtype)
         if tuple(data.shape[1:]) != tuple(shape[1:]) or start < 0 or \
                 start + data.shape[0] > shape[0]:
-            raise ValueError(f"{path}: rows {start}..{start + data.shape[0]} of shape "
+            raise ValueError(f"{self.path}: rows {start}..{start + data.shape[0]} of shape "
                              f"{data.shape} do not fit the file's {shape}")
-        row_bytes = math.prod(shape[1:]) * dtype.itemsize
         buf = memoryview(data.reshape(-1).view(np.uint8))
-        pos = offset + start * row_bytes
-        fd = fh.fileno()
+        pos = self._offset + start * self._row_bytes
+        fd = self._fh.fileno()
         while buf.nbytes:
             k = os.pwrite(fd, buf[:_WRITE_BYTES], pos)
             buf, pos = buf[k:], pos + k
+
+    def close(self) -> None:
+        self._fh.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def write_rows(path, start: int, rows: np.ndarray) -> None:
+    """Write ``rows`` into the ``.npy`` file ``path`` from row ``start`` on, in place (``pwrite``
+    at the rows' offset; the file keeps its shape)."""
+    with RowWriter(path) as w:
+        w.write(start, rows)

@@ -28,6 +28,11 @@ MEASURE_MAX_SAMPLES = 1 << 18
 DEFAULT_SEGMENT_SAMPLES = 1 << 20
 SEGMENT_OVERLAPS = 12
 
+#: A segment task reads and demodulates its window this many samples at a time (one demodulator:
+#: a stream), so that a worker holds one piece's counts and outputs (~14 MB a piece and axis)
+#: however long its segment is.
+PIECE_SAMPLES = 1 << 18
+
 #: The measured overlap is this many times the samples the measurement took to forget (every cut
 #: is checked, so the margin buys fewer recomputed cuts, not correctness).
 MEASURE_MARGIN = 1.25
@@ -96,15 +101,20 @@ def _closed_loop_overlap(design, scale: float) -> tuple[int, float]:
 
 def _differs(a: DemodResult, b: DemodResult, a0: int, tol_extra: float = 0.0) -> np.ndarray:
     """Per sample of ``b``: whether any output differs from ``a``'s (from ``a0`` on) by more than
-    SEAM_PULSES... FORGET_PULSES + two ulps (``tol_extra`` chooses the pulses)."""
+    ``tol_extra`` pulses plus two ulps of ``a``'s value (two NaNs agree; a NaN against a number
+    is not counted, as no difference is larger than a tolerance)."""
     n = len(b)
     bad = np.zeros(n, dtype=bool)
     for f in OUTPUT_FIELDS:
         x = np.asarray(getattr(a, f))[a0:a0 + n].reshape(n, -1)
         y = np.asarray(getattr(b, f)).reshape(n, -1)
-        both_nan = np.isnan(x) & np.isnan(y)
-        tol = tol_extra + 2 * np.spacing(np.abs(x))
-        bad |= ((np.abs(x - y) > tol) & ~both_nan).any(axis=1)
+        diff = np.abs(x - y)
+        # the ulps (np.spacing, the costly part) only where the difference is above tol_extra:
+        # the same samples, since the ulps are never negative (0.02 s less before any task)
+        rows, cols = np.nonzero(diff > tol_extra)
+        if rows.size:
+            tol = tol_extra + 2 * np.spacing(np.abs(x[rows, cols]))
+            bad[rows[diff[rows, cols] > tol]] = True
     return bad
 
 
@@ -170,6 +180,24 @@ def balance_segments(plan: Plan, n: int, parallelism: int) -> Plan:
     if even != count and n / even < SEGMENT_OVERLAPS * plan.overlap:
         even = count  # shorter segments would cost more than the idle worker
     plan.segment = _align_up(-(-n // even), plan.block)
+    return plan
+
+
+def spread_segments(plan: Plan, n: int, parallelism: int) -> Plan:
+    """The default segments (no ``segment_samples`` given) of tasks that write their own outputs:
+    one a worker, all of one length (on the tracker's grid), as long as the record allows and
+    at least the plan's (SEGMENT_OVERLAPS overlaps, or DEFAULT_SEGMENT_SAMPLES). A task's
+    memory is its piece's (PIECE_SAMPLES), not its segment's, so nothing bounds the length but
+    the work: each cut costs an overlap of extra work and each task a round trip, and every
+    worker must have as much to do. The 1 h record of bench/bench_scale.py on 2 workers: 2
+    segments of 7.2 M samples, one overlap (1 % more work), where the 2^20-sample segments were
+    8 or 9 (7 or 8 overlaps: 7 to 9 % more, and 9 segments gave one worker 5 of them)."""
+    if plan.rule == "serial" or n <= 0:
+        return plan
+    p = max(int(parallelism), 1)
+    floor = plan.segment
+    count = max(1, min(p, n // max(floor, 1)))
+    plan.segment = max(_align_up(-(-n // count), plan.block), plan.block)
     return plan
 
 

@@ -66,10 +66,12 @@ import numpy as np
 from rlgdemod.api import DEFAULT_METHOD, Demodulator, check_sample_rate
 from rlgdemod.core.counter import CounterUnwrapper, as_counts
 from rlgdemod.errors import InputError
-from rlgdemod.parallel.blocks import read, window, write_rows
+from rlgdemod.parallel.blocks import RowWriter, pieces, read, window, write_rows
 from rlgdemod.parallel.blocks import from_npy as _blocks_from_npy
+from rlgdemod.parallel import overlap as _overlap
 from rlgdemod.parallel.overlap import (DEFAULT_SEGMENT_SAMPLES, OUTPUT_FIELDS, Plan,
-                                       balance_segments, build_demodulator, plan_segments)
+                                       balance_segments, build_demodulator, plan_segments,
+                                       spread_segments)
 from rlgdemod.parallel.overlap import (FORGET_PULSES, MEASURE_MARGIN,  # noqa: F401  (importable
                                        MEASURE_MAX_SAMPLES, SEGMENT_OVERLAPS)  # here, as before)
 from rlgdemod.result import DemodResult
@@ -108,45 +110,106 @@ def _unwrap_block(raw: np.ndarray, start_count, bits: int | None) -> np.ndarray:
     return out
 
 
-def step_total(raw, bits: int, first_sample: int, where: str) -> np.ndarray:
-    """Task: unwrapped(last) - unwrapped(first) of a raw block (per axis), exact int64."""
-    raw = as_counts(np.asarray(raw), where=where, first_sample=first_sample)
+def _unwrap_after(raw: np.ndarray, prev_raw, prev_count, bits: int | None) -> np.ndarray:
+    """:func:`_unwrap_block` of a block that follows one whose last sample was ``prev_raw``
+    (stored) and ``prev_count`` (unwrapped): the wrapped step between them carries exactly."""
+    if bits is None or bits >= 64:
+        return raw
+    joined = np.concatenate([np.asarray(prev_raw)[None], raw])
+    return _unwrap_block(joined, prev_count, bits)[1:]
+
+
+def step_total(raw, bits: int, first_sample: int, where: str,
+               piece: int = 1 << 18) -> np.ndarray:
+    """Task: unwrapped(last) - unwrapped(first) of a raw block (per axis), exact int64; read
+    ``piece`` samples at a time (see :func:`segment_task`)."""
     shift = 64 - bits
-    step = ((raw[1:] - raw[:-1]) << shift) >> shift
-    return step.sum(axis=0)
+    total, last = None, None
+    for a, r in pieces(raw, first_sample, piece):
+        r = as_counts(np.asarray(r), where=where, first_sample=a)
+        if r.shape[0] == 0:
+            continue
+        joined = r if last is None else np.concatenate([last[None], r])
+        step = ((joined[1:] - joined[:-1]) << shift) >> shift
+        t = step.sum(axis=0)
+        total = t if total is None else total + t
+        last = r[-1]
+    return total
 
 
 def segment_task(spec: dict, raw, warm: int, begin: int, end: int, start_count, bits,
-                 where: str, check: int, out_paths: dict | None = None) -> dict:
+                 where: str, check: int, out_paths: dict | None = None,
+                 piece: int = 1 << 18) -> dict:
     """Task: demodulate raw samples ``warm .. end + check`` from a fresh configured demodulator.
 
     ``raw``: those samples, or the :class:`~rlgdemod.parallel.blocks.Window` that reads them
-    here. The outputs of ``begin .. end`` (and the ``counts``) are returned, or with ``out_paths``
-    (name -> a ``.npy`` file of the whole record's shape, on a file system this worker sees)
-    written into those files in place (:func:`~rlgdemod.parallel.blocks.write_rows`: only this
-    segment's rows), so that they do not travel back; written again, the same, when the task is
-    retried. Always returned: the
-    first ``check`` outputs of ``begin ..`` (``head``) and those past ``end`` (``tail``, the raw
+    here. They are read and demodulated ``piece`` samples at a time by one demodulator (a stream:
+    the same output as one call), so that what the task holds at once is a piece's counts and
+    outputs however long its segment is. The outputs of ``begin .. end`` (and the ``counts``) are
+    returned, or with ``out_paths`` (name -> a ``.npy`` file of the whole record's shape, on a
+    file system this worker sees) written into those files in place, piece by piece
+    (:class:`~rlgdemod.parallel.blocks.RowWriter`: only this segment's rows), so that they do not
+    travel back; written again, the same, when the task is retried. Always returned: the first
+    ``check`` outputs of ``begin ..`` (``head``) and those past ``end`` (``tail``, the raw
     block's last samples), which the cuts are checked with."""
-    raw = as_counts(np.asarray(raw), where=where, first_sample=warm)
-    z = _unwrap_block(raw, None if start_count is None else np.asarray(start_count), bits)
-    res = build_demodulator(spec).process(z, where=where)
-    k, m = begin - warm, end - warm
-    fields = OUTPUT_FIELDS + (("rejected",) if res.rejected is not None else ())
-    kept = {f: getattr(res, f)[k:m] for f in fields}
-    # copies (np.array), not views: a view of a contiguous slice would keep the segment's whole
-    # output arrays alive in the worker for as long as the scheduler holds this result
-    out = {"tail": {f: np.array(getattr(res, f)[m:]) for f in fields},
-           "head": {f: np.array(kept[f][:check]) for f in fields},
-           "settings": res.settings}
-    kept["counts"] = z[k:m]
+    demod = build_demodulator(spec)
+    fields = None
+    kept, head, tail = {}, {}, {}
+    writers = {} if out_paths is None else {f: RowWriter(p) for f, p in out_paths.items()}
+    prev_raw = prev_count = None
+    res = None
+    try:
+        for a, r in pieces(raw, warm, piece):
+            r = as_counts(np.asarray(r), where=where, first_sample=a)
+            if r.shape[0] == 0:
+                continue
+            if prev_raw is None:
+                z = _unwrap_block(r, None if start_count is None else np.asarray(start_count),
+                                  bits)
+            else:
+                z = _unwrap_after(r, prev_raw, prev_count, bits)
+            prev_raw, prev_count = r[-1], z[-1]
+            res = demod.process(z, where=where)
+            if fields is None:
+                fields = OUTPUT_FIELDS + (("rejected",) if res.rejected is not None else ())
+            stop = a + r.shape[0]
+            out = {f: getattr(res, f) for f in fields}
+            out["counts"] = z
+            lo, hi = max(a, begin), min(stop, end)  # this piece's rows of the segment
+            if lo < hi:
+                for f, v in out.items():
+                    if out_paths is None:
+                        kept.setdefault(f, []).append(v[lo - a:hi - a])
+                    elif f in writers:
+                        writers[f].write(lo, v[lo - a:hi - a])
+            lo, hi = max(a, begin), min(stop, end, begin + check)  # the head
+            if lo < hi:
+                for f in fields:
+                    head.setdefault(f, []).append(out[f][lo - a:hi - a])
+            lo = max(a, end)  # the tail: past the segment's end
+            if lo < stop:
+                for f in fields:
+                    tail.setdefault(f, []).append(out[f][lo - a:])
+    finally:
+        for w in writers.values():
+            w.close()
+    if res is None:
+        raise RuntimeError(f"{where}: segment {begin}..{end} read no samples (a bug)")
+
+    def joined(parts: dict, f: str) -> np.ndarray:
+        # copies (np.concatenate), not views: a view of a contiguous slice would keep the
+        # piece's whole output arrays alive in the worker for as long as the scheduler holds
+        # this result
+        if f in parts:
+            return np.concatenate(parts[f])
+        return np.array(getattr(res, f)[:0])
+
+    result = {"tail": {f: joined(tail, f) for f in fields},
+              "head": {f: joined(head, f) for f in fields},
+              "settings": res.settings}
     if out_paths is None:
-        out.update({f: np.ascontiguousarray(a) for f, a in kept.items()})
-    else:
-        for f, a in kept.items():
-            if f in out_paths:
-                write_rows(out_paths[f], begin, a)
-    return out
+        result.update({f: np.concatenate(v) for f, v in kept.items()})
+    return result
 
 
 # --------------------------------------------------------------------------------------------------
@@ -259,7 +322,10 @@ def iter_segments(x, fs: float, method: str = DEFAULT_METHOD, *,
     del head
     runner = _Runner(client, scheduler, workers, retries)
     if segment_samples is None:
-        plan = balance_segments(plan, n, runner.parallelism)
+        # tasks that write their outputs hold a piece at a time: one long segment a worker;
+        # gathered, a segment's outputs travel back whole, so they stay 2^20 samples or so
+        plan = (balance_segments(plan, n, runner.parallelism) if out_paths is None else
+                spread_segments(plan, n, runner.parallelism))
     notes = []
     n_seg = -(-n // plan.segment) if plan.rule != "serial" else 1
     if plan.rule == "serial":
@@ -279,6 +345,7 @@ def iter_segments(x, fs: float, method: str = DEFAULT_METHOD, *,
                     write_rows(out_paths[f], b, z if f == "counts" else getattr(res, f))
                 yield b, b + len(res), None, None
             return
+        piece = _overlap.PIECE_SAMPLES
         starts = [i * plan.segment for i in range(n_seg)]
         warms = [max(0, b - plan.overlap) for b in starts]
         counts_at = _start_counts(x, warms, bits, where, runner, delayed)
@@ -291,7 +358,7 @@ def iter_segments(x, fs: float, method: str = DEFAULT_METHOD, *,
             sc = counts_at(w) if bits is not None else None
             # the task reads its own window (no chunk travels through the scheduler)
             return delayed(segment_task, pure=False)(spec, window(x, w, c), w, b, e, sc, bits,
-                                                     where, plan.check, out_paths)
+                                                     where, plan.check, out_paths, piece)
 
         # results are consumed in order (each cut is checked against the one before): a window
         # of tasks in flight keeps the workers fed while an earlier one runs late. With the
@@ -336,7 +403,8 @@ def _start_counts(x, warms, bits, where, runner, delayed):
     def make(j):
         a = anchors[j]
         b = anchors[j + 1] if j + 1 < len(anchors) else a
-        return delayed(step_total, pure=False)(window(x, a, b + 1), bits, a, where)
+        return delayed(step_total, pure=False)(window(x, a, b + 1), bits, a, where,
+                                               _overlap.PIECE_SAMPLES)
 
     value = np.asarray(first, dtype=np.int64)
     for j, t in enumerate(_in_order(runner, make, len(anchors), 2 * runner.parallelism + 1)):
@@ -346,7 +414,8 @@ def _start_counts(x, warms, bits, where, runner, delayed):
     def count_at(w: int):
         if w not in totals:  # a recomputed cut's earlier start: from the anchor before it
             a = max(k for k in totals if k <= w)
-            t = runner.submit(delayed(step_total, pure=False)(window(x, a, w + 1), bits, a, where))
+            t = runner.submit(delayed(step_total, pure=False)(window(x, a, w + 1), bits, a, where,
+                                                              _overlap.PIECE_SAMPLES))
             totals[w] = totals[a] + t.result()
         return totals[w]
 
