@@ -24,6 +24,17 @@ warm_up``, printed: once per worker process), and this process imports what its 
 And just before each timed run, 1.5 GB is touched and freed (``prime_memory``, ``--prime-mb``):
 this VM's kernel gives memory free for more than ~2 s back to the host, and the run that
 allocates such pages (the page cache its outputs go into) pays a host fault for each.
+
+Each comparison is ``--repeat`` pairs of runs (default 3), the order within a pair alternating
+(1 worker then 2, then 2 then 1, ...; serial then parallel, then parallel then serial, ...), every
+run whole and on the clock as before (a fleet run on a cluster of its own, started off the clock;
+the long record's runs into fresh output folders). The ratio printed first is that of the best
+(least) time of each side, the usual estimate of a program's undisturbed time where disturbances
+only ever add time; beside it, the median of the pairs' own ratios. Why: this VM's vCPUs run at
+speeds that change by up to 2 times within seconds, whatever the process does (a register-only
+integer loop, no memory touched, took 0.34 to 0.73 ns an iteration over 30 consecutive 0.1 s
+rounds on 17 December 2026 at 07:46 UTC; the C core's kalman-iq 89 to 170 ns a sample in the same
+minutes): the host's other tenants, not this machine's load, which one pair cannot average out.
 """
 
 from __future__ import annotations
@@ -50,6 +61,7 @@ import rlgdemod.dask as rdask  # noqa: E402
 from rlgdemod.cli import main as cli_main  # noqa: E402
 from rlgdemod.cli.cluster import LOCAL_CLUSTER_CONFIG, warm_up  # noqa: E402
 from rlgdemod.parallel.blocks import write_rows  # noqa: E402
+from rlgdemod.parallel.overlap import PIECE_SAMPLES  # noqa: E402
 
 FS = 4000.0
 
@@ -201,21 +213,38 @@ def serial_long(path: Path, out: Path, segment: int, configure: int, prime_mb: i
     return time.perf_counter() - t, _usage()[0] - cpu0
 
 
+def _pair_order(i: int, first, second):
+    """Pair ``i``'s two runs, the order alternating (AB BA AB ...), so that a drift of the
+    machine's speed over the run (the host's other tenants) does not favour either side."""
+    return (first, second) if i % 2 == 0 else (second, first)
+
+
+def _best_and_median(pairs):
+    """From ``[(a seconds, b seconds), ...]``: the ratio of the best (least) times, and the median
+    of the pairs' own ratios."""
+    best = min(a for a, _ in pairs) / min(b for _, b in pairs)
+    return best, statistics.median(a / b for a, b in pairs)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fleet-files", type=int, default=8)
     ap.add_argument("--fleet-seconds", type=float, default=60.0)
     ap.add_argument("--long-seconds", type=float, default=3600.0)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="pairs of runs per comparison, their order alternating (see the notes)")
     ap.add_argument("--tasks", type=int, default=500, help="no-op tasks for the overhead")
     ap.add_argument("--prime-mb", type=int, default=PRIME_MB,
                     help="MB touched and freed before each timed run (0: none; see prime_memory)")
     ap.add_argument("--segment-samples", type=int, default=None,
-                    help="default: rlgdemod.dask's (2^20, or 12 overlaps when longer)")
+                    help="default: rlgdemod.dask's (one segment a worker when the tasks write "
+                    "their outputs, as here)")
     args = ap.parse_args()
+    reps = max(1, args.repeat)
     load0 = os.getloadavg()
     print(f"machine: {os.cpu_count()} cores, load average {load0[0]:.2f} {load0[1]:.2f} "
-          f"{load0[2]:.2f} (1, 5, 15 min) at the start")
+          f"{load0[2]:.2f} (1, 5, 15 min) at the start; {reps} pairs of runs per comparison")
     with tempfile.TemporaryDirectory(prefix="rlgdemod-bench-scale-") as tmp:
         tmp = Path(tmp)
         (tmp / "fleet").mkdir()
@@ -227,25 +256,34 @@ def main() -> None:
             from matplotlib.figure import Figure  # noqa: F401  (the summary's plots)
         except ImportError:
             pass
-        t1, s1, w1, cpu1 = fleet(tmp, args.fleet_files, args.fleet_seconds, 1, args.prime_mb)
-        tn, sn, wn, cpun = fleet(tmp, args.fleet_files, args.fleet_seconds, args.workers,
-                                 args.prime_mb)
+        fleet_runs = []  # per pair: {workers: (wall, start, warm, cpu)}
+        for i in range(reps):
+            runs = {}
+            for w in _pair_order(i, 1, args.workers):
+                runs[w] = fleet(tmp, args.fleet_files, args.fleet_seconds, w, args.prime_mb)
+            fleet_runs.append(runs)
         samples = args.fleet_files * args.fleet_seconds * FS
         print(f"fleet, {args.fleet_files} records x {args.fleet_seconds:g} s (rlgdemod batch: demod "
-              f"+ metrics per file, then the summary):")
-        print(f"  1 worker:  {t1:8.2f} s  {samples / t1 / 1e6:6.2f} M samples/s   {cpu1}   "
-              f"(cluster start {s1:.1f} s + worker warm-up {w1:.1f} s, not counted)")
-        print(f"  {args.workers} workers: {tn:8.2f} s  {samples / tn / 1e6:6.2f} M samples/s   "
-              f"{cpun}   (cluster start {sn:.1f} s + worker warm-up {wn:.1f} s, not counted)")
-        print(f"  ratio {t1 / tn:.2f}x   (target >= 1.7x on 2 workers); from the CPU seconds, "
-              f"if every process had a core: {cpu1.alone() / cpun.alone():.2f}x (an estimate)")
+              f"+ metrics per file, then the summary), {reps} pairs:")
+        for i, runs in enumerate(fleet_runs):
+            for w in _pair_order(i, 1, args.workers):
+                t, st, wu, cpu = runs[w]
+                print(f"  {w} worker{'s' if w > 1 else ' '}: {t:8.2f} s  {samples / t / 1e6:6.2f} M "
+                      f"samples/s   {cpu}   (cluster start {st:.1f} s + worker warm-up {wu:.1f} "
+                      f"s, not counted)")
+        pairs = [(r[1][0], r[args.workers][0]) for r in fleet_runs]
+        best, med = _best_and_median(pairs)
+        alone = statistics.median(r[1][3].alone() / r[args.workers][3].alone() for r in fleet_runs)
+        print(f"  ratio {best:.2f}x, best of {reps} each (median of the pairs' ratios "
+              f"{med:.2f}x)   (target >= 1.7x on {args.workers} workers); from the CPU seconds, if "
+              f"every process had a core: {alone:.2f}x (an estimate, median of the pairs)")
 
         path = tmp / "long.npy"
         np.save(path, record(args.long_seconds, 12345))
         n = int(args.long_seconds * FS)
         configure = 1 << 23
         seg = args.segment_samples or (1 << 20)
-        # configured from the record (kalman-iq's tuning: 28 Riccati solves, serial in both), and
+        # configured from the record (kalman-iq's tuning: 36 candidate runs, serial in both), and
         # with every setting given (nothing to configure: the engine's own scaling)
         given = {"dither_hz": 343.0, "iq_q_body": 1e-3, "iq_q_phasor": 0.02, "iq_q_envelope": 3e-4}
         c, client, _, _ = cluster(args.workers)
@@ -253,60 +291,78 @@ def main() -> None:
         try:
             batch_s, trip_s = task_overhead(client, args.tasks)
             # the client's own first use of the parallel path (dask.array's import, the graph
-            # machinery: ~1 to 2 s of CPU once per process), off the clock as the workers' is
+            # machinery: ~1 to 2 s of CPU once per process) and of each configuration (the
+            # tuning's first run in a process costs ~0.15 s more than the next: imports, caches),
+            # off the clock as the workers' is, so that neither run of a pair pays it alone
             t = time.perf_counter()
             np.save(tmp / "warm.npy", record(5.0, 1))
-            rdask.demodulate(rdask.from_npy(tmp / "warm.npy", 8192), fs=FS, segment_samples=8192,
-                             client=client, out=tmp / "warm", **given)
+            for kw in ({}, given):
+                rdask.demodulate(rdask.from_npy(tmp / "warm.npy", 8192), fs=FS,
+                                 segment_samples=8192, client=client, out=tmp / "warm", **kw)
             warm_here += time.perf_counter() - t
             for i, (label, kw) in enumerate((("configured from the record", {}),
                                              ("settings given", given))):
-                # fresh output folders (removed after, off the clock): truncating the last
-                # run's files would free their pages inside the next run's timing
-                ser_dir, par_dir = tmp / f"serial{i}", tmp / f"par{i}"
-                ts, cpu_s = serial_long(path, ser_dir, seg, configure, args.prime_mb, **kw)
-                prime_memory(args.prime_mb)
-                with CPU(client) as cpu:
-                    t = time.perf_counter()
-                    par = rdask.demodulate(rdask.from_npy(path, seg), fs=FS,
-                                           segment_samples=args.segment_samples,
-                                           configure_samples=configure, client=client,
-                                           out=par_dir, **kw)
-                    tp = time.perf_counter() - t
-                ser = {f: np.load(ser_dir / f"{f}.npy", mmap_mode="r")
-                       for f in ("zero_lag", "fir", "stripped")}
-                worst = max(float(np.max(np.abs(np.asarray(getattr(par, f)) - ser[f])))
-                            for f in ser)
-                ulp = float(np.spacing(np.max(np.abs(ser["zero_lag"]))))
-                rows.append((label, ts, cpu_s, tp, cpu, par.settings[0]["parallel"], worst, ulp))
-                del par, ser
-                shutil.rmtree(ser_dir)
-                shutil.rmtree(par_dir)
+                runs = []
+                for k in range(reps):
+                    # fresh output folders (removed after, off the clock): truncating the last
+                    # run's files would free their pages inside the next run's timing
+                    ser_dir, par_dir = tmp / f"serial{i}-{k}", tmp / f"par{i}-{k}"
+                    got = {}
+                    for side in _pair_order(k, "serial", "parallel"):
+                        if side == "serial":
+                            got["serial"] = serial_long(path, ser_dir, seg, configure,
+                                                        args.prime_mb, **kw)
+                            continue
+                        prime_memory(args.prime_mb)
+                        with CPU(client) as cpu:
+                            t = time.perf_counter()
+                            par = rdask.demodulate(rdask.from_npy(path, seg), fs=FS,
+                                                   segment_samples=args.segment_samples,
+                                                   configure_samples=configure, client=client,
+                                                   out=par_dir, **kw)
+                            got["parallel"] = (time.perf_counter() - t, cpu)
+                    ser = {f: np.load(ser_dir / f"{f}.npy", mmap_mode="r")
+                           for f in ("zero_lag", "fir", "stripped")}
+                    worst = max(float(np.max(np.abs(np.asarray(getattr(par, f)) - ser[f])))
+                                for f in ser)
+                    ulp = float(np.spacing(np.max(np.abs(ser["zero_lag"]))))
+                    (ts, cpu_s), (tp, cpu) = got["serial"], got["parallel"]
+                    runs.append((ts, cpu_s, tp, cpu, par.settings[0]["parallel"], worst, ulp,
+                                 _pair_order(k, "serial", "parallel")[0]))
+                    del par, ser
+                    shutil.rmtree(ser_dir)
+                    shutil.rmtree(par_dir)
+                rows.append((label, runs))
         finally:
             client.close()
             c.close()
         print(f"one record of {args.long_seconds:g} s ({n / 1e6:.1f} M samples), first chunk "
-              f"{min(n, configure)} samples:")
-        for label, ts, cpu_s, tp, cpu, p, worst, ulp in rows:
-            tasks = -(-n // p["segment_samples"]) if p["rule"] != "serial" else 0
+              f"{min(n, configure)} samples, {reps} pairs:")
+        longest = 0
+        for label, runs in rows:
             print(f"  {label}:")
-            print(f"    serial stream: {ts:8.2f} s  {n / ts / 1e6:6.2f} M samples/s   CPU "
-                  f"{cpu_s:.2f} s")
-            print(f"    {args.workers} workers:     {tp:8.2f} s  {n / tp / 1e6:6.2f} M samples/s   "
-                  f"{cpu}   ({p['rule']} overlap {p['overlap_samples']} samples, segments of "
-                  f"{p['segment_samples']}: {tasks} tasks)")
-            print(f"    ratio {ts / tp:.2f}x   (target >= 1.6x on 2 workers); from the CPU "
-                  f"seconds, if every process had a core: {cpu_s / cpu.alone():.2f}x (an "
-                  f"estimate)")
-            print(f"    largest difference "
-                  f"from the serial stream {worst:.2g} pulses (one ulp of its largest angle: "
-                  f"{ulp:.2g}); workers' peak memory {cpu.peak_rss_mb:.0f} MB")
-        if max(r[5]["segment_samples"] for r in rows) and rows:
-            longest = max(r[5]["segment_samples"] + r[5]["overlap_samples"] for r in rows)
-            print(f"  a task's window: at most {longest} samples = {longest * 8 / 2**20:.0f} MB "
-                  f"of counts, the record {n * 8 / 2**20:.0f} MB (peak memory: the largest of "
-                  f"the workers' peak resident sizes since they started)")
-        print(f"  this process's warm-up (imports, its first parallel run, not counted): "
+            for ts, cpu_s, tp, cpu, p, worst, ulp, first in runs:
+                tasks = -(-n // p["segment_samples"]) if p["rule"] != "serial" else 0
+                longest = max(longest, p["segment_samples"] + p["overlap_samples"])
+                print(f"    serial stream: {ts:8.2f} s  {n / ts / 1e6:6.2f} M samples/s   CPU "
+                      f"{cpu_s:.2f} s;   {args.workers} workers: {tp:8.2f} s  "
+                      f"{n / tp / 1e6:6.2f} M samples/s   {cpu}   ({first} first; {p['rule']} "
+                      f"overlap {p['overlap_samples']} samples, segments of "
+                      f"{p['segment_samples']}: {tasks} tasks; largest difference from the "
+                      f"serial stream {worst:.2g} pulses, one ulp of its largest angle "
+                      f"{ulp:.2g}; workers' peak memory {cpu.peak_rss_mb:.0f} MB)")
+            best, med = _best_and_median([(r[0], r[2]) for r in runs])
+            alone = statistics.median(r[1] / r[3].alone() for r in runs)
+            print(f"    ratio {best:.2f}x, best of {reps} each (median of the pairs' ratios "
+                  f"{med:.2f}x)   (target >= 1.6x on {args.workers} workers); from the CPU "
+                  f"seconds, if every process had a core: {alone:.2f}x (an estimate, median of "
+                  f"the pairs)")
+        if longest:
+            print(f"  a task's window: at most {longest} samples, read and demodulated "
+                  f"{PIECE_SAMPLES} at a time ({PIECE_SAMPLES * 8 / 2**20:.0f} MB of counts), "
+                  f"the record {n * 8 / 2**20:.0f} MB (peak memory: the largest of the workers' "
+                  f"peak resident sizes since they started)")
+        print(f"  this process's warm-up (imports, its first parallel runs, not counted): "
               f"{warm_here:.1f} s")
         print(f"per-task overhead on {args.workers} local workers: {1e3 * batch_s:.2f} ms a task "
               f"submitted in bulk ({args.tasks} no-op tasks), {1e3 * trip_s:.2f} ms a round trip "

@@ -6,8 +6,8 @@
 The same record, cluster and serial stream as ``bench/bench_scale.py`` (its functions), one run
 each of the pair per setting. Timed with thread CPU seconds (``time.thread_time``), which a shared
 machine disturbs less than the wall clock: on the workers, wrappers installed with ``client.run``
-around the segment task, ``Demodulator.process`` and ``write_rows`` (the demodulation, the writes,
-and the rest of the task: reading its window, unwrapping, copying the demodulator, the seam
+around the segment task, ``Demodulator.process`` and ``RowWriter.write`` (the demodulation, the
+writes, and the rest of the task: reading its window, unwrapping, copying the demodulator, the seam
 slices); each worker's process CPU outside its tasks (Dask's own: the event loop, deserializing,
 heartbeats); in this process, the configuration and the overlap's plan (the client's serial part,
 before any task starts) and the client's CPU over the whole call. The serial stream is split the
@@ -89,7 +89,9 @@ def _install() -> None:
     segments._bench_parts = parts
     parts.wrap(segments, "segment_task", "task")
     parts.wrap(Demodulator, "process", "demodulation")
-    parts.wrap(segments, "write_rows", "writes")
+    from rlgdemod.parallel.blocks import RowWriter
+
+    parts.wrap(RowWriter, "write", "writes")  # the tasks' rows, a piece at a time
 
 
 def _collect() -> tuple[dict[str, float], float]:

@@ -140,11 +140,12 @@ def _signature(path: Path) -> list | None:
 
 
 def _write_json_atomic(path: Path, data) -> None:
+    """Whole or not at all for a killed process (a temporary name, renamed). Not fsynced: the
+    output it vouches for is not either (a power cut could lose both), and a synchronous write
+    to the disk cost each file 8 to 25 ms of waiting here."""
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}")
     with open(tmp, "w") as fh:
         json.dump(data, fh, indent=1, default=str)
-        fh.flush()
-        os.fsync(fh.fileno())
     os.replace(tmp, path)
 
 
@@ -493,8 +494,11 @@ def run(args) -> int:
         from distributed import as_completed
 
         with dask_client(args.workers, args.scheduler) as client:
+            # one task group for the whole batch (Dask groups tasks by their key's leading
+            # words, up to the first with a digit: the uuid), so that the scheduler queues the
+            # files and hands them out as workers free up, whatever the files are called
             futures = {client.submit(process_file, options, job, pure=False, retries=1,
-                                     key=f"rlgdemod-batch-{job['name']}-{uuid.uuid4().hex}"): job
+                                     key=f"rlgdemod-batch-{uuid.uuid4().hex}-{job['name']}"): job
                        for job in todo}
             for fut in as_completed(futures):
                 job = futures[fut]

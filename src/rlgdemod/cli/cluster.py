@@ -97,8 +97,12 @@ WORKER_ENVIRON = {**WORKER_MALLOC_ENVIRON, THREADS_ENVIRON: "1"}
 #: holds the scheduler and the nannies, 6 %; each worker 2.5 %) and 2 to 3 % with these
 #: (docs/scaling.md): on a machine whose cores are the workers', that was taken from them. The
 #: nannies' memory monitor (100 ms, what keeps a runaway worker from the machine's memory) and
-#: the heartbeats are left as they are.
+#: the heartbeats are left as they are. And a worker is handed a queued task when it has a thread
+#: free, not one more (``scheduler.worker-saturation`` 1.0, Dask's 1.1 rounds up to a second task
+#: on a one-thread worker): a batch's last files then go to whichever worker is free first,
+#: rather than wait behind a slower worker's file while the other idles.
 LOCAL_CLUSTER_CONFIG = {"distributed.worker.profile.enabled": False,
+                        "distributed.scheduler.worker-saturation": 1.0,
                         "distributed.admin.tick.interval": "1s",
                         "distributed.admin.system-monitor.interval": "2s",
                         **{f"distributed.nanny.pre-spawn-environ.{k}": v
