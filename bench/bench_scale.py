@@ -60,7 +60,7 @@ import rlgdemod  # noqa: E402
 import rlgdemod.dask as rdask  # noqa: E402
 from rlgdemod.cli import main as cli_main  # noqa: E402
 from rlgdemod.cli.cluster import LOCAL_CLUSTER_CONFIG, warm_up  # noqa: E402
-from rlgdemod.parallel.blocks import write_rows  # noqa: E402
+from rlgdemod.parallel.blocks import create_npy, write_rows  # noqa: E402
 from rlgdemod.parallel.overlap import PIECE_SAMPLES  # noqa: E402
 
 FS = 4000.0
@@ -195,8 +195,7 @@ def serial_long(path: Path, out: Path, segment: int, configure: int, prime_mb: i
     for f, dtype in (("zero_lag", np.float64), ("fir", np.float64), ("stripped", np.float64),
                      ("gains", np.float64), ("counts", np.int64), ("rejected", np.uint8)):
         files[f] = out / f"{f}.npy"
-        np.lib.format.open_memmap(files[f], mode="w+", dtype=dtype,
-                                  shape=(n, 2) if f == "gains" else (n,)).flush()
+        create_npy(files[f], (n, 2) if f == "gains" else (n,), dtype)  # as the parallel run
     first = min(n, configure)
     demod = rlgdemod.Demodulator(fs=FS, n_gyros=1, whole_record=first >= n, **settings)
     demod.configure(np.asarray(x[:first]))

@@ -70,3 +70,34 @@ def test_write_rows_refuses_rows_that_do_not_fit(tmp_path):
     with pytest.raises(ValueError, match="do not fit"):
         blocks.write_rows(path, 0, np.zeros((3, 3)))
     assert not np.load(path).any()
+
+
+def test_create_npy_makes_the_file_open_memmap_would(tmp_path):
+    """Zeros of the shape and dtype, the same header, written without mapping (no msync)."""
+    from rlgdemod.parallel.blocks import RowWriter, create_npy
+
+    for shape, dtype in (((1000,), np.float64), ((1000, 2), np.float64), ((7, 3), np.int64),
+                         ((1000,), np.uint8)):
+        a, b = tmp_path / "a.npy", tmp_path / "b.npy"
+        create_npy(a, shape, dtype)
+        np.lib.format.open_memmap(b, mode="w+", dtype=dtype, shape=shape).flush()
+        assert a.read_bytes() == b.read_bytes()
+        with RowWriter(a) as w:
+            w.write(2, np.ones((3,) + shape[1:], dtype=dtype))
+        got = np.load(a)
+        assert got.shape == shape and got.dtype == dtype and got.sum() == 3 * np.prod(shape[1:])
+
+
+def test_a_window_reads_by_pieces_what_it_reads_whole(record):
+    """By offset, a piece at a time, where it has a reader; a Dask array's window whole (its
+    chunks computed once), then sliced; a NumPy block sliced."""
+    x, path = record
+    for arr in (blocks.from_npy(path, 4000), da.from_array(x, chunks=3000)):
+        w = blocks.window(arr, 3999, 12_001)
+        got = list(w.pieces(1000))
+        assert [a for a, _ in got] == list(range(3999, 12_001, 1000))
+        assert max(p.shape[0] for _, p in got) == 1000
+        assert np.array_equal(np.concatenate([p for _, p in got]), x[3999:12_001])
+    got = list(blocks.pieces(x[10:2010], 10, 700))
+    assert [a for a, _ in got] == [10, 710, 1410]
+    assert np.array_equal(np.concatenate([p for _, p in got]), x[10:2010])

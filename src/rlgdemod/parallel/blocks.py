@@ -158,6 +158,25 @@ def _data_layout(fh) -> tuple[int, tuple, np.dtype]:
     return fh.tell(), shape, dtype
 
 
+def create_npy(path, shape: tuple, dtype) -> None:
+    """A ``.npy`` file of ``shape`` and ``dtype``, its data zeros (a sparse file: the header
+    written, the rest by truncating to the full size), for :class:`RowWriter` to fill. Not
+    through ``np.lib.format.open_memmap(...).flush()``: the flush (``msync``) waits for the
+    header's page to reach the disk, 40 to 46 ms for the six outputs of a record here, before
+    any task could start."""
+    dtype = np.dtype(dtype)
+    header = {"descr": np.lib.format.dtype_to_descr(dtype), "fortran_order": False,
+              "shape": tuple(int(k) for k in shape)}
+    with open(path, "wb") as fh:
+        try:
+            np.lib.format.write_array_header_1_0(fh, header)
+        except ValueError:  # a header too long for version 1.0 (many dimensions)
+            fh.seek(0)
+            fh.truncate()
+            np.lib.format.write_array_header_2_0(fh, header)
+        fh.truncate(fh.tell() + math.prod(header["shape"]) * dtype.itemsize)
+
+
 class RowWriter:
     """Rows written into a ``.npy`` file in place (``pwrite`` at their offset; the file keeps its
     shape), the file opened and its header read once for all the rows a task writes."""

@@ -66,7 +66,8 @@ import numpy as np
 from rlgdemod.api import DEFAULT_METHOD, Demodulator, check_sample_rate
 from rlgdemod.core.counter import CounterUnwrapper, as_counts
 from rlgdemod.errors import InputError
-from rlgdemod.parallel.blocks import RowWriter, pieces, read, window, write_rows
+from rlgdemod.parallel.blocks import (RowWriter, create_npy, pieces, read, window,
+                                      write_rows)
 from rlgdemod.parallel.blocks import from_npy as _blocks_from_npy
 from rlgdemod.parallel import overlap as _overlap
 from rlgdemod.parallel.overlap import (DEFAULT_SEGMENT_SAMPLES, OUTPUT_FIELDS, Plan,
@@ -516,8 +517,7 @@ def demodulate(x, fs: float, method: str = DEFAULT_METHOD, *, fir_combination: b
         out_paths = {}
         for f, shp in shapes.items():
             out_paths[f] = str(folder / f"{f}.npy")
-            np.lib.format.open_memmap(out_paths[f], mode="w+", shape=shp,
-                                      dtype=dtypes.get(f, np.float64)).flush()
+            create_npy(out_paths[f], shp, dtypes.get(f, np.float64))
         arrays = None
     else:
         arrays = {f: np.zeros(shp, dtype=dtypes.get(f, np.float64)) for f, shp in shapes.items()}
