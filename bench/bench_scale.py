@@ -11,7 +11,7 @@ each record). The fleet goes through ``rlgdemod batch`` (demod + metrics per fil
 LocalCluster of N single-threaded worker processes, started before the clock; the long record
 through :func:`rlgdemod.dask.demodulate` (segments written by the workers into .npy files) against
 the serial stream (one Demodulator, the same first chunk, written into the same files with the
-same plain writes as the tasks'). The load average is printed before and
+same plain writes and in the same pieces as the tasks'). The load average is printed before and
 after: on a shared machine the ratios are what the other users left; the CPU seconds (user + sys,
 this process and the workers) of each run beside the wall clock are less sensitive to that.
 
@@ -60,7 +60,7 @@ import rlgdemod  # noqa: E402
 import rlgdemod.dask as rdask  # noqa: E402
 from rlgdemod.cli import main as cli_main  # noqa: E402
 from rlgdemod.cli.cluster import LOCAL_CLUSTER_CONFIG, warm_up  # noqa: E402
-from rlgdemod.parallel.blocks import create_npy, write_rows  # noqa: E402
+from rlgdemod.parallel.blocks import RowWriter, create_npy  # noqa: E402
 from rlgdemod.parallel.overlap import PIECE_SAMPLES  # noqa: E402
 
 FS = 4000.0
@@ -184,7 +184,12 @@ def serial_long(path: Path, out: Path, segment: int, configure: int, prime_mb: i
                 **settings):
     """The serial stream: one Demodulator, configured on the same first chunk, into the .npy
     files the parallel run writes (the four outputs, the counts and the guard's rejections),
-    in order, with the tasks' plain writes (``write_rows``); its time and CPU seconds."""
+    in order, with the tasks' plain writes (one :class:`RowWriter` a file) and in the tasks'
+    pieces (``PIECE_SAMPLES``: since the tasks stream their windows in pieces, so does the serial
+    stream, which had taken the first chunk, 2^23 samples and 411 MB of fresh output arrays, in
+    one call, and 2^20 samples at a time after it); its time and CPU seconds. ``segment`` is no
+    longer used (kept for the callers)."""
+    del segment
     prime_memory(prime_mb)
     cpu0 = _usage()[0]
     t = time.perf_counter()
@@ -199,16 +204,18 @@ def serial_long(path: Path, out: Path, segment: int, configure: int, prime_mb: i
     first = min(n, configure)
     demod = rlgdemod.Demodulator(fs=FS, n_gyros=1, whole_record=first >= n, **settings)
     demod.configure(np.asarray(x[:first]))
-    b = 0
-    while b < n:
-        e = min(n, b + (first if b == 0 else segment))
-        z = np.asarray(x[b:e])
-        res = demod.process(z)
-        for f, p in files.items():
-            a = z if f == "counts" else getattr(res, f)
-            if a is not None:
-                write_rows(p, b, a)
-        b = e
+    writers = {f: RowWriter(p) for f, p in files.items()}
+    try:
+        for b in range(0, n, PIECE_SAMPLES):
+            z = np.array(x[b:b + PIECE_SAMPLES])  # read, as a task reads its piece
+            res = demod.process(z)
+            for f, w in writers.items():
+                a = z if f == "counts" else getattr(res, f)
+                if a is not None:
+                    w.write(b, a)
+    finally:
+        for w in writers.values():
+            w.close()
     return time.perf_counter() - t, _usage()[0] - cpu0
 
 

@@ -122,7 +122,9 @@ def main() -> None:
     print(f"machine: {os.cpu_count()} cores, load average {load0[0]:.2f} at the start")
     here = Parts()
     here.wrap(rlgdemod.Demodulator, "process", "demodulation")
-    here.wrap(bench_scale, "write_rows", "writes")
+    from rlgdemod.parallel.blocks import RowWriter
+
+    here.wrap(RowWriter, "write", "writes")  # the serial stream's rows
     here.wrap(_segments, "_configure", "configure")
     here.wrap(_segments, "plan_segments", "plan (the overlap)")
     warm_up()

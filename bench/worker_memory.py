@@ -4,6 +4,7 @@ LocalCluster, and the worker's peak resident size printed beside the record's si
 
     python bench/worker_memory.py                       # 10 min, 1 h, 4 h records, 2^20 segments
     python bench/worker_memory.py --minutes 1 5 --segment-samples 65536
+    python bench/worker_memory.py --minutes 60 240 --segment-samples 0   # the default: one a worker
 
 Records: bench_scale's kind of synthetic counts (343 Hz dither, seed 12345, made in blocks), int64 .npy at 4 kHz, the
 kalman-iq settings given (no tuning: the same plan on every record), outputs into .npy files
@@ -70,7 +71,9 @@ def main() -> None:
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--minutes", type=float, nargs="+", default=[10, 60, 240])
-    ap.add_argument("--segment-samples", type=int, default=1 << 20)
+    ap.add_argument("--segment-samples", type=int, default=1 << 20,
+                    help="0: rlgdemod.dask's default (one segment a worker, read and demodulated "
+                    "2^18 samples at a time)")
     args = ap.parse_args()
     load = os.getloadavg()
     print(f"load average {load[0]:.2f} at the start; segments of {args.segment_samples} samples")
@@ -90,8 +93,9 @@ def main() -> None:
                     Client(c) as client:
                 client.run(warm_up)
                 (warm_now, _), = client.run(_memory).values()
-                par = rdask.demodulate(rdask.from_npy(path, args.segment_samples), fs=FS,
-                                       segment_samples=args.segment_samples, client=client,
+                par = rdask.demodulate(rdask.from_npy(path, args.segment_samples or 1 << 20),
+                                       fs=FS, segment_samples=args.segment_samples or None,
+                                       client=client,
                                        out=tmp / "out", **GIVEN)
                 (_, peak), = client.run(_memory).values()
             p = par.settings[0]["parallel"]
