@@ -274,7 +274,7 @@ def main() -> None:
         for i, runs in enumerate(fleet_runs):
             for w in _pair_order(i, 1, args.workers):
                 t, st, wu, cpu = runs[w]
-                print(f"  {w} worker{'s' if w > 1 else ' '}: {t:8.2f} s  {samples / t / 1e6:6.2f} M "
+                print(f"  {w} worker{'s:' if w > 1 else ': '} {t:8.2f} s  {samples / t / 1e6:6.2f} M "
                       f"samples/s   {cpu}   (cluster start {st:.1f} s + worker warm-up {wu:.1f} "
                       f"s, not counted)")
         pairs = [(r[1][0], r[args.workers][0]) for r in fleet_runs]

@@ -73,7 +73,8 @@ def test_bench_scale_prints_its_ratios():
     pytest.importorskip("distributed", reason="dask[distributed] is not installed: bench_scale.py "
                         "needs it")
     out = _run("bench_scale.py", "--fleet-files", "2", "--fleet-seconds", "3", "--long-seconds",
-               "12", "--tasks", "10", "--segment-samples", "16000", "--prime-mb", "8")
+               "12", "--tasks", "10", "--segment-samples", "16000", "--prime-mb", "8",
+               "--repeat", "1")
     for row in ("1 worker:", "2 workers:", "serial stream:", "per-task overhead", "load average"):
         assert row in out, out
     assert out.count("ratio ") == 3, out
