@@ -23,10 +23,9 @@ in it). Closing the file is enough for a network file system's close-to-open con
 
 from __future__ import annotations
 
-import functools
 import math
 import os
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -38,7 +37,7 @@ _WRITE_BYTES = 1 << 30
 
 # Dask arrays made by :func:`from_npy` (their name -> the file's reader), so that a window of one
 # is read by offset rather than through its chunks.
-_READERS: dict[str, functools.partial] = {}
+_READERS: dict[str, Callable] = {}
 
 
 def register_reader(array, reader) -> None:
@@ -67,10 +66,13 @@ class Window:
         tail = tuple(source.shape[1:])
         self.shape = (self.stop - self.start,) + tail
 
-    def read(self, scheduler: str = "sync") -> np.ndarray:
+    def read(self, scheduler: str = "sync", view: bool = False) -> np.ndarray:
         """The samples (a task reads with dask's synchronous scheduler: it is one of the
-        cluster's threads already)."""
+        cluster's threads already); ``view``: a read-only view of them where the reader has
+        one (a ``.npy``'s memory map: no copy)."""
         if self._reader is not None:
+            if view and hasattr(self._reader, "view"):
+                return self._reader.view(self.start, self.stop)
             return np.asarray(self._reader(self.start, self.stop))
         piece = self._piece
         if hasattr(piece, "dask"):
@@ -118,9 +120,10 @@ def window(source, start: int, stop: int):
 
 def read(source, start: int, stop: int) -> np.ndarray:
     """Samples ``start .. stop`` of ``source`` here (the client: a Dask array's chunks on local
-    threads), as a NumPy array."""
+    threads), as a NumPy array: of a ``.npy`` (:func:`from_npy`), a read-only view of its memory
+    map (configuration reads 2^23 samples: a 64 MB copy was 20 ms before any task)."""
     w = window(source, start, stop)
-    return w.read(scheduler="threads") if isinstance(w, Window) else w
+    return w.read(scheduler="threads", view=True) if isinstance(w, Window) else w
 
 
 def from_npy(path, chunk_samples: int):
@@ -138,13 +141,27 @@ def from_npy(path, chunk_samples: int):
         d = delayed(read_npy, pure=True)(path, b, e)
         parts.append(dask_array.from_delayed(d, shape=(e - b,) + a.shape[1:], dtype=a.dtype))
     x = dask_array.concatenate(parts, axis=0) if len(parts) > 1 else parts[0]
-    register_reader(x, functools.partial(read_npy, path))
+    register_reader(x, NpyReader(path))
     return x
 
 
 def read_npy(path: str, start: int, stop: int) -> np.ndarray:
     """Samples ``start .. stop`` of a ``.npy`` file (a copy, from its memory map)."""
     return np.array(np.load(path, mmap_mode="r", allow_pickle=False)[start:stop])
+
+
+class NpyReader:
+    """A ``.npy`` file's reader by offset (picklable: its path): called, a copy of the samples
+    (:func:`read_npy`, what a task holds); :meth:`view`, a read-only view of its memory map."""
+
+    def __init__(self, path: str):
+        self.path = str(path)
+
+    def __call__(self, start: int, stop: int) -> np.ndarray:
+        return read_npy(self.path, start, stop)
+
+    def view(self, start: int, stop: int) -> np.ndarray:
+        return np.load(self.path, mmap_mode="r", allow_pickle=False)[start:stop]
 
 
 def _data_layout(fh) -> tuple[int, tuple, np.dtype]:

@@ -73,8 +73,8 @@ def _track_block(demod: Demodulator) -> int:
 def _state_scale(head: np.ndarray, demod: Demodulator) -> float:
     """Ten times the largest state the record shows: its per-sample increment (rate) and the
     dither's amplitude (from the increment's peak, amplitude ~ peak * fs / (2 pi f_d))."""
-    z = head.reshape(head.shape[0], -1).astype(np.float64)
-    n = min(z.shape[0], int(demod.fs))
+    n = min(head.shape[0], int(demod.fs))
+    z = head.reshape(head.shape[0], -1)[:n].astype(np.float64)  # the first second's only
     inc = np.abs(np.diff(z[:n], axis=0)).max() if n > 1 else 1.0
     fd = min(float(s["dither_hz"]) for s in demod.settings)
     return 10.0 * max(1.0, float(inc), float(inc) * demod.fs / (2 * math.pi * fd))

@@ -285,9 +285,12 @@ def _configure(x, fs, method, fir_combination, configure_samples, counter_bits, 
     first = min(n, int(configure_samples))
     demod = Demodulator(fs=fs, method=method, n_gyros=n_axes, fir_combination=fir_combination,
                         whole_record=first >= n, **settings)
-    # read here (threads), not through a cluster: the first chunk would travel back from it
-    head_raw = as_counts(read(x, 0, first), where=where)
-    head = CounterUnwrapper(counter_bits).process(head_raw) if counter_bits else head_raw
+    # read here (threads), not through a cluster: the first chunk would travel back from it.
+    # Checked by configure() (as_counts, naming ``where``), as a stream's first chunk is; only a
+    # wrapping counter is checked first, to be unwrapped (a second pass over 64 MB was 10 ms)
+    head = read(x, 0, first)
+    if counter_bits:
+        head = CounterUnwrapper(counter_bits).process(as_counts(head, where=where))
     # as process() would with this first chunk; with everything given, designed from the settings
     demod.configure(head, where=where)
     return demod, head
