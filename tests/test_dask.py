@@ -231,6 +231,23 @@ def test_on_a_cluster_and_from_the_command_line(turntable16, cluster, tmp_path, 
     assert s["parallel"]["segment_samples"] == 12000 and s["input_counter_bits"] == 16
 
 
+def test_demod_workers_writes_its_segments_into_the_npz_writers_scratch(turntable16, tmp_path):
+    """demod --workers N into a local .npz: the tasks write straight into the writer's
+    memory-mapped scratch arrays (no results travel back), read a piece at a time."""
+    raw, fs = turntable16
+    np.save(tmp_path / "rec.npy", raw)
+    assert main(["demod", str(tmp_path / "rec.npy"), "--fs", "4000", "-o",
+                 str(tmp_path / "serial.npz"), "-q"]) == 0
+    assert main(["demod", str(tmp_path / "rec.npy"), "--fs", "4000", "-o",
+                 str(tmp_path / "par.npz"), "--workers", "2", "--segment-samples", "12000",
+                 "-q"]) == 0
+    a, b = np.load(tmp_path / "serial.npz"), np.load(tmp_path / "par.npz")
+    assert np.array_equal(a["counts"], b["counts"])
+    assert np.array_equal(a["rejected"], b["rejected"])
+    _assert_serial(load_result(tmp_path / "par.npz"), load_result(tmp_path / "serial.npz"))
+    assert json.loads(str(b["settings"]))[0]["parallel"]["rule"] == "measured"
+
+
 def test_demod_workers_on_a_csv_says_why_and_runs_in_one_process(tmp_path, capsys):
     counts = np.floor(400 * np.sin(2 * np.pi * 343 * np.arange(8000) / 4000)).astype(int)
     (tmp_path / "rec.csv").write_text("counts\n" + "\n".join(map(str, counts)) + "\n")

@@ -376,8 +376,10 @@ class NpzResultWriter(ResultWriter):
         self._own_times = False  # a chunk gave its sample numbers (t=): the times are its
 
     def scratch_paths(self) -> dict:
-        for a in self._arrays.values():
-            a.flush()
+        # no flush (msync) first: nothing was written through the mappings (open_memmap wrote
+        # the headers with plain writes), the workers' pwrites and these mappings share the page
+        # cache, and the flush waited ~40 ms for the header pages to reach the disk before any
+        # segment task could start (demod --workers)
         return {name: os.path.join(self._tmp.name, name + ".npy") for name in self._arrays}
 
     def _write(self, result, counts: np.ndarray, rows: slice) -> None:
