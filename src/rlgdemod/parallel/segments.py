@@ -492,8 +492,11 @@ def demodulate(x, fs: float, method: str = DEFAULT_METHOD, *, fir_combination: b
         returned memory-mapped, so that a record larger than memory never is in memory whole.
         Without it the result is gathered in memory.
     segment_samples : int, optional
-        Samples per task (default: 2^20, or 12 overlaps when that is longer, then evened out so
-        that every worker gets as many segments, all of one length).
+        Samples per task. Default with ``out``: one segment a worker, all of one length, at
+        least 2^20 samples or 12 overlaps (a task reads and demodulates its window 2^18 samples
+        at a time, so its memory does not grow with its segment); without ``out`` (the results
+        travel back whole): 2^20, or 12 overlaps when that is longer, then evened out so that
+        every worker gets as many segments, all of one length.
     configure_samples : int
         Samples of the record's start that configuration reads (default 2^23, as the command line).
     client : distributed.Client, optional
