@@ -187,7 +187,7 @@ def test_a_task_reads_and_demodulates_its_window_a_piece_at_a_time(turntable16, 
         reads.append((start, stop))
         return real(p, start, stop)
 
-    monkeypatch.setattr(blocks, "read_npy", spy)  # before from_npy: its reader holds it
+    monkeypatch.setattr(blocks, "read_npy", spy)  # what from_npy's reader (NpyReader) calls
     monkeypatch.setattr(overlap, "PIECE_SAMPLES", 1000)
     x = rdask.from_npy(path, chunk_samples=4000)
     par = rdask.demodulate(x, fs=fs, counter_bits=16, segment_samples=15000, workers=2,
