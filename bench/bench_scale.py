@@ -25,7 +25,7 @@ And just before each timed run, 1.5 GB is touched and freed (``prime_memory``, `
 this VM's kernel gives memory free for more than ~2 s back to the host, and the run that
 allocates such pages (the page cache its outputs go into) pays a host fault for each.
 
-Each comparison is ``--repeat`` pairs of runs (default 3), the order within a pair alternating
+Each comparison is ``--repeat`` pairs of runs (default 5), the order within a pair alternating
 (1 worker then 2, then 2 then 1, ...; serial then parallel, then parallel then serial, ...), every
 run whole and on the clock as before (a fleet run on a cluster of its own, started off the clock;
 the long record's runs into fresh output folders). The ratio printed first is that of the best
@@ -238,7 +238,7 @@ def main() -> None:
     ap.add_argument("--fleet-seconds", type=float, default=60.0)
     ap.add_argument("--long-seconds", type=float, default=3600.0)
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--repeat", type=int, default=3,
+    ap.add_argument("--repeat", type=int, default=5,
                     help="pairs of runs per comparison, their order alternating (see the notes)")
     ap.add_argument("--tasks", type=int, default=500, help="no-op tasks for the overhead")
     ap.add_argument("--prime-mb", type=int, default=PRIME_MB,
