@@ -28,13 +28,17 @@ allocates such pages (the page cache its outputs go into) pays a host fault for 
 Each comparison is ``--repeat`` pairs of runs (default 5), the order within a pair alternating
 (1 worker then 2, then 2 then 1, ...; serial then parallel, then parallel then serial, ...), every
 run whole and on the clock as before (a fleet run on a cluster of its own, started off the clock;
-the long record's runs into fresh output folders). The ratio printed first is that of the best
-(least) time of each side, the usual estimate of a program's undisturbed time where disturbances
-only ever add time; beside it, the median of the pairs' own ratios. Why: this VM's vCPUs run at
-speeds that change by up to 2 times within seconds, whatever the process does (a register-only
-integer loop, no memory touched, took 0.34 to 0.73 ns an iteration over 30 consecutive 0.1 s
-rounds on 17 December 2026 at 07:46 UTC; the C core's kalman-iq 89 to 170 ns a sample in the same
-minutes): the host's other tenants, not this machine's load, which one pair cannot average out.
+the long record's runs into fresh output folders). The ratio printed first is the median of the
+pairs' own ratios (two runs minutes apart see the same machine more often than two runs far
+apart); beside it, the ratio of the best (least) time of each side, the usual estimate of a
+program's undisturbed time where disturbances only add time, which one lucky run of one side
+skews (09:01 UTC: the fleet's first 1-worker run caught a fast host, 3.13 s of CPU against 3.9 to
+4.4 in the other four, and the best-of ratio was 1.31 against a median of 1.75). Why: this
+VM's vCPUs run at speeds that change by up to 2 times within seconds, whatever the process does
+(a register-only integer loop, no memory touched, took 0.34 to 0.73 ns an iteration over 30
+consecutive 0.1 s rounds on 17 December 2026 at 07:46 UTC; the C core's kalman-iq 78 to 170 ns
+a sample in the same hour, alone or beside a second copy on the other vCPU): the host's other
+tenants, not this machine's load, which one pair cannot average out.
 """
 
 from __future__ import annotations
@@ -280,9 +284,10 @@ def main() -> None:
         pairs = [(r[1][0], r[args.workers][0]) for r in fleet_runs]
         best, med = _best_and_median(pairs)
         alone = statistics.median(r[1][3].alone() / r[args.workers][3].alone() for r in fleet_runs)
-        print(f"  ratio {best:.2f}x, best of {reps} each (median of the pairs' ratios "
-              f"{med:.2f}x)   (target >= 1.7x on {args.workers} workers); from the CPU seconds, if "
-              f"every process had a core: {alone:.2f}x (an estimate, median of the pairs)")
+        print(f"  ratio {med:.2f}x, the median of {reps} alternating pairs' ratios (the best time "
+              f"of each side: {best:.2f}x)   (target >= 1.7x on {args.workers} workers); from the "
+              f"CPU seconds, if every process had a core: {alone:.2f}x (an estimate, median of the "
+              f"pairs)")
 
         path = tmp / "long.npy"
         np.save(path, record(args.long_seconds, 12345))
@@ -359,10 +364,10 @@ def main() -> None:
                       f"{ulp:.2g}; workers' peak memory {cpu.peak_rss_mb:.0f} MB)")
             best, med = _best_and_median([(r[0], r[2]) for r in runs])
             alone = statistics.median(r[1] / r[3].alone() for r in runs)
-            print(f"    ratio {best:.2f}x, best of {reps} each (median of the pairs' ratios "
-                  f"{med:.2f}x)   (target >= 1.6x on {args.workers} workers); from the CPU "
-                  f"seconds, if every process had a core: {alone:.2f}x (an estimate, median of "
-                  f"the pairs)")
+            print(f"    ratio {med:.2f}x, the median of {reps} alternating pairs' ratios (the best "
+                  f"time of each side: {best:.2f}x)   (target >= 1.6x on {args.workers} workers); "
+                  f"from the CPU seconds, if every process had a core: {alone:.2f}x (an estimate, "
+                  f"median of the pairs)")
         if longest:
             print(f"  a task's window: at most {longest} samples, read and demodulated "
                   f"{PIECE_SAMPLES} at a time ({PIECE_SAMPLES * 8 / 2**20:.0f} MB of counts), "
