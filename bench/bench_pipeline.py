@@ -103,24 +103,34 @@ def main() -> None:
         pk = pickoff if with_pickoff else None
         # the configuration a user gets (dither_hz given, as in the rows above), then its core
         # alone, in each build
+        used = {prec: rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method=method,
+                                          fir_combination=zl, precision=prec, dither_hz=343.0,
+                                          pickoff=pk if pk is None else pk[:cmp.COST_SAMPLES],
+                                          ).settings[0] for prec in ("double", "float")}
+        # the two builds timed in turn, their order alternating, best of each: the host's speed
+        # drifts by tens of % within seconds here, and runs of one build after the other's would
+        # put the drift into the float/double ratio
+        best_ns = {"double": float("inf"), "float": float("inf")}
+        for k in range(args.repeat):
+            for prec in (("double", "float") if k % 2 == 0 else ("float", "double")):
+                best_ns[prec] = min(best_ns[prec], cmp._cost_ns(method, used[prec], fs, pk, counts))
         for prec in ("double", "float"):
-            used = rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method=method,
-                                       fir_combination=zl, precision=prec, dither_hz=343.0,
-                                       pickoff=pk if pk is None else pk[:cmp.COST_SAMPLES],
-                                       ).settings[0]
-            best_ns = min(cmp._cost_ns(method, used, fs, pk, counts) for _ in range(args.repeat))
-            rows.append((f"C core alone: {label}, {prec}", 1e9 / best_ns))
+            rows.append((f"C core alone: {label}, {prec}", 1e9 / best_ns[prec]))
         # lfilter again beside each method's pair: the machine is shared, its speed drifts
         t = best_time(lambda: sig.lfilter(d.fir_taps, [1.0], x[:cmp.COST_SAMPLES]), args.repeat)
         rows.append(("  scipy.signal.lfilter, same run", min(n, cmp.COST_SAMPLES) / t))
         beside.append((label, rows[-3][1], rows[-2][1], rows[-1][1]))
     # kalman-iq as rlgdemod runs it: estimator + yardstick FIR + guard (agility on), C alone
-    rates = []
-    for prec in ("double", "float"):
-        used = rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method="kalman-iq",
-                                   precision=prec, dither_hz=343.0, tune=False).settings[0]
-        rates.append(1e9 / guarded_iq_ns(used, fs, counts, args.repeat))
-        rows.append((f"C core, guarded pipeline: kalman-iq, {prec}", rates[-1]))
+    used = {prec: rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method="kalman-iq",
+                                      precision=prec, dither_hz=343.0, tune=False).settings[0]
+            for prec in ("double", "float")}
+    best_ns = {"double": float("inf"), "float": float("inf")}
+    for k in range(args.repeat):  # in turn, as above
+        for prec in (("double", "float") if k % 2 == 0 else ("float", "double")):
+            best_ns[prec] = min(best_ns[prec], guarded_iq_ns(used[prec], fs, counts, 1))
+    rates = [1e9 / best_ns["double"], 1e9 / best_ns["float"]]
+    for prec, rate in zip(("double", "float"), rates):
+        rows.append((f"C core, guarded pipeline: kalman-iq, {prec}", rate))
     t = best_time(lambda: sig.lfilter(d.fir_taps, [1.0], x[:cmp.COST_SAMPLES]), args.repeat)
     rows.append(("  scipy.signal.lfilter, same run", min(n, cmp.COST_SAMPLES) / t))
     beside.append(("kalman-iq, guarded pipeline", rates[0], rates[1], rows[-1][1]))
