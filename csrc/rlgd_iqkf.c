@@ -57,6 +57,13 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
     return RLGD_OK;
 }
 
+/* Whether H (the angle, the phasor's in-phase part and each tone's) reads state i: the setters'
+ * sums of H P H' (the step's own cov_ph walks the same states directly). */
+static int observed(const rlgd_iqkf *kf, int i)
+{
+    return i == 0 || i == kf->config.body_order || (i >= kf->itone && (i - kf->itone) % 2 == 0);
+}
+
 rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
                                   const double *q, const double *inflate,
                                   const double *manoeuvre, int n, double r,
@@ -95,12 +102,9 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
     /* S = H P H' + r, H = 1 at the angle, the phasor's in-phase part and each tone's */
     s = r;
     for (i = 0; i < n; ++i) {
-        if (!(i == 0 || i == kf->config.body_order || (i >= kf->itone && (i - kf->itone) % 2 == 0)))
-            continue;
-        for (h = 0; h < n; ++h) {
-            if (h == 0 || h == kf->config.body_order || (h >= kf->itone && (h - kf->itone) % 2 == 0))
-                s += p_quiet[i * n + h];
-        }
+        if (!observed(kf, i)) continue;
+        for (h = 0; h < n; ++h)
+            if (observed(kf, h)) s += p_quiet[i * n + h];
     }
     for (i = 0; i < n; ++i) {
         kf->q[i] = (rlgd_real)q[i];
@@ -167,7 +171,7 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
 rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
                                         double provisional_sigma)
 {
-    const int n = kf ? kf->n : 0, nb = kf ? kf->config.body_order : 0;
+    const int n = kf ? kf->n : 0;
     double hph = 0.0, ph0 = 0.0;
     int i, j;
     if (kf == 0) return RLGD_ERR_NULL;
@@ -180,19 +184,15 @@ rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
     kf->prev_ok = 0;
     if (kf->agile_on) { /* the angle's gain of P_quiet + inflate (a trigger's), in double */
         for (i = 0; i < n; ++i) {
-            const int hi = i == 0 || i == nb || (i >= kf->itone && (i - kf->itone) % 2 == 0);
             double row = 0.0;
-            if (!hi) continue;
-            for (j = 0; j < n; ++j) {
-                const int hj = j == 0 || j == nb || (j >= kf->itone && (j - kf->itone) % 2 == 0);
-                if (hj) row += (double)kf->p_quiet[i * n + j] + (i == j ? (double)kf->inflate[i] : 0.0);
-            }
+            if (!observed(kf, i)) continue;
+            for (j = 0; j < n; ++j)
+                if (observed(kf, j))
+                    row += (double)kf->p_quiet[i * n + j] + (i == j ? (double)kf->inflate[i] : 0.0);
             hph += row;
         }
-        for (j = 0; j < n; ++j) {
-            const int hj = j == 0 || j == nb || (j >= kf->itone && (j - kf->itone) % 2 == 0);
-            if (hj) ph0 += (double)kf->p_quiet[j] + (j == 0 ? (double)kf->inflate[0] : 0.0);
-        }
+        for (j = 0; j < n; ++j)
+            if (observed(kf, j)) ph0 += (double)kf->p_quiet[j] + (j == 0 ? (double)kf->inflate[0] : 0.0);
         kf->prov_gain = (rlgd_real)(ph0 / (hph + (double)kf->r) - (double)kf->gain[0]);
     }
     return RLGD_OK;
