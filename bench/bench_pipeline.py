@@ -58,6 +58,18 @@ def guarded_iq_ns(used: dict, fs: float, z: np.ndarray, repeat: int) -> float:
     return 1e9 * best_time(run, 3 * repeat) / m
 
 
+def best_in_turn(ns_of, repeat: int) -> dict:
+    """{"double": ns, "float": ns}: the least of ``repeat`` calls ``ns_of(build)`` per build, the
+    two builds timed in turn, their order alternating. The host's speed drifts by tens of % within
+    seconds here, and the runs of one build after all of the other's would put that drift into the
+    float/double ratio."""
+    best = {"double": float("inf"), "float": float("inf")}
+    for k in range(repeat):
+        for prec in (("double", "float") if k % 2 == 0 else ("float", "double")):
+            best[prec] = min(best[prec], ns_of(prec))
+    return best
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=60.0, help="record length, s at 4 kHz")
@@ -107,13 +119,8 @@ def main() -> None:
                                           fir_combination=zl, precision=prec, dither_hz=343.0,
                                           pickoff=pk if pk is None else pk[:cmp.COST_SAMPLES],
                                           ).settings[0] for prec in ("double", "float")}
-        # the two builds timed in turn, their order alternating, best of each: the host's speed
-        # drifts by tens of % within seconds here, and runs of one build after the other's would
-        # put the drift into the float/double ratio
-        best_ns = {"double": float("inf"), "float": float("inf")}
-        for k in range(args.repeat):
-            for prec in (("double", "float") if k % 2 == 0 else ("float", "double")):
-                best_ns[prec] = min(best_ns[prec], cmp._cost_ns(method, used[prec], fs, pk, counts))
+        best_ns = best_in_turn(lambda prec: cmp._cost_ns(method, used[prec], fs, pk, counts),
+                               args.repeat)
         for prec in ("double", "float"):
             rows.append((f"C core alone: {label}, {prec}", 1e9 / best_ns[prec]))
         # lfilter again beside each method's pair: the machine is shared, its speed drifts
@@ -124,10 +131,7 @@ def main() -> None:
     used = {prec: rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method="kalman-iq",
                                       precision=prec, dither_hz=343.0, tune=False).settings[0]
             for prec in ("double", "float")}
-    best_ns = {"double": float("inf"), "float": float("inf")}
-    for k in range(args.repeat):  # in turn, as above
-        for prec in (("double", "float") if k % 2 == 0 else ("float", "double")):
-            best_ns[prec] = min(best_ns[prec], guarded_iq_ns(used[prec], fs, counts, 1))
+    best_ns = best_in_turn(lambda prec: guarded_iq_ns(used[prec], fs, counts, 1), args.repeat)
     rates = [1e9 / best_ns["double"], 1e9 / best_ns["float"]]
     for prec, rate in zip(("double", "float"), rates):
         rows.append((f"C core, guarded pipeline: kalman-iq, {prec}", rate))
