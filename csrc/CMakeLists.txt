@@ -71,6 +71,16 @@ if(RLGD_PYTHON)
   # Shared libraries for ctypes: the package's compiled core, double and float.
   rlgd_add_core(rlgdemod_core SHARED "")
   rlgd_add_core(rlgdemod_core_f32 SHARED RLGD_USE_FLOAT)
+  # The metrics' per-sample analysis kernel (the Allan variance's sums): in double in both, and in
+  # neither firmware library. Its block sums are four independent chains, so here the straight-line
+  # vectoriser that RLGD_OPT turns off for the recursions packs them into one vector.
+  foreach(lib rlgdemod_core rlgdemod_core_f32)
+    target_sources(${lib} PRIVATE rlgd_allan.c)
+  endforeach()
+  if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+    set_source_files_properties(rlgd_allan.c PROPERTIES COMPILE_OPTIONS
+                                "$<$<CONFIG:Release>:-ftree-slp-vectorize>")
+  endif()
 endif()
 
 if(RLGD_BUILD_TESTS)

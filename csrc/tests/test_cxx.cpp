@@ -16,6 +16,7 @@
 #include "rlgd_unwrap.h"
 #include "rlgd_build.h"
 #include "rlgd_guard.h"
+#include "rlgd_allan.h" /* the metrics kernel: in the shared libraries only, not in the umbrella */
 #include "rlgdemod.h"
 
 #include <cstdio>

@@ -44,6 +44,24 @@ def test_spread_peak_fed_in_spans_is_spread_and_peak(record):
     assert np.isnan(SpreadPeak("rms").result()[0])
 
 
+def test_oadev_of_a_strided_column_is_that_of_its_copy(monkeypatch):
+    """The C kernel reads plain addresses: a column of a 2-D record (a strided view) and a
+    record read a block at a time give the sums of the same numbers laid out contiguously."""
+    monkeypatch.setattr(kernels, "_OADEV_BLOCK_SAMPLES", 64)
+    monkeypatch.setattr(kernels, "_OADEV_CHUNK_BLOCKS", 4)
+    two = np.cumsum(np.random.default_rng(9).normal(0.0, 1.0, (3001, 2)), axis=0) + 1e6
+    ms = [1, 2, 5, 64, 127, 128, 700, 1500]
+    for j in range(2):
+        _, strided = oadev(two[:, j], 100.0, m=ms)
+        _, copied = oadev(np.ascontiguousarray(two[:, j]), 100.0, m=ms)
+        np.testing.assert_array_equal(strided, copied)
+        for m, s in zip(ms, strided):
+            x = two[:, j]
+            d = (x[2 * m:] - x[m:-m]) - (x[m:-m] - x[:-2 * m])
+            assert s == pytest.approx(np.sqrt(np.sum(d * d) / (2 * (m / 100.0) ** 2 * d.size))
+                                      * 0.466, rel=1e-12)
+
+
 def test_oadev_of_the_large_m_is_the_plain_sum(monkeypatch):
     """Averaging factors beyond a chunk (each shifted chunk read once for two octaves) give the
     plain overlapping Allan sums, on an array and on a record read a block at a time."""

@@ -176,6 +176,8 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_guard_iqpipe_process": (v, [p, p, p, p, i64, p, p, p, p, p, p]),
         "rlgd_guard_pipeline_process": (v, [p, p, p, p, i64, p, p, p, p, p]),
         "rlgd_guard_demod_process": (v, [p, p, p, p, p, i64, p, p, p, p, p]),
+        # the metrics' kernel (csrc/rlgd_allan.h): double in either library
+        "rlgd_allan_sum": (ctypes.c_double, [p, p, p, size, size]),
     }
     for name, (restype, argtypes) in sigs.items():
         fn = getattr(lib, name)

@@ -3,7 +3,9 @@ overlapping Allan deviation (the amplitude spectrum: :mod:`rlgdemod.metrics.spec
 
 :mod:`rlgdemod.metrics.evaluation` assembles the figures of merit from them, and
 :mod:`rlgdemod.viz.figure_data` draws its figures from the same kernels, so a figure and its table
-row are the same number. Pure NumPy; angles in pulses unless a name says otherwise. Long records
+row are the same number. NumPy, and for the Allan sums (a pass per averaging factor over the whole
+record) the C kernel ``rlgd_allan_sum`` of the compiled core; angles in pulses unless a name says
+otherwise. Long records
 are formed a block at a time (:class:`Blocks`): no full-length temporary per statistic.
 """
 
@@ -13,6 +15,7 @@ import math
 
 import numpy as np
 
+from rlgdemod.core.library import library
 from rlgdemod.errors import InputError
 
 __all__ = ["STATIC_RATE_STD_DEG_PER_H", "rate_spread_deg_per_h", "Blocks", "Table", "is_blocks",
@@ -475,64 +478,63 @@ def read_span(x, i: int, j: int) -> np.ndarray:
     return np.asarray(part, dtype=np.float64)
 
 
+def _allan_kernel():
+    """The C core's ``rlgd_allan_sum`` (csrc/rlgd_allan.h); the library is loaded at the first
+    Allan deviation, not at import."""
+    return library("double").rlgd_allan_sum
+
+
+def _contiguous(x: np.ndarray) -> np.ndarray:
+    return x if x.flags.c_contiguous else np.ascontiguousarray(x)
+
+
 def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
     """``sum_k (theta[k + 2m] - 2 theta[k + m] + theta[k])^2`` over ``k < n - 2m``, per m.
 
     Every tau in one pass over the record: chunks of ``_OADEV_CHUNK_BLOCKS`` blocks, each read
     once with the tail the small m need (``2 m`` up to a chunk), and for a larger m only its two
-    shifted copies (each read once: an octave's ``c + 2 m`` is the next one's ``c + m``); within a chunk each m's sum runs over the same blocks, in the same order, as
-    a pass per m would (block boundaries at multiples of ``block``), so the sums are the same to
-    the bit. Each block's terms are summed by one dot product of ``block`` samples (BLAS runs it
-    on one core at that size).
+    shifted copies (each read once: an octave's ``c + 2 m`` is the next one's ``c + m``). Each
+    term is ``(theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k])`` (the two m-sample
+    increments first, so a large angle, a counter's start, does not cancel), summed by the C
+    kernel ``rlgd_allan_sum`` in blocks of ``block`` terms from each chunk's start: within a chunk
+    each m's sum runs over the same blocks, in the same order, whether the record is in memory or
+    read a block at a time, so the two give the same sums to the bit. (The kernel replaced
+    NumPy's three passes per m and block, two subtractions and a dot product, at a quarter of
+    their time; it differs from them only in the order of each block's additions.)
     """
     n = theta.size
+    kernel = _allan_kernel()
     chunk = block * _OADEV_CHUNK_BLOCKS
     small = [m for m in ms if 2 * m <= chunk]
     large = sorted(m for m in ms if 2 * m > chunk)
     tail = 2 * max(small, default=0)
     totals = dict.fromkeys(ms, 0.0)
-    term = np.empty(block)
-    increments = np.empty(chunk + max(small, default=0))
-    later_inc = np.empty(chunk if large else 0)
-
-    def add(m: int, later: np.ndarray, earlier: np.ndarray, c: int, stop: int) -> None:
-        # later[k] - earlier[k] = (theta[k + 2m] - theta[k + m]) - (theta[k + m] - theta[k]):
-        # the two m-sample increments first, so a large angle (a counter's start) does not cancel
-        total = totals[m]
-        for a0 in range(0, stop - c, block):
-            a1 = min(a0 + block, stop - c)
-            d = term[:a1 - a0]
-            np.subtract(later[a0:a1], earlier[a0:a1], out=d)
-            total += float(d @ d)
-        totals[m] = total
+    step = np.dtype(np.float64).itemsize
 
     for c in range(0, max(n - 2 * min(ms, default=n), 0), chunk):
         whole = None
         if small:
-            whole = read_span(theta, c, min(c + chunk + tail, n))
-        for m in small:
-            stop = min(c + chunk, n - 2 * m)
-            if stop > c:
-                w = stop - c + m
-                inc = np.subtract(whole[m:m + w], whole[:w], out=increments[:w])
-                add(m, inc[m:], inc, c, stop)
+            whole = _contiguous(read_span(theta, c, min(c + chunk + tail, n)))
+            at = whole.ctypes.data
+            for m in small:
+                stop = min(c + chunk, n - 2 * m)
+                if stop > c:
+                    totals[m] += kernel(at, at + m * step, at + 2 * m * step, stop - c, block)
         if not large:
             continue
         width = min(chunk, n - c)
-        x0 = whole[:width] if whole is not None else read_span(theta, c, c + width)
+        x0 = whole[:width] if whole is not None else _contiguous(read_span(theta, c, c + width))
         # the chunks at c + m and c + 2 m, each read once: for octaves c + 2 m is the next m's
         # c + m (kept until the m after has used it)
         ahead: dict[int, np.ndarray] = {}
         for m in large:
             stop = min(c + chunk, n - 2 * m)
             if stop > c:
-                w = stop - c
                 for start in (c + m, c + 2 * m):
                     if start not in ahead:
-                        ahead[start] = read_span(theta, start, min(start + chunk, n))
-                x1, x2 = ahead[c + m][:w], ahead[c + 2 * m][:w]
-                later = np.subtract(x2, x1, out=later_inc[:w])
-                add(m, later, np.subtract(x1, x0[:w], out=increments[:w]), c, stop)
+                        ahead[start] = _contiguous(read_span(theta, start, min(start + chunk, n)))
+                totals[m] += kernel(x0.ctypes.data, ahead[c + m].ctypes.data,
+                                    ahead[c + 2 * m].ctypes.data, stop - c, block)
             for start in [s for s in ahead if s < c + 2 * m]:
                 del ahead[start]
     return np.array([totals[m] for m in ms], dtype=np.float64)
