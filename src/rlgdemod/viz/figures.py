@@ -67,6 +67,8 @@ from rlgdemod.viz.figure_data import (DETAIL_S, GyroData, compare_data_allan, co
                                       figure_data_tracking, figure_data_truth_error, finite_range)
 
 try:
+    from matplotlib import rc_context
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.ticker import FuncFormatter
 except ImportError as exc:  # pragma: no cover - exercised by a test with matplotlib hidden
@@ -731,8 +733,26 @@ def save_figure(fig: Figure, path) -> None:
 
 
 def figure_png(fig: Figure) -> bytes:
-    """The figure as PNG bytes (Agg, whatever the backend)."""
+    """The figure as PNG bytes (Agg, whatever the backend).
+
+    Laid out once, then drawn once: ``savefig`` with a layout engine draws the whole figure
+    twice (once unrendered, for the layout), which was half of a report's drawing time; here the
+    engine runs on its own (it measures only the labels) and is switched off for the one drawing
+    that renders, then put back. The pixels are the same as ``savefig``'s (a test compares them).
+    """
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=DPI)
+    engine, dpi = fig.get_layout_engine(), fig.dpi
+    FigureCanvasAgg(fig)  # the renderer the layout measures with: the PNG's own
+    try:
+        fig.set_dpi(DPI)
+        if engine is not None:
+            engine.execute(fig)
+            with rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False}):
+                fig.set_layout_engine(None)  # None: no engine at all (the rc says so here)
+        fig.savefig(buf, format="png", dpi=DPI)
+    finally:
+        fig.set_dpi(dpi)
+        if engine is not None:
+            fig.set_layout_engine(engine)
     return buf.getvalue()
 
