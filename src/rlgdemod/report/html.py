@@ -44,6 +44,7 @@ from rlgdemod.report.captions import compare_caption, figure_caption, subtitle, 
 from rlgdemod.report.page import (METRICS_NAME, escape, html_page, kv_table, metrics_section,
                                   settings_table, summary_html)
 from rlgdemod.viz import figure_data
+from rlgdemod.viz.drawing import DRAW_APART_FROM_SAMPLES, Drawer
 
 __all__ = ["write_report", "write_compare_report", "MISSING_MATPLOTLIB"]
 
@@ -151,6 +152,16 @@ def _figure_html(fig, fig_id: str, title: str, caption: str) -> str:
             f"<figcaption><b>{escape(title)}.</b> {caption}</figcaption></figure>")
 
 
+def _drawn_html(drawn, fig_id: str, title: str, caption: str) -> str:
+    """:func:`_figure_html` of a figure drawn by a :class:`~rlgdemod.viz.drawing.Drawer`."""
+    png, (w, h) = drawn.result()
+    data = base64.b64encode(png).decode("ascii")
+    img = (f'<img id="{escape(fig_id)}" src="data:image/png;base64,{data}" width="{w}" '
+           f'height="{h}" alt="{escape(title)}">')
+    return (f'<figure id="{escape(fig_id)}-figure">{img}'
+            f"<figcaption><b>{escape(title)}.</b> {caption}</figcaption></figure>")
+
+
 # --------------------------------------------------------------------------------------------------
 # one record
 
@@ -227,6 +238,15 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
     else:
         c, t = _shape_check(counts, result, truth)
         c = _as_float(_unwrapped(c, result))
+    # a long record's figures are drawn in a child process (rlgdemod.viz.drawing), started here
+    # so that it imports matplotlib while the metrics are computed
+    with Drawer(apart=c.shape[0] >= DRAW_APART_FROM_SAMPLES) as drawer:
+        return _write_report(drawer, figures, out_dir, c, t, result, metrics, title,
+                             extra_settings, pulse_arcsec, settle_s, gyro_names)
+
+
+def _write_report(drawer, figures, out_dir, c, t, result, metrics, title, extra_settings,
+                  pulse_arcsec, settle_s, gyro_names) -> Path:
     curves = None
     if metrics is None:
         metrics, curves = _evaluate(result, t, c, pulse_arcsec, settle_s)
@@ -254,17 +274,19 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
                                   f'{escape(figures.FIGURES[name][0])}:</b> method '
                                   f"{escape(a.method)} strips no dither and reports no gains.</p>")
             named = {job: name for name, job in jobs if job is not None}
+            drawn = {}
             for job in as_completed(named):  # drawn as their data come, placed in order
                 name, data = named[job], job.result()
-                fig_title, _, plot, _ = figures.FIGURES[name]
-                fig = plot(data)
+                drawn[name] = (drawer.submit(name, data), data)
+            for name, (figure, data) in drawn.items():
+                fig_title = figures.FIGURES[name][0]
                 if name == "lag":
                     lag = data
                 if name == "allan":
                     _arw_notes(metrics, data, label, j)
                 if name == "gains" and data.get("kind") == "phasor":
                     fig_title = f"Fig. 3 ({a.method}): the dither's envelope and phase"
-                figs[name] = _figure_html(fig, f"fig-{j}-{name}", fig_title + (
+                figs[name] = _drawn_html(figure, f"fig-{j}-{name}", fig_title + (
                     f" ({label})" if label != "gyro" else ""), figure_caption(name, data, ax_m, pa))
             sections.append("\n".join([f'<section id="{sec_id}" class="gyro"><h2>'
                                        f"{escape(heading)}</h2>", *(figs[name] for name, _ in jobs),

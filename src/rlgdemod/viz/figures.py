@@ -53,6 +53,7 @@ Examples
 from __future__ import annotations
 
 import io
+import warnings
 from typing import Any
 
 import numpy as np
@@ -67,7 +68,7 @@ from rlgdemod.viz.figure_data import (DETAIL_S, GyroData, compare_data_allan, co
                                       figure_data_tracking, figure_data_truth_error, finite_range)
 
 try:
-    from matplotlib import rc_context
+    from matplotlib import rc_context, rcParams
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.ticker import FuncFormatter
@@ -730,6 +731,19 @@ def save_figure(fig: Figure, path) -> None:
         fig.savefig(path)
     except (OSError, ValueError) as e:
         raise InputError(f"{path}: cannot write the plot ({e})") from None
+
+
+def style() -> dict:
+    """matplotlib's settings (rcParams) as this process has them, but the backend: what a drawing
+    process (rlgdemod.viz.drawing) takes on, so that its figures are the ones drawn here."""
+    return {k: v for k, v in rcParams.items() if k != "backend"}
+
+
+def set_style(params: dict) -> None:
+    """Take on :func:`style`'s settings of another process."""
+    with warnings.catch_warnings():  # a deprecated setting, set where it was set
+        warnings.simplefilter("ignore")
+        rcParams.update(params)
 
 
 def figure_png(fig: Figure) -> bytes:
