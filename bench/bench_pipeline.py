@@ -9,11 +9,17 @@ of the whole method (on a short slice: it is slow), and each method of rlgdemod.
 rows in the C core alone (rlgd_demod, without the yardstick FIR it does not need). The ratio column
 compares each row
 with the C pipeline. Timing is the best of --repeat runs; nothing here is asserted.
+
+The last table times each method's two cores and lfilter in lockstep, block by block
+(:func:`in_lockstep`): the host's speed swings by up to 2x within seconds here, which a best-of
+over runs seconds apart puts into a ratio, and a round of a few ms does not. Its ratios are the
+ones to read for "float at least as fast as double" and "kalman-iq at least as fast as lfilter".
 """
 
 from __future__ import annotations
 
 import argparse
+import time
 import os
 import platform
 
@@ -56,6 +62,47 @@ def guarded_iq_ns(used: dict, fs: float, z: np.ndarray, repeat: int) -> float:
         core.reset()
         core.process(zz, None, *out)
     return 1e9 * best_time(run, 3 * repeat) / m
+
+
+#: Lockstep timing (in_lockstep): samples per block and passes over the cost slice.
+LOCKSTEP_BLOCK, LOCKSTEP_PASSES = 1 << 14, 8
+
+
+def in_lockstep(cores: dict, z: np.ndarray, pk, fir_taps) -> dict:
+    """Each core of ``cores`` ({"double": core, "float": core}) and scipy.signal.lfilter on the
+    same taps, timed block by block in lockstep over ``z[:COST_SAMPLES]``: in each round every
+    contestant processes the same block of ``LOCKSTEP_BLOCK`` samples (the cores streaming, as in
+    use; their order rotating), ``LOCKSTEP_PASSES`` passes from a reset. A round takes a few ms,
+    so its contestants see the host in one state (its speed swings by up to 2x within seconds,
+    even on a quiet machine); the ratio of two contestants is the median over the rounds of
+    their times' ratio, which that swing does not enter, and each one's own rate is its best
+    round's. Returns {"rate": {name: samples/s}, "ratio": {(a, b): median of t_b / t_a}}."""
+    m = min(z.size, cmp.COST_SAMPLES)
+    zz = np.ascontiguousarray(z[:m])
+    x = zz.astype(np.float64)
+    pkk = None if pk is None else np.ascontiguousarray(pk[:m], dtype=np.float64)
+    b = LOCKSTEP_BLOCK
+    out = [np.empty(b), np.empty(b), np.empty(b), np.empty((b, 2))]
+    names = list(cores) + ["lfilter"]
+    times = {name: [] for name in names}
+    rounds = 0
+    for _ in range(LOCKSTEP_PASSES):
+        for core in cores.values():
+            core.reset()
+        for i in range(0, m - b + 1, b):
+            order = names[rounds % len(names):] + names[:rounds % len(names)]
+            for name in order:
+                t0 = time.perf_counter()
+                if name == "lfilter":
+                    sig.lfilter(fir_taps, [1.0], x[i:i + b])
+                else:
+                    cores[name].process(zz[i:i + b], None if pkk is None else pkk[i:i + b], *out)
+                times[name].append(time.perf_counter() - t0)
+            rounds += 1
+    t = {name: np.asarray(v) for name, v in times.items()}
+    rate = {name: b / float(v.min()) for name, v in t.items()}
+    ratio = {(a, c): float(np.median(t[c] / t[a])) for a in names for c in names if a != c}
+    return {"rate": rate, "ratio": ratio}
 
 
 def best_in_turn(ns_of, repeat: int) -> dict:
@@ -108,6 +155,7 @@ def main() -> None:
                                                  DEFAULT_KALMAN), 1)
     rows.append((f"NumPy reference, whole method ({m} samples)", m / t))
     beside = []  # (label, double, float, lfilter) samples/s, for the second table
+    lockstep = []  # (label, in_lockstep's result), for the third
     for label in list(cmp.DEFAULT_ROWS) + ["lms/pickoff", "rls/pickoff", "kalman/pickoff"]:
         method, zero_lag, with_pickoff = cmp.parse_label(label)
         spec = rlgdemod.methods.registry.get(method)
@@ -127,6 +175,9 @@ def main() -> None:
         t = best_time(lambda: sig.lfilter(d.fir_taps, [1.0], x[:cmp.COST_SAMPLES]), args.repeat)
         rows.append(("  scipy.signal.lfilter, same run", min(n, cmp.COST_SAMPLES) / t))
         beside.append((label, rows[-3][1], rows[-2][1], rows[-1][1]))
+        lockstep.append((label, in_lockstep(
+            {prec: cmp.cost_core(method, used[prec], fs, pk, counts) for prec in used},
+            counts, pk, d.fir_taps)))
     # kalman-iq as rlgdemod runs it: estimator + yardstick FIR + guard (agility on), C alone
     used = {prec: rlgdemod.demodulate(counts[:cmp.COST_SAMPLES], fs=fs, method="kalman-iq",
                                       precision=prec, dither_hz=343.0, tune=False).settings[0]
@@ -138,6 +189,9 @@ def main() -> None:
     t = best_time(lambda: sig.lfilter(d.fir_taps, [1.0], x[:cmp.COST_SAMPLES]), args.repeat)
     rows.append(("  scipy.signal.lfilter, same run", min(n, cmp.COST_SAMPLES) / t))
     beside.append(("kalman-iq, guarded pipeline", rates[0], rates[1], rows[-1][1]))
+    lockstep.append(("kalman-iq, guarded pipeline", in_lockstep(
+        {prec: guarded_iq_core(used[prec], fs, counts[:cmp.COST_SAMPLES]) for prec in used},
+        counts, None, d.fir_taps)))
     c_rate = rows[0][1]
     print("load average (1, 5, 15 min):", " ".join(f"{v:.2f}" for v in os.getloadavg()),
           f"on {os.cpu_count()} CPUs")
@@ -155,6 +209,17 @@ def main() -> None:
     for label, dbl, flt, lf in beside:
         print(f"{label:<28} {dbl / 1e6:>8.1f} {flt / 1e6:>8.1f} {flt / dbl:>13.2f} {lf / 1e6:>8.1f} "
               f"{dbl / lf:>15.2f} {flt / lf:>14.2f}")
+    print()
+    print(f"The same cores and lfilter in lockstep ({LOCKSTEP_BLOCK}-sample blocks, each round's "
+          f"contestants back to back, {LOCKSTEP_PASSES} passes): best round's rate, M samples/s, "
+          "and the median over rounds of each pair's speed ratio")
+    print(f"{'method':<28} {'double':>8} {'float':>8} {'lfilter':>8} {'float/double':>13} "
+          f"{'double/lfilter':>15} {'float/lfilter':>14}")
+    for label, r in lockstep:
+        rate, ratio = r["rate"], r["ratio"]
+        print(f"{label:<28} {rate['double'] / 1e6:>8.1f} {rate['float'] / 1e6:>8.1f} "
+              f"{rate['lfilter'] / 1e6:>8.1f} {ratio[('float', 'double')]:>13.2f} "
+              f"{ratio[('double', 'lfilter')]:>15.2f} {ratio[('float', 'lfilter')]:>14.2f}")
 
 
 if __name__ == "__main__":
