@@ -2,7 +2,8 @@
 curve, optionally beside a baseline's (another checkout's code) in the same run.
 
     python bench/bench_report_memory.py [--minutes 10,30,60,120] [--scenario slow_tracking]
-        [--baseline-src /path/to/old/src --baseline-max-minutes 30] [--method kalman-iq]
+        [--baseline-src /path/to/old/src --baseline-core-dir /path/to/old/build/csrc
+         --baseline-max-minutes 30] [--method kalman-iq]
 
 For each length, simulates a record (4 kHz, seed 1) into ``counts.npy`` and ``truth.npy`` (in a
 child process, so that the simulator's memory is not the report's), then runs
@@ -56,6 +57,9 @@ def main() -> None:
     ap.add_argument("--scenario", default="slow_tracking")
     ap.add_argument("--method", default=None, help="--method for the report (default: its own)")
     ap.add_argument("--baseline-src", default=None, help="a src/ folder of the code to compare")
+    ap.add_argument("--baseline-core-dir", default=None,
+                    help="RLGDEMOD_CORE_DIR for the baseline (its own compiled core; default: "
+                         "this environment's)")
     ap.add_argument("--baseline-max-minutes", type=float, default=30.0)
     ap.add_argument("--tmp", default=None, help="folder for the records (default: system temp)")
     args = ap.parse_args()
@@ -64,6 +68,8 @@ def main() -> None:
     env_new = dict(os.environ, PYTHONPATH=str(here))
     env_old = None if args.baseline_src is None else dict(os.environ,
                                                           PYTHONPATH=args.baseline_src)
+    if env_old is not None and args.baseline_core_dir is not None:
+        env_old["RLGDEMOD_CORE_DIR"] = args.baseline_core_dir
     minutes = [float(m) for m in args.minutes.split(",")]
     extra = [] if args.method is None else ["--method", args.method]
     print(f"rlgdemod report growth curve: scenario {args.scenario}, {FS_HZ:g} Hz, seed 1; "
