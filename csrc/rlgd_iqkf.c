@@ -77,6 +77,7 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
     kf->agile = 0;
     kf->agile_len = 0;
     kf->onset2 = kf->prov2 = kf->prov_gain = 0; /* rlgd_iqkf_set_agility_onset after this */
+    kf->episode_len = 0;                         /* ... and rlgd_iqkf_set_agility_dither */
     kf->prev_ok = 0;
     if (!enable) {
         kf->agile_on = 0;
@@ -195,6 +196,22 @@ rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
             if (observed(kf, j)) ph0 += (double)kf->p_quiet[j] + (j == 0 ? (double)kf->inflate[0] : 0.0);
         kf->prov_gain = (rlgd_real)(ph0 / (hph + (double)kf->r) - (double)kf->gain[0]);
     }
+    return RLGD_OK;
+}
+
+rlgd_status rlgd_iqkf_set_agility_dither(rlgd_iqkf *kf, const double *q_episode, int n, int len)
+{
+    int i;
+    if (kf == 0) return RLGD_ERR_NULL;
+    if (len < 0 || (len > 0 && !kf->agile_on)) return RLGD_ERR_RANGE;
+    if (len > 0) {
+        if (q_episode == 0) return RLGD_ERR_NULL;
+        if (n != kf->n) return RLGD_ERR_RANGE;
+        for (i = 0; i < n; ++i)
+            if (!(isfinite(q_episode[i]) && q_episode[i] >= 0.0)) return RLGD_ERR_RANGE;
+        for (i = 0; i < n; ++i) kf->q_episode[i] = (rlgd_real)q_episode[i];
+    }
+    kf->episode_len = len;
     return RLGD_OK;
 }
 
@@ -329,7 +346,7 @@ static rlgd_real innovation_of(const rlgd_iqkf *kf)
  * noise. The sample before is recovered (its posterior backwards through F, its prior from the
  * stored gain), re-done with the inflation, and predicted to this sample again: x and p are then
  * this sample's prior as if the trigger had fired one sample earlier. Returns the new innovation. */
-static rlgd_real rewind_one(rlgd_iqkf *kf, rlgd_real dz, int manoeuvred, int first)
+static rlgd_real rewind_one(rlgd_iqkf *kf, rlgd_real dz, int manoeuvred, int episode_q, int first)
 {
     const int n = kf->n;
     rlgd_real *p = kf->p, *x = kf->x, s;
@@ -346,7 +363,9 @@ static rlgd_real rewind_one(rlgd_iqkf *kf, rlgd_real dz, int manoeuvred, int fir
     /* the covariance: P_quiet before an episode; in one, P_post(k-1) = F^-1 (P - Q) F^-T, and the
      * prior P_post + ph ph' / S */
     if (!first && kf->prev_agile) {
-        for (i = 0; i < n; ++i) p[i * n + i] -= kf->q[i] + (manoeuvred ? kf->manoeuvre[i] : 0);
+        for (i = 0; i < n; ++i)
+            p[i * n + i] -= (episode_q ? kf->q_episode[i] : kf->q[i]) +
+                            (manoeuvred ? kf->manoeuvre[i] : 0);
         for (i = 0; i < n; ++i) apply_finv(kf, p + i, n);
         for (i = 0; i < n; ++i) apply_finv(kf, p + i * n, 1);
         for (i = 0; i < n; ++i) {
@@ -371,10 +390,11 @@ static rlgd_real rewind_one(rlgd_iqkf *kf, rlgd_real dz, int manoeuvred, int fir
     for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1);
     {
         const int man = kf->agile_len < kf->window && kf->eq2 > kf->twin_limit2 * (rlgd_real)kf->eq_count;
+        const rlgd_real *q = kf->agile_len < kf->episode_len ? kf->q_episode : kf->q;
         for (i = 0; i < n; ++i) {
             for (j = i + 1; j < n; ++j)
                 p[j * n + i] = p[i * n + j] = (rlgd_real)0.5 * (p[i * n + j] + p[j * n + i]);
-            p[i * n + i] += kf->q[i] + (man ? kf->manoeuvre[i] : 0);
+            p[i * n + i] += q[i] + (man ? kf->manoeuvre[i] : 0);
         }
     }
     return innovation_of(kf);
@@ -526,6 +546,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         /* Agility: the innovation against the variance the filter predicts for it. */
         rlgd_real sv = kf->s_quiet;
         int manoeuvred = 0; /* this sample's prediction added the manoeuvre noise */
+        int episode_q = 0;  /* ... and used the episode's process noise (q_episode) */
         int armed;          /* the trigger is tested at this sample */
         if (kf->agile) {
             rlgd_real *p = kf->p, *xq = kf->xq, eq;
@@ -533,13 +554,16 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
              * beside left behind (what the twin test of an abandoned episode asks, below) */
             const int manoeuvring =
                 kf->agile_len < kf->window && kf->eq2 > kf->twin_limit2 * (rlgd_real)kf->eq_count;
+            const rlgd_real *q; /* the quiet model's, or the episode's dither model's */
+            episode_q = kf->agile_len < kf->episode_len;
+            q = episode_q ? kf->q_episode : kf->q;
             for (i = 0; i < n; ++i) apply_f(kf, p + i, n);     /* P <- F P */
             for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1); /* P <- P F' */
             for (i = 0; i < n; ++i) {                          /* symmetric again, + Q */
                 int j;
                 for (j = i + 1; j < n; ++j)
                     p[j * n + i] = p[i * n + j] = (rlgd_real)0.5 * (p[i * n + j] + p[j * n + i]);
-                p[i * n + i] += kf->q[i] + (manoeuvring ? kf->manoeuvre[i] : 0);
+                p[i * n + i] += q[i] + (manoeuvring ? kf->manoeuvre[i] : 0);
             }
             manoeuvred = manoeuvring;
             sv = cov_ph(kf) + kf->r;
@@ -599,7 +623,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
                 kf->eq_count = 0;
             }
             if (rewind) {
-                e = rewind_one(kf, dz, manoeuvred, first);
+                e = rewind_one(kf, dz, manoeuvred, episode_q, first);
             } else {
                 for (i = 0; i < n; ++i) kf->p[i * n + i] += kf->inflate[i];
             }
@@ -962,6 +986,12 @@ rlgd_status rlgd_iqpipe_set_agility_onset(rlgd_iqpipe *p, double onset_sigma,
 {
     if (p == 0) return RLGD_ERR_NULL;
     return rlgd_iqkf_set_agility_onset(&p->kf, onset_sigma, provisional_sigma);
+}
+
+rlgd_status rlgd_iqpipe_set_agility_dither(rlgd_iqpipe *p, const double *q_episode, int n, int len)
+{
+    if (p == 0) return RLGD_ERR_NULL;
+    return rlgd_iqkf_set_agility_dither(&p->kf, q_episode, n, len);
 }
 
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p) { return p->kf.agile_events; }

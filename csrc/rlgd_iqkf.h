@@ -117,6 +117,10 @@ typedef struct {
     int prev_agile;                           /* ... and it took the running covariance's gain */
     rlgd_real e_prev, s_prev;                 /* its innovation and predicted variance, pulses^2 */
     rlgd_real ph_prev[RLGD_IQ_MAX_STATES];    /* its p H' (when agile; else K s_quiet) */
+    /* The episode's dither model (rlgd_iqkf_set_agility_dither): for episode_len samples after a
+     * trigger the covariance's process noise is q_episode instead of q. */
+    int episode_len;                          /* samples; 0: q throughout */
+    rlgd_real q_episode[RLGD_IQ_MAX_STATES];  /* process noise variances then (diagonal) */
     int64_t recoveries;                       /* times the state blew up and was reset (step) */
 } rlgd_iqkf;
 
@@ -192,6 +196,18 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
 rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
                                         double provisional_sigma);
 
+/* The episode's dither model (docs/zero_latency_estimator.md, section 5.2): for len samples after
+ * each trigger the running covariance's process noise is q_episode (n variances >= 0, the model's
+ * states in order) instead of the quiet model's q (the manoeuvre noise is added to either). A tuned
+ * design under drive noise injection lets its dither phasor random-walk loosely (what its fixed
+ * gain needs to follow the drive's changes); within a shock that loose phasor takes the body's
+ * edges for dither and rings. The resonator changes its phasor only through the envelope rate, so
+ * q_episode moves the phasor's random walk there. len = 0 (the default) turns it off. Any
+ * q_episode >= 0 keeps the episode a Kalman filter of a model (the stability argument holds);
+ * after len samples q is back and the gain returns to the steady state's. Call after
+ * rlgd_iqkf_set_agility (which turns it off); kept by reset. */
+rlgd_status rlgd_iqkf_set_agility_dither(rlgd_iqkf *kf, const double *q_episode, int n, int len);
+
 /* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
  * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. When that or the
  * dither estimate is not finite or beyond RLGD_DITHER_LIMIT (gains unstable at the frequency the
@@ -260,6 +276,7 @@ rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_
                                   double spike_sigma);
 rlgd_status rlgd_iqpipe_set_agility_onset(rlgd_iqpipe *p, double onset_sigma,
                                          double provisional_sigma);
+rlgd_status rlgd_iqpipe_set_agility_dither(rlgd_iqpipe *p, const double *q_episode, int n, int len);
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_aborts(const rlgd_iqpipe *p);

@@ -44,7 +44,7 @@ def test_agile_core_matches_numpy_reference_through_a_shock():
 LOOSE = {"iq_q_body": 3e-6, "iq_q_envelope": 0.03, "iq_q_phasor": 0.5}  # its pick under drive noise
 
 
-def _rewind_run(onset_sigma, precision="double"):
+def _rewind_run(onset_sigma, precision="double", episode_dither=True):
     # one 200 deg/s shock on a gyro with strong drive noise injection, the loose dither model and
     # a tuned design's spike: the shock's first sample is below the trigger, the next one fires
     # (bench/field_sweep.py's noise_strong shock record, seed 20: tuning picks LOOSE on it)
@@ -54,6 +54,8 @@ def _rewind_run(onset_sigma, precision="double"):
     des = kalman_iq.tuned_agility(design_iqkf(4000.0, 343.0, **LOOSE))
     if not onset_sigma:  # neither the rewind nor the provisional output, the rest the same
         des.agility["onset_sigma"] = des.agility["provisional_sigma"] = 0.0
+    if not episode_dither:  # the quiet dither model through the episode (before it was there)
+        des.agility["episode_len"] = 0
     p = _core.IQPipeline(design_filters(4000.0).fir_taps, des, guard=False, precision=precision)
     zl = np.empty(counts.shape[0])
     p.process(np.ascontiguousarray(counts), zl, None, None, None, None)
@@ -70,12 +72,29 @@ def test_the_rewind_in_the_core_matches_the_numpy_reference():
     assert k == ref0["triggers"][0] and ref["rewinds"][0] == k  # the first trigger re-did k - 1
     assert len(ref["rewinds"]) >= 2 and not ref0["rewinds"]     # and a later one in the episode
     np.testing.assert_array_equal(zl[:k], zl0[:k])  # nothing before the trigger changes
-    e, e0 = (np.abs(z - rec.truth)[4000:] for z in (zl, zl0))
     # re-doing each edge's first sample with the inflated body keeps it out of the dither phasor
     # (the quiet gain gives the phasor 73 % of an innovation), and the provisional output gives
     # the sample before a trigger the angle a trigger would have: 6.3 instead of 17.3 pulses max
-    # (the manoeuvre noise and the spike the same; this fixed design, no guard)
+    # (the manoeuvre noise and the spike the same; this fixed design, no guard; both with the
+    # quiet dither model through the episode, which alone makes it 4.5 and 8.2)
+    rec, zl, _ = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA, episode_dither=False)
+    _, zl0, _ = _rewind_run(0.0, episode_dither=False)
+    e, e0 = (np.abs(z - rec.truth)[4000:] for z in (zl, zl0))
     assert e.max() < 0.4 * e0.max()
+
+
+def test_the_episode_dither_model_keeps_a_shock_out_of_a_loose_dither_phasor():
+    # the same record and design: for 3 trigger windows after each trigger the loose phasor's
+    # random walk (q_p = 0.5, what tuning picks under drive noise) is moved to its envelope rate
+    # (rlgd_iqkf_set_agility_dither): the edges are no longer taken for dither changes that
+    # ring at the dither frequency. Measured 4.5 against 6.3 pulses max; core and reference agree
+    rec, zl, ref = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA)
+    assert ref["agile_events"] == 2
+    _, zl0, _ = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA, episode_dither=False)
+    e, e0 = (np.abs(z - rec.truth)[4000:] for z in (zl, zl0))
+    assert e.max() < 0.8 * e0.max() and e.max() <= 6.0 < e0.max()
+    _, flt, _ = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA, precision="float")
+    assert np.abs(flt - zl)[4000:].max() < 0.05
 
 
 def test_the_rewind_in_the_float_build_follows_the_double_one():
@@ -97,11 +116,11 @@ def test_shocks_under_drive_noise_injection_meet_the_rms_and_return_targets(seed
 
 @pytest.mark.parametrize("seed, noise", [
     (21, 0.8),
-    # 6.65 and 6.10: an onset's second sample, below the trigger's 8 sigma, is the quiet gain's
-    # (a spike at 6 sigma gave 5.00 on the first, but started false episodes on vibration under
-    # drive noise); section 8.5
-    pytest.param(22, 0.2, marks=pytest.mark.xfail(strict=True, reason="max 6.65 > 6")),
-    pytest.param(24, 0.8, marks=pytest.mark.xfail(strict=True, reason="max 6.10 > 6")),
+    # 6.65 and 6.10 on main before the episode's dither model (rlgd_iqkf_set_agility_dither): the
+    # loose dither phasor tuning picks here took the fall edge for a dither change and rang at the
+    # dither frequency, 5-8 pulses after the edge; now 5.00 and 4.75 (docs section 5.2)
+    (22, 0.2),
+    (24, 0.8),
 ])
 def test_shocks_under_drive_noise_injection_meet_the_max_target(seed, noise):
     e, _, _ = _shock_errors(seed, {"noise_injection": noise})

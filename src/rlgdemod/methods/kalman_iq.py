@@ -120,6 +120,16 @@ AGILE_SPIKE_SIGMA_TUNED = 8.0
 #: pulses under noise injection's loose model) instead of 8 sigma's 6, with no episode started.
 AGILE_PROVISIONAL_SIGMA_TUNED = 6.0
 
+#: ... and a tuned design's dither model within an episode (rlgd_iqkf_set_agility_dither): for
+#: this many trigger windows after each trigger the dither phasor's own random walk is moved to
+#: its envelope rate, with the same variance after one window (``q_e' = 3 q_p / window^2``: a walk
+#: of the rate grows the phasor's variance as ``q_e' m^3 / 3`` after m samples, the phasor's own
+#: as ``q_p m``). The resonator changes its phasor only through the envelope rate (a drive change
+#: steps the rate); the loose phasor walk that tuning picks under drive noise injection (the
+#: fixed gain's way to follow those changes fast) took a shock's edges for a dither change and
+#: rang at the dither frequency for tens of samples (docs/zero_latency_estimator.md, section 5.2).
+AGILE_EPISODE_DITHER_WINDOWS = 3
+
 #: Agility arms once the fixed-gain filter's start-up transient (from a zero state, the dither not
 #: yet learnt) has decayed to this fraction: a start is not a shock, and inflating the body alone
 #: while the dither is still unknown would hand the dither to the body.
@@ -396,8 +406,29 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     manoeuvre = np.zeros(design.num_states)
     manoeuvre[:nb] = np.square(AGILE_MANOEUVRE_TUNED[:nb])
     ag.update(manoeuvre=manoeuvre, spike_sigma=AGILE_SPIKE_SIGMA_TUNED,
-              onset_sigma=AGILE_ONSET_SIGMA, provisional_sigma=AGILE_PROVISIONAL_SIGMA_TUNED)
+              onset_sigma=AGILE_ONSET_SIGMA, provisional_sigma=AGILE_PROVISIONAL_SIGMA_TUNED,
+              **episode_dither(ag["q"], nb, ag["window"]))
     return design
+
+
+def episode_dither(q, body_order: int, window: int) -> dict:
+    """The episode's dither model of a tuned design (AGILE_EPISODE_DITHER_WINDOWS): ``q_episode``,
+    the process noise variances ``q`` with the phasor's random walk (its two states, after the
+    body's) moved to the envelope rate's (the next two) at equal variance after ``window``
+    samples, and ``episode_len``, the samples after each trigger that it holds.
+
+    Examples
+    --------
+    >>> ep = episode_dither(np.array([0, 0, 0, 0, 0.25, 0.25, 0.0009, 0.0009]), 4, 35)
+    >>> [round(float(v), 6) for v in ep["q_episode"][4:]], ep["episode_len"]
+    ([0.0, 0.0, 0.001512, 0.001512], 105)
+    """
+    qe = np.array(q, dtype=float)
+    i = body_order
+    moved = 3.0 * qe[i:i + 2] / float(window) ** 2
+    qe[i + 2:i + 4] += moved
+    qe[i:i + 2] = 0.0
+    return {"q_episode": qe, "episode_len": AGILE_EPISODE_DITHER_WINDOWS * int(window)}
 
 
 def step_signature(F: np.ndarray, H: np.ndarray, K: np.ndarray,
@@ -452,6 +483,7 @@ def agility_check(design: IQDesign, triggers=(1, 4, 16)) -> list[dict]:
     F, H, r = design.F, design.H, ag["r"]
     n = design.num_states
     Q, Qm = np.diag(ag["q"]), np.diag(ag["manoeuvre"])
+    Qe, e_len = np.diag(ag.get("q_episode", ag["q"])), int(ag.get("episode_len", 0))
     Pq = ag["p_quiet"]
     tol = ag["tol"] * float(np.max(np.abs(design.gain)))
     Lq = la.cholesky(Pq, lower=True)
@@ -463,7 +495,8 @@ def agility_check(design: IQDesign, triggers=(1, 4, 16)) -> list[dict]:
             ph = P @ H
             K = ph / float(H @ ph + r)
             Phi = F @ (np.eye(n) - np.outer(K, H)) @ Phi
-            P = F @ (P - np.outer(K, ph)) @ F.T + Q + (Qm if k + 1 < ag["window"] else 0.0)
+            P = (F @ (P - np.outer(K, ph)) @ F.T + (Qe if k + 1 < e_len else Q)
+                 + (Qm if k + 1 < ag["window"] else 0.0))
             P = 0.5 * (P + P.T)
             if np.all(np.abs(K - design.gain) <= tol):
                 break
@@ -527,6 +560,10 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         P0 = ag["p_quiet"] + np.diag(ag["inflate"])
         prov_gain = float((P0 @ H)[0] / (H @ P0 @ H + ag["r"])) - float(K[0])
     prev_ok, prev_agile, e_prev, s_prev, ph_prev = False, False, 0.0, 0.0, None
+    # the episode's dither model (rlgd_iqkf_set_agility_dither)
+    e_len = int(ag.get("episode_len", 0)) if ag is not None else 0
+    q_ep = ag.get("q_episode", ag["q"]) if ag is not None else None
+    episode_q = False
 
     def set_f(wn):
         R = _rot(wn)
@@ -547,7 +584,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
             manoeuvred = False
             if P is not None:
                 P = F @ P @ F.T
-                P = 0.5 * (P + P.T) + np.diag(ag["q"])   # symmetric, as the C core keeps it
+                episode_q = agile_len < e_len     # the episode's dither model (q_episode)
+                P = 0.5 * (P + P.T) + np.diag(q_ep if episode_q else ag["q"])  # symmetric, as in C
                 if agile_len < ag["window"] and eq2 > twin2 * eq_n:  # a window, the body moving
                     P = P + np.diag(ag["manoeuvre"])
                     manoeuvred = True
@@ -596,8 +634,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                         Finv = np.linalg.inv(F)
                         x = Finv @ x - (ph_prev / s_prev if prev_agile else K) * e_prev
                         if not first and prev_agile:
-                            P = P - np.diag(ag["q"]) - (np.diag(ag["manoeuvre"]) if manoeuvred
-                                                        else 0.0)
+                            P = P - np.diag(q_ep if episode_q else ag["q"]) - (
+                                np.diag(ag["manoeuvre"]) if manoeuvred else 0.0)
                             P = Finv @ P @ Finv.T
                             U = 0.5 * (P + P.T) + np.outer(ph_prev / s_prev, ph_prev)
                             P = np.triu(U) + np.triu(U, 1).T
@@ -612,7 +650,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                         agile_len += 1
                         x = F @ x
                         P = F @ P @ F.T
-                        P = 0.5 * (P + P.T) + np.diag(ag["q"])
+                        P = 0.5 * (P + P.T) + np.diag(q_ep if agile_len < e_len else ag["q"])
                         if agile_len < ag["window"] and eq2 > twin2 * eq_n:
                             P = P + np.diag(ag["manoeuvre"])
                         e = zr[k] - H @ x
