@@ -128,6 +128,7 @@ AGILE_PROVISIONAL_SIGMA_TUNED = 6.0
 #: steps the rate); the loose phasor walk that tuning picks under drive noise injection (the
 #: fixed gain's way to follow those changes fast) took a shock's edges for a dither change and
 #: rang at the dither frequency for tens of samples (docs/zero_latency_estimator.md, section 5.2).
+#: Only for the loose dither models (:func:`episode_dither`).
 AGILE_EPISODE_DITHER_WINDOWS = 3
 
 #: Agility arms once the fixed-gain filter's start-up transient (from a zero state, the dither not
@@ -415,17 +416,27 @@ def episode_dither(q, body_order: int, window: int) -> dict:
     """The episode's dither model of a tuned design (AGILE_EPISODE_DITHER_WINDOWS): ``q_episode``,
     the process noise variances ``q`` with the phasor's random walk (its two states, after the
     body's) moved to the envelope rate's (the next two) at equal variance after ``window``
-    samples, and ``episode_len``, the samples after each trigger that it holds.
+    samples, and ``episode_len``, the samples after each trigger that it holds (0: not moved).
+
+    Moved only in a dither model made for drive changes, whose envelope rate already walks at least
+    as much as what is moved (tuning's two loosest, ``q_p`` 0.2 and 0.5): in the stiffer ones the
+    phasor's walk is the candidates' floor, not a stand-in for drive changes, and moving it would
+    make their envelope rate 3 to 11 times looser than designed (the accuracy table's shock row,
+    seed 1: 0.69 -> 0.75 pulses max).
 
     Examples
     --------
     >>> ep = episode_dither(np.array([0, 0, 0, 0, 0.25, 0.25, 0.0009, 0.0009]), 4, 35)
     >>> [round(float(v), 6) for v in ep["q_episode"][4:]], ep["episode_len"]
     ([0.0, 0.0, 0.001512, 0.001512], 105)
+    >>> episode_dither(np.array([0, 0, 0, 0, 4e-4, 4e-4, 9e-8, 9e-8]), 4, 35)["episode_len"]
+    0
     """
     qe = np.array(q, dtype=float)
     i = body_order
     moved = 3.0 * qe[i:i + 2] / float(window) ** 2
+    if np.any(qe[i + 2:i + 4] < moved):
+        return {"q_episode": qe, "episode_len": 0}
     qe[i + 2:i + 4] += moved
     qe[i:i + 2] = 0.0
     return {"q_episode": qe, "episode_len": AGILE_EPISODE_DITHER_WINDOWS * int(window)}
