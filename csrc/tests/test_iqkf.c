@@ -87,6 +87,21 @@ static void test_agility(const double *h)
     CHECK(rlgd_iqpipe_set_agility_onset(&quiet, 2.0, 0.0) == RLGD_OK);
     CHECK(rlgd_iqpipe_set_agility_onset(&quiet, 0.0, 0.0) == RLGD_OK);
     CHECK(rlgd_iqpipe_set_agility_onset(&p, 2.0, 6.0) == RLGD_OK);
+    /* the episode's dither model (the process noise for len samples after a trigger) */
+    {
+        double qe[8], neg[8];
+        for (i = 0; i < 8; ++i) qe[i] = neg[i] = q8[i];
+        neg[5] = -1e-6;
+        CHECK(rlgd_iqpipe_set_agility_dither(0, qe, 8, 105) == RLGD_ERR_NULL);
+        CHECK(rlgd_iqpipe_set_agility_dither(&p, 0, 8, 105) == RLGD_ERR_NULL);
+        CHECK(rlgd_iqpipe_set_agility_dither(&p, qe, 7, 105) == RLGD_ERR_RANGE);
+        CHECK(rlgd_iqpipe_set_agility_dither(&p, qe, 8, -1) == RLGD_ERR_RANGE);
+        CHECK(rlgd_iqpipe_set_agility_dither(&p, neg, 8, 105) == RLGD_ERR_RANGE);
+        CHECK(rlgd_iqpipe_set_agility_dither(&quiet, qe, 8, 105) == RLGD_ERR_RANGE); /* no agility */
+        CHECK(rlgd_iqpipe_set_agility_dither(&quiet, 0, 8, 0) == RLGD_OK);           /* off */
+        /* q itself for the episode: the same filter as without it (the figures below as before) */
+        CHECK(rlgd_iqpipe_set_agility_dither(&p, qe, 8, 105) == RLGD_OK);
+    }
 
     rlgd_iqpipe_process(&quiet, z, NSAMP, zl2, 0, 0, 0, 0);
     rlgd_iqpipe_process(&p, z, NSAMP, zl, 0, 0, 0, 0);
