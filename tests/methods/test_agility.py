@@ -121,6 +121,10 @@ def test_shocks_under_drive_noise_injection_meet_the_rms_and_return_targets(seed
     # dither frequency, 5-8 pulses after the edge; now 5.00 and 4.75 (docs section 5.2)
     (22, 0.2),
     (24, 0.8),
+    # seeds the changes before it were not measured on (bench/field_sweep.py --seeds 28-39):
+    # 6.64 and 7.64 on main, the same loose dither model
+    (33, 0.2),
+    (35, 0.2),
 ])
 def test_shocks_under_drive_noise_injection_meet_the_max_target(seed, noise):
     e, _, _ = _shock_errors(seed, {"noise_injection": noise})
