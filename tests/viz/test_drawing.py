@@ -64,12 +64,13 @@ def test_a_child_that_dies_leaves_every_figure_drawn_here(figure_inputs):
     data = figure_inputs["allan"]
     want = drawing.draw_png("allan", data)
     with drawing.Drawer(apart=True) as drawer:
-        first = drawer.submit("allan", data)
-        drawer._proc.kill()  # killed with a figure pending, or just after drawing it
+        first = [drawer.submit("allan", data) for _ in range(2)]
+        drawer._children[0].proc.kill()  # killed with a figure pending, or just after drawing it
         later = [drawer.submit("allan", data) for _ in range(3)]
-        assert first.result() == want
-        assert all(h.result() == want for h in later)
-        assert not drawer.apart or drawer._proc.poll() is not None
+        assert all(h.result() == want for h in first + later)
+        drawer._children[1].proc.kill()
+        last = [drawer.submit("allan", data) for _ in range(2)]
+        assert all(h.result() == want for h in last)
 
 
 def test_a_short_record_is_drawn_here():

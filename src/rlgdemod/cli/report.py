@@ -83,8 +83,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combination,
-                   settings: dict):
-    """Stream the input through the demodulator into ``store`` (counts, outputs, gains); the
+                   settings: dict, truth_path: Path | None = None):
+    """Stream the input through the demodulator into ``store`` (counts, outputs, gains, and the
+    truth at ``truth_path``, stored on the second thread while the record is demodulated); the
     demodulator. Configured as ``rlgdemod demod`` configures (from the whole record up to
     CONFIGURE_MAX_SAMPLES, else from its start): a record that fits gives one demodulate() call's
     output, bit for bit."""
@@ -105,6 +106,10 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
     # (the C core releases the GIL): at most one chunk is being written at a time
     with Passes() as passes:
         writing = None
+        truth = None
+        if truth_path is not None:  # the first count (as stored) places the truth on its scale
+            first = np.asarray(head[:1], dtype=np.float64).reshape(-1)
+            truth = passes.submit(_store_truth, store, truth_path, src, first)
         for chunk in itertools.chain([head], chunks):
             for i in range(0, chunk.shape[0], _CHUNK):  # the long first chunk too: bounded
                 part = chunk[i:i + _CHUNK]
@@ -117,6 +122,8 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
                 done += part.shape[0]
         if writing is not None:
             writing.result()
+        if truth is not None and truth.exception() is not None:
+            raise _TruthError(str(truth.exception()))
     if done != n:  # a file that changed under us: say so rather than report on less
         raise InputError(f"{src.path}: read {done} samples, expected {n}")
     return demod
@@ -133,6 +140,10 @@ def _store_chunk(store: RecordStore, part: np.ndarray, res, n_axes: int) -> None
             store.append(name, j, col(getattr(res, name)))
         store.append("gain_0", j, gains[:, j, 0])
         store.append("gain_1", j, gains[:, j, 1])
+
+
+class _TruthError(InputError):
+    """The truth file's own error (it names that file), raised as it is, not as the input's."""
 
 
 def _store_truth(store: RecordStore, path: Path, src, first_counts: np.ndarray) -> None:
@@ -200,16 +211,16 @@ def run(args: argparse.Namespace) -> int:
 
     with RecordStore(n_gyros=src.n_axes) as store:
         try:
-            demod = _demodulate_to(store, src, fs, method, fir_combination, settings)
+            demod = _demodulate_to(store, src, fs, method, fir_combination, settings,
+                                   truth_path)
+        except _TruthError as exc:
+            raise InputError(str(exc)) from None
         except InputError as exc:  # e.g. no dither found: say in which file
             text = str(exc)
             raise InputError(text if text.startswith(str(src.path)) else
                              f"{src.where}: {text}") from None
         check_dither_found(src, demod.settings)
         record_warnings(src, demod.settings)
-        if truth_path is not None:
-            first = np.array([store.series("counts", j)[0:1][0] for j in range(src.n_axes)])
-            _store_truth(store, truth_path, src, first)
         result = StoredResult(store, fs=fs, delay=demod.delay, method=demod.method,
                               settings=demod.settings, gain_names=demod.gain_names)
         truth = store.table("truth") if truth_path is not None else None

@@ -5,12 +5,12 @@ phasor's envelope took 8.5 s of wall clock for 2.9 s of CPU, waiting for the GIL
 numpy calls.
 
 :class:`Drawer` hands each figure (its name in :data:`rlgdemod.viz.figures.FIGURES` and its data)
-to a child Python (``python -c "from rlgdemod.viz.drawing import serve; serve()"``, started with
+to one of :data:`DRAWING_PROCESSES` child Pythons (``python -c "from rlgdemod.viz.drawing import serve; serve()"``, started with
 the package's own ``sys.path``: a plain subprocess, so nothing of the caller's ``__main__`` is run
 again, as multiprocessing's spawn would) and gets back the PNG bytes and the size in pixels: the
 same bytes as drawing here (the same code, and ``figure_png`` renders with Agg whatever the
-backend; a test compares them). The child imports matplotlib while the report computes its
-metrics, so its start costs no wall clock on a long record.
+backend; a test compares them). The children import matplotlib while the report computes its
+metrics, so their start costs no wall clock on a long record.
 
 Drawn here instead, by :func:`draw_png` on the calling thread: records shorter than
 :data:`DRAW_APART_FROM_SAMPLES` (there the child's start, about a second of CPU, would be the
@@ -31,6 +31,7 @@ import importlib
 import multiprocessing
 import os
 import pickle
+import queue
 import struct
 import subprocess
 import sys
@@ -43,6 +44,10 @@ __all__ = ["Drawer", "draw_png", "serve", "DRAW_APART_FROM_SAMPLES"]
 #: Records of at least this many samples (per gyro) have their figures drawn in a child process
 #: (about 17 min at 4 kHz: there the metrics take seconds, longer than the child's start).
 DRAW_APART_FROM_SAMPLES = 1 << 22
+
+#: Drawing processes: two, so that the last figures drawn, when every figure's data is ready,
+#: are drawn on both cores (about 130 MB each).
+DRAWING_PROCESSES = 2
 
 _HEADER = struct.Struct("<Q")  # each message: its length, then a pickle
 _STYLE = "\0style"  # the first message's tag: matplotlib's settings, not a figure's name
@@ -101,75 +106,106 @@ class _Gone(Exception):
     """The child is gone: draw the figure here."""
 
 
-class Drawer:
-    """Figures drawn in a child process (``apart=True``, where possible) or here.
+class _Child:
+    """One drawing process, with a thread that sends it figures (a send blocks while the child
+    draws: never the caller's thread) and one that reads its replies, in order."""
 
-    ``submit(name, data)`` gives a handle whose ``result()`` is :func:`draw_png`'s, or raises what
-    drawing raised; leaving the ``with`` block ends the child."""
-
-    def __init__(self, apart: bool):
-        self._proc = None
-        self._pending: deque = deque()
-        self._lock = threading.Lock()
-        self._gone = False  # the child's output ended (set by the reader)
-        if apart and sys.executable and not multiprocessing.current_process().daemon:
-            self._start()
-
-    @property
-    def apart(self) -> bool:
-        """Whether figures go to the child (False once it is gone)."""
-        return self._proc is not None and not self._gone
-
-    def _start(self) -> None:
+    def __init__(self, style: dict):
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)  # this rlgdemod, not another
         env.setdefault("MPLBACKEND", "Agg")
-        try:
-            self._proc = subprocess.Popen(
-                [sys.executable, "-c", "from rlgdemod.viz.drawing import serve; serve()"],
-                stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=env)
-        except OSError:
-            self._proc = None
-            return
-        try:  # the caller's matplotlib settings first, so its figures are the ones drawn here
-            _send(self._proc.stdin, (_STYLE, importlib.import_module("rlgdemod.viz.figures").style()))
-        except (OSError, ValueError, pickle.PicklingError, AttributeError, TypeError):
-            self._end(reader=False)
-            return
-        self._reader = threading.Thread(target=self._read_replies, name="rlgdemod-drawer",
-                                        daemon=True)
-        self._reader.start()
+        self.proc = subprocess.Popen(
+            [sys.executable, "-c", "from rlgdemod.viz.drawing import serve; serve()"],
+            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=env)
+        self.pending: deque = deque()  # futures sent, in order, replies not yet read
+        self.lock = threading.Lock()
+        self.gone = False  # its output ended
+        self.outbox: queue.SimpleQueue = queue.SimpleQueue()
+        # the caller's matplotlib settings first, so that its figures are the ones drawn here
+        self.outbox.put((_STYLE, style))
+        self.sender = threading.Thread(target=self._send_all, name="rlgdemod-drawer-send",
+                                       daemon=True)
+        self.reader = threading.Thread(target=self._read_all, name="rlgdemod-drawer-read",
+                                       daemon=True)
+        self.sender.start()
+        self.reader.start()
 
-    def _read_replies(self) -> None:
-        proc = self._proc
+    def put(self, message, future: Future) -> bool:
+        """Queue a figure; False when the child is gone (then draw it here)."""
+        with self.lock:
+            if self.gone:
+                return False
+            self.pending.append(future)
+        self.outbox.put(message)
+        return True
+
+    def load(self) -> int:
+        return len(self.pending)
+
+    def _send_all(self) -> None:
+        while (message := self.outbox.get()) is not None:
+            try:
+                _send(self.proc.stdin, message)
+            except (OSError, ValueError, pickle.PicklingError, TypeError, AttributeError):
+                break  # the child is gone, or the message cannot go: end it, draw here
+        try:
+            self.proc.stdin.close()  # the child ends after its last figure
+        except OSError:
+            pass
+
+    def _read_all(self) -> None:
         while True:
-            reply = _receive(proc.stdout)
-            with self._lock:
+            reply = _receive(self.proc.stdout)
+            with self.lock:
                 if reply is None:  # the child ended: every figure still pending is drawn here
-                    self._gone = True
-                    while self._pending:
-                        self._pending.popleft().set_exception(_Gone())
+                    self.gone = True
+                    while self.pending:
+                        self.pending.popleft().set_exception(_Gone())
                     return
-                done = self._pending.popleft()
+                done = self.pending.popleft()
             if reply[0] == "ok":
                 done.set_result((reply[1], reply[2]))
             else:
                 done.set_exception(reply[1])
 
+    def end(self) -> None:
+        self.outbox.put(None)
+        self.sender.join()
+        try:
+            self.proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
+        self.reader.join()  # it has read the end of the child's output
+        self.proc.stdout.close()
+
+
+class Drawer:
+    """Figures drawn in ``processes`` child processes (``apart=True``, where possible) or here.
+
+    ``submit(name, data)`` gives a handle whose ``result()`` is :func:`draw_png`'s, or raises what
+    drawing raised; each figure goes to the child with the fewest pending; leaving the ``with``
+    block ends the children."""
+
+    def __init__(self, apart: bool, processes: int = DRAWING_PROCESSES):
+        self._children: list[_Child] = []
+        if apart and sys.executable and not multiprocessing.current_process().daemon:
+            style = importlib.import_module("rlgdemod.viz.figures").style()
+            for _ in range(max(1, int(processes))):
+                try:
+                    self._children.append(_Child(style))
+                except OSError:  # no child can start here: drawn here
+                    break
+
+    @property
+    def apart(self) -> bool:
+        """Whether figures go to a child (False once every child is gone)."""
+        return any(not c.gone for c in self._children)
+
     def submit(self, name: str, data: dict) -> _Figure:
         future: Future = Future()
-        if self._proc is not None:
-            with self._lock:
-                queued = not self._gone
-                if queued:
-                    self._pending.append(future)
-            if queued:
-                # sent without the lock (only this thread sends, so replies come in this order):
-                # a send blocks while the child draws, and the reader must stay free meanwhile
-                try:
-                    _send(self._proc.stdin, (name, data))
-                except (OSError, ValueError):
-                    pass  # the child is gone: the reader fails this figure over to here
+        for child in sorted((c for c in self._children if not c.gone), key=_Child.load):
+            if child.put((name, data), future):
                 return _Figure(name, data, future)
         try:
             future.set_result(draw_png(name, data))
@@ -177,28 +213,13 @@ class Drawer:
             future.set_exception(exc)
         return _Figure(name, data, future)
 
-    def _end(self, reader: bool = True) -> None:
-        proc, self._proc = self._proc, None
-        if proc is None:
-            return
-        try:
-            proc.stdin.close()
-        except OSError:
-            pass
-        try:
-            proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-        if reader:
-            self._reader.join()  # it has read the end of the child's output
-        proc.stdout.close()
-
     def __enter__(self) -> Drawer:
         return self
 
     def __exit__(self, *exc) -> None:
-        self._end()
+        children, self._children = self._children, []
+        for child in children:
+            child.end()
 
 
 class _Figure:
