@@ -179,8 +179,10 @@ def _vs_truth(zl, fir, st, truth, d, s0, fs, pa, max_lag, notes, curves=None) ->
     return out
 
 
-def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes,
-            curves=None) -> dict:
+def _dither_spectra(zl, fir, st, counts, truth, d, s0, fs) -> tuple[list[tuple], str, list]:
+    """The residual dither's spectra as passes: ``([(sources, ref, fs, seg_len), ...], reference,
+    output names)``, each tuple :func:`amplitude_spectra`'s arguments for half the signals (two
+    passes of two spectra, each reading the reference: on two threads, not one pass of four)."""
     n = zl.size
     if truth is not None:
         ref, stop, reference = truth[s0:], n, "truth"
@@ -189,13 +191,22 @@ def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes,
         ref, stop, reference = fir[s0 + d:n], n - d, "aligned_fir"
         outputs = {"zero_lag": zl, "stripped": st}
     seg_len = min(stop - s0, int(round(SPECTRUM_SEGMENT_S * fs)))
-    # every spectrum in one pass, the reference read once (the others kept if there is a band)
-    sources = {"raw": counts[s0:stop], **{name: x[s0:stop] for name, x in outputs.items()}}
-    freqs, spectra = amplitude_spectra(sources, ref, fs, seg_len)
+    sources = list({"raw": counts[s0:stop],
+                    **{name: x[s0:stop] for name, x in outputs.items()}}.items())
+    half = (len(sources) + 1) // 2
+    return ([(dict(part), ref, fs, seg_len) for part in (sources[:half], sources[half:])],
+            reference, list(outputs))
+
+
+def _dither_from(spectra_parts: list, seg_len: int, reference: str, outputs: list, fs, pa,
+                 dither_hz, source, notes, curves=None) -> dict:
+    """The ``dither`` group from :func:`_dither_spectra`'s passes' results."""
+    freqs = spectra_parts[0][0]
+    spectra = {name: a for _, amps in spectra_parts for name, a in amps.items()}
     a_raw = spectra["raw"]
     amplitudes = {"raw": a_raw}
     if curves is not None:
-        curves["spectrum"] = {"reference": "truth" if truth is not None else "aligned FIR",
+        curves["spectrum"] = {"reference": "truth" if reference == "truth" else "aligned FIR",
                               "seg_len": seg_len, "freq_hz": freqs,
                               "amplitude_pulses": amplitudes}
     if dither_hz is None:
@@ -224,6 +235,17 @@ def _dither(zl, fir, st, counts, truth, d, s0, fs, pa, dither_hz, source, notes,
             notes.append(f"{name} residual dither: undefined (amplitude {a:g} pulses, raw "
                          f"{float(a_raw[i]):g} pulses at {float(freqs[i]):.2f} Hz)")
     return out
+
+
+class _Then:
+    """Passes' results joined by a function when asked for: ``result()`` is
+    ``then([f.result() for f in futures])``."""
+
+    def __init__(self, futures: list, then):
+        self._futures, self._then = futures, then
+
+    def result(self):
+        return self._then([f.result() for f in self._futures])
 
 
 def _error_stats(entry: dict) -> dict:
@@ -485,8 +507,13 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
             part = {"notes": {g: [] for g in groups}, "curves": {g: {} for g in groups}}
             notes, curves_j = part["notes"], part["curves"]
             if cj is not None:
-                part["dither"] = passes.submit(_dither, zj, fj, sj, cj, tj, delay, s0, fs, pa, fd,
-                                               source, notes["dither"], curves_j["dither"])
+                specs, reference, names = _dither_spectra(zj, fj, sj, cj, tj, delay, s0, fs)
+                part["dither"] = _Then([passes.submit(amplitude_spectra, *a) for a in specs],
+                                       partial(_dither_from, seg_len=specs[0][3],
+                                               reference=reference, outputs=names, fs=fs, pa=pa,
+                                               dither_hz=fd, source=source,
+                                               notes=notes["dither"],
+                                               curves=curves_j["dither"]))
             if tj is not None:
                 part["vs_truth"] = passes.submit(_vs_truth, zj, fj, sj, tj, delay, s0, fs, pa,
                                                  max_lag, notes["vs_truth"], curves_j["vs_truth"])
