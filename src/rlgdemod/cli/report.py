@@ -43,6 +43,7 @@ from rlgdemod.io.readers import load_signal, match_shape
 from rlgdemod.metrics.passes import Passes
 from rlgdemod.report.html import MISSING_MATPLOTLIB, check_out_dir, write_report
 from rlgdemod.report.stored import RecordStore, StoredResult, stream_truth
+from rlgdemod.viz.drawing import DRAW_APART_FROM_SAMPLES, Drawer
 
 __all__ = ["add_arguments", "run"]
 
@@ -209,7 +210,9 @@ def run(args: argparse.Namespace) -> int:
         truth_path = Path(args.truth)
         truth_from = str(truth_path)
 
-    with RecordStore(n_gyros=src.n_axes) as store:
+    # a long record's drawing processes start now, importing matplotlib while it is demodulated
+    with Drawer(apart=src.n_samples >= DRAW_APART_FROM_SAMPLES) as drawer, \
+            RecordStore(n_gyros=src.n_axes) as store:
         try:
             demod = _demodulate_to(store, src, fs, method, fir_combination, settings,
                                    truth_path)
@@ -237,7 +240,8 @@ def run(args: argparse.Namespace) -> int:
                                 extra_settings=extra,
                                 pulse_arcsec=0.466 if pulse_arcsec is None else pulse_arcsec,
                                 settle_s=args.settle_s,
-                                gyro_names=gyro_names(src.columns, src.n_axes))
+                                gyro_names=gyro_names(src.columns, src.n_axes),
+                                drawer=drawer)
         except InputError as exc:
             raise InputError(f"{src.path}: {exc}") from None
     if not args.quiet:

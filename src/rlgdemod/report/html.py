@@ -190,7 +190,7 @@ def _arw_notes(metrics: dict, allan: dict, label: str, j: int) -> None:
 def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = None,
                  title: str | None = None, extra_settings: dict | None = None,
                  pulse_arcsec: float | None = None, settle_s: float | None = None,
-                 gyro_names=None) -> Path:
+                 gyro_names=None, drawer: Drawer | None = None) -> Path:
     """Write ``report.html`` (self-contained) and ``metrics.json`` for one demodulated record.
 
     Parameters
@@ -220,6 +220,10 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
     gyro_names : list of str, optional
         How the input names the gyros (:func:`rlgdemod.io.output_names.gyro_names`: ``x`` for
         ``counts_x``): the headings and titles say "gyro x"; default by index.
+    drawer : rlgdemod.viz.drawing.Drawer, optional
+        Draws the figures (the caller's, left open): a caller that knows the record is long
+        starts it before demodulating, so that its processes import matplotlib meanwhile.
+        Default: one made here, drawing apart from :data:`DRAW_APART_FROM_SAMPLES` samples.
 
     Returns
     -------
@@ -240,8 +244,11 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
         c = _as_float(_unwrapped(c, result))
     # a long record's figures are drawn in a child process (rlgdemod.viz.drawing), started here
     # so that it imports matplotlib while the metrics are computed
-    with Drawer(apart=c.shape[0] >= DRAW_APART_FROM_SAMPLES) as drawer:
+    if drawer is not None:
         return _write_report(drawer, figures, out_dir, c, t, result, metrics, title,
+                             extra_settings, pulse_arcsec, settle_s, gyro_names)
+    with Drawer(apart=c.shape[0] >= DRAW_APART_FROM_SAMPLES) as own:
+        return _write_report(own, figures, out_dir, c, t, result, metrics, title,
                              extra_settings, pulse_arcsec, settle_s, gyro_names)
 
 
