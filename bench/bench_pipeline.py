@@ -81,7 +81,7 @@ def in_lockstep(cores: dict, z: np.ndarray, pk, fir_taps) -> dict:
     zz = np.ascontiguousarray(z[:m])
     x = zz.astype(np.float64)
     pkk = None if pk is None else np.ascontiguousarray(pk[:m], dtype=np.float64)
-    b = LOCKSTEP_BLOCK
+    b = min(LOCKSTEP_BLOCK, m)  # a short record (a test's): one block of all of it
     out = [np.empty(b), np.empty(b), np.empty(b), np.empty((b, 2))]
     names = list(cores) + ["lfilter"]
     times = {name: [] for name in names}

@@ -27,6 +27,8 @@ def test_bench_pipeline_prints_every_row():
                 "NumPy reference", "C core alone: kalman-iq, double", "C core alone: kalman-iq, float",
                 "C core alone: rls/pickoff, float"):
         assert row in out, out
+    lockstep = out[out.index("in lockstep"):]  # the last table: one row per method, ratios
+    assert re.search(r"kalman-iq, guarded pipeline( +\d+\.\d+){6}", lockstep), out
 
 
 @pytest.mark.parametrize("method", ["kalman-iq", "lms"])
