@@ -304,6 +304,25 @@ def test_every_figure_is_titled_and_labelled_with_units(turntable, name):
     assert figures.figure_png(fig)[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.parametrize("name", ["raw", "tracking", "allan"])
+def test_figure_png_is_savefigs_bytes_and_leaves_the_layout_engine(turntable, name):
+    """figure_png lays out once and draws once; savefig (layout engine on) draws twice: the same
+    PNG, and the figure keeps its engine and dpi for a later savefig."""
+    import io
+
+    a, _, _ = turntable
+    fig = figures.make_figure(name, a)[0]
+    engine, dpi = fig.get_layout_engine(), fig.dpi
+    assert engine is not None
+    once = figures.figure_png(fig)
+    assert fig.get_layout_engine() is engine and fig.dpi == dpi
+    buf = io.BytesIO()
+    figures.make_figure(name, a)[0].savefig(buf, format="png", dpi=figures.DPI)
+    assert once == buf.getvalue()
+    assert figures.pixel_size(fig) == (int(round(figures.WIDTH_IN * figures.DPI)),
+                                       int(round(fig.get_size_inches()[1] * figures.DPI)))
+
+
 def test_library_code_never_touches_pyplot():
     code = ("import sys, numpy as np\n"
             "from rlgdemod import demodulate\nfrom rlgdemod.viz import figure_data, figures\n"

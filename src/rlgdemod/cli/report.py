@@ -123,8 +123,11 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
                 done += part.shape[0]
         if writing is not None:
             writing.result()
-        if truth is not None and truth.exception() is not None:
-            raise _TruthError(str(truth.exception()))
+        if truth is not None:
+            try:
+                truth.result()
+            except InputError as exc:  # anything else is raised as it is
+                raise _TruthError(str(exc)) from None
     if done != n:  # a file that changed under us: say so rather than report on less
         raise InputError(f"{src.path}: read {done} samples, expected {n}")
     return demod

@@ -499,7 +499,7 @@ def _oadev_sums(theta, ms: list[int], block: int) -> np.ndarray:
     kernel ``rlgd_allan_sum`` in blocks of ``block`` terms from each chunk's start: within a chunk
     each m's sum runs over the same blocks, in the same order, whether the record is in memory or
     read a block at a time, so the two give the same sums to the bit. (The kernel replaced
-    NumPy's three passes per m and block, two subtractions and a dot product, at a quarter of
+    NumPy's three passes per m and block, two subtractions and a dot product, at under half
     their time; it differs from them only in the order of each block's additions.)
     """
     n = theta.size

@@ -138,28 +138,23 @@ def _prepare_dir(out_dir) -> Path:
 # HTML pieces
 
 
-def _img(fig, fig_id: str, alt: str) -> str:
-    figures = _figures()
-    png = figures.figure_png(fig)
-    w, h = (int(round(v)) for v in fig.get_size_inches() * figures.DPI)
+def _png_html(png: bytes, size: tuple[int, int], fig_id: str, title: str, caption: str) -> str:
+    """A figure's PNG (its width and height in pixels) as an embedded image with its caption."""
+    w, h = size
     data = base64.b64encode(png).decode("ascii")
-    return (f'<img id="{escape(fig_id)}" src="data:image/png;base64,{data}" width="{w}" height="{h}" '
-            f'alt="{escape(alt)}">')
+    return (f'<figure id="{escape(fig_id)}-figure"><img id="{escape(fig_id)}" '
+            f'src="data:image/png;base64,{data}" width="{w}" height="{h}" alt="{escape(title)}">'
+            f"<figcaption><b>{escape(title)}.</b> {caption}</figcaption></figure>")
 
 
 def _figure_html(fig, fig_id: str, title: str, caption: str) -> str:
-    return (f'<figure id="{escape(fig_id)}-figure">{_img(fig, fig_id, title)}'
-            f"<figcaption><b>{escape(title)}.</b> {caption}</figcaption></figure>")
+    figures = _figures()
+    return _png_html(figures.figure_png(fig), figures.pixel_size(fig), fig_id, title, caption)
 
 
 def _drawn_html(drawn, fig_id: str, title: str, caption: str) -> str:
     """:func:`_figure_html` of a figure drawn by a :class:`~rlgdemod.viz.drawing.Drawer`."""
-    png, (w, h) = drawn.result()
-    data = base64.b64encode(png).decode("ascii")
-    img = (f'<img id="{escape(fig_id)}" src="data:image/png;base64,{data}" width="{w}" '
-           f'height="{h}" alt="{escape(title)}">')
-    return (f'<figure id="{escape(fig_id)}-figure">{img}'
-            f"<figcaption><b>{escape(title)}.</b> {caption}</figcaption></figure>")
+    return _png_html(*drawn.result(), fig_id, title, caption)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -242,8 +237,8 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
     else:
         c, t = _shape_check(counts, result, truth)
         c = _as_float(_unwrapped(c, result))
-    # a long record's figures are drawn in a child process (rlgdemod.viz.drawing), started here
-    # so that it imports matplotlib while the metrics are computed
+    # a long record's figures are drawn in child processes (rlgdemod.viz.drawing), started here
+    # (or by the caller, earlier) so that they import matplotlib while the metrics are computed
     if drawer is not None:
         return _write_report(drawer, figures, out_dir, c, t, result, metrics, title,
                              extra_settings, pulse_arcsec, settle_s, gyro_names)

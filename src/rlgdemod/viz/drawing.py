@@ -5,8 +5,8 @@ phasor's envelope took 8.5 s of wall clock for 2.9 s of CPU, waiting for the GIL
 numpy calls.
 
 :class:`Drawer` hands each figure (its name in :data:`rlgdemod.viz.figures.FIGURES` and its data)
-to one of :data:`DRAWING_PROCESSES` child Pythons (``python -c "from rlgdemod.viz.drawing import serve; serve()"``, started with
-the package's own ``sys.path``: a plain subprocess, so nothing of the caller's ``__main__`` is run
+to one of :data:`DRAWING_PROCESSES` child Pythons (``python -c "from rlgdemod.viz.drawing import
+serve; serve()"``, started with the package's own ``sys.path``: a plain subprocess, so nothing of the caller's ``__main__`` is run
 again, as multiprocessing's spawn would) and gets back the PNG bytes and the size in pixels: the
 same bytes as drawing here (the same code, and ``figure_png`` renders with Agg whatever the
 backend; a test compares them). The children import matplotlib while the report computes its
@@ -15,7 +15,7 @@ metrics, so their start costs no wall clock on a long record.
 Drawn here instead, by :func:`draw_png` on the calling thread: records shorter than
 :data:`DRAW_APART_FROM_SAMPLES` (there the child's start, about a second of CPU, would be the
 report's longest part), a daemonic process (a Dask worker, a multiprocessing pool: they may not
-have children), and every figure after the child failed to start or died (the figure it was
+have children), and every figure of a child that failed to start or died (the figure it was
 drawing too: nothing is lost, only the time).
 
 Examples
@@ -58,8 +58,7 @@ def draw_png(name: str, data: dict) -> tuple[bytes, tuple[int, int]]:
     and its (width, height) in pixels."""
     figures = importlib.import_module("rlgdemod.viz.figures")  # needs matplotlib: at first use
     fig = figures.FIGURES[name][2](data)
-    w, h = (int(round(v)) for v in fig.get_size_inches() * figures.DPI)
-    return figures.figure_png(fig), (w, h)
+    return figures.figure_png(fig), figures.pixel_size(fig)
 
 
 def _send(stream, obj) -> None:
@@ -98,7 +97,7 @@ def serve() -> None:
             reply = ("error", exc)
         try:
             _send(sink, reply)
-        except pickle.PicklingError:
+        except (pickle.PicklingError, TypeError, AttributeError):  # an error that cannot go back
             _send(sink, ("error", RuntimeError(f"{type(reply[1]).__name__}: {reply[1]}")))
 
 
