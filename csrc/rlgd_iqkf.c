@@ -331,14 +331,39 @@ static int agile_update(rlgd_iqkf *kf, rlgd_real s, rlgd_real e)
     return near;
 }
 
-/* The innovation H x would leave against the newest count (0 relative to itself): -(H x). */
-static rlgd_real innovation_of(const rlgd_iqkf *kf)
+/* The innovation the state x (kf->x, or the fixed-gain twin's xq) would leave against the newest
+ * count (0 relative to itself): -(H x). */
+static rlgd_real innovation_of(const rlgd_iqkf *kf, const rlgd_real *x)
 {
-    const rlgd_real *x = kf->x;
     rlgd_real e = -(x[0] + x[kf->config.body_order]);
     int i;
     for (i = kf->itone; i < kf->n; i += 2) e -= x[i];
     return e;
+}
+
+/* An episode's covariance prediction, P <- F P F' + Q made symmetric again: Q the episode's
+ * dither model (q_episode) for its first episode_len samples, else the quiet one, plus the
+ * manoeuvre noise within a window of a trigger while the fixed-gain twin lags behind. The step
+ * and the rewind predict alike. Returns whether the manoeuvre noise was added; *episode_q (when
+ * not null) says whether the episode's Q was. */
+static int predict_episode_cov(rlgd_iqkf *kf, int *episode_q)
+{
+    const int n = kf->n;
+    rlgd_real *p = kf->p;
+    const int manoeuvring =
+        kf->agile_len < kf->window && kf->eq2 > kf->twin_limit2 * (rlgd_real)kf->eq_count;
+    const int use_episode_q = kf->agile_len < kf->episode_len;
+    const rlgd_real *q = use_episode_q ? kf->q_episode : kf->q;
+    int i, j;
+    for (i = 0; i < n; ++i) apply_f(kf, p + i, n);     /* P <- F P */
+    for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1); /* P <- P F' */
+    for (i = 0; i < n; ++i) {                          /* symmetric again, + Q */
+        for (j = i + 1; j < n; ++j)
+            p[j * n + i] = p[i * n + j] = (rlgd_real)0.5 * (p[i * n + j] + p[j * n + i]);
+        p[i * n + i] += q[i] + (manoeuvring ? kf->manoeuvre[i] : 0);
+    }
+    if (episode_q) *episode_q = use_episode_q;
+    return manoeuvring;
 }
 
 /* The rewind at a trigger: x and p hold this sample's prior (p not yet inflated; when the episode
@@ -386,18 +411,8 @@ static rlgd_real rewind_one(rlgd_iqkf *kf, rlgd_real dz, int manoeuvred, int epi
      * step's own rule: a window after the trigger while the twin lags) */
     x[0] -= dz;
     apply_f(kf, x, 1);
-    for (i = 0; i < n; ++i) apply_f(kf, p + i, n);
-    for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1);
-    {
-        const int man = kf->agile_len < kf->window && kf->eq2 > kf->twin_limit2 * (rlgd_real)kf->eq_count;
-        const rlgd_real *q = kf->agile_len < kf->episode_len ? kf->q_episode : kf->q;
-        for (i = 0; i < n; ++i) {
-            for (j = i + 1; j < n; ++j)
-                p[j * n + i] = p[i * n + j] = (rlgd_real)0.5 * (p[i * n + j] + p[j * n + i]);
-            p[i * n + i] += q[i] + (man ? kf->manoeuvre[i] : 0);
-        }
-    }
-    return innovation_of(kf);
+    (void)predict_episode_cov(kf, 0);
+    return innovation_of(kf, x);
 }
 
 /* The frequency tracker: the envelope rate p' holds the phase slope of the dither against the
@@ -549,29 +564,16 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         int episode_q = 0;  /* ... and used the episode's process noise (q_episode) */
         int armed;          /* the trigger is tested at this sample */
         if (kf->agile) {
-            rlgd_real *p = kf->p, *xq = kf->xq, eq;
-            /* within a window of a trigger, and the body really moving: the fixed-gain filter
-             * beside left behind (what the twin test of an abandoned episode asks, below) */
-            const int manoeuvring =
-                kf->agile_len < kf->window && kf->eq2 > kf->twin_limit2 * (rlgd_real)kf->eq_count;
-            const rlgd_real *q; /* the quiet model's, or the episode's dither model's */
-            episode_q = kf->agile_len < kf->episode_len;
-            q = episode_q ? kf->q_episode : kf->q;
-            for (i = 0; i < n; ++i) apply_f(kf, p + i, n);     /* P <- F P */
-            for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1); /* P <- P F' */
-            for (i = 0; i < n; ++i) {                          /* symmetric again, + Q */
-                int j;
-                for (j = i + 1; j < n; ++j)
-                    p[j * n + i] = p[i * n + j] = (rlgd_real)0.5 * (p[i * n + j] + p[j * n + i]);
-                p[i * n + i] += q[i] + (manoeuvring ? kf->manoeuvre[i] : 0);
-            }
-            manoeuvred = manoeuvring;
+            rlgd_real *xq = kf->xq, eq;
+            /* the manoeuvre noise within a window of a trigger while the body really moves (the
+             * fixed-gain filter beside left behind: what the twin test of an abandoned episode
+             * asks, below) */
+            manoeuvred = predict_episode_cov(kf, &episode_q);
             sv = cov_ph(kf) + kf->r;
             /* the fixed-gain filter beside it */
             xq[0] -= dz;
             apply_f(kf, xq, 1);
-            eq = -(xq[0] + xq[nb]);
-            for (i = kf->itone; i < n; i += 2) eq -= xq[i];
+            eq = innovation_of(kf, xq);
             for (i = 0; i < n; ++i) xq[i] += K[i] * eq;
             kf->eq2 += eq * eq;
             ++kf->eq_count;
