@@ -19,9 +19,9 @@ ones to read for "float at least as fast as double" and "kalman-iq at least as f
 from __future__ import annotations
 
 import argparse
-import time
 import os
 import platform
+import time
 
 import numpy as np
 import scipy.signal as sig
