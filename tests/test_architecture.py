@@ -31,7 +31,8 @@ PACKAGE_DIR = Path(rlgdemod.__path__[0])
 #: Optional dependencies (the extras): the only imports allowed inside a function, so that the
 #: package imports without them. A module of the package that imports one at its top (e.g.
 #: rlgdemod.viz.figures, which needs matplotlib) may be imported inside a function too.
-OPTIONAL_DEPENDENCIES = {"matplotlib", "h5py", "dask", "distributed"}
+OPTIONAL_DEPENDENCIES = {"matplotlib", "h5py", "dask", "distributed",
+                         "threadpoolctl"}  # threads: BLAS on one thread where installed
 
 
 # --------------------------------------------------------------------------------------------------

@@ -23,6 +23,7 @@ import numpy as np
 from rlgdemod.core import binding as _core
 from rlgdemod.errors import InputError
 from rlgdemod.methods.kalman_iq import design_iqkf
+from rlgdemod.threads import one_blas_thread
 
 #: Tuning runs each candidate with agility at this threshold, sigma: shocks (tens of sigma) still
 #: start an episode, so a shock in the window does not wreck the candidate's score, but the ordinary
@@ -157,6 +158,55 @@ def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, 
     return peak, where
 
 
+def _scores(windows, holes, keeps, fs, dither_hz, fir_taps, coupled_hz, precision, candidates,
+            guard, d, s0, settings) -> list:
+    """:func:`tune_iqkf`'s ``(candidate, score, nll)`` of each candidate on its windows."""
+    scores = []
+    for qb, qe, qp in candidates:
+        cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
+        des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
+        pipe = _core.IQPipeline(fir_taps, des, precision=precision,
+                                guard={"enabled": guard, "mark_steps": True},
+                                fs=fs, agile_sigma=TUNE_AGILE_SIGMA)
+        worst, nll = 0.0, -np.inf
+        for z, h, keep in zip(windows, holes, keeps):
+            pipe.reset()
+            n = z.shape[0]
+            zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
+            held = np.zeros(n, dtype=np.uint8)
+            pipe.process(z, zl, fir, st, None, None, gaps=h, rejected=held)
+            # a count the guard held has the prediction as its output, by design: the first
+            # sample of a slip is then off by the slip, in every candidate that caught it;
+            # scoring it would favour the candidates too loose to catch it; so is a slip below
+            # the threshold until the step detector has found it (marked 2: its window), and
+            # scoring that picked a more agile body, worse on the rest of the record
+            zl[held.astype(bool)] = np.nan
+            if h is None:
+                err = (zl[s0:n - d] - fir[s0 + d:])[keep[s0:n - d]]
+            else:  # fir[j] is the angle of sample number num[j] - D: pair it with that sample
+                num = np.cumsum(h + 1)
+                j = np.flatnonzero(np.isin(num - d, num[s0:]))
+                i = np.searchsorted(num, num[j] - d)
+                # leave out what a gap's bridging touched (its first D samples after it, and the
+                # FIR's window over it): the score is the steady tracking, as without gaps
+                after = np.cumsum(np.bincount(num[h > 0], minlength=num[-1] + 1))
+                touched = after[num[j]] - after[np.maximum(num[i] - 2 * d, 0)] > 0
+                err = (zl[i] - fir[j])[~touched & keep[i]]
+            err = err[np.isfinite(err)]
+            if not err.size:
+                err = np.zeros(1)
+            worst = max(worst, float(np.sqrt(np.mean(err * err)) + MAX_WEIGHT * np.max(np.abs(err))))
+            k = keep[s0:]
+            e = ((st - zl)[s0:] * (des.innovation_var / des.r))[k]
+            e = e[np.isfinite(e)]  # (held counts: no innovation)
+            if not e.size:
+                e = np.zeros(1)
+            nll = max(nll, float(math.log(des.innovation_var)
+                                 + np.mean(e * e) / des.innovation_var))
+        scores.append((cand, worst, nll))
+    return scores
+
+
 def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
               coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
               candidates=TUNE_CANDIDATES, starts=(0,), guard: bool = True, gaps=None,
@@ -208,49 +258,9 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
             raise InputError(f"tuning needs at least {(s0 + d) / fs + 0.25:.2f} s of record, have "
                              f"{z.shape[0] / fs:.2f} s")
     keeps = [shock_free(z, fir_taps) for z in windows]
-    scores = []
-    for qb, qe, qp in candidates:
-        cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
-        des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
-        pipe = _core.IQPipeline(fir_taps, des, precision=precision,
-                                guard={"enabled": guard, "mark_steps": True},
-                                fs=fs, agile_sigma=TUNE_AGILE_SIGMA)
-        worst, nll = 0.0, -np.inf
-        for z, h, keep in zip(windows, holes, keeps):
-            pipe.reset()
-            n = z.shape[0]
-            zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
-            held = np.zeros(n, dtype=np.uint8)
-            pipe.process(z, zl, fir, st, None, None, gaps=h, rejected=held)
-            # a count the guard held has the prediction as its output, by design: the first
-            # sample of a slip is then off by the slip, in every candidate that caught it;
-            # scoring it would favour the candidates too loose to catch it; so is a slip below
-            # the threshold until the step detector has found it (marked 2: its window), and
-            # scoring that picked a more agile body, worse on the rest of the record
-            zl[held.astype(bool)] = np.nan
-            if h is None:
-                err = (zl[s0:n - d] - fir[s0 + d:])[keep[s0:n - d]]
-            else:  # fir[j] is the angle of sample number num[j] - D: pair it with that sample
-                num = np.cumsum(h + 1)
-                j = np.flatnonzero(np.isin(num - d, num[s0:]))
-                i = np.searchsorted(num, num[j] - d)
-                # leave out what a gap's bridging touched (its first D samples after it, and the
-                # FIR's window over it): the score is the steady tracking, as without gaps
-                after = np.cumsum(np.bincount(num[h > 0], minlength=num[-1] + 1))
-                touched = after[num[j]] - after[np.maximum(num[i] - 2 * d, 0)] > 0
-                err = (zl[i] - fir[j])[~touched & keep[i]]
-            err = err[np.isfinite(err)]
-            if not err.size:
-                err = np.zeros(1)
-            worst = max(worst, float(np.sqrt(np.mean(err * err)) + MAX_WEIGHT * np.max(np.abs(err))))
-            k = keep[s0:]
-            e = ((st - zl)[s0:] * (des.innovation_var / des.r))[k]
-            e = e[np.isfinite(e)]  # (held counts: no innovation)
-            if not e.size:
-                e = np.zeros(1)
-            nll = max(nll, float(math.log(des.innovation_var)
-                                 + np.mean(e * e) / des.innovation_var))
-        scores.append((cand, worst, nll))
+    with one_blas_thread():  # the designs' small Riccati solves (rlgdemod.threads)
+        scores = _scores(windows, holes, keeps, fs, dither_hz, fir_taps, coupled_hz, precision,
+                         candidates, guard, d, s0, settings)
     best_fir = min(scores, key=lambda t: t[1])
     c0 = best_fir[0]
     best_fir = max((t for t in scores if t[1] <= (1.0 + TIE_FRACTION) * best_fir[1]
@@ -298,18 +308,20 @@ def tune_for_stream(z: np.ndarray | None, fs: float, dither_hz: float, fir_taps:
                            f"(iq_q_body {iq['iq_q_body']:g}, manoeuvre-safe)"}
     win = int(round(seconds * fs))
     to_si = fs * fs  # pulses/sample^2 -> pulses/s^2
-    scan = fir_acceleration
-    if gaps is not None and np.any(gaps):
-        cuts = np.concatenate([[0], np.flatnonzero(gaps), [z.shape[0]]])
+    cuts = (np.concatenate([[0], np.flatnonzero(gaps), [z.shape[0]]])
+            if gaps is not None and np.any(gaps) else None)
 
-        def scan(x, h):
-            best = (0.0, 0)
-            for a, b in zip(cuts[:-1], cuts[1:]):
-                b = min(b, x.shape[0])
-                if b - a > 2 * len(h):
-                    acc, where = fir_acceleration(x[a:b], h)
-                    best = max(best, (acc, int(a) + where))
-            return best
+    def scan(x, h):
+        """The peak acceleration, on the stretches between gaps (if any)."""
+        if cuts is None:
+            return fir_acceleration(x, h)
+        best = (0.0, 0)
+        for a, b in zip(cuts[:-1], cuts[1:]):
+            b = min(b, x.shape[0])
+            if b - a > 2 * len(h):
+                acc, where = fir_acceleration(x[a:b], h)
+                best = max(best, (acc, int(a) + where))
+        return best
     a0, _ = scan(z[:win], fir_taps)
     starts, note = [0], None
     if whole_record and z.shape[0] > win:
