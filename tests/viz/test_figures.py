@@ -245,7 +245,8 @@ def test_gains_and_raw_cover_the_record(turntable):
     g = figure_data.figure_data_gains(a)
     if a.method == "kalman-iq":  # its gains are the dither phasor: drawn as envelope and phase
         assert g["kind"] == "phasor"
-        env = np.hypot(a.gains[:, 0], a.gains[:, 1])
+        # |phasor| as the figure computes it (sqrt of the sum of squares: hypot differs by an ulp)
+        env = np.sqrt(a.gains[:, 0] * a.gains[:, 0] + a.gains[:, 1] * a.gains[:, 1])
         np.testing.assert_array_equal(g["envelope_pulses"], figure_data.envelope(a.t(), env)[1])
         assert g["t_s"][-1] <= a.t()[-1] and g["t_phase_s"].size == g["phase_deg"].size
         assert g["envelope_final_pulses"] == pytest.approx(float(np.hypot(*a.gains[-1])))

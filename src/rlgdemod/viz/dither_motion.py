@@ -108,7 +108,11 @@ def phasor_envelope_phase(gains, fs: float, dither_hz: float | None, settle: int
     step = 1 << 16
     for i in range(0, n, step):
         g = np.asarray(gains[i:i + step], dtype=np.float64)
-        envelope = np.hypot(g[:, 0], g[:, 1])
+        # sqrt of the sum of squares, not hypot (2.2 times its time): a phasor of pulses cannot
+        # overflow a double's square
+        envelope = g[:, 0] * g[:, 0]
+        envelope += g[:, 1] * g[:, 1]
+        np.sqrt(envelope, out=envelope)
         env_thin.add(envelope)
         finite = np.flatnonzero(np.isfinite(envelope))
         if finite.size:
@@ -122,9 +126,12 @@ def phasor_envelope_phase(gains, fs: float, dither_hz: float | None, settle: int
         # itself needs no unwrapping first: whole turns are what the wrap takes off)
         residual = np.arctan2(g[:, 1], g[:, 0])
         residual -= carrier
-        residual += np.pi
-        np.remainder(residual, 2.0 * np.pi, out=residual)
-        residual -= np.pi
+        # wrapped by floor, not np.remainder (3.5 times its time): x - 2 pi floor((x + pi) / 2 pi)
+        turns = residual + np.pi
+        turns *= 1.0 / (2.0 * np.pi)
+        np.floor(turns, out=turns)
+        turns *= 2.0 * np.pi
+        residual -= turns
         residual = unwrap_residual(residual)
         phase_thin.add(residual)
         if k[0] >= s0 and np.isfinite(residual).all():  # the usual block: every sample
