@@ -1,6 +1,6 @@
-"""BLAS on one thread: the command sets it for its process unless the user did
-(rlgdemod.cli.main.ONE_THREAD_BLAS), and the tuning limits it where threadpoolctl is installed
-(rlgdemod.threads). Checked in fresh interpreters, whose environment is the question."""
+"""The command's process (rlgdemod.cli.process): BLAS on one thread unless the user said otherwise,
+and glibc's allocator for arrays of megabytes; the tuning limits BLAS where threadpoolctl is
+installed (rlgdemod.threads). Checked in fresh interpreters, whose environment is the question."""
 
 import os
 import subprocess
@@ -8,16 +8,21 @@ import sys
 
 import pytest
 
-PROBE = ("import os\nfrom rlgdemod.cli.main import ONE_THREAD_BLAS\n"
-         "print(','.join(os.environ.get(v, '-') for v in ONE_THREAD_BLAS))")
+PROBE = ("import os\nfrom rlgdemod.cli.main import main\nfrom rlgdemod.cli.process import "
+         "ONE_THREAD_BLAS\nprint(','.join(os.environ.get(v, '-') for v in ONE_THREAD_BLAS))")
+MALLOC = ("MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_")
 
 
 def _blas_environment(**set_here) -> str:
+    return _probe(PROBE, **set_here)
+
+
+def _probe(code: str, **set_here) -> str:
     env = {k: v for k, v in os.environ.items()
-           if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")}
-    out = subprocess.run([sys.executable, "-c", PROBE], capture_output=True, text=True,
+           if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS") + MALLOC}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, env={**env, **set_here})
-    return out.stdout.strip()
+    return out.stdout.strip().splitlines()[-1]
 
 
 def test_the_command_runs_blas_on_one_thread_unless_told_otherwise():
@@ -38,3 +43,11 @@ def test_one_blas_thread_limits_openblas_where_threadpoolctl_is_installed():
         inside = [p["num_threads"] for p in threadpoolctl.threadpool_info()
                   if p["user_api"] == "blas"]
     assert inside and all(n == 1 for n in inside)
+
+
+def test_a_command_sets_the_allocator_for_the_processes_it_starts_unless_set():
+    code = ("import os, sys\nfrom rlgdemod.cli.main import main\n"
+            "main(['simulate', '--list'])\n"
+            f"print(','.join(os.environ.get(v, '-') for v in {MALLOC!r}))")
+    assert _probe(code) == f"{32 << 20},{64 << 20}"
+    assert _probe(code, MALLOC_TRIM_THRESHOLD_="131072") == f"{32 << 20},131072"

@@ -23,21 +23,12 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import os
 import signal
 import sys
 import threading
 import warnings
 
-#: Set for the command's process (and the processes it starts: drawing, Dask workers) before
-#: NumPy loads its BLAS, unless the user set them: BLAS serves the command only in small solves
-#: (kalman-iq tuning's 44 Riccati equations, the spectra's detrending), where OpenBLAS's threads
-#: spin against the command's own two (the C core, the metric passes). Measured on this 2-core
-#: machine (13:24 UTC, load 2): 44 designs 1.04 s with OpenBLAS's default threads, 0.16 s with
-#: one; ``rlgdemod report`` on 2 h, 34.1 -> 29.9 s of user CPU.
-ONE_THREAD_BLAS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
-for _var in ONE_THREAD_BLAS:
-    os.environ.setdefault(_var, "1")
+from rlgdemod.cli import process  # first: BLAS on one thread before NumPy loads (see there)
 
 from rlgdemod import __version__
 from rlgdemod.cli.parser import CommandParser
@@ -170,6 +161,7 @@ def main(argv=None) -> int:
             if not getattr(args, "command", None):
                 parser.print_help()
                 return 2
+            process.prepare()  # the allocator, for the command's work (rlgdemod.cli.process)
             return int(args.func(args) or 0)
     except _Terminated as e:
         print(f"rlgdemod: terminated by {signal.Signals(e.signum).name}", file=sys.stderr)
