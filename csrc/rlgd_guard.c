@@ -10,43 +10,50 @@ const rlgd_guard_config rlgd_guard_default_config = {0.35, 7.0, 2.4, 4000.0, 400
  * (or vibration the model does not follow) widens the threshold, but never without bound. */
 #define SIGMA_CAP 4.0
 /* Innovations enter the running variance clipped at this many current stds. */
-#define CLIP_SIGMAS 3.0
+#define CLIP_SIGMAS RLGD_R(3.0)
 /* A held count's innovation must also exceed this many times the recent mean |innovation| (over
  * about SHORT_SAMPLES samples): a burst of innovations (a drive jump the model follows late, an
  * oscillation at the dither) is the model's trouble, not a bad count. In quiet conditions the mean
  * |innovation| is 0.8 sigma, so this test is below the threshold and does not act. */
-#define BURST_FACTOR 6.0
+#define BURST_FACTOR RLGD_R(6.0)
 /* Samples a jump must stay at its new level (each held) before it is followed. 2 was tried: it
  * told a burst of innovations at the dither frequency from a jump better, but the prediction
  * coasting over two samples cost a slip's following more (1.13 instead of 0.97 pulse 5 ms after a
  * slip, slips scenario, seed 3). */
 #define JUMP_CONFIRMATIONS 1
-#define SHORT_SAMPLES 16.0
+#define SHORT_SAMPLES RLGD_R(16.0)
 /* The step detector (rlgd_guard.h, STEP). A candidate opens at an innovation beyond
  * STEP_OPEN_SIGMA running RMS (the innovations' own, not floored at the design's std: a tuned loose
  * dither model's innovations are about half its design's std) and at least STEP_OPEN_FLOOR pulses. It
  * is a slip when the samples after the onset show the step at STEP_Z RMS or more and the window's
  * innovations less the step's signature, as means of neighbours, have a mean square of at most
  * STEP_CHI times what white noise gives (half the variance). */
-#define STEP_OPEN_SIGMA 3.0
-#define STEP_OPEN_FLOOR 1.5
-#define STEP_Z 4.0
-#define STEP_CHI 1.2
+#define STEP_OPEN_SIGMA RLGD_R(3.0)
+#define STEP_OPEN_FLOOR RLGD_R(1.5)
+#define STEP_Z RLGD_R(4.0)
+#define STEP_CHI RLGD_R(1.2)
 /* A candidate's onset must be sudden: |e| beyond ONSET_QUIET times the recent mean |innovation|
  * (~16 samples) and |e - e(k-1)| beyond ONSET_JUMP |e|. Slips of 3-5 pulses under strong noise
  * injection: mean |e| 0.11-0.22 of |e|, the jump 0.73-1.27 |e|; the clean candidates that got past
  * the window's two tests (tuning's stiffer candidates on the turntable and the radar scan, whose
  * body could not follow the manoeuvre): 0.39-1.47 and 0.27-0.63. */
-#define ONSET_QUIET 3.0
-#define ONSET_JUMP 0.5
+#define ONSET_QUIET RLGD_R(3.0)
+#define ONSET_JUMP RLGD_R(0.5)
 /* The joint fit (step and nuisance) may move the step's size from the plain fit's by at most this
  * many pulses. Set on the clean sweep (section 8.1 of docs/zero_latency_estimator.md): without it
  * the stiff candidates of tuning on the noise-injection and lock-in records found slips of 2-10
  * pulses that were not there, their joint estimates 1.3-9 pulses from the plain ones; a drive
  * change within a slip's window moved it by 0.5 (noise_strong seed 9, slips of +-3, +4). */
-#define NUISANCE_MOVE 1.0
+#define NUISANCE_MOVE RLGD_R(1.0)
 /* The free running variance enters innovations clipped at this many of its stds. */
-#define FREE_CLIP_SIGMAS 4.0
+#define FREE_CLIP_SIGMAS RLGD_R(4.0)
+/* A held innovation beyond this many pulses is kept as its whole pulses (held_base, int64) and the
+ * rest (rlgd_real): a float resolves 2^-11 pulse below 8192, but a re-sync of 2^30 pulses only to
+ * 64, which would size its jump wrong and could even take it for motion. Within it the double
+ * build computes as it always did (held_base 0: the same bits). */
+#define HELD_EXACT_PULSES 4096
+/* A held count's innovation up to this may be motion's onset (rlgd_guard.h) */
+#define MOTION_PULSES ((rlgd_real)RLGD_GUARD_MOTION_PULSES)
 
 static void refresh(rlgd_guard *g);
 
@@ -62,6 +69,11 @@ rlgd_status rlgd_guard_init(rlgd_guard *g, const rlgd_guard_config *config)
     if (config->enabled != 0 && config->enabled != 1) return RLGD_ERR_RANGE;
     if (config->enabled && config->k_sigma == 0.0 && config->floor == 0.0) return RLGD_ERR_RANGE;
     g->config = *config;
+    g->sigma = (rlgd_real)config->sigma;
+    g->k_sigma = (rlgd_real)config->k_sigma;
+    g->t_floor = (rlgd_real)config->floor;
+    g->var_lo = (rlgd_real)(config->sigma * config->sigma);
+    g->var_hi = (rlgd_real)((SIGMA_CAP * config->sigma) * (SIGMA_CAP * config->sigma));
     g->own_predictor = 0;
     /* no step detector until rlgd_guard_set_step */
     g->step_window = g->step_mark = g->step_nuis = 0;
@@ -107,14 +119,15 @@ void rlgd_guard_reset(rlgd_guard *g)
     g->armed = 0;
     g->last_fed = 0;
     g->offset = 0;
-    g->held_e = 0.0;
-    g->held_sum = 0.0;
-    g->last_e = 0.0;
-    g->mean_abs = g->config.sigma;
+    g->held_base = 0;
+    g->held_e = RLGD_R(0.0);
+    g->held_sum = RLGD_R(0.0);
+    g->last_e = RLGD_R(0.0);
+    g->mean_abs = g->sigma;
     g->offset_step = 0;
-    g->var = g->config.sigma * g->config.sigma;
+    g->var = g->var_lo;
     g->free_var = g->var; /* from the design's std; the innovations' own within ~1 s */
-    g->var_alpha = 1.0 / g->config.rms_samples;
+    g->var_alpha = (rlgd_real)(1.0 / g->config.rms_samples);
     g->tick = 0;
     refresh(g);
     g->sample = 0;
@@ -146,8 +159,8 @@ rlgd_status rlgd_guard_set_step(rlgd_guard *g, const double *signature, int wind
         g2 += signature[j] * signature[j];
     }
     if (!(g2 > 1.0 + 1e-6)) return RLGD_ERR_RANGE; /* the samples after the onset must show it */
-    for (j = 0; j < window; ++j) g->step_sig[j] = signature[j];
-    g->step_g2 = g2;
+    for (j = 0; j < window; ++j) g->step_sig[j] = (rlgd_real)signature[j];
+    g->step_g2 = (rlgd_real)g2;
     g->step_window = window;
     g->step_mark = mark_window;
     g->step_open = 0;
@@ -199,16 +212,19 @@ static int invert_small(double a[SMALL_N][SMALL_N], double inv[SMALL_N][SMALL_N]
     return 1;
 }
 
-/* The normal matrix of the columns (s, u_1 .. u_num) over the window's samples from `first` on. */
+/* The normal matrix of the columns (s, u_1 .. u_num) over the window's samples from `first` on,
+ * in double: s as stored (the signature the per-sample sums use), the u_i as given. */
 static void normal_matrix(const rlgd_guard *g, const double *columns, int num, int first,
                           double a[SMALL_N][SMALL_N])
 {
     const int w = g->step_window;
+    double sig[RLGD_GUARD_MAX_STEP_WINDOW];
     int i, j, k;
+    for (k = 0; k < w; ++k) sig[k] = (double)g->step_sig[k];
     for (i = 0; i <= num; ++i) {
-        const double *ci = i == 0 ? g->step_sig : columns + (i - 1) * w;
+        const double *ci = i == 0 ? sig : columns + (i - 1) * w;
         for (j = 0; j <= num; ++j) {
-            const double *cj = j == 0 ? g->step_sig : columns + (j - 1) * w;
+            const double *cj = j == 0 ? sig : columns + (j - 1) * w;
             double sum = 0.0;
             for (k = first; k < w; ++k) sum += ci[k] * cj[k];
             a[i][j] = sum;
@@ -232,16 +248,17 @@ rlgd_status rlgd_guard_set_step_nuisance(rlgd_guard *g, const double *columns, i
     normal_matrix(g, columns, num, 0, a);
     for (i = 0; i < num; ++i) {
         for (j = 0; j < num; ++j) u[i][j] = a[i + 1][j + 1];
-        g->step_gs[i] = a[i + 1][0];
+        g->step_gs[i] = (rlgd_real)a[i + 1][0];
     }
     if (!invert_small(a, inv, num + 1) || !invert_small(u, uinv, num)) return RLGD_ERR_RANGE;
-    for (j = 0; j <= num; ++j) g->step_ginv[j] = inv[0][j];
+    for (j = 0; j <= num; ++j) g->step_ginv[j] = (rlgd_real)inv[0][j];
     normal_matrix(g, columns, num, 1, a);
     if (!invert_small(a, inv, num + 1) || !(inv[0][0] > 0.0)) return RLGD_ERR_RANGE;
-    for (j = 0; j <= num; ++j) g->step_g1inv[j] = inv[0][j];
+    for (j = 0; j <= num; ++j) g->step_g1inv[j] = (rlgd_real)inv[0][j];
     for (i = 0; i < num; ++i) {
-        for (j = 0; j < num; ++j) g->step_uinv[i][j] = uinv[i][j];
-        for (j = 0; j < g->step_window; ++j) g->step_u[i][j] = columns[i * g->step_window + j];
+        for (j = 0; j < num; ++j) g->step_uinv[i][j] = (rlgd_real)uinv[i][j];
+        for (j = 0; j < g->step_window; ++j)
+            g->step_u[i][j] = (rlgd_real)columns[i * g->step_window + j];
     }
     g->step_nuis = num;
     return RLGD_OK;
@@ -253,15 +270,14 @@ rlgd_status rlgd_guard_set_step_nuisance(rlgd_guard *g, const double *columns, i
 #define REFRESH_SAMPLES 16
 static void refresh(rlgd_guard *g)
 {
-    const double lo = g->config.sigma, hi = SIGMA_CAP * g->config.sigma;
-    double sd, t;
-    if (g->var < lo * lo) g->var = lo * lo;
-    if (g->var > hi * hi) g->var = hi * hi;
-    sd = sqrt(g->var);
-    t = g->config.k_sigma * sd;
-    g->t = t > g->config.floor ? t : g->config.floor;
+    rlgd_real sd, t;
+    if (g->var < g->var_lo) g->var = g->var_lo;
+    if (g->var > g->var_hi) g->var = g->var_hi;
+    sd = RLGD_SQRT(g->var);
+    t = g->k_sigma * sd;
+    g->t = t > g->t_floor ? t : g->t_floor;
     g->clip = CLIP_SIGMAS * sd;
-    sd = sqrt(g->free_var);
+    sd = RLGD_SQRT(g->free_var);
     g->free_clip = FREE_CLIP_SIGMAS * sd;
     g->free_sd = sd;
     g->step_open_t = STEP_OPEN_SIGMA * sd > STEP_OPEN_FLOOR ? STEP_OPEN_SIGMA * sd : STEP_OPEN_FLOOR;
@@ -301,13 +317,13 @@ static void push_jump(rlgd_guard *g, int64_t at, int64_t amount)
 }
 
 /* Running variance and arming from the innovation of a sample that was fed as read. */
-static void learn(rlgd_guard *g, double e)
+static void learn(rlgd_guard *g, rlgd_real e)
 {
-    const double a = fabs(e), c = a > g->clip ? g->clip : a;
-    const double f = a > g->free_clip ? g->free_clip : a;
+    const rlgd_real a = RLGD_FABS(e), c = a > g->clip ? g->clip : a;
+    const rlgd_real f = a > g->free_clip ? g->free_clip : a;
     g->var += g->var_alpha * (c * c - g->var);
     g->free_var += g->var_alpha * (f * f - g->free_var);
-    g->mean_abs += ((a < g->t ? a : g->t) - g->mean_abs) * (1.0 / SHORT_SAMPLES);
+    g->mean_abs += ((a < g->t ? a : g->t) - g->mean_abs) * (RLGD_R(1.0) / SHORT_SAMPLES);
     if (a <= g->t) {
         if (g->quiet < g->config.arm_samples) ++g->quiet;
         if (g->quiet >= g->config.arm_samples) g->armed = 1;
@@ -320,7 +336,7 @@ static void learn(rlgd_guard *g, double e)
     }
 }
 
-static int64_t round_pulses(double x) { return (int64_t)llround(x); }
+static int64_t round_pulses(rlgd_real x) { return (int64_t)RLGD_LLROUND(x); }
 
 /* The closed window's slip, pulses (0: none). First the step alone (the plain GLR test): m =
  * round(sum s e / sum s^2), the later samples' statistic sum_{j>=1} s e / sqrt(sum_{j>=1} s^2),
@@ -331,7 +347,7 @@ static int64_t round_pulses(double x) { return (int64_t)llround(x); }
  * structure everywhere that a nuisance would fit, and a step with it), and the joint estimate is
  * within NUISANCE_MOVE of the plain one (the nuisance corrects a step's size, it does not make a
  * step). */
-static double smooth_residue(const rlgd_guard *g, double m, const double *cu)
+static rlgd_real smooth_residue(const rlgd_guard *g, rlgd_real m, const rlgd_real *cu)
 {
     /* what is left once m s (and the nuisance cu) is taken out, as the mean of neighbours: the
      * top of the band, where no event a step could be taken for has its energy, left out (a drive
@@ -339,62 +355,63 @@ static double smooth_residue(const rlgd_guard *g, double m, const double *cu)
      * near 1.6 kHz in a slip's window: 1.31 variances as it was, 0.31 so). White noise: the sum
      * over the W - 1 neighbour pairs is (W - 1) / 2 variances. */
     const int w = g->step_window;
-    double sum = 0.0, prev = 0.0;
+    rlgd_real sum = RLGD_R(0.0), prev = RLGD_R(0.0);
     int i, j;
     for (j = 0; j < w; ++j) {
-        double r = g->step_e[j] - m * g->step_sig[j];
+        rlgd_real r = g->step_e[j] - m * g->step_sig[j];
         for (i = 0; cu && i < g->step_nuis; ++i) r -= cu[i] * g->step_u[i][j];
-        if (j > 0) sum += 0.25 * (r + prev) * (r + prev);
+        if (j > 0) sum += RLGD_R(0.25) * (r + prev) * (r + prev);
         prev = r;
     }
     return sum;
 }
 
-static double step_size(const rlgd_guard *g)
+static rlgd_real step_size(const rlgd_guard *g)
 {
     const int w = g->step_window, q = g->step_nuis;
-    const double sd2 = g->step_sd * g->step_sd, g2 = g->step_g2, plain = g->step_sum / g2;
-    double m = (double)round_pulses(plain), after = g->step_sum - g->step_e0, c, rest;
-    double cu[RLGD_GUARD_MAX_STEP_NUISANCE];
+    const rlgd_real sd2 = g->step_sd * g->step_sd, g2 = g->step_g2, plain = g->step_sum / g2;
+    rlgd_real m = (rlgd_real)round_pulses(plain), after = g->step_sum - g->step_e0, c, rest;
+    rlgd_real cu[RLGD_GUARD_MAX_STEP_NUISANCE];
     int i, j;
-    if (m != 0.0 && after * m > 0.0 && after * after >= STEP_Z * STEP_Z * (g2 - 1.0) * sd2 &&
-        smooth_residue(g, m, 0) <= STEP_CHI * 0.5 * (double)(w - 1) * sd2)
+    if (m != RLGD_R(0.0) && after * m > RLGD_R(0.0) &&
+        after * after >= STEP_Z * STEP_Z * (g2 - RLGD_R(1.0)) * sd2 &&
+        smooth_residue(g, m, 0) <= STEP_CHI * RLGD_R(0.5) * (rlgd_real)(w - 1) * sd2)
         return m;
-    if (q == 0 || g->step_sd > g->config.sigma) return 0.0;
+    if (q == 0 || g->step_sd > g->sigma) return RLGD_R(0.0);
     c = g->step_ginv[0] * g->step_sum;
     after = g->step_g1inv[0] * (g->step_sum - g->step_e0);
     for (i = 0; i < q; ++i) {
         c += g->step_ginv[i + 1] * g->step_usum[i];
         after += g->step_g1inv[i + 1] * (g->step_usum[i] - g->step_u[i][0] * g->step_e0);
     }
-    if (fabs(c - plain) > NUISANCE_MOVE) return 0.0;
-    m = (double)round_pulses(c);
-    if (m == 0.0 || after * m <= 0.0) return 0.0;
+    if (RLGD_FABS(c - plain) > NUISANCE_MOVE) return RLGD_R(0.0);
+    m = (rlgd_real)round_pulses(c);
+    if (m == RLGD_R(0.0) || after * m <= RLGD_R(0.0)) return RLGD_R(0.0);
     /* the later samples: their joint estimate beyond STEP_Z of its std, sd sqrt(g1inv_0) */
-    if (after * after < STEP_Z * STEP_Z * g->step_g1inv[0] * sd2) return 0.0;
+    if (after * after < STEP_Z * STEP_Z * g->step_g1inv[0] * sd2) return RLGD_R(0.0);
     /* the residue with the step at its whole size, the nuisance fitted to what is left */
     for (i = 0; i < q; ++i) {
-        cu[i] = 0.0;
+        cu[i] = RLGD_R(0.0);
         for (j = 0; j < q; ++j) cu[i] += g->step_uinv[i][j] * (g->step_usum[j] - m * g->step_gs[j]);
     }
     rest = smooth_residue(g, m, cu);
-    return rest <= STEP_CHI * 0.5 * (double)(w - 1 - q) * sd2 ? m : 0.0;
+    return rest <= STEP_CHI * RLGD_R(0.5) * (rlgd_real)(w - 1 - q) * sd2 ? m : RLGD_R(0.0);
 }
 
 /* The step detector on a sample fed as read (fed: Z - O), innovation e. Returns the count to feed
  * (Z - O with the step once found) and adds its flags. */
-static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
+static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, rlgd_real e, int *fl)
 {
     const int w = g->step_window;
     if (g->step_open == 0) { /* idle: a compare (the threshold is refresh()'s) */
-        const double a = fabs(e);
+        const rlgd_real a = RLGD_FABS(e);
         /* ... and a sudden innovation out of quiet ones (as the hold asks of a read error): a
          * model that does not follow a manoeuvre has a train of innovations growing instead,
          * which over the window can look like a step's signature. Beyond T too: a slip just
          * above T that the hold's |e - e(k-1)| > T missed fell between the two (noise_strong
          * seed 12, +6 pulses, q_p = 0.5 with T = 5.96: neither held nor opened) */
         if (a > g->step_open_t && g->armed && a > ONSET_QUIET * g->mean_abs &&
-            fabs(e - g->last_e) > ONSET_JUMP * a) {
+            RLGD_FABS(e - g->last_e) > ONSET_JUMP * a) {
             int i;
             g->step_open = 1;
             for (i = 0; i < g->step_nuis; ++i) g->step_usum[i] = g->step_u[i][0] * e;
@@ -413,7 +430,7 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
         int i;
         if (g->step_twin) { /* the quiet filter's innovation (agility would have changed it) */
             const rlgd_real dz = (rlgd_real)rlgd_count_diff(fed, g->last_fed);
-            e = (double)dz - (double)rlgd_iqkf_predict_dz(&g->step_kf);
+            e = dz - rlgd_iqkf_predict_dz(&g->step_kf);
             rlgd_iqkf_step(&g->step_kf, dz);
         }
         for (i = 0; i < g->step_nuis; ++i) g->step_usum[i] += g->step_u[i][j] * e;
@@ -425,9 +442,9 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, double e, int *fl)
     }
     g->step_open = 0;
     {
-        const double m = step_size(g);
+        const rlgd_real m = step_size(g);
         int j;
-        if (m == 0.0) return fed;
+        if (m == RLGD_R(0.0)) return fed;
         {
             const int64_t jump = (int64_t)m;
             g->offset += jump;
@@ -445,7 +462,8 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
 {
     int fl = 0;
     rlgd_count fed;
-    double e, t;
+    int64_t dz;          /* Z - O - the last fed count, pulses (exact) */
+    rlgd_real e, t, left; /* left: the innovation this sample leaves (below) */
     ++g->sample;
     if (!g->started) {
         g->started = 1;
@@ -454,13 +472,18 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
         return g->last_fed;
     }
     fed = rlgd_count_add(z, -g->offset);
+    dz = rlgd_count_diff(fed, g->last_fed);
     /* e = (Z - O - last fed) - prediction: the integer part exact, then real */
-    e = (double)rlgd_count_diff(fed, g->last_fed) - (double)predicted_dz;
+    e = (rlgd_real)dz - predicted_dz;
+    left = e;
     t = g->t;
     if (!g->config.enabled) {
         learn(g, e);
     } else if (g->held) {
         const int held = g->held;
+        /* this innovation less the held ones' whole pulses (the difference of two int64s first:
+         * a counter that stayed 2^30 pulses up leaves a few pulses and the prediction) */
+        const rlgd_real eb = (rlgd_real)rlgd_count_diff(dz, g->held_base) - predicted_dz;
         g->step_open = 0;
         g->held = 0;
         const int provisional = g->provisional;
@@ -468,8 +491,9 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
         /* within T of both (a jump of less than 2 T): the nearer; "back" first took a slip just
          * above T for a read error, and the slip then went into the method (noise_strong seeds
          * 7 and 16, -6 pulses: |e| 6.43 and 5.98 against T = 5.96, |e'| below T) */
-        const int stayed = fabs(e - g->held_e) <= t;
-        const int back = fabs(e) <= t && !(stayed && fabs(e - g->held_e) < fabs(e));
+        const int stayed = RLGD_FABS(eb - g->held_e) <= t;
+        const int back =
+            RLGD_FABS(e) <= t && !(stayed && RLGD_FABS(eb - g->held_e) < RLGD_FABS(e));
         if (back) { /* the counter came back: the held samples were read errors */
             g->read_errors += held;
             fl |= RLGD_GUARD_READ_ERROR;
@@ -477,20 +501,22 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
         } else if (stayed && held < JUMP_CONFIRMATIONS) {
             /* it stayed: hold once more, a jump must stay for JUMP_CONFIRMATIONS samples */
             g->held = held + 1;
-            g->held_sum += e;
+            g->held_sum += eb;
             ++g->rejected;
             g->provisional = provisional;
             fl |= RLGD_GUARD_HELD | (provisional ? RLGD_GUARD_PROVISIONAL : 0);
-            fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
+            fed = rlgd_count_add(g->last_fed, round_pulses(predicted_dz));
         } else if (stayed) { /* it stayed: a jump, followed from here */
-            const int64_t jump = round_pulses((g->held_sum + e) / (held + 1));
-            g->offset += jump;
+            const int64_t rest = round_pulses((g->held_sum + eb) / (rlgd_real)(held + 1));
+            const int64_t jump = rlgd_count_add(g->held_base, rest);
+            g->offset = rlgd_count_add(g->offset, jump);
             g->offset_step = jump;
             push_jump(g, g->sample - 1 - held, jump); /* it began at the first held sample */
             ++g->jumps;
             fl |= RLGD_GUARD_JUMP;
             fed = rlgd_count_add(z, -g->offset);
-            learn(g, e - (double)jump);
+            left = eb - (rlgd_real)rest; /* e - jump */
+            learn(g, left);
         } else { /* neither: motion the model did not expect; stand down until quiet again */
             ++g->released;
             fl |= RLGD_GUARD_RELEASED | (provisional ? RLGD_GUARD_REPLAY : 0);
@@ -502,30 +528,33 @@ rlgd_count rlgd_guard_screen(rlgd_guard *g, rlgd_count z, rlgd_real predicted_dz
         g->after_gap = 0;
         g->step_open = 0;
         learn(g, e);
-    } else if (g->armed && fabs(e) > t && fabs(e - g->last_e) > t &&
-               fabs(e) > BURST_FACTOR * g->mean_abs) {
+    } else if (g->armed && RLGD_FABS(e) > t && RLGD_FABS(e - g->last_e) > t &&
+               RLGD_FABS(e) > BURST_FACTOR * g->mean_abs) {
         /* a count the model cannot have produced, and a sudden one (the innovation did not build
          * up over the last samples, as it does when motion outruns the model): hold it */
+        const int64_t fed_dz = round_pulses(predicted_dz);     /* the prediction, rounded */
+        const int64_t whole = rlgd_count_diff(dz, fed_dz);      /* Z - O - the count fed */
         g->held = 1;
         g->step_open = 0; /* a candidate's window ends unfound (the spare is the hold's now) */
-        g->held_e = e;
-        g->held_sum = e;
+        g->held_base = whole > HELD_EXACT_PULSES || whole < -HELD_EXACT_PULSES ? whole : 0;
+        g->held_e = (rlgd_real)rlgd_count_diff(dz, g->held_base) - predicted_dz; /* base 0: e */
+        g->held_sum = g->held_e;
         ++g->rejected;
         fl |= RLGD_GUARD_HELD;
         /* within what a body can do in one sample: maybe motion's onset, decided next sample */
-        if (fabs(e) <= RLGD_GUARD_MOTION_PULSES) {
+        if (RLGD_FABS(e) <= MOTION_PULSES) {
             g->provisional = 1;
             fl |= RLGD_GUARD_PROVISIONAL;
         }
-        fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
+        fed = rlgd_count_add(g->last_fed, fed_dz);
     } else {
         learn(g, e);
         if (g->step_window) fed = step_watch(g, fed, e, &fl);
     }
     /* the innovation this sample leaves (a held one: none, the state moved on the prediction) */
-    g->last_e = (fl & RLGD_GUARD_HELD) ? 0.0 : (fl & RLGD_GUARD_JUMP) ? e - (double)g->offset_step
+    g->last_e = (fl & RLGD_GUARD_HELD) ? RLGD_R(0.0) : (fl & RLGD_GUARD_JUMP) ? left
               : (fl & RLGD_GUARD_STEP_FOUND)
-                  ? e - (double)g->offset_step * g->step_sig[g->step_window - 1]
+                  ? e - (rlgd_real)g->offset_step * g->step_sig[g->step_window - 1]
                   : e;
     g->last_fed = fed;
     age_jumps(g);
@@ -537,7 +566,7 @@ rlgd_count rlgd_guard_bridge(rlgd_guard *g, rlgd_real predicted_dz)
 {
     ++g->sample;
     ++g->bridged;
-    g->last_fed = rlgd_count_add(g->last_fed, round_pulses((double)predicted_dz));
+    g->last_fed = rlgd_count_add(g->last_fed, round_pulses(predicted_dz));
     /* what the prediction missed over the gap comes in with the next counts: stand down until
      * the innovations are back within the threshold */
     g->after_gap = 1;
@@ -559,7 +588,7 @@ void rlgd_guard_stats(const rlgd_guard *g, int64_t *rejected, int64_t *read_erro
     if (bridged) *bridged = g->bridged;
 }
 
-double rlgd_guard_threshold(const rlgd_guard *g) { return g->t; }
+double rlgd_guard_threshold(const rlgd_guard *g) { return (double)g->t; }
 
 int64_t rlgd_guard_offset(const rlgd_guard *g) { return g->offset; }
 

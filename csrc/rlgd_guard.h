@@ -79,7 +79,11 @@
  *                         Cost: nothing but a compare while no candidate is open.
  *
  * Cost per sample: one prediction (about 20 flops beside kalman-iq), a compare, and for the
- * counters and the offset a few integer operations.
+ * counters and the offset a few integer operations. The per-sample path (rlgd_guard_screen,
+ * rlgd_guard_bridge) computes in rlgd_real: in the float build no double at all (a Cortex-M4F
+ * emulates double in software); the settings (rlgd_guard_config, the step signature and nuisance)
+ * are given in double and converted once, at init and in rlgd_guard_set_step*. The block forms
+ * write double outputs, as every *_process does.
  */
 #ifndef RLGD_GUARD_H
 #define RLGD_GUARD_H
@@ -150,6 +154,13 @@ enum {
 
 typedef struct {
     rlgd_guard_config config;
+    /* The per-sample path computes in rlgd_real (float in the float build): the settings it reads,
+     * converted once at init, and every innovation, threshold and running statistic below. Counts
+     * and their differences stay int64; only small differences are converted. */
+    rlgd_real sigma;           /* config.sigma, pulses */
+    rlgd_real k_sigma;         /* config.k_sigma */
+    rlgd_real t_floor;         /* config.floor, pulses */
+    rlgd_real var_lo, var_hi;  /* the running variance's bounds: sigma^2, (4 sigma)^2, pulses^2 */
     int started;
     int held;                  /* how many samples in a row have been held (0: none) */
     int after_gap;             /* the next sample follows a gap: fed unscreened */
@@ -157,15 +168,18 @@ typedef struct {
     int armed;
     rlgd_count last_fed;       /* what the method got last, pulses (Z - O, or a prediction) */
     int64_t offset;            /* O: the accepted jumps, pulses */
-    double held_e;             /* innovation of the first held sample, pulses */
-    double held_sum;           /* sum of the held samples' innovations, pulses */
-    double last_e;             /* innovation the previous sample left, pulses */
-    double mean_abs;           /* recent mean |innovation| (clipped at T), pulses */
+    int64_t held_base;         /* whole pulses taken out of the held innovations below: those of
+                                  the first held one when beyond 4096 (a re-sync of 2^30 pulses
+                                  would lose 64 in a float), else 0 */
+    rlgd_real held_e;          /* innovation of the first held sample less held_base, pulses */
+    rlgd_real held_sum;        /* sum of the held samples' innovations, each less held_base */
+    rlgd_real last_e;          /* innovation the previous sample left, pulses */
+    rlgd_real mean_abs;        /* recent mean |innovation| (clipped at T), pulses */
     int64_t offset_step;       /* the last jump, pulses */
-    double var;                /* running innovation variance, pulses^2 */
-    double var_alpha;          /* 1 / rms_samples */
-    double t;                  /* the threshold, pulses (refreshed from var every 16 samples) */
-    double clip;               /* innovations enter var clipped at this, pulses */
+    rlgd_real var;             /* running innovation variance, pulses^2 */
+    rlgd_real var_alpha;       /* 1 / rms_samples */
+    rlgd_real t;               /* the threshold, pulses (refreshed from var every 16 samples) */
+    rlgd_real clip;            /* innovations enter var clipped at this, pulses */
     int tick;                  /* samples since the last refresh */
     int64_t sample;            /* samples screened (bridged ones included) */
     int64_t rejected, read_errors, jumps, released, bridged;
@@ -180,25 +194,26 @@ typedef struct {
     int step_window;           /* W, samples */
     int step_open;             /* samples of the open candidate seen so far (0: none open) */
     int step_mark;             /* the block forms mark a found slip's window in `rejected` (2) */
-    double step_sig[RLGD_GUARD_MAX_STEP_WINDOW]; /* the innovations' response to a unit step */
-    double step_g2;            /* sum of step_sig^2 */
-    double step_sum, step_sum2, step_e0, step_sd; /* sum s e, sum e^2, the onset's e, the RMS */
-    double step_e[RLGD_GUARD_MAX_STEP_WINDOW];      /* the window's innovations */
+    rlgd_real step_sig[RLGD_GUARD_MAX_STEP_WINDOW]; /* the innovations' response to a unit step */
+    rlgd_real step_g2;         /* sum of step_sig^2 */
+    rlgd_real step_sum, step_sum2, step_e0, step_sd; /* sum s e, sum e^2, the onset's e, the RMS */
+    rlgd_real step_e[RLGD_GUARD_MAX_STEP_WINDOW];      /* the window's innovations */
     /* the nuisance (rlgd_guard_set_step_nuisance): the innovations' responses u_i to a unit jump
      * of other states at the onset (a drive change: the dither envelope's rate), fitted with the
-     * step; the precomputed normal equations of the fit, with the onset and without it */
+     * step; the precomputed normal equations of the fit, with the onset and without it (inverted
+     * in double once, stored in rlgd_real) */
     int step_nuis;             /* how many (0: the step alone) */
-    double step_u[RLGD_GUARD_MAX_STEP_NUISANCE][RLGD_GUARD_MAX_STEP_WINDOW];
-    double step_usum[RLGD_GUARD_MAX_STEP_NUISANCE]; /* sum u_i e while open */
-    double step_gs[RLGD_GUARD_MAX_STEP_NUISANCE];   /* sum u_i s */
-    double step_uinv[RLGD_GUARD_MAX_STEP_NUISANCE][RLGD_GUARD_MAX_STEP_NUISANCE]; /* (U'U)^-1 */
-    double step_ginv[RLGD_GUARD_MAX_STEP_NUISANCE + 1];  /* first row of ([s U]'[s U])^-1 */
-    double step_g1inv[RLGD_GUARD_MAX_STEP_NUISANCE + 1]; /* the same without the onset's row */
+    rlgd_real step_u[RLGD_GUARD_MAX_STEP_NUISANCE][RLGD_GUARD_MAX_STEP_WINDOW];
+    rlgd_real step_usum[RLGD_GUARD_MAX_STEP_NUISANCE]; /* sum u_i e while open */
+    rlgd_real step_gs[RLGD_GUARD_MAX_STEP_NUISANCE];   /* sum u_i s */
+    rlgd_real step_uinv[RLGD_GUARD_MAX_STEP_NUISANCE][RLGD_GUARD_MAX_STEP_NUISANCE]; /* (U'U)^-1 */
+    rlgd_real step_ginv[RLGD_GUARD_MAX_STEP_NUISANCE + 1];  /* first row of ([s U]'[s U])^-1 */
+    rlgd_real step_g1inv[RLGD_GUARD_MAX_STEP_NUISANCE + 1]; /* the same without the onset's row */
     rlgd_count step_fed[RLGD_GUARD_MAX_STEP_WINDOW]; /* the counts fed in the window (less the
                                                         step once found) */
-    double free_var;           /* running innovation variance, not floored at the design's */
-    double free_clip, free_sd; /* innovations enter free_var clipped at free_clip; its std */
-    double step_open_t;        /* a candidate opens beyond this, pulses (with free_sd, refresh) */
+    rlgd_real free_var;        /* running innovation variance, not floored at the design's */
+    rlgd_real free_clip, free_sd; /* innovations enter free_var clipped at free_clip; its std */
+    rlgd_real step_open_t;     /* a candidate opens beyond this, pulses (with free_sd, refresh) */
     /* the quiet twin the open candidate's innovations are taken from (the block forms: the
      * predictor as it was before the onset, agility off, stepped with the counts fed): a slip
      * fires the method's agility, whose innovations no longer have the steady-state filter's step

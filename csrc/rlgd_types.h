@@ -25,6 +25,7 @@ typedef float rlgd_real;
 #define RLGD_SIN sinf
 #define RLGD_SQRT sqrtf
 #define RLGD_FABS fabsf
+#define RLGD_LLROUND llroundf /* to the nearest integer, halves away from 0: long long */
 #else
 typedef double rlgd_real;
 #define RLGD_R(x) x
@@ -33,6 +34,7 @@ typedef double rlgd_real;
 #define RLGD_SIN sin
 #define RLGD_SQRT sqrt
 #define RLGD_FABS fabs
+#define RLGD_LLROUND llround
 #endif
 
 /* What the inits' bounds are derived from (issue 16): a setting is refused when the first steps
@@ -145,7 +147,7 @@ const char *rlgd_status_string(rlgd_status status);
 #define RLGD_VERSION_MINOR 1
 #define RLGD_VERSION_PATCH 0
 #define RLGD_VERSION (RLGD_VERSION_MAJOR * 10000 + RLGD_VERSION_MINOR * 100 + RLGD_VERSION_PATCH)
-#define RLGD_ABI_VERSION 3 /* bumped with every change of a public struct */
+#define RLGD_ABI_VERSION 4 /* bumped with every change of a public struct */
 #define RLGD_BUILD_KEY                                                                            \
     (((uint64_t)RLGD_ABI_VERSION << 56) | ((uint64_t)sizeof(rlgd_real) << 52) |                   \
      ((uint64_t)RLGD_FIR_MAX_TAPS << 36) | ((uint64_t)RLGD_SOS_MAX_SECTIONS << 28) |              \

@@ -121,6 +121,31 @@ int main(void)
         CHECK(g.read_errors == 3 && g.jumps == 1);
     }
 
+    /* a re-sync of 2^30 + 7 pulses at 3 s, from 2^40: followed to the pulse in both builds (the
+     * held innovation's whole pulses stay an int64: a float holds 2^30 + 7 only to 64 pulses) */
+    {
+        const rlgd_count resync = ((rlgd_count)1 << 30) + 7;
+        const double off = (double)((rlgd_count)1 << 40);
+        double worst = 0;
+        rlgd_iqpipe_reset(&p);
+        rlgd_iqpipe_process(&p, z, NSAMP, zl3, 0, 0, 0, 0); /* clean, unguarded */
+        for (i = 0; i < NSAMP; ++i)
+            zfar[i] = z[i] + ((rlgd_count)1 << 40) + (i >= 12000 ? resync : 0);
+        rlgd_iqpipe_reset(&p);
+        rlgd_guard_reset(&g);
+        rlgd_guard_iqpipe_process(&g, &p, zfar, 0, NSAMP, zl, 0, 0, 0, 0, rej);
+        for (i = 0; i < NSAMP; ++i)
+            if (i != 12000) /* held: the prediction */
+                worst = fmax(worst, fabs(zl[i] - off - (i >= 12000 ? (double)resync : 0.0) -
+                                         zl3[i]));
+        printf("a re-sync of 2^30 + 7 from 2^40: offset 2^30 %+lld, worst difference from the "
+               "clean output %.3f pulses\n", (long long)(g.offset - ((rlgd_count)1 << 30)),
+               worst);
+        CHECK(g.jumps == 1 && g.read_errors == 0 && g.released == 0 && g.rejected == 1);
+        CHECK(g.offset >= resync - 1 && g.offset <= resync + 1);
+        CHECK(worst < 1.0);
+    }
+
     /* provisional samples (|innovation| within RLGD_GUARD_MOTION_PULSES): a read error of 20
      * pulses is held and counted, its own sample's output is the method's stepped with it (as
      * without the guard), and nothing after it moved; an abrupt turn at 30 pulses/sample from

@@ -97,7 +97,7 @@ class _CoreObject:
     _sizeof_name = ""  # the C function giving sizeof(object), e.g. "rlgd_sizeof_pipeline"
     _log_field = ""  # its recovery log, e.g. "rlgd_pipeline.recovery_log" ("" when none)
     # rebuilt after a copy (_bind): the library, the state's address and views of it
-    _derived = ("_lib", "_address", "_ints", "_reals", "_log_at", "_count_at", "_t_at",
+    _derived = ("_lib", "_address", "_ints", "_reals", "_log_at", "_count_at", "_t_at", "_t_view",
                 "_agile_at")
 
     def _alloc(self, precision: str) -> None:
@@ -204,7 +204,11 @@ class Guard(_CoreObject):
         if at != list(range(at[0], at[0] + len(at))):  # one int64 after the other (rlgd_guard.h)
             raise CoreError("rlgd_guard's counters are not consecutive int64s: rebuild the core")
         self._count_at = slice(at[0], at[0] + len(at))
-        self._t_at = self._index("rlgd_guard.t")  # a double in both builds
+        # the threshold is the build's real (rlgd_real): a float in the float build
+        size = self._lib.build_info.real_size
+        at = field_offset(self._lib, "rlgd_guard.t")
+        self._t_view = self._reals if size == 8 else self._reals.cast("B").cast("f")
+        self._t_at = at // size
 
     def __getstate__(self) -> dict:
         state = super().__getstate__()
@@ -250,7 +254,7 @@ class Guard(_CoreObject):
     def update_stats(self, into: dict) -> None:
         """:meth:`stats` written into ``into`` (a report kept from call to call)."""
         into.update(zip(GUARD_COUNTS, self._ints[self._count_at].tolist()))
-        into["threshold_pulses"] = self._reals[self._t_at]
+        into["threshold_pulses"] = self._t_view[self._t_at]
 
 
 class BlockBuffers:
