@@ -1,6 +1,7 @@
 """The read-error guard's float build against its double build on fault records (issue 15).
 
     python bench/guard_precision.py [--save out.npz] [--compare before.npz] [--only NAME ...]
+                                    [--field-seeds 20 21 ...] [--gyros default noise_strong]
 
 Each record is simulated with the seed given (rlgdemod.sim) and demodulated as a user would
 (``rlgdemod.demodulate(counts, fs, counter_bits, t)``: the default method, kalman-iq tuned on the
@@ -11,6 +12,9 @@ and the 19 after it (a slip's first sample is held: its output is the prediction
 off; as tests/methods/test_robustness.py, from 5 ms after), and the guard's counts (held, read
 errors, jumps, released, bridged). ``same`` says whether the float build's decisions are the
 double build's: the same samples held (``rejected``) and the same counts.
+
+``--field-seeds`` runs instead the cells of bench/field_sweep.py (each line's hardest magnitudes:
+read errors, shocks, vibration, gaps) on the gyros of ``--gyros`` with those seeds.
 
 ``--save`` writes every output (zero_lag, fir, stripped, rejected, the counts and the threshold)
 to an .npz; ``--compare`` reads one written by another build of the core (RLGDEMOD_CORE_DIR) and
@@ -77,6 +81,21 @@ RECORDS = {
 }
 
 
+def field_records(seeds, gyros) -> dict:
+    """bench/field_sweep.py's hardest cells, as RECORDS."""
+    from field_sweep import GYROS, LINES
+
+    out = {}
+    for line, (seconds, cells) in LINES.items():
+        for label, hardest, kw in cells:
+            if hardest:
+                for gyro in gyros:
+                    for seed in seeds:
+                        out[f"{line} {label} {gyro} s{seed}"] = ("static", seconds, seed,
+                                                                 {**GYROS[gyro], **kw}, None)
+    return out
+
+
 def run(name: str, precision: str):
     scenario, seconds, seed, kw, method = RECORDS[name]
     rec = simulate(scenario, seconds=seconds, seed=seed, **kw)
@@ -109,11 +128,17 @@ def main() -> None:
     ap.add_argument("--save")
     ap.add_argument("--compare")
     ap.add_argument("--only", nargs="*")
+    ap.add_argument("--field-seeds", type=int, nargs="*")
+    ap.add_argument("--gyros", nargs="*", default=["default", "noise_strong"])
     args = ap.parse_args()
+    if args.field_seeds:
+        RECORDS.clear()
+        RECORDS.update(field_records(args.field_seeds, args.gyros))
     names = args.only or list(RECORDS)
     before = dict(np.load(args.compare)) if args.compare else None
     saved = {}
-    print(f"{'record':<28} {'double RMS':>10} {'max':>7}  {'float RMS':>9} {'max':>7}  "
+    width = max(28, max(map(len, names)))
+    print(f"{'record':<{width}} {'double RMS':>10} {'max':>7}  {'float RMS':>9} {'max':>7}  "
           f"{'held/rd/jmp/rel/brg double':>26} {'float':>14} same"
           + ("  dbl bits  flt moved" if before else ""))
     for name in names:
@@ -128,7 +153,7 @@ def main() -> None:
         d, f = res["double"], res["float"]
         same = (np.array_equal(d["rejected"], f["rejected"])
                 and np.array_equal(d["counts"], f["counts"]))
-        line = (f"{name:<28} {row[0][0]:10.3f} {row[0][1]:7.3f}  {row[1][0]:9.3f} {row[1][1]:7.3f}"
+        line = (f"{name:<{width}} {row[0][0]:10.3f} {row[0][1]:7.3f}  {row[1][0]:9.3f} {row[1][1]:7.3f}"
                 f"  {'/'.join(map(str, d['counts'])):>26} {'/'.join(map(str, f['counts'])):>14}"
                 f" {'yes' if same else 'NO'}")
         if before is not None:

@@ -336,7 +336,34 @@ static void learn(rlgd_guard *g, rlgd_real e)
     }
 }
 
-static int64_t round_pulses(rlgd_real x) { return (int64_t)RLGD_LLROUND(x); }
+/* x to the nearest whole pulse, halves away from zero (llround). */
+#ifdef RLGD_USE_FLOAT
+/* Without a float-to-int64 conversion: on a single-precision FPU libgcc converts a float to int64
+ * through double (llroundf too). Within 2^31 through int32, one instruction; beyond it x is a
+ * whole number, taken from its bits (saturated beyond 2^63: no dither or body gives such a
+ * prediction). */
+static int64_t round_pulses(rlgd_real x)
+{
+    if (x > -2147483648.0f && x < 2147483648.0f) {
+        int32_t i = (int32_t)x;       /* toward zero */
+        const float r = x - (float)i; /* exact: the fraction */
+        if (r >= 0.5f) ++i;
+        else if (r <= -0.5f) --i;
+        return i;
+    }
+    {
+        uint32_t bits;
+        int64_t v;
+        int shift;
+        memcpy(&bits, &x, sizeof bits);
+        shift = (int)((bits >> 23) & 0xffu) - 150; /* |x| = (2^23 + mantissa) 2^shift, >= 8 */
+        v = shift >= 40 ? INT64_MAX : (int64_t)((bits & 0x7fffffu) | 0x800000u) << shift;
+        return (bits >> 31) ? -v : v;
+    }
+}
+#else
+static int64_t round_pulses(rlgd_real x) { return (int64_t)llround(x); }
+#endif
 
 /* The closed window's slip, pulses (0: none). First the step alone (the plain GLR test): m =
  * round(sum s e / sum s^2), the later samples' statistic sum_{j>=1} s e / sqrt(sum_{j>=1} s^2),
@@ -446,7 +473,7 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, rlgd_real e, int *fl
         int j;
         if (m == RLGD_R(0.0)) return fed;
         {
-            const int64_t jump = (int64_t)m;
+            const int64_t jump = round_pulses(m); /* m is whole */
             g->offset += jump;
             g->offset_step = jump;
             push_jump(g, g->sample - w, jump); /* the onset: W - 1 samples before this one */

@@ -25,7 +25,6 @@ typedef float rlgd_real;
 #define RLGD_SIN sinf
 #define RLGD_SQRT sqrtf
 #define RLGD_FABS fabsf
-#define RLGD_LLROUND llroundf /* to the nearest integer, halves away from 0: long long */
 #else
 typedef double rlgd_real;
 #define RLGD_R(x) x
@@ -34,7 +33,6 @@ typedef double rlgd_real;
 #define RLGD_SIN sin
 #define RLGD_SQRT sqrt
 #define RLGD_FABS fabs
-#define RLGD_LLROUND llround
 #endif
 
 /* What the inits' bounds are derived from (issue 16): a setting is refused when the first steps

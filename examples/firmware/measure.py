@@ -19,7 +19,7 @@ from pathlib import Path
 DOUBLE_ROUTINE = re.compile(
     r"^(__aeabi_(d\w+|[fil]2d|ui2d|ul2d|l2d|f2d|cd\w+)|__\w+df\d|__extendsfdf2|__truncdfsf2|"
     r"__float(un)?[sd]idf|__fix(uns)?df\w+|sin|cos|tan|exp|log|sqrt|pow|fmod|floor|ceil|atan2?|"
-    r"acos|asin|fabs)$")
+    r"acos|asin|fabs|l?l?round|l?l?rint)$")
 
 _BRANCH = re.compile(r"\t(?:bl|blx|b(?:eq|ne|cs|cc|mi|pl|vs|vc|hi|ls|ge|lt|gt|le|al)?)(?:\.[wn])?"
                      r"\s+[0-9a-f]+ <([^>+]+)(?:\+0x[0-9a-f]+)?>")

@@ -146,6 +146,56 @@ def test_float_step_functions_call_no_double_routine(three_gyro_image):
     assert any(measure.DOUBLE_ROUTINE.match(f) for f in measure.reachable(graph, "rlgd_demod_init"))
 
 
+#: A firmware that screens each count itself, as rlgd_guard.h's per-sample functions are for (the
+#: example does not): the guard's screen and bridge, and its setup (in double on purpose).
+GUARD_MAIN = r"""
+#include "rlgd_guard.h"
+static rlgd_guard g;
+static const double signature[4] = {1.0, 0.5, 0.25, 0.125}, nuisance[4] = {0.0, 1.0, 0.0, -1.0};
+int main(void)
+{
+    volatile rlgd_count z = 12345;
+    volatile rlgd_real dz = 0.5f;
+    int flags;
+    rlgd_count fed;
+    rlgd_guard_init(&g, &rlgd_guard_default_config);
+    rlgd_guard_set_step(&g, signature, 4, 0);
+    rlgd_guard_set_step_nuisance(&g, nuisance, 1);
+    fed = rlgd_guard_screen(&g, z, dz, &flags);
+    fed += rlgd_guard_bridge(&g, dz);
+    return (int)fed + flags;
+}
+"""
+
+
+@needs_arm
+def test_float_guard_per_sample_functions_call_no_double_routine(tmp_path):
+    # The guard in front of a method computes in rlgd_real: linked for the Cortex-M4F as the
+    # example is (its flags), read from the image as the interrupt's path is above.
+    import measure
+
+    (tmp_path / "main.c").write_text(GUARD_MAIN)
+    elf = tmp_path / "guard_m4.elf"
+    cmd = ["arm-none-eabi-gcc", "-std=c99", "-O2", "-fno-math-errno", "-Wall", "-Wextra",
+           "-Wdouble-promotion", "-Werror", "-mcpu=cortex-m4", "-mthumb", "-mfpu=fpv4-sp-d16",
+           "-mfloat-abi=hard", "-ffunction-sections", "-fdata-sections", "-DRLGD_USE_FLOAT",
+           f"-I{CSRC}", str(tmp_path / "main.c"), *map(str, sorted(CSRC.glob("*.c"))),
+           str(fw.EXAMPLE / "startup_cm4.c"), "--specs=rdimon.specs",
+           "-T", str(fw.EXAMPLE / "mps2_an386.ld"), "-Wl,--gc-sections", "-lm", "-o", str(elf)]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    graph, _ = measure.call_graph(elf)
+    reached = (measure.reachable(graph, "rlgd_guard_screen")
+               | measure.reachable(graph, "rlgd_guard_bridge"))
+    assert {"rlgd_guard_screen", "rlgd_guard_bridge", "rlgd_iqkf_predict_dz"} <= reached
+    assert "<indirect>" not in reached
+    assert sorted(f for f in reached if measure.DOUBLE_ROUTINE.match(f)) == []
+    # and the check sees one where there is one: the nuisance's normal equations, inverted in
+    # double once
+    setup = measure.reachable(graph, "rlgd_guard_set_step_nuisance")
+    assert any(measure.DOUBLE_ROUTINE.match(f) for f in setup)
+
+
 @needs_arm
 def test_default_method_fits_three_gyros_on_a_168_mhz_cortex_m4f(three_gyro_image):
     measure, _, _, summary = three_gyro_image
