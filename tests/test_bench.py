@@ -40,6 +40,23 @@ def test_bench_stream_prints_its_rows(method):
     assert out.count("median/C") == 1, out
 
 
+def test_guard_precision_prints_a_row_per_record(tmp_path):
+    # two records and a cell of the field sweep; the column "same" says whether the float build's
+    # guard decided as the double one (the samples held, the counts)
+    out = _run("guard_precision.py", "--only", "read_errors s1", "slip +3 static s1",
+               "--save", str(tmp_path / "a.npz"))
+    rows = [line for line in out.splitlines() if line.startswith(("read_errors s1", "slip +3"))]
+    assert len(rows) == 2 and all(line.split()[-1] == "yes" for line in rows), out
+    field = _run("guard_precision.py", "--field-seeds", "20", "--gyros", "default", "--only",
+                 "read_errors 100 pulses default s20")
+    assert field.splitlines()[-1].startswith("read_errors 100 pulses default s20"), field
+    # against its own saved outputs (the same build): the double ones the same bits
+    again = _run("guard_precision.py", "--only", "read_errors s1", "--compare",
+                 str(tmp_path / "a.npz"))
+    row = next(line for line in again.splitlines() if line.startswith("read_errors s1"))
+    assert row.split()[-3:] == ["yes", "same", "0.00e+00"], again
+
+
 def test_accuracy_table_runs_a_scenario():
     out = _run("accuracy_table.py", "--seconds", "2.5", "--skip", "1", "--only", "radar_scan")
     rows = [line for line in out.splitlines() if line.startswith("radar_scan")]

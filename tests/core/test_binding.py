@@ -207,10 +207,12 @@ def test_needs_data_says_whether_the_first_chunk_configures(kwargs, needs):
                                   rlgdemod.demodulate(counts, fs=4000.0, **kwargs).zero_lag)
 
 
-def test_counters_read_from_the_objects_bytes_are_the_c_functions():
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_counters_read_from_the_objects_bytes_are_the_c_functions(precision):
     """recoveries, the recovery burst, the guard's counts and threshold and kalman-iq's agility
     counts are read from each object's bytes at the layout table's offsets (no call per counter):
-    the same numbers as the C accessors, after glitches, read errors and a shock."""
+    the same numbers as the C accessors, after glitches, read errors and a shock, in both builds
+    (the threshold is the build's real)."""
     import ctypes
 
     counts, _ = dithered_record(seconds=3.0, rate=3.7, start=123456, seed=1)
@@ -222,6 +224,7 @@ def test_counters_read_from_the_objects_bytes_are_the_c_functions():
     for method, guard in (("lms", False), ("kalman-paper", False), ("lms", True),
                           ("kalman-iq", True)):
         demod = rlgdemod.Demodulator(fs=4000.0, method=method, dither_hz=343.0, guard=guard,
+                                     precision=precision,
                                      **({"tune": False} if method == "kalman-iq" else {}))
         demod.process(counts)
         obj = demod._channels[0].core._p
