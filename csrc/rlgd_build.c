@@ -71,6 +71,7 @@ static const rlgd_layout_entry layout[] = {
     FIELD(rlgd_iqkf_config, num_tones), FIELD(rlgd_iqkf_config, tone_mult),
     FIELD(rlgd_iqkf_config, tone_omega), FIELD(rlgd_iqkf_config, track_gain),
     FIELD(rlgd_iqkf_config, track_block), FIELD(rlgd_iqkf_config, track_limit),
+    FIELD(rlgd_iqkf_config, num_body_tones),
     /* The counters a binding reads from an object's bytes after each block (no call per counter):
      * where the recoveries happened, the guard's counts and threshold, kalman-iq's agility counts.
      * Read-only; the *_recoveries, rlgd_guard_stats ... functions return the same values. */

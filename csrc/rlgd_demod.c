@@ -77,6 +77,7 @@ static rlgd_status convert(const rlgd_demod_config *c, rlgd_lms_config *lms, rlg
         iq->track_gain = c->iqkf.track_gain;
         iq->track_block = (int)block;
         iq->track_limit = 2.0 * RLGD_PI * c->iqkf.track_limit_hz / fs;
+        iq->num_body_tones = 0; /* not in the firmware's settings (no body tones exported yet) */
         break;
     }
     default: break;

@@ -29,10 +29,13 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
         return RLGD_ERR_RANGE;
     if (config->track_block < 1) return RLGD_ERR_RANGE;
     if (!(isfinite(config->track_limit) && config->track_limit >= 0.0)) return RLGD_ERR_RANGE;
+    if (config->num_body_tones < 0 || config->num_body_tones > config->num_tones)
+        return RLGD_ERR_RANGE;
     for (i = 0; i < config->num_tones; ++i) {
         const double m = config->tone_mult[i];
         if (!(isfinite(m) && m >= 0.0)) return RLGD_ERR_RANGE;
         if (m == 0.0 && !in_open_band(config->tone_omega[i])) return RLGD_ERR_RANGE;
+        if (i >= config->num_tones - config->num_body_tones && m != 0.0) return RLGD_ERR_RANGE;
     }
     if (num_gains != rlgd_iqkf_num_states(config)) return RLGD_ERR_RANGE;
     for (i = 0; i < num_gains; ++i)
@@ -62,6 +65,14 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
 static int observed(const rlgd_iqkf *kf, int i)
 {
     return i == 0 || i == kf->config.body_order || (i >= kf->itone && (i - kf->itone) % 2 == 0);
+}
+
+/* Whether the zero-lag output (the angle) reads state i: the body's angle and each body tone's
+ * in-phase part. */
+static int in_output(const rlgd_iqkf *kf, int i)
+{
+    const int first = kf->itone + 2 * (kf->config.num_tones - kf->config.num_body_tones);
+    return i == 0 || (i >= first && (i - first) % 2 == 0);
 }
 
 rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
@@ -183,7 +194,8 @@ rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
     kf->prov2 = (rlgd_real)(provisional_sigma * provisional_sigma);
     kf->prov_gain = 0;
     kf->prev_ok = 0;
-    if (kf->agile_on) { /* the angle's gain of P_quiet + inflate (a trigger's), in double */
+    if (kf->agile_on) { /* the output's gain of P_quiet + inflate (a trigger's), in double */
+        double k_out = 0.0;
         for (i = 0; i < n; ++i) {
             double row = 0.0;
             if (!observed(kf, i)) continue;
@@ -192,9 +204,14 @@ rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
                     row += (double)kf->p_quiet[i * n + j] + (i == j ? (double)kf->inflate[i] : 0.0);
             hph += row;
         }
-        for (j = 0; j < n; ++j)
-            if (observed(kf, j)) ph0 += (double)kf->p_quiet[j] + (j == 0 ? (double)kf->inflate[0] : 0.0);
-        kf->prov_gain = (rlgd_real)(ph0 / (hph + (double)kf->r) - (double)kf->gain[0]);
+        for (i = 0; i < n; ++i) { /* the output's row: the angle, and the body tones' */
+            if (!in_output(kf, i)) continue;
+            k_out += (double)kf->gain[i];
+            for (j = 0; j < n; ++j)
+                if (observed(kf, j))
+                    ph0 += (double)kf->p_quiet[i * n + j] + (j == i ? (double)kf->inflate[i] : 0.0);
+        }
+        kf->prov_gain = (rlgd_real)(ph0 / (hph + (double)kf->r) - k_out);
     }
     return RLGD_OK;
 }
@@ -510,13 +527,24 @@ static inline void update(rlgd_real *x, const rlgd_real *K, int n_padded, rlgd_r
 #define UPDATE_12 12
 #endif
 
-/* The dither estimate of state x: the phasor's in-phase part plus the tones' (rlgd_iqkf_dither). */
+/* The dither estimate of state x: the phasor's in-phase part plus the first nt tones'
+ * (rlgd_iqkf_dither; nt: the tones that are dither, num_tones - num_body_tones). */
 static inline rlgd_real dither_of(const rlgd_real *x, int nb, int nt)
 {
     rlgd_real d = x[nb];
     int h;
     for (h = 0; h < nt; ++h) d += x[nb + 4 + 2 * h];
     return d;
+}
+
+/* The zero-lag output of state x: the angle, plus the body tones' in-phase parts (the tones from
+ * nd, the dither's, to nt). */
+static inline rlgd_real angle_of(const rlgd_real *x, int nb, int nd, int nt)
+{
+    rlgd_real a = x[0];
+    int h;
+    for (h = nd; h < nt; ++h) a += x[nb + 4 + 2 * h];
+    return a;
 }
 
 /* The state blew up (or is NaN): the angle or the dither beyond RLGD_DITHER_LIMIT. */
@@ -545,6 +573,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     const int nb = kf->config.body_order, n = kf->n;
     const rlgd_real(*rot)[2] = (const rlgd_real(*)[2])kf->rot;
     const int nt = kf->config.num_tones;
+    const int nd = nt - kf->config.num_body_tones; /* the tones that are dither */
     rlgd_real e, d, provisional = 0; /* a provisional output's correction */
     int i;
 
@@ -617,7 +646,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
                 kf->prev_ok = 0;
                 ++kf->agile_aborts;
                 kf->arm_in = kf->agile_holdoff << (kf->agile_aborts < 6 ? kf->agile_aborts : 6);
-                return x[0];
+                return angle_of(x, nb, nd, nt);
             }
             if (kf->agile_triggers > kf->agile_max_triggers) { /* real motion: count afresh */
                 kf->agile_triggers = 1;
@@ -642,7 +671,8 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
             if (end) kf->agile = 0;
             kf->prev_agile = 1;
             kf->prev_ok = !end; /* the episode's last sample is not re-done from the quiet one's */
-            return x[0]; /* the tracker waits while agile: p' is not the dither's alone then */
+            /* the tracker waits while agile: p' is not the dither's alone then */
+            return angle_of(x, nb, nd, nt);
         }
         kf->e_prev = e;
         kf->s_prev = kf->s_quiet;
@@ -659,6 +689,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     case 4: update(x, K, 16, e); d = dither_of(x, 4, 4); break;
     default: update(x, K, kf->n_padded, e); d = dither_of(x, nb, nt); break;
     }
+    if (nd < nt) d = dither_of(x, nb, nd); /* body tones: angle, not dither */
     if (blown_up(x, d)) {
         recover(kf);
         return 0;
@@ -668,7 +699,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         kf->count = 0;
         track(kf);
     }
-    return x[0] + provisional;
+    return (nd < nt ? angle_of(x, nb, nd, nt) : x[0]) + provisional;
 }
 
 RLGD_X86_CLONES rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz) { return iqkf_step(kf, dz); }
@@ -676,6 +707,7 @@ RLGD_X86_CLONES rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz) { return i
 rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf)
 {
     const int nb = kf->config.body_order, nt = kf->config.num_tones;
+    if (kf->config.num_body_tones > 0) return dither_of(kf->x, nb, nt - kf->config.num_body_tones);
     switch (nb == 4 ? nt : -1) { /* constant sizes for the designs rlgdemod makes: unrolled */
     case 0: return dither_of(kf->x, 4, 0);
     case 1: return dither_of(kf->x, 4, 1);
@@ -694,6 +726,7 @@ static inline void run_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
                               int nb, int nt)
 {
     const int np = (nb + 4 + 2 * nt + 3) / 4 * 4; /* kf->n_padded */
+    const int nd = nt - kf->config.num_body_tones; /* the tones that are dither */
     const int track_on = kf->track_gain > 0, block = kf->config.track_block;
     rlgd_real x[RLGD_IQ_PADDED_STATES], K[RLGD_IQ_PADDED_STATES], rot[1 + RLGD_IQ_MAX_TONES][2];
     rlgd_count prev = *last;
@@ -712,8 +745,8 @@ static inline void run_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
         st = 1;
         e = predict(x, (const rlgd_real(*)[2])rot, nb, nt, dz);
         update(x, K, np, e);
-        d = dither_of(x, nb, nt);
-        zl = x[0];
+        d = dither_of(x, nb, nd);
+        zl = angle_of(x, nb, nd, nt);
         if (blown_up(x, d) || (track_on && ++count >= block)) {
             /* rare: on the object, as rlgd_iqkf_step, then the copies again */
             for (i = 0; i < np; ++i) kf->x[i] = x[i];
@@ -895,7 +928,9 @@ void rlgd_iqkf_process_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
     /* the configurations rlgdemod designs (a jerk body; the 3rd and 5th harmonics, other gyros'
      * dither) specialised; any other with the same code on run-time sizes */
 #define RLGD_IQ_RUN(NT) run_jerk(kf, z, n, last, started, zero_lag, stripped, phasor, NT)
-    if (nb == 4 && nt == 0) RLGD_IQ_RUN(0);
+    if (kf->config.num_body_tones > 0) /* body tones: the run-time sizes' code */
+        run_counts(kf, z, n, last, started, zero_lag, stripped, phasor, nb, nt);
+    else if (nb == 4 && nt == 0) RLGD_IQ_RUN(0);
     else if (nb == 4 && nt == 1) RLGD_IQ_RUN(1);
     else if (nb == 4 && nt == 2) RLGD_IQ_RUN(2);
     else if (nb == 4 && nt == 3) RLGD_IQ_RUN(3);

@@ -58,6 +58,10 @@ typedef struct {
     double track_gain;   /* frequency-tracking loop gain per update, 0 (off) to 1, dimensionless */
     int track_block;     /* samples between frequency updates, >= 1 */
     double track_limit;  /* largest |omega - omega_start| the tracker may reach, rad/sample, >= 0 */
+    /* the last num_body_tones tones (0 to num_tones) are body vibration, not dither: fixed tones
+     * (tone_mult 0) whose in-phase part is angle, in the zero-lag output and not in the dither
+     * estimate (a vibration line found in the record, modelled as a mode of the body) */
+    int num_body_tones;
 } rlgd_iqkf_config;
 
 typedef struct {

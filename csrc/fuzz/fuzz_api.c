@@ -270,6 +270,7 @@ static rlgd_iqkf_config take_iq(reader *r, int *designed)
     c.track_gain = 0.05;
     c.track_block = 32;
     c.track_limit = 2 * pi * 20.0 / 4000.0;
+    c.num_body_tones = 0;
     *designed = take_u8(r) < 128;
     if (*designed) { /* the designed gain's model; the tracker's settings free */
         c.track_gain = take_u8(r) < 200 ? take_unit(r) : take_setting(r, 0.05);
@@ -287,6 +288,7 @@ static rlgd_iqkf_config take_iq(reader *r, int *designed)
     c.track_gain = take_setting(r, 0.05);
     c.track_block = (int)(take_u8(r) % 80) - 2;
     c.track_limit = take_setting(r, c.track_limit);
+    c.num_body_tones = (int)(take_u8(r) % 4) - 1;
     return c;
 }
 

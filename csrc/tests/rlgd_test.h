@@ -92,6 +92,7 @@ static inline rlgd_iqkf_config rlgd_test_iq_config(void)
     c.track_gain = 0.05;
     c.track_block = 32;
     c.track_limit = 2 * pi * 20.0 / 4000.0;
+    c.num_body_tones = 0;
     return c;
 }
 

@@ -9,6 +9,7 @@ from rlgdemod.core import binding as _core
 from rlgdemod.design.autoconfig import detect_dither, filter_settings, integer_period_samples
 from rlgdemod.design.filters import design_filters
 from rlgdemod.errors import InputError
+from rlgdemod.methods import kalman_iq
 from rlgdemod.methods.kalman_iq import design_iqkf, iqkf_reference
 from rlgdemod.sim.simulator import simulate
 from conftest import dithered_record
@@ -183,3 +184,38 @@ def test_cli_demod_configures_from_the_file(tmp_path):
         zl = f["zero_lag"]
     e = zl.reshape(-1)[4000:] - rec.truth[4000:]
     assert np.sqrt(np.mean(e * e)) < 0.15
+
+
+@pytest.mark.parametrize("agile", [False, True])
+def test_core_matches_numpy_reference_with_a_vibration_mode(agile):
+    # a 150 Hz vibration line as a mode of the body (its in-phase part in the zero-lag output, not
+    # in the dither estimate), behind a drive-noise dither and, agile, through a shock: the
+    # fixed-gain step (run-time sizes), the agile step, the rewind and the provisional output
+    shock = {"shocks": 1, "shock_at_s": [1.0], "shock_rate_deg_s": 200.0} if agile else {}
+    rec = simulate("static", seconds=1.5, seed=20, noise_injection=0.2, vibration_pulses=30.0,
+                   vibration_hz=[150.0], **shock)
+    counts = rec.unwrapped()
+    des = design_iqkf(4000.0, 343.0, vibration_hz=[150.0], q_vibration=0.003, iq_q_body=3e-5,
+                      iq_q_envelope=0.006, iq_q_phasor=0.02, iq_agile=agile)
+    if agile:
+        des = kalman_iq.tuned_agility(des)
+    assert des.body_tones_hz == [150.0] and des.config["num_body_tones"] == 1
+    assert des.output_row[des.body_order + 4 + 2 * (len(des.tone_mult) - 1)] == 1.0
+    p = _core.IQPipeline(design_filters(4000.0).fir_taps, des, guard=False)
+    n = counts.shape[0]
+    zl, st = np.empty(n), np.empty(n)
+    p.process(np.ascontiguousarray(counts), zl, None, st, None, None)
+    ref = iqkf_reference(counts, des)
+    np.testing.assert_allclose(zl, ref["zero_lag"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(st, ref["stripped"], rtol=0, atol=1e-9)
+    if agile:
+        assert ref["agile_events"] >= 1 and ref["rewinds"]
+    # the vibration is angle: the output follows it (the truth's 30 pulses at 150 Hz; after 1 s,
+    # through the shock when agile)
+    err = (zl - rec.truth)[4000:]
+    assert np.sqrt(np.mean(err * err)) < (1.0 if agile else 0.3)
+    # and the float build gives the same within its precision
+    pf = _core.IQPipeline(design_filters(4000.0).fir_taps, des, guard=False, precision="float")
+    zf = np.empty(n)
+    pf.process(np.ascontiguousarray(counts), zf, None, None, None, None)
+    assert np.abs(zf - zl)[2000:].max() < 0.05

@@ -56,7 +56,8 @@ class IQKFConfig(ctypes.Structure):
     _fields_ = [("omega", ctypes.c_double), ("body_order", ctypes.c_int),
                 ("num_tones", ctypes.c_int), ("tone_mult", ctypes.c_double * MAX_IQ_TONES),
                 ("tone_omega", ctypes.c_double * MAX_IQ_TONES), ("track_gain", ctypes.c_double),
-                ("track_block", ctypes.c_int), ("track_limit", ctypes.c_double)]
+                ("track_block", ctypes.c_int), ("track_limit", ctypes.c_double),
+                ("num_body_tones", ctypes.c_int)]
 
 
 class GuardConfig(ctypes.Structure):
@@ -198,7 +199,7 @@ def iq_config(design) -> IQKFConfig:
     c = design.config
     cfg = IQKFConfig(omega=c["omega"], body_order=c["body_order"], num_tones=c["num_tones"],
                      track_gain=c["track_gain"], track_block=c["track_block"],
-                     track_limit=c["track_limit"])
+                     track_limit=c["track_limit"], num_body_tones=c.get("num_body_tones", 0))
     for h in range(c["num_tones"]):
         cfg.tone_mult[h] = c["tone_mult"][h]
         cfg.tone_omega[h] = c["tone_omega"][h]

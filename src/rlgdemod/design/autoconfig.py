@@ -138,6 +138,59 @@ def detect_dither(counts, fs: float, *, seconds: float = DETECT_SECONDS,
     return out
 
 
+#: Vibration lines (:func:`detect_vibration_lines`) are searched from this frequency, Hz (below it
+#: the body's own model follows the motion) ...
+VIBRATION_MIN_HZ = 20.0
+#: ... up to this fraction of the dither frequency (the drive noise's sidebands lie within a few
+#: tens of Hz of the dither), ...
+VIBRATION_MAX_FRACTION = 0.7
+#: ... each at most this far below the strongest line, dB, and at most this many lines.
+VIBRATION_REL_DB = 20.0
+MAX_VIBRATION_LINES = 2
+
+
+def detect_vibration_lines(counts, fs: float, dither_hz: float,
+                           max_lines: int = MAX_VIBRATION_LINES) -> list[float]:
+    """The strongest spectral lines of body vibration well below the dither, Hz (strongest first).
+
+    The count increments' spectrum (Hann window, zero padding to 4x, as :func:`detect_dither`)
+    between :data:`VIBRATION_MIN_HZ` and ``VIBRATION_MAX_FRACTION * dither_hz``: each peak at least
+    :data:`MIN_PEAK_DB` above the band's median and within :data:`VIBRATION_REL_DB` of the
+    strongest, 5 Hz or more from a stronger one, refined as the dither is. ``counts`` (unwrapped,
+    one axis) is used whole: give the window to look at. A record without vibration has none; band
+    noise shows as many lines, of which the strongest come back (the tuning's likelihood decides
+    whether modelling them helps).
+    """
+    inc = np.diff(np.asarray(counts, dtype=np.float64))
+    lo, hi = VIBRATION_MIN_HZ, VIBRATION_MAX_FRACTION * float(dither_hz)
+    if inc.size < 64 or not hi > lo:
+        return []
+    n = inc.size
+    win = 0.5 - 0.5 * np.cos(2 * np.pi * (np.arange(n) + 0.5) / n)
+    nfft = 1 << int(math.ceil(math.log2(4 * n)))
+    spec = np.abs(np.fft.rfft((inc - inc.mean()) * win, nfft))
+    f = np.fft.rfftfreq(nfft, 1.0 / fs)
+    idx = np.flatnonzero((f >= lo) & (f <= hi))
+    if idx.size < 8:
+        return []
+    s = spec[idx]
+    floor = max(float(np.median(s)) * 10 ** (MIN_PEAK_DB / 20), float(s.max()) * 10 ** (-VIBRATION_REL_DB / 20))
+    found: list[float] = []
+    for i in np.argsort(s)[::-1]:
+        if s[i] < floor or len(found) >= max_lines:
+            break
+        fi = f[idx[i]]
+        # a line, not a slope: above its own neighbourhood (1-10 Hz either side) too (a manoeuvre's
+        # spectrum falls steeply from 20 Hz, a drive noise's rises towards the dither)
+        near = s[(np.abs(f[idx] - fi) > 1.0) & (np.abs(f[idx] - fi) < 10.0)]
+        if 0 < i < s.size - 1 and s[i] >= s[i - 1] and s[i] >= s[i + 1] \
+                and near.size and s[i] >= float(np.median(near)) * 10 ** (MIN_PEAK_DB / 20) \
+                and all(abs(fi - g) > 5.0 for g in found):
+            found.append(float(fi))
+    # each refined to a small fraction of a bin (the golden-section search of detect_dither)
+    return [_spectrum_peak(inc, fs, g - 0.5, g + 0.5)[0] for g in found]
+
+
 def check_fs(fs: float, dither_hz: float) -> list[str]:
     """Raise if fs cannot carry this dither; return notes on what it costs (aliased harmonics)."""
     if not dither_hz < DETECT_MAX_FRACTION * fs:

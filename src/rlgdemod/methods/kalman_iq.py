@@ -184,6 +184,9 @@ class IQDesign:
     step_nuisance : ndarray or None
         Rows of the same length: the innovations after a unit jump of the dither envelope rate's
         two states (a drive change), fitted beside the step (``rlgd_guard_set_step_nuisance``).
+    body_tones_hz : list of float
+        The vibration modes of the body (the last tones: their in-phase part is angle, in the
+        zero-lag output, not in the dither estimate), Hz.
     """
 
     fs: float
@@ -203,10 +206,21 @@ class IQDesign:
     agility: dict | None = None
     step_signature: np.ndarray | None = None
     step_nuisance: np.ndarray | None = None
+    body_tones_hz: list = field(default_factory=list)
 
     @property
     def num_states(self) -> int:
         return int(self.F.shape[0])
+
+    @property
+    def output_row(self) -> np.ndarray:
+        """The zero-lag output's row C (the angle, plus each body tone's in-phase part)."""
+        c = np.zeros(self.num_states)
+        c[0] = 1.0
+        nbt = len(self.body_tones_hz)
+        for h in range(len(self.tone_mult) - nbt, len(self.tone_mult)):
+            c[self.body_order + 4 + 2 * h] = 1.0
+        return c
 
 
 def _rot(w: float) -> np.ndarray:
@@ -220,8 +234,10 @@ def _alias_hz(f: float, fs: float) -> float:
     return fs - f if f > fs / 2 else f
 
 
-def _tones(fs: float, dither_hz: float, max_harmonic: int, coupled_hz) -> tuple[list, list, list]:
-    """The tones the model can hold apart: (multiples, start frequencies Hz, dropped notes)."""
+def _tones(fs: float, dither_hz: float, max_harmonic: int, coupled_hz,
+           vibration_hz=()) -> tuple[list, list, list, int]:
+    """The tones the model can hold apart: (multiples, start frequencies Hz, dropped notes, how
+    many of the last are body vibration)."""
     sep = MIN_TONE_SEPARATION_HZ
     mult, freqs, dropped = [], [], []
     taken = [_alias_hz(dither_hz, fs)]
@@ -254,10 +270,22 @@ def _tones(fs: float, dither_hz: float, max_harmonic: int, coupled_hz) -> tuple[
         mult.append(0.0)
         freqs.append(float(f))
         taken.append(fa)
-    return mult, freqs, dropped
+    n_body = 0
+    for f in vibration_hz or ():
+        fa = _alias_hz(float(f), fs)
+        why = clear(fa)
+        if why:
+            dropped.append(f"vibration mode {float(f):g} Hz: {why}")
+            continue
+        mult.append(0.0)
+        freqs.append(float(f))
+        taken.append(fa)
+        n_body += 1
+    return mult, freqs, dropped, n_body
 
 
-def design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> IQDesign:
+def design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
+                q_vibration: float = 0.003, **settings) -> IQDesign:
     """Design the estimator (cached: the same arguments give a copy of the same design).
 
     See :func:`_design_iqkf` for the parameters.
@@ -270,25 +298,29 @@ def design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> IQ
     """
     try:
         key = (float(fs), float(dither_hz), tuple(float(f) for f in coupled_hz),
+               tuple(float(f) for f in vibration_hz), float(q_vibration),
                tuple(sorted(settings.items())))
         hash(key)
     except (TypeError, ValueError):
-        return _design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **settings)
+        return _design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, vibration_hz=vibration_hz,
+                            q_vibration=q_vibration, **settings)
     d = _design_cached(key)
     agility = None if d.agility is None else {k: (v.copy() if isinstance(v, np.ndarray) else v)
                                               for k, v in d.agility.items()}
     return replace(d, F=d.F.copy(), H=d.H.copy(), Q=d.Q.copy(), gain=d.gain.copy(), P=d.P.copy(),
                    config=dict(d.config), tone_mult=list(d.tone_mult), tones_hz=list(d.tones_hz),
-                   dropped=list(d.dropped), agility=agility)
+                   dropped=list(d.dropped), agility=agility, body_tones_hz=list(d.body_tones_hz))
 
 
 @lru_cache(maxsize=128)
 def _design_cached(key) -> IQDesign:
-    fs, fd, coupled, items = key
-    return _design_iqkf(fs, fd, coupled_hz=coupled, **dict(items))
+    fs, fd, coupled, vibration, q_vib, items = key
+    return _design_iqkf(fs, fd, coupled_hz=coupled, vibration_hz=vibration, q_vibration=q_vib,
+                        **dict(items))
 
 
-def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> IQDesign:
+def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
+                 q_vibration: float = 0.003, **settings) -> IQDesign:
     """Design the estimator: its model, steady-state gain and the C core's configuration.
 
     Parameters
@@ -299,6 +331,12 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
         The dither frequency at the start of the record, Hz, below fs/2.
     coupled_hz : sequence of float
         Other gyros' dither frequencies to model as fixed tones, Hz.
+    vibration_hz : sequence of float
+        Vibration lines of the body (tuning finds them in the record), Hz: each a mode of the body,
+        a phasor rotating at its frequency with a random walk of ``q_vibration`` pulses per sample,
+        whose in-phase part is angle (docs/zero_latency_estimator.md, section 5.3).
+    q_vibration : float
+        The modes' random walk, pulses.
     **settings
         Any of :data:`DEFAULT_IQ` (``tune`` is ignored here).
 
@@ -337,7 +375,8 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     if not isinstance(agile, (bool, np.bool_, int)) or agile not in (0, 1):
         raise InputError(f"iq_agile must be True or False, got {agile!r}")
     sigma = positive("iq_agile_sigma", s["iq_agile_sigma"])
-    mult, tones_hz, dropped = _tones(fs, fd, int(mh), coupled_hz)
+    qv = positive("q_vibration", q_vibration)
+    mult, tones_hz, dropped, n_body = _tones(fs, fd, int(mh), coupled_hz, vibration_hz)
     if len(mult) > _core.MAX_IQ_TONES:  # the compiled capacity
         raise InputError(f"{len(mult)} tones to model, more than the core's {_core.MAX_IQ_TONES}")
 
@@ -350,9 +389,10 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     blocks = [Fb, np.block([[R, R], [np.zeros((2, 2)), R]])]
     qdiag = [0.0] * (nb - 1) + [qb * qb] + [qp * qp] * 2 + [qe * qe] * 2
     H = [1.0] + [0.0] * (nb - 1) + [1.0, 0.0, 0.0, 0.0]
-    for m, f in zip(mult, tones_hz):
+    for h, (m, f) in enumerate(zip(mult, tones_hz)):
         blocks.append(_rot(2 * math.pi * f / fs))
-        qdiag += [qt * qt] * 2
+        q_h = qv if h >= len(mult) - n_body else qt
+        qdiag += [q_h * q_h] * 2
         H += [1.0, 0.0]
     F = la.block_diag(*blocks)
     Q = np.diag(qdiag)
@@ -364,7 +404,8 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
         raise InputError("the resonator-IQ Kalman gain could not be designed for these settings")
     config = {"omega": w, "body_order": nb, "num_tones": len(mult), "tone_mult": list(mult),
               "tone_omega": [2 * math.pi * f / fs for f in tones_hz],
-              "track_gain": tg, "track_block": int(tb), "track_limit": 2 * math.pi * tl / fs}
+              "track_gain": tg, "track_block": int(tb), "track_limit": 2 * math.pi * tl / fs,
+              "num_body_tones": n_body}
     agility = None
     if agile:
         inflate = np.zeros(F.shape[0])
@@ -383,6 +424,7 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), **settings) -> I
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
                     F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
                     dropped=dropped, agility=agility, step_signature=step_signature(F, H, K),
+                    body_tones_hz=list(tones_hz[len(tones_hz) - n_body:]),
                     step_nuisance=np.array([step_signature(F, H, K, state_jump=np.eye(len(K))[i])
                                             for i in (nb + 2, nb + 3)]))
 
@@ -569,7 +611,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     prov2 = ag.get("provisional_sigma", 0.0) ** 2 if ag is not None else 0.0
     if prov2 > 0:
         P0 = ag["p_quiet"] + np.diag(ag["inflate"])
-        prov_gain = float((P0 @ H)[0] / (H @ P0 @ H + ag["r"])) - float(K[0])
+        C = design.output_row
+        prov_gain = float(C @ P0 @ H / (H @ P0 @ H + ag["r"])) - float(C @ K)
     prev_ok, prev_agile, e_prev, s_prev, ph_prev = False, False, 0.0, 0.0, None
     # the episode's dither model (rlgd_iqkf_set_agility_dither)
     e_len = int(ag.get("episode_len", 0)) if ag is not None else 0
@@ -586,6 +629,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
             F[i:i + 2, i:i + 2] = _rot(m * wn if m > 0 else cfg["tone_omega"][h])
 
     set_f(w)
+    C_out = design.output_row  # the angle and the body tones
+    n_dither_tones = len(cfg["tone_mult"]) - cfg.get("num_body_tones", 0)
     for k in range(len(z)):
         x = F @ x
         e = zr[k] - H @ x
@@ -702,8 +747,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                         x[nb + 3] -= step * pI
                         w = wn
                         set_f(w)
-        out_zl[k] = x[0] + provisional
-        out_st[k] = zr[k] - (x[nb] + sum(x[nb + 4 + 2 * h] for h in range(len(cfg["tone_mult"]))))
+        out_zl[k] = C_out @ x + provisional
+        out_st[k] = zr[k] - (x[nb] + sum(x[nb + 4 + 2 * h] for h in range(n_dither_tones)))
         ph[k] = x[nb:nb + 2]
         om[k] = w
     base = float(z[0])

@@ -22,6 +22,7 @@ import numpy as np
 
 from rlgdemod.core import binding as _core
 from rlgdemod.errors import InputError
+from rlgdemod.design.autoconfig import detect_vibration_lines
 from rlgdemod.methods.kalman_iq import design_iqkf
 
 #: Tuning runs each candidate with agility at this threshold, sigma: shocks (tens of sigma) still
@@ -76,6 +77,21 @@ TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e
                         for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5))) + \
     tuple((qb, qe, qp) for qb in (1e-2, 3e-2, 0.1, 0.3)
           for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.006, 0.02), (0.02, 0.05)))
+
+#: Vibration modes (issue 10; docs/zero_latency_estimator.md, section 5.3): when tuning's pick is a
+#: vibration body and the record shows vibration lines, these candidates (iq_q_body, iq_q_envelope,
+#: iq_q_phasor) run with a mode of the body at each line, a phasor at the line's frequency with a
+#: random walk of MODE_Q pulses per sample: the body can then be stiff near the dither and follow
+#: the vibration all the same, so the drive noise's residue no longer passes into the angle (30
+#: pulses at 150 Hz under 0.2 drive noise, seeds 20-27, NumPy prototype: 0.51-0.54 / 2.6-3.5 pulses
+#: with the vibration body, 0.150-0.155 / 0.76-1.03 with a mode; bench/vibration_modes_prototype.py).
+#: The stiffest bodies and MODE_Q were every record's pick there; the dither models are the
+#: vibration bodies'.
+MODE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-5, 1e-4, 1e-3)
+                        for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.006, 0.02), (0.02, 0.05)))
+MODE_Q = 0.003
+#: The tuned settings that are design keywords (vibration_hz, q_vibration), not user settings.
+MODE_KEYS = ("iq_vibration_hz", "iq_q_vibration")
 
 #: The smallest iq_q_body that follows the simulator's manoeuvres (turntable 200 deg/s^2, radar scan
 #: 400 deg/s^2 acceleration steps) at least as well as the paper's method, RMS and max: the untuned
@@ -160,7 +176,7 @@ def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, 
 def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
               coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
               candidates=TUNE_CANDIDATES, starts=(0,), guard: bool = True, gaps=None,
-              **settings) -> tuple[dict, list]:
+              mode_search: bool = True, **settings) -> tuple[dict, list]:
     """Pick the noise parameters from the record itself: the aligned FIR, then the innovations.
 
     The FIR's output at sample ``k + D`` is the exact low-passed angle of sample ``k``; each candidate
@@ -192,6 +208,13 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     Candidates run with agility at ``TUNE_AGILE_SIGMA`` (only a shock starts an episode), and no
     sample near a shock is scored (:func:`shock_free`): the FIR cannot follow one.
 
+    When the pick is a vibration body and the first window shows vibration lines
+    (:func:`rlgdemod.design.autoconfig.detect_vibration_lines`; ``mode_search``), the
+    :data:`MODE_CANDIDATES` run with a mode of the body at each line (``iq_vibration_hz``,
+    ``iq_q_vibration``: :func:`rlgdemod.methods.kalman_iq.design_iqkf`'s ``vibration_hz`` and
+    ``q_vibration``), and the one with the smallest ``nll`` is taken when it beats the pick by more
+    than ``NLL_MARGIN``.
+
     Returns ``(best settings, [(candidate dict, score pulses, nll), ...])``.
     """
     w = max(int(round(seconds * fs)), 1)
@@ -208,10 +231,12 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
             raise InputError(f"tuning needs at least {(s0 + d) / fs + 0.25:.2f} s of record, have "
                              f"{z.shape[0] / fs:.2f} s")
     keeps = [shock_free(z, fir_taps) for z in windows]
-    scores = []
-    for qb, qe, qp in candidates:
-        cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
-        des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
+
+    def run(cand: dict) -> tuple[dict, float, float]:
+        """A candidate's (settings, FIR-aligned score, nll); vibration modes as design keywords."""
+        iq = {k: v for k, v in cand.items() if k not in MODE_KEYS}
+        modes = {k[3:]: v for k, v in cand.items() if k in MODE_KEYS}
+        des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **modes, **{**settings, **iq})
         pipe = _core.IQPipeline(fir_taps, des, precision=precision,
                                 guard={"enabled": guard, "mark_steps": True},
                                 fs=fs, agile_sigma=TUNE_AGILE_SIGMA)
@@ -250,7 +275,10 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
                 e = np.zeros(1)
             nll = max(nll, float(math.log(des.innovation_var)
                                  + np.mean(e * e) / des.innovation_var))
-        scores.append((cand, worst, nll))
+        return cand, worst, nll
+
+    scores = [run({"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp})
+              for qb, qe, qp in candidates]
     best_fir = min(scores, key=lambda t: t[1])
     c0 = best_fir[0]
     best_fir = max((t for t in scores if t[1] <= (1.0 + TIE_FRACTION) * best_fir[1]
@@ -272,6 +300,18 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     if best[0]["iq_q_body"] >= VIBRATION_BODY:
         # a vibration body, however it was reached: the FIR cannot rank these, the likelihood can
         best = min((t for t in scores if t[0]["iq_q_body"] >= VIBRATION_BODY), key=lambda t: t[2])
+        # vibration lines in the window: modes of the body at their frequencies beside a stiff
+        # body (docs/zero_latency_estimator.md, section 5.3), taken when the likelihood says so
+        lines = detect_vibration_lines(windows[0], fs, dither_hz) if mode_search else []
+        if lines:
+            modal = [run({"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp,
+                          "iq_vibration_hz": [round(f, 4) for f in lines],
+                          "iq_q_vibration": MODE_Q})
+                     for qb, qe, qp in MODE_CANDIDATES]
+            scores += modal
+            best_modal = min(modal, key=lambda t: t[2])
+            if best[2] - best_modal[2] > NLL_MARGIN:
+                best = best_modal
     return dict(best[0]), scores
 
 

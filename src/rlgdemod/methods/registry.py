@@ -356,7 +356,10 @@ class _IQCore(_GuardedCore):
         elif ctx.tuned_before:  # what an earlier run's tuning chose, given back (settings file)
             self.report["tuning"] = {"from_settings": True,
                                      "chosen": {k: iq[k] for k in IQ_TUNED_KEYS}}
-        self.design = kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz, **iq)
+        # vibration modes tuning found (kalman_iq_tuning.MODE_KEYS): design keywords, not settings
+        modes = {k[3:]: iq.pop(k) for k in kalman_iq_tuning.MODE_KEYS if k in iq}
+        self.design = kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz,
+                                            **modes, **iq)
         guard = {"enabled": bool(ctx.guard)}  # off: it still bridges missing samples
         if "chosen" not in self.report.get("tuning", {}):  # the untuned design
             guard["k_sigma"] = _core.K_SIGMA_UNTUNED
@@ -369,6 +372,7 @@ class _IQCore(_GuardedCore):
         self._agile = self.design.agility is not None
         self._guard_report()
         self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),
+                            "iq_vibration_hz": list(self.design.body_tones_hz),
                             "iq_dropped": list(self.design.dropped),
                             "iq_states": self.design.num_states,
                             "iq_innovation_var_pulses2": self.design.innovation_var,
