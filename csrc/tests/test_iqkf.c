@@ -222,6 +222,25 @@ int main(void)
     cfg = rlgd_test_iq_config();
     cfg.num_tones = 1; /* a fixed tone needs a frequency in (0, pi) */
     CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, rlgd_test_iq_gain8(), 10) == RLGD_ERR_RANGE);
+    {   /* body tones (vibration modes): at most num_tones, not negative, fixed tones only */
+        double g10[10];
+        for (i = 0; i < 10; ++i) g10[i] = i < 8 ? rlgd_test_iq_gain8()[i] : 0.01;
+        cfg = rlgd_test_iq_config();
+        cfg.num_tones = 1;
+        cfg.tone_omega[0] = 2 * pi * 150.0 / 4000.0;
+        cfg.num_body_tones = 2;
+        CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, g10, 10) == RLGD_ERR_RANGE);
+        cfg.num_body_tones = -1;
+        CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, g10, 10) == RLGD_ERR_RANGE);
+        cfg.num_body_tones = 1;
+        cfg.tone_mult[0] = 3.0; /* a harmonic of the dither is no body vibration */
+        CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, g10, 10) == RLGD_ERR_RANGE);
+        cfg.tone_mult[0] = 0.0;
+        CHECK(rlgd_iqpipe_init(&p, h, NTAPS, &cfg, g10, 10) == RLGD_OK);
+        /* its in-phase part is angle: in the output, not in the dither estimate */
+        p.kf.x[8] = 2.5;
+        CHECK(rlgd_iqkf_dither(&p.kf) == p.kf.x[4]);
+    }
     cfg = rlgd_test_iq_config();
     for (i = 0; i < 8; ++i) bad[i] = rlgd_test_iq_gain8()[i];
     bad[3] = NAN;

@@ -11,6 +11,7 @@ from rlgdemod.core import binding as _core
 from rlgdemod.design.filters import design_filters
 from rlgdemod.methods import kalman_iq
 from rlgdemod.methods.kalman_iq import agility_check, design_iqkf, iqkf_reference
+from rlgdemod.methods.kalman_iq_tuning import tune_iqkf
 from rlgdemod.sim.simulator import simulate
 
 QUIET = {"iq_q_body": 3e-6, "iq_q_envelope": 3e-4, "iq_q_phasor": 0.02}  # tuning's pick at rest
@@ -256,10 +257,17 @@ def test_vibration_is_kept_as_angle(name, overrides):
     t = out.settings[0]["tuning"]
     fir_best = min(t["candidates"], key=lambda c: c["score_pulses"])
     chosen = next(c for c in t["candidates"]
-                  if all(c[k] == v for k, v in t["chosen"].items()))
-    # the likelihood, not the FIR-aligned score, chose a body agile enough for the vibration
+                  if all(c.get(k) == v for k, v in t["chosen"].items()))
+    # the likelihood, not the FIR-aligned score, chose a body agile enough for the vibration: an
+    # agile body, or (vibration lines in the record) a stiff one with a mode at each line
     assert chosen["nll"] < fir_best["nll"] - 0.05 or chosen is fir_best
-    assert t["chosen"]["iq_q_body"] >= 3e-3
+    lines = {"vibration": overrides.get("vibration_hz", [60.0, 140.0])}.get(name)
+    if "iq_vibration_hz" in t["chosen"]:
+        assert lines and all(min(abs(f - g) for g in lines) < 0.01
+                             for f in t["chosen"]["iq_vibration_hz"])
+        assert out.settings[0]["iq_vibration_hz"] == t["chosen"]["iq_vibration_hz"]
+    else:
+        assert t["chosen"]["iq_q_body"] >= 3e-3
     g = out.settings[0]["read_error_guard"]
     assert g["rejected"] == g["jumps"] == 0  # no slip found in the vibration (step detector)
 
@@ -287,14 +295,35 @@ def test_vibration_under_strong_drive_noise_gets_a_loose_dither_model():
     # 150 Hz on fast tracking, 6 s, seed 20). The vibration bodies were offered with the two stiff
     # dither models only, which leave the drive's amplitude wander to the agile body: 3.2 / 20.7
     # pulses. With a loose envelope rate offered too (q_e = 0.02, q_p = 0.05) the likelihood
-    # picks it: 0.92 / 7.5 (issue 10's 0.3 / 1 stays missed: docs 8.5).
+    # picks it: 0.92 / 7.5 (the vibration body, q_b = 0.1, mode_search=False below).
     rec = simulate("static", seconds=6.0, seed=20, noise_injection=0.8, vibration_pulses=30.0,
+                   vibration_hz=[150.0], **FAST_TRACKING)
+    z = rec.unwrapped()
+    taps = design_filters(rec.fs).fir_taps
+    best, _ = tune_iqkf(z, rec.fs, 343.0, taps, mode_search=False)
+    assert best["iq_q_body"] >= 1e-2 and best["iq_q_envelope"] >= 0.01
+    # With the vibration line as a mode of the body (a stiff body beside it, picked by the
+    # likelihood) the same loose envelope rate and 0.190 / 1.99: issue 10's RMS target is met,
+    # its max of 1 pulse not (docs/zero_latency_estimator.md, section 5.3)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    e = _errors(rec, out)
+    assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 3.0
+    chosen = out.settings[0]["tuning"]["chosen"]
+    assert chosen["iq_q_body"] < 1e-2 and chosen["iq_q_envelope"] >= 0.01
+    assert abs(chosen["iq_vibration_hz"][0] - 150.0) < 0.01
+
+
+def test_vibration_under_mild_drive_noise_is_a_mode_of_the_body():
+    # the same line under 0.2 drive noise (noise_mild), seed 21: the vibration body (q_b = 0.1)
+    # gave 0.513 / 3.31 pulses; the line found in the record and modelled as a mode of the body,
+    # 0.153 / 0.84 (seeds 20-27: 0.150-0.155 / 0.76-1.03)
+    rec = simulate("static", seconds=6.0, seed=21, noise_injection=0.2, vibration_pulses=30.0,
                    vibration_hz=[150.0], **FAST_TRACKING)
     out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
     e = _errors(rec, out)
-    assert np.sqrt(np.mean(e * e)) <= 1.2 and np.abs(e).max() <= 10.0
-    chosen = out.settings[0]["tuning"]["chosen"]
-    assert chosen["iq_q_body"] >= 1e-2 and chosen["iq_q_envelope"] >= 0.01
+    assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 1.0
+    assert out.settings[0]["iq_vibration_hz"] == pytest.approx([150.0], abs=0.01)
+    assert out.settings[0]["agile_episodes"] == 0
 
 
 def test_the_likelihood_picks_among_every_vibration_body():
