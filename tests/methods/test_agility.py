@@ -307,7 +307,7 @@ def test_vibration_under_strong_drive_noise_gets_a_loose_dither_model():
     # its max of 1 pulse not (docs/zero_latency_estimator.md, section 5.3)
     out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
     e = _errors(rec, out)
-    assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 3.0
+    assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 2.5
     chosen = out.settings[0]["tuning"]["chosen"]
     assert chosen["iq_q_body"] < 1e-2 and chosen["iq_q_envelope"] >= 0.01
     assert abs(chosen["iq_vibration_hz"][0] - 150.0) < 0.01

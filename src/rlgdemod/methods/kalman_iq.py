@@ -433,7 +433,12 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     """The agility of a design tuned on the record, whose innovations keep to its own sigma: the
     trigger's spike at AGILE_SPIKE_SIGMA_TUNED, the rewind (AGILE_ONSET_SIGMA), the provisional
     output (AGILE_PROVISIONAL_SIGMA_TUNED) and the manoeuvre noise AGILE_MANOEUVRE_TUNED
-    (docs/zero_latency_estimator.md, section 5.2). Changes ``design.agility`` in place (a design
+    (docs/zero_latency_estimator.md, section 5.2); for a design with vibration modes
+    (``body_tones_hz``) the untuned spike AGILE_SPIKE_SIGMA and no provisional output: under drive
+    noise injection the stiff body beside the modes sees the drive's jumps beyond 8 sigma (false
+    episodes on 2 of 8 noise_strong records of bench/field_sweep.py's 150 Hz line: 7.34 pulses
+    instead of 2.15; the provisional output alone 3.28 instead of 1.74, seed 24; section 5.3).
+    Changes ``design.agility`` in place (a design
     from :func:`design_iqkf` is a copy) and returns the design; without agility, the design as is.
 
     Examples
@@ -448,8 +453,13 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     nb = design.body_order
     manoeuvre = np.zeros(design.num_states)
     manoeuvre[:nb] = np.square(AGILE_MANOEUVRE_TUNED[:nb])
-    ag.update(manoeuvre=manoeuvre, spike_sigma=AGILE_SPIKE_SIGMA_TUNED,
-              onset_sigma=AGILE_ONSET_SIGMA, provisional_sigma=AGILE_PROVISIONAL_SIGMA_TUNED,
+    # with vibration modes (a stiff body beside them) the drive jumps of noise injection reach 8
+    # sigma of the innovations: the untuned spike and no provisional output there
+    modal = bool(design.body_tones_hz)
+    ag.update(manoeuvre=manoeuvre,
+              spike_sigma=AGILE_SPIKE_SIGMA if modal else AGILE_SPIKE_SIGMA_TUNED,
+              onset_sigma=AGILE_ONSET_SIGMA,
+              provisional_sigma=0.0 if modal else AGILE_PROVISIONAL_SIGMA_TUNED,
               **episode_dither(ag["q"], nb, ag["window"]))
     return design
 
