@@ -20,7 +20,14 @@ Python loop, zero lag (the filtered estimate at the newest sample):
   the dither is: the peaks of the count increments' spectrum between 20 Hz and 0.7 f_d (first
   4 s, Hann, 4x zero padding), or for a band, modes spread over it. The candidates' noise
   parameters are picked by the innovations' likelihood (mean ``log S + e^2 / S`` over the first
-  4 s), as tuning does for vibration bodies.
+  4 s), as tuning does for vibration bodies. ``true_modes``: a grid of modes at the simulator's
+  frequency (the best case); ``detected``: the lines and band found; ``select``: today's vibration
+  candidates against the mode candidates, both by the likelihood (what tuning now does).
+* ``band``: band-limited bodies for band noise: white noise through a Butterworth band-pass over
+  the detected band (orders 3-10, as extra body states), and 3, 5, 8 damped modes splitting it.
+
+Each line prints best RMS, best max and the likelihood's pick (RMS / max and its parameters).
+(docs/zero_latency_estimator.md, section 5.3, has the figures and what they mean.)
 """
 
 from __future__ import annotations
@@ -278,13 +285,50 @@ def summary(rows):
     return f"best rms {fmt(br)} | best max {fmt(bm)} | nll pick {fmt(pick)}"
 
 
+def damped_band_modes(lo_hz, hi_hz, n_modes, fs, rms, scale):
+    """n_modes damped modes splitting [lo, hi] Hz, each of the band's share of the angle power
+    (``rms`` pulses over the band) times ``scale``: (frequency, q_v, damping a)."""
+    width = (hi_hz - lo_hz) / n_modes
+    a = math.exp(-math.pi * width / fs)
+    qv = math.sqrt(rms * rms / n_modes * (1 - a * a)) * scale
+    return [(lo_hz + width * (j + 0.5), qv, a) for j in range(n_modes)]
+
+
+def band_bodies(rec, *, orders=(3, 4, 6, 8, 10), mode_counts=(3, 5, 8), rms=21.2):
+    """Band-limited bodies on a band record: for each Butterworth order and each count of damped
+    modes over the detected band, the likelihood's pick and the best figures (rows as grid())."""
+    fd = detect_dither(rec.counts, rec.fs)[0]["dither_hz"]
+    lo, hi = band_of(rec.counts, rec.fs, fd)
+    z = (rec.counts - rec.counts[0]).astype(float)
+    out = {}
+    dms = DITHER_MODELS[2:]
+    for order in orders:
+        rows = []
+        for scale in (0.3, 1.0, 3.0):
+            sig = math.sqrt(rms * rms * rec.fs / (2 * (hi - lo))) * scale
+            for qb in (3e-5, 1e-3):
+                for qe, qp in dms:
+                    F, H, C, Q = model(rec.fs, q_b=qb, dither_hz=fd, q_e=qe, q_p=qp,
+                                       shapers=[bandpass_shaper(lo, hi, order, rec.fs, sig)])
+                    K, S = steady_gain(F, H, Q)
+                    zl, inn = run(z, F, H, C, K)
+                    rms_, mx = figures(zl + rec.counts[0], rec)
+                    rows.append(((order, scale, qb, qe, qp), rms_, mx, nll(inn, S, rec.fs)))
+        out[f"band-pass body, order {order} over {lo:.0f}-{hi:.0f} Hz"] = rows
+    for m in mode_counts:
+        rows = grid(rec, lambda qv, a: damped_band_modes(lo, hi, m, rec.fs, rms, qv),
+                    bodies=(3e-5, 1e-3), q_vs=(0.3, 1.0, 3.0), dither_models=dms)
+        out[f"{m} damped modes over {lo:.0f}-{hi:.0f} Hz"] = rows
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[20, 21])
     ap.add_argument("--seconds", type=float, default=6.0)
     ap.add_argument("--gyros", nargs="+", default=["mild", "strong"], choices=list(GYROS))
     ap.add_argument("--records", nargs="+", default=list(RECORDS), choices=list(RECORDS))
-    ap.add_argument("--what", nargs="+", default=["oracle"], choices=["oracle", "true_modes", "detected", "select"])
+    ap.add_argument("--what", nargs="+", default=["oracle"], choices=["oracle", "true_modes", "detected", "select", "band"])
     args = ap.parse_args()
     for gyro in args.gyros:
         for name in args.records:
@@ -311,6 +355,9 @@ def main():
                     print(f"{gyro:6} {name:7} {seed}  select: today {today[1]:.3f} / {today[2]:.2f}"
                           f" {today[0]}  with modes {pick[1]:.3f} / {pick[2]:.2f} {pick[0]}"
                           f"  lines {[round(f, 2) for f in lines]}", flush=True)
+                if "band" in args.what and name == "band":
+                    for k, rows in band_bodies(rec).items():
+                        print(f"{gyro:6} {name:7} {seed}  {k}: {summary(rows)}", flush=True)
                 print(f"  ({time.process_time() - t0:.1f} CPU s)")
 
 

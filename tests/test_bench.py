@@ -135,3 +135,10 @@ def test_slip_table_prints_a_row_per_seed():
     out = _run("slip_table.py", "--seeds", "1", "--slips", "3")
     rows = [line.split() for line in out.splitlines() if line.strip().startswith("1 ")]
     assert len(rows) == 1 and rows[0][3] in ("(found)", "(held)", "(through)"), out
+
+
+def test_vibration_modes_prototype_runs():
+    out = _run("vibration_modes_prototype.py", "--seconds", "2", "--seeds", "20", "--gyros", "mild",
+               "--records", "150 Hz", "--what", "oracle", "select")
+    rows = [line for line in out.splitlines() if line.startswith("mild")]
+    assert rows and all(re.search(r"\d\.\d+ ?/ ?\d+\.\d+", line) for line in rows), out
