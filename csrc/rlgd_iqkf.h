@@ -213,7 +213,8 @@ rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
 rlgd_status rlgd_iqkf_set_agility_dither(rlgd_iqkf *kf, const double *q_episode, int n, int len);
 
 /* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
- * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. When that or the
+ * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count (with body tones,
+ * config.num_body_tones, plus their in-phase parts: the vibration is angle). When that or the
  * dither estimate is not finite or beyond RLGD_DITHER_LIMIT (gains unstable at the frequency the
  * tracker reached, a spike of 2^62 pulses), the state is reset (every state 0: the angle at the
  * newest count; the frequency the configuration's), 0 returned and one recovery counted. */
