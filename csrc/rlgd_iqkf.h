@@ -58,6 +58,10 @@ typedef struct {
     double track_gain;   /* frequency-tracking loop gain per update, 0 (off) to 1, dimensionless */
     int track_block;     /* samples between frequency updates, >= 1 */
     double track_limit;  /* largest |omega - omega_start| the tracker may reach, rad/sample, >= 0 */
+    /* the last num_body_tones tones (0 to num_tones) are body vibration, not dither: fixed tones
+     * (tone_mult 0) whose in-phase part is angle, in the zero-lag output and not in the dither
+     * estimate (a vibration line found in the record, modelled as a mode of the body) */
+    int num_body_tones;
 } rlgd_iqkf_config;
 
 typedef struct {
@@ -209,7 +213,8 @@ rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
 rlgd_status rlgd_iqkf_set_agility_dither(rlgd_iqkf *kf, const double *q_episode, int n, int len);
 
 /* One predict + update. dz = Z(k) - Z(k-1), pulses (0 on the first sample). Returns
- * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count. When that or the
+ * theta(k) - Z(k), pulses: the zero-latency angle relative to the newest count (with body tones,
+ * config.num_body_tones, plus their in-phase parts: the vibration is angle). When that or the
  * dither estimate is not finite or beyond RLGD_DITHER_LIMIT (gains unstable at the frequency the
  * tracker reached, a spike of 2^62 pulses), the state is reset (every state 0: the angle at the
  * newest count; the frequency the configuration's), 0 returned and one recovery counted. */

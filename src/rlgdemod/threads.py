@@ -12,8 +12,9 @@ already loaded, and :func:`one_blas_thread` limits it for the tuning, through ``
 from __future__ import annotations
 
 import contextlib
+import functools
 
-__all__ = ["one_blas_thread"]
+__all__ = ["on_one_blas_thread", "one_blas_thread"]
 
 
 def one_blas_thread():
@@ -28,3 +29,14 @@ def one_blas_thread():
     except ImportError:
         return contextlib.nullcontext()
     return threadpool_limits(1, user_api="blas")
+
+
+def on_one_blas_thread(fn):
+    """``fn`` run inside :func:`one_blas_thread` (a decorator)."""
+
+    @functools.wraps(fn)
+    def run(*args, **kwargs):
+        with one_blas_thread():
+            return fn(*args, **kwargs)
+
+    return run

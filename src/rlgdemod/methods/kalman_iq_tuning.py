@@ -22,8 +22,9 @@ import numpy as np
 
 from rlgdemod.core import binding as _core
 from rlgdemod.errors import InputError
+from rlgdemod.design.autoconfig import detect_vibration_lines
 from rlgdemod.methods.kalman_iq import design_iqkf
-from rlgdemod.threads import one_blas_thread
+from rlgdemod.threads import on_one_blas_thread
 
 #: Tuning runs each candidate with agility at this threshold, sigma: shocks (tens of sigma) still
 #: start an episode, so a shock in the window does not wreck the candidate's score, but the ordinary
@@ -77,6 +78,21 @@ TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e
                         for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5))) + \
     tuple((qb, qe, qp) for qb in (1e-2, 3e-2, 0.1, 0.3)
           for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.006, 0.02), (0.02, 0.05)))
+
+#: Vibration modes (issue 10; docs/zero_latency_estimator.md, section 5.3): when tuning's pick is a
+#: vibration body and the record shows vibration lines, these candidates (iq_q_body, iq_q_envelope,
+#: iq_q_phasor) run with a mode of the body at each line, a phasor at the line's frequency with a
+#: random walk of MODE_Q pulses per sample: the body can then be stiff near the dither and follow
+#: the vibration all the same, so the drive noise's residue no longer passes into the angle (30
+#: pulses at 150 Hz under 0.2 drive noise, seeds 20-27, NumPy prototype: 0.51-0.54 / 2.6-3.5 pulses
+#: with the vibration body, 0.150-0.155 / 0.76-1.03 with a mode; bench/vibration_modes_prototype.py).
+#: The stiffest bodies and MODE_Q were every record's pick there; the dither models are the
+#: vibration bodies'.
+MODE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-5, 1e-4, 1e-3)
+                        for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.006, 0.02), (0.02, 0.05)))
+MODE_Q = 0.003
+#: The tuned settings that are design keywords (vibration_hz, q_vibration), not user settings.
+MODE_KEYS = ("iq_vibration_hz", "iq_q_vibration")
 
 #: The smallest iq_q_body that follows the simulator's manoeuvres (turntable 200 deg/s^2, radar scan
 #: 400 deg/s^2 acceleration steps) at least as well as the paper's method, RMS and max: the untuned
@@ -158,13 +174,71 @@ def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, 
     return peak, where
 
 
-def _scores(windows, holes, keeps, fs, dither_hz, fir_taps, coupled_hz, precision, candidates,
-            guard, d, s0, settings) -> list:
-    """:func:`tune_iqkf`'s ``(candidate, score, nll)`` of each candidate on its windows."""
-    scores = []
-    for qb, qe, qp in candidates:
-        cand = {"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
-        des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
+@on_one_blas_thread  # the designs' small Riccati solves (rlgdemod.threads)
+def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
+              coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
+              candidates=TUNE_CANDIDATES, starts=(0,), guard: bool = True, gaps=None,
+              mode_search: bool = True, **settings) -> tuple[dict, list]:
+    """Pick the noise parameters from the record itself: the aligned FIR, then the innovations.
+
+    The FIR's output at sample ``k + D`` is the exact low-passed angle of sample ``k``; each candidate
+    (``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor``) is run on the first ``seconds`` of the record
+    and scored by ``RMS + MAX_WEIGHT max`` of ``zero_lag[k] - fir[k + D]`` after ``settle_s``. No
+    truth is needed: this is the seed paper's own yardstick, turned into a criterion. With several
+    ``starts`` (sample indices of windows of ``seconds``), a candidate's score is its worst window's:
+    the choice must hold where the record is hardest. Each run is behind the read-error guard
+    (``guard``), as the demodulation will be, so a bad count in the window scores no candidate.
+    ``gaps`` (samples missing before each count, or None) are bridged as in the demodulation, and
+    the FIR is aligned by sample number.
+
+    The FIR's 30 Hz pass band hides body motion above it (vibration), so the score alone picks a
+    body that filters vibration away. Each candidate's innovations' mean negative log-likelihood
+    per sample, ``log S + e^2 / S`` with the steady-state innovation variance ``S`` (``e`` from the
+    post-update residual, ``e = (S / r) (stripped - zero_lag)``), says when the body does more than
+    the chosen model allows: the candidate with the same dither model and a more agile body that
+    explains the innovations best is taken instead when it is better by more than ``NLL_MARGIN``;
+    then the dither model is the likelihood's too (the FIR-aligned score that ranked them is as
+    blind to the vibration): the candidate with the smallest ``nll`` among those with a body at
+    least that agile, of any dither model. A pick that is a vibration body (``iq_q_body`` at least
+    :data:`VIBRATION_BODY`), by either criterion, is the smallest ``nll`` among all of them: the
+    FIR-aligned score ties them, and may have picked one more agile than the vibration needs.
+
+    Candidates within ``TIE_FRACTION`` of the best score, with its dither model and a body between
+    its and :data:`Q_BODY_SAFE`, are a tie: the most agile body of them is the FIR-aligned choice
+    (equal inside the window, it follows a harder manoeuvre beyond it).
+
+    Candidates run with agility at ``TUNE_AGILE_SIGMA`` (only a shock starts an episode), and no
+    sample near a shock is scored (:func:`shock_free`): the FIR cannot follow one.
+
+    When the pick is a vibration body and the first window shows vibration lines
+    (:func:`rlgdemod.design.autoconfig.detect_vibration_lines`; ``mode_search``), the
+    :data:`MODE_CANDIDATES` run with a mode of the body at each line (``iq_vibration_hz``,
+    ``iq_q_vibration``: :func:`rlgdemod.methods.kalman_iq.design_iqkf`'s ``vibration_hz`` and
+    ``q_vibration``), and the one with the smallest ``nll`` is taken when it beats the pick by more
+    than ``NLL_MARGIN``.
+
+    Returns ``(best settings, [(candidate dict, score pulses, nll), ...])``.
+    """
+    w = max(int(round(seconds * fs)), 1)
+    windows = [np.ascontiguousarray(counts[int(a): int(a) + w], dtype=np.int64) for a in starts]
+    holes = [None] * len(windows)
+    if gaps is not None and np.any(gaps):
+        holes = [np.ascontiguousarray(gaps[int(a): int(a) + w], dtype=np.int64) for a in starts]
+        for h in holes:
+            h[0] = 0  # a window's first sample starts it
+    d = (len(fir_taps) - 1) // 2
+    s0 = int(round(settle_s * fs))
+    for z in windows:
+        if z.shape[0] < s0 + d + int(0.25 * fs):
+            raise InputError(f"tuning needs at least {(s0 + d) / fs + 0.25:.2f} s of record, have "
+                             f"{z.shape[0] / fs:.2f} s")
+    keeps = [shock_free(z, fir_taps) for z in windows]
+
+    def run(cand: dict) -> tuple[dict, float, float]:
+        """A candidate's (settings, FIR-aligned score, nll); vibration modes as design keywords."""
+        iq = {k: v for k, v in cand.items() if k not in MODE_KEYS}
+        modes = {k[3:]: v for k, v in cand.items() if k in MODE_KEYS}
+        des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **modes, **{**settings, **iq})
         pipe = _core.IQPipeline(fir_taps, des, precision=precision,
                                 guard={"enabled": guard, "mark_steps": True},
                                 fs=fs, agile_sigma=TUNE_AGILE_SIGMA)
@@ -203,64 +277,10 @@ def _scores(windows, holes, keeps, fs, dither_hz, fir_taps, coupled_hz, precisio
                 e = np.zeros(1)
             nll = max(nll, float(math.log(des.innovation_var)
                                  + np.mean(e * e) / des.innovation_var))
-        scores.append((cand, worst, nll))
-    return scores
+        return cand, worst, nll
 
-
-def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
-              coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
-              candidates=TUNE_CANDIDATES, starts=(0,), guard: bool = True, gaps=None,
-              **settings) -> tuple[dict, list]:
-    """Pick the noise parameters from the record itself: the aligned FIR, then the innovations.
-
-    The FIR's output at sample ``k + D`` is the exact low-passed angle of sample ``k``; each candidate
-    (``iq_q_body``, ``iq_q_envelope``, ``iq_q_phasor``) is run on the first ``seconds`` of the record
-    and scored by ``RMS + MAX_WEIGHT max`` of ``zero_lag[k] - fir[k + D]`` after ``settle_s``. No
-    truth is needed: this is the seed paper's own yardstick, turned into a criterion. With several
-    ``starts`` (sample indices of windows of ``seconds``), a candidate's score is its worst window's:
-    the choice must hold where the record is hardest. Each run is behind the read-error guard
-    (``guard``), as the demodulation will be, so a bad count in the window scores no candidate.
-    ``gaps`` (samples missing before each count, or None) are bridged as in the demodulation, and
-    the FIR is aligned by sample number.
-
-    The FIR's 30 Hz pass band hides body motion above it (vibration), so the score alone picks a
-    body that filters vibration away. Each candidate's innovations' mean negative log-likelihood
-    per sample, ``log S + e^2 / S`` with the steady-state innovation variance ``S`` (``e`` from the
-    post-update residual, ``e = (S / r) (stripped - zero_lag)``), says when the body does more than
-    the chosen model allows: the candidate with the same dither model and a more agile body that
-    explains the innovations best is taken instead when it is better by more than ``NLL_MARGIN``;
-    then the dither model is the likelihood's too (the FIR-aligned score that ranked them is as
-    blind to the vibration): the candidate with the smallest ``nll`` among those with a body at
-    least that agile, of any dither model. A pick that is a vibration body (``iq_q_body`` at least
-    :data:`VIBRATION_BODY`), by either criterion, is the smallest ``nll`` among all of them: the
-    FIR-aligned score ties them, and may have picked one more agile than the vibration needs.
-
-    Candidates within ``TIE_FRACTION`` of the best score, with its dither model and a body between
-    its and :data:`Q_BODY_SAFE`, are a tie: the most agile body of them is the FIR-aligned choice
-    (equal inside the window, it follows a harder manoeuvre beyond it).
-
-    Candidates run with agility at ``TUNE_AGILE_SIGMA`` (only a shock starts an episode), and no
-    sample near a shock is scored (:func:`shock_free`): the FIR cannot follow one.
-
-    Returns ``(best settings, [(candidate dict, score pulses, nll), ...])``.
-    """
-    w = max(int(round(seconds * fs)), 1)
-    windows = [np.ascontiguousarray(counts[int(a): int(a) + w], dtype=np.int64) for a in starts]
-    holes = [None] * len(windows)
-    if gaps is not None and np.any(gaps):
-        holes = [np.ascontiguousarray(gaps[int(a): int(a) + w], dtype=np.int64) for a in starts]
-        for h in holes:
-            h[0] = 0  # a window's first sample starts it
-    d = (len(fir_taps) - 1) // 2
-    s0 = int(round(settle_s * fs))
-    for z in windows:
-        if z.shape[0] < s0 + d + int(0.25 * fs):
-            raise InputError(f"tuning needs at least {(s0 + d) / fs + 0.25:.2f} s of record, have "
-                             f"{z.shape[0] / fs:.2f} s")
-    keeps = [shock_free(z, fir_taps) for z in windows]
-    with one_blas_thread():  # the designs' small Riccati solves (rlgdemod.threads)
-        scores = _scores(windows, holes, keeps, fs, dither_hz, fir_taps, coupled_hz, precision,
-                         candidates, guard, d, s0, settings)
+    scores = [run({"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp})
+              for qb, qe, qp in candidates]
     best_fir = min(scores, key=lambda t: t[1])
     c0 = best_fir[0]
     best_fir = max((t for t in scores if t[1] <= (1.0 + TIE_FRACTION) * best_fir[1]
@@ -282,6 +302,18 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     if best[0]["iq_q_body"] >= VIBRATION_BODY:
         # a vibration body, however it was reached: the FIR cannot rank these, the likelihood can
         best = min((t for t in scores if t[0]["iq_q_body"] >= VIBRATION_BODY), key=lambda t: t[2])
+        # vibration lines in the window: modes of the body at their frequencies beside a stiff
+        # body (docs/zero_latency_estimator.md, section 5.3), taken when the likelihood says so
+        lines = detect_vibration_lines(windows[0], fs, dither_hz) if mode_search else []
+        if lines:
+            modal = [run({"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp,
+                          "iq_vibration_hz": [round(f, 4) for f in lines],
+                          "iq_q_vibration": MODE_Q})
+                     for qb, qe, qp in MODE_CANDIDATES]
+            scores += modal
+            best_modal = min(modal, key=lambda t: t[2])
+            if best[2] - best_modal[2] > NLL_MARGIN:
+                best = best_modal
     return dict(best[0]), scores
 
 
