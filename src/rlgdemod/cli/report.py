@@ -14,9 +14,8 @@ into a working copy on disk (:class:`rlgdemod.report.stored.RecordStore`, in the
 ``TMPDIR``: 56 bytes per sample and gyro with a truth; removed afterwards), which the metrics and
 the figures then read a block at a time. A truth streams from a ``.npy`` or an ``.npz`` member;
 of a ``.csv``, ``.mat`` or ``.h5`` it is read whole. Two cores are used: each chunk is written to
-the working copy on a second thread while the next is demodulated, and on a third its truth is
-stored and the residual dither's spectra are computed; then the metrics' and figures' passes run
-two at a time (:mod:`rlgdemod.metrics.passes`; the numbers do not depend on it).
+the working copy on a second thread while the next is demodulated, and the metrics' and figures'
+passes run two at a time (:mod:`rlgdemod.metrics.passes`; the numbers do not depend on it).
 
 The main command line builds the subparser and calls :func:`add_arguments` on it, then :func:`run`.
 """
