@@ -120,17 +120,18 @@ class SpectraStream:
         self._have = {"x": 0, "ref": 0}
         self._segments_done = 0
 
-    def _take(self, side: str, block: dict) -> None:
-        """A side's next samples (``{name: array}``, one length), past its leading ones."""
-        size = len(next(iter(block.values())))
-        skip = min(self._skip[side], size)
-        self._skip[side] -= skip
-        if skip == size:
+    def _take(self, side: str, block) -> None:
+        skip = self._skip[side]
+        size = len(next(iter(block.values()))) if side == "x" else len(block)
+        if skip >= size:
+            self._skip[side] = skip - size
             return
         if skip:
-            block = {k: v[skip:] for k, v in block.items()}
+            block = ({k: v[skip:] for k, v in block.items()} if side == "x" else block[skip:])
+            self._skip[side] = 0
+            size -= skip
         self._pending[side].append(block)
-        self._have[side] += size - skip
+        self._have[side] += size
         self._batches()
 
     def feed(self, signals: dict) -> None:
@@ -139,24 +140,32 @@ class SpectraStream:
 
     def feed_ref(self, ref) -> None:
         """The reference's next samples."""
-        self._take("ref", {"ref": np.asarray(ref, dtype=np.float64)})
+        self._take("ref", np.asarray(ref, dtype=np.float64))
 
-    def _pop(self, side: str, rows: int) -> dict:
-        """A side's first ``rows`` samples fed, ``{name: array}`` (a copy only across blocks)."""
-        parts, got, q = [], 0, self._pending[side]
+    def _pop(self, side: str, rows: int):
+        """The first ``rows`` samples fed of one side, as arrays (a copy only across blocks)."""
+        parts, got = [], 0
+        q = self._pending[side]
         while got < rows:
             block = q[0]
-            use = min(len(next(iter(block.values()))), rows - got)
-            parts.append({k: v[:use] for k, v in block.items()})
-            rest = {k: v[use:] for k, v in block.items()}
-            if len(next(iter(rest.values()))):
-                q[0] = rest
+            size = len(next(iter(block.values()))) if side == "x" else len(block)
+            use = min(size, rows - got)
+            if side == "x":
+                parts.append({k: v[:use] for k, v in block.items()})
+                rest = {k: v[use:] for k, v in block.items()} if use < size else None
             else:
+                parts.append(block[:use])
+                rest = block[use:] if use < size else None
+            if rest is None:
                 q.pop(0)
+            else:
+                q[0] = rest
             got += use
         self._have[side] -= rows
-        return {k: parts[0][k] if len(parts) == 1 else np.concatenate([p[k] for p in parts])
-                for k in parts[0]}
+        if side == "x":
+            return {k: (parts[0][k] if len(parts) == 1 else
+                        np.concatenate([p[k] for p in parts])) for k in self.names}
+        return parts[0] if len(parts) == 1 else np.concatenate(parts)
 
     def _batches(self) -> None:
         acc = self._power
@@ -165,7 +174,7 @@ class SpectraStream:
             rows = m * acc.seg_len
             if min(self._have.values()) < rows:
                 return
-            x, ref = self._pop("x", rows), self._pop("ref", rows)["ref"]
+            x, ref = self._pop("x", rows), self._pop("ref", rows)
             for name in self.names:
                 acc.add(name, x[name] - ref)
             self._segments_done += m
