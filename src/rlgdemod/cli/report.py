@@ -40,7 +40,6 @@ from rlgdemod.errors import InputError
 from rlgdemod.io.output_names import gyro_names
 from rlgdemod.io.npz import npz_metadata
 from rlgdemod.io.readers import load_signal, match_shape
-from rlgdemod.metrics.evaluation import dither_spectra_stream
 from rlgdemod.metrics.passes import Passes
 from rlgdemod.report.html import MISSING_MATPLOTLIB, check_out_dir, write_report
 from rlgdemod.report.stored import RecordStore, StoredResult, stream_truth
@@ -85,18 +84,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combination,
-                   settings: dict, truth_path: Path | None = None, settle_s: float | None = None):
+                   settings: dict, truth_path: Path | None = None):
     """Stream the input through the demodulator into ``store`` (counts, outputs, gains, and the
-    truth at ``truth_path``); the demodulator, and per gyro the residual dither's spectra computed
-    on the way (:func:`rlgdemod.metrics.evaluation.dither_spectra_stream`, for ``settle_s``; None
-    where the record is too short). Configured as ``rlgdemod demod`` configures (from the whole
-    record up to CONFIGURE_MAX_SAMPLES, else from its start): a record that fits gives one
-    demodulate() call's output, bit for bit.
-
-    Three threads: the C core demodulates a chunk (it releases the GIL) while one thread writes
-    the last chunk's outputs to the store and another reads and stores its truth and feeds the
-    spectra, whose passes over the stored record the evaluation then does not make (they were
-    its longest, and the second core is otherwise half idle while the record is demodulated)."""
+    truth at ``truth_path``, stored on the second thread while the record is demodulated); the
+    demodulator. Configured as ``rlgdemod demod`` configures (from the whole record up to
+    CONFIGURE_MAX_SAMPLES, else from its start): a record that fits gives one demodulate() call's
+    output, bit for bit."""
     n = src.n_samples
     first = first_chunk_samples(n, fs, _CHUNK)
     demod = Demodulator(fs=fs, method=method, n_gyros=src.n_axes, fir_combination=fir_combination,
@@ -109,40 +102,35 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
         raise InputError(f"{src.where}: the record is empty")
     if demod.needs_data:
         demod.configure(head, where=src.where)
-    truth = None
-    if truth_path is not None:  # the first count (as stored) places the truth on its scale
-        truth = _TruthRows(store, truth_path, src,
-                           np.asarray(head[:1], dtype=np.float64).reshape(-1))
-    spectra = [dither_spectra_stream(n, fs, demod.delay, with_truth=truth is not None,
-                                     settle_s=settle_s) for _ in range(src.n_axes)]
     done = 0
-    # at most one chunk is being written, and one fed to the spectra, at a time
+    # a chunk is written to the store on a second thread while the next one is demodulated
+    # (the C core releases the GIL): at most one chunk is being written at a time
     with Passes() as passes:
-        writing = feeding = None
+        writing = None
+        truth = None
+        if truth_path is not None:  # the first count (as stored) places the truth on its scale
+            first = np.asarray(head[:1], dtype=np.float64).reshape(-1)
+            truth = passes.submit(_store_truth, store, truth_path, src, first)
         for chunk in itertools.chain([head], chunks):
             for i in range(0, chunk.shape[0], _CHUNK):  # the long first chunk too: bounded
                 part = chunk[i:i + _CHUNK]
                 res = demod.process(part, where=src.where)
-                for job in (writing, feeding):
-                    if job is not None:
-                        job.result()
+                if writing is not None:
+                    writing.result()
                 # the counts copied here: a reader may reuse its buffer for the next chunk
-                part = part.astype(np.float64)
-                writing = passes.submit(_store_chunk, store, part, res, src.n_axes)
-                feeding = passes.submit(_feed_chunk, truth, spectra, part, res, src.n_axes)
+                writing = passes.submit(_store_chunk, store, part.astype(np.float64), res,
+                                        src.n_axes)
                 done += part.shape[0]
-        for job in (writing, feeding):
-            if job is not None:
-                job.result()
+        if writing is not None:
+            writing.result()
+        if truth is not None:
+            try:
+                truth.result()
+            except InputError as exc:  # anything else is raised as it is
+                raise _TruthError(str(exc)) from None
     if done != n:  # a file that changed under us: say so rather than report on less
         raise InputError(f"{src.path}: read {done} samples, expected {n}")
-    if truth is not None:
-        truth.check_read(n)
-    return demod, [s if s is not None and s.complete else None for s in spectra]
-
-
-def _columns(a: np.ndarray, n_axes: int) -> list[np.ndarray]:
-    return [a] if a.ndim == 1 else [a[:, j] for j in range(n_axes)]
+    return demod
 
 
 def _store_chunk(store: RecordStore, part: np.ndarray, res, n_axes: int) -> None:
@@ -158,76 +146,29 @@ def _store_chunk(store: RecordStore, part: np.ndarray, res, n_axes: int) -> None
         store.append("gain_1", j, gains[:, j, 1])
 
 
-def _feed_chunk(truth, spectra: list, part: np.ndarray, res, n_axes: int) -> None:
-    """One chunk's truth read and stored (when there is one), and the chunk fed to each gyro's
-    residual dither spectra, against the truth or else the FIR (which the stream aligns)."""
-    rows = None if truth is None else truth.take(part.shape[0])
-    outputs = {name: _columns(getattr(res, name), n_axes) for name in ("zero_lag", "stripped",
-                                                                      "fir")}
-    counts = _columns(part, n_axes)
-    for j, stream in enumerate(spectra):
-        if stream is None:
-            continue
-        stream.feed({"raw": counts[j], **{k: v[j] for k, v in outputs.items()}})
-        stream.feed_ref(outputs["fir"][j] if rows is None else rows[:, j])
-
-
 class _TruthError(InputError):
     """The truth file's own error (it names that file), raised as it is, not as the input's."""
 
 
-class _TruthRows:
-    """The truth, a chunk's rows at a time (from a .npy or .npz member a block at a time, else
-    read whole), its shape checked against the counts' and shifted onto the unwrapped counts'
-    scale, and appended to ``store`` as it is taken."""
-
-    def __init__(self, store: RecordStore, path: Path, src, first_counts: np.ndarray):
-        self._store, self._n_axes = store, src.n_axes
-        shape = (src.n_samples,) if src.n_axes == 1 else (src.n_samples, src.n_axes)
-        try:
-            streamed = stream_truth(path)
-            if streamed is None:
-                whole = match_shape(path, load_signal(path, "truth", src.n_axes), src.path, shape)
-                streamed = (whole.shape, lambda: iter([whole]))
-            got, blocks = streamed
-            # the shape rules of match_shape, checked on the shape alone (an array of no memory)
-            match_shape(path, np.broadcast_to(np.zeros((), np.uint8), got), src.path, shape)
-        except InputError as exc:  # anything else is raised as it is
-            raise _TruthError(str(exc)) from None
-        self._blocks, self._path = blocks(), path
-        self._first, self._bits = first_counts, src.counter_bits
-        self._shift, self._left, self._read = None, None, 0
-
-    def take(self, rows: int) -> np.ndarray:
-        """The next ``rows`` rows, shape (rows, gyros), shifted and stored."""
-        parts, got = [], 0
-        try:
-            while got < rows:
-                if self._left is None or self._left.shape[0] == 0:
-                    block = next(self._blocks, None)
-                    if block is None:
-                        raise InputError(f"{self._path}: the truth ended at sample {self._read} "
-                                         f"(the counts go on)")
-                    block = block.reshape(block.shape[0], -1)
-                    if self._shift is None:  # truth_on_counter_scale's whole turns, from the first
-                        self._shift = counter_turns(block[:1], self._first, self._bits)
-                    self._left = block - self._shift
-                use = min(rows - got, self._left.shape[0])
-                parts.append(self._left[:use])
-                self._left = self._left[use:]
-                got += use
-                self._read += use
-        except InputError as exc:
-            raise _TruthError(str(exc)) from None
-        out = parts[0] if len(parts) == 1 else np.concatenate(parts)
-        for j in range(self._n_axes):
-            self._store.append("truth", j, out[:, j])
-        return out
-
-    def check_read(self, n: int) -> None:
-        """Every row taken: the counts' length (checked against the truth's shape at the start)."""
-        if self._read != n:
-            raise RuntimeError(f"{self._read} of {n} truth samples stored (a bug)")
+def _store_truth(store: RecordStore, path: Path, src, first_counts: np.ndarray) -> None:
+    """The truth in ``store``, a block at a time from a .npy or .npz member (else read whole),
+    its shape checked against the counts' and shifted onto the unwrapped counts' scale."""
+    shape = (src.n_samples,) if src.n_axes == 1 else (src.n_samples, src.n_axes)
+    streamed = stream_truth(path)
+    if streamed is None:
+        whole = match_shape(path, load_signal(path, "truth", src.n_axes), src.path, shape)
+        streamed = (whole.shape, lambda: iter([whole]))
+    got, blocks = streamed
+    # the shape rules of match_shape, checked on the shape alone (an array of no memory)
+    match_shape(path, np.broadcast_to(np.zeros((), np.uint8), got), src.path, shape)
+    shift = None
+    for block in blocks():
+        block = block.reshape(block.shape[0], -1)
+        if shift is None:  # truth_on_counter_scale's whole turns, from the first sample
+            shift = counter_turns(block[:1], first_counts, src.counter_bits)
+        block = block - shift
+        for j in range(src.n_axes):
+            store.append("truth", j, block[:, j])
 
 
 def run(args: argparse.Namespace) -> int:
@@ -276,8 +217,8 @@ def run(args: argparse.Namespace) -> int:
     with Drawer(apart=src.n_samples >= DRAW_APART_FROM_SAMPLES) as drawer, \
             RecordStore(n_gyros=src.n_axes) as store:
         try:
-            demod, spectra = _demodulate_to(store, src, fs, method, fir_combination, settings,
-                                            truth_path, args.settle_s)
+            demod = _demodulate_to(store, src, fs, method, fir_combination, settings,
+                                   truth_path)
         except _TruthError as exc:
             raise InputError(str(exc)) from None
         except InputError as exc:  # e.g. no dither found: say in which file
@@ -303,7 +244,7 @@ def run(args: argparse.Namespace) -> int:
                                 pulse_arcsec=0.466 if pulse_arcsec is None else pulse_arcsec,
                                 settle_s=args.settle_s,
                                 gyro_names=gyro_names(src.columns, src.n_axes),
-                                drawer=drawer, dither_spectra=spectra)
+                                drawer=drawer)
         except InputError as exc:
             raise InputError(f"{src.path}: {exc}") from None
     if not args.quiet:

@@ -39,11 +39,10 @@ from rlgdemod.metrics.inputs import as_angles, per_axis, settings_dither_hz
 from rlgdemod.metrics.kernels import (block_difference, increment_error, lag_from_misfit,
                                       lag_misfit, oadev, oadev_m_grid, spread_and_peak,
                                       spreads_and_peaks, too_short_for_lag)
-from rlgdemod.metrics.passes import Joined, Passes, Ready
-from rlgdemod.metrics.spectra import SpectraStream, amplitude_spectra
+from rlgdemod.metrics.passes import Passes
+from rlgdemod.metrics.spectra import amplitude_spectra
 
-__all__ = ["evaluate", "evaluate_with_curves", "default_settle_s", "dither_spectra_stream",
-           "MIN_EVAL_SAMPLES"]
+__all__ = ["evaluate", "evaluate_with_curves", "default_settle_s", "MIN_EVAL_SAMPLES"]
 
 #: Samples that must remain for the FIR comparison after settling and the ``2 * delay`` samples it
 #: loses (``delay`` at each end of the increment error).
@@ -180,59 +179,23 @@ def _vs_truth(zl, fir, st, truth, d, s0, fs, pa, max_lag, notes, curves=None) ->
     return out
 
 
-def _spectra_layout(n: int, fs: float, d: int, s0: int, with_truth: bool) -> dict:
-    """Where the residual dither's spectra read: the signals ``names`` over ``[start, stop)``
-    less the reference from ``ref_start`` (the truth at the same samples, else the FIR ``d``
-    samples later: the aligned FIR), in segments of ``seg_len``."""
-    stop = n if with_truth else n - d
-    outputs = ["zero_lag", "stripped", "fir"] if with_truth else ["zero_lag", "stripped"]
-    return {"start": s0, "stop": stop, "ref_start": s0 if with_truth else s0 + d,
-            "seg_len": min(stop - s0, int(round(SPECTRUM_SEGMENT_S * fs))),
-            "reference": "truth" if with_truth else "aligned_fir",
-            "names": ["raw"] + outputs, "outputs": outputs}
-
-
-def _dither_spectra(zl, fir, st, counts, truth, d, s0, fs) -> tuple[list[tuple], dict]:
-    """The residual dither's spectra as passes: ``([(sources, ref, fs, seg_len), ...], layout)``,
-    each tuple :func:`amplitude_spectra`'s arguments for half the signals (two passes of two
-    spectra, each reading the reference: on two threads, not one pass of four)."""
-    lay = _spectra_layout(zl.size, fs, d, s0, truth is not None)
-    a, b = lay["start"], lay["stop"]
-    ref = (truth if truth is not None else fir)[lay["ref_start"]:lay["ref_start"] + b - a]
-    named = {"raw": counts, "zero_lag": zl, "stripped": st, "fir": fir}
-    sources = [(name, named[name][a:b]) for name in lay["names"]]
+def _dither_spectra(zl, fir, st, counts, truth, d, s0, fs) -> tuple[list[tuple], str, list]:
+    """The residual dither's spectra as passes: ``([(sources, ref, fs, seg_len), ...], reference,
+    output names)``, each tuple :func:`amplitude_spectra`'s arguments for half the signals (two
+    passes of two spectra, each reading the reference: on two threads, not one pass of four)."""
+    n = zl.size
+    if truth is not None:
+        ref, stop, reference = truth[s0:], n, "truth"
+        outputs = {"zero_lag": zl, "stripped": st, "fir": fir}
+    else:
+        ref, stop, reference = fir[s0 + d:n], n - d, "aligned_fir"
+        outputs = {"zero_lag": zl, "stripped": st}
+    seg_len = min(stop - s0, int(round(SPECTRUM_SEGMENT_S * fs)))
+    sources = list({"raw": counts[s0:stop],
+                    **{name: x[s0:stop] for name, x in outputs.items()}}.items())
     half = (len(sources) + 1) // 2
-    return ([(dict(part), ref, fs, lay["seg_len"]) for part in (sources[:half], sources[half:])],
-            lay)
-
-
-def dither_spectra_stream(n: int, fs: float, delay: int, *, with_truth: bool,
-                          settle_s: float | None = None) -> SpectraStream | None:
-    """The residual dither's spectra of one gyro computed while its record is demodulated: a
-    :class:`~rlgdemod.metrics.spectra.SpectraStream` to :meth:`~SpectraStream.feed` with the
-    counts (as float, ``raw``) and the outputs (``zero_lag``, ``stripped``, ``fir``) and to
-    :meth:`~SpectraStream.feed_ref` with the truth (``with_truth``) or else the FIR, each from the
-    record's first sample; given to :func:`evaluate_with_curves` (``dither_spectra``), it stands
-    for the passes that would read them again, to the bit. None for a record too short for the
-    metrics (the evaluation then says why)."""
-    s0 = _settle_samples(fs, delay, settle_s)
-    if n < s0 + 2 * delay + MIN_EVAL_SAMPLES:
-        return None
-    lay = _spectra_layout(n, float(fs), int(delay), s0, with_truth)
-    stream = SpectraStream(lay["names"], fs, lay["seg_len"], start=lay["start"],
-                           n=lay["stop"] - lay["start"], ref_start=lay["ref_start"])
-    stream.layout = lay
-    return stream
-
-
-def _settle_samples(fs: float, delay: int, settle_s: float | None) -> int:
-    """The settling span, samples (``settle_s`` checked; default :func:`default_settle_s`)."""
-    if settle_s is None:
-        settle_s = default_settle_s(fs, delay)
-    settle_s = float(settle_s)
-    if not (math.isfinite(settle_s) and settle_s >= 0):
-        raise InputError(f"settle_s must be >= 0 s, got {settle_s}")
-    return int(math.ceil(settle_s * fs - 1e-9))
+    return ([(dict(part), ref, fs, seg_len) for part in (sources[:half], sources[half:])],
+            reference, list(outputs))
 
 
 def _dither_from(spectra_parts: list, seg_len: int, reference: str, outputs: list, fs, pa,
@@ -272,6 +235,17 @@ def _dither_from(spectra_parts: list, seg_len: int, reference: str, outputs: lis
             notes.append(f"{name} residual dither: undefined (amplitude {a:g} pulses, raw "
                          f"{float(a_raw[i]):g} pulses at {float(freqs[i]):.2f} Hz)")
     return out
+
+
+class _Then:
+    """Passes' results joined by a function when asked for: ``result()`` is
+    ``then([f.result() for f in futures])``."""
+
+    def __init__(self, futures: list, then):
+        self._futures, self._then = futures, then
+
+    def result(self):
+        return self._then([f.result() for f in self._futures])
 
 
 def _error_stats(entry: dict) -> dict:
@@ -445,12 +419,8 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
 def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None, *,
                           counts: Any = None, pulse_arcsec: float = 0.466,
                           settle_s: float | None = None, dither_hz: float | list | None = None,
-                          max_lag_samples: int | None = None,
-                          dither_spectra=None) -> tuple[dict, list[dict]]:
+                          max_lag_samples: int | None = None) -> tuple[dict, list[dict]]:
     """:func:`evaluate`, and per axis the curves its numbers were read from.
-
-    ``dither_spectra``: per axis, None or the :func:`dither_spectra_stream` fed while the record
-    was demodulated (the report's command): its spectra, not passes over the record again.
 
     For the report, whose figures draw these curves: computed once, not again for the figures.
     Each axis's dict holds ``settle`` and ``max_lag`` (samples), ``stats`` ("vs_fir.strip_err" and
@@ -490,7 +460,12 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
     if not (math.isfinite(pa) and pa > 0):
         raise InputError(f"pulse_arcsec must be a positive number of arcsec, got {pulse_arcsec}")
 
-    s0 = _settle_samples(fs, delay, settle_s)
+    if settle_s is None:
+        settle_s = default_settle_s(fs, delay)
+    settle_s = float(settle_s)
+    if not (math.isfinite(settle_s) and settle_s >= 0):
+        raise InputError(f"settle_s must be >= 0 s, got {settle_s}")
+    s0 = int(math.ceil(settle_s * fs - 1e-9))
     n = shape[0]
     need = s0 + 2 * delay + MIN_EVAL_SAMPLES
     if n < need:
@@ -532,19 +507,10 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
             part = {"notes": {g: [] for g in groups}, "curves": {g: {} for g in groups}}
             notes, curves_j = part["notes"], part["curves"]
             if cj is not None:
-                specs, lay = _dither_spectra(zj, fj, sj, cj, tj, delay, s0, fs)
-                given_spectra = None if dither_spectra is None else dither_spectra[j]
-                if given_spectra is not None:  # computed during the demodulation
-                    if given_spectra.layout != lay:
-                        raise ValueError(f"dither_spectra[{j}] was made for {given_spectra.layout}"
-                                         f", the record needs {lay} (a bug)")
-                    found = [Ready(given_spectra.result())]
-                else:
-                    found = [passes.submit(amplitude_spectra, *a) for a in specs]
-                part["dither"] = Joined(found,
-                                       partial(_dither_from, seg_len=lay["seg_len"],
-                                               reference=lay["reference"],
-                                               outputs=lay["outputs"], fs=fs, pa=pa,
+                specs, reference, names = _dither_spectra(zj, fj, sj, cj, tj, delay, s0, fs)
+                part["dither"] = _Then([passes.submit(amplitude_spectra, *a) for a in specs],
+                                       partial(_dither_from, seg_len=specs[0][3],
+                                               reference=reference, outputs=names, fs=fs, pa=pa,
                                                dither_hz=fd, source=source,
                                                notes=notes["dither"],
                                                curves=curves_j["dither"]))

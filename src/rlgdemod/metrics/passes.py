@@ -22,7 +22,7 @@ from concurrent.futures import Future, ThreadPoolExecutor
 
 from rlgdemod.errors import InputError
 
-__all__ = ["Joined", "Passes", "Ready", "THREADS", "THREADS_ENVIRON", "thread_count"]
+__all__ = ["Passes", "THREADS", "THREADS_ENVIRON", "thread_count"]
 
 #: The environment variable that gives the thread count when :data:`THREADS` is None: the workers
 #: of the clusters rlgdemod starts get ``1`` (``cli.cluster``), since there the cores are the
@@ -79,25 +79,3 @@ class Passes:
         except Exception as exc:  # raised where result() is asked for, as from a thread
             done.set_exception(exc)
         return done
-
-
-class Joined:
-    """Passes' results joined by a function when asked for: ``result()`` is
-    ``then([f.result() for f in futures])``."""
-
-    def __init__(self, futures: list, then):
-        self._futures, self._then = futures, then
-
-    def result(self):
-        return self._then([f.result() for f in self._futures])
-
-
-class Ready:
-    """A result computed already (e.g. while the record was demodulated), where a pass's future
-    is expected."""
-
-    def __init__(self, value):
-        self._value = value
-
-    def result(self):
-        return self._value

@@ -109,12 +109,11 @@ def _as_float(counts: np.ndarray) -> np.ndarray:
     return np.asarray(counts, dtype=np.float64)
 
 
-def _evaluate(result, truth, counts, pulse_arcsec, settle_s,
-              dither_spectra=None) -> tuple[dict, list[dict]]:
+def _evaluate(result, truth, counts, pulse_arcsec, settle_s) -> tuple[dict, list[dict]]:
     """The metrics, and per gyro the curves they were read from (the figures draw those)."""
     return evaluate_with_curves(result, truth, counts=counts,
                                  pulse_arcsec=0.466 if pulse_arcsec is None else pulse_arcsec,
-                                 settle_s=settle_s, dither_spectra=dither_spectra)
+                                 settle_s=settle_s)
 
 
 def check_out_dir(out_dir) -> Path:
@@ -186,8 +185,7 @@ def _arw_notes(metrics: dict, allan: dict, label: str, j: int) -> None:
 def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = None,
                  title: str | None = None, extra_settings: dict | None = None,
                  pulse_arcsec: float | None = None, settle_s: float | None = None,
-                 gyro_names=None, drawer: Drawer | None = None,
-                 dither_spectra=None) -> Path:
+                 gyro_names=None, drawer: Drawer | None = None) -> Path:
     """Write ``report.html`` (self-contained) and ``metrics.json`` for one demodulated record.
 
     Parameters
@@ -221,10 +219,6 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
         Draws the figures (the caller's, left open): a caller that knows the record is long
         starts it before demodulating, so that its processes import matplotlib meanwhile.
         Default: one made here, drawing apart from :data:`DRAW_APART_FROM_SAMPLES` samples.
-    dither_spectra : list, optional
-        Per gyro, the residual dither's spectra computed while the record was demodulated
-        (:func:`rlgdemod.metrics.evaluation.dither_spectra_stream`; None: computed here), when the
-        metrics are computed here.
 
     Returns
     -------
@@ -247,17 +241,17 @@ def write_report(out_dir, counts, result, truth=None, *, metrics: dict | None = 
     # (or by the caller, earlier) so that they import matplotlib while the metrics are computed
     if drawer is not None:
         return _write_report(drawer, figures, out_dir, c, t, result, metrics, title,
-                             extra_settings, pulse_arcsec, settle_s, gyro_names, dither_spectra)
+                             extra_settings, pulse_arcsec, settle_s, gyro_names)
     with Drawer(apart=c.shape[0] >= DRAW_APART_FROM_SAMPLES) as own:
         return _write_report(own, figures, out_dir, c, t, result, metrics, title,
-                             extra_settings, pulse_arcsec, settle_s, gyro_names, dither_spectra)
+                             extra_settings, pulse_arcsec, settle_s, gyro_names)
 
 
 def _write_report(drawer, figures, out_dir, c, t, result, metrics, title, extra_settings,
-                  pulse_arcsec, settle_s, gyro_names, dither_spectra=None) -> Path:
+                  pulse_arcsec, settle_s, gyro_names) -> Path:
     curves = None
     if metrics is None:
-        metrics, curves = _evaluate(result, t, c, pulse_arcsec, settle_s, dither_spectra)
+        metrics, curves = _evaluate(result, t, c, pulse_arcsec, settle_s)
     pa = float(metrics.get("pulse_arcsec", 0.466 if pulse_arcsec is None else pulse_arcsec))
     out = _prepare_dir(out_dir)
     n_gyros = int(metrics["n_axes"])  # the metrics' key
