@@ -148,3 +148,27 @@ def test_streamed_report_shows_the_in_memory_reports_numbers(tmp_path, monkeypat
         fx, fy = (float(v.replace("−", "-").replace(",", "")) for v in (x, y))
         assert fy == pytest.approx(fx, rel=1e-9, abs=1e-12), (x, y)
     assert _NUMBER.sub("#", body(old_page)) == _NUMBER.sub("#", body(new_page))
+
+
+def test_streamed_report_without_truth_shows_the_in_memory_numbers(tmp_path, monkeypatch):
+    """Without a truth the residual dither is measured against the FIR aligned by its delay: the
+    report streamed in chunks of 3001 samples and read back a block at a time gives the in-memory
+    report's numbers."""
+    import rlgdemod.cli.report as cli_report
+    from rlgdemod import demodulate
+    from rlgdemod.core.counter import CounterUnwrapper
+    from rlgdemod.report.html import write_report
+
+    rec = simulate("turntable", seconds=12.0, seed=6)
+    counts = CounterUnwrapper(rec.counter_bits).process(rec.counts)
+    np.save(tmp_path / "c.npy", counts)
+    monkeypatch.setattr(cli_report, "_CHUNK", 3001)
+    assert main(["report", str(tmp_path / "c.npy"), "--fs", str(rec.fs), "-o",
+                 str(tmp_path / "new"), "-q"]) == 0
+    new = json.loads((tmp_path / "new" / "metrics.json").read_text())
+    write_report(tmp_path / "old", counts, demodulate(counts, fs=rec.fs),
+                 pulse_arcsec=new["pulse_arcsec"])
+    old = json.loads((tmp_path / "old" / "metrics.json").read_text())
+    assert new["axes"][0]["dither"]["reference"] == "aligned_fir"
+    assert "zero_lag_residual_amplitude_pulses" in new["axes"][0]["dither"]
+    _floats_close(old, new)
