@@ -1,6 +1,6 @@
-"""The command's process (rlgdemod.cli.process): BLAS on one thread unless the user said otherwise,
-and glibc's allocator for arrays of megabytes; the tuning limits BLAS where threadpoolctl is
-installed (rlgdemod.threads). Checked in fresh interpreters, whose environment is the question."""
+"""The command's process (rlgdemod.cli.process): BLAS on one thread unless the user said otherwise;
+the tuning limits BLAS where threadpoolctl is installed (rlgdemod.threads). Checked in fresh
+interpreters, whose environment is the question."""
 
 import os
 import subprocess
@@ -10,7 +10,6 @@ import pytest
 
 PROBE = ("import os\nfrom rlgdemod.cli.main import main\nfrom rlgdemod.cli.process import "
          "ONE_THREAD_BLAS\nprint(','.join(os.environ.get(v, '-') for v in ONE_THREAD_BLAS))")
-MALLOC = ("MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_")
 
 
 def _blas_environment(**set_here) -> str:
@@ -19,7 +18,7 @@ def _blas_environment(**set_here) -> str:
 
 def _probe(code: str, **set_here) -> str:
     env = {k: v for k, v in os.environ.items()
-           if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS") + MALLOC}
+           if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, env={**env, **set_here})
     return out.stdout.strip().splitlines()[-1]
@@ -44,10 +43,3 @@ def test_one_blas_thread_limits_openblas_where_threadpoolctl_is_installed():
                   if p["user_api"] == "blas"]
     assert inside and all(n == 1 for n in inside)
 
-
-def test_a_command_sets_the_allocator_for_the_processes_it_starts_unless_set():
-    code = ("import os, sys\nfrom rlgdemod.cli.main import main\n"
-            "main(['simulate', '--list'])\n"
-            f"print(','.join(os.environ.get(v, '-') for v in {MALLOC!r}))")
-    assert _probe(code) == f"{32 << 20},{64 << 20}"
-    assert _probe(code, MALLOC_TRIM_THRESHOLD_="131072") == f"{32 << 20},131072"

@@ -19,7 +19,6 @@ import sys
 import time
 
 from rlgdemod.cli.args import save_settings_from_run, writer_options
-from rlgdemod.cli.process import MALLOC_ENVIRON
 from rlgdemod.core.library import library
 from rlgdemod.errors import InputError
 from rlgdemod.io.readers import open_counts
@@ -72,15 +71,15 @@ def warm_up() -> float:
     return time.perf_counter() - t
 
 
-#: glibc's allocator in the workers of the clusters rlgdemod starts (docs/scaling.md): the
-#: command's own (:data:`rlgdemod.cli.process.MALLOC_ENVIRON`). Dask sets
+#: glibc's allocator in the workers of the clusters rlgdemod starts (docs/scaling.md). Dask sets
 #: ``MALLOC_TRIM_THRESHOLD_=65536`` (memory back to the kernel at every free), which also fixes the
 #: mmap threshold at 128 kB: every array a task makes (a 60 s record's are 2 MB) is a fresh mapping,
 #: faulted in page by page and unmapped at its free: a batch file's task spent a third of its CPU
 #: in the kernel, more with two workers faulting at once. Arrays up to 32 MB (glibc's largest mmap
 #: threshold) come from the heap instead, and up to 64 MB of free heap is kept for the next task:
 #: a worker's peak grows by that at most, once (measured: the same for a 4 h and an 8 h record).
-WORKER_MALLOC_ENVIRON = dict(MALLOC_ENVIRON)
+WORKER_MALLOC_ENVIRON = {"MALLOC_MMAP_THRESHOLD_": str(32 << 20),
+                         "MALLOC_TRIM_THRESHOLD_": str(64 << 20)}
 
 #: Everything the workers of the clusters rlgdemod starts get in their environment: the allocator
 #: above, and the metrics' passes on one thread (``metrics.passes``): a worker is one of the

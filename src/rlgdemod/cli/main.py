@@ -28,7 +28,7 @@ import sys
 import threading
 import warnings
 
-from rlgdemod.cli import process  # first: BLAS on one thread before NumPy loads (see there)
+from rlgdemod.cli import process  # noqa: F401  (first: BLAS on one thread before NumPy loads)
 
 from rlgdemod import __version__
 from rlgdemod.cli.parser import CommandParser
@@ -161,7 +161,6 @@ def main(argv=None) -> int:
             if not getattr(args, "command", None):
                 parser.print_help()
                 return 2
-            process.prepare()  # the allocator, for the command's work (rlgdemod.cli.process)
             return int(args.func(args) or 0)
     except _Terminated as e:
         print(f"rlgdemod: terminated by {signal.Signals(e.signum).name}", file=sys.stderr)
