@@ -294,3 +294,22 @@ def test_fir_combination_as_in_demodulate_and_zero_lag_its_deprecated_name():
     _assert_serial(old, ser)
     with pytest.raises(rlgdemod.InputError, match="give fir_combination= only"):
         rdask.demodulate(counts, zero_lag=True, fir_combination=True, **kw)
+
+
+def test_on_a_cluster_the_tuning_candidates_run_on_the_workers_with_the_same_scores(turntable16,
+                                                                                   cluster):
+    """The configuration is the parallel run's serial part: kalman-iq tuning's candidates run on
+    the idle workers (two parts here), and every candidate's score and likelihood are the serial
+    tuning's, bit for bit, so the choice is."""
+    from distributed import get_task_stream
+
+    raw, fs = turntable16
+    ser = rlgdemod.demodulate(raw, fs=fs, counter_bits=16)
+    with get_task_stream(cluster) as stream:
+        par = rdask.demodulate(da.from_array(raw, chunks=9000), fs=fs, counter_bits=16,
+                               segment_samples=9000, client=cluster)
+    keys = [str(t["key"]) for t in stream.data]
+    assert sum("_run_candidates" in k for k in keys) == 2
+    tuned, serial = par.settings[0]["tuning"], ser.settings[0]["tuning"]
+    assert tuned["candidates"] == serial["candidates"] and tuned["chosen"] == serial["chosen"]
+    _assert_serial(par, ser)

@@ -16,6 +16,7 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import math
 
 import numpy as np
@@ -174,6 +175,30 @@ def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, 
     return peak, where
 
 
+def run_here(run, candidates: list) -> list:
+    """``[run(c) for c in candidates]``: the candidates run one after the other, here."""
+    return [run(c) for c in candidates]
+
+
+#: How :func:`tune_iqkf` runs its candidates: ``f(run, candidates) -> [run(c) for c in
+#: candidates]``, in order (:func:`candidates_run_by` sets another for a while).
+_CANDIDATES_RUN_BY = run_here
+
+
+@contextlib.contextmanager
+def candidates_run_by(mapper):
+    """Within the block, :func:`tune_iqkf` hands its candidates to ``mapper(run, candidates)``,
+    which must return ``[run(c) for c in candidates]`` in order (computed anywhere: each candidate
+    is its own design and run, so where it runs changes no number): ``rlgdemod.dask`` spreads them
+    over a cluster's workers, idle while the client configures. Not for two threads at once."""
+    global _CANDIDATES_RUN_BY
+    before, _CANDIDATES_RUN_BY = _CANDIDATES_RUN_BY, mapper
+    try:
+        yield
+    finally:
+        _CANDIDATES_RUN_BY = before
+
+
 @on_one_blas_thread  # the designs' small Riccati solves (rlgdemod.threads)
 def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
               coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
@@ -279,8 +304,8 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
                                  + np.mean(e * e) / des.innovation_var))
         return cand, worst, nll
 
-    scores = [run({"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp})
-              for qb, qe, qp in candidates]
+    scores = _CANDIDATES_RUN_BY(run, [{"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
+                                      for qb, qe, qp in candidates])
     best_fir = min(scores, key=lambda t: t[1])
     c0 = best_fir[0]
     best_fir = max((t for t in scores if t[1] <= (1.0 + TIE_FRACTION) * best_fir[1]
@@ -306,10 +331,11 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         # body (docs/zero_latency_estimator.md, section 5.3), taken when the likelihood says so
         lines = detect_vibration_lines(windows[0], fs, dither_hz) if mode_search else []
         if lines:
-            modal = [run({"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp,
-                          "iq_vibration_hz": [round(f, 4) for f in lines],
-                          "iq_q_vibration": MODE_Q})
-                     for qb, qe, qp in MODE_CANDIDATES]
+            modal = _CANDIDATES_RUN_BY(run, [{"iq_q_body": qb, "iq_q_envelope": qe,
+                                              "iq_q_phasor": qp,
+                                              "iq_vibration_hz": [round(f, 4) for f in lines],
+                                              "iq_q_vibration": MODE_Q}
+                                             for qb, qe, qp in MODE_CANDIDATES])
             scores += modal
             best_modal = min(modal, key=lambda t: t[2])
             if best[2] - best_modal[2] > NLL_MARGIN:

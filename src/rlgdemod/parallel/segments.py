@@ -54,6 +54,7 @@ True
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 from collections.abc import Callable, Iterator
@@ -66,6 +67,7 @@ import numpy as np
 from rlgdemod.api import DEFAULT_METHOD, Demodulator, check_sample_rate
 from rlgdemod.core.counter import CounterUnwrapper, as_counts
 from rlgdemod.errors import InputError
+from rlgdemod.methods import kalman_iq_tuning
 from rlgdemod.parallel.blocks import (RowWriter, create_npy, pieces, read, window,
                                       write_rows)
 from rlgdemod.parallel.blocks import from_npy as _blocks_from_npy
@@ -279,7 +281,28 @@ class ParallelRun:
     notes: list = field(default_factory=list)
 
 
-def _configure(x, fs, method, fir_combination, configure_samples, counter_bits, where, settings):
+def _run_candidates(run, candidates: list) -> list:
+    """A part of kalman-iq tuning's candidates, on a worker (:func:`_candidates_on`)."""
+    return [run(c) for c in candidates]
+
+
+def _candidates_on(client):
+    """kalman-iq tuning's candidates spread over ``client``'s workers, one part a worker thread,
+    in order: the workers are idle while the client configures, and the configuration is the
+    parallel run's serial part (docs/scaling.md)."""
+    parts = max(1, sum(client.nthreads().values()))
+
+    def mapper(run, candidates):
+        size = -(-len(candidates) // parts)
+        futures = [client.submit(_run_candidates, run, candidates[i:i + size], pure=False)
+                   for i in range(0, len(candidates), size)]
+        return [r for f in futures for r in f.result()]
+
+    return kalman_iq_tuning.candidates_run_by(mapper)
+
+
+def _configure(x, fs, method, fir_combination, configure_samples, counter_bits, where, settings,
+               client=None):
     n = int(x.shape[0])
     n_axes = 1 if x.ndim == 1 else int(x.shape[1])
     first = min(n, int(configure_samples))
@@ -292,7 +315,8 @@ def _configure(x, fs, method, fir_combination, configure_samples, counter_bits, 
     if counter_bits:
         head = CounterUnwrapper(counter_bits).process(as_counts(head, where=where))
     # as process() would with this first chunk; with everything given, designed from the settings
-    demod.configure(head, where=where)
+    with _candidates_on(client) if client is not None else contextlib.nullcontext():
+        demod.configure(head, where=where)
     return demod, head
 
 
@@ -320,7 +344,7 @@ def iter_segments(x, fs: float, method: str = DEFAULT_METHOD, *,
     bits = None if counter_bits is None or int(counter_bits) >= 64 else int(counter_bits)
     n = int(x.shape[0])
     demod, head = _configure(x, fs, method, fir_combination, configure_samples, bits, where,
-                             settings)
+                             settings, client)
     spec = demod  # configured, at sample 0: what every segment starts from
     plan = plan_segments(demod, head, segment_samples)
     del head
