@@ -262,26 +262,24 @@ def _tones(fs: float, dither_hz: float, max_harmonic: int, coupled_hz,
         mult.append(float(h))
         freqs.append(h * dither_hz)
         taken.append(fa)
-    for f in coupled_hz or ():
-        fa = _alias_hz(float(f), fs)
-        why = clear(fa)
-        if why:
-            dropped.append(f"coupled tone {float(f):g} Hz: {why}")
-            continue
-        mult.append(0.0)
-        freqs.append(float(f))
-        taken.append(fa)
-    n_body = 0
-    for f in vibration_hz or ():
-        fa = _alias_hz(float(f), fs)
-        why = clear(fa)
-        if why:
-            dropped.append(f"vibration mode {float(f):g} Hz: {why}")
-            continue
-        mult.append(0.0)
-        freqs.append(float(f))
-        taken.append(fa)
-        n_body += 1
+
+    def fixed(tones, label: str) -> int:
+        """Fixed tones (multiple 0) at ``tones`` Hz where clear; how many were taken."""
+        kept = 0
+        for f in tones or ():
+            fa = _alias_hz(float(f), fs)
+            why = clear(fa)
+            if why:
+                dropped.append(f"{label} {float(f):g} Hz: {why}")
+                continue
+            mult.append(0.0)
+            freqs.append(float(f))
+            taken.append(fa)
+            kept += 1
+        return kept
+
+    fixed(coupled_hz, "coupled tone")
+    n_body = fixed(vibration_hz, "vibration mode")  # last: the C core's body tones
     return mult, freqs, dropped, n_body
 
 
