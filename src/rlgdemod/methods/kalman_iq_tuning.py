@@ -95,6 +95,17 @@ MODE_Q = 0.003
 #: The tuned settings that are design keywords (vibration_hz, q_vibration), not user settings.
 MODE_KEYS = ("iq_vibration_hz", "iq_q_vibration")
 
+
+def split_modes(settings: dict) -> tuple[dict, dict]:
+    """``(the iq settings, design_iqkf's vibration keywords)`` of tuned settings that may hold
+    :data:`MODE_KEYS` (``iq_vibration_hz`` -> ``vibration_hz``, ...).
+
+    >>> split_modes({"iq_q_body": 1e-4, "iq_vibration_hz": [150.0], "iq_q_vibration": 0.003})
+    ({'iq_q_body': 0.0001}, {'vibration_hz': [150.0], 'q_vibration': 0.003})
+    """
+    iq = {k: v for k, v in settings.items() if k not in MODE_KEYS}
+    return iq, {k[len("iq_"):]: settings[k] for k in MODE_KEYS if k in settings}
+
 #: The smallest iq_q_body that follows the simulator's manoeuvres (turntable 200 deg/s^2, radar scan
 #: 400 deg/s^2 acceleration steps) at least as well as the paper's method, RMS and max: the untuned
 #: default, and the floor of tuning on a record's start that contained no manoeuvre (streaming).
@@ -261,8 +272,7 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
 
     def run(cand: dict) -> tuple[dict, float, float]:
         """A candidate's (settings, FIR-aligned score, nll); vibration modes as design keywords."""
-        iq = {k: v for k, v in cand.items() if k not in MODE_KEYS}
-        modes = {k[3:]: v for k, v in cand.items() if k in MODE_KEYS}
+        iq, modes = split_modes(cand)
         des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **modes, **{**settings, **iq})
         pipe = _core.IQPipeline(fir_taps, des, precision=precision,
                                 guard={"enabled": guard, "mark_steps": True},

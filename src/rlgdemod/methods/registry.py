@@ -357,7 +357,7 @@ class _IQCore(_GuardedCore):
             self.report["tuning"] = {"from_settings": True,
                                      "chosen": {k: iq[k] for k in IQ_TUNED_KEYS}}
         # vibration modes tuning found (kalman_iq_tuning.MODE_KEYS): design keywords, not settings
-        modes = {k[3:]: iq.pop(k) for k in kalman_iq_tuning.MODE_KEYS if k in iq}
+        iq, modes = kalman_iq_tuning.split_modes(iq)
         self.design = kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz,
                                             **modes, **iq)
         guard = {"enabled": bool(ctx.guard)}  # off: it still bridges missing samples
