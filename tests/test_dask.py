@@ -309,7 +309,7 @@ def test_on_a_cluster_the_tuning_candidates_run_on_the_workers_with_the_same_sco
         par = rdask.demodulate(da.from_array(raw, chunks=9000), fs=fs, counter_bits=16,
                                segment_samples=9000, client=cluster)
     keys = [str(t["key"]) for t in stream.data]
-    assert sum("_run_candidates" in k for k in keys) == 2
+    assert sum("run_here" in k for k in keys) == 2  # kalman_iq_tuning.run_here, on a worker
     tuned, serial = par.settings[0]["tuning"], ser.settings[0]["tuning"]
     assert tuned["candidates"] == serial["candidates"] and tuned["chosen"] == serial["chosen"]
     _assert_serial(par, ser)

@@ -44,14 +44,22 @@ MIN_PEAK_DB = 20.0
 FIR_MIN_ATTENUATION_DB = 100.0
 
 
-def _spectrum_peak(x: np.ndarray, fs: float, lo: float, hi: float) -> tuple[float, float, float]:
-    """(frequency Hz, amplitude of the increments, peak-to-median dB) of the strongest line."""
+def _padded_spectrum(x: np.ndarray, fs: float) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                        np.ndarray]:
+    """``(windowed x, window, frequencies Hz, |spectrum|)``: Hann window, zero padding to 4x."""
     n = x.size
     win = 0.5 - 0.5 * np.cos(2 * np.pi * (np.arange(n) + 0.5) / n)
     xw = (x - x.mean()) * win
     nfft = 1 << int(math.ceil(math.log2(4 * n)))
-    spec = np.abs(np.fft.rfft(xw, nfft))
-    f = np.fft.rfftfreq(nfft, 1.0 / fs)
+    return xw, win, np.fft.rfftfreq(nfft, 1.0 / fs), np.abs(np.fft.rfft(xw, nfft))
+
+
+def _spectrum_peak(x: np.ndarray, fs: float, lo: float, hi: float,
+                   spectrum=None) -> tuple[float, float, float]:
+    """(frequency Hz, amplitude of the increments, peak-to-median dB) of the strongest line;
+    ``spectrum``: :func:`_padded_spectrum` of ``x``, when the caller has it already."""
+    n = x.size
+    xw, win, f, spec = _padded_spectrum(x, fs) if spectrum is None else spectrum
     band = (f >= lo) & (f <= hi)
     if not band.any():
         raise InputError(f"no frequencies between {lo:g} and {hi:g} Hz at fs {fs:g} Hz")
@@ -165,11 +173,8 @@ def detect_vibration_lines(counts, fs: float, dither_hz: float,
     lo, hi = VIBRATION_MIN_HZ, VIBRATION_MAX_FRACTION * float(dither_hz)
     if inc.size < 64 or not hi > lo:
         return []
-    n = inc.size
-    win = 0.5 - 0.5 * np.cos(2 * np.pi * (np.arange(n) + 0.5) / n)
-    nfft = 1 << int(math.ceil(math.log2(4 * n)))
-    spec = np.abs(np.fft.rfft((inc - inc.mean()) * win, nfft))
-    f = np.fft.rfftfreq(nfft, 1.0 / fs)
+    spectrum = _padded_spectrum(inc, fs)  # once: the search below and each line's refinement
+    f, spec = spectrum[2], spectrum[3]
     idx = np.flatnonzero((f >= lo) & (f <= hi))
     if idx.size < 8:
         return []
@@ -188,7 +193,7 @@ def detect_vibration_lines(counts, fs: float, dither_hz: float,
                 and all(abs(fi - g) > 5.0 for g in found):
             found.append(float(fi))
     # each refined to a small fraction of a bin (the golden-section search of detect_dither)
-    return [_spectrum_peak(inc, fs, g - 0.5, g + 0.5)[0] for g in found]
+    return [_spectrum_peak(inc, fs, g - 0.5, g + 0.5, spectrum)[0] for g in found]
 
 
 def check_fs(fs: float, dither_hz: float) -> list[str]:

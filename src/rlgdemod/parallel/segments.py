@@ -281,11 +281,6 @@ class ParallelRun:
     notes: list = field(default_factory=list)
 
 
-def _run_candidates(run, candidates: list) -> list:
-    """A part of kalman-iq tuning's candidates, on a worker (:func:`_candidates_on`)."""
-    return [run(c) for c in candidates]
-
-
 def _candidates_on(client):
     """kalman-iq tuning's candidates spread over ``client``'s workers, one part a worker thread,
     in order: the workers are idle while the client configures, and the configuration is the
@@ -294,7 +289,8 @@ def _candidates_on(client):
 
     def mapper(run, candidates):
         size = -(-len(candidates) // parts)
-        futures = [client.submit(_run_candidates, run, candidates[i:i + size], pure=False)
+        futures = [client.submit(kalman_iq_tuning.run_here, run, candidates[i:i + size],
+                                 pure=False)
                    for i in range(0, len(candidates), size)]
         return [r for f in futures for r in f.result()]
 
