@@ -12,7 +12,9 @@ under ``valgrind --tool=callgrind --toggle-collect=rlgd_*_process``: the instruc
 function and everything it calls, divided by the samples: the method's own block function
 (rlgd_*_process) and, in the "guarded" columns, the read-error guard's block function in front of
 it (rlgd_guard_*_process, what rlgdemod runs and bench_pipeline.py times), the guard's bytes from
-the same Python object. ``--breakdown`` prints, for each guarded run, the instructions per sample
+the same Python object. The row ``kalman-iq/modes`` is the guarded core demodulate configures on a
+record with a vibration line (GUARDED_IQ_MODES: tuning models it as a mode of the body, one more
+tone that is angle), its own record, not the synthetic one. ``--breakdown`` prints, for each guarded run, the instructions per sample
 of each C function (inclusive: with its callees; callgrind_annotate), to see where they go.
 ``--lfilter`` also counts
 scipy.signal.lfilter on the 81 taps (Python under valgrind: minutes), collected in
@@ -33,6 +35,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+import numpy as np
 from bench_common import synthetic_record
 from bench_pipeline import guarded_iq_core
 
@@ -40,6 +43,10 @@ ROOT = Path(__file__).resolve().parent
 #: the last row: kalman-iq's core as demodulate runs it (estimator + yardstick FIR + guard), whose
 #: "alone" column is rlgd_iqpipe_process and "guarded" column rlgd_guard_iqpipe_process
 GUARDED_IQ = "kalman-iq/pipeline"
+#: the same, configured by demodulate on a record with a vibration line (noise_mild gyro, 30 pulses
+#: at 150 Hz on fast tracking, seed 20: bench/field_sweep.py's hardest tone cell), where tuning
+#: models the line as a mode of the body: the cost of a design with modes
+GUARDED_IQ_MODES = "kalman-iq/modes"
 KINDS = {"Demod": ("demod", "rlgd_demod_process"), "IQPipeline": ("iqpipe", "rlgd_iqpipe_process"),
          "Pipeline": ("pipeline", "rlgd_pipeline_process")}
 
@@ -86,6 +93,9 @@ def core_rows(labels, n: int, work: Path, exe: Path, breakdown: bool = False):
     counts[:n].tofile(zfile)
     pickoff[:n].tofile(pfile)
     for label in labels:
+        if label == GUARDED_IQ_MODES:
+            yield label, modes_row(n, work, exe, breakdown)
+            continue
         method, zero_lag, with_pickoff = cmp.parse_label(label.replace("/pipeline", ""))
         spec = reg.get(method)
         zl = spec.fir_combination_default if zero_lag is None else zero_lag
@@ -114,6 +124,45 @@ def core_rows(labels, n: int, work: Path, exe: Path, breakdown: bool = False):
         yield label, per
 
 
+def vibration_core(n: int, prec: str):
+    """GUARDED_IQ_MODES's record (``n`` samples) and the guarded kalman-iq core demodulate
+    configures on it (reset), whose design has a mode of the body."""
+    import rlgdemod
+    from field_sweep import GYROS, _tone
+    from rlgdemod.sim import simulate
+
+    rec = simulate("static", seconds=n / 4000.0 + 1.0, seed=20, **GYROS["noise_mild"],
+                   **_tone(150.0, 30.0))
+    d = rlgdemod.Demodulator(fs=rec.fs, precision=prec)
+    d.process(rec.counts[:20000])
+    core = d._channels[0].core  # the configured method object (its IQPipeline in ._p)
+    if not core.design.body_tones_hz:
+        raise RuntimeError("tuning modelled no vibration mode on the vibration record")
+    core.reset()
+    return rec.counts[:n], core
+
+
+def modes_row(n: int, work: Path, exe: Path, breakdown: bool) -> dict:
+    from rlgdemod.core.binding import library
+
+    per = {}
+    for prec in ("double", "float"):
+        counts, core = vibration_core(n, prec)
+        zfile, sfile, gfile = work / "vib.bin", work / "state.bin", work / "guard.bin"
+        counts.astype(np.int64).tofile(zfile)
+        obj = core._p
+        sfile.write_bytes(obj._state.tobytes()[:obj.state_bytes()])
+        cmd = [str(exe), library(prec)._name, "iqpipe", str(sfile), str(zfile), "-"]
+        per[prec] = callgrind(cmd, "rlgd_iqpipe_process", work) / n
+        g = obj.guard
+        gfile.write_bytes(g._state.tobytes()[:g.state_bytes()])
+        if breakdown:
+            print(f"  {GUARDED_IQ_MODES}, {prec}, guarded: instructions per sample, inclusive")
+        per["guarded " + prec] = callgrind(cmd + [str(gfile)], "rlgd_guard_iqpipe_process", work,
+                                           n if breakdown else 0) / n
+    return per
+
+
 LFILTER_SCRIPT = """
 import numpy as np, scipy.signal as sig
 from rlgdemod.design.filters import design_filters
@@ -133,7 +182,8 @@ def main() -> None:
     from rlgdemod.metrics import comparison as cmp
 
     labels = (a.methods.split(",") if a.methods else
-              list(cmp.DEFAULT_ROWS) + ["lms/pickoff", "rls/pickoff", "kalman/pickoff", GUARDED_IQ])
+              list(cmp.DEFAULT_ROWS) + ["lms/pickoff", "rls/pickoff", "kalman/pickoff", GUARDED_IQ,
+                                         GUARDED_IQ_MODES])
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
         exe = driver(work)

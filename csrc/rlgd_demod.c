@@ -296,7 +296,7 @@ RLGD_INLINE void demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
         if (with_gains) gains_of(p, RLGD_METHOD_NOTCH, &out->g1, &out->g2);
         break;
     case RLGD_METHOD_KALMAN_IQ:
-        zl = rlgd_iqkf_step(&p->part.iqkf, dz);
+        zl = rlgd_iqkf_step_dither(&p->part.iqkf, dz, &d); /* d: its dither estimate */
         if (with_gains) gains_of(p, RLGD_METHOD_KALMAN_IQ, &out->g1, &out->g2);
         break;
     default: break;
@@ -316,7 +316,7 @@ RLGD_INLINE void demod_step(rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
         }
         out->stripped = -d;
     } else if (m == RLGD_METHOD_KALMAN_IQ) {
-        out->stripped = -rlgd_iqkf_dither(&p->part.iqkf);
+        out->stripped = -d;
     } else {
         out->stripped = zl;
     }

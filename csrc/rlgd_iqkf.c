@@ -455,11 +455,23 @@ static void track(rlgd_iqkf *kf)
     set_rotations(kf, w);
 }
 
+/* RLGD_SPECIALISE: always inlined, so that its sizes are the caller's constants (the size
+ * heuristics would otherwise keep one generic copy, a call with loops, for many callers).
+ * RLGD_UNLIKELY: the rare branch (without it the compiler may take the calls there for frequent
+ * and keep the state in memory around them: no register survives a call). */
+#if defined(__GNUC__) || defined(__clang__)
+#define RLGD_SPECIALISE static inline __attribute__((always_inline))
+#define RLGD_UNLIKELY(c) __builtin_expect(!!(c), 0)
+#else
+#define RLGD_SPECIALISE static inline
+#define RLGD_UNLIKELY(c) (c)
+#endif
+
 /* The prediction x <- F x after re-origining the angle to the new count (dz), and the innovation
  * it leaves, e = Z(k) - Z(k) - H x = -H x. One function for the per-sample step and the block form
  * (the same operations in the same order: the same bits); the block form calls it with constant
  * nb and nt, so that the compiler unrolls it and keeps the state in registers. */
-static inline rlgd_real predict(rlgd_real *x, const rlgd_real (*rot)[2], int nb, int nt,
+RLGD_SPECIALISE rlgd_real predict(rlgd_real *x, const rlgd_real (*rot)[2], int nb, int nt,
                                 rlgd_real dz)
 {
     rlgd_real c, s, a, b, e;
@@ -506,7 +518,7 @@ static inline rlgd_real predict(rlgd_real *x, const rlgd_real (*rot)[2], int nb,
 /* The fixed-gain update with the measurement Z(k) - Z(k) = 0, four states at a time (the gains
  * past n are 0 and the states past n never read, so the padding changes nothing): the compiler
  * vectorises a loop whose length it can split into fours. */
-static inline void update(rlgd_real *x, const rlgd_real *K, int n_padded, rlgd_real e)
+RLGD_SPECIALISE void update(rlgd_real *x, const rlgd_real *K, int n_padded, rlgd_real e)
 {
     int i;
     for (i = 0; i < n_padded; i += 4) {
@@ -529,7 +541,7 @@ static inline void update(rlgd_real *x, const rlgd_real *K, int n_padded, rlgd_r
 
 /* The dither estimate of state x: the phasor's in-phase part plus the first nt tones'
  * (rlgd_iqkf_dither; nt: the tones that are dither, num_tones - num_body_tones). */
-static inline rlgd_real dither_of(const rlgd_real *x, int nb, int nt)
+RLGD_SPECIALISE rlgd_real dither_of(const rlgd_real *x, int nb, int nt)
 {
     rlgd_real d = x[nb];
     int h;
@@ -539,7 +551,7 @@ static inline rlgd_real dither_of(const rlgd_real *x, int nb, int nt)
 
 /* The zero-lag output of state x: the angle, plus the body tones' in-phase parts (the tones from
  * nd, the dither's, to nt). */
-static inline rlgd_real angle_of(const rlgd_real *x, int nb, int nd, int nt)
+RLGD_SPECIALISE rlgd_real angle_of(const rlgd_real *x, int nb, int nd, int nt)
 {
     rlgd_real a = x[0];
     int h;
@@ -562,11 +574,45 @@ static void recover(rlgd_iqkf *kf)
     kf->recoveries = m + 1;
 }
 
-/* rlgd_iqkf_step's body, inlined into rlgd_iqpipe_step too (no call per sample there). */
+/* The shapes of design rlgdemod makes, each (NT tones, the last NBT of them the body's) with a
+ * jerk body: DO(NT, NBT) for every one, for the code that runs each with constant sizes
+ * (unrolled, in registers). The tones: the dither's odd harmonics below fs/2 (2 at 343 Hz and
+ * 4 kHz, 1 at 560 Hz), a coupled gyro's dither, and up to 2 vibration modes (the body's) after
+ * them. Each shape is a copy of the step: any other runs the same code on run-time sizes, the
+ * same numbers, slower. Firmware that runs one design may list only its shape (e.g.
+ * -DRLGD_IQ_SHAPES(DO)=DO(2,0), the 343 Hz default), for less code (docs/firmware.md). SHAPE
+ * numbers them, shape_of gives a filter's (-1: not listed). */
+#ifndef RLGD_IQ_SHAPES
+#define RLGD_IQ_SHAPES(DO)                                                                         \
+    DO(0, 0) DO(1, 0) DO(2, 0) DO(3, 0) DO(4, 0) DO(2, 1) DO(3, 1) DO(4, 1) DO(3, 2) DO(4, 2)
+#endif
+#define SHAPE(NT, NBT) (8 * (NT) + (NBT)) /* one to one: NBT <= NT <= 4 < 8 */
+
+static inline int shape_of(const rlgd_iqkf *kf)
+{
+    const int nt = kf->config.num_tones;
+    return kf->config.body_order == 4 && nt <= 4 ? SHAPE(nt, kf->config.num_body_tones) : -1;
+}
+
+/* The dither estimate of the filter's state (rlgd_iqkf_dither), with constant sizes. */
+static inline rlgd_real dither_now(const rlgd_iqkf *kf)
+{
+    const int nb = kf->config.body_order, nt = kf->config.num_tones;
+    switch (shape_of(kf)) {
+#define RLGD_IQ_DITHER(NT, NBT)                                                                    \
+    case SHAPE(NT, NBT): return dither_of(kf->x, 4, (NT) - (NBT));
+        RLGD_IQ_SHAPES(RLGD_IQ_DITHER)
+#undef RLGD_IQ_DITHER
+    default: return dither_of(kf->x, nb, nt - kf->config.num_body_tones);
+    }
+}
+
+/* rlgd_iqkf_step's body, inlined into rlgd_iqpipe_step too (no call per sample there); the
+ * dither estimate after the step in *dither (rlgd_iqkf_dither's, without its second pass). */
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((always_inline))
 #endif
-static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
+static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither)
 {
     rlgd_real *x = kf->x;
     const rlgd_real *K = kf->gain;
@@ -574,16 +620,15 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
     const rlgd_real(*rot)[2] = (const rlgd_real(*)[2])kf->rot;
     const int nt = kf->config.num_tones;
     const int nd = nt - kf->config.num_body_tones; /* the tones that are dither */
-    rlgd_real e, d, provisional = 0; /* a provisional output's correction */
+    const int shape = shape_of(kf);
+    rlgd_real e, d, zl, provisional = 0; /* a provisional output's correction */
     int i;
 
     /* the designs rlgdemod makes (a jerk body, 0 to 4 tones) with constant sizes: unrolled */
-    switch (nb == 4 ? nt : -1) {
-    case 0: e = predict(x, rot, 4, 0, dz); break;
-    case 1: e = predict(x, rot, 4, 1, dz); break;
-    case 2: e = predict(x, rot, 4, 2, dz); break;
-    case 3: e = predict(x, rot, 4, 3, dz); break;
-    case 4: e = predict(x, rot, 4, 4, dz); break;
+    switch (shape) {
+#define RLGD_IQ_PREDICT(NT, NBT) case SHAPE(NT, NBT): e = predict(x, rot, 4, NT, dz); break;
+        RLGD_IQ_SHAPES(RLGD_IQ_PREDICT)
+#undef RLGD_IQ_PREDICT
     default: e = predict(x, rot, nb, nt, dz); break;
     }
     if (kf->agile_on) {
@@ -646,6 +691,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
                 kf->prev_ok = 0;
                 ++kf->agile_aborts;
                 kf->arm_in = kf->agile_holdoff << (kf->agile_aborts < 6 ? kf->agile_aborts : 6);
+                *dither = dither_now(kf);
                 return angle_of(x, nb, nd, nt);
             }
             if (kf->agile_triggers > kf->agile_max_triggers) { /* real motion: count afresh */
@@ -672,6 +718,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
             kf->prev_agile = 1;
             kf->prev_ok = !end; /* the episode's last sample is not re-done from the quiet one's */
             /* the tracker waits while agile: p' is not the dither's alone then */
+            *dither = dither_now(kf);
             return angle_of(x, nb, nd, nt);
         }
         kf->e_prev = e;
@@ -681,42 +728,50 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
         /* beyond the provisional threshold, no trigger: the output a trigger would have given */
         if (armed && kf->prov2 > 0 && e * e > kf->prov2 * sv) provisional = kf->prov_gain * e;
     }
-    switch (nb == 4 ? nt : -1) {
-    case 0: update(x, K, 8, e); d = dither_of(x, 4, 0); break;
-    case 1: update(x, K, UPDATE_12, e); d = dither_of(x, 4, 1); break;
-    case 2: update(x, K, UPDATE_12, e); d = dither_of(x, 4, 2); break;
-    case 3: update(x, K, 16, e); d = dither_of(x, 4, 3); break;
-    case 4: update(x, K, 16, e); d = dither_of(x, 4, 4); break;
-    default: update(x, K, kf->n_padded, e); d = dither_of(x, nb, nt); break;
+    /* the update, the dither estimate and the output, with constant sizes for the designs
+     * rlgdemod makes (a jerk body, 0 to 4 tones, the last NBT of them the body's) */
+    switch (shape) {
+#define RLGD_IQ_UPDATE(NT, NBT)                                                                    \
+    case SHAPE(NT, NBT):                                                                           \
+        update(x, K, (NT) == 0 ? 8 : (NT) <= 2 ? UPDATE_12 : 16, e);                                \
+        d = dither_of(x, 4, (NT) - (NBT));                                                         \
+        zl = angle_of(x, 4, (NT) - (NBT), NT);                                                     \
+        break;
+        RLGD_IQ_SHAPES(RLGD_IQ_UPDATE)
+#undef RLGD_IQ_UPDATE
+    default:
+        update(x, K, kf->n_padded, e);
+        d = dither_of(x, nb, nd);
+        zl = angle_of(x, nb, nd, nt);
+        break;
     }
-    if (nd < nt) d = dither_of(x, nb, nd); /* body tones: angle, not dither */
     if (blown_up(x, d)) {
         recover(kf);
+        *dither = dither_now(kf);
         return 0;
     }
+    *dither = d;
 
     if (kf->track_gain > 0 && ++kf->count >= kf->config.track_block) {
         kf->count = 0;
-        track(kf);
+        track(kf); /* moves omega and p' only: d and zl stand */
     }
-    return (nd < nt ? angle_of(x, nb, nd, nt) : x[0]) + provisional;
+    return zl + provisional;
 }
 
-RLGD_X86_CLONES rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz) { return iqkf_step(kf, dz); }
-
-rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf)
+/* iqkf_step's one copy outside rlgd_iqpipe_step (which inlines its own). */
+RLGD_X86_CLONES rlgd_real rlgd_iqkf_step_dither(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither)
 {
-    const int nb = kf->config.body_order, nt = kf->config.num_tones;
-    if (kf->config.num_body_tones > 0) return dither_of(kf->x, nb, nt - kf->config.num_body_tones);
-    switch (nb == 4 ? nt : -1) { /* constant sizes for the designs rlgdemod makes: unrolled */
-    case 0: return dither_of(kf->x, 4, 0);
-    case 1: return dither_of(kf->x, 4, 1);
-    case 2: return dither_of(kf->x, 4, 2);
-    case 3: return dither_of(kf->x, 4, 3);
-    case 4: return dither_of(kf->x, 4, 4);
-    default: return dither_of(kf->x, nb, nt);
-    }
+    return iqkf_step(kf, dz, dither);
 }
+
+rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz)
+{
+    rlgd_real d;
+    return rlgd_iqkf_step_dither(kf, dz, &d);
+}
+
+rlgd_real rlgd_iqkf_dither(const rlgd_iqkf *kf) { return dither_now(kf); }
 
 /* rlgd_iqkf_process_counts for body order nb and nt tones, with the state, gains and rotations
  * in local copies (in registers when nb and nt are constants), written back at the end and around
@@ -773,15 +828,6 @@ static inline void run_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
     *started = st;
 }
 
-/* RLGD_UNLIKELY: the rare branch (without it the compiler may take the calls there for frequent
- * and keep the state in memory around them: no register survives a call). */
-#if defined(__GNUC__) || defined(__clang__)
-#define RLGD_SPECIALISE static inline __attribute__((always_inline))
-#define RLGD_UNLIKELY(c) __builtin_expect(!!(c), 0)
-#else
-#define RLGD_SPECIALISE static inline
-#define RLGD_UNLIKELY(c) (c)
-#endif
 
 /* The largest finite rlgd_real: |v| <= it is isfinite(v). */
 #ifdef RLGD_USE_FLOAT
@@ -798,15 +844,16 @@ static inline void rotate(rlgd_real *u, rlgd_real *v, rlgd_real c, rlgd_real s)
     *v = s * a + c * b;
 }
 
-/* run_counts for body order 4 and NT = 0 .. 4 tones with every state in a variable of its own,
+/* run_counts for body order 4 and NT = 0 .. 4 tones, the last NBT of them the body's (vibration
+ * modes: in the output, not in the dither), with every state in a variable of its own,
  * so that the state stays in registers from sample to sample (an array of them goes through memory
  * whatever the compiler's unrolling, and a 16-byte store read back as two 8-byte halves stalls):
- * predict(), update() and dither_of() written out, the same operations in the same order (the C
+ * predict(), update(), dither_of() and angle_of() written out, the same operations in the same order (the C
  * test checks the bits against rlgd_iqkf_step). Tone h's variables are indexed by constants only
  * (TONES below), which the compiler turns into registers too. */
 RLGD_SPECIALISE void run_jerk(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlgd_count *last,
                               int *started, double *zero_lag, double *stripped, double *phasor,
-                              const int NT)
+                              const int NT, const int NBT)
 {
     const int track_on = kf->track_gain > 0, block = kf->config.track_block;
     const rlgd_real *K = kf->gain;
@@ -830,7 +877,8 @@ RLGD_SPECIALISE void run_jerk(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
                      kf->x[5] = pQ; kf->x[6] = dI; kf->x[7] = dQ; TONES(STORE_TONE); } while (0)
 #define PREDICT_TONE(h) (rotate(&tI[h], &tQ[h], c[h], s[h]), e -= tI[h])
 #define UPDATE_TONE(h) (tI[h] += kI[h] * e, tQ[h] += kQ[h] * e)
-#define DITHER_TONE(h) (d += tI[h])
+#define DITHER_TONE(h) ((h) < NT - NBT ? (void)(d += tI[h]) : (void)0)
+#define BODY_TONE(h) ((h) >= NT - NBT ? (void)(zl += tI[h]) : (void)0)
     TONES(GAIN);
     LOAD();
     for (k = 0; k < n; ++k) {
@@ -862,10 +910,11 @@ RLGD_SPECIALISE void run_jerk(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
         dI += k6 * e;
         dQ += k7 * e;
         TONES(UPDATE_TONE);
-        /* dither_of() */
+        /* dither_of() and angle_of() (the last NBT tones the body's) */
         d = pI;
         TONES(DITHER_TONE);
         zl = x0;
+        TONES(BODY_TONE);
         /* blown_up() and the tracker's turn, in one branch (& not &&: comparisons, no jumps) */
         sane = (RLGD_FABS(x0) <= (rlgd_real)RLGD_DITHER_LIMIT) &
                (RLGD_FABS(d) <= (rlgd_real)RLGD_DITHER_LIMIT) & (RLGD_FABS(x1) <= RLGD_REAL_LARGEST);
@@ -898,6 +947,7 @@ RLGD_SPECIALISE void run_jerk(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
 #undef PREDICT_TONE
 #undef UPDATE_TONE
 #undef DITHER_TONE
+#undef BODY_TONE
     kf->count = count;
     *last = prev;
     *started = st;
@@ -913,11 +963,12 @@ void rlgd_iqkf_process_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
         for (k = 0; k < n; ++k) {
             const double origin = (double)z[k];
             const rlgd_real dz = *started ? (rlgd_real)rlgd_count_diff(z[k], *last) : 0;
-            const rlgd_real zl = rlgd_iqkf_step(kf, dz);
+            rlgd_real d;
+            const rlgd_real zl = rlgd_iqkf_step_dither(kf, dz, &d);
             *last = z[k];
             *started = 1;
             if (zero_lag) zero_lag[k] = origin + (double)zl;
-            if (stripped) stripped[k] = origin - (double)rlgd_iqkf_dither(kf);
+            if (stripped) stripped[k] = origin - (double)d;
             if (phasor) {
                 phasor[2 * k] = (double)kf->x[nb];
                 phasor[2 * k + 1] = (double)kf->x[nb + 1];
@@ -927,16 +978,15 @@ void rlgd_iqkf_process_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
     }
     /* the configurations rlgdemod designs (a jerk body; the 3rd and 5th harmonics, other gyros'
      * dither) specialised; any other with the same code on run-time sizes */
-#define RLGD_IQ_RUN(NT) run_jerk(kf, z, n, last, started, zero_lag, stripped, phasor, NT)
-    if (kf->config.num_body_tones > 0) /* body tones: the run-time sizes' code */
-        run_counts(kf, z, n, last, started, zero_lag, stripped, phasor, nb, nt);
-    else if (nb == 4 && nt == 0) RLGD_IQ_RUN(0);
-    else if (nb == 4 && nt == 1) RLGD_IQ_RUN(1);
-    else if (nb == 4 && nt == 2) RLGD_IQ_RUN(2);
-    else if (nb == 4 && nt == 3) RLGD_IQ_RUN(3);
-    else if (nb == 4 && nt == 4) RLGD_IQ_RUN(4);
-    else run_counts(kf, z, n, last, started, zero_lag, stripped, phasor, nb, nt);
+    switch (shape_of(kf)) {
+#define RLGD_IQ_RUN(NT, NBT)                                                                       \
+    case SHAPE(NT, NBT):                                                                           \
+        run_jerk(kf, z, n, last, started, zero_lag, stripped, phasor, NT, NBT);                    \
+        break;
+        RLGD_IQ_SHAPES(RLGD_IQ_RUN)
 #undef RLGD_IQ_RUN
+    default: run_counts(kf, z, n, last, started, zero_lag, stripped, phasor, nb, nt); break;
+    }
 }
 
 /* H F x for nb body states and nt tones (rlgd_iqkf_predict_dz), inlined with constant sizes. */
@@ -1039,7 +1089,8 @@ RLGD_X86_CLONES void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_
 {
     const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;
     const rlgd_real low = rlgd_fir_step(&p->fir, z); /* L(k) - Z(k-D) */
-    const rlgd_real zl = iqkf_step(&p->kf, dz);
+    rlgd_real d;
+    const rlgd_real zl = iqkf_step(&p->kf, dz, &d);
     const int nb = p->kf.config.body_order;
     rlgd_recovery_log_step(&p->recovery_log, p->kf.recoveries);
     p->last = z;
@@ -1047,7 +1098,7 @@ RLGD_X86_CLONES void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_
     out->origin = z;
     out->zero_lag = zl;
     out->fir = rlgd_fir_centre_minus_newest(&p->fir) + low;
-    out->stripped = -rlgd_iqkf_dither(&p->kf);
+    out->stripped = -d;
     out->pI = p->kf.x[nb];
     out->pQ = p->kf.x[nb + 1];
     out->omega = p->kf.omega;

@@ -220,6 +220,10 @@ rlgd_status rlgd_iqkf_set_agility_dither(rlgd_iqkf *kf, const double *q_episode,
  * newest count; the frequency the configuration's), 0 returned and one recovery counted. */
 rlgd_real rlgd_iqkf_step(rlgd_iqkf *kf, rlgd_real dz);
 
+/* rlgd_iqkf_step, and the dither estimate after it (rlgd_iqkf_dither's value) in *dither, from
+ * the same pass: for a caller that needs both each sample. */
+rlgd_real rlgd_iqkf_step_dither(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither);
+
 /* Block form, a loop of rlgd_iqkf_step: dz (n) in, theta(k) - Z(k) (n) out, pulses. */
 void rlgd_iqkf_process(rlgd_iqkf *kf, const double *dz, int64_t n, double *theta_rel);
 

@@ -144,20 +144,22 @@ static void test_agility(const double *h)
 }
 
 /* rlgd_iqkf_process_counts = a loop of rlgd_iqkf_step, bit for bit, for every body order and
- * 0 to 5 tones (the specialised configurations and the run-time ones), through the tracker's
- * updates, a recovery (a count 2^40 out) and any split into blocks. */
+ * 0 to 5 tones, the last 0 to 2 of them the body's (the specialised configurations and the
+ * run-time ones), through the tracker's updates, a recovery (a count 2^40 out) and any split
+ * into blocks. */
 static void test_process_counts(void)
 {
     static rlgd_iqkf a, b;
     static double zb[NSAMP], sb[NSAMP], pb[2 * NSAMP];
     const double pi = 3.14159265358979323846;
-    int nb, nt, i, h, tracked = 0, configs = 0;
+    int nb, nt, nbt, i, h, tracked = 0, configs = 0;
     for (i = 0; i < NSAMP; ++i)
         z[i] = (rlgd_count)floor(300.0 * sin(2 * pi * 344.5 * i / 4000.0) +
                                  20.0 * sin(2 * pi * 1033.5 * i / 4000.0) + 0.3 * i + 0.5);
     z[9000] += (rlgd_count)1 << 40;
     for (nb = 2; nb <= 4; ++nb) {
-        for (nt = 0; nt <= 5 && nt <= RLGD_IQ_MAX_TONES; ++nt) {
+        for (nt = 0; nt <= 5 && nt <= RLGD_IQ_MAX_TONES; ++nt)
+        for (nbt = 0; nbt <= 2 && nbt <= nt; ++nbt) {
             rlgd_iqkf_config cfg = rlgd_test_iq_config();
             double gain[RLGD_IQ_MAX_STATES];
             rlgd_count last = 0;
@@ -170,6 +172,11 @@ static void test_process_counts(void)
             if (nt > 1) { /* a tone of fixed frequency */
                 cfg.tone_mult[1] = 0;
                 cfg.tone_omega[1] = 2 * pi * 1033.0 / 4000.0;
+            }
+            cfg.num_body_tones = nbt;
+            for (h = nt - nbt; h < nt; ++h) { /* body tones: fixed, below the dither */
+                cfg.tone_mult[h] = 0;
+                cfg.tone_omega[h] = 2 * pi * (90.0 + 40.0 * h) / 4000.0;
             }
             for (i = 0; i < n; ++i) /* the 8-state design's, stretched: stable or not alike */
                 gain[i] = i < nb ? rlgd_test_iq_gain8()[i] : 0.5 * rlgd_test_iq_gain8()[4 + i % 4];

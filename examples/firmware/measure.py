@@ -126,17 +126,17 @@ def worst_stack(graph, frames, root: str, exclude: frozenset = frozenset(),
 
 #: What each method's per-sample path does not use, so that the per-method figures count only its
 #: own code (the image holds every method: rlgd_demod_step switches between them).
-_PART_STEPS = {"kalman-iq": "rlgd_iqkf_step", "kalman": "rlgd_kalman_step",
+_PART_STEPS = {"kalman-iq": "rlgd_iqkf_step_dither", "kalman": "rlgd_kalman_step",
                "lms": "rlgd_lms_step", "rls": "rlgd_rls_step", "notch": "rlgd_notch_step",
                "integer-period": "rlgd_moving_average_step", "fir": None}
-_USES = {"kalman-iq": {"rlgd_iqkf_step", "rlgd_iqkf_dither"},
+_USES = {"kalman-iq": {"rlgd_iqkf_step", "rlgd_iqkf_step_dither", "rlgd_iqkf_dither"},
          "kalman": {"rlgd_kalman_step", "rlgd_bandpass_step_increment", "fir"},
          "lms": {"rlgd_lms_step", "rlgd_bandpass_step_increment", "fir"},
          "rls": {"rlgd_rls_step", "rlgd_bandpass_step_increment", "fir"},
          "notch": {"rlgd_notch_step", "fir"}, "integer-period": {"rlgd_moving_average_step"},
          "fir": {"fir"}}
-_ALL_PARTS = {"rlgd_iqkf_step", "rlgd_iqkf_dither", "rlgd_kalman_step", "rlgd_lms_step",
-              "rlgd_rls_step", "rlgd_notch_step", "rlgd_moving_average_step",
+_ALL_PARTS = {"rlgd_iqkf_step", "rlgd_iqkf_step_dither", "rlgd_iqkf_dither", "rlgd_kalman_step",
+              "rlgd_lms_step", "rlgd_rls_step", "rlgd_notch_step", "rlgd_moving_average_step",
               "rlgd_bandpass_step_increment", "rlgd_fir_step", "rlgd_fir_centre_minus_newest"}
 
 

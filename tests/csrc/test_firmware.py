@@ -138,7 +138,7 @@ def test_float_step_functions_call_no_double_routine(three_gyro_image):
     measure, elf, build, _ = three_gyro_image
     graph, _ = measure.call_graph(elf)
     reached = measure.reachable(graph, "sample_timer_isr")
-    assert {"rlgd_demod_step", "rlgd_iqkf_step", "rlgd_fir_step", "rlgd_unwrap_step",
+    assert {"rlgd_demod_step", "rlgd_iqkf_step_dither", "rlgd_fir_step", "rlgd_unwrap_step",
             "rlgd_kalman_step", "rlgd_notch_step", "sinf"} <= reached
     assert "<indirect>" not in reached
     assert sorted(f for f in reached if measure.DOUBLE_ROUTINE.match(f)) == []
