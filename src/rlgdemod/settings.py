@@ -19,11 +19,12 @@ C config (:class:`FilterSettings`, :class:`KalmanSettings`, :class:`KalmanIQSett
 :class:`IntegerPeriodSettings`, :class:`InputSettings`). :func:`rlgdemod.demodulate` and
 :class:`rlgdemod.Demodulator` take them with ``settings=`` or, as before, their fields as
 keywords. A field left at None is "not given": found or tuned from the data where the help says
-so, else the default. A list (one value per gyro) works in a field as in a keyword.
+so, else the default. A list (one value per gyro) works in a field as in a keyword (for
+``iq_vibration_hz``, whose value is a list, a list of lists: :func:`per_gyro`).
 
 This module is a bottom layer: it imports numpy and, of the package, :mod:`rlgdemod.errors` only.
 
-Why this module is long (about 670 lines): it is the registry, one thing by design. Every setting
+Why this module is long (about 740 lines): it is the registry, one thing by design. Every setting
 is written here once, with its check and its conversion to the C field, beside what is derived from
 it (flags, help, defaults, the docs tables); split, the one place where a setting is read whole
 would become several, which is what the registry exists to prevent.
@@ -147,6 +148,26 @@ def flag(name, v, gyro) -> bool:
     return bool(v)
 
 
+def lines_hz(name, v, gyro):
+    """A list of frequencies, each > 0 and finite, Hz (a number: a list of one; None or an empty
+    list: none). Where they may lie (below fs/2, clear of the dither's tones) the design checks,
+    knowing fs and the dither (rlgdemod.methods.registry)."""
+    if v is None:
+        return []
+    values = list(v) if isinstance(v, (list, tuple, np.ndarray)) and not isinstance(v, str) else [v]
+    out = []
+    for x in values:
+        try:
+            f = float(x)
+        except (TypeError, ValueError):
+            f = float("nan")
+        if isinstance(x, (bool, str)) or not (math.isfinite(f) and f > 0):
+            raise InputError(f"{_subject(name, gyro)} must be a list of frequencies in Hz, each "
+                             f"positive and finite, got {v!r}")
+        out.append(f)
+    return out
+
+
 def period(name, v, gyro):
     """None (fs / dither_hz), "measure", or 2 to 1024 samples (the core's capacity)."""
     if v is None or (isinstance(v, str) and v == "measure"):
@@ -181,6 +202,11 @@ def period_s_of(period_samples, fs, dither_hz) -> float:
 def seconds_of(samples, fs, dither_hz) -> float:
     """Samples -> seconds."""
     return float(samples) / fs
+
+
+def count_of(values, fs, dither_hz) -> int:
+    """A list -> how many it holds (the C config holds the count; the values are elsewhere)."""
+    return len(values or ())
 
 
 def rad_per_sample(hz, fs, dither_hz) -> float:
@@ -229,6 +255,9 @@ class Setting:
         Python's; ``--counter-bits`` is a reading option of its own).
     group : str
         The typed group it belongs to (its class name).
+    listed : bool
+        Its value is itself a list (one gyro's lines): a list of numbers is every gyro's, one value
+        per gyro is a list of lists (:func:`per_gyro`).
     """
 
     name: str
@@ -243,6 +272,7 @@ class Setting:
     check: Callable | None
     cli: bool
     group: str
+    listed: bool = False
 
     @property
     def flag(self) -> str:
@@ -260,12 +290,13 @@ class Setting:
 
 def _setting(default, unit: str, help: str, *, type: str = "float", c=(), to_c=(), check=None,
              default_text: str | None = None, methods: tuple | None = None, cli: bool = True,
-             from_data: bool = False):
+             from_data: bool = False, listed: bool = False):
     """A field of a settings group. ``from_data``: when not given it is found or tuned from the
-    record, so the group's field is None ("not given") while the registry keeps ``default``."""
+    record, so the group's field is None ("not given") while the registry keeps ``default``.
+    ``listed``: its value is a list (:attr:`Setting.listed`)."""
     meta = {"default": default, "unit": unit, "help": help, "type": type, "c": tuple(c),
             "to_c": dict(to_c), "check": check, "default_text": default_text, "methods": methods,
-            "cli": cli}
+            "cli": cli, "listed": listed}
     return field(default=None if from_data else default, metadata=meta)
 
 
@@ -370,6 +401,23 @@ class KalmanIQSettings:
         20.0, "Hz", "how far the tracker may move from the start frequency",
         c=("rlgd_iqkf_config.track_limit", "rlgd_demod_iqkf_settings.track_limit_hz"),
         to_c={"rlgd_iqkf_config.track_limit": rad_per_sample}, check=non_negative)
+    iq_vibration_hz: list | None = _setting(
+        (), "Hz", "vibration lines of the body modelled as modes (each a tone whose in-phase part "
+        "is angle, kept in the zero-lag output): a list, each in (0, fs/2) and 20 Hz clear of the "
+        "dither and its modelled harmonics (a line that is not is an error), per gyro a list of "
+        "lists (command line: a comma list, ';' between gyros, none for no lines); giving it, even "
+        "empty, turns tuning's search for lines off (tuning still picks the iq_q_* with these modes)",
+        type="list of float", listed=True,
+        c=("rlgd_iqkf_config.num_body_tones", "rlgd_demod_iqkf_settings.num_body_tones"),
+        to_c={"rlgd_iqkf_config.num_body_tones": count_of,
+              "rlgd_demod_iqkf_settings.num_body_tones": count_of},
+        check=lines_hz, from_data=True,
+        default_text="found in the data when tuning picks a vibration body and the record shows "
+        "lines (none otherwise, and untuned); the C fields hold their count, the lines are the "
+        "last tone_hz")
+    iq_q_vibration: float = _setting(
+        0.003, "pulses", "random-walk std of each vibration mode (iq_vibration_hz)",
+        check=positive)
     tune: bool = _setting(
         True, "", "pick iq_q_body, iq_q_envelope, iq_q_phasor on the record's first 4 s "
         "(1 or 0 on the command line); giving any of them turns it off", type="bool", check=flag,
@@ -514,7 +562,7 @@ def _build_registry() -> dict[str, Setting]:
             out[f.name] = Setting(name=f.name, type=m["type"], default=default, unit=m["unit"],
                                   methods=tuple(methods), c_fields=m["c"], help=m["help"],
                                   default_text=text, to_c=m["to_c"], check=m["check"],
-                                  cli=m["cli"], group=group.__name__)
+                                  cli=m["cli"], group=group.__name__, listed=m["listed"])
     return out
 
 
@@ -525,6 +573,24 @@ SETTINGS: dict[str, Setting] = _build_registry()
 def names(group: type) -> tuple:
     """The settings of a group, in order."""
     return tuple(f.name for f in _fields(group))
+
+
+def per_gyro(name: str, value) -> bool:
+    """Whether ``value`` of setting ``name`` gives each gyro its own (a list, one value per gyro):
+    any list, except for a :attr:`Setting.listed` setting, whose value is a list already: there
+    only a list of lists (or of lists and numbers) is per gyro.
+
+    >>> per_gyro("dither_hz", [343.0, 379.0]), per_gyro("iq_vibration_hz", [150.0])
+    (True, False)
+    >>> per_gyro("iq_vibration_hz", [[150.0], []])
+    True
+    """
+    if not isinstance(value, (list, tuple, np.ndarray)) or isinstance(value, str):
+        return False
+    s = SETTINGS.get(name)
+    if s is not None and s.listed:
+        return any(isinstance(v, (list, tuple, np.ndarray)) for v in value)
+    return True
 
 
 def defaults(group: type) -> dict:

@@ -10,8 +10,9 @@ from its first sample, gives the saved run's output bit for bit.
 
 The file holds, besides the format's name and version: ``method``, ``fs_hz``,
 ``fir_combination``, ``pickoff``, ``gyro_names`` and, per gyro, ``settings`` (every setting the
-method takes, with the value the run used), ``tuned`` (kalman-iq: its ``iq_q_*`` were chosen by
-tuning, so the read-error guard treats the design as tuned, as in the run) and ``found`` (what
+method takes, with the value the run used: for kalman-iq the vibration modes its design held,
+``iq_vibration_hz`` and ``iq_q_vibration``, too), ``tuned`` (kalman-iq: its ``iq_q_*`` were chosen
+by tuning, so the read-error guard treats the design as tuned, as in the run) and ``found`` (what
 configuration and tuning reported: the dither found, the tuning's candidates and choice; for the
 reader, not read back).
 
@@ -60,6 +61,11 @@ TUNED_KEYS = ("iq_q_body", "iq_q_envelope", "iq_q_phasor")
 # unwraps the counter itself, so its counter_bits is the reader's (kept in "found").
 _NOT_SAVED = ("counter_bits",)
 
+# Settings a run's settings may lack: an output written before kalman-iq's vibration modes were
+# settings (its modes, if any, were in iq_vibration_hz alone, at the one iq_q_vibration there was);
+# left out of the file, they take their defaults. (tune: saved as False for kalman-iq.)
+_MAY_LACK = ("tune", "iq_vibration_hz", "iq_q_vibration")
+
 
 def _plain(x):
     """Numbers as JSON keeps them (a float's repr round-trips exactly); numpy scalars as Python."""
@@ -105,7 +111,7 @@ class SavedSettings:
         names = [n for n in _settings.method_settings(method) if n not in _NOT_SAVED]
         gyros, tuned, found = [], [], []
         for i, s in enumerate(settings):
-            missing = [n for n in names if n not in s and n != "tune"]
+            missing = [n for n in names if n not in s and n not in _MAY_LACK]
             if missing:
                 raise InputError(f"gyro {i}: the run's settings lack {', '.join(missing)}")
             own = {n: _plain(s[n]) for n in names if n in s}

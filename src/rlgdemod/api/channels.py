@@ -29,7 +29,11 @@ NO_DITHER_YET = ("without dither_hz the dither frequency is found in the first c
 # settings, per gyro
 
 
-def is_per_gyro(value) -> bool:
+def is_per_gyro(value, name: str | None = None) -> bool:
+    """Whether ``value`` (of setting ``name``) gives each gyro its own: a list, but for a setting
+    whose value is a list itself (iq_vibration_hz) a list of lists (rlgdemod.settings.per_gyro)."""
+    if name is not None:
+        return _settings.per_gyro(name, value)
     return isinstance(value, (list, tuple, np.ndarray)) and not isinstance(value, str)
 
 
@@ -44,7 +48,7 @@ def split_per_gyro(settings: dict, n_gyros: int, method: str) -> list[dict]:
     for gyro in range(n_gyros):
         s = {**DEFAULT_FILTER_SETTINGS, **own, **_settings.defaults(_settings.InputSettings)}
         for key, value in settings.items():
-            if is_per_gyro(value):
+            if is_per_gyro(value, key):
                 if len(value) != n_gyros:
                     raise InputError(f"setting {key} has {len(value)} values for {n_gyros} gyros")
                 value = value[gyro]
@@ -160,7 +164,8 @@ class GyroChannel:
                                         settings={**self.design.settings, **own}, precision=precision,
                                         fir_combination=fir_combination, pickoff=pickoff,
                                         coupled_hz=tuple(coupled_hz), given=frozenset(given),
-                                        guard=bool(guard), tuned_before=bool(tuned_before))
+                                        guard=bool(guard), tuned_before=bool(tuned_before),
+                                        gyro=gyro)
         self.method = method
         self.built_from_data = method.needs_data(own, frozenset(given))
         self.core = None if self.built_from_data else self._build_core()

@@ -142,7 +142,7 @@ class Demodulator:
         # a setting given as None is not given: found in the data, tuned, or its default
         given = {k: v for k, v in {**objects, **keywords}.items() if v is not None}
         self._config = Configurator(self.fs, method, given)
-        lengths = {len(v) for v in given.values() if is_per_gyro(v)}
+        lengths = {len(v) for k, v in given.items() if is_per_gyro(v, k)}
         if len(lengths) > 1:
             raise InputError(f"per-gyro settings disagree on the number of gyros: {sorted(lengths)}")
         n_gyros = check_n_gyros(n_gyros)

@@ -31,17 +31,37 @@ __all__ = ["CommandParser", "add_setting_arguments", "add_input_arguments", "met
 SETTING_HELP = {s.name: cli_help(s) for s in SETTINGS.values() if s.cli}
 
 
-def _setting_value(text: str):
-    """'343' -> 343.0, '343,379,411' -> [343.0, 379.0, 411.0] (one value per gyro); 'measure'."""
-    if text.strip() == "measure":  # period_samples measured on the data
-        return "measure"
-    parts = [p.strip() for p in text.split(",")]
+def _numbers(text: str, what: str) -> list:
+    """'343,379' -> [343.0, 379.0] (a whole number as an int); an InputError saying ``what``."""
     vals = []
-    for p in parts:
+    for p in (p.strip() for p in text.split(",")):
         try:
             vals.append(int(p) if p.lstrip("-").isdigit() else float(p))
         except ValueError:
-            raise InputError(f"setting value {text!r} is not a number (or a comma list of numbers)")
+            raise InputError(f"{what} {text!r} is not a number (or a comma list of numbers)") from None
+    return vals
+
+
+def _setting_value(text: str, name: str | None = None):
+    """'343' -> 343.0, '343,379,411' -> [343.0, 379.0, 411.0] (one value per gyro); 'measure'.
+    A setting whose value is a list (``iq_vibration_hz``): '150' -> [150.0], '60,140' -> [60.0,
+    140.0] (every gyro's lines), '150;none;60,140' -> one list per gyro, 'none' -> [] (no lines).
+
+    >>> _setting_value("343,379"), _setting_value("150", "iq_vibration_hz")
+    ([343, 379], [150])
+    >>> _setting_value("150; none; 60,140.5", "iq_vibration_hz")
+    [[150], [], [60, 140.5]]
+    """
+    if text.strip() == "measure":  # period_samples measured on the data
+        return "measure"
+    if name is not None and SETTINGS[name].listed:
+        flag = SETTINGS[name].flag
+
+        def one(part: str) -> list:
+            return [] if part.strip().lower() in ("", "none") else _numbers(part, flag)
+        parts = text.split(";")
+        return one(parts[0]) if len(parts) == 1 else [one(p) for p in parts]
+    vals = _numbers(text, "setting value")
     return vals[0] if len(vals) == 1 else vals
 
 
@@ -228,5 +248,5 @@ def settings_from_args(args) -> dict:
     for name in SETTING_HELP:
         v = getattr(args, "setting_" + name, None)
         if v is not None:
-            out[name] = _setting_value(v)
+            out[name] = _setting_value(v, name)
     return out

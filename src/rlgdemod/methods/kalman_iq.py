@@ -224,6 +224,11 @@ class IQDesign:
         return c
 
 
+#: The vibration modes' settings, which :func:`design_iqkf` takes as ``vibration_hz`` and
+#: ``q_vibration`` (by either name).
+_MODE_SETTINGS = ("iq_vibration_hz", "iq_q_vibration")
+
+
 def _rot(w: float) -> np.ndarray:
     c, s = math.cos(w), math.sin(w)
     return np.array([[c, -s], [s, c]])
@@ -283,11 +288,13 @@ def _tones(fs: float, dither_hz: float, max_harmonic: int, coupled_hz,
     return mult, freqs, dropped, n_body
 
 
-def design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
-                q_vibration: float = 0.003, **settings) -> IQDesign:
+def design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=None,
+                q_vibration: float | None = None, **settings) -> IQDesign:
     """Design the estimator (cached: the same arguments give a copy of the same design).
 
-    See :func:`_design_iqkf` for the parameters.
+    See :func:`_design_iqkf` for the parameters. The vibration modes may also be given by their
+    settings' names, ``iq_vibration_hz`` and ``iq_q_vibration`` (as a demodulator's settings
+    hold them), instead of ``vibration_hz`` and ``q_vibration``.
 
     Examples
     --------
@@ -295,6 +302,13 @@ def design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
     >>> d.tones_hz, d.dropped[0].split(":")[0]
     ([2400.0], 'harmonic 5 (4000 Hz, seen at 0 Hz)')
     """
+    for name, value in (("iq_vibration_hz", vibration_hz), ("iq_q_vibration", q_vibration)):
+        if name in settings and value is not None:
+            raise InputError(f"{name} and {name[3:]} are one setting: give one of them")
+    vibration_hz = settings.pop("iq_vibration_hz", vibration_hz)
+    q_vibration = settings.pop("iq_q_vibration", q_vibration)
+    vibration_hz = () if vibration_hz is None else vibration_hz
+    q_vibration = DEFAULT_IQ["iq_q_vibration"] if q_vibration is None else q_vibration
     try:
         key = (float(fs), float(dither_hz), tuple(float(f) for f in coupled_hz),
                tuple(float(f) for f in vibration_hz), float(q_vibration),
@@ -319,7 +333,7 @@ def _design_cached(key) -> IQDesign:
 
 
 def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
-                 q_vibration: float = 0.003, **settings) -> IQDesign:
+                 q_vibration: float = DEFAULT_IQ["iq_q_vibration"], **settings) -> IQDesign:
     """Design the estimator: its model, steady-state gain and the C core's configuration.
 
     Parameters
@@ -335,15 +349,15 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
         a phasor rotating at its frequency with a random walk of ``q_vibration`` pulses per sample,
         whose in-phase part is angle (docs/zero_latency_estimator.md, section 5.3).
     q_vibration : float
-        The modes' random walk, pulses.
+        The modes' random walk, pulses (the setting ``iq_q_vibration``).
     **settings
-        Any of :data:`DEFAULT_IQ` (``tune`` is ignored here).
+        Any of :data:`DEFAULT_IQ` but the modes' (``tune`` is ignored here).
 
     Returns
     -------
     IQDesign
     """
-    unknown = sorted(set(settings) - set(DEFAULT_IQ))
+    unknown = sorted(set(settings) - set(DEFAULT_IQ) | set(settings) & set(_MODE_SETTINGS))
     if unknown:
         raise InputError(f"unknown setting(s) {', '.join(unknown)}; valid: {', '.join(DEFAULT_IQ)}")
     s = {**DEFAULT_IQ, **settings}

@@ -24,7 +24,7 @@ import numpy as np
 from rlgdemod.core import binding as _core
 from rlgdemod.errors import InputError
 from rlgdemod.design.autoconfig import detect_vibration_lines
-from rlgdemod.methods.kalman_iq import design_iqkf
+from rlgdemod.methods.kalman_iq import DEFAULT_IQ, design_iqkf
 from rlgdemod.threads import on_one_blas_thread
 
 #: Tuning runs each candidate with agility at this threshold, sigma: shocks (tens of sigma) still
@@ -91,20 +91,11 @@ TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e
 #: vibration bodies'.
 MODE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-5, 1e-4, 1e-3)
                         for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.006, 0.02), (0.02, 0.05)))
-MODE_Q = 0.003
-#: The tuned settings that are design keywords (vibration_hz, q_vibration), not user settings.
+#: The modes' random walk when the setting ``iq_q_vibration`` is not given.
+MODE_Q = DEFAULT_IQ["iq_q_vibration"]
+#: What tuning chooses for the modes when it takes them: settings of kalman-iq
+#: (rlgdemod.settings.KalmanIQSettings), in ``chosen`` beside the three ``iq_q_*``.
 MODE_KEYS = ("iq_vibration_hz", "iq_q_vibration")
-
-
-def split_modes(settings: dict) -> tuple[dict, dict]:
-    """``(the iq settings, design_iqkf's vibration keywords)`` of tuned settings that may hold
-    :data:`MODE_KEYS` (``iq_vibration_hz`` -> ``vibration_hz``, ...).
-
-    >>> split_modes({"iq_q_body": 1e-4, "iq_vibration_hz": [150.0], "iq_q_vibration": 0.003})
-    ({'iq_q_body': 0.0001}, {'vibration_hz': [150.0], 'q_vibration': 0.003})
-    """
-    iq = {k: v for k, v in settings.items() if k not in MODE_KEYS}
-    return iq, {k[len("iq_"):]: settings[k] for k in MODE_KEYS if k in settings}
 
 #: The smallest iq_q_body that follows the simulator's manoeuvres (turntable 200 deg/s^2, radar scan
 #: 400 deg/s^2 acceleration steps) at least as well as the paper's method, RMS and max: the untuned
@@ -248,10 +239,11 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
 
     When the pick is a vibration body and the first window shows vibration lines
     (:func:`rlgdemod.design.autoconfig.detect_vibration_lines`; ``mode_search``), the
-    :data:`MODE_CANDIDATES` run with a mode of the body at each line (``iq_vibration_hz``,
-    ``iq_q_vibration``: :func:`rlgdemod.methods.kalman_iq.design_iqkf`'s ``vibration_hz`` and
-    ``q_vibration``), and the one with the smallest ``nll`` is taken when it beats the pick by more
-    than ``NLL_MARGIN``.
+    :data:`MODE_CANDIDATES` run with a mode of the body at each line (the settings
+    ``iq_vibration_hz``, and ``iq_q_vibration`` of ``settings``, default :data:`MODE_Q`), and the
+    one with the smallest ``nll`` is taken when it beats the pick by more than ``NLL_MARGIN``.
+    Modes given in ``settings`` (``iq_vibration_hz``: the user knows the lines) are in every
+    candidate; ``mode_search`` is then off (the caller's policy, :mod:`rlgdemod.methods.registry`).
 
     Returns ``(best settings, [(candidate dict, score pulses, nll), ...])``.
     """
@@ -271,9 +263,9 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     keeps = [shock_free(z, fir_taps) for z in windows]
 
     def run(cand: dict) -> tuple[dict, float, float]:
-        """A candidate's (settings, FIR-aligned score, nll); vibration modes as design keywords."""
-        iq, modes = split_modes(cand)
-        des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **modes, **{**settings, **iq})
+        """A candidate's (settings, FIR-aligned score, nll); its vibration modes, or the ones
+        given (``settings``), by their settings' names."""
+        des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
         pipe = _core.IQPipeline(fir_taps, des, precision=precision,
                                 guard={"enabled": guard, "mark_steps": True},
                                 fs=fs, agile_sigma=TUNE_AGILE_SIGMA)
@@ -340,11 +332,12 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         # vibration lines in the window: modes of the body at their frequencies beside a stiff
         # body (docs/zero_latency_estimator.md, section 5.3), taken when the likelihood says so
         lines = detect_vibration_lines(windows[0], fs, dither_hz) if mode_search else []
+        q_vibration = settings.get("iq_q_vibration", MODE_Q)
         if lines:
             modal = _CANDIDATES_RUN_BY(run, [{"iq_q_body": qb, "iq_q_envelope": qe,
                                               "iq_q_phasor": qp,
                                               "iq_vibration_hz": [round(f, 4) for f in lines],
-                                              "iq_q_vibration": MODE_Q}
+                                              "iq_q_vibration": q_vibration}
                                              for qb, qe, qp in MODE_CANDIDATES])
             scores += modal
             best_modal = min(modal, key=lambda t: t[2])
@@ -355,7 +348,8 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
 
 def tune_for_stream(z: np.ndarray | None, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
                     coupled_hz=(), precision: str = "double", whole_record: bool = False,
-                    seconds: float = 4.0, guard: bool = True, gaps=None, **iq) -> dict:
+                    seconds: float = 4.0, guard: bool = True, gaps=None, mode_search: bool = True,
+                    **iq) -> dict:
     """The tuning policy of a demodulator: :func:`tune_iqkf` on a record's first chunk ``z``
     (unwrapped counts), with its guards; returns the report (``settings["tuning"]``), whose
     ``chosen`` holds the three ``iq_q_*`` (absent when the chunk is too short to tune on).
@@ -367,6 +361,7 @@ def tune_for_stream(z: np.ndarray | None, fs: float, dither_hz: float, fir_taps:
     defaults ``iq`` are used, and the report says so. ``guard`` and ``gaps`` (samples missing
     before each count, or None) are :func:`tune_iqkf`'s; the acceleration is scanned on the
     stretches between gaps (a gap's whole increment in one sample is no acceleration).
+    ``mode_search``: :func:`tune_iqkf`'s (off when the lines are given in ``iq``).
     """
     delay = (len(fir_taps) - 1) // 2
     need = int(round(1.0 * fs)) + delay
@@ -405,7 +400,7 @@ def tune_for_stream(z: np.ndarray | None, fs: float, dither_hz: float, fir_taps:
                     f"the first {seconds:g} s's {a0 * to_si:.3g}: tuned on the start")
     best, scores = tune_iqkf(z, fs, dither_hz, fir_taps, coupled_hz=coupled_hz,
                              precision=precision, seconds=seconds, starts=starts, guard=guard,
-                             gaps=gaps, **iq)
+                             gaps=gaps, mode_search=mode_search, **iq)
     best = dict(best)
     if not whole_record and a0 < MANOEUVRE_ACCEL and best["iq_q_body"] < Q_BODY_SAFE:
         note = (f"no motion in the tuning window (peak acceleration {a0 * to_si:.3g} pulses/s^2, "

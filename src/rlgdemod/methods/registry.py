@@ -127,6 +127,7 @@ class AxisContext:
     # kalman-iq: the iq_q_* given were chosen by tuning in an earlier run (a settings file): the
     # design is a tuned one, for the guard too
     tuned_before: bool = False
+    gyro: int = 0  # which gyro (messages name it)
 
 
 REGISTRY: dict[str, Method] = {}
@@ -337,6 +338,29 @@ register(replace(REGISTRY["kalman"], name="kalman-paper",
 IQ_TUNED_KEYS = ("iq_q_body", "iq_q_envelope", "iq_q_phasor")
 
 
+def _check_lines(lines: list, ctx: AxisContext) -> None:
+    """The user's vibration lines (iq_vibration_hz, already numbers > 0) against the sample rate:
+    each below fs/2 (a line above would be seen at its alias: give that instead)."""
+    for f in lines:
+        if not f < ctx.fs / 2:
+            raise InputError(f"setting iq_vibration_hz (gyro {ctx.gyro}): the line {f:g} Hz is not "
+                             f"below fs/2 = {ctx.fs / 2:g} Hz (each must be in (0, fs/2))")
+
+
+def _check_modes_kept(design, ctx: AxisContext) -> None:
+    """Each line the user gave is a mode of the design: one that the design had to leave out
+    (within MIN_TONE_SEPARATION_HZ of 0 Hz, of Nyquist, of the dither, a modelled harmonic, a
+    coupled gyro's dither or another line) is an error, not a silent drop."""
+    for note in design.dropped:
+        if note.startswith("vibration mode "):
+            others = design.tones_hz[:len(design.tones_hz) - len(design.body_tones_hz)]
+            tones = f"; its modelled tones at {', '.join(f'{f:g}' for f in others)} Hz" if others else ""
+            raise InputError(f"setting iq_vibration_hz (gyro {ctx.gyro}): the line "
+                             f"{note[len('vibration mode '):]} (the dither at "
+                             f"{design.dither_hz:g} Hz{tones}): a mode there cannot be told "
+                             f"apart from it; leave that line out")
+
+
 class _IQCore(_GuardedCore):
     """rlgd_iqpipe behind the registry's process signature and the read-error guard (predicting
     with the estimator's own state); ``report`` says what it chose (the tuning itself is
@@ -346,20 +370,25 @@ class _IQCore(_GuardedCore):
         s = ctx.settings
         iq = {k: s[k] for k in _settings.names(KalmanIQSettings) if k != "tune"}
         self.report: dict = {}
+        # the vibration lines given (even none): tuning does not look for lines, the user knows
+        lines_given = "iq_vibration_hz" in ctx.given
+        if lines_given:
+            _check_lines(iq["iq_vibration_hz"], ctx)
         if s["tune"] and not set(IQ_TUNED_KEYS) & set(ctx.given):
             self.report["tuning"] = kalman_iq_tuning.tune_for_stream(
                 ctx.first_chunk, ctx.fs, s["dither_hz"], ctx.design.fir_taps,
                 coupled_hz=ctx.coupled_hz, precision=ctx.precision,
                 whole_record=ctx.whole_record, guard=bool(ctx.guard),
-                gaps=ctx.first_chunk_gaps, **iq)
+                gaps=ctx.first_chunk_gaps, mode_search=not lines_given, **iq)
+            # the three iq_q_* and, when tuning took modes, iq_vibration_hz and iq_q_vibration
             iq.update(self.report["tuning"].get("chosen", {}))
         elif ctx.tuned_before:  # what an earlier run's tuning chose, given back (settings file)
             self.report["tuning"] = {"from_settings": True,
                                      "chosen": {k: iq[k] for k in IQ_TUNED_KEYS}}
-        # vibration modes tuning found (kalman_iq_tuning.MODE_KEYS): design keywords, not settings
-        iq, modes = kalman_iq_tuning.split_modes(iq)
         self.design = kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz,
-                                            **modes, **iq)
+                                            **iq)
+        if lines_given:
+            _check_modes_kept(self.design, ctx)
         guard = {"enabled": bool(ctx.guard)}  # off: it still bridges missing samples
         if "chosen" not in self.report.get("tuning", {}):  # the untuned design
             guard["k_sigma"] = _core.K_SIGMA_UNTUNED
@@ -371,6 +400,8 @@ class _IQCore(_GuardedCore):
         self._fs = ctx.fs
         self._agile = self.design.agility is not None
         self._guard_report()
+        # the modes the design holds (those tuning found, less any too close to another tone):
+        # what a settings file keeps, to give the same design back
         self.report.update({**iq, "iq_tones_hz": list(self.design.tones_hz),
                             "iq_vibration_hz": list(self.design.body_tones_hz),
                             "iq_dropped": list(self.design.dropped),
