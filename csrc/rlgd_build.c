@@ -49,6 +49,7 @@ static const rlgd_layout_entry layout[] = {
     FIELD(rlgd_demod_moving_average_settings, period_s),
     STRUCT(rlgd_demod_iqkf_settings),
     FIELD(rlgd_demod_iqkf_settings, body_order), FIELD(rlgd_demod_iqkf_settings, num_tones),
+    FIELD(rlgd_demod_iqkf_settings, num_body_tones),
     FIELD(rlgd_demod_iqkf_settings, tone_mult), FIELD(rlgd_demod_iqkf_settings, tone_hz),
     FIELD(rlgd_demod_iqkf_settings, track_gain),
     FIELD(rlgd_demod_iqkf_settings, track_interval_s),

@@ -14,7 +14,7 @@ const rlgd_demod_config rlgd_demod_default_config = {
     {0.95, 1e-2, 70.0},                      /* = rlgd_rls_default_config at 4 kHz */
     {20.0, 1e-2, 20.0},                      /* = rlgd_notch_default_config */
     {0.0},                                   /* one dither period */
-    {4, 0, {0}, {0}, 0.0, 0.008, 0.0, 0, {0}} /* KALMAN_IQ: no tracking, no gain */
+    {4, 0, 0, {0}, {0}, 0.0, 0.008, 0.0, 0, {0}} /* KALMAN_IQ: no tracking, no gain */
 };
 
 static int finite_positive(double v) { return isfinite(v) && v > 0.0; }
@@ -77,7 +77,7 @@ static rlgd_status convert(const rlgd_demod_config *c, rlgd_lms_config *lms, rlg
         iq->track_gain = c->iqkf.track_gain;
         iq->track_block = (int)block;
         iq->track_limit = 2.0 * RLGD_PI * c->iqkf.track_limit_hz / fs;
-        iq->num_body_tones = 0; /* not in the firmware's settings (no body tones exported yet) */
+        iq->num_body_tones = c->iqkf.num_body_tones; /* rlgd_iqkf_init checks it */
         break;
     }
     default: break;

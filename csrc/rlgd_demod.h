@@ -80,6 +80,10 @@ typedef struct {
 typedef struct {
     int body_order;                       /* body states, 2 to 4 */
     int num_tones;                        /* extra tones, 0 to RLGD_IQ_MAX_TONES */
+    int num_body_tones;                   /* the last num_body_tones tones (0 to num_tones) are
+                                             vibration modes of the body, fixed (tone_mult 0):
+                                             their in-phase part is angle, in zero_lag, not in
+                                             the dither estimate (rlgd_iqkf_config) */
     double tone_mult[RLGD_IQ_MAX_TONES];  /* > 0: that multiple of the tracked dither frequency */
     double tone_hz[RLGD_IQ_MAX_TONES];    /* tone_mult 0: this fixed frequency, Hz */
     double track_gain;                    /* frequency-tracking loop gain, 0 (off) to 1 */

@@ -455,6 +455,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             const int designed_iq = take_u8(&r) < 160;
             c.iqkf.body_order = designed_iq ? 4 : (int)(take_u8(&r) % 7);
             c.iqkf.num_tones = designed_iq ? 0 : (int)(take_u8(&r) % (RLGD_IQ_MAX_TONES + 3)) - 1;
+            c.iqkf.num_body_tones = designed_iq ? 0 : (int)(take_u8(&r) % 4) - 1;
             c.iqkf.track_gain = take_u8(&r) < 200 ? take_unit(&r) : take_setting(&r, 0.05);
             c.iqkf.track_interval_s = take_setting(&r, 0.008);
             c.iqkf.track_limit_hz = take_setting(&r, 20.0);

@@ -90,6 +90,11 @@ int main(void)
         cfg.dither_hz = 2000.0;
         CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE);
         cfg.dither_hz = 343.0;
+        cfg.iqkf.num_body_tones = 1; /* more vibration modes than tones */
+        CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE);
+        cfg.iqkf.num_body_tones = -1;
+        CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE);
+        cfg.iqkf.num_body_tones = 0;
         CHECK(rlgd_iqpipe_init(&iq, h, NTAPS, &iqc, rlgd_test_iq_gain8(), 8) == RLGD_OK);
         CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_OK);
         rlgd_iqpipe_process(&iq, z, NSAMP, zl, fir, st, g, 0);

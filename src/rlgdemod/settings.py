@@ -402,19 +402,18 @@ class KalmanIQSettings:
         c=("rlgd_iqkf_config.track_limit", "rlgd_demod_iqkf_settings.track_limit_hz"),
         to_c={"rlgd_iqkf_config.track_limit": rad_per_sample}, check=non_negative)
     iq_vibration_hz: list | None = _setting(
-        (), "Hz", "vibration lines of the body modelled as modes (each a tone whose in-phase part "
-        "is angle, kept in the zero-lag output): a list, each in (0, fs/2) and 20 Hz clear of the "
-        "dither and its modelled harmonics (a line that is not is an error), per gyro a list of "
-        "lists (command line: a comma list, ';' between gyros, none for no lines); giving it, even "
-        "empty, turns tuning's search for lines off (tuning still picks the iq_q_* with these modes)",
+        (), "Hz", "vibration lines of the body, each modelled as a mode whose in-phase part is angle "
+        "(in the zero-lag output): a list, each in (0, fs/2) and 20 Hz clear of the dither's "
+        "modelled tones (else an error); per gyro a list of lists (command line: a comma list, ';' "
+        "between gyros, none); given, even empty, tuning still picks the iq_q_* with these modes "
+        "but looks for no lines (C: their count; the lines are the last tones)",
         type="list of float", listed=True,
         c=("rlgd_iqkf_config.num_body_tones", "rlgd_demod_iqkf_settings.num_body_tones"),
         to_c={"rlgd_iqkf_config.num_body_tones": count_of,
               "rlgd_demod_iqkf_settings.num_body_tones": count_of},
         check=lines_hz, from_data=True,
         default_text="found in the data when tuning picks a vibration body and the record shows "
-        "lines (none otherwise, and untuned); the C fields hold their count, the lines are the "
-        "last tone_hz")
+        "lines; none otherwise (and untuned)")
     iq_q_vibration: float = _setting(
         0.003, "pulses", "random-walk std of each vibration mode (iq_vibration_hz)",
         check=positive)

@@ -97,7 +97,7 @@ class DemodIQKFSettings(ctypes.Structure):
     """Mirror of ``rlgd_demod_iqkf_settings`` (csrc/rlgd_demod.h): frequencies in Hz."""
 
     _fields_ = [("body_order", ctypes.c_int), ("num_tones", ctypes.c_int),
-                ("tone_mult", ctypes.c_double * MAX_IQ_TONES),
+                ("num_body_tones", ctypes.c_int), ("tone_mult", ctypes.c_double * MAX_IQ_TONES),
                 ("tone_hz", ctypes.c_double * MAX_IQ_TONES), ("track_gain", ctypes.c_double),
                 ("track_interval_s", ctypes.c_double), ("track_limit_hz", ctypes.c_double),
                 ("num_gains", ctypes.c_int), ("gain", ctypes.c_double * MAX_IQ_STATES)]
@@ -215,6 +215,7 @@ def iq_demod_config(design, fs: float, track_limit_hz: float, yardstick: bool) -
                       yardstick=int(yardstick), fs_hz=float(fs), dither_hz=float(design.dither_hz))
     cfg.iqkf.body_order = int(c["body_order"])
     cfg.iqkf.num_tones = int(c["num_tones"])
+    cfg.iqkf.num_body_tones = int(c.get("num_body_tones", 0))  # the vibration modes: the last
     for h in range(int(c["num_tones"])):
         cfg.iqkf.tone_mult[h] = float(c["tone_mult"][h])
         cfg.iqkf.tone_hz[h] = float(design.tones_hz[h])

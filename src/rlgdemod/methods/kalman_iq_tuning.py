@@ -243,7 +243,9 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     ``iq_vibration_hz``, and ``iq_q_vibration`` of ``settings``, default :data:`MODE_Q`), and the
     one with the smallest ``nll`` is taken when it beats the pick by more than ``NLL_MARGIN``.
     Modes given in ``settings`` (``iq_vibration_hz``: the user knows the lines) are in every
-    candidate; ``mode_search`` is then off (the caller's policy, :mod:`rlgdemod.methods.registry`).
+    candidate, ``mode_search`` is then off (the caller's policy, :mod:`rlgdemod.methods.registry`),
+    and the :data:`MODE_CANDIDATES` run with them whatever the pick: the one with the smallest
+    ``nll`` is taken when it beats the pick by more than ``NLL_MARGIN``, as in the search.
 
     Returns ``(best settings, [(candidate dict, score pulses, nll), ...])``.
     """
@@ -343,6 +345,22 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
             best_modal = min(modal, key=lambda t: t[2])
             if best[2] - best_modal[2] > NLL_MARGIN:
                 best = best_modal
+    elif settings.get("iq_vibration_hz"):
+        # the lines given, in every candidate: the mode search's stiff bodies beside them, chosen
+        # by the likelihood as the search chooses them. Without this step the FIR-aligned pick
+        # took loose dither models (30 pulses at 150 Hz, default / noise_mild / noise_strong
+        # gyros, seeds 20-21: 0.20-0.25 pulses RMS); with it the search's own choice (0.13-0.19,
+        # the same design as with the line found), and at 50 Hz, 10 pulses, a line the search
+        # does not find, 0.10-0.15 instead of its 0.21-0.45
+        ran = {tuple(sorted(t[0].items())) for t in scores}
+        extra = [c for c in ({"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
+                             for qb, qe, qp in MODE_CANDIDATES) if tuple(sorted(c.items())) not in ran]
+        scores += _CANDIDATES_RUN_BY(run, extra)
+        stiff = [t for t in scores if (t[0]["iq_q_body"], t[0]["iq_q_envelope"],
+                                       t[0]["iq_q_phasor"]) in MODE_CANDIDATES]
+        best_modal = min(stiff, key=lambda t: t[2])
+        if best[2] - best_modal[2] > NLL_MARGIN:
+            best = best_modal
     return dict(best[0]), scores
 
 
