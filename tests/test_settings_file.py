@@ -116,3 +116,76 @@ def test_every_method_replays_bit_for_bit_from_its_saved_settings(tmp_path, meth
     got = np.concatenate([live.process(c).zero_lag
                           for c in np.array_split(rec.counts, len(rec.counts) // 4)])
     np.testing.assert_array_equal(got, np.load(out)["zero_lag"])
+
+
+# --------------------------------------------------------------------------------------------------
+# kalman-iq's vibration modes travel too (iq_vibration_hz, iq_q_vibration: settings since issue 10)
+
+
+def _vibration_record(seed=20, **extra):
+    # bench/field_sweep.py's "30 p at 150 Hz" cell on the noise_mild gyro: tuning's mode search
+    # takes a mode at 150 Hz
+    return simulate("static", seconds=6.0, seed=seed, noise_injection=0.2, motion="sine",
+                    amplitude_deg=5.0, freq_hz=1.0, **extra)
+
+
+@pytest.mark.parametrize("vibration", [True, False])
+def test_a_run_with_vibration_modes_replays_bit_for_bit_from_its_saved_settings(tmp_path,
+                                                                               vibration):
+    import json
+
+    from rlgdemod.settings_file import SavedSettings, load_settings, save_settings
+
+    rec = _vibration_record(**({"vibration_pulses": 30.0, "vibration_hz": [150.0]}
+                               if vibration else {}))
+    batch = rlgdemod.demodulate(rec.counts, fs=rec.fs)  # nothing configured by hand
+    s = batch.settings[0]
+    want = [150.0] if vibration else []
+    assert s["iq_vibration_hz"] == want and s["iq_q_vibration"] == 0.003
+    assert ("iq_vibration_hz" in s["tuning"]["chosen"]) == vibration  # tuning took the mode
+    path = tmp_path / "run.json"
+    save_settings(path, SavedSettings.from_run(batch.settings))
+    kept = json.loads(path.read_text())["gyros"][0]["settings"]
+    assert kept["iq_vibration_hz"] == want and kept["iq_q_vibration"] == 0.003
+    again = rlgdemod.demodulate(rec.counts, fs=rec.fs, settings=load_settings(path))
+    assert again.settings[0]["iq_vibration_hz"] == want
+    for name in ("zero_lag", "fir", "stripped", "gains"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(batch, name), err_msg=name)
+    # and in a stream of 4-sample chunks, as a real-time loop runs it
+    live = rlgdemod.Demodulator(fs=rec.fs, settings=str(path))
+    assert not live.needs_data
+    got = np.concatenate([live.process(c).zero_lag
+                          for c in np.array_split(rec.counts, len(rec.counts) // 4)])
+    np.testing.assert_array_equal(got, batch.zero_lag)
+    # the command line: --save-settings, then --settings, the same output
+    src, out, saved = tmp_path / "rec.npz", tmp_path / "out.npz", tmp_path / "cli.json"
+    np.savez(src, counts=rec.counts, fs=rec.fs)
+    assert main(["demod", str(src), "-o", str(out), "-q", "--save-settings", str(saved)]) == 0
+    out2 = tmp_path / "again.npz"
+    assert main(["demod", str(src), "-o", str(out2), "-q", "--settings", str(saved)]) == 0
+    np.testing.assert_array_equal(np.load(out2)["zero_lag"], np.load(out)["zero_lag"])
+    np.testing.assert_array_equal(np.load(out)["zero_lag"], batch.zero_lag)
+
+
+def test_a_settings_file_written_before_the_modes_were_settings_still_loads(tmp_path):
+    import json
+
+    from rlgdemod.settings_file import FORMAT_VERSION, SavedSettings, load_settings, save_settings
+
+    rec = simulate("turntable", 5.0, seed=2)
+    batch = rlgdemod.demodulate(rec.counts, fs=rec.fs)
+    path = tmp_path / "run.json"
+    save_settings(path, SavedSettings.from_run(batch.settings))
+    data = json.loads(path.read_text())
+    assert data["version"] == FORMAT_VERSION == 1  # the layout is the same: a setting more
+    for g in data["gyros"]:
+        del g["settings"]["iq_vibration_hz"], g["settings"]["iq_q_vibration"]
+    path.write_text(json.dumps(data))
+    old = rlgdemod.demodulate(rec.counts, fs=rec.fs, settings=load_settings(path))
+    np.testing.assert_array_equal(old.zero_lag, batch.zero_lag)
+    assert old.settings[0]["iq_vibration_hz"] == []
+    # and a run's settings from before (an output's), without the two keys, are taken too
+    runs = [{k: v for k, v in s.items() if k not in ("iq_vibration_hz", "iq_q_vibration")}
+            for s in batch.settings]
+    again = rlgdemod.demodulate(rec.counts, fs=rec.fs, settings=SavedSettings.from_run(runs))
+    np.testing.assert_array_equal(again.zero_lag, batch.zero_lag)

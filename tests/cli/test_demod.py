@@ -79,7 +79,37 @@ def test_demod_settings_and_per_axis_lists(tmp_path):
         "stripped_1_pulses,w1_0,w1_1,w2_0,w2_1")
 
 
+def test_demod_takes_vibration_lines_as_a_comma_list_and_per_gyro(tmp_path):
+    rec = simulate("static", 1.5, seed=20, vibration_pulses=30.0, vibration_hz=[150.0])
+    p = tmp_path / "rec.npy"
+    np.save(p, rec.unwrapped())
+    out = tmp_path / "out.npz"
+    assert main(["demod", str(p), "--fs", "4000", "-o", str(out), "-q", "--tune", "0",
+                 "--iq-vibration-hz", "150"]) == 0
+    z = np.load(out)
+    assert json.loads(str(z["settings"]))[0]["iq_vibration_hz"] == [150.0]
+    ref = rlgdemod.demodulate(rec.unwrapped(), fs=4000.0, tune=False, iq_vibration_hz=[150.0])
+    np.testing.assert_array_equal(z["zero_lag"], ref.zero_lag)
+    plain = rlgdemod.demodulate(rec.unwrapped(), fs=4000.0, tune=False)
+    assert np.abs(plain.zero_lag - ref.zero_lag).max() > 5.0  # the flag changed the design
+    # a comma list is one gyro's lines (every gyro's); ';' between gyros, none for no lines
+    assert main(["demod", str(p), "--fs", "4000", "-o", str(out), "-q", "--tune", "0",
+                 "--iq-vibration-hz", "90,150"]) == 0
+    assert json.loads(str(np.load(out)["settings"]))[0]["iq_vibration_hz"] == [90.0, 150.0]
+    two = tmp_path / "two.npy"
+    np.save(two, np.stack([rec.unwrapped()] * 2, axis=1))
+    assert main(["demod", str(two), "--fs", "4000", "-o", str(out), "-q", "--tune", "0",
+                 "--dither-hz", "343,343.5", "--iq-vibration-hz", "150;none"]) == 0
+    assert [s["iq_vibration_hz"] for s in json.loads(str(np.load(out)["settings"]))] == [[150.0], []]
+
+
 @pytest.mark.parametrize("args, words", [
+    (["demod", "{rec}", "--fs", "4000", "-o", "{tmp}/o.npz", "--iq-vibration-hz", "150,x"],
+     "--iq-vibration-hz '150,x' is not a number"),
+    (["demod", "{rec}", "--fs", "4000", "-o", "{tmp}/o.npz", "--iq-vibration-hz", "340"],
+     "setting iq_vibration_hz (gyro 0): the line 340 Hz is within 20 Hz of another tone at 343"),
+    (["demod", "{rec}", "--fs", "4000", "-o", "{tmp}/o.npz", "--iq-vibration-hz", "-150"],
+     "setting iq_vibration_hz (gyro 0) must be a list of frequencies in Hz"),
     (["demod", "missing.npy", "--fs", "4000", "-o", "o.npz"], "missing.npy: no such file"),
     (["demod", "{rec}", "--fs", "4000", "-o", "{tmp}/nodir/o.npz"], "does not exist"),
     (["demod", "{rec}", "-o", "{tmp}/o.npz", "--fs", "-5"], "fs must be a positive"),

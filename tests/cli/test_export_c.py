@@ -33,6 +33,35 @@ def test_exported_configuration_reproduces_the_python_result(method, tmp_path):
     assert err_f < 0.01
 
 
+#: 30 pulses of angular vibration at 150 Hz on fast sine tracking, drive noise 0.2 (the noise_mild
+#: gyro of bench/field_sweep.py): tuning's mode search takes a mode of the body at 150 Hz
+VIBRATION = dict(noise_injection=0.2, vibration_pulses=30.0, vibration_hz=[150.0], motion="sine",
+                 amplitude_deg=5.0, freq_hz=1.0)
+
+
+@pytest.mark.parametrize("how", ["given", "tuned"])
+def test_exported_vibration_modes_reproduce_the_python_result(how, tmp_path):
+    # the mode given by the user (untuned), or found by tuning on the recording: either way the
+    # firmware's configuration holds it as a body tone (num_body_tones: its in-phase part is
+    # angle); exported as a dither tone, the 30 pulses would be stripped from zero_lag
+    gen, build = tmp_path / "gen", tmp_path / "build"
+    settings = {"iq_vibration_hz": [150.0]} if how == "given" else {"tune": True}
+    z, py, dm = fw.prepare(gen, "kalman-iq", "static", 5.0, 20, settings=settings, **VIBRATION)
+    s = dm.settings[0]
+    assert s["iq_vibration_hz"] == [150.0]
+    assert ("chosen" in s.get("tuning", {})) == (how == "tuned")
+    # what the comparison rests on: the firmware's rlgd_demod has no read-error guard and no
+    # agility, so neither may have acted in the Python run
+    assert s["read_error_guard"]["rejected"] == 0 and s["agile_episodes"] == 0
+    source = (gen / "gyros.c").read_text()
+    assert ".num_tones = 3, .num_body_tones = 1," in source and "150.0}" in source
+    fw.make(gen, build, "desktop")
+    out_d, _ = fw.run_desktop(build, "double", 1)
+    out_f, _ = fw.run_desktop(build, "float", 1)
+    np.testing.assert_allclose(out_d, py, rtol=0, atol=1e-9)
+    assert np.abs(out_f - py).max() < 0.01
+
+
 def test_export_from_a_recording_configures_from_the_data(tmp_path):
     gen = tmp_path / "gen"
     from make_recording import write_recording

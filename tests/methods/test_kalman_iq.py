@@ -219,3 +219,93 @@ def test_core_matches_numpy_reference_with_a_vibration_mode(agile):
     zf = np.empty(n)
     pf.process(np.ascontiguousarray(counts), zf, None, None, None, None)
     assert np.abs(zf - zl)[2000:].max() < 0.05
+
+
+# --------------------------------------------------------------------------------------------------
+# vibration lines the user gives (the setting iq_vibration_hz)
+
+
+def _line_record(seconds=1.5):
+    # 30 pulses at 150 Hz on a gyro at rest (seed 20): angle the zero-lag output must keep
+    return simulate("static", seconds=seconds, seed=20, vibration_pulses=30.0, vibration_hz=[150.0])
+
+
+def test_given_vibration_lines_are_the_design_with_those_modes():
+    rec = _line_record()
+    counts = rec.unwrapped()
+    plain = dict(FIXED, iq_agile=False, guard=False)  # the fixed-gain step alone
+    given = rlgdemod.demodulate(counts, fs=4000.0, iq_vibration_hz=[150.0], **plain)
+    s = given.settings[0]
+    assert s["iq_vibration_hz"] == [150.0] and "tuning" not in s
+    # the same numbers as the design with that mode, stepped by the NumPy reference
+    des = design_iqkf(4000.0, 343.0, vibration_hz=[150.0], iq_agile=False)
+    assert des.body_tones_hz == [150.0] and s["iq_tones_hz"] == des.tones_hz
+    ref = iqkf_reference(counts, des)
+    np.testing.assert_allclose(given.zero_lag, ref["zero_lag"], rtol=0, atol=1e-9)
+    # a typed settings object and design_iqkf by the settings' names: the same
+    from rlgdemod.settings import KalmanIQSettings
+
+    typed = rlgdemod.demodulate(counts, fs=4000.0, settings=KalmanIQSettings(
+        iq_vibration_hz=[150.0], tune=False, iq_agile=False), dither_hz=343.0, guard=False)
+    np.testing.assert_array_equal(typed.zero_lag, given.zero_lag)
+    by_name = design_iqkf(4000.0, 343.0, iq_vibration_hz=[150.0], iq_q_vibration=0.003,
+                          iq_agile=False)
+    np.testing.assert_array_equal(by_name.gain, des.gain)
+    # the lines change the output: without them the untuned body filters the vibration away
+    without = rlgdemod.demodulate(counts, fs=4000.0, **plain)
+    err = lambda out: np.sqrt(np.mean((out.zero_lag - rec.truth)[4000:] ** 2))  # noqa: E731
+    assert np.abs(without.zero_lag - given.zero_lag).max() > 5.0
+    assert err(given) < 0.3 < 2.0 < err(without)
+    # iq_q_vibration is the modes' random walk
+    stiffer = rlgdemod.demodulate(counts, fs=4000.0, iq_vibration_hz=[150.0],
+                                  iq_q_vibration=1e-4, **plain)
+    ref = iqkf_reference(counts, design_iqkf(4000.0, 343.0, vibration_hz=[150.0], q_vibration=1e-4,
+                                             iq_agile=False))
+    np.testing.assert_allclose(stiffer.zero_lag, ref["zero_lag"], rtol=0, atol=1e-9)
+    assert np.abs(stiffer.zero_lag - given.zero_lag).max() > 1e-3
+
+
+def test_given_lines_are_every_gyros_or_one_list_per_gyro():
+    dm = rlgdemod.Demodulator(fs=4000.0, n_gyros=2, dither_hz=[343.0, 379.0], tune=False,
+                              iq_vibration_hz=[150.0])
+    assert [s["iq_vibration_hz"] for s in dm.settings] == [[150.0], [150.0]]
+    dm = rlgdemod.Demodulator(fs=4000.0, dither_hz=[343.0, 379.0], tune=False,
+                              iq_vibration_hz=[[150.0], []])  # two gyros, from the lists
+    assert [s["iq_vibration_hz"] for s in dm.settings] == [[150.0], []]
+    assert dm.settings[1]["iq_tones_hz"] == [1137.0, 1895.0, 343.0]  # the other gyro's, no mode
+
+
+def test_given_lines_with_tuning_on_tune_the_q_with_the_modes_and_search_no_lines():
+    rec = _line_record(seconds=5.0)
+    out = rlgdemod.demodulate(rec.unwrapped(), fs=4000.0, iq_vibration_hz=[150.0])
+    s = out.settings[0]
+    assert "chosen" in s["tuning"] and "iq_vibration_hz" not in s["tuning"]["chosen"]
+    assert s["iq_vibration_hz"] == [150.0]
+    assert all(c.get("iq_vibration_hz") is None for c in s["tuning"]["candidates"])  # no search
+    # given none (an empty list): no modes, and no search either, where it would take one
+    none = rlgdemod.demodulate(rec.unwrapped(), fs=4000.0, iq_vibration_hz=[])
+    assert none.settings[0]["iq_vibration_hz"] == []
+    found = rlgdemod.demodulate(rec.unwrapped(), fs=4000.0)
+    assert found.settings[0]["iq_vibration_hz"] == [150.0]  # what the search finds by itself
+    np.testing.assert_array_equal(out.zero_lag, found.zero_lag)  # the same design
+
+
+@pytest.mark.parametrize("value, words", [
+    ([-5.0], "setting iq_vibration_hz (gyro 0) must be a list of frequencies in Hz"),
+    (["x"], "setting iq_vibration_hz (gyro 0) must be a list of frequencies in Hz"),
+    ([float("nan")], "must be a list of frequencies in Hz, each positive and finite"),
+    ([2500.0], "setting iq_vibration_hz (gyro 0): the line 2500 Hz is not below fs/2 = 2000 Hz"),
+    ([340.0], "the line 340 Hz is within 20 Hz of another tone at 343 Hz (the model: the dither "
+              "at 343 Hz, tones at 1029, 1715 Hz); leave that line out"),
+    ([1035.0], "the line 1035 Hz is within 20 Hz of another tone at 1029 Hz"),  # the 3rd harmonic
+    ([150.0, 160.0], "the line 160 Hz is within 20 Hz of another tone at 150 Hz"),
+    ([12.0], "the line 12 Hz is within 20 Hz of 0 Hz"),
+    ([1995.0], "the line 1995 Hz is at the Nyquist frequency"),
+])
+def test_bad_vibration_lines_are_one_line_errors_naming_the_setting(value, words):
+    with pytest.raises(InputError) as e:
+        rlgdemod.Demodulator(fs=4000.0, n_gyros=1, iq_vibration_hz=value, **FIXED)
+    assert words in str(e.value) and "\n" not in str(e.value), str(e.value)
+    with pytest.raises(InputError, match=r"setting iq_q_vibration \(gyro 0\) must be positive"):
+        rlgdemod.Demodulator(fs=4000.0, n_gyros=1, iq_vibration_hz=[150.0], iq_q_vibration=0,
+                              **FIXED)

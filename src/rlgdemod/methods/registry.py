@@ -353,12 +353,12 @@ def _check_modes_kept(design, ctx: AxisContext) -> None:
     coupled gyro's dither or another line) is an error, not a silent drop."""
     for note in design.dropped:
         if note.startswith("vibration mode "):
+            line, why = note[len("vibration mode "):].split(": ", 1)
             others = design.tones_hz[:len(design.tones_hz) - len(design.body_tones_hz)]
-            tones = f"; its modelled tones at {', '.join(f'{f:g}' for f in others)} Hz" if others else ""
-            raise InputError(f"setting iq_vibration_hz (gyro {ctx.gyro}): the line "
-                             f"{note[len('vibration mode '):]} (the dither at "
-                             f"{design.dither_hz:g} Hz{tones}): a mode there cannot be told "
-                             f"apart from it; leave that line out")
+            tones = f", tones at {', '.join(f'{f:g}' for f in others)} Hz" if others else ""
+            raise InputError(f"setting iq_vibration_hz (gyro {ctx.gyro}): the line {line} is "
+                             f"{why} (the model: the dither at {design.dither_hz:g} Hz{tones}); "
+                             f"leave that line out")
 
 
 class _IQCore(_GuardedCore):
