@@ -1,6 +1,6 @@
 """Settings that travel: what a run's configuration and tuning found (each gyro's dither
-frequency, the filters designed for it, kalman-iq's tuned noise), saved as JSON and given back,
-so that a real-time loop computes exactly the batch run's output.
+frequency, the filters designed for it, kalman-iq's tuned noise and vibration modes), saved as
+JSON and given back, so that a real-time loop computes exactly the batch run's output.
 
 ``rlgdemod demod --save-settings FILE`` writes one (:func:`save_settings`), ``--settings FILE``
 and ``Demodulator(fs, settings=...)`` / ``demodulate(..., settings=...)`` take it back (a

@@ -52,6 +52,11 @@ def test_every_setting_flag_left_out_runs_with_the_default_its_help_states():
             if stated == "tuned":  # "tuned from the data (untuned: 1e-3...)": tune=False gives it
                 stated = re.search(r"untuned: ([-+0-9.e]+)", s.default_text).group(1)
                 assert float(stated) == s.default, (name, s.default_text)
+            elif s.listed:  # "found by tuning ... (untuned, or no lines: none)": an empty list
+                assert "untuned, or no lines: none" in s.default_text and s.default == ()
+                assert run[name] == [], (method, name, run[name])
+                checked.add(name)
+                continue
             elif "/" in stated:  # 1/12
                 num, den = stated.split("/")
                 assert float(num) / float(den) == s.default, (name, s.default_text)
@@ -60,7 +65,8 @@ def test_every_setting_flag_left_out_runs_with_the_default_its_help_states():
             got = run[name]
             assert got == s.default, (method, name, got, s.default)
             checked.add(name)
-    assert checked >= {"fir_taps", "q3", "lms_mu", "rls_lambda", "notch_mu", "iq_q_tone", "iq_r"}
+    assert checked >= {"fir_taps", "q3", "lms_mu", "rls_lambda", "notch_mu", "iq_q_tone", "iq_r",
+                       "iq_vibration_hz", "iq_q_vibration"}
     # "found in the data": without --dither-hz the 379 Hz dither, not the paper's 343 Hz
     found = rlgdemod.demodulate(counts, fs=4000.0, method="kalman-paper").settings[0]
     assert found["dither_hz"] == pytest.approx(379.0, abs=0.5)

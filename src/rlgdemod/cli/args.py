@@ -163,7 +163,8 @@ def add_output_arguments(parser: argparse.ArgumentParser) -> None:
                         f"layout is; .npz and .mat hold them all)")
     parser.add_argument("--save-settings", metavar="FILE", default=None,
                         help="write what configuration and tuning found (each gyro's dither "
-                        "frequency, its filters, kalman-iq's tuned noise) as JSON to FILE, for "
+                        "frequency, its filters, kalman-iq's tuned noise and vibration modes) as "
+                        "JSON to FILE, for "
                         "--settings or Demodulator(settings=...) to give exactly this run's output")
     parser.add_argument("--settings", metavar="FILE", default=None,
                         help="demodulate with the settings a --save-settings run wrote, or that "
