@@ -96,6 +96,30 @@ def test_cortex_m4f_output_is_the_desktop_and_python_result(method, case, tmp_pa
 
 
 @needs_arm
+def test_cortex_m4f_runs_a_vibration_mode_as_the_desktop_and_python(tmp_path):
+    # kalman-iq with a mode of the body at a 150 Hz line of 30 pulses (given: the same design on
+    # every side), drive noise 0.2, fast sine tracking, from 2^40: the body tone in the firmware's
+    # configuration (num_body_tones) on the target's float build
+    gen, build = tmp_path / "gen", tmp_path / "build"
+    lines = {"iq_vibration_hz": [150.0]}
+    z, py, dm = fw.prepare(gen, "kalman-iq", "static", 10.0, 20, counter_start=2**40, binary=True,
+                           settings=lines, noise_injection=0.2, vibration_pulses=30.0,
+                           vibration_hz=[150.0], motion="sine", amplitude_deg=5.0, freq_hz=1.0)
+    s = dm.settings[0]
+    assert s["iq_vibration_hz"] == [150.0] and s["agile_episodes"] == 0
+    assert s["read_error_guard"]["rejected"] == 0  # (the target has neither)
+    fw.make(gen, build, "m4")
+    out, summary = fw.run_qemu(build, 1)
+    py_float = fw.python_float(z, "kalman-iq", settings=lines)
+    assert out.shape == py.shape and summary["samples"] == z.shape[0]
+    vs_double, vs_float = np.abs(out - py).max(), np.abs(out - py_float).max()
+    print(f"kalman-iq with a 150 Hz mode: Cortex-M4F float vs Python double max |diff| "
+          f"{vs_double:.2e}, vs the desktop float core {vs_float:.2e} pulses")
+    assert vs_double <= 0.01
+    assert vs_float <= 0.01
+
+
+@needs_arm
 @pytest.mark.parametrize("method", list(fw.METHODS))
 def test_cortex_m4f_long_run_from_2_pow_40_does_not_drift(method, tmp_path):
     # 100 deg/s from a counter at 2^40 (scenario high_rate, seed 3), read as a 32-bit counter that
