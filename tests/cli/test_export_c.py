@@ -90,6 +90,11 @@ def test_cli_export_c_from_settings_and_from_a_recording(tmp_path, capsys):
     text = (tmp_path / "a" / "gyros.c").read_text()
     assert text.count("RLGD_METHOD_LMS") == 3 and ".hp_hz = 70.0" in text
     assert "#define GYROS_NUM_AXES 3" in (tmp_path / "a" / "gyros.h").read_text()
+    # the vibration lines a user knows, as a flag: the last tones of the firmware's model
+    assert main(["export-c", "-o", str(tmp_path / "v"), "--dither-hz", "343",
+                 "--iq-vibration-hz", "90,150"]) == 0
+    text = (tmp_path / "v" / "gyros.c").read_text()
+    assert ".num_tones = 4, .num_body_tones = 2," in text and ", 90.0, 150.0}" in text
     rec = write_recording(tmp_path, "static", 2.0, seed=4, dither_hz=351.0)
     np.save(tmp_path / "rec.npy", rec.counts)
     assert main(["export-c", str(tmp_path / "rec.npy"), "--fs", str(rec.fs), "-o",
