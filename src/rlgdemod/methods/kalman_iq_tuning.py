@@ -345,8 +345,8 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
             best_modal = min(modal, key=lambda t: t[2])
             if best[2] - best_modal[2] > NLL_MARGIN:
                 best = best_modal
-    elif settings.get("iq_vibration_hz"):
-        # the lines given, in every candidate: the mode search's stiff bodies beside them, chosen
+    if settings.get("iq_vibration_hz"):
+        # the lines given, in every candidate (whatever the pick, a vibration body too): the mode search's stiff bodies beside them, chosen
         # by the likelihood as the search chooses them. Without this step the FIR-aligned pick
         # took loose dither models (30 pulses at 150 Hz, default / noise_mild / noise_strong
         # gyros, seeds 20-21: 0.20-0.25 pulses RMS); with it the search's own choice (0.13-0.19,
