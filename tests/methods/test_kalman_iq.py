@@ -288,6 +288,9 @@ def test_given_lines_with_tuning_on_tune_the_q_with_the_modes_and_search_no_line
     found = rlgdemod.demodulate(rec.unwrapped(), fs=4000.0)
     assert found.settings[0]["iq_vibration_hz"] == [150.0]  # what the search finds by itself
     np.testing.assert_array_equal(out.zero_lag, found.zero_lag)  # the same design
+    # a line that collides is refused before tuning runs, as without tuning
+    with pytest.raises(InputError, match=r"the line 340 Hz is within 20 Hz of another tone"):
+        rlgdemod.demodulate(rec.unwrapped(), fs=4000.0, iq_vibration_hz=[340.0])
 
 
 @pytest.mark.parametrize("value, words", [

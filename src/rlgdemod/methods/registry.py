@@ -372,8 +372,12 @@ class _IQCore(_GuardedCore):
         self.report: dict = {}
         # the vibration lines given (even none): tuning does not look for lines, the user knows
         lines_given = "iq_vibration_hz" in ctx.given
-        if lines_given:
+        if lines_given:  # before tuning, which would run its candidates without a bad line
             _check_lines(iq["iq_vibration_hz"], ctx)
+            # which tones the model holds depends on fs, the dither, the harmonics and the
+            # coupled tones only: the design with these settings says (cached, reused untuned)
+            _check_modes_kept(kalman_iq.design_iqkf(ctx.fs, s["dither_hz"],
+                                                    coupled_hz=ctx.coupled_hz, **iq), ctx)
         if s["tune"] and not set(IQ_TUNED_KEYS) & set(ctx.given):
             self.report["tuning"] = kalman_iq_tuning.tune_for_stream(
                 ctx.first_chunk, ctx.fs, s["dither_hz"], ctx.design.fir_taps,
@@ -387,8 +391,6 @@ class _IQCore(_GuardedCore):
                                      "chosen": {k: iq[k] for k in IQ_TUNED_KEYS}}
         self.design = kalman_iq.design_iqkf(ctx.fs, s["dither_hz"], coupled_hz=ctx.coupled_hz,
                                             **iq)
-        if lines_given:
-            _check_modes_kept(self.design, ctx)
         guard = {"enabled": bool(ctx.guard)}  # off: it still bridges missing samples
         if "chosen" not in self.report.get("tuning", {}):  # the untuned design
             guard["k_sigma"] = _core.K_SIGMA_UNTUNED
