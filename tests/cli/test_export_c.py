@@ -33,6 +33,35 @@ def test_exported_configuration_reproduces_the_python_result(method, tmp_path):
     assert err_f < 0.01
 
 
+#: 30 pulses of angular vibration at 150 Hz on fast sine tracking, drive noise 0.2 (the noise_mild
+#: gyro of bench/field_sweep.py): tuning's mode search takes a mode of the body at 150 Hz
+VIBRATION = dict(noise_injection=0.2, vibration_pulses=30.0, vibration_hz=[150.0], motion="sine",
+                 amplitude_deg=5.0, freq_hz=1.0)
+
+
+@pytest.mark.parametrize("how", ["given", "tuned"])
+def test_exported_vibration_modes_reproduce_the_python_result(how, tmp_path):
+    # the mode given by the user (untuned), or found by tuning on the recording: either way the
+    # firmware's configuration holds it as a body tone (num_body_tones: its in-phase part is
+    # angle); exported as a dither tone, the 30 pulses would be stripped from zero_lag
+    gen, build = tmp_path / "gen", tmp_path / "build"
+    settings = {"iq_vibration_hz": [150.0]} if how == "given" else {"tune": True}
+    z, py, dm = fw.prepare(gen, "kalman-iq", "static", 5.0, 20, settings=settings, **VIBRATION)
+    s = dm.settings[0]
+    assert s["iq_vibration_hz"] == [150.0]
+    assert ("chosen" in s.get("tuning", {})) == (how == "tuned")
+    # what the comparison rests on: the firmware's rlgd_demod has no read-error guard and no
+    # agility, so neither may have acted in the Python run
+    assert s["read_error_guard"]["rejected"] == 0 and s["agile_episodes"] == 0
+    source = (gen / "gyros.c").read_text()
+    assert ".num_tones = 3, .num_body_tones = 1," in source and "150.0}" in source
+    fw.make(gen, build, "desktop")
+    out_d, _ = fw.run_desktop(build, "double", 1)
+    out_f, _ = fw.run_desktop(build, "float", 1)
+    np.testing.assert_allclose(out_d, py, rtol=0, atol=1e-9)
+    assert np.abs(out_f - py).max() < 0.01
+
+
 def test_export_from_a_recording_configures_from_the_data(tmp_path):
     gen = tmp_path / "gen"
     from make_recording import write_recording
@@ -61,6 +90,11 @@ def test_cli_export_c_from_settings_and_from_a_recording(tmp_path, capsys):
     text = (tmp_path / "a" / "gyros.c").read_text()
     assert text.count("RLGD_METHOD_LMS") == 3 and ".hp_hz = 70.0" in text
     assert "#define GYROS_NUM_AXES 3" in (tmp_path / "a" / "gyros.h").read_text()
+    # the vibration lines a user knows, as a flag: the last tones of the firmware's model
+    assert main(["export-c", "-o", str(tmp_path / "v"), "--dither-hz", "343",
+                 "--iq-vibration-hz", "90,150"]) == 0
+    text = (tmp_path / "v" / "gyros.c").read_text()
+    assert ".num_tones = 4, .num_body_tones = 2," in text and ", 90.0, 150.0}" in text
     rec = write_recording(tmp_path, "static", 2.0, seed=4, dither_hz=351.0)
     np.save(tmp_path / "rec.npy", rec.counts)
     assert main(["export-c", str(tmp_path / "rec.npy"), "--fs", str(rec.fs), "-o",
