@@ -75,6 +75,24 @@ AGILE_MANOEUVRE = (0.0, 0.0, 1.0, 0.3)
 #: times the target) 10 % worse.
 AGILE_MANOEUVRE_TUNED = (0.0, 0.0, 2.0, 0.6)
 
+#: ... and, in a tuned design whose dither model is made for drive changes (a phasor walk of at
+#: least AGILE_LOOSE_PHASOR), this standard deviation per sample (pulses/sample) added to each of
+#: the dither's envelope-rate states for the same window: a drive jump of noise injection inside a
+#: shock steps the envelope rate, and with only the body made agile the body took that change (a
+#: ripple at the dither frequency in its acceleration) while the phasor, at its quiet covariance,
+#: learnt nothing until the window closed (noise_mild, seed 26: the drive level steps by -0.29 of
+#: nominal 4 samples after the second shock's onset; 40 samples on the phasor's amplitude is 7
+#: pulses high, the 6.68-pulse max; with the drive held over the shock 1.11; with this 5.81). It
+#: also lets a fall edge's end leak into the envelope (+0.1 to +0.3 pulse on most other records):
+#: 0.02 is the balance on seeds 20-39 (0.017: seed 26 at 5.82; 0.03: seed 33 at 6.15). Not for
+#: the stiff dither models of a steady drive, where the envelope does not jump and a loose one
+#: takes the shock (250 Hz gyro: 1.59 -> 56 pulses with 0.032; docs/zero_latency_estimator.md 5.2).
+AGILE_MANOEUVRE_ENVELOPE_TUNED = 0.02
+
+#: ... the dither models it is for: phasor walk (``iq_q_phasor``) at least this, pulses/sample
+#: (tuning's (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5); not the stiff 0.02 nor the vibration bodies' 0.05).
+AGILE_LOOSE_PHASOR = 0.1
+
 #: The rewind (rlgd_iqkf_set_agility_onset; tuned designs): at a trigger, the sample before it is re-done with the
 #: inflated covariance when its innovation was already beyond this many sigma of its own predicted
 #: spread: a shock's first sample, below the trigger's threshold, then goes to the body, not (73 %
@@ -431,7 +449,8 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
 def tuned_agility(design: IQDesign) -> IQDesign:
     """The agility of a design tuned on the record, whose innovations keep to its own sigma: the
     trigger's spike at AGILE_SPIKE_SIGMA_TUNED, the rewind (AGILE_ONSET_SIGMA), the provisional
-    output (AGILE_PROVISIONAL_SIGMA_TUNED) and the manoeuvre noise AGILE_MANOEUVRE_TUNED
+    output (AGILE_PROVISIONAL_SIGMA_TUNED) and the manoeuvre noise AGILE_MANOEUVRE_TUNED (with
+    AGILE_MANOEUVRE_ENVELOPE_TUNED on the envelope rate of a dither model for drive changes)
     (docs/zero_latency_estimator.md, section 5.2); for a design with vibration modes
     (``body_tones_hz``) the untuned spike AGILE_SPIKE_SIGMA and no provisional output: under drive
     noise injection the stiff body beside the modes sees the drive's jumps beyond 8 sigma (false
@@ -452,6 +471,9 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     nb = design.body_order
     manoeuvre = np.zeros(design.num_states)
     manoeuvre[:nb] = np.square(AGILE_MANOEUVRE_TUNED[:nb])
+    # a dither model for drive changes: its envelope rate as agile as the body, for the window
+    if ag["q"][nb] >= AGILE_LOOSE_PHASOR ** 2 * (1.0 - 1e-9):
+        manoeuvre[nb + 2:nb + 4] = AGILE_MANOEUVRE_ENVELOPE_TUNED ** 2
     # with vibration modes (a stiff body beside them) the drive jumps of noise injection reach 8
     # sigma of the innovations: the untuned spike and no provisional output there
     modal = bool(design.body_tones_hz)
