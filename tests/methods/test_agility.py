@@ -132,6 +132,38 @@ def test_shocks_under_drive_noise_injection_meet_the_max_target(seed, noise):
     assert np.abs(e).max() <= 6.0
 
 
+def test_a_drive_jump_inside_a_shock_goes_to_the_envelope_rate(monkeypatch):
+    # bench/field_sweep.py's noise_mild shock record at rest, seed 26 (tuning picks q_e 0.003,
+    # q_p 0.1): the drive level steps by -0.29 of nominal 4 samples after the second shock's
+    # onset. With only the body agile the body took that envelope-rate step and the phasor's
+    # amplitude was 7 pulses high 40 samples on (6.68 max); with the envelope rate's manoeuvre
+    # noise (AGILE_MANOEUVRE_ENVELOPE_TUNED) 5.58 (docs/zero_latency_estimator.md, section 5.2)
+    rec = simulate("static", seconds=10.0, seed=26, noise_injection=0.2, shocks=2,
+                   shock_rate_deg_s=200.0, shock_rise_ms=5.0, shock_hold_ms=10.0)
+
+    def worst():
+        out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+        assert out.settings[0]["iq_q_phasor"] == 0.1 and out.settings[0]["agile_episodes"] == 2
+        return np.abs(_errors(rec, out)).max()
+
+    now = worst()
+    monkeypatch.setattr(kalman_iq, "AGILE_MANOEUVRE_ENVELOPE_TUNED", 0.0)
+    before = worst()
+    assert now <= 6.0 < before
+
+
+def test_the_envelope_manoeuvre_noise_is_only_for_dither_models_made_for_drive_changes():
+    nb = 4
+    for q, moved in ((QUIET, False), (LOOSE, True),
+                     ({"iq_q_body": 3e-6, "iq_q_envelope": 3e-3, "iq_q_phasor": 0.1}, True),
+                     ({"iq_q_body": 0.1, "iq_q_envelope": 0.02, "iq_q_phasor": 0.05}, False)):
+        m = kalman_iq.tuned_agility(design_iqkf(4000.0, 343.0, **q)).agility["manoeuvre"]
+        want = kalman_iq.AGILE_MANOEUVRE_ENVELOPE_TUNED ** 2 if moved else 0.0
+        assert list(m[nb + 2:nb + 4]) == [want, want] and not m[nb:nb + 2].any()
+    # the untuned design's agility has none
+    assert not design_iqkf(4000.0, 343.0, **LOOSE).agility["manoeuvre"][nb:].any()
+
+
 @pytest.mark.parametrize("quiet, tuned", [(QUIET, False), ({}, False), (QUIET, True),
                                           (LOOSE, True)])
 def test_an_episode_contracts_the_error(quiet, tuned):
