@@ -361,8 +361,8 @@ static rlgd_real innovation_of(const rlgd_iqkf *kf, const rlgd_real *x)
 /* An episode's covariance prediction, P <- F P F' + Q made symmetric again: Q the episode's
  * dither model (q_episode) for its first episode_len samples, else the quiet one, plus the
  * manoeuvre noise within a window of a trigger while the fixed-gain twin lags behind. The step
- * and the rewind predict alike. Returns whether the manoeuvre noise was added; *episode_q (when
- * not null) says whether the episode's Q was. */
+ * and the rewind predict alike. Returns whether the manoeuvre noise was added (2: all of it, 1:
+ * the body's only); *episode_q (when not null) says whether the episode's Q was. */
 static int predict_episode_cov(rlgd_iqkf *kf, int *episode_q)
 {
     const int n = kf->n;
@@ -371,20 +371,24 @@ static int predict_episode_cov(rlgd_iqkf *kf, int *episode_q)
         kf->agile_len < kf->window && kf->eq2 > kf->twin_limit2 * (rlgd_real)kf->eq_count;
     const int use_episode_q = kf->agile_len < kf->episode_len;
     const rlgd_real *q = use_episode_q ? kf->q_episode : kf->q;
+    /* the manoeuvre noise beyond the body's (a tuned design's envelope rate) only in the window
+     * of the episode's first trigger: where a drive jump met the onset; at later triggers (a fall
+     * edge) it let the edge's end into the envelope */
+    const int nb = kf->config.body_order, body_only = kf->agile_triggers > 1;
     int i, j;
     for (i = 0; i < n; ++i) apply_f(kf, p + i, n);     /* P <- F P */
     for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1); /* P <- P F' */
     for (i = 0; i < n; ++i) {                          /* symmetric again, + Q */
         for (j = i + 1; j < n; ++j)
             p[j * n + i] = p[i * n + j] = (rlgd_real)0.5 * (p[i * n + j] + p[j * n + i]);
-        p[i * n + i] += q[i] + (manoeuvring ? kf->manoeuvre[i] : 0);
+        p[i * n + i] += q[i] + (manoeuvring && (i < nb || !body_only) ? kf->manoeuvre[i] : 0);
     }
     if (episode_q) *episode_q = use_episode_q;
-    return manoeuvring;
+    return manoeuvring ? (body_only ? 1 : 2) : 0;
 }
 
 /* The rewind at a trigger: x and p hold this sample's prior (p not yet inflated; when the episode
- * starts here, p = P_quiet), `manoeuvred` whether this sample's prediction added the manoeuvre
+ * starts here, p = P_quiet), `manoeuvred` what this sample's prediction added of the manoeuvre
  * noise. The sample before is recovered (its posterior backwards through F, its prior from the
  * stored gain), re-done with the inflation, and predicted to this sample again: x and p are then
  * this sample's prior as if the trigger had fired one sample earlier. Returns the new innovation. */
@@ -407,7 +411,8 @@ static rlgd_real rewind_one(rlgd_iqkf *kf, rlgd_real dz, int manoeuvred, int epi
     if (!first && kf->prev_agile) {
         for (i = 0; i < n; ++i)
             p[i * n + i] -= (episode_q ? kf->q_episode[i] : kf->q[i]) +
-                            (manoeuvred ? kf->manoeuvre[i] : 0);
+                            (manoeuvred && (i < kf->config.body_order || manoeuvred > 1)
+                                 ? kf->manoeuvre[i] : 0);
         for (i = 0; i < n; ++i) apply_finv(kf, p + i, n);
         for (i = 0; i < n; ++i) apply_finv(kf, p + i * n, 1);
         for (i = 0; i < n; ++i) {

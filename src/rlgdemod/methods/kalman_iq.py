@@ -649,6 +649,10 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     e_len = int(ag.get("episode_len", 0)) if ag is not None else 0
     q_ep = ag.get("q_episode", ag["q"]) if ag is not None else None
     episode_q = False
+    if ag is not None:  # the manoeuvre noise after an episode's later triggers: the body's only
+        man_first = np.diag(ag["manoeuvre"])
+        man_later = np.diag(np.where(np.arange(len(ag["manoeuvre"])) < nb, ag["manoeuvre"], 0.0))
+    man_used = None
 
     def set_f(wn):
         R = _rot(wn)
@@ -674,7 +678,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                 episode_q = agile_len < e_len     # the episode's dither model (q_episode)
                 P = 0.5 * (P + P.T) + np.diag(q_ep if episode_q else ag["q"])  # symmetric, as in C
                 if agile_len < ag["window"] and eq2 > twin2 * eq_n:  # a window, the body moving
-                    P = P + np.diag(ag["manoeuvre"])
+                    man_used = man_first if n_trig <= 1 else man_later
+                    P = P + man_used
                     manoeuvred = True
                 s_k = float(H @ P @ H + ag["r"])
                 xq = F @ xq
@@ -722,7 +727,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                         x = Finv @ x - (ph_prev / s_prev if prev_agile else K) * e_prev
                         if not first and prev_agile:
                             P = P - np.diag(q_ep if episode_q else ag["q"]) - (
-                                np.diag(ag["manoeuvre"]) if manoeuvred else 0.0)
+                                man_used if manoeuvred else 0.0)
                             P = Finv @ P @ Finv.T
                             U = 0.5 * (P + P.T) + np.outer(ph_prev / s_prev, ph_prev)
                             P = np.triu(U) + np.triu(U, 1).T
@@ -739,7 +744,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                         P = F @ P @ F.T
                         P = 0.5 * (P + P.T) + np.diag(q_ep if agile_len < e_len else ag["q"])
                         if agile_len < ag["window"] and eq2 > twin2 * eq_n:
-                            P = P + np.diag(ag["manoeuvre"])
+                            P = P + (man_first if n_trig <= 1 else man_later)
                         e = zr[k] - H @ x
                     else:
                         P = P + np.diag(ag["inflate"])
