@@ -161,7 +161,9 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf);
  * prior p_quiet when an episode starts) gets `inflate` added to its diagonal, and from then on
  * P <- F P F' + Q, K = P H' / S, x += K e, P <- P - K S K' run every sample, this sample's update
  * already with K; for `window` samples after each trigger Q has `manoeuvre` added (the body's
- * acceleration and jerk may go on changing: a shock's edge is longer than one trigger's worth). The episode ends (the fixed gain K_q again, the same state) when every
+ * acceleration and jerk may go on changing: a shock's edge is longer than one trigger's worth;
+ * its entries beyond the body's states only after the episode's first trigger: a drive jump at
+ * the onset, docs/zero_latency_estimator.md 5.2). The episode ends (the fixed gain K_q again, the same state) when every
  * |K_i - K_q,i| <= tol max_i |K_q,i|, or after max_len samples since the last trigger. The fixed-gain
  * filter runs on beside it from its state at the start: an episode that needs more than
  * max_triggers triggers while that filter's innovations stay within twin_sigma sqrt(S_quiet) RMS

@@ -77,16 +77,18 @@ AGILE_MANOEUVRE_TUNED = (0.0, 0.0, 2.0, 0.6)
 
 #: ... and, in a tuned design whose dither model is made for drive changes (a phasor walk of at
 #: least AGILE_LOOSE_PHASOR), this standard deviation per sample (pulses/sample) added to each of
-#: the dither's envelope-rate states for the same window: a drive jump of noise injection inside a
-#: shock steps the envelope rate, and with only the body made agile the body took that change (a
-#: ripple at the dither frequency in its acceleration) while the phasor, at its quiet covariance,
-#: learnt nothing until the window closed (noise_mild, seed 26: the drive level steps by -0.29 of
-#: nominal 4 samples after the second shock's onset; 40 samples on the phasor's amplitude is 7
-#: pulses high, the 6.68-pulse max; with the drive held over the shock 1.11; with this 5.81). It
-#: also lets a fall edge's end leak into the envelope (+0.1 to +0.3 pulse on most other records):
-#: 0.02 is the balance on seeds 20-39 (0.017: seed 26 at 5.82; 0.03: seed 33 at 6.15). Not for
-#: the stiff dither models of a steady drive, where the envelope does not jump and a loose one
-#: takes the shock (250 Hz gyro: 1.59 -> 56 pulses with 0.032; docs/zero_latency_estimator.md 5.2).
+#: the dither's envelope-rate states, with the body's, for the window of an episode's first
+#: trigger (the C core adds it there only): a drive jump of noise injection at a shock's onset
+#: steps the envelope rate, and with only the body made agile the body took that change (a ripple
+#: at the dither frequency in its acceleration) while the phasor, at its quiet covariance, learnt
+#: nothing until the window closed (bench/field_sweep.py's noise_mild record, seed 26: the drive
+#: level steps by -0.29 of nominal 4 samples after the second shock's onset; 40 samples on the
+#: phasor's amplitude is 7 pulses high, the 6.68-pulse max; with the drive held over the shock
+#: 1.11; with this 5.58). At later triggers (a fall edge) it let the edge's end into the envelope
+#: (+0.1 to +0.3 pulse on most records). 0.02 on seeds 20-39: 0.017 left seed 26 at 5.82, 0.03
+#: put seed 33 at 6.15 (both at every trigger). Not for the stiff dither models of a steady drive,
+#: whose envelope does not jump and where a loose one takes the shock (250 Hz gyro: 1.59 -> 56
+#: pulses with 0.032; docs/zero_latency_estimator.md, section 5.2).
 AGILE_MANOEUVRE_ENVELOPE_TUNED = 0.02
 
 #: ... the dither models it is for: phasor walk (``iq_q_phasor``) at least this, pulses/sample
