@@ -75,6 +75,26 @@ AGILE_MANOEUVRE = (0.0, 0.0, 1.0, 0.3)
 #: times the target) 10 % worse.
 AGILE_MANOEUVRE_TUNED = (0.0, 0.0, 2.0, 0.6)
 
+#: ... and, in a tuned design whose dither model is made for drive changes (a phasor walk of at
+#: least AGILE_LOOSE_PHASOR), this standard deviation per sample (pulses/sample) added to each of
+#: the dither's envelope-rate states, with the body's, for the window of an episode's first
+#: trigger (the C core adds it there only): a drive jump of noise injection at a shock's onset
+#: steps the envelope rate, and with only the body made agile the body took that change (a ripple
+#: at the dither frequency in its acceleration) while the phasor, at its quiet covariance, learnt
+#: nothing until the window closed (bench/field_sweep.py's noise_mild record, seed 26: the drive
+#: level steps by -0.29 of nominal 4 samples after the second shock's onset; 40 samples on the
+#: phasor's amplitude is 7 pulses high, the 6.68-pulse max; with the drive held over the shock
+#: 1.11; with this 5.58). At later triggers (a fall edge) it let the edge's end into the envelope
+#: (+0.1 to +0.3 pulse on most records). 0.02 on seeds 20-39: 0.017 left seed 26 at 5.82, 0.03
+#: put seed 33 at 6.15 (both at every trigger). Not for the stiff dither models of a steady drive,
+#: whose envelope does not jump and where a loose one takes the shock (250 Hz gyro: 1.59 -> 56
+#: pulses with 0.032; docs/zero_latency_estimator.md, section 5.2).
+AGILE_MANOEUVRE_ENVELOPE_TUNED = 0.02
+
+#: ... the dither models it is for: phasor walk (``iq_q_phasor``) at least this, pulses/sample
+#: (tuning's (3e-3, 0.1), (0.01, 0.2), (0.03, 0.5); not the stiff 0.02 nor the vibration bodies' 0.05).
+AGILE_LOOSE_PHASOR = 0.1
+
 #: The rewind (rlgd_iqkf_set_agility_onset; tuned designs): at a trigger, the sample before it is re-done with the
 #: inflated covariance when its innovation was already beyond this many sigma of its own predicted
 #: spread: a shock's first sample, below the trigger's threshold, then goes to the body, not (73 %
@@ -445,7 +465,8 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
 def tuned_agility(design: IQDesign) -> IQDesign:
     """The agility of a design tuned on the record, whose innovations keep to its own sigma: the
     trigger's spike at AGILE_SPIKE_SIGMA_TUNED, the rewind (AGILE_ONSET_SIGMA), the provisional
-    output (AGILE_PROVISIONAL_SIGMA_TUNED) and the manoeuvre noise AGILE_MANOEUVRE_TUNED
+    output (AGILE_PROVISIONAL_SIGMA_TUNED) and the manoeuvre noise AGILE_MANOEUVRE_TUNED (with
+    AGILE_MANOEUVRE_ENVELOPE_TUNED on the envelope rate of a dither model for drive changes)
     (docs/zero_latency_estimator.md, section 5.2); for a design with vibration modes
     (``body_tones_hz``) the untuned spike AGILE_SPIKE_SIGMA and no provisional output: under drive
     noise injection the stiff body beside the modes sees the drive's jumps beyond 8 sigma (false
@@ -466,6 +487,9 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     nb = design.body_order
     manoeuvre = np.zeros(design.num_states)
     manoeuvre[:nb] = np.square(AGILE_MANOEUVRE_TUNED[:nb])
+    # a dither model for drive changes: its envelope rate as agile as the body, for the window
+    if ag["q"][nb] >= AGILE_LOOSE_PHASOR ** 2 * (1.0 - 1e-9):
+        manoeuvre[nb + 2:nb + 4] = AGILE_MANOEUVRE_ENVELOPE_TUNED ** 2
     # with vibration modes (a stiff body beside them) the drive jumps of noise injection reach 8
     # sigma of the innovations: the untuned spike and no provisional output there
     modal = bool(design.body_tones_hz)
@@ -641,6 +665,10 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     e_len = int(ag.get("episode_len", 0)) if ag is not None else 0
     q_ep = ag.get("q_episode", ag["q"]) if ag is not None else None
     episode_q = False
+    if ag is not None:  # the manoeuvre noise after an episode's later triggers: the body's only
+        man_first = np.diag(ag["manoeuvre"])
+        man_later = np.diag(np.where(np.arange(len(ag["manoeuvre"])) < nb, ag["manoeuvre"], 0.0))
+    man_used = None
 
     def set_f(wn):
         R = _rot(wn)
@@ -666,7 +694,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                 episode_q = agile_len < e_len     # the episode's dither model (q_episode)
                 P = 0.5 * (P + P.T) + np.diag(q_ep if episode_q else ag["q"])  # symmetric, as in C
                 if agile_len < ag["window"] and eq2 > twin2 * eq_n:  # a window, the body moving
-                    P = P + np.diag(ag["manoeuvre"])
+                    man_used = man_first if n_trig <= 1 else man_later
+                    P = P + man_used
                     manoeuvred = True
                 s_k = float(H @ P @ H + ag["r"])
                 xq = F @ xq
@@ -714,7 +743,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                         x = Finv @ x - (ph_prev / s_prev if prev_agile else K) * e_prev
                         if not first and prev_agile:
                             P = P - np.diag(q_ep if episode_q else ag["q"]) - (
-                                np.diag(ag["manoeuvre"]) if manoeuvred else 0.0)
+                                man_used if manoeuvred else 0.0)
                             P = Finv @ P @ Finv.T
                             U = 0.5 * (P + P.T) + np.outer(ph_prev / s_prev, ph_prev)
                             P = np.triu(U) + np.triu(U, 1).T
@@ -731,7 +760,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                         P = F @ P @ F.T
                         P = 0.5 * (P + P.T) + np.diag(q_ep if agile_len < e_len else ag["q"])
                         if agile_len < ag["window"] and eq2 > twin2 * eq_n:
-                            P = P + np.diag(ag["manoeuvre"])
+                            P = P + (man_first if n_trig <= 1 else man_later)
                         e = zr[k] - H @ x
                     else:
                         P = P + np.diag(ag["inflate"])
