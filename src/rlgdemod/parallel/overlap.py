@@ -20,12 +20,7 @@ from rlgdemod.result import DemodResult
 #: The state difference (pulses) below which a warm-started segment counts as the serial pass.
 FORGET_PULSES = 1e-12
 
-#: Samples of the first chunk the forgetting measurement reads: first MEASURE_MIN_SAMPLES (16 s at
-#: 4 kHz), doubled while the demodulator started a quarter in has not forgotten its start, up to
-#: MEASURE_MAX_SAMPLES (65 s). The measurement is the parallel run's serial part, before any
-#: segment starts: the default gyro forgets in about 12 000 samples, which 2^16 shows at a quarter
-#: of the cost of 2^18.
-MEASURE_MIN_SAMPLES = 1 << 16
+#: Samples of the first chunk the forgetting measurement reads (65 s at 4 kHz).
 MEASURE_MAX_SAMPLES = 1 << 18
 
 #: Default segment length, samples (2^20: 4.4 min at 4 kHz; ~70 MB of work arrays per axis), or
@@ -124,30 +119,21 @@ def _differs(a: DemodResult, b: DemodResult, a0: int, tol_extra: float = 0.0) ->
 
 
 def _measured_overlap(spec: dict, head: np.ndarray, block: int) -> tuple[int | None, str]:
-    """Samples a demodulator started a quarter into the first chunk's first m samples takes to
-    equal the serial pass (m from MEASURE_MIN_SAMPLES, doubled up to MEASURE_MAX_SAMPLES while
-    it has not in the last quarter), and how that was found; None and why when it never does."""
-    top = min(head.shape[0], MEASURE_MAX_SAMPLES)
-    m = min(top, MEASURE_MIN_SAMPLES)
-    while True:
-        s = _align_up(m // 4, block)
-        if m - s < 1024:
-            return None, f"the first chunk ({head.shape[0]} samples) is too short to measure"
-        with ThreadPoolExecutor(2) as pool:  # the C core releases the GIL: both runs at once
-            a = pool.submit(build_demodulator(spec).process, head[:m])
-            b = pool.submit(build_demodulator(spec).process, head[s:m])
-            serial, fresh = a.result(), b.result()
-        bad = np.flatnonzero(_differs(serial, fresh, s, FORGET_PULSES))
-        n = 0 if bad.size == 0 else int(bad[-1]) + 1
-        if n <= (m - s) * 3 // 4:
-            return n, (f"started at sample {s} of the first chunk, equal to the serial pass after "
-                       f"{n} samples")
-        if m >= top:
-            return None, (f"a demodulator started at sample {s} of the first chunk had not "
-                          f"forgotten its start {m - s} samples later (more than "
-                          f"{FORGET_PULSES:g} pulse from the serial pass up to sample "
-                          f"{s + n - 1})")
-        m = min(top, 2 * m)
+    m = min(head.shape[0], MEASURE_MAX_SAMPLES)
+    s = _align_up(m // 4, block)
+    if m - s < 1024:
+        return None, f"the first chunk ({head.shape[0]} samples) is too short to measure"
+    with ThreadPoolExecutor(2) as pool:  # the C core releases the GIL: both runs at once
+        a = pool.submit(build_demodulator(spec).process, head[:m])
+        b = pool.submit(build_demodulator(spec).process, head[s:m])
+        serial, fresh = a.result(), b.result()
+    bad = np.flatnonzero(_differs(serial, fresh, s, FORGET_PULSES))
+    n = 0 if bad.size == 0 else int(bad[-1]) + 1
+    if n > (m - s) * 3 // 4:
+        return None, (f"a demodulator started at sample {s} of the first chunk had not "
+                      f"forgotten its start {m - s} samples later (more than {FORGET_PULSES:g} "
+                      f"pulse from the serial pass up to sample {s + n - 1})")
+    return n, f"started at sample {s} of the first chunk, equal to the serial pass after {n} samples"
 
 
 @dataclass
