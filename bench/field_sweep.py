@@ -30,7 +30,8 @@ reach"; slips are not here: ``bench/slip_table.py``):
   own, shown, not judged); no read error or jump counted.
 
 Gyros (``--gyros``): ``default`` (343 Hz, 500 pulses, no drive noise), ``noise_mild`` and
-``noise_strong`` (drive noise injection 0.2 and 0.8), ``dither_250hz`` and ``dither_560hz``,
+``noise_strong`` (drive noise injection 0.2 and 0.8), ``noise_43`` (0.43: the open firmware's
++-43 % drive of DOMAIN.md), ``dither_250hz`` and ``dither_560hz``,
 ``dither_1000p`` (dither amplitude in pulses); on request also ``dither_250p``, ``q_100``
 (resonator Q) and ``lock_in`` (lock-in 0.05 deg/s with 0.43 drive noise, the firmware-like
 gyro). The default gyro gets every magnitude; the others the line's hardest ones
@@ -54,6 +55,8 @@ GYROS = {
     "default": {},
     "noise_mild": {"noise_injection": 0.2},
     "noise_strong": {"noise_injection": 0.8},
+    # the open firmware of ../shared/DOMAIN.md: drive pulse width +-43 % of nominal
+    "noise_43": {"noise_injection": 0.43},
     "dither_250hz": {"dither_hz": 250.0},
     "dither_560hz": {"dither_hz": 560.0},
     "dither_250p": {"dither_pulses": 250.0},

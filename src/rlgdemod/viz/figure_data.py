@@ -352,7 +352,7 @@ def figure_data_strip_error(a: GyroData) -> dict:
 
 def figure_data_increment_error(a: GyroData) -> dict:
     """Fig. 5: ``(stripped[k] - stripped[k-D]) - (fir[k+D] - fir[k])``, k = settle + D .. n - D."""
-    d, s0, n = a.delay, a.settle, a.n
+    d, s0 = a.delay, a.settle
     k0 = s0 + d
     inc = increment_error(a.stripped, a.fir, d, s0)  # the metrics' own error
     std, peak = _stats(a, "vs_fir.increment_err", inc, "std")
