@@ -312,3 +312,33 @@ def test_bad_vibration_lines_are_one_line_errors_naming_the_setting(value, words
     with pytest.raises(InputError, match=r"setting iq_q_vibration \(gyro 0\) must be positive"):
         rlgdemod.Demodulator(fs=4000.0, n_gyros=1, iq_vibration_hz=[150.0], iq_q_vibration=0,
                               **FIXED)
+
+
+def test_a_candidate_mapper_is_the_setting_threads_own():
+    # rlgdemod.dask sets a cluster's mapper for the length of one configure: another thread
+    # tuning meanwhile must run its candidates itself (a module global would hand it the cluster)
+    import threading
+
+    from rlgdemod.methods import kalman_iq_tuning as tuning
+
+    seen = {}
+    inside, done = threading.Event(), threading.Event()
+
+    def mapper(run, candidates):
+        return [run(c) for c in candidates]
+
+    def holder():
+        with tuning.candidates_run_by(mapper):
+            seen["holder"] = tuning._CANDIDATES_RUN_BY.get()
+            inside.set()
+            done.wait(5)
+
+    t = threading.Thread(target=holder)
+    t.start()
+    assert inside.wait(5)
+    seen["other"] = tuning._CANDIDATES_RUN_BY.get()
+    done.set()
+    t.join()
+    assert seen["holder"] is mapper
+    assert seen["other"] is tuning.run_here
+    assert tuning._CANDIDATES_RUN_BY.get() is tuning.run_here

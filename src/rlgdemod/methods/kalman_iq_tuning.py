@@ -17,6 +17,7 @@ Examples
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import math
 
 import numpy as np
@@ -183,8 +184,11 @@ def run_here(run, candidates: list) -> list:
 
 
 #: How :func:`tune_iqkf` runs its candidates: ``f(run, candidates) -> [run(c) for c in
-#: candidates]``, in order (:func:`candidates_run_by` sets another for a while).
-_CANDIDATES_RUN_BY = run_here
+#: candidates]``, in order (:func:`candidates_run_by` sets another for a while). A context
+#: variable, not a module global: each thread (and asyncio task) sees its own, so a cluster's
+#: mapper set by one thread's parallel run is not used by another thread tuning at the same time.
+_CANDIDATES_RUN_BY: contextvars.ContextVar = contextvars.ContextVar("candidates_run_by",
+                                                                     default=run_here)
 
 
 @contextlib.contextmanager
@@ -193,12 +197,11 @@ def candidates_run_by(mapper):
     which must return ``[run(c) for c in candidates]`` in order (computed anywhere: each candidate
     is its own design and run, so where it runs changes no number): ``rlgdemod.dask`` spreads them
     over a cluster's workers, idle while the client configures. Not for two threads at once."""
-    global _CANDIDATES_RUN_BY
-    before, _CANDIDATES_RUN_BY = _CANDIDATES_RUN_BY, mapper
+    token = _CANDIDATES_RUN_BY.set(mapper)
     try:
         yield
     finally:
-        _CANDIDATES_RUN_BY = before
+        _CANDIDATES_RUN_BY.reset(token)
 
 
 @on_one_blas_thread  # the designs' small Riccati solves (rlgdemod.threads)
@@ -308,8 +311,9 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
                                  + np.mean(e * e) / des.innovation_var))
         return cand, worst, nll
 
-    scores = _CANDIDATES_RUN_BY(run, [{"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
-                                      for qb, qe, qp in candidates])
+    run_all = _CANDIDATES_RUN_BY.get()  # this thread's (candidates_run_by)
+    scores = run_all(run, [{"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
+                           for qb, qe, qp in candidates])
     best_fir = min(scores, key=lambda t: t[1])
     c0 = best_fir[0]
     best_fir = max((t for t in scores if t[1] <= (1.0 + TIE_FRACTION) * best_fir[1]
@@ -336,11 +340,10 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         lines = detect_vibration_lines(windows[0], fs, dither_hz) if mode_search else []
         q_vibration = settings.get("iq_q_vibration", MODE_Q)
         if lines:
-            modal = _CANDIDATES_RUN_BY(run, [{"iq_q_body": qb, "iq_q_envelope": qe,
-                                              "iq_q_phasor": qp,
-                                              "iq_vibration_hz": [round(f, 4) for f in lines],
-                                              "iq_q_vibration": q_vibration}
-                                             for qb, qe, qp in MODE_CANDIDATES])
+            modal = run_all(run, [{"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp,
+                                   "iq_vibration_hz": [round(f, 4) for f in lines],
+                                   "iq_q_vibration": q_vibration}
+                                  for qb, qe, qp in MODE_CANDIDATES])
             scores += modal
             best_modal = min(modal, key=lambda t: t[2])
             if best[2] - best_modal[2] > NLL_MARGIN:
@@ -355,7 +358,7 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         ran = {tuple(sorted(t[0].items())) for t in scores}
         extra = [c for c in ({"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
                              for qb, qe, qp in MODE_CANDIDATES) if tuple(sorted(c.items())) not in ran]
-        scores += _CANDIDATES_RUN_BY(run, extra)
+        scores += run_all(run, extra)
         stiff = [t for t in scores if (t[0]["iq_q_body"], t[0]["iq_q_envelope"],
                                        t[0]["iq_q_phasor"]) in MODE_CANDIDATES]
         best_modal = min(stiff, key=lambda t: t[2])
