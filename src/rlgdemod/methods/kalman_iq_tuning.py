@@ -87,10 +87,19 @@ TUNE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e
 #: the vibration all the same, so the drive noise's residue no longer passes into the angle (30
 #: pulses at 150 Hz under 0.2 drive noise, seeds 20-27, NumPy prototype: 0.51-0.54 / 2.6-3.5 pulses
 #: with the vibration body, 0.150-0.155 / 0.76-1.03 with a mode; bench/vibration_modes_prototype.py).
-#: The stiffest bodies and MODE_Q were every record's pick there; the dither models are the
-#: vibration bodies'.
-MODE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-5, 1e-4, 1e-3)
+#: The dither models are the vibration bodies'. The bodies go down to the quiet ones (3e-6, 1e-5):
+#: with a mode the body no longer needs to follow the line, and under drive noise injection the
+#: stiffer body takes less of each drive jump (30 pulses at 150 Hz on fast tracking, 0.43 drive
+#: noise, seeds 20-27: 0.177 / 1.71 pulses with 3e-5, the stiffest offered before and every
+#: record's pick; 0.127 / 1.04 with 3e-6, which the likelihood then picks on every record).
+MODE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 1e-3)
                         for qe, qp in ((3e-4, 0.02), (3e-3, 0.1), (0.006, 0.02), (0.02, 0.05)))
+#: The nll given to a mode search's candidate that started an agility episode on the tuning window
+#: (at TUNE_AGILE_SIGMA): never the pick. 50-150 Hz band noise of 30 pulses under 0.8 drive noise,
+#: seed 27, found a line at 142.5 Hz, and the quiet body with the steady drive's dither model and
+#: that mode had the best nll with 3 episodes in the window: 56 / 288 pulses on the record, where
+#: the vibration body gives 0.78 / 7.5.
+MODE_AGILE_NLL = math.inf
 #: The modes' random walk when the setting ``iq_q_vibration`` is not given.
 MODE_Q = DEFAULT_IQ["iq_q_vibration"]
 #: What tuning chooses for the modes when it takes them: settings of kalman-iq
@@ -271,13 +280,18 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         pipe = _core.IQPipeline(fir_taps, des, precision=precision,
                                 guard={"enabled": guard, "mark_steps": True},
                                 fs=fs, agile_sigma=TUNE_AGILE_SIGMA)
-        worst, nll = 0.0, -np.inf
+        worst, nll, modal_agile = 0.0, -np.inf, False
         for z, h, keep in zip(windows, holes, keeps):
             pipe.reset()
             n = z.shape[0]
             zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
             held = np.zeros(n, dtype=np.uint8)
             pipe.process(z, zl, fir, st, None, None, gaps=h, rejected=held)
+            # a mode candidate that needed agility on the window (a vibration record starts no
+            # episode in a design that fits it) has innovations that are not its fixed gain's,
+            # so its nll says nothing: it is not a mode search's pick (MODE_AGILE_NLL)
+            modal_agile = modal_agile or ("iq_vibration_hz" in cand and des.agility is not None
+                                          and pipe.agile_counts()[0] > 0)
             # a count the guard held has the prediction as its output, by design: the first
             # sample of a slip is then off by the slip, in every candidate that caught it;
             # scoring it would favour the candidates too loose to catch it; so is a slip below
@@ -306,7 +320,7 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
                 e = np.zeros(1)
             nll = max(nll, float(math.log(des.innovation_var)
                                  + np.mean(e * e) / des.innovation_var))
-        return cand, worst, nll
+        return cand, worst, (MODE_AGILE_NLL if modal_agile else nll)
 
     scores = _CANDIDATES_RUN_BY(run, [{"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp}
                                       for qb, qe, qp in candidates])
