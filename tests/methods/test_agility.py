@@ -358,6 +358,41 @@ def test_vibration_under_mild_drive_noise_is_a_mode_of_the_body():
     assert out.settings[0]["agile_episodes"] == 0
 
 
+def test_a_vibration_mode_under_the_firmwares_drive_noise_sits_beside_a_quiet_body():
+    # bench/field_sweep.py's 150 Hz line (30 pulses, fast tracking, 6 s) on the noise_43 gyro (the
+    # open firmware's +-43 % drive), seed 23. The mode candidates' stiffest body was q_b = 3e-5,
+    # every record's pick: 0.167 / 1.20 pulses, the max 9 samples after a drive jump (the body
+    # takes part of it). Offered q_b = 3e-6 too, the likelihood takes it: 0.122 / 0.86 (seeds
+    # 20-27: 0.177 / 1.71 -> 0.127 / 1.04).
+    rec = simulate("static", seconds=6.0, seed=23, noise_injection=0.43, vibration_pulses=30.0,
+                   vibration_hz=[150.0], **FAST_TRACKING)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    e = _errors(rec, out)
+    assert np.sqrt(np.mean(e * e)) <= 0.13 and np.abs(e).max() <= 1.0
+    chosen = out.settings[0]["tuning"]["chosen"]
+    assert chosen["iq_q_body"] == 3e-6
+    assert chosen["iq_vibration_hz"] == pytest.approx([150.0], abs=0.01)
+    assert out.settings[0]["agile_episodes"] == 0
+
+
+def test_a_mode_candidate_that_needs_agility_on_the_tuning_window_is_no_pick():
+    # 50-150 Hz band noise of 30 pulses on a 20 deg/s turn, drive noise 0.8, seed 27: the search
+    # finds a line at 142.5 Hz in the band, and with the quiet bodies offered the quiet body, the
+    # steady drive's dither model and that mode had the best nll, its innovations those of agility
+    # episodes on the window: 56.4 / 288 pulses, 3 episodes and 2 samples rejected on the record.
+    # Every mode candidate starts an episode there; the vibration body stays: 0.777 / 7.48.
+    rec = simulate("static", seconds=6.0, seed=27, noise_injection=0.8, vibration_pulses=30.0,
+                   vibration_band_hz=[50.0, 150.0], motion="rate", rate_deg_s=20.0)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    e = _errors(rec, out)
+    assert np.sqrt(np.mean(e * e)) <= 0.8 and np.abs(e).max() <= 8.0
+    t = out.settings[0]["tuning"]
+    modal = [c for c in t["candidates"] if c.get("iq_vibration_hz")]
+    assert modal and all(c["nll"] == np.inf for c in modal)
+    assert "iq_vibration_hz" not in t["chosen"] and t["chosen"]["iq_q_body"] >= 1e-2
+    assert out.settings[0]["agile_episodes"] == 0 and not out.rejected.any()
+
+
 def test_the_likelihood_picks_among_every_vibration_body():
     # 50-150 Hz band vibration, 30 pulses, on a 20 deg/s turn, drive noise 0.2, 6 s, seed 20. The
     # FIR-aligned scores of the vibration bodies tie (5.376-5.470 pulses); the most agile one
