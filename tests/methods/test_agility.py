@@ -335,8 +335,9 @@ def test_vibration_under_strong_drive_noise_gets_a_loose_dither_model():
     best, _ = tune_iqkf(z, rec.fs, 343.0, taps, mode_search=False)
     assert best["iq_q_body"] >= 1e-2 and best["iq_q_envelope"] >= 0.01
     # With the vibration line as a mode of the body (a stiff body beside it, picked by the
-    # likelihood) the same loose envelope rate and 0.190 / 1.99: issue 10's RMS target is met,
-    # its max of 1 pulse not (docs/zero_latency_estimator.md, section 5.3)
+    # likelihood) the same loose envelope rate and 0.134 / 1.29 beside q_b = 3e-6 (0.190 / 1.99
+    # with q_b >= 3e-5 beside the mode): issue 10's RMS target is met, its max of 1 pulse not
+    # (docs/zero_latency_estimator.md, section 5.3)
     out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
     e = _errors(rec, out)
     assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 2.5
@@ -348,7 +349,8 @@ def test_vibration_under_strong_drive_noise_gets_a_loose_dither_model():
 def test_vibration_under_mild_drive_noise_is_a_mode_of_the_body():
     # the same line under 0.2 drive noise (noise_mild), seed 21: the vibration body (q_b = 0.1)
     # gave 0.513 / 3.31 pulses; the line found in the record and modelled as a mode of the body,
-    # 0.153 / 0.84 (seeds 20-27: 0.150-0.155 / 0.76-1.03)
+    # 0.117 / 0.68 beside the quiet body q_b = 3e-6 (seeds 20-27: 0.118 / 0.71; with q_b >= 3e-5
+    # beside the mode 0.153 / 0.84, seeds 20-27 0.150-0.155 / 0.76-1.03)
     rec = simulate("static", seconds=6.0, seed=21, noise_injection=0.2, vibration_pulses=30.0,
                    vibration_hz=[150.0], **FAST_TRACKING)
     out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
