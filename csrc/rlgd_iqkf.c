@@ -585,11 +585,22 @@ static void recover(rlgd_iqkf *kf)
  * 4 kHz, 1 at 560 Hz), a coupled gyro's dither, and up to 2 vibration modes (the body's) after
  * them. Each shape is a copy of the step: any other runs the same code on run-time sizes, the
  * same numbers, slower. Firmware that runs one design may list only its shape (e.g.
- * -DRLGD_IQ_SHAPES(DO)=DO(2,0), the 343 Hz default), for less code (docs/firmware.md). SHAPE
- * numbers them, shape_of gives a filter's (-1: not listed). */
-#ifndef RLGD_IQ_SHAPES
+ * -DRLGD_IQ_SHAPES(DO)=DO(2,0), the 343 Hz default; rlgdemod export-c writes the exported
+ * designs' into <name>_capacity.h), for less code (docs/firmware.md). SHAPE numbers them,
+ * shape_of gives a filter's (-1: not listed). */
+#ifndef RLGD_IQ_SHAPES /* those the capacity holds (RLGD_IQ_MAX_TONES) */
+#if RLGD_IQ_MAX_TONES >= 4
 #define RLGD_IQ_SHAPES(DO)                                                                         \
     DO(0, 0) DO(1, 0) DO(2, 0) DO(3, 0) DO(4, 0) DO(2, 1) DO(3, 1) DO(4, 1) DO(3, 2) DO(4, 2)
+#elif RLGD_IQ_MAX_TONES == 3
+#define RLGD_IQ_SHAPES(DO) DO(0, 0) DO(1, 0) DO(2, 0) DO(3, 0) DO(2, 1) DO(3, 1) DO(3, 2)
+#elif RLGD_IQ_MAX_TONES == 2
+#define RLGD_IQ_SHAPES(DO) DO(0, 0) DO(1, 0) DO(2, 0) DO(2, 1)
+#elif RLGD_IQ_MAX_TONES == 1
+#define RLGD_IQ_SHAPES(DO) DO(0, 0) DO(1, 0)
+#else
+#define RLGD_IQ_SHAPES(DO) DO(0, 0)
+#endif
 #endif
 #define SHAPE(NT, NBT) (8 * (NT) + (NBT)) /* one to one: NBT <= NT <= 4 < 8 */
 

@@ -22,6 +22,12 @@ def test_exported_configuration_reproduces_the_python_result(method, tmp_path):
     gen, build = tmp_path / "gen", tmp_path / "build"
     z, py, _ = fw.prepare(gen, method, "turntable", 3.0, 1, counter_start=2**40, axes=2,
                           dither_hz=[343.0, 379.0])
+    # kalman-iq's core is built (CAPACITY=1) with its step unrolled for the exported designs'
+    # shapes only (tones, of them the body's): here two harmonics and the other gyro's dither
+    capacity = (gen / "gyros_capacity.h").read_text()
+    assert ("#define RLGD_IQ_SHAPES(DO) DO(3, 0)\n" in capacity) == (method == "kalman-iq")
+    if method == "kalman-iq":
+        assert (gen / "gyros.c").read_text().count(".num_tones = 3, .num_body_tones = 0,") == 2
     fw.make(gen, build, "desktop")
     out_d, _ = fw.run_desktop(build, "double", 2)
     out_f, _ = fw.run_desktop(build, "float", 2)
@@ -55,6 +61,9 @@ def test_exported_vibration_modes_reproduce_the_python_result(how, tmp_path):
     assert s["read_error_guard"]["rejected"] == 0 and s["agile_episodes"] == 0
     source = (gen / "gyros.c").read_text()
     assert ".num_tones = 3, .num_body_tones = 1," in source and "150.0}" in source
+    # the core is built (CAPACITY=1) with the step unrolled for this design's shape only: two
+    # harmonics and the mode (the numbers below are then that shape's code's)
+    assert "#define RLGD_IQ_SHAPES(DO) DO(3, 1)\n" in (gen / "gyros_capacity.h").read_text()
     fw.make(gen, build, "desktop")
     out_d, _ = fw.run_desktop(build, "double", 1)
     out_f, _ = fw.run_desktop(build, "float", 1)

@@ -177,6 +177,15 @@ def export_c_from_demodulator(dm: Demodulator, name: str = "gyros",
     need_sos = max([1] + [a["sos"].shape[0] for a in axes if a["sos"] is not None])
     need_period = max([2] + [int(np.floor(a["period"])) + 1 for a in axes if a["period"]])
     need_tones = max([0] + [a["num_tones"] for a in axes])
+    # kalman-iq's step runs these designs' shapes unrolled (RLGD_IQ_SHAPES, csrc/rlgd_iqkf.c): the
+    # exported ones only, for the least code (any other design runs on run-time sizes, slower)
+    shapes = sorted({(int(a["config"].iqkf.num_tones), int(a["config"].iqkf.num_body_tones))
+                     for a in axes if method == "kalman-iq" and a["config"].iqkf.body_order == 4
+                     and a["config"].iqkf.num_tones <= 4})
+    shapes_line = ("" if not shapes else
+                   "/* kalman-iq's step unrolled for these designs only (tones, of them the body's) */\n"
+                   "#define RLGD_IQ_SHAPES(DO) " + " ".join(f"DO({t}, {b})" for t, b in shapes)
+                   + "\n")
 
     tables, entries = [], []
     for i, a in enumerate(axes):
@@ -282,7 +291,7 @@ static inline rlgd_status {name}_init_axis(rlgd_demod *demod, int axis)
                 f"#ifndef {up}_CAPACITY_H\n#define {up}_CAPACITY_H\n"
                 f"#define RLGD_FIR_MAX_TAPS {need_taps}\n#define RLGD_SOS_MAX_SECTIONS {need_sos}\n"
                 f"#define RLGD_MA_MAX_PERIOD {need_period}\n#define RLGD_IQ_MAX_TONES {need_tones}\n"
-                f"#endif\n")
+                + shapes_line + "#endif\n")
     return CExport(name=name, header=header, source=source, capacity=capacity, axes=axes)
 
 
