@@ -363,6 +363,14 @@ static rlgd_real innovation_of(const rlgd_iqkf *kf, const rlgd_real *x)
  * manoeuvre noise within a window of a trigger while the fixed-gain twin lags behind. The step
  * and the rewind predict alike. Returns whether the manoeuvre noise was added (2: all of it, 1:
  * the body's only); *episode_q (when not null) says whether the episode's Q was. */
+/* The manoeuvre noise on state i's variance at a prediction that added `level` of it
+ * (predict_episode_cov's return: 0 none, 1 the body's only, 2 all): one rule for the prediction
+ * and for the rewind, which takes off exactly what the prediction added. */
+static rlgd_real manoeuvre_at(const rlgd_iqkf *kf, int i, int level)
+{
+    return level == 2 || (level == 1 && i < kf->config.body_order) ? kf->manoeuvre[i] : 0;
+}
+
 static int predict_episode_cov(rlgd_iqkf *kf, int *episode_q)
 {
     const int n = kf->n;
@@ -374,17 +382,17 @@ static int predict_episode_cov(rlgd_iqkf *kf, int *episode_q)
     /* the manoeuvre noise beyond the body's (a tuned design's envelope rate) only in the window
      * of the episode's first trigger: where a drive jump met the onset; at later triggers (a fall
      * edge) it let the edge's end into the envelope */
-    const int nb = kf->config.body_order, body_only = kf->agile_triggers > 1;
+    const int level = !manoeuvring ? 0 : kf->agile_triggers > 1 ? 1 : 2;
     int i, j;
     for (i = 0; i < n; ++i) apply_f(kf, p + i, n);     /* P <- F P */
     for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1); /* P <- P F' */
     for (i = 0; i < n; ++i) {                          /* symmetric again, + Q */
         for (j = i + 1; j < n; ++j)
             p[j * n + i] = p[i * n + j] = (rlgd_real)0.5 * (p[i * n + j] + p[j * n + i]);
-        p[i * n + i] += q[i] + (manoeuvring && (i < nb || !body_only) ? kf->manoeuvre[i] : 0);
+        p[i * n + i] += q[i] + manoeuvre_at(kf, i, level);
     }
     if (episode_q) *episode_q = use_episode_q;
-    return manoeuvring ? (body_only ? 1 : 2) : 0;
+    return level;
 }
 
 /* The rewind at a trigger: x and p hold this sample's prior (p not yet inflated; when the episode
@@ -411,8 +419,7 @@ static rlgd_real rewind_one(rlgd_iqkf *kf, rlgd_real dz, int manoeuvred, int epi
     if (!first && kf->prev_agile) {
         for (i = 0; i < n; ++i)
             p[i * n + i] -= (episode_q ? kf->q_episode[i] : kf->q[i]) +
-                            (manoeuvred && (i < kf->config.body_order || manoeuvred > 1)
-                                 ? kf->manoeuvre[i] : 0);
+                            manoeuvre_at(kf, i, manoeuvred);
         for (i = 0; i < n; ++i) apply_finv(kf, p + i, n);
         for (i = 0; i < n; ++i) apply_finv(kf, p + i * n, 1);
         for (i = 0; i < n; ++i) {
@@ -844,7 +851,6 @@ static inline void run_counts(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlg
     *started = st;
 }
 
-
 /* The largest finite rlgd_real: |v| <= it is isfinite(v). */
 #ifdef RLGD_USE_FLOAT
 #define RLGD_REAL_LARGEST FLT_MAX
@@ -864,8 +870,8 @@ static inline void rotate(rlgd_real *u, rlgd_real *v, rlgd_real c, rlgd_real s)
  * modes: in the output, not in the dither), with every state in a variable of its own,
  * so that the state stays in registers from sample to sample (an array of them goes through memory
  * whatever the compiler's unrolling, and a 16-byte store read back as two 8-byte halves stalls):
- * predict(), update(), dither_of() and angle_of() written out, the same operations in the same order (the C
- * test checks the bits against rlgd_iqkf_step). Tone h's variables are indexed by constants only
+ * predict(), update(), dither_of() and angle_of() written out, the same operations in the same
+ * order (the C test checks the bits against rlgd_iqkf_step). Tone h's variables are indexed by constants only
  * (TONES below), which the compiler turns into registers too. */
 RLGD_SPECIALISE void run_jerk(rlgd_iqkf *kf, const rlgd_count *z, int64_t n, rlgd_count *last,
                               int *started, double *zero_lag, double *stripped, double *phasor,
