@@ -78,21 +78,27 @@ CASES = {
 }
 
 
+def _m4_output_within(gen, build, z, py, method, what, settings=None):
+    """The exported configuration in ``gen`` built for the Cortex-M4F and run under QEMU: its
+    output within 0.01 pulse of the Python double result ``py`` and of the desktop float core."""
+    fw.make(gen, build, "m4")
+    out, summary = fw.run_qemu(build, 1)
+    py_float = fw.python_float(z, method, settings=settings)
+    assert out.shape == py.shape and summary["samples"] == z.shape[0]
+    vs_double, vs_float = np.abs(out - py).max(), np.abs(out - py_float).max()
+    print(f"{what}: Cortex-M4F float vs Python double max |diff| {vs_double:.2e}, vs the "
+          f"desktop float core {vs_float:.2e} pulses")
+    assert vs_double <= 0.01
+    assert vs_float <= 0.01
+
+
 @needs_arm
 @pytest.mark.parametrize("case", list(CASES))
 @pytest.mark.parametrize("method", list(fw.METHODS))
 def test_cortex_m4f_output_is_the_desktop_and_python_result(method, case, tmp_path):
     gen, build = tmp_path / "gen", tmp_path / "build"
     z, py, dm = fw.prepare(gen, method, binary=True, **CASES[case])
-    fw.make(gen, build, "m4")
-    out, summary = fw.run_qemu(build, 1)
-    py_float = fw.python_float(z, method)
-    assert out.shape == py.shape and summary["samples"] == z.shape[0]
-    vs_double, vs_float = np.abs(out - py).max(), np.abs(out - py_float).max()
-    print(f"{method} {case}: Cortex-M4F float vs Python double max |diff| {vs_double:.2e}, vs the "
-          f"desktop float core {vs_float:.2e} pulses")
-    assert vs_double <= 0.01
-    assert vs_float <= 0.01
+    _m4_output_within(gen, build, z, py, method, f"{method} {case}")
 
 
 @needs_arm
@@ -108,15 +114,8 @@ def test_cortex_m4f_runs_a_vibration_mode_as_the_desktop_and_python(tmp_path):
     s = dm.settings[0]
     assert s["iq_vibration_hz"] == [150.0] and s["agile_episodes"] == 0
     assert s["read_error_guard"]["rejected"] == 0  # (the target has neither)
-    fw.make(gen, build, "m4")
-    out, summary = fw.run_qemu(build, 1)
-    py_float = fw.python_float(z, "kalman-iq", settings=lines)
-    assert out.shape == py.shape and summary["samples"] == z.shape[0]
-    vs_double, vs_float = np.abs(out - py).max(), np.abs(out - py_float).max()
-    print(f"kalman-iq with a 150 Hz mode: Cortex-M4F float vs Python double max |diff| "
-          f"{vs_double:.2e}, vs the desktop float core {vs_float:.2e} pulses")
-    assert vs_double <= 0.01
-    assert vs_float <= 0.01
+    _m4_output_within(gen, build, z, py, "kalman-iq", "kalman-iq with a 150 Hz mode",
+                      settings=lines)
 
 
 @needs_arm
