@@ -84,7 +84,6 @@ def driver(work: Path) -> Path:
 def core_rows(labels, n: int, work: Path, exe: Path, breakdown: bool = False):
     import rlgdemod
     import rlgdemod.methods.registry as reg
-    from rlgdemod.core.binding import library
     from rlgdemod.metrics import comparison as cmp
 
     fs = 4000.0
@@ -107,21 +106,33 @@ def core_rows(labels, n: int, work: Path, exe: Path, breakdown: bool = False):
                                        dither_hz=343.0, precision=prec).settings[0]
             core = (guarded_iq_core(used, fs, counts[:cmp.COST_SAMPLES]) if label == GUARDED_IQ
                     else cmp.cost_core(method, used, fs, pk, counts))
-            obj = getattr(core, "_p", core)
-            kind, fn = KINDS[type(obj).__name__]
-            sfile, gfile = work / "state.bin", work / "guard.bin"
-            sfile.write_bytes(obj._state.tobytes()[:obj.state_bytes()])
-            lib = library(prec)._name
-            cmd = [str(exe), lib, kind, str(sfile), str(zfile), str(pfile) if with_pickoff else "-"]
-            per[prec] = callgrind(cmd, fn, work) / n
-            if obj.guard is not None:
-                g = obj.guard
-                gfile.write_bytes(g._state.tobytes()[:g.state_bytes()])
-                if breakdown:
-                    print(f"  {label}, {prec}, guarded: instructions per sample, inclusive")
-                per["guarded " + prec] = callgrind(cmd + [str(gfile)], fn.replace(
-                    "rlgd_", "rlgd_guard_"), work, n if breakdown else 0) / n
+            per.update(count_core(core, prec, zfile, pfile if with_pickoff else None, n, work,
+                                  exe, f"{label}, {prec}" if breakdown else None))
         yield label, per
+
+
+def count_core(core, prec: str, zfile: Path, pfile: Path | None, n: int, work: Path, exe: Path,
+               breakdown_label: str | None) -> dict:
+    """Instructions per sample of ``core``'s block function over the ``n`` counts in ``zfile``
+    (``{prec: ...}``) and, when it has a read-error guard, behind it (``{"guarded " + prec:
+    ...}``); with ``breakdown_label``, the guarded run's functions printed under it."""
+    from rlgdemod.core.binding import library
+
+    obj = getattr(core, "_p", core)
+    kind, fn = KINDS[type(obj).__name__]
+    sfile, gfile = work / "state.bin", work / "guard.bin"
+    sfile.write_bytes(obj._state.tobytes()[:obj.state_bytes()])
+    cmd = [str(exe), library(prec)._name, kind, str(sfile), str(zfile),
+           str(pfile) if pfile is not None else "-"]
+    per = {prec: callgrind(cmd, fn, work) / n}
+    if obj.guard is not None:
+        g = obj.guard
+        gfile.write_bytes(g._state.tobytes()[:g.state_bytes()])
+        if breakdown_label:
+            print(f"  {breakdown_label}, guarded: instructions per sample, inclusive")
+        per["guarded " + prec] = callgrind(cmd + [str(gfile)], fn.replace("rlgd_", "rlgd_guard_"),
+                                           work, n if breakdown_label else 0) / n
+    return per
 
 
 def vibration_core(n: int, prec: str):
@@ -143,23 +154,13 @@ def vibration_core(n: int, prec: str):
 
 
 def modes_row(n: int, work: Path, exe: Path, breakdown: bool) -> dict:
-    from rlgdemod.core.binding import library
-
     per = {}
     for prec in ("double", "float"):
         counts, core = vibration_core(n, prec)
-        zfile, sfile, gfile = work / "vib.bin", work / "state.bin", work / "guard.bin"
+        zfile = work / "vib.bin"
         counts.astype(np.int64).tofile(zfile)
-        obj = core._p
-        sfile.write_bytes(obj._state.tobytes()[:obj.state_bytes()])
-        cmd = [str(exe), library(prec)._name, "iqpipe", str(sfile), str(zfile), "-"]
-        per[prec] = callgrind(cmd, "rlgd_iqpipe_process", work) / n
-        g = obj.guard
-        gfile.write_bytes(g._state.tobytes()[:g.state_bytes()])
-        if breakdown:
-            print(f"  {GUARDED_IQ_MODES}, {prec}, guarded: instructions per sample, inclusive")
-        per["guarded " + prec] = callgrind(cmd + [str(gfile)], "rlgd_guard_iqpipe_process", work,
-                                           n if breakdown else 0) / n
+        per.update(count_core(core, prec, zfile, None, n, work, exe,
+                              f"{GUARDED_IQ_MODES}, {prec}" if breakdown else None))
     return per
 
 
