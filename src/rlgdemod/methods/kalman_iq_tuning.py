@@ -205,7 +205,8 @@ def candidates_run_by(mapper):
     """Within the block, :func:`tune_iqkf` hands its candidates to ``mapper(run, candidates)``,
     which must return ``[run(c) for c in candidates]`` in order (computed anywhere: each candidate
     is its own design and run, so where it runs changes no number): ``rlgdemod.dask`` spreads them
-    over a cluster's workers, idle while the client configures. Not for two threads at once."""
+    over a cluster's workers, idle while the client configures. The mapper is this thread's
+    (a context variable): another thread tuning meanwhile runs its own candidates."""
     token = _CANDIDATES_RUN_BY.set(mapper)
     try:
         yield
@@ -359,12 +360,11 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
                                    "iq_q_vibration": q_vibration}
                                   for qb, qe, qp in MODE_CANDIDATES])
             scores += modal
-            best_modal = min(modal, key=lambda t: t[2])
-            if best[2] - best_modal[2] > NLL_MARGIN:
-                best = best_modal
+            best = _likelier(best, modal)
     if settings.get("iq_vibration_hz"):
-        # the lines given, in every candidate (whatever the pick, a vibration body too): the mode search's stiff bodies beside them, chosen
-        # by the likelihood as the search chooses them. Without this step the FIR-aligned pick
+        # the lines given, in every candidate (whatever the pick, a vibration body too): the
+        # mode search's stiff bodies beside them, chosen by the likelihood as the search chooses
+        # them. Without this step the FIR-aligned pick
         # took loose dither models (30 pulses at 150 Hz, default / noise_mild / noise_strong
         # gyros, seeds 20-21: 0.20-0.25 pulses RMS); with it the search's own choice (0.13-0.19,
         # the same design as with the line found), and at 50 Hz, 10 pulses, a line the search
@@ -375,10 +375,15 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         scores += run_all(run, extra)
         stiff = [t for t in scores if (t[0]["iq_q_body"], t[0]["iq_q_envelope"],
                                        t[0]["iq_q_phasor"]) in MODE_CANDIDATES]
-        best_modal = min(stiff, key=lambda t: t[2])
-        if best[2] - best_modal[2] > NLL_MARGIN:
-            best = best_modal
+        best = _likelier(best, stiff)
     return dict(best[0]), scores
+
+
+def _likelier(best: tuple, rivals: list) -> tuple:
+    """The rival (settings, score, nll) of least nll when it beats ``best``'s by more than
+    NLL_MARGIN per sample, else ``best``: how tune_iqkf takes vibration modes."""
+    rival = min(rivals, key=lambda t: t[2])
+    return rival if best[2] - rival[2] > NLL_MARGIN else best
 
 
 def tune_for_stream(z: np.ndarray | None, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
