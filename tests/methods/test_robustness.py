@@ -231,10 +231,12 @@ def test_a_slip_under_strong_noise_injection_leaves_no_trace():
 # missing samples
 
 
-@pytest.mark.parametrize("seed", [1, 2, 3, 5])
+@pytest.mark.parametrize("seed", [1, 2, 3, 5, 8, 18])
 def test_gaps_of_up_to_20_samples_are_bridged(seed):
     # seed 5: the gaps in the tuning window moved q_b 3e-4 and 1e-3 by 1 % of their scores, and the
-    # first, chosen, gave 1.02 pulses at 4.75 s, past the window (tuning's TIE_FRACTION: 0.73)
+    # first, chosen, gave 1.02 pulses at 4.75 s, past the window (tuning's TIE_FRACTION: 0.73);
+    # seeds 8 and 18: 1.12 and 1.09 with 3e-4, 2-3 % of the score from 1e-3 (0.90 and 0.71:
+    # TIE_FRACTION_MANOEUVRE)
     rec = simulate("dropped_samples", seconds=6.0, seed=seed, drop_length_samples=[15, 20])
     out = run(rec)
     assert out.zero_lag.shape == rec.counts.shape  # one output per input sample
@@ -250,6 +252,16 @@ def test_gaps_of_up_to_20_samples_are_bridged(seed):
     # the same in seconds
     sec = demodulate(rec.counts, fs=rec.fs, t=numbers / rec.fs)
     np.testing.assert_array_equal(sec.zero_lag, out.zero_lag)
+
+
+def test_a_quiet_body_keeps_the_narrow_tie():
+    # fast sine tracking, seed 27: q_b 3e-6 and 1e-5 score 2.1 % apart; the wide tie of manoeuvre
+    # bodies would take 1e-5, 0.121 pulse RMS instead of 0.109
+    rec = simulate("static", seconds=6.0, seed=27, motion="sine", amplitude_deg=5.0, freq_hz=1.0)
+    out = run(rec)
+    assert out.settings[0]["iq_q_body"] == 3e-6
+    e = (out.zero_lag - rec.truth)[int(rec.fs):]
+    assert np.sqrt(np.mean(e * e)) < 0.115
 
 
 def test_without_t_a_gap_is_a_jump_and_with_it_the_dither_phase_is_kept():

@@ -50,6 +50,16 @@ SHOCK_PAD = 128
 #: the quieter body is the better one (radar_scan, seed 1: 1e-3 and 3e-3 tie, 0.209 and 0.227 RMS).
 TIE_FRACTION = 0.01
 
+#: When the best body is already one for manoeuvres (q_b at least MANOEUVRE_TIE_BODY: the window
+#: has them), the tie is TIE_FRACTION_MANOEUVRE wide: there the FIR-aligned scores of neighbouring
+#: bodies differ by noise while their maxima do not. The turntable (bench/field_sweep.py's, 6 s,
+#: default gyro), q_b 1e-3 against 3e-4: scores -2.6, -1.1, +2.3 and +1.4 % apart (seeds 1, 40, 41,
+#: 45), maxima after 1 s 0.72-0.93 against 1.00-1.13 pulses on seeds 40-46 (2-3 % of the score
+#: apart, 3e-4 picked: 1.02-1.13). Not for quiet bodies: on fast sine tracking (5 deg at 1 Hz) seed
+#: 27, 3e-6 and 1e-5 are 2.1 % apart, and 1e-5 is 11 % worse RMS (0.109 against 0.121).
+MANOEUVRE_TIE_BODY = 1e-4
+TIE_FRACTION_MANOEUVRE = 0.03
+
 #: Tuning's second criterion, the innovations' likelihood: when a candidate with the same dither
 #: model and a more agile body explains the innovations better than the FIR-aligned choice by more
 #: than this (mean negative log-likelihood per sample, nats), it is taken instead: body vibration
@@ -243,8 +253,9 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     :data:`VIBRATION_BODY`), by either criterion, is the smallest ``nll`` among all of them: the
     FIR-aligned score ties them, and may have picked one more agile than the vibration needs.
 
-    Candidates within ``TIE_FRACTION`` of the best score, with its dither model and a body between
-    its and :data:`Q_BODY_SAFE`, are a tie: the most agile body of them is the FIR-aligned choice
+    Candidates within ``TIE_FRACTION`` of the best score (``TIE_FRACTION_MANOEUVRE`` when the best
+    body is one for manoeuvres, at least :data:`MANOEUVRE_TIE_BODY`), with its dither model and a
+    body between its and :data:`Q_BODY_SAFE`, are a tie: the most agile body of them is the FIR-aligned choice
     (equal inside the window, it follows a harder manoeuvre beyond it).
 
     Candidates run with agility at ``TUNE_AGILE_SIGMA`` (only a shock starts an episode), and no
@@ -331,7 +342,8 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
                            for qb, qe, qp in candidates])
     best_fir = min(scores, key=lambda t: t[1])
     c0 = best_fir[0]
-    best_fir = max((t for t in scores if t[1] <= (1.0 + TIE_FRACTION) * best_fir[1]
+    tie = TIE_FRACTION_MANOEUVRE if c0["iq_q_body"] >= MANOEUVRE_TIE_BODY else TIE_FRACTION
+    best_fir = max((t for t in scores if t[1] <= (1.0 + tie) * best_fir[1]
                     and t[0]["iq_q_envelope"] == c0["iq_q_envelope"]
                     and t[0]["iq_q_phasor"] == c0["iq_q_phasor"]
                     and c0["iq_q_body"] <= t[0]["iq_q_body"] <= max(Q_BODY_SAFE, c0["iq_q_body"])),
