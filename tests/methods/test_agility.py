@@ -395,6 +395,22 @@ def test_a_mode_candidate_that_needs_agility_on_the_tuning_window_is_no_pick():
     assert out.settings[0]["agile_episodes"] == 0 and not out.rejected.any()
 
 
+def test_a_mode_beside_a_body_that_follows_the_turntable():
+    # 30 pulses at 150 Hz on the turntable's 200 deg/s^2 steps (bench/field_sweep.py's, 6 s), seed
+    # 48: run at tuning's 20 sigma, the mode candidate with q_b = 1e-4 started no episode on the
+    # window and the likelihood took it; on the record it needed 8, and the steps' error reached
+    # 1.54 pulses. At MODE_TUNE_AGILE_SIGMA (8) it starts them in tuning too: q_b = 1e-3 beside
+    # the mode, 0.87 (seeds 48-63: 1.32-1.54 -> 0.66-0.89).
+    rec = simulate("static", seconds=6.0, seed=48, vibration_pulses=30.0, vibration_hz=[150.0],
+                   motion="turntable", static_s=1.0, turntable_step_s=1.0,
+                   turntable_rates_deg_s=[20.0, 50.0, -50.0, 100.0], accel_deg_s2=200.0)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    e = _errors(rec, out)
+    assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 1.0
+    assert out.settings[0]["iq_vibration_hz"] == pytest.approx([150.0], abs=0.01)
+    assert out.settings[0]["agile_episodes"] == 0
+
+
 def test_the_likelihood_picks_among_every_vibration_body():
     # 50-150 Hz band vibration, 30 pulses, on a 20 deg/s turn, drive noise 0.2, 6 s, seed 20. The
     # FIR-aligned scores of the vibration bodies tie (5.376-5.470 pulses); the most agile one

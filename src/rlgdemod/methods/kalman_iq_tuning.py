@@ -111,6 +111,16 @@ MODE_CANDIDATES = tuple((qb, qe, qp) for qb in (3e-6, 1e-5, 3e-5, 1e-4, 1e-3)
 #: that mode had the best nll with 3 episodes in the window: 56 / 288 pulses on the record, where
 #: the vibration body gives 0.78 / 7.5.
 MODE_AGILE_NLL = math.inf
+#: The agility threshold, sigma, that a mode search's candidates run with (the others run with
+#: TUNE_AGILE_SIGMA): a mode's body must also follow the record's manoeuvres without an episode
+#: (MODE_AGILE_NLL), and at 20 sigma the turntable's 200 deg/s^2 steps start none in a body that
+#: needs 8 of them on the record (q_b 1e-4 beside a 150 Hz mode: 1.35-1.54 pulses max at the steps;
+#: 1e-3 0.70-0.87). Measured with bench/field_sweep.py's turntable and 30 pulses at 150 Hz, default
+#: gyro, seeds 48-51 (chosen on) and 52-63: worst max 1.54 and 1.45 at 20 sigma, 0.87 and 0.89 at
+#: 8; at 10 one seed of four kept 1e-4 (1.40); at the run's own 5 a false episode under 0.8 drive
+#: noise dropped a mode (150 Hz tone, seed 20: 1.29 -> 1.63). Every vibration cell of the sweep's
+#: gyros on seeds 20-27 is the same at 8 as at 20.
+MODE_TUNE_AGILE_SIGMA = 8.0
 #: The modes' random walk when the setting ``iq_q_vibration`` is not given.
 MODE_Q = DEFAULT_IQ["iq_q_vibration"]
 #: What tuning chooses for the modes when it takes them: settings of kalman-iq
@@ -294,7 +304,8 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
         pipe = _core.IQPipeline(fir_taps, des, precision=precision,
                                 guard={"enabled": guard, "mark_steps": True},
-                                fs=fs, agile_sigma=TUNE_AGILE_SIGMA)
+                                fs=fs, agile_sigma=(MODE_TUNE_AGILE_SIGMA if "iq_vibration_hz" in cand
+                                                    else TUNE_AGILE_SIGMA))
         worst, nll, modal_agile = 0.0, -np.inf, False
         for z, h, keep in zip(windows, holes, keeps):
             pipe.reset()
