@@ -2,6 +2,7 @@
 
     python bench/field_sweep.py [--seeds 20 21 ... 27] [--only read_errors shock vibration drops]
                                 [--gyros default noise_strong ...] [--jobs 2] [--quick]
+                                [--variants]
 
 Each record is ``rlgdemod.sim.simulate("static", seconds, seed, **gyro, **motion_and_fault)`` (the
 motion and the fault given as overrides, listed per line below) and is demodulated
@@ -38,7 +39,11 @@ gyro). The default gyro gets every magnitude; the others the line's hardest ones
 (``--all-magnitudes``: every one). ``clean`` is the same cell's record without its fault, worst
 over the seeds: where it misses the target too, the miss is the estimator's on that gyro and
 motion, not the fault's (``FAIL max (clean too)``). ``--quick`` runs one seed, each line's hardest
-magnitudes, and (unless ``--gyros`` says) the default and noise_strong gyros.
+magnitudes, and (unless ``--gyros`` says) the default and noise_strong gyros. ``--variants`` runs, in
+place of that grid, :data:`VARIANTS`: the same lines and targets on records it leaves out (a
+shock's hold, edges, rise and count, and other motions beneath it; other tones, tone sets and bands;
+read errors and gaps beneath other motions and vibration), every one on each gyro asked for (the
+default gyro unless ``--gyros`` says).
 """
 
 from __future__ import annotations
@@ -106,6 +111,47 @@ LINES = {
     "drops": (6.0, [
         (f"4 gaps of {n}", n == 20, {"drops": 4, "drop_length_samples": [n, n], **TURNTABLE})
         for n in (1, 5, 10, 20)]),
+}
+
+#: ``--variants``: the same lines and targets on records the grid above leaves out: a shock's hold,
+#: edges, rise and count, and other motions beneath it; other tones, tone sets and bands; read
+#: errors and gaps beneath other motions and vibration. Every cell on every gyro asked for (the
+#: default gyro unless ``--gyros`` says).
+VARIANTS = {
+    "read_errors": (6.0, [
+        ("10000 pulses on turntable", True,
+         {"read_errors": 4, "read_error_pulses": [1e4, 1e4], **TURNTABLE}),
+        ("100 pulses on fast tracking", True,
+         {"read_errors": 4, "read_error_pulses": [100.0, 100.0], **FAST_TRACKING}),
+        ("300 p in 30 p at 150 Hz", True,
+         {"read_errors": 4, "read_error_pulses": [300.0, 300.0], **_tone(150.0, 30.0)})]),
+    "shock": (10.0, [
+        ("hold 0 ms", True, {**_shock(200.0, {}), "shock_hold_ms": 0.0}),
+        ("hold 50 ms", True, {**_shock(200.0, {}), "shock_hold_ms": 50.0}),
+        ("hold 200 ms", True, {**_shock(200.0, {}), "shock_hold_ms": 200.0}),
+        ("ramp edges", True, {**_shock(200.0, {}), "shock_shape": "ramp"}),
+        ("rise 10 ms", True, {**_shock(200.0, {}), "shock_rise_ms": 10.0}),
+        ("3 shocks", True, {**_shock(200.0, {}), "shocks": 3}),
+        ("on turntable", True, _shock(200.0, TURNTABLE)),
+        ("on 10 p band vibration", True,
+         _shock(200.0, {"vibration_pulses": 10.0, "vibration_band_hz": [50.0, 150.0], **TURN_20}))]),
+    "vibration": (6.0, [
+        *((f"30 p at {f:g} Hz", True, _tone(f, 30.0)) for f in (30.0, 70.0, 120.0, 200.0)),
+        ("30 p 50+150 Hz", True, {**_tone(50.0, 30.0), "vibration_hz": [50.0, 150.0]}),
+        ("20 p 40+90+140 Hz", True, {**_tone(40.0, 20.0), "vibration_hz": [40.0, 90.0, 140.0]}),
+        ("60 p at 150 Hz", True, _tone(150.0, 60.0)),
+        *((f"{p:g} p {lo:g}-{hi:g} Hz band", True,
+           {"vibration_pulses": p, "vibration_band_hz": [lo, hi], **TURN_20})
+          for p, lo, hi in ((10.0, 50.0, 150.0), (60.0, 50.0, 150.0), (30.0, 20.0, 150.0),
+                            (30.0, 100.0, 150.0), (30.0, 50.0, 200.0))),
+        ("30 p band on fast tracking", True,
+         {"vibration_pulses": 30.0, "vibration_band_hz": [50.0, 150.0], **FAST_TRACKING}),
+        ("30 p at 150 Hz on turntable", True, {**_tone(150.0, 30.0), **TURNTABLE}),
+        ("10 p at 100 Hz on turntable", True, {**_tone(100.0, 10.0), **TURNTABLE})]),
+    "drops": (6.0, [
+        (f"4 gaps of 20 on {name}", True, {"drops": 4, "drop_length_samples": [20, 20], **motion})
+        for name, motion in (("fast tracking", FAST_TRACKING), ("slow tracking", SLOW_TRACKING),
+                             ("30 p at 150 Hz", _tone(150.0, 30.0)))]),
 }
 
 FAULT_KEYS = {"read_errors", "read_error_pulses", "shocks", "shock_rate_deg_s", "shock_rise_ms",
@@ -207,7 +253,7 @@ def _job(args):
 def cells(args):
     """(line, gyro, magnitude label, seconds, overrides) of every cell asked for."""
     for line in args.only:
-        seconds, mags = LINES[line]
+        seconds, mags = (VARIANTS if args.variants else LINES)[line]
         for gyro in args.gyros:
             for label, hardest, kw in mags:
                 if gyro == "default" or hardest or args.all_magnitudes:
@@ -226,9 +272,13 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true",
                     help="seed 20, the default and noise_strong gyros, the hardest magnitudes")
     ap.add_argument("--jobs", type=int, default=1, help="worker processes")
+    ap.add_argument("--variants", action="store_true",
+                    help="the lines' variant records (VARIANTS) instead of the grid, every one on "
+                         "each gyro (default: the default gyro)")
     args = ap.parse_args()
     if args.gyros is None:
-        args.gyros = ["default", "noise_strong"] if args.quick else DEFAULT_GYROS
+        args.gyros = (["default"] if args.variants else
+                      ["default", "noise_strong"] if args.quick else DEFAULT_GYROS)
     if args.quick:
         args.seeds = args.seeds[:1]
     grid = list(cells(args))

@@ -71,6 +71,13 @@ def test_field_sweep_prints_a_row_per_cell():
     assert "2 cells x 1 seeds" in out, out
 
 
+def test_field_sweep_runs_its_variants():
+    out = _run("field_sweep.py", "--variants", "--only", "drops", "--seeds", "20")
+    rows = [line for line in out.splitlines() if line.startswith("drops")]
+    assert len(rows) == 3 and all(" default " in r for r in rows), out
+    assert "3 cells x 1 seeds" in out, out
+
+
 @pytest.mark.parametrize("script, args", [
     ("ls_window_prototype.py", ("--quick", "--seconds", "2.5", "--skip", "1")),
     ("imm_prototype.py", ("--seconds", "1.2", "--skip", "0.6")),

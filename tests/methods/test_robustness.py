@@ -254,6 +254,24 @@ def test_gaps_of_up_to_20_samples_are_bridged(seed):
     np.testing.assert_array_equal(sec.zero_lag, out.zero_lag)
 
 
+def test_gaps_in_a_vibrating_record_keep_its_mode():
+    # 30 pulses at 150 Hz on fast tracking with four gaps of 20 samples (bench/field_sweep.py
+    # --variants), seed 64: the line search took the gapped counts as contiguous, found 149.83 Hz,
+    # and the likelihood rejected a mode there: the vibration body, 0.289 / 1.04 pulses. Placed at
+    # their sample numbers, the line is at 150.00 and the mode is taken: 0.112 / 0.46
+    rec = simulate("static", seconds=6.0, seed=64, vibration_pulses=30.0, vibration_hz=[150.0],
+                   drops=4, drop_length_samples=[20, 20], motion="sine", amplitude_deg=5.0,
+                   freq_hz=1.0)
+    out = run(rec)
+    assert out.settings[0]["iq_vibration_hz"] == pytest.approx([150.0], abs=0.01)
+    keep = after(rec)
+    numbers = rec.sample_numbers
+    for k, length in zip(rec.params["drop_samples"], rec.params["drop_lengths"]):
+        keep &= ~((numbers >= k) & (numbers < k + length + 40))  # from 10 ms after the gap
+    e = (out.zero_lag - rec.truth)[keep]
+    assert np.sqrt(np.mean(e * e)) <= 0.13 and np.max(np.abs(e)) <= 1.0
+
+
 def test_a_quiet_body_keeps_the_narrow_tie():
     # fast sine tracking, seed 27: q_b 3e-6 and 1e-5 score 2.1 % apart; the wide tie of manoeuvre
     # bodies would take 1e-5, 0.121 pulse RMS instead of 0.109

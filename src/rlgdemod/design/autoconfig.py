@@ -158,7 +158,7 @@ MAX_VIBRATION_LINES = 2
 
 
 def detect_vibration_lines(counts, fs: float, dither_hz: float,
-                           max_lines: int = MAX_VIBRATION_LINES) -> list[float]:
+                           max_lines: int = MAX_VIBRATION_LINES, gaps=None) -> list[float]:
     """The strongest spectral lines of body vibration well below the dither, Hz (strongest first).
 
     The count increments' spectrum (Hann window, zero padding to 4x, as :func:`detect_dither`)
@@ -168,8 +168,21 @@ def detect_vibration_lines(counts, fs: float, dither_hz: float,
     one axis) is used whole: give the window to look at. A record without vibration has none; band
     noise shows as many lines, of which the strongest come back (the tuning's likelihood decides
     whether modelling them helps).
+
+    ``gaps`` (samples missing before each count, or None): the increments are then placed at their
+    own sample numbers, and the missing ones and each increment across a gap are left at 0. Taken
+    as contiguous, a gap shifts every later sample's phase, and a line's frequency with it (30
+    pulses at 150 Hz with four gaps of 20 samples in 4 s: 149.83 Hz, and a mode there gives 0.80
+    pulse RMS where 150.0 gives 0.11).
     """
-    inc = np.diff(np.asarray(counts, dtype=np.float64))
+    z = np.asarray(counts, dtype=np.float64)
+    if gaps is None or not np.any(np.asarray(gaps)[1:]):
+        inc = np.diff(z)
+    else:
+        num = np.cumsum(np.asarray(gaps, dtype=np.int64) + 1)
+        inc = np.zeros(int(num[-1] - num[0]))
+        whole = np.asarray(gaps)[1:] == 0  # count i follows count i - 1 with nothing missing
+        inc[(num[1:] - num[0] - 1)[whole]] = np.diff(z)[whole]
     lo, hi = VIBRATION_MIN_HZ, VIBRATION_MAX_FRACTION * float(dither_hz)
     if inc.size < 64 or not hi > lo:
         return []

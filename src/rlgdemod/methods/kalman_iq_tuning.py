@@ -375,7 +375,8 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         best = min((t for t in scores if t[0]["iq_q_body"] >= VIBRATION_BODY), key=lambda t: t[2])
         # vibration lines in the window: modes of the body at their frequencies beside a stiff
         # body (docs/zero_latency_estimator.md, section 5.3), taken when the likelihood says so
-        lines = detect_vibration_lines(windows[0], fs, dither_hz) if mode_search else []
+        lines = (detect_vibration_lines(windows[0], fs, dither_hz, gaps=holes[0]) if mode_search
+                 else [])
         q_vibration = settings.get("iq_q_vibration", MODE_Q)
         if lines:
             modal = run_all(run, [{"iq_q_body": qb, "iq_q_envelope": qe, "iq_q_phasor": qp,
