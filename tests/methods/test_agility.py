@@ -152,6 +152,39 @@ def test_a_drive_jump_inside_a_shock_goes_to_the_envelope_rate(monkeypatch):
     assert now <= 6.0 < before
 
 
+def test_a_shock_in_the_tuning_window_takes_the_dither_model_next_to_the_loosest(monkeypatch):
+    # bench/field_sweep.py's noise_mild record "+200 deg/s on 30 deg/s", seed 53: tuning's score
+    # (which leaves the shock out) put q_p 0.5 2.5 % ahead of 0.2; with 0.5 the fall edge rang at
+    # the dither frequency, 6.70 pulses 4 samples past its end; with 0.2 (SHOCK_TIE_FRACTION) 5.05
+    from rlgdemod.methods import kalman_iq_tuning
+    rec = simulate("static", seconds=10.0, seed=53, noise_injection=0.2, shocks=2,
+                   shock_rate_deg_s=200.0, shock_rise_ms=5.0, shock_hold_ms=10.0,
+                   motion="rate", rate_deg_s=30.0)
+
+    def pick_and_max():
+        out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+        return out.settings[0]["iq_q_phasor"], np.abs(_errors(rec, out)).max()
+
+    now = pick_and_max()
+    monkeypatch.setattr(kalman_iq_tuning, "SHOCK_TIE_FRACTION", 0.0)
+    before = pick_and_max()
+    assert now[0] == 0.2 and before[0] == 0.5
+    assert now[1] <= 6.0 < before[1]
+
+
+def test_the_shock_pick_moves_only_the_loosest_dither_model_within_its_tie():
+    # the loosest pick gives way to 0.2 with the same body, within SHOCK_TIE_FRACTION only
+    from rlgdemod.methods import kalman_iq_tuning as kt
+    loose = ({"iq_q_body": 3e-6, "iq_q_envelope": 0.03, "iq_q_phasor": 0.5}, 0.129, 0.0)
+    next_ = ({"iq_q_body": 3e-6, "iq_q_envelope": 0.01, "iq_q_phasor": 0.2}, 0.132, 0.0)
+    other_body = ({"iq_q_body": 1e-5, "iq_q_envelope": 0.01, "iq_q_phasor": 0.2}, 0.129, 0.0)
+    assert kt._shock_dither(loose, [loose, next_, other_body]) is next_
+    # beyond the tie, or the pick not the loosest: kept
+    far = (next_[0], 0.129 * (1.0 + kt.SHOCK_TIE_FRACTION) * 1.001, 0.0)
+    assert kt._shock_dither(loose, [loose, far, other_body]) is loose
+    assert kt._shock_dither(next_, [loose, next_]) is next_
+
+
 def test_the_envelope_manoeuvre_noise_is_only_for_dither_models_made_for_drive_changes():
     nb = 4
     for q, moved in ((QUIET, False), (LOOSE, True),

@@ -60,6 +60,20 @@ TIE_FRACTION = 0.01
 MANOEUVRE_TIE_BODY = 1e-4
 TIE_FRACTION_MANOEUVRE = 0.03
 
+#: When the window held a shock (shock_seen) and the pick is the loosest dither model (``iq_q_phasor`` 0.5,
+#: LOOSEST_DITHER), the next one (0.2, SHOCK_DITHER) with the same body is taken if its score is
+#: within this fraction of the pick's: the score leaves the shock's samples out (shock_free), and
+#: inside a shock the loose phasor walk takes the body's fall edge for a dither change (the error
+#: rings at the dither frequency, 4-7 pulses 3-5 samples past the fall's end). bench/field_sweep.py's
+#: 200 deg/s shocks, noise_mild gyro (0.2), at rest and on 30 deg/s, seeds 40-59: the 17 records
+#: that picked 0.5 had 0.2 within 0.1-3.6 % of its score, and 0.2 gave them 1.8-5.1 pulses max
+#: instead of 3.6-6.7 (worst 6.70 -> 5.05, RMS 0.184 -> 0.141; the largest 20 ms after 0.59 both).
+#: Only one step: the stiffest within 4 % (0.1 too) put seed 66 on 30 deg/s at 6.75 (2.68 with 0.2)
+#: and 1.32 pulses 20 ms after, a drive jump after the shock that 0.1 follows too slowly.
+SHOCK_TIE_FRACTION = 0.04
+LOOSEST_DITHER = (0.03, 0.5)
+SHOCK_DITHER = (0.01, 0.2)
+
 #: Tuning's second criterion, the innovations' likelihood: when a candidate with the same dither
 #: model and a more agile body explains the innovations better than the FIR-aligned choice by more
 #: than this (mean negative log-likelihood per sample, nats), it is taken instead: body vibration
@@ -158,6 +172,33 @@ def _accel_series(z: np.ndarray, taps: np.ndarray) -> np.ndarray:
     off = d + m // 2
     out[off:off + a.size] = a
     return out
+
+
+def shock_seen(z: np.ndarray, taps: np.ndarray) -> bool:
+    """Whether ``z`` holds a shock of the body: SHOCK_ACCEL or more for at least ACCEL_SMOOTH
+    samples in a row, a rate that stayed changed over the whole smoothing span. A count error or a
+    gap of the counts passes the threshold too, for a shorter run (the FIR's bump over one wrong
+    count: 11-18 samples for 10000-pulse read errors and 20-sample gaps under drive noise, against
+    43-55 for the 50-200 deg/s shocks of bench/field_sweep.py)."""
+    bad = _accel_series(np.asarray(z), np.asarray(taps, dtype=np.float64)) >= SHOCK_ACCEL
+    if not bad.any():
+        return False
+    run = np.convolve(bad.astype(np.float64), np.ones(ACCEL_SMOOTH), mode="valid")
+    return bool(run.max() >= ACCEL_SMOOTH - 0.5)
+
+
+def _shock_dither(best, scores):
+    """The pick for a window that held a shock: the loosest dither model's pick gives way to
+    SHOCK_DITHER with the same body when that scored within SHOCK_TIE_FRACTION (see there)."""
+    c = best[0]
+    if (c["iq_q_envelope"], c["iq_q_phasor"]) != LOOSEST_DITHER or "iq_vibration_hz" in c:
+        return best
+    for t in scores:
+        if (t[0]["iq_q_body"] == c["iq_q_body"] and "iq_vibration_hz" not in t[0]
+                and (t[0]["iq_q_envelope"], t[0]["iq_q_phasor"]) == SHOCK_DITHER
+                and t[1] <= (1.0 + SHOCK_TIE_FRACTION) * best[1]):
+            return t
+    return best
 
 
 def shock_free(z: np.ndarray, taps: np.ndarray) -> np.ndarray:
@@ -370,6 +411,8 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         # blind to it, so the likelihood now picks it as well, among bodies at least this agile
         best = min((t for t in scores if t[0]["iq_q_body"] >= best_nll[0]["iq_q_body"]),
                    key=lambda t: t[2])
+    if any(shock_seen(z, fir_taps) for z in windows):
+        best = _shock_dither(best, scores)
     if best[0]["iq_q_body"] >= VIBRATION_BODY:
         # a vibration body, however it was reached: the FIR cannot rank these, the likelihood can
         best = min((t for t in scores if t[0]["iq_q_body"] >= VIBRATION_BODY), key=lambda t: t[2])
