@@ -60,16 +60,18 @@ TIE_FRACTION = 0.01
 MANOEUVRE_TIE_BODY = 1e-4
 TIE_FRACTION_MANOEUVRE = 0.03
 
-#: When the window held a shock (shock_seen) and the pick is the loosest dither model (``iq_q_phasor`` 0.5,
-#: LOOSEST_DITHER), the next one (0.2, SHOCK_DITHER) with the same body is taken if its score is
-#: within this fraction of the pick's: the score leaves the shock's samples out (shock_free), and
-#: inside a shock the loose phasor walk takes the body's fall edge for a dither change (the error
-#: rings at the dither frequency, 4-7 pulses 3-5 samples past the fall's end). bench/field_sweep.py's
-#: 200 deg/s shocks, noise_mild gyro (0.2), at rest and on 30 deg/s, seeds 40-59: the 17 records
-#: that picked 0.5 had 0.2 within 0.1-3.6 % of its score, and 0.2 gave them 1.8-5.1 pulses max
-#: instead of 3.6-6.7 (worst 6.70 -> 5.05, RMS 0.184 -> 0.141; the largest 20 ms after 0.59 both).
-#: Only one step: the stiffest within 4 % (0.1 too) put seed 66 on 30 deg/s at 6.75 (2.68 with 0.2)
-#: and 1.32 pulses 20 ms after, a drive jump after the shock that 0.1 follows too slowly.
+#: When the window held a shock (shock_seen) and the pick is the loosest dither model
+#: (``iq_q_phasor`` 0.5, LOOSEST_DITHER), the next one (0.2, SHOCK_DITHER) with the same body is
+#: taken if its score is within this fraction of the pick's: the score leaves the shock's samples
+#: out (shock_free), and inside a shock the loose phasor walk takes the body's fall edge for a
+#: dither change (the error rings at the dither frequency, 4-7 pulses 3-5 samples past the fall's
+#: end). bench/field_sweep.py's 200 deg/s shocks, noise_mild gyro (0.2), at rest and on 30 deg/s,
+#: seeds 40-59: the 17 records that picked 0.5 had 0.2 within 0.1-3.6 % of its score, and 0.2
+#: gave them 1.8-5.1 pulses max instead of 3.6-6.7 (worst 6.70 -> 5.05, RMS 0.184 -> 0.141; the
+#: largest 20 ms after 0.59 both). Only one step: the stiffest within 4 % (0.1 too) put seed 66
+#: on 30 deg/s at 6.75 (2.68 with 0.2) and 1.32 pulses 20 ms after, a drive jump after the shock
+#: that 0.1 follows too slowly. Fresh seeds 80-99: 3 records above 6 -> 1
+#: (docs/zero_latency_estimator.md, section 5.2).
 SHOCK_TIE_FRACTION = 0.04
 LOOSEST_DITHER = (0.03, 0.5)
 SHOCK_DITHER = (0.01, 0.2)
