@@ -176,16 +176,22 @@ def _accel_series(z: np.ndarray, taps: np.ndarray) -> np.ndarray:
     return out
 
 
-def shock_seen(z: np.ndarray, taps: np.ndarray) -> bool:
-    """Whether ``z`` holds a shock of the body: SHOCK_ACCEL or more for at least ACCEL_SMOOTH
-    samples in a row, a rate that stayed changed over the whole smoothing span. A count error or a
-    gap of the counts passes the threshold too, for a shorter run (the FIR's bump over one wrong
-    count: 11-18 samples for 10000-pulse read errors and 20-sample gaps under drive noise, against
-    43-55 for the 50-200 deg/s shocks of bench/field_sweep.py)."""
-    bad = _accel_series(np.asarray(z), np.asarray(taps, dtype=np.float64)) >= SHOCK_ACCEL
-    if not bad.any():
+def shock_samples(z: np.ndarray, taps: np.ndarray) -> np.ndarray:
+    """True at each sample of ``z`` whose smoothed FIR acceleration is SHOCK_ACCEL or more: what
+    :func:`shock_free` and :func:`shock_seen` are made from."""
+    return _accel_series(np.asarray(z), np.asarray(taps, dtype=np.float64)) >= SHOCK_ACCEL
+
+
+def shock_seen(shocks: np.ndarray) -> bool:
+    """Whether a window with these :func:`shock_samples` holds a shock of the body: SHOCK_ACCEL or
+    more for at least ACCEL_SMOOTH samples in a row, a rate that stayed changed over the whole
+    smoothing span. A count error or a gap of the counts passes the threshold too, for a shorter
+    run (the FIR's bump over one wrong count: 11-18 samples for 10000-pulse read errors and
+    20-sample gaps under drive noise, against 43-55 for the 50-200 deg/s shocks of
+    bench/field_sweep.py)."""
+    if not shocks.any():
         return False
-    run = np.convolve(bad.astype(np.float64), np.ones(ACCEL_SMOOTH), mode="valid")
+    run = np.convolve(shocks.astype(np.float64), np.ones(ACCEL_SMOOTH), mode="valid")
     return bool(run.max() >= ACCEL_SMOOTH - 0.5)
 
 
@@ -203,13 +209,13 @@ def _shock_dither(best, scores):
     return best
 
 
-def shock_free(z: np.ndarray, taps: np.ndarray) -> np.ndarray:
-    """True at each sample of ``z`` farther than SHOCK_PAD samples from a shock (smoothed FIR
-    acceleration of SHOCK_ACCEL or more): where the aligned FIR is a fair yardstick."""
-    bad = _accel_series(np.asarray(z), np.asarray(taps, dtype=np.float64)) >= SHOCK_ACCEL
-    if not bad.any():
-        return np.ones(bad.size, dtype=bool)
-    return np.convolve(bad.astype(np.float64), np.ones(2 * SHOCK_PAD + 1), mode="same") < 0.5
+def shock_free(shocks: np.ndarray) -> np.ndarray:
+    """True at each sample farther than SHOCK_PAD samples from one of the :func:`shock_samples`
+    ``shocks`` (smoothed FIR acceleration of SHOCK_ACCEL or more): where the aligned FIR is a fair
+    yardstick."""
+    if not shocks.any():
+        return np.ones(shocks.size, dtype=bool)
+    return np.convolve(shocks.astype(np.float64), np.ones(2 * SHOCK_PAD + 1), mode="same") < 0.5
 
 
 def fir_acceleration(counts, fir_taps, *, block: int = 1 << 18) -> tuple[float, int]:
@@ -339,7 +345,8 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         if z.shape[0] < s0 + d + int(0.25 * fs):
             raise InputError(f"tuning needs at least {(s0 + d) / fs + 0.25:.2f} s of record, have "
                              f"{z.shape[0] / fs:.2f} s")
-    keeps = [shock_free(z, fir_taps) for z in windows]
+    shocks = [shock_samples(z, fir_taps) for z in windows]  # once a window: scoring, the pick
+    keeps = [shock_free(b) for b in shocks]
 
     def run(cand: dict) -> tuple[dict, float, float]:
         """A candidate's (settings, FIR-aligned score, nll); its vibration modes, or the ones
@@ -413,7 +420,7 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         # blind to it, so the likelihood now picks it as well, among bodies at least this agile
         best = min((t for t in scores if t[0]["iq_q_body"] >= best_nll[0]["iq_q_body"]),
                    key=lambda t: t[2])
-    if any(shock_seen(z, fir_taps) for z in windows):
+    if any(shock_seen(b) for b in shocks):
         best = _shock_dither(best, scores)
     if best[0]["iq_q_body"] >= VIBRATION_BODY:
         # a vibration body, however it was reached: the FIR cannot rank these, the likelihood can
