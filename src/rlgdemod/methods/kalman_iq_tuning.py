@@ -352,10 +352,11 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
         """A candidate's (settings, FIR-aligned score, nll); its vibration modes, or the ones
         given (``settings``), by their settings' names."""
         des = design_iqkf(fs, dither_hz, coupled_hz=coupled_hz, **{**settings, **cand})
+        searched_mode = "iq_vibration_hz" in cand  # a mode search's candidate (not lines given)
         pipe = _core.IQPipeline(fir_taps, des, precision=precision,
-                                guard={"enabled": guard, "mark_steps": True},
-                                fs=fs, agile_sigma=(MODE_TUNE_AGILE_SIGMA if "iq_vibration_hz" in cand
-                                                    else TUNE_AGILE_SIGMA))
+                                guard={"enabled": guard, "mark_steps": True}, fs=fs,
+                                agile_sigma=MODE_TUNE_AGILE_SIGMA if searched_mode
+                                else TUNE_AGILE_SIGMA)
         worst, nll, modal_agile = 0.0, -np.inf, False
         for z, h, keep in zip(windows, holes, keeps):
             pipe.reset()
@@ -366,7 +367,7 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
             # a mode candidate that needed agility on the window (a vibration record starts no
             # episode in a design that fits it) has innovations that are not its fixed gain's,
             # so its nll says nothing: it is not a mode search's pick (MODE_AGILE_NLL)
-            modal_agile = modal_agile or ("iq_vibration_hz" in cand and des.agility is not None
+            modal_agile = modal_agile or (searched_mode and des.agility is not None
                                           and pipe.agile_counts()[0] > 0)
             # a count the guard held has the prediction as its output, by design: the first
             # sample of a slip is then off by the slip, in every candidate that caught it;
