@@ -88,6 +88,8 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
     kf->agile = 0;
     kf->agile_len = 0;
     kf->onset2 = kf->prov2 = kf->prov_gain = 0; /* rlgd_iqkf_set_agility_onset after this */
+    kf->hold2 = 0;                               /* ... rlgd_iqkf_set_agility_hold */
+    kf->holding = 0;
     kf->episode_len = 0;                         /* ... and rlgd_iqkf_set_agility_dither */
     kf->prev_ok = 0;
     if (!enable) {
@@ -176,8 +178,19 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     kf->recoveries = 0;
     kf->prev_ok = 0;
     kf->prev_agile = 0;
+    kf->holding = 0;
     kf->e_prev = kf->s_prev = 0;
     set_rotations(kf, kf->omega_start);
+}
+
+rlgd_status rlgd_iqkf_set_agility_hold(rlgd_iqkf *kf, double hold_sigma)
+{
+    if (kf == 0) return RLGD_ERR_NULL;
+    if (!(isfinite(hold_sigma) && hold_sigma >= 0.0)) return RLGD_ERR_RANGE;
+    if (hold_sigma > 0.0 && !kf->agile_on) return RLGD_ERR_RANGE; /* nothing to hold */
+    kf->hold2 = (rlgd_real)(hold_sigma * hold_sigma);
+    kf->holding = 0;
+    return RLGD_OK;
 }
 
 rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
@@ -358,11 +371,6 @@ static rlgd_real innovation_of(const rlgd_iqkf *kf, const rlgd_real *x)
     return e;
 }
 
-/* An episode's covariance prediction, P <- F P F' + Q made symmetric again: Q the episode's
- * dither model (q_episode) for its first episode_len samples, else the quiet one, plus the
- * manoeuvre noise within a window of a trigger while the fixed-gain twin lags behind. The step
- * and the rewind predict alike. Returns whether the manoeuvre noise was added (2: all of it, 1:
- * the body's only); *episode_q (when not null) says whether the episode's Q was. */
 /* The manoeuvre noise on state i's variance at a prediction that added `level` of it
  * (predict_episode_cov's return: 0 none, 1 the body's only, 2 all): one rule for the prediction
  * and for the rewind, which takes off exactly what the prediction added. */
@@ -371,18 +379,39 @@ static rlgd_real manoeuvre_at(const rlgd_iqkf *kf, int i, int level)
     return level == 2 || (level == 1 && i < kf->config.body_order) ? kf->manoeuvre[i] : 0;
 }
 
+/* Past a trigger's window, whether the manoeuvre noise is held (rlgd_iqkf_set_agility_hold): the
+ * body still on an edge, an estimated derivative from the acceleration up beyond hold_sigma of its
+ * manoeuvre noise; once none is, not again before the next trigger. */
+static int hold_manoeuvre(rlgd_iqkf *kf)
+{
+    int b, on = 0;
+    if (!kf->holding) return 0;
+    for (b = 2; b < kf->config.body_order; ++b)
+        on |= kf->manoeuvre[b] > 0 && kf->x[b] * kf->x[b] > kf->hold2 * kf->manoeuvre[b];
+    kf->holding = on;
+    return on;
+}
+
+/* An episode's covariance prediction, P <- F P F' + Q made symmetric again: Q the episode's
+ * dither model (q_episode) for its first episode_len samples, else the quiet one, plus the
+ * manoeuvre noise within a window of a trigger (and, the body's only, past it while held) while
+ * the fixed-gain twin lags behind. The step and the rewind predict alike. Returns whether the
+ * manoeuvre noise was added (2: all of it, 1: the body's only); *episode_q (when not null) says
+ * whether the episode's Q was. */
 static int predict_episode_cov(rlgd_iqkf *kf, int *episode_q)
 {
     const int n = kf->n;
     rlgd_real *p = kf->p;
+    const int in_window = kf->agile_len < kf->window;
+    const int held = !in_window && hold_manoeuvre(kf);
     const int manoeuvring =
-        kf->agile_len < kf->window && kf->eq2 > kf->twin_limit2 * (rlgd_real)kf->eq_count;
+        (in_window || held) && kf->eq2 > kf->twin_limit2 * (rlgd_real)kf->eq_count;
     const int use_episode_q = kf->agile_len < kf->episode_len;
     const rlgd_real *q = use_episode_q ? kf->q_episode : kf->q;
     /* the manoeuvre noise beyond the body's (a tuned design's envelope rate) only in the window
      * of the episode's first trigger: where a drive jump met the onset; at later triggers (a fall
      * edge) it let the edge's end into the envelope */
-    const int level = !manoeuvring ? 0 : kf->agile_triggers > 1 ? 1 : 2;
+    const int level = !manoeuvring ? 0 : (kf->agile_triggers > 1 || !in_window) ? 1 : 2;
     int i, j;
     for (i = 0; i < n; ++i) apply_f(kf, p + i, n);     /* P <- F P */
     for (i = 0; i < n; ++i) apply_f(kf, p + i * n, 1); /* P <- P F' */
@@ -702,6 +731,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
                 ++kf->agile_events;
             }
             kf->agile_len = 0;
+            kf->holding = kf->hold2 > 0;
             /* the window restarts: only what the filter does after this trigger counts next */
             for (i = 0; i < kf->window; ++i) kf->ebuf[i] = 0;
             kf->esum = 0;
@@ -1095,6 +1125,12 @@ rlgd_status rlgd_iqpipe_set_agility_onset(rlgd_iqpipe *p, double onset_sigma,
 {
     if (p == 0) return RLGD_ERR_NULL;
     return rlgd_iqkf_set_agility_onset(&p->kf, onset_sigma, provisional_sigma);
+}
+
+rlgd_status rlgd_iqpipe_set_agility_hold(rlgd_iqpipe *p, double hold_sigma)
+{
+    if (p == 0) return RLGD_ERR_NULL;
+    return rlgd_iqkf_set_agility_hold(&p->kf, hold_sigma);
 }
 
 rlgd_status rlgd_iqpipe_set_agility_dither(rlgd_iqpipe *p, const double *q_episode, int n, int len)

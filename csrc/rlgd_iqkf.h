@@ -118,6 +118,9 @@ typedef struct {
     rlgd_real prov2;                          /* provisional_sigma^2; 0: none */
     rlgd_real prov_gain;                      /* a provisional output's gain minus K[0] */
     int prev_ok;                              /* the sample before can be re-done */
+    /* The manoeuvre noise held past its window (rlgd_iqkf_set_agility_hold) */
+    rlgd_real hold2;                          /* hold_sigma^2; 0: the window alone */
+    int holding;                              /* held since the last trigger (off once the body rests) */
     int prev_agile;                           /* ... and it took the running covariance's gain */
     rlgd_real e_prev, s_prev;                 /* its innovation and predicted variance, pulses^2 */
     rlgd_real ph_prev[RLGD_IQ_MAX_STATES];    /* its p H' (when agile; else K s_quiet) */
@@ -201,6 +204,17 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
  * reads its covariance and inflation); kept by reset, ended by rlgd_iqkf_set_agility. */
 rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
                                         double provisional_sigma);
+
+/* The manoeuvre noise held past its window (docs/zero_latency_estimator.md, section 5.2): after a
+ * trigger's window the body's manoeuvre noise goes on while any of its estimated derivatives from
+ * the acceleration up is beyond hold_sigma standard deviations of its own manoeuvre noise per
+ * sample (the body is still on an edge: a shock without a hold, a long rise), and stops, until
+ * the next trigger, at the first sample where none is. Without it a loose dither phasor (a design
+ * for drive noise injection) takes the rest of the edge when the window ends, and rings at the
+ * dither frequency. hold_sigma = 0 (the default) turns it off. Only ever adds process noise while
+ * agile (the stability argument holds). Call after rlgd_iqkf_set_agility (which turns it off);
+ * kept by reset. */
+rlgd_status rlgd_iqkf_set_agility_hold(rlgd_iqkf *kf, double hold_sigma);
 
 /* The episode's dither model (docs/zero_latency_estimator.md, section 5.2): for len samples after
  * each trigger the running covariance's process noise is q_episode (n variances >= 0, the model's
@@ -287,6 +301,7 @@ rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_
                                   double spike_sigma);
 rlgd_status rlgd_iqpipe_set_agility_onset(rlgd_iqpipe *p, double onset_sigma,
                                          double provisional_sigma);
+rlgd_status rlgd_iqpipe_set_agility_hold(rlgd_iqpipe *p, double hold_sigma);
 rlgd_status rlgd_iqpipe_set_agility_dither(rlgd_iqpipe *p, const double *q_episode, int n, int len);
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p);

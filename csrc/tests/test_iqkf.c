@@ -102,6 +102,14 @@ static void test_agility(const double *h)
         /* q itself for the episode: the same filter as without it (the figures below as before) */
         CHECK(rlgd_iqpipe_set_agility_dither(&p, qe, 8, 105) == RLGD_OK);
     }
+    /* the manoeuvre noise held past its window while the body is on an edge */
+    CHECK(rlgd_iqpipe_set_agility_hold(0, 1.0) == RLGD_ERR_NULL);
+    CHECK(rlgd_iqpipe_set_agility_hold(&p, -1.0) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_hold(&p, NAN) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_hold(&p, INFINITY) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_hold(&quiet, 1.0) == RLGD_ERR_RANGE); /* no agility */
+    CHECK(rlgd_iqpipe_set_agility_hold(&quiet, 0.0) == RLGD_OK);        /* off */
+    CHECK(rlgd_iqpipe_set_agility_hold(&p, 0.0) == RLGD_OK); /* no manoeuvre noise here: off */
 
     rlgd_iqpipe_process(&quiet, z, NSAMP, zl2, 0, 0, 0, 0);
     rlgd_iqpipe_process(&p, z, NSAMP, zl, 0, 0, 0, 0);

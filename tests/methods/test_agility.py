@@ -98,6 +98,40 @@ def test_the_episode_dither_model_keeps_a_shock_out_of_a_loose_dither_phasor():
     assert np.abs(flt - zl)[4000:].max() < 0.05
 
 
+MIDDLE = {"iq_q_body": 3e-6, "iq_q_envelope": 0.01, "iq_q_phasor": 0.2}  # a loose dither model
+
+
+def _no_hold_run(hold, precision="double"):
+    # two 200 deg/s shocks with no hold (5 ms up, 5 ms down) on the default gyro, through a tuned
+    # design with a loose dither model (tuning's pick under 0.2 drive noise; no drive noise here,
+    # so that what is measured is the dither model's): the body is still on its edge when the
+    # window of the last trigger closes
+    rec = simulate("static", seconds=10.0, seed=64, shocks=2, shock_rate_deg_s=200.0,
+                   shock_rise_ms=5.0, shock_hold_ms=0.0)
+    counts = rec.unwrapped()
+    des = kalman_iq.tuned_agility(design_iqkf(4000.0, 343.0, **MIDDLE))
+    if not hold:  # the manoeuvre noise for the window alone, the rest the same
+        des.agility["hold_sigma"] = 0.0
+    p = _core.IQPipeline(design_filters(4000.0).fir_taps, des, guard=False, precision=precision)
+    zl = np.empty(counts.shape[0])
+    p.process(np.ascontiguousarray(counts), zl, None, None, None, None)
+    return rec, counts, des, zl
+
+
+def test_the_held_manoeuvre_noise_keeps_the_end_of_an_edge_out_of_a_loose_dither_phasor():
+    # rlgd_iqkf_set_agility_hold: past the window the body's manoeuvre noise goes on while its
+    # estimated acceleration or jerk is beyond one manoeuvre-noise sigma; without it the phasor
+    # took the edge's end and rang at the dither frequency (measured 29.8 pulses, held 4.4)
+    rec, counts, des, zl = _no_hold_run(True)
+    np.testing.assert_allclose(zl, iqkf_reference(counts, des)["zero_lag"], rtol=0, atol=1e-9)
+    _, counts0, des0, zl0 = _no_hold_run(False)
+    np.testing.assert_allclose(zl0, iqkf_reference(counts0, des0)["zero_lag"], rtol=0, atol=1e-9)
+    e, e0 = (np.abs(z - rec.truth)[4000:] for z in (zl, zl0))
+    assert e.max() <= 6.0 and e0.max() > 3 * e.max()
+    _, _, _, flt = _no_hold_run(True, precision="float")
+    assert np.abs(flt - zl)[4000:].max() < 0.05
+
+
 def test_the_rewind_in_the_float_build_follows_the_double_one():
     rec, dbl, _ = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA)
     _, flt, _ = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA, precision="float")

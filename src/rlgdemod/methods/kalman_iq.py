@@ -75,6 +75,16 @@ AGILE_MANOEUVRE = (0.0, 0.0, 1.0, 0.3)
 #: times the target) 10 % worse.
 AGILE_MANOEUVRE_TUNED = (0.0, 0.0, 2.0, 0.6)
 
+#: ... and past the window, for a tuned design (rlgd_iqkf_set_agility_hold), held on the body
+#: while any of its estimated derivatives from the acceleration up is beyond this many standard
+#: deviations of its manoeuvre noise per sample (2 pulses/sample^2, 0.6 pulses/sample^3), until
+#: the first sample where none is: a shock without a hold, or with a 10 ms rise, is still on its
+#: edge when the window of its last trigger closes, and a loose dither phasor (tuning's pick under
+#: drive noise) took the rest of the edge and rang at the dither frequency (200 deg/s, no hold,
+#: noise 0.2: 25-34 pulses max, seeds 64-67; held: 2.2-7.9; docs/zero_latency_estimator.md,
+#: section 8.5). 0.7 to 1.5 gave the same figures to within 0.1 pulse on those records.
+AGILE_MANOEUVRE_HOLD_SIGMA_TUNED = 1.0
+
 #: ... and, in a tuned design whose dither model is made for drive changes (a phasor walk of at
 #: least AGILE_LOOSE_PHASOR), this standard deviation per sample (pulses/sample) added to each of
 #: the dither's envelope-rate states, with the body's, for the window of an episode's first
@@ -196,9 +206,10 @@ class IQDesign:
         Tones left out of the model, with the reason.
     agility : dict or None
         ``rlgd_iqkf_set_agility``'s arguments (``p_quiet``, ``q``, ``inflate``, ``manoeuvre``,
-        ``r``, ``sigma``, ``tol``, ``max_len``, ``holdoff``, ``max_triggers``) and the closed
-        loop's spectral radius, or None when
-        ``iq_agile`` is off.
+        ``r``, ``sigma``, ``tol``, ``max_len``, ``holdoff``, ``max_triggers``), those of the
+        rewind and provisional output (``onset_sigma``, ``provisional_sigma``), the episode's
+        dither model (``q_episode``, ``episode_len``), the held manoeuvre noise (``hold_sigma``)
+        and the closed loop's spectral radius, or None when ``iq_agile`` is off.
     step_signature : ndarray or None
         The innovations after a unit step of the counts (:func:`step_signature`), for the
         read-error guard's step detector.
@@ -453,7 +464,8 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
                    "holdoff": holdoff, "max_triggers": AGILE_MAX_TRIGGERS,
                    "twin_sigma": AGILE_TWIN_SIGMA,
                    "window": _whole_periods(fs / fd), "spike_sigma": AGILE_SPIKE_SIGMA,
-                   "onset_sigma": 0.0, "provisional_sigma": 0.0, "closed_loop_radius": rho}
+                   "onset_sigma": 0.0, "provisional_sigma": 0.0, "hold_sigma": 0.0,
+                   "closed_loop_radius": rho}
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
                     F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
                     dropped=dropped, agility=agility, step_signature=step_signature(F, H, K),
@@ -466,7 +478,8 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     """The agility of a design tuned on the record, whose innovations keep to its own sigma: the
     trigger's spike at AGILE_SPIKE_SIGMA_TUNED, the rewind (AGILE_ONSET_SIGMA), the provisional
     output (AGILE_PROVISIONAL_SIGMA_TUNED) and the manoeuvre noise AGILE_MANOEUVRE_TUNED (with
-    AGILE_MANOEUVRE_ENVELOPE_TUNED on the envelope rate of a dither model for drive changes)
+    AGILE_MANOEUVRE_ENVELOPE_TUNED on the envelope rate of a dither model for drive changes; held
+    past its window while the body is on an edge, AGILE_MANOEUVRE_HOLD_SIGMA_TUNED)
     (docs/zero_latency_estimator.md, section 5.2); for a design with vibration modes
     (``body_tones_hz``) the untuned spike AGILE_SPIKE_SIGMA and no provisional output: under drive
     noise injection the stiff body beside the modes sees the drive's jumps beyond 8 sigma (false
@@ -478,8 +491,9 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     Examples
     --------
     >>> d = tuned_agility(design_iqkf(4000.0, 343.0))
-    >>> d.agility["spike_sigma"], d.agility["onset_sigma"], d.agility["provisional_sigma"]
-    (8.0, 2.0, 6.0)
+    >>> ag = d.agility
+    >>> ag["spike_sigma"], ag["onset_sigma"], ag["provisional_sigma"], ag["hold_sigma"]
+    (8.0, 2.0, 6.0, 1.0)
     """
     ag = design.agility
     if ag is None:
@@ -496,6 +510,7 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     ag.update(manoeuvre=manoeuvre,
               spike_sigma=AGILE_SPIKE_SIGMA if modal else AGILE_SPIKE_SIGMA_TUNED,
               onset_sigma=AGILE_ONSET_SIGMA,
+              hold_sigma=AGILE_MANOEUVRE_HOLD_SIGMA_TUNED,
               provisional_sigma=0.0 if modal else AGILE_PROVISIONAL_SIGMA_TUNED,
               **episode_dither(ag["q"], nb, ag["window"]))
     return design
@@ -669,6 +684,10 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         man_first = np.diag(ag["manoeuvre"])
         man_later = np.diag(np.where(np.arange(len(ag["manoeuvre"])) < nb, ag["manoeuvre"], 0.0))
     man_used = None
+    # the manoeuvre noise held past its window (rlgd_iqkf_set_agility_hold)
+    hold2 = ag.get("hold_sigma", 0.0) ** 2 if ag is not None else 0.0
+    man_diag = np.asarray(ag["manoeuvre"], dtype=float) if ag is not None else None
+    holding = False
 
     def set_f(wn):
         R = _rot(wn)
@@ -693,8 +712,13 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                 P = F @ P @ F.T
                 episode_q = agile_len < e_len     # the episode's dither model (q_episode)
                 P = 0.5 * (P + P.T) + np.diag(q_ep if episode_q else ag["q"])  # symmetric, as in C
-                if agile_len < ag["window"] and eq2 > twin2 * eq_n:  # a window, the body moving
-                    man_used = man_first if n_trig <= 1 else man_later
+                in_window = agile_len < ag["window"]
+                held = False
+                if not in_window and holding:  # past it: held while the body is on an edge
+                    holding = held = bool(np.any((man_diag[2:nb] > 0) &
+                                                 (x[2:nb] ** 2 > hold2 * man_diag[2:nb])))
+                if (in_window or held) and eq2 > twin2 * eq_n:  # the body moving
+                    man_used = man_first if n_trig <= 1 and in_window else man_later
                     P = P + man_used
                     manoeuvred = True
                 s_k = float(H @ P @ H + ag["r"])
@@ -724,6 +748,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                     events += 1
                     n_trig, eq2, eq_n = 0, 0.0, 0
                 agile_len = 0
+                holding = hold2 > 0
                 ebuf = [0.0] * len(ebuf)
                 esum = 0.0
                 triggers.append(k)
