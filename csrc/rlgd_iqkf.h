@@ -163,7 +163,8 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf);
  * seen enough of it: e^2 > spike_sigma^2 S), starts an episode, or renews the running one: the covariance P (the steady-state
  * prior p_quiet when an episode starts) gets `inflate` added to its diagonal, and from then on
  * P <- F P F' + Q, K = P H' / S, x += K e, P <- P - K S K' run every sample, this sample's update
- * already with K; for `window` samples after each trigger Q has `manoeuvre` added (the body's
+ * already with K; for `window` samples after each trigger (and the body's part past them while
+ * held, rlgd_iqkf_set_agility_hold) Q has `manoeuvre` added (the body's
  * acceleration and jerk may go on changing: a shock's edge is longer than one trigger's worth;
  * its entries beyond the body's states only after the episode's first trigger: a drive jump at
  * the onset, docs/zero_latency_estimator.md 5.2). The episode ends (the fixed gain K_q again, the same state) when every

@@ -82,7 +82,7 @@ AGILE_MANOEUVRE_TUNED = (0.0, 0.0, 2.0, 0.6)
 #: edge when the window of its last trigger closes, and a loose dither phasor (tuning's pick under
 #: drive noise) took the rest of the edge and rang at the dither frequency (200 deg/s, no hold,
 #: noise 0.2: 25-34 pulses max, seeds 64-67; held: 2.2-7.9; docs/zero_latency_estimator.md,
-#: section 8.5). 0.7 to 1.5 gave the same figures to within 0.1 pulse on those records.
+#: section 8.5). 0.5 and 0.7 gave the same maxima to within 0.8 pulse; 1.5 let a 10 ms rise to 5.5.
 AGILE_MANOEUVRE_HOLD_SIGMA_TUNED = 1.0
 
 #: ... and, in a tuned design whose dither model is made for drive changes (a phasor walk of at
