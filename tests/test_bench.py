@@ -88,6 +88,19 @@ def test_prototypes_run(script, args):
     assert rows and all(re.search(r"\d\.\d+ ?/ ?\d+\.\d+", line) for line in rows), out
 
 
+def test_drive_jump_prototype_prints_its_variants():
+    # the finding it records (docs 8.5): with the drive's jumps known and the resonator's decay
+    # modelled, the stiff dither model beats the same filter without them by far on band
+    # vibration under drive noise (measured 0.342 against 1.839 RMS on this record)
+    out = _run("drive_jump_prototype.py", "--seeds", "20", "--seconds", "2.5", "--gyros",
+               "noise_mild")
+    rows = [line for line in out.splitlines() if line.startswith("band")]
+    assert len(rows) == 1, out
+    rms = [float(v) for v in re.findall(r"(\d+\.\d+) / ", rows[0])]
+    assert len(rms) == 5, out  # tuned, kf, kf+decay, kf+jumps, kf+decay+jumps
+    assert rms[4] < 0.5 * rms[1] and rms[4] < rms[3], out
+
+
 def test_bench_report_prints_its_rows():
     pytest.importorskip("matplotlib")
     out = _run("bench_report.py", "--seconds", "2")
