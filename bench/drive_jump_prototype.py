@@ -25,7 +25,11 @@ give one); the dither model is the stiff one (``q_e = 3e-4``, ``q_p = 0.02``) un
   envelope-rate block ``exp(-1/tau) R``; ``tau`` from the simulator's ``q_factor``);
 * ``kf+jumps``: the drive's jump times known (the simulator's), the envelope rate's covariance
   inflated by ``--jump-sigma`` (pulse/sample) at each: the best case of detection;
-* ``kf+decay+jumps``: both.
+* ``kf+decay+jumps``: both;
+* ``kf+decay+glr``: the decay, and the jumps found instead of known: at every sample a jump of the
+  envelope rate ``--glr-window`` samples back is fitted to the innovations since (its signature
+  from the steady-state filter), and beyond ``--glr-chi2`` the state is corrected by the fit and
+  the covariance inflated as for a known jump (a one-window generalised likelihood ratio test).
 
 Prints RMS / max of ``zero_lag - truth`` after 1 s (its mean taken off: the filters start from a
 zero state, not from the pipeline's start), pulses, per record, gyro and seed.
@@ -39,6 +43,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from scipy import linalg
 
 import rlgdemod
 from rlgdemod.methods.kalman_iq import design_iqkf
@@ -53,7 +58,7 @@ RECORDS = {
     "turntable": dict(FS.TURNTABLE),
     "150 Hz": FS._tone(150.0, 30.0),
 }
-VARIANTS = ("tuned", "kf", "kf+decay", "kf+jumps", "kf+decay+jumps")
+VARIANTS = ("tuned", "kf", "kf+decay", "kf+jumps", "kf+decay+jumps", "kf+decay+glr")
 NOISE_HOLD_S = (0.050, 0.090)  # the simulator's default noise_hold_ms
 Q_FACTOR, DITHER_HZ = 200.0, 343.0  # the simulator's defaults (the gyros here keep them)
 
@@ -68,8 +73,33 @@ def jump_samples(seed: int, level: float, n: int, fs: float) -> set:
     return {int(round(t * fs)) for t in drive.ends if t * fs < n}
 
 
-def run_kf(z, des, *, decay: float = 1.0, jumps=(), jump_sigma: float = 0.1) -> np.ndarray:
-    """The time-varying Kalman filter of ``des``'s model over the counts ``z`` (float, from 0)."""
+def jump_signature(F, H, Q, r, nb: int, window: int):
+    """The steady-state filter's innovations over ``window`` samples after a unit jump of each of
+    the envelope rate's two states (columns of S, window x 2), and its prior state error after
+    them (columns of E, n x 2): the generalised likelihood ratio test's signature and its
+    correction (Willsky and Jones, 1976). Also the steady state's innovation variance."""
+    P = linalg.solve_discrete_are(F.T, H[:, None], Q, np.array([[r]]))
+    s_ss = float(H @ P @ H + r)
+    K = P @ H / s_ss
+    S, E = np.empty((window, 2)), np.empty((len(F), 2))
+    for c in range(2):
+        err = np.zeros(len(F))
+        err[nb + 2 + c] = 1.0
+        for j in range(window):
+            S[j, c] = H @ err
+            err = F @ (err - K * S[j, c])
+        E[:, c] = err
+    return S, E, s_ss
+
+
+def run_kf(z, des, *, decay: float = 1.0, jumps=(), jump_sigma: float = 0.1,
+           glr_window: int = 0, glr_chi2: float = 25.0) -> np.ndarray:
+    """The time-varying Kalman filter of ``des``'s model over the counts ``z`` (float, from 0);
+    ``jumps``: samples where the envelope rate's covariance is inflated by ``jump_sigma^2``;
+    ``glr_window`` > 0: instead, a jump of the envelope rate ``glr_window`` samples back is tested
+    at every sample (the least-squares fit of its signature to the innovations since, beyond
+    ``glr_chi2``, two degrees of freedom) and, when found, the state corrected by its fit and
+    the covariance inflated as for a known jump."""
     nb = des.body_order
     F = des.F.copy()
     F[nb + 2:nb + 4, nb + 2:nb + 4] *= decay
@@ -78,15 +108,32 @@ def run_kf(z, des, *, decay: float = 1.0, jumps=(), jump_sigma: float = 0.1) -> 
     inflate[nb + 2:nb + 4] = jump_sigma ** 2
     x, P = np.zeros(len(F)), des.P.copy()
     out = np.empty(len(z))
+    if glr_window:
+        S, E, s_ss = jump_signature(F, H, Q, r, nb, glr_window)
+        gram_inv = np.linalg.inv(S.T @ S)
+        innov = np.zeros(glr_window)  # the last glr_window innovations, oldest first
+        quiet_until = 2 * glr_window
     for k in range(len(z)):
         x = F @ x
         P = F @ P @ F.T + Q
         if k in jumps:
             P[np.diag_indices_from(P)] += inflate
+        if glr_window and k >= quiet_until:
+            b = S.T @ innov
+            theta = gram_inv @ b
+            if float(b @ theta) / s_ss > glr_chi2:
+                x = x + E @ theta
+                P[np.diag_indices_from(P)] += inflate
+                innov[:] = 0.0
+                quiet_until = k + glr_window
         ph = P @ H
         s = float(H @ ph) + r
         gain = ph / s
-        x = x + gain * (z[k] - H @ x)
+        e = z[k] - H @ x
+        if glr_window:
+            innov[:-1] = innov[1:]
+            innov[-1] = e
+        x = x + gain * e
         P = P - np.outer(gain, ph)
         P = 0.5 * (P + P.T)
         out[k] = C @ x
@@ -111,6 +158,10 @@ def main(argv=None) -> None:
                     help="the body's jerk walk, pulses/sample^3 (default: tuning's pick)")
     ap.add_argument("--jump-sigma", type=float, default=0.1,
                     help="the envelope rate's inflation at a known jump, pulse/sample")
+    ap.add_argument("--glr-window", type=int, default=24,
+                    help="kf+decay+glr: the jump test's window, samples")
+    ap.add_argument("--glr-chi2", type=float, default=9.0,
+                    help="kf+decay+glr: the jump test's threshold (chi^2, 2 degrees of freedom)")
     ap.add_argument("--variants", nargs="+", choices=VARIANTS, default=list(VARIANTS))
     args = ap.parse_args(argv)
     fs = 4000.0
@@ -141,7 +192,9 @@ def main(argv=None) -> None:
                         continue
                     est = run_kf(z, des, decay=decay if "decay" in v else 1.0,
                                  jumps=jumps if "jumps" in v else (),
-                                 jump_sigma=args.jump_sigma) + truth0
+                                 jump_sigma=args.jump_sigma,
+                                 glr_window=args.glr_window if "glr" in v else 0,
+                                 glr_chi2=args.glr_chi2) + truth0
                     cells.append(figures(rec, est, skip, True))
                 print(f"{name:10s} {gyro:13s} {seed:4d}  {qb:7.1e}  " +
                       "  ".join(f"{c:>15s}" for c in cells), flush=True)

@@ -97,7 +97,7 @@ def test_drive_jump_prototype_prints_its_variants():
     rows = [line for line in out.splitlines() if line.startswith("band")]
     assert len(rows) == 1, out
     rms = [float(v) for v in re.findall(r"(\d+\.\d+) / ", rows[0])]
-    assert len(rms) == 5, out  # tuned, kf, kf+decay, kf+jumps, kf+decay+jumps
+    assert len(rms) == 6, out  # tuned, kf, kf+decay, kf+jumps, kf+decay+jumps, kf+decay+glr
     assert rms[4] < 0.5 * rms[1] and rms[4] < rms[3], out
 
 
