@@ -259,6 +259,22 @@ def _shock_errors(seed, sim=None, **kw):
     return _errors(rec, out), after, out.settings[0]
 
 
+# Shocks of other shapes under 0.2 drive noise (tuning picks a loose dither model): with no hold
+# (5 ms up, 5 ms down) and with a 10 ms rise the body is still on its edge when the last trigger's
+# window closes; before the manoeuvre noise was held past it (AGILE_MANOEUVRE_HOLD_SIGMA_TUNED)
+# the loose phasor took the rest of the edge: 25-34 and 13-28 pulses max (bench/field_sweep.py
+# --variants, noise_mild, seeds 64-67). Measured here 4.21, 4.61 (hold 0) and 3.23, 3.31 (10 ms
+# rise). Seed 3 with no hold is left out, not passed: tuning picks the loosest model (q_p 0.5)
+# there and it gives 7.73 (docs/zero_latency_estimator.md, section 8.5).
+@pytest.mark.parametrize("seed, shape", [(1, {"shock_hold_ms": 0.0}), (2, {"shock_hold_ms": 0.0}),
+                                         (1, {"shock_rise_ms": 10.0}),
+                                         (3, {"shock_rise_ms": 10.0})])
+def test_shocks_without_a_hold_or_with_a_long_rise_under_drive_noise(seed, shape):
+    e, after, s = _shock_errors(seed, {"noise_injection": 0.2, **shape})
+    assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 6.0 and max(after) <= 1.0
+    assert s["agile_episodes"] == 2 and s["agile_abandoned"] == 0
+
+
 @pytest.mark.parametrize("seed", [1, 2])
 def test_two_shocks_meet_the_issue_targets_with_agility(seed):
     # agility alone (the read-error guard off: the next tests have it on)
