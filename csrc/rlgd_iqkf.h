@@ -118,9 +118,6 @@ typedef struct {
     rlgd_real prov2;                          /* provisional_sigma^2; 0: none */
     rlgd_real prov_gain;                      /* a provisional output's gain minus K[0] */
     int prev_ok;                              /* the sample before can be re-done */
-    /* The manoeuvre noise held past its window (rlgd_iqkf_set_agility_hold) */
-    rlgd_real hold2;                          /* hold_sigma^2; 0: the window alone */
-    int holding;                              /* held since the last trigger (off once the body rests) */
     int prev_agile;                           /* ... and it took the running covariance's gain */
     rlgd_real e_prev, s_prev;                 /* its innovation and predicted variance, pulses^2 */
     rlgd_real ph_prev[RLGD_IQ_MAX_STATES];    /* its p H' (when agile; else K s_quiet) */
@@ -128,6 +125,9 @@ typedef struct {
      * trigger the covariance's process noise is q_episode instead of q. */
     int episode_len;                          /* samples; 0: q throughout */
     rlgd_real q_episode[RLGD_IQ_MAX_STATES];  /* process noise variances then (diagonal) */
+    /* The manoeuvre noise held past its window (rlgd_iqkf_set_agility_hold) */
+    rlgd_real hold2;                          /* hold_sigma^2; 0: the window alone */
+    int holding;                              /* held since the last trigger (off once the body rests) */
     int64_t recoveries;                       /* times the state blew up and was reset (step) */
 } rlgd_iqkf;
 
