@@ -8,7 +8,11 @@ Each record is ``rlgdemod.sim.simulate("static", seconds, seed, **gyro, **motion
 motion and the fault given as overrides, listed per line below) and is demodulated
 as a user would: ``rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits,
 t=rec.sample_numbers)``, nothing else configured (the default method, tuned on the record). The
-error is ``zero_lag - truth`` in pulses, zero lag, after the first second (the issue's figure).
+error is ``zero_lag - rec.sensed()`` in pulses, zero lag, after the first second (the issue's
+figure). ``sensed()`` is ``truth`` on every gyro but ``lock_in``, where it adds the lock-in error's
+part below the dither: that part is in the counts, the gyro's error and not the demodulator's (on
+``lock_in`` against ``truth`` itself, seed 30, 6 s: 0.26-0.84 RMS where it is 0.10-0.69 against
+the sensed angle, the same as the ``noise_43`` gyro's 0.10-0.69 without lock-in).
 
 One row a cell (a target line, a gyro, a fault magnitude); its figures are the worst over the seeds,
 and ``FAIL`` names the seeds that miss. The lines and what each cell checks (issue 10, "What it must
@@ -176,7 +180,7 @@ def measure(line: str, seconds: float, kw: dict, seed: int) -> dict:
     """One record's figures for its line (see the module docstring)."""
     rec = simulate("static", seconds=seconds, seed=seed, **kw)
     out = _demodulate(rec)
-    e = out.zero_lag - rec.truth
+    e = out.zero_lag - rec.sensed()  # truth, plus the lock-in error below the dither
     numbers = _numbers(rec)
     keep = numbers >= int(rec.fs)
     g = _guard(out)
@@ -210,7 +214,7 @@ def measure_clean(line: str, seconds: float, kw: dict, seed: int) -> dict:
     clean = {k: v for k, v in kw.items() if k not in FAULT_KEYS}
     rec = simulate("static", seconds=seconds, seed=seed, **clean)
     out = _demodulate(rec)
-    e = (out.zero_lag - rec.truth)[int(rec.fs):]
+    e = (out.zero_lag - rec.sensed())[int(rec.fs):]
     g = _guard(out)
     return {"rms": float(np.sqrt(np.mean(e * e))), "max": float(np.abs(e).max()),
             "false": int(sum(out.n_rejected)) + g["read_errors"] + g["jumps"]}
@@ -300,7 +304,7 @@ def main() -> None:
                 clean_of[key] = submit(("clean", line, s, kw, seed))
 
     print(f"seeds {' '.join(map(str, args.seeds))}; demodulate(counts, fs, counter_bits, t) with "
-          f"nothing configured; zero_lag - truth after 1 s, pulses; worst over the seeds")
+          f"nothing configured; zero_lag - sensed angle (truth; with lock-in, plus its part below the dither) after 1 s, pulses; worst over the seeds")
     print(f"{'line':<12} {'gyro':<13} {'magnitude':<24} {'RMS':>6} {'max':>6} {'after':>6} "
           f"{'counted':>8} {'false':>5}  {'clean RMS/max/false':>20}  result", flush=True)
     n_fail = 0

@@ -496,6 +496,29 @@ def test_lock_in_leaves_a_random_error_and_deadzone_locks_an_undithered_gyro():
     assert ratio == pytest.approx(math.sqrt(1 - 0.5**2), abs=0.01)
 
 
+def test_the_record_carries_its_lock_in_error_and_the_angle_a_demodulator_can_follow():
+    rec = sim.simulate("lock_in", seconds=3.0, seed=2, arw_deg_rth=0.0, motion="rate",
+                       rate_deg_s=30.0)
+    assert rec.lock_error is not None and rec.lock_error.shape == rec.truth.shape
+    # the counter shows exactly the whole pulses of truth + dither + the lock-in error
+    np.testing.assert_array_equal(rec.counts, np.floor(rec.truth + rec.dither + rec.lock_error + 0.5))
+    # on a turn the kicks add up to a walk of tenths of a pulse over 3 s (the gyro's error)
+    assert np.ptp(rec.lock_error) > 0.3
+    sensed = rec.sensed()
+    low = sensed - rec.truth  # the lock-in error below the dither: its walk, not its kicks
+    assert np.sqrt(np.mean((low - rec.lock_error) ** 2)) < 0.25 * np.std(rec.lock_error)
+    spectrum = np.abs(np.fft.rfft(low - low.mean()))
+    f = np.fft.rfftfreq(len(low), 1 / rec.fs)
+    assert spectrum[f > 343.0].max() < 1e-3 * spectrum.max()  # nothing left at the dither
+    # without lock-in: no lock-in error, and the sensed angle is truth itself
+    plain = sim.simulate("static", seconds=0.5, seed=2)
+    assert plain.lock_error is None and plain.sensed() is plain.truth
+    # kept samples only, per axis
+    three = sim.simulate("three_axes", seconds=0.5, seed=2, lockin_deg_s=0.05, drops=2)
+    assert three.lock_error.shape == three.truth.shape == three.counts.shape
+    assert three.sensed().shape == three.truth.shape
+
+
 # --------------------------------------------------------------------------------------------------
 # errors
 

@@ -124,6 +124,12 @@ class Record:
     sample_numbers : ndarray of int64 or None
         The logger's number of each kept sample when samples were dropped (``drops``), None when
         every sample was kept; the sample times are ``t = sample_numbers / fs``.
+    lock_error : ndarray of float64 or None
+        The lock-in error in the counts at each sample, pulses (None without lock-in): the counter
+        shows ``floor(truth + dither + lock_error + 1/2)`` (before its faults and wrap). It is the
+        gyro's error, not the demodulator's: no counts can tell its low-frequency part (the random
+        walk it adds) from angle, so an error against ``truth`` on a lock-in record includes it;
+        :meth:`sensed` is the angle a demodulator can follow.
     """
 
     counts: np.ndarray
@@ -134,6 +140,30 @@ class Record:
     dither: np.ndarray
     slip_offset: np.ndarray | None = None
     sample_numbers: np.ndarray | None = None
+    lock_error: np.ndarray | None = None
+
+    def sensed(self, cutoff_hz: float | None = None) -> np.ndarray:
+        """The angle the counts carry below the dither, pulses: ``truth`` plus the lock-in error's
+        part below ``cutoff_hz`` (default: half the lowest dither frequency), low-passed with zero
+        phase (a Butterworth of order 4, forward and backward), so that a zero-lag demodulator's
+        output is judged against what the counter measured. Without lock-in, ``truth`` itself.
+
+        >>> rec = simulate("lock_in", seconds=1.0, seed=1)
+        >>> bool(np.abs(rec.sensed() - rec.truth).max() > 0)  # the lock-in walk is in the counts
+        True
+        >>> simulate("static", seconds=0.1).sensed() is not None
+        True
+        """
+        if self.lock_error is None:
+            return self.truth
+        from scipy.signal import butter, sosfiltfilt
+
+        if cutoff_hz is None:
+            f = self.params.get("dither_hz")
+            f = min(np.atleast_1d(f)) if f is not None else self.fs / 8
+            cutoff_hz = 0.5 * float(f)
+        sos = butter(4, cutoff_hz, fs=self.fs, output="sos")
+        return self.truth + sosfiltfilt(sos, self.lock_error, axis=0)
 
     def __len__(self) -> int:
         return int(self.counts.shape[0])
@@ -310,6 +340,7 @@ def simulate(scenario: str = "static", seconds: float = 2.0, fs: float = 4000.0,
     bits = glob["counter_bits"]
     plan = glob["faults"]
     slip_offset = np.zeros((n, axes), dtype=np.int64) if any(plan.slip_samples) else None
+    lock_error = np.zeros((n, axes)) if need_rate else None
     for i0 in range(0, n, chunk):
         i1 = min(n, i0 + chunk)
         t = np.arange(i0, i1) / fs
@@ -325,7 +356,9 @@ def simulate(scenario: str = "static", seconds: float = 2.0, fs: float = 4000.0,
             rel, body_rate = g.truth(i0, i1, t, need_rate)
             total = rel + d
             if g.lockin > 0:
-                total = total + g.lock_error(i0, total, body_rate + dr)
+                lock = g.lock_error(i0, total, body_rate + dr)
+                total = total + lock
+                lock_error[i0:i1, a] = lock
             start = g.s["counter_start"]
             c = np.floor(total + 0.5).astype(np.int64) + start
             truth[i0:i1, a] = rel + start
@@ -342,12 +375,14 @@ def simulate(scenario: str = "static", seconds: float = 2.0, fs: float = 4000.0,
     if kept is not None:  # the logger's drops: the kept samples and their sample numbers
         counts, truth, dither = counts[kept], truth[kept], dither[kept]
         slip_offset = None if slip_offset is None else slip_offset[kept]
+        lock_error = None if lock_error is None else lock_error[kept]
         numbers = kept.astype(np.int64)
     if axes == 1:
         counts, truth, dither = counts[:, 0], truth[:, 0], dither[:, 0]
         slip_offset = None if slip_offset is None else slip_offset[:, 0]
+        lock_error = None if lock_error is None else lock_error[:, 0]
     return Record(counts=counts, truth=truth, fs=fs, params=params, counter_bits=bits, dither=dither,
-                  slip_offset=slip_offset, sample_numbers=numbers)
+                  slip_offset=slip_offset, sample_numbers=numbers, lock_error=lock_error)
 
 
 def _parameter_doc() -> str:
