@@ -460,6 +460,40 @@ def test_a_vibration_mode_under_the_firmwares_drive_noise_sits_beside_a_quiet_bo
     assert out.settings[0]["agile_episodes"] == 0
 
 
+@pytest.mark.parametrize("noise, hz, limits", [
+    # a line the FIR's 30 Hz pass band half shows: the FIR-aligned pick was a body of 1e-3 to 3e-3
+    # (not a vibration body, so no line was searched): 0.203 / 0.69 on the default gyro and 0.333
+    # / 2.49 under the firmware's 0.43 drive noise (bench/field_sweep.py --variants, seeds 64-67)
+    (0.0, [30.0], (0.13, 0.6)),
+    (0.43, [30.0], (0.15, 1.2)),
+    # three lines: two modes left the third to a body of 1e-3, 0.214 / 0.79 and 0.340 / 3.91
+    (0.0, [40.0, 90.0, 140.0], (0.13, 0.6)),
+    (0.43, [40.0, 90.0, 140.0], (0.16, 1.5)),
+])
+def test_lines_below_the_vibration_bodies_reach_and_three_lines_are_modes(noise, hz, limits):
+    rec = simulate("static", seconds=6.0, seed=65, noise_injection=noise,
+                   vibration_pulses=30.0 if len(hz) == 1 else 20.0, vibration_hz=hz,
+                   **FAST_TRACKING)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    e = _errors(rec, out)
+    assert np.sqrt(np.mean(e * e)) <= limits[0] and np.abs(e).max() <= limits[1]
+    assert sorted(out.settings[0]["iq_vibration_hz"]) == pytest.approx(hz, abs=0.01)
+    assert out.settings[0]["agile_episodes"] == 0
+
+
+@pytest.mark.parametrize("seed, lines", [(64, [40.0]), (65, [40.0]), (65, [140.0, 90.0, 40.0])])
+def test_a_design_with_modes_starts_no_episode_on_a_record_without_shocks(seed, lines):
+    # 0.43 drive noise, fast tracking, no vibration, the loose dither model tuning picks under that
+    # drive: armed at the fixed-gain transient's 1e-3 (AGILE_ARM_DECAY), these start-ups set off an
+    # episode that lasted to the record's end (6800 samples of 8000); at 1e-4 for a design with
+    # modes (AGILE_ARM_DECAY_MODES), none
+    rec = simulate("static", seconds=2.0, seed=seed, noise_injection=0.43, **FAST_TRACKING)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits, tune=False,
+                              dither_hz=343.0, iq_q_body=3e-6, iq_q_phasor=0.05,
+                              iq_q_envelope=0.02, iq_vibration_hz=lines)
+    assert out.settings[0]["agile_episodes"] == 0
+
+
 def test_a_mode_candidate_that_needs_agility_on_the_tuning_window_is_no_pick():
     # 50-150 Hz band noise of 30 pulses on a 20 deg/s turn, drive noise 0.8, seed 27: the search
     # finds a line at 142.5 Hz in the band, and with the quiet bodies offered the quiet body, the

@@ -154,7 +154,7 @@ VIBRATION_MIN_HZ = 20.0
 VIBRATION_MAX_FRACTION = 0.7
 #: ... each at most this far below the strongest line, dB, and at most this many lines.
 VIBRATION_REL_DB = 20.0
-MAX_VIBRATION_LINES = 2
+MAX_VIBRATION_LINES = 3
 
 
 def detect_vibration_lines(counts, fs: float, dither_hz: float,

@@ -166,6 +166,13 @@ AGILE_EPISODE_DITHER_WINDOWS = 3
 #: yet learnt) has decayed to this fraction: a start is not a shock, and inflating the body alone
 #: while the dither is still unknown would hand the dither to the body.
 AGILE_ARM_DECAY = 1e-3
+#: ... and to this fraction in a design with vibration modes (``iq_vibration_hz``): a mode's line
+#: is learnt from zero beside the dither, and at 1e-3 the start-up still set off episodes, on
+#: records without any shock or vibration too (0.43 drive noise, fast tracking, the loose dither
+#: model tuning picks there, 2 s, seeds 64-66: 3 of 6 records with one or three modes, none without
+#: modes), each to AGILE_MAX_SAMPLES (35 times the fixed gain's cost a sample). At 1e-4 none
+#: (bench/field_sweep.py --variants, 3 lines under 0.43 drive noise, seed 64: the same figures).
+AGILE_ARM_DECAY_MODES = 1e-4
 
 #: The read-error guard's step detector looks this many samples from a candidate slip's onset
 #: (rlgd_guard.h, STEP): 4 ms at 4 kHz, so that a slip found is followed within issue 10's 5 ms.
@@ -457,7 +464,8 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
         manoeuvre = np.zeros(F.shape[0])
         manoeuvre[:nb] = np.square(AGILE_MANOEUVRE[:nb])
         rho = float(np.max(np.abs(np.linalg.eigvals(F - np.outer(K, H) @ F))))
-        holdoff = int(min(math.ceil(math.log(AGILE_ARM_DECAY) / math.log(rho)), 1 << 20))
+        decay = AGILE_ARM_DECAY_MODES if n_body else AGILE_ARM_DECAY
+        holdoff = int(min(math.ceil(math.log(decay) / math.log(rho)), 1 << 20))
         agility = {"p_quiet": 0.5 * (P + P.T), "q": np.array(qdiag), "inflate": inflate,
                    "manoeuvre": manoeuvre, "r": r,
                    "sigma": sigma, "tol": AGILE_GAIN_TOL, "max_len": AGILE_MAX_SAMPLES,

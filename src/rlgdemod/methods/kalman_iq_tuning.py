@@ -89,6 +89,12 @@ NLL_MARGIN = 0.05
 #: 0.1 %, q_b = 0.3, gave 0.859 / 5.42 pulses where q_b = 0.1 gives 0.539 / 3.33): once the pick is
 #: one of them, the likelihood chooses among them all, of any dither model.
 VIBRATION_BODY = 1e-2
+#: The least agile pick whose window is searched for vibration lines (the mode search, from
+#: VIBRATION_BODY down to this): a line the FIR's pass band half shows (30 pulses at 30-50 Hz) is
+#: followed by the FIR-aligned pick with a body of only 1e-4 to 3e-3, never reaching the vibration
+#: bodies, and 0.17-0.23 pulse RMS where a mode gives ~0.11 (docs, section 5.3). Not below: a
+#: quiet pick leaves the search off where the 560 Hz gyro's spectrum shows lines of its own.
+MODE_SEARCH_BODY = 1e-4
 
 #: Candidates :func:`tune_iqkf` tries: (iq_q_body, iq_q_envelope, iq_q_phasor). Four dither models,
 #: from stiff (a steady drive: the phasor hardly moves, so a step of body acceleration cannot hide in
@@ -320,8 +326,8 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     Candidates run with agility at ``TUNE_AGILE_SIGMA`` (only a shock starts an episode), and no
     sample near a shock is scored (:func:`shock_free`): the FIR cannot follow one.
 
-    When the pick is a vibration body and the first window shows vibration lines
-    (:func:`rlgdemod.design.autoconfig.detect_vibration_lines`; ``mode_search``), the
+    When the pick's body is at least :data:`MODE_SEARCH_BODY` and the first window shows
+    vibration lines (:func:`rlgdemod.design.autoconfig.detect_vibration_lines`; ``mode_search``), the
     :data:`MODE_CANDIDATES` run with a mode of the body at each line (the settings
     ``iq_vibration_hz``, and ``iq_q_vibration`` of ``settings``, default :data:`MODE_Q`), and the
     one with the smallest ``nll`` is taken when it beats the pick by more than ``NLL_MARGIN``.
@@ -426,6 +432,7 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     if best[0]["iq_q_body"] >= VIBRATION_BODY:
         # a vibration body, however it was reached: the FIR cannot rank these, the likelihood can
         best = min((t for t in scores if t[0]["iq_q_body"] >= VIBRATION_BODY), key=lambda t: t[2])
+    if best[0]["iq_q_body"] >= MODE_SEARCH_BODY:
         # vibration lines in the window: modes of the body at their frequencies beside a stiff
         # body (docs/zero_latency_estimator.md, section 5.3), taken when the likelihood says so
         lines = (detect_vibration_lines(windows[0], fs, dither_hz, gaps=holes[0]) if mode_search
