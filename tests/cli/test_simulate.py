@@ -51,6 +51,17 @@ def test_cli_writes_npz_npy_csv_and_raw(tmp_path, capsys):
         assert (tmp_path / "r.truth.npy").exists()
 
 
+def test_cli_npz_of_a_lock_in_record_carries_its_lock_in_error(tmp_path):
+    assert cli(["lock_in", "--seconds", "0.5", "--seed", "4", "-o", str(tmp_path / "l.npz")]) == 0
+    rec = sim.simulate("lock_in", seconds=0.5, seed=4)
+    with np.load(tmp_path / "l.npz") as z:
+        assert np.array_equal(z["lock_error"], rec.lock_error)
+        assert np.array_equal(z["sensed"], rec.sensed()) and not np.array_equal(z["sensed"], z["truth"])
+    assert cli(["static", "--seconds", "0.5", "-o", str(tmp_path / "s.npz")]) == 0
+    with np.load(tmp_path / "s.npz") as z:
+        assert "lock_error" not in z.files and "sensed" not in z.files
+
+
 def test_cli_three_axes_csv_and_narrow_raw(tmp_path):
     assert cli(["three_axes", "--seconds", "0.1", "-o", str(tmp_path / "t.csv")]) == 0
     assert (tmp_path / "t.csv").read_text().splitlines()[1] == "counts_x,counts_y,counts_z"

@@ -8,7 +8,9 @@ Output by extension of ``-o FILE``:
 
 * ``.npz``: arrays ``counts``, ``truth``, ``dither``, ``fs`` (Hz), ``counter_bits`` and
   ``params_json`` (every parameter used, a JSON string); with dropped samples also
-  ``sample_numbers`` (``rlgdemod demod --time-column sample_numbers``).
+  ``sample_numbers`` (``rlgdemod demod --time-column sample_numbers``); with lock-in also
+  ``lock_error`` (the lock-in error in the counts, pulses) and ``sensed`` (``truth`` plus its part
+  below the dither: :meth:`rlgdemod.sim.simulator.Record.sensed`, what a demodulator can follow).
 * ``.npy``: the counts (as ``int8``, ``int16``, ``int32`` for a counter of that width, which
   ``rlgdemod demod`` unwraps modulo it; else ``int64``); the truth beside it as
   ``<stem>.truth.npy``.
@@ -174,6 +176,8 @@ def write_record(rec, path) -> list[Path]:
         numbers = getattr(rec, "sample_numbers", None)  # dropped samples: the kept ones' numbers
         if ext == ".npz":
             extra = {} if numbers is None else {"sample_numbers": numbers}
+            if getattr(rec, "lock_error", None) is not None:  # the gyro's, in the counts
+                extra.update(lock_error=rec.lock_error, sensed=rec.sensed())
             np.savez(path, counts=rec.counts, truth=rec.truth, dither=rec.dither,
                      fs=np.float64(rec.fs), counter_bits=np.int64(rec.counter_bits),
                      params_json=np.array(json.dumps(rec.params)), **extra)
