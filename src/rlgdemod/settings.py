@@ -412,8 +412,8 @@ class KalmanIQSettings:
         to_c={"rlgd_iqkf_config.num_body_tones": count_of,
               "rlgd_demod_iqkf_settings.num_body_tones": count_of},
         check=lines_hz, from_data=True,
-        default_text="found by tuning when it picks a vibration body and the record shows lines "
-        "(untuned, or no lines: none)")
+        default_text="found by tuning (up to 3) when it picks a body of 1e-4 or more and the "
+        "record shows lines (untuned, or no lines: none)")
     iq_q_vibration: float = _setting(
         0.003, "pulses", "random-walk std of each vibration mode (iq_vibration_hz)",
         check=positive)
