@@ -81,10 +81,13 @@ import numpy as np
 
 from rlgdemod.core.counter import CounterUnwrapper
 from rlgdemod.errors import InputError
+from rlgdemod.lazy import lazy_module
 from rlgdemod.sim.gyro import GyroAxis
 from rlgdemod.sim.parameters import check_bits, check_integer, resolve
 from rlgdemod.sim.parameters import MAX_FS_HZ, MAX_SAMPLES  # noqa: F401  (importable here, as before the split)
 from rlgdemod.sim.scenarios import PARAMETERS, SCENARIOS
+
+_signal = lazy_module("scipy.signal")  # Record.sensed() only
 
 __all__ = ["Record", "list_scenarios", "simulate", "unwrap_counts", "wrap_counts"]
 
@@ -156,14 +159,12 @@ class Record:
         """
         if self.lock_error is None:
             return self.truth
-        from scipy.signal import butter, sosfiltfilt
-
         if cutoff_hz is None:
             f = self.params.get("dither_hz")
             f = min(np.atleast_1d(f)) if f is not None else self.fs / 8
             cutoff_hz = 0.5 * float(f)
-        sos = butter(4, cutoff_hz, fs=self.fs, output="sos")
-        return self.truth + sosfiltfilt(sos, self.lock_error, axis=0)
+        sos = _signal.butter(4, cutoff_hz, fs=self.fs, output="sos")
+        return self.truth + _signal.sosfiltfilt(sos, self.lock_error, axis=0)
 
     def __len__(self) -> int:
         return int(self.counts.shape[0])
