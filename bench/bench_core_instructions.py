@@ -14,8 +14,10 @@ function and everything it calls, divided by the samples: the method's own block
 it (rlgd_guard_*_process, what rlgdemod runs and bench_pipeline.py times), the guard's bytes from
 the same Python object. The row ``kalman-iq/modes`` is the guarded core demodulate configures on a
 record with a vibration line (GUARDED_IQ_MODES: tuning models it as a mode of the body, one more
-tone that is angle), its own record, not the synthetic one. ``--breakdown`` prints, for each guarded run, the instructions per sample
-of each C function (inclusive: with its callees; callgrind_annotate), to see where they go.
+tone that is angle), its own record, not the synthetic one; ``kalman-iq/3 modes`` the same on a
+record of three lines (GUARDED_IQ_3MODES: three modes, the step's generic loops). ``--breakdown``
+prints, for each guarded run, the instructions per sample of each C function (inclusive: with its
+callees; callgrind_annotate), to see where they go.
 ``--lfilter`` also counts
 scipy.signal.lfilter on the 81 taps (Python under valgrind: minutes), collected in
 ``_pyarray_correlate`` (lfilter with a = [1] is numpy.convolve), and np.convolve's share of it.
@@ -47,6 +49,12 @@ GUARDED_IQ = "kalman-iq/pipeline"
 #: at 150 Hz on fast tracking, seed 20: bench/field_sweep.py's hardest tone cell), where tuning
 #: models the line as a mode of the body: the cost of a design with modes
 GUARDED_IQ_MODES = "kalman-iq/modes"
+#: the same on three lines (default gyro, 20 pulses at 40, 90 and 140 Hz on fast tracking, seed
+#: 20): three modes beside the two harmonics, 5 tones, beyond the step's unrolled shapes
+GUARDED_IQ_3MODES = "kalman-iq/3 modes"
+#: row label -> (gyro of bench/field_sweep.py, tones Hz, pulses) of its vibration record
+MODE_RECORDS = {GUARDED_IQ_MODES: ("noise_mild", [150.0], 30.0),
+                GUARDED_IQ_3MODES: ("default", [40.0, 90.0, 140.0], 20.0)}
 KINDS = {"Demod": ("demod", "rlgd_demod_process"), "IQPipeline": ("iqpipe", "rlgd_iqpipe_process"),
          "Pipeline": ("pipeline", "rlgd_pipeline_process")}
 
@@ -92,8 +100,8 @@ def core_rows(labels, n: int, work: Path, exe: Path, breakdown: bool = False):
     counts[:n].tofile(zfile)
     pickoff[:n].tofile(pfile)
     for label in labels:
-        if label == GUARDED_IQ_MODES:
-            yield label, modes_row(n, work, exe, breakdown)
+        if label in MODE_RECORDS:
+            yield label, modes_row(n, work, exe, breakdown, label)
             continue
         method, zero_lag, with_pickoff = cmp.parse_label(label.replace("/pipeline", ""))
         spec = reg.get(method)
@@ -135,32 +143,35 @@ def count_core(core, prec: str, zfile: Path, pfile: Path | None, n: int, work: P
     return per
 
 
-def vibration_core(n: int, prec: str):
-    """GUARDED_IQ_MODES's record (``n`` samples) and the guarded kalman-iq core demodulate
-    configures on it (reset), whose design has a mode of the body."""
+def vibration_core(n: int, prec: str, label: str = GUARDED_IQ_MODES):
+    """The record of a row of MODE_RECORDS (``n`` samples) and the guarded kalman-iq core
+    demodulate configures on it (reset), whose design has modes of the body."""
     import rlgdemod
     from field_sweep import GYROS, _tone
     from rlgdemod.sim import simulate
 
-    rec = simulate("static", seconds=n / 4000.0 + 1.0, seed=20, **GYROS["noise_mild"],
-                   **_tone(150.0, 30.0))
+    gyro, tones, pulses = MODE_RECORDS[label]
+    rec = simulate("static", seconds=n / 4000.0 + 1.0, seed=20, **GYROS[gyro],
+                   **{**_tone(tones[0], pulses), "vibration_hz": tones})
     d = rlgdemod.Demodulator(fs=rec.fs, precision=prec)
     d.process(rec.counts[:20000])
     core = d._channels[0].core  # the configured method object (its IQPipeline in ._p)
-    if not core.design.body_tones_hz:
-        raise RuntimeError("tuning modelled no vibration mode on the vibration record")
+    if len(core.design.body_tones_hz) != len(tones):
+        raise RuntimeError(f"tuning modelled {len(core.design.body_tones_hz)} vibration modes on "
+                           f"the record of {len(tones)} lines")
     core.reset()
     return rec.counts[:n], core
 
 
-def modes_row(n: int, work: Path, exe: Path, breakdown: bool) -> dict:
+def modes_row(n: int, work: Path, exe: Path, breakdown: bool,
+              label: str = GUARDED_IQ_MODES) -> dict:
     per = {}
     for prec in ("double", "float"):
-        counts, core = vibration_core(n, prec)
+        counts, core = vibration_core(n, prec, label)
         zfile = work / "vib.bin"
         counts.astype(np.int64).tofile(zfile)
         per.update(count_core(core, prec, zfile, None, n, work, exe,
-                              f"{GUARDED_IQ_MODES}, {prec}" if breakdown else None))
+                              f"{label}, {prec}" if breakdown else None))
     return per
 
 
@@ -184,7 +195,7 @@ def main() -> None:
 
     labels = (a.methods.split(",") if a.methods else
               list(cmp.DEFAULT_ROWS) + ["lms/pickoff", "rls/pickoff", "kalman/pickoff", GUARDED_IQ,
-                                         GUARDED_IQ_MODES])
+                                         GUARDED_IQ_MODES, GUARDED_IQ_3MODES])
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
         exe = driver(work)
