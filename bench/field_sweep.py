@@ -304,7 +304,8 @@ def main() -> None:
                 clean_of[key] = submit(("clean", line, s, kw, seed))
 
     print(f"seeds {' '.join(map(str, args.seeds))}; demodulate(counts, fs, counter_bits, t) with "
-          f"nothing configured; zero_lag - sensed angle (truth; with lock-in, plus its part below the dither) after 1 s, pulses; worst over the seeds")
+          f"nothing configured; zero_lag - sensed angle (truth; with lock-in, plus its part "
+          f"below the dither) after 1 s, pulses; worst over the seeds")
     print(f"{'line':<12} {'gyro':<13} {'magnitude':<24} {'RMS':>6} {'max':>6} {'after':>6} "
           f"{'counted':>8} {'false':>5}  {'clean RMS/max/false':>20}  result", flush=True)
     n_fail = 0

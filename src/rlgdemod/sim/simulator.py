@@ -110,7 +110,8 @@ class Record:
         two's-complement value when ``counter_bits < 64``.
     truth : ndarray of float64
         The low-frequency angle an ideal demodulator would output, pulses: body angle (scale factor
-        applied) + bias + angle random walk, on the scale of the unwrapped counts (not wrapped).
+        applied) + bias + angle random walk, on the scale of the unwrapped counts (not wrapped);
+        on a lock-in gyro the counts carry the lock-in walk too (:meth:`sensed` adds it).
         Its resolution is that of float64 at the size of the angle: 2**-12 pulse at 2**40.
     fs : float
         Sample rate, Hz.
@@ -148,8 +149,9 @@ class Record:
     def sensed(self, cutoff_hz: float | None = None) -> np.ndarray:
         """The angle the counts carry below the dither, pulses: ``truth`` plus the lock-in error's
         part below ``cutoff_hz`` (default: half the lowest dither frequency), low-passed with zero
-        phase (a Butterworth of order 4, forward and backward), so that a zero-lag demodulator's
-        output is judged against what the counter measured. Without lock-in, ``truth`` itself.
+        phase (a Butterworth of order 4, forward and backward, over the kept samples as if they
+        were contiguous), so that a zero-lag demodulator's output is judged against what the
+        counter measured. Without lock-in, ``truth`` itself.
 
         >>> rec = simulate("lock_in", seconds=1.0, seed=1)
         >>> bool(np.abs(rec.sensed() - rec.truth).max() > 0)  # the lock-in walk is in the counts
@@ -159,10 +161,8 @@ class Record:
         """
         if self.lock_error is None:
             return self.truth
-        if cutoff_hz is None:
-            f = self.params.get("dither_hz")
-            f = min(np.atleast_1d(f)) if f is not None else self.fs / 8
-            cutoff_hz = 0.5 * float(f)
+        if cutoff_hz is None:  # params always hold the dither frequency (one, or one a gyro)
+            cutoff_hz = 0.5 * float(np.min(self.params["dither_hz"]))
         sos = _signal.butter(4, cutoff_hz, fs=self.fs, output="sos")
         return self.truth + _signal.sosfiltfilt(sos, self.lock_error, axis=0)
 
