@@ -59,7 +59,13 @@ class DemodResult:
         True where the read-error guard held the sample's count (it was not used: the output there
         is the prediction), shape as ``zero_lag``.
     sample_numbers : ndarray of int64 or None
-        The sample number of each sample when times were given (``t=``), else None.
+        The sample number of each sample when times were given (``t=``), else None: the numbers
+        given, or for times in seconds ``round(t0 fs) + round((t - t0) fs)``, ``t0`` the first
+        sample's time.
+    time_offset_s : float
+        Times in seconds whose grid is not ``k / fs`` (a clock that started between samples):
+        each sample's time is ``sample_numbers / fs + time_offset_s``, s (within half a sample);
+        0 otherwise.
     """
 
     zero_lag: np.ndarray
@@ -73,6 +79,7 @@ class DemodResult:
     gain_names: tuple | None = None
     rejected: np.ndarray | None = None
     sample_numbers: np.ndarray | None = None
+    time_offset_s: float = 0.0
 
     def __post_init__(self):
         self.gain_names = (gain_names(self.method) if self.gain_names is None

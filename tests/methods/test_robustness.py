@@ -321,6 +321,49 @@ def test_irregular_sampling_is_an_error_naming_the_first_bad_sample(t, words):
         demodulate(counts, fs=4000.0, dither_hz=343.0, tune=False, t=t)
 
 
+@pytest.mark.parametrize("t0", [0.0001, 12.3456789, 1734500000.123456])
+def test_times_from_a_clock_that_started_between_samples(t0):
+    # a logger's clock starts anywhere (since boot, a Unix time): the grid is the first time's
+    rec = simulate("static", seconds=2.0, seed=3, drop_samples=[3000], drop_lengths=[12])
+    kw = dict(fs=rec.fs, dither_hz=343.0, tune=False)
+    by_number = demodulate(rec.counts, t=rec.sample_numbers, **kw)
+    t = t0 + rec.sample_numbers / rec.fs
+    out = demodulate(rec.counts, t=t, **kw)
+    np.testing.assert_array_equal(out.zero_lag, by_number.zero_lag)
+    np.testing.assert_array_equal(np.diff(out.sample_numbers), np.diff(rec.sample_numbers))
+    assert abs(out.time_offset_s) <= 0.5 / rec.fs
+    back = out.sample_numbers / rec.fs + out.time_offset_s
+    assert np.max(np.abs(back - t)) <= 4 * np.spacing(t0 + 2.0)  # the input's own times
+    # across chunks the first chunk's first time holds the grid
+    demod = Demodulator(**kw)
+    parts = [demod.process(c, t=tt) for c, tt in zip(np.split(rec.counts, [5000]),
+                                                      np.split(t, [5000]))]
+    np.testing.assert_array_equal(np.concatenate([p.zero_lag for p in parts]), out.zero_lag)
+    np.testing.assert_array_equal(parts[1].sample_numbers, out.sample_numbers[5000:])
+    # off that grid is still irregular sampling, named at its sample
+    bad = t.copy()
+    bad[4000] += 0.3 / rec.fs
+    with pytest.raises(InputError, match=r"sample 4000: .* \+0\.300 samples off the sample grid"):
+        demodulate(rec.counts, t=bad, **kw)
+
+
+def test_cli_gives_the_output_at_the_time_column_s_own_times(tmp_path):
+    rec = simulate("static", seconds=2.0, seed=3, drop_samples=[3000], drop_lengths=[12])
+    t = 12.3456789 + rec.sample_numbers / rec.fs
+    src = tmp_path / "logged.csv"
+    np.savetxt(src, np.c_[t, rec.counts], fmt=["%.7f", "%d"], delimiter=",",
+               header="time_s,counts", comments="")
+    out = tmp_path / "out.csv"
+    r = _cli("demod", str(src), "-o", str(out), "--time-column", "time_s")
+    assert r.returncode == 0, r.stderr
+    assert out.read_text().startswith("time_s,zero_lag_pulses\n")
+    got = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert got.shape == (len(rec.counts), 2)
+    np.testing.assert_allclose(got[:, 0], t, rtol=0, atol=1e-7)
+    want = demodulate(rec.counts, fs=rec.fs, t=rec.sample_numbers).zero_lag
+    np.testing.assert_allclose(got[:, 1], want, rtol=0, atol=5e-4)
+
+
 def test_a_gap_across_chunks_is_checked_too():
     demod = Demodulator(fs=4000.0, dither_hz=343.0, tune=False)
     demod.process(np.arange(100) * 2, t=np.arange(100))

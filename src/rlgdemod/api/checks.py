@@ -30,7 +30,8 @@ API_KEYWORDS = ("fs", "method", "n_gyros", "fir_combination", "pickoff", "whole_
 #: input error (docs/zero_latency_estimator.md, section 8).
 MAX_GAP_SAMPLES = 50
 
-#: How far a time (``t=`` in seconds) may sit from the sample grid ``k / fs``, samples.
+#: How far a time (``t=`` in seconds) may sit from the sample grid ``t0 + k / fs`` (``t0`` the
+#: first sample's time), samples, beyond what float64 resolves of it.
 GRID_TOLERANCE_SAMPLES = 0.01
 
 # Far above any pulse counter's sample rate (RLG electronics sample at kHz to a few hundred kHz);
@@ -149,4 +150,5 @@ def write_into(out: DemodResult, result: DemodResult) -> DemodResult:
     for name in _OUT_FIELDS:
         np.copyto(getattr(out, name), getattr(result, name))
     out.settings, out.sample_numbers = result.settings, result.sample_numbers
+    out.time_offset_s = result.time_offset_s
     return out

@@ -320,7 +320,7 @@ class Demodulator:
         dither angle or any scale the method's settings are tuned for); required when the
         demodulator was made with ``pickoff=True``, refused otherwise.
 
-        ``t``: each sample's time, shape (n,): seconds (floats, on the grid ``k / fs``) or sample
+        ``t``: each sample's time, shape (n,): seconds (floats, on the grid ``t0 + k / fs`` of the first time ``t0``) or sample
         numbers (integers), for a record with missing samples. A gap of up to
         :data:`MAX_GAP_SAMPLES` is bridged by prediction (the estimator steps through the missing
         samples, keeping the dither's phase); the output is one sample for each given one, at its
@@ -368,7 +368,8 @@ class Demodulator:
                            delay=self._channels[0].design.delay_samples, method=self.method,
                            settings=[c.settings for c in self._channels],
                            gain_names=self.gain_names, rejected=rejected,
-                           sample_numbers=numbers)
+                           sample_numbers=numbers,
+                           time_offset_s=0.0 if numbers is None else self._stream.time_offset_s)
         return result if out is None else write_into(out, result)
 
     def _fast_path(self) -> FastPath | None:

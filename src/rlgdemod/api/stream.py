@@ -28,6 +28,12 @@ class Stream:
     def reset(self) -> None:
         self.samples_seen = 0
         self.last_number: int | None = None  # the last sample number seen (t), across chunks
+        # times in seconds: the grid is the first time's, t_first + k / fs (a logger's clock
+        # starts anywhere); the first time's sample number round(t_first fs), and what it leaves,
+        # the grid's offset from k / fs (s, within half a sample)
+        self.t_first: float | None = None
+        self.n_first = 0
+        self.time_offset_s = 0.0
         self.diverged: str | None = None
 
     def check_open(self, where: str) -> None:
@@ -86,14 +92,25 @@ class Stream:
             if bad.any():
                 raise InputError(f"{where}: sample {first + int(np.argmax(bad))}: time t is not "
                                  f"finite")
-            k = arr.astype(np.float64) * fs
-            numbers = np.round(k).astype(np.int64)
-            off = np.abs(k - numbers) > GRID_TOLERANCE_SAMPLES
+            arr = arr.astype(np.float64)
+            if self.t_first is None and self.last_number is None and n:
+                self.t_first = float(arr[0])
+                self.n_first = int(round(self.t_first * fs))
+                self.time_offset_s = self.t_first - self.n_first / fs
+            t_first = 0.0 if self.t_first is None else self.t_first
+            k = (arr - t_first) * fs
+            steps = np.round(k)
+            numbers = steps.astype(np.int64) + self.n_first
+            # a time is only as exact as float64 holds it (a Unix time: 0.24 us)
+            tol = GRID_TOLERANCE_SAMPLES + 2.0 * fs * np.spacing(
+                max(abs(t_first), float(np.max(np.abs(arr)))) if n else 0.0)
+            off = np.abs(k - steps) > tol
             if off.any():
                 i = int(np.argmax(off))
                 raise InputError(f"{where}: sample {first + i}: time {float(arr[i]):.9g} s is "
-                                 f"{k[i] - numbers[i]:+.3f} samples off the sample grid k / fs "
-                                 f"(fs = {fs:g} Hz): irregular sampling is not bridged")
+                                 f"{k[i] - steps[i]:+.3f} samples off the sample grid "
+                                 f"t0 + k / fs (t0 = {t_first:.9g} s, the first sample's time; "
+                                 f"fs = {fs:g} Hz): irregular sampling is not bridged")
         else:
             raise InputError(f"{where}: t must be times in seconds (floats) or sample numbers "
                              f"(integers), got dtype {arr.dtype}")
@@ -249,7 +266,7 @@ class FastPath:
         else:
             stream.samples_seen += n
         if out is not None:
-            out.settings, out.sample_numbers = list(listed), None
+            out.settings, out.sample_numbers, out.time_offset_s = list(listed), None, 0.0
             return out
         fs, delay, method, gain_names = self.fixed
         return DemodResult(rows.zero_lag[row], rows.fir[row], rows.stripped[row], rows.gains[row],

@@ -133,10 +133,11 @@ def _join(*parts: str) -> str:
     return "_".join(p for p in parts if p)
 
 
-def time_decimals(fs: float) -> int:
+def time_decimals(fs: float, offset_s: float = 0.0) -> int:
     """Decimals of a time in seconds that give each sample's time ``k / fs`` exactly when the
-    sampling period is a short decimal (4 kHz: 5, 0.00025 s), else to 1/1000 of a sample."""
-    for d in range(10):
+    sampling period is a short decimal (4 kHz: 5, 0.00025 s), else (or on a grid offset from
+    ``k / fs`` by ``offset_s``: a clock that started between samples) to 1/1000 of a sample."""
+    for d in range(10 if offset_s == 0 else 0):
         x = 10.0 ** d / fs
         if abs(x - round(x)) < 1e-6:
             return d

@@ -255,11 +255,13 @@ class ResultWriter:
         self.pos = max(self.pos, int(n_samples))
 
     def _times(self, result, rows: slice) -> np.ndarray:
-        """The chunk's times, s: its sample numbers (``t=``) over fs, else its rows'."""
+        """The chunk's times, s: its sample numbers (``t=``) over fs and the grid's offset (the
+        input's own times), else its rows'."""
         numbers = getattr(result, "sample_numbers", None)
         if numbers is None:
-            numbers = np.arange(rows.start, rows.stop)
-        return np.asarray(numbers, dtype=np.float64) / self.fs
+            return np.arange(rows.start, rows.stop, dtype=np.float64) / self.fs
+        return (np.asarray(numbers, dtype=np.float64) / self.fs
+                + getattr(result, "time_offset_s", 0.0))
 
     # what each format does
     def _open(self) -> None:
@@ -308,6 +310,7 @@ class CsvResultWriter(ResultWriter):
         self.columns = names_.csv_columns(self.gyro_names, self.csv_quantities, self.method,
                                           self.fs, self.gain_names)
         self._fmt = ",".join(c.fmt for c in self.columns)
+        self._offset_fmt = False
         self._partial = partial_path(self.path)
         self._fh = open(self._partial, "w", newline="")
         self._fh.write(",".join(c.name for c in self.columns) + "\n")
@@ -320,6 +323,11 @@ class CsvResultWriter(ResultWriter):
                                else result.rejected)}
         gains = result.gains.reshape(k, m, 2)
         times = self._times(result, rows)
+        offset = getattr(result, "time_offset_s", 0.0)
+        if offset and not self._offset_fmt:  # the input's times between k / fs: more decimals
+            self._offset_fmt = True
+            self._fmt = ",".join(f"%.{names_.time_decimals(self.fs, offset)}f"
+                                 if c.quantity == "time" else c.fmt for c in self.columns)
         cols = []
         for c in self.columns:
             if c.quantity == "time":
