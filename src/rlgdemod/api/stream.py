@@ -110,7 +110,9 @@ class Stream:
                 raise InputError(f"{where}: sample {first + i}: time {float(arr[i]):.9g} s is "
                                  f"{k[i] - steps[i]:+.3f} samples off the sample grid "
                                  f"t0 + k / fs (t0 = {t_first:.9g} s, the first sample's time; "
-                                 f"fs = {fs:g} Hz): irregular sampling is not bridged")
+                                 f"fs = {fs:g} Hz): irregular sampling is not bridged (times "
+                                 f"rounded coarser than {GRID_TOLERANCE_SAMPLES:g} sample on a "
+                                 f"steady sample clock: give sample numbers instead)")
         else:
             raise InputError(f"{where}: t must be times in seconds (floats) or sample numbers "
                              f"(integers), got dtype {arr.dtype}")
