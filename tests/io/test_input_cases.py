@@ -9,6 +9,7 @@ import pytest
 import scipy.io
 
 import rlgdemod
+from rlgdemod.cli.batch import INPUT_EXTENSIONS
 from rlgdemod.cli.main import main
 from rlgdemod.core.counter import truth_on_counter_scale
 from rlgdemod.io import load_result
@@ -223,3 +224,18 @@ def test_a_time_column_in_milliseconds_gives_the_rate_and_bridges_gaps(tmp_path,
     assert code == 0 and err == "" and f"fs {rec.fs:g} Hz" in out, err
     want = rlgdemod.demodulate(rec.counts, fs=rec.fs, t=rec.sample_numbers).zero_lag
     np.testing.assert_allclose(load_result(tmp_path / "a.npz").zero_lag, want, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("name, sep", [("logged.txt", " "), ("logged.tsv", "\t")])
+def test_a_logger_s_text_table_by_its_extension(tmp_path, capsys, name, sep):
+    # .txt and .tsv are text tables read as a .csv is (the separator sniffed); a folder's .txt is
+    # left out of a batch (more often a note), named ones are read
+    rec = simulate("static", seconds=2.0, seed=4)
+    p = tmp_path / name
+    rows = "".join(f"{k / rec.fs:.5f}{sep}{v}\n" for k, v in enumerate(rec.counts))
+    p.write_text(f"# fs={rec.fs:g}\ntime_s{sep}counts\n" + rows)
+    code, out, err = run(capsys, "demod", p, "-o", tmp_path / "t.npz")
+    assert code == 0 and err == "", err
+    np.testing.assert_array_equal(load_result(tmp_path / "t.npz").zero_lag,
+                                  rlgdemod.demodulate(rec.counts, fs=rec.fs).zero_lag)
+    assert (p.suffix in INPUT_EXTENSIONS) == (p.suffix == ".tsv")

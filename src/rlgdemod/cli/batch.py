@@ -48,8 +48,9 @@ from rlgdemod.metrics.evaluation import evaluate
 from rlgdemod.metrics.kernels import STATIC_RATE_STD_DEG_PER_H, rate_spread_deg_per_h
 from rlgdemod.result import DemodResult
 
-#: Inputs a folder contributes (with --format, every file).
-INPUT_EXTENSIONS = (*FORMAT_EXTENSIONS, *RAW_EXTENSIONS)  # every format demod reads
+#: Inputs a folder contributes (with --format, every file): every format demod reads, but for
+#: ``.txt``, which beside a fleet's recordings is more often a note (name them, or a glob).
+INPUT_EXTENSIONS = tuple(e for e in (*FORMAT_EXTENSIONS, *RAW_EXTENSIONS) if e != ".txt")
 
 #: Samples of each output the metrics read at most (2^24: 70 min at 4 kHz), memory-mapped.
 METRICS_MAX_SAMPLES = 1 << 24

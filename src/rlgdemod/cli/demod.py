@@ -69,7 +69,7 @@ class _Progress:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the ``demod`` arguments to ``parser``."""
-    parser.add_argument("input", metavar="INPUT", help=".npy, .npz, .csv, .mat, .h5, or a raw "
+    parser.add_argument("input", metavar="INPUT", help=".npy, .npz, .csv (.tsv, .txt), .mat, .h5, or a raw "
                    "counter dump (.i16, .u32... or --format)")
     parser.add_argument("-o", "--output", required=True, metavar="OUTPUT",
                         help=".csv (with its JSON sidecar OUTPUT.json), .npz or .mat (MATLAB)")

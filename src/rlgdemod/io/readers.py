@@ -9,7 +9,7 @@ Inputs (by extension, or ``fmt=``):
   :func:`rlgdemod.io.npz.npz_metadata` reads these and the rest of its extras).
 * In both, integers narrower than 64 bits (``int16``, ``uint32``...) are a wrapping counter's
   readings: unwrapped modulo their width (unless ``counter_bits`` says otherwise).
-* ``.csv``: one column of counts chosen by name or 0-based index, or several (comma-separated
+* ``.csv`` (and a logger's ``.tsv``, ``.txt``: text tables alike): one column of counts chosen by name or 0-based index, or several (comma-separated
   names or indices) for several axes; by default the header's ``counts`` column, or one per axis
   ``counts_0, counts_1...`` (``counts_x, counts_y...``: what ``rlgdemod simulate`` writes), else the
   first column that is not a time. An optional header line; blank lines and ``#`` comment lines
@@ -71,8 +71,8 @@ __all__ = ["CountSource", "open_counts", "load_signal", "load_signal_and_bits", 
 
 INPUT_FORMATS = ("npy", "npz", "csv", "mat", "h5", *RAW_FORMATS)
 #: Extensions of the formats that are not raw dumps.
-FORMAT_EXTENSIONS = {".npy": "npy", ".npz": "npz", ".csv": "csv", ".mat": "mat", ".h5": "h5",
-                     ".hdf5": "h5"}
+FORMAT_EXTENSIONS = {".npy": "npy", ".npz": "npz", ".csv": "csv", ".tsv": "csv", ".txt": "csv",
+                     ".mat": "mat", ".h5": "h5", ".hdf5": "h5"}
 
 
 @dataclass
