@@ -236,6 +236,9 @@ def test_a_logger_s_text_table_by_its_extension(tmp_path, capsys, name, sep):
     p.write_text(f"# fs={rec.fs:g}\ntime_s{sep}counts\n" + rows)
     code, out, err = run(capsys, "demod", p, "-o", tmp_path / "t.npz")
     assert code == 0 and err == "", err
-    np.testing.assert_array_equal(load_result(tmp_path / "t.npz").zero_lag,
-                                  rlgdemod.demodulate(rec.counts, fs=rec.fs).zero_lag)
+    want = rlgdemod.demodulate(rec.counts, fs=rec.fs).zero_lag
+    np.testing.assert_array_equal(load_result(tmp_path / "t.npz").zero_lag, want)
+    code, out, err = run(capsys, "demod", p, "-o", tmp_path / "t2.npz", "--time-column", "time_s")
+    assert code == 0 and err == "", err
+    np.testing.assert_allclose(load_result(tmp_path / "t2.npz").zero_lag, want, rtol=0, atol=1e-9)
     assert (p.suffix in INPUT_EXTENSIONS) == (p.suffix == ".tsv")

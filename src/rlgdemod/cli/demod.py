@@ -291,7 +291,7 @@ def _open_times(args, src):
     """The samples' times that ``--time-column`` names, checked against the counts ``src``."""
     if args.time_column is None:
         return None
-    times = open_time_column(src.path, args.time_column)
+    times = open_time_column(src.path, args.time_column, src.fmt)
     try:
         if args.column is not None and args.time_column in str(args.column).split(","):
             raise InputError(f"{src.path}: column {args.time_column!r} would be both the counts "

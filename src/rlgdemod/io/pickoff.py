@@ -134,14 +134,15 @@ def open_pickoff_column(path, column) -> PickoffSource:
     return _csv_source(Path(path), column)
 
 
-def open_time_column(path, column) -> PickoffSource:
+def open_time_column(path, column, fmt: str | None = None) -> PickoffSource:
     """Open the samples' times of a recording, read in step with its counts like a pickoff: column
-    ``column`` of a CSV, or array ``column`` of an ``.npz`` (``rlgdemod demod --time-column``)."""
+    ``column`` of a CSV (a text table: ``fmt`` ``"csv"``, or a ``.csv``, ``.tsv`` or ``.txt``), or
+    array ``column`` of an ``.npz`` (``rlgdemod demod --time-column``)."""
     path = Path(path)
     ext = path.suffix.lower()
-    if ext == ".csv":
+    if fmt == "csv" or (fmt is None and ext in (".csv", ".tsv", ".txt")):
         return _csv_source(path, column)
-    if ext == ".npz":
+    if fmt == "npz" or (fmt is None and ext == ".npz"):
         with np.load(path, allow_pickle=False) as z:
             if column not in z.files:
                 raise InputError(f"{path}: no array {column!r} for the times (--time-column); it "
@@ -149,8 +150,8 @@ def open_time_column(path, column) -> PickoffSource:
             arr = z[column]
         _check_array(path, arr.shape, arr.dtype, f"array {column!r} (the times)")
         return _array_source(path, arr)
-    raise InputError(f"{path}: --time-column {column} needs a .csv (a column) or .npz (an array) "
-                     f"input, not {ext or 'no extension'!r}")
+    raise InputError(f"{path}: --time-column {column} needs a text table (.csv, .tsv, .txt: a "
+                     f"column) or .npz (an array) input, not {ext or 'no extension'!r}")
 
 
 def _check_array(path: Path, shape: tuple, dtype: np.dtype, what: str) -> None:
