@@ -222,7 +222,8 @@ def test_demod_and_report_take_the_same_input_and_method_flags():
     for name in ("demod", "report"):
         sub = parser._subparsers._group_actions[0].choices[name]
         flags[name] = {o for a in sub._actions for o in a.option_strings}
-    shared = {"--fs", "--format", "--column", "--counter-bits", "--method", "--fir-combination"}
+    shared = {"--fs", "--format", "--column", "--counter-bits", "--method", "--fir-combination",
+              "--time-column", "--time-unit"}
     assert shared <= flags["demod"] and shared <= flags["report"]
     a = parser.parse_args(["report", "x.npy", "--fs", "4000", "-o", "d"])
     b = parser.parse_args(["demod", "x.npy", "--fs", "4000", "-o", "o.npz"])

@@ -172,3 +172,25 @@ def test_streamed_report_without_truth_shows_the_in_memory_numbers(tmp_path, mon
     assert new["axes"][0]["dither"]["reference"] == "aligned_fir"
     assert "zero_lag_residual_amplitude_pulses" in new["axes"][0]["dither"]
     _floats_close(old, new)
+
+
+def test_cli_report_bridges_the_gaps_a_time_column_gives(tmp_path, capsys):
+    # without --time-column a record's missing samples are jumps (the dither's phase lost), with it
+    # they are bridged as demod bridges them, and the report says so
+    rec = simulate("dropped_samples", seconds=3.0, seed=3)
+    write_record(rec, tmp_path / "rec.npz")
+    rms = {}
+    for name, extra in (("blind", []), ("bridged", ["--time-column", "sample_numbers"])):
+        assert main(["report", str(tmp_path / "rec.npz"), "-o", str(tmp_path / name), "-q",
+                     *extra]) == 0
+        m = json.loads((tmp_path / name / "metrics.json").read_text())
+        rms[name] = m["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"]
+    assert rms["blind"] > 5.0 and rms["bridged"] < 0.3, rms
+    text = (tmp_path / "bridged" / "report.html").read_text()
+    assert re.search(r"time_column</td><td>sample_numbers: \d+ missing samples bridged", text)
+    capsys.readouterr()
+    # a time column the record does not have: one line, exit status 2
+    assert main(["report", str(tmp_path / "rec.npz"), "-o", str(tmp_path / "x"),
+                 "--time-column", "nope"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "nope" in err[0], err

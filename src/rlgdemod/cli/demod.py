@@ -67,6 +67,21 @@ class _Progress:
             sys.stderr.write("\n")
 
 
+def add_time_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--time-column`` and ``--time-unit``: a record with missing samples (demod, report)."""
+    parser.add_argument("--time-column", metavar="NAME",
+                        help="a record with missing samples: the CSV column (or .npz array) holding "
+                        "each sample's time, in seconds or sample numbers (--time-unit); gaps of up "
+                        f"to {MAX_GAP_SAMPLES} samples are bridged by prediction, the output is at the "
+                        "input's own times; irregular sampling beyond that is an error naming the "
+                        "sample. Without it a column named as a time (time_s, t, sample...) still "
+                        "gives the sample rate, and gaps in it are a warning")
+    parser.add_argument("--time-unit", choices=["auto", "s", "samples"], default="auto",
+                        help="what --time-column holds (default auto, by its name: sample numbers "
+                        "for sample, index..., milliseconds for time_ms, microseconds for "
+                        "time_us..., else seconds)")
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the ``demod`` arguments to ``parser``."""
     parser.add_argument("input", metavar="INPUT", help=".npy, .npz, .csv (.tsv, .txt), .mat, .h5, or a raw "
@@ -83,17 +98,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--pickoff-column", metavar="NAME|INDEX",
                    help="CSV INPUT: the column holding the dither pickoff, pulses of dither angle "
                    "(name or 0-based index, a comma list for several axes)")
-    parser.add_argument("--time-column", metavar="NAME",
-                        help="a record with missing samples: the CSV column (or .npz array) holding "
-                        "each sample's time, in seconds or sample numbers (--time-unit); gaps of up "
-                        f"to {MAX_GAP_SAMPLES} samples are bridged by prediction, the output is at the "
-                        "input's own times; irregular sampling beyond that is an error naming the "
-                        "sample. Without it a column named as a time (time_s, t, sample...) still "
-                        "gives the sample rate, and gaps in it are a warning")
-    parser.add_argument("--time-unit", choices=["auto", "s", "samples"], default="auto",
-                        help="what --time-column holds (default auto, by its name: sample numbers "
-                        "for sample, index..., milliseconds for time_ms, microseconds for "
-                        "time_us..., else seconds)")
+    add_time_arguments(parser)
     parser.add_argument("--chunk-samples", type=int, default=1 << 18, help=argparse.SUPPRESS)
     parser.add_argument("--configure-samples", type=int, default=CONFIGURE_MAX_SAMPLES,
                    help=argparse.SUPPRESS)
@@ -159,7 +164,7 @@ def run(args: argparse.Namespace) -> int:
     pickoff = None
     if args.pickoff is not None or args.pickoff_column is not None:
         pickoff = _open_pickoff(args, src, method)
-    times = _open_times(args, src)
+    times = open_times(args, src)
     if getattr(args, "workers", None) is not None or getattr(args, "scheduler", None) is not None:
         if times is not None:
             times.close()
@@ -196,7 +201,7 @@ def run(args: argparse.Namespace) -> int:
         done = 0
         chunks = src.chunks(args.chunk_samples, first_samples=first)
         head = next(chunks)
-        t_head = None if times is None else _time_values(times.read(len(head)), args, times)
+        t_head = None if times is None else time_values(times.read(len(head)), args, times)
         if demod.needs_data:
             demod.configure(head, where=src.where, t=t_head)
             check_dither_found(src, demod.settings)
@@ -212,7 +217,7 @@ def run(args: argparse.Namespace) -> int:
                 elif t_head is not None:
                     tt, t_head = t_head, None
                 else:
-                    tt = _time_values(times.read(len(chunk)), args, times)
+                    tt = time_values(times.read(len(chunk)), args, times)
                 res = demod.process(chunk, pickoff=pk, t=tt, where=str(src.path))
                 out.write(res, chunk)
                 done += len(chunk)
@@ -287,7 +292,7 @@ def guard_summary(settings, names=None) -> str:
     return f"; read-error guard: {text}" + bridge
 
 
-def _open_times(args, src):
+def open_times(args, src):
     """The samples' times that ``--time-column`` names, checked against the counts ``src``."""
     if args.time_column is None:
         return None
@@ -306,7 +311,7 @@ def _open_times(args, src):
     return times
 
 
-def _time_values(block, args, times):
+def time_values(block, args, times):
     """A block of ``--time-column`` values as ``t=``: seconds (float) or sample numbers (int)."""
     block = np.asarray(block).reshape(-1)
     unit, scale = args.time_unit, 1.0

@@ -23,6 +23,7 @@ The main command line builds the subparser and calls :func:`add_arguments` on it
 from __future__ import annotations
 
 import argparse
+import contextlib
 from pathlib import Path
 
 import itertools
@@ -34,7 +35,7 @@ from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, check
                                fir_combination_choice, open_input, record_warnings,
                                fs_from_args, method_from_args,
                                settings_from_args)
-from rlgdemod.cli.demod import first_chunk_samples
+from rlgdemod.cli.demod import add_time_arguments, first_chunk_samples, open_times, time_values
 from rlgdemod.core.counter import counter_turns
 from rlgdemod.errors import InputError
 from rlgdemod.io.output_names import gyro_names
@@ -78,18 +79,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--settle-s", type=float, default=None, metavar="S",
                         help="initial span the metrics skip, s (default max(0.25 s, "
                              "4 x delay / fs))")
+    add_time_arguments(parser)
     parser.add_argument("--title", default=None, help="the report's title")
     parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
     add_setting_arguments(parser)
 
 
 def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combination,
-                   settings: dict, truth_path: Path | None = None):
+                   settings: dict, truth_path: Path | None = None, times=None, args=None):
     """Stream the input through the demodulator into ``store`` (counts, outputs, gains, and the
     truth at ``truth_path``, stored on the second thread while the record is demodulated); the
     demodulator. Configured as ``rlgdemod demod`` configures (from the whole record up to
     CONFIGURE_MAX_SAMPLES, else from its start): a record that fits gives one demodulate() call's
-    output, bit for bit."""
+    output, bit for bit. ``times`` (``--time-column``, read in step with the counts) bridges a
+    record's missing samples as ``demod`` does; the store holds the given samples."""
     n = src.n_samples
     first = first_chunk_samples(n, fs, _CHUNK)
     demod = Demodulator(fs=fs, method=method, n_gyros=src.n_axes, fir_combination=fir_combination,
@@ -100,8 +103,9 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
     head = next(chunks, None)
     if head is None:
         raise InputError(f"{src.where}: the record is empty")
+    t_head = None if times is None else time_values(times.read(len(head)), args, times)
     if demod.needs_data:
-        demod.configure(head, where=src.where)
+        demod.configure(head, where=src.where, t=t_head)
     done = 0
     # a chunk is written to the store on a second thread while the next one is demodulated
     # (the C core releases the GIL): at most one chunk is being written at a time
@@ -112,9 +116,16 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
             first = np.asarray(head[:1], dtype=np.float64).reshape(-1)
             truth = passes.submit(_store_truth, store, truth_path, src, first)
         for chunk in itertools.chain([head], chunks):
+            if times is None:
+                tt = None
+            elif t_head is not None:
+                tt, t_head = t_head, None
+            else:
+                tt = time_values(times.read(len(chunk)), args, times)
             for i in range(0, chunk.shape[0], _CHUNK):  # the long first chunk too: bounded
                 part = chunk[i:i + _CHUNK]
-                res = demod.process(part, where=src.where)
+                res = demod.process(part, where=src.where,
+                                    t=None if tt is None else tt[i:i + _CHUNK])
                 if writing is not None:
                     writing.result()
                 # the counts copied here: a reader may reuse its buffer for the next chunk
@@ -171,6 +182,19 @@ def _store_truth(store: RecordStore, path: Path, src, first_counts: np.ndarray) 
             store.append("truth", j, block[:, j])
 
 
+def _time_column_note(column, settings, delay: int) -> str:
+    """What ``--time-column`` did, for the report's settings: the samples bridged and what of the
+    metrics that leaves approximate."""
+    if column is None:
+        return "none"
+    bridged = int(settings[0].get("read_error_guard", {}).get("bridged", 0)) if settings else 0
+    if not bridged:
+        return f"{column} (no missing samples)"
+    return (f"{column}: {bridged} missing samples bridged; the metrics take the given samples as "
+            f"evenly spaced, so the FIR comparison (vs_fir) is misaligned for {delay} samples "
+            f"after each gap (the truth comparison is not)")
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``rlgdemod report`` with parsed arguments; returns the exit status (0).
 
@@ -213,12 +237,14 @@ def run(args: argparse.Namespace) -> int:
         truth_path = Path(args.truth)
         truth_from = str(truth_path)
 
+    times = open_times(args, src)
     # a long record's drawing processes start now, importing matplotlib while it is demodulated
-    with Drawer(apart=src.n_samples >= DRAW_APART_FROM_SAMPLES) as drawer, \
+    with times if times is not None else contextlib.nullcontext(), \
+            Drawer(apart=src.n_samples >= DRAW_APART_FROM_SAMPLES) as drawer, \
             RecordStore(n_gyros=src.n_axes) as store:
         try:
             demod = _demodulate_to(store, src, fs, method, fir_combination, settings,
-                                   truth_path)
+                                   truth_path, times, args)
         except _TruthError as exc:
             raise InputError(str(exc)) from None
         except InputError as exc:  # e.g. no dither found: say in which file
@@ -235,6 +261,8 @@ def run(args: argparse.Namespace) -> int:
                  "input_counter_bits": src.counter_bits, "fs_source": (
                      "--fs" if args.fs is not None else "file"),
                  "truth": truth_from or "none", "method": method,
+                 "time_column": _time_column_note(args.time_column, demod.settings,
+                                                  demod.delay),
                  "fir_combination": fir_combination_choice(args),
                  "command_line_settings": settings or "none (defaults)"}
         title = args.title or f"rlgdemod report: {src.path.name}"
