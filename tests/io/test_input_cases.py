@@ -242,3 +242,26 @@ def test_a_logger_s_text_table_by_its_extension(tmp_path, capsys, name, sep):
     assert code == 0 and err == "", err
     np.testing.assert_allclose(load_result(tmp_path / "t2.npz").zero_lag, want, rtol=0, atol=1e-9)
     assert (p.suffix in INPUT_EXTENSIONS) == (p.suffix == ".tsv")
+
+
+def test_a_time_variable_of_a_mat_or_hdf5_file_bridges_its_gaps(tmp_path, capsys):
+    rec = simulate("static", seconds=2.0, seed=6, drop_samples=[3000, 6000], drop_lengths=[7, 20])
+    t = 100.0 + rec.sample_numbers / rec.fs  # a clock that did not start at 0
+    want = rlgdemod.demodulate(rec.counts, fs=rec.fs, t=rec.sample_numbers).zero_lag
+    mat, h5 = tmp_path / "g.mat", tmp_path / "g.h5"
+    scipy.io.savemat(mat, {"gyro": rec.counts.reshape(-1, 1).astype(float), "t": t.reshape(1, -1),
+                           "fs": rec.fs})
+    with h5py.File(h5, "w") as f:
+        f["counts"] = rec.counts
+        f["time_s"] = t
+        f.attrs["fs"] = rec.fs
+    for path, name in ((mat, "t"), (h5, "time_s")):
+        out = tmp_path / (path.stem + path.suffix[1:] + ".npz")
+        code, text, err = run(capsys, "demod", path, "-o", out, "--time-column", name)
+        assert code == 0 and err == "", err
+        assert "27 missing samples bridged" in text
+        got = load_result(out)
+        np.testing.assert_array_equal(got.zero_lag, want)
+    line = one_line(*run(capsys, "demod", h5, "-o", tmp_path / "x.npz", "--time-column",
+                         "nope")[::2])
+    assert "no array 'nope'" in line and "time_s" in line

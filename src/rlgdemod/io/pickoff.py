@@ -29,6 +29,7 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 from rlgdemod.io.csvfile import csv_block, csv_columns, csv_data_rows, signal_columns
+from rlgdemod.io.matfile import open_named_arrays
 from rlgdemod.io.npz import npy_header
 
 __all__ = ["PickoffSource", "open_pickoff_file", "open_pickoff_column", "open_time_column"]
@@ -136,12 +137,28 @@ def open_pickoff_column(path, column) -> PickoffSource:
 
 def open_time_column(path, column, fmt: str | None = None) -> PickoffSource:
     """Open the samples' times of a recording, read in step with its counts like a pickoff: column
-    ``column`` of a CSV (a text table: ``fmt`` ``"csv"``, or a ``.csv``, ``.tsv`` or ``.txt``), or
-    array ``column`` of an ``.npz`` (``rlgdemod demod --time-column``)."""
+    ``column`` of a CSV (a text table: ``fmt`` ``"csv"``, or a ``.csv``, ``.tsv`` or ``.txt``),
+    array ``column`` of an ``.npz``, or variable (dataset) ``column`` of a ``.mat`` or HDF5 file,
+    an HDF5 dataset read a block at a time (``rlgdemod demod --time-column``)."""
     path = Path(path)
     ext = path.suffix.lower()
     if fmt == "csv" or (fmt is None and ext in (".csv", ".tsv", ".txt")):
         return _csv_source(path, column)
+    if fmt in ("mat", "h5") or (fmt is None and ext in (".mat", ".h5", ".hdf5")):
+        f = open_named_arrays(path, fmt)
+        try:
+            _, arr = f.choose(column)
+            if isinstance(arr, np.ndarray) and arr.ndim == 2 and 1 in arr.shape:
+                arr = arr.reshape(-1)  # a MATLAB vector, 1 x n or n x 1
+            _check_array(path, tuple(arr.shape), arr.dtype, f"variable {column!r} (the times)")
+        except BaseException:
+            if f.handle is not None:
+                f.handle.close()
+            raise
+        source = _array_source(path, arr)
+        if f.handle is not None:
+            source._close = f.handle.close
+        return source
     if fmt == "npz" or (fmt is None and ext == ".npz"):
         with np.load(path, allow_pickle=False) as z:
             if column not in z.files:
@@ -151,7 +168,8 @@ def open_time_column(path, column, fmt: str | None = None) -> PickoffSource:
         _check_array(path, arr.shape, arr.dtype, f"array {column!r} (the times)")
         return _array_source(path, arr)
     raise InputError(f"{path}: --time-column {column} needs a text table (.csv, .tsv, .txt: a "
-                     f"column) or .npz (an array) input, not {ext or 'no extension'!r}")
+                     f"column), an .npz (an array) or a .mat or HDF5 file (a variable) input, not "
+                     f"{ext or 'no extension'!r}")
 
 
 def _check_array(path: Path, shape: tuple, dtype: np.dtype, what: str) -> None:
