@@ -70,12 +70,13 @@ class _Progress:
 def add_time_arguments(parser: argparse.ArgumentParser) -> None:
     """``--time-column`` and ``--time-unit``: a record with missing samples (demod, report)."""
     parser.add_argument("--time-column", metavar="NAME",
-                        help="a record with missing samples: the CSV column (.npz array, .mat or HDF5 "
-                        "variable) holding each sample's time, in seconds or sample numbers "
+                        help="a record with missing samples: the CSV column (.npz array, .mat or "
+                        "HDF5 variable) holding each sample's time, in seconds or sample numbers "
                         f"(--time-unit); gaps of up to {MAX_GAP_SAMPLES} samples are bridged by "
                         "prediction, the output is at the input's own times; irregular sampling "
-                        "beyond that is an error naming the sample. Without it a column named as a time (time_s, t, sample...) still "
-                        "gives the sample rate, and gaps in it are a warning")
+                        "beyond that is an error naming the sample. Without it a column named as "
+                        "a time (time_s, t, sample...) still gives the sample rate, and gaps in it "
+                        "are a warning")
     parser.add_argument("--time-unit", choices=["auto", "s", "samples"], default="auto",
                         help="what --time-column holds (default auto, by its name: sample numbers "
                         "for sample, index..., milliseconds for time_ms, microseconds for "
