@@ -184,8 +184,10 @@ def test_cli_report_bridges_the_gaps_a_time_column_gives(tmp_path, capsys):
         assert main(["report", str(tmp_path / "rec.npz"), "-o", str(tmp_path / name), "-q",
                      *extra]) == 0
         m = json.loads((tmp_path / name / "metrics.json").read_text())
-        rms[name] = m["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"]
-    assert rms["blind"] > 5.0 and rms["bridged"] < 0.3, rms
+        rms[name] = (m["axes"][0]["vs_truth"]["zero_lag_err_rms_pulses"],
+                     m["axes"][0]["vs_fir"]["zero_lag_err_std_pulses"])
+    # against the truth and against the FIR (its pairs across a gap left out)
+    assert min(rms["blind"]) > 5.0 and max(rms["bridged"]) < 0.3, rms
     text = (tmp_path / "bridged" / "report.html").read_text()
     assert re.search(r"time_column</td><td>sample_numbers: \d+ missing samples bridged", text)
     capsys.readouterr()

@@ -5,6 +5,7 @@ the seed given; every method gets only the counts, fs, counter_bits (and t), as 
 Errors are zero_lag - truth, pulses, after the first second.
 """
 
+import json
 import subprocess
 import sys
 
@@ -362,6 +363,30 @@ def test_cli_gives_the_output_at_the_time_column_s_own_times(tmp_path):
     np.testing.assert_allclose(got[:, 0], t, rtol=0, atol=1e-7)
     want = demodulate(rec.counts, fs=rec.fs, t=rec.sample_numbers).zero_lag
     np.testing.assert_allclose(got[:, 1], want, rtol=0, atol=5e-4)
+
+
+def test_cli_evaluate_and_batch_compare_a_bridged_output_with_its_own_fir_angles(tmp_path):
+    # the output's times say where the gaps were: the FIR comparison leaves out the pairs a gap
+    # lies between (before: the motion over each gap, hundreds of pulses on a turntable)
+    rec_path = tmp_path / "rec.npz"
+    r = _cli("simulate", "dropped_samples", "--seconds", "3", "--seed", "3", "-o", str(rec_path))
+    assert r.returncode == 0, r.stderr
+    out = tmp_path / "out.npz"
+    r = _cli("demod", str(rec_path), "-o", str(out), "--time-column", "sample_numbers", "-q")
+    assert r.returncode == 0, r.stderr
+    r = _cli("evaluate", str(out), "--json")
+    assert r.returncode == 0, r.stderr
+    ax = json.loads(r.stdout)["axes"][0]
+    assert ax["vs_fir"]["zero_lag_err_std_pulses"] < 0.3
+    assert any("gaps in the samples" in n for n in ax["notes"])
+    folder = tmp_path / "fleet"
+    folder.mkdir()
+    rec_path.rename(folder / "rec.npz")
+    r = _cli("batch", str(folder), "-o", str(tmp_path / "outs"), "--time-column",
+             "sample_numbers", "-q")
+    assert r.returncode == 0, r.stderr
+    m = json.loads((tmp_path / "outs" / "rec.metrics.json").read_text())
+    assert m["zero_lag_err_std_pulses"] < 0.3
 
 
 def test_a_gap_across_chunks_is_checked_too():

@@ -59,6 +59,33 @@ def test_fir_exactly_delayed_gives_lag_d_and_zero_strip_error(moving):
     assert vf["n_samples"] == truth.size - m["settle_samples"] - D
 
 
+def test_a_record_with_gaps_compares_each_sample_with_its_own_fir_angle():
+    # given samples of a moving record with gaps: fir[k] is the angle of sample number
+    # numbers[k] - D, which across a gap is not sample k - D's; without the numbers the FIR
+    # comparison is off by the motion over the gap, with them only the pairs a gap lies between
+    # are left out, and the rest is exact
+    numbers = np.delete(np.arange(int(3 * FS) + 60), np.r_[3000:3020, 7000:7001, 9000:9039])
+    t = numbers / FS
+    angle = motion(t)
+    st = angle + 0.25
+    fir = motion((numbers - D) / FS)
+    blind = evaluate(demod_result(angle.copy(), fir=fir, stripped=st))["axes"][0]["vs_fir"]
+    assert blind["zero_lag_err_max_abs_pulses"] > 10.0
+    m = evaluate(demod_result(angle.copy(), fir=fir, stripped=st), sample_numbers=numbers)
+    ax = m["axes"][0]
+    vf = ax["vs_fir"]
+    assert vf["zero_lag_err_max_abs_pulses"] == pytest.approx(0.0, abs=1e-9)
+    assert vf["strip_err_max_abs_pulses"] == pytest.approx(0.25, abs=1e-9)
+    assert vf["increment_err_max_abs_pulses"] == pytest.approx(0.0, abs=1e-9)
+    assert vf["n_samples"] == numbers.size - m["settle_samples"] - D - 3 * D
+    assert vf["increment_n_samples"] == numbers.size - m["settle_samples"] - 2 * D - 3 * 2 * D
+    assert any("3 gaps" in n for n in ax["notes"])
+    # no gaps: the numbers change nothing
+    k = np.arange(numbers.size)
+    plain = demod_result(motion(k / FS), fir=motion((k - D) / FS), stripped=motion(k / FS))
+    assert evaluate(plain, sample_numbers=k) == evaluate(plain)
+
+
 def test_fractional_lag_is_refined():
     t = np.arange(int(3 * FS)) / FS
     lag = 2.5  # samples

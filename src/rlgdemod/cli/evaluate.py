@@ -44,7 +44,7 @@ import numpy as np
 from rlgdemod.core.counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
 from rlgdemod.io.readers import load_signal_and_bits, match_shape
-from rlgdemod.io.results import read_result_arrays, settings_counter_bits
+from rlgdemod.io.results import numbers_from_times, read_result_arrays, settings_counter_bits
 from rlgdemod.metrics import evaluate, format_table
 from rlgdemod.result import DemodResult
 
@@ -178,7 +178,8 @@ def run(args: argparse.Namespace) -> int:
                          method=arrays["method"], settings=arrays["settings"])
     try:
         metrics = evaluate(result, truth, counts=counts, pulse_arcsec=args.pulse_arcsec,
-                           settle_s=args.settle_s, dither_hz=args.dither_hz)
+                           settle_s=args.settle_s, dither_hz=args.dither_hz,
+                           sample_numbers=numbers_from_times(arrays.get("time_s"), fs))
     except InputError as exc:
         raise InputError(f"{out_path}: {exc}") from None
     if args.json:

@@ -107,6 +107,7 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
     if demod.needs_data:
         demod.configure(head, where=src.where, t=t_head)
     done = 0
+    gaps, last_number = [], None  # the samples after each gap (times given), for the metrics
     # a chunk is written to the store on a second thread while the next one is demodulated
     # (the C core releases the GIL): at most one chunk is being written at a time
     with Passes() as passes:
@@ -126,12 +127,18 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
                 part = chunk[i:i + _CHUNK]
                 res = demod.process(part, where=src.where,
                                     t=None if tt is None else tt[i:i + _CHUNK])
+                if res.sample_numbers is not None and res.sample_numbers.size:
+                    nums = res.sample_numbers
+                    prev = np.concatenate([[nums[0] - 1 if last_number is None else last_number],
+                                           nums[:-1]])
+                    gaps.extend((np.flatnonzero(nums - prev > 1) + done + i).tolist())
+                    last_number = int(nums[-1])
                 if writing is not None:
                     writing.result()
                 # the counts copied here: a reader may reuse its buffer for the next chunk
                 writing = passes.submit(_store_chunk, store, part.astype(np.float64), res,
                                         src.n_axes)
-                done += part.shape[0]
+            done += chunk.shape[0]
         if writing is not None:
             writing.result()
         if truth is not None:
@@ -141,7 +148,7 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
                 raise _TruthError(str(exc)) from None
     if done != n:  # a file that changed under us: say so rather than report on less
         raise InputError(f"{src.path}: read {done} samples, expected {n}")
-    return demod
+    return demod, np.asarray(gaps, dtype=np.int64)
 
 
 def _store_chunk(store: RecordStore, part: np.ndarray, res, n_axes: int) -> None:
@@ -190,9 +197,9 @@ def _time_column_note(column, settings, delay: int) -> str:
     bridged = int(settings[0].get("read_error_guard", {}).get("bridged", 0)) if settings else 0
     if not bridged:
         return f"{column} (no missing samples)"
-    return (f"{column}: {bridged} missing samples bridged; the metrics take the given samples as "
-            f"evenly spaced, so the FIR comparison (vs_fir) is misaligned for {delay} samples "
-            f"after each gap (the truth comparison is not)")
+    return (f"{column}: {bridged} missing samples bridged; the FIR comparison (vs_fir) leaves "
+            f"out the {delay} samples before each gap, whose FIR partner it lies between; the "
+            f"other metrics take the given samples as evenly spaced")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -243,8 +250,8 @@ def run(args: argparse.Namespace) -> int:
             Drawer(apart=src.n_samples >= DRAW_APART_FROM_SAMPLES) as drawer, \
             RecordStore(n_gyros=src.n_axes) as store:
         try:
-            demod = _demodulate_to(store, src, fs, method, fir_combination, settings,
-                                   truth_path, times, args)
+            demod, gaps = _demodulate_to(store, src, fs, method, fir_combination, settings,
+                                         truth_path, times, args)
         except _TruthError as exc:
             raise InputError(str(exc)) from None
         except InputError as exc:  # e.g. no dither found: say in which file
@@ -254,7 +261,7 @@ def run(args: argparse.Namespace) -> int:
         check_dither_found(src, demod.settings)
         record_warnings(src, demod.settings)
         result = StoredResult(store, fs=fs, delay=demod.delay, method=demod.method,
-                              settings=demod.settings, gain_names=demod.gain_names)
+                              settings=demod.settings, gain_names=demod.gain_names, gaps=gaps)
         truth = store.table("truth") if truth_path is not None else None
         extra = {"input": str(src.path), "input_format": src.fmt,
                  "input_columns": ", ".join(map(str, src.columns)) or "-",

@@ -24,7 +24,7 @@ from rlgdemod.result import UNKNOWN_GAIN_NAMES, DemodResult, gain_names
 
 sio = lazy_module("scipy.io")  # imported at the first .mat (rlgdemod.lazy): 0.2 s at start-up
 
-__all__ = ["load_result", "read_result_arrays", "settings_counter_bits"]
+__all__ = ["load_result", "numbers_from_times", "read_result_arrays", "settings_counter_bits"]
 
 
 def load_result(path) -> DemodResult:
@@ -67,9 +67,26 @@ def load_result(path) -> DemodResult:
                        gain_names=names)
 
 
+def numbers_from_times(time_s, fs: float | None):
+    """The sample numbers (from the first, int64) of an output's times ``time_s``, s, at ``fs``;
+    None without times or a rate. A record demodulated with its gaps bridged steps by more than
+    one at each gap (what the metrics need to know, :func:`rlgdemod.metrics.evaluate`).
+
+    Examples
+    --------
+    >>> numbers_from_times(np.array([10.0, 10.00025, 10.001]), 4000.0).tolist()
+    [0, 1, 4]
+    """
+    if time_s is None or fs is None:
+        return None
+    t = np.asarray(time_s, dtype=np.float64).reshape(-1)
+    return np.round((t - t[0]) * float(fs)).astype(np.int64) if t.size else None
+
+
 def read_result_arrays(path) -> tuple[dict[str, Any], float | None, float | None]:
-    """Arrays (zero_lag, fir, stripped, gains, counts, method, settings), fs and delay of an output
-    (None when the file does not say). The outputs must be finite; the gains may be NaN (the
+    """Arrays (zero_lag, fir, stripped, gains, counts, method, settings; ``time_s`` when the file
+    has each sample's time, else None or absent), fs and delay of an output (None when the file
+    does not say). The outputs must be finite; the gains may be NaN (the
     methods without gains, fir and integer-period, write NaN)."""
     path = Path(path)
     check_file(path)
@@ -94,6 +111,9 @@ def read_result_arrays(path) -> tuple[dict[str, Any], float | None, float | None
             gyros = npz_array(path, data, "gyro_names", required=False)
             out["gyro_names"] = (None if gyros is None or gyros.dtype.kind not in "US"
                                  else [str(g) for g in gyros.reshape(-1)])
+            times = npz_array(path, data, "time_s", required=False)
+            out["time_s"] = (None if times is None or times.dtype.kind != "f"
+                             else np.asarray(times, dtype=np.float64).reshape(-1))
         return out, fs, delay
     if suffix == ".csv":
         side = Path(sidecar_path(path))
@@ -147,6 +167,8 @@ def _read_csv_with_sidecar(path: Path, side: Path):
     out["method"] = str(meta.get("method", "unknown"))
     out["settings"] = meta.get("settings") if isinstance(meta.get("settings"), list) else []
     out["gyro_names"] = [str(g) for g in meta.get("gyro_names", [])] or None
+    time_name = found.get(("time", None, None))
+    out["time_s"] = None if time_name is None else csv_column(path, header, data, time_name)
     return out, meta.get("fs_hz"), meta.get("delay_samples")
 
 

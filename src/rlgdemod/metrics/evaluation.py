@@ -36,13 +36,15 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 from rlgdemod.metrics.inputs import as_angles, per_axis, settings_dither_hz
-from rlgdemod.metrics.kernels import (block_difference, increment_error, lag_from_misfit,
-                                      lag_misfit, oadev, oadev_m_grid, spread_and_peak,
-                                      spreads_and_peaks, too_short_for_lag)
+from rlgdemod.metrics.kernels import (Blocks, block_difference, increment_error,
+                                      lag_from_misfit, lag_misfit, oadev, oadev_m_grid,
+                                      read_span, spread_and_peak, spreads_and_peaks,
+                                      too_short_for_lag)
 from rlgdemod.metrics.passes import Passes
 from rlgdemod.metrics.spectra import amplitude_spectra
 
-__all__ = ["evaluate", "evaluate_with_curves", "default_settle_s", "MIN_EVAL_SAMPLES"]
+__all__ = ["evaluate", "evaluate_with_curves", "default_settle_s", "gap_starts",
+           "MIN_EVAL_SAMPLES"]
 
 #: Samples that must remain for the FIR comparison after settling and the ``2 * delay`` samples it
 #: loses (``delay`` at each end of the increment error).
@@ -125,17 +127,83 @@ def _err_stats(e, prefix: str, stat: str, pulse_arcsec: float) -> dict:
 # one axis
 
 
-def _vs_fir(zl, fir, st, d, s0, fs, pa, notes) -> dict:
+def gap_starts(sample_numbers) -> np.ndarray:
+    """The indices of the given samples that follow missing ones (``sample_numbers`` stepping
+    by more than 1 there), int64; empty for a record without gaps or without numbers."""
+    if sample_numbers is None:
+        return np.zeros(0, dtype=np.int64)
+    numbers = np.asarray(sample_numbers, dtype=np.int64).reshape(-1)
+    return np.flatnonzero(np.diff(numbers) > 1).astype(np.int64) + 1
+
+
+def _kept(x, start: int, stop: int, drop: list[tuple[int, int]]) -> Blocks:
+    """``x[start:stop]`` without the index ranges ``drop`` (sorted, disjoint ``[a, b)`` of x's
+    indices), a block at a time: the samples whose comparison a gap spoils left out."""
+    runs, pos = [], start
+    for a, b in drop:
+        a, b = max(a, start), min(b, stop)
+        if a >= b:
+            continue
+        if a > pos:
+            runs.append((pos, a))
+        pos = max(pos, b)
+    if pos < stop:
+        runs.append((pos, stop))
+    offsets = np.cumsum([0] + [b - a for a, b in runs])
+
+    def block(i: int, j: int) -> np.ndarray:
+        parts = []
+        r = int(np.searchsorted(offsets, i, side="right")) - 1
+        while i < j and r < len(runs):
+            a, b = runs[r]
+            lo = a + i - int(offsets[r])
+            hi = min(b, lo + (j - i))
+            parts.append(read_span(x, lo, hi))
+            i += hi - lo
+            r += 1
+        return np.concatenate(parts) if parts else np.zeros(0)
+
+    return Blocks(int(offsets[-1]), block)
+
+
+def _merged(ranges) -> list[tuple[int, int]]:
+    out: list[list[int]] = []
+    for a, b in sorted(ranges):
+        if out and a <= out[-1][1]:
+            out[-1][1] = max(out[-1][1], b)
+        else:
+            out.append([a, b])
+    return [(a, b) for a, b in out]
+
+
+def _vs_fir(zl, fir, st, d, s0, fs, pa, notes, gaps=()) -> dict:
     n = zl.size
     stop = n - d
-    # the stripping and zero-lag errors in one pass (the aligned FIR read once)
-    stats = spreads_and_peaks({"strip_err": st[s0:stop], "zero_lag_err": zl[s0:stop]},
-                              fir[s0 + d:n], "std")
-    out = {"n_samples": int(stop - s0)}
+    if len(gaps):
+        # fir[k + D] is the angle of sample number numbers[k + D] - D: sample k's only when no
+        # samples are missing in between; the pairs a gap spoils (k in [j - D, j) for a gap before
+        # the given sample j) are left out, and for the increments those within D either side
+        spoilt = _merged((int(j) - d, int(j)) for j in gaps)
+        pairs = {"strip_err": _kept(st, s0, stop, spoilt), "zero_lag_err": _kept(zl, s0, stop,
+                                                                                 spoilt)}
+        ref = _kept(fir, s0 + d, n, [(a + d, b + d) for a, b in spoilt])
+        stats = spreads_and_peaks(pairs, ref, "std")
+        n_pairs = pairs["zero_lag_err"].size
+        notes.append(f"{len(gaps)} gaps in the samples (sample numbers): the FIR comparison "
+                     f"leaves out the {stop - s0 - n_pairs} pairs of samples a gap lies between")
+    else:
+        # the stripping and zero-lag errors in one pass (the aligned FIR read once)
+        stats = spreads_and_peaks({"strip_err": st[s0:stop], "zero_lag_err": zl[s0:stop]},
+                                  fir[s0 + d:n], "std")
+        n_pairs = stop - s0
+    out = {"n_samples": int(n_pairs)}
     out.update(_err_stats(stats["strip_err"], "strip_err", "std", pa))
     out["increment_window_samples"] = int(d)
     out["increment_window_ms"] = 1000.0 * d / fs
     inc = increment_error(st, fir, d, s0)
+    if len(gaps):  # increment k spans k - D .. k + D
+        inc = _kept(inc, 0, inc.size, _merged((int(j) - 2 * d - s0, int(j) - s0)
+                                              for j in gaps))
     out["increment_n_samples"] = int(inc.size)
     out.update(_err_stats(inc, "increment_err", "std", pa))
     out.update(_err_stats(stats["zero_lag_err"], "zero_lag_err", "std", pa))
@@ -300,7 +368,8 @@ def _allan(sigmas: dict, ms: np.ndarray, m1: int, n: int, fs, pa, notes, curves=
 
 def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts: Any = None,
              pulse_arcsec: float = 0.466, settle_s: float | None = None,
-             dither_hz: float | list | None = None, max_lag_samples: int | None = None) -> dict:
+             dither_hz: float | list | None = None, max_lag_samples: int | None = None,
+             sample_numbers: Any = None) -> dict:
     """Quality metrics of a demodulated record, with units in every key.
 
     Parameters
@@ -328,6 +397,12 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
         strongest peak within +-10 Hz of the given frequency.
     max_lag_samples : int, optional
         Half-width of the lag search, samples; default ``max(100, 2 * delay)``.
+    sample_numbers : array_like of int, optional
+        Each sample's number, for a record with missing samples (``demodulate(..., t=...)``);
+        default ``output.sample_numbers``. The FIR comparison (``vs_fir``) then leaves out the
+        pairs of samples a gap lies between (``fir[k + D]`` is sample ``k``'s angle only when no
+        sample is missing in between), and a note says how many; the other metrics take the
+        given samples as evenly spaced (a gap of up to 50 samples in seconds of record).
 
     Returns
     -------
@@ -413,14 +488,19 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
     """
     return evaluate_with_curves(output, truth, fs, counts=counts, pulse_arcsec=pulse_arcsec,
                                  settle_s=settle_s, dither_hz=dither_hz,
-                                 max_lag_samples=max_lag_samples)[0]
+                                 max_lag_samples=max_lag_samples,
+                                 sample_numbers=sample_numbers)[0]
 
 
 def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None, *,
                           counts: Any = None, pulse_arcsec: float = 0.466,
                           settle_s: float | None = None, dither_hz: float | list | None = None,
-                          max_lag_samples: int | None = None) -> tuple[dict, list[dict]]:
+                          max_lag_samples: int | None = None, sample_numbers: Any = None,
+                          gaps: Any = None) -> tuple[dict, list[dict]]:
     """:func:`evaluate`, and per axis the curves its numbers were read from.
+
+    ``gaps``: instead of ``sample_numbers``, the indices of the samples after each gap
+    (:func:`gap_starts`), for a record whose numbers are not held whole (the report's).
 
     For the report, whose figures draw these curves: computed once, not again for the figures.
     Each axis's dict holds ``settle`` and ``max_lag`` (samples), ``stats`` ("vs_fir.strip_err" and
@@ -479,6 +559,10 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
         if max_lag < 1:
             raise InputError(f"max_lag_samples must be >= 1, got {max_lag_samples}")
 
+    if gaps is None:
+        gaps = gap_starts(getattr(output, "sample_numbers", None) if sample_numbers is None
+                          else sample_numbers)
+    gaps = np.asarray(gaps, dtype=np.int64).reshape(-1)
     two_d = zl.ndim == 2
     n_axes = shape[1] if two_d else 1
     settings = getattr(output, "settings", None)
@@ -522,7 +606,7 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
             part["allan"] = ({name: passes.submit(allan, x)
                               for name, x in signals.items()}, ms, m1, signals["zero_lag"].size)
             part["vs_fir"] = passes.submit(_vs_fir, zj, fj, sj, delay, s0, fs, pa,
-                                           notes["vs_fir"])
+                                           notes["vs_fir"], gaps)
             pending.append(part)
         axes, curves = [], []
         for j, part in enumerate(pending):

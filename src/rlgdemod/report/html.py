@@ -113,7 +113,7 @@ def _evaluate(result, truth, counts, pulse_arcsec, settle_s) -> tuple[dict, list
     """The metrics, and per gyro the curves they were read from (the figures draw those)."""
     return evaluate_with_curves(result, truth, counts=counts,
                                  pulse_arcsec=0.466 if pulse_arcsec is None else pulse_arcsec,
-                                 settle_s=settle_s)
+                                 settle_s=settle_s, gaps=getattr(result, "gaps", None))
 
 
 def check_out_dir(out_dir) -> Path:

@@ -122,10 +122,12 @@ class RecordStore:
 
 class StoredResult:
     """A :class:`~rlgdemod.result.DemodResult`'s attributes over a :class:`RecordStore`: the
-    outputs as Blocks (a Table for several gyros), the gains as a Table of two columns per gyro."""
+    outputs as Blocks (a Table for several gyros), the gains as a Table of two columns per gyro;
+    ``gaps``, the indices of the samples that follow missing ones (a record read with its times),
+    in place of the sample numbers, which are not stored."""
 
     def __init__(self, store: RecordStore, *, fs: float, delay: int, method: str, settings,
-                 gain_names):
+                 gain_names, gaps=None):
         self.zero_lag = store.table("zero_lag")
         self.fir = store.table("fir")
         self.stripped = store.table("stripped")
@@ -134,6 +136,7 @@ class StoredResult:
         self.fs, self.delay, self.method = float(fs), int(delay), method
         self.settings, self.gain_names = settings, gain_names
         self.n_gyros = store.n_gyros
+        self.gaps = gaps
 
 
 def _npy_header(fh, path):
