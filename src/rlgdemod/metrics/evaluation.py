@@ -36,10 +36,10 @@ import numpy as np
 
 from rlgdemod.errors import InputError
 from rlgdemod.metrics.inputs import as_angles, per_axis, settings_dither_hz
-from rlgdemod.metrics.kernels import (Blocks, block_difference, increment_error,
-                                      lag_from_misfit, lag_misfit, oadev, oadev_m_grid,
-                                      read_span, spread_and_peak, spreads_and_peaks,
-                                      too_short_for_lag)
+from rlgdemod.metrics.gaps import gap_starts, merged, without
+from rlgdemod.metrics.kernels import (block_difference, increment_error, lag_from_misfit,
+                                      lag_misfit, oadev, oadev_m_grid, spread_and_peak,
+                                      spreads_and_peaks, too_short_for_lag)
 from rlgdemod.metrics.passes import Passes
 from rlgdemod.metrics.spectra import amplitude_spectra
 
@@ -127,55 +127,6 @@ def _err_stats(e, prefix: str, stat: str, pulse_arcsec: float) -> dict:
 # one axis
 
 
-def gap_starts(sample_numbers) -> np.ndarray:
-    """The indices of the given samples that follow missing ones (``sample_numbers`` stepping
-    by more than 1 there), int64; empty for a record without gaps or without numbers."""
-    if sample_numbers is None:
-        return np.zeros(0, dtype=np.int64)
-    numbers = np.asarray(sample_numbers, dtype=np.int64).reshape(-1)
-    return np.flatnonzero(np.diff(numbers) > 1).astype(np.int64) + 1
-
-
-def _kept(x, start: int, stop: int, drop: list[tuple[int, int]]) -> Blocks:
-    """``x[start:stop]`` without the index ranges ``drop`` (sorted, disjoint ``[a, b)`` of x's
-    indices), a block at a time: the samples whose comparison a gap spoils left out."""
-    runs, pos = [], start
-    for a, b in drop:
-        a, b = max(a, start), min(b, stop)
-        if a >= b:
-            continue
-        if a > pos:
-            runs.append((pos, a))
-        pos = max(pos, b)
-    if pos < stop:
-        runs.append((pos, stop))
-    offsets = np.cumsum([0] + [b - a for a, b in runs])
-
-    def block(i: int, j: int) -> np.ndarray:
-        parts = []
-        r = int(np.searchsorted(offsets, i, side="right")) - 1
-        while i < j and r < len(runs):
-            a, b = runs[r]
-            lo = a + i - int(offsets[r])
-            hi = min(b, lo + (j - i))
-            parts.append(read_span(x, lo, hi))
-            i += hi - lo
-            r += 1
-        return np.concatenate(parts) if parts else np.zeros(0)
-
-    return Blocks(int(offsets[-1]), block)
-
-
-def _merged(ranges) -> list[tuple[int, int]]:
-    out: list[list[int]] = []
-    for a, b in sorted(ranges):
-        if out and a <= out[-1][1]:
-            out[-1][1] = max(out[-1][1], b)
-        else:
-            out.append([a, b])
-    return [(a, b) for a, b in out]
-
-
 def _vs_fir(zl, fir, st, d, s0, fs, pa, notes, gaps=()) -> dict:
     n = zl.size
     stop = n - d
@@ -183,10 +134,10 @@ def _vs_fir(zl, fir, st, d, s0, fs, pa, notes, gaps=()) -> dict:
         # fir[k + D] is the angle of sample number numbers[k + D] - D: sample k's only when no
         # samples are missing in between; the pairs a gap spoils (k in [j - D, j) for a gap before
         # the given sample j) are left out, and for the increments those within D either side
-        spoilt = _merged((int(j) - d, int(j)) for j in gaps)
-        pairs = {"strip_err": _kept(st, s0, stop, spoilt), "zero_lag_err": _kept(zl, s0, stop,
+        spoilt = merged((int(j) - d, int(j)) for j in gaps)
+        pairs = {"strip_err": without(st, s0, stop, spoilt), "zero_lag_err": without(zl, s0, stop,
                                                                                  spoilt)}
-        ref = _kept(fir, s0 + d, n, [(a + d, b + d) for a, b in spoilt])
+        ref = without(fir, s0 + d, n, [(a + d, b + d) for a, b in spoilt])
         stats = spreads_and_peaks(pairs, ref, "std")
         n_pairs = pairs["zero_lag_err"].size
         notes.append(f"{len(gaps)} gaps in the samples (sample numbers): the FIR comparison "
@@ -202,7 +153,7 @@ def _vs_fir(zl, fir, st, d, s0, fs, pa, notes, gaps=()) -> dict:
     out["increment_window_ms"] = 1000.0 * d / fs
     inc = increment_error(st, fir, d, s0)
     if len(gaps):  # increment k spans k - D .. k + D
-        inc = _kept(inc, 0, inc.size, _merged((int(j) - 2 * d - s0, int(j) - s0)
+        inc = without(inc, 0, inc.size, merged((int(j) - 2 * d - s0, int(j) - s0)
                                               for j in gaps))
     out["increment_n_samples"] = int(inc.size)
     out.update(_err_stats(inc, "increment_err", "std", pa))
