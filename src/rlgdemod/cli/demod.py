@@ -202,7 +202,7 @@ def run(args: argparse.Namespace) -> int:
         done = 0
         chunks = src.chunks(args.chunk_samples, first_samples=first)
         head = next(chunks)
-        t_head = None if times is None else time_values(times.read(len(head)), args, times)
+        t_head = times_for(times, args, len(head))
         if demod.needs_data:
             demod.configure(head, where=src.where, t=t_head)
             check_dither_found(src, demod.settings)
@@ -213,12 +213,7 @@ def run(args: argparse.Namespace) -> int:
             for chunk in itertools.chain([head], chunks):
                 # as many pickoff samples as this chunk has counts: the two stay in step
                 pk = None if pickoff is None else pickoff.read(len(chunk)).reshape(chunk.shape)
-                if times is None:
-                    tt = None
-                elif t_head is not None:
-                    tt, t_head = t_head, None
-                else:
-                    tt = time_values(times.read(len(chunk)), args, times)
+                tt, t_head = times_for(times, args, len(chunk), t_head), None
                 res = demod.process(chunk, pickoff=pk, t=tt, where=str(src.path))
                 out.write(res, chunk)
                 done += len(chunk)
@@ -310,6 +305,14 @@ def open_times(args, src):
         times.close()
         raise
     return times
+
+
+def times_for(times, args, n: int, ahead=None):
+    """The next ``n`` samples' ``t=`` from ``--time-column`` (``times``; None without one):
+    ``ahead`` when the caller read them already (the first chunk's, which configured)."""
+    if times is None:
+        return None
+    return ahead if ahead is not None else time_values(times.read(n), args, times)
 
 
 def time_values(block, args, times):

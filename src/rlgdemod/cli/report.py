@@ -35,7 +35,7 @@ from rlgdemod.cli.args import (add_input_arguments, add_setting_arguments, check
                                fir_combination_choice, open_input, record_warnings,
                                fs_from_args, method_from_args,
                                settings_from_args)
-from rlgdemod.cli.demod import add_time_arguments, first_chunk_samples, open_times, time_values
+from rlgdemod.cli.demod import add_time_arguments, first_chunk_samples, open_times, times_for
 from rlgdemod.core.counter import counter_turns
 from rlgdemod.errors import InputError
 from rlgdemod.io.output_names import gyro_names
@@ -103,7 +103,7 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
     head = next(chunks, None)
     if head is None:
         raise InputError(f"{src.where}: the record is empty")
-    t_head = None if times is None else time_values(times.read(len(head)), args, times)
+    t_head = times_for(times, args, len(head))
     if demod.needs_data:
         demod.configure(head, where=src.where, t=t_head)
     done = 0
@@ -117,12 +117,7 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
             first = np.asarray(head[:1], dtype=np.float64).reshape(-1)
             truth = passes.submit(_store_truth, store, truth_path, src, first)
         for chunk in itertools.chain([head], chunks):
-            if times is None:
-                tt = None
-            elif t_head is not None:
-                tt, t_head = t_head, None
-            else:
-                tt = time_values(times.read(len(chunk)), args, times)
+            tt, t_head = times_for(times, args, len(chunk), t_head), None
             for i in range(0, chunk.shape[0], _CHUNK):  # the long first chunk too: bounded
                 part = chunk[i:i + _CHUNK]
                 res = demod.process(part, where=src.where,
