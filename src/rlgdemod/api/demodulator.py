@@ -320,8 +320,9 @@ class Demodulator:
         dither angle or any scale the method's settings are tuned for); required when the
         demodulator was made with ``pickoff=True``, refused otherwise.
 
-        ``t``: each sample's time, shape (n,): seconds (floats, on the grid ``t0 + k / fs`` of the first time ``t0``) or sample
-        numbers (integers), for a record with missing samples. A gap of up to
+        ``t``: each sample's time, shape (n,): seconds (floats, on the grid ``t0 + k / fs`` of
+        the first time ``t0``) or sample numbers (integers), for a record with missing samples.
+        A gap of up to
         :data:`MAX_GAP_SAMPLES` is bridged by prediction (the estimator steps through the missing
         samples, keeping the dither's phase); the output is one sample for each given one, at its
         own time. Across chunks the times go on from the previous chunk's last. Time that does not

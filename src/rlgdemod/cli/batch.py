@@ -241,10 +241,8 @@ def file_metrics(output, pulse_arcsec: float = 0.466) -> dict:
     out = {"n_samples": n, "n_axes": res.n_gyros, "fs_hz": fs, "duration_s": n / fs,
            "method": method, "metrics_samples": m}
     with zipfile.ZipFile(path) as zf:
-        has_rejected = "rejected.npy" in zf.namelist()
+        has_rejected, has_times = ("rejected.npy" in zf.namelist(), "time_s.npy" in zf.namelist())
     rejected = _npz_member(path, "rejected") if has_rejected else None
-    with zipfile.ZipFile(path) as zf:
-        has_times = "time_s.npy" in zf.namelist()
     numbers = numbers_from_times(_npz_member(path, "time_s")[:m], fs) if has_times else None
     try:
         ev = evaluate(res, counts=arr["counts"][:m], pulse_arcsec=pulse_arcsec,

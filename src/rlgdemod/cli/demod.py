@@ -85,8 +85,8 @@ def add_time_arguments(parser: argparse.ArgumentParser) -> None:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the ``demod`` arguments to ``parser``."""
-    parser.add_argument("input", metavar="INPUT", help=".npy, .npz, .csv (.tsv, .txt), .mat, .h5, or a raw "
-                   "counter dump (.i16, .u32... or --format)")
+    parser.add_argument("input", metavar="INPUT", help=".npy, .npz, .csv (.tsv, .txt), .mat, .h5, "
+                   "or a raw counter dump (.i16, .u32... or --format)")
     parser.add_argument("-o", "--output", required=True, metavar="OUTPUT",
                         help=".csv (with its JSON sidecar OUTPUT.json), .npz or .mat (MATLAB)")
     add_input_arguments(parser)
@@ -312,10 +312,10 @@ def times_for(times, args, n: int, ahead=None):
     ``ahead`` when the caller read them already (the first chunk's, which configured)."""
     if times is None:
         return None
-    return ahead if ahead is not None else time_values(times.read(n), args, times)
+    return ahead if ahead is not None else _time_values(times.read(n), args, times)
 
 
-def time_values(block, args, times):
+def _time_values(block, args, times):
     """A block of ``--time-column`` values as ``t=``: seconds (float) or sample numbers (int)."""
     block = np.asarray(block).reshape(-1)
     unit, scale = args.time_unit, 1.0

@@ -155,10 +155,7 @@ def open_time_column(path, column, fmt: str | None = None) -> PickoffSource:
             if f.handle is not None:
                 f.handle.close()
             raise
-        source = _array_source(path, arr)
-        if f.handle is not None:
-            source._close = f.handle.close
-        return source
+        return _array_source(path, arr, None if f.handle is None else f.handle.close)
     if fmt == "npz" or (fmt is None and ext == ".npz"):
         with np.load(path, allow_pickle=False) as z:
             if column not in z.files:
@@ -182,7 +179,7 @@ def _check_array(path: Path, shape: tuple, dtype: np.dtype, what: str) -> None:
         raise InputError(f"{path}: the pickoff is empty")
 
 
-def _array_source(path: Path, arr: np.ndarray) -> PickoffSource:
+def _array_source(path: Path, arr: np.ndarray, close=None) -> PickoffSource:
     _check_array(path, arr.shape, arr.dtype, "the pickoff")
     pos = 0
 
@@ -193,7 +190,7 @@ def _array_source(path: Path, arr: np.ndarray) -> PickoffSource:
         return block
 
     return PickoffSource(path, int(arr.shape[0]), 1 if arr.ndim == 1 else int(arr.shape[1]),
-                         next_block)
+                         next_block, close=close)
 
 
 def _npz_source(path: Path) -> PickoffSource:

@@ -9,10 +9,11 @@ Inputs (by extension, or ``fmt=``):
   :func:`rlgdemod.io.npz.npz_metadata` reads these and the rest of its extras).
 * In both, integers narrower than 64 bits (``int16``, ``uint32``...) are a wrapping counter's
   readings: unwrapped modulo their width (unless ``counter_bits`` says otherwise).
-* ``.csv`` (and a logger's ``.tsv``, ``.txt``: text tables alike): one column of counts chosen by name or 0-based index, or several (comma-separated
-  names or indices) for several axes; by default the header's ``counts`` column, or one per axis
-  ``counts_0, counts_1...`` (``counts_x, counts_y...``: what ``rlgdemod simulate`` writes), else the
-  first column that is not a time. An optional header line; blank lines and ``#`` comment lines
+* ``.csv`` (and a logger's ``.tsv``, ``.txt``: text tables alike): one column of counts chosen
+  by name or 0-based index, or several (comma-separated names or indices) for several axes; by
+  default the header's ``counts`` column, or one per axis ``counts_0, counts_1...``
+  (``counts_x, counts_y...``: what ``rlgdemod simulate`` writes), else the first column that is
+  not a time. An optional header line; blank lines and ``#`` comment lines
   are skipped anywhere, and a comment ``# fs=8000 counter_bits=16`` gives the sample rate and
   counter width (as an ``.npz`` does). The separator and decimal mark are sniffed from the file
   (:mod:`rlgdemod.io.dialect`: ``;`` with decimal commas too). UTF-8, with or without a byte-order
