@@ -84,6 +84,8 @@ def test_a_record_with_gaps_compares_each_sample_with_its_own_fir_angle():
     k = np.arange(numbers.size)
     plain = demod_result(motion(k / FS), fir=motion((k - D) / FS), stripped=motion(k / FS))
     assert evaluate(plain, sample_numbers=k) == evaluate(plain)
+    with pytest.raises(InputError, match="one number per sample"):
+        evaluate(plain, sample_numbers=k[:-1])
 
 
 def test_fractional_lag_is_refined():

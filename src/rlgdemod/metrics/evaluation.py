@@ -135,8 +135,8 @@ def _vs_fir(zl, fir, st, d, s0, fs, pa, notes, gaps=()) -> dict:
         # samples are missing in between; the pairs a gap spoils (k in [j - D, j) for a gap before
         # the given sample j) are left out, and for the increments those within D either side
         spoilt = merged((int(j) - d, int(j)) for j in gaps)
-        pairs = {"strip_err": without(st, s0, stop, spoilt), "zero_lag_err": without(zl, s0, stop,
-                                                                                 spoilt)}
+        pairs = {"strip_err": without(st, s0, stop, spoilt),
+                 "zero_lag_err": without(zl, s0, stop, spoilt)}
         ref = without(fir, s0 + d, n, [(a + d, b + d) for a, b in spoilt])
         stats = spreads_and_peaks(pairs, ref, "std")
         n_pairs = pairs["zero_lag_err"].size
@@ -511,8 +511,12 @@ def evaluate_with_curves(output: Any, truth: Any = None, fs: float | None = None
             raise InputError(f"max_lag_samples must be >= 1, got {max_lag_samples}")
 
     if gaps is None:
-        gaps = gap_starts(getattr(output, "sample_numbers", None) if sample_numbers is None
-                          else sample_numbers)
+        numbers = getattr(output, "sample_numbers", None) if sample_numbers is None \
+            else sample_numbers
+        if numbers is not None and np.shape(numbers)[:1] != shape[:1]:
+            raise InputError(f"sample_numbers has shape {np.shape(numbers)}, the output "
+                             f"{shape[0]} samples: one number per sample")
+        gaps = gap_starts(numbers)
     gaps = np.asarray(gaps, dtype=np.int64).reshape(-1)
     two_d = zl.ndim == 2
     n_axes = shape[1] if two_d else 1
