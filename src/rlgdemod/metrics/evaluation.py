@@ -349,11 +349,10 @@ def evaluate(output: Any, truth: Any = None, fs: float | None = None, *, counts:
     max_lag_samples : int, optional
         Half-width of the lag search, samples; default ``max(100, 2 * delay)``.
     sample_numbers : array_like of int, optional
-        Each sample's number, for a record with missing samples (``demodulate(..., t=...)``);
-        default ``output.sample_numbers``. The FIR comparison (``vs_fir``) then leaves out the
-        pairs of samples a gap lies between (``fir[k + D]`` is sample ``k``'s angle only when no
-        sample is missing in between), and a note says how many; the other metrics take the
-        given samples as evenly spaced (a gap of up to 50 samples in seconds of record).
+        Each sample's number, for a record with missing samples (default
+        ``output.sample_numbers``): ``vs_fir`` then leaves out the pairs a gap lies between
+        (``fir[k + D]`` is sample ``k``'s angle only without one), a note says how many; the other
+        metrics take the given samples as evenly spaced.
 
     Returns
     -------
