@@ -265,3 +265,27 @@ def test_a_time_variable_of_a_mat_or_hdf5_file_bridges_its_gaps(tmp_path, capsys
     line = one_line(*run(capsys, "demod", h5, "-o", tmp_path / "x.npz", "--time-column",
                          "nope")[::2])
     assert "no array 'nope'" in line and "time_s" in line
+
+
+def test_columns_beside_the_counts_taken_by_default_are_named_not_dropped(tmp_path, capsys):
+    # a block's x, y, z with no `counts` column: the first is read, the others were left unread
+    # without a word; now a warning names them and the flag that reads them
+    rec = simulate("three_axes", seconds=2.0, seed=1)
+    p = tmp_path / "xyz.csv"
+    pd.DataFrame({"time_s": np.arange(len(rec.counts)) / rec.fs, "x": rec.counts[:, 0],
+                  "y": rec.counts[:, 1], "z": rec.counts[:, 2]}).to_csv(p, index=False)
+    code, out, err = run(capsys, "demod", p, "-o", tmp_path / "one.npz", "--dither-hz", "343")
+    line = one_line(code, err, status=0)
+    assert "read column 'x' as the counts of one gyro; columns 'y', 'z' beside it are not " \
+           "read (--column x,y,z to take each as a gyro" in line
+    kept = load_result(tmp_path / "one.npz").settings[0]["warnings"]
+    assert line.removeprefix("rlgdemod: warning: ") in kept
+    code, out, err = run(capsys, "demod", p, "-o", tmp_path / "three.npz", "--column", "x,y,z",
+                         "--dither-hz", "343,379,411")
+    assert code == 0 and err == "", err
+    # a truth or a pickoff beside the counts is not a gyro
+    q = tmp_path / "with_truth.csv"
+    pd.DataFrame({"gyro": rec.counts[:, 0], "truth": rec.truth[:, 0]}).to_csv(q, index=False)
+    code, out, err = run(capsys, "demod", q, "-o", tmp_path / "t.npz", "--fs", rec.fs,
+                         "--dither-hz", "343")
+    assert code == 0 and err == "", err

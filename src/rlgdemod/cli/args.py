@@ -237,7 +237,9 @@ def check_dither_found(src, settings) -> None:
 
 
 def record_warnings(src, settings) -> None:
-    """The input's warnings into each gyro's ``settings["warnings"]`` (a list of lines)."""
+    """The input's warnings into each gyro's ``settings["warnings"]`` (a list of lines), once the
+    record is demodulated: those kept till then (``src.warnings_after``) printed first."""
+    warn(src, getattr(src, "warnings_after", ()))
     for s in settings:
         if isinstance(s, dict) and src.warnings:
             have = s.setdefault("warnings", [])

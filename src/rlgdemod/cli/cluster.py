@@ -18,7 +18,7 @@ import os
 import sys
 import time
 
-from rlgdemod.cli.args import save_settings_from_run, writer_options
+from rlgdemod.cli.args import save_settings_from_run, warn, writer_options
 from rlgdemod.core.library import library
 from rlgdemod.errors import InputError
 from rlgdemod.io.readers import open_counts
@@ -194,6 +194,7 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
                     out.wrote(stop)
                 done = stop
                 progress.update(done)
+            warn(src, src.warnings_after)  # demodulated: what reading left unread
             notes = {"warnings": list(src.warnings)} if src.warnings else {}  # the input's
             out.set_settings([{**s, "parallel_notes": run.notes, **notes} for s in run.settings])
             save_settings_from_run(args, run.settings, out.gyro_names)
