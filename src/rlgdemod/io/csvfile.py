@@ -32,7 +32,7 @@ from rlgdemod.io.samplerate import time_column_kind
 
 __all__ = ["csv_data_rows", "csv_block", "csv_comment_values", "signal_columns", "CsvLayout",
            "csv_columns", "comment_number", "comment_float", "read_csv_table", "csv_column",
-           "csv_axes", "csv_signal"]
+           "csv_axes", "csv_signal", "unread_columns_warning"]
 
 
 def _parse_number(text: str):
@@ -434,6 +434,33 @@ def csv_columns(path: Path, column, default_stem: str | None = "counts") -> CsvL
                                   if w is None and len(names) > 1 else ""))
     return CsvLayout([names[i] for i in idx], idx, labels, has_header, n_data, len(names),
                      csv_comment_values(comments), dialect, tuple(names))
+
+
+#: Columns beside the counts that are never a gyro's counts (what rlgdemod simulate and the
+#: peers' references write): :func:`unread_columns` does not name them.
+NOT_GYRO_COLUMNS = {"truth", "dither", "pickoff", "sensed", "lock_error", "rejected"}
+
+
+def unread_columns_warning(path, lay: CsvLayout, column, time_column=None) -> list[str]:
+    """A warning (in a list; none: empty) naming the columns of a CSV that may be other gyros'
+    counts, left unread because the counts column was taken by default (``column`` None, no
+    ``counts`` stem: the first that is not a time): every other one but times, sample numbers,
+    ``time_column`` and :data:`NOT_GYRO_COLUMNS`. A block's ``x, y, z`` would otherwise be read
+    as one gyro without a word."""
+    if column is not None or len(lay.names) != 1 or (
+            lay.has_header and signal_columns(list(lay.header), "counts") is not None):
+        return []
+    others = [n for n in lay.header if n not in lay.names and n != time_column
+              and (not lay.has_header or (time_column_kind(n) is None
+                                          and n.lower() not in NOT_GYRO_COLUMNS))]
+    if not others:
+        return []
+    label = repr if lay.has_header else str
+    many = len(others) > 1
+    return [f"{path}: read column {label(lay.names[0])} as the counts of one gyro; "
+            f"column{'s' if many else ''} {', '.join(label(n) for n in others)} beside it "
+            f"{'are' if many else 'is'} not read (--column {','.join([lay.names[0], *others])} "
+            f"to take each as a gyro, or one of them alone)"]
 
 
 def comment_number(path, meta: dict, key: str, kind):

@@ -59,14 +59,14 @@ from rlgdemod.errors import InputError
 from rlgdemod.io.checks import (check_counter_bits, check_file, check_fits_width, check_steps,
                                 counter_bits_value, float_array, wrap_error, wrap_width)
 from rlgdemod.io.csvfile import (comment_float, comment_number, csv_block, csv_column, csv_columns,
-                                 csv_data_rows, read_csv_table, signal_columns)
+                                 csv_data_rows, read_csv_table, signal_columns,
+                                 unread_columns_warning)
 from rlgdemod.io.dialect import CsvDialect
 from rlgdemod.io.matfile import FS_NAMES, open_named_arrays
 from rlgdemod.io.npz import (MEMBER_ERRORS, check_zip, magic, npz_array, npz_member, npz_number,
                              open_npz, read_npz_metadata)
 from rlgdemod.io.rawfile import RAW_EXTENSIONS, RAW_FORMATS, open_raw
-from rlgdemod.io.samplerate import (TIME_ROWS, TimeBase, find_time_name, time_column_kind,
-                                    timebase_from_values)
+from rlgdemod.io.samplerate import TIME_ROWS, TimeBase, find_time_name, timebase_from_values
 
 __all__ = ["CountSource", "open_counts", "load_signal", "load_signal_and_bits", "match_shape",
            "RAW_FORMATS", "RAW_EXTENSIONS", "INPUT_FORMATS"]
@@ -103,8 +103,7 @@ class CountSource:
         What the reading found doubtful (one line each): the commands print them and keep them in
         the result's ``settings["warnings"]``.
     warnings_after : list of str
-        Warnings the commands print once the record is demodulated (columns left unread): an
-        error on the way names the column taken, in its one line.
+        Printed once the record is demodulated (columns left unread; an error names the column).
     dialect : CsvDialect or None
         A CSV's separator and decimal mark.
     """
@@ -415,7 +414,8 @@ def _open_csv(path, column, counter_bits, time_column, time_unit) -> CountSource
                       counter_bits_from=why, dialect=lay.dialect, _csv_cols=lay.indices,
                       _csv_has_header=lay.has_header, _axis_names=names,
                       _csv_labels=lay.labels)
-    _warn_unread_columns(src, lay, column, time_column)
+    # columns a default counts column left unread: said once the record is demodulated
+    src.warnings_after.extend(unread_columns_warning(path, lay, column, time_column))
     tname = time_column
     if tname is None and lay.has_header:
         tname = find_time_name(n for n in lay.header if n not in lay.names)
@@ -434,31 +434,6 @@ def _open_csv(path, column, counter_bits, time_column, time_unit) -> CountSource
             return src
         _set_timebase(src, tname, block[:, 0], time_unit)
     return src
-
-
-#: Columns beside the counts that are never a gyro's counts (what rlgdemod simulate and the
-#: peers' references write), so that a file holding them is not warned about.
-NOT_GYRO_COLUMNS = {"truth", "dither", "pickoff", "sensed", "lock_error", "rejected"}
-
-
-def _warn_unread_columns(src: CountSource, lay, column, time_column) -> None:
-    """A CSV whose counts column was taken by default (the first that is not a time) and that has
-    other columns of numbers beside it: say they are not read, and how to read them (a block's
-    ``x, y, z`` would otherwise be one gyro, silently)."""
-    if column is not None or len(lay.names) != 1 or (
-            lay.has_header and signal_columns(list(lay.header), "counts") is not None):
-        return
-    others = [n for n in lay.header if n not in lay.names and n != time_column
-              and (not lay.has_header or (time_column_kind(n) is None
-                                          and n.lower() not in NOT_GYRO_COLUMNS))]
-    if not others:
-        return
-    label = (lambda n: repr(n)) if lay.has_header else str
-    src.warnings_after.append(
-        f"{src.path}: read column {label(lay.names[0])} as the counts of one gyro; "
-        f"column{'s' if len(others) > 1 else ''} {', '.join(label(n) for n in others)} beside it "
-        f"{'are' if len(others) > 1 else 'is'} not read (--column "
-        f"{','.join([lay.names[0], *others])} to take each as a gyro, or one of them alone)")
 
 
 def _set_timebase(src: CountSource, name, values, unit) -> None:
