@@ -44,8 +44,8 @@ from rlgdemod.cli.demod import run as demod_run
 from rlgdemod.errors import InputError
 from rlgdemod.io.npz import npy_header
 from rlgdemod.io.readers import FORMAT_EXTENSIONS, RAW_EXTENSIONS
-from rlgdemod.io.results import numbers_from_times
-from rlgdemod.metrics.evaluation import evaluate
+from rlgdemod.metrics.evaluation import evaluate_with_curves
+from rlgdemod.metrics.gaps import gaps_of_times
 from rlgdemod.metrics.kernels import STATIC_RATE_STD_DEG_PER_H, rate_spread_deg_per_h
 from rlgdemod.result import DemodResult
 
@@ -243,10 +243,10 @@ def file_metrics(output, pulse_arcsec: float = 0.466) -> dict:
     with zipfile.ZipFile(path) as zf:
         has_rejected, has_times = ("rejected.npy" in zf.namelist(), "time_s.npy" in zf.namelist())
     rejected = _npz_member(path, "rejected") if has_rejected else None
-    numbers = numbers_from_times(_npz_member(path, "time_s")[:m], fs) if has_times else None
+    gaps = gaps_of_times(_npz_member(path, "time_s")[:m], fs) if has_times else None
     try:
-        ev = evaluate(res, counts=arr["counts"][:m], pulse_arcsec=pulse_arcsec,
-                      sample_numbers=numbers)
+        ev = evaluate_with_curves(res, counts=arr["counts"][:m], pulse_arcsec=pulse_arcsec,
+                                  gaps=gaps)[0]
     except InputError as e:  # e.g. a record too short for the metrics: the output stands
         out["metrics_note"] = _one_line(e)
         ev = None

@@ -44,8 +44,10 @@ import numpy as np
 from rlgdemod.core.counter import truth_on_counter_scale
 from rlgdemod.errors import InputError
 from rlgdemod.io.readers import load_signal_and_bits, match_shape
-from rlgdemod.io.results import numbers_from_times, read_result_arrays, settings_counter_bits
-from rlgdemod.metrics import evaluate, format_table
+from rlgdemod.io.results import read_result_arrays, settings_counter_bits
+from rlgdemod.metrics import format_table
+from rlgdemod.metrics.evaluation import evaluate_with_curves
+from rlgdemod.metrics.gaps import gaps_of_times
 from rlgdemod.result import DemodResult
 
 __all__ = ["add_arguments", "run"]
@@ -177,9 +179,10 @@ def run(args: argparse.Namespace) -> int:
                          stripped=arrays["stripped"], gains=gains, fs=float(fs), delay=int(delay),
                          method=arrays["method"], settings=arrays["settings"])
     try:
-        metrics = evaluate(result, truth, counts=counts, pulse_arcsec=args.pulse_arcsec,
-                           settle_s=args.settle_s, dither_hz=args.dither_hz,
-                           sample_numbers=numbers_from_times(arrays.get("time_s"), fs))
+        metrics = evaluate_with_curves(result, truth, counts=counts,
+                                       pulse_arcsec=args.pulse_arcsec, settle_s=args.settle_s,
+                                       dither_hz=args.dither_hz,
+                                       gaps=gaps_of_times(arrays.get("time_s"), fs))[0]
     except InputError as exc:
         raise InputError(f"{out_path}: {exc}") from None
     if args.json:

@@ -41,6 +41,7 @@ from rlgdemod.errors import InputError
 from rlgdemod.io.output_names import gyro_names
 from rlgdemod.io.npz import npz_metadata
 from rlgdemod.io.readers import load_signal, match_shape
+from rlgdemod.metrics.gaps import gap_starts
 from rlgdemod.metrics.passes import Passes
 from rlgdemod.report.html import MISSING_MATPLOTLIB, check_out_dir, write_report
 from rlgdemod.report.stored import RecordStore, StoredResult, stream_truth
@@ -123,11 +124,9 @@ def _demodulate_to(store: RecordStore, src, fs: float, method: str, fir_combinat
                 res = demod.process(part, where=src.where,
                                     t=None if tt is None else tt[i:i + _CHUNK])
                 if res.sample_numbers is not None and res.sample_numbers.size:
-                    nums = res.sample_numbers
-                    prev = np.concatenate([[nums[0] - 1 if last_number is None else last_number],
-                                           nums[:-1]])
-                    gaps.extend((np.flatnonzero(nums - prev > 1) + done + i).tolist())
-                    last_number = int(nums[-1])
+                    found = gap_starts(res.sample_numbers, last_number)
+                    gaps.extend((found + done + i).tolist())
+                    last_number = int(res.sample_numbers[-1])
                 if writing is not None:
                     writing.result()
                 # the counts copied here: a reader may reuse its buffer for the next chunk

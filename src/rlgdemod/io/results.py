@@ -24,7 +24,7 @@ from rlgdemod.result import UNKNOWN_GAIN_NAMES, DemodResult, gain_names
 
 sio = lazy_module("scipy.io")  # imported at the first .mat (rlgdemod.lazy): 0.2 s at start-up
 
-__all__ = ["load_result", "numbers_from_times", "read_result_arrays", "settings_counter_bits"]
+__all__ = ["load_result", "read_result_arrays", "settings_counter_bits"]
 
 
 def load_result(path) -> DemodResult:
@@ -65,22 +65,6 @@ def load_result(path) -> DemodResult:
                        gains=arrays["gains"], fs=float(fs), delay=int(delay),
                        method=arrays["method"], settings=arrays["settings"], rejected=rejected,
                        gain_names=names)
-
-
-def numbers_from_times(time_s, fs: float | None):
-    """The sample numbers (from the first, int64) of an output's times ``time_s``, s, at ``fs``;
-    None without times or a rate. A record demodulated with its gaps bridged steps by more than
-    one at each gap (what the metrics need to know, :func:`rlgdemod.metrics.evaluate`).
-
-    Examples
-    --------
-    >>> numbers_from_times(np.array([10.0, 10.00025, 10.001]), 4000.0).tolist()
-    [0, 1, 4]
-    """
-    if time_s is None or fs is None:
-        return None
-    t = np.asarray(time_s, dtype=np.float64).reshape(-1)
-    return np.round((t - t[0]) * float(fs)).astype(np.int64) if t.size else None
 
 
 def read_result_arrays(path) -> tuple[dict[str, Any], float | None, float | None]:
