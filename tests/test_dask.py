@@ -257,6 +257,26 @@ def test_demod_workers_on_a_csv_says_why_and_runs_in_one_process(tmp_path, capsy
     assert (tmp_path / "o.npz").exists()
 
 
+def test_demod_workers_with_a_time_column_bridges_the_gaps_in_one_process(tmp_path, capsys):
+    # a time column is read from a .csv (here), .npz, .mat or HDF5 file: one stream, the same
+    # output as without --workers, and a line on stderr that says so (it was a refusal)
+    k = np.delete(np.arange(12000), np.arange(6000, 6012))  # 12 samples missing
+    counts = np.floor(400 * np.sin(2 * np.pi * 343 * k / 4000) + 0.2 * k).astype(int)
+    (tmp_path / "rec.csv").write_text(
+        "sample,counts\n" + "".join(f"{a},{c}\n" for a, c in zip(k, counts)))
+    common = ["demod", str(tmp_path / "rec.csv"), "--fs", "4000", "--column", "counts",
+              "--time-column", "sample", "-q"]
+    assert main(common + ["-o", str(tmp_path / "serial.npz")]) == 0
+    capsys.readouterr()
+    assert main(common + ["-o", str(tmp_path / "par.npz"), "--workers", "2"]) == 0
+    err = capsys.readouterr().err
+    assert "--time-column's gaps are bridged in one stream; one process" in err
+    assert len(err.strip().splitlines()) == 1
+    a, b = load_result(tmp_path / "serial.npz"), load_result(tmp_path / "par.npz")
+    assert np.array_equal(a.zero_lag, b.zero_lag) and np.array_equal(a.sample_numbers, k)
+    assert np.array_equal(b.sample_numbers, k)
+
+
 def test_the_read_error_guards_rejections_carry_across_the_cuts(turntable16):
     """A counter read error (one wrong sample) inside a later segment: the guard rejects the same
     samples in parallel as serially, and the outputs still agree."""

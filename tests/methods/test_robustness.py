@@ -365,6 +365,31 @@ def test_cli_gives_the_output_at_the_time_column_s_own_times(tmp_path):
     np.testing.assert_allclose(got[:, 1], want, rtol=0, atol=5e-4)
 
 
+def test_a_bridged_output_loads_back_with_its_sample_numbers_and_clock_offset(tmp_path):
+    # load_result gives the run's sample_numbers and time_offset_s back from the output's time_s
+    # (before: None and 0, a bridged record read back as evenly spaced)
+    from rlgdemod.io import load_result
+    rec = simulate("static", seconds=2.0, seed=3, drop_samples=[3000], drop_lengths=[12])
+    t0 = 12.3456789
+    src = tmp_path / "logged.csv"
+    np.savetxt(src, np.c_[t0 + rec.sample_numbers / rec.fs, rec.counts], fmt=["%.7f", "%d"],
+               delimiter=",", header="time_s,counts", comments="")
+    for suffix in (".npz", ".csv"):
+        out = tmp_path / f"out{suffix}"
+        r = _cli("demod", str(src), "-o", str(out), "--time-column", "time_s", "-q",
+                 *(["--csv-columns", "all"] if suffix == ".csv" else []))
+        assert r.returncode == 0, r.stderr
+        back = load_result(out)
+        n0 = round(t0 * rec.fs)
+        np.testing.assert_array_equal(back.sample_numbers, n0 + rec.sample_numbers)
+        assert abs(back.time_offset_s - (t0 - n0 / rec.fs)) < 1e-3 / rec.fs
+    # a record without a time column: samples 0, 1, 2 ..., no numbers, as demodulate() gives
+    plain = tmp_path / "plain.npz"
+    np.savez(tmp_path / "rec.npz", counts=rec.counts, fs=rec.fs)
+    assert _cli("demod", str(tmp_path / "rec.npz"), "-o", str(plain), "-q").returncode == 0
+    assert load_result(plain).sample_numbers is None and load_result(plain).time_offset_s == 0.0
+
+
 def test_cli_evaluate_and_batch_compare_a_bridged_output_with_its_own_fir_angles(tmp_path):
     # the output's times say where the gaps were: the FIR comparison leaves out the pairs a gap
     # lies between (before: the motion over each gap, hundreds of pulses on a turntable)

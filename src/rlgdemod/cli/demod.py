@@ -166,11 +166,13 @@ def run(args: argparse.Namespace) -> int:
     if args.pickoff is not None or args.pickoff_column is not None:
         pickoff = _open_pickoff(args, src, method)
     times = open_times(args, src)
-    if getattr(args, "workers", None) is not None or getattr(args, "scheduler", None) is not None:
-        if times is not None:
-            times.close()
-            raise InputError("--time-column does not run in parallel segments yet: leave out "
-                             "--workers/--scheduler")
+    parallel = getattr(args, "workers", None) is not None or getattr(args, "scheduler", None) is not None
+    if parallel and times is not None:
+        # a time column lives in a .csv/.npz/.mat/HDF5 file, which the workers cannot read at an
+        # offset anyway: one stream bridges the gaps, as the other inputs that cannot go parallel
+        print("rlgdemod demod: --workers: --time-column's gaps are bridged in one stream; one "
+              "process", file=sys.stderr)
+    elif parallel:
         # in parallel segments on Dask, when the input allows; configured as below
         first = first_chunk_samples(src.n_samples, fs, args.chunk_samples, args.configure_samples)
         progress = _Progress(src.n_samples, enabled=sys.stderr.isatty() and not args.quiet)

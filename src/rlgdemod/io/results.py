@@ -61,10 +61,28 @@ def load_result(path) -> DemodResult:
                 rejected = z["rejected"].astype(bool)
             if "gain_names" in z.files:
                 names = tuple(str(n) for n in z["gain_names"])
+    numbers, offset = _sample_numbers_of(arrays.get("time_s"), float(fs))
     return DemodResult(zero_lag=arrays["zero_lag"], fir=arrays["fir"], stripped=arrays["stripped"],
                        gains=arrays["gains"], fs=float(fs), delay=int(delay),
                        method=arrays["method"], settings=arrays["settings"], rejected=rejected,
-                       gain_names=names)
+                       gain_names=names, sample_numbers=numbers, time_offset_s=offset)
+
+
+def _sample_numbers_of(time_s, fs: float):
+    """``sample_numbers`` and ``time_offset_s`` of an output's ``time_s`` (the writer's
+    ``sample_numbers / fs + time_offset_s``), as the run that wrote it had them: None and 0 for
+    samples ``0, 1, 2 ...`` (a record without a time column), the numbers otherwise (missing
+    samples bridged, or a clock that did not start at 0)."""
+    if time_s is None or time_s.size == 0:
+        return None, 0.0
+    n0 = int(np.rint(time_s[0] * fs))
+    numbers = n0 + np.rint((time_s - time_s[0]) * fs).astype(np.int64)
+    offset = float(time_s[0] - n0 / fs)
+    if abs(offset) * fs < 1e-3:  # a time on the grid, as the writer rounded it (a CSV writes
+        offset = 0.0             # an offset to 1/1000 of a sample)
+    if n0 == 0 and offset == 0.0 and int(numbers[-1]) == numbers.size - 1:
+        return None, 0.0
+    return numbers, offset
 
 
 def read_result_arrays(path) -> tuple[dict[str, Any], float | None, float | None]:
