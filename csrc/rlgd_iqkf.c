@@ -89,6 +89,8 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
     kf->agile_len = 0;
     kf->onset2 = kf->prov2 = kf->prov_gain = 0; /* rlgd_iqkf_set_agility_onset after this */
     kf->hold2 = 0;                               /* ... rlgd_iqkf_set_agility_hold */
+    kf->refit_ratio = 0;                         /* ... rlgd_iqkf_set_agility_refit */
+    kf->ew2 = kf->eqw2 = 0;
     kf->holding = 0;
     kf->episode_len = 0;                         /* ... and rlgd_iqkf_set_agility_dither */
     kf->prev_ok = 0;
@@ -172,6 +174,8 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     kf->arm_in = kf->agile_on ? kf->agile_holdoff : 0;
     kf->agile_triggers = 0;
     kf->agile_aborts = 0;
+    kf->no_shock_aborts = 0;
+    kf->ew2 = kf->eqw2 = 0;
     kf->wpos = 0;
     kf->esum = 0;
     for (i = 0; i < RLGD_IQ_MAX_WINDOW; ++i) kf->ebuf[i] = 0;
@@ -190,6 +194,15 @@ rlgd_status rlgd_iqkf_set_agility_hold(rlgd_iqkf *kf, double hold_sigma)
     if (hold_sigma > 0.0 && !kf->agile_on) return RLGD_ERR_RANGE; /* nothing to hold */
     kf->hold2 = (rlgd_real)(hold_sigma * hold_sigma);
     kf->holding = 0;
+    return RLGD_OK;
+}
+
+rlgd_status rlgd_iqkf_set_agility_refit(rlgd_iqkf *kf, double ratio)
+{
+    if (kf == 0) return RLGD_ERR_NULL;
+    if (!(isfinite(ratio) && (ratio == 0.0 || ratio >= 1.0))) return RLGD_ERR_RANGE;
+    if (ratio > 0.0 && !kf->agile_on) return RLGD_ERR_RANGE; /* nothing to refit */
+    kf->refit_ratio = (rlgd_real)ratio;
     return RLGD_OK;
 }
 
@@ -703,6 +716,8 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
             for (i = 0; i < n; ++i) xq[i] += K[i] * eq;
             kf->eq2 += eq * eq;
             ++kf->eq_count;
+            kf->eqw2 += eq * eq; /* since the last trigger: the refit's test */
+            kf->ew2 += e * e;
         }
         /* the innovations' sum over the window (summed afresh once a window: no drift) */
         kf->esum += e - kf->ebuf[kf->wpos];
@@ -730,6 +745,20 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
                 kf->eq_count = 0;
                 ++kf->agile_events;
             }
+            if (!first && kf->refit_ratio > 0 && kf->ew2 > kf->refit_ratio * kf->eqw2) {
+                /* the episode explains the samples since its last trigger worse than the twin:
+                 * its trigger is its own doing; the twin's state back, armed a window later */
+                for (i = 0; i < n; ++i) x[i] = kf->xq[i];
+                kf->agile = 0;
+                kf->prev_ok = 0;
+                ++kf->agile_aborts;
+                kf->arm_in = kf->window;
+                for (i = 0; i < kf->window; ++i) kf->ebuf[i] = 0;
+                kf->esum = 0;
+                *dither = dither_now(kf);
+                return angle_of(x, nb, nd, nt);
+            }
+            kf->ew2 = kf->eqw2 = 0;
             kf->agile_len = 0;
             kf->holding = kf->hold2 > 0;
             /* the window restarts: only what the filter does after this trigger counts next */
@@ -743,7 +772,8 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
                 kf->agile = 0;
                 kf->prev_ok = 0;
                 ++kf->agile_aborts;
-                kf->arm_in = kf->agile_holdoff << (kf->agile_aborts < 6 ? kf->agile_aborts : 6);
+                ++kf->no_shock_aborts;
+                kf->arm_in = kf->agile_holdoff << (kf->no_shock_aborts < 6 ? kf->no_shock_aborts : 6);
                 *dither = dither_now(kf);
                 return angle_of(x, nb, nd, nt);
             }
@@ -1131,6 +1161,12 @@ rlgd_status rlgd_iqpipe_set_agility_hold(rlgd_iqpipe *p, double hold_sigma)
 {
     if (p == 0) return RLGD_ERR_NULL;
     return rlgd_iqkf_set_agility_hold(&p->kf, hold_sigma);
+}
+
+rlgd_status rlgd_iqpipe_set_agility_refit(rlgd_iqpipe *p, double ratio)
+{
+    if (p == 0) return RLGD_ERR_NULL;
+    return rlgd_iqkf_set_agility_refit(&p->kf, ratio);
 }
 
 rlgd_status rlgd_iqpipe_set_agility_dither(rlgd_iqpipe *p, const double *q_episode, int n, int len)

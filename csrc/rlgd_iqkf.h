@@ -97,7 +97,7 @@ typedef struct {
     int wpos;                                 /* next slot of ebuf */
     rlgd_real esum;                           /* sum of ebuf */
     rlgd_real ebuf[RLGD_IQ_MAX_WINDOW];       /* the last `window` innovations, pulses */
-    int64_t agile_aborts;                     /* episodes abandoned as no shock */
+    int64_t agile_aborts;                     /* episodes abandoned (as no shock, or refit) */
     int arm_in;                               /* samples until agility arms (again) */
     int64_t agile_events;                     /* episodes begun since the last reset */
     int64_t agile_samples;                    /* samples spent agile since the last reset */
@@ -128,6 +128,11 @@ typedef struct {
     /* The manoeuvre noise held past its window (rlgd_iqkf_set_agility_hold) */
     rlgd_real hold2;                          /* hold_sigma^2; 0: the window alone */
     int holding;                              /* held since the last trigger (off once the body rests) */
+    /* The refit (rlgd_iqkf_set_agility_refit): at a trigger, the episode's squared innovations
+     * since its last trigger against the twin's over the same samples. */
+    rlgd_real refit_ratio;                    /* abandoned when ew2 > refit_ratio eqw2; 0: off */
+    rlgd_real ew2, eqw2;                      /* the episode's and the twin's, pulses^2 */
+    int no_shock_aborts;                      /* abandoned by the twin_sigma test (the holdoff's doubling) */
     int64_t recoveries;                       /* times the state blew up and was reset (step) */
 } rlgd_iqkf;
 
@@ -217,6 +222,18 @@ rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
  * kept by reset. */
 rlgd_status rlgd_iqkf_set_agility_hold(rlgd_iqkf *kf, double hold_sigma);
 
+/* The refit (docs/zero_latency_estimator.md, section 5.2): at a trigger after an episode's first,
+ * when the episode's prior innovations since its last trigger sum to more than ratio times the
+ * fixed-gain twin's over the same samples (squared), the episode explains the samples worse than
+ * the quiet filter beside it: its own triggers are its doing (a loose body re-inflated at every
+ * half dither period takes the dither's residue, and the split of body and dither runs away), not
+ * the body's. It is abandoned: the twin's state taken back, agility armed again one trigger window
+ * later (no doubled holdoff: a shock was there), and counted with the abandoned episodes. The twin
+ * is a stable fixed-gain filter, so taking its state only ever ends the episode's divergence.
+ * ratio = 0 (the default) turns it off; ratio >= 1 (below it the twin would have to explain the
+ * samples better than the episode to keep it). */
+rlgd_status rlgd_iqkf_set_agility_refit(rlgd_iqkf *kf, double ratio);
+
 /* The episode's dither model (docs/zero_latency_estimator.md, section 5.2): for len samples after
  * each trigger the running covariance's process noise is q_episode (n variances >= 0, the model's
  * states in order) instead of the quiet model's q (the manoeuvre noise is added to either). A tuned
@@ -303,6 +320,7 @@ rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_
 rlgd_status rlgd_iqpipe_set_agility_onset(rlgd_iqpipe *p, double onset_sigma,
                                          double provisional_sigma);
 rlgd_status rlgd_iqpipe_set_agility_hold(rlgd_iqpipe *p, double hold_sigma);
+rlgd_status rlgd_iqpipe_set_agility_refit(rlgd_iqpipe *p, double ratio);
 rlgd_status rlgd_iqpipe_set_agility_dither(rlgd_iqpipe *p, const double *q_episode, int n, int len);
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p);

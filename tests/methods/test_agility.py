@@ -132,6 +132,54 @@ def test_the_held_manoeuvre_noise_keeps_the_end_of_an_edge_out_of_a_loose_dither
     assert np.abs(flt - zl)[4000:].max() < 0.05
 
 
+def _band_shock_segment():
+    # bench/field_sweep.py's variant "shock on 10 p band vibration" (a 200 deg/s shock with 5 ms
+    # edges on a 20 deg/s turn with 10 pulses of 50-150 Hz band vibration) on the noise_43 gyro,
+    # seed 66, the dither model tuning picks there; the 2 s around the second shock
+    rec = simulate("static", seconds=10.0, seed=66, noise_injection=0.43, shocks=2,
+                   shock_rate_deg_s=200.0, shock_rise_ms=5.0, shock_hold_ms=10.0,
+                   vibration_pulses=10.0, vibration_band_hz=[50.0, 150.0], motion="rate",
+                   rate_deg_s=20.0)
+    k0 = int((rec.params["shock_at_s"][1] - 1.0) * rec.fs)
+    counts = np.ascontiguousarray(rec.unwrapped()[k0:k0 + 8000])
+    truth = rec.sensed()[k0:k0 + 8000]
+    des = kalman_iq.tuned_agility(design_iqkf(4000.0, 343.0, iq_q_body=0.03, iq_q_envelope=0.006,
+                                              iq_q_phasor=0.02))
+    return counts, truth, des
+
+
+def _band_shock_errors(counts, truth, des):
+    p = _core.IQPipeline(design_filters(4000.0).fir_taps, des, guard=False)
+    zl = np.empty(counts.shape[0])
+    p.process(counts, zl, None, None, None, None)
+    e = zl - truth
+    return zl, e - np.median(e[:3000]), p.agile_counts()  # the dither's offset, before the shock
+
+
+def test_an_episode_that_explains_its_samples_worse_than_its_twin_is_refit():
+    # After the shock's fall edge the drive level drops (an envelope-rate jump the episode does not
+    # learn); the episode's triggers, every half dither period, re-inflate the loose body and the
+    # split of body and dither runs away, while the fixed-gain twin follows. Without the refit the
+    # episode ran to its 17th trigger (the twin_sigma test): 46.5 pulses
+    counts, truth, des = _band_shock_segment()
+    assert des.agility["refit_ratio"] == kalman_iq.AGILE_REFIT_RATIO >= 1.0
+    zl, e, (events, _, abandoned) = _band_shock_errors(counts, truth, des)
+    ref = iqkf_reference(counts, des)
+    np.testing.assert_allclose(zl, ref["zero_lag"], rtol=0, atol=1e-9)
+    assert ref["agile_aborts"] == abandoned == 1 and events == 1
+    after = np.abs(e[3600:])
+    assert after.max() < 26.0
+    # the refit at the episode's 9th trigger, 103 samples after the shock's onset (no other
+    # trigger after it); from it on the twin's state, within the band record's own few pulses
+    # (measured 3.03 in the 10 samples after it, 1.18 from 40 to 400 samples on)
+    assert len(ref["triggers"]) == 9 and ref["triggers"][-1] == 4103
+    k = ref["triggers"][-1]
+    assert np.abs(e[k + 1:k + 400]).max() < 3.5 and np.abs(e[k + 41:k + 400]).max() < 1.5
+    des.agility["refit_ratio"] = 0.0  # off: the episode runs on to the twin_sigma test
+    _, e0, (_, _, abandoned0) = _band_shock_errors(counts, truth, des)
+    assert abandoned0 == 1 and np.abs(e0[3600:]).max() > 40.0
+
+
 def test_the_rewind_in_the_float_build_follows_the_double_one():
     rec, dbl, _ = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA)
     _, flt, _ = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA, precision="float")

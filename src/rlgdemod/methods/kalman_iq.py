@@ -162,6 +162,21 @@ AGILE_PROVISIONAL_SIGMA_TUNED = 6.0
 #: Only for the loose dither models (:func:`episode_dither`).
 AGILE_EPISODE_DITHER_WINDOWS = 3
 
+#: ... and a tuned design's episode is abandoned at a trigger after its first when its squared
+#: innovations since its last trigger sum to more than this many times the fixed-gain twin's over
+#: the same samples (rlgd_iqkf_set_agility_refit): the episode explains the data worse than the
+#: quiet filter beside it, so its trigger is its own doing. After a shock's fall edge under drive
+#: noise the level of the drive can jump (an envelope-rate step the episode does not learn); the
+#: episode's triggers, every half dither period, re-inflate the body and its split from the dither
+#: runs away while the twin follows the drive (bench/field_sweep.py --variants, shock on 10 p band
+#: vibration, noise_43, seed 66: 46.5 pulses max, abandoned by the twin_sigma test only at the
+#: 17th trigger; refit at the 9th, 24.1). On seeds 20-23 (the grid, six gyros), 64-71 (the
+#: variants' shock lines under drive noise) and the accuracy table (seed 1) nothing else changes
+#: but noise_strong's band shock RMS (1.146 -> 1.071 on seeds 66-71, 1.033 -> 1.049 on 64-65).
+#: 2 gave 30.7 on seed 66 (the twin beaten by less than twice at the 9th trigger). Not for the
+#: untuned design: its 30-pulse vibration row (the accuracy table, seed 1) 23.06 -> 24.36 max.
+AGILE_REFIT_RATIO = 1.0
+
 #: Agility arms once the fixed-gain filter's start-up transient (from a zero state, the dither not
 #: yet learnt) has decayed to this fraction: a start is not a shock, and inflating the body alone
 #: while the dither is still unknown would hand the dither to the body.
@@ -473,6 +488,7 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
                    "twin_sigma": AGILE_TWIN_SIGMA,
                    "window": _whole_periods(fs / fd), "spike_sigma": AGILE_SPIKE_SIGMA,
                    "onset_sigma": 0.0, "provisional_sigma": 0.0, "hold_sigma": 0.0,
+                   "refit_ratio": 0.0,
                    "closed_loop_radius": rho}
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
                     F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
@@ -487,8 +503,8 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     trigger's spike at AGILE_SPIKE_SIGMA_TUNED, the rewind (AGILE_ONSET_SIGMA), the provisional
     output (AGILE_PROVISIONAL_SIGMA_TUNED) and the manoeuvre noise AGILE_MANOEUVRE_TUNED (with
     AGILE_MANOEUVRE_ENVELOPE_TUNED on the envelope rate of a dither model for drive changes; held
-    past its window while the body is on an edge, AGILE_MANOEUVRE_HOLD_SIGMA_TUNED)
-    (docs/zero_latency_estimator.md, section 5.2); for a design with vibration modes
+    past its window while the body is on an edge, AGILE_MANOEUVRE_HOLD_SIGMA_TUNED) and the
+    refit (AGILE_REFIT_RATIO) (docs/zero_latency_estimator.md, section 5.2); for a design with vibration modes
     (``body_tones_hz``) the untuned spike AGILE_SPIKE_SIGMA and no provisional output: under drive
     noise injection the stiff body beside the modes sees the drive's jumps beyond 8 sigma (false
     episodes on 2 of 8 noise_strong records of bench/field_sweep.py's 150 Hz line: 7.34 pulses
@@ -502,6 +518,8 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     >>> ag = d.agility
     >>> ag["spike_sigma"], ag["onset_sigma"], ag["provisional_sigma"], ag["hold_sigma"]
     (8.0, 2.0, 6.0, 1.0)
+    >>> ag["refit_ratio"], design_iqkf(4000.0, 343.0).agility["refit_ratio"]
+    (1.0, 0.0)
     """
     ag = design.agility
     if ag is None:
@@ -520,6 +538,7 @@ def tuned_agility(design: IQDesign) -> IQDesign:
               onset_sigma=AGILE_ONSET_SIGMA,
               hold_sigma=AGILE_MANOEUVRE_HOLD_SIGMA_TUNED,
               provisional_sigma=0.0 if modal else AGILE_PROVISIONAL_SIGMA_TUNED,
+              refit_ratio=AGILE_REFIT_RATIO,
               **episode_dither(ag["q"], nb, ag["window"]))
     return design
 
@@ -668,6 +687,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     P = None                      # the running covariance while agile
     agile = np.zeros(len(z), dtype=bool)
     events, agile_len, aborts, n_trig, xq = 0, 0, 0, 0, None
+    no_shock = 0  # the episodes abandoned by the twin_sigma test (the holdoff's doubling)
     arm_in = ag["holdoff"] if ag is not None else 0
     triggers, rewinds = [], []
     if ag is not None:
@@ -676,6 +696,10 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         twin2 = ag["twin_sigma"] ** 2 * s_quiet
         ebuf = [0.0] * ag["window"]
     eq2, eq_n, esum, wpos = 0.0, 0, 0.0, 0
+    # the refit (rlgd_iqkf_set_agility_refit): the episode's and the twin's squared innovations
+    # since the episode's last trigger
+    refit = ag.get("refit_ratio", 0.0) if ag is not None else 0.0
+    ew2 = eqw2 = 0.0
     # the rewind: the sample before, as rlgd_iqkf keeps it; the provisional output's gain
     onset2 = ag.get("onset_sigma", 0.0) ** 2 if ag is not None else 0.0
     prov2 = ag.get("provisional_sigma", 0.0) ** 2 if ag is not None else 0.0
@@ -735,6 +759,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                 xq = xq + K * eq
                 eq2 += eq * eq
                 eq_n += 1
+                eqw2 += eq * eq
+                ew2 += e * e
             esum += e - ebuf[wpos]
             ebuf[wpos] = e
             wpos += 1
@@ -755,16 +781,27 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                     xq = x + K * e
                     events += 1
                     n_trig, eq2, eq_n = 0, 0.0, 0
-                agile_len = 0
-                holding = hold2 > 0
                 ebuf = [0.0] * len(ebuf)
                 esum = 0.0
                 triggers.append(k)
+                # the refit: the episode explained the samples since its last trigger worse
+                # than the twin (its trigger is its own doing): the twin's state back
+                refit_now = not first and refit > 0 and ew2 > refit * eqw2
+                ew2 = eqw2 = 0.0
+                agile_len = 0
+                holding = hold2 > 0
                 n_trig += 1
-                if n_trig > ag["max_triggers"] and eq2 <= twin2 * eq_n:
+                if refit_now:
                     x, P = xq, None
                     aborts += 1
-                    arm_in = ag["holdoff"] << min(aborts, 6)
+                    arm_in = len(ebuf)
+                    agile[k] = True
+                    prev_ok = False
+                elif n_trig > ag["max_triggers"] and eq2 <= twin2 * eq_n:
+                    x, P = xq, None
+                    aborts += 1
+                    no_shock += 1
+                    arm_in = ag["holdoff"] << min(no_shock, 6)
                     agile[k] = True
                     prev_ok = False
                 else:
