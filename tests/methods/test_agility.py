@@ -148,8 +148,8 @@ def _band_shock_segment():
     return counts, truth, des
 
 
-def _band_shock_errors(counts, truth, des):
-    p = _core.IQPipeline(design_filters(4000.0).fir_taps, des, guard=False)
+def _band_shock_errors(counts, truth, des, precision="double"):
+    p = _core.IQPipeline(design_filters(4000.0).fir_taps, des, guard=False, precision=precision)
     zl = np.empty(counts.shape[0])
     p.process(counts, zl, None, None, None, None)
     e = zl - truth
@@ -163,7 +163,8 @@ def test_an_episode_that_explains_its_samples_worse_than_its_twin_is_refit():
     # episode ran to its 17th trigger (the twin_sigma test): 46.5 pulses
     counts, truth, des = _band_shock_segment()
     assert des.agility["refit_ratio"] == kalman_iq.AGILE_REFIT_RATIO >= 1.0
-    zl, e, (events, _, abandoned) = _band_shock_errors(counts, truth, des)
+    zl, e, agile_counts = _band_shock_errors(counts, truth, des)
+    events, _, abandoned = agile_counts
     ref = iqkf_reference(counts, des)
     np.testing.assert_allclose(zl, ref["zero_lag"], rtol=0, atol=1e-9)
     assert ref["agile_aborts"] == abandoned == 1 and events == 1
@@ -175,6 +176,9 @@ def test_an_episode_that_explains_its_samples_worse_than_its_twin_is_refit():
     assert len(ref["triggers"]) == 9 and ref["triggers"][-1] == 4103
     k = ref["triggers"][-1]
     assert np.abs(e[k + 1:k + 400]).max() < 3.5 and np.abs(e[k + 41:k + 400]).max() < 1.5
+    # the float build refits at the same sample (measured 0.0013 pulse from the double one)
+    flt, _, counts_flt = _band_shock_errors(counts, truth, des, precision="float")
+    assert counts_flt == agile_counts and np.abs(flt - zl)[3600:].max() < 0.05
     des.agility["refit_ratio"] = 0.0  # off: the episode runs on to the twin_sigma test
     _, e0, (_, _, abandoned0) = _band_shock_errors(counts, truth, des)
     assert abandoned0 == 1 and np.abs(e0[3600:]).max() > 40.0
