@@ -23,7 +23,7 @@ steady-state gain of the discrete algebraic Riccati equation: :func:`design_iqkf
 (scipy), and the C core's per-sample step is ``x <- F x; e = Z - H x; x <- x + K e``. A frequency
 tracker closes a phase-locked loop through the envelope rate (it reads the dither's phase slope).
 
-Why this module is long (about 770 lines): the design (with the vibration modes of the body), the
+Why this module is long (about 880 lines): the design (with the vibration modes of the body), the
 agility's constants and stability check, and :func:`iqkf_reference`, the NumPy mirror of the C
 core's step (agility, its rewind and provisional output included), which the tests hold the core
 to at 1e-9: one thing, the estimator, that is checked against itself; the tuning search is apart
