@@ -71,6 +71,31 @@ def test_exported_vibration_modes_reproduce_the_python_result(how, tmp_path):
     assert np.abs(out_f - py).max() < 0.01
 
 
+@pytest.mark.parametrize("tune", [False, True])
+def test_exported_agility_follows_a_shock_as_the_package_does(tune, tmp_path):
+    # two 200 deg/s shocks with 5 ms edges at rest (bench/field_sweep.py's shock line, seed 20):
+    # the package's kalman-iq runs episodes of agility through them; the exported tables carry
+    # that agility (before, the firmware's rlgd_demod had none: its fixed gain alone took the
+    # shocks), the untuned design's and the tuned one's (with the rewind, the provisional output,
+    # the hold, the episode's dither model and the refit)
+    gen, build = tmp_path / "gen", tmp_path / "build"
+    # the firmware's rlgd_demod has no read-error guard (a firmware calls rlgd_guard's functions
+    # itself): the package without it here (the untuned design's guard rejects two of the
+    # shocks' samples)
+    z, py, dm = fw.prepare(gen, "kalman-iq", "static", 6.0, 20,
+                           settings={"tune": tune, "guard": False}, shocks=2,
+                           shock_rate_deg_s=200.0, shock_rise_ms=5.0, shock_hold_ms=10.0)
+    s = dm.settings[0]
+    assert s["agile_episodes"] >= 2 and ("chosen" in s.get("tuning", {})) == tune
+    source = (gen / "gyros.c").read_text()
+    assert "gyros_axis0_agility" in source and f".refit_ratio = {1.0 if tune else 0.0}" in source
+    fw.make(gen, build, "desktop")
+    out_d, _ = fw.run_desktop(build, "double", 1)
+    out_f, _ = fw.run_desktop(build, "float", 1)
+    np.testing.assert_allclose(out_d, py, rtol=0, atol=1e-9)
+    assert np.abs(out_f - py).max() < 0.05
+
+
 def test_export_from_a_recording_configures_from_the_data(tmp_path):
     gen = tmp_path / "gen"
     from make_recording import write_recording

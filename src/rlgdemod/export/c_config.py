@@ -99,8 +99,40 @@ def _axis_config(method: str, ax, yardstick: bool) -> dict:
     period = cfg.moving_average.period_s * cfg.fs_hz if code == C_METHODS["integer-period"] else 0.0
     if code == C_METHODS["integer-period"] and period == 0.0:
         period = cfg.fs_hz / cfg.dither_hz
+    agility = getattr(core.design, "agility", None) if code == C_METHODS["kalman-iq"] else None
     return {"config": cfg, "taps": taps, "sos": sos, "dither_hz": float(s["dither_hz"]),
-            "period": period, "num_tones": int(cfg.iqkf.num_tones)}
+            "period": period, "num_tones": int(cfg.iqkf.num_tones), "agility": agility}
+
+
+#: The agility's scalars in the exported ``<name>_agility`` struct, in its order (the setters'
+#: arguments: rlgd_iqkf_set_agility, _onset, _hold, _dither, _refit): (field, C type).
+_AGILITY_SCALARS = (("r", "double"), ("sigma", "double"), ("tol", "double"),
+                    ("max_len", "int"), ("holdoff", "int"), ("max_triggers", "int"),
+                    ("twin_sigma", "double"), ("window", "int"), ("spike_sigma", "double"),
+                    ("onset_sigma", "double"), ("provisional_sigma", "double"),
+                    ("hold_sigma", "double"), ("episode_len", "int"), ("refit_ratio", "double"))
+
+
+def _agility_tables(name: str, i: int, ag: dict) -> tuple[list[str], str]:
+    """The const tables of axis ``i``'s agility (the covariance and the noise variances) and its
+    ``<name>_agility`` initializer's name, as the binding hands them to the core
+    (``IQPipeline``): the same numbers, so the firmware's episodes are the package's."""
+    n = int(np.asarray(ag["q"]).size)
+    arrays = {"p_quiet": ag["p_quiet"], "q": ag["q"], "inflate": ag["inflate"],
+              "manoeuvre": ag["manoeuvre"], "q_episode": ag.get("q_episode", ag["q"])}
+    tables = []
+    for key, v in arrays.items():
+        v = np.asarray(v, dtype=np.float64).reshape(-1)
+        tables.append(f"static const double {name}_axis{i}_{key}[{v.size}] = {{\n"
+                      + _wrap([_num(x) for x in v]) + "};\n")
+    scalars = [f".{k} = {_num(ag.get(k, 0.0)) if t == 'double' else int(ag.get(k, 0))}"
+               for k, t in _AGILITY_SCALARS]
+    ref = f"{name}_axis{i}_agility"
+    fields = ([f".num_states = {n}"] + [f".{k} = {name}_axis{i}_{k}" for k in arrays]
+              + scalars)
+    tables.append(f"/* axis {i}: kalman-iq's agility (shocks: docs/zero_latency_estimator.md "
+                  f"5.2) */\nstatic const {name}_agility {ref} = {{\n" + _wrap(fields) + "};\n")
+    return tables, "&" + ref
 
 
 def _c_struct(value) -> str:
@@ -207,12 +239,17 @@ def export_c_from_demodulator(dm: Demodulator, name: str = "gyros",
                           f"(b0 b1 b2 a0 a1 a2) */\n"
                           f"static const double {name}_axis{i}_sos[{nsos}][6] = {{\n"
                           + ",\n".join("    " + r for r in rows) + "};\n")
+        agility_ref = "0"
+        if a["agility"] is not None:
+            more, agility_ref = _agility_tables(name, i, a["agility"])
+            tables.extend(more)
         cfg_text = ",\n            ".join(fields)
         entries.append(f"    {{ /* axis {i} */\n        {_num(fs)}, {_num(a['dither_hz'])},\n"
                        f"        {{{cfg_text}}},\n"
-                       f"        {ntaps}, {taps_ref}, {nsos}, {sos_ref}\n    }}")
+                       f"        {ntaps}, {taps_ref}, {nsos}, {sos_ref}, {agility_ref}\n    }}")
 
     guard = f"{up}_H"
+    agility_struct = "\n".join(f"    {t} {k};" for k, t in _AGILITY_SCALARS)
     header = f"""/* {name}.h: rlgdemod's configuration of {len(axes)} gyro axis/axes for the C core, method
  * {method!r} at {fs:g} Hz. Written by `rlgdemod export-c`: do not edit, export again.
  *
@@ -246,6 +283,14 @@ extern "C" {{
 #error "{name}.h was exported for another version of the rlgdemod C core: export it again"
 #endif
 
+/* kalman-iq's agility (rlgd_iqkf_set_agility and the setters after it, csrc/rlgd_iqkf.h): the
+ * running covariance's start, noise and thresholds, as the package runs them. */
+typedef struct {{
+    int num_states;
+    const double *p_quiet, *q, *inflate, *manoeuvre, *q_episode;
+{agility_struct}
+}} {name}_agility;
+
 typedef struct {{
     double fs_hz;              /* sample rate, Hz */
     double dither_hz;          /* the axis's dither frequency, Hz */
@@ -254,17 +299,34 @@ typedef struct {{
     const double *taps;
     int num_sections;          /* band-pass reference (0: none) */
     const double *sos;
+    const {name}_agility *agility; /* kalman-iq's agility (0: none) */
 }} {name}_axis;
 
 extern const {name}_axis {name}_axes[{up}_NUM_AXES];
 
-/* rlgd_demod_init of axis `axis` from the tables. */
+/* rlgd_demod_init of axis `axis` from the tables, then kalman-iq's agility where it has one. */
 static inline rlgd_status {name}_init_axis(rlgd_demod *demod, int axis)
 {{
     const {name}_axis *a;
+    const {name}_agility *g;
+    rlgd_iqkf *kf;
+    rlgd_status st;
     if (axis < 0 || axis >= {up}_NUM_AXES) return RLGD_ERR_RANGE;
     a = &{name}_axes[axis];
-    return rlgd_demod_init(demod, &a->config, a->taps, a->num_taps, a->sos, a->num_sections);
+    st = rlgd_demod_init(demod, &a->config, a->taps, a->num_taps, a->sos, a->num_sections);
+    if (st != RLGD_OK || a->agility == 0) return st;
+    g = a->agility;
+    kf = &demod->part.iqkf;
+    st = rlgd_iqkf_set_agility(kf, 1, g->p_quiet, g->num_states * g->num_states, g->q, g->inflate,
+                               g->manoeuvre, g->num_states, g->r, g->sigma, g->tol, g->max_len,
+                               g->holdoff, g->max_triggers, g->twin_sigma, g->window,
+                               g->spike_sigma);
+    if (st == RLGD_OK) st = rlgd_iqkf_set_agility_onset(kf, g->onset_sigma, g->provisional_sigma);
+    if (st == RLGD_OK) st = rlgd_iqkf_set_agility_hold(kf, g->hold_sigma);
+    if (st == RLGD_OK)
+        st = rlgd_iqkf_set_agility_dither(kf, g->q_episode, g->num_states, g->episode_len);
+    if (st == RLGD_OK) st = rlgd_iqkf_set_agility_refit(kf, g->refit_ratio);
+    return st;
 }}
 
 #ifdef __cplusplus
