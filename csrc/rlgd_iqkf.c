@@ -90,6 +90,7 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
     kf->onset2 = kf->prov2 = kf->prov_gain = 0; /* rlgd_iqkf_set_agility_onset after this */
     kf->hold2 = 0;                               /* ... rlgd_iqkf_set_agility_hold */
     kf->refit_ratio = 0;                         /* ... rlgd_iqkf_set_agility_refit */
+    kf->refit_after = 1;
     kf->ew2 = kf->eqw2 = 0;
     kf->holding = 0;
     kf->episode_len = 0;                         /* ... and rlgd_iqkf_set_agility_dither */
@@ -197,12 +198,14 @@ rlgd_status rlgd_iqkf_set_agility_hold(rlgd_iqkf *kf, double hold_sigma)
     return RLGD_OK;
 }
 
-rlgd_status rlgd_iqkf_set_agility_refit(rlgd_iqkf *kf, double ratio)
+rlgd_status rlgd_iqkf_set_agility_refit(rlgd_iqkf *kf, double ratio, int after_triggers)
 {
     if (kf == 0) return RLGD_ERR_NULL;
     if (!(isfinite(ratio) && (ratio == 0.0 || ratio >= 1.0))) return RLGD_ERR_RANGE;
+    if (after_triggers < 1) return RLGD_ERR_RANGE;
     if (ratio > 0.0 && !kf->agile_on) return RLGD_ERR_RANGE; /* nothing to refit */
     kf->refit_ratio = (rlgd_real)ratio;
+    kf->refit_after = after_triggers;
     return RLGD_OK;
 }
 
@@ -745,7 +748,8 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
                 kf->eq_count = 0;
                 ++kf->agile_events;
             }
-            if (!first && kf->refit_ratio > 0 && kf->ew2 > kf->refit_ratio * kf->eqw2) {
+            if (!first && kf->refit_ratio > 0 && kf->agile_triggers >= kf->refit_after &&
+                kf->ew2 > kf->refit_ratio * kf->eqw2) {
                 /* the episode explains the samples since its last trigger worse than the twin:
                  * its trigger is its own doing; the twin's state back, armed a window later */
                 for (i = 0; i < n; ++i) x[i] = kf->xq[i];
@@ -1163,10 +1167,10 @@ rlgd_status rlgd_iqpipe_set_agility_hold(rlgd_iqpipe *p, double hold_sigma)
     return rlgd_iqkf_set_agility_hold(&p->kf, hold_sigma);
 }
 
-rlgd_status rlgd_iqpipe_set_agility_refit(rlgd_iqpipe *p, double ratio)
+rlgd_status rlgd_iqpipe_set_agility_refit(rlgd_iqpipe *p, double ratio, int after_triggers)
 {
     if (p == 0) return RLGD_ERR_NULL;
-    return rlgd_iqkf_set_agility_refit(&p->kf, ratio);
+    return rlgd_iqkf_set_agility_refit(&p->kf, ratio, after_triggers);
 }
 
 rlgd_status rlgd_iqpipe_set_agility_dither(rlgd_iqpipe *p, const double *q_episode, int n, int len)

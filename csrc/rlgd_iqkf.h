@@ -131,6 +131,7 @@ typedef struct {
     /* The refit (rlgd_iqkf_set_agility_refit): at a trigger, the episode's squared innovations
      * since its last trigger against the twin's over the same samples. */
     rlgd_real refit_ratio;                    /* abandoned when ew2 > refit_ratio eqw2; 0: off */
+    int refit_after;                          /* ... at a trigger after this many of the episode's */
     rlgd_real ew2, eqw2;                      /* the episode's and the twin's, pulses^2 */
     int no_shock_aborts;                      /* abandoned by the twin_sigma test (the holdoff's doubling) */
     int64_t recoveries;                       /* times the state blew up and was reset (step) */
@@ -222,7 +223,9 @@ rlgd_status rlgd_iqkf_set_agility_onset(rlgd_iqkf *kf, double onset_sigma,
  * kept by reset. */
 rlgd_status rlgd_iqkf_set_agility_hold(rlgd_iqkf *kf, double hold_sigma);
 
-/* The refit (docs/zero_latency_estimator.md, section 5.2): at a trigger after an episode's first,
+/* The refit (docs/zero_latency_estimator.md, section 5.2): at a trigger after at least
+ * after_triggers (>= 1) of the episode's (a shock's edges take 4 to 7: while the episode adapts to
+ * them its prior innovations may exceed the twin's; after a bridged gap they did at the second),
  * when the episode's prior innovations since its last trigger sum to more than ratio times the
  * fixed-gain twin's over the same samples (squared), the episode explains the samples worse than
  * the quiet filter beside it: its own triggers are its doing (a loose body re-inflated at every
@@ -232,7 +235,7 @@ rlgd_status rlgd_iqkf_set_agility_hold(rlgd_iqkf *kf, double hold_sigma);
  * is a stable fixed-gain filter, so taking its state only ever ends the episode's divergence.
  * ratio = 0 (the default) turns it off; ratio >= 1 (below it the twin would have to explain the
  * samples better than the episode to keep it). */
-rlgd_status rlgd_iqkf_set_agility_refit(rlgd_iqkf *kf, double ratio);
+rlgd_status rlgd_iqkf_set_agility_refit(rlgd_iqkf *kf, double ratio, int after_triggers);
 
 /* The episode's dither model (docs/zero_latency_estimator.md, section 5.2): for len samples after
  * each trigger the running covariance's process noise is q_episode (n variances >= 0, the model's
@@ -320,7 +323,7 @@ rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_
 rlgd_status rlgd_iqpipe_set_agility_onset(rlgd_iqpipe *p, double onset_sigma,
                                          double provisional_sigma);
 rlgd_status rlgd_iqpipe_set_agility_hold(rlgd_iqpipe *p, double hold_sigma);
-rlgd_status rlgd_iqpipe_set_agility_refit(rlgd_iqpipe *p, double ratio);
+rlgd_status rlgd_iqpipe_set_agility_refit(rlgd_iqpipe *p, double ratio, int after_triggers);
 rlgd_status rlgd_iqpipe_set_agility_dither(rlgd_iqpipe *p, const double *q_episode, int n, int len);
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p);

@@ -179,3 +179,10 @@ def test_vibration_modes_prototype_runs():
                "--records", "150 Hz", "--what", "oracle", "select")
     rows = [line for line in out.splitlines() if line.startswith("mild")]
     assert rows and all(re.search(r"\d\.\d+ ?/ ?\d+\.\d+", line) for line in rows), out
+
+
+def test_logger_gaps_prints_a_row_per_motion_and_gaps():
+    out = _run("logger_gaps.py", "--seeds", "1", "--seconds", "3", "--motions", "rest",
+               "--gaps", "0", "1")
+    rows = [line for line in out.splitlines() if line.startswith("rest")]
+    assert len(rows) == 2 and "200     1-3" in rows[1], out

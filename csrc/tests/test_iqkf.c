@@ -111,14 +111,15 @@ static void test_agility(const double *h)
     CHECK(rlgd_iqpipe_set_agility_hold(&quiet, 0.0) == RLGD_OK);        /* off */
     CHECK(rlgd_iqpipe_set_agility_hold(&p, 0.0) == RLGD_OK); /* no manoeuvre noise here: off */
     /* the refit: off (0) or a ratio of at least 1 */
-    CHECK(rlgd_iqpipe_set_agility_refit(0, 1.0) == RLGD_ERR_NULL);
-    CHECK(rlgd_iqpipe_set_agility_refit(&p, 0.5) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility_refit(&p, -1.0) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility_refit(&p, NAN) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility_refit(&p, INFINITY) == RLGD_ERR_RANGE);
-    CHECK(rlgd_iqpipe_set_agility_refit(&quiet, 1.0) == RLGD_ERR_RANGE); /* no agility */
-    CHECK(rlgd_iqpipe_set_agility_refit(&quiet, 0.0) == RLGD_OK);        /* off */
-    CHECK(rlgd_iqpipe_set_agility_refit(&p, 0.0) == RLGD_OK); /* the figures below as before */
+    CHECK(rlgd_iqpipe_set_agility_refit(0, 1.0, 4) == RLGD_ERR_NULL);
+    CHECK(rlgd_iqpipe_set_agility_refit(&p, 0.5, 4) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_refit(&p, -1.0, 4) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_refit(&p, NAN, 4) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_refit(&p, INFINITY, 4) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_refit(&quiet, 1.0, 4) == RLGD_ERR_RANGE); /* no agility */
+    CHECK(rlgd_iqpipe_set_agility_refit(&quiet, 0.0, 4) == RLGD_OK);        /* off */
+    CHECK(rlgd_iqpipe_set_agility_refit(&p, 1.0, 0) == RLGD_ERR_RANGE); /* after no trigger */
+    CHECK(rlgd_iqpipe_set_agility_refit(&p, 0.0, 4) == RLGD_OK); /* the figures below as before */
 
     rlgd_iqpipe_process(&quiet, z, NSAMP, zl2, 0, 0, 0, 0);
     rlgd_iqpipe_process(&p, z, NSAMP, zl, 0, 0, 0, 0);

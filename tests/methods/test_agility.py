@@ -184,6 +184,33 @@ def test_an_episode_that_explains_its_samples_worse_than_its_twin_is_refit():
     assert abandoned0 == 1 and np.abs(e0[3600:]).max() > 40.0
 
 
+def _turntable_with_logger_gaps(seed=2):
+    # bench/logger_gaps.py's turntable row of 600 gaps of 1-5 samples (7.8 % missing), the same draw
+    rng = np.random.default_rng(seed)
+    starts = np.sort(rng.choice(np.arange(4200, 24000 - 10, 10), size=600, replace=False))
+    lengths = rng.integers(1, 6, size=600)
+    rec = simulate("static", seconds=6.0, seed=seed, motion="turntable", static_s=1.0,
+                   turntable_step_s=1.0, turntable_rates_deg_s=[20.0, 50.0, -50.0, 100.0],
+                   accel_deg_s2=200.0, drop_samples=[int(a) for a in starts],
+                   drop_lengths=[int(v) for v in lengths])
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits,
+                              t=rec.sample_numbers)
+    e = (out.zero_lag - rec.sensed())[rec.sample_numbers >= 4000]
+    return np.abs(e).max(), out.settings[0]
+
+
+def test_the_refit_waits_for_a_shock_s_edges(monkeypatch):
+    # an episode after a bridged gap on the turntable: at its second trigger its innovations
+    # (adapting, inflated) exceeded the twin's, and a refit there took the twin's state at the
+    # gap (8.62 pulses max); tested from the fifth trigger on, no refit: 1.28, as without it
+    worst, s = _turntable_with_logger_gaps()
+    assert kalman_iq.AGILE_REFIT_AFTER_TRIGGERS == 4
+    assert worst < 2.0 and s["agile_abandoned"] == 0 and s["agile_episodes"] >= 1
+    monkeypatch.setattr(kalman_iq, "AGILE_REFIT_AFTER_TRIGGERS", 1)
+    worst1, s1 = _turntable_with_logger_gaps()
+    assert s1["agile_abandoned"] >= 1 and worst1 > 5.0
+
+
 def test_the_rewind_in_the_float_build_follows_the_double_one():
     rec, dbl, _ = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA)
     _, flt, _ = _rewind_run(kalman_iq.AGILE_ONSET_SIGMA, precision="float")

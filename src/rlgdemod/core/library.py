@@ -155,7 +155,7 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_iqpipe_set_agility_onset": (i, [p, ctypes.c_double, ctypes.c_double]),
         "rlgd_iqpipe_set_agility_dither": (i, [p, _c_double_p, i, i]),
         "rlgd_iqpipe_set_agility_hold": (i, [p, ctypes.c_double]),
-        "rlgd_iqpipe_set_agility_refit": (i, [p, ctypes.c_double]),
+        "rlgd_iqpipe_set_agility_refit": (i, [p, ctypes.c_double, i]),
         "rlgd_iqpipe_agile_events": (i64, [p]),
         "rlgd_iqpipe_agile_samples": (i64, [p]),
         "rlgd_iqpipe_agile_aborts": (i64, [p]),

@@ -110,7 +110,8 @@ _AGILITY_SCALARS = (("r", "double"), ("sigma", "double"), ("tol", "double"),
                     ("max_len", "int"), ("holdoff", "int"), ("max_triggers", "int"),
                     ("twin_sigma", "double"), ("window", "int"), ("spike_sigma", "double"),
                     ("onset_sigma", "double"), ("provisional_sigma", "double"),
-                    ("hold_sigma", "double"), ("episode_len", "int"), ("refit_ratio", "double"))
+                    ("hold_sigma", "double"), ("episode_len", "int"), ("refit_ratio", "double"),
+                    ("refit_after", "int"))
 
 
 def _agility_tables(name: str, i: int, ag: dict) -> tuple[list[str], str]:
@@ -125,7 +126,8 @@ def _agility_tables(name: str, i: int, ag: dict) -> tuple[list[str], str]:
         v = np.asarray(v, dtype=np.float64).reshape(-1)
         tables.append(f"static const double {name}_axis{i}_{key}[{v.size}] = {{\n"
                       + _wrap([_num(x) for x in v]) + "};\n")
-    scalars = [f".{k} = {_num(ag.get(k, 0.0)) if t == 'double' else int(ag.get(k, 0))}"
+    scalars = [f".{k} = {_num(ag.get(k, 0.0))}" if t == "double"
+               else f".{k} = {int(ag.get(k, 1 if k == 'refit_after' else 0))}"
                for k, t in _AGILITY_SCALARS]
     ref = f"{name}_axis{i}_agility"
     fields = ([f".num_states = {n}"] + [f".{k} = {name}_axis{i}_{k}" for k in arrays]
@@ -325,7 +327,7 @@ static inline rlgd_status {name}_init_axis(rlgd_demod *demod, int axis)
     if (st == RLGD_OK) st = rlgd_iqkf_set_agility_hold(kf, g->hold_sigma);
     if (st == RLGD_OK)
         st = rlgd_iqkf_set_agility_dither(kf, g->q_episode, g->num_states, g->episode_len);
-    if (st == RLGD_OK) st = rlgd_iqkf_set_agility_refit(kf, g->refit_ratio);
+    if (st == RLGD_OK) st = rlgd_iqkf_set_agility_refit(kf, g->refit_ratio, g->refit_after);
     return st;
 }}
 

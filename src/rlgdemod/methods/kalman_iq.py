@@ -177,6 +177,13 @@ AGILE_EPISODE_DITHER_WINDOWS = 3
 #: untuned design: its 30-pulse vibration row (the accuracy table, seed 1) 23.06 -> 24.36 max.
 AGILE_REFIT_RATIO = 1.0
 
+#: ... tested at a trigger after at least this many of the episode's: a shock's edges take 4 to 7,
+#: and while the episode adapts to them its prior innovations can exceed the twin's. After a
+#: bridged gap on the turntable they did at the second trigger (bench/logger_gaps.py, 600 gaps of
+#: 1-5 samples, seed 2: refit there, 8.62 pulses max; from the fifth trigger on, no refit, 1.28,
+#: as without the refit); the runaway above is refit at the ninth, as from the second.
+AGILE_REFIT_AFTER_TRIGGERS = 4
+
 #: Agility arms once the fixed-gain filter's start-up transient (from a zero state, the dither not
 #: yet learnt) has decayed to this fraction: a start is not a shock, and inflating the body alone
 #: while the dither is still unknown would hand the dither to the body.
@@ -488,7 +495,7 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
                    "twin_sigma": AGILE_TWIN_SIGMA,
                    "window": _whole_periods(fs / fd), "spike_sigma": AGILE_SPIKE_SIGMA,
                    "onset_sigma": 0.0, "provisional_sigma": 0.0, "hold_sigma": 0.0,
-                   "refit_ratio": 0.0,
+                   "refit_ratio": 0.0, "refit_after": 1,
                    "closed_loop_radius": rho}
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
                     F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
@@ -518,8 +525,8 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     >>> ag = d.agility
     >>> ag["spike_sigma"], ag["onset_sigma"], ag["provisional_sigma"], ag["hold_sigma"]
     (8.0, 2.0, 6.0, 1.0)
-    >>> ag["refit_ratio"], design_iqkf(4000.0, 343.0).agility["refit_ratio"]
-    (1.0, 0.0)
+    >>> ag["refit_ratio"], ag["refit_after"], design_iqkf(4000.0, 343.0).agility["refit_ratio"]
+    (1.0, 4, 0.0)
     """
     ag = design.agility
     if ag is None:
@@ -538,7 +545,7 @@ def tuned_agility(design: IQDesign) -> IQDesign:
               onset_sigma=AGILE_ONSET_SIGMA,
               hold_sigma=AGILE_MANOEUVRE_HOLD_SIGMA_TUNED,
               provisional_sigma=0.0 if modal else AGILE_PROVISIONAL_SIGMA_TUNED,
-              refit_ratio=AGILE_REFIT_RATIO,
+              refit_ratio=AGILE_REFIT_RATIO, refit_after=AGILE_REFIT_AFTER_TRIGGERS,
               **episode_dither(ag["q"], nb, ag["window"]))
     return design
 
@@ -699,6 +706,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     # the refit (rlgd_iqkf_set_agility_refit): the episode's and the twin's squared innovations
     # since the episode's last trigger
     refit = ag.get("refit_ratio", 0.0) if ag is not None else 0.0
+    refit_after = int(ag.get("refit_after", 1)) if ag is not None else 1
     ew2 = eqw2 = 0.0
     # the rewind: the sample before, as rlgd_iqkf keeps it; the provisional output's gain
     onset2 = ag.get("onset_sigma", 0.0) ** 2 if ag is not None else 0.0
@@ -786,7 +794,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                 triggers.append(k)
                 # the refit: the episode explained the samples since its last trigger worse
                 # than the twin (its trigger is its own doing): the twin's state back
-                refit_now = not first and refit > 0 and ew2 > refit * eqw2
+                refit_now = (not first and refit > 0 and n_trig >= refit_after
+                             and ew2 > refit * eqw2)
                 ew2 = eqw2 = 0.0
                 agile_len = 0
                 holding = hold2 > 0
