@@ -489,6 +489,18 @@ static rlgd_real rewind_one(rlgd_iqkf *kf, rlgd_real dz, int manoeuvred, int epi
     return innovation_of(kf, x);
 }
 
+/* An abandoned episode (the twin_sigma test, or the refit): the fixed-gain twin's state back,
+ * the episode over and counted, agility armed again `arm_in` samples on. */
+static void abandon_episode(rlgd_iqkf *kf, int arm_in)
+{
+    int i;
+    for (i = 0; i < kf->n; ++i) kf->x[i] = kf->xq[i];
+    kf->agile = 0;
+    kf->prev_ok = 0;
+    ++kf->agile_aborts;
+    kf->arm_in = arm_in;
+}
+
 /* The frequency tracker: the envelope rate p' holds the phase slope of the dither against the
  * model's rotation, Im(conj(p) p') / |p|^2 rad/sample; a share of it moves omega, and the same share
  * is taken out of p' (so that the slope is not counted twice). */
@@ -748,36 +760,28 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
                 kf->eq_count = 0;
                 ++kf->agile_events;
             }
-            if (!first && kf->refit_ratio > 0 && kf->agile_triggers >= kf->refit_after &&
-                kf->ew2 > kf->refit_ratio * kf->eqw2) {
-                /* the episode explains the samples since its last trigger worse than the twin:
-                 * its trigger is its own doing; the twin's state back, armed a window later */
-                for (i = 0; i < n; ++i) x[i] = kf->xq[i];
-                kf->agile = 0;
-                kf->prev_ok = 0;
-                ++kf->agile_aborts;
-                kf->arm_in = kf->window;
-                for (i = 0; i < kf->window; ++i) kf->ebuf[i] = 0;
-                kf->esum = 0;
-                *dither = dither_now(kf);
-                return angle_of(x, nb, nd, nt);
-            }
-            kf->ew2 = kf->eqw2 = 0;
             kf->agile_len = 0;
             kf->holding = kf->hold2 > 0;
             /* the window restarts: only what the filter does after this trigger counts next */
             for (i = 0; i < kf->window; ++i) kf->ebuf[i] = 0;
             kf->esum = 0;
+            if (!first && kf->refit_ratio > 0 && kf->agile_triggers >= kf->refit_after &&
+                kf->ew2 > kf->refit_ratio * kf->eqw2) {
+                /* the episode explains the samples since its last trigger worse than the twin:
+                 * its trigger is its own doing; the twin's state back, armed a window later */
+                abandon_episode(kf, kf->window);
+                *dither = dither_now(kf);
+                return angle_of(x, nb, nd, nt);
+            }
+            kf->ew2 = kf->eqw2 = 0;
             if (++kf->agile_triggers > kf->agile_max_triggers &&
                 kf->eq2 <= kf->twin_limit2 * (rlgd_real)kf->eq_count) {
                 /* no shock: the fixed-gain filter beside explains the data (a body that moved would
-                 * leave it far behind): its state back, agility waits as after a reset */
-                for (i = 0; i < n; ++i) x[i] = kf->xq[i];
-                kf->agile = 0;
-                kf->prev_ok = 0;
-                ++kf->agile_aborts;
+                 * leave it far behind): its state back, agility waits as after a reset, twice as
+                 * long after each such episode */
                 ++kf->no_shock_aborts;
-                kf->arm_in = kf->agile_holdoff << (kf->no_shock_aborts < 6 ? kf->no_shock_aborts : 6);
+                abandon_episode(kf, kf->agile_holdoff
+                                        << (kf->no_shock_aborts < 6 ? kf->no_shock_aborts : 6));
                 *dither = dither_now(kf);
                 return angle_of(x, nb, nd, nt);
             }
