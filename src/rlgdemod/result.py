@@ -13,6 +13,29 @@ from rlgdemod.methods import registry as _methods
 UNKNOWN_GAIN_NAMES = ("gain_1", "gain_2")
 
 
+def grid_anchor(t_first: float, fs: float) -> tuple[int, float]:
+    """Where times in seconds put a record on the sample grid: the first sample's number,
+    ``round(t_first fs)``, and what that leaves of ``t_first``, the grid's offset from ``k / fs``
+    (``DemodResult.time_offset_s``, s, within half a sample). One rule for the stream that reads
+    the times and for an output read back (:func:`rlgdemod.io.load_result`).
+
+    >>> grid_anchor(12.0003, 4000.0)[0], round(grid_anchor(12.0003, 4000.0)[1], 9)
+    (48001, 5e-05)
+    """
+    n_first = int(round(t_first * fs))
+    return n_first, t_first - n_first / fs
+
+
+def grid_numbers(t: np.ndarray, t_first: float, n_first: int,
+                 fs: float) -> tuple[np.ndarray, np.ndarray]:
+    """The sample numbers of times ``t`` (s) on the grid ``t_first + k / fs`` whose first
+    sample is number ``n_first`` (:func:`grid_anchor`): ``n_first + round((t - t_first) fs)``,
+    int64, and how far each time lies off its grid point, samples."""
+    k = (np.asarray(t, dtype=np.float64) - t_first) * fs
+    steps = np.round(k)
+    return steps.astype(np.int64) + n_first, k - steps
+
+
 def gain_names(method: str) -> tuple:
     """The names of ``method``'s two gains: ("w1", "w2") for kalman-paper, lms and rls, ("c",
     "rho") for notch, ("phasor_i", "phasor_q") for kalman-iq, () for fir and integer-period (their

@@ -12,7 +12,7 @@ from rlgdemod.api.checks import GRID_TOLERANCE_SAMPLES, MAX_GAP_SAMPLES, check_o
 from rlgdemod.core.binding import BlockBuffers
 from rlgdemod.core.counter import MAX_COUNT
 from rlgdemod.errors import InputError
-from rlgdemod.result import DemodResult
+from rlgdemod.result import DemodResult, grid_anchor, grid_numbers
 
 # --------------------------------------------------------------------------------------------------
 # the stream
@@ -95,20 +95,17 @@ class Stream:
             arr = arr.astype(np.float64)
             if self.t_first is None and self.last_number is None and n:
                 self.t_first = float(arr[0])
-                self.n_first = int(round(self.t_first * fs))
-                self.time_offset_s = self.t_first - self.n_first / fs
+                self.n_first, self.time_offset_s = grid_anchor(self.t_first, fs)
             t_first = 0.0 if self.t_first is None else self.t_first
-            k = (arr - t_first) * fs
-            steps = np.round(k)
-            numbers = steps.astype(np.int64) + self.n_first
+            numbers, miss = grid_numbers(arr, t_first, self.n_first, fs)
             # a time is only as exact as float64 holds it (a Unix time: 0.24 us)
             tol = GRID_TOLERANCE_SAMPLES + 2.0 * fs * np.spacing(
                 max(abs(t_first), float(np.max(np.abs(arr)))) if n else 0.0)
-            off = np.abs(k - steps) > tol
+            off = np.abs(miss) > tol
             if off.any():
                 i = int(np.argmax(off))
                 raise InputError(f"{where}: sample {first + i}: time {float(arr[i]):.9g} s is "
-                                 f"{k[i] - steps[i]:+.3f} samples off the sample grid "
+                                 f"{miss[i]:+.3f} samples off the sample grid "
                                  f"t0 + k / fs (t0 = {t_first:.9g} s, the first sample's time; "
                                  f"fs = {fs:g} Hz): irregular sampling is not bridged (times "
                                  f"rounded coarser than {GRID_TOLERANCE_SAMPLES:g} sample on a "

@@ -20,7 +20,7 @@ from rlgdemod.io.csvfile import comment_float, csv_axes, csv_column, csv_signal,
 from rlgdemod.io.npz import npz_array, npz_number, open_npz
 from rlgdemod.io.output_names import sidecar_path
 from rlgdemod.lazy import lazy_module
-from rlgdemod.result import UNKNOWN_GAIN_NAMES, DemodResult, gain_names
+from rlgdemod.result import UNKNOWN_GAIN_NAMES, DemodResult, gain_names, grid_anchor, grid_numbers
 
 sio = lazy_module("scipy.io")  # imported at the first .mat (rlgdemod.lazy): 0.2 s at start-up
 
@@ -75,9 +75,8 @@ def _sample_numbers_of(time_s, fs: float):
     samples bridged, or a clock that did not start at 0)."""
     if time_s is None or time_s.size == 0:
         return None, 0.0
-    n0 = int(np.rint(time_s[0] * fs))
-    numbers = n0 + np.rint((time_s - time_s[0]) * fs).astype(np.int64)
-    offset = float(time_s[0] - n0 / fs)
+    n0, offset = grid_anchor(float(time_s[0]), fs)
+    numbers = grid_numbers(time_s, float(time_s[0]), n0, fs)[0]
     if abs(offset) * fs < 1e-3:  # a time on the grid, as the writer rounded it (a CSV writes
         offset = 0.0             # an offset to 1/1000 of a sample)
     if n0 == 0 and offset == 0.0 and int(numbers[-1]) == numbers.size - 1:
