@@ -1,4 +1,4 @@
-"""Many short gaps, as a logger drops them: the default estimator across hundreds of missing samples.
+"""Many short gaps, as a logger drops them: the default estimator across hundreds of them.
 
     python bench/logger_gaps.py [--seeds 1 2] [--seconds 6] [--motions rest tracking turntable]
 
@@ -21,12 +21,10 @@ import time
 import numpy as np
 
 import rlgdemod
+from field_sweep import FAST_TRACKING, TURNTABLE  # bench/field_sweep.py's motions
 from rlgdemod.sim import simulate
 
 FS = 4000.0
-FAST_TRACKING = {"motion": "sine", "amplitude_deg": 5.0, "freq_hz": 1.0}
-TURNTABLE = {"motion": "turntable", "static_s": 1.0, "turntable_step_s": 1.0,
-             "turntable_rates_deg_s": [20.0, 50.0, -50.0, 100.0], "accel_deg_s2": 200.0}
 MOTIONS = {"rest": {}, "tracking": FAST_TRACKING, "turntable": TURNTABLE}
 
 #: (how many gaps, shortest, longest in samples)

@@ -166,7 +166,8 @@ def run(args: argparse.Namespace) -> int:
     if args.pickoff is not None or args.pickoff_column is not None:
         pickoff = _open_pickoff(args, src, method)
     times = open_times(args, src)
-    parallel = getattr(args, "workers", None) is not None or getattr(args, "scheduler", None) is not None
+    parallel = (getattr(args, "workers", None) is not None
+                or getattr(args, "scheduler", None) is not None)
     if parallel and times is not None:
         # a time column lives in a .csv/.npz/.mat/HDF5 file, which the workers cannot read at an
         # offset anyway: one stream bridges the gaps, as the other inputs that cannot go parallel

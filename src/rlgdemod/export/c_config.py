@@ -120,14 +120,13 @@ def _agility_tables(name: str, i: int, ag: dict) -> tuple[list[str], str]:
     (``IQPipeline``): the same numbers, so the firmware's episodes are the package's."""
     n = int(np.asarray(ag["q"]).size)
     arrays = {"p_quiet": ag["p_quiet"], "q": ag["q"], "inflate": ag["inflate"],
-              "manoeuvre": ag["manoeuvre"], "q_episode": ag.get("q_episode", ag["q"])}
+              "manoeuvre": ag["manoeuvre"], "q_episode": ag["q_episode"]}
     tables = []
     for key, v in arrays.items():
         v = np.asarray(v, dtype=np.float64).reshape(-1)
         tables.append(f"static const double {name}_axis{i}_{key}[{v.size}] = {{\n"
                       + _wrap([_num(x) for x in v]) + "};\n")
-    scalars = [f".{k} = {_num(ag.get(k, 0.0))}" if t == "double"
-               else f".{k} = {int(ag.get(k, 1 if k == 'refit_after' else 0))}"
+    scalars = [f".{k} = {_num(ag[k]) if t == 'double' else int(ag[k])}"
                for k, t in _AGILITY_SCALARS]
     ref = f"{name}_axis{i}_agility"
     fields = ([f".num_states = {n}"] + [f".{k} = {name}_axis{i}_{k}" for k in arrays]

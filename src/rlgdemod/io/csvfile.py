@@ -437,7 +437,7 @@ def csv_columns(path: Path, column, default_stem: str | None = "counts") -> CsvL
 
 
 #: Columns beside the counts that are never a gyro's counts (what rlgdemod simulate and the
-#: peers' references write): :func:`unread_columns` does not name them.
+#: peers' references write): :func:`unread_columns_warning` does not name them.
 NOT_GYRO_COLUMNS = {"truth", "dither", "pickoff", "sensed", "lock_error", "rejected"}
 
 

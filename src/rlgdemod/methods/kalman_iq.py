@@ -496,6 +496,7 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
                    "window": _whole_periods(fs / fd), "spike_sigma": AGILE_SPIKE_SIGMA,
                    "onset_sigma": 0.0, "provisional_sigma": 0.0, "hold_sigma": 0.0,
                    "refit_ratio": 0.0, "refit_after": 1,
+                   "q_episode": np.array(qdiag), "episode_len": 0,
                    "closed_loop_radius": rho}
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
                     F=F, H=H, Q=Q, r=r, gain=K, P=P, innovation_var=S, config=config,
