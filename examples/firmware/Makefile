@@ -3,7 +3,9 @@
 #   make GEN=gen                 desktop builds of main.c: build/demo_desktop (double), _f32 (float)
 #   make GEN=gen m4              the Cortex-M4F image build/demo_m4.elf (arm-none-eabi-gcc, newlib,
 #                                semihosting), with -fstack-usage files and a map beside it
-#   make GEN=gen run-m4          ... run under QEMU (-M mps2-an386, -icount): output on stdout
+#   make GEN=gen run-m4          ... run under QEMU (-M mps2-an386, -icount): output on stdout;
+#                                    send it to a file (> out.txt), not a pipe: QEMU's semihosting
+#                                    drops what a full pipe refuses, silently
 #
 # GEN holds what the desktop wrote: gyros.h, gyros.c, gyros_capacity.h (`rlgdemod export-c --name
 # gyros`) and recording.h (make_recording.py). CAPACITY=1 (default) compiles the core with the

@@ -108,9 +108,15 @@ def run_desktop(build: Path, precision: str, axes: int):
 
 
 def run_qemu(build: Path, axes: int, timeout: float = 600):
-    r = subprocess.run(["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-semihosting-config",
-                        "enable=on,target=native", "-icount", "shift=0", "-kernel",
-                        str(build / "demo_m4.elf")], capture_output=True, text=True,
-                       timeout=timeout)
-    assert r.returncode == 0, r.stdout[-2000:] + r.stderr
-    return parse_output(r.stdout, axes, 4)
+    # The target's stdout goes to a file, never a pipe: QEMU's semihosting writes to a non-blocking
+    # stdout and drops what a full pipe refuses (a slow reader under load lost 35000 of 40000 lines
+    # with exit status 0), where a regular file takes every write.
+    out_path = build / "qemu_stdout.txt"
+    with open(out_path, "wb") as out:
+        r = subprocess.run(["qemu-system-arm", "-M", "mps2-an386", "-nographic",
+                            "-semihosting-config", "enable=on,target=native", "-icount", "shift=0",
+                            "-kernel", str(build / "demo_m4.elf")], stdin=subprocess.DEVNULL,
+                           stdout=out, stderr=subprocess.PIPE, text=True, timeout=timeout)
+    text = out_path.read_text()
+    assert r.returncode == 0, text[-2000:] + r.stderr
+    return parse_output(text, axes, 4)
