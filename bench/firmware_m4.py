@@ -16,9 +16,13 @@ run under qemu-system-arm -M mps2-an386 -icount shift=0, where SysTick counts in
 * stack: the deepest sum of frames on that path: -fstack-usage's for the core and the example,
   read from the prologues (push, vpush, sub sp) for libgcc's and newlib's functions (listed);
 * state: sizeof(rlgd_demod) + sizeof(rlgd_unwrap) per gyro, float, exported capacities;
+* guard: sizeof(rlgd_guard) per gyro, the read-error guard's state (its predictor, the step
+  detector's quiet twin, the spare copy of the method for provisional samples);
 * instr/sample: instructions in the sample interrupt per sample, per gyro (1 instruction taken as
-  1 cycle: an estimate; loads, taken branches, divisions and sqrt take more on a real M4);
-* load: three gyros at 4 kHz on a 168 MHz Cortex-M4F, 3 x 4000 x instr / 168e6.
+  1 cycle: an estimate; loads, taken branches, divisions and sqrt take more on a real M4), with
+  the guard in front of the method (the example's default, rlgd_guard_demod_step) and, built
+  with GUARD=0 in the same run, the method alone (rlgd_demod_step);
+* load: three gyros at 4 kHz on a 168 MHz Cortex-M4F, 3 x 4000 x instr / 168e6, with the guard.
 """
 
 from __future__ import annotations
@@ -46,8 +50,15 @@ def measure_method(method: str, seconds: float, seed: int, work: Path) -> dict:
     axes = z.shape[1]
     per_gyro = measure.instructions_per_sample(summary) / axes
     state = int(summary["info"].split("state ")[1].split(" bytes")[0])
+    guard_state = int(summary["info"].split("guard ")[1].split(" bytes")[0])
+    bare = work / method / "build_no_guard"  # the baseline: the same tables, no guard
+    fw.make(gen, bare, "m4", guard=False)
+    _, bare_summary = fw.run_qemu(bare, axes)
     out = {"method": method, **measure.image_size(elf), **measure.analyse(elf, build, method),
-           "state_bytes_per_gyro": state, "instructions_per_sample_per_gyro": per_gyro,
+           "state_bytes_per_gyro": state, "guard_bytes_per_gyro": guard_state,
+           "instructions_per_sample_per_gyro": per_gyro,
+           "instructions_per_sample_per_gyro_without_guard":
+               measure.instructions_per_sample(bare_summary) / axes,
            "cpu_load_3_gyros_4khz_168mhz": 3 * 4000 * per_gyro / 168e6}
     out.pop("path_functions")
     return out
@@ -68,12 +79,15 @@ def main(argv=None) -> None:
             rows.append(measure_method(method, a.seconds, a.seed, Path(tmp)))
     print(f"three_axes, {a.seconds:g} s, seed {a.seed}; float build on qemu-system-arm -M mps2-an386")
     print("| method | image text / data / bss (B) | path code (B) | stack (B) | state per gyro (B) "
-          "| instr/sample per gyro | load, 3 gyros at 4 kHz, 168 MHz |")
-    print("|---|---|---|---|---|---|---|")
+          "| guard per gyro (B) | instr/sample per gyro: guarded / alone (ratio) "
+          "| load, 3 gyros at 4 kHz, 168 MHz |")
+    print("|---|---|---|---|---|---|---|---|")
     for r in rows:
+        guarded = r["instructions_per_sample_per_gyro"]
+        alone = r["instructions_per_sample_per_gyro_without_guard"]
         print(f"| {r['method']} | {r['text']} / {r['data']} / {r['bss']} | {r['path_code_bytes']} "
-              f"| {r['stack_bytes']} | {r['state_bytes_per_gyro']} "
-              f"| {r['instructions_per_sample_per_gyro']:.0f} "
+              f"| {r['stack_bytes']} | {r['state_bytes_per_gyro']} | {r['guard_bytes_per_gyro']} "
+              f"| {guarded:.0f} / {alone:.0f} ({guarded / alone:.2f}) "
               f"| {100 * r['cpu_load_3_gyros_4khz_168mhz']:.2f} % |")
     doubles = {r["method"]: r["double_routines"] for r in rows if r["double_routines"]}
     print("double-precision routines reached from the interrupt:", doubles or "none")

@@ -87,7 +87,7 @@ rlgd_status rlgd_guard_init_predictor(rlgd_guard *g, const rlgd_guard_config *co
 {
     rlgd_status st;
     if (g == 0) return RLGD_ERR_NULL;
-    if ((st = rlgd_iqkf_init(&g->predictor, predictor, gain, num_gains)) != RLGD_OK) return st;
+    if ((st = rlgd_iqkf_init(&g->kf.predictor, predictor, gain, num_gains)) != RLGD_OK) return st;
     if ((st = rlgd_guard_init(g, config)) != RLGD_OK) return st;
     g->own_predictor = 1;
     return RLGD_OK;
@@ -136,7 +136,7 @@ void rlgd_guard_reset(rlgd_guard *g)
     g->delayed_offset = 0;
     g->provisional = 0;
     g->step_open = 0;
-    if (g->own_predictor) rlgd_iqkf_reset(&g->predictor);
+    if (g->own_predictor) rlgd_iqkf_reset(&g->kf.predictor);
 }
 
 rlgd_status rlgd_guard_set_step(rlgd_guard *g, const double *signature, int window,
@@ -457,8 +457,8 @@ static rlgd_count step_watch(rlgd_guard *g, rlgd_count fed, rlgd_real e, int *fl
         int i;
         if (g->step_twin) { /* the quiet filter's innovation (agility would have changed it) */
             const rlgd_real dz = (rlgd_real)rlgd_count_diff(fed, g->last_fed);
-            e = dz - rlgd_iqkf_predict_dz(&g->step_kf);
-            rlgd_iqkf_step(&g->step_kf, dz);
+            e = dz - rlgd_iqkf_predict_dz(&g->kf.step_kf);
+            rlgd_iqkf_step(&g->kf.step_kf, dz);
         }
         for (i = 0; i < g->step_nuis; ++i) g->step_usum[i] += g->step_u[i][j] * e;
         g->step_sum += g->step_sig[j] * e;
@@ -629,67 +629,83 @@ int64_t rlgd_guard_delayed_offset(const rlgd_guard *g) { return g->delayed_offse
 
 enum { STEP_BRIDGE, STEP_QUIET, STEP_WRITE }; /* a missing sample; no outputs; this sample's */
 
-/* Steps `method` with count `fed`; with STEP_WRITE writes the outputs of sample i, origin and late
- * being the absolute values of `fed` with the offsets now and at k - D. */
+/* Steps `method` with count `fed`; with STEP_WRITE writes the outputs of sample i, `origin` being
+ * the count as read (fed with the offset now) and `late_shift` the offset at k - D less the offset
+ * now (what a delayed output's origin differs by). Counts, not doubles: the per-sample form writes
+ * them in rlgd_real (no double in the float build's interrupt), the block forms in double. */
 typedef void (*guarded_step)(const void *io, void *method, rlgd_count fed, int64_t i, int mode,
-                             double origin, double late);
+                             rlgd_count origin, int64_t late_shift);
+
+/* One sample behind the guard: `gaps` missing samples bridged before z (0 when none, or before the
+ * first), then z screened and the method stepped (with STEP_WRITE for sample i). Returns the
+ * RLGD_GUARD_* flags of z. Every block form's loop and the per-sample form are this. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline int guarded_sample(rlgd_guard *g, void *method, size_t size, const int *started,
+                                 rlgd_iqkf *predictor, rlgd_count z, int64_t gaps, int64_t i,
+                                 guarded_step step, const void *io)
+{
+    void *spare = &g->spare;
+    const int own = predictor == &g->kf.predictor; /* else the method's own, moved by its step */
+    int64_t m;
+    int fl;
+    rlgd_count fed, before;
+    if (*started) {
+        for (m = 0; m < gaps; ++m) {
+            before = g->last_fed;
+            fed = rlgd_guard_bridge(g, rlgd_iqkf_predict_dz(predictor));
+            if (own) rlgd_iqkf_step(predictor, (rlgd_real)rlgd_count_diff(fed, before));
+            step(io, method, fed, i, STEP_BRIDGE, 0, 0);
+        }
+    }
+    const int was_started = *started;
+    before = g->last_fed;
+    fed = rlgd_guard_screen(g, z, was_started ? rlgd_iqkf_predict_dz(predictor) : 0, &fl);
+    if (fl & RLGD_GUARD_STEP_OPEN) {
+        /* the quiet twin: the predictor before this sample, agility off, this sample's count */
+        memcpy(&g->kf.step_kf, predictor, sizeof *predictor);
+        rlgd_iqkf_agility_off(&g->kf.step_kf);
+        rlgd_iqkf_step(&g->kf.step_kf, (rlgd_real)rlgd_count_diff(fed, before));
+        g->step_twin = 1;
+    }
+    if (own) rlgd_iqkf_step(predictor, was_started ? (rlgd_real)rlgd_count_diff(fed, before) : 0);
+    if (fl & RLGD_GUARD_REPLAY) memcpy(method, spare, size); /* the held samples were motion */
+    if (fl & RLGD_GUARD_STEP_OPEN) memcpy(spare, method, size); /* before this sample */
+    if (fl & RLGD_GUARD_STEP_FOUND) {
+        /* a slip: the copy steps through the window with the counts less the slip, as if the
+         * counter had not slipped, and the method continues from it */
+        for (m = 0; m < g->step_window - 1; ++m) step(io, spare, g->step_fed[m], i, STEP_QUIET, 0, 0);
+        memcpy(method, spare, size);
+    }
+    if (fl & RLGD_GUARD_PROVISIONAL) {
+        /* the spare goes on with the count as read (from the method as it was before the run)
+         * and gives this sample's outputs; the method takes the prediction */
+        const rlgd_count read = rlgd_count_add(z, -g->offset);
+        if (g->held == 1) memcpy(spare, method, size);
+        step(io, spare, read, i, STEP_WRITE, rlgd_count_add(read, g->offset),
+             g->delayed_offset - g->offset);
+        step(io, method, fed, i, STEP_QUIET, 0, 0);
+    } else {
+        step(io, method, fed, i, STEP_WRITE, rlgd_count_add(fed, g->offset),
+             g->delayed_offset - g->offset);
+    }
+    return fl;
+}
 
 static inline void guarded_run(rlgd_guard *g, void *method, size_t size, const int *started,
                                rlgd_iqkf *predictor, const rlgd_count *z, const int64_t *gaps,
                                int64_t n, unsigned char *rejected, guarded_step step,
                                const void *io)
 {
-    void *spare = &g->spare;
-    const int own = predictor == &g->predictor; /* else the method's own, moved by its step */
     int64_t i, m;
-    int fl;
     for (i = 0; i < n; ++i) {
-        rlgd_count fed, before;
-        if (gaps && *started) {
-            for (m = 0; m < gaps[i]; ++m) {
-                before = g->last_fed;
-                fed = rlgd_guard_bridge(g, rlgd_iqkf_predict_dz(predictor));
-                if (own) rlgd_iqkf_step(predictor, (rlgd_real)rlgd_count_diff(fed, before));
-                step(io, method, fed, i, STEP_BRIDGE, 0.0, 0.0);
-            }
-        }
-        const int was_started = *started;
-        before = g->last_fed;
-        fed = rlgd_guard_screen(g, z[i], was_started ? rlgd_iqkf_predict_dz(predictor) : 0, &fl);
-        if (fl & RLGD_GUARD_STEP_OPEN) {
-            /* the quiet twin: the predictor before this sample, agility off, this sample's count */
-            memcpy(&g->step_kf, predictor, sizeof *predictor);
-            rlgd_iqkf_set_agility(&g->step_kf, 0, 0, 0, 0, 0, 0, 0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0,
-                                  0, 0.0);
-            rlgd_iqkf_step(&g->step_kf, (rlgd_real)rlgd_count_diff(fed, before));
-            g->step_twin = 1;
-        }
-        if (own)
-            rlgd_iqkf_step(predictor, was_started ? (rlgd_real)rlgd_count_diff(fed, before) : 0);
-        if (fl & RLGD_GUARD_REPLAY) memcpy(method, spare, size); /* the held samples were motion */
-        if (fl & RLGD_GUARD_STEP_OPEN) memcpy(spare, method, size); /* before this sample */
-        if (fl & RLGD_GUARD_STEP_FOUND) {
-            /* a slip: the copy steps through the window with the counts less the slip, as if the
-             * counter had not slipped, and the method continues from it */
-            for (m = 0; m < g->step_window - 1; ++m)
-                step(io, spare, g->step_fed[m], i, STEP_QUIET, 0.0, 0.0);
-            memcpy(method, spare, size);
-            if (rejected && g->step_mark) /* the window's earlier samples of this block */
-                for (m = i - (g->step_window - 1) < 0 ? 0 : i - (g->step_window - 1); m < i; ++m)
-                    rejected[m] |= 2;
-        }
-        if (fl & RLGD_GUARD_PROVISIONAL) {
-            /* the spare goes on with the count as read (from the method as it was before the run)
-             * and gives this sample's outputs; the method takes the prediction */
-            const rlgd_count read = rlgd_count_add(z[i], -g->offset);
-            if (g->held == 1) memcpy(spare, method, size);
-            step(io, spare, read, i, STEP_WRITE, (double)rlgd_count_add(read, g->offset),
-                 (double)rlgd_count_add(read, g->delayed_offset));
-            step(io, method, fed, i, STEP_QUIET, 0.0, 0.0);
-        } else {
-            step(io, method, fed, i, STEP_WRITE, (double)rlgd_count_add(fed, g->offset),
-                 (double)rlgd_count_add(fed, g->delayed_offset));
-        }
+        const int fl = guarded_sample(g, method, size, started, predictor, z[i], gaps ? gaps[i] : 0,
+                                      i, step, io);
+        if (rejected && (fl & RLGD_GUARD_STEP_FOUND) && g->step_mark)
+            /* the window's earlier samples of this block */
+            for (m = i - (g->step_window - 1) < 0 ? 0 : i - (g->step_window - 1); m < i; ++m)
+                rejected[m] |= 2;
         if (rejected) rejected[i] = (unsigned char)((fl & RLGD_GUARD_HELD) != 0);
     }
 }
@@ -716,12 +732,13 @@ static void write_row(const block_io *io, int64_t i, double zero_lag, double fir
 }
 
 static void iqpipe_step(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
-                        double origin, double late)
+                        rlgd_count origin_c, int64_t late_shift)
 {
     const block_io *io = (const block_io *)io_;
     rlgd_iqpipe_output o;
     rlgd_iqpipe_step((rlgd_iqpipe *)method, fed, &o);
     if (mode != STEP_WRITE) return;
+    const double origin = (double)origin_c, late = (double)rlgd_count_add(origin_c, late_shift);
     write_row(io, i, origin + (double)o.zero_lag, late + (double)o.fir,
               origin + (double)o.stripped, (double)o.pI, (double)o.pQ);
     if (io->omega) io->omega[i] = (double)o.omega;
@@ -738,12 +755,13 @@ void rlgd_guard_iqpipe_process(rlgd_guard *g, rlgd_iqpipe *p, const rlgd_count *
 }
 
 static void pipeline_step(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
-                          double origin, double late)
+                          rlgd_count origin_c, int64_t late_shift)
 {
     const block_io *io = (const block_io *)io_;
     rlgd_pipeline_output o;
     rlgd_pipeline_step((rlgd_pipeline *)method, fed, &o);
     if (mode != STEP_WRITE) return;
+    const double origin = (double)origin_c, late = (double)rlgd_count_add(origin_c, late_shift);
     write_row(io, i, origin + (double)o.zero_lag, late + (double)o.fir,
               origin + (double)o.stripped, (double)o.w1, (double)o.w2);
 }
@@ -753,7 +771,7 @@ void rlgd_guard_pipeline_process(rlgd_guard *g, rlgd_pipeline *p, const rlgd_cou
                                  double *stripped, double *gains, unsigned char *rejected)
 {
     const block_io io = {0, zero_lag, fir, stripped, gains, 0, 0, 0};
-    guarded_run(g, p, sizeof *p, &g->started, &g->predictor, z, gaps, n, rejected, pipeline_step,
+    guarded_run(g, p, sizeof *p, &g->started, &g->kf.predictor, z, gaps, n, rejected, pipeline_step,
                 &io);
 }
 
@@ -763,13 +781,15 @@ void rlgd_guard_pipeline_process(rlgd_guard *g, rlgd_pipeline *p, const rlgd_cou
 __attribute__((always_inline))
 #endif
 static inline void demod_row(const block_io *io, rlgd_demod *p, rlgd_count fed, int64_t i,
-                             int mode, double origin, double late, const int same)
+                             int mode, rlgd_count origin_c, int64_t late_shift, const int same)
 {
     rlgd_demod_output o;
-    double zl;
+    double zl, origin, late;
     /* a bridged sample gets a pickoff of 0 */
     rlgd_demod_step(p, fed, io->pickoff && mode != STEP_BRIDGE ? (rlgd_real)io->pickoff[i] : 0, &o);
     if (mode != STEP_WRITE) return;
+    origin = (double)origin_c;
+    late = (double)rlgd_count_add(origin_c, late_shift);
     zl = (io->late_zl ? late : origin) + (double)o.zero_lag;
     write_row(io, i, zl, same == 2 ? zl : p->use_fir ? late + (double)o.fir : (double)NAN,
               same ? zl : (io->has_gains || !io->late_zl ? origin : late) + (double)o.stripped,
@@ -778,21 +798,43 @@ static inline void demod_row(const block_io *io, rlgd_demod *p, rlgd_count fed, 
 }
 
 static void demod_step(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
-                       double origin, double late)
+                       rlgd_count origin, int64_t late_shift)
 {
-    demod_row((const block_io *)io_, (rlgd_demod *)method, fed, i, mode, origin, late, 0);
+    demod_row((const block_io *)io_, (rlgd_demod *)method, fed, i, mode, origin, late_shift, 0);
 }
 
 static void demod_step_same(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
-                            double origin, double late)
+                            rlgd_count origin, int64_t late_shift)
 {
-    demod_row((const block_io *)io_, (rlgd_demod *)method, fed, i, mode, origin, late, 1);
+    demod_row((const block_io *)io_, (rlgd_demod *)method, fed, i, mode, origin, late_shift, 1);
 }
 
 static void demod_step_fir(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
-                           double origin, double late)
+                           rlgd_count origin, int64_t late_shift)
 {
-    demod_row((const block_io *)io_, (rlgd_demod *)method, fed, i, mode, origin, late, 2);
+    demod_row((const block_io *)io_, (rlgd_demod *)method, fed, i, mode, origin, late_shift, 2);
+}
+
+/* The prediction rlgd_demod's guard screens with: kalman-iq's own state, when the guard has no
+ * predictor of its own (rlgd_guard_init: as rlgd_guard_iqpipe_process does), else the guard's. */
+static rlgd_iqkf *demod_predictor(rlgd_guard *g, rlgd_demod *p, const int **started)
+{
+    if (p->config.method == RLGD_METHOD_KALMAN_IQ && !g->own_predictor) {
+        *started = &p->started;
+        return &p->part.iqkf;
+    }
+    *started = &g->started;
+    return &g->kf.predictor;
+}
+
+static void demod_io(const rlgd_demod *p, block_io *io)
+{
+    const int m_ = p->config.method;
+    io->has_gains = m_ == RLGD_METHOD_KALMAN || m_ == RLGD_METHOD_LMS || m_ == RLGD_METHOD_RLS ||
+                    m_ == RLGD_METHOD_NOTCH;
+    /* the outputs that are the angle of sample k - D (the FIR; the FIR of the notched counts)
+     * get the offset of sample k - D; the others (zero lag, or a period's moving average) O now */
+    io->late_zl = m_ == RLGD_METHOD_FIR || (m_ == RLGD_METHOD_NOTCH && !p->config.zero_lag);
 }
 
 void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
@@ -800,26 +842,62 @@ void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
                               double *zero_lag, double *fir, double *stripped, double *gains,
                               unsigned char *rejected)
 {
-    const int m_ = p->config.method, same = rlgd_demod_same_outputs(p);
+    const int same = rlgd_demod_same_outputs(p);
+    const int *started;
+    rlgd_iqkf *predictor = demod_predictor(g, p, &started);
     block_io io = {0, 0, 0, 0, 0, 0, 0, 0};
     io.pickoff = pickoff;
     io.zero_lag = zero_lag;
     io.fir = fir;
     io.stripped = stripped;
     io.pairs = gains;
-    io.has_gains = m_ == RLGD_METHOD_KALMAN || m_ == RLGD_METHOD_LMS || m_ == RLGD_METHOD_RLS ||
-                   m_ == RLGD_METHOD_NOTCH;
-    /* the outputs that are the angle of sample k - D (the FIR; the FIR of the notched counts)
-     * get the offset of sample k - D; the others (zero lag, or a period's moving average) O now */
-    io.late_zl = m_ == RLGD_METHOD_FIR || (m_ == RLGD_METHOD_NOTCH && !p->config.zero_lag);
+    demod_io(p, &io);
     /* one call per callback, each a constant: guarded_run specialised for it */
     if (same == 2)
-        guarded_run(g, p, sizeof *p, &g->started, &g->predictor, z, gaps, n, rejected,
-                    demod_step_fir, &io);
+        guarded_run(g, p, sizeof *p, started, predictor, z, gaps, n, rejected, demod_step_fir,
+                    &io);
     else if (same)
-        guarded_run(g, p, sizeof *p, &g->started, &g->predictor, z, gaps, n, rejected,
-                    demod_step_same, &io);
+        guarded_run(g, p, sizeof *p, started, predictor, z, gaps, n, rejected, demod_step_same,
+                    &io);
     else
-        guarded_run(g, p, sizeof *p, &g->started, &g->predictor, z, gaps, n, rejected,
-                    demod_step, &io);
+        guarded_run(g, p, sizeof *p, started, predictor, z, gaps, n, rejected, demod_step, &io);
+}
+
+/* What the per-sample form writes: the method's own output struct, in rlgd_real. */
+typedef struct {
+    block_io shape;          /* late_zl, has_gains (the arrays unused) */
+    rlgd_real pickoff;
+    rlgd_demod_output *out;
+} sample_io;
+
+static void demod_sample_step(const void *io_, void *method, rlgd_count fed, int64_t i, int mode,
+                              rlgd_count origin, int64_t late_shift)
+{
+    const sample_io *io = (const sample_io *)io_;
+    rlgd_demod_output quiet, *out = mode == STEP_WRITE ? io->out : &quiet; /* only this sample's */
+    rlgd_real shift;
+    (void)i;
+    rlgd_demod_step((rlgd_demod *)method, fed, mode != STEP_BRIDGE ? io->pickoff : 0, out);
+    if (mode != STEP_WRITE) return;
+    /* relative to the counter as read; a delayed output's origin is late_shift away (0 but in
+     * the D samples after a jump) */
+    shift = (rlgd_real)late_shift;
+    out->origin = origin;
+    if (((const rlgd_demod *)method)->use_fir) out->fir += shift;
+    if (io->shape.late_zl) out->zero_lag += shift;
+    if (io->shape.late_zl && !io->shape.has_gains) out->stripped += shift;
+}
+
+int rlgd_guard_demod_step(rlgd_guard *g, rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
+                          int64_t missing, rlgd_demod_output *out)
+{
+    const int *started;
+    rlgd_iqkf *predictor = demod_predictor(g, p, &started);
+    sample_io io;
+    memset(&io, 0, sizeof io);
+    demod_io(p, &io.shape);
+    io.pickoff = pickoff;
+    io.out = out;
+    return guarded_sample(g, p, sizeof *p, started, predictor, z, missing, 0, demod_sample_step,
+                          &io);
 }

@@ -187,7 +187,14 @@ typedef struct {
     int64_t pend_at[RLGD_GUARD_MAX_PENDING];     /* sample of each */
     int64_t pend_amount[RLGD_GUARD_MAX_PENDING]; /* its size, pulses */
     int64_t delayed_offset;    /* O as it was at sample k - D (the older jumps' sum) */
-    rlgd_iqkf predictor;       /* for methods without their own (rlgd_guard_init_predictor) */
+    /* one kalman-iq filter's room, used one way or the other (rlgd_guard_set_step refuses a guard
+     * with a predictor of its own): that predictor, for methods without a prediction of their own
+     * (rlgd_guard_init_predictor), or, where the prediction is the method's, the step detector's
+     * quiet twin (below) */
+    union {
+        rlgd_iqkf predictor;
+        rlgd_iqkf step_kf;
+    } kf;
     int own_predictor;
     int provisional;           /* the held run is provisional: the spare holds the method fed it */
     /* the step detector (rlgd_guard_set_step; step_window 0: off) */
@@ -214,12 +221,11 @@ typedef struct {
     rlgd_real free_var;        /* running innovation variance, not floored at the design's */
     rlgd_real free_clip, free_sd; /* innovations enter free_var clipped at free_clip; its std */
     rlgd_real step_open_t;     /* a candidate opens beyond this, pulses (with free_sd, refresh) */
-    /* the quiet twin the open candidate's innovations are taken from (the block forms: the
-     * predictor as it was before the onset, agility off, stepped with the counts fed): a slip
-     * fires the method's agility, whose innovations no longer have the steady-state filter's step
-     * signature */
-    rlgd_iqkf step_kf;
-    int step_twin;             /* step_kf is set for the open candidate */
+    /* the quiet twin (kf.step_kf) the open candidate's innovations are taken from (the block
+     * forms: the predictor as it was before the onset, agility off, stepped with the counts fed):
+     * a slip fires the method's agility, whose innovations no longer have the steady-state
+     * filter's step signature */
+    int step_twin;             /* kf.step_kf is set for the open candidate */
     /* the spare copy of the method for provisional samples (the block forms below; a caller that
      * screens with rlgd_guard_screen itself handles RLGD_GUARD_PROVISIONAL its own way) */
     union {
@@ -319,12 +325,24 @@ void rlgd_guard_pipeline_process(rlgd_guard *g, rlgd_pipeline *p, const rlgd_cou
                                  const int64_t *gaps, int64_t n, double *zero_lag, double *fir,
                                  double *stripped, double *gains, unsigned char *rejected);
 
-/* Any method of rlgd_demod behind a guard with its own predictor; `pickoff` as rlgd_demod_process
- * (a bridged sample gets a pickoff of 0). */
+/* Any method of rlgd_demod behind the guard; `pickoff` as rlgd_demod_process (a bridged sample
+ * gets a pickoff of 0). The guard screens with its own predictor (rlgd_guard_init_predictor), or,
+ * for KALMAN_IQ with a guard made by rlgd_guard_init, with the estimator's own prediction, as
+ * rlgd_guard_iqpipe_process does (the step detector needs this one). */
 void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
                               const double *pickoff, const int64_t *gaps, int64_t n,
                               double *zero_lag, double *fir, double *stripped, double *gains,
                               unsigned char *rejected);
+
+/* The same, one sample: the sample interrupt's form (no double in the float build). `missing`
+ * samples (0 .. 4096) were lost before z (a timer overrun, a read skipped), each bridged by the
+ * prediction. *out as rlgd_demod_step's, its origin the counter as read (the accepted jumps
+ * included): the delayed outputs (fir, and the FIR method's zero_lag) are relative to it too.
+ * Returns the RLGD_GUARD_* flags of z (RLGD_GUARD_HELD: out is the prediction, or with
+ * RLGD_GUARD_PROVISIONAL the method stepped with the count as read). Cost: as rlgd_demod_step and
+ * the screen (rlgd_guard_screen), and on the rare held samples a copy of the method. */
+int rlgd_guard_demod_step(rlgd_guard *g, rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
+                          int64_t missing, rlgd_demod_output *out);
 
 #ifdef __cplusplus
 }

@@ -75,16 +75,8 @@ static int in_output(const rlgd_iqkf *kf, int i)
     return i == 0 || (i >= first && (i - first) % 2 == 0);
 }
 
-rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
-                                  const double *q, const double *inflate,
-                                  const double *manoeuvre, int n, double r,
-                                  double sigma, double tol, int max_len, int holdoff,
-                                  int max_triggers, double twin_sigma, int window,
-                                  double spike_sigma)
+void rlgd_iqkf_agility_off(rlgd_iqkf *kf)
 {
-    int i, j, h;
-    double s, kmax = 0.0;
-    if (kf == 0) return RLGD_ERR_NULL;
     kf->agile = 0;
     kf->agile_len = 0;
     kf->onset2 = kf->prov2 = kf->prov_gain = 0; /* rlgd_iqkf_set_agility_onset after this */
@@ -95,10 +87,21 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
     kf->holding = 0;
     kf->episode_len = 0;                         /* ... and rlgd_iqkf_set_agility_dither */
     kf->prev_ok = 0;
-    if (!enable) {
-        kf->agile_on = 0;
-        return RLGD_OK;
-    }
+    kf->agile_on = 0;
+}
+
+rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_quiet, int num_p,
+                                  const double *q, const double *inflate,
+                                  const double *manoeuvre, int n, double r,
+                                  double sigma, double tol, int max_len, int holdoff,
+                                  int max_triggers, double twin_sigma, int window,
+                                  double spike_sigma)
+{
+    int i, j, h;
+    double s, kmax = 0.0;
+    if (kf == 0) return RLGD_ERR_NULL;
+    rlgd_iqkf_agility_off(kf);
+    if (!enable) return RLGD_OK;
     if (p_quiet == 0 || q == 0 || inflate == 0) return RLGD_ERR_NULL;
     if (n != kf->n || num_p != n * n) return RLGD_ERR_RANGE;
     if (!(isfinite(r) && r > 0.0 && isfinite(sigma) && sigma > 0.0 && isfinite(tol) && tol >= 0.0))

@@ -196,6 +196,11 @@ rlgd_status rlgd_iqkf_set_agility(rlgd_iqkf *kf, int enable, const double *p_qui
                                   int max_triggers, double twin_sigma, int window,
                                   double spike_sigma);
 
+/* Agility off, as rlgd_iqkf_set_agility with enable 0, without the setter's double arguments: the
+ * read-error guard's quiet twin, made per sample (no double in the float build). Ends a running
+ * episode. */
+void rlgd_iqkf_agility_off(rlgd_iqkf *kf);
+
 /* The rewind at a trigger (docs/zero_latency_estimator.md, section 5.2): when the sample before the
  * trigger already had an innovation beyond onset_sigma of its predicted spread (a shock's first
  * sample, below the trigger's threshold), it is re-done with the inflated covariance, as if the

@@ -19,6 +19,8 @@ static int kept_index[NSAMP];
 static double truth[NSAMP], zl[NSAMP], fir[NSAMP], zl2[NSAMP], fir2[NSAMP];
 static double st[NSAMP], st2[NSAMP], zl3[NSAMP];
 static unsigned char rej[NSAMP];
+static double step_sig[16]; /* the step detector's signature, measured below */
+static double zl4[NSAMP], fir4[NSAMP];
 
 static rlgd_guard_config guard_config(void)
 {
@@ -260,6 +262,7 @@ int main(void)
                sig[4]);
         CHECK_NEAR(sig[0], 1.0, 1e-3); /* 0.534: the std to 3 digits */
         sig[0] = 1.0;
+        for (j = 0; j < W; ++j) step_sig[j] = sig[j];
         /* validation */
         CHECK(rlgd_guard_init(&g, &gc) == RLGD_OK);
         CHECK(rlgd_guard_set_step(0, sig, W, 0) == RLGD_ERR_NULL);
@@ -333,6 +336,79 @@ int main(void)
         rlgd_guard_reset(&g);
         rlgd_guard_iqpipe_process(&g, &p, zbad, 0, NSAMP, zl2, 0, 0, 0, 0, rej);
         CHECK(g.jumps == 0);
+    }
+    /* the per-sample form (rlgd_guard_demod_step, the sample interrupt's) is the block form, sample
+     * for sample, on read errors (150 and -4000 pulses: held; 30: provisional), a slip of 60 that
+     * stays, one of 3 below the threshold (the step detector) and 7 missing samples; and rlgd_demod's
+     * KALMAN_IQ behind a guard without a predictor of its own screens with the estimator's own
+     * prediction, as rlgd_guard_iqpipe_process: the same outputs, bit for bit */
+    {
+        static rlgd_count zk[NSAMP];
+        static int64_t gk[NSAMP];
+        static unsigned char rej2[NSAMP];
+        static const int methods[4] = {RLGD_METHOD_KALMAN_IQ, RLGD_METHOD_FIR,
+                                       RLGD_METHOD_INTEGER_PERIOD, RLGD_METHOD_NOTCH};
+        const rlgd_iqkf_config iqc = rlgd_test_iq_config();
+        int n = 0, mi, j;
+        for (i = 0; i < NSAMP; ++i) {
+            rlgd_count v = z[i] + (i >= 12000 ? 60 : 0) + (i >= 14000 ? 3 : 0);
+            if (i >= 9000 && i < 9007) continue; /* missing */
+            if (i == 6000) v += 150;
+            if (i == 8001) v -= 4000;
+            if (i == 10002) v += 30;
+            gk[n] = i == 9007 ? 7 : 0;
+            zk[n++] = v;
+        }
+        for (mi = 0; mi < 4; ++mi) {
+            rlgd_demod_config dc = rlgd_demod_default_config;
+            rlgd_demod_output o;
+            double worst = 0;
+            int flags_same = 1, iq = methods[mi] == RLGD_METHOD_KALMAN_IQ;
+            int64_t held = 0;
+            dc.method = methods[mi];
+            dc.yardstick = 1;
+            if (iq) {
+                dc.iqkf.body_order = iqc.body_order;
+                dc.iqkf.num_tones = 0;
+                dc.iqkf.track_gain = iqc.track_gain;
+                dc.iqkf.track_interval_s = 32 / 4000.0;
+                dc.iqkf.track_limit_hz = 20.0;
+                for (j = 0; j < 8; ++j) dc.iqkf.gain[j] = rlgd_test_iq_gain8()[j];
+                dc.iqkf.num_gains = 8;
+                CHECK(rlgd_guard_init(&g, &gc) == RLGD_OK);
+                CHECK(rlgd_guard_set_step(&g, step_sig, 16, 0) == RLGD_OK);
+            } else {
+                CHECK(rlgd_guard_init_predictor(&g, &gc, &cfg, rlgd_test_iq_gain8(), 8) ==
+                      RLGD_OK);
+            }
+            CHECK(rlgd_demod_init(&d, &dc, h, NTAPS, 0, 0) == RLGD_OK);
+            rlgd_guard_demod_process(&g, &d, zk, 0, gk, n, zl2, fir2, 0, 0, rej);
+            if (iq) {
+                int same = 1;
+                CHECK(g.jumps == 2 && g.read_errors == 3 && g.bridged == 7);
+                rlgd_iqpipe_reset(&p);
+                rlgd_guard_reset(&g);
+                rlgd_guard_iqpipe_process(&g, &p, zk, gk, n, zl3, fir4, 0, 0, 0, rej2);
+                for (i = 0; i < n; ++i)
+                    same &= zl3[i] == zl2[i] && fir4[i] == fir2[i] && rej2[i] == rej[i];
+                CHECK(same);
+            }
+            rlgd_demod_reset(&d);
+            rlgd_guard_reset(&g);
+            for (i = 0; i < n; ++i) {
+                const int fl = rlgd_guard_demod_step(&g, &d, zk[i], 0, gk[i], &o);
+                zl4[i] = (double)o.origin + (double)o.zero_lag;
+                fir4[i] = (double)o.origin + (double)o.fir;
+                worst = fmax(worst, fmax(fabs(zl4[i] - zl2[i]), fabs(fir4[i] - fir2[i])));
+                flags_same &= ((fl & RLGD_GUARD_HELD) != 0) == (rej[i] != 0);
+                held += (fl & RLGD_GUARD_HELD) != 0;
+            }
+            printf("method %d behind the guard, one sample at a time: %lld held, %lld read errors, "
+                   "%lld jumps; max |per sample - block| %.2g pulses\n", methods[mi],
+                   (long long)held, (long long)g.read_errors, (long long)g.jumps, worst);
+            CHECK(flags_same && g.read_errors >= 2 && g.jumps >= 1 && g.bridged == 7);
+            CHECK(worst <= (sizeof(rlgd_real) == 8 ? 1e-6 : 1e-3));
+        }
     }
     return rlgd_test_report("test_guard");
 }

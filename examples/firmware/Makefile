@@ -10,10 +10,13 @@
 # GEN holds what the desktop wrote: gyros.h, gyros.c, gyros_capacity.h (`rlgdemod export-c --name
 # gyros`) and recording.h (make_recording.py). CAPACITY=1 (default) compiles the core with the
 # exported capacities (gyros_capacity.h: the least memory); CAPACITY=0 with the core's defaults.
+# GUARD=1 (default) runs the demodulator behind the read-error guard, as the package does; GUARD=0
+# without it (the package's guard=False), in less memory.
 GEN ?= gen
 BUILD ?= build
 CSRC ?= ../../csrc
 CAPACITY ?= 1
+GUARD ?= 1
 OPT ?= -O2
 CC ?= cc
 ARM_CC ?= arm-none-eabi-gcc
@@ -26,7 +29,8 @@ CSRC_A := $(abspath $(CSRC))
 SRCS := $(HERE)/main.c $(wildcard $(CSRC_A)/*.c) $(GEN_A)/gyros.c
 DEPS := $(SRCS) $(wildcard $(CSRC_A)/*.h) $(GEN_A)/gyros.h $(GEN_A)/recording.h
 CAPFLAG := $(if $(filter 1,$(CAPACITY)),-DRLGD_CONFIG_HEADER='"gyros_capacity.h"',)
-COMMON := -std=c99 $(OPT) -fno-math-errno -Wall -Wextra -I$(CSRC_A) -I$(GEN_A) $(CAPFLAG)
+COMMON := -std=c99 $(OPT) -fno-math-errno -Wall -Wextra -I$(CSRC_A) -I$(GEN_A) $(CAPFLAG) \
+          -DRLGD_EXAMPLE_GUARD=$(GUARD)
 ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -ffunction-sections \
              -fdata-sections -fstack-usage -DRLGD_USE_FLOAT -DRLGD_EXAMPLE_SYSTICK
 ARM_LINK := --specs=rdimon.specs -T $(HERE)/mps2_an386.ld -Wl,--gc-sections \

@@ -2,8 +2,11 @@
  *
  * A timer interrupt at the sample rate reads each gyro's hardware up/down counter (16 or 32 bits),
  * unwraps it to the 64-bit count (rlgd_unwrap) and runs one step of the demodulator (rlgd_demod,
- * configured by the `const` tables that `rlgdemod export-c` wrote); the main loop prints what the
- * interrupt produced. Here the "hardware" is a recorded counter sequence (recording.h, written by
+ * configured by the `const` tables that `rlgdemod export-c` wrote) behind the read-error guard
+ * (rlgd_guard_demod_step: a count the model cannot have produced does not move the state, a slip
+ * is followed), as the package runs it; the main loop prints what the interrupt produced. Built
+ * with -DRLGD_EXAMPLE_GUARD=0 (make GUARD=0) the interrupt runs the demodulator alone
+ * (rlgd_demod_step: the package's guard=False), in less memory. Here the "hardware" is a recorded counter sequence (recording.h, written by
  * make_recording.py from rlgdemod's simulator), fed one sample at a time into the counter
  * registers, and the interrupt is called as the timer would call it.
  *
@@ -14,8 +17,10 @@
  * Output, one line per sample: for each axis the count Z(k) (decimal) and the zero-lag angle
  * relative to it, zl(k) - Z(k) in pulses, as the bits of the rlgd_real (hex: exact, and no
  * floating-point formatting on the target); the absolute angle is Z(k) + zl(k) - Z(k). A final
- * line "# samples N axes A ticks T calibration_ticks_200000 C" reports the interrupt's cost: T
- * SysTick ticks in the interrupt over the record, C for a loop of 200000 instructions.
+ * line "# samples N axes A ticks T calibration_ticks_200000 C rejected R read_errors E jumps J"
+ * reports the interrupt's cost (T SysTick ticks in the interrupt over the record, C for a loop of
+ * 200000 instructions) and what the guard did, summed over the axes: R samples held, E of them
+ * read errors, J slips followed.
  */
 #include <stdio.h>
 #include <string.h>
@@ -28,6 +33,9 @@
 #error "the recording and the exported configuration have a different number of axes"
 #endif
 #define AXES RECORDING_NUM_AXES
+#ifndef RLGD_EXAMPLE_GUARD
+#define RLGD_EXAMPLE_GUARD 1
+#endif
 
 /* ---- the hardware, as the firmware sees it ---------------------------------------------------- */
 static volatile uint32_t counter_register[AXES]; /* the gyros' up/down counters */
@@ -64,6 +72,9 @@ static uint32_t ticks_between(uint32_t from, uint32_t to) { return from - to; }
 /* ---- the firmware's state: caller-owned, static, sized at compile time ------------------------- */
 static rlgd_unwrap unwrap[AXES];
 static rlgd_demod demod[AXES];
+#if RLGD_EXAMPLE_GUARD
+static rlgd_guard guard[AXES];
+#endif
 
 /* what the interrupt hands to the main loop (a one-sample mailbox: the loop here keeps up) */
 static rlgd_demod_output latest[AXES];
@@ -79,7 +90,11 @@ void sample_timer_isr(void)
     int a;
     for (a = 0; a < AXES; ++a) {
         const rlgd_count z = rlgd_unwrap_step(&unwrap[a], counter_register[a]);
+#if RLGD_EXAMPLE_GUARD
+        (void)rlgd_guard_demod_step(&guard[a], &demod[a], z, 0, 0, &latest[a]);
+#else
         rlgd_demod_step(&demod[a], z, 0, &latest[a]);
+#endif
     }
     isr_ticks += ticks_between(t0, ticks_now());
     fresh = 1;
@@ -152,6 +167,9 @@ int main(void)
     for (a = 0; a < AXES; ++a) {
         rlgd_status st = rlgd_unwrap_init(&unwrap[a], RECORDING_COUNTER_BITS);
         if (st == RLGD_OK) st = gyros_init_axis(&demod[a], a);
+#if RLGD_EXAMPLE_GUARD
+        if (st == RLGD_OK) st = gyros_init_guard(&guard[a], a);
+#endif
         if (st != RLGD_OK) {
             printf("# error: axis %d: %s\n", a, rlgd_status_string(st));
             return 2;
@@ -159,9 +177,10 @@ int main(void)
         rlgd_unwrap_start_at(&unwrap[a], recording_start_count[a]);
     }
     printf("# rlgdemod %d, %s build, %d axes, state %d bytes per axis (rlgd_demod %d + "
-           "rlgd_unwrap %d)\n", RLGD_VERSION, sizeof(rlgd_real) == 4 ? "float" : "double", AXES,
+           "rlgd_unwrap %d), read-error guard %d bytes per axis\n", RLGD_VERSION,
+           sizeof(rlgd_real) == 4 ? "float" : "double", AXES,
            (int)(sizeof(rlgd_demod) + sizeof(rlgd_unwrap)), (int)sizeof(rlgd_demod),
-           (int)sizeof(rlgd_unwrap));
+           (int)sizeof(rlgd_unwrap), RLGD_EXAMPLE_GUARD ? (int)sizeof(rlgd_guard) : 0);
 
     ticks_start();
     for (k = 0; k < RECORDING_NUM_SAMPLES; ++k) {
@@ -192,6 +211,24 @@ int main(void)
         p = put_dec(p, (int64_t)isr_ticks);
         p += sprintf(p, " calibration_ticks_200000 ");
         p = put_dec(p, (int64_t)ticks_of_200000_instructions());
+        {
+            int64_t counts[3] = {0, 0, 0};
+#if RLGD_EXAMPLE_GUARD
+            for (a = 0; a < AXES; ++a) {
+                int64_t rejected, read_errors, jumps;
+                rlgd_guard_stats(&guard[a], &rejected, &read_errors, &jumps, 0, 0);
+                counts[0] += rejected;
+                counts[1] += read_errors;
+                counts[2] += jumps;
+            }
+#endif
+            p += sprintf(p, " rejected ");
+            p = put_dec(p, counts[0]);
+            p += sprintf(p, " read_errors ");
+            p = put_dec(p, counts[1]);
+            p += sprintf(p, " jumps ");
+            p = put_dec(p, counts[2]);
+        }
         *p++ = '\n';
         fwrite(line, 1, (size_t)(p - line), stdout);
     }

@@ -23,11 +23,14 @@ def test_exported_configuration_reproduces_the_python_result(method, tmp_path):
     z, py, _ = fw.prepare(gen, method, "turntable", 3.0, 1, counter_start=2**40, axes=2,
                           dither_hz=[343.0, 379.0])
     # kalman-iq's core is built (CAPACITY=1) with its step unrolled for the exported designs'
-    # shapes only (tones, of them the body's): here two harmonics and the other gyro's dither
+    # shapes only (tones, of them the body's): here two harmonics and the other gyro's dither. Every
+    # method has one: kalman-iq's own, or the read-error guard's predictor beside the others
     capacity = (gen / "gyros_capacity.h").read_text()
-    assert ("#define RLGD_IQ_SHAPES(DO) DO(3, 0)\n" in capacity) == (method == "kalman-iq")
-    if method == "kalman-iq":
-        assert (gen / "gyros.c").read_text().count(".num_tones = 3, .num_body_tones = 0,") == 2
+    assert "#define RLGD_IQ_SHAPES(DO) DO(3, 0)\n" in capacity
+    assert "#define RLGD_IQ_MAX_TONES 3\n" in capacity
+    source = (gen / "gyros.c").read_text()
+    assert source.count(".num_tones = 3,") == 2  # one model per axis
+    assert source.count("_guard_predictor = {") == (0 if method == "kalman-iq" else 2)
     fw.make(gen, build, "desktop")
     out_d, _ = fw.run_desktop(build, "double", 2)
     out_f, _ = fw.run_desktop(build, "float", 2)
@@ -56,8 +59,8 @@ def test_exported_vibration_modes_reproduce_the_python_result(how, tmp_path):
     s = dm.settings[0]
     assert s["iq_vibration_hz"] == [150.0]
     assert ("chosen" in s.get("tuning", {})) == (how == "tuned")
-    # what the comparison rests on: the firmware's rlgd_demod has no read-error guard and no
-    # agility, so neither may have acted in the Python run
+    # a record for the modes alone: neither the guard nor the agility acted (both are exported
+    # and tested on their own records below)
     assert s["read_error_guard"]["rejected"] == 0 and s["agile_episodes"] == 0
     source = (gen / "gyros.c").read_text()
     assert ".num_tones = 3, .num_body_tones = 1," in source and "150.0}" in source
@@ -79,12 +82,11 @@ def test_exported_agility_follows_a_shock_as_the_package_does(tune, tmp_path):
     # shocks), the untuned design's and the tuned one's (with the rewind, the provisional output,
     # the hold, the episode's dither model and the refit)
     gen, build = tmp_path / "gen", tmp_path / "build"
-    # the firmware's rlgd_demod has no read-error guard (a firmware calls rlgd_guard's functions
-    # itself): the package without it here (the untuned design's guard rejects two of the
-    # shocks' samples)
-    z, py, dm = fw.prepare(gen, "kalman-iq", "static", 6.0, 20,
-                           settings={"tune": tune, "guard": False}, shocks=2,
-                           shock_rate_deg_s=200.0, shock_rise_ms=5.0, shock_hold_ms=10.0)
+    # with the read-error guard, as the package runs by default (the untuned design's guard holds
+    # two of the shocks' samples, the provisional path: the firmware's guard does the same)
+    z, py, dm = fw.prepare(gen, "kalman-iq", "static", 6.0, 20, settings={"tune": tune},
+                           shocks=2, shock_rate_deg_s=200.0, shock_rise_ms=5.0,
+                           shock_hold_ms=10.0)
     s = dm.settings[0]
     assert s["agile_episodes"] >= 2 and ("chosen" in s.get("tuning", {})) == tune
     source = (gen / "gyros.c").read_text()
@@ -94,6 +96,43 @@ def test_exported_agility_follows_a_shock_as_the_package_does(tune, tmp_path):
     out_f, _ = fw.run_desktop(build, "float", 1)
     np.testing.assert_allclose(out_d, py, rtol=0, atol=1e-9)
     assert np.abs(out_f - py).max() < 0.05
+
+
+#: Counter faults on a turn with a shock: single-sample read errors of 100 to 10 000 pulses, slips
+#: of 1 to 100 pulses that stay, a 200 deg/s shock with 5 ms edges (issue 10's magnitudes)
+FAULTS = dict(read_errors=6, read_error_pulses=[100.0, 10000.0], slips=4, slip_pulses=[1, 100],
+              shocks=1, shock_rate_deg_s=200.0, shock_rise_ms=5.0, shock_hold_ms=10.0)
+
+
+@pytest.mark.parametrize("method, tune", [("kalman-iq", False), ("kalman-iq", True),
+                                          ("lms", False), ("fir", False), ("notch", False)])
+def test_exported_guard_holds_read_errors_and_follows_slips_as_the_package_does(method, tune,
+                                                                                tmp_path):
+    # the tables carry the read-error guard (its threshold, the step detector of a tuned
+    # kalman-iq, the kalman-iq predictor beside the other methods) and the firmware runs it
+    # (rlgd_guard_demod_step): the same samples held, read errors and slips found, the same
+    # output; without it the target is hundreds of pulses off the package
+    gen, build = tmp_path / "gen", tmp_path / "build"
+    settings = {"tune": True} if tune else {}
+    z, py, dm = fw.prepare(gen, method, "turntable", 6.0, 31, settings=settings, **FAULTS)
+    rep = dm.settings[0]["read_error_guard"]
+    assert rep["read_errors"] >= 5 and rep["jumps"] >= 2
+    fw.make(gen, build, "desktop")
+    out_d, summary = fw.run_desktop(build, "double", 1)
+    out_f, summary_f = fw.run_desktop(build, "float", 1)
+    for key in ("rejected", "read_errors", "jumps"):
+        assert summary[key] == summary_f[key] == rep[key], key
+    np.testing.assert_allclose(out_d, py, rtol=0, atol=1e-9)
+    err_f = np.abs(out_f - py).max()
+    bare = tmp_path / "bare"
+    fw.make(gen, bare, "desktop", guard=False)
+    out_bare, summary_bare = fw.run_desktop(bare, "double", 1)
+    unguarded = np.abs(out_bare - py).max()
+    print(f"{method}{' tuned' if tune else ''}: {rep['rejected']} held, {rep['read_errors']} read "
+          f"errors, {rep['jumps']} jumps; desktop float vs the package {err_f:.2e} pulses; "
+          f"without the guard {unguarded:.0f} pulses")
+    assert err_f < 0.05
+    assert summary_bare["rejected"] == 0 and unguarded > 50
 
 
 def test_export_from_a_recording_configures_from_the_data(tmp_path):

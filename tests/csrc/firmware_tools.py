@@ -74,9 +74,10 @@ def python_float(z: np.ndarray, method: str, fs: float = 4000.0, settings: dict 
     return dm.process(z).zero_lag.reshape(z.shape)
 
 
-def make(gen: Path, build: Path, *targets: str, capacity: bool = True) -> None:
+def make(gen: Path, build: Path, *targets: str, capacity: bool = True, guard: bool = True) -> None:
     r = subprocess.run(["make", "-s", "-j2", "-C", str(EXAMPLE), f"GEN={gen}", f"BUILD={build}",
-                        f"CAPACITY={int(capacity)}", *targets], capture_output=True, text=True)
+                        f"CAPACITY={int(capacity)}", f"GUARD={int(guard)}", *targets],
+                       capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
 
 

@@ -90,6 +90,7 @@ def _m4_output_within(gen, build, z, py, method, what, settings=None):
           f"desktop float core {vs_float:.2e} pulses")
     assert vs_double <= 0.01
     assert vs_float <= 0.01
+    return summary
 
 
 @needs_arm
@@ -99,6 +100,24 @@ def test_cortex_m4f_output_is_the_desktop_and_python_result(method, case, tmp_pa
     gen, build = tmp_path / "gen", tmp_path / "build"
     z, py, dm = fw.prepare(gen, method, binary=True, **CASES[case])
     _m4_output_within(gen, build, z, py, method, f"{method} {case}")
+
+
+@needs_arm
+@pytest.mark.parametrize("method", ["kalman-iq", "lms"])
+def test_cortex_m4f_guard_holds_read_errors_and_follows_slips_as_python(method, tmp_path):
+    # the read-error guard on the target (rlgd_guard_demod_step in the interrupt): read errors of
+    # 100 to 10 000 pulses, slips of 1 to 100 that stay and a 200 deg/s shock on the turntable,
+    # 6 s, seed 31; the same samples held, the same read errors and jumps found as in the package
+    gen, build = tmp_path / "gen", tmp_path / "build"
+    z, py, dm = fw.prepare(gen, method, "turntable", 6.0, 31, binary=True, read_errors=6,
+                           read_error_pulses=[100.0, 10000.0], slips=4, slip_pulses=[1, 100],
+                           shocks=1, shock_rate_deg_s=200.0, shock_rise_ms=5.0,
+                           shock_hold_ms=10.0)
+    rep = dm.settings[0]["read_error_guard"]
+    assert rep["read_errors"] >= 5 and rep["jumps"] >= 2
+    summary = _m4_output_within(gen, build, z, py, method, f"{method} behind the guard")
+    assert [summary[k] for k in ("rejected", "read_errors", "jumps")] == \
+        [rep[k] for k in ("rejected", "read_errors", "jumps")]
 
 
 @needs_arm

@@ -186,6 +186,9 @@ class Guard(_CoreObject):
                                   delay=int(delay), enabled=int(bool(enabled)))
         self.settings = {**s, "enabled": bool(enabled), "sigma_pulses": float(sigma),
                          "own_predictor": predictor is not None}
+        #: the design of its own predictor (None: the method's), and the step detector's
+        #: (signature, mark, nuisance rows or None) once set: what export-c writes for a target
+        self.predictor, self.step = predictor, None
         key = self._lib.build_info.build_key
         if predictor is None:
             status = self._lib.rlgd_guard_init_checked(key, self._size, self._address,
@@ -243,6 +246,7 @@ class Guard(_CoreObject):
                 self._address, _ptr(cols, ctypes.c_double), cols.shape[0])
             _check(self._lib, status, "rlgd_guard_set_step_nuisance")
         self.settings["step_window_samples"] = len(sig)
+        self.step = (sig, bool(mark), None if nuisance is None else cols)
 
     def stats(self) -> dict:
         """The guard's counters since the reset (:data:`GUARD_COUNTS`), and its threshold now

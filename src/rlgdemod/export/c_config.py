@@ -30,7 +30,8 @@ import ctypes
 
 from rlgdemod import __version__
 from rlgdemod.api import Demodulator
-from rlgdemod.core.binding import ABI_VERSION, C_METHODS, demod_config, iq_demod_config
+from rlgdemod.core.binding import (ABI_VERSION, C_METHODS, demod_config, iq_config,
+                                   iq_demod_config)
 from rlgdemod.errors import InputError
 from rlgdemod.methods.registry import demod_settings
 
@@ -100,8 +101,10 @@ def _axis_config(method: str, ax, yardstick: bool) -> dict:
     if code == C_METHODS["integer-period"] and period == 0.0:
         period = cfg.fs_hz / cfg.dither_hz
     agility = getattr(core.design, "agility", None) if code == C_METHODS["kalman-iq"] else None
+    guard = getattr(getattr(core, "_p", None), "guard", None)
     return {"config": cfg, "taps": taps, "sos": sos, "dither_hz": float(s["dither_hz"]),
-            "period": period, "num_tones": int(cfg.iqkf.num_tones), "agility": agility}
+            "period": period, "num_tones": int(cfg.iqkf.num_tones), "agility": agility,
+            "guard": guard}
 
 
 #: The agility's scalars in the exported ``<name>_agility`` struct, in its order (the setters'
@@ -134,6 +137,49 @@ def _agility_tables(name: str, i: int, ag: dict) -> tuple[list[str], str]:
     tables.append(f"/* axis {i}: kalman-iq's agility (shocks: docs/zero_latency_estimator.md "
                   f"5.2) */\nstatic const {name}_agility {ref} = {{\n" + _wrap(fields) + "};\n")
     return tables, "&" + ref
+
+
+def _double_table(ref: str, values, comment: str) -> str:
+    v = np.asarray(values, dtype=np.float64).reshape(-1)
+    return (f"/* {comment} */\nstatic const double {ref}[{v.size}] = {{\n"
+            + _wrap([_num(x) for x in v]) + "};\n")
+
+
+def _guard_tables(name: str, i: int, guard) -> tuple[list[str], str]:
+    """The const tables of axis ``i``'s read-error guard (its ``rlgd_guard_config``, the kalman-iq
+    predictor of its own where the method has no dither-aware prediction, the step detector's
+    signature and nuisance) and its ``<name>_guard`` initializer's name: what the binding hands the
+    core (``Guard``), so that the firmware holds, releases and follows what the package does."""
+    pre = f"{name}_axis{i}_guard"
+    tables = [f"/* axis {i}: the read-error guard (csrc/rlgd_guard.h) */\n"
+              f"static const rlgd_guard_config {pre}_config = {_c_block(guard.config)};\n"]
+    fields = [f".config = &{pre}_config"]
+    if guard.predictor is not None:
+        gain = np.asarray(guard.predictor.gain, dtype=np.float64)
+        tables.append(f"/* axis {i}: the guard's kalman-iq predictor (the untuned design) */\n"
+                      f"static const rlgd_iqkf_config {pre}_predictor = "
+                      f"{_c_block(iq_config(guard.predictor))};\n")
+        tables.append(_double_table(f"{pre}_gain", gain, f"axis {i}: its steady-state gain"))
+        fields += [f".predictor = &{pre}_predictor", f".num_predictor_gains = {gain.size}",
+                   f".predictor_gain = {pre}_gain"]
+    if guard.step is not None:
+        sig, mark, nuisance = guard.step
+        tables.append(_double_table(f"{pre}_step", sig, f"axis {i}: the step detector's "
+                                    f"signature (slips below the threshold)"))
+        fields += [f".step_window = {len(sig)}", f".step_signature = {pre}_step",
+                   f".step_mark = {int(mark)}"]
+        if nuisance is not None:
+            tables.append(_double_table(f"{pre}_nuisance", nuisance, f"axis {i}: the step "
+                                        f"detector's nuisance, {nuisance.shape[0]} row(s)"))
+            fields += [f".num_step_nuisance = {nuisance.shape[0]}",
+                       f".step_nuisance = {pre}_nuisance"]
+    tables.append(f"static const {name}_guard {pre} = {{\n" + _wrap(fields) + "};\n")
+    return tables, "&" + pre
+
+
+def _c_block(value) -> str:
+    """:func:`_c_struct` of a structure, its fields wrapped one line after another."""
+    return "{\n" + _wrap(_split_fields(_c_struct(value)[1:-1])) + "}"
 
 
 def _c_struct(value) -> str:
@@ -209,12 +255,16 @@ def export_c_from_demodulator(dm: Demodulator, name: str = "gyros",
     need_taps = max([7] + [a["taps"].size for a in axes if a["taps"] is not None])
     need_sos = max([1] + [a["sos"].shape[0] for a in axes if a["sos"] is not None])
     need_period = max([2] + [int(np.floor(a["period"])) + 1 for a in axes if a["period"]])
-    need_tones = max([0] + [a["num_tones"] for a in axes])
+    # every kalman-iq model the target runs: the method's, and the guard's own predictor beside
+    # another method: (body order, tones, of them the body's)
+    models = [(int(c.body_order), int(c.num_tones), int(c.num_body_tones)) for c in
+              [a["config"].iqkf for a in axes if method == "kalman-iq"]
+              + [iq_config(a["guard"].predictor) for a in axes
+                 if a["guard"] is not None and a["guard"].predictor is not None]]
+    need_tones = max([0] + [a["num_tones"] for a in axes] + [t for _, t, _ in models])
     # kalman-iq's step runs these designs' shapes unrolled (RLGD_IQ_SHAPES, csrc/rlgd_iqkf.c): the
     # exported ones only, for the least code (any other design runs on run-time sizes, slower)
-    shapes = sorted({(int(a["config"].iqkf.num_tones), int(a["config"].iqkf.num_body_tones))
-                     for a in axes if method == "kalman-iq" and a["config"].iqkf.body_order == 4
-                     and a["config"].iqkf.num_tones <= 4})
+    shapes = sorted({(t, b) for order, t, b in models if order == 4 and t <= 4})
     shapes_line = ("" if not shapes else
                    "/* kalman-iq's step unrolled for these designs only (tones, of them the body's) */\n"
                    "#define RLGD_IQ_SHAPES(DO) " + " ".join(f"DO({t}, {b})" for t, b in shapes)
@@ -240,14 +290,18 @@ def export_c_from_demodulator(dm: Demodulator, name: str = "gyros",
                           f"(b0 b1 b2 a0 a1 a2) */\n"
                           f"static const double {name}_axis{i}_sos[{nsos}][6] = {{\n"
                           + ",\n".join("    " + r for r in rows) + "};\n")
-        agility_ref = "0"
+        agility_ref, guard_ref = "0", "0"
         if a["agility"] is not None:
             more, agility_ref = _agility_tables(name, i, a["agility"])
+            tables.extend(more)
+        if a["guard"] is not None:
+            more, guard_ref = _guard_tables(name, i, a["guard"])
             tables.extend(more)
         cfg_text = ",\n            ".join(fields)
         entries.append(f"    {{ /* axis {i} */\n        {_num(fs)}, {_num(a['dither_hz'])},\n"
                        f"        {{{cfg_text}}},\n"
-                       f"        {ntaps}, {taps_ref}, {nsos}, {sos_ref}, {agility_ref}\n    }}")
+                       f"        {ntaps}, {taps_ref}, {nsos}, {sos_ref}, {agility_ref}, "
+                       f"{guard_ref}\n    }}")
 
     guard = f"{up}_H"
     agility_struct = "\n".join(f"    {t} {k};" for k, t in _AGILITY_SCALARS)
@@ -256,8 +310,12 @@ def export_c_from_demodulator(dm: Demodulator, name: str = "gyros",
  *
  * Usage (the tables in {name}.c, the core from csrc/):
  *     static rlgd_demod demod[{up}_NUM_AXES];
+ *     static rlgd_guard guard[{up}_NUM_AXES];
  *     if ({name}_init_axis(&demod[0], 0) != RLGD_OK) ...   at start-up
- *     rlgd_demod_step(&demod[0], count, 0, &out);          in the sample interrupt
+ *     if ({name}_init_guard(&guard[0], 0) != RLGD_OK) ...
+ *     rlgd_guard_demod_step(&guard[0], &demod[0], count, 0, 0, &out);   in the sample interrupt
+ * (or rlgd_demod_step(&demod[0], count, 0, &out) without the read-error guard: what the package
+ * gives with guard=False)
  */
 #ifndef {guard}
 #define {guard}
@@ -292,6 +350,20 @@ typedef struct {{
 {agility_struct}
 }} {name}_agility;
 
+/* The read-error guard (rlgd_guard_init or rlgd_guard_init_predictor, then rlgd_guard_set_step
+ * and _set_step_nuisance, csrc/rlgd_guard.h), as the package runs it in front of the method. */
+typedef struct {{
+    const rlgd_guard_config *config;
+    const rlgd_iqkf_config *predictor; /* its own kalman-iq predictor (0: kalman-iq's own state) */
+    int num_predictor_gains;
+    const double *predictor_gain;
+    int step_window;                   /* the step detector's window, samples (0: off) */
+    const double *step_signature;
+    int step_mark;
+    int num_step_nuisance;
+    const double *step_nuisance;       /* num_step_nuisance rows of step_window */
+}} {name}_guard;
+
 typedef struct {{
     double fs_hz;              /* sample rate, Hz */
     double dither_hz;          /* the axis's dither frequency, Hz */
@@ -301,6 +373,7 @@ typedef struct {{
     int num_sections;          /* band-pass reference (0: none) */
     const double *sos;
     const {name}_agility *agility; /* kalman-iq's agility (0: none) */
+    const {name}_guard *guard;     /* the read-error guard (0: none) */
 }} {name}_axis;
 
 extern const {name}_axis {name}_axes[{up}_NUM_AXES];
@@ -327,6 +400,23 @@ static inline rlgd_status {name}_init_axis(rlgd_demod *demod, int axis)
     if (st == RLGD_OK)
         st = rlgd_iqkf_set_agility_dither(kf, g->q_episode, g->num_states, g->episode_len);
     if (st == RLGD_OK) st = rlgd_iqkf_set_agility_refit(kf, g->refit_ratio, g->refit_after);
+    return st;
+}}
+
+/* The read-error guard of axis `axis` from the tables (RLGD_ERR_RANGE where it has none). */
+static inline rlgd_status {name}_init_guard(rlgd_guard *guard, int axis)
+{{
+    const {name}_guard *t;
+    rlgd_status st;
+    if (axis < 0 || axis >= {up}_NUM_AXES || {name}_axes[axis].guard == 0) return RLGD_ERR_RANGE;
+    t = {name}_axes[axis].guard;
+    st = t->predictor ? rlgd_guard_init_predictor(guard, t->config, t->predictor,
+                                                  t->predictor_gain, t->num_predictor_gains)
+                      : rlgd_guard_init(guard, t->config);
+    if (st == RLGD_OK && t->step_window)
+        st = rlgd_guard_set_step(guard, t->step_signature, t->step_window, t->step_mark);
+    if (st == RLGD_OK && t->num_step_nuisance)
+        st = rlgd_guard_set_step_nuisance(guard, t->step_nuisance, t->num_step_nuisance);
     return st;
 }}
 
