@@ -5,7 +5,10 @@
  *     negative zero) or a plausible one perturbed, so that init is reached with both; sizes (taps,
  *     sections, tones, periods) anywhere around their capacity;
  *   - the record: a dithered ramp with glitches (jumps and spikes up to 2^62 pulses), or raw counts
- *     anywhere in int64, fed whole, in random chunks or one step at a time.
+ *     anywhere in int64, fed whole, in random chunks or one step at a time;
+ *   - rlgd_demod's methods also behind the read-error guard (random settings, its own predictor or
+ *     kalman-iq's state with a step detector), block form with gaps or rlgd_guard_demod_step with
+ *     missing samples.
  * It checks what the core promises:
  *   - no memory error and no undefined behaviour (the sanitizers of the build report and abort);
  *   - whenever init returned RLGD_OK, every output is finite, for any counts and any finite reference
@@ -308,6 +311,9 @@ static rlgd_moving_average moving_average;
 static rlgd_pipeline pipeline;
 static rlgd_demod demod;
 static rlgd_iqpipe iqpipe;
+static rlgd_guard guard;
+static int64_t gaps[MAX_SAMPLES];
+static unsigned char held[MAX_SAMPLES];
 
 /* Splits [0, n) into chunks (whole, random sizes, or one sample each) for the block calls. */
 static int64_t next_chunk(reader *r, unsigned split, int64_t left)
@@ -325,7 +331,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     reader r;
     double h[RLGD_FIR_MAX_TAPS + 2], sos[6 * (RLGD_SOS_MAX_SECTIONS + 2)];
-    int ntaps = 0, nsec = 0, reference_sos, bounded, designed, i;
+    int ntaps = 0, nsec = 0, reference_sos, bounded, designed, i, guarded = 0, step_form = 0;
     unsigned object, split;
     int64_t n, k, done;
     rlgd_status st;
@@ -472,11 +478,79 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         check_status(st = rlgd_demod_init(&demod, &c, (flags & 16) ? 0 : h, ntaps,
                                           (flags & 32) ? 0 : sos, nsec));
         if (st != RLGD_OK) return 0;
+        /* behind the read-error guard (flags & 128): its own predictor, or kalman-iq's own state
+         * (with a step detector), the block form with gaps or the per-sample form with missing
+         * samples */
+        guarded = (flags & 128) != 0;
+        if (guarded) {
+            rlgd_guard_config gc = rlgd_guard_default_config;
+            const unsigned how = take_u8(&r);
+            const int own_state = c.method == RLGD_METHOD_KALMAN_IQ && (how & 1);
+            gc.sigma = take_setting(&r, 0.5);
+            gc.k_sigma = take_setting(&r, 7.0);
+            gc.floor = take_setting(&r, 2.4);
+            gc.rms_samples = take_setting(&r, 400.0);
+            gc.arm_samples = (int)(take_u8(&r) % 64) - 1;
+            gc.delay = (int)(take_u8(&r) % 64) - 1;
+            gc.enabled = (how & 2) ? (int)(take_u8(&r) % 3) : 1;
+            if (own_state) {
+                check_status(st = rlgd_guard_init(&guard, &gc));
+                if (st == RLGD_OK && (how & 4)) {
+                    double sig[RLGD_GUARD_MAX_STEP_WINDOW];
+                    const int w = (int)(take_u8(&r) % (RLGD_GUARD_MAX_STEP_WINDOW + 2));
+                    for (i = 0; i < RLGD_GUARD_MAX_STEP_WINDOW; ++i)
+                        sig[i] = i == 0 ? 1.0 : take_setting(&r, 0.5 / (i + 1));
+                    check_status(rlgd_guard_set_step(&guard, sig, w, (how >> 3) & 1));
+                }
+            } else {
+                rlgd_iqkf_config pc = take_iq(&r, &designed);
+                double pg[RLGD_IQ_MAX_STATES + 2];
+                int npg = 8;
+                if (designed) {
+                    for (i = 0; i < 8; ++i) pg[i] = iq_gain8[i];
+                } else {
+                    npg = (int)(take_u8(&r) % (RLGD_IQ_MAX_STATES + 2));
+                    for (i = 0; i < npg; ++i) pg[i] = take_setting(&r, 0.1);
+                }
+                check_status(st = rlgd_guard_init_predictor(&guard, &gc, &pc, pg, npg));
+            }
+            if (st != RLGD_OK) return 0;
+            step_form = (how >> 4) & 1;
+        }
         n = take_record(&r, &bounded);
+        for (i = 0; i < n; ++i) gaps[i] = take_u8(&r) < 250 ? 0 : (int64_t)(take_u8(&r) % 21);
         for (done = 0; done < n; done += k) {
             k = next_chunk(&r, split, n - done);
-            rlgd_demod_process(&demod, counts + done, (flags & 64) ? 0 : pickoff + done, k,
-                               out_a + done, out_b + done, out_c + done, out_g + 2 * done);
+            if (!guarded) {
+                rlgd_demod_process(&demod, counts + done, (flags & 64) ? 0 : pickoff + done, k,
+                                   out_a + done, out_b + done, out_c + done, out_g + 2 * done);
+            } else if (!step_form) {
+                rlgd_guard_demod_process(&guard, &demod, counts + done,
+                                         (flags & 64) ? 0 : pickoff + done, gaps + done, k,
+                                         out_a + done, out_b + done, out_c + done,
+                                         out_g + 2 * done, held + done);
+            } else {
+                int64_t j;
+                for (j = done; j < done + k; ++j) {
+                    rlgd_demod_output o;
+                    const int fl = rlgd_guard_demod_step(&guard, &demod, counts[j],
+                                                         (flags & 64) ? 0 : (rlgd_real)pickoff[j],
+                                                         gaps[j], &o);
+                    if (fl < 0) fail("negative guard flags", fl);
+                    out_a[j] = (double)o.origin + (double)o.zero_lag;
+                    out_b[j] = (double)o.origin + (double)o.fir;
+                    out_c[j] = (double)o.origin + (double)o.stripped;
+                    out_g[2 * j] = (double)o.g1;
+                    out_g[2 * j + 1] = (double)o.g2;
+                }
+            }
+        }
+        if (guarded) {
+            int64_t rejected, read_errors, jumps, released, bridged;
+            rlgd_guard_stats(&guard, &rejected, &read_errors, &jumps, &released, &bridged);
+            if (rejected < 0 || read_errors < 0 || jumps < 0 || released < 0 || bridged < 0 ||
+                read_errors > rejected)
+                fail("guard counts", (double)rejected);
         }
         for (k = 0; k < n; ++k) {
             check_finite("demod zero_lag", out_a[k]);
