@@ -18,7 +18,7 @@ import os
 import sys
 import time
 
-from rlgdemod.cli.args import save_settings_from_run, warn, writer_options
+from rlgdemod.cli.args import record_warnings, save_settings_from_run, writer_options
 from rlgdemod.core.library import library
 from rlgdemod.errors import InputError
 from rlgdemod.io.readers import open_counts
@@ -194,9 +194,9 @@ def run_demod(args, src, fs: float, settings: dict, method: str, zero_lag, picko
                     out.wrote(stop)
                 done = stop
                 progress.update(done)
-            warn(src, src.warnings_after)  # demodulated: what reading left unread
-            notes = {"warnings": list(src.warnings)} if src.warnings else {}  # the input's
-            out.set_settings([{**s, "parallel_notes": run.notes, **notes} for s in run.settings])
+            # demodulated: what reading left unread printed, the input's warnings kept per gyro
+            record_warnings(src, run.settings)
+            out.set_settings([{**s, "parallel_notes": run.notes} for s in run.settings])
             save_settings_from_run(args, run.settings, out.gyro_names)
         progress.close()
     if done != src.n_samples:

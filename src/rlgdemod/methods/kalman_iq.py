@@ -801,17 +801,17 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                 agile_len = 0
                 holding = hold2 > 0
                 n_trig += 1
-                if refit_now:
+                if refit_now or (n_trig > ag["max_triggers"] and eq2 <= twin2 * eq_n):
+                    # abandoned (rlgd_iqkf's abandon_episode): the twin's state back, armed again
+                    # a window later after a refit, after the doubled holdoff where the twin says
+                    # there was no shock
                     x, P = xq, None
                     aborts += 1
-                    arm_in = len(ebuf)
-                    agile[k] = True
-                    prev_ok = False
-                elif n_trig > ag["max_triggers"] and eq2 <= twin2 * eq_n:
-                    x, P = xq, None
-                    aborts += 1
-                    no_shock += 1
-                    arm_in = ag["holdoff"] << min(no_shock, 6)
+                    if refit_now:
+                        arm_in = len(ebuf)
+                    else:
+                        no_shock += 1
+                        arm_in = ag["holdoff"] << min(no_shock, 6)
                     agile[k] = True
                     prev_ok = False
                 else:
