@@ -3,13 +3,18 @@
 The desktop designs (scipy, the Riccati solution, the data's dither frequency and tuning), the
 target runs: :func:`export_c` configures a :class:`~rlgdemod.Demodulator` exactly as ``demod`` does
 (from settings, or from a recording's start) and writes, per axis, the ``rlgd_demod_config`` of the
-chosen method (C core, ``csrc/rlgd_demod.h``), its FIR taps, band-pass sections and kalman-iq gain
-and tones, with the sample rate and dither frequency, and the core build it was made for. The C
-side then needs no design code at all::
+chosen method (C core, ``csrc/rlgd_demod.h``), its FIR taps, band-pass sections and kalman-iq gain,
+tones and agility, the read-error guard in front of it (``csrc/rlgd_guard.h``: its threshold, the
+step detector of a tuned kalman-iq, the kalman-iq predictor beside any other method), with the
+sample rate and dither frequency, and the core build it was made for. The C side then needs no
+design code at all::
 
     #include "gyros.h"                 /* written by rlgdemod export-c --name gyros */
     static rlgd_demod demod[GYROS_NUM_AXES];
-    rlgd_status st = gyros_init_axis(&demod[0], 0);   /* in the ISR: rlgd_demod_step(...) */
+    static rlgd_guard guard[GYROS_NUM_AXES];
+    rlgd_status st = gyros_init_axis(&demod[0], 0);
+    if (st == RLGD_OK) st = gyros_init_guard(&guard[0], 0);
+    /* in the ISR: rlgd_guard_demod_step(&guard[0], &demod[0], count, 0, 0, &out) */
 
 Three files: ``<name>.h`` (declarations, the capacities the tables need, an ``init`` helper),
 ``<name>.c`` (the tables) and ``<name>_capacity.h`` (the smallest capacity macros that hold them:
