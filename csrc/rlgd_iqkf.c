@@ -82,6 +82,7 @@ void rlgd_iqkf_agility_off(rlgd_iqkf *kf)
     kf->onset2 = kf->prov2 = kf->prov_gain = 0; /* rlgd_iqkf_set_agility_onset after this */
     kf->hold2 = 0;                               /* ... rlgd_iqkf_set_agility_hold */
     kf->refit_ratio = 0;                         /* ... rlgd_iqkf_set_agility_refit */
+    kf->quiet_spike2 = 0;                        /* ... rlgd_iqkf_set_agility_quiet_spike */
     kf->refit_after = 1;
     kf->ew2 = kf->eqw2 = 0;
     kf->holding = 0;
@@ -180,6 +181,7 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     kf->agile_aborts = 0;
     kf->no_shock_aborts = 0;
     kf->ew2 = kf->eqw2 = 0;
+    kf->onset_rate = kf->peak_away = 0;
     kf->wpos = 0;
     kf->esum = 0;
     for (i = 0; i < RLGD_IQ_MAX_WINDOW; ++i) kf->ebuf[i] = 0;
@@ -209,6 +211,15 @@ rlgd_status rlgd_iqkf_set_agility_refit(rlgd_iqkf *kf, double ratio, int after_t
     if (ratio > 0.0 && !kf->agile_on) return RLGD_ERR_RANGE; /* nothing to refit */
     kf->refit_ratio = (rlgd_real)ratio;
     kf->refit_after = after_triggers;
+    return RLGD_OK;
+}
+
+rlgd_status rlgd_iqkf_set_agility_quiet_spike(rlgd_iqkf *kf, double spike_sigma)
+{
+    if (kf == 0) return RLGD_ERR_NULL;
+    if (!(isfinite(spike_sigma) && spike_sigma >= 0.0)) return RLGD_ERR_RANGE;
+    if (spike_sigma > 0.0 && !kf->agile_on) return RLGD_ERR_RANGE; /* no episode to test in */
+    kf->quiet_spike2 = (rlgd_real)(spike_sigma * spike_sigma);
     return RLGD_OK;
 }
 
@@ -720,6 +731,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
         int manoeuvred = 0; /* this sample's prediction added the manoeuvre noise */
         int episode_q = 0;  /* ... and used the episode's process noise (q_episode) */
         int armed;          /* the trigger is tested at this sample */
+        rlgd_real spike2;   /* the one-sample test's threshold, in variances */
         if (kf->agile) {
             rlgd_real *xq = kf->xq, eq;
             /* the manoeuvre noise within a window of a trigger while the body really moves (the
@@ -746,15 +758,28 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
             for (i = 0; i < kf->window; ++i) kf->esum += kf->ebuf[i];
         }
         armed = kf->arm_in == 0;
+        /* an episode's quiet part (past the window and the hold: the body's jerk frozen) has its
+         * own spike (rlgd_iqkf_set_agility_quiet_spike) */
+        spike2 = kf->spike2;
+        if (kf->agile && kf->quiet_spike2 > 0) {
+            /* ... while the body is still away from its rate at the onset by half the most it
+             * went: a shock's hold, not its aftermath */
+            const rlgd_real away = RLGD_FABS(x[1] - kf->onset_rate);
+            if (away > kf->peak_away) kf->peak_away = away;
+            if (kf->agile_len >= kf->window && !kf->holding && 2 * away > kf->peak_away)
+                spike2 = kf->quiet_spike2;
+        }
         if (kf->arm_in > 0) {
             --kf->arm_in;
         } else if (kf->esum * kf->esum > kf->sigma2 * (rlgd_real)kf->window * sv ||
-                   e * e > kf->spike2 * sv) {
+                   e * e > spike2 * sv) {
             /* the sample before already beyond onset_sigma: a shock's first sample, re-done */
             const int rewind = kf->prev_ok && kf->onset2 > 0 &&
                                kf->e_prev * kf->e_prev > kf->onset2 * kf->s_prev;
             const int first = !kf->agile;
             if (first) {
+                kf->onset_rate = x[1];
+                kf->peak_away = 0;
                 for (i = 0; i < n * n; ++i) kf->p[i] = kf->p_quiet[i];
                 for (i = 0; i < n; ++i) kf->xq[i] = x[i] + K[i] * e; /* its update of this sample */
                 kf->agile = 1;
@@ -1178,6 +1203,12 @@ rlgd_status rlgd_iqpipe_set_agility_refit(rlgd_iqpipe *p, double ratio, int afte
 {
     if (p == 0) return RLGD_ERR_NULL;
     return rlgd_iqkf_set_agility_refit(&p->kf, ratio, after_triggers);
+}
+
+rlgd_status rlgd_iqpipe_set_agility_quiet_spike(rlgd_iqpipe *p, double spike_sigma)
+{
+    if (p == 0) return RLGD_ERR_NULL;
+    return rlgd_iqkf_set_agility_quiet_spike(&p->kf, spike_sigma);
 }
 
 rlgd_status rlgd_iqpipe_set_agility_dither(rlgd_iqpipe *p, const double *q_episode, int n, int len)

@@ -134,6 +134,10 @@ typedef struct {
     int refit_after;                          /* ... at a trigger after this many of the episode's */
     rlgd_real ew2, eqw2;                      /* the episode's and the twin's, pulses^2 */
     int no_shock_aborts;                      /* abandoned by the twin_sigma test (the holdoff's doubling) */
+    /* The spike test of an episode's quiet part (rlgd_iqkf_set_agility_quiet_spike) */
+    rlgd_real quiet_spike2;                   /* quiet_spike_sigma^2; 0: spike2 throughout */
+    rlgd_real onset_rate;                     /* the body's rate at the first trigger, pulses/sample */
+    rlgd_real peak_away;                      /* its largest distance from it since, pulses/sample */
     int64_t recoveries;                       /* times the state blew up and was reset (step) */
 } rlgd_iqkf;
 
@@ -242,6 +246,19 @@ rlgd_status rlgd_iqkf_set_agility_hold(rlgd_iqkf *kf, double hold_sigma);
  * samples better than the episode to keep it). */
 rlgd_status rlgd_iqkf_set_agility_refit(rlgd_iqkf *kf, double ratio, int after_triggers);
 
+/* The spike test in an episode's quiet part (docs/zero_latency_estimator.md, section 5.2): past a
+ * trigger's manoeuvre window and its hold, while the episode runs on with the body's quiet noise
+ * and the body's rate is still away from its rate at the episode's first trigger by at least half
+ * the most it has been (a shock's hold, before its fall edge; not the shock's aftermath, where a
+ * drive jump of noise injection would trigger), one innovation beyond spike_sigma (> 0) of its
+ * predicted spread triggers, instead of rlgd_iqkf_set_agility's spike_sigma. Why: there the body's jerk is
+ * frozen and a loose dither model's covariance is still the quiet prior's, so the first samples of
+ * an edge too small for the 8-sigma spike (a 50 deg/s shock's fall) go into the dither estimate,
+ * which then rings at the dither frequency until the window's sum triggers, 4 to 5 samples late.
+ * It only re-inflates the body of an episode already running (no episode starts on it). 0 (the
+ * default) turns it off. */
+rlgd_status rlgd_iqkf_set_agility_quiet_spike(rlgd_iqkf *kf, double spike_sigma);
+
 /* The episode's dither model (docs/zero_latency_estimator.md, section 5.2): for len samples after
  * each trigger the running covariance's process noise is q_episode (n variances >= 0, the model's
  * states in order) instead of the quiet model's q (the manoeuvre noise is added to either). A tuned
@@ -329,6 +346,7 @@ rlgd_status rlgd_iqpipe_set_agility_onset(rlgd_iqpipe *p, double onset_sigma,
                                          double provisional_sigma);
 rlgd_status rlgd_iqpipe_set_agility_hold(rlgd_iqpipe *p, double hold_sigma);
 rlgd_status rlgd_iqpipe_set_agility_refit(rlgd_iqpipe *p, double ratio, int after_triggers);
+rlgd_status rlgd_iqpipe_set_agility_quiet_spike(rlgd_iqpipe *p, double spike_sigma);
 rlgd_status rlgd_iqpipe_set_agility_dither(rlgd_iqpipe *p, const double *q_episode, int n, int len);
 int64_t rlgd_iqpipe_agile_events(const rlgd_iqpipe *p);
 int64_t rlgd_iqpipe_agile_samples(const rlgd_iqpipe *p);

@@ -534,6 +534,9 @@ class IQPipeline(_CoreObject):
             status = self._lib.rlgd_iqpipe_set_agility_refit(
                 self._address, ag.get("refit_ratio", 0.0), int(ag.get("refit_after", 1)))
             _check(self._lib, status, "rlgd_iqpipe_set_agility_refit")
+            status = self._lib.rlgd_iqpipe_set_agility_quiet_spike(
+                self._address, ag.get("quiet_spike_sigma", 0.0))
+            _check(self._lib, status, "rlgd_iqpipe_set_agility_quiet_spike")
             episode_len = int(ag.get("episode_len", 0))
             self._q_episode = np.ascontiguousarray(ag.get("q_episode", ag["q"]), dtype=np.float64)
             status = self._lib.rlgd_iqpipe_set_agility_dither(

@@ -42,7 +42,7 @@ class LayoutEntry(ctypes.Structure):
 
 
 #: The C core's ABI version this binding is written for (csrc/rlgd_types.h, RLGD_ABI_VERSION).
-ABI_VERSION = 8
+ABI_VERSION = 9
 
 
 def check_build(lib: ctypes.CDLL, precision: str, where: str = "") -> BuildInfo:
@@ -156,6 +156,7 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_iqpipe_set_agility_dither": (i, [p, _c_double_p, i, i]),
         "rlgd_iqpipe_set_agility_hold": (i, [p, ctypes.c_double]),
         "rlgd_iqpipe_set_agility_refit": (i, [p, ctypes.c_double, i]),
+        "rlgd_iqpipe_set_agility_quiet_spike": (i, [p, ctypes.c_double]),
         "rlgd_iqpipe_agile_events": (i64, [p]),
         "rlgd_iqpipe_agile_samples": (i64, [p]),
         "rlgd_iqpipe_agile_aborts": (i64, [p]),

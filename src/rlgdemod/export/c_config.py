@@ -119,7 +119,7 @@ _AGILITY_SCALARS = (("r", "double"), ("sigma", "double"), ("tol", "double"),
                     ("twin_sigma", "double"), ("window", "int"), ("spike_sigma", "double"),
                     ("onset_sigma", "double"), ("provisional_sigma", "double"),
                     ("hold_sigma", "double"), ("episode_len", "int"), ("refit_ratio", "double"),
-                    ("refit_after", "int"))
+                    ("refit_after", "int"), ("quiet_spike_sigma", "double"))
 
 
 def _agility_tables(name: str, i: int, ag: dict) -> tuple[list[str], str]:
@@ -405,6 +405,7 @@ static inline rlgd_status {name}_init_axis(rlgd_demod *demod, int axis)
     if (st == RLGD_OK)
         st = rlgd_iqkf_set_agility_dither(kf, g->q_episode, g->num_states, g->episode_len);
     if (st == RLGD_OK) st = rlgd_iqkf_set_agility_refit(kf, g->refit_ratio, g->refit_after);
+    if (st == RLGD_OK) st = rlgd_iqkf_set_agility_quiet_spike(kf, g->quiet_spike_sigma);
     return st;
 }}
 

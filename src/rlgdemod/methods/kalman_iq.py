@@ -184,6 +184,17 @@ AGILE_REFIT_RATIO = 1.0
 #: as without the refit); the runaway above is refit at the ninth, as from the second.
 AGILE_REFIT_AFTER_TRIGGERS = 4
 
+#: ... and in an episode's quiet part (past a trigger's manoeuvre window and its hold: a shock's
+#: hold, before the fall edge) a tuned design's one-sample test triggers from this many sigma
+#: instead of AGILE_SPIKE_SIGMA_TUNED (rlgd_iqkf_set_agility_quiet_spike). There the body's jerk is
+#: frozen, and under a loose dither model the first samples of an edge too small for 8 sigma (a
+#: 50 deg/s shock's fall) went into the dither estimate, which rang at the dither frequency until
+#: the window's sum triggered 4-5 samples late: noise_43, two 50 deg/s shocks at rest, seeds
+#: 100-103, 19.6 pulses max; with it 9.7 (bench/field_sweep.py --all-magnitudes; section 5.2).
+#: Only re-triggers an episode already running. Not for designs with vibration modes (their stiff
+#: body sees the drive jumps of noise injection beyond such a level, as the provisional output's).
+AGILE_QUIET_SPIKE_SIGMA_TUNED = 4.0
+
 #: Agility arms once the fixed-gain filter's start-up transient (from a zero state, the dither not
 #: yet learnt) has decayed to this fraction: a start is not a shock, and inflating the body alone
 #: while the dither is still unknown would hand the dither to the body.
@@ -495,7 +506,7 @@ def _design_iqkf(fs: float, dither_hz: float, *, coupled_hz=(), vibration_hz=(),
                    "twin_sigma": AGILE_TWIN_SIGMA,
                    "window": _whole_periods(fs / fd), "spike_sigma": AGILE_SPIKE_SIGMA,
                    "onset_sigma": 0.0, "provisional_sigma": 0.0, "hold_sigma": 0.0,
-                   "refit_ratio": 0.0, "refit_after": 1,
+                   "refit_ratio": 0.0, "refit_after": 1, "quiet_spike_sigma": 0.0,
                    "q_episode": np.array(qdiag), "episode_len": 0,
                    "closed_loop_radius": rho}
     return IQDesign(fs=fs, dither_hz=fd, body_order=nb, tone_mult=list(mult), tones_hz=tones_hz,
@@ -512,8 +523,10 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     output (AGILE_PROVISIONAL_SIGMA_TUNED) and the manoeuvre noise AGILE_MANOEUVRE_TUNED (with
     AGILE_MANOEUVRE_ENVELOPE_TUNED on the envelope rate of a dither model for drive changes; held
     past its window while the body is on an edge, AGILE_MANOEUVRE_HOLD_SIGMA_TUNED) and the
-    refit (AGILE_REFIT_RATIO) (docs/zero_latency_estimator.md, section 5.2); for a design with vibration modes
-    (``body_tones_hz``) the untuned spike AGILE_SPIKE_SIGMA and no provisional output: under drive
+    refit (AGILE_REFIT_RATIO) and the spike of an episode's quiet part (AGILE_QUIET_SPIKE_SIGMA_TUNED)
+    (docs/zero_latency_estimator.md, section 5.2); for a design with vibration modes
+    (``body_tones_hz``) the untuned spike AGILE_SPIKE_SIGMA and neither the provisional output nor
+    the quiet part's spike: under drive
     noise injection the stiff body beside the modes sees the drive's jumps beyond 8 sigma (false
     episodes on 2 of 8 noise_strong records of bench/field_sweep.py's 150 Hz line: 7.34 pulses
     instead of 2.15; the provisional output alone 3.28 instead of 1.74, seed 24; section 5.3).
@@ -528,6 +541,8 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     (8.0, 2.0, 6.0, 1.0)
     >>> ag["refit_ratio"], ag["refit_after"], design_iqkf(4000.0, 343.0).agility["refit_ratio"]
     (1.0, 4, 0.0)
+    >>> ag["quiet_spike_sigma"], design_iqkf(4000.0, 343.0).agility["quiet_spike_sigma"]
+    (4.0, 0.0)
     """
     ag = design.agility
     if ag is None:
@@ -547,6 +562,7 @@ def tuned_agility(design: IQDesign) -> IQDesign:
               hold_sigma=AGILE_MANOEUVRE_HOLD_SIGMA_TUNED,
               provisional_sigma=0.0 if modal else AGILE_PROVISIONAL_SIGMA_TUNED,
               refit_ratio=AGILE_REFIT_RATIO, refit_after=AGILE_REFIT_AFTER_TRIGGERS,
+              quiet_spike_sigma=0.0 if modal else AGILE_QUIET_SPIKE_SIGMA_TUNED,
               **episode_dither(ag["q"], nb, ag["window"]))
     return design
 
@@ -727,6 +743,9 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     man_used = None
     # the manoeuvre noise held past its window (rlgd_iqkf_set_agility_hold)
     hold2 = ag.get("hold_sigma", 0.0) ** 2 if ag is not None else 0.0
+    # the spike of an episode's quiet part (rlgd_iqkf_set_agility_quiet_spike)
+    quiet_spike = ag.get("quiet_spike_sigma", 0.0) if ag is not None else 0.0
+    onset_rate = peak_away = 0.0  # the body's rate at the episode's first trigger; its most since
     man_diag = np.asarray(ag["manoeuvre"], dtype=float) if ag is not None else None
     holding = False
 
@@ -749,6 +768,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         if ag is not None:
             s_k = s_quiet
             manoeuvred = False
+            quiet_part = False  # an episode past its window and hold (rlgd_iqkf's quiet_spike2)
             if P is not None:
                 P = F @ P @ F.T
                 episode_q = agile_len < e_len     # the episode's dither model (q_episode)
@@ -758,6 +778,11 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                 if not in_window and holding:  # past it: held while the body is on an edge
                     holding = held = bool(np.any((man_diag[2:nb] > 0) &
                                                  (x[2:nb] ** 2 > hold2 * man_diag[2:nb])))
+                # the quiet part: past the window and hold, the body still away from its rate
+                # at the onset by half the most it went (a shock's hold, not its aftermath)
+                away = abs(x[1] - onset_rate)
+                peak_away = max(peak_away, away)
+                quiet_part = not (in_window or held) and 2.0 * away > peak_away
                 if (in_window or held) and eq2 > twin2 * eq_n:  # the body moving
                     man_used = man_first if n_trig <= 1 and in_window else man_later
                     P = P + man_used
@@ -782,10 +807,12 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
             if arm_in > 0:
                 arm_in -= 1
             elif (esum * esum > ag["sigma"] ** 2 * len(ebuf) * s_k
-                  or e * e > ag["spike_sigma"] ** 2 * s_k):
+                  or e * e > (quiet_spike if quiet_part and quiet_spike > 0
+                              else ag["spike_sigma"]) ** 2 * s_k):
                 rewind = prev_ok and onset2 > 0 and e_prev * e_prev > onset2 * s_prev
                 first = P is None
                 if P is None:
+                    onset_rate, peak_away = float(x[1]), 0.0
                     P = ag["p_quiet"].copy()
                     xq = x + K * e
                     events += 1
