@@ -732,12 +732,21 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
         int episode_q = 0;  /* ... and used the episode's process noise (q_episode) */
         int armed;          /* the trigger is tested at this sample */
         rlgd_real spike2;   /* the one-sample test's threshold, in variances */
+        int quiet_part = 0; /* an episode's quiet part: its own spike (set_agility_quiet_spike) */
         if (kf->agile) {
             rlgd_real *xq = kf->xq, eq;
             /* the manoeuvre noise within a window of a trigger while the body really moves (the
              * fixed-gain filter beside left behind: what the twin test of an abandoned episode
              * asks, below) */
             manoeuvred = predict_episode_cov(kf, &episode_q);
+            if (kf->quiet_spike2 > 0) {
+                /* the quiet part: past the window and the hold, the body still away from its
+                 * rate at the onset by half the most it went (a shock's hold, not its aftermath) */
+                const rlgd_real away = RLGD_FABS(x[1] - kf->onset_rate);
+                if (away > kf->peak_away) kf->peak_away = away;
+                quiet_part =
+                    kf->agile_len >= kf->window && !kf->holding && 2 * away > kf->peak_away;
+            }
             sv = cov_ph(kf) + kf->r;
             /* the fixed-gain filter beside it */
             xq[0] -= dz;
@@ -760,15 +769,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
         armed = kf->arm_in == 0;
         /* an episode's quiet part (past the window and the hold: the body's jerk frozen) has its
          * own spike (rlgd_iqkf_set_agility_quiet_spike) */
-        spike2 = kf->spike2;
-        if (kf->agile && kf->quiet_spike2 > 0) {
-            /* ... while the body is still away from its rate at the onset by half the most it
-             * went: a shock's hold, not its aftermath */
-            const rlgd_real away = RLGD_FABS(x[1] - kf->onset_rate);
-            if (away > kf->peak_away) kf->peak_away = away;
-            if (kf->agile_len >= kf->window && !kf->holding && 2 * away > kf->peak_away)
-                spike2 = kf->quiet_spike2;
-        }
+        spike2 = quiet_part ? kf->quiet_spike2 : kf->spike2;
         if (kf->arm_in > 0) {
             --kf->arm_in;
         } else if (kf->esum * kf->esum > kf->sigma2 * (rlgd_real)kf->window * sv ||

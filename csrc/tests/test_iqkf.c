@@ -120,6 +120,15 @@ static void test_agility(const double *h)
     CHECK(rlgd_iqpipe_set_agility_refit(&quiet, 0.0, 4) == RLGD_OK);        /* off */
     CHECK(rlgd_iqpipe_set_agility_refit(&p, 1.0, 0) == RLGD_ERR_RANGE); /* after no trigger */
     CHECK(rlgd_iqpipe_set_agility_refit(&p, 0.0, 4) == RLGD_OK); /* the figures below as before */
+    /* the quiet part's spike: off (0) or a positive number of sigma, with agility */
+    CHECK(rlgd_iqpipe_set_agility_quiet_spike(0, 5.0) == RLGD_ERR_NULL);
+    CHECK(rlgd_iqpipe_set_agility_quiet_spike(&p, -1.0) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_quiet_spike(&p, NAN) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_quiet_spike(&p, INFINITY) == RLGD_ERR_RANGE);
+    CHECK(rlgd_iqpipe_set_agility_quiet_spike(&quiet, 5.0) == RLGD_ERR_RANGE); /* no agility */
+    CHECK(rlgd_iqpipe_set_agility_quiet_spike(&quiet, 0.0) == RLGD_OK);        /* off */
+    CHECK(rlgd_iqpipe_set_agility_quiet_spike(&p, 5.0) == RLGD_OK && p.kf.quiet_spike2 == 25.0);
+    CHECK(rlgd_iqpipe_set_agility_quiet_spike(&p, 0.0) == RLGD_OK); /* the figures below as before */
 
     rlgd_iqpipe_process(&quiet, z, NSAMP, zl2, 0, 0, 0, 0);
     rlgd_iqpipe_process(&p, z, NSAMP, zl, 0, 0, 0, 0);

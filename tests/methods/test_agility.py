@@ -53,6 +53,10 @@ def _rewind_run(onset_sigma, precision="double", episode_dither=True):
                    shock_rate_deg_s=200.0, shock_rise_ms=5.0, shock_hold_ms=10.0)
     counts = rec.unwrapped()
     des = kalman_iq.tuned_agility(design_iqkf(4000.0, 343.0, **LOOSE))
+    # without the spike of an episode's quiet part, which takes a fall edge a sample earlier and
+    # so does part of the rewind's work (no rewind: 6.3 pulses with it, 17.3 without): the rewind's
+    # own effect, as measured when it came
+    des.agility["quiet_spike_sigma"] = 0.0
     if not onset_sigma:  # neither the rewind nor the provisional output, the rest the same
         des.agility["onset_sigma"] = des.agility["provisional_sigma"] = 0.0
     if not episode_dither:  # the quiet dither model through the episode (before it was there)
@@ -182,6 +186,40 @@ def test_an_episode_that_explains_its_samples_worse_than_its_twin_is_refit():
     des.agility["refit_ratio"] = 0.0  # off: the episode runs on to the twin_sigma test
     _, e0, (_, _, abandoned0) = _band_shock_errors(counts, truth, des)
     assert abandoned0 == 1 and np.abs(e0[3600:]).max() > 40.0
+
+
+def test_a_small_shock_s_fall_edge_triggers_from_the_quiet_part_s_spike():
+    # the fall edge of a 50 deg/s shock (an S-curve from 60 samples after the onset) is small in
+    # its first samples: the trigger came at its sixth, and what the loose dither estimate took of
+    # the five before rang at the dither frequency (18.3 pulses). In the quiet part of the episode
+    # (past the window and the hold, the body still at its peak rate) the spike is at 5 sigma: the
+    # trigger at the fifth, the rewind re-doing the fourth
+    rec = simulate("static", seconds=10.0, seed=100, noise_injection=0.43, shocks=2,
+                   shock_rate_deg_s=50.0, shock_rise_ms=5.0, shock_hold_ms=10.0)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    s = out.settings[0]
+    assert s["tuning"]["chosen"]["iq_q_phasor"] == 0.5 and s["agile_episodes"] == 2
+    e = np.abs(out.zero_lag - rec.sensed())[4000:]
+    dm = rlgdemod.Demodulator(fs=rec.fs, method="kalman-iq", n_gyros=1, whole_record=True,
+                              guard=False)
+    dm.configure(rec.counts[:, None])
+    des = dm._channels[0].core.design
+    assert des.agility["quiet_spike_sigma"] == kalman_iq.AGILE_QUIET_SPIKE_SIGMA_TUNED == 5.0
+    ref = iqkf_reference(rec.counts, des)
+    zl = dm.process(rec.counts[:, None]).zero_lag.reshape(-1)
+    np.testing.assert_allclose(zl, ref["zero_lag"], rtol=0, atol=1e-9)
+    onsets = [int(round(t * rec.fs)) for t in rec.params["shock_at_s"]]
+    # each shock: a trigger at its rise, one at its fall
+    falls = [t - k for k in onsets for t in ref["triggers"] if k + 40 < t < k + 100]
+    assert len(ref["triggers"]) == 4 and falls == [64, 65], ref["triggers"]
+    assert e.max() < 13.0  # measured 11.92
+    # without it (0): each fall's trigger a sample later, the ring
+    des.agility["quiet_spike_sigma"] = 0.0
+    ref0 = iqkf_reference(rec.counts, des)
+    e0 = np.abs(np.asarray(ref0["zero_lag"]) - rec.sensed())[4000:]
+    falls0 = [t - k for k in onsets for t in ref0["triggers"] if k + 40 < t < k + 100]
+    assert len(ref0["triggers"]) == 4 and falls0 == [65, 66]
+    assert e0.max() > 15.0  # measured 18.30
 
 
 def _turntable_with_logger_gaps(seed=2):

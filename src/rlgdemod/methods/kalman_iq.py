@@ -23,7 +23,7 @@ steady-state gain of the discrete algebraic Riccati equation: :func:`design_iqkf
 (scipy), and the C core's per-sample step is ``x <- F x; e = Z - H x; x <- x + K e``. A frequency
 tracker closes a phase-locked loop through the envelope rate (it reads the dither's phase slope).
 
-Why this module is long (about 880 lines): the design (with the vibration modes of the body), the
+Why this module is long (about 910 lines): the design (with the vibration modes of the body), the
 agility's constants and stability check, and :func:`iqkf_reference`, the NumPy mirror of the C
 core's step (agility, its rewind and provisional output included), which the tests hold the core
 to at 1e-9: one thing, the estimator, that is checked against itself; the tuning search is apart
@@ -193,7 +193,7 @@ AGILE_REFIT_AFTER_TRIGGERS = 4
 #: 100-103, 19.6 pulses max; with it 9.7 (bench/field_sweep.py --all-magnitudes; section 5.2).
 #: Only re-triggers an episode already running. Not for designs with vibration modes (their stiff
 #: body sees the drive jumps of noise injection beyond such a level, as the provisional output's).
-AGILE_QUIET_SPIKE_SIGMA_TUNED = 4.0
+AGILE_QUIET_SPIKE_SIGMA_TUNED = 5.0
 
 #: Agility arms once the fixed-gain filter's start-up transient (from a zero state, the dither not
 #: yet learnt) has decayed to this fraction: a start is not a shock, and inflating the body alone
@@ -542,7 +542,7 @@ def tuned_agility(design: IQDesign) -> IQDesign:
     >>> ag["refit_ratio"], ag["refit_after"], design_iqkf(4000.0, 343.0).agility["refit_ratio"]
     (1.0, 4, 0.0)
     >>> ag["quiet_spike_sigma"], design_iqkf(4000.0, 343.0).agility["quiet_spike_sigma"]
-    (4.0, 0.0)
+    (5.0, 0.0)
     """
     ag = design.agility
     if ag is None:
