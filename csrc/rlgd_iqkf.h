@@ -97,8 +97,9 @@ typedef struct {
     int wpos;                                 /* next slot of ebuf */
     rlgd_real esum;                           /* sum of ebuf */
     rlgd_real ebuf[RLGD_IQ_MAX_WINDOW];       /* the last `window` innovations, pulses */
+    int arm_in;                               /* samples until agility arms (again); here, beside
+                                                 ebuf: no padding before the int64s */
     int64_t agile_aborts;                     /* episodes abandoned (as no shock, or refit) */
-    int arm_in;                               /* samples until agility arms (again) */
     int64_t agile_events;                     /* episodes begun since the last reset */
     int64_t agile_samples;                    /* samples spent agile since the last reset */
     rlgd_real sigma2;                         /* trigger: e^2 > sigma2 S */
