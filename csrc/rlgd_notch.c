@@ -28,13 +28,14 @@ rlgd_status rlgd_notch_init(rlgd_notch *s, const rlgd_notch_config *config)
     if (!isfinite(config->track_hz) || config->track_hz < 0.0) return RLGD_ERR_RANGE;
     s->config = *config;
     s->mu = (rlgd_real)config->mu;
-    t = tan(RLGD_PI * config->bandwidth_hz / fs);
+    /* the frequencies as fractions of fs first: 2 pi f alone overflows for f near DBL_MAX */
+    t = tan(RLGD_PI * (config->bandwidth_hz / fs));
     s->rho = (rlgd_real)((1.0 - t) / (1.0 + t));
-    s->c0 = (rlgd_real)(-cos(2.0 * RLGD_PI * config->dither_hz / fs));
+    s->c0 = (rlgd_real)(-cos(2.0 * RLGD_PI * (config->dither_hz / fs)));
     lo = fmax(config->dither_hz - config->track_hz, 1e-6 * fs);
     hi = fmin(config->dither_hz + config->track_hz, fs / 2 * (1.0 - 1e-6));
-    s->c_lo = (rlgd_real)(-cos(2.0 * RLGD_PI * lo / fs));
-    s->c_hi = (rlgd_real)(-cos(2.0 * RLGD_PI * hi / fs));
+    s->c_lo = (rlgd_real)(-cos(2.0 * RLGD_PI * (lo / fs)));
+    s->c_hi = (rlgd_real)(-cos(2.0 * RLGD_PI * (hi / fs)));
     rlgd_notch_reset(s);
     return RLGD_OK;
 }
@@ -98,7 +99,7 @@ rlgd_real rlgd_notch_step(rlgd_notch *s, rlgd_real dz)
 
 double rlgd_notch_frequency_hz(const rlgd_notch *s)
 {
-    return acos(-(double)s->c) * s->config.fs_hz / (2.0 * RLGD_PI);
+    return acos(-(double)s->c) / (2.0 * RLGD_PI) * s->config.fs_hz; /* no overflow at any fs */
 }
 
 void rlgd_notch_process(rlgd_notch *s, const double *dz, int64_t n, double *d)

@@ -1,5 +1,7 @@
 /* rlgd_notch: validation, unit gain at DC (a ramp passes with the notch's tiny DC delay), the notch
  * frequency, tracking a dither 5 Hz off, independence of the counter's absolute value. */
+#include <float.h>
+
 #include "rlgd_test.h"
 
 #define NSAMP 16000
@@ -52,6 +54,21 @@ int main(void)
                rlgd_notch_frequency_hz(&s), worst);
         CHECK_NEAR(rlgd_notch_frequency_hz(&s), 348.0, 0.05);
         CHECK(worst < 3.0);
+    }
+    /* found by libFuzzer (CI, 18 December): fs = DBL_MAX with a dither of 7.9e307 Hz, valid
+     * (below fs / 2), made 2 pi f overflow before the division by fs and the notch's frequency
+     * NaN; the fractions of fs are taken first now */
+    {
+        rlgd_notch_config big = rlgd_notch_default_config;
+        big.fs_hz = DBL_MAX;
+        big.dither_hz = 7.8654139365472716e+307;
+        big.bandwidth_hz = 0.02;
+        big.mu = 0.0;
+        big.track_hz = 0.02;
+        CHECK(rlgd_notch_init(&s, &big) == RLGD_OK);
+        (void)rlgd_notch_step(&s, 273);
+        CHECK(isfinite((double)s.c) && isfinite(rlgd_notch_frequency_hz(&s)));
+        CHECK(fabs(rlgd_notch_frequency_hz(&s) / big.dither_hz - 1.0) < 1e-6);
     }
     return rlgd_test_report("test_notch");
 }
