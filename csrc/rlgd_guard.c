@@ -827,14 +827,15 @@ static rlgd_iqkf *demod_predictor(rlgd_guard *g, rlgd_demod *p, const int **star
     return &g->kf.predictor;
 }
 
-static void demod_io(const rlgd_demod *p, block_io *io)
+/* Which of rlgd_demod's outputs are gains, and whether its zero-lag output is delayed. */
+static void demod_shape(const rlgd_demod *p, int *has_gains, int *late_zl)
 {
     const int m_ = p->config.method;
-    io->has_gains = m_ == RLGD_METHOD_KALMAN || m_ == RLGD_METHOD_LMS || m_ == RLGD_METHOD_RLS ||
-                    m_ == RLGD_METHOD_NOTCH;
+    *has_gains = m_ == RLGD_METHOD_KALMAN || m_ == RLGD_METHOD_LMS || m_ == RLGD_METHOD_RLS ||
+                 m_ == RLGD_METHOD_NOTCH;
     /* the outputs that are the angle of sample k - D (the FIR; the FIR of the notched counts)
      * get the offset of sample k - D; the others (zero lag, or a period's moving average) O now */
-    io->late_zl = m_ == RLGD_METHOD_FIR || (m_ == RLGD_METHOD_NOTCH && !p->config.zero_lag);
+    *late_zl = m_ == RLGD_METHOD_FIR || (m_ == RLGD_METHOD_NOTCH && !p->config.zero_lag);
 }
 
 void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
@@ -851,7 +852,7 @@ void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
     io.fir = fir;
     io.stripped = stripped;
     io.pairs = gains;
-    demod_io(p, &io);
+    demod_shape(p, &io.has_gains, &io.late_zl);
     /* one call per callback, each a constant: guarded_run specialised for it */
     if (same == 2)
         guarded_run(g, p, sizeof *p, started, predictor, z, gaps, n, rejected, demod_step_fir,
@@ -865,7 +866,7 @@ void rlgd_guard_demod_process(rlgd_guard *g, rlgd_demod *p, const rlgd_count *z,
 
 /* What the per-sample form writes: the method's own output struct, in rlgd_real. */
 typedef struct {
-    block_io shape;          /* late_zl, has_gains (the arrays unused) */
+    int has_gains, late_zl;  /* as block_io's */
     rlgd_real pickoff;
     rlgd_demod_output *out;
 } sample_io;
@@ -884,8 +885,8 @@ static void demod_sample_step(const void *io_, void *method, rlgd_count fed, int
     shift = (rlgd_real)late_shift;
     out->origin = origin;
     if (((const rlgd_demod *)method)->use_fir) out->fir += shift;
-    if (io->shape.late_zl) out->zero_lag += shift;
-    if (io->shape.late_zl && !io->shape.has_gains) out->stripped += shift;
+    if (io->late_zl) out->zero_lag += shift;
+    if (io->late_zl && !io->has_gains) out->stripped += shift;
 }
 
 int rlgd_guard_demod_step(rlgd_guard *g, rlgd_demod *p, rlgd_count z, rlgd_real pickoff,
@@ -894,8 +895,7 @@ int rlgd_guard_demod_step(rlgd_guard *g, rlgd_demod *p, rlgd_count z, rlgd_real 
     const int *started;
     rlgd_iqkf *predictor = demod_predictor(g, p, &started);
     sample_io io;
-    memset(&io, 0, sizeof io);
-    demod_io(p, &io.shape);
+    demod_shape(p, &io.has_gains, &io.late_zl);
     io.pickoff = pickoff;
     io.out = out;
     return guarded_sample(g, p, sizeof *p, started, predictor, z, missing, 0, demod_sample_step,

@@ -252,12 +252,12 @@ rlgd_status rlgd_iqkf_set_agility_refit(rlgd_iqkf *kf, double ratio, int after_t
  * and the body's rate is still away from its rate at the episode's first trigger by at least half
  * the most it has been (a shock's hold, before its fall edge; not the shock's aftermath, where a
  * drive jump of noise injection would trigger), one innovation beyond spike_sigma (> 0) of its
- * predicted spread triggers, instead of rlgd_iqkf_set_agility's spike_sigma. Why: there the body's jerk is
- * frozen and a loose dither model's covariance is still the quiet prior's, so the first samples of
- * an edge too small for the 8-sigma spike (a 50 deg/s shock's fall) go into the dither estimate,
- * which then rings at the dither frequency until the window's sum triggers, 4 to 5 samples late.
- * It only re-inflates the body of an episode already running (no episode starts on it). 0 (the
- * default) turns it off. */
+ * predicted spread triggers, instead of rlgd_iqkf_set_agility's spike_sigma. Why: there the body's
+ * jerk is frozen and a loose dither model's covariance is still the quiet prior's, so the first
+ * samples of an edge too small for the 8-sigma spike (a 50 deg/s shock's fall, which triggered at
+ * its sixth sample) go into the dither estimate, which then rings at the dither frequency. It only
+ * re-inflates the body of an episode already running (no episode starts on it). 0 (the default)
+ * turns it off. */
 rlgd_status rlgd_iqkf_set_agility_quiet_spike(rlgd_iqkf *kf, double spike_sigma);
 
 /* The episode's dither model (docs/zero_latency_estimator.md, section 5.2): for len samples after

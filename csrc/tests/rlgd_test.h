@@ -107,6 +107,23 @@ static inline const double *rlgd_test_iq_gain8(void)
     return gain8;
 }
 
+/* rlgd_test_iq_config's model and rlgd_test_iq_gain8 as rlgd_demod's KALMAN_IQ settings, in Hz
+ * and seconds (343 Hz at 4 kHz, tracking every 32 samples within 20 Hz, gain 0.05). */
+static inline rlgd_demod_iqkf_settings rlgd_test_iq_demod_settings(void)
+{
+    const rlgd_iqkf_config iqc = rlgd_test_iq_config();
+    rlgd_demod_iqkf_settings c = rlgd_demod_default_config.iqkf;
+    int i;
+    c.body_order = iqc.body_order;
+    c.num_tones = 0;
+    c.track_gain = iqc.track_gain;
+    c.track_interval_s = 32 / 4000.0;
+    c.track_limit_hz = 20.0;
+    for (i = 0; i < 8; ++i) c.gain[i] = rlgd_test_iq_gain8()[i];
+    c.num_gains = 8;
+    return c;
+}
+
 /* The spin-up record of the zero-lag tests: 2 s static, then a 0.25 s spin-up to 2 pulses/sample
  * (~13 deg/s at 0.466"), dither 500 pulses at 343 Hz, 4 kHz; counts floor(angle + offset), the
  * same counts 2^40 higher in z_far, the body angle in truth. */

@@ -71,14 +71,8 @@ int main(void)
         cfg = rlgd_demod_default_config;
         cfg.method = RLGD_METHOD_KALMAN_IQ;
         CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE); /* no gain */
-        /* the same settings in Hz and seconds (rlgd_test_iq_config: 343 Hz, tracking every 32
-         * samples within 20 Hz, gain 0.05) */
-        cfg.iqkf.body_order = iqc.body_order;
-        cfg.iqkf.num_tones = 0;
-        cfg.iqkf.track_gain = iqc.track_gain;
-        cfg.iqkf.track_interval_s = 32 / 4000.0;
-        cfg.iqkf.track_limit_hz = 20.0;
-        for (i = 0; i < 8; ++i) cfg.iqkf.gain[i] = rlgd_test_iq_gain8()[i];
+        /* the same settings in Hz and seconds */
+        cfg.iqkf = rlgd_test_iq_demod_settings();
         cfg.iqkf.num_gains = RLGD_IQ_MAX_STATES + 1;
         CHECK(rlgd_demod_init(&dm, &cfg, h, NTAPS, 0, 0) == RLGD_ERR_RANGE);
         cfg.iqkf.num_gains = 8;

@@ -348,8 +348,7 @@ int main(void)
         static unsigned char rej2[NSAMP];
         static const int methods[4] = {RLGD_METHOD_KALMAN_IQ, RLGD_METHOD_FIR,
                                        RLGD_METHOD_INTEGER_PERIOD, RLGD_METHOD_NOTCH};
-        const rlgd_iqkf_config iqc = rlgd_test_iq_config();
-        int n = 0, mi, j;
+        int n = 0, mi;
         for (i = 0; i < NSAMP; ++i) {
             rlgd_count v = z[i] + (i >= 12000 ? 60 : 0) + (i >= 14000 ? 3 : 0);
             if (i >= 9000 && i < 9007) continue; /* missing */
@@ -368,13 +367,7 @@ int main(void)
             dc.method = methods[mi];
             dc.yardstick = 1;
             if (iq) {
-                dc.iqkf.body_order = iqc.body_order;
-                dc.iqkf.num_tones = 0;
-                dc.iqkf.track_gain = iqc.track_gain;
-                dc.iqkf.track_interval_s = 32 / 4000.0;
-                dc.iqkf.track_limit_hz = 20.0;
-                for (j = 0; j < 8; ++j) dc.iqkf.gain[j] = rlgd_test_iq_gain8()[j];
-                dc.iqkf.num_gains = 8;
+                dc.iqkf = rlgd_test_iq_demod_settings();
                 CHECK(rlgd_guard_init(&g, &gc) == RLGD_OK);
                 CHECK(rlgd_guard_set_step(&g, step_sig, 16, 0) == RLGD_OK);
             } else {

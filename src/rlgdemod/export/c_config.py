@@ -122,6 +122,12 @@ _AGILITY_SCALARS = (("r", "double"), ("sigma", "double"), ("tol", "double"),
                     ("refit_after", "int"), ("quiet_spike_sigma", "double"))
 
 
+def _double_table(ref: str, values, comment: str) -> str:
+    v = np.asarray(values, dtype=np.float64).reshape(-1)
+    return (f"/* {comment} */\nstatic const double {ref}[{v.size}] = {{\n"
+            + _wrap([_num(x) for x in v]) + "};\n")
+
+
 def _agility_tables(name: str, i: int, ag: dict) -> tuple[list[str], str]:
     """The const tables of axis ``i``'s agility (the covariance and the noise variances) and its
     ``<name>_agility`` initializer's name, as the binding hands them to the core
@@ -129,11 +135,8 @@ def _agility_tables(name: str, i: int, ag: dict) -> tuple[list[str], str]:
     n = int(np.asarray(ag["q"]).size)
     arrays = {"p_quiet": ag["p_quiet"], "q": ag["q"], "inflate": ag["inflate"],
               "manoeuvre": ag["manoeuvre"], "q_episode": ag["q_episode"]}
-    tables = []
-    for key, v in arrays.items():
-        v = np.asarray(v, dtype=np.float64).reshape(-1)
-        tables.append(f"static const double {name}_axis{i}_{key}[{v.size}] = {{\n"
-                      + _wrap([_num(x) for x in v]) + "};\n")
+    tables = [_double_table(f"{name}_axis{i}_{key}", v, f"axis {i}: the agility's {key}")
+              for key, v in arrays.items()]
     scalars = [f".{k} = {_num(ag[k]) if t == 'double' else int(ag[k])}"
                for k, t in _AGILITY_SCALARS]
     ref = f"{name}_axis{i}_agility"
@@ -142,12 +145,6 @@ def _agility_tables(name: str, i: int, ag: dict) -> tuple[list[str], str]:
     tables.append(f"/* axis {i}: kalman-iq's agility (shocks: docs/zero_latency_estimator.md "
                   f"5.2) */\nstatic const {name}_agility {ref} = {{\n" + _wrap(fields) + "};\n")
     return tables, "&" + ref
-
-
-def _double_table(ref: str, values, comment: str) -> str:
-    v = np.asarray(values, dtype=np.float64).reshape(-1)
-    return (f"/* {comment} */\nstatic const double {ref}[{v.size}] = {{\n"
-            + _wrap([_num(x) for x in v]) + "};\n")
 
 
 def _guard_tables(name: str, i: int, guard) -> tuple[list[str], str]:

@@ -188,9 +188,9 @@ AGILE_REFIT_AFTER_TRIGGERS = 4
 #: hold, before the fall edge) a tuned design's one-sample test triggers from this many sigma
 #: instead of AGILE_SPIKE_SIGMA_TUNED (rlgd_iqkf_set_agility_quiet_spike). There the body's jerk is
 #: frozen, and under a loose dither model the first samples of an edge too small for 8 sigma (a
-#: 50 deg/s shock's fall) went into the dither estimate, which rang at the dither frequency until
-#: the window's sum triggered 4-5 samples late: noise_43, two 50 deg/s shocks at rest, seeds
-#: 100-103, 19.6 pulses max; with it 9.7 (bench/field_sweep.py --all-magnitudes; section 5.2).
+#: 50 deg/s shock's fall, triggered at its sixth) went into the dither estimate, which rang at the
+#: dither frequency: noise_43, two 50 deg/s shocks at rest, seeds 100-107, 19.56 pulses max; with
+#: it the trigger a sample earlier, 11.92 (bench/field_sweep.py --all-magnitudes; section 5.2).
 #: Only re-triggers an episode already running. Not for designs with vibration modes (their stiff
 #: body sees the drive jumps of noise injection beyond such a level, as the provisional output's).
 AGILE_QUIET_SPIKE_SIGMA_TUNED = 5.0
