@@ -144,7 +144,8 @@ def main() -> None:
                                                   tune=False, precision=prec), args.repeat)
         rows.append((f"kalman-iq, {prec} (demodulate)", n / t))
     # The default as a user calls it: dither found and noise tuned on the record's first 4 s
-    # (28 candidate runs over 4 s: a fixed start-up cost, large on a short record only).
+    # (44 candidate runs over 4 s, each behind the guard, against one FIR computed once: a fixed
+    # start-up cost, large on a short record only).
     t = best_time(lambda: rlgdemod.demodulate(counts, fs=fs), args.repeat)
     rows.append(("kalman-iq default, configured + tuned (demodulate)", n / t))
     x = counts.astype(np.float64)

@@ -1152,7 +1152,17 @@ rlgd_status rlgd_iqpipe_init(rlgd_iqpipe *p, const double *fir_taps, int num_tap
     if (p == 0) return RLGD_ERR_NULL;
     if ((st = rlgd_fir_init(&p->fir, fir_taps, num_taps)) != RLGD_OK) return st;
     if ((st = rlgd_iqkf_init(&p->kf, config, gain, num_gains)) != RLGD_OK) return st;
+    p->fir_on = 1;
     rlgd_iqpipe_reset(p);
+    return RLGD_OK;
+}
+
+rlgd_status rlgd_iqpipe_set_fir(rlgd_iqpipe *p, int on)
+{
+    if (p == 0) return RLGD_ERR_NULL;
+    if (on != 0 && on != 1) return RLGD_ERR_RANGE;
+    p->fir_on = on;
+    rlgd_fir_reset(&p->fir); /* its history, if on again, starts afresh */
     return RLGD_OK;
 }
 
@@ -1225,7 +1235,7 @@ int64_t rlgd_iqpipe_agile_aborts(const rlgd_iqpipe *p) { return p->kf.agile_abor
 RLGD_X86_CLONES void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_output *out)
 {
     const rlgd_real dz = p->started ? (rlgd_real)rlgd_count_diff(z, p->last) : 0;
-    const rlgd_real low = rlgd_fir_step(&p->fir, z); /* L(k) - Z(k-D) */
+    const rlgd_real low = p->fir_on ? rlgd_fir_step(&p->fir, z) : 0; /* L(k) - Z(k-D) */
     rlgd_real d;
     const rlgd_real zl = iqkf_step(&p->kf, dz, &d);
     const int nb = p->kf.config.body_order;
@@ -1234,7 +1244,7 @@ RLGD_X86_CLONES void rlgd_iqpipe_step(rlgd_iqpipe *p, rlgd_count z, rlgd_iqpipe_
     p->started = 1;
     out->origin = z;
     out->zero_lag = zl;
-    out->fir = rlgd_fir_centre_minus_newest(&p->fir) + low;
+    out->fir = p->fir_on ? rlgd_fir_centre_minus_newest(&p->fir) + low : 0;
     out->stripped = -d;
     out->pI = p->kf.x[nb];
     out->pQ = p->kf.x[nb + 1];

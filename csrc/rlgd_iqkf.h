@@ -310,6 +310,7 @@ typedef struct {
     rlgd_fir fir;
     rlgd_iqkf kf;
     int started;
+    int fir_on;      /* 1 (init's): the FIR runs beside the estimator; 0: rlgd_iqpipe_set_fir */
     rlgd_count last; /* Z(k-1), pulses */
     rlgd_recovery_log recovery_log; /* where the estimator's recoveries happened */
 } rlgd_iqpipe;
@@ -335,6 +336,11 @@ rlgd_status rlgd_iqpipe_init_checked(uint64_t build_key, size_t object_size, rlg
                              gain, num_gains)
 #endif
 void rlgd_iqpipe_reset(rlgd_iqpipe *p);
+/* on = 0: the FIR is not run and its output is 0, the estimator's the same bit for bit (it never
+ * reads the FIR); on = 1 (init's) runs it again from a reset. For a caller that has the FIR's
+ * output already: tuning scores every candidate against one FIR, and the FIR costs three times
+ * the estimator (rlgdemod.methods.kalman_iq_tuning). Kept across rlgd_iqpipe_reset. */
+rlgd_status rlgd_iqpipe_set_fir(rlgd_iqpipe *p, int on);
 /* rlgd_iqkf_set_agility on the pipeline's estimator; the agile episodes begun, the samples spent
  * agile and the episodes abandoned since the last reset. */
 rlgd_status rlgd_iqpipe_set_agility(rlgd_iqpipe *p, int enable, const double *p_quiet, int num_p,

@@ -328,6 +328,30 @@ int main(void)
         CHECK(ok);
     }
 
+    /* The FIR off (rlgd_iqpipe_set_fir): the estimator's outputs the same bit for bit, the FIR's
+     * 0 (relative to the count); on again, the FIR from a fresh history, as after a reset. */
+    {
+        int same = 1, zero = 1, again = 1;
+        CHECK(rlgd_iqpipe_set_fir(0, 0) == RLGD_ERR_NULL);
+        CHECK(rlgd_iqpipe_set_fir(&p, 2) == RLGD_ERR_RANGE);
+        CHECK(rlgd_iqpipe_set_fir(&p, -1) == RLGD_ERR_RANGE);
+        CHECK(rlgd_iqpipe_set_fir(&p, 0) == RLGD_OK);
+        rlgd_iqpipe_reset(&p); /* the setting is kept across a reset */
+        rlgd_iqpipe_process(&p, z, NSAMP, zl2, fir2, st2, ph2, 0);
+        for (i = 0; i < NSAMP; ++i) {
+            same &= zl2[i] == zl[i] && st2[i] == st[i] && ph2[2 * i] == ph[2 * i] &&
+                    ph2[2 * i + 1] == ph[2 * i + 1];
+            zero &= fir2[i] == (double)z[i];
+        }
+        CHECK(same);
+        CHECK(zero);
+        CHECK(rlgd_iqpipe_set_fir(&p, 1) == RLGD_OK);
+        rlgd_iqpipe_reset(&p);
+        rlgd_iqpipe_process(&p, z, NSAMP, zl2, fir2, 0, 0, 0);
+        for (i = 0; i < NSAMP; ++i) again &= fir2[i] == fir[i] && zl2[i] == zl[i];
+        CHECK(again);
+    }
+
     /* A dither 1.5 Hz above the design frequency: the tracker locks to it. */
     for (i = 0; i < NSAMP; ++i)
         z[i] = (rlgd_count)floor(300.0 * sin(2 * pi * 344.5 * i / 4000.0) + 0.3 * i + 0.5);

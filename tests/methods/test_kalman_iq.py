@@ -342,3 +342,42 @@ def test_a_candidate_mapper_is_the_setting_threads_own():
     assert seen["holder"] is mapper
     assert seen["other"] is tuning.run_here
     assert tuning._CANDIDATES_RUN_BY.get() is tuning.run_here
+
+
+@pytest.mark.parametrize("scenario, guard_acts", [("static", False), ("shock", True),
+                                                  ("read_errors", True), ("slips", True),
+                                                  ("dropped_samples", None)])
+def test_tuning_with_one_shared_fir_scores_as_each_candidate_s_own(scenario, guard_acts, monkeypatch):
+    """Tuning computes each window's FIR once and runs the candidates without theirs (the FIR
+    costs three times the estimator); a candidate whose guard acted, and a window with gaps, run
+    their own FIR. Every score and nll must be what each candidate's own FIR gives, bit for bit,
+    on records where the guard holds counts (read errors), follows jumps (slips) and bridges gaps,
+    on two windows at once, and in the float build."""
+    from rlgdemod.methods import kalman_iq_tuning as tuning
+    rec = simulate(scenario, seconds=6.0, seed=4)
+    z = np.asarray(rec.counts, dtype=np.int64)
+    gaps = None
+    if rec.sample_numbers is not None:
+        gaps = np.concatenate([[0], np.diff(np.asarray(rec.sample_numbers)) - 1])
+    taps = design_filters(rec.fs).fir_taps
+    calls = []
+    set_fir = _core.IQPipeline.set_fir
+    monkeypatch.setattr(_core.IQPipeline, "set_fir",
+                        lambda self, on: (calls.append(bool(on)), set_fir(self, on))[1])
+    for precision in ("double", "float"):
+        out = {}
+        for share in (False, True):
+            calls.clear()
+            best, scores = tuning.tune_iqkf(z, rec.fs, 343.0, taps, gaps=gaps, starts=(0, 4000),
+                                            precision=precision, share_fir=share)
+            out[share] = best, [(c, s, n) for c, s, n in scores], list(calls)
+        assert out[True][0] == out[False][0]
+        assert out[True][1] == out[False][1]  # scores and nll: == on floats, bit for bit
+        assert all(out[False][2])  # without sharing every candidate ran its own FIR
+        shared = out[True][2]
+        if guard_acts is None:  # gaps: every window's FIR is the candidate's own
+            assert all(shared)
+        elif not guard_acts:  # a clean record: every candidate's two windows share the FIR
+            assert shared == [False] * (2 * len(scores))
+        else:  # the shared FIR tried, and given up where a guard held or followed a count
+            assert False in shared and True in shared

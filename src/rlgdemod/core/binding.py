@@ -478,6 +478,9 @@ class IQPipeline(_CoreObject):
         scale is the design's innovation std.
     fs : float
         Sample rate, Hz (for the guard's running RMS).
+    fir : bool
+        False: the FIR is not run and its output is 0 (``rlgd_iqpipe_set_fir``), the estimator's
+        bit for bit the same: for a caller that has the FIR's output already (tuning).
     """
 
     _log_field = "rlgd_iqpipe.recovery_log"
@@ -486,7 +489,7 @@ class IQPipeline(_CoreObject):
     def __init__(self, fir_taps: np.ndarray, design, precision: str = "double", guard=True,
                  fs: float = 4000.0, agile_sigma: float | None = None,
                  agile_spike_sigma: float | None = None,
-                 agile_provisional_sigma: float | None = None):
+                 agile_provisional_sigma: float | None = None, fir: bool = True):
         self._alloc(precision)
         taps = np.ascontiguousarray(fir_taps, dtype=np.float64)
         cfg = iq_config(design)
@@ -508,6 +511,8 @@ class IQPipeline(_CoreObject):
             _ptr(taps, ctypes.c_double), len(taps), ctypes.byref(cfg),
             _ptr(self._gain, ctypes.c_double), len(self._gain))
         _check(self._lib, status, "rlgd_iqpipe_init")
+        if not fir:
+            self.set_fir(False)
         ag = getattr(design, "agility", None)
         if ag is not None:
             n = len(self._gain)
@@ -552,6 +557,11 @@ class IQPipeline(_CoreObject):
         self._lib.rlgd_iqpipe_reset(self._address)
         if self.guard is not None:
             self.guard.reset()
+
+    def set_fir(self, on: bool) -> None:
+        """Run the FIR beside the estimator or not (its output then 0): ``rlgd_iqpipe_set_fir``."""
+        _check(self._lib, self._lib.rlgd_iqpipe_set_fir(self._address, int(bool(on))),
+               "rlgd_iqpipe_set_fir")
 
     def agile_counts(self) -> tuple[int, int, int]:
         """(agile episodes begun, samples spent agile, episodes abandoned) since the last reset."""

@@ -42,7 +42,7 @@ class LayoutEntry(ctypes.Structure):
 
 
 #: The C core's ABI version this binding is written for (csrc/rlgd_types.h, RLGD_ABI_VERSION).
-ABI_VERSION = 9
+ABI_VERSION = 10
 
 
 def check_build(lib: ctypes.CDLL, precision: str, where: str = "") -> BuildInfo:
@@ -148,6 +148,7 @@ def _declare(lib: ctypes.CDLL) -> None:
         "rlgd_iqpipe_init_checked": (i, [key, size, p, _c_double_p, i,
                                          ctypes.POINTER(IQKFConfig), _c_double_p, i]),
         "rlgd_iqpipe_reset": (v, [p]),
+        "rlgd_iqpipe_set_fir": (i, [p, ctypes.c_int]),
         "rlgd_iqpipe_set_agility": (i, [p, i, _c_double_p, i, _c_double_p, _c_double_p,
                                         _c_double_p, i, ctypes.c_double, ctypes.c_double,
                                         ctypes.c_double, i, i, i, ctypes.c_double, i,

@@ -174,11 +174,14 @@ def _accel_series(z: np.ndarray, taps: np.ndarray) -> np.ndarray:
     out = np.zeros(z.shape[0])
     if z.shape[0] < len(taps) + m + 1:
         return out
-    f = np.convolve((z - z[0]).astype(np.float64), taps, mode="valid")  # angle at sample j + d
-    r = np.diff(f)
-    a = np.abs(r[m:] - r[:-m]) / m
+    x = np.subtract(z, z[0], dtype=np.float64)  # (z - z[0]).astype(float64), in one pass
+    f = np.convolve(x, taps, mode="valid")  # angle at sample j + d
+    r = np.subtract(f[1:], f[:-1], out=f[:-1])  # np.diff(f), in place
     off = d + m // 2
-    out[off:off + a.size] = a
+    a = out[off:off + r.size - m]
+    np.subtract(r[m:], r[:-m], out=a)  # the same operations as before, without the temporaries
+    np.abs(a, out=a)
+    np.divide(a, m, out=a)
     return out
 
 
@@ -293,7 +296,8 @@ def candidates_run_by(mapper):
 def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndarray, *,
               coupled_hz=(), seconds: float = 4.0, settle_s: float = 0.5, precision: str = "double",
               candidates=TUNE_CANDIDATES, starts=(0,), guard: bool = True, gaps=None,
-              mode_search: bool = True, **settings) -> tuple[dict, list]:
+              mode_search: bool = True, share_fir: bool = True,
+              **settings) -> tuple[dict, list]:
     """Pick the noise parameters from the record itself: the aligned FIR, then the innovations.
 
     The FIR's output at sample ``k + D`` is the exact low-passed angle of sample ``k``; each candidate
@@ -336,6 +340,12 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
     and the :data:`MODE_CANDIDATES` run with them whatever the pick: the one with the smallest
     ``nll`` is taken when it beats the pick by more than ``NLL_MARGIN``, as in the search.
 
+    The FIR's output is the same in every candidate that held, followed and bridged nothing (its
+    input is then the counts as read), so with ``share_fir`` it is computed once a window and
+    those candidates run without it (``rlgd_iqpipe_set_fir``): the FIR costs about three times
+    the estimator. A candidate whose guard held a count or followed a jump, or any window with
+    gaps, runs with its own FIR, as without ``share_fir``: the scores are the same bit for bit.
+
     Returns ``(best settings, [(candidate dict, score pulses, nll), ...])``.
     """
     w = max(int(round(seconds * fs)), 1)
@@ -353,6 +363,21 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
                              f"{z.shape[0] / fs:.2f} s")
     shocks = [shock_samples(z, fir_taps) for z in windows]  # once a window: scoring, the pick
     keeps = [shock_free(b) for b in shocks]
+    # each window's FIR as a candidate that held and bridged nothing computes it (None: each
+    # candidate runs its own); a window where one candidate's guard acted is run with the FIR by
+    # the candidates after it here (fir_own: they are likely to act too)
+    shared_fir = [None] * len(windows)
+    if share_fir:
+        plain = _core.IQPipeline(fir_taps, design_iqkf(fs, dither_hz, coupled_hz=coupled_hz,
+                                                       **settings),
+                                 precision=precision, guard=False, fs=fs)
+        for a, (z, h) in enumerate(zip(windows, holes)):
+            if h is None:
+                plain.reset()
+                shared_fir[a] = np.empty(z.shape[0])
+                plain.process(z, None, shared_fir[a], None, None, None)
+    fir_own = [f is None for f in shared_fir]
+    keep_all = [bool(k.all()) for k in keeps]  # no shock: every sample scored, no mask to apply
 
     def run(cand: dict) -> tuple[dict, float, float]:
         """A candidate's (settings, FIR-aligned score, nll); its vibration modes, or the ones
@@ -364,12 +389,23 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
                                 agile_sigma=MODE_TUNE_AGILE_SIGMA if searched_mode
                                 else TUNE_AGILE_SIGMA)
         worst, nll, modal_agile = 0.0, -np.inf, False
-        for z, h, keep in zip(windows, holes, keeps):
-            pipe.reset()
+        for a, (z, h, keep) in enumerate(zip(windows, holes, keeps)):
             n = z.shape[0]
             zl, fir, st = np.empty(n), np.empty(n), np.empty(n)
             held = np.zeros(n, dtype=np.uint8)
-            pipe.process(z, zl, fir, st, None, None, gaps=h, rejected=held)
+            for own in ((True,) if fir_own[a] else (False, True)):
+                held[:] = 0
+                pipe.set_fir(own)
+                pipe.reset()
+                pipe.process(z, zl, None if not own else fir, st, None, None, gaps=h,
+                             rejected=held)
+                if own:
+                    break
+                g = pipe.guard.stats()
+                if not (held.any() or g["rejected"] or g["jumps"] or g["bridged"]):
+                    fir = shared_fir[a]  # the counts went in as read: the shared FIR is its
+                    break
+                fir_own[a] = True  # the guard acted: this window's FIR is the candidate's own
             # a mode candidate that needed agility on the window (a vibration record starts no
             # episode in a design that fits it) has innovations that are not its fixed gain's,
             # so its nll says nothing: it is not a mode search's pick (MODE_AGILE_NLL)
@@ -380,9 +416,12 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
             # scoring it would favour the candidates too loose to catch it; so is a slip below
             # the threshold until the step detector has found it (marked 2: its window), and
             # scoring that picked a more agile body, worse on the rest of the record
-            zl[held.astype(bool)] = np.nan
+            if held.any():
+                zl[held.astype(bool)] = np.nan
             if h is None:
-                err = (zl[s0:n - d] - fir[s0 + d:])[keep[s0:n - d]]
+                err = zl[s0:n - d] - fir[s0 + d:]
+                if not keep_all[a]:
+                    err = err[keep[s0:n - d]]
             else:  # fir[j] is the angle of sample number num[j] - D: pair it with that sample
                 num = np.cumsum(h + 1)
                 j = np.flatnonzero(np.isin(num - d, num[s0:]))
@@ -392,13 +431,14 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
                 after = np.cumsum(np.bincount(num[h > 0], minlength=num[-1] + 1))
                 touched = after[num[j]] - after[np.maximum(num[i] - 2 * d, 0)] > 0
                 err = (zl[i] - fir[j])[~touched & keep[i]]
-            err = err[np.isfinite(err)]
+            err = _finite(err)
             if not err.size:
                 err = np.zeros(1)
             worst = max(worst, float(np.sqrt(np.mean(err * err)) + MAX_WEIGHT * np.max(np.abs(err))))
-            k = keep[s0:]
-            e = ((st - zl)[s0:] * (des.innovation_var / des.r))[k]
-            e = e[np.isfinite(e)]  # (held counts: no innovation)
+            e = (st - zl)[s0:] * (des.innovation_var / des.r)
+            if not keep_all[a]:
+                e = e[keep[s0:]]
+            e = _finite(e)  # (held counts: no innovation)
             if not e.size:
                 e = np.zeros(1)
             nll = max(nll, float(math.log(des.innovation_var)
@@ -461,6 +501,12 @@ def tune_iqkf(counts: np.ndarray, fs: float, dither_hz: float, fir_taps: np.ndar
                                        t[0]["iq_q_phasor"]) in MODE_CANDIDATES]
         best = _likelier(best, stiff)
     return dict(best[0]), scores
+
+
+def _finite(a: np.ndarray) -> np.ndarray:
+    """``a[np.isfinite(a)]``, without the copy when every element is finite (the usual case)."""
+    ok = np.isfinite(a)
+    return a if ok.all() else a[ok]
 
 
 def _likelier(best: tuple, rivals: list) -> tuple:
