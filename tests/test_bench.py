@@ -186,3 +186,15 @@ def test_logger_gaps_prints_a_row_per_motion_and_gaps():
                "--gaps", "0", "1")
     rows = [line for line in out.splitlines() if line.startswith("rest")]
     assert len(rows) == 2 and "200     1-3" in rows[1], out
+
+
+def test_bench_default_cost_prints_both_trees_and_their_ratio():
+    # the baseline here is this checkout with its own core (no worktree to build): the script's
+    # rows and its ratio line, not their figures
+    from rlgdemod.core.library import library
+    core = Path(library("double")._name).parent
+    out = _run("bench_default_cost.py", "--baseline-tree", str(BENCH.parent), "--baseline-core",
+               str(core), "--seconds", "6", "--rounds", "1", "--repeat", "1")
+    assert re.search(r"^ +1  this tree( +[\d.]+){4} +[\d,]+$", out, re.M), out
+    assert re.search(r"^ +1  baseline .*( +[\d.]+){4} +[\d,]+$", out, re.M), out
+    assert re.search(r"wall \d+\.\d\dx, CPU \d+\.\d\dx", out), out
