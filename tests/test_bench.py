@@ -198,3 +198,15 @@ def test_bench_default_cost_prints_both_trees_and_their_ratio():
     assert re.search(r"^ +1  this tree( +[\d.]+){4} +[\d,]+$", out, re.M), out
     assert re.search(r"^ +1  baseline .*( +[\d.]+){4} +[\d,]+$", out, re.M), out
     assert re.search(r"wall \d+\.\d\dx, CPU \d+\.\d\dx", out), out
+
+
+def test_accuracy_vs_baseline_finds_nothing_worse_against_itself():
+    # the checkout as its own baseline: the same table, so no figure is worse and every row is
+    # compared (the listing of worse figures and of rows left out are what a real baseline shows)
+    from rlgdemod.core.library import library
+    core = Path(library("double")._name).parent
+    out = _run("accuracy_vs_baseline.py", "--baseline-tree", str(BENCH.parent), "--baseline-core",
+               str(core), "--seeds", "1")
+    m = re.search(r"(\d+) figures of the rows both have; (\d+) more than 5% worse", out)
+    assert m and int(m.group(1)) > 100 and int(m.group(2)) == 0, out
+    assert "not compared" not in out, out
