@@ -46,8 +46,8 @@ def table(tree: Path, env: dict, seed: int) -> tuple[list[str], dict]:
         if not found:
             continue
         key = " ".join(ln[:found[0].start()].split())  # scenario and overrides
-        rows[key] = [([float(v) for v in m.group(1).split()], [float(v) for v in m.group(2).split()])
-                     for m in found]
+        rows[key] = [([float(v) for v in m.group(1).split()],
+                      [float(v) for v in m.group(2).split()]) for m in found]
     return methods, rows
 
 

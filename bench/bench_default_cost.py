@@ -129,7 +129,8 @@ def instructions(env: dict, n: int) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default=ISSUE_10_BASELINE, help="a commit of this repository")
-    ap.add_argument("--baseline-tree", type=Path, help="a checkout already there (its src/ is used)")
+    ap.add_argument("--baseline-tree", type=Path,
+                    help="a checkout already there (its src/ is used)")
     ap.add_argument("--baseline-core", type=Path,
                     help="the baseline's built core (the directory of librlgdemod_core)")
     ap.add_argument("--seconds", type=float, default=60.0, help="record length, s at 4 kHz")

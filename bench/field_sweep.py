@@ -42,9 +42,11 @@ Gyros (``--gyros``): ``default`` (343 Hz, 500 pulses, no drive noise), ``noise_m
 gyro). The default gyro gets every magnitude; the others the line's hardest ones
 (``--all-magnitudes``: every one). ``clean`` is the same cell's record without its fault, worst
 over the seeds: where it misses the target too, the miss is the estimator's on that gyro and
-motion, not the fault's (``FAIL max (clean too)``). ``--quick`` runs one seed, each line's hardest
-magnitudes, and (unless ``--gyros`` says) the default and noise_strong gyros. ``--variants`` runs, in
-place of that grid, :data:`VARIANTS`: the same lines and targets on records it leaves out (a
+motion, not the fault's (``FAIL max (clean too)``; for ``after``, ``(clean max above it too)``:
+the clean record's largest error anywhere after 1 s is above the 1 pulse ``after`` asks).
+``--quick`` runs one seed, each line's hardest magnitudes, and (unless ``--gyros`` says) the
+default and noise_strong gyros. ``--variants`` runs, in place of that grid, :data:`VARIANTS`:
+the same lines and targets on records it leaves out (a
 shock's hold, edges, rise and count, and other motions beneath it; other tones, tone sets and bands;
 read errors and gaps beneath other motions and vibration), every one on each gyro asked for (the
 default gyro unless ``--gyros`` says).
@@ -321,8 +323,13 @@ def main() -> None:
         for seed, r, c in zip(args.seeds, rows, base):
             for what in misses(line, r):
                 # the same record without the fault misses it too: the estimator's, not the fault's
-                floor = what in ("rms", "max") and c[what] > TARGETS[line][what]
-                failing.setdefault(what + (" (clean too)" if floor else ""), []).append(seed)
+                # (for "after": the clean record's max, anywhere after 1 s, is above the limit)
+                tag = ""
+                if what in ("rms", "max") and c[what] > TARGETS[line][what]:
+                    tag = " (clean too)"
+                elif what == "after" and c["max"] > TARGETS[line]["after"]:
+                    tag = " (clean max above it too)"
+                failing.setdefault(what + tag, []).append(seed)
         for seed, r in zip(args.seeds, base):
             if r["false"] and line in ("read_errors", "vibration"):
                 failing.setdefault("clean false finds", []).append(seed)

@@ -347,7 +347,8 @@ def test_a_candidate_mapper_is_the_setting_threads_own():
 @pytest.mark.parametrize("scenario, guard_acts", [("static", False), ("shock", True),
                                                   ("read_errors", True), ("slips", True),
                                                   ("dropped_samples", None)])
-def test_tuning_with_one_shared_fir_scores_as_each_candidate_s_own(scenario, guard_acts, monkeypatch):
+def test_tuning_with_one_shared_fir_scores_as_each_candidate_s_own(scenario, guard_acts,
+                                                                   monkeypatch):
     """Tuning computes each window's FIR once and runs the candidates without theirs (the FIR
     costs three times the estimator); a candidate whose guard acted, and a window with gaps, run
     their own FIR. Every score and nll must be what each candidate's own FIR gives, bit for bit,
