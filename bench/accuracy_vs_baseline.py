@@ -16,13 +16,12 @@ from __future__ import annotations
 
 import argparse
 import re
-import shutil
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
-from bench_default_cost import ISSUE_10_BASELINE, ROOT, build_baseline, tree_env
+from bench_default_cost import ROOT, add_baseline_arguments, baseline, tree_env
 
 #: a figure of the table: "RMS / max", or a block's "a b c / x y z"
 FIGURE = re.compile(r"((?:\d+\.\d+ )*\d+\.\d+) / ((?:\d+\.\d+ )*\d+\.\d+)")
@@ -53,24 +52,11 @@ def table(tree: Path, env: dict, seed: int) -> tuple[list[str], dict]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--baseline", default=ISSUE_10_BASELINE, help="a commit of this repository")
-    ap.add_argument("--baseline-tree", type=Path, help="a checkout already there")
-    ap.add_argument("--baseline-core", type=Path,
-                    help="the baseline's built core (the directory of librlgdemod_core)")
+    add_baseline_arguments(ap)
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--limit", type=float, default=0.05, help="worse by more than this: listed")
     args = ap.parse_args()
-    tmp = None
-    try:
-        if args.baseline_tree is not None:
-            if args.baseline_core is None:
-                ap.error("--baseline-tree needs --baseline-core")
-            base_tree, core, label = args.baseline_tree, args.baseline_core, str(args.baseline_tree)
-        else:
-            tmp = Path(tempfile.mkdtemp(prefix="rlgd-baseline-"))
-            print(f"building {args.baseline} in {tmp / 'tree'} ...", flush=True)
-            _, core = build_baseline(args.baseline, tmp / "tree")
-            base_tree, label = tmp / "tree", args.baseline
+    with baseline(args, ap) as (base_tree, core, label):
         worse, compared, left_out = [], 0, set()
         for seed in args.seeds:
             methods, mine = table(ROOT, tree_env(None, None), seed)
@@ -85,23 +71,21 @@ def main() -> None:
                             compared += 1
                             if o > 0 and n > (1 + args.limit) * o:
                                 worse.append((seed, key, method, what, o, n, b, m))
-        print(f"accuracy_table.py, seeds {' '.join(map(str, args.seeds))}: this tree against "
-              f"{label}, {compared} figures of the rows both have; "
-              f"{len(worse)} more than {args.limit:.0%} worse")
-        for seed, key, method, what, o, n, b, m in worse:
-            fmt = lambda f: (" ".join(f"{v:.3f}" for v in f[0]) + " / "  # noqa: E731
-                             + " ".join(f"{v:.2f}" for v in f[1]))
-            print(f"  seed {seed}  {key:<45} {method:<22} {what} {o:g} -> {n:g} "
-                  f"({n / o - 1:+.0%}; the row {fmt(b)} -> {fmt(m)})")
-        if left_out:
-            print(f"rows the baseline's table does not have (not compared): "
-                  f"{', '.join(sorted(left_out))}")
-    finally:
-        if tmp is not None:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force",
-                            str(tmp / "tree")], capture_output=True)
-            shutil.rmtree(tmp, ignore_errors=True)
+    print(f"accuracy_table.py, seeds {' '.join(map(str, args.seeds))}: this tree against "
+          f"{label}, {compared} figures of the rows both have; "
+          f"{len(worse)} more than {args.limit:.0%} worse")
+    for seed, key, method, what, o, n, b, m in worse:
+        print(f"  seed {seed}  {key:<45} {method:<22} {what} {o:g} -> {n:g} "
+              f"({n / o - 1:+.0%}; the row {_row(b)} -> {_row(m)})")
+    if left_out:
+        print(f"rows the baseline's table does not have (not compared): "
+              f"{', '.join(sorted(left_out))}")
 
+
+def _row(figure) -> str:
+    """A cell as the table prints it: RMS (3 decimals) / max (2), a block's axes side by side."""
+    return (" ".join(f"{v:.3f}" for v in figure[0]) + " / "
+            + " ".join(f"{v:.2f}" for v in figure[1]))
 
 if __name__ == "__main__":
     main()

@@ -24,6 +24,7 @@ load (minutes: Python under valgrind). Nothing here is asserted.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import re
 import shutil
@@ -97,6 +98,37 @@ def build_baseline(commit: str, where: Path) -> tuple[Path, Path]:
     return where / "src", core
 
 
+def add_baseline_arguments(ap: argparse.ArgumentParser) -> None:
+    """The options naming the baseline (this script's and bench/accuracy_vs_baseline.py's)."""
+    ap.add_argument("--baseline", default=ISSUE_10_BASELINE, help="a commit of this repository")
+    ap.add_argument("--baseline-tree", type=Path,
+                    help="a checkout already there (its src/ is used)")
+    ap.add_argument("--baseline-core", type=Path,
+                    help="the baseline's built core (the directory of librlgdemod_core)")
+
+
+@contextlib.contextmanager
+def baseline(args: argparse.Namespace, ap: argparse.ArgumentParser):
+    """``(tree, core directory, label)`` of the baseline :func:`add_baseline_arguments` named:
+    ``--baseline-tree`` as given, or ``--baseline`` built in a temporary worktree
+    (:func:`build_baseline`), removed when the block ends."""
+    if args.baseline_tree is not None:
+        if args.baseline_core is None:
+            ap.error("--baseline-tree needs --baseline-core (the directory of its built "
+                     "librlgdemod_core)")
+        yield args.baseline_tree, args.baseline_core, str(args.baseline_tree)
+        return
+    tmp = Path(tempfile.mkdtemp(prefix="rlgd-baseline-"))
+    try:
+        print(f"building {args.baseline} in {tmp / 'tree'} ...", flush=True)
+        _, core = build_baseline(args.baseline, tmp / "tree")
+        yield tmp / "tree", core, args.baseline
+    finally:
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force",
+                        str(tmp / "tree")], capture_output=True)
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
 def figures(env: dict, n: int, repeat: int) -> tuple[float, float, float, float]:
     """(best wall, median wall, best CPU, median CPU) of one call, s, in a child process."""
     code = CHILD.format(bench=str(ROOT / "bench"), n=n, repeat=repeat)
@@ -128,32 +160,16 @@ def instructions(env: dict, n: int) -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--baseline", default=ISSUE_10_BASELINE, help="a commit of this repository")
-    ap.add_argument("--baseline-tree", type=Path,
-                    help="a checkout already there (its src/ is used)")
-    ap.add_argument("--baseline-core", type=Path,
-                    help="the baseline's built core (the directory of librlgdemod_core)")
+    add_baseline_arguments(ap)
     ap.add_argument("--seconds", type=float, default=60.0, help="record length, s at 4 kHz")
     ap.add_argument("--rounds", type=int, default=4, help="alternations of the two trees")
     ap.add_argument("--repeat", type=int, default=7, help="calls a process times")
     ap.add_argument("--instructions", action="store_true", help="also count them (callgrind)")
     args = ap.parse_args()
     n = int(round(args.seconds * 4000.0))
-    tmp = None
-    try:
-        if args.baseline_tree is not None:
-            if args.baseline_core is None:
-                ap.error("--baseline-tree needs --baseline-core (the directory of its built "
-                         "librlgdemod_core)")
-            src = args.baseline_tree / "src"
-            core = args.baseline_core
-            label = str(args.baseline_tree)
-        else:
-            tmp = Path(tempfile.mkdtemp(prefix="rlgd-baseline-"))
-            print(f"building {args.baseline} in {tmp / 'tree'} ...", flush=True)
-            src, core = build_baseline(args.baseline, tmp / "tree")
-            label = args.baseline
-        trees = [("this tree", tree_env(None, None)), (f"baseline {label}", tree_env(src, core))]
+    with baseline(args, ap) as (tree, core, label):
+        trees = [("this tree", tree_env(None, None)),
+                 (f"baseline {label}", tree_env(tree / "src", core))]
         print(f"demodulate(counts, fs=4000.0), nothing configured, on {n} samples "
               f"({args.seconds:g} s, bench_common.synthetic_record); best and median of "
               f"{args.repeat} calls a process, ms; load average "
@@ -174,12 +190,6 @@ def main() -> None:
             counts = [instructions(env, n) for _, env in trees]
             print(f"instructions a call (callgrind): this tree {counts[0] / 1e6:.1f} M, baseline "
                   f"{counts[1] / 1e6:.1f} M: {counts[0] / counts[1]:.2f}x")
-    finally:
-        if tmp is not None:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force",
-                            str(tmp / "tree")], capture_output=True)
-            shutil.rmtree(tmp, ignore_errors=True)
-
 
 if __name__ == "__main__":
     main()
