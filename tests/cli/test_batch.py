@@ -165,12 +165,16 @@ def test_a_worker_killed_mid_task_costs_a_retry(cluster, tmp_path, capsys):
     def kill_one_busy_worker():
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline and not killed:
+            # running for sure: its attempt counted and its record not yet written
+            started = [p.stem for p in good
+                       if (out / ".rlgdemod-batch" / f"{p.stem}.attempts").exists()
+                       and not (out / f"{p.stem}.metrics.json").exists()]
             for addr, keys in cluster.processing().items():
                 busy = [k for k in keys if "rlgdemod-batch" in str(k)]
-                # running for sure: its attempt counted and its record not yet written
-                started = [p for p in good if (out / ".rlgdemod-batch" / f"{p.stem}.attempts").exists()
-                           and not (out / f"{p.stem}.metrics.json").exists()]
-                if busy and started and addr in pids:
+                # ... on this worker (a task's key ends with its file's name): a worker holding
+                # only tasks not yet begun would cost no attempt when killed
+                mine = [k for k in busy if any(str(k).endswith(f"-{name}") for name in started)]
+                if mine and addr in pids:
                     os.kill(pids[addr], signal.SIGKILL)
                     killed[addr] = busy
                     return
