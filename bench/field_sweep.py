@@ -2,7 +2,7 @@
 
     python bench/field_sweep.py [--seeds 20 21 ... 27] [--only read_errors shock vibration drops]
                                 [--gyros default noise_strong ...] [--jobs 2] [--quick]
-                                [--variants]
+                                [--variants | --scenarios]
 
 Each record is ``rlgdemod.sim.simulate("static", seconds, seed, **gyro, **motion_and_fault)`` (the
 motion and the fault given as overrides, listed per line below) and is demodulated
@@ -50,6 +50,15 @@ the same lines and targets on records it leaves out (a
 shock's hold, edges, rise and count, and other motions beneath it; other tones, tone sets and bands;
 read errors and gaps beneath other motions and vibration), every one on each gyro asked for (the
 default gyro unless ``--gyros`` says).
+
+``--scenarios`` runs the simulator's named field scenarios themselves instead (``simulate(name,
+seconds, seed, **gyro)``, their own motions and their own fault draws, so new seeds draw new
+magnitudes and instants): ``read_errors`` (slow tracking), ``shock`` (at rest, 10 s),
+``vibration`` and ``vibration_band`` (the vibration line), ``dropped_samples`` (the drops line,
+on the turntable) and ``slips`` (on the turntable): the line ``slips``, max <= 1 from 5 ms after
+each slip began (those 5 ms left out), no read error counted. Their clean records are the same
+scenario with its fault turned off (``read_errors=0``, ``shocks=0``, ``vibration_pulses=0``,
+``drops=0``, ``slips=0``). ``field`` (every fault at once) has no single target and is not here.
 """
 
 from __future__ import annotations
@@ -178,9 +187,31 @@ def _numbers(rec) -> np.ndarray:
     return np.arange(len(rec)) if rec.sample_numbers is None else rec.sample_numbers
 
 
+#: ``--scenarios``: each named field scenario's line, seconds and the overrides that turn its
+#: fault off (its clean record)
+SCENARIOS = {"read_errors": ("read_errors", 6.0, {"read_errors": 0}),
+             "shock": ("shock", 10.0, {"shocks": 0}),
+             "vibration": ("vibration", 6.0, {"vibration_pulses": 0.0}),
+             "vibration_band": ("vibration", 6.0, {"vibration_pulses": 0.0}),
+             "dropped_samples": ("drops", 6.0, {"drops": 0}),
+             "slips": ("slips", 6.0, {"slips": 0})}
+
+
+def _record(seconds: float, kw: dict, seed: int, clean: bool = False):
+    """The record of a cell's overrides ``kw``: ``simulate("static", ...)``, or with
+    ``kw["scenario"]`` that named scenario; ``clean``: without its fault."""
+    kw = dict(kw)
+    scenario = kw.pop("scenario", "static")
+    if clean:
+        kw = {k: v for k, v in kw.items() if k not in FAULT_KEYS}
+        if scenario != "static":
+            kw.update(SCENARIOS[scenario][2])
+    return simulate(scenario, seconds=seconds, seed=seed, **kw)
+
+
 def measure(line: str, seconds: float, kw: dict, seed: int) -> dict:
     """One record's figures for its line (see the module docstring)."""
-    rec = simulate("static", seconds=seconds, seed=seed, **kw)
+    rec = _record(seconds, kw, seed)
     out = _demodulate(rec)
     e = out.zero_lag - rec.sensed()  # truth, plus the lock-in error below the dither
     numbers = _numbers(rec)
@@ -206,6 +237,10 @@ def measure(line: str, seconds: float, kw: dict, seed: int) -> dict:
             keep &= ~((numbers >= k) & (numbers < end))
             near |= (numbers >= end) & (numbers < end + int(0.090 * rec.fs))
         fig["after"] = float(np.abs(e[near]).max())
+    elif line == "slips":
+        for k in p["slip_samples"]:
+            keep &= ~((numbers >= k) & (numbers < k + int(0.005 * rec.fs)))
+        fig["false"] = g["read_errors"]  # a slip stays: following it is a jump, not a read error
     fig["rms"] = float(np.sqrt(np.mean(e[keep] ** 2)))
     fig["max"] = float(np.abs(e[keep]).max())
     return fig
@@ -213,8 +248,7 @@ def measure(line: str, seconds: float, kw: dict, seed: int) -> dict:
 
 def measure_clean(line: str, seconds: float, kw: dict, seed: int) -> dict:
     """The same record without its fault: its figures, and what the guard found on it."""
-    clean = {k: v for k, v in kw.items() if k not in FAULT_KEYS}
-    rec = simulate("static", seconds=seconds, seed=seed, **clean)
+    rec = _record(seconds, kw, seed, clean=True)
     out = _demodulate(rec)
     e = (out.zero_lag - rec.sensed())[int(rec.fs):]
     g = _guard(out)
@@ -224,7 +258,7 @@ def measure_clean(line: str, seconds: float, kw: dict, seed: int) -> dict:
 
 TARGETS = {"read_errors": {"rms": 0.12, "max": 1.0},
            "shock": {"rms": 0.3, "max": 6.0, "after": 1.0},
-           "vibration": {"rms": 0.3, "max": 1.0}, "drops": {"max": 1.0}}
+           "vibration": {"rms": 0.3, "max": 1.0}, "drops": {"max": 1.0}, "slips": {"max": 1.0}}
 
 
 def misses(line: str, fig: dict) -> list[str]:
@@ -258,6 +292,12 @@ def _job(args):
 
 def cells(args):
     """(line, gyro, magnitude label, seconds, overrides) of every cell asked for."""
+    if args.scenarios:
+        for name, (line, seconds, _) in SCENARIOS.items():
+            if line in args.only:
+                for gyro in args.gyros:
+                    yield line, gyro, name, seconds, {"scenario": name, **GYROS[gyro]}
+        return
     for line in args.only:
         seconds, mags = (VARIANTS if args.variants else LINES)[line]
         for gyro in args.gyros:
@@ -271,7 +311,8 @@ def cells(args):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=list(range(20, 28)))
-    ap.add_argument("--only", nargs="+", choices=list(LINES), default=list(LINES))
+    ap.add_argument("--only", nargs="+", choices=[*LINES, "slips"],
+                    help="these lines (default: all; slips only with --scenarios)")
     ap.add_argument("--gyros", nargs="+", choices=list(GYROS))
     ap.add_argument("--all-magnitudes", action="store_true",
                     help="every magnitude on every gyro, not only the hardest")
@@ -281,9 +322,18 @@ def main() -> None:
     ap.add_argument("--variants", action="store_true",
                     help="the lines' variant records (VARIANTS) instead of the grid, every one on "
                          "each gyro (default: the default gyro)")
+    ap.add_argument("--scenarios", action="store_true",
+                    help="the simulator's named field scenarios, their own motions and fault "
+                         "draws, on each gyro (default: the default gyro)")
     args = ap.parse_args()
+    if args.variants and args.scenarios:
+        ap.error("--variants and --scenarios are two different sets of records: give one")
+    if args.only is None:
+        args.only = [*LINES, "slips"] if args.scenarios else list(LINES)
+    elif "slips" in args.only and not args.scenarios:
+        ap.error("the slips line is --scenarios' only (the grid's slips: bench/slip_table.py)")
     if args.gyros is None:
-        args.gyros = (["default"] if args.variants else
+        args.gyros = (["default"] if args.variants or args.scenarios else
                       ["default", "noise_strong"] if args.quick else DEFAULT_GYROS)
     if args.quick:
         args.seeds = args.seeds[:1]

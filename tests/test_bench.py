@@ -78,6 +78,23 @@ def test_field_sweep_runs_its_variants():
     assert "3 cells x 1 seeds" in out, out
 
 
+def test_field_sweep_runs_the_named_scenarios():
+    out = _run("field_sweep.py", "--scenarios", "--only", "read_errors", "slips", "--seeds", "5")
+    read_errors = re.search(r"^read_errors +default +read_errors .* 1/1 ", out, re.M)
+    slips = re.search(r"^slips +default +slips +(\d+\.\d+) +(\d+\.\d+) ", out, re.M)
+    assert read_errors and slips, out
+    # the slips' first 5 ms are left out (the slip's own sample is off by the slip, up to 100
+    # pulses, by design): what is left is the turntable's own error, about a pulse at most
+    assert float(slips.group(2)) < 2.0, out
+    assert "2 cells x 1 seeds" in out, out
+
+
+def test_field_sweep_refuses_variants_with_scenarios():
+    proc = subprocess.run([sys.executable, str(BENCH / "field_sweep.py"), "--variants",
+                           "--scenarios"], capture_output=True, text=True)
+    assert proc.returncode == 2 and "give one" in proc.stderr, proc.stderr
+
+
 @pytest.mark.parametrize("script, args", [
     ("ls_window_prototype.py", ("--quick", "--seconds", "2.5", "--skip", "1")),
     ("imm_prototype.py", ("--seconds", "1.2", "--skip", "0.6")),
@@ -198,6 +215,19 @@ def test_bench_default_cost_prints_both_trees_and_their_ratio():
     assert re.search(r"^ +1  this tree( +[\d.]+){4} +[\d,]+$", out, re.M), out
     assert re.search(r"^ +1  baseline .*( +[\d.]+){4} +[\d,]+$", out, re.M), out
     assert re.search(r"wall \d+\.\d\dx, CPU \d+\.\d\dx", out), out
+
+
+def test_body_imm_table_compares_each_row_with_its_baseline():
+    # the checkout as its own baseline: each row's baseline figures are today's (the baseline's
+    # run in its own process on the same counts), and the summary counts the IMM's worse figures
+    from rlgdemod.core.library import library
+    core = Path(library("double")._name).parent
+    out = _run("body_imm_prototype.py", "--table", "--only", "radar_scan", "--seeds", "1",
+               "--baseline-tree", str(BENCH.parent), "--baseline-core", str(core))
+    rows = re.findall(r"^radar_scan.* baseline (\S+ / \S+)  today (\S+ / \S+)  imm \S+ / \S+$",
+                      out, re.M)
+    assert len(rows) == 3 and all(base == today for base, today in rows), out
+    assert re.search(r"(\d+) of 6 figures more than 5 % worse than the baseline's", out), out
 
 
 def test_accuracy_vs_baseline_finds_nothing_worse_against_itself():
