@@ -38,12 +38,13 @@ Gyros (``--gyros``): ``default`` (343 Hz, 500 pulses, no drive noise), ``noise_m
 ``noise_strong`` (drive noise injection 0.2 and 0.8), ``noise_43`` (0.43: the open firmware's
 +-43 % drive of DOMAIN.md), ``dither_250hz`` and ``dither_560hz``,
 ``dither_1000p`` (dither amplitude in pulses); on request also ``dither_250p``, ``q_100``
-(resonator Q) and ``lock_in`` (lock-in 0.05 deg/s with 0.43 drive noise, the firmware-like
-gyro). The default gyro gets every magnitude; the others the line's hardest ones
-(``--all-magnitudes``: every one). ``clean`` is the same cell's record without its fault, worst
-over the seeds: where it misses the target too, the miss is the estimator's on that gyro and
-motion, not the fault's (``FAIL max (clean too)``; for ``after``, ``(clean max above it too)``:
-the clean record's largest error anywhere after 1 s is above the 1 pulse ``after`` asks).
+(resonator Q), ``lock_in`` (lock-in 0.05 deg/s with 0.43 drive noise, the firmware-like
+gyro) and ``dither_drift`` (the dither frequency drifting 3 Hz over the record). The default gyro
+gets every magnitude; the others the line's hardest ones (``--all-magnitudes``: every one).
+``clean`` is the same cell's record without its fault, worst over the seeds: where it misses the
+target too, the miss is the estimator's on that gyro and motion, not the fault's (``FAIL max
+(clean too)``; for ``after``, ``(clean max above it too)``: the clean record's largest error
+anywhere after 1 s is above the 1 pulse ``after`` asks).
 ``--quick`` runs one seed, each line's hardest magnitudes, and (unless ``--gyros`` says) the
 default and noise_strong gyros. ``--variants`` runs, in place of that grid, :data:`VARIANTS`:
 the same lines and targets on records it leaves out (a
@@ -83,6 +84,8 @@ GYROS = {
     "dither_1000p": {"dither_pulses": 1000.0},
     "q_100": {"q_factor": 100.0},
     "lock_in": {"lockin_deg_s": 0.05, "noise_injection": 0.43},  # as the lock_in scenario
+    # the dither frequency drifting 3 Hz over the record, as the dither_drift scenario
+    "dither_drift": {"dither_drift_hz": 3.0},
 }
 
 #: the gyros swept unless --gyros says otherwise (the others on request)

@@ -29,10 +29,10 @@ def main() -> None:
     print("method, overlap n: angles / gains difference, pulses")
     for method, extra in cases:
         kw = dict(fs=rec.fs, method=method, dither_hz=s["dither_hz"], **extra)
-        ser = rlgdemod.demodulate(z, fs=4000.0, **kw)
+        ser = rlgdemod.demodulate(z, **kw)
         row = []
         for n in OVERLAPS:
-            out = rlgdemod.Demodulator(fs=4000.0, **kw).process(z[K0 - n:])
+            out = rlgdemod.Demodulator(**kw).process(z[K0 - n:])
             e = max(float(np.max(np.abs(getattr(out, f)[n:] - getattr(ser, f)[K0:])))
                     for f in ("zero_lag", "fir", "stripped"))
             g = np.abs(out.gains[n:] - ser.gains[K0:])

@@ -49,8 +49,7 @@ rlgd_status rlgd_iqkf_init(rlgd_iqkf *kf, const rlgd_iqkf_config *config, const 
     kf->agile_on = 0;
     kf->onset2 = kf->prov2 = kf->prov_gain = 0;
     kf->omega_start = (rlgd_real)config->omega;
-    kf->omega_lo = (rlgd_real)(config->omega - config->track_limit);
-    kf->omega_hi = (rlgd_real)(config->omega + config->track_limit);
+    kf->track_limit = (rlgd_real)config->track_limit;
     kf->track_gain = (rlgd_real)config->track_gain;
     for (i = 0; i < RLGD_IQ_MAX_TONES; ++i) {
         kf->tone_mult[i] = (rlgd_real)(i < config->num_tones ? config->tone_mult[i] : 0.0);
@@ -190,6 +189,7 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf)
     kf->prev_agile = 0;
     kf->holding = 0;
     kf->e_prev = kf->s_prev = 0;
+    kf->drift_step = 0;
     set_rotations(kf, kf->omega_start);
 }
 
@@ -517,7 +517,18 @@ static void abandon_episode(rlgd_iqkf *kf, int arm_in)
 
 /* The frequency tracker: the envelope rate p' holds the phase slope of the dither against the
  * model's rotation, Im(conj(p) p') / |p|^2 rad/sample; a share of it moves omega, and the same share
- * is taken out of p' (so that the slope is not counted twice). */
+ * is taken out of p' (so that the slope is not counted twice). That move changes no prediction
+ * (R(w + s)(p + p' - i s p) = R(w)(p + p') to first order), so alone it leaves the filter's
+ * (p, p') loop as it is: a loop that follows a constant frequency offset but lags a frequency ramp
+ * (a drifting dither) by a constant phase, 1.3 mrad (0.63 pulse of 500) at 0.5 Hz/s with the stiff
+ * dither model. So the tracker also learns omega's drift per update (drift_step += b step) and
+ * moves omega on by it at every update: a prediction that turns with the ramp. b is a quarter of
+ * the gain (with the step's own gain a critically damped second-order loop: both roots at
+ * 1 - gain/2, the filter's response taken as immediate), and no more than track_block over
+ * RLGD_IQ_DRIFT_SAMPLES (learning no faster than that many samples), so that the filter's (p, p')
+ * response
+ * (some 80 samples for the stiff dither model) is immediate beside it: a gain of 0.5 every 4
+ * samples learnt in 32 samples and diverged (docs/zero_latency_estimator.md, section 3). */
 static void track(rlgd_iqkf *kf)
 {
     const int nb = kf->config.body_order;
@@ -525,16 +536,38 @@ static void track(rlgd_iqkf *kf)
     const rlgd_real pI = x[nb], pQ = x[nb + 1];
     const rlgd_real dI = x[nb + 2], dQ = x[nb + 3];
     const rlgd_real mag2 = pI * pI + pQ * pQ;
-    rlgd_real step, w;
+    const rlgd_real lo = kf->omega_start - kf->track_limit, hi = kf->omega_start + kf->track_limit;
+    /* the drift's learning per update: a quarter of the gain, at most block / DRIFT_SAMPLES */
+    const rlgd_real quarter = RLGD_R(0.25) * kf->track_gain;
+    const rlgd_real slowest = (rlgd_real)kf->config.track_block / (rlgd_real)RLGD_IQ_DRIFT_SAMPLES;
+    rlgd_real step, w, ahead;
     if (!(mag2 > RLGD_R(1e-6))) return; /* no dither to lock to */
     step = kf->track_gain * (pI * dQ - pQ * dI) / mag2;
     w = kf->omega + step;
-    if (w > kf->omega_hi) w = kf->omega_hi;
-    if (w < kf->omega_lo) w = kf->omega_lo;
+    if (w > hi) w = hi;
+    if (w < lo) w = lo;
     if (!in_open_band_r(w)) return;
     step = w - kf->omega; /* the step taken, after rounding: the rest stays in p' */
     x[nb + 2] = dI + step * pQ;
     x[nb + 3] = dQ - step * pI;
+    kf->drift_step += (quarter < slowest ? quarter : slowest) * step;
+    ahead = w + kf->drift_step;
+    if (ahead > hi || ahead < lo || !in_open_band_r(ahead))
+        kf->drift_step = 0; /* at the tracking range's edge: no drift learned beyond it */
+    else
+        w = ahead;
+    set_rotations(kf, w);
+}
+
+/* One sample's share of the drift the tracker learnt, while it waits (agile). */
+static void drift_on(rlgd_iqkf *kf)
+{
+    const rlgd_real w = kf->omega + kf->drift_step / (rlgd_real)kf->config.track_block;
+    if (w > kf->omega_start + kf->track_limit || w < kf->omega_start - kf->track_limit ||
+        !in_open_band_r(w)) {
+        kf->drift_step = 0; /* at the tracking range's edge: no drift beyond it */
+        return;
+    }
     set_rotations(kf, w);
 }
 
@@ -837,7 +870,9 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
             if (end) kf->agile = 0;
             kf->prev_agile = 1;
             kf->prev_ok = !end; /* the episode's last sample is not re-done from the quiet one's */
-            /* the tracker waits while agile: p' is not the dither's alone then */
+            /* the tracker waits while agile (p' is not the dither's alone then); the drift it
+             * learnt goes on, a share a sample (else a drifting dither outruns a long episode) */
+            if (kf->drift_step != 0) drift_on(kf);
             *dither = dither_now(kf);
             return angle_of(x, nb, nd, nt);
         }

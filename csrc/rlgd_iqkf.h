@@ -20,7 +20,8 @@
  *     x <- F x;  e = Z - H x;  x <- x + K e
  * a few dozen multiply-adds. A frequency tracker (a phase-locked loop closed through the envelope
  * rate p', which reads the phase slope of the dither) moves omega and the harmonics' rotations every
- * `track_block` samples, so a drifting dither stays locked while K stays the design's.
+ * `track_block` samples, so a drifting dither stays locked while K stays the design's; it learns
+ * the drift's rate too and moves omega on by it, so that a steady drift leaves no phase lag.
  *
  * The angle state is held relative to the newest count (re-origined every sample by the exact
  * integer increment), so nothing depends on the counter's absolute value, in float as in double.
@@ -44,6 +45,8 @@ extern "C" {
 #define RLGD_IQ_MAX_STATES (8 + 2 * RLGD_IQ_MAX_TONES)
 /* ... rounded up to a multiple of 4: the update runs four states at a time */
 #define RLGD_IQ_PADDED_STATES ((RLGD_IQ_MAX_STATES + 3) / 4 * 4)
+/* the frequency tracker learns the dither's drift over no fewer samples than this (rlgd_iqkf.c) */
+#define RLGD_IQ_DRIFT_SAMPLES 2048
 /* longest innovation window of agility's trigger (whole dither periods: 35 samples at 343 Hz) */
 #define RLGD_IQ_MAX_WINDOW 64
 
@@ -71,9 +74,11 @@ typedef struct {
     int count;                                /* samples since the last frequency update */
     int n_padded;                             /* n rounded up to a multiple of 4 */
     rlgd_real omega;                          /* tracked dither frequency, rad/sample */
+    rlgd_real drift_step;                     /* the tracker's learned drift of omega per update,
+                                                 rad/sample (its second integrator: a ramp) */
     /* the configuration's numbers in the build's type, converted once in init (the tracker runs
      * in the per-sample path) */
-    rlgd_real omega_start, omega_lo, omega_hi; /* rad/sample: omega's start and tracking range */
+    rlgd_real omega_start, track_limit;       /* rad/sample: omega's start, and how far it may go */
     rlgd_real track_gain;                     /* dimensionless */
     rlgd_real tone_mult[RLGD_IQ_MAX_TONES];   /* as config.tone_mult */
     rlgd_real tone_omega[RLGD_IQ_MAX_TONES];  /* rad/sample */

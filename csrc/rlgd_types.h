@@ -145,7 +145,7 @@ const char *rlgd_status_string(rlgd_status status);
 #define RLGD_VERSION_MINOR 1
 #define RLGD_VERSION_PATCH 0
 #define RLGD_VERSION (RLGD_VERSION_MAJOR * 10000 + RLGD_VERSION_MINOR * 100 + RLGD_VERSION_PATCH)
-#define RLGD_ABI_VERSION 10 /* bumped with every change of a public struct */
+#define RLGD_ABI_VERSION 11 /* bumped with every change of a public struct */
 #define RLGD_BUILD_KEY                                                                            \
     (((uint64_t)RLGD_ABI_VERSION << 56) | ((uint64_t)sizeof(rlgd_real) << 52) |                   \
      ((uint64_t)RLGD_FIR_MAX_TAPS << 36) | ((uint64_t)RLGD_SOS_MAX_SECTIONS << 28) |              \

@@ -364,6 +364,19 @@ int main(void)
         for (i = 8000; i < NSAMP; ++i) worst = fmax(worst, fabs(zl[i] - 0.3 * i));
         CHECK(worst < 1.5);
     }
+    /* A dither drifting 343 -> 346 Hz over the 4 s (0.75 Hz/s): the tracker learns the drift and
+     * follows it with no lag: 346.005 Hz at the end, where without the learned drift it lagged at
+     * 345.883 (the phase lag that costs the stiff dither model: test_kalman_iq.py). */
+    for (i = 0; i < NSAMP; ++i) {
+        const double t = i / 4000.0;
+        z[i] = (rlgd_count)floor(300.0 * sin(2 * pi * (343.0 * t + 0.5 * 0.75 * t * t)) + 0.3 * i +
+                                 0.5);
+    }
+    rlgd_iqpipe_reset(&p);
+    rlgd_iqpipe_process(&p, z, NSAMP, zl, 0, 0, 0, om);
+    printf("drifting dither: tracked %.4f Hz at the end (346 Hz)\n",
+           om[NSAMP - 1] * 4000.0 / (2 * pi));
+    CHECK_NEAR(om[NSAMP - 1] * 4000.0 / (2 * pi), 346.0, 0.01);
     test_agility(h);
     return rlgd_test_report("test_iqkf");
 }

@@ -187,6 +187,45 @@ def test_cli_demod_configures_from_the_file(tmp_path):
 
 
 @pytest.mark.parametrize("agile", [False, True])
+def test_core_matches_numpy_reference_under_a_drifting_dither(agile):
+    # the tracker's learned drift (it moves omega on at every update, and while agile a share a
+    # sample): 3 Hz over 1.5 s, the stiff dither model, and, agile, a shock inside the drift
+    shock = {"shocks": 1, "shock_at_s": [1.0], "shock_rate_deg_s": 200.0} if agile else {}
+    rec = simulate("static", seconds=1.5, seed=21, dither_drift_hz=3.0, **shock)
+    counts = rec.unwrapped()
+    des = design_iqkf(4000.0, 343.0, iq_q_body=3e-6, iq_q_envelope=3e-4, iq_q_phasor=0.02,
+                      iq_agile=agile)
+    if agile:
+        des = kalman_iq.tuned_agility(des)
+    zl, _, st, ph, om = _run_core(counts, des, design_filters(4000.0).fir_taps)
+    ref = iqkf_reference(counts, des)
+    np.testing.assert_allclose(zl, ref["zero_lag"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(st, ref["stripped"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(om * 4000.0 / (2 * np.pi), ref["omega_hz"], rtol=0, atol=1e-9)
+    assert abs(ref["omega_hz"][-1] - 343.0) > 2.5  # the tracker followed the drift
+    if agile:  # ... and while agile it went on turning by the drift it had learnt
+        assert ref["agile_events"] >= 1
+        assert np.any(np.diff(ref["omega_hz"])[ref["agile"][1:]] != 0)
+
+
+def test_a_drifting_dither_leaves_no_phase_lag_in_band_vibration():
+    # 50-150 Hz band vibration, which tuning gives a loose body (it follows what is left of the
+    # dither into the output), on a dither drifting 3 Hz over 6 s, the default method: the
+    # issue 10 target RMS <= 0.3, max <= 1, and nothing of the dither left in the error (the
+    # tracker's learned drift; before it, 0.534 / 1.36 with 0.45 pulse RMS at 343-346 Hz: the
+    # (p, p') loop's constant phase lag behind a frequency ramp)
+    rec = simulate("vibration_band", seconds=6.0, seed=40, dither_drift_hz=3.0)
+    out = rlgdemod.demodulate(rec.counts, fs=rec.fs, counter_bits=rec.counter_bits)
+    e = (out.zero_lag - rec.truth)[8000:]
+    assert np.sqrt(np.mean(e * e)) <= 0.3 and np.abs(e).max() <= 1.0
+    power = np.abs(np.fft.rfft(e * np.hanning(e.size))) ** 2
+    hz = np.fft.rfftfreq(e.size, 1.0 / rec.fs)
+    near_dither = np.sqrt(power[(hz >= 330) & (hz < 360)].sum() / power.sum()) * e.std()
+    assert near_dither < 0.1, near_dither
+    assert abs(out.settings[0]["dither_hz_tracked"] - 346.0) < 0.02
+
+
+@pytest.mark.parametrize("agile", [False, True])
 def test_core_matches_numpy_reference_with_a_vibration_mode(agile):
     # a 150 Hz vibration line as a mode of the body (its in-phase part in the zero-lag output, not
     # in the dither estimate), behind a drive-noise dither and, agile, through a shock: the

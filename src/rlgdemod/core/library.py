@@ -42,7 +42,7 @@ class LayoutEntry(ctypes.Structure):
 
 
 #: The C core's ABI version this binding is written for (csrc/rlgd_types.h, RLGD_ABI_VERSION).
-ABI_VERSION = 10
+ABI_VERSION = 11
 
 
 def check_build(lib: ctypes.CDLL, precision: str, where: str = "") -> BuildInfo:

@@ -706,7 +706,9 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     w0 = w = cfg["omega"]
     out_zl, out_st = np.empty(len(z)), np.empty(len(z))
     ph, om = np.empty((len(z), 2)), np.empty(len(z))
-    count = 0
+    count, drift_step, abandoned_at = 0, 0.0, -1
+    # the drift's learning per update (rlgd_iqkf.c, track(); RLGD_IQ_DRIFT_SAMPLES)
+    drift_gain = min(0.25 * cfg["track_gain"], cfg["track_block"] / 2048)
     ag = design.agility
     P = None                      # the running covariance while agile
     agile = np.zeros(len(z), dtype=bool)
@@ -840,6 +842,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                         no_shock += 1
                         arm_in = ag["holdoff"] << min(no_shock, 6)
                     agile[k] = True
+                    abandoned_at = k  # C returns at once: no tracker, no drift this sample
                     prev_ok = False
                 else:
                     if n_trig > ag["max_triggers"]:
@@ -905,7 +908,22 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                         x[nb + 2] += step * pQ
                         x[nb + 3] -= step * pI
                         w = wn
+                        # the drift per update, learned and moved on by (rlgd_iqkf.c, track())
+                        drift_step += drift_gain * step
+                        ahead = w + drift_step
+                        if abs(ahead - w0) > cfg["track_limit"] or not 0 < ahead < math.pi:
+                            drift_step = 0.0
+                        else:
+                            w = ahead
                         set_f(w)
+        elif agile[k] and k != abandoned_at and drift_step != 0.0:
+            # the tracker waits while agile; the drift it learnt goes on (rlgd_iqkf.c, drift_on)
+            ahead = w + drift_step / cfg["track_block"]
+            if abs(ahead - w0) > cfg["track_limit"] or not 0 < ahead < math.pi:
+                drift_step = 0.0
+            else:
+                w = ahead
+                set_f(w)
         out_zl[k] = C_out @ x + provisional
         out_st[k] = zr[k] - (x[nb] + sum(x[nb + 4 + 2 * h] for h in range(n_dither_tones)))
         ph[k] = x[nb:nb + 2]

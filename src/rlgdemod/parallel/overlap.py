@@ -17,8 +17,15 @@ import numpy as np
 from rlgdemod.api import Demodulator
 from rlgdemod.result import DemodResult
 
-#: The state difference (pulses) below which a warm-started segment counts as the serial pass.
+#: The state difference (pulses) below which a warm-started segment counts as the serial pass: the
+#: analytic rule's bound on the closed loop.
 FORGET_PULSES = 1e-12
+
+#: ... and the measured rule's, on the outputs. Not 1e-12: kalman-iq's phasor (about 500 pulses)
+#: between two runs settles at 0.5-1.5e-12 (5-15 of its ulps) and stays there, the rounding of the
+#: tracker's learned drift, a loop that contracts by only 1 - gain/2 a block (docs/scaling.md);
+#: every cut is checked to 1e-9 besides.
+MEASURED_FORGET_PULSES = 1e-10
 
 #: Samples of the first chunk the forgetting measurement reads (65 s at 4 kHz).
 MEASURE_MAX_SAMPLES = 1 << 18
@@ -127,11 +134,11 @@ def _measured_overlap(spec: dict, head: np.ndarray, block: int) -> tuple[int | N
         a = pool.submit(build_demodulator(spec).process, head[:m])
         b = pool.submit(build_demodulator(spec).process, head[s:m])
         serial, fresh = a.result(), b.result()
-    bad = np.flatnonzero(_differs(serial, fresh, s, FORGET_PULSES))
+    bad = np.flatnonzero(_differs(serial, fresh, s, MEASURED_FORGET_PULSES))
     n = 0 if bad.size == 0 else int(bad[-1]) + 1
     if n > (m - s) * 3 // 4:
         return None, (f"a demodulator started at sample {s} of the first chunk had not "
-                      f"forgotten its start {m - s} samples later (more than {FORGET_PULSES:g} "
+                      f"forgotten its start {m - s} samples later (more than {MEASURED_FORGET_PULSES:g} "
                       f"pulse from the serial pass up to sample {s + n - 1})")
     return n, f"started at sample {s} of the first chunk, equal to the serial pass after {n} samples"
 

@@ -26,7 +26,7 @@ The overlap, per method (``settings[axis]["parallel"]`` says which rule and its 
   dither excites it, at a rate set by the data, so no bound holds for every record (with no dither
   the gains never forget). Measured instead: on the first chunk, a demodulator started a quarter of
   the way in is compared with the serial pass; the overlap is 1.25 times the samples it took to agree to
-  1e-12 pulse. When it does not agree within the chunk, the record runs serially, and
+  1e-10 pulse. When it does not agree within the chunk, the record runs serially, and
   the settings say why.
 
 Every cut is then checked: segment ``i`` runs ``check`` samples past its end, and those must equal
