@@ -391,6 +391,24 @@ static int agile_update(rlgd_iqkf *kf, rlgd_real s, rlgd_real e)
     return near;
 }
 
+/* Whether the running gain (P H' / s, this sample's) moved by no more than gain_tol times
+ * RLGD_IQ_SETTLED_FRACTION from the sample before's (ph_prev / s_prev, an agile sample's): the
+ * covariance has settled. An episode also ends so: where the dither has drifted from the design's
+ * frequency the covariance settles to the moved rotation's gain, not within gain_tol of K_q, and
+ * the episode ran to agile_max (16384 samples after its last trigger) at the agile step's cost
+ * (docs/zero_latency_estimator.md, section 3). */
+static int gains_settled(const rlgd_iqkf *kf, rlgd_real s)
+{
+    const rlgd_real inv = (rlgd_real)1 / s, inv_prev = (rlgd_real)1 / kf->s_prev;
+    const rlgd_real limit = kf->gain_tol * (rlgd_real)RLGD_IQ_SETTLED_FRACTION;
+    int i;
+    for (i = 0; i < kf->n; ++i) {
+        const rlgd_real d = kf->ph[i] * inv - kf->ph_prev[i] * inv_prev;
+        if (d > limit || -d > limit) return 0;
+    }
+    return 1;
+}
+
 /* The innovation the state x (kf->x, or the fixed-gain twin's xq) would leave against the newest
  * count (0 relative to itself): -(H x). */
 static rlgd_real innovation_of(const rlgd_iqkf *kf, const rlgd_real *x)
@@ -556,18 +574,6 @@ static void track(rlgd_iqkf *kf)
         kf->drift_step = 0; /* at the tracking range's edge: no drift learned beyond it */
     else
         w = ahead;
-    set_rotations(kf, w);
-}
-
-/* One sample's share of the drift the tracker learnt, while it waits (agile). */
-static void drift_on(rlgd_iqkf *kf)
-{
-    const rlgd_real w = kf->omega + kf->drift_step / (rlgd_real)kf->config.track_block;
-    if (w > kf->omega_start + kf->track_limit || w < kf->omega_start - kf->track_limit ||
-        !in_open_band_r(w)) {
-        kf->drift_step = 0; /* at the tracking range's edge: no drift beyond it */
-        return;
-    }
     set_rotations(kf, w);
 }
 
@@ -860,19 +866,25 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
             sv = cov_ph(kf) + kf->r;
         }
         if (kf->agile) {
-            int end;
+            int end, settled;
             ++kf->agile_samples;
             /* what a rewind at the next sample needs: this innovation, its variance, P H' */
+            settled = kf->prev_agile && gains_settled(kf, sv);
             kf->e_prev = e;
             kf->s_prev = sv;
             for (i = 0; i < n; ++i) kf->ph_prev[i] = kf->ph[i];
-            end = agile_update(kf, sv, e) || ++kf->agile_len >= kf->agile_max;
+            end = agile_update(kf, sv, e) || ++kf->agile_len >= kf->agile_max ||
+                  (settled && kf->agile_len > kf->window);
             if (end) kf->agile = 0;
             kf->prev_agile = 1;
             kf->prev_ok = !end; /* the episode's last sample is not re-done from the quiet one's */
-            /* the tracker waits while agile (p' is not the dither's alone then); the drift it
-             * learnt goes on, a share a sample (else a drifting dither outruns a long episode) */
-            if (kf->drift_step != 0) drift_on(kf);
+            /* the tracker runs while agile too: its step changes no prediction (so p' taking
+             * part of a shock moves omega, not the output), and a drifting dither goes on
+             * drifting (held, it outran the episode: docs/zero_latency_estimator.md, section 3) */
+            if (kf->track_gain > 0 && ++kf->count >= kf->config.track_block) {
+                kf->count = 0;
+                track(kf);
+            }
             *dither = dither_now(kf);
             return angle_of(x, nb, nd, nt);
         }

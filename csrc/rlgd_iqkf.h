@@ -45,6 +45,9 @@ extern "C" {
 #define RLGD_IQ_MAX_STATES (8 + 2 * RLGD_IQ_MAX_TONES)
 /* ... rounded up to a multiple of 4: the update runs four states at a time */
 #define RLGD_IQ_PADDED_STATES ((RLGD_IQ_MAX_STATES + 3) / 4 * 4)
+/* an agile episode also ends when no gain moved by more than its tolerance times this since the
+ * sample before (rlgd_iqkf.c, gains_settled) */
+#define RLGD_IQ_SETTLED_FRACTION 1e-3
 /* the frequency tracker learns the dither's drift over no fewer samples than this (rlgd_iqkf.c) */
 #define RLGD_IQ_DRIFT_SAMPLES 2048
 /* longest innovation window of agility's trigger (whole dither periods: 35 samples at 343 Hz) */
@@ -190,7 +193,7 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf);
  * is no shock (a dither the model does not describe, which the inflated body would take; a body
  * that moved leaves the fixed-gain filter far behind): it is abandoned, the fixed-gain filter's
  * state taken back, and agility waits
- * holdoff samples as after a reset, twice as long after each abandoned episode (up to 64 times). The frequency tracker waits while agile. The inflation only ever adds uncertainty to a consistent covariance, so x' P^-1 x of the
+ * holdoff samples as after a reset, twice as long after each abandoned episode (up to 64 times). The frequency tracker runs on while agile. The inflation only ever adds uncertainty to a consistent covariance, so x' P^-1 x of the
  * error never grows (docs/zero_latency_estimator.md, section 5.2, the stability argument).
  *   p_quiet: n x n, row-major (the design's steady-state prior covariance, whose gain K_q the
  *            filter holds); q: n process noise variances (the model's Q, diagonal); inflate: n

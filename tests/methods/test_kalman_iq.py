@@ -203,9 +203,14 @@ def test_core_matches_numpy_reference_under_a_drifting_dither(agile):
     np.testing.assert_allclose(st, ref["stripped"], rtol=0, atol=1e-9)
     np.testing.assert_allclose(om * 4000.0 / (2 * np.pi), ref["omega_hz"], rtol=0, atol=1e-9)
     assert abs(ref["omega_hz"][-1] - 343.0) > 2.5  # the tracker followed the drift
-    if agile:  # ... and while agile it went on turning by the drift it had learnt
+    if agile:  # ... and while agile it went on tracking
         assert ref["agile_events"] >= 1
         assert np.any(np.diff(ref["omega_hz"])[ref["agile"][1:]] != 0)
+        # the episode ended once its gains settled, 2 Hz off the design's frequency, where they
+        # never come within AGILE_GAIN_TOL of its K_q (it ran to AGILE_MAX_SAMPLES, 16384 samples
+        # after its last trigger, past this record's end)
+        first = int(np.argmax(ref["agile"]))
+        assert not ref["agile"][-1] and ref["agile"][first:].argmin() < 2000
 
 
 def test_a_drifting_dither_leaves_no_phase_lag_in_band_vibration():

@@ -842,7 +842,7 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                         no_shock += 1
                         arm_in = ag["holdoff"] << min(no_shock, 6)
                     agile[k] = True
-                    abandoned_at = k  # C returns at once: no tracker, no drift this sample
+                    abandoned_at = k  # C returns at once: no tracker this sample
                     prev_ok = False
                 else:
                     if n_trig > ag["max_triggers"]:
@@ -878,6 +878,9 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         if ag is not None and P is not None:
             ph_ = P @ H
             gain = ph_ / s_k
+            # settled: no gain moved by more than tol / 1000 since the agile sample before
+            # (rlgd_iqkf.c, gains_settled; RLGD_IQ_SETTLED_FRACTION)
+            settled = prev_agile and bool(np.all(np.abs(gain - ph_prev / s_prev) <= tol * 1e-3))
             prev_agile, e_prev, s_prev, ph_prev = True, e, s_k, ph_
             x = x + gain * e
             P = P - np.outer(gain, ph_)
@@ -885,7 +888,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
             agile[k] = True
             agile_len += 1
             prev_ok = True
-            if np.all(np.abs(gain - K) <= tol) or agile_len >= ag["max_len"]:
+            if (np.all(np.abs(gain - K) <= tol) or agile_len >= ag["max_len"]
+                    or (settled and agile_len > ag["window"])):
                 P = None
                 prev_ok = False
         elif not agile[k]:
@@ -894,7 +898,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                 if prov2 > 0 and armed and e * e > prov2 * s_k:
                     provisional = prov_gain * e
             x = x + K * e
-        if cfg["track_gain"] > 0 and not agile[k]:
+        # the tracker runs while agile too, but not at an abandoning sample (C returns at once)
+        if cfg["track_gain"] > 0 and k != abandoned_at:
             count += 1
             if count >= cfg["track_block"]:
                 count = 0
@@ -916,14 +921,6 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
                         else:
                             w = ahead
                         set_f(w)
-        elif agile[k] and k != abandoned_at and drift_step != 0.0:
-            # the tracker waits while agile; the drift it learnt goes on (rlgd_iqkf.c, drift_on)
-            ahead = w + drift_step / cfg["track_block"]
-            if abs(ahead - w0) > cfg["track_limit"] or not 0 < ahead < math.pi:
-                drift_step = 0.0
-            else:
-                w = ahead
-                set_f(w)
         out_zl[k] = C_out @ x + provisional
         out_st[k] = zr[k] - (x[nb] + sum(x[nb + 4 + 2 * h] for h in range(n_dither_tones)))
         ph[k] = x[nb:nb + 2]
