@@ -543,10 +543,9 @@ static void abandon_episode(rlgd_iqkf *kf, int arm_in)
  * moves omega on by it at every update: a prediction that turns with the ramp. b is a quarter of
  * the gain (with the step's own gain a critically damped second-order loop: both roots at
  * 1 - gain/2, the filter's response taken as immediate), and no more than track_block over
- * RLGD_IQ_DRIFT_SAMPLES (learning no faster than that many samples), so that the filter's (p, p')
- * response
- * (some 80 samples for the stiff dither model) is immediate beside it: a gain of 0.5 every 4
- * samples learnt in 32 samples and diverged (docs/zero_latency_estimator.md, section 3). */
+ * RLGD_IQ_DRIFT_SAMPLES (learning no faster than that many samples), so that the filter's own
+ * (p, p') response (some 80 samples for the stiff dither model) is immediate beside it: a gain of
+ * 0.5 every 4 samples learnt in 32 samples and diverged (docs/zero_latency_estimator.md, 3). */
 static void track(rlgd_iqkf *kf)
 {
     const int nb = kf->config.body_order;
@@ -868,8 +867,8 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
         if (kf->agile) {
             int end, settled;
             ++kf->agile_samples;
+            settled = kf->prev_agile && gains_settled(kf, sv); /* against the sample before's */
             /* what a rewind at the next sample needs: this innovation, its variance, P H' */
-            settled = kf->prev_agile && gains_settled(kf, sv);
             kf->e_prev = e;
             kf->s_prev = sv;
             for (i = 0; i < n; ++i) kf->ph_prev[i] = kf->ph[i];
