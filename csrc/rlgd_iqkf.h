@@ -187,7 +187,9 @@ void rlgd_iqkf_reset(rlgd_iqkf *kf);
  * acceleration and jerk may go on changing: a shock's edge is longer than one trigger's worth;
  * its entries beyond the body's states only after the episode's first trigger: a drive jump at
  * the onset, docs/zero_latency_estimator.md 5.2). The episode ends (the fixed gain K_q again, the same state) when every
- * |K_i - K_q,i| <= tol max_i |K_q,i|, or after max_len samples since the last trigger. The fixed-gain
+ * |K_i - K_q,i| <= tol max_i |K_q,i|, or when, past the window, no K_i moved by more than
+ * RLGD_IQ_SETTLED_FRACTION of that since the sample before (settled: off the design's frequency the
+ * running gain settles away from K_q), or after max_len samples since the last trigger. The fixed-gain
  * filter runs on beside it from its state at the start: an episode that needs more than
  * max_triggers triggers while that filter's innovations stay within twin_sigma sqrt(S_quiet) RMS
  * is no shock (a dither the model does not describe, which the inflated body would take; a body
