@@ -78,6 +78,16 @@ def test_field_sweep_runs_its_variants():
     assert "3 cells x 1 seeds" in out, out
 
 
+def test_forgetting_prints_a_row_per_method():
+    # the table of docs/scaling.md, a part: kalman-iq with and without tracking and the FIR,
+    # whose window forgets exactly (0 difference once the warm-up covers it)
+    out = _run("forgetting.py", "--seconds", "10.5", "--overlaps", "100", "1000", "--methods",
+               "kalman-iq", "fir")
+    rows = {line.split("  ")[0].strip(): line for line in out.splitlines()[1:]}
+    assert set(rows) == {"kalman-iq", "kalman-iq (no tracking)", "fir"}, out
+    assert "1000: 0.0e+00 / 0e+00" in rows["fir"], out
+
+
 def test_field_sweep_runs_the_named_scenarios():
     out = _run("field_sweep.py", "--scenarios", "--only", "read_errors", "slips", "--seeds", "5")
     read_errors = re.search(r"^read_errors +default +read_errors .* 1/1 ", out, re.M)
