@@ -576,6 +576,15 @@ static void track(rlgd_iqkf *kf)
     set_rotations(kf, w);
 }
 
+/* The per-sample step's turn of the tracker: every track_block samples (agile or not). */
+static void track_when_due(rlgd_iqkf *kf)
+{
+    if (kf->track_gain > 0 && ++kf->count >= kf->config.track_block) {
+        kf->count = 0;
+        track(kf);
+    }
+}
+
 /* RLGD_SPECIALISE: always inlined, so that its sizes are the caller's constants (the size
  * heuristics would otherwise keep one generic copy, a call with loops, for many callers).
  * RLGD_UNLIKELY: the rare branch (without it the compiler may take the calls there for frequent
@@ -880,10 +889,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
             /* the tracker runs while agile too: its step changes no prediction (so p' taking
              * part of a shock moves omega, not the output), and a drifting dither goes on
              * drifting (held, it outran the episode: docs/zero_latency_estimator.md, section 3) */
-            if (kf->track_gain > 0 && ++kf->count >= kf->config.track_block) {
-                kf->count = 0;
-                track(kf);
-            }
+            track_when_due(kf);
             *dither = dither_now(kf);
             return angle_of(x, nb, nd, nt);
         }
@@ -918,10 +924,7 @@ static inline rlgd_real iqkf_step(rlgd_iqkf *kf, rlgd_real dz, rlgd_real *dither
     }
     *dither = d;
 
-    if (kf->track_gain > 0 && ++kf->count >= kf->config.track_block) {
-        kf->count = 0;
-        track(kf); /* moves omega and p' only: d and zl stand */
-    }
+    track_when_due(kf); /* moves omega and p' only: d and zl stand */
     return zl + provisional;
 }
 

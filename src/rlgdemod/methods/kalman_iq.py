@@ -687,6 +687,14 @@ def _whole_periods(period: float) -> int:
     return best
 
 
+#: The C core's RLGD_IQ_DRIFT_SAMPLES and RLGD_IQ_SETTLED_FRACTION (csrc/rlgd_iqkf.h), which the
+#: reference below mirrors: the tracker learns the drift no faster than over that many samples; an
+#: agile episode also ends when no gain moved by more than AGILE_GAIN_TOL times the fraction since
+#: the agile sample before.
+DRIFT_SAMPLES = 2048
+SETTLED_FRACTION = 1e-3
+
+
 def iqkf_reference(counts, design: IQDesign) -> dict:
     """The estimator in plain NumPy, full matrices, one Python step per sample (for cross-checks).
 
@@ -707,8 +715,8 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
     out_zl, out_st = np.empty(len(z)), np.empty(len(z))
     ph, om = np.empty((len(z), 2)), np.empty(len(z))
     count, drift_step, abandoned_at = 0, 0.0, -1
-    # the drift's learning per update (rlgd_iqkf.c, track(); RLGD_IQ_DRIFT_SAMPLES)
-    drift_gain = min(0.25 * cfg["track_gain"], cfg["track_block"] / 2048)
+    # the drift's learning per update (rlgd_iqkf.c, track())
+    drift_gain = min(0.25 * cfg["track_gain"], cfg["track_block"] / DRIFT_SAMPLES)
     ag = design.agility
     P = None                      # the running covariance while agile
     agile = np.zeros(len(z), dtype=bool)
@@ -878,9 +886,10 @@ def iqkf_reference(counts, design: IQDesign) -> dict:
         if ag is not None and P is not None:
             ph_ = P @ H
             gain = ph_ / s_k
-            # settled: no gain moved by more than tol / 1000 since the agile sample before
-            # (rlgd_iqkf.c, gains_settled; RLGD_IQ_SETTLED_FRACTION)
-            settled = prev_agile and bool(np.all(np.abs(gain - ph_prev / s_prev) <= tol * 1e-3))
+            # settled: no gain moved by more than tol * SETTLED_FRACTION since the agile sample
+            # before (rlgd_iqkf.c, gains_settled)
+            settled = prev_agile and bool(
+                np.all(np.abs(gain - ph_prev / s_prev) <= tol * SETTLED_FRACTION))
             prev_agile, e_prev, s_prev, ph_prev = True, e, s_k, ph_
             x = x + gain * e
             P = P - np.outer(gain, ph_)

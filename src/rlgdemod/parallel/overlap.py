@@ -138,8 +138,9 @@ def _measured_overlap(spec: dict, head: np.ndarray, block: int) -> tuple[int | N
     n = 0 if bad.size == 0 else int(bad[-1]) + 1
     if n > (m - s) * 3 // 4:
         return None, (f"a demodulator started at sample {s} of the first chunk had not "
-                      f"forgotten its start {m - s} samples later (more than {MEASURED_FORGET_PULSES:g} "
-                      f"pulse from the serial pass up to sample {s + n - 1})")
+                      f"forgotten its start {m - s} samples later (more than "
+                      f"{MEASURED_FORGET_PULSES:g} pulse from the serial pass up to sample "
+                      f"{s + n - 1})")
     return n, f"started at sample {s} of the first chunk, equal to the serial pass after {n} samples"
 
 
